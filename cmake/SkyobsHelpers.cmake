@@ -1,0 +1,98 @@
+# SPDX-License-Identifier: MIT
+# The helpers every folder uses: one way to declare a library, an executable, a test.
+
+# Flags for project targets only (generated and third-party code is not held to -Werror).
+function(skyobs_target_flags target)
+  target_compile_options(${target} PRIVATE -Wall -Wextra -Wpedantic -Werror)
+  if(SKYOBS_SANITIZE)
+    target_compile_options(${target} PRIVATE -fsanitize=${SKYOBS_SANITIZE} -fno-omit-frame-pointer
+                                             -fno-sanitize-recover=all)
+    target_link_options(${target} PRIVATE -fsanitize=${SKYOBS_SANITIZE})
+  endif()
+endfunction()
+
+# skyobs_add_library(NAME ALIAS ns::name SOURCES ... [PUBLIC_DEPS ...] [PRIVATE_DEPS ...]
+#                    [INCLUDE dir])
+function(skyobs_add_library name)
+  cmake_parse_arguments(A "" "ALIAS;INCLUDE" "SOURCES;PUBLIC_DEPS;PRIVATE_DEPS" ${ARGN})
+  if(A_SOURCES)
+    add_library(${name} STATIC ${A_SOURCES})
+    skyobs_target_flags(${name})
+    set(scope PUBLIC)
+  else()
+    add_library(${name} INTERFACE)
+    set(scope INTERFACE)
+  endif()
+  if(A_INCLUDE)
+    target_include_directories(${name} ${scope} $<BUILD_INTERFACE:${A_INCLUDE}>)
+  endif()
+  target_link_libraries(${name} ${scope} ${A_PUBLIC_DEPS})
+  if(A_PRIVATE_DEPS)
+    target_link_libraries(${name} PRIVATE ${A_PRIVATE_DEPS})
+  endif()
+  if(A_ALIAS)
+    add_library(${A_ALIAS} ALIAS ${name})
+  endif()
+endfunction()
+
+# skyobs_add_executable(NAME SOURCES ... DEPS ...)
+function(skyobs_add_executable name)
+  cmake_parse_arguments(A "" "" "SOURCES;DEPS" ${ARGN})
+  add_executable(${name} ${A_SOURCES})
+  skyobs_target_flags(${name})
+  target_link_libraries(${name} PRIVATE ${A_DEPS})
+endfunction()
+
+# skyobs_add_test(NAME SOURCES ... DEPS ... [LABELS unit|integration|slow|spin ...]
+#                 [TIMEOUT s] [SANITIZED])
+# One GoogleTest executable; its tests are registered one by one with ctest
+# (gtest_discover_tests), labelled, so `ctest -L unit` selects them. SANITIZED adds the
+# executable to the `skyobs_sanitized_tests` target that `make test` also builds and runs
+# with SKYOBS_SANITIZE=address,undefined.
+function(skyobs_add_test name)
+  cmake_parse_arguments(A "SANITIZED" "TIMEOUT" "SOURCES;DEPS;LABELS" ${ARGN})
+  if(NOT A_LABELS)
+    set(A_LABELS unit)
+  endif()
+  if(NOT A_TIMEOUT)
+    set(A_TIMEOUT 300)
+  endif()
+  if(A_SANITIZED)
+    list(APPEND A_LABELS sanitized)
+  endif()
+  add_executable(${name} ${A_SOURCES})
+  skyobs_target_flags(${name})
+  target_link_libraries(${name} PRIVATE ${A_DEPS} GTest::gtest GTest::gtest_main Threads::Threads)
+  include(GoogleTest)
+  gtest_discover_tests(${name}
+    PROPERTIES LABELS "${A_LABELS}" TIMEOUT ${A_TIMEOUT}
+    WORKING_DIRECTORY ${CMAKE_BINARY_DIR}
+    DISCOVERY_TIMEOUT 60)
+  if(A_SANITIZED)
+    if(NOT TARGET skyobs_sanitized_tests)
+      add_custom_target(skyobs_sanitized_tests)
+    endif()
+    add_dependencies(skyobs_sanitized_tests ${name})
+    set_property(GLOBAL APPEND PROPERTY SKYOBS_SANITIZED_TESTS ${name})
+  endif()
+endfunction()
+
+# clang-format over the project's own C++ sources.
+function(skyobs_add_format_targets)
+  find_program(CLANG_FORMAT clang-format)
+  if(NOT CLANG_FORMAT)
+    message(STATUS "skyobs: clang-format not found; no format targets")
+    return()
+  endif()
+  file(GLOB_RECURSE sources CONFIGURE_DEPENDS
+       ${PROJECT_SOURCE_DIR}/dsaam/*.cpp ${PROJECT_SOURCE_DIR}/dsaam/*.hpp
+       ${PROJECT_SOURCE_DIR}/msgs/*.cpp ${PROJECT_SOURCE_DIR}/firmware/*.cpp
+       ${PROJECT_SOURCE_DIR}/firmware/*.hpp ${PROJECT_SOURCE_DIR}/sim/*.cpp
+       ${PROJECT_SOURCE_DIR}/sim/*.hpp ${PROJECT_SOURCE_DIR}/ground_station/*.cpp
+       ${PROJECT_SOURCE_DIR}/ground_station/*.hpp ${PROJECT_SOURCE_DIR}/test/*.cpp
+       ${PROJECT_SOURCE_DIR}/test/*.hpp ${PROJECT_SOURCE_DIR}/tools/*.cpp
+       ${PROJECT_SOURCE_DIR}/tools/*.hpp)
+  add_custom_target(format COMMAND ${CLANG_FORMAT} -i ${sources} COMMENT "clang-format -i")
+  add_custom_target(format-check COMMAND ${CLANG_FORMAT} --dry-run --Werror ${sources}
+                    COMMENT "clang-format --dry-run --Werror")
+endfunction()

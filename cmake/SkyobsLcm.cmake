@@ -1,0 +1,56 @@
+# SPDX-License-Identifier: MIT
+# LCM bindings generated at build time. Debian's LCM ships lcm-gen and lcm.pc but not
+# LCM's CMake macros (lcm_wrap_types / lcm_add_library), so this is the equivalent:
+#
+#   skyobs_lcm_library(NAME ALIAS ns::name FILES a_t.lcm b_t.lcm ...)
+#
+# Each .lcm file holds one struct named after the file (STYLE.md); the package is read
+# from its `package` line. C++ headers land in <binary>/lcmgen/cpp/<package>/<type>.hpp
+# (include as <package/type.hpp>), Python modules in <binary>/lcmgen/python/<package>/.
+# NAME is an INTERFACE library carrying the include path and LCM itself; NAME_python is a
+# target that generates the Python modules, and the variable NAME_PYTHON_DIR says where.
+function(skyobs_lcm_library name)
+  cmake_parse_arguments(A "" "ALIAS" "FILES" ${ARGN})
+  set(cpp_dir ${CMAKE_CURRENT_BINARY_DIR}/lcmgen/cpp)
+  set(py_dir ${CMAKE_CURRENT_BINARY_DIR}/lcmgen/python)
+  set(cpp_out)
+  set(py_out)
+  set(packages)
+  foreach(f ${A_FILES})
+    get_filename_component(abs ${f} ABSOLUTE)
+    get_filename_component(type ${f} NAME_WE)
+    file(STRINGS ${abs} pkg_line REGEX "^[ \t]*package[ \t]+[A-Za-z0-9_]+[ \t]*;")
+    if(NOT pkg_line)
+      message(FATAL_ERROR "${abs}: no 'package NAME;' line (skyobs types always name their package)")
+    endif()
+    string(REGEX REPLACE "^[ \t]*package[ \t]+([A-Za-z0-9_]+).*" "\\1" pkg "${pkg_line}")
+    file(STRINGS ${abs} struct_lines REGEX "^[ \t]*struct[ \t]+")
+    list(LENGTH struct_lines n_structs)
+    if(NOT n_structs EQUAL 1 OR NOT struct_lines MATCHES "struct[ \t]+${type}[ \t{]*")
+      message(FATAL_ERROR "${abs}: must define exactly one struct named ${type}")
+    endif()
+    list(APPEND packages ${pkg})
+    set(hpp ${cpp_dir}/${pkg}/${type}.hpp)
+    set(py ${py_dir}/${pkg}/${type}.py)
+    add_custom_command(
+      OUTPUT ${hpp} ${py}
+      COMMAND ${LCM_GEN} --cpp --cpp-hpath ${cpp_dir} --python --ppath ${py_dir} ${abs}
+      DEPENDS ${abs}
+      COMMENT "lcm-gen ${pkg}.${type}"
+      VERBATIM)
+    list(APPEND cpp_out ${hpp})
+    list(APPEND py_out ${py})
+  endforeach()
+  add_custom_target(${name}_gen DEPENDS ${cpp_out})
+  add_custom_target(${name}_python ALL DEPENDS ${py_out})
+  add_library(${name} INTERFACE)
+  add_dependencies(${name} ${name}_gen)
+  # SYSTEM: generated code is not held to the project's -Werror flags.
+  target_include_directories(${name} SYSTEM INTERFACE $<BUILD_INTERFACE:${cpp_dir}>)
+  target_link_libraries(${name} INTERFACE PkgConfig::LCM)
+  if(A_ALIAS)
+    add_library(${A_ALIAS} ALIAS ${name})
+  endif()
+  set(${name}_PYTHON_DIR ${py_dir} PARENT_SCOPE)
+  set(${name}_HEADERS ${cpp_out} PARENT_SCOPE)
+endfunction()

@@ -1,0 +1,3 @@
+# SPDX-License-Identifier: MIT
+# firmware/: see DESIGN.md for what belongs here. Components are added with skyobs_add_library()
+# as their issues land; the folder has none yet.
