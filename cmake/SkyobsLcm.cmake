@@ -7,8 +7,8 @@
 # Each .lcm file holds one struct named after the file (STYLE.md); the package is read
 # from its `package` line. C++ headers land in <binary>/lcmgen/cpp/<package>/<type>.hpp
 # (include as <package/type.hpp>), Python modules in <binary>/lcmgen/python/<package>/.
-# NAME is an INTERFACE library carrying the include path and LCM itself; NAME_python is a
-# target that generates the Python modules, and the variable NAME_PYTHON_DIR says where.
+# NAME is an INTERFACE library carrying the include path and LCM itself; the variable
+# NAME_PYTHON_DIR says where the Python modules are.
 function(skyobs_lcm_library name)
   cmake_parse_arguments(A "" "ALIAS" "FILES" ${ARGN})
   set(cpp_dir ${CMAKE_CURRENT_BINARY_DIR}/lcmgen/cpp)
@@ -16,6 +16,7 @@ function(skyobs_lcm_library name)
   set(cpp_out)
   set(py_out)
   set(packages)
+  set(abs_files)
   foreach(f ${A_FILES})
     get_filename_component(abs ${f} ABSOLUTE)
     get_filename_component(type ${f} NAME_WE)
@@ -30,19 +31,19 @@ function(skyobs_lcm_library name)
       message(FATAL_ERROR "${abs}: must define exactly one struct named ${type}")
     endif()
     list(APPEND packages ${pkg})
-    set(hpp ${cpp_dir}/${pkg}/${type}.hpp)
-    set(py ${py_dir}/${pkg}/${type}.py)
-    add_custom_command(
-      OUTPUT ${hpp} ${py}
-      COMMAND ${LCM_GEN} --cpp --cpp-hpath ${cpp_dir} --python --ppath ${py_dir} ${abs}
-      DEPENDS ${abs}
-      COMMENT "lcm-gen ${pkg}.${type}"
-      VERBATIM)
-    list(APPEND cpp_out ${hpp})
-    list(APPEND py_out ${py})
+    list(APPEND cpp_out ${cpp_dir}/${pkg}/${type}.hpp)
+    list(APPEND py_out ${py_dir}/${pkg}/${type}.py)
+    list(APPEND abs_files ${abs})
   endforeach()
-  add_custom_target(${name}_gen DEPENDS ${cpp_out})
-  add_custom_target(${name}_python ALL DEPENDS ${py_out})
+  # One lcm-gen run for the whole set: lcm-gen rewrites each package's __init__.py, so
+  # separate runs per file would race in a parallel build.
+  add_custom_command(
+    OUTPUT ${cpp_out} ${py_out}
+    COMMAND ${LCM_GEN} --cpp --cpp-hpath ${cpp_dir} --python --ppath ${py_dir} ${abs_files}
+    DEPENDS ${abs_files}
+    COMMENT "lcm-gen ${name}"
+    VERBATIM)
+  add_custom_target(${name}_gen ALL DEPENDS ${cpp_out} ${py_out})
   add_library(${name} INTERFACE)
   add_dependencies(${name} ${name}_gen)
   # SYSTEM: generated code is not held to the project's -Werror flags.

@@ -1,3 +1,37 @@
 # SPDX-License-Identifier: MIT
 # DSAAM: decentralised time management (thesis ch. 2). Reusable on its own: it depends on
-# no skyobs code, and installs a CMake package so another project can find_package(dsaam).
+# no skyobs code, and installs a CMake package so another project can
+#   find_package(dsaam) ... target_link_libraries(x PRIVATE dsaam::dsaam)
+skyobs_add_library(dsaam ALIAS dsaam::dsaam
+  SOURCES
+    src/node.cpp src/topology.cpp src/signal.cpp src/executor.cpp src/system.cpp
+    transports/inproc/src/inproc_transport.cpp
+  PUBLIC_DEPS Threads::Threads)
+target_include_directories(dsaam PUBLIC
+  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
+  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/transports/inproc/include>
+  $<INSTALL_INTERFACE:include>)
+set_target_properties(dsaam PROPERTIES EXPORT_NAME dsaam)
+
+add_subdirectory(apps)
+if(SKYOBS_BUILD_TESTS AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/model/CMakeLists.txt)
+  add_subdirectory(model)  # SPIN checks of the protocol (ctest label spin)
+endif()
+
+# CMake package: cmake --install build --component dsaam, then find_package(dsaam).
+include(GNUInstallDirs)
+include(CMakePackageConfigHelpers)
+install(TARGETS dsaam EXPORT dsaamTargets COMPONENT dsaam
+        ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR})
+install(DIRECTORY include/dsaam transports/inproc/include/dsaam
+        DESTINATION ${CMAKE_INSTALL_INCLUDEDIR} COMPONENT dsaam)
+install(EXPORT dsaamTargets NAMESPACE dsaam:: COMPONENT dsaam
+        DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/dsaam)
+configure_package_config_file(cmake/dsaamConfig.cmake.in
+  ${CMAKE_CURRENT_BINARY_DIR}/dsaamConfig.cmake
+  INSTALL_DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/dsaam)
+write_basic_package_version_file(${CMAKE_CURRENT_BINARY_DIR}/dsaamConfigVersion.cmake
+  VERSION ${PROJECT_VERSION} COMPATIBILITY SameMajorVersion)
+install(FILES ${CMAKE_CURRENT_BINARY_DIR}/dsaamConfig.cmake
+              ${CMAKE_CURRENT_BINARY_DIR}/dsaamConfigVersion.cmake
+        DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/dsaam COMPONENT dsaam)

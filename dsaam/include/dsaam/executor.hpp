@@ -1,0 +1,44 @@
+// SPDX-License-Identifier: MIT
+#pragma once
+
+#include <atomic>
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "dsaam/node.hpp"
+
+namespace dsaam {
+
+/// How the nodes of one process are run. Results are bit-identical either way.
+enum class Executor {
+  kThreads,  ///< one thread per node; a blocked node spins briefly, then sleeps
+  kSingle,   ///< all nodes cooperatively on the calling thread, in a fixed order
+};
+
+/// "threads" or "single". @throws std::invalid_argument otherwise.
+Executor parse_executor(const std::string& name);
+const char* to_string(Executor executor);
+
+/// How a blocked node's thread waits.
+struct WaitPolicy {
+  int spin = 0;    ///< [iterations] pause-spins before yielding
+  /// [iterations] sched_yield() calls before sleeping on the node's signal. Yielding
+  /// beats both spinning and sleeping when nodes outnumber cores (planets: 4 threads on
+  /// 2 cores ran at 0.5-0.9M msg/s sleeping at once, 2.4-3.1M msg/s yielding 20-1000 times).
+  int yield = 100;
+};
+
+/// Runs one node on the calling thread until it finishes or `abort` becomes true (set by
+/// another thread, which then notifies the node's signal). Exceptions from the node
+/// propagate.
+void run_node(Node& node, const WaitPolicy& wait, const std::atomic<bool>& abort);
+
+/// Runs `nodes` (already attached) with `executor`. `cpus`, if not empty, pins node i's
+/// thread to cpus[i % cpus.size()] (threads executor). The first error stops every node
+/// and is rethrown; a stall of the single-threaded executor (impossible for a validated
+/// topology with a correct transport) throws std::logic_error describing each node's wait.
+void execute(const std::vector<Node*>& nodes, Executor executor, const WaitPolicy& wait = {},
+             const std::vector<int>& cpus = {});
+
+}  // namespace dsaam

@@ -1,0 +1,177 @@
+// SPDX-License-Identifier: MIT
+#pragma once
+
+#include <cstddef>
+#include <cstdint>
+#include <functional>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "dsaam/codec.hpp"
+#include "dsaam/error.hpp"
+#include "dsaam/message.hpp"
+#include "dsaam/signal.hpp"
+#include "dsaam/time.hpp"
+#include "dsaam/topology.hpp"
+#include "dsaam/transport.hpp"
+
+namespace dsaam {
+
+/// Options of an output (a flow this node is the source of).
+struct OutputOptions {
+  Time start = 0;                          ///< timestamp of the first message
+  FlowType type = FlowType::kPrediction;   ///< see FlowType
+  std::vector<std::string> sinks;          ///< optional: the sinks you expect; checked
+};
+
+/// Options of an input (a flow this node consumes).
+struct InputOptions {
+  std::size_t queue = 0;  ///< [messages] buffer size; 0 takes the node's default
+};
+
+/// Builds the message of timestamp `t` into `msg` and returns the flow's next timestamp
+/// (> t). Called exactly once per message, when the message is due.
+template <class T>
+using Producer = std::function<Time(Time t, T& msg)>;
+
+/// Receives the message of timestamp `t`; `next` is the flow's next timestamp.
+template <class T>
+using Consumer = std::function<void(const T& msg, Time t, Time next)>;
+
+/// What a node did in one call of Node::run().
+enum class RunStatus {
+  kBlocked,   ///< waits for a message or for buffer space; see Node::blocked_on()
+  kFinished,  ///< every event before the stop time is done
+};
+
+/// A DSAAM node (thesis 2.3, 2.4.2): outputs and inputs with their callbacks, and the time
+/// management that orders them. Transport-free: an executor attaches it to a transport
+/// and runs it.
+///
+/// Scheduling. Each output has the timestamp S of its next message, each input the
+/// timestamp T of its next message to consume. The node always performs the event with
+/// the smallest key, where an output has key (S, 0) if it is a prediction flow and (S, 2)
+/// if it is an observation flow, and an input has key (T, 1); equal keys go in the order
+/// the outputs (resp. inputs) were declared. So, at equal timestamps, prediction outputs
+/// are emitted before inputs are consumed, and inputs are consumed before observation
+/// outputs are emitted — rules 1-3 of thesis 2.3 with the observation flows of 2.6.2.
+/// Rule 4 (no message lost) is the transport's: a full sink buffer blocks the source.
+/// Events at or after the stop time are never performed; the node then finishes.
+///
+/// @code
+///   dsaam::Node& b = system.add_node("b");
+///   b.subscribe<Pos>("a/pos", [&](const Pos& p, Time t, Time next) { last_a = p; });
+///   b.publish<Pos>("b/pos", [&](Time t, Pos& out) { out = step(t); return t + 4; },
+///                  dsaam::OutputOptions{/*start=*/0, dsaam::FlowType::kPrediction, {}});
+/// @endcode
+class Node {
+ public:
+  /// @param default_queue buffer size of inputs that do not set one (thesis listing 2.1's
+  ///        default_qsize).
+  explicit Node(std::string name, std::size_t default_queue = 3);
+  Node(const Node&) = delete;
+  Node& operator=(const Node&) = delete;
+
+  const std::string& name() const { return name_; }
+
+  /// Declares an output flow of payload type T. @throws TopologyError on a duplicate flow.
+  template <class T>
+  void publish(const std::string& flow, Producer<T> producer, OutputOptions options = {}) {
+    add_output(flow, codec_for<T>(), std::move(options),
+               [p = std::move(producer)](Time t, std::shared_ptr<const void>& payload) {
+                 auto msg = std::make_shared<T>();
+                 const Time next = p(t, *msg);
+                 payload = std::move(msg);
+                 return next;
+               });
+  }
+
+  /// Declares an input on `flow` (published by another node) with payload type T.
+  template <class T>
+  void subscribe(const std::string& flow, Consumer<T> consumer, InputOptions options = {}) {
+    add_input(flow, codec_for<T>(), options, [c = std::move(consumer)](const Message& m) {
+      c(*static_cast<const T*>(m.payload.get()), m.t, m.next);
+    });
+  }
+
+  /// Declares this node's flows into `builder`.
+  void declare(TopologyBuilder& builder) const;
+
+  /// Opens this node's ports on `transport` and sets the stop time. Called once.
+  /// @pre transport.connect(topology) was called with a topology containing this node.
+  void attach(const Topology& topology, Transport& transport, Time stop);
+
+  /// Performs events until the node blocks or finishes. Never waits.
+  /// @throws ContractError on a breach of the time contract, NodeError if a callback throws.
+  RunStatus run();
+  /// True when the event the node is blocked on can now make progress.
+  bool ready();
+  /// The node's signal: transports notify it when a port becomes readable or writable.
+  Signal& signal() { return signal_; }
+
+  /// What the node waits for, e.g. "input 'a/pos' at t=12" (empty when not blocked).
+  std::string blocked_on() const;
+  /// Timestamp of the last event performed (or the start, before any).
+  Time time() const { return time_; }
+  std::uint64_t consumed() const { return consumed_; }
+  std::uint64_t emitted() const { return emitted_; }
+  /// [entries] messages emitted times their number of sinks.
+  std::uint64_t queue_entries() const { return queue_entries_; }
+  bool finished() const { return finished_; }
+
+ private:
+  using ProduceFn = std::function<Time(Time, std::shared_ptr<const void>&)>;
+  using ConsumeFn = std::function<void(const Message&)>;
+  struct Output {
+    std::string flow;
+    const Codec* codec;
+    OutputOptions options;
+    ProduceFn produce;
+    int cls;  // 0 prediction, 2 observation: the key's second member
+    Time next_t = 0;
+    std::uint64_t seq = 0;
+    std::size_t num_sinks = 0;
+    bool pending = false;  // produced, not yet delivered to every sink (thesis' Em state)
+    Message msg;
+    std::unique_ptr<OutputPort> port;
+  };
+  struct Input {
+    std::string flow;
+    const Codec* codec;
+    std::size_t queue;
+    ConsumeFn consume;
+    Time next_t = 0;
+    std::uint64_t seq = 0;
+    std::unique_ptr<InputPort> port;
+  };
+  enum class Kind { kNone, kOutput, kInput };
+  struct Event {
+    Kind kind = Kind::kNone;
+    std::size_t index = 0;
+  };
+
+  void add_output(const std::string& flow, const Codec& codec, OutputOptions options,
+                  ProduceFn produce);
+  void add_input(const std::string& flow, const Codec& codec, InputOptions options,
+                 ConsumeFn consume);
+  Event select() const;
+  bool emit(Output& out);     // false: blocked
+  bool consume(Input& in);    // false: blocked
+
+  std::string name_;
+  std::size_t default_queue_;
+  std::vector<Output> outputs_;
+  std::vector<Input> inputs_;
+  Time stop_ = kTimeMax;
+  Time time_ = 0;
+  bool attached_ = false;
+  bool finished_ = false;
+  Event blocked_;
+  std::uint64_t consumed_ = 0;
+  std::uint64_t emitted_ = 0;
+  std::uint64_t queue_entries_ = 0;
+  Signal signal_;
+};
+
+}  // namespace dsaam

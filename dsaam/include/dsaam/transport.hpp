@@ -1,0 +1,51 @@
+// SPDX-License-Identifier: MIT
+#pragma once
+
+#include <cstddef>
+#include <memory>
+
+#include "dsaam/message.hpp"
+#include "dsaam/signal.hpp"
+#include "dsaam/topology.hpp"
+
+namespace dsaam {
+
+/// The source end of one flow in one node. The node calls try_send() with the same
+/// message until it returns true; the port delivers it to every sink exactly once and
+/// never has more undelivered-or-unconsumed messages for a sink than its buffer holds
+/// (backpressure). A port never blocks: it returns false and notifies the node's signal
+/// when sending may make progress again.
+class OutputPort {
+ public:
+  virtual ~OutputPort() = default;
+  /// @return true once every sink has `m`.
+  virtual bool try_send(const Message& m) = 0;
+  /// True if a try_send() now would make progress (some pending sink has room).
+  virtual bool writable() = 0;
+};
+
+/// The sink end of one flow in one node: its buffer, in timestamp order.
+class InputPort {
+ public:
+  virtual ~InputPort() = default;
+  /// The oldest unconsumed message, or nullptr if none has arrived.
+  virtual const Message* front() = 0;
+  /// Consumes the front message and tells the source that buffer space is free.
+  /// @pre front() != nullptr
+  virtual void pop() = 0;
+};
+
+/// Connects nodes' ports. In-process, LCM, ROS 1 and DDS implement it. A transport is
+/// handed the validated topology, then one open_* call per port of the nodes it hosts;
+/// `signal` is the owning node's: the transport notifies it when a port it returned may
+/// have become readable or writable.
+class Transport {
+ public:
+  virtual ~Transport() = default;
+  virtual void connect(const Topology& topology) = 0;
+  virtual std::unique_ptr<OutputPort> open_output(const FlowDesc& flow, Signal& signal) = 0;
+  virtual std::unique_ptr<InputPort> open_input(const FlowDesc& flow, std::size_t sink_index,
+                                                Signal& signal) = 0;
+};
+
+}  // namespace dsaam

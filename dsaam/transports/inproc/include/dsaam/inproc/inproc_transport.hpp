@@ -1,0 +1,37 @@
+// SPDX-License-Identifier: MIT
+#pragma once
+
+#include <map>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "dsaam/spsc_queue.hpp"
+#include "dsaam/transport.hpp"
+
+namespace dsaam::inproc {
+
+/// Nodes in one process, any threads. Each (flow, sink) pair is a bounded lock-free SPSC
+/// queue of the sink's buffer size; payloads are shared, never copied. A push notifies the
+/// sink's signal, a pop notifies the source's, so a blocked node sleeps until its peer
+/// acts. Works for one thread per node and for a single-threaded executor alike.
+class InprocTransport final : public Transport {
+ public:
+  void connect(const Topology& topology) override;
+  std::unique_ptr<OutputPort> open_output(const FlowDesc& flow, Signal& signal) override;
+  std::unique_ptr<InputPort> open_input(const FlowDesc& flow, std::size_t sink_index,
+                                        Signal& signal) override;
+
+  /// Shared state of one flow; public for the ports' sake.
+  struct Channel {
+    std::vector<std::unique_ptr<SpscQueue<Message>>> queues;  // one per sink
+    std::vector<Signal*> sink_signals;
+    Signal* source_signal = nullptr;
+  };
+
+ private:
+  Channel& channel(const FlowDesc& flow);
+  std::map<std::string, std::unique_ptr<Channel>> channels_;
+};
+
+}  // namespace dsaam::inproc
