@@ -96,3 +96,17 @@ function(skyobs_add_format_targets)
   add_custom_target(format-check COMMAND ${CLANG_FORMAT} --dry-run --Werror ${sources}
                     COMMENT "clang-format --dry-run --Werror")
 endfunction()
+
+# skyobs_add_command(NAME SOURCES ... DEPS ...)
+# A subcommand of `skyobs` as its own executable, build/tools/skyobs-NAME: `skyobs NAME
+# args...` runs it (git-style), so each module owns its command without a shared file.
+function(skyobs_add_command name)
+  cmake_parse_arguments(A "" "" "SOURCES;DEPS" ${ARGN})
+  skyobs_add_executable(skyobs-${name} SOURCES ${A_SOURCES} DEPS ${A_DEPS})
+  set_target_properties(skyobs-${name} PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/tools)
+  if(TARGET skyobs)
+    add_dependencies(skyobs skyobs-${name})
+  else()
+    set_property(GLOBAL APPEND PROPERTY SKYOBS_COMMANDS skyobs-${name})
+  endif()
+endfunction()

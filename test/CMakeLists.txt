@@ -1,5 +1,8 @@
 # SPDX-License-Identifier: MIT
 # GoogleTest suites mirroring the source tree; each folder declares its tests with
 # skyobs_add_test() (cmake/SkyobsHelpers.cmake).
-add_subdirectory(msgs)
-add_subdirectory(dsaam)
+foreach(dir msgs dsaam firmware sim ground_station)
+  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${dir}/CMakeLists.txt)
+    add_subdirectory(${dir})
+  endif()
+endforeach()
