@@ -41,11 +41,13 @@ if(SKYOBS_BUILD_BENCH)
 endif()
 
 # Top-level folders in dependency order (STYLE.md: msgs <- dsaam <- firmware, sim, ground_station).
-add_subdirectory(dsaam)
-add_subdirectory(msgs)
-add_subdirectory(firmware)
-add_subdirectory(sim)
-add_subdirectory(ground_station)
+# SKYOBS_PARTS builds a subset, e.g. -DSKYOBS_PARTS="dsaam;msgs" for DSAAM alone.
+set(SKYOBS_PARTS "dsaam;msgs;firmware;sim;ground_station" CACHE STRING "Top-level parts to build")
+foreach(part dsaam msgs firmware sim ground_station)
+  if(part IN_LIST SKYOBS_PARTS)
+    add_subdirectory(${part})
+  endif()
+endforeach()
 add_subdirectory(launch)
 add_subdirectory(tools)
 if(SKYOBS_BUILD_TESTS)

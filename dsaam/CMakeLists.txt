@@ -13,6 +13,7 @@ target_include_directories(dsaam PUBLIC
   $<INSTALL_INTERFACE:include>)
 set_target_properties(dsaam PROPERTIES EXPORT_NAME dsaam)
 
+add_subdirectory(transports/lcm)
 add_subdirectory(apps)
 if(SKYOBS_BUILD_TESTS AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/model/CMakeLists.txt)
   add_subdirectory(model)  # SPIN checks of the protocol (ctest label spin)

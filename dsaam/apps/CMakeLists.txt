@@ -5,7 +5,7 @@
 skyobs_add_library(dsaam_apps ALIAS dsaam::apps
   SOURCES src/topology_spec.cpp src/synthetic.cpp src/planets.cpp src/cli.cpp
   INCLUDE ${CMAKE_CURRENT_SOURCE_DIR}/include
-  PUBLIC_DEPS dsaam::dsaam
+  PUBLIC_DEPS dsaam::dsaam dsaam::lcm
   PRIVATE_DEPS yaml-cpp CLI11::CLI11)
 skyobs_add_executable(dsaam_cli SOURCES src/dsaam_main.cpp DEPS dsaam::apps)
 set_target_properties(dsaam_cli PROPERTIES OUTPUT_NAME dsaam)

@@ -2,31 +2,120 @@
 #include "dsaam/apps/cli.hpp"
 
 #include <CLI/CLI.hpp>
+#include <poll.h>
+#include <signal.h>
 #include <sys/resource.h>
+#include <sys/wait.h>
+#include <unistd.h>
 
+#include <chrono>
 #include <cinttypes>
 #include <cstdio>
+#include <cstring>
 #include <deque>
+#include <functional>
 #include <iostream>
+#include <map>
 #include <sstream>
+#include <thread>
 
 #include "dsaam/apps/planets.hpp"
 #include "dsaam/apps/synthetic.hpp"
 #include "dsaam/apps/topology_spec.hpp"
+#include "dsaam/lcm/lcm_transport.hpp"
 #include "dsaam/system.hpp"
 
 namespace dsaam::apps {
 namespace {
 
-struct CpuTimes {
-  double user_s, sys_s;
+// ---------------------------------------------------------------- workloads
+
+// A system to run: the synthetic nodes of a topology file, or the planets. It declares all
+// its nodes (so every process sees the whole topology) and prints each node's result.
+class Workload {
+ public:
+  virtual ~Workload() = default;
+  virtual std::vector<std::string> node_names() const = 0;
+  virtual void declare(Node& node, std::size_t i) = 0;
+  virtual Time stop() const = 0;
+  /// Lines a node prints as its result (in process and in its own process alike).
+  virtual std::vector<std::string> result(std::size_t i, const Node& node) const = 0;
+  /// Everything after the per-node results, given the result lines of all nodes.
+  virtual void summary(const std::vector<std::vector<std::string>>&) const {}
 };
-CpuTimes cpu_times() {
-  rusage ru{};
-  getrusage(RUSAGE_SELF, &ru);
-  auto sec = [](const timeval& tv) { return static_cast<double>(tv.tv_sec) + tv.tv_usec * 1e-6; };
-  return {sec(ru.ru_utime), sec(ru.ru_stime)};
-}
+
+class SyntheticWorkload final : public Workload {
+ public:
+  explicit SyntheticWorkload(TopologySpec spec) : spec_(std::move(spec)), states_(spec_.nodes.size()) {}
+  std::vector<std::string> node_names() const override {
+    std::vector<std::string> n;
+    for (const auto& s : spec_.nodes) n.push_back(s.name);
+    return n;
+  }
+  void declare(Node& node, std::size_t i) override { declare_synthetic_node(node, spec_, states_[i]); }
+  Time stop() const override { return spec_.stop; }
+  std::vector<std::string> result(std::size_t i, const Node& node) const override {
+    return {node_line(node, states_[i])};
+  }
+
+ private:
+  TopologySpec spec_;
+  std::deque<SyntheticState> states_;
+};
+
+class PlanetsWorkload final : public Workload {
+ public:
+  PlanetsWorkload(Time stop, std::size_t queue) : stop_(stop), queue_(queue), states_(kBodies.size()) {}
+  std::vector<std::string> node_names() const override {
+    std::vector<std::string> n;
+    for (Body b : kBodies) n.push_back(body_name(b));
+    return n;
+  }
+  void declare(Node& node, std::size_t i) override {
+    declare_planet_node(node, kBodies[i], queue_, states_[i]);
+  }
+  Time stop() const override { return stop_; }
+  std::vector<std::string> result(std::size_t i, const Node&) const override {
+    const PlanetState& s = states_[i];
+    char buf[256];  // hex floats: exact across processes
+    std::snprintf(buf, sizeof buf, "planet_state %zu %" PRId64 " %a %a %a %a", i, s.t, s.pos.x,
+                  s.pos.y, s.vel.x, s.vel.y);
+    return {buf};
+  }
+  void summary(const std::vector<std::vector<std::string>>& lines) const override {
+    std::vector<PlanetState> states(kBodies.size());
+    for (const auto& node_lines : lines)
+      for (const auto& l : node_lines) {
+        std::size_t i;
+        PlanetState s;
+        if (std::sscanf(l.c_str(), "planet_state %zu %" SCNd64 " %la %la %la %la", &i, &s.t,
+                        &s.pos.x, &s.pos.y, &s.vel.x, &s.vel.y) == 6 &&
+            i < states.size()) {
+          s.body = kBodies[i];
+          states[i] = s;
+        }
+      }
+    for (const auto& s : states) std::cout << planet_line(s) << "\n";
+    std::printf("final state digest: %016" PRIx64 "\n", planets_digest(states));
+  }
+  bool is_result_line(const std::string& l) const { return l.rfind("planet_state ", 0) == 0; }
+
+ private:
+  Time stop_;
+  std::size_t queue_;
+  std::vector<PlanetState> states_;
+};
+
+// ---------------------------------------------------------------- options
+
+struct Options {
+  std::string executor = "threads";
+  std::string transport = "inproc";
+  WaitPolicy wait;
+  std::string cpus;
+  lcm::LcmOptions lcm;
+  std::uint64_t seed = 1;
+};
 
 std::vector<int> parse_cpus(const std::string& list) {
   std::vector<int> cpus;
@@ -36,85 +125,254 @@ std::vector<int> parse_cpus(const std::string& list) {
   return cpus;
 }
 
-int cmd_run(const std::string& path, const std::string& executor, int spin, int yield,
-            const std::string& cpus) {
-  const TopologySpec spec = load_topology(path);
+struct CpuTimes {
+  double user_s, sys_s;
+};
+CpuTimes cpu_times(int who) {
+  rusage ru{};
+  getrusage(who, &ru);
+  auto sec = [](const timeval& tv) { return static_cast<double>(tv.tv_sec) + tv.tv_usec * 1e-6; };
+  return {sec(ru.ru_utime), sec(ru.ru_stime)};
+}
+
+struct Totals {
+  double wall_s = 0, user_s = 0, sys_s = 0;
+  std::uint64_t messages = 0, queue_entries = 0;
+  std::vector<std::vector<std::string>> lines;  // per node
+  std::string transport_stats;
+};
+
+// ---------------------------------------------------------------- in process
+
+Totals run_inproc(Workload& w, const Options& o) {
   System sys;
-  std::deque<SyntheticState> states;
-  for (const auto& n : spec.nodes) {
-    states.emplace_back();
-    declare_synthetic_node(sys.add_node(n.name), spec, states.back());
+  const auto names = w.node_names();
+  for (std::size_t i = 0; i < names.size(); ++i) w.declare(sys.add_node(names[i]), i);
+  RunOptions ro;
+  ro.stop = w.stop();
+  ro.executor = parse_executor(o.executor);
+  ro.wait = o.wait;
+  ro.cpus = parse_cpus(o.cpus);
+  const CpuTimes c0 = cpu_times(RUSAGE_SELF);
+  const RunStats st = sys.run(ro);
+  const CpuTimes c1 = cpu_times(RUSAGE_SELF);
+  Totals t;
+  t.wall_s = st.wall_s;
+  t.user_s = c1.user_s - c0.user_s;
+  t.sys_s = c1.sys_s - c0.sys_s;
+  t.messages = st.messages;
+  t.queue_entries = st.queue_entries;
+  for (std::size_t i = 0; i < names.size(); ++i) t.lines.push_back(w.result(i, *sys.nodes()[i]));
+  return t;
+}
+
+// ---------------------------------------------------------------- one node over LCM
+
+int run_lcm_node(Workload& w, const std::string& name, const Options& o) {
+  const auto names = w.node_names();
+  std::deque<Node> nodes;
+  std::size_t me = names.size();
+  TopologyBuilder b;
+  for (std::size_t i = 0; i < names.size(); ++i) {
+    nodes.emplace_back(names[i]);
+    w.declare(nodes.back(), i);
+    nodes.back().declare(b);
+    if (names[i] == name) me = i;
   }
-  RunOptions opt;
-  opt.stop = spec.stop;
-  opt.executor = parse_executor(executor);
-  opt.wait.spin = spin;
-  opt.wait.yield = yield;
-  opt.cpus = parse_cpus(cpus);
-  const RunStats st = sys.run(opt);
-  for (std::size_t i = 0; i < sys.nodes().size(); ++i)
-    std::cout << node_line(*sys.nodes()[i], states[i]) << "\n";
-  std::printf("total messages=%" PRIu64 " queue_entries=%" PRIu64 " wall_s=%.3f messages/s=%.0f\n",
-              st.messages, st.queue_entries, st.wall_s,
-              st.wall_s > 0 ? static_cast<double>(st.messages) / st.wall_s : 0.0);
+  if (me == names.size()) throw std::runtime_error("no node '" + name + "' in the topology");
+  const Topology topo = b.build();
+  lcm::LcmOptions lo = o.lcm;
+  lo.faults.seed = o.seed;
+  lcm::LcmTransport tr(name, lo);
+  tr.connect(topo);
+  Node& node = nodes[me];
+  node.attach(topo, tr, w.stop());
+  const auto t0 = std::chrono::steady_clock::now();
+  tr.run(node);
+  const double run_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  for (const auto& l : w.result(me, node)) std::cout << l << "\n";
+  const lcm::LcmStats s = tr.stats();
+  std::printf("stats emitted=%" PRIu64 " queue_entries=%" PRIu64 " run_s=%.6f sent=%" PRIu64
+              " retransmitted=%" PRIu64 " acks=%" PRIu64 " nacks=%" PRIu64 " duplicates=%" PRIu64
+              " rejected=%" PRIu64 " dropped=%" PRIu64 " duplicated=%" PRIu64 " reordered=%" PRIu64
+              " delayed=%" PRIu64 "\n",
+              node.emitted(), node.queue_entries(), run_s, s.data_sent, s.retransmitted,
+              s.acks_sent, s.nacks_sent, s.duplicates, s.rejected, s.dropped, s.duplicated,
+              s.reordered, s.delayed);
+  std::fflush(stdout);
   return 0;
 }
 
-int cmd_planets(Time stop, std::size_t queue, const std::string& executor, int spin, int yield,
-                const std::string& cpus) {
-  System sys;
-  std::vector<PlanetState> states(kBodies.size());
-  for (std::size_t i = 0; i < kBodies.size(); ++i)
-    declare_planet_node(sys.add_node(body_name(kBodies[i])), kBodies[i], queue, states[i]);
-  RunOptions opt;
-  opt.stop = stop;
-  opt.executor = parse_executor(executor);
-  opt.wait.spin = spin;
-  opt.wait.yield = yield;
-  opt.cpus = parse_cpus(cpus);
-  std::printf("planets: 4 bodies, 8 flows, stop=%" PRId64 " ticks, queue=%zu, executor=%s\n", stop,
-              queue, to_string(opt.executor));
-  const CpuTimes c0 = cpu_times();
-  const RunStats st = sys.run(opt);
-  const CpuTimes c1 = cpu_times();
-  for (const auto& s : states) std::cout << planet_line(s) << "\n";
-  std::printf("final state digest: %016" PRIx64 "\n", planets_digest(states));
-  std::printf("wall_s: %.3f user_s: %.3f sys_s: %.3f\n", st.wall_s, c1.user_s - c0.user_s,
-              c1.sys_s - c0.sys_s);
-  std::printf("messages: %" PRIu64 " queue_entries: %" PRIu64 "\n", st.messages, st.queue_entries);
-  std::printf("messages/s: %.0f\n", st.wall_s > 0 ? static_cast<double>(st.messages) / st.wall_s : 0.0);
-  return 0;
+// ---------------------------------------------------------------- one process per node
+
+std::string self_exe() {
+  std::vector<char> buf(4096);
+  const ssize_t n = readlink("/proc/self/exe", buf.data(), buf.size() - 1);
+  return n > 0 ? std::string(buf.data(), static_cast<std::size_t>(n)) : "dsaam";
 }
+
+// Spawns `dsaam node NAME ...` for every node, gathers their output in node order.
+Totals run_processes(Workload& w, const std::vector<std::string>& workload_args, const Options& o,
+                     bool is_skyobs) {
+  const auto names = w.node_names();
+  struct Child {
+    pid_t pid;
+    int fd;
+    std::string out;
+    int status = 0;
+    bool done = false;
+  };
+  std::vector<Child> kids;
+  const std::string exe = self_exe();
+  const auto t0 = std::chrono::steady_clock::now();
+  for (const auto& name : names) {
+    std::vector<std::string> args = {exe};
+    if (is_skyobs) args.push_back("dsaam");
+    args.insert(args.end(), {"node", name});
+    args.insert(args.end(), workload_args.begin(), workload_args.end());
+    auto num = [](double v) {
+      std::ostringstream os;
+      os.precision(17);
+      os << v;
+      return os.str();
+    };
+    args.insert(args.end(), {"--transport", "lcm", "--lcm-url", o.lcm.url, "--seed",
+                             std::to_string(o.seed), "--drop", num(o.lcm.faults.drop),
+                             "--duplicate", num(o.lcm.faults.duplicate), "--reorder",
+                             num(o.lcm.faults.reorder), "--delay", num(o.lcm.faults.delay),
+                             "--peer-timeout", num(o.lcm.peer_timeout_s), "--start-timeout",
+                             num(o.lcm.start_timeout_s)});
+    int pipefd[2];
+    if (pipe(pipefd) != 0) throw std::runtime_error("pipe failed");
+    const pid_t pid = fork();
+    if (pid < 0) throw std::runtime_error("fork failed");
+    if (pid == 0) {
+      dup2(pipefd[1], STDOUT_FILENO);
+      close(pipefd[0]);
+      close(pipefd[1]);
+      std::vector<char*> argv;
+      for (auto& a : args) argv.push_back(a.data());
+      argv.push_back(nullptr);
+      execv(exe.c_str(), argv.data());
+      _exit(127);
+    }
+    close(pipefd[1]);
+    kids.push_back({pid, pipefd[0], {}});
+  }
+  // Read every child's stdout until all exit.
+  std::size_t open = kids.size();
+  while (open > 0) {
+    std::vector<pollfd> fds;
+    for (auto& k : kids)
+      if (k.fd >= 0) fds.push_back({k.fd, POLLIN, 0});
+    poll(fds.data(), fds.size(), 200);
+    for (auto& k : kids) {
+      if (k.fd < 0) continue;
+      char buf[4096];
+      pollfd p{k.fd, POLLIN, 0};
+      if (poll(&p, 1, 0) <= 0) continue;
+      const ssize_t n = read(k.fd, buf, sizeof buf);
+      if (n > 0) {
+        k.out.append(buf, static_cast<std::size_t>(n));
+      } else {
+        close(k.fd);
+        k.fd = -1;
+        --open;
+      }
+    }
+  }
+  const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  std::string failed;
+  for (std::size_t i = 0; i < kids.size(); ++i) {
+    waitpid(kids[i].pid, &kids[i].status, 0);
+    if (!WIFEXITED(kids[i].status) || WEXITSTATUS(kids[i].status) != 0)
+      failed += (failed.empty() ? "" : ", ") + names[i];
+  }
+  if (!failed.empty()) throw std::runtime_error("node process(es) failed: " + failed);
+  Totals t;
+  const CpuTimes c = cpu_times(RUSAGE_CHILDREN);
+  t.user_s = c.user_s;
+  t.sys_s = c.sys_s;
+  std::map<std::string, std::uint64_t> sums;
+  for (auto& k : kids) {
+    std::vector<std::string> lines;
+    std::istringstream is(k.out);
+    std::string l;
+    while (std::getline(is, l)) {
+      if (l.rfind("stats ", 0) == 0) {
+        std::istringstream ss(l.substr(6));
+        std::string kv;
+        while (ss >> kv) {
+          const auto eq = kv.find('=');
+          const std::string key = kv.substr(0, eq), val = kv.substr(eq + 1);
+          if (key == "run_s")
+            t.wall_s = std::max(t.wall_s, std::stod(val));
+          else
+            sums[key] += std::stoull(val);
+        }
+      } else {
+        lines.push_back(l);
+      }
+    }
+    t.lines.push_back(lines);
+  }
+  t.messages = sums["emitted"];
+  t.queue_entries = sums["queue_entries"];
+  std::ostringstream ts;
+  ts << "lcm: processes=" << kids.size() << " processes_wall_s=" << wall;
+  for (const auto& [k, v] : sums)
+    if (k != "emitted" && k != "queue_entries") ts << " " << k << "=" << v;
+  t.transport_stats = ts.str();
+  return t;
+}
+
+double rate(const Totals& t) { return t.wall_s > 0 ? static_cast<double>(t.messages) / t.wall_s : 0.0; }
 
 }  // namespace
 
 int main(int argc, char** argv) {
   CLI::App app{"DSAAM: decentralised time management for distributed simulations", "dsaam"};
   app.require_subcommand(1);
-
-  std::string executor = "threads";
-  int spin = WaitPolicy{}.spin;
-  int yield = WaitPolicy{}.yield;
-  std::string cpus;
-  auto add_exec = [&](CLI::App* sub) {
-    sub->add_option("--executor", executor, "threads (one per node) or single")
+  Options o;
+  auto add_exec = [&](CLI::App* sub, bool with_transport) {
+    sub->add_option("--executor", o.executor, "threads (one per node) or single")
         ->check(CLI::IsMember({"threads", "single"}));
-    sub->add_option("--spin", spin, "[iterations] pause-spins of a blocked thread");
-    sub->add_option("--yield", yield, "[iterations] sched_yield calls after spinning, before sleeping");
-    sub->add_option("--cpus", cpus, "pin node threads to these CPUs, e.g. 0,1");
+    sub->add_option("--spin", o.wait.spin, "[iterations] pause-spins of a blocked thread");
+    sub->add_option("--yield", o.wait.yield, "[iterations] sched_yield calls before sleeping");
+    sub->add_option("--cpus", o.cpus, "pin node threads to these CPUs, e.g. 0,1");
+    if (!with_transport) return;
+    sub->add_option("--transport", o.transport, "inproc, or lcm (one process per node)")
+        ->check(CLI::IsMember({"inproc", "lcm"}));
+    sub->add_option("--lcm-url", o.lcm.url, "LCM provider URL");
+    sub->add_option("--drop", o.lcm.faults.drop, "fraction of datagrams to drop (lcm)");
+    sub->add_option("--duplicate", o.lcm.faults.duplicate, "fraction of datagrams to send twice");
+    sub->add_option("--reorder", o.lcm.faults.reorder, "fraction of datagrams to reorder");
+    sub->add_option("--delay", o.lcm.faults.delay, "fraction of datagrams to delay 2 ms");
+    sub->add_option("--seed", o.seed, "seed of the fault injection");
+    sub->add_option("--peer-timeout", o.lcm.peer_timeout_s, "[s] a silent peer has died");
+    sub->add_option("--start-timeout", o.lcm.start_timeout_s, "[s] wait for peers at start");
   };
 
   std::string topo_path;
   auto* run = app.add_subcommand("run", "run a topology YAML with synthetic work");
   run->add_option("topology", topo_path, "topology file")->required();
-  add_exec(run);
+  add_exec(run, true);
 
   Time stop = 100000;
   std::size_t queue = 3;
   auto* planets = app.add_subcommand("planets", "the planets benchmark of thesis appendix 2.A");
   planets->add_option("--stop", stop, "[ticks] stop time")->check(CLI::PositiveNumber);
   planets->add_option("--queue", queue, "sink buffer size")->check(CLI::PositiveNumber);
-  add_exec(planets);
+  add_exec(planets, true);
+
+  std::string node_name, node_topo;
+  auto* node = app.add_subcommand(
+      "node", "run one node of a topology (or of `planets`) in this process, over LCM");
+  node->add_option("name", node_name, "node name")->required();
+  node->add_option("topology", node_topo, "topology file, or the word planets")->required();
+  node->add_option("--stop", stop, "[ticks] stop time (planets)")->check(CLI::PositiveNumber);
+  node->add_option("--queue", queue, "sink buffer size (planets)")->check(CLI::PositiveNumber);
+  add_exec(node, true);
 
   std::uint64_t seed = 0;
   Time gen_stop = 200;
@@ -127,13 +385,51 @@ int main(int argc, char** argv) {
   } catch (const CLI::ParseError& e) {
     return app.exit(e);
   }
+  const std::string exe = self_exe();
+  const bool is_skyobs = exe.substr(exe.rfind('/') + 1) == "skyobs";  // else the dsaam binary
   try {
-    if (*run) return cmd_run(topo_path, executor, spin, yield, cpus);
-    if (*planets) return cmd_planets(stop, queue, executor, spin, yield, cpus);
     if (*gen) {
       GenerateOptions go;
       go.stop = gen_stop;
       std::cout << to_yaml(generate_topology(seed, go));
+      return 0;
+    }
+    if (*node) {
+      if (o.transport != "lcm") throw std::runtime_error("`node` runs over --transport lcm");
+      if (node_topo == "planets") {
+        PlanetsWorkload w(stop, queue);
+        return run_lcm_node(w, node_name, o);
+      }
+      SyntheticWorkload w(load_topology(node_topo));
+      return run_lcm_node(w, node_name, o);
+    }
+    if (*run) {
+      SyntheticWorkload w(load_topology(topo_path));
+      const Totals t = o.transport == "lcm" ? run_processes(w, {topo_path}, o, is_skyobs)
+                                            : run_inproc(w, o);
+      for (const auto& ls : t.lines)
+        for (const auto& l : ls) std::cout << l << "\n";
+      if (!t.transport_stats.empty()) std::cout << t.transport_stats << "\n";
+      std::printf("total messages=%" PRIu64 " queue_entries=%" PRIu64 " wall_s=%.3f messages/s=%.0f\n",
+                  t.messages, t.queue_entries, t.wall_s, rate(t));
+      return 0;
+    }
+    if (*planets) {
+      PlanetsWorkload w(stop, queue);
+      std::printf("planets: 4 bodies, 8 flows, stop=%" PRId64 " ticks, queue=%zu, %s\n", stop, queue,
+                  o.transport == "lcm" ? "transport=lcm, one process per node"
+                                       : (std::string("executor=") + o.executor).c_str());
+      std::fflush(stdout);
+      const Totals t = o.transport == "lcm"
+                           ? run_processes(w, {"planets", "--stop", std::to_string(stop), "--queue",
+                                               std::to_string(queue)},
+                                           o, is_skyobs)
+                           : run_inproc(w, o);
+      w.summary(t.lines);
+      if (!t.transport_stats.empty()) std::cout << t.transport_stats << "\n";
+      std::printf("wall_s: %.3f user_s: %.3f sys_s: %.3f\n", t.wall_s, t.user_s, t.sys_s);
+      std::printf("messages: %" PRIu64 " queue_entries: %" PRIu64 "\n", t.messages, t.queue_entries);
+      std::printf("messages/s: %.0f\n", rate(t));
       return 0;
     }
   } catch (const std::exception& e) {

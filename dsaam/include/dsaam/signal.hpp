@@ -2,6 +2,7 @@
 #pragma once
 
 #include <atomic>
+#include <chrono>
 #include <cstdint>
 
 namespace dsaam {
@@ -22,6 +23,8 @@ class Signal {
   void cancel_wait() { waiters_.fetch_sub(1, std::memory_order_relaxed); }
   /// Sleeps until notify() is called after prepare_wait() returned `epoch`.
   void commit_wait(std::uint32_t epoch);
+  /// As commit_wait(), but returns after `timeout` at the latest.
+  void commit_wait_for(std::uint32_t epoch, std::chrono::nanoseconds timeout);
   void notify() {
     std::atomic_thread_fence(std::memory_order_seq_cst);
     if (waiters_.load(std::memory_order_relaxed) != 0) wake();
