@@ -11,7 +11,8 @@
  * Topology interface (all indices are global; outputs and inputs are numbered node by
  * node, so node n owns outputs OUT_LO(n) .. OUT_HI(n)-1 and inputs IN_LO(n) .. IN_HI(n)-1):
  *   NNODES, NOUT, NIN, MAXOUT, MAXIN   counts (MAX* = largest per-node count, >= 1)
- *   QCAP, STOP                         buffer capacity Q, stop time
+ *   QCAP, STOP                         largest buffer capacity, stop time
+ *   IN_CAP(j)       capacity Q_j of the buffer of input j (<= QCAP)
  *   OUT_LO(n) OUT_HI(n) IN_LO(n) IN_HI(n)
  *   OUT_OBS(k)      1 if output k is an observation flow, 0 if prediction
  *   OUT_START(k)    timestamp of the first message of output k
@@ -19,6 +20,8 @@
  *   OUT_DELTA(k,p)  p-th period of output k
  *   OUT_SINKS(k)    bitmask over global inputs: F(OF_k), the sinks of output k
  *   IN_SRC(j)       the output that feeds input j
+ *   IN_NODE(j)      the node that owns input j
+ *   NODE_NAME(n) OUT_NAME(k)  mtype constants naming nodes and flows (for printf only)
  *   SERVE_OPTIONS   one `SERVE(j)` per global input j
  *
  * Optional preprocessor switches (spin -D...):
@@ -47,7 +50,9 @@
 #endif
 #define NOKEY 32767
 
-chan B[NIN] = [QCAP] of { byte };  /* B_j: FIFO buffer of input j, holds up(t) = t+delta */
+/* B_j: FIFO buffer of input j, holds up(t) = t+delta. Promela channel arrays share one
+ * capacity, so it is QCAP and full(B_j) is len(B_j) >= IN_CAP(j). */
+chan B[NIN] = [QCAP] of { byte };
 
 byte fin_S[NOUT];                   /* S_k of every output when its node ended */
 byte fin_T[NIN];                    /* T_j of every input when its node ended */
@@ -58,10 +63,11 @@ byte ndone;                         /* number of nodes that ended */
  * alpha := alpha \ {IF_j}. One option per global input; alpha is only ever non-empty on
  * the inputs of the output currently emitted, so the other options are disabled. */
 #define SERVE(j)                                                                         \
-  :: atomic { (alpha & (1 << (j))) != 0 && len(B[j]) < QCAP ->                           \
+  :: atomic { (alpha & (1 << (j))) != 0 && len(B[j]) < IN_CAP(j) ->                       \
        B[j]!msg;                                                                         \
        alpha = alpha & ~(1 << (j));                                                      \
-       printf("MSC: node %d out %d emits t=%d to in %d\n", n, gk, S[m], j) };               \
+       printf("MSC: %e emits %e t=%d to %e\n", NODE_NAME(n), OUT_NAME(gk), S[m],          \
+              NODE_NAME(IN_NODE(j))) };                                                  \
   progress_snd_##j:                                                                      \
      skip
 
@@ -207,7 +213,7 @@ Co:
     assert(rule2 && T[m] >= lastp && T[m] > lasto);
     assert(flow && nxt > T[m]);
     assert(flow && (OUT_NP(IN_SRC(gk)) > 1 || nxt == T[m] + OUT_DELTA(IN_SRC(gk), 0)));
-    printf("MSC: node %d in %d consumes t=%d (next %d)\n", n, gk, T[m], nxt);
+    printf("MSC: %e consumes %e t=%d (next %d)\n", NODE_NAME(n), OUT_NAME(IN_SRC(gk)), T[m], nxt);
     lastc = T[m];
     T[m] = nxt;
     nxt = 0

@@ -12,9 +12,10 @@ Topology file format (one statement per line, '#' starts a comment):
     stop  <t>                 stop time: events with timestamp >= t are ended
     queue <q>                 capacity of every input buffer
     node  <name> ...          optional: fixes node order (else: order of appearance)
-    flow  <name> <source> -> <sink> [<sink> ...] period <d>[,<d>...] [start <t>] [pred|obs]
+    flow  <name> <source> -> <sink>[:<q>] ... period <d>[,<d>...] [start <t>] [pred|obs]
 
-A flow has one source node and any number of sink nodes (one input per sink); its period
+A flow has one source node and any number of sink nodes (one input per sink, whose buffer
+holds `queue` messages unless a per-input size is given as <sink>:<q>); its period
 list is cycled through (a single value = constant period); it starts at timestamp 0 and
 is a prediction flow unless told otherwise. Outputs are indexed in flow order, inputs in
 (flow, sink) order; these fixed orders break ties between events of equal key.
@@ -22,12 +23,13 @@ is a prediction flow unless told otherwise. Outputs are indexed in flow order, i
 
 import argparse
 import os
+import re
 import sys
 
 
 class Flow:
-    def __init__(self, name, source, sinks, periods, start, obs, line):
-        self.name, self.source, self.sinks = name, source, sinks
+    def __init__(self, name, source, sinks, caps, periods, start, obs, line):
+        self.name, self.source, self.sinks, self.caps = name, source, sinks, caps
         self.periods, self.start, self.obs, self.line = periods, start, obs, line
 
 
@@ -38,6 +40,11 @@ def parse(path):
     def add_node(name):
         if name not in nodes:
             nodes.append(name)
+
+    def ident(name, where):
+        if not re.fullmatch(r"[A-Za-z_][A-Za-z0-9_]*", name):
+            sys.exit(f"{where}: '{name}' is not an identifier")
+        return name
 
     with open(path, encoding="utf-8") as f:
         for lineno, raw in enumerate(f, 1):
@@ -52,15 +59,19 @@ def parse(path):
                 queue = int(args[0])
             elif kw == "node" and args:
                 for a in args:
-                    add_node(a)
+                    add_node(ident(a, where))
             elif kw == "flow":
                 if len(args) < 5 or args[2] != "->":
                     sys.exit(f"{where}: expected: flow <name> <source> -> <sinks...> period <d> ...")
-                name, source = args[0], args[1]
+                name, source = ident(args[0], where), ident(args[1], where)
                 rest = args[3:]
-                sinks = []
+                sinks, caps = [], []
                 while rest and rest[0] not in ("period", "start", "pred", "obs"):
-                    sinks.append(rest.pop(0))
+                    sink, _, cap = rest.pop(0).partition(":")
+                    sinks.append(ident(sink, where))
+                    caps.append(int(cap) if cap else None)
+                    if cap and int(cap) < 1:
+                        sys.exit(f"{where}: buffer size of {sink} must be >= 1")
                 periods, start, obs = None, 0, False
                 while rest:
                     w = rest.pop(0)
@@ -81,7 +92,7 @@ def parse(path):
                 add_node(source)
                 for s in sinks:
                     add_node(s)
-                flows.append(Flow(name, source, sinks, periods, start, obs, lineno))
+                flows.append(Flow(name, source, sinks, caps, periods, start, obs, lineno))
             else:
                 sys.exit(f"{where}: cannot parse: {raw.strip()}")
     return stop, queue, nodes, flows
@@ -115,6 +126,7 @@ def generate(topo_path, stop, queue):
         outputs += [fl for fl in flows if fl.source == n]
     for n in nodes:
         inputs += [(fl, n) for fl in flows if n in fl.sinks]
+    caps = [fl.caps[fl.sinks.index(n)] or queue for fl, n in inputs]
     out_idx = {fl.name: k for k, fl in enumerate(outputs)}
     nout, nin, nn = len(outputs), len(inputs), len(nodes)
     if nin > 31:
@@ -162,14 +174,14 @@ def generate(topo_path, stop, queue):
         L.append(f" *   {k} {fl.name} ({kind}, period {per}, start {fl.start}) {fl.source} -> {' '.join(fl.sinks)}")
     L.append(" * inputs:")
     for j, (fl, sink) in enumerate(inputs):
-        L.append(f" *   {j} {sink} <- {fl.name} (output {out_idx[fl.name]})")
+        L.append(f" *   {j} {sink} <- {fl.name} (output {out_idx[fl.name]}, buffer {caps[j]})")
     L.append(" */")
     L.append(f"#define NNODES {nn}")
     L.append(f"#define NOUT {max(nout, 1)}")
     L.append(f"#define NIN {max(nin, 1)}")
     L.append(f"#define MAXOUT {maxout}")
     L.append(f"#define MAXIN {maxin}")
-    L.append(f"#define QCAP {queue}")
+    L.append(f"#define QCAP {max(caps or [queue])}")
     L.append(f"#define STOP {stop}")
     L.append(cond_macro("OUT_LO", "n", out_lo))
     L.append(cond_macro("OUT_HI", "n", out_hi))
@@ -180,6 +192,12 @@ def generate(topo_path, stop, queue):
     L.append(cond_macro("OUT_NP", "k", [len(fl.periods) for fl in outputs]))
     L.append(cond_macro("OUT_SINKS", "k", sinks_mask))
     L.append(cond_macro("IN_SRC", "j", [out_idx[fl.name] for fl, _ in inputs] or [0]))
+    L.append(cond_macro("IN_CAP", "j", caps or [queue]))
+    L.append(cond_macro("IN_NODE", "j", [nodes.index(sink) for _, sink in inputs] or [0]))
+    # Names for the trail printouts: mtype constants n_<node>, f_<flow>.
+    L.append("mtype = { " + ", ".join([f"n_{x}" for x in nodes] + [f"f_{fl.name}" for fl in outputs]) + " };")
+    L.append(cond_macro("NODE_NAME", "n", [f"n_{x}" for x in nodes]))
+    L.append(cond_macro("OUT_NAME", "k", [f"f_{fl.name}" for fl in outputs]))
     # OUT_DELTA(k, p): row by output, then column by period index.
     cols = [cond_macro(f"OUT_DELTA_{k}", "p", row) for k, row in enumerate(delta_rows)]
     L += cols
@@ -188,7 +206,7 @@ def generate(topo_path, stop, queue):
         expr = f"((k) == {k} -> OUT_DELTA_{k}(p) : {expr})"
     L.append(f"#define OUT_DELTA(k, p) {expr}")
     L.append("#define SERVE_OPTIONS " + " ".join(f"SERVE({j})" for j in range(nin)))
-    blocked = " && ".join(f"((alpha & (1 << {j})) == 0 || len(B[{j}]) == QCAP)" for j in range(nin))
+    blocked = " && ".join(f"((alpha & (1 << {j})) == 0 || len(B[{j}]) >= IN_CAP({j}))" for j in range(nin))
     L.append(f"#define POLL_BLOCKED ({blocked or '1'})")
     L.append("")
 

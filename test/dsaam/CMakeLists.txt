@@ -15,3 +15,22 @@ skyobs_add_test(dsaam_apps_test
   LABELS unit)
 target_compile_definitions(dsaam_apps_test PRIVATE SKYOBS_BIN="$<TARGET_FILE:skyobs>")
 add_dependencies(dsaam_apps_test skyobs)
+
+skyobs_add_test(dsaam_lcm_wire_test
+  SOURCES lcm_wire_test.cpp
+  DEPS dsaam::lcm GTest::gmock
+  LABELS unit SANITIZED)
+
+skyobs_add_test(dsaam_lcm_test
+  SOURCES lcm_test.cpp
+  DEPS dsaam::apps dsaam::lcm GTest::gmock
+  LABELS integration lcm
+  TIMEOUT 600)
+target_compile_definitions(dsaam_lcm_test PRIVATE SKYOBS_BIN="$<TARGET_FILE:skyobs>")
+add_dependencies(dsaam_lcm_test skyobs)
+
+# Several hosts: network namespaces the test creates (root needed; a loud skip otherwise).
+add_test(NAME dsaam_lcm_multihost
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/multihost_lcm.sh $<TARGET_FILE:skyobs>)
+set_tests_properties(dsaam_lcm_multihost PROPERTIES
+  LABELS "integration;lcm;netns" SKIP_RETURN_CODE 77 TIMEOUT 300)

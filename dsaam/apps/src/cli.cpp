@@ -363,6 +363,8 @@ int main(int argc, char** argv) {
   auto* planets = app.add_subcommand("planets", "the planets benchmark of thesis appendix 2.A");
   planets->add_option("--stop", stop, "[ticks] stop time")->check(CLI::PositiveNumber);
   planets->add_option("--queue", queue, "sink buffer size")->check(CLI::PositiveNumber);
+  bool print_state = false;
+  planets->add_flag("--state", print_state, "also print each body's exact state (hex floats)");
   add_exec(planets, true);
 
   std::string node_name, node_topo;
@@ -426,6 +428,9 @@ int main(int argc, char** argv) {
                                            o, is_skyobs)
                            : run_inproc(w, o);
       w.summary(t.lines);
+      if (print_state)
+        for (const auto& ls : t.lines)
+          for (const auto& l : ls) std::cout << l << "\n";
       if (!t.transport_stats.empty()) std::cout << t.transport_stats << "\n";
       std::printf("wall_s: %.3f user_s: %.3f sys_s: %.3f\n", t.wall_s, t.user_s, t.sys_s);
       std::printf("messages: %" PRIu64 " queue_entries: %" PRIu64 "\n", t.messages, t.queue_entries);

@@ -28,6 +28,18 @@ std::uint64_t topology_id(const Topology& topology) {
   return hash_name(s);
 }
 
+namespace {
+// CRC-32 of the payload and every header field but the CRC itself: any flipped bit of the
+// datagram is caught (the LCM fingerprint covers the header's type).
+std::int32_t datagram_crc(const std::uint8_t* payload, std::size_t n, const header_t& h) {
+  uLong crc = crc32(0L, payload, static_cast<uInt>(n));
+  const std::int64_t fields[] = {h.utime, h.next_utime, h.seq, h.source_id, h.topology_id,
+                                 h.payload_size};
+  crc = crc32(crc, reinterpret_cast<const Bytef*>(fields), sizeof fields);
+  return static_cast<std::int32_t>(crc);
+}
+}  // namespace
+
 std::size_t header_size() {
   static const std::size_t n = static_cast<std::size_t>(header_t{}.getEncodedSize());
   return n;
@@ -45,8 +57,7 @@ void encode_data(const Codec& codec, const Message& m, std::uint64_t source_id,
   h.source_id = static_cast<std::int64_t>(source_id);
   h.topology_id = static_cast<std::int64_t>(topology);
   h.payload_size = static_cast<std::int32_t>(payload_size);
-  h.payload_crc = static_cast<std::int32_t>(
-      crc32(0L, out.data() + start, static_cast<uInt>(payload_size)));
+  h.payload_crc = datagram_crc(out.data() + start, payload_size, h);
   const std::size_t hs = header_size();
   out.resize(out.size() + hs);
   h.encode(out.data() + start + payload_size, 0, static_cast<int>(hs));
@@ -71,9 +82,8 @@ DecodedData decode_data(const Codec& codec, const std::uint8_t* data, std::size_
               std::to_string(payload_size);
     return d;
   }
-  const auto crc = static_cast<std::int32_t>(crc32(0L, data, static_cast<uInt>(payload_size)));
-  if (crc != h.payload_crc) {
-    d.error = "payload CRC mismatch (corrupted datagram)";
+  if (datagram_crc(data, payload_size, h) != h.payload_crc) {
+    d.error = "CRC mismatch (corrupted datagram)";
     return d;
   }
   if (h.next_utime <= h.utime) {

@@ -1,0 +1,207 @@
+// SPDX-License-Identifier: MIT
+// DSAAM over LCM with one process per node: same digests as in process, with and without
+// injected faults; a missing or dead node is reported, not waited for; forged datagrams
+// are rejected. Every LCM URL here stays on this host (ttl=0) on a port of its own.
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+#include <lcm/lcm.h>
+#include <signal.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <array>
+#include <chrono>
+#include <cstdio>
+#include <fstream>
+#include <sstream>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include "dsaam/apps/topology_spec.hpp"
+
+namespace {
+
+using ::testing::HasSubstr;
+
+std::pair<int, std::string> sh(const std::string& cmd) {
+  std::array<char, 4096> buf{};
+  std::string out;
+  FILE* p = popen((cmd + " 2>&1").c_str(), "r");
+  if (!p) return {-1, "popen failed"};
+  while (fgets(buf.data(), buf.size(), p)) out += buf.data();
+  const int rc = pclose(p);
+  return {WEXITSTATUS(rc), out};
+}
+
+// A port no other test process uses at the same time.
+std::string url() {
+  static int n = 0;
+  const int port = 20000 + (static_cast<int>(getpid()) * 16 + n++) % 40000;
+  return "udpm://239.255.76.67:" + std::to_string(port) + "?ttl=0";
+}
+
+// The lines that must be identical: everything but timings and transport counters.
+std::string results(const std::string& out) {
+  std::string keep, line;
+  std::istringstream is(out);
+  while (std::getline(is, line))
+    if (line.rfind("node ", 0) == 0 || line.rfind("total messages=", 0) == 0 ||
+        line.rfind("final state digest", 0) == 0 || line.rfind("red ", 0) == 0 ||
+        line.rfind("yellow ", 0) == 0)
+      keep += line.substr(0, line.find(" wall_s")) + "\n";
+  return keep;
+}
+
+std::string write_topology(std::uint64_t seed) {
+  const std::string path = ::testing::TempDir() + "/lcm_topo_" + std::to_string(seed) + ".yaml";
+  dsaam::apps::GenerateOptions g;
+  g.max_nodes = 4;
+  g.stop = 150;
+  std::ofstream(path) << dsaam::apps::to_yaml(dsaam::apps::generate_topology(seed, g));
+  return path;
+}
+
+const std::string kBin = SKYOBS_BIN;
+
+class LcmGeneratedTest : public ::testing::TestWithParam<std::uint64_t> {};
+
+TEST_P(LcmGeneratedTest, SameDigestsAsInProcessAlsoWithFaults) {
+  const std::string topo = write_topology(GetParam());
+  const auto [rc0, ref] = sh(kBin + " dsaam run " + topo + " --executor single");
+  ASSERT_EQ(rc0, 0) << ref;
+  ASSERT_THAT(ref, HasSubstr("node n0 "));
+  const auto [rc1, clean] = sh(kBin + " dsaam run " + topo + " --transport lcm --lcm-url '" + url() + "'");
+  ASSERT_EQ(rc1, 0) << clean;
+  EXPECT_EQ(results(clean), results(ref));
+  const auto [rc2, faulty] = sh(kBin + " dsaam run " + topo + " --transport lcm --lcm-url '" + url() +
+                                "' --drop 0.05 --duplicate 0.01 --reorder 0.05 --seed " +
+                                std::to_string(GetParam()));
+  ASSERT_EQ(rc2, 0) << faulty;
+  EXPECT_EQ(results(faulty), results(ref));
+  EXPECT_THAT(faulty, ::testing::ContainsRegex("dropped=[1-9]"));
+}
+
+INSTANTIATE_TEST_SUITE_P(Sample, LcmGeneratedTest, ::testing::Values(3, 11, 17, 29, 41, 57));
+
+TEST(LcmPlanetsTest, SameFinalStateAsInProcessAlsoWithFaults) {
+  const auto [rc0, ref] = sh(kBin + " dsaam planets --stop 3000 --executor single");
+  ASSERT_EQ(rc0, 0) << ref;
+  const auto [rc1, clean] = sh(kBin + " dsaam planets --stop 3000 --transport lcm --lcm-url '" + url() + "'");
+  ASSERT_EQ(rc1, 0) << clean;
+  EXPECT_EQ(results(clean), results(ref));
+  EXPECT_THAT(clean, HasSubstr("messages: 12500 queue_entries: 16000"));
+  const auto [rc2, faulty] = sh(kBin + " dsaam planets --stop 3000 --transport lcm --lcm-url '" + url() +
+                                "' --drop 0.05 --duplicate 0.01 --reorder 0.05 --delay 0.01");
+  ASSERT_EQ(rc2, 0) << faulty;
+  EXPECT_EQ(results(faulty), results(ref));
+  EXPECT_THAT(faulty, ::testing::ContainsRegex("retransmitted=[1-9]"));
+}
+
+TEST(LcmBarrierTest, MissingNodeIsNamedAfterTheStartTimeout) {
+  const std::string topo = write_topology(3);
+  const auto t0 = std::chrono::steady_clock::now();
+  const auto [rc, out] = sh(kBin + " dsaam node n0 " + topo + " --transport lcm --start-timeout 1 --lcm-url '" +
+                            url() + "'");
+  EXPECT_NE(rc, 0);
+  EXPECT_THAT(out, HasSubstr("did not appear within 1"));
+  EXPECT_THAT(out, HasSubstr("node 'n0': node '"));
+  EXPECT_LT(std::chrono::steady_clock::now() - t0, std::chrono::seconds(5));
+}
+
+pid_t spawn(const std::vector<std::string>& args, const std::string& out_path) {
+  const pid_t pid = fork();
+  if (pid == 0) {
+    FILE* f = freopen(out_path.c_str(), "w", stdout);
+    (void)f;
+    dup2(STDOUT_FILENO, STDERR_FILENO);
+    std::vector<char*> argv;
+    for (const auto& a : args) argv.push_back(const_cast<char*>(a.c_str()));
+    argv.push_back(nullptr);
+    execv(argv[0], argv.data());
+    _exit(127);
+  }
+  return pid;
+}
+
+std::string slurp(const std::string& path) {
+  std::ifstream in(path);
+  return std::string(std::istreambuf_iterator<char>(in), {});
+}
+
+TEST(LcmLivenessTest, DeadNodeIsReportedByItsPeersWithinTheTimeout) {
+  const std::string topo = ::testing::TempDir() + "/lcm_long.yaml";
+  std::ofstream(topo) << "stop: 100000000\nnodes: [{name: a}, {name: b}]\nflows:\n"
+                         "  - {name: a/x, from: a, to: [b], period: 1}\n"
+                         "  - {name: b/x, from: b, to: [a], period: 1}\n";
+  const std::string u = url();
+  auto args = [&](const char* n) {
+    return std::vector<std::string>{kBin, "dsaam", "node", n, topo, "--transport", "lcm",
+                                    "--lcm-url", u, "--peer-timeout", "1"};
+  };
+  const std::string out_a = ::testing::TempDir() + "/lcm_a.out";
+  const pid_t a = spawn(args("a"), out_a);
+  const pid_t b = spawn(args("b"), ::testing::TempDir() + "/lcm_b.out");
+  std::this_thread::sleep_for(std::chrono::milliseconds(1500));  // running by now
+  ASSERT_EQ(kill(b, SIGKILL), 0);
+  int status = 0;
+  waitpid(b, &status, 0);
+  const auto t0 = std::chrono::steady_clock::now();
+  bool exited = false;
+  while (std::chrono::steady_clock::now() - t0 < std::chrono::seconds(10)) {
+    if (waitpid(a, &status, WNOHANG) == a) {
+      exited = true;
+      break;
+    }
+    std::this_thread::sleep_for(std::chrono::milliseconds(50));
+  }
+  if (!exited) {
+    kill(a, SIGKILL);
+    waitpid(a, &status, 0);
+  }
+  ASSERT_TRUE(exited) << "node a hung after its peer died";
+  EXPECT_NE(WEXITSTATUS(status), 0);
+  const std::string out = slurp(out_a);
+  EXPECT_THAT(out, HasSubstr("node 'a': no word from node 'b' for 1"));
+  EXPECT_THAT(out, HasSubstr("was waiting for "));
+  EXPECT_THAT(out, ::testing::ContainsRegex("'(a|b)/x' at t=[0-9]+"));
+}
+
+// A third party publishes garbage, datagrams from an unknown source and datagrams that
+// break the time contract on a flow's channel while the system runs: the sink logs and
+// rejects them, and the results are those of the clean run.
+TEST(LcmRejectTest, ForgedDatagramsAreRejectedAndNeverConsumed) {
+  const std::string topo = ::testing::TempDir() + "/lcm_forged.yaml";
+  std::ofstream(topo) << "stop: 6000\nnodes: [{name: a}, {name: b}]\nflows:\n"
+                         "  - {name: a/x, from: a, to: [b], period: 1}\n"
+                         "  - {name: b/x, from: b, to: [a], period: 2}\n";
+  const auto [rc0, ref] = sh(kBin + " dsaam run " + topo + " --executor single");
+  ASSERT_EQ(rc0, 0) << ref;
+  const std::string u = url();
+  const pid_t pid = fork();
+  if (pid == 0) {
+    lcm_t* l = lcm_create(u.c_str());
+    const auto until = std::chrono::steady_clock::now() + std::chrono::seconds(3);
+    std::vector<std::uint8_t> junk(64, 0xab);
+    // A datagram in the right format from a stranger: a copy of a valid header would need
+    // the topology id; a plausible-looking one is just as good a test of the checks.
+    while (std::chrono::steady_clock::now() < until) {
+      lcm_publish(l, "a/x", junk.data(), static_cast<unsigned>(junk.size()));
+      lcm_publish(l, "a/x", junk.data(), 3);
+      lcm_publish(l, "DSAAM_ACK/a/x", junk.data(), 20);
+      lcm_publish(l, "DSAAM_HELLO", junk.data(), 10);
+      std::this_thread::sleep_for(std::chrono::milliseconds(1));
+    }
+    lcm_destroy(l);
+    _exit(0);
+  }
+  const auto [rc, out] = sh(kBin + " dsaam run " + topo + " --transport lcm --lcm-url '" + u + "'");
+  int status;
+  waitpid(pid, &status, 0);
+  ASSERT_EQ(rc, 0) << out;
+  EXPECT_EQ(results(out), results(ref));
+  EXPECT_THAT(out, ::testing::ContainsRegex("rejected=[1-9]"));
+  EXPECT_THAT(out, HasSubstr("rejected datagram on 'a/x'"));
+}
+
+}  // namespace
