@@ -6,3 +6,7 @@ foreach(dir msgs dsaam firmware sim ground_station)
     add_subdirectory(${dir})
   endif()
 endforeach()
+
+# CI smoke-runs the benchmarks (figures printed, nothing timed).
+add_test(NAME bench_smoke COMMAND ${PROJECT_SOURCE_DIR}/tools/run-benchmarks ${CMAKE_BINARY_DIR} --smoke)
+set_tests_properties(bench_smoke PROPERTIES LABELS "bench;integration" TIMEOUT 300)

@@ -34,3 +34,4 @@ add_test(NAME dsaam_lcm_multihost
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/multihost_lcm.sh $<TARGET_FILE:skyobs>)
 set_tests_properties(dsaam_lcm_multihost PROPERTIES
   LABELS "integration;lcm;netns" SKIP_RETURN_CODE 77 TIMEOUT 300)
+
