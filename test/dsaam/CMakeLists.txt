@@ -21,6 +21,11 @@ skyobs_add_test(dsaam_lcm_wire_test
   DEPS dsaam::lcm GTest::gmock
   LABELS unit SANITIZED)
 
+skyobs_add_test(dsaam_lcm_sink_test
+  SOURCES lcm_sink_test.cpp
+  DEPS dsaam::apps dsaam::lcm
+  LABELS integration lcm)
+
 skyobs_add_test(dsaam_lcm_test
   SOURCES lcm_test.cpp
   DEPS dsaam::apps dsaam::lcm GTest::gmock

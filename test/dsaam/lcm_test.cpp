@@ -4,6 +4,7 @@
 // are rejected. Every LCM URL here stays on this host (ttl=0) on a port of its own.
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
+#include <lcm/eventlog.h>
 #include <lcm/lcm.h>
 #include <signal.h>
 #include <sys/wait.h>
@@ -18,7 +19,12 @@
 #include <thread>
 #include <vector>
 
+#include <dsaam/planet_vec2_t.hpp>
+#include <map>
+#include <set>
+
 #include "dsaam/apps/topology_spec.hpp"
+#include "dsaam/lcm/wire.hpp"
 
 namespace {
 
@@ -202,6 +208,63 @@ TEST(LcmRejectTest, ForgedDatagramsAreRejectedAndNeverConsumed) {
   EXPECT_EQ(results(out), results(ref));
   EXPECT_THAT(out, ::testing::ContainsRegex("rejected=[1-9]"));
   EXPECT_THAT(out, HasSubstr("rejected datagram on 'a/x'"));
+}
+
+// lcm-logger, a passive observer, records every flow; each event decodes as the flow's
+// LCM type (the DSAAM header follows the payload and LCM decoders ignore it).
+TEST(LcmLoggerTest, LcmLoggerRecordsEveryFlowDecodableAsItsType) {
+  const std::string u = url();
+  const std::string log = ::testing::TempDir() + "/planets.lcm";
+  std::remove(log.c_str());
+  const pid_t logger = spawn({"/usr/bin/lcm-logger", "-f", "--lcm-url=" + u + "&recv_buf_size=4194304", log},
+                             ::testing::TempDir() + "/logger.out");
+  std::this_thread::sleep_for(std::chrono::milliseconds(500));
+  const auto [rc, out] = sh(kBin + " dsaam planets --stop 2000 --state --transport lcm --lcm-url '" + u + "'");
+  std::this_thread::sleep_for(std::chrono::milliseconds(300));
+  kill(logger, SIGINT);
+  int status;
+  waitpid(logger, &status, 0);
+  ASSERT_EQ(rc, 0) << out;
+  lcm_eventlog_t* ev = lcm_eventlog_create(log.c_str(), "r");
+  ASSERT_NE(ev, nullptr) << "lcm-logger wrote no log";
+  std::map<std::string, std::set<std::int64_t>> utimes;
+  std::map<std::string, dsaam::planet_vec2_t> last;
+  int acks = 0;
+  while (lcm_eventlog_event_t* e = lcm_eventlog_read_next_event(ev)) {
+    const std::string ch(e->channel, static_cast<std::size_t>(e->channellen));
+    if (ch.rfind("DSAAM_ACK/", 0) == 0) ++acks;
+    if (ch.find("/pos") != std::string::npos || ch.find("/speed") != std::string::npos) {
+      if (ch.rfind("DSAAM", 0) != 0) {
+        dsaam::planet_vec2_t v;
+        const int n = v.decode(e->data, 0, static_cast<int>(e->datalen));
+        EXPECT_GT(n, 0) << ch;
+        const auto d = dsaam::lcm::decode_data(dsaam::codec_for<dsaam::planet_vec2_t>(),
+                                               static_cast<const std::uint8_t*>(e->data),
+                                               static_cast<std::size_t>(e->datalen));
+        EXPECT_TRUE(d.ok) << d.error;
+        EXPECT_EQ(d.message.t, v.utime);
+        utimes[ch].insert(v.utime);
+        if (!last.count(ch) || v.utime >= last[ch].utime) last[ch] = v;
+      }
+    }
+    lcm_eventlog_free_event(e);
+  }
+  lcm_eventlog_destroy(ev);
+  // lcm-logger is passive (no credits, no NACKs): on a loaded machine its socket may lose
+  // a datagram or two, which DSAAM's own sinks would have had retransmitted.
+  EXPECT_GE(utimes["yellow/pos"].size(), 1900u);
+  EXPECT_LE(utimes["yellow/pos"].size(), 2000u);
+  EXPECT_GE(utimes["red/speed"].size(), 475u);
+  EXPECT_GE(utimes["green/pos"].size(), 630u);
+  EXPECT_GT(acks, 0);
+  // A recorded value is the one the simulation computed: the last yellow position, when
+  // recorded, is the final state the run reports.
+  if (last["yellow/pos"].utime == 1999) {
+    char want[128];
+    std::snprintf(want, sizeof want, "planet_state 3 1999 %a %a", last["yellow/pos"].x,
+                  last["yellow/pos"].y);
+    EXPECT_THAT(out, HasSubstr(want));
+  }
 }
 
 }  // namespace

@@ -5,6 +5,7 @@
 #include <cmath>
 #include <cstdio>
 #include <cstring>
+#include <dsaam/planet_vec2_t.hpp>
 
 #include "dsaam/apps/synthetic.hpp"
 
@@ -90,14 +91,19 @@ void declare_planet_node(Node& node, Body b, std::size_t queue, PlanetState& sta
   const Time period = info.period;
   // Position first: at equal timestamps outputs go in declaration order, so the step
   // happens in the position's producer and the speed reports the same state.
-  node.publish<Vec2>(me + "/pos", [&state, period](Time t, Vec2& out) {
+  auto fill = [](planet_vec2_t& out, Time t, const Vec2& v) {
+    out.utime = t;
+    out.x = v.x;
+    out.y = v.y;
+  };
+  node.publish<planet_vec2_t>(me + "/pos", [&state, period, fill](Time t, planet_vec2_t& out) {
     advance(state, t);
-    out = state.pos;
+    fill(out, t, state.pos);
     return t + period;
   }, opt);
-  node.publish<Vec2>(me + "/speed", [&state, period](Time t, Vec2& out) {
+  node.publish<planet_vec2_t>(me + "/speed", [&state, period, fill](Time t, planet_vec2_t& out) {
     advance(state, t);
-    out = state.vel;
+    fill(out, t, state.vel);
     return t + period;
   }, opt);
   InputOptions in;
@@ -105,10 +111,14 @@ void declare_planet_node(Node& node, Body b, std::size_t queue, PlanetState& sta
   for (Body a : kBodies) {
     if (a == b || !kInfo[idx(a)].attracts[idx(b)]) continue;
     const std::size_t k = idx(a);
-    node.subscribe<Vec2>(std::string(body_name(a)) + "/pos",
-                         [&state, k](const Vec2& p, Time, Time) { state.others[k] = p; }, in);
+    node.subscribe<planet_vec2_t>(std::string(body_name(a)) + "/pos",
+                                  [&state, k](const planet_vec2_t& p, Time, Time) {
+                                    state.others[k] = {p.x, p.y};
+                                  },
+                                  in);
     // Consumed as in the thesis (each body takes its attractors' speeds too), unused.
-    node.subscribe<Vec2>(std::string(body_name(a)) + "/speed", [](const Vec2&, Time, Time) {}, in);
+    node.subscribe<planet_vec2_t>(std::string(body_name(a)) + "/speed",
+                                  [](const planet_vec2_t&, Time, Time) {}, in);
   }
 }
 

@@ -3,6 +3,7 @@
 
 #include <cinttypes>
 #include <cstdio>
+#include <dsaam/synthetic_t.hpp>
 
 namespace dsaam::apps {
 
@@ -42,10 +43,12 @@ void declare_synthetic_node(Node& node, const TopologySpec& spec, SyntheticState
     opt.type = f.type;
     opt.sinks = f.to;
     auto index = std::make_shared<std::size_t>(0);
-    node.publish<std::uint64_t>(
+    node.publish<synthetic_t>(
         f.name,
-        [&state, flow_hash, periods = f.periods, index](Time t, std::uint64_t& payload) {
-          payload = mix64(state.digest ^ flow_hash ^ static_cast<std::uint64_t>(t));
+        [&state, flow_hash, periods = f.periods, index](Time t, synthetic_t& payload) {
+          payload.utime = t;
+          payload.value = static_cast<std::int64_t>(
+              mix64(state.digest ^ flow_hash ^ static_cast<std::uint64_t>(t)));
           return t + periods[(*index)++ % periods.size()];
         },
         opt);
@@ -57,9 +60,10 @@ void declare_synthetic_node(Node& node, const TopologySpec& spec, SyntheticState
     const std::uint64_t flow_hash = hash_name(f.name);
     InputOptions opt;
     opt.queue = f.queue;
-    node.subscribe<std::uint64_t>(
+    node.subscribe<synthetic_t>(
         f.name,
-        [&state, flow_hash](const std::uint64_t& payload, Time t, Time next) {
+        [&state, flow_hash](const synthetic_t& msg, Time t, Time next) {
+          const auto payload = static_cast<std::uint64_t>(msg.value);
           std::uint64_t x = state.digest;
           x = mix64(x ^ flow_hash);
           x = mix64(x ^ static_cast<std::uint64_t>(t));

@@ -1,0 +1,118 @@
+// SPDX-License-Identifier: MIT
+// The sink side of the LCM transport against a scripted source (this test plays node
+// 'a' by publishing datagrams itself): malformed datagrams, an unknown source, another
+// topology, a message beyond the buffer and one that breaks the time contract are
+// rejected and never consumed; duplicates and reordering are repaired.
+#include <gtest/gtest.h>
+#include <lcm/lcm.h>
+#include <unistd.h>
+
+#include <atomic>
+#include <chrono>
+#include <dsaam/hello_t.hpp>
+#include <dsaam/synthetic_t.hpp>
+#include <thread>
+#include <vector>
+
+#include "dsaam/lcm/lcm_transport.hpp"
+#include "dsaam/lcm/wire.hpp"
+#include "dsaam/node.hpp"
+
+namespace {
+
+using dsaam::Time;
+
+TEST(LcmSinkTest, RejectsForgedDatagramsAndConsumesOnlyValidOnes) {
+  const std::string url =
+      "udpm://239.255.76.67:" + std::to_string(20000 + getpid() % 30000) + "?ttl=0";
+  dsaam::Node a("a"), b("b");
+  dsaam::OutputOptions oo;
+  oo.start = 0;
+  a.publish<dsaam::synthetic_t>("a/x", [](Time t, dsaam::synthetic_t&) { return t + 1; }, oo);
+  std::vector<std::int64_t> consumed;
+  dsaam::InputOptions io;
+  io.queue = 3;
+  b.subscribe<dsaam::synthetic_t>("a/x", [&](const dsaam::synthetic_t& m, Time t, Time) {
+    EXPECT_EQ(m.utime, t);
+    consumed.push_back(m.value);
+  }, io);
+  dsaam::TopologyBuilder tb;
+  a.declare(tb);
+  b.declare(tb);
+  const dsaam::Topology topo = tb.build();
+  const std::uint64_t topo_id = dsaam::lcm::topology_id(topo);
+
+  dsaam::lcm::LcmOptions lo;
+  lo.url = url;
+  lo.start_timeout_s = 5;
+  dsaam::lcm::LcmTransport tr("b", lo);
+  tr.connect(topo);
+  b.attach(topo, tr, /*stop=*/4);
+  std::string error;
+  std::thread runner([&] {
+    try {
+      tr.run(b);
+    } catch (const std::exception& e) {
+      error = e.what();
+    }
+  });
+
+  lcm_t* l = lcm_create(url.c_str());
+  ASSERT_NE(l, nullptr);
+  std::atomic<std::int8_t> phase{dsaam::hello_t::PHASE_RUNNING};
+  std::atomic<bool> stop{false};
+  std::thread hello([&] {
+    while (!stop) {
+      dsaam::hello_t h;
+      h.utime = 0;
+      h.node = "a";
+      h.topology_id = static_cast<std::int64_t>(topo_id);
+      h.phase = phase;
+      std::vector<std::uint8_t> buf(static_cast<std::size_t>(h.getEncodedSize()));
+      h.encode(buf.data(), 0, static_cast<int>(buf.size()));
+      lcm_publish(l, "DSAAM_HELLO", buf.data(), static_cast<unsigned>(buf.size()));
+      std::this_thread::sleep_for(std::chrono::milliseconds(10));
+    }
+  });
+  auto send = [&](std::int64_t seq, Time t, Time next, std::int64_t value,
+                  std::uint64_t source = dsaam::lcm::hash_name("a"), std::uint64_t topology = 0) {
+    dsaam::Message m;
+    m.t = t;
+    m.next = next;
+    m.seq = static_cast<std::uint64_t>(seq);
+    auto p = std::make_shared<dsaam::synthetic_t>();
+    p->utime = t;
+    p->value = value;
+    m.payload = p;
+    std::vector<std::uint8_t> d;
+    dsaam::lcm::encode_data(dsaam::codec_for<dsaam::synthetic_t>(), m, source,
+                            topology ? topology : topo_id, d);
+    lcm_publish(l, "a/x", d.data(), static_cast<unsigned>(d.size()));
+    std::this_thread::sleep_for(std::chrono::milliseconds(40));
+  };
+  std::this_thread::sleep_for(std::chrono::milliseconds(100));  // barrier
+  const std::uint8_t junk[] = {1, 2, 3, 4, 5};
+  lcm_publish(l, "a/x", junk, sizeof junk);                     // malformed
+  send(0, 0, 1, 666, dsaam::lcm::hash_name("mallory"));        // unknown source
+  send(0, 0, 1, 667, dsaam::lcm::hash_name("a"), topo_id + 1);  // another topology
+  send(10, 10, 11, 668);                                        // beyond the buffer
+  send(1, 7, 8, 669);     // out of order, and breaks the contract: #1 must be at t=1
+  send(0, 0, 1, 100);     // the real #0: #1 above is now checked and rejected
+  send(1, 1, 2, 101);
+  send(1, 1, 2, 101);     // duplicate
+  send(3, 3, 4, 103);     // reordered: #3 before #2
+  send(2, 2, 3, 102);
+  phase = dsaam::hello_t::PHASE_DONE;
+  runner.join();
+  stop = true;
+  hello.join();
+  lcm_destroy(l);
+  EXPECT_EQ(error, "");
+  EXPECT_EQ(consumed, (std::vector<std::int64_t>{100, 101, 102, 103}));
+  const auto s = tr.stats();
+  EXPECT_EQ(s.rejected, 5u);
+  EXPECT_GE(s.duplicates, 1u);
+  EXPECT_GE(s.acks_sent + s.nacks_sent, 1u);
+}
+
+}  // namespace
