@@ -3,3 +3,33 @@
 file(GLOB SKYOBS_LCM_FILES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.lcm)
 skyobs_lcm_library(skyobs_msgs ALIAS skyobs::msgs FILES ${SKYOBS_LCM_FILES})
 set(SKYOBS_MSGS_PYTHON_DIR ${skyobs_msgs_PYTHON_DIR} CACHE INTERNAL "")
+
+# The safe decoder (include/skyobs/msgs/decode.hpp, header-only) walks buffers along the
+# layout of every type: skyobs/msgs/catalog.hpp, generated from `lcm-gen -d` by
+# gen_catalog.py, so that the .lcm files stay the only description of the types.
+if(PYTHON_EXECUTABLE AND NOT Python3_EXECUTABLE)
+  set(Python3_EXECUTABLE ${PYTHON_EXECUTABLE})  # the interpreter the build was configured with
+endif()
+find_package(Python3 REQUIRED COMPONENTS Interpreter)
+set(catalog_dir ${CMAKE_CURRENT_BINARY_DIR}/include)
+set(catalog_hpp ${catalog_dir}/skyobs/msgs/catalog.hpp)
+add_custom_command(
+  OUTPUT ${catalog_hpp}
+  COMMAND ${CMAKE_COMMAND} -E make_directory ${catalog_dir}/skyobs/msgs
+  COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/gen_catalog.py ${LCM_GEN}
+          ${catalog_hpp} ${SKYOBS_LCM_FILES}
+  DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/gen_catalog.py ${SKYOBS_LCM_FILES}
+  COMMENT "gen_catalog.py skyobs/msgs/catalog.hpp"
+  VERBATIM)
+add_custom_target(skyobs_msgs_catalog ALL DEPENDS ${catalog_hpp})
+add_dependencies(skyobs_msgs skyobs_msgs_catalog)
+# Not SYSTEM: our own headers, held to the project's warnings where they are included.
+target_include_directories(skyobs_msgs INTERFACE
+  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
+  $<BUILD_INTERFACE:${catalog_dir}>)
+
+# lcm_coretypes.h (LCM 1.3.1) reads and writes double and float fields through int64_t* and
+# int32_t* casts, which breaks C++'s strict-aliasing rule: GCC 12 at -O2 then decodes the
+# fixed-size double arrays of a local message as zeros (test/msgs: MsgsStrictAliasingTest).
+# Every target that includes the generated headers must be built without that optimisation.
+target_compile_options(skyobs_msgs INTERFACE -fno-strict-aliasing)

@@ -1,0 +1,6 @@
+# SPDX-License-Identifier: MIT
+# Open-loop execution of (R, P_in) plans with refusal rules and a safe loiter default.
+skyobs_add_library(skyobs_executor ALIAS skyobs::executor
+  SOURCES src/trajectory_executor.cpp
+  INCLUDE ${CMAKE_CURRENT_SOURCE_DIR}/include
+  PUBLIC_DEPS skyobs::aircraft)

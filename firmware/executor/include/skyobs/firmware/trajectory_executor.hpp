@@ -1,0 +1,129 @@
+// SPDX-License-Identifier: MIT
+#pragma once
+
+#include <array>
+#include <cstdint>
+
+#include "skyobs/firmware/aircraft_model.hpp"
+
+namespace skyobs::firmware {
+
+/// [slices] capacity of a Plan: the thesis plans 20 slices of 1 s (1.4.1.4).
+inline constexpr int kMaxPlanSlices = 64;
+/// [plans] accepted plans waiting for their start time.
+inline constexpr int kMaxPendingPlans = 4;
+
+/// An open-loop control plan (msgs/control_plan_t.lcm, thesis 1.3): slice k applies
+/// (turn_radius[k], p_in[k]) at `airspeed` over
+/// [start_utime + k slice_duration_us, start_utime + (k + 1) slice_duration_us).
+/// Fixed capacity, trivially copyable: the control loop never allocates.
+struct Plan {
+  std::int64_t plan_id = -1;                         ///< [-] increases with every plan of a UAV
+  std::int64_t publish_utime = 0;                    ///< [us] when the planner published it
+  std::int64_t start_utime = 0;                      ///< [us] start of slice 0
+  std::int64_t slice_duration_us = 0;                ///< [us] dt, > 0
+  double airspeed = 15.0;                            ///< [m/s] V
+  int num_slices = 0;                                ///< [-] in [1, kMaxPlanSlices]
+  std::array<double, kMaxPlanSlices> turn_radius{};  ///< [m] signed R (+inf straight)
+  std::array<double, kMaxPlanSlices> p_in{};         ///< [W] P_in
+
+  /// [us] end of the last slice.
+  std::int64_t end_utime() const {
+    return start_utime + static_cast<std::int64_t>(num_slices) * slice_duration_us;
+  }
+};
+
+/// Why a plan was refused (or kAccepted).
+enum class PlanStatus {
+  kAccepted,
+  kMalformed,     ///< num_slices outside [1, kMaxPlanSlices], dt <= 0, or times overflow
+  kNotFinite,     ///< a NaN turn radius, or a NaN or infinite power or airspeed
+  kStale,         ///< plan_id not newer than the last accepted, too old, or already over
+  kStartsInPast,  ///< start_utime before the time it was received
+  kBreaksLimits,  ///< airspeed, |R| or P_in outside the aircraft limits
+  kQueueFull,     ///< kMaxPendingPlans plans already wait for their start
+};
+
+/// "accepted", "malformed", ...
+const char* ToString(PlanStatus status) noexcept;
+
+/// Configuration of TrajectoryExecutor.
+struct ExecutorConfig {
+  /// [m] signed radius of the safe default: a level loiter circle at cruise airspeed,
+  /// flown whenever no plan covers the current time (before the first plan, after a plan
+  /// runs out). > 0 circles left.
+  double loiter_radius = 50.0;
+  /// [us] a plan received more than this after its publication is stale.
+  std::int64_t max_plan_age_us = 2000000;
+
+  /// @throws std::invalid_argument if loiter_radius is not finite, or below the minimum
+  /// turn radius at cruise airspeed of `model`, or max_plan_age_us < 0.
+  void Validate(const AircraftModel& model) const;
+};
+
+/// What the executor flies at a given time.
+struct ExecutorCommand {
+  AircraftCommand command;    ///< the command to fly (within the limits)
+  double gamma_target = 0.0;  ///< [rad] steady flight-path angle it leads to (eq. 1.28)
+  std::int64_t plan_id = -1;  ///< plan executed, -1 when loitering
+  int slice_index = -1;       ///< slice executed, -1 when loitering
+  bool loiter() const { return plan_id < 0; }
+};
+
+/// Outcome of the last Submit(): status and a human-readable message, e.g.
+/// "plan 7 refused: slice 3 turn radius 10 m below the minimum 16.9 m at 15 m/s".
+struct PlanReport {
+  PlanStatus status = PlanStatus::kAccepted;
+  std::int64_t plan_id = -1;
+  std::array<char, 160> message{};  ///< NUL-terminated, empty before the first Submit()
+};
+
+/// Executes plans of (R, P_in) slices in open loop (thesis 1.4.1.3): at any time the
+/// command is the slice of the plan in force, or the safe loiter circle when no plan covers
+/// that time. A refused plan changes nothing: the current plan continues, and the report
+/// says why. An accepted plan replaces the plan in force from its start time on, mid-slice
+/// if need be (hand-over); until then the previous plan continues. noexcept and
+/// allocation-free after construction.
+class TrajectoryExecutor {
+ public:
+  /// @throws std::invalid_argument if `config` fails ExecutorConfig::Validate().
+  TrajectoryExecutor(const AircraftModel& model, const ExecutorConfig& config);
+
+  /// Offers `plan`, received at `now_utime` [us]. Refusal rules, in order: malformed
+  /// (also a negative plan_id), not
+  /// finite, stale (plan_id <= the last accepted id, now - publish_utime > max_plan_age_us,
+  /// or end_utime() <= now), starts in the past (start_utime < now), breaks the limits of
+  /// the aircraft model (exactly its Clamp: airspeed, |R| >= MinTurnRadius(V), P_in range),
+  /// queue full.
+  PlanStatus Submit(const Plan& plan, std::int64_t now_utime) noexcept;
+
+  /// The command in force at `now_utime` [us]. Plans whose start has come take over.
+  /// @pre now_utime does not decrease between calls.
+  ExecutorCommand CommandAt(std::int64_t now_utime) noexcept;
+
+  /// The safe default: level loiter at cruise airspeed on `loiter_radius`.
+  ExecutorCommand Loiter() const noexcept;
+
+  const PlanReport& last_report() const { return report_; }
+  /// The plan in force (plan_id -1 if none yet).
+  const Plan& current_plan() const { return current_; }
+  int pending_plans() const { return num_pending_; }
+  std::int64_t last_accepted_id() const { return last_accepted_id_; }
+
+ private:
+  PlanStatus Check(const Plan& plan, std::int64_t now_utime) noexcept;
+  int PendingBefore(std::int64_t start_utime) const noexcept;  // pending plans starting earlier
+  ExecutorCommand Fly(const AircraftCommand& command, std::int64_t plan_id,
+                      int slice) const noexcept;
+
+  AircraftModel model_;  // a copy: small, and no lifetime to watch
+  ExecutorConfig config_;
+  Plan current_;
+  std::array<Plan, kMaxPendingPlans> pending_{};  // starts strictly increasing
+  int num_pending_ = 0;
+  std::int64_t last_accepted_id_ = -1;
+  bool has_last_accepted_ = false;
+  PlanReport report_;
+};
+
+}  // namespace skyobs::firmware

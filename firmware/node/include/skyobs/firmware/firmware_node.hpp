@@ -1,0 +1,45 @@
+// SPDX-License-Identifier: MIT
+#pragma once
+
+#include <string>
+
+#include "dsaam/node.hpp"
+#include "dsaam/time.hpp"
+#include "skyobs/firmware/firmware.hpp"
+
+namespace skyobs::firmware {
+
+/// Flow names of one UAV's firmware (DESIGN.md, data flow of the cloud mission).
+struct FirmwareFlows {
+  std::string sensors;      ///< in:  aircraft_sensors_t, from sim/flight[i]
+  std::string plan;         ///< in:  control_plan_t, from gs/planner; empty: no plan input
+  std::string actuators;    ///< out: actuator_command_t, to sim/flight[i] (observation)
+  std::string wind_sample;  ///< out: wind_sample_t, to gs/mapper
+  std::string state;        ///< out: aircraft_state_t, to gs/planner
+
+  /// The default names for UAV `uav_id`: "flight<i>/sensors", "planner/plan<i>",
+  /// "firmware<i>/actuators", "firmware<i>/wind_sample", "firmware<i>/state".
+  static FirmwareFlows ForUav(int uav_id);
+};
+
+/// Periods of the firmware's outputs (DESIGN.md: 0.1 s actuators, 1 s samples and state).
+struct FirmwareTiming {
+  dsaam::Time actuator_period_us = 100000;  ///< [us]
+  dsaam::Time sample_period_us = 1000000;   ///< [us] wind_sample and state
+  dsaam::Time start_us = 0;                 ///< [us] first actuator command
+};
+
+/// Declares the firmware's flows on `node`, each one calling `firmware` (which must outlive
+/// the run):
+///  - sensors in, consumed in order into Firmware::OnSensors();
+///  - plan in (if named), into Firmware::OnPlan() with the message's DSAAM time as "now";
+///  - actuators out every actuator period from start_us, an observation flow, so the command
+///    of time T follows the readings of T (thesis 2.6.2);
+///  - wind_sample and state out every sample period from start_us + sample_period_us,
+///    prediction flows (the planner's plan flow back is the observation one, so there is no
+///    observation cycle): they carry what is known before the readings of their time.
+/// @throws dsaam::TopologyError on a duplicate flow.
+void WireFirmware(dsaam::Node& node, Firmware& firmware, const FirmwareFlows& flows,
+                  const FirmwareTiming& timing = {});
+
+}  // namespace skyobs::firmware

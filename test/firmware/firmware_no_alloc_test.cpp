@@ -1,0 +1,143 @@
+// SPDX-License-Identifier: MIT
+// The firmware step path allocates nothing after start-up and cannot throw (DESIGN.md,
+// STYLE.md "Firmware loops"): every global operator new is counted while steps run.
+#include <gtest/gtest.h>
+
+#include <atomic>
+#include <cstdlib>
+#include <new>
+#include <type_traits>
+
+#include "skyobs/firmware/firmware.hpp"
+
+namespace {
+std::atomic<bool> g_counting{false};
+std::atomic<long> g_allocations{0};
+
+void* Allocate(std::size_t n) {
+  if (g_counting.load()) g_allocations.fetch_add(1);
+  if (void* p = std::malloc(n == 0 ? 1 : n)) return p;
+  throw std::bad_alloc();
+}
+}  // namespace
+
+void* operator new(std::size_t n) {
+  return Allocate(n);
+}
+void* operator new[](std::size_t n) {
+  return Allocate(n);
+}
+void* operator new(std::size_t n, const std::nothrow_t&) noexcept {
+  if (g_counting.load()) g_allocations.fetch_add(1);
+  return std::malloc(n == 0 ? 1 : n);
+}
+void* operator new[](std::size_t n, const std::nothrow_t& t) noexcept {
+  return operator new(n, t);
+}
+void operator delete(void* p) noexcept {
+  std::free(p);
+}
+void operator delete[](void* p) noexcept {
+  std::free(p);
+}
+void operator delete(void* p, std::size_t) noexcept {
+  std::free(p);
+}
+void operator delete[](void* p, std::size_t) noexcept {
+  std::free(p);
+}
+
+namespace skyobs::firmware {
+namespace {
+
+// Every event of the step path is declared noexcept.
+static_assert(
+    noexcept(std::declval<Firmware&>().OnSensors(std::declval<const aircraft_sensors_t&>())));
+static_assert(noexcept(std::declval<Firmware&>().OnPlan(std::declval<const control_plan_t&>(), 0)));
+static_assert(noexcept(
+    std::declval<Firmware&>().FillActuatorCommand(0, std::declval<actuator_command_t&>())));
+static_assert(noexcept(std::declval<Firmware&>().FillWindSample(0,
+                                                                std::declval<wind_sample_t&>())));
+static_assert(noexcept(std::declval<Firmware&>().FillState(0, std::declval<aircraft_state_t&>())));
+static_assert(noexcept(std::declval<const AircraftModel&>().Propagate(
+    std::declval<const AircraftState&>(), std::declval<const AircraftCommand&>(), 1.0,
+    std::declval<const Eigen::Vector3d&>(), nullptr)));
+static_assert(std::is_trivially_copyable_v<Plan>);
+
+control_plan_t MakePlan(std::int64_t id, std::int64_t start, double radius) {
+  control_plan_t p{};
+  p.utime = start;
+  p.plan_id = id;
+  p.start_utime = start;
+  p.slice_duration_us = 1000000;
+  p.airspeed = 15.0;
+  p.num_slices = 20;
+  p.turn_radius.assign(20, radius);
+  p.p_in.assign(20, 45.0);
+  return p;
+}
+
+void RunSteps(WindEstimatorConfig::Mode mode) {
+  FirmwareConfig config;
+  config.wind.mode = mode;
+  Firmware fw(config);  // start-up: may allocate
+  // Messages built before the loop, as DSAAM hands them over already decoded.
+  std::vector<control_plan_t> plans;
+  for (int i = 0; i < 6; ++i) plans.push_back(MakePlan(i, i * 10000000, i % 2 ? -70.0 : 90.0));
+  control_plan_t refused = MakePlan(0, 0, 5.0);  // stale and below R_min
+  aircraft_sensors_t s{};
+  s.gps_fix = 1;
+  s.airspeed = 15.0;
+  s.p_WB[2] = 800.0;
+  actuator_command_t cmd{};
+  wind_sample_t w{};
+  aircraft_state_t st{};
+
+  g_allocations = 0;
+  g_counting = true;
+  for (int k = 0; k < 600; ++k) {
+    const std::int64_t t = static_cast<std::int64_t>(k) * 100000;
+    s.utime = t;
+    s.v_WB_W[0] = 15.0 * std::cos(0.01 * k) + 2.0;
+    s.v_WB_W[1] = 15.0 * std::sin(0.01 * k);
+    s.yaw = 0.01 * k;
+    s.airspeed = k % 50 == 7 ? std::nan("") : 15.0;  // some rejected readings too
+    fw.OnSensors(s);
+    if (k % 100 == 0) {
+      fw.OnPlan(plans[static_cast<std::size_t>(k / 100)], t);
+      fw.OnPlan(refused, t);
+    }
+    fw.FillActuatorCommand(t, cmd);
+    if (k % 10 == 0) {
+      fw.FillWindSample(t, w);
+      fw.FillState(t, st);
+    }
+  }
+  g_counting = false;
+  EXPECT_EQ(g_allocations.load(), 0);
+  // The loop did run the plans and the filter.
+  EXPECT_EQ(fw.counters().plans_accepted, 6u);
+  EXPECT_EQ(fw.counters().plans_refused, 6u);
+  EXPECT_GT(fw.counters().sensors_rejected, 0u);
+  EXPECT_EQ(cmd.plan_id, 5);
+}
+
+TEST(FirmwareNoAllocTest, KalmanStepsAllocateNothing) {
+  RunSteps(WindEstimatorConfig::Mode::kKalman);
+}
+TEST(FirmwareNoAllocTest, IdealStepsAllocateNothing) {
+  RunSteps(WindEstimatorConfig::Mode::kIdeal);
+}
+
+// The counter works: an allocation in the counted region is seen.
+TEST(FirmwareNoAllocTest, CounterSeesAnAllocation) {
+  g_allocations = 0;
+  g_counting = true;
+  auto* p = new std::vector<int>(100);
+  g_counting = false;
+  delete p;
+  EXPECT_GE(g_allocations.load(), 2);
+}
+
+}  // namespace
+}  // namespace skyobs::firmware

@@ -1,0 +1,265 @@
+// SPDX-License-Identifier: MIT
+#include "skyobs/firmware/trajectory_executor.hpp"
+
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <functional>
+#include <limits>
+#include <string>
+
+namespace skyobs::firmware {
+namespace {
+
+using ::testing::HasSubstr;
+
+constexpr std::int64_t kSecond = 1000000;  // [us]
+
+// A thesis-shaped plan: 20 slices of 1 s (1.4.1.4), turning on radius_k = 40 + 5 k with
+// alternating sides, P_in = 30 + k W.
+Plan MakePlan(std::int64_t id, std::int64_t start, int slices = 20) {
+  Plan p;
+  p.plan_id = id;
+  p.publish_utime = start;
+  p.start_utime = start;
+  p.slice_duration_us = kSecond;
+  p.airspeed = 15.0;
+  p.num_slices = slices;
+  for (int k = 0; k < slices; ++k) {
+    const std::size_t i = static_cast<std::size_t>(k);
+    p.turn_radius[i] = (k % 2 == 0 ? 1.0 : -1.0) * (40.0 + 5.0 * k);
+    p.p_in[i] = 30.0 + k;
+  }
+  return p;
+}
+
+class ExecutorTest : public ::testing::Test {
+ protected:
+  AircraftModel model_{AircraftParams::Mako()};
+  TrajectoryExecutor exec_{model_, ExecutorConfig{}};
+};
+
+TEST_F(ExecutorTest, LoitersLevelBeforeAnyPlan) {
+  const ExecutorCommand c = exec_.CommandAt(0);
+  EXPECT_TRUE(c.loiter());
+  EXPECT_EQ(c.slice_index, -1);
+  EXPECT_EQ(c.command.turn_radius, 50.0);
+  EXPECT_EQ(c.command.airspeed, 15.0);
+  EXPECT_NEAR(c.command.p_in, model_.LevelFlightPower(15.0, 50.0), 1e-12);
+  EXPECT_NEAR(c.gamma_target, 0.0, 1e-12);  // level: the loiter neither climbs nor sinks
+}
+
+TEST_F(ExecutorTest, ExecutesSlicesInOrderThenLoiters) {
+  const Plan plan = MakePlan(1, 10 * kSecond);
+  ASSERT_EQ(exec_.Submit(plan, 10 * kSecond), PlanStatus::kAccepted);
+  EXPECT_THAT(exec_.last_report().message.data(), HasSubstr("plan 1 accepted: 20 slices"));
+  struct Expect {
+    std::int64_t t;
+    int slice;
+  };
+  for (const Expect& e :
+       {Expect{10 * kSecond, 0}, Expect{11 * kSecond - 1, 0}, Expect{11 * kSecond, 1},
+        Expect{17 * kSecond + 400000, 7}, Expect{30 * kSecond - 1, 19}}) {
+    const ExecutorCommand c = exec_.CommandAt(e.t);
+    SCOPED_TRACE(e.t);
+    EXPECT_EQ(c.plan_id, 1);
+    EXPECT_EQ(c.slice_index, e.slice);
+    EXPECT_EQ(c.command.turn_radius, plan.turn_radius[static_cast<std::size_t>(e.slice)]);
+    EXPECT_EQ(c.command.p_in, plan.p_in[static_cast<std::size_t>(e.slice)]);
+    EXPECT_EQ(c.gamma_target, model_.Performance(c.command).gamma_target);
+  }
+  const ExecutorCommand after = exec_.CommandAt(30 * kSecond);  // the plan ran out
+  EXPECT_TRUE(after.loiter());
+  EXPECT_EQ(after.command.turn_radius, 50.0);
+}
+
+TEST_F(ExecutorTest, FutureplanWaitsAndTheCurrentOneContinues) {
+  ASSERT_EQ(exec_.Submit(MakePlan(1, 0), 0), PlanStatus::kAccepted);
+  Plan later = MakePlan(2, 8 * kSecond);
+  later.publish_utime = 3 * kSecond;
+  ASSERT_EQ(exec_.Submit(later, 3 * kSecond), PlanStatus::kAccepted);
+  EXPECT_EQ(exec_.pending_plans(), 1);
+  EXPECT_EQ(exec_.CommandAt(7 * kSecond).plan_id, 1);
+  EXPECT_EQ(exec_.CommandAt(8 * kSecond).plan_id, 2);
+  EXPECT_EQ(exec_.pending_plans(), 0);
+}
+
+// Hand-over mid-slice: plan 2 starts at 5.5 s, in the middle of plan 1's slice 5.
+TEST_F(ExecutorTest, HandsOverMidSlice) {
+  const Plan first = MakePlan(1, 0);
+  ASSERT_EQ(exec_.Submit(first, 0), PlanStatus::kAccepted);
+  Plan second = MakePlan(2, 5 * kSecond + 500000);
+  second.publish_utime = 4 * kSecond + 300000;
+  for (auto& r : second.turn_radius) r = kStraight;
+  ASSERT_EQ(exec_.Submit(second, 4 * kSecond + 300000), PlanStatus::kAccepted);
+
+  ExecutorCommand c = exec_.CommandAt(5 * kSecond + 499999);
+  EXPECT_EQ(c.plan_id, 1);
+  EXPECT_EQ(c.slice_index, 5);
+  EXPECT_EQ(c.command.turn_radius, first.turn_radius[5]);
+  c = exec_.CommandAt(5 * kSecond + 500000);
+  EXPECT_EQ(c.plan_id, 2);
+  EXPECT_EQ(c.slice_index, 0);
+  EXPECT_EQ(c.command.turn_radius, kStraight);
+  // Slices of the new plan count from its own start.
+  EXPECT_EQ(exec_.CommandAt(6 * kSecond + 499999).slice_index, 0);
+  EXPECT_EQ(exec_.CommandAt(6 * kSecond + 500000).slice_index, 1);
+  EXPECT_EQ(exec_.CommandAt(6 * kSecond + 500000).command.p_in, second.p_in[1]);
+}
+
+TEST_F(ExecutorTest, PlanStartingNowTakesOverAtOnce) {
+  ASSERT_EQ(exec_.Submit(MakePlan(1, 0), 0), PlanStatus::kAccepted);
+  exec_.CommandAt(3 * kSecond);
+  ASSERT_EQ(exec_.Submit(MakePlan(2, 3 * kSecond), 3 * kSecond), PlanStatus::kAccepted);
+  EXPECT_EQ(exec_.current_plan().plan_id, 2);
+  EXPECT_EQ(exec_.CommandAt(3 * kSecond).slice_index, 0);
+}
+
+// A plan that starts before a waiting one supersedes it; one that starts after keeps it.
+TEST_F(ExecutorTest, NewerPlanSupersedesLaterStartingPendingPlans) {
+  ASSERT_EQ(exec_.Submit(MakePlan(1, 0), 0), PlanStatus::kAccepted);
+  Plan a = MakePlan(2, 12 * kSecond);
+  a.publish_utime = kSecond;
+  Plan b = MakePlan(3, 10 * kSecond);
+  b.publish_utime = 2 * kSecond;
+  Plan c = MakePlan(4, 15 * kSecond);
+  c.publish_utime = 2 * kSecond;
+  ASSERT_EQ(exec_.Submit(a, kSecond), PlanStatus::kAccepted);
+  ASSERT_EQ(exec_.Submit(b, 2 * kSecond), PlanStatus::kAccepted);  // drops a
+  EXPECT_EQ(exec_.pending_plans(), 1);
+  ASSERT_EQ(exec_.Submit(c, 2 * kSecond), PlanStatus::kAccepted);  // after b: both wait
+  EXPECT_EQ(exec_.pending_plans(), 2);
+  EXPECT_EQ(exec_.CommandAt(9 * kSecond).plan_id, 1);
+  EXPECT_EQ(exec_.CommandAt(12 * kSecond).plan_id, 3);  // a never flies
+  EXPECT_EQ(exec_.CommandAt(15 * kSecond).plan_id, 4);
+  // Jumping past several starts at once promotes the latest.
+  TrajectoryExecutor other(model_, ExecutorConfig{});
+  ASSERT_EQ(other.Submit(b, 2 * kSecond), PlanStatus::kAccepted);
+  ASSERT_EQ(other.Submit(c, 2 * kSecond), PlanStatus::kAccepted);
+  EXPECT_EQ(other.CommandAt(16 * kSecond).plan_id, 4);
+}
+
+TEST_F(ExecutorTest, RefusesWhenTheQueueIsFull) {
+  for (int i = 0; i < kMaxPendingPlans; ++i) {
+    Plan p = MakePlan(i + 1, (10 + i) * kSecond);
+    p.publish_utime = 0;
+    ASSERT_EQ(exec_.Submit(p, 0), PlanStatus::kAccepted);
+  }
+  Plan p = MakePlan(100, 30 * kSecond);
+  p.publish_utime = 0;
+  EXPECT_EQ(exec_.Submit(p, 0), PlanStatus::kQueueFull);
+}
+
+struct Refusal {
+  const char* name;
+  std::function<void(Plan&)> spoil;
+  PlanStatus status;
+  const char* message;
+};
+
+// Each refusal leaves plan 5 in force, and the report says why.
+TEST_F(ExecutorTest, RefusedPlansChangeNothingAndSayWhy) {
+  const std::int64_t now = 4 * kSecond + 200000;  // plan 5's slice 4
+  const std::vector<Refusal> refusals = {
+      {"duplicate id", [](Plan& p) { p.plan_id = 5; }, PlanStatus::kStale,
+       "plan 5 refused: stale, plan 5 was already accepted"},
+      {"older id", [](Plan& p) { p.plan_id = 3; }, PlanStatus::kStale, "stale"},
+      {"published long ago", [&](Plan& p) { p.publish_utime = now - 3 * kSecond; },
+       PlanStatus::kStale, "older than 2000000 us"},
+      {"already over",
+       [&](Plan& p) {
+         p.start_utime = 0;
+         p.num_slices = 4;
+       },
+       PlanStatus::kStale, "it ended at 4000000 us"},
+      {"starts in the past", [&](Plan& p) { p.start_utime = now - 1; }, PlanStatus::kStartsInPast,
+       "starts at 4199999 us, in the past of 4200000 us"},
+      {"radius below minimum", [](Plan& p) { p.turn_radius[3] = -12.0; }, PlanStatus::kBreaksLimits,
+       "slice 3 turn radius -12 m below the minimum 16.9"},
+      {"zero radius", [](Plan& p) { p.turn_radius[0] = 0.0; }, PlanStatus::kBreaksLimits,
+       "slice 0 turn radius 0 m"},
+      {"power above max", [](Plan& p) { p.p_in[7] = 250.0; }, PlanStatus::kBreaksLimits,
+       "slice 7 P_in 250 W outside [0, 100] W"},
+      {"negative power", [](Plan& p) { p.p_in[1] = -1.0; }, PlanStatus::kBreaksLimits, "P_in -1 W"},
+      {"airspeed too low", [](Plan& p) { p.airspeed = 10.0; }, PlanStatus::kBreaksLimits,
+       "airspeed 10 m/s outside [12, 25] m/s"},
+      {"nan radius", [](Plan& p) { p.turn_radius[2] = std::nan(""); }, PlanStatus::kNotFinite,
+       "slice 2 has R = nan m"},
+      {"nan power", [](Plan& p) { p.p_in[9] = std::nan(""); }, PlanStatus::kNotFinite, "slice 9"},
+      {"inf power", [](Plan& p) { p.p_in[9] = std::numeric_limits<double>::infinity(); },
+       PlanStatus::kNotFinite, "slice 9"},
+      {"nan airspeed", [](Plan& p) { p.airspeed = std::nan(""); }, PlanStatus::kNotFinite,
+       "airspeed nan m/s is not finite"},
+      {"no slices", [](Plan& p) { p.num_slices = 0; }, PlanStatus::kMalformed,
+       "0 slices, expected 1 to 64"},
+      {"too many slices", [](Plan& p) { p.num_slices = kMaxPlanSlices + 1; },
+       PlanStatus::kMalformed, "65 slices"},
+      {"zero slice duration", [](Plan& p) { p.slice_duration_us = 0; }, PlanStatus::kMalformed,
+       "slice duration 0 us"},
+      {"end overflows",
+       [](Plan& p) { p.slice_duration_us = std::numeric_limits<std::int64_t>::max() / 4; },
+       PlanStatus::kMalformed, "overflow"},
+      {"negative id", [](Plan& p) { p.plan_id = -2; }, PlanStatus::kMalformed,
+       "plan_id must be >= 0"},
+  };
+  const Plan running = MakePlan(5, 0);
+  ASSERT_EQ(exec_.Submit(running, 0), PlanStatus::kAccepted);
+  const ExecutorCommand before = exec_.CommandAt(now);
+  ASSERT_EQ(before.plan_id, 5);
+  for (const Refusal& r : refusals) {
+    SCOPED_TRACE(r.name);
+    Plan p = MakePlan(6, now);
+    r.spoil(p);
+    EXPECT_EQ(exec_.Submit(p, now), r.status);
+    EXPECT_EQ(exec_.last_report().status, r.status);
+    EXPECT_THAT(exec_.last_report().message.data(), HasSubstr(r.message));
+    EXPECT_EQ(exec_.pending_plans(), 0);
+    EXPECT_EQ(exec_.last_accepted_id(), 5);
+    const ExecutorCommand c = exec_.CommandAt(now);
+    EXPECT_EQ(c.plan_id, 5);
+    EXPECT_EQ(c.slice_index, 4);
+    EXPECT_EQ(c.command.turn_radius, before.command.turn_radius);
+  }
+  // Once refusals are done, a good plan is still accepted.
+  EXPECT_EQ(exec_.Submit(MakePlan(6, now), now), PlanStatus::kAccepted);
+  EXPECT_EQ(exec_.CommandAt(now).plan_id, 6);
+}
+
+// Plans at the exact limits (as a planner clamping with the same model produces) and
+// straight slices (+inf and -inf) are accepted.
+TEST_F(ExecutorTest, AcceptsPlansAtTheLimitsAndStraightSlices) {
+  Plan p = MakePlan(1, 0, 4);
+  p.airspeed = 12.0;
+  p.turn_radius = {};
+  p.turn_radius[0] = model_.MinTurnRadius(12.0);
+  p.turn_radius[1] = -model_.MinTurnRadius(12.0);
+  p.turn_radius[2] = kStraight;
+  p.turn_radius[3] = -kStraight;
+  p.p_in[0] = 0.0;
+  p.p_in[1] = 100.0;
+  ASSERT_EQ(exec_.Submit(p, 0), PlanStatus::kAccepted) << exec_.last_report().message.data();
+  EXPECT_EQ(exec_.CommandAt(3 * kSecond).command.turn_radius, -kStraight);
+  EXPECT_EQ(exec_.CommandAt(3 * kSecond).gamma_target,
+            model_.Performance(AircraftCommand{kStraight, p.p_in[3], 12.0}).gamma_target);
+}
+
+TEST(ExecutorConfigTest, LoiterRadiusMustBeFlyable) {
+  const AircraftModel model(AircraftParams::Mako());
+  ExecutorConfig c;
+  c.loiter_radius = 10.0;
+  EXPECT_THAT([&] { TrajectoryExecutor e(model, c); },
+              ::testing::ThrowsMessage<std::invalid_argument>(
+                  HasSubstr("ExecutorConfig.loiter_radius = 10: expected a finite signed radius "
+                            "with |R| >= 16.9")));
+  c.loiter_radius = kStraight;
+  EXPECT_THROW(TrajectoryExecutor(model, c), std::invalid_argument);
+  c.loiter_radius = -60.0;  // right-hand circle
+  TrajectoryExecutor right(model, c);
+  EXPECT_EQ(right.CommandAt(0).command.turn_radius, -60.0);
+  c.max_plan_age_us = -1;
+  EXPECT_THROW(TrajectoryExecutor(model, c), std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace skyobs::firmware
