@@ -52,6 +52,21 @@ void Node::add_input(const std::string& flow, const Codec& codec, InputOptions o
   inputs_.push_back(std::move(in));
 }
 
+void Node::add_tap(const std::string& flow, Tap& tap) {
+  for (auto& o : outputs_)
+    if (o.flow == flow) {
+      o.taps.push_back(&tap);
+      return;
+    }
+  throw TopologyError("node '" + name_ + "' does not publish flow '" + flow + "' to tap");
+}
+
+bool Node::publishes(const std::string& flow) const {
+  for (const auto& o : outputs_)
+    if (o.flow == flow) return true;
+  return false;
+}
+
 void Node::declare(TopologyBuilder& builder) const {
   builder.add_node(name_);
   for (const auto& o : outputs_)
@@ -129,6 +144,7 @@ bool Node::emit(Output& o) {
     o.pending = true;
   }
   if (!o.port->try_send(o.msg)) return false;
+  for (Tap* tap : o.taps) tap->push(&o.flow, o.msg);
   o.pending = false;
   o.msg.payload.reset();
   time_ = o.msg.t;

@@ -5,8 +5,8 @@ skyobs_add_test(dsaam_test
   LABELS unit SANITIZED)
 
 skyobs_add_test(dsaam_determinism_test
-  SOURCES determinism_test.cpp planets_test.cpp
-  DEPS dsaam::apps
+  SOURCES determinism_test.cpp planets_test.cpp tap_test.cpp
+  DEPS dsaam::apps GTest::gmock
   LABELS integration)
 
 skyobs_add_test(dsaam_apps_test

@@ -12,6 +12,7 @@
 #include "dsaam/error.hpp"
 #include "dsaam/message.hpp"
 #include "dsaam/signal.hpp"
+#include "dsaam/tap.hpp"
 #include "dsaam/time.hpp"
 #include "dsaam/topology.hpp"
 #include "dsaam/transport.hpp"
@@ -95,6 +96,12 @@ class Node {
     });
   }
 
+  /// Hands every message this node emits on its output `flow` to `tap` as well (a passive
+  /// observer; see Tap). @throws TopologyError if the node does not publish `flow`.
+  void add_tap(const std::string& flow, Tap& tap);
+  /// True if this node publishes `flow`.
+  bool publishes(const std::string& flow) const;
+
   /// Declares this node's flows into `builder`.
   void declare(TopologyBuilder& builder) const;
 
@@ -135,6 +142,7 @@ class Node {
     bool pending = false;  // produced, not yet delivered to every sink (thesis' Em state)
     Message msg;
     std::unique_ptr<OutputPort> port;
+    std::vector<Tap*> taps;
   };
   struct Input {
     std::string flow;

@@ -9,6 +9,7 @@
 
 #include "dsaam/executor.hpp"
 #include "dsaam/node.hpp"
+#include "dsaam/tap.hpp"
 #include "dsaam/topology.hpp"
 #include "dsaam/transport.hpp"
 
@@ -46,6 +47,21 @@ class System {
   Node& node(const std::string& name);
   const std::vector<std::unique_ptr<Node>>& nodes() const { return nodes_; }
 
+  /// Observes `flows` passively (every flow when empty) during run(): `callback` gets each
+  /// emitted message on a thread of its own (see Tap); run() returns once it has seen them
+  /// all. A callback's exception is rethrown by run() after the simulation.
+  void tap(std::vector<std::string> flows, TapCallback callback);
+
+  /// Typed form: `fn(msg, t, next)` for every message of `flow`. The payload type must be
+  /// the flow's (checked by run(), TopologyError otherwise).
+  template <class T>
+  void tap(const std::string& flow, std::function<void(const T& msg, Time t, Time next)> fn) {
+    typed_taps_.push_back({flow, &codec_for<T>()});
+    tap({flow}, [fn = std::move(fn)](const std::string&, const Message& m) {
+      fn(*static_cast<const T*>(m.payload.get()), m.t, m.next);
+    });
+  }
+
   /// The validated topology of the declared nodes. @throws TopologyError.
   Topology topology() const;
 
@@ -55,6 +71,16 @@ class System {
 
  private:
   std::vector<std::unique_ptr<Node>> nodes_;
+  struct TapSpec {
+    std::vector<std::string> flows;
+    TapCallback callback;
+  };
+  std::vector<TapSpec> taps_;
+  struct TypedTap {
+    std::string flow;
+    const Codec* codec;
+  };
+  std::vector<TypedTap> typed_taps_;
   bool ran_ = false;
 };
 
