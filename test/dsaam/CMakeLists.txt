@@ -40,3 +40,8 @@ add_test(NAME dsaam_lcm_multihost
 set_tests_properties(dsaam_lcm_multihost PROPERTIES
   LABELS "integration;lcm;netns" SKIP_RETURN_CODE 77 TIMEOUT 300)
 
+
+# Another project finds an installed DSAAM with find_package(dsaam).
+add_test(NAME dsaam_find_package
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/find_package_test.sh ${CMAKE_BINARY_DIR})
+set_tests_properties(dsaam_find_package PROPERTIES LABELS integration TIMEOUT 300)
