@@ -69,7 +69,8 @@ void execute_single(const std::vector<Node*>& nodes) {
     if (!progress) {
       std::string what = "DSAAM stalled (no node can progress; this is a bug):";
       for (std::size_t i = 0; i < nodes.size(); ++i)
-        if (!done[i]) what += "\n  node '" + nodes[i]->name() + "' waits for " + nodes[i]->blocked_on();
+        if (!done[i])
+          what += "\n  node '" + nodes[i]->name() + "' waits for " + nodes[i]->blocked_on();
       throw std::logic_error(what);
     }
   }

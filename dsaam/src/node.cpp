@@ -40,7 +40,8 @@ void Node::add_output(const std::string& flow, const Codec& codec, OutputOptions
 
 void Node::add_input(const std::string& flow, const Codec& codec, InputOptions options,
                      ConsumeFn consume) {
-  if (attached_) throw TopologyError("node '" + name_ + "': subscribe('" + flow + "') after attach");
+  if (attached_)
+    throw TopologyError("node '" + name_ + "': subscribe('" + flow + "') after attach");
   for (const auto& i : inputs_)
     if (i.flow == flow)
       throw TopologyError("node '" + name_ + "' subscribes to flow '" + flow + "' twice");
@@ -190,8 +191,7 @@ RunStatus Node::run() {
       blocked_ = {};
       return RunStatus::kFinished;
     }
-    const bool done =
-        e.kind == Kind::kOutput ? emit(outputs_[e.index]) : consume(inputs_[e.index]);
+    const bool done = e.kind == Kind::kOutput ? emit(outputs_[e.index]) : consume(inputs_[e.index]);
     if (!done) {
       blocked_ = e;
       return RunStatus::kBlocked;

@@ -81,7 +81,8 @@ RunStats System::run(const RunOptions& options, Transport* transport) {
     }
     throw;
   }
-  const double sim_wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  const double sim_wall =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   for (auto& t : taps) t->finish();
   RunStats stats;
   stats.wall_s = sim_wall;

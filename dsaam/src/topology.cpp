@@ -23,7 +23,9 @@ std::size_t Topology::node_index(const std::string& node) const {
   throw std::out_of_range("no node '" + node + "' in the topology");
 }
 
-void TopologyBuilder::add_node(const std::string& node) { nodes_.push_back(node); }
+void TopologyBuilder::add_node(const std::string& node) {
+  nodes_.push_back(node);
+}
 
 void TopologyBuilder::add_output(const std::string& node, const std::string& flow, Time start,
                                  FlowType type, const Codec* codec,
@@ -31,8 +33,8 @@ void TopologyBuilder::add_output(const std::string& node, const std::string& flo
   outs_.push_back({node, flow, start, type, codec, declared_sinks});
 }
 
-void TopologyBuilder::add_input(const std::string& node, const std::string& flow,
-                                std::size_t queue, const Codec* codec) {
+void TopologyBuilder::add_input(const std::string& node, const std::string& flow, std::size_t queue,
+                                const Codec* codec) {
   ins_.push_back({node, flow, queue, codec});
 }
 
@@ -86,8 +88,9 @@ Topology TopologyBuilder::build() const {
     }
     if (i->queue == 0)
       problems.push_back("node '" + i->node + "' input '" + i->flow + "': queue size must be >= 1");
-    if (f.codec && i->codec && (f.codec->type_name != i->codec->type_name ||
-                                f.codec->fingerprint != i->codec->fingerprint))
+    if (f.codec && i->codec &&
+        (f.codec->type_name != i->codec->type_name ||
+         f.codec->fingerprint != i->codec->fingerprint))
       problems.push_back("flow '" + i->flow + "': '" + f.source + "' publishes type '" +
                          f.codec->type_name + "' but '" + i->node + "' subscribes with '" +
                          i->codec->type_name + "'");
@@ -117,16 +120,17 @@ Topology TopologyBuilder::build() const {
   for (const auto& f : topo.flows_)
     if (f.type == FlowType::kObservation)
       for (const auto& s : f.sinks) obs_edges[f.source].push_back({s.node, f.name});
-  std::map<std::string, int> color;  // 0 new, 1 on stack, 2 done
+  std::map<std::string, int> color;                        // 0 new, 1 on stack, 2 done
   std::vector<std::pair<std::string, std::string>> stack;  // (node, flow taken into it)
   std::string cycle;
   std::function<bool(const std::string&)> dfs = [&](const std::string& n) {
     color[n] = 1;
-    for (const auto& [to, flow] : obs_edges[n]) {
-      stack.push_back({to, flow});
+    for (const auto& edge : obs_edges[n]) {
+      const std::string& to = edge.first;  // (no structured binding: lambdas capture it below)
+      stack.push_back(edge);
       if (color[to] == 1) {
-        auto first = std::find_if(stack.begin(), stack.end(),
-                                  [&](const auto& e) { return e.first == to; });
+        auto first =
+            std::find_if(stack.begin(), stack.end(), [&](const auto& e) { return e.first == to; });
         cycle = to;
         for (auto e = std::next(first); e != stack.end(); ++e)
           cycle += " -(" + e->second + ")-> " + e->first;

@@ -26,7 +26,8 @@ dsaam::OutputOptions out_opts(Time start, FlowType type = FlowType::kPrediction)
 }
 
 void source(dsaam::Node& n, const std::string& flow, FlowType type = FlowType::kPrediction) {
-  n.publish<int>(flow, [](Time t, int&) { return t + 1; }, out_opts(0, type));
+  n.publish<int>(
+      flow, [](Time t, int&) { return t + 1; }, out_opts(0, type));
 }
 void sink(dsaam::Node& n, const std::string& flow) {
   n.subscribe<int>(flow, [](const int&, Time, Time) {});
@@ -54,7 +55,8 @@ TEST(TopologyTest, SelfLoopIsRejected) {
   auto& a = sys.add_node("a");
   source(a, "a/pos");
   sink(a, "a/pos");
-  EXPECT_THAT(topology_error(sys), HasSubstr("node 'a' subscribes to its own flow 'a/pos' (self loop"));
+  EXPECT_THAT(topology_error(sys),
+              HasSubstr("node 'a' subscribes to its own flow 'a/pos' (self loop"));
 }
 
 TEST(TopologyTest, ObservationCycleIsRejectedAndNamed) {
@@ -98,7 +100,8 @@ TEST(TopologyTest, TwoSourcesTypeMismatchAndDeclaredSinksAreChecked) {
   source(b, "f");
   dsaam::OutputOptions o = out_opts(0);
   o.sinks = {"c", "nobody"};
-  a.publish<double>("g", [](Time t, double&) { return t + 1; }, o);
+  a.publish<double>(
+      "g", [](Time t, double&) { return t + 1; }, o);
   sink(c, "g");  // int, but g carries double
   const std::string what = topology_error(sys);
   EXPECT_THAT(what, HasSubstr("flow 'f' is published by both 'a' and 'b'"));
@@ -131,14 +134,16 @@ TEST_P(ContractTest, NextTimestampMustMoveForward) {
   dsaam::System sys;
   auto& a = sys.add_node("a");
   auto& b = sys.add_node("b");
-  a.publish<int>("a/pos", [](Time t, int&) { return t < 6 ? t + 3 : t - 1; }, out_opts(0));
+  a.publish<int>(
+      "a/pos", [](Time t, int&) { return t < 6 ? t + 3 : t - 1; }, out_opts(0));
   sink(b, "a/pos");
   try {
     sys.run(opts(100));
     FAIL() << "expected a ContractError";
   } catch (const dsaam::ContractError& e) {
-    EXPECT_THAT(std::string(e.what()),
-                HasSubstr("node 'a' flow 'a/pos': next timestamp 5 is not after the message's t=6"));
+    EXPECT_THAT(
+        std::string(e.what()),
+        HasSubstr("node 'a' flow 'a/pos': next timestamp 5 is not after the message's t=6"));
   }
 }
 
@@ -166,7 +171,9 @@ TEST_P(ContractTest, CallbackExceptionStopsTheWholeSimulation) {
 
 INSTANTIATE_TEST_SUITE_P(BothExecutors, ContractTest,
                          ::testing::Values(Executor::kThreads, Executor::kSingle),
-                         [](const auto& info) { return std::string(dsaam::to_string(info.param)); });
+                         [](const auto& info) {
+                           return std::string(dsaam::to_string(info.param));
+                         });
 
 // "Sending the wrong timestamp": a transport (here a wrapper around the in-process one)
 // delivers a message whose timestamp is not the flow's next one: the sink rejects it.
@@ -205,7 +212,8 @@ TEST(ContractTest, WrongTimestampFromTheWireIsRejected) {
   dsaam::System sys;
   auto& a = sys.add_node("a");
   auto& b = sys.add_node("b");
-  a.publish<int>("a/pos", [](Time t, int&) { return t + 2; }, out_opts(0));
+  a.publish<int>(
+      "a/pos", [](Time t, int&) { return t + 2; }, out_opts(0));
   sink(b, "a/pos");
   TamperingTransport tr(/*shift_at=*/4);
   dsaam::RunOptions o;

@@ -45,10 +45,13 @@ Outcome run(const TopologySpec& spec, dsaam::Executor executor, std::uint64_t de
       dsaam::OutputOptions o;
       o.start = 0;
       sys.node(spec.nodes[i].name)
-          .publish<int>(spec.nodes[i].name + "/jitter", [&rng](dsaam::Time t, int&) {
-            std::this_thread::sleep_for(std::chrono::microseconds(rng() % 30));
-            return t + 1 + static_cast<dsaam::Time>(rng() % 3);
-          }, o);
+          .publish<int>(
+              spec.nodes[i].name + "/jitter",
+              [&rng](dsaam::Time t, int&) {
+                std::this_thread::sleep_for(std::chrono::microseconds(rng() % 30));
+                return t + 1 + static_cast<dsaam::Time>(rng() % 3);
+              },
+              o);
     }
   }
   dsaam::RunOptions opt;
@@ -93,7 +96,8 @@ TEST(DeterminismTest, GeneratedTopologiesAgreeAcrossExecutorsAndLoseNothing) {
     ASSERT_EQ(single.times, threads.times) << "seed " << seed;
 
     const auto expected = dsaam::apps::expected_messages(spec);
-    std::vector<std::uint64_t> want_emitted(spec.nodes.size(), 0), want_consumed(spec.nodes.size(), 0);
+    std::vector<std::uint64_t> want_emitted(spec.nodes.size(), 0),
+        want_consumed(spec.nodes.size(), 0);
     bool obs = false;
     for (std::size_t k = 0; k < spec.flows.size(); ++k) {
       const auto& f = spec.flows[k];

@@ -28,14 +28,18 @@ TEST(LcmSinkTest, RejectsForgedDatagramsAndConsumesOnlyValidOnes) {
   dsaam::Node a("a"), b("b");
   dsaam::OutputOptions oo;
   oo.start = 0;
-  a.publish<dsaam::synthetic_t>("a/x", [](Time t, dsaam::synthetic_t&) { return t + 1; }, oo);
+  a.publish<dsaam::synthetic_t>(
+      "a/x", [](Time t, dsaam::synthetic_t&) { return t + 1; }, oo);
   std::vector<std::int64_t> consumed;
   dsaam::InputOptions io;
   io.queue = 3;
-  b.subscribe<dsaam::synthetic_t>("a/x", [&](const dsaam::synthetic_t& m, Time t, Time) {
-    EXPECT_EQ(m.utime, t);
-    consumed.push_back(m.value);
-  }, io);
+  b.subscribe<dsaam::synthetic_t>(
+      "a/x",
+      [&](const dsaam::synthetic_t& m, Time t, Time) {
+        EXPECT_EQ(m.utime, t);
+        consumed.push_back(m.value);
+      },
+      io);
   dsaam::TopologyBuilder tb;
   a.declare(tb);
   b.declare(tb);
@@ -93,14 +97,14 @@ TEST(LcmSinkTest, RejectsForgedDatagramsAndConsumesOnlyValidOnes) {
   std::this_thread::sleep_for(std::chrono::milliseconds(100));  // barrier
   const std::uint8_t junk[] = {1, 2, 3, 4, 5};
   lcm_publish(l, "a/x", junk, sizeof junk);                     // malformed
-  send(0, 0, 1, 666, dsaam::lcm::hash_name("mallory"));        // unknown source
+  send(0, 0, 1, 666, dsaam::lcm::hash_name("mallory"));         // unknown source
   send(0, 0, 1, 667, dsaam::lcm::hash_name("a"), topo_id + 1);  // another topology
   send(10, 10, 11, 668);                                        // beyond the buffer
-  send(1, 7, 8, 669);     // out of order, and breaks the contract: #1 must be at t=1
-  send(0, 0, 1, 100);     // the real #0: #1 above is now checked and rejected
+  send(1, 7, 8, 669);  // out of order, and breaks the contract: #1 must be at t=1
+  send(0, 0, 1, 100);  // the real #0: #1 above is now checked and rejected
   send(1, 1, 2, 101);
-  send(1, 1, 2, 101);     // duplicate
-  send(3, 3, 4, 103);     // reordered: #3 before #2
+  send(1, 1, 2, 101);  // duplicate
+  send(3, 3, 4, 103);  // reordered: #3 before #2
   send(2, 2, 3, 102);
   phase = dsaam::hello_t::PHASE_DONE;
   runner.join();

@@ -77,12 +77,13 @@ TEST_P(LcmGeneratedTest, SameDigestsAsInProcessAlsoWithFaults) {
   const auto [rc0, ref] = sh(kBin + " dsaam run " + topo + " --executor single");
   ASSERT_EQ(rc0, 0) << ref;
   ASSERT_THAT(ref, HasSubstr("node n0 "));
-  const auto [rc1, clean] = sh(kBin + " dsaam run " + topo + " --transport lcm --lcm-url '" + url() + "'");
+  const auto [rc1, clean] =
+      sh(kBin + " dsaam run " + topo + " --transport lcm --lcm-url '" + url() + "'");
   ASSERT_EQ(rc1, 0) << clean;
   EXPECT_EQ(results(clean), results(ref));
-  const auto [rc2, faulty] = sh(kBin + " dsaam run " + topo + " --transport lcm --lcm-url '" + url() +
-                                "' --drop 0.05 --duplicate 0.01 --reorder 0.05 --seed " +
-                                std::to_string(GetParam()));
+  const auto [rc2, faulty] =
+      sh(kBin + " dsaam run " + topo + " --transport lcm --lcm-url '" + url() +
+         "' --drop 0.05 --duplicate 0.01 --reorder 0.05 --seed " + std::to_string(GetParam()));
   ASSERT_EQ(rc2, 0) << faulty;
   EXPECT_EQ(results(faulty), results(ref));
   EXPECT_THAT(faulty, ::testing::ContainsRegex("dropped=[1-9]"));
@@ -93,12 +94,14 @@ INSTANTIATE_TEST_SUITE_P(Sample, LcmGeneratedTest, ::testing::Values(3, 11, 17, 
 TEST(LcmPlanetsTest, SameFinalStateAsInProcessAlsoWithFaults) {
   const auto [rc0, ref] = sh(kBin + " dsaam planets --stop 3000 --executor single");
   ASSERT_EQ(rc0, 0) << ref;
-  const auto [rc1, clean] = sh(kBin + " dsaam planets --stop 3000 --transport lcm --lcm-url '" + url() + "'");
+  const auto [rc1, clean] =
+      sh(kBin + " dsaam planets --stop 3000 --transport lcm --lcm-url '" + url() + "'");
   ASSERT_EQ(rc1, 0) << clean;
   EXPECT_EQ(results(clean), results(ref));
   EXPECT_THAT(clean, HasSubstr("messages: 12500 queue_entries: 16000"));
-  const auto [rc2, faulty] = sh(kBin + " dsaam planets --stop 3000 --transport lcm --lcm-url '" + url() +
-                                "' --drop 0.05 --duplicate 0.01 --reorder 0.05 --delay 0.01");
+  const auto [rc2, faulty] =
+      sh(kBin + " dsaam planets --stop 3000 --transport lcm --lcm-url '" + url() +
+         "' --drop 0.05 --duplicate 0.01 --reorder 0.05 --delay 0.01");
   ASSERT_EQ(rc2, 0) << faulty;
   EXPECT_EQ(results(faulty), results(ref));
   EXPECT_THAT(faulty, ::testing::ContainsRegex("retransmitted=[1-9]"));
@@ -107,8 +110,8 @@ TEST(LcmPlanetsTest, SameFinalStateAsInProcessAlsoWithFaults) {
 TEST(LcmBarrierTest, MissingNodeIsNamedAfterTheStartTimeout) {
   const std::string topo = write_topology(3);
   const auto t0 = std::chrono::steady_clock::now();
-  const auto [rc, out] = sh(kBin + " dsaam node n0 " + topo + " --transport lcm --start-timeout 1 --lcm-url '" +
-                            url() + "'");
+  const auto [rc, out] = sh(kBin + " dsaam node n0 " + topo +
+                            " --transport lcm --start-timeout 1 --lcm-url '" + url() + "'");
   EXPECT_NE(rc, 0);
   EXPECT_THAT(out, HasSubstr("did not appear within 1"));
   EXPECT_THAT(out, HasSubstr("node 'n0': node '"));
@@ -142,8 +145,9 @@ TEST(LcmLivenessTest, DeadNodeIsReportedByItsPeersWithinTheTimeout) {
                          "  - {name: b/x, from: b, to: [a], period: 1}\n";
   const std::string u = url();
   auto args = [&](const char* n) {
-    return std::vector<std::string>{kBin, "dsaam", "node", n, topo, "--transport", "lcm",
-                                    "--lcm-url", u, "--peer-timeout", "1"};
+    return std::vector<std::string>{kBin, "dsaam",          "node", n,
+                                    topo, "--transport",    "lcm",  "--lcm-url",
+                                    u,    "--peer-timeout", "1"};
   };
   const std::string out_a = ::testing::TempDir() + "/lcm_a.out";
   const pid_t a = spawn(args("a"), out_a);
@@ -216,10 +220,12 @@ TEST(LcmLoggerTest, LcmLoggerRecordsEveryFlowDecodableAsItsType) {
   const std::string u = url();
   const std::string log = ::testing::TempDir() + "/planets.lcm";
   std::remove(log.c_str());
-  const pid_t logger = spawn({"/usr/bin/lcm-logger", "-f", "--lcm-url=" + u + "&recv_buf_size=4194304", log},
-                             ::testing::TempDir() + "/logger.out");
+  const pid_t logger =
+      spawn({"/usr/bin/lcm-logger", "-f", "--lcm-url=" + u + "&recv_buf_size=4194304", log},
+            ::testing::TempDir() + "/logger.out");
   std::this_thread::sleep_for(std::chrono::milliseconds(500));
-  const auto [rc, out] = sh(kBin + " dsaam planets --stop 2000 --state --transport lcm --lcm-url '" + u + "'");
+  const auto [rc, out] =
+      sh(kBin + " dsaam planets --stop 2000 --state --transport lcm --lcm-url '" + u + "'");
   std::this_thread::sleep_for(std::chrono::milliseconds(300));
   kill(logger, SIGINT);
   int status;

@@ -6,8 +6,8 @@
 #include <gtest/gtest.h>
 
 #include <random>
-#include <thread>
 #include <string>
+#include <thread>
 #include <vector>
 
 #include "dsaam/lcm/fault_injector.hpp"
@@ -76,13 +76,16 @@ TEST(LcmWireTest, RejectsTruncatedCorruptedAndInconsistentDatagrams) {
               HasSubstr("next timestamp 14 is not after t=14"));
   // A payload of another size decodes as nothing (the codec checks the length).
   std::vector<std::uint8_t> other;
-  dsaam::lcm::encode_data(dsaam::codec_for<double>(), [] {
-    dsaam::Message m;
-    m.t = 0;
-    m.next = 1;
-    m.payload = std::make_shared<double>(1.0);
-    return m;
-  }(), 1, 1, other);
+  dsaam::lcm::encode_data(
+      dsaam::codec_for<double>(),
+      [] {
+        dsaam::Message m;
+        m.t = 0;
+        m.next = 1;
+        m.payload = std::make_shared<double>(1.0);
+        return m;
+      }(),
+      1, 1, other);
   EXPECT_THAT(dsaam::lcm::decode_data(codec, other.data(), other.size()).error,
               HasSubstr("payload does not decode"));
 }
@@ -94,7 +97,8 @@ TEST(LcmWireTest, RandomBytesNeverCrashAndAreRejected) {
   for (int i = 0; i < 20000; ++i) {
     std::vector<std::uint8_t> d = good;
     const int flips = 1 + static_cast<int>(rng() % 4);
-    for (int f = 0; f < flips; ++f) d[rng() % d.size()] ^= static_cast<std::uint8_t>(1 + rng() % 255);
+    for (int f = 0; f < flips; ++f)
+      d[rng() % d.size()] ^= static_cast<std::uint8_t>(1 + rng() % 255);
     if (rng() % 3 == 0) d.resize(rng() % (d.size() + 8));
     const auto r = dsaam::lcm::decode_data(codec, d.data(), d.size());
     if (d == good) continue;
@@ -139,8 +143,9 @@ TEST(FaultInjectorTest, InjectsTheRequestedFractionsAndLosesOnlyDrops) {
   for (std::size_t i = 1; i < seen.size(); ++i) out_of_order += seen[i] < seen[i - 1];
   EXPECT_GT(out_of_order, 1000);
   o.drop = 1.5;
-  EXPECT_THROW(dsaam::lcm::FaultInjector(o, [](const std::string&, const std::vector<std::uint8_t>&) {}),
-               std::invalid_argument);
+  EXPECT_THROW(
+      dsaam::lcm::FaultInjector(o, [](const std::string&, const std::vector<std::uint8_t>&) {}),
+      std::invalid_argument);
 }
 
 }  // namespace

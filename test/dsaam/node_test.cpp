@@ -23,7 +23,9 @@ struct Event {
   Time t;
   bool operator==(const Event& o) const { return what == o.what && t == o.t; }
 };
-std::ostream& operator<<(std::ostream& os, const Event& e) { return os << e.what << "@" << e.t; }
+std::ostream& operator<<(std::ostream& os, const Event& e) {
+  return os << e.what << "@" << e.t;
+}
 
 dsaam::OutputOptions out_opts(Time start, FlowType type = FlowType::kPrediction) {
   dsaam::OutputOptions o;
@@ -41,19 +43,25 @@ dsaam::InputOptions queue(std::size_t q) {
 // Declares a periodic output that logs its emissions.
 void periodic(dsaam::Node& n, const std::string& flow, Time period, std::vector<Event>& log,
               FlowType type = FlowType::kPrediction, Time start = 0) {
-  n.publish<int>(flow, [&log, flow, period](Time t, int& v) {
-    log.push_back({"emit " + flow, t});
-    v = static_cast<int>(t);
-    return t + period;
-  }, out_opts(start, type));
+  n.publish<int>(
+      flow,
+      [&log, flow, period](Time t, int& v) {
+        log.push_back({"emit " + flow, t});
+        v = static_cast<int>(t);
+        return t + period;
+      },
+      out_opts(start, type));
 }
 
 void logged_input(dsaam::Node& n, const std::string& flow, std::vector<Event>& log,
                   std::size_t q = 3) {
-  n.subscribe<int>(flow, [&log, flow](const int& v, Time t, Time) {
-    EXPECT_EQ(v, t) << "payload of " << flow;
-    log.push_back({"consume " + flow, t});
-  }, queue(q));
+  n.subscribe<int>(
+      flow,
+      [&log, flow](const int& v, Time t, Time) {
+        EXPECT_EQ(v, t) << "payload of " << flow;
+        log.push_back({"consume " + flow, t});
+      },
+      queue(q));
 }
 
 dsaam::RunOptions opts(Time stop, Executor e) {
@@ -142,20 +150,26 @@ TEST_P(RulesTest, FullBufferBlocksSourceAndNothingIsLost) {
     long max_ahead = 0;
     auto& src = sys.add_node("src");
     auto& dst = sys.add_node("dst");
-    src.publish<int>("f", [&](Time t, int& v) {
-      produced.fetch_add(1);
-      v = static_cast<int>(t);
-      return t + 1;
-    }, out_opts(0));
-    dst.subscribe<int>("f", [&](const int& v, Time t, Time next) {
-      EXPECT_EQ(v, consumed);
-      EXPECT_EQ(t, consumed);
-      EXPECT_EQ(next, t + 1);
-      max_ahead = std::max(max_ahead, produced.load() - consumed);
-      ++consumed;
-      volatile double x = 1;  // a slow consumer
-      for (int i = 0; i < 2000; ++i) x = x * 1.0000001;
-    }, queue(q));
+    src.publish<int>(
+        "f",
+        [&](Time t, int& v) {
+          produced.fetch_add(1);
+          v = static_cast<int>(t);
+          return t + 1;
+        },
+        out_opts(0));
+    dst.subscribe<int>(
+        "f",
+        [&](const int& v, Time t, Time next) {
+          EXPECT_EQ(v, consumed);
+          EXPECT_EQ(t, consumed);
+          EXPECT_EQ(next, t + 1);
+          max_ahead = std::max(max_ahead, produced.load() - consumed);
+          ++consumed;
+          volatile double x = 1;  // a slow consumer
+          for (int i = 0; i < 2000; ++i) x = x * 1.0000001;
+        },
+        queue(q));
     sys.run(opts(500, GetParam()));
     EXPECT_EQ(consumed, 500);
     EXPECT_LE(max_ahead, static_cast<long>(q) + 1) << "queue " << q;
@@ -169,8 +183,10 @@ TEST_P(RulesTest, FlowWithoutSinksStillEmitsAndVariablePeriodsAreFollowed) {
   auto& a = sys.add_node("a");
   auto& b = sys.add_node("b");
   int k = 0;
-  a.publish<int>("lonely", [](Time t, int&) { return t + 7; }, out_opts(0));
-  a.publish<int>("var", [&k](Time t, int&) { return t + (k++ % 2 ? 5 : 1); }, out_opts(3));
+  a.publish<int>(
+      "lonely", [](Time t, int&) { return t + 7; }, out_opts(0));
+  a.publish<int>(
+      "var", [&k](Time t, int&) { return t + (k++ % 2 ? 5 : 1); }, out_opts(3));
   b.subscribe<int>("var", [&seen](const int&, Time t, Time) { seen.push_back(t); });
   sys.run(opts(20, GetParam()));
   EXPECT_EQ(seen, (std::vector<Time>{3, 4, 9, 10, 15, 16}));
@@ -179,6 +195,8 @@ TEST_P(RulesTest, FlowWithoutSinksStillEmitsAndVariablePeriodsAreFollowed) {
 
 INSTANTIATE_TEST_SUITE_P(BothExecutors, RulesTest,
                          ::testing::Values(Executor::kThreads, Executor::kSingle),
-                         [](const auto& info) { return std::string(dsaam::to_string(info.param)); });
+                         [](const auto& info) {
+                           return std::string(dsaam::to_string(info.param));
+                         });
 
 }  // namespace

@@ -71,7 +71,9 @@ TEST_P(TapTest, SeesEveryMessageInOrderAndChangesNothing) {
 
 INSTANTIATE_TEST_SUITE_P(BothExecutors, TapTest,
                          ::testing::Values(dsaam::Executor::kThreads, dsaam::Executor::kSingle),
-                         [](const auto& info) { return std::string(dsaam::to_string(info.param)); });
+                         [](const auto& info) {
+                           return std::string(dsaam::to_string(info.param));
+                         });
 
 TEST(TapTest, NeverBlocksTheSourceEvenWhenItsConsumerIsStuck) {
   std::atomic<bool> release{false};
@@ -97,7 +99,9 @@ TEST(TapTest, NeverBlocksTheSourceEvenWhenItsConsumerIsStuck) {
 TEST(TapTest, UnknownFlowOrWrongTypeIsATopologyError) {
   dsaam::apps::TopologySpec spec = dsaam::apps::generate_topology(1);
   EXPECT_THROW(run(spec, dsaam::Executor::kSingle,
-                   [](dsaam::System& s) { s.tap({"nope"}, [](const std::string&, const dsaam::Message&) {}); }),
+                   [](dsaam::System& s) {
+                     s.tap({"nope"}, [](const std::string&, const dsaam::Message&) {});
+                   }),
                dsaam::TopologyError);
   EXPECT_THROW(run(spec, dsaam::Executor::kSingle,
                    [&](dsaam::System& s) {

@@ -62,7 +62,8 @@ TEST(TopologySpecTest, ParsesEveryKeyAndRoundTripsThroughYaml) {
 
 TEST(TopologySpecTest, ErrorsNameTheFileTheEntryAndTheKey) {
   std::string y = kGood;
-  EXPECT_THAT(parse_error("stop: 10\nnodes: []\n"), HasSubstr("t.yaml: 'nodes' must be a non-empty list"));
+  EXPECT_THAT(parse_error("stop: 10\nnodes: []\n"),
+              HasSubstr("t.yaml: 'nodes' must be a non-empty list"));
   EXPECT_THAT(parse_error(std::string(kGood).replace(y.find("period: 5"), 9, "period: 0")),
               HasSubstr("t.yaml: flows[1] (b/pos): 'period' must be > 0, got 0"));
   EXPECT_THAT(parse_error(std::string(kGood).replace(y.find("to: a"), 5, "to: z")),
@@ -102,24 +103,29 @@ TEST(DsaamCliTest, RunPrintsOneLinePerNodeThenTotals) {
   fputs(kGood, f);
   fclose(f);
   for (const char* exec : {"threads", "single"}) {
-    const auto [rc, out] = sh(std::string(SKYOBS_BIN) + " dsaam run " + path + " --executor " + exec);
+    const auto [rc, out] =
+        sh(std::string(SKYOBS_BIN) + " dsaam run " + path + " --executor " + exec);
     ASSERT_EQ(rc, 0) << out;
     EXPECT_THAT(out, HasSubstr("node a t=95 consumed=20 digest="));
     EXPECT_THAT(out, HasSubstr("node b t=95 consumed=20 digest="));
     EXPECT_THAT(out, HasSubstr("total messages=40 queue_entries=40 wall_s="));
     EXPECT_THAT(out, HasSubstr("messages/s="));
   }
-  EXPECT_EQ(sh(std::string(SKYOBS_BIN) + " dsaam run " + path + " --executor threads").second.substr(0, 80),
-            sh(std::string(SKYOBS_BIN) + " dsaam run " + path + " --executor single").second.substr(0, 80));
+  EXPECT_EQ(sh(std::string(SKYOBS_BIN) + " dsaam run " + path + " --executor threads")
+                .second.substr(0, 80),
+            sh(std::string(SKYOBS_BIN) + " dsaam run " + path + " --executor single")
+                .second.substr(0, 80));
 }
 
 TEST(DsaamCliTest, BadTopologyExitsNonZeroWithTheReason) {
   const std::string path = ::testing::TempDir() + "/cycle.yaml";
   FILE* f = fopen(path.c_str(), "w");
   ASSERT_NE(f, nullptr);
-  fputs("stop: 10\nnodes: [{name: a}, {name: b}]\nflows:\n"
-        "  - {name: x, from: a, to: [b], period: 1, type: obs}\n"
-        "  - {name: y, from: b, to: [a], period: 1, type: obs}\n", f);
+  fputs(
+      "stop: 10\nnodes: [{name: a}, {name: b}]\nflows:\n"
+      "  - {name: x, from: a, to: [b], period: 1, type: obs}\n"
+      "  - {name: y, from: b, to: [a], period: 1, type: obs}\n",
+      f);
   fclose(f);
   const auto [rc, out] = sh(std::string(SKYOBS_BIN) + " dsaam run " + path);
   EXPECT_NE(rc, 0);
@@ -130,7 +136,8 @@ TEST(DsaamCliTest, BadTopologyExitsNonZeroWithTheReason) {
 }
 
 TEST(DsaamCliTest, PlanetsEndsWithMessagesPerSecond) {
-  const auto [rc, out] = sh(std::string(SKYOBS_BIN) + " dsaam planets --stop 2000 --executor single");
+  const auto [rc, out] =
+      sh(std::string(SKYOBS_BIN) + " dsaam planets --stop 2000 --executor single");
   ASSERT_EQ(rc, 0) << out;
   EXPECT_THAT(out, HasSubstr("messages: 8334 queue_entries: 10668"));
   EXPECT_THAT(out, MatchesRegex("(.|\n)*\nmessages/s: [0-9]+\n$"));

@@ -1,12 +1,12 @@
 // SPDX-License-Identifier: MIT
 #include "dsaam/apps/cli.hpp"
 
-#include <CLI/CLI.hpp>
 #include <poll.h>
 #include <signal.h>
 #include <sys/resource.h>
 #include <sys/wait.h>
 #include <unistd.h>
+#include <CLI/CLI.hpp>
 
 #include <chrono>
 #include <cinttypes>
@@ -46,13 +46,16 @@ class Workload {
 
 class SyntheticWorkload final : public Workload {
  public:
-  explicit SyntheticWorkload(TopologySpec spec) : spec_(std::move(spec)), states_(spec_.nodes.size()) {}
+  explicit SyntheticWorkload(TopologySpec spec)
+      : spec_(std::move(spec)), states_(spec_.nodes.size()) {}
   std::vector<std::string> node_names() const override {
     std::vector<std::string> n;
     for (const auto& s : spec_.nodes) n.push_back(s.name);
     return n;
   }
-  void declare(Node& node, std::size_t i) override { declare_synthetic_node(node, spec_, states_[i]); }
+  void declare(Node& node, std::size_t i) override {
+    declare_synthetic_node(node, spec_, states_[i]);
+  }
   Time stop() const override { return spec_.stop; }
   std::vector<std::string> result(std::size_t i, const Node& node) const override {
     return {node_line(node, states_[i])};
@@ -65,7 +68,8 @@ class SyntheticWorkload final : public Workload {
 
 class PlanetsWorkload final : public Workload {
  public:
-  PlanetsWorkload(Time stop, std::size_t queue) : stop_(stop), queue_(queue), states_(kBodies.size()) {}
+  PlanetsWorkload(Time stop, std::size_t queue)
+      : stop_(stop), queue_(queue), states_(kBodies.size()) {}
   std::vector<std::string> node_names() const override {
     std::vector<std::string> n;
     for (Body b : kBodies) n.push_back(body_name(b));
@@ -236,12 +240,12 @@ Totals run_processes(Workload& w, const std::vector<std::string>& workload_args,
       os << v;
       return os.str();
     };
-    args.insert(args.end(), {"--transport", "lcm", "--lcm-url", o.lcm.url, "--seed",
-                             std::to_string(o.seed), "--drop", num(o.lcm.faults.drop),
-                             "--duplicate", num(o.lcm.faults.duplicate), "--reorder",
-                             num(o.lcm.faults.reorder), "--delay", num(o.lcm.faults.delay),
-                             "--peer-timeout", num(o.lcm.peer_timeout_s), "--start-timeout",
-                             num(o.lcm.start_timeout_s)});
+    args.insert(
+        args.end(),
+        {"--transport", "lcm", "--lcm-url", o.lcm.url, "--seed", std::to_string(o.seed), "--drop",
+         num(o.lcm.faults.drop), "--duplicate", num(o.lcm.faults.duplicate), "--reorder",
+         num(o.lcm.faults.reorder), "--delay", num(o.lcm.faults.delay), "--peer-timeout",
+         num(o.lcm.peer_timeout_s), "--start-timeout", num(o.lcm.start_timeout_s)});
     int pipefd[2];
     if (pipe(pipefd) != 0) throw std::runtime_error("pipe failed");
     const pid_t pid = fork();
@@ -326,7 +330,9 @@ Totals run_processes(Workload& w, const std::vector<std::string>& workload_args,
   return t;
 }
 
-double rate(const Totals& t) { return t.wall_s > 0 ? static_cast<double>(t.messages) / t.wall_s : 0.0; }
+double rate(const Totals& t) {
+  return t.wall_s > 0 ? static_cast<double>(t.messages) / t.wall_s : 0.0;
+}
 
 }  // namespace
 
@@ -407,24 +413,27 @@ int main(int argc, char** argv) {
     }
     if (*run) {
       SyntheticWorkload w(load_topology(topo_path));
-      const Totals t = o.transport == "lcm" ? run_processes(w, {topo_path}, o, is_skyobs)
-                                            : run_inproc(w, o);
+      const Totals t =
+          o.transport == "lcm" ? run_processes(w, {topo_path}, o, is_skyobs) : run_inproc(w, o);
       for (const auto& ls : t.lines)
         for (const auto& l : ls) std::cout << l << "\n";
       if (!t.transport_stats.empty()) std::cout << t.transport_stats << "\n";
-      std::printf("total messages=%" PRIu64 " queue_entries=%" PRIu64 " wall_s=%.3f messages/s=%.0f\n",
+      std::printf("total messages=%" PRIu64 " queue_entries=%" PRIu64
+                  " wall_s=%.3f messages/s=%.0f\n",
                   t.messages, t.queue_entries, t.wall_s, rate(t));
       return 0;
     }
     if (*planets) {
       PlanetsWorkload w(stop, queue);
-      std::printf("planets: 4 bodies, 8 flows, stop=%" PRId64 " ticks, queue=%zu, %s\n", stop, queue,
+      std::printf("planets: 4 bodies, 8 flows, stop=%" PRId64 " ticks, queue=%zu, %s\n", stop,
+                  queue,
                   o.transport == "lcm" ? "transport=lcm, one process per node"
                                        : (std::string("executor=") + o.executor).c_str());
       std::fflush(stdout);
       const Totals t = o.transport == "lcm"
-                           ? run_processes(w, {"planets", "--stop", std::to_string(stop), "--queue",
-                                               std::to_string(queue)},
+                           ? run_processes(w,
+                                           {"planets", "--stop", std::to_string(stop), "--queue",
+                                            std::to_string(queue)},
                                            o, is_skyobs)
                            : run_inproc(w, o);
       w.summary(t.lines);
@@ -433,7 +442,8 @@ int main(int argc, char** argv) {
           for (const auto& l : ls) std::cout << l << "\n";
       if (!t.transport_stats.empty()) std::cout << t.transport_stats << "\n";
       std::printf("wall_s: %.3f user_s: %.3f sys_s: %.3f\n", t.wall_s, t.user_s, t.sys_s);
-      std::printf("messages: %" PRIu64 " queue_entries: %" PRIu64 "\n", t.messages, t.queue_entries);
+      std::printf("messages: %" PRIu64 " queue_entries: %" PRIu64 "\n", t.messages,
+                  t.queue_entries);
       std::printf("messages/s: %.0f\n", rate(t));
       return 0;
     }

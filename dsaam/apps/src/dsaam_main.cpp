@@ -1,4 +1,6 @@
 // SPDX-License-Identifier: MIT
 #include "dsaam/apps/cli.hpp"
 
-int main(int argc, char** argv) { return dsaam::apps::main(argc, argv); }
+int main(int argc, char** argv) {
+  return dsaam::apps::main(argc, argv);
+}

@@ -33,7 +33,9 @@ constexpr std::array<BodyInfo, 4> kInfo = {{
     {"yellow", 1, 100.0, {250, 700}, {2, -3}, {true, false, false, false}},
 }};
 
-std::size_t idx(Body b) { return static_cast<std::size_t>(b); }
+std::size_t idx(Body b) {
+  return static_cast<std::size_t>(b);
+}
 
 // Shortest displacement on the torus.
 double wrap_delta(double d) {
@@ -71,7 +73,9 @@ void advance(PlanetState& s, Time t) {
 
 }  // namespace
 
-const char* body_name(Body b) { return kInfo[idx(b)].name; }
+const char* body_name(Body b) {
+  return kInfo[idx(b)].name;
+}
 
 void declare_planet_node(Node& node, Body b, std::size_t queue, PlanetState& state) {
   const BodyInfo& info = kInfo[idx(b)];
@@ -96,29 +100,36 @@ void declare_planet_node(Node& node, Body b, std::size_t queue, PlanetState& sta
     out.x = v.x;
     out.y = v.y;
   };
-  node.publish<planet_vec2_t>(me + "/pos", [&state, period, fill](Time t, planet_vec2_t& out) {
-    advance(state, t);
-    fill(out, t, state.pos);
-    return t + period;
-  }, opt);
-  node.publish<planet_vec2_t>(me + "/speed", [&state, period, fill](Time t, planet_vec2_t& out) {
-    advance(state, t);
-    fill(out, t, state.vel);
-    return t + period;
-  }, opt);
+  node.publish<planet_vec2_t>(
+      me + "/pos",
+      [&state, period, fill](Time t, planet_vec2_t& out) {
+        advance(state, t);
+        fill(out, t, state.pos);
+        return t + period;
+      },
+      opt);
+  node.publish<planet_vec2_t>(
+      me + "/speed",
+      [&state, period, fill](Time t, planet_vec2_t& out) {
+        advance(state, t);
+        fill(out, t, state.vel);
+        return t + period;
+      },
+      opt);
   InputOptions in;
   in.queue = queue;
   for (Body a : kBodies) {
     if (a == b || !kInfo[idx(a)].attracts[idx(b)]) continue;
     const std::size_t k = idx(a);
-    node.subscribe<planet_vec2_t>(std::string(body_name(a)) + "/pos",
-                                  [&state, k](const planet_vec2_t& p, Time, Time) {
-                                    state.others[k] = {p.x, p.y};
-                                  },
-                                  in);
+    node.subscribe<planet_vec2_t>(
+        std::string(body_name(a)) + "/pos",
+        [&state, k](const planet_vec2_t& p, Time, Time) {
+          state.others[k] = {p.x, p.y};
+        },
+        in);
     // Consumed as in the thesis (each body takes its attractors' speeds too), unused.
-    node.subscribe<planet_vec2_t>(std::string(body_name(a)) + "/speed",
-                                  [](const planet_vec2_t&, Time, Time) {}, in);
+    node.subscribe<planet_vec2_t>(
+        std::string(body_name(a)) + "/speed", [](const planet_vec2_t&, Time, Time) {}, in);
   }
 }
 

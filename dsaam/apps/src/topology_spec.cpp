@@ -90,14 +90,15 @@ TopologySpec parse_topology(const std::string& yaml, const std::string& origin) 
     where += " (" + fs.name + ")";
     for (const auto& kv : f) {
       const auto k = kv.first.as<std::string>();
-      if (k != "name" && k != "from" && k != "to" && k != "start" && k != "period" &&
-          k != "type" && k != "queue")
-        fail(where, "unknown key '" + k + "' (expected name, from, to, start, period, type, queue)" +
-                        mark(kv.first));
+      if (k != "name" && k != "from" && k != "to" && k != "start" && k != "period" && k != "type" &&
+          k != "queue")
+        fail(where, "unknown key '" + k +
+                        "' (expected name, from, to, start, period, type, queue)" + mark(kv.first));
     }
     if (!f["from"]) fail(where, "key 'from' is missing");
     fs.from = scalar<std::string>(f["from"], where, "from");
-    if (!names.count(fs.from)) fail(where, "'from' names node '" + fs.from + "' that is not in nodes");
+    if (!names.count(fs.from))
+      fail(where, "'from' names node '" + fs.from + "' that is not in nodes");
     if (f["to"]) {
       const YAML::Node to = f["to"];
       if (to.IsScalar()) {

@@ -22,7 +22,7 @@ const char* to_string(Executor executor);
 
 /// How a blocked node's thread waits.
 struct WaitPolicy {
-  int spin = 0;    ///< [iterations] pause-spins before yielding
+  int spin = 0;  ///< [iterations] pause-spins before yielding
   /// [iterations] sched_yield() calls before sleeping on the node's signal. Yielding
   /// beats both spinning and sleeping when nodes outnumber cores (planets: 4 threads on
   /// 2 cores ran at 0.5-0.9M msg/s sleeping at once, 2.4-3.1M msg/s yielding 20-1000 times).

@@ -21,9 +21,9 @@ namespace dsaam {
 
 /// Options of an output (a flow this node is the source of).
 struct OutputOptions {
-  Time start = 0;                          ///< timestamp of the first message
-  FlowType type = FlowType::kPrediction;   ///< see FlowType
-  std::vector<std::string> sinks;          ///< optional: the sinks you expect; checked
+  Time start = 0;                         ///< timestamp of the first message
+  FlowType type = FlowType::kPrediction;  ///< see FlowType
+  std::vector<std::string> sinks;         ///< optional: the sinks you expect; checked
 };
 
 /// Options of an input (a flow this node consumes).
@@ -164,8 +164,8 @@ class Node {
   void add_input(const std::string& flow, const Codec& codec, InputOptions options,
                  ConsumeFn consume);
   Event select() const;
-  bool emit(Output& out);     // false: blocked
-  bool consume(Input& in);    // false: blocked
+  bool emit(Output& out);   // false: blocked
+  bool consume(Input& in);  // false: blocked
 
   std::string name_;
   std::size_t default_queue_;

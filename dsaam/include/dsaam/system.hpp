@@ -17,10 +17,10 @@ namespace dsaam {
 
 /// Options of System::run().
 struct RunOptions {
-  Time stop = kTimeMax;                 ///< every node stops before this timestamp
+  Time stop = kTimeMax;  ///< every node stops before this timestamp
   Executor executor = Executor::kThreads;
   WaitPolicy wait;
-  std::vector<int> cpus;                ///< optional pinning, see execute()
+  std::vector<int> cpus;  ///< optional pinning, see execute()
 };
 
 /// Figures of a run. Wall time is for reports only; no result depends on it.

@@ -29,9 +29,9 @@ struct SinkDesc {
 /// One flow of a system, as every transport sees it.
 struct FlowDesc {
   std::string name;
-  std::string source;          ///< node that emits it
-  std::vector<SinkDesc> sinks; ///< in a fixed order (node declaration order)
-  Time start = 0;              ///< timestamp of the first message
+  std::string source;           ///< node that emits it
+  std::vector<SinkDesc> sinks;  ///< in a fixed order (node declaration order)
+  Time start = 0;               ///< timestamp of the first message
   FlowType type = FlowType::kPrediction;
   const Codec* codec = nullptr;
 };

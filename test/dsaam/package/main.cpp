@@ -9,8 +9,14 @@ int main() {
   auto& a = sys.add_node("a");
   auto& b = sys.add_node("b");
   long sum = 0;
-  a.publish<long>("a", [](dsaam::Time t, long& v) { v = t; return t + 1; });
-  b.publish<long>("b", [](dsaam::Time t, long& v) { v = 10 * t; return t + 2; });
+  a.publish<long>("a", [](dsaam::Time t, long& v) {
+    v = t;
+    return t + 1;
+  });
+  b.publish<long>("b", [](dsaam::Time t, long& v) {
+    v = 10 * t;
+    return t + 2;
+  });
   a.subscribe<long>("b", [&](const long& v, dsaam::Time, dsaam::Time) { sum += v; });
   b.subscribe<long>("a", [&](const long& v, dsaam::Time, dsaam::Time) { sum += v; });
   dsaam::RunOptions o;

@@ -58,7 +58,8 @@ class InprocInput final : public InputPort {
 void InprocTransport::connect(const Topology& topology) {
   for (const auto& f : topology.flows()) {
     auto ch = std::make_unique<Channel>();
-    for (const auto& s : f.sinks) ch->queues.push_back(std::make_unique<SpscQueue<Message>>(s.queue));
+    for (const auto& s : f.sinks)
+      ch->queues.push_back(std::make_unique<SpscQueue<Message>>(s.queue));
     ch->sink_signals.assign(f.sinks.size(), nullptr);
     channels_[f.name] = std::move(ch);
   }
@@ -77,8 +78,8 @@ std::unique_ptr<OutputPort> InprocTransport::open_output(const FlowDesc& flow, S
   return std::make_unique<InprocOutput>(ch);
 }
 
-std::unique_ptr<InputPort> InprocTransport::open_input(const FlowDesc& flow,
-                                                       std::size_t sink_index, Signal& signal) {
+std::unique_ptr<InputPort> InprocTransport::open_input(const FlowDesc& flow, std::size_t sink_index,
+                                                       Signal& signal) {
   Channel& ch = channel(flow);
   ch.sink_signals.at(sink_index) = &signal;
   return std::make_unique<InprocInput>(ch, sink_index);

@@ -45,9 +45,9 @@ void FaultInjector::send(const std::string& channel, const std::vector<std::uint
       send_now = false;
     } else if (u(rng_) < o_.delay) {
       ++delayed_;
-      held_.push_back({channel, data,
-                       Clock::now() + std::chrono::microseconds(static_cast<long>(o_.delay_ms * 1000)),
-                       false});
+      held_.push_back(
+          {channel, data,
+           Clock::now() + std::chrono::microseconds(static_cast<long>(o_.delay_ms * 1000)), false});
       send_now = false;
     } else if (u(rng_) < o_.duplicate) {
       ++duplicated_;
@@ -67,7 +67,8 @@ void FaultInjector::flush_due() {
     const auto now = Clock::now();
     for (auto it = held_.begin(); it != held_.end();) {
       // Reordered datagrams also leave after a while if nothing else is sent.
-      if (it->due <= now - (it->until_next ? std::chrono::milliseconds(1) : std::chrono::milliseconds(0))) {
+      if (it->due <=
+          now - (it->until_next ? std::chrono::milliseconds(1) : std::chrono::milliseconds(0))) {
         release.push_back(std::move(*it));
         it = held_.erase(it);
       } else {

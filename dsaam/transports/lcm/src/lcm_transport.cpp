@@ -20,10 +20,10 @@ using Clock = std::chrono::steady_clock;
 namespace {
 
 constexpr const char* kHelloChannel = "DSAAM_HELLO";
-constexpr int kMaxLoggedRejects = 5;                         // per flow and reason
+constexpr int kMaxLoggedRejects = 5;                              // per flow and reason
 constexpr auto kRetransmitAfter = std::chrono::milliseconds(20);  // source-side timer
 constexpr auto kNackMinGap = std::chrono::microseconds(200);      // between two NACKs
-constexpr double kNackBackoffMax = 40;                        // x nack_delay_s
+constexpr double kNackBackoffMax = 40;                            // x nack_delay_s
 
 std::string with_recv_buf(std::string url) {
   if (url.find("recv_buf_size") != std::string::npos || url.rfind("udpm://", 0) != 0) return url;
@@ -79,8 +79,8 @@ struct LcmTransport::InFlow {
   std::map<std::int64_t, Message> buffer;  // [consumed, received) checked, then out of order
   std::int64_t consumed = 0;
   std::int64_t received = 0;
-  Time expected_t = 0;       // timestamp message #received must carry
-  std::int64_t acked = -1;   // `consumed` in the last ack sent
+  Time expected_t = 0;      // timestamp message #received must carry
+  std::int64_t acked = -1;  // `consumed` in the last ack sent
   Clock::time_point last_nack{};
   double nack_backoff = 1;
   Signal* signal = nullptr;
@@ -152,11 +152,12 @@ LcmTransport::LcmTransport(std::string node, LcmOptions options)
   FaultOptions f = opt_.faults;
   f.seed = f.seed * 0x9e3779b97f4a7c15ull + node_id_;  // seeded from the run seed and the node
   faults_ = std::make_unique<FaultInjector>(f, [this](const std::string& ch,
-                                                     const std::vector<std::uint8_t>& d) {
+                                                      const std::vector<std::uint8_t>& d) {
     lcm_publish(static_cast<lcm_t*>(lcm_), ch.c_str(), d.data(), static_cast<unsigned>(d.size()));
   });
   lcm_ = lcm_create(with_recv_buf(opt_.url).c_str());
-  if (!lcm_) throw std::runtime_error("node '" + node_ + "': cannot open LCM at '" + opt_.url + "'");
+  if (!lcm_)
+    throw std::runtime_error("node '" + node_ + "': cannot open LCM at '" + opt_.url + "'");
 }
 
 LcmTransport::~LcmTransport() {
@@ -210,7 +211,9 @@ void LcmTransport::connect(const Topology& topology) {
   auto* lcm = static_cast<lcm_t*>(lcm_);
   auto sub = [&](const std::string& channel, lcm_msg_handler_t handler, void* user) {
     lcm_subscription_t* s = lcm_subscribe(lcm, channel.c_str(), handler, user);
-    if (!s) throw std::runtime_error("node '" + node_ + "': cannot subscribe to LCM channel '" + channel + "'");
+    if (!s)
+      throw std::runtime_error("node '" + node_ + "': cannot subscribe to LCM channel '" + channel +
+                               "'");
     lcm_subscription_set_queue_capacity(s, 0);  // unbounded: the credits bound it
   };
   // LCM channel names are regular expressions: escape the flow names.
@@ -225,24 +228,34 @@ void LcmTransport::connect(const Topology& topology) {
   using Ctx = SubscriberContext;
   for (auto& [name, in] : ins_) {
     ctx_.push_back(std::make_unique<Ctx>(Ctx{this, in.get()}));
-    sub(exact(name), [](const lcm_recv_buf_t* rb, const char*, void* u) {
-      auto* c = static_cast<Ctx*>(u);
-      c->self->on_data(*static_cast<InFlow*>(c->flow), static_cast<const std::uint8_t*>(rb->data),
-                       rb->data_size);
-    }, ctx_.back().get());
+    sub(
+        exact(name),
+        [](const lcm_recv_buf_t* rb, const char*, void* u) {
+          auto* c = static_cast<Ctx*>(u);
+          c->self->on_data(*static_cast<InFlow*>(c->flow),
+                           static_cast<const std::uint8_t*>(rb->data), rb->data_size);
+        },
+        ctx_.back().get());
   }
   for (auto& [name, out] : outs_) {
     if (out->consumed.empty()) continue;
     ctx_.push_back(std::make_unique<Ctx>(Ctx{this, out.get()}));
-    sub(exact(out->ack_channel), [](const lcm_recv_buf_t* rb, const char*, void* u) {
-      auto* c = static_cast<Ctx*>(u);
-      c->self->on_ack(*static_cast<OutFlow*>(c->flow), static_cast<const std::uint8_t*>(rb->data),
-                      rb->data_size);
-    }, ctx_.back().get());
+    sub(
+        exact(out->ack_channel),
+        [](const lcm_recv_buf_t* rb, const char*, void* u) {
+          auto* c = static_cast<Ctx*>(u);
+          c->self->on_ack(*static_cast<OutFlow*>(c->flow),
+                          static_cast<const std::uint8_t*>(rb->data), rb->data_size);
+        },
+        ctx_.back().get());
   }
-  sub(kHelloChannel, [](const lcm_recv_buf_t* rb, const char*, void* u) {
-    static_cast<LcmTransport*>(u)->on_hello(static_cast<const std::uint8_t*>(rb->data), rb->data_size);
-  }, this);
+  sub(
+      kHelloChannel,
+      [](const lcm_recv_buf_t* rb, const char*, void* u) {
+        static_cast<LcmTransport*>(u)->on_hello(static_cast<const std::uint8_t*>(rb->data),
+                                                rb->data_size);
+      },
+      this);
   receiver_ = std::thread([this] { hello_loop(); });
 }
 
@@ -288,8 +301,9 @@ void LcmTransport::on_data(InFlow& in, const std::uint8_t* data, std::size_t len
     if (seq < in.received || in.buffer.count(seq)) {
       duplicate = true;
     } else if (seq >= in.consumed + in.queue) {
-      std::string why = "message #" + std::to_string(seq) + " is beyond the sink's buffer (consumed " +
-                        std::to_string(in.consumed) + ", queue " + std::to_string(in.queue) +
+      std::string why = "message #" + std::to_string(seq) +
+                        " is beyond the sink's buffer (consumed " + std::to_string(in.consumed) +
+                        ", queue " + std::to_string(in.queue) +
                         "): the source ignored backpressure";
       in.mu.unlock();
       reject(in.flow->name, why);
@@ -301,9 +315,10 @@ void LcmTransport::on_data(InFlow& in, const std::uint8_t* data, std::size_t len
       for (auto it = in.buffer.find(in.received); it != in.buffer.end() && it->first == in.received;
            it = in.buffer.find(in.received)) {
         if (it->second.t != in.expected_t) {
-          const std::string why = "message #" + std::to_string(it->first) + " has t=" +
-                                  std::to_string(it->second.t) + " but the flow's next timestamp is t=" +
-                                  std::to_string(in.expected_t) + " (time contract)";
+          const std::string why =
+              "message #" + std::to_string(it->first) + " has t=" + std::to_string(it->second.t) +
+              " but the flow's next timestamp is t=" + std::to_string(in.expected_t) +
+              " (time contract)";
           in.buffer.erase(it);
           in.mu.unlock();
           reject(in.flow->name, why);
@@ -341,10 +356,11 @@ void LcmTransport::on_ack(OutFlow& out, const std::uint8_t* data, std::size_t le
   std::vector<std::vector<std::uint8_t>> resend;
   {
     std::lock_guard<std::mutex> lock(out.mu);
-    if (a.consumed > out.sent || a.received > out.sent || a.consumed > a.received || a.consumed < 0) {
-      const std::string why = "ack from '" + a.sink + "' claims consumed " +
-                              std::to_string(a.consumed) + ", received " +
-                              std::to_string(a.received) + " of " + std::to_string(out.sent) + " sent";
+    if (a.consumed > out.sent || a.received > out.sent || a.consumed > a.received ||
+        a.consumed < 0) {
+      const std::string why =
+          "ack from '" + a.sink + "' claims consumed " + std::to_string(a.consumed) +
+          ", received " + std::to_string(a.received) + " of " + std::to_string(out.sent) + " sent";
       out.mu.unlock();
       reject(out.ack_channel, why);
       out.mu.lock();
@@ -537,7 +553,8 @@ void LcmTransport::run(Node& node) {
       }
       if (missing.empty()) break;
       if (Clock::now() - t0 > std::chrono::duration<double>(opt_.start_timeout_s))
-        throw std::runtime_error("node '" + node_ + "': node " + missing + " did not appear within " +
+        throw std::runtime_error("node '" + node_ + "': node " + missing +
+                                 " did not appear within " +
                                  std::to_string(opt_.start_timeout_s).substr(0, 4) + " s");
       pump(2);
     }

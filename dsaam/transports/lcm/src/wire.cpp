@@ -33,8 +33,8 @@ namespace {
 // datagram is caught (the LCM fingerprint covers the header's type).
 std::int32_t datagram_crc(const std::uint8_t* payload, std::size_t n, const header_t& h) {
   uLong crc = crc32(0L, payload, static_cast<uInt>(n));
-  const std::int64_t fields[] = {h.utime, h.next_utime, h.seq, h.source_id, h.topology_id,
-                                 h.payload_size};
+  const std::int64_t fields[] = {h.utime,     h.next_utime,  h.seq,
+                                 h.source_id, h.topology_id, h.payload_size};
   crc = crc32(crc, reinterpret_cast<const Bytef*>(fields), sizeof fields);
   return static_cast<std::int32_t>(crc);
 }
@@ -87,8 +87,8 @@ DecodedData decode_data(const Codec& codec, const std::uint8_t* data, std::size_
     return d;
   }
   if (h.next_utime <= h.utime) {
-    d.error = "next timestamp " + std::to_string(h.next_utime) + " is not after t=" +
-              std::to_string(h.utime);
+    d.error = "next timestamp " + std::to_string(h.next_utime) +
+              " is not after t=" + std::to_string(h.utime);
     return d;
   }
   if (h.seq < 0) {
