@@ -49,6 +49,12 @@ function(skyobs_lcm_library name)
   # SYSTEM: generated code is not held to the project's -Werror flags.
   target_include_directories(${name} SYSTEM INTERFACE $<BUILD_INTERFACE:${cpp_dir}>)
   target_link_libraries(${name} INTERFACE PkgConfig::LCM)
+  # lcm_coretypes.h (LCM 1.3.1) reads and writes double and float fields through int64_t*
+  # and int32_t* casts, which breaks C++'s strict-aliasing rule: GCC 12 at -O2 then decodes
+  # the fixed-size double arrays of a local message as zeros (test/msgs:
+  # MsgsStrictAliasingTest). Every target that includes generated headers is built without
+  # that optimisation.
+  target_compile_options(${name} INTERFACE -fno-strict-aliasing)
   if(A_ALIAS)
     add_library(${A_ALIAS} ALIAS ${name})
   endif()

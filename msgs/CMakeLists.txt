@@ -28,8 +28,4 @@ target_include_directories(skyobs_msgs INTERFACE
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
   $<BUILD_INTERFACE:${catalog_dir}>)
 
-# lcm_coretypes.h (LCM 1.3.1) reads and writes double and float fields through int64_t* and
-# int32_t* casts, which breaks C++'s strict-aliasing rule: GCC 12 at -O2 then decodes the
-# fixed-size double arrays of a local message as zeros (test/msgs: MsgsStrictAliasingTest).
-# Every target that includes the generated headers must be built without that optimisation.
-target_compile_options(skyobs_msgs INTERFACE -fno-strict-aliasing)
+# -fno-strict-aliasing for LCM's generated code comes with skyobs_lcm_library (cmake/SkyobsLcm.cmake).

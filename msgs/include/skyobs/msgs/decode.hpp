@@ -18,6 +18,9 @@
 //     getEncodedSize() and encode() disagree; it keeps a boolean byte of 7 as 7.
 //   - decoding into a reused object leaves stale elements in an array whose new count is 0
 //     (the resize is skipped); encode() reads num_x elements whatever the vector's size.
+//   - lcm_coretypes.h accesses double fields through int64_t* casts (strict-aliasing UB):
+//     GCC 12 -O2 then decodes fixed double arrays into a fresh local message as zeros.
+//     msgs/CMakeLists.txt gives every user of skyobs::msgs -fno-strict-aliasing.
 // So decode<T>() below first walks the buffer along the type's layout (the generated
 // skyobs/msgs/catalog.hpp, written by msgs/gen_catalog.py from `lcm-gen -d`): it checks the
 // fingerprint, every count against the bytes that remain (before anything is allocated),
