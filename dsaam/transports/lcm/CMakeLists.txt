@@ -12,11 +12,17 @@ skyobs_add_library(dsaam_lcm ALIAS dsaam::lcm
 
 # libFuzzer target for the datagram decoder (clang only; run by hand, not in CI):
 #   cmake -B build-fuzz -DCMAKE_CXX_COMPILER=clang++ -DDSAAM_FUZZ=ON && cmake --build build-fuzz
-#   build-fuzz/dsaam/transports/lcm/dsaam_wire_fuzz -max_total_time=60
+#   build-fuzz/dsaam/transports/lcm/dsaam_wire_seed corpus   (valid datagrams to start from)
+#   build-fuzz/dsaam/transports/lcm/dsaam_wire_fuzz -max_total_time=60 corpus
 option(DSAAM_FUZZ "Build the libFuzzer target of the LCM datagram decoder (clang)" OFF)
 if(DSAAM_FUZZ)
   add_executable(dsaam_wire_fuzz fuzz/wire_fuzz.cpp)
   target_link_libraries(dsaam_wire_fuzz PRIVATE dsaam::lcm)
   target_compile_options(dsaam_wire_fuzz PRIVATE -fsanitize=fuzzer,address,undefined)
   target_link_options(dsaam_wire_fuzz PRIVATE -fsanitize=fuzzer,address,undefined)
+  # Coverage feedback from the decoder itself, not only from the fuzz entry point.
+  target_compile_options(dsaam_lcm PRIVATE -fsanitize=fuzzer-no-link,address,undefined)
+  add_executable(dsaam_wire_seed fuzz/wire_seed.cpp)
+  target_link_libraries(dsaam_wire_seed PRIVATE dsaam::lcm)
+  target_link_options(dsaam_wire_seed PRIVATE -fsanitize=address,undefined)
 endif()
