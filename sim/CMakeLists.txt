@@ -1,3 +1,12 @@
 # SPDX-License-Identifier: MIT
-# sim/: see DESIGN.md for what belongs here. Components are added with skyobs_add_library()
-# as their issues land; the folder has none yet.
+# sim/: the world of the missions (DESIGN.md). One folder per component:
+#   random   seeded, platform-independent random draws shared by the models
+#   wind     analytic 4D cumulus wind field, NetCDF gridded fields, `skyobs windfield`
+#   sensors  seeded GPS, airspeed, attitude and battery models
+#   flight   truth dynamics: the Mako model of firmware/aircraft flown through the true wind
+#   node     FlightSim (truth + sensors of one UAV) and its DSAAM wiring
+add_subdirectory(random)
+add_subdirectory(wind)
+add_subdirectory(sensors)
+add_subdirectory(flight)
+add_subdirectory(node)

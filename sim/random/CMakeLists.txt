@@ -1,0 +1,3 @@
+# SPDX-License-Identifier: MIT
+skyobs_add_library(sim_random ALIAS skyobs::sim_random
+  INCLUDE ${CMAKE_CURRENT_SOURCE_DIR}/include)
