@@ -4,11 +4,13 @@
 // are rejected. Every LCM URL here stays on this host (ttl=0) on a port of its own.
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
+
 #include <lcm/eventlog.h>
 #include <lcm/lcm.h>
 #include <signal.h>
 #include <sys/wait.h>
 #include <unistd.h>
+#include "shell.hpp"
 
 #include <array>
 #include <chrono>
@@ -30,15 +32,7 @@ namespace {
 
 using ::testing::HasSubstr;
 
-std::pair<int, std::string> sh(const std::string& cmd) {
-  std::array<char, 4096> buf{};
-  std::string out;
-  FILE* p = popen((cmd + " 2>&1").c_str(), "r");
-  if (!p) return {-1, "popen failed"};
-  while (fgets(buf.data(), buf.size(), p)) out += buf.data();
-  const int rc = pclose(p);
-  return {WEXITSTATUS(rc), out};
-}
+using dsaam::test::sh;
 
 // A port no other test process uses at the same time.
 std::string url() {

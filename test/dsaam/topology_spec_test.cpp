@@ -4,6 +4,8 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include "shell.hpp"
+
 #include <array>
 #include <cstdio>
 #include <memory>
@@ -86,15 +88,7 @@ TEST(TopologySpecTest, GeneratorIsSeededAndWellFormed) {
 }
 
 // The command line: per-node lines on success, a non-zero exit with the reason otherwise.
-std::pair<int, std::string> sh(const std::string& cmd) {
-  std::array<char, 4096> buf{};
-  std::string out;
-  FILE* p = popen((cmd + " 2>&1").c_str(), "r");
-  if (!p) return {-1, "popen failed"};
-  while (fgets(buf.data(), buf.size(), p)) out += buf.data();
-  const int rc = pclose(p);
-  return {WEXITSTATUS(rc), out};
-}
+using dsaam::test::sh;
 
 TEST(DsaamCliTest, RunPrintsOneLinePerNodeThenTotals) {
   const std::string path = ::testing::TempDir() + "/good.yaml";
