@@ -1,3 +1,5 @@
 # SPDX-License-Identifier: MIT
-# ground_station/: see DESIGN.md for what belongs here. Components are added with skyobs_add_library()
-# as their issues land; the folder has none yet.
+# ground_station/: see DESIGN.md for what belongs here. One folder per component, each a
+# library target (skyobs_add_library) plus, where it runs as a process, a small node.
+add_subdirectory(gp)           # skyobs::gp, the wind GPs of thesis 1.2, and `skyobs gp`
+add_subdirectory(mapper_node)  # skyobs::mapper, skyobs::mapper_node: gs/mapper

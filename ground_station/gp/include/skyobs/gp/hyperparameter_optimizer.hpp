@@ -1,0 +1,111 @@
+// SPDX-License-Identifier: MIT
+#pragma once
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "skyobs/gp/hyperparameters.hpp"
+#include "skyobs/gp/log_marginal_likelihood.hpp"
+
+namespace skyobs::gp {
+
+/// Where the seeded restarts start.
+enum class RestartStrategy {
+  /// Basin hopping, as the thesis (1.4.1.3: SciPy's basinhopping around L-BFGS-B): each
+  /// restart starts from the best optimum so far, every log hyperparameter displaced by a
+  /// uniform step in [-basin_hopping_step, basin_hopping_step], clamped into the box.
+  /// Greedy (a worse optimum is never adopted as the centre), where SciPy accepts one with
+  /// a Metropolis test: the centre then only moves to better optima, and the result does not
+  /// depend on a temperature. Restarts near the optimum converge in fewer evaluations.
+  kBasinHopping,
+  /// Uniform in the log-space box, as scikit-learn's n_restarts_optimizer: explores the
+  /// whole box, but most restarts converge to poor local optima (sigma_n at e^10, ...).
+  kUniform,
+};
+
+/// Options of HyperparameterOptimizer.
+struct OptimizerOptions {
+  /// [-] seeded restarts after the warm start: restarts + 1 local runs in all, as
+  /// scikit-learn's n_restarts_optimizer (the thesis ran ten local L-BFGS-B runs inside
+  /// SciPy's basin hopping, 1.4.1.3).
+  int restarts = 9;
+  /// [-] seed of the restart points.
+  std::uint64_t seed = 0;
+  RestartStrategy restart_strategy = RestartStrategy::kBasinHopping;
+  /// [-] half-width of a basin-hopping step in each log hyperparameter (1: a factor e).
+  double basin_hopping_step = 1.0;
+  HyperparameterBounds bounds;
+  /// [-] limit on likelihood evaluations per local run.
+  int max_evaluations_per_run = 200;
+  /// [-] a local run stops when an L-BFGS step changes -L by less than this, relatively.
+  /// 1e-9 is about SciPy L-BFGS-B's default factr = 1e7 (1e7 * 2.2e-16).
+  double relative_function_tolerance = 1e-9;
+  /// [-] ...or changes every log hyperparameter by less than this, relatively.
+  double relative_parameter_tolerance = 1e-8;
+  /// [-] ...or when every component of the projected gradient of L (zero where a bound
+  /// blocks the ascent) is below this in magnitude: SciPy L-BFGS-B's pgtol, whose default
+  /// 1e-5 is the one scikit-learn runs with. 0 disables the test.
+  double projected_gradient_tolerance = 1e-5;
+  /// [-] L-BFGS memory (number of correction pairs).
+  int lbfgs_memory = 10;
+};
+
+/// How an optimisation ended (Ceres' TerminationType, simplified).
+enum class OptimizerStatus {
+  kConverged,      ///< the best run met a tolerance
+  kNoConvergence,  ///< the best run hit max_evaluations_per_run; its point is still usable
+  kFailure,        ///< no run produced a usable point; the initial point is returned
+};
+
+/// One local L-BFGS run.
+struct LocalRun {
+  LogHyperparameters start;
+  LogHyperparameters end;
+  double log_marginal_likelihood = 0.0;  ///< L at end
+  int evaluations = 0;
+  int nlopt_result = 0;       ///< nlopt_result code
+  std::string nlopt_message;  ///< e.g. "FTOL_REACHED"
+};
+
+/// What HyperparameterOptimizer::Optimize did, in the manner of ceres::Solver::Summary.
+struct OptimizerSummary {
+  OptimizerStatus status = OptimizerStatus::kFailure;
+  std::string message;                   ///< why it stopped, for logs
+  Hyperparameters hyperparameters;       ///< best point (the initial one on kFailure)
+  double log_marginal_likelihood = 0.0;  ///< L at hyperparameters
+  int evaluations = 0;                   ///< likelihood evaluations, all runs
+  int best_run = -1;                     ///< index into runs, -1 on kFailure
+  double max_jitter = 0.0;               ///< largest Cholesky jitter seen at any evaluation
+  std::vector<LocalRun> runs;
+
+  bool IsSolutionUsable() const { return status != OptimizerStatus::kFailure; }
+  /// One line: status, L, evaluations, runs.
+  std::string BriefReport() const;
+};
+
+/// Type-II maximum likelihood of the GP hyperparameters (thesis 1.2.2, 1.4.1.3): maximises
+/// LogMarginalLikelihood in log space inside the bounds, with NLopt's bounded L-BFGS
+/// (NLOPT_LD_LBFGS), from a warm start (the previous optimum) and then from `restarts`
+/// points drawn by a generator seeded by OptimizerOptions::seed (RestartStrategy).
+/// The best run wins; ties go to the earlier run. Deterministic for a given seed.
+class HyperparameterOptimizer {
+ public:
+  /// @throws std::invalid_argument on bad options (negative counts, bad bounds).
+  explicit HyperparameterOptimizer(const OptimizerOptions& options = {});
+
+  /// @param likelihood the training set's likelihood (its workspace is reused)
+  /// @param initial warm start; clamped into the bounds
+  OptimizerSummary Optimize(LogMarginalLikelihood& likelihood,
+                            const Hyperparameters& initial) const;
+
+  const OptimizerOptions& options() const { return options_; }
+
+ private:
+  OptimizerOptions options_;
+};
+
+const char* ToString(OptimizerStatus status);
+const char* ToString(RestartStrategy strategy);
+
+}  // namespace skyobs::gp

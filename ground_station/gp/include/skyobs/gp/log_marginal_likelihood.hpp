@@ -1,0 +1,61 @@
+// SPDX-License-Identifier: MIT
+#pragma once
+
+#include <Eigen/Core>
+
+#include "skyobs/gp/hyperparameters.hpp"
+#include "skyobs/gp/robust_cholesky.hpp"
+#include "skyobs/gp/se_ard_kernel.hpp"
+
+namespace skyobs::gp {
+
+/// The log marginal likelihood of a fixed training set as a function of the log
+/// hyperparameters theta = log(l_x, l_y, l_z, l_t, sigma_f, sigma_n), thesis eq. 1.4:
+///
+///   L(theta) = -1/2 y^T K^-1 y - 1/2 log|K| - n/2 log(2 pi),
+///   K = K_f + sigma_n^2 I,  K_f,ij = sigma_f^2 exp(-1/2 sum_d D_d,ij / l_d^2),
+///   D_d,ij = (X_id - X_jd)^2,
+///
+/// and its gradient (Rasmussen & Williams eq. 5.9), with alpha = K^-1 y, W = alpha alpha^T - K^-1:
+///
+///   dL/dlog l_d     = 1/2 sum_ij W_ij K_f,ij D_d,ij / l_d^2,
+///   dL/dlog sigma_f = sum_ij W_ij K_f,ij,
+///   dL/dlog sigma_n = sigma_n^2 tr(W).
+///
+/// One evaluation costs one Cholesky factorisation and one inverse from it, n^3 flops in
+/// all (potrf + trtri + lauum, each n^3/3, blocked so that Eigen's kernels do the work),
+/// plus O(n^2) for the kernel and the gradient sums; the squared differences D_d are
+/// computed once per training set. When K is not numerically positive definite, the
+/// jitter of RobustCholesky is added to its diagonal (last_jitter()); the gradient is then
+/// that of the jittered likelihood, the jitter held constant. The object keeps its
+/// workspace between evaluations: construct one per training set and reuse it.
+class LogMarginalLikelihood {
+ public:
+  /// @param X training inputs, one row per sample (x, y, z, t)
+  /// @param y training targets, y.size() == X.rows()
+  /// @throws std::invalid_argument on mismatched sizes or non-finite values.
+  LogMarginalLikelihood(const Inputs& X, const Eigen::VectorXd& y);
+
+  /// L(theta) and, if gradient is not null, dL/dtheta. Never NaN for finite theta.
+  /// @throws std::invalid_argument if theta is not finite.
+  double Evaluate(const LogHyperparameters& log_theta, LogHyperparameters* gradient = nullptr);
+
+  int num_samples() const { return static_cast<int>(y_.size()); }
+  /// Jitter added to K's diagonal at the last evaluation (0 if none was needed).
+  double last_jitter() const { return cholesky_.jitter(); }
+  /// Number of Evaluate() calls so far.
+  int evaluations() const { return evaluations_; }
+
+ private:
+  void InverseFromFactor();
+
+  Eigen::VectorXd y_;
+  Eigen::MatrixXd squared_differences_[kInputDim];  // D_d, lower triangles used
+  Eigen::MatrixXd K_;                               // lower triangle of K (its diagonal holds K_ii)
+  RobustCholesky cholesky_;
+  Eigen::MatrixXd L_inverse_;  // lower triangle of L^-1
+  Eigen::MatrixXd K_inverse_;  // lower triangle of K^-1
+  int evaluations_ = 0;
+};
+
+}  // namespace skyobs::gp

@@ -1,0 +1,251 @@
+// SPDX-License-Identifier: MIT
+#include "skyobs/gp/hyperparameter_optimizer.hpp"
+
+#include <nlopt.h>
+
+#include <cmath>
+#include <cstdint>
+#include <exception>
+#include <memory>
+#include <random>
+#include <sstream>
+#include <stdexcept>
+
+namespace skyobs::gp {
+namespace {
+
+struct Objective {
+  LogMarginalLikelihood* likelihood = nullptr;
+  const HyperparameterBounds* bounds = nullptr;
+  double gradient_tolerance = 0.0;
+  nlopt_opt opt = nullptr;
+  double max_jitter = 0.0;
+  bool gradient_tolerance_reached = false;
+  std::exception_ptr error;
+};
+
+// max_i |projected gradient_i| of L: a component is zero where x sits on a bound and the
+// gradient points out of the box.
+double ProjectedGradientNorm(const LogHyperparameters& x, const LogHyperparameters& g,
+                             const HyperparameterBounds& bounds) {
+  double norm = 0.0;
+  for (int i = 0; i < kNumHyperparameters; ++i) {
+    const bool blocked =
+        (x[i] <= bounds.log_lower[i] && g[i] < 0.0) || (x[i] >= bounds.log_upper[i] && g[i] > 0.0);
+    if (!blocked) norm = std::max(norm, std::abs(g[i]));
+  }
+  return norm;
+}
+
+// NLopt minimises: f = -L. Exceptions must not cross NLopt's C frames: they are kept and
+// the run is stopped.
+double NegativeLogLikelihood(unsigned n, const double* x, double* grad, void* data) {
+  auto* objective = static_cast<Objective*>(data);
+  try {
+    const Eigen::Map<const LogHyperparameters> theta(x, static_cast<Eigen::Index>(n));
+    LogHyperparameters g;
+    const double value = objective->likelihood->Evaluate(theta, grad != nullptr ? &g : nullptr);
+    objective->max_jitter = std::max(objective->max_jitter, objective->likelihood->last_jitter());
+    if (grad != nullptr) {
+      Eigen::Map<LogHyperparameters>(grad, n) = -g;
+      if (ProjectedGradientNorm(theta, g, *objective->bounds) < objective->gradient_tolerance) {
+        // Stationary: NLopt returns FORCED_STOP with the best point, which is this one or
+        // one at least as good.
+        objective->gradient_tolerance_reached = true;
+        nlopt_force_stop(objective->opt);
+      }
+    }
+    return -value;
+  } catch (...) {
+    objective->error = std::current_exception();
+    return HUGE_VAL;
+  }
+}
+
+const char* NloptResultName(nlopt_result r) {
+  switch (r) {
+    case NLOPT_SUCCESS:
+      return "SUCCESS";
+    case NLOPT_STOPVAL_REACHED:
+      return "STOPVAL_REACHED";
+    case NLOPT_FTOL_REACHED:
+      return "FTOL_REACHED";
+    case NLOPT_XTOL_REACHED:
+      return "XTOL_REACHED";
+    case NLOPT_MAXEVAL_REACHED:
+      return "MAXEVAL_REACHED";
+    case NLOPT_MAXTIME_REACHED:
+      return "MAXTIME_REACHED";
+    case NLOPT_FAILURE:
+      return "FAILURE";
+    case NLOPT_INVALID_ARGS:
+      return "INVALID_ARGS";
+    case NLOPT_OUT_OF_MEMORY:
+      return "OUT_OF_MEMORY";
+    case NLOPT_ROUNDOFF_LIMITED:
+      return "ROUNDOFF_LIMITED";
+    case NLOPT_FORCED_STOP:
+      return "FORCED_STOP";
+    default:
+      return "UNKNOWN";
+  }
+}
+
+// A uniform double in [0, 1) from the 53 high bits: std::uniform_real_distribution is
+// implementation-defined, mt19937_64's output sequence is not.
+double Uniform01(std::mt19937_64& rng) {
+  return static_cast<double>(rng() >> 11) * 0x1.0p-53;
+}
+
+}  // namespace
+
+const char* ToString(OptimizerStatus status) {
+  switch (status) {
+    case OptimizerStatus::kConverged:
+      return "CONVERGED";
+    case OptimizerStatus::kNoConvergence:
+      return "NO_CONVERGENCE";
+    case OptimizerStatus::kFailure:
+      return "FAILURE";
+  }
+  return "UNKNOWN";
+}
+
+const char* ToString(RestartStrategy strategy) {
+  switch (strategy) {
+    case RestartStrategy::kBasinHopping:
+      return "basin_hopping";
+    case RestartStrategy::kUniform:
+      return "uniform";
+  }
+  return "unknown";
+}
+
+std::string OptimizerSummary::BriefReport() const {
+  std::ostringstream s;
+  s << "gp::HyperparameterOptimizer: " << ToString(status) << ", log marginal likelihood "
+    << log_marginal_likelihood << ", " << evaluations << " evaluations in " << runs.size()
+    << " runs (best " << best_run << "): " << message;
+  return s.str();
+}
+
+HyperparameterOptimizer::HyperparameterOptimizer(const OptimizerOptions& options)
+    : options_(options) {
+  options.bounds.Validate();
+  if (options.restarts < 0 || options.max_evaluations_per_run < 1 || options.lbfgs_memory < 1 ||
+      !(options.relative_function_tolerance >= 0.0) ||
+      !(options.relative_parameter_tolerance >= 0.0) ||
+      !(options.projected_gradient_tolerance >= 0.0) || !(options.basin_hopping_step > 0.0)) {
+    throw std::invalid_argument(
+        "gp::OptimizerOptions: restarts = " + std::to_string(options.restarts) +
+        ", max_evaluations_per_run = " + std::to_string(options.max_evaluations_per_run) +
+        ", lbfgs_memory = " + std::to_string(options.lbfgs_memory) +
+        ", basin_hopping_step = " + std::to_string(options.basin_hopping_step) +
+        ", expected restarts >= 0, the others >= 1, non-negative tolerances and a step > 0");
+  }
+}
+
+OptimizerSummary HyperparameterOptimizer::Optimize(LogMarginalLikelihood& likelihood,
+                                                   const Hyperparameters& initial) const {
+  const HyperparameterBounds& bounds = options_.bounds;
+  OptimizerSummary summary;
+  summary.hyperparameters = initial;
+  const LogHyperparameters warm_start = bounds.Clamp(initial.ToLog());
+
+  // Seeded through seed_seq (its algorithm, like mt19937_64's, is fixed by the standard):
+  // mt19937_64 seeded directly with small integers gave visibly correlated first draws.
+  std::seed_seq seed_sequence{static_cast<std::uint32_t>(options_.seed),
+                              static_cast<std::uint32_t>(options_.seed >> 32)};
+  std::mt19937_64 rng(seed_sequence);
+  const std::unique_ptr<nlopt_opt_s, decltype(&nlopt_destroy)> owner(
+      nlopt_create(NLOPT_LD_LBFGS, kNumHyperparameters), &nlopt_destroy);
+  nlopt_opt opt = owner.get();
+  if (opt == nullptr) throw std::runtime_error("gp::HyperparameterOptimizer: nlopt_create failed");
+  Objective objective;
+  objective.likelihood = &likelihood;
+  objective.bounds = &bounds;
+  objective.gradient_tolerance = options_.projected_gradient_tolerance;
+  objective.opt = opt;
+  nlopt_set_lower_bounds(opt, bounds.log_lower.data());
+  nlopt_set_upper_bounds(opt, bounds.log_upper.data());
+  nlopt_set_min_objective(opt, &NegativeLogLikelihood, &objective);
+  nlopt_set_ftol_rel(opt, options_.relative_function_tolerance);
+  nlopt_set_xtol_rel(opt, options_.relative_parameter_tolerance);
+  nlopt_set_maxeval(opt, options_.max_evaluations_per_run);
+  nlopt_set_vector_storage(opt, static_cast<unsigned>(options_.lbfgs_memory));
+
+  std::string first_error;
+  for (int run = 0; run <= options_.restarts; ++run) {
+    LocalRun local;
+    if (run == 0) {
+      local.start = warm_start;
+    } else if (options_.restart_strategy == RestartStrategy::kUniform) {
+      for (int i = 0; i < kNumHyperparameters; ++i) {
+        local.start[i] =
+            bounds.log_lower[i] + (bounds.log_upper[i] - bounds.log_lower[i]) * Uniform01(rng);
+      }
+    } else {
+      const LogHyperparameters& centre =
+          summary.best_run >= 0 ? summary.runs[summary.best_run].end : warm_start;
+      for (int i = 0; i < kNumHyperparameters; ++i) {
+        local.start[i] = centre[i] + options_.basin_hopping_step * (2.0 * Uniform01(rng) - 1.0);
+      }
+      local.start = bounds.Clamp(local.start);
+    }
+    local.end = local.start;
+    objective.error = nullptr;
+    objective.gradient_tolerance_reached = false;
+    const int evaluations_before = likelihood.evaluations();
+    double f = HUGE_VAL;
+    const nlopt_result result = nlopt_optimize(opt, local.end.data(), &f);
+    local.evaluations = likelihood.evaluations() - evaluations_before;
+    const bool stationary =
+        result == NLOPT_FORCED_STOP && objective.gradient_tolerance_reached && !objective.error;
+    local.nlopt_result = static_cast<int>(result);
+    local.nlopt_message = stationary ? "GTOL_REACHED" : NloptResultName(result);
+    summary.evaluations += local.evaluations;
+    const bool usable = result > 0 || result == NLOPT_ROUNDOFF_LIMITED || stationary;
+    if (objective.error) {
+      try {
+        std::rethrow_exception(objective.error);
+      } catch (const std::exception& e) {
+        local.nlopt_message += std::string(": ") + e.what();
+      }
+    }
+    local.log_marginal_likelihood = std::isfinite(f) ? -f : -HUGE_VAL;
+    if (usable && !objective.error && std::isfinite(f) && local.end.allFinite()) {
+      if (summary.best_run < 0 ||
+          local.log_marginal_likelihood > summary.runs[summary.best_run].log_marginal_likelihood) {
+        summary.best_run = run;
+      }
+    } else if (first_error.empty()) {
+      first_error = "run " + std::to_string(run) + " ended with " + local.nlopt_message;
+    }
+    summary.runs.push_back(std::move(local));
+  }
+  summary.max_jitter = objective.max_jitter;
+
+  if (summary.best_run < 0) {
+    summary.status = OptimizerStatus::kFailure;
+    summary.message = "no local run succeeded; " + first_error;
+    summary.log_marginal_likelihood = likelihood.Evaluate(warm_start);
+    return summary;
+  }
+  const LocalRun& best = summary.runs[summary.best_run];
+  summary.hyperparameters = Hyperparameters::FromLog(best.end);
+  summary.log_marginal_likelihood = best.log_marginal_likelihood;
+  const bool converged =
+      best.nlopt_result != NLOPT_MAXEVAL_REACHED && best.nlopt_result != NLOPT_MAXTIME_REACHED;
+  summary.status = converged ? OptimizerStatus::kConverged : OptimizerStatus::kNoConvergence;
+  summary.message =
+      "best run " + std::to_string(summary.best_run) + " ended with " + best.nlopt_message;
+  if (!first_error.empty()) summary.message += "; " + first_error;
+  if (summary.max_jitter > 0.0) {
+    std::ostringstream s;
+    s << "; Cholesky jitter up to " << summary.max_jitter << " was needed";
+    summary.message += s.str();
+  }
+  return summary;
+}
+
+}  // namespace skyobs::gp

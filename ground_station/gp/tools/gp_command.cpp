@@ -1,0 +1,135 @@
+// SPDX-License-Identifier: MIT
+// `skyobs gp`: the wind GP of thesis 1.2 from the command line.
+//   skyobs gp fit --samples FILE.csv [--restarts N] [--seed S] [--init l_x,l_y,l_z,l_t,sf,sn]
+// fits the hyperparameters of one GP to rows x,y,z,t,value and prints JSON.
+#include <CLI/CLI.hpp>
+#include <chrono>
+#include <cmath>
+#include <iostream>
+#include <nlohmann/json.hpp>
+#include <string>
+#include <vector>
+
+#include "skyobs/gp/hyperparameter_optimizer.hpp"
+#include "skyobs/gp/log_marginal_likelihood.hpp"
+#include "skyobs/gp/samples_csv.hpp"
+
+namespace {
+
+using skyobs::gp::Hyperparameters;
+
+nlohmann::json ToJson(const Hyperparameters& h) {
+  return {{"length_scales",
+           {h.length_scales[0], h.length_scales[1], h.length_scales[2], h.length_scales[3]}},
+          {"sigma_f", h.sigma_f},
+          {"sigma_n", h.sigma_n}};
+}
+
+// JSON has no NaN or infinity: such values are written as null.
+nlohmann::json Number(double v) {
+  return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json();
+}
+
+int Fit(const std::string& samples_path, const skyobs::gp::OptimizerOptions& options,
+        const std::vector<double>& init, bool verbose) {
+  const skyobs::gp::Samples samples = skyobs::gp::ReadSamplesCsvFile(samples_path);
+  Hyperparameters initial;
+  if (!init.empty()) {
+    initial.length_scales << init[0], init[1], init[2], init[3];
+    initial.sigma_f = init[4];
+    initial.sigma_n = init[5];
+  }
+  initial.ToLog();  // validates --init
+
+  // The CLI times the fit; the algorithm itself never reads a clock.
+  const auto start = std::chrono::steady_clock::now();
+  skyobs::gp::LogMarginalLikelihood likelihood(samples.X, samples.y);
+  const skyobs::gp::OptimizerSummary summary =
+      skyobs::gp::HyperparameterOptimizer(options).Optimize(likelihood, initial);
+  const double seconds =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+
+  nlohmann::json out = {
+      {"samples", samples.y.size()},
+      {"hyperparameters", ToJson(summary.hyperparameters)},
+      {"log_marginal_likelihood", Number(summary.log_marginal_likelihood)},
+      {"evaluations", summary.evaluations},
+      {"local_runs", summary.runs.size()},
+      {"seconds", seconds},
+      {"status", skyobs::gp::ToString(summary.status)},
+      {"message", summary.message},
+      {"max_jitter", summary.max_jitter},
+      {"restart_strategy", skyobs::gp::ToString(options.restart_strategy)},
+  };
+  if (verbose) {
+    nlohmann::json runs = nlohmann::json::array();
+    for (const auto& r : summary.runs) {
+      runs.push_back({{"start", ToJson(Hyperparameters::FromLog(r.start))},
+                      {"end", ToJson(Hyperparameters::FromLog(r.end))},
+                      {"log_marginal_likelihood", Number(r.log_marginal_likelihood)},
+                      {"evaluations", r.evaluations},
+                      {"result", r.nlopt_message}});
+    }
+    out["runs"] = runs;
+  }
+  std::cout << out.dump(2) << "\n";
+  return summary.IsSolutionUsable() ? 0 : 1;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"skyobs gp: Gaussian-process wind map (thesis 1.2)"};
+  app.require_subcommand(1);
+  CLI::App* fit = app.add_subcommand(
+      "fit", "learn the hyperparameters of one GP (CSV rows x,y,z,t,value) and print JSON");
+  std::string samples_path;
+  skyobs::gp::OptimizerOptions options;
+  std::vector<double> init;
+  bool verbose = false;
+  fit->add_option("--samples", samples_path, "CSV file of x,y,z,t,value rows [m, m, m, s, m/s]")
+      ->required();
+  fit->add_option("--restarts", options.restarts, "seeded restarts after the warm start")
+      ->check(CLI::NonNegativeNumber)
+      ->capture_default_str();
+  fit->add_option("--seed", options.seed, "seed of the restart points")->capture_default_str();
+  fit->add_option("--init", init, "warm start l_x,l_y,l_z,l_t,sigma_f,sigma_n")
+      ->delimiter(',')
+      ->expected(6);
+  fit->add_option("--max-evaluations", options.max_evaluations_per_run,
+                  "likelihood evaluations per local run")
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
+  fit->add_option("--ftol-rel", options.relative_function_tolerance,
+                  "stop a local run when -log L changes by less than this, relatively")
+      ->check(CLI::NonNegativeNumber)
+      ->capture_default_str();
+  fit->add_option("--xtol-rel", options.relative_parameter_tolerance,
+                  "...or the log hyperparameters by less than this, relatively")
+      ->check(CLI::NonNegativeNumber)
+      ->capture_default_str();
+  fit->add_option("--gtol", options.projected_gradient_tolerance,
+                  "...or every projected gradient component is below this")
+      ->check(CLI::NonNegativeNumber)
+      ->capture_default_str();
+  std::string strategy = "basin";
+  fit->add_option("--restart-strategy", strategy,
+                  "basin: basin hopping around the best optimum (the thesis); uniform: uniform "
+                  "in the bounds (scikit-learn)")
+      ->check(CLI::IsMember({"basin", "uniform"}))
+      ->capture_default_str();
+  fit->add_option("--step", options.basin_hopping_step,
+                  "basin-hopping step in each log hyperparameter")
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
+  fit->add_flag("--verbose", verbose, "also print every local run");
+  CLI11_PARSE(app, argc, argv);
+  options.restart_strategy = strategy == "uniform" ? skyobs::gp::RestartStrategy::kUniform
+                                                   : skyobs::gp::RestartStrategy::kBasinHopping;
+  try {
+    return Fit(samples_path, options, init, verbose);
+  } catch (const std::exception& e) {
+    std::cerr << "skyobs gp fit: " << e.what() << "\n";
+    return 1;
+  }
+}

@@ -1,0 +1,38 @@
+// SPDX-License-Identifier: MIT
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "dsaam/node.hpp"
+#include "dsaam/time.hpp"
+#include "skyobs/mapper_node/wind_mapper.hpp"
+
+namespace skyobs::mapper {
+
+/// Flow names of gs/mapper (DESIGN.md, data flow of the cloud mission).
+struct MapperFlows {
+  std::vector<std::string> wind_samples;  ///< in:  wind_sample_t, one flow per UAV
+  std::string model;                      ///< out: gp_model_t, to gs/planner
+
+  /// The default names for a fleet of num_uavs: "firmware<i>/wind_sample" (as
+  /// firmware::FirmwareFlows::ForUav()) and "mapper/gp_model".
+  static MapperFlows ForFleet(int num_uavs);
+};
+
+/// Period of the model output (DESIGN.md: 10 s, the re-planning period of thesis 1.4.1.3).
+struct MapperTiming {
+  dsaam::Time model_period_us = 10000000;  ///< [us]
+  dsaam::Time start_us = 10000000;         ///< [us] first model
+};
+
+/// Declares the mapper's flows on `node`, each calling `mapper` (which must outlive the run):
+///  - every wind sample flow in, in the order given (ties at one timestamp go in that order),
+///    into WindMapper::AddSample();
+///  - model out every model period from start_us, a prediction flow: the model of time T
+///    learns its hyperparameters from, and carries, the samples of timestamps before T.
+/// @throws dsaam::TopologyError on a duplicate flow.
+void WireMapper(dsaam::Node& node, WindMapper& mapper, const MapperFlows& flows,
+                const MapperTiming& timing = {});
+
+}  // namespace skyobs::mapper

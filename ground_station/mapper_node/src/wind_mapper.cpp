@@ -1,0 +1,85 @@
+// SPDX-License-Identifier: MIT
+#include "skyobs/mapper_node/wind_mapper.hpp"
+
+#include <algorithm>
+#include <stdexcept>
+#include <string>
+
+namespace skyobs::mapper {
+namespace {
+
+constexpr double kSecondsPerMicrosecond = 1e-6;  // [s/us]
+
+}  // namespace
+
+WindMapper::WindMapper(const WindMapperOptions& options)
+    : options_(options),
+      retention_(options.retention),
+      gps_{gp::GaussianProcess(options.initial), gp::GaussianProcess(options.initial),
+           gp::GaussianProcess(options.initial)} {
+  gp::HyperparameterOptimizer{options.optimizer};  // validates the options
+}
+
+void WindMapper::AddSample(std::int64_t utime, int uav_id, const Eigen::Vector3d& p_W,
+                           const Eigen::Vector3d& wind_W) {
+  if (!p_W.allFinite() || !wind_W.allFinite()) {
+    throw std::invalid_argument("mapper::WindMapper::AddSample: non-finite sample from UAV " +
+                                std::to_string(uav_id) + " at utime " + std::to_string(utime) +
+                                ", expected finite p_W and wind_W");
+  }
+  if (!samples_.empty() && utime < samples_.back().utime) {
+    throw std::invalid_argument(
+        "mapper::WindMapper::AddSample: sample from UAV " + std::to_string(uav_id) + " at utime " +
+        std::to_string(utime) + " older than the newest at " +
+        std::to_string(samples_.back().utime) + ", expected samples in time order");
+  }
+  gp_sample_t s{};
+  s.utime = utime;
+  s.uav_id = uav_id;
+  const double t = kSecondsPerMicrosecond * static_cast<double>(utime);
+  const gp::Input x(p_W.x(), p_W.y(), p_W.z(), t);
+  for (int c = 0; c < kNumComponents; ++c) {
+    s.p_W[c] = p_W[c];
+    s.wind_W[c] = wind_W[c];
+    gps_[c].AddSample(x, wind_W[c]);
+  }
+  samples_.push_back(s);
+
+  double l_t = 0.0;
+  for (const auto& g : gps_) l_t = std::max(l_t, g.hyperparameters().length_scales[3]);
+  const int expired = retention_.CountExpired(gps_[0].inputs().col(3), t, l_t);
+  if (expired > 0) {
+    for (auto& g : gps_) g.RemoveOldest(expired);
+    samples_.erase(samples_.begin(), samples_.begin() + expired);
+  }
+}
+
+std::array<gp::OptimizerSummary, WindMapper::kNumComponents> WindMapper::LearnHyperparameters() {
+  std::array<gp::OptimizerSummary, kNumComponents> summaries;
+  for (int c = 0; c < kNumComponents; ++c) {
+    gp::OptimizerOptions o = options_.optimizer;
+    // A fresh, reproducible restart sequence per step and component.
+    o.seed = options_.seed + static_cast<std::uint64_t>(learning_steps_ * kNumComponents + c);
+    summaries[c] = gps_[c].OptimizeHyperparameters(o);
+  }
+  ++learning_steps_;
+  return summaries;
+}
+
+void WindMapper::FillModel(std::int64_t utime, gp_model_t& msg) {
+  msg.utime = utime;
+  msg.model_id = model_id_++;
+  for (int c = 0; c < kNumComponents; ++c) {
+    const gp::Hyperparameters& h = gps_[c].hyperparameters();
+    gp_hyperparameters_t& out = msg.hyperparameters[c];
+    for (int d = 0; d < 3; ++d) out.length_scale[d] = h.length_scales[d];
+    out.length_scale_t = h.length_scales[3];
+    out.sigma_f = h.sigma_f;
+    out.sigma_n = h.sigma_n;
+    out.log_marginal_likelihood = gps_[c].LogMarginalLikelihood();
+  }
+  msg.num_samples = static_cast<std::int32_t>(samples_.size());
+  msg.samples.assign(samples_.begin(), samples_.end());
+}
+
+}  // namespace skyobs::mapper

@@ -1,0 +1,4 @@
+# SPDX-License-Identifier: MIT
+# Suites of ground_station/, one folder per component.
+add_subdirectory(gp)
+add_subdirectory(mapper_node)

@@ -1,0 +1,152 @@
+// SPDX-License-Identifier: MIT
+#include "skyobs/gp/hyperparameter_optimizer.hpp"
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <stdexcept>
+
+#include "test_data.hpp"
+
+namespace skyobs::gp {
+namespace {
+
+using testing::FlightSamples;
+
+class HyperparameterOptimizerTest : public ::testing::Test {
+ protected:
+  void SetUp() override { FlightSamples(90, 21, &X_, &y_); }
+  Inputs X_;
+  Eigen::VectorXd y_;
+};
+
+TEST_F(HyperparameterOptimizerTest, ImprovesLikelihoodAndStaysInBounds) {
+  LogMarginalLikelihood lml(X_, y_);
+  const Hyperparameters initial;  // l = 10, sigma_f = 1, sigma_n = 0.1
+  const double initial_value = lml.Evaluate(initial.ToLog());
+  OptimizerOptions options;
+  options.restarts = 3;
+  const OptimizerSummary s = HyperparameterOptimizer(options).Optimize(lml, initial);
+  ASSERT_TRUE(s.IsSolutionUsable()) << s.BriefReport();
+  EXPECT_EQ(s.status, OptimizerStatus::kConverged) << s.BriefReport();
+  EXPECT_GT(s.log_marginal_likelihood, initial_value + 1.0);
+  EXPECT_EQ(s.runs.size(), 4u);
+  EXPECT_EQ(s.evaluations, lml.evaluations() - 1);
+  const LogHyperparameters theta = s.hyperparameters.ToLog();
+  EXPECT_TRUE((theta.array() >= options.bounds.log_lower.array() - 1e-12).all());
+  EXPECT_TRUE((theta.array() <= options.bounds.log_upper.array() + 1e-12).all());
+  // The reported value is the likelihood at the reported point.
+  EXPECT_NEAR(lml.Evaluate(theta), s.log_marginal_likelihood, 1e-9);
+  // The noise the data were made with (0.2 m/s) is found within a factor of two.
+  EXPECT_GT(s.hyperparameters.sigma_n, 0.1);
+  EXPECT_LT(s.hyperparameters.sigma_n, 0.4);
+  for (const LocalRun& r : s.runs) EXPECT_LE(r.log_marginal_likelihood, s.log_marginal_likelihood);
+}
+
+TEST_F(HyperparameterOptimizerTest, SameSeedSameBitsAndMoreRestartsNeverWorse) {
+  OptimizerOptions options;
+  options.restarts = 4;
+  options.seed = 77;
+  LogMarginalLikelihood lml(X_, y_);
+  const OptimizerSummary a = HyperparameterOptimizer(options).Optimize(lml, Hyperparameters{});
+  const OptimizerSummary b = HyperparameterOptimizer(options).Optimize(lml, Hyperparameters{});
+  EXPECT_EQ(a.hyperparameters.ToLog(), b.hyperparameters.ToLog());
+  EXPECT_EQ(a.log_marginal_likelihood, b.log_marginal_likelihood);
+  EXPECT_EQ(a.evaluations, b.evaluations);
+  // Restart points are a prefix of the same seeded sequence.
+  options.restarts = 1;
+  const OptimizerSummary fewer = HyperparameterOptimizer(options).Optimize(lml, Hyperparameters{});
+  EXPECT_EQ(fewer.runs[1].start, a.runs[1].start);
+  EXPECT_GE(a.log_marginal_likelihood, fewer.log_marginal_likelihood);
+  options.seed = 78;
+  const OptimizerSummary other = HyperparameterOptimizer(options).Optimize(lml, Hyperparameters{});
+  EXPECT_NE(other.runs[1].start, a.runs[1].start);
+}
+
+TEST_F(HyperparameterOptimizerTest, RestartStrategiesPlaceTheirStarts) {
+  OptimizerOptions options;
+  options.restarts = 6;
+  options.seed = 5;
+  LogMarginalLikelihood lml(X_, y_);
+  options.restart_strategy = RestartStrategy::kBasinHopping;
+  options.basin_hopping_step = 0.5;
+  const OptimizerSummary basin = HyperparameterOptimizer(options).Optimize(lml, Hyperparameters{});
+  options.restart_strategy = RestartStrategy::kUniform;
+  const OptimizerSummary uniform =
+      HyperparameterOptimizer(options).Optimize(lml, Hyperparameters{});
+  // Basin hopping: within one step of the best optimum found before the restart.
+  for (int run = 1; run <= options.restarts; ++run) {
+    int best = 0;
+    for (int r = 1; r < run; ++r) {
+      if (basin.runs[r].log_marginal_likelihood > basin.runs[best].log_marginal_likelihood)
+        best = r;
+    }
+    const LogHyperparameters step = basin.runs[run].start - basin.runs[best].end;
+    EXPECT_LE(step.cwiseAbs().maxCoeff(), 0.5 + 1e-12) << "run " << run;
+  }
+  // Uniform: spread over the box (sigma_f's range is [-10, 10]).
+  double min_sf = 10.0;
+  double max_sf = -10.0;
+  for (int run = 1; run <= options.restarts; ++run) {
+    const LogHyperparameters& s = uniform.runs[run].start;
+    EXPECT_TRUE((s.array() >= options.bounds.log_lower.array()).all());
+    EXPECT_TRUE((s.array() <= options.bounds.log_upper.array()).all());
+    min_sf = std::min(min_sf, s[4]);
+    max_sf = std::max(max_sf, s[4]);
+  }
+  EXPECT_GT(max_sf - min_sf, 4.0);
+  // Both find the optimum of this easy problem.
+  EXPECT_NEAR(basin.log_marginal_likelihood, uniform.log_marginal_likelihood, 1e-3);
+}
+
+TEST_F(HyperparameterOptimizerTest, ReportsNoConvergenceWhenOutOfEvaluations) {
+  OptimizerOptions options;
+  options.restarts = 0;
+  options.max_evaluations_per_run = 2;
+  LogMarginalLikelihood lml(X_, y_);
+  const OptimizerSummary s = HyperparameterOptimizer(options).Optimize(lml, Hyperparameters{});
+  EXPECT_EQ(s.status, OptimizerStatus::kNoConvergence);
+  EXPECT_TRUE(s.IsSolutionUsable());
+  EXPECT_NE(s.message.find("MAXEVAL_REACHED"), std::string::npos) << s.message;
+  EXPECT_NE(s.BriefReport().find("NO_CONVERGENCE"), std::string::npos);
+}
+
+TEST_F(HyperparameterOptimizerTest, StopsWhereTheProjectedGradientVanishes) {
+  OptimizerOptions options;
+  options.restarts = 0;
+  options.projected_gradient_tolerance = 1e6;  // any point is stationary enough
+  LogMarginalLikelihood lml(X_, y_);
+  const OptimizerSummary s = HyperparameterOptimizer(options).Optimize(lml, Hyperparameters{});
+  EXPECT_EQ(s.status, OptimizerStatus::kConverged) << s.BriefReport();
+  EXPECT_EQ(s.evaluations, 1);
+  EXPECT_EQ(s.runs[0].nlopt_message, "GTOL_REACHED");
+  // Without the test, the same run goes on to a tolerance on -L or on theta.
+  options.projected_gradient_tolerance = 0.0;
+  const OptimizerSummary full = HyperparameterOptimizer(options).Optimize(lml, Hyperparameters{});
+  EXPECT_GT(full.evaluations, 5);
+  EXPECT_NE(full.runs[0].nlopt_message, "GTOL_REACHED");
+}
+
+TEST_F(HyperparameterOptimizerTest, WarmStartOutsideBoundsIsClamped) {
+  OptimizerOptions options;
+  options.restarts = 0;
+  Hyperparameters initial;
+  initial.length_scales << 1000.0, 0.01, 10.0, 10.0;
+  LogMarginalLikelihood lml(X_, y_);
+  const OptimizerSummary s = HyperparameterOptimizer(options).Optimize(lml, initial);
+  EXPECT_EQ(s.runs[0].start[0], 5.0);
+  EXPECT_EQ(s.runs[0].start[1], 0.0);
+  EXPECT_TRUE(s.IsSolutionUsable());
+}
+
+TEST(HyperparameterOptimizerOptionsTest, RejectsBadOptions) {
+  OptimizerOptions options;
+  options.restarts = -1;
+  EXPECT_THROW(HyperparameterOptimizer{options}, std::invalid_argument);
+  options = OptimizerOptions{};
+  options.bounds.log_lower[3] = 6.0;
+  EXPECT_THROW(HyperparameterOptimizer{options}, std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace skyobs::gp

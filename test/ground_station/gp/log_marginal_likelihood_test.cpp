@@ -1,0 +1,120 @@
+// SPDX-License-Identifier: MIT
+#include "skyobs/gp/log_marginal_likelihood.hpp"
+
+#include <gtest/gtest.h>
+
+#include <Eigen/Dense>
+#include <cmath>
+#include <stdexcept>
+
+#include "test_data.hpp"
+
+namespace skyobs::gp {
+namespace {
+
+using testing::FlightSamples;
+using testing::kAlgebra;
+using testing::kNumeric;
+
+// Eq. 1.4 the long way: dense K, an LU solve and an LU determinant.
+double DenseLogMarginalLikelihood(const Inputs& X, const Eigen::VectorXd& y,
+                                  const Hyperparameters& h) {
+  Eigen::MatrixXd K = SeArdKernel(h).Matrix(X, X);
+  K.diagonal().array() += h.sigma_n * h.sigma_n;
+  const Eigen::FullPivLU<Eigen::MatrixXd> lu(K);
+  const double n = static_cast<double>(y.size());
+  return -0.5 * y.dot(lu.solve(y)) - 0.5 * std::log(lu.determinant()) -
+         0.5 * n * std::log(2.0 * M_PI);
+}
+
+LogHyperparameters Theta(double lx, double ly, double lz, double lt, double sf, double sn) {
+  Hyperparameters h;
+  h.length_scales << lx, ly, lz, lt;
+  h.sigma_f = sf;
+  h.sigma_n = sn;
+  return h.ToLog();
+}
+
+TEST(LogMarginalLikelihoodTest, EqualsDenseComputation) {
+  Inputs X;
+  Eigen::VectorXd y;
+  FlightSamples(40, 11, &X, &y);
+  LogMarginalLikelihood lml(X, y);
+  for (const LogHyperparameters& theta :
+       {Theta(30, 40, 20, 15, 1.5, 0.3), Theta(5, 80, 3, 100, 0.7, 0.05),
+        Theta(120, 120, 120, 2, 3.0, 1.0)}) {
+    const double expected = DenseLogMarginalLikelihood(X, y, Hyperparameters::FromLog(theta));
+    LogHyperparameters g;
+    EXPECT_NEAR(lml.Evaluate(theta, &g), expected, kAlgebra * std::abs(expected));
+    EXPECT_NEAR(lml.Evaluate(theta), expected, kAlgebra * std::abs(expected));
+    EXPECT_EQ(lml.last_jitter(), 0.0);
+  }
+  EXPECT_EQ(lml.evaluations(), 6);
+}
+
+TEST(LogMarginalLikelihoodTest, GradientMatchesCentralDifferences) {
+  Inputs X;
+  Eigen::VectorXd y;
+  // 150 samples: more than two panels of the blocked inverse.
+  FlightSamples(150, 12, &X, &y);
+  LogMarginalLikelihood lml(X, y);
+  for (const LogHyperparameters& theta :
+       {Theta(30, 40, 20, 15, 1.5, 0.3), Theta(5, 80, 3, 100, 0.7, 0.05),
+        Theta(1.5, 2.0, 140, 40, 0.2, 0.4)}) {
+    LogHyperparameters g;
+    lml.Evaluate(theta, &g);
+    for (int i = 0; i < kNumHyperparameters; ++i) {
+      constexpr double kStep = 1e-5;
+      LogHyperparameters plus = theta;
+      LogHyperparameters minus = theta;
+      plus[i] += kStep;
+      minus[i] -= kStep;
+      const double numeric = (lml.Evaluate(plus) - lml.Evaluate(minus)) / (2.0 * kStep);
+      EXPECT_NEAR(g[i], numeric, kNumeric * std::max(1.0, std::abs(numeric)))
+          << "component " << i << " at theta = " << theta.transpose();
+    }
+  }
+}
+
+TEST(LogMarginalLikelihoodTest, DuplicateAndCollinearInputsGiveFiniteValues) {
+  // 1 Hz along one straight line, every sample taken twice, with sigma_n at its lower bound
+  // (K is ill-conditioned) and below it (K is singular in double precision).
+  const int n = 60;
+  Inputs X(n, kInputDim);
+  Eigen::VectorXd y(n);
+  for (int i = 0; i < n; ++i) {
+    const double t = i / 2;
+    X.row(i) << 15.0 * t, 0.0, 800.0, t;
+    y[i] = std::sin(0.05 * t);
+  }
+  LogMarginalLikelihood lml(X, y);
+  for (const double sigma_n : {std::exp(-10.0), 1e-9}) {
+    const LogHyperparameters theta = Theta(148, 148, 148, 148, 2.0, sigma_n);
+    LogHyperparameters g;
+    const double value = lml.Evaluate(theta, &g);
+    EXPECT_TRUE(std::isfinite(value)) << sigma_n;
+    EXPECT_TRUE(g.allFinite()) << sigma_n;
+  }
+  EXPECT_GT(lml.last_jitter(), 0.0);
+}
+
+TEST(LogMarginalLikelihoodTest, EmptyTrainingSet) {
+  LogMarginalLikelihood lml(Inputs(0, kInputDim), Eigen::VectorXd(0));
+  LogHyperparameters g = LogHyperparameters::Ones();
+  EXPECT_EQ(lml.Evaluate(Theta(10, 10, 10, 10, 1, 0.1), &g), 0.0);
+  EXPECT_TRUE(g.isZero(0.0));
+}
+
+TEST(LogMarginalLikelihoodTest, RejectsBadInput) {
+  Inputs X = Inputs::Zero(3, kInputDim);
+  EXPECT_THROW(LogMarginalLikelihood(X, Eigen::VectorXd::Zero(2)), std::invalid_argument);
+  X(1, 2) = std::nan("");
+  EXPECT_THROW(LogMarginalLikelihood(X, Eigen::VectorXd::Zero(3)), std::invalid_argument);
+  LogMarginalLikelihood lml(Inputs::Zero(3, kInputDim), Eigen::VectorXd::Zero(3));
+  LogHyperparameters theta = LogHyperparameters::Zero();
+  theta[2] = INFINITY;
+  EXPECT_THROW(lml.Evaluate(theta), std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace skyobs::gp

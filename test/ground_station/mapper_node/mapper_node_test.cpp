@@ -1,0 +1,96 @@
+// SPDX-License-Identifier: MIT
+#include "skyobs/mapper_node/mapper_node.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <vector>
+
+#include <skyobs/wind_sample_t.hpp>
+
+#include "dsaam/system.hpp"
+
+namespace skyobs::mapper {
+namespace {
+
+constexpr dsaam::Time kSecond = 1000000;  // [us]
+
+struct Received {
+  std::vector<gp_model_t> models;
+};
+
+// Three fake UAVs publish a wind sample every second from t = 1 s, the mapper publishes a
+// model every 10 s, a fake planner keeps them.
+Received RunMission(dsaam::Executor executor) {
+  dsaam::System system;
+  WindMapperOptions options;
+  options.seed = 7;
+  WindMapper mapper(options);
+  const MapperFlows flows = MapperFlows::ForFleet(3);
+  for (int uav = 0; uav < 3; ++uav) {
+    dsaam::Node& node = system.add_node("firmware" + std::to_string(uav));
+    node.publish<wind_sample_t>(
+        flows.wind_samples[uav],
+        [uav](dsaam::Time t, wind_sample_t& msg) {
+          const double s = static_cast<double>(t) / kSecond;
+          msg.utime = t;
+          msg.uav_id = uav;
+          msg.p_WB[0] = 15.0 * s * std::cos(2.0 * uav);
+          msg.p_WB[1] = 15.0 * s * std::sin(2.0 * uav);
+          msg.p_WB[2] = 800.0 + s;
+          msg.wind_W[0] = 2.0 + 0.1 * std::sin(msg.p_WB[0] / 50.0);
+          msg.wind_W[1] = -1.0;
+          msg.wind_W[2] = 0.5 * std::cos(msg.p_WB[1] / 80.0);
+          for (double& v : msg.wind_var) v = 0.01;
+          return t + kSecond;
+        },
+        dsaam::OutputOptions{kSecond, dsaam::FlowType::kPrediction, {}});
+  }
+  dsaam::Node& mapper_node = system.add_node("mapper");
+  WireMapper(mapper_node, mapper, flows);
+  Received received;
+  dsaam::Node& planner = system.add_node("planner");
+  planner.subscribe<gp_model_t>(flows.model, [&](const gp_model_t& m, dsaam::Time, dsaam::Time) {
+    received.models.push_back(m);
+  });
+  dsaam::RunOptions run;
+  run.stop = 35 * kSecond;
+  run.executor = executor;
+  system.run(run);
+  return received;
+}
+
+TEST(MapperNodeTest, PublishesAModelEveryTenSecondsFromEarlierSamples) {
+  const Received r = RunMission(dsaam::Executor::kSingle);
+  ASSERT_EQ(r.models.size(), 3u);
+  for (std::size_t i = 0; i < r.models.size(); ++i) {
+    const gp_model_t& m = r.models[i];
+    const dsaam::Time t = static_cast<dsaam::Time>(10 * (i + 1)) * kSecond;
+    EXPECT_EQ(m.utime, t);
+    EXPECT_EQ(m.model_id, static_cast<std::int64_t>(i));
+    // Samples at 1 s .. t - 1 s from three UAVs: the model of T precedes the samples of T.
+    EXPECT_EQ(m.num_samples, 3 * (10 * static_cast<int>(i + 1) - 1));
+    EXPECT_LT(m.samples.back().utime, t);
+    for (const gp_hyperparameters_t& h : m.hyperparameters) {
+      EXPECT_TRUE(std::isfinite(h.log_marginal_likelihood));
+      EXPECT_GE(h.length_scale_t, 1.0);
+      EXPECT_LE(h.length_scale_t, std::exp(5.0) + 1e-9);
+    }
+  }
+}
+
+TEST(MapperNodeTest, SameBitsWhateverTheExecutor) {
+  const Received single = RunMission(dsaam::Executor::kSingle);
+  const Received threads = RunMission(dsaam::Executor::kThreads);
+  ASSERT_EQ(single.models.size(), threads.models.size());
+  for (std::size_t i = 0; i < single.models.size(); ++i) {
+    std::vector<std::uint8_t> a(single.models[i].getEncodedSize());
+    std::vector<std::uint8_t> b(threads.models[i].getEncodedSize());
+    single.models[i].encode(a.data(), 0, static_cast<int>(a.size()));
+    threads.models[i].encode(b.data(), 0, static_cast<int>(b.size()));
+    EXPECT_EQ(a, b) << "model " << i;
+  }
+}
+
+}  // namespace
+}  // namespace skyobs::mapper

@@ -1,0 +1,99 @@
+// SPDX-License-Identifier: MIT
+#include "skyobs/mapper_node/wind_mapper.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <stdexcept>
+
+namespace skyobs::mapper {
+namespace {
+
+constexpr std::int64_t kSecond = 1000000;  // [us]
+
+// Three UAVs circling at 15 m/s in a smooth field; sample k of UAV i at k s.
+Eigen::Vector3d Position(int uav, int k) {
+  const double a = 0.05 * k + 2.1 * uav;
+  return Eigen::Vector3d(100.0 * uav + 300.0 * std::cos(a), 300.0 * std::sin(a),
+                         800.0 + 20.0 * uav + 0.5 * k);
+}
+
+Eigen::Vector3d Wind(const Eigen::Vector3d& p, double t) {
+  return Eigen::Vector3d(
+      2.0 + 0.5 * std::sin(p.x() / 150.0), -1.0 + 0.3 * std::cos(p.y() / 120.0),
+      1.5 * std::exp(-(p.x() * p.x() + p.y() * p.y()) / (2 * 200.0 * 200.0)) * std::cos(t / 100.0));
+}
+
+void Feed(WindMapper& mapper, int first, int last) {
+  for (int k = first; k <= last; ++k) {
+    for (int uav = 0; uav < 3; ++uav) {
+      const Eigen::Vector3d p = Position(uav, k);
+      mapper.AddSample(k * kSecond, uav, p, Wind(p, k));
+    }
+  }
+}
+
+TEST(WindMapperTest, RetentionDropsSamplesOfAllThreeGps) {
+  WindMapper mapper;  // l_t = 50 s initially: samples older than 107.3 s go
+  Feed(mapper, 0, 199);
+  // Kept: ages <= 107.30 s from t = 199 s, i.e. k >= 92 (199 - 91 = 108 > 107.3).
+  EXPECT_EQ(mapper.num_samples(), 3 * (199 - 92 + 1));
+  for (int c = 0; c < 3; ++c) {
+    EXPECT_EQ(mapper.gp(c).size(), mapper.num_samples());
+    EXPECT_EQ(mapper.gp(c).inputs()(0, 3), 92.0);
+  }
+  gp_model_t msg;
+  mapper.FillModel(200 * kSecond, msg);
+  ASSERT_EQ(msg.num_samples, mapper.num_samples());
+  EXPECT_EQ(msg.samples.front().utime, 92 * kSecond);
+  EXPECT_EQ(msg.samples.back().utime, 199 * kSecond);
+  EXPECT_EQ(msg.samples.back().uav_id, 2);
+  const Eigen::Vector3d p = Position(2, 199);
+  EXPECT_EQ(msg.samples.back().p_W[1], p.y());
+  EXPECT_EQ(msg.samples.back().wind_W[2], Wind(p, 199).z());
+}
+
+TEST(WindMapperTest, LearningImprovesTheFitAndIsReproducible) {
+  WindMapperOptions options;
+  options.seed = 42;
+  WindMapper a(options);
+  WindMapper b(options);
+  Feed(a, 0, 59);
+  Feed(b, 0, 59);
+  gp_model_t before;
+  a.FillModel(60 * kSecond, before);
+  const auto summaries = a.LearnHyperparameters();
+  b.LearnHyperparameters();
+  gp_model_t after;
+  gp_model_t again;
+  a.FillModel(60 * kSecond, after);
+  b.FillModel(60 * kSecond, again);
+  for (int c = 0; c < 3; ++c) {
+    EXPECT_TRUE(summaries[c].IsSolutionUsable()) << summaries[c].BriefReport();
+    EXPECT_GT(after.hyperparameters[c].log_marginal_likelihood,
+              before.hyperparameters[c].log_marginal_likelihood);
+    EXPECT_EQ(after.hyperparameters[c].sigma_f, again.hyperparameters[c].sigma_f);
+    EXPECT_EQ(after.hyperparameters[c].length_scale_t, again.hyperparameters[c].length_scale_t);
+  }
+  EXPECT_EQ(after.model_id, before.model_id + 1);
+  EXPECT_EQ(a.learning_steps(), 1);
+  // The map predicts the field between samples.
+  const Eigen::Vector3d p = 0.5 * (Position(0, 30) + Position(0, 31));
+  for (int c = 0; c < 2; ++c) {
+    EXPECT_NEAR(a.gp(c).Predict(gp::Input(p.x(), p.y(), p.z(), 30.5)).mean, Wind(p, 30.5)[c], 0.05);
+  }
+}
+
+TEST(WindMapperTest, RejectsSamplesOutOfOrderOrNotFinite) {
+  WindMapper mapper;
+  mapper.AddSample(5 * kSecond, 0, Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero());
+  EXPECT_THROW(mapper.AddSample(4 * kSecond, 1, Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero()),
+               std::invalid_argument);
+  EXPECT_THROW(
+      mapper.AddSample(6 * kSecond, 1, Eigen::Vector3d(0, NAN, 0), Eigen::Vector3d::Zero()),
+      std::invalid_argument);
+  EXPECT_EQ(mapper.num_samples(), 1);
+}
+
+}  // namespace
+}  // namespace skyobs::mapper
