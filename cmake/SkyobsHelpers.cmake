@@ -66,6 +66,7 @@ function(skyobs_add_test name)
   include(GoogleTest)
   gtest_discover_tests(${name}
     TEST_LIST ${name}_TESTS
+    NO_PRETTY_VALUES  # test names without the parameter bytes (they hold pointers)
     PROPERTIES TIMEOUT ${A_TIMEOUT}
     WORKING_DIRECTORY ${CMAKE_BINARY_DIR}
     DISCOVERY_TIMEOUT 60)
