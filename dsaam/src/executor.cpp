@@ -9,6 +9,8 @@
 #include <stdexcept>
 #include <thread>
 
+#include "dsaam/error.hpp"
+
 namespace dsaam {
 
 Executor parse_executor(const std::string& name) {
@@ -21,30 +23,115 @@ const char* to_string(Executor executor) {
   return executor == Executor::kThreads ? "threads" : "single";
 }
 
-void run_node(Node& node, const WaitPolicy& wait, const std::atomic<bool>& abort) {
+void RunControl::fail(std::exception_ptr error) {
+  {
+    std::lock_guard<std::mutex> lock(mu_);
+    if (!error_) error_ = error;
+  }
+  abort.store(true, std::memory_order_seq_cst);
+  for (Node* n : nodes) n->signal().notify();
+}
+
+std::exception_ptr RunControl::error() const {
+  std::lock_guard<std::mutex> lock(mu_);
+  return error_;
+}
+
+void wait_until_ready(Node& node, const WaitPolicy& wait, const std::atomic<bool>& abort) {
   Signal& sig = node.signal();
+  for (int spins = 0; !node.ready();) {
+    if (abort.load(std::memory_order_acquire)) return;
+    if (spins < wait.spin) {
+      cpu_relax();
+      ++spins;
+      continue;
+    }
+    if (spins < wait.spin + wait.yield) {
+      sched_yield();
+      ++spins;
+      continue;
+    }
+    const std::uint32_t epoch = sig.prepare_wait();
+    if (node.ready() || abort.load(std::memory_order_seq_cst)) {
+      sig.cancel_wait();
+      return;
+    }
+    sig.commit_wait(epoch);
+  }
+}
+
+void run_node(Node& node, const WaitPolicy& wait, const std::atomic<bool>& abort) {
   while (!abort.load(std::memory_order_acquire)) {
-    if (node.run() == RunStatus::kFinished) return;
-    for (int spins = 0; !node.ready();) {
-      if (abort.load(std::memory_order_acquire)) return;
-      if (spins < wait.spin) {
-        cpu_relax();
-        ++spins;
-        continue;
+    const RunStatus st = node.run();
+    if (st == RunStatus::kFinished) return;
+    if (st == RunStatus::kOutputDue)
+      throw TopologyError("node '" + node.name() +
+                          "' has manual outputs (publish_manual): drive it with next()/send() "
+                          "on a thread of yours after System::start()");
+    wait_until_ready(node, wait, abort);
+  }
+}
+
+bool Node::next(Time* t) {
+  static const std::atomic<bool> never{false};
+  const WaitPolicy wait = control_ ? control_->wait : WaitPolicy{};
+  const std::atomic<bool>& abort = control_ ? control_->abort : never;
+  if (!manual()) throw TopologyError("node '" + name_ + "': next() needs a manual output");
+  try {
+    for (;;) {
+      if (abort.load(std::memory_order_acquire))
+        throw NodeError("node '" + name_ + "': the simulation stopped (another node failed)");
+      switch (run()) {
+        case RunStatus::kFinished:
+          return false;
+        case RunStatus::kOutputDue:
+          if (t) *t = outputs_[due_].next_t;
+          return true;
+        case RunStatus::kBlocked:
+          wait_until_ready(*this, wait, abort);
+          break;
       }
-      if (spins < wait.spin + wait.yield) {
-        sched_yield();
-        ++spins;
-        continue;
+    }
+  } catch (...) {
+    if (control_) control_->fail(std::current_exception());  // the first error is kept
+    throw;
+  }
+}
+
+ThreadGroup::ThreadGroup(const std::vector<Node*>& nodes, RunControl& control,
+                         const std::vector<int>& cpus)
+    : control_(control) {
+  threads_.reserve(nodes.size());
+  for (std::size_t i = 0; i < nodes.size(); ++i) {
+    Node* node = nodes[i];
+    threads_.emplace_back([this, node] {
+      try {
+        run_node(*node, control_.wait, control_.abort);
+      } catch (...) {
+        control_.fail(std::current_exception());
       }
-      const std::uint32_t epoch = sig.prepare_wait();
-      if (node.ready() || abort.load(std::memory_order_seq_cst)) {
-        sig.cancel_wait();
-        break;
-      }
-      sig.commit_wait(epoch);
+    });
+    if (!cpus.empty()) {
+      cpu_set_t set;
+      CPU_ZERO(&set);
+      CPU_SET(cpus[i % cpus.size()], &set);
+      pthread_setaffinity_np(threads_.back().native_handle(), sizeof(set), &set);
     }
   }
+}
+
+ThreadGroup::~ThreadGroup() {
+  if (threads_.empty()) return;
+  control_.abort.store(true);
+  for (Node* n : control_.nodes) n->signal().notify();
+  for (auto& t : threads_)
+    if (t.joinable()) t.join();
+}
+
+void ThreadGroup::join() {
+  for (auto& t : threads_) t.join();
+  threads_.clear();
+  if (auto e = control_.error()) std::rethrow_exception(e);
 }
 
 namespace {
@@ -58,7 +145,12 @@ void execute_single(const std::vector<Node*>& nodes) {
       if (done[i]) continue;
       Node& n = *nodes[i];
       const std::uint64_t before = n.consumed() + n.emitted();
-      if (n.run() == RunStatus::kFinished) {
+      const RunStatus st = n.run();
+      if (st == RunStatus::kOutputDue)
+        throw TopologyError("node '" + n.name() +
+                            "' has manual outputs (publish_manual): it needs a thread of its "
+                            "own (System::start with the threads executor)");
+      if (st == RunStatus::kFinished) {
         done[i] = true;
         --remaining;
         progress = true;
@@ -78,33 +170,11 @@ void execute_single(const std::vector<Node*>& nodes) {
 
 void execute_threads(const std::vector<Node*>& nodes, const WaitPolicy& wait,
                      const std::vector<int>& cpus) {
-  std::atomic<bool> abort{false};
-  std::mutex error_mutex;
-  std::exception_ptr error;
-  std::vector<std::thread> threads;
-  threads.reserve(nodes.size());
-  for (std::size_t i = 0; i < nodes.size(); ++i) {
-    threads.emplace_back([&, i] {
-      try {
-        run_node(*nodes[i], wait, abort);
-      } catch (...) {
-        {
-          std::lock_guard<std::mutex> lock(error_mutex);
-          if (!error) error = std::current_exception();
-        }
-        abort.store(true, std::memory_order_seq_cst);
-        for (Node* n : nodes) n->signal().notify();
-      }
-    });
-    if (!cpus.empty()) {
-      cpu_set_t set;
-      CPU_ZERO(&set);
-      CPU_SET(cpus[i % cpus.size()], &set);
-      pthread_setaffinity_np(threads.back().native_handle(), sizeof(set), &set);
-    }
-  }
-  for (auto& t : threads) t.join();
-  if (error) std::rethrow_exception(error);
+  RunControl control;
+  control.wait = wait;
+  control.nodes = nodes;
+  ThreadGroup group(nodes, control, cpus);
+  group.join();
 }
 
 }  // namespace

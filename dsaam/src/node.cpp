@@ -191,12 +191,44 @@ RunStatus Node::run() {
       blocked_ = {};
       return RunStatus::kFinished;
     }
+    if (e.kind == Kind::kOutput && !outputs_[e.index].produce && !outputs_[e.index].pending) {
+      due_ = e.index;  // a manual output: the node's own loop builds the message
+      blocked_ = {};
+      return RunStatus::kOutputDue;
+    }
     const bool done = e.kind == Kind::kOutput ? emit(outputs_[e.index]) : consume(inputs_[e.index]);
     if (!done) {
       blocked_ = e;
       return RunStatus::kBlocked;
     }
   }
+}
+
+bool Node::manual() const {
+  for (const auto& o : outputs_)
+    if (!o.produce) return true;
+  return false;
+}
+
+void Node::stage(std::size_t index, std::shared_ptr<const void> payload, Time next) {
+  Output& o = outputs_.at(index);
+  if (due_ != index) {
+    std::string why = due_ < outputs_.size() ? "the output due is '" + outputs_[due_].flow +
+                                                   "' at " + to_string_time(outputs_[due_].next_t)
+                                             : std::string("no output is due (call next() first)");
+    throw ContractError("node '" + name_ + "': send on flow '" + o.flow + "' at " +
+                        to_string_time(o.next_t) + " but " + why);
+  }
+  if (next <= o.next_t)
+    throw ContractError("node '" + name_ + "' flow '" + o.flow + "': next timestamp " +
+                        std::to_string(next) + " is not after the message's " +
+                        to_string_time(o.next_t) + " (thesis 2.3: a flow's period is > 0)");
+  o.msg.t = o.next_t;
+  o.msg.next = next;
+  o.msg.seq = o.seq;
+  o.msg.payload = std::move(payload);
+  o.pending = true;
+  due_ = static_cast<std::size_t>(-1);
 }
 
 bool Node::ready() {

@@ -32,12 +32,36 @@ Topology System::topology() const {
   return b.build();
 }
 
+struct System::Running {
+  Topology topology;
+  inproc::InprocTransport inproc;
+  std::vector<std::unique_ptr<Tap>> taps;
+  std::vector<Node*> nodes;
+  RunOptions options;
+  RunControl control;
+  std::unique_ptr<ThreadGroup> group;
+  std::chrono::steady_clock::time_point t0;
+};
+
 RunStats System::run(const RunOptions& options, Transport* transport) {
+  for (const auto& n : nodes_)
+    if (n->manual())
+      throw TopologyError("node '" + n->name() +
+                          "' has manual outputs (publish_manual): use System::start(), drive "
+                          "it with next()/send(), then System::join()");
+  start(options, transport);
+  return join();
+}
+
+void System::start(const RunOptions& options, Transport* transport) {
   if (ran_) throw std::logic_error("a dsaam::System runs once");
   ran_ = true;
-  const Topology topo = topology();
-  inproc::InprocTransport inproc;
-  Transport& tr = transport ? *transport : inproc;
+  running_ = std::make_shared<Running>();
+  Running& r = *running_;
+  r.options = options;
+  r.topology = topology();
+  const Topology& topo = r.topology;
+  Transport& tr = transport ? *transport : r.inproc;
   tr.connect(topo);
   for (const auto& tt : typed_taps_) {
     const FlowDesc* f = nullptr;
@@ -48,9 +72,8 @@ RunStats System::run(const RunOptions& options, Transport* transport) {
       throw TopologyError("tap on flow '" + tt.flow + "' expects type '" + tt.codec->type_name +
                           "' but the flow carries '" + f->codec->type_name + "'");
   }
-  std::vector<std::unique_ptr<Tap>> taps;
   for (const auto& spec : taps_) {
-    taps.push_back(std::make_unique<Tap>(spec.callback));
+    r.taps.push_back(std::make_unique<Tap>(spec.callback));
     std::vector<std::string> flows = spec.flows;
     if (flows.empty())
       for (const auto& f : topo.flows()) flows.push_back(f.name);
@@ -58,35 +81,60 @@ RunStats System::run(const RunOptions& options, Transport* transport) {
       bool found = false;
       for (const auto& n : nodes_)
         if (n->publishes(flow)) {
-          n->add_tap(flow, *taps.back());
+          n->add_tap(flow, *r.taps.back());
           found = true;
         }
       if (!found) throw TopologyError("tap on flow '" + flow + "': no node publishes it");
     }
   }
-  std::vector<Node*> nodes;
+  std::vector<Node*> automatic;
   for (const auto& n : nodes_) {
     n->attach(topo, tr, options.stop);
-    nodes.push_back(n.get());
+    r.nodes.push_back(n.get());
+    if (n->manual()) {
+      if (options.executor != Executor::kThreads)
+        throw TopologyError("node '" + n->name() +
+                            "' has manual outputs: it needs the threads executor");
+      n->set_control(&r.control);
+    } else {
+      automatic.push_back(n.get());
+    }
   }
-  const auto t0 = std::chrono::steady_clock::now();
-  try {
-    execute(nodes, options.executor, options.wait, options.cpus);
-  } catch (...) {
-    for (auto& t : taps) {
+  r.control.wait = options.wait;
+  r.control.nodes = r.nodes;
+  r.t0 = std::chrono::steady_clock::now();
+  if (options.executor == Executor::kThreads)
+    r.group = std::make_unique<ThreadGroup>(automatic, r.control, options.cpus);
+}
+
+RunStats System::join() {
+  if (!running_) throw std::logic_error("System::join() without start()");
+  Running& r = *running_;
+  auto finish_taps = [&](bool quiet) {
+    for (auto& t : r.taps) {
       try {
         t->finish();
       } catch (...) {
+        if (!quiet) throw;
       }
     }
+  };
+  try {
+    if (r.group)
+      r.group->join();
+    else
+      execute(r.nodes, r.options.executor, r.options.wait, r.options.cpus);
+    if (auto e = r.control.error()) std::rethrow_exception(e);
+  } catch (...) {
+    finish_taps(true);
     throw;
   }
   const double sim_wall =
-      std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  for (auto& t : taps) t->finish();
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - r.t0).count();
+  finish_taps(false);
   RunStats stats;
   stats.wall_s = sim_wall;
-  for (Node* n : nodes) {
+  for (Node* n : r.nodes) {
     stats.messages += n->emitted();
     stats.queue_entries += n->queue_entries();
   }

@@ -3,7 +3,10 @@
 
 #include <atomic>
 #include <cstdint>
+#include <exception>
+#include <mutex>
 #include <string>
+#include <thread>
 #include <vector>
 
 #include "dsaam/node.hpp"
@@ -27,6 +30,38 @@ struct WaitPolicy {
   /// beats both spinning and sleeping when nodes outnumber cores (planets: 4 threads on
   /// 2 cores ran at 0.5-0.9M msg/s sleeping at once, 2.4-3.1M msg/s yielding 20-1000 times).
   int yield = 100;
+};
+
+/// What the nodes of one run share: how they wait, and the stop flag that the first error
+/// raises (every node's signal is then notified, so no one sleeps through it).
+struct RunControl {
+  WaitPolicy wait;
+  std::atomic<bool> abort{false};
+  std::vector<Node*> nodes;
+  /// Records `error` if it is the first, stops every node.
+  void fail(std::exception_ptr error);
+  std::exception_ptr error() const;
+
+ private:
+  mutable std::mutex mu_;
+  std::exception_ptr error_;
+};
+
+/// Blocks until the event `node` is blocked on can progress or `abort` is set: pause-spins,
+/// then sched_yield()s, then sleeps on the node's signal (WaitPolicy).
+void wait_until_ready(Node& node, const WaitPolicy& wait, const std::atomic<bool>& abort);
+
+/// Nodes on threads of their own (one each), from construction to join().
+class ThreadGroup {
+ public:
+  ThreadGroup(const std::vector<Node*>& nodes, RunControl& control, const std::vector<int>& cpus);
+  ~ThreadGroup();
+  /// Waits for every thread; rethrows the run's first error.
+  void join();
+
+ private:
+  RunControl& control_;
+  std::vector<std::thread> threads_;
 };
 
 /// Runs one node on the calling thread until it finishes or `abort` becomes true (set by

@@ -42,9 +42,18 @@ using Consumer = std::function<void(const T& msg, Time t, Time next)>;
 
 /// What a node did in one call of Node::run().
 enum class RunStatus {
-  kBlocked,   ///< waits for a message or for buffer space; see Node::blocked_on()
-  kFinished,  ///< every event before the stop time is done
+  kBlocked,    ///< waits for a message or for buffer space; see Node::blocked_on()
+  kFinished,   ///< every event before the stop time is done
+  kOutputDue,  ///< an output declared with publish_manual() is due: call send()
 };
+
+/// Handle of an output whose messages the node's own loop sends (publish_manual()).
+template <class T>
+struct ManualOutput {
+  std::size_t index;
+};
+
+struct RunControl;
 
 /// A DSAAM node (thesis 2.3, 2.4.2): outputs and inputs with their callbacks, and the time
 /// management that orders them. Transport-free: an executor attaches it to a transport
@@ -88,6 +97,36 @@ class Node {
                });
   }
 
+  /// Declares an output whose messages your own loop sends, as in the thesis' listing 2.2
+  /// (setup_publisher, next(), send()). For a node that owns a thread:
+  /// @code
+  ///   auto pos = node.publish_manual<Pos>("b/pos", options);
+  ///   system.start(run_options);            // the other nodes run on their threads
+  ///   dsaam::Time t;
+  ///   while (node.next(&t)) node.send(pos, simulate_until(t), t + kPeriod);
+  ///   system.join();
+  /// @endcode
+  template <class T>
+  ManualOutput<T> publish_manual(const std::string& flow, OutputOptions options = {}) {
+    add_output(flow, codec_for<T>(), std::move(options), nullptr);
+    return {outputs_.size() - 1};
+  }
+
+  /// Blocks, consuming inputs in order (their callbacks run on this thread) and emitting
+  /// what is ready, until a manual output is due (returns true, `*t` = its timestamp) or
+  /// the node has finished (returns false). Only for a node driven by its own thread
+  /// (System::start). @throws NodeError if the simulation was stopped by another node's
+  /// error, ContractError, TopologyError if the node has no manual output.
+  bool next(Time* t = nullptr);
+
+  /// Sends the due message of `out` (the one next() returned for) with the flow's next
+  /// timestamp `next`. The message leaves on the following next().
+  /// @throws ContractError if `out` is not the output that is due, or next <= its time.
+  template <class T>
+  void send(const ManualOutput<T>& out, const T& msg, Time next) {
+    stage(out.index, std::make_shared<T>(msg), next);
+  }
+
   /// Declares an input on `flow` (published by another node) with payload type T.
   template <class T>
   void subscribe(const std::string& flow, Consumer<T> consumer, InputOptions options = {}) {
@@ -126,6 +165,10 @@ class Node {
   /// [entries] messages emitted times their number of sinks.
   std::uint64_t queue_entries() const { return queue_entries_; }
   bool finished() const { return finished_; }
+  /// True if the node has outputs declared with publish_manual().
+  bool manual() const;
+  /// Set by System::start() for a manual node: how next() waits, and the run's stop flag.
+  void set_control(RunControl* control) { control_ = control; }
 
  private:
   using ProduceFn = std::function<Time(Time, std::shared_ptr<const void>&)>;
@@ -164,6 +207,7 @@ class Node {
   void add_input(const std::string& flow, const Codec& codec, InputOptions options,
                  ConsumeFn consume);
   Event select() const;
+  void stage(std::size_t index, std::shared_ptr<const void> payload, Time next);
   bool emit(Output& out);   // false: blocked
   bool consume(Input& in);  // false: blocked
 
@@ -176,6 +220,8 @@ class Node {
   bool attached_ = false;
   bool finished_ = false;
   Event blocked_;
+  std::size_t due_ = static_cast<std::size_t>(-1);  // manual output waiting for send()
+  RunControl* control_ = nullptr;
   std::uint64_t consumed_ = 0;
   std::uint64_t emitted_ = 0;
   std::uint64_t queue_entries_ = 0;

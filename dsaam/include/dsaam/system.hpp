@@ -69,6 +69,13 @@ class System {
   /// `options.stop`. A system runs once. @throws TopologyError, ContractError, NodeError.
   RunStats run(const RunOptions& options, Transport* transport = nullptr);
 
+  /// As run(), in two halves, for systems with manual nodes (Node::publish_manual): start()
+  /// launches every other node on a thread of its own and returns; your threads then drive
+  /// the manual nodes with Node::next() / Node::send(); join() waits for the end and
+  /// rethrows the first error of any node. Threads executor only.
+  void start(const RunOptions& options, Transport* transport = nullptr);
+  RunStats join();
+
  private:
   std::vector<std::unique_ptr<Node>> nodes_;
   struct TapSpec {
@@ -82,6 +89,9 @@ class System {
   };
   std::vector<TypedTap> typed_taps_;
   bool ran_ = false;
+  // State of a started run.
+  struct Running;
+  std::shared_ptr<Running> running_;
 };
 
 }  // namespace dsaam
