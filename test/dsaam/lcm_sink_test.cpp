@@ -119,4 +119,49 @@ TEST(LcmSinkTest, RejectsForgedDatagramsAndConsumesOnlyValidOnes) {
   EXPECT_GE(s.acks_sent + s.nacks_sent, 1u);
 }
 
+// Stop propagates: a peer that aborts (phase ABORTED with its reason) stops this node with
+// an error naming it and the reason, instead of leaving it waiting.
+TEST(LcmSinkTest, PeerAbortStopsTheNodeWithItsReason) {
+  const std::string url =
+      "udpm://239.255.76.67:" + std::to_string(20000 + (getpid() + 7919) % 30000) + "?ttl=0";
+  dsaam::Node a("a"), b("b");
+  a.publish<dsaam::synthetic_t>("a/x", [](Time t, dsaam::synthetic_t&) { return t + 1; });
+  b.subscribe<dsaam::synthetic_t>("a/x", [](const dsaam::synthetic_t&, Time, Time) {});
+  dsaam::TopologyBuilder tb;
+  a.declare(tb);
+  b.declare(tb);
+  const dsaam::Topology topo = tb.build();
+  dsaam::lcm::LcmOptions lo;
+  lo.url = url;
+  dsaam::lcm::LcmTransport tr("b", lo);
+  tr.connect(topo);
+  b.attach(topo, tr, 100);
+  std::string error;
+  std::thread runner([&] {
+    try {
+      tr.run(b);
+    } catch (const std::exception& e) {
+      error = e.what();
+    }
+  });
+  lcm_t* l = lcm_create(url.c_str());
+  ASSERT_NE(l, nullptr);
+  for (int i = 0; i < 100 && error.empty(); ++i) {
+    dsaam::hello_t h;
+    h.utime = 0;
+    h.node = "a";
+    h.topology_id = static_cast<std::int64_t>(dsaam::lcm::topology_id(topo));
+    h.phase = i < 20 ? dsaam::hello_t::PHASE_RUNNING : dsaam::hello_t::PHASE_ABORTED;
+    h.reason = "sensor exploded";
+    std::vector<std::uint8_t> buf(static_cast<std::size_t>(h.getEncodedSize()));
+    h.encode(buf.data(), 0, static_cast<int>(buf.size()));
+    lcm_publish(l, "DSAAM_HELLO", buf.data(), static_cast<unsigned>(buf.size()));
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  }
+  runner.join();
+  lcm_destroy(l);
+  EXPECT_NE(error.find("node 'b': peer 'a' aborted: sensor exploded"), std::string::npos) << error;
+  EXPECT_NE(error.find("waiting for input 'a/x' at t=0"), std::string::npos) << error;
+}
+
 }  // namespace
