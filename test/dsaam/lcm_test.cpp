@@ -214,10 +214,24 @@ TEST(LcmLoggerTest, LcmLoggerRecordsEveryFlowDecodableAsItsType) {
   const std::string u = url();
   const std::string log = ::testing::TempDir() + "/planets.lcm";
   std::remove(log.c_str());
-  const pid_t logger =
-      spawn({"/usr/bin/lcm-logger", "-f", "--lcm-url=" + u + "&recv_buf_size=4194304", log},
-            ::testing::TempDir() + "/logger.out");
-  std::this_thread::sleep_for(std::chrono::milliseconds(500));
+  const pid_t logger = spawn({"/usr/bin/lcm-logger", "-f", "--flush-interval=20",
+                              "--lcm-url=" + u + "&recv_buf_size=4194304", log},
+                             ::testing::TempDir() + "/logger.out");
+  // Start only once the logger records: probe until the log file has something in it.
+  {
+    lcm_t* probe = lcm_create(u.c_str());
+    ASSERT_NE(probe, nullptr);
+    const std::uint8_t byte = 0;
+    long size = 0;
+    for (int i = 0; i < 100 && size <= 0; ++i) {
+      lcm_publish(probe, "PROBE", &byte, 1);
+      std::this_thread::sleep_for(std::chrono::milliseconds(50));
+      std::ifstream f(log, std::ios::ate | std::ios::binary);
+      size = f ? static_cast<long>(f.tellg()) : 0;
+    }
+    lcm_destroy(probe);
+    ASSERT_GT(size, 0) << "lcm-logger did not start recording within 5 s";
+  }
   const auto [rc, out] =
       sh(kBin + " dsaam planets --stop 2000 --state --transport lcm --lcm-url '" + u + "'");
   std::this_thread::sleep_for(std::chrono::milliseconds(300));

@@ -139,7 +139,7 @@ class LcmInputPort final : public InputPort {
       f_.nack_backoff = 1;
       ack = f_.credit_due();
     }
-    if (ack) tr_.send_ack(f_, false);
+    if (ack) tr_.send_acks({{&f_, false}});
   }
 
  private:
@@ -192,7 +192,7 @@ void LcmTransport::connect(const Topology& topology) {
     if (sink) {
       auto i = std::make_unique<InFlow>();
       i->flow = &f;
-      i->ack_channel = "DSAAM_ACK/" + f.name;
+      i->ack_channel = "DSAAM_ACK/" + node_;
       i->expected_t = f.start;
       for (const auto& k : f.sinks)
         if (k.node == node_) i->queue = static_cast<std::int64_t>(k.queue);
@@ -237,17 +237,19 @@ void LcmTransport::connect(const Topology& topology) {
         },
         ctx_.back().get());
   }
-  for (auto& [name, out] : outs_) {
-    if (out->consumed.empty()) continue;
-    ctx_.push_back(std::make_unique<Ctx>(Ctx{this, out.get()}));
+  std::vector<std::string> sink_nodes;
+  for (auto& [name, out] : outs_)
+    for (const auto& k : out->flow->sinks) sink_nodes.push_back(k.node);
+  std::sort(sink_nodes.begin(), sink_nodes.end());
+  sink_nodes.erase(std::unique(sink_nodes.begin(), sink_nodes.end()), sink_nodes.end());
+  for (const auto& k : sink_nodes) {
     sub(
-        exact(out->ack_channel),
+        exact("DSAAM_ACK/" + k),
         [](const lcm_recv_buf_t* rb, const char*, void* u) {
-          auto* c = static_cast<Ctx*>(u);
-          c->self->on_ack(*static_cast<OutFlow*>(c->flow),
-                          static_cast<const std::uint8_t*>(rb->data), rb->data_size);
+          static_cast<LcmTransport*>(u)->on_acks(static_cast<const std::uint8_t*>(rb->data),
+                                                 rb->data_size);
         },
-        ctx_.back().get());
+        this);
   }
   sub(
       kHelloChannel,
@@ -338,44 +340,72 @@ void LcmTransport::on_data(InFlow& in, const std::uint8_t* data, std::size_t len
       std::lock_guard<std::mutex> lock(mu_);
       ++stats_.duplicates;
     }
-    send_ack(in, false);  // our ack may have been lost
+    send_acks({{&in, false}});  // our ack may have been lost
   }
-  if (gap || credit) send_ack(in, gap);
+  if (gap || credit) send_acks({{&in, gap}});
   if (progressed && in.signal) in.signal->notify();
 }
 
-void LcmTransport::on_ack(OutFlow& out, const std::uint8_t* data, std::size_t len) {
+namespace {
+// LCM 1.3.1 sizes arrays before checking them against the buffer: check the count of an
+// ack_t first (fingerprint, utime, sink string, topology_id, num_flows).
+bool plausible_ack(const std::uint8_t* d, std::size_t len) {
+  auto be32 = [&](std::size_t at) {
+    return static_cast<std::int32_t>(std::uint32_t{d[at]} << 24 | std::uint32_t{d[at + 1]} << 16 |
+                                     std::uint32_t{d[at + 2]} << 8 | std::uint32_t{d[at + 3]});
+  };
+  std::size_t at = 16;
+  if (len < at + 4) return false;
+  const std::int32_t sink_len = be32(at);
+  if (sink_len < 1 || static_cast<std::size_t>(sink_len) > len) return false;
+  at += 4 + static_cast<std::size_t>(sink_len) + 8;
+  if (len < at + 4) return false;
+  const std::int32_t n = be32(at);
+  return n >= 0 && static_cast<std::size_t>(n) * 21 <= len;  // >= 21 bytes an entry
+}
+}  // namespace
+
+void LcmTransport::on_acks(const std::uint8_t* data, std::size_t len) {
   ack_t a;
-  if (!decode_lcm(a, data, len)) return reject(out.ack_channel, "malformed dsaam.ack_t");
+  if (!plausible_ack(data, len) || !decode_lcm(a, data, len))
+    return reject("DSAAM_ACK", "malformed dsaam.ack_t");
   if (static_cast<std::uint64_t>(a.topology_id) != topology_)
-    return reject(out.ack_channel, "ack of another topology");
+    return reject("DSAAM_ACK/" + a.sink, "ack of another topology");
+  for (std::size_t e = 0; e < static_cast<std::size_t>(a.num_flows); ++e) {
+    auto it = outs_.find(a.flow[e]);
+    if (it == outs_.end()) continue;  // another source's flow, in the same batch
+    on_ack(*it->second, a.sink, a.consumed[e], a.received[e], a.waiting[e] != 0);
+  }
+}
+
+void LcmTransport::on_ack(OutFlow& out, const std::string& sink, std::int64_t consumed,
+                          std::int64_t received, bool waiting) {
   std::size_t s = 0;
-  while (s < out.flow->sinks.size() && out.flow->sinks[s].node != a.sink) ++s;
+  while (s < out.flow->sinks.size() && out.flow->sinks[s].node != sink) ++s;
   if (s == out.flow->sinks.size())
-    return reject(out.ack_channel, "ack from '" + a.sink + "', which is not a sink of the flow");
+    return reject(out.flow->name, "ack from '" + sink + "', which is not a sink of the flow");
   std::vector<std::vector<std::uint8_t>> resend;
   {
     std::lock_guard<std::mutex> lock(out.mu);
-    if (a.consumed > out.sent || a.received > out.sent || a.consumed > a.received ||
-        a.consumed < 0) {
-      const std::string why =
-          "ack from '" + a.sink + "' claims consumed " + std::to_string(a.consumed) +
-          ", received " + std::to_string(a.received) + " of " + std::to_string(out.sent) + " sent";
+    if (consumed > out.sent || received > out.sent || consumed > received || consumed < 0) {
+      const std::string why = "ack from '" + sink + "' claims consumed " +
+                              std::to_string(consumed) + ", received " + std::to_string(received) +
+                              " of " + std::to_string(out.sent) + " sent";
       out.mu.unlock();
-      reject(out.ack_channel, why);
+      reject(out.flow->name, why);
       out.mu.lock();
       return;
     }
-    out.consumed[s] = std::max(out.consumed[s], a.consumed);
-    out.received[s] = std::max(out.received[s], a.received);
+    out.consumed[s] = std::max(out.consumed[s], consumed);
+    out.received[s] = std::max(out.received[s], received);
     const std::int64_t keep = out.min_received();
     while (out.base < keep && !out.unacked.empty()) {
       out.unacked.pop_front();
       ++out.base;
     }
     const auto now = Clock::now();
-    if (a.waiting && a.received < out.sent && now - out.last_retransmit > kNackMinGap) {
-      for (std::int64_t k = std::max(a.received, out.base); k < out.sent; ++k)
+    if (waiting && received < out.sent && now - out.last_retransmit > kNackMinGap) {
+      for (std::int64_t k = std::max(received, out.base); k < out.sent; ++k)
         resend.push_back(out.unacked[static_cast<std::size_t>(k - out.base)]);
       out.last_retransmit = now;
     }
@@ -388,23 +418,30 @@ void LcmTransport::on_ack(OutFlow& out, const std::uint8_t* data, std::size_t le
   if (out.signal) out.signal->notify();
 }
 
-void LcmTransport::send_ack(InFlow& in, bool nack) {
+void LcmTransport::send_acks(const std::vector<std::pair<InFlow*, bool>>& entries) {
+  if (entries.empty()) return;
   ack_t a;
-  {
-    std::lock_guard<std::mutex> lock(in.mu);
-    a.utime = in.expected_t;
-    a.consumed = in.consumed;
-    a.received = in.received;
-    in.acked = in.consumed;
-    if (nack) in.last_nack = Clock::now();
-  }
-  a.flow = in.flow->name;
+  a.utime = time_.load();
   a.sink = node_;
   a.topology_id = static_cast<std::int64_t>(topology_);
-  a.waiting = nack ? 1 : 0;
-  publish(in.ack_channel, encode_lcm(a));
+  a.num_flows = static_cast<std::int32_t>(entries.size());
+  std::uint64_t nacks = 0;
+  for (const auto& [in, nack] : entries) {
+    std::lock_guard<std::mutex> lock(in->mu);
+    a.flow.push_back(in->flow->name);
+    a.consumed.push_back(in->consumed);
+    a.received.push_back(in->received);
+    a.waiting.push_back(nack ? 1 : 0);
+    in->acked = in->consumed;
+    if (nack) {
+      in->last_nack = Clock::now();
+      ++nacks;
+    }
+  }
+  publish("DSAAM_ACK/" + node_, encode_lcm(a));
   std::lock_guard<std::mutex> lock(mu_);
-  ++(nack ? stats_.nacks_sent : stats_.acks_sent);
+  ++stats_.acks_sent;
+  stats_.nacks_sent += nacks;
 }
 
 void LcmTransport::send_hello(std::int8_t phase, const std::string& reason) {
@@ -490,6 +527,7 @@ void LcmTransport::check_peers(Clock::time_point now) {
 
 void LcmTransport::service(Clock::time_point now, Clock::duration idle) {
   faults_->flush_due();
+  std::vector<std::pair<InFlow*, bool>> acks;
   for (auto& [name, in] : ins_) {
     bool ack = false, nack = false;
     {
@@ -503,8 +541,9 @@ void LcmTransport::service(Clock::time_point now, Clock::duration idle) {
         in->nack_backoff = std::min(in->nack_backoff * 2, kNackBackoffMax);
       }
     }
-    if (ack || nack) send_ack(*in, nack);
+    if (ack || nack) acks.push_back({in.get(), nack});
   }
+  send_acks(acks);
   for (auto& [name, out] : outs_) {
     std::vector<std::vector<std::uint8_t>> resend;
     {

@@ -42,7 +42,8 @@ struct LcmStats {
 /// carries the LCM encoding of the real payload type, followed by DSAAM's header
 /// (dsaam.header_t: t, next, seq, source, topology, CRC), so lcm-spy and lcm-logger decode
 /// every flow. Lossless over lossy UDP:
-/// - credit backpressure: a sink acknowledges consumption (dsaam.ack_t); a source never
+/// - credit backpressure: a sink acknowledges consumption (dsaam.ack_t, batched per sink
+///   node); a source never
 ///   has more than the sink's buffer emitted-but-unconsumed;
 /// - reliability: sequence numbers; a sink that sees a gap, or waits idle, sends its
 ///   receive count (a NACK) and the source retransmits from there; duplicates are
@@ -83,9 +84,12 @@ class LcmTransport final : public Transport {
   void pump(int timeout_ms);
   void check_peers(Clock::time_point now);
   void on_data(InFlow& in, const std::uint8_t* data, std::size_t len);
-  void on_ack(OutFlow& out, const std::uint8_t* data, std::size_t len);
+  void on_acks(const std::uint8_t* data, std::size_t len);
+  void on_ack(OutFlow& out, const std::string& sink, std::int64_t consumed, std::int64_t received,
+              bool waiting);
   void on_hello(const std::uint8_t* data, std::size_t len);
-  void send_ack(InFlow& in, bool nack);
+  /// One dsaam.ack_t for these inputs (flag: NACK).
+  void send_acks(const std::vector<std::pair<InFlow*, bool>>& entries);
   void send_hello(std::int8_t phase, const std::string& reason = {});
   /// Timers of a waiting node: pending acks, NACKs and retransmissions. `idle` is how
   /// long the node has been waiting.
