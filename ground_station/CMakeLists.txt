@@ -3,3 +3,4 @@
 # library target (skyobs_add_library) plus, where it runs as a process, a small node.
 add_subdirectory(gp)           # skyobs::gp, the wind GPs of thesis 1.2, and `skyobs gp`
 add_subdirectory(mapper_node)  # skyobs::mapper, skyobs::mapper_node: gs/mapper
+add_subdirectory(planner)      # skyobs::planner, planner_gp, fleet_planner, planner_node; `skyobs plan`

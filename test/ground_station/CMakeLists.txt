@@ -2,3 +2,4 @@
 # Suites of ground_station/, one folder per component.
 add_subdirectory(gp)
 add_subdirectory(mapper_node)
+add_subdirectory(planner)

@@ -1,0 +1,45 @@
+// SPDX-License-Identifier: MIT
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "dsaam/node.hpp"
+#include "dsaam/time.hpp"
+#include "skyobs/planner/fleet_planner.hpp"
+
+namespace skyobs::planner {
+
+/// Flow names of gs/planner (DESIGN.md, data flow of the cloud mission).
+struct PlannerFlows {
+  std::string model;                ///< in:  gp_model_t, from gs/mapper
+  std::vector<std::string> states;  ///< in:  aircraft_state_t, one flow per UAV
+  std::vector<std::string> plans;   ///< out: control_plan_t, one flow per UAV (observation)
+  /// The default names for a fleet of num_uavs: "mapper/gp_model" (as
+  /// mapper::MapperFlows::ForFleet()), "firmware<i>/state" and "planner/plan<i>" (as
+  /// firmware::FirmwareFlows::ForUav()).
+  static PlannerFlows ForFleet(int num_uavs);
+};
+
+/// Period of the plans (thesis 1.4.1.3: re-planning every 10 s, each UAV flying the first
+/// half of its 20 s plan).
+struct PlannerTiming {
+  dsaam::Time plan_period_us = 10000000;  ///< [us]
+  dsaam::Time start_us = 10000000;        ///< [us] first plan
+};
+
+/// Declares gs/planner's flows on `node`, calling `planner` (which must outlive the run):
+///  - model in, into FleetPlanner::SetModel();
+///  - each state flow in, into FleetPlanner::SetState();
+///  - each plan flow out every plan period from start_us, observation flows: the plan of
+///    time T starts at T and follows the model and the states of T. The fleet is planned
+///    once per period, by whichever plan flow's producer runs first at T; the others
+///    take their UAV's part of the same joint plan. Until the planner is ready (a model
+///    and every UAV's state received), the plans are empty (num_slices = 0, plan_id = -1),
+///    which the firmware refuses as malformed and so keeps flying what it flies.
+/// @throws dsaam::TopologyError on a duplicate flow; std::invalid_argument if the flows
+/// do not name one state and one plan flow per UAV of `planner`.
+void WirePlanner(dsaam::Node& node, FleetPlanner& planner, const PlannerFlows& flows,
+                 const PlannerTiming& timing = {});
+
+}  // namespace skyobs::planner
