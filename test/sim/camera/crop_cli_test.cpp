@@ -1,0 +1,75 @@
+// SPDX-License-Identifier: MIT
+// `skyobs crop --fly-only` end to end on a launch mission: poses at the camera rate, frames.
+#include <gtest/gtest.h>
+
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <string>
+
+#include <opencv2/imgcodecs.hpp>
+
+namespace {
+
+namespace fs = std::filesystem;
+
+int run(const std::string& args, std::string* out) {
+  const std::string cmd = std::string(SKYOBS_CROP_BIN) + " " + args + " 2>&1";
+  FILE* pipe = popen(cmd.c_str(), "r");
+  char buf[512];
+  out->clear();
+  while (std::fgets(buf, sizeof buf, pipe) != nullptr) *out += buf;
+  return WEXITSTATUS(pclose(pipe));
+}
+
+TEST(CropCliTest, FliesAMissionAndWritesPosesAndFrames) {
+  const fs::path dir = fs::temp_directory_path() / "skyobs_crop_cli_test";
+  fs::remove_all(dir);
+  const std::string mission = std::string(SKYOBS_LAUNCH_DIR) + "/missions/crop_boustrophedon.yaml";
+  std::string out;
+  ASSERT_EQ(run("--fly-only --mission " + mission + " --out " + dir.string() +
+                    " --frames 2 --max-duration 20",
+                &out),
+            0)
+      << out;
+  std::ifstream csv(dir / "poses.csv");
+  std::string line;
+  std::getline(csv, line);  // comment
+  std::getline(csv, line);
+  EXPECT_EQ(line, "utime,x,y,z,roll,pitch,yaw,distance");
+  int rows = 0;
+  long long last_utime = -1;
+  while (std::getline(csv, line)) {
+    std::stringstream ss(line);
+    long long utime = 0;
+    char comma = 0;
+    double x = 0, y = 0, z = 0;
+    ss >> utime >> comma >> x >> comma >> y >> comma >> z;
+    EXPECT_GT(utime, last_utime);
+    EXPECT_NEAR(z, 150.0, 20.0);
+    last_utime = utime;
+    ++rows;
+  }
+  EXPECT_EQ(rows, 20 * 32 + 1);  // 32 Hz for 20 s
+  EXPECT_EQ(last_utime, 20000000);
+  int frames = 0;
+  for (const auto& e : fs::directory_iterator(dir)) {
+    if (e.path().extension() == ".png") {
+      const cv::Mat m = cv::imread(e.path().string(), cv::IMREAD_UNCHANGED);
+      EXPECT_EQ(m.cols, 800);
+      EXPECT_EQ(m.rows, 600);
+      ++frames;
+    }
+  }
+  EXPECT_EQ(frames, 2);
+}
+
+TEST(CropCliTest, FailsWithAMessageOnAMissingMission) {
+  std::string out;
+  EXPECT_NE(run("--fly-only --mission /nonexistent/m.yaml --out /tmp/skyobs_crop_cli_none", &out),
+            0);
+  EXPECT_NE(out.find("/nonexistent/m.yaml"), std::string::npos) << out;
+}
+
+}  // namespace

@@ -1,0 +1,5 @@
+# SPDX-License-Identifier: MIT
+skyobs_add_test(sim_gusts_test
+  SOURCES von_karman_gusts_test.cpp gusty_path_flight_test.cpp
+  DEPS skyobs::sim_gusts skyobs::sim_coverage
+  LABELS unit SANITIZED)
