@@ -2,9 +2,12 @@
 // Frames per second of the down-looking camera (issue: >= 100 on one core), flying a
 // straight leg at 150 m and 15 m/s with 32 Hz frames and a few degrees of attitude noise,
 // over the procedural crop fields. Prints figures; it is not a test.
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
+#include <string>
 
 #include "sim/camera/down_camera.hpp"
 #include "sim/ground/crop_field_ground.hpp"
@@ -52,8 +55,11 @@ void run(bool colour, int frames) {
 
 }  // namespace
 
-int main() {
-  run(false, 1000);
-  run(true, 1000);
+// camera_bench [--frames N]   (N = 1000 by default; tools/run-benchmarks --smoke uses 10)
+int main(int argc, char** argv) {
+  int frames = 1000;
+  if (argc == 3 && std::string(argv[1]) == "--frames") frames = std::max(1, std::atoi(argv[2]));
+  run(false, frames);
+  run(true, frames);
   return 0;
 }
