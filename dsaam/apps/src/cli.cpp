@@ -102,7 +102,6 @@ class PlanetsWorkload final : public Workload {
     for (const auto& s : states) std::cout << planet_line(s) << "\n";
     std::printf("final state digest: %016" PRIx64 "\n", planets_digest(states));
   }
-  bool is_result_line(const std::string& l) const { return l.rfind("planet_state ", 0) == 0; }
 
  private:
   Time stop_;

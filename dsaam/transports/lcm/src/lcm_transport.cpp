@@ -50,7 +50,6 @@ std::vector<std::uint8_t> encode_lcm(const T& v) {
 
 struct LcmTransport::OutFlow {
   const FlowDesc* flow = nullptr;
-  std::string ack_channel;
   std::mutex mu;
   std::vector<std::int64_t> consumed, received, queue;
   std::deque<std::vector<std::uint8_t>> unacked;  // datagrams of seq [base, sent)
@@ -74,7 +73,6 @@ struct LcmTransport::OutFlow {
 struct LcmTransport::InFlow {
   const FlowDesc* flow = nullptr;
   std::int64_t queue = 0;
-  std::string ack_channel;
   std::mutex mu;
   std::map<std::int64_t, Message> buffer;  // [consumed, received) checked, then out of order
   std::int64_t consumed = 0;
@@ -162,7 +160,7 @@ LcmTransport::LcmTransport(std::string node, LcmOptions options)
 
 LcmTransport::~LcmTransport() {
   stop_ = true;
-  if (receiver_.joinable()) receiver_.join();
+  if (hello_thread_.joinable()) hello_thread_.join();
   lcm_destroy(static_cast<lcm_t*>(lcm_));
 }
 
@@ -180,7 +178,6 @@ void LcmTransport::connect(const Topology& topology) {
     if (source) {
       auto o = std::make_unique<OutFlow>();
       o->flow = &f;
-      o->ack_channel = "DSAAM_ACK/" + f.name;
       for (const auto& k : f.sinks) {
         o->consumed.push_back(0);
         o->received.push_back(0);
@@ -192,7 +189,6 @@ void LcmTransport::connect(const Topology& topology) {
     if (sink) {
       auto i = std::make_unique<InFlow>();
       i->flow = &f;
-      i->ack_channel = "DSAAM_ACK/" + node_;
       i->expected_t = f.start;
       for (const auto& k : f.sinks)
         if (k.node == node_) i->queue = static_cast<std::int64_t>(k.queue);
@@ -203,10 +199,9 @@ void LcmTransport::connect(const Topology& topology) {
   }
   std::sort(peers.begin(), peers.end());
   peers.erase(std::unique(peers.begin(), peers.end()), peers.end());
-  peers_ = peers;
   std::sort(source_peers_.begin(), source_peers_.end());
   source_peers_.erase(std::unique(source_peers_.begin(), source_peers_.end()), source_peers_.end());
-  for (const auto& p : peers_) peer_state_[p] = Peer{};
+  for (const auto& p : peers) peer_state_[p] = Peer{};
 
   auto* lcm = static_cast<lcm_t*>(lcm_);
   auto sub = [&](const std::string& channel, lcm_msg_handler_t handler, void* user) {
@@ -258,7 +253,7 @@ void LcmTransport::connect(const Topology& topology) {
                                                 rb->data_size);
       },
       this);
-  receiver_ = std::thread([this] { hello_loop(); });
+  hello_thread_ = std::thread([this] { hello_loop(); });
 }
 
 std::unique_ptr<OutputPort> LcmTransport::open_output(const FlowDesc& flow, Signal& signal) {

@@ -108,7 +108,6 @@ class LcmTransport final : public Transport {
   std::unique_ptr<FaultInjector> faults_;
   std::map<std::string, std::unique_ptr<OutFlow>> outs_;
   std::map<std::string, std::unique_ptr<InFlow>> ins_;
-  std::vector<std::string> peers_;
   std::vector<std::string> source_peers_;
 
   mutable std::mutex mu_;  // peers' state, error, stats
@@ -130,7 +129,7 @@ class LcmTransport final : public Transport {
   };
   std::vector<std::unique_ptr<SubscriberContext>> ctx_;
   std::atomic<bool> stop_{false};
-  std::thread receiver_;
+  std::thread hello_thread_;  // presence broadcast (hello_loop)
 };
 
 }  // namespace dsaam::lcm
