@@ -22,6 +22,31 @@ namespace {
 
 using dsaam::Time;
 
+// Runs `node` over `tr` on a thread; what it throws lands in `error`.
+std::thread run_in_background(dsaam::lcm::LcmTransport& tr, dsaam::Node& node, std::string& error) {
+  return std::thread([&tr, &node, &error] {
+    try {
+      tr.run(node);
+    } catch (const std::exception& e) {
+      error = e.what();
+    }
+  });
+}
+
+// Says hello as node 'a' of the topology `topo_id`.
+void publish_hello(lcm_t* l, std::uint64_t topo_id, std::int8_t phase,
+                   const std::string& reason = {}) {
+  dsaam::hello_t h;
+  h.utime = 0;
+  h.node = "a";
+  h.topology_id = static_cast<std::int64_t>(topo_id);
+  h.phase = phase;
+  h.reason = reason;
+  std::vector<std::uint8_t> buf(static_cast<std::size_t>(h.getEncodedSize()));
+  h.encode(buf.data(), 0, static_cast<int>(buf.size()));
+  lcm_publish(l, "DSAAM_HELLO", buf.data(), static_cast<unsigned>(buf.size()));
+}
+
 TEST(LcmSinkTest, RejectsForgedDatagramsAndConsumesOnlyValidOnes) {
   const std::string url =
       "udpm://239.255.76.67:" + std::to_string(20000 + getpid() % 30000) + "?ttl=0";
@@ -53,13 +78,7 @@ TEST(LcmSinkTest, RejectsForgedDatagramsAndConsumesOnlyValidOnes) {
   tr.connect(topo);
   b.attach(topo, tr, /*stop=*/4);
   std::string error;
-  std::thread runner([&] {
-    try {
-      tr.run(b);
-    } catch (const std::exception& e) {
-      error = e.what();
-    }
-  });
+  std::thread runner = run_in_background(tr, b, error);
 
   lcm_t* l = lcm_create(url.c_str());
   ASSERT_NE(l, nullptr);
@@ -67,14 +86,7 @@ TEST(LcmSinkTest, RejectsForgedDatagramsAndConsumesOnlyValidOnes) {
   std::atomic<bool> stop{false};
   std::thread hello([&] {
     while (!stop) {
-      dsaam::hello_t h;
-      h.utime = 0;
-      h.node = "a";
-      h.topology_id = static_cast<std::int64_t>(topo_id);
-      h.phase = phase;
-      std::vector<std::uint8_t> buf(static_cast<std::size_t>(h.getEncodedSize()));
-      h.encode(buf.data(), 0, static_cast<int>(buf.size()));
-      lcm_publish(l, "DSAAM_HELLO", buf.data(), static_cast<unsigned>(buf.size()));
+      publish_hello(l, topo_id, phase);
       std::this_thread::sleep_for(std::chrono::milliseconds(10));
     }
   });
@@ -137,25 +149,13 @@ TEST(LcmSinkTest, PeerAbortStopsTheNodeWithItsReason) {
   tr.connect(topo);
   b.attach(topo, tr, 100);
   std::string error;
-  std::thread runner([&] {
-    try {
-      tr.run(b);
-    } catch (const std::exception& e) {
-      error = e.what();
-    }
-  });
+  std::thread runner = run_in_background(tr, b, error);
   lcm_t* l = lcm_create(url.c_str());
   ASSERT_NE(l, nullptr);
   for (int i = 0; i < 100 && error.empty(); ++i) {
-    dsaam::hello_t h;
-    h.utime = 0;
-    h.node = "a";
-    h.topology_id = static_cast<std::int64_t>(dsaam::lcm::topology_id(topo));
-    h.phase = i < 20 ? dsaam::hello_t::PHASE_RUNNING : dsaam::hello_t::PHASE_ABORTED;
-    h.reason = "sensor exploded";
-    std::vector<std::uint8_t> buf(static_cast<std::size_t>(h.getEncodedSize()));
-    h.encode(buf.data(), 0, static_cast<int>(buf.size()));
-    lcm_publish(l, "DSAAM_HELLO", buf.data(), static_cast<unsigned>(buf.size()));
+    publish_hello(l, dsaam::lcm::topology_id(topo),
+                  i < 20 ? dsaam::hello_t::PHASE_RUNNING : dsaam::hello_t::PHASE_ABORTED,
+                  "sensor exploded");
     std::this_thread::sleep_for(std::chrono::milliseconds(10));
   }
   runner.join();
