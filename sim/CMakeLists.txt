@@ -5,6 +5,7 @@
 #   sensors  seeded GPS, airspeed, attitude and battery models
 #   flight   truth dynamics: the Mako model of firmware/aircraft flown through the true wind
 #   node     FlightSim (truth + sensors of one UAV) and its DSAAM wiring
+add_subdirectory(config)   # YAML helpers the loaders share
 add_subdirectory(random)
 add_subdirectory(wind)
 add_subdirectory(sensors)

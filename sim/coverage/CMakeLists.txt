@@ -7,7 +7,7 @@ skyobs_add_library(sim_coverage ALIAS skyobs::sim_coverage
     src/coverage_mission.cpp
   INCLUDE ${CMAKE_CURRENT_SOURCE_DIR}/include
   PUBLIC_DEPS Eigen3::Eigen
-  PRIVATE_DEPS yaml-cpp)
+  PRIVATE_DEPS yaml-cpp skyobs::sim_config)
 
 # The plan as the coverage_plan_t message, apart so the planner itself needs no LCM.
 skyobs_add_library(sim_coverage_msgs ALIAS skyobs::sim_coverage_msgs

@@ -6,22 +6,13 @@
 
 #include <yaml-cpp/yaml.h>
 
+#include "sim/config/yaml_key.hpp"
+
 #include "sim/ground/image_ground.hpp"
 
 namespace skyobs::sim::camera {
-namespace {
-constexpr double kDeg = 3.14159265358979323846 / 180.0;
-
-template <typename T>
-void read(const YAML::Node& node, const char* key, T& value, const std::string& where) {
-  if (!node[key]) return;
-  try {
-    value = node[key].as<T>();
-  } catch (const YAML::Exception& e) {
-    throw std::runtime_error(where + ": key '" + key + "': " + e.what());
-  }
-}
-}  // namespace
+using config::kDeg;
+using config::read_key;
 
 SceneConfig load_scene_config(const std::string& path, const SceneConfig& defaults) {
   SceneConfig c = defaults;
@@ -33,41 +24,41 @@ SceneConfig load_scene_config(const std::string& path, const SceneConfig& defaul
   }
   if (const YAML::Node cam = root["camera"]) {
     const std::string where = "scene config '" + path + "' camera";
-    read(cam, "width", c.camera.width, where);
-    read(cam, "height", c.camera.height, where);
+    read_key(cam, "width", c.camera.width, where);
+    read_key(cam, "height", c.camera.height, where);
     double hfov_deg = c.camera.hfov / kDeg;
-    read(cam, "hfov_deg", hfov_deg, where);
+    read_key(cam, "hfov_deg", hfov_deg, where);
     c.camera.hfov = hfov_deg * kDeg;
-    read(cam, "rate_hz", c.camera.rate_hz, where);
-    read(cam, "colour", c.camera.colour, where);
+    read_key(cam, "rate_hz", c.camera.rate_hz, where);
+    read_key(cam, "colour", c.camera.colour, where);
   }
   if (const YAML::Node g = root["ground"]) {
     const std::string where = "scene config '" + path + "' ground";
     if (g["image"]) {
-      read(g, "image", c.image_path, where);
+      read_key(g, "image", c.image_path, where);
       std::filesystem::path p(c.image_path);
       if (p.is_relative()) p = std::filesystem::path(path).parent_path() / p;
       c.image_path = p.string();
       if (!g["m_per_px"])
         throw std::runtime_error(where + ": 'image' needs 'm_per_px' (its ground resolution)");
-      read(g, "m_per_px", c.image_m_per_px, where);
+      read_key(g, "m_per_px", c.image_m_per_px, where);
       if (g["centre"]) {
         std::vector<double> xy;
-        read(g, "centre", xy, where);
+        read_key(g, "centre", xy, where);
         if (xy.size() != 2) throw std::runtime_error(where + ": 'centre' must be [x, y] in metres");
         c.image_centre = {xy[0], xy[1]};
       }
     } else {
       std::uint64_t seed = c.crop_fields.seed;
-      read(g, "seed", seed, where);
+      read_key(g, "seed", seed, where);
       c.crop_fields.seed = seed;
-      read(g, "m_per_px", c.crop_fields.m_per_px, where);
-      read(g, "tile_px", c.crop_fields.tile_px, where);
-      read(g, "max_cached_tiles", c.crop_fields.max_cached_tiles, where);
-      read(g, "block_size", c.crop_fields.block_size, where);
-      read(g, "parcel_size", c.crop_fields.parcel_size, where);
-      read(g, "hedge_fraction", c.crop_fields.hedge_fraction, where);
-      read(g, "tree_density", c.crop_fields.tree_density, where);
+      read_key(g, "m_per_px", c.crop_fields.m_per_px, where);
+      read_key(g, "tile_px", c.crop_fields.tile_px, where);
+      read_key(g, "max_cached_tiles", c.crop_fields.max_cached_tiles, where);
+      read_key(g, "block_size", c.crop_fields.block_size, where);
+      read_key(g, "parcel_size", c.crop_fields.parcel_size, where);
+      read_key(g, "hedge_fraction", c.crop_fields.hedge_fraction, where);
+      read_key(g, "tree_density", c.crop_fields.tree_density, where);
     }
   }
   try {

@@ -5,20 +5,11 @@
 
 #include <yaml-cpp/yaml.h>
 
-namespace skyobs::sim::coverage {
-namespace {
-constexpr double kDeg = 3.14159265358979323846 / 180.0;
+#include "sim/config/yaml_key.hpp"
 
-template <typename T>
-void read(const YAML::Node& node, const char* key, T& value, const std::string& where) {
-  if (!node[key]) return;
-  try {
-    value = node[key].as<T>();
-  } catch (const YAML::Exception& e) {
-    throw std::runtime_error(where + ": key '" + key + "': " + e.what());
-  }
-}
-}  // namespace
+namespace skyobs::sim::coverage {
+using config::kDeg;
+using config::read_key;
 
 CoverageMission load_coverage_mission(const std::string& path) {
   YAML::Node root;
@@ -29,7 +20,7 @@ CoverageMission load_coverage_mission(const std::string& path) {
   }
   const std::string where = "mission '" + path + "'";
   CoverageMission m;
-  read(root, "mission", m.name, where);
+  read_key(root, "mission", m.name, where);
   if (!root["area"] || !root["area"].IsSequence()) {
     throw std::runtime_error(where + ": 'area' must be a list of [x, y] vertices in metres");
   }
@@ -47,21 +38,21 @@ CoverageMission load_coverage_mission(const std::string& path) {
     m.area.emplace_back(xy[0], xy[1]);
   }
   if (const YAML::Node c = root["coverage"]) {
-    read(c, "altitude", m.coverage.altitude, where + " coverage");
-    read(c, "airspeed", m.airspeed, where + " coverage");
-    read(c, "overlap", m.coverage.overlap, where + " coverage");
-    read(c, "turn_radius", m.coverage.turn_radius, where + " coverage");
+    read_key(c, "altitude", m.coverage.altitude, where + " coverage");
+    read_key(c, "airspeed", m.airspeed, where + " coverage");
+    read_key(c, "overlap", m.coverage.overlap, where + " coverage");
+    read_key(c, "turn_radius", m.coverage.turn_radius, where + " coverage");
     if (c["sweep_angle_deg"]) {
       double deg = 0.0;
-      read(c, "sweep_angle_deg", deg, where + " coverage");
+      read_key(c, "sweep_angle_deg", deg, where + " coverage");
       m.coverage.sweep_angle = deg * kDeg;
     }
   }
   if (const YAML::Node cam = root["camera"]) {
-    read(cam, "width", m.coverage.width_px, where + " camera");
-    read(cam, "height", m.coverage.height_px, where + " camera");
+    read_key(cam, "width", m.coverage.width_px, where + " camera");
+    read_key(cam, "height", m.coverage.height_px, where + " camera");
     double hfov_deg = m.coverage.hfov / kDeg;
-    read(cam, "hfov_deg", hfov_deg, where + " camera");
+    read_key(cam, "hfov_deg", hfov_deg, where + " camera");
     m.coverage.hfov = hfov_deg * kDeg;
   }
   try {
