@@ -4,3 +4,4 @@
 add_subdirectory(gp)           # skyobs::gp, the wind GPs of thesis 1.2, and `skyobs gp`
 add_subdirectory(mapper_node)  # skyobs::mapper, skyobs::mapper_node: gs/mapper
 add_subdirectory(planner)      # skyobs::planner, planner_gp, fleet_planner, planner_node; `skyobs plan`
+add_subdirectory(mission)      # skyobs::mission: the missions assembled; `skyobs cloud`, `replay`, `batch`

@@ -1,6 +1,8 @@
 // SPDX-License-Identifier: MIT
 #include "skyobs/mapper_node/mapper_node.hpp"
 
+#include <chrono>
+
 #include <skyobs/wind_sample_t.hpp>
 
 namespace skyobs::mapper {
@@ -15,7 +17,7 @@ MapperFlows MapperFlows::ForFleet(int num_uavs) {
 }
 
 void WireMapper(dsaam::Node& node, WindMapper& mapper, const MapperFlows& flows,
-                const MapperTiming& timing) {
+                const MapperTiming& timing, MapperWallTimeProbe probe) {
   for (const std::string& flow : flows.wind_samples) {
     node.subscribe<wind_sample_t>(
         flow, [&mapper](const wind_sample_t& msg, dsaam::Time, dsaam::Time) {
@@ -25,9 +27,13 @@ void WireMapper(dsaam::Node& node, WindMapper& mapper, const MapperFlows& flows,
   }
   node.publish<gp_model_t>(
       flows.model,
-      [&mapper, period = timing.model_period_us](dsaam::Time t, gp_model_t& msg) {
+      [&mapper, period = timing.model_period_us, probe = std::move(probe)](dsaam::Time t,
+                                                                           gp_model_t& msg) {
+        const auto t0 = std::chrono::steady_clock::now();
         mapper.LearnHyperparameters();
         mapper.FillModel(t, msg);
+        if (probe)
+          probe(std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
         return t + period;
       },
       dsaam::OutputOptions{timing.start_us, dsaam::FlowType::kPrediction, {}});

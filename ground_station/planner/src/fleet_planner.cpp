@@ -21,6 +21,16 @@ gp::Hyperparameters FromMessage(const gp_hyperparameters_t& m) {
 
 }  // namespace
 
+std::vector<gp::GaussianProcess> GaussianProcessesFromModel(const gp_model_t& model) {
+  std::vector<gp::GaussianProcess> gps;
+  for (int c = 0; c < 3; ++c) gps.emplace_back(FromMessage(model.hyperparameters[c]));
+  for (const gp_sample_t& s : model.samples) {
+    const gp::Input x(s.p_W[0], s.p_W[1], s.p_W[2], kSecondsPerMicrosecond * s.utime);
+    for (int c = 0; c < 3; ++c) gps[c].AddSample(x, s.wind_W[c]);
+  }
+  return gps;
+}
+
 FleetPlanner::FleetPlanner(const FleetPlannerConfig& config)
     : config_(config), model_(config.aircraft) {
   if (config_.num_uavs < 1) {
@@ -36,12 +46,7 @@ FleetPlanner::FleetPlanner(const FleetPlannerConfig& config)
 FleetPlanner::~FleetPlanner() = default;
 
 void FleetPlanner::SetModel(const gp_model_t& model) {
-  std::vector<gp::GaussianProcess> gps;
-  for (int c = 0; c < 3; ++c) gps.emplace_back(FromMessage(model.hyperparameters[c]));
-  for (const gp_sample_t& s : model.samples) {
-    const gp::Input x(s.p_W[0], s.p_W[1], s.p_W[2], kSecondsPerMicrosecond * s.utime);
-    for (int c = 0; c < 3; ++c) gps[c].AddSample(x, s.wind_W[c]);
-  }
+  std::vector<gp::GaussianProcess> gps = GaussianProcessesFromModel(model);
   GpInformationModel::Options io;
   io.airspeed = config_.planner.airspeed;
   io.sample_period = config_.planner.dt;

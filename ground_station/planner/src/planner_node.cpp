@@ -1,6 +1,8 @@
 // SPDX-License-Identifier: MIT
 #include "skyobs/planner/planner_node.hpp"
 
+#include <chrono>
+
 #include <memory>
 #include <stdexcept>
 
@@ -17,7 +19,7 @@ PlannerFlows PlannerFlows::ForFleet(int num_uavs) {
 }
 
 void WirePlanner(dsaam::Node& node, FleetPlanner& planner, const PlannerFlows& flows,
-                 const PlannerTiming& timing) {
+                 const PlannerTiming& timing, PlannerWallTimeProbe probe) {
   const std::size_t n = static_cast<std::size_t>(planner.num_uavs());
   if (flows.states.size() != n || flows.plans.size() != n) {
     throw std::invalid_argument("planner::WirePlanner: " + std::to_string(flows.states.size()) +
@@ -39,11 +41,18 @@ void WirePlanner(dsaam::Node& node, FleetPlanner& planner, const PlannerFlows& f
   for (std::size_t j = 0; j < n; ++j) {
     node.publish<control_plan_t>(
         flows.plans[j],
-        [&planner, cache, j, period = timing.plan_period_us](dsaam::Time t, control_plan_t& msg) {
+        [&planner, cache, j, period = timing.plan_period_us, probe](dsaam::Time t,
+                                                                    control_plan_t& msg) {
           if (cache->t != t) {
             cache->t = t;
             cache->plans.clear();
-            if (planner.ready()) cache->plans = planner.Plan(t);
+            if (planner.ready()) {
+              const auto t0 = std::chrono::steady_clock::now();
+              cache->plans = planner.Plan(t);
+              if (probe) {
+                probe(std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
+              }
+            }
           }
           if (cache->plans.empty()) {
             msg = control_plan_t{};

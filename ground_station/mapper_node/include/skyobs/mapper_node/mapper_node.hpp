@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: MIT
 #pragma once
 
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -26,6 +27,10 @@ struct MapperTiming {
   dsaam::Time start_us = 10000000;         ///< [us] first model
 };
 
+/// Told the wall time [s] of each model step (hyperparameter learning + snapshot), for the
+/// mission's timing breakdown only: no result depends on it.
+using MapperWallTimeProbe = std::function<void(double wall_s)>;
+
 /// Declares the mapper's flows on `node`, each calling `mapper` (which must outlive the run):
 ///  - every wind sample flow in, in the order given (ties at one timestamp go in that order),
 ///    into WindMapper::AddSample();
@@ -33,6 +38,6 @@ struct MapperTiming {
 ///    learns its hyperparameters from, and carries, the samples of timestamps before T.
 /// @throws dsaam::TopologyError on a duplicate flow.
 void WireMapper(dsaam::Node& node, WindMapper& mapper, const MapperFlows& flows,
-                const MapperTiming& timing = {});
+                const MapperTiming& timing = {}, MapperWallTimeProbe probe = {});
 
 }  // namespace skyobs::mapper

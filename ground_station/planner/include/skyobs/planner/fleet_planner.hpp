@@ -26,6 +26,12 @@ struct FleetPlannerConfig {
   std::uint64_t seed = 0;              ///< plan k uses seed + k (PlannerOptions::seed)
 };
 
+/// The three GPs (u east, v north, w up) of a gs/mapper snapshot, over its shared samples
+/// (time input in seconds: utime * 1e-6). The planner and the mission report both rebuild
+/// the map this way. O(n^3).
+/// @throws std::invalid_argument on non-finite or non-positive hyperparameters.
+std::vector<gp::GaussianProcess> GaussianProcessesFromModel(const gp_model_t& model);
+
 /// gs/planner without its transport (thesis 1.3, 1.4.1.3): keeps the latest wind model of
 /// gs/mapper and the latest state of each UAV, and plans the fleet's next Delta T on
 /// request, one control_plan_t per UAV. Each UAV's state is first propagated, with its

@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: MIT
 #pragma once
 
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -28,6 +29,10 @@ struct PlannerTiming {
   dsaam::Time start_us = 10000000;        ///< [us] first plan
 };
 
+/// Told the wall time [s] of each fleet plan, for the mission's timing breakdown only: no
+/// result depends on it.
+using PlannerWallTimeProbe = std::function<void(double wall_s)>;
+
 /// Declares gs/planner's flows on `node`, calling `planner` (which must outlive the run):
 ///  - model in, into FleetPlanner::SetModel();
 ///  - each state flow in, into FleetPlanner::SetState();
@@ -40,6 +45,6 @@ struct PlannerTiming {
 /// @throws dsaam::TopologyError on a duplicate flow; std::invalid_argument if the flows
 /// do not name one state and one plan flow per UAV of `planner`.
 void WirePlanner(dsaam::Node& node, FleetPlanner& planner, const PlannerFlows& flows,
-                 const PlannerTiming& timing = {});
+                 const PlannerTiming& timing = {}, PlannerWallTimeProbe probe = {});
 
 }  // namespace skyobs::planner

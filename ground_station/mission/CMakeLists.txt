@@ -1,0 +1,23 @@
+# SPDX-License-Identifier: MIT
+# ground_station/mission: the missions assembled from the parts (DESIGN.md, data flow):
+# config, DSAAM assembly, recorder (LCM log), report; and the commands `skyobs cloud`,
+# `skyobs replay`, `skyobs batch`.
+skyobs_add_library(skyobs_mission ALIAS skyobs::mission
+  SOURCES
+    src/cloud_config.cpp
+    src/cloud_mission.cpp
+    src/cloud_run.cpp
+    src/cloud_report.cpp
+    src/flow_log.cpp
+  INCLUDE ${CMAKE_CURRENT_SOURCE_DIR}/include
+  PUBLIC_DEPS yaml-cpp Eigen3::Eigen nlohmann_json::nlohmann_json dsaam::dsaam dsaam::lcm
+              skyobs::msgs skyobs::sim_wind
+  PRIVATE_DEPS skyobs::sim_flight_sim_node skyobs::firmware_node skyobs::mapper_node
+               skyobs::planner_node skyobs::sim_random fmt::fmt)
+
+skyobs_add_command(cloud SOURCES tools/cloud_command.cpp
+  DEPS skyobs::mission CLI11::CLI11 fmt::fmt)
+target_compile_definitions(skyobs-cloud PRIVATE SKYOBS_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+
+# The figure scripts sit beside the commands, which find them there.
+configure_file(tools/plot_cloud.py ${CMAKE_BINARY_DIR}/tools/plot_cloud.py COPYONLY)

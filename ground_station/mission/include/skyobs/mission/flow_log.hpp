@@ -1,0 +1,59 @@
+// SPDX-License-Identifier: MIT
+#pragma once
+
+#include <cstdint>
+#include <map>
+#include <mutex>
+#include <string>
+#include <vector>
+
+#include "dsaam/message.hpp"
+#include "dsaam/topology.hpp"
+
+namespace skyobs::mission {
+
+/// One event of a mission's LCM log: the flow's channel, the message's simulation time
+/// [us] as the event timestamp, and the datagram exactly as the DSAAM LCM transport sends
+/// it (LCM encoding of the payload, then dsaam.header_t), so lcm-logplayer replays a
+/// recorded mission as live LCM traffic and lcm-spy decodes every flow.
+struct LogEvent {
+  std::int64_t utime = 0;
+  std::string channel;
+  std::uint64_t seq = 0;  ///< the message's index on its flow (also in the header)
+  std::vector<std::uint8_t> data;
+};
+
+/// The recorder of DESIGN.md: a passive tap's callback that encodes every message of the
+/// flows of `topology`. Its log is in a canonical order, (utime, flow declaration index,
+/// seq), so that it is byte-identical for a seed whatever the transport, the thread
+/// scheduling or the number of processes that recorded its parts.
+class FlowRecorder {
+ public:
+  explicit FlowRecorder(const dsaam::Topology& topology);
+
+  /// Encodes `m` of `flow`. Thread-safe. @throws std::out_of_range for an unknown flow.
+  void Record(const std::string& flow, const dsaam::Message& m);
+  /// The events recorded so far, in canonical order (leaves the recorder empty).
+  std::vector<LogEvent> TakeSorted();
+
+ private:
+  const dsaam::Topology& topology_;
+  std::uint64_t topology_id_;
+  std::map<std::string, std::size_t> flow_index_;
+  std::mutex mu_;
+  std::vector<LogEvent> events_;
+};
+
+/// Sorts events into the canonical order of `topology` (see FlowRecorder).
+/// @throws std::invalid_argument for a channel that is not a flow of the topology.
+void SortCanonically(const dsaam::Topology& topology, std::vector<LogEvent>& events);
+
+/// Writes an LCM event log (lcm-logplayer's format); event numbers count from 0.
+/// @throws std::runtime_error naming the path if it cannot be written.
+void WriteLcmLog(const std::string& path, const std::vector<LogEvent>& events);
+/// Reads an LCM event log. The seq of each event is read from its DSAAM header.
+/// @throws std::runtime_error naming the path and the event if it cannot be read, or an
+/// event is too short to hold a DSAAM header.
+std::vector<LogEvent> ReadLcmLog(const std::string& path);
+
+}  // namespace skyobs::mission

@@ -1,0 +1,324 @@
+// SPDX-License-Identifier: MIT
+#include "skyobs/mission/cloud_config.hpp"
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <set>
+#include <sstream>
+#include <stdexcept>
+
+namespace skyobs::mission {
+namespace {
+
+constexpr double kPi = 3.14159265358979323846;
+constexpr double kDeg = kPi / 180.0;
+
+// Reads the keys of one YAML mapping, remembering which it saw so that an unknown key (a
+// typo) is an error rather than a silently ignored setting.
+class Section {
+ public:
+  Section(const YAML::Node& node, std::string where) : node_(node), where_(std::move(where)) {
+    if (node_ && !node_.IsMap()) throw Error("", "expected a mapping");
+  }
+
+  bool Has(const char* key) const { return node_ && node_[key]; }
+
+  template <typename T>
+  void Read(const char* key, T& value) {
+    seen_.insert(key);
+    if (!Has(key)) return;
+    try {
+      value = node_[key].as<T>();
+    } catch (const YAML::Exception&) {
+      throw Error(key, "malformed value '" + Text(node_[key]) + "'");
+    }
+  }
+
+  void ReadVector3(const char* key, Eigen::Vector3d& value) {
+    std::vector<double> v;
+    Read(key, v);
+    if (!Has(key)) return;
+    if (v.size() != 3) throw Error(key, "expected [x, y, z], got " + Text(node_[key]));
+    value = Eigen::Vector3d(v[0], v[1], v[2]);
+  }
+
+  void ReadRange(const char* key, Eigen::Vector2d& value) {
+    std::vector<double> v;
+    Read(key, v);
+    if (!Has(key)) return;
+    if (v.size() != 2) throw Error(key, "expected [min, max], got " + Text(node_[key]));
+    value = Eigen::Vector2d(v[0], v[1]);
+  }
+
+  YAML::Node Child(const char* key) {
+    seen_.insert(key);
+    return Has(key) ? node_[key] : YAML::Node();
+  }
+
+  std::string Where(const std::string& key) const {
+    return where_ + (key.empty() ? "" : (where_.back() == ':' ? " " : ".") + key);
+  }
+
+  void RejectUnknown() const {
+    if (!node_) return;
+    for (const auto& kv : node_) {
+      const std::string key = kv.first.as<std::string>();
+      if (seen_.count(key) == 0) {
+        std::string known;
+        for (const auto& k : seen_) known += (known.empty() ? "" : ", ") + k;
+        throw Error(key, "unknown key (known: " + known + ")");
+      }
+    }
+  }
+
+  std::invalid_argument Error(const std::string& key, const std::string& what) const {
+    return std::invalid_argument(Where(key) + ": " + what);
+  }
+
+  static std::string Text(const YAML::Node& n) {
+    YAML::Emitter e;
+    e << YAML::Flow << n;
+    return e.c_str();
+  }
+
+ private:
+  YAML::Node node_;
+  std::string where_;
+  std::set<std::string> seen_;
+};
+
+void Check(bool ok, const std::string& where, const std::string& key, double value,
+           const std::string& expected) {
+  if (!ok || std::isnan(value)) {
+    std::ostringstream os;
+    os.precision(17);
+    os << where << ": " << key << ": " << value << ", expected " << expected;
+    throw std::invalid_argument(os.str());
+  }
+}
+
+}  // namespace
+
+const char* ToString(Scenario scenario) {
+  switch (scenario) {
+    case Scenario::kAll:
+      return "all";
+    case Scenario::kNoInformation:
+      return "no-info";
+    case Scenario::kNoEnergy:
+      return "no-energy";
+  }
+  return "?";
+}
+
+Scenario ScenarioFromString(const std::string& name) {
+  if (name == "all") return Scenario::kAll;
+  if (name == "no-info") return Scenario::kNoInformation;
+  if (name == "no-energy") return Scenario::kNoEnergy;
+  throw std::invalid_argument("scenario '" + name + "', expected all, no-info or no-energy");
+}
+
+void CloudMissionConfig::Validate(const std::string& where) const {
+  auto finite = [](const Eigen::Vector3d& v) { return v.allFinite(); };
+  Check(duration_s > 0 && duration_s <= 24 * 3600, where, "duration", duration_s,
+        "in (0, 86400] s");
+  Check(num_uavs >= 1 && num_uavs <= 16, where, "uavs", num_uavs, "in [1, 16]");
+  if (!finite(box_center) || !finite(box_size) || (box_size.array() <= 0).any()) {
+    throw std::invalid_argument(where + ": box: center and size must be finite, size > 0");
+  }
+  if (!finite(start_position)) {
+    throw std::invalid_argument(where + ": start.position: must be finite");
+  }
+  if (!headings_rad.empty() && static_cast<int>(headings_rad.size()) != num_uavs) {
+    throw std::invalid_argument(where + ": start.headings: " + std::to_string(headings_rad.size()) +
+                                " headings for " + std::to_string(num_uavs) + " UAVs");
+  }
+  for (double h : headings_rad) Check(std::isfinite(h), where, "start.headings", h, "finite");
+  Check(replan_period_s >= dt_s && replan_period_s <= horizon_slices * dt_s, where,
+        "planner.replan_period", replan_period_s, "in [dt, horizon_slices * dt]");
+  Check(std::fmod(replan_period_s * 1e6, 1.0) == 0.0, where, "planner.replan_period",
+        replan_period_s, "a whole number of microseconds");
+  Check(horizon_slices >= 1 && horizon_slices <= 200, where, "planner.horizon_slices",
+        horizon_slices, "in [1, 200]");
+  Check(dt_s > 0 && dt_s <= 60 && std::fmod(dt_s * 1e6, 1.0) == 0.0, where, "planner.dt", dt_s,
+        "in (0, 60] s, a whole number of microseconds");
+  Check(airspeed > 0 && airspeed < 100, where, "planner.airspeed", airspeed, "in (0, 100) m/s");
+  Check(random_samples >= 1, where, "planner.random_samples", random_samples, ">= 1");
+  Check(spsa_iterations >= 0, where, "planner.spsa_iterations", spsa_iterations, ">= 0");
+  Check(max_conditioning_samples >= 0, where, "planner.max_conditioning_samples",
+        max_conditioning_samples, ">= 0");
+  Check(retention_h_tol > 0 && retention_h_tol < 1, where, "mapper.retention_h_tol",
+        retention_h_tol, "in (0, 1)");
+  Check(retention_min_age_s >= 0 && std::isfinite(retention_min_age_s), where,
+        "mapper.retention_min_age", retention_min_age_s, ">= 0 s");
+  Check(optimizer_restarts >= 0 && optimizer_restarts <= 100, where, "mapper.restarts",
+        optimizer_restarts, "in [0, 100]");
+  Check(log_length_scale_bounds.allFinite() &&
+            log_length_scale_bounds[1] > log_length_scale_bounds[0],
+        where, "mapper.log_length_scale_bounds", log_length_scale_bounds[0], "finite, min < max");
+  Check(log_sigma_bounds.allFinite() && log_sigma_bounds[1] > log_sigma_bounds[0], where,
+        "mapper.log_sigma_bounds", log_sigma_bounds[0], "finite, min < max");
+  Check(sample_noise >= 0 && sample_noise < 10, where, "sampling.noise", sample_noise,
+        "in [0, 10) m/s");
+  if (!wind_field) throw std::invalid_argument(where + ": wind_field: missing section");
+}
+
+CloudMissionConfig CloudMissionConfigFromYaml(const std::string& text, const std::string& where,
+                                              const std::string& base_dir) {
+  YAML::Node root;
+  try {
+    root = YAML::Load(text);
+  } catch (const YAML::Exception& e) {
+    throw std::invalid_argument(where + ": not valid YAML: " + e.what());
+  }
+  if (!root || !root.IsMap()) throw std::invalid_argument(where + ": expected a YAML mapping");
+  CloudMissionConfig c;
+  Section top(root, where + ":");
+  top.Read("mission", c.name);
+  top.Read("seed", c.seed);
+  top.Read("duration", c.duration_s);
+  top.Read("uavs", c.num_uavs);
+  std::string scenario = ToString(c.scenario);
+  top.Read("scenario", scenario);
+  try {
+    c.scenario = ScenarioFromString(scenario);
+  } catch (const std::invalid_argument& e) {
+    throw top.Error("scenario", e.what());
+  }
+  {
+    Section box(top.Child("box"), top.Where("box"));
+    box.ReadVector3("center", c.box_center);
+    box.ReadVector3("size", c.box_size);
+    box.RejectUnknown();
+  }
+  {
+    Section start(top.Child("start"), top.Where("start"));
+    start.ReadVector3("position", c.start_position);
+    YAML::Node h = start.Child("headings");
+    if (h && !(h.IsScalar() && h.as<std::string>() == "random")) {
+      std::vector<double> deg;
+      start.Read("headings", deg);
+      for (double d : deg) c.headings_rad.push_back(d * kDeg);
+    }
+    start.RejectUnknown();
+  }
+  {
+    Section p(top.Child("planner"), top.Where("planner"));
+    p.Read("replan_period", c.replan_period_s);
+    p.Read("horizon_slices", c.horizon_slices);
+    p.Read("dt", c.dt_s);
+    p.Read("airspeed", c.airspeed);
+    p.Read("random_samples", c.random_samples);
+    p.Read("spsa_iterations", c.spsa_iterations);
+    p.Read("max_conditioning_samples", c.max_conditioning_samples);
+    p.RejectUnknown();
+  }
+  {
+    Section m(top.Child("mapper"), top.Where("mapper"));
+    m.Read("retention_h_tol", c.retention_h_tol);
+    m.Read("retention_min_age", c.retention_min_age_s);
+    m.Read("restarts", c.optimizer_restarts);
+    m.ReadRange("log_length_scale_bounds", c.log_length_scale_bounds);
+    m.ReadRange("log_sigma_bounds", c.log_sigma_bounds);
+    m.RejectUnknown();
+  }
+  {
+    Section s(top.Child("sampling"), top.Where("sampling"));
+    std::string mode = c.sampling == Sampling::kIdeal ? "ideal" : "kalman";
+    s.Read("mode", mode);
+    if (mode == "kalman") {
+      c.sampling = Sampling::kKalman;
+    } else if (mode == "ideal") {
+      c.sampling = Sampling::kIdeal;
+    } else {
+      throw s.Error("mode", "'" + mode + "', expected kalman or ideal");
+    }
+    s.Read("noise", c.sample_noise);
+    s.RejectUnknown();
+  }
+  c.wind_field = YAML::Clone(top.Child("wind_field"));
+  c.base_dir = base_dir;
+  top.RejectUnknown();
+  c.Validate(where);
+  return c;
+}
+
+CloudMissionConfig LoadCloudMissionConfig(const std::string& path) {
+  std::ifstream in(path);
+  if (!in) throw std::invalid_argument(path + ": cannot read the mission file");
+  std::stringstream ss;
+  ss << in.rdbuf();
+  const std::filesystem::path p(path);
+  const std::string dir = p.has_parent_path() ? p.parent_path().string() : ".";
+  return CloudMissionConfigFromYaml(ss.str(), path, dir);
+}
+
+std::string ToYaml(const CloudMissionConfig& c) {
+  YAML::Emitter e;
+  e.SetDoublePrecision(17);
+  auto vec = [&e](const Eigen::Vector3d& v) {
+    e << YAML::Flow << YAML::BeginSeq << v[0] << v[1] << v[2] << YAML::EndSeq;
+  };
+  auto range = [&e](const Eigen::Vector2d& v) {
+    e << YAML::Flow << YAML::BeginSeq << v[0] << v[1] << YAML::EndSeq;
+  };
+  e << YAML::BeginMap;
+  e << YAML::Key << "mission" << YAML::Value << c.name;
+  e << YAML::Key << "seed" << YAML::Value << c.seed;
+  e << YAML::Key << "duration" << YAML::Value << c.duration_s;
+  e << YAML::Key << "uavs" << YAML::Value << c.num_uavs;
+  e << YAML::Key << "scenario" << YAML::Value << ToString(c.scenario);
+  e << YAML::Key << "box" << YAML::Value << YAML::BeginMap;
+  e << YAML::Key << "center" << YAML::Value;
+  vec(c.box_center);
+  e << YAML::Key << "size" << YAML::Value;
+  vec(c.box_size);
+  e << YAML::EndMap;
+  e << YAML::Key << "start" << YAML::Value << YAML::BeginMap;
+  e << YAML::Key << "position" << YAML::Value;
+  vec(c.start_position);
+  e << YAML::Key << "headings" << YAML::Value;
+  if (c.headings_rad.empty()) {
+    e << "random";
+  } else {
+    e << YAML::Flow << YAML::BeginSeq;
+    for (double h : c.headings_rad) e << h / kDeg;
+    e << YAML::EndSeq;
+  }
+  e << YAML::EndMap;
+  e << YAML::Key << "planner" << YAML::Value << YAML::BeginMap;
+  e << YAML::Key << "replan_period" << YAML::Value << c.replan_period_s;
+  e << YAML::Key << "horizon_slices" << YAML::Value << c.horizon_slices;
+  e << YAML::Key << "dt" << YAML::Value << c.dt_s;
+  e << YAML::Key << "airspeed" << YAML::Value << c.airspeed;
+  e << YAML::Key << "random_samples" << YAML::Value << c.random_samples;
+  e << YAML::Key << "spsa_iterations" << YAML::Value << c.spsa_iterations;
+  e << YAML::Key << "max_conditioning_samples" << YAML::Value << c.max_conditioning_samples;
+  e << YAML::EndMap;
+  e << YAML::Key << "mapper" << YAML::Value << YAML::BeginMap;
+  e << YAML::Key << "retention_h_tol" << YAML::Value << c.retention_h_tol;
+  e << YAML::Key << "retention_min_age" << YAML::Value << c.retention_min_age_s;
+  e << YAML::Key << "restarts" << YAML::Value << c.optimizer_restarts;
+  e << YAML::Key << "log_length_scale_bounds" << YAML::Value;
+  range(c.log_length_scale_bounds);
+  e << YAML::Key << "log_sigma_bounds" << YAML::Value;
+  range(c.log_sigma_bounds);
+  e << YAML::EndMap;
+  e << YAML::Key << "sampling" << YAML::Value << YAML::BeginMap;
+  e << YAML::Key << "mode" << YAML::Value << (c.sampling == Sampling::kIdeal ? "ideal" : "kalman");
+  e << YAML::Key << "noise" << YAML::Value << c.sample_noise;
+  e << YAML::EndMap;
+  YAML::Node wind = YAML::Clone(c.wind_field);
+  if (wind && wind.IsMap() && wind["netcdf"]) {
+    std::filesystem::path nc = wind["netcdf"].as<std::string>();
+    if (nc.is_relative()) wind["netcdf"] = std::filesystem::absolute(c.base_dir / nc).string();
+  }
+  e << YAML::Key << "wind_field" << YAML::Value << wind;
+  e << YAML::EndMap;
+  return std::string(
+             "# SPDX-License-Identifier: MIT\n# The resolved cloud mission (skyobs cloud).\n") +
+         e.c_str() + "\n";
+}
+
+}  // namespace skyobs::mission

@@ -1,0 +1,97 @@
+// SPDX-License-Identifier: MIT
+#include "skyobs/mission/cloud_run.hpp"
+
+#include <chrono>
+#include <deque>
+#include <stdexcept>
+
+#include "dsaam/system.hpp"
+#include "dsaam/tap.hpp"
+
+namespace skyobs::mission {
+namespace {
+
+constexpr const char* kProgressFlow = "planner/plan0";
+
+}  // namespace
+
+dsaam::Topology CloudTopology(CloudMission& mission) {
+  std::deque<dsaam::Node> nodes;
+  dsaam::TopologyBuilder builder;
+  for (const std::string& name : mission.NodeNames()) {
+    nodes.emplace_back(name);
+    mission.Declare(nodes.back());
+    nodes.back().declare(builder);
+  }
+  return builder.build();
+}
+
+CloudRunOutput RunCloudInProcess(CloudMission& mission, dsaam::Executor executor,
+                                 const ProgressFn& progress) {
+  dsaam::System system;
+  for (const std::string& name : mission.NodeNames()) mission.Declare(system.add_node(name));
+  const dsaam::Topology topology = system.topology();
+  FlowRecorder recorder(topology);
+  system.tap({}, [&recorder, &progress](const std::string& flow, const dsaam::Message& m) {
+    recorder.Record(flow, m);
+    if (progress && flow == kProgressFlow) progress(m.t);
+  });
+  dsaam::RunOptions options;
+  options.stop = mission.stop_utime();
+  options.executor = executor;
+  const dsaam::RunStats stats = system.run(options);
+  CloudRunOutput out;
+  out.log = recorder.TakeSorted();
+  out.ground_station = mission.wall_times();
+  out.wall_s = stats.wall_s;
+  out.messages = stats.messages;
+  return out;
+}
+
+CloudRunOutput RunCloudNodeOverLcm(CloudMission& mission, const std::string& node,
+                                   const dsaam::lcm::LcmOptions& options,
+                                   const ProgressFn& progress) {
+  std::deque<dsaam::Node> nodes;
+  dsaam::TopologyBuilder builder;
+  dsaam::Node* me = nullptr;
+  for (const std::string& name : mission.NodeNames()) {
+    nodes.emplace_back(name);
+    mission.Declare(nodes.back());
+    nodes.back().declare(builder);
+    if (name == node) me = &nodes.back();
+  }
+  if (me == nullptr) throw std::invalid_argument("cloud mission: no node '" + node + "'");
+  const dsaam::Topology topology = builder.build();
+  FlowRecorder recorder(topology);
+  dsaam::Tap tap([&recorder, &progress](const std::string& flow, const dsaam::Message& m) {
+    recorder.Record(flow, m);
+    if (progress && flow == kProgressFlow) progress(m.t);
+  });
+  for (const dsaam::FlowDesc& f : topology.flows()) {
+    if (f.source == node) me->add_tap(f.name, tap);
+  }
+  dsaam::lcm::LcmTransport transport(node, options);
+  transport.connect(topology);
+  me->attach(topology, transport, mission.stop_utime());
+  const auto t0 = std::chrono::steady_clock::now();
+  transport.run(*me);
+  tap.finish();
+  CloudRunOutput out;
+  out.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  out.log = recorder.TakeSorted();
+  out.ground_station = mission.wall_times();
+  out.messages = me->emitted();
+  return out;
+}
+
+std::vector<LogEvent> MergeParts(const dsaam::Topology& topology,
+                                 std::vector<std::vector<LogEvent>> parts) {
+  std::vector<LogEvent> all;
+  for (auto& p : parts) {
+    for (auto& e : p) all.push_back(std::move(e));
+  }
+  SortCanonically(topology, all);
+  return all;
+}
+
+}  // namespace skyobs::mission

@@ -1,0 +1,123 @@
+// SPDX-License-Identifier: MIT
+#include "skyobs/mission/flow_log.hpp"
+
+#include <lcm/eventlog.h>
+
+#include <algorithm>
+#include <memory>
+#include <stdexcept>
+#include <tuple>
+
+#include <dsaam/header_t.hpp>
+
+#include "dsaam/lcm/wire.hpp"
+
+namespace skyobs::mission {
+namespace {
+
+std::map<std::string, std::size_t> FlowIndex(const dsaam::Topology& topology) {
+  std::map<std::string, std::size_t> index;
+  for (std::size_t i = 0; i < topology.flows().size(); ++i) index[topology.flows()[i].name] = i;
+  return index;
+}
+
+void Sort(const std::map<std::string, std::size_t>& index, std::vector<LogEvent>& events) {
+  std::vector<std::size_t> flow(events.size());
+  for (std::size_t i = 0; i < events.size(); ++i) {
+    const auto it = index.find(events[i].channel);
+    if (it == index.end()) {
+      throw std::invalid_argument("flow log: channel '" + events[i].channel +
+                                  "' is not a flow of the mission");
+    }
+    flow[i] = it->second;
+  }
+  std::vector<std::size_t> order(events.size());
+  for (std::size_t i = 0; i < order.size(); ++i) order[i] = i;
+  std::sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) {
+    return std::make_tuple(events[a].utime, flow[a], events[a].seq) <
+           std::make_tuple(events[b].utime, flow[b], events[b].seq);
+  });
+  std::vector<LogEvent> sorted;
+  sorted.reserve(events.size());
+  for (std::size_t i : order) sorted.push_back(std::move(events[i]));
+  events = std::move(sorted);
+}
+
+}  // namespace
+
+FlowRecorder::FlowRecorder(const dsaam::Topology& topology)
+    : topology_(topology),
+      topology_id_(dsaam::lcm::topology_id(topology)),
+      flow_index_(FlowIndex(topology)) {}
+
+void FlowRecorder::Record(const std::string& flow, const dsaam::Message& m) {
+  const dsaam::FlowDesc& f = topology_.flow(flow);
+  LogEvent e;
+  e.utime = m.t;
+  e.channel = flow;
+  e.seq = m.seq;
+  dsaam::lcm::encode_data(*f.codec, m, dsaam::lcm::hash_name(f.source), topology_id_, e.data);
+  std::lock_guard<std::mutex> lock(mu_);
+  events_.push_back(std::move(e));
+}
+
+std::vector<LogEvent> FlowRecorder::TakeSorted() {
+  std::vector<LogEvent> events;
+  {
+    std::lock_guard<std::mutex> lock(mu_);
+    events.swap(events_);
+  }
+  Sort(flow_index_, events);
+  return events;
+}
+
+void SortCanonically(const dsaam::Topology& topology, std::vector<LogEvent>& events) {
+  Sort(FlowIndex(topology), events);
+}
+
+void WriteLcmLog(const std::string& path, const std::vector<LogEvent>& events) {
+  std::unique_ptr<lcm_eventlog_t, void (*)(lcm_eventlog_t*)> log(
+      lcm_eventlog_create(path.c_str(), "w"), lcm_eventlog_destroy);
+  if (!log) throw std::runtime_error(path + ": cannot create the LCM log");
+  std::int64_t num = 0;
+  for (const LogEvent& e : events) {
+    lcm_eventlog_event_t le{};
+    le.eventnum = num++;
+    le.timestamp = e.utime;
+    le.channellen = static_cast<std::int32_t>(e.channel.size());
+    le.datalen = static_cast<std::int32_t>(e.data.size());
+    le.channel = const_cast<char*>(e.channel.c_str());
+    le.data = const_cast<std::uint8_t*>(e.data.data());
+    if (lcm_eventlog_write_event(log.get(), &le) != 0) {
+      throw std::runtime_error(path + ": cannot write event " + std::to_string(le.eventnum));
+    }
+  }
+}
+
+std::vector<LogEvent> ReadLcmLog(const std::string& path) {
+  std::unique_ptr<lcm_eventlog_t, void (*)(lcm_eventlog_t*)> log(
+      lcm_eventlog_create(path.c_str(), "r"), lcm_eventlog_destroy);
+  if (!log) throw std::runtime_error(path + ": cannot open the LCM log");
+  std::vector<LogEvent> events;
+  const std::size_t header = dsaam::lcm::header_size();
+  while (lcm_eventlog_event_t* le = lcm_eventlog_read_next_event(log.get())) {
+    LogEvent e;
+    e.utime = le->timestamp;
+    e.channel.assign(le->channel, static_cast<std::size_t>(le->channellen));
+    const auto* bytes = static_cast<const std::uint8_t*>(le->data);
+    e.data.assign(bytes, bytes + le->datalen);
+    const std::int64_t num = le->eventnum;
+    lcm_eventlog_free_event(le);
+    dsaam::header_t h;
+    if (e.data.size() < header || h.decode(e.data.data(), static_cast<int>(e.data.size() - header),
+                                           static_cast<int>(header)) != static_cast<int>(header)) {
+      throw std::runtime_error(path + ": event " + std::to_string(num) + " on '" + e.channel +
+                               "' has no DSAAM header (not a skyobs mission log?)");
+    }
+    e.seq = static_cast<std::uint64_t>(h.seq);
+    events.push_back(std::move(e));
+  }
+  return events;
+}
+
+}  // namespace skyobs::mission
