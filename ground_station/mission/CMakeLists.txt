@@ -8,6 +8,7 @@ skyobs_add_library(skyobs_mission ALIAS skyobs::mission
     src/cloud_mission.cpp
     src/cloud_run.cpp
     src/cloud_report.cpp
+    src/cloud_replay.cpp
     src/flow_log.cpp
   INCLUDE ${CMAKE_CURRENT_SOURCE_DIR}/include
   PUBLIC_DEPS yaml-cpp Eigen3::Eigen nlohmann_json::nlohmann_json dsaam::dsaam dsaam::lcm
@@ -18,6 +19,9 @@ skyobs_add_library(skyobs_mission ALIAS skyobs::mission
 skyobs_add_command(cloud SOURCES tools/cloud_command.cpp
   DEPS skyobs::mission CLI11::CLI11 fmt::fmt)
 target_compile_definitions(skyobs-cloud PRIVATE SKYOBS_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+
+skyobs_add_command(replay SOURCES tools/replay_command.cpp
+  DEPS skyobs::mission CLI11::CLI11)
 
 # The figure scripts sit beside the commands, which find them there.
 configure_file(tools/plot_cloud.py ${CMAKE_BINARY_DIR}/tools/plot_cloud.py COPYONLY)

@@ -143,6 +143,10 @@ json ComputeCloudReport(const CloudMissionConfig& config, const std::vector<doub
   report["duration_s"] = config.duration_s;
   report["uavs"] = n;
   report["initial_headings_rad"] = headings;
+  const Eigen::Vector3d box_lo = config.box_center - 0.5 * config.box_size;
+  const Eigen::Vector3d box_hi = config.box_center + 0.5 * config.box_size;
+  report["box"] = {{"lower", {box_lo[0], box_lo[1], box_lo[2]}},
+                   {"upper", {box_hi[0], box_hi[1], box_hi[2]}}};
 
   // Per iteration.
   json iterations = json::array();

@@ -84,7 +84,7 @@ def main(folder):
     for i in range(n):
         axs[0].plot(s["t"], [nan(z[i]) for z in s["altitude"]], label=f"uav {i}")
         axs[1].plot(s["t"], [100 * nan(b[i]) for b in s["battery"]], label=f"uav {i}")
-    axs[0].axhspan(990, 1010, color="green", alpha=0.15, label="box")
+    axs[0].axhspan(r["box"]["lower"][2], r["box"]["upper"][2], color="green", alpha=0.15, label="box")
     axs[0].set(xlabel="t [s]", ylabel="altitude [m]", title="1.16 altitudes")
     axs[1].set(xlabel="t [s]", ylabel="battery [%]", title="1.17 battery")
     axs[0].legend()
