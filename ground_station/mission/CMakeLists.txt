@@ -23,5 +23,10 @@ target_compile_definitions(skyobs-cloud PRIVATE SKYOBS_SOURCE_DIR="${PROJECT_SOU
 skyobs_add_command(replay SOURCES tools/replay_command.cpp
   DEPS skyobs::mission CLI11::CLI11)
 
+skyobs_add_command(batch SOURCES tools/batch_command.cpp
+  DEPS skyobs::mission CLI11::CLI11 fmt::fmt nlohmann_json::nlohmann_json)
+add_dependencies(skyobs-batch skyobs-cloud)
+
 # The figure scripts sit beside the commands, which find them there.
 configure_file(tools/plot_cloud.py ${CMAKE_BINARY_DIR}/tools/plot_cloud.py COPYONLY)
+configure_file(tools/plot_batch.py ${CMAKE_BINARY_DIR}/tools/plot_batch.py COPYONLY)

@@ -3,3 +3,4 @@
 add_subdirectory(gp)
 add_subdirectory(mapper_node)
 add_subdirectory(planner)
+add_subdirectory(mission)

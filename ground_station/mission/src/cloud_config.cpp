@@ -19,10 +19,10 @@ constexpr double kDeg = kPi / 180.0;
 class Section {
  public:
   Section(const YAML::Node& node, std::string where) : node_(node), where_(std::move(where)) {
-    if (node_ && !node_.IsMap()) throw Error("", "expected a mapping");
+    if (node_ && !node_.IsNull() && !node_.IsMap()) throw Error("", "expected a mapping");
   }
 
-  bool Has(const char* key) const { return node_ && node_[key]; }
+  bool Has(const char* key) const { return node_ && node_.IsMap() && node_[key]; }
 
   template <typename T>
   void Read(const char* key, T& value) {
@@ -61,7 +61,7 @@ class Section {
   }
 
   void RejectUnknown() const {
-    if (!node_) return;
+    if (!node_ || !node_.IsMap()) return;
     for (const auto& kv : node_) {
       const std::string key = kv.first.as<std::string>();
       if (seen_.count(key) == 0) {
@@ -161,7 +161,9 @@ void CloudMissionConfig::Validate(const std::string& where) const {
         "mapper.log_sigma_bounds", log_sigma_bounds[0], "finite, min < max");
   Check(sample_noise >= 0 && sample_noise < 10, where, "sampling.noise", sample_noise,
         "in [0, 10) m/s");
-  if (!wind_field) throw std::invalid_argument(where + ": wind_field: missing section");
+  if (!wind_field || wind_field.IsNull()) {
+    throw std::invalid_argument(where + ": wind_field: missing section");
+  }
 }
 
 CloudMissionConfig CloudMissionConfigFromYaml(const std::string& text, const std::string& where,

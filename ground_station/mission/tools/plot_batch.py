@@ -1,0 +1,57 @@
+#!/usr/bin/python3
+# SPDX-License-Identifier: MIT
+"""Comparison figures of a batch of cloud missions (thesis 1.4.2) from DIR/batch.json.
+
+Usage: plot_batch.py DIR     (writes DIR/figures/*.png; skyobs batch runs it)
+"""
+import json
+import os
+import sys
+
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt  # noqa: E402
+
+
+def nan(v):
+    return float("nan") if v is None else v
+
+
+def main(folder):
+    with open(os.path.join(folder, "batch.json")) as f:
+        agg = json.load(f)
+    out = os.path.join(folder, "figures")
+    os.makedirs(out, exist_ok=True)
+    names = list(agg)
+    for key, label in [("rmse_w", "RMSE of w [m/s] (1.10)"), ("std_mean", "mean std [m/s] (1.11)"),
+                       ("snd_std", "std of the standard normal deviate (1.12)"),
+                       ("altitude", "mean altitude [m] (1.16)"), ("battery", "battery (1.17)")]:
+        fig, ax = plt.subplots(figsize=(6, 3.5))
+        for name in names:
+            its = agg[name]["iterations"]
+            t = [it["t"] for it in its]
+            m = [nan(it[key]["mean"]) for it in its]
+            s = [nan(it[key]["std"]) for it in its]
+            line, = ax.plot(t, m, label=f"{name} ({agg[name]['runs']} runs)")
+            ax.plot(t, [a - b for a, b in zip(m, s)], ls="--", color=line.get_color(), lw=0.8)
+            ax.plot(t, [a + b for a, b in zip(m, s)], ls="--", color=line.get_color(), lw=0.8)
+        ax.set(xlabel="planning time [s]", ylabel=label)
+        ax.legend()
+        fig.tight_layout()
+        fig.savefig(os.path.join(out, f"{key}.png"), dpi=110)
+        plt.close(fig)
+    fig, axs = plt.subplots(1, 2, figsize=(9, 3.5))
+    axs[0].boxplot([[100 * nan(b) for b in agg[n]["final_battery"]] for n in names], labels=names)
+    axs[0].set(ylabel="battery left at the end [%]", title="1.17 final battery")
+    axs[1].boxplot([[nan(b) for b in agg[n]["box_rmse_w"]] for n in names], labels=names)
+    axs[1].set(ylabel="[m/s]", title="1.18 box RMSE of w at the end")
+    fig.tight_layout()
+    fig.savefig(os.path.join(out, "final_battery_box_rmse.png"), dpi=110)
+    plt.close(fig)
+
+
+if __name__ == "__main__":
+    if len(sys.argv) != 2:
+        sys.exit(__doc__)
+    main(sys.argv[1])

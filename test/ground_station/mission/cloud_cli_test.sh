@@ -1,0 +1,80 @@
+#!/bin/bash
+# SPDX-License-Identifier: MIT
+# skyobs cloud / replay / batch as users run them (ctest mission_cloud_cli):
+#  - same seed, byte-identical log.lcm and report.json: twice in process, over LCM with one
+#    process per node (ttl=0, a port of its own), and three missions at once on this machine;
+#  - a replay of the recorded log reproduces its plans; a bad mission file names its key;
+#  - a batch resumes and its runs equal single runs.
+set -euo pipefail
+TOOLS=$1
+HERE=$2
+CONFIG=$HERE/cloud_small.yaml
+WORK=$(mktemp -d /tmp/skyobs_cloud_cli.XXXXXX)
+trap 'rm -rf "$WORK"' EXIT
+fail() { echo "FAIL: $*" >&2; exit 1; }
+cloud() { "$TOOLS/skyobs" cloud --config "$CONFIG" --no-figures "$@"; }
+same() {  # same DIR_A DIR_B
+  cmp "$1/log.lcm" "$2/log.lcm" || fail "log.lcm differs: $1 vs $2"
+  cmp "$1/report.json" "$2/report.json" || fail "report.json differs: $1 vs $2"
+}
+
+echo "== in process, twice"
+cloud --out "$WORK/a" > "$WORK/a.out"
+grep -q "^report: $WORK/a/report.json" "$WORK/a.out" || fail "no report line"
+cloud --out "$WORK/b" --executor single > /dev/null
+same "$WORK/a" "$WORK/b"
+for f in log.lcm report.json timing.json summary.txt mission.yaml; do
+  [ -s "$WORK/a/$f" ] || fail "missing $f"
+done
+grep -q '"rmse_w"' "$WORK/a/report.json" || fail "report.json has no rmse_w"
+grep -q '"wall_s"' "$WORK/a/report.json" && fail "report.json holds a wall time"
+
+echo "== over LCM, one process per node"
+cloud --out "$WORK/l" --transport lcm > /dev/null
+same "$WORK/a" "$WORK/l"
+
+echo "== three missions at once (two in process, one over LCM)"
+cloud --out "$WORK/p1" > /dev/null &
+P1=$!
+cloud --out "$WORK/p2" --transport lcm > /dev/null &
+P2=$!
+cloud --out "$WORK/p3" > /dev/null &
+P3=$!
+wait $P1 && wait $P2 && wait $P3 || fail "a concurrent mission failed"
+for d in p1 p2 p3; do same "$WORK/a" "$WORK/$d"; done
+
+echo "== replay"
+"$TOOLS/skyobs" replay "$WORK/a/log.lcm" --out "$WORK/r" | tee "$WORK/r.out"
+grep -q "^replay: identical" "$WORK/r.out" || fail "replay not identical"
+# Against another mission's config (other seed: other planner draws), plans must differ.
+sed 's/^seed: 7/seed: 8/' "$CONFIG" > "$WORK/other.yaml"
+set +e
+"$TOOLS/skyobs" replay "$WORK/a/log.lcm" --config "$WORK/other.yaml" --out "$WORK/r2" > "$WORK/r2.out"
+rc=$?
+set -e
+[ $rc -eq 1 ] || fail "replay against another seed exited $rc, expected 1"
+grep -q "DIFFERENT" "$WORK/r2.out" || fail "replay did not name a difference"
+cat "$WORK/r2.out"
+
+echo "== bad mission files"
+printf 'uavs: 3\nplaner: {dt: 1}\nwind_field: {seed: 1}\n' > "$WORK/bad.yaml"
+set +e
+"$TOOLS/skyobs" cloud --config "$WORK/bad.yaml" --out "$WORK/bad" > "$WORK/bad.out" 2>&1
+rc=$?
+set -e
+[ $rc -ne 0 ] || fail "a bad key was accepted"
+grep -q "bad.yaml: planer: unknown key" "$WORK/bad.out" || { cat "$WORK/bad.out"; fail "bad key not named"; }
+"$TOOLS/skyobs" cloud --config "$WORK/missing.yaml" > "$WORK/miss.out" 2>&1 && fail "a missing file was accepted"
+grep -q "missing.yaml: cannot read" "$WORK/miss.out" || fail "missing file not named"
+
+echo "== batch, resumable"
+"$TOOLS/skyobs" batch --config "$CONFIG" --runs 1 --scenarios all,no-energy --jobs 2 \
+  --out "$WORK/batch" --no-figures > "$WORK/batch.out"
+[ -s "$WORK/batch/batch.json" ] || fail "no batch.json"
+grep -q "no-energy" "$WORK/batch/summary.txt" || fail "batch summary lacks a scenario"
+cloud --out "$WORK/s1" --scenario no-energy --seed 1 > /dev/null
+cmp "$WORK/s1/report.json" "$WORK/batch/no-energy/seed-1/report.json" || fail "batch run differs"
+"$TOOLS/skyobs" batch --config "$CONFIG" --runs 1 --scenarios all,no-energy --jobs 2 \
+  --out "$WORK/batch" --no-figures > "$WORK/batch2.out" 2> "$WORK/batch2.err"
+grep -q "2 already done" "$WORK/batch2.err" || { cat "$WORK/batch2.err"; fail "batch did not resume"; }
+echo "PASS"

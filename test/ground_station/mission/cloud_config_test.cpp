@@ -1,0 +1,103 @@
+// SPDX-License-Identifier: MIT
+#include "skyobs/mission/cloud_config.hpp"
+
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+namespace skyobs::mission {
+namespace {
+
+using ::testing::AllOf;
+using ::testing::HasSubstr;
+
+constexpr const char* kWind = "wind_field: {seed: 1}\n";
+
+CloudMissionConfig Parse(const std::string& text) {
+  return CloudMissionConfigFromYaml(text, "test.yaml", ".");
+}
+
+std::string ErrorOf(const std::string& text) {
+  try {
+    Parse(text);
+  } catch (const std::invalid_argument& e) {
+    return e.what();
+  }
+  return "(no error)";
+}
+
+TEST(CloudConfigTest, ShippedMissionIsTheThesisSetup) {
+  const CloudMissionConfig c =
+      LoadCloudMissionConfig(std::string(SKYOBS_SOURCE_DIR) + "/launch/missions/cloud.yaml");
+  EXPECT_EQ(c.num_uavs, 3);
+  EXPECT_EQ(c.duration_s, 300.0);
+  EXPECT_EQ(c.scenario, Scenario::kAll);
+  EXPECT_EQ(c.box_center, Eigen::Vector3d(0, 0, 1000));
+  EXPECT_EQ(c.box_size, Eigen::Vector3d(400, 400, 20));
+  EXPECT_EQ(c.start_position, Eigen::Vector3d(0, 0, 800));
+  EXPECT_TRUE(c.headings_rad.empty());  // random
+  EXPECT_EQ(c.horizon_slices, 20);
+  EXPECT_EQ(c.dt_s, 1.0);
+  EXPECT_EQ(c.replan_period_s, 10.0);
+  EXPECT_EQ(c.airspeed, 15.0);
+  EXPECT_EQ(c.random_samples, 200);
+  EXPECT_EQ(c.spsa_iterations, 400);
+  EXPECT_EQ(c.sample_noise, 0.25);
+  EXPECT_EQ(c.retention_h_tol, 0.1);
+  EXPECT_EQ(c.retention_min_age_s, 60.0);
+  EXPECT_EQ(c.log_length_scale_bounds, Eigen::Vector2d(0, 5));
+  EXPECT_EQ(c.log_sigma_bounds, Eigen::Vector2d(-10, 10));
+}
+
+TEST(CloudConfigTest, ErrorsNameTheFileAndTheKey) {
+  EXPECT_THAT(
+      ErrorOf(std::string("planner: {spsa_iteration: 3}\n") + kWind),
+      AllOf(HasSubstr("test.yaml"), HasSubstr("planner.spsa_iteration"), HasSubstr("unknown key")));
+  EXPECT_THAT(ErrorOf(std::string("duration: soon\n") + kWind),
+              AllOf(HasSubstr("duration"), HasSubstr("malformed")));
+  EXPECT_THAT(ErrorOf(std::string("uavs: 0\n") + kWind), HasSubstr("uavs"));
+  EXPECT_THAT(ErrorOf(std::string("mapper: {retention_h_tol: 1.5}\n") + kWind),
+              HasSubstr("mapper.retention_h_tol"));
+  EXPECT_THAT(ErrorOf(std::string("sampling: {mode: perfect}\n") + kWind),
+              HasSubstr("sampling.mode"));
+  EXPECT_THAT(ErrorOf(std::string("scenario: greedy\n") + kWind), HasSubstr("scenario"));
+  EXPECT_THAT(ErrorOf(std::string("box: {size: [1, 2]}\n") + kWind), HasSubstr("box.size"));
+  EXPECT_THAT(ErrorOf(std::string("uavs: 2\nstart: {headings: [0, 90, 180]}\n") + kWind),
+              HasSubstr("start.headings"));
+  EXPECT_THAT(ErrorOf(std::string("planner: {replan_period: 30}\n") + kWind),
+              HasSubstr("planner.replan_period"));
+  EXPECT_THAT(ErrorOf("seed: 1\n"), HasSubstr("wind_field"));
+  EXPECT_THAT(ErrorOf("seed: [1\n"), HasSubstr("not valid YAML"));
+  EXPECT_THROW(LoadCloudMissionConfig("/nonexistent/cloud.yaml"), std::invalid_argument);
+}
+
+TEST(CloudConfigTest, ResolvedFileReadsBackToTheSameConfig) {
+  const CloudMissionConfig a = Parse(
+      "seed: 42\nuavs: 2\nscenario: no-energy\nstart: {headings: [10, -45]}\n"
+      "planner: {spsa_iterations: 7}\nsampling: {mode: ideal, noise: 0.3}\n"
+      "mapper: {log_sigma_bounds: [-3, 4]}\n"
+      "wind_field: {seed: 3, mean_wind: [1.5, 0]}\n");
+  const CloudMissionConfig b = Parse(ToYaml(a));
+  EXPECT_EQ(b.seed, 42u);
+  EXPECT_EQ(b.num_uavs, 2);
+  EXPECT_EQ(b.scenario, Scenario::kNoEnergy);
+  ASSERT_EQ(b.headings_rad.size(), 2u);
+  EXPECT_DOUBLE_EQ(b.headings_rad[1], a.headings_rad[1]);
+  EXPECT_EQ(b.spsa_iterations, 7);
+  EXPECT_EQ(b.sampling, Sampling::kIdeal);
+  EXPECT_EQ(b.sample_noise, 0.3);
+  EXPECT_EQ(b.log_sigma_bounds, Eigen::Vector2d(-3, 4));
+  EXPECT_EQ(b.wind_field["seed"].as<int>(), 3);
+  EXPECT_EQ(ToYaml(b), ToYaml(a));
+}
+
+TEST(CloudConfigTest, ScenarioNames) {
+  for (Scenario s : {Scenario::kAll, Scenario::kNoInformation, Scenario::kNoEnergy}) {
+    EXPECT_EQ(ScenarioFromString(ToString(s)), s);
+  }
+  EXPECT_THROW(ScenarioFromString("All"), std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace skyobs::mission
