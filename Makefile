@@ -10,8 +10,9 @@ CMAKE_FLAGS ?=
 # Debian's own python3 (catkin needs it for the ROS 1 CMake configs; see DESIGN.md).
 CONFIGURE = cmake -S . -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo -DPYTHON_EXECUTABLE=/usr/bin/python3
 SKYOBS   = $(BUILD)/tools/skyobs
-# The main job. Until the cloud mission lands (issue 9) it is DSAAM's planets simulation.
-RUN_ARGS ?= dsaam planets
+# The main job: the default cloud mission (launch/missions/cloud.yaml); it prints where its
+# report is. `make run RUN_ARGS="cloud --scenario no-info --seed 3"` runs another.
+RUN_ARGS ?= cloud --out out/cloud
 
 .PHONY: all deps configure build run test test-unit test-sanitize bench format format-check clean
 

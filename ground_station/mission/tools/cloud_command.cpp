@@ -237,7 +237,9 @@ int Main(int argc, char** argv) {
   WriteFile(out_dir / "timing.json", timing.dump(1) + "\n");
   const std::string summary = CloudSummary(report, timing);
   WriteFile(out_dir / "summary.txt", summary);
-  std::cout << summary << "report: " << (out_dir / "report.json").string() << "\n";
+  std::cout << summary << "log: " << (out_dir / "log.lcm").string() << " (" << run.log.size()
+            << " events)\n"
+            << "report: " << (out_dir / "report.json").string() << "\n";
   return 0;
 }
 
