@@ -257,10 +257,5 @@ int Main(int argc, char** argv) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  try {
-    return Main(argc, argv);
-  } catch (const std::exception& e) {
-    std::cerr << "skyobs batch: " << e.what() << "\n";
-    return 2;
-  }
+  return skyobs::mission::tools::GuardedMain("batch", Main, argc, argv, 2);
 }

@@ -246,10 +246,5 @@ int Main(int argc, char** argv) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  try {
-    return Main(argc, argv);
-  } catch (const std::exception& e) {
-    std::cerr << "skyobs cloud: " << e.what() << "\n";
-    return 1;
-  }
+  return skyobs::mission::tools::GuardedMain("cloud", Main, argc, argv, 1);
 }

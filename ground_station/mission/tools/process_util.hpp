@@ -6,6 +6,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <iostream>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -52,6 +53,18 @@ inline int Wait(pid_t pid) {
   if (WIFEXITED(status)) return WEXITSTATUS(status);
   if (WIFSIGNALED(status)) return 128 + WTERMSIG(status);
   return 255;
+}
+
+/// Runs a command's main, turning an exception into "skyobs NAME: what" on stderr and
+/// `error_code`.
+inline int GuardedMain(const char* name, int (*main)(int, char**), int argc, char** argv,
+                       int error_code) {
+  try {
+    return main(argc, argv);
+  } catch (const std::exception& e) {
+    std::cerr << "skyobs " << name << ": " << e.what() << "\n";
+    return error_code;
+  }
 }
 
 }  // namespace skyobs::mission::tools

@@ -9,6 +9,7 @@
 #include <CLI/CLI.hpp>
 #include <nlohmann/json.hpp>
 
+#include "process_util.hpp"
 #include "skyobs/mission/cloud_config.hpp"
 #include "skyobs/mission/cloud_replay.hpp"
 #include "skyobs/mission/flow_log.hpp"
@@ -55,10 +56,5 @@ int Main(int argc, char** argv) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  try {
-    return Main(argc, argv);
-  } catch (const std::exception& e) {
-    std::cerr << "skyobs replay: " << e.what() << "\n";
-    return 2;
-  }
+  return skyobs::mission::tools::GuardedMain("replay", Main, argc, argv, 2);
 }
