@@ -1,6 +1,7 @@
 # SPDX-License-Identifier: MIT
-# Open-loop execution of (R, P_in) plans with refusal rules and a safe loiter default.
+# Open-loop execution of (R, P_in) plans with refusal rules and a safe loiter default, and a
+# path-following mode (L1 guidance on a Dubins path, crop mission).
 skyobs_add_library(skyobs_executor ALIAS skyobs::executor
-  SOURCES src/trajectory_executor.cpp
+  SOURCES src/trajectory_executor.cpp src/path_follower.cpp
   INCLUDE ${CMAKE_CURRENT_SOURCE_DIR}/include
   PUBLIC_DEPS skyobs::aircraft)

@@ -8,6 +8,7 @@
 #include <functional>
 #include <limits>
 #include <string>
+#include <vector>
 
 namespace skyobs::firmware {
 namespace {
@@ -259,6 +260,147 @@ TEST(ExecutorConfigTest, LoiterRadiusMustBeFlyable) {
   EXPECT_EQ(right.CommandAt(0).command.turn_radius, -60.0);
   c.max_plan_age_us = -1;
   EXPECT_THROW(TrajectoryExecutor(model, c), std::invalid_argument);
+}
+
+// --- Path-following mode -------------------------------------------------------------
+
+// 1 km east at 150 m, a left U-turn of 40 m, 1 km west.
+std::vector<PathSegment> UTurnPath() {
+  std::vector<PathSegment> p(3);
+  p[0].p_W = Eigen::Vector3d(0.0, 0.0, 150.0);
+  p[0].length = 1000.0;
+  p[1].p_W = Eigen::Vector3d(1000.0, 0.0, 150.0);
+  p[1].turn_radius = 40.0;
+  p[1].length = 3.14159265358979323846 * 40.0;
+  p[2].p_W = Eigen::Vector3d(1000.0, 80.0, 150.0);
+  p[2].psi = 3.14159265358979323846;
+  p[2].length = 1000.0;
+  return p;
+}
+
+PathPlan MakePathPlan(std::int64_t id, std::int64_t publish, const std::vector<PathSegment>& s) {
+  PathPlan p;
+  p.path_id = id;
+  p.publish_utime = publish;
+  p.airspeed = 15.0;
+  p.segments = s.data();
+  p.num_segments = static_cast<int>(s.size());
+  return p;
+}
+
+NavigationState NavAt(double x, double y, double psi) {
+  NavigationState nav;
+  nav.p_WB = Eigen::Vector3d(x, y, 150.0);
+  nav.v_WB_W = Eigen::Vector3d(15.0 * std::cos(psi), 15.0 * std::sin(psi), 0.0);
+  nav.psi = psi;
+  return nav;
+}
+
+TEST_F(ExecutorTest, FollowsAnAcceptedPathInClosedLoop) {
+  const auto path = UTurnPath();
+  ASSERT_EQ(exec_.SubmitPath(MakePathPlan(3, 0, path), 0), PathStatus::kAccepted);
+  EXPECT_THAT(exec_.last_path_report().message.data(),
+              HasSubstr("path 3 accepted: 3 segments, 2125.7 m at 15 m/s"));
+  EXPECT_TRUE(exec_.following_path());
+  // Before the first state estimate: straight and level at the path's airspeed.
+  ExecutorCommand c = exec_.CommandAt(0);
+  EXPECT_TRUE(c.following_path());
+  EXPECT_FALSE(c.loiter());
+  EXPECT_EQ(c.plan_id, 3);
+  EXPECT_EQ(c.slice_index, -1);
+  EXPECT_EQ(c.command.turn_radius, kStraight);
+  // 10 m right of the first leg: the guidance turns left, towards it.
+  c = exec_.CommandAt(kSecond, NavAt(100.0, -10.0, 0.0));
+  EXPECT_EQ(c.segment_index, 0);
+  EXPECT_NEAR(c.cross_track, -10.0, 1e-12);
+  EXPECT_GT(c.command.turn_radius, 0.0);
+  EXPECT_TRUE(model_.WithinLimits(c.command));
+  EXPECT_EQ(c.gamma_target, model_.Performance(c.command).gamma_target);
+  // Without a state estimate the last guidance command holds.
+  const ExecutorCommand held = exec_.CommandAt(kSecond + 50000);
+  EXPECT_EQ(held.command.turn_radius, c.command.turn_radius);
+  EXPECT_EQ(held.segment_index, 0);
+  // Past the end of the first leg: the U-turn, then the return leg.
+  EXPECT_EQ(exec_.CommandAt(70 * kSecond, NavAt(1001.0, 0.0, 0.0)).segment_index, 1);
+  EXPECT_EQ(exec_.CommandAt(80 * kSecond, NavAt(999.0, 80.0, 3.14159)).segment_index, 2);
+  EXPECT_EQ(exec_.path_follower().last_guidance().segment_index, 2);
+  // Past the end of the path: the safe loiter.
+  const ExecutorCommand after = exec_.CommandAt(150 * kSecond, NavAt(-5.0, 80.0, 3.14159));
+  EXPECT_TRUE(after.loiter());
+  EXPECT_FALSE(after.following_path());
+  EXPECT_FALSE(exec_.following_path());
+  EXPECT_EQ(after.command.turn_radius, 50.0);
+}
+
+TEST_F(ExecutorTest, APathReplacesPlansAndALaterPlanReplacesThePath) {
+  ASSERT_EQ(exec_.Submit(MakePlan(1, 0), 0), PlanStatus::kAccepted);
+  Plan waiting = MakePlan(2, 15 * kSecond);
+  waiting.publish_utime = kSecond;
+  ASSERT_EQ(exec_.Submit(waiting, kSecond), PlanStatus::kAccepted);
+  const auto path = UTurnPath();
+  ASSERT_EQ(exec_.SubmitPath(MakePathPlan(0, 2 * kSecond, path), 2 * kSecond),
+            PathStatus::kAccepted);
+  EXPECT_EQ(exec_.pending_plans(), 0);
+  EXPECT_EQ(exec_.current_plan().plan_id, -1);
+  EXPECT_EQ(exec_.CommandAt(3 * kSecond, NavAt(45.0, 0.0, 0.0)).plan_id, 0);
+  EXPECT_TRUE(exec_.CommandAt(16 * kSecond, NavAt(210.0, 0.0, 0.0)).following_path());  // 2 dropped
+  // A plan accepted after the path takes over at its start, as any hand-over.
+  Plan next = MakePlan(7, 20 * kSecond);
+  next.publish_utime = 18 * kSecond;
+  ASSERT_EQ(exec_.Submit(next, 18 * kSecond), PlanStatus::kAccepted);
+  EXPECT_TRUE(exec_.CommandAt(19 * kSecond, NavAt(270.0, 0.0, 0.0)).following_path());
+  const ExecutorCommand c = exec_.CommandAt(20 * kSecond, NavAt(285.0, 0.0, 0.0));
+  EXPECT_EQ(c.plan_id, 7);
+  EXPECT_EQ(c.slice_index, 0);
+  EXPECT_FALSE(c.following_path());
+  EXPECT_FALSE(exec_.following_path());
+}
+
+TEST_F(ExecutorTest, RefusedPathsChangeNothingAndSayWhy) {
+  const auto path = UTurnPath();
+  ASSERT_EQ(exec_.SubmitPath(MakePathPlan(4, 0, path), 0), PathStatus::kAccepted);
+  exec_.CommandAt(kSecond, NavAt(15.0, 0.0, 0.0));
+  auto broken = path;
+  broken[2].p_W.y() = 90.0;
+  const std::int64_t now = 3 * kSecond;
+  struct PathRefusal {
+    PathPlan plan;
+    PathStatus status;
+    const char* message;
+  };
+  const std::vector<PathRefusal> refusals = {
+      {MakePathPlan(-1, now, path), PathStatus::kMalformed, "path -1 refused: path_id must be >= 0"},
+      {MakePathPlan(4, now, path), PathStatus::kStale,
+       "path 4 refused: stale, path 4 was already accepted"},
+      {MakePathPlan(5, 0, path), PathStatus::kStale, "older than 2000000 us"},
+      {MakePathPlan(5, now, broken), PathStatus::kDiscontinuous,
+       "path 5 refused: segment 2 starts 10 m"},
+  };
+  for (const PathRefusal& r : refusals) {
+    SCOPED_TRACE(r.message);
+    EXPECT_EQ(exec_.SubmitPath(r.plan, now), r.status);
+    EXPECT_EQ(exec_.last_path_report().status, r.status);
+    EXPECT_THAT(exec_.last_path_report().message.data(), HasSubstr(r.message));
+    const ExecutorCommand c = exec_.CommandAt(now, NavAt(45.0, 0.0, 0.0));
+    EXPECT_EQ(c.plan_id, 4);
+    EXPECT_EQ(c.segment_index, 0);
+  }
+}
+
+TEST(ExecutorConfigTest, PathFollowingSettingsAreChecked) {
+  const AircraftModel model(AircraftParams::Mako());
+  ExecutorConfig c;
+  c.path_following.l1_distance = -1.0;
+  EXPECT_THAT([&] { TrajectoryExecutor e(model, c); },
+              ::testing::ThrowsMessage<std::invalid_argument>(
+                  HasSubstr("PathFollowerConfig.l1_distance = -1")));
+  c = ExecutorConfig{};
+  c.max_path_segments = 0;
+  EXPECT_THROW(TrajectoryExecutor(model, c), std::invalid_argument);
+  c.max_path_segments = 2;
+  TrajectoryExecutor small(model, c);
+  const auto path = UTurnPath();
+  EXPECT_EQ(small.SubmitPath(MakePathPlan(0, 0, path), 0), PathStatus::kTooLong);
 }
 
 }  // namespace

@@ -15,6 +15,11 @@ namespace {
 // lands exactly on R_min or P_max) is not refused for the last bit of rounding.
 constexpr double kLimitSlack = 1e-9;
 
+const ExecutorConfig& Validated(const ExecutorConfig& config, const AircraftModel& model) {
+  config.Validate(model);
+  return config;
+}
+
 }  // namespace
 
 const char* ToString(PlanStatus status) noexcept {
@@ -51,12 +56,17 @@ void ExecutorConfig::Validate(const AircraftModel& model) const {
     throw std::invalid_argument(
         "ExecutorConfig.max_plan_age_us = " + std::to_string(max_plan_age_us) + ": expected >= 0");
   }
+  path_following.Validate();
+  if (max_path_segments < 1) {
+    throw std::invalid_argument("ExecutorConfig.max_path_segments = " +
+                                std::to_string(max_path_segments) + ": expected >= 1");
+  }
 }
 
 TrajectoryExecutor::TrajectoryExecutor(const AircraftModel& model, const ExecutorConfig& config)
-    : model_(model), config_(config) {
-  config_.Validate(model_);
-}
+    : model_(model),
+      config_(Validated(config, model)),
+      follower_(model, config.path_following, config.max_path_segments) {}
 
 int TrajectoryExecutor::PendingBefore(std::int64_t start_utime) const noexcept {
   int n = 0;
@@ -203,7 +213,7 @@ ExecutorCommand TrajectoryExecutor::Loiter() const noexcept {
   return Fly(c, -1, -1);
 }
 
-ExecutorCommand TrajectoryExecutor::CommandAt(std::int64_t now) noexcept {
+void TrajectoryExecutor::PromotePlans(std::int64_t now) noexcept {
   // Promote every pending plan whose start has come; the latest such one rules.
   int promoted = 0;
   while (promoted < num_pending_ &&
@@ -216,7 +226,83 @@ ExecutorCommand TrajectoryExecutor::CommandAt(std::int64_t now) noexcept {
       pending_[static_cast<std::size_t>(i - promoted)] = pending_[static_cast<std::size_t>(i)];
     }
     num_pending_ -= promoted;
+    // Pending plans were dropped when the path was accepted: this one came after it.
+    path_active_ = false;
   }
+}
+
+ExecutorCommand TrajectoryExecutor::CommandAt(std::int64_t now) noexcept {
+  PromotePlans(now);
+  if (path_active_) return path_command_;
+  return PlanCommand(now);
+}
+
+ExecutorCommand TrajectoryExecutor::CommandAt(std::int64_t now,
+                                              const NavigationState& nav) noexcept {
+  PromotePlans(now);
+  if (!path_active_) return PlanCommand(now);
+  const PathGuidance g = follower_.Update(nav);
+  if (g.complete) {
+    path_active_ = false;  // the path is flown: the safe default takes over
+    return PlanCommand(now);
+  }
+  path_command_ = Fly(g.command, path_id_, -1);
+  path_command_.segment_index = g.segment_index;
+  path_command_.cross_track = g.cross_track;
+  return path_command_;
+}
+
+PathStatus TrajectoryExecutor::SubmitPath(const PathPlan& path, std::int64_t now) noexcept {
+  path_report_.path_id = path.path_id;
+  char* msg = path_report_.message.data();
+  const std::size_t size = path_report_.message.size();
+  const long long id = static_cast<long long>(path.path_id);
+  auto refuse = [&](PathStatus s) {
+    path_report_.status = s;
+    return s;
+  };
+  if (path.path_id < 0) {
+    std::snprintf(msg, size, "path %lld refused: path_id must be >= 0", id);
+    return refuse(PathStatus::kMalformed);
+  }
+  if (has_last_path_ && path.path_id <= last_path_id_) {
+    std::snprintf(msg, size, "path %lld refused: stale, path %lld was already accepted", id,
+                  static_cast<long long>(last_path_id_));
+    return refuse(PathStatus::kStale);
+  }
+  if (path.publish_utime < now - config_.max_plan_age_us) {
+    std::snprintf(msg, size,
+                  "path %lld refused: stale, published at %lld us, received at %lld us, older "
+                  "than %lld us",
+                  id, static_cast<long long>(path.publish_utime), static_cast<long long>(now),
+                  static_cast<long long>(config_.max_plan_age_us));
+    return refuse(PathStatus::kStale);
+  }
+  const PathStatus status = follower_.SetPath(path.segments, path.num_segments, path.airspeed);
+  if (status != PathStatus::kAccepted) {
+    std::snprintf(msg, size, "path %lld refused: %s", id, follower_.last_message());
+    return refuse(status);
+  }
+  // The path rules from now on: the plan in force and the waiting ones are dropped.
+  num_pending_ = 0;
+  current_ = Plan{};
+  path_active_ = true;
+  path_id_ = path.path_id;
+  last_path_id_ = path.path_id;
+  has_last_path_ = true;
+  AircraftCommand level;
+  level.airspeed = path.airspeed;
+  level.turn_radius = kStraight;
+  level.p_in = model_.LevelFlightPower(level.airspeed, kStraight);
+  path_command_ = Fly(level, path_id_, -1);
+  path_command_.segment_index = 0;
+  path_report_.status = PathStatus::kAccepted;
+  std::snprintf(msg, size, "path %lld accepted: %d segments, %.1f m at %g m/s", id,
+                path.num_segments, follower_.length(), path.airspeed);
+  return PathStatus::kAccepted;
+}
+
+ExecutorCommand TrajectoryExecutor::PlanCommand(std::int64_t now) const noexcept {
   if (current_.plan_id < 0 || now < current_.start_utime || now >= current_.end_utime()) {
     return Loiter();
   }

@@ -63,6 +63,47 @@ TEST(CropCliTest, FliesAMissionAndWritesPosesAndFrames) {
     }
   }
   EXPECT_EQ(frames, 2);
+  // The path follower flew it (closed loop) and says how well.
+  EXPECT_NE(out.find("path following (L1 25 m"), std::string::npos) << out;
+  EXPECT_NE(out.find("cross-track rms"), std::string::npos) << out;
+  std::ifstream track(dir / "tracking.csv");
+  std::getline(track, line);  // comment
+  std::getline(track, line);
+  EXPECT_EQ(line, "utime,segment,arc,path_distance,cross_track,altitude_error,turn_radius,p_in");
+  int steps = 0;
+  while (std::getline(track, line)) {
+    std::stringstream ss(line);
+    long long utime = 0;
+    int segment = -1;
+    char comma = 0;
+    ss >> utime >> comma >> segment;
+    EXPECT_EQ(utime, steps * 100000LL);  // every 0.1 s
+    EXPECT_EQ(segment, 0);               // 20 s of the first 1.6 km leg
+    ++steps;
+  }
+  EXPECT_EQ(steps, 201);
+}
+
+TEST(CropCliTest, FliesAWholeMissionAndPrintsTheCrossTrackFigures) {
+  const fs::path dir = fs::temp_directory_path() / "skyobs_crop_cli_test_whole";
+  fs::remove_all(dir);
+  const std::string mission = std::string(SKYOBS_LAUNCH_DIR) + "/missions/crop_boustrophedon.yaml";
+  std::string out;
+  ASSERT_EQ(run("--fly-only --mission " + mission + " --out " + dir.string() +
+                    " --frames 0 --l1-distance 20",
+                &out),
+            0)
+      << out;
+  EXPECT_NE(out.find("path following (L1 20 m, von Karman sigma 0.96/0.96/0.77 m/s)"),
+            std::string::npos)
+      << out;
+  EXPECT_NE(out.find("45/45 segments in order, complete"), std::string::npos) << out;
+  // An L1 too long for the 40 m turns is refused with the reason.
+  EXPECT_NE(run("--fly-only --mission " + mission + " --out " + dir.string() +
+                    " --frames 0 --l1-distance 90",
+                &out),
+            0);
+  EXPECT_NE(out.find("L1 / 2 = 45 m"), std::string::npos) << out;
 }
 
 TEST(CropCliTest, FailsWithAMessageOnAMissingMission) {

@@ -5,6 +5,7 @@
 #include <cstdint>
 
 #include "skyobs/firmware/aircraft_model.hpp"
+#include "skyobs/firmware/path_follower.hpp"
 
 namespace skyobs::firmware {
 
@@ -53,11 +54,16 @@ struct ExecutorConfig {
   /// flown whenever no plan covers the current time (before the first plan, after a plan
   /// runs out). > 0 circles left.
   double loiter_radius = 50.0;
-  /// [us] a plan received more than this after its publication is stale.
+  /// [us] a plan received more than this after its publication is stale (paths too).
   std::int64_t max_plan_age_us = 2000000;
+  /// The guidance law of the path-following mode (see PathFollower).
+  PathFollowerConfig path_following;
+  /// [segments] capacity of the path-following mode, reserved at construction.
+  int max_path_segments = kDefaultMaxPathSegments;
 
   /// @throws std::invalid_argument if loiter_radius is not finite, or below the minimum
-  /// turn radius at cruise airspeed of `model`, or max_plan_age_us < 0.
+  /// turn radius at cruise airspeed of `model`, or max_plan_age_us < 0, or path_following
+  /// fails PathFollowerConfig::Validate(), or max_path_segments < 1.
   void Validate(const AircraftModel& model) const;
 };
 
@@ -65,9 +71,29 @@ struct ExecutorConfig {
 struct ExecutorCommand {
   AircraftCommand command;    ///< the command to fly (within the limits)
   double gamma_target = 0.0;  ///< [rad] steady flight-path angle it leads to (eq. 1.28)
-  std::int64_t plan_id = -1;  ///< plan executed, -1 when loitering
-  int slice_index = -1;       ///< slice executed, -1 when loitering
+  std::int64_t plan_id = -1;  ///< plan (or path) executed, -1 when loitering
+  int slice_index = -1;       ///< slice executed, -1 when loitering or following a path
+  int segment_index = -1;     ///< path segment followed, -1 unless following a path
+  double cross_track = 0.0;   ///< [m] signed distance to that segment, > 0 left of it
   bool loiter() const { return plan_id < 0; }
+  bool following_path() const { return segment_index >= 0; }
+};
+
+/// A Dubins path offered to the path-following mode (msgs/coverage_plan_t.lcm): a view of
+/// the caller's segments, copied on acceptance.
+struct PathPlan {
+  std::int64_t path_id = -1;               ///< [-] increases with every path of a UAV
+  std::int64_t publish_utime = 0;          ///< [us] when the planner published it
+  double airspeed = 15.0;                  ///< [m/s] V to hold
+  const PathSegment* segments = nullptr;   ///< in flight order, each starting where the last ends
+  int num_segments = 0;                    ///< [-] in [1, ExecutorConfig::max_path_segments]
+};
+
+/// Outcome of the last SubmitPath(), as PlanReport.
+struct PathReport {
+  PathStatus status = PathStatus::kAccepted;
+  std::int64_t path_id = -1;
+  std::array<char, 200> message{};  ///< NUL-terminated, empty before the first SubmitPath()
 };
 
 /// Outcome of the last Submit(): status and a human-readable message, e.g.
@@ -84,6 +110,12 @@ struct PlanReport {
 /// says why. An accepted plan replaces the plan in force from its start time on, mid-slice
 /// if need be (hand-over); until then the previous plan continues. noexcept and
 /// allocation-free after construction.
+///
+/// Path-following mode (crop mission, thesis 3.5.1): an accepted PathPlan (SubmitPath) is
+/// flown in closed loop by a PathFollower from the time it is received, replacing the plan
+/// in force and any pending plan; CommandAt(now, nav) then returns the guidance command.
+/// The mode ends when the path's end is passed (loiter follows) or when a plan accepted
+/// after the path starts (the plan's usual hand-over).
 class TrajectoryExecutor {
  public:
   /// @throws std::invalid_argument if `config` fails ExecutorConfig::Validate().
@@ -98,8 +130,23 @@ class TrajectoryExecutor {
   PlanStatus Submit(const Plan& plan, std::int64_t now_utime) noexcept;
 
   /// The command in force at `now_utime` [us]. Plans whose start has come take over.
+  /// In path-following mode, with no state estimate to steer by, it repeats the last
+  /// guidance command (straight and level at the path's airspeed before the first).
   /// @pre now_utime does not decrease between calls.
   ExecutorCommand CommandAt(std::int64_t now_utime) noexcept;
+
+  /// As CommandAt(now_utime), but in path-following mode one guidance step from `nav`.
+  ExecutorCommand CommandAt(std::int64_t now_utime, const NavigationState& nav) noexcept;
+
+  /// Offers `path`, received at `now_utime` [us]. Refusal rules, in order: path_id < 0
+  /// (malformed); stale (path_id <= the last accepted path id, or now - publish_utime >
+  /// max_plan_age_us); then PathFollower::SetPath's checks. A refused path changes nothing.
+  PathStatus SubmitPath(const PathPlan& path, std::int64_t now_utime) noexcept;
+
+  /// True while a path is being followed.
+  bool following_path() const { return path_active_; }
+  const PathFollower& path_follower() const { return follower_; }
+  const PathReport& last_path_report() const { return path_report_; }
 
   /// The safe default: level loiter at cruise airspeed on `loiter_radius`.
   ExecutorCommand Loiter() const noexcept;
@@ -115,6 +162,8 @@ class TrajectoryExecutor {
   int PendingBefore(std::int64_t start_utime) const noexcept;  // pending plans starting earlier
   ExecutorCommand Fly(const AircraftCommand& command, std::int64_t plan_id,
                       int slice) const noexcept;
+  void PromotePlans(std::int64_t now_utime) noexcept;  // ends the path mode if one starts
+  ExecutorCommand PlanCommand(std::int64_t now_utime) const noexcept;
 
   AircraftModel model_;  // a copy: small, and no lifetime to watch
   ExecutorConfig config_;
@@ -124,6 +173,13 @@ class TrajectoryExecutor {
   std::int64_t last_accepted_id_ = -1;
   bool has_last_accepted_ = false;
   PlanReport report_;
+  PathFollower follower_;  // its segments reserved at construction
+  bool path_active_ = false;
+  std::int64_t path_id_ = -1;
+  std::int64_t last_path_id_ = -1;
+  bool has_last_path_ = false;
+  ExecutorCommand path_command_;  // last guidance command
+  PathReport path_report_;
 };
 
 }  // namespace skyobs::firmware

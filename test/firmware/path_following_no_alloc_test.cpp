@@ -1,0 +1,129 @@
+// SPDX-License-Identifier: MIT
+// The path-following mode allocates nothing after start-up and cannot throw (DESIGN.md,
+// STYLE.md "Firmware loops"): every global operator new is counted while it flies.
+#include <gtest/gtest.h>
+
+#include <atomic>
+#include <cmath>
+#include <cstdlib>
+#include <new>
+#include <type_traits>
+#include <vector>
+
+#include "skyobs/firmware/trajectory_executor.hpp"
+
+namespace {
+std::atomic<bool> g_counting{false};
+std::atomic<long> g_allocations{0};
+
+void* Allocate(std::size_t n) {
+  if (g_counting.load()) g_allocations.fetch_add(1);
+  if (void* p = std::malloc(n == 0 ? 1 : n)) return p;
+  throw std::bad_alloc();
+}
+}  // namespace
+
+void* operator new(std::size_t n) {
+  return Allocate(n);
+}
+void* operator new[](std::size_t n) {
+  return Allocate(n);
+}
+void operator delete(void* p) noexcept {
+  std::free(p);
+}
+void operator delete[](void* p) noexcept {
+  std::free(p);
+}
+void operator delete(void* p, std::size_t) noexcept {
+  std::free(p);
+}
+void operator delete[](void* p, std::size_t) noexcept {
+  std::free(p);
+}
+
+namespace skyobs::firmware {
+namespace {
+
+static_assert(noexcept(std::declval<PathFollower&>().SetPath(nullptr, 0, 15.0)));
+static_assert(noexcept(std::declval<PathFollower&>().Update(std::declval<const NavigationState&>())));
+static_assert(noexcept(std::declval<TrajectoryExecutor&>().SubmitPath(
+    std::declval<const PathPlan&>(), 0)));
+static_assert(noexcept(std::declval<TrajectoryExecutor&>().CommandAt(
+    0, std::declval<const NavigationState&>())));
+
+constexpr double kPi = 3.14159265358979323846;
+
+// A boustrophedon of `legs` legs of 300 m, 80 m apart, joined by 40 m U-turns.
+std::vector<PathSegment> Boustrophedon(int legs) {
+  std::vector<PathSegment> p;
+  for (int i = 0; i < legs; ++i) {
+    const bool east = i % 2 == 0;
+    PathSegment leg;
+    leg.p_W = Eigen::Vector3d(east ? 0.0 : 300.0, 80.0 * i, 150.0);
+    leg.psi = east ? 0.0 : kPi;
+    leg.length = 300.0;
+    p.push_back(leg);
+    if (i + 1 == legs) break;
+    PathSegment turn;
+    turn.p_W = Eigen::Vector3d(east ? 300.0 : 0.0, 80.0 * i, 150.0);
+    turn.psi = leg.psi;
+    turn.turn_radius = east ? 40.0 : -40.0;
+    turn.length = kPi * 40.0;
+    p.push_back(turn);
+  }
+  return p;
+}
+
+TEST(PathFollowingNoAllocTest, SubmittingAndFollowingPathsAllocatesNothing) {
+  const AircraftModel model(AircraftParams::Mako());
+  TrajectoryExecutor exec(model, ExecutorConfig{});  // start-up: reserves the segments
+  const std::vector<PathSegment> first = Boustrophedon(5);
+  std::vector<PathSegment> second = Boustrophedon(3);
+  std::vector<PathSegment> broken = second;
+  broken[1].length = -1.0;
+  AircraftState x;
+  x.p_WB = Eigen::Vector3d(0.0, -15.0, 140.0);
+  const Eigen::Vector3d wind(1.0, 2.0, 0.0);
+
+  g_allocations = 0;
+  g_counting = true;
+  PathPlan plan;
+  plan.path_id = 1;
+  plan.segments = first.data();
+  plan.num_segments = static_cast<int>(first.size());
+  const PathStatus accepted = exec.SubmitPath(plan, 0);
+  int segments_seen = 0;
+  int refused = 0;
+  for (int k = 0; k < 3000; ++k) {
+    const std::int64_t t = static_cast<std::int64_t>(k) * 100000;
+    if (k == 1500) {  // a refused path, then a new one from where the aircraft is
+      PathPlan bad = plan;
+      bad.path_id = 2;
+      bad.publish_utime = t;
+      bad.segments = broken.data();
+      refused += exec.SubmitPath(bad, t) != PathStatus::kAccepted;
+      PathPlan next = bad;
+      next.path_id = 3;
+      next.segments = second.data();
+      next.num_segments = static_cast<int>(second.size());
+      refused += exec.SubmitPath(next, t) != PathStatus::kAccepted;
+    }
+    NavigationState nav;
+    nav.p_WB = x.p_WB;
+    nav.v_WB_W = AircraftModel::AirVelocity(x, 15.0) + wind;
+    nav.psi = x.psi;
+    const ExecutorCommand c = exec.CommandAt(t, nav);
+    segments_seen = std::max(segments_seen, c.segment_index + 1);
+    x = model.Propagate(x, c.command, 0.1, wind);
+  }
+  g_counting = false;
+  EXPECT_EQ(g_allocations.load(), 0);
+  // The loop did follow the paths: all of the first one before the switch.
+  EXPECT_EQ(accepted, PathStatus::kAccepted);
+  EXPECT_EQ(refused, 1);
+  EXPECT_EQ(segments_seen, static_cast<int>(first.size()));
+}
+
+}  // namespace
+}  // namespace skyobs::firmware
