@@ -8,6 +8,7 @@ skyobs_add_library(skyobs_gp ALIAS skyobs::gp
     src/hyperparameters.cpp
     src/se_ard_kernel.cpp
     src/robust_cholesky.cpp
+    src/cholesky_inverse.cpp
     src/log_marginal_likelihood.cpp
     src/hyperparameter_optimizer.cpp
     src/gaussian_process.cpp
@@ -19,6 +20,7 @@ skyobs_add_library(skyobs_gp ALIAS skyobs::gp
   PUBLIC_DEPS Eigen3::Eigen
   PRIVATE_DEPS NLopt::nlopt)
 
-# `skyobs gp fit --samples FILE.csv`: fits the hyperparameters, prints JSON.
-skyobs_add_command(gp SOURCES tools/gp_command.cpp
-  DEPS skyobs::gp CLI11::CLI11 nlohmann_json::nlohmann_json)
+# `skyobs gp fit --samples FILE.csv`: fits the hyperparameters, prints JSON;
+# `skyobs gp bench`: times the mapper's online step per GP.
+skyobs_add_command(gp SOURCES tools/gp_command.cpp tools/gp_bench.cpp
+  DEPS skyobs::gp CLI11::CLI11 nlohmann_json::nlohmann_json fmt::fmt)

@@ -10,7 +10,7 @@ every 20 s, slow climbs), seeded, both fit one GP with the kernel of thesis eq. 
   skyobs:  skyobs gp fit --restarts 9, from the same initial hyperparameters (basin-hopping
            restarts, the default; then again with sklearn's uniform restarts).
 It prints both log marginal likelihoods, both times and their ratio, then the online step
-(warm start from the fit on all but the last 10 s of samples, one restart).
+(`--online`: warm start from the fit on all but the last 10 s of samples, 0 and 1 restart).
 
   ground_station/gp/bench/bench_vs_sklearn.py --skyobs build/tools/skyobs [--sizes 300 600]
 Needs Debian's python3-sklearn. Prints figures; it is not a test.
@@ -72,13 +72,13 @@ def sklearn_fit(data, restarts, seed):
     return gpr.log_marginal_likelihood_value_, time.perf_counter() - start, gpr.kernel_
 
 
-def skyobs_fit(skyobs, csv, restarts, seed, init, strategy="basin"):
+def skyobs_fit(skyobs, csv, restarts, seed, init, strategy="basin", extra=()):
     h = init
     init_arg = ",".join(str(v) for v in h["length_scales"] + [h["sigma_f"], h["sigma_n"]])
     # `skyobs gp ...`, or the skyobs-gp executable it runs.
     sub = [] if os.path.basename(skyobs) == "skyobs-gp" else ["gp"]
     cmd = [skyobs] + sub + ["fit", "--samples", csv, "--restarts", str(restarts),
-           "--seed", str(seed), "--init", init_arg, "--restart-strategy", strategy]
+           "--seed", str(seed), "--init", init_arg, "--restart-strategy", strategy, *extra]
     start = time.perf_counter()
     out = subprocess.run(cmd, check=True, capture_output=True, text=True).stdout
     wall = time.perf_counter() - start
@@ -119,13 +119,14 @@ def main():
             print(f"  skyobs, sklearn's uniform restarts: log L = "
                   f"{uni['log_marginal_likelihood']:12.4f}   {uni['seconds']:8.3f} s, "
                   f"{uni['evaluations']} evaluations; ratio {t_sk / uni['seconds']:.1f}x")
-            # Online step: the previous optimum, 10 s (30 samples) older, as warm start.
+            # Online step: the previous optimum, 10 s (30 samples) older, as warm start, with
+            # the mapper's options (`skyobs gp bench` gives the median of several).
             csv_prev = os.path.join(tmp, f"samples_{n}_prev.csv")
             np.savetxt(csv_prev, data[:-10 * NUM_UAVS], delimiter=",", fmt="%.17g")
             prev, _ = skyobs_fit(args.skyobs, csv_prev, args.restarts, args.seed, INITIAL)
             for restarts in (0, 1):
                 online, _ = skyobs_fit(args.skyobs, csv, restarts, args.seed + 1,
-                                       prev["hyperparameters"])
+                                       prev["hyperparameters"], extra=["--online"])
                 print(f"  online  : warm start + {restarts} restart: log L = "
                       f"{online['log_marginal_likelihood']:12.4f}   {online['seconds']:.3f} s, "
                       f"{online['evaluations']} evaluations", flush=True)

@@ -3,6 +3,7 @@
 
 #include <nlopt.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdint>
 #include <exception>
@@ -18,6 +19,7 @@ struct Objective {
   LogMarginalLikelihood* likelihood = nullptr;
   const HyperparameterBounds* bounds = nullptr;
   double gradient_tolerance = 0.0;
+  double scale = 1.0;  // NLopt minimises f = -scale L
   nlopt_opt opt = nullptr;
   double max_jitter = 0.0;
   bool gradient_tolerance_reached = false;
@@ -37,8 +39,8 @@ double ProjectedGradientNorm(const LogHyperparameters& x, const LogHyperparamete
   return norm;
 }
 
-// NLopt minimises: f = -L. Exceptions must not cross NLopt's C frames: they are kept and
-// the run is stopped.
+// NLopt minimises f = -scale L. Exceptions must not cross NLopt's C frames: they are kept
+// and the run is stopped.
 double NegativeLogLikelihood(unsigned n, const double* x, double* grad, void* data) {
   auto* objective = static_cast<Objective*>(data);
   try {
@@ -47,7 +49,7 @@ double NegativeLogLikelihood(unsigned n, const double* x, double* grad, void* da
     const double value = objective->likelihood->Evaluate(theta, grad != nullptr ? &g : nullptr);
     objective->max_jitter = std::max(objective->max_jitter, objective->likelihood->last_jitter());
     if (grad != nullptr) {
-      Eigen::Map<LogHyperparameters>(grad, n) = -g;
+      Eigen::Map<LogHyperparameters>(grad, n) = -objective->scale * g;
       if (ProjectedGradientNorm(theta, g, *objective->bounds) < objective->gradient_tolerance) {
         // Stationary: NLopt returns FORCED_STOP with the best point, which is this one or
         // one at least as good.
@@ -55,7 +57,7 @@ double NegativeLogLikelihood(unsigned n, const double* x, double* grad, void* da
         nlopt_force_stop(objective->opt);
       }
     }
-    return -value;
+    return -objective->scale * value;
   } catch (...) {
     objective->error = std::current_exception();
     return HUGE_VAL;
@@ -129,18 +131,28 @@ std::string OptimizerSummary::BriefReport() const {
   return s.str();
 }
 
+OptimizerOptions OptimizerOptions::Online() {
+  OptimizerOptions o;
+  o.restarts = 1;
+  o.absolute_function_tolerance = 1e-5;
+  o.projected_gradient_tolerance = 1e-2;
+  return o;
+}
+
 HyperparameterOptimizer::HyperparameterOptimizer(const OptimizerOptions& options)
     : options_(options) {
   options.bounds.Validate();
   if (options.restarts < 0 || options.max_evaluations_per_run < 1 || options.lbfgs_memory < 1 ||
       !(options.relative_function_tolerance >= 0.0) ||
       !(options.relative_parameter_tolerance >= 0.0) ||
+      !(options.absolute_function_tolerance >= 0.0) ||
       !(options.projected_gradient_tolerance >= 0.0) || !(options.basin_hopping_step > 0.0)) {
     throw std::invalid_argument(
         "gp::OptimizerOptions: restarts = " + std::to_string(options.restarts) +
         ", max_evaluations_per_run = " + std::to_string(options.max_evaluations_per_run) +
         ", lbfgs_memory = " + std::to_string(options.lbfgs_memory) +
         ", basin_hopping_step = " + std::to_string(options.basin_hopping_step) +
+        ", absolute_function_tolerance = " + std::to_string(options.absolute_function_tolerance) +
         ", expected restarts >= 0, the others >= 1, non-negative tolerances and a step > 0");
   }
 }
@@ -165,12 +177,20 @@ OptimizerSummary HyperparameterOptimizer::Optimize(LogMarginalLikelihood& likeli
   objective.likelihood = &likelihood;
   objective.bounds = &bounds;
   objective.gradient_tolerance = options_.projected_gradient_tolerance;
+  // -L per sample, to a power of two (2^k <= n) so that scaling back is exact. The first
+  // L-BFGS step of NLopt (Luksan's PLIS) is a steepest-descent step of unit length, i.e.
+  // of the size of the gradient: for -L that is n times the size of a reasonable step in
+  // log hyperparameters, and the line search then spends evaluations coming back (4 of 28
+  // from one warm start at n = 600). Later steps, and the tolerances other than ftol_abs
+  // (scaled below), do not depend on the scale.
+  objective.scale = std::ldexp(1.0, -std::ilogb(std::max(likelihood.num_samples(), 1)));
   objective.opt = opt;
   nlopt_set_lower_bounds(opt, bounds.log_lower.data());
   nlopt_set_upper_bounds(opt, bounds.log_upper.data());
   nlopt_set_min_objective(opt, &NegativeLogLikelihood, &objective);
   nlopt_set_ftol_rel(opt, options_.relative_function_tolerance);
   nlopt_set_xtol_rel(opt, options_.relative_parameter_tolerance);
+  nlopt_set_ftol_abs(opt, options_.absolute_function_tolerance * objective.scale);
   nlopt_set_maxeval(opt, options_.max_evaluations_per_run);
   nlopt_set_vector_storage(opt, static_cast<unsigned>(options_.lbfgs_memory));
 
@@ -212,7 +232,7 @@ OptimizerSummary HyperparameterOptimizer::Optimize(LogMarginalLikelihood& likeli
         local.nlopt_message += std::string(": ") + e.what();
       }
     }
-    local.log_marginal_likelihood = std::isfinite(f) ? -f : -HUGE_VAL;
+    local.log_marginal_likelihood = std::isfinite(f) ? -f / objective.scale : -HUGE_VAL;
     if (usable && !objective.error && std::isfinite(f) && local.end.allFinite()) {
       if (summary.best_run < 0 ||
           local.log_marginal_likelihood > summary.runs[summary.best_run].log_marginal_likelihood) {

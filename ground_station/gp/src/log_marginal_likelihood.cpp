@@ -6,17 +6,17 @@
 #include <stdexcept>
 #include <string>
 
+#include "skyobs/gp/cholesky_inverse.hpp"
+
 namespace skyobs::gp {
 namespace {
 
 constexpr double kLog2Pi = 1.8378770664093454836;  // log(2 pi)
-// Column panel width of the blocked triangular inverse and product (best of 32/64/128
-// measured at n = 600).
-constexpr Eigen::Index kPanel = 64;
 
 }  // namespace
 
-LogMarginalLikelihood::LogMarginalLikelihood(const Inputs& X, const Eigen::VectorXd& y) : y_(y) {
+LogMarginalLikelihood::LogMarginalLikelihood(const Inputs& X, const Eigen::VectorXd& y)
+    : X_(X), y_(y) {
   if (X.rows() != y.size()) {
     throw std::invalid_argument("gp::LogMarginalLikelihood: " + std::to_string(X.rows()) +
                                 " inputs and " + std::to_string(y.size()) +
@@ -28,14 +28,11 @@ LogMarginalLikelihood::LogMarginalLikelihood(const Inputs& X, const Eigen::Vecto
         "finite inputs and targets");
   }
   const Eigen::Index n = y.size();
-  for (int d = 0; d < kInputDim; ++d) {
-    Eigen::MatrixXd& D = squared_differences_[d];
-    D.resize(n, n);
-    for (Eigen::Index j = 0; j < n; ++j) {
-      D.col(j).tail(n - j) = (X.col(d).tail(n - j).array() - X(j, d)).square().matrix();
-    }
-  }
   K_.resize(n, n);
+  alpha_.resize(n);
+  K_inverse_.resize(n, n);
+  inverse_workspace_.resize(n - n / 2, n / 2);
+  gradient_terms_.resize(n);
 }
 
 double LogMarginalLikelihood::Evaluate(const LogHyperparameters& log_theta,
@@ -57,13 +54,15 @@ double LogMarginalLikelihood::Evaluate(const LogHyperparameters& log_theta,
   const Eigen::Array<double, kInputDim, 1> half_inv_l2 =
       0.5 * h.length_scales.array().square().inverse();
 
-  // Lower triangle of K, column by column (column-major: the tails are contiguous).
+  // Lower triangle of K, column by column (column-major: the tails are contiguous). D_d,ij
+  // is recomputed from the inputs at each pass: two flops per entry, against 8 bytes
+  // fetched per entry from a stored D_d (n^2 / 2 of them, beyond the caches at n = 600).
   for (Eigen::Index j = 0; j < n; ++j) {
     const Eigen::Index m = n - j;
     auto col = K_.col(j).tail(m).array();
-    col = squared_differences_[0].col(j).tail(m).array() * half_inv_l2[0];
+    col = (X_.col(0).tail(m).array() - X_(j, 0)).square() * half_inv_l2[0];
     for (int d = 1; d < kInputDim; ++d) {
-      col += squared_differences_[d].col(j).tail(m).array() * half_inv_l2[d];
+      col += (X_.col(d).tail(m).array() - X_(j, d)).square() * half_inv_l2[d];
     }
     col = (col > kMaxHalfSquaredDistance).select(0.0, sf2 * (-col).exp());
     K_(j, j) = sf2 + sn2;
@@ -71,14 +70,18 @@ double LogMarginalLikelihood::Evaluate(const LogHyperparameters& log_theta,
   cholesky_.Factor(K_);
   const Eigen::MatrixXd& L = cholesky_.matrixL();
 
-  Eigen::VectorXd alpha = cholesky_.SolveL(y_);
+  Eigen::VectorXd& alpha = alpha_;
+  alpha = y_;
+  L.triangularView<Eigen::Lower>().solveInPlace(alpha);
   const double quadratic = alpha.squaredNorm();  // y^T K^-1 y = |L^-1 y|^2
   L.triangularView<Eigen::Lower>().transpose().solveInPlace(alpha);
   const double value =
       -0.5 * quadratic - L.diagonal().array().log().sum() - 0.5 * static_cast<double>(n) * kLog2Pi;
 
   if (gradient != nullptr) {
-    InverseFromFactor();
+    // Lower triangle of K^-1 = L^-T L^-1 (potri), in place on a copy of L.
+    K_inverse_.triangularView<Eigen::Lower>() = L;
+    CholeskyInverseInPlace(K_inverse_, inverse_workspace_);
     // Sums over the full symmetric matrices from their lower triangles: off-diagonal terms
     // count twice, D_d has a zero diagonal, K_f has sigma_f^2 on its diagonal.
     Eigen::Array<double, kInputDim, 1> g_length = Eigen::Array<double, kInputDim, 1>::Zero();
@@ -89,12 +92,12 @@ double LogMarginalLikelihood::Evaluate(const LogHyperparameters& log_theta,
       trace_w += w_jj;
       const Eigen::Index m = n - j - 1;
       if (m == 0) continue;
-      const Eigen::ArrayXd wk =
-          (alpha[j] * alpha.tail(m).array() - K_inverse_.col(j).tail(m).array()) *
-          K_.col(j).tail(m).array();
+      auto wk = gradient_terms_.head(m);  // W_ij K_f,ij for i > j
+      wk = (alpha[j] * alpha.tail(m).array() - K_inverse_.col(j).tail(m).array()) *
+           K_.col(j).tail(m).array();
       g_sf_offdiag += wk.sum();
       for (int d = 0; d < kInputDim; ++d) {
-        g_length[d] += (wk * squared_differences_[d].col(j).tail(m).array()).sum();
+        g_length[d] += (wk * (X_.col(d).tail(m).array() - X_(j, d)).square()).sum();
       }
     }
     // 1/2 * 2 (symmetry) * sum over the lower triangle * 2 half_inv_l2 = 2 sum * half_inv_l2.
@@ -103,32 +106,6 @@ double LogMarginalLikelihood::Evaluate(const LogHyperparameters& log_theta,
     (*gradient)[kInputDim + 1] = sn2 * trace_w;
   }
   return value;
-}
-
-void LogMarginalLikelihood::InverseFromFactor() {
-  // Blocked on column panels so that the work is in Eigen's triangular kernels:
-  //   L^-1: panel j solves L[j:, j:] X = I[j:, panel] (rows above j are zero),
-  //   K^-1 = L^-T L^-1: panel j of its lower triangle is (L^-1)[j:, j:]^T (L^-1)[j:, panel].
-  // Each step is n^3/3 flops against n^3 for a dense solve against I.
-  const Eigen::MatrixXd& L = cholesky_.matrixL();
-  const Eigen::Index n = L.rows();
-  L_inverse_.resize(n, n);
-  K_inverse_.resize(n, n);
-  for (Eigen::Index j = 0; j < n; j += kPanel) {
-    const Eigen::Index w = std::min(kPanel, n - j);
-    const Eigen::Index m = n - j;
-    auto X = L_inverse_.block(j, j, m, w);
-    X.topRows(w).setIdentity();
-    X.bottomRows(m - w).setZero();
-    L.bottomRightCorner(m, m).triangularView<Eigen::Lower>().solveInPlace(X);
-  }
-  for (Eigen::Index j = 0; j < n; j += kPanel) {
-    const Eigen::Index w = std::min(kPanel, n - j);
-    const Eigen::Index m = n - j;
-    K_inverse_.block(j, j, m, w).noalias() =
-        L_inverse_.bottomRightCorner(m, m).transpose().triangularView<Eigen::Upper>() *
-        L_inverse_.block(j, j, m, w);
-  }
 }
 
 }  // namespace skyobs::gp

@@ -32,25 +32,34 @@ double RobustCholesky::Factor(const Eigen::MatrixXd& A) {
                                 ", expected square");
   }
   const Eigen::Index n = A.rows();
-  double diag_sum = 0.0;
-  for (Eigen::Index j = 0; j < n; ++j) {
-    if (!A.col(j).tail(n - j).allFinite()) {
-      throw std::invalid_argument("gp::RobustCholesky::Factor: non-finite entry in column " +
-                                  std::to_string(j) + ", expected a finite matrix");
-    }
-    diag_sum += A(j, j);
-  }
+  const double diag_sum = A.diagonal().sum();
   const double scale = n > 0 && diag_sum > 0.0 ? diag_sum / static_cast<double>(n) : 1.0;
-  L_.resize(n, n);
+  // The strictly upper triangle of L_ is zero from here on: neither the copy of A's lower
+  // triangle nor Eigen's in-place LLT<Lower> write there, nor do Append and RemoveLeading.
+  if (L_.rows() != n) L_.setZero(n, n);
   double jitter = 0.0;
   for (int attempt = 0; attempt <= options_.max_attempts; ++attempt) {
     L_.triangularView<Eigen::Lower>() = A;
     L_.diagonal().array() += jitter;
     Eigen::LLT<Eigen::Ref<Eigen::MatrixXd>, Eigen::Lower> llt(L_);
-    if (llt.info() == Eigen::Success) {
-      L_.triangularView<Eigen::StrictlyUpper>().setZero();
+    // A NaN anywhere in A's lower triangle reaches the diagonal of its row of L (an entry
+    // L_ij enters L_ii^2), an infinity makes a pivot fail or reaches the diagonal too: a
+    // finite diagonal after success proves a finite input, and the full scan of A is
+    // only needed after a failure.
+    const bool success = llt.info() == Eigen::Success;
+    if (success && L_.diagonal().allFinite()) {
       jitter_ = jitter;
       return jitter;
+    }
+    if (attempt == 0) {
+      for (Eigen::Index j = 0; j < n; ++j) {
+        if (!A.col(j).tail(n - j).allFinite()) {
+          L_.resize(0, 0);
+          jitter_ = 0.0;
+          throw std::invalid_argument("gp::RobustCholesky::Factor: non-finite entry in column " +
+                                      std::to_string(j) + ", expected a finite matrix");
+        }
+      }
     }
     jitter = options_.relative_jitter * std::pow(options_.growth, attempt) * scale;
   }

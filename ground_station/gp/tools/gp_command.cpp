@@ -1,7 +1,10 @@
 // SPDX-License-Identifier: MIT
 // `skyobs gp`: the wind GP of thesis 1.2 from the command line.
 //   skyobs gp fit --samples FILE.csv [--restarts N] [--seed S] [--init l_x,l_y,l_z,l_t,sf,sn]
-// fits the hyperparameters of one GP to rows x,y,z,t,value and prints JSON.
+//                 [--online]
+// fits the hyperparameters of one GP to rows x,y,z,t,value and prints JSON;
+//   skyobs gp bench [--sizes N...] [--repeats R] [--restarts N] [--seed S]
+// times the mapper's online step (gp_bench.hpp).
 #include <CLI/CLI.hpp>
 #include <chrono>
 #include <cmath>
@@ -10,6 +13,7 @@
 #include <string>
 #include <vector>
 
+#include "gp_bench.hpp"
 #include "skyobs/gp/hyperparameter_optimizer.hpp"
 #include "skyobs/gp/log_marginal_likelihood.hpp"
 #include "skyobs/gp/samples_csv.hpp"
@@ -60,6 +64,11 @@ int Fit(const std::string& samples_path, const skyobs::gp::OptimizerOptions& opt
       {"message", summary.message},
       {"max_jitter", summary.max_jitter},
       {"restart_strategy", skyobs::gp::ToString(options.restart_strategy)},
+      {"tolerances",
+       {{"ftol_rel", options.relative_function_tolerance},
+        {"ftol_abs", options.absolute_function_tolerance},
+        {"xtol_rel", options.relative_parameter_tolerance},
+        {"gtol", options.projected_gradient_tolerance}}},
   };
   if (verbose) {
     nlohmann::json runs = nlohmann::json::array();
@@ -108,6 +117,10 @@ int main(int argc, char** argv) {
                   "...or the log hyperparameters by less than this, relatively")
       ->check(CLI::NonNegativeNumber)
       ->capture_default_str();
+  fit->add_option("--ftol-abs", options.absolute_function_tolerance,
+                  "...or -log L by less than this, absolutely (0: off)")
+      ->check(CLI::NonNegativeNumber)
+      ->capture_default_str();
   fit->add_option("--gtol", options.projected_gradient_tolerance,
                   "...or every projected gradient component is below this")
       ->check(CLI::NonNegativeNumber)
@@ -123,13 +136,54 @@ int main(int argc, char** argv) {
       ->check(CLI::PositiveNumber)
       ->capture_default_str();
   fit->add_flag("--verbose", verbose, "also print every local run");
+  bool online = false;
+  fit->add_flag("--online", online,
+                "the mapper's online step (OptimizerOptions::Online(): one restart, tolerances "
+                "--ftol-abs 1e-5 --gtol 1e-2); options given explicitly still apply");
+
+  skyobs::gp::bench::BenchOptions bench_options;
+  CLI::App* bench = app.add_subcommand(
+      "bench", "time the mapper's online hyperparameter step per GP (prints figures)");
+  bench->add_option("--sizes", bench_options.sizes, "samples per GP")
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
+  bench->add_option("--repeats", bench_options.repeats, "timed steps per size and mode")
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
+  bench->add_option("--restarts", bench_options.offline_restarts,
+                    "restarts of the offline fits that give the warm start")
+      ->check(CLI::NonNegativeNumber)
+      ->capture_default_str();
+  bench->add_option("--seed", bench_options.seed, "seed of the samples and restarts")
+      ->capture_default_str();
   CLI11_PARSE(app, argc, argv);
   options.restart_strategy = strategy == "uniform" ? skyobs::gp::RestartStrategy::kUniform
                                                    : skyobs::gp::RestartStrategy::kBasinHopping;
+  if (online) {
+    // The preset, then whatever was given on the command line.
+    const skyobs::gp::OptimizerOptions preset = skyobs::gp::OptimizerOptions::Online();
+    if (fit->count("--restarts") == 0) options.restarts = preset.restarts;
+    if (fit->count("--ftol-rel") == 0) {
+      options.relative_function_tolerance = preset.relative_function_tolerance;
+    }
+    if (fit->count("--ftol-abs") == 0) {
+      options.absolute_function_tolerance = preset.absolute_function_tolerance;
+    }
+    if (fit->count("--xtol-rel") == 0) {
+      options.relative_parameter_tolerance = preset.relative_parameter_tolerance;
+    }
+    if (fit->count("--gtol") == 0) {
+      options.projected_gradient_tolerance = preset.projected_gradient_tolerance;
+    }
+    if (fit->count("--max-evaluations") == 0) {
+      options.max_evaluations_per_run = preset.max_evaluations_per_run;
+    }
+  }
   try {
+    if (bench->parsed()) return skyobs::gp::bench::RunBench(bench_options);
     return Fit(samples_path, options, init, verbose);
   } catch (const std::exception& e) {
-    std::cerr << "skyobs gp fit: " << e.what() << "\n";
+    std::cerr << "skyobs gp " << (bench->parsed() ? "bench" : "fit") << ": " << e.what() << "\n";
     return 1;
   }
 }

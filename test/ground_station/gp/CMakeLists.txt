@@ -6,6 +6,7 @@ skyobs_add_test(gp_test
     hyperparameters_test.cpp
     se_ard_kernel_test.cpp
     robust_cholesky_test.cpp
+    cholesky_inverse_test.cpp
     log_marginal_likelihood_test.cpp
     hyperparameter_optimizer_test.cpp
     gaussian_process_test.cpp

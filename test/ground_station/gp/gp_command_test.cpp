@@ -46,6 +46,36 @@ TEST(GpCommandTest, FitPrintsJson) {
   EXPECT_EQ(again["hyperparameters"], j["hyperparameters"]);
 }
 
+TEST(GpCommandTest, OnlinePresetAndExplicitOptions) {
+  int status = -1;
+  const std::string fit = std::string(SKYOBS_GP_COMMAND) + " fit --samples " + kSamples +
+                          " --init 30,40,20,15,1.5,0.3 --online";
+  const nlohmann::json online = nlohmann::json::parse(RunCommand(fit, &status));
+  ASSERT_EQ(status, 0);
+  EXPECT_EQ(online["local_runs"], 2);  // warm start + one restart
+  EXPECT_EQ(online["tolerances"]["ftol_abs"], 1e-5);
+  EXPECT_EQ(online["tolerances"]["gtol"], 1e-2);
+  const nlohmann::json zero =
+      nlohmann::json::parse(RunCommand(fit + " --restarts 0 --gtol 1e-3", &status));
+  ASSERT_EQ(status, 0);
+  EXPECT_EQ(zero["local_runs"], 1);
+  EXPECT_EQ(zero["tolerances"]["gtol"], 1e-3);
+  EXPECT_EQ(zero["tolerances"]["ftol_abs"], 1e-5);
+  // sklearn's optimum is -7.59998 (data/sklearn_reference.json).
+  EXPECT_GT(online["log_marginal_likelihood"].get<double>(), -7.61);
+}
+
+TEST(GpCommandTest, BenchPrintsTheOnlineFigures) {
+  int status = -1;
+  const std::string out = RunCommand(
+      std::string(SKYOBS_GP_COMMAND) + " bench --sizes 45 --repeats 1 --restarts 1", &status);
+  ASSERT_EQ(status, 0) << out;
+  EXPECT_NE(out.find("n = 45"), std::string::npos) << out;
+  EXPECT_NE(out.find("online, warm start + 1 restart"), std::string::npos) << out;
+  EXPECT_NE(out.find("s per GP (median"), std::string::npos) << out;
+  EXPECT_NE(out.find("one evaluation"), std::string::npos) << out;
+}
+
 TEST(GpCommandTest, BadInputFailsWithAMessage) {
   int status = -1;
   RunCommand(std::string(SKYOBS_GP_COMMAND) + " fit --samples /nonexistent.csv 2>/dev/null",

@@ -139,12 +139,67 @@ TEST_F(HyperparameterOptimizerTest, WarmStartOutsideBoundsIsClamped) {
   EXPECT_TRUE(s.IsSolutionUsable());
 }
 
+// The online preset on the mapper's situation: the warm start is the optimum without the
+// last 10 s of samples (3 UAVs at 1 Hz). It must land within 0.01 of the tight fit from
+// the same start, in fewer evaluations.
+TEST(HyperparameterOptimizerOnlineTest, WarmStartRunStaysWithinHundredthOfTightFit) {
+  const OptimizerOptions online = OptimizerOptions::Online();
+  EXPECT_EQ(online.restarts, 1);
+  EXPECT_GT(online.absolute_function_tolerance, 0.0);
+  int online_evaluations = 0;
+  int tight_evaluations = 0;
+  for (const unsigned seed : {31u, 32u, 33u}) {
+    Inputs X;
+    Eigen::VectorXd y;
+    FlightSamples(180, seed, &X, &y, 0.25);
+    const int previous_n = 180 - 30;
+    OptimizerOptions offline;
+    offline.restarts = 4;
+    LogMarginalLikelihood previous(X.topRows(previous_n), y.head(previous_n));
+    const Hyperparameters warm =
+        HyperparameterOptimizer(offline).Optimize(previous, Hyperparameters{}).hyperparameters;
+
+    OptimizerOptions tight;
+    tight.restarts = 0;
+    OptimizerOptions fast = online;
+    fast.restarts = 0;
+    LogMarginalLikelihood lml(X, y);
+    const OptimizerSummary t = HyperparameterOptimizer(tight).Optimize(lml, warm);
+    const OptimizerSummary f = HyperparameterOptimizer(fast).Optimize(lml, warm);
+    ASSERT_EQ(f.status, OptimizerStatus::kConverged) << f.BriefReport();
+    EXPECT_LE(f.log_marginal_likelihood, t.log_marginal_likelihood + 1e-6) << "seed " << seed;
+    EXPECT_GT(f.log_marginal_likelihood, t.log_marginal_likelihood - 0.01) << "seed " << seed;
+    online_evaluations += f.evaluations;
+    tight_evaluations += t.evaluations;
+  }
+  EXPECT_LT(online_evaluations, tight_evaluations);
+}
+
+TEST(HyperparameterOptimizerOnlineTest, AbsoluteFunctionToleranceStopsARun) {
+  Inputs X;
+  Eigen::VectorXd y;
+  FlightSamples(90, 21, &X, &y);
+  OptimizerOptions options;
+  options.restarts = 0;
+  options.projected_gradient_tolerance = 0.0;
+  options.relative_function_tolerance = 0.0;
+  options.relative_parameter_tolerance = 0.0;
+  options.absolute_function_tolerance = 1e-3;
+  LogMarginalLikelihood lml(X, y);
+  const OptimizerSummary s = HyperparameterOptimizer(options).Optimize(lml, Hyperparameters{});
+  EXPECT_EQ(s.runs[0].nlopt_message, "FTOL_REACHED") << s.BriefReport();
+  EXPECT_LT(s.evaluations, options.max_evaluations_per_run);
+}
+
 TEST(HyperparameterOptimizerOptionsTest, RejectsBadOptions) {
   OptimizerOptions options;
   options.restarts = -1;
   EXPECT_THROW(HyperparameterOptimizer{options}, std::invalid_argument);
   options = OptimizerOptions{};
   options.bounds.log_lower[3] = 6.0;
+  EXPECT_THROW(HyperparameterOptimizer{options}, std::invalid_argument);
+  options = OptimizerOptions{};
+  options.absolute_function_tolerance = -1e-4;
   EXPECT_THROW(HyperparameterOptimizer{options}, std::invalid_argument);
 }
 

@@ -55,7 +55,7 @@ TEST(LogMarginalLikelihoodTest, EqualsDenseComputation) {
 TEST(LogMarginalLikelihoodTest, GradientMatchesCentralDifferences) {
   Inputs X;
   Eigen::VectorXd y;
-  // 150 samples: more than two panels of the blocked inverse.
+  // 150 samples: several levels of the recursive inverse (base blocks of 32).
   FlightSamples(150, 12, &X, &y);
   LogMarginalLikelihood lml(X, y);
   for (const LogHyperparameters& theta :

@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <Eigen/Dense>
+#include <limits>
 #include <random>
 #include <stdexcept>
 
@@ -59,6 +60,47 @@ TEST(RobustCholeskyTest, NonFiniteInputThrows) {
   A(2, 1) = std::nan("");
   RobustCholesky c;
   EXPECT_THROW(c.Factor(A), std::invalid_argument);
+}
+
+// Factor() scans A for non-finite entries only after a failed factorisation, or when the
+// factor's diagonal is not finite: every kind of bad entry must still be caught, in the
+// unblocked (small) and the blocked (large) paths of Eigen's LLT.
+TEST(RobustCholeskyTest, EveryNonFiniteEntryThrows) {
+  for (const int n : {5, 200}) {
+    const Eigen::MatrixXd good = RandomSpd(n, 7);
+    const double inf = std::numeric_limits<double>::infinity();
+    struct Bad {
+      int i, j;
+      double value;
+    };
+    for (const Bad& bad : {Bad{n - 1, 0, std::nan("")}, Bad{n / 2, n / 3, inf},
+                           Bad{n - 1, n - 2, -inf}, Bad{n / 2, n / 2, inf},
+                           Bad{0, 0, std::nan("")}, Bad{n - 1, n - 1, -inf}}) {
+      Eigen::MatrixXd A = good;
+      A(bad.i, bad.j) = bad.value;
+      RobustCholesky c;
+      EXPECT_THROW(c.Factor(A), std::invalid_argument)
+          << "n = " << n << ", A(" << bad.i << ", " << bad.j << ") = " << bad.value;
+    }
+    // The strictly upper triangle is not read.
+    Eigen::MatrixXd A = good;
+    A(0, n - 1) = std::nan("");
+    RobustCholesky c;
+    EXPECT_EQ(c.Factor(A), 0.0);
+  }
+}
+
+TEST(RobustCholeskyTest, RefactoringKeepsTheUpperTriangleZero) {
+  RobustCholesky c;
+  c.Factor(RandomSpd(40, 8));
+  c.Factor(Eigen::MatrixXd::Constant(40, 40, 4.0));  // jittered retries on the same storage
+  EXPECT_GT(c.jitter(), 0.0);
+  EXPECT_TRUE(c.matrixL().triangularView<Eigen::StrictlyUpper>().toDenseMatrix().isZero(0.0));
+  const Eigen::MatrixXd A = RandomSpd(40, 9);
+  c.Factor(A);
+  EXPECT_EQ(c.jitter(), 0.0);
+  EXPECT_TRUE(c.matrixL().triangularView<Eigen::StrictlyUpper>().toDenseMatrix().isZero(0.0));
+  EXPECT_LT((c.matrixL() * c.matrixL().transpose() - A).norm(), kAlgebra * A.norm());
 }
 
 TEST(RobustCholeskyTest, AppendEqualsFullFactorisation) {

@@ -43,12 +43,28 @@ struct OptimizerOptions {
   double relative_function_tolerance = 1e-9;
   /// [-] ...or changes every log hyperparameter by less than this, relatively.
   double relative_parameter_tolerance = 1e-8;
+  /// [-] ...or changes L by less than this (NLopt's ftol_abs); 0 disables the test.
+  /// (Online() uses it: a difference of 1e-5 in a log likelihood is a likelihood ratio of
+  /// 1.00001, whatever n.)
+  double absolute_function_tolerance = 0.0;
   /// [-] ...or when every component of the projected gradient of L (zero where a bound
   /// blocks the ascent) is below this in magnitude: SciPy L-BFGS-B's pgtol, whose default
   /// 1e-5 is the one scikit-learn runs with. 0 disables the test.
   double projected_gradient_tolerance = 1e-5;
   /// [-] L-BFGS memory (number of correction pairs).
   int lbfgs_memory = 10;
+
+  /// The online step of the mapper (thesis 1.2.2: hyperparameters relearnt between planning
+  /// iterations): the warm start plus one basin-hopping restart, each local run also
+  /// stopped once an L-BFGS step changes L by less than 1e-5 or the projected gradient is
+  /// below 1e-2. Measured on 12 flight-like sets of bench/ (n = 300 and 600, warm start
+  /// from the fit without the last 10 s of samples), the warm-start run then ends within
+  /// 1e-5 of the tightly converged log likelihood, in 202 evaluations instead of 229
+  /// (-12 %; measured before the objective was scaled, see HyperparameterOptimizer).
+  /// Looser values are not safe: the likelihood has flat directions (a length scale
+  /// drifting to its bound) where steps are small long before the optimum; with 1e-4 on
+  /// L, one set of the 12 stopped 0.012 below the tight fit.
+  static OptimizerOptions Online();
 };
 
 /// How an optimisation ended (Ceres' TerminationType, simplified).
@@ -88,7 +104,9 @@ struct OptimizerSummary {
 /// LogMarginalLikelihood in log space inside the bounds, with NLopt's bounded L-BFGS
 /// (NLOPT_LD_LBFGS), from a warm start (the previous optimum) and then from `restarts`
 /// points drawn by a generator seeded by OptimizerOptions::seed (RestartStrategy).
-/// The best run wins; ties go to the earlier run. Deterministic for a given seed.
+/// The best run wins; ties go to the earlier run. Deterministic for a given seed. NLopt is
+/// given -L / 2^k with 2^k <= n, about the per-sample value, whose gradient is of the size
+/// of a step in log hyperparameters (NLopt's first L-BFGS step is the gradient itself).
 class HyperparameterOptimizer {
  public:
   /// @throws std::invalid_argument on bad options (negative counts, bad bounds).

@@ -22,13 +22,14 @@ namespace skyobs::gp {
 ///   dL/dlog sigma_f = sum_ij W_ij K_f,ij,
 ///   dL/dlog sigma_n = sigma_n^2 tr(W).
 ///
-/// One evaluation costs one Cholesky factorisation and one inverse from it, n^3 flops in
-/// all (potrf + trtri + lauum, each n^3/3, blocked so that Eigen's kernels do the work),
-/// plus O(n^2) for the kernel and the gradient sums; the squared differences D_d are
-/// computed once per training set. When K is not numerically positive definite, the
-/// jitter of RobustCholesky is added to its diagonal (last_jitter()); the gradient is then
-/// that of the jittered likelihood, the jitter held constant. The object keeps its
-/// workspace between evaluations: construct one per training set and reuse it.
+/// One evaluation costs one Cholesky factorisation (Eigen's blocked LLT, n^3/3 flops) and,
+/// with the gradient, the inverse from it (CholeskyInverseInPlace, 2n^3/3), plus O(n^2) for
+/// the kernel and the gradient sums, D_d recomputed from X in both (cheaper than reading
+/// it back from memory). When K is not numerically positive definite, the jitter of
+/// RobustCholesky is added to its diagonal (last_jitter()); the gradient is then that of
+/// the jittered likelihood, the jitter held constant. The object keeps its n x n
+/// workspaces between evaluations (allocated once, by the constructor and the first
+/// evaluation): construct one per training set and reuse it.
 class LogMarginalLikelihood {
  public:
   /// @param X training inputs, one row per sample (x, y, z, t)
@@ -47,14 +48,14 @@ class LogMarginalLikelihood {
   int evaluations() const { return evaluations_; }
 
  private:
-  void InverseFromFactor();
-
+  Inputs X_;
   Eigen::VectorXd y_;
-  Eigen::MatrixXd squared_differences_[kInputDim];  // D_d, lower triangles used
   Eigen::MatrixXd K_;                               // lower triangle of K (its diagonal holds K_ii)
   RobustCholesky cholesky_;
-  Eigen::MatrixXd L_inverse_;  // lower triangle of L^-1
-  Eigen::MatrixXd K_inverse_;  // lower triangle of K^-1
+  Eigen::VectorXd alpha_;              // K^-1 y
+  Eigen::MatrixXd K_inverse_;          // lower triangle of K^-1
+  Eigen::MatrixXd inverse_workspace_;  // for CholeskyInverseInPlace
+  Eigen::ArrayXd gradient_terms_;      // W_ij K_f,ij of one column
   int evaluations_ = 0;
 };
 

@@ -25,12 +25,9 @@ struct WindMapperOptions {
     h.sigma_n = 0.25;
     return h;
   }();
-  /// Online learning: a warm start from the previous optimum plus one basin-hopping restart.
-  gp::OptimizerOptions optimizer = [] {
-    gp::OptimizerOptions o;
-    o.restarts = 1;
-    return o;
-  }();
+  /// Online learning: a warm start from the previous optimum plus one basin-hopping
+  /// restart, with the online tolerances (gp::OptimizerOptions::Online()).
+  gp::OptimizerOptions optimizer = gp::OptimizerOptions::Online();
   gp::SampleRetention::Options retention;  ///< h_tol = 0.1, 60 s (thesis 1.4.1.3)
   std::uint64_t seed = 0;                  ///< seed of the optimiser's restarts
 };

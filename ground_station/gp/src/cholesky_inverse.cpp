@@ -1,0 +1,98 @@
+// SPDX-License-Identifier: MIT
+#include "skyobs/gp/cholesky_inverse.hpp"
+
+#include <stdexcept>
+#include <string>
+
+namespace skyobs::gp {
+namespace {
+
+// Blocks up to this size end the recursion, computed through a fixed-capacity (stack)
+// matrix: below it, Eigen's blocked kernels cost more in set-up than they save (32 was
+// faster than 16 and 64 at n = 600).
+constexpr Eigen::Index kBaseSize = 32;
+using BaseBlock = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::ColMajor,
+                                kBaseSize, kBaseSize>;
+
+void CheckSquare(const Eigen::Ref<Eigen::MatrixXd>& A, const char* where) {
+  if (A.rows() != A.cols()) {
+    throw std::invalid_argument(std::string("gp::") + where + ": matrix is " +
+                                std::to_string(A.rows()) + " x " + std::to_string(A.cols()) +
+                                ", expected square");
+  }
+}
+
+void CheckWorkspace(Eigen::Index n, const Eigen::Ref<Eigen::MatrixXd>& workspace,
+                    const char* where) {
+  const Eigen::Index rows = n - n / 2;
+  const Eigen::Index cols = n / 2;
+  if (workspace.rows() < rows || workspace.cols() < cols) {
+    throw std::invalid_argument(std::string("gp::") + where + ": workspace is " +
+                                std::to_string(workspace.rows()) + " x " +
+                                std::to_string(workspace.cols()) + ", expected at least " +
+                                std::to_string(rows) + " x " + std::to_string(cols));
+  }
+}
+
+void InvertLower(Eigen::Ref<Eigen::MatrixXd> L) {
+  const Eigen::Index n = L.rows();
+  if (n <= kBaseSize) {
+    BaseBlock inverse = BaseBlock::Identity(n, n);
+    L.triangularView<Eigen::Lower>().solveInPlace(inverse);
+    L.triangularView<Eigen::Lower>() = inverse;
+    return;
+  }
+  const Eigen::Index n1 = n / 2;
+  const Eigen::Index n2 = n - n1;
+  auto B = L.bottomLeftCorner(n2, n1);
+  L.topLeftCorner(n1, n1).triangularView<Eigen::Lower>().solveInPlace<Eigen::OnTheRight>(B);
+  L.bottomRightCorner(n2, n2).triangularView<Eigen::Lower>().solveInPlace(B);
+  B = -B;
+  InvertLower(L.topLeftCorner(n1, n1));
+  InvertLower(L.bottomRightCorner(n2, n2));
+}
+
+void LowerTransposeTimesLower(Eigen::Ref<Eigen::MatrixXd> U, Eigen::Ref<Eigen::MatrixXd> workspace) {
+  const Eigen::Index n = U.rows();
+  if (n <= kBaseSize) {
+    const BaseBlock lower = U.triangularView<Eigen::Lower>();
+    BaseBlock product(n, n);
+    product.noalias() = lower.transpose() * lower;
+    U.triangularView<Eigen::Lower>() = product;
+    return;
+  }
+  const Eigen::Index n1 = n / 2;
+  const Eigen::Index n2 = n - n1;
+  auto A = U.topLeftCorner(n1, n1);
+  auto B = U.bottomLeftCorner(n2, n1);
+  auto C = U.bottomRightCorner(n2, n2);
+  LowerTransposeTimesLower(A, workspace);
+  A.selfadjointView<Eigen::Lower>().rankUpdate(B.transpose());  // A^T A + B^T B
+  auto CtB = workspace.topLeftCorner(n2, n1);
+  CtB.noalias() = C.transpose().triangularView<Eigen::Upper>() * B;
+  B = CtB;
+  LowerTransposeTimesLower(C, workspace);
+}
+
+}  // namespace
+
+void InvertLowerTriangularInPlace(Eigen::Ref<Eigen::MatrixXd> L) {
+  CheckSquare(L, "InvertLowerTriangularInPlace");
+  InvertLower(L);
+}
+
+void LowerTransposeTimesLowerInPlace(Eigen::Ref<Eigen::MatrixXd> U,
+                                     Eigen::Ref<Eigen::MatrixXd> workspace) {
+  CheckSquare(U, "LowerTransposeTimesLowerInPlace");
+  CheckWorkspace(U.rows(), workspace, "LowerTransposeTimesLowerInPlace");
+  LowerTransposeTimesLower(U, workspace);
+}
+
+void CholeskyInverseInPlace(Eigen::Ref<Eigen::MatrixXd> L, Eigen::Ref<Eigen::MatrixXd> workspace) {
+  CheckSquare(L, "CholeskyInverseInPlace");
+  CheckWorkspace(L.rows(), workspace, "CholeskyInverseInPlace");
+  InvertLower(L);
+  LowerTransposeTimesLower(L, workspace);
+}
+
+}  // namespace skyobs::gp
