@@ -1,0 +1,291 @@
+// SPDX-License-Identifier: MIT
+// `skyobs bridge_ros`: the cloud mission in rviz (issue 10). A passive tap: it listens to
+// the mission's LCM traffic (or reads a recorded log.lcm itself) and publishes what
+// bridge_ros::CloudView makes of it on ROS 1 topics. It takes no part in DSAAM's time
+// management (it never publishes on LCM), so it cannot slow or change a simulation.
+#include <ros/ros.h>
+#include <rosgraph_msgs/Clock.h>
+#include <tf2_msgs/TFMessage.h>
+#include <lcm/lcm-cpp.hpp>
+
+#include <chrono>
+#include <cstdio>
+#include <filesystem>
+#include <iostream>
+#include <map>
+#include <set>
+#include <thread>
+
+#include <CLI/CLI.hpp>
+#include <dsaam/header_t.hpp>
+
+#include "dsaam/lcm/wire.hpp"
+
+#include "skyobs/bridge_ros/cloud_view.hpp"
+#include "skyobs/mission/cloud_config.hpp"
+#include "skyobs/mission/flow_log.hpp"
+
+namespace {
+
+namespace fs = std::filesystem;
+using skyobs::bridge_ros::CloudView;
+using skyobs::bridge_ros::CloudViewConfig;
+using skyobs::bridge_ros::ViewUpdate;
+
+// Deep enough that a burst (a log played at full speed) is never dropped by roscpp's
+// per-subscriber outbox.
+constexpr std::uint32_t kQueue = 100000;
+// LCM's default per-subscription queue is 30 messages: a mission running faster than real
+// time overflows it while the bridge computes a GP slice. 10^6 covers a whole mission.
+constexpr int kLcmQueueCapacity = 1000000;
+
+struct Options {
+  std::string lcm_url, log, config, out, ns = "/skyobs";
+  double speed = 1.0;
+  int uavs = 0;
+  double threshold = 0.5;
+  double wait_subscribers = 0.0;
+  bool exit_at_end = false;
+};
+
+class Bridge {
+ public:
+  Bridge(ros::NodeHandle& nh, const CloudViewConfig& config, const Options& o)
+      : view_(config), out_(o.out) {
+    // tf2's wire protocol (what tf2_ros::TransformBroadcaster sends) on a publisher of our
+    // own, for its deep queue: the broadcaster's (100) drops transforms of a fast replay.
+    tf_ = Advertise<tf2_msgs::TFMessage>(nh, "/tf", false);
+    clock_ = Advertise<rosgraph_msgs::Clock>(nh, "/clock", false);
+    markers_ = Advertise<visualization_msgs::MarkerArray>(nh, o.ns + "/markers", true);
+    octomap_ = Advertise<visualization_msgs::MarkerArray>(nh, o.ns + "/gp_octomap", true);
+    for (int i = 0; i < config.num_uavs; ++i) {
+      const std::string uav = o.ns + "/" + view_.uav_frame(i);
+      path_.push_back(Advertise<nav_msgs::Path>(nh, uav + "/path", true));
+      plan_.push_back(Advertise<nav_msgs::Path>(nh, uav + "/plan", true));
+      slice_.push_back(Advertise<sensor_msgs::PointCloud2>(nh, uav + "/gp_slice", true));
+    }
+  }
+
+  // Feeds one datagram; a datagram that does not decode is reported once per channel.
+  // Over LCM, DSAAM's transport may send a message again (until its sink acknowledges
+  // it): a datagram whose (channel, seq), from its DSAAM header, was seen is skipped.
+  void Feed(const std::string& channel, const std::uint8_t* data, std::size_t size) {
+    const std::size_t header = dsaam::lcm::header_size();
+    dsaam::header_t h;
+    if (size >= header && h.decode(data, static_cast<int>(size - header),
+                                   static_cast<int>(header)) == static_cast<int>(header)) {
+      if (!seen_[channel].insert(h.seq).second) {
+        ++duplicates_;
+        return;
+      }
+    }
+    std::optional<ViewUpdate> update;
+    try {
+      update = view_.Feed(channel, data, size);
+    } catch (const std::exception& e) {
+      if (bad_channels_.insert(channel).second) ROS_WARN("skyobs bridge_ros: %s", e.what());
+      ++dropped_;
+      return;
+    }
+    if (update) {
+      Publish(*update);
+      stale_markers_ = !update->markers;
+    }
+  }
+
+  // Publishes the marker array if inputs arrived since it was last sent (it is sent every
+  // marker_period_s of sim time otherwise): at the end of a log, or when the traffic pauses.
+  void FlushMarkers() {
+    if (!stale_markers_) return;
+    Send(markers_, view_.Markers());
+    stale_markers_ = false;
+  }
+
+  // Waits (wall time) until every publisher has a subscriber, or `timeout` [s].
+  bool WaitForSubscribers(double timeout) {
+    const auto end = std::chrono::steady_clock::now() + std::chrono::duration<double>(timeout);
+    while (ros::ok() && std::chrono::steady_clock::now() < end) {
+      bool all = true;
+      for (const auto& [name, pub] : publishers_) all = all && pub->getNumSubscribers() > 0;
+      if (all) return true;
+      std::this_thread::sleep_for(std::chrono::milliseconds(10));
+    }
+    return false;
+  }
+
+  void PrintCounts() const {
+    for (const auto& [name, pub] : publishers_) {
+      std::printf("published %s %ld\n", name.c_str(), counts_.count(name) ? counts_.at(name) : 0L);
+    }
+    std::printf("undecodable %ld\n", dropped_);
+    std::printf("duplicates %ld\n", duplicates_);
+    std::fflush(stdout);
+  }
+
+ private:
+  template <class T>
+  ros::Publisher* Advertise(ros::NodeHandle& nh, const std::string& topic, bool latch) {
+    auto pub = std::make_unique<ros::Publisher>(nh.advertise<T>(topic, kQueue, latch));
+    ros::Publisher* raw = pub.get();
+    publishers_[topic] = std::move(pub);
+    return raw;
+  }
+  template <class T>
+  void Send(ros::Publisher* pub, const T& msg) {
+    pub->publish(msg);
+    ++counts_[pub->getTopic()];
+  }
+
+  void Publish(const ViewUpdate& u) {
+    if (u.clock) {
+      rosgraph_msgs::Clock c;
+      c.clock = *u.clock;
+      Send(clock_, c);
+    }
+    if (!u.transforms.empty()) {
+      tf2_msgs::TFMessage m;
+      m.transforms = u.transforms;
+      Send(tf_, m);
+    }
+    for (int i : u.executed_paths) Send(path_[i], view_.executed_path(i));
+    for (int i : u.planned_paths) Send(plan_[i], view_.planned_path(i));
+    for (int i : u.slices) Send(slice_[i], view_.slice(i));
+    if (u.octree) {
+      Send(octomap_, view_.octree_markers());
+      if (!out_.empty()) {
+        fs::create_directories(out_);
+        const std::string path = (fs::path(out_) / "gp_map.ot").string();
+        // ColorOcTree::write keeps the colours (octovis reads .ot).
+        if (!view_.octree()->write(path))
+          ROS_WARN("skyobs bridge_ros: cannot write %s", path.c_str());
+      }
+    }
+    if (u.markers) Send(markers_, view_.Markers());
+  }
+
+  CloudView view_;
+  std::string out_;
+  std::map<std::string, std::unique_ptr<ros::Publisher>> publishers_;
+  std::map<std::string, long> counts_;
+  ros::Publisher *tf_, *clock_, *markers_, *octomap_;
+  std::vector<ros::Publisher*> path_, plan_, slice_;
+  std::set<std::string> bad_channels_;
+  long dropped_ = 0;
+  std::map<std::string, std::set<std::int64_t>> seen_;  // DSAAM seq numbers per channel
+  long duplicates_ = 0;
+  bool stale_markers_ = false;
+};
+
+CloudViewConfig ViewConfig(const Options& o) {
+  skyobs::mission::CloudMissionConfig mission;  // the defaults: the thesis' box, 3 UAVs
+  std::string config = o.config;
+  if (config.empty() && !o.log.empty()) {
+    const fs::path beside = fs::path(o.log).parent_path() / "mission.yaml";
+    if (fs::exists(beside)) config = beside.string();
+  }
+  if (!config.empty()) mission = skyobs::mission::LoadCloudMissionConfig(config);
+  CloudViewConfig view;
+  view.num_uavs = o.uavs > 0 ? o.uavs : mission.num_uavs;
+  view.map.box_center = mission.box_center;
+  view.map.box_size = mission.box_size;
+  view.map.octree_bottom =
+      std::min(mission.start_position.z(), mission.box_center.z() - 0.5 * mission.box_size.z());
+  view.map.updraft_threshold = o.threshold;
+  view.map.color_w_max = std::max(3.0, o.threshold + 1.0);
+  return view;
+}
+
+int Run(const Options& o) {
+  const CloudViewConfig config = ViewConfig(o);
+  ros::NodeHandle nh;
+  Bridge bridge(nh, config, o);
+
+  if (!o.lcm_url.empty()) {
+    lcm::LCM lcm(o.lcm_url);
+    if (!lcm.good()) {
+      std::cerr << "skyobs bridge_ros: cannot open LCM URL '" << o.lcm_url << "'\n";
+      return 1;
+    }
+    lcm::Subscription* sub = lcm.subscribeFunction(
+        ".*",
+        +[](const lcm::ReceiveBuffer* rbuf, const std::string& channel, Bridge* b) {
+          b->Feed(channel, static_cast<const std::uint8_t*>(rbuf->data), rbuf->data_size);
+        },
+        &bridge);
+    sub->setQueueCapacity(kLcmQueueCapacity);
+    std::printf("skyobs bridge_ros: listening on %s\n", o.lcm_url.c_str());
+    std::fflush(stdout);
+    while (ros::ok()) {
+      if (lcm.handleTimeout(100) == 0) bridge.FlushMarkers();  // 100 ms without traffic
+    }
+    bridge.PrintCounts();
+    return 0;
+  }
+
+  const auto events = skyobs::mission::ReadLcmLog(o.log);
+  if (o.wait_subscribers > 0 && !bridge.WaitForSubscribers(o.wait_subscribers)) {
+    std::cerr << "skyobs bridge_ros: not every topic had a subscriber after " << o.wait_subscribers
+              << " s; playing anyway\n";
+  }
+  const auto wall0 = std::chrono::steady_clock::now();
+  const std::int64_t t0 = events.empty() ? 0 : events.front().utime;
+  for (const auto& e : events) {
+    if (!ros::ok()) break;
+    if (o.speed > 0) {
+      std::this_thread::sleep_until(
+          wall0 + std::chrono::duration_cast<std::chrono::steady_clock::duration>(
+                      std::chrono::duration<double>(1e-6 * (e.utime - t0) / o.speed)));
+    }
+    bridge.Feed(e.channel, e.data.data(), e.data.size());
+  }
+  bridge.FlushMarkers();
+  std::printf("skyobs bridge_ros: played %zu events of %s\n", events.size(), o.log.c_str());
+  bridge.PrintCounts();
+  if (o.exit_at_end) {
+    // Let the publishers' threads hand the last messages to their subscribers.
+    std::this_thread::sleep_for(std::chrono::milliseconds(500));
+    return 0;
+  }
+  ros::waitForShutdown();
+  return 0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  // Strips the ROS remapping arguments (__name:=, __ns:=, topic:=...) before CLI11 sees them.
+  ros::init(argc, argv, "skyobs_bridge_ros");
+  CLI::App app{"skyobs bridge_ros: the cloud mission's flows as ROS 1 topics for rviz (issue 10)"};
+  Options o;
+  auto* url = app.add_option("--lcm-url", o.lcm_url, "live: listen to the mission on this LCM URL");
+  auto* log = app.add_option("--log", o.log, "replay: read this log.lcm (deterministic)")
+                  ->check(CLI::ExistingFile);
+  url->excludes(log);
+  log->excludes(url);
+  app.add_option("--speed", o.speed, "--log: sim seconds per wall second, 0 = as fast as possible")
+      ->check(CLI::NonNegativeNumber)
+      ->capture_default_str();
+  app.add_option("--config", o.config,
+                 "mission.yaml (box, fleet); default: the one beside --log, else the thesis' box");
+  app.add_option("--uavs", o.uavs, "fleet size (default: the mission's)")->check(CLI::Range(1, 64));
+  app.add_option("--out", o.out, "folder for gp_map.ot (default: the folder of --log)");
+  app.add_option("--updraft-threshold", o.threshold, "[m/s] octree voxels are occupied above it")
+      ->capture_default_str();
+  app.add_option("--ns", o.ns, "topic prefix")->capture_default_str();
+  app.add_option("--wait-subscribers", o.wait_subscribers,
+                 "--log: wait up to this many wall seconds for a subscriber on every topic");
+  app.add_flag("--exit-at-end", o.exit_at_end,
+               "--log: exit when the log is played (default: stay up)");
+  CLI11_PARSE(app, argc, argv);
+  if (o.lcm_url.empty() && o.log.empty()) {
+    std::cerr << "skyobs bridge_ros: give --lcm-url URL (live) or --log FILE (replay)\n";
+    return 2;
+  }
+  if (o.out.empty() && !o.log.empty()) o.out = fs::path(o.log).parent_path().string();
+  try {
+    return Run(o);
+  } catch (const std::exception& e) {
+    std::cerr << "skyobs bridge_ros: " << e.what() << "\n";
+    return 1;
+  }
+}
