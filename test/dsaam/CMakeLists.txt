@@ -21,6 +21,11 @@ skyobs_add_test(dsaam_lcm_wire_test
   DEPS dsaam::lcm GTest::gmock
   LABELS unit SANITIZED)
 
+skyobs_add_test(dsaam_lcm_udpm_receiver_test
+  SOURCES lcm_udpm_receiver_test.cpp
+  DEPS dsaam::lcm GTest::gmock
+  LABELS unit lcm)
+
 skyobs_add_test(dsaam_lcm_sink_test
   SOURCES lcm_sink_test.cpp
   DEPS dsaam::apps dsaam::lcm
@@ -45,3 +50,4 @@ set_tests_properties(dsaam_lcm_multihost PROPERTIES
 add_test(NAME dsaam_find_package
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/find_package_test.sh ${CMAKE_BINARY_DIR})
 set_tests_properties(dsaam_find_package PROPERTIES LABELS integration TIMEOUT 300)
+

@@ -9,8 +9,10 @@
 
 #include <atomic>
 #include <chrono>
+#include <dsaam/ack_t.hpp>
 #include <dsaam/hello_t.hpp>
 #include <dsaam/synthetic_t.hpp>
+#include <mutex>
 #include <thread>
 #include <vector>
 
@@ -129,6 +131,116 @@ TEST(LcmSinkTest, RejectsForgedDatagramsAndConsumesOnlyValidOnes) {
   EXPECT_EQ(s.rejected, 5u);
   EXPECT_GE(s.duplicates, 1u);
   EXPECT_GE(s.acks_sent + s.nacks_sent, 1u);
+}
+
+// A lost credit is sent again while the sink waits. Sink b consumes a/x and a/y (queue 3)
+// from the scripted source a and stops, waiting for a/y #1, with a/x #2 still buffered:
+// no gap and an idle a/x, so no NACK would ever carry a/x's credit again. If the acks
+// of the first 150 ms are lost (this test ignores them), b must still repeat a/x's
+// credit (consumed 2) on its own, or a blocked source and b would wait on each other.
+TEST(LcmSinkTest, LostCreditIsSentAgainWhileTheSinkWaits) {
+  const std::string url =
+      "udpm://239.255.76.67:" + std::to_string(20000 + (getpid() + 3571) % 30000) + "?ttl=0";
+  dsaam::Node a("a"), b("b");
+  dsaam::OutputOptions oo;
+  oo.start = 0;
+  for (const char* f : {"a/x", "a/y"})
+    a.publish<dsaam::synthetic_t>(
+        f, [](Time t, dsaam::synthetic_t&) { return t + 1; }, oo);
+  dsaam::InputOptions io;
+  io.queue = 3;
+  std::mutex consumed_mu;  // b consumes on its runner thread
+  std::vector<std::string> consumed;
+  auto consumed_now = [&] {
+    std::lock_guard<std::mutex> lock(consumed_mu);
+    return consumed;
+  };
+  for (const char* f : {"a/x", "a/y"})
+    b.subscribe<dsaam::synthetic_t>(
+        f,
+        [&consumed, &consumed_mu, f](const dsaam::synthetic_t&, Time t, Time) {
+          std::lock_guard<std::mutex> lock(consumed_mu);
+          consumed.push_back(std::string(f) + "@" + std::to_string(t));
+        },
+        io);
+  dsaam::TopologyBuilder tb;
+  a.declare(tb);
+  b.declare(tb);
+  const dsaam::Topology topo = tb.build();
+  const std::uint64_t topo_id = dsaam::lcm::topology_id(topo);
+  dsaam::lcm::LcmOptions lo;
+  lo.url = url;
+  lo.start_timeout_s = 5;
+  dsaam::lcm::LcmTransport tr("b", lo);
+  tr.connect(topo);
+  b.attach(topo, tr, /*stop=*/2);
+  std::string error;
+  std::thread runner = run_in_background(tr, b, error);
+
+  lcm_t* l = lcm_create(url.c_str());
+  ASSERT_NE(l, nullptr);
+  using Clock = std::chrono::steady_clock;
+  struct Credit {
+    Clock::time_point at;
+    std::int64_t consumed;
+  };
+  std::mutex mu;
+  std::vector<Credit> x_credits;  // b's acks of a/x
+  std::pair<std::mutex*, std::vector<Credit>*> sink_ctx{&mu, &x_credits};
+  lcm_subscribe(
+      l, "DSAAM_ACK/b/a",
+      [](const lcm_recv_buf_t* rb, const char*, void* u) {
+        auto* ctx = static_cast<std::pair<std::mutex*, std::vector<Credit>*>*>(u);
+        dsaam::ack_t ack;
+        if (ack.decode(rb->data, 0, static_cast<int>(rb->data_size)) < 0) return;
+        std::lock_guard<std::mutex> lock(*ctx->first);
+        for (std::size_t e = 0; e < ack.flow.size(); ++e)
+          if (ack.flow[e] == "a/x") ctx->second->push_back({Clock::now(), ack.consumed[e]});
+      },
+      &sink_ctx);
+  std::atomic<std::int8_t> phase{dsaam::hello_t::PHASE_RUNNING};
+  std::atomic<bool> stop{false};
+  std::thread hello([&] {
+    while (!stop) {
+      publish_hello(l, topo_id, phase);
+      lcm_handle_timeout(l, 10);
+    }
+  });
+  auto send = [&](const std::string& flow, std::int64_t seq) {
+    dsaam::Message m;
+    m.t = seq;
+    m.next = seq + 1;
+    m.seq = static_cast<std::uint64_t>(seq);
+    auto p = std::make_shared<dsaam::synthetic_t>();
+    p->utime = seq;
+    m.payload = p;
+    std::vector<std::uint8_t> d;
+    dsaam::lcm::encode_data(dsaam::codec_for<dsaam::synthetic_t>(), m, dsaam::lcm::hash_name("a"),
+                            topo_id, d);
+    lcm_publish(l, flow.c_str(), d.data(), static_cast<unsigned>(d.size()));
+  };
+  std::this_thread::sleep_for(std::chrono::milliseconds(100));  // barrier
+  for (std::int64_t k = 0; k < 3; ++k) send("a/x", k);          // a's whole window on a/x
+  send("a/y", 0);
+  const auto sent = Clock::now();
+  std::this_thread::sleep_for(std::chrono::milliseconds(400));
+  {
+    std::lock_guard<std::mutex> lock(mu);
+    int repeated = 0;  // a/x credits of 2, heard after the first 150 ms
+    for (const auto& c : x_credits)
+      if (c.consumed == 2 && c.at - sent > std::chrono::milliseconds(150)) ++repeated;
+    EXPECT_GE(repeated, 2) << "b did not repeat its a/x credit while waiting (" << x_credits.size()
+                           << " a/x credits in all)";
+  }
+  EXPECT_EQ(consumed_now(), (std::vector<std::string>{"a/x@0", "a/y@0", "a/x@1"}));
+  send("a/y", 1);
+  phase = dsaam::hello_t::PHASE_DONE;
+  runner.join();
+  stop = true;
+  hello.join();
+  lcm_destroy(l);
+  EXPECT_EQ(error, "");
+  EXPECT_EQ(consumed, (std::vector<std::string>{"a/x@0", "a/y@0", "a/x@1", "a/y@1"}));
 }
 
 // Stop propagates: a peer that aborts (phase ABORTED with its reason) stops this node with

@@ -192,7 +192,7 @@ TEST(LcmRejectTest, ForgedDatagramsAreRejectedAndNeverConsumed) {
     while (std::chrono::steady_clock::now() < until) {
       lcm_publish(l, "a/x", junk.data(), static_cast<unsigned>(junk.size()));
       lcm_publish(l, "a/x", junk.data(), 3);
-      lcm_publish(l, "DSAAM_ACK/a/x", junk.data(), 20);
+      lcm_publish(l, "DSAAM_ACK/b/a", junk.data(), 20);  // b's acks to a
       lcm_publish(l, "DSAAM_HELLO", junk.data(), 10);
       std::this_thread::sleep_for(std::chrono::milliseconds(1));
     }
@@ -206,6 +206,7 @@ TEST(LcmRejectTest, ForgedDatagramsAreRejectedAndNeverConsumed) {
   EXPECT_EQ(results(out), results(ref));
   EXPECT_THAT(out, ::testing::ContainsRegex("rejected=[1-9]"));
   EXPECT_THAT(out, HasSubstr("rejected datagram on 'a/x'"));
+  EXPECT_THAT(out, HasSubstr("rejected datagram on 'DSAAM_ACK': malformed dsaam.ack_t"));
 }
 
 // lcm-logger, a passive observer, records every flow; each event decodes as the flow's

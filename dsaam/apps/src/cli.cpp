@@ -198,10 +198,15 @@ int run_lcm_node(Workload& w, const std::string& name, const Options& o) {
   std::printf("stats emitted=%" PRIu64 " queue_entries=%" PRIu64 " run_s=%.6f sent=%" PRIu64
               " retransmitted=%" PRIu64 " acks=%" PRIu64 " nacks=%" PRIu64 " duplicates=%" PRIu64
               " rejected=%" PRIu64 " dropped=%" PRIu64 " duplicated=%" PRIu64 " reordered=%" PRIu64
-              " delayed=%" PRIu64 "\n",
+              " delayed=%" PRIu64 " datagrams_out=%" PRIu64 " datagrams_in=%" PRIu64 "\n",
               node.emitted(), node.queue_entries(), run_s, s.data_sent, s.retransmitted,
               s.acks_sent, s.nacks_sent, s.duplicates, s.rejected, s.dropped, s.duplicated,
-              s.reordered, s.delayed);
+              s.reordered, s.delayed, s.datagrams_out, s.datagrams_in);
+  // The cost of this process (all its threads), for the summary of `run`/`planets`.
+  const CpuTimes c = cpu_times(RUSAGE_SELF);
+  std::printf("lcm_process %-8s user_s=%.3f sys_s=%.3f datagrams_out=%" PRIu64
+              " datagrams_in=%" PRIu64 " acks_sent=%" PRIu64 "\n",
+              name.c_str(), c.user_s, c.sys_s, s.datagrams_out, s.datagrams_in, s.acks_sent);
   std::fflush(stdout);
   return 0;
 }
@@ -297,6 +302,7 @@ Totals run_processes(Workload& w, const std::vector<std::string>& workload_args,
   t.user_s = c.user_s;
   t.sys_s = c.sys_s;
   std::map<std::string, std::uint64_t> sums;
+  std::string per_process;
   for (auto& k : kids) {
     std::vector<std::string> lines;
     std::istringstream is(k.out);
@@ -313,6 +319,8 @@ Totals run_processes(Workload& w, const std::vector<std::string>& workload_args,
           else
             sums[key] += std::stoull(val);
         }
+      } else if (l.rfind("lcm_process ", 0) == 0) {
+        per_process += l + "\n";
       } else {
         lines.push_back(l);
       }
@@ -325,6 +333,18 @@ Totals run_processes(Workload& w, const std::vector<std::string>& workload_args,
   ts << "lcm: processes=" << kids.size() << " processes_wall_s=" << wall;
   for (const auto& [k, v] : sums)
     if (k != "emitted" && k != "queue_entries") ts << " " << k << "=" << v;
+  if (t.messages > 0) {
+    const double m = static_cast<double>(t.messages);
+    char buf[160];
+    std::snprintf(buf, sizeof buf,
+                  "\nlcm: acks_per_message=%.3f datagrams_in_per_message=%.3f"
+                  " datagrams_out_per_message=%.3f",
+                  static_cast<double>(sums["acks"]) / m,
+                  static_cast<double>(sums["datagrams_in"]) / m,
+                  static_cast<double>(sums["datagrams_out"]) / m);
+    ts << buf;
+  }
+  if (!per_process.empty()) ts << "\n" << per_process.substr(0, per_process.size() - 1);
   t.transport_stats = ts.str();
   return t;
 }

@@ -30,6 +30,12 @@ std::string with_recv_buf(std::string url) {
   return url + (url.find('?') == std::string::npos ? "?" : "&") + "recv_buf_size=4194304";
 }
 
+// The acknowledgements of `sink` to `source`: one channel per pair, so that each ack
+// reaches the one process that needs it.
+std::string ack_channel(const std::string& sink, const std::string& source) {
+  return "DSAAM_ACK/" + sink + "/" + source;
+}
+
 template <class T>
 bool decode_lcm(T& v, const std::uint8_t* data, std::size_t len) {
   try {
@@ -80,6 +86,7 @@ struct LcmTransport::InFlow {
   Time expected_t = 0;      // timestamp message #received must carry
   std::int64_t acked = -1;  // `consumed` in the last ack sent
   Clock::time_point last_nack{};
+  Clock::time_point last_ack{};  // when our last ack or NACK went out
   double nack_backoff = 1;
   Signal* signal = nullptr;
 
@@ -152,6 +159,7 @@ LcmTransport::LcmTransport(std::string node, LcmOptions options)
   faults_ = std::make_unique<FaultInjector>(f, [this](const std::string& ch,
                                                       const std::vector<std::uint8_t>& d) {
     lcm_publish(static_cast<lcm_t*>(lcm_), ch.c_str(), d.data(), static_cast<unsigned>(d.size()));
+    ++datagrams_out_;
   });
   lcm_ = lcm_create(with_recv_buf(opt_.url).c_str());
   if (!lcm_)
@@ -159,7 +167,11 @@ LcmTransport::LcmTransport(std::string node, LcmOptions options)
 }
 
 LcmTransport::~LcmTransport() {
-  stop_ = true;
+  {
+    std::lock_guard<std::mutex> lock(hello_mu_);
+    stop_ = true;
+  }
+  hello_cv_.notify_all();
   if (hello_thread_.joinable()) hello_thread_.join();
   lcm_destroy(static_cast<lcm_t*>(lcm_));
 }
@@ -203,56 +215,50 @@ void LcmTransport::connect(const Topology& topology) {
   source_peers_.erase(std::unique(source_peers_.begin(), source_peers_.end()), source_peers_.end());
   for (const auto& p : peers) peer_state_[p] = Peer{};
 
-  auto* lcm = static_cast<lcm_t*>(lcm_);
-  auto sub = [&](const std::string& channel, lcm_msg_handler_t handler, void* user) {
-    lcm_subscription_t* s = lcm_subscribe(lcm, channel.c_str(), handler, user);
-    if (!s)
-      throw std::runtime_error("node '" + node_ + "': cannot subscribe to LCM channel '" + channel +
-                               "'");
-    lcm_subscription_set_queue_capacity(s, 0);  // unbounded: the credits bound it
-  };
-  // LCM channel names are regular expressions: escape the flow names.
-  auto exact = [](const std::string& name) {
-    std::string r;
-    for (char c : name) {
-      if (std::string(".[]{}()\\*+?^$|").find(c) != std::string::npos) r += '\\';
-      r += c;
-    }
-    return r;
-  };
-  using Ctx = SubscriberContext;
   for (auto& [name, in] : ins_) {
-    ctx_.push_back(std::make_unique<Ctx>(Ctx{this, in.get()}));
-    sub(
-        exact(name),
-        [](const lcm_recv_buf_t* rb, const char*, void* u) {
-          auto* c = static_cast<Ctx*>(u);
-          c->self->on_data(*static_cast<InFlow*>(c->flow),
-                           static_cast<const std::uint8_t*>(rb->data), rb->data_size);
-        },
-        ctx_.back().get());
+    InFlow* f = in.get();
+    routes_[name] = [this, f](const std::uint8_t* d, std::size_t n) { on_data(*f, d, n); };
   }
   std::vector<std::string> sink_nodes;
   for (auto& [name, out] : outs_)
     for (const auto& k : out->flow->sinks) sink_nodes.push_back(k.node);
-  std::sort(sink_nodes.begin(), sink_nodes.end());
-  sink_nodes.erase(std::unique(sink_nodes.begin(), sink_nodes.end()), sink_nodes.end());
-  for (const auto& k : sink_nodes) {
-    sub(
-        exact("DSAAM_ACK/" + k),
-        [](const lcm_recv_buf_t* rb, const char*, void* u) {
-          static_cast<LcmTransport*>(u)->on_acks(static_cast<const std::uint8_t*>(rb->data),
-                                                 rb->data_size);
-        },
-        this);
+  for (const auto& k : sink_nodes)
+    routes_[ack_channel(k, node_)] = [this](const std::uint8_t* d, std::size_t n) {
+      on_acks(d, n);
+    };
+  routes_[kHelloChannel] = [this](const std::uint8_t* d, std::size_t n) { on_hello(d, n); };
+
+  if (const auto udpm = parse_udpm_url(with_recv_buf(opt_.url))) {
+    std::vector<std::string> channels;
+    for (const auto& [channel, route] : routes_) channels.push_back(channel);
+    try {
+      receiver_ = std::make_unique<UdpmReceiver>(*udpm, channels);
+    } catch (const std::exception& e) {
+      throw std::runtime_error("node '" + node_ + "': " + e.what());
+    }
+  } else {
+    // LCM channel names are regular expressions: escape the flow names.
+    auto exact = [](const std::string& name) {
+      std::string r;
+      for (char c : name) {
+        if (std::string(".[]{}()\\*+?^$|").find(c) != std::string::npos) r += '\\';
+        r += c;
+      }
+      return r;
+    };
+    for (auto& [channel, route] : routes_) {
+      lcm_subscription_t* sub = lcm_subscribe(
+          static_cast<lcm_t*>(lcm_), exact(channel).c_str(),
+          [](const lcm_recv_buf_t* rb, const char*, void* u) {
+            (*static_cast<Route*>(u))(static_cast<const std::uint8_t*>(rb->data), rb->data_size);
+          },
+          &route);
+      if (!sub)
+        throw std::runtime_error("node '" + node_ + "': cannot subscribe to LCM channel '" +
+                                 channel + "'");
+      lcm_subscription_set_queue_capacity(sub, 0);  // unbounded: the credits bound it
+    }
   }
-  sub(
-      kHelloChannel,
-      [](const lcm_recv_buf_t* rb, const char*, void* u) {
-        static_cast<LcmTransport*>(u)->on_hello(static_cast<const std::uint8_t*>(rb->data),
-                                                rb->data_size);
-      },
-      this);
   hello_thread_ = std::thread([this] { hello_loop(); });
 }
 
@@ -414,28 +420,32 @@ void LcmTransport::on_ack(OutFlow& out, const std::string& sink, std::int64_t co
 }
 
 void LcmTransport::send_acks(const std::vector<std::pair<InFlow*, bool>>& entries) {
-  if (entries.empty()) return;
-  ack_t a;
-  a.utime = time_.load();
-  a.sink = node_;
-  a.topology_id = static_cast<std::int64_t>(topology_);
-  a.num_flows = static_cast<std::int32_t>(entries.size());
+  // One datagram per source node, on the channel only that source listens to.
+  std::map<std::string, ack_t> by_source;
   std::uint64_t nacks = 0;
   for (const auto& [in, nack] : entries) {
+    ack_t& a = by_source[in->flow->source];
     std::lock_guard<std::mutex> lock(in->mu);
     a.flow.push_back(in->flow->name);
     a.consumed.push_back(in->consumed);
     a.received.push_back(in->received);
     a.waiting.push_back(nack ? 1 : 0);
     in->acked = in->consumed;
+    in->last_ack = Clock::now();
     if (nack) {
       in->last_nack = Clock::now();
       ++nacks;
     }
   }
-  publish("DSAAM_ACK/" + node_, encode_lcm(a));
+  for (auto& [source, a] : by_source) {
+    a.utime = time_.load();
+    a.sink = node_;
+    a.topology_id = static_cast<std::int64_t>(topology_);
+    a.num_flows = static_cast<std::int32_t>(a.flow.size());
+    publish(ack_channel(node_, source), encode_lcm(a));
+  }
   std::lock_guard<std::mutex> lock(mu_);
-  ++stats_.acks_sent;
+  stats_.acks_sent += by_source.size();
   stats_.nacks_sent += nacks;
 }
 
@@ -484,23 +494,42 @@ void LcmTransport::check() {
 }
 
 void LcmTransport::hello_loop() {
-  const auto period = std::chrono::duration<double>(opt_.hello_period_s);
-  while (!stop_) {
+  const auto period = std::chrono::duration_cast<Clock::duration>(
+      std::chrono::duration<double>(opt_.hello_period_s));
+  // Held datagrams (injected delay and reorder) are released every millisecond; without
+  // faults this thread only wakes to say hello (a wake-up costs a running node a core).
+  const auto tick = opt_.faults.any()
+                        ? std::chrono::duration_cast<Clock::duration>(std::chrono::milliseconds(1))
+                        : period;
+  for (;;) {
     send_hello(phase_.load());
-    const auto until = Clock::now() + std::chrono::duration_cast<Clock::duration>(period);
-    while (!stop_ && Clock::now() < until) {
+    const auto until = Clock::now() + period;
+    do {
+      {
+        std::unique_lock<std::mutex> lock(hello_mu_);
+        if (hello_cv_.wait_until(lock, std::min(until, Clock::now() + tick),
+                                 [this] { return stop_.load(); }))
+          return;
+      }
       faults_->flush_due();
-      std::this_thread::sleep_for(std::chrono::milliseconds(1));
-    }
+    } while (Clock::now() < until);
   }
 }
 
 void LcmTransport::pump(int timeout_ms) {
+  if (receiver_) {
+    receiver_->receive(timeout_ms,
+                       [this](const std::string& channel, const std::uint8_t* d, std::size_t n) {
+                         const auto it = routes_.find(channel);
+                         if (it != routes_.end()) it->second(d, n);
+                       });
+    return;
+  }
   auto* lcm = static_cast<lcm_t*>(lcm_);
   if (lcm_handle_timeout(lcm, timeout_ms) <= 0) return;
+  ++datagrams_in_;
   // Drain what else is there, without blocking.
-  for (int i = 0; i < 10000 && lcm_handle_timeout(lcm, 0) > 0; ++i) {
-  }
+  for (int i = 0; i < 10000 && lcm_handle_timeout(lcm, 0) > 0; ++i) ++datagrams_in_;
 }
 
 void LcmTransport::check_peers(Clock::time_point now) {
@@ -527,9 +556,10 @@ void LcmTransport::service(Clock::time_point now, Clock::duration idle) {
     bool ack = false, nack = false;
     {
       std::lock_guard<std::mutex> lock(in->mu);
-      // Urgent credit, or any credit once idle a while (a safety net, never needed for
-      // progress).
-      ack = in->credit_due() || (in->consumed != in->acked && idle > kRetransmitAfter);
+      // Urgent credit; and, once idle a while, our credit again every kRetransmitAfter,
+      // even if unchanged: the last one may have been lost while the source waits for it
+      // and we wait for that source on another flow (no gap, no NACK would repair it).
+      ack = in->credit_due() || (idle > kRetransmitAfter && now - in->last_ack > kRetransmitAfter);
       const auto delay = std::chrono::duration<double>(opt_.nack_delay_s * in->nack_backoff);
       if (in->consumed == in->received && idle > delay && now - in->last_nack > delay) {
         nack = true;
@@ -599,9 +629,10 @@ void LcmTransport::run(Node& node) {
       std::lock_guard<std::mutex> lock(mu_);
       for (auto& [name, p] : peer_state_) p.last_heard = Clock::now();
     }
-    // This thread also receives: when the node waits, it handles LCM until the node can
-    // go on (LCM's read thread wakes it through its file descriptor), so a message
-    // crosses two threads per process, not three.
+    // This thread also receives: when the node waits, it reads the network until the node
+    // can go on. On udpm the socket wakes it directly (UdpmReceiver), so a message crosses
+    // no thread boundary in the sink; on other providers LCM's read thread wakes it
+    // through LCM's file descriptor.
     for (;;) {
       check();
       if (node.run() == RunStatus::kFinished) break;
@@ -657,6 +688,8 @@ LcmStats LcmTransport::stats() const {
   s.duplicated = faults_->duplicated();
   s.reordered = faults_->reordered();
   s.delayed = faults_->delayed();
+  s.datagrams_out = datagrams_out_.load();
+  s.datagrams_in = receiver_ ? receiver_->datagrams() : datagrams_in_;
   return s;
 }
 

@@ -3,7 +3,9 @@
 
 #include <atomic>
 #include <chrono>
+#include <condition_variable>
 #include <cstdint>
+#include <functional>
 #include <map>
 #include <memory>
 #include <mutex>
@@ -12,6 +14,7 @@
 #include <vector>
 
 #include "dsaam/lcm/fault_injector.hpp"
+#include "dsaam/lcm/udpm_receiver.hpp"
 #include "dsaam/node.hpp"
 #include "dsaam/transport.hpp"
 
@@ -36,23 +39,27 @@ struct LcmStats {
   std::uint64_t data_sent = 0, retransmitted = 0, acks_sent = 0, nacks_sent = 0;
   std::uint64_t duplicates = 0, rejected = 0;
   std::uint64_t dropped = 0, duplicated = 0, reordered = 0, delayed = 0;  // injected
+  std::uint64_t datagrams_out = 0;  ///< handed to LCM's publish (all channels)
+  std::uint64_t datagrams_in = 0;   ///< read from the network (all channels)
 };
 
 /// DSAAM over LCM, for one node per process. Each flow is the LCM channel of its name and
 /// carries the LCM encoding of the real payload type, followed by DSAAM's header
 /// (dsaam.header_t: t, next, seq, source, topology, CRC), so lcm-spy and lcm-logger decode
 /// every flow. Lossless over lossy UDP:
-/// - credit backpressure: a sink acknowledges consumption (dsaam.ack_t, batched per sink
-///   node); a source never
-///   has more than the sink's buffer emitted-but-unconsumed;
+/// - credit backpressure: a sink acknowledges consumption (dsaam.ack_t on channel
+///   DSAAM_ACK/<sink>/<source>, batched per source node); a source never has more than the
+///   sink's buffer emitted-but-unconsumed;
 /// - reliability: sequence numbers; a sink that sees a gap, or waits idle, sends its
 ///   receive count (a NACK) and the source retransmits from there; duplicates are
 ///   dropped and re-acknowledged; out-of-order datagrams wait in the sink's buffer;
 /// - start barrier and liveness: dsaam.hello_t every hello_period_s; the node starts when
 ///   every peer (source or sink of its flows) is present; a peer silent for
 ///   peer_timeout_s, or one that aborted, stops this node with an error naming it.
-/// LCM's own subscription queues are unbounded here and the socket receive buffer is
-/// raised (recv_buf_size), so LCM itself does not drop what the kernel delivered.
+/// Receiving: on a udpm URL the node's own thread reads the group's socket (UdpmReceiver:
+/// no LCM read thread, the kernel drops other channels); on any other LCM provider, LCM
+/// subscriptions with unbounded queues. The socket receive buffer is raised
+/// (recv_buf_size), so neither drops what the kernel delivered.
 class LcmTransport final : public Transport {
  public:
   /// @param node the node this process hosts.
@@ -123,13 +130,15 @@ class LcmTransport final : public Transport {
   std::atomic<std::int8_t> phase_{0};
   std::atomic<Time> time_{0};
   std::vector<Signal*> signals_;
-  struct SubscriberContext {
-    LcmTransport* self;
-    void* flow;
-  };
-  std::vector<std::unique_ptr<SubscriberContext>> ctx_;
+  using Route = std::function<void(const std::uint8_t*, std::size_t)>;
+  std::map<std::string, Route> routes_;     // channel -> its handler
+  std::unique_ptr<UdpmReceiver> receiver_;  // udpm URLs; else LCM subscriptions of routes_
+  std::atomic<std::uint64_t> datagrams_out_{0};
+  std::uint64_t datagrams_in_ = 0;  // through LCM subscriptions
   std::atomic<bool> stop_{false};
   std::thread hello_thread_;  // presence broadcast (hello_loop)
+  std::mutex hello_mu_;       // with hello_cv_: wakes hello_loop to stop
+  std::condition_variable hello_cv_;
 };
 
 }  // namespace dsaam::lcm
