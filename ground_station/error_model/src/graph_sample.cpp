@@ -1,0 +1,90 @@
+// SPDX-License-Identifier: MIT
+#include "skyobs/error_model/graph_sample.hpp"
+
+#include <stdexcept>
+#include <string>
+
+namespace skyobs::error_model {
+
+bool is_connected(int n, const std::vector<CovisibilityEdge>& edges) {
+  if (n <= 0) return false;
+  std::vector<std::vector<int>> adjacent(static_cast<size_t>(n));
+  for (const CovisibilityEdge& e : edges) {
+    adjacent[static_cast<size_t>(e.i)].push_back(e.j);
+    adjacent[static_cast<size_t>(e.j)].push_back(e.i);
+  }
+  std::vector<bool> seen(static_cast<size_t>(n), false);
+  std::vector<int> stack{0};
+  seen[0] = true;
+  int reached = 1;
+  while (!stack.empty()) {
+    const int k = stack.back();
+    stack.pop_back();
+    for (int l : adjacent[static_cast<size_t>(k)]) {
+      if (!seen[static_cast<size_t>(l)]) {
+        seen[static_cast<size_t>(l)] = true;
+        ++reached;
+        stack.push_back(l);
+      }
+    }
+  }
+  return reached == n;
+}
+
+void validate(const GraphSample& sample, int num_features) {
+  const int n = sample.num_keyframes();
+  if (n < 2) {
+    throw std::invalid_argument("GraphSample: " + std::to_string(n) +
+                                " keyframes, expected at least 2");
+  }
+  if (sample.p_WK_estimate.size() != sample.p_WK_truth.size()) {
+    throw std::invalid_argument("GraphSample: " + std::to_string(sample.p_WK_estimate.size()) +
+                                " estimated positions for " + std::to_string(n) +
+                                " true ones, expected as many");
+  }
+  for (int k = 0; k < n; ++k) {
+    if (!sample.p_WK_estimate[static_cast<size_t>(k)].allFinite() ||
+        !sample.p_WK_truth[static_cast<size_t>(k)].allFinite()) {
+      throw std::invalid_argument("GraphSample: keyframe " + std::to_string(k) +
+                                  " has a non-finite position");
+    }
+  }
+  for (size_t e = 0; e < sample.edges.size(); ++e) {
+    const CovisibilityEdge& edge = sample.edges[e];
+    if (edge.i < 0 || edge.i >= n || edge.j < 0 || edge.j >= n || edge.i == edge.j) {
+      throw std::invalid_argument("GraphSample: edge " + std::to_string(e) + " (" +
+                                  std::to_string(edge.i) + ", " + std::to_string(edge.j) +
+                                  ") expected two distinct keyframes in [0, " + std::to_string(n) +
+                                  ")");
+    }
+    if (edge.x.size() != num_features || !edge.x.allFinite()) {
+      throw std::invalid_argument("GraphSample: edge " + std::to_string(e) + " has " +
+                                  std::to_string(edge.x.size()) +
+                                  " features (or non-finite ones), expected " +
+                                  std::to_string(num_features) + " finite values");
+    }
+  }
+  if (!is_connected(n, sample.edges)) {
+    throw std::invalid_argument("GraphSample: the covisibility graph of " + std::to_string(n) +
+                                " keyframes is disconnected; the resistance distance between "
+                                "components is infinite (split the sample)");
+  }
+}
+
+Eigen::MatrixXd relative_errors(const GraphSample& sample) {
+  const int n = sample.num_keyframes();
+  Eigen::MatrixXd e = Eigen::MatrixXd::Zero(n, n);
+  for (int k = 0; k < n; ++k) {
+    const Eigen::Vector3d d_k =
+        sample.p_WK_estimate[static_cast<size_t>(k)] - sample.p_WK_truth[static_cast<size_t>(k)];
+    for (int l = k + 1; l < n; ++l) {
+      const Eigen::Vector3d d_l =
+          sample.p_WK_estimate[static_cast<size_t>(l)] - sample.p_WK_truth[static_cast<size_t>(l)];
+      // thesis eq. 3.5: (p^_k - p^_l) - (p_k - p_l) = (p^_k - p_k) - (p^_l - p_l).
+      e(k, l) = e(l, k) = (d_k - d_l).norm();
+    }
+  }
+  return e;
+}
+
+}  // namespace skyobs::error_model

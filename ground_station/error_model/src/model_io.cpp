@@ -1,0 +1,172 @@
+// SPDX-License-Identifier: MIT
+#include "skyobs/error_model/model_io.hpp"
+
+#include <algorithm>
+#include <filesystem>
+#include <fstream>
+#include <stdexcept>
+
+#include <nlohmann/json.hpp>
+
+namespace skyobs::error_model {
+namespace {
+
+using nlohmann::json;
+
+json read_json(const std::string& path) {
+  std::ifstream in(path);
+  if (!in) throw std::runtime_error("cannot open '" + path + "' for reading");
+  try {
+    return json::parse(in);
+  } catch (const json::exception& e) {
+    throw std::invalid_argument("'" + path + "' is not valid JSON: " + e.what());
+  }
+}
+
+void write_json(const std::string& path, const json& j) {
+  std::ofstream out(path);
+  if (!out) throw std::runtime_error("cannot open '" + path + "' for writing");
+  out << j.dump(1) << "\n";
+  if (!out) throw std::runtime_error("error writing '" + path + "'");
+}
+
+void check_header(const json& j, const std::string& path, const std::string& format, int version) {
+  if (!j.is_object() || j.value("format", std::string()) != format) {
+    throw std::invalid_argument("'" + path + "': format is not '" + format + "'");
+  }
+  const int v = j.value("version", -1);
+  if (v != version) {
+    throw std::invalid_argument("'" + path + "': version " + std::to_string(v) + ", expected " +
+                                std::to_string(version));
+  }
+}
+
+json positions(const std::vector<Eigen::Vector3d>& p) {
+  json a = json::array();
+  for (const Eigen::Vector3d& v : p) a.push_back({v.x(), v.y(), v.z()});
+  return a;
+}
+
+std::vector<Eigen::Vector3d> positions_from(const json& a, const std::string& where) {
+  std::vector<Eigen::Vector3d> out;
+  for (const json& v : a) {
+    if (!v.is_array() || v.size() != 3) {
+      throw std::invalid_argument(where + ": expected [x, y, z] positions");
+    }
+    out.emplace_back(v[0].get<double>(), v[1].get<double>(), v[2].get<double>());
+  }
+  return out;
+}
+
+json vector_json(const Eigen::VectorXd& v) {
+  return json(std::vector<double>(v.data(), v.data() + v.size()));
+}
+
+Eigen::VectorXd vector_from(const json& a) {
+  const std::vector<double> v = a.get<std::vector<double>>();
+  return Eigen::Map<const Eigen::VectorXd>(v.data(), static_cast<Eigen::Index>(v.size()));
+}
+
+}  // namespace
+
+void write_graph(const std::string& path, const GraphSample& sample, const std::string& mission) {
+  json j;
+  j["format"] = "skyobs.error_model.graph";
+  j["version"] = kGraphFormatVersion;
+  j["mission"] = mission;
+  j["num_features"] = sample.edges.empty() ? 0 : static_cast<int>(sample.edges.front().x.size());
+  j["p_WK_estimate"] = positions(sample.p_WK_estimate);
+  j["p_WK_truth"] = positions(sample.p_WK_truth);
+  json edges = json::array();
+  for (const CovisibilityEdge& e : sample.edges) {
+    edges.push_back({{"i", e.i}, {"j", e.j}, {"x", vector_json(e.x)}});
+  }
+  j["edges"] = edges;
+  write_json(path, j);
+}
+
+NamedSample read_graph(const std::string& path) {
+  const json j = read_json(path);
+  check_header(j, path, "skyobs.error_model.graph", kGraphFormatVersion);
+  NamedSample out;
+  out.name = std::filesystem::path(path).stem().string();
+  try {
+    out.mission = j.value("mission", std::string());
+    const int num_features = j.at("num_features").get<int>();
+    out.sample.p_WK_estimate = positions_from(j.at("p_WK_estimate"), path);
+    out.sample.p_WK_truth = positions_from(j.at("p_WK_truth"), path);
+    for (const json& e : j.at("edges")) {
+      out.sample.edges.push_back(
+          CovisibilityEdge{e.at("i").get<int>(), e.at("j").get<int>(), vector_from(e.at("x"))});
+    }
+    validate(out.sample, num_features);
+  } catch (const json::exception& e) {
+    throw std::invalid_argument("'" + path + "': " + e.what());
+  } catch (const std::invalid_argument& e) {
+    throw std::invalid_argument("'" + path + "': " + e.what());
+  }
+  return out;
+}
+
+std::vector<NamedSample> read_dataset(const std::string& dir) {
+  if (!std::filesystem::is_directory(dir)) {
+    throw std::runtime_error("dataset '" + dir + "' is not a directory");
+  }
+  std::vector<std::string> files;
+  for (const auto& entry : std::filesystem::directory_iterator(dir)) {
+    if (entry.is_regular_file() && entry.path().extension() == ".json") {
+      files.push_back(entry.path().string());
+    }
+  }
+  std::sort(files.begin(), files.end());
+  if (files.empty()) throw std::runtime_error("dataset '" + dir + "' holds no *.json graph");
+  std::vector<NamedSample> out;
+  for (const std::string& f : files) out.push_back(read_graph(f));
+  return out;
+}
+
+void write_model(const std::string& path, const ErrorModel& model) {
+  const ErrorModelConfig& c = model.config();
+  json j;
+  j["format"] = "skyobs.error_model.model";
+  j["version"] = kModelFormatVersion;
+  j["config"] = {{"num_features", c.num_features}, {"f_hidden", c.f_hidden},
+                 {"num_channels", c.num_channels}, {"g_hidden", c.g_hidden},
+                 {"sigma_floor", c.sigma_floor},   {"distribution", to_string(c.distribution)}};
+  j["feature_mean"] = vector_json(model.feature_mean());
+  j["feature_scale"] = vector_json(model.feature_scale());
+  j["parameters"] = vector_json(model.parameters());
+  write_json(path, j);
+}
+
+ErrorModel read_model(const std::string& path) {
+  const json j = read_json(path);
+  check_header(j, path, "skyobs.error_model.model", kModelFormatVersion);
+  try {
+    const json& jc = j.at("config");
+    ErrorModelConfig c;
+    c.num_features = jc.at("num_features").get<int>();
+    c.f_hidden = jc.at("f_hidden").get<std::vector<int>>();
+    c.num_channels = jc.at("num_channels").get<int>();
+    c.g_hidden = jc.at("g_hidden").get<std::vector<int>>();
+    c.sigma_floor = jc.at("sigma_floor").get<double>();
+    c.distribution = error_distribution_from_string(jc.at("distribution").get<std::string>());
+    ErrorModel model(c);
+    const Eigen::VectorXd theta = vector_from(j.at("parameters"));
+    if (theta.size() != model.num_parameters()) {
+      throw std::invalid_argument("parameters: " + std::to_string(theta.size()) +
+                                  " values, the architecture needs " +
+                                  std::to_string(model.num_parameters()));
+    }
+    model.set_parameters(theta);
+    model.set_feature_scaling(vector_from(j.at("feature_mean")),
+                              vector_from(j.at("feature_scale")));
+    return model;
+  } catch (const json::exception& e) {
+    throw std::invalid_argument("'" + path + "': " + e.what());
+  } catch (const std::invalid_argument& e) {
+    throw std::invalid_argument("'" + path + "': " + e.what());
+  }
+}
+
+}  // namespace skyobs::error_model

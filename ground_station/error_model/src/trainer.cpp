@@ -1,0 +1,173 @@
+// SPDX-License-Identifier: MIT
+#include "skyobs/error_model/trainer.hpp"
+
+#include <cmath>
+#include <limits>
+#include <stdexcept>
+#include <string>
+#include <utility>
+
+#include "skyobs/error_model/mlp.hpp"
+
+namespace skyobs::error_model {
+namespace {
+
+// Dimension of the error under the assumed distribution (NLL = d log sigma + e^2/2sigma^2).
+double dimensions(ErrorDistribution d) {
+  return d == ErrorDistribution::kMaxwell ? 3.0 : 1.0;
+}
+
+}  // namespace
+
+Trainer::Trainer(TrainerConfig config) : config_(std::move(config)) {
+  if (config_.batch_size < 1 || config_.epochs < 0 || !(config_.learning_rate > 0.0) ||
+      !(config_.beta1 >= 0.0 && config_.beta1 < 1.0) ||
+      !(config_.beta2 >= 0.0 && config_.beta2 < 1.0) || !(config_.epsilon > 0.0) ||
+      config_.max_restarts < 0) {
+    throw std::invalid_argument(
+        "Trainer: batch_size " + std::to_string(config_.batch_size) + ", epochs " +
+        std::to_string(config_.epochs) + ", learning_rate " +
+        std::to_string(config_.learning_rate) +
+        ": expected batch_size >= 1, epochs >= 0, learning_rate > 0, betas in [0, 1), "
+        "epsilon > 0, max_restarts >= 0");
+  }
+}
+
+double Trainer::mean_loss(const ErrorModel& model, const std::vector<GraphSample>& samples) {
+  std::vector<const GraphSample*> all;
+  for (const GraphSample& s : samples) all.push_back(&s);
+  return model.mean_loss(all, nullptr);
+}
+
+TrainingSummary Trainer::train(const std::vector<GraphSample>& samples, ErrorModel* model,
+                               const std::vector<GraphSample>& validation) const {
+  if (samples.empty()) throw std::invalid_argument("Trainer::train: no training samples");
+  const ErrorDistribution dist = model->config().distribution;
+  const double dim = dimensions(dist);
+  for (size_t k = 0; k < samples.size(); ++k) {
+    try {
+      validate(samples[k], model->config().num_features);
+    } catch (const std::invalid_argument& e) {
+      throw std::invalid_argument("Trainer::train: sample " + std::to_string(k) + ": " + e.what());
+    }
+  }
+  model->fit_feature_scaling(samples);
+
+  // Constant-sigma optimum: sigma^2 = mean(e^2) / dim, NLL = dim log sigma + dim / 2.
+  double sum_sq = 0.0;
+  double pairs = 0.0;
+  for (const GraphSample& s : samples) {
+    const Eigen::MatrixXd e = relative_errors(s);
+    sum_sq += 0.5 * e.squaredNorm();  // each pair appears twice
+    pairs += ErrorModel::num_pairs(s);
+  }
+  const double sigma_const = std::sqrt(std::max(sum_sq / pairs / dim, 1e-20));
+  TrainingSummary summary;
+  summary.baseline_loss = dim * std::log(sigma_const) + 0.5 * dim;
+
+  std::vector<const GraphSample*> first_batch;
+  for (size_t k = 0; k < samples.size() && static_cast<int>(k) < config_.batch_size; ++k) {
+    first_batch.push_back(&samples[k]);
+  }
+  bool accepted = false;
+  for (int attempt = 0; attempt <= config_.max_restarts && !accepted; ++attempt) {
+    const std::uint64_t init_seed = config_.seed * 7919ULL + static_cast<std::uint64_t>(attempt);
+    model->initialize(init_seed);
+    try {
+      // Shift g's output bias so that the mean predicted log sigma is log sigma_const.
+      double sum_s = 0.0;
+      double count = 0.0;
+      for (const GraphSample* s : first_batch) {
+        const Eigen::MatrixXd sigma = model->predict(*s).sigma;
+        const int n = s->num_keyframes();
+        for (int k = 0; k < n; ++k) {
+          for (int l = k + 1; l < n; ++l) {
+            sum_s += std::log(std::max(sigma(k, l) - model->config().sigma_floor, 1e-300));
+            count += 1.0;
+          }
+        }
+      }
+      Eigen::VectorXd theta = model->parameters();
+      theta(model->g_output_bias_index()) += std::log(sigma_const) - sum_s / count;
+      model->set_parameters(theta);
+      const double first = model->mean_loss(first_batch, nullptr);
+      accepted =
+          std::isfinite(first) && first <= summary.baseline_loss + config_.max_initial_excess;
+    } catch (const std::invalid_argument&) {
+      accepted = false;  // ill-conditioned at this initialisation: draw again
+    }
+    if (accepted) {
+      summary.init_seed = init_seed;
+    } else {
+      ++summary.restarts;
+    }
+  }
+  if (!accepted) {
+    summary.message = "no acceptable initialisation in " + std::to_string(summary.restarts) +
+                      " attempts (first-batch NLL above baseline + " +
+                      std::to_string(config_.max_initial_excess) + ")";
+    return summary;
+  }
+  summary.initial_loss = mean_loss(*model, samples);
+
+  // Adam.
+  const int p = model->num_parameters();
+  Eigen::VectorXd m1 = Eigen::VectorXd::Zero(p);
+  Eigen::VectorXd m2 = Eigen::VectorXd::Zero(p);
+  Eigen::VectorXd grad(p);
+  long long step = 0;
+  Eigen::VectorXd best_theta;
+  double best_validation = std::numeric_limits<double>::infinity();
+  NormalSampler shuffle_rng(config_.seed * 104729ULL + 17ULL);
+  std::vector<int> order(samples.size());
+  for (size_t k = 0; k < order.size(); ++k) order[k] = static_cast<int>(k);
+  for (int epoch = 0; epoch < config_.epochs; ++epoch) {
+    for (size_t k = order.size(); k > 1; --k) {  // Fisher-Yates, our own draws
+      const size_t j = static_cast<size_t>(shuffle_rng.uniform() * static_cast<double>(k));
+      std::swap(order[k - 1], order[std::min(j, k - 1)]);
+    }
+    for (size_t start = 0; start < order.size(); start += static_cast<size_t>(config_.batch_size)) {
+      std::vector<const GraphSample*> batch;
+      for (size_t k = start;
+           k < order.size() && k < start + static_cast<size_t>(config_.batch_size); ++k) {
+        batch.push_back(&samples[static_cast<size_t>(order[k])]);
+      }
+      try {
+        model->mean_loss(batch, &grad);
+      } catch (const std::invalid_argument&) {
+        ++summary.skipped_batches;
+        continue;
+      }
+      if (!grad.allFinite()) {
+        ++summary.skipped_batches;
+        continue;
+      }
+      ++step;
+      m1 = config_.beta1 * m1 + (1.0 - config_.beta1) * grad;
+      m2 = config_.beta2 * m2 + (1.0 - config_.beta2) * grad.cwiseAbs2();
+      const double c1 = 1.0 - std::pow(config_.beta1, static_cast<double>(step));
+      const double c2 = 1.0 - std::pow(config_.beta2, static_cast<double>(step));
+      const Eigen::VectorXd update =
+          config_.learning_rate *
+          (m1 / c1).cwiseQuotient(((m2 / c2).cwiseSqrt().array() + config_.epsilon).matrix());
+      model->set_parameters(model->parameters() - update);
+    }
+    summary.epoch_loss.push_back(mean_loss(*model, samples));
+    if (!validation.empty()) {
+      const double v = mean_loss(*model, validation);
+      summary.validation_loss.push_back(v);
+      if (v < best_validation) {
+        best_validation = v;
+        best_theta = model->parameters();
+        summary.best_epoch = epoch;
+      }
+    }
+  }
+  if (summary.best_epoch >= 0) model->set_parameters(best_theta);
+  summary.converged = true;
+  summary.message =
+      "trained " + std::to_string(config_.epochs) + " epochs, " + std::to_string(step) + " steps";
+  return summary;
+}
+
+}  // namespace skyobs::error_model

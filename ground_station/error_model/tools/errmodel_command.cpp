@@ -1,0 +1,197 @@
+// SPDX-License-Identifier: MIT
+// `skyobs errmodel`: train and evaluate the learned relative error model (issue 13).
+//   skyobs errmodel synth --count N --seed S --out DIR [--mission NAME]   synthetic graphs
+//   skyobs errmodel train --data DIR --out MODEL [--holdout MISSION] [options]
+//   skyobs errmodel eval  --model MODEL --data DIR --out REPORT_DIR [--mission MISSION]
+// Held out by mission area (issue 13): train --holdout A, then eval --mission A.
+// Formats: see skyobs/error_model/model_io.hpp. `eval` writes REPORT_DIR/report.json with
+// `calibration`: [{sigma: k, realized, expected}] for k = 1..6 (thesis fig. 3.22).
+// (`skyobs errmodel dataset`, from crop missions, is not here yet.)
+#include <chrono>
+#include <cstdio>
+#include <exception>
+#include <filesystem>
+#include <fstream>
+#include <string>
+#include <vector>
+
+#include <fmt/core.h>
+#include <CLI/CLI.hpp>
+#include <nlohmann/json.hpp>
+
+#include "skyobs/error_model/calibration.hpp"
+#include "skyobs/error_model/model_io.hpp"
+#include "skyobs/error_model/synthetic_graphs.hpp"
+#include "skyobs/error_model/trainer.hpp"
+
+namespace em = skyobs::error_model;
+using nlohmann::json;
+
+namespace {
+
+// Graphs whose mission is (keep == true) or is not (keep == false) `mission`; all when
+// mission is empty.
+std::vector<em::NamedSample> select(const std::vector<em::NamedSample>& named,
+                                    const std::string& mission, bool keep) {
+  std::vector<em::NamedSample> out;
+  for (const em::NamedSample& s : named) {
+    if (mission.empty() || (s.mission == mission) == keep) out.push_back(s);
+  }
+  if (out.empty()) {
+    throw std::invalid_argument("no graph left after selecting mission '" + mission + "'");
+  }
+  return out;
+}
+
+std::vector<em::GraphSample> samples_of(const std::vector<em::NamedSample>& named) {
+  std::vector<em::GraphSample> out;
+  for (const em::NamedSample& s : named) out.push_back(s.sample);
+  return out;
+}
+
+json calibration_json(const em::CalibrationTable& t) {
+  json a = json::array();
+  for (const em::CalibrationRow& r : t.rows()) {
+    a.push_back({{"sigma", r.k}, {"realized", r.realized}, {"expected", r.expected}});
+  }
+  return a;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"skyobs errmodel: the learned relative error model of thesis 3.3.3-3.5"};
+  app.require_subcommand(1);
+
+  auto* synth = app.add_subcommand("synth", "write synthetic covisibility graphs");
+  int count = 100;
+  std::uint64_t synth_seed = 1;
+  std::string synth_out, synth_mission = "synthetic";
+  em::SyntheticGraphConfig synth_config;
+  synth->add_option("--count", count, "number of graphs")->check(CLI::PositiveNumber);
+  synth->add_option("--seed", synth_seed, "seed");
+  synth->add_option("--min-keyframes", synth_config.min_keyframes);
+  synth->add_option("--max-keyframes", synth_config.max_keyframes);
+  synth->add_option("--out", synth_out, "output directory")->required();
+  synth->add_option("--mission", synth_mission, "mission name, also the file prefix")
+      ->capture_default_str();
+
+  auto* train = app.add_subcommand("train", "train a model on a dataset directory");
+  std::string train_data, train_out, distribution = "maxwell", holdout;
+  em::TrainerConfig tc;
+  em::ErrorModelConfig mc;
+  train->add_option("--data", train_data, "dataset directory of *.json graphs")->required();
+  train->add_option("--out", train_out, "model file to write")->required();
+  train->add_option("--epochs", tc.epochs)->capture_default_str();
+  train->add_option("--batch-size", tc.batch_size)->capture_default_str();
+  train->add_option("--learning-rate", tc.learning_rate)->capture_default_str();
+  train->add_option("--seed", tc.seed)->capture_default_str();
+  train->add_option("--f-hidden", mc.f_hidden, "hidden sizes of f")->delimiter(',');
+  train->add_option("--g-hidden", mc.g_hidden, "hidden sizes of g")->delimiter(',');
+  train->add_option("--distribution", distribution, "maxwell | half_normal")->capture_default_str();
+  train->add_option("--holdout", holdout, "leave out the graphs of this mission");
+  double validation_fraction = 0.0;
+  train
+      ->add_option("--validation-fraction", validation_fraction,
+                   "last fraction of the graphs (name order) kept for early stopping")
+      ->check(CLI::Range(0.0, 0.9))
+      ->capture_default_str();
+
+  auto* eval = app.add_subcommand("eval", "evaluate a model: calibration table");
+  std::string eval_model, eval_data, eval_out, eval_mission;
+  eval->add_option("--model", eval_model, "model file")->required();
+  eval->add_option("--data", eval_data, "dataset directory")->required();
+  eval->add_option("--out", eval_out, "report directory")->required();
+  eval->add_option("--mission", eval_mission, "evaluate only the graphs of this mission");
+
+  CLI11_PARSE(app, argc, argv);
+  try {
+    if (synth->parsed()) {
+      std::filesystem::create_directories(synth_out);
+      const auto graphs = em::make_synthetic_dataset(synth_config, count, synth_seed);
+      for (size_t k = 0; k < graphs.size(); ++k) {
+        em::write_graph(fmt::format("{}/{}_{:05d}.json", synth_out, synth_mission, k),
+                        graphs[k].sample, synth_mission);
+      }
+      fmt::print("wrote {} graphs to {}\n", graphs.size(), synth_out);
+      return 0;
+    }
+    if (train->parsed()) {
+      mc.distribution = em::error_distribution_from_string(distribution);
+      auto data = samples_of(select(em::read_dataset(train_data), holdout, false));
+      const size_t num_validation = static_cast<size_t>(validation_fraction * data.size());
+      const std::vector<em::GraphSample> validation(data.end() - num_validation, data.end());
+      data.resize(data.size() - num_validation);
+      em::ErrorModel model(mc);
+      const auto start = std::chrono::steady_clock::now();  // reporting only
+      const em::TrainingSummary s = em::Trainer(tc).train(data, &model, validation);
+      const double seconds =
+          std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+      json out = {{"converged", s.converged},
+                  {"message", s.message},
+                  {"graphs", data.size()},
+                  {"parameters", model.num_parameters()},
+                  {"restarts", s.restarts},
+                  {"baseline_nll", s.baseline_loss},
+                  {"initial_nll", s.initial_loss},
+                  {"final_nll", s.best_epoch >= 0 ? s.epoch_loss[static_cast<size_t>(s.best_epoch)]
+                                                  : (s.epoch_loss.empty() ? s.initial_loss
+                                                                          : s.epoch_loss.back())},
+                  {"skipped_batches", s.skipped_batches},
+                  {"validation_graphs", validation.size()},
+                  {"validation_nll", s.validation_loss},
+                  {"best_epoch", s.best_epoch},
+                  {"seconds", seconds},
+                  {"seconds_per_epoch", tc.epochs > 0 ? seconds / tc.epochs : 0.0}};
+      fmt::print("{}\n", out.dump(1));
+      if (!s.converged) return 1;
+      em::write_model(train_out, model);
+      return 0;
+    }
+    if (eval->parsed()) {
+      const em::ErrorModel model = em::read_model(eval_model);
+      const auto data = select(em::read_dataset(eval_data), eval_mission, true);
+      em::CalibrationTable table(model.config().distribution);
+      double nll = 0.0;
+      double pairs = 0.0;
+      double worst_seconds = 0.0;
+      int largest = 0;
+      for (const em::NamedSample& s : data) {
+        const auto start = std::chrono::steady_clock::now();
+        const Eigen::MatrixXd sigma = model.predict(s.sample).sigma;
+        worst_seconds = std::max(
+            worst_seconds,
+            std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count());
+        largest = std::max(largest, s.sample.num_keyframes());
+        const Eigen::MatrixXd e = em::relative_errors(s.sample);
+        table.add(e, sigma);
+        for (int k = 0; k < e.rows(); ++k) {
+          for (int l = k + 1; l < e.cols(); ++l) {
+            nll += em::negative_log_likelihood(model.config().distribution, e(k, l), sigma(k, l));
+            pairs += 1.0;
+          }
+        }
+      }
+      std::filesystem::create_directories(eval_out);
+      json report = {
+          {"model", eval_model},     {"data", eval_data},
+          {"mission", eval_mission}, {"distribution", em::to_string(model.config().distribution)},
+          {"graphs", data.size()},   {"pairs", table.num_pairs()},
+          {"mean_nll", nll / pairs}, {"calibration", calibration_json(table)}};
+      std::ofstream(eval_out + "/report.json") << report.dump(1) << "\n";
+      fmt::print("{} graphs, {} pairs, mean NLL {:.4f} nats/pair ({})\n", data.size(),
+                 table.num_pairs(), nll / pairs, em::to_string(model.config().distribution));
+      fmt::print(" k  realized  expected\n");
+      for (const em::CalibrationRow& r : table.rows()) {
+        fmt::print(" {}  {:.4f}    {:.4f}\n", r.k, r.realized, r.expected);
+      }
+      fmt::print("slowest inference {:.4f} s (largest graph {} keyframes)\n", worst_seconds,
+                 largest);
+      return 0;
+    }
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "skyobs errmodel: %s\n", e.what());
+    return 1;
+  }
+  return 0;
+}

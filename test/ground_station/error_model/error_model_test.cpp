@@ -1,0 +1,170 @@
+// SPDX-License-Identifier: MIT
+#include "skyobs/error_model/error_model.hpp"
+
+#include <cmath>
+#include <stdexcept>
+#include <vector>
+
+#include <gtest/gtest.h>
+
+#include "gradient_check.hpp"
+#include "skyobs/error_model/synthetic_graphs.hpp"
+
+namespace skyobs::error_model {
+namespace {
+
+ErrorModelConfig small_config(ErrorDistribution d) {
+  ErrorModelConfig c;
+  c.f_hidden = {6, 5};
+  c.g_hidden = {4, 4};
+  c.distribution = d;
+  return c;
+}
+
+SyntheticGraph small_graph(std::uint64_t seed) {
+  SyntheticGraphConfig c;
+  c.min_keyframes = 7;
+  c.max_keyframes = 9;
+  c.keyframes_per_leg = 4;
+  return make_synthetic_graph(c, seed);
+}
+
+// Random parameters around the initialisation, biases included, so that no ReLU sits at a
+// kink and no derivative is trivially zero.
+void perturb(ErrorModel* model, std::uint64_t seed, double scale) {
+  NormalSampler rng(seed);
+  Eigen::VectorXd theta = model->parameters();
+  for (Eigen::Index k = 0; k < theta.size(); ++k) theta(k) += scale * rng();
+  model->set_parameters(theta);
+}
+
+TEST(ErrorModelTest, SoftplusAndSigmoid) {
+  EXPECT_NEAR(softplus(0.0), std::log(2.0), 1e-15);
+  EXPECT_EQ(softplus(800.0), 800.0);  // no overflow
+  EXPECT_GT(softplus(-800.0), -1e-300);
+  EXPECT_NEAR(sigmoid(0.0), 0.5, 1e-15);
+  const double h = 1e-6;
+  EXPECT_NEAR((softplus(0.3 + h) - softplus(0.3 - h)) / (2 * h), sigmoid(0.3), 1e-9);
+}
+
+TEST(ErrorModelTest, FullGradientMatchesCentralDifferences) {
+  for (ErrorDistribution d : {ErrorDistribution::kMaxwell, ErrorDistribution::kHalfNormal}) {
+    for (std::uint64_t seed : {1u, 2u, 3u}) {
+      const SyntheticGraph graph = small_graph(seed);
+      ErrorModel model(small_config(d));
+      model.fit_feature_scaling({graph.sample});
+      model.initialize(seed);
+      perturb(&model, 100 + seed, 0.3);
+      Eigen::VectorXd grad = Eigen::VectorXd::Zero(model.num_parameters());
+      model.loss(graph.sample, &grad);
+      const auto loss = [&](const Eigen::VectorXd& theta) {
+        ErrorModel m = model;
+        m.set_parameters(theta);
+        return m.loss(graph.sample, nullptr);
+      };
+      EXPECT_LT(testing_support::max_relative_error(loss, model.parameters(), grad),
+                kGradientTolerance)
+          << to_string(d) << " seed " << seed;
+    }
+  }
+}
+
+TEST(ErrorModelTest, ThesisSizedGradientMatchesCentralDifferencesOnASubset) {
+  const SyntheticGraph graph = small_graph(4);
+  ErrorModel model{ErrorModelConfig{}};  // 700, 100, 100, 10 and 10, 10
+  model.fit_feature_scaling({graph.sample});
+  model.initialize(4);
+  perturb(&model, 44, 0.01);
+  Eigen::VectorXd grad = Eigen::VectorXd::Zero(model.num_parameters());
+  model.loss(graph.sample, &grad);
+  // 60 parameters spread over f, g and rho.
+  NormalSampler rng(45);
+  std::vector<Eigen::Index> picked;
+  for (int k = 0; k < 50; ++k) {
+    picked.push_back(static_cast<Eigen::Index>(rng.uniform() * model.rho_offset()));
+  }
+  for (int k = 0; k < 10; ++k) {
+    picked.push_back(model.num_parameters() - 1 - k);  // rho and the end of g
+  }
+  Eigen::VectorXd sub(static_cast<Eigen::Index>(picked.size()));
+  Eigen::VectorXd sub_grad(sub.size());
+  for (size_t k = 0; k < picked.size(); ++k) {
+    sub(static_cast<Eigen::Index>(k)) = model.parameters()(picked[k]);
+    sub_grad(static_cast<Eigen::Index>(k)) = grad(picked[k]);
+  }
+  const auto loss = [&](const Eigen::VectorXd& s) {
+    ErrorModel m = model;
+    Eigen::VectorXd theta = model.parameters();
+    for (size_t k = 0; k < picked.size(); ++k) theta(picked[k]) = s(static_cast<Eigen::Index>(k));
+    m.set_parameters(theta);
+    return m.loss(graph.sample, nullptr);
+  };
+  EXPECT_LT(testing_support::max_relative_error(loss, sub, sub_grad), kGradientTolerance);
+}
+
+TEST(ErrorModelTest, MeanLossGradientIsTheMeanPerPair) {
+  const SyntheticGraph a = small_graph(5);
+  const SyntheticGraph b = small_graph(6);
+  ErrorModel model(small_config(ErrorDistribution::kMaxwell));
+  model.fit_feature_scaling({a.sample, b.sample});
+  model.initialize(5);
+  Eigen::VectorXd ga = Eigen::VectorXd::Zero(model.num_parameters());
+  Eigen::VectorXd gb = ga;
+  Eigen::VectorXd gm;
+  const double la = model.loss(a.sample, &ga);
+  const double lb = model.loss(b.sample, &gb);
+  const double pairs = ErrorModel::num_pairs(a.sample) + ErrorModel::num_pairs(b.sample);
+  const double lm = model.mean_loss({&a.sample, &b.sample}, &gm);
+  EXPECT_NEAR(lm, (la + lb) / pairs, 1e-12);
+  EXPECT_LT((gm - (ga + gb) / pairs).cwiseAbs().maxCoeff(), 1e-12);
+}
+
+TEST(ErrorModelTest, PredictionIsSymmetricAboveTheFloors) {
+  const SyntheticGraph graph = small_graph(7);
+  ErrorModel model(small_config(ErrorDistribution::kMaxwell));
+  model.fit_feature_scaling({graph.sample});
+  model.initialize(7);
+  const ErrorModel::Prediction p = model.predict(graph.sample);
+  const int n = graph.sample.num_keyframes();
+  ASSERT_EQ(p.sigma.rows(), n);
+  EXPECT_EQ((p.sigma - p.sigma.transpose()).cwiseAbs().maxCoeff(), 0.0);
+  for (int k = 0; k < n; ++k) {
+    for (int l = 0; l < n; ++l) {
+      if (k != l) {
+        EXPECT_GT(p.sigma(k, l), model.config().sigma_floor);
+      }
+    }
+  }
+  ASSERT_EQ(p.conductances.size(), 3u);
+  for (const Eigen::VectorXd& a : p.conductances) {
+    EXPECT_GT(a.minCoeff(), ErrorModel::kInitialMinConductance);
+  }
+}
+
+TEST(ErrorModelTest, BadInputsAreClearErrors) {
+  SyntheticGraph graph = small_graph(8);
+  ErrorModel model(small_config(ErrorDistribution::kMaxwell));
+  model.initialize(8);
+  GraphSample disconnected = graph.sample;
+  disconnected.p_WK_truth.emplace_back(0.0, 0.0, 0.0);
+  disconnected.p_WK_estimate.emplace_back(0.0, 0.0, 0.0);
+  try {
+    model.predict(disconnected);
+    FAIL() << "a disconnected sample was accepted";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("disconnected"), std::string::npos) << e.what();
+  }
+  GraphSample short_features = graph.sample;
+  short_features.edges[0].x.resize(3);
+  EXPECT_THROW(model.predict(short_features), std::invalid_argument);
+  GraphSample missing = graph.sample;
+  missing.p_WK_estimate.pop_back();
+  EXPECT_THROW(model.predict(missing), std::invalid_argument);
+  EXPECT_THROW(model.set_parameters(Eigen::VectorXd::Zero(3)), std::invalid_argument);
+  ErrorModelConfig bad = small_config(ErrorDistribution::kMaxwell);
+  bad.sigma_floor = 0.0;
+  EXPECT_THROW(ErrorModel{bad}, std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace skyobs::error_model

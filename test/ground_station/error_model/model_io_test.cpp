@@ -1,0 +1,105 @@
+// SPDX-License-Identifier: MIT
+#include "skyobs/error_model/model_io.hpp"
+
+#include <filesystem>
+#include <fstream>
+#include <functional>
+#include <stdexcept>
+
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+#include "skyobs/error_model/synthetic_graphs.hpp"
+
+namespace skyobs::error_model {
+namespace {
+
+std::string scratch(const std::string& name) {
+  const auto dir = std::filesystem::temp_directory_path() / "skyobs_error_model_io_test" / name;
+  std::filesystem::remove_all(dir);
+  std::filesystem::create_directories(dir);
+  return dir.string();
+}
+
+TEST(ModelIoTest, GraphsRoundTripBitForBit) {
+  const std::string dir = scratch("graphs");
+  SyntheticGraphConfig cfg;
+  const auto graphs = make_synthetic_dataset(cfg, 3, 9);
+  for (size_t k = 0; k < graphs.size(); ++k) {
+    write_graph(dir + "/g" + std::to_string(k) + ".json", graphs[k].sample,
+                "area-" + std::to_string(k));
+  }
+  const auto back = read_dataset(dir);
+  ASSERT_EQ(back.size(), 3u);
+  for (size_t k = 0; k < graphs.size(); ++k) {
+    EXPECT_EQ(back[k].name, "g" + std::to_string(k));
+    EXPECT_EQ(back[k].mission, "area-" + std::to_string(k));
+    const GraphSample& a = graphs[k].sample;
+    const GraphSample& b = back[k].sample;
+    ASSERT_EQ(a.num_keyframes(), b.num_keyframes());
+    for (int i = 0; i < a.num_keyframes(); ++i) {
+      EXPECT_EQ(a.p_WK_estimate[static_cast<size_t>(i)], b.p_WK_estimate[static_cast<size_t>(i)]);
+      EXPECT_EQ(a.p_WK_truth[static_cast<size_t>(i)], b.p_WK_truth[static_cast<size_t>(i)]);
+    }
+    ASSERT_EQ(a.edges.size(), b.edges.size());
+    for (size_t e = 0; e < a.edges.size(); ++e) {
+      EXPECT_EQ(a.edges[e].i, b.edges[e].i);
+      EXPECT_EQ(a.edges[e].x, b.edges[e].x);
+    }
+  }
+}
+
+TEST(ModelIoTest, ModelRoundTripsAndPredictsTheSame) {
+  const std::string dir = scratch("model");
+  ErrorModelConfig c;
+  c.f_hidden = {8, 4};
+  c.distribution = ErrorDistribution::kHalfNormal;
+  ErrorModel model(c);
+  const SyntheticGraph g = make_synthetic_graph(SyntheticGraphConfig{}, 5);
+  model.fit_feature_scaling({g.sample});
+  model.initialize(5);
+  write_model(dir + "/m.json", model);
+  const ErrorModel back = read_model(dir + "/m.json");
+  EXPECT_EQ(back.parameters(), model.parameters());
+  EXPECT_EQ(back.feature_mean(), model.feature_mean());
+  EXPECT_EQ(back.config().distribution, ErrorDistribution::kHalfNormal);
+  EXPECT_EQ(back.predict(g.sample).sigma, model.predict(g.sample).sigma);
+}
+
+TEST(ModelIoTest, WrongVersionOrShapeIsAClearError) {
+  const std::string dir = scratch("bad");
+  ErrorModelConfig c;
+  c.f_hidden = {8};
+  ErrorModel model(c);
+  model.initialize(1);
+  write_model(dir + "/m.json", model);
+  nlohmann::json original;
+  {
+    std::ifstream in(dir + "/m.json");
+    original = nlohmann::json::parse(in);
+  }
+  const auto rewrite = [&](const std::function<void(nlohmann::json&)>& edit) {
+    nlohmann::json j = original;
+    edit(j);
+    std::ofstream(dir + "/bad.json") << j.dump();
+  };
+  rewrite([](nlohmann::json& j) { j["version"] = 2; });
+  try {
+    read_model(dir + "/bad.json");
+    FAIL() << "version 2 accepted";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("version 2"), std::string::npos) << e.what();
+  }
+  rewrite([](nlohmann::json& j) { j["config"]["f_hidden"] = {9}; });
+  try {
+    read_model(dir + "/bad.json");
+    FAIL() << "a shape mismatch was accepted";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("architecture needs"), std::string::npos) << e.what();
+  }
+  EXPECT_THROW(read_model(dir + "/missing.json"), std::runtime_error);
+  EXPECT_THROW(read_dataset(scratch("empty")), std::runtime_error);
+}
+
+}  // namespace
+}  // namespace skyobs::error_model

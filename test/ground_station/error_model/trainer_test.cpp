@@ -1,0 +1,155 @@
+// SPDX-License-Identifier: MIT
+#include "skyobs/error_model/trainer.hpp"
+
+#include <chrono>
+#include <cstdio>
+#include <vector>
+
+#include <gtest/gtest.h>
+
+#include "skyobs/error_model/calibration.hpp"
+#include "skyobs/error_model/synthetic_graphs.hpp"
+
+namespace skyobs::error_model {
+namespace {
+
+std::vector<GraphSample> samples_of(const std::vector<SyntheticGraph>& graphs) {
+  std::vector<GraphSample> out;
+  for (const SyntheticGraph& g : graphs) out.push_back(g.sample);
+  return out;
+}
+
+ErrorModelConfig compact_config() {
+  ErrorModelConfig c;
+  c.f_hidden = {32, 16};  // the thesis' 700-100-100-10 is trained by the slow test
+  return c;
+}
+
+void print_table(const char* name, const CalibrationTable& t) {
+  std::printf("%s (%lld pairs):  k  realized  expected\n", name, t.num_pairs());
+  for (const CalibrationRow& r : t.rows()) {
+    std::printf("  %d  %.4f  %.4f\n", r.k, r.realized, r.expected);
+  }
+}
+
+TEST(CalibrationTest, TrueSigmaOfTheGeneratorIsCalibrated) {
+  // The generator's own sigma* is the law the data follow: its table must match.
+  SyntheticGraphConfig cfg;
+  const auto graphs = make_synthetic_dataset(cfg, 60, 31);
+  CalibrationTable t(ErrorDistribution::kMaxwell);
+  for (const SyntheticGraph& g : graphs) t.add(relative_errors(g.sample), g.true_sigma);
+  print_table("oracle", t);
+  EXPECT_LT(t.max_abs_deviation(), 0.03);
+  EXPECT_THROW(t.add(Eigen::MatrixXd::Zero(2, 2), Eigen::MatrixXd::Zero(3, 3)),
+               std::invalid_argument);
+}
+
+TEST(TrainerTest, TrainingLowersTheNllAndCalibratesOnHeldOutGraphs) {
+  SyntheticGraphConfig cfg;
+  const auto train_graphs = make_synthetic_dataset(cfg, 100, 1);
+  const auto test_graphs = make_synthetic_dataset(cfg, 40, 2);
+  const auto train = samples_of(train_graphs);
+  const auto test = samples_of(test_graphs);
+  ErrorModel model(compact_config());
+  TrainerConfig tc;
+  tc.batch_size = 10;
+  tc.epochs = 30;
+  tc.learning_rate = 3e-3;
+  tc.seed = 7;
+  const auto start = std::chrono::steady_clock::now();
+  const TrainingSummary s = Trainer(tc).train(train, &model);
+  const double seconds =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  ASSERT_TRUE(s.converged) << s.message;
+  std::printf("baseline %.4f, initial %.4f, final %.4f nats/pair; restarts %d; %.3f s/epoch\n",
+              s.baseline_loss, s.initial_loss, s.epoch_loss.back(), s.restarts,
+              seconds / tc.epochs);
+  // The oracle's NLL bounds what any model can reach on average.
+  double oracle = 0.0, pairs = 0.0;
+  for (const SyntheticGraph& g : test_graphs) {
+    const Eigen::MatrixXd e = relative_errors(g.sample);
+    for (int k = 0; k < e.rows(); ++k) {
+      for (int l = k + 1; l < e.cols(); ++l) {
+        oracle += negative_log_likelihood(ErrorDistribution::kMaxwell, e(k, l), g.true_sigma(k, l));
+        pairs += 1.0;
+      }
+    }
+  }
+  const double test_loss = Trainer::mean_loss(model, test);
+  std::printf("held out: model %.4f, oracle %.4f nats/pair\n", test_loss, oracle / pairs);
+  EXPECT_LT(s.epoch_loss.back(), s.initial_loss - 0.1);
+  EXPECT_LT(s.epoch_loss.back(), s.baseline_loss - 0.1);
+  EXPECT_LT(test_loss, oracle / pairs + 0.05);
+  CalibrationTable t(ErrorDistribution::kMaxwell);
+  for (const GraphSample& g : test) t.add(model, g);
+  print_table("held out", t);
+  const auto rows = t.rows();
+  EXPECT_NEAR(rows[0].realized, rows[0].expected, 0.05);
+  EXPECT_NEAR(rows[1].realized, rows[1].expected, 0.05);
+  EXPECT_GE(rows[2].realized, 0.98 * rows[2].expected);
+  EXPECT_LT(t.max_abs_deviation(), 0.05);
+}
+
+TEST(TrainerTest, SameSeedSameBits) {
+  SyntheticGraphConfig cfg;
+  cfg.min_keyframes = 10;
+  cfg.max_keyframes = 15;
+  const auto train = samples_of(make_synthetic_dataset(cfg, 12, 3));
+  TrainerConfig tc;
+  tc.batch_size = 5;
+  tc.epochs = 3;
+  tc.seed = 11;
+  ErrorModel a(compact_config()), b(compact_config()), c(compact_config());
+  Trainer(tc).train(train, &a);
+  Trainer(tc).train(train, &b);
+  tc.seed = 12;
+  Trainer(tc).train(train, &c);
+  EXPECT_EQ(a.parameters(), b.parameters());
+  EXPECT_NE(a.parameters(), c.parameters());
+}
+
+TEST(TrainerTest, EarlyStoppingKeepsTheBestValidationEpoch) {
+  SyntheticGraphConfig cfg;
+  cfg.min_keyframes = 10;
+  cfg.max_keyframes = 15;
+  const auto train = samples_of(make_synthetic_dataset(cfg, 12, 5));
+  const auto validation = samples_of(make_synthetic_dataset(cfg, 6, 6));
+  TrainerConfig tc;
+  tc.batch_size = 4;
+  tc.epochs = 6;
+  tc.learning_rate = 1e-2;
+  ErrorModel model(compact_config());
+  const TrainingSummary s = Trainer(tc).train(train, &model, validation);
+  ASSERT_TRUE(s.converged) << s.message;
+  ASSERT_EQ(s.validation_loss.size(), 6u);
+  ASSERT_GE(s.best_epoch, 0);
+  for (double v : s.validation_loss)
+    EXPECT_GE(v, s.validation_loss[static_cast<size_t>(s.best_epoch)]);
+  EXPECT_EQ(Trainer::mean_loss(model, validation),
+            s.validation_loss[static_cast<size_t>(s.best_epoch)]);
+}
+
+TEST(TrainerTest, RestartsOnABadInitialisation) {
+  SyntheticGraphConfig cfg;
+  cfg.min_keyframes = 10;
+  cfg.max_keyframes = 12;
+  const auto train = samples_of(make_synthetic_dataset(cfg, 6, 4));
+  TrainerConfig tc;
+  tc.epochs = 1;
+  tc.max_restarts = 3;
+  tc.max_initial_excess = -100.0;  // no initialisation can be that good: all rejected
+  ErrorModel model(compact_config());
+  const TrainingSummary s = Trainer(tc).train(train, &model);
+  EXPECT_FALSE(s.converged);
+  EXPECT_EQ(s.restarts, 4);
+  EXPECT_NE(s.message.find("no acceptable initialisation"), std::string::npos);
+  tc.max_initial_excess = 2.0;
+  const TrainingSummary ok = Trainer(tc).train(train, &model);
+  EXPECT_TRUE(ok.converged) << ok.message;
+  EXPECT_THROW(Trainer(tc).train({}, &model), std::invalid_argument);
+  tc.batch_size = 0;
+  EXPECT_THROW(Trainer{tc}, std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace skyobs::error_model
