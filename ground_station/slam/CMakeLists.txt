@@ -1,0 +1,42 @@
+# SPDX-License-Identifier: MIT
+# skyobs::slam: the ORB-style monocular graph SLAM of the crop mission (thesis 3.3, 3.5.1:
+# a fork of ORB-SLAM2), run as deterministic single-threaded steps. Transport-free.
+find_package(OpenCV REQUIRED COMPONENTS core imgproc features2d calib3d)
+find_package(Ceres REQUIRED)
+
+skyobs_add_library(skyobs_slam ALIAS skyobs::slam
+  SOURCES
+    src/pinhole_camera.cpp
+    src/frame.cpp
+    src/orb_extractor.cpp
+    src/geometry.cpp
+    src/map.cpp
+    src/matcher.cpp
+    src/initializer.cpp
+    src/optimizer.cpp
+    src/local_mapper.cpp
+    src/monocular_slam.cpp
+    src/trajectory_error.cpp
+    src/tum_trajectory.cpp
+    src/vocabulary.cpp
+    src/sim3.cpp
+    src/loop_closer.cpp
+    src/edge_features.cpp
+  INCLUDE ${CMAKE_CURRENT_SOURCE_DIR}/include
+  PUBLIC_DEPS Eigen3::Eigen opencv_core opencv_features2d Ceres::ceres
+  PRIVATE_DEPS opencv_imgproc opencv_calib3d)
+# The committed vocabulary (data/orb_vocabulary.bin) is found through this directory.
+target_compile_definitions(skyobs_slam PRIVATE SKYOBS_SLAM_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data")
+
+# Retrains data/orb_vocabulary.bin from rendered crop fields (tools/vocabulary_recipe.hpp).
+skyobs_add_executable(slam_train_vocabulary
+  SOURCES tools/train_vocabulary.cpp
+  DEPS skyobs::slam skyobs::sim_camera)
+target_include_directories(slam_train_vocabulary PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/tools)
+
+# Figures on a rendered flight (frames per CPU second, ATE); needs the simulated world.
+if(SKYOBS_BUILD_BENCH)
+  skyobs_add_executable(slam_bench
+    SOURCES bench/slam_bench.cpp
+    DEPS skyobs::slam skyobs::sim_camera skyobs::sim_gusts skyobs::sim_coverage)
+endif()

@@ -1,0 +1,57 @@
+// SPDX-License-Identifier: MIT
+#pragma once
+
+#include <vector>
+
+#include "skyobs/slam/map.hpp"
+#include "skyobs/slam/optimizer.hpp"
+#include "skyobs/slam/pinhole_camera.hpp"
+
+namespace skyobs::slam {
+
+/// Parameters of the local mapping.
+struct LocalMapperConfig {
+  int triangulation_neighbours = 10;  // [-] covisible keyframes searched for new points
+  double min_baseline_ratio = 0.01;   // [-] baseline / median depth below which a pair is skipped
+  double max_cos_parallax = 0.9998;   // [-] ORB-SLAM: rays closer than ~1.1 deg are not triangulated
+  double min_found_ratio = 0.25;      // [-] culling: found / visible of a recent point
+  int cull_after_keyframes = 2;       // [-] culling: a point this old needs > 2 observations
+  bool bundle_adjustment = true;
+
+  /// @throws std::invalid_argument naming the field when a value is out of range.
+  void validate() const;
+};
+
+/// What one keyframe did to the map.
+struct LocalMappingSummary {
+  int culled_points = 0;
+  int new_points = 0;
+  OptimizationSummary bundle_adjustment;
+};
+
+/// ORB-SLAM's LocalMapping thread as one deterministic step per new keyframe: registers the
+/// keyframe's observations and covisibility edges, culls recent map points that tracking
+/// rarely finds, triangulates new points with the covisible keyframes (epipolar-guided
+/// search), runs the local bundle adjustment and refreshes the edges.
+class LocalMapper {
+ public:
+  /// @throws std::invalid_argument if config is invalid.
+  LocalMapper(const PinholeCamera& camera, const LocalMapperConfig& config,
+              const OptimizerConfig& optimizer);
+
+  /// Registers recently created points for culling (the initial map's points).
+  void add_recent(const std::vector<MapPoint*>& points);
+  /// Inserts kf (whose frame already holds its tracked map points) into the map.
+  LocalMappingSummary process(Map* map, KeyFrame* kf);
+
+ private:
+  int cull_points(Map* map, const KeyFrame& kf);
+  int create_points(Map* map, KeyFrame* kf);
+
+  PinholeCamera camera_;
+  LocalMapperConfig config_;
+  OptimizerConfig optimizer_;
+  std::vector<MapPoint*> recent_;  // in creation order
+};
+
+}  // namespace skyobs::slam

@@ -1,0 +1,83 @@
+// SPDX-License-Identifier: MIT
+#pragma once
+
+#include <set>
+#include <string>
+#include <vector>
+
+#include "skyobs/slam/map.hpp"
+#include "skyobs/slam/optimizer.hpp"
+#include "skyobs/slam/pinhole_camera.hpp"
+#include "skyobs/slam/sim3.hpp"
+#include "skyobs/slam/vocabulary.hpp"
+
+namespace skyobs::slam {
+
+/// Parameters of the loop closing.
+struct LoopCloserConfig {
+  int min_keyframes_between = 10;  // [-] keyframes since the last loop before another is sought
+  int consistency = 3;             // [-] consecutive keyframes whose candidate groups must agree
+  int min_bow_matches = 20;        // [-] bag-of-words matches with a candidate for the Sim3
+  int min_projected_matches = 40;  // [-] matches after the Sim3-guided projection
+  int essential_min_weight = 100;  // [-] covisibility weight of an essential-graph edge
+  int pose_graph_iterations = 20;  // [-]
+  int global_ba_iterations = 10;   // [-]
+  bool fix_scale = false;          // [-] Sim3 of scale 1 (never for monocular: scale drifts)
+  Sim3RansacConfig ransac;
+
+  /// @throws std::invalid_argument naming the field when a value is out of range.
+  void validate() const;
+};
+
+/// What the loop closing did with one keyframe.
+struct LoopResult {
+  bool detected = false;   // a consistent candidate was found
+  bool closed = false;     // the Sim3 was accepted and the map corrected
+  long keyframe = -1;      // the current keyframe
+  long loop_keyframe = -1; // the one it closes on
+  Sim3 S_cl;               // [-] the similarity between them (loop keyframe -> current camera)
+  int matches = 0;         // [-] after the guided projection
+  int fused = 0;           // [-] duplicate map points replaced
+  Sim3GraphSummary pose_graph;
+  OptimizationSummary global_ba;
+  std::string message;
+};
+
+/// ORB-SLAM's LoopClosing thread as one deterministic step per keyframe (after the local
+/// mapping): detection with the bag of words (candidates scoring at least the lowest score of
+/// the keyframe's covisible neighbours, not connected to it, in groups consistent over
+/// `consistency` consecutive keyframes), a Sim(3) with each candidate (bag-of-words matches,
+/// RANSAC, then a projection of the candidate's neighbourhood guided by it), then the
+/// correction: the current keyframe and its neighbours moved by the Sim3 with their points,
+/// duplicate points fused, a loop edge, the essential graph optimised over Sim(3) (the scale
+/// drift of monocular SLAM), the points moved with their reference keyframe, and a global
+/// bundle adjustment.
+class LoopCloser {
+ public:
+  /// @throws std::invalid_argument if config is invalid.
+  LoopCloser(const PinholeCamera& camera, const LoopCloserConfig& config, const OptimizerConfig& optimizer);
+
+  /// Looks for a loop at kf (its bag of words computed and in `places`), closes it if found.
+  LoopResult process(Map* map, KeyFrame* kf, const PlaceDatabase& places);
+
+  int loops_closed() const { return loops_closed_; }
+
+ private:
+  std::vector<long> detect(const Map& map, const KeyFrame& kf, const PlaceDatabase& places);
+  bool compute_sim3(Map* map, KeyFrame* kf, const std::vector<long>& candidates, LoopResult* r,
+                    std::vector<MapPoint*>* loop_matches);
+  void correct(Map* map, KeyFrame* kf, const std::vector<MapPoint*>& loop_matches, LoopResult* r);
+
+  PinholeCamera camera_;
+  LoopCloserConfig config_;
+  OptimizerConfig optimizer_;
+  struct Group {
+    std::set<long> keyframes;
+    int consistency = 0;
+  };
+  std::vector<Group> groups_;  // consistent groups of the previous keyframe
+  long last_loop_keyframe_ = 0;
+  int loops_closed_ = 0;
+};
+
+}  // namespace skyobs::slam

@@ -1,0 +1,83 @@
+// SPDX-License-Identifier: MIT
+#pragma once
+
+#include <array>
+#include <vector>
+
+#include <Eigen/Core>
+#include <Eigen/Geometry>
+#include <ceres/rotation.h>
+
+#include "skyobs/slam/frame.hpp"
+#include "skyobs/slam/map.hpp"
+#include "skyobs/slam/pinhole_camera.hpp"
+
+namespace skyobs::slam {
+
+/// Reprojection residual of a map point p_M in a camera of pose X_CM = (R(w), t), w the
+/// angle-axis vector:
+///   r = (pi(R(w) p_M + t) - z) / sigma,  pi(p) = (fx p_x / p_z + cx, fy p_y / p_z + cy)
+/// z the keypoint [px], sigma its standard deviation [px] (the scale of its level). Ceres
+/// differentiates it automatically; the tests check its Jacobian against central differences.
+struct ReprojectionError {
+  ReprojectionError(const Eigen::Vector2d& z, double sigma, const PinholeCamera& cam)
+      : z_(z), inv_sigma_(1.0 / sigma), fx_(cam.fx), fy_(cam.fy), cx_(cam.cx), cy_(cam.cy) {}
+
+  template <typename T>
+  bool operator()(const T* pose, const T* p_M, T* r) const {
+    T p[3];
+    ceres::AngleAxisRotatePoint(pose, p_M, p);
+    p[0] += pose[3];
+    p[1] += pose[4];
+    p[2] += pose[5];
+    r[0] = (T(fx_) * p[0] / p[2] + T(cx_) - T(z_.x())) * T(inv_sigma_);
+    r[1] = (T(fy_) * p[1] / p[2] + T(cy_) - T(z_.y())) * T(inv_sigma_);
+    return true;
+  }
+
+  Eigen::Vector2d z_;
+  double inv_sigma_, fx_, fy_, cx_, cy_;
+};
+
+/// [w t] parameters (angle-axis, translation) of X_CM, and back.
+std::array<double, 6> to_params(const Eigen::Isometry3d& X_CM);
+Eigen::Isometry3d from_params(const double* params);
+
+/// Parameters of the optimisations.
+struct OptimizerConfig {
+  double huber_delta = 2.447;  // [-] sqrt(5.991): chi2 95 %, 2 dof, in units of sigma
+  double chi2_outlier = 5.991; // [-] squared normalised residual beyond which an observation is an outlier
+  int pose_rounds = 4;         // [-] ORB-SLAM's pose optimisation: 4 rounds of 10 iterations
+  int pose_iterations = 10;
+  int ba_iterations = 10;      // [-] local and initial bundle adjustments
+};
+
+/// What an optimisation did, like Ceres' Solver::Summary.
+struct OptimizationSummary {
+  bool converged = false;
+  double initial_cost = 0.0;  // [-] 0.5 sum rho(|r|^2)
+  double final_cost = 0.0;
+  int inliers = 0;
+  int outliers = 0;
+};
+
+/// Pose-only optimisation (ORB-SLAM's PoseOptimization): refines f.X_CM from the matched map
+/// points (fixed) with the Huber loss, in rounds; after each round the matches whose squared
+/// normalised residual exceeds chi2_outlier are flagged in f.outliers and left out of the
+/// next round (and may come back). The last round runs without the robust loss.
+OptimizationSummary optimize_pose(Frame* f, const PinholeCamera& cam,
+                                  const OptimizerConfig& config = OptimizerConfig{});
+
+/// Local bundle adjustment (ORB-SLAM's LocalBundleAdjustment) around keyframe kf: frees kf,
+/// its covisible keyframes and the points they see; holds fixed the other keyframes that see
+/// those points, and always the first keyframe (the gauge). Huber loss; afterwards the
+/// observations that are outliers or behind their camera are erased from the map.
+/// @return the summary; inliers/outliers count observations.
+OptimizationSummary local_bundle_adjustment(Map* map, KeyFrame* kf, const PinholeCamera& cam,
+                                            const OptimizerConfig& config = OptimizerConfig{});
+
+/// Bundle adjustment of every keyframe and point, first keyframe fixed (after initialisation).
+OptimizationSummary global_bundle_adjustment(Map* map, const PinholeCamera& cam, int iterations,
+                                             const OptimizerConfig& config = OptimizerConfig{});
+
+}  // namespace skyobs::slam

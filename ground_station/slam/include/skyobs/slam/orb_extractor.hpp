@@ -1,0 +1,51 @@
+// SPDX-License-Identifier: MIT
+#pragma once
+
+#include <cstdint>
+
+#include <opencv2/core.hpp>
+#include <opencv2/features2d.hpp>
+
+#include "skyobs/slam/frame.hpp"
+
+namespace skyobs::slam {
+
+/// Parameters of the ORB features (ORB-SLAM2's defaults for 640x480 scaled to 800x600).
+struct OrbConfig {
+  int num_features = 1500;    // [-] kept per image
+  float scale_factor = 1.2f;  // [-] between pyramid levels
+  int num_levels = 8;         // [-]
+  int fast_threshold = 12;    // [-] FAST intensity threshold (crop fields are low-contrast)
+  int grid_cols = 8;          // [-] cells over which the features are spread
+  int grid_rows = 6;
+  int oversample = 2;         // [-] FAST corners detected per feature kept
+
+  /// @throws std::invalid_argument naming the field when a value is out of range.
+  void validate() const;
+};
+
+/// Extracts grid-distributed ORB features (cv::ORB) from a grey image.
+///
+/// ORB-SLAM spreads its features with a quadtree per level; here cv::ORB detects
+/// oversample x num_features corners over the pyramid, and each cell of a grid_cols x
+/// grid_rows grid keeps its num_features / cells strongest (Harris response; ties broken by
+/// position), the remaining budget going to the strongest left over anywhere. The result is a
+/// pure function of the image: cv::ORB's parallel loops write disjoint outputs, and the
+/// selection is a stable sort.
+class OrbExtractor {
+ public:
+  /// @throws std::invalid_argument if config is invalid.
+  explicit OrbExtractor(const OrbConfig& config = OrbConfig{});
+
+  const OrbConfig& config() const { return config_; }
+
+  /// Features of a CV_8UC1 image, in a Frame with its grid built (pose and matches unset).
+  /// @pre grey is CV_8UC1 and not empty (the caller checks; see MonocularSlam::track).
+  Frame extract(long id, std::int64_t utime, const cv::Mat& grey);
+
+ private:
+  OrbConfig config_;
+  cv::Ptr<cv::ORB> orb_;
+};
+
+}  // namespace skyobs::slam

@@ -1,0 +1,141 @@
+// SPDX-License-Identifier: MIT
+// A rendered flight that returns over its start: a rectangle of 100 m legs joined by
+// 90-degree turns of 40 m radius at 150 m (650 m), then 60 m more along the first leg. The
+// opposite legs are 180 m apart (the image covers 177 x 133 m), so the start is out of the
+// local map from the second turn on, and found again by the bag of words.
+#include <cmath>
+#include <cstdio>
+#include <cstring>
+#include <map>
+#include <set>
+
+#include <gtest/gtest.h>
+
+#include "rendered_sequence.hpp"
+#include "skyobs/slam/monocular_slam.hpp"
+#include "skyobs/slam/trajectory_error.hpp"
+
+namespace skyobs::slam {
+namespace {
+
+using test_data::Shot;
+
+constexpr int kEvery = 4;  // 8 Hz: 1.9 m between images
+
+std::vector<Shot> fly_rectangle(double leg) {
+  using namespace skyobs::sim;
+  std::vector<coverage::DubinsSegment> segments;
+  coverage::Pose2 p;
+  p.p_W = Eigen::Vector2d(0.0, 0.0);
+  p.psi = 0.0;
+  for (int side = 0; side < 5; ++side) {
+    coverage::DubinsSegment s;
+    s.start = p;
+    s.length = side < 4 ? leg : 60.0;
+    segments.push_back(s);
+    p = s.end();
+    if (side == 4) break;
+    coverage::DubinsSegment arc;
+    arc.start = p;
+    arc.turn_radius = test_data::kTurnRadius;
+    arc.length = test_data::kTurnRadius * M_PI / 2;
+    segments.push_back(arc);
+    p = arc.end();
+  }
+  const gusts::VonKarmanGusts gust_field(gusts::VonKarmanParams::low_altitude(test_data::kAltitude, 7.7), 7);
+  const gusts::GustyPathFlight flight(coverage::DubinsPath(segments), test_data::kAltitude, test_data::kAirspeed,
+                                      gust_field);
+  const camera::CameraConfig cam;
+  std::vector<Shot> shots;
+  const auto samples = flight.fly(cam.rate_hz);
+  for (std::size_t k = 0; k < samples.size(); k += kEvery) {
+    const auto& s = samples[k];
+    shots.push_back(Shot{static_cast<std::int64_t>(std::llround(s.t * 1e6)),
+                         camera::camera_pose(s.p_W, s.roll, s.pitch, s.yaw)});
+  }
+  return shots;
+}
+
+AlignedError ate(const std::vector<StampedPose>& keyframes, const std::map<std::int64_t, Eigen::Vector3d>& truth) {
+  std::vector<Eigen::Vector3d> est, gt;
+  for (const StampedPose& p : keyframes) {
+    est.push_back(p.X_MC.translation());
+    gt.push_back(truth.at(p.utime));
+  }
+  return absolute_trajectory_error(est, gt);
+}
+
+TEST(SlamLoopClosingTest, ClosesTheRectangleAndCutsTheError) {
+  const std::vector<Shot> shots = fly_rectangle(100.0);
+  test_data::Renderer renderer;
+  std::map<std::int64_t, Eigen::Vector3d> truth;
+  for (const Shot& s : shots) truth[s.utime] = s.X_WC.translation();
+  std::vector<cv::Mat> images;  // 380 x 480 kB, kept for the second run
+  for (const Shot& s : shots) images.push_back(renderer.render(s));
+  SlamConfig config;
+  config.camera = renderer.pinhole();
+  // Injected drift: without the local bundle adjustment the map drifts by about a metre
+  // around the rectangle (measured 1.05 m keyframe ATE, against 0.20 m with it), which the
+  // loop closure must take out.
+  config.local_mapper.bundle_adjustment = false;
+  MonocularSlam slam(config);
+  std::vector<StampedPose> before;
+  int untracked = 0;
+  bool initialised = false;
+  for (std::size_t k = 0; k < shots.size(); ++k) {
+    const auto pre = slam.keyframe_trajectory();
+    const TrackResult r = slam.track(shots[k].utime, images[k]);
+    if (initialised && r.status != TrackingStatus::kTracking) ++untracked;
+    initialised = initialised || r.status == TrackingStatus::kInitialised;
+    if (r.loop_closed && before.empty()) before = pre;
+  }
+  ASSERT_EQ(untracked, 0);
+  ASSERT_FALSE(slam.loops().empty()) << "no loop closed";
+  const LoopResult& loop = slam.loops().front();
+  const AlignedError e_before = ate(before, truth);
+  // The same keyframes after the loop closure and the global bundle adjustment.
+  // (Those of them that keyframe culling has not removed since, found by timestamp.)
+  std::set<std::int64_t> stamps;
+  for (const StampedPose& p : before) stamps.insert(p.utime);
+  std::vector<StampedPose> after_all;
+  for (const StampedPose& p : slam.keyframe_trajectory()) {
+    if (stamps.count(p.utime) > 0) after_all.push_back(p);
+  }
+  const AlignedError e_after = ate(after_all, truth);
+  const AlignedError e_final = ate(slam.keyframe_trajectory(), truth);
+  std::printf("%zu images, %zu keyframes (%d culled); loop %ld -> %ld (%d matches, %d fused, Sim3 scale %.4f); keyframe ATE "
+              "before the loop %.3f m, after %.3f m (over %.1f m); whole flight %.3f m over %.1f m\n",
+              shots.size(), slam.map().num_keyframes(), slam.culled_keyframes(), loop.keyframe, loop.loop_keyframe, loop.matches, loop.fused,
+              loop.S_cl.s, e_before.ate_rmse, e_after.ate_rmse, e_before.trajectory_length, e_final.ate_rmse,
+              e_final.trajectory_length);
+  // The drift is visible before the loop: over 0.5 m (measured 1.05 m, 0.19 % of 547 m,
+  // four ground pixels of 0.25 m).
+  EXPECT_GT(e_before.ate_rmse, 0.5);
+  // The Sim3 correction, essential-graph optimisation and global bundle adjustment cut it by
+  // at least 4x (measured 10x: 0.105 m; issue 12 asks for 5x on the end-to-start error of
+  // whole missions), and the whole flight ends within 0.1 % of its length (0.69 m; measured
+  // 0.115 m), the straight leg's bound of monocular_slam_test: the loop has undone the drift.
+  EXPECT_LT(e_after.ate_rmse, 0.25 * e_before.ate_rmse);
+  EXPECT_LT(e_final.ate_rmse, 0.001 * e_final.trajectory_length);
+  // It closes on the first keyframes, from the last leg back over the start.
+  EXPECT_LE(loop.loop_keyframe, 3);
+  EXPECT_GT(loop.matches, 100);
+  EXPECT_LT(std::abs(loop.S_cl.s - 1.0), 0.05);
+  EXPECT_EQ(slam.map().loop_edges().size(), slam.loops().size());
+
+  // Deterministic through the loop closure too (seeded RANSAC, single-threaded Ceres, ordered
+  // traversals): a second run gives the same keyframe poses, bit for bit.
+  MonocularSlam again(config);
+  for (std::size_t k = 0; k < shots.size(); ++k) again.track(shots[k].utime, images[k]);
+  const auto a = slam.keyframe_trajectory();
+  const auto b = again.keyframe_trajectory();
+  ASSERT_EQ(a.size(), b.size());
+  EXPECT_EQ(again.loops().size(), slam.loops().size());
+  for (std::size_t k = 0; k < a.size(); ++k) {
+    EXPECT_EQ(a[k].utime, b[k].utime);
+    EXPECT_EQ(std::memcmp(a[k].X_MC.matrix().data(), b[k].X_MC.matrix().data(), 16 * sizeof(double)), 0) << "keyframe " << k;
+  }
+}
+
+}  // namespace
+}  // namespace skyobs::slam

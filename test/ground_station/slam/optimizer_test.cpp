@@ -1,0 +1,152 @@
+// SPDX-License-Identifier: MIT
+#include "skyobs/slam/optimizer.hpp"
+
+#include <random>
+
+#include <ceres/ceres.h>
+#include <gtest/gtest.h>
+
+#include "skyobs/slam/geometry.hpp"
+
+namespace skyobs::slam {
+namespace {
+
+constexpr double kJacobianTol = 1e-6;  // [-] relative, central differences of step ~1e-6
+
+PinholeCamera crop_camera() { return PinholeCamera::from_hfov(800, 600, 61.0 * M_PI / 180.0); }
+
+Eigen::Isometry3d pose(double roll, double pitch, double yaw, const Eigen::Vector3d& t) {
+  return make_isometry((Eigen::AngleAxisd(yaw, Eigen::Vector3d::UnitZ()) *
+                        Eigen::AngleAxisd(pitch, Eigen::Vector3d::UnitY()) *
+                        Eigen::AngleAxisd(roll, Eigen::Vector3d::UnitX()))
+                           .toRotationMatrix(),
+                       t);
+}
+
+TEST(SlamOptimizerTest, ParamsRoundTrip) {
+  const Eigen::Isometry3d X = pose(0.1, -0.2, 2.5, Eigen::Vector3d(1, 2, 3));
+  const auto p = to_params(X);
+  EXPECT_TRUE(from_params(p.data()).isApprox(X, 1e-12));
+}
+
+TEST(SlamOptimizerTest, ReprojectionJacobianMatchesCentralDifferences) {
+  const PinholeCamera cam = crop_camera();
+  const ReprojectionError e(Eigen::Vector2d(410.0, 280.0), 1.2, cam);
+  ceres::AutoDiffCostFunction<ReprojectionError, 2, 6, 3> analytic(new ReprojectionError(e));
+  ceres::NumericDiffCostFunction<ReprojectionError, ceres::CENTRAL, 2, 6, 3> numeric(new ReprojectionError(e));
+  const auto params = to_params(pose(0.02, -0.03, 0.4, Eigen::Vector3d(0.5, -0.3, 1.0)));
+  const double point[3] = {3.0, -2.0, 140.0};
+  const double* blocks[2] = {params.data(), point};
+  double ra[2], rn[2], ja0[12], ja1[6], jn0[12], jn1[6];
+  double* ja[2] = {ja0, ja1};
+  double* jn[2] = {jn0, jn1};
+  ASSERT_TRUE(analytic.Evaluate(blocks, ra, ja));
+  ASSERT_TRUE(numeric.Evaluate(blocks, rn, jn));
+  for (int k = 0; k < 12; ++k) EXPECT_NEAR(ja0[k], jn0[k], kJacobianTol * (1.0 + std::abs(ja0[k]))) << k;
+  for (int k = 0; k < 6; ++k) EXPECT_NEAR(ja1[k], jn1[k], kJacobianTol * (1.0 + std::abs(ja1[k]))) << k;
+}
+
+// A frame observing n ground points from X_CM, 0.5 px noise, a share of them wrong.
+struct PoseProblem {
+  Map map;  // owns the points
+  Frame frame;
+  std::vector<bool> corrupted;
+};
+
+void make_pose_problem(PoseProblem* p, const Eigen::Isometry3d& X_CM, int n, double outlier_share) {
+  const PinholeCamera cam = crop_camera();
+  std::mt19937 rng(11);
+  std::uniform_real_distribution<double> u(-80.0, 80.0), w(-60.0, 60.0), any(20.0, 780.0);
+  std::uniform_real_distribution<double> coin(0.0, 1.0);
+  std::normal_distribution<double> noise(0.0, 0.5);
+  Frame& f = p->frame;
+  f.width = 800;
+  f.height = 600;
+  f.level_scale = {1.0f};
+  f.descriptors = cv::Mat(n, 32, CV_8UC1, cv::Scalar(0));
+  std::vector<MapPoint*> points;
+  for (int i = 0; i < n; ++i) {
+    const Eigen::Vector3d p_M(u(rng), w(rng), 0.0);
+    Eigen::Vector2d uv = cam.project(X_CM * p_M) + Eigen::Vector2d(noise(rng), noise(rng));
+    const bool bad = coin(rng) < outlier_share;
+    if (bad) uv = Eigen::Vector2d(any(rng), any(rng) * 0.75);
+    p->corrupted.push_back(bad);
+    f.keypoints.emplace_back(cv::Point2f(static_cast<float>(uv.x()), static_cast<float>(uv.y())), 31.0f, 0.0f, 1.0f, 0);
+    points.push_back(p->map.add_point(p_M, 0));
+  }
+  f.build_grid();
+  f.map_points = points;
+}
+
+TEST(SlamOptimizerTest, PoseOptimisationRecoversThePoseAndFlagsOutliers) {
+  // Camera 150 m above the ground, looking down (C: x right, y down, z down-range).
+  const Eigen::Isometry3d X_CM = pose(M_PI + 0.02, 0.01, 0.3, Eigen::Vector3d(1.0, -2.0, 150.0));
+  PoseProblem p;
+  make_pose_problem(&p, X_CM, 400, 0.15);
+  Eigen::Isometry3d start = X_CM;
+  start.translation() += Eigen::Vector3d(1.5, -1.0, 2.0);
+  start.linear() = Eigen::AngleAxisd(0.01, Eigen::Vector3d::UnitX()).toRotationMatrix() * start.linear();
+  p.frame.X_CM = start;
+  const OptimizationSummary s = optimize_pose(&p.frame, crop_camera());
+  EXPECT_LT(s.final_cost, s.initial_cost);
+  EXPECT_LT((p.frame.X_CM.translation() - X_CM.translation()).norm(), 0.3);  // [m] at 150 m
+  EXPECT_LT(Eigen::AngleAxisd(p.frame.X_CM.linear() * X_CM.linear().transpose()).angle(), 1e-3);
+  int caught = 0, wrong = 0, corrupted = 0;
+  for (std::size_t i = 0; i < p.corrupted.size(); ++i) {
+    corrupted += p.corrupted[i] ? 1 : 0;
+    caught += p.corrupted[i] && p.frame.outliers[i] ? 1 : 0;
+    wrong += !p.corrupted[i] && p.frame.outliers[i] ? 1 : 0;
+  }
+  EXPECT_GE(caught, corrupted * 95 / 100);
+  EXPECT_LE(wrong, 400 / 20);  // chi2 95 %: about 5 % of the good ones
+  EXPECT_EQ(s.inliers + s.outliers, 400);
+}
+
+TEST(SlamOptimizerTest, LocalBundleAdjustmentReducesTheReprojectionError) {
+  const PinholeCamera cam = crop_camera();
+  std::mt19937 rng(12);
+  std::uniform_real_distribution<double> u(-60.0, 60.0), w(-40.0, 40.0), h(-2.0, 2.0);
+  std::normal_distribution<double> noise(0.0, 0.5), drift(0.0, 0.3);
+  std::vector<Eigen::Isometry3d> truth;
+  for (int k = 0; k < 4; ++k)
+    truth.push_back(pose(M_PI, 0.0, 0.0, Eigen::Vector3d(0.0, 0.0, 150.0)) *
+                    make_isometry(Eigen::Matrix3d::Identity(), Eigen::Vector3d(-8.0 * k, 0.0, 0.0)));
+  std::vector<Eigen::Vector3d> p_M;
+  for (int i = 0; i < 300; ++i) p_M.emplace_back(u(rng), w(rng), h(rng));
+  Map map;
+  std::vector<KeyFrame*> kfs;
+  for (int k = 0; k < 4; ++k) {
+    Frame f;
+    f.id = k;
+    f.width = 800;
+    f.height = 600;
+    f.level_scale = {1.0f};
+    f.descriptors = cv::Mat(static_cast<int>(p_M.size()), 32, CV_8UC1, cv::Scalar(0));
+    for (const Eigen::Vector3d& p : p_M) {
+      const Eigen::Vector2d uv = cam.project(truth[static_cast<std::size_t>(k)] * p) + Eigen::Vector2d(noise(rng), noise(rng));
+      f.keypoints.emplace_back(cv::Point2f(static_cast<float>(uv.x()), static_cast<float>(uv.y())), 31.0f, 0.0f, 1.0f, 0);
+    }
+    f.build_grid();
+    f.X_CM = truth[static_cast<std::size_t>(k)];
+    if (k >= 2) f.X_CM.translation() += Eigen::Vector3d(drift(rng), drift(rng), drift(rng));
+    kfs.push_back(map.add_keyframe(f));
+  }
+  for (std::size_t i = 0; i < p_M.size(); ++i) {
+    MapPoint* mp = map.add_point(p_M[i] + Eigen::Vector3d(drift(rng), drift(rng), drift(rng)), 0);
+    for (KeyFrame* kf : kfs) map.add_observation(kf, static_cast<int>(i), mp);
+    map.update_point(mp);
+  }
+  for (KeyFrame* kf : kfs) map.update_connections(kf);
+  const Eigen::Isometry3d before = kfs[3]->X_CM();
+  const OptimizationSummary s = local_bundle_adjustment(&map, kfs[3], cam);
+  EXPECT_TRUE(s.converged);
+  EXPECT_LT(s.final_cost, 0.2 * s.initial_cost);
+  // Keyframes 0 (the gauge) stays; 3 moves towards the truth.
+  EXPECT_TRUE(kfs[0]->X_CM().isApprox(truth[0], 1e-12));
+  EXPECT_LT((kfs[3]->X_CM().translation() - truth[3].translation()).norm(),
+            (before.translation() - truth[3].translation()).norm());
+  EXPECT_GT(s.inliers, 1100);
+}
+
+}  // namespace
+}  // namespace skyobs::slam
