@@ -15,20 +15,22 @@ if(SKYOBS_WITH_ROS)
   if(NOT _skyobs_py_rc EQUAL 0)
     message(STATUS "skyobs: '${PYTHON_EXECUTABLE}' cannot import catkin_pkg; the ROS bridge "
                    "and transport are off")
-    set(SKYOBS_WITH_ROS OFF CACHE BOOL "" FORCE)
+    set(SKYOBS_WITH_ROS OFF)  # a normal variable: installing ROS turns it back on
   else()
     find_package(roscpp QUIET)
     if(NOT roscpp_FOUND)
       message(STATUS "skyobs: ROS 1 not found; the ROS bridge and transport are off")
-      set(SKYOBS_WITH_ROS OFF CACHE BOOL "" FORCE)
+      set(SKYOBS_WITH_ROS OFF)  # a normal variable: installing ROS turns it back on
     endif()
   endif()
 endif()
 if(SKYOBS_WITH_DDS)
   find_package(CycloneDDS QUIET)
-  if(NOT CycloneDDS_FOUND)
-    message(STATUS "skyobs: Cyclone DDS not found; the DDS transport is off")
-    set(SKYOBS_WITH_DDS OFF CACHE BOOL "" FORCE)
+  find_program(SKYOBS_IDLC idlc)
+  if(NOT CycloneDDS_FOUND OR NOT SKYOBS_IDLC)
+    message(STATUS "skyobs: Cyclone DDS (cyclonedds-dev) or idlc (cyclonedds-tools) not found; "
+                   "the DDS transport is off")
+    set(SKYOBS_WITH_DDS OFF)  # a normal variable: installing the packages turns it back on
   endif()
 endif()
 message(STATUS "skyobs: ROS 1 ${SKYOBS_WITH_ROS}, DDS ${SKYOBS_WITH_DDS}, sanitizers '${SKYOBS_SANITIZE}'")

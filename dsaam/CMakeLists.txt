@@ -14,6 +14,9 @@ target_include_directories(dsaam PUBLIC
 set_target_properties(dsaam PROPERTIES EXPORT_NAME dsaam)
 
 add_subdirectory(transports/lcm)
+if(SKYOBS_WITH_DDS)
+  add_subdirectory(transports/dds)  # Cyclone DDS (one node per process)
+endif()
 add_subdirectory(apps)
 if(SKYOBS_BUILD_TESTS AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/model/CMakeLists.txt)
   add_subdirectory(model)  # SPIN checks of the protocol (ctest label spin)

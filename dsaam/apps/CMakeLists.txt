@@ -13,3 +13,8 @@ skyobs_add_library(dsaam_apps ALIAS dsaam::apps
   PRIVATE_DEPS yaml-cpp CLI11::CLI11)
 skyobs_add_executable(dsaam_cli SOURCES src/dsaam_main.cpp DEPS dsaam::apps)
 set_target_properties(dsaam_cli PROPERTIES OUTPUT_NAME dsaam)
+# `--transport dds` when the DDS transport is built (SKYOBS_WITH_DDS).
+if(TARGET dsaam::dds)
+  target_link_libraries(dsaam_apps PUBLIC dsaam::dds)
+  target_compile_definitions(dsaam_apps PRIVATE DSAAM_WITH_DDS)
+endif()

@@ -51,3 +51,20 @@ add_test(NAME dsaam_find_package
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/find_package_test.sh ${CMAKE_BINARY_DIR})
 set_tests_properties(dsaam_find_package PROPERTIES LABELS integration TIMEOUT 300)
 
+# DSAAM over Cyclone DDS: one process per node (dds_node), digests against in-process runs.
+if(SKYOBS_WITH_DDS AND TARGET dsaam::dds)
+  skyobs_add_executable(dds_node SOURCES dds_node.cpp DEPS dsaam::apps dsaam::dds CLI11::CLI11)
+  skyobs_add_test(dsaam_dds_test
+    SOURCES dds_test.cpp
+    DEPS dsaam::apps dsaam::dds dsaam::lcm dsaam_dds_types GTest::gmock
+    LABELS integration dds
+    TIMEOUT 300)
+  target_compile_definitions(dsaam_dds_test PRIVATE DDS_NODE_BIN="$<TARGET_FILE:dds_node>"
+                                                    SKYOBS_BIN="$<TARGET_FILE:skyobs>")
+  add_dependencies(dsaam_dds_test dds_node skyobs)
+  # Several hosts: network namespaces the test creates (root needed; a loud skip otherwise).
+  add_test(NAME dsaam_dds_multihost
+           COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/multihost_dds.sh $<TARGET_FILE:skyobs>)
+  set_tests_properties(dsaam_dds_multihost PROPERTIES
+    LABELS "integration;dds;netns" SKIP_RETURN_CODE 77 TIMEOUT 300)
+endif()

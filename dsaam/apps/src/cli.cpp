@@ -24,6 +24,9 @@
 #include "dsaam/apps/topology_spec.hpp"
 #include "dsaam/lcm/lcm_transport.hpp"
 #include "dsaam/system.hpp"
+#ifdef DSAAM_WITH_DDS
+#include "dsaam/dds/dds_transport.hpp"
+#endif
 
 namespace dsaam::apps {
 namespace {
@@ -116,8 +119,11 @@ struct Options {
   std::string transport = "inproc";
   WaitPolicy wait;
   std::string cpus;
-  lcm::LcmOptions lcm;
+  lcm::LcmOptions lcm;  // its timeouts are DDS's too
   std::uint64_t seed = 1;
+  std::uint32_t dds_domain = 0;
+  std::vector<std::string> dds_interfaces = {"lo"};
+  std::vector<std::string> dds_peers = {"127.0.0.1"};
 };
 
 std::vector<int> parse_cpus(const std::string& list) {
@@ -211,6 +217,55 @@ int run_lcm_node(Workload& w, const std::string& name, const Options& o) {
   return 0;
 }
 
+// ---------------------------------------------------------------- one node over DDS
+
+int run_dds_node(Workload& w, const std::string& name, const Options& o) {
+#ifdef DSAAM_WITH_DDS
+  const auto names = w.node_names();
+  std::deque<Node> nodes;
+  std::size_t me = names.size();
+  TopologyBuilder b;
+  for (std::size_t i = 0; i < names.size(); ++i) {
+    nodes.emplace_back(names[i]);
+    w.declare(nodes.back(), i);
+    nodes.back().declare(b);
+    if (names[i] == name) me = i;
+  }
+  if (me == names.size()) throw std::runtime_error("no node '" + name + "' in the topology");
+  const Topology topo = b.build();
+  dds::DdsOptions d;
+  d.domain = o.dds_domain;
+  d.interfaces = o.dds_interfaces;
+  d.peers = o.dds_peers;
+  d.start_timeout_s = o.lcm.start_timeout_s;
+  d.peer_timeout_s = o.lcm.peer_timeout_s;
+  dds::DdsTransport tr(name, d);
+  tr.connect(topo);
+  Node& node = nodes[me];
+  node.attach(topo, tr, w.stop());
+  const auto t0 = std::chrono::steady_clock::now();
+  tr.run(node);
+  const double run_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  for (const auto& l : w.result(me, node)) std::cout << l << "\n";
+  const dds::DdsStats s = tr.stats();
+  std::printf("stats emitted=%" PRIu64 " queue_entries=%" PRIu64 " run_s=%.6f sent=%" PRIu64
+              " credits_sent=%" PRIu64 " credits_received=%" PRIu64 " rejected=%" PRIu64 "\n",
+              node.emitted(), node.queue_entries(), run_s, s.data_sent, s.credits_sent,
+              s.credits_received, s.rejected);
+  const CpuTimes c = cpu_times(RUSAGE_SELF);
+  std::printf("dds_process %-8s user_s=%.3f sys_s=%.3f max_buffered=%" PRIu64 "\n", name.c_str(),
+              c.user_s, c.sys_s, s.max_buffered);
+  std::fflush(stdout);
+  return 0;
+#else
+  (void)w;
+  (void)name;
+  (void)o;
+  throw std::runtime_error(
+      "this build has no DDS transport (SKYOBS_WITH_DDS is off: Cyclone DDS was not found)");
+#endif
+}
+
 // ---------------------------------------------------------------- one process per node
 
 std::string self_exe() {
@@ -244,12 +299,20 @@ Totals run_processes(Workload& w, const std::vector<std::string>& workload_args,
       os << v;
       return os.str();
     };
-    args.insert(
-        args.end(),
-        {"--transport", "lcm", "--lcm-url", o.lcm.url, "--seed", std::to_string(o.seed), "--drop",
-         num(o.lcm.faults.drop), "--duplicate", num(o.lcm.faults.duplicate), "--reorder",
-         num(o.lcm.faults.reorder), "--delay", num(o.lcm.faults.delay), "--peer-timeout",
-         num(o.lcm.peer_timeout_s), "--start-timeout", num(o.lcm.start_timeout_s)});
+    if (o.transport == "dds") {
+      args.insert(args.end(), {"--transport", "dds", "--dds-domain", std::to_string(o.dds_domain),
+                               "--peer-timeout", num(o.lcm.peer_timeout_s), "--start-timeout",
+                               num(o.lcm.start_timeout_s)});
+      for (const auto& i : o.dds_interfaces) args.insert(args.end(), {"--dds-interface", i});
+      for (const auto& p : o.dds_peers) args.insert(args.end(), {"--dds-peer", p});
+    } else {
+      args.insert(
+          args.end(),
+          {"--transport", "lcm", "--lcm-url", o.lcm.url, "--seed", std::to_string(o.seed), "--drop",
+           num(o.lcm.faults.drop), "--duplicate", num(o.lcm.faults.duplicate), "--reorder",
+           num(o.lcm.faults.reorder), "--delay", num(o.lcm.faults.delay), "--peer-timeout",
+           num(o.lcm.peer_timeout_s), "--start-timeout", num(o.lcm.start_timeout_s)});
+    }
     int pipefd[2];
     if (pipe(pipefd) != 0) throw std::runtime_error("pipe failed");
     const pid_t pid = fork();
@@ -319,7 +382,7 @@ Totals run_processes(Workload& w, const std::vector<std::string>& workload_args,
           else
             sums[key] += std::stoull(val);
         }
-      } else if (l.rfind("lcm_process ", 0) == 0) {
+      } else if (l.rfind("lcm_process ", 0) == 0 || l.rfind("dds_process ", 0) == 0) {
         per_process += l + "\n";
       } else {
         lines.push_back(l);
@@ -330,10 +393,15 @@ Totals run_processes(Workload& w, const std::vector<std::string>& workload_args,
   t.messages = sums["emitted"];
   t.queue_entries = sums["queue_entries"];
   std::ostringstream ts;
-  ts << "lcm: processes=" << kids.size() << " processes_wall_s=" << wall;
+  ts << o.transport << ": processes=" << kids.size() << " processes_wall_s=" << wall;
   for (const auto& [k, v] : sums)
     if (k != "emitted" && k != "queue_entries") ts << " " << k << "=" << v;
-  if (t.messages > 0) {
+  if (t.messages > 0 && o.transport == "dds") {
+    char buf[64];
+    std::snprintf(buf, sizeof buf, "\ndds: credits_per_message=%.3f",
+                  static_cast<double>(sums["credits_sent"]) / static_cast<double>(t.messages));
+    ts << buf;
+  } else if (t.messages > 0) {
     const double m = static_cast<double>(t.messages);
     char buf[160];
     std::snprintf(buf, sizeof buf,
@@ -366,8 +434,12 @@ int main(int argc, char** argv) {
     sub->add_option("--yield", o.wait.yield, "[iterations] sched_yield calls before sleeping");
     sub->add_option("--cpus", o.cpus, "pin node threads to these CPUs, e.g. 0,1");
     if (!with_transport) return;
-    sub->add_option("--transport", o.transport, "inproc, or lcm (one process per node)")
-        ->check(CLI::IsMember({"inproc", "lcm"}));
+    sub->add_option("--transport", o.transport, "inproc, or lcm or dds (one process per node)")
+        ->check(CLI::IsMember({"inproc", "lcm", "dds"}));
+    sub->add_option("--dds-domain", o.dds_domain, "DDS domain id, one per run (dds)")
+        ->check(CLI::Range(0, 230));
+    sub->add_option("--dds-interface", o.dds_interfaces, "network interface(s) DDS uses (dds)");
+    sub->add_option("--dds-peer", o.dds_peers, "unicast discovery peer(s), one per host (dds)");
     sub->add_option("--lcm-url", o.lcm.url, "LCM provider URL");
     sub->add_option("--drop", o.lcm.faults.drop, "fraction of datagrams to drop (lcm)");
     sub->add_option("--duplicate", o.lcm.faults.duplicate, "fraction of datagrams to send twice");
@@ -422,18 +494,20 @@ int main(int argc, char** argv) {
       return 0;
     }
     if (*node) {
-      if (o.transport != "lcm") throw std::runtime_error("`node` runs over --transport lcm");
+      if (o.transport == "inproc")
+        throw std::runtime_error("`node` runs over --transport lcm or dds");
+      const auto run_node = o.transport == "dds" ? run_dds_node : run_lcm_node;
       if (node_topo == "planets") {
         PlanetsWorkload w(stop, queue);
-        return run_lcm_node(w, node_name, o);
+        return run_node(w, node_name, o);
       }
       SyntheticWorkload w(load_topology(node_topo));
-      return run_lcm_node(w, node_name, o);
+      return run_node(w, node_name, o);
     }
     if (*run) {
       SyntheticWorkload w(load_topology(topo_path));
       const Totals t =
-          o.transport == "lcm" ? run_processes(w, {topo_path}, o, is_skyobs) : run_inproc(w, o);
+          o.transport != "inproc" ? run_processes(w, {topo_path}, o, is_skyobs) : run_inproc(w, o);
       for (const auto& ls : t.lines)
         for (const auto& l : ls) std::cout << l << "\n";
       if (!t.transport_stats.empty()) std::cout << t.transport_stats << "\n";
@@ -446,10 +520,11 @@ int main(int argc, char** argv) {
       PlanetsWorkload w(stop, queue);
       std::printf("planets: 4 bodies, 8 flows, stop=%" PRId64 " ticks, queue=%zu, %s\n", stop,
                   queue,
-                  o.transport == "lcm" ? "transport=lcm, one process per node"
-                                       : (std::string("executor=") + o.executor).c_str());
+                  (o.transport != "inproc" ? "transport=" + o.transport + ", one process per node"
+                                           : "executor=" + o.executor)
+                      .c_str());
       std::fflush(stdout);
-      const Totals t = o.transport == "lcm"
+      const Totals t = o.transport != "inproc"
                            ? run_processes(w,
                                            {"planets", "--stop", std::to_string(stop), "--queue",
                                             std::to_string(queue)},
