@@ -13,12 +13,12 @@ skyobs_add_test(trajectory_executor_test SOURCES trajectory_executor_test.cpp
 skyobs_add_test(firmware_test SOURCES firmware_test.cpp
   DEPS skyobs::firmware GTest::gmock LABELS unit SANITIZED)
 # Not SANITIZED: it replaces the global operator new, which ASan also intercepts.
-skyobs_add_test(firmware_no_alloc_test SOURCES firmware_no_alloc_test.cpp
+skyobs_add_test(firmware_no_alloc_test SOURCES firmware_no_alloc_test.cpp allocation_counter.cpp
   DEPS skyobs::firmware LABELS unit)
 skyobs_add_test(firmware_node_test SOURCES firmware_node_test.cpp
   DEPS skyobs::firmware_node LABELS integration)
 skyobs_add_test(path_follower_test SOURCES path_follower_test.cpp
   DEPS skyobs::executor GTest::gmock LABELS unit SANITIZED)
 # Not SANITIZED: it replaces the global operator new, which ASan also intercepts.
-skyobs_add_test(path_following_no_alloc_test SOURCES path_following_no_alloc_test.cpp
+skyobs_add_test(path_following_no_alloc_test SOURCES path_following_no_alloc_test.cpp allocation_counter.cpp
   DEPS skyobs::executor LABELS unit)

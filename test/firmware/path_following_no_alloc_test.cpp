@@ -3,6 +3,8 @@
 // STYLE.md "Firmware loops"): every global operator new is counted while it flies.
 #include <gtest/gtest.h>
 
+#include "allocation_counter.hpp"
+
 #include <atomic>
 #include <cmath>
 #include <cstdlib>
@@ -12,45 +14,19 @@
 
 #include "skyobs/firmware/trajectory_executor.hpp"
 
-namespace {
-std::atomic<bool> g_counting{false};
-std::atomic<long> g_allocations{0};
-
-void* Allocate(std::size_t n) {
-  if (g_counting.load()) g_allocations.fetch_add(1);
-  if (void* p = std::malloc(n == 0 ? 1 : n)) return p;
-  throw std::bad_alloc();
-}
-}  // namespace
-
-void* operator new(std::size_t n) {
-  return Allocate(n);
-}
-void* operator new[](std::size_t n) {
-  return Allocate(n);
-}
-void operator delete(void* p) noexcept {
-  std::free(p);
-}
-void operator delete[](void* p) noexcept {
-  std::free(p);
-}
-void operator delete(void* p, std::size_t) noexcept {
-  std::free(p);
-}
-void operator delete[](void* p, std::size_t) noexcept {
-  std::free(p);
-}
-
 namespace skyobs::firmware {
 namespace {
 
+using test::g_allocations;
+using test::g_counting;
+
 static_assert(noexcept(std::declval<PathFollower&>().SetPath(nullptr, 0, 15.0)));
-static_assert(noexcept(std::declval<PathFollower&>().Update(std::declval<const NavigationState&>())));
-static_assert(noexcept(std::declval<TrajectoryExecutor&>().SubmitPath(
-    std::declval<const PathPlan&>(), 0)));
-static_assert(noexcept(std::declval<TrajectoryExecutor&>().CommandAt(
-    0, std::declval<const NavigationState&>())));
+static_assert(
+    noexcept(std::declval<PathFollower&>().Update(std::declval<const NavigationState&>())));
+static_assert(
+    noexcept(std::declval<TrajectoryExecutor&>().SubmitPath(std::declval<const PathPlan&>(), 0)));
+static_assert(noexcept(
+    std::declval<TrajectoryExecutor&>().CommandAt(0, std::declval<const NavigationState&>())));
 
 constexpr double kPi = 3.14159265358979323846;
 
