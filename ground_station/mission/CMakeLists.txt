@@ -16,6 +16,12 @@ skyobs_add_library(skyobs_mission ALIAS skyobs::mission
   PRIVATE_DEPS skyobs::sim_flight_sim_node skyobs::firmware_node skyobs::mapper_node
                skyobs::planner_node skyobs::sim_random fmt::fmt)
 
+# `skyobs cloud --transport dds`, when Cyclone DDS was found (SKYOBS_WITH_DDS).
+if(TARGET dsaam::dds)
+  target_link_libraries(skyobs_mission PRIVATE dsaam::dds)
+  target_compile_definitions(skyobs_mission PRIVATE SKYOBS_MISSION_WITH_DDS)
+endif()
+
 skyobs_add_command(cloud SOURCES tools/cloud_command.cpp
   DEPS skyobs::mission CLI11::CLI11 fmt::fmt)
 target_compile_definitions(skyobs-cloud PRIVATE SKYOBS_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

@@ -88,6 +88,9 @@ std::string DefaultLcmUrl() {
   return "udpm://239.255.76.67:" + std::to_string(port) + "?ttl=0";
 }
 
+// Likewise one DDS domain per run (ids 1-230; 0, Cyclone's default, is left to others).
+std::uint32_t DefaultDdsDomain() { return 1 + static_cast<std::uint32_t>(getpid() % 230); }
+
 struct Options {
   std::string config = DefaultConfig();
   std::string scenario, transport = "inproc", executor = "threads", out = "out/cloud";
@@ -95,24 +98,30 @@ struct Options {
   std::optional<double> duration;
   std::optional<int> uavs;
   std::string lcm_url;
+  std::optional<std::uint32_t> dds_domain;
   bool figures = true;
-  // One node over LCM (spawned by --transport lcm).
+  // One node over LCM or DDS (spawned by --transport lcm|dds).
   std::string node, part;
 };
 
-// Runs one node over LCM and writes its part of the log; prints its wall times as JSON.
+// Runs one node over LCM or DDS and writes its part of the log, with its wall times as JSON
+// beside it.
 int RunNode(const Options& o, CloudMission& mission) {
-  dsaam::lcm::LcmOptions lo;
-  lo.url = o.lcm_url;
-  lo.start_timeout_s = 30.0;
-  lo.peer_timeout_s = 30.0;  // a plan can take a second or two on a loaded machine
+  NodeTransportOptions transport;
+  transport.kind =
+      o.transport == "dds" ? NodeTransportOptions::Kind::kDds : NodeTransportOptions::Kind::kLcm;
+  transport.lcm.url = o.lcm_url.empty() ? DefaultLcmUrl() : o.lcm_url;
+  // A plan can take a second or two on a loaded machine, and a node waits for the planner.
+  transport.lcm.start_timeout_s = transport.start_timeout_s = 30.0;
+  transport.lcm.peer_timeout_s = transport.peer_timeout_s = 30.0;
+  transport.dds_domain = o.dds_domain.value_or(0);
   std::optional<Progress> progress;
   ProgressFn fn;
   if (o.node == "planner") {
     progress.emplace(mission.PlanTimes().size(), mission.config().duration_s);
     fn = [&progress](std::int64_t t) { (*progress)(t); };
   }
-  const CloudRunOutput out = RunCloudNodeOverLcm(mission, o.node, lo, fn);
+  const CloudRunOutput out = RunCloudNode(mission, o.node, transport, fn);
   if (progress) progress->End();
   WriteLcmLog(o.part, out.log);
   const json times = {{"node", o.node},
@@ -127,13 +136,22 @@ int RunNode(const Options& o, CloudMission& mission) {
 CloudRunOutput RunProcesses(const Options& o, CloudMission& mission, const fs::path& out_dir) {
   const fs::path parts = out_dir / "parts";
   fs::create_directories(parts);
-  const std::string url = o.lcm_url.empty() ? DefaultLcmUrl() : o.lcm_url;
+  std::vector<std::string> how = {"--transport", o.transport};
+  if (o.transport == "lcm") {
+    how.insert(how.end(), {"--lcm-url", o.lcm_url.empty() ? DefaultLcmUrl() : o.lcm_url});
+  } else {
+    how.insert(how.end(),
+               {"--dds-domain", std::to_string(o.dds_domain.value_or(DefaultDdsDomain()))});
+  }
   const std::string exe = tools::SelfExe();
   std::map<std::string, pid_t> kids;
   const auto t0 = Clock::now();
   for (const std::string& name : mission.NodeNames()) {
-    kids[name] = tools::Spawn({exe, "--config", (out_dir / "mission.yaml").string(), "--node", name,
-                               "--part", (parts / (name + ".lcm")).string(), "--lcm-url", url});
+    std::vector<std::string> args = {exe,      "--config", (out_dir / "mission.yaml").string(),
+                                     "--node", name,       "--part",
+                                     (parts / (name + ".lcm")).string()};
+    args.insert(args.end(), how.begin(), how.end());
+    kids[name] = tools::Spawn(args);
   }
   std::string failed;
   for (const auto& [name, pid] : kids) {
@@ -166,16 +184,20 @@ int Main(int argc, char** argv) {
   app.add_option("--seed", o.seed, "mission seed (default: the file's)");
   app.add_option("--duration", o.duration, "[s] simulated time (default: the file's)");
   app.add_option("--uavs", o.uavs, "fleet size (default: the file's)");
-  app.add_option("--transport", o.transport, "inproc (one process) | lcm (one process per node)")
-      ->check(CLI::IsMember({"inproc", "lcm"}))
+  app.add_option("--transport", o.transport,
+                 "inproc (one process) | lcm | dds (one process per node)")
+      ->check(CLI::IsMember({"inproc", "lcm", "dds"}))
       ->capture_default_str();
   app.add_option("--executor", o.executor, "inproc: threads | single")
       ->check(CLI::IsMember({"threads", "single"}))
       ->capture_default_str();
   app.add_option("--lcm-url", o.lcm_url, "lcm: LCM URL (default: a port of its own, ttl=0)");
+  app.add_option("--dds-domain", o.dds_domain,
+                 "dds: DDS domain id (default: one of its own, 1-230; loopback only)")
+      ->check(CLI::Range(0, 230));
   app.add_option("--out", o.out, "output folder")->capture_default_str();
   app.add_flag("!--no-figures", o.figures, "skip the matplotlib figures");
-  app.add_option("--node", o.node, "internal: run this node only, over LCM")->group("");
+  app.add_option("--node", o.node, "internal: run this node only, over --transport")->group("");
   app.add_option("--part", o.part, "internal: where --node writes its part of the log")->group("");
   CLI11_PARSE(app, argc, argv);
 
@@ -185,8 +207,16 @@ int Main(int argc, char** argv) {
   if (o.duration) config.duration_s = *o.duration;
   if (o.uavs) config.num_uavs = *o.uavs;
   config.Validate("command line");
+  if (o.transport == "dds" && !CloudDdsAvailable()) {
+    throw std::runtime_error(
+        "--transport dds: this build has no DDS transport (SKYOBS_WITH_DDS is off: Cyclone DDS "
+        "was not found)");
+  }
   CloudMission mission(config);
-  if (!o.node.empty()) return RunNode(o, mission);
+  if (!o.node.empty()) {
+    if (o.transport == "inproc") throw std::invalid_argument("--node needs --transport lcm|dds");
+    return RunNode(o, mission);
+  }
 
   const auto t0 = Clock::now();
   const fs::path out_dir(o.out);
@@ -197,7 +227,7 @@ int Main(int argc, char** argv) {
                            config.duration_s, o.transport, out_dir.string());
 
   CloudRunOutput run;
-  if (o.transport == "lcm") {
+  if (o.transport != "inproc") {
     run = RunProcesses(o, mission, out_dir);
   } else {
     Progress progress(mission.PlanTimes().size(), config.duration_s);
@@ -213,7 +243,7 @@ int Main(int argc, char** argv) {
   const double report_s = Since(t_report);
 
   json timing = {{"transport", o.transport},
-                 {"executor", o.transport == "lcm" ? "one process per node" : o.executor},
+                 {"executor", o.transport == "inproc" ? o.executor : "one process per node"},
                  {"run_s", run.wall_s},
                  {"gp_fit_s", run.ground_station.gp_fit_s},
                  {"planning_s", run.ground_station.planning_s},

@@ -22,3 +22,11 @@ add_test(NAME mission_cloud_cli
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cloud_cli_test.sh ${CMAKE_BINARY_DIR}/tools
                  ${CMAKE_CURRENT_SOURCE_DIR})
 set_tests_properties(mission_cloud_cli PROPERTIES LABELS "integration;lcm" TIMEOUT 900)
+
+# `skyobs cloud --transport dds`: the same bytes over Cyclone DDS (built when DDS is found).
+if(TARGET dsaam::dds)
+  add_test(NAME mission_cloud_dds
+           COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cloud_dds_test.sh ${CMAKE_BINARY_DIR}/tools
+                   ${CMAKE_CURRENT_SOURCE_DIR})
+  set_tests_properties(mission_cloud_dds PROPERTIES LABELS "integration;dds" TIMEOUT 600)
+endif()
