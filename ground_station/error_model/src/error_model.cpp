@@ -44,6 +44,7 @@ struct ErrorModel::Forward {
   std::vector<std::pair<int, int>> edges;
   Mlp::Cache f_cache;
   Eigen::MatrixXd u;  // f output, w x m
+  std::vector<Eigen::VectorXd> conductances;  // per channel, one per edge
   std::vector<std::unique_ptr<ResistanceDistance>> rd;
   std::vector<std::pair<int, int>> pairs;
   Eigen::MatrixXd log_r;  // w x P
@@ -120,7 +121,7 @@ void ErrorModel::initialize(std::uint64_t seed) {
   theta_.segment(rho_offset(), config_.num_channels).setConstant(rho);
 }
 
-void ErrorModel::run_forward(const GraphSample& sample, Forward* fw) const {
+void ErrorModel::run_graphs(const GraphSample& sample, Forward* fw, bool for_backward) const {
   validate(sample, config_.num_features);
   const int n = sample.num_keyframes();
   const int m = static_cast<int>(sample.edges.size());
@@ -132,14 +133,22 @@ void ErrorModel::run_forward(const GraphSample& sample, Forward* fw) const {
     x.col(e) = (edge.x - feature_mean_).cwiseQuotient(feature_scale_);
     fw->edges.emplace_back(edge.i, edge.j);
   }
-  fw->u = f_.forward(theta_.data(), x, &fw->f_cache);
+  fw->u = f_.forward(theta_.data(), x, for_backward ? &fw->f_cache : nullptr);
   fw->rd.clear();
+  fw->conductances.clear();
   for (int c = 0; c < w; ++c) {
     const double c_min = softplus(theta_(rho_offset() + c));
     Eigen::VectorXd a(m);
     for (int e = 0; e < m; ++e) a(e) = softplus(fw->u(c, e)) + c_min;
     fw->rd.push_back(std::make_unique<ResistanceDistance>(n, fw->edges, a));
+    fw->conductances.push_back(std::move(a));
   }
+}
+
+void ErrorModel::run_forward(const GraphSample& sample, Forward* fw) const {
+  run_graphs(sample, fw, true);
+  const int n = sample.num_keyframes();
+  const int w = config_.num_channels;
   fw->pairs.clear();
   fw->pairs.reserve(static_cast<size_t>(n * (n - 1) / 2));
   for (int k = 0; k < n; ++k) {
@@ -151,7 +160,7 @@ void ErrorModel::run_forward(const GraphSample& sample, Forward* fw) const {
     const Eigen::MatrixXd& r = fw->rd[static_cast<size_t>(c)]->resistances();
     for (int q = 0; q < p; ++q) {
       const auto [k, l] = fw->pairs[static_cast<size_t>(q)];
-      fw->log_r(c, q) = std::log(r(k, l));  // R > 0 between distinct nodes of a connected graph
+      fw->log_r(c, q) = std::log(r(l, k));  // R > 0 between distinct nodes of a connected graph
     }
   }
   const Eigen::MatrixXd s =
@@ -162,22 +171,46 @@ void ErrorModel::run_forward(const GraphSample& sample, Forward* fw) const {
 
 ErrorModel::Prediction ErrorModel::predict(const GraphSample& sample) const {
   Forward fw;
-  run_forward(sample, &fw);
+  run_graphs(sample, &fw, false);
   const int n = sample.num_keyframes();
+  const int w = config_.num_channels;
   Prediction out;
   out.sigma = Eigen::MatrixXd::Zero(n, n);
-  for (size_t q = 0; q < fw.pairs.size(); ++q) {
-    const auto [k, l] = fw.pairs[q];
-    out.sigma(k, l) = out.sigma(l, k) = fw.sigma(static_cast<Eigen::Index>(q));
+  // g over the pairs (k < l, row by row) a chunk at a time, without the activations that
+  // backward would need: a chunk's layers stay in the CPU cache, where all 125k pairs of a
+  // 500-keyframe graph at once take ~10 MB per layer (half of the inference time, issue 13).
+  // Each pair's arithmetic is that of run_forward().
+  constexpr int kPairsPerChunk = 2048;
+  Eigen::MatrixXd log_r(w, kPairsPerChunk);
+  std::vector<std::pair<int, int>> chunk;
+  chunk.reserve(kPairsPerChunk);
+  const double* theta_g = theta_.data() + f_.num_parameters();
+  const auto flush = [&]() {
+    const int q_count = static_cast<int>(chunk.size());
+    for (int c = 0; c < w; ++c) {
+      const Eigen::MatrixXd& r = fw.rd[static_cast<size_t>(c)]->resistances();
+      for (int q = 0; q < q_count; ++q) {
+        const auto [k, l] = chunk[static_cast<size_t>(q)];
+        log_r(c, q) = std::log(r(l, k));
+      }
+    }
+    const Eigen::MatrixXd s = g_.forward(theta_g, log_r.leftCols(q_count), nullptr);
+    for (int q = 0; q < q_count; ++q) {
+      const auto [k, l] = chunk[static_cast<size_t>(q)];
+      const double s_q = std::min(std::max(s(0, q), -kMaxLogSigma), kMaxLogSigma);
+      out.sigma(k, l) = out.sigma(l, k) = std::exp(s_q) + config_.sigma_floor;
+    }
+    chunk.clear();
+  };
+  for (int k = 0; k < n; ++k) {
+    for (int l = k + 1; l < n; ++l) {
+      chunk.emplace_back(k, l);
+      if (static_cast<int>(chunk.size()) == kPairsPerChunk) flush();
+    }
   }
+  if (!chunk.empty()) flush();
   for (const auto& rd : fw.rd) out.resistances.push_back(rd->resistances());
-  const int m = static_cast<int>(sample.edges.size());
-  for (int c = 0; c < config_.num_channels; ++c) {
-    const double c_min = softplus(theta_(rho_offset() + c));
-    Eigen::VectorXd a(m);
-    for (int e = 0; e < m; ++e) a(e) = softplus(fw.u(c, e)) + c_min;
-    out.conductances.push_back(a);
-  }
+  out.conductances = std::move(fw.conductances);
   return out;
 }
 

@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: MIT
 #include "skyobs/error_model/graph_sample.hpp"
 
+#include <cmath>
 #include <stdexcept>
 #include <string>
 
@@ -68,6 +69,26 @@ void validate(const GraphSample& sample, int num_features) {
     throw std::invalid_argument("GraphSample: the covisibility graph of " + std::to_string(n) +
                                 " keyframes is disconnected; the resistance distance between "
                                 "components is infinite (split the sample)");
+  }
+  if (sample.has_baseline()) {
+    const Eigen::MatrixXd& b = sample.baseline_sigma;
+    if (b.rows() != n || b.cols() != n) {
+      throw std::invalid_argument("GraphSample: baseline_sigma is " + std::to_string(b.rows()) +
+                                  " x " + std::to_string(b.cols()) + ", expected " +
+                                  std::to_string(n) + " x " + std::to_string(n));
+    }
+    for (int k = 0; k < n; ++k) {
+      for (int l = 0; l < n; ++l) {
+        const double v = b(k, l);
+        const bool ok = k == l ? v == 0.0 : (std::isfinite(v) && v > 0.0 && v == b(l, k));
+        if (!ok) {
+          throw std::invalid_argument(
+              "GraphSample: baseline_sigma(" + std::to_string(k) + ", " + std::to_string(l) +
+              ") = " + std::to_string(v) +
+              ", expected 0 on the diagonal, finite, > 0 and symmetric off it");
+        }
+      }
+    }
   }
 }
 

@@ -82,6 +82,15 @@ void write_graph(const std::string& path, const GraphSample& sample, const std::
     edges.push_back({{"i", e.i}, {"j", e.j}, {"x", vector_json(e.x)}});
   }
   j["edges"] = edges;
+  if (sample.has_baseline()) {
+    const int n = sample.num_keyframes();
+    std::vector<double> upper;
+    upper.reserve(static_cast<size_t>(n) * static_cast<size_t>(n - 1) / 2);
+    for (int k = 0; k < n; ++k) {
+      for (int l = k + 1; l < n; ++l) upper.push_back(sample.baseline_sigma(k, l));
+    }
+    j["baseline_sigma"] = upper;
+  }
   write_json(path, j);
 }
 
@@ -98,6 +107,23 @@ NamedSample read_graph(const std::string& path) {
     for (const json& e : j.at("edges")) {
       out.sample.edges.push_back(
           CovisibilityEdge{e.at("i").get<int>(), e.at("j").get<int>(), vector_from(e.at("x"))});
+    }
+    if (j.contains("baseline_sigma")) {
+      const std::vector<double> upper = j.at("baseline_sigma").get<std::vector<double>>();
+      const int n = out.sample.num_keyframes();
+      const size_t expected = static_cast<size_t>(n) * static_cast<size_t>(std::max(n - 1, 0)) / 2;
+      if (upper.size() != expected) {
+        throw std::invalid_argument("baseline_sigma: " + std::to_string(upper.size()) +
+                                    " values, expected n (n - 1) / 2 = " +
+                                    std::to_string(expected) + " for " + std::to_string(n) +
+                                    " keyframes");
+      }
+      Eigen::MatrixXd& b = out.sample.baseline_sigma;
+      b = Eigen::MatrixXd::Zero(n, n);
+      size_t q = 0;
+      for (int k = 0; k < n; ++k) {
+        for (int l = k + 1; l < n; ++l) b(k, l) = b(l, k) = upper[q++];
+      }
     }
     validate(out.sample, num_features);
   } catch (const json::exception& e) {

@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: MIT
 #include "skyobs/error_model/resistance_distance.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <stdexcept>
 #include <string>
@@ -10,6 +11,40 @@
 #include "skyobs/error_model/graph_sample.hpp"
 
 namespace skyobs::error_model {
+namespace {
+
+// A^-1 of a symmetric positive definite A from its Cholesky factor A = C C^T (C lower), the
+// way LAPACK's potri does it, blocked:
+//   Z = C^-1 is lower triangular, so its block column J = [j0, j0 + b) is zero above row j0
+//   and solves  C[j0:, j0:] Z[j0:, J] = I[j0:, J];
+//   A^-1 = Z^T Z, and the upper part of its block column J, rows [0, j0 + b), only needs the
+//   rows k >= j0 of Z:  (A^-1)[0:j0+b, J] = Z[j0:, 0:j0+b]^T Z[j0:, J].
+// n^3/3 multiply-adds for both steps, against n^3 for llt.solve(Identity) (two full
+// triangular solves with n right-hand sides): the cost of a 500-node graph drops ~2x.
+Eigen::MatrixXd spd_inverse(const Eigen::LLT<Eigen::MatrixXd>& llt) {
+  constexpr Eigen::Index kBlock = 64;  // columns per block: a few GEMM panels
+  const Eigen::MatrixXd& c = llt.matrixLLT();  // C in the lower triangle
+  const Eigen::Index n = c.rows();
+  Eigen::MatrixXd z = Eigen::MatrixXd::Zero(n, n);
+  for (Eigen::Index j0 = 0; j0 < n; j0 += kBlock) {
+    const Eigen::Index b = std::min(kBlock, n - j0);
+    const Eigen::Index r = n - j0;
+    auto zj = z.block(j0, j0, r, b);
+    zj.topRows(b).setIdentity();
+    c.bottomRightCorner(r, r).triangularView<Eigen::Lower>().solveInPlace(zj);
+  }
+  Eigen::MatrixXd inv(n, n);
+  for (Eigen::Index j0 = 0; j0 < n; j0 += kBlock) {
+    const Eigen::Index b = std::min(kBlock, n - j0);
+    const Eigen::Index r = n - j0;
+    inv.block(0, j0, j0 + b, b).noalias() =
+        z.bottomLeftCorner(r, j0 + b).transpose() * z.block(j0, j0, r, b);
+  }
+  inv.triangularView<Eigen::StrictlyLower>() = inv.transpose();
+  return inv;
+}
+
+}  // namespace
 
 ResistanceDistance::ResistanceDistance(int n, const std::vector<std::pair<int, int>>& edges,
                                        const Eigen::VectorXd& conductances)
@@ -57,7 +92,7 @@ ResistanceDistance::ResistanceDistance(int n, const std::vector<std::pair<int, i
                                 " nodes ill-conditioned (rcond " + std::to_string(rcond) +
                                 ", expected >= " + std::to_string(kMinRcond) + ")");
   }
-  gamma_ = llt.solve(Eigen::MatrixXd::Identity(n, n));
+  gamma_ = spd_inverse(llt);
   gamma_.array() -= inv_n;
   gamma_ = 0.5 * (gamma_ + gamma_.transpose()).eval();  // exact symmetry
   const Eigen::VectorXd d = gamma_.diagonal();

@@ -5,14 +5,21 @@
 //   skyobs errmodel eval  --model MODEL --data DIR --out REPORT_DIR [--mission MISSION]
 // Held out by mission area (issue 13): train --holdout A, then eval --mission A.
 // Formats: see skyobs/error_model/model_io.hpp. `eval` writes REPORT_DIR/report.json with
-// `calibration`: [{sigma: k, realized, expected}] for k = 1..6 (thesis fig. 3.22).
+// `calibration`: [{sigma: k, realized, expected}] for k = 1..6 (thesis fig. 3.22), and
+// `baseline_calibration` the same for the Hessian baseline when every graph carries
+// `baseline_sigma` (else null, with `baseline_reason`); and, unless --no-figures, the PNG
+// figures of thesis figs. 3.7-3.8 and 3.18-3.22 drawn by plot_errmodel.py.
 // (`skyobs errmodel dataset`, from crop missions, is not here yet.)
+#include <algorithm>
 #include <chrono>
+#include <cstdlib>
+#include <limits>
 #include <cstdio>
 #include <exception>
 #include <filesystem>
 #include <fstream>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include <fmt/core.h>
@@ -56,6 +63,103 @@ json calibration_json(const em::CalibrationTable& t) {
   }
   return a;
 }
+
+// The path of the directory of this executable: plot_errmodel.py is copied beside it.
+std::string self_dir() {
+  return std::filesystem::read_symlink("/proc/self/exe").parent_path().string();
+}
+
+// What plot_errmodel.py draws, written beside report.json:
+//   figures.json   meta data (below);
+//   pairs.f32      float32 records (e, sigma, baseline sigma or NaN, |p_k - p_l| true) [m],
+//                  every stride-th pair of the evaluation (at most kMaxPairs records), for
+//                  the histograms of thesis figs. 3.18-3.21;
+//   example.f32    the largest graph's n x n matrices e, sigma (and the baseline's), float32
+//                  row-major one after the other, for figs. 3.7-3.8.
+class FigureData {
+ public:
+  static constexpr long long kMaxPairs = 2000000;
+  static inline const std::vector<std::string> kFigureNames{
+      "calibration.png",     "hist_error.png",     "hist_sigma.png",      "hist_ratio.png",
+      "hist_ratio_distance.png", "example_errors.png", "example_matrices.png"};
+
+  FigureData(std::string dir, bool baseline, const std::vector<em::NamedSample>& data)
+      : dir_(std::move(dir)), baseline_(baseline) {
+    long long total = 0;
+    int largest = -1;
+    for (const em::NamedSample& s : data) {
+      const long long n = s.sample.num_keyframes();
+      total += n * (n - 1) / 2;
+      if (s.sample.num_keyframes() > largest) {
+        largest = s.sample.num_keyframes();
+        example_name_ = s.name;
+      }
+    }
+    stride_ = std::max(1LL, (total + kMaxPairs - 1) / kMaxPairs);
+  }
+
+  void add(const em::NamedSample& s, const Eigen::MatrixXd& e, const Eigen::MatrixXd& sigma) {
+    const int n = s.sample.num_keyframes();
+    const float nan = std::numeric_limits<float>::quiet_NaN();
+    for (int k = 0; k < n; ++k) {
+      for (int l = k + 1; l < n; ++l, ++seen_) {
+        if (seen_ % stride_ != 0) continue;
+        const double d =
+            (s.sample.p_WK_truth[static_cast<size_t>(k)] - s.sample.p_WK_truth[static_cast<size_t>(l)])
+                .norm();
+        pairs_.insert(pairs_.end(),
+                      {static_cast<float>(e(k, l)), static_cast<float>(sigma(k, l)),
+                       baseline_ ? static_cast<float>(s.sample.baseline_sigma(k, l)) : nan,
+                       static_cast<float>(d)});
+      }
+    }
+    if (s.name == example_name_ && example_.empty()) {
+      for (const Eigen::MatrixXd* m : {&e, &sigma, &s.sample.baseline_sigma}) {
+        if (m->size() == 0) continue;
+        for (int k = 0; k < n; ++k) {
+          for (int l = 0; l < n; ++l) example_.push_back(static_cast<float>((*m)(k, l)));
+        }
+      }
+      example_n_ = n;
+    }
+  }
+
+  void write() const {
+    std::filesystem::create_directories(dir_);
+    write_floats(dir_ + "/pairs.f32", pairs_);
+    write_floats(dir_ + "/example.f32", example_);
+    std::vector<std::string> matrices{"e", "sigma"};
+    if (baseline_) matrices.push_back("baseline_sigma");
+    const json meta = {{"pairs_file", "pairs.f32"},
+                       {"pair_fields", {"e", "sigma", "baseline_sigma", "distance"}},
+                       {"num_pairs", pairs_.size() / 4},
+                       {"stride", stride_},
+                       {"has_baseline", baseline_},
+                       {"example", {{"name", example_name_},
+                                    {"n", example_n_},
+                                    {"file", "example.f32"},
+                                    {"matrices", matrices}}},
+                       {"figures", kFigureNames}};
+    std::ofstream(dir_ + "/figures.json") << meta.dump(1) << "\n";
+  }
+
+ private:
+  static void write_floats(const std::string& path, const std::vector<float>& v) {
+    std::ofstream out(path, std::ios::binary);
+    out.write(reinterpret_cast<const char*>(v.data()),
+              static_cast<std::streamsize>(v.size() * sizeof(float)));
+    if (!out) throw std::runtime_error("error writing '" + path + "'");
+  }
+
+  std::string dir_;
+  bool baseline_;
+  long long stride_ = 1;
+  long long seen_ = 0;
+  std::vector<float> pairs_;
+  std::string example_name_;
+  int example_n_ = 0;
+  std::vector<float> example_;
+};
 
 }  // namespace
 
@@ -103,8 +207,12 @@ int main(int argc, char** argv) {
   eval->add_option("--data", eval_data, "dataset directory")->required();
   eval->add_option("--out", eval_out, "report directory")->required();
   eval->add_option("--mission", eval_mission, "evaluate only the graphs of this mission");
+  bool no_figures = false;
+  eval->add_flag("--no-figures", no_figures,
+                 "write report.json only, no PNG (the figures need python3-matplotlib)");
 
   CLI11_PARSE(app, argc, argv);
+  const bool figures_on = !no_figures;
   try {
     if (synth->parsed()) {
       std::filesystem::create_directories(synth_out);
@@ -151,11 +259,20 @@ int main(int argc, char** argv) {
     if (eval->parsed()) {
       const em::ErrorModel model = em::read_model(eval_model);
       const auto data = select(em::read_dataset(eval_data), eval_mission, true);
-      em::CalibrationTable table(model.config().distribution);
+      const em::ErrorDistribution law = model.config().distribution;
+      // The baseline is scored by the same law and table as the model (hessian_baseline.hpp),
+      // over the same pairs: only when every evaluated graph carries it.
+      size_t with_baseline = 0;
+      for (const em::NamedSample& s : data) with_baseline += s.sample.has_baseline() ? 1 : 0;
+      const bool baseline = with_baseline == data.size();
+      em::CalibrationTable table(law);
+      em::CalibrationTable baseline_table(law);
       double nll = 0.0;
+      double baseline_nll = 0.0;
       double pairs = 0.0;
       double worst_seconds = 0.0;
       int largest = 0;
+      FigureData figures(eval_out, baseline, data);
       for (const em::NamedSample& s : data) {
         const auto start = std::chrono::steady_clock::now();
         const Eigen::MatrixXd sigma = model.predict(s.sample).sigma;
@@ -165,28 +282,77 @@ int main(int argc, char** argv) {
         largest = std::max(largest, s.sample.num_keyframes());
         const Eigen::MatrixXd e = em::relative_errors(s.sample);
         table.add(e, sigma);
+        if (baseline) baseline_table.add(e, s.sample.baseline_sigma);
         for (int k = 0; k < e.rows(); ++k) {
           for (int l = k + 1; l < e.cols(); ++l) {
-            nll += em::negative_log_likelihood(model.config().distribution, e(k, l), sigma(k, l));
+            nll += em::negative_log_likelihood(law, e(k, l), sigma(k, l));
+            if (baseline) {
+              baseline_nll +=
+                  em::negative_log_likelihood(law, e(k, l), s.sample.baseline_sigma(k, l));
+            }
             pairs += 1.0;
           }
         }
+        if (figures_on) figures.add(s, e, sigma);
       }
       std::filesystem::create_directories(eval_out);
-      json report = {
-          {"model", eval_model},     {"data", eval_data},
-          {"mission", eval_mission}, {"distribution", em::to_string(model.config().distribution)},
-          {"graphs", data.size()},   {"pairs", table.num_pairs()},
-          {"mean_nll", nll / pairs}, {"calibration", calibration_json(table)}};
+      json report = {{"model", eval_model},
+                     {"data", eval_data},
+                     {"mission", eval_mission},
+                     {"distribution", em::to_string(law)},
+                     {"graphs", data.size()},
+                     {"pairs", table.num_pairs()},
+                     {"mean_nll", nll / pairs},
+                     {"calibration", calibration_json(table)}};
+      const std::string no_baseline_reason =
+          fmt::format("{} of the {} evaluated graphs carry baseline_sigma; the baseline is "
+                      "scored only when all do",
+                      with_baseline, data.size());
+      if (baseline) {
+        report["baseline_calibration"] = calibration_json(baseline_table);
+        report["baseline_mean_nll"] = baseline_nll / pairs;
+      } else {
+        report["baseline_calibration"] = nullptr;
+        report["baseline_reason"] = no_baseline_reason;
+      }
+      if (figures_on) {
+        figures.write();
+        report["figures"] = FigureData::kFigureNames;
+      }
       std::ofstream(eval_out + "/report.json") << report.dump(1) << "\n";
       fmt::print("{} graphs, {} pairs, mean NLL {:.4f} nats/pair ({})\n", data.size(),
-                 table.num_pairs(), nll / pairs, em::to_string(model.config().distribution));
-      fmt::print(" k  realized  expected\n");
-      for (const em::CalibrationRow& r : table.rows()) {
-        fmt::print(" {}  {:.4f}    {:.4f}\n", r.k, r.realized, r.expected);
+                 table.num_pairs(), nll / pairs, em::to_string(law));
+      if (baseline) {
+        fmt::print("baseline (Hessian) mean NLL {:.4f} nats/pair\n", baseline_nll / pairs);
+        fmt::print(" k  model     baseline  expected\n");
+        const auto rows = table.rows();
+        const auto base_rows = baseline_table.rows();
+        for (size_t q = 0; q < rows.size(); ++q) {
+          fmt::print(" {}  {:.4f}    {:.4f}    {:.4f}\n", rows[q].k, rows[q].realized,
+                     base_rows[q].realized, rows[q].expected);
+        }
+      } else {
+        fmt::print("baseline: none ({})\n", no_baseline_reason);
+        fmt::print(" k  realized  expected\n");
+        for (const em::CalibrationRow& r : table.rows()) {
+          fmt::print(" {}  {:.4f}    {:.4f}\n", r.k, r.realized, r.expected);
+        }
       }
       fmt::print("slowest inference {:.4f} s (largest graph {} keyframes)\n", worst_seconds,
                  largest);
+      if (figures_on) {
+        const std::string cmd = fmt::format("/usr/bin/python3 '{}/plot_errmodel.py' '{}'",
+                                            self_dir(), eval_out);
+        const int status = std::system(cmd.c_str());
+        if (status != 0) {
+          std::fprintf(stderr,
+                       "skyobs errmodel: figure script failed (status %d): %s "
+                       "(--no-figures skips it)\n",
+                       status, cmd.c_str());
+          return 1;
+        }
+        fmt::print("figures in {}\n", eval_out);
+      }
       return 0;
     }
   } catch (const std::exception& e) {

@@ -35,3 +35,10 @@ skyobs_add_test(error_model_thesis_architecture_test
   SOURCES thesis_architecture_test.cpp
   DEPS skyobs::error_model
   LABELS slow)
+
+# The Hessian baseline (Ceres covariance of a bundle adjustment) on small synthetic scenes.
+skyobs_add_test(hessian_baseline_test
+  SOURCES hessian_baseline_test.cpp
+  DEPS skyobs::error_model
+  LABELS unit
+  SANITIZED)

@@ -37,8 +37,14 @@ TEST(ErrmodelCommandTest, TrainThenEvalWritesTheCalibrationTable) {
   ASSERT_EQ(run(train + d + "/b.json"), 0);
   // Same seed, same model, byte for byte.
   EXPECT_EQ(slurp(d + "/a.json"), slurp(d + "/b.json"));
-  ASSERT_EQ(run("eval --model " + d + "/a.json --data " + d + "/test --out " + d + "/report"), 0);
+  ASSERT_EQ(run("eval --no-figures --model " + d + "/a.json --data " + d + "/test --out " + d +
+                "/report"),
+            0);
   const nlohmann::json report = nlohmann::json::parse(slurp(d + "/report/report.json"));
+  // No graph carries a baseline: said so, not left out silently; no figure asked, none made.
+  EXPECT_TRUE(report.at("baseline_calibration").is_null());
+  EXPECT_NE(report.at("baseline_reason").get<std::string>().find("0 of the 5"), std::string::npos);
+  EXPECT_FALSE(std::filesystem::exists(d + "/report/calibration.png"));
   ASSERT_EQ(report.at("calibration").size(), 6u);
   for (int k = 0; k < 6; ++k) {
     const nlohmann::json& row = report["calibration"][static_cast<size_t>(k)];
@@ -52,8 +58,8 @@ TEST(ErrmodelCommandTest, TrainThenEvalWritesTheCalibrationTable) {
   ASSERT_EQ(run("synth --count 3 --seed 4 --mission b --out " + d + "/train"), 0);
   ASSERT_EQ(run(train + d + "/c.json --holdout b"), 0);
   EXPECT_EQ(slurp(d + "/a.json"), slurp(d + "/c.json"));  // the "b" graphs were left out
-  ASSERT_EQ(run("eval --model " + d + "/c.json --data " + d + "/train --mission b --out " + d +
-                "/report_b"),
+  ASSERT_EQ(run("eval --no-figures --model " + d + "/c.json --data " + d +
+                "/train --mission b --out " + d + "/report_b"),
             0);
   const nlohmann::json report_b = nlohmann::json::parse(slurp(d + "/report_b/report.json"));
   EXPECT_EQ(report_b.at("graphs").get<int>(), 3);
@@ -67,6 +73,58 @@ TEST(ErrmodelCommandTest, TrainThenEvalWritesTheCalibrationTable) {
   EXPECT_NE(
       run("eval --model " + d + "/bad.json --data " + d + "/test --out " + d + "/r2 2>/dev/null"),
       0);
+}
+
+// Graphs that carry the Hessian baseline's sigma: eval scores it beside the model, by the
+// same law, and draws the figures of thesis figs. 3.7-3.8 and 3.18-3.22.
+TEST(ErrmodelCommandTest, EvalScoresTheBaselineAndDrawsTheFigures) {
+  const auto dir = std::filesystem::temp_directory_path() / "skyobs_errmodel_baseline_test";
+  std::filesystem::remove_all(dir);
+  const std::string d = dir.string();
+  ASSERT_EQ(run("synth --count 6 --seed 1 --min-keyframes 10 --max-keyframes 20 --out " + d +
+                "/train"),
+            0);
+  ASSERT_EQ(run("synth --count 3 --seed 2 --min-keyframes 10 --max-keyframes 20 --out " + d +
+                "/test"),
+            0);
+  ASSERT_EQ(run("train --data " + d + "/train --epochs 2 --batch-size 3 --f-hidden 8 --out " + d +
+                "/m.json"),
+            0);
+  // A baseline far too confident (0.01 m): it must show as under-covering.
+  for (const auto& entry : std::filesystem::directory_iterator(d + "/test")) {
+    nlohmann::json g = nlohmann::json::parse(slurp(entry.path().string()));
+    const size_t n = g.at("p_WK_truth").size();
+    g["baseline_sigma"] = std::vector<double>(n * (n - 1) / 2, 0.01);
+    std::ofstream(entry.path()) << g.dump();
+  }
+  ASSERT_EQ(run("eval --model " + d + "/m.json --data " + d + "/test --out " + d + "/report"), 0);
+  const nlohmann::json report = nlohmann::json::parse(slurp(d + "/report/report.json"));
+  const nlohmann::json& base = report.at("baseline_calibration");
+  ASSERT_EQ(base.size(), 6u);
+  for (size_t k = 0; k < 6; ++k) {
+    EXPECT_EQ(base[k].at("sigma").get<int>(), static_cast<int>(k) + 1);
+    EXPECT_EQ(base[k].at("expected"), report["calibration"][k].at("expected"));
+  }
+  EXPECT_LT(base[2].at("realized").get<double>(), 0.5);  // 3 sigma = 3 cm: few pairs inside
+  EXPECT_FALSE(report.contains("baseline_reason"));
+  for (const char* png :
+       {"calibration.png", "hist_error.png", "hist_sigma.png", "hist_ratio.png",
+        "hist_ratio_distance.png", "example_errors.png", "example_matrices.png"}) {
+    const std::string path = d + "/report/" + png;
+    ASSERT_TRUE(std::filesystem::exists(path)) << path;
+    EXPECT_GT(std::filesystem::file_size(path), 1000u) << path;
+    EXPECT_EQ(slurp(path).substr(1, 3), "PNG") << path;
+  }
+  // Half the graphs with a baseline: not scored, and the report says why.
+  std::filesystem::remove(d + "/test/synthetic_00000.json");
+  ASSERT_EQ(run("synth --count 1 --seed 3 --mission synthetic --out " + d + "/test"), 0);
+  ASSERT_EQ(run("eval --no-figures --model " + d + "/m.json --data " + d + "/test --out " + d +
+                "/report2"),
+            0);
+  const nlohmann::json report2 = nlohmann::json::parse(slurp(d + "/report2/report.json"));
+  EXPECT_TRUE(report2.at("baseline_calibration").is_null());
+  EXPECT_NE(report2.at("baseline_reason").get<std::string>().find("2 of the 3"),
+            std::string::npos);
 }
 
 }  // namespace

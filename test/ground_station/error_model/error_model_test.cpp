@@ -141,6 +141,30 @@ TEST(ErrorModelTest, PredictionIsSymmetricAboveTheFloors) {
   }
 }
 
+// predict() runs g a chunk of pairs at a time without a cache, loss() all at once: on a graph
+// of more pairs than a chunk (2048) they must agree, so the NLL of predict()'s sigma is
+// loss() up to rounding.
+TEST(ErrorModelTest, ChunkedPredictionAgreesWithTheLossPath) {
+  SyntheticGraphConfig c;
+  c.min_keyframes = c.max_keyframes = 90;  // 4005 pairs
+  c.keyframes_per_leg = 15;
+  const SyntheticGraph graph = make_synthetic_graph(c, 3);
+  ErrorModel model(small_config(ErrorDistribution::kMaxwell));
+  model.fit_feature_scaling({graph.sample});
+  model.initialize(3);
+  perturb(&model, 4, 0.05);
+  const Eigen::MatrixXd sigma = model.predict(graph.sample).sigma;
+  const Eigen::MatrixXd e = relative_errors(graph.sample);
+  double nll = 0.0;
+  for (int k = 0; k < 90; ++k) {
+    for (int l = k + 1; l < 90; ++l) {
+      nll += negative_log_likelihood(ErrorDistribution::kMaxwell, e(k, l), sigma(k, l));
+    }
+  }
+  const double loss = model.loss(graph.sample, nullptr);
+  EXPECT_NEAR(nll, loss, 1e-12 * std::abs(loss));
+}
+
 TEST(ErrorModelTest, BadInputsAreClearErrors) {
   SyntheticGraph graph = small_graph(8);
   ErrorModel model(small_config(ErrorDistribution::kMaxwell));

@@ -66,6 +66,49 @@ TEST(ModelIoTest, ModelRoundTripsAndPredictsTheSame) {
   EXPECT_EQ(back.predict(g.sample).sigma, model.predict(g.sample).sigma);
 }
 
+// The optional baseline_sigma of a graph: round trip bit for bit, old files without it
+// still read (version 1), a wrong length or value is an error naming the field.
+TEST(ModelIoTest, GraphBaselineSigmaIsOptional) {
+  const std::string dir = scratch("baseline");
+  GraphSample sample = make_synthetic_graph(SyntheticGraphConfig{}, 4).sample;
+  write_graph(dir + "/old.json", sample, "a");
+  const NamedSample old = read_graph(dir + "/old.json");
+  EXPECT_FALSE(old.sample.has_baseline());
+  const int n = sample.num_keyframes();
+  sample.baseline_sigma = Eigen::MatrixXd::Zero(n, n);
+  for (int k = 0; k < n; ++k) {
+    for (int l = k + 1; l < n; ++l) {
+      sample.baseline_sigma(k, l) = sample.baseline_sigma(l, k) = 0.1 + 1.0 / (1 + k + 3 * l);
+    }
+  }
+  write_graph(dir + "/new.json", sample, "a");
+  const NamedSample back = read_graph(dir + "/new.json");
+  ASSERT_TRUE(back.sample.has_baseline());
+  EXPECT_EQ(back.sample.baseline_sigma, sample.baseline_sigma);
+  nlohmann::json j;
+  {
+    std::ifstream in(dir + "/new.json");
+    j = nlohmann::json::parse(in);
+  }
+  EXPECT_EQ(j.at("version").get<int>(), 1);
+  EXPECT_EQ(j.at("baseline_sigma").size(), static_cast<size_t>(n * (n - 1) / 2));
+  const auto expect_error = [&](const nlohmann::json& bad, const std::string& needle) {
+    std::ofstream(dir + "/bad.json") << bad.dump();
+    try {
+      read_graph(dir + "/bad.json");
+      FAIL() << "accepted: " << needle;
+    } catch (const std::invalid_argument& e) {
+      EXPECT_NE(std::string(e.what()).find(needle), std::string::npos) << e.what();
+    }
+  };
+  nlohmann::json shorter = j;
+  shorter["baseline_sigma"].erase(shorter["baseline_sigma"].begin());
+  expect_error(shorter, "baseline_sigma: " + std::to_string(n * (n - 1) / 2 - 1) + " values");
+  nlohmann::json negative = j;
+  negative["baseline_sigma"][3] = -1.0;
+  expect_error(negative, "baseline_sigma(0, 4)");
+}
+
 TEST(ModelIoTest, WrongVersionOrShapeIsAClearError) {
   const std::string dir = scratch("bad");
   ErrorModelConfig c;

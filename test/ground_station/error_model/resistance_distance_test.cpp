@@ -8,6 +8,7 @@
 
 #include <fstream>
 
+#include <Eigen/Cholesky>
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
@@ -137,6 +138,37 @@ TEST(ResistanceDistanceTest, BackwardMatchesCentralDifferences) {
 // Committed reference: networkx.resistance_distance(G, weight="weight",
 // invert_weight=False) on three random graphs (ground_station/error_model/tools/
 // make_networkx_reference.py).
+// Several 64-column blocks of the blocked inverse (resistance_distance.cpp): L+ is the
+// Moore-Penrose pseudoinverse, L L+ = I - J/n and L+ 1 = 0, and each R_kl equals a direct
+// solve of the grounded Laplacian (node 0 removed): R_0l = (L_00^-1)_ll.
+TEST(ResistanceDistanceTest, PseudoinverseOfALargeGraph) {
+  const int n = 150;
+  Edges edges;
+  Eigen::VectorXd w;
+  random_graph(11, n, &edges, &w);
+  const ResistanceDistance rd(n, edges, w);
+  Eigen::MatrixXd l = Eigen::MatrixXd::Zero(n, n);
+  for (size_t e = 0; e < edges.size(); ++e) {
+    const auto [i, j] = edges[e];
+    const double c = w(static_cast<Eigen::Index>(e));
+    l(i, i) += c;
+    l(j, j) += c;
+    l(i, j) -= c;
+    l(j, i) -= c;
+  }
+  const Eigen::MatrixXd& g = rd.laplacian_pseudoinverse();
+  const Eigen::MatrixXd centering =
+      Eigen::MatrixXd::Identity(n, n) - Eigen::MatrixXd::Constant(n, n, 1.0 / n);
+  EXPECT_LT((l * g - centering).cwiseAbs().maxCoeff(), 1e-10);
+  EXPECT_LT((g * Eigen::VectorXd::Ones(n)).cwiseAbs().maxCoeff(), 1e-10);
+  const Eigen::MatrixXd grounded_inverse =
+      l.bottomRightCorner(n - 1, n - 1).llt().solve(Eigen::MatrixXd::Identity(n - 1, n - 1));
+  for (int k = 1; k < n; ++k) {
+    EXPECT_NEAR(rd.resistances()(0, k), grounded_inverse(k - 1, k - 1),
+                1e-10 * grounded_inverse(k - 1, k - 1));
+  }
+}
+
 TEST(ResistanceDistanceTest, EqualsNetworkxOnCommittedGraphs) {
   std::ifstream in(SKYOBS_ERROR_MODEL_TEST_DATA_DIR "/networkx_resistance.json");
   ASSERT_TRUE(in) << "missing networkx_resistance.json";

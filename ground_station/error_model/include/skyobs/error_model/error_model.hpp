@@ -103,6 +103,9 @@ class ErrorModel {
 
  private:
   struct Forward;
+  // f and the resistance distances of every channel (with f's cache when for_backward).
+  void run_graphs(const GraphSample& sample, Forward* fw, bool for_backward) const;
+  // run_graphs(), then g on all pairs at once, keeping what loss() differentiates.
   void run_forward(const GraphSample& sample, Forward* fw) const;
 
   ErrorModelConfig config_;

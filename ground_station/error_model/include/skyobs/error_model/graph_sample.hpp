@@ -26,7 +26,12 @@ struct GraphSample {
   std::vector<Eigen::Vector3d> p_WK_estimate;
   std::vector<Eigen::Vector3d> p_WK_truth;
   std::vector<CovisibilityEdge> edges;
+  /// [m] Optional, for evaluation only: the Hessian baseline's sigma_kl of every pair
+  /// (hessian_baseline.hpp), n x n, symmetric, zero diagonal, > 0 off it; empty when the
+  /// snapshot carries none. The model never reads it.
+  Eigen::MatrixXd baseline_sigma;
 
+  bool has_baseline() const { return baseline_sigma.size() > 0; }
   int num_keyframes() const { return static_cast<int>(p_WK_truth.size()); }
 };
 

@@ -19,7 +19,15 @@ namespace skyobs::error_model {
 ///     "num_features": 30,
 ///     "p_WK_estimate": [[x, y, z], ...],  // [m] W (ENU), SLAM estimate aligned on W
 ///     "p_WK_truth":    [[x, y, z], ...],  // [m] W (ENU), ground truth
-///     "edges": [ {"i": 0, "j": 1, "x": [f_0, ..., f_29]}, ... ] }   // EdgeFeatures
+///     "edges": [ {"i": 0, "j": 1, "x": [f_0, ..., f_29]}, ... ],   // EdgeFeatures
+///     "baseline_sigma": [s_01, s_02, ..., s_0(n-1), s_12, ..., s_(n-2)(n-1)] }  // optional
+///
+/// "baseline_sigma" (optional, evaluation only): [m] the Hessian baseline's sigma_kl
+/// (hessian_baseline.hpp) of every pair k < l, the strict upper triangle row by row,
+/// n (n - 1) / 2 values, all finite and > 0. It was added within version 1: a file without
+/// it is a version-1 graph as before (GraphSample::baseline_sigma stays empty), so old
+/// datasets still read; a list of the wrong length or with a value <= 0 is an error naming
+/// the file.
 ///
 /// A model file:
 ///   { "format": "skyobs.error_model.model", "version": 1,

@@ -1,0 +1,120 @@
+// SPDX-License-Identifier: MIT
+#pragma once
+
+#include <cstdint>
+#include <vector>
+
+#include <Eigen/Core>
+
+namespace skyobs::error_model {
+
+/// Pinhole intrinsics: u = fx x_C / z_C + cx, v = fy y_C / z_C + cy, in pixels, for a point
+/// x_C in the camera frame C (z_C along the optical axis, > 0 in front).
+struct PinholeIntrinsics {
+  double fx = 0.0;  ///< [px]
+  double fy = 0.0;  ///< [px]
+  double cx = 0.0;  ///< [px]
+  double cy = 0.0;  ///< [px]
+};
+
+/// One keyframe of a monocular map M: the pose X_CM of the map in the camera frame,
+/// x_C = R_CM x_M + p_CM (ORB-SLAM's Tcw). Its position in M is p_MK = -R_CM^T p_CM.
+struct BaKeyframe {
+  Eigen::Matrix3d R_CM = Eigen::Matrix3d::Identity();
+  Eigen::Vector3d p_CM = Eigen::Vector3d::Zero();  ///< [map units]
+};
+
+/// Pixel measurement of landmark `point` in keyframe `keyframe`.
+struct BaObservation {
+  int keyframe = 0;
+  int point = 0;
+  Eigen::Vector2d uv = Eigen::Vector2d::Zero();  ///< [px]
+};
+
+/// The similarity that maps the monocular map frame onto the world W (ENU):
+/// p_W = scale R_WM p_M + p_WM (the alignment the graph snapshots already apply to their
+/// p_WK_estimate).
+struct MapToWorld {
+  double scale = 1.0;  ///< [m / map unit]
+  Eigen::Matrix3d R_WM = Eigen::Matrix3d::Identity();
+  Eigen::Vector3d p_WM = Eigen::Vector3d::Zero();  ///< [m]
+};
+
+/// A bundle-adjustment problem as the SLAM left it (no SLAM type: plain values), at the
+/// estimate where the Hessian is evaluated.
+struct BundleAdjustmentDescription {
+  PinholeIntrinsics intrinsics;
+  double pixel_sigma = 1.0;  ///< [px] standard deviation of each image coordinate
+  std::vector<BaKeyframe> keyframes;
+  std::vector<Eigen::Vector3d> p_M_points;  ///< [map units] landmarks in M
+  std::vector<BaObservation> observations;
+  MapToWorld map_to_world;
+};
+
+/// The Hessian baseline of issue 13: the covariance of the keyframe positions that the
+/// bundle adjustment's Gauss-Newton Hessian J^T J implies, which thesis 3.2 argues against
+/// and the learned model is compared with.
+struct HessianBaseline {
+  /// [m^2] joint covariance of the keyframe positions p_WK in W, 3K x 3K, symmetric PSD;
+  /// block (k, l) is Cov(p_Wk, p_Wl). Keyframe 0's block is zero (gauge, see below).
+  Eigen::MatrixXd position_covariance_W;
+
+  int num_keyframes() const { return static_cast<int>(position_covariance_W.rows() / 3); }
+  /// [m^2] Cov(p_Wk - p_Wl) = S_kk + S_ll - S_kl - S_lk.
+  /// @throws std::out_of_range on a keyframe index out of range.
+  Eigen::Matrix3d relative_covariance(int k, int l) const;
+  /// [m] K x K, sigma_kl = sqrt(trace(Cov(p_Wk - p_Wl)) / 3), zero diagonal: the scale of
+  /// the Maxwell law that the learned model assumes for e_kl = |p^_k - p^_l - (p_k - p_l)|
+  /// (error_distribution.hpp). If d = p^_k - p^_l - (p_k - p_l) ~ N(0, C), E|d|^2 = trace C,
+  /// and an isotropic N(0, sigma^2 I_3) with the same mean square has sigma^2 = trace C / 3;
+  /// the baseline is then scored by exactly the law and the calibration table the model is
+  /// (thesis fig. 3.22), so the two columns compare like with like.
+  Eigen::MatrixXd sigma() const;
+};
+
+/// Computes the Hessian baseline with Ceres' Covariance (SPARSE_QR on the full Jacobian,
+/// the landmarks included: Ceres marginalises them in the solve, nothing is dropped).
+///
+/// Residuals: r = (pi(R_CM p_M + p_CM) - uv) / pixel_sigma per observation, so that J^T J
+/// is the Fisher information and its inverse the covariance; parameters: per keyframe the
+/// quaternion of R_CM (Eigen's manifold) and its position p_MK, per landmark p_M.
+///
+/// Gauge: monocular BA is defined up to a similarity of M (7 dof: rotation, translation,
+/// scale), so J^T J is singular until 7 are fixed. Chosen as a monocular SLAM fixes them: the
+/// first keyframe's pose is held constant (it defines M, as ORB-SLAM's initial keyframe
+/// does), and the scale by holding constant the coordinate of keyframe 1's position along
+/// which it is farthest from keyframe 0 (the initial baseline sets the scale, as in
+/// ORB-SLAM's two-view initialisation). Any other choice changes the covariances (they are
+/// gauge dependent), not the fit; this one makes the uncertainty grow from the start of the
+/// map, as the SLAM's own drift does.
+///
+/// Covariances are computed in M and expressed in W: Cov_W = s^2 R_WM Cov_M R_WM^T.
+///
+/// @throws std::invalid_argument on fewer than 2 keyframes, indices out of range, a
+///   non-positive sigma or focal length, non-finite values, a point behind a camera that
+///   observes it, or keyframes 0 and 1 at the same position (no scale); std::runtime_error
+///   when J^T J is rank deficient or ill-conditioned (e.g. a landmark seen once, a keyframe
+///   without observations) or the result is not finite: never NaN.
+HessianBaseline compute_hessian_baseline(const BundleAdjustmentDescription& ba);
+
+/// A synthetic bundle adjustment, for tests and benchmarks: a down-looking camera (fx = fy
+/// = 500 px, 640 x 480 px) flies a boustrophedon of legs along x at `altitude` above
+/// landmarks spread on the ground (|z| <= 2 m), every landmark inside the image observed
+/// with N(0, pixel_sigma^2) noise; landmarks seen fewer than twice are dropped. The map
+/// frame M is W rotated by 0.3 rad about z and shrunk by `scale` (map_to_world undoes it).
+struct SyntheticBundleAdjustmentConfig {
+  int num_keyframes = 20;
+  int keyframes_per_leg = 10;
+  double keyframe_spacing = 20.0;  ///< [m] along a leg
+  double leg_spacing = 60.0;       ///< [m] between legs
+  double altitude = 100.0;         ///< [m]
+  int num_points = 400;            ///< landmarks drawn over the flown area (before dropping)
+  double pixel_sigma = 1.0;        ///< [px]
+  double scale = 2.0;              ///< [m / map unit]
+};
+/// Also returns the true keyframe positions p_WK when p_WK_truth is not null.
+BundleAdjustmentDescription make_synthetic_bundle_adjustment(
+    const SyntheticBundleAdjustmentConfig& config, std::uint64_t seed,
+    std::vector<Eigen::Vector3d>* p_WK_truth = nullptr);
+
+}  // namespace skyobs::error_model

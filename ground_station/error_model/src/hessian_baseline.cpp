@@ -1,0 +1,316 @@
+// SPDX-License-Identifier: MIT
+#include "skyobs/error_model/hessian_baseline.hpp"
+
+#include <algorithm>
+
+#include <cmath>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include <Eigen/Eigenvalues>
+#include <Eigen/Geometry>
+#include <ceres/ceres.h>
+#include <ceres/manifold.h>
+
+#include "skyobs/error_model/mlp.hpp"
+
+namespace skyobs::error_model {
+namespace {
+
+// A position standard deviation above this many times the extent of the map means that
+// the bundle adjustment does not observe it: SPARSE_QR's rank test only catches exact
+// deficiency, a near-singular J^T J would otherwise come out as astronomically large (but
+// finite) numbers.
+constexpr double kMaxStdOverMapExtent = 1e3;
+// Smallest eigenvalue of the symmetric result allowed, relative to the largest, before it
+// is taken for a failed inversion rather than a PSD covariance.
+constexpr double kPsdTolerance = 1e-9;
+
+// r = (pi(R_CM (p_M - p_MK)) - uv) / sigma: with the camera's position p_MK as parameter,
+// x_C = R_CM p_M + p_CM = R_CM (p_M - p_MK).
+struct ReprojectionResidual {
+  PinholeIntrinsics k;
+  Eigen::Vector2d uv;
+  double inv_sigma;
+
+  template <typename T>
+  bool operator()(const T* q_CM, const T* p_MK, const T* p_M, T* r) const {
+    const Eigen::Map<const Eigen::Quaternion<T>> q(q_CM);
+    const Eigen::Map<const Eigen::Matrix<T, 3, 1>> c(p_MK);
+    const Eigen::Map<const Eigen::Matrix<T, 3, 1>> p(p_M);
+    const Eigen::Matrix<T, 3, 1> x_C = q * (p - c);
+    r[0] = (k.fx * x_C.x() / x_C.z() + k.cx - uv.x()) * inv_sigma;
+    r[1] = (k.fy * x_C.y() / x_C.z() + k.cy - uv.y()) * inv_sigma;
+    return true;
+  }
+};
+
+[[noreturn]] void fail(const std::string& what) {
+  throw std::invalid_argument("compute_hessian_baseline: " + what);
+}
+
+bool is_rotation(const Eigen::Matrix3d& r) {
+  return r.allFinite() && (r.transpose() * r - Eigen::Matrix3d::Identity()).norm() < 1e-6 &&
+         r.determinant() > 0.0;
+}
+
+void validate(const BundleAdjustmentDescription& ba) {
+  const int num_k = static_cast<int>(ba.keyframes.size());
+  const int num_p = static_cast<int>(ba.p_M_points.size());
+  if (num_k < 2) fail(std::to_string(num_k) + " keyframes, expected at least 2");
+  const PinholeIntrinsics& k = ba.intrinsics;
+  if (!(k.fx > 0.0 && k.fy > 0.0 && std::isfinite(k.fx) && std::isfinite(k.fy) &&
+        std::isfinite(k.cx) && std::isfinite(k.cy))) {
+    fail("intrinsics fx " + std::to_string(k.fx) + ", fy " + std::to_string(k.fy) +
+         ", expected finite and > 0");
+  }
+  if (!(ba.pixel_sigma > 0.0 && std::isfinite(ba.pixel_sigma))) {
+    fail("pixel_sigma " + std::to_string(ba.pixel_sigma) + ", expected finite and > 0");
+  }
+  const MapToWorld& s = ba.map_to_world;
+  if (!(s.scale > 0.0 && std::isfinite(s.scale)) || !is_rotation(s.R_WM) || !s.p_WM.allFinite()) {
+    fail("map_to_world: scale " + std::to_string(s.scale) +
+         ", expected a finite scale > 0 and a rotation R_WM");
+  }
+  for (int i = 0; i < num_k; ++i) {
+    const BaKeyframe& kf = ba.keyframes[static_cast<size_t>(i)];
+    if (!is_rotation(kf.R_CM) || !kf.p_CM.allFinite()) {
+      fail("keyframe " + std::to_string(i) + ": expected a rotation R_CM and a finite p_CM");
+    }
+  }
+  for (int j = 0; j < num_p; ++j) {
+    if (!ba.p_M_points[static_cast<size_t>(j)].allFinite()) {
+      fail("point " + std::to_string(j) + " is not finite");
+    }
+  }
+  std::vector<int> per_keyframe(static_cast<size_t>(num_k), 0);
+  std::vector<int> per_point(static_cast<size_t>(num_p), 0);
+  for (size_t o = 0; o < ba.observations.size(); ++o) {
+    const BaObservation& ob = ba.observations[o];
+    if (ob.keyframe < 0 || ob.keyframe >= num_k || ob.point < 0 || ob.point >= num_p ||
+        !ob.uv.allFinite()) {
+      fail("observation " + std::to_string(o) + " (keyframe " + std::to_string(ob.keyframe) +
+           ", point " + std::to_string(ob.point) + "): expected keyframe in [0, " +
+           std::to_string(num_k) + "), point in [0, " + std::to_string(num_p) +
+           ") and a finite pixel");
+    }
+    const BaKeyframe& kf = ba.keyframes[static_cast<size_t>(ob.keyframe)];
+    const double z = (kf.R_CM * ba.p_M_points[static_cast<size_t>(ob.point)] + kf.p_CM).z();
+    if (!(z > 0.0)) {
+      fail("observation " + std::to_string(o) + ": point " + std::to_string(ob.point) +
+           " is behind keyframe " + std::to_string(ob.keyframe) + " (z_C = " + std::to_string(z) +
+           "), expected z_C > 0");
+    }
+    ++per_keyframe[static_cast<size_t>(ob.keyframe)];
+    ++per_point[static_cast<size_t>(ob.point)];
+  }
+  for (int i = 0; i < num_k; ++i) {
+    // 6 unknowns per pose: fewer than 3 observations (6 residuals) cannot fix it.
+    if (per_keyframe[static_cast<size_t>(i)] < 3) {
+      fail("keyframe " + std::to_string(i) + " has " +
+           std::to_string(per_keyframe[static_cast<size_t>(i)]) +
+           " observations, expected at least 3 (its pose is not observable)");
+    }
+  }
+  for (int j = 0; j < num_p; ++j) {
+    if (per_point[static_cast<size_t>(j)] == 1) {
+      fail("point " + std::to_string(j) +
+           " is observed by 1 keyframe, expected 0 (unused) or at least 2 (its depth is not "
+           "observable)");
+    }
+  }
+}
+
+}  // namespace
+
+Eigen::Matrix3d HessianBaseline::relative_covariance(int k, int l) const {
+  const int n = num_keyframes();
+  if (k < 0 || k >= n || l < 0 || l >= n) {
+    throw std::out_of_range("HessianBaseline::relative_covariance: pair (" + std::to_string(k) +
+                            ", " + std::to_string(l) + "), expected indices in [0, " +
+                            std::to_string(n) + ")");
+  }
+  const auto& s = position_covariance_W;
+  return s.block<3, 3>(3 * k, 3 * k) + s.block<3, 3>(3 * l, 3 * l) - s.block<3, 3>(3 * k, 3 * l) -
+         s.block<3, 3>(3 * l, 3 * k);
+}
+
+Eigen::MatrixXd HessianBaseline::sigma() const {
+  const int n = num_keyframes();
+  Eigen::MatrixXd out = Eigen::MatrixXd::Zero(n, n);
+  for (int k = 0; k < n; ++k) {
+    for (int l = k + 1; l < n; ++l) {
+      // trace(C_kk + C_ll - C_kl - C_lk), clamped at 0 against rounding.
+      out(k, l) = out(l, k) = std::sqrt(std::max(relative_covariance(k, l).trace(), 0.0) / 3.0);
+    }
+  }
+  return out;
+}
+
+HessianBaseline compute_hessian_baseline(const BundleAdjustmentDescription& ba) {
+  validate(ba);
+  const int num_k = static_cast<int>(ba.keyframes.size());
+  // Parameters, owned here, stable addresses for Ceres: q_CM (x, y, z, w), p_MK, p_M.
+  std::vector<Eigen::Vector4d> q(static_cast<size_t>(num_k));
+  std::vector<Eigen::Vector3d> c(static_cast<size_t>(num_k));
+  for (int i = 0; i < num_k; ++i) {
+    const BaKeyframe& kf = ba.keyframes[static_cast<size_t>(i)];
+    q[static_cast<size_t>(i)] = Eigen::Quaterniond(kf.R_CM).normalized().coeffs();
+    c[static_cast<size_t>(i)] = -kf.R_CM.transpose() * kf.p_CM;
+  }
+  std::vector<Eigen::Vector3d> p = ba.p_M_points;
+
+  const Eigen::Vector3d baseline = c[1] - c[0];
+  int scale_axis = 0;
+  const double baseline_length = baseline.cwiseAbs().maxCoeff(&scale_axis);
+  double extent = 0.0;
+  for (const Eigen::Vector3d& ci : c) extent = std::max(extent, (ci - c[0]).norm());
+  if (!(baseline_length > 1e-9 * std::max(extent, 1.0))) {
+    fail("keyframes 0 and 1 at the same position: the scale gauge (their baseline) is undefined");
+  }
+
+  ceres::Problem problem;
+  for (int i = 0; i < num_k; ++i) {
+    problem.AddParameterBlock(q[static_cast<size_t>(i)].data(), 4,
+                              new ceres::EigenQuaternionManifold);
+    problem.AddParameterBlock(c[static_cast<size_t>(i)].data(), 3);
+  }
+  for (const BaObservation& ob : ba.observations) {
+    auto* cost = new ceres::AutoDiffCostFunction<ReprojectionResidual, 2, 4, 3, 3>(
+        new ReprojectionResidual{ba.intrinsics, ob.uv, 1.0 / ba.pixel_sigma});
+    problem.AddResidualBlock(cost, nullptr, q[static_cast<size_t>(ob.keyframe)].data(),
+                             c[static_cast<size_t>(ob.keyframe)].data(),
+                             p[static_cast<size_t>(ob.point)].data());
+  }
+  // Gauge (see the header): keyframe 0's pose, and keyframe 1's largest baseline coordinate.
+  problem.SetParameterBlockConstant(q[0].data());
+  problem.SetParameterBlockConstant(c[0].data());
+  problem.SetManifold(c[1].data(), new ceres::SubsetManifold(3, {scale_axis}));
+
+  ceres::Covariance::Options options;
+  options.algorithm_type = ceres::SPARSE_QR;
+  options.num_threads = 1;  // deterministic, and the machine is shared
+  options.apply_loss_function = false;
+  ceres::Covariance covariance(options);
+  std::vector<const double*> blocks;
+  for (int i = 0; i < num_k; ++i) blocks.push_back(c[static_cast<size_t>(i)].data());
+  if (!covariance.Compute(blocks, &problem)) {
+    throw std::runtime_error(
+        "compute_hessian_baseline: J^T J of " + std::to_string(num_k) + " keyframes, " +
+        std::to_string(problem.NumResidualBlocks()) +
+        " observations is rank deficient (Ceres Covariance, SPARSE_QR): some pose or landmark "
+        "is not observable beyond the fixed gauge");
+  }
+  Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor> cov_M(3 * num_k,
+                                                                               3 * num_k);
+  if (!covariance.GetCovarianceMatrix(blocks, cov_M.data())) {
+    throw std::runtime_error("compute_hessian_baseline: Ceres could not return the covariance");
+  }
+
+  // Cov_W = s^2 (I_K (x) R_WM) Cov_M (I_K (x) R_WM)^T, block by block.
+  const MapToWorld& sim = ba.map_to_world;
+  const double s2 = sim.scale * sim.scale;
+  HessianBaseline out;
+  out.position_covariance_W.resize(3 * num_k, 3 * num_k);
+  for (int i = 0; i < num_k; ++i) {
+    for (int j = 0; j < num_k; ++j) {
+      out.position_covariance_W.block<3, 3>(3 * i, 3 * j) =
+          s2 * sim.R_WM * cov_M.block<3, 3>(3 * i, 3 * j) * sim.R_WM.transpose();
+    }
+  }
+  Eigen::MatrixXd& cov = out.position_covariance_W;
+  cov = 0.5 * (cov + cov.transpose()).eval();
+
+  const double extent_W = sim.scale * extent;
+  const double max_variance = cov.diagonal().maxCoeff();
+  if (!cov.allFinite() ||
+      !(max_variance <= std::pow(kMaxStdOverMapExtent * std::max(extent_W, 1e-12), 2))) {
+    throw std::runtime_error(
+        "compute_hessian_baseline: ill-conditioned J^T J: largest position standard deviation " +
+        std::to_string(std::sqrt(max_variance)) + " m against a map extent of " +
+        std::to_string(extent_W) + " m (expected at most " +
+        std::to_string(kMaxStdOverMapExtent) + " times it, finite)");
+  }
+  const Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> eig(cov, Eigen::EigenvaluesOnly);
+  const double lo = eig.eigenvalues().minCoeff();
+  const double hi = eig.eigenvalues().maxCoeff();
+  if (!(lo >= -kPsdTolerance * hi)) {
+    throw std::runtime_error("compute_hessian_baseline: ill-conditioned J^T J: covariance has "
+                             "eigenvalue " +
+                             std::to_string(lo) + " against a largest " + std::to_string(hi) +
+                             " (expected PSD)");
+  }
+  return out;
+}
+
+BundleAdjustmentDescription make_synthetic_bundle_adjustment(
+    const SyntheticBundleAdjustmentConfig& config, std::uint64_t seed,
+    std::vector<Eigen::Vector3d>* p_WK_truth) {
+  if (config.num_keyframes < 2 || config.keyframes_per_leg < 1 || config.num_points < 1 ||
+      !(config.altitude > 0.0) || !(config.scale > 0.0) || !(config.pixel_sigma > 0.0)) {
+    throw std::invalid_argument(
+        "make_synthetic_bundle_adjustment: expected >= 2 keyframes, >= 1 per leg, >= 1 point "
+        "and positive altitude, scale and pixel_sigma");
+  }
+  constexpr double kFocal = 500.0;  // [px]
+  constexpr double kWidth = 640.0;  // [px]
+  constexpr double kHeight = 480.0;  // [px]
+  NormalSampler rng(seed);
+  BundleAdjustmentDescription ba;
+  ba.intrinsics = PinholeIntrinsics{kFocal, kFocal, kWidth / 2, kHeight / 2};
+  ba.pixel_sigma = config.pixel_sigma;
+  ba.map_to_world.scale = config.scale;
+  ba.map_to_world.R_WM = Eigen::AngleAxisd(0.3, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+  ba.map_to_world.p_WM = Eigen::Vector3d(5.0, -3.0, 1.0);
+  const MapToWorld& sim = ba.map_to_world;
+  const auto to_map = [&](const Eigen::Vector3d& p_W) -> Eigen::Vector3d {
+    return sim.R_WM.transpose() * (p_W - sim.p_WM) / sim.scale;
+  };
+  // Camera looking down: x_C along +x_W, y_C along -y_W, z_C along -z_W.
+  Eigen::Matrix3d R_WC;
+  R_WC << 1, 0, 0, 0, -1, 0, 0, 0, -1;
+  const Eigen::Matrix3d R_CM = (sim.R_WM.transpose() * R_WC).transpose();
+  std::vector<Eigen::Vector3d> p_WK;
+  for (int k = 0; k < config.num_keyframes; ++k) {
+    const int leg = k / config.keyframes_per_leg;
+    const int along = k % config.keyframes_per_leg;
+    const int x_index = leg % 2 == 0 ? along : config.keyframes_per_leg - 1 - along;
+    p_WK.emplace_back(x_index * config.keyframe_spacing, leg * config.leg_spacing,
+                      config.altitude + 0.5 * (rng.uniform() - 0.5));
+    ba.keyframes.push_back(BaKeyframe{R_CM, -R_CM * to_map(p_WK.back())});
+  }
+  const int num_legs = (config.num_keyframes - 1) / config.keyframes_per_leg + 1;
+  const double margin = 0.5 * config.altitude * kWidth / kFocal;
+  const double x_max = (config.keyframes_per_leg - 1) * config.keyframe_spacing;
+  const double y_max = (num_legs - 1) * config.leg_spacing;
+  for (int j = 0; j < config.num_points; ++j) {
+    const Eigen::Vector3d p_W(-margin + (x_max + 2 * margin) * rng.uniform(),
+                              -margin + (y_max + 2 * margin) * rng.uniform(),
+                              4.0 * (rng.uniform() - 0.5));
+    const Eigen::Vector3d p_M = to_map(p_W);
+    std::vector<BaObservation> seen;
+    for (int k = 0; k < config.num_keyframes; ++k) {
+      const BaKeyframe& kf = ba.keyframes[static_cast<size_t>(k)];
+      const Eigen::Vector3d x_C = kf.R_CM * p_M + kf.p_CM;
+      const Eigen::Vector2d uv(kFocal * x_C.x() / x_C.z() + kWidth / 2,
+                               kFocal * x_C.y() / x_C.z() + kHeight / 2);
+      if (x_C.z() > 0.0 && uv.x() >= 0.0 && uv.x() < kWidth && uv.y() >= 0.0 &&
+          uv.y() < kHeight) {
+        seen.push_back(BaObservation{k, 0, uv});
+      }
+    }
+    if (seen.size() < 2) continue;
+    const int index = static_cast<int>(ba.p_M_points.size());
+    ba.p_M_points.push_back(p_M);
+    for (BaObservation& ob : seen) {
+      ob.point = index;
+      ob.uv += config.pixel_sigma * Eigen::Vector2d(rng(), rng());
+      ba.observations.push_back(ob);
+    }
+  }
+  if (p_WK_truth) *p_WK_truth = p_WK;
+  return ba;
+}
+
+}  // namespace skyobs::error_model
