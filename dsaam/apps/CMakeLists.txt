@@ -18,3 +18,8 @@ if(TARGET dsaam::dds)
   target_link_libraries(dsaam_apps PUBLIC dsaam::dds)
   target_compile_definitions(dsaam_apps PRIVATE DSAAM_WITH_DDS)
 endif()
+# `--transport ros1` when the ROS 1 transport is built (SKYOBS_WITH_ROS).
+if(TARGET dsaam::ros1)
+  target_link_libraries(dsaam_apps PUBLIC dsaam::ros1)
+  target_compile_definitions(dsaam_apps PRIVATE DSAAM_WITH_ROS1)
+endif()

@@ -68,3 +68,17 @@ if(SKYOBS_WITH_DDS AND TARGET dsaam::dds)
   set_tests_properties(dsaam_dds_multihost PROPERTIES
     LABELS "integration;dds;netns" SKIP_RETURN_CODE 77 TIMEOUT 300)
 endif()
+
+# DSAAM over ROS 1: one process per node (`skyobs dsaam node ... --transport ros1`) against
+# a roscore the test starts on a free port; digests against in-process runs. One ctest test
+# for the whole executable, so that roscore starts (~3 s) and stops (~3 s) once.
+if(TARGET dsaam::ros1)
+  skyobs_add_executable(dsaam_ros1_test SOURCES ros1_test.cpp
+    DEPS dsaam::apps dsaam::ros1 dsaam::lcm dsaam_ros1_roscpp GTest::gmock GTest::gtest
+         GTest::gtest_main Threads::Threads)
+  target_compile_definitions(dsaam_ros1_test PRIVATE SKYOBS_BIN="$<TARGET_FILE:skyobs>")
+  add_dependencies(dsaam_ros1_test skyobs)
+  add_test(NAME dsaam_ros1_test COMMAND dsaam_ros1_test --gtest_brief=0
+           WORKING_DIRECTORY ${CMAKE_BINARY_DIR})
+  set_tests_properties(dsaam_ros1_test PROPERTIES LABELS "integration;ros" TIMEOUT 300)
+endif()

@@ -27,6 +27,9 @@
 #ifdef DSAAM_WITH_DDS
 #include "dsaam/dds/dds_transport.hpp"
 #endif
+#ifdef DSAAM_WITH_ROS1
+#include "dsaam/ros1/ros1_transport.hpp"
+#endif
 
 namespace dsaam::apps {
 namespace {
@@ -124,6 +127,9 @@ struct Options {
   std::uint32_t dds_domain = 0;
   std::vector<std::string> dds_interfaces = {"lo"};
   std::vector<std::string> dds_peers = {"127.0.0.1"};
+  std::string ros_master;  // empty: ROS_MASTER_URI
+  std::string ros_namespace = "dsaam";
+  std::string ros_acks = "every";
 };
 
 std::vector<int> parse_cpus(const std::string& list) {
@@ -175,26 +181,43 @@ Totals run_inproc(Workload& w, const Options& o) {
   return t;
 }
 
+// ---------------------------------------------------------------- one node per process
+
+// Every node of the workload declared (so this process sees the whole topology), of which
+// this process runs `me`.
+struct OneNode {
+  std::deque<Node> nodes;
+  Topology topo;
+  std::size_t me = 0;
+};
+
+OneNode declare_all(Workload& w, const std::string& name) {
+  const auto names = w.node_names();
+  OneNode one;
+  one.me = names.size();
+  TopologyBuilder b;
+  for (std::size_t i = 0; i < names.size(); ++i) {
+    one.nodes.emplace_back(names[i]);
+    w.declare(one.nodes.back(), i);
+    one.nodes.back().declare(b);
+    if (names[i] == name) one.me = i;
+  }
+  if (one.me == names.size()) throw std::runtime_error("no node '" + name + "' in the topology");
+  one.topo = b.build();
+  return one;
+}
+
 // ---------------------------------------------------------------- one node over LCM
 
 int run_lcm_node(Workload& w, const std::string& name, const Options& o) {
-  const auto names = w.node_names();
-  std::deque<Node> nodes;
-  std::size_t me = names.size();
-  TopologyBuilder b;
-  for (std::size_t i = 0; i < names.size(); ++i) {
-    nodes.emplace_back(names[i]);
-    w.declare(nodes.back(), i);
-    nodes.back().declare(b);
-    if (names[i] == name) me = i;
-  }
-  if (me == names.size()) throw std::runtime_error("no node '" + name + "' in the topology");
-  const Topology topo = b.build();
+  OneNode one = declare_all(w, name);
+  const Topology& topo = one.topo;
+  const std::size_t me = one.me;
   lcm::LcmOptions lo = o.lcm;
   lo.faults.seed = o.seed;
   lcm::LcmTransport tr(name, lo);
   tr.connect(topo);
-  Node& node = nodes[me];
+  Node& node = one.nodes[me];
   node.attach(topo, tr, w.stop());
   const auto t0 = std::chrono::steady_clock::now();
   tr.run(node);
@@ -221,18 +244,9 @@ int run_lcm_node(Workload& w, const std::string& name, const Options& o) {
 
 int run_dds_node(Workload& w, const std::string& name, const Options& o) {
 #ifdef DSAAM_WITH_DDS
-  const auto names = w.node_names();
-  std::deque<Node> nodes;
-  std::size_t me = names.size();
-  TopologyBuilder b;
-  for (std::size_t i = 0; i < names.size(); ++i) {
-    nodes.emplace_back(names[i]);
-    w.declare(nodes.back(), i);
-    nodes.back().declare(b);
-    if (names[i] == name) me = i;
-  }
-  if (me == names.size()) throw std::runtime_error("no node '" + name + "' in the topology");
-  const Topology topo = b.build();
+  OneNode one = declare_all(w, name);
+  const Topology& topo = one.topo;
+  const std::size_t me = one.me;
   dds::DdsOptions d;
   d.domain = o.dds_domain;
   d.interfaces = o.dds_interfaces;
@@ -241,7 +255,7 @@ int run_dds_node(Workload& w, const std::string& name, const Options& o) {
   d.peer_timeout_s = o.lcm.peer_timeout_s;
   dds::DdsTransport tr(name, d);
   tr.connect(topo);
-  Node& node = nodes[me];
+  Node& node = one.nodes[me];
   node.attach(topo, tr, w.stop());
   const auto t0 = std::chrono::steady_clock::now();
   tr.run(node);
@@ -263,6 +277,67 @@ int run_dds_node(Workload& w, const std::string& name, const Options& o) {
   (void)o;
   throw std::runtime_error(
       "this build has no DDS transport (SKYOBS_WITH_DDS is off: Cyclone DDS was not found)");
+#endif
+}
+
+// ---------------------------------------------------------------- one node over ROS 1
+
+#ifdef DSAAM_WITH_ROS1
+constexpr bool kWithRos1 = true;
+#else
+constexpr bool kWithRos1 = false;
+#endif
+#ifdef DSAAM_WITH_DDS
+constexpr bool kWithDds = true;
+#else
+constexpr bool kWithDds = false;
+#endif
+
+// Fails at once, before any process is spawned, for a transport this build lacks.
+void require_transport(const std::string& transport) {
+  if (transport == "ros1" && !kWithRos1)
+    throw std::runtime_error(
+        "this build has no ROS 1 transport (SKYOBS_WITH_ROS was off, or roscpp or gencpp was "
+        "not found, or catkin's python3 lacks catkin_pkg: reconfigure with "
+        "-DSKYOBS_WITH_ROS=ON -DPYTHON_EXECUTABLE=/usr/bin/python3)");
+  if (transport == "dds" && !kWithDds)
+    throw std::runtime_error(
+        "this build has no DDS transport (SKYOBS_WITH_DDS is off: Cyclone DDS was not found)");
+}
+
+int run_ros1_node(Workload& w, const std::string& name, const Options& o) {
+  require_transport("ros1");
+#ifdef DSAAM_WITH_ROS1
+  OneNode one = declare_all(w, name);
+  ros1::RosOptions r;
+  r.master_uri = o.ros_master;
+  r.ns = o.ros_namespace;
+  r.acks = o.ros_acks == "half" ? ros1::AckPolicy::kHalfBuffer : ros1::AckPolicy::kEveryMessage;
+  r.start_timeout_s = o.lcm.start_timeout_s;
+  r.peer_timeout_s = o.lcm.peer_timeout_s;
+  ros1::RosTransport tr(name, r);
+  tr.connect(one.topo);
+  Node& node = one.nodes[one.me];
+  node.attach(one.topo, tr, w.stop());
+  const auto t0 = std::chrono::steady_clock::now();
+  tr.run(node);
+  const double run_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  for (const auto& l : w.result(one.me, node)) std::cout << l << "\n";
+  const ros1::RosStats& s = tr.stats();
+  std::printf("stats emitted=%" PRIu64 " queue_entries=%" PRIu64 " run_s=%.6f sent=%" PRIu64
+              " acks_sent=%" PRIu64 " acks_received=%" PRIu64 " rejected=%" PRIu64 "\n",
+              node.emitted(), node.queue_entries(), run_s, s.data_sent, s.acks_sent,
+              s.acks_received, s.rejected);
+  const CpuTimes c = cpu_times(RUSAGE_SELF);
+  std::printf("ros1_process %-8s user_s=%.3f sys_s=%.3f max_buffered=%" PRIu64 "\n", name.c_str(),
+              c.user_s, c.sys_s, s.max_buffered);
+  std::fflush(stdout);
+  return 0;
+#else
+  (void)w;
+  (void)name;
+  (void)o;
+  return 1;
 #endif
 }
 
@@ -305,6 +380,12 @@ Totals run_processes(Workload& w, const std::vector<std::string>& workload_args,
                                num(o.lcm.start_timeout_s)});
       for (const auto& i : o.dds_interfaces) args.insert(args.end(), {"--dds-interface", i});
       for (const auto& p : o.dds_peers) args.insert(args.end(), {"--dds-peer", p});
+    } else if (o.transport == "ros1") {
+      args.insert(args.end(), {"--transport", "ros1", "--ros-namespace", o.ros_namespace,
+                               "--ros-acks", o.ros_acks, "--peer-timeout",
+                               num(o.lcm.peer_timeout_s), "--start-timeout",
+                               num(o.lcm.start_timeout_s)});
+      if (!o.ros_master.empty()) args.insert(args.end(), {"--ros-master", o.ros_master});
     } else {
       args.insert(
           args.end(),
@@ -382,7 +463,8 @@ Totals run_processes(Workload& w, const std::vector<std::string>& workload_args,
           else
             sums[key] += std::stoull(val);
         }
-      } else if (l.rfind("lcm_process ", 0) == 0 || l.rfind("dds_process ", 0) == 0) {
+      } else if (l.rfind("lcm_process ", 0) == 0 || l.rfind("dds_process ", 0) == 0 ||
+                 l.rfind("ros1_process ", 0) == 0) {
         per_process += l + "\n";
       } else {
         lines.push_back(l);
@@ -400,6 +482,11 @@ Totals run_processes(Workload& w, const std::vector<std::string>& workload_args,
     char buf[64];
     std::snprintf(buf, sizeof buf, "\ndds: credits_per_message=%.3f",
                   static_cast<double>(sums["credits_sent"]) / static_cast<double>(t.messages));
+    ts << buf;
+  } else if (t.messages > 0 && o.transport == "ros1") {
+    char buf[64];
+    std::snprintf(buf, sizeof buf, "\nros1: acks_per_message=%.3f",
+                  static_cast<double>(sums["acks_sent"]) / static_cast<double>(t.messages));
     ts << buf;
   } else if (t.messages > 0) {
     const double m = static_cast<double>(t.messages);
@@ -434,12 +521,21 @@ int main(int argc, char** argv) {
     sub->add_option("--yield", o.wait.yield, "[iterations] sched_yield calls before sleeping");
     sub->add_option("--cpus", o.cpus, "pin node threads to these CPUs, e.g. 0,1");
     if (!with_transport) return;
-    sub->add_option("--transport", o.transport, "inproc, or lcm or dds (one process per node)")
-        ->check(CLI::IsMember({"inproc", "lcm", "dds"}));
+    sub->add_option("--transport", o.transport,
+                    "inproc, or lcm, dds or ros1 (one process per node)")
+        ->check(CLI::IsMember({"inproc", "lcm", "dds", "ros1"}));
     sub->add_option("--dds-domain", o.dds_domain, "DDS domain id, one per run (dds)")
         ->check(CLI::Range(0, 230));
     sub->add_option("--dds-interface", o.dds_interfaces, "network interface(s) DDS uses (dds)");
     sub->add_option("--dds-peer", o.dds_peers, "unicast discovery peer(s), one per host (dds)");
+    sub->add_option("--ros-master", o.ros_master,
+                    "ROS master URI (ros1; default: ROS_MASTER_URI)");
+    sub->add_option("--ros-namespace", o.ros_namespace,
+                    "ROS namespace of the run's nodes and topics, one per run (ros1)");
+    sub->add_option("--ros-acks", o.ros_acks,
+                    "every: ack each consumed message (thesis 2.5); half: when the source "
+                    "may wait or half the buffer is free (ros1)")
+        ->check(CLI::IsMember({"every", "half"}));
     sub->add_option("--lcm-url", o.lcm.url, "LCM provider URL");
     sub->add_option("--drop", o.lcm.faults.drop, "fraction of datagrams to drop (lcm)");
     sub->add_option("--duplicate", o.lcm.faults.duplicate, "fraction of datagrams to send twice");
@@ -466,7 +562,8 @@ int main(int argc, char** argv) {
 
   std::string node_name, node_topo;
   auto* node = app.add_subcommand(
-      "node", "run one node of a topology (or of `planets`) in this process, over LCM");
+      "node",
+      "run one node of a topology (or of `planets`) in this process, over LCM, DDS or ROS 1");
   node->add_option("name", node_name, "node name")->required();
   node->add_option("topology", node_topo, "topology file, or the word planets")->required();
   node->add_option("--stop", stop, "[ticks] stop time (planets)")->check(CLI::PositiveNumber);
@@ -495,8 +592,11 @@ int main(int argc, char** argv) {
     }
     if (*node) {
       if (o.transport == "inproc")
-        throw std::runtime_error("`node` runs over --transport lcm or dds");
-      const auto run_node = o.transport == "dds" ? run_dds_node : run_lcm_node;
+        throw std::runtime_error("`node` runs over --transport lcm, dds or ros1");
+      require_transport(o.transport);
+      const auto run_node = o.transport == "dds"    ? run_dds_node
+                            : o.transport == "ros1" ? run_ros1_node
+                                                    : run_lcm_node;
       if (node_topo == "planets") {
         PlanetsWorkload w(stop, queue);
         return run_node(w, node_name, o);
@@ -505,6 +605,7 @@ int main(int argc, char** argv) {
       return run_node(w, node_name, o);
     }
     if (*run) {
+      require_transport(o.transport);
       SyntheticWorkload w(load_topology(topo_path));
       const Totals t =
           o.transport != "inproc" ? run_processes(w, {topo_path}, o, is_skyobs) : run_inproc(w, o);
@@ -517,6 +618,7 @@ int main(int argc, char** argv) {
       return 0;
     }
     if (*planets) {
+      require_transport(o.transport);
       PlanetsWorkload w(stop, queue);
       std::printf("planets: 4 bodies, 8 flows, stop=%" PRId64 " ticks, queue=%zu, %s\n", stop,
                   queue,
