@@ -24,9 +24,11 @@ skyobs_add_library(skyobs_error_model ALIAS skyobs::error_model
   PRIVATE_DEPS nlohmann_json::nlohmann_json Ceres::ceres)
 target_compile_definitions(skyobs_error_model PUBLIC EIGEN_DONT_PARALLELIZE)
 
-# `skyobs errmodel synth|train|eval` (see tools/errmodel_command.cpp).
+# `skyobs errmodel synth|train|eval|dataset` (see tools/errmodel_command.cpp).
+# `dataset` flies crop missions: the command (not the library) sits above skyobs::crop_mission.
 skyobs_add_command(errmodel SOURCES tools/errmodel_command.cpp
-  DEPS skyobs::error_model CLI11::CLI11 nlohmann_json::nlohmann_json fmt::fmt)
+  DEPS skyobs::error_model skyobs::crop_mission CLI11::CLI11 nlohmann_json::nlohmann_json fmt::fmt)
+target_compile_definitions(skyobs-errmodel PRIVATE SKYOBS_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 # The figure script of `errmodel eval` sits beside the command, which finds it there.
 configure_file(tools/plot_errmodel.py ${CMAKE_BINARY_DIR}/tools/plot_errmodel.py COPYONLY)
 

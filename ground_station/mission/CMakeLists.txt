@@ -36,3 +36,23 @@ add_dependencies(skyobs-batch skyobs-cloud)
 # The figure scripts sit beside the commands, which find them there.
 configure_file(tools/plot_cloud.py ${CMAKE_BINARY_DIR}/tools/plot_cloud.py COPYONLY)
 configure_file(tools/plot_batch.py ${CMAKE_BINARY_DIR}/tools/plot_batch.py COPYONLY)
+
+# The crop mission (thesis chapter 3): coverage flight, camera and gs/slam under DSAAM, report,
+# error-model snapshots; `skyobs crop` (and `skyobs crop --fly-only`, the flight alone).
+find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs features2d calib3d)
+find_package(Ceres REQUIRED)
+skyobs_add_library(skyobs_crop_mission ALIAS skyobs::crop_mission
+  SOURCES
+    src/crop_mission.cpp
+    src/crop_snapshot.cpp
+    src/errmodel_dataset.cpp
+  INCLUDE ${CMAKE_CURRENT_SOURCE_DIR}/include
+  PUBLIC_DEPS skyobs::slam skyobs::error_model dsaam::dsaam nlohmann_json::nlohmann_json Eigen3::Eigen
+  PRIVATE_DEPS skyobs::slam_node skyobs::sim_camera skyobs::sim_coverage skyobs::sim_gusts skyobs::sim_random
+               skyobs::msgs yaml-cpp fmt::fmt)
+
+skyobs_add_command(crop SOURCES tools/crop_command.cpp
+  DEPS skyobs::crop_mission skyobs::sim_camera skyobs::sim_coverage skyobs::sim_gusts skyobs::sim_random
+       CLI11::CLI11 yaml-cpp fmt::fmt opencv_imgcodecs)
+target_compile_definitions(skyobs-crop PRIVATE SKYOBS_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+configure_file(tools/plot_crop.py ${CMAKE_BINARY_DIR}/tools/plot_crop.py COPYONLY)

@@ -40,3 +40,11 @@ if(SKYOBS_BUILD_BENCH)
     SOURCES bench/slam_bench.cpp
     DEPS skyobs::slam skyobs::sim_camera skyobs::sim_gusts skyobs::sim_coverage)
 endif()
+
+# gs/slam: MonocularSlam wired to DSAAM flows (camera_image_t in; keyframe_t and
+# covisibility_graph_t out). The library above stays transport-free.
+skyobs_add_library(skyobs_slam_node ALIAS skyobs::slam_node
+  SOURCES src/slam_node.cpp
+  INCLUDE ${CMAKE_CURRENT_SOURCE_DIR}/include
+  PUBLIC_DEPS skyobs::slam dsaam::dsaam skyobs::msgs
+  PRIVATE_DEPS opencv_imgproc)

@@ -21,8 +21,5 @@ if(SKYOBS_BUILD_BENCH)
     DEPS skyobs::sim_camera skyobs::sim_random)
 endif()
 
-# `skyobs crop --fly-only`: the mission's world without the SLAM (coverage, gusts, camera).
-skyobs_add_command(crop
-  SOURCES tools/crop_main.cpp
-  DEPS skyobs::sim_camera skyobs::sim_coverage skyobs::sim_gusts skyobs::sim_random CLI11::CLI11 yaml-cpp
-       opencv_imgcodecs)
+# `skyobs crop` (and its --fly-only mode) is a ground-station command now
+# (ground_station/mission/tools/crop_command.cpp): sim does not depend on the ground station.

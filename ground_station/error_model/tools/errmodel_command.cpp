@@ -9,7 +9,9 @@
 // `baseline_calibration` the same for the Hessian baseline when every graph carries
 // `baseline_sigma` (else null, with `baseline_reason`); and, unless --no-figures, the PNG
 // figures of thesis figs. 3.7-3.8 and 3.18-3.22 drawn by plot_errmodel.py.
-// (`skyobs errmodel dataset`, from crop missions, is not here yet.)
+//   skyobs errmodel dataset --runs N --out DIR [--seed S] [--missions FILE,...]
+// flies crop missions (skyobs::mission::MakeErrmodelDataset: overlap 30-90 %, radius 35-50 m,
+// a snapshot every 100 keyframes) into a dataset directory for train and eval.
 #include <algorithm>
 #include <chrono>
 #include <cstdlib>
@@ -30,6 +32,7 @@
 #include "skyobs/error_model/model_io.hpp"
 #include "skyobs/error_model/synthetic_graphs.hpp"
 #include "skyobs/error_model/trainer.hpp"
+#include "skyobs/mission/errmodel_dataset.hpp"
 
 namespace em = skyobs::error_model;
 using nlohmann::json;
@@ -211,9 +214,46 @@ int main(int argc, char** argv) {
   eval->add_flag("--no-figures", no_figures,
                  "write report.json only, no PNG (the figures need python3-matplotlib)");
 
+  auto* dataset = app.add_subcommand("dataset", "fly crop missions into a dataset directory");
+  skyobs::mission::ErrmodelDatasetOptions dataset_options;
+  for (const char* area : {"boustrophedon", "hammer", "irregular", "l_shape", "ring"}) {
+    dataset_options.mission_files.push_back(fmt::format("{}/launch/missions/crop_{}.yaml",
+                                                        SKYOBS_SOURCE_DIR, area));
+  }
+  dataset->add_option("--runs", dataset_options.runs, "number of crop missions")
+      ->required()
+      ->check(CLI::PositiveNumber);
+  dataset->add_option("--out", dataset_options.out_dir, "dataset directory")->required();
+  dataset->add_option("--seed", dataset_options.seed, "draws each run's overlap, radius, gusts")
+      ->capture_default_str();
+  dataset->add_option("--missions", dataset_options.mission_files,
+                      "the areas, flown in turn (default: launch/missions/crop_*.yaml)")
+      ->delimiter(',');
+  dataset->add_option("--max-duration", dataset_options.max_duration_s,
+                      "[s] stop every flight then (small datasets)");
+  dataset->add_option("--snapshot-every", dataset_options.snapshot_every, "[keyframes]")
+      ->capture_default_str();
+
   CLI11_PARSE(app, argc, argv);
   const bool figures_on = !no_figures;
   try {
+    if (dataset->parsed()) {
+      dataset_options.progress = [&dataset_options](int run, const std::string& area, bool done) {
+        fmt::print(stderr, "errmodel dataset: run {}/{} {}{}\n", run + 1, dataset_options.runs, area,
+                   done ? " (done before)" : "");
+      };
+      const auto runs = skyobs::mission::MakeErrmodelDataset(dataset_options);
+      size_t graphs = 0;
+      for (const auto& r : runs) {
+        fmt::print("run {:3d} {:<20} overlap {:.2f} radius {:4.1f} m: {:4d} keyframes, ATE {:.3f} m, "
+                   "{} graphs{}\n",
+                   r.index, r.area, r.overlap, r.turn_radius, r.keyframes, r.ate_rmse_m,
+                   r.graphs.size(), r.resumed ? " (done before)" : "");
+        graphs += r.graphs.size();
+      }
+      fmt::print("wrote {} graphs of {} runs to {}\n", graphs, runs.size(), dataset_options.out_dir);
+      return graphs > 0 ? 0 : 1;
+    }
     if (synth->parsed()) {
       std::filesystem::create_directories(synth_out);
       const auto graphs = em::make_synthetic_dataset(synth_config, count, synth_seed);

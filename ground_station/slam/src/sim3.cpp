@@ -30,11 +30,24 @@ Sim3 align_sim3(const std::vector<Eigen::Vector3d>& p, const std::vector<Eigen::
     src.col(i) = p[static_cast<std::size_t>(i)];
     dst.col(i) = q[static_cast<std::size_t>(i)];
   }
-  // Umeyama (1991) eq. 40-42: the SVD of the cross-covariance gives R, then s and t.
-  const Eigen::Matrix4d T = Eigen::umeyama(src, dst, true);
-  const Eigen::Matrix3d sR = T.topLeftCorner<3, 3>();
-  const double s = std::cbrt(sR.determinant());
-  return Sim3(s, sR / s, T.topRightCorner<3, 1>());
+  // Umeyama 1991, eqs. 38-42, written out (Eigen::umeyama's assembly of its 4x4 result
+  // trips GCC 12's -Warray-bounds at -march=x86-64-v3, a false positive no pragma silences):
+  // with the means mu, the centred sets and the cross-covariance
+  // Sigma = (1/n) sum (q_i - mu_q)(p_i - mu_p)^T = U D V^T, S = diag(1, 1, det(U) det(V)),
+  // R = U S V^T, s = tr(D S) / sigma_p^2, t = mu_q - s R mu_p.
+  const Eigen::Vector3d mu_p = src.rowwise().mean();
+  const Eigen::Vector3d mu_q = dst.rowwise().mean();
+  const Eigen::Matrix3Xd a = src.colwise() - mu_p;
+  const Eigen::Matrix3Xd b = dst.colwise() - mu_q;
+  const double inv_n = 1.0 / static_cast<double>(n);
+  const Eigen::Matrix3d sigma = inv_n * b * a.transpose();
+  const double var_p = inv_n * a.squaredNorm();
+  const Eigen::JacobiSVD<Eigen::Matrix3d> svd(sigma, Eigen::ComputeFullU | Eigen::ComputeFullV);
+  Eigen::Vector3d S = Eigen::Vector3d::Ones();
+  if (svd.matrixU().determinant() * svd.matrixV().determinant() < 0.0) S(2) = -1.0;
+  const Eigen::Matrix3d R = svd.matrixU() * S.asDiagonal() * svd.matrixV().transpose();
+  const double s = var_p > 0.0 ? svd.singularValues().dot(S) / var_p : 1.0;
+  return Sim3(s, R, mu_q - s * R * mu_p);
 }
 
 Sim3Result ransac_sim3(const std::vector<Eigen::Vector3d>& p1, const std::vector<Eigen::Vector3d>& p2,

@@ -8,6 +8,8 @@
 
 #include <Eigen/Geometry>
 
+#include "skyobs/slam/sim3.hpp"
+
 namespace skyobs::slam {
 
 AlignedError absolute_trajectory_error(const std::vector<Eigen::Vector3d>& p_M,
@@ -18,23 +20,18 @@ AlignedError absolute_trajectory_error(const std::vector<Eigen::Vector3d>& p_M,
                                 " true positions, expected equal numbers, at least 3");
   }
   const long n = static_cast<long>(p_M.size());
-  Eigen::Matrix3Xd src(3, n), dst(3, n);
-  for (long i = 0; i < n; ++i) {
-    src.col(i) = p_M[static_cast<std::size_t>(i)];
-    dst.col(i) = p_W[static_cast<std::size_t>(i)];
-  }
-  const Eigen::Matrix4d T = Eigen::umeyama(src, dst, true);
+  const Sim3 S_WM = align_sim3(p_M, p_W);  // Umeyama 1991
   AlignedError e;
-  const Eigen::Matrix3d sR = T.topLeftCorner<3, 3>();
-  e.scale = std::cbrt(sR.determinant());
-  e.R = sR / e.scale;
-  e.t = T.topRightCorner<3, 1>();
+  e.scale = S_WM.s;
+  e.R = S_WM.R;
+  e.t = S_WM.t;
+  const Eigen::Matrix3d sR = e.scale * e.R;
   double sum = 0.0;
   for (long i = 0; i < n; ++i) {
-    const double d = (sR * src.col(i) + e.t - dst.col(i)).norm();
+    const double d = (sR * p_M[static_cast<std::size_t>(i)] + e.t - p_W[static_cast<std::size_t>(i)]).norm();
     sum += d * d;
     e.ate_max = std::max(e.ate_max, d);
-    if (i > 0) e.trajectory_length += (dst.col(i) - dst.col(i - 1)).norm();
+    if (i > 0) e.trajectory_length += (p_W[static_cast<std::size_t>(i)] - p_W[static_cast<std::size_t>(i - 1)]).norm();
   }
   e.ate_rmse = std::sqrt(sum / static_cast<double>(n));
   return e;

@@ -30,3 +30,29 @@ if(TARGET dsaam::dds)
                    ${CMAKE_CURRENT_SOURCE_DIR})
   set_tests_properties(mission_cloud_dds PROPERTIES LABELS "integration;dds" TIMEOUT 600)
 endif()
+
+# The crop mission (issue 12): RunCropMission on a short flight twice (report, snapshots,
+# same bits under another executor; ~20 s), and `skyobs crop` as users run it (~15 s).
+skyobs_add_test(mission_crop_test
+  SOURCES crop_mission_test.cpp
+  DEPS skyobs::crop_mission
+  LABELS integration slow)
+target_compile_definitions(mission_crop_test PRIVATE SKYOBS_LAUNCH_DIR="${SKYOBS_LAUNCH_DIR}")
+
+find_package(OpenCV REQUIRED COMPONENTS core imgcodecs)
+skyobs_add_test(mission_crop_cli_test
+  SOURCES crop_cli_test.cpp
+  DEPS opencv_core opencv_imgcodecs
+  LABELS integration slow)
+target_include_directories(mission_crop_cli_test SYSTEM PRIVATE ${OpenCV_INCLUDE_DIRS})
+target_compile_definitions(mission_crop_cli_test PRIVATE SKYOBS_CROP_BIN="$<TARGET_FILE:skyobs-crop>"
+                                                          SKYOBS_LAUNCH_DIR="${SKYOBS_LAUNCH_DIR}")
+add_dependencies(mission_crop_cli_test skyobs-crop)
+
+# The error model's dataset from crop missions (issue 13, `skyobs errmodel dataset`): two
+# short runs, made again alone and resumed (~30 s).
+skyobs_add_test(mission_errmodel_dataset_test
+  SOURCES errmodel_dataset_test.cpp
+  DEPS skyobs::crop_mission
+  LABELS integration slow)
+target_compile_definitions(mission_errmodel_dataset_test PRIVATE SKYOBS_LAUNCH_DIR="${SKYOBS_LAUNCH_DIR}")

@@ -1,5 +1,6 @@
 // SPDX-License-Identifier: MIT
-// `skyobs crop --fly-only` end to end on a launch mission: poses at the camera rate, frames.
+// `skyobs crop` as users run it: --fly-only (poses at the camera rate, frames, cross-track
+// figures) and the whole mission (report, trajectories, snapshots, figure).
 #include <gtest/gtest.h>
 
 #include <cstdio>
@@ -28,7 +29,7 @@ TEST(CropCliTest, FliesAMissionAndWritesPosesAndFrames) {
   fs::remove_all(dir);
   const std::string mission = std::string(SKYOBS_LAUNCH_DIR) + "/missions/crop_boustrophedon.yaml";
   std::string out;
-  ASSERT_EQ(run("--fly-only --mission " + mission + " --out " + dir.string() +
+  ASSERT_EQ(run("--fly-only --config " + mission + " --out " + dir.string() +
                     " --frames 2 --max-duration 20",
                 &out),
             0)
@@ -111,6 +112,43 @@ TEST(CropCliTest, FailsWithAMessageOnAMissingMission) {
   EXPECT_NE(run("--fly-only --mission /nonexistent/m.yaml --out /tmp/skyobs_crop_cli_none", &out),
             0);
   EXPECT_NE(out.find("/nonexistent/m.yaml"), std::string::npos) << out;
+}
+
+// The whole mission, briefly: every output where the README says it is.
+TEST(CropCliTest, RunsTheMissionAndWritesReportTrajectoriesSnapshotsAndFigure) {
+  const fs::path dir = fs::temp_directory_path() / "skyobs_crop_cli_test_mission";
+  fs::remove_all(dir);
+  fs::create_directories(dir / "snapshots");
+  std::ofstream(dir / "snapshots" / "snapshot_999.json") << "{}";  // an earlier run's: removed
+  const std::string mission = std::string(SKYOBS_LAUNCH_DIR) + "/missions/crop_hammer.yaml";
+  std::string out;
+  ASSERT_EQ(run("--config " + mission + " --out " + dir.string() +
+                    " --max-duration 2 --seed 5 --overlap 0.5 --radius 38 --snapshot-every 3",
+                &out),
+            0)
+      << out;
+  EXPECT_NE(out.find("crop crop_hammer: 65 images over 2.0 s"), std::string::npos) << out;
+  EXPECT_NE(out.find("ATE "), std::string::npos) << out;
+  std::ifstream report_in(dir / "report.json");
+  std::stringstream report;
+  report << report_in.rdbuf();
+  for (const char* key : {"\"ate_rmse_m\"", "\"trajectory_length_m\"", "\"keyframes\"", "\"loop_closures\"",
+                          "\"frames_per_second\"", "\"rpe_trans_rmse_m\"", "\"map_points\"", "\"seed\": 5",
+                          "\"overlap\": 0.5", "\"turn_radius_m\": 38.0"}) {
+    EXPECT_NE(report.str().find(key), std::string::npos) << key << " in " << report.str();
+  }
+  for (const char* name : {"timing.json", "graph.json", "keyframes_slam.tum", "keyframes_truth.tum",
+                           "keyframes_aligned.tum", "figures/covisibility.png", "snapshots/snapshot_000.json"}) {
+    EXPECT_TRUE(fs::exists(dir / name)) << name;
+  }
+  EXPECT_FALSE(fs::exists(dir / "snapshots" / "snapshot_999.json"));
+}
+
+TEST(CropCliTest, FailsWithAMessageOnABadOption) {
+  std::string out;
+  const std::string mission = std::string(SKYOBS_LAUNCH_DIR) + "/missions/crop_hammer.yaml";
+  EXPECT_NE(run("--config " + mission + " --out /tmp/skyobs_crop_cli_bad --overlap 1.5", &out), 0);
+  EXPECT_NE(out.find("overlap 1.5"), std::string::npos) << out;
 }
 
 }  // namespace

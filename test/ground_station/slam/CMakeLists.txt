@@ -20,6 +20,7 @@ skyobs_add_test(slam_test
     edge_features_test.cpp
   DEPS ${slam_test_deps}
   LABELS unit)
+target_compile_definitions(slam_test PRIVATE SKYOBS_SLAM_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data")
 
 # Whole rendered flights through the SLAM (about 15-20 s each).
 skyobs_add_test(slam_sequence_test
@@ -42,3 +43,9 @@ skyobs_add_test(slam_loop_closing_test
   SOURCES loop_closing_test.cpp
   DEPS ${slam_test_deps}
   LABELS integration slow)
+
+# gs/slam on DSAAM flows: decoding, bad messages, a pose jump, the output flows (~5 s).
+skyobs_add_test(slam_node_test
+  SOURCES slam_node_test.cpp
+  DEPS ${slam_test_deps} skyobs::slam_node
+  LABELS integration)

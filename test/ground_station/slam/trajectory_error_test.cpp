@@ -1,7 +1,10 @@
 // SPDX-License-Identifier: MIT
 #include "skyobs/slam/trajectory_error.hpp"
 
+#include <fstream>
 #include <random>
+#include <sstream>
+#include <string>
 #include <stdexcept>
 
 #include <gtest/gtest.h>
@@ -37,6 +40,41 @@ TEST(SlamTrajectoryErrorTest, RmseOfIsotropicNoiseIsItsScale) {
   }
   const AlignedError e = absolute_trajectory_error(p_M, p_W);
   EXPECT_NEAR(e.ate_rmse, 0.1 * std::sqrt(3.0), 0.01);
+}
+
+std::vector<Eigen::Vector3d> ReadTumPositions(const std::string& path) {
+  std::ifstream in(path);
+  EXPECT_TRUE(in) << path;
+  std::vector<Eigen::Vector3d> p;
+  std::string line;
+  while (std::getline(in, line)) {
+    if (line.empty() || line[0] == '#') continue;
+    std::istringstream ss(line);
+    double t = 0, x = 0, y = 0, z = 0;
+    ss >> t >> x >> y >> z;
+    p.emplace_back(x, y, z);
+  }
+  return p;
+}
+
+// A committed pair (the keyframes of 30 s of skyobs crop on crop_ring, in the SLAM map
+// frame and the truth, TUM files) and what evo 1.38.1 says of it (evo_ape.txt, computed with
+// `evo_ape tum truth.tum estimate.tum --align --correct_scale` through evo's Python API).
+TEST(SlamTrajectoryErrorTest, AgreesWithEvoOnACommittedPair) {
+  const std::string dir = std::string(SKYOBS_SLAM_TEST_DATA_DIR) + "/evo_pair/";
+  const auto p_W = ReadTumPositions(dir + "truth.tum");
+  const auto p_M = ReadTumPositions(dir + "estimate.tum");
+  ASSERT_EQ(p_W.size(), 31u);
+  std::ifstream in(dir + "evo_ape.txt");
+  std::string line, key;
+  std::getline(in, line);  // comment
+  double evo_rmse = 0, evo_max = 0;
+  in >> key >> evo_rmse >> key >> evo_max;
+  ASSERT_GT(evo_rmse, 0.0);
+  const AlignedError e = absolute_trajectory_error(p_M, p_W);
+  EXPECT_GT(e.scale, 100.0);  // a monocular map: median depth 1 for 150 m
+  EXPECT_NEAR(e.ate_rmse, evo_rmse, 1e-9);
+  EXPECT_NEAR(e.ate_max, evo_max, 1e-9);
 }
 
 TEST(SlamTrajectoryErrorTest, RejectsMismatchedInput) {

@@ -14,11 +14,4 @@ target_include_directories(sim_camera_cli_test SYSTEM PRIVATE ${OpenCV_INCLUDE_D
 target_compile_definitions(sim_camera_cli_test PRIVATE SKYOBS_CAMERA_BIN="$<TARGET_FILE:skyobs-camera>")
 add_dependencies(sim_camera_cli_test skyobs-camera)
 
-skyobs_add_test(sim_crop_cli_test
-  SOURCES crop_cli_test.cpp
-  DEPS opencv_core opencv_imgcodecs
-  LABELS integration)
-target_include_directories(sim_crop_cli_test SYSTEM PRIVATE ${OpenCV_INCLUDE_DIRS})
-target_compile_definitions(sim_crop_cli_test PRIVATE SKYOBS_CROP_BIN="$<TARGET_FILE:skyobs-crop>"
-                                                     SKYOBS_LAUNCH_DIR="${SKYOBS_LAUNCH_DIR}")
-add_dependencies(sim_crop_cli_test skyobs-crop)
+# `skyobs crop --fly-only` is tested with the command, in test/ground_station/mission.
