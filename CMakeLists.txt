@@ -18,6 +18,9 @@ set(SKYOBS_SANITIZE "" CACHE STRING "Sanitizers for every project target, e.g. a
 # The optional parts default to on when their packages are found (see cmake/SkyobsOptions.cmake).
 option(SKYOBS_WITH_ROS "Build the ROS 1 bridge and transport (needs Debian's ROS 1)" ON)
 option(SKYOBS_WITH_DDS "Build the Cyclone DDS transport" ON)
+# x86-64 micro-architecture level of every target (cmake/SkyobsOptions.cmake): "auto" takes
+# x86-64-v3 (AVX2, FMA) when the building machine runs it, else the baseline.
+set(SKYOBS_X86_LEVEL "auto" CACHE STRING "auto | x86-64 | x86-64-v2 | x86-64-v3 | x86-64-v4")
 
 include(SkyobsHelpers)
 include(SkyobsOptions)

@@ -33,4 +33,37 @@ if(SKYOBS_WITH_DDS)
     set(SKYOBS_WITH_DDS OFF)  # a normal variable: installing the packages turns it back on
   endif()
 endif()
-message(STATUS "skyobs: ROS 1 ${SKYOBS_WITH_ROS}, DDS ${SKYOBS_WITH_DDS}, sanitizers '${SKYOBS_SANITIZE}'")
+
+# Instruction set. The GP likelihood and the planner are dense linear algebra (Eigen), 1.7x
+# faster with AVX2 + FMA than with the x86-64 baseline's SSE2 (`skyobs gp bench`, n = 600).
+# Determinism: one build gives the same bits on every machine that runs it; builds of
+# different levels differ in the last bits (FMA contracts a*b + c), so the hosts of one
+# multi-host simulation use builds of the same level (the configure line below names it).
+set(SKYOBS_X86_FLAGS "")
+if(CMAKE_SYSTEM_PROCESSOR MATCHES "x86_64|AMD64")
+  set(_skyobs_level "${SKYOBS_X86_LEVEL}")
+  if(_skyobs_level STREQUAL "auto")
+    include(CheckCXXSourceRuns)
+    set(CMAKE_REQUIRED_QUIET ON)
+    check_cxx_source_runs([=[
+      int main() {
+        __builtin_cpu_init();
+        return __builtin_cpu_supports("avx2") && __builtin_cpu_supports("fma") &&
+               __builtin_cpu_supports("bmi2") ? 0 : 1;
+      }]=] SKYOBS_HOST_RUNS_X86_64_V3)
+    unset(CMAKE_REQUIRED_QUIET)
+    if(SKYOBS_HOST_RUNS_X86_64_V3)
+      set(_skyobs_level "x86-64-v3")
+    else()
+      set(_skyobs_level "x86-64")
+    endif()
+  endif()
+  if(NOT _skyobs_level MATCHES "^x86-64(-v[234])?$")
+    message(FATAL_ERROR "SKYOBS_X86_LEVEL '${SKYOBS_X86_LEVEL}': expected auto, x86-64, "
+                        "x86-64-v2, x86-64-v3 or x86-64-v4")
+  endif()
+  set(SKYOBS_X86_FLAGS "-march=${_skyobs_level}")
+  add_compile_options(${SKYOBS_X86_FLAGS})  # every target, so Eigen's kernels agree (ODR)
+endif()
+message(STATUS "skyobs: ROS 1 ${SKYOBS_WITH_ROS}, DDS ${SKYOBS_WITH_DDS}, sanitizers "
+               "'${SKYOBS_SANITIZE}', instruction set '${SKYOBS_X86_FLAGS}'")
