@@ -5,7 +5,8 @@
 skyobs_add_library(skyobs_mapper ALIAS skyobs::mapper
   SOURCES src/wind_mapper.cpp
   INCLUDE ${CMAKE_CURRENT_SOURCE_DIR}/include
-  PUBLIC_DEPS skyobs::gp skyobs::msgs)
+  PUBLIC_DEPS skyobs::gp skyobs::msgs
+  PRIVATE_DEPS Threads::Threads)
 skyobs_add_library(skyobs_mapper_node ALIAS skyobs::mapper_node
   SOURCES src/mapper_node.cpp
   INCLUDE ${CMAKE_CURRENT_SOURCE_DIR}/include

@@ -2,8 +2,11 @@
 #include "skyobs/mapper_node/wind_mapper.hpp"
 
 #include <algorithm>
+#include <exception>
 #include <stdexcept>
 #include <string>
+#include <thread>
+#include <vector>
 
 namespace skyobs::mapper {
 namespace {
@@ -56,11 +59,27 @@ void WindMapper::AddSample(std::int64_t utime, int uav_id, const Eigen::Vector3d
 
 std::array<gp::OptimizerSummary, WindMapper::kNumComponents> WindMapper::LearnHyperparameters() {
   std::array<gp::OptimizerSummary, kNumComponents> summaries;
-  for (int c = 0; c < kNumComponents; ++c) {
-    gp::OptimizerOptions o = options_.optimizer;
-    // A fresh, reproducible restart sequence per step and component.
-    o.seed = options_.seed + static_cast<std::uint64_t>(learning_steps_ * kNumComponents + c);
-    summaries[c] = gps_[c].OptimizeHyperparameters(o);
+  std::array<std::exception_ptr, kNumComponents> errors;
+  auto learn = [this, &summaries, &errors](int c) {
+    try {
+      gp::OptimizerOptions o = options_.optimizer;
+      // A fresh, reproducible restart sequence per step and component.
+      o.seed = options_.seed + static_cast<std::uint64_t>(learning_steps_ * kNumComponents + c);
+      summaries[c] = gps_[c].OptimizeHyperparameters(o);
+    } catch (...) {
+      errors[c] = std::current_exception();
+    }
+  };
+  if (options_.parallel_components) {
+    std::vector<std::thread> others;
+    for (int c = 1; c < kNumComponents; ++c) others.emplace_back(learn, c);
+    learn(0);
+    for (std::thread& t : others) t.join();
+  } else {
+    for (int c = 0; c < kNumComponents; ++c) learn(c);
+  }
+  for (const std::exception_ptr& e : errors) {
+    if (e) std::rethrow_exception(e);  // the first component's error, whatever the timing
   }
   ++learning_steps_;
   return summaries;

@@ -84,6 +84,38 @@ TEST(WindMapperTest, LearningImprovesTheFitAndIsReproducible) {
   }
 }
 
+TEST(WindMapperTest, TheThreeGpsOnThreadsGiveTheBitsOfOneThread) {
+  WindMapperOptions parallel;
+  parallel.seed = 7;
+  WindMapperOptions serial = parallel;
+  serial.parallel_components = false;
+  WindMapper a(parallel);
+  WindMapper b(serial);
+  for (int step = 0; step < 3; ++step) {  // warm starts from the previous step's optimum
+    Feed(a, 20 * step, 20 * step + 19);
+    Feed(b, 20 * step, 20 * step + 19);
+    const auto sa = a.LearnHyperparameters();
+    const auto sb = b.LearnHyperparameters();
+    for (int c = 0; c < 3; ++c) {
+      EXPECT_EQ(sa[c].evaluations, sb[c].evaluations) << "step " << step << " component " << c;
+      EXPECT_EQ(sa[c].log_marginal_likelihood, sb[c].log_marginal_likelihood);
+    }
+  }
+  gp_model_t ma;
+  gp_model_t mb;
+  a.FillModel(60 * kSecond, ma);
+  b.FillModel(60 * kSecond, mb);
+  for (int c = 0; c < 3; ++c) {
+    const gp_hyperparameters_t& x = ma.hyperparameters[c];
+    const gp_hyperparameters_t& y = mb.hyperparameters[c];
+    for (int d = 0; d < 3; ++d) EXPECT_EQ(x.length_scale[d], y.length_scale[d]);
+    EXPECT_EQ(x.length_scale_t, y.length_scale_t);
+    EXPECT_EQ(x.sigma_f, y.sigma_f);
+    EXPECT_EQ(x.sigma_n, y.sigma_n);
+    EXPECT_EQ(x.log_marginal_likelihood, y.log_marginal_likelihood);
+  }
+}
+
 TEST(WindMapperTest, RejectsSamplesOutOfOrderOrNotFinite) {
   WindMapper mapper;
   mapper.AddSample(5 * kSecond, 0, Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero());

@@ -30,6 +30,11 @@ struct WindMapperOptions {
   gp::OptimizerOptions optimizer = gp::OptimizerOptions::Online();
   gp::SampleRetention::Options retention;  ///< h_tol = 0.1, 60 s (thesis 1.4.1.3)
   std::uint64_t seed = 0;                  ///< seed of the optimiser's restarts
+  /// Learn the three GPs' hyperparameters on three threads at once. They share nothing
+  /// (each its own samples' copy, likelihood and NLopt instance, seeds fixed per component),
+  /// so the results are the same bits either way (tested); only the wall time differs, and
+  /// the step is on the planner's critical path.
+  bool parallel_components = true;
 };
 
 /// The ground station's wind map (thesis 1.2): three independent zero-mean GPs, one per
