@@ -41,7 +41,7 @@ namespace {
 struct Options {
   bool fly_only = false;
   std::string config = std::string(SKYOBS_SOURCE_DIR) + "/launch/missions/crop_boustrophedon.yaml";
-  std::string out = "crop_out";
+  std::string out = "out/crop";
   std::optional<double> overlap;
   std::optional<double> radius;
   std::optional<std::uint64_t> seed;
