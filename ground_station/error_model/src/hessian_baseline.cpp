@@ -8,6 +8,7 @@
 #include <string>
 #include <vector>
 
+#include <Eigen/Cholesky>
 #include <Eigen/Eigenvalues>
 #include <Eigen/Geometry>
 #include <ceres/ceres.h>
@@ -89,11 +90,11 @@ void validate(const BundleAdjustmentDescription& ba) {
   for (size_t o = 0; o < ba.observations.size(); ++o) {
     const BaObservation& ob = ba.observations[o];
     if (ob.keyframe < 0 || ob.keyframe >= num_k || ob.point < 0 || ob.point >= num_p ||
-        !ob.uv.allFinite()) {
+        !ob.uv.allFinite() || !(ob.sigma >= 0.0 && std::isfinite(ob.sigma))) {
       fail("observation " + std::to_string(o) + " (keyframe " + std::to_string(ob.keyframe) +
            ", point " + std::to_string(ob.point) + "): expected keyframe in [0, " +
            std::to_string(num_k) + "), point in [0, " + std::to_string(num_p) +
-           ") and a finite pixel");
+           "), a finite pixel and a finite sigma >= 0");
     }
     const BaKeyframe& kf = ba.keyframes[static_cast<size_t>(ob.keyframe)];
     const double z = (kf.R_CM * ba.p_M_points[static_cast<size_t>(ob.point)] + kf.p_CM).z();
@@ -170,42 +171,112 @@ HessianBaseline compute_hessian_baseline(const BundleAdjustmentDescription& ba) 
     fail("keyframes 0 and 1 at the same position: the scale gauge (their baseline) is undefined");
   }
 
-  ceres::Problem problem;
-  for (int i = 0; i < num_k; ++i) {
-    problem.AddParameterBlock(q[static_cast<size_t>(i)].data(), 4,
-                              new ceres::EigenQuaternionManifold);
-    problem.AddParameterBlock(c[static_cast<size_t>(i)].data(), 3);
+  // The Gauss-Newton information J^T J, landmarks marginalised by their Schur complement,
+  // then inverted densely with Eigen. (Ceres' Covariance with SPARSE_QR gave the same numbers
+  // to ~1e-14, but not the same bits twice in one process: SuiteSparseQR's BLAS rounds as
+  // its buffers happen to be aligned; this path is deterministic and 20x faster at 500
+  // keyframes.) Pose parameters per keyframe: a rotation increment (Ceres'
+  // EigenQuaternionManifold chart: the position covariance does not depend on the chart)
+  // and the position p_MK; landmarks 3 each.
+  const std::vector<double> inv_sigma = [&ba] {
+    std::vector<double> v;
+    for (const BaObservation& ob : ba.observations) {
+      v.push_back(1.0 / (ob.sigma > 0.0 ? ob.sigma : ba.pixel_sigma));
+    }
+    return v;
+  }();
+  const int num_p = static_cast<int>(p.size());
+  const int n_pose = 6 * num_k;
+  Eigen::MatrixXd H = Eigen::MatrixXd::Zero(n_pose, n_pose);
+  // Per observation: J_pose (2 x 6) and J_point (2 x 3), grouped by landmark.
+  struct ObservationJacobian {
+    int keyframe = 0;
+    Eigen::Matrix<double, 2, 6> J_pose;
+    Eigen::Matrix<double, 2, 3> J_point;
+  };
+  std::vector<std::vector<ObservationJacobian>> by_point(static_cast<size_t>(num_p));
+  const ceres::EigenQuaternionManifold chart;
+  for (size_t o = 0; o < ba.observations.size(); ++o) {
+    const BaObservation& ob = ba.observations[o];
+    const ceres::AutoDiffCostFunction<ReprojectionResidual, 2, 4, 3, 3> cost(
+        new ReprojectionResidual{ba.intrinsics, ob.uv, inv_sigma[o]});
+    const size_t k = static_cast<size_t>(ob.keyframe);
+    const double* params[3] = {q[k].data(), c[k].data(), p[static_cast<size_t>(ob.point)].data()};
+    Eigen::Vector2d r;
+    Eigen::Matrix<double, 2, 4, Eigen::RowMajor> J_q;
+    Eigen::Matrix<double, 2, 3, Eigen::RowMajor> J_c, J_p;
+    double* jacobians[3] = {J_q.data(), J_c.data(), J_p.data()};
+    cost.Evaluate(params, r.data(), jacobians);
+    Eigen::Matrix<double, 4, 3, Eigen::RowMajor> plus;
+    chart.PlusJacobian(q[k].data(), plus.data());
+    ObservationJacobian j;
+    j.keyframe = ob.keyframe;
+    j.J_pose << J_q * plus, J_c;
+    j.J_point = J_p;
+    H.block<6, 6>(6 * ob.keyframe, 6 * ob.keyframe) += j.J_pose.transpose() * j.J_pose;
+    by_point[static_cast<size_t>(ob.point)].push_back(j);
   }
-  for (const BaObservation& ob : ba.observations) {
-    auto* cost = new ceres::AutoDiffCostFunction<ReprojectionResidual, 2, 4, 3, 3>(
-        new ReprojectionResidual{ba.intrinsics, ob.uv, 1.0 / ba.pixel_sigma});
-    problem.AddResidualBlock(cost, nullptr, q[static_cast<size_t>(ob.keyframe)].data(),
-                             c[static_cast<size_t>(ob.keyframe)].data(),
-                             p[static_cast<size_t>(ob.point)].data());
+  for (int pt = 0; pt < num_p; ++pt) {
+    const auto& obs = by_point[static_cast<size_t>(pt)];
+    if (obs.empty()) continue;
+    Eigen::Matrix3d H_ll = Eigen::Matrix3d::Zero();
+    for (const ObservationJacobian& j : obs) H_ll += j.J_point.transpose() * j.J_point;
+    const Eigen::LLT<Eigen::Matrix3d> llt(H_ll);
+    const Eigen::Vector3d d = H_ll.diagonal();
+    if (llt.info() != Eigen::Success || !(llt.matrixL()(2, 2) > 1e-9 * std::sqrt(d.maxCoeff()))) {
+      throw std::runtime_error("compute_hessian_baseline: J^T J is rank deficient: landmark " +
+                               std::to_string(pt) + " (" + std::to_string(obs.size()) +
+                               " observations) has no depth information (no parallax)");
+    }
+    // H_pp -= H_pl H_ll^-1 H_lp over the keyframes observing the landmark.
+    std::vector<Eigen::Matrix<double, 6, 3>> W;  // H_pl per observation
+    std::vector<Eigen::Matrix<double, 6, 3>> V;  // H_pl H_ll^-1
+    for (const ObservationJacobian& j : obs) {
+      W.push_back(j.J_pose.transpose() * j.J_point);
+      V.push_back(llt.solve(W.back().transpose()).transpose());
+    }
+    for (size_t a = 0; a < obs.size(); ++a) {
+      for (size_t b = 0; b < obs.size(); ++b) {
+        H.block<6, 6>(6 * obs[a].keyframe, 6 * obs[b].keyframe) -= V[a] * W[b].transpose();
+      }
+    }
   }
   // Gauge (see the header): keyframe 0's pose, and keyframe 1's largest baseline coordinate.
-  problem.SetParameterBlockConstant(q[0].data());
-  problem.SetParameterBlockConstant(c[0].data());
-  problem.SetManifold(c[1].data(), new ceres::SubsetManifold(3, {scale_axis}));
-
-  ceres::Covariance::Options options;
-  options.algorithm_type = ceres::SPARSE_QR;
-  options.num_threads = 1;  // deterministic, and the machine is shared
-  options.apply_loss_function = false;
-  ceres::Covariance covariance(options);
-  std::vector<const double*> blocks;
-  for (int i = 0; i < num_k; ++i) blocks.push_back(c[static_cast<size_t>(i)].data());
-  if (!covariance.Compute(blocks, &problem)) {
+  std::vector<int> free;
+  for (int i = 6; i < n_pose; ++i) {
+    if (i != 6 + 3 + scale_axis) free.push_back(i);
+  }
+  const int n_free = static_cast<int>(free.size());
+  Eigen::MatrixXd S(n_free, n_free);
+  for (int a = 0; a < n_free; ++a) {
+    for (int b = 0; b < n_free; ++b) S(a, b) = H(free[static_cast<size_t>(a)], free[static_cast<size_t>(b)]);
+  }
+  S = 0.5 * (S + S.transpose()).eval();
+  const Eigen::LLT<Eigen::MatrixXd> llt(S);
+  const Eigen::VectorXd l_diag = llt.matrixLLT().diagonal();
+  if (llt.info() != Eigen::Success || !(l_diag.minCoeff() > 1e-7 * l_diag.maxCoeff())) {
     throw std::runtime_error(
         "compute_hessian_baseline: J^T J of " + std::to_string(num_k) + " keyframes, " +
-        std::to_string(problem.NumResidualBlocks()) +
-        " observations is rank deficient (Ceres Covariance, SPARSE_QR): some pose or landmark "
-        "is not observable beyond the fixed gauge");
+        std::to_string(ba.observations.size()) +
+        " observations is rank deficient: some pose or landmark is not observable beyond the "
+        "fixed gauge");
   }
-  Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor> cov_M(3 * num_k,
-                                                                               3 * num_k);
-  if (!covariance.GetCovarianceMatrix(blocks, cov_M.data())) {
-    throw std::runtime_error("compute_hessian_baseline: Ceres could not return the covariance");
+  // The positions' columns of S^-1 (keyframe 0 and the fixed coordinate stay zero).
+  std::vector<int> row_of(static_cast<size_t>(n_pose), -1);
+  for (int a = 0; a < n_free; ++a) row_of[static_cast<size_t>(free[static_cast<size_t>(a)])] = a;
+  std::vector<int> position_rows;  // index in S of coordinate d of keyframe i, or -1
+  for (int i = 0; i < num_k; ++i) {
+    for (int d = 0; d < 3; ++d) position_rows.push_back(row_of[static_cast<size_t>(6 * i + 3 + d)]);
+  }
+  Eigen::MatrixXd E = Eigen::MatrixXd::Zero(n_free, 3 * num_k);
+  for (int m = 0; m < 3 * num_k; ++m) {
+    if (position_rows[static_cast<size_t>(m)] >= 0) E(position_rows[static_cast<size_t>(m)], m) = 1.0;
+  }
+  const Eigen::MatrixXd X = llt.solve(E);
+  Eigen::MatrixXd cov_M = Eigen::MatrixXd::Zero(3 * num_k, 3 * num_k);
+  for (int m = 0; m < 3 * num_k; ++m) {
+    const int row = position_rows[static_cast<size_t>(m)];
+    if (row >= 0) cov_M.row(m) = X.row(row);
   }
 
   // Cov_W = s^2 (I_K (x) R_WM) Cov_M (I_K (x) R_WM)^T, block by block.

@@ -233,6 +233,8 @@ int main(int argc, char** argv) {
                       "[s] stop every flight then (small datasets)");
   dataset->add_option("--snapshot-every", dataset_options.snapshot_every, "[keyframes]")
       ->capture_default_str();
+  dataset->add_flag("!--no-baseline", dataset_options.hessian_baseline,
+                    "graphs without the Hessian baseline (faster; eval then scores the model only)");
 
   CLI11_PARSE(app, argc, argv);
   const bool figures_on = !no_figures;

@@ -288,13 +288,15 @@ CropRunResult RunCropMission(const CropMissionOptions& options) {
       [&](const covisibility_graph_t& graph, const slam::SlamNode& node) {
         if (snapshot_dir.empty()) return;
         const auto t0 = Clock::now();
-        const CropGraphSampleResult s = CropGraphSample(node.slam(), node.truth());
+        const CropGraphSampleResult s = CropGraphSample(node.slam(), node.truth(), options.hessian_baseline);
         CropSnapshot snap;
         snap.graph_id = graph.graph_id;
         snap.utime = graph.utime;
         snap.keyframes = s.sample.num_keyframes();
         snap.edges = static_cast<int>(s.sample.edges.size());
         snap.dropped_edges = s.dropped_edges;
+        snap.baseline = s.baseline;
+        snap.baseline_message = s.baseline_message;
         if (s.ok) {
           char name[64];
           std::snprintf(name, sizeof name, "snapshot_%03lld.json", static_cast<long long>(graph.graph_id));
@@ -380,7 +382,9 @@ CropRunResult RunCropMission(const CropMissionOptions& options) {
                          {"utime", s.utime},
                          {"keyframes", s.keyframes},
                          {"edges", s.edges},
-                         {"dropped_edges", s.dropped_edges}});
+                         {"dropped_edges", s.dropped_edges},
+                         {"baseline", s.baseline ? json("hessian")
+                                                 : json(s.baseline_message.empty() ? "off" : s.baseline_message)}});
   }
   report["snapshots"] = snaps;
   report["skipped_snapshots"] = skipped_snapshots;

@@ -6,13 +6,69 @@
 #include <vector>
 
 #include "skyobs/error_model/edge_features.hpp"
+#include "skyobs/error_model/hessian_baseline.hpp"
 #include "skyobs/slam/sim3.hpp"
 #include "skyobs/slam/trajectory_error.hpp"
 
 namespace skyobs::mission {
+namespace {
+
+// The map's bundle adjustment as plain values (keyframes in `index` order), aligned by `a`.
+error_model::BundleAdjustmentDescription BundleAdjustmentOf(const slam::MonocularSlam& slam,
+                                                            const std::map<long, int>& index,
+                                                            const slam::Sim3& a) {
+  const slam::Map& map = slam.map();
+  const slam::PinholeCamera& cam = slam.config().camera;
+  error_model::BundleAdjustmentDescription ba;
+  ba.intrinsics.fx = cam.fx;
+  ba.intrinsics.fy = cam.fy;
+  ba.intrinsics.cx = cam.cx;
+  ba.intrinsics.cy = cam.cy;
+  ba.pixel_sigma = 1.0;
+  ba.map_to_world.scale = a.s;
+  ba.map_to_world.R_WM = a.R;
+  ba.map_to_world.p_WM = a.t;
+  ba.keyframes.resize(index.size());
+  for (const auto& [id, k] : index) {
+    const Eigen::Isometry3d X_CM = map.keyframe(id)->X_MC().inverse();
+    ba.keyframes[static_cast<std::size_t>(k)].R_CM = X_CM.linear();
+    ba.keyframes[static_cast<std::size_t>(k)].p_CM = X_CM.translation();
+  }
+  // Landmarks by id (the map's order), each with its observations in keyframes of the map.
+  std::map<long, const slam::MapPoint*> points;
+  for (const auto& [id, kf] : map.keyframes()) {
+    for (const slam::MapPoint* mp : kf->frame().map_points) {
+      if (mp != nullptr && !mp->bad()) points.emplace(mp->id(), mp);
+    }
+  }
+  for (const auto& [pid, mp] : points) {
+    std::vector<error_model::BaObservation> obs;
+    for (const auto& [kf_id, i] : mp->observations()) {
+      const auto k = index.find(kf_id);
+      if (k == index.end()) continue;
+      const slam::Frame& f = map.keyframe(kf_id)->frame();
+      error_model::BaObservation o;
+      o.keyframe = k->second;
+      o.uv = f.pixel(static_cast<std::size_t>(i));
+      o.sigma = std::sqrt(f.sigma2(static_cast<std::size_t>(i)));
+      obs.push_back(o);
+    }
+    if (obs.size() < 2) continue;  // a landmark seen once adds no information on the poses
+    const int point = static_cast<int>(ba.p_M_points.size());
+    ba.p_M_points.push_back(mp->p_M());
+    for (error_model::BaObservation& o : obs) {
+      o.point = point;
+      ba.observations.push_back(o);
+    }
+  }
+  return ba;
+}
+
+}  // namespace
 
 CropGraphSampleResult CropGraphSample(const slam::MonocularSlam& slam,
-                                      const std::map<std::int64_t, Eigen::Isometry3d>& truth) {
+                                      const std::map<std::int64_t, Eigen::Isometry3d>& truth,
+                                      bool hessian_baseline) {
   CropGraphSampleResult out;
   const slam::Map& map = slam.map();
   std::map<long, int> index;
@@ -90,6 +146,14 @@ CropGraphSampleResult CropGraphSample(const slam::MonocularSlam& slam,
     out.ok = true;
   } catch (const std::invalid_argument& e) {
     out.message = e.what();
+  }
+  if (out.ok && hessian_baseline) {
+    try {
+      out.sample.baseline_sigma = error_model::compute_hessian_baseline(BundleAdjustmentOf(slam, index, a)).sigma();
+      out.baseline = true;
+    } catch (const std::exception& e) {  // invalid_argument or runtime_error: named, not fatal
+      out.baseline_message = e.what();
+    }
   }
   return out;
 }

@@ -120,6 +120,7 @@ std::vector<ErrmodelDatasetRun> MakeErrmodelDataset(const ErrmodelDatasetOptions
       crop.seed = run.seed;
       crop.max_duration_s = options.max_duration_s;
       crop.snapshot_every = options.snapshot_every;
+      crop.hessian_baseline = options.hessian_baseline;
       crop.out_dir = run_dir.string();
       CropRunResult result;
       try {

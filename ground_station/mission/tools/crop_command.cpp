@@ -50,6 +50,7 @@ struct Options {
   double l1_distance = firmware::PathFollowerConfig{}.l1_distance;
   std::string executor = "threads";
   int snapshot_every = 100;
+  bool baseline = true;
   bool figures = true;
 };
 
@@ -150,6 +151,8 @@ int Main(int argc, char** argv) {
   app.add_option("--snapshot-every", o.snapshot_every, "[keyframes] error-model snapshot period")
       ->capture_default_str();
   app.add_flag("!--no-figures", o.figures, "skip the matplotlib figure");
+  app.add_flag("!--no-baseline", o.baseline,
+               "snapshots without the Hessian baseline (faster; errmodel eval then has none)");
   CLI11_PARSE(app, argc, argv);
 
   if (o.fly_only) return FlyOnly(o);
@@ -163,6 +166,7 @@ int Main(int argc, char** argv) {
   m.l1_distance = o.l1_distance;
   m.out_dir = o.out;
   m.snapshot_every = o.snapshot_every;
+  m.hessian_baseline = o.baseline;
   m.executor = o.executor == "single" ? dsaam::Executor::kSingle : dsaam::Executor::kThreads;
   Progress progress;
   m.progress = [&progress](double t, std::size_t k) { progress(t, k); };

@@ -312,11 +312,15 @@ TEST(HessianBaselineTest, RankDeficientOrIllConditionedInputIsAClearError) {
 // Not bit for bit: SuiteSparseQR's BLAS kernels round differently with the alignment of
 // the buffers they get (measured: 7e-15 relative between calls of one process; two runs of
 // one program agree bit for bit).
-TEST(HessianBaselineTest, SameInputSameResultToRoundoff) {
+TEST(HessianBaselineTest, SameInputSameBits) {
+  // Bit for bit, also within one process (the dense Schur path; Ceres' SPARSE_QR covariance
+  // differed in the last bits from one call to the next).
   const BundleAdjustmentDescription ba = make_synthetic_bundle_adjustment(small_scene(), 4);
   const Eigen::MatrixXd a = compute_hessian_baseline(ba).position_covariance_W;
+  std::vector<double> noise(1000, 1.0);  // another heap layout for the second call
   const Eigen::MatrixXd b = compute_hessian_baseline(ba).position_covariance_W;
-  EXPECT_LE((a - b).cwiseAbs().maxCoeff(), kRoundoff * a.cwiseAbs().maxCoeff());
+  EXPECT_TRUE(a == b);
+  EXPECT_GT(noise.size(), 0u);
 }
 
 }  // namespace

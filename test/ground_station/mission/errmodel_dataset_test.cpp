@@ -91,6 +91,9 @@ TEST(ErrmodelDatasetTest, MakesReadableGraphsByAreaRepeatsBitForBitAndResumes) {
   for (const error_model::NamedSample& s : dataset) {
     EXPECT_TRUE(s.mission == "crop_boustrophedon" || s.mission == "crop_hammer") << s.name;
     EXPECT_NO_THROW(error_model::validate(s.sample, error_model::EdgeFeatures::kSize)) << s.name;
+    // The Hessian baseline rides along, a positive sigma for every pair.
+    ASSERT_TRUE(s.sample.has_baseline()) << s.name;
+    EXPECT_GT(s.sample.baseline_sigma(0, s.sample.num_keyframes() - 1), 0.0) << s.name;
   }
   EXPECT_TRUE(fs::exists(a / "runs" / "dataset.json"));
 

@@ -29,6 +29,9 @@ struct BaObservation {
   int keyframe = 0;
   int point = 0;
   Eigen::Vector2d uv = Eigen::Vector2d::Zero();  ///< [px]
+  /// [px] standard deviation of this measurement's coordinates (a SLAM weights each by its
+  /// pyramid level: ORB-SLAM's 1.2^level); 0 takes BundleAdjustmentDescription::pixel_sigma.
+  double sigma = 0.0;
 };
 
 /// The similarity that maps the monocular map frame onto the world W (ENU):
@@ -44,7 +47,7 @@ struct MapToWorld {
 /// estimate where the Hessian is evaluated.
 struct BundleAdjustmentDescription {
   PinholeIntrinsics intrinsics;
-  double pixel_sigma = 1.0;  ///< [px] standard deviation of each image coordinate
+  double pixel_sigma = 1.0;  ///< [px] standard deviation of each image coordinate (default)
   std::vector<BaKeyframe> keyframes;
   std::vector<Eigen::Vector3d> p_M_points;  ///< [map units] landmarks in M
   std::vector<BaObservation> observations;
@@ -72,12 +75,16 @@ struct HessianBaseline {
   Eigen::MatrixXd sigma() const;
 };
 
-/// Computes the Hessian baseline with Ceres' Covariance (SPARSE_QR on the full Jacobian,
-/// the landmarks included: Ceres marginalises them in the solve, nothing is dropped).
+/// Computes the Hessian baseline: the Gauss-Newton information J^T J (Jacobians by Ceres'
+/// autodiff), the landmarks marginalised exactly by their Schur complement (nothing is
+/// dropped), the gauge-fixed pose information inverted densely (Eigen LLT). Bit for bit
+/// reproducible (Ceres' Covariance with SPARSE_QR agreed to ~1e-14 but varied in the last
+/// bits between calls in one process, and was 5-10x slower).
 ///
-/// Residuals: r = (pi(R_CM p_M + p_CM) - uv) / pixel_sigma per observation, so that J^T J
-/// is the Fisher information and its inverse the covariance; parameters: per keyframe the
-/// quaternion of R_CM (Eigen's manifold) and its position p_MK, per landmark p_M.
+/// Residuals: r = (pi(R_CM p_M + p_CM) - uv) / sigma per observation (its own sigma, else
+/// pixel_sigma), so that J^T J is the Fisher information and its inverse the covariance;
+/// parameters: per keyframe a rotation increment of R_CM (the chart of Ceres'
+/// EigenQuaternionManifold) and its position p_MK, per landmark p_M.
 ///
 /// Gauge: monocular BA is defined up to a similarity of M (7 dof: rotation, translation,
 /// scale), so J^T J is singular until 7 are fixed. Chosen as a monocular SLAM fixes them: the

@@ -31,6 +31,9 @@ struct CropMissionOptions {
   /// Where the error-model snapshots go (DIR/snapshots/snapshot_NNN.json); empty: none.
   std::string out_dir;
   int snapshot_every = 100;                  ///< [keyframes] thesis 3.5.1
+  /// Give each snapshot the Hessian baseline of issue 13 (CropGraphSample): some seconds per
+  /// snapshot of a few hundred keyframes (error_model's hessian_baseline_bench).
+  bool hessian_baseline = true;
   dsaam::Executor executor = dsaam::Executor::kThreads;
   /// Told after each image [s of sim time] with the keyframes so far: progress display only.
   std::function<void(double t, std::size_t keyframes)> progress;
@@ -47,6 +50,8 @@ struct CropSnapshot {
   int keyframes = 0;
   int edges = 0;
   int dropped_edges = 0;     ///< edges whose features could not be computed (see CropGraphSample)
+  bool baseline = false;     ///< the snapshot carries the Hessian baseline
+  std::string baseline_message;  ///< why not, when asked for
 };
 
 /// A keyframe of the final map with its ground truth.

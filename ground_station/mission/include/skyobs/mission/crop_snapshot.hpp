@@ -20,6 +20,9 @@ struct CropGraphSampleResult {
   int dropped_edges = 0;  ///< edges whose features could not be computed (footprint off the ground)
   bool ok = false;        ///< the sample is valid (error_model::validate)
   std::string message;    ///< why not
+  /// The Hessian baseline was computed (sample.baseline_sigma filled), or why not.
+  bool baseline = false;
+  std::string baseline_message;
 };
 
 /// The map's keyframes (by id, index k in the sample) and covisibility edges as an
@@ -32,8 +35,16 @@ struct CropGraphSampleResult {
 /// camera poses. An edge whose features throw (an aligned footprint that misses the ground)
 /// is dropped and counted; a sample that is then invalid (disconnected, fewer than 3
 /// keyframes) has ok = false and says why. Never throws on the map's content.
+///
+/// With hessian_baseline, also the baseline of issue 13 (error_model::compute_hessian_baseline)
+/// on the map's bundle adjustment as it stands: the keyframes, the good landmarks seen by two
+/// of them or more, every such observation weighted as the SLAM's BA weights it (sigma =
+/// 1.2^level px), expressed in W by the same alignment as p_WK_estimate. A baseline that
+/// cannot be computed (rank deficient, ill conditioned) leaves baseline_sigma empty and says
+/// why in baseline_message; the sample stays usable.
 /// @throws std::logic_error if a keyframe has no truth.
 CropGraphSampleResult CropGraphSample(const slam::MonocularSlam& slam,
-                                      const std::map<std::int64_t, Eigen::Isometry3d>& truth);
+                                      const std::map<std::int64_t, Eigen::Isometry3d>& truth,
+                                      bool hessian_baseline = false);
 
 }  // namespace skyobs::mission

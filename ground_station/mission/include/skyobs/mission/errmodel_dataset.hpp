@@ -23,6 +23,7 @@ struct ErrmodelDatasetOptions {
   /// [s] stop each flight then (a small dataset for tests); infinity: the whole coverage.
   double max_duration_s = std::numeric_limits<double>::infinity();
   int snapshot_every = 100;  ///< [keyframes]
+  bool hessian_baseline = true;  ///< snapshots carry the Hessian baseline (CropGraphSample)
   /// Output directory: the graphs as DIR/<area>_run<NNN>_snapshot_<MMM>.json (a dataset
   /// directory for `errmodel train|eval`), each run's crop outputs in DIR/runs/run<NNN>/,
   /// and DIR/runs/dataset.json listing the runs (not in DIR: every DIR/*.json is a graph).
