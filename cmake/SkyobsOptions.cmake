@@ -36,9 +36,12 @@ endif()
 
 # Instruction set. The GP likelihood and the planner are dense linear algebra (Eigen), 1.7x
 # faster with AVX2 + FMA than with the x86-64 baseline's SSE2 (`skyobs gp bench`, n = 600).
-# Determinism: one build gives the same bits on every machine that runs it; builds of
-# different levels differ in the last bits (FMA contracts a*b + c), so the hosts of one
-# multi-host simulation use builds of the same level (the configure line below names it).
+# Determinism: one build gives the same bits on every machine that runs it. The compiler
+# may not contract a*b + c into an FMA on its own (-ffp-contract=off): contraction would
+# depend on inlining, so one expression could round differently at two call sites; Eigen's
+# kernels use FMA explicitly and keep their speed. Builds of different levels can still
+# differ in the last bits (those kernels), so the hosts of one multi-host simulation use
+# builds of the same level (the configure line below names it).
 set(SKYOBS_X86_FLAGS "")
 if(CMAKE_SYSTEM_PROCESSOR MATCHES "x86_64|AMD64")
   set(_skyobs_level "${SKYOBS_X86_LEVEL}")
@@ -62,8 +65,9 @@ if(CMAKE_SYSTEM_PROCESSOR MATCHES "x86_64|AMD64")
     message(FATAL_ERROR "SKYOBS_X86_LEVEL '${SKYOBS_X86_LEVEL}': expected auto, x86-64, "
                         "x86-64-v2, x86-64-v3 or x86-64-v4")
   endif()
-  set(SKYOBS_X86_FLAGS "-march=${_skyobs_level}")
+  set(SKYOBS_X86_FLAGS -march=${_skyobs_level} -ffp-contract=off)
   add_compile_options(${SKYOBS_X86_FLAGS})  # every target, so Eigen's kernels agree (ODR)
 endif()
+string(REPLACE ";" " " _skyobs_x86_flags_text "${SKYOBS_X86_FLAGS}")
 message(STATUS "skyobs: ROS 1 ${SKYOBS_WITH_ROS}, DDS ${SKYOBS_WITH_DDS}, sanitizers "
-               "'${SKYOBS_SANITIZE}', instruction set '${SKYOBS_X86_FLAGS}'")
+               "'${SKYOBS_SANITIZE}', instruction set '${_skyobs_x86_flags_text}'")

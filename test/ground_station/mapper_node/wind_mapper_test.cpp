@@ -5,6 +5,7 @@
 
 #include <cmath>
 #include <stdexcept>
+#include <vector>
 
 namespace skyobs::mapper {
 namespace {
@@ -24,18 +25,25 @@ Eigen::Vector3d Wind(const Eigen::Vector3d& p, double t) {
       1.5 * std::exp(-(p.x() * p.x() + p.y() * p.y()) / (2 * 200.0 * 200.0)) * std::cos(t / 100.0));
 }
 
-void Feed(WindMapper& mapper, int first, int last) {
+// Feeds samples k = first..last of the three UAVs; `fed` (optional) gets what was fed, for
+// comparisons: recomputing Wind() at a call site of its own can differ in the last bit (the
+// compiler may fold the libm calls there at compile time, correctly rounded, while the
+// runtime libm's FMA variants round otherwise).
+void Feed(WindMapper& mapper, int first, int last, std::vector<Eigen::Vector3d>* fed = nullptr) {
   for (int k = first; k <= last; ++k) {
     for (int uav = 0; uav < 3; ++uav) {
       const Eigen::Vector3d p = Position(uav, k);
-      mapper.AddSample(k * kSecond, uav, p, Wind(p, k));
+      const Eigen::Vector3d w = Wind(p, k);
+      mapper.AddSample(k * kSecond, uav, p, w);
+      if (fed != nullptr) fed->push_back(w);
     }
   }
 }
 
 TEST(WindMapperTest, RetentionDropsSamplesOfAllThreeGps) {
   WindMapper mapper;  // l_t = 50 s initially: samples older than 107.3 s go
-  Feed(mapper, 0, 199);
+  std::vector<Eigen::Vector3d> fed;
+  Feed(mapper, 0, 199, &fed);
   // Kept: ages <= 107.30 s from t = 199 s, i.e. k >= 92 (199 - 91 = 108 > 107.3).
   EXPECT_EQ(mapper.num_samples(), 3 * (199 - 92 + 1));
   for (int c = 0; c < 3; ++c) {
@@ -50,7 +58,7 @@ TEST(WindMapperTest, RetentionDropsSamplesOfAllThreeGps) {
   EXPECT_EQ(msg.samples.back().uav_id, 2);
   const Eigen::Vector3d p = Position(2, 199);
   EXPECT_EQ(msg.samples.back().p_W[1], p.y());
-  EXPECT_EQ(msg.samples.back().wind_W[2], Wind(p, 199).z());
+  EXPECT_EQ(msg.samples.back().wind_W[2], fed.back().z());
 }
 
 TEST(WindMapperTest, LearningImprovesTheFitAndIsReproducible) {
