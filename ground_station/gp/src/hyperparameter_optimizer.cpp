@@ -99,6 +99,53 @@ double Uniform01(std::mt19937_64& rng) {
   return static_cast<double>(rng() >> 11) * 0x1.0p-53;
 }
 
+// NLopt is given -L / 2^k with 2^k <= n, about the per-sample value: scaling back is exact.
+// The first L-BFGS step of NLopt (Luksan's PLIS) is a steepest-descent step of unit
+// length, i.e. of the size of the gradient: for -L that is n times the size of a
+// reasonable step in log hyperparameters, and the line search then spends evaluations
+// coming back (4 of 28 from one warm start at n = 600). Later steps, and the tolerances
+// other than ftol_abs (scaled in MinimiseOn), do not depend on the scale.
+double ObjectiveScale(int num_samples) {
+  return std::ldexp(1.0, -std::ilogb(std::max(num_samples, 1)));
+}
+
+// One NLopt minimisation of -L on `likelihood` from *x, which it updates.
+struct Phase {
+  nlopt_result result = NLOPT_FAILURE;
+  double log_marginal_likelihood = -HUGE_VAL;  // L at *x, -inf if unusable
+  int evaluations = 0;
+  std::string message;  // NLopt's result name, GTOL_REACHED, and the error if any
+  bool usable = false;
+};
+
+Phase MinimiseOn(nlopt_opt opt, Objective& objective, LogMarginalLikelihood& likelihood,
+                 double absolute_function_tolerance, LogHyperparameters* x) {
+  objective.likelihood = &likelihood;
+  objective.scale = ObjectiveScale(likelihood.num_samples());
+  objective.error = nullptr;
+  objective.gradient_tolerance_reached = false;
+  nlopt_set_ftol_abs(opt, absolute_function_tolerance * objective.scale);
+  const int evaluations_before = likelihood.evaluations();
+  double f = HUGE_VAL;
+  Phase phase;
+  phase.result = nlopt_optimize(opt, x->data(), &f);
+  phase.evaluations = likelihood.evaluations() - evaluations_before;
+  const bool stationary =
+      phase.result == NLOPT_FORCED_STOP && objective.gradient_tolerance_reached && !objective.error;
+  phase.message = stationary ? "GTOL_REACHED" : NloptResultName(phase.result);
+  if (objective.error) {
+    try {
+      std::rethrow_exception(objective.error);
+    } catch (const std::exception& e) {
+      phase.message += std::string(": ") + e.what();
+    }
+  }
+  phase.usable = (phase.result > 0 || phase.result == NLOPT_ROUNDOFF_LIMITED || stationary) &&
+                 !objective.error && std::isfinite(f) && x->allFinite();
+  if (phase.usable) phase.log_marginal_likelihood = -f / objective.scale;
+  return phase;
+}
+
 }  // namespace
 
 const char* ToString(OptimizerStatus status) {
@@ -134,7 +181,8 @@ std::string OptimizerSummary::BriefReport() const {
 OptimizerOptions OptimizerOptions::Online() {
   OptimizerOptions o;
   o.restarts = 1;
-  o.absolute_function_tolerance = 1e-5;
+  o.restart_subsample_stride = 2;
+  o.absolute_function_tolerance = 1e-4;
   o.projected_gradient_tolerance = 1e-2;
   return o;
 }
@@ -146,11 +194,17 @@ HyperparameterOptimizer::HyperparameterOptimizer(const OptimizerOptions& options
       !(options.relative_function_tolerance >= 0.0) ||
       !(options.relative_parameter_tolerance >= 0.0) ||
       !(options.absolute_function_tolerance >= 0.0) ||
-      !(options.projected_gradient_tolerance >= 0.0) || !(options.basin_hopping_step > 0.0)) {
+      !(options.projected_gradient_tolerance >= 0.0) || !(options.basin_hopping_step > 0.0) ||
+      options.restart_subsample_stride < 1 || options.restart_subsample_min_samples < 1 ||
+      !(options.restart_screening_margin >= 0.0)) {
     throw std::invalid_argument(
         "gp::OptimizerOptions: restarts = " + std::to_string(options.restarts) +
         ", max_evaluations_per_run = " + std::to_string(options.max_evaluations_per_run) +
         ", lbfgs_memory = " + std::to_string(options.lbfgs_memory) +
+        ", restart_subsample_stride = " + std::to_string(options.restart_subsample_stride) +
+        ", restart_subsample_min_samples = " +
+        std::to_string(options.restart_subsample_min_samples) +
+        ", restart_screening_margin = " + std::to_string(options.restart_screening_margin) +
         ", basin_hopping_step = " + std::to_string(options.basin_hopping_step) +
         ", absolute_function_tolerance = " + std::to_string(options.absolute_function_tolerance) +
         ", expected restarts >= 0, the others >= 1, non-negative tolerances and a step > 0");
@@ -174,26 +228,27 @@ OptimizerSummary HyperparameterOptimizer::Optimize(LogMarginalLikelihood& likeli
   nlopt_opt opt = owner.get();
   if (opt == nullptr) throw std::runtime_error("gp::HyperparameterOptimizer: nlopt_create failed");
   Objective objective;
-  objective.likelihood = &likelihood;
   objective.bounds = &bounds;
   objective.gradient_tolerance = options_.projected_gradient_tolerance;
-  // -L per sample, to a power of two (2^k <= n) so that scaling back is exact. The first
-  // L-BFGS step of NLopt (Luksan's PLIS) is a steepest-descent step of unit length, i.e.
-  // of the size of the gradient: for -L that is n times the size of a reasonable step in
-  // log hyperparameters, and the line search then spends evaluations coming back (4 of 28
-  // from one warm start at n = 600). Later steps, and the tolerances other than ftol_abs
-  // (scaled below), do not depend on the scale.
-  objective.scale = std::ldexp(1.0, -std::ilogb(std::max(likelihood.num_samples(), 1)));
   objective.opt = opt;
   nlopt_set_lower_bounds(opt, bounds.log_lower.data());
   nlopt_set_upper_bounds(opt, bounds.log_upper.data());
   nlopt_set_min_objective(opt, &NegativeLogLikelihood, &objective);
   nlopt_set_ftol_rel(opt, options_.relative_function_tolerance);
   nlopt_set_xtol_rel(opt, options_.relative_parameter_tolerance);
-  nlopt_set_ftol_abs(opt, options_.absolute_function_tolerance * objective.scale);
   nlopt_set_maxeval(opt, options_.max_evaluations_per_run);
   nlopt_set_vector_storage(opt, static_cast<unsigned>(options_.lbfgs_memory));
 
+  // The subsample of the coarse-to-fine restarts, made once for all of them.
+  std::unique_ptr<LogMarginalLikelihood> subsample;
+  if (options_.restarts > 0 && options_.restart_subsample_stride > 1 &&
+      likelihood.num_samples() >= options_.restart_subsample_min_samples) {
+    subsample = std::make_unique<LogMarginalLikelihood>(
+        likelihood.Subsample(options_.restart_subsample_stride));
+  }
+
+  int reference_run = -2;  // the best run whose basin's subsample optimum is known (-2: none)
+  double reference_log_likelihood = -HUGE_VAL;
   std::string first_error;
   for (int run = 0; run <= options_.restarts; ++run) {
     LocalRun local;
@@ -213,27 +268,52 @@ OptimizerSummary HyperparameterOptimizer::Optimize(LogMarginalLikelihood& likeli
       local.start = bounds.Clamp(local.start);
     }
     local.end = local.start;
-    objective.error = nullptr;
-    objective.gradient_tolerance_reached = false;
-    const int evaluations_before = likelihood.evaluations();
-    double f = HUGE_VAL;
-    const nlopt_result result = nlopt_optimize(opt, local.end.data(), &f);
-    local.evaluations = likelihood.evaluations() - evaluations_before;
-    const bool stationary =
-        result == NLOPT_FORCED_STOP && objective.gradient_tolerance_reached && !objective.error;
-    local.nlopt_result = static_cast<int>(result);
-    local.nlopt_message = stationary ? "GTOL_REACHED" : NloptResultName(result);
-    summary.evaluations += local.evaluations;
-    const bool usable = result > 0 || result == NLOPT_ROUNDOFF_LIMITED || stationary;
-    if (objective.error) {
-      try {
-        std::rethrow_exception(objective.error);
-      } catch (const std::exception& e) {
-        local.nlopt_message += std::string(": ") + e.what();
+    std::string coarse_message;
+    if (run > 0 && subsample) {
+      // Coarse: converge on the subsample. Its optimum is compared with the subsample's
+      // optimum in the basin of the best run so far (reached from that run's end, in a few
+      // evaluations, once per best run): only a restart that beats it there is a candidate
+      // and goes on, fine, on all the samples from its coarse end.
+      if (reference_run != summary.best_run) {
+        LogHyperparameters reference_end =
+            summary.best_run >= 0 ? summary.runs[summary.best_run].end : warm_start;
+        const Phase reference = MinimiseOn(opt, objective, *subsample,
+                                           options_.absolute_function_tolerance, &reference_end);
+        summary.subsample_evaluations += reference.evaluations;
+        reference_run = summary.best_run;
+        reference_log_likelihood = reference.log_marginal_likelihood;  // -inf if unusable
       }
+      LogHyperparameters coarse_end = local.start;
+      const Phase coarse = MinimiseOn(opt, objective, *subsample,
+                                      options_.absolute_function_tolerance, &coarse_end);
+      local.subsample_evaluations = coarse.evaluations;
+      summary.subsample_evaluations += coarse.evaluations;
+      if (coarse.usable && !(coarse.log_marginal_likelihood >
+                             reference_log_likelihood + options_.restart_screening_margin)) {
+        // Screened out: the run keeps its coarse end, and no log likelihood on all the
+        // samples (never evaluated there).
+        local.end = coarse_end;
+        local.log_marginal_likelihood = -HUGE_VAL;
+        local.nlopt_result = static_cast<int>(coarse.result);
+        local.nlopt_message = "SCREENED_OUT: subsample " + coarse.message + " at log L " +
+                              std::to_string(coarse.log_marginal_likelihood) +
+                              ", the best run's basin has " +
+                              std::to_string(reference_log_likelihood);
+        summary.runs.push_back(std::move(local));
+        continue;
+      }
+      // A coarse phase that fails leaves the fine one to start from the restart point.
+      if (coarse.usable) local.end = coarse_end;
+      coarse_message = "subsample " + coarse.message + ", then ";
     }
-    local.log_marginal_likelihood = std::isfinite(f) ? -f / objective.scale : -HUGE_VAL;
-    if (usable && !objective.error && std::isfinite(f) && local.end.allFinite()) {
+    const Phase fine =
+        MinimiseOn(opt, objective, likelihood, options_.absolute_function_tolerance, &local.end);
+    local.evaluations = fine.evaluations;
+    local.nlopt_result = static_cast<int>(fine.result);
+    local.nlopt_message = coarse_message + fine.message;
+    local.log_marginal_likelihood = fine.log_marginal_likelihood;
+    summary.evaluations += local.evaluations;
+    if (fine.usable) {
       if (summary.best_run < 0 ||
           local.log_marginal_likelihood > summary.runs[summary.best_run].log_marginal_likelihood) {
         summary.best_run = run;

@@ -35,6 +35,22 @@ LogMarginalLikelihood::LogMarginalLikelihood(const Inputs& X, const Eigen::Vecto
   gradient_terms_.resize(n);
 }
 
+LogMarginalLikelihood LogMarginalLikelihood::Subsample(int stride) const {
+  if (stride < 1) {
+    throw std::invalid_argument("gp::LogMarginalLikelihood::Subsample: stride = " +
+                                std::to_string(stride) + ", expected >= 1");
+  }
+  const Eigen::Index n = y_.size();
+  const Eigen::Index m = (n + stride - 1) / stride;
+  Inputs X(m, kInputDim);
+  Eigen::VectorXd y(m);
+  for (Eigen::Index i = 0; i < m; ++i) {
+    X.row(i) = X_.row(i * stride);
+    y[i] = y_[i * stride];
+  }
+  return LogMarginalLikelihood(X, y);
+}
+
 double LogMarginalLikelihood::Evaluate(const LogHyperparameters& log_theta,
                                        LogHyperparameters* gradient) {
   if (!log_theta.allFinite()) {

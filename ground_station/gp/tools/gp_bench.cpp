@@ -201,9 +201,10 @@ int RunBench(const BenchOptions& options) {
       const Stats s = Summarise(seconds);
       medians.push_back(s.median);
       fmt::print("  {}: {:.3f} s per GP (median; min {:.3f}, max {:.3f}; processor time "
-                 "{:.3f} s), {} evaluations, log L = {:.4f} ({:+.4f} vs reference), {}\n",
+                 "{:.3f} s), {} evaluations (+ {} on the subsample), log L = {:.4f} ({:+.4f} "
+                 "vs reference), {}\n",
                  mode.name, s.median, s.min, s.max, Summarise(cpu_seconds).median,
-                 summary.evaluations,
+                 summary.evaluations, summary.subsample_evaluations,
                  summary.log_marginal_likelihood,
                  summary.log_marginal_likelihood - reference.log_marginal_likelihood,
                  ToString(summary.status));

@@ -1,7 +1,7 @@
 // SPDX-License-Identifier: MIT
 // `skyobs gp`: the wind GP of thesis 1.2 from the command line.
 //   skyobs gp fit --samples FILE.csv [--restarts N] [--seed S] [--init l_x,l_y,l_z,l_t,sf,sn]
-//                 [--online]
+//                 [--online] [--subsample-stride K]
 // fits the hyperparameters of one GP to rows x,y,z,t,value and prints JSON;
 //   skyobs gp bench [--sizes N...] [--repeats R] [--restarts N] [--seed S]
 // times the mapper's online step (gp_bench.hpp).
@@ -58,12 +58,14 @@ int Fit(const std::string& samples_path, const skyobs::gp::OptimizerOptions& opt
       {"hyperparameters", ToJson(summary.hyperparameters)},
       {"log_marginal_likelihood", Number(summary.log_marginal_likelihood)},
       {"evaluations", summary.evaluations},
+      {"subsample_evaluations", summary.subsample_evaluations},
       {"local_runs", summary.runs.size()},
       {"seconds", seconds},
       {"status", skyobs::gp::ToString(summary.status)},
       {"message", summary.message},
       {"max_jitter", summary.max_jitter},
       {"restart_strategy", skyobs::gp::ToString(options.restart_strategy)},
+      {"restart_subsample_stride", options.restart_subsample_stride},
       {"tolerances",
        {{"ftol_rel", options.relative_function_tolerance},
         {"ftol_abs", options.absolute_function_tolerance},
@@ -77,6 +79,7 @@ int Fit(const std::string& samples_path, const skyobs::gp::OptimizerOptions& opt
                       {"end", ToJson(Hyperparameters::FromLog(r.end))},
                       {"log_marginal_likelihood", Number(r.log_marginal_likelihood)},
                       {"evaluations", r.evaluations},
+                      {"subsample_evaluations", r.subsample_evaluations},
                       {"result", r.nlopt_message}});
     }
     out["runs"] = runs;
@@ -135,11 +138,17 @@ int main(int argc, char** argv) {
                   "basin-hopping step in each log hyperparameter")
       ->check(CLI::PositiveNumber)
       ->capture_default_str();
+  fit->add_option("--subsample-stride", options.restart_subsample_stride,
+                  "coarse-to-fine restarts: each restart first converges on every k-th sample "
+                  "(1: off)")
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
   fit->add_flag("--verbose", verbose, "also print every local run");
   bool online = false;
   fit->add_flag("--online", online,
-                "the mapper's online step (OptimizerOptions::Online(): one restart, tolerances "
-                "--ftol-abs 1e-5 --gtol 1e-2); options given explicitly still apply");
+                "the mapper's online step (OptimizerOptions::Online(): one restart, "
+                "--subsample-stride 2 --ftol-abs 1e-4 --gtol 1e-2); options given explicitly "
+                "still apply");
 
   skyobs::gp::bench::BenchOptions bench_options;
   CLI::App* bench = app.add_subcommand(
@@ -174,6 +183,9 @@ int main(int argc, char** argv) {
     }
     if (fit->count("--gtol") == 0) {
       options.projected_gradient_tolerance = preset.projected_gradient_tolerance;
+    }
+    if (fit->count("--subsample-stride") == 0) {
+      options.restart_subsample_stride = preset.restart_subsample_stride;
     }
     if (fit->count("--max-evaluations") == 0) {
       options.max_evaluations_per_run = preset.max_evaluations_per_run;

@@ -53,14 +53,20 @@ TEST(GpCommandTest, OnlinePresetAndExplicitOptions) {
   const nlohmann::json online = nlohmann::json::parse(RunCommand(fit, &status));
   ASSERT_EQ(status, 0);
   EXPECT_EQ(online["local_runs"], 2);  // warm start + one restart
-  EXPECT_EQ(online["tolerances"]["ftol_abs"], 1e-5);
+  EXPECT_EQ(online["tolerances"]["ftol_abs"], 1e-4);
   EXPECT_EQ(online["tolerances"]["gtol"], 1e-2);
+  EXPECT_EQ(online["restart_subsample_stride"], 2);
   const nlohmann::json zero =
       nlohmann::json::parse(RunCommand(fit + " --restarts 0 --gtol 1e-3", &status));
   ASSERT_EQ(status, 0);
   EXPECT_EQ(zero["local_runs"], 1);
   EXPECT_EQ(zero["tolerances"]["gtol"], 1e-3);
-  EXPECT_EQ(zero["tolerances"]["ftol_abs"], 1e-5);
+  EXPECT_EQ(zero["tolerances"]["ftol_abs"], 1e-4);
+  const nlohmann::json stride =
+      nlohmann::json::parse(RunCommand(fit + " --subsample-stride 1", &status));
+  ASSERT_EQ(status, 0);
+  EXPECT_EQ(stride["restart_subsample_stride"], 1);
+  EXPECT_EQ(stride["subsample_evaluations"], 0);
   // sklearn's optimum is -7.59998 (data/sklearn_reference.json).
   EXPECT_GT(online["log_marginal_likelihood"].get<double>(), -7.61);
 }

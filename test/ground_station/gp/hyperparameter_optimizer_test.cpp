@@ -4,6 +4,8 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cmath>
+#include <cstdint>
 #include <stdexcept>
 
 #include "test_data.hpp"
@@ -191,6 +193,97 @@ TEST(HyperparameterOptimizerOnlineTest, AbsoluteFunctionToleranceStopsARun) {
   EXPECT_LT(s.evaluations, options.max_evaluations_per_run);
 }
 
+// Coarse-to-fine restarts (OptimizerOptions::restart_subsample_stride). The warm start sits
+// on a plateau: length scales of 1 m between samples 15 m apart make K diagonal, whose
+// likelihood does not depend on them, so the warm-start run stays there and only a restart
+// (uniform in the box) finds the wind. Screened on every second sample, the restarts must
+// find as good a fit as on all the samples, in fewer evaluations on all the samples.
+TEST(HyperparameterOptimizerScreeningTest, ScreenedRestartsEscapeAPlateauLikeFullRestarts) {
+  Inputs X;
+  Eigen::VectorXd y;
+  FlightSamples(240, 41, &X, &y, 0.25);
+  Hyperparameters plateau;
+  plateau.length_scales = Input::Constant(1.0);
+  plateau.sigma_f = 1.0;
+  plateau.sigma_n = 0.1;
+  for (const std::uint64_t seed : {3u, 4u, 5u}) {
+    OptimizerOptions full;
+    full.restarts = 3;
+    full.seed = seed;
+    full.restart_strategy = RestartStrategy::kUniform;
+    OptimizerOptions screened = full;
+    screened.restart_subsample_stride = 2;
+    screened.restart_subsample_min_samples = 200;
+    LogMarginalLikelihood lml(X, y);
+    const OptimizerSummary f = HyperparameterOptimizer(full).Optimize(lml, plateau);
+    const OptimizerSummary s = HyperparameterOptimizer(screened).Optimize(lml, plateau);
+    ASSERT_TRUE(s.IsSolutionUsable()) << s.BriefReport();
+    EXPECT_EQ(f.subsample_evaluations, 0);
+    EXPECT_GT(s.subsample_evaluations, 0);
+    // The warm-start run is the same in both and stays on the plateau.
+    EXPECT_EQ(s.runs[0].log_marginal_likelihood, f.runs[0].log_marginal_likelihood);
+    EXPECT_GT(f.log_marginal_likelihood, f.runs[0].log_marginal_likelihood + 20.0) << "seed "
+                                                                                   << seed;
+    EXPECT_GT(s.log_marginal_likelihood, f.log_marginal_likelihood - 0.1) << "seed " << seed;
+    EXPECT_NE(s.best_run, 0) << "seed " << seed;
+    EXPECT_LT(s.evaluations, f.evaluations) << "seed " << seed;
+    // The reported value is the likelihood at the reported point, on all the samples.
+    EXPECT_NEAR(lml.Evaluate(s.hyperparameters.ToLog()), s.log_marginal_likelihood, 1e-9);
+    for (const LocalRun& r : s.runs) {
+      const bool screened_out = r.nlopt_message.rfind("SCREENED_OUT", 0) == 0;
+      if (screened_out) {
+        EXPECT_EQ(r.evaluations, 0);
+        EXPECT_EQ(r.log_marginal_likelihood, -HUGE_VAL);
+      }
+      EXPECT_LE(r.log_marginal_likelihood, s.log_marginal_likelihood);
+    }
+  }
+}
+
+// A restart that ends in the warm start's basin is screened out: the online step on the
+// mapper's situation costs the warm-start run plus subsample evaluations only, and the
+// result is the warm-start run's, bit for bit, and the same bits on every call.
+TEST(HyperparameterOptimizerScreeningTest, RestartInTheSameBasinIsScreenedOut) {
+  Inputs X;
+  Eigen::VectorXd y;
+  FlightSamples(240, 42, &X, &y, 0.25);
+  LogMarginalLikelihood previous(X.topRows(210), y.head(210));
+  OptimizerOptions offline;
+  offline.restarts = 4;
+  const Hyperparameters warm =
+      HyperparameterOptimizer(offline).Optimize(previous, Hyperparameters{}).hyperparameters;
+  OptimizerOptions online = OptimizerOptions::Online();
+  online.restart_subsample_min_samples = 200;
+  OptimizerOptions warm_only = online;
+  warm_only.restarts = 0;
+  LogMarginalLikelihood lml(X, y);
+  const OptimizerSummary a = HyperparameterOptimizer(online).Optimize(lml, warm);
+  const OptimizerSummary b = HyperparameterOptimizer(online).Optimize(lml, warm);
+  const OptimizerSummary w = HyperparameterOptimizer(warm_only).Optimize(lml, warm);
+  ASSERT_EQ(a.runs.size(), 2u);
+  EXPECT_EQ(a.runs[1].nlopt_message.rfind("SCREENED_OUT", 0), 0u) << a.runs[1].nlopt_message;
+  EXPECT_EQ(a.evaluations, w.evaluations);
+  EXPECT_GT(a.subsample_evaluations, 0);
+  EXPECT_EQ(a.hyperparameters.ToLog(), w.hyperparameters.ToLog());
+  EXPECT_EQ(a.hyperparameters.ToLog(), b.hyperparameters.ToLog());
+  EXPECT_EQ(a.subsample_evaluations, b.subsample_evaluations);
+  EXPECT_EQ(a.runs[1].end, b.runs[1].end);
+}
+
+// Below restart_subsample_min_samples the restarts run on all the samples.
+TEST(HyperparameterOptimizerScreeningTest, SmallSetsRestartOnAllSamples) {
+  Inputs X;
+  Eigen::VectorXd y;
+  FlightSamples(90, 21, &X, &y);
+  OptimizerOptions options = OptimizerOptions::Online();
+  ASSERT_GT(options.restart_subsample_stride, 1);
+  ASSERT_GT(options.restart_subsample_min_samples, 90);
+  LogMarginalLikelihood lml(X, y);
+  const OptimizerSummary s = HyperparameterOptimizer(options).Optimize(lml, Hyperparameters{});
+  EXPECT_EQ(s.subsample_evaluations, 0);
+  EXPECT_GT(s.runs[1].evaluations, 0);
+}
+
 TEST(HyperparameterOptimizerOptionsTest, RejectsBadOptions) {
   OptimizerOptions options;
   options.restarts = -1;
@@ -200,6 +293,12 @@ TEST(HyperparameterOptimizerOptionsTest, RejectsBadOptions) {
   EXPECT_THROW(HyperparameterOptimizer{options}, std::invalid_argument);
   options = OptimizerOptions{};
   options.absolute_function_tolerance = -1e-4;
+  EXPECT_THROW(HyperparameterOptimizer{options}, std::invalid_argument);
+  options = OptimizerOptions{};
+  options.restart_subsample_stride = 0;
+  EXPECT_THROW(HyperparameterOptimizer{options}, std::invalid_argument);
+  options = OptimizerOptions{};
+  options.restart_screening_margin = -0.1;
   EXPECT_THROW(HyperparameterOptimizer{options}, std::invalid_argument);
 }
 

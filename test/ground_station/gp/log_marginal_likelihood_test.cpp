@@ -98,6 +98,30 @@ TEST(LogMarginalLikelihoodTest, DuplicateAndCollinearInputsGiveFiniteValues) {
   EXPECT_GT(lml.last_jitter(), 0.0);
 }
 
+TEST(LogMarginalLikelihoodTest, SubsampleIsTheLikelihoodOfEveryKthSample) {
+  Inputs X;
+  Eigen::VectorXd y;
+  FlightSamples(10, 5, &X, &y);
+  const LogMarginalLikelihood full(X, y);
+  LogMarginalLikelihood every_third = full.Subsample(3);  // samples 0, 3, 6, 9
+  ASSERT_EQ(every_third.num_samples(), 4);
+  Inputs Xs(4, kInputDim);
+  Eigen::VectorXd ys(4);
+  for (int i = 0; i < 4; ++i) {
+    Xs.row(i) = X.row(3 * i);
+    ys[i] = y[3 * i];
+  }
+  LogMarginalLikelihood direct(Xs, ys);
+  const LogHyperparameters theta = Theta(20.0, 30.0, 15.0, 40.0, 1.2, 0.3);
+  LogHyperparameters g_sub;
+  LogHyperparameters g_direct;
+  EXPECT_EQ(every_third.Evaluate(theta, &g_sub), direct.Evaluate(theta, &g_direct));
+  EXPECT_EQ(g_sub, g_direct);
+  EXPECT_EQ(full.Subsample(1).num_samples(), 10);
+  EXPECT_EQ(full.Subsample(20).num_samples(), 1);
+  EXPECT_THROW(full.Subsample(0), std::invalid_argument);
+}
+
 TEST(LogMarginalLikelihoodTest, EmptyTrainingSet) {
   LogMarginalLikelihood lml(Inputs(0, kInputDim), Eigen::VectorXd(0));
   LogHyperparameters g = LogHyperparameters::Ones();

@@ -36,7 +36,7 @@ struct OptimizerOptions {
   /// [-] half-width of a basin-hopping step in each log hyperparameter (1: a factor e).
   double basin_hopping_step = 1.0;
   HyperparameterBounds bounds;
-  /// [-] limit on likelihood evaluations per local run.
+  /// [-] limit on likelihood evaluations per local run (per phase of a coarse-to-fine one).
   int max_evaluations_per_run = 200;
   /// [-] a local run stops when an L-BFGS step changes -L by less than this, relatively.
   /// 1e-9 is about SciPy L-BFGS-B's default factr = 1e7 (1e7 * 2.2e-16).
@@ -53,17 +53,41 @@ struct OptimizerOptions {
   double projected_gradient_tolerance = 1e-5;
   /// [-] L-BFGS memory (number of correction pairs).
   int lbfgs_memory = 10;
+  /// [-] coarse-to-fine restarts, k: a restart's local run first converges on every k-th
+  /// sample (LogMarginalLikelihood::Subsample, evaluations about k^3 times cheaper). It goes
+  /// on from there on all the samples only if its subsample optimum beats, by more than
+  /// restart_screening_margin, the subsample optimum of the best run's basin (reached
+  /// from that run's end); otherwise it is screened out (nlopt_message "SCREENED_OUT") and
+  /// never evaluated on all the samples. 1 runs restarts on all the samples; the warm
+  /// start always does. A restart exists to find a better basin; the basins are those of
+  /// the paths' geometry and of the wind's scales, which every k-th sample of 1 Hz paths
+  /// still shows, so they rank alike on the subsample. (A departure from the thesis, which
+  /// ran every basin-hopping step on all the samples; tested on a warm start in a poor
+  /// basin.)
+  int restart_subsample_stride = 1;
+  /// [-] ...by more than this in the subsample's log likelihood. Two runs that end in one
+  /// basin differ by up to the tolerances there (flat directions: a length scale drifting
+  /// towards its bound); a basin better by 0.1 on all the samples shows about 0.1 / k on
+  /// the subsample, and 0.1 is the tolerance on a fit's log likelihood.
+  double restart_screening_margin = 0.05;
+  /// [-] ...but only on sets of at least this many samples: below, evaluations are cheap
+  /// and the subsample would hold too few samples to show the basins.
+  int restart_subsample_min_samples = 200;
 
   /// The online step of the mapper (thesis 1.2.2: hyperparameters relearnt between planning
-  /// iterations): the warm start plus one basin-hopping restart, each local run also
-  /// stopped once an L-BFGS step changes L by less than 1e-5 or the projected gradient is
-  /// below 1e-2. Measured on 12 flight-like sets of bench/ (n = 300 and 600, warm start
-  /// from the fit without the last 10 s of samples), the warm-start run then ends within
-  /// 1e-5 of the tightly converged log likelihood, in 202 evaluations instead of 229
-  /// (-12 %; measured before the objective was scaled, see HyperparameterOptimizer).
-  /// Looser values are not safe: the likelihood has flat directions (a length scale
-  /// drifting to its bound) where steps are small long before the optimum; with 1e-4 on
-  /// L, one set of the 12 stopped 0.012 below the tight fit.
+  /// iterations): the warm start plus one basin-hopping restart, screened on every second
+  /// sample (restart_subsample_stride = 2), each local run also stopped once an L-BFGS
+  /// step changes L by less than 1e-4 or the projected gradient is below 1e-2. 1e-4 in a
+  /// log likelihood is a likelihood ratio of 1.0001; what it leaves unconverged are flat
+  /// directions (a length scale drifting towards its bound), which move the posterior as
+  /// little. On `skyobs gp bench --sizes 600 --seed S --restarts 4`, S = 1..12 (warm start
+  /// from the fit without the last 10 s of samples), the warm-start run takes 5 to 15
+  /// evaluations (7 to 23 with 1e-5) and ends within 0.0042 of the tight fit (0.029 on
+  /// the bench's default set, seed 2024, whose l_y and l_t drift to their upper bound),
+  /// and the screened restart adds 16 to 44 evaluations on the subsample, each about a
+  /// fifth of the cost of one on all the samples. Over 12 seeds of `skyobs batch --scenarios all`
+  /// the mission's figures stay within their spread of the previous preset (1e-5, restarts
+  /// on all the samples): ground_station/gp/README.md.
   static OptimizerOptions Online();
 };
 
@@ -79,7 +103,8 @@ struct LocalRun {
   LogHyperparameters start;
   LogHyperparameters end;
   double log_marginal_likelihood = 0.0;  ///< L at end
-  int evaluations = 0;
+  int evaluations = 0;             ///< likelihood evaluations on all the samples
+  int subsample_evaluations = 0;   ///< ...and on the subsample (coarse-to-fine restarts)
   int nlopt_result = 0;       ///< nlopt_result code
   std::string nlopt_message;  ///< e.g. "FTOL_REACHED"
 };
@@ -90,7 +115,8 @@ struct OptimizerSummary {
   std::string message;                   ///< why it stopped, for logs
   Hyperparameters hyperparameters;       ///< best point (the initial one on kFailure)
   double log_marginal_likelihood = 0.0;  ///< L at hyperparameters
-  int evaluations = 0;                   ///< likelihood evaluations, all runs
+  int evaluations = 0;                   ///< likelihood evaluations on all samples, all runs
+  int subsample_evaluations = 0;         ///< ...and on subsamples (coarse-to-fine restarts)
   int best_run = -1;                     ///< index into runs, -1 on kFailure
   double max_jitter = 0.0;               ///< largest Cholesky jitter seen at any evaluation
   std::vector<LocalRun> runs;

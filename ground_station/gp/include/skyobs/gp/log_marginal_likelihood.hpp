@@ -42,6 +42,10 @@ class LogMarginalLikelihood {
   double Evaluate(const LogHyperparameters& log_theta, LogHyperparameters* gradient = nullptr);
 
   int num_samples() const { return static_cast<int>(y_.size()); }
+  /// The likelihood of every stride-th sample (samples 0, stride, 2 stride, ...): in the
+  /// mapper's time-ordered set, the same paths at a stride-th of the sampling rate.
+  /// @throws std::invalid_argument if stride < 1.
+  LogMarginalLikelihood Subsample(int stride) const;
   /// Jitter added to K's diagonal at the last evaluation (0 if none was needed).
   double last_jitter() const { return cholesky_.jitter(); }
   /// Number of Evaluate() calls so far.
