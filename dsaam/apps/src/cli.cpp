@@ -207,46 +207,67 @@ OneNode declare_all(Workload& w, const std::string& name) {
   return one;
 }
 
-// ---------------------------------------------------------------- one node over LCM
-
-int run_lcm_node(Workload& w, const std::string& name, const Options& o) {
+// Runs node `name` of the workload over `tr` (constructed, not yet connected), prints the
+// node's result lines, then calls print_stats(node, run_s, cpu) with the run's wall time and
+// the cost of this process (all its threads), for the summary of `run`/`planets`.
+template <typename Transport, typename PrintStats>
+int run_one_node(Workload& w, const std::string& name, Transport& tr, PrintStats&& print_stats) {
   OneNode one = declare_all(w, name);
-  const Topology& topo = one.topo;
-  const std::size_t me = one.me;
-  lcm::LcmOptions lo = o.lcm;
-  lo.faults.seed = o.seed;
-  lcm::LcmTransport tr(name, lo);
-  tr.connect(topo);
-  Node& node = one.nodes[me];
-  node.attach(topo, tr, w.stop());
+  tr.connect(one.topo);
+  Node& node = one.nodes[one.me];
+  node.attach(one.topo, tr, w.stop());
   const auto t0 = std::chrono::steady_clock::now();
   tr.run(node);
   const double run_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  for (const auto& l : w.result(me, node)) std::cout << l << "\n";
-  const lcm::LcmStats s = tr.stats();
-  std::printf("stats emitted=%" PRIu64 " queue_entries=%" PRIu64 " run_s=%.6f sent=%" PRIu64
-              " retransmitted=%" PRIu64 " acks=%" PRIu64 " nacks=%" PRIu64 " duplicates=%" PRIu64
-              " rejected=%" PRIu64 " dropped=%" PRIu64 " duplicated=%" PRIu64 " reordered=%" PRIu64
-              " delayed=%" PRIu64 " datagrams_out=%" PRIu64 " datagrams_in=%" PRIu64 "\n",
-              node.emitted(), node.queue_entries(), run_s, s.data_sent, s.retransmitted,
-              s.acks_sent, s.nacks_sent, s.duplicates, s.rejected, s.dropped, s.duplicated,
-              s.reordered, s.delayed, s.datagrams_out, s.datagrams_in);
-  // The cost of this process (all its threads), for the summary of `run`/`planets`.
-  const CpuTimes c = cpu_times(RUSAGE_SELF);
-  std::printf("lcm_process %-8s user_s=%.3f sys_s=%.3f datagrams_out=%" PRIu64
-              " datagrams_in=%" PRIu64 " acks_sent=%" PRIu64 "\n",
-              name.c_str(), c.user_s, c.sys_s, s.datagrams_out, s.datagrams_in, s.acks_sent);
+  for (const auto& l : w.result(one.me, node)) std::cout << l << "\n";
+  std::cout.flush();
+  print_stats(node, run_s, cpu_times(RUSAGE_SELF));
   std::fflush(stdout);
   return 0;
+}
+
+// The two stats lines of a transport whose sinks grant their sources flow control
+// messages (DDS credits, ROS 1 acks).
+[[maybe_unused]] void print_flow_control_stats(const char* transport, const char* control,
+                                               const std::string& name, const Node& node,
+                                               double run_s, const CpuTimes& c, std::uint64_t sent,
+                                               std::uint64_t control_sent,
+                                               std::uint64_t control_received,
+                                               std::uint64_t rejected, std::uint64_t max_buffered) {
+  std::printf("stats emitted=%" PRIu64 " queue_entries=%" PRIu64 " run_s=%.6f sent=%" PRIu64
+              " %s_sent=%" PRIu64 " %s_received=%" PRIu64 " rejected=%" PRIu64 "\n",
+              node.emitted(), node.queue_entries(), run_s, sent, control, control_sent, control,
+              control_received, rejected);
+  std::printf("%s_process %-8s user_s=%.3f sys_s=%.3f max_buffered=%" PRIu64 "\n", transport,
+              name.c_str(), c.user_s, c.sys_s, max_buffered);
+}
+
+// ---------------------------------------------------------------- one node over LCM
+
+int run_lcm_node(Workload& w, const std::string& name, const Options& o) {
+  lcm::LcmOptions lo = o.lcm;
+  lo.faults.seed = o.seed;
+  lcm::LcmTransport tr(name, lo);
+  return run_one_node(w, name, tr, [&](const Node& node, double run_s, const CpuTimes& c) {
+    const lcm::LcmStats s = tr.stats();
+    std::printf("stats emitted=%" PRIu64 " queue_entries=%" PRIu64 " run_s=%.6f sent=%" PRIu64
+                " retransmitted=%" PRIu64 " acks=%" PRIu64 " nacks=%" PRIu64
+                " duplicates=%" PRIu64 " rejected=%" PRIu64 " dropped=%" PRIu64
+                " duplicated=%" PRIu64 " reordered=%" PRIu64 " delayed=%" PRIu64
+                " datagrams_out=%" PRIu64 " datagrams_in=%" PRIu64 "\n",
+                node.emitted(), node.queue_entries(), run_s, s.data_sent, s.retransmitted,
+                s.acks_sent, s.nacks_sent, s.duplicates, s.rejected, s.dropped, s.duplicated,
+                s.reordered, s.delayed, s.datagrams_out, s.datagrams_in);
+    std::printf("lcm_process %-8s user_s=%.3f sys_s=%.3f datagrams_out=%" PRIu64
+                " datagrams_in=%" PRIu64 " acks_sent=%" PRIu64 "\n",
+                name.c_str(), c.user_s, c.sys_s, s.datagrams_out, s.datagrams_in, s.acks_sent);
+  });
 }
 
 // ---------------------------------------------------------------- one node over DDS
 
 int run_dds_node(Workload& w, const std::string& name, const Options& o) {
 #ifdef DSAAM_WITH_DDS
-  OneNode one = declare_all(w, name);
-  const Topology& topo = one.topo;
-  const std::size_t me = one.me;
   dds::DdsOptions d;
   d.domain = o.dds_domain;
   d.interfaces = o.dds_interfaces;
@@ -254,23 +275,11 @@ int run_dds_node(Workload& w, const std::string& name, const Options& o) {
   d.start_timeout_s = o.lcm.start_timeout_s;
   d.peer_timeout_s = o.lcm.peer_timeout_s;
   dds::DdsTransport tr(name, d);
-  tr.connect(topo);
-  Node& node = one.nodes[me];
-  node.attach(topo, tr, w.stop());
-  const auto t0 = std::chrono::steady_clock::now();
-  tr.run(node);
-  const double run_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  for (const auto& l : w.result(me, node)) std::cout << l << "\n";
-  const dds::DdsStats s = tr.stats();
-  std::printf("stats emitted=%" PRIu64 " queue_entries=%" PRIu64 " run_s=%.6f sent=%" PRIu64
-              " credits_sent=%" PRIu64 " credits_received=%" PRIu64 " rejected=%" PRIu64 "\n",
-              node.emitted(), node.queue_entries(), run_s, s.data_sent, s.credits_sent,
-              s.credits_received, s.rejected);
-  const CpuTimes c = cpu_times(RUSAGE_SELF);
-  std::printf("dds_process %-8s user_s=%.3f sys_s=%.3f max_buffered=%" PRIu64 "\n", name.c_str(),
-              c.user_s, c.sys_s, s.max_buffered);
-  std::fflush(stdout);
-  return 0;
+  return run_one_node(w, name, tr, [&](const Node& node, double run_s, const CpuTimes& c) {
+    const dds::DdsStats s = tr.stats();
+    print_flow_control_stats("dds", "credits", name, node, run_s, c, s.data_sent, s.credits_sent,
+                             s.credits_received, s.rejected, s.max_buffered);
+  });
 #else
   (void)w;
   (void)name;
@@ -308,7 +317,6 @@ void require_transport(const std::string& transport) {
 int run_ros1_node(Workload& w, const std::string& name, const Options& o) {
   require_transport("ros1");
 #ifdef DSAAM_WITH_ROS1
-  OneNode one = declare_all(w, name);
   ros1::RosOptions r;
   r.master_uri = o.ros_master;
   r.ns = o.ros_namespace;
@@ -316,23 +324,11 @@ int run_ros1_node(Workload& w, const std::string& name, const Options& o) {
   r.start_timeout_s = o.lcm.start_timeout_s;
   r.peer_timeout_s = o.lcm.peer_timeout_s;
   ros1::RosTransport tr(name, r);
-  tr.connect(one.topo);
-  Node& node = one.nodes[one.me];
-  node.attach(one.topo, tr, w.stop());
-  const auto t0 = std::chrono::steady_clock::now();
-  tr.run(node);
-  const double run_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  for (const auto& l : w.result(one.me, node)) std::cout << l << "\n";
-  const ros1::RosStats& s = tr.stats();
-  std::printf("stats emitted=%" PRIu64 " queue_entries=%" PRIu64 " run_s=%.6f sent=%" PRIu64
-              " acks_sent=%" PRIu64 " acks_received=%" PRIu64 " rejected=%" PRIu64 "\n",
-              node.emitted(), node.queue_entries(), run_s, s.data_sent, s.acks_sent,
-              s.acks_received, s.rejected);
-  const CpuTimes c = cpu_times(RUSAGE_SELF);
-  std::printf("ros1_process %-8s user_s=%.3f sys_s=%.3f max_buffered=%" PRIu64 "\n", name.c_str(),
-              c.user_s, c.sys_s, s.max_buffered);
-  std::fflush(stdout);
-  return 0;
+  return run_one_node(w, name, tr, [&](const Node& node, double run_s, const CpuTimes& c) {
+    const ros1::RosStats& s = tr.stats();
+    print_flow_control_stats("ros1", "acks", name, node, run_s, c, s.data_sent, s.acks_sent,
+                             s.acks_received, s.rejected, s.max_buffered);
+  });
 #else
   (void)w;
   (void)name;
