@@ -273,6 +273,8 @@ CropRunResult RunCropMission(const CropMissionOptions& options) {
                                  {"keyframe", loop.keyframe},
                                  {"loop_keyframe", loop.loop_keyframe},
                                  {"end_keyframe", end},
+                                 {"sim3_inliers", loop.sim3_inliers},
+                                 {"pose_inliers", loop.pose_inliers},
                                  {"matches", loop.matches},
                                  {"fused", loop.fused},
                                  {"end_to_start_before_m", Number(e_before)},
@@ -369,6 +371,10 @@ CropRunResult RunCropMission(const CropMissionOptions& options) {
   for (const auto& l : slam.loops()) closed += l.closed ? 1 : 0;
   report["loop_closures"] = closed;
   report["loops"] = loops;
+  // Loops detected but not closed, with the test the candidate failed (issue 12).
+  json rejected = json::array();
+  for (const auto& l : slam.rejected_loops()) rejected.push_back(json{{"keyframe", l.keyframe}, {"message", l.message}});
+  report["rejected_loops"] = rejected;
   report["tracking"] = node.status_counts();
   report["relocalisations"] = node.relocalisations();
   report["lost_images"] = lost_images;

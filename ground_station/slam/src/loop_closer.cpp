@@ -159,20 +159,56 @@ bool LoopCloser::compute_sim3(Map* map, KeyFrame* kf, const std::vector<long>& c
     rc.min_inliers = config_.min_bow_matches;
     const Sim3Result sr = ransac_sim3(p1, p2, z1, z2, s1, s2, camera_, rc);
     if (!sr.success) continue;
-    Sim3 S12 = sr.S12;
+    // The closed form fits the points in 3-D, where monocular depths are poor: refine on the
+    // pixels (ORB-SLAM's OptimizeSim3), and require the inliers again.
+    const Sim3Result refined = refine_sim3(sr.S12, p1, p2, z1, z2, s1, s2, sr.inliers, camera_, rc);
+    if (!refined.success) {
+      r->message = "Sim3 with keyframe " + std::to_string(id) + ": " + std::to_string(refined.num_inliers) +
+                   " inliers after the refinement, expected >= " + std::to_string(rc.min_inliers);
+      continue;
+    }
+    Sim3 S12 = refined.S12;
     if (config_.fix_scale) S12.s = 1.0;
     // S_1M = S12 S_2M: the current camera placed by the loop keyframe.
     const Sim3 S_1M = S12 * Sim3(cand->X_CM());
+    const std::vector<MapPoint*> loop_points = neighbourhood_points(*map, *cand);
     int count = 0;
-    std::vector<MapPoint*> m = project(*kf, S_1M.to_isometry(), neighbourhood_points(*map, *cand), camera_, &count);
+    std::vector<MapPoint*> m = project(*kf, S_1M.to_isometry(), loop_points, camera_, &count);
+    if (count < config_.min_projected_matches) {
+      r->message = "Sim3 with keyframe " + std::to_string(id) + ": " + std::to_string(count) +
+                   " matches by projection, expected >= " + std::to_string(config_.min_projected_matches);
+      continue;
+    }
+    // The Sim3 rests on the few points the two keyframes both see (often barely the minimum
+    // between adjacent legs, 150 m apart along them); the projection found many more of the
+    // loop's points in the current keyframe. Re-estimate the current camera in the loop's
+    // frame on all of them (a pose-only optimisation with the outlier rounds of tracking; the
+    // scale of a single view is not observable, it stays the Sim3's), and require the inliers
+    // again: a candidate whose matches do not agree on one pose is not trusted.
+    Frame g = kf->frame();
+    g.X_CM = S_1M.to_isometry();
+    g.map_points = m;
+    std::fill(g.outliers.begin(), g.outliers.end(), false);
+    const OptimizationSummary pose = optimize_pose(&g, camera_, optimizer_);
+    if (pose.inliers < config_.min_projected_matches) {
+      r->message = "Sim3 with keyframe " + std::to_string(id) + ": " + std::to_string(pose.inliers) +
+                   " inliers of the pose on the projected matches, expected >= " +
+                   std::to_string(config_.min_projected_matches);
+      continue;
+    }
+    const Sim3 S_1M_refined(S12.s, g.X_CM.linear(), S12.s * g.X_CM.translation());
+    S12 = S_1M_refined * Sim3(cand->X_CM()).inverse();
+    m = project(*kf, g.X_CM, loop_points, camera_, &count);
     if (count < config_.min_projected_matches) continue;
     r->loop_keyframe = id;
     r->S_cl = S12;
+    r->sim3_inliers = refined.num_inliers;
+    r->pose_inliers = pose.inliers;
     r->matches = count;
     *loop_matches = std::move(m);
     return true;
   }
-  r->message = "no candidate gave a Sim3 with enough matches";
+  if (r->message.empty()) r->message = "no candidate gave a Sim3 with enough matches";
   return false;
 }
 

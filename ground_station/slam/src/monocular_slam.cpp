@@ -389,6 +389,8 @@ bool MonocularSlam::insert_keyframe(const Frame& f) {
       velocity_.translation() /= loop.S_cl.s;
       loops_.push_back(std::move(loop));
       closed = true;
+    } else if (loop.detected) {
+      rejected_loops_.push_back(std::move(loop));
     }
   }
   last_ = kf->frame();

@@ -77,16 +77,26 @@ OptimizationSummary optimize_pose(Frame* f, const PinholeCamera& cam, const Opti
   errors.reserve(matched.size());
   for (const std::size_t i : matched) errors.emplace_back(f->pixel(i), std::sqrt(f->sigma2(i)), cam);
   for (const std::size_t i : matched) f->outliers[i] = false;
+  // The cost functions and the loss are made once and lent to each round's problem (the
+  // rounds used to allocate them anew, which showed in the profile of the tracking).
+  std::vector<std::unique_ptr<ceres::CostFunction>> costs;
+  costs.reserve(matched.size());
+  for (std::size_t k = 0; k < matched.size(); ++k) {
+    costs.emplace_back(new ceres::AutoDiffCostFunction<FixedPointError, 2, 6>(
+        new FixedPointError(errors[k], f->map_points[matched[k]]->p_M())));
+  }
+  ceres::HuberLoss huber(config.huber_delta);
+  ceres::Problem::Options borrowed;
+  borrowed.cost_function_ownership = ceres::DO_NOT_TAKE_OWNERSHIP;
+  borrowed.loss_function_ownership = ceres::DO_NOT_TAKE_OWNERSHIP;
   for (int round = 0; round < config.pose_rounds; ++round) {
-    ceres::Problem problem;
+    ceres::Problem problem(borrowed);
     int used = 0;
     for (std::size_t k = 0; k < matched.size(); ++k) {
       if (f->outliers[matched[k]]) continue;
       ++used;
-      auto* cost = new ceres::AutoDiffCostFunction<FixedPointError, 2, 6>(
-          new FixedPointError(errors[k], f->map_points[matched[k]]->p_M()));
-      ceres::LossFunction* loss = round + 1 < config.pose_rounds ? new ceres::HuberLoss(config.huber_delta) : nullptr;
-      problem.AddResidualBlock(cost, loss, pose.data());
+      ceres::LossFunction* loss = round + 1 < config.pose_rounds ? &huber : nullptr;
+      problem.AddResidualBlock(costs[k].get(), loss, pose.data());
     }
     if (used < 3) break;
     ceres::Solver::Summary summary;

@@ -29,6 +29,9 @@ void OrbConfig::validate() const {
     fail("num_levels " + std::to_string(num_levels) + ", expected in [1, 12]");
   if (fast_threshold < 1 || fast_threshold > 100)
     fail("fast_threshold " + std::to_string(fast_threshold) + ", expected in [1, 100]");
+  if (min_fast_threshold < 1 || min_fast_threshold > fast_threshold)
+    fail("min_fast_threshold " + std::to_string(min_fast_threshold) + ", expected in [1, fast_threshold = " +
+         std::to_string(fast_threshold) + "]");
   if (grid_cols < 1 || grid_rows < 1) fail("grid " + std::to_string(grid_cols) + "x" +
                                            std::to_string(grid_rows) + ", expected >= 1x1");
   if (oversample < 1) fail("oversample " + std::to_string(oversample) + ", expected >= 1");
@@ -36,9 +39,12 @@ void OrbConfig::validate() const {
 
 OrbExtractor::OrbExtractor(const OrbConfig& config) : config_(config) {
   config_.validate();
-  orb_ = cv::ORB::create(config_.num_features * config_.oversample, config_.scale_factor,
-                         config_.num_levels, kEdgeThreshold, 0, 2, cv::ORB::HARRIS_SCORE,
-                         kPatchSize, config_.fast_threshold);
+  auto create = [&](int threshold) {
+    return cv::ORB::create(config_.num_features * config_.oversample, config_.scale_factor, config_.num_levels,
+                           kEdgeThreshold, 0, 2, cv::ORB::HARRIS_SCORE, kPatchSize, threshold);
+  };
+  orb_ = create(config_.fast_threshold);
+  orb_min_ = create(config_.min_fast_threshold);
 }
 
 Frame OrbExtractor::extract(long id, std::int64_t utime, const cv::Mat& grey) {
@@ -53,6 +59,9 @@ Frame OrbExtractor::extract(long id, std::int64_t utime, const cv::Mat& grey) {
 
   std::vector<cv::KeyPoint> corners;
   orb_->detect(grey, corners);
+  if (static_cast<int>(corners.size()) < config_.num_features && config_.min_fast_threshold < config_.fast_threshold) {
+    orb_min_->detect(grey, corners);
+  }
   std::stable_sort(corners.begin(), corners.end(), stronger);
   // Spread over the grid: each cell its quota of its strongest, then the strongest left.
   const int cells = config_.grid_cols * config_.grid_rows;

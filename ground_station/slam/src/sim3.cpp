@@ -175,7 +175,105 @@ struct Sim3EdgeError {
   double sqrt_w_;
 };
 
+// Reprojection of a correspondence through S12 (params (w, t, ln s)): of p2 into image 1
+// (side 1), or of p1 through S12^-1 into image 2 (side 2), in units of sigma.
+struct Sim3ReprojectionError {
+  Sim3ReprojectionError(const Eigen::Vector3d& p, const Eigen::Vector2d& z, double sigma, bool into_1,
+                        const PinholeCamera& cam)
+      : p_(p), z_(z), inv_sigma_(1.0 / sigma), into_1_(into_1), cam_(cam) {}
+
+  template <typename T>
+  bool operator()(const T* x, T* r) const {
+    const T s = ceres::exp(x[6]);
+    T a[3];
+    if (into_1_) {
+      const T p[3] = {T(p_.x()), T(p_.y()), T(p_.z())};
+      ceres::AngleAxisRotatePoint(x, p, a);
+      for (int k = 0; k < 3; ++k) a[k] = s * a[k] + x[3 + k];
+    } else {
+      // S12^-1 p1 = R^T (p1 - t) / s: the inverse rotation is the angle-axis negated.
+      const T minus_w[3] = {-x[0], -x[1], -x[2]};
+      const T d[3] = {T(p_.x()) - x[3], T(p_.y()) - x[4], T(p_.z()) - x[5]};
+      ceres::AngleAxisRotatePoint(minus_w, d, a);
+      for (int k = 0; k < 3; ++k) a[k] = a[k] / s;
+    }
+    r[0] = (T(cam_.fx) * a[0] / a[2] + T(cam_.cx) - T(z_.x())) * T(inv_sigma_);
+    r[1] = (T(cam_.fy) * a[1] / a[2] + T(cam_.cy) - T(z_.y())) * T(inv_sigma_);
+    return true;
+  }
+
+  Eigen::Vector3d p_;
+  Eigen::Vector2d z_;
+  double inv_sigma_;
+  bool into_1_;
+  PinholeCamera cam_;
+};
+
 }  // namespace
+
+Sim3Result refine_sim3(const Sim3& S12, const std::vector<Eigen::Vector3d>& p1, const std::vector<Eigen::Vector3d>& p2,
+                       const std::vector<Eigen::Vector2d>& z1, const std::vector<Eigen::Vector2d>& z2,
+                       const std::vector<double>& sigma2_1, const std::vector<double>& sigma2_2,
+                       const std::vector<bool>& use, const PinholeCamera& cam, const Sim3RansacConfig& config,
+                       int iterations) {
+  const std::size_t n = p1.size();
+  if (p2.size() != n || z1.size() != n || z2.size() != n || sigma2_1.size() != n || sigma2_2.size() != n ||
+      use.size() != n) {
+    throw std::invalid_argument("refine_sim3: " + std::to_string(n) + " points in camera 1 but " +
+                                std::to_string(p2.size()) + " in camera 2, " + std::to_string(z1.size()) + "/" +
+                                std::to_string(z2.size()) + " keypoints, " + std::to_string(use.size()) +
+                                " flags, expected equal numbers");
+  }
+  std::array<double, 7> x = to_params(S12);
+  auto classify = [&](const Sim3& S, std::vector<bool>* in) {
+    const Sim3 S21 = S.inverse();
+    int count = 0;
+    for (std::size_t i = 0; i < n; ++i) {
+      const Eigen::Vector3d a = S * p2[i];
+      const Eigen::Vector3d b = S21 * p1[i];
+      bool ok = a.z() > 0.0 && b.z() > 0.0;
+      ok = ok && (cam.project(a) - z1[i]).squaredNorm() < config.chi2 * sigma2_1[i];
+      ok = ok && (cam.project(b) - z2[i]).squaredNorm() < config.chi2 * sigma2_2[i];
+      (*in)[i] = ok;
+      count += ok ? 1 : 0;
+    }
+    return count;
+  };
+  auto solve = [&](const std::vector<bool>& which) {
+    ceres::Problem problem;
+    int used = 0;
+    for (std::size_t i = 0; i < n; ++i) {
+      if (!which[i]) continue;
+      ++used;
+      problem.AddResidualBlock(new ceres::AutoDiffCostFunction<Sim3ReprojectionError, 2, 7>(
+                                   new Sim3ReprojectionError(p2[i], z1[i], std::sqrt(sigma2_1[i]), true, cam)),
+                               new ceres::HuberLoss(std::sqrt(config.chi2)), x.data());
+      problem.AddResidualBlock(new ceres::AutoDiffCostFunction<Sim3ReprojectionError, 2, 7>(
+                                   new Sim3ReprojectionError(p1[i], z2[i], std::sqrt(sigma2_2[i]), false, cam)),
+                               new ceres::HuberLoss(std::sqrt(config.chi2)), x.data());
+    }
+    if (used < 3) return false;
+    ceres::Solver::Options options;
+    options.max_num_iterations = iterations;
+    options.linear_solver_type = ceres::DENSE_QR;
+    options.num_threads = 1;
+    options.logging_type = ceres::SILENT;
+    ceres::Solver::Summary summary;
+    ceres::Solve(options, &problem, &summary);
+    return summary.IsSolutionUsable();
+  };
+  Sim3Result out;
+  out.S12 = S12;
+  out.inliers.assign(n, false);
+  if (!solve(use)) return out;
+  std::vector<bool> in(n, false);
+  classify(from_params(x), &in);
+  if (!solve(in)) return out;
+  out.S12 = from_params(x);
+  out.num_inliers = classify(out.S12, &out.inliers);
+  out.success = out.num_inliers >= std::max(3, config.min_inliers) && std::isfinite(out.S12.s) && out.S12.s > 0.0;
+  return out;
+}
 
 Sim3GraphSummary optimize_sim3_graph(std::map<long, Sim3>* S_iW, const std::vector<Sim3Edge>& edges,
                                      const std::set<long>& fixed, int iterations) {

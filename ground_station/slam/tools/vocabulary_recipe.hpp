@@ -24,7 +24,12 @@ inline std::vector<std::vector<Descriptor>> training_images(int rows = 10, int c
   ground_config.seed = kGroundSeed;
   sim::ground::CropFieldGround ground(ground_config);
   sim::camera::DownCamera camera(sim::camera::CameraConfig{}, ground);
-  OrbExtractor orb{OrbConfig{}};
+  // The features of the single FAST threshold of 12 the committed vocabulary was trained on
+  // (before the extractor tried 20 first, issue 12): the words serve the features of both,
+  // 98 % the same corners on crop fields, and the file stays what this recipe makes.
+  OrbConfig orb_config;
+  orb_config.fast_threshold = orb_config.min_fast_threshold = 12;
+  OrbExtractor orb{orb_config};
   std::vector<std::vector<Descriptor>> images;
   int k = 0;
   for (int r = 0; r < rows; ++r) {

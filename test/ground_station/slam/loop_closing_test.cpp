@@ -75,19 +75,24 @@ TEST(SlamLoopClosingTest, ClosesTheRectangleAndCutsTheError) {
   SlamConfig config;
   config.camera = renderer.pinhole();
   // Injected drift: without the local bundle adjustment the map drifts by about a metre
-  // around the rectangle (measured 1.05 m keyframe ATE, against 0.20 m with it), which the
+  // around the rectangle (measured 0.93 m keyframe ATE, against 0.20 m with it), which the
   // loop closure must take out.
   config.local_mapper.bundle_adjustment = false;
   MonocularSlam slam(config);
   std::vector<StampedPose> before;
   int untracked = 0;
   bool initialised = false;
+  std::pair<std::int64_t, std::int64_t> loop_utimes;  // of the current and the loop keyframe
   for (std::size_t k = 0; k < shots.size(); ++k) {
     const auto pre = slam.keyframe_trajectory();
     const TrackResult r = slam.track(shots[k].utime, images[k]);
     if (initialised && r.status != TrackingStatus::kTracking) ++untracked;
     initialised = initialised || r.status == TrackingStatus::kInitialised;
-    if (r.loop_closed && before.empty()) before = pre;
+    if (r.loop_closed && before.empty()) {
+      before = pre;
+      loop_utimes = {slam.map().keyframe(slam.loops().front().keyframe)->frame().utime,
+                     slam.map().keyframe(slam.loops().front().loop_keyframe)->frame().utime};
+    }
   }
   ASSERT_EQ(untracked, 0);
   ASSERT_FALSE(slam.loops().empty()) << "no loop closed";
@@ -108,20 +113,40 @@ TEST(SlamLoopClosingTest, ClosesTheRectangleAndCutsTheError) {
               shots.size(), slam.map().num_keyframes(), slam.culled_keyframes(), loop.keyframe, loop.loop_keyframe, loop.matches, loop.fused,
               loop.S_cl.s, e_before.ate_rmse, e_after.ate_rmse, e_before.trajectory_length, e_final.ate_rmse,
               e_final.trajectory_length);
-  // The drift is visible before the loop: over 0.5 m (measured 1.05 m, 0.19 % of 547 m,
+  // The drift is visible before the loop: over 0.5 m (measured 0.93 m, 0.16 % of 573 m,
   // four ground pixels of 0.25 m).
   EXPECT_GT(e_before.ate_rmse, 0.5);
   // The Sim3 correction, essential-graph optimisation and global bundle adjustment cut it by
-  // at least 4x (measured 10x: 0.105 m; issue 12 asks for 5x on the end-to-start error of
-  // whole missions), and the whole flight ends within 0.1 % of its length (0.69 m; measured
-  // 0.115 m), the straight leg's bound of monocular_slam_test: the loop has undone the drift.
+  // at least 4x (measured 4.3x: 0.216 m, with the features of the two FAST thresholds; the
+  // Sim3 of the 3-D fit alone gave 0.235 m; issue 12 asks for 5x on the end-to-start error of
+  // whole missions), and the whole flight ends within 0.1 % of its length (0.67 m; measured
+  // 0.213 m), the straight leg's bound of monocular_slam_test: the loop has undone the drift.
   EXPECT_LT(e_after.ate_rmse, 0.25 * e_before.ate_rmse);
   EXPECT_LT(e_final.ate_rmse, 0.001 * e_final.trajectory_length);
   // It closes on the first keyframes, from the last leg back over the start.
   EXPECT_LE(loop.loop_keyframe, 3);
   EXPECT_GT(loop.matches, 100);
   EXPECT_LT(std::abs(loop.S_cl.s - 1.0), 0.05);
+  // The similarity itself against the truth: the current keyframe's centre in the loop
+  // keyframe's camera frame, in metres (the map's scale from the alignment before the loop).
+  // A Sim3 from the 3-D fit of the few points both keyframes see (23 here) is metres off at
+  // 150 m (issue 12; measured 8.5 m, 3.5 m once refined on the pixels), re-estimated on the
+  // 260 projected matches it is within the map's own scale drift (measured 1.2 m).
+  std::map<std::int64_t, Eigen::Isometry3d> X_WC;
+  for (const Shot& s : shots) X_WC[s.utime] = s.X_WC;
+  const Eigen::Vector3d p_LC_true = X_WC.at(loop_utimes.second).inverse() * X_WC.at(loop_utimes.first).translation();
+  const Eigen::Vector3d p_LC = e_before.scale * (loop.S_cl.inverse() * Eigen::Vector3d::Zero());
+  std::printf("loop similarity: centre %.2f m off over %.1f m (%d Sim3 inliers, %d pose inliers)\n",
+              (p_LC - p_LC_true).norm(), p_LC_true.norm(), loop.sim3_inliers, loop.pose_inliers);
+  EXPECT_LT((p_LC - p_LC_true).norm(), 2.0);
+  EXPECT_GE(loop.sim3_inliers, LoopCloserConfig{}.min_bow_matches);
+  EXPECT_GE(loop.pose_inliers, LoopCloserConfig{}.min_projected_matches);
   EXPECT_EQ(slam.map().loop_edges().size(), slam.loops().size());
+  // A detection that is not closed says which test the candidate failed.
+  for (const LoopResult& r : slam.rejected_loops()) {
+    EXPECT_TRUE(r.detected && !r.closed);
+    EXPECT_FALSE(r.message.empty()) << "keyframe " << r.keyframe;
+  }
 
   // Deterministic through the loop closure too (seeded RANSAC, single-threaded Ceres, ordered
   // traversals): a second run gives the same keyframe poses, bit for bit.

@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: MIT
 #include "skyobs/slam/orb_extractor.hpp"
 
+#include <cstdio>
 #include <stdexcept>
 
 #include <gtest/gtest.h>
@@ -76,8 +77,36 @@ TEST(SlamOrbExtractorTest, FeaturesInAreaFindsExactlyTheKeypointsInTheDisc) {
   EXPECT_FALSE(brute.empty());
 }
 
+// The two FAST thresholds: on a low-contrast copy of the image (a third of the contrast) the
+// first threshold finds too few corners and the second is used; a single threshold at the
+// first finds fewer features.
+TEST(SlamOrbExtractorTest, FallsBackToTheLowerFastThresholdOnLowContrast) {
+  const cv::Mat image = rendered_image();
+  cv::Mat faint;
+  image.convertTo(faint, CV_8UC1, 1.0 / 3.0, 85.0);
+  OrbExtractor two;
+  OrbConfig c;
+  c.min_fast_threshold = c.fast_threshold;
+  OrbExtractor one(c);
+  c.fast_threshold = c.min_fast_threshold = OrbConfig{}.min_fast_threshold;
+  OrbExtractor low(c);
+  const Frame f_two = two.extract(0, 0, faint), f_one = one.extract(0, 0, faint), f_low = low.extract(0, 0, faint);
+  std::printf("low contrast: %zu features with the fallback, %zu without, %zu at the low threshold alone\n",
+              f_two.size(), f_one.size(), f_low.size());
+  EXPECT_LT(f_one.size(), f_two.size());
+  ASSERT_EQ(f_two.size(), f_low.size());
+  for (std::size_t i = 0; i < f_two.size(); ++i) EXPECT_EQ(f_two.keypoints[i].pt, f_low.keypoints[i].pt);
+  // On the full-contrast image the first threshold suffices: the features are its own.
+  const Frame g_two = two.extract(0, 0, image), g_one = one.extract(0, 0, image);
+  ASSERT_EQ(g_two.size(), g_one.size());
+  for (std::size_t i = 0; i < g_two.size(); ++i) EXPECT_EQ(g_two.keypoints[i].pt, g_one.keypoints[i].pt);
+}
+
 TEST(SlamOrbExtractorTest, RejectsBadConfig) {
   OrbConfig c;
+  c.min_fast_threshold = c.fast_threshold + 1;
+  EXPECT_THROW(OrbExtractor{c}, std::invalid_argument);
+  c = OrbConfig{};
   c.num_features = 10;
   EXPECT_THROW(OrbExtractor{c}, std::invalid_argument);
   c = OrbConfig{};

@@ -2,6 +2,7 @@
 #include "skyobs/slam/sim3.hpp"
 
 #include <cmath>
+#include <cstdio>
 #include <random>
 
 #include <gtest/gtest.h>
@@ -130,6 +131,71 @@ TEST(SlamSim3Test, PoseGraphOptimisationSpreadsTheLoopCorrection) {
   bad.i = 0;
   bad.j = 99;
   EXPECT_THROW(optimize_sim3_graph(&S, {bad}, {}), std::invalid_argument);
+}
+
+
+// Adjacent legs of a boustrophedon seen from 150 m (depth 1 in map units): two keyframes a
+// few ground metres apart, their map points on the field, each at its pixel to 0.3 px but 3 %
+// off in depth along its ray (monocular triangulation over short baselines), 10 % wrong
+// correspondences. Horn's 3-D fit inherits the depth errors; the refinement on the pixels
+// (ORB-SLAM's OptimizeSim3) takes the similarity from the directions (issue 12: a loop on
+// the 3-D fit alone made the map worse).
+TEST(SlamSim3Test, RefinementOnThePixelsBeatsTheThreeDimensionalFit) {
+  PinholeCamera cam;
+  const Sim3 truth(1.02, Eigen::AngleAxisd(0.05, Eigen::Vector3d(0.1, 0.2, 1.0).normalized()).toRotationMatrix(),
+                   Eigen::Vector3d(0.06, -0.03, 0.01));  // p1 = truth p2
+  std::mt19937_64 rng(12);
+  std::normal_distribution<double> g(0.0, 1.0);
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  std::vector<Eigen::Vector3d> p1, p2;
+  std::vector<Eigen::Vector2d> z1, z2;
+  std::vector<double> s1, s2;
+  std::vector<bool> use;
+  constexpr int kN = 120;
+  for (int i = 0; i < kN; ++i) {
+    const Eigen::Vector2d px(40.0 + 720.0 * u(rng), 40.0 + 520.0 * u(rng));
+    const Eigen::Vector3d c1 = cam.unproject(px) * (1.0 + 0.01 * g(rng));  // a field with 1 % relief
+    Eigen::Vector3d c2 = truth.inverse() * c1;
+    const bool wrong = i % 10 == 0;
+    if (wrong) c2 = truth.inverse() * (cam.unproject(Eigen::Vector2d(40.0 + 720.0 * u(rng), 300.0)));
+    z1.push_back(cam.project(c1) + 0.3 * Eigen::Vector2d(g(rng), g(rng)));
+    z2.push_back(cam.project(c2) + 0.3 * Eigen::Vector2d(g(rng), g(rng)));
+    p1.push_back(c1 * (1.0 + 0.03 * g(rng)));
+    p2.push_back(c2 * (1.0 + 0.03 * g(rng)));
+    s1.push_back(1.0);
+    s2.push_back(1.0);
+    use.push_back(!wrong);
+  }
+  // The camera-2 centre in camera 1 and the rotation: what a loop correction moves.
+  auto centre_error = [&](const Sim3& S) {
+    return ((S * Eigen::Vector3d::Zero()) - (truth * Eigen::Vector3d::Zero())).norm();
+  };
+  auto rotation_error = [&](const Sim3& S) { return Eigen::AngleAxisd(S.R * truth.R.transpose()).angle(); };
+  std::vector<Eigen::Vector3d> a, b;
+  for (int i = 0; i < kN; ++i) {
+    if (!use[static_cast<std::size_t>(i)]) continue;
+    a.push_back(p2[static_cast<std::size_t>(i)]);
+    b.push_back(p1[static_cast<std::size_t>(i)]);
+  }
+  const Sim3 horn = align_sim3(a, b);
+  const Sim3Result r = refine_sim3(horn, p1, p2, z1, z2, s1, s2, use, cam);
+  std::printf("3-D fit: centre %.4f, rotation %.5f rad, scale %.4f; refined: centre %.4f, rotation %.5f rad, "
+              "scale %.4f, %d inliers\n",
+              centre_error(horn), rotation_error(horn), horn.s, centre_error(r.S12), rotation_error(r.S12), r.S12.s,
+              r.num_inliers);
+  ASSERT_TRUE(r.success);
+  // Measured 0.022 -> 0.0065 (1 ground metre at 150 m) and 0.0196 -> 0.0060 rad; a flat field
+  // leaves the tilt and the shift across it correlated, hence the residual.
+  EXPECT_LT(centre_error(r.S12), 0.5 * centre_error(horn));
+  EXPECT_LT(rotation_error(r.S12), 0.5 * rotation_error(horn));
+  // The wrong correspondences are not inliers; nearly all the right ones are.
+  for (int i = 0; i < kN; i += 10) EXPECT_FALSE(r.inliers[static_cast<std::size_t>(i)]) << i;
+  EXPECT_GE(r.num_inliers, 95);
+  // Deterministic; and the sizes are checked.
+  const Sim3Result again = refine_sim3(horn, p1, p2, z1, z2, s1, s2, use, cam);
+  EXPECT_EQ(again.S12.s, r.S12.s);
+  EXPECT_EQ(again.S12.t, r.S12.t);
+  EXPECT_THROW(refine_sim3(horn, p1, p2, z1, z2, s1, s2, {}, cam), std::invalid_argument);
 }
 
 }  // namespace

@@ -36,6 +36,8 @@ struct LoopResult {
   long keyframe = -1;      // the current keyframe
   long loop_keyframe = -1; // the one it closes on
   Sim3 S_cl;               // [-] the similarity between them (loop keyframe -> current camera)
+  int sim3_inliers = 0;    // [-] correspondences between the two keyframes that agree with the Sim3 (refined)
+  int pose_inliers = 0;    // [-] projected loop points that agree with the re-estimated pose
   int matches = 0;         // [-] after the guided projection
   int fused = 0;           // [-] duplicate map points replaced
   Sim3GraphSummary pose_graph;
@@ -47,11 +49,19 @@ struct LoopResult {
 /// mapping): detection with the bag of words (candidates scoring at least the lowest score of
 /// the keyframe's covisible neighbours, not connected to it, in groups consistent over
 /// `consistency` consecutive keyframes), a Sim(3) with each candidate (bag-of-words matches,
-/// RANSAC, then a projection of the candidate's neighbourhood guided by it), then the
+/// RANSAC, refined on the reprojection errors in both keyframes, then a projection of the
+/// candidate's neighbourhood guided by it, on whose matches the current camera is re-estimated
+/// in the candidate's frame), then the
 /// correction: the current keyframe and its neighbours moved by the Sim3 with their points,
 /// duplicate points fused, a loop edge, the essential graph optimised over Sim(3) (the scale
 /// drift of monocular SLAM), the points moved with their reference keyframe, and a global
 /// bundle adjustment.
+///
+/// A candidate is trusted only if (issue 12: a loop on weak evidence between adjacent legs
+/// of a boustrophedon made the map worse) at least min_bow_matches correspondences agree with
+/// the refined Sim3, at least min_projected_matches loop points are found by the projection,
+/// and at least min_projected_matches of them agree with the re-estimated pose; the rejected
+/// candidate's reason is in LoopResult::message.
 class LoopCloser {
  public:
   /// @throws std::invalid_argument if config is invalid.

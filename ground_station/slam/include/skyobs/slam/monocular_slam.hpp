@@ -112,6 +112,8 @@ class MonocularSlam {
   int culled_keyframes() const { return culled_keyframes_; }
   /// The loops closed so far, in order.
   const std::vector<LoopResult>& loops() const { return loops_; }
+  /// The loops detected (a consistent candidate) but not closed, in order; message says why.
+  const std::vector<LoopResult>& rejected_loops() const { return rejected_loops_; }
   const PlaceDatabase& places() const { return places_; }
   /// [-] A landmark's global saliency for the error model (issue 13): the idf, in the
   /// vocabulary, of the word of its representative descriptor.
@@ -144,6 +146,7 @@ class MonocularSlam {
   LocalMapper local_mapper_;
   LoopCloser loop_closer_;
   std::vector<LoopResult> loops_;
+  std::vector<LoopResult> rejected_loops_;
   int culled_keyframes_ = 0;
   Map map_;
   long next_frame_ = 0;

@@ -64,6 +64,28 @@ Sim3Result ransac_sim3(const std::vector<Eigen::Vector3d>& p1, const std::vector
                        const std::vector<double>& sigma2_1, const std::vector<double>& sigma2_2,
                        const PinholeCamera& cam, const Sim3RansacConfig& config = Sim3RansacConfig{});
 
+/// ORB-SLAM's OptimizeSim3: refines S12 on the reprojection errors of the correspondences in
+/// both images, |pi(S12 p2_i) - z1_i|^2 / sigma1_i^2 + |pi(S12^-1 p1_i) - z2_i|^2 / sigma2_i^2,
+/// Huber loss of threshold sqrt(chi2), over (angle-axis, t, ln s); a first pass on the
+/// correspondences flagged in `use` (RANSAC's inliers), then a second on all those within
+/// chi2 in both images (and in front of both cameras) after it. The result's inliers are
+/// those within chi2 after the second pass; success when there are at least
+/// config.min_inliers of them.
+///
+/// Why: Horn's closed form (ransac_sim3) fits the points in 3-D, where the depth of a
+/// monocular map point is far less certain than its direction (at 150 m over a flat field,
+/// a point triangulated from keyframes a few metres apart is metres off along its ray but a
+/// pixel off across it); fitting the pixels takes the similarity from the directions. An
+/// estimate from the 3-D fit alone was metres wrong on adjacent legs of the boustrophedon
+/// (issue 12: the loop raised the end-to-start error from 0.33 m to 0.76 m).
+/// Single-threaded Ceres, deterministic.
+/// @throws std::invalid_argument if the sizes differ.
+Sim3Result refine_sim3(const Sim3& S12, const std::vector<Eigen::Vector3d>& p1, const std::vector<Eigen::Vector3d>& p2,
+                       const std::vector<Eigen::Vector2d>& z1, const std::vector<Eigen::Vector2d>& z2,
+                       const std::vector<double>& sigma2_1, const std::vector<double>& sigma2_2,
+                       const std::vector<bool>& use, const PinholeCamera& cam,
+                       const Sim3RansacConfig& config = Sim3RansacConfig{}, int iterations = 10);
+
 /// A relative similarity measured between two keyframes of the pose graph.
 struct Sim3Edge {
   long i = -1;
