@@ -44,7 +44,7 @@ std::vector<CalibrationRow> CalibrationTable::rows() const {
     CalibrationRow r;
     r.k = m;
     r.realized = num_pairs_ > 0 ? static_cast<double>(counts_[m - 1]) / num_pairs_ : 0.0;
-    r.expected = expected_fraction_within(distribution_, m);
+    r.expected = expected_fraction_within(distribution_, m, dof_);
     out.push_back(r);
   }
   return out;

@@ -59,9 +59,18 @@ ErrorModel::ErrorModel(ErrorModelConfig config)
     throw std::invalid_argument("ErrorModel: sigma_floor " + std::to_string(config_.sigma_floor) +
                                 ", expected > 0");
   }
+  if (config_.distribution == ErrorDistribution::kStudentT) set_dof(config_.dof);
   theta_ = Eigen::VectorXd::Zero(f_.num_parameters() + g_.num_parameters() + config_.num_channels);
   feature_mean_ = Eigen::VectorXd::Zero(config_.num_features);
   feature_scale_ = Eigen::VectorXd::Ones(config_.num_features);
+}
+
+void ErrorModel::set_dof(double dof) {
+  if (!(dof > 0.0) || !std::isfinite(dof)) {
+    throw std::invalid_argument("ErrorModel: dof " + std::to_string(dof) +
+                                ", expected finite and > 0");
+  }
+  config_.dof = dof;
 }
 
 void ErrorModel::set_parameters(const Eigen::VectorXd& theta) {
@@ -224,12 +233,13 @@ double ErrorModel::loss(const GraphSample& sample, Eigen::VectorXd* grad) const 
   for (int q = 0; q < p; ++q) {
     const auto [k, l] = fw.pairs[static_cast<size_t>(q)];
     const double sigma = fw.sigma(q);
-    total += negative_log_likelihood(config_.distribution, e(k, l), sigma);
+    total += negative_log_likelihood(config_.distribution, e(k, l), sigma, config_.dof);
     const double s = fw.s(q);
     const bool clamped = s <= -kMaxLogSigma || s >= kMaxLogSigma;
     // sigma = exp(s) + floor: dsigma/ds = exp(s) = sigma - floor.
     ds(0, q) = clamped ? 0.0
-                       : d_negative_log_likelihood_d_sigma(config_.distribution, e(k, l), sigma) *
+                       : d_negative_log_likelihood_d_sigma(config_.distribution, e(k, l), sigma,
+                                                             config_.dof) *
                              (sigma - config_.sigma_floor);
   }
   if (!grad) return total;

@@ -9,6 +9,7 @@
 #include <vector>
 
 #include <Eigen/Cholesky>
+#include <Eigen/QR>
 #include <Eigen/Eigenvalues>
 #include <Eigen/Geometry>
 #include <ceres/ceres.h>
@@ -149,9 +150,56 @@ Eigen::MatrixXd HessianBaseline::sigma() const {
   return out;
 }
 
-HessianBaseline compute_hessian_baseline(const BundleAdjustmentDescription& ba) {
+namespace {
+
+// An orthonormal basis (3n x rank, rank 7, or 6 for collinear points) of the span of the
+// infinitesimal similarities of the points p.
+Eigen::MatrixXd similarity_basis(const std::vector<Eigen::Vector3d>& p) {
+  const int n = static_cast<int>(p.size());
+  if (n < 3) {
+    throw std::invalid_argument("similarity_projector: " + std::to_string(n) +
+                                " points, expected at least 3 (a similarity has 7 dof)");
+  }
+  Eigen::Vector3d centroid = Eigen::Vector3d::Zero();
+  for (const Eigen::Vector3d& q : p) centroid += q;
+  centroid /= n;
+  double extent = 0.0;
+  for (const Eigen::Vector3d& q : p) extent = std::max(extent, (q - centroid).norm());
+  if (!(extent > 0.0) || !std::isfinite(extent)) {
+    throw std::invalid_argument("similarity_projector: the " + std::to_string(n) +
+                                " points are all at one place (or not finite): no rotation or "
+                                "scale to project out");
+  }
+  // G: columns translation x, y, z; rotation about x, y, z (w x q); scale (q), for the
+  // points q_k centred and scaled to unit extent (same span, well-conditioned columns).
+  Eigen::MatrixXd g = Eigen::MatrixXd::Zero(3 * n, 7);
+  for (int k = 0; k < n; ++k) {
+    const Eigen::Vector3d q = (p[static_cast<size_t>(k)] - centroid) / extent;
+    g.block<3, 3>(3 * k, 0).setIdentity();
+    for (int a = 0; a < 3; ++a) g.block<3, 1>(3 * k, 3 + a) = Eigen::Vector3d::Unit(a).cross(q);
+    g.block<3, 1>(3 * k, 6) = q;
+  }
+  Eigen::ColPivHouseholderQR<Eigen::MatrixXd> qr(g);
+  qr.setThreshold(1e-9);  // collinear points: the rotation about their line is ~1e-16
+  const int rank = static_cast<int>(qr.rank());
+  return qr.householderQ() * Eigen::MatrixXd::Identity(3 * n, rank);  // orthonormal columns
+}
+
+}  // namespace
+
+Eigen::MatrixXd similarity_projector(const std::vector<Eigen::Vector3d>& p) {
+  const Eigen::MatrixXd q = similarity_basis(p);
+  return Eigen::MatrixXd::Identity(q.rows(), q.rows()) - q * q.transpose();
+}
+
+HessianBaseline compute_hessian_baseline(const BundleAdjustmentDescription& ba,
+                                         BaselineGauge gauge) {
   validate(ba);
   const int num_k = static_cast<int>(ba.keyframes.size());
+  if (gauge == BaselineGauge::kSimilarityAligned && num_k < 3) {
+    fail(std::to_string(num_k) +
+         " keyframes, expected at least 3 for the similarity-aligned gauge (7 dof)");
+  }
   // Parameters, owned here, stable addresses for Ceres: q_CM (x, y, z, w), p_MK, p_M.
   std::vector<Eigen::Vector4d> q(static_cast<size_t>(num_k));
   std::vector<Eigen::Vector3d> c(static_cast<size_t>(num_k));
@@ -302,6 +350,20 @@ HessianBaseline compute_hessian_baseline(const BundleAdjustmentDescription& ba) 
         std::to_string(std::sqrt(max_variance)) + " m against a map extent of " +
         std::to_string(extent_W) + " m (expected at most " +
         std::to_string(kMaxStdOverMapExtent) + " times it, finite)");
+  }
+  if (gauge == BaselineGauge::kSimilarityAligned) {
+    // Cov = P C0 P (see the header): the positions' covariance after the least-squares
+    // similarity alignment, whatever gauge C0 was computed in.
+    std::vector<Eigen::Vector3d> p_WK;
+    for (const Eigen::Vector3d& ci : c) p_WK.push_back(sim.scale * sim.R_WM * ci + sim.p_WM);
+    // With P = I - Q Q^T: P C P = C - Q (Q^T C) - (C Q) Q^T + Q (Q^T C Q) Q^T, O(K^2) for
+    // the 7 columns of Q instead of the O(K^3) products with P.
+    const Eigen::MatrixXd q = similarity_basis(p_WK);
+    const Eigen::MatrixXd cq = cov * q;
+    const Eigen::MatrixXd qcq = q.transpose() * cq;
+    const Eigen::MatrixXd cq_minus = cq - 0.5 * q * qcq;  // C Q - Q (Q^T C Q) / 2
+    cov -= cq_minus * q.transpose() + q * cq_minus.transpose();
+    cov = 0.5 * (cov + cov.transpose()).eval();
   }
   const Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> eig(cov, Eigen::EigenvaluesOnly);
   const double lo = eig.eigenvalues().minCoeff();

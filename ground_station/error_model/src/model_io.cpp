@@ -159,6 +159,7 @@ void write_model(const std::string& path, const ErrorModel& model) {
   j["config"] = {{"num_features", c.num_features}, {"f_hidden", c.f_hidden},
                  {"num_channels", c.num_channels}, {"g_hidden", c.g_hidden},
                  {"sigma_floor", c.sigma_floor},   {"distribution", to_string(c.distribution)}};
+  if (c.distribution == ErrorDistribution::kStudentT) j["config"]["dof"] = c.dof;
   j["feature_mean"] = vector_json(model.feature_mean());
   j["feature_scale"] = vector_json(model.feature_scale());
   j["parameters"] = vector_json(model.parameters());
@@ -177,6 +178,7 @@ ErrorModel read_model(const std::string& path) {
     c.g_hidden = jc.at("g_hidden").get<std::vector<int>>();
     c.sigma_floor = jc.at("sigma_floor").get<double>();
     c.distribution = error_distribution_from_string(jc.at("distribution").get<std::string>());
+    if (c.distribution == ErrorDistribution::kStudentT) c.dof = jc.at("dof").get<double>();
     ErrorModel model(c);
     const Eigen::VectorXd theta = vector_from(j.at("parameters"));
     if (theta.size() != model.num_parameters()) {

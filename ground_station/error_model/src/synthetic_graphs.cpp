@@ -40,6 +40,11 @@ SyntheticGraph make_synthetic_graph(const SyntheticGraphConfig& config, std::uin
                                 std::to_string(config.keyframes_per_leg) +
                                 ", expected 2 <= min <= max, per leg >= 2, error_scale > 0");
   }
+  if (config.distribution == ErrorDistribution::kStudentT &&
+      !(config.dof >= 1.0 && config.dof <= 1000.0 && config.dof == std::floor(config.dof))) {
+    throw std::invalid_argument("make_synthetic_graph: dof " + std::to_string(config.dof) +
+                                ", expected an integer in [1, 1000] (a sum of squared normals)");
+  }
   NormalSampler rng(seed);
   const int n = config.min_keyframes +
                 static_cast<int>(rng.uniform() * (config.max_keyframes - config.min_keyframes + 1));
@@ -88,12 +93,21 @@ SyntheticGraph make_synthetic_graph(const SyntheticGraphConfig& config, std::uin
   l_plus_j.array() += 1.0 / n;
   l_plus_j = l_plus_j.inverse().eval();  // back to L + J/n, well conditioned by construction
   const Eigen::LLT<Eigen::MatrixXd> llt(l_plus_j);
-  const int axes = config.distribution == ErrorDistribution::kMaxwell ? 3 : 1;
+  const int axes = config.distribution == ErrorDistribution::kHalfNormal ? 1 : 3;
   Eigen::MatrixXd z = Eigen::MatrixXd::Zero(n, 3);
   for (int axis = 0; axis < axes; ++axis) {
     for (int k = 0; k < n; ++k) z(k, axis) = rng();
   }
-  const Eigen::MatrixXd d = config.error_scale * llt.matrixU().solve(z);
+  double graph_scale = 1.0;  // Student t: one chi-square draw for the whole graph
+  if (config.distribution == ErrorDistribution::kStudentT) {
+    double w = 0.0;
+    for (int q = 0; q < static_cast<int>(config.dof); ++q) {
+      const double x = rng();
+      w += x * x;
+    }
+    graph_scale = std::sqrt(config.dof / w);
+  }
+  const Eigen::MatrixXd d = graph_scale * config.error_scale * llt.matrixU().solve(z);
   for (int k = 0; k < n; ++k) {
     s.p_WK_estimate.push_back(s.p_WK_truth[static_cast<size_t>(k)] + d.row(k).transpose());
   }

@@ -14,10 +14,69 @@ namespace {
 
 // Dimension of the error under the assumed distribution (NLL = d log sigma + e^2/2sigma^2).
 double dimensions(ErrorDistribution d) {
-  return d == ErrorDistribution::kMaxwell ? 3.0 : 1.0;
+  return d == ErrorDistribution::kHalfNormal ? 1.0 : 3.0;
+}
+
+// d/d(log a) of sum log p_t(e | a sigma, nu) = sum [(nu + 3) u^2 / (nu + u^2) - 3], u = e / (a
+// sigma): decreasing in a.
+double d_log_likelihood_d_log_scale(const std::vector<double>& u, double nu, double a) {
+  double g = 0.0;
+  for (double x : u) {
+    const double v = x / a;
+    g += (nu + 3.0) * v * v / (nu + v * v) - 3.0;
+  }
+  return g;
 }
 
 }  // namespace
+
+StudentTLawFit fit_student_t_law(const ErrorModel& model, const std::vector<GraphSample>& samples) {
+  std::vector<double> u;  // e / sigma
+  std::vector<double> e_all, sigma_all;
+  for (const GraphSample& s : samples) {
+    const Eigen::MatrixXd sigma = model.predict(s).sigma;
+    const Eigen::MatrixXd e = relative_errors(s);
+    for (int k = 0; k < e.rows(); ++k) {
+      for (int l = k + 1; l < e.cols(); ++l) {
+        if (!(e(k, l) > 0.0)) {
+          throw std::invalid_argument("fit_student_t_law: pair (" + std::to_string(k) + ", " +
+                                      std::to_string(l) + ") has e = 0, expected > 0");
+        }
+        u.push_back(e(k, l) / sigma(k, l));
+        e_all.push_back(e(k, l));
+        sigma_all.push_back(sigma(k, l));
+      }
+    }
+  }
+  if (u.empty()) throw std::invalid_argument("fit_student_t_law: no pairs");
+  StudentTLawFit best;
+  best.mean_log_density = -std::numeric_limits<double>::infinity();
+  best.pairs = static_cast<long long>(u.size());
+  for (int q = 0; q <= 31; ++q) {
+    const double nu = std::pow(1.25, q);
+    double lo = -12.0, hi = 12.0;  // log a
+    for (int it = 0; it < 80; ++it) {
+      const double mid = 0.5 * (lo + hi);
+      if (d_log_likelihood_d_log_scale(u, nu, std::exp(mid)) > 0.0) {
+        lo = mid;
+      } else {
+        hi = mid;
+      }
+    }
+    const double a = std::exp(0.5 * (lo + hi));
+    double total = 0.0;
+    for (size_t p = 0; p < u.size(); ++p) {
+      total += log_density(ErrorDistribution::kStudentT, e_all[p], a * sigma_all[p], nu);
+    }
+    const double mean = total / static_cast<double>(u.size());
+    if (mean > best.mean_log_density) {
+      best.dof = nu;
+      best.scale = a;
+      best.mean_log_density = mean;
+    }
+  }
+  return best;
+}
 
 Trainer::Trainer(TrainerConfig config) : config_(std::move(config)) {
   if (config_.batch_size < 1 || config_.epochs < 0 || !(config_.learning_rate > 0.0) ||
@@ -64,6 +123,19 @@ TrainingSummary Trainer::train(const std::vector<GraphSample>& samples, ErrorMod
   const double sigma_const = std::sqrt(std::max(sum_sq / pairs / dim, 1e-20));
   TrainingSummary summary;
   summary.baseline_loss = dim * std::log(sigma_const) + 0.5 * dim;
+  if (dist == ErrorDistribution::kStudentT) {
+    // The t law at the Gaussian's sigma (a start, not its optimum): its NLL, pair by pair.
+    double total = 0.0;
+    for (const GraphSample& s : samples) {
+      const Eigen::MatrixXd e = relative_errors(s);
+      for (int k = 0; k < e.rows(); ++k) {
+        for (int l = k + 1; l < e.cols(); ++l) {
+          total += negative_log_likelihood(dist, e(k, l), sigma_const, model->config().dof);
+        }
+      }
+    }
+    summary.baseline_loss = total / pairs;
+  }
 
   std::vector<const GraphSample*> first_batch;
   for (size_t k = 0; k < samples.size() && static_cast<int>(k) < config_.batch_size; ++k) {
@@ -164,6 +236,14 @@ TrainingSummary Trainer::train(const std::vector<GraphSample>& samples, ErrorMod
     }
   }
   if (summary.best_epoch >= 0) model->set_parameters(best_theta);
+  if (dist == ErrorDistribution::kStudentT && config_.fit_law) {
+    summary.law_fitted_on_validation = !validation.empty();
+    summary.law = fit_student_t_law(*model, validation.empty() ? samples : validation);
+    model->set_dof(summary.law.dof);
+    Eigen::VectorXd theta = model->parameters();
+    theta(model->g_output_bias_index()) += std::log(summary.law.scale);
+    model->set_parameters(theta);
+  }
   summary.converged = true;
   summary.message =
       "trained " + std::to_string(config_.epochs) + " epochs, " + std::to_string(step) + " steps";

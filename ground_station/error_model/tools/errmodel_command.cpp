@@ -14,6 +14,7 @@
 // a snapshot every 100 keyframes) into a dataset directory for train and eval.
 #include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <cstdlib>
 #include <limits>
 #include <cstdio>
@@ -53,10 +54,35 @@ std::vector<em::NamedSample> select(const std::vector<em::NamedSample>& named,
   return out;
 }
 
-std::vector<em::GraphSample> samples_of(const std::vector<em::NamedSample>& named) {
-  std::vector<em::GraphSample> out;
-  for (const em::NamedSample& s : named) out.push_back(s.sample);
-  return out;
+// The run a graph belongs to: its name up to "_snapshot_" (the dataset's
+// <area>_run<NNN>_snapshot_<MMM>), else the whole name. Snapshots of one run share its drift,
+// so a validation split must take whole runs.
+std::string run_of(const std::string& name) {
+  const size_t at = name.find("_snapshot_");
+  return at == std::string::npos ? name : name.substr(0, at);
+}
+
+// Splits the graphs (name order) into training and validation by whole runs: of the runs in
+// name order, run i goes to validation when floor((i + 1) f) > floor(i f), i.e. a fraction f
+// of them spread evenly over the list (thus over the areas), not its tail (one area).
+void split_by_run(const std::vector<em::NamedSample>& named, double fraction,
+                  std::vector<em::GraphSample>* train, std::vector<em::GraphSample>* validation) {
+  std::vector<std::string> runs;
+  for (const em::NamedSample& s : named) {
+    if (runs.empty() || runs.back() != run_of(s.name)) runs.push_back(run_of(s.name));
+  }
+  std::vector<std::string> held;
+  for (size_t i = 0; i < runs.size(); ++i) {
+    if (std::floor((i + 1) * fraction) > std::floor(i * fraction)) held.push_back(runs[i]);
+  }
+  for (const em::NamedSample& s : named) {
+    const bool is_held = std::find(held.begin(), held.end(), run_of(s.name)) != held.end();
+    (is_held ? validation : train)->push_back(s.sample);
+  }
+  if (train->empty()) {
+    throw std::invalid_argument("--validation-fraction " + std::to_string(fraction) +
+                                " leaves no training run of " + std::to_string(runs.size()));
+  }
 }
 
 json calibration_json(const em::CalibrationTable& t) {
@@ -195,12 +221,16 @@ int main(int argc, char** argv) {
   train->add_option("--seed", tc.seed)->capture_default_str();
   train->add_option("--f-hidden", mc.f_hidden, "hidden sizes of f")->delimiter(',');
   train->add_option("--g-hidden", mc.g_hidden, "hidden sizes of g")->delimiter(',');
-  train->add_option("--distribution", distribution, "maxwell | half_normal")->capture_default_str();
+  train->add_option("--distribution", distribution, "maxwell | half_normal | student_t")
+      ->capture_default_str();
+  train->add_option("--dof", mc.dof, "student_t: nu to start from (refitted on the validation runs)")
+      ->capture_default_str();
   train->add_option("--holdout", holdout, "leave out the graphs of this mission");
   double validation_fraction = 0.0;
   train
       ->add_option("--validation-fraction", validation_fraction,
-                   "last fraction of the graphs (name order) kept for early stopping")
+                   "fraction of the training runs (whole runs, spread over the areas) kept "
+                   "aside for early stopping and the student_t law fit")
       ->check(CLI::Range(0.0, 0.9))
       ->capture_default_str();
 
@@ -268,10 +298,9 @@ int main(int argc, char** argv) {
     }
     if (train->parsed()) {
       mc.distribution = em::error_distribution_from_string(distribution);
-      auto data = samples_of(select(em::read_dataset(train_data), holdout, false));
-      const size_t num_validation = static_cast<size_t>(validation_fraction * data.size());
-      const std::vector<em::GraphSample> validation(data.end() - num_validation, data.end());
-      data.resize(data.size() - num_validation);
+      std::vector<em::GraphSample> data, validation;
+      split_by_run(select(em::read_dataset(train_data), holdout, false), validation_fraction, &data,
+                   &validation);
       em::ErrorModel model(mc);
       const auto start = std::chrono::steady_clock::now();  // reporting only
       const em::TrainingSummary s = em::Trainer(tc).train(data, &model, validation);
@@ -291,8 +320,16 @@ int main(int argc, char** argv) {
                   {"validation_graphs", validation.size()},
                   {"validation_nll", s.validation_loss},
                   {"best_epoch", s.best_epoch},
+                  {"distribution", em::to_string(mc.distribution)},
                   {"seconds", seconds},
                   {"seconds_per_epoch", tc.epochs > 0 ? seconds / tc.epochs : 0.0}};
+      if (s.law.dof > 0.0) {
+        out["law_fit"] = {{"dof", s.law.dof},
+                          {"scale", s.law.scale},
+                          {"mean_log_density", s.law.mean_log_density},
+                          {"pairs", s.law.pairs},
+                          {"on", s.law_fitted_on_validation ? "validation" : "training"}};
+      }
       fmt::print("{}\n", out.dump(1));
       if (!s.converged) return 1;
       em::write_model(train_out, model);
@@ -307,8 +344,12 @@ int main(int argc, char** argv) {
       size_t with_baseline = 0;
       for (const em::NamedSample& s : data) with_baseline += s.sample.has_baseline() ? 1 : 0;
       const bool baseline = with_baseline == data.size();
-      em::CalibrationTable table(law);
-      em::CalibrationTable baseline_table(law);
+      const double dof = model.config().dof;
+      // The baseline is scored by the model's law (same expected column, side by side) and,
+      // when that is not Maxwell, also by Maxwell: its Gaussian covariance implies that law.
+      em::CalibrationTable table(law, dof);
+      em::CalibrationTable baseline_table(law, dof);
+      em::CalibrationTable baseline_maxwell(em::ErrorDistribution::kMaxwell);
       double nll = 0.0;
       double baseline_nll = 0.0;
       double pairs = 0.0;
@@ -324,13 +365,16 @@ int main(int argc, char** argv) {
         largest = std::max(largest, s.sample.num_keyframes());
         const Eigen::MatrixXd e = em::relative_errors(s.sample);
         table.add(e, sigma);
-        if (baseline) baseline_table.add(e, s.sample.baseline_sigma);
+        if (baseline) {
+          baseline_table.add(e, s.sample.baseline_sigma);
+          baseline_maxwell.add(e, s.sample.baseline_sigma);
+        }
         for (int k = 0; k < e.rows(); ++k) {
           for (int l = k + 1; l < e.cols(); ++l) {
-            nll += em::negative_log_likelihood(law, e(k, l), sigma(k, l));
+            nll += em::negative_log_likelihood(law, e(k, l), sigma(k, l), dof);
             if (baseline) {
               baseline_nll +=
-                  em::negative_log_likelihood(law, e(k, l), s.sample.baseline_sigma(k, l));
+                  em::negative_log_likelihood(law, e(k, l), s.sample.baseline_sigma(k, l), dof);
             }
             pairs += 1.0;
           }
@@ -342,6 +386,7 @@ int main(int argc, char** argv) {
                      {"data", eval_data},
                      {"mission", eval_mission},
                      {"distribution", em::to_string(law)},
+                     {"dof", law == em::ErrorDistribution::kStudentT ? json(dof) : json(nullptr)},
                      {"graphs", data.size()},
                      {"pairs", table.num_pairs()},
                      {"mean_nll", nll / pairs},
@@ -353,6 +398,9 @@ int main(int argc, char** argv) {
       if (baseline) {
         report["baseline_calibration"] = calibration_json(baseline_table);
         report["baseline_mean_nll"] = baseline_nll / pairs;
+        if (law != em::ErrorDistribution::kMaxwell) {
+          report["baseline_calibration_maxwell"] = calibration_json(baseline_maxwell);
+        }
       } else {
         report["baseline_calibration"] = nullptr;
         report["baseline_reason"] = no_baseline_reason;
@@ -362,16 +410,23 @@ int main(int argc, char** argv) {
         report["figures"] = FigureData::kFigureNames;
       }
       std::ofstream(eval_out + "/report.json") << report.dump(1) << "\n";
-      fmt::print("{} graphs, {} pairs, mean NLL {:.4f} nats/pair ({})\n", data.size(),
-                 table.num_pairs(), nll / pairs, em::to_string(law));
+      fmt::print("{} graphs, {} pairs, mean NLL {:.4f} nats/pair ({}{})\n", data.size(),
+                 table.num_pairs(), nll / pairs, em::to_string(law),
+                 law == em::ErrorDistribution::kStudentT ? fmt::format(", nu {:.3g}", dof) : "");
       if (baseline) {
         fmt::print("baseline (Hessian) mean NLL {:.4f} nats/pair\n", baseline_nll / pairs);
-        fmt::print(" k  model     baseline  expected\n");
+        const bool also_maxwell = law != em::ErrorDistribution::kMaxwell;
+        fmt::print(" k  model     baseline  expected{}\n",
+                   also_maxwell ? "  | baseline  expected (maxwell)" : "");
         const auto rows = table.rows();
         const auto base_rows = baseline_table.rows();
+        const auto max_rows = baseline_maxwell.rows();
         for (size_t q = 0; q < rows.size(); ++q) {
-          fmt::print(" {}  {:.4f}    {:.4f}    {:.4f}\n", rows[q].k, rows[q].realized,
-                     base_rows[q].realized, rows[q].expected);
+          fmt::print(" {}  {:.4f}    {:.4f}    {:.4f}{}\n", rows[q].k, rows[q].realized,
+                     base_rows[q].realized, rows[q].expected,
+                     also_maxwell ? fmt::format("    | {:.4f}    {:.4f}", max_rows[q].realized,
+                                                max_rows[q].expected)
+                                  : "");
         }
       } else {
         fmt::print("baseline: none ({})\n", no_baseline_reason);

@@ -75,6 +75,42 @@ TEST(ErrmodelCommandTest, TrainThenEvalWritesTheCalibrationTable) {
       0);
 }
 
+// The Student t law (issue 13: heavier tails than Maxwell over runs): trained with a
+// validation split of whole runs, its nu refitted there, written to the model and used for
+// the expected fractions of the report.
+TEST(ErrmodelCommandTest, StudentTModelCarriesItsDofIntoTheReport) {
+  const auto dir = std::filesystem::temp_directory_path() / "skyobs_errmodel_command_t_test";
+  std::filesystem::remove_all(dir);
+  const std::string d = dir.string();
+  ASSERT_EQ(run("synth --count 16 --seed 5 --min-keyframes 10 --max-keyframes 14 --out " + d +
+                "/train"),
+            0);
+  const std::string cmd = std::string(SKYOBS_ERRMODEL_COMMAND) + " train --data " + d +
+                          "/train --epochs 2 --batch-size 4 --f-hidden 8 --distribution student_t" +
+                          " --validation-fraction 0.25 --out " + d + "/t.json > " + d +
+                          "/train.json";
+  ASSERT_EQ(std::system(cmd.c_str()), 0);
+  const nlohmann::json summary = nlohmann::json::parse(slurp(d + "/train.json"));
+  // 16 graphs, each its own run: every 4th run aside.
+  EXPECT_EQ(summary.at("validation_graphs").get<int>(), 4);
+  EXPECT_EQ(summary.at("graphs").get<int>(), 12);
+  EXPECT_EQ(summary.at("law_fit").at("on"), "validation");
+  const nlohmann::json model = nlohmann::json::parse(slurp(d + "/t.json"));
+  const double dof = model.at("config").at("dof").get<double>();
+  EXPECT_EQ(dof, summary["law_fit"]["dof"].get<double>());
+  ASSERT_EQ(run("eval --no-figures --model " + d + "/t.json --data " + d + "/train --out " + d +
+                "/report"),
+            0);
+  const nlohmann::json report = nlohmann::json::parse(slurp(d + "/report/report.json"));
+  EXPECT_EQ(report.at("distribution"), "student_t");
+  EXPECT_EQ(report.at("dof").get<double>(), dof);
+  // Below Maxwell's 0.1987 at 1 sigma for any finite nu.
+  EXPECT_LT(report["calibration"][0]["expected"].get<double>(), 0.1987);
+  EXPECT_NE(run("train --data " + d + "/train --validation-fraction 0.95 --out " + d +
+                "/x.json 2>/dev/null"),
+            0);
+}
+
 // Graphs that carry the Hessian baseline's sigma: eval scores it beside the model, by the
 // same law, and draws the figures of thesis figs. 3.7-3.8 and 3.18-3.22.
 TEST(ErrmodelCommandTest, EvalScoresTheBaselineAndDrawsTheFigures) {

@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: MIT
 #include "skyobs/error_model/hessian_baseline.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <stdexcept>
 #include <string>
@@ -39,7 +40,7 @@ std::string message_of(F f) {
 
 TEST(HessianBaselineTest, CovarianceIsSymmetricPsdWithTheGaugeAtKeyframeZero) {
   const BundleAdjustmentDescription ba = make_synthetic_bundle_adjustment(small_scene(), 1);
-  const HessianBaseline b = compute_hessian_baseline(ba);
+  const HessianBaseline b = compute_hessian_baseline(ba, BaselineGauge::kFirstKeyframe);
   const Eigen::MatrixXd& s = b.position_covariance_W;
   ASSERT_EQ(b.num_keyframes(), 8);
   ASSERT_TRUE(s.allFinite());
@@ -83,6 +84,124 @@ TEST(HessianBaselineTest, ScalesAsPixelSigmaSquaredAndMapScaleSquared) {
   const HessianBaseline b2 = compute_hessian_baseline(bigger);
   EXPECT_LE((b2.sigma() - 2.0 * b1.sigma()).cwiseAbs().maxCoeff(),
             kRoundoff * b1.sigma().maxCoeff());
+}
+
+// The keyframe positions p_WK = s R_WM p_MK + p_WM.
+std::vector<Eigen::Vector3d> positions_W(const BundleAdjustmentDescription& ba) {
+  std::vector<Eigen::Vector3d> out;
+  for (const BaKeyframe& kf : ba.keyframes) {
+    out.push_back(ba.map_to_world.scale * ba.map_to_world.R_WM * (-kf.R_CM.transpose() * kf.p_CM) +
+                  ba.map_to_world.p_WM);
+  }
+  return out;
+}
+
+// The 7 infinitesimal similarities of the points, as columns (3K x 7): translation x, y, z;
+// rotation w x p about x, y, z; scale p.
+Eigen::MatrixXd similarity_columns(const std::vector<Eigen::Vector3d>& p) {
+  const int n = static_cast<int>(p.size());
+  Eigen::MatrixXd g(3 * n, 7);
+  for (int k = 0; k < n; ++k) {
+    const Eigen::Vector3d& q = p[static_cast<size_t>(k)];
+    g.block<3, 3>(3 * k, 0).setIdentity();
+    g.block<3, 1>(3 * k, 3) = Eigen::Vector3d::UnitX().cross(q);
+    g.block<3, 1>(3 * k, 4) = Eigen::Vector3d::UnitY().cross(q);
+    g.block<3, 1>(3 * k, 5) = Eigen::Vector3d::UnitZ().cross(q);
+    g.block<3, 1>(3 * k, 6) = q;
+  }
+  return g;
+}
+
+// The scene with its keyframes in the reverse order (observations renumbered).
+BundleAdjustmentDescription reversed(const BundleAdjustmentDescription& ba) {
+  BundleAdjustmentDescription out = ba;
+  const int n = static_cast<int>(ba.keyframes.size());
+  for (int k = 0; k < n; ++k) out.keyframes[static_cast<size_t>(k)] = ba.keyframes[static_cast<size_t>(n - 1 - k)];
+  for (BaObservation& ob : out.observations) ob.keyframe = n - 1 - ob.keyframe;
+  return out;
+}
+
+// Issue 13: e_kl is measured after the similarity alignment of the estimate on the truth,
+// so the default baseline must not depend on which keyframe happened to define the map.
+TEST(HessianBaselineTest, SimilarityAlignedCovarianceDoesNotDependOnTheGauge) {
+  const BundleAdjustmentDescription ba = make_synthetic_bundle_adjustment(small_scene(), 5);
+  const BundleAdjustmentDescription rev = reversed(ba);
+  const int n = static_cast<int>(ba.keyframes.size());
+  const HessianBaseline a = compute_hessian_baseline(ba);
+  const HessianBaseline b = compute_hessian_baseline(rev);
+  const HessianBaseline a0 = compute_hessian_baseline(ba, BaselineGauge::kFirstKeyframe);
+  const HessianBaseline b0 = compute_hessian_baseline(rev, BaselineGauge::kFirstKeyframe);
+  double worst = 0.0, worst_fixed = 0.0;
+  for (int k = 0; k < n; ++k) {
+    for (int l = 0; l < n; ++l) {
+      const Eigen::Matrix3d x = a.position_covariance_W.block<3, 3>(3 * k, 3 * l);
+      const Eigen::Matrix3d y = b.position_covariance_W.block<3, 3>(3 * (n - 1 - k), 3 * (n - 1 - l));
+      worst = std::max(worst, (x - y).cwiseAbs().maxCoeff());
+      const Eigen::Matrix3d x0 = a0.position_covariance_W.block<3, 3>(3 * k, 3 * l);
+      const Eigen::Matrix3d y0 = b0.position_covariance_W.block<3, 3>(3 * (n - 1 - k), 3 * (n - 1 - l));
+      worst_fixed = std::max(worst_fixed, (x0 - y0).cwiseAbs().maxCoeff());
+    }
+  }
+  const double scale = a.position_covariance_W.cwiseAbs().maxCoeff();
+  EXPECT_LE(worst, 1e-6 * scale);
+  // The first-keyframe gauge does depend on it (else the test above would prove nothing).
+  EXPECT_GT(worst_fixed, 0.1 * a0.position_covariance_W.cwiseAbs().maxCoeff());
+  // Both gauges describe one fit: the aligned covariance is the projection of the fixed one.
+  const Eigen::MatrixXd p = similarity_projector(positions_W(ba));
+  EXPECT_LE((p * a0.position_covariance_W * p - a.position_covariance_W).cwiseAbs().maxCoeff(),
+            1e-9 * scale);
+}
+
+TEST(HessianBaselineTest, SimilarityAlignedCovarianceHasTheSimilaritiesInItsNullSpace) {
+  const BundleAdjustmentDescription ba = make_synthetic_bundle_adjustment(small_scene(), 6);
+  const HessianBaseline b = compute_hessian_baseline(ba);
+  const HessianBaseline b0 = compute_hessian_baseline(ba, BaselineGauge::kFirstKeyframe);
+  const Eigen::MatrixXd& c = b.position_covariance_W;
+  const Eigen::MatrixXd g = similarity_columns(positions_W(ba));
+  const Eigen::MatrixXd cg = c * g;
+  for (int j = 0; j < 7; ++j) {
+    EXPECT_LE(cg.col(j).norm(), 1e-9 * c.norm() * g.col(j).norm()) << "similarity " << j;
+  }
+  const Eigen::VectorXd ev = Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd>(c).eigenvalues();
+  EXPECT_GE(ev.minCoeff(), -kRoundoff * ev.maxCoeff());
+  EXPECT_LE(std::abs(ev(6)), 1e-9 * ev.maxCoeff());  // 7 zero eigenvalues (ascending order)
+  EXPECT_GT(ev(7), 1e-6 * ev.maxCoeff());            // and no more
+  // A projection takes variance away: the total, and the pair spanning the map, shrink.
+  EXPECT_LT(c.trace(), b0.position_covariance_W.trace());
+  EXPECT_LT(b.sigma()(0, 7), b0.sigma()(0, 7));
+  for (int k = 0; k < 8; ++k) {
+    for (int l = k + 1; l < 8; ++l) EXPECT_GT(b.sigma()(k, l), 0.0) << k << ", " << l;
+  }
+}
+
+TEST(HessianBaselineTest, SimilarityProjectorOfCollinearPointsRemovesSixDirections) {
+  std::vector<Eigen::Vector3d> line, plane;
+  for (int k = 0; k < 6; ++k) {
+    line.emplace_back(10.0 * k, 5.0 * k, 100.0);
+    plane.emplace_back(10.0 * k, 3.0 * (k % 2), 100.0);
+  }
+  const Eigen::MatrixXd p_line = similarity_projector(line);
+  const Eigen::MatrixXd p_plane = similarity_projector(plane);
+  EXPECT_NEAR(p_line.trace(), 18.0 - 6.0, 1e-9);
+  EXPECT_NEAR(p_plane.trace(), 18.0 - 7.0, 1e-9);
+  EXPECT_LE((p_plane * p_plane - p_plane).cwiseAbs().maxCoeff(), 1e-12);
+  EXPECT_LE((p_plane - p_plane.transpose()).cwiseAbs().maxCoeff(), 1e-12);
+  EXPECT_LE((p_plane * similarity_columns(plane)).cwiseAbs().maxCoeff(), 1e-9 * 100.0);
+  // A single straight leg: rank 3K - 6, still a clear result.
+  SyntheticBundleAdjustmentConfig leg = small_scene();
+  leg.keyframes_per_leg = leg.num_keyframes;
+  const HessianBaseline b = compute_hessian_baseline(make_synthetic_bundle_adjustment(leg, 8));
+  EXPECT_TRUE(b.position_covariance_W.allFinite());
+  EXPECT_GT(b.sigma()(0, 7), 0.0);
+  EXPECT_NE(message_of<std::invalid_argument>([] {
+              similarity_projector({Eigen::Vector3d(1, 2, 3), Eigen::Vector3d(1, 2, 3),
+                                    Eigen::Vector3d(1, 2, 3)});
+            }).find("all at one place"),
+            std::string::npos);
+  EXPECT_NE(message_of<std::invalid_argument>([] {
+              similarity_projector({Eigen::Vector3d(1, 2, 3), Eigen::Vector3d(1, 0, 3)});
+            }).find("2 points, expected at least 3"),
+            std::string::npos);
 }
 
 // Reprojection residuals of the test's own parametrisation: per keyframe k >= 1 a rotation
@@ -185,9 +304,19 @@ TEST(HessianBaselineTest, AgreesWithADenseInverseOfJtJ) {
                                            s.R_WM.transpose();
     }
   }
-  const HessianBaseline b = compute_hessian_baseline(ba);
+  const HessianBaseline b = compute_hessian_baseline(ba, BaselineGauge::kFirstKeyframe);
   EXPECT_LE((b.position_covariance_W - expected).cwiseAbs().maxCoeff(),
             kNumerical * expected.cwiseAbs().maxCoeff());
+  // The default gauge: P C P with P = I - G (G^T G)^-1 G^T written out here (normal
+  // equations, not the library's QR), G the similarities of the positions in W.
+  const Eigen::MatrixXd g = similarity_columns(positions_W(ba));
+  const Eigen::MatrixXd p =
+      Eigen::MatrixXd::Identity(3 * num_k, 3 * num_k) -
+      g * (g.transpose() * g).ldlt().solve(g.transpose());
+  const Eigen::MatrixXd aligned = p * expected * p;
+  const HessianBaseline b_aligned = compute_hessian_baseline(ba);
+  EXPECT_LE((b_aligned.position_covariance_W - aligned).cwiseAbs().maxCoeff(),
+            kNumerical * aligned.cwiseAbs().maxCoeff());
   for (int k = 0; k < num_k; ++k) {
     for (int l = k + 1; l < num_k; ++l) {
       const Eigen::Matrix3d c = expected.block<3, 3>(3 * k, 3 * k) +
@@ -316,11 +445,13 @@ TEST(HessianBaselineTest, SameInputSameBits) {
   // Bit for bit, also within one process (the dense Schur path; Ceres' SPARSE_QR covariance
   // differed in the last bits from one call to the next).
   const BundleAdjustmentDescription ba = make_synthetic_bundle_adjustment(small_scene(), 4);
-  const Eigen::MatrixXd a = compute_hessian_baseline(ba).position_covariance_W;
-  std::vector<double> noise(1000, 1.0);  // another heap layout for the second call
-  const Eigen::MatrixXd b = compute_hessian_baseline(ba).position_covariance_W;
-  EXPECT_TRUE(a == b);
-  EXPECT_GT(noise.size(), 0u);
+  for (BaselineGauge gauge : {BaselineGauge::kSimilarityAligned, BaselineGauge::kFirstKeyframe}) {
+    const Eigen::MatrixXd a = compute_hessian_baseline(ba, gauge).position_covariance_W;
+    std::vector<double> noise(1000, 1.0);  // another heap layout for the second call
+    const Eigen::MatrixXd b = compute_hessian_baseline(ba, gauge).position_covariance_W;
+    EXPECT_TRUE(a == b);
+    EXPECT_GT(noise.size(), 0u);
+  }
 }
 
 }  // namespace

@@ -66,6 +66,33 @@ TEST(ModelIoTest, ModelRoundTripsAndPredictsTheSame) {
   EXPECT_EQ(back.predict(g.sample).sigma, model.predict(g.sample).sigma);
 }
 
+TEST(ModelIoTest, StudentTModelKeepsItsDof) {
+  const std::string dir = scratch("model_t");
+  ErrorModelConfig c;
+  c.f_hidden = {8, 4};
+  c.distribution = ErrorDistribution::kStudentT;
+  c.dof = 4.76837158203125;  // 1.25^7
+  ErrorModel model(c);
+  model.initialize(3);
+  write_model(dir + "/m.json", model);
+  const ErrorModel back = read_model(dir + "/m.json");
+  EXPECT_EQ(back.config().distribution, ErrorDistribution::kStudentT);
+  EXPECT_EQ(back.config().dof, c.dof);
+  // A student_t model without its dof is an error naming the file.
+  nlohmann::json j;
+  std::ifstream(dir + "/m.json") >> j;
+  j["config"].erase("dof");
+  std::ofstream(dir + "/no_dof.json") << j.dump();
+  try {
+    read_model(dir + "/no_dof.json");
+    ADD_FAILURE() << "no error for a student_t model without dof";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("no_dof.json"), std::string::npos) << e.what();
+  }
+  c.dof = 0.0;
+  EXPECT_THROW(ErrorModel{c}, std::invalid_argument);
+}
+
 // The optional baseline_sigma of a graph: round trip bit for bit, old files without it
 // still read (version 1), a wrong length or value is an error naming the field.
 TEST(ModelIoTest, GraphBaselineSigmaIsOptional) {

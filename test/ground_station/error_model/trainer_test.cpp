@@ -129,6 +129,55 @@ TEST(TrainerTest, EarlyStoppingKeepsTheBestValidationEpoch) {
             s.validation_loss[static_cast<size_t>(s.best_epoch)]);
 }
 
+// Graphs whose whole error is scaled by a per-graph chi-square draw (as a run's drift is):
+// the law fit on held-aside graphs finds nu and the scale, and the held-out table matches
+// the t law's expected fractions where Maxwell's would not.
+TEST(TrainerTest, StudentTLawFitFindsThePerGraphScaleSpread) {
+  SyntheticGraphConfig cfg;
+  cfg.min_keyframes = 10;
+  cfg.max_keyframes = 14;
+  cfg.distribution = ErrorDistribution::kStudentT;
+  cfg.dof = 4.0;
+  // nu is a property of the spread of the per-graph draws: it takes a few hundred graphs.
+  const auto train = samples_of(make_synthetic_dataset(cfg, 60, 41));
+  const auto validation = samples_of(make_synthetic_dataset(cfg, 300, 42));
+  const auto test = samples_of(make_synthetic_dataset(cfg, 300, 43));
+  ErrorModelConfig mc = compact_config();
+  mc.distribution = ErrorDistribution::kStudentT;
+  mc.dof = 20.0;  // a wrong start: the fit must move it
+  ErrorModel model(mc);
+  TrainerConfig tc;
+  tc.batch_size = 10;
+  tc.epochs = 30;
+  tc.learning_rate = 3e-3;
+  const TrainingSummary s = Trainer(tc).train(train, &model, validation);
+  ASSERT_TRUE(s.converged) << s.message;
+  EXPECT_TRUE(s.law_fitted_on_validation);
+  CalibrationTable on_validation(ErrorDistribution::kStudentT, model.config().dof);
+  for (const GraphSample& g : validation) on_validation.add(model, g);
+  print_table("student t, validation", on_validation);
+  std::printf("law fit: nu %.3f, scale %.3f over %lld pairs\n", s.law.dof, s.law.scale,
+              s.law.pairs);
+  EXPECT_EQ(model.config().dof, s.law.dof);
+  // 300 graphs carry 300 draws of w: nu is known to ~30 %.
+  EXPECT_GE(s.law.dof, 2.5);
+  EXPECT_LE(s.law.dof, 7.0);
+  CalibrationTable t(ErrorDistribution::kStudentT, model.config().dof);
+  CalibrationTable maxwell(ErrorDistribution::kMaxwell);
+  for (const GraphSample& g : test) {
+    t.add(model, g);
+    maxwell.add(relative_errors(g), model.predict(g).sigma);
+  }
+  print_table("student t, held out", t);
+  EXPECT_LT(t.max_abs_deviation(), 0.06);
+  EXPECT_GT(maxwell.max_abs_deviation(), t.max_abs_deviation());
+  // Deterministic.
+  ErrorModel again(mc);
+  Trainer(tc).train(train, &again, validation);
+  EXPECT_EQ(again.parameters(), model.parameters());
+  EXPECT_EQ(again.config().dof, model.config().dof);
+}
+
 TEST(TrainerTest, RestartsOnABadInitialisation) {
   SyntheticGraphConfig cfg;
   cfg.min_keyframes = 10;

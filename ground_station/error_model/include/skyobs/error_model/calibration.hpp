@@ -24,7 +24,9 @@ struct CalibrationRow {
 class CalibrationTable {
  public:
   static constexpr int kMaxK = 6;
-  explicit CalibrationTable(ErrorDistribution distribution) : distribution_(distribution) {}
+  /// dof: nu of kStudentT (ignored by the other laws).
+  explicit CalibrationTable(ErrorDistribution distribution, double dof = 0.0)
+      : distribution_(distribution), dof_(dof) {}
 
   /// Adds the strict upper triangle of e (true errors) against sigma (n x n both).
   /// @throws std::invalid_argument on mismatched sizes or a non-positive sigma.
@@ -39,6 +41,7 @@ class CalibrationTable {
 
  private:
   ErrorDistribution distribution_;
+  double dof_;
   long long counts_[kMaxK] = {};
   long long num_pairs_ = 0;
 };

@@ -20,29 +20,59 @@ namespace skyobs::error_model {
 /// kMaxwell by default: sigma_kl is the per-axis standard deviation of the relative position
 /// error; NLL and expected fractions below both follow from it. kHalfNormal reproduces the
 /// thesis for comparison. Either way, the NLL and the calibration use the same distribution.
+///
+/// kStudentT (issue 13, calibration on held-out areas): e = |d|, d ~ t_nu(0, sigma^2 I_3),
+/// the 3-D Student t, i.e. d = z / sqrt(w / nu), z ~ N(0, sigma^2 I_3), w ~ chi2_nu: a
+/// Gaussian error whose scale itself varies, from run to run, by an inverse-gamma factor.
+/// Measured on the crop dataset (10 runs, 60 s each): once the model's sigma is fitted, the
+/// spread of e / sigma within one run is near Maxwell, but the run's own scale (the
+/// realisation of its drift) varies by a factor of 3 between runs (0.53 to 1.65 of the
+/// model's sigma, held out) and is not visible in the graph's features, so that over runs
+/// e / sigma has heavier tails than Maxwell (more pairs within 1 sigma, fewer within 3).
+/// Its nu (degrees of freedom, > 0; Maxwell as nu -> infinity) is fitted on data, see
+/// Trainer; sigma is the scale of d (not its standard deviation, which is
+/// sigma sqrt(nu / (nu - 2)) for nu > 2).
 enum class ErrorDistribution {
   kMaxwell,     ///< e = |d|, d ~ N(0, sigma^2 I_3)
   kHalfNormal,  ///< e = |d|, d ~ N(0, sigma^2): the thesis, eq. 3.12
+  kStudentT,    ///< e = |d|, d ~ t_nu(0, sigma^2 I_3)
 };
 
 /// Negative log density of e given sigma, up to a term that does not depend on sigma:
 ///   Maxwell:      3 log sigma + e^2 / (2 sigma^2)   (dropped: -2 log e - log sqrt(2/pi))
 ///   half-normal:    log sigma + e^2 / (2 sigma^2)   (thesis eq. 3.12 halved; dropped:
 ///                                                    -log sqrt(2/pi))
-/// @pre sigma > 0, e >= 0.
-double negative_log_likelihood(ErrorDistribution d, double e, double sigma);
+///   Student t:    3 log sigma + (nu + 3) / 2 log(1 + e^2 / (nu sigma^2))
+///                 (dropped: the terms of e and nu alone, see log_density())
+/// `dof` is nu, read by kStudentT only.
+/// @pre sigma > 0, e >= 0; @throws std::invalid_argument for kStudentT with dof <= 0.
+double negative_log_likelihood(ErrorDistribution d, double e, double sigma, double dof = 0.0);
 
 /// d/dsigma of negative_log_likelihood().
-double d_negative_log_likelihood_d_sigma(ErrorDistribution d, double e, double sigma);
+double d_negative_log_likelihood_d_sigma(ErrorDistribution d, double e, double sigma,
+                                         double dof = 0.0);
+
+/// The full log density of e (every constant kept), to compare laws or values of nu:
+///   Student t: log(4 pi e^2) + lgamma((nu + 3) / 2) - lgamma(nu / 2) - 3/2 log(nu pi)
+///              - 3 log sigma - (nu + 3) / 2 log(1 + e^2 / (nu sigma^2)).
+/// @pre e > 0 (the density of a norm vanishes at 0).
+double log_density(ErrorDistribution d, double e, double sigma, double dof = 0.0);
 
 /// P(e <= k sigma):  Maxwell  erf(k/sqrt 2) - sqrt(2/pi) k exp(-k^2/2);
-///                   half-normal  erf(k/sqrt 2).
-double expected_fraction_within(ErrorDistribution d, double k);
+///                   half-normal  erf(k/sqrt 2);
+///                   Student t  I_x(3/2, nu/2), x = k^2 / (k^2 + nu) (e^2 / (3 sigma^2) is
+///                   F(3, nu); I the regularised incomplete beta function).
+double expected_fraction_within(ErrorDistribution d, double k, double dof = 0.0);
+
+/// The regularised incomplete beta function I_x(a, b), x in [0, 1], a, b > 0 (continued
+/// fraction, Lentz's method, to ~1e-14). @throws std::invalid_argument outside the domain.
+double regularized_incomplete_beta(double a, double b, double x);
 
 /// A draw of e given sigma from three (Maxwell) or one (half-normal) standard normals z.
+/// @throws std::invalid_argument for kStudentT (it needs a chi-square draw as well).
 double error_from_normals(ErrorDistribution d, double sigma, const std::array<double, 3>& z);
 
-/// "maxwell" / "half_normal", and back. @throws std::invalid_argument on an unknown name.
+/// "maxwell" / "half_normal" / "student_t", and back. @throws std::invalid_argument on an unknown name.
 std::string to_string(ErrorDistribution d);
 ErrorDistribution error_distribution_from_string(const std::string& name);
 

@@ -21,6 +21,9 @@ struct ErrorModelConfig {
   std::vector<int> g_hidden{10, 10};
   double sigma_floor = 1e-5;  ///< [m] thesis 3.5.2
   ErrorDistribution distribution = ErrorDistribution::kMaxwell;
+  /// nu of ErrorDistribution::kStudentT (ignored by the others): the value training starts
+  /// from; Trainer refits it on held-aside graphs (TrainerConfig::fit_law).
+  double dof = 5.0;
 };
 
 /// The learned relative error model (thesis 3.3.3, fig. 3.4):
@@ -52,6 +55,9 @@ class ErrorModel {
   explicit ErrorModel(ErrorModelConfig config);
 
   const ErrorModelConfig& config() const { return config_; }
+  /// Sets nu of the Student t law (Trainer's law fit). @throws std::invalid_argument unless
+  /// finite and > 0.
+  void set_dof(double dof);
   const Mlp& f() const { return f_; }
   const Mlp& g() const { return g_; }
   int num_parameters() const { return static_cast<int>(theta_.size()); }

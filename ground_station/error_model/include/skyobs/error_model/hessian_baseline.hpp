@@ -54,12 +54,30 @@ struct BundleAdjustmentDescription {
   MapToWorld map_to_world;
 };
 
+/// How the 7 gauge freedoms of monocular bundle adjustment (a similarity of M) are taken
+/// out of the covariance (see compute_hessian_baseline()).
+enum class BaselineGauge {
+  /// The default, and what the error model is compared with: the covariance of the keyframe
+  /// positions after a least-squares similarity alignment onto the truth, which is how
+  /// e_kl is measured (the graph snapshots align the SLAM estimate on W before computing
+  /// it). Gauge invariant: it does not depend on which keyframe or coordinate defines M.
+  kSimilarityAligned,
+  /// Keyframe 0's pose and keyframe 1's largest baseline coordinate held fixed, as a
+  /// monocular SLAM initialises its map. The uncertainty then grows from keyframe 0: a
+  /// pair far from it gets the drift of the whole map, which the alignment of the snapshot
+  /// removed from e_kl; scored against e_kl this is pessimistic by construction (issue 13:
+  /// 1.000 of the pairs within 1 sigma on the crop dataset). Kept for comparison and tests.
+  kFirstKeyframe,
+};
+
 /// The Hessian baseline of issue 13: the covariance of the keyframe positions that the
 /// bundle adjustment's Gauss-Newton Hessian J^T J implies, which thesis 3.2 argues against
 /// and the learned model is compared with.
 struct HessianBaseline {
   /// [m^2] joint covariance of the keyframe positions p_WK in W, 3K x 3K, symmetric PSD;
-  /// block (k, l) is Cov(p_Wk, p_Wl). Keyframe 0's block is zero (gauge, see below).
+  /// block (k, l) is Cov(p_Wk, p_Wl), in the gauge asked for (BaselineGauge): with
+  /// kFirstKeyframe keyframe 0's block is zero; with kSimilarityAligned the matrix has the
+  /// 7 infinitesimal similarities of the keyframe positions in its null space (rank 3K - 7).
   Eigen::MatrixXd position_covariance_W;
 
   int num_keyframes() const { return static_cast<int>(position_covariance_W.rows() / 3); }
@@ -87,22 +105,43 @@ struct HessianBaseline {
 /// EigenQuaternionManifold) and its position p_MK, per landmark p_M.
 ///
 /// Gauge: monocular BA is defined up to a similarity of M (7 dof: rotation, translation,
-/// scale), so J^T J is singular until 7 are fixed. Chosen as a monocular SLAM fixes them: the
-/// first keyframe's pose is held constant (it defines M, as ORB-SLAM's initial keyframe
-/// does), and the scale by holding constant the coordinate of keyframe 1's position along
-/// which it is farthest from keyframe 0 (the initial baseline sets the scale, as in
-/// ORB-SLAM's two-view initialisation). Any other choice changes the covariances (they are
-/// gauge dependent), not the fit; this one makes the uncertainty grow from the start of the
-/// map, as the SLAM's own drift does.
+/// scale), so J^T J is singular until 7 are fixed. The inversion first fixes them as a
+/// monocular SLAM does: the first keyframe's pose is held constant (it defines M, as
+/// ORB-SLAM's initial keyframe does), and the scale by holding constant the coordinate of
+/// keyframe 1's position along which it is farthest from keyframe 0 (ORB-SLAM's two-view
+/// initialisation). That covariance C0 (kFirstKeyframe) depends on the choice; the
+/// covariances in any other gauge differ from it only along the infinitesimal similarities
+/// of the positions, dp_k = t + w x p_k + lambda p_k, the columns of G (3K x 7).
 ///
-/// Covariances are computed in M and expressed in W: Cov_W = s^2 R_WM Cov_M R_WM^T.
+/// kSimilarityAligned (default) then projects them out: e_kl is measured after the
+/// least-squares (Umeyama) similarity fit of the estimated positions onto the true ones,
+/// whose residual is, to first order, P d with d the position error and
+///   P = I - G (G^T G)^-1 G^T  (orthogonal projector off the similarities, 3K x 3K),
+/// so Cov(aligned positions) = P C0 P, the same whatever gauge C0 was computed in (P G = 0),
+/// and Cov(p_k - p_l) is read from it as before. Decision (issue 13, the thesis compares
+/// with no baseline): positions only, every keyframe weighted alike, as the ATE's Umeyama
+/// fit. The snapshots' alignment (crop_snapshot.cpp) also fits each camera's optical axis,
+/// which pins the rotation about a straight leg a little better; that second-order
+/// difference is neglected. Keyframes on one line leave the rotation about it without
+/// effect on the positions: G then has rank 6 and P removes 6 directions (a rank-revealing
+/// QR, deterministic).
+///
+/// Covariances are computed in M and expressed in W: Cov_W = s^2 R_WM Cov_M R_WM^T; the
+/// projection is applied in W, on G of the positions p_WK = s R_WM p_MK + p_WM (the span of
+/// G is the same in M and W).
 ///
 /// @throws std::invalid_argument on fewer than 2 keyframes, indices out of range, a
 ///   non-positive sigma or focal length, non-finite values, a point behind a camera that
 ///   observes it, or keyframes 0 and 1 at the same position (no scale); std::runtime_error
 ///   when J^T J is rank deficient or ill-conditioned (e.g. a landmark seen once, a keyframe
 ///   without observations) or the result is not finite: never NaN.
-HessianBaseline compute_hessian_baseline(const BundleAdjustmentDescription& ba);
+HessianBaseline compute_hessian_baseline(const BundleAdjustmentDescription& ba,
+                                         BaselineGauge gauge = BaselineGauge::kSimilarityAligned);
+
+/// The orthogonal projector P = I - Q Q^T off the infinitesimal similarities of the points
+/// p (Q an orthonormal basis of the span of G, see compute_hessian_baseline()), 3K x 3K.
+/// @throws std::invalid_argument on fewer than 3 points or points all at one place.
+Eigen::MatrixXd similarity_projector(const std::vector<Eigen::Vector3d>& p);
 
 /// A synthetic bundle adjustment, for tests and benchmarks: a down-looking camera (fx = fy
 /// = 500 px, 640 x 480 px) flies a boustrophedon of legs along x at `altitude` above

@@ -32,7 +32,8 @@ namespace skyobs::error_model {
 /// A model file:
 ///   { "format": "skyobs.error_model.model", "version": 1,
 ///     "config": { "num_features", "f_hidden": [...], "num_channels", "g_hidden": [...],
-///                 "sigma_floor", "distribution": "maxwell" | "half_normal" },
+///                 "sigma_floor", "distribution": "maxwell" | "half_normal" | "student_t",
+///                 "dof": nu (only, and required, with "student_t") },
 ///     "feature_mean": [...], "feature_scale": [...], "parameters": [...] }
 constexpr int kGraphFormatVersion = 1;
 constexpr int kModelFormatVersion = 1;

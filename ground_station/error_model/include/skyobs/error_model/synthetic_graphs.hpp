@@ -23,7 +23,10 @@ namespace skyobs::error_model {
 /// a function of its features. The position errors are, per axis,
 ///   d ~ N(0, error_scale^2 (L*+ + J/n)),   L* the Laplacian of a*,
 /// so that d_k - d_l ~ N(0, error_scale^2 R*_kl I_3): e_kl is Maxwell with
-/// sigma*_kl = error_scale sqrt(R*_kl) (or half-normal, one axis, if asked).
+/// sigma*_kl = error_scale sqrt(R*_kl) (or half-normal, one axis, if asked). With
+/// kStudentT the whole graph's d is further divided by sqrt(w / dof), w ~ chi2_dof drawn once
+/// per graph (a run's drift scale, as measured on the crop dataset): each e_kl is then the
+/// 3-D Student t's norm with scale sigma*_kl, the pairs of one graph sharing w.
 struct SyntheticGraphConfig {
   int min_keyframes = 20;
   int max_keyframes = 40;
@@ -31,6 +34,7 @@ struct SyntheticGraphConfig {
   double cross_leg_probability = 0.4;
   double error_scale = 0.5;  ///< [m]
   ErrorDistribution distribution = ErrorDistribution::kMaxwell;
+  double dof = 5.0;  ///< kStudentT only: an integer nu
 };
 
 struct SyntheticGraph {

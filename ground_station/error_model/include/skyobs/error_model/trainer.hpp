@@ -24,7 +24,27 @@ struct TrainerConfig {
   /// or fails (ill-conditioned Laplacian), as the thesis did (3.5.2).
   int max_restarts = 10;
   double max_initial_excess = 2.0;
+  /// kStudentT only: after the descent, refit the law's nu and a common factor of sigma by
+  /// maximum likelihood (fit_student_t_law) on the validation graphs, or on the training
+  /// graphs when there are none (in-sample: the large f learns each training run's scale,
+  /// so nu then comes out too large; give a validation split of whole runs).
+  bool fit_law = true;
 };
+
+/// The Student t law fitted to a trained model's sigma on some graphs.
+struct StudentTLawFit {
+  double dof = 0.0;    ///< nu
+  double scale = 1.0;  ///< a: the data are t_nu with scale a sigma_kl
+  double mean_log_density = 0.0;  ///< per pair, at (nu, a)
+  long long pairs = 0;
+};
+
+/// Maximum likelihood (nu, a) of e_kl ~ |t_nu(0, (a sigma_kl)^2 I_3)| over every pair of the
+/// samples, sigma_kl the model's prediction: nu on the grid 1.25^q, q = 0..31 (1 to ~1000,
+/// the last ~Maxwell), a for each nu by bisection of d/da log L = 0 (monotone in a). A grid
+/// and a bisection, no randomness: deterministic.
+/// @throws std::invalid_argument on no pairs or a pair with e = 0; as ErrorModel::predict().
+StudentTLawFit fit_student_t_law(const ErrorModel& model, const std::vector<GraphSample>& samples);
 
 /// What training did, Ceres-Summary style.
 struct TrainingSummary {
@@ -38,6 +58,10 @@ struct TrainingSummary {
   int skipped_batches = 0;         ///< batches whose step failed (ill-conditioned) and was skipped
   std::vector<double> validation_loss;  ///< mean NLL on the validation set after each epoch
   int best_epoch = -1;  ///< epoch (0-based) whose parameters were kept; -1 without validation
+  /// kStudentT with fit_law: the fit applied to the model (its dof set, g's output bias
+  /// shifted by log scale); dof 0 when not fitted.
+  StudentTLawFit law;
+  bool law_fitted_on_validation = false;
 };
 
 /// Trains a model in place. Deterministic: the same samples, config and seed give the same
