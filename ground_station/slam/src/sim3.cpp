@@ -50,6 +50,33 @@ Sim3 align_sim3(const std::vector<Eigen::Vector3d>& p, const std::vector<Eigen::
   return Sim3(s, R, mu_q - s * R * mu_p);
 }
 
+namespace {
+
+// Marks in *in the correspondences (p1[i] in camera 1, p2[i] in camera 2) that S12 maps in
+// front of the other camera within chi2 sigma^2 of the keypoint, both ways; returns how
+// many. The inlier test of ransac_sim3 and refine_sim3.
+int classify_sim3_inliers(const Sim3& S12, const std::vector<Eigen::Vector3d>& p1,
+                          const std::vector<Eigen::Vector3d>& p2,
+                          const std::vector<Eigen::Vector2d>& z1,
+                          const std::vector<Eigen::Vector2d>& z2,
+                          const std::vector<double>& sigma2_1, const std::vector<double>& sigma2_2,
+                          const PinholeCamera& cam, double chi2, std::vector<bool>* in) {
+  const Sim3 S21 = S12.inverse();
+  int count = 0;
+  for (std::size_t i = 0; i < p1.size(); ++i) {
+    const Eigen::Vector3d a = S12 * p2[i];
+    const Eigen::Vector3d b = S21 * p1[i];
+    bool ok = a.z() > 0.0 && b.z() > 0.0;
+    ok = ok && (cam.project(a) - z1[i]).squaredNorm() < chi2 * sigma2_1[i];
+    ok = ok && (cam.project(b) - z2[i]).squaredNorm() < chi2 * sigma2_2[i];
+    (*in)[i] = ok;
+    count += ok ? 1 : 0;
+  }
+  return count;
+}
+
+}  // namespace
+
 Sim3Result ransac_sim3(const std::vector<Eigen::Vector3d>& p1, const std::vector<Eigen::Vector3d>& p2,
                        const std::vector<Eigen::Vector2d>& z1, const std::vector<Eigen::Vector2d>& z2,
                        const std::vector<double>& sigma2_1, const std::vector<double>& sigma2_2,
@@ -63,19 +90,8 @@ Sim3Result ransac_sim3(const std::vector<Eigen::Vector3d>& p1, const std::vector
   Sim3Result best;
   best.inliers.assign(n, false);
   if (static_cast<int>(n) < std::max(3, config.min_inliers)) return best;
-  auto classify = [&](const Sim3& S12, std::vector<bool>* in) {
-    const Sim3 S21 = S12.inverse();
-    int count = 0;
-    for (std::size_t i = 0; i < n; ++i) {
-      const Eigen::Vector3d a = S12 * p2[i];
-      const Eigen::Vector3d b = S21 * p1[i];
-      bool ok = a.z() > 0.0 && b.z() > 0.0;
-      ok = ok && (cam.project(a) - z1[i]).squaredNorm() < config.chi2 * sigma2_1[i];
-      ok = ok && (cam.project(b) - z2[i]).squaredNorm() < config.chi2 * sigma2_2[i];
-      (*in)[i] = ok;
-      count += ok ? 1 : 0;
-    }
-    return count;
+  auto classify = [&](const Sim3& S, std::vector<bool>* in) {
+    return classify_sim3_inliers(S, p1, p2, z1, z2, sigma2_1, sigma2_2, cam, config.chi2, in);
   };
   std::mt19937_64 rng(config.seed);
   std::vector<bool> in(n);
@@ -226,18 +242,7 @@ Sim3Result refine_sim3(const Sim3& S12, const std::vector<Eigen::Vector3d>& p1, 
   }
   std::array<double, 7> x = to_params(S12);
   auto classify = [&](const Sim3& S, std::vector<bool>* in) {
-    const Sim3 S21 = S.inverse();
-    int count = 0;
-    for (std::size_t i = 0; i < n; ++i) {
-      const Eigen::Vector3d a = S * p2[i];
-      const Eigen::Vector3d b = S21 * p1[i];
-      bool ok = a.z() > 0.0 && b.z() > 0.0;
-      ok = ok && (cam.project(a) - z1[i]).squaredNorm() < config.chi2 * sigma2_1[i];
-      ok = ok && (cam.project(b) - z2[i]).squaredNorm() < config.chi2 * sigma2_2[i];
-      (*in)[i] = ok;
-      count += ok ? 1 : 0;
-    }
-    return count;
+    return classify_sim3_inliers(S, p1, p2, z1, z2, sigma2_1, sigma2_2, cam, config.chi2, in);
   };
   auto solve = [&](const std::vector<bool>& which) {
     ceres::Problem problem;
