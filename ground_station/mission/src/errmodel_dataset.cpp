@@ -12,6 +12,7 @@
 #include <yaml-cpp/yaml.h>
 
 #include "sim/random/rng.hpp"
+#include "skyobs/mission/atomic_file.hpp"
 #include "skyobs/mission/crop_mission.hpp"
 
 namespace skyobs::mission {
@@ -44,15 +45,6 @@ json ToJson(const ErrmodelDatasetRun& r) {
 // A number of a report, or NaN when it is absent or null (e.g. no ATE for too few keyframes).
 double NumberOr(const json& j, const char* key) {
   return j.contains(key) && j[key].is_number() ? j[key].get<double>() : std::nan("");
-}
-
-void WriteAtomically(const fs::path& path, const std::string& text) {
-  const fs::path tmp = path.string() + ".tmp";
-  {
-    std::ofstream out(tmp);
-    if (!(out << text)) throw std::runtime_error("cannot write '" + tmp.string() + "'");
-  }
-  fs::rename(tmp, path);
 }
 
 // A run a previous call completed, if its record and every graph it lists are there.
@@ -142,7 +134,7 @@ std::vector<ErrmodelDatasetRun> MakeErrmodelDataset(const ErrmodelDatasetOptions
                           ? result.report["keyframes"].get<int>()
                           : 0;
       run.ate_rmse_m = NumberOr(result.report, "ate_rmse_m");
-      WriteAtomically(run_dir / kRunRecord, ToJson(run).dump(1) + "\n");
+      WriteFileAtomically(run_dir / kRunRecord, ToJson(run).dump(1) + "\n");
     }
     runs.push_back(run);
   }
@@ -155,7 +147,7 @@ std::vector<ErrmodelDatasetRun> MakeErrmodelDataset(const ErrmodelDatasetOptions
                         {"max_duration_s", std::isfinite(options.max_duration_s) ? json(options.max_duration_s)
                                                                                  : json(nullptr)},
                         {"runs", all}};
-  WriteAtomically(out_dir / "runs" / "dataset.json", dataset.dump(1) + "\n");
+  WriteFileAtomically(out_dir / "runs" / "dataset.json", dataset.dump(1) + "\n");
   return runs;
 }
 

@@ -19,6 +19,7 @@
 #include <nlohmann/json.hpp>
 
 #include "process_util.hpp"
+#include "skyobs/mission/atomic_file.hpp"
 #include "skyobs/mission/cloud_config.hpp"
 #include "skyobs/mission/cloud_mission.hpp"
 #include "skyobs/mission/cloud_report.hpp"
@@ -35,17 +36,6 @@ using Clock = std::chrono::steady_clock;
 
 double Since(Clock::time_point t0) {
   return std::chrono::duration<double>(Clock::now() - t0).count();
-}
-
-void WriteFile(const fs::path& path, const std::string& text) {
-  const fs::path tmp = path.string() + ".tmp";
-  {
-    std::ofstream out(tmp, std::ios::binary);
-    if (!out) throw std::runtime_error(path.string() + ": cannot write");
-    out << text;
-    if (!out) throw std::runtime_error(path.string() + ": cannot write");
-  }
-  fs::rename(tmp, path);  // a reader never sees half a file (skyobs batch resumes on it)
 }
 
 // Prints "cloud: plan 12/30  t = 120/300 s  21.3 s" on stderr: in place on a terminal,
@@ -129,7 +119,7 @@ int RunNode(const Options& o, CloudMission& mission) {
                       {"gp_fit_s", out.ground_station.gp_fit_s},
                       {"planning_s", out.ground_station.planning_s},
                       {"messages", out.messages}};
-  WriteFile(o.part + ".json", times.dump());
+  skyobs::mission::WriteFileAtomically(o.part + ".json", times.dump());
   return 0;
 }
 
@@ -221,7 +211,7 @@ int Main(int argc, char** argv) {
   const auto t0 = Clock::now();
   const fs::path out_dir(o.out);
   fs::create_directories(out_dir / "figures");
-  WriteFile(out_dir / "mission.yaml", ToYaml(config));
+  skyobs::mission::WriteFileAtomically(out_dir / "mission.yaml", ToYaml(config));
   std::cerr << fmt::format("cloud: scenario {}, seed {}, {} UAVs, {} s, transport {} -> {}\n",
                            ToString(config.scenario), config.seed, config.num_uavs,
                            config.duration_s, o.transport, out_dir.string());
@@ -239,7 +229,7 @@ int Main(int argc, char** argv) {
 
   const auto t_report = Clock::now();
   const json report = ComputeCloudReport(config, mission.headings(), *mission.wind(), run.log);
-  WriteFile(out_dir / "report.json", report.dump(1) + "\n");
+  skyobs::mission::WriteFileAtomically(out_dir / "report.json", report.dump(1) + "\n");
   const double report_s = Since(t_report);
 
   json timing = {{"transport", o.transport},
@@ -264,9 +254,9 @@ int Main(int argc, char** argv) {
     }
     timing["figures_s"] = Since(t_fig);
   }
-  WriteFile(out_dir / "timing.json", timing.dump(1) + "\n");
+  skyobs::mission::WriteFileAtomically(out_dir / "timing.json", timing.dump(1) + "\n");
   const std::string summary = CloudSummary(report, timing);
-  WriteFile(out_dir / "summary.txt", summary);
+  skyobs::mission::WriteFileAtomically(out_dir / "summary.txt", summary);
   std::cout << summary << "log: " << (out_dir / "log.lcm").string() << " (" << run.log.size()
             << " events)\n"
             << "report: " << (out_dir / "report.json").string() << "\n";
