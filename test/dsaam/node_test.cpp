@@ -100,12 +100,14 @@ TEST_P(RulesTest, TwoNodeLoopFollowsFigure27) {
 // timestamps go in input declaration order.
 TEST_P(RulesTest, ConsumesAcrossInputsInTimestampOrderTiesByDeclaration) {
   dsaam::System sys;
-  std::vector<Event> unused, log;
+  // One emission log per node: p and q run on threads of their own under the threads
+  // executor, and one shared vector was a data race (ASan caught it).
+  std::vector<Event> emitted_p, emitted_q, log;
   auto& p = sys.add_node("p");
   auto& q = sys.add_node("q");
   auto& c = sys.add_node("c");
-  periodic(p, "p", 3, unused);
-  periodic(q, "q", 2, unused);
+  periodic(p, "p", 3, emitted_p);
+  periodic(q, "q", 2, emitted_q);
   logged_input(c, "q", log, 1);  // declared first: wins ties
   logged_input(c, "p", log, 1);
   sys.run(opts(13, GetParam()));
