@@ -15,6 +15,7 @@ skyobs_add_library(skyobs_error_model ALIAS skyobs::error_model
     src/error_distribution.cpp
     src/error_model.cpp
     src/calibration.cpp
+    src/cross_validation.cpp
     src/synthetic_graphs.cpp
     src/trainer.cpp
     src/model_io.cpp

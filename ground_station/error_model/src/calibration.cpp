@@ -30,8 +30,24 @@ void CalibrationTable::add(const Eigen::MatrixXd& e, const Eigen::MatrixXd& sigm
         if (u <= m) ++counts_[m - 1];
       }
       ++num_pairs_;
+      ++components_.front().pairs;
     }
   }
+}
+
+void CalibrationTable::merge(const CalibrationTable& other) {
+  for (const Component& c : other.components_) {
+    auto same = std::find_if(components_.begin(), components_.end(), [&c](const Component& m) {
+      return m.distribution == c.distribution && m.dof == c.dof;
+    });
+    if (same == components_.end()) {
+      components_.push_back(c);
+    } else {
+      same->pairs += c.pairs;
+    }
+  }
+  for (int m = 0; m < kMaxK; ++m) counts_[m] += other.counts_[m];
+  num_pairs_ += other.num_pairs_;
 }
 
 void CalibrationTable::add(const ErrorModel& model, const GraphSample& sample) {
@@ -44,10 +60,26 @@ std::vector<CalibrationRow> CalibrationTable::rows() const {
     CalibrationRow r;
     r.k = m;
     r.realized = num_pairs_ > 0 ? static_cast<double>(counts_[m - 1]) / num_pairs_ : 0.0;
-    r.expected = expected_fraction_within(distribution_, m, dof_);
+    if (components_.size() == 1 || num_pairs_ == 0) {
+      r.expected = expected_fraction_within(components_.front().distribution, m,
+                                            components_.front().dof);
+    } else {
+      double sum = 0.0;
+      for (const Component& c : components_) {
+        sum += static_cast<double>(c.pairs) * expected_fraction_within(c.distribution, m, c.dof);
+      }
+      r.expected = sum / static_cast<double>(num_pairs_);
+    }
     out.push_back(r);
   }
   return out;
+}
+
+bool CalibrationTarget::met_by(const CalibrationTable& table) const {
+  const std::vector<CalibrationRow> r = table.rows();
+  return table.num_pairs() > 0 && std::abs(r[0].realized - r[0].expected) <= tolerance &&
+         std::abs(r[1].realized - r[1].expected) <= tolerance &&
+         r[2].realized >= three_sigma_ratio * r[2].expected;
 }
 
 double CalibrationTable::max_abs_deviation() const {

@@ -3,7 +3,12 @@
 //   skyobs errmodel synth --count N --seed S --out DIR [--mission NAME]   synthetic graphs
 //   skyobs errmodel train --data DIR --out MODEL [--holdout MISSION] [options]
 //   skyobs errmodel eval  --model MODEL --data DIR --out REPORT_DIR [--mission MISSION]
-// Held out by mission area (issue 13): train --holdout A, then eval --mission A.
+//   skyobs errmodel crossval --data DIR --out REPORT_DIR [training options]
+// Held out by mission area (issue 13): train --holdout A, then eval --mission A, for one
+// area; `crossval` does it for every area of the data (em::cross_validate_by_area) and writes
+// REPORT_DIR/report.json: `areas` [{mission, calibration, baseline_calibration, meets_target,
+// training, ...}], `pooled` (every pair scored by the model that never saw its area) and the
+// issue's target (em::CalibrationTarget), plus REPORT_DIR/model_<area>.json.
 // Formats: see skyobs/error_model/model_io.hpp. `eval` writes REPORT_DIR/report.json with
 // `calibration`: [{sigma: k, realized, expected}] for k = 1..6 (thesis fig. 3.22), and
 // `baseline_calibration` the same for the Hessian baseline when every graph carries
@@ -30,6 +35,7 @@
 #include <nlohmann/json.hpp>
 
 #include "skyobs/error_model/calibration.hpp"
+#include "skyobs/error_model/cross_validation.hpp"
 #include "skyobs/error_model/model_io.hpp"
 #include "skyobs/error_model/synthetic_graphs.hpp"
 #include "skyobs/error_model/trainer.hpp"
@@ -40,57 +46,108 @@ using nlohmann::json;
 
 namespace {
 
-// Graphs whose mission is (keep == true) or is not (keep == false) `mission`; all when
-// mission is empty.
-std::vector<em::NamedSample> select(const std::vector<em::NamedSample>& named,
-                                    const std::string& mission, bool keep) {
-  std::vector<em::NamedSample> out;
-  for (const em::NamedSample& s : named) {
-    if (mission.empty() || (s.mission == mission) == keep) out.push_back(s);
-  }
-  if (out.empty()) {
-    throw std::invalid_argument("no graph left after selecting mission '" + mission + "'");
-  }
-  return out;
-}
-
-// The run a graph belongs to: its name up to "_snapshot_" (the dataset's
-// <area>_run<NNN>_snapshot_<MMM>), else the whole name. Snapshots of one run share its drift,
-// so a validation split must take whole runs.
-std::string run_of(const std::string& name) {
-  const size_t at = name.find("_snapshot_");
-  return at == std::string::npos ? name : name.substr(0, at);
-}
-
-// Splits the graphs (name order) into training and validation by whole runs: of the runs in
-// name order, run i goes to validation when floor((i + 1) f) > floor(i f), i.e. a fraction f
-// of them spread evenly over the list (thus over the areas), not its tail (one area).
-void split_by_run(const std::vector<em::NamedSample>& named, double fraction,
-                  std::vector<em::GraphSample>* train, std::vector<em::GraphSample>* validation) {
-  std::vector<std::string> runs;
-  for (const em::NamedSample& s : named) {
-    if (runs.empty() || runs.back() != run_of(s.name)) runs.push_back(run_of(s.name));
-  }
-  std::vector<std::string> held;
-  for (size_t i = 0; i < runs.size(); ++i) {
-    if (std::floor((i + 1) * fraction) > std::floor(i * fraction)) held.push_back(runs[i]);
-  }
-  for (const em::NamedSample& s : named) {
-    const bool is_held = std::find(held.begin(), held.end(), run_of(s.name)) != held.end();
-    (is_held ? validation : train)->push_back(s.sample);
-  }
-  if (train->empty()) {
-    throw std::invalid_argument("--validation-fraction " + std::to_string(fraction) +
-                                " leaves no training run of " + std::to_string(runs.size()));
-  }
-}
-
 json calibration_json(const em::CalibrationTable& t) {
   json a = json::array();
   for (const em::CalibrationRow& r : t.rows()) {
     a.push_back({{"sigma", r.k}, {"realized", r.realized}, {"expected", r.expected}});
   }
   return a;
+}
+
+// The options of `train` and `crossval`: one model's training.
+struct TrainingArgs {
+  em::TrainerConfig trainer;
+  em::ErrorModelConfig model;
+  std::string distribution = "maxwell";
+  double validation_fraction = 0.0;
+};
+
+void add_training_options(CLI::App* cmd, TrainingArgs* a) {
+  cmd->add_option("--epochs", a->trainer.epochs)->capture_default_str();
+  cmd->add_option("--batch-size", a->trainer.batch_size)->capture_default_str();
+  cmd->add_option("--learning-rate", a->trainer.learning_rate)->capture_default_str();
+  cmd->add_option("--seed", a->trainer.seed)->capture_default_str();
+  cmd->add_option("--f-hidden", a->model.f_hidden, "hidden sizes of f")->delimiter(',');
+  cmd->add_option("--g-hidden", a->model.g_hidden, "hidden sizes of g")->delimiter(',');
+  cmd->add_option("--distribution", a->distribution, "maxwell | half_normal | student_t")
+      ->capture_default_str();
+  cmd->add_option("--dof", a->model.dof,
+                  "student_t: nu to start from (refitted on the validation runs)")
+      ->capture_default_str();
+  cmd->add_option("--validation-fraction", a->validation_fraction,
+                  "fraction of the training runs (whole runs, spread over the areas) kept "
+                  "aside for early stopping and the student_t law fit")
+      ->check(CLI::Range(0.0, 0.9))
+      ->capture_default_str();
+}
+
+// What `train` prints: the training summary.
+json training_json(const em::TrainingSummary& s, const em::ErrorModel& model, size_t graphs,
+                   size_t validation_graphs) {
+  json out = {{"converged", s.converged},
+              {"message", s.message},
+              {"graphs", graphs},
+              {"parameters", model.num_parameters()},
+              {"restarts", s.restarts},
+              {"baseline_nll", s.baseline_loss},
+              {"initial_nll", s.initial_loss},
+              {"final_nll", s.best_epoch >= 0 ? s.epoch_loss[static_cast<size_t>(s.best_epoch)]
+                                              : (s.epoch_loss.empty() ? s.initial_loss
+                                                                      : s.epoch_loss.back())},
+              {"skipped_batches", s.skipped_batches},
+              {"validation_graphs", validation_graphs},
+              {"validation_nll", s.validation_loss},
+              {"best_epoch", s.best_epoch},
+              {"distribution", em::to_string(model.config().distribution)}};
+  if (s.law.dof > 0.0) {
+    out["law_fit"] = {{"dof", s.law.dof},
+                      {"scale", s.law.scale},
+                      {"mean_log_density", s.law.mean_log_density},
+                      {"pairs", s.law.pairs},
+                      {"on", s.law_fitted_on_validation ? "validation" : "training"}};
+  }
+  return out;
+}
+
+// The scores of a board as report.json gives them (eval, and each area of crossval).
+void add_scores(const em::Scoreboard& board, json* report) {
+  (*report)["pairs"] = board.model().num_pairs();
+  (*report)["mean_nll"] = board.mean_nll();
+  (*report)["calibration"] = calibration_json(board.model());
+  if (board.has_baseline()) {
+    (*report)["baseline_calibration"] = calibration_json(board.baseline());
+    (*report)["baseline_mean_nll"] = board.baseline_mean_nll();
+    (*report)["baseline_calibration_maxwell"] = calibration_json(board.baseline_maxwell());
+  } else {
+    (*report)["baseline_calibration"] = nullptr;
+    (*report)["baseline_reason"] =
+        fmt::format("{} of the {} evaluated graphs carry baseline_sigma; the baseline is "
+                    "scored only when all do",
+                    board.graphs_with_baseline(), board.graphs());
+  }
+}
+
+// Prints the calibration table, the model and the baseline side by side.
+void print_table(const em::Scoreboard& board, bool also_maxwell) {
+  const auto rows = board.model().rows();
+  if (!board.has_baseline()) {
+    fmt::print(" k  realized  expected\n");
+    for (const em::CalibrationRow& r : rows) {
+      fmt::print(" {}  {:.4f}    {:.4f}\n", r.k, r.realized, r.expected);
+    }
+    return;
+  }
+  fmt::print(" k  model     baseline  expected{}\n",
+             also_maxwell ? "  | baseline  expected (maxwell)" : "");
+  const auto base_rows = board.baseline().rows();
+  const auto max_rows = board.baseline_maxwell().rows();
+  for (size_t q = 0; q < rows.size(); ++q) {
+    fmt::print(" {}  {:.4f}    {:.4f}    {:.4f}{}\n", rows[q].k, rows[q].realized,
+               base_rows[q].realized, rows[q].expected,
+               also_maxwell ? fmt::format("    | {:.4f}    {:.4f}", max_rows[q].realized,
+                                          max_rows[q].expected)
+                            : "");
+  }
 }
 
 // The path of the directory of this executable: plot_errmodel.py is copied beside it.
@@ -210,29 +267,21 @@ int main(int argc, char** argv) {
       ->capture_default_str();
 
   auto* train = app.add_subcommand("train", "train a model on a dataset directory");
-  std::string train_data, train_out, distribution = "maxwell", holdout;
-  em::TrainerConfig tc;
-  em::ErrorModelConfig mc;
+  std::string train_data, train_out, holdout;
+  TrainingArgs train_args;
   train->add_option("--data", train_data, "dataset directory of *.json graphs")->required();
   train->add_option("--out", train_out, "model file to write")->required();
-  train->add_option("--epochs", tc.epochs)->capture_default_str();
-  train->add_option("--batch-size", tc.batch_size)->capture_default_str();
-  train->add_option("--learning-rate", tc.learning_rate)->capture_default_str();
-  train->add_option("--seed", tc.seed)->capture_default_str();
-  train->add_option("--f-hidden", mc.f_hidden, "hidden sizes of f")->delimiter(',');
-  train->add_option("--g-hidden", mc.g_hidden, "hidden sizes of g")->delimiter(',');
-  train->add_option("--distribution", distribution, "maxwell | half_normal | student_t")
-      ->capture_default_str();
-  train->add_option("--dof", mc.dof, "student_t: nu to start from (refitted on the validation runs)")
-      ->capture_default_str();
+  add_training_options(train, &train_args);
   train->add_option("--holdout", holdout, "leave out the graphs of this mission");
-  double validation_fraction = 0.0;
-  train
-      ->add_option("--validation-fraction", validation_fraction,
-                   "fraction of the training runs (whole runs, spread over the areas) kept "
-                   "aside for early stopping and the student_t law fit")
-      ->check(CLI::Range(0.0, 0.9))
-      ->capture_default_str();
+
+  auto* crossval = app.add_subcommand(
+      "crossval", "held out by mission area: train on the other areas, score each area");
+  std::string crossval_data, crossval_out;
+  TrainingArgs crossval_args;
+  crossval->add_option("--data", crossval_data, "dataset directory of *.json graphs")->required();
+  crossval->add_option("--out", crossval_out, "report directory (report.json, model_<area>.json)")
+      ->required();
+  add_training_options(crossval, &crossval_args);
 
   auto* eval = app.add_subcommand("eval", "evaluate a model: calibration table");
   std::string eval_model, eval_data, eval_out, eval_mission;
@@ -297,65 +346,102 @@ int main(int argc, char** argv) {
       return 0;
     }
     if (train->parsed()) {
-      mc.distribution = em::error_distribution_from_string(distribution);
+      train_args.model.distribution = em::error_distribution_from_string(train_args.distribution);
       std::vector<em::GraphSample> data, validation;
-      split_by_run(select(em::read_dataset(train_data), holdout, false), validation_fraction, &data,
-                   &validation);
-      em::ErrorModel model(mc);
+      em::split_by_run(em::select_mission(em::read_dataset(train_data), holdout, false),
+                       train_args.validation_fraction, &data, &validation);
+      em::ErrorModel model(train_args.model);
       const auto start = std::chrono::steady_clock::now();  // reporting only
-      const em::TrainingSummary s = em::Trainer(tc).train(data, &model, validation);
+      const em::TrainingSummary s = em::Trainer(train_args.trainer).train(data, &model, validation);
       const double seconds =
           std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-      json out = {{"converged", s.converged},
-                  {"message", s.message},
-                  {"graphs", data.size()},
-                  {"parameters", model.num_parameters()},
-                  {"restarts", s.restarts},
-                  {"baseline_nll", s.baseline_loss},
-                  {"initial_nll", s.initial_loss},
-                  {"final_nll", s.best_epoch >= 0 ? s.epoch_loss[static_cast<size_t>(s.best_epoch)]
-                                                  : (s.epoch_loss.empty() ? s.initial_loss
-                                                                          : s.epoch_loss.back())},
-                  {"skipped_batches", s.skipped_batches},
-                  {"validation_graphs", validation.size()},
-                  {"validation_nll", s.validation_loss},
-                  {"best_epoch", s.best_epoch},
-                  {"distribution", em::to_string(mc.distribution)},
-                  {"seconds", seconds},
-                  {"seconds_per_epoch", tc.epochs > 0 ? seconds / tc.epochs : 0.0}};
-      if (s.law.dof > 0.0) {
-        out["law_fit"] = {{"dof", s.law.dof},
-                          {"scale", s.law.scale},
-                          {"mean_log_density", s.law.mean_log_density},
-                          {"pairs", s.law.pairs},
-                          {"on", s.law_fitted_on_validation ? "validation" : "training"}};
-      }
+      json out = training_json(s, model, data.size(), validation.size());
+      out["seconds"] = seconds;
+      out["seconds_per_epoch"] =
+          train_args.trainer.epochs > 0 ? seconds / train_args.trainer.epochs : 0.0;
       fmt::print("{}\n", out.dump(1));
       if (!s.converged) return 1;
       em::write_model(train_out, model);
       return 0;
     }
+    if (crossval->parsed()) {
+      em::CrossValidationOptions options;
+      options.trainer = crossval_args.trainer;
+      options.model = crossval_args.model;
+      options.model.distribution = em::error_distribution_from_string(crossval_args.distribution);
+      options.validation_fraction = crossval_args.validation_fraction;
+      const auto data = em::read_dataset(crossval_data);
+      std::filesystem::create_directories(crossval_out);
+      const em::CalibrationTarget target;
+      json areas = json::array();
+      const auto start = std::chrono::steady_clock::now();  // reporting only
+      const em::CrossValidation cv = em::cross_validate_by_area(
+          data, options, [&](const em::HeldOutArea& area) {
+            const std::string model_file = fmt::format("model_{}.json", area.mission);
+            em::write_model(crossval_out + "/" + model_file, area.model);
+            json a = {{"mission", area.mission},
+                      {"model", model_file},
+                      {"graphs", area.score.graphs()},
+                      {"dof", area.model.config().distribution == em::ErrorDistribution::kStudentT
+                                  ? json(area.model.config().dof)
+                                  : json(nullptr)},
+                      {"meets_target", target.met_by(area.score.model())},
+                      {"training", training_json(area.training, area.model,
+                                                 static_cast<size_t>(area.training_graphs),
+                                                 static_cast<size_t>(area.validation_graphs))}};
+            add_scores(area.score, &a);
+            areas.push_back(a);
+            fmt::print("held out {}: {} graphs, {} pairs, mean NLL {:.4f}{}; trained on {} graphs "
+                       "({} for validation)\n",
+                       area.mission, area.score.graphs(), area.score.model().num_pairs(),
+                       area.score.mean_nll(),
+                       area.score.has_baseline()
+                           ? fmt::format(" (baseline {:.4f})", area.score.baseline_mean_nll())
+                           : "",
+                       area.training_graphs + area.validation_graphs, area.validation_graphs);
+            print_table(area.score, options.model.distribution != em::ErrorDistribution::kMaxwell);
+            fmt::print(" target (|realized - expected| <= {} at 1, 2 sigma, >= {} of it at 3): "
+                       "{}\n",
+                       target.tolerance, target.three_sigma_ratio,
+                       target.met_by(area.score.model()) ? "met" : "missed");
+          });
+      const double seconds =
+          std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+      int met = 0;
+      for (const em::HeldOutArea& a : cv.areas) met += target.met_by(a.score.model()) ? 1 : 0;
+      json pooled = {{"graphs", cv.pooled.graphs()},
+                     {"meets_target", target.met_by(cv.pooled.model())}};
+      add_scores(cv.pooled, &pooled);
+      const json report = {{"data", crossval_data},
+                           {"distribution", em::to_string(options.model.distribution)},
+                           {"validation_fraction", options.validation_fraction},
+                           {"target", {{"tolerance", target.tolerance},
+                                       {"three_sigma_ratio", target.three_sigma_ratio}}},
+                           {"areas", areas},
+                           {"areas_meeting_target", met},
+                           {"pooled", pooled},
+                           {"seconds", seconds}};
+      std::ofstream(crossval_out + "/report.json") << report.dump(1) << "\n";
+      fmt::print("pooled over the {} held-out areas (each pair scored by the model that did not see "
+                 "its area): {} pairs, mean NLL {:.4f}\n",
+                 cv.areas.size(), cv.pooled.model().num_pairs(), cv.pooled.mean_nll());
+      print_table(cv.pooled, options.model.distribution != em::ErrorDistribution::kMaxwell);
+      fmt::print(" target: {} pooled; met by {} of the {} areas\n",
+                 target.met_by(cv.pooled.model()) ? "met" : "missed", met, cv.areas.size());
+      fmt::print("report in {}/report.json ({:.0f} s)\n", crossval_out, seconds);
+      return 0;
+    }
     if (eval->parsed()) {
       const em::ErrorModel model = em::read_model(eval_model);
-      const auto data = select(em::read_dataset(eval_data), eval_mission, true);
+      const auto data = em::select_mission(em::read_dataset(eval_data), eval_mission, true);
       const em::ErrorDistribution law = model.config().distribution;
-      // The baseline is scored by the same law and table as the model (hessian_baseline.hpp),
-      // over the same pairs: only when every evaluated graph carries it.
+      const double dof = model.config().dof;
+      em::Scoreboard board(law, dof);
       size_t with_baseline = 0;
       for (const em::NamedSample& s : data) with_baseline += s.sample.has_baseline() ? 1 : 0;
-      const bool baseline = with_baseline == data.size();
-      const double dof = model.config().dof;
-      // The baseline is scored by the model's law (same expected column, side by side) and,
-      // when that is not Maxwell, also by Maxwell: its Gaussian covariance implies that law.
-      em::CalibrationTable table(law, dof);
-      em::CalibrationTable baseline_table(law, dof);
-      em::CalibrationTable baseline_maxwell(em::ErrorDistribution::kMaxwell);
-      double nll = 0.0;
-      double baseline_nll = 0.0;
-      double pairs = 0.0;
       double worst_seconds = 0.0;
       int largest = 0;
-      FigureData figures(eval_out, baseline, data);
+      FigureData figures(eval_out, with_baseline == data.size(), data);
       for (const em::NamedSample& s : data) {
         const auto start = std::chrono::steady_clock::now();
         const Eigen::MatrixXd sigma = model.predict(s.sample).sigma;
@@ -364,21 +450,7 @@ int main(int argc, char** argv) {
             std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count());
         largest = std::max(largest, s.sample.num_keyframes());
         const Eigen::MatrixXd e = em::relative_errors(s.sample);
-        table.add(e, sigma);
-        if (baseline) {
-          baseline_table.add(e, s.sample.baseline_sigma);
-          baseline_maxwell.add(e, s.sample.baseline_sigma);
-        }
-        for (int k = 0; k < e.rows(); ++k) {
-          for (int l = k + 1; l < e.cols(); ++l) {
-            nll += em::negative_log_likelihood(law, e(k, l), sigma(k, l), dof);
-            if (baseline) {
-              baseline_nll +=
-                  em::negative_log_likelihood(law, e(k, l), s.sample.baseline_sigma(k, l), dof);
-            }
-            pairs += 1.0;
-          }
-        }
+        board.add(s.sample, e, sigma);
         if (figures_on) figures.add(s, e, sigma);
       }
       std::filesystem::create_directories(eval_out);
@@ -387,54 +459,23 @@ int main(int argc, char** argv) {
                      {"mission", eval_mission},
                      {"distribution", em::to_string(law)},
                      {"dof", law == em::ErrorDistribution::kStudentT ? json(dof) : json(nullptr)},
-                     {"graphs", data.size()},
-                     {"pairs", table.num_pairs()},
-                     {"mean_nll", nll / pairs},
-                     {"calibration", calibration_json(table)}};
-      const std::string no_baseline_reason =
-          fmt::format("{} of the {} evaluated graphs carry baseline_sigma; the baseline is "
-                      "scored only when all do",
-                      with_baseline, data.size());
-      if (baseline) {
-        report["baseline_calibration"] = calibration_json(baseline_table);
-        report["baseline_mean_nll"] = baseline_nll / pairs;
-        if (law != em::ErrorDistribution::kMaxwell) {
-          report["baseline_calibration_maxwell"] = calibration_json(baseline_maxwell);
-        }
-      } else {
-        report["baseline_calibration"] = nullptr;
-        report["baseline_reason"] = no_baseline_reason;
-      }
+                     {"graphs", data.size()}};
+      add_scores(board, &report);
+      if (law == em::ErrorDistribution::kMaxwell) report.erase("baseline_calibration_maxwell");
       if (figures_on) {
         figures.write();
         report["figures"] = FigureData::kFigureNames;
       }
       std::ofstream(eval_out + "/report.json") << report.dump(1) << "\n";
       fmt::print("{} graphs, {} pairs, mean NLL {:.4f} nats/pair ({}{})\n", data.size(),
-                 table.num_pairs(), nll / pairs, em::to_string(law),
+                 board.model().num_pairs(), board.mean_nll(), em::to_string(law),
                  law == em::ErrorDistribution::kStudentT ? fmt::format(", nu {:.3g}", dof) : "");
-      if (baseline) {
-        fmt::print("baseline (Hessian) mean NLL {:.4f} nats/pair\n", baseline_nll / pairs);
-        const bool also_maxwell = law != em::ErrorDistribution::kMaxwell;
-        fmt::print(" k  model     baseline  expected{}\n",
-                   also_maxwell ? "  | baseline  expected (maxwell)" : "");
-        const auto rows = table.rows();
-        const auto base_rows = baseline_table.rows();
-        const auto max_rows = baseline_maxwell.rows();
-        for (size_t q = 0; q < rows.size(); ++q) {
-          fmt::print(" {}  {:.4f}    {:.4f}    {:.4f}{}\n", rows[q].k, rows[q].realized,
-                     base_rows[q].realized, rows[q].expected,
-                     also_maxwell ? fmt::format("    | {:.4f}    {:.4f}", max_rows[q].realized,
-                                                max_rows[q].expected)
-                                  : "");
-        }
+      if (board.has_baseline()) {
+        fmt::print("baseline (Hessian) mean NLL {:.4f} nats/pair\n", board.baseline_mean_nll());
       } else {
-        fmt::print("baseline: none ({})\n", no_baseline_reason);
-        fmt::print(" k  realized  expected\n");
-        for (const em::CalibrationRow& r : table.rows()) {
-          fmt::print(" {}  {:.4f}    {:.4f}\n", r.k, r.realized, r.expected);
-        }
+        fmt::print("baseline: none ({})\n", report["baseline_reason"].get<std::string>());
       }
+      print_table(board, law != em::ErrorDistribution::kMaxwell);
       fmt::print("slowest inference {:.4f} s (largest graph {} keyframes)\n", worst_seconds,
                  largest);
       if (figures_on) {

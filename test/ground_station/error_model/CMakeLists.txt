@@ -21,6 +21,12 @@ skyobs_add_test(error_model_training_test
   DEPS skyobs::error_model
   LABELS unit)
 
+# Held out by mission area: table merging, target, run split, leave-one-area-out.
+skyobs_add_test(error_model_cross_validation_test
+  SOURCES cross_validation_test.cpp
+  DEPS skyobs::error_model
+  LABELS unit)
+
 # `skyobs errmodel` end to end.
 skyobs_add_test(errmodel_command_test
   SOURCES errmodel_command_test.cpp

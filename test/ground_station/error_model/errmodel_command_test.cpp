@@ -163,4 +163,44 @@ TEST(ErrmodelCommandTest, EvalScoresTheBaselineAndDrawsTheFigures) {
             std::string::npos);
 }
 
+// `crossval`: every area held out in turn, each model the one `train --holdout` writes,
+// areas and pooled table in report.json beside the target.
+TEST(ErrmodelCommandTest, CrossvalHoldsOutEveryAreaInTurn) {
+  const auto dir = std::filesystem::temp_directory_path() / "skyobs_errmodel_crossval_test";
+  std::filesystem::remove_all(dir);
+  const std::string d = dir.string();
+  ASSERT_EQ(run("synth --count 8 --seed 1 --min-keyframes 10 --max-keyframes 14 --mission a --out " +
+                d + "/data"),
+            0);
+  ASSERT_EQ(run("synth --count 6 --seed 2 --min-keyframes 10 --max-keyframes 14 --mission b --out " +
+                d + "/data"),
+            0);
+  const std::string options = " --epochs 2 --batch-size 4 --f-hidden 8 --seed 3";
+  ASSERT_EQ(run("crossval --data " + d + "/data --out " + d + "/cv" + options), 0);
+  ASSERT_EQ(run("train --data " + d + "/data --holdout a --out " + d + "/not_a.json" + options), 0);
+  EXPECT_EQ(slurp(d + "/cv/model_a.json"), slurp(d + "/not_a.json"));
+  const nlohmann::json report = nlohmann::json::parse(slurp(d + "/cv/report.json"));
+  ASSERT_EQ(report.at("areas").size(), 2u);
+  long long pairs = 0;
+  double within_2 = 0.0;
+  for (const nlohmann::json& area : report["areas"]) {
+    EXPECT_TRUE(area.at("meets_target").is_boolean());
+    EXPECT_TRUE(area.at("baseline_calibration").is_null());
+    ASSERT_EQ(area.at("calibration").size(), 6u);
+    pairs += area.at("pairs").get<long long>();
+    within_2 += area.at("pairs").get<double>() * area["calibration"][1]["realized"].get<double>();
+  }
+  EXPECT_EQ(report["areas"][0]["mission"], "a");
+  EXPECT_EQ(report["areas"][0]["graphs"].get<int>(), 8);
+  EXPECT_EQ(report["areas"][0]["training"]["graphs"].get<int>(), 6);  // trained on b
+  const nlohmann::json& pooled = report.at("pooled");
+  EXPECT_EQ(pooled.at("pairs").get<long long>(), pairs);
+  EXPECT_NEAR(pooled["calibration"][1]["realized"].get<double>(), within_2 / pairs, 1e-12);
+  EXPECT_EQ(report.at("target").at("tolerance").get<double>(), 0.05);
+  EXPECT_EQ(report.at("target").at("three_sigma_ratio").get<double>(), 0.98);
+  // One area only: nothing to hold out against, a clear failure.
+  ASSERT_EQ(run("synth --count 2 --seed 4 --mission a --out " + d + "/one"), 0);
+  EXPECT_NE(run("crossval --data " + d + "/one --out " + d + "/cv1 2>/dev/null"), 0);
+}
+
 }  // namespace

@@ -1,0 +1,110 @@
+// SPDX-License-Identifier: MIT
+#pragma once
+
+#include <functional>
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "skyobs/error_model/calibration.hpp"
+#include "skyobs/error_model/error_model.hpp"
+#include "skyobs/error_model/model_io.hpp"
+#include "skyobs/error_model/trainer.hpp"
+
+namespace skyobs::error_model {
+
+/// The graphs whose mission is (keep == true) or is not (keep == false) `mission`, in order;
+/// all of them when mission is empty.
+/// @throws std::invalid_argument when none is left (the message names the mission).
+std::vector<NamedSample> select_mission(const std::vector<NamedSample>& named,
+                                        const std::string& mission, bool keep);
+
+/// The missions of the graphs, in order of first appearance.
+std::vector<std::string> missions_of(const std::vector<NamedSample>& named);
+
+/// The run a graph belongs to: its name up to "_snapshot_" (the dataset's
+/// <area>_run<NNN>_snapshot_<MMM>, skyobs::mission::MakeErrmodelDataset), else the whole
+/// name. Snapshots of one run share its drift, so a validation split takes whole runs.
+std::string run_of(const std::string& name);
+
+/// Splits the graphs into training and validation by whole runs: of the runs in name order,
+/// run i goes to validation when floor((i + 1) f) > floor(i f), i.e. a fraction f of them
+/// spread evenly over the list (thus over the areas), not its tail (one area).
+/// @throws std::invalid_argument when no training run is left.
+void split_by_run(const std::vector<NamedSample>& named, double fraction,
+                  std::vector<GraphSample>* train, std::vector<GraphSample>* validation);
+
+/// The scores of a model and of the Hessian baseline over the same pairs: the calibration
+/// tables of thesis fig. 3.22 and the mean NLL. The baseline is scored by the model's law
+/// (side by side, same expected column) and by Maxwell (the law its Gaussian covariance
+/// implies), and only counts when every graph added carries it (has_baseline()).
+class Scoreboard {
+ public:
+  Scoreboard(ErrorDistribution law, double dof);
+
+  /// Adds every pair k < l of the sample: e its true relative errors (relative_errors()),
+  /// sigma the model's prediction (n x n both).
+  /// @throws std::invalid_argument as CalibrationTable::add.
+  void add(const GraphSample& sample, const Eigen::MatrixXd& e, const Eigen::MatrixXd& sigma);
+  /// Adds the other board's pairs (CalibrationTable::merge).
+  void merge(const Scoreboard& other);
+
+  const CalibrationTable& model() const { return model_; }
+  const CalibrationTable& baseline() const { return baseline_; }
+  const CalibrationTable& baseline_maxwell() const { return baseline_maxwell_; }
+  long long graphs() const { return graphs_; }
+  long long graphs_with_baseline() const { return graphs_with_baseline_; }
+  bool has_baseline() const { return graphs_ > 0 && graphs_with_baseline_ == graphs_; }
+  double mean_nll() const;
+  /// NaN unless has_baseline().
+  double baseline_mean_nll() const;
+
+ private:
+  ErrorDistribution law_;
+  double dof_;
+  CalibrationTable model_;
+  CalibrationTable baseline_;
+  CalibrationTable baseline_maxwell_;
+  double nll_ = 0.0;
+  double baseline_nll_ = 0.0;
+  long long graphs_ = 0;
+  long long graphs_with_baseline_ = 0;
+};
+
+/// How cross_validate_by_area trains each model (as `skyobs errmodel train`).
+struct CrossValidationOptions {
+  TrainerConfig trainer;
+  ErrorModelConfig model;
+  /// Of each area's training runs, this fraction (whole runs) is kept aside for early
+  /// stopping and the Student t law fit (split_by_run); 0: none.
+  double validation_fraction = 0.0;
+};
+
+/// One held-out area: the model trained on every other area, scored on this one.
+struct HeldOutArea {
+  std::string mission;
+  ErrorModel model;
+  TrainingSummary training;
+  long long training_graphs = 0;
+  long long validation_graphs = 0;
+  Scoreboard score;
+};
+
+/// Leave-one-area-out cross-validation (issue 13: "held out by mission area, train on the
+/// others"): for each mission of the data in turn, a model trained on the other missions'
+/// graphs predicts this mission's. `pooled` merges the areas' boards, so that every pair is
+/// scored by a model that never saw its area. Deterministic (each training is).
+struct CrossValidation {
+  std::vector<HeldOutArea> areas;
+  Scoreboard pooled{ErrorDistribution::kMaxwell, 0.0};
+};
+
+/// @param on_area called after each area (progress; may be empty).
+/// @throws std::invalid_argument on fewer than two missions or a bad option;
+///   std::runtime_error when an area's training does not converge (naming the area).
+CrossValidation cross_validate_by_area(const std::vector<NamedSample>& data,
+                                       const CrossValidationOptions& options,
+                                       const std::function<void(const HeldOutArea&)>& on_area = {});
+
+}  // namespace skyobs::error_model

@@ -1,0 +1,144 @@
+// SPDX-License-Identifier: MIT
+#include "skyobs/error_model/cross_validation.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <stdexcept>
+#include <utility>
+
+#include "skyobs/error_model/error_distribution.hpp"
+
+namespace skyobs::error_model {
+
+std::vector<NamedSample> select_mission(const std::vector<NamedSample>& named,
+                                        const std::string& mission, bool keep) {
+  std::vector<NamedSample> out;
+  for (const NamedSample& s : named) {
+    if (mission.empty() || (s.mission == mission) == keep) out.push_back(s);
+  }
+  if (out.empty()) {
+    throw std::invalid_argument("no graph left after " +
+                                std::string(keep ? "keeping" : "leaving out") + " mission '" +
+                                mission + "'");
+  }
+  return out;
+}
+
+std::vector<std::string> missions_of(const std::vector<NamedSample>& named) {
+  std::vector<std::string> out;
+  for (const NamedSample& s : named) {
+    if (std::find(out.begin(), out.end(), s.mission) == out.end()) out.push_back(s.mission);
+  }
+  return out;
+}
+
+std::string run_of(const std::string& name) {
+  const size_t at = name.find("_snapshot_");
+  return at == std::string::npos ? name : name.substr(0, at);
+}
+
+void split_by_run(const std::vector<NamedSample>& named, double fraction,
+                  std::vector<GraphSample>* train, std::vector<GraphSample>* validation) {
+  std::vector<std::string> runs;
+  for (const NamedSample& s : named) {
+    if (runs.empty() || runs.back() != run_of(s.name)) runs.push_back(run_of(s.name));
+  }
+  std::vector<std::string> held;
+  for (size_t i = 0; i < runs.size(); ++i) {
+    if (std::floor((i + 1) * fraction) > std::floor(i * fraction)) held.push_back(runs[i]);
+  }
+  for (const NamedSample& s : named) {
+    const bool is_held = std::find(held.begin(), held.end(), run_of(s.name)) != held.end();
+    (is_held ? validation : train)->push_back(s.sample);
+  }
+  if (train->empty()) {
+    throw std::invalid_argument("validation fraction " + std::to_string(fraction) +
+                                " leaves no training run of " + std::to_string(runs.size()));
+  }
+}
+
+Scoreboard::Scoreboard(ErrorDistribution law, double dof)
+    : law_(law),
+      dof_(dof),
+      model_(law, dof),
+      baseline_(law, dof),
+      baseline_maxwell_(ErrorDistribution::kMaxwell) {}
+
+void Scoreboard::add(const GraphSample& sample, const Eigen::MatrixXd& e,
+                     const Eigen::MatrixXd& sigma) {
+  model_.add(e, sigma);
+  ++graphs_;
+  const bool baseline = sample.has_baseline();
+  if (baseline) {
+    baseline_.add(e, sample.baseline_sigma);
+    baseline_maxwell_.add(e, sample.baseline_sigma);
+    ++graphs_with_baseline_;
+  }
+  for (Eigen::Index k = 0; k < e.rows(); ++k) {
+    for (Eigen::Index l = k + 1; l < e.cols(); ++l) {
+      nll_ += negative_log_likelihood(law_, e(k, l), sigma(k, l), dof_);
+      if (baseline) {
+        baseline_nll_ += negative_log_likelihood(law_, e(k, l), sample.baseline_sigma(k, l), dof_);
+      }
+    }
+  }
+}
+
+void Scoreboard::merge(const Scoreboard& other) {
+  model_.merge(other.model_);
+  baseline_.merge(other.baseline_);
+  baseline_maxwell_.merge(other.baseline_maxwell_);
+  nll_ += other.nll_;
+  baseline_nll_ += other.baseline_nll_;
+  graphs_ += other.graphs_;
+  graphs_with_baseline_ += other.graphs_with_baseline_;
+}
+
+double Scoreboard::mean_nll() const {
+  return model_.num_pairs() > 0 ? nll_ / static_cast<double>(model_.num_pairs())
+                                : std::numeric_limits<double>::quiet_NaN();
+}
+
+double Scoreboard::baseline_mean_nll() const {
+  return has_baseline() ? baseline_nll_ / static_cast<double>(baseline_.num_pairs())
+                        : std::numeric_limits<double>::quiet_NaN();
+}
+
+CrossValidation cross_validate_by_area(const std::vector<NamedSample>& data,
+                                       const CrossValidationOptions& options,
+                                       const std::function<void(const HeldOutArea&)>& on_area) {
+  const std::vector<std::string> missions = missions_of(data);
+  if (missions.size() < 2) {
+    throw std::invalid_argument("cross-validation by area needs graphs of at least two missions, "
+                                "got " + std::to_string(missions.size()));
+  }
+  CrossValidation out;
+  for (const std::string& mission : missions) {
+    std::vector<GraphSample> train, validation;
+    split_by_run(select_mission(data, mission, false), options.validation_fraction, &train,
+                 &validation);
+    HeldOutArea area{mission,
+                     ErrorModel(options.model),
+                     TrainingSummary{},
+                     static_cast<long long>(train.size()),
+                     static_cast<long long>(validation.size()),
+                     Scoreboard(options.model.distribution, options.model.dof)};
+    area.training = Trainer(options.trainer).train(train, &area.model, validation);
+    if (!area.training.converged) {
+      throw std::runtime_error("cross-validation: training without mission '" + mission +
+                               "' did not converge: " + area.training.message);
+    }
+    // The law fit may have changed nu: score by the trained model's law.
+    area.score = Scoreboard(area.model.config().distribution, area.model.config().dof);
+    for (const NamedSample& s : select_mission(data, mission, true)) {
+      area.score.add(s.sample, relative_errors(s.sample), area.model.predict(s.sample).sigma);
+    }
+    out.pooled.merge(area.score);
+    if (on_area) on_area(area);
+    out.areas.push_back(std::move(area));
+  }
+  return out;
+}
+
+}  // namespace skyobs::error_model
