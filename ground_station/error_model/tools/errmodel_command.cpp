@@ -14,7 +14,8 @@
 // `baseline_calibration` the same for the Hessian baseline when every graph carries
 // `baseline_sigma` (else null, with `baseline_reason`); and, unless --no-figures, the PNG
 // figures of thesis figs. 3.7-3.8 and 3.18-3.22 drawn by plot_errmodel.py.
-//   skyobs errmodel dataset --runs N --out DIR [--seed S] [--missions FILE,...]
+//   skyobs errmodel dataset --out DIR [--runs 20 --max-duration 150 --jobs 2 --seed S
+//                           --missions FILE,...]
 // flies crop missions (skyobs::mission::MakeErrmodelDataset: overlap 30-90 %, radius 35-50 m,
 // a snapshot every 100 keyframes) into a dataset directory for train and eval.
 #include <algorithm>
@@ -299,8 +300,17 @@ int main(int argc, char** argv) {
     dataset_options.mission_files.push_back(fmt::format("{}/launch/missions/crop_{}.yaml",
                                                         SKYOBS_SOURCE_DIR, area));
   }
+  // The default dataset (issue 13: made in <= 1 h on this machine): 20 runs, four per area,
+  // each the first 150 s of its coverage (about 130 keyframes: the first turn and the start
+  // of the next leg), two at a time.
+  dataset_options.runs = 20;
+  dataset_options.max_duration_s = 150.0;
+  dataset_options.jobs = 2;
   dataset->add_option("--runs", dataset_options.runs, "number of crop missions")
-      ->required()
+      ->capture_default_str()
+      ->check(CLI::PositiveNumber);
+  dataset->add_option("--jobs", dataset_options.jobs, "runs flown at once (same graphs whatever)")
+      ->capture_default_str()
       ->check(CLI::PositiveNumber);
   dataset->add_option("--out", dataset_options.out_dir, "dataset directory")->required();
   dataset->add_option("--seed", dataset_options.seed, "draws each run's overlap, radius, gusts")
@@ -309,7 +319,8 @@ int main(int argc, char** argv) {
                       "the areas, flown in turn (default: launch/missions/crop_*.yaml)")
       ->delimiter(',');
   dataset->add_option("--max-duration", dataset_options.max_duration_s,
-                      "[s] stop every flight then (small datasets)");
+                      "[s] stop every flight then; inf: the whole coverage")
+      ->capture_default_str();
   dataset->add_option("--snapshot-every", dataset_options.snapshot_every, "[keyframes]")
       ->capture_default_str();
   dataset->add_flag("!--no-baseline", dataset_options.hessian_baseline,

@@ -1,11 +1,16 @@
 // SPDX-License-Identifier: MIT
 #include "skyobs/mission/errmodel_dataset.hpp"
 
+#include <algorithm>
+#include <atomic>
 #include <cmath>
 #include <cstdio>
+#include <exception>
 #include <filesystem>
 #include <fstream>
+#include <mutex>
 #include <stdexcept>
+#include <thread>
 
 #include <fmt/format.h>
 #include <nlohmann/json.hpp>
@@ -78,6 +83,7 @@ void ErrmodelDatasetOptions::validate() const {
   }
   if (!(max_duration_s > 0.0)) fail(fmt::format("max duration {} s: expected > 0", max_duration_s));
   if (snapshot_every < 2) fail(fmt::format("snapshot every {} keyframes: expected >= 2", snapshot_every));
+  if (jobs < 1) fail(fmt::format("jobs = {}: expected at least 1", jobs));
   if (out_dir.empty()) fail("no output directory");
 }
 
@@ -93,50 +99,82 @@ ErrmodelDatasetRun ErrmodelDatasetRunParameters(const ErrmodelDatasetOptions& op
   return run;
 }
 
+namespace {
+
+// Flies run k (or finds it done) into out_dir; `progress` is called under `progress_mutex`.
+ErrmodelDatasetRun FlyRun(const ErrmodelDatasetOptions& options, int k, std::mutex* progress_mutex) {
+  const fs::path out_dir(options.out_dir);
+  ErrmodelDatasetRun run = ErrmodelDatasetRunParameters(options, k);
+  const fs::path run_dir = out_dir / "runs" / fmt::format("run{:03d}", k);
+  const bool done = ReadCompletedRun(run_dir, out_dir, &run);
+  if (options.progress) {
+    const std::lock_guard<std::mutex> lock(*progress_mutex);
+    options.progress(k, run.area, done);
+  }
+  if (done) return run;
+  fs::remove_all(run_dir);  // an interrupted run starts again from nothing
+  CropMissionOptions crop;
+  crop.config_path = run.mission_file;
+  crop.overlap = run.overlap;
+  crop.turn_radius = run.turn_radius;
+  crop.seed = run.seed;
+  crop.max_duration_s = options.max_duration_s;
+  crop.snapshot_every = options.snapshot_every;
+  crop.hessian_baseline = options.hessian_baseline;
+  crop.out_dir = run_dir.string();
+  CropRunResult result;
+  try {
+    result = RunCropMission(crop);
+  } catch (const std::exception& e) {
+    throw std::runtime_error(fmt::format("errmodel dataset: run {} ({}, overlap {:.3f}, radius {:.1f} m, "
+                                         "seed {}): {}",
+                                         k, run.mission_file, run.overlap, run.turn_radius, run.seed,
+                                         e.what()));
+  }
+  WriteCropOutputs(run_dir.string(), result);
+  for (const CropSnapshot& s : result.snapshots) {
+    const std::string name =
+        fmt::format("{}_run{:03d}_{}", run.area, k, fs::path(s.path).filename().string());
+    fs::rename(s.path, out_dir / name);
+    run.graphs.push_back(name);
+  }
+  run.keyframes = result.report.contains("keyframes") && result.report["keyframes"].is_number_integer()
+                      ? result.report["keyframes"].get<int>()
+                      : 0;
+  run.ate_rmse_m = NumberOr(result.report, "ate_rmse_m");
+  WriteFileAtomically(run_dir / kRunRecord, ToJson(run).dump(1) + "\n");
+  return run;
+}
+
+}  // namespace
+
 std::vector<ErrmodelDatasetRun> MakeErrmodelDataset(const ErrmodelDatasetOptions& options) {
   options.validate();
   const fs::path out_dir(options.out_dir);
   fs::create_directories(out_dir / "runs");
-  std::vector<ErrmodelDatasetRun> runs;
-  for (int k = 0; k < options.runs; ++k) {
-    ErrmodelDatasetRun run = ErrmodelDatasetRunParameters(options, k);
-    const fs::path run_dir = out_dir / "runs" / fmt::format("run{:03d}", k);
-    const bool done = ReadCompletedRun(run_dir, out_dir, &run);
-    if (options.progress) options.progress(k, run.area, done);
-    if (!done) {
-      fs::remove_all(run_dir);  // an interrupted run starts again from nothing
-      CropMissionOptions crop;
-      crop.config_path = run.mission_file;
-      crop.overlap = run.overlap;
-      crop.turn_radius = run.turn_radius;
-      crop.seed = run.seed;
-      crop.max_duration_s = options.max_duration_s;
-      crop.snapshot_every = options.snapshot_every;
-      crop.hessian_baseline = options.hessian_baseline;
-      crop.out_dir = run_dir.string();
-      CropRunResult result;
+  // Workers take the runs in index order; each run writes only its own files, so the
+  // result does not depend on which worker flew it or when.
+  std::vector<ErrmodelDatasetRun> runs(static_cast<std::size_t>(options.runs));
+  std::vector<std::exception_ptr> failures(static_cast<std::size_t>(options.runs));
+  std::atomic<int> next{0};
+  std::atomic<bool> failed{false};
+  std::mutex progress_mutex;
+  auto work = [&] {
+    for (int k = next++; k < options.runs && !failed; k = next++) {
       try {
-        result = RunCropMission(crop);
-      } catch (const std::exception& e) {
-        throw std::runtime_error(fmt::format("errmodel dataset: run {} ({}, overlap {:.3f}, radius {:.1f} m, "
-                                             "seed {}): {}",
-                                             k, run.mission_file, run.overlap, run.turn_radius, run.seed,
-                                             e.what()));
+        runs[static_cast<std::size_t>(k)] = FlyRun(options, k, &progress_mutex);
+      } catch (...) {
+        failures[static_cast<std::size_t>(k)] = std::current_exception();
+        failed = true;  // no new run starts; those under way finish
       }
-      WriteCropOutputs(run_dir.string(), result);
-      for (const CropSnapshot& s : result.snapshots) {
-        const std::string name =
-            fmt::format("{}_run{:03d}_{}", run.area, k, fs::path(s.path).filename().string());
-        fs::rename(s.path, out_dir / name);
-        run.graphs.push_back(name);
-      }
-      run.keyframes = result.report.contains("keyframes") && result.report["keyframes"].is_number_integer()
-                          ? result.report["keyframes"].get<int>()
-                          : 0;
-      run.ate_rmse_m = NumberOr(result.report, "ate_rmse_m");
-      WriteFileAtomically(run_dir / kRunRecord, ToJson(run).dump(1) + "\n");
     }
-    runs.push_back(run);
+  };
+  std::vector<std::thread> workers;
+  for (int j = 1; j < std::min(options.jobs, options.runs); ++j) workers.emplace_back(work);
+  work();
+  for (std::thread& w : workers) w.join();
+  for (const std::exception_ptr& f : failures) {
+    if (f) std::rethrow_exception(f);
   }
   json all = json::array();
   for (const ErrmodelDatasetRun& r : runs) all.push_back(ToJson(r));

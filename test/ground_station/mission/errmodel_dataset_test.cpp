@@ -97,10 +97,17 @@ TEST(ErrmodelDatasetTest, MakesReadableGraphsByAreaRepeatsBitForBitAndResumes) {
   }
   EXPECT_TRUE(fs::exists(a / "runs" / "dataset.json"));
 
-  // The second run alone, into another folder: the same bytes as in the first dataset.
+  // Both runs at once, into another folder: the same bytes as one after the other.
   ErrmodelDatasetOptions ob = Small(b);
+  ob.jobs = 2;
   const std::vector<ErrmodelDatasetRun> again = MakeErrmodelDataset(ob);
-  for (const std::string& g : again[1].graphs) EXPECT_EQ(Slurp(a / g), Slurp(b / g)) << g;
+  ASSERT_EQ(again.size(), 2u);
+  for (std::size_t r = 0; r < 2; ++r) {
+    EXPECT_EQ(again[r].index, static_cast<int>(r));
+    ASSERT_EQ(again[r].graphs, runs[r].graphs);
+    for (const std::string& g : again[r].graphs) EXPECT_EQ(Slurp(a / g), Slurp(b / g)) << g;
+  }
+  EXPECT_EQ(Slurp(a / "runs" / "dataset.json"), Slurp(b / "runs" / "dataset.json"));
 
   // Made again in the same folder: nothing is flown again, nothing changes.
   const std::string index = Slurp(a / "runs" / "dataset.json");
@@ -134,6 +141,9 @@ TEST(ErrmodelDatasetTest, BadOptionsAreNamed) {
   bad = o;
   bad.overlap_max = 1.2;
   EXPECT_NE(message(bad).find("overlap range"), std::string::npos) << message(bad);
+  bad = o;
+  bad.jobs = 0;
+  EXPECT_NE(message(bad).find("jobs = 0"), std::string::npos) << message(bad);
   bad = o;
   bad.mission_files.clear();
   EXPECT_NE(message(bad).find("no mission file"), std::string::npos) << message(bad);

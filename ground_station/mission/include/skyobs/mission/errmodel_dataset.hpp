@@ -24,11 +24,15 @@ struct ErrmodelDatasetOptions {
   double max_duration_s = std::numeric_limits<double>::infinity();
   int snapshot_every = 100;  ///< [keyframes]
   bool hessian_baseline = true;  ///< snapshots carry the Hessian baseline (CropGraphSample)
+  /// Runs flown at once, each on its own threads (a run's SLAM keeps one core busy, its
+  /// camera about half of another). The graphs do not depend on it, byte for byte.
+  int jobs = 1;
   /// Output directory: the graphs as DIR/<area>_run<NNN>_snapshot_<MMM>.json (a dataset
   /// directory for `errmodel train|eval`), each run's crop outputs in DIR/runs/run<NNN>/,
   /// and DIR/runs/dataset.json listing the runs (not in DIR: every DIR/*.json is a graph).
   std::string out_dir;
-  /// Told when a run starts (index, area, and whether it was already done).
+  /// Told when a run starts (index, area, and whether it was already done); with jobs > 1
+  /// from the worker threads, one call at a time.
   std::function<void(int run, const std::string& area, bool done_before)> progress;
 
   /// @throws std::invalid_argument naming the option when a value is out of range.
@@ -53,11 +57,12 @@ struct ErrmodelDatasetRun {
 /// extended): area, overlap, radius and seed drawn from (seed, index) only.
 ErrmodelDatasetRun ErrmodelDatasetRunParameters(const ErrmodelDatasetOptions& options, int index);
 
-/// Flies the runs one after the other (each already uses a thread per DSAAM node), skipping
+/// Flies the runs, `jobs` at a time (each also uses a thread per DSAAM node), skipping
 /// those a previous call completed (a run is complete once its graphs are in out_dir and its
 /// run folder holds dataset_run.json, written last: an interrupted dataset resumes), and
-/// writes runs/dataset.json. Same options, same graph files, byte for byte.
-/// @throws std::invalid_argument on bad options; what RunCropMission throws, naming the run.
+/// writes runs/dataset.json. Same options, same graph files, byte for byte, whatever `jobs`.
+/// @throws std::invalid_argument on bad options; what RunCropMission throws, naming the run
+///   (with jobs > 1, the lowest-numbered failed run's, once the runs under way are done).
 std::vector<ErrmodelDatasetRun> MakeErrmodelDataset(const ErrmodelDatasetOptions& options);
 
 }  // namespace skyobs::mission
