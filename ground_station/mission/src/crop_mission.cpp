@@ -277,6 +277,7 @@ CropRunResult RunCropMission(const CropMissionOptions& options) {
                                  {"pose_inliers", loop.pose_inliers},
                                  {"matches", loop.matches},
                                  {"fused", loop.fused},
+                                 {"correction_per_path", Number(loop.correction / loop.path)},
                                  {"end_to_start_before_m", Number(e_before)},
                                  {"end_to_start_after_m", Number(e_after)},
                                  {"improvement", Number(e_before / e_after)}});

@@ -36,6 +36,18 @@ std::vector<MapPoint*> project(const KeyFrame& kf, const Eigen::Isometry3d& X_CM
   return f.map_points;
 }
 
+// Length of the keyframe trajectory from keyframe `from` to keyframe `to` (ids, from < to):
+// the distances between the centres of the keyframes alive in between, in id order.
+double path_length(const Map& map, long from, long to) {
+  double length = 0.0;
+  const KeyFrame* previous = nullptr;
+  for (auto it = map.keyframes().lower_bound(from); it != map.keyframes().end() && it->first <= to; ++it) {
+    if (previous != nullptr) length += (it->second->X_MC().translation() - previous->X_MC().translation()).norm();
+    previous = it->second.get();
+  }
+  return length;
+}
+
 }  // namespace
 
 void LoopCloserConfig::validate() const {
@@ -45,6 +57,8 @@ void LoopCloserConfig::validate() const {
   if (min_bow_matches < 3) fail("min_bow_matches " + std::to_string(min_bow_matches) + ", expected >= 3");
   if (min_projected_matches < min_bow_matches)
     fail("min_projected_matches " + std::to_string(min_projected_matches) + ", expected >= min_bow_matches");
+  if (!(max_correction_per_path > 0.0))
+    fail("max_correction_per_path " + std::to_string(max_correction_per_path) + ", expected > 0");
   if (pose_graph_iterations < 1) fail("pose_graph_iterations " + std::to_string(pose_graph_iterations) + ", expected >= 1");
   if (global_ba_iterations < 0) fail("global_ba_iterations " + std::to_string(global_ba_iterations) + ", expected >= 0");
 }
@@ -196,6 +210,17 @@ bool LoopCloser::compute_sim3(Map* map, KeyFrame* kf, const std::vector<long>& c
                    std::to_string(config_.min_projected_matches);
       continue;
     }
+    // Drift grows with the path: a loop that would move the current keyframe much further
+    // than the path since the loop keyframe can have drifted is an alias of two places.
+    const double correction = (g.X_CM.inverse().translation() - kf->X_MC().translation()).norm();
+    const double path = path_length(*map, id, kf->id());
+    if (correction > config_.max_correction_per_path * path) {
+      r->message = "Sim3 with keyframe " + std::to_string(id) + ": moves the keyframe by " +
+                   std::to_string(correction) + " after a path of " + std::to_string(path) +
+                   " (map units), expected <= " + std::to_string(config_.max_correction_per_path) +
+                   " of it";
+      continue;
+    }
     const Sim3 S_1M_refined(S12.s, g.X_CM.linear(), S12.s * g.X_CM.translation());
     S12 = S_1M_refined * Sim3(cand->X_CM()).inverse();
     m = project(*kf, g.X_CM, loop_points, camera_, &count);
@@ -204,6 +229,8 @@ bool LoopCloser::compute_sim3(Map* map, KeyFrame* kf, const std::vector<long>& c
     r->S_cl = S12;
     r->sim3_inliers = refined.num_inliers;
     r->pose_inliers = pose.inliers;
+    r->correction = correction;
+    r->path = path;
     r->matches = count;
     *loop_matches = std::move(m);
     return true;

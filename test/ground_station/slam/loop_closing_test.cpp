@@ -142,6 +142,13 @@ TEST(SlamLoopClosingTest, ClosesTheRectangleAndCutsTheError) {
   EXPECT_GE(loop.sim3_inliers, LoopCloserConfig{}.min_bow_matches);
   EXPECT_GE(loop.pose_inliers, LoopCloserConfig{}.min_projected_matches);
   EXPECT_EQ(slam.map().loop_edges().size(), slam.loops().size());
+  // The correction against the path since the loop keyframe (the aliasing guard).
+  std::printf("loop correction %.3f after a path of %.1f (map units): %.4f of it, bound %.2f\n",
+              loop.correction, loop.path, loop.correction / loop.path,
+              LoopCloserConfig{}.max_correction_per_path);
+  EXPECT_GT(loop.correction, 0.0);
+  EXPECT_GT(loop.path, 10.0 * loop.correction);
+  EXPECT_LE(loop.correction, LoopCloserConfig{}.max_correction_per_path * loop.path);
   // A detection that is not closed says which test the candidate failed.
   for (const LoopResult& r : slam.rejected_loops()) {
     EXPECT_TRUE(r.detected && !r.closed);
@@ -160,6 +167,21 @@ TEST(SlamLoopClosingTest, ClosesTheRectangleAndCutsTheError) {
     EXPECT_EQ(a[k].utime, b[k].utime);
     EXPECT_EQ(std::memcmp(a[k].X_MC.matrix().data(), b[k].X_MC.matrix().data(), 16 * sizeof(double)), 0) << "keyframe " << k;
   }
+
+  // With a bound below this loop's correction, the same loop is refused as an alias, and
+  // the refusal names the test (up to the loop's image: nothing differs before it).
+  SlamConfig strict = config;
+  strict.loop_closer.max_correction_per_path = 0.5 * loop.correction / loop.path;
+  MonocularSlam guarded(strict);
+  for (std::size_t k = 0; k < shots.size() && shots[k].utime <= loop_utimes.first; ++k) {
+    guarded.track(shots[k].utime, images[k]);
+  }
+  EXPECT_TRUE(guarded.loops().empty());
+  bool named = false;
+  for (const LoopResult& r : guarded.rejected_loops()) {
+    named = named || r.message.find("moves the keyframe by") != std::string::npos;
+  }
+  EXPECT_TRUE(named) << "no loop refused for its correction";
 }
 
 }  // namespace

@@ -23,6 +23,14 @@ struct LoopCloserConfig {
   int pose_graph_iterations = 20;  // [-]
   int global_ba_iterations = 10;   // [-]
   bool fix_scale = false;          // [-] Sim3 of scale 1 (never for monocular: scale drifts)
+  /// [-] largest move of the current keyframe a loop may make, as a fraction of the path
+  /// the keyframes travelled since the loop keyframe. Drift grows with the path; a larger
+  /// correction is place-recognition aliasing (issue 12: on the ring, two legs 177 m apart,
+  /// whose images do not overlap, were matched as one place with 35 Sim3 and 81 pose
+  /// inliers after 2.1 km, a correction of 8 % of the path, and the map moved by 135 m).
+  /// The genuine loops measured move 0.02 % (boustrophedon, 200 s) to 0.4 % (the rectangle
+  /// test, local BA off); 2 % refuses a 177 m alias over paths up to 8.8 km.
+  double max_correction_per_path = 0.02;
   Sim3RansacConfig ransac;
 
   /// @throws std::invalid_argument naming the field when a value is out of range.
@@ -40,6 +48,8 @@ struct LoopResult {
   int pose_inliers = 0;    // [-] projected loop points that agree with the re-estimated pose
   int matches = 0;         // [-] after the guided projection
   int fused = 0;           // [-] duplicate map points replaced
+  double correction = 0.0; // [map units] how far the loop moves the current keyframe
+  double path = 0.0;       // [map units] keyframe path from the loop keyframe to the current one
   Sim3GraphSummary pose_graph;
   OptimizationSummary global_ba;
   std::string message;
@@ -60,8 +70,9 @@ struct LoopResult {
 /// A candidate is trusted only if (issue 12: a loop on weak evidence between adjacent legs
 /// of a boustrophedon made the map worse) at least min_bow_matches correspondences agree with
 /// the refined Sim3, at least min_projected_matches loop points are found by the projection,
-/// and at least min_projected_matches of them agree with the re-estimated pose; the rejected
-/// candidate's reason is in LoopResult::message.
+/// at least min_projected_matches of them agree with the re-estimated pose, and the loop moves
+/// the current keyframe by at most max_correction_per_path of the path travelled since the
+/// loop keyframe; the rejected candidate's reason is in LoopResult::message.
 class LoopCloser {
  public:
   /// @throws std::invalid_argument if config is invalid.
