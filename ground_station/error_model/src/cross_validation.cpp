@@ -105,6 +105,24 @@ double Scoreboard::baseline_mean_nll() const {
                         : std::numeric_limits<double>::quiet_NaN();
 }
 
+std::vector<double> HeldOutArea::realized_standard_error() const {
+  std::vector<double> out(CalibrationTable::kMaxK, 0.0);
+  const auto n = static_cast<double>(runs.size());
+  if (runs.size() < 2) return out;
+  for (int k = 0; k < CalibrationTable::kMaxK; ++k) {
+    double sum = 0.0, sum2 = 0.0;
+    for (const HeldOutRun& r : runs) {
+      const double x = r.table.rows()[static_cast<size_t>(k)].realized;
+      sum += x;
+      sum2 += x * x;
+    }
+    const double mean = sum / n;
+    const double var = std::max(0.0, (sum2 - n * mean * mean) / (n - 1.0));
+    out[static_cast<size_t>(k)] = std::sqrt(var / n);
+  }
+  return out;
+}
+
 CrossValidation cross_validate_by_area(const std::vector<NamedSample>& data,
                                        const CrossValidationOptions& options,
                                        const std::function<void(const HeldOutArea&)>& on_area) {
@@ -123,7 +141,8 @@ CrossValidation cross_validate_by_area(const std::vector<NamedSample>& data,
                      TrainingSummary{},
                      static_cast<long long>(train.size()),
                      static_cast<long long>(validation.size()),
-                     Scoreboard(options.model.distribution, options.model.dof)};
+                     Scoreboard(options.model.distribution, options.model.dof),
+                     {}};
     area.training = Trainer(options.trainer).train(train, &area.model, validation);
     if (!area.training.converged) {
       throw std::runtime_error("cross-validation: training without mission '" + mission +
@@ -132,7 +151,14 @@ CrossValidation cross_validate_by_area(const std::vector<NamedSample>& data,
     // The law fit may have changed nu: score by the trained model's law.
     area.score = Scoreboard(area.model.config().distribution, area.model.config().dof);
     for (const NamedSample& s : select_mission(data, mission, true)) {
-      area.score.add(s.sample, relative_errors(s.sample), area.model.predict(s.sample).sigma);
+      const Eigen::MatrixXd e = relative_errors(s.sample);
+      const Eigen::MatrixXd sigma = area.model.predict(s.sample).sigma;
+      area.score.add(s.sample, e, sigma);
+      const std::string run = run_of(s.name);
+      if (area.runs.empty() || area.runs.back().run != run) {
+        area.runs.push_back({run, CalibrationTable(area.model.config().distribution, area.model.config().dof)});
+      }
+      area.runs.back().table.add(e, sigma);
     }
     out.pooled.merge(area.score);
     if (on_area) on_area(area);

@@ -401,6 +401,15 @@ int main(int argc, char** argv) {
                                                  static_cast<size_t>(area.training_graphs),
                                                  static_cast<size_t>(area.validation_graphs))}};
             add_scores(area.score, &a);
+            // The runs one by one, and the standard error of the area's fractions they give.
+            json runs = json::array();
+            for (const em::HeldOutRun& r : area.runs) {
+              runs.push_back({{"run", r.run},
+                              {"pairs", r.table.num_pairs()},
+                              {"calibration", calibration_json(r.table)}});
+            }
+            a["runs"] = runs;
+            a["realized_standard_error"] = area.realized_standard_error();
             areas.push_back(a);
             fmt::print("held out {}: {} graphs, {} pairs, mean NLL {:.4f}{}; trained on {} graphs "
                        "({} for validation)\n",
@@ -411,6 +420,10 @@ int main(int argc, char** argv) {
                            : "",
                        area.training_graphs + area.validation_graphs, area.validation_graphs);
             print_table(area.score, options.model.distribution != em::ErrorDistribution::kMaxwell);
+            const std::vector<double> se = area.realized_standard_error();
+            fmt::print(" over its {} runs, standard error of the realized fraction at 1 / 2 / 3 "
+                       "sigma: {:.3f} / {:.3f} / {:.3f}\n",
+                       area.runs.size(), se[0], se[1], se[2]);
             fmt::print(" target (|realized - expected| <= {} at 1, 2 sigma, >= {} of it at 3): "
                        "{}\n",
                        target.tolerance, target.three_sigma_ratio,

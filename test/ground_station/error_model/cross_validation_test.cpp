@@ -146,6 +146,21 @@ TEST(CrossValidationTest, EachAreaIsScoredByTheModelThatNeverSawIt) {
       EXPECT_EQ(area.score.model().rows()[k].realized, own.rows()[k].realized);
       EXPECT_EQ(area.score.model().rows()[k].expected, own.rows()[k].expected);
     }
+    // Run by run: one per graph here, their pairs the area's.
+    long long run_pairs = 0;
+    for (const HeldOutRun& r : area.runs) run_pairs += r.table.num_pairs();
+    EXPECT_EQ(area.runs.size(), select_mission(data, area.mission, true).size());
+    EXPECT_EQ(run_pairs, own.num_pairs());
+    const std::vector<double> se = area.realized_standard_error();
+    ASSERT_EQ(se.size(), 6u);
+    // sd / sqrt(n) of the runs' fractions within 2 sigma, computed here directly.
+    double mean = 0.0, var = 0.0;
+    for (const HeldOutRun& r : area.runs) mean += r.table.rows()[1].realized / area.runs.size();
+    for (const HeldOutRun& r : area.runs) {
+      var += std::pow(r.table.rows()[1].realized - mean, 2) / (area.runs.size() - 1.0);
+    }
+    EXPECT_NEAR(se[1], std::sqrt(var / area.runs.size()), 1e-12);
+    EXPECT_GT(se[1], 0.0);
     EXPECT_FALSE(area.score.has_baseline());
     EXPECT_TRUE(std::isfinite(area.score.mean_nll()));
     pairs += own.num_pairs();

@@ -188,6 +188,8 @@ TEST(ErrmodelCommandTest, CrossvalHoldsOutEveryAreaInTurn) {
     EXPECT_TRUE(area.at("baseline_calibration").is_null());
     ASSERT_EQ(area.at("calibration").size(), 6u);
     pairs += area.at("pairs").get<long long>();
+    EXPECT_EQ(area.at("realized_standard_error").size(), 6u);
+    EXPECT_EQ(area.at("runs").size(), area.at("graphs").get<size_t>());  // a run per graph here
     within_2 += area.at("pairs").get<double>() * area["calibration"][1]["realized"].get<double>();
   }
   EXPECT_EQ(report["areas"][0]["mission"], "a");

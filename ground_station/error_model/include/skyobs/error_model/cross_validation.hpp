@@ -81,6 +81,12 @@ struct CrossValidationOptions {
   double validation_fraction = 0.0;
 };
 
+/// One run of a held-out area, scored alone.
+struct HeldOutRun {
+  std::string run;  ///< run_of() of its graphs' names
+  CalibrationTable table;
+};
+
 /// One held-out area: the model trained on every other area, scored on this one.
 struct HeldOutArea {
   std::string mission;
@@ -89,6 +95,13 @@ struct HeldOutArea {
   long long training_graphs = 0;
   long long validation_graphs = 0;
   Scoreboard score;
+  /// The same pairs run by run, in name order. The pairs of one run share its drift, so the
+  /// area's realized fractions are an average over its few runs, not over its many pairs.
+  std::vector<HeldOutRun> runs;
+
+  /// Standard error of the area's realized fraction within k sigma (k = 1..kMaxK), from
+  /// the spread of the runs' fractions: sd / sqrt(number of runs); 0 with one run.
+  std::vector<double> realized_standard_error() const;
 };
 
 /// Leave-one-area-out cross-validation (issue 13: "held out by mission area, train on the
