@@ -386,8 +386,12 @@ int main(int argc, char** argv) {
       const em::CalibrationTarget target;
       json areas = json::array();
       const auto start = std::chrono::steady_clock::now();  // reporting only
+      auto area_start = start;
       const em::CrossValidation cv = em::cross_validate_by_area(
           data, options, [&](const em::HeldOutArea& area) {
+            const auto now = std::chrono::steady_clock::now();
+            const double area_seconds = std::chrono::duration<double>(now - area_start).count();
+            area_start = now;
             const std::string model_file = fmt::format("model_{}.json", area.mission);
             em::write_model(crossval_out + "/" + model_file, area.model);
             json a = {{"mission", area.mission},
@@ -410,15 +414,17 @@ int main(int argc, char** argv) {
             }
             a["runs"] = runs;
             a["realized_standard_error"] = area.realized_standard_error();
+            a["seconds"] = area_seconds;  // training and scoring, wall time
             areas.push_back(a);
             fmt::print("held out {}: {} graphs, {} pairs, mean NLL {:.4f}{}; trained on {} graphs "
-                       "({} for validation)\n",
+                       "({} for validation) in {:.0f} s\n",
                        area.mission, area.score.graphs(), area.score.model().num_pairs(),
                        area.score.mean_nll(),
                        area.score.has_baseline()
                            ? fmt::format(" (baseline {:.4f})", area.score.baseline_mean_nll())
                            : "",
-                       area.training_graphs + area.validation_graphs, area.validation_graphs);
+                       area.training_graphs + area.validation_graphs, area.validation_graphs,
+                       area_seconds);
             print_table(area.score, options.model.distribution != em::ErrorDistribution::kMaxwell);
             const std::vector<double> se = area.realized_standard_error();
             fmt::print(" over its {} runs, standard error of the realized fraction at 1 / 2 / 3 "
