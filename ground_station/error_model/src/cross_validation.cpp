@@ -105,14 +105,17 @@ double Scoreboard::baseline_mean_nll() const {
                         : std::numeric_limits<double>::quiet_NaN();
 }
 
-std::vector<double> HeldOutArea::realized_standard_error() const {
+namespace {
+
+// sd / sqrt(n) of the runs' realized fractions, per k; 0 with fewer than two runs.
+std::vector<double> standard_error_over(const std::vector<const HeldOutRun*>& runs) {
   std::vector<double> out(CalibrationTable::kMaxK, 0.0);
   const auto n = static_cast<double>(runs.size());
   if (runs.size() < 2) return out;
   for (int k = 0; k < CalibrationTable::kMaxK; ++k) {
     double sum = 0.0, sum2 = 0.0;
-    for (const HeldOutRun& r : runs) {
-      const double x = r.table.rows()[static_cast<size_t>(k)].realized;
+    for (const HeldOutRun* r : runs) {
+      const double x = r->table.rows()[static_cast<size_t>(k)].realized;
       sum += x;
       sum2 += x * x;
     }
@@ -121,6 +124,22 @@ std::vector<double> HeldOutArea::realized_standard_error() const {
     out[static_cast<size_t>(k)] = std::sqrt(var / n);
   }
   return out;
+}
+
+}  // namespace
+
+std::vector<double> HeldOutArea::realized_standard_error() const {
+  std::vector<const HeldOutRun*> all;
+  for (const HeldOutRun& r : runs) all.push_back(&r);
+  return standard_error_over(all);
+}
+
+std::vector<double> CrossValidation::realized_standard_error() const {
+  std::vector<const HeldOutRun*> all;
+  for (const HeldOutArea& a : areas) {
+    for (const HeldOutRun& r : a.runs) all.push_back(&r);
+  }
+  return standard_error_over(all);
 }
 
 CrossValidation cross_validate_by_area(const std::vector<NamedSample>& data,

@@ -442,6 +442,7 @@ int main(int argc, char** argv) {
       json pooled = {{"graphs", cv.pooled.graphs()},
                      {"meets_target", target.met_by(cv.pooled.model())}};
       add_scores(cv.pooled, &pooled);
+      pooled["realized_standard_error"] = cv.realized_standard_error();
       const json report = {{"data", crossval_data},
                            {"distribution", em::to_string(options.model.distribution)},
                            {"validation_fraction", options.validation_fraction},
@@ -456,6 +457,10 @@ int main(int argc, char** argv) {
                  "its area): {} pairs, mean NLL {:.4f}\n",
                  cv.areas.size(), cv.pooled.model().num_pairs(), cv.pooled.mean_nll());
       print_table(cv.pooled, options.model.distribution != em::ErrorDistribution::kMaxwell);
+      const std::vector<double> se = cv.realized_standard_error();
+      fmt::print(" over all runs, standard error of the realized fraction at 1 / 2 / 3 sigma: "
+                 "{:.3f} / {:.3f} / {:.3f}\n",
+                 se[0], se[1], se[2]);
       fmt::print(" target: {} pooled; met by {} of the {} areas\n",
                  target.met_by(cv.pooled.model()) ? "met" : "missed", met, cv.areas.size());
       fmt::print("report in {}/report.json ({:.0f} s)\n", crossval_out, seconds);

@@ -3,6 +3,7 @@
 // target test, the run split and leave-one-area-out cross-validation on synthetic graphs.
 #include "skyobs/error_model/cross_validation.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <string>
 #include <vector>
@@ -167,6 +168,12 @@ TEST(CrossValidationTest, EachAreaIsScoredByTheModelThatNeverSawIt) {
   }
   EXPECT_EQ(cv.pooled.model().num_pairs(), pairs);
   EXPECT_EQ(cv.pooled.graphs(), 17);
+  // Over all 17 runs: smaller than any area's, which has a third of them.
+  const std::vector<double> pooled_se = cv.realized_standard_error();
+  EXPECT_GT(pooled_se[1], 0.0);
+  EXPECT_LT(pooled_se[1], std::max({cv.areas[0].realized_standard_error()[1],
+                                    cv.areas[1].realized_standard_error()[1],
+                                    cv.areas[2].realized_standard_error()[1]}));
   // Deterministic.
   const CrossValidation again = cross_validate_by_area(data, options);
   EXPECT_EQ(again.pooled.model().rows()[1].realized, cv.pooled.model().rows()[1].realized);

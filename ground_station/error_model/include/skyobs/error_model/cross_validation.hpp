@@ -111,6 +111,9 @@ struct HeldOutArea {
 struct CrossValidation {
   std::vector<HeldOutArea> areas;
   Scoreboard pooled{ErrorDistribution::kMaxwell, 0.0};
+
+  /// As HeldOutArea::realized_standard_error, over the runs of every area.
+  std::vector<double> realized_standard_error() const;
 };
 
 /// @param on_area called after each area (progress; may be empty).
