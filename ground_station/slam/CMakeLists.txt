@@ -22,6 +22,7 @@ skyobs_add_library(skyobs_slam ALIAS skyobs::slam
     src/sim3.cpp
     src/loop_closer.cpp
     src/edge_features.cpp
+    src/stage_times.cpp
   INCLUDE ${CMAKE_CURRENT_SOURCE_DIR}/include
   PUBLIC_DEPS Eigen3::Eigen opencv_core opencv_features2d Ceres::ceres
   PRIVATE_DEPS opencv_imgproc opencv_calib3d)

@@ -152,6 +152,24 @@ void Rpe(const std::vector<CropKeyframe>& kfs, double* trans_rmse, double* rot_r
   *rot_rmse_deg = n > 0 ? std::sqrt(sr / static_cast<double>(n)) : std::nan("");
 }
 
+json StageTimesJson(const slam::StageTimes& t) {
+  return json{{"extraction", t.extraction},         {"initialisation", t.initialisation},
+              {"tracking", t.tracking},             {"local_mapping", t.local_mapping},
+              {"culling", t.culling},               {"loop_detection", t.loop_detection},
+              {"loop_correction", t.loop_correction}, {"total", t.total()}};
+}
+
+// The SLAM's cumulative CPU times when a graph is published, with the map's size then: the
+// differences between windows show which stage grows with the map.
+json StageWindow(const slam::SlamNode& node, double track_cpu_s) {
+  const slam::Map& map = node.slam().map();
+  return json{{"images", node.images()},
+              {"keyframes", map.num_keyframes()},
+              {"map_points", map.num_points()},
+              {"track_cpu_s", track_cpu_s},
+              {"stages_cpu_s", StageTimesJson(node.slam().stage_times())}};
+}
+
 }  // namespace
 
 void CropMissionOptions::validate() const {
@@ -227,6 +245,7 @@ CropRunResult RunCropMission(const CropMissionOptions& options) {
   std::vector<KeyframePosition> before_keyframe;  // the map after the last keyframe step
   json loops = json::array();
   json skipped_snapshots = json::array();
+  json stage_windows = json::array();  // the stages' CPU times at each graph (every 100 keyframes)
   int lost_run = 0, longest_lost = 0, lost_images = 0;
 
   dsaam::System system;
@@ -289,6 +308,7 @@ CropRunResult RunCropMission(const CropMissionOptions& options) {
         if (options.progress) options.progress(1e-6 * static_cast<double>(msg.utime), node.slam().map().num_keyframes());
       },
       [&](const covisibility_graph_t& graph, const slam::SlamNode& node) {
+        stage_windows.push_back(StageWindow(node, track_cpu_s));
         if (snapshot_dir.empty()) return;
         const auto t0 = Clock::now();
         const CropGraphSampleResult s = CropGraphSample(node.slam(), node.truth(), options.hessian_baseline);
@@ -463,6 +483,8 @@ CropRunResult RunCropMission(const CropMissionOptions& options) {
   timing["images"] = node.images();
   timing["slam_frames_per_second"] = report["frames_per_second"];
   timing["slam_track_cpu_s"] = track_cpu_s;
+  timing["slam_stages_cpu_s"] = StageTimesJson(slam_node->slam().stage_times());
+  timing["slam_stage_windows"] = std::move(stage_windows);
   // Load-independent: images per CPU second of the SLAM's thread (one core).
   timing["slam_frames_per_cpu_second"] = track_cpu_s > 0.0 ? node.images() / track_cpu_s : 0.0;
   timing["render_frames_per_second"] = render_s > 0.0 ? node.images() / render_s : 0.0;

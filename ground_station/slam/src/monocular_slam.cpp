@@ -99,7 +99,11 @@ TrackResult MonocularSlam::track(std::int64_t utime, const cv::Mat& image) {
   }
   cv::Mat grey = image;
   if (image.type() == CV_8UC3) cv::cvtColor(image, grey, cv::COLOR_BGR2GRAY);
-  Frame f = extractor_.extract(r.frame_id, utime, grey);
+  Frame f;
+  {
+    ScopedCpuTimer timer(&times_.extraction);
+    f = extractor_.extract(r.frame_id, utime, grey);
+  }
   const int features = static_cast<int>(f.size());
   if (features < config_.min_features) {
     r.status = TrackingStatus::kTooFewFeatures;
@@ -108,7 +112,13 @@ TrackResult MonocularSlam::track(std::int64_t utime, const cv::Mat& image) {
     if (initialised()) ++skipped_;
     return r;
   }
-  TrackResult out = initialised() ? track_frame(std::move(f)) : initialise(std::move(f));
+  TrackResult out;
+  if (initialised()) {
+    out = track_frame(std::move(f));  // times its stages itself
+  } else {
+    ScopedCpuTimer timer(&times_.initialisation);
+    out = initialise(std::move(f));
+  }
   out.frame_id = r.frame_id;
   out.features = features;
   return out;
@@ -212,6 +222,7 @@ bool MonocularSlam::create_initial_map(Frame f, const TwoViewResult& tv,
 
 TrackResult MonocularSlam::track_frame(Frame f) {
   TrackResult r;
+  const double cpu0 = thread_cpu_seconds();
   Eigen::Isometry3d predicted = last_->X_CM;
   for (int s = 0; s <= skipped_; ++s) predicted = velocity_ * predicted;
   f.X_CM = predicted;
@@ -248,6 +259,7 @@ TrackResult MonocularSlam::track_frame(Frame f) {
     ++skipped_;
     r.status = TrackingStatus::kLost;
     r.message = "only " + std::to_string(r.tracked) + " inliers, expected " + std::to_string(config_.min_tracked);
+    times_.tracking += thread_cpu_seconds() - cpu0;
     return r;
   }
   if (skipped_ == 0) velocity_ = f.X_CM * last_->X_CM.inverse();
@@ -255,6 +267,7 @@ TrackResult MonocularSlam::track_frame(Frame f) {
   lost_ = false;
   skipped_ = 0;
   r.status = TrackingStatus::kTracking;
+  times_.tracking += thread_cpu_seconds() - cpu0;
   if (need_keyframe(f)) {
     r.loop_closed = insert_keyframe(f);
     r.new_keyframe = true;
@@ -376,14 +389,24 @@ bool MonocularSlam::need_keyframe(const Frame& f) const {
 }
 
 bool MonocularSlam::insert_keyframe(const Frame& f) {
+  double cpu = thread_cpu_seconds();
+  // Adds the CPU time since the last call to *stage.
+  auto lap = [&cpu](double* stage) {
+    const double now = thread_cpu_seconds();
+    *stage += now - cpu;
+    cpu = now;
+  };
   KeyFrame* kf = add_keyframe(f);
   local_mapper_.process(&map_, kf);
   reference_ = kf;
   last_keyframe_frame_ = f.id;
+  lap(&times_.local_mapping);
   if (config_.keyframe_culling) culled_keyframes_ += cull_keyframes(kf);
+  lap(&times_.culling);
   bool closed = false;
   if (config_.loop_closing) {
     LoopResult loop = loop_closer_.process(&map_, kf, places_);
+    lap(loop.closed ? &times_.loop_correction : &times_.loop_detection);
     if (loop.closed) {
       // The map around the camera was rescaled by the Sim3: so is the motion per image.
       velocity_.translation() /= loop.S_cl.s;

@@ -3,11 +3,12 @@
 
 #include <algorithm>
 #include <chrono>
-#include <ctime>
 #include <stdexcept>
 #include <string>
 
 #include <opencv2/imgproc.hpp>
+
+#include "skyobs/slam/stage_times.hpp"
 
 namespace skyobs::slam {
 namespace {
@@ -28,13 +29,6 @@ Eigen::Isometry3d truth_pose(const camera_image_t& msg) {
   if (q.norm() > 0.0) X.linear() = q.normalized().toRotationMatrix();
   X.translation() = Eigen::Vector3d(msg.p_WC[0], msg.p_WC[1], msg.p_WC[2]);
   return X;
-}
-
-// [s] CPU time of the calling thread (timing figures only).
-double ThreadCpuSeconds() {
-  timespec t{};
-  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &t);
-  return static_cast<double>(t.tv_sec) + 1e-9 * static_cast<double>(t.tv_nsec);
 }
 
 int landmark_count(const KeyFrame& kf) {
@@ -193,12 +187,12 @@ void WireSlamNode(dsaam::Node& node, SlamNode& slam, const SlamFlows& flows, Sla
       flows.images, [&slam, next_image, probe = std::move(on_track)](const camera_image_t& msg, dsaam::Time,
                                                                      dsaam::Time next) {
         const auto t0 = std::chrono::steady_clock::now();
-        const double cpu0 = ThreadCpuSeconds();
+        const double cpu0 = thread_cpu_seconds();
         slam.on_image(msg);
         *next_image = next;
         if (probe) {
           probe(msg, slam, std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(),
-                ThreadCpuSeconds() - cpu0);
+                thread_cpu_seconds() - cpu0);
         }
       });
   const dsaam::OutputOptions out{slam.options().first_image_us, dsaam::FlowType::kObservation, {}};

@@ -71,6 +71,21 @@ TEST(CropMissionTest, AShortRunReportsSnapshotsAndRepeatsBitForBit) {
   EXPECT_EQ(r["keyframe_messages"].get<int>(), r["keyframes_made"].get<int>() - 1);
   EXPECT_GT(a.timing["slam_track_s"].get<double>(), 0.0);
   EXPECT_TRUE(a.timing.contains("load_average_end"));
+  // The stages' CPU times: those the run went through are counted, and together they are
+  // the SLAM's CPU time (the rest of a track() call, the image checks, is next to nothing).
+  const auto& stages = a.timing["slam_stages_cpu_s"];
+  for (const char* stage : {"extraction", "initialisation", "tracking", "local_mapping"}) {
+    EXPECT_GT(stages[stage].get<double>(), 0.0) << stage;
+  }
+  EXPECT_EQ(stages["loop_correction"].get<double>(), 0.0);  // no loop closed
+  EXPECT_LE(stages["total"].get<double>(), a.timing["slam_track_cpu_s"].get<double>());
+  EXPECT_GT(stages["total"].get<double>(), 0.9 * a.timing["slam_track_cpu_s"].get<double>());
+  // One window per graph published, the last one at the last image.
+  const auto& windows = a.timing["slam_stage_windows"];
+  ASSERT_TRUE(windows.is_array());
+  ASSERT_FALSE(windows.empty());
+  EXPECT_EQ(windows.back()["images"], r["images"]);
+  EXPECT_EQ(windows.back()["keyframes"], r["keyframes"]);
 
   // Same options, same simulation: keyframe poses bit for bit, the report but its one
   // wall-time figure, and the snapshot files byte for byte.

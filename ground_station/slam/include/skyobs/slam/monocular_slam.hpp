@@ -18,6 +18,7 @@
 #include "skyobs/slam/optimizer.hpp"
 #include "skyobs/slam/orb_extractor.hpp"
 #include "skyobs/slam/pinhole_camera.hpp"
+#include "skyobs/slam/stage_times.hpp"
 #include "skyobs/slam/vocabulary.hpp"
 
 namespace skyobs::slam {
@@ -125,6 +126,8 @@ class MonocularSlam {
   std::vector<long> relocalisation_candidates(Frame* f);
   /// Keyframe poses in keyframe order.
   std::vector<StampedPose> keyframe_trajectory() const;
+  /// [s] CPU time of each stage so far (figures only).
+  const StageTimes& stage_times() const { return times_; }
 
  private:
   TrackResult initialise(Frame f);
@@ -148,6 +151,7 @@ class MonocularSlam {
   std::vector<LoopResult> loops_;
   std::vector<LoopResult> rejected_loops_;
   int culled_keyframes_ = 0;
+  StageTimes times_;
   Map map_;
   long next_frame_ = 0;
 
