@@ -40,6 +40,10 @@ if(SKYOBS_BUILD_BENCH)
   skyobs_add_executable(slam_bench
     SOURCES bench/slam_bench.cpp
     DEPS skyobs::slam skyobs::sim_camera skyobs::sim_gusts skyobs::sim_coverage)
+  # ORB extraction's cost per image for the default settings and variants of them.
+  skyobs_add_executable(orb_bench
+    SOURCES bench/orb_bench.cpp
+    DEPS skyobs::slam skyobs::sim_camera skyobs::sim_gusts skyobs::sim_coverage)
 endif()
 
 # gs/slam: MonocularSlam wired to DSAAM flows (camera_image_t in; keyframe_t and
