@@ -12,16 +12,16 @@ namespace {
 
 // The map points seen by a keyframe and its covisible neighbours, by increasing id.
 std::vector<MapPoint*> neighbourhood_points(const Map& map, const KeyFrame& kf) {
-  std::map<long, MapPoint*> points;
   std::vector<long> ids = kf.best_covisible(-1);
   ids.push_back(kf.id());
+  std::vector<MapPoint*> out;
+  const long pass = map.new_pass();
   for (const long id : ids) {
     for (MapPoint* mp : map.keyframe(id)->frame().map_points) {
-      if (mp != nullptr && !mp->bad()) points.emplace(mp->id(), mp);
+      if (mp != nullptr && !mp->bad() && mp->first_visit(pass)) out.push_back(mp);
     }
   }
-  std::vector<MapPoint*> out;
-  for (const auto& [id, mp] : points) out.push_back(mp);
+  std::sort(out.begin(), out.end(), [](const MapPoint* a, const MapPoint* b) { return a->id() < b->id(); });
   return out;
 }
 

@@ -357,10 +357,10 @@ void MonocularSlam::track_local_map(Frame* f) {
     for (const long nb : map_.keyframe(id)->best_covisible(config_.local_keyframe_neighbours)) local.insert(nb);
   }
   std::vector<MapPoint*> points;
-  std::set<long> seen;
+  const long pass = map_.new_pass();
   for (const long id : local) {
     for (MapPoint* mp : map_.keyframe(id)->frame().map_points) {
-      if (mp != nullptr && !mp->bad() && seen.insert(mp->id()).second) points.push_back(mp);
+      if (mp != nullptr && !mp->bad() && mp->first_visit(pass)) points.push_back(mp);
     }
   }
   std::vector<MapPoint*> visible;

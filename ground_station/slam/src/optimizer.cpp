@@ -187,10 +187,10 @@ OptimizationSummary local_bundle_adjustment(Map* map, KeyFrame* kf, const Pinhol
   std::set<long> local{kf->id()};
   for (const long id : kf->best_covisible(-1)) local.insert(id);
   std::vector<MapPoint*> points;
-  std::set<long> seen;
+  const long pass = map->new_pass();
   for (const long id : local) {
     for (MapPoint* mp : map->keyframe(id)->frame().map_points) {
-      if (mp != nullptr && !mp->bad() && seen.insert(mp->id()).second) points.push_back(mp);
+      if (mp != nullptr && !mp->bad() && mp->first_visit(pass)) points.push_back(mp);
     }
   }
   std::sort(points.begin(), points.end(), [](const MapPoint* a, const MapPoint* b) { return a->id() < b->id(); });

@@ -79,6 +79,8 @@ class Map {
   /// min_weight shared points (100 in ORB-SLAM), ordered, each edge once (i < j) with its
   /// covisibility weight, and the loop edges (with their covisibility weight).
   std::vector<Edge> essential_graph(int min_weight = 100) const;
+  /// A number for MapPoint::first_visit, never returned before by this map.
+  long new_pass() const { return ++passes_; }
 
  private:
   std::map<long, std::unique_ptr<KeyFrame>> keyframes_;
@@ -86,6 +88,7 @@ class Map {
   std::set<std::pair<long, long>> loop_edges_;
   long next_keyframe_ = 0;
   long next_point_ = 0;
+  mutable long passes_ = 0;
 };
 
 }  // namespace skyobs::slam

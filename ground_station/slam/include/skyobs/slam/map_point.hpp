@@ -41,6 +41,14 @@ class MapPoint {
   void increase_found() { ++found_; }
   /// found / visible.
   double found_ratio() const { return visible_ > 0 ? static_cast<double>(found_) / visible_ : 0.0; }
+  /// Gathering the points of several keyframes without duplicates (ORB-SLAM's
+  /// mnTrackReferenceForFrame, in place of a set of ids): true the first time it is called
+  /// with `pass`, false after. A pass comes from Map::new_pass(), unique to one gathering.
+  bool first_visit(long pass) const {
+    if (pass_ == pass) return false;
+    pass_ = pass;
+    return true;
+  }
 
  private:
   friend class Map;
@@ -55,6 +63,7 @@ class MapPoint {
   int visible_ = 1;
   int found_ = 1;
   bool bad_ = false;
+  mutable long pass_ = -1;  // the last pass of first_visit
 };
 
 }  // namespace skyobs::slam
