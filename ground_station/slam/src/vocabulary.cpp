@@ -321,21 +321,29 @@ const BowVector& PlaceDatabase::bow(long keyframe) const {
 
 std::vector<PlaceDatabase::Candidate> PlaceDatabase::query(const BowVector& bow, const std::vector<long>& exclude,
                                                            double min_common_ratio) const {
-  std::map<long, int> common;
-  const std::set<long> excluded(exclude.begin(), exclude.end());
+  if (bows_.empty()) return {};
+  // Counters indexed by keyframe id (ids are dense: one per keyframe made); a std::map of
+  // counters was most of the query's time on maps of hundreds of keyframes.
+  const std::size_t ids = static_cast<std::size_t>(bows_.rbegin()->first) + 1;
+  std::vector<int> common(ids, 0);
+  for (const long kf : exclude) {
+    if (kf >= 0 && static_cast<std::size_t>(kf) < ids) common[static_cast<std::size_t>(kf)] = -1;
+  }
   for (const auto& [w, x] : bow) {
     const auto it = inverted_.find(w);
     if (it == inverted_.end()) continue;
     for (const long kf : it->second) {
-      if (excluded.count(kf) == 0) ++common[kf];
+      int& n = common[static_cast<std::size_t>(kf)];
+      if (n >= 0) ++n;
     }
   }
-  int most = 0;
-  for (const auto& [kf, n] : common) most = std::max(most, n);
+  const int most = *std::max_element(common.begin(), common.end());
   std::vector<Candidate> out;
-  for (const auto& [kf, n] : common) {
-    if (n < min_common_ratio * most) continue;
-    out.push_back(Candidate{kf, n, Vocabulary::score(bow, bows_.at(kf))});
+  for (std::size_t kf = 0; kf < ids; ++kf) {
+    const int n = common[kf];
+    if (n <= 0 || n < min_common_ratio * most) continue;
+    const long id = static_cast<long>(kf);
+    out.push_back(Candidate{id, n, Vocabulary::score(bow, bows_.at(id))});
   }
   return out;
 }
