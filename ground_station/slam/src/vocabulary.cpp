@@ -299,7 +299,9 @@ void PlaceDatabase::add(long keyframe, const BowVector& bow) {
   bows_[keyframe] = bow;
   for (const auto& [w, x] : bow) {
     auto& list = inverted_[w];
-    list.insert(std::upper_bound(list.begin(), list.end(), keyframe), keyframe);
+    const auto at = std::upper_bound(list.begin(), list.end(), keyframe,
+                                     [](long kf, const Posting& p) { return kf < p.keyframe; });
+    list.insert(at, Posting{keyframe, x});
   }
 }
 
@@ -308,7 +310,8 @@ void PlaceDatabase::erase(long keyframe) {
   if (it == bows_.end()) return;
   for (const auto& [w, x] : it->second) {
     auto& list = inverted_[w];
-    list.erase(std::remove(list.begin(), list.end(), keyframe), list.end());
+    list.erase(std::remove_if(list.begin(), list.end(), [&](const Posting& p) { return p.keyframe == keyframe; }),
+               list.end());
   }
   bows_.erase(it);
 }
@@ -329,12 +332,17 @@ std::vector<PlaceDatabase::Candidate> PlaceDatabase::query(const BowVector& bow,
   for (const long kf : exclude) {
     if (kf >= 0 && static_cast<std::size_t>(kf) < ids) common[static_cast<std::size_t>(kf)] = -1;
   }
+  // The score of Vocabulary::score, summed in the same order (by increasing word) from the
+  // postings' weights, so the same bits without walking each candidate's bag.
+  std::vector<double> sum(ids, 0.0);
   for (const auto& [w, x] : bow) {
     const auto it = inverted_.find(w);
     if (it == inverted_.end()) continue;
-    for (const long kf : it->second) {
-      int& n = common[static_cast<std::size_t>(kf)];
-      if (n >= 0) ++n;
+    for (const Posting& p : it->second) {
+      const std::size_t kf = static_cast<std::size_t>(p.keyframe);
+      if (common[kf] < 0) continue;
+      ++common[kf];
+      sum[kf] += std::abs(x) + std::abs(p.weight) - std::abs(x - p.weight);
     }
   }
   const int most = *std::max_element(common.begin(), common.end());
@@ -342,8 +350,7 @@ std::vector<PlaceDatabase::Candidate> PlaceDatabase::query(const BowVector& bow,
   for (std::size_t kf = 0; kf < ids; ++kf) {
     const int n = common[kf];
     if (n <= 0 || n < min_common_ratio * most) continue;
-    const long id = static_cast<long>(kf);
-    out.push_back(Candidate{id, n, Vocabulary::score(bow, bows_.at(id))});
+    out.push_back(Candidate{static_cast<long>(kf), n, 0.5 * sum[kf]});
   }
   return out;
 }

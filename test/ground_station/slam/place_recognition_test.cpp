@@ -60,6 +60,8 @@ TEST(SlamPlaceRecognitionTest, TheSamePlaceScoresAboveOtherPlaces) {
     const BowVector q = bow_at(150.0 * k + 6.0, 5.0, M_PI / 2);
     const auto c = db.query(q, {}, 0.0);
     ASSERT_FALSE(c.empty());
+    // The database scores from its postings: the same bits as scoring the two bags.
+    for (const auto& cand : c) EXPECT_EQ(cand.score, Vocabulary::score(q, db.bow(cand.keyframe))) << cand.keyframe;
     long best = -1;
     double best_s = 0.0, second_s = 0.0;
     for (const auto& cand : c) {

@@ -125,7 +125,11 @@ class PlaceDatabase {
   const BowVector& bow(long keyframe) const;
 
  private:
-  std::map<int, std::vector<long>> inverted_;  // word -> keyframes, increasing ids
+  struct Posting {
+    long keyframe;
+    double weight;  // the word's weight in the keyframe's bag
+  };
+  std::map<int, std::vector<Posting>> inverted_;  // word -> keyframes, increasing ids
   std::map<long, BowVector> bows_;
 };
 
