@@ -167,6 +167,9 @@ json StageWindow(const slam::SlamNode& node, double track_cpu_s) {
               {"keyframes", map.num_keyframes()},
               {"map_points", map.num_points()},
               {"track_cpu_s", track_cpu_s},
+              {"local_map_frames", node.slam().local_map_totals().frames},
+              {"local_map_keyframes_sum", node.slam().local_map_totals().keyframes},
+              {"local_map_points_sum", node.slam().local_map_totals().points},
               {"stages_cpu_s", StageTimesJson(node.slam().stage_times())}};
 }
 

@@ -41,7 +41,15 @@ void Frame::build_grid() {
 std::vector<int> Frame::features_in_area(double u, double v, double r, int min_level,
                                          int max_level) const {
   std::vector<int> out;
-  if (grid_.empty()) return out;
+  features_in_area(u, v, r, min_level, max_level, &out);
+  return out;
+}
+
+void Frame::features_in_area(double u, double v, double r, int min_level, int max_level,
+                             std::vector<int>* found) const {
+  std::vector<int>& out = *found;
+  out.clear();
+  if (grid_.empty()) return;
   const int c0 = std::max(0, static_cast<int>(std::floor((u - r) / kGridCell)));
   const int c1 = std::min(grid_cols_ - 1, static_cast<int>(std::floor((u + r) / kGridCell)));
   const int r0 = std::max(0, static_cast<int>(std::floor((v - r) / kGridCell)));
@@ -58,7 +66,6 @@ std::vector<int> Frame::features_in_area(double u, double v, double r, int min_l
     }
   }
   std::sort(out.begin(), out.end());
-  return out;
 }
 
 int Frame::tracked() const {

@@ -91,6 +91,7 @@ int search_from_last_frame(Frame* f, const Frame& last, const PinholeCamera& cam
   std::vector<int> best_dist(f->size(), kNone);
   std::vector<std::pair<int, float>> matches;  // (keypoint in f, angle change)
   std::vector<int> source(f->size(), -1);
+  std::vector<int> area;  // reused by every point's search
   for (std::size_t k = 0; k < last.size(); ++k) {
     MapPoint* mp = last.map_points[k];
     if (mp == nullptr || mp->bad() || last.outliers[k]) continue;
@@ -101,7 +102,8 @@ int search_from_last_frame(Frame* f, const Frame& last, const PinholeCamera& cam
     const int level = last.level(k);
     const double r = radius * last.level_scale[static_cast<std::size_t>(level)];
     int best = kNone, best_i = -1;
-    for (const int i : f->features_in_area(uv.x(), uv.y(), r, std::max(0, level - 1), level + 1)) {
+    f->features_in_area(uv.x(), uv.y(), r, std::max(0, level - 1), level + 1, &area);
+    for (const int i : area) {
       const int d = hamming(mp->descriptor().data(), f->descriptor(static_cast<std::size_t>(i)));
       if (d < best) {
         best = d;
@@ -136,6 +138,7 @@ int search_by_projection(Frame* f, const std::vector<MapPoint*>& points, const P
   const int num_levels = static_cast<int>(f->level_scale.size());
   const double scale_factor = num_levels > 1 ? f->level_scale[1] : 1.2;
   int n = 0;
+  std::vector<int> area;  // reused by every point's search
   for (MapPoint* mp : points) {
     if (mp->bad() || already.count(mp) != 0) continue;
     const Eigen::Vector3d p_C = f->X_CM * mp->p_M();
@@ -150,7 +153,8 @@ int search_by_projection(Frame* f, const std::vector<MapPoint*>& points, const P
     const int level = mp->predict_level(distance, scale_factor, num_levels);
     const double r = radius * f->level_scale[static_cast<std::size_t>(level)];
     int best = kNone, second = kNone, best_i = -1, best_level = -1, second_level = -1;
-    for (const int i : f->features_in_area(uv.x(), uv.y(), r, std::max(0, level - 1), level)) {
+    f->features_in_area(uv.x(), uv.y(), r, std::max(0, level - 1), level, &area);
+    for (const int i : area) {
       const std::size_t k = static_cast<std::size_t>(i);
       if (f->map_points[k] != nullptr) continue;
       const int d = hamming(mp->descriptor().data(), f->descriptor(k));

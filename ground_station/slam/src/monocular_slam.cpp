@@ -363,6 +363,9 @@ void MonocularSlam::track_local_map(Frame* f) {
       if (mp != nullptr && !mp->bad() && mp->first_visit(pass)) points.push_back(mp);
     }
   }
+  ++local_map_totals_.frames;
+  local_map_totals_.keyframes += static_cast<long>(local.size());
+  local_map_totals_.points += static_cast<long>(points.size());
   std::vector<MapPoint*> visible;
   for (MapPoint* mp : f->map_points) {
     if (mp != nullptr) mp->increase_visible();

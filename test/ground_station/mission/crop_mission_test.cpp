@@ -86,6 +86,11 @@ TEST(CropMissionTest, AShortRunReportsSnapshotsAndRepeatsBitForBit) {
   ASSERT_FALSE(windows.empty());
   EXPECT_EQ(windows.back()["images"], r["images"]);
   EXPECT_EQ(windows.back()["keyframes"], r["keyframes"]);
+  // Every tracked image searched a local map of at least one keyframe and its points.
+  const auto& final_window = windows.back();
+  EXPECT_GT(final_window["local_map_frames"].get<long>(), 0);
+  EXPECT_GE(final_window["local_map_keyframes_sum"].get<long>(), final_window["local_map_frames"].get<long>());
+  EXPECT_GT(final_window["local_map_points_sum"].get<long>(), 100 * final_window["local_map_frames"].get<long>());
 
   // Same options, same simulation: keyframe poses bit for bit, the report but its one
   // wall-time figure, and the snapshot files byte for byte.

@@ -57,6 +57,9 @@ struct Frame {
   /// [min_level, max_level] (max_level < 0: any), in increasing index order.
   std::vector<int> features_in_area(double u, double v, double r, int min_level = 0,
                                     int max_level = -1) const;
+  /// The same into *out (cleared first), for loops that query many areas: no allocation
+  /// once out has grown.
+  void features_in_area(double u, double v, double r, int min_level, int max_level, std::vector<int>* out) const;
   /// Number of keypoints matched to a map point and not flagged outlier.
   int tracked() const;
 

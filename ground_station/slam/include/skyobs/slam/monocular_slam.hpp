@@ -128,6 +128,8 @@ class MonocularSlam {
   std::vector<StampedPose> keyframe_trajectory() const;
   /// [s] CPU time of each stage so far (figures only).
   const StageTimes& stage_times() const { return times_; }
+  /// Sizes of the local maps searched so far (figures only).
+  const LocalMapTotals& local_map_totals() const { return local_map_totals_; }
 
  private:
   TrackResult initialise(Frame f);
@@ -152,6 +154,7 @@ class MonocularSlam {
   std::vector<LoopResult> rejected_loops_;
   int culled_keyframes_ = 0;
   StageTimes times_;
+  LocalMapTotals local_map_totals_;
   Map map_;
   long next_frame_ = 0;
 

@@ -23,6 +23,14 @@ struct StageTimes {
   }
 };
 
+/// Sizes of the local maps searched by the tracking, summed over the frames (figures only:
+/// their growth along a flight explains the tracking's).
+struct LocalMapTotals {
+  long frames = 0;     // frames whose local map was searched
+  long keyframes = 0;  // local keyframes
+  long points = 0;     // local map points projected into the frame
+};
+
 /// Adds the calling thread's CPU time between construction and destruction to *sum.
 class ScopedCpuTimer {
  public:
