@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: MIT
 #include "skyobs/slam/optimizer.hpp"
 
+#include <algorithm>
 #include <map>
 #include <memory>
 #include <set>
@@ -11,18 +12,6 @@
 namespace skyobs::slam {
 
 namespace {
-
-// The reprojection of a fixed point: only the pose is free.
-struct FixedPointError {
-  FixedPointError(const ReprojectionError& e, const Eigen::Vector3d& p_M) : e_(e), p_M_(p_M) {}
-  template <typename T>
-  bool operator()(const T* pose, T* r) const {
-    const T p[3] = {T(p_M_.x()), T(p_M_.y()), T(p_M_.z())};
-    return e_(pose, p, r);
-  }
-  ReprojectionError e_;
-  Eigen::Vector3d p_M_;
-};
 
 ceres::Solver::Options solver_options(int iterations, ceres::LinearSolverType type) {
   ceres::Solver::Options o;
@@ -36,11 +25,93 @@ ceres::Solver::Options solver_options(int iterations, ceres::LinearSolverType ty
 
 double squared_residual(const ReprojectionError& e, const double* pose, const double* p) {
   double r[2];
-  e(pose, p, r);
+  evaluate_reprojection(e, pose, p, r, nullptr, nullptr);
   return r[0] * r[0] + r[1] * r[1];
 }
 
+Eigen::Matrix3d skew(const Eigen::Vector3d& v) {
+  Eigen::Matrix3d S;
+  S << 0.0, -v.z(), v.y(), v.z(), 0.0, -v.x(), -v.y(), v.x(), 0.0;
+  return S;
+}
+
+// The left Jacobian of SO(3) at the angle-axis vector w (see evaluate_reprojection). Below
+// |w| = 1e-2 its coefficients come from their Taylor series: the closed forms lose digits
+// to cancellation there ((a - sin a) / a^3 keeps ~1e-11 of relative error at 1e-2).
+Eigen::Matrix3d so3_left_jacobian(const Eigen::Vector3d& w) {
+  const double a2 = w.squaredNorm();
+  double c1, c2;
+  if (a2 < 1e-4) {
+    c1 = 0.5 - a2 / 24.0 + a2 * a2 / 720.0;
+    c2 = 1.0 / 6.0 - a2 / 120.0 + a2 * a2 / 5040.0;
+  } else {
+    const double a = std::sqrt(a2);
+    c1 = (1.0 - std::cos(a)) / a2;
+    c2 = (a - std::sin(a)) / (a2 * a);
+  }
+  const Eigen::Matrix3d W = skew(w);
+  return Eigen::Matrix3d::Identity() + c1 * W + c2 * W * W;
+}
+
 }  // namespace
+
+void evaluate_reprojection(const ReprojectionError& e, const double* pose, const double* p_M, double* r,
+                           double* J_pose, double* J_point) {
+  Eigen::Matrix3d R;
+  ceres::AngleAxisToRotationMatrix(pose, ceres::ColumnMajorAdapter3x3(R.data()));
+  const Eigen::Vector3d q = R * Eigen::Map<const Eigen::Vector3d>(p_M);  // R(w) p_M
+  const Eigen::Vector3d p_C = q + Eigen::Vector3d(pose[3], pose[4], pose[5]);
+  const double inv_z = 1.0 / p_C.z();
+  const double x = p_C.x() * inv_z, y = p_C.y() * inv_z;
+  r[0] = (e.fx_ * x + e.cx_ - e.z_.x()) * e.inv_sigma_;
+  r[1] = (e.fy_ * y + e.cy_ - e.z_.y()) * e.inv_sigma_;
+  if (J_pose == nullptr && J_point == nullptr) return;
+  const double sx = e.fx_ * e.inv_sigma_ * inv_z, sy = e.fy_ * e.inv_sigma_ * inv_z;
+  Eigen::Matrix<double, 2, 3> D;  // dr/dp_C
+  D << sx, 0.0, -sx * x, 0.0, sy, -sy * y;
+  if (J_point != nullptr) {
+    Eigen::Map<Eigen::Matrix<double, 2, 3, Eigen::RowMajor>> J(J_point);
+    J = D * R;
+  }
+  if (J_pose != nullptr) {
+    Eigen::Map<Eigen::Matrix<double, 2, 6, Eigen::RowMajor>> J(J_pose);
+    J.leftCols<3>() = -D * skew(q) * so3_left_jacobian(Eigen::Vector3d(pose[0], pose[1], pose[2]));
+    J.rightCols<3>() = D;
+  }
+}
+
+bool ReprojectionCost::Evaluate(double const* const* parameters, double* residuals, double** jacobians) const {
+  evaluate_reprojection(e_, parameters[0], parameters[1], residuals, jacobians != nullptr ? jacobians[0] : nullptr,
+                        jacobians != nullptr ? jacobians[1] : nullptr);
+  return true;
+}
+
+namespace {
+
+// A pose-only reprojection that the optimisation can switch off (outliers): then its residual
+// and Jacobian are zero and it adds nothing to the cost or to the normal equations.
+class SwitchedPoseCost final : public ceres::SizedCostFunction<2, 6> {
+ public:
+  SwitchedPoseCost(const ReprojectionError& e, const Eigen::Vector3d& p_M, const char* on) : cost_(e, p_M), on_(on) {}
+  bool Evaluate(double const* const* parameters, double* residuals, double** jacobians) const override {
+    if (*on_ != 0) return cost_.Evaluate(parameters, residuals, jacobians);
+    residuals[0] = residuals[1] = 0.0;
+    if (jacobians != nullptr && jacobians[0] != nullptr) std::fill(jacobians[0], jacobians[0] + 12, 0.0);
+    return true;
+  }
+
+ private:
+  PoseReprojectionCost cost_;
+  const char* on_;
+};
+
+}  // namespace
+
+bool PoseReprojectionCost::Evaluate(double const* const* parameters, double* residuals, double** jacobians) const {
+  evaluate_reprojection(e_, parameters[0], p_M_.data(), residuals, jacobians != nullptr ? jacobians[0] : nullptr,
+                        nullptr);
+  return true;
+}
 
 std::array<double, 6> to_params(const Eigen::Isometry3d& X_CM) {
   std::array<double, 6> p{};
@@ -77,27 +148,25 @@ OptimizationSummary optimize_pose(Frame* f, const PinholeCamera& cam, const Opti
   errors.reserve(matched.size());
   for (const std::size_t i : matched) errors.emplace_back(f->pixel(i), std::sqrt(f->sigma2(i)), cam);
   for (const std::size_t i : matched) f->outliers[i] = false;
-  // The cost functions and the loss are made once and lent to each round's problem (the
-  // rounds used to allocate them anew, which showed in the profile of the tracking).
-  std::vector<std::unique_ptr<ceres::CostFunction>> costs;
-  costs.reserve(matched.size());
+  // One problem for every round: a match flagged an outlier stays in it, switched off (zero
+  // residual, zero Jacobian), and the last round swaps the Huber loss for none. Building a
+  // problem per round (ORB-SLAM's g2o way) cost 6 % of a late profile in AddResidualBlock.
+  std::vector<char> on(matched.size(), 1);
+  ceres::LossFunctionWrapper loss(new ceres::HuberLoss(config.huber_delta), ceres::TAKE_OWNERSHIP);
+  ceres::Problem::Options lent_loss;
+  lent_loss.loss_function_ownership = ceres::DO_NOT_TAKE_OWNERSHIP;
+  ceres::Problem problem(lent_loss);
   for (std::size_t k = 0; k < matched.size(); ++k) {
-    costs.emplace_back(new ceres::AutoDiffCostFunction<FixedPointError, 2, 6>(
-        new FixedPointError(errors[k], f->map_points[matched[k]]->p_M())));
+    problem.AddResidualBlock(new SwitchedPoseCost(errors[k], f->map_points[matched[k]]->p_M(), &on[k]),
+                             &loss, pose.data());
   }
-  ceres::HuberLoss huber(config.huber_delta);
-  ceres::Problem::Options borrowed;
-  borrowed.cost_function_ownership = ceres::DO_NOT_TAKE_OWNERSHIP;
-  borrowed.loss_function_ownership = ceres::DO_NOT_TAKE_OWNERSHIP;
   for (int round = 0; round < config.pose_rounds; ++round) {
-    ceres::Problem problem(borrowed);
     int used = 0;
     for (std::size_t k = 0; k < matched.size(); ++k) {
-      if (f->outliers[matched[k]]) continue;
-      ++used;
-      ceres::LossFunction* loss = round + 1 < config.pose_rounds ? &huber : nullptr;
-      problem.AddResidualBlock(costs[k].get(), loss, pose.data());
+      on[k] = f->outliers[matched[k]] ? 0 : 1;
+      used += on[k];
     }
+    if (round + 1 == config.pose_rounds) loss.Reset(nullptr, ceres::TAKE_OWNERSHIP);
     if (used < 3) break;
     ceres::Solver::Summary summary;
     ceres::Solve(solver_options(config.pose_iterations, ceres::DENSE_QR), &problem, &summary);
@@ -106,10 +175,11 @@ OptimizationSummary optimize_pose(Frame* f, const PinholeCamera& cam, const Opti
     s.converged = summary.termination_type == ceres::CONVERGENCE ||
                   summary.termination_type == ceres::NO_CONVERGENCE;
     s.inliers = s.outliers = 0;
+    const Eigen::Isometry3d X_CM = from_params(pose.data());
     for (std::size_t k = 0; k < matched.size(); ++k) {
       const Eigen::Vector3d& p = f->map_points[matched[k]]->p_M();
       const double e2 = squared_residual(errors[k], pose.data(), p.data());
-      const Eigen::Vector3d p_C = from_params(pose.data()) * p;
+      const Eigen::Vector3d p_C = X_CM * p;
       const bool out = e2 > config.chi2_outlier || p_C.z() <= 0.0;
       f->outliers[matched[k]] = out;
       (out ? s.outliers : s.inliers)++;
@@ -138,7 +208,10 @@ OptimizationSummary bundle_adjust(Map* map, const std::set<long>& free_kfs, cons
     ReprojectionError error;
   };
   std::vector<Obs> obs;
-  ceres::Problem problem;
+  ceres::HuberLoss huber(config.huber_delta);  // one loss lent to every residual
+  ceres::Problem::Options options;
+  options.loss_function_ownership = ceres::DO_NOT_TAKE_OWNERSHIP;
+  ceres::Problem problem(options);
   for (std::size_t k = 0; k < points.size(); ++k) {
     for (const auto& [kf_id, i] : points[k]->observations()) {
       const auto it = poses.find(kf_id);
@@ -147,8 +220,7 @@ OptimizationSummary bundle_adjust(Map* map, const std::set<long>& free_kfs, cons
       ReprojectionError e(kf->frame().pixel(static_cast<std::size_t>(i)),
                           std::sqrt(kf->frame().sigma2(static_cast<std::size_t>(i))), cam);
       obs.push_back(Obs{k, kf_id, e});
-      problem.AddResidualBlock(new ceres::AutoDiffCostFunction<ReprojectionError, 2, 6, 3>(new ReprojectionError(e)),
-                               new ceres::HuberLoss(config.huber_delta), it->second.data(), p[k].data());
+      problem.AddResidualBlock(new ReprojectionCost(e), &huber, it->second.data(), p[k].data());
     }
   }
   if (obs.empty()) return s;

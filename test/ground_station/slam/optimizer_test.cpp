@@ -1,7 +1,11 @@
 // SPDX-License-Identifier: MIT
 #include "skyobs/slam/optimizer.hpp"
 
+#include <algorithm>
+#include <array>
 #include <random>
+#include <string>
+#include <vector>
 
 #include <ceres/ceres.h>
 #include <gtest/gtest.h>
@@ -29,21 +33,77 @@ TEST(SlamOptimizerTest, ParamsRoundTrip) {
   EXPECT_TRUE(from_params(p.data()).isApprox(X, 1e-12));
 }
 
-TEST(SlamOptimizerTest, ReprojectionJacobianMatchesCentralDifferences) {
+// Central differences of the reprojection functor, step 1e-6 on every parameter. (Ceres'
+// NumericDiffCostFunction scales its step by |x|, which leaves too small a step at x = 0 for
+// the identity pose below.)
+void central_differences(const ReprojectionError& e, const double* pose, const double* point, double* r,
+                         double** J) {
+  constexpr double h = 1e-6;
+  e(pose, point, r);
+  for (int b = 0; b < 2; ++b) {
+    const int n = b == 0 ? 6 : 3;
+    for (int j = 0; j < n; ++j) {
+      double x_plus[6], x_minus[6];
+      std::copy(b == 0 ? pose : point, (b == 0 ? pose : point) + n, x_plus);
+      std::copy(b == 0 ? pose : point, (b == 0 ? pose : point) + n, x_minus);
+      x_plus[j] += h;
+      x_minus[j] -= h;
+      double r_plus[2], r_minus[2];
+      e(b == 0 ? x_plus : pose, b == 0 ? point : x_plus, r_plus);
+      e(b == 0 ? x_minus : pose, b == 0 ? point : x_minus, r_minus);
+      for (int i = 0; i < 2; ++i) J[b][i * n + j] = (r_plus[i] - r_minus[i]) / (2.0 * h);
+    }
+  }
+}
+
+// The analytic Jacobians of the reprojection (ReprojectionCost) against central differences
+// and against Ceres' automatic differentiation of the same functor, at poses that exercise
+// both branches of the SO(3) left Jacobian: a large rotation, one near pi (the nadir camera
+// of the crop missions), one below the series threshold |w| = 1e-2 and the identity.
+TEST(SlamOptimizerTest, AnalyticReprojectionJacobiansMatchNumericalAndAutomaticOnes) {
   const PinholeCamera cam = crop_camera();
   const ReprojectionError e(Eigen::Vector2d(410.0, 280.0), 1.2, cam);
-  ceres::AutoDiffCostFunction<ReprojectionError, 2, 6, 3> analytic(new ReprojectionError(e));
-  ceres::NumericDiffCostFunction<ReprojectionError, ceres::CENTRAL, 2, 6, 3> numeric(new ReprojectionError(e));
-  const auto params = to_params(pose(0.02, -0.03, 0.4, Eigen::Vector3d(0.5, -0.3, 1.0)));
-  const double point[3] = {3.0, -2.0, 140.0};
-  const double* blocks[2] = {params.data(), point};
-  double ra[2], rn[2], ja0[12], ja1[6], jn0[12], jn1[6];
-  double* ja[2] = {ja0, ja1};
-  double* jn[2] = {jn0, jn1};
-  ASSERT_TRUE(analytic.Evaluate(blocks, ra, ja));
-  ASSERT_TRUE(numeric.Evaluate(blocks, rn, jn));
-  for (int k = 0; k < 12; ++k) EXPECT_NEAR(ja0[k], jn0[k], kJacobianTol * (1.0 + std::abs(ja0[k]))) << k;
-  for (int k = 0; k < 6; ++k) EXPECT_NEAR(ja1[k], jn1[k], kJacobianTol * (1.0 + std::abs(ja1[k]))) << k;
+  const ReprojectionCost analytic(e);
+  ceres::AutoDiffCostFunction<ReprojectionError, 2, 6, 3> automatic(new ReprojectionError(e));
+  const std::vector<std::array<double, 6>> poses = {
+      to_params(pose(0.02, -0.03, 0.4, Eigen::Vector3d(0.5, -0.3, 1.0))),
+      to_params(pose(M_PI - 0.03, 0.02, 1.3, Eigen::Vector3d(1.0, -2.0, 150.0))),
+      {0.004, -0.003, 0.002, 0.2, 0.1, -0.5},
+      {0.0, 0.0, 0.0, 0.0, 0.0, 0.0}};
+  for (std::size_t c = 0; c < poses.size(); ++c) {
+    SCOPED_TRACE("pose " + std::to_string(c));
+    // In front of the camera for every pose: for the nadir one (z down-range) a ground point.
+    const double point[3] = {3.0, -2.0, c == 1 ? 0.5 : 140.0};
+    const double* blocks[2] = {poses[c].data(), point};
+    double ra[2], rn[2], rd[2], ja0[12], ja1[6], jn0[12], jn1[6], jd0[12], jd1[6];
+    double* ja[2] = {ja0, ja1};
+    double* jn[2] = {jn0, jn1};
+    double* jd[2] = {jd0, jd1};
+    ASSERT_TRUE(analytic.Evaluate(blocks, ra, ja));
+    central_differences(e, poses[c].data(), point, rn, jn);
+    ASSERT_TRUE(automatic.Evaluate(blocks, rd, jd));
+    for (int k = 0; k < 2; ++k) EXPECT_NEAR(ra[k], rd[k], 1e-9 * (1.0 + std::abs(rd[k]))) << k;
+    for (int k = 0; k < 12; ++k) {
+      EXPECT_NEAR(ja0[k], jn0[k], kJacobianTol * (1.0 + std::abs(ja0[k]))) << k;
+      EXPECT_NEAR(ja0[k], jd0[k], 1e-9 * (1.0 + std::abs(jd0[k]))) << k;
+    }
+    for (int k = 0; k < 6; ++k) {
+      EXPECT_NEAR(ja1[k], jn1[k], kJacobianTol * (1.0 + std::abs(ja1[k]))) << k;
+      EXPECT_NEAR(ja1[k], jd1[k], 1e-9 * (1.0 + std::abs(jd1[k]))) << k;
+    }
+    // The pose-only cost is the same function of the pose with the point held.
+    const PoseReprojectionCost pose_only(e, Eigen::Vector3d(point[0], point[1], point[2]));
+    const double* pose_block[1] = {poses[c].data()};
+    double rp[2], jp0[12];
+    double* jp[1] = {jp0};
+    ASSERT_TRUE(pose_only.Evaluate(pose_block, rp, jp));
+    for (int k = 0; k < 2; ++k) EXPECT_EQ(rp[k], ra[k]);
+    for (int k = 0; k < 12; ++k) EXPECT_EQ(jp0[k], ja0[k]);
+    // Without Jacobians, the same residual.
+    double r_only[2];
+    ASSERT_TRUE(analytic.Evaluate(blocks, r_only, nullptr));
+    for (int k = 0; k < 2; ++k) EXPECT_EQ(r_only[k], ra[k]);
+  }
 }
 
 // A frame observing n ground points from X_CM, 0.5 px noise, a share of them wrong.

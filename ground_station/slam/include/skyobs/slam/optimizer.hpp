@@ -7,6 +7,7 @@
 #include <Eigen/Core>
 #include <Eigen/Geometry>
 #include <ceres/rotation.h>
+#include <ceres/sized_cost_function.h>
 
 #include "skyobs/slam/frame.hpp"
 #include "skyobs/slam/map.hpp"
@@ -17,8 +18,10 @@ namespace skyobs::slam {
 /// Reprojection residual of a map point p_M in a camera of pose X_CM = (R(w), t), w the
 /// angle-axis vector:
 ///   r = (pi(R(w) p_M + t) - z) / sigma,  pi(p) = (fx p_x / p_z + cx, fy p_y / p_z + cy)
-/// z the keypoint [px], sigma its standard deviation [px] (the scale of its level). Ceres
-/// differentiates it automatically; the tests check its Jacobian against central differences.
+/// z the keypoint [px], sigma its standard deviation [px] (the scale of its level). The
+/// optimisations use its analytic Jacobians (ReprojectionCost, PoseReprojectionCost below); the
+/// templated functor stays for the residual checks and for the tests, which compare the
+/// analytic Jacobians with central differences and with Ceres' automatic ones.
 struct ReprojectionError {
   ReprojectionError(const Eigen::Vector2d& z, double sigma, const PinholeCamera& cam)
       : z_(z), inv_sigma_(1.0 / sigma), fx_(cam.fx), fy_(cam.fy), cx_(cam.cx), cy_(cam.cy) {}
@@ -37,6 +40,36 @@ struct ReprojectionError {
 
   Eigen::Vector2d z_;
   double inv_sigma_, fx_, fy_, cx_, cy_;
+};
+
+/// Value and analytic Jacobians of ReprojectionError, in Ceres' row-major layout:
+///   J_pose (2x6) = dr/dp_C [-[p_C - t]x J_l(w) | I],  J_point (2x3) = dr/dp_C R(w),
+///   dr/dp_C = (1/sigma) [fx/z 0 -fx x/z^2; 0 fy/z -fy y/z^2],
+/// J_l(w) = I + (1 - cos a)/a^2 [w]x + (a - sin a)/a^3 [w]x^2 (a = |w|) the left Jacobian of
+/// SO(3): R(w + dw) = exp([J_l(w) dw]x) R(w) to first order. Either Jacobian may be null.
+/// Automatic differentiation spent a third of the pose optimisation's time in dual numbers.
+void evaluate_reprojection(const ReprojectionError& e, const double* pose, const double* p_M, double* r,
+                           double* J_pose, double* J_point);
+
+/// ReprojectionError with analytic Jacobians, pose [w t] and point p_M free.
+class ReprojectionCost final : public ceres::SizedCostFunction<2, 6, 3> {
+ public:
+  explicit ReprojectionCost(const ReprojectionError& e) : e_(e) {}
+  bool Evaluate(double const* const* parameters, double* residuals, double** jacobians) const override;
+
+ private:
+  ReprojectionError e_;
+};
+
+/// ReprojectionError of a fixed point p_M, pose [w t] free (the pose-only optimisation).
+class PoseReprojectionCost final : public ceres::SizedCostFunction<2, 6> {
+ public:
+  PoseReprojectionCost(const ReprojectionError& e, const Eigen::Vector3d& p_M) : e_(e), p_M_(p_M) {}
+  bool Evaluate(double const* const* parameters, double* residuals, double** jacobians) const override;
+
+ private:
+  ReprojectionError e_;
+  Eigen::Vector3d p_M_;
 };
 
 /// [w t] parameters (angle-axis, translation) of X_CM, and back.
