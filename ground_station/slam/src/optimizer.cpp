@@ -55,12 +55,13 @@ Eigen::Matrix3d so3_left_jacobian(const Eigen::Vector3d& w) {
 
 }  // namespace
 
-void evaluate_reprojection(const ReprojectionError& e, const double* pose, const double* p_M, double* r,
-                           double* J_pose, double* J_point) {
-  Eigen::Matrix3d R;
-  ceres::AngleAxisToRotationMatrix(pose, ceres::ColumnMajorAdapter3x3(R.data()));
+namespace {
+
+// The reprojection given R(w) and, for the pose Jacobian, J_l(w).
+void reproject(const ReprojectionError& e, const Eigen::Matrix3d& R, const Eigen::Matrix3d* J_l, const double* t,
+               const double* p_M, double* r, double* J_pose, double* J_point) {
   const Eigen::Vector3d q = R * Eigen::Map<const Eigen::Vector3d>(p_M);  // R(w) p_M
-  const Eigen::Vector3d p_C = q + Eigen::Vector3d(pose[3], pose[4], pose[5]);
+  const Eigen::Vector3d p_C = q + Eigen::Vector3d(t[0], t[1], t[2]);
   const double inv_z = 1.0 / p_C.z();
   const double x = p_C.x() * inv_z, y = p_C.y() * inv_z;
   r[0] = (e.fx_ * x + e.cx_ - e.z_.x()) * e.inv_sigma_;
@@ -75,14 +76,85 @@ void evaluate_reprojection(const ReprojectionError& e, const double* pose, const
   }
   if (J_pose != nullptr) {
     Eigen::Map<Eigen::Matrix<double, 2, 6, Eigen::RowMajor>> J(J_pose);
-    J.leftCols<3>() = -D * skew(q) * so3_left_jacobian(Eigen::Vector3d(pose[0], pose[1], pose[2]));
+    J.leftCols<3>() = -D * skew(q) * *J_l;
     J.rightCols<3>() = D;
   }
 }
 
+Eigen::Matrix3d rotation_matrix(const double* w) {
+  Eigen::Matrix3d R;
+  ceres::AngleAxisToRotationMatrix(w, ceres::ColumnMajorAdapter3x3(R.data()));
+  return R;
+}
+
+// The reprojection at pose `pose`, R(w) and J_l(w) from the cache when it holds them for w.
+void reproject_cached(const ReprojectionError& e, const PoseLinearisations* cache, int index, const double* pose,
+                      const double* p_M, double* r, double* J_pose, double* J_point) {
+  const Eigen::Matrix3d* R = cache != nullptr ? cache->rotation(index, pose) : nullptr;
+  const Eigen::Matrix3d* J_l = J_pose != nullptr && cache != nullptr ? cache->left_jacobian(index, pose) : nullptr;
+  Eigen::Matrix3d R_own, J_own;
+  if (R == nullptr) {
+    R_own = rotation_matrix(pose);
+    R = &R_own;
+  }
+  if (J_pose != nullptr && J_l == nullptr) {
+    J_own = so3_left_jacobian(Eigen::Vector3d(pose[0], pose[1], pose[2]));
+    J_l = &J_own;
+  }
+  reproject(e, *R, J_l, pose + 3, p_M, r, J_pose, J_point);
+}
+
+}  // namespace
+
+void evaluate_reprojection(const ReprojectionError& e, const double* pose, const double* p_M, double* r,
+                           double* J_pose, double* J_point) {
+  reproject_cached(e, nullptr, -1, pose, p_M, r, J_pose, J_point);
+}
+
+int PoseLinearisations::add(const double* pose) {
+  Entry e;
+  e.pose = pose;
+  entries_.push_back(e);
+  return static_cast<int>(entries_.size()) - 1;
+}
+
+void PoseLinearisations::PrepareForEvaluation(bool evaluate_jacobians, bool /*new_evaluation_point*/) {
+  for (Entry& e : entries_) {
+    const bool same = matches(e, e.pose);
+    if (!same) {
+      std::copy(e.pose, e.pose + 3, e.w);
+      e.R = rotation_matrix(e.pose);
+      e.valid = true;
+      e.has_jacobian = false;
+    }
+    if (evaluate_jacobians && !e.has_jacobian) {
+      e.J_l = so3_left_jacobian(Eigen::Vector3d(e.w[0], e.w[1], e.w[2]));
+      e.has_jacobian = true;
+    }
+  }
+}
+
+const Eigen::Matrix3d* PoseLinearisations::rotation(int k, const double* w) const {
+  if (k < 0 || k >= static_cast<int>(entries_.size())) return nullptr;
+  const Entry& e = entries_[static_cast<std::size_t>(k)];
+  return matches(e, w) ? &e.R : nullptr;
+}
+
+const Eigen::Matrix3d* PoseLinearisations::left_jacobian(int k, const double* w) const {
+  if (k < 0 || k >= static_cast<int>(entries_.size())) return nullptr;
+  const Entry& e = entries_[static_cast<std::size_t>(k)];
+  return matches(e, w) && e.has_jacobian ? &e.J_l : nullptr;
+}
+
 bool ReprojectionCost::Evaluate(double const* const* parameters, double* residuals, double** jacobians) const {
-  evaluate_reprojection(e_, parameters[0], parameters[1], residuals, jacobians != nullptr ? jacobians[0] : nullptr,
-                        jacobians != nullptr ? jacobians[1] : nullptr);
+  reproject_cached(e_, cache_, index_, parameters[0], parameters[1], residuals,
+                   jacobians != nullptr ? jacobians[0] : nullptr, jacobians != nullptr ? jacobians[1] : nullptr);
+  return true;
+}
+
+bool PoseReprojectionCost::Evaluate(double const* const* parameters, double* residuals, double** jacobians) const {
+  reproject_cached(e_, cache_, index_, parameters[0], p_M_.data(), residuals,
+                   jacobians != nullptr ? jacobians[0] : nullptr, nullptr);
   return true;
 }
 
@@ -92,7 +164,9 @@ namespace {
 // and Jacobian are zero and it adds nothing to the cost or to the normal equations.
 class SwitchedPoseCost final : public ceres::SizedCostFunction<2, 6> {
  public:
-  SwitchedPoseCost(const ReprojectionError& e, const Eigen::Vector3d& p_M, const char* on) : cost_(e, p_M), on_(on) {}
+  SwitchedPoseCost(const ReprojectionError& e, const Eigen::Vector3d& p_M, const PoseLinearisations* cache,
+                   const char* on)
+      : cost_(e, p_M, cache, 0), on_(on) {}
   bool Evaluate(double const* const* parameters, double* residuals, double** jacobians) const override {
     if (*on_ != 0) return cost_.Evaluate(parameters, residuals, jacobians);
     residuals[0] = residuals[1] = 0.0;
@@ -107,11 +181,6 @@ class SwitchedPoseCost final : public ceres::SizedCostFunction<2, 6> {
 
 }  // namespace
 
-bool PoseReprojectionCost::Evaluate(double const* const* parameters, double* residuals, double** jacobians) const {
-  evaluate_reprojection(e_, parameters[0], p_M_.data(), residuals, jacobians != nullptr ? jacobians[0] : nullptr,
-                        nullptr);
-  return true;
-}
 
 std::array<double, 6> to_params(const Eigen::Isometry3d& X_CM) {
   std::array<double, 6> p{};
@@ -153,11 +222,14 @@ OptimizationSummary optimize_pose(Frame* f, const PinholeCamera& cam, const Opti
   // problem per round (ORB-SLAM's g2o way) cost 6 % of a late profile in AddResidualBlock.
   std::vector<char> on(matched.size(), 1);
   ceres::LossFunctionWrapper loss(new ceres::HuberLoss(config.huber_delta), ceres::TAKE_OWNERSHIP);
-  ceres::Problem::Options lent_loss;
-  lent_loss.loss_function_ownership = ceres::DO_NOT_TAKE_OWNERSHIP;
-  ceres::Problem problem(lent_loss);
+  PoseLinearisations cache;
+  cache.add(pose.data());
+  ceres::Problem::Options options;
+  options.loss_function_ownership = ceres::DO_NOT_TAKE_OWNERSHIP;
+  options.evaluation_callback = &cache;
+  ceres::Problem problem(options);
   for (std::size_t k = 0; k < matched.size(); ++k) {
-    problem.AddResidualBlock(new SwitchedPoseCost(errors[k], f->map_points[matched[k]]->p_M(), &on[k]),
+    problem.AddResidualBlock(new SwitchedPoseCost(errors[k], f->map_points[matched[k]]->p_M(), &cache, &on[k]),
                              &loss, pose.data());
   }
   for (int round = 0; round < config.pose_rounds; ++round) {
@@ -209,8 +281,12 @@ OptimizationSummary bundle_adjust(Map* map, const std::set<long>& free_kfs, cons
   };
   std::vector<Obs> obs;
   ceres::HuberLoss huber(config.huber_delta);  // one loss lent to every residual
+  PoseLinearisations cache;
+  std::map<long, int> cache_index;
+  for (const auto& [id, pose] : poses) cache_index[id] = cache.add(pose.data());
   ceres::Problem::Options options;
   options.loss_function_ownership = ceres::DO_NOT_TAKE_OWNERSHIP;
+  options.evaluation_callback = &cache;
   ceres::Problem problem(options);
   for (std::size_t k = 0; k < points.size(); ++k) {
     for (const auto& [kf_id, i] : points[k]->observations()) {
@@ -220,7 +296,8 @@ OptimizationSummary bundle_adjust(Map* map, const std::set<long>& free_kfs, cons
       ReprojectionError e(kf->frame().pixel(static_cast<std::size_t>(i)),
                           std::sqrt(kf->frame().sigma2(static_cast<std::size_t>(i))), cam);
       obs.push_back(Obs{k, kf_id, e});
-      problem.AddResidualBlock(new ReprojectionCost(e), &huber, it->second.data(), p[k].data());
+      problem.AddResidualBlock(new ReprojectionCost(e, &cache, cache_index.at(kf_id)), &huber, it->second.data(),
+                               p[k].data());
     }
   }
   if (obs.empty()) return s;

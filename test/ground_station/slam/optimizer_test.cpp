@@ -106,6 +106,41 @@ TEST(SlamOptimizerTest, AnalyticReprojectionJacobiansMatchNumericalAndAutomaticO
   }
 }
 
+// The cache of R(w) and J_l(w) serves only the w it was computed from, and a cost function
+// that uses it gives the same bits as one that computes its own.
+TEST(SlamOptimizerTest, PoseLinearisationsServeOnlyTheirPointAndChangeNoBit) {
+  const PinholeCamera cam = crop_camera();
+  const ReprojectionError e(Eigen::Vector2d(410.0, 280.0), 1.2, cam);
+  std::array<double, 6> x = to_params(pose(M_PI - 0.03, 0.02, 1.3, Eigen::Vector3d(1.0, -2.0, 150.0)));
+  PoseLinearisations cache;
+  const int k = cache.add(x.data());
+  EXPECT_EQ(cache.rotation(k, x.data()), nullptr);  // nothing before Ceres prepares
+  cache.PrepareForEvaluation(false, true);
+  ASSERT_NE(cache.rotation(k, x.data()), nullptr);
+  EXPECT_EQ(cache.left_jacobian(k, x.data()), nullptr);  // residuals only were asked for
+  cache.PrepareForEvaluation(true, false);
+  ASSERT_NE(cache.left_jacobian(k, x.data()), nullptr);
+  EXPECT_EQ(cache.rotation(k + 1, x.data()), nullptr);
+  const ReprojectionCost own(e), shared(e, &cache, k);
+  const double point[3] = {3.0, -2.0, 0.5};
+  const double* blocks[2] = {x.data(), point};
+  double r0[2], r1[2], j00[12], j01[6], j10[12], j11[6];
+  double* j0[2] = {j00, j01};
+  double* j1[2] = {j10, j11};
+  ASSERT_TRUE(own.Evaluate(blocks, r0, j0));
+  ASSERT_TRUE(shared.Evaluate(blocks, r1, j1));
+  for (int i = 0; i < 2; ++i) EXPECT_EQ(r0[i], r1[i]);
+  for (int i = 0; i < 12; ++i) EXPECT_EQ(j00[i], j10[i]);
+  for (int i = 0; i < 6; ++i) EXPECT_EQ(j01[i], j11[i]);
+  // The pose moved without a new PrepareForEvaluation: the stale entry is not used.
+  x[0] += 1e-3;
+  EXPECT_EQ(cache.rotation(k, x.data()), nullptr);
+  ASSERT_TRUE(own.Evaluate(blocks, r0, j0));
+  ASSERT_TRUE(shared.Evaluate(blocks, r1, j1));
+  for (int i = 0; i < 2; ++i) EXPECT_EQ(r0[i], r1[i]);
+  for (int i = 0; i < 12; ++i) EXPECT_EQ(j00[i], j10[i]);
+}
+
 // A frame observing n ground points from X_CM, 0.5 px noise, a share of them wrong.
 struct PoseProblem {
   Map map;  // owns the points

@@ -6,6 +6,7 @@
 
 #include <Eigen/Core>
 #include <Eigen/Geometry>
+#include <ceres/evaluation_callback.h>
 #include <ceres/rotation.h>
 #include <ceres/sized_cost_function.h>
 
@@ -51,25 +52,62 @@ struct ReprojectionError {
 void evaluate_reprojection(const ReprojectionError& e, const double* pose, const double* p_M, double* r,
                            double* J_pose, double* J_point);
 
-/// ReprojectionError with analytic Jacobians, pose [w t] and point p_M free.
+/// The rotation R(w) and left Jacobian J_l(w) of pose blocks [w t], computed once per
+/// evaluation point for all the reprojections of a pose (a keyframe has hundreds) instead of
+/// once in each: Ceres calls PrepareForEvaluation before it evaluates the cost functions at a
+/// new point (pass it as Problem::Options::evaluation_callback). A cost function uses an entry
+/// only if it was computed from the very w it is given, else computes its own: the cache
+/// cannot change a result, only skip the work.
+class PoseLinearisations final : public ceres::EvaluationCallback {
+ public:
+  /// Registers a pose block (kept by pointer: it must outlive the solves); returns its index.
+  int add(const double* pose);
+  void PrepareForEvaluation(bool evaluate_jacobians, bool new_evaluation_point) override;
+  /// R(w) of pose k if computed from w, else null; likewise J_l(w) (null also when Ceres asked
+  /// for residuals only).
+  const Eigen::Matrix3d* rotation(int k, const double* w) const;
+  const Eigen::Matrix3d* left_jacobian(int k, const double* w) const;
+
+ private:
+  struct Entry {
+    const double* pose = nullptr;
+    double w[3] = {0.0, 0.0, 0.0};
+    Eigen::Matrix3d R = Eigen::Matrix3d::Identity(), J_l = Eigen::Matrix3d::Identity();
+    bool valid = false, has_jacobian = false;
+  };
+  bool matches(const Entry& e, const double* w) const {
+    return e.valid && e.w[0] == w[0] && e.w[1] == w[1] && e.w[2] == w[2];
+  }
+  std::vector<Entry> entries_;
+};
+
+/// ReprojectionError with analytic Jacobians, pose [w t] and point p_M free; with `cache`, the
+/// rotation of the pose comes from entry `index` of it.
 class ReprojectionCost final : public ceres::SizedCostFunction<2, 6, 3> {
  public:
-  explicit ReprojectionCost(const ReprojectionError& e) : e_(e) {}
+  explicit ReprojectionCost(const ReprojectionError& e, const PoseLinearisations* cache = nullptr, int index = -1)
+      : e_(e), cache_(cache), index_(index) {}
   bool Evaluate(double const* const* parameters, double* residuals, double** jacobians) const override;
 
  private:
   ReprojectionError e_;
+  const PoseLinearisations* cache_;
+  int index_;
 };
 
 /// ReprojectionError of a fixed point p_M, pose [w t] free (the pose-only optimisation).
 class PoseReprojectionCost final : public ceres::SizedCostFunction<2, 6> {
  public:
-  PoseReprojectionCost(const ReprojectionError& e, const Eigen::Vector3d& p_M) : e_(e), p_M_(p_M) {}
+  PoseReprojectionCost(const ReprojectionError& e, const Eigen::Vector3d& p_M,
+                       const PoseLinearisations* cache = nullptr, int index = -1)
+      : e_(e), p_M_(p_M), cache_(cache), index_(index) {}
   bool Evaluate(double const* const* parameters, double* residuals, double** jacobians) const override;
 
  private:
   ReprojectionError e_;
   Eigen::Vector3d p_M_;
+  const PoseLinearisations* cache_;
+  int index_;
 };
 
 /// [w t] parameters (angle-axis, translation) of X_CM, and back.
