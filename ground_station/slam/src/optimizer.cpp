@@ -3,7 +3,6 @@
 
 #include <algorithm>
 #include <map>
-#include <memory>
 #include <set>
 
 #include <ceres/ceres.h>
@@ -52,10 +51,6 @@ Eigen::Matrix3d so3_left_jacobian(const Eigen::Vector3d& w) {
   const Eigen::Matrix3d W = skew(w);
   return Eigen::Matrix3d::Identity() + c1 * W + c2 * W * W;
 }
-
-}  // namespace
-
-namespace {
 
 // The reprojection given R(w) and, for the pose Jacobian, J_l(w).
 void reproject(const ReprojectionError& e, const Eigen::Matrix3d& R, const Eigen::Matrix3d* J_l, const double* t,
@@ -180,7 +175,6 @@ class SwitchedPoseCost final : public ceres::SizedCostFunction<2, 6> {
 };
 
 }  // namespace
-
 
 std::array<double, 6> to_params(const Eigen::Isometry3d& X_CM) {
   std::array<double, 6> p{};
