@@ -8,7 +8,6 @@
 #include <algorithm>
 #include <cstdio>
 #include <cstdlib>
-#include <ctime>
 #include <vector>
 
 #include <opencv2/core.hpp>
@@ -18,14 +17,9 @@
 #include "sim/ground/crop_field_ground.hpp"
 #include "sim/gusts/gusty_path_flight.hpp"
 #include "skyobs/slam/orb_extractor.hpp"
+#include "skyobs/slam/stage_times.hpp"
 
 namespace {
-
-double cpu_seconds() {
-  timespec t{};
-  clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &t);
-  return static_cast<double>(t.tv_sec) + 1e-9 * static_cast<double>(t.tv_nsec);
-}
 
 std::vector<cv::Mat> render_leg() {
   using namespace skyobs;
@@ -51,9 +45,9 @@ std::vector<cv::Mat> render_leg() {
 double extraction_ms(skyobs::slam::OrbExtractor& extractor, const std::vector<cv::Mat>& images) {
   double best = 1e300;
   for (int pass = 0; pass < 3; ++pass) {
-    const double t0 = cpu_seconds();
+    const double t0 = skyobs::slam::thread_cpu_seconds();
     for (const cv::Mat& im : images) extractor.extract(0, 0, im);
-    best = std::min(best, 1e3 * (cpu_seconds() - t0) / static_cast<double>(images.size()));
+    best = std::min(best, 1e3 * (skyobs::slam::thread_cpu_seconds() - t0) / static_cast<double>(images.size()));
   }
   return best;
 }
