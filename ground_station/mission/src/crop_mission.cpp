@@ -192,6 +192,10 @@ void CropMissionOptions::validate() const {
   if (snapshot_every < 1) {
     throw std::invalid_argument(fmt::format("crop mission: snapshot every {} keyframes, expected >= 1", snapshot_every));
   }
+  if (hessian_baseline_max_keyframes < 3) {
+    throw std::invalid_argument(fmt::format("crop mission: Hessian baseline up to {} keyframes, expected >= 3",
+                                            hessian_baseline_max_keyframes));
+  }
 }
 
 CropRunResult RunCropMission(const CropMissionOptions& options) {
@@ -314,7 +318,8 @@ CropRunResult RunCropMission(const CropMissionOptions& options) {
         stage_windows.push_back(StageWindow(node, track_cpu_s));
         if (snapshot_dir.empty()) return;
         const auto t0 = Clock::now();
-        const CropGraphSampleResult s = CropGraphSample(node.slam(), node.truth(), options.hessian_baseline);
+        const CropGraphSampleResult s = CropGraphSample(node.slam(), node.truth(), options.hessian_baseline,
+                                                         options.hessian_baseline_max_keyframes);
         CropSnapshot snap;
         snap.graph_id = graph.graph_id;
         snap.utime = graph.utime;

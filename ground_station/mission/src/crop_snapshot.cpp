@@ -68,7 +68,7 @@ error_model::BundleAdjustmentDescription BundleAdjustmentOf(const slam::Monocula
 
 CropGraphSampleResult CropGraphSample(const slam::MonocularSlam& slam,
                                       const std::map<std::int64_t, Eigen::Isometry3d>& truth,
-                                      bool hessian_baseline) {
+                                      bool hessian_baseline, int baseline_max_keyframes) {
   CropGraphSampleResult out;
   const slam::Map& map = slam.map();
   std::map<long, int> index;
@@ -147,7 +147,11 @@ CropGraphSampleResult CropGraphSample(const slam::MonocularSlam& slam,
   } catch (const std::invalid_argument& e) {
     out.message = e.what();
   }
-  if (out.ok && hessian_baseline) {
+  if (out.ok && hessian_baseline && out.sample.num_keyframes() > baseline_max_keyframes) {
+    out.baseline_message = "Hessian baseline skipped: " + std::to_string(out.sample.num_keyframes()) +
+                           " keyframes, more than the " + std::to_string(baseline_max_keyframes) +
+                           " allowed (its dense inverse costs n^3)";
+  } else if (out.ok && hessian_baseline) {
     try {
       out.sample.baseline_sigma = error_model::compute_hessian_baseline(BundleAdjustmentOf(slam, index, a)).sigma();
       out.baseline = true;

@@ -50,6 +50,7 @@ struct Options {
   double l1_distance = firmware::PathFollowerConfig{}.l1_distance;
   std::string executor = "threads";
   int snapshot_every = 100;
+  int baseline_max_keyframes = mission::CropMissionOptions{}.hessian_baseline_max_keyframes;
   bool baseline = true;
   bool figures = true;
 };
@@ -153,6 +154,10 @@ int Main(int argc, char** argv) {
   app.add_flag("!--no-figures", o.figures, "skip the matplotlib figure");
   app.add_flag("!--no-baseline", o.baseline,
                "snapshots without the Hessian baseline (faster; errmodel eval then has none)");
+  app.add_option("--baseline-max-keyframes", o.baseline_max_keyframes,
+                 "[keyframes] larger snapshots go without the Hessian baseline (its cost grows as n^3)")
+      ->check(CLI::Range(3, 1000000))
+      ->capture_default_str();
   CLI11_PARSE(app, argc, argv);
 
   if (o.fly_only) return FlyOnly(o);
@@ -167,6 +172,7 @@ int Main(int argc, char** argv) {
   m.out_dir = o.out;
   m.snapshot_every = o.snapshot_every;
   m.hessian_baseline = o.baseline;
+  m.hessian_baseline_max_keyframes = o.baseline_max_keyframes;
   m.executor = o.executor == "single" ? dsaam::Executor::kSingle : dsaam::Executor::kThreads;
   Progress progress;
   m.progress = [&progress](double t, std::size_t k) { progress(t, k); };

@@ -34,6 +34,7 @@ CropMissionOptions Short(const fs::path& out) {
   o.config_path = Mission("crop_boustrophedon.yaml");
   o.max_duration_s = 3.0;  // 97 images
   o.snapshot_every = 3;
+  o.hessian_baseline_max_keyframes = 5;  // the first snapshot (3 keyframes) has it, the last (6) not
   o.overlap = 0.7;
   o.turn_radius = 45.0;
   o.out_dir = out.string();
@@ -107,6 +108,8 @@ TEST(CropMissionTest, AShortRunReportsSnapshotsAndRepeatsBitForBit) {
 
   // Snapshots: every 3 keyframes made and at the end, readable by the error model.
   ASSERT_GE(a.snapshots.size(), 2u);
+  EXPECT_LE(a.snapshots.front().keyframes, 5);  // one snapshot on each side of the baseline's limit
+  EXPECT_GT(a.snapshots.back().keyframes, 5);
   ASSERT_EQ(a.snapshots.size(), b.snapshots.size());
   ASSERT_EQ(r["snapshots"].size(), a.snapshots.size());
   for (std::size_t s = 0; s < a.snapshots.size(); ++s) {
@@ -119,6 +122,15 @@ TEST(CropMissionTest, AShortRunReportsSnapshotsAndRepeatsBitForBit) {
     EXPECT_EQ(static_cast<int>(read.sample.edges.size()), snap.edges);
     EXPECT_EQ(snap.dropped_edges, 0);
     EXPECT_NO_THROW(error_model::validate(read.sample, error_model::EdgeFeatures::kSize));
+    // The Hessian baseline up to 5 keyframes; above, none, and the snapshot says why.
+    const bool small = snap.keyframes <= 5;
+    EXPECT_EQ(snap.baseline, small) << snap.path;
+    EXPECT_EQ(read.sample.has_baseline(), small) << snap.path;
+    if (!small) {
+      EXPECT_NE(snap.baseline_message.find(std::to_string(snap.keyframes) + " keyframes, more than the 5"),
+                std::string::npos)
+          << snap.baseline_message;
+    }
     // The estimate is aligned on W: metres, within a few decimetres of the truth here.
     for (int k = 0; k < read.sample.num_keyframes(); ++k) {
       EXPECT_LT((read.sample.p_WK_estimate[k] - read.sample.p_WK_truth[k]).norm(), 0.5) << snap.path << " " << k;
@@ -166,6 +178,9 @@ TEST(CropMissionTest, RejectsBadOptionsNamingThem) {
   bad = o;
   bad.max_duration_s = 0.0;
   EXPECT_NE(message(bad).find("max duration 0"), std::string::npos) << message(bad);
+  bad = o;
+  bad.hessian_baseline_max_keyframes = 2;
+  EXPECT_NE(message(bad).find("Hessian baseline up to 2 keyframes"), std::string::npos) << message(bad);
   bad = o;
   bad.config_path = "/nonexistent/crop.yaml";
   EXPECT_NE(message(bad).find("/nonexistent/crop.yaml"), std::string::npos) << message(bad);

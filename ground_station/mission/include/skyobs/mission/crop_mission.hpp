@@ -34,6 +34,10 @@ struct CropMissionOptions {
   /// Give each snapshot the Hessian baseline of issue 13 (CropGraphSample): some seconds per
   /// snapshot of a few hundred keyframes (error_model's hessian_baseline_bench).
   bool hessian_baseline = true;
+  /// [keyframes] larger snapshots go without the baseline (and say so): its dense inverse
+  /// grows as n^3 (2.3 s at 500 keyframes, some 20 s at 1000, an hour at 4000: a whole
+  /// ring's snapshots would take longer than its flight).
+  int hessian_baseline_max_keyframes = 1000;
   dsaam::Executor executor = dsaam::Executor::kThreads;
   /// Told after each image [s of sim time] with the keyframes so far: progress display only.
   std::function<void(double t, std::size_t keyframes)> progress;

@@ -2,6 +2,7 @@
 #pragma once
 
 #include <cstdint>
+#include <limits>
 #include <map>
 #include <string>
 
@@ -41,10 +42,13 @@ struct CropGraphSampleResult {
 /// of them or more, every such observation weighted as the SLAM's BA weights it (sigma =
 /// 1.2^level px), expressed in W by the same alignment as p_WK_estimate. A baseline that
 /// cannot be computed (rank deficient, ill conditioned) leaves baseline_sigma empty and says
-/// why in baseline_message; the sample stays usable.
+/// why in baseline_message; the sample stays usable. So does one of more than
+/// baseline_max_keyframes keyframes, whose dense baseline would cost too much (its message
+/// says so).
 /// @throws std::logic_error if a keyframe has no truth.
 CropGraphSampleResult CropGraphSample(const slam::MonocularSlam& slam,
                                       const std::map<std::int64_t, Eigen::Isometry3d>& truth,
-                                      bool hessian_baseline = false);
+                                      bool hessian_baseline = false,
+                                      int baseline_max_keyframes = std::numeric_limits<int>::max());
 
 }  // namespace skyobs::mission
