@@ -64,6 +64,9 @@ void SlamConfig::validate() const {
     fail("keyframe_ratio " + std::to_string(keyframe_ratio) + ", expected in (0, 1]");
   if (max_keyframe_interval < 1)
     fail("max_keyframe_interval " + std::to_string(max_keyframe_interval) + ", expected >= 1");
+  if (optimizer.dense_schur_max_keyframes < 0)
+    fail("optimizer.dense_schur_max_keyframes " + std::to_string(optimizer.dense_schur_max_keyframes) +
+         ", expected >= 0");
   if (local_keyframe_neighbours < 0)
     fail("local_keyframe_neighbours " + std::to_string(local_keyframe_neighbours) + ", expected >= 0");
   if (!(culling_redundancy > 0.0 && culling_redundancy <= 1.0))

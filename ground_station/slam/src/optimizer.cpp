@@ -17,6 +17,9 @@ ceres::Solver::Options solver_options(int iterations, ceres::LinearSolverType ty
   o.max_num_iterations = iterations;
   o.linear_solver_type = type;
   o.num_threads = 1;  // deterministic: one thread, whatever the machine
+  // Eigen's sparse Cholesky rather than SuiteSparse's: CHOLMOD's supernodal factorisation
+  // calls the system BLAS, which may be a multithreaded one.
+  o.sparse_linear_algebra_library_type = ceres::EIGEN_SPARSE;
   o.logging_type = ceres::SILENT;
   o.minimizer_progress_to_stdout = false;
   return o;
@@ -297,7 +300,9 @@ OptimizationSummary bundle_adjust(Map* map, const std::set<long>& free_kfs, cons
   if (obs.empty()) return s;
   for (const long id : fixed_kfs) problem.SetParameterBlockConstant(poses[id].data());
   ceres::Solver::Summary summary;
-  ceres::Solve(solver_options(iterations, ceres::DENSE_SCHUR), &problem, &summary);
+  const bool dense = static_cast<int>(free_kfs.size()) <= config.dense_schur_max_keyframes;
+  s.sparse = !dense;
+  ceres::Solve(solver_options(iterations, dense ? ceres::DENSE_SCHUR : ceres::SPARSE_SCHUR), &problem, &summary);
   s.initial_cost = summary.initial_cost;
   s.final_cost = summary.final_cost;
   s.converged = summary.IsSolutionUsable();

@@ -197,19 +197,26 @@ TEST(SlamOptimizerTest, PoseOptimisationRecoversThePoseAndFlagsOutliers) {
   EXPECT_EQ(s.inliers + s.outliers, 400);
 }
 
-TEST(SlamOptimizerTest, LocalBundleAdjustmentReducesTheReprojectionError) {
-  const PinholeCamera cam = crop_camera();
+// Four nadir keyframes 8 m apart at 150 m over 300 points, all seen by all: the last two
+// keyframes and every point perturbed by 0.3 m, pixels by 0.5 px (seeded).
+struct FourKeyframes {
+  Map map;
+  std::vector<KeyFrame*> kfs;
+  std::vector<Eigen::Isometry3d> truth;
+};
+
+void make_four_keyframes(const PinholeCamera& cam, FourKeyframes* out) {
   std::mt19937 rng(12);
   std::uniform_real_distribution<double> u(-60.0, 60.0), w(-40.0, 40.0), h(-2.0, 2.0);
   std::normal_distribution<double> noise(0.0, 0.5), drift(0.0, 0.3);
-  std::vector<Eigen::Isometry3d> truth;
+  std::vector<Eigen::Isometry3d>& truth = out->truth;
   for (int k = 0; k < 4; ++k)
     truth.push_back(pose(M_PI, 0.0, 0.0, Eigen::Vector3d(0.0, 0.0, 150.0)) *
                     make_isometry(Eigen::Matrix3d::Identity(), Eigen::Vector3d(-8.0 * k, 0.0, 0.0)));
   std::vector<Eigen::Vector3d> p_M;
   for (int i = 0; i < 300; ++i) p_M.emplace_back(u(rng), w(rng), h(rng));
-  Map map;
-  std::vector<KeyFrame*> kfs;
+  Map& map = out->map;
+  std::vector<KeyFrame*>& kfs = out->kfs;
   for (int k = 0; k < 4; ++k) {
     Frame f;
     f.id = k;
@@ -232,6 +239,15 @@ TEST(SlamOptimizerTest, LocalBundleAdjustmentReducesTheReprojectionError) {
     map.update_point(mp);
   }
   for (KeyFrame* kf : kfs) map.update_connections(kf);
+}
+
+TEST(SlamOptimizerTest, LocalBundleAdjustmentReducesTheReprojectionError) {
+  const PinholeCamera cam = crop_camera();
+  FourKeyframes scene;
+  make_four_keyframes(cam, &scene);
+  Map& map = scene.map;
+  const std::vector<KeyFrame*>& kfs = scene.kfs;
+  const std::vector<Eigen::Isometry3d>& truth = scene.truth;
   const Eigen::Isometry3d before = kfs[3]->X_CM();
   const OptimizationSummary s = local_bundle_adjustment(&map, kfs[3], cam);
   EXPECT_TRUE(s.converged);
@@ -241,6 +257,30 @@ TEST(SlamOptimizerTest, LocalBundleAdjustmentReducesTheReprojectionError) {
   EXPECT_LT((kfs[3]->X_CM().translation() - truth[3].translation()).norm(),
             (before.translation() - truth[3].translation()).norm());
   EXPECT_GT(s.inliers, 1100);
+}
+
+// Past OptimizerConfig::dense_schur_max_keyframes free keyframes the bundle adjustment solves
+// with a sparse Cholesky (the global BA of a large map): the same minimum as the dense one.
+TEST(SlamOptimizerTest, SparseAndDenseSchurBundleAdjustmentsAgree) {
+  const PinholeCamera cam = crop_camera();
+  FourKeyframes dense, sparse;
+  make_four_keyframes(cam, &dense);
+  make_four_keyframes(cam, &sparse);
+  OptimizerConfig sparse_config;
+  sparse_config.dense_schur_max_keyframes = 2;  // 3 free keyframes: sparse
+  const OptimizationSummary d = global_bundle_adjustment(&dense.map, cam, 10, OptimizerConfig{});
+  const OptimizationSummary s = global_bundle_adjustment(&sparse.map, cam, 10, sparse_config);
+  ASSERT_TRUE(d.converged);
+  ASSERT_TRUE(s.converged);
+  EXPECT_FALSE(d.sparse);
+  EXPECT_TRUE(s.sparse);
+  EXPECT_LT(s.final_cost, 0.2 * s.initial_cost);
+  EXPECT_EQ(d.initial_cost, s.initial_cost);
+  EXPECT_NEAR(s.final_cost, d.final_cost, 1e-6 * d.final_cost);
+  EXPECT_EQ(s.inliers, d.inliers);
+  for (std::size_t k = 0; k < 4; ++k) {
+    EXPECT_LT((sparse.kfs[k]->X_CM().translation() - dense.kfs[k]->X_CM().translation()).norm(), 1e-6) << k;
+  }
 }
 
 }  // namespace

@@ -121,6 +121,11 @@ struct OptimizerConfig {
   int pose_rounds = 4;         // [-] ORB-SLAM's pose optimisation: 4 rounds of 10 iterations
   int pose_iterations = 10;
   int ba_iterations = 10;      // [-] local and initial bundle adjustments
+  // [-] bundle adjustments freeing more keyframes solve the reduced camera system with a
+  // sparse Cholesky (Ceres' SPARSE_SCHUR on Eigen's, no BLAS threads) instead of a dense one:
+  // the dense one costs n^3, some minutes per iteration for the global BA of a 1600-keyframe
+  // map. Local BAs (dozens of keyframes) stay dense.
+  int dense_schur_max_keyframes = 200;
 };
 
 /// What an optimisation did, like Ceres' Solver::Summary.
@@ -130,6 +135,7 @@ struct OptimizationSummary {
   double final_cost = 0.0;
   int inliers = 0;
   int outliers = 0;
+  bool sparse = false;  // a bundle adjustment solved with SPARSE_SCHUR (dense_schur_max_keyframes)
 };
 
 /// Pose-only optimisation (ORB-SLAM's PoseOptimization): refines f.X_CM from the matched map
