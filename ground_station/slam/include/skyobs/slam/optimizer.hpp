@@ -122,9 +122,9 @@ struct OptimizerConfig {
   int pose_iterations = 10;
   int ba_iterations = 10;      // [-] local and initial bundle adjustments
   // [-] bundle adjustments freeing more keyframes solve the reduced camera system with a
-  // sparse Cholesky (Ceres' SPARSE_SCHUR on Eigen's, no BLAS threads) instead of a dense one:
-  // the dense one costs n^3, some minutes per iteration for the global BA of a 1600-keyframe
-  // map. Local BAs (dozens of keyframes) stay dense.
+  // sparse Cholesky (Ceres' SPARSE_SCHUR on Eigen's, no BLAS threads) instead of a dense one,
+  // whose n^3 stalled a whole ring at 1600 keyframes (a 20 s profile of its global BA: 77 %
+  // in the dense factorisation). Local BAs (dozens of keyframes) stay dense.
   int dense_schur_max_keyframes = 200;
 };
 
