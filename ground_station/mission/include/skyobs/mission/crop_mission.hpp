@@ -35,8 +35,8 @@ struct CropMissionOptions {
   /// snapshot of a few hundred keyframes (error_model's hessian_baseline_bench).
   bool hessian_baseline = true;
   /// [keyframes] larger snapshots go without the baseline (and say so): its dense inverse
-  /// grows as n^3 (2.3 s at 500 keyframes, some 20 s at 1000, an hour at 4000: a whole
-  /// ring's snapshots would take longer than its flight).
+  /// grows as n^3 (2.3 s measured at 500 keyframes; by n^3 some 20 s at 1000 and 20 min at
+  /// 4000, the size of a whole ring, which makes a snapshot every 100 keyframes).
   int hessian_baseline_max_keyframes = 1000;
   dsaam::Executor executor = dsaam::Executor::kThreads;
   /// Told after each image [s of sim time] with the keyframes so far: progress display only.
