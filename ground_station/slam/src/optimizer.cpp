@@ -229,6 +229,7 @@ OptimizationSummary optimize_pose(Frame* f, const PinholeCamera& cam, const Opti
     problem.AddResidualBlock(new SwitchedPoseCost(errors[k], f->map_points[matched[k]]->p_M(), &cache, &on[k]),
                              &loss, pose.data());
   }
+  const double huber2 = config.huber_delta * config.huber_delta;
   for (int round = 0; round < config.pose_rounds; ++round) {
     int used = 0;
     for (std::size_t k = 0; k < matched.size(); ++k) {
@@ -239,11 +240,14 @@ OptimizationSummary optimize_pose(Frame* f, const PinholeCamera& cam, const Opti
     if (used < 3) break;
     ceres::Solver::Summary summary;
     ceres::Solve(solver_options(config.pose_iterations, ceres::DENSE_QR), &problem, &summary);
+    ++s.rounds;
     if (round == 0) s.initial_cost = summary.initial_cost;
     s.final_cost = summary.final_cost;
     s.converged = summary.termination_type == ceres::CONVERGENCE ||
                   summary.termination_type == ceres::NO_CONVERGENCE;
     s.inliers = s.outliers = 0;
+    bool same_set = true;    // the next round would switch on exactly these residuals
+    bool quadratic = true;   // every one of them inside Huber's quadratic zone
     const Eigen::Isometry3d X_CM = from_params(pose.data());
     for (std::size_t k = 0; k < matched.size(); ++k) {
       const Eigen::Vector3d& p = f->map_points[matched[k]]->p_M();
@@ -252,8 +256,15 @@ OptimizationSummary optimize_pose(Frame* f, const PinholeCamera& cam, const Opti
       const bool out = e2 > config.chi2_outlier || p_C.z() <= 0.0;
       f->outliers[matched[k]] = out;
       (out ? s.outliers : s.inliers)++;
+      same_set = same_set && out == (on[k] == 0);
+      quadratic = quadratic && (out || e2 <= huber2);
     }
     if (s.inliers < 10) break;
+    // The rounds that remain would start at a minimum of their own cost: same residuals, and
+    // with or without the Huber loss the same function around this point (every residual in
+    // the loss' quadratic zone, where rho(s) = s). They cannot move the pose; ORB-SLAM runs
+    // them anyway.
+    if (config.pose_stop_when_settled && same_set && quadratic) break;
   }
   f->X_CM = from_params(pose.data());
   return s;

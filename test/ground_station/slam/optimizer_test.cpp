@@ -197,6 +197,35 @@ TEST(SlamOptimizerTest, PoseOptimisationRecoversThePoseAndFlagsOutliers) {
   EXPECT_EQ(s.inliers + s.outliers, 400);
 }
 
+// The pose optimisation stops once a round changes no outlier: the rounds it skips would not
+// have moved the pose. Against the same rounds run one at a time, each of them to the end.
+TEST(SlamOptimizerTest, PoseOptimisationStopsWhenTheOutliersSettle) {
+  const Eigen::Isometry3d X_CM = pose(M_PI + 0.02, 0.01, 0.3, Eigen::Vector3d(1.0, -2.0, 150.0));
+  OptimizerConfig every_round;  // ORB-SLAM's: all 4 rounds, whatever
+  every_round.pose_stop_when_settled = false;
+  for (const double share : {0.0, 0.15}) {
+    SCOPED_TRACE("outlier share " + std::to_string(share));
+    PoseProblem p;
+    make_pose_problem(&p, X_CM, 400, share);
+    Eigen::Isometry3d start = X_CM;
+    start.translation() += Eigen::Vector3d(1.5, -1.0, 2.0);
+    p.frame.X_CM = start;
+    Frame full = p.frame;
+    const OptimizationSummary s = optimize_pose(&p.frame, crop_camera());
+    const OptimizationSummary f = optimize_pose(&full, crop_camera(), every_round);
+    EXPECT_EQ(f.rounds, every_round.pose_rounds);
+    EXPECT_GE(s.rounds, 1);
+    EXPECT_LT(s.rounds, f.rounds);
+    if (share == 0.0) {
+      EXPECT_EQ(s.rounds, 1);  // nothing to flag: the first round settles it
+    }
+    EXPECT_LT((p.frame.X_CM.translation() - full.X_CM.translation()).norm(), 1e-6);  // [m]
+    EXPECT_LT(Eigen::AngleAxisd(p.frame.X_CM.linear() * full.X_CM.linear().transpose()).angle(), 1e-8);
+    EXPECT_EQ(p.frame.outliers, full.outliers);
+    EXPECT_EQ(s.inliers, f.inliers);
+  }
+}
+
 // Four nadir keyframes 8 m apart at 150 m over 300 points, all seen by all: the last two
 // keyframes and every point perturbed by 0.3 m, pixels by 0.5 px (seeded).
 struct FourKeyframes {

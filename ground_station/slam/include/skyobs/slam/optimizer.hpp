@@ -120,6 +120,10 @@ struct OptimizerConfig {
   double chi2_outlier = 5.991; // [-] squared normalised residual beyond which an observation is an outlier
   int pose_rounds = 4;         // [-] ORB-SLAM's pose optimisation: 4 rounds of 10 iterations
   int pose_iterations = 10;
+  // Stop the pose optimisation after a round that changes no outlier (every inlier inside the
+  // Huber loss' quadratic zone): the rounds left would start at their own minimum. ORB-SLAM
+  // runs them all (false); they were 15 % of the tracking's CPU on a boustrophedon.
+  bool pose_stop_when_settled = true;
   int ba_iterations = 10;      // [-] local and initial bundle adjustments
   // [-] bundle adjustments freeing more keyframes solve the reduced camera system with a
   // sparse Cholesky (Ceres' SPARSE_SCHUR on Eigen's, no BLAS threads) instead of a dense one,
@@ -136,12 +140,15 @@ struct OptimizationSummary {
   int inliers = 0;
   int outliers = 0;
   bool sparse = false;  // a bundle adjustment solved with SPARSE_SCHUR (dense_schur_max_keyframes)
+  int rounds = 0;       // pose optimisation: rounds solved (it stops once a round changes no outlier)
 };
 
 /// Pose-only optimisation (ORB-SLAM's PoseOptimization): refines f.X_CM from the matched map
 /// points (fixed) with the Huber loss, in rounds; after each round the matches whose squared
 /// normalised residual exceeds chi2_outlier are flagged in f.outliers and left out of the
-/// next round (and may come back). The last round runs without the robust loss.
+/// next round (and may come back). The last round runs without the robust loss. A round that
+/// leaves the outliers as they were, every inlier within the Huber loss' quadratic zone, ends
+/// the optimisation: the next would start at its own minimum.
 OptimizationSummary optimize_pose(Frame* f, const PinholeCamera& cam,
                                   const OptimizerConfig& config = OptimizerConfig{});
 
