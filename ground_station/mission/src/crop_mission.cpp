@@ -156,7 +156,10 @@ json StageTimesJson(const slam::StageTimes& t) {
   return json{{"extraction", t.extraction},         {"initialisation", t.initialisation},
               {"tracking", t.tracking},             {"local_mapping", t.local_mapping},
               {"culling", t.culling},               {"loop_detection", t.loop_detection},
-              {"loop_correction", t.loop_correction}, {"total", t.total()}};
+              {"loop_correction", t.loop_correction}, {"total", t.total()},
+              {"parts", {{"tracking_pose_optimisation", t.pose_optimisation},
+                         {"tracking_local_map_search", t.local_map_search},
+                         {"local_mapping_bundle_adjustment", t.local_bundle_adjustment}}}};
 }
 
 // The SLAM's cumulative CPU times when a graph is published, with the map's size then: the

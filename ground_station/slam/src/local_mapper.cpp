@@ -9,6 +9,7 @@
 
 #include "skyobs/slam/geometry.hpp"
 #include "skyobs/slam/matcher.hpp"
+#include "skyobs/slam/stage_times.hpp"
 
 namespace skyobs::slam {
 namespace {
@@ -51,7 +52,10 @@ LocalMappingSummary LocalMapper::process(Map* map, KeyFrame* kf) {
   s.new_points = create_points(map, kf);
   map->update_connections(kf);
   if (config_.bundle_adjustment && map->num_keyframes() > 2) {
-    s.bundle_adjustment = local_bundle_adjustment(map, kf, camera_, optimizer_);
+    {
+      ScopedCpuTimer timer(&s.bundle_adjustment_cpu_s);
+      s.bundle_adjustment = local_bundle_adjustment(map, kf, camera_, optimizer_);
+    }
     for (const long id : kf->best_covisible(-1)) map->update_connections(map->keyframe(id));
     map->update_connections(kf);
   }

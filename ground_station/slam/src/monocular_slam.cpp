@@ -238,7 +238,11 @@ TrackResult MonocularSlam::track_frame(Frame f) {
     std::fill(f.map_points.begin(), f.map_points.end(), nullptr);
     f.X_CM = predicted;
     if (matcher::search_from_last_frame(&f, *last_, config_.camera, window) < 10) continue;
-    const int inliers = optimize_pose(&f, config_.camera, config_.optimizer).inliers;
+    int inliers = 0;
+    {
+      ScopedCpuTimer timer(&times_.pose_optimisation);
+      inliers = optimize_pose(&f, config_.camera, config_.optimizer).inliers;
+    }
     drop_outliers(&f);
     if (inliers >= wanted) break;
   }
@@ -338,6 +342,7 @@ bool MonocularSlam::relocalise(Frame* f) {
 }
 
 void MonocularSlam::track_local_map(Frame* f) {
+  const double cpu0 = thread_cpu_seconds();
   std::map<long, int> shared;
   for (std::size_t i = 0; i < f->size(); ++i) {
     const MapPoint* mp = f->map_points[i];
@@ -375,7 +380,10 @@ void MonocularSlam::track_local_map(Frame* f) {
   }
   matcher::search_by_projection(f, points, config_.camera, config_.local_map_radius, 0.8, &visible);
   for (MapPoint* mp : visible) mp->increase_visible();
+  const double cpu1 = thread_cpu_seconds();
+  times_.local_map_search += cpu1 - cpu0;
   optimize_pose(f, config_.camera, config_.optimizer);
+  times_.pose_optimisation += thread_cpu_seconds() - cpu1;
   drop_outliers(f);
   for (MapPoint* mp : f->map_points) {
     if (mp != nullptr) mp->increase_found();
@@ -403,7 +411,7 @@ bool MonocularSlam::insert_keyframe(const Frame& f) {
     cpu = now;
   };
   KeyFrame* kf = add_keyframe(f);
-  local_mapper_.process(&map_, kf);
+  times_.local_bundle_adjustment += local_mapper_.process(&map_, kf).bundle_adjustment_cpu_s;
   reference_ = kf;
   last_keyframe_frame_ = f.id;
   lap(&times_.local_mapping);

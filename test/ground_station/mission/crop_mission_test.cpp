@@ -81,6 +81,14 @@ TEST(CropMissionTest, AShortRunReportsSnapshotsAndRepeatsBitForBit) {
   EXPECT_EQ(stages["loop_correction"].get<double>(), 0.0);  // no loop closed
   EXPECT_LE(stages["total"].get<double>(), a.timing["slam_track_cpu_s"].get<double>());
   EXPECT_GT(stages["total"].get<double>(), 0.9 * a.timing["slam_track_cpu_s"].get<double>());
+  // Its parts: within their stages, and the run went through each.
+  const auto& parts = stages["parts"];
+  EXPECT_GT(parts["tracking_pose_optimisation"].get<double>(), 0.0);
+  EXPECT_GT(parts["tracking_local_map_search"].get<double>(), 0.0);
+  EXPECT_LE(parts["tracking_pose_optimisation"].get<double>() + parts["tracking_local_map_search"].get<double>(),
+            stages["tracking"].get<double>());
+  EXPECT_GT(parts["local_mapping_bundle_adjustment"].get<double>(), 0.0);
+  EXPECT_LE(parts["local_mapping_bundle_adjustment"].get<double>(), stages["local_mapping"].get<double>());
   // One window per graph published, the last one at the last image.
   const auto& windows = a.timing["slam_stage_windows"];
   ASSERT_TRUE(windows.is_array());

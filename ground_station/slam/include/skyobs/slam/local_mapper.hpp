@@ -27,6 +27,7 @@ struct LocalMappingSummary {
   int culled_points = 0;
   int new_points = 0;
   OptimizationSummary bundle_adjustment;
+  double bundle_adjustment_cpu_s = 0.0;  // [s] CPU time of the local BA (figures only)
 };
 
 /// ORB-SLAM's LocalMapping thread as one deterministic step per new keyframe: registers the
