@@ -18,7 +18,7 @@ struct StageTimes {
   double loop_detection = 0.0;  // loop closing of keyframes whose loop did not close
   double loop_correction = 0.0; // loop closing of keyframes that closed one (incl. global BA)
   // Parts of the stages above (not added again in total()): which piece of a stage grows.
-  double pose_optimisation = 0.0;      // of tracking: every optimize_pose call of the tracking
+  double pose_optimisation = 0.0;      // of tracking: the motion-model and local-map pose optimisations
   double local_map_search = 0.0;       // of tracking: gathering the local map, projecting it
   double local_bundle_adjustment = 0.0;  // of local_mapping
 
