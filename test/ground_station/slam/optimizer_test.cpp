@@ -198,7 +198,8 @@ TEST(SlamOptimizerTest, PoseOptimisationRecoversThePoseAndFlagsOutliers) {
 }
 
 // The pose optimisation stops once a round changes no outlier: the rounds it skips would not
-// have moved the pose. Against the same rounds run one at a time, each of them to the end.
+// have moved the pose. Against ORB-SLAM's four rounds, all of them solved
+// (pose_stop_when_settled = false).
 TEST(SlamOptimizerTest, PoseOptimisationStopsWhenTheOutliersSettle) {
   const Eigen::Isometry3d X_CM = pose(M_PI + 0.02, 0.01, 0.3, Eigen::Vector3d(1.0, -2.0, 150.0));
   OptimizerConfig every_round;  // ORB-SLAM's: all 4 rounds, whatever
