@@ -57,6 +57,7 @@ void LoopCloserConfig::validate() const {
   if (min_bow_matches < 3) fail("min_bow_matches " + std::to_string(min_bow_matches) + ", expected >= 3");
   if (min_projected_matches < min_bow_matches)
     fail("min_projected_matches " + std::to_string(min_projected_matches) + ", expected >= min_bow_matches");
+  if (min_pose_inliers < 3) fail("min_pose_inliers " + std::to_string(min_pose_inliers) + ", expected >= 3");
   if (!(max_correction_per_path > 0.0))
     fail("max_correction_per_path " + std::to_string(max_correction_per_path) + ", expected > 0");
   if (pose_graph_iterations < 1) fail("pose_graph_iterations " + std::to_string(pose_graph_iterations) + ", expected >= 1");
@@ -204,10 +205,10 @@ bool LoopCloser::compute_sim3(Map* map, KeyFrame* kf, const std::vector<long>& c
     g.map_points = m;
     std::fill(g.outliers.begin(), g.outliers.end(), false);
     const OptimizationSummary pose = optimize_pose(&g, camera_, optimizer_);
-    if (pose.inliers < config_.min_projected_matches) {
+    if (pose.inliers < config_.min_pose_inliers) {
       r->message = "Sim3 with keyframe " + std::to_string(id) + ": " + std::to_string(pose.inliers) +
-                   " inliers of the pose on the projected matches, expected >= " +
-                   std::to_string(config_.min_projected_matches);
+                   " inliers of the pose on the " + std::to_string(count) + " projected matches, expected >= " +
+                   std::to_string(config_.min_pose_inliers);
       continue;
     }
     // Drift grows with the path: a loop that would move the current keyframe much further

@@ -8,6 +8,7 @@
 #include <cstring>
 #include <map>
 #include <set>
+#include <stdexcept>
 
 #include <gtest/gtest.h>
 
@@ -142,7 +143,7 @@ TEST(SlamLoopClosingTest, ClosesTheRectangleAndCutsTheError) {
               (p_LC - p_LC_true).norm(), p_LC_true.norm(), loop.sim3_inliers, loop.pose_inliers);
   EXPECT_LT((p_LC - p_LC_true).norm(), 2.5);
   EXPECT_GE(loop.sim3_inliers, LoopCloserConfig{}.min_bow_matches);
-  EXPECT_GE(loop.pose_inliers, LoopCloserConfig{}.min_projected_matches);
+  EXPECT_GE(loop.pose_inliers, LoopCloserConfig{}.min_pose_inliers);
   EXPECT_EQ(slam.map().loop_edges().size(), slam.loops().size());
   // The correction against the path since the loop keyframe (the aliasing guard).
   std::printf("loop correction %.3f after a path of %.1f (map units): %.4f of it, bound %.2f\n",
@@ -184,6 +185,24 @@ TEST(SlamLoopClosingTest, ClosesTheRectangleAndCutsTheError) {
     named = named || r.message.find("moves the keyframe by") != std::string::npos;
   }
   EXPECT_TRUE(named) << "no loop refused for its correction";
+
+  // Likewise with more pose inliers required than this loop has (issue 12: the ring's one
+  // loop that made its region worse had 40).
+  SlamConfig few = config;
+  few.loop_closer.min_pose_inliers = loop.pose_inliers + 1;
+  MonocularSlam unconvinced(few);
+  for (std::size_t k = 0; k < shots.size() && shots[k].utime <= loop_utimes.first; ++k) {
+    unconvinced.track(shots[k].utime, images[k]);
+  }
+  EXPECT_TRUE(unconvinced.loops().empty());
+  named = false;
+  for (const LoopResult& r : unconvinced.rejected_loops()) {
+    named = named || r.message.find("inliers of the pose") != std::string::npos;
+  }
+  EXPECT_TRUE(named) << "no loop refused for its pose inliers";
+  LoopCloserConfig bad;
+  bad.min_pose_inliers = 2;
+  EXPECT_THROW(bad.validate(), std::invalid_argument);
 }
 
 }  // namespace

@@ -19,6 +19,12 @@ struct LoopCloserConfig {
   int consistency = 3;             // [-] consecutive keyframes whose candidate groups must agree
   int min_bow_matches = 20;        // [-] bag-of-words matches with a candidate for the Sim3
   int min_projected_matches = 40;  // [-] matches after the Sim3-guided projection
+  /// [-] of those matches, how many must agree with the current camera re-estimated on them.
+  /// Issue 12: on the whole ring a loop between keyframes 64 apart (4542 -> 4478) passed
+  /// with 40 pose inliers (of 138 matches) and moved its region from 0.11 m to 3.92 m of
+  /// relative error; the 25 others, and every loop of the boustrophedon, hammer and rectangle
+  /// runs flown, had 106-600 (measured). 80 refuses the first and keeps all the others.
+  int min_pose_inliers = 80;
   int essential_min_weight = 100;  // [-] covisibility weight of an essential-graph edge
   int pose_graph_iterations = 20;  // [-]
   int global_ba_iterations = 10;   // [-]
@@ -71,7 +77,7 @@ struct LoopResult {
 /// A candidate is trusted only if (issue 12: a loop on weak evidence between adjacent legs
 /// of a boustrophedon made the map worse) at least min_bow_matches correspondences agree with
 /// the refined Sim3, at least min_projected_matches loop points are found by the projection,
-/// at least min_projected_matches of them agree with the re-estimated pose, and the loop moves
+/// at least min_pose_inliers of them agree with the re-estimated pose, and the loop moves
 /// the current keyframe by at most max_correction_per_path of the path travelled since the
 /// loop keyframe; the rejected candidate's reason is in LoopResult::message.
 class LoopCloser {
