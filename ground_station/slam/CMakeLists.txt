@@ -44,6 +44,10 @@ if(SKYOBS_BUILD_BENCH)
   skyobs_add_executable(orb_bench
     SOURCES bench/orb_bench.cpp
     DEPS skyobs::slam skyobs::sim_camera skyobs::sim_gusts skyobs::sim_coverage)
+  # The global bundle adjustment of a whole mission's map (synthetic), per linear solver.
+  skyobs_add_executable(global_ba_bench
+    SOURCES bench/global_ba_bench.cpp
+    DEPS skyobs::slam)
 endif()
 
 # gs/slam: MonocularSlam wired to DSAAM flows (camera_image_t in; keyframe_t and

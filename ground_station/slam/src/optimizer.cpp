@@ -2,13 +2,26 @@
 #include "skyobs/slam/optimizer.hpp"
 
 #include <algorithm>
+#include <deque>
+#include <memory>
+#include <mutex>
 #include <map>
 #include <set>
 
 #include <ceres/ceres.h>
 #include <ceres/rotation.h>
+#include <dlfcn.h>
 
 namespace skyobs::slam {
+
+void limit_blas_to_one_thread() {
+  static std::once_flag once;
+  std::call_once(once, [] {
+    for (const char* name : {"openblas_set_num_threads", "mkl_set_num_threads", "bli_thread_set_num_threads"}) {
+      if (void* f = dlsym(RTLD_DEFAULT, name)) reinterpret_cast<void (*)(int)>(f)(1);
+    }
+  });
+}
 
 namespace {
 
@@ -17,9 +30,7 @@ ceres::Solver::Options solver_options(int iterations, ceres::LinearSolverType ty
   o.max_num_iterations = iterations;
   o.linear_solver_type = type;
   o.num_threads = 1;  // deterministic: one thread, whatever the machine
-  // Eigen's sparse Cholesky rather than SuiteSparse's: CHOLMOD's supernodal factorisation
-  // calls the system BLAS, which may be a multithreaded one.
-  o.sparse_linear_algebra_library_type = ceres::EIGEN_SPARSE;
+  o.sparse_linear_algebra_library_type = ceres::EIGEN_SPARSE;  // see OptimizerConfig::large_solver
   o.logging_type = ceres::SILENT;
   o.minimizer_progress_to_stdout = false;
   return o;
@@ -276,9 +287,18 @@ OptimizationSummary bundle_adjust(Map* map, const std::set<long>& free_kfs, cons
                                   const std::vector<MapPoint*>& points, const PinholeCamera& cam,
                                   int iterations, const OptimizerConfig& config) {
   OptimizationSummary s;
-  std::map<long, std::array<double, 6>> poses;
-  for (const long id : free_kfs) poses[id] = to_params(map->keyframe(id)->X_CM());
-  for (const long id : fixed_kfs) poses[id] = to_params(map->keyframe(id)->X_CM());
+  // The parameters in one array each, in id order (poses) and in the order of `points`: an
+  // explicit ordering (below) lists its groups by address, which then follows those orders
+  // instead of the heap's.
+  std::map<long, double*> poses;
+  for (const long id : free_kfs) poses[id] = nullptr;
+  for (const long id : fixed_kfs) poses[id] = nullptr;
+  std::vector<std::array<double, 6>> pose_params;
+  pose_params.reserve(poses.size());
+  for (auto& [id, pose] : poses) {
+    pose_params.push_back(to_params(map->keyframe(id)->X_CM()));
+    pose = pose_params.back().data();
+  }
   std::vector<Eigen::Vector3d> p(points.size());
   for (std::size_t k = 0; k < points.size(); ++k) p[k] = points[k]->p_M();
 
@@ -291,9 +311,13 @@ OptimizationSummary bundle_adjust(Map* map, const std::set<long>& free_kfs, cons
   ceres::HuberLoss huber(config.huber_delta);  // one loss lent to every residual
   PoseLinearisations cache;
   std::map<long, int> cache_index;
-  for (const auto& [id, pose] : poses) cache_index[id] = cache.add(pose.data());
+  for (const auto& [id, pose] : poses) cache_index[id] = cache.add(pose);
+  // The cost functions live here, in a few large blocks, rather than one heap object per
+  // observation that the problem deletes (5 % of a large BA's CPU went to freeing them).
+  std::deque<ReprojectionCost> costs;
   ceres::Problem::Options options;
   options.loss_function_ownership = ceres::DO_NOT_TAKE_OWNERSHIP;
+  options.cost_function_ownership = ceres::DO_NOT_TAKE_OWNERSHIP;
   options.evaluation_callback = &cache;
   ceres::Problem problem(options);
   for (std::size_t k = 0; k < points.size(); ++k) {
@@ -304,28 +328,58 @@ OptimizationSummary bundle_adjust(Map* map, const std::set<long>& free_kfs, cons
       ReprojectionError e(kf->frame().pixel(static_cast<std::size_t>(i)),
                           std::sqrt(kf->frame().sigma2(static_cast<std::size_t>(i))), cam);
       obs.push_back(Obs{k, kf_id, e});
-      problem.AddResidualBlock(new ReprojectionCost(e, &cache, cache_index.at(kf_id)), &huber, it->second.data(),
-                               p[k].data());
+      costs.emplace_back(e, &cache, cache_index.at(kf_id));
+      problem.AddResidualBlock(&costs.back(), &huber, it->second, p[k].data());
     }
   }
   if (obs.empty()) return s;
-  for (const long id : fixed_kfs) problem.SetParameterBlockConstant(poses[id].data());
+  for (const long id : fixed_kfs) problem.SetParameterBlockConstant(poses[id]);
   ceres::Solver::Summary summary;
   const bool dense = static_cast<int>(free_kfs.size()) <= config.dense_schur_max_keyframes;
   s.sparse = !dense;
-  ceres::Solve(solver_options(iterations, dense ? ceres::DENSE_SCHUR : ceres::SPARSE_SCHUR), &problem, &summary);
+  ceres::Solver::Options solver = solver_options(iterations, ceres::DENSE_SCHUR);
+  if (!dense) {
+    // The Schur elimination's groups given (points first, then the poses) rather than found
+    // by Ceres' independent-set search over the whole problem: a third of the preprocessing
+    // of a 1000-keyframe BA (global_ba_bench). Local BAs keep Ceres' own ordering (and their
+    // bits).
+    auto ordering = std::make_shared<ceres::ParameterBlockOrdering>();
+    for (Eigen::Vector3d& q : p) ordering->AddElementToGroup(q.data(), 0);
+    for (auto& [id, pose] : poses) ordering->AddElementToGroup(pose, 1);
+    solver.linear_solver_ordering = ordering;
+    switch (config.large_solver) {
+      case OptimizerConfig::LargeSolver::kEigenSparseSchur:
+        solver.linear_solver_type = ceres::SPARSE_SCHUR;
+        break;
+      case OptimizerConfig::LargeSolver::kSuiteSparseSchur:
+        solver.linear_solver_type = ceres::SPARSE_SCHUR;
+        solver.sparse_linear_algebra_library_type = ceres::SUITE_SPARSE;
+        limit_blas_to_one_thread();
+        break;
+      case OptimizerConfig::LargeSolver::kIterativeSchur:
+        solver.linear_solver_type = ceres::ITERATIVE_SCHUR;
+        solver.preconditioner_type = ceres::SCHUR_JACOBI;
+        break;
+    }
+  }
+  ceres::Solve(solver, &problem, &summary);
+  s.iterations = static_cast<int>(summary.iterations.size()) - 1;
+  s.observations = static_cast<int>(obs.size());
+  s.jacobian_s = summary.jacobian_evaluation_time_in_seconds;
+  s.linear_solver_s = summary.linear_solver_time_in_seconds;
+  s.total_s = summary.total_time_in_seconds;
   s.initial_cost = summary.initial_cost;
   s.final_cost = summary.final_cost;
   s.converged = summary.IsSolutionUsable();
   if (!s.converged) return s;
 
-  for (const long id : free_kfs) map->keyframe(id)->set_X_CM(from_params(poses[id].data()));
+  for (const long id : free_kfs) map->keyframe(id)->set_X_CM(from_params(poses[id]));
   for (std::size_t k = 0; k < points.size(); ++k) points[k]->set_p_M(p[k]);
   // Erase the outlier observations (ORB-SLAM does so after its second pass).
   for (const Obs& o : obs) {
     MapPoint* mp = points[o.point];
     if (mp->bad()) continue;
-    const double e2 = squared_residual(o.error, poses[o.kf].data(), p[o.point].data());
+    const double e2 = squared_residual(o.error, poses[o.kf], p[o.point].data());
     const Eigen::Vector3d p_C = map->keyframe(o.kf)->X_CM() * p[o.point];
     if (e2 > config.chi2_outlier || p_C.z() <= 0.0) {
       map->erase_observation(map->keyframe(o.kf), mp);

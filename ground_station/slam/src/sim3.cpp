@@ -10,6 +10,8 @@
 #include <ceres/ceres.h>
 #include <ceres/rotation.h>
 
+#include "skyobs/slam/optimizer.hpp"
+
 namespace skyobs::slam {
 
 Eigen::Isometry3d Sim3::to_isometry() const {
@@ -303,8 +305,9 @@ Sim3GraphSummary optimize_sim3_graph(std::map<long, Sim3>* S_iW, const std::vect
   if (edges.empty()) return out;
   ceres::Solver::Options options;
   options.max_num_iterations = iterations;
-  options.linear_solver_type = ceres::SPARSE_NORMAL_CHOLESKY;
+  options.linear_solver_type = ceres::SPARSE_NORMAL_CHOLESKY;  // CHOLMOD
   options.num_threads = 1;
+  limit_blas_to_one_thread();
   options.logging_type = ceres::SILENT;
   ceres::Solver::Summary summary;
   ceres::Solve(options, &problem, &summary);

@@ -3,6 +3,7 @@
 
 #include <algorithm>
 #include <array>
+#include <cstring>
 #include <random>
 #include <string>
 #include <vector>
@@ -290,26 +291,43 @@ TEST(SlamOptimizerTest, LocalBundleAdjustmentReducesTheReprojectionError) {
 }
 
 // Past OptimizerConfig::dense_schur_max_keyframes free keyframes the bundle adjustment solves
-// with a sparse Cholesky (the global BA of a large map): the same minimum as the dense one.
+// with a sparse Cholesky (the global BA of a large map), CHOLMOD's or Eigen's: the same
+// minimum as the dense one, and the same bits when run again.
 TEST(SlamOptimizerTest, SparseAndDenseSchurBundleAdjustmentsAgree) {
   const PinholeCamera cam = crop_camera();
-  FourKeyframes dense, sparse;
+  FourKeyframes dense;
   make_four_keyframes(cam, &dense);
-  make_four_keyframes(cam, &sparse);
-  OptimizerConfig sparse_config;
-  sparse_config.dense_schur_max_keyframes = 2;  // 3 free keyframes: sparse
   const OptimizationSummary d = global_bundle_adjustment(&dense.map, cam, 10, OptimizerConfig{});
-  const OptimizationSummary s = global_bundle_adjustment(&sparse.map, cam, 10, sparse_config);
   ASSERT_TRUE(d.converged);
-  ASSERT_TRUE(s.converged);
   EXPECT_FALSE(d.sparse);
-  EXPECT_TRUE(s.sparse);
-  EXPECT_LT(s.final_cost, 0.2 * s.initial_cost);
-  EXPECT_EQ(d.initial_cost, s.initial_cost);
-  EXPECT_NEAR(s.final_cost, d.final_cost, 1e-6 * d.final_cost);
-  EXPECT_EQ(s.inliers, d.inliers);
-  for (std::size_t k = 0; k < 4; ++k) {
-    EXPECT_LT((sparse.kfs[k]->X_CM().translation() - dense.kfs[k]->X_CM().translation()).norm(), 1e-6) << k;
+  for (const auto solver : {OptimizerConfig::LargeSolver::kSuiteSparseSchur, OptimizerConfig::LargeSolver::kEigenSparseSchur}) {
+    SCOPED_TRACE(solver == OptimizerConfig::LargeSolver::kSuiteSparseSchur ? "CHOLMOD" : "Eigen");
+    FourKeyframes sparse, again;
+    make_four_keyframes(cam, &sparse);
+    make_four_keyframes(cam, &again);
+    OptimizerConfig sparse_config;
+    sparse_config.dense_schur_max_keyframes = 2;  // 3 free keyframes: sparse
+    sparse_config.large_solver = solver;
+    const OptimizationSummary s = global_bundle_adjustment(&sparse.map, cam, 10, sparse_config);
+    ASSERT_TRUE(s.converged);
+    EXPECT_TRUE(s.sparse);
+    EXPECT_EQ(s.observations, 1200);
+    EXPECT_GT(s.iterations, 0);
+    EXPECT_LT(s.final_cost, 0.2 * s.initial_cost);
+    EXPECT_NEAR(d.initial_cost, s.initial_cost, 1e-12 * d.initial_cost);  // summed in another order
+    EXPECT_NEAR(s.final_cost, d.final_cost, 1e-6 * d.final_cost);
+    EXPECT_EQ(s.inliers, d.inliers);
+    for (std::size_t k = 0; k < 4; ++k) {
+      EXPECT_LT((sparse.kfs[k]->X_CM().translation() - dense.kfs[k]->X_CM().translation()).norm(), 1e-6) << k;
+    }
+    const OptimizationSummary a = global_bundle_adjustment(&again.map, cam, 10, sparse_config);
+    EXPECT_EQ(a.final_cost, s.final_cost);
+    for (std::size_t k = 0; k < 4; ++k) {
+      EXPECT_EQ(std::memcmp(again.kfs[k]->X_CM().matrix().data(), sparse.kfs[k]->X_CM().matrix().data(),
+                            16 * sizeof(double)),
+                0)
+          << k;
+    }
   }
 }
 

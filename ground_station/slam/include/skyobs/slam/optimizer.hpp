@@ -114,6 +114,14 @@ class PoseReprojectionCost final : public ceres::SizedCostFunction<2, 6> {
 std::array<double, 6> to_params(const Eigen::Isometry3d& X_CM);
 Eigen::Isometry3d from_params(const double* params);
 
+/// CHOLMOD's supernodal factorisation (the large bundle adjustments, the essential graph)
+/// calls the system BLAS. install-deps gives Debian's ATLAS, which is serial; a machine whose
+/// libblas.so.3 is a threaded OpenBLAS, MKL or BLIS would factorise on every core, against
+/// this library's one thread (and such a BLAS' results can depend on its thread count). This
+/// asks it for one thread, through its own entry point if the process has one; the first
+/// call does it, later ones nothing.
+void limit_blas_to_one_thread();
+
 /// Parameters of the optimisations.
 struct OptimizerConfig {
   double huber_delta = 2.447;  // [-] sqrt(5.991): chi2 95 %, 2 dof, in units of sigma
@@ -126,10 +134,21 @@ struct OptimizerConfig {
   bool pose_stop_when_settled = true;
   int ba_iterations = 10;      // [-] local and initial bundle adjustments
   // [-] bundle adjustments freeing more keyframes solve the reduced camera system with a
-  // sparse Cholesky (Ceres' SPARSE_SCHUR on Eigen's, no BLAS threads) instead of a dense one,
-  // whose n^3 stalled a whole ring at 1600 keyframes (a 20 s profile of its global BA: 77 %
-  // in the dense factorisation). Local BAs (dozens of keyframes) stay dense.
+  // sparse Cholesky (Ceres' SPARSE_SCHUR) instead of a dense one, whose n^3 stalled a whole
+  // ring at 1600 keyframes (a 20 s profile of its global BA: 77 % in the dense
+  // factorisation). Local BAs (dozens of keyframes) stay dense.
   int dense_schur_max_keyframes = 200;
+  /// How a bundle adjustment past dense_schur_max_keyframes solves its reduced camera system.
+  /// CHOLMOD by default: on a synthetic 3700-keyframe map (global_ba_bench 37 100) its BA took
+  /// 62.6 s against 115.9 s with Eigen's simplicial Cholesky (linear solver 24.6 s against
+  /// 66.7), to the same cost and poses; conjugate gradients were 7x slower than Eigen at 1000
+  /// keyframes.
+  enum class LargeSolver {
+    kEigenSparseSchur,   // SPARSE_SCHUR, Eigen's simplicial Cholesky
+    kSuiteSparseSchur,   // SPARSE_SCHUR, CHOLMOD (supernodal; limit_blas_to_one_thread)
+    kIterativeSchur,     // ITERATIVE_SCHUR, conjugate gradients with the SCHUR_JACOBI preconditioner
+  };
+  LargeSolver large_solver = LargeSolver::kSuiteSparseSchur;
 };
 
 /// What an optimisation did, like Ceres' Solver::Summary.
@@ -141,6 +160,13 @@ struct OptimizationSummary {
   int outliers = 0;
   bool sparse = false;  // a bundle adjustment solved with SPARSE_SCHUR (dense_schur_max_keyframes)
   int rounds = 0;       // pose optimisation: rounds solved (it stops once a round changes no outlier)
+  int iterations = 0;   // [-] Ceres iterations (of the last round for the pose optimisation)
+  int observations = 0; // [-] bundle adjustments: residual blocks
+  // [s] Ceres' own wall-clock split of a bundle adjustment (diagnostics for benchmarks: no
+  // result depends on them).
+  double jacobian_s = 0.0;
+  double linear_solver_s = 0.0;
+  double total_s = 0.0;
 };
 
 /// Pose-only optimisation (ORB-SLAM's PoseOptimization): refines f.X_CM from the matched map
