@@ -283,106 +283,36 @@ OptimizationSummary optimize_pose(Frame* f, const PinholeCamera& cam, const Opti
 
 namespace {
 
+// Stops Ceres when *cancel is set (GlobalBundleAdjustmentJob::cancel).
+class CancelCallback final : public ceres::IterationCallback {
+ public:
+  explicit CancelCallback(const std::atomic<bool>* cancel) : cancel_(cancel) {}
+  ceres::CallbackReturnType operator()(const ceres::IterationSummary&) override {
+    return cancel_->load() ? ceres::SOLVER_ABORT : ceres::SOLVER_CONTINUE;
+  }
+
+ private:
+  const std::atomic<bool>* cancel_;
+};
+
 OptimizationSummary bundle_adjust(Map* map, const std::set<long>& free_kfs, const std::set<long>& fixed_kfs,
                                   const std::vector<MapPoint*>& points, const PinholeCamera& cam,
                                   int iterations, const OptimizerConfig& config) {
-  OptimizationSummary s;
-  // The parameters in one array each, in id order (poses) and in the order of `points`: an
-  // explicit ordering (below) lists its groups by address, which then follows those orders
-  // instead of the heap's.
-  std::map<long, double*> poses;
-  for (const long id : free_kfs) poses[id] = nullptr;
-  for (const long id : fixed_kfs) poses[id] = nullptr;
-  std::vector<std::array<double, 6>> pose_params;
-  pose_params.reserve(poses.size());
-  for (auto& [id, pose] : poses) {
-    pose_params.push_back(to_params(map->keyframe(id)->X_CM()));
-    pose = pose_params.back().data();
-  }
-  std::vector<Eigen::Vector3d> p(points.size());
-  for (std::size_t k = 0; k < points.size(); ++k) p[k] = points[k]->p_M();
-
-  struct Obs {
-    std::size_t point;
-    long kf;
-    ReprojectionError error;
-  };
-  std::vector<Obs> obs;
-  ceres::HuberLoss huber(config.huber_delta);  // one loss lent to every residual
-  PoseLinearisations cache;
-  std::map<long, int> cache_index;
-  for (const auto& [id, pose] : poses) cache_index[id] = cache.add(pose);
-  // The cost functions live here, in a few large blocks, rather than one heap object per
-  // observation that the problem deletes (5 % of a large BA's CPU went to freeing them).
-  std::deque<ReprojectionCost> costs;
-  ceres::Problem::Options options;
-  options.loss_function_ownership = ceres::DO_NOT_TAKE_OWNERSHIP;
-  options.cost_function_ownership = ceres::DO_NOT_TAKE_OWNERSHIP;
-  options.evaluation_callback = &cache;
-  ceres::Problem problem(options);
-  for (std::size_t k = 0; k < points.size(); ++k) {
-    for (const auto& [kf_id, i] : points[k]->observations()) {
-      const auto it = poses.find(kf_id);
-      if (it == poses.end()) continue;
-      const KeyFrame* kf = map->keyframe(kf_id);
-      ReprojectionError e(kf->frame().pixel(static_cast<std::size_t>(i)),
-                          std::sqrt(kf->frame().sigma2(static_cast<std::size_t>(i))), cam);
-      obs.push_back(Obs{k, kf_id, e});
-      costs.emplace_back(e, &cache, cache_index.at(kf_id));
-      problem.AddResidualBlock(&costs.back(), &huber, it->second, p[k].data());
-    }
-  }
-  if (obs.empty()) return s;
-  for (const long id : fixed_kfs) problem.SetParameterBlockConstant(poses[id]);
-  ceres::Solver::Summary summary;
-  const bool dense = static_cast<int>(free_kfs.size()) <= config.dense_schur_max_keyframes;
-  s.sparse = !dense;
-  ceres::Solver::Options solver = solver_options(iterations, ceres::DENSE_SCHUR);
-  if (!dense) {
-    // The Schur elimination's groups given (points first, then the poses) rather than found
-    // by Ceres' independent-set search over the whole problem: a third of the preprocessing
-    // of a 1000-keyframe BA (global_ba_bench). Local BAs keep Ceres' own ordering (and their
-    // bits).
-    auto ordering = std::make_shared<ceres::ParameterBlockOrdering>();
-    for (Eigen::Vector3d& q : p) ordering->AddElementToGroup(q.data(), 0);
-    for (auto& [id, pose] : poses) ordering->AddElementToGroup(pose, 1);
-    solver.linear_solver_ordering = ordering;
-    switch (config.large_solver) {
-      case OptimizerConfig::LargeSolver::kEigenSparseSchur:
-        solver.linear_solver_type = ceres::SPARSE_SCHUR;
-        break;
-      case OptimizerConfig::LargeSolver::kSuiteSparseSchur:
-        solver.linear_solver_type = ceres::SPARSE_SCHUR;
-        solver.sparse_linear_algebra_library_type = ceres::SUITE_SPARSE;
-        limit_blas_to_one_thread();
-        break;
-      case OptimizerConfig::LargeSolver::kIterativeSchur:
-        solver.linear_solver_type = ceres::ITERATIVE_SCHUR;
-        solver.preconditioner_type = ceres::SCHUR_JACOBI;
-        break;
-    }
-  }
-  ceres::Solve(solver, &problem, &summary);
-  s.iterations = static_cast<int>(summary.iterations.size()) - 1;
-  s.observations = static_cast<int>(obs.size());
-  s.jacobian_s = summary.jacobian_evaluation_time_in_seconds;
-  s.linear_solver_s = summary.linear_solver_time_in_seconds;
-  s.total_s = summary.total_time_in_seconds;
-  s.initial_cost = summary.initial_cost;
-  s.final_cost = summary.final_cost;
-  s.converged = summary.IsSolutionUsable();
+  BundleProblem problem = make_bundle_problem(*map, free_kfs, fixed_kfs, points, cam);
+  std::vector<bool> outlier;
+  OptimizationSummary s = solve_bundle_problem(&problem, iterations, config, &outlier);
   if (!s.converged) return s;
-
-  for (const long id : free_kfs) map->keyframe(id)->set_X_CM(from_params(poses[id]));
-  for (std::size_t k = 0; k < points.size(); ++k) points[k]->set_p_M(p[k]);
+  for (std::size_t k = 0; k < problem.keyframes.size(); ++k) {
+    if (!problem.fixed[k]) map->keyframe(problem.keyframes[k])->set_X_CM(from_params(problem.poses[k].data()));
+  }
+  for (std::size_t k = 0; k < points.size(); ++k) points[k]->set_p_M(problem.p_M[k]);
   // Erase the outlier observations (ORB-SLAM does so after its second pass).
-  for (const Obs& o : obs) {
+  for (std::size_t k = 0; k < problem.observations.size(); ++k) {
+    const BundleProblem::Observation& o = problem.observations[k];
     MapPoint* mp = points[o.point];
     if (mp->bad()) continue;
-    const double e2 = squared_residual(o.error, poses[o.kf], p[o.point].data());
-    const Eigen::Vector3d p_C = map->keyframe(o.kf)->X_CM() * p[o.point];
-    if (e2 > config.chi2_outlier || p_C.z() <= 0.0) {
-      map->erase_observation(map->keyframe(o.kf), mp);
+    if (outlier[k]) {
+      map->erase_observation(map->keyframe(problem.keyframes[o.keyframe]), mp);
       ++s.outliers;
     } else {
       ++s.inliers;
@@ -426,6 +356,116 @@ OptimizationSummary global_bundle_adjustment(Map* map, const PinholeCamera& cam,
   free_kfs.erase(root);
   fixed.insert(root);
   return bundle_adjust(map, free_kfs, fixed, map->points(), cam, iterations, config);
+}
+
+BundleProblem make_bundle_problem(const Map& map, const std::set<long>& free_kfs, const std::set<long>& fixed_kfs,
+                                  const std::vector<MapPoint*>& points, const PinholeCamera& cam) {
+  BundleProblem b;
+  std::set<long> ids(free_kfs);
+  ids.insert(fixed_kfs.begin(), fixed_kfs.end());
+  std::map<long, std::size_t> index;
+  for (const long id : ids) {
+    index[id] = b.keyframes.size();
+    b.keyframes.push_back(id);
+    b.poses.push_back(to_params(map.keyframe(id)->X_CM()));
+    const bool fixed = free_kfs.count(id) == 0;
+    b.fixed.push_back(fixed);
+    b.free_keyframes += fixed ? 0 : 1;
+  }
+  b.points.reserve(points.size());
+  b.p_M.reserve(points.size());
+  for (std::size_t k = 0; k < points.size(); ++k) {
+    b.points.push_back(points[k]->id());
+    b.p_M.push_back(points[k]->p_M());
+    for (const auto& [kf_id, i] : points[k]->observations()) {
+      const auto it = index.find(kf_id);
+      if (it == index.end()) continue;
+      const Frame& f = map.keyframe(kf_id)->frame();
+      const ReprojectionError e(f.pixel(static_cast<std::size_t>(i)), std::sqrt(f.sigma2(static_cast<std::size_t>(i))), cam);
+      b.observations.push_back(BundleProblem::Observation{k, it->second, i, e});
+    }
+  }
+  return b;
+}
+
+OptimizationSummary solve_bundle_problem(BundleProblem* b, int iterations, const OptimizerConfig& config,
+                                         std::vector<bool>* outlier, const std::atomic<bool>* cancel) {
+  OptimizationSummary s;
+  outlier->assign(b->observations.size(), false);
+  if (b->observations.empty()) return s;
+  ceres::HuberLoss huber(config.huber_delta);  // one loss lent to every residual
+  // The parameters sit in one array each (poses in id order, points in their order): the
+  // explicit ordering below lists its groups by address, which then follows those orders
+  // rather than the heap's.
+  PoseLinearisations cache;
+  for (const auto& pose : b->poses) cache.add(pose.data());
+  // The cost functions live here, in a few large blocks, rather than one heap object per
+  // observation that the problem deletes (5 % of a large BA's CPU went to freeing them).
+  std::deque<ReprojectionCost> costs;
+  ceres::Problem::Options options;
+  options.loss_function_ownership = ceres::DO_NOT_TAKE_OWNERSHIP;
+  options.cost_function_ownership = ceres::DO_NOT_TAKE_OWNERSHIP;
+  options.evaluation_callback = &cache;
+  ceres::Problem problem(options);
+  for (const BundleProblem::Observation& o : b->observations) {
+    costs.emplace_back(o.error, &cache, static_cast<int>(o.keyframe));
+    problem.AddResidualBlock(&costs.back(), &huber, b->poses[o.keyframe].data(), b->p_M[o.point].data());
+  }
+  for (std::size_t k = 0; k < b->keyframes.size(); ++k) {
+    if (b->fixed[k] && problem.HasParameterBlock(b->poses[k].data())) problem.SetParameterBlockConstant(b->poses[k].data());
+  }
+  const bool dense = b->free_keyframes <= config.dense_schur_max_keyframes;
+  s.sparse = !dense;
+  ceres::Solver::Options solver = solver_options(iterations, ceres::DENSE_SCHUR);
+  if (!dense) {
+    // The Schur elimination's groups given (points first, then the poses) rather than found
+    // by Ceres' independent-set search over the whole problem: a third of the preprocessing
+    // of a 1000-keyframe BA (global_ba_bench). Local BAs keep Ceres' own ordering (and their
+    // bits).
+    auto ordering = std::make_shared<ceres::ParameterBlockOrdering>();
+    for (Eigen::Vector3d& q : b->p_M) {
+      if (problem.HasParameterBlock(q.data())) ordering->AddElementToGroup(q.data(), 0);
+    }
+    for (auto& pose : b->poses) {
+      if (problem.HasParameterBlock(pose.data())) ordering->AddElementToGroup(pose.data(), 1);
+    }
+    solver.linear_solver_ordering = ordering;
+    switch (config.large_solver) {
+      case OptimizerConfig::LargeSolver::kEigenSparseSchur:
+        solver.linear_solver_type = ceres::SPARSE_SCHUR;
+        break;
+      case OptimizerConfig::LargeSolver::kSuiteSparseSchur:
+        solver.linear_solver_type = ceres::SPARSE_SCHUR;
+        solver.sparse_linear_algebra_library_type = ceres::SUITE_SPARSE;
+        limit_blas_to_one_thread();
+        break;
+      case OptimizerConfig::LargeSolver::kIterativeSchur:
+        solver.linear_solver_type = ceres::ITERATIVE_SCHUR;
+        solver.preconditioner_type = ceres::SCHUR_JACOBI;
+        break;
+    }
+  }
+  CancelCallback stop(cancel);
+  if (cancel != nullptr) solver.callbacks.push_back(&stop);
+  ceres::Solver::Summary summary;
+  ceres::Solve(solver, &problem, &summary);
+  s.iterations = static_cast<int>(summary.iterations.size()) - 1;
+  s.observations = static_cast<int>(b->observations.size());
+  s.jacobian_s = summary.jacobian_evaluation_time_in_seconds;
+  s.linear_solver_s = summary.linear_solver_time_in_seconds;
+  s.total_s = summary.total_time_in_seconds;
+  s.initial_cost = summary.initial_cost;
+  s.final_cost = summary.final_cost;
+  s.converged = summary.IsSolutionUsable() && summary.termination_type != ceres::USER_FAILURE;
+  if (!s.converged) return s;
+  for (std::size_t k = 0; k < b->observations.size(); ++k) {
+    const BundleProblem::Observation& o = b->observations[k];
+    const double* pose = b->poses[o.keyframe].data();
+    const double e2 = squared_residual(o.error, pose, b->p_M[o.point].data());
+    const Eigen::Vector3d p_C = from_params(pose) * b->p_M[o.point];
+    (*outlier)[k] = e2 > config.chi2_outlier || p_C.z() <= 0.0;
+  }
+  return s;
 }
 
 }  // namespace skyobs::slam

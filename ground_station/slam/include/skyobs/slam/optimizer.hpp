@@ -2,6 +2,8 @@
 #pragma once
 
 #include <array>
+#include <atomic>
+#include <set>
 #include <vector>
 
 #include <Eigen/Core>
@@ -189,5 +191,36 @@ OptimizationSummary local_bundle_adjustment(Map* map, KeyFrame* kf, const Pinhol
 /// Bundle adjustment of every keyframe and point, first keyframe fixed (after initialisation).
 OptimizationSummary global_bundle_adjustment(Map* map, const PinholeCamera& cam, int iterations,
                                              const OptimizerConfig& config = OptimizerConfig{});
+
+/// A bundle adjustment's data copied out of the map, to be solved away from it (the global
+/// BA after a loop, on a thread of its own: GlobalBundleAdjustmentJob). The bundle
+/// adjustments above are make_bundle_problem, solve_bundle_problem, then the solution
+/// written back.
+struct BundleProblem {
+  struct Observation {
+    std::size_t point;     // index into points
+    std::size_t keyframe;  // index into keyframes
+    int keypoint;          // [-] index in the keyframe's frame
+    ReprojectionError error;
+  };
+  std::vector<long> keyframes;               // ids, ascending
+  std::vector<std::array<double, 6>> poses;  // [w t] of each keyframe's X_CM
+  std::vector<bool> fixed;                   // per keyframe
+  int free_keyframes = 0;
+  std::vector<long> points;                  // map point ids
+  std::vector<Eigen::Vector3d> p_M;          // per point
+  std::vector<Observation> observations;     // by point, then by keyframe id
+};
+
+/// Copies the keyframes free_kfs (optimised) and fixed_kfs (held), the points and their
+/// observations by those keyframes.
+BundleProblem make_bundle_problem(const Map& map, const std::set<long>& free_kfs, const std::set<long>& fixed_kfs,
+                                  const std::vector<MapPoint*>& points, const PinholeCamera& cam);
+
+/// Solves it in place (poses, p_M) with the Huber loss; then (*outlier)[k] tells whether
+/// observation k is beyond chi2_outlier or behind its camera. Setting *cancel (if given)
+/// stops Ceres at its next iteration; the solution is then not usable (converged false).
+OptimizationSummary solve_bundle_problem(BundleProblem* problem, int iterations, const OptimizerConfig& config,
+                                         std::vector<bool>* outlier, const std::atomic<bool>* cancel = nullptr);
 
 }  // namespace skyobs::slam
