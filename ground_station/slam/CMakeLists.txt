@@ -1,6 +1,7 @@
 # SPDX-License-Identifier: MIT
 # skyobs::slam: the ORB-style monocular graph SLAM of the crop mission (thesis 3.3, 3.5.1:
-# a fork of ORB-SLAM2), run as deterministic single-threaded steps. Transport-free.
+# a fork of ORB-SLAM2), run as deterministic steps (the global BA after a loop may solve on a
+# thread of its own, merged at a keyframe fixed by the data). Transport-free.
 find_package(OpenCV REQUIRED COMPONENTS core imgproc features2d calib3d)
 find_package(Ceres REQUIRED)
 
@@ -21,11 +22,12 @@ skyobs_add_library(skyobs_slam ALIAS skyobs::slam
     src/vocabulary.cpp
     src/sim3.cpp
     src/loop_closer.cpp
+    src/global_bundle_adjustment.cpp
     src/edge_features.cpp
     src/stage_times.cpp
   INCLUDE ${CMAKE_CURRENT_SOURCE_DIR}/include
   PUBLIC_DEPS Eigen3::Eigen opencv_core opencv_features2d Ceres::ceres
-  PRIVATE_DEPS opencv_imgproc opencv_calib3d)
+  PRIVATE_DEPS opencv_imgproc opencv_calib3d Threads::Threads)
 # The committed vocabulary (data/orb_vocabulary.bin) is found through this directory.
 target_compile_definitions(skyobs_slam PRIVATE SKYOBS_SLAM_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data")
 

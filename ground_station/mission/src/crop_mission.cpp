@@ -363,6 +363,8 @@ CropRunResult RunCropMission(const CropMissionOptions& options) {
   run_options.executor = options.executor;
   const auto t_run = Clock::now();
   const dsaam::RunStats stats = system.run(run_options);
+  // The last loop's global BA, if still handed over, into the final map.
+  slam_node->finish();
   const double run_s = Since(t_run);
 
   // The final map against the truth.

@@ -62,6 +62,8 @@ void LoopCloserConfig::validate() const {
     fail("max_correction_per_path " + std::to_string(max_correction_per_path) + ", expected > 0");
   if (pose_graph_iterations < 1) fail("pose_graph_iterations " + std::to_string(pose_graph_iterations) + ", expected >= 1");
   if (global_ba_iterations < 0) fail("global_ba_iterations " + std::to_string(global_ba_iterations) + ", expected >= 0");
+  if (global_ba_handover_keyframes < 0)
+    fail("global_ba_handover_keyframes " + std::to_string(global_ba_handover_keyframes) + ", expected >= 0");
 }
 
 LoopCloser::LoopCloser(const PinholeCamera& camera, const LoopCloserConfig& config, const OptimizerConfig& optimizer)
@@ -70,6 +72,10 @@ LoopCloser::LoopCloser(const PinholeCamera& camera, const LoopCloserConfig& conf
 LoopResult LoopCloser::process(Map* map, KeyFrame* kf, const PlaceDatabase& places) {
   LoopResult r;
   r.keyframe = kf->id();
+  if (global_ba_ != nullptr && ++global_ba_keyframes_ >= config_.global_ba_handover_keyframes) {
+    r.merged_global_ba = global_ba_->merge(map);
+    global_ba_.reset();
+  }
   if (kf->id() < last_loop_keyframe_ + config_.min_keyframes_between) {
     r.message = "too soon after the last loop";
     return r;
@@ -82,12 +88,25 @@ LoopResult LoopCloser::process(Map* map, KeyFrame* kf, const PlaceDatabase& plac
   r.detected = true;
   std::vector<MapPoint*> loop_matches;
   if (!compute_sim3(map, kf, candidates, &r, &loop_matches)) return r;
+  // A global BA still running solves the map this loop is about to change: dropped, the
+  // loop's own BA covers the whole map again (ORB-SLAM aborts it likewise).
+  if (global_ba_ != nullptr) {
+    r.cancelled_global_ba_cpu_s = global_ba_->cancel();
+    global_ba_.reset();
+  }
   correct(map, kf, loop_matches, &r);
   r.closed = true;
   last_loop_keyframe_ = kf->id();
   ++loops_closed_;
   groups_.clear();
   return r;
+}
+
+std::optional<GlobalBaMerge> LoopCloser::finish(Map* map) {
+  if (global_ba_ == nullptr) return std::nullopt;
+  GlobalBaMerge m = global_ba_->merge(map);
+  global_ba_.reset();
+  return m;
 }
 
 // ORB-SLAM's DetectLoop.
@@ -342,7 +361,10 @@ void LoopCloser::correct(Map* map, KeyFrame* kf, const std::vector<MapPoint*>& l
   }
   for (auto& [id, k] : map->keyframes()) k->set_X_CM(S.at(id).to_isometry());
   for (MapPoint* mp : map->points()) map->update_point(mp);
-  if (config_.global_ba_iterations > 0) {
+  if (config_.global_ba_iterations > 0 && config_.global_ba_handover_keyframes > 0) {
+    global_ba_ = std::make_unique<GlobalBundleAdjustmentJob>(*map, camera_, config_.global_ba_iterations, optimizer_);
+    global_ba_keyframes_ = 0;
+  } else if (config_.global_ba_iterations > 0) {
     r->global_ba = global_bundle_adjustment(map, camera_, config_.global_ba_iterations, optimizer_);
   }
   r->message = "loop closed with keyframe " + std::to_string(loop->id()) + ", scale " + std::to_string(r->S_cl.s);

@@ -420,7 +420,10 @@ bool MonocularSlam::insert_keyframe(const Frame& f) {
   bool closed = false;
   if (config_.loop_closing) {
     LoopResult loop = loop_closer_.process(&map_, kf, places_);
-    lap(loop.closed ? &times_.loop_correction : &times_.loop_detection);
+    lap(loop.closed || loop.merged_global_ba ? &times_.loop_correction : &times_.loop_detection);
+    // A handed-over global BA's thread counts with the loop correction, cancelled or not.
+    times_.loop_correction += loop.cancelled_global_ba_cpu_s;
+    if (loop.merged_global_ba) account(*loop.merged_global_ba);
     if (loop.closed) {
       // The map around the camera was rescaled by the Sim3: so is the motion per image.
       velocity_.translation() /= loop.S_cl.s;
@@ -432,6 +435,19 @@ bool MonocularSlam::insert_keyframe(const Frame& f) {
   }
   last_ = kf->frame();
   return closed;
+}
+
+void MonocularSlam::account(const GlobalBaMerge& merged) {
+  times_.loop_correction += merged.cpu_s;
+  if (!loops_.empty()) loops_.back().global_ba = merged.summary;  // the last loop's: a newer cancels it
+}
+
+void MonocularSlam::finish() {
+  const double cpu = thread_cpu_seconds();
+  const std::optional<GlobalBaMerge> merged = loop_closer_.finish(&map_);
+  if (!merged) return;
+  times_.loop_correction += thread_cpu_seconds() - cpu;
+  account(*merged);
 }
 
 // ORB-SLAM's KeyFrameCulling: a covisible keyframe of kf whose map points are, for more than

@@ -13,6 +13,7 @@ skyobs_add_test(slam_test
     geometry_test.cpp
     initializer_test.cpp
     optimizer_test.cpp
+    global_bundle_adjustment_test.cpp
     trajectory_error_test.cpp
     tum_trajectory_test.cpp
     vocabulary_test.cpp

@@ -95,8 +95,15 @@ TEST(SlamLoopClosingTest, ClosesTheRectangleAndCutsTheError) {
                      slam.map().keyframe(slam.loops().front().loop_keyframe)->frame().utime};
     }
   }
-  ASSERT_EQ(untracked, 0);
   ASSERT_FALSE(slam.loops().empty()) << "no loop closed";
+  // The loop's global BA was handed over to a thread (LoopCloserConfig::
+  // global_ba_handover_keyframes, more than the keyframes left in the flight): merged at the
+  // end of the run.
+  EXPECT_FALSE(slam.loops().front().global_ba.converged);
+  slam.finish();
+  EXPECT_TRUE(slam.loops().front().global_ba.converged);
+  EXPECT_GT(slam.loops().front().global_ba.final_cost, 0.0);
+  ASSERT_EQ(untracked, 0);
   const LoopResult& loop = slam.loops().front();
   const AlignedError e_before = ate(before, truth);
   // The same keyframes after the loop closure and the global bundle adjustment.
@@ -120,8 +127,11 @@ TEST(SlamLoopClosingTest, ClosesTheRectangleAndCutsTheError) {
   // The Sim3 correction, essential-graph optimisation and global bundle adjustment cut it by
   // at least 4x (measured 5.9x: 0.130 m; 4.3x with FAST 20; the Sim3 of the 3-D fit alone gave
   // 0.235 m; issue 12 asks for 5x on the end-to-start error of whole missions), and the whole
-  // flight ends within 0.1 % of its length (0.66 m; measured 0.126 m), the straight leg's
-  // bound of monocular_slam_test: the loop has undone the drift.
+  // flight ends within 0.1 % of its length (0.70 m; measured 0.246 m, 0.126 m with the
+  // global BA inside the loop's step: the three keyframes after the loop are then tracked on
+  // a map already bundle-adjusted, here only once merged, and this test has no local BA to
+  // refine them), the straight leg's bound of monocular_slam_test: the loop has undone the
+  // drift.
   EXPECT_LT(e_after.ate_rmse, 0.25 * e_before.ate_rmse);
   EXPECT_LT(e_final.ate_rmse, 0.001 * e_final.trajectory_length);
   // It closes on the first keyframes, from the last leg back over the start.
@@ -162,6 +172,7 @@ TEST(SlamLoopClosingTest, ClosesTheRectangleAndCutsTheError) {
   // traversals): a second run gives the same keyframe poses, bit for bit.
   MonocularSlam again(config);
   for (std::size_t k = 0; k < shots.size(); ++k) again.track(shots[k].utime, images[k]);
+  again.finish();
   const auto a = slam.keyframe_trajectory();
   const auto b = again.keyframe_trajectory();
   ASSERT_EQ(a.size(), b.size());

@@ -1,10 +1,13 @@
 // SPDX-License-Identifier: MIT
 #pragma once
 
+#include <memory>
+#include <optional>
 #include <set>
 #include <string>
 #include <vector>
 
+#include "skyobs/slam/global_bundle_adjustment.hpp"
 #include "skyobs/slam/map.hpp"
 #include "skyobs/slam/optimizer.hpp"
 #include "skyobs/slam/pinhole_camera.hpp"
@@ -28,6 +31,14 @@ struct LoopCloserConfig {
   int essential_min_weight = 100;  // [-] covisibility weight of an essential-graph edge
   int pose_graph_iterations = 20;  // [-]
   int global_ba_iterations = 10;   // [-]
+  /// [-] 0: the global BA runs inside the loop's step, which tracks nothing until it ends
+  /// (~3 CPU min at 3700 keyframes on the whole ring, issue 12). N > 0: it runs on a copy of
+  /// the map in a thread of its own (GlobalBundleAdjustmentJob) and is merged when the N-th
+  /// keyframe after the loop's is processed, the SLAM step waiting for it there if need be;
+  /// a loop closed before then cancels it (its own BA covers the whole map again), as in
+  /// ORB-SLAM. On the crop missions a keyframe comes about every 26 images (0.8 s at camera
+  /// rate): 100 keyframes give the BA of a 3700-keyframe map its ~80 s on another core.
+  int global_ba_handover_keyframes = 100;
   bool fix_scale = false;          // [-] Sim3 of scale 1 (never for monocular: scale drifts)
   /// [-] largest move of the current keyframe a loop may make, as a fraction of the path
   /// the keyframes travelled since the loop keyframe. Drift grows with the path; a larger
@@ -58,8 +69,11 @@ struct LoopResult {
   double correction = 0.0; // [map units] how far the loop moves the current keyframe
   double path = 0.0;       // [map units] keyframe path from the loop keyframe to the current one
   Sim3GraphSummary pose_graph;
-  OptimizationSummary global_ba;
+  OptimizationSummary global_ba;  // with a hand-over, filled in when merged (MonocularSlam::loops)
   std::string message;
+  // A hand-over global BA (global_ba_handover_keyframes) this step merged or cancelled.
+  std::optional<GlobalBaMerge> merged_global_ba;
+  double cancelled_global_ba_cpu_s = 0.0;  // [s] CPU of a cancelled one's thread
 };
 
 /// ORB-SLAM's LoopClosing thread as one deterministic step per keyframe (after the local
@@ -89,6 +103,10 @@ class LoopCloser {
   LoopResult process(Map* map, KeyFrame* kf, const PlaceDatabase& places);
 
   int loops_closed() const { return loops_closed_; }
+  /// Whether a hand-over global BA is running (or done, not merged yet).
+  bool global_ba_pending() const { return global_ba_ != nullptr; }
+  /// Merges the pending global BA now, if any (the end of a run).
+  std::optional<GlobalBaMerge> finish(Map* map);
 
  private:
   std::vector<long> detect(const Map& map, const KeyFrame& kf, const PlaceDatabase& places);
@@ -106,6 +124,8 @@ class LoopCloser {
   std::vector<Group> groups_;  // consistent groups of the previous keyframe
   long last_loop_keyframe_ = 0;
   int loops_closed_ = 0;
+  std::unique_ptr<GlobalBundleAdjustmentJob> global_ba_;
+  int global_ba_keyframes_ = 0;  // keyframes processed since global_ba_ started
 };
 
 }  // namespace skyobs::slam

@@ -104,6 +104,10 @@ class MonocularSlam {
   /// Processes one image: CV_8UC1 (or CV_8UC3 BGR, converted) of the camera's size. Never
   /// throws on bad images: they give kBadImage or kTooFewFeatures.
   TrackResult track(std::int64_t utime, const cv::Mat& image);
+  /// The end of a run: merges the global BA of the last loop if it is still handed over
+  /// (LoopCloserConfig::global_ba_handover_keyframes), waiting for it. Tracking may go on
+  /// after it.
+  void finish();
 
   const Map& map() const { return map_; }
   const SlamConfig& config() const { return config_; }
@@ -139,6 +143,7 @@ class MonocularSlam {
   bool relocalise(Frame* f);
   bool need_keyframe(const Frame& f) const;
   bool insert_keyframe(const Frame& f);
+  void account(const GlobalBaMerge& merged);
   void reset_initialisation(Frame* f);
 
   KeyFrame* add_keyframe(Frame f);

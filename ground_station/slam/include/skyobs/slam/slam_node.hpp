@@ -84,6 +84,8 @@ class SlamNode {
   void fill_graph(std::int64_t utime, covisibility_graph_t* msg);
 
   const MonocularSlam& slam() const { return slam_; }
+  /// The end of the stream: MonocularSlam::finish (a handed-over global BA merged).
+  void finish() { slam_.finish(); }
   const SlamNodeOptions& options() const { return options_; }
   const TrackResult& last() const { return last_; }
   /// Ground-truth camera pose of each image that made a keyframe, by image utime.
