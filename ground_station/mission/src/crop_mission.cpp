@@ -159,7 +159,8 @@ json StageTimesJson(const slam::StageTimes& t) {
               {"loop_correction", t.loop_correction}, {"total", t.total()},
               {"parts", {{"tracking_pose_optimisation", t.pose_optimisation},
                          {"tracking_local_map_search", t.local_map_search},
-                         {"local_mapping_bundle_adjustment", t.local_bundle_adjustment}}}};
+                         {"local_mapping_bundle_adjustment", t.local_bundle_adjustment},
+                         {"loop_correction_global_ba_thread", t.global_ba_thread}}}};
 }
 
 // The SLAM's cumulative CPU times when a graph is published, with the map's size then: the
@@ -498,8 +499,12 @@ CropRunResult RunCropMission(const CropMissionOptions& options) {
   timing["slam_track_cpu_s"] = track_cpu_s;
   timing["slam_stages_cpu_s"] = StageTimesJson(slam_node->slam().stage_times());
   timing["slam_stage_windows"] = std::move(stage_windows);
-  // Load-independent: images per CPU second of the SLAM's thread (one core).
-  timing["slam_frames_per_cpu_second"] = track_cpu_s > 0.0 ? node.images() / track_cpu_s : 0.0;
+  // Load-independent: images per CPU second of the SLAM, its thread's and those of the
+  // global BAs handed over to threads of their own (what one core would have to give).
+  const double ba_thread_cpu_s = slam_node->slam().stage_times().global_ba_thread;
+  timing["slam_global_ba_thread_cpu_s"] = ba_thread_cpu_s;
+  timing["slam_frames_per_cpu_second"] =
+      track_cpu_s + ba_thread_cpu_s > 0.0 ? node.images() / (track_cpu_s + ba_thread_cpu_s) : 0.0;
   timing["render_frames_per_second"] = render_s > 0.0 ? node.images() / render_s : 0.0;
   timing["pipeline_frames_per_second"] = run_s > 0.0 ? node.images() / run_s : 0.0;
   timing["real_time_factor"] = samples.back().t / Since(t_start);

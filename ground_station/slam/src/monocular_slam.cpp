@@ -423,6 +423,7 @@ bool MonocularSlam::insert_keyframe(const Frame& f) {
     lap(loop.closed || loop.merged_global_ba ? &times_.loop_correction : &times_.loop_detection);
     // A handed-over global BA's thread counts with the loop correction, cancelled or not.
     times_.loop_correction += loop.cancelled_global_ba_cpu_s;
+    times_.global_ba_thread += loop.cancelled_global_ba_cpu_s;
     if (loop.merged_global_ba) account(*loop.merged_global_ba);
     if (loop.closed) {
       // The map around the camera was rescaled by the Sim3: so is the motion per image.
@@ -439,6 +440,7 @@ bool MonocularSlam::insert_keyframe(const Frame& f) {
 
 void MonocularSlam::account(const GlobalBaMerge& merged) {
   times_.loop_correction += merged.cpu_s;
+  times_.global_ba_thread += merged.cpu_s;
   if (!loops_.empty()) loops_.back().global_ba = merged.summary;  // the last loop's: a newer cancels it
 }
 

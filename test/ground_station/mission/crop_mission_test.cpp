@@ -89,6 +89,8 @@ TEST(CropMissionTest, AShortRunReportsSnapshotsAndRepeatsBitForBit) {
             stages["tracking"].get<double>());
   EXPECT_GT(parts["local_mapping_bundle_adjustment"].get<double>(), 0.0);
   EXPECT_LE(parts["local_mapping_bundle_adjustment"].get<double>(), stages["local_mapping"].get<double>());
+  EXPECT_EQ(parts["loop_correction_global_ba_thread"].get<double>(), 0.0);  // no loop, no global BA
+  EXPECT_EQ(a.timing["slam_global_ba_thread_cpu_s"].get<double>(), 0.0);
   // One window per graph published, the last one at the last image.
   const auto& windows = a.timing["slam_stage_windows"];
   ASSERT_TRUE(windows.is_array());
