@@ -86,7 +86,8 @@ struct LoopResult {
 /// correction: the current keyframe and its neighbours moved by the Sim3 with their points,
 /// duplicate points fused, a loop edge, the essential graph optimised over Sim(3) (the scale
 /// drift of monocular SLAM), the points moved with their reference keyframe, and a global
-/// bundle adjustment.
+/// bundle adjustment (in the step, or handed over to a GlobalBundleAdjustmentJob and merged
+/// global_ba_handover_keyframes later).
 ///
 /// A candidate is trusted only if (issue 12: a loop on weak evidence between adjacent legs
 /// of a boustrophedon made the map worse) at least min_bow_matches correspondences agree with

@@ -92,7 +92,9 @@ struct StampedPose {
 /// after max_keyframe_interval images), handed to the LocalMapper, its bag of words to the
 /// place database; its covisible keyframes whose points are >= culling_redundancy seen by 3
 /// others are culled (ORB-SLAM's KeyFrameCulling); then the LoopCloser runs (in the same
-/// step, so a closed loop corrects the map before the next image). Relocalisation, after a first lost image that the motion model in a 4x
+/// step, so a closed loop corrects the map before the next image; only its global bundle
+/// adjustment may solve on a thread, on a copy of the map, merged back at a keyframe fixed
+/// by the data: LoopCloserConfig::global_ba_handover_keyframes). Relocalisation, after a first lost image that the motion model in a 4x
 /// window could not recover, queries the place database (ORB-SLAM's candidates) and matches
 /// by bag of words, then EPnP.
 class MonocularSlam {
