@@ -255,6 +255,23 @@ CropRunResult RunCropMission(const CropMissionOptions& options) {
   double render_s = 0.0, track_s = 0.0, track_cpu_s = 0.0, snapshot_s = 0.0;
   std::vector<KeyframePosition> before_keyframe;  // the map after the last keyframe step
   json loops = json::array();
+  // The loop whose global BA is handed over (LoopCloserConfig::global_ba_handover_keyframes):
+  // its record's error after the loop is measured again once the BA is merged.
+  std::size_t pending_loop = 0;
+  bool pending = false;
+  auto settle_loop = [&](const slam::SlamNode& node, bool merged) {
+    if (!pending) return;
+    json& l = loops[pending_loop];
+    const bool usable = merged && node.slam().loops().back().global_ba.converged;
+    l["global_ba"] = !merged ? "cancelled" : usable ? "merged" : "failed";
+    if (usable) {
+      const double e_after = RelativeError(Positions(node.slam(), node.truth()), l["loop_keyframe"].get<long>(),
+                                           l["end_keyframe"].get<long>());
+      l["end_to_start_after_m"] = Number(e_after);
+      l["improvement"] = Number(l["end_to_start_before_m"].get<double>() / e_after);
+    }
+    pending = false;
+  };
   json skipped_snapshots = json::array();
   json stage_windows = json::array();  // the stages' CPU times at each graph (every 100 keyframes)
   int lost_run = 0, longest_lost = 0, lost_images = 0;
@@ -292,6 +309,8 @@ CropRunResult RunCropMission(const CropMissionOptions& options) {
           lost_run = 0;
         }
         if (r.new_keyframe) {
+          if (r.global_ba_merged) settle_loop(node, true);
+          if (r.loop_closed) settle_loop(node, false);  // a newer loop dropped its BA
           if (r.loop_closed && !node.slam().loops().empty()) {
             const slam::LoopResult& loop = node.slam().loops().back();
             const std::vector<KeyframePosition> after = Positions(node.slam(), node.truth());
@@ -309,8 +328,17 @@ CropRunResult RunCropMission(const CropMissionOptions& options) {
                                  {"fused", loop.fused},
                                  {"correction_per_path", Number(loop.correction / loop.path)},
                                  {"end_to_start_before_m", Number(e_before)},
+                                 {"end_to_start_after_correction_m", Number(e_after)},
                                  {"end_to_start_after_m", Number(e_after)},
-                                 {"improvement", Number(e_before / e_after)}});
+                                 {"improvement", Number(e_before / e_after)},
+                                 {"global_ba", "in the loop's step"}});
+            // Handed over: the record's error after it waits for the merge.
+            pending = node.slam().config().loop_closer.global_ba_handover_keyframes > 0 &&
+                      node.slam().config().loop_closer.global_ba_iterations > 0;
+            if (pending) {
+              pending_loop = loops.size() - 1;
+              loops[pending_loop]["global_ba"] = "pending";
+            }
             before_keyframe = after;
           } else {
             before_keyframe = Positions(node.slam(), node.truth());
@@ -366,6 +394,7 @@ CropRunResult RunCropMission(const CropMissionOptions& options) {
   const dsaam::RunStats stats = system.run(run_options);
   // The last loop's global BA, if still handed over, into the final map.
   slam_node->finish();
+  settle_loop(*slam_node, true);
   const double run_s = Since(t_run);
 
   // The final map against the truth.

@@ -276,7 +276,7 @@ TrackResult MonocularSlam::track_frame(Frame f) {
   r.status = TrackingStatus::kTracking;
   times_.tracking += thread_cpu_seconds() - cpu0;
   if (need_keyframe(f)) {
-    r.loop_closed = insert_keyframe(f);
+    insert_keyframe(f, &r);
     r.new_keyframe = true;
   } else {
     last_ = std::move(f);
@@ -402,7 +402,7 @@ bool MonocularSlam::need_keyframe(const Frame& f) const {
   return (too_long || too_few) && tracked > 15;
 }
 
-bool MonocularSlam::insert_keyframe(const Frame& f) {
+void MonocularSlam::insert_keyframe(const Frame& f, TrackResult* r) {
   double cpu = thread_cpu_seconds();
   // Adds the CPU time since the last call to *stage.
   auto lap = [&cpu](double* stage) {
@@ -417,25 +417,26 @@ bool MonocularSlam::insert_keyframe(const Frame& f) {
   lap(&times_.local_mapping);
   if (config_.keyframe_culling) culled_keyframes_ += cull_keyframes(kf);
   lap(&times_.culling);
-  bool closed = false;
   if (config_.loop_closing) {
     LoopResult loop = loop_closer_.process(&map_, kf, places_);
     lap(loop.closed || loop.merged_global_ba ? &times_.loop_correction : &times_.loop_detection);
     // A handed-over global BA's thread counts with the loop correction, cancelled or not.
     times_.loop_correction += loop.cancelled_global_ba_cpu_s;
     times_.global_ba_thread += loop.cancelled_global_ba_cpu_s;
-    if (loop.merged_global_ba) account(*loop.merged_global_ba);
+    if (loop.merged_global_ba) {
+      account(*loop.merged_global_ba);
+      r->global_ba_merged = true;
+    }
     if (loop.closed) {
       // The map around the camera was rescaled by the Sim3: so is the motion per image.
       velocity_.translation() /= loop.S_cl.s;
       loops_.push_back(std::move(loop));
-      closed = true;
+      r->loop_closed = true;
     } else if (loop.detected) {
       rejected_loops_.push_back(std::move(loop));
     }
   }
   last_ = kf->frame();
-  return closed;
 }
 
 void MonocularSlam::account(const GlobalBaMerge& merged) {

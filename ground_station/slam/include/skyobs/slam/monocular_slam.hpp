@@ -69,6 +69,7 @@ struct TrackResult {
   bool new_keyframe = false;
   bool relocalised = false;    // tracking was lost and the pose was found again in the map
   bool loop_closed = false;    // the new keyframe closed a loop (the map was corrected)
+  bool global_ba_merged = false;  // the last loop's handed-over global BA was merged (if its solve was usable: LoopResult::global_ba)
   Eigen::Isometry3d X_MC = Eigen::Isometry3d::Identity();  // camera pose in the map (if tracked)
 };
 
@@ -144,7 +145,8 @@ class MonocularSlam {
   void track_local_map(Frame* f);
   bool relocalise(Frame* f);
   bool need_keyframe(const Frame& f) const;
-  bool insert_keyframe(const Frame& f);
+  /// Makes f a keyframe; sets r->loop_closed and r->global_ba_merged.
+  void insert_keyframe(const Frame& f, TrackResult* r);
   void account(const GlobalBaMerge& merged);
   void reset_initialisation(Frame* f);
 
