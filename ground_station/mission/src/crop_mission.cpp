@@ -259,11 +259,14 @@ CropRunResult RunCropMission(const CropMissionOptions& options) {
   // its record's error after the loop is measured again once the BA is merged.
   std::size_t pending_loop = 0;
   bool pending = false;
-  auto settle_loop = [&](const slam::SlamNode& node, bool merged) {
+  auto settle_loop = [&](const slam::SlamNode& node, bool newer_loop) {
     if (!pending) return;
     json& l = loops[pending_loop];
-    const bool usable = merged && node.slam().loops().back().global_ba.converged;
-    l["global_ba"] = !merged ? "cancelled" : usable ? "merged" : "failed";
+    // The pending loop is the last one, or the one before if a newer loop merged it.
+    const auto& closed = node.slam().loops();
+    const slam::LoopResult& loop = closed[closed.size() - (newer_loop ? 2 : 1)];
+    const bool usable = loop.global_ba.converged;
+    l["global_ba"] = !usable ? "failed" : newer_loop ? "merged before the next loop" : "merged";
     if (usable) {
       const double e_after = RelativeError(Positions(node.slam(), node.truth()), l["loop_keyframe"].get<long>(),
                                            l["end_keyframe"].get<long>());
@@ -309,8 +312,9 @@ CropRunResult RunCropMission(const CropMissionOptions& options) {
           lost_run = 0;
         }
         if (r.new_keyframe) {
-          if (r.global_ba_merged) settle_loop(node, true);
-          if (r.loop_closed) settle_loop(node, false);  // a newer loop dropped its BA
+          // Merged at the N-th keyframe, or in the step of a newer loop (then measured after
+          // that loop's correction too).
+          if (r.global_ba_merged) settle_loop(node, r.loop_closed);
           if (r.loop_closed && !node.slam().loops().empty()) {
             const slam::LoopResult& loop = node.slam().loops().back();
             const std::vector<KeyframePosition> after = Positions(node.slam(), node.truth());
@@ -394,7 +398,7 @@ CropRunResult RunCropMission(const CropMissionOptions& options) {
   const dsaam::RunStats stats = system.run(run_options);
   // The last loop's global BA, if still handed over, into the final map.
   slam_node->finish();
-  settle_loop(*slam_node, true);
+  settle_loop(*slam_node, false);
   const double run_s = Since(t_run);
 
   // The final map against the truth.
