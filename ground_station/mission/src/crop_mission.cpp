@@ -268,8 +268,15 @@ CropRunResult RunCropMission(const CropMissionOptions& options) {
     const bool usable = loop.global_ba.converged;
     l["global_ba"] = !usable ? "failed" : newer_loop ? "merged before the next loop" : "merged";
     if (usable) {
-      const double e_after = RelativeError(Positions(node.slam(), node.truth()), l["loop_keyframe"].get<long>(),
-                                           l["end_keyframe"].get<long>());
+      // 100 keyframes on, culling may have removed the end keyframe: the last one before it
+      // that is left stands in (the loop keyframe, a loop edge's, stays).
+      const std::vector<KeyframePosition> now = Positions(node.slam(), node.truth());
+      long end = -1;
+      for (const KeyframePosition& k : now) {
+        if (k.id <= l["end_keyframe"].get<long>() && k.id != l["loop_keyframe"].get<long>()) end = k.id;
+      }
+      const double e_after = RelativeError(now, l["loop_keyframe"].get<long>(), end);
+      l["end_keyframe_after_global_ba"] = end;
       l["end_to_start_after_m"] = Number(e_after);
       l["improvement"] = Number(l["end_to_start_before_m"].get<double>() / e_after);
     }
