@@ -141,10 +141,10 @@ struct OptimizerConfig {
   // factorisation). Local BAs (dozens of keyframes) stay dense.
   int dense_schur_max_keyframes = 200;
   /// How a bundle adjustment past dense_schur_max_keyframes solves its reduced camera system.
-  /// CHOLMOD by default: on a synthetic 3700-keyframe map (global_ba_bench 37 100) its BA took
-  /// 62.6 s against 115.9 s with Eigen's simplicial Cholesky (linear solver 24.6 s against
-  /// 66.7), to the same cost and poses; conjugate gradients were 7x slower than Eigen at 1000
-  /// keyframes.
+  /// CHOLMOD by default: on a synthetic 3700-keyframe map of 4.3 million observations
+  /// (global_ba_bench 37 100) its BA took 65.8 CPU s against 118.6 with Eigen's simplicial
+  /// Cholesky, to the same cost and poses (Ceres' linear solver 24.6 s against 66.7 on a
+  /// quieter machine); conjugate gradients were 7x slower than Eigen at 1000 keyframes.
   enum class LargeSolver {
     kEigenSparseSchur,   // SPARSE_SCHUR, Eigen's simplicial Cholesky
     kSuiteSparseSchur,   // SPARSE_SCHUR, CHOLMOD (supernodal; limit_blas_to_one_thread)
