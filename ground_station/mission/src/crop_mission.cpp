@@ -259,14 +259,11 @@ CropRunResult RunCropMission(const CropMissionOptions& options) {
   // its record's error after the loop is measured again once the BA is merged.
   std::size_t pending_loop = 0;
   bool pending = false;
-  auto settle_loop = [&](const slam::SlamNode& node, bool newer_loop) {
+  auto settle_loop = [&](const slam::SlamNode& node, bool merged) {
     if (!pending) return;
     json& l = loops[pending_loop];
-    // The pending loop is the last one, or the one before if a newer loop merged it.
-    const auto& closed = node.slam().loops();
-    const slam::LoopResult& loop = closed[closed.size() - (newer_loop ? 2 : 1)];
-    const bool usable = loop.global_ba.converged;
-    l["global_ba"] = !usable ? "failed" : newer_loop ? "merged before the next loop" : "merged";
+    const bool usable = merged && node.slam().loops().back().global_ba.converged;
+    l["global_ba"] = !merged ? "cancelled" : usable ? "merged" : "failed";
     if (usable) {
       // 100 keyframes on, culling may have removed the end keyframe: the last one before it
       // that is left stands in (the loop keyframe, a loop edge's, stays).
@@ -319,9 +316,8 @@ CropRunResult RunCropMission(const CropMissionOptions& options) {
           lost_run = 0;
         }
         if (r.new_keyframe) {
-          // Merged at the N-th keyframe, or in the step of a newer loop (then measured after
-          // that loop's correction too).
-          if (r.global_ba_merged) settle_loop(node, r.loop_closed);
+          if (r.global_ba_merged) settle_loop(node, true);
+          if (r.loop_closed) settle_loop(node, false);  // a newer loop dropped its BA
           if (r.loop_closed && !node.slam().loops().empty()) {
             const slam::LoopResult& loop = node.slam().loops().back();
             const std::vector<KeyframePosition> after = Positions(node.slam(), node.truth());
@@ -405,7 +401,7 @@ CropRunResult RunCropMission(const CropMissionOptions& options) {
   const dsaam::RunStats stats = system.run(run_options);
   // The last loop's global BA, if still handed over, into the final map.
   slam_node->finish();
-  settle_loop(*slam_node, false);
+  settle_loop(*slam_node, true);
   const double run_s = Since(t_run);
 
   // The final map against the truth.

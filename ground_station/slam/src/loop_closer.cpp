@@ -88,14 +88,13 @@ LoopResult LoopCloser::process(Map* map, KeyFrame* kf, const PlaceDatabase& plac
   r.detected = true;
   std::vector<MapPoint*> loop_matches;
   if (!compute_sim3(map, kf, candidates, &r, &loop_matches)) return r;
-  // A global BA still running solves the map this loop is about to change: merged first,
-  // waiting for it if need be, and the loop corrected on the merged map (its Sim3 is relative
-  // to the loop keyframe, which the BA barely moves against the current one). ORB-SLAM drops
-  // it instead; on a ring whose loops came 25-60 keyframes apart that left the map without a
-  // global BA for 400 keyframes, took four more loops, and spent twice the CPU on BAs that
-  // were thrown away (issue 12, 1300 s of the ring).
+  // A global BA still running solves the map this loop is about to change: dropped, the
+  // loop's own BA covers the whole map again (ORB-SLAM aborts it likewise). Merging it first
+  // instead, the loop then corrected with the Sim3 found on the map before the merge, was
+  // tried (issue 12, the first 1300 s of the ring): 13 loops instead of 9, keyframe ATE 0.71 m
+  // against 0.35 (0.60 with the BA in the loop's step), 102 CPU s in BA threads against 65.
   if (global_ba_ != nullptr) {
-    r.merged_global_ba = global_ba_->merge(map);
+    r.cancelled_global_ba_cpu_s = global_ba_->cancel();
     global_ba_.reset();
   }
   correct(map, kf, loop_matches, &r);

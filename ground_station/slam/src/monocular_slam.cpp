@@ -420,7 +420,9 @@ void MonocularSlam::insert_keyframe(const Frame& f, TrackResult* r) {
   if (config_.loop_closing) {
     LoopResult loop = loop_closer_.process(&map_, kf, places_);
     lap(loop.closed || loop.merged_global_ba ? &times_.loop_correction : &times_.loop_detection);
-    // A handed-over global BA's thread counts with the loop correction.
+    // A handed-over global BA's thread counts with the loop correction, cancelled or not.
+    times_.loop_correction += loop.cancelled_global_ba_cpu_s;
+    times_.global_ba_thread += loop.cancelled_global_ba_cpu_s;
     if (loop.merged_global_ba) {
       account(*loop.merged_global_ba);
       r->global_ba_merged = true;
@@ -440,7 +442,7 @@ void MonocularSlam::insert_keyframe(const Frame& f, TrackResult* r) {
 void MonocularSlam::account(const GlobalBaMerge& merged) {
   times_.loop_correction += merged.cpu_s;
   times_.global_ba_thread += merged.cpu_s;
-  if (!loops_.empty()) loops_.back().global_ba = merged.summary;  // the last loop's (merged before a newer one)
+  if (!loops_.empty()) loops_.back().global_ba = merged.summary;  // the last loop's: a newer cancels it
 }
 
 void MonocularSlam::finish() {

@@ -34,9 +34,13 @@ struct LoopCloserConfig {
   /// [-] 0: the global BA runs inside the loop's step, which tracks nothing until it ends
   /// (~3 CPU min at 3700 keyframes on the whole ring, issue 12). N > 0: it runs on a copy of
   /// the map in a thread of its own (GlobalBundleAdjustmentJob) and is merged when the N-th
-  /// keyframe after the loop's is processed, the SLAM step waiting for it there if need be,
-  /// or before the correction of a loop closed earlier than that (ORB-SLAM drops it then). On the crop missions a keyframe comes about every 26 images (0.8 s at camera
+  /// keyframe after the loop's is processed, the SLAM step waiting for it there if need be;
+  /// a loop closed before then cancels it (its own BA covers the whole map again), as in
+  /// ORB-SLAM. On the crop missions a keyframe comes about every 26 images (0.8 s at camera
   /// rate): 100 keyframes give the BA of a 3700-keyframe map its ~80 s on another core.
+  /// Measured against 0 (issue 12): the first 1300 s of the ring, keyframe ATE 0.35 m against
+  /// 0.60, 9 loops against 5 (tracking goes on over a map only the essential graph corrected),
+  /// 10 % more SLAM CPU (cancelled BAs); a 300 s boustrophedon 0.18 m against 0.29.
   int global_ba_handover_keyframes = 100;
   bool fix_scale = false;          // [-] Sim3 of scale 1 (never for monocular: scale drifts)
   /// [-] largest move of the current keyframe a loop may make, as a fraction of the path
@@ -70,8 +74,9 @@ struct LoopResult {
   Sim3GraphSummary pose_graph;
   OptimizationSummary global_ba;  // with a hand-over, filled in when merged (MonocularSlam::loops)
   std::string message;
-  // A handed-over global BA (global_ba_handover_keyframes) that this step merged.
+  // A hand-over global BA (global_ba_handover_keyframes) this step merged or cancelled.
   std::optional<GlobalBaMerge> merged_global_ba;
+  double cancelled_global_ba_cpu_s = 0.0;  // [s] CPU of a cancelled one's thread
 };
 
 /// ORB-SLAM's LoopClosing thread as one deterministic step per keyframe (after the local

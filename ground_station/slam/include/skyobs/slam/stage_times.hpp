@@ -21,9 +21,9 @@ struct StageTimes {
   double pose_optimisation = 0.0;      // of tracking: the motion-model and local-map pose optimisations
   double local_map_search = 0.0;       // of tracking: gathering the local map, projecting it
   double local_bundle_adjustment = 0.0;  // of local_mapping
-  // of loop_correction: the CPU of the threads that solved handed-over global BAs
-  // (LoopCloserConfig::global_ba_handover_keyframes), counted when merged. The only stage
-  // time not spent on the thread that calls track().
+  // of loop_correction: the CPU of the threads that solved handed-over global BAs (merged or
+  // cancelled; LoopCloserConfig::global_ba_handover_keyframes), counted when they end. The
+  // only stage time not spent on the thread that calls track().
   double global_ba_thread = 0.0;
 
   double total() const {
