@@ -2,21 +2,12 @@
 #include "skyobs/slam/global_bundle_adjustment.hpp"
 
 #include <algorithm>
-#include <ctime>
 #include <deque>
 #include <map>
 
+#include "skyobs/slam/stage_times.hpp"
+
 namespace skyobs::slam {
-
-namespace {
-
-double thread_cpu_seconds() {
-  timespec t{};
-  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &t);
-  return static_cast<double>(t.tv_sec) + 1e-9 * static_cast<double>(t.tv_nsec);
-}
-
-}  // namespace
 
 GlobalBundleAdjustmentJob::GlobalBundleAdjustmentJob(const Map& map, const PinholeCamera& cam, int iterations,
                                                      const OptimizerConfig& config)

@@ -75,6 +75,16 @@ bool same_bits(const Eigen::Isometry3d& a, const Eigen::Isometry3d& b) {
   return std::memcmp(a.matrix().data(), b.matrix().data(), 16 * sizeof(double)) == 0;
 }
 
+// The same points, positions bit for bit and observation counts.
+void expect_same_points(const Map& x, const Map& y) {
+  const std::vector<MapPoint*> a = x.points(), b = y.points();
+  ASSERT_EQ(a.size(), b.size());
+  for (std::size_t k = 0; k < a.size(); ++k) {
+    EXPECT_EQ(std::memcmp(a[k]->p_M().data(), b[k]->p_M().data(), 3 * sizeof(double)), 0) << "point " << k;
+    EXPECT_EQ(a[k]->num_observations(), b[k]->num_observations()) << "point " << k;
+  }
+}
+
 TEST(SlamGlobalBundleAdjustmentJobTest, MergedIntoAnUnchangedMapItIsTheSynchronousBundleAdjustment) {
   const PinholeCamera cam = crop_camera();
   Scene sync, handed;
@@ -97,12 +107,7 @@ TEST(SlamGlobalBundleAdjustmentJobTest, MergedIntoAnUnchangedMapItIsTheSynchrono
   for (const auto& [id, kf] : sync.map.keyframes()) {
     EXPECT_TRUE(same_bits(kf->X_CM(), handed.map.keyframe(id)->X_CM())) << "keyframe " << id;
   }
-  const std::vector<MapPoint*> a = sync.map.points(), b = handed.map.points();
-  ASSERT_EQ(a.size(), b.size());
-  for (std::size_t k = 0; k < a.size(); ++k) {
-    EXPECT_EQ(std::memcmp(a[k]->p_M().data(), b[k]->p_M().data(), 3 * sizeof(double)), 0) << "point " << k;
-    EXPECT_EQ(a[k]->num_observations(), b[k]->num_observations()) << "point " << k;
-  }
+  expect_same_points(sync.map, handed.map);
 }
 
 TEST(SlamGlobalBundleAdjustmentJobTest, WhatWasMadeMeanwhileFollowsItsKeyframes) {
@@ -159,11 +164,7 @@ TEST(SlamGlobalBundleAdjustmentJobTest, ACancelledJobLeavesTheMapAlone) {
   for (const auto& [id, kf] : reference.map.keyframes()) {
     EXPECT_TRUE(same_bits(kf->X_CM(), scene.map.keyframe(id)->X_CM())) << "keyframe " << id;
   }
-  const std::vector<MapPoint*> a = reference.map.points(), b = scene.map.points();
-  ASSERT_EQ(a.size(), b.size());
-  for (std::size_t k = 0; k < a.size(); ++k) {
-    EXPECT_EQ(std::memcmp(a[k]->p_M().data(), b[k]->p_M().data(), 3 * sizeof(double)), 0) << "point " << k;
-  }
+  expect_same_points(reference.map, scene.map);
 }
 
 }  // namespace
