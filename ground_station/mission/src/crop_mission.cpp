@@ -340,8 +340,7 @@ CropRunResult RunCropMission(const CropMissionOptions& options) {
                                  {"improvement", Number(e_before / e_after)},
                                  {"global_ba", "in the loop's step"}});
             // Handed over: the record's error after it waits for the merge.
-            pending = node.slam().config().loop_closer.global_ba_handover_keyframes > 0 &&
-                      node.slam().config().loop_closer.global_ba_iterations > 0;
+            pending = loop.global_ba_handed_over;
             if (pending) {
               pending_loop = loops.size() - 1;
               loops[pending_loop]["global_ba"] = "pending";

@@ -11,14 +11,7 @@ namespace skyobs::slam {
 
 GlobalBundleAdjustmentJob::GlobalBundleAdjustmentJob(const Map& map, const PinholeCamera& cam, int iterations,
                                                      const OptimizerConfig& config)
-    : iterations_(iterations), config_(config) {
-  std::set<long> free_kfs, fixed;
-  for (const auto& [id, kf] : map.keyframes()) free_kfs.insert(id);
-  if (!free_kfs.empty()) {
-    fixed.insert(*free_kfs.begin());
-    free_kfs.erase(free_kfs.begin());
-  }
-  problem_ = make_bundle_problem(map, free_kfs, fixed, map.points(), cam);
+    : problem_(make_global_bundle_problem(map, cam)), iterations_(iterations), config_(config) {
   thread_ = std::thread([this] {
     const double t0 = thread_cpu_seconds();
     summary_ = solve_bundle_problem(&problem_, iterations_, config_, &outlier_, &cancel_);
@@ -73,7 +66,8 @@ GlobalBaMerge GlobalBundleAdjustmentJob::merge(Map* map) {
   }
   for (const auto& [id, X] : after) map->keyframe(id)->set_X_CM(X);
   // Points (b.points is in id order: the copy took map.points()).
-  for (MapPoint* mp : map->points()) {
+  const std::vector<MapPoint*> points = map->points();
+  for (MapPoint* mp : points) {
     const auto it = std::lower_bound(b.points.begin(), b.points.end(), mp->id());
     if (it != b.points.end() && *it == mp->id()) {
       mp->set_p_M(b.p_M[static_cast<std::size_t>(it - b.points.begin())]);
@@ -99,7 +93,7 @@ GlobalBaMerge GlobalBundleAdjustmentJob::merge(Map* map) {
     map->erase_observation(map->keyframe(kf_id), mp);
     ++m.outliers_erased;
   }
-  for (MapPoint* mp : map->points()) map->update_point(mp);
+  for (MapPoint* mp : points) map->update_point(mp);  // (skips those the erasures made bad)
   return m;
 }
 

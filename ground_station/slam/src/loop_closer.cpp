@@ -367,6 +367,7 @@ void LoopCloser::correct(Map* map, KeyFrame* kf, const std::vector<MapPoint*>& l
   if (config_.global_ba_iterations > 0 && config_.global_ba_handover_keyframes > 0) {
     global_ba_ = std::make_unique<GlobalBundleAdjustmentJob>(*map, camera_, config_.global_ba_iterations, optimizer_);
     global_ba_keyframes_ = 0;
+    r->global_ba_handed_over = true;
   } else if (config_.global_ba_iterations > 0) {
     r->global_ba = global_bundle_adjustment(map, camera_, config_.global_ba_iterations, optimizer_);
   }

@@ -348,14 +348,29 @@ OptimizationSummary local_bundle_adjustment(Map* map, KeyFrame* kf, const Pinhol
   return bundle_adjust(map, local, fixed, points, cam, config.ba_iterations, config);
 }
 
+namespace {
+
+// A global BA frees every keyframe but the first (the gauge), which it holds.
+void global_keyframes(const Map& map, std::set<long>* free_kfs, std::set<long>* fixed) {
+  for (const auto& [id, kf] : map.keyframes()) free_kfs->insert(id);
+  if (free_kfs->empty()) return;
+  fixed->insert(*free_kfs->begin());
+  free_kfs->erase(free_kfs->begin());
+}
+
+}  // namespace
+
 OptimizationSummary global_bundle_adjustment(Map* map, const PinholeCamera& cam, int iterations,
                                              const OptimizerConfig& config) {
   std::set<long> free_kfs, fixed;
-  for (const auto& [id, kf] : map->keyframes()) free_kfs.insert(id);
-  const long root = map->keyframes().begin()->first;
-  free_kfs.erase(root);
-  fixed.insert(root);
+  global_keyframes(*map, &free_kfs, &fixed);
   return bundle_adjust(map, free_kfs, fixed, map->points(), cam, iterations, config);
+}
+
+BundleProblem make_global_bundle_problem(const Map& map, const PinholeCamera& cam) {
+  std::set<long> free_kfs, fixed;
+  global_keyframes(map, &free_kfs, &fixed);
+  return make_bundle_problem(map, free_kfs, fixed, map.points(), cam);
 }
 
 BundleProblem make_bundle_problem(const Map& map, const std::set<long>& free_kfs, const std::set<long>& fixed_kfs,
@@ -456,7 +471,7 @@ OptimizationSummary solve_bundle_problem(BundleProblem* b, int iterations, const
   s.total_s = summary.total_time_in_seconds;
   s.initial_cost = summary.initial_cost;
   s.final_cost = summary.final_cost;
-  s.converged = summary.IsSolutionUsable() && summary.termination_type != ceres::USER_FAILURE;
+  s.converged = summary.IsSolutionUsable();  // not after a cancel (USER_FAILURE)
   if (!s.converged) return s;
   for (std::size_t k = 0; k < b->observations.size(); ++k) {
     const BundleProblem::Observation& o = b->observations[k];

@@ -73,6 +73,7 @@ struct LoopResult {
   double path = 0.0;       // [map units] keyframe path from the loop keyframe to the current one
   Sim3GraphSummary pose_graph;
   OptimizationSummary global_ba;  // with a hand-over, filled in when merged (MonocularSlam::loops)
+  bool global_ba_handed_over = false;  // its global BA runs on a thread (global_ba_handover_keyframes)
   std::string message;
   // A hand-over global BA (global_ba_handover_keyframes) this step merged or cancelled.
   std::optional<GlobalBaMerge> merged_global_ba;
@@ -107,8 +108,6 @@ class LoopCloser {
   LoopResult process(Map* map, KeyFrame* kf, const PlaceDatabase& places);
 
   int loops_closed() const { return loops_closed_; }
-  /// Whether a hand-over global BA is running (or done, not merged yet).
-  bool global_ba_pending() const { return global_ba_ != nullptr; }
   /// Merges the pending global BA now, if any (the end of a run).
   std::optional<GlobalBaMerge> finish(Map* map);
 

@@ -217,6 +217,9 @@ struct BundleProblem {
 BundleProblem make_bundle_problem(const Map& map, const std::set<long>& free_kfs, const std::set<long>& fixed_kfs,
                                   const std::vector<MapPoint*>& points, const PinholeCamera& cam);
 
+/// The problem of global_bundle_adjustment: every keyframe and point, the first keyframe held.
+BundleProblem make_global_bundle_problem(const Map& map, const PinholeCamera& cam);
+
 /// Solves it in place (poses, p_M) with the Huber loss; then (*outlier)[k] tells whether
 /// observation k is beyond chi2_outlier or behind its camera. Setting *cancel (if given)
 /// stops Ceres at its next iteration; the solution is then not usable (converged false).
