@@ -1,6 +1,8 @@
 // SPDX-License-Identifier: MIT
 #include "skyobs/error_model/trainer.hpp"
 
+#include <algorithm>
+#include <array>
 #include <cmath>
 #include <limits>
 #include <stdexcept>
@@ -28,54 +30,136 @@ double d_log_likelihood_d_log_scale(const std::vector<double>& u, double nu, dou
   return g;
 }
 
-}  // namespace
-
-StudentTLawFit fit_student_t_law(const ErrorModel& model, const std::vector<GraphSample>& samples) {
-  std::vector<double> u;  // e / sigma
-  std::vector<double> e_all, sigma_all;
+// e_kl / sigma_kl of every pair of the samples, with e and sigma; `who` names the caller.
+struct NormalisedErrors {
+  std::vector<double> u, e, sigma;
+};
+NormalisedErrors normalised_errors(const ErrorModel& model, const std::vector<GraphSample>& samples,
+                                   const std::string& who) {
+  NormalisedErrors out;
   for (const GraphSample& s : samples) {
     const Eigen::MatrixXd sigma = model.predict(s).sigma;
     const Eigen::MatrixXd e = relative_errors(s);
     for (int k = 0; k < e.rows(); ++k) {
       for (int l = k + 1; l < e.cols(); ++l) {
         if (!(e(k, l) > 0.0)) {
-          throw std::invalid_argument("fit_student_t_law: pair (" + std::to_string(k) + ", " +
+          throw std::invalid_argument(who + ": pair (" + std::to_string(k) + ", " +
                                       std::to_string(l) + ") has e = 0, expected > 0");
         }
-        u.push_back(e(k, l) / sigma(k, l));
-        e_all.push_back(e(k, l));
-        sigma_all.push_back(sigma(k, l));
+        out.u.push_back(e(k, l) / sigma(k, l));
+        out.e.push_back(e(k, l));
+        out.sigma.push_back(sigma(k, l));
       }
     }
   }
-  if (u.empty()) throw std::invalid_argument("fit_student_t_law: no pairs");
+  if (out.u.empty()) throw std::invalid_argument(who + ": no pairs");
+  return out;
+}
+
+// The grid of nu of both fits: 1.25^q, q = 0..31 (1 to ~1000, the last ~Maxwell).
+constexpr int kDofGridSize = 32;
+double grid_dof(int q) {
+  return std::pow(1.25, q);
+}
+
+// Mean log density of the pairs under |t_nu(0, (a sigma)^2 I_3)|.
+double mean_log_density(const NormalisedErrors& n, double nu, double a) {
+  double total = 0.0;
+  for (size_t p = 0; p < n.u.size(); ++p) {
+    total += log_density(ErrorDistribution::kStudentT, n.e[p], a * n.sigma[p], nu);
+  }
+  return total / static_cast<double>(n.u.size());
+}
+
+// The Student t's fractions within k = 1..3 sigma.
+std::array<double, 3> expected_fractions(double nu) {
+  return {expected_fraction_within(ErrorDistribution::kStudentT, 1.0, nu),
+          expected_fraction_within(ErrorDistribution::kStudentT, 2.0, nu),
+          expected_fraction_within(ErrorDistribution::kStudentT, 3.0, nu)};
+}
+
+// sum over k = 1..3 of (realized - expected fraction within k a sigma)^2; sorted_u ascending.
+double calibration_sse(const std::vector<double>& sorted_u, const std::array<double, 3>& expected,
+                       double a) {
+  double sse = 0.0;
+  for (int k = 1; k <= 3; ++k) {
+    const auto within =
+        std::upper_bound(sorted_u.begin(), sorted_u.end(), k * a) - sorted_u.begin();
+    const double d =
+        static_cast<double>(within) / static_cast<double>(sorted_u.size()) - expected[k - 1];
+    sse += d * d;
+  }
+  return sse;
+}
+
+}  // namespace
+
+StudentTLawFit fit_student_t_law(const ErrorModel& model, const std::vector<GraphSample>& samples) {
+  const NormalisedErrors n = normalised_errors(model, samples, "fit_student_t_law");
+  std::vector<double> sorted_u = n.u;
+  std::sort(sorted_u.begin(), sorted_u.end());
   StudentTLawFit best;
   best.mean_log_density = -std::numeric_limits<double>::infinity();
-  best.pairs = static_cast<long long>(u.size());
-  for (int q = 0; q <= 31; ++q) {
-    const double nu = std::pow(1.25, q);
+  best.pairs = static_cast<long long>(n.u.size());
+  for (int q = 0; q < kDofGridSize; ++q) {
+    const double nu = grid_dof(q);
     double lo = -12.0, hi = 12.0;  // log a
     for (int it = 0; it < 80; ++it) {
       const double mid = 0.5 * (lo + hi);
-      if (d_log_likelihood_d_log_scale(u, nu, std::exp(mid)) > 0.0) {
+      if (d_log_likelihood_d_log_scale(n.u, nu, std::exp(mid)) > 0.0) {
         lo = mid;
       } else {
         hi = mid;
       }
     }
     const double a = std::exp(0.5 * (lo + hi));
-    double total = 0.0;
-    for (size_t p = 0; p < u.size(); ++p) {
-      total += log_density(ErrorDistribution::kStudentT, e_all[p], a * sigma_all[p], nu);
-    }
-    const double mean = total / static_cast<double>(u.size());
+    const double mean = mean_log_density(n, nu, a);
     if (mean > best.mean_log_density) {
       best.dof = nu;
       best.scale = a;
       best.mean_log_density = mean;
     }
   }
+  best.calibration_sse = calibration_sse(sorted_u, expected_fractions(best.dof), best.scale);
   return best;
+}
+
+StudentTLawFit fit_student_t_law_to_calibration(const ErrorModel& model,
+                                                const std::vector<GraphSample>& samples) {
+  const NormalisedErrors n = normalised_errors(model, samples, "fit_student_t_law_to_calibration");
+  std::vector<double> sorted_u = n.u;
+  std::sort(sorted_u.begin(), sorted_u.end());
+  // The scale is searched over e^-6 .. e^4 times the median of e / sigma (the median of
+  // |t_nu| at unit scale is 1.1-1.6 over the grid of nu).
+  const double log_median = std::log(sorted_u[sorted_u.size() / 2]);
+  StudentTLawFit best;
+  best.calibration_sse = std::numeric_limits<double>::infinity();
+  best.pairs = static_cast<long long>(n.u.size());
+  for (int q = 0; q < kDofGridSize; ++q) {
+    const double nu = grid_dof(q);
+    const std::array<double, 3> expected = expected_fractions(nu);
+    for (int i = 0; i <= 5000; ++i) {
+      const double a = std::exp(log_median - 6.0 + 0.002 * i);
+      const double sse = calibration_sse(sorted_u, expected, a);
+      if (sse < best.calibration_sse) {
+        best.dof = nu;
+        best.scale = a;
+        best.calibration_sse = sse;
+      }
+    }
+  }
+  best.mean_log_density = mean_log_density(n, best.dof, best.scale);
+  return best;
+}
+
+std::string to_string(TrainerConfig::LawFit f) {
+  return f == TrainerConfig::LawFit::kCalibration ? "calibration" : "mle";
+}
+
+TrainerConfig::LawFit law_fit_from_string(const std::string& name) {
+  if (name == "mle") return TrainerConfig::LawFit::kMaximumLikelihood;
+  if (name == "calibration") return TrainerConfig::LawFit::kCalibration;
+  throw std::invalid_argument("law fit '" + name + "': expected mle or calibration");
 }
 
 Trainer::Trainer(TrainerConfig config) : config_(std::move(config)) {
@@ -238,7 +322,11 @@ TrainingSummary Trainer::train(const std::vector<GraphSample>& samples, ErrorMod
   if (summary.best_epoch >= 0) model->set_parameters(best_theta);
   if (dist == ErrorDistribution::kStudentT && config_.fit_law) {
     summary.law_fitted_on_validation = !validation.empty();
-    summary.law = fit_student_t_law(*model, validation.empty() ? samples : validation);
+    summary.law_fit = config_.law_fit;
+    const std::vector<GraphSample>& fitted = validation.empty() ? samples : validation;
+    summary.law = config_.law_fit == TrainerConfig::LawFit::kCalibration
+                      ? fit_student_t_law_to_calibration(*model, fitted)
+                      : fit_student_t_law(*model, fitted);
     model->set_dof(summary.law.dof);
     Eigen::VectorXd theta = model->parameters();
     theta(model->g_output_bias_index()) += std::log(summary.law.scale);

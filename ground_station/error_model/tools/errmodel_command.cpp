@@ -60,6 +60,7 @@ struct TrainingArgs {
   em::TrainerConfig trainer;
   em::ErrorModelConfig model;
   std::string distribution = "maxwell";
+  std::string law_fit = "mle";
   double validation_fraction = 0.0;
 };
 
@@ -74,6 +75,11 @@ void add_training_options(CLI::App* cmd, TrainingArgs* a) {
       ->capture_default_str();
   cmd->add_option("--dof", a->model.dof,
                   "student_t: nu to start from (refitted on the validation runs)")
+      ->capture_default_str();
+  cmd->add_option("--law-fit", a->law_fit,
+                  "student_t: fit nu and sigma's factor by maximum likelihood (mle) or to the "
+                  "fractions within 1-3 sigma (calibration)")
+      ->check(CLI::IsMember({"mle", "calibration"}))
       ->capture_default_str();
   cmd->add_option("--validation-fraction", a->validation_fraction,
                   "fraction of the training runs (whole runs, spread over the areas) kept "
@@ -105,6 +111,8 @@ json training_json(const em::TrainingSummary& s, const em::ErrorModel& model, si
                       {"scale", s.law.scale},
                       {"mean_log_density", s.law.mean_log_density},
                       {"pairs", s.law.pairs},
+                      {"method", em::to_string(s.law_fit)},
+                      {"calibration_sse", s.law.calibration_sse},
                       {"on", s.law_fitted_on_validation ? "validation" : "training"}};
   }
   return out;
@@ -358,6 +366,7 @@ int main(int argc, char** argv) {
     }
     if (train->parsed()) {
       train_args.model.distribution = em::error_distribution_from_string(train_args.distribution);
+      train_args.trainer.law_fit = em::law_fit_from_string(train_args.law_fit);
       std::vector<em::GraphSample> data, validation;
       em::split_by_run(em::select_mission(em::read_dataset(train_data), holdout, false),
                        train_args.validation_fraction, &data, &validation);
@@ -378,6 +387,7 @@ int main(int argc, char** argv) {
     if (crossval->parsed()) {
       em::CrossValidationOptions options;
       options.trainer = crossval_args.trainer;
+      options.trainer.law_fit = em::law_fit_from_string(crossval_args.law_fit);
       options.model = crossval_args.model;
       options.model.distribution = em::error_distribution_from_string(crossval_args.distribution);
       options.validation_fraction = crossval_args.validation_fraction;

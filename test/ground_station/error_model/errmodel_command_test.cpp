@@ -82,9 +82,9 @@ TEST(ErrmodelCommandTest, StudentTModelCarriesItsDofIntoTheReport) {
   const auto dir = std::filesystem::temp_directory_path() / "skyobs_errmodel_command_t_test";
   std::filesystem::remove_all(dir);
   const std::string d = dir.string();
-  ASSERT_EQ(run("synth --count 16 --seed 5 --min-keyframes 10 --max-keyframes 14 --out " + d +
-                "/train"),
-            0);
+  ASSERT_EQ(
+      run("synth --count 16 --seed 5 --min-keyframes 10 --max-keyframes 14 --out " + d + "/train"),
+      0);
   const std::string cmd = std::string(SKYOBS_ERRMODEL_COMMAND) + " train --data " + d +
                           "/train --epochs 2 --batch-size 4 --f-hidden 8 --distribution student_t" +
                           " --validation-fraction 0.25 --out " + d + "/t.json > " + d +
@@ -109,6 +109,24 @@ TEST(ErrmodelCommandTest, StudentTModelCarriesItsDofIntoTheReport) {
   EXPECT_NE(run("train --data " + d + "/train --validation-fraction 0.95 --out " + d +
                 "/x.json 2>/dev/null"),
             0);
+  // The law fitted to the fractions within 1-3 sigma instead: named in the summary, at least
+  // as close to them on the validation runs as the likelihood's fit.
+  EXPECT_EQ(summary["law_fit"]["method"], "mle");
+  const std::string calibrated =
+      std::string(SKYOBS_ERRMODEL_COMMAND) + " train --data " + d +
+      "/train --epochs 2 --batch-size 4 --f-hidden 8 --distribution student_t" +
+      " --validation-fraction 0.25 --law-fit calibration --out " + d + "/tc.json > " + d +
+      "/train_c.json";
+  ASSERT_EQ(std::system(calibrated.c_str()), 0);
+  const nlohmann::json by_calibration = nlohmann::json::parse(slurp(d + "/train_c.json"));
+  EXPECT_EQ(by_calibration["law_fit"]["method"], "calibration");
+  EXPECT_LE(by_calibration["law_fit"]["calibration_sse"].get<double>(),
+            summary["law_fit"]["calibration_sse"].get<double>());
+  EXPECT_EQ(nlohmann::json::parse(slurp(d + "/tc.json")).at("config").at("dof").get<double>(),
+            by_calibration["law_fit"]["dof"].get<double>());
+  EXPECT_NE(run("train --data " + d + "/train --distribution student_t --law-fit median --out " +
+                d + "/x.json 2>/dev/null"),
+            0);
 }
 
 // Graphs that carry the Hessian baseline's sigma: eval scores it beside the model, by the
@@ -117,12 +135,12 @@ TEST(ErrmodelCommandTest, EvalScoresTheBaselineAndDrawsTheFigures) {
   const auto dir = std::filesystem::temp_directory_path() / "skyobs_errmodel_baseline_test";
   std::filesystem::remove_all(dir);
   const std::string d = dir.string();
-  ASSERT_EQ(run("synth --count 6 --seed 1 --min-keyframes 10 --max-keyframes 20 --out " + d +
-                "/train"),
-            0);
-  ASSERT_EQ(run("synth --count 3 --seed 2 --min-keyframes 10 --max-keyframes 20 --out " + d +
-                "/test"),
-            0);
+  ASSERT_EQ(
+      run("synth --count 6 --seed 1 --min-keyframes 10 --max-keyframes 20 --out " + d + "/train"),
+      0);
+  ASSERT_EQ(
+      run("synth --count 3 --seed 2 --min-keyframes 10 --max-keyframes 20 --out " + d + "/test"),
+      0);
   ASSERT_EQ(run("train --data " + d + "/train --epochs 2 --batch-size 3 --f-hidden 8 --out " + d +
                 "/m.json"),
             0);
@@ -159,8 +177,7 @@ TEST(ErrmodelCommandTest, EvalScoresTheBaselineAndDrawsTheFigures) {
             0);
   const nlohmann::json report2 = nlohmann::json::parse(slurp(d + "/report2/report.json"));
   EXPECT_TRUE(report2.at("baseline_calibration").is_null());
-  EXPECT_NE(report2.at("baseline_reason").get<std::string>().find("2 of the 3"),
-            std::string::npos);
+  EXPECT_NE(report2.at("baseline_reason").get<std::string>().find("2 of the 3"), std::string::npos);
 }
 
 // `crossval`: every area held out in turn, each model the one `train --holdout` writes,
@@ -169,12 +186,14 @@ TEST(ErrmodelCommandTest, CrossvalHoldsOutEveryAreaInTurn) {
   const auto dir = std::filesystem::temp_directory_path() / "skyobs_errmodel_crossval_test";
   std::filesystem::remove_all(dir);
   const std::string d = dir.string();
-  ASSERT_EQ(run("synth --count 8 --seed 1 --min-keyframes 10 --max-keyframes 14 --mission a --out " +
-                d + "/data"),
-            0);
-  ASSERT_EQ(run("synth --count 6 --seed 2 --min-keyframes 10 --max-keyframes 14 --mission b --out " +
-                d + "/data"),
-            0);
+  ASSERT_EQ(
+      run("synth --count 8 --seed 1 --min-keyframes 10 --max-keyframes 14 --mission a --out " + d +
+          "/data"),
+      0);
+  ASSERT_EQ(
+      run("synth --count 6 --seed 2 --min-keyframes 10 --max-keyframes 14 --mission b --out " + d +
+          "/data"),
+      0);
   const std::string options = " --epochs 2 --batch-size 4 --f-hidden 8 --seed 3";
   ASSERT_EQ(run("crossval --data " + d + "/data --out " + d + "/cv" + options), 0);
   ASSERT_EQ(run("train --data " + d + "/data --holdout a --out " + d + "/not_a.json" + options), 0);

@@ -178,6 +178,64 @@ TEST(TrainerTest, StudentTLawFitFindsThePerGraphScaleSpread) {
   EXPECT_EQ(again.config().dof, model.config().dof);
 }
 
+// The same per-graph scale spread, the law fitted to the fractions within 1-3 sigma instead
+// of by maximum likelihood: on the graphs fitted, its table is at least as close as the
+// maximum-likelihood law's (it minimises that distance), and it holds on graphs it never saw.
+TEST(TrainerTest, StudentTLawFitToCalibration) {
+  SyntheticGraphConfig cfg;
+  cfg.min_keyframes = 10;
+  cfg.max_keyframes = 14;
+  cfg.distribution = ErrorDistribution::kStudentT;
+  cfg.dof = 4.0;
+  const auto train = samples_of(make_synthetic_dataset(cfg, 60, 41));
+  const auto validation = samples_of(make_synthetic_dataset(cfg, 300, 42));
+  const auto test = samples_of(make_synthetic_dataset(cfg, 300, 43));
+  ErrorModelConfig mc = compact_config();
+  mc.distribution = ErrorDistribution::kStudentT;
+  mc.dof = 20.0;
+  TrainerConfig tc;
+  tc.batch_size = 10;
+  tc.epochs = 30;
+  tc.learning_rate = 3e-3;
+  tc.law_fit = TrainerConfig::LawFit::kCalibration;
+  ErrorModel model(mc);
+  const TrainingSummary s = Trainer(tc).train(train, &model, validation);
+  ASSERT_TRUE(s.converged) << s.message;
+  EXPECT_EQ(s.law_fit, TrainerConfig::LawFit::kCalibration);
+  EXPECT_EQ(model.config().dof, s.law.dof);
+  std::printf("calibration fit: nu %.3f, scale %.3f, sse %.2e over %lld pairs\n", s.law.dof,
+              s.law.scale, s.law.calibration_sse, s.law.pairs);
+  // The descent is the same as with maximum likelihood: refitting that model both ways on
+  // the validation graphs compares the two fits on equal terms (the model's sigma already
+  // carries the factor found, which the refit finds as ~1).
+  const StudentTLawFit by_calibration = fit_student_t_law_to_calibration(model, validation);
+  const StudentTLawFit by_likelihood = fit_student_t_law(model, validation);
+  std::printf(
+      "refit: calibration nu %.3f scale %.3f sse %.2e; likelihood nu %.3f scale %.3f sse %.2e\n",
+      by_calibration.dof, by_calibration.scale, by_calibration.calibration_sse, by_likelihood.dof,
+      by_likelihood.scale, by_likelihood.calibration_sse);
+  EXPECT_LE(by_calibration.calibration_sse, by_likelihood.calibration_sse);
+  EXPECT_GE(by_likelihood.mean_log_density, by_calibration.mean_log_density);
+  EXPECT_NEAR(by_calibration.scale, 1.0, 0.01);
+  // 300 graphs: nu from their spread as the likelihood's (2.5-7 there), the held-out table
+  // within 0.06.
+  EXPECT_GE(s.law.dof, 2.0);
+  EXPECT_LE(s.law.dof, 8.0);
+  CalibrationTable t(ErrorDistribution::kStudentT, model.config().dof);
+  for (const GraphSample& g : test) t.add(model, g);
+  print_table("student t fitted to calibration, held out", t);
+  EXPECT_LT(t.max_abs_deviation(), 0.06);
+  // Deterministic; and the names round-trip.
+  ErrorModel again(mc);
+  Trainer(tc).train(train, &again, validation);
+  EXPECT_EQ(again.parameters(), model.parameters());
+  EXPECT_EQ(law_fit_from_string(to_string(TrainerConfig::LawFit::kCalibration)),
+            TrainerConfig::LawFit::kCalibration);
+  EXPECT_EQ(law_fit_from_string("mle"), TrainerConfig::LawFit::kMaximumLikelihood);
+  EXPECT_THROW(law_fit_from_string("quantile"), std::invalid_argument);
+  EXPECT_THROW(fit_student_t_law_to_calibration(model, {}), std::invalid_argument);
+}
+
 TEST(TrainerTest, RestartsOnABadInitialisation) {
   SyntheticGraphConfig cfg;
   cfg.min_keyframes = 10;

@@ -29,14 +29,25 @@ struct TrainerConfig {
   /// graphs when there are none (in-sample: the large f learns each training run's scale,
   /// so nu then comes out too large; give a validation split of whole runs).
   bool fit_law = true;
+  /// How fit_law fits (nu, a): kMaximumLikelihood (fit_student_t_law) or kCalibration
+  /// (fit_student_t_law_to_calibration).
+  enum class LawFit { kMaximumLikelihood, kCalibration };
+  LawFit law_fit = LawFit::kMaximumLikelihood;
 };
+
+/// "mle" / "calibration", and back. @throws std::invalid_argument on an unknown name.
+std::string to_string(TrainerConfig::LawFit f);
+TrainerConfig::LawFit law_fit_from_string(const std::string& name);
 
 /// The Student t law fitted to a trained model's sigma on some graphs.
 struct StudentTLawFit {
-  double dof = 0.0;    ///< nu
-  double scale = 1.0;  ///< a: the data are t_nu with scale a sigma_kl
+  double dof = 0.0;               ///< nu
+  double scale = 1.0;             ///< a: the data are t_nu with scale a sigma_kl
   double mean_log_density = 0.0;  ///< per pair, at (nu, a)
   long long pairs = 0;
+  /// sum over k = 1..3 of (realized - expected fraction within k sigma)^2 at (nu, a), on the
+  /// samples fitted
+  double calibration_sse = 0.0;
 };
 
 /// Maximum likelihood (nu, a) of e_kl ~ |t_nu(0, (a sigma_kl)^2 I_3)| over every pair of the
@@ -45,6 +56,18 @@ struct StudentTLawFit {
 /// and a bisection, no randomness: deterministic.
 /// @throws std::invalid_argument on no pairs or a pair with e = 0; as ErrorModel::predict().
 StudentTLawFit fit_student_t_law(const ErrorModel& model, const std::vector<GraphSample>& samples);
+
+/// The (nu, a) whose expected fractions within 1, 2 and 3 sigma best match the realized ones
+/// over every pair of the samples (least squares: calibration_sse), the table issue 13
+/// scores. Maximum likelihood weighs every pair's density, which the bulk of the pairs
+/// decides; the fractions at 2 and 3 sigma are decided by the tails (issue 13: on the crop
+/// dataset the maximum-likelihood nu of 4.8 left the held-out pairs 0.07 short within
+/// 2 sigma and 0.07 within 3, with 1 sigma right). nu on the grid of fit_student_t_law, a on
+/// a log grid of step 0.002 (the realized fractions are steps in a: no bisection), the first
+/// minimum kept: deterministic.
+/// @throws std::invalid_argument as fit_student_t_law().
+StudentTLawFit fit_student_t_law_to_calibration(const ErrorModel& model,
+                                                const std::vector<GraphSample>& samples);
 
 /// What training did, Ceres-Summary style.
 struct TrainingSummary {
@@ -62,6 +85,8 @@ struct TrainingSummary {
   /// shifted by log scale); dof 0 when not fitted.
   StudentTLawFit law;
   bool law_fitted_on_validation = false;
+  TrainerConfig::LawFit law_fit =
+      TrainerConfig::LawFit::kMaximumLikelihood;  ///< how `law` was fitted
 };
 
 /// Trains a model in place. Deterministic: the same samples, config and seed give the same
