@@ -218,6 +218,12 @@ int Run(const Options& o) {
     while (ros::ok()) {
       if (lcm.handleTimeout(100) == 0) bridge.FlushMarkers();  // 100 ms without traffic
     }
+    // Stopped (SIGINT): what has already arrived is still shown and counted. A bridge behind
+    // a mission that just ended (a loaded machine: each model becomes an octree) would
+    // otherwise leave the end of the mission in its socket.
+    while (lcm.handleTimeout(0) > 0) {
+    }
+    bridge.FlushMarkers();
     bridge.PrintCounts();
     return 0;
   }
