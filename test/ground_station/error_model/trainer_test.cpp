@@ -132,24 +132,35 @@ TEST(TrainerTest, EarlyStoppingKeepsTheBestValidationEpoch) {
 // Graphs whose whole error is scaled by a per-graph chi-square draw (as a run's drift is):
 // the law fit on held-aside graphs finds nu and the scale, and the held-out table matches
 // the t law's expected fractions where Maxwell's would not.
-TEST(TrainerTest, StudentTLawFitFindsThePerGraphScaleSpread) {
-  SyntheticGraphConfig cfg;
-  cfg.min_keyframes = 10;
-  cfg.max_keyframes = 14;
-  cfg.distribution = ErrorDistribution::kStudentT;
-  cfg.dof = 4.0;
-  // nu is a property of the spread of the per-graph draws: it takes a few hundred graphs.
-  const auto train = samples_of(make_synthetic_dataset(cfg, 60, 41));
-  const auto validation = samples_of(make_synthetic_dataset(cfg, 300, 42));
-  const auto test = samples_of(make_synthetic_dataset(cfg, 300, 43));
-  ErrorModelConfig mc = compact_config();
-  mc.distribution = ErrorDistribution::kStudentT;
-  mc.dof = 20.0;  // a wrong start: the fit must move it
-  ErrorModel model(mc);
+// The data and settings of the Student t law tests: graphs whose error has a per-graph scale
+// drawn from nu = 4.
+struct StudentTSpread {
+  std::vector<GraphSample> train, validation, test;
+  ErrorModelConfig mc;
   TrainerConfig tc;
-  tc.batch_size = 10;
-  tc.epochs = 30;
-  tc.learning_rate = 3e-3;
+  StudentTSpread() {
+    SyntheticGraphConfig cfg;
+    cfg.min_keyframes = 10;
+    cfg.max_keyframes = 14;
+    cfg.distribution = ErrorDistribution::kStudentT;
+    cfg.dof = 4.0;
+    // nu is a property of the spread of the per-graph draws: it takes a few hundred graphs.
+    train = samples_of(make_synthetic_dataset(cfg, 60, 41));
+    validation = samples_of(make_synthetic_dataset(cfg, 300, 42));
+    test = samples_of(make_synthetic_dataset(cfg, 300, 43));
+    mc = compact_config();
+    mc.distribution = ErrorDistribution::kStudentT;
+    mc.dof = 20.0;  // a wrong start: the fit must move it
+    tc.batch_size = 10;
+    tc.epochs = 30;
+    tc.learning_rate = 3e-3;
+  }
+};
+
+TEST(TrainerTest, StudentTLawFitFindsThePerGraphScaleSpread) {
+  const StudentTSpread data;
+  const auto& [train, validation, test, mc, tc] = data;
+  ErrorModel model(mc);
   const TrainingSummary s = Trainer(tc).train(train, &model, validation);
   ASSERT_TRUE(s.converged) << s.message;
   EXPECT_TRUE(s.law_fitted_on_validation);
@@ -182,21 +193,9 @@ TEST(TrainerTest, StudentTLawFitFindsThePerGraphScaleSpread) {
 // of by maximum likelihood: on the graphs fitted, its table is at least as close as the
 // maximum-likelihood law's (it minimises that distance), and it holds on graphs it never saw.
 TEST(TrainerTest, StudentTLawFitToCalibration) {
-  SyntheticGraphConfig cfg;
-  cfg.min_keyframes = 10;
-  cfg.max_keyframes = 14;
-  cfg.distribution = ErrorDistribution::kStudentT;
-  cfg.dof = 4.0;
-  const auto train = samples_of(make_synthetic_dataset(cfg, 60, 41));
-  const auto validation = samples_of(make_synthetic_dataset(cfg, 300, 42));
-  const auto test = samples_of(make_synthetic_dataset(cfg, 300, 43));
-  ErrorModelConfig mc = compact_config();
-  mc.distribution = ErrorDistribution::kStudentT;
-  mc.dof = 20.0;
-  TrainerConfig tc;
-  tc.batch_size = 10;
-  tc.epochs = 30;
-  tc.learning_rate = 3e-3;
+  const StudentTSpread data;
+  const auto& [train, validation, test, mc, spread_tc] = data;
+  TrainerConfig tc = spread_tc;
   tc.law_fit = TrainerConfig::LawFit::kCalibration;
   ErrorModel model(mc);
   const TrainingSummary s = Trainer(tc).train(train, &model, validation);
