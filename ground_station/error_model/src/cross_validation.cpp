@@ -142,40 +142,97 @@ std::vector<double> CrossValidation::realized_standard_error() const {
   return standard_error_over(all);
 }
 
+std::string to_string(LawSource s) {
+  return s == LawSource::kOutOfArea ? "out_of_area" : "validation";
+}
+
+LawSource law_source_from_string(const std::string& name) {
+  if (name == "validation") return LawSource::kValidation;
+  if (name == "out_of_area") return LawSource::kOutOfArea;
+  throw std::invalid_argument("law source '" + name + "': expected validation or out_of_area");
+}
+
+OutOfAreaLaw fit_law_out_of_area(const std::vector<NamedSample>& data,
+                                 const CrossValidationOptions& options) {
+  const std::vector<std::string> missions = missions_of(data);
+  if (missions.size() < 2) {
+    throw std::invalid_argument("out-of-area law fit: needs graphs of at least two areas, got " +
+                                std::to_string(missions.size()));
+  }
+  if (options.model.distribution != ErrorDistribution::kStudentT || !options.trainer.fit_law) {
+    throw std::invalid_argument(
+        "out-of-area law fit: needs the student_t distribution with its "
+        "law fit, got " +
+        to_string(options.model.distribution));
+  }
+  CrossValidationOptions inner = options;
+  inner.law_source = LawSource::kValidation;  // one level of nesting
+  OutOfAreaLaw out;
+  PairErrors pairs;
+  for (const std::string& mission : missions) {
+    const TrainedModel m = train_model(select_mission(data, mission, false), inner);
+    for (const NamedSample& s : select_mission(data, mission, true)) pairs.add(m.model, s.sample);
+    out.areas.push_back(mission);
+  }
+  out.law = options.trainer.law_fit == TrainerConfig::LawFit::kCalibration
+                ? fit_student_t_law_to_calibration(pairs)
+                : fit_student_t_law(pairs);
+  return out;
+}
+
+TrainedModel train_model(const std::vector<NamedSample>& data,
+                         const CrossValidationOptions& options) {
+  std::vector<GraphSample> train, validation;
+  split_by_run(data, options.validation_fraction, &train, &validation);
+  TrainedModel out{ErrorModel(options.model), TrainingSummary{},
+                   static_cast<long long>(train.size()), static_cast<long long>(validation.size()),
+                   OutOfAreaLaw{}};
+  out.training = Trainer(options.trainer).train(train, &out.model, validation);
+  std::vector<std::string> areas = missions_of(data);
+  if (!out.training.converged) {
+    std::string names;
+    for (const std::string& a : areas) names += (names.empty() ? "" : ", ") + a;
+    throw std::runtime_error("training on " + names + " did not converge: " + out.training.message);
+  }
+  if (options.law_source == LawSource::kOutOfArea) {
+    out.out_of_area = fit_law_out_of_area(data, options);
+    apply_student_t_law(out.out_of_area.law, &out.model);
+  }
+  return out;
+}
+
 CrossValidation cross_validate_by_area(const std::vector<NamedSample>& data,
                                        const CrossValidationOptions& options,
                                        const std::function<void(const HeldOutArea&)>& on_area) {
   const std::vector<std::string> missions = missions_of(data);
   if (missions.size() < 2) {
-    throw std::invalid_argument("cross-validation by area needs graphs of at least two missions, "
-                                "got " + std::to_string(missions.size()));
+    throw std::invalid_argument(
+        "cross-validation by area needs graphs of at least two missions, "
+        "got " +
+        std::to_string(missions.size()));
   }
   CrossValidation out;
   for (const std::string& mission : missions) {
-    std::vector<GraphSample> train, validation;
-    split_by_run(select_mission(data, mission, false), options.validation_fraction, &train,
-                 &validation);
-    HeldOutArea area{mission,
-                     ErrorModel(options.model),
-                     TrainingSummary{},
-                     static_cast<long long>(train.size()),
-                     static_cast<long long>(validation.size()),
-                     Scoreboard(options.model.distribution, options.model.dof),
-                     {}};
-    area.training = Trainer(options.trainer).train(train, &area.model, validation);
-    if (!area.training.converged) {
-      throw std::runtime_error("cross-validation: training without mission '" + mission +
-                               "' did not converge: " + area.training.message);
-    }
+    const auto trained = [&] {
+      try {
+        return train_model(select_mission(data, mission, false), options);
+      } catch (const std::runtime_error& e) {
+        throw std::runtime_error("cross-validation without mission '" + mission + "': " + e.what());
+      }
+    };
+    HeldOutArea area{
+        mission, trained(), Scoreboard(options.model.distribution, options.model.dof), {}};
+    const ErrorModel& model = area.trained.model;
     // The law fit may have changed nu: score by the trained model's law.
-    area.score = Scoreboard(area.model.config().distribution, area.model.config().dof);
+    area.score = Scoreboard(model.config().distribution, model.config().dof);
     for (const NamedSample& s : select_mission(data, mission, true)) {
       const Eigen::MatrixXd e = relative_errors(s.sample);
-      const Eigen::MatrixXd sigma = area.model.predict(s.sample).sigma;
+      const Eigen::MatrixXd sigma = model.predict(s.sample).sigma;
       area.score.add(s.sample, e, sigma);
       const std::string run = run_of(s.name);
       if (area.runs.empty() || area.runs.back().run != run) {
-        area.runs.push_back({run, CalibrationTable(area.model.config().distribution, area.model.config().dof)});
+        area.runs.push_back(
+            {run, CalibrationTable(model.config().distribution, model.config().dof)});
       }
       area.runs.back().table.add(e, sigma);
     }

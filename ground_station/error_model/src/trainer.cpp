@@ -30,29 +30,33 @@ double d_log_likelihood_d_log_scale(const std::vector<double>& u, double nu, dou
   return g;
 }
 
-// e_kl / sigma_kl of every pair of the samples, with e and sigma; `who` names the caller.
+// e_kl / sigma_kl of every pair, with e and sigma; `who` names the caller.
 struct NormalisedErrors {
   std::vector<double> u, e, sigma;
 };
-NormalisedErrors normalised_errors(const ErrorModel& model, const std::vector<GraphSample>& samples,
-                                   const std::string& who) {
-  NormalisedErrors out;
-  for (const GraphSample& s : samples) {
-    const Eigen::MatrixXd sigma = model.predict(s).sigma;
-    const Eigen::MatrixXd e = relative_errors(s);
-    for (int k = 0; k < e.rows(); ++k) {
-      for (int l = k + 1; l < e.cols(); ++l) {
-        if (!(e(k, l) > 0.0)) {
-          throw std::invalid_argument(who + ": pair (" + std::to_string(k) + ", " +
-                                      std::to_string(l) + ") has e = 0, expected > 0");
-        }
-        out.u.push_back(e(k, l) / sigma(k, l));
-        out.e.push_back(e(k, l));
-        out.sigma.push_back(sigma(k, l));
-      }
-    }
+NormalisedErrors normalised_errors(const PairErrors& pairs, const std::string& who) {
+  if (pairs.e.size() != pairs.sigma.size()) {
+    throw std::invalid_argument(who + ": " + std::to_string(pairs.e.size()) + " errors and " +
+                                std::to_string(pairs.sigma.size()) + " sigmas, expected as many");
   }
-  if (out.u.empty()) throw std::invalid_argument(who + ": no pairs");
+  if (pairs.e.empty()) throw std::invalid_argument(who + ": no pairs");
+  NormalisedErrors out{{}, pairs.e, pairs.sigma};
+  out.u.reserve(pairs.e.size());
+  for (size_t p = 0; p < pairs.e.size(); ++p) {
+    if (!(pairs.e[p] > 0.0) || !(pairs.sigma[p] > 0.0) || !std::isfinite(pairs.e[p]) ||
+        !std::isfinite(pairs.sigma[p])) {
+      throw std::invalid_argument(
+          who + ": pair " + std::to_string(p) + " has e = " + std::to_string(pairs.e[p]) +
+          ", sigma = " + std::to_string(pairs.sigma[p]) + ", expected both > 0, finite");
+    }
+    out.u.push_back(pairs.e[p] / pairs.sigma[p]);
+  }
+  return out;
+}
+
+PairErrors pairs_of(const ErrorModel& model, const std::vector<GraphSample>& samples) {
+  PairErrors out;
+  for (const GraphSample& s : samples) out.add(model, s);
   return out;
 }
 
@@ -94,8 +98,46 @@ double calibration_sse(const std::vector<double>& sorted_u, const std::array<dou
 
 }  // namespace
 
+void PairErrors::add(const ErrorModel& model, const GraphSample& sample) {
+  const Eigen::MatrixXd sigma_kl = model.predict(sample).sigma;
+  const Eigen::MatrixXd e_kl = relative_errors(sample);
+  for (int k = 0; k < e_kl.rows(); ++k) {
+    for (int l = k + 1; l < e_kl.cols(); ++l) {
+      if (!(e_kl(k, l) > 0.0)) {
+        throw std::invalid_argument("PairErrors: pair (" + std::to_string(k) + ", " +
+                                    std::to_string(l) + ") has e = 0, expected > 0");
+      }
+      e.push_back(e_kl(k, l));
+      sigma.push_back(sigma_kl(k, l));
+    }
+  }
+}
+
 StudentTLawFit fit_student_t_law(const ErrorModel& model, const std::vector<GraphSample>& samples) {
-  const NormalisedErrors n = normalised_errors(model, samples, "fit_student_t_law");
+  return fit_student_t_law(pairs_of(model, samples));
+}
+
+StudentTLawFit fit_student_t_law_to_calibration(const ErrorModel& model,
+                                                const std::vector<GraphSample>& samples) {
+  return fit_student_t_law_to_calibration(pairs_of(model, samples));
+}
+
+void apply_student_t_law(const StudentTLawFit& law, ErrorModel* model) {
+  if (model->config().distribution != ErrorDistribution::kStudentT || !(law.dof > 0.0) ||
+      !(law.scale > 0.0) || !std::isfinite(law.scale)) {
+    throw std::invalid_argument("apply_student_t_law: nu " + std::to_string(law.dof) + ", scale " +
+                                std::to_string(law.scale) + " on a " +
+                                to_string(model->config().distribution) +
+                                " model: expected a student_t model, nu > 0 and scale > 0");
+  }
+  model->set_dof(law.dof);
+  Eigen::VectorXd theta = model->parameters();
+  theta(model->g_output_bias_index()) += std::log(law.scale);
+  model->set_parameters(theta);
+}
+
+StudentTLawFit fit_student_t_law(const PairErrors& pairs) {
+  const NormalisedErrors n = normalised_errors(pairs, "fit_student_t_law");
   std::vector<double> sorted_u = n.u;
   std::sort(sorted_u.begin(), sorted_u.end());
   StudentTLawFit best;
@@ -124,9 +166,8 @@ StudentTLawFit fit_student_t_law(const ErrorModel& model, const std::vector<Grap
   return best;
 }
 
-StudentTLawFit fit_student_t_law_to_calibration(const ErrorModel& model,
-                                                const std::vector<GraphSample>& samples) {
-  const NormalisedErrors n = normalised_errors(model, samples, "fit_student_t_law_to_calibration");
+StudentTLawFit fit_student_t_law_to_calibration(const PairErrors& pairs) {
+  const NormalisedErrors n = normalised_errors(pairs, "fit_student_t_law_to_calibration");
   std::vector<double> sorted_u = n.u;
   std::sort(sorted_u.begin(), sorted_u.end());
   // The scale is searched over e^-6 .. e^4 times the median of e / sigma (the median of
@@ -327,10 +368,7 @@ TrainingSummary Trainer::train(const std::vector<GraphSample>& samples, ErrorMod
     summary.law = config_.law_fit == TrainerConfig::LawFit::kCalibration
                       ? fit_student_t_law_to_calibration(*model, fitted)
                       : fit_student_t_law(*model, fitted);
-    model->set_dof(summary.law.dof);
-    Eigen::VectorXd theta = model->parameters();
-    theta(model->g_output_bias_index()) += std::log(summary.law.scale);
-    model->set_parameters(theta);
+    apply_student_t_law(summary.law, model);
   }
   summary.converged = true;
   summary.message =

@@ -61,7 +61,19 @@ struct TrainingArgs {
   em::ErrorModelConfig model;
   std::string distribution = "maxwell";
   std::string law_fit = "mle";
+  std::string law_source = "validation";
   double validation_fraction = 0.0;
+
+  em::CrossValidationOptions options() const {
+    em::CrossValidationOptions o;
+    o.trainer = trainer;
+    o.trainer.law_fit = em::law_fit_from_string(law_fit);
+    o.model = model;
+    o.model.distribution = em::error_distribution_from_string(distribution);
+    o.validation_fraction = validation_fraction;
+    o.law_source = em::law_source_from_string(law_source);
+    return o;
+  }
 };
 
 void add_training_options(CLI::App* cmd, TrainingArgs* a) {
@@ -81,6 +93,12 @@ void add_training_options(CLI::App* cmd, TrainingArgs* a) {
                   "fractions within 1-3 sigma (calibration)")
       ->check(CLI::IsMember({"mle", "calibration"}))
       ->capture_default_str();
+  cmd->add_option("--law-source", a->law_source,
+                  "student_t: fit the law on the validation runs, or out_of_area as well "
+                  "(each training area predicted by a model trained on the others; one more "
+                  "training per area)")
+      ->check(CLI::IsMember({"validation", "out_of_area"}))
+      ->capture_default_str();
   cmd->add_option("--validation-fraction", a->validation_fraction,
                   "fraction of the training runs (whole runs, spread over the areas) kept "
                   "aside for early stopping and the student_t law fit")
@@ -89,11 +107,12 @@ void add_training_options(CLI::App* cmd, TrainingArgs* a) {
 }
 
 // What `train` prints: the training summary.
-json training_json(const em::TrainingSummary& s, const em::ErrorModel& model, size_t graphs,
-                   size_t validation_graphs) {
+json training_json(const em::TrainedModel& t) {
+  const em::TrainingSummary& s = t.training;
+  const em::ErrorModel& model = t.model;
   json out = {{"converged", s.converged},
               {"message", s.message},
-              {"graphs", graphs},
+              {"graphs", t.training_graphs},
               {"parameters", model.num_parameters()},
               {"restarts", s.restarts},
               {"baseline_nll", s.baseline_loss},
@@ -102,7 +121,7 @@ json training_json(const em::TrainingSummary& s, const em::ErrorModel& model, si
                                               : (s.epoch_loss.empty() ? s.initial_loss
                                                                       : s.epoch_loss.back())},
               {"skipped_batches", s.skipped_batches},
-              {"validation_graphs", validation_graphs},
+              {"validation_graphs", t.validation_graphs},
               {"validation_nll", s.validation_loss},
               {"best_epoch", s.best_epoch},
               {"distribution", em::to_string(model.config().distribution)}};
@@ -114,6 +133,18 @@ json training_json(const em::TrainingSummary& s, const em::ErrorModel& model, si
                       {"method", em::to_string(s.law_fit)},
                       {"calibration_sse", s.law.calibration_sse},
                       {"on", s.law_fitted_on_validation ? "validation" : "training"}};
+  }
+  out["law_source"] = t.out_of_area.areas.empty() ? "validation" : "out_of_area";
+  if (!t.out_of_area.areas.empty()) {
+    const em::StudentTLawFit& o = t.out_of_area.law;
+    // Applied on top of law_fit: the model's nu is this dof, its sigma law_fit's scale times
+    // this one.
+    out["law_out_of_area"] = {{"dof", o.dof},
+                              {"scale", o.scale},
+                              {"mean_log_density", o.mean_log_density},
+                              {"pairs", o.pairs},
+                              {"calibration_sse", o.calibration_sse},
+                              {"areas", t.out_of_area.areas}};
   }
   return out;
 }
@@ -365,32 +396,22 @@ int main(int argc, char** argv) {
       return 0;
     }
     if (train->parsed()) {
-      train_args.model.distribution = em::error_distribution_from_string(train_args.distribution);
-      train_args.trainer.law_fit = em::law_fit_from_string(train_args.law_fit);
-      std::vector<em::GraphSample> data, validation;
-      em::split_by_run(em::select_mission(em::read_dataset(train_data), holdout, false),
-                       train_args.validation_fraction, &data, &validation);
-      em::ErrorModel model(train_args.model);
+      const em::CrossValidationOptions options = train_args.options();
       const auto start = std::chrono::steady_clock::now();  // reporting only
-      const em::TrainingSummary s = em::Trainer(train_args.trainer).train(data, &model, validation);
+      const em::TrainedModel t =
+          em::train_model(em::select_mission(em::read_dataset(train_data), holdout, false), options);
       const double seconds =
           std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-      json out = training_json(s, model, data.size(), validation.size());
+      json out = training_json(t);
       out["seconds"] = seconds;
       out["seconds_per_epoch"] =
           train_args.trainer.epochs > 0 ? seconds / train_args.trainer.epochs : 0.0;
       fmt::print("{}\n", out.dump(1));
-      if (!s.converged) return 1;
-      em::write_model(train_out, model);
+      em::write_model(train_out, t.model);
       return 0;
     }
     if (crossval->parsed()) {
-      em::CrossValidationOptions options;
-      options.trainer = crossval_args.trainer;
-      options.trainer.law_fit = em::law_fit_from_string(crossval_args.law_fit);
-      options.model = crossval_args.model;
-      options.model.distribution = em::error_distribution_from_string(crossval_args.distribution);
-      options.validation_fraction = crossval_args.validation_fraction;
+      const em::CrossValidationOptions options = crossval_args.options();
       const auto data = em::read_dataset(crossval_data);
       std::filesystem::create_directories(crossval_out);
       const em::CalibrationTarget target;
@@ -403,17 +424,16 @@ int main(int argc, char** argv) {
             const double area_seconds = std::chrono::duration<double>(now - area_start).count();
             area_start = now;
             const std::string model_file = fmt::format("model_{}.json", area.mission);
-            em::write_model(crossval_out + "/" + model_file, area.model);
+            const em::ErrorModel& model = area.trained.model;
+            em::write_model(crossval_out + "/" + model_file, model);
             json a = {{"mission", area.mission},
                       {"model", model_file},
                       {"graphs", area.score.graphs()},
-                      {"dof", area.model.config().distribution == em::ErrorDistribution::kStudentT
-                                  ? json(area.model.config().dof)
+                      {"dof", model.config().distribution == em::ErrorDistribution::kStudentT
+                                  ? json(model.config().dof)
                                   : json(nullptr)},
                       {"meets_target", target.met_by(area.score.model())},
-                      {"training", training_json(area.training, area.model,
-                                                 static_cast<size_t>(area.training_graphs),
-                                                 static_cast<size_t>(area.validation_graphs))}};
+                      {"training", training_json(area.trained)}};
             add_scores(area.score, &a);
             // The runs one by one, and the standard error of the area's fractions they give.
             json runs = json::array();
@@ -433,7 +453,8 @@ int main(int argc, char** argv) {
                        area.score.has_baseline()
                            ? fmt::format(" (baseline {:.4f})", area.score.baseline_mean_nll())
                            : "",
-                       area.training_graphs + area.validation_graphs, area.validation_graphs,
+                       area.trained.training_graphs + area.trained.validation_graphs,
+                       area.trained.validation_graphs,
                        area_seconds);
             print_table(area.score, options.model.distribution != em::ErrorDistribution::kMaxwell);
             const std::vector<double> se = area.realized_standard_error();
@@ -456,6 +477,7 @@ int main(int argc, char** argv) {
       const json report = {{"data", crossval_data},
                            {"distribution", em::to_string(options.model.distribution)},
                            {"validation_fraction", options.validation_fraction},
+                           {"law_source", em::to_string(options.law_source)},
                            {"target", {{"tolerance", target.tolerance},
                                        {"three_sigma_ratio", target.three_sigma_ratio}}},
                            {"areas", areas},

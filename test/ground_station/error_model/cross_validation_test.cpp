@@ -109,8 +109,7 @@ TEST(SplitTest, SelectsMissionsAndSplitsWholeRuns) {
   EXPECT_EQ(train.size() + validation.size(), 7u);
   EXPECT_EQ(validation.size(), 4u);  // runs a1, a3, b1 (two snapshots)
   std::vector<GraphSample> t2, v2;
-  EXPECT_THROW(split_by_run(select_mission(data, "a", true), 1.0, &t2, &v2),
-               std::invalid_argument);
+  EXPECT_THROW(split_by_run(select_mission(data, "a", true), 1.0, &t2, &v2), std::invalid_argument);
 }
 
 TEST(CrossValidationTest, EachAreaIsScoredByTheModelThatNeverSawIt) {
@@ -124,8 +123,8 @@ TEST(CrossValidationTest, EachAreaIsScoredByTheModelThatNeverSawIt) {
   options.trainer.batch_size = 4;
   options.validation_fraction = 0.25;
   std::vector<std::string> seen;
-  const CrossValidation cv =
-      cross_validate_by_area(data, options, [&seen](const HeldOutArea& a) { seen.push_back(a.mission); });
+  const CrossValidation cv = cross_validate_by_area(
+      data, options, [&seen](const HeldOutArea& a) { seen.push_back(a.mission); });
   ASSERT_EQ(cv.areas.size(), 3u);
   EXPECT_EQ(seen, (std::vector<std::string>{"a", "b", "c"}));
   long long pairs = 0;
@@ -135,12 +134,12 @@ TEST(CrossValidationTest, EachAreaIsScoredByTheModelThatNeverSawIt) {
     split_by_run(select_mission(data, area.mission, false), 0.25, &train, &validation);
     ErrorModel direct(options.model);
     Trainer(options.trainer).train(train, &direct, validation);
-    EXPECT_EQ(direct.parameters(), area.model.parameters()) << area.mission;
-    EXPECT_EQ(direct.config().dof, area.model.config().dof) << area.mission;
-    EXPECT_EQ(area.training_graphs, static_cast<long long>(train.size()));
-    EXPECT_EQ(area.validation_graphs, static_cast<long long>(validation.size()));
+    EXPECT_EQ(direct.parameters(), area.trained.model.parameters()) << area.mission;
+    EXPECT_EQ(direct.config().dof, area.trained.model.config().dof) << area.mission;
+    EXPECT_EQ(area.trained.training_graphs, static_cast<long long>(train.size()));
+    EXPECT_EQ(area.trained.validation_graphs, static_cast<long long>(validation.size()));
     // Scored on its own area's graphs only, by its own (refitted) law.
-    CalibrationTable own(ErrorDistribution::kStudentT, area.model.config().dof);
+    CalibrationTable own(ErrorDistribution::kStudentT, area.trained.model.config().dof);
     for (const NamedSample& s : select_mission(data, area.mission, true)) own.add(direct, s.sample);
     EXPECT_EQ(area.score.model().num_pairs(), own.num_pairs());
     for (size_t k = 0; k < own.rows().size(); ++k) {
@@ -199,6 +198,95 @@ TEST(ScoreboardTest, BaselineCountsOnlyWhenEveryGraphCarriesIt) {
   EXPECT_EQ(board.graphs_with_baseline(), 1);
   EXPECT_TRUE(std::isnan(board.baseline_mean_nll()));
   EXPECT_EQ(board.model().num_pairs(), n * (n - 1) / 2 + m * (m - 1) / 2);
+}
+
+// Three areas of small graphs, with small models trained briefly: what the law tests share.
+struct OutOfAreaFixture : ::testing::Test {
+  void SetUp() override {
+    data = named_graphs("a", 5, 31);
+    for (NamedSample& s : named_graphs("b", 5, 32)) data.push_back(s);
+    for (NamedSample& s : named_graphs("c", 4, 33)) data.push_back(s);
+    options.model.f_hidden = {8};
+    options.model.distribution = ErrorDistribution::kStudentT;
+    options.trainer.epochs = 3;
+    options.trainer.batch_size = 4;
+    options.validation_fraction = 0.25;
+  }
+  std::vector<NamedSample> data;
+  CrossValidationOptions options;
+};
+
+TEST_F(OutOfAreaFixture, LawIsFittedOnEachAreaPredictedByAModelThatNeverSawIt) {
+  const OutOfAreaLaw law = fit_law_out_of_area(data, options);
+  EXPECT_EQ(law.areas, (std::vector<std::string>{"a", "b", "c"}));
+  // By hand: each area's pairs under train_model without it, one fit over all of them.
+  PairErrors pairs;
+  for (const char* area : {"a", "b", "c"}) {
+    const TrainedModel inner = train_model(select_mission(data, area, false), options);
+    EXPECT_TRUE(inner.out_of_area.areas.empty());  // one level of nesting only
+    for (const NamedSample& s : select_mission(data, area, true)) pairs.add(inner.model, s.sample);
+  }
+  const StudentTLawFit want = fit_student_t_law(pairs);
+  ASSERT_EQ(options.trainer.law_fit, TrainerConfig::LawFit::kMaximumLikelihood);
+  EXPECT_EQ(law.law.pairs, static_cast<long long>(pairs.size()));
+  EXPECT_EQ(law.law.dof, want.dof);
+  EXPECT_EQ(law.law.scale, want.scale);
+  EXPECT_GT(law.law.dof, 0.0);
+  // The calibration fit, when asked for (the inner models' own fits too).
+  CrossValidationOptions by_calibration = options;
+  by_calibration.trainer.law_fit = TrainerConfig::LawFit::kCalibration;
+  PairErrors calibrated_pairs;
+  for (const char* area : {"a", "b", "c"}) {
+    const TrainedModel inner = train_model(select_mission(data, area, false), by_calibration);
+    for (const NamedSample& s : select_mission(data, area, true)) {
+      calibrated_pairs.add(inner.model, s.sample);
+    }
+  }
+  const StudentTLawFit calibrated = fit_law_out_of_area(data, by_calibration).law;
+  EXPECT_EQ(calibrated.calibration_sse,
+            fit_student_t_law_to_calibration(calibrated_pairs).calibration_sse);
+  EXPECT_EQ(calibrated.scale, fit_student_t_law_to_calibration(calibrated_pairs).scale);
+
+  // train_model with the out-of-area source: the validation-fitted model, then that law.
+  CrossValidationOptions nested = options;
+  nested.law_source = LawSource::kOutOfArea;
+  const TrainedModel with = train_model(data, nested);
+  const TrainedModel without = train_model(data, options);
+  EXPECT_EQ(with.out_of_area.areas, law.areas);
+  EXPECT_EQ(with.out_of_area.law.scale, law.law.scale);
+  EXPECT_EQ(with.model.config().dof, law.law.dof);
+  ErrorModel expected = without.model;
+  apply_student_t_law(law.law, &expected);
+  EXPECT_EQ(with.model.parameters(), expected.parameters());
+  EXPECT_EQ(with.training.law.dof, without.training.law.dof);  // the first fit is kept
+  const int bias = without.model.g_output_bias_index();
+  EXPECT_NEAR(with.model.parameters()(bias) - without.model.parameters()(bias),
+              std::log(law.law.scale), 1e-12);
+  // Deterministic.
+  EXPECT_EQ(train_model(data, nested).model.parameters(), with.model.parameters());
+}
+
+TEST_F(OutOfAreaFixture, NeedsTwoAreasAndTheStudentTLaw) {
+  EXPECT_THROW(fit_law_out_of_area(select_mission(data, "a", true), options),
+               std::invalid_argument);
+  CrossValidationOptions maxwell = options;
+  maxwell.model.distribution = ErrorDistribution::kMaxwell;
+  EXPECT_THROW(fit_law_out_of_area(data, maxwell), std::invalid_argument);
+  maxwell.law_source = LawSource::kOutOfArea;
+  EXPECT_THROW(train_model(data, maxwell), std::invalid_argument);
+  EXPECT_EQ(law_source_from_string("out_of_area"), LawSource::kOutOfArea);
+  EXPECT_EQ(to_string(LawSource::kValidation), "validation");
+  EXPECT_THROW(law_source_from_string("areas"), std::invalid_argument);
+  ErrorModel model(options.model);
+  StudentTLawFit bad;
+  bad.dof = 4.0;
+  bad.scale = 0.0;
+  EXPECT_THROW(apply_student_t_law(bad, &model), std::invalid_argument);
+  PairErrors mismatched;
+  mismatched.e = {1.0, 2.0};
+  mismatched.sigma = {1.0};
+  EXPECT_THROW(fit_student_t_law(mismatched), std::invalid_argument);
+  EXPECT_THROW(fit_student_t_law(PairErrors{}), std::invalid_argument);
 }
 
 }  // namespace

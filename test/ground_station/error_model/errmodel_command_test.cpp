@@ -219,6 +219,25 @@ TEST(ErrmodelCommandTest, CrossvalHoldsOutEveryAreaInTurn) {
   EXPECT_NEAR(pooled["calibration"][1]["realized"].get<double>(), within_2 / pairs, 1e-12);
   EXPECT_EQ(report.at("target").at("tolerance").get<double>(), 0.05);
   EXPECT_EQ(report.at("target").at("three_sigma_ratio").get<double>(), 0.98);
+  // The law fitted out of area as well: each area predicted by a model trained on the other.
+  const std::string nested = options + " --distribution student_t --law-source out_of_area";
+  const std::string train_nested = std::string(SKYOBS_ERRMODEL_COMMAND) + " train --data " + d +
+                                   "/data --out " + d + "/nested.json" + nested + " > " + d +
+                                   "/nested_summary.json";
+  ASSERT_EQ(std::system(train_nested.c_str()), 0);
+  const nlohmann::json summary = nlohmann::json::parse(slurp(d + "/nested_summary.json"));
+  EXPECT_EQ(summary.at("law_source"), "out_of_area");
+  EXPECT_EQ(summary.at("law_out_of_area").at("areas"), (nlohmann::json{"a", "b"}));
+  EXPECT_EQ(summary["law_out_of_area"]["pairs"].get<long long>(), pairs);  // every pair, once
+  EXPECT_EQ(nlohmann::json::parse(slurp(d + "/nested.json")).at("config").at("dof").get<double>(),
+            summary["law_out_of_area"]["dof"].get<double>());
+  // Out of area needs two areas to train on, and the Student t law.
+  EXPECT_NE(run("train --data " + d + "/data --holdout a --out " + d + "/x.json" + nested +
+                " 2>/dev/null"),
+            0);
+  EXPECT_NE(run("train --data " + d + "/data --law-source out_of_area --out " + d + "/x.json" +
+                options + " 2>/dev/null"),
+            0);
   // One area only: nothing to hold out against, a clear failure.
   ASSERT_EQ(run("synth --count 2 --seed 4 --mission a --out " + d + "/one"), 0);
   EXPECT_NE(run("crossval --data " + d + "/one --out " + d + "/cv1 2>/dev/null"), 0);

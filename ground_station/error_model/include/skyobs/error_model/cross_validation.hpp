@@ -72,14 +72,64 @@ class Scoreboard {
   long long graphs_with_baseline_ = 0;
 };
 
-/// How cross_validate_by_area trains each model (as `skyobs errmodel train`).
+/// Which pairs the Student t law of a trained model (nu, sigma's factor) is fitted on.
+enum class LawSource {
+  /// The validation runs (TrainerConfig::fit_law): runs of the training areas that the
+  /// descent did not see. On the crop data this is optimistic for a new area (issue 13:
+  /// each area has its own error scale, so a model is overconfident on an area it never
+  /// saw by more than on unseen runs of areas it saw).
+  kValidation,
+  /// Nested leave-one-area-out (fit_law_out_of_area): each training area predicted by a
+  /// model trained without it; the law fitted on those pairs is applied on top of the
+  /// validation fit. The calibration then carries the area-to-area spread that a model
+  /// meets on a new area. Costs one more training per training area.
+  kOutOfArea,
+};
+
+/// "validation" / "out_of_area", and back. @throws std::invalid_argument on an unknown name.
+std::string to_string(LawSource s);
+LawSource law_source_from_string(const std::string& name);
+
+/// How a model is trained on the graphs of some areas (`skyobs errmodel train`, and each
+/// model of cross_validate_by_area).
 struct CrossValidationOptions {
   TrainerConfig trainer;
   ErrorModelConfig model;
   /// Of each area's training runs, this fraction (whole runs) is kept aside for early
   /// stopping and the Student t law fit (split_by_run); 0: none.
   double validation_fraction = 0.0;
+  LawSource law_source = LawSource::kValidation;
 };
+
+/// The Student t law fitted out of area: on every pair of each area, predicted by a model
+/// trained (with the options' validation split and law fit) on the other areas.
+struct OutOfAreaLaw {
+  StudentTLawFit law;              ///< factor on top of each inner model's own validation fit
+  std::vector<std::string> areas;  ///< the areas predicted, in order
+};
+
+/// @throws std::invalid_argument on graphs of fewer than two areas, a model that is not
+///   kStudentT or a trainer without fit_law; std::runtime_error when an inner training does
+///   not converge (naming the area left out).
+OutOfAreaLaw fit_law_out_of_area(const std::vector<NamedSample>& data,
+                                 const CrossValidationOptions& options);
+
+/// A model trained as the options say.
+struct TrainedModel {
+  ErrorModel model;
+  TrainingSummary training;
+  long long training_graphs = 0;
+  long long validation_graphs = 0;
+  /// LawSource::kOutOfArea: the law applied after training (areas empty otherwise).
+  OutOfAreaLaw out_of_area;
+};
+
+/// Splits the graphs by run (split_by_run), trains, and with LawSource::kOutOfArea refits
+/// the law out of area and applies it (apply_student_t_law). Deterministic.
+/// @throws as split_by_run, Trainer::train and fit_law_out_of_area;
+///   std::runtime_error when the training does not converge.
+TrainedModel train_model(const std::vector<NamedSample>& data,
+                         const CrossValidationOptions& options);
 
 /// One run of a held-out area, scored alone.
 struct HeldOutRun {
@@ -90,10 +140,7 @@ struct HeldOutRun {
 /// One held-out area: the model trained on every other area, scored on this one.
 struct HeldOutArea {
   std::string mission;
-  ErrorModel model;
-  TrainingSummary training;
-  long long training_graphs = 0;
-  long long validation_graphs = 0;
+  TrainedModel trained;  ///< on every other area
   Scoreboard score;
   /// The same pairs run by run, in name order. The pairs of one run share its drift, so the
   /// area's realized fractions are an average over its few runs, not over its many pairs.

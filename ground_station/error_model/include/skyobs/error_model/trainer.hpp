@@ -50,12 +50,26 @@ struct StudentTLawFit {
   double calibration_sse = 0.0;
 };
 
+/// The errors e_kl and predicted sigma_kl of pairs of keyframes: what the law fits read. The
+/// pairs may come from several models (cross_validation.hpp: each area predicted by a model
+/// that did not see it).
+struct PairErrors {
+  std::vector<double> e, sigma;
+
+  /// Appends every pair k < l of the sample, sigma_kl the model's prediction.
+  /// @throws std::invalid_argument on a pair with e = 0 (naming it); as ErrorModel::predict().
+  void add(const ErrorModel& model, const GraphSample& sample);
+  size_t size() const { return e.size(); }
+};
+
 /// Maximum likelihood (nu, a) of e_kl ~ |t_nu(0, (a sigma_kl)^2 I_3)| over every pair of the
 /// samples, sigma_kl the model's prediction: nu on the grid 1.25^q, q = 0..31 (1 to ~1000,
 /// the last ~Maxwell), a for each nu by bisection of d/da log L = 0 (monotone in a). A grid
 /// and a bisection, no randomness: deterministic.
 /// @throws std::invalid_argument on no pairs or a pair with e = 0; as ErrorModel::predict().
 StudentTLawFit fit_student_t_law(const ErrorModel& model, const std::vector<GraphSample>& samples);
+/// The same over given pairs. @throws std::invalid_argument on no pairs, or e or sigma <= 0.
+StudentTLawFit fit_student_t_law(const PairErrors& pairs);
 
 /// The (nu, a) whose expected fractions within 1, 2 and 3 sigma best match the realized ones
 /// over every pair of the samples (least squares: calibration_sse), the table issue 13
@@ -68,6 +82,13 @@ StudentTLawFit fit_student_t_law(const ErrorModel& model, const std::vector<Grap
 /// @throws std::invalid_argument as fit_student_t_law().
 StudentTLawFit fit_student_t_law_to_calibration(const ErrorModel& model,
                                                 const std::vector<GraphSample>& samples);
+/// The same over given pairs. @throws as fit_student_t_law(const PairErrors&).
+StudentTLawFit fit_student_t_law_to_calibration(const PairErrors& pairs);
+
+/// Makes the model's law the fitted one: its nu set to law.dof and its sigma multiplied by
+/// law.scale (g's output bias shifted by log scale). @throws std::invalid_argument unless
+/// the model is kStudentT and the fit has dof > 0 and scale > 0.
+void apply_student_t_law(const StudentTLawFit& law, ErrorModel* model);
 
 /// What training did, Ceres-Summary style.
 struct TrainingSummary {
