@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <optional>
 #include <stdexcept>
 #include <utility>
 
@@ -152,9 +153,10 @@ LawSource law_source_from_string(const std::string& name) {
   throw std::invalid_argument("law source '" + name + "': expected validation or out_of_area");
 }
 
-OutOfAreaLaw fit_law_out_of_area(const std::vector<NamedSample>& data,
-                                 const CrossValidationOptions& options) {
-  const std::vector<std::string> missions = missions_of(data);
+namespace {
+
+void check_out_of_area(const std::vector<std::string>& missions,
+                       const CrossValidationOptions& options) {
   if (missions.size() < 2) {
     throw std::invalid_argument("out-of-area law fit: needs graphs of at least two areas, got " +
                                 std::to_string(missions.size()));
@@ -165,13 +167,31 @@ OutOfAreaLaw fit_law_out_of_area(const std::vector<NamedSample>& data,
         "law fit, got " +
         to_string(options.model.distribution));
   }
+}
+
+}  // namespace
+
+OutOfAreaLaw fit_law_out_of_area(const std::vector<NamedSample>& data,
+                                 const CrossValidationOptions& options, InnerModelCache* cache) {
+  const std::vector<std::string> missions = missions_of(data);
+  check_out_of_area(missions, options);
   CrossValidationOptions inner = options;
   inner.law_source = LawSource::kValidation;  // one level of nesting
   OutOfAreaLaw out;
   PairErrors pairs;
   for (const std::string& mission : missions) {
-    const TrainedModel m = train_model(select_mission(data, mission, false), inner);
-    for (const NamedSample& s : select_mission(data, mission, true)) pairs.add(m.model, s.sample);
+    const std::vector<NamedSample> others = select_mission(data, mission, false);
+    std::optional<TrainedModel> trained_here;
+    const TrainedModel* m = nullptr;
+    if (cache != nullptr) {
+      const std::vector<std::string> key = missions_of(others);
+      auto it = cache->find(key);
+      if (it == cache->end()) it = cache->emplace(key, train_model(others, inner)).first;
+      m = &it->second;
+    } else {
+      m = &trained_here.emplace(train_model(others, inner));
+    }
+    for (const NamedSample& s : select_mission(data, mission, true)) pairs.add(m->model, s.sample);
     out.areas.push_back(mission);
   }
   out.law = options.trainer.law_fit == TrainerConfig::LawFit::kCalibration
@@ -181,21 +201,21 @@ OutOfAreaLaw fit_law_out_of_area(const std::vector<NamedSample>& data,
 }
 
 TrainedModel train_model(const std::vector<NamedSample>& data,
-                         const CrossValidationOptions& options) {
+                         const CrossValidationOptions& options, InnerModelCache* cache) {
+  if (options.law_source == LawSource::kOutOfArea) check_out_of_area(missions_of(data), options);
   std::vector<GraphSample> train, validation;
   split_by_run(data, options.validation_fraction, &train, &validation);
   TrainedModel out{ErrorModel(options.model), TrainingSummary{},
                    static_cast<long long>(train.size()), static_cast<long long>(validation.size()),
                    OutOfAreaLaw{}};
   out.training = Trainer(options.trainer).train(train, &out.model, validation);
-  std::vector<std::string> areas = missions_of(data);
   if (!out.training.converged) {
     std::string names;
-    for (const std::string& a : areas) names += (names.empty() ? "" : ", ") + a;
+    for (const std::string& a : missions_of(data)) names += (names.empty() ? "" : ", ") + a;
     throw std::runtime_error("training on " + names + " did not converge: " + out.training.message);
   }
   if (options.law_source == LawSource::kOutOfArea) {
-    out.out_of_area = fit_law_out_of_area(data, options);
+    out.out_of_area = fit_law_out_of_area(data, options, cache);
     apply_student_t_law(out.out_of_area.law, &out.model);
   }
   return out;
@@ -212,10 +232,11 @@ CrossValidation cross_validate_by_area(const std::vector<NamedSample>& data,
         std::to_string(missions.size()));
   }
   CrossValidation out;
+  InnerModelCache inner_models;
   for (const std::string& mission : missions) {
     const auto trained = [&] {
       try {
-        return train_model(select_mission(data, mission, false), options);
+        return train_model(select_mission(data, mission, false), options, &inner_models);
       } catch (const std::runtime_error& e) {
         throw std::runtime_error("cross-validation without mission '" + mission + "': " + e.what());
       }

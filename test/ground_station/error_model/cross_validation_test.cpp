@@ -264,6 +264,22 @@ TEST_F(OutOfAreaFixture, LawIsFittedOnEachAreaPredictedByAModelThatNeverSawIt) {
               std::log(law.law.scale), 1e-12);
   // Deterministic.
   EXPECT_EQ(train_model(data, nested).model.parameters(), with.model.parameters());
+  // Cross-validation shares the inner models between its folds: the same models as training
+  // each fold alone.
+  const CrossValidation cv = cross_validate_by_area(data, nested);
+  ASSERT_EQ(cv.areas.size(), 3u);
+  for (const HeldOutArea& area : cv.areas) {
+    const TrainedModel alone = train_model(select_mission(data, area.mission, false), nested);
+    EXPECT_EQ(area.trained.model.parameters(), alone.model.parameters()) << area.mission;
+    EXPECT_EQ(area.trained.out_of_area.law.dof, alone.out_of_area.law.dof) << area.mission;
+    EXPECT_EQ(area.trained.out_of_area.areas.size(), 2u);
+  }
+  // A shared cache gives the same law as none.
+  InnerModelCache cache;
+  EXPECT_EQ(fit_law_out_of_area(data, options, &cache).law.scale, law.law.scale);
+  EXPECT_EQ(cache.size(), 3u);
+  EXPECT_EQ(fit_law_out_of_area(data, options, &cache).law.scale, law.law.scale);
+  EXPECT_EQ(cache.size(), 3u);  // reused, not trained again
 }
 
 TEST_F(OutOfAreaFixture, NeedsTwoAreasAndTheStudentTLaw) {

@@ -2,6 +2,7 @@
 #pragma once
 
 #include <functional>
+#include <map>
 #include <string>
 #include <vector>
 
@@ -108,11 +109,19 @@ struct OutOfAreaLaw {
   std::vector<std::string> areas;  ///< the areas predicted, in order
 };
 
+struct TrainedModel;
+/// Inner models of fit_law_out_of_area by the areas they were trained on (missions_of their
+/// graphs, in order). Cross-validation shares one across its folds: the model trained
+/// without areas A and B serves fold A (B predicted) and fold B (A predicted) alike.
+using InnerModelCache = std::map<std::vector<std::string>, TrainedModel>;
+
+/// @param cache may be null; the graphs must be the same for the same areas across calls.
 /// @throws std::invalid_argument on graphs of fewer than two areas, a model that is not
 ///   kStudentT or a trainer without fit_law; std::runtime_error when an inner training does
 ///   not converge (naming the area left out).
 OutOfAreaLaw fit_law_out_of_area(const std::vector<NamedSample>& data,
-                                 const CrossValidationOptions& options);
+                                 const CrossValidationOptions& options,
+                                 InnerModelCache* cache = nullptr);
 
 /// A model trained as the options say.
 struct TrainedModel {
@@ -129,7 +138,7 @@ struct TrainedModel {
 /// @throws as split_by_run, Trainer::train and fit_law_out_of_area;
 ///   std::runtime_error when the training does not converge.
 TrainedModel train_model(const std::vector<NamedSample>& data,
-                         const CrossValidationOptions& options);
+                         const CrossValidationOptions& options, InnerModelCache* cache = nullptr);
 
 /// One run of a held-out area, scored alone.
 struct HeldOutRun {
