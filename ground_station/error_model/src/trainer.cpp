@@ -30,18 +30,15 @@ double d_log_likelihood_d_log_scale(const std::vector<double>& u, double nu, dou
   return g;
 }
 
-// e_kl / sigma_kl of every pair, with e and sigma; `who` names the caller.
-struct NormalisedErrors {
-  std::vector<double> u, e, sigma;
-};
-NormalisedErrors normalised_errors(const PairErrors& pairs, const std::string& who) {
+// e_kl / sigma_kl of every pair, after checking the pairs; `who` names the caller.
+std::vector<double> normalised_errors(const PairErrors& pairs, const std::string& who) {
   if (pairs.e.size() != pairs.sigma.size()) {
     throw std::invalid_argument(who + ": " + std::to_string(pairs.e.size()) + " errors and " +
                                 std::to_string(pairs.sigma.size()) + " sigmas, expected as many");
   }
   if (pairs.e.empty()) throw std::invalid_argument(who + ": no pairs");
-  NormalisedErrors out{{}, pairs.e, pairs.sigma};
-  out.u.reserve(pairs.e.size());
+  std::vector<double> u;
+  u.reserve(pairs.e.size());
   for (size_t p = 0; p < pairs.e.size(); ++p) {
     if (!(pairs.e[p] > 0.0) || !(pairs.sigma[p] > 0.0) || !std::isfinite(pairs.e[p]) ||
         !std::isfinite(pairs.sigma[p])) {
@@ -49,9 +46,9 @@ NormalisedErrors normalised_errors(const PairErrors& pairs, const std::string& w
           who + ": pair " + std::to_string(p) + " has e = " + std::to_string(pairs.e[p]) +
           ", sigma = " + std::to_string(pairs.sigma[p]) + ", expected both > 0, finite");
     }
-    out.u.push_back(pairs.e[p] / pairs.sigma[p]);
+    u.push_back(pairs.e[p] / pairs.sigma[p]);
   }
-  return out;
+  return u;
 }
 
 PairErrors pairs_of(const ErrorModel& model, const std::vector<GraphSample>& samples) {
@@ -67,12 +64,12 @@ double grid_dof(int q) {
 }
 
 // Mean log density of the pairs under |t_nu(0, (a sigma)^2 I_3)|.
-double mean_log_density(const NormalisedErrors& n, double nu, double a) {
+double mean_log_density(const PairErrors& pairs, double nu, double a) {
   double total = 0.0;
-  for (size_t p = 0; p < n.u.size(); ++p) {
-    total += log_density(ErrorDistribution::kStudentT, n.e[p], a * n.sigma[p], nu);
+  for (size_t p = 0; p < pairs.size(); ++p) {
+    total += log_density(ErrorDistribution::kStudentT, pairs.e[p], a * pairs.sigma[p], nu);
   }
-  return total / static_cast<double>(n.u.size());
+  return total / static_cast<double>(pairs.size());
 }
 
 // The Student t's fractions within k = 1..3 sigma.
@@ -137,25 +134,25 @@ void apply_student_t_law(const StudentTLawFit& law, ErrorModel* model) {
 }
 
 StudentTLawFit fit_student_t_law(const PairErrors& pairs) {
-  const NormalisedErrors n = normalised_errors(pairs, "fit_student_t_law");
-  std::vector<double> sorted_u = n.u;
+  const std::vector<double> u = normalised_errors(pairs, "fit_student_t_law");
+  std::vector<double> sorted_u = u;
   std::sort(sorted_u.begin(), sorted_u.end());
   StudentTLawFit best;
   best.mean_log_density = -std::numeric_limits<double>::infinity();
-  best.pairs = static_cast<long long>(n.u.size());
+  best.pairs = static_cast<long long>(pairs.size());
   for (int q = 0; q < kDofGridSize; ++q) {
     const double nu = grid_dof(q);
     double lo = -12.0, hi = 12.0;  // log a
     for (int it = 0; it < 80; ++it) {
       const double mid = 0.5 * (lo + hi);
-      if (d_log_likelihood_d_log_scale(n.u, nu, std::exp(mid)) > 0.0) {
+      if (d_log_likelihood_d_log_scale(u, nu, std::exp(mid)) > 0.0) {
         lo = mid;
       } else {
         hi = mid;
       }
     }
     const double a = std::exp(0.5 * (lo + hi));
-    const double mean = mean_log_density(n, nu, a);
+    const double mean = mean_log_density(pairs, nu, a);
     if (mean > best.mean_log_density) {
       best.dof = nu;
       best.scale = a;
@@ -167,15 +164,14 @@ StudentTLawFit fit_student_t_law(const PairErrors& pairs) {
 }
 
 StudentTLawFit fit_student_t_law_to_calibration(const PairErrors& pairs) {
-  const NormalisedErrors n = normalised_errors(pairs, "fit_student_t_law_to_calibration");
-  std::vector<double> sorted_u = n.u;
+  std::vector<double> sorted_u = normalised_errors(pairs, "fit_student_t_law_to_calibration");
   std::sort(sorted_u.begin(), sorted_u.end());
   // The scale is searched over e^-6 .. e^4 times the median of e / sigma (the median of
   // |t_nu| at unit scale is 1.1-1.6 over the grid of nu).
   const double log_median = std::log(sorted_u[sorted_u.size() / 2]);
   StudentTLawFit best;
   best.calibration_sse = std::numeric_limits<double>::infinity();
-  best.pairs = static_cast<long long>(n.u.size());
+  best.pairs = static_cast<long long>(pairs.size());
   for (int q = 0; q < kDofGridSize; ++q) {
     const double nu = grid_dof(q);
     const std::array<double, 3> expected = expected_fractions(nu);
@@ -189,7 +185,7 @@ StudentTLawFit fit_student_t_law_to_calibration(const PairErrors& pairs) {
       }
     }
   }
-  best.mean_log_density = mean_log_density(n, best.dof, best.scale);
+  best.mean_log_density = mean_log_density(pairs, best.dof, best.scale);
   return best;
 }
 
