@@ -364,6 +364,7 @@ CropRunResult RunCropMission(const CropMissionOptions& options) {
         snap.keyframes = s.sample.num_keyframes();
         snap.edges = static_cast<int>(s.sample.edges.size());
         snap.dropped_edges = s.dropped_edges;
+        snap.dropped_keyframes = s.dropped_keyframes;
         snap.baseline = s.baseline;
         snap.baseline_message = s.baseline_message;
         if (s.ok) {
@@ -377,6 +378,7 @@ CropRunResult RunCropMission(const CropMissionOptions& options) {
                                            {"utime", graph.utime},
                                            {"keyframes", node.slam().map().num_keyframes()},
                                            {"dropped_edges", snap.dropped_edges},
+                                           {"dropped_keyframes", snap.dropped_keyframes},
                                            {"reason", s.message}});
         }
         snapshot_s += Since(t0);
@@ -437,6 +439,9 @@ CropRunResult RunCropMission(const CropMissionOptions& options) {
   report["keyframes_culled"] = slam.culled_keyframes();
   report["map_points"] = slam.map().num_points();
   report["covisibility_edges"] = slam.map().covisibility_edges().size();
+  // 1 unless the map left keyframes without covisible neighbours (the snapshots then keep
+  // the largest component and count the others in dropped_keyframes).
+  report["covisibility_components"] = slam.map().covisibility_components().size();
   int closed = 0;
   for (const auto& l : slam.loops()) closed += l.closed ? 1 : 0;
   report["loop_closures"] = closed;
@@ -459,6 +464,7 @@ CropRunResult RunCropMission(const CropMissionOptions& options) {
                          {"keyframes", s.keyframes},
                          {"edges", s.edges},
                          {"dropped_edges", s.dropped_edges},
+                         {"dropped_keyframes", s.dropped_keyframes},
                          {"baseline", s.baseline ? json("hessian")
                                                  : json(s.baseline_message.empty() ? "off" : s.baseline_message)}});
   }

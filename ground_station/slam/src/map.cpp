@@ -146,15 +146,32 @@ void Map::update_connections(KeyFrame* kf) {
     }
   }
   // Drop kf from its old neighbours, then add the new edges both ways.
+  std::vector<long> old_neighbours;
   for (const auto& [other, w] : kf->connections_) {
     KeyFrame* o = keyframe(other);
     o->connections_.erase(kf->id());
     o->ordered_.erase(std::remove(o->ordered_.begin(), o->ordered_.end(), std::make_pair(-w, kf->id())),
                       o->ordered_.end());
+    old_neighbours.push_back(other);
   }
   kf->connections_.clear();
   kf->ordered_.clear();
-  if (counts.empty()) return;
+  // A neighbour whose only edge was a weak one to kf (kept as its best) loses it when kf,
+  // whose best it is not, drops it; it would then sit alone in the graph, its shared points
+  // notwithstanding (the ring, issue 12: keyframe 1912 isolated from 2800 s on, every later
+  // error-model snapshot disconnected). Such a neighbour gets its own best edge back: an
+  // edge is kept if it has >= kCovisibilityThreshold points or is the best of either end.
+  // (ORB-SLAM keeps the weak weight on the neighbour's side, one-sided.)
+  const auto reconnect_orphans = [this, &old_neighbours] {
+    for (const long other : old_neighbours) {
+      KeyFrame* o = keyframe(other);
+      if (o->connections_.empty()) update_connections(o);  // adds only: o has no edge to drop
+    }
+  };
+  if (counts.empty()) {
+    reconnect_orphans();
+    return;
+  }
   long best = -1;
   int best_w = 0;
   for (const auto& [other, w] : counts) {
@@ -178,6 +195,7 @@ void Map::update_connections(KeyFrame* kf) {
     std::sort(o->ordered_.begin(), o->ordered_.end());
   }
   std::sort(kf->ordered_.begin(), kf->ordered_.end());
+  reconnect_orphans();
   // Spanning tree: a keyframe joins it once, under its heaviest neighbour at that time; the
   // root (first keyframe) has no parent.
   if (kf->parent_ < 0 && kf->id() != keyframes_.begin()->first && best >= 0) {
@@ -274,6 +292,24 @@ std::vector<Map::Edge> Map::covisibility_edges() const {
       if (id < other) out.push_back(Edge{id, other, w});
     }
   }
+  return out;
+}
+
+std::vector<std::vector<long>> Map::covisibility_components() const {
+  std::vector<std::vector<long>> out;
+  std::set<long> seen;
+  for (const auto& [id, kf] : keyframes_) {
+    if (!seen.insert(id).second) continue;
+    std::vector<long> component{id};
+    for (std::size_t k = 0; k < component.size(); ++k) {
+      for (const auto& [other, w] : keyframe(component[k])->connections()) {
+        if (seen.insert(other).second) component.push_back(other);
+      }
+    }
+    std::sort(component.begin(), component.end());
+    out.push_back(std::move(component));
+  }
+  std::stable_sort(out.begin(), out.end(), [](const auto& a, const auto& b) { return a.size() > b.size(); });
   return out;
 }
 

@@ -60,6 +60,7 @@ TEST(CropMissionTest, AShortRunReportsSnapshotsAndRepeatsBitForBit) {
   EXPECT_FALSE(r["flight_complete"].get<bool>());
   EXPECT_GE(r["keyframes"].get<int>(), 4);
   EXPECT_EQ(r["keyframes"].get<std::size_t>(), a.keyframes.size());
+  EXPECT_EQ(r["covisibility_components"].get<int>(), 1);
   EXPECT_GT(r["map_points"].get<int>(), 500);
   EXPECT_EQ(r["loop_closures"], 0);
   EXPECT_EQ(r["lost_images"], 0);
@@ -131,6 +132,7 @@ TEST(CropMissionTest, AShortRunReportsSnapshotsAndRepeatsBitForBit) {
     EXPECT_EQ(read.sample.num_keyframes(), snap.keyframes);
     EXPECT_EQ(static_cast<int>(read.sample.edges.size()), snap.edges);
     EXPECT_EQ(snap.dropped_edges, 0);
+    EXPECT_EQ(snap.dropped_keyframes, 0);  // the map's graph stays in one piece
     EXPECT_NO_THROW(error_model::validate(read.sample, error_model::EdgeFeatures::kSize));
     // The Hessian baseline up to 5 keyframes; above, none, and the snapshot says why.
     const bool small = snap.keyframes <= 5;

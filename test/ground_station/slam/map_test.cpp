@@ -66,6 +66,50 @@ TEST(SlamMapTest, CovisibilityEdgesNeedFifteenSharedPoints) {
   EXPECT_EQ(kf[1]->children(), (std::set<long>{2}));
 }
 
+// Issue 12 (the ring): a keyframe whose only edge is a weak one to a neighbour that has
+// better ones kept it only until that neighbour's next update; then it sat alone in the
+// graph although it still shared points, and every later snapshot was disconnected.
+TEST(SlamMapTest, AKeyframeKeepsItsBestEdgeWhenItsNeighbourUpdates) {
+  Map map;
+  std::vector<KeyFrame*> kf;
+  for (int i = 0; i < 4; ++i) kf.push_back(map.add_keyframe(synthetic_frame(i, 100)));
+  std::vector<int> next(4, 0);
+  share(&map, {kf[0], kf[1]}, 20, &next);
+  share(&map, {kf[1], kf[2]}, 16, &next);
+  share(&map, {kf[2], kf[3]}, 4, &next);
+  for (KeyFrame* k : kf) map.update_connections(k);
+  ASSERT_EQ(kf[3]->weight(2), 4);
+  ASSERT_EQ(map.covisibility_components().size(), 1u);
+
+  map.update_connections(kf[2]);  // kf 3 is not kf 2's best, and has 4 < 15 points with it
+  EXPECT_EQ(kf[3]->weight(2), 4);
+  EXPECT_EQ(kf[2]->weight(3), 4);
+  EXPECT_EQ(kf[2]->best_covisible(-1), (std::vector<long>{1, 3}));
+  EXPECT_EQ(map.covisibility_components(), (std::vector<std::vector<long>>{{0, 1, 2, 3}}));
+
+  // Once kf 3 shares nothing any more, it is alone: a component of its own.
+  for (std::size_t i = 0; i < kf[3]->frame().size(); ++i) {
+    MapPoint* mp = kf[3]->map_point(i);
+    if (mp != nullptr) map.erase_observation(kf[3], mp);
+  }
+  map.update_connections(kf[2]);
+  EXPECT_EQ(kf[3]->weight(2), 0);
+  EXPECT_TRUE(kf[3]->connections().empty());
+  EXPECT_EQ(map.covisibility_components(), (std::vector<std::vector<long>>{{0, 1, 2}, {3}}));
+}
+
+TEST(SlamMapTest, ComponentsAreListedLargestFirst) {
+  Map map;
+  std::vector<KeyFrame*> kf;
+  for (int i = 0; i < 6; ++i) kf.push_back(map.add_keyframe(synthetic_frame(i, 100)));
+  std::vector<int> next(6, 0);
+  share(&map, {kf[0], kf[1]}, 20, &next);
+  share(&map, {kf[2], kf[3]}, 20, &next);
+  share(&map, {kf[3], kf[4]}, 20, &next);
+  for (KeyFrame* k : kf) map.update_connections(k);
+  EXPECT_EQ(map.covisibility_components(), (std::vector<std::vector<long>>{{2, 3, 4}, {0, 1}, {5}}));
+}
+
 TEST(SlamMapTest, EssentialGraphIsTheTreeAndTheStrongEdges) {
   Map map;
   std::vector<KeyFrame*> kf;

@@ -54,6 +54,7 @@ struct CropSnapshot {
   int keyframes = 0;
   int edges = 0;
   int dropped_edges = 0;     ///< edges whose features could not be computed (see CropGraphSample)
+  int dropped_keyframes = 0; ///< keyframes outside the graph's largest component (see CropGraphSample)
   bool baseline = false;     ///< the snapshot carries the Hessian baseline
   std::string baseline_message;  ///< why not, when asked for
 };

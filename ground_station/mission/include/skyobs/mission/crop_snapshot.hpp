@@ -19,6 +19,8 @@ namespace skyobs::mission {
 struct CropGraphSampleResult {
   error_model::GraphSample sample;
   int dropped_edges = 0;  ///< edges whose features could not be computed (footprint off the ground)
+  /// keyframes outside the largest component of the covisibility graph, left out of the sample
+  int dropped_keyframes = 0;
   bool ok = false;        ///< the sample is valid (error_model::validate)
   std::string message;    ///< why not
   /// The Hessian baseline was computed (sample.baseline_sigma filled), or why not.
@@ -26,7 +28,9 @@ struct CropGraphSampleResult {
   std::string baseline_message;
 };
 
-/// The map's keyframes (by id, index k in the sample) and covisibility edges as an
+/// The keyframes of the largest component of the map's covisibility graph (by id, index k
+/// in the sample; the others are counted in dropped_keyframes) and their covisibility edges
+/// as an
 /// error_model::GraphSample: the map frame M aligned on W by the Sim3 (Umeyama) that best
 /// maps the keyframe positions, and a point along each keyframe's optical axis, onto their
 /// ground truth (truth, by image utime), so that

@@ -74,6 +74,10 @@ class Map {
     int weight;
   };
   std::vector<Edge> covisibility_edges() const;
+  /// The connected components of the covisibility graph, each as its keyframe ids in
+  /// ascending order, largest first (ties: by smallest id). A keyframe without any
+  /// covisibility edge is a component of its own.
+  std::vector<std::vector<long>> covisibility_components() const;
   /// ORB-SLAM's essential graph (Mur-Artal 2015 sec. III-D), on which a loop closure's pose
   /// graph is optimised: the spanning tree plus the covisibility edges of at least
   /// min_weight shared points (100 in ORB-SLAM), ordered, each edge once (i < j) with its
