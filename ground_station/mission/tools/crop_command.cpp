@@ -119,13 +119,15 @@ int FlyOnly(const Options& o) {
 }
 
 // Progress on a terminal: one line rewritten every 10 s of sim time.
+// On a terminal, one line rewritten every 10 s of flight; into a log (a batch, CI), a line
+// every 300 s, so that a run of hours shows how far it got (stderr is unbuffered).
 struct Progress {
   bool tty = isatty(STDERR_FILENO) != 0;
-  double next = 0.0;
+  double next = tty ? 0.0 : 300.0;
   void operator()(double t, std::size_t keyframes) {
-    if (!tty || t < next) return;
-    next = t + 10.0;
-    std::fprintf(stderr, "\rcrop: t = %.0f s, %zu keyframes   ", t, keyframes);
+    if (t < next) return;
+    next = t + (tty ? 10.0 : 300.0);
+    std::fprintf(stderr, tty ? "\rcrop: t = %.0f s, %zu keyframes   " : "crop: t = %.0f s, %zu keyframes\n", t, keyframes);
   }
   void End() const {
     if (tty) std::fprintf(stderr, "\n");
