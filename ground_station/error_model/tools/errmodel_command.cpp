@@ -465,6 +465,7 @@ int main(int argc, char** argv) {
                        "{}\n",
                        target.tolerance, target.three_sigma_ratio,
                        target.met_by(area.score.model()) ? "met" : "missed");
+            std::fflush(stdout);  // each area as it ends, also into a log (block-buffered)
           });
       const double seconds =
           std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
