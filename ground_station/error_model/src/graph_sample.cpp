@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: MIT
 #include "skyobs/error_model/graph_sample.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <stdexcept>
 #include <string>
@@ -30,6 +31,66 @@ bool is_connected(int n, const std::vector<CovisibilityEdge>& edges) {
     }
   }
   return reached == n;
+}
+
+std::vector<int> keep_largest_component(GraphSample* sample) {
+  const int n = sample->num_keyframes();
+  std::vector<int> identity(static_cast<size_t>(n));
+  for (int k = 0; k < n; ++k) identity[static_cast<size_t>(k)] = k;
+  for (const CovisibilityEdge& e : sample->edges) {
+    if (e.i < 0 || e.i >= n || e.j < 0 || e.j >= n) return identity;
+  }
+  if (n == 0 || is_connected(n, sample->edges)) return identity;
+  // Components by union-find, each labelled by its smallest index.
+  std::vector<int> parent = identity;
+  auto root = [&parent](int k) {
+    while (parent[static_cast<size_t>(k)] != k) {
+      int& up = parent[static_cast<size_t>(k)];
+      up = parent[static_cast<size_t>(up)];  // path halving
+      k = up;
+    }
+    return k;
+  };
+  for (const CovisibilityEdge& e : sample->edges) {
+    const int a = root(e.i), b = root(e.j);
+    if (a != b) parent[static_cast<size_t>(std::max(a, b))] = std::min(a, b);
+  }
+  std::vector<int> size(static_cast<size_t>(n), 0);
+  for (int k = 0; k < n; ++k) ++size[static_cast<size_t>(root(k))];
+  int best = 0;
+  for (int k = 0; k < n; ++k) {
+    if (size[static_cast<size_t>(k)] > size[static_cast<size_t>(best)]) best = k;  // first of the largest
+  }
+  std::vector<int> index(static_cast<size_t>(n), -1);
+  std::vector<int> kept;
+  for (int k = 0; k < n; ++k) {
+    if (root(k) != best) continue;
+    index[static_cast<size_t>(k)] = static_cast<int>(kept.size());
+    kept.push_back(k);
+  }
+  GraphSample out;
+  for (const int k : kept) {
+    out.p_WK_estimate.push_back(sample->p_WK_estimate.at(static_cast<size_t>(k)));
+    out.p_WK_truth.push_back(sample->p_WK_truth.at(static_cast<size_t>(k)));
+  }
+  for (const CovisibilityEdge& e : sample->edges) {
+    if (index[static_cast<size_t>(e.i)] < 0) continue;  // (then both ends are out)
+    CovisibilityEdge f = e;
+    f.i = index[static_cast<size_t>(e.i)];
+    f.j = index[static_cast<size_t>(e.j)];
+    out.edges.push_back(std::move(f));
+  }
+  if (sample->has_baseline()) {
+    const auto m = static_cast<Eigen::Index>(kept.size());
+    out.baseline_sigma.resize(m, m);
+    for (Eigen::Index a = 0; a < m; ++a) {
+      for (Eigen::Index b = 0; b < m; ++b) {
+        out.baseline_sigma(a, b) = sample->baseline_sigma(kept[static_cast<size_t>(a)], kept[static_cast<size_t>(b)]);
+      }
+    }
+  }
+  *sample = std::move(out);
+  return index;
 }
 
 void validate(const GraphSample& sample, int num_features) {

@@ -151,6 +151,18 @@ CropGraphSampleResult CropGraphSample(const slam::MonocularSlam& slam,
       ++out.dropped_edges;
     }
   }
+  // The dropped edges may split the graph again (a distorted map whose aligned footprints
+  // miss the ground; issue 12, the ring: 2172 of them at 1795 keyframes): its largest part.
+  const std::vector<int> renumbered = error_model::keep_largest_component(&out.sample);
+  for (auto it = index.begin(); it != index.end();) {
+    const int k = renumbered.at(static_cast<std::size_t>(it->second));
+    if (k < 0) {
+      it = index.erase(it);
+      ++out.dropped_keyframes;
+    } else {
+      (it++)->second = k;
+    }
+  }
   try {
     error_model::validate(out.sample, error_model::EdgeFeatures::kSize);
     out.ok = true;

@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: MIT
 #include "skyobs/error_model/error_model.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <stdexcept>
 #include <vector>
@@ -188,6 +189,49 @@ TEST(ErrorModelTest, BadInputsAreClearErrors) {
   ErrorModelConfig bad = small_config(ErrorDistribution::kMaxwell);
   bad.sigma_floor = 0.0;
   EXPECT_THROW(ErrorModel{bad}, std::invalid_argument);
+}
+
+// A crop snapshot whose failed edge features split its graph (issue 12: the ring with a
+// distorted map, 2172 edges dropped) keeps its largest part instead of being skipped.
+TEST(GraphSampleTest, KeepsTheLargestComponent) {
+  GraphSample s;
+  for (int k = 0; k < 6; ++k) {
+    s.p_WK_estimate.emplace_back(static_cast<double>(k), 0.0, 0.0);
+    s.p_WK_truth.emplace_back(static_cast<double>(k), 1.0, 0.0);
+  }
+  auto edge = [](int i, int j) { return CovisibilityEdge{i, j, Eigen::VectorXd::Constant(2, 10.0 * i + j)}; };
+  s.edges = {edge(0, 1), edge(2, 4), edge(4, 5), edge(2, 5)};  // {0, 1}, {2, 4, 5}, {3}
+  s.baseline_sigma.resize(6, 6);
+  for (int a = 0; a < 6; ++a) {
+    for (int b = 0; b < 6; ++b) s.baseline_sigma(a, b) = a == b ? 0.0 : 10.0 * std::min(a, b) + std::max(a, b);
+  }
+  GraphSample whole = s;
+  EXPECT_EQ(keep_largest_component(&s), (std::vector<int>{-1, -1, 0, -1, 1, 2}));
+  ASSERT_EQ(s.num_keyframes(), 3);
+  EXPECT_EQ(s.p_WK_estimate[1], whole.p_WK_estimate[4]);
+  EXPECT_EQ(s.p_WK_truth[2], whole.p_WK_truth[5]);
+  ASSERT_EQ(s.edges.size(), 3u);
+  EXPECT_EQ(s.edges[0].i, 0);
+  EXPECT_EQ(s.edges[0].j, 1);
+  EXPECT_EQ(s.edges[0].x, whole.edges[1].x);
+  EXPECT_EQ(s.edges[2].i, 0);
+  EXPECT_EQ(s.edges[2].j, 2);
+  EXPECT_EQ(s.baseline_sigma(1, 2), 45.0);
+  EXPECT_EQ(s.baseline_sigma(2, 0), 25.0);
+  EXPECT_EQ(s.baseline_sigma(1, 1), 0.0);
+  EXPECT_NO_THROW(validate(s, 2));
+  // A connected sample is left as it is; a tie goes to the part of the lowest index.
+  EXPECT_EQ(keep_largest_component(&s), (std::vector<int>{0, 1, 2}));
+  EXPECT_EQ(s.num_keyframes(), 3);
+  GraphSample tie = whole;
+  tie.edges = {edge(0, 1), edge(2, 3)};
+  tie.baseline_sigma.resize(0, 0);
+  EXPECT_EQ(keep_largest_component(&tie), (std::vector<int>{0, 1, -1, -1, -1, -1}));
+  // Edge ends out of range: nothing is dropped, validate names the edge.
+  GraphSample bad = whole;
+  bad.edges.push_back(edge(0, 9));
+  EXPECT_EQ(keep_largest_component(&bad).size(), 6u);
+  EXPECT_THROW(validate(bad, 2), std::invalid_argument);
 }
 
 }  // namespace

@@ -44,6 +44,13 @@ void validate(const GraphSample& sample, int num_features);
 /// True when the undirected graph on n nodes with these edges is connected.
 bool is_connected(int n, const std::vector<CovisibilityEdge>& edges);
 
+/// Keeps the largest connected component of the sample's graph (ties: the one with the
+/// smallest keyframe index), its keyframes renumbered in their order, the edges between
+/// them, and the baseline's rows and columns if any. A sample whose edge ends are out of
+/// range is left for validate() to name.
+/// @return for each keyframe index before, its index after, or -1 if it was dropped.
+std::vector<int> keep_largest_component(GraphSample* sample);
+
 /// Relative position error norm of every pair, thesis eq. 3.5:
 /// e_kl = || (p^_k - p^_l) - (p_k - p_l) ||; symmetric n x n, zero diagonal.
 Eigen::MatrixXd relative_errors(const GraphSample& sample);

@@ -19,7 +19,8 @@ namespace skyobs::mission {
 struct CropGraphSampleResult {
   error_model::GraphSample sample;
   int dropped_edges = 0;  ///< edges whose features could not be computed (footprint off the ground)
-  /// keyframes outside the largest component of the covisibility graph, left out of the sample
+  /// keyframes left out of the sample: outside the largest component of the covisibility
+  /// graph, or of what remains of it once the dropped edges are gone
   int dropped_keyframes = 0;
   bool ok = false;        ///< the sample is valid (error_model::validate)
   std::string message;    ///< why not
@@ -38,7 +39,8 @@ struct CropGraphSampleResult {
 /// (error_model::compute_edge_features, thesis 3.4.1) from the landmarks both keyframes
 /// observe (aligned position, observation count, saliency of their word) and the aligned
 /// camera poses. An edge whose features throw (an aligned footprint that misses the ground)
-/// is dropped and counted; a sample that is then invalid (disconnected, fewer than 3
+/// is dropped and counted, and if that splits the graph, only its largest part is kept (its
+/// other keyframes counted in dropped_keyframes); a sample that is then invalid (disconnected, fewer than 3
 /// keyframes) has ok = false and says why. Never throws on the map's content.
 ///
 /// With hessian_baseline, also the baseline of issue 13 (error_model::compute_hessian_baseline)
