@@ -97,6 +97,10 @@ LoopResult LoopCloser::process(Map* map, KeyFrame* kf, const PlaceDatabase& plac
   // was tried as well (issue 12, same 1300 s): 5 loops, keyframe ATE 1.92 m; the loops came
   // later, after more drift (34 m of end-to-start error before one), and one of them
   // (1096 -> 179) left its region at 12.2 m against 6.3 before it.
+  // Waiting for the pending BA, merging it, then finding the Sim3 again on the merged map
+  // was tried too (issue 12, the first 2900 s of the ring, where loops come every 10-15
+  // keyframes and no BA survived from 2052 s to 3011 s): 31 loops either way, keyframe ATE
+  // 20.6 m (max 99 m, RPE 6.4 m) against 13.7 m (max 25 m, RPE 0.41 m), same CPU.
   if (global_ba_ != nullptr) {
     r.cancelled_global_ba_cpu_s = global_ba_->cancel();
     global_ba_.reset();
