@@ -2,7 +2,6 @@
 #include "skyobs/mission/crop_snapshot.hpp"
 
 #include <exception>
-#include <set>
 #include <stdexcept>
 #include <vector>
 
@@ -72,16 +71,9 @@ CropGraphSampleResult CropGraphSample(const slam::MonocularSlam& slam,
                                       bool hessian_baseline, int baseline_max_keyframes) {
   CropGraphSampleResult out;
   const slam::Map& map = slam.map();
-  // The sample is the largest component of the covisibility graph: a keyframe the map left
-  // without covisible neighbours (or a split-off group) has no resistance distance to the
-  // rest, and would make the whole sample invalid (error_model::validate). Counted instead.
-  const std::vector<std::vector<long>> components = map.covisibility_components();
-  const std::set<long> kept(components.front().begin(), components.front().end());
-  out.dropped_keyframes = static_cast<int>(map.num_keyframes() - kept.size());
   std::map<long, int> index;
   std::vector<Eigen::Vector3d> p_M, p_W;
   for (const auto& [id, kf] : map.keyframes()) {
-    if (kept.count(id) == 0) continue;
     const auto it = truth.find(kf->frame().utime);
     if (it == truth.end()) {
       throw std::logic_error("CropGraphSample: no ground truth for keyframe " + std::to_string(id));
@@ -102,7 +94,6 @@ CropGraphSampleResult CropGraphSample(const slam::MonocularSlam& slam,
   const double s = slam::absolute_trajectory_error(p_M, p_W).scale;
   std::vector<Eigen::Vector3d> q_M = p_M, q_W = p_W;
   for (const auto& [id, kf] : map.keyframes()) {
-    if (kept.count(id) == 0) continue;
     const int k = index.at(id);
     q_M.push_back(p_M[k] + kf->X_MC().linear().col(2));
     q_W.push_back(p_W[k] + s * truth.at(kf->frame().utime).linear().col(2));
@@ -129,7 +120,6 @@ CropGraphSampleResult CropGraphSample(const slam::MonocularSlam& slam,
   intrinsics.width = cam.width;
   intrinsics.height = cam.height;
   for (const slam::Map::Edge& e : map.covisibility_edges()) {
-    if (kept.count(e.i) == 0) continue;  // (then neither end is in the sample)
     const slam::KeyFrame& ki = *map.keyframe(e.i);
     const slam::KeyFrame& kj = *map.keyframe(e.j);
     error_model::EdgeRawData raw;
@@ -151,8 +141,10 @@ CropGraphSampleResult CropGraphSample(const slam::MonocularSlam& slam,
       ++out.dropped_edges;
     }
   }
-  // The dropped edges may split the graph again (a distorted map whose aligned footprints
-  // miss the ground; issue 12, the ring: 2172 of them at 1795 keyframes): its largest part.
+  // The sample is the largest component of the graph: a keyframe the map left without
+  // covisible neighbours, or a part cut off by the dropped edges (a distorted map whose
+  // aligned footprints miss the ground; issue 12, the ring: 2172 of them at 1795 keyframes),
+  // has no resistance distance to the rest and would make the whole sample invalid.
   const std::vector<int> renumbered = error_model::keep_largest_component(&out.sample);
   for (auto it = index.begin(); it != index.end();) {
     const int k = renumbered.at(static_cast<std::size_t>(it->second));

@@ -20,7 +20,7 @@ struct CropGraphSampleResult {
   error_model::GraphSample sample;
   int dropped_edges = 0;  ///< edges whose features could not be computed (footprint off the ground)
   /// keyframes left out of the sample: outside the largest component of the covisibility
-  /// graph, or of what remains of it once the dropped edges are gone
+  /// graph once the dropped edges are gone
   int dropped_keyframes = 0;
   bool ok = false;        ///< the sample is valid (error_model::validate)
   std::string message;    ///< why not
@@ -29,9 +29,7 @@ struct CropGraphSampleResult {
   std::string baseline_message;
 };
 
-/// The keyframes of the largest component of the map's covisibility graph (by id, index k
-/// in the sample; the others are counted in dropped_keyframes) and their covisibility edges
-/// as an
+/// The map's keyframes (by id, index k in the sample) and covisibility edges as an
 /// error_model::GraphSample: the map frame M aligned on W by the Sim3 (Umeyama) that best
 /// maps the keyframe positions, and a point along each keyframe's optical axis, onto their
 /// ground truth (truth, by image utime), so that
@@ -39,9 +37,10 @@ struct CropGraphSampleResult {
 /// (error_model::compute_edge_features, thesis 3.4.1) from the landmarks both keyframes
 /// observe (aligned position, observation count, saliency of their word) and the aligned
 /// camera poses. An edge whose features throw (an aligned footprint that misses the ground)
-/// is dropped and counted, and if that splits the graph, only its largest part is kept (its
-/// other keyframes counted in dropped_keyframes); a sample that is then invalid (disconnected, fewer than 3
-/// keyframes) has ok = false and says why. Never throws on the map's content.
+/// is dropped and counted. Only the largest connected part of the graph is kept (the others'
+/// keyframes, left without covisible neighbours by the map or cut off by dropped edges, are
+/// counted in dropped_keyframes); a sample that is then invalid (fewer than 3 keyframes)
+/// has ok = false and says why. Never throws on the map's content.
 ///
 /// With hessian_baseline, also the baseline of issue 13 (error_model::compute_hessian_baseline)
 /// on the map's bundle adjustment as it stands: the keyframes, the good landmarks seen by two
