@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <set>
 #include <stdexcept>
 #include <string>
 
@@ -26,6 +27,10 @@ void LocalMapperConfig::validate() const {
   if (!(min_found_ratio >= 0.0 && min_found_ratio <= 1.0))
     fail("min_found_ratio " + std::to_string(min_found_ratio) + ", expected in [0, 1]");
   if (cull_after_keyframes < 1) fail("cull_after_keyframes " + std::to_string(cull_after_keyframes) + ", expected >= 1");
+  if (fusion_neighbours < 0) fail("fusion_neighbours " + std::to_string(fusion_neighbours) + ", expected >= 0");
+  if (fusion_second_neighbours < 0)
+    fail("fusion_second_neighbours " + std::to_string(fusion_second_neighbours) + ", expected >= 0");
+  if (!(fusion_radius > 0.0)) fail("fusion_radius " + std::to_string(fusion_radius) + ", expected > 0");
 }
 
 LocalMapper::LocalMapper(const PinholeCamera& camera, const LocalMapperConfig& config,
@@ -50,6 +55,7 @@ LocalMappingSummary LocalMapper::process(Map* map, KeyFrame* kf) {
   map->update_connections(kf);
   s.culled_points = cull_points(map, *kf);
   s.new_points = create_points(map, kf);
+  s.fused_points = fuse_neighbours(map, kf);
   map->update_connections(kf);
   if (config_.bundle_adjustment && map->num_keyframes() > 2) {
     {
@@ -120,6 +126,74 @@ int LocalMapper::create_points(Map* map, KeyFrame* kf) {
     }
   }
   return created;
+}
+
+// ORB-SLAM's SearchInNeighbors. Without it a point tracking missed is triangulated again by
+// the next keyframes: the copies split the observations, weaken the covisibility edges and,
+// once the copies fill the local map, tracking loses hold of the older keyframes that see the
+// same ground (issue 12: on the ring's later laps, a loop every 10-15 keyframes against the
+// lap beside the aircraft). Of two duplicates the point with more observations stays.
+int LocalMapper::fuse_neighbours(Map* map, KeyFrame* kf) {
+  if (config_.fusion_neighbours == 0) return 0;
+  std::vector<long> targets;
+  std::set<long> seen{kf->id()};
+  for (const long id : kf->best_covisible(config_.fusion_neighbours)) {
+    if (seen.insert(id).second) targets.push_back(id);
+  }
+  const std::size_t first = targets.size();
+  for (std::size_t t = 0; t < first; ++t) {
+    for (const long id : map->keyframe(targets[t])->best_covisible(config_.fusion_second_neighbours)) {
+      if (seen.insert(id).second) targets.push_back(id);
+    }
+  }
+  int fused = 0;
+  // Applies (keypoint, point) pairs to keyframe k: fuses with the point it observes, or adds
+  // the observation.
+  auto apply = [&](KeyFrame* k, const std::vector<std::pair<int, MapPoint*>>& pairs) {
+    for (const auto& [i, mp] : pairs) {
+      if (mp->bad() || mp->observations().count(k->id()) != 0) continue;
+      MapPoint* mine = k->map_point(static_cast<std::size_t>(i));
+      if (mine == mp) continue;
+      if (mine != nullptr && !mine->bad()) {
+        if (mine->num_observations() > mp->num_observations()) {
+          map->replace(mp, mine);
+        } else {
+          map->replace(mine, mp);
+        }
+      } else {
+        if (mine != nullptr) {
+          map->erase_observation(k, mine);  // a bad point still attached
+          if (k->map_point(static_cast<std::size_t>(i)) != nullptr) continue;
+        }
+        map->add_observation(k, i, mp);
+        map->update_point(mp);
+      }
+      ++fused;
+    }
+  };
+  auto good_points = [](const KeyFrame& k) {
+    std::vector<MapPoint*> out;
+    for (MapPoint* mp : k.frame().map_points) {
+      if (mp != nullptr && !mp->bad()) out.push_back(mp);
+    }
+    return out;
+  };
+  // kf's points into the neighbours, then the neighbours' points into kf.
+  const std::vector<MapPoint*> own = good_points(*kf);
+  for (const long id : targets) {
+    KeyFrame* k = map->keyframe(id);
+    apply(k, matcher::search_for_fusion(*k, own, camera_, config_.fusion_radius));
+  }
+  std::vector<MapPoint*> theirs;
+  const long pass = map->new_pass();
+  for (const long id : targets) {
+    for (MapPoint* mp : map->keyframe(id)->frame().map_points) {
+      if (mp != nullptr && !mp->bad() && mp->first_visit(pass)) theirs.push_back(mp);
+    }
+  }
+  apply(kf, matcher::search_for_fusion(*kf, theirs, camera_, config_.fusion_radius));
+  for (MapPoint* mp : good_points(*kf)) map->update_point(mp);
+  return fused;
 }
 
 }  // namespace skyobs::slam

@@ -180,6 +180,42 @@ int search_by_projection(Frame* f, const std::vector<MapPoint*>& points, const P
   return n;
 }
 
+std::vector<std::pair<int, MapPoint*>> search_for_fusion(const KeyFrame& kf, const std::vector<MapPoint*>& points,
+                                                         const PinholeCamera& cam, double radius) {
+  constexpr double kChi2Dof2 = 5.991;  // [-] chi2 95 %, 2 dof
+  const Frame& f = kf.frame();
+  const Eigen::Vector3d p_MC = kf.X_MC().translation();
+  const int num_levels = static_cast<int>(f.level_scale.size());
+  const double scale_factor = num_levels > 1 ? f.level_scale[1] : 1.2;
+  std::vector<std::pair<int, MapPoint*>> out;
+  std::vector<int> area;  // reused by every point's search
+  for (MapPoint* mp : points) {
+    if (mp->bad() || mp->observations().count(kf.id()) != 0) continue;
+    const Eigen::Vector3d p_C = f.X_CM * mp->p_M();
+    if (p_C.z() <= 0.0) continue;
+    const Eigen::Vector2d uv = cam.project(p_C);
+    if (!cam.in_image(uv)) continue;
+    const Eigen::Vector3d ray = mp->p_M() - p_MC;
+    const double distance = ray.norm();
+    if (mp->normal().squaredNorm() > 0.0 && ray.dot(mp->normal()) < 0.5 * distance) continue;
+    const int level = mp->predict_level(distance, scale_factor, num_levels);
+    const double r = radius * f.level_scale[static_cast<std::size_t>(level)];
+    f.features_in_area(uv.x(), uv.y(), r, std::max(0, level - 1), level, &area);
+    int best = kNone, best_i = -1;
+    for (const int i : area) {
+      const std::size_t k = static_cast<std::size_t>(i);
+      if ((uv - f.pixel(k)).squaredNorm() > kChi2Dof2 * f.sigma2(k)) continue;
+      const int d = hamming(mp->descriptor().data(), f.descriptor(k));
+      if (d < best) {
+        best = d;
+        best_i = i;
+      }
+    }
+    if (best_i >= 0 && best <= kThLow) out.emplace_back(best_i, mp);
+  }
+  return out;
+}
+
 std::vector<std::pair<int, int>> search_for_triangulation(const KeyFrame& k1, const KeyFrame& k2,
                                                           const PinholeCamera& cam,
                                                           double min_depth, double max_depth) {

@@ -10,6 +10,7 @@ skyobs_add_test(slam_test
     pinhole_camera_test.cpp
     orb_extractor_test.cpp
     map_test.cpp
+    local_mapper_test.cpp
     geometry_test.cpp
     initializer_test.cpp
     optimizer_test.cpp

@@ -16,6 +16,10 @@ struct LocalMapperConfig {
   double max_cos_parallax = 0.9998;   // [-] ORB-SLAM: rays closer than ~1.1 deg are not triangulated
   double min_found_ratio = 0.25;      // [-] culling: found / visible of a recent point
   int cull_after_keyframes = 2;       // [-] culling: a point this old needs > 2 observations
+  // Duplicate fusion with the neighbours (ORB-SLAM's SearchInNeighbors, monocular values):
+  int fusion_neighbours = 20;         // [-] best covisible keyframes searched (0: no fusion)
+  int fusion_second_neighbours = 5;   // [-] and the best covisible of each of those
+  double fusion_radius = 3.0;         // [px] search radius, times the level scale
   bool bundle_adjustment = true;
 
   /// @throws std::invalid_argument naming the field when a value is out of range.
@@ -26,6 +30,7 @@ struct LocalMapperConfig {
 struct LocalMappingSummary {
   int culled_points = 0;
   int new_points = 0;
+  int fused_points = 0;  // duplicates merged into one point, or points a keyframe gained
   OptimizationSummary bundle_adjustment;
   double bundle_adjustment_cpu_s = 0.0;  // [s] CPU time of the local BA (figures only)
 };
@@ -33,7 +38,8 @@ struct LocalMappingSummary {
 /// ORB-SLAM's LocalMapping thread as one deterministic step per new keyframe: registers the
 /// keyframe's observations and covisibility edges, culls recent map points that tracking
 /// rarely finds, triangulates new points with the covisible keyframes (epipolar-guided
-/// search), runs the local bundle adjustment and refreshes the edges.
+/// search), fuses the duplicates between the keyframe and its neighbours, runs the local
+/// bundle adjustment and refreshes the edges.
 class LocalMapper {
  public:
   /// @throws std::invalid_argument if config is invalid.
@@ -44,6 +50,13 @@ class LocalMapper {
   void add_recent(const std::vector<MapPoint*>& points);
   /// Inserts kf (whose frame already holds its tracked map points) into the map.
   LocalMappingSummary process(Map* map, KeyFrame* kf);
+  /// One step of process (ORB-SLAM's SearchInNeighbors): projects kf's points into its best
+  /// covisible keyframes and theirs (search_for_fusion), then their points into kf. A pair
+  /// whose keypoint observes another point fuses the two (the one with more observations
+  /// stays, Map::replace); a free keypoint gains the observation. Refreshes the descriptors
+  /// and normals of kf's points; the covisibility edges are the caller's.
+  /// @return number of fusions and observations added.
+  int fuse_neighbours(Map* map, KeyFrame* kf);
 
  private:
   int cull_points(Map* map, const KeyFrame& kf);

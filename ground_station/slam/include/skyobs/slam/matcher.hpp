@@ -45,6 +45,17 @@ int search_from_last_frame(Frame* f, const Frame& last, const PinholeCamera& cam
 int search_by_projection(Frame* f, const std::vector<MapPoint*>& points, const PinholeCamera& cam,
                          double radius, double ratio, std::vector<MapPoint*>* visible = nullptr);
 
+/// Fusion search (ORB-SLAM's Fuse): projects `points` into kf at its pose and pairs each with
+/// the keypoint of least Hamming distance (< kThLow) within radius x (scale of the predicted
+/// level) px, at that level or the one below, whose reprojection error passes chi2 (2 dof,
+/// 95 %) at its own level. Unlike search_by_projection the keypoint may already observe a map
+/// point: that is a duplicate to fuse. Points kf already observes, behind it or seen more than
+/// 60 deg off their mean viewing direction are skipped; several points may pair with one
+/// keypoint.
+/// @return (keypoint index in kf, point) pairs, in the order of `points`.
+std::vector<std::pair<int, MapPoint*>> search_for_fusion(const KeyFrame& kf, const std::vector<MapPoint*>& points,
+                                                         const PinholeCamera& cam, double radius);
+
 /// Pairs of keypoints of k1 and k2 that observe no map point, lie within
 /// sqrt(3.84) sigma of the epipolar segment of depths [min_depth, max_depth] in k1, and are
 /// each other's best (Hamming < kThLow and < 0.8 x the second best).
