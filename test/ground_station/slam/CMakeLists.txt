@@ -21,7 +21,7 @@ skyobs_add_test(slam_test
     sim3_test.cpp
     edge_features_test.cpp
   DEPS ${slam_test_deps}
-  LABELS unit)
+  LABELS unit SANITIZED)
 target_compile_definitions(slam_test PRIVATE SKYOBS_SLAM_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data")
 
 # Whole rendered flights through the SLAM (about 15-20 s each).
