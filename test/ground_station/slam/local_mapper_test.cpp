@@ -101,7 +101,9 @@ TEST(SlamLocalMapperTest, FusesTheDuplicatesOfANeighbourAndAddsTheObservationsIt
     EXPECT_EQ(mp, kb->map_point(static_cast<std::size_t>(i)));
   }
 
-  LocalMapper mapper(cam, LocalMapperConfig{}, OptimizerConfig{});
+  LocalMapperConfig config;
+  config.fusion_neighbours = 20;  // ORB-SLAM's monocular value
+  LocalMapper mapper(cam, config, OptimizerConfig{});
   EXPECT_EQ(mapper.fuse_neighbours(&map, kb), 35);
   map.update_connections(kb);
   EXPECT_EQ(ka->weight(1), 20 + 30 + 5);
@@ -131,7 +133,7 @@ TEST(SlamLocalMapperTest, RejectsABadFusionConfig) {
   c.fusion_radius = 0.0;
   EXPECT_THROW(c.validate(), std::invalid_argument);
   c = LocalMapperConfig{};
-  c.fusion_neighbours = 0;  // no fusion
+  c.fusion_neighbours = 0;  // no fusion (the default)
   EXPECT_NO_THROW(c.validate());
 }
 

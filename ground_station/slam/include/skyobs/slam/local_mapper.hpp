@@ -16,8 +16,11 @@ struct LocalMapperConfig {
   double max_cos_parallax = 0.9998;   // [-] ORB-SLAM: rays closer than ~1.1 deg are not triangulated
   double min_found_ratio = 0.25;      // [-] culling: found / visible of a recent point
   int cull_after_keyframes = 2;       // [-] culling: a point this old needs > 2 observations
-  // Duplicate fusion with the neighbours (ORB-SLAM's SearchInNeighbors, monocular values):
-  int fusion_neighbours = 20;         // [-] best covisible keyframes searched (0: no fusion)
+  // Duplicate fusion with the neighbours (ORB-SLAM's SearchInNeighbors, monocular values).
+  // Off by default: on the ring (crop_ring.yaml) with 20 it removed the cascade of loops of
+  // the later laps but drifted more between loops: the first 1300 s at 1.07 m ATE against
+  // 0.35 m without it, and a bad loop at about 2300 s all the same (issue 12).
+  int fusion_neighbours = 0;          // [-] best covisible keyframes searched (0: no fusion; ORB-SLAM 20)
   int fusion_second_neighbours = 5;   // [-] and the best covisible of each of those
   double fusion_radius = 3.0;         // [px] search radius, times the level scale
   bool bundle_adjustment = true;
