@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <optional>
 #include <unordered_set>
 
 #include "skyobs/slam/map_point.hpp"
@@ -11,6 +12,24 @@
 namespace skyobs::slam::matcher {
 namespace {
 constexpr int kNone = std::numeric_limits<int>::max();
+
+// Where mp appears in a camera posed at X_CM (centre p_MC): its pixel and its distance, if it
+// is in front, inside the image and seen within 60 deg of its mean viewing direction (ORB-SLAM).
+struct Projection {
+  Eigen::Vector2d uv;
+  double distance;
+};
+std::optional<Projection> project_visible(const MapPoint& mp, const Eigen::Isometry3d& X_CM, const Eigen::Vector3d& p_MC,
+                                          const PinholeCamera& cam) {
+  const Eigen::Vector3d p_C = X_CM * mp.p_M();
+  if (p_C.z() <= 0.0) return std::nullopt;
+  const Eigen::Vector2d uv = cam.project(p_C);
+  if (!cam.in_image(uv)) return std::nullopt;
+  const Eigen::Vector3d ray = mp.p_M() - p_MC;
+  const double distance = ray.norm();
+  if (mp.normal().squaredNorm() > 0.0 && ray.dot(mp.normal()) < 0.5 * distance) return std::nullopt;
+  return Projection{uv, distance};
+}
 }  // namespace
 
 int search_for_initialization(const Frame& f1, const Frame& f2, double window, double ratio,
@@ -141,14 +160,10 @@ int search_by_projection(Frame* f, const std::vector<MapPoint*>& points, const P
   std::vector<int> area;  // reused by every point's search
   for (MapPoint* mp : points) {
     if (mp->bad() || already.count(mp) != 0) continue;
-    const Eigen::Vector3d p_C = f->X_CM * mp->p_M();
-    if (p_C.z() <= 0.0) continue;
-    const Eigen::Vector2d uv = cam.project(p_C);
-    if (!cam.in_image(uv)) continue;
-    // Viewing angle within 60 deg of the point's mean viewing direction (ORB-SLAM).
-    const Eigen::Vector3d ray = mp->p_M() - p_MC;
-    const double distance = ray.norm();
-    if (mp->normal().squaredNorm() > 0.0 && ray.dot(mp->normal()) < 0.5 * distance) continue;
+    const auto seen = project_visible(*mp, f->X_CM, p_MC, cam);
+    if (!seen) continue;
+    const Eigen::Vector2d& uv = seen->uv;
+    const double distance = seen->distance;
     if (visible != nullptr) visible->push_back(mp);
     const int level = mp->predict_level(distance, scale_factor, num_levels);
     const double r = radius * f->level_scale[static_cast<std::size_t>(level)];
@@ -191,13 +206,10 @@ std::vector<std::pair<int, MapPoint*>> search_for_fusion(const KeyFrame& kf, con
   std::vector<int> area;  // reused by every point's search
   for (MapPoint* mp : points) {
     if (mp->bad() || mp->observations().count(kf.id()) != 0) continue;
-    const Eigen::Vector3d p_C = f.X_CM * mp->p_M();
-    if (p_C.z() <= 0.0) continue;
-    const Eigen::Vector2d uv = cam.project(p_C);
-    if (!cam.in_image(uv)) continue;
-    const Eigen::Vector3d ray = mp->p_M() - p_MC;
-    const double distance = ray.norm();
-    if (mp->normal().squaredNorm() > 0.0 && ray.dot(mp->normal()) < 0.5 * distance) continue;
+    const auto seen = project_visible(*mp, f.X_CM, p_MC, cam);
+    if (!seen) continue;
+    const Eigen::Vector2d& uv = seen->uv;
+    const double distance = seen->distance;
     const int level = mp->predict_level(distance, scale_factor, num_levels);
     const double r = radius * f.level_scale[static_cast<std::size_t>(level)];
     f.features_in_area(uv.x(), uv.y(), r, std::max(0, level - 1), level, &area);
