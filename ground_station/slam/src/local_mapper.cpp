@@ -129,10 +129,10 @@ int LocalMapper::create_points(Map* map, KeyFrame* kf) {
 }
 
 // ORB-SLAM's SearchInNeighbors. Without it a point tracking missed is triangulated again by
-// the next keyframes: the copies split the observations, weaken the covisibility edges and,
-// once the copies fill the local map, tracking loses hold of the older keyframes that see the
-// same ground (issue 12: on the ring's later laps, a loop every 10-15 keyframes against the
-// lap beside the aircraft). Of two duplicates the point with more observations stays.
+// the next keyframes, and the copies split the observations and weaken the covisibility
+// edges. It was tried against the ring's cascade of loops on its later laps (issue 12) and did
+// not remove it (see LocalMapperConfig). Of two duplicates the point with more observations
+// stays.
 int LocalMapper::fuse_neighbours(Map* map, KeyFrame* kf) {
   if (config_.fusion_neighbours == 0) return 0;
   std::vector<long> targets;

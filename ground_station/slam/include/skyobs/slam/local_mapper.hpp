@@ -17,9 +17,10 @@ struct LocalMapperConfig {
   double min_found_ratio = 0.25;      // [-] culling: found / visible of a recent point
   int cull_after_keyframes = 2;       // [-] culling: a point this old needs > 2 observations
   // Duplicate fusion with the neighbours (ORB-SLAM's SearchInNeighbors, monocular values).
-  // Off by default: on the ring (crop_ring.yaml) with 20 it removed the cascade of loops of
-  // the later laps but drifted more between loops: the first 1300 s at 1.07 m ATE against
-  // 0.35 m without it, and a bad loop at about 2300 s all the same (issue 12).
+  // Off by default: on the ring (crop_ring.yaml) with 20 it closed fewer loops over the first
+  // 1300 s but drifted more between them (1.07 m ATE against 0.35 m without it); over the
+  // first 2900 s the cascade of loops came back on the later laps and bad loops still broke
+  // the map (17.7 m against 13.7 m, issue 12).
   int fusion_neighbours = 0;          // [-] best covisible keyframes searched (0: no fusion; ORB-SLAM 20)
   int fusion_second_neighbours = 5;   // [-] and the best covisible of each of those
   double fusion_radius = 3.0;         // [px] search radius, times the level scale
@@ -41,8 +42,8 @@ struct LocalMappingSummary {
 /// ORB-SLAM's LocalMapping thread as one deterministic step per new keyframe: registers the
 /// keyframe's observations and covisibility edges, culls recent map points that tracking
 /// rarely finds, triangulates new points with the covisible keyframes (epipolar-guided
-/// search), fuses the duplicates between the keyframe and its neighbours, runs the local
-/// bundle adjustment and refreshes the edges.
+/// search), fuses the duplicates between the keyframe and its neighbours (if
+/// fusion_neighbours > 0), runs the local bundle adjustment and refreshes the edges.
 class LocalMapper {
  public:
   /// @throws std::invalid_argument if config is invalid.
