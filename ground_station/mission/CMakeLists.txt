@@ -44,6 +44,7 @@ find_package(Ceres REQUIRED)
 skyobs_add_library(skyobs_crop_mission ALIAS skyobs::crop_mission
   SOURCES
     src/crop_mission.cpp
+    src/crop_slam_config.cpp
     src/crop_snapshot.cpp
     src/errmodel_dataset.cpp
   INCLUDE ${CMAKE_CURRENT_SOURCE_DIR}/include

@@ -26,6 +26,7 @@
 #include "sim/random/rng.hpp"
 #include "skyobs/error_model/model_io.hpp"
 #include "skyobs/firmware/aircraft_params.hpp"
+#include "skyobs/mission/crop_slam_config.hpp"
 #include "skyobs/mission/crop_snapshot.hpp"
 #include "skyobs/slam/slam_node.hpp"
 #include "skyobs/slam/trajectory_error.hpp"
@@ -236,8 +237,9 @@ CropRunResult RunCropMission(const CropMissionOptions& options) {
   sim::camera::DownCamera camera(scene.camera, *ground);
   const Eigen::Matrix3d K = camera.intrinsics();
 
-  slam::SlamConfig slam_config;
-  slam_config.camera = slam::PinholeCamera::from_hfov(scene.camera.width, scene.camera.height, scene.camera.hfov);
+  const slam::SlamConfig slam_config = LoadCropSlamConfig(
+      options.config_path,
+      slam::PinholeCamera::from_hfov(scene.camera.width, scene.camera.height, scene.camera.hfov));
   slam::SlamNodeOptions node_options;
   node_options.graph_every = options.snapshot_every;
   node_options.first_image_us = utimes.front();
@@ -426,6 +428,7 @@ CropRunResult RunCropMission(const CropMissionOptions& options) {
   report["overlap"] = mission.coverage.overlap;
   report["turn_radius_m"] = mission.coverage.turn_radius;
   report["max_duration_s"] = Number(options.max_duration_s);
+  report["slam_settings"] = CropSlamSettingsJson(slam_config);
   report["path_length_m"] = plan.length();
   report["flight_duration_s"] = samples.back().t;
   report["flight_complete"] = flown.stats.complete;

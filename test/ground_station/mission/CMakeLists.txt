@@ -31,6 +31,13 @@ if(TARGET dsaam::dds)
   set_tests_properties(mission_cloud_dds PROPERTIES LABELS "integration;dds" TIMEOUT 600)
 endif()
 
+# The crop missions' `slam:` section (issue 12: SLAM experiments without a build).
+skyobs_add_test(mission_crop_unit_test
+  SOURCES crop_slam_config_test.cpp
+  DEPS skyobs::crop_mission
+  LABELS unit)
+target_compile_definitions(mission_crop_unit_test PRIVATE SKYOBS_LAUNCH_DIR="${SKYOBS_LAUNCH_DIR}")
+
 # The crop mission (issue 12): RunCropMission on a short flight twice (report, snapshots,
 # same bits under another executor; ~20 s), and `skyobs crop` as users run it (~15 s).
 skyobs_add_test(mission_crop_test

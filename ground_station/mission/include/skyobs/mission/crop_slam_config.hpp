@@ -1,0 +1,30 @@
+// SPDX-License-Identifier: MIT
+#pragma once
+
+#include <string>
+
+#include <nlohmann/json.hpp>
+
+#include "skyobs/slam/monocular_slam.hpp"
+
+namespace skyobs::mission {
+
+/// The SLAM's settings for a crop mission: gs/slam's defaults, with `camera`, changed by
+/// what the mission file's optional `slam:` section sets, so that an experiment (a loop
+/// bound, the duplicate fusion, FAST's threshold) needs a YAML file rather than a build:
+///
+///     slam:
+///       loop_closer: {max_correction_per_path: 0.003}
+///       local_mapper: {fusion_neighbours: 20}
+///
+/// The keys are the fields of slam::SlamConfig and of its parts (orb, local_mapper,
+/// loop_closer), with the same names; CropSlamSettingsJson lists them.
+/// @throws std::invalid_argument "<path>: slam.<section>.<key>: ..." on an unknown key, a
+///         malformed value or one SlamConfig::validate refuses.
+slam::SlamConfig LoadCropSlamConfig(const std::string& config_path, const slam::PinholeCamera& camera);
+
+/// The settings the `slam:` section can change, with their values in `config`, nested as in
+/// the section (report.json's `slam_settings`).
+nlohmann::json CropSlamSettingsJson(const slam::SlamConfig& config);
+
+}  // namespace skyobs::mission
