@@ -213,6 +213,10 @@ CropRunResult RunCropMission(const CropMissionOptions& options) {
   if (options.overlap) mission.coverage.overlap = *options.overlap;
   if (options.turn_radius) mission.coverage.turn_radius = *options.turn_radius;
   const sim::camera::SceneConfig scene = sim::camera::load_scene_config(options.config_path);
+  // Read before the flight: a bad `slam:` key fails at once, not after minutes of flying.
+  const slam::SlamConfig slam_config = LoadCropSlamConfig(
+      options.config_path,
+      slam::PinholeCamera::from_hfov(scene.camera.width, scene.camera.height, scene.camera.hfov));
   const std::uint64_t seed =
       options.seed ? *options.seed : YAML::LoadFile(options.config_path)["seed"].as<std::uint64_t>(1);
   const sim::coverage::CoveragePlan plan = sim::coverage::plan_coverage(mission.area, mission.coverage);
@@ -237,9 +241,6 @@ CropRunResult RunCropMission(const CropMissionOptions& options) {
   sim::camera::DownCamera camera(scene.camera, *ground);
   const Eigen::Matrix3d K = camera.intrinsics();
 
-  const slam::SlamConfig slam_config = LoadCropSlamConfig(
-      options.config_path,
-      slam::PinholeCamera::from_hfov(scene.camera.width, scene.camera.height, scene.camera.hfov));
   slam::SlamNodeOptions node_options;
   node_options.graph_every = options.snapshot_every;
   node_options.first_image_us = utimes.front();

@@ -149,6 +149,21 @@ TEST(CropCliTest, FailsWithAMessageOnABadOption) {
   const std::string mission = std::string(SKYOBS_LAUNCH_DIR) + "/missions/crop_hammer.yaml";
   EXPECT_NE(run("--config " + mission + " --out /tmp/skyobs_crop_cli_bad --overlap 1.5", &out), 0);
   EXPECT_NE(out.find("overlap 1.5"), std::string::npos) << out;
+
+  // A misspelt key of the mission file's `slam:` section fails before the flight, naming it,
+  // and writes no report.
+  const fs::path dir = fs::temp_directory_path() / "skyobs_crop_cli_bad_slam";
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  const fs::path bad = dir / "mission.yaml";
+  {
+    std::ifstream in(mission);
+    std::ofstream o(bad);
+    o << in.rdbuf() << "\nslam:\n  loop_closer: {max_corection_per_path: 0.003}\n";
+  }
+  EXPECT_NE(run("--config " + bad.string() + " --out " + (dir / "out").string() + " --max-duration 5", &out), 0);
+  EXPECT_NE(out.find("mission.yaml: slam.loop_closer.max_corection_per_path: unknown key"), std::string::npos) << out;
+  EXPECT_FALSE(fs::exists(dir / "out" / "report.json"));
 }
 
 }  // namespace
