@@ -49,8 +49,8 @@ struct LoopCloserConfig {
   /// whose images do not overlap, were matched as one place with 35 Sim3 and 81 pose
   /// inliers after 2.1 km, a correction of 8 % of the path, and the map moved by 135 m).
   /// Genuine loops move about 0.02 % (boustrophedon, 200 s: 0.4 m of end-to-start error
-  /// after 2.2 km) to 0.4 % (the rectangle test, local BA off, measured); 2 % refuses a
-  /// 177 m alias over paths up to 8.8 km.
+  /// after 2.2 km) to 0.14 % (slam_loop_closing_test's rectangle: 0.005 after 3.8 map
+  /// units, measured); 2 % refuses a 177 m alias over paths up to 8.8 km.
   double max_correction_per_path = 0.02;
   Sim3RansacConfig ransac;
 
