@@ -50,7 +50,11 @@ struct LoopCloserConfig {
   /// inliers after 2.1 km, a correction of 8 % of the path, and the map moved by 135 m).
   /// Genuine loops move about 0.02 % (boustrophedon, 200 s: 0.4 m of end-to-start error
   /// after 2.2 km) to 0.14 % (slam_loop_closing_test's rectangle: 0.005 after 3.8 map
-  /// units, measured); 2 % refuses a 177 m alias over paths up to 8.8 km.
+  /// units, measured); 2 % refuses a 177 m alias over paths up to 8.8 km. A tighter bound
+  /// does not sort the ring's loops: over its first 1300 s (crop_ring.yaml) all 9 move by
+  /// 0.009-0.14 %, and the two that made the end-to-start error worse (0.93 m -> 1.03 m,
+  /// 0.99 m -> 4.0 m) move by 0.09 % and 0.14 %, as much as good ones; with a bound of
+  /// 0.3 % the run is the same (0.35 m ATE, 9 loops, none refused).
   double max_correction_per_path = 0.02;
   Sim3RansacConfig ransac;
 
