@@ -54,7 +54,9 @@ struct LoopCloserConfig {
   /// does not sort the ring's loops: over its first 1300 s (crop_ring.yaml) all 9 move by
   /// 0.009-0.14 %, and the two that made the end-to-start error worse (0.93 m -> 1.03 m,
   /// 0.99 m -> 4.0 m) move by 0.09 % and 0.14 %, as much as good ones; with a bound of
-  /// 0.3 % the run is the same (0.35 m ATE, 9 loops, none refused).
+  /// 0.3 % the run is the same (0.35 m ATE, 9 loops, none refused). And good loops move
+  /// more elsewhere: on the irregular area, whole, two that cut the end-to-start error 9x and
+  /// 21x move by 0.48 % and 0.46 %, one by 1.4 % (16 loops, 0.24 m ATE over 78 km).
   double max_correction_per_path = 0.02;
   Sim3RansacConfig ransac;
 
