@@ -20,6 +20,7 @@
 #include <thread>
 
 #include "dsaam/apps/planets.hpp"
+#include "dsaam/log.hpp"
 #include "dsaam/apps/synthetic.hpp"
 #include "dsaam/apps/topology_spec.hpp"
 #include "dsaam/lcm/lcm_transport.hpp"
@@ -640,7 +641,7 @@ int main(int argc, char** argv) {
       return 0;
     }
   } catch (const std::exception& e) {
-    std::cerr << "dsaam: " << e.what() << "\n";
+    dsaam::log_line(std::string("dsaam: ") + e.what());
     return 1;
   }
   return 2;

@@ -5,11 +5,11 @@
 
 #include <algorithm>
 #include <deque>
-#include <iostream>
 #include <set>
 #include <stdexcept>
 
 #include "dsaam/lcm/wire.hpp"
+#include "dsaam/log.hpp"
 #include "dsaam_dds.h"
 
 namespace dsaam::dds {
@@ -440,12 +440,12 @@ void DdsTransport::reject_stranger(const InFlow& in, bool other_topology) {
   ++stats_.rejected;
   const int logged = ++reject_logged_[in.flow->name + (other_topology ? ": topology" : ": source")];
   if (logged > kMaxLoggedRejects) return;
-  std::cerr << "dsaam[dds] node " << node_ << ": rejected a sample on '" << in.flow->name << "': "
-            << (other_topology
-                    ? "a message of another topology (another run on DDS domain " +
-                          std::to_string(opt_.domain) + "?)"
-                    : "a message from an unknown source (not node '" + in.flow->source + "')")
-            << (logged == kMaxLoggedRejects ? " (further such rejections not logged)" : "") << "\n";
+  log_line("dsaam[dds] node " + node_ + ": rejected a sample on '" + in.flow->name + "': " +
+           (other_topology
+                ? "a message of another topology (another run on DDS domain " +
+                      std::to_string(opt_.domain) + "?)"
+                : "a message from an unknown source (not node '" + in.flow->source + "')") +
+           (logged == kMaxLoggedRejects ? " (further such rejections not logged)" : ""));
 }
 
 void DdsTransport::send_credit(InFlow& in) {

@@ -7,10 +7,10 @@
 #include <deque>
 #include <dsaam/ack_t.hpp>
 #include <dsaam/hello_t.hpp>
-#include <iostream>
 #include <stdexcept>
 
 #include "dsaam/error.hpp"
+#include "dsaam/log.hpp"
 #include "dsaam/lcm/wire.hpp"
 
 namespace dsaam::lcm {
@@ -287,8 +287,8 @@ void LcmTransport::reject(const std::string& flow, const std::string& why) {
   const std::string key = flow + ": " + why.substr(0, why.find_first_of("0123456789"));
   const int n = ++reject_logged_[key];
   if (n <= kMaxLoggedRejects)
-    std::cerr << "dsaam[lcm] node " << node_ << ": rejected datagram on '" << flow << "': " << why
-              << (n == kMaxLoggedRejects ? " (further such rejections not logged)" : "") << "\n";
+    log_line("dsaam[lcm] node " + node_ + ": rejected datagram on '" + flow + "': " + why +
+             (n == kMaxLoggedRejects ? " (further such rejections not logged)" : ""));
 }
 
 void LcmTransport::on_data(InFlow& in, const std::uint8_t* data, std::size_t len) {

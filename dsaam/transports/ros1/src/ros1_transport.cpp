@@ -8,11 +8,11 @@
 #include <algorithm>
 #include <cctype>
 #include <deque>
-#include <iostream>
 #include <set>
 #include <stdexcept>
 
 #include "dsaam/lcm/wire.hpp"
+#include "dsaam/log.hpp"
 #include "dsaam_ros1/Ack.h"
 #include "dsaam_ros1/Envelope.h"
 #include "dsaam_ros1/Presence.h"
@@ -286,15 +286,14 @@ void RosTransport::connect(const Topology& topology) {
               const int logged =
                   ++reject_logged_[in.flow->name + (other_topology ? ": topology" : ": source")];
               if (logged <= kMaxLoggedRejects)
-                std::cerr << "dsaam[ros1] node " << node_ << ": rejected a message on '"
-                          << in.flow->name << "': "
-                          << (other_topology ? "a message of another topology (another run in " +
-                                                   where() + "?)"
-                                             : "a message from an unknown source (not node '" +
-                                                   in.flow->source + "')")
-                          << (logged == kMaxLoggedRejects ? " (further such rejections not logged)"
-                                                          : "")
-                          << "\n";
+                log_line("dsaam[ros1] node " + node_ + ": rejected a message on '" +
+                         in.flow->name + "': " +
+                         (other_topology ? "a message of another topology (another run in " +
+                                               where() + "?)"
+                                         : "a message from an unknown source (not node '" +
+                                               in.flow->source + "')") +
+                         (logged == kMaxLoggedRejects ? " (further such rejections not logged)"
+                                                      : ""));
               return;
             }
             std::string why;
