@@ -36,6 +36,7 @@ std::vector<Setting> Settings(slam::SlamConfig* c) {
       {"local_mapper", "fusion_second_neighbours", &c->local_mapper.fusion_second_neighbours},
       {"local_mapper", "fusion_radius", &c->local_mapper.fusion_radius},
       {"local_mapper", "bundle_adjustment", &c->local_mapper.bundle_adjustment},
+      {"local_mapper", "bundle_adjustment_max_keyframes", &c->local_mapper.bundle_adjustment_max_keyframes},
       {"loop_closer", "min_keyframes_between", &c->loop_closer.min_keyframes_between},
       {"loop_closer", "consistency", &c->loop_closer.consistency},
       {"loop_closer", "min_bow_matches", &c->loop_closer.min_bow_matches},
@@ -51,6 +52,7 @@ std::vector<Setting> Settings(slam::SlamConfig* c) {
       {"", "keyframe_ratio", &c->keyframe_ratio},
       {"", "max_keyframe_interval", &c->max_keyframe_interval},
       {"", "local_keyframe_neighbours", &c->local_keyframe_neighbours},
+      {"", "local_map_max_keyframes", &c->local_map_max_keyframes},
   };
 }
 

@@ -31,6 +31,9 @@ void LocalMapperConfig::validate() const {
   if (fusion_second_neighbours < 0)
     fail("fusion_second_neighbours " + std::to_string(fusion_second_neighbours) + ", expected >= 0");
   if (!(fusion_radius > 0.0)) fail("fusion_radius " + std::to_string(fusion_radius) + ", expected > 0");
+  if (bundle_adjustment_max_keyframes < 0)
+    fail("bundle_adjustment_max_keyframes " + std::to_string(bundle_adjustment_max_keyframes) +
+         ", expected >= 0 (0: all covisible)");
 }
 
 LocalMapper::LocalMapper(const PinholeCamera& camera, const LocalMapperConfig& config,
@@ -60,7 +63,8 @@ LocalMappingSummary LocalMapper::process(Map* map, KeyFrame* kf) {
   if (config_.bundle_adjustment && map->num_keyframes() > 2) {
     {
       ScopedCpuTimer timer(&s.bundle_adjustment_cpu_s);
-      s.bundle_adjustment = local_bundle_adjustment(map, kf, camera_, optimizer_);
+      s.bundle_adjustment = local_bundle_adjustment(map, kf, camera_, optimizer_,
+                                                      config_.bundle_adjustment_max_keyframes);
     }
     for (const long id : kf->best_covisible(-1)) map->update_connections(map->keyframe(id));
     map->update_connections(kf);

@@ -69,6 +69,8 @@ void SlamConfig::validate() const {
          ", expected >= 0");
   if (local_keyframe_neighbours < 0)
     fail("local_keyframe_neighbours " + std::to_string(local_keyframe_neighbours) + ", expected >= 0");
+  if (local_map_max_keyframes < 0)
+    fail("local_map_max_keyframes " + std::to_string(local_map_max_keyframes) + ", expected >= 0 (0: no cap)");
   if (!(culling_redundancy > 0.0 && culling_redundancy <= 1.0))
     fail("culling_redundancy " + std::to_string(culling_redundancy) + ", expected in (0, 1]");
   if (min_features < 10) fail("min_features " + std::to_string(min_features) + ", expected >= 10");
@@ -360,9 +362,29 @@ void MonocularSlam::track_local_map(Frame* f) {
   }
   if (best >= 0) reference_ = map_.keyframe(best);
   std::set<long> local;
-  for (const auto& [id, n] : shared) {
-    local.insert(id);
-    for (const long nb : map_.keyframe(id)->best_covisible(config_.local_keyframe_neighbours)) local.insert(nb);
+  if (config_.local_map_max_keyframes == 0) {
+    for (const auto& [id, n] : shared) {
+      local.insert(id);
+      for (const long nb : map_.keyframe(id)->best_covisible(config_.local_keyframe_neighbours)) local.insert(nb);
+    }
+  } else {
+    // The keyframes sharing most points first (ties by id), then their neighbours in that
+    // order, until the cap.
+    std::vector<std::pair<int, long>> by_shared;  // (-shared, id)
+    for (const auto& [id, n] : shared) by_shared.emplace_back(-n, id);
+    std::sort(by_shared.begin(), by_shared.end());
+    const auto cap = static_cast<std::size_t>(config_.local_map_max_keyframes);
+    for (const auto& [neg_n, id] : by_shared) {
+      if (local.size() >= cap) break;
+      local.insert(id);
+    }
+    for (const auto& [neg_n, id] : by_shared) {
+      if (local.size() >= cap || local.count(id) == 0) break;
+      for (const long nb : map_.keyframe(id)->best_covisible(config_.local_keyframe_neighbours)) {
+        if (local.size() >= cap) break;
+        local.insert(nb);
+      }
+    }
   }
   std::vector<MapPoint*> points;
   const long pass = map_.new_pass();

@@ -325,10 +325,10 @@ OptimizationSummary bundle_adjust(Map* map, const std::set<long>& free_kfs, cons
 }  // namespace
 
 OptimizationSummary local_bundle_adjustment(Map* map, KeyFrame* kf, const PinholeCamera& cam,
-                                            const OptimizerConfig& config) {
+                                            const OptimizerConfig& config, int max_covisible) {
   const long root = map->keyframes().begin()->first;
   std::set<long> local{kf->id()};
-  for (const long id : kf->best_covisible(-1)) local.insert(id);
+  for (const long id : kf->best_covisible(max_covisible > 0 ? max_covisible : -1)) local.insert(id);
   std::vector<MapPoint*> points;
   const long pass = map->new_pass();
   for (const long id : local) {

@@ -59,10 +59,12 @@ TEST(CropSlamConfigTest, WithoutASectionTheDefaultsAndTheScenesCamera) {
 TEST(CropSlamConfigTest, TheSectionChangesTheFieldsItNames) {
   const slam::SlamConfig c = LoadCropSlamConfig(Write("slam:\n"
                                                       "  loop_closer: {max_correction_per_path: 0.003, min_pose_inliers: 90}\n"
-                                                      "  local_mapper: {fusion_neighbours: 20, bundle_adjustment: false}\n"
+                                                      "  local_mapper: {fusion_neighbours: 20, bundle_adjustment: false,"
+                                                      " bundle_adjustment_max_keyframes: 30}\n"
                                                       "  orb: {fast_threshold: 20, scale_factor: 1.25}\n"
                                                       "  loop_closing: false\n"
-                                                      "  culling_redundancy: 0.8\n"),
+                                                      "  culling_redundancy: 0.8\n"
+                                                      "  local_map_max_keyframes: 80\n"),
                                                 kCamera);
   EXPECT_EQ(c.loop_closer.max_correction_per_path, 0.003);
   EXPECT_EQ(c.loop_closer.min_pose_inliers, 90);
@@ -72,6 +74,8 @@ TEST(CropSlamConfigTest, TheSectionChangesTheFieldsItNames) {
   EXPECT_EQ(c.orb.scale_factor, 1.25f);
   EXPECT_FALSE(c.loop_closing);
   EXPECT_EQ(c.culling_redundancy, 0.8);
+  EXPECT_EQ(c.local_map_max_keyframes, 80);
+  EXPECT_EQ(c.local_mapper.bundle_adjustment_max_keyframes, 30);
   // What it did not name keeps its default.
   EXPECT_EQ(c.loop_closer.min_bow_matches, slam::LoopCloserConfig{}.min_bow_matches);
   EXPECT_EQ(c.orb.num_features, slam::OrbConfig{}.num_features);

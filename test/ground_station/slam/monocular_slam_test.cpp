@@ -263,6 +263,47 @@ TEST(MonocularSlamTest, CullsRedundantKeyframes) {
   EXPECT_LT(kept[1], kept[0]);
 }
 
+// SlamConfig::local_map_max_keyframes and LocalMapperConfig::bundle_adjustment_max_keyframes:
+// with keyframes every second image the uncapped local map holds more than 3 keyframes; capped
+// at 3 (and the local BA at 2 covisible), it holds at most 3 and the leg is tracked as well.
+TEST(MonocularSlamTest, CapsTheLocalMapAndTheLocalBundleAdjustment) {
+  const Sequence s = render(90.0, 0.0);
+  std::vector<double> keyframes_per_frame;
+  for (const int cap : {0, 3}) {
+    SlamConfig config;
+    config.camera = Renderer().pinhole();
+    config.max_keyframe_interval = 2;
+    config.local_map_max_keyframes = cap;
+    config.local_mapper.bundle_adjustment_max_keyframes = cap == 0 ? 0 : 2;
+    MonocularSlam slam(config);
+    bool initialised = false;
+    for (std::size_t k = 0; k < s.shots.size(); ++k) {
+      const TrackResult r = slam.track(s.shots[k].utime, s.images[k]);
+      if (initialised) {
+        EXPECT_EQ(r.status, TrackingStatus::kTracking) << "cap " << cap << ", image " << k << ": " << r.message;
+      }
+      initialised = initialised || r.status == TrackingStatus::kInitialised;
+    }
+    const LocalMapTotals& t = slam.local_map_totals();
+    ASSERT_GT(t.frames, 0);
+    keyframes_per_frame.push_back(static_cast<double>(t.keyframes) / static_cast<double>(t.frames));
+    SlamRun run;
+    run.keyframes = slam.keyframe_trajectory();
+    const AlignedError e = keyframe_ate(run, s);
+    std::printf("local map cap %d: %.2f local keyframes per frame, %zu keyframes, ATE %.3f m over %.1f m\n", cap,
+                keyframes_per_frame.back(), run.keyframes.size(), e.ate_rmse, e.trajectory_length);
+    EXPECT_LT(e.ate_rmse, 0.001 * e.trajectory_length) << "cap " << cap;
+  }
+  EXPECT_GT(keyframes_per_frame[0], 3.0);
+  EXPECT_LE(keyframes_per_frame[1], 3.0);
+  SlamConfig bad;
+  bad.local_map_max_keyframes = -1;
+  EXPECT_THROW(MonocularSlam{bad}, std::invalid_argument);
+  bad = SlamConfig{};
+  bad.local_mapper.bundle_adjustment_max_keyframes = -1;
+  EXPECT_THROW(MonocularSlam{bad}, std::invalid_argument);
+}
+
 TEST(MonocularSlamTest, BlankImagesBeforeInitialisationAreSkipped) {
   SlamConfig config;
   config.camera = Renderer().pinhole();

@@ -290,6 +290,30 @@ TEST(SlamOptimizerTest, LocalBundleAdjustmentReducesTheReprojectionError) {
   EXPECT_GT(s.inliers, 1100);
 }
 
+// Capped at one covisible keyframe, the local BA of keyframe 3 frees 3 and 0, and 0 is the
+// gauge: keyframes 1 and 2 are held, bit for bit, and only 3 moves.
+TEST(SlamOptimizerTest, LocalBundleAdjustmentCappedFreesOnlyTheBestCovisible) {
+  const PinholeCamera cam = crop_camera();
+  FourKeyframes scene;
+  make_four_keyframes(cam, &scene);
+  const std::vector<KeyFrame*>& kfs = scene.kfs;
+  const Eigen::Isometry3d before1 = kfs[1]->X_CM(), before2 = kfs[2]->X_CM(), before3 = kfs[3]->X_CM();
+  ASSERT_EQ(kfs[3]->best_covisible(1), std::vector<long>{kfs[0]->id()});  // equal weights: by id
+  const OptimizationSummary s = local_bundle_adjustment(&scene.map, kfs[3], cam, OptimizerConfig{}, 1);
+  EXPECT_TRUE(s.converged);
+  EXPECT_LT(s.final_cost, s.initial_cost);
+  EXPECT_TRUE(kfs[1]->X_CM().matrix() == before1.matrix());
+  EXPECT_TRUE(kfs[2]->X_CM().matrix() == before2.matrix());
+  // Keyframe 3 moves (where to depends on the held keyframe 2, itself 0.3 m off: not
+  // necessarily towards the truth).
+  EXPECT_FALSE(kfs[3]->X_CM().matrix() == before3.matrix());
+  // Uncapped, keyframe 2 (perturbed) is freed and moves.
+  FourKeyframes all;
+  make_four_keyframes(cam, &all);
+  local_bundle_adjustment(&all.map, all.kfs[3], cam);
+  EXPECT_FALSE(all.kfs[2]->X_CM().matrix() == before2.matrix());
+}
+
 // Past OptimizerConfig::dense_schur_max_keyframes free keyframes the bundle adjustment solves
 // with a sparse Cholesky (the global BA of a large map), CHOLMOD's or Eigen's: the same
 // minimum as the dense one, and the same bits when run again.

@@ -25,6 +25,11 @@ struct LocalMapperConfig {
   int fusion_second_neighbours = 5;   // [-] and the best covisible of each of those
   double fusion_radius = 3.0;         // [px] search radius, times the level scale
   bool bundle_adjustment = true;
+  // [-] the local BA frees the new keyframe and at most this many of its best covisible
+  // keyframes (0: all of them, ORB-SLAM's way); the others that see the freed points are
+  // held. A cap for experiments: late in the irregular area the uncapped BA costs
+  // 11-15 ms a frame.
+  int bundle_adjustment_max_keyframes = 0;
 
   /// @throws std::invalid_argument naming the field when a value is out of range.
   void validate() const;

@@ -42,6 +42,12 @@ struct SlamConfig {
   double keyframe_ratio = 0.9;      // [-] new keyframe when tracked < ratio x reference's
   int max_keyframe_interval = 30;   // [frames] new keyframe at the latest after this many
   int local_keyframe_neighbours = 10;  // [-] covisible keyframes added to the local map
+  // [-] at most this many keyframes in the tracking's local map (0: no cap). ORB-SLAM2 stops
+  // at 80. The keyframes that share points with the frame come first, most shared first,
+  // then their neighbours. A cap for experiments (the `slam:` section of a crop mission):
+  // late in the irregular area the uncapped local map holds 60-80 keyframes and 15-25
+  // thousand points, and its search and pose optimisation cost 14-17 ms a frame.
+  int local_map_max_keyframes = 0;
   int min_features = 100;           // [-] fewer in an image: the frame is skipped
   std::string vocabulary_path = default_vocabulary_path();  // ORB vocabulary (Vocabulary::load)
 

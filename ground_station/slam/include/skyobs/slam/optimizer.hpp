@@ -184,9 +184,11 @@ OptimizationSummary optimize_pose(Frame* f, const PinholeCamera& cam,
 /// its covisible keyframes and the points they see; holds fixed the other keyframes that see
 /// those points, and always the first keyframe (the gauge). Huber loss; afterwards the
 /// observations that are outliers or behind their camera are erased from the map.
+/// max_covisible > 0 frees only kf's max_covisible best covisible keyframes (by weight).
 /// @return the summary; inliers/outliers count observations.
 OptimizationSummary local_bundle_adjustment(Map* map, KeyFrame* kf, const PinholeCamera& cam,
-                                            const OptimizerConfig& config = OptimizerConfig{});
+                                            const OptimizerConfig& config = OptimizerConfig{},
+                                            int max_covisible = 0);
 
 /// Bundle adjustment of every keyframe and point, first keyframe fixed (after initialisation).
 OptimizationSummary global_bundle_adjustment(Map* map, const PinholeCamera& cam, int iterations,
