@@ -28,7 +28,8 @@ struct LocalMapperConfig {
   // [-] the local BA frees the new keyframe and at most this many of its best covisible
   // keyframes (0: all of them, ORB-SLAM's way); the others that see the freed points are
   // held. A cap for experiments: late in the irregular area the uncapped BA costs
-  // 11-15 ms a frame.
+  // 11-15 ms a frame; capped at 20 it cost 6-7.5 ms over the first 2400 s (figures of both
+  // caps together: SlamConfig::local_map_max_keyframes).
   int bundle_adjustment_max_keyframes = 0;
 
   /// @throws std::invalid_argument naming the field when a value is out of range.
