@@ -48,12 +48,12 @@ struct SlamConfig {
   // late in the irregular area the uncapped local map holds 60-80 keyframes and 15-25
   // thousand points, and its search and pose optimisation cost 14-17 ms a frame. Capped at
   // 40 (with the local BA at 20, LocalMapperConfig::bundle_adjustment_max_keyframes), the
-  // irregular area's first 2400 s ran at 35.4 frames per tracking CPU second instead of
-  // 32.0 (late windows 31-36 ms a frame instead of 38-40), ATE 0.43 m instead of 0.36; the
-  // ring's first 1300 s at 41.5 per CPU second instead of 35.1 (a quieter machine), but
+  // irregular area's first 2400 s took 10 % less SLAM CPU without loop correction (35.8
+  // frames per CPU second instead of 32.6; late windows 31-36 ms a frame instead of 38-47),
+  // ATE 0.43 m instead of 0.36. On the ring's first 1300 s the loops landed differently:
   // ATE 1.01 m instead of 0.35 (10 loops instead of 9, two of each made the end-to-start
-  // error worse). Not the default until whole flights of the ring and the irregular area
-  // say what it does to their later loops.
+  // error worse; the BA cap alone: 0.69 m). Not the default until whole flights of the ring
+  // and the irregular area say what the caps do to their later loops.
   int local_map_max_keyframes = 0;
   int min_features = 100;           // [-] fewer in an image: the frame is skipped
   std::string vocabulary_path = default_vocabulary_path();  // ORB vocabulary (Vocabulary::load)
