@@ -20,10 +20,10 @@
 #include <thread>
 
 #include "dsaam/apps/planets.hpp"
-#include "dsaam/log.hpp"
 #include "dsaam/apps/synthetic.hpp"
 #include "dsaam/apps/topology_spec.hpp"
 #include "dsaam/lcm/lcm_transport.hpp"
+#include "dsaam/log.hpp"
 #include "dsaam/system.hpp"
 #ifdef DSAAM_WITH_DDS
 #include "dsaam/dds/dds_transport.hpp"

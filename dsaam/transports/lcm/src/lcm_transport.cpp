@@ -10,8 +10,8 @@
 #include <stdexcept>
 
 #include "dsaam/error.hpp"
-#include "dsaam/log.hpp"
 #include "dsaam/lcm/wire.hpp"
+#include "dsaam/log.hpp"
 
 namespace dsaam::lcm {
 
