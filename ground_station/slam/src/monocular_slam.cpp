@@ -2,6 +2,7 @@
 #include "skyobs/slam/monocular_slam.hpp"
 
 #include <algorithm>
+#include <limits>
 #include <set>
 #include <stdexcept>
 #include <string>
@@ -361,29 +362,24 @@ void MonocularSlam::track_local_map(Frame* f) {
     }
   }
   if (best >= 0) reference_ = map_.keyframe(best);
+  // The keyframes sharing most points first (ties by id), then their neighbours in that
+  // order, until the cap (with none, the order does not change the set).
+  std::vector<std::pair<int, long>> by_shared;  // (-shared, id)
+  for (const auto& [id, n] : shared) by_shared.emplace_back(-n, id);
+  std::sort(by_shared.begin(), by_shared.end());
+  const std::size_t cap = config_.local_map_max_keyframes > 0
+                              ? static_cast<std::size_t>(config_.local_map_max_keyframes)
+                              : std::numeric_limits<std::size_t>::max();
   std::set<long> local;
-  if (config_.local_map_max_keyframes == 0) {
-    for (const auto& [id, n] : shared) {
-      local.insert(id);
-      for (const long nb : map_.keyframe(id)->best_covisible(config_.local_keyframe_neighbours)) local.insert(nb);
-    }
-  } else {
-    // The keyframes sharing most points first (ties by id), then their neighbours in that
-    // order, until the cap.
-    std::vector<std::pair<int, long>> by_shared;  // (-shared, id)
-    for (const auto& [id, n] : shared) by_shared.emplace_back(-n, id);
-    std::sort(by_shared.begin(), by_shared.end());
-    const auto cap = static_cast<std::size_t>(config_.local_map_max_keyframes);
-    for (const auto& [neg_n, id] : by_shared) {
+  for (const auto& [neg_n, id] : by_shared) {
+    if (local.size() >= cap) break;
+    local.insert(id);
+  }
+  for (const auto& [neg_n, id] : by_shared) {
+    if (local.size() >= cap || local.count(id) == 0) break;
+    for (const long nb : map_.keyframe(id)->best_covisible(config_.local_keyframe_neighbours)) {
       if (local.size() >= cap) break;
-      local.insert(id);
-    }
-    for (const auto& [neg_n, id] : by_shared) {
-      if (local.size() >= cap || local.count(id) == 0) break;
-      for (const long nb : map_.keyframe(id)->best_covisible(config_.local_keyframe_neighbours)) {
-        if (local.size() >= cap) break;
-        local.insert(nb);
-      }
+      local.insert(nb);
     }
   }
   std::vector<MapPoint*> points;
