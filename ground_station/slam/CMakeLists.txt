@@ -46,6 +46,10 @@ if(SKYOBS_BUILD_BENCH)
   skyobs_add_executable(orb_bench
     SOURCES bench/orb_bench.cpp
     DEPS skyobs::slam skyobs::sim_camera skyobs::sim_gusts skyobs::sim_coverage)
+  # The pose-only optimisation's cost per call on synthetic matches (the tracking's stage).
+  skyobs_add_executable(pose_bench
+    SOURCES bench/pose_bench.cpp
+    DEPS skyobs::slam)
   # The global bundle adjustment of a whole mission's map (synthetic), per linear solver.
   skyobs_add_executable(global_ba_bench
     SOURCES bench/global_ba_bench.cpp

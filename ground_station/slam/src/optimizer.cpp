@@ -2,14 +2,17 @@
 #include "skyobs/slam/optimizer.hpp"
 
 #include <algorithm>
+#include <cmath>
 #include <deque>
 #include <memory>
+#include <optional>
 #include <mutex>
 #include <map>
 #include <set>
 
 #include <ceres/ceres.h>
 #include <ceres/rotation.h>
+#include <ceres/tiny_solver.h>
 #include <dlfcn.h>
 
 namespace skyobs::slam {
@@ -169,6 +172,120 @@ bool PoseReprojectionCost::Evaluate(double const* const* parameters, double* res
 
 namespace {
 
+// The pose-only problem for ceres::TinySolver: the reprojections of the active matches,
+// stacked (2 residuals each), parameters [w t]. TinySolver is Ceres' dense Levenberg-Marquardt
+// for small problems: no residual blocks, loss-function objects or program copies per solve.
+// ceres::Solve spent more time on that machinery than on the reprojections (a profile of
+// 1500 matches: residual-block evaluation, dense QR, problem building and mallocs each as
+// large as the reprojections); pose_bench gives the figures.
+//
+// TinySolver has no loss functions; the robust loss goes into the residuals the way Ceres'
+// own solver applies it (its Corrector): the model of each match is scaled by sqrt(rho'(s)),
+// s = |r|^2 (exact for the Huber loss: its rho'' <= 0, where Ceres uses that scaling alone), so
+// the gradient is sum rho' J^T r and the Gauss-Newton matrix sum rho' J^T J. TinySolver takes
+// the cost from the residuals too (1/2 sum rho' s, not 1/2 sum rho(s)): one more residual,
+// of zero Jacobian, c = sqrt(sum rho(s) - rho'(s) s), brings the cost to the true one (rho(s)
+// >= rho'(s) s for the Huber loss, equal in its quadratic zone), so that the steps are
+// accepted or refused on it. (Folding the loss into r' = sqrt(rho(s)/s) r instead, whose
+// squared norm is rho(s), is slow from a poor prediction: Gauss-Newton on a square-root
+// residual doubles its steps. On the test flight's first frames it stopped after its 10
+// iterations at 45-250 times the cost Ceres reached, losing the track; optimizer_test's
+// PoseOptimisationAgreesWithCeresSolve fails it from 15 m off.)
+class PoseOnlyProblem {
+ public:
+  using Scalar = double;
+  enum { NUM_RESIDUALS = Eigen::Dynamic, NUM_PARAMETERS = 6 };
+
+  PoseOnlyProblem(const std::vector<ReprojectionError>& errors, const std::vector<const Eigen::Vector3d*>& points)
+      : errors_(errors), points_(points) {}
+  /// The matches in the next solves and the loss (null: none).
+  void set_active(std::vector<int> active, const ceres::LossFunction* loss) {
+    active_ = std::move(active);
+    loss_ = loss;
+  }
+  int NumResiduals() const { return 2 * static_cast<int>(active_.size()) + 1; }
+
+  // jacobian: NumResiduals() x 6, column-major (TinySolver's layout), or null.
+  bool operator()(const double* pose, double* residuals, double* jacobian) const {
+    const Eigen::Matrix3d R = rotation_matrix(pose);
+    Eigen::Matrix3d J_l;
+    if (jacobian != nullptr) J_l = so3_left_jacobian(Eigen::Vector3d(pose[0], pose[1], pose[2]));
+    const int m = NumResiduals();
+    Eigen::Matrix<double, 2, 6, Eigen::RowMajor> J;
+    double missing = 0.0;  // sum of rho(s) - rho'(s) s
+    for (std::size_t a = 0; a < active_.size(); ++a) {
+      const std::size_t k = static_cast<std::size_t>(active_[a]);
+      double r[2];
+      reproject(errors_[k], R, jacobian != nullptr ? &J_l : nullptr, pose + 3, points_[k]->data(), r,
+                jacobian != nullptr ? J.data() : nullptr, nullptr);
+      double scale = 1.0;
+      if (loss_ != nullptr) {
+        const double s = r[0] * r[0] + r[1] * r[1];
+        double rho[3];
+        loss_->Evaluate(s, rho);
+        if (rho[1] != 1.0) {  // outside the quadratic zone
+          scale = std::sqrt(rho[1]);
+          missing += rho[0] - rho[1] * s;
+        }
+      }
+      const int row = static_cast<int>(2 * a);
+      residuals[row] = scale * r[0];
+      residuals[row + 1] = scale * r[1];
+      if (jacobian != nullptr) {
+        for (int c = 0; c < 6; ++c) {
+          jacobian[c * m + row] = scale * J(0, c);
+          jacobian[c * m + row + 1] = scale * J(1, c);
+        }
+      }
+    }
+    residuals[m - 1] = std::sqrt(std::max(0.0, missing));
+    if (jacobian != nullptr) {
+      for (int c = 0; c < 6; ++c) jacobian[c * m + m - 1] = 0.0;
+    }
+    return true;
+  }
+
+ private:
+  const std::vector<ReprojectionError>& errors_;
+  const std::vector<const Eigen::Vector3d*>& points_;
+  std::vector<int> active_;
+  const ceres::LossFunction* loss_ = nullptr;
+};
+
+
+// What one round of the pose optimisation reports.
+struct RoundResult {
+  double initial_cost = 0.0, final_cost = 0.0;
+  int iterations = 0;
+  bool ok = false;
+};
+
+// A round solved by TinySolver (OptimizerConfig::PoseSolver::kTinySolver).
+class TinyRounds {
+ public:
+  TinyRounds(const std::vector<ReprojectionError>& errors, const std::vector<const Eigen::Vector3d*>& points,
+             const OptimizerConfig& config)
+      : problem_(errors, points), huber_(config.huber_delta) {
+    // TinySolver counts its first evaluation as an iteration: pose_iterations steps need one more.
+    solver_.options.max_num_iterations = config.pose_iterations + 1;
+  }
+  RoundResult solve(const std::vector<char>& on, bool robust, Eigen::Matrix<double, 6, 1>* pose) {
+    std::vector<int> active;
+    for (std::size_t k = 0; k < on.size(); ++k) {
+      if (on[k] != 0) active.push_back(static_cast<int>(k));
+    }
+    problem_.set_active(std::move(active), robust ? &huber_ : nullptr);
+    const auto& summary = solver_.Solve(problem_, pose);
+    return {summary.initial_cost, summary.final_cost, summary.iterations,
+            std::isfinite(summary.final_cost) && pose->allFinite()};
+  }
+
+ private:
+  PoseOnlyProblem problem_;
+  ceres::HuberLoss huber_;
+  ceres::TinySolver<PoseOnlyProblem> solver_;
+};
+
 // A pose-only reprojection that the optimisation can switch off (outliers): then its residual
 // and Jacobian are zero and it adds nothing to the cost or to the normal equations.
 class SwitchedPoseCost final : public ceres::SizedCostFunction<2, 6> {
@@ -186,6 +303,47 @@ class SwitchedPoseCost final : public ceres::SizedCostFunction<2, 6> {
  private:
   PoseReprojectionCost cost_;
   const char* on_;
+};
+
+// A round solved by ceres::Solve (OptimizerConfig::PoseSolver::kCeresSolve): one problem for
+// every round; a match flagged an outlier stays in it, switched off (zero residual, zero
+// Jacobian), and the last round swaps the Huber loss for none. (Building a problem per round,
+// ORB-SLAM's g2o way, cost 6 % of a late profile in AddResidualBlock.)
+class CeresRounds {
+ public:
+  CeresRounds(const std::vector<ReprojectionError>& errors, const std::vector<const Eigen::Vector3d*>& points,
+              const OptimizerConfig& config, double* pose)
+      : on_(errors.size(), 1),
+        loss_(new ceres::HuberLoss(config.huber_delta), ceres::TAKE_OWNERSHIP),
+        problem_(problem_options(&cache_)),
+        iterations_(config.pose_iterations) {
+    cache_.add(pose);
+    for (std::size_t k = 0; k < errors.size(); ++k) {
+      problem_.AddResidualBlock(new SwitchedPoseCost(errors[k], *points[k], &cache_, &on_[k]), &loss_, pose);
+    }
+  }
+  RoundResult solve(const std::vector<char>& on, bool robust, Eigen::Matrix<double, 6, 1>* pose) {
+    on_ = on;
+    if (!robust) loss_.Reset(nullptr, ceres::TAKE_OWNERSHIP);
+    ceres::Solver::Summary summary;
+    ceres::Solve(solver_options(iterations_, ceres::DENSE_QR), &problem_, &summary);
+    return {summary.initial_cost, summary.final_cost, static_cast<int>(summary.iterations.size()),
+            (summary.termination_type == ceres::CONVERGENCE || summary.termination_type == ceres::NO_CONVERGENCE) &&
+                pose->allFinite()};
+  }
+
+ private:
+  static ceres::Problem::Options problem_options(PoseLinearisations* cache) {
+    ceres::Problem::Options options;
+    options.loss_function_ownership = ceres::DO_NOT_TAKE_OWNERSHIP;
+    options.evaluation_callback = cache;
+    return options;
+  }
+  std::vector<char> on_;
+  PoseLinearisations cache_;
+  ceres::LossFunctionWrapper loss_;
+  ceres::Problem problem_;
+  int iterations_;
 };
 
 }  // namespace
@@ -220,51 +378,53 @@ OptimizationSummary optimize_pose(Frame* f, const PinholeCamera& cam, const Opti
     s.outliers = static_cast<int>(matched.size());
     return s;
   }
-  std::array<double, 6> pose = to_params(f->X_CM);
   std::vector<ReprojectionError> errors;
+  std::vector<const Eigen::Vector3d*> points;
   errors.reserve(matched.size());
-  for (const std::size_t i : matched) errors.emplace_back(f->pixel(i), std::sqrt(f->sigma2(i)), cam);
-  for (const std::size_t i : matched) f->outliers[i] = false;
-  // One problem for every round: a match flagged an outlier stays in it, switched off (zero
-  // residual, zero Jacobian), and the last round swaps the Huber loss for none. Building a
-  // problem per round (ORB-SLAM's g2o way) cost 6 % of a late profile in AddResidualBlock.
-  std::vector<char> on(matched.size(), 1);
-  ceres::LossFunctionWrapper loss(new ceres::HuberLoss(config.huber_delta), ceres::TAKE_OWNERSHIP);
-  PoseLinearisations cache;
-  cache.add(pose.data());
-  ceres::Problem::Options options;
-  options.loss_function_ownership = ceres::DO_NOT_TAKE_OWNERSHIP;
-  options.evaluation_callback = &cache;
-  ceres::Problem problem(options);
-  for (std::size_t k = 0; k < matched.size(); ++k) {
-    problem.AddResidualBlock(new SwitchedPoseCost(errors[k], f->map_points[matched[k]]->p_M(), &cache, &on[k]),
-                             &loss, pose.data());
+  points.reserve(matched.size());
+  for (const std::size_t i : matched) {
+    errors.emplace_back(f->pixel(i), std::sqrt(f->sigma2(i)), cam);
+    points.push_back(&f->map_points[i]->p_M());
+    f->outliers[i] = false;
   }
+  Eigen::Matrix<double, 6, 1> pose;
+  {
+    const std::array<double, 6> p = to_params(f->X_CM);
+    for (int k = 0; k < 6; ++k) pose[k] = p[static_cast<std::size_t>(k)];
+  }
+  std::optional<TinyRounds> tiny;
+  std::optional<CeresRounds> ceres_rounds;
+  if (config.pose_solver == OptimizerConfig::PoseSolver::kTinySolver) tiny.emplace(errors, points, config);
+  else ceres_rounds.emplace(errors, points, config, pose.data());
   const double huber2 = config.huber_delta * config.huber_delta;
+  std::vector<char> on(matched.size(), 1);
   for (int round = 0; round < config.pose_rounds; ++round) {
+    // The matches flagged outliers by the last round sit this one out (and may come back);
+    // the last round runs without the robust loss.
     int used = 0;
     for (std::size_t k = 0; k < matched.size(); ++k) {
       on[k] = f->outliers[matched[k]] ? 0 : 1;
       used += on[k];
     }
-    if (round + 1 == config.pose_rounds) loss.Reset(nullptr, ceres::TAKE_OWNERSHIP);
     if (used < 3) break;
-    ceres::Solver::Summary summary;
-    ceres::Solve(solver_options(config.pose_iterations, ceres::DENSE_QR), &problem, &summary);
+    const bool robust = round + 1 < config.pose_rounds;
+    const RoundResult r = tiny ? tiny->solve(on, robust, &pose) : ceres_rounds->solve(on, robust, &pose);
     ++s.rounds;
-    if (round == 0) s.initial_cost = summary.initial_cost;
-    s.final_cost = summary.final_cost;
-    s.converged = summary.termination_type == ceres::CONVERGENCE ||
-                  summary.termination_type == ceres::NO_CONVERGENCE;
+    if (round == 0) s.initial_cost = r.initial_cost;
+    s.final_cost = r.final_cost;
+    s.iterations = r.iterations;
+    s.converged = r.ok;
+    if (!pose.allFinite()) break;
     s.inliers = s.outliers = 0;
     bool same_set = true;    // the next round would switch on exactly these residuals
     bool quadratic = true;   // every one of them inside Huber's quadratic zone
-    const Eigen::Isometry3d X_CM = from_params(pose.data());
+    const Eigen::Matrix3d R = rotation_matrix(pose.data());
     for (std::size_t k = 0; k < matched.size(); ++k) {
-      const Eigen::Vector3d& p = f->map_points[matched[k]]->p_M();
-      const double e2 = squared_residual(errors[k], pose.data(), p.data());
-      const Eigen::Vector3d p_C = X_CM * p;
-      const bool out = e2 > config.chi2_outlier || p_C.z() <= 0.0;
+      const Eigen::Vector3d& p = *points[k];
+      double r[2];
+      reproject(errors[k], R, nullptr, pose.data() + 3, p.data(), r, nullptr, nullptr);
+      const double e2 = r[0] * r[0] + r[1] * r[1];
+      const bool out = e2 > config.chi2_outlier || (R * p).z() + pose[5] <= 0.0;
       f->outliers[matched[k]] = out;
       (out ? s.outliers : s.inliers)++;
       same_set = same_set && out == (on[k] == 0);
@@ -277,7 +437,7 @@ OptimizationSummary optimize_pose(Frame* f, const PinholeCamera& cam, const Opti
     // them anyway.
     if (config.pose_stop_when_settled && same_set && quadratic) break;
   }
-  f->X_CM = from_params(pose.data());
+  if (pose.allFinite()) f->X_CM = from_params(pose.data());
   return s;
 }
 

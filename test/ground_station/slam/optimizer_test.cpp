@@ -228,6 +228,44 @@ TEST(SlamOptimizerTest, PoseOptimisationStopsWhenTheOutliersSettle) {
   }
 }
 
+// The pose optimisation's rounds solved by ceres::TinySolver (the default, the Huber loss
+// folded into its residuals) end where ceres::Solve's do, outliers included, from near and
+// far starts (30 m and 3 degrees off: 140 px); all rounds run in both.
+TEST(SlamOptimizerTest, PoseOptimisationTinySolverAgreesWithCeresSolve) {
+  const Eigen::Isometry3d X_CM = pose(M_PI + 0.02, 0.01, 0.3, Eigen::Vector3d(1.0, -2.0, 150.0));
+  OptimizerConfig config;
+  config.pose_stop_when_settled = false;
+  ASSERT_EQ(config.pose_solver, OptimizerConfig::PoseSolver::kTinySolver);
+  OptimizerConfig reference = config;
+  reference.pose_solver = OptimizerConfig::PoseSolver::kCeresSolve;
+  for (const double share : {0.0, 0.15, 0.4}) {
+    for (const double off : {0.3, 3.0, 8.0, 15.0, 30.0}) {  // [m], and as many tenths of a degree
+      SCOPED_TRACE("outlier share " + std::to_string(share) + ", start " + std::to_string(off) + " m off");
+      PoseProblem p;
+      make_pose_problem(&p, X_CM, 400, share);
+      Eigen::Isometry3d start = X_CM;
+      start.translation() += off * Eigen::Vector3d(0.6, -0.5, 0.6);
+      start.linear() = Eigen::AngleAxisd(0.1 * off * M_PI / 180.0, Eigen::Vector3d(1.0, 0.5, 0.0).normalized()) *
+                       start.linear();
+      p.frame.X_CM = start;
+      Frame ref = p.frame;
+      const OptimizationSummary r = optimize_pose(&ref, crop_camera(), reference);
+      const OptimizationSummary s = optimize_pose(&p.frame, crop_camera(), config);
+      EXPECT_EQ(s.rounds, config.pose_rounds);
+      EXPECT_EQ(r.rounds, config.pose_rounds);
+      // The two stop on different tests (Ceres: cost change relative to the cost below 1e-6;
+      // TinySolver: absolute), up to 8e-5 m and 1.5e-6 rad apart here (1e-3 px at 150 m),
+      // against 0.5 px of noise.
+      EXPECT_LT((p.frame.X_CM.translation() - ref.X_CM.translation()).norm(), 2e-4);  // [m]
+      EXPECT_LT(Eigen::AngleAxisd(p.frame.X_CM.linear() * ref.X_CM.linear().transpose()).angle(), 4e-6);
+      EXPECT_EQ(p.frame.outliers, ref.outliers);
+      EXPECT_EQ(s.inliers, r.inliers);
+      EXPECT_NEAR(s.final_cost, r.final_cost, 1e-6 * r.final_cost);
+      EXPECT_LT((p.frame.X_CM.translation() - X_CM.translation()).norm(), 0.3);  // [m] at 150 m
+    }
+  }
+}
+
 // Four nadir keyframes 8 m apart at 150 m over 300 points, all seen by all: the last two
 // keyframes and every point perturbed by 0.3 m, pixels by 0.5 px (seeded).
 struct FourKeyframes {

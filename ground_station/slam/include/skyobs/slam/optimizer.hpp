@@ -97,7 +97,8 @@ class ReprojectionCost final : public ceres::SizedCostFunction<2, 6, 3> {
   int index_;
 };
 
-/// ReprojectionError of a fixed point p_M, pose [w t] free (the pose-only optimisation).
+/// ReprojectionError of a fixed point p_M, pose [w t] free (a pose-only problem for
+/// ceres::Solve; optimize_pose uses TinySolver, and the tests this against it).
 class PoseReprojectionCost final : public ceres::SizedCostFunction<2, 6> {
  public:
   PoseReprojectionCost(const ReprojectionError& e, const Eigen::Vector3d& p_M,
@@ -134,6 +135,15 @@ struct OptimizerConfig {
   // Huber loss' quadratic zone): the rounds left would start at their own minimum. ORB-SLAM
   // runs them all (false); they were 15 % of the tracking's CPU on a boustrophedon.
   bool pose_stop_when_settled = true;
+  /// How a round of the pose optimisation is solved. Both run Levenberg-Marquardt on the same
+  /// cost (the Huber loss applied as Ceres' solver does) and end within 1e-3 px of each other
+  /// (optimizer_test); TinySolver without ceres::Solve's per-residual machinery, 2.3-2.9 times
+  /// faster on 300-2000 matches (pose_bench).
+  enum class PoseSolver {
+    kTinySolver,  // ceres::TinySolver, the matches' residuals stacked in one function
+    kCeresSolve,  // ceres::Solve, one residual block per match (DENSE_QR)
+  };
+  PoseSolver pose_solver = PoseSolver::kTinySolver;
   int ba_iterations = 10;      // [-] local and initial bundle adjustments
   // [-] bundle adjustments freeing more keyframes solve the reduced camera system with a
   // sparse Cholesky (Ceres' SPARSE_SCHUR) instead of a dense one, whose n^3 stalled a whole
@@ -176,7 +186,10 @@ struct OptimizationSummary {
 /// normalised residual exceeds chi2_outlier are flagged in f.outliers and left out of the
 /// next round (and may come back). The last round runs without the robust loss. A round that
 /// leaves the outliers as they were, every inlier within the Huber loss' quadratic zone, ends
-/// the optimisation: the next would start at its own minimum.
+/// the optimisation: the next would start at its own minimum. Each round is solved by
+/// ceres::TinySolver (Ceres' dense Levenberg-Marquardt, the loss folded into its residuals
+/// as Ceres' solver applies it): the pose ceres::Solve gives to 1e-3 px, 2.3-2.9 times faster
+/// (pose_bench).
 OptimizationSummary optimize_pose(Frame* f, const PinholeCamera& cam,
                                   const OptimizerConfig& config = OptimizerConfig{});
 
