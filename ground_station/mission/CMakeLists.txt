@@ -50,7 +50,7 @@ skyobs_add_library(skyobs_crop_mission ALIAS skyobs::crop_mission
   INCLUDE ${CMAKE_CURRENT_SOURCE_DIR}/include
   PUBLIC_DEPS skyobs::slam skyobs::error_model dsaam::dsaam nlohmann_json::nlohmann_json Eigen3::Eigen
   PRIVATE_DEPS skyobs::slam_node skyobs::sim_camera skyobs::sim_coverage skyobs::sim_gusts skyobs::sim_random
-               skyobs::msgs yaml-cpp fmt::fmt)
+               skyobs::msgs yaml-cpp fmt::fmt opencv_core)
 
 skyobs_add_command(crop SOURCES tools/crop_command.cpp
   DEPS skyobs::crop_mission skyobs::sim_camera skyobs::sim_coverage skyobs::sim_gusts skyobs::sim_random
