@@ -52,8 +52,9 @@ struct SlamConfig {
   // frames per CPU second instead of 32.6; late windows 31-36 ms a frame instead of 38-47),
   // ATE 0.43 m instead of 0.36. On the ring's first 1300 s the loops landed differently:
   // ATE 1.01 m instead of 0.35 (10 loops instead of 9, two of each made the end-to-start
-  // error worse; the BA cap alone: 0.69 m). Not the default until whole flights of the ring
-  // and the irregular area say what the caps do to their later loops.
+  // error worse; the BA cap alone: 0.69 m). The whole ring with both caps: 24.6 m ATE
+  // against 7.8 m uncapped (46 loops, 9 of them making the end-to-start error worse, 40
+  // global BAs cancelled by the next loop). Not the default.
   int local_map_max_keyframes = 0;
   int min_features = 100;           // [-] fewer in an image: the frame is skipped
   std::string vocabulary_path = default_vocabulary_path();  // ORB vocabulary (Vocabulary::load)
