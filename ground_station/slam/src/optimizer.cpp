@@ -387,11 +387,8 @@ OptimizationSummary optimize_pose(Frame* f, const PinholeCamera& cam, const Opti
     points.push_back(&f->map_points[i]->p_M());
     f->outliers[i] = false;
   }
-  Eigen::Matrix<double, 6, 1> pose;
-  {
-    const std::array<double, 6> p = to_params(f->X_CM);
-    for (int k = 0; k < 6; ++k) pose[k] = p[static_cast<std::size_t>(k)];
-  }
+  const std::array<double, 6> start = to_params(f->X_CM);
+  Eigen::Matrix<double, 6, 1> pose = Eigen::Map<const Eigen::Matrix<double, 6, 1>>(start.data());
   std::optional<TinyRounds> tiny;
   std::optional<CeresRounds> ceres_rounds;
   if (config.pose_solver == OptimizerConfig::PoseSolver::kTinySolver) tiny.emplace(errors, points, config);
@@ -408,12 +405,12 @@ OptimizationSummary optimize_pose(Frame* f, const PinholeCamera& cam, const Opti
     }
     if (used < 3) break;
     const bool robust = round + 1 < config.pose_rounds;
-    const RoundResult r = tiny ? tiny->solve(on, robust, &pose) : ceres_rounds->solve(on, robust, &pose);
+    const RoundResult solved = tiny ? tiny->solve(on, robust, &pose) : ceres_rounds->solve(on, robust, &pose);
     ++s.rounds;
-    if (round == 0) s.initial_cost = r.initial_cost;
-    s.final_cost = r.final_cost;
-    s.iterations = r.iterations;
-    s.converged = r.ok;
+    if (round == 0) s.initial_cost = solved.initial_cost;
+    s.final_cost = solved.final_cost;
+    s.iterations = solved.iterations;
+    s.converged = solved.ok;
     if (!pose.allFinite()) break;
     s.inliers = s.outliers = 0;
     bool same_set = true;    // the next round would switch on exactly these residuals
