@@ -4,10 +4,10 @@
 #include <algorithm>
 #include <cmath>
 #include <deque>
-#include <memory>
-#include <optional>
-#include <mutex>
 #include <map>
+#include <memory>
+#include <mutex>
+#include <optional>
 #include <set>
 
 #include <ceres/ceres.h>
@@ -190,7 +190,7 @@ namespace {
 // squared norm is rho(s), is slow from a poor prediction: Gauss-Newton on a square-root
 // residual doubles its steps. On the test flight's first frames it stopped after its 10
 // iterations at 45-250 times the cost Ceres reached, losing the track; optimizer_test's
-// PoseOptimisationAgreesWithCeresSolve fails it from 15 m off.)
+// PoseOptimisationTinySolverAgreesWithCeresSolve fails it from 15 m off.)
 class PoseOnlyProblem {
  public:
   using Scalar = double;
@@ -251,7 +251,6 @@ class PoseOnlyProblem {
   std::vector<int> active_;
   const ceres::LossFunction* loss_ = nullptr;
 };
-
 
 // What one round of the pose optimisation reports.
 struct RoundResult {
