@@ -35,6 +35,8 @@ Eigen::VectorXd EdgeFeatures::to_vector() const {
     for (double v : *h) x(k++) = v;
   }
   x(k++) = overlap_area / kAreaScale;
+  x(k++) = relative_rotation_deg / 180.0;
+  x(k++) = tilt_deg / 90.0;
   return x;
 }
 
@@ -152,6 +154,15 @@ EdgeFeatures compute_edge_features(const EdgeRawData& raw) {
   }
   f.overlap_area =
       convex_intersection_area(ground_footprint(raw.X_WCi, in), ground_footprint(raw.X_WCj, in));
+  const Eigen::AngleAxisd R_CiCj(raw.X_WCi.linear().transpose() * raw.X_WCj.linear());
+  f.relative_rotation_deg = std::abs(R_CiCj.angle()) * 180.0 / kPi;
+  // The optical axis is C's z; its angle off W's -z (down), from |a x b| and a . b as above.
+  auto tilt = [](const Eigen::Isometry3d& X_WC) {
+    const Eigen::Vector3d axis = X_WC.linear().col(2);
+    const Eigen::Vector3d down(0.0, 0.0, -1.0);
+    return std::atan2(axis.cross(down).norm(), axis.dot(down)) * 180.0 / kPi;
+  };
+  f.tilt_deg = 0.5 * (tilt(raw.X_WCi) + tilt(raw.X_WCj));
   return f;
 }
 

@@ -151,6 +151,26 @@ std::vector<NamedSample> read_dataset(const std::string& dir) {
   return out;
 }
 
+int feature_count(const std::vector<NamedSample>& data, const std::string& what) {
+  int count = -1;
+  std::string first;
+  for (const NamedSample& s : data) {
+    for (const CovisibilityEdge& e : s.sample.edges) {
+      const auto n = static_cast<int>(e.x.size());
+      if (count < 0) {
+        count = n;
+        first = s.name;
+      } else if (n != count) {
+        throw std::invalid_argument(what + ": graph '" + s.name + "' has edges of " + std::to_string(n) +
+                                    " features, graph '" + first + "' of " + std::to_string(count) +
+                                    ": expected one feature set for the whole dataset");
+      }
+    }
+  }
+  if (count < 0) throw std::invalid_argument(what + ": no graph has an edge");
+  return count;
+}
+
 void write_model(const std::string& path, const ErrorModel& model) {
   const ErrorModelConfig& c = model.config();
   json j;

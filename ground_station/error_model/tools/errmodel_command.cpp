@@ -396,10 +396,11 @@ int main(int argc, char** argv) {
       return 0;
     }
     if (train->parsed()) {
-      const em::CrossValidationOptions options = train_args.options();
+      em::CrossValidationOptions options = train_args.options();
+      const auto data = em::select_mission(em::read_dataset(train_data), holdout, false);
+      options.model.num_features = em::feature_count(data, "dataset '" + train_data + "'");
       const auto start = std::chrono::steady_clock::now();  // reporting only
-      const em::TrainedModel t =
-          em::train_model(em::select_mission(em::read_dataset(train_data), holdout, false), options);
+      const em::TrainedModel t = em::train_model(data, options);
       const double seconds =
           std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
       json out = training_json(t);
@@ -411,8 +412,9 @@ int main(int argc, char** argv) {
       return 0;
     }
     if (crossval->parsed()) {
-      const em::CrossValidationOptions options = crossval_args.options();
+      em::CrossValidationOptions options = crossval_args.options();
       const auto data = em::read_dataset(crossval_data);
+      options.model.num_features = em::feature_count(data, "dataset '" + crossval_data + "'");
       std::filesystem::create_directories(crossval_out);
       const em::CalibrationTarget target;
       json areas = json::array();
@@ -502,6 +504,12 @@ int main(int argc, char** argv) {
     if (eval->parsed()) {
       const em::ErrorModel model = em::read_model(eval_model);
       const auto data = em::select_mission(em::read_dataset(eval_data), eval_mission, true);
+      const int features = em::feature_count(data, "dataset '" + eval_data + "'");
+      if (features != model.config().num_features) {
+        throw std::invalid_argument("model '" + eval_model + "' takes " + std::to_string(model.config().num_features) +
+                                    " features per edge, dataset '" + eval_data + "' has " + std::to_string(features) +
+                                    " (train the model on data of the same skyobs, or fly the data again)");
+      }
       const em::ErrorDistribution law = model.config().distribution;
       const double dof = model.config().dof;
       em::Scoreboard board(law, dof);

@@ -119,8 +119,45 @@ TEST(EdgeFeaturesTest, HistogramsOfKnownLandmarks) {
   const Eigen::VectorXd x = f.to_vector();
   ASSERT_EQ(x.size(), EdgeFeatures::kSize);
   EXPECT_NEAR(x(0), std::log(3.0), kTight);
-  EXPECT_NEAR(x(EdgeFeatures::kSize - 1), 280.0 * 225.0 / EdgeFeatures::kAreaScale, kTight);
+  EXPECT_NEAR(x(EdgeFeatures::kThesisSize - 1), 280.0 * 225.0 / EdgeFeatures::kAreaScale, kTight);
   EXPECT_NEAR(x.segment(1, 4 * EdgeFeatures::kBins).sum(), 4.0, kTight);
+  // Two nadir cameras with the same attitude: no rotation, no tilt.
+  EXPECT_NEAR(x(EdgeFeatures::kSize - 2), 0.0, kTight);
+  EXPECT_NEAR(x(EdgeFeatures::kSize - 1), 0.0, kTight);
+}
+
+TEST(EdgeFeaturesTest, RelativeRotationAndTiltOfBankedAndTurnedCameras) {
+  EdgeRawData raw;
+  raw.intrinsics = test_camera();
+  raw.X_WCi = nadir(0.0, 0.0, 150.0);
+  raw.X_WCj = nadir(20.0, 0.0, 150.0);
+  // Camera j yawed by 30 degrees about the vertical: a rotation of 30, no tilt.
+  raw.X_WCj.linear() = Eigen::AngleAxisd(30.0 * kPi / 180.0, Eigen::Vector3d::UnitZ()).toRotationMatrix() *
+                       raw.X_WCj.linear();
+  EdgeFeatures f = compute_edge_features(raw);
+  EXPECT_NEAR(f.relative_rotation_deg, 30.0, 1e-9);
+  EXPECT_NEAR(f.tilt_deg, 0.0, 1e-9);
+  // Then banked by 20 degrees about the flight direction (W's x): its axis is 20 degrees off
+  // the nadir, the mean tilt 10; the rotation between the two is the composition's angle.
+  const Eigen::Matrix3d bank = Eigen::AngleAxisd(20.0 * kPi / 180.0, Eigen::Vector3d::UnitX()).toRotationMatrix();
+  raw.X_WCj.linear() = bank * raw.X_WCj.linear();
+  f = compute_edge_features(raw);
+  EXPECT_NEAR(f.tilt_deg, 10.0, 1e-9);
+  const double expected =
+      Eigen::AngleAxisd(raw.X_WCi.linear().transpose() * raw.X_WCj.linear()).angle() * 180.0 / kPi;
+  EXPECT_NEAR(f.relative_rotation_deg, expected, 1e-9);
+  EXPECT_GT(f.relative_rotation_deg, 30.0);
+  EXPECT_LT(f.relative_rotation_deg, 50.0);
+  // A camera facing the opposite way along the legs: 180 degrees. Symmetric in i and j.
+  raw.X_WCj = nadir(20.0, 0.0, 150.0);
+  raw.X_WCj.linear() = Eigen::AngleAxisd(kPi, Eigen::Vector3d::UnitZ()).toRotationMatrix() * raw.X_WCj.linear();
+  f = compute_edge_features(raw);
+  EXPECT_NEAR(f.relative_rotation_deg, 180.0, 1e-6);
+  std::swap(raw.X_WCi, raw.X_WCj);
+  EXPECT_NEAR(compute_edge_features(raw).relative_rotation_deg, 180.0, 1e-6);
+  const Eigen::VectorXd x = f.to_vector();
+  EXPECT_NEAR(x(EdgeFeatures::kSize - 2), 1.0, 1e-8);
+  EXPECT_NEAR(x(EdgeFeatures::kSize - 1), 0.0, kTight);
 }
 
 TEST(EdgeFeaturesTest, BadLandmarksAreErrors) {

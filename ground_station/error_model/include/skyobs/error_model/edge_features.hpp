@@ -46,6 +46,13 @@ struct EdgeRawData {
 ///  - other observations, keyframes other than i and j observing it: 0, 1, 2, 3, 5, 8, 13,
 ///    inf;
 ///  - global saliency (idf): 0, 1, 2, 3, 4, 5, 6, inf.
+///
+/// Beyond the thesis (issue 13, held-out calibration), two attitude features: the angle of
+/// the rotation between the two cameras, and their mean tilt off the nadir. On the crop
+/// missions the flights differ most in how much of them is spent turning (a 50 m turn radius
+/// at 15 m/s banks the strapdown camera about 25 degrees, and the image turns under it):
+/// short legs (the ring's 450 m) turn every half minute, long ones (the hammer's) seldom.
+/// Monocular drift grows in the turns, and none of the thesis' landmark features sees them.
 struct EdgeFeatures {
   static constexpr int kBins = 7;
   static constexpr std::array<double, kBins> kParallaxEdgesDeg{0.0, 0.5, 1.0, 2.0, 4.0, 8.0, 16.0};
@@ -54,8 +61,10 @@ struct EdgeFeatures {
   static constexpr std::array<double, kBins> kOtherObservationEdges{0.0, 1.0, 2.0, 3.0,
                                                                     5.0, 8.0, 13.0};
   static constexpr std::array<double, kBins> kSaliencyEdges{0.0, 1.0, 2.0, 3.0, 4.0, 5.0, 6.0};
-  /// Size of to_vector(): count, four histograms, overlap.
-  static constexpr int kSize = 1 + 4 * kBins + 1;
+  /// Size of the thesis' part of to_vector(): count, four histograms, overlap.
+  static constexpr int kThesisSize = 1 + 4 * kBins + 1;
+  /// Size of to_vector(): the thesis' part, then relative rotation and tilt.
+  static constexpr int kSize = kThesisSize + 2;
   static constexpr double kAreaScale = 1.0e4;  // [m^2] one hectare, scale of the overlap
 
   int num_covisible = 0;
@@ -64,9 +73,12 @@ struct EdgeFeatures {
   std::array<double, kBins> other_observations{};
   std::array<double, kBins> saliency{};
   double overlap_area = 0.0;  ///< [m^2] ground area seen by both images
+  double relative_rotation_deg = 0.0;  ///< [deg] angle of R_CiCj, in [0, 180]
+  double tilt_deg = 0.0;  ///< [deg] mean angle of the two optical axes off the downward vertical
 
   /// X_ij: [log(1 + num_covisible), parallax, distance, other_observations, saliency,
-  /// overlap_area / kAreaScale]; the log and the scale keep the inputs of f near unity.
+  /// overlap_area / kAreaScale, relative_rotation_deg / 180, tilt_deg / 90]; the log and the
+  /// scales keep the inputs of f near unity.
   Eigen::VectorXd to_vector() const;
 };
 

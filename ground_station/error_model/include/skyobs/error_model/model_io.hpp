@@ -50,6 +50,12 @@ void write_graph(const std::string& path, const GraphSample& sample, const std::
 NamedSample read_graph(const std::string& path);
 /// Every `*.json` of the directory, in name order. @throws also when there is none.
 std::vector<NamedSample> read_dataset(const std::string& dir);
+/// The number of features per edge that every edge of every graph has: what a model trained
+/// on them takes (the crop snapshots write EdgeFeatures::kSize; datasets flown before the
+/// attitude features have kThesisSize). `what` names the data in the message.
+/// @throws std::invalid_argument when the graphs disagree (naming the first that does) or no
+///   graph has an edge.
+int feature_count(const std::vector<NamedSample>& data, const std::string& what);
 
 void write_model(const std::string& path, const ErrorModel& model);
 /// @throws std::invalid_argument on a wrong format or version, or parameters whose number
