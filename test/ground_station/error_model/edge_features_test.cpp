@@ -32,6 +32,15 @@ Eigen::Isometry3d nadir(double x, double y, double h) {
   return X_WC;
 }
 
+// An edge's raw data without landmarks: two nadir cameras at 150 m, 20 m apart along x.
+EdgeRawData two_nadir_cameras() {
+  EdgeRawData raw;
+  raw.intrinsics = test_camera();
+  raw.X_WCi = nadir(0.0, 0.0, 150.0);
+  raw.X_WCj = nadir(20.0, 0.0, 150.0);
+  return raw;
+}
+
 TEST(EdgeFeaturesTest, BinIndexIsHalfOpenWithUnboundedLastBin) {
   EXPECT_EQ(bin_index(EdgeFeatures::kParallaxEdgesDeg, 0.0), 0);
   EXPECT_EQ(bin_index(EdgeFeatures::kParallaxEdgesDeg, 0.4999), 0);
@@ -89,10 +98,7 @@ TEST(EdgeFeaturesTest, FootprintAboveTheHorizonIsAnError) {
 }
 
 TEST(EdgeFeaturesTest, HistogramsOfKnownLandmarks) {
-  EdgeRawData raw;
-  raw.intrinsics = test_camera();
-  raw.X_WCi = nadir(0.0, 0.0, 150.0);
-  raw.X_WCj = nadir(20.0, 0.0, 150.0);
+  EdgeRawData raw = two_nadir_cameras();
   // Landmark below the midpoint: parallax 2 atan(10/150) = 7.63 deg (bin [4, 8)),
   // distance sqrt(150^2 + 10^2) = 150.3 m (bin [150, 200)).
   CovisibleLandmark a;
@@ -127,10 +133,7 @@ TEST(EdgeFeaturesTest, HistogramsOfKnownLandmarks) {
 }
 
 TEST(EdgeFeaturesTest, RelativeRotationAndTiltOfBankedAndTurnedCameras) {
-  EdgeRawData raw;
-  raw.intrinsics = test_camera();
-  raw.X_WCi = nadir(0.0, 0.0, 150.0);
-  raw.X_WCj = nadir(20.0, 0.0, 150.0);
+  EdgeRawData raw = two_nadir_cameras();
   // Camera j yawed by 30 degrees about the vertical: a rotation of 30, no tilt.
   raw.X_WCj.linear() = Eigen::AngleAxisd(30.0 * kPi / 180.0, Eigen::Vector3d::UnitZ()).toRotationMatrix() *
                        raw.X_WCj.linear();
@@ -161,10 +164,7 @@ TEST(EdgeFeaturesTest, RelativeRotationAndTiltOfBankedAndTurnedCameras) {
 }
 
 TEST(EdgeFeaturesTest, BadLandmarksAreErrors) {
-  EdgeRawData raw;
-  raw.intrinsics = test_camera();
-  raw.X_WCi = nadir(0.0, 0.0, 150.0);
-  raw.X_WCj = nadir(20.0, 0.0, 150.0);
+  EdgeRawData raw = two_nadir_cameras();
   CovisibleLandmark lm;
   lm.num_observations = 1;
   raw.landmarks = {lm};
