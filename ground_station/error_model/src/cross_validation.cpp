@@ -144,13 +144,20 @@ std::vector<double> CrossValidation::realized_standard_error() const {
 }
 
 std::string to_string(LawSource s) {
-  return s == LawSource::kOutOfArea ? "out_of_area" : "validation";
+  switch (s) {
+    case LawSource::kValidation: return "validation";
+    case LawSource::kOutOfArea: return "out_of_area";
+    case LawSource::kAuto: return "auto";
+  }
+  return "?";
 }
 
 LawSource law_source_from_string(const std::string& name) {
   if (name == "validation") return LawSource::kValidation;
   if (name == "out_of_area") return LawSource::kOutOfArea;
-  throw std::invalid_argument("law source '" + name + "': expected validation or out_of_area");
+  if (name == "auto") return LawSource::kAuto;
+  throw std::invalid_argument("law source '" + name +
+                              "': expected validation, out_of_area or auto");
 }
 
 namespace {
@@ -170,6 +177,24 @@ void check_out_of_area(const std::vector<std::string>& missions,
 }
 
 }  // namespace
+
+LawSource resolve_law_source(const std::vector<NamedSample>& data,
+                             const CrossValidationOptions& options, std::string* why) {
+  if (why != nullptr) why->clear();
+  if (options.law_source != LawSource::kAuto) return options.law_source;
+  std::string reason;
+  if (options.model.distribution != ErrorDistribution::kStudentT || !options.trainer.fit_law) {
+    reason = "the " + to_string(options.model.distribution) +
+             " distribution has no law to fit out of area";
+  } else if (const size_t areas = missions_of(data).size(); areas < 2) {
+    reason = "the graphs are of " + std::to_string(areas) +
+             " area: the out-of-area law fit needs at least two";
+  } else {
+    return LawSource::kOutOfArea;
+  }
+  if (why != nullptr) *why = reason;
+  return LawSource::kValidation;
+}
 
 OutOfAreaLaw fit_law_out_of_area(const std::vector<NamedSample>& data,
                                  const CrossValidationOptions& options, InnerModelCache* cache) {
@@ -202,19 +227,21 @@ OutOfAreaLaw fit_law_out_of_area(const std::vector<NamedSample>& data,
 
 TrainedModel train_model(const std::vector<NamedSample>& data,
                          const CrossValidationOptions& options, InnerModelCache* cache) {
-  if (options.law_source == LawSource::kOutOfArea) check_out_of_area(missions_of(data), options);
+  std::string note;
+  const LawSource source = resolve_law_source(data, options, &note);
+  if (source == LawSource::kOutOfArea) check_out_of_area(missions_of(data), options);
   std::vector<GraphSample> train, validation;
   split_by_run(data, options.validation_fraction, &train, &validation);
   TrainedModel out{ErrorModel(options.model), TrainingSummary{},
                    static_cast<long long>(train.size()), static_cast<long long>(validation.size()),
-                   OutOfAreaLaw{}};
+                   OutOfAreaLaw{}, source, note};
   out.training = Trainer(options.trainer).train(train, &out.model, validation);
   if (!out.training.converged) {
     std::string names;
     for (const std::string& a : missions_of(data)) names += (names.empty() ? "" : ", ") + a;
     throw std::runtime_error("training on " + names + " did not converge: " + out.training.message);
   }
-  if (options.law_source == LawSource::kOutOfArea) {
+  if (source == LawSource::kOutOfArea) {
     out.out_of_area = fit_law_out_of_area(data, options, cache);
     apply_student_t_law(out.out_of_area.law, &out.model);
   }

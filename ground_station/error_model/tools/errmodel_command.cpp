@@ -55,14 +55,18 @@ json calibration_json(const em::CalibrationTable& t) {
   return a;
 }
 
-// The options of `train` and `crossval`: one model's training.
+// The options of `train` and `crossval`: one model's training. The defaults are those that
+// meet the held-out target pooled over the crop dataset's areas (README): the Student
+// t law, half the runs aside for early stopping and the law, the law refitted out of area
+// when the data have two areas or more. The thesis' Maxwell training is
+// `--distribution maxwell --validation-fraction 0`.
 struct TrainingArgs {
   em::TrainerConfig trainer;
   em::ErrorModelConfig model;
-  std::string distribution = "maxwell";
+  std::string distribution = "student_t";
   std::string law_fit = "mle";
-  std::string law_source = "validation";
-  double validation_fraction = 0.0;
+  std::string law_source = "auto";
+  double validation_fraction = 0.5;
 
   em::CrossValidationOptions options() const {
     em::CrossValidationOptions o;
@@ -96,8 +100,9 @@ void add_training_options(CLI::App* cmd, TrainingArgs* a) {
   cmd->add_option("--law-source", a->law_source,
                   "student_t: fit the law on the validation runs, or out_of_area as well "
                   "(each training area predicted by a model trained on the others; one more "
-                  "training per area)")
-      ->check(CLI::IsMember({"validation", "out_of_area"}))
+                  "training per area); auto: out_of_area when the model is student_t and the "
+                  "data have two areas or more, else validation")
+      ->check(CLI::IsMember({"validation", "out_of_area", "auto"}))
       ->capture_default_str();
   cmd->add_option("--validation-fraction", a->validation_fraction,
                   "fraction of the training runs (whole runs, spread over the areas) kept "
@@ -134,7 +139,8 @@ json training_json(const em::TrainedModel& t) {
                       {"calibration_sse", s.law.calibration_sse},
                       {"on", s.law_fitted_on_validation ? "validation" : "training"}};
   }
-  out["law_source"] = t.out_of_area.areas.empty() ? "validation" : "out_of_area";
+  out["law_source"] = em::to_string(t.law_source);
+  if (!t.law_source_note.empty()) out["law_source_note"] = t.law_source_note;
   if (!t.out_of_area.areas.empty()) {
     const em::StudentTLawFit& o = t.out_of_area.law;
     // Applied on top of law_fit: the model's nu is this dof, its sigma law_fit's scale times
@@ -403,6 +409,10 @@ int main(int argc, char** argv) {
       const em::TrainedModel t = em::train_model(data, options);
       const double seconds =
           std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+      if (!t.law_source_note.empty()) {
+        fmt::print(stderr, "errmodel train: Student t law fitted on the validation runs, not out "
+                           "of area: {}\n", t.law_source_note);
+      }
       json out = training_json(t);
       out["seconds"] = seconds;
       out["seconds_per_epoch"] =
@@ -449,14 +459,17 @@ int main(int argc, char** argv) {
             a["seconds"] = area_seconds;  // training and scoring, wall time
             areas.push_back(a);
             fmt::print("held out {}: {} graphs, {} pairs, mean NLL {:.4f}{}; trained on {} graphs "
-                       "({} for validation) in {:.0f} s\n",
+                       "({} for validation, law source {}{}) in {:.0f} s\n",
                        area.mission, area.score.graphs(), area.score.model().num_pairs(),
                        area.score.mean_nll(),
                        area.score.has_baseline()
                            ? fmt::format(" (baseline {:.4f})", area.score.baseline_mean_nll())
                            : "",
                        area.trained.training_graphs + area.trained.validation_graphs,
-                       area.trained.validation_graphs,
+                       area.trained.validation_graphs, em::to_string(area.trained.law_source),
+                       area.trained.law_source_note.empty()
+                           ? ""
+                           : ": " + area.trained.law_source_note,
                        area_seconds);
             print_table(area.score, options.model.distribution != em::ErrorDistribution::kMaxwell);
             const std::vector<double> se = area.realized_standard_error();

@@ -305,5 +305,33 @@ TEST_F(OutOfAreaFixture, NeedsTwoAreasAndTheStudentTLaw) {
   EXPECT_THROW(fit_student_t_law(PairErrors{}), std::invalid_argument);
 }
 
+// kAuto: out of area where that can be done, else the validation runs, with the reason.
+TEST_F(OutOfAreaFixture, AutoLawSourceFallsBackToValidationWithAReason) {
+  CrossValidationOptions automatic = options;
+  automatic.law_source = LawSource::kAuto;
+  std::string why = "stale";
+  EXPECT_EQ(resolve_law_source(data, automatic, &why), LawSource::kOutOfArea);
+  EXPECT_EQ(why, "");
+  const std::vector<NamedSample> only_a = select_mission(data, "a", true);
+  EXPECT_EQ(resolve_law_source(only_a, automatic, &why), LawSource::kValidation);
+  EXPECT_NE(why.find("1 area"), std::string::npos) << why;
+  CrossValidationOptions maxwell = automatic;
+  maxwell.model.distribution = ErrorDistribution::kMaxwell;
+  EXPECT_EQ(resolve_law_source(data, maxwell, &why), LawSource::kValidation);
+  EXPECT_NE(why.find("maxwell"), std::string::npos) << why;
+  // Explicit sources are kept as they are (kOutOfArea's checks are train_model's).
+  EXPECT_EQ(resolve_law_source(only_a, options, &why), LawSource::kValidation);
+  maxwell.law_source = LawSource::kOutOfArea;
+  EXPECT_EQ(resolve_law_source(only_a, maxwell, nullptr), LawSource::kOutOfArea);
+  EXPECT_EQ(to_string(LawSource::kAuto), "auto");
+  EXPECT_EQ(law_source_from_string("auto"), LawSource::kAuto);
+  // Trained on one area, kAuto is the validation source and says why.
+  const TrainedModel alone = train_model(only_a, automatic);
+  EXPECT_EQ(alone.law_source, LawSource::kValidation);
+  EXPECT_TRUE(alone.out_of_area.areas.empty());
+  EXPECT_NE(alone.law_source_note.find("1 area"), std::string::npos);
+  EXPECT_EQ(alone.model.parameters(), train_model(only_a, options).model.parameters());
+}
+
 }  // namespace
 }  // namespace skyobs::error_model

@@ -32,8 +32,10 @@ TEST(ErrmodelCommandTest, TrainThenEvalWritesTheCalibrationTable) {
       run("synth --count 20 --seed 1 --min-keyframes 10 --max-keyframes 20 --out " + d + "/train"),
       0);
   ASSERT_EQ(run("synth --count 5 --seed 2 --out " + d + "/test"), 0);
-  const std::string train =
-      "train --data " + d + "/train --epochs 3 --batch-size 5 " + "--f-hidden 16,8 --seed 3 --out ";
+  // The thesis' training: the Maxwell law, no validation runs (not the defaults).
+  const std::string train = "train --data " + d + "/train --epochs 3 --batch-size 5 " +
+                            "--f-hidden 16,8 --seed 3 --distribution maxwell " +
+                            "--validation-fraction 0 --out ";
   ASSERT_EQ(run(train + d + "/a.json"), 0);
   ASSERT_EQ(run(train + d + "/b.json"), 0);
   // Same seed, same model, byte for byte.
@@ -255,7 +257,15 @@ TEST(ErrmodelCommandTest, CrossvalHoldsOutEveryAreaInTurn) {
   }
   EXPECT_EQ(report["areas"][0]["mission"], "a");
   EXPECT_EQ(report["areas"][0]["graphs"].get<int>(), 8);
-  EXPECT_EQ(report["areas"][0]["training"]["graphs"].get<int>(), 6);  // trained on b
+  // Trained on b's 6 runs, half of them aside (the default); b alone gives no out-of-area
+  // law, and the report says so.
+  const nlohmann::json& trained_on_b = report["areas"][0]["training"];
+  EXPECT_EQ(trained_on_b["graphs"].get<int>(), 3);
+  EXPECT_EQ(trained_on_b["validation_graphs"].get<int>(), 3);
+  EXPECT_EQ(trained_on_b["distribution"], "student_t");
+  EXPECT_EQ(trained_on_b["law_source"], "validation");
+  EXPECT_NE(trained_on_b["law_source_note"].get<std::string>().find("1 area"), std::string::npos);
+  EXPECT_EQ(report.at("law_source"), "auto");
   const nlohmann::json& pooled = report.at("pooled");
   EXPECT_EQ(pooled.at("pairs").get<long long>(), pairs);
   EXPECT_NEAR(pooled["calibration"][1]["realized"].get<double>(), within_2 / pairs, 1e-12);
@@ -273,12 +283,16 @@ TEST(ErrmodelCommandTest, CrossvalHoldsOutEveryAreaInTurn) {
   EXPECT_EQ(summary["law_out_of_area"]["pairs"].get<long long>(), pairs);  // every pair, once
   EXPECT_EQ(nlohmann::json::parse(slurp(d + "/nested.json")).at("config").at("dof").get<double>(),
             summary["law_out_of_area"]["dof"].get<double>());
+  EXPECT_FALSE(summary.contains("law_source_note"));
+  // The default law source on two areas is this one.
+  ASSERT_EQ(run("train --data " + d + "/data --out " + d + "/auto.json" + options), 0);
+  EXPECT_EQ(slurp(d + "/auto.json"), slurp(d + "/nested.json"));
   // Out of area needs two areas to train on, and the Student t law.
   EXPECT_NE(run("train --data " + d + "/data --holdout a --out " + d + "/x.json" + nested +
                 " 2>/dev/null"),
             0);
-  EXPECT_NE(run("train --data " + d + "/data --law-source out_of_area --out " + d + "/x.json" +
-                options + " 2>/dev/null"),
+  EXPECT_NE(run("train --data " + d + "/data --law-source out_of_area --distribution maxwell " +
+                "--out " + d + "/x.json" + options + " 2>/dev/null"),
             0);
   // One area only: nothing to hold out against, a clear failure.
   ASSERT_EQ(run("synth --count 2 --seed 4 --mission a --out " + d + "/one"), 0);

@@ -85,9 +85,15 @@ enum class LawSource {
   /// validation fit. The calibration then carries the area-to-area spread that a model
   /// meets on a new area. Costs one more training per training area.
   kOutOfArea,
+  /// kOutOfArea when it can be (a kStudentT model with its law fit, graphs of at least two
+  /// areas), else kValidation (resolve_law_source). `skyobs errmodel train|crossval` default
+  /// to it: crossval's folds train on four areas of the crop dataset, while a dataset of one
+  /// area (the synthetic data of the tests) still trains, saying which source it used.
+  kAuto,
 };
 
-/// "validation" / "out_of_area", and back. @throws std::invalid_argument on an unknown name.
+/// "validation" / "out_of_area" / "auto", and back. @throws std::invalid_argument on an
+/// unknown name.
 std::string to_string(LawSource s);
 LawSource law_source_from_string(const std::string& name);
 
@@ -101,6 +107,12 @@ struct CrossValidationOptions {
   double validation_fraction = 0.0;
   LawSource law_source = LawSource::kValidation;
 };
+
+/// The law source train_model uses for these graphs: options.law_source, with kAuto resolved.
+/// @param why when not null and kAuto falls back to kValidation, set to the reason (else
+///   cleared).
+LawSource resolve_law_source(const std::vector<NamedSample>& data,
+                             const CrossValidationOptions& options, std::string* why = nullptr);
 
 /// The Student t law fitted out of area: on every pair of each area, predicted by a model
 /// trained (with the options' validation split and law fit) on the other areas.
@@ -131,6 +143,8 @@ struct TrainedModel {
   long long validation_graphs = 0;
   /// LawSource::kOutOfArea: the law applied after training (areas empty otherwise).
   OutOfAreaLaw out_of_area;
+  LawSource law_source = LawSource::kValidation;  ///< the one used (kAuto resolved)
+  std::string law_source_note;  ///< why kAuto fell back to kValidation; empty otherwise
 };
 
 /// Splits the graphs by run (split_by_run), trains, and with LawSource::kOutOfArea refits
