@@ -291,6 +291,7 @@ CropRunResult RunCropMission(const CropMissionOptions& options) {
     json& l = loops[pending_loop];
     const bool usable = merged && node.slam().loops().back().global_ba.converged;
     l["global_ba"] = !merged ? "cancelled" : usable ? "merged" : "failed";
+    if (merged && !usable) l["global_ba_termination"] = node.slam().loops().back().global_ba.termination;
     if (usable) {
       // 100 keyframes on, culling may have removed the end keyframe: the last one before it
       // that is left stands in (the loop keyframe, a loop edge's, stays).

@@ -628,6 +628,8 @@ OptimizationSummary solve_bundle_problem(BundleProblem* b, int iterations, const
   s.initial_cost = summary.initial_cost;
   s.final_cost = summary.final_cost;
   s.converged = summary.IsSolutionUsable();  // not after a cancel (USER_FAILURE)
+  s.termination =
+      std::string(ceres::TerminationTypeToString(summary.termination_type)) + ": " + summary.message;
   if (!s.converged) return s;
   for (std::size_t k = 0; k < b->observations.size(); ++k) {
     const BundleProblem::Observation& o = b->observations[k];

@@ -320,6 +320,10 @@ TEST(SlamOptimizerTest, LocalBundleAdjustmentReducesTheReprojectionError) {
   const Eigen::Isometry3d before = kfs[3]->X_CM();
   const OptimizationSummary s = local_bundle_adjustment(&map, kfs[3], cam);
   EXPECT_TRUE(s.converged);
+  // Ceres' termination is kept, so that a solve that is not usable says why.
+  EXPECT_TRUE(s.termination.rfind("CONVERGENCE: ", 0) == 0 ||
+              s.termination.rfind("NO_CONVERGENCE: ", 0) == 0)
+      << s.termination;
   EXPECT_LT(s.final_cost, 0.2 * s.initial_cost);
   // Keyframes 0 (the gauge) stays; 3 moves towards the truth.
   EXPECT_TRUE(kfs[0]->X_CM().isApprox(truth[0], 1e-12));

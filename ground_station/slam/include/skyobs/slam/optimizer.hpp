@@ -4,6 +4,7 @@
 #include <array>
 #include <atomic>
 #include <set>
+#include <string>
 #include <vector>
 
 #include <Eigen/Core>
@@ -179,6 +180,9 @@ struct OptimizationSummary {
   double jacobian_s = 0.0;
   double linear_solver_s = 0.0;
   double total_s = 0.0;
+  // Bundle adjustments: Ceres' termination type and message ("CONVERGENCE: ...",
+  // "NO_CONVERGENCE: ...", "FAILURE: ..."), so that an unusable solve says why.
+  std::string termination;
 };
 
 /// Pose-only optimisation (ORB-SLAM's PoseOptimization): refines f.X_CM from the matched map
