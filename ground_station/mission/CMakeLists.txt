@@ -47,6 +47,7 @@ skyobs_add_library(skyobs_crop_mission ALIAS skyobs::crop_mission
     src/crop_slam_config.cpp
     src/crop_snapshot.cpp
     src/errmodel_dataset.cpp
+    src/opencv_threads.cpp
   INCLUDE ${CMAKE_CURRENT_SOURCE_DIR}/include
   PUBLIC_DEPS skyobs::slam skyobs::error_model dsaam::dsaam nlohmann_json::nlohmann_json Eigen3::Eigen
   PRIVATE_DEPS skyobs::slam_node skyobs::sim_camera skyobs::sim_coverage skyobs::sim_gusts skyobs::sim_random

@@ -12,7 +12,7 @@
 #include <stdexcept>
 
 #include <fmt/format.h>
-#include <opencv2/core/utility.hpp>
+#include <opencv2/core/mat.hpp>
 #include <yaml-cpp/yaml.h>
 #include <skyobs/camera_image_t.hpp>
 #include <skyobs/covisibility_graph_t.hpp>
@@ -29,6 +29,7 @@
 #include "skyobs/firmware/aircraft_params.hpp"
 #include "skyobs/mission/crop_slam_config.hpp"
 #include "skyobs/mission/crop_snapshot.hpp"
+#include "skyobs/mission/opencv_threads.hpp"
 #include "skyobs/slam/slam_node.hpp"
 #include "skyobs/slam/trajectory_error.hpp"
 #include "skyobs/slam/tum_trajectory.hpp"
@@ -204,31 +205,14 @@ void CropMissionOptions::validate() const {
   }
 }
 
-namespace {
-
-// OpenCV on one thread for the mission's length (its count restored after). The SLAM's
-// figures are for one core (the target) and its CPU times are its thread's: OpenCV's
-// default pool (TBB here) would run part of the ORB pyramid and the camera's warps on a worker
-// thread that no stage timer sees, and spin between calls: in a 20 s profile of a ring run's
-// first minutes that worker took 11 % of a core, four fifths of it spinning (TBB, sched_yield).
-// Results do not change with the thread count (OpenCV splits rows, not sums): checked on the
-// ring's first 90 s, keyframes byte-identical.
-class OneOpenCvThread {
- public:
-  OneOpenCvThread() : before_(cv::getNumThreads()) { cv::setNumThreads(1); }
-  ~OneOpenCvThread() { cv::setNumThreads(before_); }
-  OneOpenCvThread(const OneOpenCvThread&) = delete;
-  OneOpenCvThread& operator=(const OneOpenCvThread&) = delete;
-
- private:
-  int before_;
-};
-
-}  // namespace
-
+// OpenCV on one thread for the mission's length (OpenCvOnOneThread, counted across
+// concurrent missions). The SLAM's CPU times are its thread's: in a 20 s profile of a ring
+// run's first minutes OpenCV's TBB worker took 11 % of a core, four fifths of it spinning
+// (sched_yield). Results do not change with the thread count (OpenCV splits rows, not sums):
+// checked on the ring's first 90 s, keyframes byte-identical.
 CropRunResult RunCropMission(const CropMissionOptions& options) {
   options.validate();
-  const OneOpenCvThread one_opencv_thread;
+  const OpenCvOnOneThread one_opencv_thread;
   const auto t_start = Clock::now();
   const std::string load_start = LoadAverage();
 

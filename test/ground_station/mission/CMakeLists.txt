@@ -38,6 +38,14 @@ skyobs_add_test(mission_crop_unit_test
   LABELS unit)
 target_compile_definitions(mission_crop_unit_test PRIVATE SKYOBS_LAUNCH_DIR="${SKYOBS_LAUNCH_DIR}")
 
+# OpenCV's process-wide thread count under concurrent crop missions (errmodel dataset --jobs).
+find_package(OpenCV REQUIRED COMPONENTS core imgproc)
+skyobs_add_test(mission_opencv_threads_test
+  SOURCES opencv_threads_test.cpp
+  DEPS skyobs::crop_mission opencv_core opencv_imgproc
+  LABELS unit)
+target_include_directories(mission_opencv_threads_test SYSTEM PRIVATE ${OpenCV_INCLUDE_DIRS})
+
 # The crop mission (issue 12): RunCropMission on a short flight twice (report, snapshots,
 # same bits under another executor; ~20 s), and `skyobs crop` as users run it (~15 s).
 skyobs_add_test(mission_crop_test
