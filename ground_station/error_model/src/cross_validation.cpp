@@ -162,18 +162,23 @@ LawSource law_source_from_string(const std::string& name) {
 
 namespace {
 
-void check_out_of_area(const std::vector<std::string>& missions,
-                       const CrossValidationOptions& options) {
-  if (missions.size() < 2) {
-    throw std::invalid_argument("out-of-area law fit: needs graphs of at least two areas, got " +
-                                std::to_string(missions.size()));
+// Why the out-of-area law fit cannot be made on graphs of `areas` areas; empty when it can.
+std::string out_of_area_obstacle(size_t areas, const CrossValidationOptions& options) {
+  if (areas < 2) {
+    return "needs graphs of at least two areas, got " + std::to_string(areas) +
+           (areas == 1 ? " area" : " areas");
   }
   if (options.model.distribution != ErrorDistribution::kStudentT || !options.trainer.fit_law) {
-    throw std::invalid_argument(
-        "out-of-area law fit: needs the student_t distribution with its "
-        "law fit, got " +
-        to_string(options.model.distribution));
+    return "needs the student_t distribution with its law fit, got " +
+           to_string(options.model.distribution);
   }
+  return "";
+}
+
+void check_out_of_area(const std::vector<std::string>& missions,
+                       const CrossValidationOptions& options) {
+  const std::string obstacle = out_of_area_obstacle(missions.size(), options);
+  if (!obstacle.empty()) throw std::invalid_argument("out-of-area law fit: " + obstacle);
 }
 
 }  // namespace
@@ -182,17 +187,9 @@ LawSource resolve_law_source(const std::vector<NamedSample>& data,
                              const CrossValidationOptions& options, std::string* why) {
   if (why != nullptr) why->clear();
   if (options.law_source != LawSource::kAuto) return options.law_source;
-  std::string reason;
-  if (options.model.distribution != ErrorDistribution::kStudentT || !options.trainer.fit_law) {
-    reason = "the " + to_string(options.model.distribution) +
-             " distribution has no law to fit out of area";
-  } else if (const size_t areas = missions_of(data).size(); areas < 2) {
-    reason = "the graphs are of " + std::to_string(areas) +
-             " area: the out-of-area law fit needs at least two";
-  } else {
-    return LawSource::kOutOfArea;
-  }
-  if (why != nullptr) *why = reason;
+  const std::string obstacle = out_of_area_obstacle(missions_of(data).size(), options);
+  if (obstacle.empty()) return LawSource::kOutOfArea;
+  if (why != nullptr) *why = "the out-of-area law fit " + obstacle;
   return LawSource::kValidation;
 }
 

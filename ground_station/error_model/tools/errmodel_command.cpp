@@ -410,8 +410,8 @@ int main(int argc, char** argv) {
       const double seconds =
           std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
       if (!t.law_source_note.empty()) {
-        fmt::print(stderr, "errmodel train: Student t law fitted on the validation runs, not out "
-                           "of area: {}\n", t.law_source_note);
+        fmt::print(stderr, "errmodel train: law source validation, not out of area: {}\n",
+                   t.law_source_note);
       }
       json out = training_json(t);
       out["seconds"] = seconds;
