@@ -35,7 +35,7 @@ skyobs_add_library(skyobs_bridge_ros ALIAS skyobs::bridge_ros
   PRIVATE_DEPS skyobs::fleet_planner)
 
 skyobs_add_command(bridge_ros SOURCES tools/bridge_command.cpp
-  DEPS skyobs::bridge_ros skyobs::mission PkgConfig::LCM CLI11::CLI11)
+  DEPS skyobs::bridge_ros skyobs::mission dsaam::lcm PkgConfig::LCM CLI11::CLI11)
 
 # roslaunch starts only executables of ROS packages, and passes them __name:= and __log:=
 # arguments. build/ros/skyobs is that package: a package.xml and wrappers that drop those

@@ -368,6 +368,17 @@ std::optional<ViewUpdate> CloudView::Feed(const std::string& channel, const std:
   return std::nullopt;
 }
 
+std::vector<std::string> CloudView::channels() const {
+  std::vector<std::string> c = {"mapper/gp_model"};
+  for (int i = 0; i < config_.num_uavs; ++i) {
+    const std::string id = std::to_string(i);
+    for (const std::string& name : {"flight" + id + "/truth", "firmware" + id + "/state",
+                                    "firmware" + id + "/wind_sample", "planner/plan" + id})
+      c.push_back(name);
+  }
+  return c;
+}
+
 visualization_msgs::MarkerArray CloudView::Markers() const {
   visualization_msgs::MarkerArray array;
   const ros::Time stamp = StampOf(utime_);

@@ -8,17 +8,25 @@
 #include <tf2_msgs/TFMessage.h>
 #include <lcm/lcm-cpp.hpp>
 
+#include <atomic>
 #include <chrono>
+#include <condition_variable>
 #include <cstdio>
+#include <deque>
 #include <filesystem>
 #include <iostream>
 #include <map>
+#include <mutex>
+#include <optional>
 #include <set>
 #include <thread>
+#include <utility>
+#include <vector>
 
 #include <CLI/CLI.hpp>
 #include <dsaam/header_t.hpp>
 
+#include "dsaam/lcm/udpm_receiver.hpp"
 #include "dsaam/lcm/wire.hpp"
 
 #include "skyobs/bridge_ros/cloud_view.hpp"
@@ -113,12 +121,20 @@ class Bridge {
     return false;
   }
 
+  std::vector<std::string> channels() const { return view_.channels(); }
+
   void PrintCounts() const {
     for (const auto& [name, pub] : publishers_) {
       std::printf("published %s %ld\n", name.c_str(), counts_.count(name) ? counts_.at(name) : 0L);
     }
     std::printf("undecodable %ld\n", dropped_);
     std::printf("duplicates %ld\n", duplicates_);
+    // DSAAM numbers each flow's messages 0, 1, 2...: a number below a channel's last that
+    // never arrived is a message this bridge did not show.
+    long missing = 0;
+    for (const auto& [channel, seqs] : seen_)
+      if (!seqs.empty()) missing += *seqs.rbegin() + 1 - static_cast<long>(seqs.size());
+    std::printf("missing %ld\n", missing);
     std::fflush(stdout);
   }
 
@@ -176,6 +192,67 @@ class Bridge {
   bool stale_markers_ = false;
 };
 
+// One message of a live tap.
+struct Datagram {
+  std::string channel;
+  std::vector<std::uint8_t> data;
+};
+
+// The live tap on a udpm URL. A thread of its own reads the socket (DSAAM's UdpmReceiver:
+// the kernel keeps the datagrams of the view's channels only, in a receive buffer of
+// dsaam::lcm::kDefaultRecvBuf unless the URL says recv_buf_size) into an unbounded queue,
+// so that while the bridge computes an octree from a GP model the mission's datagrams
+// wait in memory rather than overflow the socket. (LCM's own receive path took every
+// channel of the mission into the system's default buffer, about 200 KiB: on a loaded
+// machine it overflowed and the bridge lost transforms.) Stop() reads what the socket
+// still holds before the thread ends: the datagrams that arrived before it are all shown.
+class UdpmTap {
+ public:
+  UdpmTap(dsaam::lcm::UdpmAddress address, const std::vector<std::string>& channels)
+      : receiver_(WithReceiveBuffer(std::move(address)), channels), thread_([this] { Read(); }) {}
+  ~UdpmTap() { Stop(); }
+  UdpmTap(const UdpmTap&) = delete;
+  UdpmTap& operator=(const UdpmTap&) = delete;
+
+  // Moves the queued datagrams to `out`, waiting up to `timeout` for the first one.
+  // @return false if none came.
+  bool Take(std::deque<Datagram>& out, std::chrono::milliseconds timeout) {
+    std::unique_lock<std::mutex> lock(mu_);
+    cv_.wait_for(lock, timeout, [this] { return !queue_.empty(); });
+    if (queue_.empty()) return false;
+    out.swap(queue_);
+    queue_.clear();
+    return true;
+  }
+  void Stop() {
+    stop_ = true;
+    if (thread_.joinable()) thread_.join();
+  }
+
+ private:
+  static dsaam::lcm::UdpmAddress WithReceiveBuffer(dsaam::lcm::UdpmAddress a) {
+    if (a.recv_buf == 0) a.recv_buf = dsaam::lcm::kDefaultRecvBuf;
+    return a;
+  }
+  void Read() {
+    const auto push = [this](const std::string& channel, const std::uint8_t* d, std::size_t n) {
+      std::lock_guard<std::mutex> lock(mu_);
+      queue_.push_back({channel, std::vector<std::uint8_t>(d, d + n)});
+      cv_.notify_one();
+    };
+    while (!stop_) receiver_.receive(100, push);
+    while (receiver_.receive(0, push) > 0) {
+    }
+  }
+
+  dsaam::lcm::UdpmReceiver receiver_;
+  std::mutex mu_;
+  std::condition_variable cv_;
+  std::deque<Datagram> queue_;
+  std::atomic<bool> stop_{false};
+  std::thread thread_;  // last: it starts reading once the rest is built
+};
+
 CloudViewConfig ViewConfig(const Options& o) {
   skyobs::mission::CloudMissionConfig mission;  // the defaults: the thesis' box, 3 UAVs
   std::string config = o.config;
@@ -200,7 +277,33 @@ int Run(const Options& o) {
   ros::NodeHandle nh;
   Bridge bridge(nh, config, o);
 
+  if (const auto udpm = o.lcm_url.empty() ? std::nullopt
+                                           : dsaam::lcm::parse_udpm_url(o.lcm_url)) {
+    UdpmTap tap(*udpm, bridge.channels());
+    std::printf("skyobs bridge_ros: listening on %s\n", o.lcm_url.c_str());
+    std::fflush(stdout);
+    std::deque<Datagram> batch;
+    auto feed = [&] {
+      for (const auto& d : batch) bridge.Feed(d.channel, d.data.data(), d.data.size());
+      batch.clear();
+    };
+    while (ros::ok()) {
+      if (tap.Take(batch, std::chrono::milliseconds(100)))
+        feed();
+      else
+        bridge.FlushMarkers();  // 100 ms without traffic
+    }
+    // Stopped (SIGINT): what has already arrived is still shown and counted. A bridge behind
+    // a mission that just ended (a loaded machine: each model becomes an octree) would
+    // otherwise leave the end of the mission unshown.
+    tap.Stop();
+    while (tap.Take(batch, std::chrono::milliseconds(0))) feed();
+    bridge.FlushMarkers();
+    bridge.PrintCounts();
+    return 0;
+  }
   if (!o.lcm_url.empty()) {
+    // Another LCM provider (mpudpm, file, ...): LCM's own receive path, every channel.
     lcm::LCM lcm(o.lcm_url);
     if (!lcm.good()) {
       std::cerr << "skyobs bridge_ros: cannot open LCM URL '" << o.lcm_url << "'\n";

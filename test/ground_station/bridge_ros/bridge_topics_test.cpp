@@ -326,6 +326,7 @@ class Child {
     }
     return false;
   }
+  void Signal(int signal) { kill(pid_, signal); }
   // SIGINT, then everything it printed.
   std::string Stop() {
     if (pid_ > 0) {
@@ -359,7 +360,8 @@ TEST_F(BridgeTopicsTest, LiveOverLcmFromLogPlayerDropsNothing) {
   // 40 s of mission at 16x: 2.5 s.
   Shell("lcm-logplayer -s 16 -l '" + url + "' " + LogPath() + " > /dev/null 2>&1");
   std::this_thread::sleep_for(std::chrono::seconds(1));
-  const auto published = PublishedCounts(bridge.Stop());
+  const std::string output = bridge.Stop();
+  const auto published = PublishedCounts(output);
   long truths = 0;
   for (int i = 0; i < kUavs; ++i) truths += channels.at("flight" + std::to_string(i) + "/truth");
   // Every truth became a transform, every plan a path, every model an octree.
@@ -370,27 +372,34 @@ TEST_F(BridgeTopicsTest, LiveOverLcmFromLogPlayerDropsNothing) {
     EXPECT_EQ(published.at("/live/uav_" + id + "/plan"), channels.at("planner/plan" + id));
   }
   EXPECT_TRUE(fs::exists(*dir_ / "live" / "gp_map.ot"));
+  // No DSAAM sequence number of a shown channel is missing.
+  EXPECT_NE(output.find("\nmissing 0\n"), std::string::npos) << output;
 }
 
-TEST_F(BridgeTopicsTest, LiveMissionOverLcmIsUnchangedAndFullyShown) {
-  // The mission as one process per node over LCM, the bridge listening on its URL.
+// The mission as one process per node over LCM, the bridge listening on its URL; with
+// `stall_bridge`, the bridge is frozen (SIGSTOP) from before the mission starts until it
+// has ended, so that the whole mission waits in its socket. Checks that the bridge never
+// changed the mission and showed all of it, once.
+void ExpectLiveMissionFullyShown(const fs::path& dir, const std::string& log, bool stall_bridge) {
   const std::string url = "udpm://239.255.76.67:" + std::to_string(FreePort()) + "?ttl=0";
   Child bridge(std::string(SKYOBS_TOOLS_DIR) + "/skyobs bridge_ros --lcm-url '" + url +
                "' --config " + SKYOBS_SMALL_CONFIG + " --ns /mission --out " +
-               (*dir_ / "mission_view").string());
+               (dir / "mission_view").string());
   ASSERT_TRUE(bridge.WaitForLine("listening on"));
-  const fs::path run = *dir_ / "run_lcm";
+  if (stall_bridge) bridge.Signal(SIGSTOP);
+  const fs::path run = dir / "run_lcm";
   Shell(std::string(SKYOBS_TOOLS_DIR) + "/skyobs cloud --transport lcm --lcm-url '" + url +
         "' --config " + SKYOBS_SMALL_CONFIG + " --out " + run.string() + " --no-figures > " +
-        (*dir_ / "cloud_lcm.txt").string() + " 2>&1");
+        (dir / "cloud_lcm.txt").string() + " 2>&1");
+  if (stall_bridge) bridge.Signal(SIGCONT);
   std::this_thread::sleep_for(std::chrono::seconds(1));
   const std::string output = bridge.Stop();
   const auto published = PublishedCounts(output);
   // The bridge never changed the mission: its log is the in-process run's, byte for byte.
-  EXPECT_EQ(Read((run / "log.lcm").string()), Read(LogPath()));
+  EXPECT_EQ(Read((run / "log.lcm").string()), Read(log));
   // And it showed all of it, once: every message of the log, no repeat (DSAAM's
   // retransmissions are skipped by seq).
-  const auto channels = ChannelCounts(mission::ReadLcmLog(LogPath()));
+  const auto channels = ChannelCounts(mission::ReadLcmLog(log));
   long truths = 0;
   for (int i = 0; i < kUavs; ++i) truths += channels.at("flight" + std::to_string(i) + "/truth");
   EXPECT_EQ(published.at("/tf"), truths) << output;
@@ -401,6 +410,19 @@ TEST_F(BridgeTopicsTest, LiveMissionOverLcmIsUnchangedAndFullyShown) {
         << output;
     EXPECT_EQ(published.at("/mission/uav_" + id + "/path"), 41) << output;
   }
+  EXPECT_NE(output.find("\nmissing 0\n"), std::string::npos) << output;
+}
+
+TEST_F(BridgeTopicsTest, LiveMissionOverLcmIsUnchangedAndFullyShown) {
+  ExpectLiveMissionFullyShown(*dir_, LogPath(), /*stall_bridge=*/false);
+}
+
+// A bridge that cannot keep up (a loaded machine, an octree being computed) loses nothing:
+// the kernel keeps the view's channels only, in a receive buffer that holds a whole small
+// mission. (With LCM's own receive path, every channel into the system's default buffer,
+// this showed 45 of 802 transforms.)
+TEST_F(BridgeTopicsTest, LiveMissionWaitsInTheSocketOfAFrozenBridge) {
+  ExpectLiveMissionFullyShown(*dir_, LogPath(), /*stall_bridge=*/true);
 }
 
 }  // namespace

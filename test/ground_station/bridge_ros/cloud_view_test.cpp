@@ -1,5 +1,6 @@
 // SPDX-License-Identifier: MIT
 // skyobs::bridge_ros without a ROS master: the messages CloudView and GpMapView make.
+#include <algorithm>
 #include <cmath>
 #include <cstring>
 #include <limits>
@@ -359,6 +360,21 @@ TEST(CloudViewTest, FeedDecodesDatagramsWithTrailingBytes) {
   EXPECT_EQ(u->transforms.size(), 1u);
   EXPECT_FALSE(view.Feed("flight1/sensors", data.data(), data.size()).has_value());
   EXPECT_THROW(view.Feed("mapper/gp_model", data.data(), 8), std::invalid_argument);
+}
+
+TEST(CloudViewTest, ChannelsAreExactlyTheOnesFeedShows) {
+  const CloudView view(Config());
+  const std::vector<std::string> channels = view.channels();
+  EXPECT_EQ(channels.size(), 1u + 4u * static_cast<std::size_t>(Config().num_uavs));
+  // Feed decodes each (two bytes are no message of any of them) ...
+  CloudView fed(Config());
+  const std::uint8_t two[2] = {1, 2};
+  for (const auto& c : channels) EXPECT_THROW(fed.Feed(c, two, 2), std::invalid_argument) << c;
+  // ... and ignores the mission's other channels, which are not listed.
+  for (const std::string c : {"flight0/sensors", "firmware1/actuators", "DSAAM_HELLO"}) {
+    EXPECT_FALSE(fed.Feed(c, two, 2).has_value()) << c;
+    EXPECT_EQ(std::count(channels.begin(), channels.end(), c), 0) << c;
+  }
 }
 
 TEST(CloudViewTest, RejectsBadInput) {

@@ -98,6 +98,9 @@ class CloudView {
   /// @throws std::invalid_argument if a known channel's data does not decode.
   std::optional<ViewUpdate> Feed(const std::string& channel, const std::uint8_t* data,
                                  std::size_t size);
+  /// The channels Feed shows for this view's UAVs (exact names): a live tap needs to
+  /// receive these only.
+  std::vector<std::string> channels() const;
 
   const nav_msgs::Path& executed_path(int uav) const { return uavs_.at(uav).executed; }
   const nav_msgs::Path& planned_path(int uav) const { return uavs_.at(uav).planned; }

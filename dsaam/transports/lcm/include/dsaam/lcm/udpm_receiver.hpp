@@ -12,6 +12,12 @@
 
 namespace dsaam::lcm {
 
+/// [bytes] The receive buffer DSAAM's processes ask for when a udpm URL gives none
+/// (LCM's `recv_buf_size`): a burst of a simulation running faster than real time
+/// waits there while its process computes; the system's default (about 200 KiB) holds
+/// a few hundred datagrams.
+constexpr int kDefaultRecvBuf = 4 << 20;
+
 /// Where an LCM `udpm://GROUP:PORT?opts` URL receives.
 struct UdpmAddress {
   std::string group = "239.255.76.67";
