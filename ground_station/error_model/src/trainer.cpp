@@ -203,13 +203,13 @@ Trainer::Trainer(TrainerConfig config) : config_(std::move(config)) {
   if (config_.batch_size < 1 || config_.epochs < 0 || !(config_.learning_rate > 0.0) ||
       !(config_.beta1 >= 0.0 && config_.beta1 < 1.0) ||
       !(config_.beta2 >= 0.0 && config_.beta2 < 1.0) || !(config_.epsilon > 0.0) ||
-      config_.max_restarts < 0) {
+      config_.max_restarts < 0 || config_.initialisations < 1) {
     throw std::invalid_argument(
         "Trainer: batch_size " + std::to_string(config_.batch_size) + ", epochs " +
         std::to_string(config_.epochs) + ", learning_rate " +
         std::to_string(config_.learning_rate) +
         ": expected batch_size >= 1, epochs >= 0, learning_rate > 0, betas in [0, 1), "
-        "epsilon > 0, max_restarts >= 0");
+        "epsilon > 0, max_restarts >= 0, initialisations >= 1");
   }
 }
 
@@ -222,8 +222,6 @@ double Trainer::mean_loss(const ErrorModel& model, const std::vector<GraphSample
 TrainingSummary Trainer::train(const std::vector<GraphSample>& samples, ErrorModel* model,
                                const std::vector<GraphSample>& validation) const {
   if (samples.empty()) throw std::invalid_argument("Trainer::train: no training samples");
-  const ErrorDistribution dist = model->config().distribution;
-  const double dim = dimensions(dist);
   for (size_t k = 0; k < samples.size(); ++k) {
     try {
       validate(samples[k], model->config().num_features);
@@ -231,6 +229,57 @@ TrainingSummary Trainer::train(const std::vector<GraphSample>& samples, ErrorMod
       throw std::invalid_argument("Trainer::train: sample " + std::to_string(k) + ": " + e.what());
     }
   }
+  TrainingSummary summary;
+  std::vector<double> criteria;
+  for (int k = 0; k < config_.initialisations; ++k) {
+    // The first draws from the seed itself: one initialisation is the single training.
+    const std::uint64_t seed =
+        k == 0 ? config_.seed : config_.seed ^ (0x9e3779b97f4a7c15ULL * static_cast<std::uint64_t>(k));
+    ErrorModel candidate = *model;
+    TrainingSummary s = descend(samples, &candidate, validation, seed);
+    double criterion = std::numeric_limits<double>::infinity();
+    if (s.converged) {
+      if (s.best_epoch >= 0) {
+        criterion = s.validation_loss[static_cast<size_t>(s.best_epoch)];
+      } else {
+        criterion = s.epoch_loss.empty() ? s.initial_loss : s.epoch_loss.back();
+      }
+    }
+    criteria.push_back(criterion);
+    // Ties keep the earlier; a failed first initialisation is still reported if all fail.
+    const bool better = k == 0 || criterion < criteria[static_cast<size_t>(summary.kept_initialisation)];
+    if (better) {
+      const int kept = k;
+      summary = std::move(s);
+      summary.kept_initialisation = kept;
+      *model = std::move(candidate);
+    }
+  }
+  summary.initialisation_nll = criteria;
+  if (!summary.converged) return summary;
+
+  const ErrorDistribution dist = model->config().distribution;
+  if (dist == ErrorDistribution::kStudentT && config_.fit_law) {
+    summary.law_fitted_on_validation = !validation.empty();
+    summary.law_fit = config_.law_fit;
+    const std::vector<GraphSample>& fitted = validation.empty() ? samples : validation;
+    summary.law = config_.law_fit == TrainerConfig::LawFit::kCalibration
+                      ? fit_student_t_law_to_calibration(*model, fitted)
+                      : fit_student_t_law(*model, fitted);
+    apply_student_t_law(summary.law, model);
+  }
+  if (config_.initialisations > 1) {
+    summary.message += "; kept initialisation " + std::to_string(summary.kept_initialisation + 1) +
+                       " of " + std::to_string(config_.initialisations);
+  }
+  return summary;
+}
+
+TrainingSummary Trainer::descend(const std::vector<GraphSample>& samples, ErrorModel* model,
+                                 const std::vector<GraphSample>& validation,
+                                 std::uint64_t seed) const {
+  const ErrorDistribution dist = model->config().distribution;
+  const double dim = dimensions(dist);
   model->fit_feature_scaling(samples);
 
   // Constant-sigma optimum: sigma^2 = mean(e^2) / dim, NLL = dim log sigma + dim / 2.
@@ -264,7 +313,7 @@ TrainingSummary Trainer::train(const std::vector<GraphSample>& samples, ErrorMod
   }
   bool accepted = false;
   for (int attempt = 0; attempt <= config_.max_restarts && !accepted; ++attempt) {
-    const std::uint64_t init_seed = config_.seed * 7919ULL + static_cast<std::uint64_t>(attempt);
+    const std::uint64_t init_seed = seed * 7919ULL + static_cast<std::uint64_t>(attempt);
     model->initialize(init_seed);
     try {
       // Shift g's output bias so that the mean predicted log sigma is log sigma_const.
@@ -311,7 +360,7 @@ TrainingSummary Trainer::train(const std::vector<GraphSample>& samples, ErrorMod
   long long step = 0;
   Eigen::VectorXd best_theta;
   double best_validation = std::numeric_limits<double>::infinity();
-  NormalSampler shuffle_rng(config_.seed * 104729ULL + 17ULL);
+  NormalSampler shuffle_rng(seed * 104729ULL + 17ULL);
   std::vector<int> order(samples.size());
   for (size_t k = 0; k < order.size(); ++k) order[k] = static_cast<int>(k);
   for (int epoch = 0; epoch < config_.epochs; ++epoch) {
@@ -357,15 +406,6 @@ TrainingSummary Trainer::train(const std::vector<GraphSample>& samples, ErrorMod
     }
   }
   if (summary.best_epoch >= 0) model->set_parameters(best_theta);
-  if (dist == ErrorDistribution::kStudentT && config_.fit_law) {
-    summary.law_fitted_on_validation = !validation.empty();
-    summary.law_fit = config_.law_fit;
-    const std::vector<GraphSample>& fitted = validation.empty() ? samples : validation;
-    summary.law = config_.law_fit == TrainerConfig::LawFit::kCalibration
-                      ? fit_student_t_law_to_calibration(*model, fitted)
-                      : fit_student_t_law(*model, fitted);
-    apply_student_t_law(summary.law, model);
-  }
   summary.converged = true;
   summary.message =
       "trained " + std::to_string(config_.epochs) + " epochs, " + std::to_string(step) + " steps";

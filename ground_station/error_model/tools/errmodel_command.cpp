@@ -85,6 +85,11 @@ void add_training_options(CLI::App* cmd, TrainingArgs* a) {
   cmd->add_option("--batch-size", a->trainer.batch_size)->capture_default_str();
   cmd->add_option("--learning-rate", a->trainer.learning_rate)->capture_default_str();
   cmd->add_option("--seed", a->trainer.seed)->capture_default_str();
+  cmd->add_option("--initialisations", a->trainer.initialisations,
+                  "independent initialisations per training, the one of lowest validation NLL "
+                  "kept")
+      ->check(CLI::Range(1, 100))
+      ->capture_default_str();
   cmd->add_option("--f-hidden", a->model.f_hidden, "hidden sizes of f")->delimiter(',');
   cmd->add_option("--g-hidden", a->model.g_hidden, "hidden sizes of g")->delimiter(',');
   cmd->add_option("--distribution", a->distribution, "maxwell | half_normal | student_t")
@@ -120,6 +125,8 @@ json training_json(const em::TrainedModel& t) {
               {"graphs", t.training_graphs},
               {"parameters", model.num_parameters()},
               {"restarts", s.restarts},
+              {"initialisation_nll", s.initialisation_nll},
+              {"kept_initialisation", s.kept_initialisation},
               {"baseline_nll", s.baseline_loss},
               {"initial_nll", s.initial_loss},
               {"final_nll", s.best_epoch >= 0 ? s.epoch_loss[static_cast<size_t>(s.best_epoch)]

@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: MIT
 #include "skyobs/error_model/trainer.hpp"
 
+#include <algorithm>
 #include <chrono>
 #include <cstdio>
 #include <vector>
@@ -127,6 +128,49 @@ TEST(TrainerTest, EarlyStoppingKeepsTheBestValidationEpoch) {
     EXPECT_GE(v, s.validation_loss[static_cast<size_t>(s.best_epoch)]);
   EXPECT_EQ(Trainer::mean_loss(model, validation),
             s.validation_loss[static_cast<size_t>(s.best_epoch)]);
+}
+
+TEST(TrainerTest, SeveralInitialisationsKeepTheLowestValidationNll) {
+  SyntheticGraphConfig cfg;
+  cfg.min_keyframes = 10;
+  cfg.max_keyframes = 15;
+  const auto train = samples_of(make_synthetic_dataset(cfg, 12, 5));
+  const auto validation = samples_of(make_synthetic_dataset(cfg, 6, 6));
+  TrainerConfig tc;
+  tc.batch_size = 4;
+  tc.epochs = 4;
+  tc.learning_rate = 1e-2;
+  tc.seed = 3;
+  ErrorModel single(compact_config());
+  const TrainingSummary one = Trainer(tc).train(train, &single, validation);
+  ASSERT_TRUE(one.converged) << one.message;
+  ASSERT_EQ(one.initialisation_nll.size(), 1u);
+  EXPECT_EQ(one.kept_initialisation, 0);
+
+  tc.initialisations = 4;
+  ErrorModel best(compact_config()), again(compact_config());
+  const TrainingSummary s = Trainer(tc).train(train, &best, validation);
+  ASSERT_TRUE(s.converged) << s.message;
+  ASSERT_EQ(s.initialisation_nll.size(), 4u);
+  // The first initialisation is the single training, bit for bit.
+  EXPECT_EQ(s.initialisation_nll[0], one.initialisation_nll[0]);
+  EXPECT_EQ(one.initialisation_nll[0], one.validation_loss[static_cast<size_t>(one.best_epoch)]);
+  // The others draw differently ...
+  for (size_t k = 1; k < 4; ++k) EXPECT_NE(s.initialisation_nll[k], s.initialisation_nll[0]) << k;
+  // ... and the one kept is the lowest, whose model is the one returned (the Maxwell law:
+  // no law fit moves it after the selection).
+  const auto lowest = std::min_element(s.initialisation_nll.begin(), s.initialisation_nll.end());
+  EXPECT_EQ(s.kept_initialisation, static_cast<int>(lowest - s.initialisation_nll.begin()));
+  EXPECT_EQ(Trainer::mean_loss(best, validation), *lowest);
+  // On these graphs a later initialisation descends to a better optimum than the first.
+  EXPECT_NE(s.kept_initialisation, 0);
+  EXPECT_LT(Trainer::mean_loss(best, validation), Trainer::mean_loss(single, validation));
+  EXPECT_NE(s.message.find("kept initialisation"), std::string::npos) << s.message;
+  // Deterministic.
+  Trainer(tc).train(train, &again, validation);
+  EXPECT_EQ(best.parameters(), again.parameters());
+  tc.initialisations = 0;
+  EXPECT_THROW(Trainer{tc}, std::invalid_argument);
 }
 
 // Graphs whose whole error is scaled by a per-graph chi-square draw (as a run's drift is):

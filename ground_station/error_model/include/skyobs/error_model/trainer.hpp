@@ -24,6 +24,13 @@ struct TrainerConfig {
   /// or fails (ill-conditioned Laplacian), as the thesis did (3.5.2).
   int max_restarts = 10;
   double max_initial_excess = 2.0;
+  /// Independent initialisations, each descended in full (its own draws: seed for the
+  /// first, seed mixed with its index for the others); the one kept is that of the lowest
+  /// validation NLL at its best epoch (the lowest final training NLL without validation
+  /// graphs). With few graphs the descent ends in optima of quite different quality from
+  /// seed to seed; their validation NLL ranks them as the held-out areas do (issue 13).
+  /// 1: the thesis' single training.
+  int initialisations = 1;
   /// kStudentT only: after the descent, refit the law's nu and a common factor of sigma by
   /// maximum likelihood (fit_student_t_law) on the validation graphs, or on the training
   /// graphs when there are none (in-sample: the large f learns each training run's scale,
@@ -108,6 +115,10 @@ struct TrainingSummary {
   bool law_fitted_on_validation = false;
   TrainerConfig::LawFit law_fit =
       TrainerConfig::LawFit::kMaximumLikelihood;  ///< how `law` was fitted
+  /// Per initialisation (TrainerConfig::initialisations): its selection NLL, infinite when
+  /// it had no acceptable start; and the index of the one kept (whose figures are above).
+  std::vector<double> initialisation_nll;
+  int kept_initialisation = 0;
 };
 
 /// Trains a model in place. Deterministic: the same samples, config and seed give the same
@@ -119,7 +130,8 @@ class Trainer {
   /// Fits the feature scaling on the samples, initialises (with restarts), sets the initial
   /// output scale to the constant-sigma optimum, then runs Adam. With a non-empty
   /// validation set, keeps the parameters of the epoch with the lowest validation NLL
-  /// (early stopping: the thesis-sized f overfits a few hundred graphs).
+  /// (early stopping: the thesis-sized f overfits a few hundred graphs). With several
+  /// initialisations, does all that for each and keeps the best; then fits the law.
   /// @throws std::invalid_argument on an empty or invalid training set or a bad config.
   TrainingSummary train(const std::vector<GraphSample>& samples, ErrorModel* model,
                         const std::vector<GraphSample>& validation = {}) const;
@@ -128,6 +140,10 @@ class Trainer {
   static double mean_loss(const ErrorModel& model, const std::vector<GraphSample>& samples);
 
  private:
+  // One initialisation and its descent (no law fit), drawing from `seed`.
+  TrainingSummary descend(const std::vector<GraphSample>& samples, ErrorModel* model,
+                          const std::vector<GraphSample>& validation, std::uint64_t seed) const;
+
   TrainerConfig config_;
 };
 
