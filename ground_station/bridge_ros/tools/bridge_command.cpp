@@ -277,8 +277,7 @@ int Run(const Options& o) {
   ros::NodeHandle nh;
   Bridge bridge(nh, config, o);
 
-  if (const auto udpm = o.lcm_url.empty() ? std::nullopt
-                                           : dsaam::lcm::parse_udpm_url(o.lcm_url)) {
+  if (const auto udpm = o.lcm_url.empty() ? std::nullopt : dsaam::lcm::parse_udpm_url(o.lcm_url)) {
     UdpmTap tap(*udpm, bridge.channels());
     std::printf("skyobs bridge_ros: listening on %s\n", o.lcm_url.c_str());
     std::fflush(stdout);

@@ -234,7 +234,8 @@ TrainingSummary Trainer::train(const std::vector<GraphSample>& samples, ErrorMod
   for (int k = 0; k < config_.initialisations; ++k) {
     // The first draws from the seed itself: one initialisation is the single training.
     const std::uint64_t seed =
-        k == 0 ? config_.seed : config_.seed ^ (0x9e3779b97f4a7c15ULL * static_cast<std::uint64_t>(k));
+        k == 0 ? config_.seed
+               : config_.seed ^ (0x9e3779b97f4a7c15ULL * static_cast<std::uint64_t>(k));
     ErrorModel candidate = *model;
     TrainingSummary s = descend(samples, &candidate, validation, seed);
     double criterion = std::numeric_limits<double>::infinity();
@@ -247,11 +248,11 @@ TrainingSummary Trainer::train(const std::vector<GraphSample>& samples, ErrorMod
     }
     criteria.push_back(criterion);
     // Ties keep the earlier; a failed first initialisation is still reported if all fail.
-    const bool better = k == 0 || criterion < criteria[static_cast<size_t>(summary.kept_initialisation)];
+    const bool better =
+        k == 0 || criterion < criteria[static_cast<size_t>(summary.kept_initialisation)];
     if (better) {
-      const int kept = k;
       summary = std::move(s);
-      summary.kept_initialisation = kept;
+      summary.kept_initialisation = k;
       *model = std::move(candidate);
     }
   }

@@ -109,16 +109,25 @@ TEST(TrainerTest, SameSeedSameBits) {
   EXPECT_NE(a.parameters(), c.parameters());
 }
 
+// Small graphs with a validation set of their own, and a short, fast descent.
+struct ValidationSetUp {
+  std::vector<GraphSample> train, validation;
+  TrainerConfig trainer;
+  explicit ValidationSetUp(int epochs) {
+    SyntheticGraphConfig cfg;
+    cfg.min_keyframes = 10;
+    cfg.max_keyframes = 15;
+    train = samples_of(make_synthetic_dataset(cfg, 12, 5));
+    validation = samples_of(make_synthetic_dataset(cfg, 6, 6));
+    trainer.batch_size = 4;
+    trainer.epochs = epochs;
+    trainer.learning_rate = 1e-2;
+  }
+};
+
 TEST(TrainerTest, EarlyStoppingKeepsTheBestValidationEpoch) {
-  SyntheticGraphConfig cfg;
-  cfg.min_keyframes = 10;
-  cfg.max_keyframes = 15;
-  const auto train = samples_of(make_synthetic_dataset(cfg, 12, 5));
-  const auto validation = samples_of(make_synthetic_dataset(cfg, 6, 6));
-  TrainerConfig tc;
-  tc.batch_size = 4;
-  tc.epochs = 6;
-  tc.learning_rate = 1e-2;
+  const ValidationSetUp set_up(/*epochs=*/6);
+  const auto& [train, validation, tc] = set_up;
   ErrorModel model(compact_config());
   const TrainingSummary s = Trainer(tc).train(train, &model, validation);
   ASSERT_TRUE(s.converged) << s.message;
@@ -131,15 +140,10 @@ TEST(TrainerTest, EarlyStoppingKeepsTheBestValidationEpoch) {
 }
 
 TEST(TrainerTest, SeveralInitialisationsKeepTheLowestValidationNll) {
-  SyntheticGraphConfig cfg;
-  cfg.min_keyframes = 10;
-  cfg.max_keyframes = 15;
-  const auto train = samples_of(make_synthetic_dataset(cfg, 12, 5));
-  const auto validation = samples_of(make_synthetic_dataset(cfg, 6, 6));
-  TrainerConfig tc;
-  tc.batch_size = 4;
-  tc.epochs = 4;
-  tc.learning_rate = 1e-2;
+  const ValidationSetUp set_up(/*epochs=*/4);
+  const auto& train = set_up.train;
+  const auto& validation = set_up.validation;
+  TrainerConfig tc = set_up.trainer;
   tc.seed = 3;
   ErrorModel single(compact_config());
   const TrainingSummary one = Trainer(tc).train(train, &single, validation);

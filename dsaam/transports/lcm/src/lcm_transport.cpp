@@ -27,8 +27,8 @@ constexpr double kNackBackoffMax = 40;                            // x nack_dela
 
 std::string with_recv_buf(std::string url) {
   if (url.find("recv_buf_size") != std::string::npos || url.rfind("udpm://", 0) != 0) return url;
-  return url + (url.find('?') == std::string::npos ? "?" : "&") + "recv_buf_size=" +
-         std::to_string(kDefaultRecvBuf);
+  return url + (url.find('?') == std::string::npos ? "?" : "&") +
+         "recv_buf_size=" + std::to_string(kDefaultRecvBuf);
 }
 
 // The acknowledgements of `sink` to `source`: one channel per pair, so that each ack
