@@ -213,6 +213,37 @@ Trainer::Trainer(TrainerConfig config) : config_(std::move(config)) {
   }
 }
 
+Trainer::ConstantSigma Trainer::constant_sigma(const std::vector<GraphSample>& samples,
+                                               const ErrorModelConfig& config) {
+  const ErrorDistribution dist = config.distribution;
+  const double dim = dimensions(dist);
+  // Constant-sigma optimum: sigma^2 = mean(e^2) / dim, NLL = dim log sigma + dim / 2.
+  double sum_sq = 0.0;
+  double pairs = 0.0;
+  for (const GraphSample& s : samples) {
+    const Eigen::MatrixXd e = relative_errors(s);
+    sum_sq += 0.5 * e.squaredNorm();  // each pair appears twice
+    pairs += ErrorModel::num_pairs(s);
+  }
+  ConstantSigma c;
+  c.sigma = std::sqrt(std::max(sum_sq / pairs / dim, 1e-20));
+  c.loss = dim * std::log(c.sigma) + 0.5 * dim;
+  if (dist == ErrorDistribution::kStudentT) {
+    // The t law at the Gaussian's sigma (a start, not its optimum): its NLL, pair by pair.
+    double total = 0.0;
+    for (const GraphSample& s : samples) {
+      const Eigen::MatrixXd e = relative_errors(s);
+      for (int k = 0; k < e.rows(); ++k) {
+        for (int l = k + 1; l < e.cols(); ++l) {
+          total += negative_log_likelihood(dist, e(k, l), c.sigma, config.dof);
+        }
+      }
+    }
+    c.loss = total / pairs;
+  }
+  return c;
+}
+
 double Trainer::mean_loss(const ErrorModel& model, const std::vector<GraphSample>& samples) {
   std::vector<const GraphSample*> all;
   for (const GraphSample& s : samples) all.push_back(&s);
@@ -229,6 +260,9 @@ TrainingSummary Trainer::train(const std::vector<GraphSample>& samples, ErrorMod
       throw std::invalid_argument("Trainer::train: sample " + std::to_string(k) + ": " + e.what());
     }
   }
+  // The same for every initialisation: the feature scaling and the constant-sigma baseline.
+  model->fit_feature_scaling(samples);
+  const ConstantSigma baseline = constant_sigma(samples, model->config());
   TrainingSummary summary;
   std::vector<double> criteria;
   for (int k = 0; k < config_.initialisations; ++k) {
@@ -237,7 +271,7 @@ TrainingSummary Trainer::train(const std::vector<GraphSample>& samples, ErrorMod
         k == 0 ? config_.seed
                : config_.seed ^ (0x9e3779b97f4a7c15ULL * static_cast<std::uint64_t>(k));
     ErrorModel candidate = *model;
-    TrainingSummary s = descend(samples, &candidate, validation, seed);
+    TrainingSummary s = descend(samples, &candidate, validation, baseline, seed);
     double criterion = std::numeric_limits<double>::infinity();
     if (s.converged) {
       if (s.best_epoch >= 0) {
@@ -278,35 +312,10 @@ TrainingSummary Trainer::train(const std::vector<GraphSample>& samples, ErrorMod
 
 TrainingSummary Trainer::descend(const std::vector<GraphSample>& samples, ErrorModel* model,
                                  const std::vector<GraphSample>& validation,
-                                 std::uint64_t seed) const {
-  const ErrorDistribution dist = model->config().distribution;
-  const double dim = dimensions(dist);
-  model->fit_feature_scaling(samples);
-
-  // Constant-sigma optimum: sigma^2 = mean(e^2) / dim, NLL = dim log sigma + dim / 2.
-  double sum_sq = 0.0;
-  double pairs = 0.0;
-  for (const GraphSample& s : samples) {
-    const Eigen::MatrixXd e = relative_errors(s);
-    sum_sq += 0.5 * e.squaredNorm();  // each pair appears twice
-    pairs += ErrorModel::num_pairs(s);
-  }
-  const double sigma_const = std::sqrt(std::max(sum_sq / pairs / dim, 1e-20));
+                                 const ConstantSigma& baseline, std::uint64_t seed) const {
   TrainingSummary summary;
-  summary.baseline_loss = dim * std::log(sigma_const) + 0.5 * dim;
-  if (dist == ErrorDistribution::kStudentT) {
-    // The t law at the Gaussian's sigma (a start, not its optimum): its NLL, pair by pair.
-    double total = 0.0;
-    for (const GraphSample& s : samples) {
-      const Eigen::MatrixXd e = relative_errors(s);
-      for (int k = 0; k < e.rows(); ++k) {
-        for (int l = k + 1; l < e.cols(); ++l) {
-          total += negative_log_likelihood(dist, e(k, l), sigma_const, model->config().dof);
-        }
-      }
-    }
-    summary.baseline_loss = total / pairs;
-  }
+  summary.baseline_loss = baseline.loss;
+  const double sigma_const = baseline.sigma;
 
   std::vector<const GraphSample*> first_batch;
   for (size_t k = 0; k < samples.size() && static_cast<int>(k) < config_.batch_size; ++k) {

@@ -140,9 +140,17 @@ class Trainer {
   static double mean_loss(const ErrorModel& model, const std::vector<GraphSample>& samples);
 
  private:
-  // One initialisation and its descent (no law fit), drawing from `seed`.
+  struct ConstantSigma {
+    double sigma = 0.0;  ///< [m] the best constant sigma of the training pairs
+    double loss = 0.0;   ///< its mean NLL per pair (TrainingSummary::baseline_loss)
+  };
+  static ConstantSigma constant_sigma(const std::vector<GraphSample>& samples,
+                                      const ErrorModelConfig& config);
+  // One initialisation and its descent (no law fit), drawing from `seed`, the model's
+  // feature scaling already fitted.
   TrainingSummary descend(const std::vector<GraphSample>& samples, ErrorModel* model,
-                          const std::vector<GraphSample>& validation, std::uint64_t seed) const;
+                          const std::vector<GraphSample>& validation, const ConstantSigma& baseline,
+                          std::uint64_t seed) const;
 
   TrainerConfig config_;
 };
