@@ -25,6 +25,7 @@ set(SKYOBS_X86_LEVEL "auto" CACHE STRING "auto | x86-64 | x86-64-v2 | x86-64-v3 
 include(SkyobsHelpers)
 include(SkyobsOptions)
 include(SkyobsLcm)
+include(SkyobsLayering)
 
 find_package(Threads REQUIRED)
 find_package(PkgConfig REQUIRED)
@@ -43,10 +44,18 @@ if(SKYOBS_BUILD_BENCH)
   find_package(benchmark REQUIRED)
 endif()
 
-# Top-level folders in dependency order (STYLE.md: msgs <- dsaam <- firmware, sim, ground_station).
-# SKYOBS_PARTS builds a subset, e.g. -DSKYOBS_PARTS="dsaam;msgs" for DSAAM alone.
-set(SKYOBS_PARTS "dsaam;msgs;firmware;sim;ground_station" CACHE STRING "Top-level parts to build")
-foreach(part dsaam msgs firmware sim ground_station)
+# Top-level folders in dependency order (docs/architecture.md): dsaam and msgs at the bottom,
+# common above them, firmware, the ground station, then sim (the world models and, in
+# sim/missions, the assembly of both missions). SKYOBS_PARTS builds a subset, e.g.
+# -DSKYOBS_PARTS="dsaam;msgs" for DSAAM alone or "dsaam;msgs;firmware;ground_station" for
+# the flight and station software without the simulation (common comes with firmware or
+# ground_station). cmake/SkyobsLayering.cmake refuses a link across the parts' rules.
+set(SKYOBS_PARTS "dsaam;msgs;firmware;ground_station;sim" CACHE STRING "Top-level parts to build")
+if(("firmware" IN_LIST SKYOBS_PARTS OR "ground_station" IN_LIST SKYOBS_PARTS OR "sim" IN_LIST SKYOBS_PARTS)
+   AND NOT "common" IN_LIST SKYOBS_PARTS)
+  list(APPEND SKYOBS_PARTS common)
+endif()
+foreach(part dsaam msgs common firmware ground_station sim)
   if(part IN_LIST SKYOBS_PARTS)
     add_subdirectory(${part})
   endif()
@@ -57,4 +66,4 @@ if(SKYOBS_BUILD_TESTS)
   add_subdirectory(test)
 endif()
 
-skyobs_add_format_targets()
+skyobs_check_layering()

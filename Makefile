@@ -1,20 +1,23 @@
 # SPDX-License-Identifier: MIT
 # The thin wrapper behind README's commands. Everything is incremental after the first run.
-#   make run     install missing Debian packages, configure, build, run the default job
+#   make run     install missing Debian packages, configure, build only the command the job
+#                runs (no tests, no benchmarks), run the default job
 #   make test    the same, then every test (ctest, output on failure) and the sanitizer suite
 #   make bench   build, then print every benchmark's figures
 BUILD       ?= build
 ASAN_BUILD  ?= build-asan
 JOBS        ?= $(shell nproc)
 CMAKE_FLAGS ?=
-# Debian's own python3 (catkin needs it for the ROS 1 CMake configs; see DESIGN.md).
+# Debian's own python3 (catkin needs it for the ROS 1 CMake configs).
 CONFIGURE = cmake -S . -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo -DPYTHON_EXECUTABLE=/usr/bin/python3
 SKYOBS   = $(BUILD)/tools/skyobs
 # The main job: the default cloud mission (launch/missions/cloud.yaml); it prints where its
 # report is. `make run RUN_ARGS="cloud --scenario no-info --seed 3"` runs another.
 RUN_ARGS ?= cloud --out out/cloud
+# What `make run` builds: the dispatcher and the one command it runs (skyobs-cloud by default).
+RUN_TARGETS ?= skyobs skyobs-$(firstword $(RUN_ARGS))
 
-.PHONY: all deps configure build run test test-unit test-sanitize bench format format-check clean
+.PHONY: all deps configure build run test test-unit test-sanitize bench parts-check format format-check clean
 
 all: build
 
@@ -29,7 +32,8 @@ configure: $(BUILD)/build.ninja
 build: deps configure
 	cmake --build $(BUILD) -j $(JOBS)
 
-run: build
+run: deps configure
+	cmake --build $(BUILD) -j $(JOBS) --target $(RUN_TARGETS)
 	$(SKYOBS) $(RUN_ARGS)
 
 test: build test-sanitize
@@ -47,14 +51,23 @@ test-sanitize: $(ASAN_BUILD)/build.ninja
 	cmake --build $(ASAN_BUILD) -j $(JOBS) --target skyobs_sanitized_tests
 	ctest --test-dir $(ASAN_BUILD) --output-on-failure -j $(JOBS) -L sanitized
 
+# The flight and station software alone, without the simulation (docs/architecture.md).
+PARTS_BUILD ?= build-parts
+parts-check: | deps
+	$(CONFIGURE) -B $(PARTS_BUILD) -DSKYOBS_PARTS="dsaam;msgs;firmware;ground_station" \
+	  -DSKYOBS_BUILD_BENCH=OFF -DSKYOBS_BUILD_TESTS=OFF $(CMAKE_FLAGS)
+	cmake --build $(PARTS_BUILD) -j $(JOBS)
+
 bench: build
 	tools/run-benchmarks $(BUILD)
 
-format: configure
-	cmake --build $(BUILD) --target format
+# clang-format (.clang-format) over every C++ file git tracks; CI runs format-check first.
+FORMAT_FILES = $(shell git ls-files '*.cpp' '*.hpp' '*.h')
+format: | deps
+	clang-format -i $(FORMAT_FILES)
 
-format-check: configure
-	cmake --build $(BUILD) --target format-check
+format-check: | deps
+	@clang-format --dry-run --Werror $(FORMAT_FILES) && echo "format-check: $(words $(FORMAT_FILES)) files formatted"
 
 clean:
 	rm -rf $(BUILD) $(ASAN_BUILD)

@@ -88,26 +88,6 @@ function(skyobs_add_test name)
   endif()
 endfunction()
 
-# clang-format over the project's own C++ sources.
-function(skyobs_add_format_targets)
-  find_program(CLANG_FORMAT clang-format)
-  if(NOT CLANG_FORMAT)
-    message(STATUS "skyobs: clang-format not found; no format targets")
-    return()
-  endif()
-  file(GLOB_RECURSE sources CONFIGURE_DEPENDS
-       ${PROJECT_SOURCE_DIR}/dsaam/*.cpp ${PROJECT_SOURCE_DIR}/dsaam/*.hpp
-       ${PROJECT_SOURCE_DIR}/msgs/*.cpp ${PROJECT_SOURCE_DIR}/firmware/*.cpp
-       ${PROJECT_SOURCE_DIR}/firmware/*.hpp ${PROJECT_SOURCE_DIR}/sim/*.cpp
-       ${PROJECT_SOURCE_DIR}/sim/*.hpp ${PROJECT_SOURCE_DIR}/ground_station/*.cpp
-       ${PROJECT_SOURCE_DIR}/ground_station/*.hpp ${PROJECT_SOURCE_DIR}/test/*.cpp
-       ${PROJECT_SOURCE_DIR}/test/*.hpp ${PROJECT_SOURCE_DIR}/tools/*.cpp
-       ${PROJECT_SOURCE_DIR}/tools/*.hpp)
-  add_custom_target(format COMMAND ${CLANG_FORMAT} -i ${sources} COMMENT "clang-format -i")
-  add_custom_target(format-check COMMAND ${CLANG_FORMAT} --dry-run --Werror ${sources}
-                    COMMENT "clang-format --dry-run --Werror")
-endfunction()
-
 # skyobs_add_command(NAME SOURCES ... DEPS ...)
 # A subcommand of `skyobs` as its own executable, build/tools/skyobs-NAME: `skyobs NAME
 # args...` runs it (git-style), so each module owns its command without a shared file.
@@ -115,9 +95,4 @@ function(skyobs_add_command name)
   cmake_parse_arguments(A "" "" "SOURCES;DEPS" ${ARGN})
   skyobs_add_executable(skyobs-${name} SOURCES ${A_SOURCES} DEPS ${A_DEPS})
   set_target_properties(skyobs-${name} PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/tools)
-  if(TARGET skyobs)
-    add_dependencies(skyobs skyobs-${name})
-  else()
-    set_property(GLOBAL APPEND PROPERTY SKYOBS_COMMANDS skyobs-${name})
-  endif()
 endfunction()

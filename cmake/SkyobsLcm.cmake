@@ -4,7 +4,7 @@
 #
 #   skyobs_lcm_library(NAME ALIAS ns::name FILES a_t.lcm b_t.lcm ...)
 #
-# Each .lcm file holds one struct named after the file (STYLE.md); the package is read
+# Each .lcm file holds one struct named after the file (docs/conventions.md); the package is read
 # from its `package` line. C++ headers land in <binary>/lcmgen/cpp/<package>/<type>.hpp
 # (include as <package/type.hpp>), Python modules in <binary>/lcmgen/python/<package>/.
 # NAME is an INTERFACE library carrying the include path and LCM itself; the variable

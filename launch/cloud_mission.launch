@@ -1,6 +1,6 @@
 <?xml version="1.0"?>
 <!--
-  The cloud mission in rviz (issue 10): the mission over LCM (one process per node), the
+  The cloud mission in rviz: the mission over LCM (one process per node), the
   ROS bridge listening to it, rviz with launch/cloud.rviz. Or a recorded log.lcm instead
   of the mission: log:=DIR/log.lcm, replayed by lcm-logplayer (player:=lcm-logplayer, as
   live LCM traffic, the hardware-in-the-loop way) or read by the bridge itself

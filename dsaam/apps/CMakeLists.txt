@@ -1,7 +1,7 @@
 # SPDX-License-Identifier: MIT
 # DSAAM's own programs: the generic topology runner, the planets benchmark (thesis
-# appendix 2.A) and the topology generator, as a library the `skyobs` command reuses and a
-# standalone `dsaam` executable.
+# appendix 2.A) and the topology generator, as a library, the `skyobs dsaam` command
+# (build/tools/skyobs-dsaam) and a standalone `dsaam` executable.
 # Payload types, LCM so that lcm-spy and lcm-logger decode the flows of these workloads.
 file(GLOB DSAAM_APPS_TYPES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/types/*.lcm)
 skyobs_lcm_library(dsaam_apps_types ALIAS dsaam::apps_types FILES ${DSAAM_APPS_TYPES})
@@ -13,6 +13,7 @@ skyobs_add_library(dsaam_apps ALIAS dsaam::apps
   PRIVATE_DEPS yaml-cpp CLI11::CLI11)
 skyobs_add_executable(dsaam_cli SOURCES src/dsaam_main.cpp DEPS dsaam::apps)
 set_target_properties(dsaam_cli PROPERTIES OUTPUT_NAME dsaam)
+skyobs_add_command(dsaam SOURCES src/dsaam_main.cpp DEPS dsaam::apps)
 # `--transport dds` when the DDS transport is built (SKYOBS_WITH_DDS).
 if(TARGET dsaam::dds)
   target_link_libraries(dsaam_apps PUBLIC dsaam::dds)

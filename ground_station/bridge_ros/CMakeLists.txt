@@ -1,5 +1,5 @@
 # SPDX-License-Identifier: MIT
-# ground_station/bridge_ros (issue 10): the ground-station operator's view of the cloud
+# ground_station/bridge_ros: the ground-station operator's view of the cloud
 # mission in rviz. Built only with SKYOBS_WITH_ROS (cmake/SkyobsOptions.cmake finds roscpp).
 #   skyobs::bridge_ros   CloudView, GpMapView: decoded flows -> ROS messages, no transport
 #   skyobs-bridge_ros    `skyobs bridge_ros --lcm-url URL | --log FILE`: publishes them

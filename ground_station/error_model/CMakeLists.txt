@@ -1,5 +1,5 @@
 # SPDX-License-Identifier: MIT
-# skyobs::error_model: the learned relative error model of thesis 3.3.3-3.5 (issue 13):
+# skyobs::error_model: the learned relative error model of thesis 3.3.3-3.5:
 # edge features, the f / resistance distance / g architecture of fig. 3.4 with hand-written
 # reverse-mode gradients, Adam training and the calibration table. Plain C++ and Eigen;
 # single-threaded (EIGEN_DONT_PARALLELIZE) so that training is bit-for-bit reproducible.
@@ -25,11 +25,10 @@ skyobs_add_library(skyobs_error_model ALIAS skyobs::error_model
   PRIVATE_DEPS nlohmann_json::nlohmann_json Ceres::ceres)
 target_compile_definitions(skyobs_error_model PUBLIC EIGEN_DONT_PARALLELIZE)
 
-# `skyobs errmodel synth|train|eval|dataset` (see tools/errmodel_command.cpp).
-# `dataset` flies crop missions: the command (not the library) sits above skyobs::crop_mission.
+# `skyobs errmodel synth|train|eval|crossval|dataset` (see tools/errmodel_command.cpp).
+# `dataset` flies crop missions: it runs the simulation's skyobs-errmodel-dataset.
 skyobs_add_command(errmodel SOURCES tools/errmodel_command.cpp
-  DEPS skyobs::error_model skyobs::crop_mission CLI11::CLI11 nlohmann_json::nlohmann_json fmt::fmt)
-target_compile_definitions(skyobs-errmodel PRIVATE SKYOBS_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  DEPS skyobs::error_model CLI11::CLI11 nlohmann_json::nlohmann_json fmt::fmt)
 # The figure script of `errmodel eval` sits beside the command, which finds it there.
 configure_file(tools/plot_errmodel.py ${CMAKE_BINARY_DIR}/tools/plot_errmodel.py COPYONLY)
 

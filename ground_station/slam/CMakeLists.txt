@@ -31,21 +31,9 @@ skyobs_add_library(skyobs_slam ALIAS skyobs::slam
 # The committed vocabulary (data/orb_vocabulary.bin) is found through this directory.
 target_compile_definitions(skyobs_slam PRIVATE SKYOBS_SLAM_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data")
 
-# Retrains data/orb_vocabulary.bin from rendered crop fields (tools/vocabulary_recipe.hpp).
-skyobs_add_executable(slam_train_vocabulary
-  SOURCES tools/train_vocabulary.cpp
-  DEPS skyobs::slam skyobs::sim_camera)
-target_include_directories(slam_train_vocabulary PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/tools)
-
-# Figures on a rendered flight (frames per CPU second, ATE); needs the simulated world.
+# The benchmarks and the vocabulary trainer that fly over the simulated world are the crop
+# mission's (sim/missions/crop): the SLAM itself never links the simulation.
 if(SKYOBS_BUILD_BENCH)
-  skyobs_add_executable(slam_bench
-    SOURCES bench/slam_bench.cpp
-    DEPS skyobs::slam skyobs::sim_camera skyobs::sim_gusts skyobs::sim_coverage)
-  # ORB extraction's cost per image for the default settings and variants of them.
-  skyobs_add_executable(orb_bench
-    SOURCES bench/orb_bench.cpp
-    DEPS skyobs::slam skyobs::sim_camera skyobs::sim_gusts skyobs::sim_coverage)
   # The pose-only optimisation's cost per call on synthetic matches (the tracking's stage).
   skyobs_add_executable(pose_bench
     SOURCES bench/pose_bench.cpp

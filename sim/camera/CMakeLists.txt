@@ -9,7 +9,7 @@ skyobs_add_library(sim_camera ALIAS skyobs::sim_camera
     src/scene_config.cpp
   INCLUDE ${CMAKE_CURRENT_SOURCE_DIR}/include
   PUBLIC_DEPS skyobs::sim_ground Eigen3::Eigen opencv_core
-  PRIVATE_DEPS opencv_imgproc yaml-cpp skyobs::sim_config)
+  PRIVATE_DEPS opencv_imgproc yaml-cpp skyobs::config)
 
 skyobs_add_command(camera
   SOURCES tools/camera_main.cpp
@@ -21,5 +21,5 @@ if(SKYOBS_BUILD_BENCH)
     DEPS skyobs::sim_camera skyobs::sim_random)
 endif()
 
-# `skyobs crop` (and its --fly-only mode) is a ground-station command now
-# (ground_station/mission/tools/crop_command.cpp): sim does not depend on the ground station.
+# `skyobs crop` (and its --fly-only mode) is the crop mission's command
+# (sim/missions/crop/tools/crop_command.cpp).

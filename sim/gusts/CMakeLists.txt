@@ -1,13 +1,12 @@
 # SPDX-License-Identifier: MIT
 # sim/gusts: von Karman turbulence (MIL-F-8785C) perturbing the crop mission's flight
-# (thesis 3.5.1): the kinematic gusty flight along a coverage path, and the closed-loop
-# flight with the firmware's path follower (firmware/executor) in the loop.
+# (thesis 3.5.1), and the kinematic gusty flight along a Dubins path. The closed-loop flight
+# with the firmware's path follower in the loop is the crop mission's (sim/missions/crop).
 skyobs_add_library(sim_gusts ALIAS skyobs::sim_gusts
   SOURCES
     src/von_karman_gusts.cpp
     src/gusty_path_flight.cpp
-    src/guided_path_flight.cpp
     src/gust_config.cpp
   INCLUDE ${CMAKE_CURRENT_SOURCE_DIR}/include
-  PUBLIC_DEPS Eigen3::Eigen skyobs::sim_coverage skyobs::aircraft skyobs::executor
-  PRIVATE_DEPS skyobs::sim_random skyobs::sim_config yaml-cpp)
+  PUBLIC_DEPS Eigen3::Eigen skyobs::executor
+  PRIVATE_DEPS skyobs::sim_random skyobs::config yaml-cpp)

@@ -22,3 +22,5 @@ skyobs_add_test(path_follower_test SOURCES path_follower_test.cpp
 # Not SANITIZED: it replaces the global operator new, which ASan also intercepts.
 skyobs_add_test(path_following_no_alloc_test SOURCES path_following_no_alloc_test.cpp allocation_counter.cpp
   DEPS skyobs::executor LABELS unit)
+skyobs_add_test(dubins_test SOURCES dubins_test.cpp
+  DEPS skyobs::executor LABELS unit SANITIZED)

@@ -1,6 +1,6 @@
 // SPDX-License-Identifier: MIT
 // Counts global operator new calls while counting is on, for the no-allocation tests of
-// the firmware loops (DESIGN.md, STYLE.md "Firmware loops"). allocation_counter.cpp
+// the firmware's event path (docs/conventions.md "Errors"). allocation_counter.cpp
 // replaces the global operators: link it into a test executable once, never with ASan.
 #pragma once
 

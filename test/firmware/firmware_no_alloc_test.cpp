@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: MIT
-// The firmware step path allocates nothing after start-up and cannot throw (DESIGN.md,
-// STYLE.md "Firmware loops"): every global operator new is counted while steps run.
+// The firmware step path allocates nothing after start-up and cannot throw (the firmware's
+// event path, docs/conventions.md "Errors"): every global operator new is counted while
+// steps run.
 #include <gtest/gtest.h>
 
 #include "allocation_counter.hpp"

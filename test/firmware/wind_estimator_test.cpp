@@ -16,7 +16,7 @@
 namespace skyobs::firmware {
 namespace {
 
-constexpr std::int64_t kSensorPeriodUs = 100000;   // 0.1 s, DESIGN.md data flow
+constexpr std::int64_t kSensorPeriodUs = 100000;   // 0.1 s sensor flow
 constexpr std::int64_t kSamplePeriodUs = 1000000;  // 1 s wind samples
 
 // Flies the Mako in a 60 m level circle through a given wind and reports its sensors, with

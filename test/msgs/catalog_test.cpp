@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: MIT
 // The catalog as a whole: every .lcm file is covered by the tests, and the files follow the
-// message rules of STYLE.md (utime first, a unit in every field comment, num_* = counts).
+// message rules of docs/conventions.md (utime first, a unit in every field comment,
+// num_* = counts).
 #include <algorithm>
 #include <cstdint>
 #include <filesystem>
@@ -104,7 +105,7 @@ TEST(MsgsCatalogTest, NumPrefixMeansArrayCount) {
   }
 }
 
-// STYLE.md: each field's comment gives its unit (and frame): `// [m/s] [ENU] ...`, with
+// Each field's comment gives its unit (and frame): `// [m/s] [ENU] ...`, with
 // [-] for ids, counts, flags and other dimensionless values.
 TEST(MsgsCatalogTest, EveryFieldCommentGivesUnit) {
   for (const fs::path& file : lcm_files()) {

@@ -1,7 +1,7 @@
 // SPDX-License-Identifier: MIT
-// `skyobs`: one command for every part of the stack. `dsaam` is built in; any other
-// command NAME is the executable skyobs-NAME beside this one (git-style), which the
-// module that implements it builds with skyobs_add_command().
+// `skyobs`: one command for every part of the stack. A command NAME is the executable
+// skyobs-NAME beside this one (git-style), which the part that implements it builds with
+// skyobs_add_command(); this dispatcher links nothing, so that building it builds no part.
 #include <dirent.h>
 #include <unistd.h>
 
@@ -11,8 +11,6 @@
 #include <set>
 #include <string>
 #include <vector>
-
-#include "dsaam/apps/cli.hpp"
 
 namespace {
 
@@ -29,7 +27,7 @@ std::set<std::string> external_commands(const std::string& dir) {
   if (DIR* d = opendir(dir.c_str())) {
     while (dirent* e = readdir(d)) {
       const std::string n = e->d_name;
-      if (n.rfind("skyobs-", 0) == 0) names.insert(n.substr(7));
+      if (n.rfind("skyobs-", 0) == 0 && n != "skyobs-dsaam") names.insert(n.substr(7));
     }
     closedir(d);
   }
@@ -55,8 +53,7 @@ int main(int argc, char** argv) {
     return argc < 2 ? 2 : 0;
   }
   const std::string cmd = argv[1];
-  if (cmd == "dsaam") return dsaam::apps::main(argc - 1, argv + 1);
-  if (cmd.find('/') == std::string::npos && external_commands(dir).count(cmd)) {
+  if (cmd.find('/') == std::string::npos && (cmd == "dsaam" || external_commands(dir).count(cmd))) {
     const std::string exe = dir + "/skyobs-" + cmd;
     std::vector<char*> args(argv + 1, argv + argc);
     std::string argv0 = "skyobs " + cmd;

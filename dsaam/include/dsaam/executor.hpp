@@ -27,8 +27,8 @@ const char* to_string(Executor executor);
 struct WaitPolicy {
   int spin = 0;  ///< [iterations] pause-spins before yielding
   /// [iterations] sched_yield() calls before sleeping on the node's signal. Yielding
-  /// beats both spinning and sleeping when nodes outnumber cores (planets: 4 threads on
-  /// 2 cores ran at 0.5-0.9M msg/s sleeping at once, 2.4-3.1M msg/s yielding 20-1000 times).
+  /// beats both spinning and sleeping when nodes outnumber cores (planets: several times
+  /// the message rate of sleeping at once; docs/results/slam_tuning.md).
   int yield = 100;
 };
 

@@ -18,9 +18,9 @@ namespace dsaam {
 /// copied).
 using TapCallback = std::function<void(const std::string& flow, const Message& m)>;
 
-/// A passive observer of flows (DESIGN.md: the recorder, the rviz bridge). Sources hand it
-/// each message they emit on a tapped flow; it calls its callback on its own thread, in
-/// each flow's emission order. It takes no part in time management: its queue is
+/// A passive observer of flows (the recorder, the rviz bridge: docs/architecture.md).
+/// Sources hand it each message they emit on a tapped flow; it calls its callback on its
+/// own thread, in each flow's emission order. It takes no part in time management: its queue is
 /// unbounded, so it never blocks a source, and what it does cannot change the simulation.
 /// The order between two flows is the order of emission in real time (not deterministic
 /// across threads); sort by (timestamp, flow) if you need one.

@@ -7,7 +7,7 @@
 
 namespace dsaam {
 
-/// Simulation time in microseconds (DESIGN.md: `int64` us of sim time). DSAAM itself only
+/// Simulation time in microseconds (`int64` us of sim time, docs/architecture.md). DSAAM only
 /// needs a totally ordered set with addition (thesis 2.3), so the unit is the user's
 /// convention: the planets benchmark counts "ticks" in the same type.
 using Time = std::int64_t;

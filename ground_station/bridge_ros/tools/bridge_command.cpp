@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: MIT
-// `skyobs bridge_ros`: the cloud mission in rviz (issue 10). A passive tap: it listens to
+// `skyobs bridge_ros`: the cloud mission in rviz. A passive tap: it listens to
 // the mission's LCM traffic (or reads a recorded log.lcm itself) and publishes what
 // bridge_ros::CloudView makes of it on ROS 1 topics. It takes no part in DSAAM's time
 // management (it never publishes on LCM), so it cannot slow or change a simulation.
@@ -202,9 +202,9 @@ struct Datagram {
 // the kernel keeps the datagrams of the view's channels only, in a receive buffer of
 // dsaam::lcm::kDefaultRecvBuf unless the URL says recv_buf_size) into an unbounded queue,
 // so that while the bridge computes an octree from a GP model the mission's datagrams
-// wait in memory rather than overflow the socket. (LCM's own receive path took every
+// wait in memory rather than overflow the socket. (LCM's own receive path takes every
 // channel of the mission into the system's default buffer, about 200 KiB: on a loaded
-// machine it overflowed and the bridge lost transforms.) Stop() reads what the socket
+// machine it overflows and the bridge loses transforms.) Stop() reads what the socket
 // still holds before the thread ends: the datagrams that arrived before it are all shown.
 class UdpmTap {
  public:
@@ -363,7 +363,7 @@ int Run(const Options& o) {
 int main(int argc, char** argv) {
   // Strips the ROS remapping arguments (__name:=, __ns:=, topic:=...) before CLI11 sees them.
   ros::init(argc, argv, "skyobs_bridge_ros");
-  CLI::App app{"skyobs bridge_ros: the cloud mission's flows as ROS 1 topics for rviz (issue 10)"};
+  CLI::App app{"skyobs bridge_ros: the cloud mission's flows as ROS 1 topics for rviz"};
   Options o;
   auto* url = app.add_option("--lcm-url", o.lcm_url, "live: listen to the mission on this LCM URL");
   auto* log = app.add_option("--log", o.log, "replay: read this log.lcm (deterministic)")

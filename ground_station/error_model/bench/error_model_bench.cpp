@@ -1,6 +1,6 @@
 // SPDX-License-Identifier: MIT
 // Prints figures (not a test): inference time on a large synthetic graph with the thesis'
-// architecture (issue 13 target: <= 100 ms at 500 keyframes), and the time of one batch
+// architecture (target: <= 100 ms at 500 keyframes), and the time of one batch
 // gradient. Usage: error_model_bench [num_keyframes=500]
 #include <chrono>
 #include <cstdio>

@@ -186,8 +186,9 @@ ErrorModel::Prediction ErrorModel::predict(const GraphSample& sample) const {
   Prediction out;
   out.sigma = Eigen::MatrixXd::Zero(n, n);
   // g over the pairs (k < l, row by row) a chunk at a time, without the activations that
-  // backward would need: a chunk's layers stay in the CPU cache, where all 125k pairs of a
-  // 500-keyframe graph at once take ~10 MB per layer (half of the inference time, issue 13).
+  // backward would need: a chunk's layers stay in the CPU cache, whereas all 125k pairs of a
+  // 500-keyframe graph at once take ~10 MB per layer and spill out of it
+  // (docs/results/slam_tuning.md).
   // Each pair's arithmetic is that of run_forward().
   constexpr int kPairsPerChunk = 2048;
   Eigen::MatrixXd log_r(w, kPairsPerChunk);

@@ -220,10 +220,10 @@ HessianBaseline compute_hessian_baseline(const BundleAdjustmentDescription& ba,
   }
 
   // The Gauss-Newton information J^T J, landmarks marginalised by their Schur complement,
-  // then inverted densely with Eigen. (Ceres' Covariance with SPARSE_QR gave the same numbers
-  // to ~1e-14, but not the same bits twice in one process: SuiteSparseQR's BLAS rounds as
-  // its buffers happen to be aligned; this path is deterministic and 20x faster at 500
-  // keyframes.) Pose parameters per keyframe: a rotation increment (Ceres'
+  // then inverted densely with Eigen. (Ceres' Covariance with SPARSE_QR gives the same
+  // numbers to ~1e-14, but not the same bits twice in one process: SuiteSparseQR's BLAS
+  // rounds as its buffers happen to be aligned; this path is deterministic and faster:
+  // docs/results/slam_tuning.md.) Pose parameters per keyframe: a rotation increment (Ceres'
   // EigenQuaternionManifold chart: the position covariance does not depend on the chart)
   // and the position p_MK; landmarks 3 each.
   const std::vector<double> inv_sigma = [&ba] {

@@ -1,14 +1,14 @@
 // SPDX-License-Identifier: MIT
-// `skyobs errmodel`: train and evaluate the learned relative error model (issue 13).
+// `skyobs errmodel`: train and evaluate the learned relative error model.
 //   skyobs errmodel synth --count N --seed S --out DIR [--mission NAME]   synthetic graphs
 //   skyobs errmodel train --data DIR --out MODEL [--holdout MISSION] [options]
 //   skyobs errmodel eval  --model MODEL --data DIR --out REPORT_DIR [--mission MISSION]
 //   skyobs errmodel crossval --data DIR --out REPORT_DIR [training options]
-// Held out by mission area (issue 13): train --holdout A, then eval --mission A, for one
+// Held out by mission area: train --holdout A, then eval --mission A, for one
 // area; `crossval` does it for every area of the data (em::cross_validate_by_area) and writes
 // REPORT_DIR/report.json: `areas` [{mission, calibration, baseline_calibration, meets_target,
 // training, ...}], `pooled` (every pair scored by the model that never saw its area) and the
-// issue's target (em::CalibrationTarget), plus REPORT_DIR/model_<area>.json.
+// held-out target (em::CalibrationTarget), plus REPORT_DIR/model_<area>.json.
 // Formats: see skyobs/error_model/model_io.hpp. `eval` writes REPORT_DIR/report.json with
 // `calibration`: [{sigma: k, realized, expected}] for k = 1..6 (thesis fig. 3.22), and
 // `baseline_calibration` the same for the Hessian baseline when every graph carries
@@ -16,15 +16,18 @@
 // figures of thesis figs. 3.7-3.8 and 3.18-3.22 drawn by plot_errmodel.py.
 //   skyobs errmodel dataset --out DIR [--runs 20 --max-duration 150 --jobs 2 --seed S
 //                           --missions FILE,...]
-// flies crop missions (skyobs::mission::MakeErrmodelDataset: overlap 30-90 %, radius 35-50 m,
-// a snapshot every 100 keyframes) into a dataset directory for train and eval.
+// flies crop missions into a dataset directory for train and eval: the simulation's
+// skyobs-errmodel-dataset (sim/missions/crop/tools/errmodel_dataset_command.cpp) does it.
 #include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdlib>
+#include <unistd.h>
+
 #include <limits>
 #include <cstdio>
 #include <exception>
+#include <stdexcept>
 #include <filesystem>
 #include <fstream>
 #include <string>
@@ -40,7 +43,6 @@
 #include "skyobs/error_model/model_io.hpp"
 #include "skyobs/error_model/synthetic_graphs.hpp"
 #include "skyobs/error_model/trainer.hpp"
-#include "skyobs/mission/errmodel_dataset.hpp"
 
 namespace em = skyobs::error_model;
 using nlohmann::json;
@@ -56,7 +58,7 @@ json calibration_json(const em::CalibrationTable& t) {
 }
 
 // The options of `train` and `crossval`: one model's training. The defaults are those that
-// meet the issue's held-out target pooled over the crop dataset's areas (README): the Student
+// meet the held-out target pooled over the crop dataset's areas (README): the Student
 // t law, half the runs aside for early stopping and the law, the law refitted out of area
 // when the data have two areas or more. The thesis' Maxwell training is
 // `--distribution maxwell --validation-fraction 0`.
@@ -346,57 +348,29 @@ int main(int argc, char** argv) {
   eval->add_flag("--no-figures", no_figures,
                  "write report.json only, no PNG (the figures need python3-matplotlib)");
 
+  // `dataset` flies crop missions: the simulation's executable skyobs-errmodel-dataset does
+  // it, with every argument after the word (its own --help included).
   auto* dataset = app.add_subcommand("dataset", "fly crop missions into a dataset directory");
-  skyobs::mission::ErrmodelDatasetOptions dataset_options;
-  for (const char* area : {"boustrophedon", "hammer", "irregular", "l_shape", "ring"}) {
-    dataset_options.mission_files.push_back(fmt::format("{}/launch/missions/crop_{}.yaml",
-                                                        SKYOBS_SOURCE_DIR, area));
-  }
-  // The default dataset (issue 13: made in <= 1 h on this machine): 20 runs, four per area,
-  // each the first 150 s of its coverage (about 130 keyframes: the first turn and the start
-  // of the next leg), two at a time.
-  dataset_options.runs = 20;
-  dataset_options.max_duration_s = 150.0;
-  dataset_options.jobs = 2;
-  dataset->add_option("--runs", dataset_options.runs, "number of crop missions")
-      ->capture_default_str()
-      ->check(CLI::PositiveNumber);
-  dataset->add_option("--jobs", dataset_options.jobs, "runs flown at once (same graphs whatever)")
-      ->capture_default_str()
-      ->check(CLI::PositiveNumber);
-  dataset->add_option("--out", dataset_options.out_dir, "dataset directory")->required();
-  dataset->add_option("--seed", dataset_options.seed, "draws each run's overlap, radius, gusts")
-      ->capture_default_str();
-  dataset->add_option("--missions", dataset_options.mission_files,
-                      "the areas, flown in turn (default: launch/missions/crop_*.yaml)")
-      ->delimiter(',');
-  dataset->add_option("--max-duration", dataset_options.max_duration_s,
-                      "[s] stop every flight then; inf: the whole coverage")
-      ->capture_default_str();
-  dataset->add_option("--snapshot-every", dataset_options.snapshot_every, "[keyframes]")
-      ->capture_default_str();
-  dataset->add_flag("!--no-baseline", dataset_options.hessian_baseline,
-                    "graphs without the Hessian baseline (faster; eval then scores the model only)");
+  dataset->prefix_command();
+  dataset->set_help_flag();
 
   CLI11_PARSE(app, argc, argv);
   const bool figures_on = !no_figures;
   try {
     if (dataset->parsed()) {
-      dataset_options.progress = [&dataset_options](int run, const std::string& area, bool done) {
-        fmt::print(stderr, "errmodel dataset: run {}/{} {}{}\n", run + 1, dataset_options.runs, area,
-                   done ? " (done before)" : "");
-      };
-      const auto runs = skyobs::mission::MakeErrmodelDataset(dataset_options);
-      size_t graphs = 0;
-      for (const auto& r : runs) {
-        fmt::print("run {:3d} {:<20} overlap {:.2f} radius {:4.1f} m: {:4d} keyframes, ATE {:.3f} m, "
-                   "{} graphs{}\n",
-                   r.index, r.area, r.overlap, r.turn_radius, r.keyframes, r.ate_rmse_m,
-                   r.graphs.size(), r.resumed ? " (done before)" : "");
-        graphs += r.graphs.size();
+      const std::string exe = self_dir() + "/skyobs-errmodel-dataset";
+      if (access(exe.c_str(), X_OK) != 0) {
+        throw std::runtime_error("dataset needs the simulation: " + exe +
+                                 " is not built (configure with sim in SKYOBS_PARTS)");
       }
-      fmt::print("wrote {} graphs of {} runs to {}\n", graphs, runs.size(), dataset_options.out_dir);
-      return graphs > 0 ? 0 : 1;
+      std::vector<std::string> args{exe};
+      for (const std::string& a : dataset->remaining()) args.push_back(a);
+      std::vector<char*> argv_out;
+      for (std::string& a : args) argv_out.push_back(a.data());
+      argv_out.push_back(nullptr);
+      std::fflush(stdout);
+      execv(exe.c_str(), argv_out.data());
+      throw std::runtime_error("cannot run " + exe);
     }
     if (synth->parsed()) {
       std::filesystem::create_directories(synth_out);

@@ -8,8 +8,8 @@ namespace skyobs::gp {
 namespace {
 
 // Blocks up to this size end the recursion, computed through a fixed-capacity (stack)
-// matrix: below it, Eigen's blocked kernels cost more in set-up than they save (32 was
-// faster than 16 and 64 at n = 600).
+// matrix: below it, Eigen's blocked kernels cost more in set-up than they save (32 is the
+// fastest of 16, 32 and 64: docs/results/slam_tuning.md).
 constexpr Eigen::Index kBaseSize = 32;
 using BaseBlock = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::ColMajor,
                                 kBaseSize, kBaseSize>;

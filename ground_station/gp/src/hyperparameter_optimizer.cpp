@@ -219,7 +219,7 @@ OptimizerSummary HyperparameterOptimizer::Optimize(LogMarginalLikelihood& likeli
   const LogHyperparameters warm_start = bounds.Clamp(initial.ToLog());
 
   // Seeded through seed_seq (its algorithm, like mt19937_64's, is fixed by the standard):
-  // mt19937_64 seeded directly with small integers gave visibly correlated first draws.
+  // mt19937_64 seeded directly with small integers gives visibly correlated first draws.
   std::seed_seq seed_sequence{static_cast<std::uint32_t>(options_.seed),
                               static_cast<std::uint32_t>(options_.seed >> 32)};
   std::mt19937_64 rng(seed_sequence);

@@ -8,12 +8,12 @@
 #include <sstream>
 #include <stdexcept>
 
-#include "yaml_section.hpp"
+#include "skyobs/config/yaml_section.hpp"
 
 namespace skyobs::mission {
 namespace {
 
-using detail::Section;
+using config::Section;
 
 constexpr double kPi = 3.14159265358979323846;
 constexpr double kDeg = kPi / 180.0;

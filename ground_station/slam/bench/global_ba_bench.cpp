@@ -1,8 +1,8 @@
 // SPDX-License-Identifier: MIT
 // The global bundle adjustment after a loop closure on a map of a whole mission's size
-// (issue 12: ~185 CPU s at 3700 keyframes on the ring, during which nothing is tracked),
-// on a synthetic map built like the crop missions' ones: nadir keyframes at 150 m along
-// boustrophedon legs, the 800x600 camera of 61 deg, about 1200 points seen per keyframe,
+// (thousands of keyframes: minutes of CPU, during which a BA in the loop's step tracks
+// nothing), on a synthetic map built like the crop missions' ones: nadir keyframes at 150 m
+// along boustrophedon legs, the 800x600 camera of 61 deg, about 1200 points seen per keyframe,
 // pixels with 0.7 px of noise and 1 % of outliers, the poses off by a drift that grows
 // along each leg and the points by 0.3 m. Prints, for each solver of the reduced camera
 // system (OptimizerConfig::LargeSolver), the CPU seconds, Ceres' split and the cost and

@@ -1,6 +1,6 @@
 // SPDX-License-Identifier: MIT
 // Cost of the pose-only optimisation (optimize_pose), the tracking's largest stage late in a
-// long flight (8-11 ms of SLAM CPU per image, two calls per image): a nadir camera at 150 m
+// long flight (two calls per image; docs/results/slam_tuning.md): a nadir camera at 150 m
 // over ground points, matches with 0.5 px of noise and a share of wrong ones, the start
 // 0.3 m and 0.2 deg off (a motion model's typical miss). Prints ms per call (the fastest of
 // three passes, one thread) per match count for each way of solving its rounds

@@ -134,8 +134,8 @@ int LocalMapper::create_points(Map* map, KeyFrame* kf) {
 
 // ORB-SLAM's SearchInNeighbors. Without it a point tracking missed is triangulated again by
 // the next keyframes, and the copies split the observations and weaken the covisibility
-// edges. It was tried against the ring's cascade of loops on its later laps (issue 12) and did
-// not remove it (see LocalMapperConfig). Of two duplicates the point with more observations
+// edges. Off by default (LocalMapperConfig::fusion_neighbours): it does not stop the cascade
+// of bad loops on the ring's later laps. Of two duplicates the point with more observations
 // stays.
 int LocalMapper::fuse_neighbours(Map* map, KeyFrame* kf) {
   if (config_.fusion_neighbours == 0) return 0;

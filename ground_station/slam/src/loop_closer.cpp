@@ -89,18 +89,9 @@ LoopResult LoopCloser::process(Map* map, KeyFrame* kf, const PlaceDatabase& plac
   std::vector<MapPoint*> loop_matches;
   if (!compute_sim3(map, kf, candidates, &r, &loop_matches)) return r;
   // A global BA still running solves the map this loop is about to change: dropped, the
-  // loop's own BA covers the whole map again (ORB-SLAM aborts it likewise). Merging it first
-  // instead, the loop then corrected with the Sim3 found on the map before the merge, was
-  // tried (issue 12, the first 1300 s of the ring): 13 loops instead of 9, keyframe ATE 0.71 m
-  // against 0.35 (0.60 with the BA in the loop's step), 102 CPU s in BA threads against 65.
-  // Not seeking loops at all while the BA is pending (the next one sought on the merged map)
-  // was tried as well (issue 12, same 1300 s): 5 loops, keyframe ATE 1.92 m; the loops came
-  // later, after more drift (34 m of end-to-start error before one), and one of them
-  // (1096 -> 179) left its region at 12.2 m against 6.3 before it.
-  // Waiting for the pending BA, merging it, then finding the Sim3 again on the merged map
-  // was tried too (issue 12, the first 2900 s of the ring, where loops come every 10-15
-  // keyframes and no BA survived from 2052 s to 3011 s): 31 loops either way, keyframe ATE
-  // 20.6 m (max 99 m, RPE 6.4 m) against 13.7 m (max 25 m, RPE 0.41 m), same CPU.
+  // loop's own BA covers the whole map again (ORB-SLAM aborts it likewise). Merging it first,
+  // not seeking loops while it is pending, or merging it and finding the Sim3 again on the
+  // merged map all give a worse map (docs/results/slam_tuning.md).
   if (global_ba_ != nullptr) {
     r.cancelled_global_ba_cpu_s = global_ba_->cancel();
     global_ba_.reset();
@@ -372,12 +363,9 @@ void LoopCloser::correct(Map* map, KeyFrame* kf, const std::vector<MapPoint*>& l
   }
   for (auto& [id, k] : map->keyframes()) k->set_X_CM(S.at(id).to_isometry());
   for (MapPoint* mp : map->points()) map->update_point(mp);
-  // With a hand-over the loop's region is left as the essential graph corrected it (a 300 s
-  // boustrophedon's first loop: 0.67 m of end-to-start error before it, 1.57 m after the
-  // correction, 0.30 m once the BA merged). A local BA around the current keyframe right here,
-  // whose window the fused points extend over the loop's side, was tried (issue 12): 1.41 m
-  // after it, keyframe ATE 0.189 m against 0.179 without it: the inconsistency is along the
-  // loop, not local, and only the global BA removes it.
+  // With a hand-over the loop's region is left as the essential graph corrected it until the
+  // BA merges. No local BA around the current keyframe here: the inconsistency is along the
+  // loop, not local, and only the global BA removes it (docs/results/slam_tuning.md).
   if (config_.global_ba_iterations > 0 && config_.global_ba_handover_keyframes > 0) {
     global_ba_ = std::make_unique<GlobalBundleAdjustmentJob>(*map, camera_, config_.global_ba_iterations, optimizer_);
     global_ba_keyframes_ = 0;

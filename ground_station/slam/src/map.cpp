@@ -158,8 +158,8 @@ void Map::update_connections(KeyFrame* kf) {
   kf->ordered_.clear();
   // A neighbour whose only edge was a weak one to kf (kept as its best) loses it when kf,
   // whose best it is not, drops it; it would then sit alone in the graph, its shared points
-  // notwithstanding (the ring, issue 12: keyframe 1912 isolated from 2800 s on, every later
-  // error-model snapshot disconnected). Such a neighbour gets its own best edge back: an
+  // notwithstanding, and every later error-model snapshot would be disconnected
+  // (docs/results/slam_tuning.md). Such a neighbour gets its own best edge back: an
   // edge is kept if it has >= kCovisibilityThreshold points or is the best of either end.
   // (ORB-SLAM keeps the weak weight on the neighbour's side, one-sided.)
   const auto reconnect_orphans = [this, &old_neighbours] {

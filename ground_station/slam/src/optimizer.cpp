@@ -175,9 +175,9 @@ namespace {
 // The pose-only problem for ceres::TinySolver: the reprojections of the active matches,
 // stacked (2 residuals each), parameters [w t]. TinySolver is Ceres' dense Levenberg-Marquardt
 // for small problems: no residual blocks, loss-function objects or program copies per solve.
-// ceres::Solve spent more time on that machinery than on the reprojections (a profile of
-// 1500 matches: residual-block evaluation, dense QR, problem building and mallocs each as
-// large as the reprojections); pose_bench gives the figures.
+// ceres::Solve spends more time on that machinery (residual-block evaluation, dense QR,
+// problem building, allocations) than on the reprojections; pose_bench gives the figures
+// (docs/results/slam_tuning.md).
 //
 // TinySolver has no loss functions; the robust loss goes into the residuals the way Ceres'
 // own solver applies it (its Corrector): the model of each match is scaled by sqrt(rho'(s)),
@@ -188,9 +188,9 @@ namespace {
 // >= rho'(s) s for the Huber loss, equal in its quadratic zone), so that the steps are
 // accepted or refused on it. (Folding the loss into r' = sqrt(rho(s)/s) r instead, whose
 // squared norm is rho(s), is slow from a poor prediction: Gauss-Newton on a square-root
-// residual doubles its steps. On the test flight's first frames it stopped after its 10
-// iterations at 45-250 times the cost Ceres reached, losing the track; optimizer_test's
-// PoseOptimisationTinySolverAgreesWithCeresSolve fails it from 15 m off.)
+// residual doubles its steps, and 10 iterations end far above the cost Ceres reaches, losing
+// the track; optimizer_test's PoseOptimisationTinySolverAgreesWithCeresSolve fails it from
+// 15 m off.)
 class PoseOnlyProblem {
  public:
   using Scalar = double;
@@ -307,7 +307,7 @@ class SwitchedPoseCost final : public ceres::SizedCostFunction<2, 6> {
 // A round solved by ceres::Solve (OptimizerConfig::PoseSolver::kCeresSolve): one problem for
 // every round; a match flagged an outlier stays in it, switched off (zero residual, zero
 // Jacobian), and the last round swaps the Huber loss for none. (Building a problem per round,
-// ORB-SLAM's g2o way, cost 6 % of a late profile in AddResidualBlock.)
+// ORB-SLAM's g2o way, would spend its time in AddResidualBlock.)
 class CeresRounds {
  public:
   CeresRounds(const std::vector<ReprojectionError>& errors, const std::vector<const Eigen::Vector3d*>& points,
@@ -571,7 +571,7 @@ OptimizationSummary solve_bundle_problem(BundleProblem* b, int iterations, const
   PoseLinearisations cache;
   for (const auto& pose : b->poses) cache.add(pose.data());
   // The cost functions live here, in a few large blocks, rather than one heap object per
-  // observation that the problem deletes (5 % of a large BA's CPU went to freeing them).
+  // observation that the problem deletes (freeing them is a visible share of a large BA's CPU).
   std::deque<ReprojectionCost> costs;
   ceres::Problem::Options options;
   options.loss_function_ownership = ceres::DO_NOT_TAKE_OWNERSHIP;
@@ -590,9 +590,8 @@ OptimizationSummary solve_bundle_problem(BundleProblem* b, int iterations, const
   ceres::Solver::Options solver = solver_options(iterations, ceres::DENSE_SCHUR);
   if (!dense) {
     // The Schur elimination's groups given (points first, then the poses) rather than found
-    // by Ceres' independent-set search over the whole problem: a third of the preprocessing
-    // of a 1000-keyframe BA (global_ba_bench). Local BAs keep Ceres' own ordering (and their
-    // bits).
+    // by Ceres' independent-set search over the whole problem, a large share of a big BA's
+    // preprocessing (global_ba_bench). Local BAs keep Ceres' own ordering (and their bits).
     auto ordering = std::make_shared<ceres::ParameterBlockOrdering>();
     for (Eigen::Vector3d& q : b->p_M) {
       if (problem.HasParameterBlock(q.data())) ordering->AddElementToGroup(q.data(), 0);

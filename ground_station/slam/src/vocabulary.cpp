@@ -326,7 +326,7 @@ std::vector<PlaceDatabase::Candidate> PlaceDatabase::query(const BowVector& bow,
                                                            double min_common_ratio) const {
   if (bows_.empty()) return {};
   // Counters indexed by keyframe id (ids are dense: one per keyframe made); a std::map of
-  // counters was most of the query's time on maps of hundreds of keyframes.
+  // counters would be most of the query's time on maps of hundreds of keyframes.
   const std::size_t ids = static_cast<std::size_t>(bows_.rbegin()->first) + 1;
   std::vector<int> common(ids, 0);
   for (const long kf : exclude) {

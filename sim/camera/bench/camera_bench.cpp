@@ -9,9 +9,9 @@
 #include <cstdlib>
 #include <string>
 
-#include "sim/camera/down_camera.hpp"
-#include "sim/ground/crop_field_ground.hpp"
-#include "sim/random/rng.hpp"
+#include "skyobs/sim/camera/down_camera.hpp"
+#include "skyobs/sim/ground/crop_field_ground.hpp"
+#include "skyobs/sim/random/rng.hpp"
 
 namespace {
 

@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: MIT
-#include "sim/camera/down_camera.hpp"
+#include "skyobs/sim/camera/down_camera.hpp"
 
 #include <algorithm>
 #include <cmath>

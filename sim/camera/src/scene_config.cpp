@@ -1,14 +1,14 @@
 // SPDX-License-Identifier: MIT
-#include "sim/camera/scene_config.hpp"
+#include "skyobs/sim/camera/scene_config.hpp"
 
 #include <filesystem>
 #include <stdexcept>
 
 #include <yaml-cpp/yaml.h>
 
-#include "sim/config/yaml_key.hpp"
+#include "skyobs/config/yaml_key.hpp"
 
-#include "sim/ground/image_ground.hpp"
+#include "skyobs/sim/ground/image_ground.hpp"
 
 namespace skyobs::sim::camera {
 using config::kDeg;

@@ -11,8 +11,8 @@
 #include <CLI/CLI.hpp>
 #include <opencv2/imgcodecs.hpp>
 
-#include "sim/camera/down_camera.hpp"
-#include "sim/camera/scene_config.hpp"
+#include "skyobs/sim/camera/down_camera.hpp"
+#include "skyobs/sim/camera/scene_config.hpp"
 
 namespace {
 

@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: MIT
-#include "sim/flight/flight_truth.hpp"
+#include "skyobs/sim/flight/flight_truth.hpp"
 
 #include <cmath>
 #include <stdexcept>

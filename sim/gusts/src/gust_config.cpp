@@ -1,12 +1,12 @@
 // SPDX-License-Identifier: MIT
-#include "sim/gusts/gust_config.hpp"
+#include "skyobs/sim/gusts/gust_config.hpp"
 
 #include <stdexcept>
 #include <vector>
 
 #include <yaml-cpp/yaml.h>
 
-#include "sim/config/yaml_key.hpp"
+#include "skyobs/config/yaml_key.hpp"
 
 namespace skyobs::sim::gusts {
 

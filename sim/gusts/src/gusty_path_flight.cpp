@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: MIT
-#include "sim/gusts/gusty_path_flight.hpp"
+#include "skyobs/sim/gusts/gusty_path_flight.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -12,7 +12,7 @@ namespace {
 constexpr int kSubsteps = 4;  // [-] integration steps per sample
 }
 
-GustyPathFlight::GustyPathFlight(coverage::DubinsPath path, double altitude, double airspeed,
+GustyPathFlight::GustyPathFlight(firmware::DubinsPath path, double altitude, double airspeed,
                                  const VonKarmanGusts& gusts, double tracking_time)
     : path_(std::move(path)),
       altitude_(altitude),
@@ -48,7 +48,7 @@ std::vector<FlightSample> GustyPathFlight::fly(double rate_hz, double max_durati
   for (long k = 0;; ++k) {
     const double t = k * dt;
     if (t > max_duration) break;
-    const coverage::Pose2 on_path = path_.at(s);
+    const firmware::Pose2 on_path = path_.at(s);
     const Eigen::Vector3d g = gusts_.at(s);
     const double beta = std::atan(g.y() / airspeed_);
     const double alpha = std::atan(g.z() / airspeed_);
@@ -57,7 +57,7 @@ std::vector<FlightSample> GustyPathFlight::fly(double rate_hz, double max_durati
     f.distance = s;
     const Eigen::Vector2d left(-std::sin(on_path.psi), std::cos(on_path.psi));
     f.p_W << on_path.p_W + y * left, altitude_ + z;
-    f.yaw = coverage::wrap_angle(on_path.psi - beta);
+    f.yaw = firmware::wrap_angle(on_path.psi - beta);
     f.roll = beta;
     f.pitch = -alpha;
     out.push_back(f);

@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: MIT
-#include "sim/gusts/von_karman_gusts.hpp"
+#include "skyobs/sim/gusts/von_karman_gusts.hpp"
 
 #include <cmath>
 #include <complex>
@@ -8,7 +8,7 @@
 
 #include <unsupported/Eigen/FFT>
 
-#include "sim/random/rng.hpp"
+#include "skyobs/sim/random/rng.hpp"
 
 namespace skyobs::sim::gusts {
 namespace {

@@ -1,12 +1,12 @@
 // SPDX-License-Identifier: MIT
-#include "sim/node/flight_sim.hpp"
+#include "skyobs/sim/node/flight_sim.hpp"
 
 #include <stdexcept>
 #include <string>
 
 #include <fmt/format.h>
 
-#include "sim/random/rng.hpp"
+#include "skyobs/sim/random/rng.hpp"
 
 namespace skyobs::sim {
 namespace {

@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: MIT
-#include "sim/node/flight_sim_node.hpp"
+#include "skyobs/sim/node/flight_sim_node.hpp"
 
 namespace skyobs::sim {
 

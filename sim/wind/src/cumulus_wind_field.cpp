@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: MIT
-#include "sim/wind/cumulus_wind_field.hpp"
+#include "skyobs/sim/wind/cumulus_wind_field.hpp"
 
 #include <cmath>
 #include <stdexcept>
@@ -7,7 +7,7 @@
 #include <fmt/format.h>
 #include <Eigen/Geometry>
 
-#include "sim/random/rng.hpp"
+#include "skyobs/sim/random/rng.hpp"
 
 namespace skyobs::sim {
 namespace {

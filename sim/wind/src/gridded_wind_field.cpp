@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: MIT
-#include "sim/wind/gridded_wind_field.hpp"
+#include "skyobs/sim/wind/gridded_wind_field.hpp"
 
 #include <netcdf.h>
 

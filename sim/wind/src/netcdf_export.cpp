@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: MIT
-#include "sim/wind/netcdf_export.hpp"
+#include "skyobs/sim/wind/netcdf_export.hpp"
 
 #include <netcdf.h>
 

@@ -1,14 +1,14 @@
 // SPDX-License-Identifier: MIT
-#include "sim/wind/wind_field_loader.hpp"
+#include "skyobs/sim/wind/wind_field_loader.hpp"
 
 #include <stdexcept>
 
 #include <fmt/format.h>
 #include <yaml-cpp/yaml.h>
 
-#include "sim/wind/cumulus_config.hpp"
-#include "sim/wind/cumulus_wind_field.hpp"
-#include "sim/wind/gridded_wind_field.hpp"
+#include "skyobs/sim/wind/cumulus_config.hpp"
+#include "skyobs/sim/wind/cumulus_wind_field.hpp"
+#include "skyobs/sim/wind/gridded_wind_field.hpp"
 
 namespace skyobs::sim {
 

@@ -16,10 +16,10 @@
 #include <fmt/format.h>
 #include <CLI/CLI.hpp>
 
-#include "sim/wind/cumulus_wind_field.hpp"
-#include "sim/wind/gridded_wind_field.hpp"
-#include "sim/wind/netcdf_export.hpp"
-#include "sim/wind/wind_field_loader.hpp"
+#include "skyobs/sim/wind/cumulus_wind_field.hpp"
+#include "skyobs/sim/wind/gridded_wind_field.hpp"
+#include "skyobs/sim/wind/netcdf_export.hpp"
+#include "skyobs/sim/wind/wind_field_loader.hpp"
 
 namespace {
 

@@ -37,7 +37,7 @@ namespace {
 
 namespace fs = std::filesystem;
 
-constexpr int kUavs = 2;  // test/ground_station/mission/cloud_small.yaml
+constexpr int kUavs = 2;  // test/sim/missions/cloud/cloud_small.yaml
 
 std::string Shell(const std::string& command) {
   const int rc = std::system(command.c_str());
@@ -420,7 +420,7 @@ TEST_F(BridgeTopicsTest, LiveMissionOverLcmIsUnchangedAndFullyShown) {
 // A bridge that cannot keep up (a loaded machine, an octree being computed) loses nothing:
 // the kernel keeps the view's channels only, in a receive buffer that holds a whole small
 // mission. (With LCM's own receive path, every channel into the system's default buffer,
-// this showed 45 of 802 transforms.)
+// most transforms are lost: docs/results/slam_tuning.md.)
 TEST_F(BridgeTopicsTest, LiveMissionWaitsInTheSocketOfAFrozenBridge) {
   ExpectLiveMissionFullyShown(*dir_, LogPath(), /*stall_bridge=*/true);
 }

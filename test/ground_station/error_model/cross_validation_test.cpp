@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: MIT
-// Held out by mission area (issue 13): merging calibration tables of different laws, the
+// Held out by mission area: merging calibration tables of different laws, the
 // target test, the run split and leave-one-area-out cross-validation on synthetic graphs.
 #include "skyobs/error_model/cross_validation.hpp"
 

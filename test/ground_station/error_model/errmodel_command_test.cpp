@@ -78,7 +78,7 @@ TEST(ErrmodelCommandTest, TrainThenEvalWritesTheCalibrationTable) {
       0);
 }
 
-// The Student t law (issue 13: heavier tails than Maxwell over runs): trained with a
+// The Student t law (heavier tails than Maxwell over runs): trained with a
 // validation split of whole runs, its nu refitted there, written to the model and used for
 // the expected fractions of the report.
 TEST(ErrmodelCommandTest, StudentTModelCarriesItsDofIntoTheReport) {
@@ -184,7 +184,7 @@ TEST(ErrmodelCommandTest, EvalScoresTheBaselineAndDrawsTheFigures) {
 }
 
 // `crossval`: every area held out in turn, each model the one `train --holdout` writes,
-// areas and pooled table in report.json beside the issue's target.
+// areas and pooled table in report.json beside the held-out calibration target.
 // A model takes the feature set of the data it is trained on: a dataset flown before the
 // attitude features (30 per edge, the thesis' set) still trains, and its model refuses
 // graphs of the full set with a clear error instead of reading them wrongly.

@@ -59,7 +59,7 @@ TEST(ErrorDistributionTest, NllDerivativeAndMinimum) {
   EXPECT_THROW(error_distribution_from_string("gauss"), std::invalid_argument);
 }
 
-// The 3-D Student t (issue 13: the run-to-run scale of the crop dataset's errors): its
+// The 3-D Student t (the law of the run-to-run scale of the crop dataset's errors): its
 // expected fractions against scipy.stats.f.cdf(k^2 / 3, 3, nu) (e^2 / (3 sigma^2) ~ F(3, nu)),
 // and against a Monte Carlo of z / sqrt(w / nu).
 TEST(ErrorDistributionTest, StudentTExpectedFractions) {

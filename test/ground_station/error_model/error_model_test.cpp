@@ -191,8 +191,8 @@ TEST(ErrorModelTest, BadInputsAreClearErrors) {
   EXPECT_THROW(ErrorModel{bad}, std::invalid_argument);
 }
 
-// A crop snapshot whose failed edge features split its graph (issue 12: the ring with a
-// distorted map, 2172 edges dropped) keeps its largest part instead of being skipped.
+// A crop snapshot whose failed edge features split its graph (a distorted map drops many
+// edges) keeps its largest part instead of being skipped.
 TEST(GraphSampleTest, KeepsTheLargestComponent) {
   GraphSample s;
   for (int k = 0; k < 6; ++k) {

@@ -10,7 +10,7 @@
 
 namespace skyobs::error_model {
 
-/// Tolerance tier of every analytic-vs-central-difference check (brief: < 1e-5).
+/// Tolerance tier of every analytic-vs-central-difference check: relative error < 1e-5.
 constexpr double kGradientTolerance = 1e-5;
 
 namespace testing_support {

@@ -121,8 +121,8 @@ BundleAdjustmentDescription reversed(const BundleAdjustmentDescription& ba) {
   return out;
 }
 
-// Issue 13: e_kl is measured after the similarity alignment of the estimate on the truth,
-// so the default baseline must not depend on which keyframe happened to define the map.
+// e_kl is measured after the similarity alignment of the estimate on the truth, so the
+// default baseline must not depend on which keyframe happened to define the map.
 TEST(HessianBaselineTest, SimilarityAlignedCovarianceDoesNotDependOnTheGauge) {
   const BundleAdjustmentDescription ba = make_synthetic_bundle_adjustment(small_scene(), 5);
   const BundleAdjustmentDescription rev = reversed(ba);
@@ -443,7 +443,7 @@ TEST(HessianBaselineTest, RankDeficientOrIllConditionedInputIsAClearError) {
 // one program agree bit for bit).
 TEST(HessianBaselineTest, SameInputSameBits) {
   // Bit for bit, also within one process (the dense Schur path; Ceres' SPARSE_QR covariance
-  // differed in the last bits from one call to the next).
+  // differs in the last bits from one call to the next).
   const BundleAdjustmentDescription ba = make_synthetic_bundle_adjustment(small_scene(), 4);
   for (BaselineGauge gauge : {BaselineGauge::kSimilarityAligned, BaselineGauge::kFirstKeyframe}) {
     const Eigen::MatrixXd a = compute_hessian_baseline(ba, gauge).position_covariance_W;

@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: MIT
 // The thesis-sized model (f: 700-100-100-10, g: 10-10) trained with early stopping on
-// synthetic graphs: held-out calibration against the issue 13 targets. ~20 s: label slow.
+// synthetic graphs: held-out calibration against its target (calibration.hpp). ~20 s:
+// label slow.
 #include <cstdio>
 #include <vector>
 
@@ -23,7 +24,7 @@ std::vector<GraphSample> samples_of(const std::vector<SyntheticGraph>& graphs) {
 // on crop data (the synthetic graphs' true law is Maxwell, which the refit can reach). With
 // the Maxwell law itself the held-out fraction within 3 sigma sits at 0.94-0.96 over training
 // seeds 1-6 against a threshold of 0.951 (the error in the learned sigma fattens the tail),
-// before the two attitude features as after them; the refit's scale factor corrects it:
+// with or without the two attitude features; the refit's scale factor corrects it:
 // 0.990-1.001 of the expected over seeds 1, 2, 4, 5 and 6. (Seed 3 with this law ends in a
 // bad optimum, its held-out loss above the constant baseline's, which the first check below
 // would report.)

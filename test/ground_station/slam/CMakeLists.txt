@@ -3,7 +3,13 @@
 # initialisation, optimisation, trajectory error, and whole sequences rendered by sim/camera.
 find_package(OpenCV REQUIRED COMPONENTS core imgproc features2d calib3d)
 
-set(slam_test_deps skyobs::slam skyobs::sim_camera skyobs::sim_gusts skyobs::sim_coverage opencv_imgproc)
+# The suites fly rendered sequences over the simulated world (sim/camera, sim/gusts): they
+# are built with the sim part only.
+if(NOT TARGET skyobs::sim_camera)
+  message(STATUS "skyobs: the SLAM's tests are off: they need sim in SKYOBS_PARTS")
+  return()
+endif()
+set(slam_test_deps skyobs::slam skyobs::sim_camera skyobs::sim_gusts skyobs::coverage opencv_imgproc)
 
 skyobs_add_test(slam_test
   SOURCES
@@ -38,7 +44,7 @@ skyobs_add_test(slam_place_recognition_test
   SOURCES place_recognition_test.cpp
   DEPS ${slam_test_deps}
   LABELS integration slow)
-target_include_directories(slam_place_recognition_test PRIVATE ${CMAKE_SOURCE_DIR}/ground_station/slam/tools)
+target_include_directories(slam_place_recognition_test PRIVATE ${PROJECT_SOURCE_DIR}/sim/missions/crop/tools)
 
 # A rendered rectangle that returns over its start: loop detection, Sim3, correction (~1 min).
 skyobs_add_test(slam_loop_closing_test

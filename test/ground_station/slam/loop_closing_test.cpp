@@ -25,18 +25,18 @@ constexpr int kEvery = 4;  // 8 Hz: 1.9 m between images
 
 std::vector<Shot> fly_rectangle(double leg) {
   using namespace skyobs::sim;
-  std::vector<coverage::DubinsSegment> segments;
-  coverage::Pose2 p;
+  std::vector<skyobs::firmware::DubinsSegment> segments;
+  skyobs::firmware::Pose2 p;
   p.p_W = Eigen::Vector2d(0.0, 0.0);
   p.psi = 0.0;
   for (int side = 0; side < 5; ++side) {
-    coverage::DubinsSegment s;
+    skyobs::firmware::DubinsSegment s;
     s.start = p;
     s.length = side < 4 ? leg : 60.0;
     segments.push_back(s);
     p = s.end();
     if (side == 4) break;
-    coverage::DubinsSegment arc;
+    skyobs::firmware::DubinsSegment arc;
     arc.start = p;
     arc.turn_radius = test_data::kTurnRadius;
     arc.length = test_data::kTurnRadius * M_PI / 2;
@@ -44,7 +44,7 @@ std::vector<Shot> fly_rectangle(double leg) {
     p = arc.end();
   }
   const gusts::VonKarmanGusts gust_field(gusts::VonKarmanParams::low_altitude(test_data::kAltitude, 7.7), 7);
-  const gusts::GustyPathFlight flight(coverage::DubinsPath(segments), test_data::kAltitude, test_data::kAirspeed,
+  const gusts::GustyPathFlight flight(skyobs::firmware::DubinsPath(segments), test_data::kAltitude, test_data::kAirspeed,
                                       gust_field);
   const camera::CameraConfig cam;
   std::vector<Shot> shots;
@@ -122,16 +122,15 @@ TEST(SlamLoopClosingTest, ClosesTheRectangleAndCutsTheError) {
               loop.S_cl.s, e_before.ate_rmse, e_after.ate_rmse, e_before.trajectory_length, e_final.ate_rmse,
               e_final.trajectory_length);
   // The drift is visible before the loop: over 0.5 m (measured 0.77 m, 0.14 % of 547 m,
-  // three ground pixels of 0.25 m; 0.93 m with FAST 20 before 30).
+  // three ground pixels of 0.25 m).
   EXPECT_GT(e_before.ate_rmse, 0.5);
   // The Sim3 correction, essential-graph optimisation and global bundle adjustment cut it by
-  // at least 4x (measured 5.9x: 0.130 m; 4.3x with FAST 20; the Sim3 of the 3-D fit alone gave
-  // 0.235 m; issue 12 asks for 5x on the end-to-start error of whole missions), and the whole
-  // flight ends within 0.1 % of its length (0.70 m; measured 0.246 m, 0.126 m with the
-  // global BA inside the loop's step: the three keyframes after the loop are then tracked on
-  // a map already bundle-adjusted, here only once merged, and this test has no local BA to
-  // refine them), the straight leg's bound of monocular_slam_test: the loop has undone the
-  // drift.
+  // at least 4x (measured 5.9x: 0.130 m; whole crop missions aim at 5x on the end-to-start
+  // error), and the whole flight ends within 0.1 % of its length (0.70 m; measured 0.246 m,
+  // 0.126 m with the global BA inside the loop's step: the three keyframes after the loop are
+  // then tracked on a map already bundle-adjusted, here only once merged, and this test has
+  // no local BA to refine them), the straight leg's bound of monocular_slam_test: the loop
+  // has undone the drift.
   EXPECT_LT(e_after.ate_rmse, 0.25 * e_before.ate_rmse);
   EXPECT_LT(e_final.ate_rmse, 0.001 * e_final.trajectory_length);
   // It closes on the first keyframes, from the last leg back over the start.
@@ -141,10 +140,9 @@ TEST(SlamLoopClosingTest, ClosesTheRectangleAndCutsTheError) {
   // The similarity itself against the truth: the current keyframe's centre in the loop
   // keyframe's camera frame, in metres (the map's scale from the alignment before the loop).
   // A Sim3 from the 3-D fit of the few points both keyframes see (23 here) is metres off at
-  // 150 m (issue 12; measured 8.5 m, 3.5 m once refined on the pixels), re-estimated on the
-  // 287 projected matches it is within the map's own scale drift: measured 2.02 m (3.4 % of
-  // the 59 m between the two keyframes; 1.2 m with FAST 20, whose corrected trajectory was
-  // worse, 0.216 m against 0.130), bound 2.5 m, below the 3.5 m of the pixel refinement.
+  // 150 m (measured 8.5 m, 3.5 m once refined on the pixels), re-estimated on the 287
+  // projected matches it is within the map's own scale drift: measured 2.02 m (3.4 % of the
+  // 59 m between the two keyframes), bound 2.5 m, below the 3.5 m of the pixel refinement.
   std::map<std::int64_t, Eigen::Isometry3d> X_WC;
   for (const Shot& s : shots) X_WC[s.utime] = s.X_WC;
   const Eigen::Vector3d p_LC_true = X_WC.at(loop_utimes.second).inverse() * X_WC.at(loop_utimes.first).translation();
@@ -197,8 +195,8 @@ TEST(SlamLoopClosingTest, ClosesTheRectangleAndCutsTheError) {
   }
   EXPECT_TRUE(named) << "no loop refused for its correction";
 
-  // Likewise with more pose inliers required than this loop has (issue 12: the ring's one
-  // loop that made its region worse had 40).
+  // Likewise the loop is refused when it has fewer pose inliers than required
+  // (LoopCloserConfig::min_pose_inliers).
   SlamConfig few = config;
   few.loop_closer.min_pose_inliers = loop.pose_inliers + 1;
   MonocularSlam unconvinced(few);

@@ -66,9 +66,9 @@ TEST(SlamMapTest, CovisibilityEdgesNeedFifteenSharedPoints) {
   EXPECT_EQ(kf[1]->children(), (std::set<long>{2}));
 }
 
-// Issue 12 (the ring): a keyframe whose only edge is a weak one to a neighbour that has
-// better ones kept it only until that neighbour's next update; then it sat alone in the
-// graph although it still shared points, and every later snapshot was disconnected.
+// A keyframe whose only edge is a weak one to a neighbour that has better ones keeps that
+// edge when the neighbour's connections are updated: it never sits alone in the graph while
+// it shares points (every later snapshot would be disconnected).
 TEST(SlamMapTest, AKeyframeKeepsItsBestEdgeWhenItsNeighbourUpdates) {
   Map map;
   std::vector<KeyFrame*> kf;

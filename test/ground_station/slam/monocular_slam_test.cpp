@@ -100,7 +100,7 @@ TEST(MonocularSlamTest, TracksAStraightLegAndATurnWithinTheAteBound) {
               "keyframe ATE %.3f m RMSE (max %.3f m) over %.1f m, scale %.1f, %.1f frames per wall second\n",
               s.shots.size(), first, r.keyframes.size(), r.points, r.edges, e.ate_rmse, e.ate_max,
               e.trajectory_length, e.scale, s.shots.size() / r.seconds);
-  // Issue 12's target is 0.5 % of the length for whole missions, whose loops cap the drift
+  // The target is 0.5 % of the length for whole crop missions, whose loops cap the drift
   // (loop_closing_test); this 300 m leg has no loop to close, so the bound is the tighter
   // 0.1 % (30 cm: 1.2 ground pixels at 0.25 m, the texture's scale).
   EXPECT_LT(e.ate_rmse, 0.001 * e.trajectory_length);
@@ -134,9 +134,10 @@ TEST(MonocularSlamTest, SameImagesSameKeyframePosesBitForBit) {
   }
   EXPECT_EQ(a.points, b.points);
 
-  // Change indication (STYLE.md): the keyframe positions of this run against a committed
-  // trace. A deliberate change regenerates it with SKYOBS_SLAM_UPDATE_REFERENCE=1 and shows
-  // up in review; a tolerance of 1e-6 map units (0.15 mm) absorbs only last-digit printing.
+  // Change indication (docs/conventions.md): the keyframe positions of this run against a
+  // committed trace. A deliberate change regenerates it with SKYOBS_SLAM_UPDATE_REFERENCE=1
+  // and shows up in review; a tolerance of 1e-6 map units (0.15 mm) absorbs only last-digit
+  // printing.
   const std::string path = std::string(SKYOBS_SLAM_TEST_DATA_DIR) + "/keyframes_90m.csv";
   if (std::getenv("SKYOBS_SLAM_UPDATE_REFERENCE") != nullptr) {
     std::ofstream out(path);

@@ -6,11 +6,11 @@
 #include <cstdint>
 #include <vector>
 
-#include "sim/camera/down_camera.hpp"
-#include "sim/coverage/dubins.hpp"
-#include "sim/ground/crop_field_ground.hpp"
-#include "sim/gusts/gusty_path_flight.hpp"
-#include "sim/gusts/von_karman_gusts.hpp"
+#include "skyobs/sim/camera/down_camera.hpp"
+#include "skyobs/firmware/dubins.hpp"
+#include "skyobs/sim/ground/crop_field_ground.hpp"
+#include "skyobs/sim/gusts/gusty_path_flight.hpp"
+#include "skyobs/sim/gusts/von_karman_gusts.hpp"
 #include "skyobs/slam/pinhole_camera.hpp"
 
 namespace skyobs::slam::test_data {
@@ -28,20 +28,20 @@ struct Shot {
 /// rad, at camera_rate / every Hz (every k-th image of the 32 Hz camera).
 inline std::vector<Shot> fly(double straight, double turn, int every, std::uint64_t seed = 7) {
   using namespace skyobs::sim;
-  coverage::DubinsSegment leg;
+  firmware::DubinsSegment leg;
   leg.start.p_W = Eigen::Vector2d(0.0, 0.0);
   leg.start.psi = 0.0;
   leg.length = straight;
-  std::vector<coverage::DubinsSegment> segments{leg};
+  std::vector<firmware::DubinsSegment> segments{leg};
   if (turn > 0.0) {
-    coverage::DubinsSegment arc;
+    firmware::DubinsSegment arc;
     arc.start = leg.end();
     arc.turn_radius = kTurnRadius;
     arc.length = kTurnRadius * turn;
     segments.push_back(arc);
   }
   const gusts::VonKarmanGusts gust_field(gusts::VonKarmanParams::low_altitude(kAltitude, 7.7), seed);
-  const gusts::GustyPathFlight flight(coverage::DubinsPath(segments), kAltitude, kAirspeed, gust_field);
+  const gusts::GustyPathFlight flight(firmware::DubinsPath(segments), kAltitude, kAirspeed, gust_field);
   const camera::CameraConfig cam;
   std::vector<Shot> shots;
   const auto samples = flight.fly(cam.rate_hz);

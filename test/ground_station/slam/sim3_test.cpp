@@ -138,8 +138,8 @@ TEST(SlamSim3Test, PoseGraphOptimisationSpreadsTheLoopCorrection) {
 // few ground metres apart, their map points on the field, each at its pixel to 0.3 px but 3 %
 // off in depth along its ray (monocular triangulation over short baselines), 10 % wrong
 // correspondences. Horn's 3-D fit inherits the depth errors; the refinement on the pixels
-// (ORB-SLAM's OptimizeSim3) takes the similarity from the directions (issue 12: a loop on
-// the 3-D fit alone made the map worse).
+// (ORB-SLAM's OptimizeSim3) takes the similarity from the directions (a loop on the 3-D fit
+// alone makes the map worse).
 TEST(SlamSim3Test, RefinementOnThePixelsBeatsTheThreeDimensionalFit) {
   PinholeCamera cam;
   const Sim3 truth(1.02, Eigen::AngleAxisd(0.05, Eigen::Vector3d(0.1, 0.2, 1.0).normalized()).toRotationMatrix(),

@@ -14,4 +14,4 @@ target_include_directories(sim_camera_cli_test SYSTEM PRIVATE ${OpenCV_INCLUDE_D
 target_compile_definitions(sim_camera_cli_test PRIVATE SKYOBS_CAMERA_BIN="$<TARGET_FILE:skyobs-camera>")
 add_dependencies(sim_camera_cli_test skyobs-camera)
 
-# `skyobs crop --fly-only` is tested with the command, in test/ground_station/mission.
+# `skyobs crop --fly-only` is tested with the command, in test/sim/missions/crop.

@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: MIT
-#include "sim/camera/down_camera.hpp"
+#include "skyobs/sim/camera/down_camera.hpp"
 
 #include <gtest/gtest.h>
 
@@ -11,8 +11,8 @@
 #include <opencv2/features2d.hpp>
 #include <opencv2/imgproc.hpp>
 
-#include "sim/ground/crop_field_ground.hpp"
-#include "sim/ground/image_ground.hpp"
+#include "skyobs/sim/ground/crop_field_ground.hpp"
+#include "skyobs/sim/ground/image_ground.hpp"
 
 namespace {
 

@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: MIT
-#include "sim/camera/scene_config.hpp"
+#include "skyobs/sim/camera/scene_config.hpp"
 
 #include <gtest/gtest.h>
 
@@ -9,7 +9,7 @@
 
 #include <opencv2/imgcodecs.hpp>
 
-#include "sim/ground/image_ground.hpp"
+#include "skyobs/sim/ground/image_ground.hpp"
 
 namespace {
 

@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: MIT
-#include "sim/flight/flight_truth.hpp"
+#include "skyobs/sim/flight/flight_truth.hpp"
 
 #include <cmath>
 #include <memory>
@@ -8,8 +8,8 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
-#include "sim/wind/cumulus_wind_field.hpp"
-#include "sim/wind/uniform_wind_field.hpp"
+#include "skyobs/sim/wind/cumulus_wind_field.hpp"
+#include "skyobs/sim/wind/uniform_wind_field.hpp"
 
 namespace skyobs::sim {
 namespace {
@@ -20,7 +20,7 @@ using firmware::AircraftParams;
 using firmware::AircraftState;
 
 constexpr double kPositionTolerance = 1e-8;  // [m] rounding over 100 composed substeps
-constexpr double kCommandPeriod = 0.1;       // [s] actuator flow period (DESIGN.md)
+constexpr double kCommandPeriod = 0.1;       // [s] actuator flow period (docs/architecture.md)
 
 AircraftState start() {
   AircraftState x;

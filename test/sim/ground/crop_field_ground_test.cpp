@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: MIT
-#include "sim/ground/crop_field_ground.hpp"
+#include "skyobs/sim/ground/crop_field_ground.hpp"
 
 #include <gtest/gtest.h>
 

@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: MIT
-#include "sim/ground/image_ground.hpp"
+#include "skyobs/sim/ground/image_ground.hpp"
 
 #include <gtest/gtest.h>
 

@@ -1,12 +1,12 @@
 // SPDX-License-Identifier: MIT
-#include "sim/gusts/gusty_path_flight.hpp"
+#include "skyobs/sim/gusts/gusty_path_flight.hpp"
 
 #include <gtest/gtest.h>
 
 #include <cmath>
 #include <stdexcept>
 
-#include "sim/coverage/coverage_planner.hpp"
+#include "skyobs/coverage/coverage_planner.hpp"
 
 namespace {
 
@@ -14,9 +14,9 @@ using namespace skyobs::sim;
 
 constexpr double kDeg = 3.14159265358979323846 / 180.0;
 
-coverage::DubinsPath rectangle_plan() {
-  coverage::CoverageConfig cfg;
-  return coverage::DubinsPath(
+skyobs::coverage::DubinsPath rectangle_plan() {
+  skyobs::coverage::CoverageConfig cfg;
+  return skyobs::coverage::DubinsPath(
       plan_coverage({{0, 0}, {1500, 0}, {1500, 800}, {0, 800}}, cfg).segments);
 }
 
@@ -24,25 +24,25 @@ TEST(GustyPathFlightTest, WithoutGustsFliesThePathExactlyLevel) {
   gusts::VonKarmanParams calm;
   calm.sigma = {0.0, 0.0, 0.0};
   const gusts::VonKarmanGusts g(calm, 1, 1.0, 4096);
-  const coverage::DubinsPath path = rectangle_plan();
+  const skyobs::coverage::DubinsPath path = rectangle_plan();
   const gusts::GustyPathFlight flight(path, 150.0, 15.0, g);
   const auto samples = flight.fly(32.0, 120.0);
   ASSERT_EQ(samples.size(), 120u * 32u + 1u);
   for (const auto& f : samples) {
-    const coverage::Pose2 p = path.at(15.0 * f.t);
+    const skyobs::coverage::Pose2 p = path.at(15.0 * f.t);
     EXPECT_NEAR(f.distance, 15.0 * f.t, 1e-6);
     EXPECT_LT((f.p_W.head<2>() - p.p_W).norm(), 1e-6);
     EXPECT_DOUBLE_EQ(f.p_W.z(), 150.0);
     EXPECT_EQ(f.roll, 0.0);
     EXPECT_EQ(f.pitch, 0.0);
-    EXPECT_NEAR(coverage::wrap_angle(f.yaw - p.psi), 0.0, 1e-12);
+    EXPECT_NEAR(skyobs::coverage::wrap_angle(f.yaw - p.psi), 0.0, 1e-12);
   }
 }
 
 TEST(GustyPathFlightTest, LightTurbulencePerturbsByMetresAndAFewDegrees) {
   const gusts::VonKarmanParams light = gusts::VonKarmanParams::low_altitude(150.0, 7.7);
   const gusts::VonKarmanGusts g(light, 77);
-  const coverage::DubinsPath path = rectangle_plan();
+  const skyobs::coverage::DubinsPath path = rectangle_plan();
   const gusts::GustyPathFlight flight(path, 150.0, 15.0, g);
   const auto samples = flight.fly(32.0);
   ASSERT_GT(samples.size(), 1000u);

@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: MIT
-#include "sim/gusts/von_karman_gusts.hpp"
+#include "skyobs/sim/gusts/von_karman_gusts.hpp"
 
 #include <gtest/gtest.h>
 

@@ -1,6 +1,6 @@
 // SPDX-License-Identifier: MIT
 // The simulated flight in a dsaam::System, closed-loop with a scripted firmware node.
-#include "sim/node/flight_sim_node.hpp"
+#include "skyobs/sim/node/flight_sim_node.hpp"
 
 #include <cmath>
 #include <cstdint>
@@ -11,7 +11,7 @@
 #include <gtest/gtest.h>
 
 #include "dsaam/system.hpp"
-#include "sim/wind/cumulus_wind_field.hpp"
+#include "skyobs/sim/wind/cumulus_wind_field.hpp"
 
 namespace skyobs::sim {
 namespace {

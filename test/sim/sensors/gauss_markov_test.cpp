@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: MIT
-#include "sim/sensors/gauss_markov.hpp"
+#include "skyobs/sim/sensors/gauss_markov.hpp"
 
 #include <cmath>
 #include <vector>

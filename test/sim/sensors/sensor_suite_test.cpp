@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: MIT
-#include "sim/sensors/sensor_suite.hpp"
+#include "skyobs/sim/sensors/sensor_suite.hpp"
 
 #include <cmath>
 #include <stdexcept>

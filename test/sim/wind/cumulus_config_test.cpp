@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: MIT
-#include "sim/wind/cumulus_config.hpp"
+#include "skyobs/sim/wind/cumulus_config.hpp"
 
 #include <cmath>
 #include <limits>

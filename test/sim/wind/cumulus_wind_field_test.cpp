@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: MIT
-#include "sim/wind/cumulus_wind_field.hpp"
+#include "skyobs/sim/wind/cumulus_wind_field.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -9,7 +9,7 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
-#include "sim/random/rng.hpp"
+#include "skyobs/sim/random/rng.hpp"
 
 namespace skyobs::sim {
 namespace {

@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: MIT
-#include "sim/wind/gridded_wind_field.hpp"
+#include "skyobs/sim/wind/gridded_wind_field.hpp"
 
 #include <netcdf.h>
 
@@ -14,7 +14,7 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
-#include "sim/random/rng.hpp"
+#include "skyobs/sim/random/rng.hpp"
 #include "test_files.hpp"
 
 namespace skyobs::sim {

@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: MIT
-#include "sim/wind/netcdf_export.hpp"
+#include "skyobs/sim/wind/netcdf_export.hpp"
 
 #include <netcdf.h>
 
@@ -9,8 +9,8 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
-#include "sim/wind/cumulus_wind_field.hpp"
-#include "sim/wind/gridded_wind_field.hpp"
+#include "skyobs/sim/wind/cumulus_wind_field.hpp"
+#include "skyobs/sim/wind/gridded_wind_field.hpp"
 #include "test_files.hpp"
 
 namespace skyobs::sim {

@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: MIT
-#include "sim/wind/wind_field_loader.hpp"
+#include "skyobs/sim/wind/wind_field_loader.hpp"
 
 #include <stdexcept>
 #include <string>
@@ -7,9 +7,9 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
-#include "sim/wind/cumulus_wind_field.hpp"
-#include "sim/wind/gridded_wind_field.hpp"
-#include "sim/wind/netcdf_export.hpp"
+#include "skyobs/sim/wind/cumulus_wind_field.hpp"
+#include "skyobs/sim/wind/gridded_wind_field.hpp"
+#include "skyobs/sim/wind/netcdf_export.hpp"
 #include "test_files.hpp"
 
 namespace skyobs::sim {

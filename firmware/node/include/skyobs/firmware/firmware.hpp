@@ -33,8 +33,8 @@ struct FirmwareCounters {
 };
 
 /// The firmware of one UAV in the cloud mission (thesis 1.4.1.2-1.4.1.3), free of any
-/// transport: each method is one event of the data flow of DESIGN.md, and takes its time
-/// and inputs as arguments. firmware_node.hpp wires it to DSAAM flows.
+/// transport: each method is one event of its data flow (below, and docs/architecture.md),
+/// and takes its time and inputs as arguments. firmware_node.hpp wires it to DSAAM flows.
 ///
 ///   sensors (0.1 s)  -> OnSensors()         wind estimator update, latest reading kept
 ///   plan (10 s)      -> OnPlan()            executor: accept or refuse

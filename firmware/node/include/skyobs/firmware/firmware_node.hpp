@@ -9,7 +9,7 @@
 
 namespace skyobs::firmware {
 
-/// Flow names of one UAV's firmware (DESIGN.md, data flow of the cloud mission).
+/// Flow names of one UAV's firmware (data flow of the cloud mission: docs/architecture.md).
 struct FirmwareFlows {
   std::string sensors;      ///< in:  aircraft_sensors_t, from sim/flight[i]
   std::string plan;         ///< in:  control_plan_t, from gs/planner; empty: no plan input
@@ -22,7 +22,7 @@ struct FirmwareFlows {
   static FirmwareFlows ForUav(int uav_id);
 };
 
-/// Periods of the firmware's outputs (DESIGN.md: 0.1 s actuators, 1 s samples and state).
+/// Periods of the firmware's outputs: 0.1 s actuators, 1 s samples and state.
 struct FirmwareTiming {
   dsaam::Time actuator_period_us = 100000;  ///< [us]
   dsaam::Time sample_period_us = 1000000;   ///< [us] wind_sample and state

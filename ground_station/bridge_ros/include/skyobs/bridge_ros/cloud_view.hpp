@@ -56,7 +56,7 @@ struct ViewUpdate {
   std::optional<ros::Time> clock;   ///< sim time advanced to this
 };
 
-/// The ground-station operator's view of a cloud mission (issue 10), transport-free: it
+/// The ground-station operator's view of a cloud mission, transport-free: it
 /// is fed the decoded flows of the mission (any order within a flow's time order; a
 /// recorded log is in time order) and keeps the ROS messages that show it:
 ///  - tf world -> uav_i from the states, with the attitude the aircraft model implies

@@ -59,7 +59,7 @@ class CalibrationTable {
   long long num_pairs_ = 0;
 };
 
-/// The held-out calibration target of issue 13: realized within `tolerance` of the
+/// The held-out calibration target: realized within `tolerance` of the
 /// expected fraction at 1 and 2 sigma, and at least `three_sigma_ratio` of it at 3 sigma.
 struct CalibrationTarget {
   double tolerance = 0.05;

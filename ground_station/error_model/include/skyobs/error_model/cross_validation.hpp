@@ -76,8 +76,8 @@ class Scoreboard {
 /// Which pairs the Student t law of a trained model (nu, sigma's factor) is fitted on.
 enum class LawSource {
   /// The validation runs (TrainerConfig::fit_law): runs of the training areas that the
-  /// descent did not see. On the crop data this is optimistic for a new area (issue 13:
-  /// each area has its own error scale, so a model is overconfident on an area it never
+  /// descent did not see. On the crop data this is optimistic for a new area (each area
+  /// has its own error scale, so a model is overconfident on an area it never
   /// saw by more than on unseen runs of areas it saw).
   kValidation,
   /// Nested leave-one-area-out (fit_law_out_of_area): each training area predicted by a
@@ -174,8 +174,8 @@ struct HeldOutArea {
   std::vector<double> realized_standard_error() const;
 };
 
-/// Leave-one-area-out cross-validation (issue 13: "held out by mission area, train on the
-/// others"): for each mission of the data in turn, a model trained on the other missions'
+/// Leave-one-area-out cross-validation (held out by mission area, trained on the others):
+/// for each mission of the data in turn, a model trained on the other missions'
 /// graphs predicts this mission's. `pooled` merges the areas' boards, so that every pair is
 /// scored by a model that never saw its area. Deterministic (each training is).
 struct CrossValidation {

@@ -47,8 +47,8 @@ struct EdgeRawData {
 ///    inf;
 ///  - global saliency (idf): 0, 1, 2, 3, 4, 5, 6, inf.
 ///
-/// Beyond the thesis (issue 13, held-out calibration), two attitude features: the angle of
-/// the rotation between the two cameras, and their mean tilt off the nadir. On the crop
+/// Beyond the thesis, for the calibration on held-out areas, two attitude features: the angle
+/// of the rotation between the two cameras, and their mean tilt off the nadir. On the crop
 /// missions the flights differ most in how much of them is spent turning (a 50 m turn radius
 /// at 15 m/s banks the strapdown camera about 25 degrees, and the image turns under it):
 /// short legs (the ring's 450 m) turn every half minute, long ones (the hammer's) seldom.

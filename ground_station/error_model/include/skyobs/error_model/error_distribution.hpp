@@ -21,14 +21,13 @@ namespace skyobs::error_model {
 /// error; NLL and expected fractions below both follow from it. kHalfNormal reproduces the
 /// thesis for comparison. Either way, the NLL and the calibration use the same distribution.
 ///
-/// kStudentT (issue 13, calibration on held-out areas): e = |d|, d ~ t_nu(0, sigma^2 I_3),
+/// kStudentT (for the calibration on held-out areas): e = |d|, d ~ t_nu(0, sigma^2 I_3),
 /// the 3-D Student t, i.e. d = z / sqrt(w / nu), z ~ N(0, sigma^2 I_3), w ~ chi2_nu: a
 /// Gaussian error whose scale itself varies, from run to run, by an inverse-gamma factor.
-/// Measured on the crop dataset (10 runs, 60 s each): once the model's sigma is fitted, the
-/// spread of e / sigma within one run is near Maxwell, but the run's own scale (the
-/// realisation of its drift) varies by a factor of 3 between runs (0.53 to 1.65 of the
-/// model's sigma, held out) and is not visible in the graph's features, so that over runs
-/// e / sigma has heavier tails than Maxwell (more pairs within 1 sigma, fewer within 3).
+/// On the crop dataset, once the model's sigma is fitted, the spread of e / sigma within one
+/// run is near Maxwell, but the run's own scale (the realisation of its drift) varies between
+/// runs and is not visible in the graph's features, so that over runs e / sigma has heavier
+/// tails than Maxwell (more pairs within 1 sigma, fewer within 3; docs/results/slam_tuning.md).
 /// Its nu (degrees of freedom, > 0; Maxwell as nu -> infinity) is fitted on data, see
 /// Trainer; sigma is the scale of d (not its standard deviation, which is
 /// sigma sqrt(nu / (nu - 2)) for nu > 2).

@@ -65,12 +65,12 @@ enum class BaselineGauge {
   /// Keyframe 0's pose and keyframe 1's largest baseline coordinate held fixed, as a
   /// monocular SLAM initialises its map. The uncertainty then grows from keyframe 0: a
   /// pair far from it gets the drift of the whole map, which the alignment of the snapshot
-  /// removed from e_kl; scored against e_kl this is pessimistic by construction (issue 13:
-  /// 1.000 of the pairs within 1 sigma on the crop dataset). Kept for comparison and tests.
+  /// removed from e_kl; scored against e_kl this is pessimistic by construction (on the crop
+  /// dataset every pair falls within 1 sigma). Kept for comparison and tests.
   kFirstKeyframe,
 };
 
-/// The Hessian baseline of issue 13: the covariance of the keyframe positions that the
+/// The Hessian baseline: the covariance of the keyframe positions that the
 /// bundle adjustment's Gauss-Newton Hessian J^T J implies, which thesis 3.2 argues against
 /// and the learned model is compared with.
 struct HessianBaseline {
@@ -96,8 +96,9 @@ struct HessianBaseline {
 /// Computes the Hessian baseline: the Gauss-Newton information J^T J (Jacobians by Ceres'
 /// autodiff), the landmarks marginalised exactly by their Schur complement (nothing is
 /// dropped), the gauge-fixed pose information inverted densely (Eigen LLT). Bit for bit
-/// reproducible (Ceres' Covariance with SPARSE_QR agreed to ~1e-14 but varied in the last
-/// bits between calls in one process, and was 5-10x slower).
+/// reproducible (Ceres' Covariance with SPARSE_QR agrees to ~1e-14 but varies in the last
+/// bits between calls in one process, and is several times slower:
+/// docs/results/slam_tuning.md).
 ///
 /// Residuals: r = (pi(R_CM p_M + p_CM) - uv) / sigma per observation (its own sigma, else
 /// pixel_sigma), so that J^T J is the Fisher information and its inverse the covariance;
@@ -118,11 +119,11 @@ struct HessianBaseline {
 /// whose residual is, to first order, P d with d the position error and
 ///   P = I - G (G^T G)^-1 G^T  (orthogonal projector off the similarities, 3K x 3K),
 /// so Cov(aligned positions) = P C0 P, the same whatever gauge C0 was computed in (P G = 0),
-/// and Cov(p_k - p_l) is read from it as before. Decision (issue 13, the thesis compares
-/// with no baseline): positions only, every keyframe weighted alike, as the ATE's Umeyama
-/// fit. The snapshots' alignment (crop_snapshot.cpp) also fits each camera's optical axis,
-/// which pins the rotation about a straight leg a little better; that second-order
-/// difference is neglected. Keyframes on one line leave the rotation about it without
+/// and Cov(p_k - p_l) is read from it as before. The thesis compares with no baseline, so
+/// the alignment is skyobs' choice: positions only, every keyframe weighted alike, as the
+/// ATE's Umeyama fit. The snapshots' alignment (crop_snapshot.cpp) also fits each camera's
+/// optical axis, which pins the rotation about a straight leg a little better; that
+/// second-order difference is neglected. Keyframes on one line leave the rotation about it without
 /// effect on the positions: G then has rank 6 and P removes 6 directions (a rank-revealing
 /// QR, deterministic).
 ///

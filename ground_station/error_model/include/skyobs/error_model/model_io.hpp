@@ -24,10 +24,9 @@ namespace skyobs::error_model {
 ///
 /// "baseline_sigma" (optional, evaluation only): [m] the Hessian baseline's sigma_kl
 /// (hessian_baseline.hpp) of every pair k < l, the strict upper triangle row by row,
-/// n (n - 1) / 2 values, all finite and > 0. It was added within version 1: a file without
-/// it is a version-1 graph as before (GraphSample::baseline_sigma stays empty), so old
-/// datasets still read; a list of the wrong length or with a value <= 0 is an error naming
-/// the file.
+/// n (n - 1) / 2 values, all finite and > 0. A version-1 file may omit it
+/// (GraphSample::baseline_sigma then stays empty), so datasets without a baseline read; a
+/// list of the wrong length or with a value <= 0 is an error naming the file.
 ///
 /// A model file:
 ///   { "format": "skyobs.error_model.model", "version": 1,

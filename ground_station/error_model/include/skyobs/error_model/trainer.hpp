@@ -28,7 +28,7 @@ struct TrainerConfig {
   /// first, seed mixed with its index for the others); the one kept is that of the lowest
   /// validation NLL at its best epoch (the lowest final training NLL without validation
   /// graphs). With few graphs the descent ends in optima of quite different quality from
-  /// seed to seed; their validation NLL ranks them as the held-out areas do (issue 13).
+  /// seed to seed; their validation NLL ranks them as the held-out areas do.
   /// 1: the thesis' single training.
   int initialisations = 1;
   /// kStudentT only: after the descent, refit the law's nu and a common factor of sigma by
@@ -79,13 +79,13 @@ StudentTLawFit fit_student_t_law(const ErrorModel& model, const std::vector<Grap
 StudentTLawFit fit_student_t_law(const PairErrors& pairs);
 
 /// The (nu, a) whose expected fractions within 1, 2 and 3 sigma best match the realized ones
-/// over every pair of the samples (least squares: calibration_sse), the table issue 13
-/// scores. Maximum likelihood weighs every pair's density, which the bulk of the pairs
-/// decides; the fractions at 2 and 3 sigma are decided by the tails (issue 13: on the crop
-/// dataset the maximum-likelihood nu of 4.8 left the held-out pairs 0.07 short within
-/// 2 sigma and 0.07 within 3, with 1 sigma right). nu on the grid of fit_student_t_law, a on
-/// a log grid of step 0.002 (the realized fractions are steps in a: no bisection), the first
-/// minimum kept: deterministic.
+/// over every pair of the samples (least squares: calibration_sse), the table the held-out
+/// calibration target scores (calibration.hpp). Maximum likelihood weighs every pair's
+/// density, which the bulk of the pairs decides; the fractions at 2 and 3 sigma are decided
+/// by the tails (on the crop dataset the maximum-likelihood fit leaves the held-out pairs
+/// short within 2 and 3 sigma: docs/results/slam_tuning.md). nu on the grid of
+/// fit_student_t_law, a on a log grid of step 0.002 (the realized fractions are steps in a:
+/// no bisection), the first minimum kept: deterministic.
 /// @throws std::invalid_argument as fit_student_t_law().
 StudentTLawFit fit_student_t_law_to_calibration(const ErrorModel& model,
                                                 const std::vector<GraphSample>& samples);

@@ -62,13 +62,13 @@ struct OptimizerOptions {
   /// start always does. A restart exists to find a better basin; the basins are those of
   /// the paths' geometry and of the wind's scales, which every k-th sample of 1 Hz paths
   /// still shows, so they rank alike on the subsample. (A departure from the thesis, which
-  /// ran every basin-hopping step on all the samples; tested on a warm start in a poor
+  /// runs every basin-hopping step on all the samples; tested on a warm start in a poor
   /// basin.)
   int restart_subsample_stride = 1;
   /// [-] ...by more than this in the subsample's log likelihood. Two runs that end in one
   /// basin differ by up to the tolerances there (flat directions: a length scale drifting
   /// towards its bound); a basin better by 0.1 on all the samples shows about 0.1 / k on
-  /// the subsample, and 0.1 is the tolerance on a fit's log likelihood.
+  /// the subsample, and 0.1 is the accuracy asked of a fit's log likelihood.
   double restart_screening_margin = 0.05;
   /// [-] ...but only on sets of at least this many samples: below, evaluations are cheap
   /// and the subsample would hold too few samples to show the basins.
@@ -80,14 +80,11 @@ struct OptimizerOptions {
   /// step changes L by less than 1e-4 or the projected gradient is below 1e-2. 1e-4 in a
   /// log likelihood is a likelihood ratio of 1.0001; what it leaves unconverged are flat
   /// directions (a length scale drifting towards its bound), which move the posterior as
-  /// little. On `skyobs gp bench --sizes 600 --seed S --restarts 4`, S = 1..12 (warm start
-  /// from the fit without the last 10 s of samples), the warm-start run takes 5 to 15
-  /// evaluations (7 to 23 with 1e-5) and ends within 0.0042 of the tight fit (0.029 on
-  /// the bench's default set, seed 2024, whose l_y and l_t drift to their upper bound),
-  /// and the screened restart adds 16 to 44 evaluations on the subsample, each about a
-  /// fifth of the cost of one on all the samples. Over 12 seeds of `skyobs batch --scenarios all`
-  /// the mission's figures stay within their spread of the previous preset (1e-5, restarts
-  /// on all the samples): ground_station/gp/README.md.
+  /// little. The warm start then takes a handful of evaluations and ends within a few
+  /// thousandths of the tight fit, the screened restart costs subsample evaluations only (a
+  /// fifth of the cost of one on all the samples), and the mission's figures stay within
+  /// their spread of the tight tolerances (1e-5, restarts on all the samples); figures of
+  /// `skyobs gp bench` and `skyobs batch`: ground_station/gp/README.md.
   static OptimizerOptions Online();
 };
 

@@ -9,8 +9,8 @@ namespace skyobs::gp {
 
 /// The kernel is truncated to exactly 0 where exp(-r^2 / 2) < e^-46 ~ 1e-20, r^2 / 2 > 46:
 /// such entries are below double precision next to the diagonal, and left alone they
-/// underflow into subnormal numbers that slow the Cholesky factorisation down a
-/// hundredfold (measured: 85 ms instead of 6 ms at n = 600 with l = 10 m over 1 km). The
+/// underflow into subnormal numbers that slow the Cholesky factorisation down by an order
+/// of magnitude (docs/results/slam_tuning.md). The
 /// truncated matrix differs from the exact one by at most 1e-20 sigma_f^2 per entry.
 inline constexpr double kMaxHalfSquaredDistance = 46.0;  // [-]
 

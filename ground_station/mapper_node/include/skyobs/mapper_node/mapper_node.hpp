@@ -11,7 +11,7 @@
 
 namespace skyobs::mapper {
 
-/// Flow names of gs/mapper (DESIGN.md, data flow of the cloud mission).
+/// Flow names of gs/mapper (data flow of the cloud mission: docs/architecture.md).
 struct MapperFlows {
   std::vector<std::string> wind_samples;  ///< in:  wind_sample_t, one flow per UAV
   std::string model;                      ///< out: gp_model_t, to gs/planner
@@ -21,7 +21,7 @@ struct MapperFlows {
   static MapperFlows ForFleet(int num_uavs);
 };
 
-/// Period of the model output (DESIGN.md: 10 s, the re-planning period of thesis 1.4.1.3).
+/// Period of the model output: 10 s, the re-planning period of thesis 1.4.1.3.
 struct MapperTiming {
   dsaam::Time model_period_us = 10000000;  ///< [us]
   dsaam::Time start_us = 10000000;         ///< [us] first model

@@ -11,7 +11,7 @@
 
 namespace skyobs::planner {
 
-/// Flow names of gs/planner (DESIGN.md, data flow of the cloud mission).
+/// Flow names of gs/planner (data flow of the cloud mission: docs/architecture.md).
 struct PlannerFlows {
   std::string model;                ///< in:  gp_model_t, from gs/mapper
   std::vector<std::string> states;  ///< in:  aircraft_state_t, one flow per UAV

@@ -25,9 +25,7 @@ struct SpsaOptions {
   /// The first step over the perturbation c. The thesis sets them "at same order". 2 is
   /// the default: SPSA's estimate of each gradient component carries the other components
   /// as noise, so |g_hat| overstates the useful slope by about sqrt(p) and a step of c
-  /// converges slowly (measured: on a 12-dimensional quadratic, 400 iterations end 0.19
-  /// from the maximum at 1, 0.06 at 2; on `skyobs plan bench`, mean U_tot over four seeds
-  /// 0.699 at 1, 0.716 at 2, 0.674 at 4, 0.729 at 8: no clear gain beyond 2).
+  /// converges slowly; beyond 2 there is no clear gain (docs/results/slam_tuning.md).
   double initial_step = 2.0;
   void Validate(int dimension) const;  ///< @throws std::invalid_argument
 };

@@ -21,8 +21,8 @@ struct EdgeFeatureRanges {
   void validate() const;
 };
 
-/// The features X_ij of one covisibility edge from which the error model (issue 13; thesis
-/// 3.3.1, 3.4.1) learns its weight: over the landmarks both keyframes observe, histograms of
+/// The features X_ij of one covisibility edge from which the error model (thesis 3.3.1,
+/// 3.4.1) learns its weight: over the landmarks both keyframes observe, histograms of
 /// the parallax angle between the two camera centres, the mean distance to them, the number
 /// of observations in other keyframes and the global saliency (idf of the landmark's word).
 /// Bins are uniform over [0, max); values at or above max go to the last bin.

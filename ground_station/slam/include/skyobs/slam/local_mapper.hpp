@@ -17,19 +17,17 @@ struct LocalMapperConfig {
   double min_found_ratio = 0.25;      // [-] culling: found / visible of a recent point
   int cull_after_keyframes = 2;       // [-] culling: a point this old needs > 2 observations
   // Duplicate fusion with the neighbours (ORB-SLAM's SearchInNeighbors, monocular values).
-  // Off by default: on the ring (crop_ring.yaml) with 20 it closed fewer loops over the first
-  // 1300 s but drifted more between them (1.07 m ATE against 0.35 m without it); over the
-  // first 2900 s the cascade of loops came back on the later laps and bad loops still broke
-  // the map (17.7 m against 13.7 m, issue 12).
+  // Off by default: on the ring it drifts more between loops and does not keep bad loops
+  // from breaking the map (docs/results/slam_tuning.md).
   int fusion_neighbours = 0;          // [-] best covisible keyframes searched (0: no fusion; ORB-SLAM 20)
   int fusion_second_neighbours = 5;   // [-] and the best covisible of each of those
   double fusion_radius = 3.0;         // [px] search radius, times the level scale
   bool bundle_adjustment = true;
   // [-] the local BA frees the new keyframe and at most this many of its best covisible
   // keyframes (0: all of them, ORB-SLAM's way); the others that see the freed points are
-  // held. A cap for experiments: late in the irregular area the uncapped BA costs
-  // 11-15 ms a frame; capped at 20 it cost 6-7.5 ms over the first 2400 s (figures of both
-  // caps together: SlamConfig::local_map_max_keyframes).
+  // held. Off by default, for experiments: capped at 20 the local BA costs about half as much
+  // late in a long flight, but the loops land worse (SlamConfig::local_map_max_keyframes;
+  // docs/results/slam_tuning.md).
   int bundle_adjustment_max_keyframes = 0;
 
   /// @throws std::invalid_argument naming the field when a value is out of range.

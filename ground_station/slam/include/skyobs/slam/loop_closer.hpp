@@ -23,40 +23,28 @@ struct LoopCloserConfig {
   int min_bow_matches = 20;        // [-] bag-of-words matches with a candidate for the Sim3
   int min_projected_matches = 40;  // [-] matches after the Sim3-guided projection
   /// [-] of those matches, how many must agree with the current camera re-estimated on them.
-  /// Issue 12: on the whole ring a loop between keyframes 64 apart (4542 -> 4478) passed
-  /// with 40 pose inliers (of 138 matches) and moved its region from 0.11 m to 3.92 m of
-  /// relative error; the 25 others, and every loop of the boustrophedon, hammer and rectangle
-  /// runs flown, had 106-600 (measured). 80 refuses the first and keeps all the others.
+  /// 80: genuine loops of the crop missions have 106-600, while an alias that broke its
+  /// region had 40 (docs/results/slam_tuning.md).
   int min_pose_inliers = 80;
   int essential_min_weight = 100;  // [-] covisibility weight of an essential-graph edge
   int pose_graph_iterations = 20;  // [-]
   int global_ba_iterations = 10;   // [-]
   /// [-] 0: the global BA runs inside the loop's step, which tracks nothing until it ends
-  /// (~3 CPU min at 3700 keyframes on the whole ring, issue 12). N > 0: it runs on a copy of
-  /// the map in a thread of its own (GlobalBundleAdjustmentJob) and is merged when the N-th
-  /// keyframe after the loop's is processed, the SLAM step waiting for it there if need be;
-  /// a loop closed before then cancels it (its own BA covers the whole map again), as in
-  /// ORB-SLAM. On the crop missions a keyframe comes about every 26 images (0.8 s at camera
-  /// rate): 100 keyframes give the BA of a 3700-keyframe map its ~80 s on another core.
-  /// Measured against 0 (issue 12): the first 1300 s of the ring, keyframe ATE 0.35 m against
-  /// 0.60, 9 loops against 5 (tracking goes on over a map only the essential graph corrected),
-  /// 10 % more SLAM CPU (cancelled BAs); a 300 s boustrophedon 0.18 m against 0.29.
+  /// (minutes of CPU on a whole mission's map). N > 0: it runs on a copy of the map in a
+  /// thread of its own (GlobalBundleAdjustmentJob) and is merged when the N-th keyframe after
+  /// the loop's is processed, the SLAM step waiting for it there if need be; a loop closed
+  /// before then cancels it (its own BA covers the whole map again), as in ORB-SLAM. On the
+  /// crop missions a keyframe comes about every 26 images (0.8 s at camera rate): 100
+  /// keyframes leave a whole mission's BA time to finish on another core. Default 100: against
+  /// 0, a lower keyframe ATE and more loops closed for about 10 % more SLAM CPU (cancelled
+  /// BAs; docs/results/slam_tuning.md).
   int global_ba_handover_keyframes = 100;
   bool fix_scale = false;          // [-] Sim3 of scale 1 (never for monocular: scale drifts)
   /// [-] largest move of the current keyframe a loop may make, as a fraction of the path
   /// the keyframes travelled since the loop keyframe. Drift grows with the path; a larger
-  /// correction is place-recognition aliasing (issue 12: on the ring, two legs 177 m apart,
-  /// whose images do not overlap, were matched as one place with 35 Sim3 and 81 pose
-  /// inliers after 2.1 km, a correction of 8 % of the path, and the map moved by 135 m).
-  /// Genuine loops move about 0.02 % (boustrophedon, 200 s: 0.4 m of end-to-start error
-  /// after 2.2 km) to 0.14 % (slam_loop_closing_test's rectangle: 0.005 after 3.8 map
-  /// units, measured); 2 % refuses a 177 m alias over paths up to 8.8 km. A tighter bound
-  /// does not sort the ring's loops: over its first 1300 s (crop_ring.yaml) all 9 move by
-  /// 0.009-0.14 %, and the two that made the end-to-start error worse (0.93 m -> 1.03 m,
-  /// 0.99 m -> 4.0 m) move by 0.09 % and 0.14 %, as much as good ones; with a bound of
-  /// 0.3 % the run is the same (0.35 m ATE, 9 loops, none refused). And good loops move
-  /// more elsewhere: on the irregular area, whole, two that cut the end-to-start error 9x and
-  /// 21x move by 0.48 % and 0.46 %, one by 1.4 % (16 loops, 0.24 m ATE over 78 km).
+  /// correction is place-recognition aliasing (two places matched as one). Default 2 %:
+  /// genuine loops move up to about 1.4 % of the path, the alias seen 8 %; a tighter bound
+  /// does not tell good loops from bad ones (docs/results/slam_tuning.md).
   double max_correction_per_path = 0.02;
   Sim3RansacConfig ransac;
 
@@ -99,8 +87,8 @@ struct LoopResult {
 /// bundle adjustment (in the step, or handed over to a GlobalBundleAdjustmentJob and merged
 /// global_ba_handover_keyframes later).
 ///
-/// A candidate is trusted only if (issue 12: a loop on weak evidence between adjacent legs
-/// of a boustrophedon made the map worse) at least min_bow_matches correspondences agree with
+/// A candidate is trusted only if (a loop on weak evidence, such as between adjacent legs of
+/// a boustrophedon, makes the map worse) at least min_bow_matches correspondences agree with
 /// the refined Sim3, at least min_projected_matches loop points are found by the projection,
 /// at least min_pose_inliers of them agree with the re-estimated pose, and the loop moves
 /// the current keyframe by at most max_correction_per_path of the path travelled since the

@@ -42,19 +42,11 @@ struct SlamConfig {
   double keyframe_ratio = 0.9;      // [-] new keyframe when tracked < ratio x reference's
   int max_keyframe_interval = 30;   // [frames] new keyframe at the latest after this many
   int local_keyframe_neighbours = 10;  // [-] covisible keyframes added to the local map
-  // [-] at most this many keyframes in the tracking's local map (0: no cap). ORB-SLAM2 stops
-  // at 80. The keyframes that share points with the frame come first, most shared first,
-  // then their neighbours. A cap for experiments (the `slam:` section of a crop mission):
-  // late in the irregular area the uncapped local map holds 60-80 keyframes and 15-25
-  // thousand points, and its search and pose optimisation cost 14-17 ms a frame. Capped at
-  // 40 (with the local BA at 20, LocalMapperConfig::bundle_adjustment_max_keyframes), the
-  // irregular area's first 2400 s took 10 % less SLAM CPU without loop correction (35.8
-  // frames per CPU second instead of 32.6; late windows 31-36 ms a frame instead of 38-47),
-  // ATE 0.43 m instead of 0.36. On the ring's first 1300 s the loops landed differently:
-  // ATE 1.01 m instead of 0.35 (10 loops instead of 9, two of each made the end-to-start
-  // error worse; the BA cap alone: 0.69 m). The whole ring with both caps: 24.6 m ATE
-  // against 7.8 m uncapped (46 loops, 9 of them making the end-to-start error worse, 40
-  // global BAs cancelled by the next loop). Not the default.
+  // [-] at most this many keyframes in the tracking's local map (0: no cap; ORB-SLAM2 stops
+  // at 80). The keyframes that share points with the frame come first, most shared first,
+  // then their neighbours. Off by default, for experiments (the `slam:` section of a crop
+  // mission): capped at 40, with the local BA at 20, the SLAM takes about 10 % less CPU but
+  // the ring flown whole had 3x the ATE (docs/results/slam_tuning.md).
   int local_map_max_keyframes = 0;
   int min_features = 100;           // [-] fewer in an image: the frame is skipped
   std::string vocabulary_path = default_vocabulary_path();  // ORB vocabulary (Vocabulary::load)
@@ -137,7 +129,7 @@ class MonocularSlam {
   /// The loops detected (a consistent candidate) but not closed, in order; message says why.
   const std::vector<LoopResult>& rejected_loops() const { return rejected_loops_; }
   const PlaceDatabase& places() const { return places_; }
-  /// [-] A landmark's global saliency for the error model (issue 13): the idf, in the
+  /// [-] A landmark's global saliency for the error model: the idf, in the
   /// vocabulary, of the word of its representative descriptor.
   double saliency(const MapPoint& mp) const { return vocabulary_.saliency(mp.descriptor().data()); }
   /// Relocalisation candidates of a frame (ORB-SLAM's DetectRelocalizationCandidates): the

@@ -51,7 +51,8 @@ struct ReprojectionError {
 ///   dr/dp_C = (1/sigma) [fx/z 0 -fx x/z^2; 0 fy/z -fy y/z^2],
 /// J_l(w) = I + (1 - cos a)/a^2 [w]x + (a - sin a)/a^3 [w]x^2 (a = |w|) the left Jacobian of
 /// SO(3): R(w + dw) = exp([J_l(w) dw]x) R(w) to first order. Either Jacobian may be null.
-/// Automatic differentiation spent a third of the pose optimisation's time in dual numbers.
+/// Written out because automatic differentiation spends much of the pose optimisation's time
+/// in dual numbers (docs/results/slam_tuning.md).
 void evaluate_reprojection(const ReprojectionError& e, const double* pose, const double* p_M, double* r,
                            double* J_pose, double* J_point);
 
@@ -134,12 +135,13 @@ struct OptimizerConfig {
   int pose_iterations = 10;
   // Stop the pose optimisation after a round that changes no outlier (every inlier inside the
   // Huber loss' quadratic zone): the rounds left would start at their own minimum. ORB-SLAM
-  // runs them all (false); they were 15 % of the tracking's CPU on a boustrophedon.
+  // runs them all (false), a sizeable share of the tracking's CPU for no change of the pose
+  // (docs/results/slam_tuning.md).
   bool pose_stop_when_settled = true;
   /// How a round of the pose optimisation is solved. Both run Levenberg-Marquardt on the same
   /// cost (the Huber loss applied as Ceres' solver does) and end within 1e-3 px of each other
-  /// (optimizer_test); TinySolver without ceres::Solve's per-residual machinery, 2.3-2.9 times
-  /// faster on 300-2000 matches (pose_bench).
+  /// (optimizer_test); TinySolver, without ceres::Solve's per-residual machinery, is the
+  /// faster and the default (pose_bench; docs/results/slam_tuning.md).
   enum class PoseSolver {
     kTinySolver,  // ceres::TinySolver, the matches' residuals stacked in one function
     kCeresSolve,  // ceres::Solve, one residual block per match (DENSE_QR)
@@ -147,15 +149,14 @@ struct OptimizerConfig {
   PoseSolver pose_solver = PoseSolver::kTinySolver;
   int ba_iterations = 10;      // [-] local and initial bundle adjustments
   // [-] bundle adjustments freeing more keyframes solve the reduced camera system with a
-  // sparse Cholesky (Ceres' SPARSE_SCHUR) instead of a dense one, whose n^3 stalled a whole
-  // ring at 1600 keyframes (a 20 s profile of its global BA: 77 % in the dense
-  // factorisation). Local BAs (dozens of keyframes) stay dense.
+  // sparse Cholesky (Ceres' SPARSE_SCHUR) instead of a dense one, whose n^3 stalls the global
+  // BAs of a whole mission (docs/results/slam_tuning.md). Local BAs (dozens of keyframes)
+  // stay dense.
   int dense_schur_max_keyframes = 200;
   /// How a bundle adjustment past dense_schur_max_keyframes solves its reduced camera system.
-  /// CHOLMOD by default: on a synthetic 3700-keyframe map of 4.3 million observations
-  /// (global_ba_bench 37 100) its BA took 65.8 CPU s against 118.6 with Eigen's simplicial
-  /// Cholesky, to the same cost and poses (Ceres' linear solver 24.6 s against 66.7 on a
-  /// quieter machine); conjugate gradients were 7x slower than Eigen at 1000 keyframes.
+  /// CHOLMOD by default: on a whole mission's map it takes about half the CPU of Eigen's
+  /// simplicial Cholesky, to the same cost and poses; conjugate gradients are the slowest
+  /// (global_ba_bench; docs/results/slam_tuning.md).
   enum class LargeSolver {
     kEigenSparseSchur,   // SPARSE_SCHUR, Eigen's simplicial Cholesky
     kSuiteSparseSchur,   // SPARSE_SCHUR, CHOLMOD (supernodal; limit_blas_to_one_thread)
@@ -192,8 +193,8 @@ struct OptimizationSummary {
 /// leaves the outliers as they were, every inlier within the Huber loss' quadratic zone, ends
 /// the optimisation: the next would start at its own minimum. Each round is solved by
 /// ceres::TinySolver (Ceres' dense Levenberg-Marquardt, the loss folded into its residuals
-/// as Ceres' solver applies it): the pose ceres::Solve gives to 1e-3 px, 2.3-2.9 times faster
-/// (pose_bench).
+/// as Ceres' solver applies it): the pose ceres::Solve gives to 1e-3 px, faster
+/// (OptimizerConfig::PoseSolver).
 OptimizationSummary optimize_pose(Frame* f, const PinholeCamera& cam,
                                   const OptimizerConfig& config = OptimizerConfig{});
 

@@ -16,10 +16,9 @@ struct OrbConfig {
   float scale_factor = 1.2f;  // [-] between pyramid levels
   int num_levels = 8;         // [-]
   // [-] FAST intensity threshold tried first (ORB-SLAM's iniThFAST is 20). 30 here: on the
-  // rendered crop fields FAST at 20 finds ~11 000 corners in the full-size level, which cost
-  // most of the extraction, for the 3000 kept; at 30, 98.6 % of the features kept are the
-  // same and an image takes 10.5 ms instead of 14.2 (orb_bench), and over the whole
-  // boustrophedon the SLAM ran at 40 frames per CPU second instead of 32 (ATE 0.004 %).
+  // rendered crop fields FAST at 20 finds several times more corners than are kept, and
+  // scoring them is most of the extraction; at 30 nearly the same features are kept in about
+  // a quarter less time (orb_bench; docs/results/slam_tuning.md).
   int fast_threshold = 30;
   int min_fast_threshold = 12;  // [-] retried with when the first gives fewer than num_features
                                 //     corners (ORB-SLAM's minThFAST; low-contrast crop fields)
@@ -42,9 +41,9 @@ struct OrbConfig {
 ///
 /// Two FAST thresholds, as ORB-SLAM: the corners are detected at fast_threshold, and again at
 /// min_fast_threshold only when that gives fewer than num_features. FAST's scoring of every
-/// candidate pixel is most of the extraction: on the rendered crop fields about a fifth of
-/// the pixels pass at 12, half as many at 20, and the corners kept (the best by FAST score,
-/// then Harris) are nearly the same (98 % on the frames measured), for 40 % less time.
+/// candidate pixel is most of the extraction, and a higher threshold passes fewer pixels
+/// while the corners kept (the best by FAST score, then Harris) stay nearly the same
+/// (OrbConfig::fast_threshold; docs/results/slam_tuning.md).
 class OrbExtractor {
  public:
   /// @throws std::invalid_argument if config is invalid.

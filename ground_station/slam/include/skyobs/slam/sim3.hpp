@@ -76,8 +76,8 @@ Sim3Result ransac_sim3(const std::vector<Eigen::Vector3d>& p1, const std::vector
 /// monocular map point is far less certain than its direction (at 150 m over a flat field,
 /// a point triangulated from keyframes a few metres apart is metres off along its ray but a
 /// pixel off across it); fitting the pixels takes the similarity from the directions. An
-/// estimate from the 3-D fit alone was metres wrong on adjacent legs of the boustrophedon
-/// (issue 12: the loop raised the end-to-start error from 0.33 m to 0.76 m).
+/// estimate from the 3-D fit alone can be metres wrong between adjacent legs of a
+/// boustrophedon, and its loop then makes the map worse (docs/results/slam_tuning.md).
 /// Single-threaded Ceres, deterministic.
 /// @throws std::invalid_argument if the sizes differ.
 Sim3Result refine_sim3(const Sim3& S12, const std::vector<Eigen::Vector3d>& p1, const std::vector<Eigen::Vector3d>& p2,

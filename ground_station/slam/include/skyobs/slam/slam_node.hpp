@@ -19,7 +19,7 @@
 
 namespace skyobs::slam {
 
-/// Flow names of gs/slam (DESIGN.md, data flow of the crop mission).
+/// Flow names of gs/slam (data flow of the crop mission: docs/architecture.md).
 struct SlamFlows {
   std::string images = "camera/image";            ///< in:  camera_image_t, at the camera rate
   std::string keyframes = "slam/keyframe";        ///< out: keyframe_t, observation flow

@@ -36,7 +36,7 @@ struct VocabularyConfig {
 /// the bitwise majority of the cluster), whose leaves are the words. Each word carries its
 /// inverse document frequency over the training images,
 ///   idf_i = ln(N / n_i)     (N images, n_i of them containing word i),
-/// which is also the landmark's "global saliency" of the error model (issue 13): a word
+/// which is also the landmark's "global saliency" of the error model: a word
 /// common to every image says nothing about the place.
 ///
 /// An image becomes a bag of words with tf-idf weights w_i = (n_id / n_d) idf_i (n_id

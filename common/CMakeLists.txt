@@ -1,0 +1,8 @@
+# SPDX-License-Identifier: MIT
+# common/: what firmware, ground station and simulation share, below all three (DSAAM stays
+# apart: it depends on nothing of skyobs).
+#   config  skyobs::config  the YAML readers of mission files and their sections
+#   util    skyobs::util    command-line helpers: this executable's path, child processes,
+#                           files written atomically
+add_subdirectory(config)
+add_subdirectory(util)

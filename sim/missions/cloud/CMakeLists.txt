@@ -1,0 +1,37 @@
+# SPDX-License-Identifier: MIT
+# sim/missions/cloud: the cloud mission of thesis chapter 1 assembled: three UAVs' flight and
+# firmware, the mapper and the planner under DSAAM, in process or one process per node
+# (cloud_run), its report against the true wind (cloud_report) and its replay from the log
+# (cloud_replay); the commands `skyobs cloud`, `skyobs replay`, `skyobs batch`.
+skyobs_add_library(skyobs_cloud_mission ALIAS skyobs::cloud_mission
+  SOURCES
+    src/cloud_mission.cpp
+    src/cloud_run.cpp
+    src/cloud_report.cpp
+    src/cloud_replay.cpp
+  INCLUDE ${CMAKE_CURRENT_SOURCE_DIR}/include
+  PUBLIC_DEPS skyobs::mission yaml-cpp Eigen3::Eigen nlohmann_json::nlohmann_json dsaam::dsaam
+              dsaam::lcm skyobs::msgs skyobs::sim_wind
+  PRIVATE_DEPS skyobs::sim_flight_sim_node skyobs::firmware_node skyobs::mapper_node
+               skyobs::planner_node skyobs::sim_random fmt::fmt)
+
+# `skyobs cloud --transport dds`, when Cyclone DDS was found (SKYOBS_WITH_DDS).
+if(TARGET dsaam::dds)
+  target_link_libraries(skyobs_cloud_mission PRIVATE dsaam::dds)
+  target_compile_definitions(skyobs_cloud_mission PRIVATE SKYOBS_MISSION_WITH_DDS)
+endif()
+
+skyobs_add_command(cloud SOURCES tools/cloud_command.cpp
+  DEPS skyobs::cloud_mission skyobs::util CLI11::CLI11 fmt::fmt)
+target_compile_definitions(skyobs-cloud PRIVATE SKYOBS_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+
+skyobs_add_command(replay SOURCES tools/replay_command.cpp
+  DEPS skyobs::cloud_mission skyobs::util CLI11::CLI11)
+
+skyobs_add_command(batch SOURCES tools/batch_command.cpp
+  DEPS skyobs::mission skyobs::util CLI11::CLI11 fmt::fmt nlohmann_json::nlohmann_json)
+add_dependencies(skyobs-batch skyobs-cloud)
+
+# The figure scripts sit beside the commands, which find them there.
+configure_file(tools/plot_cloud.py ${CMAKE_BINARY_DIR}/tools/plot_cloud.py COPYONLY)
+configure_file(tools/plot_batch.py ${CMAKE_BINARY_DIR}/tools/plot_batch.py COPYONLY)

@@ -1,0 +1,90 @@
+// SPDX-License-Identifier: MIT
+#pragma once
+
+#include <cstdint>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "dsaam/node.hpp"
+#include "dsaam/time.hpp"
+#include "skyobs/sim/wind/wind_field.hpp"
+#include "skyobs/mission/cloud_config.hpp"
+
+namespace skyobs::sim {
+class FlightSim;
+}
+namespace skyobs::firmware {
+class Firmware;
+}
+namespace skyobs::mapper {
+class WindMapper;
+}
+namespace skyobs::planner {
+class FleetPlanner;
+}
+
+namespace skyobs::mission {
+
+/// Wall time spent in the ground station's two expensive steps, for timing.json only (no
+/// result depends on it). Each field is written by one node's thread and read after the run.
+struct GroundStationWallTimes {
+  double gp_fit_s = 0.0;    ///< [s] hyperparameter learning + model snapshots
+  int gp_fits = 0;          ///< [-] model steps
+  double planning_s = 0.0;  ///< [s] fleet plans
+  int plans = 0;            ///< [-] fleet plans made
+};
+
+/// The cloud mission of thesis 1.4 as DSAAM nodes (docs/architecture.md, data flows of the cloud
+/// mission), for any transport:
+///
+///   flight<i>   sim::FlightSim:        firmware<i>/actuators -> flight<i>/sensors, flight<i>/truth
+///   firmware<i> firmware::Firmware:    flight<i>/sensors, planner/plan<i> ->
+///                                      firmware<i>/actuators, /wind_sample, /state
+///   mapper      mapper::WindMapper:    firmware<i>/wind_sample -> mapper/gp_model
+///   planner     planner::FleetPlanner: mapper/gp_model, firmware<i>/state -> planner/plan<i>
+///
+/// The mission owns every component (all are cheap to build) so that each process of a
+/// one-process-per-node run declares the whole topology, and runs its own node. Every seed
+/// derives from the mission seed and the component's name (docs/conventions.md, determinism).
+/// Times: sensors, actuators and truth every 0.1 s from 0; wind samples and states every
+/// dt from dt; models and plans every replan period from the first replan period. The run
+/// stops after the messages of t = duration, so the mission covers [0, duration].
+class CloudMission {
+ public:
+  /// @throws std::invalid_argument on a bad config or wind field.
+  explicit CloudMission(const CloudMissionConfig& config);
+  ~CloudMission();
+  CloudMission(const CloudMission&) = delete;
+  CloudMission& operator=(const CloudMission&) = delete;
+
+  const CloudMissionConfig& config() const { return config_; }
+  /// The true wind (the sim's; the report's reference).
+  const std::shared_ptr<const sim::WindField>& wind() const { return wind_; }
+  /// The initial headings [rad] actually flown (drawn from the seed unless configured).
+  const std::vector<double>& headings() const { return headings_; }
+
+  /// Node names in declaration order: flight0.., firmware0.., mapper, planner.
+  std::vector<std::string> NodeNames() const;
+  /// Declares the flows of the node called `node.name()` (one of NodeNames()).
+  /// @throws std::invalid_argument for another name; dsaam::TopologyError if declared twice.
+  void Declare(dsaam::Node& node);
+  /// Run stop time [us]: just after the messages of t = duration.
+  dsaam::Time stop_utime() const;
+  /// Timestamps of the plans [us] (and of the models): replan period, 2 x, ... <= duration.
+  std::vector<dsaam::Time> PlanTimes() const;
+
+  GroundStationWallTimes& wall_times() { return wall_times_; }
+
+ private:
+  CloudMissionConfig config_;
+  std::shared_ptr<const sim::WindField> wind_;
+  std::vector<double> headings_;
+  std::vector<std::unique_ptr<sim::FlightSim>> flights_;
+  std::vector<std::unique_ptr<firmware::Firmware>> firmwares_;
+  std::unique_ptr<mapper::WindMapper> mapper_;
+  std::unique_ptr<planner::FleetPlanner> planner_;
+  GroundStationWallTimes wall_times_;
+};
+
+}  // namespace skyobs::mission

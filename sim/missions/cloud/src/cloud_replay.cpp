@@ -1,0 +1,239 @@
+// SPDX-License-Identifier: MIT
+#include "skyobs/sim/missions/cloud_replay.hpp"
+
+#include <cmath>
+#include <map>
+#include <memory>
+#include <sstream>
+#include <stdexcept>
+
+#include <skyobs/aircraft_state_t.hpp>
+#include <skyobs/control_plan_t.hpp>
+#include <skyobs/gp_model_t.hpp>
+#include <skyobs/wind_sample_t.hpp>
+
+#include "dsaam/codec.hpp"
+#include "dsaam/error.hpp"
+#include "dsaam/lcm/wire.hpp"
+#include "dsaam/system.hpp"
+#include "skyobs/sim/missions/cloud_mission.hpp"
+
+namespace skyobs::mission {
+namespace {
+
+// A recorded message: its DSAAM times and its payload's LCM encoding.
+struct Recorded {
+  dsaam::Time t = 0, next = 0;
+  std::shared_ptr<const void> payload;
+  std::vector<std::uint8_t> bytes;  // payload encoding
+};
+
+template <class T>
+std::vector<Recorded> Collect(const std::vector<LogEvent>& log, const std::string& channel) {
+  std::vector<Recorded> out;
+  for (const LogEvent& e : log) {
+    if (e.channel != channel) continue;
+    const dsaam::lcm::DecodedData d =
+        dsaam::lcm::decode_data(dsaam::codec_for<T>(), e.data.data(), e.data.size());
+    if (!d.ok) {
+      throw std::invalid_argument("replay: recorded '" + channel + "' at utime " +
+                                  std::to_string(e.utime) + ": " + d.error);
+    }
+    Recorded r;
+    r.t = d.message.t;
+    r.next = d.message.next;
+    r.payload = d.message.payload;
+    r.bytes.assign(e.data.begin(), e.data.end() - dsaam::lcm::header_size());
+    out.push_back(std::move(r));
+  }
+  return out;
+}
+
+std::string Seconds(dsaam::Time t) {
+  std::ostringstream os;
+  os << 1e-6 * t << " s";
+  return os.str();
+}
+
+template <class V>
+std::string Pair(const V& a, const V& b) {
+  std::ostringstream os;
+  os.precision(17);
+  os << a << " (replayed) vs " << b << " (recorded)";
+  return os.str();
+}
+
+std::string DiffPlan(const control_plan_t& a, const control_plan_t& b) {
+  if (a.num_slices != b.num_slices) return "num_slices " + Pair(a.num_slices, b.num_slices);
+  if (a.plan_id != b.plan_id) return "plan_id " + Pair(a.plan_id, b.plan_id);
+  for (int j = 0; j < a.num_slices; ++j) {
+    if (a.turn_radius[j] != b.turn_radius[j]) {
+      return "turn_radius[" + std::to_string(j) + "] " + Pair(a.turn_radius[j], b.turn_radius[j]);
+    }
+    if (a.p_in[j] != b.p_in[j]) {
+      return "p_in[" + std::to_string(j) + "] " + Pair(a.p_in[j], b.p_in[j]);
+    }
+  }
+  if (a.utility != b.utility) return "utility " + Pair(a.utility, b.utility);
+  return "encoding";
+}
+
+std::string DiffModel(const gp_model_t& a, const gp_model_t& b) {
+  if (a.num_samples != b.num_samples) return "num_samples " + Pair(a.num_samples, b.num_samples);
+  static const char* kComponent[3] = {"u", "v", "w"};
+  for (int c = 0; c < 3; ++c) {
+    const gp_hyperparameters_t &ha = a.hyperparameters[c], &hb = b.hyperparameters[c];
+    const std::string g = std::string("hyperparameters[") + kComponent[c] + "].";
+    for (int d = 0; d < 3; ++d) {
+      if (ha.length_scale[d] != hb.length_scale[d]) {
+        return g + "length_scale[" + std::to_string(d) + "] " +
+               Pair(ha.length_scale[d], hb.length_scale[d]);
+      }
+    }
+    if (ha.length_scale_t != hb.length_scale_t) {
+      return g + "length_scale_t " + Pair(ha.length_scale_t, hb.length_scale_t);
+    }
+    if (ha.sigma_f != hb.sigma_f) return g + "sigma_f " + Pair(ha.sigma_f, hb.sigma_f);
+    if (ha.sigma_n != hb.sigma_n) return g + "sigma_n " + Pair(ha.sigma_n, hb.sigma_n);
+  }
+  for (int s = 0; s < a.num_samples; ++s) {
+    if (a.samples[s].utime != b.samples[s].utime) {
+      return "samples[" + std::to_string(s) + "].utime " +
+             Pair(a.samples[s].utime, b.samples[s].utime);
+    }
+  }
+  return "encoding (samples' values)";
+}
+
+// Compares what the fresh ground station emits on a flow with the recording.
+template <class T>
+class Checker {
+ public:
+  Checker(std::string flow, std::vector<Recorded> recorded, int* compared,
+          std::string (*diff)(const T&, const T&))
+      : flow_(std::move(flow)), recorded_(std::move(recorded)), compared_(compared), diff_(diff) {}
+
+  void operator()(const T& msg, dsaam::Time t, dsaam::Time next) {
+    const std::string at = "'" + flow_ + "' at t = " + Seconds(t);
+    if (index_ >= recorded_.size()) {
+      throw std::runtime_error(at + ": the replay emits a message the recording does not have");
+    }
+    const Recorded& r = recorded_[index_++];
+    if (r.t != t || r.next != next) {
+      throw std::runtime_error(at + ": timestamps (" + Seconds(t) + ", next " + Seconds(next) +
+                               ") differ from the recording's (" + Seconds(r.t) + ", next " +
+                               Seconds(r.next) + ")");
+    }
+    std::vector<std::uint8_t> bytes;
+    dsaam::codec_for<T>().encode(&msg, bytes);
+    if (bytes != r.bytes) {
+      throw std::runtime_error(at + ": differs from the recording: " +
+                               diff_(msg, *static_cast<const T*>(r.payload.get())));
+    }
+    ++*compared_;
+  }
+
+  std::size_t remaining() const { return recorded_.size() - index_; }
+  const std::string& flow() const { return flow_; }
+
+ private:
+  std::string flow_;
+  std::vector<Recorded> recorded_;
+  std::size_t index_ = 0;
+  int* compared_;
+  std::string (*diff_)(const T&, const T&);
+};
+
+// Publishes a recorded flow again with its recorded times.
+template <class T>
+void Republish(dsaam::Node& node, const std::string& flow, std::vector<Recorded> recorded) {
+  if (recorded.empty()) throw std::invalid_argument("replay: the log has no '" + flow + "'");
+  const dsaam::Time start = recorded.front().t;
+  auto data = std::make_shared<std::vector<Recorded>>(std::move(recorded));
+  auto index = std::make_shared<std::size_t>(0);
+  node.publish<T>(
+      flow,
+      [data, index, flow](dsaam::Time t, T& msg) -> dsaam::Time {
+        if (*index >= data->size()) {
+          // The recording ended (the mission's stop): nothing more will be asked before it.
+          throw std::runtime_error("replay: '" + flow +
+                                   "' asked beyond the recording at t = " + Seconds(t));
+        }
+        const Recorded& r = (*data)[(*index)++];
+        msg = *static_cast<const T*>(r.payload.get());
+        return r.next;
+      },
+      dsaam::OutputOptions{start, dsaam::FlowType::kPrediction, {}});
+}
+
+}  // namespace
+
+ReplayResult ReplayGroundStation(const CloudMissionConfig& config,
+                                 const std::vector<LogEvent>& log) {
+  CloudMission mission(config);
+  const int n = config.num_uavs;
+  dsaam::System system;
+  dsaam::Node& onboard = system.add_node("replay/onboard");
+  for (int i = 0; i < n; ++i) {
+    const std::string id = std::to_string(i);
+    Republish<wind_sample_t>(onboard, "firmware" + id + "/wind_sample",
+                             Collect<wind_sample_t>(log, "firmware" + id + "/wind_sample"));
+    Republish<aircraft_state_t>(onboard, "firmware" + id + "/state",
+                                Collect<aircraft_state_t>(log, "firmware" + id + "/state"));
+  }
+  mission.Declare(system.add_node("mapper"));
+  mission.Declare(system.add_node("planner"));
+
+  ReplayResult result;
+  dsaam::Node& check = system.add_node("replay/check");
+  auto models = std::make_shared<Checker<gp_model_t>>("mapper/gp_model",
+                                                      Collect<gp_model_t>(log, "mapper/gp_model"),
+                                                      &result.models_compared, &DiffModel);
+  check.subscribe<gp_model_t>(
+      "mapper/gp_model",
+      [models](const gp_model_t& m, dsaam::Time t, dsaam::Time next) { (*models)(m, t, next); });
+  std::vector<std::shared_ptr<Checker<control_plan_t>>> plans;
+  for (int i = 0; i < n; ++i) {
+    const std::string flow = "planner/plan" + std::to_string(i);
+    plans.push_back(std::make_shared<Checker<control_plan_t>>(
+        flow, Collect<control_plan_t>(log, flow), &result.plans_compared, &DiffPlan));
+    auto c = plans.back();
+    check.subscribe<control_plan_t>(
+        flow, [c](const control_plan_t& m, dsaam::Time t, dsaam::Time next) { (*c)(m, t, next); });
+  }
+  const dsaam::Topology topology = system.topology();
+  FlowRecorder recorder(topology);
+  system.tap({"mapper/gp_model"}, [&recorder](const std::string& flow, const dsaam::Message& m) {
+    recorder.Record(flow, m);
+  });
+  for (int i = 0; i < n; ++i) {
+    system.tap({"planner/plan" + std::to_string(i)},
+               [&recorder](const std::string& flow, const dsaam::Message& m) {
+                 recorder.Record(flow, m);
+               });
+  }
+  dsaam::RunOptions options;
+  options.stop = mission.stop_utime();
+  try {
+    system.run(options);
+  } catch (const dsaam::NodeError& e) {
+    result.first_difference = e.what();
+  }
+  result.log = recorder.TakeSorted();
+  if (result.first_difference.empty()) {
+    if (models->remaining() > 0) {
+      result.first_difference = "'mapper/gp_model': " + std::to_string(models->remaining()) +
+                                " recorded models were not reproduced";
+    }
+    for (const auto& p : plans) {
+      if (result.first_difference.empty() && p->remaining() > 0) {
+        result.first_difference = "'" + p->flow() + "': " + std::to_string(p->remaining()) +
+                                  " recorded plans were not reproduced";
+      }
+    }
+  }
+  result.identical = result.first_difference.empty();
+  return result;
+}
+
+}  // namespace skyobs::mission

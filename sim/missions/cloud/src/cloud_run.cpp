@@ -1,0 +1,134 @@
+// SPDX-License-Identifier: MIT
+#include "skyobs/sim/missions/cloud_run.hpp"
+
+#include <chrono>
+#include <deque>
+#include <stdexcept>
+
+#include "dsaam/system.hpp"
+#include "dsaam/tap.hpp"
+
+#ifdef SKYOBS_MISSION_WITH_DDS
+#include "dsaam/dds/dds_transport.hpp"
+#endif
+
+namespace skyobs::mission {
+namespace {
+
+constexpr const char* kProgressFlow = "planner/plan0";
+
+}  // namespace
+
+dsaam::Topology CloudTopology(CloudMission& mission) {
+  std::deque<dsaam::Node> nodes;
+  dsaam::TopologyBuilder builder;
+  for (const std::string& name : mission.NodeNames()) {
+    nodes.emplace_back(name);
+    mission.Declare(nodes.back());
+    nodes.back().declare(builder);
+  }
+  return builder.build();
+}
+
+CloudRunOutput RunCloudInProcess(CloudMission& mission, dsaam::Executor executor,
+                                 const ProgressFn& progress) {
+  dsaam::System system;
+  for (const std::string& name : mission.NodeNames()) mission.Declare(system.add_node(name));
+  const dsaam::Topology topology = system.topology();
+  FlowRecorder recorder(topology);
+  system.tap({}, [&recorder, &progress](const std::string& flow, const dsaam::Message& m) {
+    recorder.Record(flow, m);
+    if (progress && flow == kProgressFlow) progress(m.t);
+  });
+  dsaam::RunOptions options;
+  options.stop = mission.stop_utime();
+  options.executor = executor;
+  const dsaam::RunStats stats = system.run(options);
+  CloudRunOutput out;
+  out.log = recorder.TakeSorted();
+  out.ground_station = mission.wall_times();
+  out.wall_s = stats.wall_s;
+  out.messages = stats.messages;
+  return out;
+}
+
+bool CloudDdsAvailable() {
+#ifdef SKYOBS_MISSION_WITH_DDS
+  return true;
+#else
+  return false;
+#endif
+}
+
+namespace {
+
+// Runs `me` over a transport with connect(topology) and run(node) (LcmTransport,
+// DdsTransport), taps on the flows it emits.
+template <class Transport>
+CloudRunOutput RunOver(Transport& transport, CloudMission& mission, dsaam::Node& me,
+                       const dsaam::Topology& topology, const ProgressFn& progress) {
+  FlowRecorder recorder(topology);
+  dsaam::Tap tap([&recorder, &progress](const std::string& flow, const dsaam::Message& m) {
+    recorder.Record(flow, m);
+    if (progress && flow == kProgressFlow) progress(m.t);
+  });
+  for (const dsaam::FlowDesc& f : topology.flows()) {
+    if (f.source == me.name()) me.add_tap(f.name, tap);
+  }
+  transport.connect(topology);
+  me.attach(topology, transport, mission.stop_utime());
+  const auto t0 = std::chrono::steady_clock::now();
+  transport.run(me);
+  tap.finish();
+  CloudRunOutput out;
+  out.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  out.log = recorder.TakeSorted();
+  out.ground_station = mission.wall_times();
+  out.messages = me.emitted();
+  return out;
+}
+
+}  // namespace
+
+CloudRunOutput RunCloudNode(CloudMission& mission, const std::string& node,
+                            const NodeTransportOptions& transport, const ProgressFn& progress) {
+  std::deque<dsaam::Node> nodes;
+  dsaam::TopologyBuilder builder;
+  dsaam::Node* me = nullptr;
+  for (const std::string& name : mission.NodeNames()) {
+    nodes.emplace_back(name);
+    mission.Declare(nodes.back());
+    nodes.back().declare(builder);
+    if (name == node) me = &nodes.back();
+  }
+  if (me == nullptr) throw std::invalid_argument("cloud mission: no node '" + node + "'");
+  const dsaam::Topology topology = builder.build();
+  if (transport.kind == NodeTransportOptions::Kind::kLcm) {
+    dsaam::lcm::LcmTransport lcm(node, transport.lcm);
+    return RunOver(lcm, mission, *me, topology, progress);
+  }
+#ifdef SKYOBS_MISSION_WITH_DDS
+  dsaam::dds::DdsOptions options;
+  options.domain = transport.dds_domain;
+  options.start_timeout_s = transport.start_timeout_s;
+  options.peer_timeout_s = transport.peer_timeout_s;
+  dsaam::dds::DdsTransport dds(node, options);
+  return RunOver(dds, mission, *me, topology, progress);
+#else
+  throw std::runtime_error(
+      "cloud mission: this build has no DDS transport (SKYOBS_WITH_DDS is off: Cyclone DDS "
+      "was not found)");
+#endif
+}
+
+std::vector<LogEvent> MergeParts(const dsaam::Topology& topology,
+                                 std::vector<std::vector<LogEvent>> parts) {
+  std::vector<LogEvent> all;
+  for (auto& p : parts) {
+    for (auto& e : p) all.push_back(std::move(e));
+  }
+  SortCanonically(topology, all);
+  return all;
+}
+
+}  // namespace skyobs::mission

@@ -1,0 +1,261 @@
+// SPDX-License-Identifier: MIT
+// `skyobs batch`: the seeds of each scenario of the cloud mission in parallel processes
+// (each one `skyobs cloud`), resumable, then the comparisons across scenarios (thesis
+// 1.4.2: 80 runs per scenario). See README.md.
+#include <unistd.h>
+
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <deque>
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+#include <map>
+#include <sstream>
+
+#include <fmt/format.h>
+#include <CLI/CLI.hpp>
+#include <nlohmann/json.hpp>
+
+#include "skyobs/util/process.hpp"
+#include "skyobs/mission/cloud_config.hpp"
+
+namespace fs = std::filesystem;
+using nlohmann::json;
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+struct Job {
+  std::string scenario;
+  std::uint64_t seed;
+  fs::path dir;
+};
+
+std::vector<std::string> Split(const std::string& s) {
+  std::vector<std::string> out;
+  std::stringstream ss(s);
+  std::string item;
+  while (std::getline(ss, item, ',')) {
+    if (!item.empty()) out.push_back(item);
+  }
+  return out;
+}
+
+void Bar(std::size_t done, std::size_t total, std::size_t failed, double elapsed, bool tty) {
+  constexpr int kWidth = 30;
+  const int fill = total ? static_cast<int>(kWidth * done / total) : kWidth;
+  const double eta = done ? elapsed / done * (total - done) : 0.0;
+  std::fprintf(stderr, "%sbatch [%s%s] %zu/%zu runs%s  %.0f s, eta %.0f s%s", tty ? "\r" : "",
+               std::string(fill, '#').c_str(), std::string(kWidth - fill, '.').c_str(), done, total,
+               failed ? fmt::format(", {} FAILED", failed).c_str() : "", elapsed, eta,
+               tty ? "" : "\n");
+  std::fflush(stderr);
+}
+
+struct MeanStd {
+  double mean = NAN, std = NAN;
+  int n = 0;
+};
+
+MeanStd Of(const std::vector<double>& v) {
+  MeanStd m;
+  std::vector<double> f;
+  for (double x : v) {
+    if (std::isfinite(x)) f.push_back(x);
+  }
+  m.n = static_cast<int>(f.size());
+  if (f.empty()) return m;
+  double s = 0;
+  for (double x : f) s += x;
+  m.mean = s / f.size();
+  double q = 0;
+  for (double x : f) q += (x - m.mean) * (x - m.mean);
+  m.std = f.size() > 1 ? std::sqrt(q / (f.size() - 1)) : 0.0;
+  return m;
+}
+
+json ToJson(const MeanStd& m) {
+  return {{"mean", std::isfinite(m.mean) ? json(m.mean) : json(nullptr)},
+          {"std", std::isfinite(m.std) ? json(m.std) : json(nullptr)},
+          {"n", m.n}};
+}
+
+double Num(const json& v) {
+  return v.is_number() ? v.get<double>() : NAN;
+}
+
+// Mean and std over runs, per iteration and at the end, per scenario.
+json Aggregate(const std::map<std::string, std::vector<json>>& reports) {
+  json out = json::object();
+  for (const auto& [scenario, runs] : reports) {
+    json s;
+    s["runs"] = runs.size();
+    std::map<double, std::map<std::string, std::vector<double>>> per_t;
+    std::vector<double> battery, box, rmse100, snd100;
+    for (const json& r : runs) {
+      for (const json& it : r.at("iterations")) {
+        auto& m = per_t[it.at("t").get<double>()];
+        for (const char* key : {"rmse_w", "std_mean", "snd_mean", "snd_std"}) {
+          m[key].push_back(Num(it.at(key)));
+        }
+        double alt = 0, bat = 0;
+        for (const json& z : it.at("altitude")) alt += Num(z) / it.at("altitude").size();
+        for (const json& b : it.at("battery")) bat += Num(b) / it.at("battery").size();
+        m["altitude"].push_back(alt);
+        m["battery"].push_back(bat);
+      }
+      battery.push_back(Num(r.at("summary").at("final_battery_mean")));
+      box.push_back(Num(r.at("summary").at("box_rmse_w")));
+      rmse100.push_back(Num(r.at("summary").at("rmse_w_after_100s")));
+      snd100.push_back(Num(r.at("summary").at("snd_std_after_100s")));
+    }
+    json its = json::array();
+    for (const auto& [t, m] : per_t) {
+      json it = {{"t", t}};
+      for (const auto& [key, v] : m) it[key] = ToJson(Of(v));
+      its.push_back(it);
+    }
+    s["iterations"] = its;
+    s["final_battery"] = battery;
+    s["box_rmse_w"] = box;
+    s["final_battery_stats"] = ToJson(Of(battery));
+    s["box_rmse_w_stats"] = ToJson(Of(box));
+    s["rmse_w_after_100s"] = ToJson(Of(rmse100));
+    s["snd_std_after_100s"] = ToJson(Of(snd100));
+    out[scenario] = s;
+  }
+  return out;
+}
+
+std::string Summary(const json& agg) {
+  std::ostringstream os;
+  os << "skyobs batch: comparisons across scenarios (mean +- std over runs)\n";
+  for (const auto& [name, s] : agg.items()) {
+    os << fmt::format(
+        "  {:<10} runs {:>3}  battery left {:.2f} +- {:.2f} %  box RMSE w {:.3f} +- {:.3f} m/s  "
+        "RMSE w after 100 s {:.3f}  snd std {:.3f}\n",
+        name, s.at("runs").get<int>(), 100 * Num(s["final_battery_stats"]["mean"]),
+        100 * Num(s["final_battery_stats"]["std"]), Num(s["box_rmse_w_stats"]["mean"]),
+        Num(s["box_rmse_w_stats"]["std"]), Num(s["rmse_w_after_100s"]["mean"]),
+        Num(s["snd_std_after_100s"]["mean"]));
+  }
+  // Thesis 1.4.2.3: energy-aware scenarios save 20-25 % of what 'No energy' consumes.
+  if (agg.contains("no-energy")) {
+    const double used_ne = 1.0 - Num(agg["no-energy"]["final_battery_stats"]["mean"]);
+    for (const char* s : {"all", "no-info"}) {
+      if (!agg.contains(s)) continue;
+      const double used = 1.0 - Num(agg[s]["final_battery_stats"]["mean"]);
+      const double saving = (used_ne - used) / used_ne;
+      os << fmt::format(
+          "{} '{}' uses {:.1f} % less battery than 'no-energy' ({:.2f} vs {:.2f} % consumed; "
+          "target >= 15 %, thesis 20-25 %)\n",
+          saving >= 0.15 ? "PASS" : "MISS", s, 100 * saving, 100 * used, 100 * used_ne);
+    }
+  }
+  return os.str();
+}
+
+int Main(int argc, char** argv) {
+  int runs = 3, jobs = 2;
+  std::uint64_t first_seed = 1;
+  std::string scenarios = "all,no-info,no-energy", out = "out/batch", config;
+  double duration = 0;
+  int uavs = 0;
+  bool figures = true;
+  CLI::App app{"skyobs batch: seeds x scenarios of the cloud mission, in parallel, resumable"};
+  app.add_option("--runs", runs, "seeds per scenario")
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
+  app.add_option("--first-seed", first_seed, "seeds are first-seed .. first-seed + runs - 1")
+      ->capture_default_str();
+  app.add_option("--scenarios", scenarios, "comma-separated")->capture_default_str();
+  app.add_option("--jobs", jobs, "missions at once")
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
+  app.add_option("--out", out, "output folder")->capture_default_str();
+  app.add_option("--config", config, "mission file (default: skyobs cloud's)");
+  app.add_option("--duration", duration, "[s] override the file's duration");
+  app.add_option("--uavs", uavs, "override the file's fleet size");
+  app.add_flag("!--no-figures", figures, "skip the comparison figures");
+  CLI11_PARSE(app, argc, argv);
+
+  std::vector<Job> todo, all;
+  for (const std::string& s : Split(scenarios)) {
+    skyobs::mission::ScenarioFromString(s);  // rejects a bad name before anything runs
+    for (int k = 0; k < runs; ++k) {
+      const std::uint64_t seed = first_seed + k;
+      Job j{s, seed, fs::path(out) / s / fmt::format("seed-{}", seed)};
+      all.push_back(j);
+      if (!fs::exists(j.dir / "report.json")) todo.push_back(j);  // resumable
+    }
+  }
+  const std::string cloud = skyobs::util::SelfDir() + "/skyobs-cloud";
+  const bool tty = isatty(STDERR_FILENO);
+  std::fprintf(stderr, "batch: %zu runs, %zu already done, %d at once -> %s\n", all.size(),
+               all.size() - todo.size(), jobs, out.c_str());
+  const auto t0 = Clock::now();
+  std::map<pid_t, Job> running;
+  std::deque<Job> queue(todo.begin(), todo.end());
+  std::size_t done = all.size() - todo.size(), failed = 0;
+  std::vector<std::string> failures;
+  Bar(done, all.size(), failed, 0.0, tty);
+  while (!queue.empty() || !running.empty()) {
+    while (!queue.empty() && static_cast<int>(running.size()) < jobs) {
+      Job j = queue.front();
+      queue.pop_front();
+      fs::create_directories(j.dir);
+      std::vector<std::string> args = {cloud,          "--scenario",           j.scenario,
+                                       "--seed",       std::to_string(j.seed), "--out",
+                                       j.dir.string(), "--no-figures"};
+      if (!config.empty()) args.insert(args.end(), {"--config", config});
+      if (duration > 0) args.insert(args.end(), {"--duration", fmt::format("{}", duration)});
+      if (uavs > 0) args.insert(args.end(), {"--uavs", std::to_string(uavs)});
+      running[skyobs::util::Spawn(args, (j.dir / "cloud.log").string())] = j;
+    }
+    int status = 0;
+    const pid_t pid = wait(&status);
+    if (pid < 0) break;
+    const auto it = running.find(pid);
+    if (it == running.end()) continue;
+    if (!WIFEXITED(status) || WEXITSTATUS(status) != 0) {
+      ++failed;
+      failures.push_back((it->second.dir / "cloud.log").string());
+    }
+    ++done;
+    running.erase(it);
+    Bar(done, all.size(), failed, std::chrono::duration<double>(Clock::now() - t0).count(), tty);
+  }
+  if (tty) std::fprintf(stderr, "\n");
+
+  std::map<std::string, std::vector<json>> reports;
+  for (const Job& j : all) {
+    std::ifstream in(j.dir / "report.json");
+    if (in) reports[j.scenario].push_back(json::parse(in));
+  }
+  const json agg = Aggregate(reports);
+  std::ofstream(fs::path(out) / "batch.json") << agg.dump(1) << "\n";
+  const std::string summary = Summary(agg);
+  std::ofstream(fs::path(out) / "summary.txt") << summary;
+  std::cout << summary;
+  if (figures) {
+    const std::string cmd = fmt::format("/usr/bin/python3 '{}/plot_batch.py' '{}'",
+                                        skyobs::util::SelfDir(), out);
+    if (std::system(cmd.c_str()) != 0) std::cerr << "batch: the figures failed (" << cmd << ")\n";
+  }
+  std::cout << "batch: " << (fs::path(out) / "batch.json").string() << "\n";
+  if (failed) {
+    std::cerr << "batch: " << failed << " run(s) failed; see:\n";
+    for (const auto& f : failures) std::cerr << "  " << f << "\n";
+    return 1;
+  }
+  return 0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  return skyobs::util::GuardedMain("batch", Main, argc, argv, 2);
+}

@@ -1,0 +1,270 @@
+// SPDX-License-Identifier: MIT
+// `skyobs cloud`: the cloud mission of thesis 1.4 end to end (firmware, sim, GP mapper,
+// planner under DSAAM), its LCM log, report, summary and figures. See README.md.
+#include <unistd.h>
+
+#include <chrono>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+#include <map>
+#include <mutex>
+#include <optional>
+#include <string>
+#include <thread>
+
+#include <fmt/format.h>
+#include <CLI/CLI.hpp>
+#include <nlohmann/json.hpp>
+
+#include "skyobs/util/process.hpp"
+#include "skyobs/util/atomic_file.hpp"
+#include "skyobs/mission/cloud_config.hpp"
+#include "skyobs/sim/missions/cloud_mission.hpp"
+#include "skyobs/sim/missions/cloud_report.hpp"
+#include "skyobs/sim/missions/cloud_run.hpp"
+#include "skyobs/mission/flow_log.hpp"
+
+namespace fs = std::filesystem;
+using nlohmann::json;
+using namespace skyobs::mission;
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+double Since(Clock::time_point t0) {
+  return std::chrono::duration<double>(Clock::now() - t0).count();
+}
+
+// Prints "cloud: plan 12/30  t = 120/300 s  21.3 s" on stderr: in place on a terminal,
+// one line per tenth of the mission otherwise (CI logs).
+class Progress {
+ public:
+  Progress(std::size_t plans, double duration_s)
+      : plans_(plans), duration_s_(duration_s), tty_(isatty(STDERR_FILENO)), t0_(Clock::now()) {}
+  void operator()(std::int64_t utime) {
+    std::lock_guard<std::mutex> lock(mu_);
+    ++done_;
+    const double t = 1e-6 * utime;
+    const int tenth = plans_ ? static_cast<int>(10 * done_ / plans_) : 10;
+    if (!tty_ && tenth == last_tenth_ && done_ != plans_) return;
+    last_tenth_ = tenth;
+    std::fprintf(stderr, "%scloud: plan %zu/%zu  t = %.0f/%.0f s  %.1f s wall%s", tty_ ? "\r" : "",
+                 done_, plans_, t, duration_s_, Since(t0_), tty_ ? "" : "\n");
+    std::fflush(stderr);
+  }
+  void End() {
+    if (tty_ && done_ > 0) std::fprintf(stderr, "\n");
+  }
+
+ private:
+  std::mutex mu_;
+  std::size_t plans_, done_ = 0;
+  double duration_s_;
+  bool tty_;
+  int last_tenth_ = -1;
+  Clock::time_point t0_;
+};
+
+std::string DefaultConfig() {
+  return std::string(SKYOBS_SOURCE_DIR) + "/launch/missions/cloud.yaml";
+}
+
+std::string DefaultLcmUrl() {
+  // One multicast port per run, so that missions running at once never hear each other.
+  const int port = 20000 + static_cast<int>(getpid() % 20000);
+  return "udpm://239.255.76.67:" + std::to_string(port) + "?ttl=0";
+}
+
+// Likewise one DDS domain per run (ids 1-230; 0, Cyclone's default, is left to others).
+std::uint32_t DefaultDdsDomain() { return 1 + static_cast<std::uint32_t>(getpid() % 230); }
+
+struct Options {
+  std::string config = DefaultConfig();
+  std::string scenario, transport = "inproc", executor = "threads", out = "out/cloud";
+  std::optional<std::uint64_t> seed;
+  std::optional<double> duration;
+  std::optional<int> uavs;
+  std::string lcm_url;
+  std::optional<std::uint32_t> dds_domain;
+  bool figures = true;
+  // One node over LCM or DDS (spawned by --transport lcm|dds).
+  std::string node, part;
+};
+
+// Runs one node over LCM or DDS and writes its part of the log, with its wall times as JSON
+// beside it.
+int RunNode(const Options& o, CloudMission& mission) {
+  NodeTransportOptions transport;
+  transport.kind =
+      o.transport == "dds" ? NodeTransportOptions::Kind::kDds : NodeTransportOptions::Kind::kLcm;
+  transport.lcm.url = o.lcm_url.empty() ? DefaultLcmUrl() : o.lcm_url;
+  // A plan can take a second or two on a loaded machine, and a node waits for the planner.
+  transport.lcm.start_timeout_s = transport.start_timeout_s = 30.0;
+  transport.lcm.peer_timeout_s = transport.peer_timeout_s = 30.0;
+  transport.dds_domain = o.dds_domain.value_or(0);
+  std::optional<Progress> progress;
+  ProgressFn fn;
+  if (o.node == "planner") {
+    progress.emplace(mission.PlanTimes().size(), mission.config().duration_s);
+    fn = [&progress](std::int64_t t) { (*progress)(t); };
+  }
+  const CloudRunOutput out = RunCloudNode(mission, o.node, transport, fn);
+  if (progress) progress->End();
+  WriteLcmLog(o.part, out.log);
+  const json times = {{"node", o.node},
+                      {"wall_s", out.wall_s},
+                      {"gp_fit_s", out.ground_station.gp_fit_s},
+                      {"planning_s", out.ground_station.planning_s},
+                      {"messages", out.messages}};
+  skyobs::util::WriteFileAtomically(o.part + ".json", times.dump());
+  return 0;
+}
+
+CloudRunOutput RunProcesses(const Options& o, CloudMission& mission, const fs::path& out_dir) {
+  const fs::path parts = out_dir / "parts";
+  fs::create_directories(parts);
+  std::vector<std::string> how = {"--transport", o.transport};
+  if (o.transport == "lcm") {
+    how.insert(how.end(), {"--lcm-url", o.lcm_url.empty() ? DefaultLcmUrl() : o.lcm_url});
+  } else {
+    how.insert(how.end(),
+               {"--dds-domain", std::to_string(o.dds_domain.value_or(DefaultDdsDomain()))});
+  }
+  const std::string exe = skyobs::util::SelfExe();
+  std::map<std::string, pid_t> kids;
+  const auto t0 = Clock::now();
+  for (const std::string& name : mission.NodeNames()) {
+    std::vector<std::string> args = {exe,      "--config", (out_dir / "mission.yaml").string(),
+                                     "--node", name,       "--part",
+                                     (parts / (name + ".lcm")).string()};
+    args.insert(args.end(), how.begin(), how.end());
+    kids[name] = skyobs::util::Spawn(args);
+  }
+  std::string failed;
+  for (const auto& [name, pid] : kids) {
+    if (skyobs::util::Wait(pid) != 0) failed += (failed.empty() ? "" : ", ") + name;
+  }
+  if (!failed.empty()) throw std::runtime_error("node process(es) failed: " + failed);
+  CloudRunOutput run;
+  run.wall_s = Since(t0);
+  const dsaam::Topology topology = CloudTopology(mission);
+  std::vector<std::vector<LogEvent>> logs;
+  for (const auto& [name, pid] : kids) {
+    const std::string part = (parts / (name + ".lcm")).string();
+    logs.push_back(ReadLcmLog(part));
+    std::ifstream in(part + ".json");
+    const json t = json::parse(in);
+    run.ground_station.gp_fit_s += t.at("gp_fit_s").get<double>();
+    run.ground_station.planning_s += t.at("planning_s").get<double>();
+    run.messages += t.at("messages").get<std::uint64_t>();
+  }
+  run.log = MergeParts(topology, std::move(logs));
+  fs::remove_all(parts);
+  return run;
+}
+
+int Main(int argc, char** argv) {
+  Options o;
+  CLI::App app{"skyobs cloud: the cloud mapping mission (thesis 1.4), SITL end to end"};
+  app.add_option("--config", o.config, "mission file")->capture_default_str();
+  app.add_option("--scenario", o.scenario, "all | no-info | no-energy (default: the file's)");
+  app.add_option("--seed", o.seed, "mission seed (default: the file's)");
+  app.add_option("--duration", o.duration, "[s] simulated time (default: the file's)");
+  app.add_option("--uavs", o.uavs, "fleet size (default: the file's)");
+  app.add_option("--transport", o.transport,
+                 "inproc (one process) | lcm | dds (one process per node)")
+      ->check(CLI::IsMember({"inproc", "lcm", "dds"}))
+      ->capture_default_str();
+  app.add_option("--executor", o.executor, "inproc: threads | single")
+      ->check(CLI::IsMember({"threads", "single"}))
+      ->capture_default_str();
+  app.add_option("--lcm-url", o.lcm_url, "lcm: LCM URL (default: a port of its own, ttl=0)");
+  app.add_option("--dds-domain", o.dds_domain,
+                 "dds: DDS domain id (default: one of its own, 1-230; loopback only)")
+      ->check(CLI::Range(0, 230));
+  app.add_option("--out", o.out, "output folder")->capture_default_str();
+  app.add_flag("!--no-figures", o.figures, "skip the matplotlib figures");
+  app.add_option("--node", o.node, "internal: run this node only, over --transport")->group("");
+  app.add_option("--part", o.part, "internal: where --node writes its part of the log")->group("");
+  CLI11_PARSE(app, argc, argv);
+
+  CloudMissionConfig config = LoadCloudMissionConfig(o.config);
+  if (!o.scenario.empty()) config.scenario = ScenarioFromString(o.scenario);
+  if (o.seed) config.seed = *o.seed;
+  if (o.duration) config.duration_s = *o.duration;
+  if (o.uavs) config.num_uavs = *o.uavs;
+  config.Validate("command line");
+  if (o.transport == "dds" && !CloudDdsAvailable()) {
+    throw std::runtime_error(
+        "--transport dds: this build has no DDS transport (SKYOBS_WITH_DDS is off: Cyclone DDS "
+        "was not found)");
+  }
+  CloudMission mission(config);
+  if (!o.node.empty()) {
+    if (o.transport == "inproc") throw std::invalid_argument("--node needs --transport lcm|dds");
+    return RunNode(o, mission);
+  }
+
+  const auto t0 = Clock::now();
+  const fs::path out_dir(o.out);
+  fs::create_directories(out_dir / "figures");
+  skyobs::util::WriteFileAtomically(out_dir / "mission.yaml", ToYaml(config));
+  std::cerr << fmt::format("cloud: scenario {}, seed {}, {} UAVs, {} s, transport {} -> {}\n",
+                           ToString(config.scenario), config.seed, config.num_uavs,
+                           config.duration_s, o.transport, out_dir.string());
+
+  CloudRunOutput run;
+  if (o.transport != "inproc") {
+    run = RunProcesses(o, mission, out_dir);
+  } else {
+    Progress progress(mission.PlanTimes().size(), config.duration_s);
+    run = RunCloudInProcess(mission, dsaam::parse_executor(o.executor),
+                            [&progress](std::int64_t t) { progress(t); });
+    progress.End();
+  }
+  WriteLcmLog((out_dir / "log.lcm").string(), run.log);
+
+  const auto t_report = Clock::now();
+  const json report = ComputeCloudReport(config, mission.headings(), *mission.wind(), run.log);
+  skyobs::util::WriteFileAtomically(out_dir / "report.json", report.dump(1) + "\n");
+  const double report_s = Since(t_report);
+
+  json timing = {{"transport", o.transport},
+                 {"executor", o.transport == "inproc" ? o.executor : "one process per node"},
+                 {"run_s", run.wall_s},
+                 {"gp_fit_s", run.ground_station.gp_fit_s},
+                 {"planning_s", run.ground_station.planning_s},
+                 {"simulation_s", std::max(0.0, run.wall_s - run.ground_station.gp_fit_s -
+                                                    run.ground_station.planning_s)},
+                 {"report_s", report_s},
+                 {"messages", run.messages},
+                 {"hardware_threads", std::thread::hardware_concurrency()}};
+  timing["wall_s"] = Since(t0);
+  timing["real_time_factor"] = config.duration_s / timing["wall_s"].get<double>();
+
+  if (o.figures) {
+    const auto t_fig = Clock::now();
+    const std::string cmd =
+        fmt::format("/usr/bin/python3 '{}/plot_cloud.py' '{}'", skyobs::util::SelfDir(), out_dir.string());
+    if (std::system(cmd.c_str()) != 0) {
+      std::cerr << "cloud: the figures failed (" << cmd << "); the report is complete\n";
+    }
+    timing["figures_s"] = Since(t_fig);
+  }
+  skyobs::util::WriteFileAtomically(out_dir / "timing.json", timing.dump(1) + "\n");
+  const std::string summary = CloudSummary(report, timing);
+  skyobs::util::WriteFileAtomically(out_dir / "summary.txt", summary);
+  std::cout << summary << "log: " << (out_dir / "log.lcm").string() << " (" << run.log.size()
+            << " events)\n"
+            << "report: " << (out_dir / "report.json").string() << "\n";
+  return 0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  return skyobs::util::GuardedMain("cloud", Main, argc, argv, 1);
+}

@@ -1,0 +1,193 @@
+// SPDX-License-Identifier: MIT
+#include "skyobs/sim/missions/errmodel_dataset.hpp"
+
+#include <algorithm>
+#include <atomic>
+#include <cmath>
+#include <cstdio>
+#include <exception>
+#include <filesystem>
+#include <fstream>
+#include <mutex>
+#include <stdexcept>
+#include <thread>
+
+#include <fmt/format.h>
+#include <nlohmann/json.hpp>
+#include <yaml-cpp/yaml.h>
+
+#include "skyobs/sim/random/rng.hpp"
+#include "skyobs/util/atomic_file.hpp"
+#include "skyobs/sim/missions/crop_mission.hpp"
+
+namespace skyobs::mission {
+namespace {
+
+namespace fs = std::filesystem;
+using nlohmann::json;
+using util::WriteFileAtomically;
+
+constexpr const char* kRunRecord = "dataset_run.json";  // written last: the run is complete
+
+std::string AreaName(const std::string& mission_file) {
+  YAML::Node root;
+  try {
+    root = YAML::LoadFile(mission_file);
+  } catch (const YAML::Exception& e) {
+    throw std::invalid_argument(mission_file + ": cannot read the mission file (" + e.what() + ")");
+  }
+  if (!root["mission"]) throw std::invalid_argument(mission_file + ": mission: missing key");
+  return root["mission"].as<std::string>();
+}
+
+json ToJson(const ErrmodelDatasetRun& r) {
+  return {{"index", r.index},           {"area", r.area},
+          {"mission_file", r.mission_file}, {"overlap", r.overlap},
+          {"turn_radius", r.turn_radius}, {"seed", r.seed},
+          {"graphs", r.graphs},         {"keyframes", r.keyframes},
+          {"ate_rmse_m", r.ate_rmse_m}};
+}
+
+// A number of a report, or NaN when it is absent or null (e.g. no ATE for too few keyframes).
+double NumberOr(const json& j, const char* key) {
+  return j.contains(key) && j[key].is_number() ? j[key].get<double>() : std::nan("");
+}
+
+// A run a previous call completed, if its record and every graph it lists are there.
+bool ReadCompletedRun(const fs::path& run_dir, const fs::path& out_dir, ErrmodelDatasetRun* run) {
+  std::ifstream in(run_dir / kRunRecord);
+  if (!in) return false;
+  const json j = json::parse(in, nullptr, /*allow_exceptions=*/false);
+  if (j.is_discarded() || !j.contains("graphs") || !j.contains("keyframes")) return false;
+  std::vector<std::string> graphs = j["graphs"].get<std::vector<std::string>>();
+  for (const std::string& g : graphs) {
+    if (!fs::exists(out_dir / g)) return false;
+  }
+  run->graphs = std::move(graphs);
+  run->keyframes = j["keyframes"].get<int>();
+  run->ate_rmse_m = NumberOr(j, "ate_rmse_m");
+  run->resumed = true;
+  return true;
+}
+
+}  // namespace
+
+void ErrmodelDatasetOptions::validate() const {
+  auto fail = [](const std::string& what) { throw std::invalid_argument("errmodel dataset: " + what); };
+  if (mission_files.empty()) fail("no mission file");
+  if (runs < 1) fail(fmt::format("runs = {}: expected at least 1", runs));
+  if (!(overlap_min > 0.0 && overlap_min <= overlap_max && overlap_max < 1.0)) {
+    fail(fmt::format("overlap range [{}, {}]: expected 0 < min <= max < 1", overlap_min, overlap_max));
+  }
+  if (!(radius_min > 0.0 && radius_min <= radius_max)) {
+    fail(fmt::format("radius range [{}, {}] m: expected 0 < min <= max", radius_min, radius_max));
+  }
+  if (!(max_duration_s > 0.0)) fail(fmt::format("max duration {} s: expected > 0", max_duration_s));
+  if (snapshot_every < 2) fail(fmt::format("snapshot every {} keyframes: expected >= 2", snapshot_every));
+  if (jobs < 1) fail(fmt::format("jobs = {}: expected at least 1", jobs));
+  if (out_dir.empty()) fail("no output directory");
+}
+
+ErrmodelDatasetRun ErrmodelDatasetRunParameters(const ErrmodelDatasetOptions& options, int index) {
+  ErrmodelDatasetRun run;
+  run.index = index;
+  run.mission_file = options.mission_files[static_cast<std::size_t>(index) % options.mission_files.size()];
+  run.area = AreaName(run.mission_file);
+  sim::Rng rng(sim::derive_seed(options.seed, fmt::format("errmodel-dataset/run{}", index)));
+  run.overlap = rng.uniform(options.overlap_min, options.overlap_max);
+  run.turn_radius = rng.uniform(options.radius_min, options.radius_max);
+  run.seed = sim::derive_seed(options.seed, fmt::format("errmodel-dataset/run{}/mission", index));
+  return run;
+}
+
+namespace {
+
+// Flies run k (or finds it done) into out_dir; `progress` is called under `progress_mutex`.
+ErrmodelDatasetRun FlyRun(const ErrmodelDatasetOptions& options, int k, std::mutex* progress_mutex) {
+  const fs::path out_dir(options.out_dir);
+  ErrmodelDatasetRun run = ErrmodelDatasetRunParameters(options, k);
+  const fs::path run_dir = out_dir / "runs" / fmt::format("run{:03d}", k);
+  const bool done = ReadCompletedRun(run_dir, out_dir, &run);
+  if (options.progress) {
+    const std::lock_guard<std::mutex> lock(*progress_mutex);
+    options.progress(k, run.area, done);
+  }
+  if (done) return run;
+  fs::remove_all(run_dir);  // an interrupted run starts again from nothing
+  CropMissionOptions crop;
+  crop.config_path = run.mission_file;
+  crop.overlap = run.overlap;
+  crop.turn_radius = run.turn_radius;
+  crop.seed = run.seed;
+  crop.max_duration_s = options.max_duration_s;
+  crop.snapshot_every = options.snapshot_every;
+  crop.hessian_baseline = options.hessian_baseline;
+  crop.out_dir = run_dir.string();
+  CropRunResult result;
+  try {
+    result = RunCropMission(crop);
+  } catch (const std::exception& e) {
+    throw std::runtime_error(fmt::format("errmodel dataset: run {} ({}, overlap {:.3f}, radius {:.1f} m, "
+                                         "seed {}): {}",
+                                         k, run.mission_file, run.overlap, run.turn_radius, run.seed,
+                                         e.what()));
+  }
+  WriteCropOutputs(run_dir.string(), result);
+  for (const CropSnapshot& s : result.snapshots) {
+    const std::string name =
+        fmt::format("{}_run{:03d}_{}", run.area, k, fs::path(s.path).filename().string());
+    fs::rename(s.path, out_dir / name);
+    run.graphs.push_back(name);
+  }
+  run.keyframes = result.report.contains("keyframes") && result.report["keyframes"].is_number_integer()
+                      ? result.report["keyframes"].get<int>()
+                      : 0;
+  run.ate_rmse_m = NumberOr(result.report, "ate_rmse_m");
+  WriteFileAtomically(run_dir / kRunRecord, ToJson(run).dump(1) + "\n");
+  return run;
+}
+
+}  // namespace
+
+std::vector<ErrmodelDatasetRun> MakeErrmodelDataset(const ErrmodelDatasetOptions& options) {
+  options.validate();
+  const fs::path out_dir(options.out_dir);
+  fs::create_directories(out_dir / "runs");
+  // Workers take the runs in index order; each run writes only its own files, so the
+  // result does not depend on which worker flew it or when.
+  std::vector<ErrmodelDatasetRun> runs(static_cast<std::size_t>(options.runs));
+  std::vector<std::exception_ptr> failures(static_cast<std::size_t>(options.runs));
+  std::atomic<int> next{0};
+  std::atomic<bool> failed{false};
+  std::mutex progress_mutex;
+  auto work = [&] {
+    for (int k = next++; k < options.runs && !failed; k = next++) {
+      try {
+        runs[static_cast<std::size_t>(k)] = FlyRun(options, k, &progress_mutex);
+      } catch (...) {
+        failures[static_cast<std::size_t>(k)] = std::current_exception();
+        failed = true;  // no new run starts; those under way finish
+      }
+    }
+  };
+  std::vector<std::thread> workers;
+  for (int j = 1; j < std::min(options.jobs, options.runs); ++j) workers.emplace_back(work);
+  work();
+  for (std::thread& w : workers) w.join();
+  for (const std::exception_ptr& f : failures) {
+    if (f) std::rethrow_exception(f);
+  }
+  json all = json::array();
+  for (const ErrmodelDatasetRun& r : runs) all.push_back(ToJson(r));
+  const json dataset = {{"seed", options.seed},
+                        {"overlap", {options.overlap_min, options.overlap_max}},
+                        {"turn_radius", {options.radius_min, options.radius_max}},
+                        {"snapshot_every", options.snapshot_every},
+                        {"max_duration_s", std::isfinite(options.max_duration_s) ? json(options.max_duration_s)
+                                                                                 : json(nullptr)},
+                        {"runs", all}};
+  WriteFileAtomically(out_dir / "runs" / "dataset.json", dataset.dump(1) + "\n");
+  return runs;
+}
+
+}  // namespace skyobs::mission

@@ -1,0 +1,69 @@
+// SPDX-License-Identifier: MIT
+#pragma once
+
+#include <cmath>
+#include <cstdint>
+#include <random>
+#include <string_view>
+
+namespace skyobs::sim {
+
+/// A seed for one consumer of randomness, derived from the mission seed and a name (the
+/// node's or the model's), so that each consumer has its own stream and adding a consumer
+/// does not shift the draws of the others (docs/conventions.md, determinism).
+///
+/// seed = splitmix64(mission_seed XOR fnv1a64(name)).
+inline std::uint64_t derive_seed(std::uint64_t mission_seed, std::string_view name) {
+  std::uint64_t h = 0xcbf29ce484222325ULL;  // FNV-1a 64-bit offset basis
+  for (const char c : name) {
+    h ^= static_cast<unsigned char>(c);
+    h *= 0x100000001b3ULL;  // FNV-1a 64-bit prime
+  }
+  std::uint64_t z = mission_seed ^ h;
+  z += 0x9e3779b97f4a7c15ULL;  // splitmix64 finaliser
+  z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ULL;
+  z = (z ^ (z >> 27)) * 0x94d049bb133111ebULL;
+  return z ^ (z >> 31);
+}
+
+/// Seeded random draws whose values are the same on every platform and standard library.
+///
+/// std::mt19937_64 is specified bit for bit by the C++ standard, but the std::*_distribution
+/// classes are not (libstdc++ and libc++ give different numbers), so the distributions here
+/// are written out: uniform from the top 53 bits, normal by Box-Muller.
+class Rng {
+ public:
+  explicit Rng(std::uint64_t seed) : engine_(seed) {}
+
+  /// Uniform in [0, 1).
+  double uniform() { return static_cast<double>(engine_() >> 11) * 0x1.0p-53; }
+
+  /// Uniform in [lo, hi).
+  double uniform(double lo, double hi) { return lo + (hi - lo) * uniform(); }
+
+  /// Standard normal N(0, 1) (Box-Muller; the second value of each pair is kept for the
+  /// next call).
+  double normal() {
+    if (has_spare_) {
+      has_spare_ = false;
+      return spare_;
+    }
+    constexpr double kTwoPi = 6.283185307179586;
+    const double u1 = 1.0 - uniform();  // in (0, 1]: log(u1) is finite
+    const double u2 = uniform();
+    const double r = std::sqrt(-2.0 * std::log(u1));
+    spare_ = r * std::sin(kTwoPi * u2);
+    has_spare_ = true;
+    return r * std::cos(kTwoPi * u2);
+  }
+
+  /// Normal N(mean, stddev^2).
+  double normal(double mean, double stddev) { return mean + stddev * normal(); }
+
+ private:
+  std::mt19937_64 engine_;
+  double spare_ = 0.0;
+  bool has_spare_ = false;
+};
+
+}  // namespace skyobs::sim

@@ -1,0 +1,25 @@
+# SPDX-License-Identifier: MIT
+# skyobs::cloud_mission (sim/missions/cloud): the cloud mission end to end, its report and
+# replay; the commands' checks (skyobs cloud, replay, batch).
+skyobs_add_test(mission_cloud_test
+  SOURCES cloud_mission_test.cpp
+  DEPS skyobs::cloud_mission
+  LABELS integration
+  TIMEOUT 600)
+target_compile_definitions(mission_cloud_test PRIVATE
+  SKYOBS_TEST_DIR="${CMAKE_CURRENT_SOURCE_DIR}")
+
+# The commands as users run them: same bytes in process, over LCM (one process per node)
+# and three missions at once; replay; bad configs; batch resume.
+add_test(NAME mission_cloud_cli
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cloud_cli_test.sh ${CMAKE_BINARY_DIR}/tools
+                 ${CMAKE_CURRENT_SOURCE_DIR})
+set_tests_properties(mission_cloud_cli PROPERTIES LABELS "integration;lcm" TIMEOUT 900)
+
+# `skyobs cloud --transport dds`: the same bytes over Cyclone DDS (built when DDS is found).
+if(TARGET dsaam::dds)
+  add_test(NAME mission_cloud_dds
+           COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cloud_dds_test.sh ${CMAKE_BINARY_DIR}/tools
+                   ${CMAKE_CURRENT_SOURCE_DIR})
+  set_tests_properties(mission_cloud_dds PROPERTIES LABELS "integration;dds" TIMEOUT 600)
+endif()

@@ -1,0 +1,110 @@
+// SPDX-License-Identifier: MIT
+// The crop missions' `slam:` section (LoadCropSlamConfig): what it changes, what it refuses.
+#include "skyobs/sim/missions/crop_slam_config.hpp"
+
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+#include <string>
+
+#include <unistd.h>
+
+namespace skyobs::mission {
+namespace {
+
+namespace fs = std::filesystem;
+using ::testing::AllOf;
+using ::testing::HasSubstr;
+
+const slam::PinholeCamera kCamera = slam::PinholeCamera::from_hfov(800, 600, 61.0 * 3.14159265358979323846 / 180.0);
+
+// A mission file holding `text` (the other sections do not matter to this loader).
+std::string Write(const std::string& text) {
+  static int n = 0;
+  const fs::path dir = fs::temp_directory_path() / ("skyobs_crop_slam_config_" + std::to_string(::getpid()));
+  fs::create_directories(dir);
+  const fs::path p = dir / ("mission_" + std::to_string(n++) + ".yaml");
+  std::ofstream(p) << "mission: test\nseed: 3\n" << text;
+  return p.string();
+}
+
+std::string ErrorOf(const std::string& text) {
+  const std::string path = Write(text);
+  try {
+    LoadCropSlamConfig(path, kCamera);
+  } catch (const std::invalid_argument& e) {
+    return e.what();
+  }
+  return "(no error)";
+}
+
+TEST(CropSlamConfigTest, WithoutASectionTheDefaultsAndTheScenesCamera) {
+  const slam::SlamConfig c = LoadCropSlamConfig(Write(""), kCamera);
+  const slam::SlamConfig d;
+  EXPECT_EQ(c.camera.width, 800);
+  EXPECT_EQ(c.camera.fx, kCamera.fx);
+  EXPECT_EQ(c.loop_closer.max_correction_per_path, d.loop_closer.max_correction_per_path);
+  EXPECT_EQ(c.local_mapper.fusion_neighbours, d.local_mapper.fusion_neighbours);
+  EXPECT_EQ(c.orb.fast_threshold, d.orb.fast_threshold);
+  EXPECT_EQ(CropSlamSettingsJson(c), CropSlamSettingsJson(d));
+  // The shipped missions set nothing: their runs are the defaults' (README's figures).
+  for (const char* name : {"boustrophedon", "hammer", "irregular", "l_shape", "ring"}) {
+    const std::string path = std::string(SKYOBS_LAUNCH_DIR) + "/missions/crop_" + name + ".yaml";
+    EXPECT_EQ(CropSlamSettingsJson(LoadCropSlamConfig(path, kCamera)), CropSlamSettingsJson(d)) << path;
+  }
+}
+
+TEST(CropSlamConfigTest, TheSectionChangesTheFieldsItNames) {
+  const slam::SlamConfig c = LoadCropSlamConfig(Write("slam:\n"
+                                                      "  loop_closer: {max_correction_per_path: 0.003, min_pose_inliers: 90}\n"
+                                                      "  local_mapper: {fusion_neighbours: 20, bundle_adjustment: false,"
+                                                      " bundle_adjustment_max_keyframes: 30}\n"
+                                                      "  orb: {fast_threshold: 20, scale_factor: 1.25}\n"
+                                                      "  loop_closing: false\n"
+                                                      "  culling_redundancy: 0.8\n"
+                                                      "  local_map_max_keyframes: 80\n"),
+                                                kCamera);
+  EXPECT_EQ(c.loop_closer.max_correction_per_path, 0.003);
+  EXPECT_EQ(c.loop_closer.min_pose_inliers, 90);
+  EXPECT_EQ(c.local_mapper.fusion_neighbours, 20);
+  EXPECT_FALSE(c.local_mapper.bundle_adjustment);
+  EXPECT_EQ(c.orb.fast_threshold, 20);
+  EXPECT_EQ(c.orb.scale_factor, 1.25f);
+  EXPECT_FALSE(c.loop_closing);
+  EXPECT_EQ(c.culling_redundancy, 0.8);
+  EXPECT_EQ(c.local_map_max_keyframes, 80);
+  EXPECT_EQ(c.local_mapper.bundle_adjustment_max_keyframes, 30);
+  // What it did not name keeps its default.
+  EXPECT_EQ(c.loop_closer.min_bow_matches, slam::LoopCloserConfig{}.min_bow_matches);
+  EXPECT_EQ(c.orb.num_features, slam::OrbConfig{}.num_features);
+  EXPECT_TRUE(c.keyframe_culling);
+  // The report's record of them, nested as in the section.
+  const nlohmann::json j = CropSlamSettingsJson(c);
+  EXPECT_EQ(j.at("loop_closer").at("max_correction_per_path").get<double>(), 0.003);
+  EXPECT_EQ(j.at("local_mapper").at("fusion_neighbours").get<int>(), 20);
+  EXPECT_EQ(j.at("loop_closing").get<bool>(), false);
+  EXPECT_EQ(j.at("orb").at("fast_threshold").get<int>(), 20);
+}
+
+TEST(CropSlamConfigTest, ErrorsNameTheFileAndTheKey) {
+  EXPECT_THAT(ErrorOf("slam:\n  loop_closer: {max_corection_per_path: 0.003}\n"),
+              AllOf(HasSubstr(".yaml: slam.loop_closer.max_corection_per_path"), HasSubstr("unknown key"),
+                    HasSubstr("max_correction_per_path")));  // the known keys are listed
+  EXPECT_THAT(ErrorOf("slam:\n  loop_closr: {max_correction_per_path: 0.003}\n"),
+              AllOf(HasSubstr("slam.loop_closr"), HasSubstr("unknown key")));
+  EXPECT_THAT(ErrorOf("slam:\n  local_mapper: {fusion_neighbours: many}\n"),
+              AllOf(HasSubstr("slam.local_mapper.fusion_neighbours"), HasSubstr("malformed value 'many'")));
+  EXPECT_THAT(ErrorOf("slam:\n  orb: 5\n"), AllOf(HasSubstr("slam.orb"), HasSubstr("expected a mapping")));
+  EXPECT_THAT(ErrorOf("slam: [1, 2]\n"), AllOf(HasSubstr("slam"), HasSubstr("expected a mapping")));
+  // In range is SlamConfig::validate's to say, behind the file's name.
+  EXPECT_THAT(ErrorOf("slam:\n  loop_closer: {max_correction_per_path: -0.1}\n"),
+              AllOf(HasSubstr(".yaml: slam: "), HasSubstr("max_correction_per_path")));
+  EXPECT_THAT(ErrorOf("slam:\n  min_tracked: 3\n"), AllOf(HasSubstr(".yaml: slam: "), HasSubstr("min_tracked")));
+  // A file that is not YAML.
+  EXPECT_THAT(ErrorOf("slam: {loop_closer: [\n"), HasSubstr("not readable YAML"));
+}
+
+}  // namespace
+}  // namespace skyobs::mission
