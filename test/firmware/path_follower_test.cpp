@@ -48,8 +48,8 @@ struct Step {
 };
 
 // Flies `duration` seconds: guidance every kDt from the true state, in a constant wind.
-std::vector<Step> FlyClosedLoop(const AircraftModel& model, PathFollower& follower,
-                                AircraftState x, double duration,
+std::vector<Step> FlyClosedLoop(const AircraftModel& model, PathFollower& follower, AircraftState x,
+                                double duration,
                                 const Eigen::Vector3d& wind = Eigen::Vector3d::Zero()) {
   std::vector<Step> steps;
   const int n = static_cast<int>(std::lround(duration / kDt));
@@ -127,8 +127,8 @@ TEST_F(PathFollowerTest, InterceptsALegFartherThanL1AndHeadingAway) {
   // shorter way round), then the intercept.
   const auto steps = FlyClosedLoop(model_, follower_, StartAt(200.0, -80.0, kPi), 120.0);
   EXPECT_LT(steps.front().guidance.command.turn_radius, 0.0);
-  EXPECT_NEAR(std::abs(steps.front().guidance.command.turn_radius),
-              model_.MinTurnRadius(kV), 1e-9);  // at the aircraft's limit
+  EXPECT_NEAR(std::abs(steps.front().guidance.command.turn_radius), model_.MinTurnRadius(kV),
+              1e-9);  // at the aircraft's limit
   EXPECT_LT(MaxAbsCrossTrackAfter(steps, 80.0), 0.05);
 }
 
@@ -353,7 +353,11 @@ TEST_F(PathFollowerTest, RefusesBadPathsAndKeepsTheCurrentOne) {
   const double nan = std::numeric_limits<double>::quiet_NaN();
   const std::vector<Case> cases = {
       {"empty", [](auto&, double&, int& n) { n = 0; }, PathStatus::kMalformed, "no segment"},
-      {"too many", [](auto& p, double&, int& n) { p.resize(65, p.back()); n = 65; },
+      {"too many",
+       [](auto& p, double&, int& n) {
+         p.resize(65, p.back());
+         n = 65;
+       },
        PathStatus::kTooLong, "65 segments, more than the capacity 64"},
       {"nan x", [nan](auto& p, double&, int&) { p[2].p_W.x() = nan; }, PathStatus::kNotFinite,
        "segment 2 is not finite"},
@@ -367,8 +371,8 @@ TEST_F(PathFollowerTest, RefusesBadPathsAndKeepsTheCurrentOne) {
        PathStatus::kMalformed, "segment 3 has length"},
       {"slow", [](auto&, double& v, int&) { v = 10.0; }, PathStatus::kBreaksLimits,
        "airspeed 10 m/s outside [12, 25] m/s"},
-      {"tight", [](auto& p, double&, int&) { p[1].turn_radius = 16.0; },
-       PathStatus::kBreaksLimits, "segment 1 turn radius 16 m below 16.9"},
+      {"tight", [](auto& p, double&, int&) { p[1].turn_radius = 16.0; }, PathStatus::kBreaksLimits,
+       "segment 1 turn radius 16 m below 16.9"},
       {"tight right", [](auto& p, double&, int&) { p[3].turn_radius = -14.0; },
        PathStatus::kBreaksLimits, "segment 3 turn radius -14 m below 16.9"},
       {"gap", [](auto& p, double&, int&) { p[2].p_W.x() += 3.0; }, PathStatus::kDiscontinuous,

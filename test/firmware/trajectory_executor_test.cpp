@@ -369,7 +369,8 @@ TEST_F(ExecutorTest, RefusedPathsChangeNothingAndSayWhy) {
     const char* message;
   };
   const std::vector<PathRefusal> refusals = {
-      {MakePathPlan(-1, now, path), PathStatus::kMalformed, "path -1 refused: path_id must be >= 0"},
+      {MakePathPlan(-1, now, path), PathStatus::kMalformed,
+       "path -1 refused: path_id must be >= 0"},
       {MakePathPlan(4, now, path), PathStatus::kStale,
        "path 4 refused: stale, path 4 was already accepted"},
       {MakePathPlan(5, 0, path), PathStatus::kStale, "older than 2000000 us"},

@@ -252,10 +252,10 @@ int run_lcm_node(Workload& w, const std::string& name, const Options& o) {
   return run_one_node(w, name, tr, [&](const Node& node, double run_s, const CpuTimes& c) {
     const lcm::LcmStats s = tr.stats();
     std::printf("stats emitted=%" PRIu64 " queue_entries=%" PRIu64 " run_s=%.6f sent=%" PRIu64
-                " retransmitted=%" PRIu64 " acks=%" PRIu64 " nacks=%" PRIu64
-                " duplicates=%" PRIu64 " rejected=%" PRIu64 " dropped=%" PRIu64
-                " duplicated=%" PRIu64 " reordered=%" PRIu64 " delayed=%" PRIu64
-                " datagrams_out=%" PRIu64 " datagrams_in=%" PRIu64 "\n",
+                " retransmitted=%" PRIu64 " acks=%" PRIu64 " nacks=%" PRIu64 " duplicates=%" PRIu64
+                " rejected=%" PRIu64 " dropped=%" PRIu64 " duplicated=%" PRIu64
+                " reordered=%" PRIu64 " delayed=%" PRIu64 " datagrams_out=%" PRIu64
+                " datagrams_in=%" PRIu64 "\n",
                 node.emitted(), node.queue_entries(), run_s, s.data_sent, s.retransmitted,
                 s.acks_sent, s.nacks_sent, s.duplicates, s.rejected, s.dropped, s.duplicated,
                 s.reordered, s.delayed, s.datagrams_out, s.datagrams_in);
@@ -378,10 +378,10 @@ Totals run_processes(Workload& w, const std::vector<std::string>& workload_args,
       for (const auto& i : o.dds_interfaces) args.insert(args.end(), {"--dds-interface", i});
       for (const auto& p : o.dds_peers) args.insert(args.end(), {"--dds-peer", p});
     } else if (o.transport == "ros1") {
-      args.insert(args.end(), {"--transport", "ros1", "--ros-namespace", o.ros_namespace,
-                               "--ros-acks", o.ros_acks, "--peer-timeout",
-                               num(o.lcm.peer_timeout_s), "--start-timeout",
-                               num(o.lcm.start_timeout_s)});
+      args.insert(args.end(),
+                  {"--transport", "ros1", "--ros-namespace", o.ros_namespace, "--ros-acks",
+                   o.ros_acks, "--peer-timeout", num(o.lcm.peer_timeout_s), "--start-timeout",
+                   num(o.lcm.start_timeout_s)});
       if (!o.ros_master.empty()) args.insert(args.end(), {"--ros-master", o.ros_master});
     } else {
       args.insert(
@@ -525,8 +525,7 @@ int main(int argc, char** argv) {
         ->check(CLI::Range(0, 230));
     sub->add_option("--dds-interface", o.dds_interfaces, "network interface(s) DDS uses (dds)");
     sub->add_option("--dds-peer", o.dds_peers, "unicast discovery peer(s), one per host (dds)");
-    sub->add_option("--ros-master", o.ros_master,
-                    "ROS master URI (ros1; default: ROS_MASTER_URI)");
+    sub->add_option("--ros-master", o.ros_master, "ROS master URI (ros1; default: ROS_MASTER_URI)");
     sub->add_option("--ros-namespace", o.ros_namespace,
                     "ROS namespace of the run's nodes and topics, one per run (ros1)");
     sub->add_option("--ros-acks", o.ros_acks,

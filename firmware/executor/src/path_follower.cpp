@@ -158,8 +158,8 @@ PathStatus PathFollower::Check(const PathSegment* segments, int n, double v) noe
       return PathStatus::kNotFinite;
     }
     if (!(s.length > 0.0) || s.turn_radius == 0.0) {
-      std::snprintf(msg, size, "segment %d has length %g m and R %g m: expected > 0 and R != 0",
-                    i, s.length, s.turn_radius);
+      std::snprintf(msg, size, "segment %d has length %g m and R %g m: expected > 0 and R != 0", i,
+                    s.length, s.turn_radius);
       return PathStatus::kMalformed;
     }
   }
@@ -316,8 +316,8 @@ PathGuidance PathFollower::Update(const NavigationState& nav) noexcept {
   const PathSegment& seg = segments_[static_cast<std::size_t>(index_)];
   if (index_ + 1 == num_segments() && local_ >= seg.length) complete_ = true;
   g.segment_index = index_;
-  g.path_distance = start_distance_[static_cast<std::size_t>(index_)] +
-                    std::clamp(local_, 0.0, seg.length);
+  g.path_distance =
+      start_distance_[static_cast<std::size_t>(index_)] + std::clamp(local_, 0.0, seg.length);
   if (complete_) {  // measured on the last tangent, which the follower now tracks
     const PathSegment ext = Extension();
     g.along_track = seg.length + AlongTrack(ext, p, 0.0);
@@ -349,8 +349,7 @@ PathGuidance PathFollower::Update(const NavigationState& nav) noexcept {
   const double cos_crab = std::max(kMinCrabCosine, std::cos(WrapAngle(nav.psi - chi)));
   AircraftCommand c;
   c.airspeed = v_air;
-  c.turn_radius =
-      std::abs(a) < kStraightAcceleration ? kStraight : v_air * v_air * cos_crab / a;
+  c.turn_radius = std::abs(a) < kStraightAcceleration ? kStraight : v_air * v_air * cos_crab / a;
   c = model_.Clamp(c);  // |R| >= R_min(V)
 
   // 5. Altitude hold through the power balance, eq. 1.23: V_climb = (eta_p P_in - P_aero) / W.

@@ -61,8 +61,8 @@ std::vector<CalibrationRow> CalibrationTable::rows() const {
     r.k = m;
     r.realized = num_pairs_ > 0 ? static_cast<double>(counts_[m - 1]) / num_pairs_ : 0.0;
     if (components_.size() == 1 || num_pairs_ == 0) {
-      r.expected = expected_fraction_within(components_.front().distribution, m,
-                                            components_.front().dof);
+      r.expected =
+          expected_fraction_within(components_.front().distribution, m, components_.front().dof);
     } else {
       double sum = 0.0;
       for (const Component& c : components_) {

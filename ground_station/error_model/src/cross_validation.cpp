@@ -145,9 +145,12 @@ std::vector<double> CrossValidation::realized_standard_error() const {
 
 std::string to_string(LawSource s) {
   switch (s) {
-    case LawSource::kValidation: return "validation";
-    case LawSource::kOutOfArea: return "out_of_area";
-    case LawSource::kAuto: return "auto";
+    case LawSource::kValidation:
+      return "validation";
+    case LawSource::kOutOfArea:
+      return "out_of_area";
+    case LawSource::kAuto:
+      return "auto";
   }
   return "?";
 }
@@ -229,9 +232,13 @@ TrainedModel train_model(const std::vector<NamedSample>& data,
   if (source == LawSource::kOutOfArea) check_out_of_area(missions_of(data), options);
   std::vector<GraphSample> train, validation;
   split_by_run(data, options.validation_fraction, &train, &validation);
-  TrainedModel out{ErrorModel(options.model), TrainingSummary{},
-                   static_cast<long long>(train.size()), static_cast<long long>(validation.size()),
-                   OutOfAreaLaw{}, source, note};
+  TrainedModel out{ErrorModel(options.model),
+                   TrainingSummary{},
+                   static_cast<long long>(train.size()),
+                   static_cast<long long>(validation.size()),
+                   OutOfAreaLaw{},
+                   source,
+                   note};
   out.training = Trainer(options.trainer).train(train, &out.model, validation);
   if (!out.training.converged) {
     std::string names;

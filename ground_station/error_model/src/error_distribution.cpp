@@ -65,8 +65,8 @@ double regularized_incomplete_beta(double a, double b, double x) {
   }
   if (x == 0.0 || x == 1.0) return x;
   // x^a (1 - x)^b / (a B(a, b)), then the continued fraction on the side where it converges.
-  const double log_front = std::lgamma(a + b) - std::lgamma(a) - std::lgamma(b) + a * std::log(x) +
-                           b * std::log1p(-x);
+  const double log_front =
+      std::lgamma(a + b) - std::lgamma(a) - std::lgamma(b) + a * std::log(x) + b * std::log1p(-x);
   const double front = std::exp(log_front);
   if (x < (a + 1.0) / (a + b + 2.0)) return front * beta_continued_fraction(a, b, x) / a;
   return 1.0 - front * beta_continued_fraction(b, a, 1.0 - x) / b;
@@ -129,9 +129,12 @@ double error_from_normals(ErrorDistribution d, double sigma, const std::array<do
 
 std::string to_string(ErrorDistribution d) {
   switch (d) {
-    case ErrorDistribution::kMaxwell: return "maxwell";
-    case ErrorDistribution::kHalfNormal: return "half_normal";
-    case ErrorDistribution::kStudentT: return "student_t";
+    case ErrorDistribution::kMaxwell:
+      return "maxwell";
+    case ErrorDistribution::kHalfNormal:
+      return "half_normal";
+    case ErrorDistribution::kStudentT:
+      return "student_t";
   }
   return "";
 }

@@ -43,7 +43,7 @@ double sigmoid(double x) {
 struct ErrorModel::Forward {
   std::vector<std::pair<int, int>> edges;
   Mlp::Cache f_cache;
-  Eigen::MatrixXd u;  // f output, w x m
+  Eigen::MatrixXd u;                          // f output, w x m
   std::vector<Eigen::VectorXd> conductances;  // per channel, one per edge
   std::vector<std::unique_ptr<ResistanceDistance>> rd;
   std::vector<std::pair<int, int>> pairs;
@@ -240,7 +240,7 @@ double ErrorModel::loss(const GraphSample& sample, Eigen::VectorXd* grad) const 
     // sigma = exp(s) + floor: dsigma/ds = exp(s) = sigma - floor.
     ds(0, q) = clamped ? 0.0
                        : d_negative_log_likelihood_d_sigma(config_.distribution, e(k, l), sigma,
-                                                             config_.dof) *
+                                                           config_.dof) *
                              (sigma - config_.sigma_floor);
   }
   if (!grad) return total;

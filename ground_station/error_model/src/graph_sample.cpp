@@ -59,7 +59,8 @@ std::vector<int> keep_largest_component(GraphSample* sample) {
   for (int k = 0; k < n; ++k) ++size[static_cast<size_t>(root(k))];
   int best = 0;
   for (int k = 0; k < n; ++k) {
-    if (size[static_cast<size_t>(k)] > size[static_cast<size_t>(best)]) best = k;  // first of the largest
+    if (size[static_cast<size_t>(k)] > size[static_cast<size_t>(best)])
+      best = k;  // first of the largest
   }
   std::vector<int> index(static_cast<size_t>(n), -1);
   std::vector<int> kept;
@@ -85,7 +86,8 @@ std::vector<int> keep_largest_component(GraphSample* sample) {
     out.baseline_sigma.resize(m, m);
     for (Eigen::Index a = 0; a < m; ++a) {
       for (Eigen::Index b = 0; b < m; ++b) {
-        out.baseline_sigma(a, b) = sample->baseline_sigma(kept[static_cast<size_t>(a)], kept[static_cast<size_t>(b)]);
+        out.baseline_sigma(a, b) =
+            sample->baseline_sigma(kept[static_cast<size_t>(a)], kept[static_cast<size_t>(b)]);
       }
     }
   }

@@ -8,12 +8,12 @@
 #include <string>
 #include <vector>
 
-#include <Eigen/Cholesky>
-#include <Eigen/QR>
-#include <Eigen/Eigenvalues>
-#include <Eigen/Geometry>
 #include <ceres/ceres.h>
 #include <ceres/manifold.h>
+#include <Eigen/Cholesky>
+#include <Eigen/Eigenvalues>
+#include <Eigen/Geometry>
+#include <Eigen/QR>
 
 #include "skyobs/error_model/mlp.hpp"
 
@@ -297,7 +297,8 @@ HessianBaseline compute_hessian_baseline(const BundleAdjustmentDescription& ba,
   const int n_free = static_cast<int>(free.size());
   Eigen::MatrixXd S(n_free, n_free);
   for (int a = 0; a < n_free; ++a) {
-    for (int b = 0; b < n_free; ++b) S(a, b) = H(free[static_cast<size_t>(a)], free[static_cast<size_t>(b)]);
+    for (int b = 0; b < n_free; ++b)
+      S(a, b) = H(free[static_cast<size_t>(a)], free[static_cast<size_t>(b)]);
   }
   S = 0.5 * (S + S.transpose()).eval();
   const Eigen::LLT<Eigen::MatrixXd> llt(S);
@@ -318,7 +319,8 @@ HessianBaseline compute_hessian_baseline(const BundleAdjustmentDescription& ba,
   }
   Eigen::MatrixXd E = Eigen::MatrixXd::Zero(n_free, 3 * num_k);
   for (int m = 0; m < 3 * num_k; ++m) {
-    if (position_rows[static_cast<size_t>(m)] >= 0) E(position_rows[static_cast<size_t>(m)], m) = 1.0;
+    if (position_rows[static_cast<size_t>(m)] >= 0)
+      E(position_rows[static_cast<size_t>(m)], m) = 1.0;
   }
   const Eigen::MatrixXd X = llt.solve(E);
   Eigen::MatrixXd cov_M = Eigen::MatrixXd::Zero(3 * num_k, 3 * num_k);
@@ -348,8 +350,8 @@ HessianBaseline compute_hessian_baseline(const BundleAdjustmentDescription& ba,
     throw std::runtime_error(
         "compute_hessian_baseline: ill-conditioned J^T J: largest position standard deviation " +
         std::to_string(std::sqrt(max_variance)) + " m against a map extent of " +
-        std::to_string(extent_W) + " m (expected at most " +
-        std::to_string(kMaxStdOverMapExtent) + " times it, finite)");
+        std::to_string(extent_W) + " m (expected at most " + std::to_string(kMaxStdOverMapExtent) +
+        " times it, finite)");
   }
   if (gauge == BaselineGauge::kSimilarityAligned) {
     // Cov = P C0 P (see the header): the positions' covariance after the least-squares
@@ -369,10 +371,10 @@ HessianBaseline compute_hessian_baseline(const BundleAdjustmentDescription& ba,
   const double lo = eig.eigenvalues().minCoeff();
   const double hi = eig.eigenvalues().maxCoeff();
   if (!(lo >= -kPsdTolerance * hi)) {
-    throw std::runtime_error("compute_hessian_baseline: ill-conditioned J^T J: covariance has "
-                             "eigenvalue " +
-                             std::to_string(lo) + " against a largest " + std::to_string(hi) +
-                             " (expected PSD)");
+    throw std::runtime_error(
+        "compute_hessian_baseline: ill-conditioned J^T J: covariance has "
+        "eigenvalue " +
+        std::to_string(lo) + " against a largest " + std::to_string(hi) + " (expected PSD)");
   }
   return out;
 }
@@ -386,8 +388,8 @@ BundleAdjustmentDescription make_synthetic_bundle_adjustment(
         "make_synthetic_bundle_adjustment: expected >= 2 keyframes, >= 1 per leg, >= 1 point "
         "and positive altitude, scale and pixel_sigma");
   }
-  constexpr double kFocal = 500.0;  // [px]
-  constexpr double kWidth = 640.0;  // [px]
+  constexpr double kFocal = 500.0;   // [px]
+  constexpr double kWidth = 640.0;   // [px]
   constexpr double kHeight = 480.0;  // [px]
   NormalSampler rng(seed);
   BundleAdjustmentDescription ba;
@@ -428,8 +430,7 @@ BundleAdjustmentDescription make_synthetic_bundle_adjustment(
       const Eigen::Vector3d x_C = kf.R_CM * p_M + kf.p_CM;
       const Eigen::Vector2d uv(kFocal * x_C.x() / x_C.z() + kWidth / 2,
                                kFocal * x_C.y() / x_C.z() + kHeight / 2);
-      if (x_C.z() > 0.0 && uv.x() >= 0.0 && uv.x() < kWidth && uv.y() >= 0.0 &&
-          uv.y() < kHeight) {
+      if (x_C.z() > 0.0 && uv.x() >= 0.0 && uv.x() < kWidth && uv.y() >= 0.0 && uv.y() < kHeight) {
         seen.push_back(BaObservation{k, 0, uv});
       }
     }

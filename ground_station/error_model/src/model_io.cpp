@@ -113,10 +113,10 @@ NamedSample read_graph(const std::string& path) {
       const int n = out.sample.num_keyframes();
       const size_t expected = static_cast<size_t>(n) * static_cast<size_t>(std::max(n - 1, 0)) / 2;
       if (upper.size() != expected) {
-        throw std::invalid_argument("baseline_sigma: " + std::to_string(upper.size()) +
-                                    " values, expected n (n - 1) / 2 = " +
-                                    std::to_string(expected) + " for " + std::to_string(n) +
-                                    " keyframes");
+        throw std::invalid_argument(
+            "baseline_sigma: " + std::to_string(upper.size()) +
+            " values, expected n (n - 1) / 2 = " + std::to_string(expected) + " for " +
+            std::to_string(n) + " keyframes");
       }
       Eigen::MatrixXd& b = out.sample.baseline_sigma;
       b = Eigen::MatrixXd::Zero(n, n);
@@ -161,8 +161,9 @@ int feature_count(const std::vector<NamedSample>& data, const std::string& what)
         count = n;
         first = s.name;
       } else if (n != count) {
-        throw std::invalid_argument(what + ": graph '" + s.name + "' has edges of " + std::to_string(n) +
-                                    " features, graph '" + first + "' of " + std::to_string(count) +
+        throw std::invalid_argument(what + ": graph '" + s.name + "' has edges of " +
+                                    std::to_string(n) + " features, graph '" + first + "' of " +
+                                    std::to_string(count) +
                                     ": expected one feature set for the whole dataset");
       }
     }

@@ -22,7 +22,7 @@ namespace {
 // n^3/3 multiply-adds for both steps, against n^3 for llt.solve(Identity) (two full
 // triangular solves with n right-hand sides): the cost of a 500-node graph drops ~2x.
 Eigen::MatrixXd spd_inverse(const Eigen::LLT<Eigen::MatrixXd>& llt) {
-  constexpr Eigen::Index kBlock = 64;  // columns per block: a few GEMM panels
+  constexpr Eigen::Index kBlock = 64;          // columns per block: a few GEMM panels
   const Eigen::MatrixXd& c = llt.matrixLLT();  // C in the lower triangle
   const Eigen::Index n = c.rows();
   Eigen::MatrixXd z = Eigen::MatrixXd::Zero(n, n);

@@ -18,18 +18,18 @@
 //                           --missions FILE,...]
 // flies crop missions into a dataset directory for train and eval: the simulation's
 // skyobs-errmodel-dataset (sim/missions/crop/tools/errmodel_dataset_command.cpp) does it.
+#include <unistd.h>
 #include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdlib>
-#include <unistd.h>
 
-#include <limits>
 #include <cstdio>
 #include <exception>
-#include <stdexcept>
 #include <filesystem>
 #include <fstream>
+#include <limits>
+#include <stdexcept>
 #include <string>
 #include <utility>
 #include <vector>
@@ -131,9 +131,9 @@ json training_json(const em::TrainedModel& t) {
               {"kept_initialisation", s.kept_initialisation},
               {"baseline_nll", s.baseline_loss},
               {"initial_nll", s.initial_loss},
-              {"final_nll", s.best_epoch >= 0 ? s.epoch_loss[static_cast<size_t>(s.best_epoch)]
-                                              : (s.epoch_loss.empty() ? s.initial_loss
-                                                                      : s.epoch_loss.back())},
+              {"final_nll", s.best_epoch >= 0
+                                ? s.epoch_loss[static_cast<size_t>(s.best_epoch)]
+                                : (s.epoch_loss.empty() ? s.initial_loss : s.epoch_loss.back())},
               {"skipped_batches", s.skipped_batches},
               {"validation_graphs", t.validation_graphs},
               {"validation_nll", s.validation_loss},
@@ -175,10 +175,10 @@ void add_scores(const em::Scoreboard& board, json* report) {
     (*report)["baseline_calibration_maxwell"] = calibration_json(board.baseline_maxwell());
   } else {
     (*report)["baseline_calibration"] = nullptr;
-    (*report)["baseline_reason"] =
-        fmt::format("{} of the {} evaluated graphs carry baseline_sigma; the baseline is "
-                    "scored only when all do",
-                    board.graphs_with_baseline(), board.graphs());
+    (*report)["baseline_reason"] = fmt::format(
+        "{} of the {} evaluated graphs carry baseline_sigma; the baseline is "
+        "scored only when all do",
+        board.graphs_with_baseline(), board.graphs());
   }
 }
 
@@ -221,7 +221,7 @@ class FigureData {
  public:
   static constexpr long long kMaxPairs = 2000000;
   static inline const std::vector<std::string> kFigureNames{
-      "calibration.png",     "hist_error.png",     "hist_sigma.png",      "hist_ratio.png",
+      "calibration.png",         "hist_error.png",     "hist_sigma.png",      "hist_ratio.png",
       "hist_ratio_distance.png", "example_errors.png", "example_matrices.png"};
 
   FigureData(std::string dir, bool baseline, const std::vector<em::NamedSample>& data)
@@ -245,9 +245,9 @@ class FigureData {
     for (int k = 0; k < n; ++k) {
       for (int l = k + 1; l < n; ++l, ++seen_) {
         if (seen_ % stride_ != 0) continue;
-        const double d =
-            (s.sample.p_WK_truth[static_cast<size_t>(k)] - s.sample.p_WK_truth[static_cast<size_t>(l)])
-                .norm();
+        const double d = (s.sample.p_WK_truth[static_cast<size_t>(k)] -
+                          s.sample.p_WK_truth[static_cast<size_t>(l)])
+                             .norm();
         pairs_.insert(pairs_.end(),
                       {static_cast<float>(e(k, l)), static_cast<float>(sigma(k, l)),
                        baseline_ ? static_cast<float>(s.sample.baseline_sigma(k, l)) : nan,
@@ -276,10 +276,11 @@ class FigureData {
                        {"num_pairs", pairs_.size() / 4},
                        {"stride", stride_},
                        {"has_baseline", baseline_},
-                       {"example", {{"name", example_name_},
-                                    {"n", example_n_},
-                                    {"file", "example.f32"},
-                                    {"matrices", matrices}}},
+                       {"example",
+                        {{"name", example_name_},
+                         {"n", example_n_},
+                         {"file", "example.f32"},
+                         {"matrices", matrices}}},
                        {"figures", kFigureNames}};
     std::ofstream(dir_ + "/figures.json") << meta.dump(1) << "\n";
   }
@@ -411,8 +412,8 @@ int main(int argc, char** argv) {
       json areas = json::array();
       const auto start = std::chrono::steady_clock::now();  // reporting only
       auto area_start = start;
-      const em::CrossValidation cv = em::cross_validate_by_area(
-          data, options, [&](const em::HeldOutArea& area) {
+      const em::CrossValidation cv =
+          em::cross_validate_by_area(data, options, [&](const em::HeldOutArea& area) {
             const auto now = std::chrono::steady_clock::now();
             const double area_seconds = std::chrono::duration<double>(now - area_start).count();
             area_start = now;
@@ -439,28 +440,29 @@ int main(int argc, char** argv) {
             a["realized_standard_error"] = area.realized_standard_error();
             a["seconds"] = area_seconds;  // training and scoring, wall time
             areas.push_back(a);
-            fmt::print("held out {}: {} graphs, {} pairs, mean NLL {:.4f}{}; trained on {} graphs "
-                       "({} for validation, law source {}{}) in {:.0f} s\n",
-                       area.mission, area.score.graphs(), area.score.model().num_pairs(),
-                       area.score.mean_nll(),
-                       area.score.has_baseline()
-                           ? fmt::format(" (baseline {:.4f})", area.score.baseline_mean_nll())
-                           : "",
-                       area.trained.training_graphs + area.trained.validation_graphs,
-                       area.trained.validation_graphs, em::to_string(area.trained.law_source),
-                       area.trained.law_source_note.empty()
-                           ? ""
-                           : ": " + area.trained.law_source_note,
-                       area_seconds);
+            fmt::print(
+                "held out {}: {} graphs, {} pairs, mean NLL {:.4f}{}; trained on {} graphs "
+                "({} for validation, law source {}{}) in {:.0f} s\n",
+                area.mission, area.score.graphs(), area.score.model().num_pairs(),
+                area.score.mean_nll(),
+                area.score.has_baseline()
+                    ? fmt::format(" (baseline {:.4f})", area.score.baseline_mean_nll())
+                    : "",
+                area.trained.training_graphs + area.trained.validation_graphs,
+                area.trained.validation_graphs, em::to_string(area.trained.law_source),
+                area.trained.law_source_note.empty() ? "" : ": " + area.trained.law_source_note,
+                area_seconds);
             print_table(area.score, options.model.distribution != em::ErrorDistribution::kMaxwell);
             const std::vector<double> se = area.realized_standard_error();
-            fmt::print(" over its {} runs, standard error of the realized fraction at 1 / 2 / 3 "
-                       "sigma: {:.3f} / {:.3f} / {:.3f}\n",
-                       area.runs.size(), se[0], se[1], se[2]);
-            fmt::print(" target (|realized - expected| <= {} at 1, 2 sigma, >= {} of it at 3): "
-                       "{}\n",
-                       target.tolerance, target.three_sigma_ratio,
-                       target.met_by(area.score.model()) ? "met" : "missed");
+            fmt::print(
+                " over its {} runs, standard error of the realized fraction at 1 / 2 / 3 "
+                "sigma: {:.3f} / {:.3f} / {:.3f}\n",
+                area.runs.size(), se[0], se[1], se[2]);
+            fmt::print(
+                " target (|realized - expected| <= {} at 1, 2 sigma, >= {} of it at 3): "
+                "{}\n",
+                target.tolerance, target.three_sigma_ratio,
+                target.met_by(area.score.model()) ? "met" : "missed");
             std::fflush(stdout);  // each area as it ends, also into a log (block-buffered)
           });
       const double seconds =
@@ -471,25 +473,28 @@ int main(int argc, char** argv) {
                      {"meets_target", target.met_by(cv.pooled.model())}};
       add_scores(cv.pooled, &pooled);
       pooled["realized_standard_error"] = cv.realized_standard_error();
-      const json report = {{"data", crossval_data},
-                           {"distribution", em::to_string(options.model.distribution)},
-                           {"validation_fraction", options.validation_fraction},
-                           {"law_source", em::to_string(options.law_source)},
-                           {"target", {{"tolerance", target.tolerance},
-                                       {"three_sigma_ratio", target.three_sigma_ratio}}},
-                           {"areas", areas},
-                           {"areas_meeting_target", met},
-                           {"pooled", pooled},
-                           {"seconds", seconds}};
+      const json report = {
+          {"data", crossval_data},
+          {"distribution", em::to_string(options.model.distribution)},
+          {"validation_fraction", options.validation_fraction},
+          {"law_source", em::to_string(options.law_source)},
+          {"target",
+           {{"tolerance", target.tolerance}, {"three_sigma_ratio", target.three_sigma_ratio}}},
+          {"areas", areas},
+          {"areas_meeting_target", met},
+          {"pooled", pooled},
+          {"seconds", seconds}};
       std::ofstream(crossval_out + "/report.json") << report.dump(1) << "\n";
-      fmt::print("pooled over the {} held-out areas (each pair scored by the model that did not see "
-                 "its area): {} pairs, mean NLL {:.4f}\n",
-                 cv.areas.size(), cv.pooled.model().num_pairs(), cv.pooled.mean_nll());
+      fmt::print(
+          "pooled over the {} held-out areas (each pair scored by the model that did not see "
+          "its area): {} pairs, mean NLL {:.4f}\n",
+          cv.areas.size(), cv.pooled.model().num_pairs(), cv.pooled.mean_nll());
       print_table(cv.pooled, options.model.distribution != em::ErrorDistribution::kMaxwell);
       const std::vector<double> se = cv.realized_standard_error();
-      fmt::print(" over all runs, standard error of the realized fraction at 1 / 2 / 3 sigma: "
-                 "{:.3f} / {:.3f} / {:.3f}\n",
-                 se[0], se[1], se[2]);
+      fmt::print(
+          " over all runs, standard error of the realized fraction at 1 / 2 / 3 sigma: "
+          "{:.3f} / {:.3f} / {:.3f}\n",
+          se[0], se[1], se[2]);
       fmt::print(" target: {} pooled; met by {} of the {} areas\n",
                  target.met_by(cv.pooled.model()) ? "met" : "missed", met, cv.areas.size());
       fmt::print("report in {}/report.json ({:.0f} s)\n", crossval_out, seconds);
@@ -500,9 +505,10 @@ int main(int argc, char** argv) {
       const auto data = em::select_mission(em::read_dataset(eval_data), eval_mission, true);
       const int features = em::feature_count(data, "dataset '" + eval_data + "'");
       if (features != model.config().num_features) {
-        throw std::invalid_argument("model '" + eval_model + "' takes " + std::to_string(model.config().num_features) +
-                                    " features per edge, dataset '" + eval_data + "' has " + std::to_string(features) +
-                                    " (train the model on data of the same skyobs, or fly the data again)");
+        throw std::invalid_argument(
+            "model '" + eval_model + "' takes " + std::to_string(model.config().num_features) +
+            " features per edge, dataset '" + eval_data + "' has " + std::to_string(features) +
+            " (train the model on data of the same skyobs, or fly the data again)");
       }
       const em::ErrorDistribution law = model.config().distribution;
       const double dof = model.config().dof;
@@ -549,8 +555,8 @@ int main(int argc, char** argv) {
       fmt::print("slowest inference {:.4f} s (largest graph {} keyframes)\n", worst_seconds,
                  largest);
       if (figures_on) {
-        const std::string cmd = fmt::format("/usr/bin/python3 '{}/plot_errmodel.py' '{}'",
-                                            self_dir(), eval_out);
+        const std::string cmd =
+            fmt::format("/usr/bin/python3 '{}/plot_errmodel.py' '{}'", self_dir(), eval_out);
         const int status = std::system(cmd.c_str());
         if (status != 0) {
           std::fprintf(stderr,

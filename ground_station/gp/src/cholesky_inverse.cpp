@@ -11,8 +11,8 @@ namespace {
 // matrix: below it, Eigen's blocked kernels cost more in set-up than they save (32 is the
 // fastest of 16, 32 and 64: docs/results/slam_tuning.md).
 constexpr Eigen::Index kBaseSize = 32;
-using BaseBlock = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::ColMajor,
-                                kBaseSize, kBaseSize>;
+using BaseBlock =
+    Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::ColMajor, kBaseSize, kBaseSize>;
 
 void CheckSquare(const Eigen::Ref<Eigen::MatrixXd>& A, const char* where) {
   if (A.rows() != A.cols()) {
@@ -52,7 +52,8 @@ void InvertLower(Eigen::Ref<Eigen::MatrixXd> L) {
   InvertLower(L.bottomRightCorner(n2, n2));
 }
 
-void LowerTransposeTimesLower(Eigen::Ref<Eigen::MatrixXd> U, Eigen::Ref<Eigen::MatrixXd> workspace) {
+void LowerTransposeTimesLower(Eigen::Ref<Eigen::MatrixXd> U,
+                              Eigen::Ref<Eigen::MatrixXd> workspace) {
   const Eigen::Index n = U.rows();
   if (n <= kBaseSize) {
     const BaseBlock lower = U.triangularView<Eigen::Lower>();

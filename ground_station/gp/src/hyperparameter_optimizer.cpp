@@ -284,8 +284,8 @@ OptimizerSummary HyperparameterOptimizer::Optimize(LogMarginalLikelihood& likeli
         reference_log_likelihood = reference.log_marginal_likelihood;  // -inf if unusable
       }
       LogHyperparameters coarse_end = local.start;
-      const Phase coarse = MinimiseOn(opt, objective, *subsample,
-                                      options_.absolute_function_tolerance, &coarse_end);
+      const Phase coarse =
+          MinimiseOn(opt, objective, *subsample, options_.absolute_function_tolerance, &coarse_end);
       local.subsample_evaluations = coarse.evaluations;
       summary.subsample_evaluations += coarse.evaluations;
       if (coarse.usable && !(coarse.log_marginal_likelihood >

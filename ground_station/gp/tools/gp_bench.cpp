@@ -24,14 +24,16 @@ namespace {
 using Clock = std::chrono::steady_clock;  // times the bench only, never an algorithm input
 
 constexpr int kNumUavs = 3;
-constexpr double kAirspeed = 15.0;       // [m/s]
-constexpr int kLegSamples = 20;          // [-] samples (s) between heading changes
-constexpr double kSampleNoise = 0.25;    // [m/s] as thesis 1.4.1
-constexpr int kOnlineStepSeconds = 10;   // [s] the mapper relearns every 10 s
+constexpr double kAirspeed = 15.0;      // [m/s]
+constexpr int kLegSamples = 20;         // [-] samples (s) between heading changes
+constexpr double kSampleNoise = 0.25;   // [m/s] as thesis 1.4.1
+constexpr int kOnlineStepSeconds = 10;  // [s] the mapper relearns every 10 s
 
 // A uniform double in [0, 1) and a standard normal (Box-Muller) from mt19937_64, whose
 // sequence the standard fixes: the same samples on every platform.
-double Uniform01(std::mt19937_64& rng) { return static_cast<double>(rng() >> 11) * 0x1.0p-53; }
+double Uniform01(std::mt19937_64& rng) {
+  return static_cast<double>(rng() >> 11) * 0x1.0p-53;
+}
 double Uniform(std::mt19937_64& rng, double lo, double hi) {
   return lo + (hi - lo) * Uniform01(rng);
 }
@@ -136,9 +138,10 @@ void PrintEvaluationCost(const Inputs& X, const Eigen::VectorXd& y, const Hyperp
 }  // namespace
 
 int RunBench(const BenchOptions& options) {
-  fmt::print("skyobs gp bench: the mapper's online hyperparameter step per GP; {} repeats, "
-             "seed {}, load average {}\n",
-             options.repeats, options.seed, LoadAverage());
+  fmt::print(
+      "skyobs gp bench: the mapper's online hyperparameter step per GP; {} repeats, "
+      "seed {}, load average {}\n",
+      options.repeats, options.seed, LoadAverage());
   Hyperparameters initial;  // bench_vs_sklearn.py's starting point
   initial.length_scales = Input::Constant(10.0);
   initial.sigma_f = 1.0;
@@ -160,12 +163,13 @@ int RunBench(const BenchOptions& options) {
     const OptimizerSummary reference =
         HyperparameterOptimizer(offline).Optimize(full_likelihood, initial);
     const Hyperparameters& warm = previous.hyperparameters;
-    fmt::print("n = {}: warm start = fit on the first {} samples ({} restarts): l = [{:.1f}, "
-               "{:.1f}, {:.1f}, {:.1f}], sigma_f = {:.3f}, sigma_n = {:.3f}; reference fit "
-               "on all: log L = {:.4f}\n",
-               n, previous_n, offline.restarts, warm.length_scales[0], warm.length_scales[1],
-               warm.length_scales[2], warm.length_scales[3], warm.sigma_f, warm.sigma_n,
-               reference.log_marginal_likelihood);
+    fmt::print(
+        "n = {}: warm start = fit on the first {} samples ({} restarts): l = [{:.1f}, "
+        "{:.1f}, {:.1f}, {:.1f}], sigma_f = {:.3f}, sigma_n = {:.3f}; reference fit "
+        "on all: log L = {:.4f}\n",
+        n, previous_n, offline.restarts, warm.length_scales[0], warm.length_scales[1],
+        warm.length_scales[2], warm.length_scales[3], warm.sigma_f, warm.sigma_n,
+        reference.log_marginal_likelihood);
 
     GaussianProcess gp(warm);
     for (int i = 0; i < n; ++i) gp.AddSample(X.row(i).transpose(), y[i]);
@@ -200,14 +204,14 @@ int RunBench(const BenchOptions& options) {
       }
       const Stats s = Summarise(seconds);
       medians.push_back(s.median);
-      fmt::print("  {}: {:.3f} s per GP (median; min {:.3f}, max {:.3f}; processor time "
-                 "{:.3f} s), {} evaluations (+ {} on the subsample), log L = {:.4f} ({:+.4f} "
-                 "vs reference), {}\n",
-                 mode.name, s.median, s.min, s.max, Summarise(cpu_seconds).median,
-                 summary.evaluations, summary.subsample_evaluations,
-                 summary.log_marginal_likelihood,
-                 summary.log_marginal_likelihood - reference.log_marginal_likelihood,
-                 ToString(summary.status));
+      fmt::print(
+          "  {}: {:.3f} s per GP (median; min {:.3f}, max {:.3f}; processor time "
+          "{:.3f} s), {} evaluations (+ {} on the subsample), log L = {:.4f} ({:+.4f} "
+          "vs reference), {}\n",
+          mode.name, s.median, s.min, s.max, Summarise(cpu_seconds).median, summary.evaluations,
+          summary.subsample_evaluations, summary.log_marginal_likelihood,
+          summary.log_marginal_likelihood - reference.log_marginal_likelihood,
+          ToString(summary.status));
     }
     PrintEvaluationCost(X, y, warm, options.repeats);
     fmt::print("online seconds/GP at n = {}: {:.3f} (warm start only), {:.3f} (+ 1 restart)\n", n,

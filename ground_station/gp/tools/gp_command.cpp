@@ -159,8 +159,9 @@ int main(int argc, char** argv) {
   bench->add_option("--repeats", bench_options.repeats, "timed steps per size and mode")
       ->check(CLI::PositiveNumber)
       ->capture_default_str();
-  bench->add_option("--restarts", bench_options.offline_restarts,
-                    "restarts of the offline fits that give the warm start")
+  bench
+      ->add_option("--restarts", bench_options.offline_restarts,
+                   "restarts of the offline fits that give the warm start")
       ->check(CLI::NonNegativeNumber)
       ->capture_default_str();
   bench->add_option("--seed", bench_options.seed, "seed of the samples and restarts")

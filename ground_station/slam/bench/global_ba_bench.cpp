@@ -34,11 +34,11 @@ double cpu_seconds() {
   return static_cast<double>(t.tv_sec) + 1e-9 * static_cast<double>(t.tv_nsec);
 }
 
-constexpr double kAltitude = 150.0;      // [m]
-constexpr double kKeyframeStep = 30.0;   // [m] along a leg
-constexpr double kLegSpacing = 90.0;     // [m] (the footprint is 132.5 m across: 32 % side overlap)
-constexpr double kDensity = 0.0513;      // [points / m^2]: 1200 in a 176.7 x 132.5 m footprint
-constexpr double kCell = 20.0;           // [m] of the point grid
+constexpr double kAltitude = 150.0;     // [m]
+constexpr double kKeyframeStep = 30.0;  // [m] along a leg
+constexpr double kLegSpacing = 90.0;    // [m] (the footprint is 132.5 m across: 32 % side overlap)
+constexpr double kDensity = 0.0513;     // [points / m^2]: 1200 in a 176.7 x 132.5 m footprint
+constexpr double kCell = 20.0;          // [m] of the point grid
 
 struct Scene {
   Map map;
@@ -63,7 +63,8 @@ void build(int legs, int per_leg, const PinholeCamera& cam, Scene* scene) {
   std::vector<Eigen::Vector3d> p_true(n_points);
   std::unordered_map<long, std::vector<std::size_t>> grid;
   const auto cell = [](double x, double y) {
-    return static_cast<long>(std::floor(x / kCell)) * 100000L + static_cast<long>(std::floor(y / kCell));
+    return static_cast<long>(std::floor(x / kCell)) * 100000L +
+           static_cast<long>(std::floor(y / kCell));
   };
   for (std::size_t i = 0; i < n_points; ++i) {
     p_true[i] = {x0 + (x1 - x0) * unit(rng), y0 + (y1 - y0) * unit(rng), -2.0 + 4.0 * unit(rng)};
@@ -91,7 +92,8 @@ void build(int legs, int per_leg, const PinholeCamera& cam, Scene* scene) {
           if (it == grid.end()) continue;
           for (const std::size_t i : it->second) {
             const Eigen::Vector2d uv = cam.project(X_CM * p_true[i]);
-            if (uv.x() >= 5.0 && uv.x() < 795.0 && uv.y() >= 5.0 && uv.y() < 595.0) visible.push_back(i);
+            if (uv.x() >= 5.0 && uv.x() < 795.0 && uv.y() >= 5.0 && uv.y() < 595.0)
+              visible.push_back(i);
           }
         }
       }
@@ -99,8 +101,9 @@ void build(int legs, int per_leg, const PinholeCamera& cam, Scene* scene) {
         Eigen::Vector2d uv = cam.project(X_CM * p_true[i]);
         uv += unit(rng) < 0.01 ? Eigen::Vector2d(40.0 * (unit(rng) - 0.5), 40.0 * (unit(rng) - 0.5))
                                : Eigen::Vector2d(pixel_noise(rng), pixel_noise(rng));
-        f.keypoints.emplace_back(cv::Point2f(static_cast<float>(uv.x()), static_cast<float>(uv.y())), 31.0f,
-                                 0.0f, 1.0f, static_cast<int>(i % 3));
+        f.keypoints.emplace_back(
+            cv::Point2f(static_cast<float>(uv.x()), static_cast<float>(uv.y())), 31.0f, 0.0f, 1.0f,
+            static_cast<int>(i % 3));
       }
       f.descriptors = cv::Mat(static_cast<int>(visible.size()), 32, CV_8UC1, cv::Scalar(0));
       f.build_grid();
@@ -115,12 +118,14 @@ void build(int legs, int per_leg, const PinholeCamera& cam, Scene* scene) {
                           f.X_CM.linear();
       }
       KeyFrame* kf = scene->map.add_keyframe(f);
-      for (std::size_t j = 0; j < visible.size(); ++j) seen[visible[j]].emplace_back(kf, static_cast<int>(j));
+      for (std::size_t j = 0; j < visible.size(); ++j)
+        seen[visible[j]].emplace_back(kf, static_cast<int>(j));
     }
   }
   for (std::size_t i = 0; i < n_points; ++i) {
     if (seen[i].size() < 2) continue;
-    const Eigen::Vector3d p = p_true[i] + Eigen::Vector3d(point_noise(rng), point_noise(rng), point_noise(rng));
+    const Eigen::Vector3d p =
+        p_true[i] + Eigen::Vector3d(point_noise(rng), point_noise(rng), point_noise(rng));
     MapPoint* mp = scene->map.add_point(p, seen[i].front().first->id());
     for (const auto& [kf, j] : seen[i]) scene->map.add_observation(kf, j, mp);
   }
@@ -143,7 +148,8 @@ int main(int argc, char** argv) {
   const int per_leg = argc > 2 ? std::atoi(argv[2]) : 100;
   const int iterations = argc > 3 ? std::atoi(argv[3]) : 10;
   if (legs < 1 || per_leg < 2 || iterations < 1) {
-    std::fprintf(stderr, "usage: global_ba_bench [legs >= 1] [keyframes_per_leg >= 2] [iterations >= 1]\n");
+    std::fprintf(stderr,
+                 "usage: global_ba_bench [legs >= 1] [keyframes_per_leg >= 2] [iterations >= 1]\n");
     return 2;
   }
   const PinholeCamera cam = PinholeCamera::from_hfov(800, 600, 61.0 * M_PI / 180.0);
@@ -151,9 +157,10 @@ int main(int argc, char** argv) {
     const char* name;
     OptimizerConfig::LargeSolver solver;
   };
-  const Variant variants[] = {{"eigen_sparse_schur", OptimizerConfig::LargeSolver::kEigenSparseSchur},
-                              {"suitesparse_schur", OptimizerConfig::LargeSolver::kSuiteSparseSchur},
-                              {"iterative_schur", OptimizerConfig::LargeSolver::kIterativeSchur}};
+  const Variant variants[] = {
+      {"eigen_sparse_schur", OptimizerConfig::LargeSolver::kEigenSparseSchur},
+      {"suitesparse_schur", OptimizerConfig::LargeSolver::kSuiteSparseSchur},
+      {"iterative_schur", OptimizerConfig::LargeSolver::kIterativeSchur}};
   for (const Variant& v : variants) {
     bool wanted = argc <= 4;
     for (int a = 4; a < argc; ++a) wanted = wanted || std::string(argv[a]) == v.name;
@@ -168,12 +175,14 @@ int main(int argc, char** argv) {
     const OptimizationSummary s = global_bundle_adjustment(&scene.map, cam, iterations, config);
     const double t2 = cpu_seconds();
     std::printf(
-        "%-19s %ld keyframes, %zu points, %d observations (built in %.2f CPU s): %d iterations in %.2f CPU s "
-        "(Ceres: jacobians %.2f s, linear solver %.2f s, total %.2f s wall); cost %.4g -> %.4g; keyframe "
+        "%-19s %ld keyframes, %zu points, %d observations (built in %.2f CPU s): %d iterations in "
+        "%.2f CPU s "
+        "(Ceres: jacobians %.2f s, linear solver %.2f s, total %.2f s wall); cost %.4g -> %.4g; "
+        "keyframe "
         "ATE %.3f -> %.3f m; sparse %d\n",
-        v.name, static_cast<long>(scene.map.num_keyframes()), scene.map.num_points(), s.observations, t1 - t0,
-        s.iterations, t2 - t1, s.jacobian_s, s.linear_solver_s, s.total_s, s.initial_cost, s.final_cost, before,
-        ate(scene), s.sparse ? 1 : 0);
+        v.name, static_cast<long>(scene.map.num_keyframes()), scene.map.num_points(),
+        s.observations, t1 - t0, s.iterations, t2 - t1, s.jacobian_s, s.linear_solver_s, s.total_s,
+        s.initial_cost, s.final_cost, before, ate(scene), s.sparse ? 1 : 0);
     std::fflush(stdout);
     if (!s.converged) {
       std::fprintf(stderr, "global_ba_bench: %s gave no usable solution\n", v.name);

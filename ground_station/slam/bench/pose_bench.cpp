@@ -28,9 +28,11 @@ struct Problem {
 };
 
 // n matches of ground points (relief +-2 m), outlier_share of them moved anywhere in the image.
-void make_problem(Problem* p, const PinholeCamera& cam, int n, double outlier_share, unsigned seed) {
+void make_problem(Problem* p, const PinholeCamera& cam, int n, double outlier_share,
+                  unsigned seed) {
   std::mt19937 rng(seed);
-  std::uniform_real_distribution<double> any_u(0.0, 800.0), any_v(0.0, 600.0), coin(0.0, 1.0), h(-2.0, 2.0);
+  std::uniform_real_distribution<double> any_u(0.0, 800.0), any_v(0.0, 600.0), coin(0.0, 1.0),
+      h(-2.0, 2.0);
   std::normal_distribution<double> noise(0.0, 0.5);
   Eigen::Isometry3d X_CM = Eigen::Isometry3d::Identity();
   X_CM.linear() = Eigen::AngleAxisd(M_PI, Eigen::Vector3d::UnitX()).toRotationMatrix();
@@ -49,19 +51,22 @@ void make_problem(Problem* p, const PinholeCamera& cam, int n, double outlier_sh
     const Eigen::Vector3d ray_C((uv0.x() - cam.cx) / cam.fx, (uv0.y() - cam.cy) / cam.fy, 1.0);
     const Eigen::Vector3d ray_M = X_MC.linear() * ray_C;
     const double z = h(rng);
-    const Eigen::Vector3d p_M = X_MC.translation() + ray_M * ((z - X_MC.translation().z()) / ray_M.z());
+    const Eigen::Vector3d p_M =
+        X_MC.translation() + ray_M * ((z - X_MC.translation().z()) / ray_M.z());
     Eigen::Vector2d uv = cam.project(X_CM * p_M) + Eigen::Vector2d(noise(rng), noise(rng));
     if (coin(rng) < outlier_share) uv = Eigen::Vector2d(any_u(rng), any_v(rng));
     const int level = static_cast<int>(rng() % 4);
-    f.keypoints.emplace_back(cv::Point2f(static_cast<float>(uv.x()), static_cast<float>(uv.y())), 31.0f, 0.0f, 1.0f,
-                             level);
+    f.keypoints.emplace_back(cv::Point2f(static_cast<float>(uv.x()), static_cast<float>(uv.y())),
+                             31.0f, 0.0f, 1.0f, level);
     points.push_back(p->map.add_point(p_M, 0));
   }
   f.build_grid();  // clears the matches
   f.map_points = points;
   Eigen::Isometry3d start = X_CM;
   start.translation() += Eigen::Vector3d(0.2, -0.15, 0.15);
-  start.linear() = Eigen::AngleAxisd(0.2 * M_PI / 180.0, Eigen::Vector3d(1.0, 1.0, 0.0).normalized()) * start.linear();
+  start.linear() =
+      Eigen::AngleAxisd(0.2 * M_PI / 180.0, Eigen::Vector3d(1.0, 1.0, 0.0).normalized()) *
+      start.linear();
   f.X_CM = start;
 }
 
@@ -77,13 +82,15 @@ int main(int argc, char** argv) {
     return 2;
   }
   const PinholeCamera cam = PinholeCamera::from_hfov(800, 600, 61.0 * M_PI / 180.0);
-  std::printf("%8s %12s %10s %8s %8s %12s\n", "matches", "solver", "ms/call", "rounds", "inliers", "error [m]");
+  std::printf("%8s %12s %10s %8s %8s %12s\n", "matches", "solver", "ms/call", "rounds", "inliers",
+              "error [m]");
   for (const int n : sizes) {
     Problem p;
     make_problem(&p, cam, n, 0.1, 7);
     const Frame start = p.frame;
     double tiny_ms = 0.0;
-    for (const auto solver : {OptimizerConfig::PoseSolver::kTinySolver, OptimizerConfig::PoseSolver::kCeresSolve}) {
+    for (const auto solver :
+         {OptimizerConfig::PoseSolver::kTinySolver, OptimizerConfig::PoseSolver::kCeresSolve}) {
       OptimizerConfig config;
       config.pose_solver = solver;
       OptimizationSummary s;
@@ -100,8 +107,8 @@ int main(int argc, char** argv) {
       }
       const bool tiny = solver == OptimizerConfig::PoseSolver::kTinySolver;
       if (tiny) tiny_ms = best;
-      std::printf("%8d %12s %10.3f %8d %8d %12.4f", n, tiny ? "TinySolver" : "ceres::Solve", best, s.rounds,
-                  s.inliers, (result.translation() - p.truth.translation()).norm());
+      std::printf("%8d %12s %10.3f %8d %8d %12.4f", n, tiny ? "TinySolver" : "ceres::Solve", best,
+                  s.rounds, s.inliers, (result.translation() - p.truth.translation()).norm());
       if (!tiny) std::printf("   (%.2fx the TinySolver's time)", best / tiny_ms);
       std::printf("\n");
     }

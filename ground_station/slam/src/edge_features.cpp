@@ -12,7 +12,8 @@ namespace skyobs::slam {
 namespace {
 
 void add(std::array<int, EdgeFeatureRanges::kBins>* hist, double value, double max) {
-  const int bin = value <= 0.0 ? 0 : static_cast<int>(std::floor(value / max * EdgeFeatureRanges::kBins));
+  const int bin =
+      value <= 0.0 ? 0 : static_cast<int>(std::floor(value / max * EdgeFeatureRanges::kBins));
   ++(*hist)[static_cast<std::size_t>(std::clamp(bin, 0, EdgeFeatureRanges::kBins - 1))];
 }
 
@@ -21,7 +22,8 @@ void add(std::array<int, EdgeFeatureRanges::kBins>* hist, double value, double m
 void EdgeFeatureRanges::validate() const {
   auto check = [](double v, const char* name) {
     if (!(v > 0.0) || !std::isfinite(v)) {
-      throw std::invalid_argument(std::string("EdgeFeatureRanges: ") + name + " " + std::to_string(v) + ", expected > 0");
+      throw std::invalid_argument(std::string("EdgeFeatureRanges: ") + name + " " +
+                                  std::to_string(v) + ", expected > 0");
     }
   };
   check(parallax_max, "parallax_max");
@@ -30,7 +32,8 @@ void EdgeFeatureRanges::validate() const {
   check(saliency_max, "saliency_max");
 }
 
-std::vector<CovisibilityEdgeFeatures> covisibility_edge_features(const Map& map, const Vocabulary& vocabulary,
+std::vector<CovisibilityEdgeFeatures> covisibility_edge_features(const Map& map,
+                                                                 const Vocabulary& vocabulary,
                                                                  const EdgeFeatureRanges& ranges) {
   ranges.validate();
   std::vector<CovisibilityEdgeFeatures> out;

@@ -9,8 +9,8 @@
 
 namespace skyobs::slam {
 
-GlobalBundleAdjustmentJob::GlobalBundleAdjustmentJob(const Map& map, const PinholeCamera& cam, int iterations,
-                                                     const OptimizerConfig& config)
+GlobalBundleAdjustmentJob::GlobalBundleAdjustmentJob(const Map& map, const PinholeCamera& cam,
+                                                     int iterations, const OptimizerConfig& config)
     : problem_(make_global_bundle_problem(map, cam)), iterations_(iterations), config_(config) {
   thread_ = std::thread([this] {
     const double t0 = thread_cpu_seconds();
@@ -19,7 +19,9 @@ GlobalBundleAdjustmentJob::GlobalBundleAdjustmentJob(const Map& map, const Pinho
   });
 }
 
-GlobalBundleAdjustmentJob::~GlobalBundleAdjustmentJob() { cancel(); }
+GlobalBundleAdjustmentJob::~GlobalBundleAdjustmentJob() {
+  cancel();
+}
 
 void GlobalBundleAdjustmentJob::join() {
   if (thread_.joinable()) thread_.join();
@@ -75,7 +77,8 @@ GlobalBaMerge GlobalBundleAdjustmentJob::merge(Map* map) {
       continue;
     }
     long ref = mp->first_keyframe();
-    if (before.count(ref) == 0 && !mp->observations().empty()) ref = mp->observations().begin()->first;
+    if (before.count(ref) == 0 && !mp->observations().empty())
+      ref = mp->observations().begin()->first;
     const auto a = after.find(ref);
     if (a == after.end()) continue;  // a keyframe the correction did not reach: unchanged
     mp->set_p_M(a->second.inverse() * (before.at(ref) * mp->p_M()));

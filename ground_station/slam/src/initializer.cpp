@@ -14,8 +14,8 @@
 namespace skyobs::slam {
 namespace {
 constexpr double kPi = 3.14159265358979323846;
-constexpr double kChi2Dof1 = 3.841;  // [-] chi2 95 %, 1 dof (point to epipolar line)
-constexpr double kChi2Dof2 = 5.991;  // [-] chi2 95 %, 2 dof (point to point)
+constexpr double kChi2Dof1 = 3.841;          // [-] chi2 95 %, 1 dof (point to epipolar line)
+constexpr double kChi2Dof2 = 5.991;          // [-] chi2 95 %, 2 dof (point to point)
 constexpr double kMinCosParallax = 0.99998;  // [-] points of less parallax are not counted
 
 struct Candidate {
@@ -56,7 +56,8 @@ void check_solution(Candidate* c, const std::vector<Eigen::Vector2d>& x1,
     }
   }
   if (!parallaxes.empty()) {
-    std::nth_element(parallaxes.begin(), parallaxes.begin() + static_cast<long>(parallaxes.size() / 2),
+    std::nth_element(parallaxes.begin(),
+                     parallaxes.begin() + static_cast<long>(parallaxes.size() / 2),
                      parallaxes.end());
     c->parallax_deg = parallaxes[parallaxes.size() / 2] * 180.0 / kPi;
   }
@@ -69,13 +70,15 @@ std::vector<cv::Point2f> to_cv(const std::vector<Eigen::Vector2d>& x) {
   return out;
 }
 
-double homography_error(const Eigen::Matrix3d& H, const Eigen::Vector2d& a, const Eigen::Vector2d& b) {
+double homography_error(const Eigen::Matrix3d& H, const Eigen::Vector2d& a,
+                        const Eigen::Vector2d& b) {
   const Eigen::Vector3d h = H * a.homogeneous();
   return (h.hnormalized() - b).squaredNorm();
 }
 
 // Squared distance of b to the epipolar line F a.
-double epipolar_error(const Eigen::Matrix3d& F, const Eigen::Vector2d& a, const Eigen::Vector2d& b) {
+double epipolar_error(const Eigen::Matrix3d& F, const Eigen::Vector2d& a,
+                      const Eigen::Vector2d& b) {
   const Eigen::Vector3d l = F * a.homogeneous();
   const double num = l.dot(b.homogeneous());
   return num * num / (l.x() * l.x() + l.y() * l.y());
@@ -89,7 +92,8 @@ void InitializerConfig::validate() const {
   if (!(sigma > 0.0)) fail("sigma " + std::to_string(sigma) + " px, expected > 0");
   if (!(min_parallax_deg >= 0.0 && min_parallax_deg < 90.0))
     fail("min_parallax_deg " + std::to_string(min_parallax_deg) + ", expected in [0, 90)");
-  if (min_triangulated < 8) fail("min_triangulated " + std::to_string(min_triangulated) + ", expected >= 8");
+  if (min_triangulated < 8)
+    fail("min_triangulated " + std::to_string(min_triangulated) + ", expected >= 8");
   if (!(homography_ratio > 0.0 && homography_ratio < 1.0))
     fail("homography_ratio " + std::to_string(homography_ratio) + ", expected in (0, 1)");
   if (!(ambiguity_ratio > 0.0 && ambiguity_ratio <= 1.0))
@@ -110,7 +114,8 @@ double homography_score(const Eigen::Matrix3d& H21, const std::vector<Eigen::Vec
 }
 
 double fundamental_score(const Eigen::Matrix3d& F21, const std::vector<Eigen::Vector2d>& x1,
-                         const std::vector<Eigen::Vector2d>& x2, const std::vector<double>& sigma2) {
+                         const std::vector<Eigen::Vector2d>& x2,
+                         const std::vector<double>& sigma2) {
   double score = 0.0;
   for (std::size_t i = 0; i < x1.size(); ++i) {
     const double e2 = epipolar_error(F21, x1[i], x2[i]) / sigma2[i];
@@ -129,8 +134,8 @@ TwoViewResult reconstruct_two_views(const std::vector<Eigen::Vector2d>& x1,
   config.validate();
   if (x1.size() != x2.size() || x1.size() != sigma2.size()) {
     throw std::invalid_argument("reconstruct_two_views: " + std::to_string(x1.size()) + " x1, " +
-                                std::to_string(x2.size()) + " x2, " + std::to_string(sigma2.size()) +
-                                " sigma2, expected equal lengths");
+                                std::to_string(x2.size()) + " x2, " +
+                                std::to_string(sigma2.size()) + " sigma2, expected equal lengths");
   }
   TwoViewResult out;
   const std::size_t n = x1.size();
@@ -142,8 +147,10 @@ TwoViewResult reconstruct_two_views(const std::vector<Eigen::Vector2d>& x1,
   for (std::size_t i = 0; i < n; ++i) s2[i] = sigma2[i] * config.sigma * config.sigma;
   const std::vector<cv::Point2f> p1 = to_cv(x1), p2 = to_cv(x2);
   cv::Mat h_mask, f_mask;
-  const cv::Mat Hcv = cv::findHomography(p1, p2, cv::RANSAC, std::sqrt(kChi2Dof2) * config.sigma, h_mask, 2000, 0.999);
-  const cv::Mat Fcv = cv::findFundamentalMat(p1, p2, cv::FM_RANSAC, std::sqrt(kChi2Dof1) * config.sigma, 0.999, f_mask);
+  const cv::Mat Hcv = cv::findHomography(p1, p2, cv::RANSAC, std::sqrt(kChi2Dof2) * config.sigma,
+                                         h_mask, 2000, 0.999);
+  const cv::Mat Fcv = cv::findFundamentalMat(p1, p2, cv::FM_RANSAC,
+                                             std::sqrt(kChi2Dof1) * config.sigma, 0.999, f_mask);
   Eigen::Matrix3d H = Eigen::Matrix3d::Zero(), F = Eigen::Matrix3d::Zero();
   if (Hcv.rows == 3 && Hcv.cols == 3) cv::cv2eigen(Hcv, H);
   if (Fcv.rows == 3 && Fcv.cols == 3) cv::cv2eigen(Fcv, F);
@@ -208,7 +215,8 @@ TwoViewResult reconstruct_two_views(const std::vector<Eigen::Vector2d>& x1,
   const int best_good = candidates[best].num_good;
   std::vector<std::size_t> rivals;  // solutions as good as the best, up to the ratio
   for (std::size_t k = 0; k < candidates.size(); ++k) {
-    if (k != best && candidates[k].num_good > config.ambiguity_ratio * best_good) rivals.push_back(k);
+    if (k != best && candidates[k].num_good > config.ambiguity_ratio * best_good)
+      rivals.push_back(k);
   }
   if (!rivals.empty()) {
     out.message = "ambiguous: " + std::to_string(rivals.size() + 1) +
@@ -233,9 +241,10 @@ TwoViewResult reconstruct_two_views(const std::vector<Eigen::Vector2d>& x1,
   out.triangulated = std::move(c.good);
   out.num_triangulated = 0;
   for (const bool g : out.triangulated) out.num_triangulated += g ? 1 : 0;
-  out.message = std::string(out.model == TwoViewResult::Model::kHomography ? "homography" : "fundamental") +
-                ", R_H = " + std::to_string(out.score_ratio) + ", " +
-                std::to_string(out.num_triangulated) + " points";
+  out.message =
+      std::string(out.model == TwoViewResult::Model::kHomography ? "homography" : "fundamental") +
+      ", R_H = " + std::to_string(out.score_ratio) + ", " + std::to_string(out.num_triangulated) +
+      " points";
   return out;
 }
 

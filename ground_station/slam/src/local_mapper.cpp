@@ -18,19 +18,27 @@ constexpr double kChi2Dof2 = 5.991;  // [-] chi2 95 %, 2 dof
 }  // namespace
 
 void LocalMapperConfig::validate() const {
-  auto fail = [](const std::string& what) { throw std::invalid_argument("LocalMapperConfig: " + what); };
+  auto fail = [](const std::string& what) {
+    throw std::invalid_argument("LocalMapperConfig: " + what);
+  };
   if (triangulation_neighbours < 1)
-    fail("triangulation_neighbours " + std::to_string(triangulation_neighbours) + ", expected >= 1");
-  if (!(min_baseline_ratio >= 0.0)) fail("min_baseline_ratio " + std::to_string(min_baseline_ratio) + ", expected >= 0");
+    fail("triangulation_neighbours " + std::to_string(triangulation_neighbours) +
+         ", expected >= 1");
+  if (!(min_baseline_ratio >= 0.0))
+    fail("min_baseline_ratio " + std::to_string(min_baseline_ratio) + ", expected >= 0");
   if (!(max_cos_parallax > 0.0 && max_cos_parallax < 1.0))
     fail("max_cos_parallax " + std::to_string(max_cos_parallax) + ", expected in (0, 1)");
   if (!(min_found_ratio >= 0.0 && min_found_ratio <= 1.0))
     fail("min_found_ratio " + std::to_string(min_found_ratio) + ", expected in [0, 1]");
-  if (cull_after_keyframes < 1) fail("cull_after_keyframes " + std::to_string(cull_after_keyframes) + ", expected >= 1");
-  if (fusion_neighbours < 0) fail("fusion_neighbours " + std::to_string(fusion_neighbours) + ", expected >= 0");
+  if (cull_after_keyframes < 1)
+    fail("cull_after_keyframes " + std::to_string(cull_after_keyframes) + ", expected >= 1");
+  if (fusion_neighbours < 0)
+    fail("fusion_neighbours " + std::to_string(fusion_neighbours) + ", expected >= 0");
   if (fusion_second_neighbours < 0)
-    fail("fusion_second_neighbours " + std::to_string(fusion_second_neighbours) + ", expected >= 0");
-  if (!(fusion_radius > 0.0)) fail("fusion_radius " + std::to_string(fusion_radius) + ", expected > 0");
+    fail("fusion_second_neighbours " + std::to_string(fusion_second_neighbours) +
+         ", expected >= 0");
+  if (!(fusion_radius > 0.0))
+    fail("fusion_radius " + std::to_string(fusion_radius) + ", expected > 0");
   if (bundle_adjustment_max_keyframes < 0)
     fail("bundle_adjustment_max_keyframes " + std::to_string(bundle_adjustment_max_keyframes) +
          ", expected >= 0 (0: all covisible)");
@@ -64,7 +72,7 @@ LocalMappingSummary LocalMapper::process(Map* map, KeyFrame* kf) {
     {
       ScopedCpuTimer timer(&s.bundle_adjustment_cpu_s);
       s.bundle_adjustment = local_bundle_adjustment(map, kf, camera_, optimizer_,
-                                                      config_.bundle_adjustment_max_keyframes);
+                                                    config_.bundle_adjustment_max_keyframes);
     }
     for (const long id : kf->best_covisible(-1)) map->update_connections(map->keyframe(id));
     map->update_connections(kf);
@@ -108,7 +116,8 @@ int LocalMapper::create_points(Map* map, KeyFrame* kf) {
     const double median2 = map->median_depth(*k2);
     if (median2 <= 0.0 || (c2 - c1).norm() / median2 < config_.min_baseline_ratio) continue;
     const Eigen::Isometry3d X_C2C1 = k2->X_CM() * kf->X_MC();
-    for (const auto& [i1, i2] : matcher::search_for_triangulation(*kf, *k2, camera_, min_depth, max_depth)) {
+    for (const auto& [i1, i2] :
+         matcher::search_for_triangulation(*kf, *k2, camera_, min_depth, max_depth)) {
       const std::size_t a = static_cast<std::size_t>(i1), b = static_cast<std::size_t>(i2);
       if (kf->map_point(a) != nullptr || k2->map_point(b) != nullptr) continue;
       const Eigen::Vector3d x1 = camera_.unproject(kf->frame().pixel(a));
@@ -119,8 +128,12 @@ int LocalMapper::create_points(Map* map, KeyFrame* kf) {
       if (!p_C1 || p_C1->z() <= 0.0) continue;
       const Eigen::Vector3d p_C2 = X_C2C1 * *p_C1;
       if (p_C2.z() <= 0.0) continue;
-      if ((camera_.project(*p_C1) - kf->frame().pixel(a)).squaredNorm() > kChi2Dof2 * kf->frame().sigma2(a)) continue;
-      if ((camera_.project(p_C2) - k2->frame().pixel(b)).squaredNorm() > kChi2Dof2 * k2->frame().sigma2(b)) continue;
+      if ((camera_.project(*p_C1) - kf->frame().pixel(a)).squaredNorm() >
+          kChi2Dof2 * kf->frame().sigma2(a))
+        continue;
+      if ((camera_.project(p_C2) - k2->frame().pixel(b)).squaredNorm() >
+          kChi2Dof2 * k2->frame().sigma2(b))
+        continue;
       MapPoint* mp = map->add_point(kf->X_MC() * *p_C1, kf->id());
       map->add_observation(kf, i1, mp);
       map->add_observation(k2, i2, mp);
@@ -146,7 +159,8 @@ int LocalMapper::fuse_neighbours(Map* map, KeyFrame* kf) {
   }
   const std::size_t first = targets.size();
   for (std::size_t t = 0; t < first; ++t) {
-    for (const long id : map->keyframe(targets[t])->best_covisible(config_.fusion_second_neighbours)) {
+    for (const long id :
+         map->keyframe(targets[t])->best_covisible(config_.fusion_second_neighbours)) {
       if (seen.insert(id).second) targets.push_back(id);
     }
   }

@@ -21,13 +21,15 @@ std::vector<MapPoint*> neighbourhood_points(const Map& map, const KeyFrame& kf) 
       if (mp != nullptr && !mp->bad() && mp->first_visit(pass)) out.push_back(mp);
     }
   }
-  std::sort(out.begin(), out.end(), [](const MapPoint* a, const MapPoint* b) { return a->id() < b->id(); });
+  std::sort(out.begin(), out.end(),
+            [](const MapPoint* a, const MapPoint* b) { return a->id() < b->id(); });
   return out;
 }
 
 // Projects `points` into a copy of kf's frame posed at X_CM; per keypoint, the point matched.
-std::vector<MapPoint*> project(const KeyFrame& kf, const Eigen::Isometry3d& X_CM, const std::vector<MapPoint*>& points,
-                               const PinholeCamera& cam, int* count) {
+std::vector<MapPoint*> project(const KeyFrame& kf, const Eigen::Isometry3d& X_CM,
+                               const std::vector<MapPoint*>& points, const PinholeCamera& cam,
+                               int* count) {
   Frame f = kf.frame();
   f.X_CM = X_CM;
   std::fill(f.map_points.begin(), f.map_points.end(), nullptr);
@@ -41,8 +43,10 @@ std::vector<MapPoint*> project(const KeyFrame& kf, const Eigen::Isometry3d& X_CM
 double path_length(const Map& map, long from, long to) {
   double length = 0.0;
   const KeyFrame* previous = nullptr;
-  for (auto it = map.keyframes().lower_bound(from); it != map.keyframes().end() && it->first <= to; ++it) {
-    if (previous != nullptr) length += (it->second->X_MC().translation() - previous->X_MC().translation()).norm();
+  for (auto it = map.keyframes().lower_bound(from); it != map.keyframes().end() && it->first <= to;
+       ++it) {
+    if (previous != nullptr)
+      length += (it->second->X_MC().translation() - previous->X_MC().translation()).norm();
     previous = it->second.get();
   }
   return length;
@@ -51,22 +55,32 @@ double path_length(const Map& map, long from, long to) {
 }  // namespace
 
 void LoopCloserConfig::validate() const {
-  auto fail = [](const std::string& what) { throw std::invalid_argument("LoopCloserConfig: " + what); };
-  if (min_keyframes_between < 1) fail("min_keyframes_between " + std::to_string(min_keyframes_between) + ", expected >= 1");
+  auto fail = [](const std::string& what) {
+    throw std::invalid_argument("LoopCloserConfig: " + what);
+  };
+  if (min_keyframes_between < 1)
+    fail("min_keyframes_between " + std::to_string(min_keyframes_between) + ", expected >= 1");
   if (consistency < 1) fail("consistency " + std::to_string(consistency) + ", expected >= 1");
-  if (min_bow_matches < 3) fail("min_bow_matches " + std::to_string(min_bow_matches) + ", expected >= 3");
+  if (min_bow_matches < 3)
+    fail("min_bow_matches " + std::to_string(min_bow_matches) + ", expected >= 3");
   if (min_projected_matches < min_bow_matches)
-    fail("min_projected_matches " + std::to_string(min_projected_matches) + ", expected >= min_bow_matches");
-  if (min_pose_inliers < 3) fail("min_pose_inliers " + std::to_string(min_pose_inliers) + ", expected >= 3");
+    fail("min_projected_matches " + std::to_string(min_projected_matches) +
+         ", expected >= min_bow_matches");
+  if (min_pose_inliers < 3)
+    fail("min_pose_inliers " + std::to_string(min_pose_inliers) + ", expected >= 3");
   if (!(max_correction_per_path > 0.0))
     fail("max_correction_per_path " + std::to_string(max_correction_per_path) + ", expected > 0");
-  if (pose_graph_iterations < 1) fail("pose_graph_iterations " + std::to_string(pose_graph_iterations) + ", expected >= 1");
-  if (global_ba_iterations < 0) fail("global_ba_iterations " + std::to_string(global_ba_iterations) + ", expected >= 0");
+  if (pose_graph_iterations < 1)
+    fail("pose_graph_iterations " + std::to_string(pose_graph_iterations) + ", expected >= 1");
+  if (global_ba_iterations < 0)
+    fail("global_ba_iterations " + std::to_string(global_ba_iterations) + ", expected >= 0");
   if (global_ba_handover_keyframes < 0)
-    fail("global_ba_handover_keyframes " + std::to_string(global_ba_handover_keyframes) + ", expected >= 0");
+    fail("global_ba_handover_keyframes " + std::to_string(global_ba_handover_keyframes) +
+         ", expected >= 0");
 }
 
-LoopCloser::LoopCloser(const PinholeCamera& camera, const LoopCloserConfig& config, const OptimizerConfig& optimizer)
+LoopCloser::LoopCloser(const PinholeCamera& camera, const LoopCloserConfig& config,
+                       const OptimizerConfig& optimizer)
     : camera_(camera), config_((config.validate(), config)), optimizer_(optimizer) {}
 
 LoopResult LoopCloser::process(Map* map, KeyFrame* kf, const PlaceDatabase& places) {
@@ -112,11 +126,13 @@ std::optional<GlobalBaMerge> LoopCloser::finish(Map* map) {
 }
 
 // ORB-SLAM's DetectLoop.
-std::vector<long> LoopCloser::detect(const Map& map, const KeyFrame& kf, const PlaceDatabase& places) {
+std::vector<long> LoopCloser::detect(const Map& map, const KeyFrame& kf,
+                                     const PlaceDatabase& places) {
   const BowVector& bow = places.bow(kf.id());
   double min_score = 1.0;
   std::vector<long> exclude = kf.best_covisible(-1);
-  for (const long nb : exclude) min_score = std::min(min_score, Vocabulary::score(bow, places.bow(nb)));
+  for (const long nb : exclude)
+    min_score = std::min(min_score, Vocabulary::score(bow, places.bow(nb)));
   exclude.push_back(kf.id());
   std::map<long, double> score;
   for (const auto& c : places.query(bow, exclude)) {
@@ -166,8 +182,8 @@ std::vector<long> LoopCloser::detect(const Map& map, const KeyFrame& kf, const P
 }
 
 // ORB-SLAM's ComputeSim3.
-bool LoopCloser::compute_sim3(Map* map, KeyFrame* kf, const std::vector<long>& candidates, LoopResult* r,
-                              std::vector<MapPoint*>* loop_matches) {
+bool LoopCloser::compute_sim3(Map* map, KeyFrame* kf, const std::vector<long>& candidates,
+                              LoopResult* r, std::vector<MapPoint*>* loop_matches) {
   const Frame& f = kf->frame();
   for (const long id : candidates) {
     const KeyFrame* cand = map->keyframe(id);
@@ -199,7 +215,8 @@ bool LoopCloser::compute_sim3(Map* map, KeyFrame* kf, const std::vector<long>& c
     // pixels (ORB-SLAM's OptimizeSim3), and require the inliers again.
     const Sim3Result refined = refine_sim3(sr.S12, p1, p2, z1, z2, s1, s2, sr.inliers, camera_, rc);
     if (!refined.success) {
-      r->message = "Sim3 with keyframe " + std::to_string(id) + ": " + std::to_string(refined.num_inliers) +
+      r->message = "Sim3 with keyframe " + std::to_string(id) + ": " +
+                   std::to_string(refined.num_inliers) +
                    " inliers after the refinement, expected >= " + std::to_string(rc.min_inliers);
       continue;
     }
@@ -211,8 +228,9 @@ bool LoopCloser::compute_sim3(Map* map, KeyFrame* kf, const std::vector<long>& c
     int count = 0;
     std::vector<MapPoint*> m = project(*kf, S_1M.to_isometry(), loop_points, camera_, &count);
     if (count < config_.min_projected_matches) {
-      r->message = "Sim3 with keyframe " + std::to_string(id) + ": " + std::to_string(count) +
-                   " matches by projection, expected >= " + std::to_string(config_.min_projected_matches);
+      r->message =
+          "Sim3 with keyframe " + std::to_string(id) + ": " + std::to_string(count) +
+          " matches by projection, expected >= " + std::to_string(config_.min_projected_matches);
       continue;
     }
     // The Sim3 rests on the few points the two keyframes both see (often barely the minimum
@@ -227,9 +245,10 @@ bool LoopCloser::compute_sim3(Map* map, KeyFrame* kf, const std::vector<long>& c
     std::fill(g.outliers.begin(), g.outliers.end(), false);
     const OptimizationSummary pose = optimize_pose(&g, camera_, optimizer_);
     if (pose.inliers < config_.min_pose_inliers) {
-      r->message = "Sim3 with keyframe " + std::to_string(id) + ": " + std::to_string(pose.inliers) +
-                   " inliers of the pose on the " + std::to_string(count) + " projected matches, expected >= " +
-                   std::to_string(config_.min_pose_inliers);
+      r->message = "Sim3 with keyframe " + std::to_string(id) + ": " +
+                   std::to_string(pose.inliers) + " inliers of the pose on the " +
+                   std::to_string(count) +
+                   " projected matches, expected >= " + std::to_string(config_.min_pose_inliers);
       continue;
     }
     // Drift grows with the path: a loop that would move the current keyframe much further
@@ -262,7 +281,8 @@ bool LoopCloser::compute_sim3(Map* map, KeyFrame* kf, const std::vector<long>& c
 }
 
 // ORB-SLAM's CorrectLoop.
-void LoopCloser::correct(Map* map, KeyFrame* kf, const std::vector<MapPoint*>& loop_matches, LoopResult* r) {
+void LoopCloser::correct(Map* map, KeyFrame* kf, const std::vector<MapPoint*>& loop_matches,
+                         LoopResult* r) {
   KeyFrame* loop = map->keyframe(r->loop_keyframe);
   // Poses before and after the correction (S_iM) of the current keyframe's neighbourhood.
   std::vector<long> connected = kf->best_covisible(-1);
@@ -315,7 +335,8 @@ void LoopCloser::correct(Map* map, KeyFrame* kf, const std::vector<MapPoint*>& l
     const auto old = k->connections();
     map->update_connections(k);
     for (const auto& [other, w] : k->connections()) {
-      if (old.count(other) == 0 && std::find(connected.begin(), connected.end(), other) == connected.end()) {
+      if (old.count(other) == 0 &&
+          std::find(connected.begin(), connected.end(), other) == connected.end()) {
         links[id].insert(other);
       }
     }
@@ -367,13 +388,15 @@ void LoopCloser::correct(Map* map, KeyFrame* kf, const std::vector<MapPoint*>& l
   // BA merges. No local BA around the current keyframe here: the inconsistency is along the
   // loop, not local, and only the global BA removes it (docs/results/slam_tuning.md).
   if (config_.global_ba_iterations > 0 && config_.global_ba_handover_keyframes > 0) {
-    global_ba_ = std::make_unique<GlobalBundleAdjustmentJob>(*map, camera_, config_.global_ba_iterations, optimizer_);
+    global_ba_ = std::make_unique<GlobalBundleAdjustmentJob>(
+        *map, camera_, config_.global_ba_iterations, optimizer_);
     global_ba_keyframes_ = 0;
     r->global_ba_handed_over = true;
   } else if (config_.global_ba_iterations > 0) {
     r->global_ba = global_bundle_adjustment(map, camera_, config_.global_ba_iterations, optimizer_);
   }
-  r->message = "loop closed with keyframe " + std::to_string(loop->id()) + ", scale " + std::to_string(r->S_cl.s);
+  r->message = "loop closed with keyframe " + std::to_string(loop->id()) + ", scale " +
+               std::to_string(r->S_cl.s);
 }
 
 }  // namespace skyobs::slam

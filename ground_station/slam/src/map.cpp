@@ -3,8 +3,8 @@
 
 #include <algorithm>
 #include <cmath>
-#include <cstdlib>
 #include <cstdio>
+#include <cstdlib>
 #include <stdexcept>
 #include <string>
 
@@ -21,7 +21,8 @@ std::vector<long> KeyFrame::best_covisible(int n) const {
 
 int MapPoint::predict_level(double distance, double scale_factor, int num_levels) const {
   if (!(reference_distance_ > 0.0) || !(distance > 0.0)) return reference_level_;
-  const double level = reference_level_ + std::log(reference_distance_ / distance) / std::log(scale_factor);
+  const double level =
+      reference_level_ + std::log(reference_distance_ / distance) / std::log(scale_factor);
   return std::clamp(static_cast<int>(std::lround(level)), 0, num_levels - 1);
 }
 
@@ -101,7 +102,8 @@ bool Map::erase_keyframe(KeyFrame* kf) {
     KeyFrame* o = keyframe(other);
     const int w = o->weight(id);
     o->connections_.erase(id);
-    o->ordered_.erase(std::remove(o->ordered_.begin(), o->ordered_.end(), std::make_pair(-w, id)), o->ordered_.end());
+    o->ordered_.erase(std::remove(o->ordered_.begin(), o->ordered_.end(), std::make_pair(-w, id)),
+                      o->ordered_.end());
   }
   kf->connections_.clear();
   kf->ordered_.clear();
@@ -150,8 +152,9 @@ void Map::update_connections(KeyFrame* kf) {
   for (const auto& [other, w] : kf->connections_) {
     KeyFrame* o = keyframe(other);
     o->connections_.erase(kf->id());
-    o->ordered_.erase(std::remove(o->ordered_.begin(), o->ordered_.end(), std::make_pair(-w, kf->id())),
-                      o->ordered_.end());
+    o->ordered_.erase(
+        std::remove(o->ordered_.begin(), o->ordered_.end(), std::make_pair(-w, kf->id())),
+        o->ordered_.end());
     old_neighbours.push_back(other);
   }
   kf->connections_.clear();
@@ -187,8 +190,9 @@ void Map::update_connections(KeyFrame* kf) {
     KeyFrame* o = keyframe(other);
     auto& ow = o->connections_[kf->id()];
     if (ow != 0) {
-      o->ordered_.erase(std::remove(o->ordered_.begin(), o->ordered_.end(), std::make_pair(-ow, kf->id())),
-                        o->ordered_.end());
+      o->ordered_.erase(
+          std::remove(o->ordered_.begin(), o->ordered_.end(), std::make_pair(-ow, kf->id())),
+          o->ordered_.end());
     }
     ow = w;
     o->ordered_.emplace_back(-w, kf->id());
@@ -309,7 +313,8 @@ std::vector<std::vector<long>> Map::covisibility_components() const {
     std::sort(component.begin(), component.end());
     out.push_back(std::move(component));
   }
-  std::stable_sort(out.begin(), out.end(), [](const auto& a, const auto& b) { return a.size() > b.size(); });
+  std::stable_sort(out.begin(), out.end(),
+                   [](const auto& a, const auto& b) { return a.size() > b.size(); });
   return out;
 }
 

@@ -19,8 +19,8 @@ struct Projection {
   Eigen::Vector2d uv;
   double distance;
 };
-std::optional<Projection> project_visible(const MapPoint& mp, const Eigen::Isometry3d& X_CM, const Eigen::Vector3d& p_MC,
-                                          const PinholeCamera& cam) {
+std::optional<Projection> project_visible(const MapPoint& mp, const Eigen::Isometry3d& X_CM,
+                                          const Eigen::Vector3d& p_MC, const PinholeCamera& cam) {
   const Eigen::Vector3d p_C = X_CM * mp.p_M();
   if (p_C.z() <= 0.0) return std::nullopt;
   const Eigen::Vector2d uv = cam.project(p_C);
@@ -68,7 +68,8 @@ int search_for_initialization(const Frame& f1, const Frame& f2, double window, d
     ++n;
   }
   for (std::size_t i = 0; i < f1.size(); ++i) {
-    if ((*matches12)[i] >= 0) (*prev_matched)[i] = f2.pixel(static_cast<std::size_t>((*matches12)[i]));
+    if ((*matches12)[i] >= 0)
+      (*prev_matched)[i] = f2.pixel(static_cast<std::size_t>((*matches12)[i]));
   }
   return n;
 }
@@ -96,7 +97,8 @@ void keep_consistent_rotations(Frame* f, const std::vector<std::pair<int, float>
   std::vector<bool> keep(kHistogramBins, false);
   for (int k = 0; k < 3; ++k) {
     // A bin much smaller than the first is noise (ORB-SLAM: below a tenth of it).
-    if (k == 0 || bins[order[static_cast<std::size_t>(k)]].size() * 10 >= top) keep[order[static_cast<std::size_t>(k)]] = true;
+    if (k == 0 || bins[order[static_cast<std::size_t>(k)]].size() * 10 >= top)
+      keep[order[static_cast<std::size_t>(k)]] = true;
   }
   for (std::size_t b = 0; b < bins.size(); ++b) {
     if (keep[b]) continue;
@@ -139,7 +141,9 @@ int search_from_last_frame(Frame* f, const Frame& last, const PinholeCamera& cam
   }
   for (std::size_t i = 0; i < f->size(); ++i) {
     if (source[i] >= 0)
-      matches.emplace_back(static_cast<int>(i), last.keypoints[static_cast<std::size_t>(source[i])].angle - f->keypoints[i].angle);
+      matches.emplace_back(
+          static_cast<int>(i),
+          last.keypoints[static_cast<std::size_t>(source[i])].angle - f->keypoints[i].angle);
   }
   keep_consistent_rotations(f, matches);
   int n = 0;
@@ -195,7 +199,8 @@ int search_by_projection(Frame* f, const std::vector<MapPoint*>& points, const P
   return n;
 }
 
-std::vector<std::pair<int, MapPoint*>> search_for_fusion(const KeyFrame& kf, const std::vector<MapPoint*>& points,
+std::vector<std::pair<int, MapPoint*>> search_for_fusion(const KeyFrame& kf,
+                                                         const std::vector<MapPoint*>& points,
                                                          const PinholeCamera& cam, double radius) {
   constexpr double kChi2Dof2 = 5.991;  // [-] chi2 95 %, 2 dof
   const Frame& f = kf.frame();
@@ -245,7 +250,8 @@ std::vector<std::pair<int, int>> search_for_triangulation(const KeyFrame& k1, co
     const Eigen::Vector2d a = cam.project(a_C2), b = cam.project(b_C2);
     const Eigen::Vector2d mid = 0.5 * (a + b);
     const double half = 0.5 * (b - a).norm();
-    const Eigen::Vector2d dir = half > 1e-9 ? Eigen::Vector2d((b - a) / (2.0 * half)) : Eigen::Vector2d(1, 0);
+    const Eigen::Vector2d dir =
+        half > 1e-9 ? Eigen::Vector2d((b - a) / (2.0 * half)) : Eigen::Vector2d(1, 0);
     const double margin = 3.0 * f2.level_scale.back();
     int best = kNone, second = kNone, best_j = -1;
     for (const int jj : f2.features_in_area(mid.x(), mid.y(), half + margin)) {

@@ -38,12 +38,18 @@ void drop_outliers(Frame* f) {
 
 const char* to_string(TrackingStatus s) {
   switch (s) {
-    case TrackingStatus::kInitialising: return "initialising";
-    case TrackingStatus::kInitialised: return "initialised";
-    case TrackingStatus::kTracking: return "tracking";
-    case TrackingStatus::kLost: return "lost";
-    case TrackingStatus::kBadImage: return "bad_image";
-    case TrackingStatus::kTooFewFeatures: return "too_few_features";
+    case TrackingStatus::kInitialising:
+      return "initialising";
+    case TrackingStatus::kInitialised:
+      return "initialised";
+    case TrackingStatus::kTracking:
+      return "tracking";
+    case TrackingStatus::kLost:
+      return "lost";
+    case TrackingStatus::kBadImage:
+      return "bad_image";
+    case TrackingStatus::kTooFewFeatures:
+      return "too_few_features";
   }
   return "?";
 }
@@ -55,23 +61,29 @@ void SlamConfig::validate() const {
   local_mapper.validate();
   loop_closer.validate();
   auto fail = [](const std::string& what) { throw std::invalid_argument("SlamConfig: " + what); };
-  if (!(init_window > 0.0)) fail("init_window " + std::to_string(init_window) + " px, expected > 0");
+  if (!(init_window > 0.0))
+    fail("init_window " + std::to_string(init_window) + " px, expected > 0");
   if (init_min_matches < initializer.min_triangulated)
-    fail("init_min_matches " + std::to_string(init_min_matches) + ", expected >= initializer.min_triangulated");
-  if (!(track_radius > 0.0)) fail("track_radius " + std::to_string(track_radius) + " px, expected > 0");
-  if (!(local_map_radius > 0.0)) fail("local_map_radius " + std::to_string(local_map_radius) + " px, expected > 0");
+    fail("init_min_matches " + std::to_string(init_min_matches) +
+         ", expected >= initializer.min_triangulated");
+  if (!(track_radius > 0.0))
+    fail("track_radius " + std::to_string(track_radius) + " px, expected > 0");
+  if (!(local_map_radius > 0.0))
+    fail("local_map_radius " + std::to_string(local_map_radius) + " px, expected > 0");
   if (min_tracked < 10) fail("min_tracked " + std::to_string(min_tracked) + ", expected >= 10");
   if (!(keyframe_ratio > 0.0 && keyframe_ratio <= 1.0))
     fail("keyframe_ratio " + std::to_string(keyframe_ratio) + ", expected in (0, 1]");
   if (max_keyframe_interval < 1)
     fail("max_keyframe_interval " + std::to_string(max_keyframe_interval) + ", expected >= 1");
   if (optimizer.dense_schur_max_keyframes < 0)
-    fail("optimizer.dense_schur_max_keyframes " + std::to_string(optimizer.dense_schur_max_keyframes) +
-         ", expected >= 0");
+    fail("optimizer.dense_schur_max_keyframes " +
+         std::to_string(optimizer.dense_schur_max_keyframes) + ", expected >= 0");
   if (local_keyframe_neighbours < 0)
-    fail("local_keyframe_neighbours " + std::to_string(local_keyframe_neighbours) + ", expected >= 0");
+    fail("local_keyframe_neighbours " + std::to_string(local_keyframe_neighbours) +
+         ", expected >= 0");
   if (local_map_max_keyframes < 0)
-    fail("local_map_max_keyframes " + std::to_string(local_map_max_keyframes) + ", expected >= 0 (0: no cap)");
+    fail("local_map_max_keyframes " + std::to_string(local_map_max_keyframes) +
+         ", expected >= 0 (0: no cap)");
   if (!(culling_redundancy > 0.0 && culling_redundancy <= 1.0))
     fail("culling_redundancy " + std::to_string(culling_redundancy) + ", expected in (0, 1]");
   if (min_features < 10) fail("min_features " + std::to_string(min_features) + ", expected >= 10");
@@ -114,7 +126,8 @@ TrackResult MonocularSlam::track(std::int64_t utime, const cv::Mat& image) {
   if (features < config_.min_features) {
     r.status = TrackingStatus::kTooFewFeatures;
     r.features = features;
-    r.message = std::to_string(features) + " features, expected " + std::to_string(config_.min_features);
+    r.message =
+        std::to_string(features) + " features, expected " + std::to_string(config_.min_features);
     if (initialised()) ++skipped_;
     return r;
   }
@@ -145,7 +158,8 @@ TrackResult MonocularSlam::initialise(Frame f) {
     return r;
   }
   std::vector<int> matches;
-  const int n = matcher::search_for_initialization(*init_ref_, f, config_.init_window, 0.9, &prev_matched_, &matches);
+  const int n = matcher::search_for_initialization(*init_ref_, f, config_.init_window, 0.9,
+                                                   &prev_matched_, &matches);
   if (n < config_.init_min_matches) {
     r.message = "only " + std::to_string(n) + " matches with the reference: new reference";
     reset_initialisation(&f);
@@ -161,7 +175,8 @@ TrackResult MonocularSlam::initialise(Frame f) {
     sigma2.push_back(init_ref_->sigma2(i));
     pairs.emplace_back(static_cast<int>(i), matches[i]);
   }
-  const TwoViewResult tv = reconstruct_two_views(x1, x2, sigma2, config_.camera, config_.initializer);
+  const TwoViewResult tv =
+      reconstruct_two_views(x1, x2, sigma2, config_.camera, config_.initializer);
   if (!tv.success) {
     r.message = tv.message;
     return r;
@@ -268,7 +283,8 @@ TrackResult MonocularSlam::track_frame(Frame f) {
     lost_ = true;
     ++skipped_;
     r.status = TrackingStatus::kLost;
-    r.message = "only " + std::to_string(r.tracked) + " inliers, expected " + std::to_string(config_.min_tracked);
+    r.message = "only " + std::to_string(r.tracked) + " inliers, expected " +
+                std::to_string(config_.min_tracked);
     times_.tracking += thread_cpu_seconds() - cpu0;
     return r;
   }
@@ -294,7 +310,8 @@ TrackResult MonocularSlam::track_frame(Frame f) {
 // min_tracked inliers wins.
 bool MonocularSlam::relocalise(Frame* f) {
   constexpr int kMinMatches = 15;
-  const cv::Matx33d K(config_.camera.fx, 0, config_.camera.cx, 0, config_.camera.fy, config_.camera.cy, 0, 0, 1);
+  const cv::Matx33d K(config_.camera.fx, 0, config_.camera.cx, 0, config_.camera.fy,
+                      config_.camera.cy, 0, 0, 1);
   for (const long id : relocalisation_candidates(f)) {
     KeyFrame* kf = map_.keyframe(id);
     int n = 0;
@@ -314,8 +331,8 @@ bool MonocularSlam::relocalise(Frame* f) {
     if (static_cast<int>(candidates.size()) < kMinMatches) continue;
     cv::Mat rvec, tvec;
     std::vector<int> inliers;
-    if (!cv::solvePnPRansac(object, image, K, cv::noArray(), rvec, tvec, false, 300, 4.0f, 0.99, inliers,
-                            cv::SOLVEPNP_EPNP) ||
+    if (!cv::solvePnPRansac(object, image, K, cv::noArray(), rvec, tvec, false, 300, 4.0f, 0.99,
+                            inliers, cv::SOLVEPNP_EPNP) ||
         static_cast<int>(inliers.size()) < kMinMatches) {
       continue;
     }
@@ -327,7 +344,8 @@ bool MonocularSlam::relocalise(Frame* f) {
     }
     f->X_CM = Eigen::Isometry3d::Identity();
     f->X_CM.linear() = Re;
-    f->X_CM.translation() = Eigen::Vector3d(tvec.at<double>(0), tvec.at<double>(1), tvec.at<double>(2));
+    f->X_CM.translation() =
+        Eigen::Vector3d(tvec.at<double>(0), tvec.at<double>(1), tvec.at<double>(2));
     std::fill(f->map_points.begin(), f->map_points.end(), nullptr);
     for (const int k : inliers) {
       const auto& [i, mp] = candidates[static_cast<std::size_t>(k)];
@@ -460,7 +478,8 @@ void MonocularSlam::insert_keyframe(const Frame& f, TrackResult* r) {
 void MonocularSlam::account(const GlobalBaMerge& merged) {
   times_.loop_correction += merged.cpu_s;
   times_.global_ba_thread += merged.cpu_s;
-  if (!loops_.empty()) loops_.back().global_ba = merged.summary;  // the last loop's: a newer cancels it
+  if (!loops_.empty())
+    loops_.back().global_ba = merged.summary;  // the last loop's: a newer cancels it
 }
 
 void MonocularSlam::finish() {
@@ -543,7 +562,8 @@ std::vector<long> MonocularSlam::relocalisation_candidates(Frame* f) {
 
 std::vector<StampedPose> MonocularSlam::keyframe_trajectory() const {
   std::vector<StampedPose> out;
-  for (const auto& [id, kf] : map_.keyframes()) out.push_back(StampedPose{kf->frame().utime, kf->X_MC()});
+  for (const auto& [id, kf] : map_.keyframes())
+    out.push_back(StampedPose{kf->frame().utime, kf->X_MC()});
   return out;
 }
 

@@ -20,7 +20,8 @@ namespace skyobs::slam {
 void limit_blas_to_one_thread() {
   static std::once_flag once;
   std::call_once(once, [] {
-    for (const char* name : {"openblas_set_num_threads", "mkl_set_num_threads", "bli_thread_set_num_threads"}) {
+    for (const char* name :
+         {"openblas_set_num_threads", "mkl_set_num_threads", "bli_thread_set_num_threads"}) {
       if (void* f = dlsym(RTLD_DEFAULT, name)) reinterpret_cast<void (*)(int)>(f)(1);
     }
   });
@@ -70,8 +71,8 @@ Eigen::Matrix3d so3_left_jacobian(const Eigen::Vector3d& w) {
 }
 
 // The reprojection given R(w) and, for the pose Jacobian, J_l(w).
-void reproject(const ReprojectionError& e, const Eigen::Matrix3d& R, const Eigen::Matrix3d* J_l, const double* t,
-               const double* p_M, double* r, double* J_pose, double* J_point) {
+void reproject(const ReprojectionError& e, const Eigen::Matrix3d& R, const Eigen::Matrix3d* J_l,
+               const double* t, const double* p_M, double* r, double* J_pose, double* J_point) {
   const Eigen::Vector3d q = R * Eigen::Map<const Eigen::Vector3d>(p_M);  // R(w) p_M
   const Eigen::Vector3d p_C = q + Eigen::Vector3d(t[0], t[1], t[2]);
   const double inv_z = 1.0 / p_C.z();
@@ -100,10 +101,12 @@ Eigen::Matrix3d rotation_matrix(const double* w) {
 }
 
 // The reprojection at pose `pose`, R(w) and J_l(w) from the cache when it holds them for w.
-void reproject_cached(const ReprojectionError& e, const PoseLinearisations* cache, int index, const double* pose,
-                      const double* p_M, double* r, double* J_pose, double* J_point) {
+void reproject_cached(const ReprojectionError& e, const PoseLinearisations* cache, int index,
+                      const double* pose, const double* p_M, double* r, double* J_pose,
+                      double* J_point) {
   const Eigen::Matrix3d* R = cache != nullptr ? cache->rotation(index, pose) : nullptr;
-  const Eigen::Matrix3d* J_l = J_pose != nullptr && cache != nullptr ? cache->left_jacobian(index, pose) : nullptr;
+  const Eigen::Matrix3d* J_l =
+      J_pose != nullptr && cache != nullptr ? cache->left_jacobian(index, pose) : nullptr;
   Eigen::Matrix3d R_own, J_own;
   if (R == nullptr) {
     R_own = rotation_matrix(pose);
@@ -118,8 +121,8 @@ void reproject_cached(const ReprojectionError& e, const PoseLinearisations* cach
 
 }  // namespace
 
-void evaluate_reprojection(const ReprojectionError& e, const double* pose, const double* p_M, double* r,
-                           double* J_pose, double* J_point) {
+void evaluate_reprojection(const ReprojectionError& e, const double* pose, const double* p_M,
+                           double* r, double* J_pose, double* J_point) {
   reproject_cached(e, nullptr, -1, pose, p_M, r, J_pose, J_point);
 }
 
@@ -130,7 +133,8 @@ int PoseLinearisations::add(const double* pose) {
   return static_cast<int>(entries_.size()) - 1;
 }
 
-void PoseLinearisations::PrepareForEvaluation(bool evaluate_jacobians, bool /*new_evaluation_point*/) {
+void PoseLinearisations::PrepareForEvaluation(bool evaluate_jacobians,
+                                              bool /*new_evaluation_point*/) {
   for (Entry& e : entries_) {
     const bool same = matches(e, e.pose);
     if (!same) {
@@ -158,13 +162,16 @@ const Eigen::Matrix3d* PoseLinearisations::left_jacobian(int k, const double* w)
   return matches(e, w) && e.has_jacobian ? &e.J_l : nullptr;
 }
 
-bool ReprojectionCost::Evaluate(double const* const* parameters, double* residuals, double** jacobians) const {
+bool ReprojectionCost::Evaluate(double const* const* parameters, double* residuals,
+                                double** jacobians) const {
   reproject_cached(e_, cache_, index_, parameters[0], parameters[1], residuals,
-                   jacobians != nullptr ? jacobians[0] : nullptr, jacobians != nullptr ? jacobians[1] : nullptr);
+                   jacobians != nullptr ? jacobians[0] : nullptr,
+                   jacobians != nullptr ? jacobians[1] : nullptr);
   return true;
 }
 
-bool PoseReprojectionCost::Evaluate(double const* const* parameters, double* residuals, double** jacobians) const {
+bool PoseReprojectionCost::Evaluate(double const* const* parameters, double* residuals,
+                                    double** jacobians) const {
   reproject_cached(e_, cache_, index_, parameters[0], p_M_.data(), residuals,
                    jacobians != nullptr ? jacobians[0] : nullptr, nullptr);
   return true;
@@ -196,7 +203,8 @@ class PoseOnlyProblem {
   using Scalar = double;
   enum { NUM_RESIDUALS = Eigen::Dynamic, NUM_PARAMETERS = 6 };
 
-  PoseOnlyProblem(const std::vector<ReprojectionError>& errors, const std::vector<const Eigen::Vector3d*>& points)
+  PoseOnlyProblem(const std::vector<ReprojectionError>& errors,
+                  const std::vector<const Eigen::Vector3d*>& points)
       : errors_(errors), points_(points) {}
   /// The matches in the next solves and the loss (null: none).
   void set_active(std::vector<int> active, const ceres::LossFunction* loss) {
@@ -216,8 +224,8 @@ class PoseOnlyProblem {
     for (std::size_t a = 0; a < active_.size(); ++a) {
       const std::size_t k = static_cast<std::size_t>(active_[a]);
       double r[2];
-      reproject(errors_[k], R, jacobian != nullptr ? &J_l : nullptr, pose + 3, points_[k]->data(), r,
-                jacobian != nullptr ? J.data() : nullptr, nullptr);
+      reproject(errors_[k], R, jacobian != nullptr ? &J_l : nullptr, pose + 3, points_[k]->data(),
+                r, jacobian != nullptr ? J.data() : nullptr, nullptr);
       double scale = 1.0;
       if (loss_ != nullptr) {
         const double s = r[0] * r[0] + r[1] * r[1];
@@ -262,8 +270,8 @@ struct RoundResult {
 // A round solved by TinySolver (OptimizerConfig::PoseSolver::kTinySolver).
 class TinyRounds {
  public:
-  TinyRounds(const std::vector<ReprojectionError>& errors, const std::vector<const Eigen::Vector3d*>& points,
-             const OptimizerConfig& config)
+  TinyRounds(const std::vector<ReprojectionError>& errors,
+             const std::vector<const Eigen::Vector3d*>& points, const OptimizerConfig& config)
       : problem_(errors, points), huber_(config.huber_delta) {
     // TinySolver counts its first evaluation as an iteration: pose_iterations steps need one more.
     solver_.options.max_num_iterations = config.pose_iterations + 1;
@@ -289,13 +297,15 @@ class TinyRounds {
 // and Jacobian are zero and it adds nothing to the cost or to the normal equations.
 class SwitchedPoseCost final : public ceres::SizedCostFunction<2, 6> {
  public:
-  SwitchedPoseCost(const ReprojectionError& e, const Eigen::Vector3d& p_M, const PoseLinearisations* cache,
-                   const char* on)
+  SwitchedPoseCost(const ReprojectionError& e, const Eigen::Vector3d& p_M,
+                   const PoseLinearisations* cache, const char* on)
       : cost_(e, p_M, cache, 0), on_(on) {}
-  bool Evaluate(double const* const* parameters, double* residuals, double** jacobians) const override {
+  bool Evaluate(double const* const* parameters, double* residuals,
+                double** jacobians) const override {
     if (*on_ != 0) return cost_.Evaluate(parameters, residuals, jacobians);
     residuals[0] = residuals[1] = 0.0;
-    if (jacobians != nullptr && jacobians[0] != nullptr) std::fill(jacobians[0], jacobians[0] + 12, 0.0);
+    if (jacobians != nullptr && jacobians[0] != nullptr)
+      std::fill(jacobians[0], jacobians[0] + 12, 0.0);
     return true;
   }
 
@@ -310,15 +320,17 @@ class SwitchedPoseCost final : public ceres::SizedCostFunction<2, 6> {
 // ORB-SLAM's g2o way, would spend its time in AddResidualBlock.)
 class CeresRounds {
  public:
-  CeresRounds(const std::vector<ReprojectionError>& errors, const std::vector<const Eigen::Vector3d*>& points,
-              const OptimizerConfig& config, double* pose)
+  CeresRounds(const std::vector<ReprojectionError>& errors,
+              const std::vector<const Eigen::Vector3d*>& points, const OptimizerConfig& config,
+              double* pose)
       : on_(errors.size(), 1),
         loss_(new ceres::HuberLoss(config.huber_delta), ceres::TAKE_OWNERSHIP),
         problem_(problem_options(&cache_)),
         iterations_(config.pose_iterations) {
     cache_.add(pose);
     for (std::size_t k = 0; k < errors.size(); ++k) {
-      problem_.AddResidualBlock(new SwitchedPoseCost(errors[k], *points[k], &cache_, &on_[k]), &loss_, pose);
+      problem_.AddResidualBlock(new SwitchedPoseCost(errors[k], *points[k], &cache_, &on_[k]),
+                                &loss_, pose);
     }
   }
   RoundResult solve(const std::vector<char>& on, bool robust, Eigen::Matrix<double, 6, 1>* pose) {
@@ -327,7 +339,8 @@ class CeresRounds {
     ceres::Solver::Summary summary;
     ceres::Solve(solver_options(iterations_, ceres::DENSE_QR), &problem_, &summary);
     return {summary.initial_cost, summary.final_cost, static_cast<int>(summary.iterations.size()),
-            (summary.termination_type == ceres::CONVERGENCE || summary.termination_type == ceres::NO_CONVERGENCE) &&
+            (summary.termination_type == ceres::CONVERGENCE ||
+             summary.termination_type == ceres::NO_CONVERGENCE) &&
                 pose->allFinite()};
   }
 
@@ -366,12 +379,15 @@ Eigen::Isometry3d from_params(const double* params) {
   return X;
 }
 
-OptimizationSummary optimize_pose(Frame* f, const PinholeCamera& cam, const OptimizerConfig& config) {
+OptimizationSummary optimize_pose(Frame* f, const PinholeCamera& cam,
+                                  const OptimizerConfig& config) {
   OptimizationSummary s;
   std::vector<std::size_t> matched;
   for (std::size_t i = 0; i < f->size(); ++i) {
-    if (f->map_points[i] != nullptr && !f->map_points[i]->bad()) matched.push_back(i);
-    else f->map_points[i] = nullptr;
+    if (f->map_points[i] != nullptr && !f->map_points[i]->bad())
+      matched.push_back(i);
+    else
+      f->map_points[i] = nullptr;
   }
   if (matched.size() < 3) {
     s.outliers = static_cast<int>(matched.size());
@@ -390,8 +406,10 @@ OptimizationSummary optimize_pose(Frame* f, const PinholeCamera& cam, const Opti
   Eigen::Matrix<double, 6, 1> pose = Eigen::Map<const Eigen::Matrix<double, 6, 1>>(start.data());
   std::optional<TinyRounds> tiny;
   std::optional<CeresRounds> ceres_rounds;
-  if (config.pose_solver == OptimizerConfig::PoseSolver::kTinySolver) tiny.emplace(errors, points, config);
-  else ceres_rounds.emplace(errors, points, config, pose.data());
+  if (config.pose_solver == OptimizerConfig::PoseSolver::kTinySolver)
+    tiny.emplace(errors, points, config);
+  else
+    ceres_rounds.emplace(errors, points, config, pose.data());
   const double huber2 = config.huber_delta * config.huber_delta;
   std::vector<char> on(matched.size(), 1);
   for (int round = 0; round < config.pose_rounds; ++round) {
@@ -404,7 +422,8 @@ OptimizationSummary optimize_pose(Frame* f, const PinholeCamera& cam, const Opti
     }
     if (used < 3) break;
     const bool robust = round + 1 < config.pose_rounds;
-    const RoundResult solved = tiny ? tiny->solve(on, robust, &pose) : ceres_rounds->solve(on, robust, &pose);
+    const RoundResult solved =
+        tiny ? tiny->solve(on, robust, &pose) : ceres_rounds->solve(on, robust, &pose);
     ++s.rounds;
     if (round == 0) s.initial_cost = solved.initial_cost;
     s.final_cost = solved.final_cost;
@@ -412,8 +431,8 @@ OptimizationSummary optimize_pose(Frame* f, const PinholeCamera& cam, const Opti
     s.converged = solved.ok;
     if (!pose.allFinite()) break;
     s.inliers = s.outliers = 0;
-    bool same_set = true;    // the next round would switch on exactly these residuals
-    bool quadratic = true;   // every one of them inside Huber's quadratic zone
+    bool same_set = true;   // the next round would switch on exactly these residuals
+    bool quadratic = true;  // every one of them inside Huber's quadratic zone
     const Eigen::Matrix3d R = rotation_matrix(pose.data());
     for (std::size_t k = 0; k < matched.size(); ++k) {
       const Eigen::Vector3d& p = *points[k];
@@ -451,7 +470,8 @@ class CancelCallback final : public ceres::IterationCallback {
   const std::atomic<bool>* cancel_;
 };
 
-OptimizationSummary bundle_adjust(Map* map, const std::set<long>& free_kfs, const std::set<long>& fixed_kfs,
+OptimizationSummary bundle_adjust(Map* map, const std::set<long>& free_kfs,
+                                  const std::set<long>& fixed_kfs,
                                   const std::vector<MapPoint*>& points, const PinholeCamera& cam,
                                   int iterations, const OptimizerConfig& config) {
   BundleProblem problem = make_bundle_problem(*map, free_kfs, fixed_kfs, points, cam);
@@ -459,7 +479,8 @@ OptimizationSummary bundle_adjust(Map* map, const std::set<long>& free_kfs, cons
   OptimizationSummary s = solve_bundle_problem(&problem, iterations, config, &outlier);
   if (!s.converged) return s;
   for (std::size_t k = 0; k < problem.keyframes.size(); ++k) {
-    if (!problem.fixed[k]) map->keyframe(problem.keyframes[k])->set_X_CM(from_params(problem.poses[k].data()));
+    if (!problem.fixed[k])
+      map->keyframe(problem.keyframes[k])->set_X_CM(from_params(problem.poses[k].data()));
   }
   for (std::size_t k = 0; k < points.size(); ++k) points[k]->set_p_M(problem.p_M[k]);
   // Erase the outlier observations (ORB-SLAM does so after its second pass).
@@ -492,7 +513,8 @@ OptimizationSummary local_bundle_adjustment(Map* map, KeyFrame* kf, const Pinhol
       if (mp != nullptr && !mp->bad() && mp->first_visit(pass)) points.push_back(mp);
     }
   }
-  std::sort(points.begin(), points.end(), [](const MapPoint* a, const MapPoint* b) { return a->id() < b->id(); });
+  std::sort(points.begin(), points.end(),
+            [](const MapPoint* a, const MapPoint* b) { return a->id() < b->id(); });
   std::set<long> fixed;
   for (const MapPoint* mp : points) {
     for (const auto& [id, i] : mp->observations()) {
@@ -529,7 +551,8 @@ BundleProblem make_global_bundle_problem(const Map& map, const PinholeCamera& ca
   return make_bundle_problem(map, free_kfs, fixed, map.points(), cam);
 }
 
-BundleProblem make_bundle_problem(const Map& map, const std::set<long>& free_kfs, const std::set<long>& fixed_kfs,
+BundleProblem make_bundle_problem(const Map& map, const std::set<long>& free_kfs,
+                                  const std::set<long>& fixed_kfs,
                                   const std::vector<MapPoint*>& points, const PinholeCamera& cam) {
   BundleProblem b;
   std::set<long> ids(free_kfs);
@@ -552,15 +575,17 @@ BundleProblem make_bundle_problem(const Map& map, const std::set<long>& free_kfs
       const auto it = index.find(kf_id);
       if (it == index.end()) continue;
       const Frame& f = map.keyframe(kf_id)->frame();
-      const ReprojectionError e(f.pixel(static_cast<std::size_t>(i)), std::sqrt(f.sigma2(static_cast<std::size_t>(i))), cam);
+      const ReprojectionError e(f.pixel(static_cast<std::size_t>(i)),
+                                std::sqrt(f.sigma2(static_cast<std::size_t>(i))), cam);
       b.observations.push_back(BundleProblem::Observation{k, it->second, i, e});
     }
   }
   return b;
 }
 
-OptimizationSummary solve_bundle_problem(BundleProblem* b, int iterations, const OptimizerConfig& config,
-                                         std::vector<bool>* outlier, const std::atomic<bool>* cancel) {
+OptimizationSummary solve_bundle_problem(BundleProblem* b, int iterations,
+                                         const OptimizerConfig& config, std::vector<bool>* outlier,
+                                         const std::atomic<bool>* cancel) {
   OptimizationSummary s;
   outlier->assign(b->observations.size(), false);
   if (b->observations.empty()) return s;
@@ -580,10 +605,12 @@ OptimizationSummary solve_bundle_problem(BundleProblem* b, int iterations, const
   ceres::Problem problem(options);
   for (const BundleProblem::Observation& o : b->observations) {
     costs.emplace_back(o.error, &cache, static_cast<int>(o.keyframe));
-    problem.AddResidualBlock(&costs.back(), &huber, b->poses[o.keyframe].data(), b->p_M[o.point].data());
+    problem.AddResidualBlock(&costs.back(), &huber, b->poses[o.keyframe].data(),
+                             b->p_M[o.point].data());
   }
   for (std::size_t k = 0; k < b->keyframes.size(); ++k) {
-    if (b->fixed[k] && problem.HasParameterBlock(b->poses[k].data())) problem.SetParameterBlockConstant(b->poses[k].data());
+    if (b->fixed[k] && problem.HasParameterBlock(b->poses[k].data()))
+      problem.SetParameterBlockConstant(b->poses[k].data());
   }
   const bool dense = b->free_keyframes <= config.dense_schur_max_keyframes;
   s.sparse = !dense;
@@ -627,8 +654,8 @@ OptimizationSummary solve_bundle_problem(BundleProblem* b, int iterations, const
   s.initial_cost = summary.initial_cost;
   s.final_cost = summary.final_cost;
   s.converged = summary.IsSolutionUsable();  // not after a cancel (USER_FAILURE)
-  s.termination =
-      std::string(ceres::TerminationTypeToString(summary.termination_type)) + ": " + summary.message;
+  s.termination = std::string(ceres::TerminationTypeToString(summary.termination_type)) + ": " +
+                  summary.message;
   if (!s.converged) return s;
   for (std::size_t k = 0; k < b->observations.size(); ++k) {
     const BundleProblem::Observation& o = b->observations[k];

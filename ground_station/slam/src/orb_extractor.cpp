@@ -30,18 +30,20 @@ void OrbConfig::validate() const {
   if (fast_threshold < 1 || fast_threshold > 100)
     fail("fast_threshold " + std::to_string(fast_threshold) + ", expected in [1, 100]");
   if (min_fast_threshold < 1 || min_fast_threshold > fast_threshold)
-    fail("min_fast_threshold " + std::to_string(min_fast_threshold) + ", expected in [1, fast_threshold = " +
-         std::to_string(fast_threshold) + "]");
-  if (grid_cols < 1 || grid_rows < 1) fail("grid " + std::to_string(grid_cols) + "x" +
-                                           std::to_string(grid_rows) + ", expected >= 1x1");
+    fail("min_fast_threshold " + std::to_string(min_fast_threshold) +
+         ", expected in [1, fast_threshold = " + std::to_string(fast_threshold) + "]");
+  if (grid_cols < 1 || grid_rows < 1)
+    fail("grid " + std::to_string(grid_cols) + "x" + std::to_string(grid_rows) +
+         ", expected >= 1x1");
   if (oversample < 1) fail("oversample " + std::to_string(oversample) + ", expected >= 1");
 }
 
 OrbExtractor::OrbExtractor(const OrbConfig& config) : config_(config) {
   config_.validate();
   auto create = [&](int threshold) {
-    return cv::ORB::create(config_.num_features * config_.oversample, config_.scale_factor, config_.num_levels,
-                           kEdgeThreshold, 0, 2, cv::ORB::HARRIS_SCORE, kPatchSize, threshold);
+    return cv::ORB::create(config_.num_features * config_.oversample, config_.scale_factor,
+                           config_.num_levels, kEdgeThreshold, 0, 2, cv::ORB::HARRIS_SCORE,
+                           kPatchSize, threshold);
   };
   orb_ = create(config_.fast_threshold);
   orb_min_ = create(config_.min_fast_threshold);
@@ -55,11 +57,13 @@ Frame OrbExtractor::extract(long id, std::int64_t utime, const cv::Mat& grey) {
   f.height = grey.rows;
   f.level_scale.resize(static_cast<std::size_t>(config_.num_levels));
   for (int l = 0; l < config_.num_levels; ++l)
-    f.level_scale[static_cast<std::size_t>(l)] = std::pow(config_.scale_factor, static_cast<float>(l));
+    f.level_scale[static_cast<std::size_t>(l)] =
+        std::pow(config_.scale_factor, static_cast<float>(l));
 
   std::vector<cv::KeyPoint> corners;
   orb_->detect(grey, corners);
-  if (static_cast<int>(corners.size()) < config_.num_features && config_.min_fast_threshold < config_.fast_threshold) {
+  if (static_cast<int>(corners.size()) < config_.num_features &&
+      config_.min_fast_threshold < config_.fast_threshold) {
     orb_min_->detect(grey, corners);
   }
   std::stable_sort(corners.begin(), corners.end(), stronger);
@@ -82,8 +86,8 @@ Frame OrbExtractor::extract(long id, std::int64_t utime, const cv::Mat& grey) {
       selected.push_back(corners[i]);
     }
   }
-  for (std::size_t i = 0; i < corners.size() &&
-                          static_cast<int>(selected.size()) < config_.num_features; ++i) {
+  for (std::size_t i = 0;
+       i < corners.size() && static_cast<int>(selected.size()) < config_.num_features; ++i) {
     if (!kept[i]) selected.push_back(corners[i]);
   }
   orb_->compute(grey, selected, f.descriptors);

@@ -23,7 +23,8 @@ Eigen::Isometry3d Sim3::to_isometry() const {
 
 Sim3 align_sim3(const std::vector<Eigen::Vector3d>& p, const std::vector<Eigen::Vector3d>& q) {
   if (p.size() != q.size() || p.size() < 3) {
-    throw std::invalid_argument("align_sim3: " + std::to_string(p.size()) + " and " + std::to_string(q.size()) +
+    throw std::invalid_argument("align_sim3: " + std::to_string(p.size()) + " and " +
+                                std::to_string(q.size()) +
                                 " points, expected equal numbers, at least 3");
   }
   const long n = static_cast<long>(p.size());
@@ -79,15 +80,19 @@ int classify_sim3_inliers(const Sim3& S12, const std::vector<Eigen::Vector3d>& p
 
 }  // namespace
 
-Sim3Result ransac_sim3(const std::vector<Eigen::Vector3d>& p1, const std::vector<Eigen::Vector3d>& p2,
-                       const std::vector<Eigen::Vector2d>& z1, const std::vector<Eigen::Vector2d>& z2,
-                       const std::vector<double>& sigma2_1, const std::vector<double>& sigma2_2,
-                       const PinholeCamera& cam, const Sim3RansacConfig& config) {
+Sim3Result ransac_sim3(const std::vector<Eigen::Vector3d>& p1,
+                       const std::vector<Eigen::Vector3d>& p2,
+                       const std::vector<Eigen::Vector2d>& z1,
+                       const std::vector<Eigen::Vector2d>& z2, const std::vector<double>& sigma2_1,
+                       const std::vector<double>& sigma2_2, const PinholeCamera& cam,
+                       const Sim3RansacConfig& config) {
   const std::size_t n = p1.size();
-  if (p2.size() != n || z1.size() != n || z2.size() != n || sigma2_1.size() != n || sigma2_2.size() != n) {
+  if (p2.size() != n || z1.size() != n || z2.size() != n || sigma2_1.size() != n ||
+      sigma2_2.size() != n) {
     throw std::invalid_argument("ransac_sim3: " + std::to_string(n) + " points in camera 1 but " +
-                                std::to_string(p2.size()) + " in camera 2, " + std::to_string(z1.size()) + "/" +
-                                std::to_string(z2.size()) + " keypoints, expected equal numbers");
+                                std::to_string(p2.size()) + " in camera 2, " +
+                                std::to_string(z1.size()) + "/" + std::to_string(z2.size()) +
+                                " keypoints, expected equal numbers");
   }
   Sim3Result best;
   best.inliers.assign(n, false);
@@ -100,8 +105,10 @@ Sim3Result ransac_sim3(const std::vector<Eigen::Vector3d>& p1, const std::vector
   for (int it = 0; it < config.iterations; ++it) {
     std::size_t idx[3];
     idx[0] = rng() % n;
-    do idx[1] = rng() % n; while (idx[1] == idx[0]);
-    do idx[2] = rng() % n; while (idx[2] == idx[0] || idx[2] == idx[1]);
+    do idx[1] = rng() % n;
+    while (idx[1] == idx[0]);
+    do idx[2] = rng() % n;
+    while (idx[2] == idx[0] || idx[2] == idx[1]);
     const std::vector<Eigen::Vector3d> a{p2[idx[0]], p2[idx[1]], p2[idx[2]]};
     const std::vector<Eigen::Vector3d> b{p1[idx[0]], p1[idx[1]], p1[idx[2]]};
     const Sim3 S12 = align_sim3(a, b);
@@ -196,8 +203,8 @@ struct Sim3EdgeError {
 // Reprojection of a correspondence through S12 (params (w, t, ln s)): of p2 into image 1
 // (side 1), or of p1 through S12^-1 into image 2 (side 2), in units of sigma.
 struct Sim3ReprojectionError {
-  Sim3ReprojectionError(const Eigen::Vector3d& p, const Eigen::Vector2d& z, double sigma, bool into_1,
-                        const PinholeCamera& cam)
+  Sim3ReprojectionError(const Eigen::Vector3d& p, const Eigen::Vector2d& z, double sigma,
+                        bool into_1, const PinholeCamera& cam)
       : p_(p), z_(z), inv_sigma_(1.0 / sigma), into_1_(into_1), cam_(cam) {}
 
   template <typename T>
@@ -229,17 +236,19 @@ struct Sim3ReprojectionError {
 
 }  // namespace
 
-Sim3Result refine_sim3(const Sim3& S12, const std::vector<Eigen::Vector3d>& p1, const std::vector<Eigen::Vector3d>& p2,
-                       const std::vector<Eigen::Vector2d>& z1, const std::vector<Eigen::Vector2d>& z2,
-                       const std::vector<double>& sigma2_1, const std::vector<double>& sigma2_2,
-                       const std::vector<bool>& use, const PinholeCamera& cam, const Sim3RansacConfig& config,
-                       int iterations) {
+Sim3Result refine_sim3(const Sim3& S12, const std::vector<Eigen::Vector3d>& p1,
+                       const std::vector<Eigen::Vector3d>& p2,
+                       const std::vector<Eigen::Vector2d>& z1,
+                       const std::vector<Eigen::Vector2d>& z2, const std::vector<double>& sigma2_1,
+                       const std::vector<double>& sigma2_2, const std::vector<bool>& use,
+                       const PinholeCamera& cam, const Sim3RansacConfig& config, int iterations) {
   const std::size_t n = p1.size();
-  if (p2.size() != n || z1.size() != n || z2.size() != n || sigma2_1.size() != n || sigma2_2.size() != n ||
-      use.size() != n) {
+  if (p2.size() != n || z1.size() != n || z2.size() != n || sigma2_1.size() != n ||
+      sigma2_2.size() != n || use.size() != n) {
     throw std::invalid_argument("refine_sim3: " + std::to_string(n) + " points in camera 1 but " +
-                                std::to_string(p2.size()) + " in camera 2, " + std::to_string(z1.size()) + "/" +
-                                std::to_string(z2.size()) + " keypoints, " + std::to_string(use.size()) +
+                                std::to_string(p2.size()) + " in camera 2, " +
+                                std::to_string(z1.size()) + "/" + std::to_string(z2.size()) +
+                                " keypoints, " + std::to_string(use.size()) +
                                 " flags, expected equal numbers");
   }
   std::array<double, 7> x = to_params(S12);
@@ -252,12 +261,14 @@ Sim3Result refine_sim3(const Sim3& S12, const std::vector<Eigen::Vector3d>& p1, 
     for (std::size_t i = 0; i < n; ++i) {
       if (!which[i]) continue;
       ++used;
-      problem.AddResidualBlock(new ceres::AutoDiffCostFunction<Sim3ReprojectionError, 2, 7>(
-                                   new Sim3ReprojectionError(p2[i], z1[i], std::sqrt(sigma2_1[i]), true, cam)),
-                               new ceres::HuberLoss(std::sqrt(config.chi2)), x.data());
-      problem.AddResidualBlock(new ceres::AutoDiffCostFunction<Sim3ReprojectionError, 2, 7>(
-                                   new Sim3ReprojectionError(p1[i], z2[i], std::sqrt(sigma2_2[i]), false, cam)),
-                               new ceres::HuberLoss(std::sqrt(config.chi2)), x.data());
+      problem.AddResidualBlock(
+          new ceres::AutoDiffCostFunction<Sim3ReprojectionError, 2, 7>(
+              new Sim3ReprojectionError(p2[i], z1[i], std::sqrt(sigma2_1[i]), true, cam)),
+          new ceres::HuberLoss(std::sqrt(config.chi2)), x.data());
+      problem.AddResidualBlock(
+          new ceres::AutoDiffCostFunction<Sim3ReprojectionError, 2, 7>(
+              new Sim3ReprojectionError(p1[i], z2[i], std::sqrt(sigma2_2[i]), false, cam)),
+          new ceres::HuberLoss(std::sqrt(config.chi2)), x.data());
     }
     if (used < 3) return false;
     ceres::Solver::Options options;
@@ -278,7 +289,8 @@ Sim3Result refine_sim3(const Sim3& S12, const std::vector<Eigen::Vector3d>& p1, 
   if (!solve(in)) return out;
   out.S12 = from_params(x);
   out.num_inliers = classify(out.S12, &out.inliers);
-  out.success = out.num_inliers >= std::max(3, config.min_inliers) && std::isfinite(out.S12.s) && out.S12.s > 0.0;
+  out.success = out.num_inliers >= std::max(3, config.min_inliers) && std::isfinite(out.S12.s) &&
+                out.S12.s > 0.0;
   return out;
 }
 
@@ -291,15 +303,18 @@ Sim3GraphSummary optimize_sim3_graph(std::map<long, Sim3>* S_iW, const std::vect
     const auto a = params.find(e.i);
     const auto b = params.find(e.j);
     if (a == params.end() || b == params.end()) {
-      throw std::invalid_argument("optimize_sim3_graph: edge " + std::to_string(e.i) + "-" + std::to_string(e.j) +
+      throw std::invalid_argument("optimize_sim3_graph: edge " + std::to_string(e.i) + "-" +
+                                  std::to_string(e.j) +
                                   " names a keyframe without a pose, expected both in S_iW");
     }
-    problem.AddResidualBlock(new ceres::AutoDiffCostFunction<Sim3EdgeError, 7, 7, 7>(new Sim3EdgeError(e.S_ij, e.weight)),
+    problem.AddResidualBlock(new ceres::AutoDiffCostFunction<Sim3EdgeError, 7, 7, 7>(
+                                 new Sim3EdgeError(e.S_ij, e.weight)),
                              nullptr, a->second.data(), b->second.data());
   }
   for (const long id : fixed) {
     const auto it = params.find(id);
-    if (it != params.end() && problem.HasParameterBlock(it->second.data())) problem.SetParameterBlockConstant(it->second.data());
+    if (it != params.end() && problem.HasParameterBlock(it->second.data()))
+      problem.SetParameterBlockConstant(it->second.data());
   }
   Sim3GraphSummary out;
   if (edges.empty()) return out;

@@ -37,14 +37,16 @@ int landmark_count(const KeyFrame& kf) {
   return n;
 }
 
-keyframe_pose_t pose_message(const KeyFrame& kf, const std::map<std::int64_t, Eigen::Isometry3d>& truth) {
+keyframe_pose_t pose_message(const KeyFrame& kf,
+                             const std::map<std::int64_t, Eigen::Isometry3d>& truth) {
   keyframe_pose_t p{};
   p.keyframe_id = kf.id();
   p.utime = kf.frame().utime;
   to_pose(kf.X_MC(), p.p_MC, p.q_MC);
   const auto it = truth.find(kf.frame().utime);
   // Abort loudly: a keyframe is made only from an image whose truth was recorded first.
-  if (it == truth.end()) throw std::logic_error("SlamNode: no ground truth for keyframe " + std::to_string(kf.id()));
+  if (it == truth.end())
+    throw std::logic_error("SlamNode: no ground truth for keyframe " + std::to_string(kf.id()));
   to_pose(it->second, p.p_WC, p.q_WC);
   return p;
 }
@@ -53,7 +55,8 @@ keyframe_pose_t pose_message(const KeyFrame& kf, const std::map<std::int64_t, Ei
 
 void SlamNodeOptions::validate() const {
   if (graph_every < 1) {
-    throw std::invalid_argument("SlamNodeOptions: graph_every " + std::to_string(graph_every) + ", expected >= 1");
+    throw std::invalid_argument("SlamNodeOptions: graph_every " + std::to_string(graph_every) +
+                                ", expected >= 1");
   }
   if (last_image_us >= 0 && last_image_us < first_image_us) {
     throw std::invalid_argument("SlamNodeOptions: last_image_us " + std::to_string(last_image_us) +
@@ -74,8 +77,9 @@ DecodedImage decode_image(const camera_image_t& msg, const PinholeCamera& camera
     return d;
   }
   if (msg.width != camera.width || msg.height != camera.height) {
-    d.message = "image " + std::to_string(msg.width) + "x" + std::to_string(msg.height) + " px, expected " +
-                std::to_string(camera.width) + "x" + std::to_string(camera.height);
+    d.message = "image " + std::to_string(msg.width) + "x" + std::to_string(msg.height) +
+                " px, expected " + std::to_string(camera.width) + "x" +
+                std::to_string(camera.height);
     return d;
   }
   const std::int64_t row = static_cast<std::int64_t>(msg.width) * bytes_per_pixel;
@@ -85,13 +89,15 @@ DecodedImage decode_image(const camera_image_t& msg, const PinholeCamera& camera
   }
   const std::int64_t size = static_cast<std::int64_t>(msg.step) * msg.height;
   if (msg.num_bytes != size || static_cast<std::int64_t>(msg.data.size()) != size) {
-    d.message = "num_bytes " + std::to_string(msg.num_bytes) + " (data " + std::to_string(msg.data.size()) +
+    d.message = "num_bytes " + std::to_string(msg.num_bytes) + " (data " +
+                std::to_string(msg.data.size()) +
                 " B), expected step x height = " + std::to_string(size);
     return d;
   }
   // A read-only view of the message's pixels; cv::Mat has no const constructor.
   const cv::Mat view(msg.height, msg.width, bytes_per_pixel == 1 ? CV_8UC1 : CV_8UC3,
-                     const_cast<std::uint8_t*>(msg.data.data()), static_cast<std::size_t>(msg.step));
+                     const_cast<std::uint8_t*>(msg.data.data()),
+                     static_cast<std::size_t>(msg.step));
   if (bytes_per_pixel == 1) {
     d.image = view;
   } else {
@@ -164,7 +170,8 @@ void SlamNode::fill_graph(std::int64_t utime, covisibility_graph_t* msg) {
   const Map& map = slam_.map();
   for (const auto& [id, kf] : map.keyframes()) msg->keyframes.push_back(pose_message(*kf, truth_));
   msg->num_keyframes = static_cast<std::int32_t>(msg->keyframes.size());
-  for (const CovisibilityEdgeFeatures& f : covisibility_edge_features(map, slam_.vocabulary(), options_.ranges)) {
+  for (const CovisibilityEdgeFeatures& f :
+       covisibility_edge_features(map, slam_.vocabulary(), options_.ranges)) {
     covisibility_edge_t e{};
     e.keyframe_i = f.i;
     e.keyframe_j = f.j;
@@ -179,22 +186,22 @@ void SlamNode::fill_graph(std::int64_t utime, covisibility_graph_t* msg) {
   msg->num_edges = static_cast<std::int32_t>(msg->edges.size());
 }
 
-void WireSlamNode(dsaam::Node& node, SlamNode& slam, const SlamFlows& flows, SlamTrackProbe on_track,
-                  SlamGraphProbe on_graph) {
+void WireSlamNode(dsaam::Node& node, SlamNode& slam, const SlamFlows& flows,
+                  SlamTrackProbe on_track, SlamGraphProbe on_graph) {
   // The outputs follow the images: each names the next image's timestamp as its own next.
   auto next_image = std::make_shared<dsaam::Time>(slam.options().first_image_us);
-  node.subscribe<camera_image_t>(
-      flows.images, [&slam, next_image, probe = std::move(on_track)](const camera_image_t& msg, dsaam::Time,
-                                                                     dsaam::Time next) {
-        const auto t0 = std::chrono::steady_clock::now();
-        const double cpu0 = thread_cpu_seconds();
-        slam.on_image(msg);
-        *next_image = next;
-        if (probe) {
-          probe(msg, slam, std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(),
-                thread_cpu_seconds() - cpu0);
-        }
-      });
+  node.subscribe<camera_image_t>(flows.images, [&slam, next_image, probe = std::move(on_track)](
+                                                   const camera_image_t& msg, dsaam::Time,
+                                                   dsaam::Time next) {
+    const auto t0 = std::chrono::steady_clock::now();
+    const double cpu0 = thread_cpu_seconds();
+    slam.on_image(msg);
+    *next_image = next;
+    if (probe) {
+      probe(msg, slam, std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(),
+            thread_cpu_seconds() - cpu0);
+    }
+  });
   const dsaam::OutputOptions out{slam.options().first_image_us, dsaam::FlowType::kObservation, {}};
   node.publish<keyframe_t>(
       flows.keyframes,

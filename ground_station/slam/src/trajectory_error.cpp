@@ -28,10 +28,13 @@ AlignedError absolute_trajectory_error(const std::vector<Eigen::Vector3d>& p_M,
   const Eigen::Matrix3d sR = e.scale * e.R;
   double sum = 0.0;
   for (long i = 0; i < n; ++i) {
-    const double d = (sR * p_M[static_cast<std::size_t>(i)] + e.t - p_W[static_cast<std::size_t>(i)]).norm();
+    const double d =
+        (sR * p_M[static_cast<std::size_t>(i)] + e.t - p_W[static_cast<std::size_t>(i)]).norm();
     sum += d * d;
     e.ate_max = std::max(e.ate_max, d);
-    if (i > 0) e.trajectory_length += (p_W[static_cast<std::size_t>(i)] - p_W[static_cast<std::size_t>(i - 1)]).norm();
+    if (i > 0)
+      e.trajectory_length +=
+          (p_W[static_cast<std::size_t>(i)] - p_W[static_cast<std::size_t>(i - 1)]).norm();
   }
   e.ate_rmse = std::sqrt(sum / static_cast<double>(n));
   return e;

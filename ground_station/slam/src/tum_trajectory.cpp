@@ -12,8 +12,9 @@ void write_tum(std::ostream& out, const std::vector<StampedPose>& poses) {
     q.normalize();
     if (q.w() < 0.0) q.coeffs() = -q.coeffs();
     const Eigen::Vector3d& t = p.X_MC.translation();
-    std::snprintf(line, sizeof line, "%.6f %.9g %.9g %.9g %.9g %.9g %.9g %.9g\n", static_cast<double>(p.utime) * 1e-6,
-                  t.x(), t.y(), t.z(), q.x(), q.y(), q.z(), q.w());
+    std::snprintf(line, sizeof line, "%.6f %.9g %.9g %.9g %.9g %.9g %.9g %.9g\n",
+                  static_cast<double>(p.utime) * 1e-6, t.x(), t.y(), t.z(), q.x(), q.y(), q.z(),
+                  q.w());
     out << line;
   }
 }

@@ -44,13 +44,15 @@ Descriptor majority(const std::vector<const Descriptor*>& members) {
     for (int byte = 0; byte < 32; ++byte) {
       const std::uint8_t b = (*m)[static_cast<std::size_t>(byte)];
       if (b == 0) continue;
-      for (int bit = 0; bit < 8; ++bit) ones[static_cast<std::size_t>(8 * byte + bit)] += (b >> bit) & 1;
+      for (int bit = 0; bit < 8; ++bit)
+        ones[static_cast<std::size_t>(8 * byte + bit)] += (b >> bit) & 1;
     }
   }
   Descriptor out{};
   const int n = static_cast<int>(members.size());
   for (int k = 0; k < 256; ++k) {
-    if (2 * ones[static_cast<std::size_t>(k)] > n) out[static_cast<std::size_t>(k / 8)] |= static_cast<std::uint8_t>(1u << (k % 8));
+    if (2 * ones[static_cast<std::size_t>(k)] > n)
+      out[static_cast<std::size_t>(k / 8)] |= static_cast<std::uint8_t>(1u << (k % 8));
   }
   return out;
 }
@@ -58,8 +60,8 @@ Descriptor majority(const std::vector<const Descriptor*>& members) {
 // k-majority clustering of `members` into at most k non-empty clusters: k-means++ seeding
 // (Arthur & Vassilvitskii 2007: each new seed drawn with probability proportional to its
 // squared distance to the nearest seed), then Lloyd iterations until the assignment is stable.
-std::vector<std::vector<const Descriptor*>> cluster(const std::vector<const Descriptor*>& members, int k,
-                                                    int iterations, std::mt19937_64* rng) {
+std::vector<std::vector<const Descriptor*>> cluster(const std::vector<const Descriptor*>& members,
+                                                    int k, int iterations, std::mt19937_64* rng) {
   const std::size_t n = members.size();
   std::vector<Descriptor> centres;
   centres.push_back(*members[(*rng)() % n]);
@@ -93,8 +95,9 @@ std::vector<std::vector<const Descriptor*>> cluster(const std::vector<const Desc
       if (!clusters[c].empty()) centres[c] = majority(clusters[c]);
     }
   }
-  clusters.erase(std::remove_if(clusters.begin(), clusters.end(), [](const auto& c) { return c.empty(); }),
-                 clusters.end());
+  clusters.erase(
+      std::remove_if(clusters.begin(), clusters.end(), [](const auto& c) { return c.empty(); }),
+      clusters.end());
   return clusters;
 }
 
@@ -106,20 +109,25 @@ void put(std::ostream& out, T v) {
 template <typename T>
 T get(std::istream& in, const std::string& path) {
   T v{};
-  if (!in.read(reinterpret_cast<char*>(&v), sizeof v)) throw std::runtime_error("Vocabulary::load: " + path + " is truncated");
+  if (!in.read(reinterpret_cast<char*>(&v), sizeof v))
+    throw std::runtime_error("Vocabulary::load: " + path + " is truncated");
   return v;
 }
 
 }  // namespace
 
 void VocabularyConfig::validate() const {
-  auto fail = [](const std::string& what) { throw std::invalid_argument("VocabularyConfig: " + what); };
-  if (branching < 2 || branching > 255) fail("branching " + std::to_string(branching) + ", expected in [2, 255]");
+  auto fail = [](const std::string& what) {
+    throw std::invalid_argument("VocabularyConfig: " + what);
+  };
+  if (branching < 2 || branching > 255)
+    fail("branching " + std::to_string(branching) + ", expected in [2, 255]");
   if (depth < 1 || depth > 8) fail("depth " + std::to_string(depth) + ", expected in [1, 8]");
   if (iterations < 1) fail("iterations " + std::to_string(iterations) + ", expected >= 1");
 }
 
-Vocabulary Vocabulary::train(const std::vector<std::vector<Descriptor>>& images, const VocabularyConfig& config) {
+Vocabulary Vocabulary::train(const std::vector<std::vector<Descriptor>>& images,
+                             const VocabularyConfig& config) {
   config.validate();
   std::vector<const Descriptor*> all;
   for (const auto& image : images) {
@@ -143,7 +151,8 @@ Vocabulary Vocabulary::train(const std::vector<std::vector<Descriptor>>& images,
   while (!queue.empty()) {
     Pending p = std::move(queue.front());
     queue.pop_front();
-    if (p.level >= config.depth || static_cast<int>(p.members.size()) <= config.branching) continue;  // a leaf
+    if (p.level >= config.depth || static_cast<int>(p.members.size()) <= config.branching)
+      continue;  // a leaf
     auto clusters = cluster(p.members, config.branching, config.iterations, &rng);
     if (clusters.size() < 2) continue;
     const auto first = static_cast<std::uint32_t>(v.nodes_.size());
@@ -153,7 +162,8 @@ Vocabulary Vocabulary::train(const std::vector<std::vector<Descriptor>>& images,
       Node child;
       child.descriptor = majority(clusters[c]);
       v.nodes_.push_back(child);
-      queue.push_back(Pending{first + static_cast<std::uint32_t>(c), p.level + 1, std::move(clusters[c])});
+      queue.push_back(
+          Pending{first + static_cast<std::uint32_t>(c), p.level + 1, std::move(clusters[c])});
     }
   }
   v.index_words();
@@ -168,7 +178,8 @@ Vocabulary Vocabulary::train(const std::vector<std::vector<Descriptor>>& images,
   const double n = static_cast<double>(images.size());
   for (int w = 0; w < v.num_words(); ++w) {
     const int nw = documents[static_cast<std::size_t>(w)];
-    v.nodes_[v.word_nodes_[static_cast<std::size_t>(w)]].idf = static_cast<float>(std::log(n / std::max(nw, 1)));
+    v.nodes_[v.word_nodes_[static_cast<std::size_t>(w)]].idf =
+        static_cast<float>(std::log(n / std::max(nw, 1)));
   }
   return v;
 }
@@ -204,23 +215,28 @@ Vocabulary Vocabulary::load(const std::string& path) {
   if (!in) throw std::runtime_error("Vocabulary::load: cannot read " + path);
   char magic[sizeof kMagic];
   if (!in.read(magic, sizeof magic) || std::memcmp(magic, kMagic, sizeof kMagic) != 0) {
-    throw std::runtime_error("Vocabulary::load: " + path + " is not a vocabulary (expected the SKYBOW01 header)");
+    throw std::runtime_error("Vocabulary::load: " + path +
+                             " is not a vocabulary (expected the SKYBOW01 header)");
   }
   Vocabulary v;
   v.branching_ = static_cast<int>(get<std::uint32_t>(in, path));
   v.depth_ = static_cast<int>(get<std::uint32_t>(in, path));
   const auto n = get<std::uint32_t>(in, path);
-  if (n == 0 || n > (1u << 24)) throw std::runtime_error("Vocabulary::load: " + path + ": " + std::to_string(n) + " nodes, expected 1 to 2^24");
+  if (n == 0 || n > (1u << 24))
+    throw std::runtime_error("Vocabulary::load: " + path + ": " + std::to_string(n) +
+                             " nodes, expected 1 to 2^24");
   v.nodes_.resize(n);
   for (std::uint32_t i = 0; i < n; ++i) {
     Node& node = v.nodes_[i];
     node.first_child = get<std::uint32_t>(in, path);
     node.children = get<std::uint8_t>(in, path);
-    if (!in.read(reinterpret_cast<char*>(node.descriptor.data()), 32)) throw std::runtime_error("Vocabulary::load: " + path + " is truncated");
+    if (!in.read(reinterpret_cast<char*>(node.descriptor.data()), 32))
+      throw std::runtime_error("Vocabulary::load: " + path + " is truncated");
     node.idf = get<float>(in, path);
     if (node.first_child != 0 && (node.first_child <= i || node.children == 0 ||
                                   std::uint64_t{node.first_child} + node.children > n)) {
-      throw std::runtime_error("Vocabulary::load: " + path + ": node " + std::to_string(i) + " has children out of range");
+      throw std::runtime_error("Vocabulary::load: " + path + ": node " + std::to_string(i) +
+                               " has children out of range");
     }
   }
   v.index_words();
@@ -292,7 +308,9 @@ double Vocabulary::score(const BowVector& a, const BowVector& b) {
   return 0.5 * s;
 }
 
-std::string default_vocabulary_path() { return std::string(SKYOBS_SLAM_DATA_DIR) + "/orb_vocabulary.bin"; }
+std::string default_vocabulary_path() {
+  return std::string(SKYOBS_SLAM_DATA_DIR) + "/orb_vocabulary.bin";
+}
 
 void PlaceDatabase::add(long keyframe, const BowVector& bow) {
   erase(keyframe);
@@ -310,7 +328,8 @@ void PlaceDatabase::erase(long keyframe) {
   if (it == bows_.end()) return;
   for (const auto& [w, x] : it->second) {
     auto& list = inverted_[w];
-    list.erase(std::remove_if(list.begin(), list.end(), [&](const Posting& p) { return p.keyframe == keyframe; }),
+    list.erase(std::remove_if(list.begin(), list.end(),
+                              [&](const Posting& p) { return p.keyframe == keyframe; }),
                list.end());
   }
   bows_.erase(it);
@@ -322,7 +341,8 @@ const BowVector& PlaceDatabase::bow(long keyframe) const {
   return it == bows_.end() ? kEmpty : it->second;
 }
 
-std::vector<PlaceDatabase::Candidate> PlaceDatabase::query(const BowVector& bow, const std::vector<long>& exclude,
+std::vector<PlaceDatabase::Candidate> PlaceDatabase::query(const BowVector& bow,
+                                                           const std::vector<long>& exclude,
                                                            double min_common_ratio) const {
   if (bows_.empty()) return {};
   // Counters indexed by keyframe id (ids are dense: one per keyframe made); a std::map of

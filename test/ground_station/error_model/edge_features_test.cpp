@@ -135,14 +135,16 @@ TEST(EdgeFeaturesTest, HistogramsOfKnownLandmarks) {
 TEST(EdgeFeaturesTest, RelativeRotationAndTiltOfBankedAndTurnedCameras) {
   EdgeRawData raw = two_nadir_cameras();
   // Camera j yawed by 30 degrees about the vertical: a rotation of 30, no tilt.
-  raw.X_WCj.linear() = Eigen::AngleAxisd(30.0 * kPi / 180.0, Eigen::Vector3d::UnitZ()).toRotationMatrix() *
-                       raw.X_WCj.linear();
+  raw.X_WCj.linear() =
+      Eigen::AngleAxisd(30.0 * kPi / 180.0, Eigen::Vector3d::UnitZ()).toRotationMatrix() *
+      raw.X_WCj.linear();
   EdgeFeatures f = compute_edge_features(raw);
   EXPECT_NEAR(f.relative_rotation_deg, 30.0, 1e-9);
   EXPECT_NEAR(f.tilt_deg, 0.0, 1e-9);
   // Then banked by 20 degrees about the flight direction (W's x): its axis is 20 degrees off
   // the nadir, the mean tilt 10; the rotation between the two is the composition's angle.
-  const Eigen::Matrix3d bank = Eigen::AngleAxisd(20.0 * kPi / 180.0, Eigen::Vector3d::UnitX()).toRotationMatrix();
+  const Eigen::Matrix3d bank =
+      Eigen::AngleAxisd(20.0 * kPi / 180.0, Eigen::Vector3d::UnitX()).toRotationMatrix();
   raw.X_WCj.linear() = bank * raw.X_WCj.linear();
   f = compute_edge_features(raw);
   EXPECT_NEAR(f.tilt_deg, 10.0, 1e-9);
@@ -153,7 +155,8 @@ TEST(EdgeFeaturesTest, RelativeRotationAndTiltOfBankedAndTurnedCameras) {
   EXPECT_LT(f.relative_rotation_deg, 50.0);
   // A camera facing the opposite way along the legs: 180 degrees. Symmetric in i and j.
   raw.X_WCj = nadir(20.0, 0.0, 150.0);
-  raw.X_WCj.linear() = Eigen::AngleAxisd(kPi, Eigen::Vector3d::UnitZ()).toRotationMatrix() * raw.X_WCj.linear();
+  raw.X_WCj.linear() =
+      Eigen::AngleAxisd(kPi, Eigen::Vector3d::UnitZ()).toRotationMatrix() * raw.X_WCj.linear();
   f = compute_edge_features(raw);
   EXPECT_NEAR(f.relative_rotation_deg, 180.0, 1e-6);
   std::swap(raw.X_WCi, raw.X_WCj);

@@ -192,7 +192,9 @@ TEST(ErrmodelCommandTest, ModelsTakeTheFeatureSetOfTheirData) {
   const auto dir = std::filesystem::temp_directory_path() / "skyobs_errmodel_features_test";
   std::filesystem::remove_all(dir);
   const std::string d = dir.string();
-  ASSERT_EQ(run("synth --count 6 --seed 1 --min-keyframes 10 --max-keyframes 14 --out " + d + "/full"), 0);
+  ASSERT_EQ(
+      run("synth --count 6 --seed 1 --min-keyframes 10 --max-keyframes 14 --out " + d + "/full"),
+      0);
   std::filesystem::create_directories(d + "/thesis");
   for (const auto& entry : std::filesystem::directory_iterator(d + "/full")) {
     nlohmann::json g = nlohmann::json::parse(slurp(entry.path().string()));
@@ -207,21 +209,27 @@ TEST(ErrmodelCommandTest, ModelsTakeTheFeatureSetOfTheirData) {
   }
   const std::string options = " --epochs 2 --batch-size 3 --f-hidden 8 --seed 3";
   ASSERT_EQ(run("train --data " + d + "/thesis --out " + d + "/thesis.json" + options), 0);
-  EXPECT_EQ(nlohmann::json::parse(slurp(d + "/thesis.json")).at("config").at("num_features").get<int>(), 30);
-  EXPECT_EQ(run("eval --no-figures --model " + d + "/thesis.json --data " + d + "/thesis --out " + d + "/r1"), 0);
-  const std::string eval_full = std::string(SKYOBS_ERRMODEL_COMMAND) + " eval --no-figures --model " + d +
-                                "/thesis.json --data " + d + "/full --out " + d + "/r2 > /dev/null 2> " + d +
-                                "/eval_full.err";
+  EXPECT_EQ(
+      nlohmann::json::parse(slurp(d + "/thesis.json")).at("config").at("num_features").get<int>(),
+      30);
+  EXPECT_EQ(run("eval --no-figures --model " + d + "/thesis.json --data " + d + "/thesis --out " +
+                d + "/r1"),
+            0);
+  const std::string eval_full = std::string(SKYOBS_ERRMODEL_COMMAND) +
+                                " eval --no-figures --model " + d + "/thesis.json --data " + d +
+                                "/full --out " + d + "/r2 > /dev/null 2> " + d + "/eval_full.err";
   EXPECT_NE(std::system(eval_full.c_str()), 0);
   EXPECT_NE(slurp(d + "/eval_full.err").find("takes 30 features per edge"), std::string::npos)
       << slurp(d + "/eval_full.err");
   EXPECT_FALSE(std::filesystem::exists(d + "/r2/report.json"));
   // One graph of the other set among them: the training names it.
   std::filesystem::copy_file(d + "/full/synthetic_00000.json", d + "/thesis/zz_full.json");
-  const std::string mixed = std::string(SKYOBS_ERRMODEL_COMMAND) + " train --data " + d + "/thesis --out " + d +
-                            "/mixed.json" + options + " > /dev/null 2> " + d + "/mixed.err";
+  const std::string mixed = std::string(SKYOBS_ERRMODEL_COMMAND) + " train --data " + d +
+                            "/thesis --out " + d + "/mixed.json" + options + " > /dev/null 2> " +
+                            d + "/mixed.err";
   EXPECT_NE(std::system(mixed.c_str()), 0);
-  EXPECT_NE(slurp(d + "/mixed.err").find("graph 'zz_full' has edges of 32 features"), std::string::npos)
+  EXPECT_NE(slurp(d + "/mixed.err").find("graph 'zz_full' has edges of 32 features"),
+            std::string::npos)
       << slurp(d + "/mixed.err");
   EXPECT_FALSE(std::filesystem::exists(d + "/mixed.json"));
 }

@@ -67,7 +67,8 @@ TEST(ErrorDistributionTest, StudentTExpectedFractions) {
   // scipy 1.10: stats.f.cdf(k * k / 3, 3, nu) for k = 1, 2, 3, 6.
   const double nu3[4] = {0.195501109477885, 0.590635388785585, 0.804498890522115, 0.96462887585698};
   const double nu5[4] = {0.197422937648916, 0.637699279865276, 0.8661452793012, 0.989892083228757};
-  const double nu30[4] = {0.19870469992821, 0.717965854848225, 0.953935659457789, 0.999975221588223};
+  const double nu30[4] = {0.19870469992821, 0.717965854848225, 0.953935659457789,
+                          0.999975221588223};
   const int ks[4] = {1, 2, 3, 6};
   for (int q = 0; q < 4; ++q) {
     EXPECT_NEAR(expected_fraction_within(t, ks[q], 3.0), nu3[q], 1e-12);
@@ -106,9 +107,9 @@ TEST(ErrorDistributionTest, StudentTNllDerivativeAndDensity) {
   const ErrorDistribution t = ErrorDistribution::kStudentT;
   for (double nu : {2.0, 5.0, 40.0}) {
     const double e = 1.7, sigma = 0.9, h = 1e-6;
-    const double fd =
-        (negative_log_likelihood(t, e, sigma + h, nu) - negative_log_likelihood(t, e, sigma - h, nu)) /
-        (2 * h);
+    const double fd = (negative_log_likelihood(t, e, sigma + h, nu) -
+                       negative_log_likelihood(t, e, sigma - h, nu)) /
+                      (2 * h);
     EXPECT_NEAR(d_negative_log_likelihood_d_sigma(t, e, sigma, nu), fd, 1e-8) << nu;
     // The NLL and the full log density differ by a term free of sigma.
     const double c1 = negative_log_likelihood(t, e, sigma, nu) + log_density(t, e, sigma, nu);
@@ -118,11 +119,12 @@ TEST(ErrorDistributionTest, StudentTNllDerivativeAndDensity) {
   // scipy: stats.f.logpdf(t, 3, 5) + log(2 e / (3 sigma^2)), t = e^2 / (3 sigma^2).
   EXPECT_NEAR(log_density(t, 1.1, 0.7, 5.0), -0.438006151702535, 1e-12);
   // The densities integrate to 1 (midpoint rule on [0, 60 sigma]; the t tail beyond is ~1e-7).
-  for (ErrorDistribution d :
-       {ErrorDistribution::kMaxwell, ErrorDistribution::kHalfNormal, ErrorDistribution::kStudentT}) {
+  for (ErrorDistribution d : {ErrorDistribution::kMaxwell, ErrorDistribution::kHalfNormal,
+                              ErrorDistribution::kStudentT}) {
     double sum = 0.0;
     const double step = 1e-3;
-    for (int q = 0; q < 60000; ++q) sum += std::exp(log_density(d, (q + 0.5) * step, 1.0, 5.0)) * step;
+    for (int q = 0; q < 60000; ++q)
+      sum += std::exp(log_density(d, (q + 0.5) * step, 1.0, 5.0)) * step;
     EXPECT_NEAR(sum, 1.0, 1e-5) << to_string(d);
   }
 }

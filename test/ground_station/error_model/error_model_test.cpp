@@ -199,11 +199,14 @@ TEST(GraphSampleTest, KeepsTheLargestComponent) {
     s.p_WK_estimate.emplace_back(static_cast<double>(k), 0.0, 0.0);
     s.p_WK_truth.emplace_back(static_cast<double>(k), 1.0, 0.0);
   }
-  auto edge = [](int i, int j) { return CovisibilityEdge{i, j, Eigen::VectorXd::Constant(2, 10.0 * i + j)}; };
+  auto edge = [](int i, int j) {
+    return CovisibilityEdge{i, j, Eigen::VectorXd::Constant(2, 10.0 * i + j)};
+  };
   s.edges = {edge(0, 1), edge(2, 4), edge(4, 5), edge(2, 5)};  // {0, 1}, {2, 4, 5}, {3}
   s.baseline_sigma.resize(6, 6);
   for (int a = 0; a < 6; ++a) {
-    for (int b = 0; b < 6; ++b) s.baseline_sigma(a, b) = a == b ? 0.0 : 10.0 * std::min(a, b) + std::max(a, b);
+    for (int b = 0; b < 6; ++b)
+      s.baseline_sigma(a, b) = a == b ? 0.0 : 10.0 * std::min(a, b) + std::max(a, b);
   }
   GraphSample whole = s;
   EXPECT_EQ(keep_largest_component(&s), (std::vector<int>{-1, -1, 0, -1, 1, 2}));

@@ -7,16 +7,16 @@
 #include <string>
 #include <vector>
 
+#include <gtest/gtest.h>
 #include <Eigen/Cholesky>
 #include <Eigen/Eigenvalues>
 #include <Eigen/Geometry>
-#include <gtest/gtest.h>
 
 namespace skyobs::error_model {
 namespace {
 
-constexpr double kRoundoff = 1e-9;    // relative: same arithmetic up to summation order
-constexpr double kNumerical = 1e-5;   // relative: against a finite-difference Jacobian
+constexpr double kRoundoff = 1e-9;   // relative: same arithmetic up to summation order
+constexpr double kNumerical = 1e-5;  // relative: against a finite-difference Jacobian
 
 SyntheticBundleAdjustmentConfig small_scene() {
   SyntheticBundleAdjustmentConfig c;
@@ -116,7 +116,8 @@ Eigen::MatrixXd similarity_columns(const std::vector<Eigen::Vector3d>& p) {
 BundleAdjustmentDescription reversed(const BundleAdjustmentDescription& ba) {
   BundleAdjustmentDescription out = ba;
   const int n = static_cast<int>(ba.keyframes.size());
-  for (int k = 0; k < n; ++k) out.keyframes[static_cast<size_t>(k)] = ba.keyframes[static_cast<size_t>(n - 1 - k)];
+  for (int k = 0; k < n; ++k)
+    out.keyframes[static_cast<size_t>(k)] = ba.keyframes[static_cast<size_t>(n - 1 - k)];
   for (BaObservation& ob : out.observations) ob.keyframe = n - 1 - ob.keyframe;
   return out;
 }
@@ -135,10 +136,12 @@ TEST(HessianBaselineTest, SimilarityAlignedCovarianceDoesNotDependOnTheGauge) {
   for (int k = 0; k < n; ++k) {
     for (int l = 0; l < n; ++l) {
       const Eigen::Matrix3d x = a.position_covariance_W.block<3, 3>(3 * k, 3 * l);
-      const Eigen::Matrix3d y = b.position_covariance_W.block<3, 3>(3 * (n - 1 - k), 3 * (n - 1 - l));
+      const Eigen::Matrix3d y =
+          b.position_covariance_W.block<3, 3>(3 * (n - 1 - k), 3 * (n - 1 - l));
       worst = std::max(worst, (x - y).cwiseAbs().maxCoeff());
       const Eigen::Matrix3d x0 = a0.position_covariance_W.block<3, 3>(3 * k, 3 * l);
-      const Eigen::Matrix3d y0 = b0.position_covariance_W.block<3, 3>(3 * (n - 1 - k), 3 * (n - 1 - l));
+      const Eigen::Matrix3d y0 =
+          b0.position_covariance_W.block<3, 3>(3 * (n - 1 - k), 3 * (n - 1 - l));
       worst_fixed = std::max(worst_fixed, (x0 - y0).cwiseAbs().maxCoeff());
     }
   }
@@ -194,8 +197,8 @@ TEST(HessianBaselineTest, SimilarityProjectorOfCollinearPointsRemovesSixDirectio
   EXPECT_TRUE(b.position_covariance_W.allFinite());
   EXPECT_GT(b.sigma()(0, 7), 0.0);
   EXPECT_NE(message_of<std::invalid_argument>([] {
-              similarity_projector({Eigen::Vector3d(1, 2, 3), Eigen::Vector3d(1, 2, 3),
-                                    Eigen::Vector3d(1, 2, 3)});
+              similarity_projector(
+                  {Eigen::Vector3d(1, 2, 3), Eigen::Vector3d(1, 2, 3), Eigen::Vector3d(1, 2, 3)});
             }).find("all at one place"),
             std::string::npos);
   EXPECT_NE(message_of<std::invalid_argument>([] {
@@ -299,9 +302,8 @@ TEST(HessianBaselineTest, AgreesWithADenseInverseOfJtJ) {
   Eigen::MatrixXd expected(3 * num_k, 3 * num_k);
   for (int k = 0; k < num_k; ++k) {
     for (int l = 0; l < num_k; ++l) {
-      expected.block<3, 3>(3 * k, 3 * l) = s.scale * s.scale * s.R_WM *
-                                           cov_M.block<3, 3>(3 * k, 3 * l) *
-                                           s.R_WM.transpose();
+      expected.block<3, 3>(3 * k, 3 * l) =
+          s.scale * s.scale * s.R_WM * cov_M.block<3, 3>(3 * k, 3 * l) * s.R_WM.transpose();
     }
   }
   const HessianBaseline b = compute_hessian_baseline(ba, BaselineGauge::kFirstKeyframe);
@@ -310,19 +312,17 @@ TEST(HessianBaselineTest, AgreesWithADenseInverseOfJtJ) {
   // The default gauge: P C P with P = I - G (G^T G)^-1 G^T written out here (normal
   // equations, not the library's QR), G the similarities of the positions in W.
   const Eigen::MatrixXd g = similarity_columns(positions_W(ba));
-  const Eigen::MatrixXd p =
-      Eigen::MatrixXd::Identity(3 * num_k, 3 * num_k) -
-      g * (g.transpose() * g).ldlt().solve(g.transpose());
+  const Eigen::MatrixXd p = Eigen::MatrixXd::Identity(3 * num_k, 3 * num_k) -
+                            g * (g.transpose() * g).ldlt().solve(g.transpose());
   const Eigen::MatrixXd aligned = p * expected * p;
   const HessianBaseline b_aligned = compute_hessian_baseline(ba);
   EXPECT_LE((b_aligned.position_covariance_W - aligned).cwiseAbs().maxCoeff(),
             kNumerical * aligned.cwiseAbs().maxCoeff());
   for (int k = 0; k < num_k; ++k) {
     for (int l = k + 1; l < num_k; ++l) {
-      const Eigen::Matrix3d c = expected.block<3, 3>(3 * k, 3 * k) +
-                                expected.block<3, 3>(3 * l, 3 * l) -
-                                expected.block<3, 3>(3 * k, 3 * l) -
-                                expected.block<3, 3>(3 * l, 3 * k);
+      const Eigen::Matrix3d c =
+          expected.block<3, 3>(3 * k, 3 * k) + expected.block<3, 3>(3 * l, 3 * l) -
+          expected.block<3, 3>(3 * k, 3 * l) - expected.block<3, 3>(3 * l, 3 * k);
       EXPECT_NEAR(b.sigma()(k, l), std::sqrt(c.trace() / 3.0),
                   kNumerical * std::sqrt(c.trace() / 3.0));
     }
@@ -344,9 +344,9 @@ BundleAdjustmentDescription scene(const std::vector<Eigen::Vector3d>& p_WK,
     for (int k : seen_by[j]) {
       const BaKeyframe& kf = ba.keyframes[static_cast<size_t>(k)];
       const Eigen::Vector3d x = kf.R_CM * points[j] + kf.p_CM;
-      ba.observations.push_back(
-          BaObservation{k, static_cast<int>(j),
-                        Eigen::Vector2d(500.0 * x.x() / x.z() + 320.0, 500.0 * x.y() / x.z() + 240.0)});
+      ba.observations.push_back(BaObservation{
+          k, static_cast<int>(j),
+          Eigen::Vector2d(500.0 * x.x() / x.z() + 320.0, 500.0 * x.y() / x.z() + 240.0)});
     }
   }
   return ba;
@@ -397,8 +397,8 @@ BundleAdjustmentDescription cluster_scene(double spread) {
 TEST(HessianBaselineTest, RankDeficientOrIllConditionedInputIsAClearError) {
   EXPECT_NO_THROW(compute_hessian_baseline(cluster_scene(10.0)));
   for (double spread : {1e-5, 1e-7}) {
-    const std::string what = message_of<std::runtime_error>(
-        [&] { compute_hessian_baseline(cluster_scene(spread)); });
+    const std::string what =
+        message_of<std::runtime_error>([&] { compute_hessian_baseline(cluster_scene(spread)); });
     EXPECT_TRUE(what.find("rank deficient") != std::string::npos ||
                 what.find("ill-conditioned") != std::string::npos)
         << "spread " << spread << ": '" << what << "'";
@@ -406,8 +406,8 @@ TEST(HessianBaselineTest, RankDeficientOrIllConditionedInputIsAClearError) {
   // The well-posed version of the scene works.
   EXPECT_NO_THROW(compute_hessian_baseline(degenerate_scene(5.0)));
   for (double offset : {0.0, 1e-10}) {
-    const std::string what = message_of<std::runtime_error>(
-        [&] { compute_hessian_baseline(degenerate_scene(offset)); });
+    const std::string what =
+        message_of<std::runtime_error>([&] { compute_hessian_baseline(degenerate_scene(offset)); });
     EXPECT_TRUE(what.find("rank deficient") != std::string::npos ||
                 what.find("ill-conditioned") != std::string::npos)
         << "offset " << offset << ": '" << what << "'";
@@ -415,26 +415,30 @@ TEST(HessianBaselineTest, RankDeficientOrIllConditionedInputIsAClearError) {
   // Caught before Ceres, with the culprit named.
   BundleAdjustmentDescription once = degenerate_scene(5.0);
   once.observations.pop_back();  // the last point is now seen by keyframe 1 only
-  EXPECT_NE(message_of<std::invalid_argument>([&] { compute_hessian_baseline(once); })
-                .find("point 29 is observed by 1 keyframe"),
+  EXPECT_NE(message_of<std::invalid_argument>([&] {
+              compute_hessian_baseline(once);
+            }).find("point 29 is observed by 1 keyframe"),
             std::string::npos);
   BundleAdjustmentDescription same = degenerate_scene(5.0);
   same.keyframes[1] = same.keyframes[0];
-  EXPECT_NE(message_of<std::invalid_argument>([&] { compute_hessian_baseline(same); })
-                .find("keyframes 0 and 1 at the same position"),
+  EXPECT_NE(message_of<std::invalid_argument>([&] {
+              compute_hessian_baseline(same);
+            }).find("keyframes 0 and 1 at the same position"),
             std::string::npos);
   BundleAdjustmentDescription bad = degenerate_scene(5.0);
   bad.pixel_sigma = 0.0;
   EXPECT_THROW(compute_hessian_baseline(bad), std::invalid_argument);
   bad = degenerate_scene(5.0);
   bad.observations[0].keyframe = 3;
-  EXPECT_NE(message_of<std::invalid_argument>([&] { compute_hessian_baseline(bad); })
-                .find("observation 0"),
+  EXPECT_NE(message_of<std::invalid_argument>([&] {
+              compute_hessian_baseline(bad);
+            }).find("observation 0"),
             std::string::npos);
   bad = degenerate_scene(5.0);
   bad.p_M_points[0].z() = 60.0;  // above the cameras
-  EXPECT_NE(message_of<std::invalid_argument>([&] { compute_hessian_baseline(bad); })
-                .find("behind keyframe"),
+  EXPECT_NE(message_of<std::invalid_argument>([&] {
+              compute_hessian_baseline(bad);
+            }).find("behind keyframe"),
             std::string::npos);
 }
 

@@ -8,8 +8,8 @@
 
 #include <fstream>
 
-#include <Eigen/Cholesky>
 #include <gtest/gtest.h>
+#include <Eigen/Cholesky>
 #include <nlohmann/json.hpp>
 
 #include "gradient_check.hpp"

@@ -59,8 +59,9 @@ TEST(CholeskyInverseTest, StrictlyUpperTriangleIsNeitherReadNorWritten) {
   Eigen::MatrixXd workspace(n, n);  // larger than needed is fine
   CholeskyInverseInPlace(clean, workspace);
   CholeskyInverseInPlace(dirty, workspace);
-  EXPECT_TRUE((dirty.triangularView<Eigen::StrictlyUpper>().toDenseMatrix().array() == -123.0)
-                  .count() == n * (n - 1) / 2);
+  EXPECT_TRUE(
+      (dirty.triangularView<Eigen::StrictlyUpper>().toDenseMatrix().array() == -123.0).count() ==
+      n * (n - 1) / 2);
   const Eigen::MatrixXd a = clean.triangularView<Eigen::Lower>();
   const Eigen::MatrixXd b = dirty.triangularView<Eigen::Lower>();
   EXPECT_EQ(a, b);  // same bits

@@ -222,8 +222,8 @@ TEST(HyperparameterOptimizerScreeningTest, ScreenedRestartsEscapeAPlateauLikeFul
     EXPECT_GT(s.subsample_evaluations, 0);
     // The warm-start run is the same in both and stays on the plateau.
     EXPECT_EQ(s.runs[0].log_marginal_likelihood, f.runs[0].log_marginal_likelihood);
-    EXPECT_GT(f.log_marginal_likelihood, f.runs[0].log_marginal_likelihood + 20.0) << "seed "
-                                                                                   << seed;
+    EXPECT_GT(f.log_marginal_likelihood, f.runs[0].log_marginal_likelihood + 20.0)
+        << "seed " << seed;
     EXPECT_GT(s.log_marginal_likelihood, f.log_marginal_likelihood - 0.1) << "seed " << seed;
     EXPECT_NE(s.best_run, 0) << "seed " << seed;
     EXPECT_LT(s.evaluations, f.evaluations) << "seed " << seed;

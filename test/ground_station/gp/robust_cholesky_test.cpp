@@ -73,9 +73,9 @@ TEST(RobustCholeskyTest, EveryNonFiniteEntryThrows) {
       int i, j;
       double value;
     };
-    for (const Bad& bad : {Bad{n - 1, 0, std::nan("")}, Bad{n / 2, n / 3, inf},
-                           Bad{n - 1, n - 2, -inf}, Bad{n / 2, n / 2, inf},
-                           Bad{0, 0, std::nan("")}, Bad{n - 1, n - 1, -inf}}) {
+    for (const Bad& bad :
+         {Bad{n - 1, 0, std::nan("")}, Bad{n / 2, n / 3, inf}, Bad{n - 1, n - 2, -inf},
+          Bad{n / 2, n / 2, inf}, Bad{0, 0, std::nan("")}, Bad{n - 1, n - 1, -inf}}) {
       Eigen::MatrixXd A = good;
       A(bad.i, bad.j) = bad.value;
       RobustCholesky c;

@@ -16,7 +16,8 @@ Frame frame_of(long id, int n) {
   f.height = 600;
   f.level_scale = {1.0f};
   f.descriptors = cv::Mat(n, 32, CV_8UC1, cv::Scalar(0));
-  for (int i = 0; i < n; ++i) f.keypoints.emplace_back(cv::Point2f(static_cast<float>(i), 300.0f), 31.0f, 0.0f, 1.0f, 0);
+  for (int i = 0; i < n; ++i)
+    f.keypoints.emplace_back(cv::Point2f(static_cast<float>(i), 300.0f), 31.0f, 0.0f, 1.0f, 0);
   f.map_points.assign(static_cast<std::size_t>(n), nullptr);
   f.outliers.assign(static_cast<std::size_t>(n), false);
   f.build_grid();
@@ -70,7 +71,9 @@ TEST(SlamEdgeFeaturesTest, HistogramsOfTheSharedLandmarks) {
   // The idf of the word of a descriptor, in its bin.
   const double s = v.saliency(kf[0]->frame().descriptor(0));
   EXPECT_GE(s, 0.0);
-  EXPECT_EQ(f.saliency[static_cast<std::size_t>(std::min(7, static_cast<int>(s / ranges.saliency_max * 8)))], 35);
+  EXPECT_EQ(f.saliency[static_cast<std::size_t>(
+                std::min(7, static_cast<int>(s / ranges.saliency_max * 8)))],
+            35);
   EXPECT_EQ(features[1].weight, 15);  // 0-2
   ranges.parallax_max = 0.0;
   EXPECT_THROW(covisibility_edge_features(map, v, ranges), std::invalid_argument);

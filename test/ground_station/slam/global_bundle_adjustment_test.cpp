@@ -15,7 +15,9 @@
 namespace skyobs::slam {
 namespace {
 
-PinholeCamera crop_camera() { return PinholeCamera::from_hfov(800, 600, 61.0 * M_PI / 180.0); }
+PinholeCamera crop_camera() {
+  return PinholeCamera::from_hfov(800, 600, 61.0 * M_PI / 180.0);
+}
 
 // Nadir camera over centre c.
 Eigen::Isometry3d nadir(const Eigen::Vector3d& c) {
@@ -31,8 +33,8 @@ struct Scene {
   std::vector<Eigen::Vector3d> p_true;
 };
 
-Frame nadir_frame(const PinholeCamera& cam, const Eigen::Isometry3d& X_CM, const std::vector<Eigen::Vector3d>& p,
-                  std::mt19937* rng) {
+Frame nadir_frame(const PinholeCamera& cam, const Eigen::Isometry3d& X_CM,
+                  const std::vector<Eigen::Vector3d>& p, std::mt19937* rng) {
   std::normal_distribution<double> noise(0.0, 0.5);
   Frame f;
   f.width = 800;
@@ -41,7 +43,8 @@ Frame nadir_frame(const PinholeCamera& cam, const Eigen::Isometry3d& X_CM, const
   f.descriptors = cv::Mat(static_cast<int>(p.size()), 32, CV_8UC1, cv::Scalar(0));
   for (const Eigen::Vector3d& q : p) {
     const Eigen::Vector2d uv = cam.project(X_CM * q) + Eigen::Vector2d(noise(*rng), noise(*rng));
-    f.keypoints.emplace_back(cv::Point2f(static_cast<float>(uv.x()), static_cast<float>(uv.y())), 31.0f, 0.0f, 1.0f, 0);
+    f.keypoints.emplace_back(cv::Point2f(static_cast<float>(uv.x()), static_cast<float>(uv.y())),
+                             31.0f, 0.0f, 1.0f, 0);
   }
   f.build_grid();
   return f;
@@ -62,7 +65,8 @@ void make_scene(const PinholeCamera& cam, Scene* s) {
     kfs.push_back(s->map.add_keyframe(f));
   }
   for (std::size_t i = 0; i < s->p_true.size(); ++i) {
-    MapPoint* mp = s->map.add_point(s->p_true[i] + Eigen::Vector3d(drift(rng), drift(rng), drift(rng)), 0);
+    MapPoint* mp =
+        s->map.add_point(s->p_true[i] + Eigen::Vector3d(drift(rng), drift(rng), drift(rng)), 0);
     for (KeyFrame* kf : kfs) {
       if (kf->id() > 0 || i < 300) s->map.add_observation(kf, static_cast<int>(i), mp);
     }
@@ -80,12 +84,14 @@ void expect_same_points(const Map& x, const Map& y) {
   const std::vector<MapPoint*> a = x.points(), b = y.points();
   ASSERT_EQ(a.size(), b.size());
   for (std::size_t k = 0; k < a.size(); ++k) {
-    EXPECT_EQ(std::memcmp(a[k]->p_M().data(), b[k]->p_M().data(), 3 * sizeof(double)), 0) << "point " << k;
+    EXPECT_EQ(std::memcmp(a[k]->p_M().data(), b[k]->p_M().data(), 3 * sizeof(double)), 0)
+        << "point " << k;
     EXPECT_EQ(a[k]->num_observations(), b[k]->num_observations()) << "point " << k;
   }
 }
 
-TEST(SlamGlobalBundleAdjustmentJobTest, MergedIntoAnUnchangedMapItIsTheSynchronousBundleAdjustment) {
+TEST(SlamGlobalBundleAdjustmentJobTest,
+     MergedIntoAnUnchangedMapItIsTheSynchronousBundleAdjustment) {
   const PinholeCamera cam = crop_camera();
   Scene sync, handed;
   make_scene(cam, &sync);
@@ -127,7 +133,8 @@ TEST(SlamGlobalBundleAdjustmentJobTest, WhatWasMadeMeanwhileFollowsItsKeyframes)
   f.X_CM = X7;
   KeyFrame* kf = map.add_keyframe(f);
   const std::vector<MapPoint*> old_points = map.points();
-  for (std::size_t i = 0; i < old_points.size(); ++i) map.add_observation(kf, static_cast<int>(i), old_points[i]);
+  for (std::size_t i = 0; i < old_points.size(); ++i)
+    map.add_observation(kf, static_cast<int>(i), old_points[i]);
   MapPoint* fresh = map.add_point(seen.back(), kf->id());
   map.add_observation(kf, static_cast<int>(seen.size() - 1), fresh);
   map.update_connections(kf);
@@ -145,7 +152,8 @@ TEST(SlamGlobalBundleAdjustmentJobTest, WhatWasMadeMeanwhileFollowsItsKeyframes)
   EXPECT_EQ(m.points_moved, 1);
   // The parent moved, and its child with it, their relative pose kept; the new point kept
   // its place in its first keyframe.
-  EXPECT_GT((map.keyframe(parent)->X_CM().translation() - parent_before.translation()).norm(), 1e-3);
+  EXPECT_GT((map.keyframe(parent)->X_CM().translation() - parent_before.translation()).norm(),
+            1e-3);
   const Eigen::Isometry3d X_after = kf->X_CM() * map.keyframe(parent)->X_CM().inverse();
   EXPECT_TRUE(X_after.isApprox(X_child_parent, 1e-9));
   EXPECT_LT((kf->X_CM() * fresh->p_M() - p_C).norm(), 1e-9);
@@ -160,7 +168,9 @@ TEST(SlamGlobalBundleAdjustmentJobTest, ACancelledJobLeavesTheMapAlone) {
     GlobalBundleAdjustmentJob job(scene.map, cam, 10, OptimizerConfig{});
     EXPECT_GE(job.cancel(), 0.0);
   }
-  { GlobalBundleAdjustmentJob dropped(scene.map, cam, 10, OptimizerConfig{}); }  // destroyed: cancelled
+  {
+    GlobalBundleAdjustmentJob dropped(scene.map, cam, 10, OptimizerConfig{});
+  }  // destroyed: cancelled
   for (const auto& [id, kf] : reference.map.keyframes()) {
     EXPECT_TRUE(same_bits(kf->X_CM(), scene.map.keyframe(id)->X_CM())) << "keyframe " << id;
   }

@@ -41,7 +41,9 @@ Scene make_scene(const std::vector<Eigen::Vector3d>& p_C1, const Eigen::Isometry
   return s;
 }
 
-PinholeCamera crop_camera() { return PinholeCamera::from_hfov(800, 600, 61.0 * kDeg); }
+PinholeCamera crop_camera() {
+  return PinholeCamera::from_hfov(800, 600, 61.0 * kDeg);
+}
 
 // Ground points of a flat field 150 m below camera 1 (which looks straight down).
 std::vector<Eigen::Vector3d> ground_points(int n, std::uint32_t seed) {
@@ -59,14 +61,16 @@ double angle_between(const Eigen::Vector3d& a, const Eigen::Vector3d& b) {
 TEST(SlamInitializerTest, PlanarGroundSelectsTheHomographyAndRecoversThePose) {
   const PinholeCamera cam = crop_camera();
   // 12 m along track (image -y) with a 1.5 deg roll: the first seconds of a leg.
-  const Eigen::Isometry3d X_C2C1 = make_isometry(
-      Eigen::AngleAxisd(1.5 * kDeg, Eigen::Vector3d::UnitY()).toRotationMatrix(), Eigen::Vector3d(0.4, 12.0, 0.2));
+  const Eigen::Isometry3d X_C2C1 =
+      make_isometry(Eigen::AngleAxisd(1.5 * kDeg, Eigen::Vector3d::UnitY()).toRotationMatrix(),
+                    Eigen::Vector3d(0.4, 12.0, 0.2));
   const Scene s = make_scene(ground_points(600, 1), X_C2C1, cam, 0.5, 2);
   const TwoViewResult r = reconstruct_two_views(s.x1, s.x2, s.sigma2, cam);
   ASSERT_TRUE(r.success) << r.message;
   EXPECT_EQ(r.model, TwoViewResult::Model::kHomography);
   EXPECT_GT(r.score_ratio, 0.45);
-  EXPECT_LT(Eigen::AngleAxisd(r.X_C2C1.linear() * X_C2C1.linear().transpose()).angle(), kRotationTol);
+  EXPECT_LT(Eigen::AngleAxisd(r.X_C2C1.linear() * X_C2C1.linear().transpose()).angle(),
+            kRotationTol);
   EXPECT_LT(angle_between(r.X_C2C1.translation(), X_C2C1.translation()), kDirectionTol);
   EXPECT_GT(r.num_triangulated, 0.9 * static_cast<double>(s.x1.size()));
   // Structure up to scale: depths of the flat ground, to the noise of a 54 px disparity
@@ -88,7 +92,8 @@ TEST(SlamInitializerTest, PureTranslationOverThePlaneIsNotAmbiguous) {
   // The false decomposition of H for a translation parallel to the ground has its normal
   // along the baseline: about half the ground is behind its plane, so it loses clearly.
   const PinholeCamera cam = crop_camera();
-  const Eigen::Isometry3d X_C2C1 = make_isometry(Eigen::Matrix3d::Identity(), Eigen::Vector3d(0.0, 12.0, 0.0));
+  const Eigen::Isometry3d X_C2C1 =
+      make_isometry(Eigen::Matrix3d::Identity(), Eigen::Vector3d(0.0, 12.0, 0.0));
   const Scene s = make_scene(ground_points(600, 3), X_C2C1, cam, 0.5, 4);
   const TwoViewResult r = reconstruct_two_views(s.x1, s.x2, s.sigma2, cam);
   ASSERT_TRUE(r.success) << r.message;
@@ -120,13 +125,15 @@ TEST(SlamInitializerTest, GeneralSceneSelectsTheFundamentalMatrix) {
   ASSERT_TRUE(r.success) << r.message;
   EXPECT_EQ(r.model, TwoViewResult::Model::kFundamental);
   EXPECT_LT(r.score_ratio, 0.45);
-  EXPECT_LT(Eigen::AngleAxisd(r.X_C2C1.linear() * X_C2C1.linear().transpose()).angle(), kRotationTol);
+  EXPECT_LT(Eigen::AngleAxisd(r.X_C2C1.linear() * X_C2C1.linear().transpose()).angle(),
+            kRotationTol);
   EXPECT_LT(angle_between(r.X_C2C1.translation(), X_C2C1.translation()), kDirectionTol);
 }
 
 TEST(SlamInitializerTest, TooLittleParallaxFails) {
   const PinholeCamera cam = crop_camera();
-  const Eigen::Isometry3d X_C2C1 = make_isometry(Eigen::Matrix3d::Identity(), Eigen::Vector3d(0.0, 0.5, 0.0));
+  const Eigen::Isometry3d X_C2C1 =
+      make_isometry(Eigen::Matrix3d::Identity(), Eigen::Vector3d(0.0, 0.5, 0.0));
   const Scene s = make_scene(ground_points(600, 7), X_C2C1, cam, 0.5, 8);
   const TwoViewResult r = reconstruct_two_views(s.x1, s.x2, s.sigma2, cam);
   EXPECT_FALSE(r.success);
@@ -135,11 +142,14 @@ TEST(SlamInitializerTest, TooLittleParallaxFails) {
 
 TEST(SlamInitializerTest, ScoresOfAnExactHomography) {
   const PinholeCamera cam = crop_camera();
-  const Eigen::Isometry3d X_C2C1 = make_isometry(Eigen::Matrix3d::Identity(), Eigen::Vector3d(3.0, 0.0, 0.0));
+  const Eigen::Isometry3d X_C2C1 =
+      make_isometry(Eigen::Matrix3d::Identity(), Eigen::Vector3d(3.0, 0.0, 0.0));
   const Scene s = make_scene(ground_points(50, 9), X_C2C1, cam, 0.0, 10);
   // H = K (R + t n^T / d) K^-1, plane z = 150 in camera 1.
-  const Eigen::Matrix3d H = cam.K() *
-      (X_C2C1.linear() + X_C2C1.translation() * Eigen::Vector3d(0, 0, 1).transpose() / 150.0) * cam.K().inverse();
+  const Eigen::Matrix3d H =
+      cam.K() *
+      (X_C2C1.linear() + X_C2C1.translation() * Eigen::Vector3d(0, 0, 1).transpose() / 150.0) *
+      cam.K().inverse();
   // Every match scores the full 5.991 twice.
   EXPECT_NEAR(homography_score(H, s.x1, s.x2, s.sigma2), 2.0 * 5.991 * s.x1.size(), 1e-6);
 }
@@ -155,7 +165,8 @@ TEST(SlamInitializerTest, RenderedCropImagesInitialiseWithTheHomography) {
   std::vector<int> m;
   Frame f2;
   for (int k = 1; k <= 20; ++k) {
-    f2 = orb.extract(k, shots[static_cast<std::size_t>(k)].utime, renderer.render(shots[static_cast<std::size_t>(k)]));
+    f2 = orb.extract(k, shots[static_cast<std::size_t>(k)].utime,
+                     renderer.render(shots[static_cast<std::size_t>(k)]));
     matcher::search_for_initialization(f1, f2, 100.0, 0.9, &prev, &m);
   }
   Scene s;
@@ -175,7 +186,8 @@ TEST(SlamInitializerTest, RenderedCropImagesInitialiseWithTheHomography) {
 }
 
 TEST(SlamInitializerTest, RejectsMismatchedInput) {
-  EXPECT_THROW(reconstruct_two_views({Eigen::Vector2d::Zero()}, {}, {1.0}, crop_camera()), std::invalid_argument);
+  EXPECT_THROW(reconstruct_two_views({Eigen::Vector2d::Zero()}, {}, {1.0}, crop_camera()),
+               std::invalid_argument);
   InitializerConfig c;
   c.homography_ratio = 1.5;
   EXPECT_THROW(c.validate(), std::invalid_argument);

@@ -22,8 +22,8 @@ struct Keypoint {
 };
 
 // A frame at X_MC = translation (x, 0, 0) whose keypoints see the given points.
-Frame frame_at(long id, double x, const std::vector<Keypoint>& seen, const std::vector<std::array<std::uint8_t, 32>>& d,
-               const PinholeCamera& cam) {
+Frame frame_at(long id, double x, const std::vector<Keypoint>& seen,
+               const std::vector<std::array<std::uint8_t, 32>>& d, const PinholeCamera& cam) {
   Frame f;
   f.id = id;
   f.width = cam.width;
@@ -34,8 +34,10 @@ Frame frame_at(long id, double x, const std::vector<Keypoint>& seen, const std::
   for (std::size_t i = 0; i < seen.size(); ++i) {
     const Eigen::Vector2d uv = cam.project(f.X_CM * seen[i].p_M);
     EXPECT_TRUE(cam.in_image(uv)) << "keypoint " << i;
-    f.keypoints.emplace_back(cv::Point2f(static_cast<float>(uv.x()), static_cast<float>(uv.y())), 31.0f, 0.0f, 1.0f, 0);
-    std::copy(d[static_cast<std::size_t>(seen[i].descriptor)].begin(), d[static_cast<std::size_t>(seen[i].descriptor)].end(),
+    f.keypoints.emplace_back(cv::Point2f(static_cast<float>(uv.x()), static_cast<float>(uv.y())),
+                             31.0f, 0.0f, 1.0f, 0);
+    std::copy(d[static_cast<std::size_t>(seen[i].descriptor)].begin(),
+              d[static_cast<std::size_t>(seen[i].descriptor)].end(),
               f.descriptors.ptr<std::uint8_t>(static_cast<int>(i)));
   }
   f.build_grid();

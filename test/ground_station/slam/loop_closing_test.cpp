@@ -43,9 +43,10 @@ std::vector<Shot> fly_rectangle(double leg) {
     segments.push_back(arc);
     p = arc.end();
   }
-  const gusts::VonKarmanGusts gust_field(gusts::VonKarmanParams::low_altitude(test_data::kAltitude, 7.7), 7);
-  const gusts::GustyPathFlight flight(skyobs::firmware::DubinsPath(segments), test_data::kAltitude, test_data::kAirspeed,
-                                      gust_field);
+  const gusts::VonKarmanGusts gust_field(
+      gusts::VonKarmanParams::low_altitude(test_data::kAltitude, 7.7), 7);
+  const gusts::GustyPathFlight flight(skyobs::firmware::DubinsPath(segments), test_data::kAltitude,
+                                      test_data::kAirspeed, gust_field);
   const camera::CameraConfig cam;
   std::vector<Shot> shots;
   const auto samples = flight.fly(cam.rate_hz);
@@ -57,7 +58,8 @@ std::vector<Shot> fly_rectangle(double leg) {
   return shots;
 }
 
-AlignedError ate(const std::vector<StampedPose>& keyframes, const std::map<std::int64_t, Eigen::Vector3d>& truth) {
+AlignedError ate(const std::vector<StampedPose>& keyframes,
+                 const std::map<std::int64_t, Eigen::Vector3d>& truth) {
   std::vector<Eigen::Vector3d> est, gt;
   for (const StampedPose& p : keyframes) {
     est.push_back(p.X_MC.translation());
@@ -116,11 +118,13 @@ TEST(SlamLoopClosingTest, ClosesTheRectangleAndCutsTheError) {
   }
   const AlignedError e_after = ate(after_all, truth);
   const AlignedError e_final = ate(slam.keyframe_trajectory(), truth);
-  std::printf("%zu images, %zu keyframes (%d culled); loop %ld -> %ld (%d matches, %d fused, Sim3 scale %.4f); keyframe ATE "
-              "before the loop %.3f m, after %.3f m (over %.1f m); whole flight %.3f m over %.1f m\n",
-              shots.size(), slam.map().num_keyframes(), slam.culled_keyframes(), loop.keyframe, loop.loop_keyframe, loop.matches, loop.fused,
-              loop.S_cl.s, e_before.ate_rmse, e_after.ate_rmse, e_before.trajectory_length, e_final.ate_rmse,
-              e_final.trajectory_length);
+  std::printf(
+      "%zu images, %zu keyframes (%d culled); loop %ld -> %ld (%d matches, %d fused, Sim3 scale "
+      "%.4f); keyframe ATE "
+      "before the loop %.3f m, after %.3f m (over %.1f m); whole flight %.3f m over %.1f m\n",
+      shots.size(), slam.map().num_keyframes(), slam.culled_keyframes(), loop.keyframe,
+      loop.loop_keyframe, loop.matches, loop.fused, loop.S_cl.s, e_before.ate_rmse,
+      e_after.ate_rmse, e_before.trajectory_length, e_final.ate_rmse, e_final.trajectory_length);
   // The drift is visible before the loop: over 0.5 m (measured 0.77 m, 0.14 % of 547 m,
   // three ground pixels of 0.25 m).
   EXPECT_GT(e_before.ate_rmse, 0.5);
@@ -145,7 +149,8 @@ TEST(SlamLoopClosingTest, ClosesTheRectangleAndCutsTheError) {
   // 59 m between the two keyframes), bound 2.5 m, below the 3.5 m of the pixel refinement.
   std::map<std::int64_t, Eigen::Isometry3d> X_WC;
   for (const Shot& s : shots) X_WC[s.utime] = s.X_WC;
-  const Eigen::Vector3d p_LC_true = X_WC.at(loop_utimes.second).inverse() * X_WC.at(loop_utimes.first).translation();
+  const Eigen::Vector3d p_LC_true =
+      X_WC.at(loop_utimes.second).inverse() * X_WC.at(loop_utimes.first).translation();
   const Eigen::Vector3d p_LC = e_before.scale * (loop.S_cl.inverse() * Eigen::Vector3d::Zero());
   std::printf("loop similarity: centre %.2f m off over %.1f m (%d Sim3 inliers, %d pose inliers)\n",
               (p_LC - p_LC_true).norm(), p_LC_true.norm(), loop.sim3_inliers, loop.pose_inliers);
@@ -177,7 +182,9 @@ TEST(SlamLoopClosingTest, ClosesTheRectangleAndCutsTheError) {
   EXPECT_EQ(again.loops().size(), slam.loops().size());
   for (std::size_t k = 0; k < a.size(); ++k) {
     EXPECT_EQ(a[k].utime, b[k].utime);
-    EXPECT_EQ(std::memcmp(a[k].X_MC.matrix().data(), b[k].X_MC.matrix().data(), 16 * sizeof(double)), 0) << "keyframe " << k;
+    EXPECT_EQ(
+        std::memcmp(a[k].X_MC.matrix().data(), b[k].X_MC.matrix().data(), 16 * sizeof(double)), 0)
+        << "keyframe " << k;
   }
 
   // With a bound below this loop's correction, the same loop is refused as an alias, and

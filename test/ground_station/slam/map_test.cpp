@@ -29,7 +29,8 @@ Frame synthetic_frame(long id, int n) {
 void share(Map* map, const std::vector<KeyFrame*>& kfs, int count, std::vector<int>* next) {
   for (int k = 0; k < count; ++k) {
     MapPoint* mp = map->add_point(Eigen::Vector3d(0.0, 0.0, 1.0), kfs.front()->id());
-    for (KeyFrame* kf : kfs) map->add_observation(kf, (*next)[static_cast<std::size_t>(kf->id())]++, mp);
+    for (KeyFrame* kf : kfs)
+      map->add_observation(kf, (*next)[static_cast<std::size_t>(kf->id())]++, mp);
     map->update_point(mp);
   }
 }
@@ -41,8 +42,8 @@ TEST(SlamMapTest, CovisibilityEdgesNeedFifteenSharedPoints) {
   std::vector<int> next(4, 0);
   share(&map, {kf[0], kf[1]}, 20, &next);
   share(&map, {kf[1], kf[2]}, 16, &next);
-  share(&map, {kf[0], kf[2]}, 5, &next);   // below the threshold
-  share(&map, {kf[2], kf[3]}, 4, &next);   // kf 3's only neighbour: kept though weak
+  share(&map, {kf[0], kf[2]}, 5, &next);  // below the threshold
+  share(&map, {kf[2], kf[3]}, 4, &next);  // kf 3's only neighbour: kept though weak
   for (KeyFrame* k : kf) map.update_connections(k);
 
   EXPECT_EQ(kf[0]->weight(1), 20);
@@ -107,7 +108,8 @@ TEST(SlamMapTest, ComponentsAreListedLargestFirst) {
   share(&map, {kf[2], kf[3]}, 20, &next);
   share(&map, {kf[3], kf[4]}, 20, &next);
   for (KeyFrame* k : kf) map.update_connections(k);
-  EXPECT_EQ(map.covisibility_components(), (std::vector<std::vector<long>>{{2, 3, 4}, {0, 1}, {5}}));
+  EXPECT_EQ(map.covisibility_components(),
+            (std::vector<std::vector<long>>{{2, 3, 4}, {0, 1}, {5}}));
 }
 
 TEST(SlamMapTest, EssentialGraphIsTheTreeAndTheStrongEdges) {

@@ -43,7 +43,7 @@ struct SlamRun {
   std::size_t points = 0;
   std::size_t edges = 0;
   std::size_t tree_edges = 0;
-  int weak_edges = 0;  // covisibility edges under Map::kCovisibilityThreshold
+  int weak_edges = 0;    // covisibility edges under Map::kCovisibilityThreshold
   double seconds = 0.0;  // [s] wall time of the SLAM alone: a figure, never asserted
 };
 
@@ -53,13 +53,15 @@ SlamRun run(const Sequence& s) {
   MonocularSlam slam(config);
   SlamRun r;
   const auto t0 = std::chrono::steady_clock::now();
-  for (std::size_t k = 0; k < s.shots.size(); ++k) r.results.push_back(slam.track(s.shots[k].utime, s.images[k]));
+  for (std::size_t k = 0; k < s.shots.size(); ++k)
+    r.results.push_back(slam.track(s.shots[k].utime, s.images[k]));
   r.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   r.keyframes = slam.keyframe_trajectory();
   r.points = slam.map().num_points();
   r.edges = slam.map().covisibility_edges().size();
   r.tree_edges = slam.map().spanning_tree().size();
-  for (const Map::Edge& e : slam.map().covisibility_edges()) r.weak_edges += e.weight < Map::kCovisibilityThreshold ? 1 : 0;
+  for (const Map::Edge& e : slam.map().covisibility_edges())
+    r.weak_edges += e.weight < Map::kCovisibilityThreshold ? 1 : 0;
   return r;
 }
 
@@ -96,10 +98,13 @@ TEST(MonocularSlamTest, TracksAStraightLegAndATurnWithinTheAteBound) {
   while (r.results[static_cast<std::size_t>(first)].status != TrackingStatus::kInitialised) ++first;
   EXPECT_LT(first, 11);
   const AlignedError e = keyframe_ate(r, s);
-  std::printf("%zu frames (10.7 Hz), initialised at %d, %zu keyframes, %zu map points, %zu covisibility edges, "
-              "keyframe ATE %.3f m RMSE (max %.3f m) over %.1f m, scale %.1f, %.1f frames per wall second\n",
-              s.shots.size(), first, r.keyframes.size(), r.points, r.edges, e.ate_rmse, e.ate_max,
-              e.trajectory_length, e.scale, s.shots.size() / r.seconds);
+  std::printf(
+      "%zu frames (10.7 Hz), initialised at %d, %zu keyframes, %zu map points, %zu covisibility "
+      "edges, "
+      "keyframe ATE %.3f m RMSE (max %.3f m) over %.1f m, scale %.1f, %.1f frames per wall "
+      "second\n",
+      s.shots.size(), first, r.keyframes.size(), r.points, r.edges, e.ate_rmse, e.ate_max,
+      e.trajectory_length, e.scale, s.shots.size() / r.seconds);
   // The target is 0.5 % of the length for whole crop missions, whose loops cap the drift
   // (loop_closing_test); this 300 m leg has no loop to close, so the bound is the tighter
   // 0.1 % (30 cm: 1.2 ground pixels at 0.25 m, the texture's scale).
@@ -125,11 +130,15 @@ TEST(MonocularSlamTest, SameImagesSameKeyframePosesBitForBit) {
   ASSERT_GT(a.keyframes.size(), 3u);
   for (std::size_t k = 0; k < a.keyframes.size(); ++k) {
     EXPECT_EQ(a.keyframes[k].utime, b.keyframes[k].utime);
-    EXPECT_EQ(std::memcmp(a.keyframes[k].X_MC.matrix().data(), b.keyframes[k].X_MC.matrix().data(), 16 * sizeof(double)), 0)
+    EXPECT_EQ(std::memcmp(a.keyframes[k].X_MC.matrix().data(), b.keyframes[k].X_MC.matrix().data(),
+                          16 * sizeof(double)),
+              0)
         << "keyframe " << k;
   }
   for (std::size_t k = 0; k < a.results.size(); ++k) {
-    EXPECT_EQ(std::memcmp(a.results[k].X_MC.matrix().data(), b.results[k].X_MC.matrix().data(), 16 * sizeof(double)), 0)
+    EXPECT_EQ(std::memcmp(a.results[k].X_MC.matrix().data(), b.results[k].X_MC.matrix().data(),
+                          16 * sizeof(double)),
+              0)
         << "frame " << k;
   }
   EXPECT_EQ(a.points, b.points);
@@ -141,7 +150,8 @@ TEST(MonocularSlamTest, SameImagesSameKeyframePosesBitForBit) {
   const std::string path = std::string(SKYOBS_SLAM_TEST_DATA_DIR) + "/keyframes_90m.csv";
   if (std::getenv("SKYOBS_SLAM_UPDATE_REFERENCE") != nullptr) {
     std::ofstream out(path);
-    out << "# keyframes of MonocularSlamTest.SameImagesSameKeyframePosesBitForBit: utime [us], p_MC [map units]\n";
+    out << "# keyframes of MonocularSlamTest.SameImagesSameKeyframePosesBitForBit: utime [us], "
+           "p_MC [map units]\n";
     char line[160];
     for (const StampedPose& p : a.keyframes) {
       std::snprintf(line, sizeof line, "%lld,%.9g,%.9g,%.9g\n", static_cast<long long>(p.utime),
@@ -160,7 +170,8 @@ TEST(MonocularSlamTest, SameImagesSameKeyframePosesBitForBit) {
     ASSERT_EQ(std::sscanf(line.c_str(), "%lld,%lf,%lf,%lf", &utime, &x, &y, &z), 4) << line;
     ASSERT_LT(k, a.keyframes.size()) << "the reference has more keyframes";
     EXPECT_EQ(a.keyframes[k].utime, utime) << "keyframe " << k;
-    EXPECT_LT((a.keyframes[k].X_MC.translation() - Eigen::Vector3d(x, y, z)).norm(), 1e-6) << "keyframe " << k;
+    EXPECT_LT((a.keyframes[k].X_MC.translation() - Eigen::Vector3d(x, y, z)).norm(), 1e-6)
+        << "keyframe " << k;
     ++k;
   }
   EXPECT_EQ(k, a.keyframes.size()) << "the reference has fewer keyframes";
@@ -186,7 +197,8 @@ TEST(MonocularSlamTest, BadImagesGiveAStatusAndTrackingResumes) {
   EXPECT_EQ(r[32].status, TrackingStatus::kBadImage);
   EXPECT_EQ(r[33].status, TrackingStatus::kBadImage);
   // Four images (5.6 m) missed: the motion model bridges them.
-  for (std::size_t k = 34; k < r.size(); ++k) EXPECT_EQ(r[k].status, TrackingStatus::kTracking) << k << ": " << r[k].message;
+  for (std::size_t k = 34; k < r.size(); ++k)
+    EXPECT_EQ(r[k].status, TrackingStatus::kTracking) << k << ": " << r[k].message;
   // A colour image is accepted (converted to grey).
   cv::Mat colour;
   cv::cvtColor(s.images.back(), colour, cv::COLOR_GRAY2BGR);
@@ -215,7 +227,8 @@ TEST(MonocularSlamTest, RelocalisesAfterAPoseJump) {
   EXPECT_EQ(second[0].status, TrackingStatus::kLost);
   ASSERT_EQ(second[1].status, TrackingStatus::kTracking) << second[1].message;
   EXPECT_TRUE(second[1].relocalised);
-  const Eigen::Matrix3d R_half = Eigen::AngleAxisd(M_PI, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+  const Eigen::Matrix3d R_half =
+      Eigen::AngleAxisd(M_PI, Eigen::Vector3d::UnitZ()).toRotationMatrix();
   for (std::size_t j = 1; j < second.size(); ++j) {
     const TrackResult& a = first[20 + j];
     const TrackResult& b = second[j];
@@ -223,7 +236,9 @@ TEST(MonocularSlamTest, RelocalisesAfterAPoseJump) {
     // Same place to 0.01 map units (1.5 m): the first pass was tracked on a younger map that
     // local bundle adjustment has since moved by a few decimetres.
     EXPECT_LT((b.X_MC.translation() - a.X_MC.translation()).norm(), 0.01) << j;
-    EXPECT_LT(Eigen::AngleAxisd(b.X_MC.linear().transpose() * a.X_MC.linear() * R_half).angle(), 0.01) << j;
+    EXPECT_LT(Eigen::AngleAxisd(b.X_MC.linear().transpose() * a.X_MC.linear() * R_half).angle(),
+              0.01)
+        << j;
   }
 }
 
@@ -251,8 +266,9 @@ TEST(MonocularSlamTest, CullsRedundantKeyframes) {
     SlamRun run;
     run.keyframes = slam.keyframe_trajectory();
     const AlignedError e = keyframe_ate(run, s);
-    std::printf("culling %s: %zu keyframes (%d culled), ATE %.3f m over %.1f m\n", culling ? "on" : "off",
-                run.keyframes.size(), slam.culled_keyframes(), e.ate_rmse, e.trajectory_length);
+    std::printf("culling %s: %zu keyframes (%d culled), ATE %.3f m over %.1f m\n",
+                culling ? "on" : "off", run.keyframes.size(), slam.culled_keyframes(), e.ate_rmse,
+                e.trajectory_length);
     EXPECT_LT(e.ate_rmse, 0.001 * e.trajectory_length);
     kept.push_back(run.keyframes.size());
     culled.push_back(slam.culled_keyframes());
@@ -281,7 +297,8 @@ TEST(MonocularSlamTest, CapsTheLocalMapAndTheLocalBundleAdjustment) {
     for (std::size_t k = 0; k < s.shots.size(); ++k) {
       const TrackResult r = slam.track(s.shots[k].utime, s.images[k]);
       if (initialised) {
-        EXPECT_EQ(r.status, TrackingStatus::kTracking) << "cap " << cap << ", image " << k << ": " << r.message;
+        EXPECT_EQ(r.status, TrackingStatus::kTracking)
+            << "cap " << cap << ", image " << k << ": " << r.message;
       }
       initialised = initialised || r.status == TrackingStatus::kInitialised;
     }
@@ -291,8 +308,9 @@ TEST(MonocularSlamTest, CapsTheLocalMapAndTheLocalBundleAdjustment) {
     SlamRun run;
     run.keyframes = slam.keyframe_trajectory();
     const AlignedError e = keyframe_ate(run, s);
-    std::printf("local map cap %d: %.2f local keyframes per frame, %zu keyframes, ATE %.3f m over %.1f m\n", cap,
-                keyframes_per_frame.back(), run.keyframes.size(), e.ate_rmse, e.trajectory_length);
+    std::printf(
+        "local map cap %d: %.2f local keyframes per frame, %zu keyframes, ATE %.3f m over %.1f m\n",
+        cap, keyframes_per_frame.back(), run.keyframes.size(), e.ate_rmse, e.trajectory_length);
     EXPECT_LT(e.ate_rmse, 0.001 * e.trajectory_length) << "cap " << cap;
   }
   EXPECT_GT(keyframes_per_frame[0], 3.0);

@@ -18,7 +18,9 @@ namespace {
 
 constexpr double kJacobianTol = 1e-6;  // [-] relative, central differences of step ~1e-6
 
-PinholeCamera crop_camera() { return PinholeCamera::from_hfov(800, 600, 61.0 * M_PI / 180.0); }
+PinholeCamera crop_camera() {
+  return PinholeCamera::from_hfov(800, 600, 61.0 * M_PI / 180.0);
+}
 
 Eigen::Isometry3d pose(double roll, double pitch, double yaw, const Eigen::Vector3d& t) {
   return make_isometry((Eigen::AngleAxisd(yaw, Eigen::Vector3d::UnitZ()) *
@@ -37,8 +39,8 @@ TEST(SlamOptimizerTest, ParamsRoundTrip) {
 // Central differences of the reprojection functor, step 1e-6 on every parameter. (Ceres'
 // NumericDiffCostFunction scales its step by |x|, which leaves too small a step at x = 0 for
 // the identity pose below.)
-void central_differences(const ReprojectionError& e, const double* pose, const double* point, double* r,
-                         double** J) {
+void central_differences(const ReprojectionError& e, const double* pose, const double* point,
+                         double* r, double** J) {
   constexpr double h = 1e-6;
   e(pose, point, r);
   for (int b = 0; b < 2; ++b) {
@@ -112,7 +114,8 @@ TEST(SlamOptimizerTest, AnalyticReprojectionJacobiansMatchNumericalAndAutomaticO
 TEST(SlamOptimizerTest, PoseLinearisationsServeOnlyTheirPointAndChangeNoBit) {
   const PinholeCamera cam = crop_camera();
   const ReprojectionError e(Eigen::Vector2d(410.0, 280.0), 1.2, cam);
-  std::array<double, 6> x = to_params(pose(M_PI - 0.03, 0.02, 1.3, Eigen::Vector3d(1.0, -2.0, 150.0)));
+  std::array<double, 6> x =
+      to_params(pose(M_PI - 0.03, 0.02, 1.3, Eigen::Vector3d(1.0, -2.0, 150.0)));
   PoseLinearisations cache;
   const int k = cache.add(x.data());
   EXPECT_EQ(cache.rotation(k, x.data()), nullptr);  // nothing before Ceres prepares
@@ -167,7 +170,8 @@ void make_pose_problem(PoseProblem* p, const Eigen::Isometry3d& X_CM, int n, dou
     const bool bad = coin(rng) < outlier_share;
     if (bad) uv = Eigen::Vector2d(any(rng), any(rng) * 0.75);
     p->corrupted.push_back(bad);
-    f.keypoints.emplace_back(cv::Point2f(static_cast<float>(uv.x()), static_cast<float>(uv.y())), 31.0f, 0.0f, 1.0f, 0);
+    f.keypoints.emplace_back(cv::Point2f(static_cast<float>(uv.x()), static_cast<float>(uv.y())),
+                             31.0f, 0.0f, 1.0f, 0);
     points.push_back(p->map.add_point(p_M, 0));
   }
   f.build_grid();
@@ -181,7 +185,8 @@ TEST(SlamOptimizerTest, PoseOptimisationRecoversThePoseAndFlagsOutliers) {
   make_pose_problem(&p, X_CM, 400, 0.15);
   Eigen::Isometry3d start = X_CM;
   start.translation() += Eigen::Vector3d(1.5, -1.0, 2.0);
-  start.linear() = Eigen::AngleAxisd(0.01, Eigen::Vector3d::UnitX()).toRotationMatrix() * start.linear();
+  start.linear() =
+      Eigen::AngleAxisd(0.01, Eigen::Vector3d::UnitX()).toRotationMatrix() * start.linear();
   p.frame.X_CM = start;
   const OptimizationSummary s = optimize_pose(&p.frame, crop_camera());
   EXPECT_LT(s.final_cost, s.initial_cost);
@@ -222,7 +227,8 @@ TEST(SlamOptimizerTest, PoseOptimisationStopsWhenTheOutliersSettle) {
       EXPECT_EQ(s.rounds, 1);  // nothing to flag: the first round settles it
     }
     EXPECT_LT((p.frame.X_CM.translation() - full.X_CM.translation()).norm(), 1e-6);  // [m]
-    EXPECT_LT(Eigen::AngleAxisd(p.frame.X_CM.linear() * full.X_CM.linear().transpose()).angle(), 1e-8);
+    EXPECT_LT(Eigen::AngleAxisd(p.frame.X_CM.linear() * full.X_CM.linear().transpose()).angle(),
+              1e-8);
     EXPECT_EQ(p.frame.outliers, full.outliers);
     EXPECT_EQ(s.inliers, f.inliers);
   }
@@ -240,13 +246,15 @@ TEST(SlamOptimizerTest, PoseOptimisationTinySolverAgreesWithCeresSolve) {
   reference.pose_solver = OptimizerConfig::PoseSolver::kCeresSolve;
   for (const double share : {0.0, 0.15, 0.4}) {
     for (const double off : {0.3, 3.0, 8.0, 15.0, 30.0}) {  // [m], and as many tenths of a degree
-      SCOPED_TRACE("outlier share " + std::to_string(share) + ", start " + std::to_string(off) + " m off");
+      SCOPED_TRACE("outlier share " + std::to_string(share) + ", start " + std::to_string(off) +
+                   " m off");
       PoseProblem p;
       make_pose_problem(&p, X_CM, 400, share);
       Eigen::Isometry3d start = X_CM;
       start.translation() += off * Eigen::Vector3d(0.6, -0.5, 0.6);
-      start.linear() = Eigen::AngleAxisd(0.1 * off * M_PI / 180.0, Eigen::Vector3d(1.0, 0.5, 0.0).normalized()) *
-                       start.linear();
+      start.linear() =
+          Eigen::AngleAxisd(0.1 * off * M_PI / 180.0, Eigen::Vector3d(1.0, 0.5, 0.0).normalized()) *
+          start.linear();
       p.frame.X_CM = start;
       Frame ref = p.frame;
       const OptimizationSummary r = optimize_pose(&ref, crop_camera(), reference);
@@ -257,7 +265,8 @@ TEST(SlamOptimizerTest, PoseOptimisationTinySolverAgreesWithCeresSolve) {
       // TinySolver: absolute), up to 8e-5 m and 1.5e-6 rad apart here (1e-3 px at 150 m),
       // against 0.5 px of noise.
       EXPECT_LT((p.frame.X_CM.translation() - ref.X_CM.translation()).norm(), 2e-4);  // [m]
-      EXPECT_LT(Eigen::AngleAxisd(p.frame.X_CM.linear() * ref.X_CM.linear().transpose()).angle(), 4e-6);
+      EXPECT_LT(Eigen::AngleAxisd(p.frame.X_CM.linear() * ref.X_CM.linear().transpose()).angle(),
+                4e-6);
       EXPECT_EQ(p.frame.outliers, ref.outliers);
       EXPECT_EQ(s.inliers, r.inliers);
       EXPECT_NEAR(s.final_cost, r.final_cost, 1e-6 * r.final_cost);
@@ -280,8 +289,9 @@ void make_four_keyframes(const PinholeCamera& cam, FourKeyframes* out) {
   std::normal_distribution<double> noise(0.0, 0.5), drift(0.0, 0.3);
   std::vector<Eigen::Isometry3d>& truth = out->truth;
   for (int k = 0; k < 4; ++k)
-    truth.push_back(pose(M_PI, 0.0, 0.0, Eigen::Vector3d(0.0, 0.0, 150.0)) *
-                    make_isometry(Eigen::Matrix3d::Identity(), Eigen::Vector3d(-8.0 * k, 0.0, 0.0)));
+    truth.push_back(
+        pose(M_PI, 0.0, 0.0, Eigen::Vector3d(0.0, 0.0, 150.0)) *
+        make_isometry(Eigen::Matrix3d::Identity(), Eigen::Vector3d(-8.0 * k, 0.0, 0.0)));
   std::vector<Eigen::Vector3d> p_M;
   for (int i = 0; i < 300; ++i) p_M.emplace_back(u(rng), w(rng), h(rng));
   Map& map = out->map;
@@ -294,8 +304,10 @@ void make_four_keyframes(const PinholeCamera& cam, FourKeyframes* out) {
     f.level_scale = {1.0f};
     f.descriptors = cv::Mat(static_cast<int>(p_M.size()), 32, CV_8UC1, cv::Scalar(0));
     for (const Eigen::Vector3d& p : p_M) {
-      const Eigen::Vector2d uv = cam.project(truth[static_cast<std::size_t>(k)] * p) + Eigen::Vector2d(noise(rng), noise(rng));
-      f.keypoints.emplace_back(cv::Point2f(static_cast<float>(uv.x()), static_cast<float>(uv.y())), 31.0f, 0.0f, 1.0f, 0);
+      const Eigen::Vector2d uv = cam.project(truth[static_cast<std::size_t>(k)] * p) +
+                                 Eigen::Vector2d(noise(rng), noise(rng));
+      f.keypoints.emplace_back(cv::Point2f(static_cast<float>(uv.x()), static_cast<float>(uv.y())),
+                               31.0f, 0.0f, 1.0f, 0);
     }
     f.build_grid();
     f.X_CM = truth[static_cast<std::size_t>(k)];
@@ -339,9 +351,11 @@ TEST(SlamOptimizerTest, LocalBundleAdjustmentCappedFreesOnlyTheBestCovisible) {
   FourKeyframes scene;
   make_four_keyframes(cam, &scene);
   const std::vector<KeyFrame*>& kfs = scene.kfs;
-  const Eigen::Isometry3d before1 = kfs[1]->X_CM(), before2 = kfs[2]->X_CM(), before3 = kfs[3]->X_CM();
+  const Eigen::Isometry3d before1 = kfs[1]->X_CM(), before2 = kfs[2]->X_CM(),
+                          before3 = kfs[3]->X_CM();
   ASSERT_EQ(kfs[3]->best_covisible(1), std::vector<long>{kfs[0]->id()});  // equal weights: by id
-  const OptimizationSummary s = local_bundle_adjustment(&scene.map, kfs[3], cam, OptimizerConfig{}, 1);
+  const OptimizationSummary s =
+      local_bundle_adjustment(&scene.map, kfs[3], cam, OptimizerConfig{}, 1);
   EXPECT_TRUE(s.converged);
   EXPECT_LT(s.final_cost, s.initial_cost);
   EXPECT_TRUE(kfs[1]->X_CM().matrix() == before1.matrix());
@@ -366,7 +380,8 @@ TEST(SlamOptimizerTest, SparseAndDenseSchurBundleAdjustmentsAgree) {
   const OptimizationSummary d = global_bundle_adjustment(&dense.map, cam, 10, OptimizerConfig{});
   ASSERT_TRUE(d.converged);
   EXPECT_FALSE(d.sparse);
-  for (const auto solver : {OptimizerConfig::LargeSolver::kSuiteSparseSchur, OptimizerConfig::LargeSolver::kEigenSparseSchur}) {
+  for (const auto solver : {OptimizerConfig::LargeSolver::kSuiteSparseSchur,
+                            OptimizerConfig::LargeSolver::kEigenSparseSchur}) {
     SCOPED_TRACE(solver == OptimizerConfig::LargeSolver::kSuiteSparseSchur ? "CHOLMOD" : "Eigen");
     FourKeyframes sparse, again;
     make_four_keyframes(cam, &sparse);
@@ -384,13 +399,15 @@ TEST(SlamOptimizerTest, SparseAndDenseSchurBundleAdjustmentsAgree) {
     EXPECT_NEAR(s.final_cost, d.final_cost, 1e-6 * d.final_cost);
     EXPECT_EQ(s.inliers, d.inliers);
     for (std::size_t k = 0; k < 4; ++k) {
-      EXPECT_LT((sparse.kfs[k]->X_CM().translation() - dense.kfs[k]->X_CM().translation()).norm(), 1e-6) << k;
+      EXPECT_LT((sparse.kfs[k]->X_CM().translation() - dense.kfs[k]->X_CM().translation()).norm(),
+                1e-6)
+          << k;
     }
     const OptimizationSummary a = global_bundle_adjustment(&again.map, cam, 10, sparse_config);
     EXPECT_EQ(a.final_cost, s.final_cost);
     for (std::size_t k = 0; k < 4; ++k) {
-      EXPECT_EQ(std::memcmp(again.kfs[k]->X_CM().matrix().data(), sparse.kfs[k]->X_CM().matrix().data(),
-                            16 * sizeof(double)),
+      EXPECT_EQ(std::memcmp(again.kfs[k]->X_CM().matrix().data(),
+                            sparse.kfs[k]->X_CM().matrix().data(), 16 * sizeof(double)),
                 0)
           << k;
     }

@@ -90,16 +90,20 @@ TEST(SlamOrbExtractorTest, FallsBackToTheLowerFastThresholdOnLowContrast) {
   OrbExtractor one(c);
   c.fast_threshold = c.min_fast_threshold = OrbConfig{}.min_fast_threshold;
   OrbExtractor low(c);
-  const Frame f_two = two.extract(0, 0, faint), f_one = one.extract(0, 0, faint), f_low = low.extract(0, 0, faint);
-  std::printf("low contrast: %zu features with the fallback, %zu without, %zu at the low threshold alone\n",
-              f_two.size(), f_one.size(), f_low.size());
+  const Frame f_two = two.extract(0, 0, faint), f_one = one.extract(0, 0, faint),
+              f_low = low.extract(0, 0, faint);
+  std::printf(
+      "low contrast: %zu features with the fallback, %zu without, %zu at the low threshold alone\n",
+      f_two.size(), f_one.size(), f_low.size());
   EXPECT_LT(f_one.size(), f_two.size());
   ASSERT_EQ(f_two.size(), f_low.size());
-  for (std::size_t i = 0; i < f_two.size(); ++i) EXPECT_EQ(f_two.keypoints[i].pt, f_low.keypoints[i].pt);
+  for (std::size_t i = 0; i < f_two.size(); ++i)
+    EXPECT_EQ(f_two.keypoints[i].pt, f_low.keypoints[i].pt);
   // On the full-contrast image the first threshold suffices: the features are its own.
   const Frame g_two = two.extract(0, 0, image), g_one = one.extract(0, 0, image);
   ASSERT_EQ(g_two.size(), g_one.size());
-  for (std::size_t i = 0; i < g_two.size(); ++i) EXPECT_EQ(g_two.keypoints[i].pt, g_one.keypoints[i].pt);
+  for (std::size_t i = 0; i < g_two.size(); ++i)
+    EXPECT_EQ(g_two.keypoints[i].pt, g_one.keypoints[i].pt);
 }
 
 TEST(SlamOrbExtractorTest, RejectsBadConfig) {

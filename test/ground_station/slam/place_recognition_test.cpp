@@ -36,8 +36,8 @@ TEST(SlamPlaceRecognitionTest, CommittedVocabularyIsWhatTheRecipeTrains) {
   const double t2 = cpu_seconds();
   const std::string path = ::testing::TempDir() + "/retrained_vocabulary.bin";
   v.save(path);
-  std::printf("%zu training images (rendered in %.1f CPU s), %d words, trained in %.1f CPU s\n", images.size(), t1 - t0,
-              v.num_words(), t2 - t1);
+  std::printf("%zu training images (rendered in %.1f CPU s), %d words, trained in %.1f CPU s\n",
+              images.size(), t1 - t0, v.num_words(), t2 - t1);
   EXPECT_EQ(read_all(path), read_all(default_vocabulary_path()));
 }
 
@@ -61,7 +61,8 @@ TEST(SlamPlaceRecognitionTest, TheSamePlaceScoresAboveOtherPlaces) {
     const auto c = db.query(q, {}, 0.0);
     ASSERT_FALSE(c.empty());
     // The database scores from its postings: the same bits as scoring the two bags.
-    for (const auto& cand : c) EXPECT_EQ(cand.score, Vocabulary::score(q, db.bow(cand.keyframe))) << cand.keyframe;
+    for (const auto& cand : c)
+      EXPECT_EQ(cand.score, Vocabulary::score(q, db.bow(cand.keyframe))) << cand.keyframe;
     long best = -1;
     double best_s = 0.0, second_s = 0.0;
     for (const auto& cand : c) {

@@ -6,8 +6,8 @@
 #include <cstdint>
 #include <vector>
 
-#include "skyobs/sim/camera/down_camera.hpp"
 #include "skyobs/firmware/dubins.hpp"
+#include "skyobs/sim/camera/down_camera.hpp"
 #include "skyobs/sim/ground/crop_field_ground.hpp"
 #include "skyobs/sim/gusts/gusty_path_flight.hpp"
 #include "skyobs/sim/gusts/von_karman_gusts.hpp"
@@ -15,9 +15,9 @@
 
 namespace skyobs::slam::test_data {
 
-constexpr double kAltitude = 150.0;  // [m] thesis 3.5.1
-constexpr double kAirspeed = 15.0;   // [m/s] thesis 3.5.1
-constexpr double kTurnRadius = 40.0; // [m] thesis runs: 35-50 m
+constexpr double kAltitude = 150.0;   // [m] thesis 3.5.1
+constexpr double kAirspeed = 15.0;    // [m/s] thesis 3.5.1
+constexpr double kTurnRadius = 40.0;  // [m] thesis runs: 35-50 m
 
 struct Shot {
   std::int64_t utime;
@@ -40,8 +40,10 @@ inline std::vector<Shot> fly(double straight, double turn, int every, std::uint6
     arc.length = kTurnRadius * turn;
     segments.push_back(arc);
   }
-  const gusts::VonKarmanGusts gust_field(gusts::VonKarmanParams::low_altitude(kAltitude, 7.7), seed);
-  const gusts::GustyPathFlight flight(firmware::DubinsPath(segments), kAltitude, kAirspeed, gust_field);
+  const gusts::VonKarmanGusts gust_field(gusts::VonKarmanParams::low_altitude(kAltitude, 7.7),
+                                         seed);
+  const gusts::GustyPathFlight flight(firmware::DubinsPath(segments), kAltitude, kAirspeed,
+                                      gust_field);
   const camera::CameraConfig cam;
   std::vector<Shot> shots;
   const auto samples = flight.fly(cam.rate_hz);
@@ -56,7 +58,8 @@ inline std::vector<Shot> fly(double straight, double turn, int every, std::uint6
 /// The renderer of the crop mission's camera over procedural crop fields.
 class Renderer {
  public:
-  explicit Renderer(std::uint64_t ground_seed = 101) : ground_(make_config(ground_seed)), camera_(sim::camera::CameraConfig{}, ground_) {}
+  explicit Renderer(std::uint64_t ground_seed = 101)
+      : ground_(make_config(ground_seed)), camera_(sim::camera::CameraConfig{}, ground_) {}
   cv::Mat render(const Shot& s) { return camera_.render(s.utime, s.X_WC).image; }
   const sim::camera::DownCamera& camera() const { return camera_; }
   PinholeCamera pinhole() const {

@@ -48,7 +48,8 @@ TEST(SlamSim3Test, HornAlignmentRecoversTheSimilarity) {
 // wrong; camera 2's map at half the scale of camera 1's (the scale drift of a monocular loop).
 TEST(SlamSim3Test, RansacFindsTheSimilarityDespiteOutliers) {
   PinholeCamera cam;
-  const Eigen::Isometry3d X_C1C2 = Eigen::Translation3d(1.0, 0.1, 0.0) * Eigen::AngleAxisd(0.2, Eigen::Vector3d::UnitZ());
+  const Eigen::Isometry3d X_C1C2 =
+      Eigen::Translation3d(1.0, 0.1, 0.0) * Eigen::AngleAxisd(0.2, Eigen::Vector3d::UnitZ());
   const double s = 2.0;  // p1 = s X_C1C2 p2
   const Sim3 truth(s, X_C1C2.linear(), s * X_C1C2.translation());
   std::mt19937_64 rng(8);
@@ -95,7 +96,8 @@ TEST(SlamSim3Test, PoseGraphOptimisationSpreadsTheLoopCorrection) {
   std::map<long, Sim3> S;
   S[0] = truth[0];
   std::vector<Sim3Edge> edges;
-  const Sim3 drift(0.98, Eigen::AngleAxisd(0.01, Eigen::Vector3d::UnitZ()).toRotationMatrix(), Eigen::Vector3d::Zero());
+  const Sim3 drift(0.98, Eigen::AngleAxisd(0.01, Eigen::Vector3d::UnitZ()).toRotationMatrix(),
+                   Eigen::Vector3d::Zero());
   for (int i = 0; i + 1 < kN; ++i) {
     Sim3Edge e;
     e.i = i + 1;
@@ -121,8 +123,10 @@ TEST(SlamSim3Test, PoseGraphOptimisationSpreadsTheLoopCorrection) {
   edges.push_back(loop);
   const Sim3GraphSummary summary = optimize_sim3_graph(&S, edges, {0}, 50);
   const double after = error(S);
-  std::printf("ring of %d keyframes: worst position error %.2f m before, %.2f m after (cost %.3g -> %.3g)\n", kN, before,
-              after, summary.initial_cost, summary.final_cost);
+  std::printf(
+      "ring of %d keyframes: worst position error %.2f m before, %.2f m after (cost %.3g -> "
+      "%.3g)\n",
+      kN, before, after, summary.initial_cost, summary.final_cost);
   EXPECT_GT(before, 3.0);
   EXPECT_LT(after, 0.2 * before);
   EXPECT_LT(summary.final_cost, 0.05 * summary.initial_cost);
@@ -133,7 +137,6 @@ TEST(SlamSim3Test, PoseGraphOptimisationSpreadsTheLoopCorrection) {
   EXPECT_THROW(optimize_sim3_graph(&S, {bad}, {}), std::invalid_argument);
 }
 
-
 // Adjacent legs of a boustrophedon seen from 150 m (depth 1 in map units): two keyframes a
 // few ground metres apart, their map points on the field, each at its pixel to 0.3 px but 3 %
 // off in depth along its ray (monocular triangulation over short baselines), 10 % wrong
@@ -142,8 +145,9 @@ TEST(SlamSim3Test, PoseGraphOptimisationSpreadsTheLoopCorrection) {
 // alone makes the map worse).
 TEST(SlamSim3Test, RefinementOnThePixelsBeatsTheThreeDimensionalFit) {
   PinholeCamera cam;
-  const Sim3 truth(1.02, Eigen::AngleAxisd(0.05, Eigen::Vector3d(0.1, 0.2, 1.0).normalized()).toRotationMatrix(),
-                   Eigen::Vector3d(0.06, -0.03, 0.01));  // p1 = truth p2
+  const Sim3 truth(
+      1.02, Eigen::AngleAxisd(0.05, Eigen::Vector3d(0.1, 0.2, 1.0).normalized()).toRotationMatrix(),
+      Eigen::Vector3d(0.06, -0.03, 0.01));  // p1 = truth p2
   std::mt19937_64 rng(12);
   std::normal_distribution<double> g(0.0, 1.0);
   std::uniform_real_distribution<double> u(0.0, 1.0);
@@ -154,10 +158,12 @@ TEST(SlamSim3Test, RefinementOnThePixelsBeatsTheThreeDimensionalFit) {
   constexpr int kN = 120;
   for (int i = 0; i < kN; ++i) {
     const Eigen::Vector2d px(40.0 + 720.0 * u(rng), 40.0 + 520.0 * u(rng));
-    const Eigen::Vector3d c1 = cam.unproject(px) * (1.0 + 0.01 * g(rng));  // a field with 1 % relief
+    const Eigen::Vector3d c1 =
+        cam.unproject(px) * (1.0 + 0.01 * g(rng));  // a field with 1 % relief
     Eigen::Vector3d c2 = truth.inverse() * c1;
     const bool wrong = i % 10 == 0;
-    if (wrong) c2 = truth.inverse() * (cam.unproject(Eigen::Vector2d(40.0 + 720.0 * u(rng), 300.0)));
+    if (wrong)
+      c2 = truth.inverse() * (cam.unproject(Eigen::Vector2d(40.0 + 720.0 * u(rng), 300.0)));
     z1.push_back(cam.project(c1) + 0.3 * Eigen::Vector2d(g(rng), g(rng)));
     z2.push_back(cam.project(c2) + 0.3 * Eigen::Vector2d(g(rng), g(rng)));
     p1.push_back(c1 * (1.0 + 0.03 * g(rng)));
@@ -170,7 +176,9 @@ TEST(SlamSim3Test, RefinementOnThePixelsBeatsTheThreeDimensionalFit) {
   auto centre_error = [&](const Sim3& S) {
     return ((S * Eigen::Vector3d::Zero()) - (truth * Eigen::Vector3d::Zero())).norm();
   };
-  auto rotation_error = [&](const Sim3& S) { return Eigen::AngleAxisd(S.R * truth.R.transpose()).angle(); };
+  auto rotation_error = [&](const Sim3& S) {
+    return Eigen::AngleAxisd(S.R * truth.R.transpose()).angle();
+  };
   std::vector<Eigen::Vector3d> a, b;
   for (int i = 0; i < kN; ++i) {
     if (!use[static_cast<std::size_t>(i)]) continue;
@@ -179,10 +187,12 @@ TEST(SlamSim3Test, RefinementOnThePixelsBeatsTheThreeDimensionalFit) {
   }
   const Sim3 horn = align_sim3(a, b);
   const Sim3Result r = refine_sim3(horn, p1, p2, z1, z2, s1, s2, use, cam);
-  std::printf("3-D fit: centre %.4f, rotation %.5f rad, scale %.4f; refined: centre %.4f, rotation %.5f rad, "
-              "scale %.4f, %d inliers\n",
-              centre_error(horn), rotation_error(horn), horn.s, centre_error(r.S12), rotation_error(r.S12), r.S12.s,
-              r.num_inliers);
+  std::printf(
+      "3-D fit: centre %.4f, rotation %.5f rad, scale %.4f; refined: centre %.4f, rotation %.5f "
+      "rad, "
+      "scale %.4f, %d inliers\n",
+      centre_error(horn), rotation_error(horn), horn.s, centre_error(r.S12), rotation_error(r.S12),
+      r.S12.s, r.num_inliers);
   ASSERT_TRUE(r.success);
   // Measured 0.022 -> 0.0065 (1 ground metre at 150 m) and 0.0196 -> 0.0060 rad; a flat field
   // leaves the tilt and the shift across it correlated, hence the residual.

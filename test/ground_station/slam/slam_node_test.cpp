@@ -121,11 +121,13 @@ TEST(SlamNodeTest, BadInputGivesAStatusAndTheSlamRelocalisesOverDsaam) {
   for (std::size_t k = 0; k < 34; ++k) {
     const cv::Mat image = renderer.render(shots[k]);
     camera_image_t m = Message(utime, image, shots[k].X_WC);
-    if (k == 22) m = Message(utime, cv::Mat(480, 640, CV_8UC1, cv::Scalar(90)), shots[k].X_WC);  // wrong size
-    if (k == 23) m.encoding = 5;                                                               // unknown encoding
-    if (k == 24) m.data.resize(1000);                                                          // truncated
-    if (k == 25) m = Message(utime, cv::Mat(600, 800, CV_8UC1, cv::Scalar(0)), shots[k].X_WC);  // blank
-    if (k == 26) m = Rgb(utime, image, shots[k].X_WC);                                         // colour: fine
+    if (k == 22)
+      m = Message(utime, cv::Mat(480, 640, CV_8UC1, cv::Scalar(90)), shots[k].X_WC);  // wrong size
+    if (k == 23) m.encoding = 5;       // unknown encoding
+    if (k == 24) m.data.resize(1000);  // truncated
+    if (k == 25)
+      m = Message(utime, cv::Mat(600, 800, CV_8UC1, cv::Scalar(0)), shots[k].X_WC);  // blank
+    if (k == 26) m = Rgb(utime, image, shots[k].X_WC);                               // colour: fine
     messages.push_back(std::move(m));
     utime += period;
   }
@@ -133,7 +135,8 @@ TEST(SlamNodeTest, BadInputGivesAStatusAndTheSlamRelocalisesOverDsaam) {
     cv::Mat turned;
     cv::rotate(renderer.render(shots[k]), turned, cv::ROTATE_180);
     Eigen::Isometry3d X_WC = shots[k].X_WC;
-    X_WC.linear() = X_WC.linear() * Eigen::AngleAxisd(M_PI, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+    X_WC.linear() =
+        X_WC.linear() * Eigen::AngleAxisd(M_PI, Eigen::Vector3d::UnitZ()).toRotationMatrix();
     messages.push_back(Message(utime, turned, X_WC));
     utime += period;
   }
@@ -158,7 +161,8 @@ TEST(SlamNodeTest, BadInputGivesAStatusAndTheSlamRelocalisesOverDsaam) {
   WireSlamNode(system.add_node("slam"), slam, SlamFlows{},
                [&](const camera_image_t&, const SlamNode& node, double, double) {
                  statuses.push_back(to_string(node.last().status));
-                 if (node.last().relocalised && relocalised < 0) relocalised = static_cast<int>(statuses.size()) - 1;
+                 if (node.last().relocalised && relocalised < 0)
+                   relocalised = static_cast<int>(statuses.size()) - 1;
                });
   std::vector<keyframe_t> keyframes;
   int null_keyframes = 0;
@@ -187,7 +191,7 @@ TEST(SlamNodeTest, BadInputGivesAStatusAndTheSlamRelocalisesOverDsaam) {
   EXPECT_EQ(statuses[25], "too_few_features");
   EXPECT_EQ(statuses[26], "tracking");  // the motion model bridged the four missing images
   EXPECT_EQ(statuses[33], "tracking");
-  EXPECT_EQ(statuses[34], "lost");      // the jump
+  EXPECT_EQ(statuses[34], "lost");  // the jump
   ASSERT_GT(relocalised, 34);
   EXPECT_LE(relocalised, 36);
   EXPECT_EQ(statuses.back(), "tracking");
@@ -196,7 +200,8 @@ TEST(SlamNodeTest, BadInputGivesAStatusAndTheSlamRelocalisesOverDsaam) {
 
   // One message per image on each flow; keyframes carry the image's truth.
   EXPECT_EQ(keyframes.size() + null_keyframes, messages.size());
-  EXPECT_EQ(static_cast<int>(keyframes.size()), slam.keyframes_made() - 1);  // the first comes with the second
+  EXPECT_EQ(static_cast<int>(keyframes.size()),
+            slam.keyframes_made() - 1);  // the first comes with the second
   std::map<std::int64_t, const camera_image_t*> by_utime;
   for (const auto& m : messages) by_utime[m.utime] = &m;
   for (const auto& k : keyframes) {
@@ -211,7 +216,8 @@ TEST(SlamNodeTest, BadInputGivesAStatusAndTheSlamRelocalisesOverDsaam) {
   EXPECT_EQ(last.utime, messages.back().utime);
   EXPECT_EQ(last.graph_id, static_cast<std::int64_t>(graphs.size()) - 1);
   EXPECT_EQ(static_cast<std::size_t>(last.num_keyframes), slam.slam().map().num_keyframes());
-  EXPECT_EQ(static_cast<std::size_t>(last.num_edges), slam.slam().map().covisibility_edges().size());
+  EXPECT_EQ(static_cast<std::size_t>(last.num_edges),
+            slam.slam().map().covisibility_edges().size());
   ASSERT_GT(last.num_edges, 0);
   for (const auto& e : last.edges) {
     EXPECT_LT(e.keyframe_i, e.keyframe_j);

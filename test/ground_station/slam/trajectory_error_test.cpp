@@ -4,8 +4,8 @@
 #include <fstream>
 #include <random>
 #include <sstream>
-#include <string>
 #include <stdexcept>
+#include <string>
 
 #include <gtest/gtest.h>
 
@@ -14,7 +14,8 @@ namespace {
 
 TEST(SlamTrajectoryErrorTest, RecoversAKnownSimilarity) {
   std::vector<Eigen::Vector3d> p_W, p_M;
-  const Eigen::Matrix3d R = Eigen::AngleAxisd(0.7, Eigen::Vector3d(0.1, 0.2, 1.0).normalized()).toRotationMatrix();
+  const Eigen::Matrix3d R =
+      Eigen::AngleAxisd(0.7, Eigen::Vector3d(0.1, 0.2, 1.0).normalized()).toRotationMatrix();
   const Eigen::Vector3d t(100.0, -20.0, 150.0);
   const double s = 150.0;  // SLAM units of median depth 1 at 150 m
   for (int k = 0; k < 50; ++k) {
@@ -78,9 +79,11 @@ TEST(SlamTrajectoryErrorTest, AgreesWithEvoOnACommittedPair) {
 }
 
 TEST(SlamTrajectoryErrorTest, RejectsMismatchedInput) {
-  EXPECT_THROW(absolute_trajectory_error({Eigen::Vector3d::Zero()}, {Eigen::Vector3d::Zero()}), std::invalid_argument);
-  EXPECT_THROW(absolute_trajectory_error(std::vector<Eigen::Vector3d>(4), std::vector<Eigen::Vector3d>(5)),
+  EXPECT_THROW(absolute_trajectory_error({Eigen::Vector3d::Zero()}, {Eigen::Vector3d::Zero()}),
                std::invalid_argument);
+  EXPECT_THROW(
+      absolute_trajectory_error(std::vector<Eigen::Vector3d>(4), std::vector<Eigen::Vector3d>(5)),
+      std::invalid_argument);
 }
 
 }  // namespace

@@ -39,13 +39,16 @@ Synthetic synthetic(int prototypes, int images, std::uint64_t seed) {
   }
   for (int i = 0; i < images; ++i) {
     std::vector<Descriptor> im;
-    for (int k = 0; k < 50; ++k) im.push_back(flip(s.prototypes[rng() % s.prototypes.size()], 8, &rng));
+    for (int k = 0; k < 50; ++k)
+      im.push_back(flip(s.prototypes[rng() % s.prototypes.size()], 8, &rng));
     s.images.push_back(im);
   }
   return s;
 }
 
-std::string temp_path(const std::string& name) { return ::testing::TempDir() + "/" + name; }
+std::string temp_path(const std::string& name) {
+  return ::testing::TempDir() + "/" + name;
+}
 
 std::string read_all(const std::string& path) {
   std::ifstream in(path, std::ios::binary);
@@ -54,7 +57,8 @@ std::string read_all(const std::string& path) {
 
 cv::Mat as_mat(const std::vector<Descriptor>& ds) {
   cv::Mat m(static_cast<int>(ds.size()), 32, CV_8UC1);
-  for (std::size_t i = 0; i < ds.size(); ++i) std::copy(ds[i].begin(), ds[i].end(), m.ptr<std::uint8_t>(static_cast<int>(i)));
+  for (std::size_t i = 0; i < ds.size(); ++i)
+    std::copy(ds[i].begin(), ds[i].end(), m.ptr<std::uint8_t>(static_cast<int>(i)));
   return m;
 }
 
@@ -71,7 +75,10 @@ TEST(SlamVocabularyTest, ClustersSeparatePrototypesIntoTheirOwnWords) {
   std::mt19937_64 rng(99);
   int same = 0, collisions = 0;
   for (std::size_t p = 0; p < s.prototypes.size(); ++p) {
-    same += v.word(flip(s.prototypes[p], 4, &rng).data()) == v.word(flip(s.prototypes[p], 4, &rng).data()) ? 1 : 0;
+    same += v.word(flip(s.prototypes[p], 4, &rng).data()) ==
+                    v.word(flip(s.prototypes[p], 4, &rng).data())
+                ? 1
+                : 0;
     const std::size_t q = (p + 1) % s.prototypes.size();
     collisions += v.word(s.prototypes[p].data()) == v.word(s.prototypes[q].data()) ? 1 : 0;
   }

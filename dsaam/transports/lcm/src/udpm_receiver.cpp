@@ -210,8 +210,8 @@ int UdpmReceiver::receive(int timeout_ms, const Handler& handler, int max_datagr
       const std::uint64_t sender =
           std::uint64_t{ntohl(from[static_cast<std::size_t>(i)].sin_addr.s_addr)} << 16 |
           ntohs(from[static_cast<std::size_t>(i)].sin_port);
-      feed(bufs[static_cast<std::size_t>(i)].data(),
-                  msgs[static_cast<std::size_t>(i)].msg_len, sender, handler);
+      feed(bufs[static_cast<std::size_t>(i)].data(), msgs[static_cast<std::size_t>(i)].msg_len,
+           sender, handler);
     }
     datagrams_ += static_cast<std::uint64_t>(n);
     total += n;
@@ -221,7 +221,7 @@ int UdpmReceiver::receive(int timeout_ms, const Handler& handler, int max_datagr
 }
 
 void UdpmReceiver::feed(const std::uint8_t* d, std::size_t len, std::uint64_t sender,
-                               const Handler& handler) {
+                        const Handler& handler) {
   auto wanted = [&](const std::string& c) {
     return std::binary_search(channels_.begin(), channels_.end(), c);
   };

@@ -286,14 +286,14 @@ void RosTransport::connect(const Topology& topology) {
               const int logged =
                   ++reject_logged_[in.flow->name + (other_topology ? ": topology" : ": source")];
               if (logged <= kMaxLoggedRejects)
-                log_line("dsaam[ros1] node " + node_ + ": rejected a message on '" +
-                         in.flow->name + "': " +
-                         (other_topology ? "a message of another topology (another run in " +
-                                               where() + "?)"
-                                         : "a message from an unknown source (not node '" +
-                                               in.flow->source + "')") +
-                         (logged == kMaxLoggedRejects ? " (further such rejections not logged)"
-                                                      : ""));
+                log_line(
+                    "dsaam[ros1] node " + node_ + ": rejected a message on '" + in.flow->name +
+                    "': " +
+                    (other_topology
+                         ? "a message of another topology (another run in " + where() + "?)"
+                         : "a message from an unknown source (not node '" + in.flow->source +
+                               "')") +
+                    (logged == kMaxLoggedRejects ? " (further such rejections not logged)" : ""));
               return;
             }
             std::string why;

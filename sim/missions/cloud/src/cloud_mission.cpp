@@ -5,16 +5,16 @@
 #include <random>
 #include <stdexcept>
 
-#include "skyobs/sim/node/flight_sim.hpp"
-#include "skyobs/sim/node/flight_sim_node.hpp"
-#include "skyobs/sim/random/rng.hpp"
-#include "skyobs/sim/wind/wind_field_loader.hpp"
 #include "skyobs/firmware/firmware.hpp"
 #include "skyobs/firmware/firmware_node.hpp"
 #include "skyobs/mapper_node/mapper_node.hpp"
 #include "skyobs/mapper_node/wind_mapper.hpp"
 #include "skyobs/planner/fleet_planner.hpp"
 #include "skyobs/planner/planner_node.hpp"
+#include "skyobs/sim/node/flight_sim.hpp"
+#include "skyobs/sim/node/flight_sim_node.hpp"
+#include "skyobs/sim/random/rng.hpp"
+#include "skyobs/sim/wind/wind_field_loader.hpp"
 
 namespace skyobs::mission {
 namespace {

@@ -18,8 +18,8 @@
 #include <CLI/CLI.hpp>
 #include <nlohmann/json.hpp>
 
-#include "skyobs/util/process.hpp"
 #include "skyobs/mission/cloud_config.hpp"
+#include "skyobs/util/process.hpp"
 
 namespace fs = std::filesystem;
 using nlohmann::json;
@@ -241,8 +241,8 @@ int Main(int argc, char** argv) {
   std::ofstream(fs::path(out) / "summary.txt") << summary;
   std::cout << summary;
   if (figures) {
-    const std::string cmd = fmt::format("/usr/bin/python3 '{}/plot_batch.py' '{}'",
-                                        skyobs::util::SelfDir(), out);
+    const std::string cmd =
+        fmt::format("/usr/bin/python3 '{}/plot_batch.py' '{}'", skyobs::util::SelfDir(), out);
     if (std::system(cmd.c_str()) != 0) std::cerr << "batch: the figures failed (" << cmd << ")\n";
   }
   std::cout << "batch: " << (fs::path(out) / "batch.json").string() << "\n";

@@ -18,13 +18,13 @@
 #include <CLI/CLI.hpp>
 #include <nlohmann/json.hpp>
 
-#include "skyobs/util/process.hpp"
-#include "skyobs/util/atomic_file.hpp"
 #include "skyobs/mission/cloud_config.hpp"
+#include "skyobs/mission/flow_log.hpp"
 #include "skyobs/sim/missions/cloud_mission.hpp"
 #include "skyobs/sim/missions/cloud_report.hpp"
 #include "skyobs/sim/missions/cloud_run.hpp"
-#include "skyobs/mission/flow_log.hpp"
+#include "skyobs/util/atomic_file.hpp"
+#include "skyobs/util/process.hpp"
 
 namespace fs = std::filesystem;
 using nlohmann::json;
@@ -79,7 +79,9 @@ std::string DefaultLcmUrl() {
 }
 
 // Likewise one DDS domain per run (ids 1-230; 0, Cyclone's default, is left to others).
-std::uint32_t DefaultDdsDomain() { return 1 + static_cast<std::uint32_t>(getpid() % 230); }
+std::uint32_t DefaultDdsDomain() {
+  return 1 + static_cast<std::uint32_t>(getpid() % 230);
+}
 
 struct Options {
   std::string config = DefaultConfig();
@@ -137,9 +139,9 @@ CloudRunOutput RunProcesses(const Options& o, CloudMission& mission, const fs::p
   std::map<std::string, pid_t> kids;
   const auto t0 = Clock::now();
   for (const std::string& name : mission.NodeNames()) {
-    std::vector<std::string> args = {exe,      "--config", (out_dir / "mission.yaml").string(),
-                                     "--node", name,       "--part",
-                                     (parts / (name + ".lcm")).string()};
+    std::vector<std::string> args = {
+        exe,  "--config", (out_dir / "mission.yaml").string(), "--node",
+        name, "--part",   (parts / (name + ".lcm")).string()};
     args.insert(args.end(), how.begin(), how.end());
     kids[name] = skyobs::util::Spawn(args);
   }
@@ -247,8 +249,8 @@ int Main(int argc, char** argv) {
 
   if (o.figures) {
     const auto t_fig = Clock::now();
-    const std::string cmd =
-        fmt::format("/usr/bin/python3 '{}/plot_cloud.py' '{}'", skyobs::util::SelfDir(), out_dir.string());
+    const std::string cmd = fmt::format("/usr/bin/python3 '{}/plot_cloud.py' '{}'",
+                                        skyobs::util::SelfDir(), out_dir.string());
     if (std::system(cmd.c_str()) != 0) {
       std::cerr << "cloud: the figures failed (" << cmd << "); the report is complete\n";
     }

@@ -9,10 +9,10 @@
 #include <CLI/CLI.hpp>
 #include <nlohmann/json.hpp>
 
-#include "skyobs/util/process.hpp"
 #include "skyobs/mission/cloud_config.hpp"
-#include "skyobs/sim/missions/cloud_replay.hpp"
 #include "skyobs/mission/flow_log.hpp"
+#include "skyobs/sim/missions/cloud_replay.hpp"
+#include "skyobs/util/process.hpp"
 
 namespace fs = std::filesystem;
 using namespace skyobs::mission;

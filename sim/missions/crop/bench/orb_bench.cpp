@@ -12,8 +12,8 @@
 
 #include <opencv2/core.hpp>
 
-#include "skyobs/sim/camera/down_camera.hpp"
 #include "skyobs/firmware/dubins.hpp"
+#include "skyobs/sim/camera/down_camera.hpp"
 #include "skyobs/sim/ground/crop_field_ground.hpp"
 #include "skyobs/sim/gusts/gusty_path_flight.hpp"
 #include "skyobs/slam/orb_extractor.hpp"
@@ -35,8 +35,10 @@ std::vector<cv::Mat> render_leg() {
   const auto samples = flight.fly(camera.config().rate_hz);
   for (std::size_t k = 0; k < samples.size(); k += 5) {
     const auto& s = samples[k];
-    images.push_back(
-        camera.render(std::llround(s.t * 1e6), sim::camera::camera_pose(s.p_W, s.roll, s.pitch, s.yaw)).image);
+    images.push_back(camera
+                         .render(std::llround(s.t * 1e6),
+                                 sim::camera::camera_pose(s.p_W, s.roll, s.pitch, s.yaw))
+                         .image);
   }
   return images;
 }
@@ -47,7 +49,8 @@ double extraction_ms(skyobs::slam::OrbExtractor& extractor, const std::vector<cv
   for (int pass = 0; pass < 3; ++pass) {
     const double t0 = skyobs::slam::thread_cpu_seconds();
     for (const cv::Mat& im : images) extractor.extract(0, 0, im);
-    best = std::min(best, 1e3 * (skyobs::slam::thread_cpu_seconds() - t0) / static_cast<double>(images.size()));
+    best = std::min(
+        best, 1e3 * (skyobs::slam::thread_cpu_seconds() - t0) / static_cast<double>(images.size()));
   }
   return best;
 }
@@ -84,24 +87,29 @@ int main(int argc, char** argv) {
   std::vector<Frame> reference_frames;
   for (const cv::Mat& im : images) reference_frames.push_back(reference.extract(0, 0, im));
   const OrbConfig& d = reference.config();
-  std::printf("%zu images %dx%d, one thread; default: %d levels, FAST %d (then %d), %d features: %.2f ms per image\n",
-              images.size(), images[0].cols, images[0].rows, d.num_levels, d.fast_threshold, d.min_fast_threshold,
-              d.num_features, extraction_ms(reference, images));
+  std::printf(
+      "%zu images %dx%d, one thread; default: %d levels, FAST %d (then %d), %d features: %.2f ms "
+      "per image\n",
+      images.size(), images[0].cols, images[0].rows, d.num_levels, d.fast_threshold,
+      d.min_fast_threshold, d.num_features, extraction_ms(reference, images));
   for (const OrbConfig& c : variants) {
     OrbExtractor extractor(c);
     long same = 0, total = 0;
     for (std::size_t k = 0; k < images.size(); ++k) {
       const Frame f = extractor.extract(0, 0, images[k]);
       for (const cv::KeyPoint& p : f.keypoints) {
-        same += std::any_of(reference_frames[k].keypoints.begin(), reference_frames[k].keypoints.end(),
-                            [&](const cv::KeyPoint& q) { return p.pt == q.pt && p.octave == q.octave; });
+        same += std::any_of(
+            reference_frames[k].keypoints.begin(), reference_frames[k].keypoints.end(),
+            [&](const cv::KeyPoint& q) { return p.pt == q.pt && p.octave == q.octave; });
       }
       total += static_cast<long>(f.keypoints.size());
     }
-    std::printf("%d levels, FAST %2d, %d features: %6.2f ms per image, %5.1f %% of its %.0f keypoints in the default's\n",
-                c.num_levels, c.fast_threshold, c.num_features, extraction_ms(extractor, images),
-                100.0 * static_cast<double>(same) / static_cast<double>(total),
-                static_cast<double>(total) / static_cast<double>(images.size()));
+    std::printf(
+        "%d levels, FAST %2d, %d features: %6.2f ms per image, %5.1f %% of its %.0f keypoints in "
+        "the default's\n",
+        c.num_levels, c.fast_threshold, c.num_features, extraction_ms(extractor, images),
+        100.0 * static_cast<double>(same) / static_cast<double>(total),
+        static_cast<double>(total) / static_cast<double>(images.size()));
   }
   return 0;
 }

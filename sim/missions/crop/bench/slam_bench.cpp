@@ -10,8 +10,8 @@
 
 #include <opencv2/core.hpp>
 
-#include "skyobs/sim/camera/down_camera.hpp"
 #include "skyobs/firmware/dubins.hpp"
+#include "skyobs/sim/camera/down_camera.hpp"
 #include "skyobs/sim/ground/crop_field_ground.hpp"
 #include "skyobs/sim/gusts/gusty_path_flight.hpp"
 #include "skyobs/slam/monocular_slam.hpp"
@@ -55,11 +55,13 @@ int main(int argc, char** argv) {
   const auto samples = flight.fly(camera.config().rate_hz);
   for (std::size_t k = 0; k < samples.size(); k += static_cast<std::size_t>(every)) {
     const auto& s = samples[k];
-    images.push_back(camera.render(std::llround(s.t * 1e6), sim::camera::camera_pose(s.p_W, s.roll, s.pitch, s.yaw)));
+    images.push_back(camera.render(std::llround(s.t * 1e6),
+                                   sim::camera::camera_pose(s.p_W, s.roll, s.pitch, s.yaw)));
   }
 
   slam::SlamConfig config;
-  config.camera = slam::PinholeCamera::from_hfov(camera.config().width, camera.config().height, camera.config().hfov);
+  config.camera = slam::PinholeCamera::from_hfov(camera.config().width, camera.config().height,
+                                                 camera.config().hfov);
   slam::OrbExtractor orb(config.orb);
   double t0 = cpu_seconds();
   for (const auto& im : images) orb.extract(0, im.utime, im.image);
@@ -80,15 +82,18 @@ int main(int argc, char** argv) {
   }
   std::printf("%zu images at %.1f Hz, statuses:", images.size(), camera.config().rate_hz / every);
   for (const auto& [s, n] : statuses) std::printf(" %s %d", s.c_str(), n);
-  std::printf("\n%.1f frames per CPU second on one core (ORB extraction alone %.1f, %.0f %% of the time)\n",
-              images.size() / total, images.size() / extraction, 100.0 * extraction / total);
-  std::printf("%zu keyframes, %zu map points, %zu covisibility edges, %zu loops closed (vocabulary of %d words)\n",
-              slam.map().num_keyframes(), slam.map().num_points(), slam.map().covisibility_edges().size(),
-              slam.loops().size(), slam.vocabulary().num_words());
+  std::printf(
+      "\n%.1f frames per CPU second on one core (ORB extraction alone %.1f, %.0f %% of the time)\n",
+      images.size() / total, images.size() / extraction, 100.0 * extraction / total);
+  std::printf(
+      "%zu keyframes, %zu map points, %zu covisibility edges, %zu loops closed (vocabulary of %d "
+      "words)\n",
+      slam.map().num_keyframes(), slam.map().num_points(), slam.map().covisibility_edges().size(),
+      slam.loops().size(), slam.vocabulary().num_words());
   if (est.size() >= 3) {
     const auto e = slam::absolute_trajectory_error(est, gt);
-    std::printf("keyframe ATE %.3f m RMSE, max %.3f m, over %.1f m (%.3f %%)\n", e.ate_rmse, e.ate_max,
-                e.trajectory_length, 100.0 * e.ate_rmse / e.trajectory_length);
+    std::printf("keyframe ATE %.3f m RMSE, max %.3f m, over %.1f m (%.3f %%)\n", e.ate_rmse,
+                e.ate_max, e.trajectory_length, 100.0 * e.ate_rmse / e.trajectory_length);
   }
   return 0;
 }

@@ -12,24 +12,24 @@
 #include <stdexcept>
 
 #include <fmt/format.h>
-#include <opencv2/core/mat.hpp>
 #include <yaml-cpp/yaml.h>
+#include <opencv2/core/mat.hpp>
 #include <skyobs/camera_image_t.hpp>
 #include <skyobs/covisibility_graph_t.hpp>
 #include <skyobs/keyframe_t.hpp>
 
 #include "dsaam/system.hpp"
-#include "skyobs/sim/camera/down_camera.hpp"
-#include "skyobs/sim/camera/scene_config.hpp"
 #include "skyobs/coverage/coverage_mission.hpp"
-#include "skyobs/sim/gusts/gust_config.hpp"
-#include "skyobs/sim/missions/guided_path_flight.hpp"
-#include "skyobs/sim/random/rng.hpp"
 #include "skyobs/error_model/model_io.hpp"
 #include "skyobs/firmware/aircraft_params.hpp"
+#include "skyobs/sim/camera/down_camera.hpp"
+#include "skyobs/sim/camera/scene_config.hpp"
+#include "skyobs/sim/gusts/gust_config.hpp"
 #include "skyobs/sim/missions/crop_slam_config.hpp"
 #include "skyobs/sim/missions/crop_snapshot.hpp"
+#include "skyobs/sim/missions/guided_path_flight.hpp"
 #include "skyobs/sim/missions/opencv_threads.hpp"
+#include "skyobs/sim/random/rng.hpp"
 #include "skyobs/slam/slam_node.hpp"
 #include "skyobs/slam/trajectory_error.hpp"
 #include "skyobs/slam/tum_trajectory.hpp"
@@ -43,7 +43,9 @@ using Clock = std::chrono::steady_clock;
 
 constexpr double kPi = 3.14159265358979323846;
 
-double Since(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
+double Since(Clock::time_point t0) {
+  return std::chrono::duration<double>(Clock::now() - t0).count();
+}
 
 std::string LoadAverage() {
   std::ifstream in("/proc/loadavg");
@@ -63,7 +65,8 @@ std::vector<KeyframePosition> Positions(const slam::MonocularSlam& slam,
                                         const std::map<std::int64_t, Eigen::Isometry3d>& truth) {
   std::vector<KeyframePosition> out;
   for (const auto& [id, kf] : slam.map().keyframes()) {
-    out.push_back(KeyframePosition{id, kf->X_MC().translation(), truth.at(kf->frame().utime).translation()});
+    out.push_back(
+        KeyframePosition{id, kf->X_MC().translation(), truth.at(kf->frame().utime).translation()});
   }
   return out;
 }
@@ -88,11 +91,16 @@ double RelativeError(const std::vector<KeyframePosition>& traj, long start, long
   return (d_est - (b->p_W - a->p_W)).norm();
 }
 
-json Number(double v) { return std::isfinite(v) ? json(v) : json(nullptr); }
+json Number(double v) {
+  return std::isfinite(v) ? json(v) : json(nullptr);
+}
 
-json Vec(const Eigen::Vector3d& v) { return json::array({v.x(), v.y(), v.z()}); }
+json Vec(const Eigen::Vector3d& v) {
+  return json::array({v.x(), v.y(), v.z()});
+}
 
-void FillImage(const sim::camera::CameraImage& shot, const Eigen::Matrix3d& K, camera_image_t* msg) {
+void FillImage(const sim::camera::CameraImage& shot, const Eigen::Matrix3d& K,
+               camera_image_t* msg) {
   const cv::Mat& im = shot.image;
   const int bpp = im.channels();
   msg->utime = shot.utime;
@@ -156,14 +164,19 @@ void Rpe(const std::vector<CropKeyframe>& kfs, double* trans_rmse, double* rot_r
 }
 
 json StageTimesJson(const slam::StageTimes& t) {
-  return json{{"extraction", t.extraction},         {"initialisation", t.initialisation},
-              {"tracking", t.tracking},             {"local_mapping", t.local_mapping},
-              {"culling", t.culling},               {"loop_detection", t.loop_detection},
-              {"loop_correction", t.loop_correction}, {"total", t.total()},
-              {"parts", {{"tracking_pose_optimisation", t.pose_optimisation},
-                         {"tracking_local_map_search", t.local_map_search},
-                         {"local_mapping_bundle_adjustment", t.local_bundle_adjustment},
-                         {"loop_correction_global_ba_thread", t.global_ba_thread}}}};
+  return json{{"extraction", t.extraction},
+              {"initialisation", t.initialisation},
+              {"tracking", t.tracking},
+              {"local_mapping", t.local_mapping},
+              {"culling", t.culling},
+              {"loop_detection", t.loop_detection},
+              {"loop_correction", t.loop_correction},
+              {"total", t.total()},
+              {"parts",
+               {{"tracking_pose_optimisation", t.pose_optimisation},
+                {"tracking_local_map_search", t.local_map_search},
+                {"local_mapping_bundle_adjustment", t.local_bundle_adjustment},
+                {"loop_correction_global_ba_thread", t.global_ba_thread}}}};
 }
 
 // The SLAM's cumulative CPU times when a graph is published, with the map's size then: the
@@ -185,23 +198,29 @@ json StageWindow(const slam::SlamNode& node, double track_cpu_s) {
 void CropMissionOptions::validate() const {
   if (config_path.empty()) throw std::invalid_argument("crop mission: no mission file (--config)");
   if (overlap && !(*overlap >= 0.0 && *overlap < 1.0)) {
-    throw std::invalid_argument(fmt::format("crop mission: overlap {}, expected in [0, 1)", *overlap));
+    throw std::invalid_argument(
+        fmt::format("crop mission: overlap {}, expected in [0, 1)", *overlap));
   }
   if (turn_radius && !(*turn_radius > 0.0 && std::isfinite(*turn_radius))) {
-    throw std::invalid_argument(fmt::format("crop mission: turn radius {} m, expected > 0", *turn_radius));
+    throw std::invalid_argument(
+        fmt::format("crop mission: turn radius {} m, expected > 0", *turn_radius));
   }
   if (!(max_duration_s > 0.0)) {
-    throw std::invalid_argument(fmt::format("crop mission: max duration {} s, expected > 0", max_duration_s));
+    throw std::invalid_argument(
+        fmt::format("crop mission: max duration {} s, expected > 0", max_duration_s));
   }
   if (!(l1_distance > 0.0 && std::isfinite(l1_distance))) {
-    throw std::invalid_argument(fmt::format("crop mission: L1 distance {} m, expected > 0", l1_distance));
+    throw std::invalid_argument(
+        fmt::format("crop mission: L1 distance {} m, expected > 0", l1_distance));
   }
   if (snapshot_every < 1) {
-    throw std::invalid_argument(fmt::format("crop mission: snapshot every {} keyframes, expected >= 1", snapshot_every));
+    throw std::invalid_argument(
+        fmt::format("crop mission: snapshot every {} keyframes, expected >= 1", snapshot_every));
   }
   if (hessian_baseline_max_keyframes < 3) {
-    throw std::invalid_argument(fmt::format("crop mission: Hessian baseline up to {} keyframes, expected >= 3",
-                                            hessian_baseline_max_keyframes));
+    throw std::invalid_argument(
+        fmt::format("crop mission: Hessian baseline up to {} keyframes, expected >= 3",
+                    hessian_baseline_max_keyframes));
   }
 }
 
@@ -225,8 +244,9 @@ CropRunResult RunCropMission(const CropMissionOptions& options) {
   const slam::SlamConfig slam_config = LoadCropSlamConfig(
       options.config_path,
       slam::PinholeCamera::from_hfov(scene.camera.width, scene.camera.height, scene.camera.hfov));
-  const std::uint64_t seed =
-      options.seed ? *options.seed : YAML::LoadFile(options.config_path)["seed"].as<std::uint64_t>(1);
+  const std::uint64_t seed = options.seed
+                                 ? *options.seed
+                                 : YAML::LoadFile(options.config_path)["seed"].as<std::uint64_t>(1);
   const coverage::CoveragePlan plan = coverage::plan_coverage(mission.area, mission.coverage);
   const sim::gusts::VonKarmanParams gust_params =
       sim::gusts::load_gust_params(options.config_path, mission.coverage.altitude);
@@ -235,13 +255,14 @@ CropRunResult RunCropMission(const CropMissionOptions& options) {
   mission::GuidedFlightConfig flight_config;
   flight_config.executor.path_following.l1_distance = options.l1_distance;
   const mission::GuidedPathFlight flight(
-      aircraft, mission::to_path_segments(plan.segments, mission.coverage.altitude), mission.airspeed,
-      gust_field, flight_config);
+      aircraft, mission::to_path_segments(plan.segments, mission.coverage.altitude),
+      mission.airspeed, gust_field, flight_config);
   const auto t_flight = Clock::now();
   const mission::GuidedFlight flown = flight.fly(scene.camera.rate_hz, options.max_duration_s);
   const double flight_s = Since(t_flight);
   const auto& samples = flown.samples;
-  if (samples.size() < 2) throw std::runtime_error("crop mission: the flight gave fewer than 2 images");
+  if (samples.size() < 2)
+    throw std::runtime_error("crop mission: the flight gave fewer than 2 images");
   std::vector<std::int64_t> utimes;
   for (const auto& s : samples) utimes.push_back(std::llround(s.t * 1e6));
 
@@ -275,14 +296,16 @@ CropRunResult RunCropMission(const CropMissionOptions& options) {
     json& l = loops[pending_loop];
     const bool usable = merged && node.slam().loops().back().global_ba.converged;
     l["global_ba"] = !merged ? "cancelled" : usable ? "merged" : "failed";
-    if (merged && !usable) l["global_ba_termination"] = node.slam().loops().back().global_ba.termination;
+    if (merged && !usable)
+      l["global_ba_termination"] = node.slam().loops().back().global_ba.termination;
     if (usable) {
       // 100 keyframes on, culling may have removed the end keyframe: the last one before it
       // that is left stands in (the loop keyframe, a loop edge's, stays).
       const std::vector<KeyframePosition> now = Positions(node.slam(), node.truth());
       long end = -1;
       for (const KeyframePosition& k : now) {
-        if (k.id <= l["end_keyframe"].get<long>() && k.id != l["loop_keyframe"].get<long>()) end = k.id;
+        if (k.id <= l["end_keyframe"].get<long>() && k.id != l["loop_keyframe"].get<long>())
+          end = k.id;
       }
       const double e_after = RelativeError(now, l["loop_keyframe"].get<long>(), end);
       l["end_keyframe_after_global_ba"] = end;
@@ -305,7 +328,8 @@ CropRunResult RunCropMission(const CropMissionOptions& options) {
         const auto t0 = Clock::now();
         const std::size_t k = next_shot++;
         const auto& s = samples[k];
-        FillImage(camera.render(t, sim::camera::camera_pose(s.p_W, s.roll, s.pitch, s.yaw)), K, &msg);
+        FillImage(camera.render(t, sim::camera::camera_pose(s.p_W, s.roll, s.pitch, s.yaw)), K,
+                  &msg);
         render_s += Since(t0);
         const dsaam::Time period = std::llround(1e6 / scene.camera.rate_hz);
         return k + 1 < utimes.size() ? utimes[k + 1] : t + period;
@@ -362,14 +386,17 @@ CropRunResult RunCropMission(const CropMissionOptions& options) {
             before_keyframe = Positions(node.slam(), node.truth());
           }
         }
-        if (options.progress) options.progress(1e-6 * static_cast<double>(msg.utime), node.slam().map().num_keyframes());
+        if (options.progress)
+          options.progress(1e-6 * static_cast<double>(msg.utime),
+                           node.slam().map().num_keyframes());
       },
       [&](const covisibility_graph_t& graph, const slam::SlamNode& node) {
         stage_windows.push_back(StageWindow(node, track_cpu_s));
         if (snapshot_dir.empty()) return;
         const auto t0 = Clock::now();
-        const CropGraphSampleResult s = CropGraphSample(node.slam(), node.truth(), options.hessian_baseline,
-                                                         options.hessian_baseline_max_keyframes);
+        const CropGraphSampleResult s =
+            CropGraphSample(node.slam(), node.truth(), options.hessian_baseline,
+                            options.hessian_baseline_max_keyframes);
         CropSnapshot snap;
         snap.graph_id = graph.graph_id;
         snap.utime = graph.utime;
@@ -381,7 +408,8 @@ CropRunResult RunCropMission(const CropMissionOptions& options) {
         snap.baseline_message = s.baseline_message;
         if (s.ok) {
           char name[64];
-          std::snprintf(name, sizeof name, "snapshot_%03lld.json", static_cast<long long>(graph.graph_id));
+          std::snprintf(name, sizeof name, "snapshot_%03lld.json",
+                        static_cast<long long>(graph.graph_id));
           snap.path = (snapshot_dir / name).string();
           error_model::write_graph(snap.path, s.sample, mission.name);
           result.snapshots.push_back(snap);
@@ -403,9 +431,10 @@ CropRunResult RunCropMission(const CropMissionOptions& options) {
   system.tap<keyframe_t>(flows.keyframes, [&](const keyframe_t& m, dsaam::Time, dsaam::Time) {
     ++(m.pose.keyframe_id >= 0 ? keyframe_messages : null_keyframe_messages);
   });
-  system.tap<covisibility_graph_t>(flows.graph, [&](const covisibility_graph_t& m, dsaam::Time, dsaam::Time) {
-    if (m.graph_id >= 0) final_graph = m;
-  });
+  system.tap<covisibility_graph_t>(flows.graph,
+                                   [&](const covisibility_graph_t& m, dsaam::Time, dsaam::Time) {
+                                     if (m.graph_id >= 0) final_graph = m;
+                                   });
 
   dsaam::RunOptions run_options;
   run_options.stop = utimes.back() + 1;
@@ -461,7 +490,8 @@ CropRunResult RunCropMission(const CropMissionOptions& options) {
   report["loops"] = loops;
   // Loops detected but not closed, with the test the candidate failed.
   json rejected = json::array();
-  for (const auto& l : slam.rejected_loops()) rejected.push_back(json{{"keyframe", l.keyframe}, {"message", l.message}});
+  for (const auto& l : slam.rejected_loops())
+    rejected.push_back(json{{"keyframe", l.keyframe}, {"message", l.message}});
   report["rejected_loops"] = rejected;
   report["tracking"] = node.status_counts();
   report["relocalisations"] = node.relocalisations();
@@ -471,15 +501,16 @@ CropRunResult RunCropMission(const CropMissionOptions& options) {
   report["null_keyframe_messages"] = null_keyframe_messages;
   json snaps = json::array();
   for (const auto& s : result.snapshots) {
-    snaps.push_back(json{{"file", "snapshots/" + fs::path(s.path).filename().string()},
-                         {"graph_id", s.graph_id},
-                         {"utime", s.utime},
-                         {"keyframes", s.keyframes},
-                         {"edges", s.edges},
-                         {"dropped_edges", s.dropped_edges},
-                         {"dropped_keyframes", s.dropped_keyframes},
-                         {"baseline", s.baseline ? json("hessian")
-                                                 : json(s.baseline_message.empty() ? "off" : s.baseline_message)}});
+    snaps.push_back(json{
+        {"file", "snapshots/" + fs::path(s.path).filename().string()},
+        {"graph_id", s.graph_id},
+        {"utime", s.utime},
+        {"keyframes", s.keyframes},
+        {"edges", s.edges},
+        {"dropped_edges", s.dropped_edges},
+        {"dropped_keyframes", s.dropped_keyframes},
+        {"baseline", s.baseline ? json("hessian")
+                                : json(s.baseline_message.empty() ? "off" : s.baseline_message)}});
   }
   report["snapshots"] = snaps;
   report["skipped_snapshots"] = skipped_snapshots;
@@ -523,16 +554,19 @@ CropRunResult RunCropMission(const CropMissionOptions& options) {
     for (const auto& e : final_graph.edges) {
       const auto i = index.find(e.keyframe_i);
       const auto j = index.find(e.keyframe_j);
-      if (i != index.end() && j != index.end()) graph["edges"].push_back(json::array({i->second, j->second, e.weight}));
+      if (i != index.end() && j != index.end())
+        graph["edges"].push_back(json::array({i->second, j->second, e.weight}));
     }
     json loop_edges = json::array();
     for (const auto& [i, j] : slam.map().loop_edges()) {
-      if (index.count(i) && index.count(j)) loop_edges.push_back(json::array({index.at(i), index.at(j)}));
+      if (index.count(i) && index.count(j))
+        loop_edges.push_back(json::array({index.at(i), index.at(j)}));
     }
     graph["loop_edges"] = loop_edges;
   } else {
-    for (const char* k : {"ate_rmse_m", "ate_max_m", "trajectory_length_m", "ate_percent_of_length", "sim3_scale",
-                          "rpe_trans_rmse_m", "rpe_rot_rmse_deg", "end_to_start_error_m"}) {
+    for (const char* k :
+         {"ate_rmse_m", "ate_max_m", "trajectory_length_m", "ate_percent_of_length", "sim3_scale",
+          "rpe_trans_rmse_m", "rpe_rot_rmse_deg", "end_to_start_error_m"}) {
       report[k] = nullptr;
     }
   }
@@ -598,27 +632,34 @@ std::string CropSummary(const CropRunResult& result) {
   const json& r = result.report;
   const json& t = result.timing;
   auto num = [&r](const char* k, const char* fmt_spec) -> std::string {
-    return r.contains(k) && r[k].is_number() ? fmt::format(fmt::runtime(fmt_spec), r[k].get<double>()) : "-";
+    return r.contains(k) && r[k].is_number()
+               ? fmt::format(fmt::runtime(fmt_spec), r[k].get<double>())
+               : "-";
   };
   std::string s;
-  s += fmt::format("crop {}: {} images over {:.1f} s (path {:.0f} m{}), {} keyframes ({} culled), {} map points\n",
-                   r["mission"].get<std::string>(), r["images"].get<int>(), r["flight_duration_s"].get<double>(),
-                   r["path_length_m"].get<double>(), r["flight_complete"].get<bool>() ? ", complete" : ", partial",
-                   r["keyframes"].get<std::size_t>(), r["keyframes_culled"].get<int>(),
-                   r["map_points"].get<std::size_t>());
-  s += fmt::format("ATE {} m RMSE over {} m ({} %), RPE {} m / {} deg, end-to-start {} m\n", num("ate_rmse_m", "{:.3f}"),
-                   num("trajectory_length_m", "{:.0f}"), num("ate_percent_of_length", "{:.3f}"),
-                   num("rpe_trans_rmse_m", "{:.3f}"), num("rpe_rot_rmse_deg", "{:.3f}"),
-                   num("end_to_start_error_m", "{:.2f}"));
+  s += fmt::format(
+      "crop {}: {} images over {:.1f} s (path {:.0f} m{}), {} keyframes ({} culled), {} map "
+      "points\n",
+      r["mission"].get<std::string>(), r["images"].get<int>(), r["flight_duration_s"].get<double>(),
+      r["path_length_m"].get<double>(),
+      r["flight_complete"].get<bool>() ? ", complete" : ", partial",
+      r["keyframes"].get<std::size_t>(), r["keyframes_culled"].get<int>(),
+      r["map_points"].get<std::size_t>());
+  s += fmt::format("ATE {} m RMSE over {} m ({} %), RPE {} m / {} deg, end-to-start {} m\n",
+                   num("ate_rmse_m", "{:.3f}"), num("trajectory_length_m", "{:.0f}"),
+                   num("ate_percent_of_length", "{:.3f}"), num("rpe_trans_rmse_m", "{:.3f}"),
+                   num("rpe_rot_rmse_deg", "{:.3f}"), num("end_to_start_error_m", "{:.2f}"));
   s += fmt::format("{} loop closures, {} relocalisations, longest loss {:.2f} s, {} snapshots\n",
-                   r["loop_closures"].get<int>(), r["relocalisations"].get<int>(), r["longest_lost_s"].get<double>(),
-                   r["snapshots"].size());
+                   r["loop_closures"].get<int>(), r["relocalisations"].get<int>(),
+                   r["longest_lost_s"].get<double>(), r["snapshots"].size());
   for (const auto& l : r["loops"]) {
     s += fmt::format("  loop kf {} -> {}: end-to-start {} m -> {} m\n", l["keyframe"].get<long>(),
-                     l["loop_keyframe"].get<long>(), l["end_to_start_before_m"].dump(), l["end_to_start_after_m"].dump());
+                     l["loop_keyframe"].get<long>(), l["end_to_start_before_m"].dump(),
+                     l["end_to_start_after_m"].dump());
   }
   s += fmt::format(
-      "{:.1f} frames per wall second in the SLAM ({:.1f} per CPU second), {:.1f} through the whole pipeline "
+      "{:.1f} frames per wall second in the SLAM ({:.1f} per CPU second), {:.1f} through the whole "
+      "pipeline "
       "(load {})\n",
       t["slam_frames_per_second"].get<double>(), t["slam_frames_per_cpu_second"].get<double>(),
       t["pipeline_frames_per_second"].get<double>(), t["load_average_end"].get<std::string>());

@@ -36,7 +36,8 @@ std::vector<Setting> Settings(slam::SlamConfig* c) {
       {"local_mapper", "fusion_second_neighbours", &c->local_mapper.fusion_second_neighbours},
       {"local_mapper", "fusion_radius", &c->local_mapper.fusion_radius},
       {"local_mapper", "bundle_adjustment", &c->local_mapper.bundle_adjustment},
-      {"local_mapper", "bundle_adjustment_max_keyframes", &c->local_mapper.bundle_adjustment_max_keyframes},
+      {"local_mapper", "bundle_adjustment_max_keyframes",
+       &c->local_mapper.bundle_adjustment_max_keyframes},
       {"loop_closer", "min_keyframes_between", &c->loop_closer.min_keyframes_between},
       {"loop_closer", "consistency", &c->loop_closer.consistency},
       {"loop_closer", "min_bow_matches", &c->loop_closer.min_bow_matches},
@@ -58,7 +59,8 @@ std::vector<Setting> Settings(slam::SlamConfig* c) {
 
 }  // namespace
 
-slam::SlamConfig LoadCropSlamConfig(const std::string& config_path, const slam::PinholeCamera& camera) {
+slam::SlamConfig LoadCropSlamConfig(const std::string& config_path,
+                                    const slam::PinholeCamera& camera) {
   slam::SlamConfig config;
   config.camera = camera;
   YAML::Node root;

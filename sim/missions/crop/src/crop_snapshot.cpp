@@ -136,7 +136,8 @@ CropGraphSampleResult CropGraphSample(const slam::MonocularSlam& slam,
     }
     try {
       const error_model::EdgeFeatures f = error_model::compute_edge_features(raw);
-      out.sample.edges.push_back(error_model::CovisibilityEdge{index.at(e.i), index.at(e.j), f.to_vector()});
+      out.sample.edges.push_back(
+          error_model::CovisibilityEdge{index.at(e.i), index.at(e.j), f.to_vector()});
     } catch (const std::invalid_argument&) {
       ++out.dropped_edges;
     }
@@ -162,12 +163,14 @@ CropGraphSampleResult CropGraphSample(const slam::MonocularSlam& slam,
     out.message = e.what();
   }
   if (out.ok && hessian_baseline && out.sample.num_keyframes() > baseline_max_keyframes) {
-    out.baseline_message = "Hessian baseline skipped: " + std::to_string(out.sample.num_keyframes()) +
-                           " keyframes, more than the " + std::to_string(baseline_max_keyframes) +
-                           " allowed (its dense inverse costs n^3)";
+    out.baseline_message =
+        "Hessian baseline skipped: " + std::to_string(out.sample.num_keyframes()) +
+        " keyframes, more than the " + std::to_string(baseline_max_keyframes) +
+        " allowed (its dense inverse costs n^3)";
   } else if (out.ok && hessian_baseline) {
     try {
-      out.sample.baseline_sigma = error_model::compute_hessian_baseline(BundleAdjustmentOf(slam, index, a)).sigma();
+      out.sample.baseline_sigma =
+          error_model::compute_hessian_baseline(BundleAdjustmentOf(slam, index, a)).sigma();
       out.baseline = true;
     } catch (const std::exception& e) {  // invalid_argument or runtime_error: named, not fatal
       out.baseline_message = e.what();

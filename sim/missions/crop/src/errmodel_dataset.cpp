@@ -13,12 +13,12 @@
 #include <thread>
 
 #include <fmt/format.h>
-#include <nlohmann/json.hpp>
 #include <yaml-cpp/yaml.h>
+#include <nlohmann/json.hpp>
 
+#include "skyobs/sim/missions/crop_mission.hpp"
 #include "skyobs/sim/random/rng.hpp"
 #include "skyobs/util/atomic_file.hpp"
-#include "skyobs/sim/missions/crop_mission.hpp"
 
 namespace skyobs::mission {
 namespace {
@@ -41,10 +41,14 @@ std::string AreaName(const std::string& mission_file) {
 }
 
 json ToJson(const ErrmodelDatasetRun& r) {
-  return {{"index", r.index},           {"area", r.area},
-          {"mission_file", r.mission_file}, {"overlap", r.overlap},
-          {"turn_radius", r.turn_radius}, {"seed", r.seed},
-          {"graphs", r.graphs},         {"keyframes", r.keyframes},
+  return {{"index", r.index},
+          {"area", r.area},
+          {"mission_file", r.mission_file},
+          {"overlap", r.overlap},
+          {"turn_radius", r.turn_radius},
+          {"seed", r.seed},
+          {"graphs", r.graphs},
+          {"keyframes", r.keyframes},
           {"ate_rmse_m", r.ate_rmse_m}};
 }
 
@@ -73,17 +77,21 @@ bool ReadCompletedRun(const fs::path& run_dir, const fs::path& out_dir, Errmodel
 }  // namespace
 
 void ErrmodelDatasetOptions::validate() const {
-  auto fail = [](const std::string& what) { throw std::invalid_argument("errmodel dataset: " + what); };
+  auto fail = [](const std::string& what) {
+    throw std::invalid_argument("errmodel dataset: " + what);
+  };
   if (mission_files.empty()) fail("no mission file");
   if (runs < 1) fail(fmt::format("runs = {}: expected at least 1", runs));
   if (!(overlap_min > 0.0 && overlap_min <= overlap_max && overlap_max < 1.0)) {
-    fail(fmt::format("overlap range [{}, {}]: expected 0 < min <= max < 1", overlap_min, overlap_max));
+    fail(fmt::format("overlap range [{}, {}]: expected 0 < min <= max < 1", overlap_min,
+                     overlap_max));
   }
   if (!(radius_min > 0.0 && radius_min <= radius_max)) {
     fail(fmt::format("radius range [{}, {}] m: expected 0 < min <= max", radius_min, radius_max));
   }
   if (!(max_duration_s > 0.0)) fail(fmt::format("max duration {} s: expected > 0", max_duration_s));
-  if (snapshot_every < 2) fail(fmt::format("snapshot every {} keyframes: expected >= 2", snapshot_every));
+  if (snapshot_every < 2)
+    fail(fmt::format("snapshot every {} keyframes: expected >= 2", snapshot_every));
   if (jobs < 1) fail(fmt::format("jobs = {}: expected at least 1", jobs));
   if (out_dir.empty()) fail("no output directory");
 }
@@ -91,7 +99,8 @@ void ErrmodelDatasetOptions::validate() const {
 ErrmodelDatasetRun ErrmodelDatasetRunParameters(const ErrmodelDatasetOptions& options, int index) {
   ErrmodelDatasetRun run;
   run.index = index;
-  run.mission_file = options.mission_files[static_cast<std::size_t>(index) % options.mission_files.size()];
+  run.mission_file =
+      options.mission_files[static_cast<std::size_t>(index) % options.mission_files.size()];
   run.area = AreaName(run.mission_file);
   sim::Rng rng(sim::derive_seed(options.seed, fmt::format("errmodel-dataset/run{}", index)));
   run.overlap = rng.uniform(options.overlap_min, options.overlap_max);
@@ -103,7 +112,8 @@ ErrmodelDatasetRun ErrmodelDatasetRunParameters(const ErrmodelDatasetOptions& op
 namespace {
 
 // Flies run k (or finds it done) into out_dir; `progress` is called under `progress_mutex`.
-ErrmodelDatasetRun FlyRun(const ErrmodelDatasetOptions& options, int k, std::mutex* progress_mutex) {
+ErrmodelDatasetRun FlyRun(const ErrmodelDatasetOptions& options, int k,
+                          std::mutex* progress_mutex) {
   const fs::path out_dir(options.out_dir);
   ErrmodelDatasetRun run = ErrmodelDatasetRunParameters(options, k);
   const fs::path run_dir = out_dir / "runs" / fmt::format("run{:03d}", k);
@@ -127,10 +137,10 @@ ErrmodelDatasetRun FlyRun(const ErrmodelDatasetOptions& options, int k, std::mut
   try {
     result = RunCropMission(crop);
   } catch (const std::exception& e) {
-    throw std::runtime_error(fmt::format("errmodel dataset: run {} ({}, overlap {:.3f}, radius {:.1f} m, "
-                                         "seed {}): {}",
-                                         k, run.mission_file, run.overlap, run.turn_radius, run.seed,
-                                         e.what()));
+    throw std::runtime_error(
+        fmt::format("errmodel dataset: run {} ({}, overlap {:.3f}, radius {:.1f} m, "
+                    "seed {}): {}",
+                    k, run.mission_file, run.overlap, run.turn_radius, run.seed, e.what()));
   }
   WriteCropOutputs(run_dir.string(), result);
   for (const CropSnapshot& s : result.snapshots) {
@@ -139,9 +149,10 @@ ErrmodelDatasetRun FlyRun(const ErrmodelDatasetOptions& options, int k, std::mut
     fs::rename(s.path, out_dir / name);
     run.graphs.push_back(name);
   }
-  run.keyframes = result.report.contains("keyframes") && result.report["keyframes"].is_number_integer()
-                      ? result.report["keyframes"].get<int>()
-                      : 0;
+  run.keyframes =
+      result.report.contains("keyframes") && result.report["keyframes"].is_number_integer()
+          ? result.report["keyframes"].get<int>()
+          : 0;
   run.ate_rmse_m = NumberOr(result.report, "ate_rmse_m");
   WriteFileAtomically(run_dir / kRunRecord, ToJson(run).dump(1) + "\n");
   return run;
@@ -179,13 +190,14 @@ std::vector<ErrmodelDatasetRun> MakeErrmodelDataset(const ErrmodelDatasetOptions
   }
   json all = json::array();
   for (const ErrmodelDatasetRun& r : runs) all.push_back(ToJson(r));
-  const json dataset = {{"seed", options.seed},
-                        {"overlap", {options.overlap_min, options.overlap_max}},
-                        {"turn_radius", {options.radius_min, options.radius_max}},
-                        {"snapshot_every", options.snapshot_every},
-                        {"max_duration_s", std::isfinite(options.max_duration_s) ? json(options.max_duration_s)
-                                                                                 : json(nullptr)},
-                        {"runs", all}};
+  const json dataset = {
+      {"seed", options.seed},
+      {"overlap", {options.overlap_min, options.overlap_max}},
+      {"turn_radius", {options.radius_min, options.radius_max}},
+      {"snapshot_every", options.snapshot_every},
+      {"max_duration_s",
+       std::isfinite(options.max_duration_s) ? json(options.max_duration_s) : json(nullptr)},
+      {"runs", all}};
   WriteFileAtomically(out_dir / "runs" / "dataset.json", dataset.dump(1) + "\n");
   return runs;
 }

@@ -41,9 +41,9 @@ std::vector<firmware::PathSegment> to_path_segments(
 void GuidedFlightConfig::validate() const {
   require(std::isfinite(control_period) && control_period >= 1e-3,
           "control_period = " + std::to_string(control_period) + " s: expected >= 0.001 s");
-  require(std::isfinite(max_substep) && max_substep > 0.0 && max_substep <= control_period,
-          "max_substep = " + std::to_string(max_substep) +
-              " s: expected > 0 and <= control_period");
+  require(
+      std::isfinite(max_substep) && max_substep > 0.0 && max_substep <= control_period,
+      "max_substep = " + std::to_string(max_substep) + " s: expected > 0 and <= control_period");
   require(initial_offset.allFinite() && std::isfinite(initial_heading_offset),
           "initial_offset / initial_heading_offset: expected finite values");
 }
@@ -100,7 +100,8 @@ GuidedFlight GuidedPathFlight::fly(double rate_hz, double max_duration) const {
   x.energy_j = model_.params().battery_energy;
 
   const std::int64_t control_us = std::llround(config_.control_period * 1e6);
-  const std::int64_t substep_us = std::max<std::int64_t>(1, std::llround(config_.max_substep * 1e6));
+  const std::int64_t substep_us =
+      std::max<std::int64_t>(1, std::llround(config_.max_substep * 1e6));
   const std::int64_t end_us = std::isfinite(max_duration)
                                   ? std::llround(std::max(0.0, max_duration) * 1e6)
                                   : std::numeric_limits<std::int64_t>::max();

@@ -7,6 +7,7 @@
 // the camera poses at the camera rate (poses.csv), the guidance steps (tracking.csv), a few
 // sample frames, and prints the cross-track error figures, to check a mission before the
 // SLAM runs on it.
+#include <unistd.h>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -16,22 +17,21 @@
 #include <limits>
 #include <optional>
 #include <string>
-#include <unistd.h>
 
 #include <fmt/format.h>
 #include <yaml-cpp/yaml.h>
 #include <CLI/CLI.hpp>
 #include <opencv2/imgcodecs.hpp>
 
-#include "skyobs/util/process.hpp"
+#include "skyobs/coverage/coverage_mission.hpp"
+#include "skyobs/firmware/aircraft_params.hpp"
 #include "skyobs/sim/camera/down_camera.hpp"
 #include "skyobs/sim/camera/scene_config.hpp"
-#include "skyobs/coverage/coverage_mission.hpp"
 #include "skyobs/sim/gusts/gust_config.hpp"
+#include "skyobs/sim/missions/crop_mission.hpp"
 #include "skyobs/sim/missions/guided_path_flight.hpp"
 #include "skyobs/sim/random/rng.hpp"
-#include "skyobs/firmware/aircraft_params.hpp"
-#include "skyobs/sim/missions/crop_mission.hpp"
+#include "skyobs/util/process.hpp"
 
 namespace fs = std::filesystem;
 using namespace skyobs;  // NOLINT: a tool's main, reading the names plainly
@@ -61,15 +61,18 @@ int FlyOnly(const Options& o) {
   if (o.overlap) mission.coverage.overlap = *o.overlap;
   if (o.radius) mission.coverage.turn_radius = *o.radius;
   const camera::SceneConfig scene = camera::load_scene_config(o.config);
-  const std::uint64_t seed = o.seed ? *o.seed : YAML::LoadFile(o.config)["seed"].as<std::uint64_t>(1);
+  const std::uint64_t seed =
+      o.seed ? *o.seed : YAML::LoadFile(o.config)["seed"].as<std::uint64_t>(1);
   const coverage::CoveragePlan plan = coverage::plan_coverage(mission.area, mission.coverage);
-  const gusts::VonKarmanParams gust_params = gusts::load_gust_params(o.config, mission.coverage.altitude);
+  const gusts::VonKarmanParams gust_params =
+      gusts::load_gust_params(o.config, mission.coverage.altitude);
   const gusts::VonKarmanGusts gust_field(gust_params, derive_seed(seed, "gusts"));
   const firmware::AircraftModel aircraft(firmware::LoadAircraftParams(o.config));
   mission::GuidedFlightConfig flight_config;
   flight_config.executor.path_following.l1_distance = o.l1_distance;
-  const mission::GuidedPathFlight flight(aircraft, mission::to_path_segments(plan.segments, mission.coverage.altitude),
-                                       mission.airspeed, gust_field, flight_config);
+  const mission::GuidedPathFlight flight(
+      aircraft, mission::to_path_segments(plan.segments, mission.coverage.altitude),
+      mission.airspeed, gust_field, flight_config);
   const mission::GuidedFlight flown = flight.fly(scene.camera.rate_hz, o.max_duration);
   const auto& samples = flown.samples;
 
@@ -83,8 +86,8 @@ int FlyOnly(const Options& o) {
   char line[256];
   for (const auto& f : samples) {
     std::snprintf(line, sizeof line, "%lld,%.4f,%.4f,%.4f,%.6f,%.6f,%.6f,%.3f\n",
-                  static_cast<long long>(std::llround(f.t * 1e6)), f.p_W.x(), f.p_W.y(), f.p_W.z(), f.roll, f.pitch,
-                  f.yaw, f.distance);
+                  static_cast<long long>(std::llround(f.t * 1e6)), f.p_W.x(), f.p_W.y(), f.p_W.z(),
+                  f.roll, f.pitch, f.yaw, f.distance);
     poses << line;
   }
   const std::string track_path = (fs::path(o.out) / "tracking.csv").string();
@@ -95,8 +98,8 @@ int FlyOnly(const Options& o) {
         << "utime,segment,arc,path_distance,cross_track,altitude_error,turn_radius,p_in\n";
   for (const auto& r : flown.track) {
     std::snprintf(line, sizeof line, "%lld,%d,%d,%.3f,%.4f,%.4f,%.3f,%.3f\n",
-                  static_cast<long long>(std::llround(r.t * 1e6)), r.segment, r.arc ? 1 : 0, r.path_distance,
-                  r.cross_track, r.altitude_error, r.turn_radius, r.p_in);
+                  static_cast<long long>(std::llround(r.t * 1e6)), r.segment, r.arc ? 1 : 0,
+                  r.path_distance, r.cross_track, r.altitude_error, r.turn_radius, r.p_in);
     track << line;
   }
   auto ground = camera::make_ground(scene);
@@ -104,17 +107,21 @@ int FlyOnly(const Options& o) {
   for (int i = 0; i < o.frames && !samples.empty(); ++i) {
     const std::size_t k = o.frames == 1 ? 0 : i * (samples.size() - 1) / (o.frames - 1);
     const auto& f = samples[k];
-    const auto shot = cam.render(std::llround(f.t * 1e6), camera::camera_pose(f.p_W, f.roll, f.pitch, f.yaw));
+    const auto shot =
+        cam.render(std::llround(f.t * 1e6), camera::camera_pose(f.p_W, f.roll, f.pitch, f.yaw));
     std::snprintf(line, sizeof line, "frame_%07zu.png", k);
     cv::imwrite((fs::path(o.out) / line).string(), shot.image);
   }
   std::printf(
-      "%s: %zu legs in %d cells (skip %d, spacing %.1f m), path %.1f m, %zu poses at %.0f Hz over %.1f s, "
+      "%s: %zu legs in %d cells (skip %d, spacing %.1f m), path %.1f m, %zu poses at %.0f Hz over "
+      "%.1f s, "
       "%d frames in %s\n",
-      mission.name.c_str(), plan.legs.size(), plan.num_cells, plan.skip, plan.leg_spacing, plan.length(),
-      samples.size(), scene.camera.rate_hz, samples.empty() ? 0.0 : samples.back().t, o.frames, o.out.c_str());
-  std::printf("path following (L1 %.0f m, von Karman sigma %.2f/%.2f/%.2f m/s): %s\n", o.l1_distance,
-              gust_params.sigma[0], gust_params.sigma[1], gust_params.sigma[2], flown.stats.summary().c_str());
+      mission.name.c_str(), plan.legs.size(), plan.num_cells, plan.skip, plan.leg_spacing,
+      plan.length(), samples.size(), scene.camera.rate_hz, samples.empty() ? 0.0 : samples.back().t,
+      o.frames, o.out.c_str());
+  std::printf("path following (L1 %.0f m, von Karman sigma %.2f/%.2f/%.2f m/s): %s\n",
+              o.l1_distance, gust_params.sigma[0], gust_params.sigma[1], gust_params.sigma[2],
+              flown.stats.summary().c_str());
   return 0;
 }
 
@@ -127,7 +134,9 @@ struct Progress {
   void operator()(double t, std::size_t keyframes) {
     if (t < next) return;
     next = t + (tty ? 10.0 : 300.0);
-    std::fprintf(stderr, tty ? "\rcrop: t = %.0f s, %zu keyframes   " : "crop: t = %.0f s, %zu keyframes\n", t, keyframes);
+    std::fprintf(stderr,
+                 tty ? "\rcrop: t = %.0f s, %zu keyframes   " : "crop: t = %.0f s, %zu keyframes\n",
+                 t, keyframes);
   }
   void End() const {
     if (tty) std::fprintf(stderr, "\n");
@@ -137,15 +146,20 @@ struct Progress {
 int Main(int argc, char** argv) {
   CLI::App app{"skyobs crop: the crop-field mission (thesis chapter 3)"};
   Options o;
-  app.add_flag("--fly-only", o.fly_only, "fly the coverage plan and write poses and sample frames (no SLAM)");
-  app.add_option("--config,--mission", o.config, "mission file (launch/missions/crop_*.yaml)")->capture_default_str();
+  app.add_flag("--fly-only", o.fly_only,
+               "fly the coverage plan and write poses and sample frames (no SLAM)");
+  app.add_option("--config,--mission", o.config, "mission file (launch/missions/crop_*.yaml)")
+      ->capture_default_str();
   app.add_option("--out", o.out, "output folder")->capture_default_str();
-  app.add_option("--overlap", o.overlap, "[-] lateral ground overlap of adjacent legs (default: the file's)");
-  app.add_option("--radius", o.radius, "[m] turn radius of the coverage plan (default: the file's)");
+  app.add_option("--overlap", o.overlap,
+                 "[-] lateral ground overlap of adjacent legs (default: the file's)");
+  app.add_option("--radius", o.radius,
+                 "[m] turn radius of the coverage plan (default: the file's)");
   app.add_option("--seed", o.seed, "mission seed, drawing the gusts (default: the file's)");
   app.add_option("--max-duration", o.max_duration, "[s] stop the flight after this time");
-  app.add_option("--l1-distance", o.l1_distance,
-                 "[m] L1 of the path follower (Park, Deyst & How 2004), below twice the turn radius");
+  app.add_option(
+      "--l1-distance", o.l1_distance,
+      "[m] L1 of the path follower (Park, Deyst & How 2004), below twice the turn radius");
   app.add_option("--frames", o.frames, "--fly-only: sample frames to render, evenly spaced in time")
       ->check(CLI::Range(0, 1000));
   app.add_option("--executor", o.executor, "DSAAM executor: threads | single")
@@ -156,8 +170,9 @@ int Main(int argc, char** argv) {
   app.add_flag("!--no-figures", o.figures, "skip the matplotlib figure");
   app.add_flag("!--no-baseline", o.baseline,
                "snapshots without the Hessian baseline (faster; errmodel eval then has none)");
-  app.add_option("--baseline-max-keyframes", o.baseline_max_keyframes,
-                 "[keyframes] larger snapshots go without the Hessian baseline (its cost grows as n^3)")
+  app.add_option(
+         "--baseline-max-keyframes", o.baseline_max_keyframes,
+         "[keyframes] larger snapshots go without the Hessian baseline (its cost grows as n^3)")
       ->check(CLI::Range(3, 1000000))
       ->capture_default_str();
   CLI11_PARSE(app, argc, argv);
@@ -190,10 +205,13 @@ int Main(int argc, char** argv) {
       std::cerr << "crop: the figure failed (" << cmd << "); the report is complete\n";
     }
   }
-  std::cout << mission::CropSummary(result) << "report: " << (fs::path(o.out) / "report.json").string() << "\n";
+  std::cout << mission::CropSummary(result)
+            << "report: " << (fs::path(o.out) / "report.json").string() << "\n";
   return 0;
 }
 
 }  // namespace
 
-int main(int argc, char** argv) { return skyobs::util::GuardedMain("crop", Main, argc, argv, 1); }
+int main(int argc, char** argv) {
+  return skyobs::util::GuardedMain("crop", Main, argc, argv, 1);
+}

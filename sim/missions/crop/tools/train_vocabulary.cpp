@@ -31,8 +31,10 @@ int main(int argc, char** argv) {
     const Vocabulary v = Vocabulary::train(images, vocabulary_recipe::training_config());
     const double train = cpu_seconds() - t0;
     v.save(out);
-    std::printf("%zu images, %zu descriptors (rendering and ORB %.1f CPU s); %d words, %d nodes, trained in %.1f CPU s; wrote %s\n",
-                images.size(), n, render, v.num_words(), v.num_nodes(), train, out.c_str());
+    std::printf(
+        "%zu images, %zu descriptors (rendering and ORB %.1f CPU s); %d words, %d nodes, trained "
+        "in %.1f CPU s; wrote %s\n",
+        images.size(), n, render, v.num_words(), v.num_nodes(), train, out.c_str());
     return 0;
   } catch (const std::exception& e) {
     std::fprintf(stderr, "slam_train_vocabulary: %s\n", e.what());

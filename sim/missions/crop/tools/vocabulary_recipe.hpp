@@ -39,7 +39,8 @@ inline std::vector<std::vector<Descriptor>> training_images(int rows = 10, int c
       const auto image = camera.render(k * 100000, sim::camera::camera_pose(p_W, 0.0, 0.0, yaw));
       const Frame f = orb.extract(k, image.utime, image.image);
       std::vector<Descriptor> ds(f.size());
-      for (std::size_t i = 0; i < f.size(); ++i) std::copy(f.descriptor(i), f.descriptor(i) + 32, ds[i].begin());
+      for (std::size_t i = 0; i < f.size(); ++i)
+        std::copy(f.descriptor(i), f.descriptor(i) + 32, ds[i].begin());
       images.push_back(std::move(ds));
     }
   }

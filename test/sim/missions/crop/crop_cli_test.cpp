@@ -132,13 +132,15 @@ TEST(CropCliTest, RunsTheMissionAndWritesReportTrajectoriesSnapshotsAndFigure) {
   std::ifstream report_in(dir / "report.json");
   std::stringstream report;
   report << report_in.rdbuf();
-  for (const char* key : {"\"ate_rmse_m\"", "\"trajectory_length_m\"", "\"keyframes\"", "\"loop_closures\"",
-                          "\"frames_per_second\"", "\"rpe_trans_rmse_m\"", "\"map_points\"", "\"seed\": 5",
-                          "\"overlap\": 0.5", "\"turn_radius_m\": 38.0"}) {
+  for (const char* key :
+       {"\"ate_rmse_m\"", "\"trajectory_length_m\"", "\"keyframes\"", "\"loop_closures\"",
+        "\"frames_per_second\"", "\"rpe_trans_rmse_m\"", "\"map_points\"", "\"seed\": 5",
+        "\"overlap\": 0.5", "\"turn_radius_m\": 38.0"}) {
     EXPECT_NE(report.str().find(key), std::string::npos) << key << " in " << report.str();
   }
-  for (const char* name : {"timing.json", "graph.json", "keyframes_slam.tum", "keyframes_truth.tum",
-                           "keyframes_aligned.tum", "figures/covisibility.png", "snapshots/snapshot_000.json"}) {
+  for (const char* name :
+       {"timing.json", "graph.json", "keyframes_slam.tum", "keyframes_truth.tum",
+        "keyframes_aligned.tum", "figures/covisibility.png", "snapshots/snapshot_000.json"}) {
     EXPECT_TRUE(fs::exists(dir / name)) << name;
   }
   EXPECT_FALSE(fs::exists(dir / "snapshots" / "snapshot_999.json"));
@@ -161,8 +163,13 @@ TEST(CropCliTest, FailsWithAMessageOnABadOption) {
     std::ofstream o(bad);
     o << in.rdbuf() << "\nslam:\n  loop_closer: {max_corection_per_path: 0.003}\n";
   }
-  EXPECT_NE(run("--config " + bad.string() + " --out " + (dir / "out").string() + " --max-duration 5", &out), 0);
-  EXPECT_NE(out.find("mission.yaml: slam.loop_closer.max_corection_per_path: unknown key"), std::string::npos) << out;
+  EXPECT_NE(
+      run("--config " + bad.string() + " --out " + (dir / "out").string() + " --max-duration 5",
+          &out),
+      0);
+  EXPECT_NE(out.find("mission.yaml: slam.loop_closer.max_corection_per_path: unknown key"),
+            std::string::npos)
+      << out;
   EXPECT_FALSE(fs::exists(dir / "out" / "report.json"));
 }
 

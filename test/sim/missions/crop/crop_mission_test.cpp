@@ -20,7 +20,9 @@ namespace {
 
 namespace fs = std::filesystem;
 
-std::string Mission(const std::string& name) { return std::string(SKYOBS_LAUNCH_DIR) + "/missions/" + name; }
+std::string Mission(const std::string& name) {
+  return std::string(SKYOBS_LAUNCH_DIR) + "/missions/" + name;
+}
 
 std::string Slurp(const fs::path& p) {
   std::ifstream in(p);
@@ -34,7 +36,8 @@ CropMissionOptions Short(const fs::path& out) {
   o.config_path = Mission("crop_boustrophedon.yaml");
   o.max_duration_s = 3.0;  // 97 images
   o.snapshot_every = 3;
-  o.hessian_baseline_max_keyframes = 5;  // the first snapshot (3 keyframes) has it, the last (6) not
+  o.hessian_baseline_max_keyframes =
+      5;  // the first snapshot (3 keyframes) has it, the last (6) not
   o.overlap = 0.7;
   o.turn_radius = 45.0;
   o.out_dir = out.string();
@@ -86,10 +89,12 @@ TEST(CropMissionTest, AShortRunReportsSnapshotsAndRepeatsBitForBit) {
   const auto& parts = stages["parts"];
   EXPECT_GT(parts["tracking_pose_optimisation"].get<double>(), 0.0);
   EXPECT_GT(parts["tracking_local_map_search"].get<double>(), 0.0);
-  EXPECT_LE(parts["tracking_pose_optimisation"].get<double>() + parts["tracking_local_map_search"].get<double>(),
+  EXPECT_LE(parts["tracking_pose_optimisation"].get<double>() +
+                parts["tracking_local_map_search"].get<double>(),
             stages["tracking"].get<double>());
   EXPECT_GT(parts["local_mapping_bundle_adjustment"].get<double>(), 0.0);
-  EXPECT_LE(parts["local_mapping_bundle_adjustment"].get<double>(), stages["local_mapping"].get<double>());
+  EXPECT_LE(parts["local_mapping_bundle_adjustment"].get<double>(),
+            stages["local_mapping"].get<double>());
   EXPECT_EQ(parts["loop_correction_global_ba_thread"].get<double>(), 0.0);  // no loop, no global BA
   EXPECT_EQ(a.timing["slam_global_ba_thread_cpu_s"].get<double>(), 0.0);
   // One window per graph published, the last one at the last image.
@@ -101,8 +106,10 @@ TEST(CropMissionTest, AShortRunReportsSnapshotsAndRepeatsBitForBit) {
   // Every tracked image searched a local map of at least one keyframe and its points.
   const auto& final_window = windows.back();
   EXPECT_GT(final_window["local_map_frames"].get<long>(), 0);
-  EXPECT_GE(final_window["local_map_keyframes_sum"].get<long>(), final_window["local_map_frames"].get<long>());
-  EXPECT_GT(final_window["local_map_points_sum"].get<long>(), 100 * final_window["local_map_frames"].get<long>());
+  EXPECT_GE(final_window["local_map_keyframes_sum"].get<long>(),
+            final_window["local_map_frames"].get<long>());
+  EXPECT_GT(final_window["local_map_points_sum"].get<long>(),
+            100 * final_window["local_map_frames"].get<long>());
 
   // Same options, same simulation: keyframe poses bit for bit, the report but its one
   // wall-time figure, and the snapshot files byte for byte.
@@ -139,13 +146,15 @@ TEST(CropMissionTest, AShortRunReportsSnapshotsAndRepeatsBitForBit) {
     EXPECT_EQ(snap.baseline, small) << snap.path;
     EXPECT_EQ(read.sample.has_baseline(), small) << snap.path;
     if (!small) {
-      EXPECT_NE(snap.baseline_message.find(std::to_string(snap.keyframes) + " keyframes, more than the 5"),
+      EXPECT_NE(snap.baseline_message.find(std::to_string(snap.keyframes) +
+                                           " keyframes, more than the 5"),
                 std::string::npos)
           << snap.baseline_message;
     }
     // The estimate is aligned on W: metres, within a few decimetres of the truth here.
     for (int k = 0; k < read.sample.num_keyframes(); ++k) {
-      EXPECT_LT((read.sample.p_WK_estimate[k] - read.sample.p_WK_truth[k]).norm(), 0.5) << snap.path << " " << k;
+      EXPECT_LT((read.sample.p_WK_estimate[k] - read.sample.p_WK_truth[k]).norm(), 0.5)
+          << snap.path << " " << k;
     }
   }
   const error_model::NamedSample last = error_model::read_graph(a.snapshots.back().path);
@@ -192,7 +201,8 @@ TEST(CropMissionTest, RejectsBadOptionsNamingThem) {
   EXPECT_NE(message(bad).find("max duration 0"), std::string::npos) << message(bad);
   bad = o;
   bad.hessian_baseline_max_keyframes = 2;
-  EXPECT_NE(message(bad).find("Hessian baseline up to 2 keyframes"), std::string::npos) << message(bad);
+  EXPECT_NE(message(bad).find("Hessian baseline up to 2 keyframes"), std::string::npos)
+      << message(bad);
   bad = o;
   bad.config_path = "/nonexistent/crop.yaml";
   EXPECT_NE(message(bad).find("/nonexistent/crop.yaml"), std::string::npos) << message(bad);

@@ -18,12 +18,14 @@ namespace fs = std::filesystem;
 using ::testing::AllOf;
 using ::testing::HasSubstr;
 
-const slam::PinholeCamera kCamera = slam::PinholeCamera::from_hfov(800, 600, 61.0 * 3.14159265358979323846 / 180.0);
+const slam::PinholeCamera kCamera =
+    slam::PinholeCamera::from_hfov(800, 600, 61.0 * 3.14159265358979323846 / 180.0);
 
 // A mission file holding `text` (the other sections do not matter to this loader).
 std::string Write(const std::string& text) {
   static int n = 0;
-  const fs::path dir = fs::temp_directory_path() / ("skyobs_crop_slam_config_" + std::to_string(::getpid()));
+  const fs::path dir =
+      fs::temp_directory_path() / ("skyobs_crop_slam_config_" + std::to_string(::getpid()));
   fs::create_directories(dir);
   const fs::path p = dir / ("mission_" + std::to_string(n++) + ".yaml");
   std::ofstream(p) << "mission: test\nseed: 3\n" << text;
@@ -52,20 +54,22 @@ TEST(CropSlamConfigTest, WithoutASectionTheDefaultsAndTheScenesCamera) {
   // The shipped missions set nothing: their runs are the defaults' (README's figures).
   for (const char* name : {"boustrophedon", "hammer", "irregular", "l_shape", "ring"}) {
     const std::string path = std::string(SKYOBS_LAUNCH_DIR) + "/missions/crop_" + name + ".yaml";
-    EXPECT_EQ(CropSlamSettingsJson(LoadCropSlamConfig(path, kCamera)), CropSlamSettingsJson(d)) << path;
+    EXPECT_EQ(CropSlamSettingsJson(LoadCropSlamConfig(path, kCamera)), CropSlamSettingsJson(d))
+        << path;
   }
 }
 
 TEST(CropSlamConfigTest, TheSectionChangesTheFieldsItNames) {
-  const slam::SlamConfig c = LoadCropSlamConfig(Write("slam:\n"
-                                                      "  loop_closer: {max_correction_per_path: 0.003, min_pose_inliers: 90}\n"
-                                                      "  local_mapper: {fusion_neighbours: 20, bundle_adjustment: false,"
-                                                      " bundle_adjustment_max_keyframes: 30}\n"
-                                                      "  orb: {fast_threshold: 20, scale_factor: 1.25}\n"
-                                                      "  loop_closing: false\n"
-                                                      "  culling_redundancy: 0.8\n"
-                                                      "  local_map_max_keyframes: 80\n"),
-                                                kCamera);
+  const slam::SlamConfig c = LoadCropSlamConfig(
+      Write("slam:\n"
+            "  loop_closer: {max_correction_per_path: 0.003, min_pose_inliers: 90}\n"
+            "  local_mapper: {fusion_neighbours: 20, bundle_adjustment: false,"
+            " bundle_adjustment_max_keyframes: 30}\n"
+            "  orb: {fast_threshold: 20, scale_factor: 1.25}\n"
+            "  loop_closing: false\n"
+            "  culling_redundancy: 0.8\n"
+            "  local_map_max_keyframes: 80\n"),
+      kCamera);
   EXPECT_EQ(c.loop_closer.max_correction_per_path, 0.003);
   EXPECT_EQ(c.loop_closer.min_pose_inliers, 90);
   EXPECT_EQ(c.local_mapper.fusion_neighbours, 20);
@@ -89,19 +93,23 @@ TEST(CropSlamConfigTest, TheSectionChangesTheFieldsItNames) {
 }
 
 TEST(CropSlamConfigTest, ErrorsNameTheFileAndTheKey) {
-  EXPECT_THAT(ErrorOf("slam:\n  loop_closer: {max_corection_per_path: 0.003}\n"),
-              AllOf(HasSubstr(".yaml: slam.loop_closer.max_corection_per_path"), HasSubstr("unknown key"),
-                    HasSubstr("max_correction_per_path")));  // the known keys are listed
+  EXPECT_THAT(
+      ErrorOf("slam:\n  loop_closer: {max_corection_per_path: 0.003}\n"),
+      AllOf(HasSubstr(".yaml: slam.loop_closer.max_corection_per_path"), HasSubstr("unknown key"),
+            HasSubstr("max_correction_per_path")));  // the known keys are listed
   EXPECT_THAT(ErrorOf("slam:\n  loop_closr: {max_correction_per_path: 0.003}\n"),
               AllOf(HasSubstr("slam.loop_closr"), HasSubstr("unknown key")));
-  EXPECT_THAT(ErrorOf("slam:\n  local_mapper: {fusion_neighbours: many}\n"),
-              AllOf(HasSubstr("slam.local_mapper.fusion_neighbours"), HasSubstr("malformed value 'many'")));
-  EXPECT_THAT(ErrorOf("slam:\n  orb: 5\n"), AllOf(HasSubstr("slam.orb"), HasSubstr("expected a mapping")));
+  EXPECT_THAT(
+      ErrorOf("slam:\n  local_mapper: {fusion_neighbours: many}\n"),
+      AllOf(HasSubstr("slam.local_mapper.fusion_neighbours"), HasSubstr("malformed value 'many'")));
+  EXPECT_THAT(ErrorOf("slam:\n  orb: 5\n"),
+              AllOf(HasSubstr("slam.orb"), HasSubstr("expected a mapping")));
   EXPECT_THAT(ErrorOf("slam: [1, 2]\n"), AllOf(HasSubstr("slam"), HasSubstr("expected a mapping")));
   // In range is SlamConfig::validate's to say, behind the file's name.
   EXPECT_THAT(ErrorOf("slam:\n  loop_closer: {max_correction_per_path: -0.1}\n"),
               AllOf(HasSubstr(".yaml: slam: "), HasSubstr("max_correction_per_path")));
-  EXPECT_THAT(ErrorOf("slam:\n  min_tracked: 3\n"), AllOf(HasSubstr(".yaml: slam: "), HasSubstr("min_tracked")));
+  EXPECT_THAT(ErrorOf("slam:\n  min_tracked: 3\n"),
+              AllOf(HasSubstr(".yaml: slam: "), HasSubstr("min_tracked")));
   // A file that is not YAML.
   EXPECT_THAT(ErrorOf("slam: {loop_closer: [\n"), HasSubstr("not readable YAML"));
 }

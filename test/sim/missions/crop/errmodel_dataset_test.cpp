@@ -21,7 +21,9 @@ namespace {
 
 namespace fs = std::filesystem;
 
-std::string Mission(const std::string& name) { return std::string(SKYOBS_LAUNCH_DIR) + "/missions/" + name; }
+std::string Mission(const std::string& name) {
+  return std::string(SKYOBS_LAUNCH_DIR) + "/missions/" + name;
+}
 
 std::string Slurp(const fs::path& p) {
   std::ifstream in(p);
@@ -50,7 +52,9 @@ TEST(ErrmodelDatasetTest, RunParametersAreDrawnInTheThesisRangesFromTheSeedAndIn
   std::set<double> overlaps;
   for (int k = 0; k < 30; ++k) {
     const ErrmodelDatasetRun r = ErrmodelDatasetRunParameters(o, k);
-    EXPECT_EQ(r.area, std::string(k % 3 == 0 ? "crop_boustrophedon" : k % 3 == 1 ? "crop_hammer" : "crop_ring"));
+    EXPECT_EQ(r.area, std::string(k % 3 == 0   ? "crop_boustrophedon"
+                                  : k % 3 == 1 ? "crop_hammer"
+                                               : "crop_ring"));
     EXPECT_GE(r.overlap, 0.3);
     EXPECT_LT(r.overlap, 0.9);
     EXPECT_GE(r.turn_radius, 35.0);
@@ -66,7 +70,8 @@ TEST(ErrmodelDatasetTest, RunParametersAreDrawnInTheThesisRangesFromTheSeedAndIn
   EXPECT_EQ(overlaps.size(), 30u);
   ErrmodelDatasetOptions other = o;
   other.seed = 6;
-  EXPECT_NE(ErrmodelDatasetRunParameters(other, 0).overlap, ErrmodelDatasetRunParameters(o, 0).overlap);
+  EXPECT_NE(ErrmodelDatasetRunParameters(other, 0).overlap,
+            ErrmodelDatasetRunParameters(o, 0).overlap);
 }
 
 TEST(ErrmodelDatasetTest, MakesReadableGraphsByAreaRepeatsBitForBitAndResumes) {

@@ -22,15 +22,16 @@ class GuidedMissionsTest : public ::testing::TestWithParam<const char*> {};
 TEST_P(GuidedMissionsTest, FliesEverySegmentInOrderWithinAMetreRms) {
   const std::string path = std::string(SKYOBS_LAUNCH_DIR) + "/missions/" + GetParam() + ".yaml";
   const skyobs::coverage::CoverageMission mission = skyobs::coverage::load_coverage_mission(path);
-  const skyobs::coverage::CoveragePlan plan = skyobs::coverage::plan_coverage(mission.area, mission.coverage);
+  const skyobs::coverage::CoveragePlan plan =
+      skyobs::coverage::plan_coverage(mission.area, mission.coverage);
   const gusts::VonKarmanGusts field(
       gusts::load_gust_params(path, mission.coverage.altitude),
       derive_seed(YAML::LoadFile(path)["seed"].as<std::uint64_t>(), "gusts"));
   const skyobs::firmware::AircraftModel model(skyobs::firmware::AircraftParams::Mako());
   const skyobs::mission::TrackingStats s =
-      skyobs::mission::GuidedPathFlight(model, skyobs::mission::to_path_segments(plan.segments,
-                                                             mission.coverage.altitude),
-                              mission.airspeed, field)
+      skyobs::mission::GuidedPathFlight(
+          model, skyobs::mission::to_path_segments(plan.segments, mission.coverage.altitude),
+          mission.airspeed, field)
           .fly(mission.airspeed)  // samples every metre or so: the figures come from the track
           .stats;
   SCOPED_TRACE(s.summary());

@@ -32,7 +32,8 @@ gusts::VonKarmanParams Calm() {
 }
 
 skyobs::coverage::CoveragePlan RectanglePlan() {
-  return plan_coverage({{0, 0}, {1200, 0}, {1200, 500}, {0, 500}}, skyobs::coverage::CoverageConfig{});
+  return plan_coverage({{0, 0}, {1200, 0}, {1200, 500}, {0, 500}},
+                       skyobs::coverage::CoverageConfig{});
 }
 
 const fw::AircraftModel& Mako() {
@@ -67,7 +68,7 @@ double LinearCrossTrackRms(const gusts::VonKarmanParams& p, double l1) {
   double sum = 0.0;
   const int n = 200000;
   const double lo = std::log(1e-6), hi = std::log(kPi * kV);  // [rad/s]
-  for (int i = 0; i < n; ++i) {  // midpoint rule in log w
+  for (int i = 0; i < n; ++i) {                               // midpoint rule in log w
     const double w = std::exp(lo + (i + 0.5) * (hi - lo) / n);
     const double h2 = w * w / ((w0 * w0 - w * w) * (w0 * w0 - w * w) + 2.0 * w0 * w0 * w * w);
     sum += h2 * gusts::von_karman_spectrum(p, 1, w / kV) / kV * w * (hi - lo) / n;
@@ -78,8 +79,8 @@ double LinearCrossTrackRms(const gusts::VonKarmanParams& p, double l1) {
 TEST(GuidedPathFlightTest, CalmFlightTracksThePathInOrderAtTheCameraRate) {
   const gusts::VonKarmanGusts calm(Calm(), 1, 1.0, 4096);
   const skyobs::coverage::CoveragePlan plan = RectanglePlan();
-  const skyobs::mission::GuidedPathFlight flight(Mako(), skyobs::mission::to_path_segments(plan.segments, 150.0), kV,
-                                       calm);
+  const skyobs::mission::GuidedPathFlight flight(
+      Mako(), skyobs::mission::to_path_segments(plan.segments, 150.0), kV, calm);
   const skyobs::mission::GuidedFlight f = flight.fly(32.0);
   const skyobs::mission::TrackingStats& s = f.stats;
   EXPECT_TRUE(s.complete);
@@ -129,8 +130,8 @@ TEST(GuidedPathFlightTest, ConvergesFromAnOffsetStart) {
   const double psi0 = plan.segments.front().start.psi;
   config.initial_offset.head<2>() = 20.0 * Eigen::Vector2d(-std::sin(psi0), std::cos(psi0));
   config.initial_heading_offset = 0.3;  // and heading away from it
-  const skyobs::mission::GuidedPathFlight flight(Mako(), skyobs::mission::to_path_segments(plan.segments, 150.0), kV,
-                                       calm, config);
+  const skyobs::mission::GuidedPathFlight flight(
+      Mako(), skyobs::mission::to_path_segments(plan.segments, 150.0), kV, calm, config);
   const skyobs::mission::GuidedFlight f = flight.fly(10.0, 40.0);
   ASSERT_EQ(f.track.size(), 401u);  // guidance every 0.1 s for 40 s
   EXPECT_NEAR(f.track.front().cross_track, 20.0, 1e-9);
@@ -170,8 +171,8 @@ TEST(GuidedPathFlightTest, BoustrophedonMissionInItsGustsStaysWithinAMetreRms) {
   const double predicted = LinearCrossTrackRms(m.gust_params, l1);
   EXPECT_GT(predicted, 0.2);
   EXPECT_LT(predicted, 0.4);
-  const double gust_part = std::sqrt(std::max(0.0, g.cross_track_rms * g.cross_track_rms -
-                                                       c.cross_track_rms * c.cross_track_rms));
+  const double gust_part = std::sqrt(
+      std::max(0.0, g.cross_track_rms * g.cross_track_rms - c.cross_track_rms * c.cross_track_rms));
   EXPECT_GT(gust_part, 0.5 * predicted);
   EXPECT_LT(gust_part, 1.5 * predicted);
   // Hence the bound: sqrt(0.4^2 + 0.3^2) = 0.5 m, with a factor two of margin.
@@ -205,10 +206,12 @@ TEST(GuidedPathFlightTest, RejectsBadPathsAndSettingsWithTheirReason) {
   auto path = skyobs::mission::to_path_segments(RectanglePlan().segments, 150.0);
   skyobs::mission::GuidedFlightConfig config;
   config.control_period = 0.0;
-  EXPECT_THROW(skyobs::mission::GuidedPathFlight(Mako(), path, kV, calm, config), std::invalid_argument);
+  EXPECT_THROW(skyobs::mission::GuidedPathFlight(Mako(), path, kV, calm, config),
+               std::invalid_argument);
   config = skyobs::mission::GuidedFlightConfig{};
   config.max_substep = 0.5;  // above the control period
-  EXPECT_THROW(skyobs::mission::GuidedPathFlight(Mako(), path, kV, calm, config), std::invalid_argument);
+  EXPECT_THROW(skyobs::mission::GuidedPathFlight(Mako(), path, kV, calm, config),
+               std::invalid_argument);
   path[1].p_W.x() += 5.0;
   try {
     skyobs::mission::GuidedPathFlight(Mako(), path, kV, calm);
@@ -216,8 +219,8 @@ TEST(GuidedPathFlightTest, RejectsBadPathsAndSettingsWithTheirReason) {
   } catch (const std::invalid_argument& e) {
     EXPECT_NE(std::string(e.what()).find("segment 1 starts 5 m"), std::string::npos) << e.what();
   }
-  const skyobs::mission::GuidedPathFlight ok(Mako(), skyobs::mission::to_path_segments(RectanglePlan().segments, 150.0),
-                                   kV, calm);
+  const skyobs::mission::GuidedPathFlight ok(
+      Mako(), skyobs::mission::to_path_segments(RectanglePlan().segments, 150.0), kV, calm);
   EXPECT_THROW(ok.fly(0.0), std::invalid_argument);
 }
 

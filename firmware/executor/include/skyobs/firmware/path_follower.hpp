@@ -90,7 +90,7 @@ struct PathGuidance {
   double cross_track = 0.0;     ///< [m] signed distance to the segment, > 0 left of it
   double altitude_error = 0.0;  ///< [m] h - h_ref, > 0 above the path
   double lateral_acceleration = 0.0;  ///< [m/s^2] a of the L1 law, > 0 to the left, unclamped
-  bool complete = false;        ///< the path's end was passed
+  bool complete = false;              ///< the path's end was passed
 };
 
 /// L1 nonlinear path-following guidance (S. Park, J. Deyst and J. P. How, "A new nonlinear
@@ -173,12 +173,12 @@ class PathFollower {
   AircraftModel model_;
   PathFollowerConfig config_;
   int capacity_;
-  std::vector<PathSegment> segments_;  // capacity_ reserved: never reallocates
+  std::vector<PathSegment> segments_;   // capacity_ reserved: never reallocates
   std::vector<double> start_distance_;  // [m] arc length at the start of each segment
   double length_ = 0.0;
   double airspeed_ = 15.0;
-  int index_ = 0;        // current segment
-  double local_ = 0.0;   // [m] along-track coordinate on it, unclamped
+  int index_ = 0;       // current segment
+  double local_ = 0.0;  // [m] along-track coordinate on it, unclamped
   bool complete_ = false;
   PathGuidance last_;
   std::array<char, 160> message_{};

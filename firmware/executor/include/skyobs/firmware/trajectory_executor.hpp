@@ -82,11 +82,11 @@ struct ExecutorCommand {
 /// A Dubins path offered to the path-following mode (msgs/coverage_plan_t.lcm): a view of
 /// the caller's segments, copied on acceptance.
 struct PathPlan {
-  std::int64_t path_id = -1;               ///< [-] increases with every path of a UAV
-  std::int64_t publish_utime = 0;          ///< [us] when the planner published it
-  double airspeed = 15.0;                  ///< [m/s] V to hold
-  const PathSegment* segments = nullptr;   ///< in flight order, each starting where the last ends
-  int num_segments = 0;                    ///< [-] in [1, ExecutorConfig::max_path_segments]
+  std::int64_t path_id = -1;              ///< [-] increases with every path of a UAV
+  std::int64_t publish_utime = 0;         ///< [us] when the planner published it
+  double airspeed = 15.0;                 ///< [m/s] V to hold
+  const PathSegment* segments = nullptr;  ///< in flight order, each starting where the last ends
+  int num_segments = 0;                   ///< [-] in [1, ExecutorConfig::max_path_segments]
 };
 
 /// Outcome of the last SubmitPath(), as PlanReport.

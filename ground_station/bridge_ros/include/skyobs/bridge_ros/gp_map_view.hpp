@@ -22,7 +22,7 @@ namespace skyobs::bridge_ros {
 struct GpMapViewConfig {
   Eigen::Vector3d box_center = Eigen::Vector3d(0.0, 0.0, 1000.0);  ///< [m] [ENU] mission box
   Eigen::Vector3d box_size = Eigen::Vector3d(400.0, 400.0, 20.0);  ///< [m] edge lengths
-  double voxel_size = 10.0;        ///< [m] octree resolution
+  double voxel_size = 10.0;                                        ///< [m] octree resolution
   double updraft_threshold = 0.5;  ///< [m/s] a voxel is occupied where mean w exceeds it
   double color_w_max = 3.0;        ///< [m/s] w at which the colour scales saturate
   double slice_resolution = 10.0;  ///< [m] grid step of the horizontal slices

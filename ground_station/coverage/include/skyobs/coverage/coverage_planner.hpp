@@ -13,8 +13,8 @@ namespace skyobs::coverage {
 // that planner code and its users read coverage::DubinsPath.
 using firmware::DubinsPath;
 using firmware::DubinsSegment;
-using firmware::Pose2;
 using firmware::path_length;
+using firmware::Pose2;
 using firmware::shortest_dubins_path;
 using firmware::wrap_angle;
 

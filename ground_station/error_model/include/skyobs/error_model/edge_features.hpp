@@ -72,7 +72,7 @@ struct EdgeFeatures {
   std::array<double, kBins> distance{};
   std::array<double, kBins> other_observations{};
   std::array<double, kBins> saliency{};
-  double overlap_area = 0.0;  ///< [m^2] ground area seen by both images
+  double overlap_area = 0.0;           ///< [m^2] ground area seen by both images
   double relative_rotation_deg = 0.0;  ///< [deg] angle of R_CiCj, in [0, 180]
   double tilt_deg = 0.0;  ///< [deg] mean angle of the two optical axes off the downward vertical
 

@@ -71,7 +71,8 @@ double regularized_incomplete_beta(double a, double b, double x);
 /// @throws std::invalid_argument for kStudentT (it needs a chi-square draw as well).
 double error_from_normals(ErrorDistribution d, double sigma, const std::array<double, 3>& z);
 
-/// "maxwell" / "half_normal" / "student_t", and back. @throws std::invalid_argument on an unknown name.
+/// "maxwell" / "half_normal" / "student_t", and back. @throws std::invalid_argument on an unknown
+/// name.
 std::string to_string(ErrorDistribution d);
 ErrorDistribution error_distribution_from_string(const std::string& name);
 

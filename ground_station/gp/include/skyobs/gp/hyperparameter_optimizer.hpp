@@ -100,10 +100,10 @@ struct LocalRun {
   LogHyperparameters start;
   LogHyperparameters end;
   double log_marginal_likelihood = 0.0;  ///< L at end
-  int evaluations = 0;             ///< likelihood evaluations on all the samples
-  int subsample_evaluations = 0;   ///< ...and on the subsample (coarse-to-fine restarts)
-  int nlopt_result = 0;       ///< nlopt_result code
-  std::string nlopt_message;  ///< e.g. "FTOL_REACHED"
+  int evaluations = 0;                   ///< likelihood evaluations on all the samples
+  int subsample_evaluations = 0;         ///< ...and on the subsample (coarse-to-fine restarts)
+  int nlopt_result = 0;                  ///< nlopt_result code
+  std::string nlopt_message;             ///< e.g. "FTOL_REACHED"
 };
 
 /// What HyperparameterOptimizer::Optimize did, in the manner of ceres::Solver::Summary.

@@ -54,7 +54,7 @@ class LogMarginalLikelihood {
  private:
   Inputs X_;
   Eigen::VectorXd y_;
-  Eigen::MatrixXd K_;                               // lower triangle of K (its diagonal holds K_ii)
+  Eigen::MatrixXd K_;  // lower triangle of K (its diagonal holds K_ii)
   RobustCholesky cholesky_;
   Eigen::VectorXd alpha_;              // K^-1 y
   Eigen::MatrixXd K_inverse_;          // lower triangle of K^-1

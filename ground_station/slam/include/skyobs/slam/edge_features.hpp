@@ -27,7 +27,7 @@ struct EdgeFeatureRanges {
 /// of observations in other keyframes and the global saliency (idf of the landmark's word).
 /// Bins are uniform over [0, max); values at or above max go to the last bin.
 struct CovisibilityEdgeFeatures {
-  long i = -1;     // keyframe ids, i < j
+  long i = -1;  // keyframe ids, i < j
   long j = -1;
   int weight = 0;  // [-] covisibility weight (shared landmarks)
   std::array<int, EdgeFeatureRanges::kBins> parallax{};
@@ -38,7 +38,8 @@ struct CovisibilityEdgeFeatures {
 
 /// The features of every covisibility edge of the map (Map::covisibility_edges order).
 /// @throws std::invalid_argument if ranges is invalid.
-std::vector<CovisibilityEdgeFeatures> covisibility_edge_features(const Map& map, const Vocabulary& vocabulary,
-                                                                 const EdgeFeatureRanges& ranges = EdgeFeatureRanges{});
+std::vector<CovisibilityEdgeFeatures> covisibility_edge_features(
+    const Map& map, const Vocabulary& vocabulary,
+    const EdgeFeatureRanges& ranges = EdgeFeatureRanges{});
 
 }  // namespace skyobs::slam

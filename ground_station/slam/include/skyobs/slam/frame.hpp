@@ -20,18 +20,18 @@ class MapPoint;
 struct Frame {
   static constexpr int kGridCell = 40;  // [px] side of a cell of the search grid
 
-  long id = -1;             // [-] frame counter of the SLAM
-  std::int64_t utime = 0;   // [us] sim time of the exposure
-  int width = 0;            // [px]
-  int height = 0;           // [px]
+  long id = -1;                         // [-] frame counter of the SLAM
+  std::int64_t utime = 0;               // [us] sim time of the exposure
+  int width = 0;                        // [px]
+  int height = 0;                       // [px]
   std::vector<cv::KeyPoint> keypoints;  // pixel positions (undistorted), octave = level
   cv::Mat descriptors;                  // CV_8UC1, one 32-byte row per keypoint
   std::vector<float> level_scale;       // [-] scale factor of each pyramid level (1, s, s^2...)
   Eigen::Isometry3d X_CM = Eigen::Isometry3d::Identity();  // map pose in the camera frame
-  std::vector<MapPoint*> map_points;  // per keypoint, nullptr when unmatched
-  std::vector<bool> outliers;         // per keypoint, set by the pose optimisation
-  BowVector bow;                      // bag of words, once computed (compute_bow)
-  FeatureVector features;             // keypoints by vocabulary node at level kBowLevel
+  std::vector<MapPoint*> map_points;                       // per keypoint, nullptr when unmatched
+  std::vector<bool> outliers;  // per keypoint, set by the pose optimisation
+  BowVector bow;               // bag of words, once computed (compute_bow)
+  FeatureVector features;      // keypoints by vocabulary node at level kBowLevel
 
   /// [-] Level below the root of the vocabulary nodes that group the features for matching
   /// by bag of words (ORB-SLAM's 4 levels up from the leaves of its 6-level tree).
@@ -41,7 +41,9 @@ struct Frame {
 
   std::size_t size() const { return keypoints.size(); }
   /// The 32 descriptor bytes of keypoint i.
-  const std::uint8_t* descriptor(std::size_t i) const { return descriptors.ptr<std::uint8_t>(static_cast<int>(i)); }
+  const std::uint8_t* descriptor(std::size_t i) const {
+    return descriptors.ptr<std::uint8_t>(static_cast<int>(i));
+  }
   Eigen::Vector2d pixel(std::size_t i) const { return {keypoints[i].pt.x, keypoints[i].pt.y}; }
   int level(std::size_t i) const { return keypoints[i].octave; }
   /// [px^2] variance of a keypoint's position: (scale of its level)^2 (ORB-SLAM's model).
@@ -59,7 +61,8 @@ struct Frame {
                                     int max_level = -1) const;
   /// The same into *out (cleared first), for loops that query many areas: no allocation
   /// once out has grown.
-  void features_in_area(double u, double v, double r, int min_level, int max_level, std::vector<int>* out) const;
+  void features_in_area(double u, double v, double r, int min_level, int max_level,
+                        std::vector<int>* out) const;
   /// Number of keypoints matched to a map point and not flagged outlier.
   int tracked() const;
 

@@ -31,7 +31,8 @@ struct GlobalBaMerge {
 class GlobalBundleAdjustmentJob {
  public:
   /// Copies every keyframe (the first one held: the gauge) and point of map, and starts.
-  GlobalBundleAdjustmentJob(const Map& map, const PinholeCamera& cam, int iterations, const OptimizerConfig& config);
+  GlobalBundleAdjustmentJob(const Map& map, const PinholeCamera& cam, int iterations,
+                            const OptimizerConfig& config);
   /// Cancels and joins.
   ~GlobalBundleAdjustmentJob();
   GlobalBundleAdjustmentJob(const GlobalBundleAdjustmentJob&) = delete;

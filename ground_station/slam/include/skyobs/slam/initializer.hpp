@@ -13,11 +13,11 @@ namespace skyobs::slam {
 
 /// Parameters of the two-view initialisation (ORB-SLAM's Initializer).
 struct InitializerConfig {
-  double sigma = 1.0;               // [px] keypoint noise at level 0
-  double min_parallax_deg = 1.0;    // [deg] median parallax of the triangulated points
-  int min_triangulated = 80;        // [-]
-  double homography_ratio = 0.45;   // [-] R_H above which the homography is chosen
-  double ambiguity_ratio = 0.75;    // [-] second-best / best good points that is ambiguous
+  double sigma = 1.0;              // [px] keypoint noise at level 0
+  double min_parallax_deg = 1.0;   // [deg] median parallax of the triangulated points
+  int min_triangulated = 80;       // [-]
+  double homography_ratio = 0.45;  // [-] R_H above which the homography is chosen
+  double ambiguity_ratio = 0.75;   // [-] second-best / best good points that is ambiguous
 
   /// @throws std::invalid_argument naming the field when a value is out of range.
   void validate() const;
@@ -27,14 +27,14 @@ struct InitializerConfig {
 struct TwoViewResult {
   enum class Model { kNone, kHomography, kFundamental };
   bool success = false;
-  std::string message;             // why it failed, or what was chosen
+  std::string message;  // why it failed, or what was chosen
   Model model = Model::kNone;
-  double score_ratio = 0.0;        // [-] R_H = S_H / (S_H + S_F)
+  double score_ratio = 0.0;                                  // [-] R_H = S_H / (S_H + S_F)
   Eigen::Isometry3d X_C2C1 = Eigen::Isometry3d::Identity();  // |t| = 1
   std::vector<Eigen::Vector3d> p_C1;  // per match, the triangulated point in camera 1
   std::vector<bool> triangulated;     // per match
   int num_triangulated = 0;
-  double parallax_deg = 0.0;          // [deg] median parallax of the triangulated points
+  double parallax_deg = 0.0;  // [deg] median parallax of the triangulated points
 };
 
 /// Reconstructs two views from matched pixels (ORB-SLAM's Initializer, Mur-Artal 2015

@@ -13,15 +13,15 @@ namespace skyobs::slam {
 struct LocalMapperConfig {
   int triangulation_neighbours = 10;  // [-] covisible keyframes searched for new points
   double min_baseline_ratio = 0.01;   // [-] baseline / median depth below which a pair is skipped
-  double max_cos_parallax = 0.9998;   // [-] ORB-SLAM: rays closer than ~1.1 deg are not triangulated
-  double min_found_ratio = 0.25;      // [-] culling: found / visible of a recent point
-  int cull_after_keyframes = 2;       // [-] culling: a point this old needs > 2 observations
+  double max_cos_parallax = 0.9998;  // [-] ORB-SLAM: rays closer than ~1.1 deg are not triangulated
+  double min_found_ratio = 0.25;     // [-] culling: found / visible of a recent point
+  int cull_after_keyframes = 2;      // [-] culling: a point this old needs > 2 observations
   // Duplicate fusion with the neighbours (ORB-SLAM's SearchInNeighbors, monocular values).
   // Off by default: on the ring it drifts more between loops and does not keep bad loops
   // from breaking the map (docs/results/slam_tuning.md).
-  int fusion_neighbours = 0;          // [-] best covisible keyframes searched (0: no fusion; ORB-SLAM 20)
-  int fusion_second_neighbours = 5;   // [-] and the best covisible of each of those
-  double fusion_radius = 3.0;         // [px] search radius, times the level scale
+  int fusion_neighbours = 0;  // [-] best covisible keyframes searched (0: no fusion; ORB-SLAM 20)
+  int fusion_second_neighbours = 5;  // [-] and the best covisible of each of those
+  double fusion_radius = 3.0;        // [px] search radius, times the level scale
   bool bundle_adjustment = true;
   // [-] the local BA frees the new keyframe and at most this many of its best covisible
   // keyframes (0: all of them, ORB-SLAM's way); the others that see the freed points are

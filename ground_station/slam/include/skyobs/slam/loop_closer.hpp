@@ -39,7 +39,7 @@ struct LoopCloserConfig {
   /// 0, a lower keyframe ATE and more loops closed for about 10 % more SLAM CPU (cancelled
   /// BAs; docs/results/slam_tuning.md).
   int global_ba_handover_keyframes = 100;
-  bool fix_scale = false;          // [-] Sim3 of scale 1 (never for monocular: scale drifts)
+  bool fix_scale = false;  // [-] Sim3 of scale 1 (never for monocular: scale drifts)
   /// [-] largest move of the current keyframe a loop may make, as a fraction of the path
   /// the keyframes travelled since the loop keyframe. Drift grows with the path; a larger
   /// correction is place-recognition aliasing (two places matched as one). Default 2 %:
@@ -54,20 +54,22 @@ struct LoopCloserConfig {
 
 /// What the loop closing did with one keyframe.
 struct LoopResult {
-  bool detected = false;   // a consistent candidate was found
-  bool closed = false;     // the Sim3 was accepted and the map corrected
-  long keyframe = -1;      // the current keyframe
-  long loop_keyframe = -1; // the one it closes on
-  Sim3 S_cl;               // [-] the similarity between them (loop keyframe -> current camera)
-  int sim3_inliers = 0;    // [-] correspondences between the two keyframes that agree with the Sim3 (refined)
-  int pose_inliers = 0;    // [-] projected loop points that agree with the re-estimated pose
-  int matches = 0;         // [-] after the guided projection
-  int fused = 0;           // [-] duplicate map points replaced
-  double correction = 0.0; // [map units] how far the loop moves the current keyframe
-  double path = 0.0;       // [map units] keyframe path from the loop keyframe to the current one
+  bool detected = false;    // a consistent candidate was found
+  bool closed = false;      // the Sim3 was accepted and the map corrected
+  long keyframe = -1;       // the current keyframe
+  long loop_keyframe = -1;  // the one it closes on
+  Sim3 S_cl;                // [-] the similarity between them (loop keyframe -> current camera)
+  int sim3_inliers =
+      0;  // [-] correspondences between the two keyframes that agree with the Sim3 (refined)
+  int pose_inliers = 0;     // [-] projected loop points that agree with the re-estimated pose
+  int matches = 0;          // [-] after the guided projection
+  int fused = 0;            // [-] duplicate map points replaced
+  double correction = 0.0;  // [map units] how far the loop moves the current keyframe
+  double path = 0.0;        // [map units] keyframe path from the loop keyframe to the current one
   Sim3GraphSummary pose_graph;
   OptimizationSummary global_ba;  // with a hand-over, filled in when merged (MonocularSlam::loops)
-  bool global_ba_handed_over = false;  // its global BA runs on a thread (global_ba_handover_keyframes)
+  bool global_ba_handed_over =
+      false;  // its global BA runs on a thread (global_ba_handover_keyframes)
   std::string message;
   // A hand-over global BA (global_ba_handover_keyframes) this step merged or cancelled.
   std::optional<GlobalBaMerge> merged_global_ba;
@@ -96,7 +98,8 @@ struct LoopResult {
 class LoopCloser {
  public:
   /// @throws std::invalid_argument if config is invalid.
-  LoopCloser(const PinholeCamera& camera, const LoopCloserConfig& config, const OptimizerConfig& optimizer);
+  LoopCloser(const PinholeCamera& camera, const LoopCloserConfig& config,
+             const OptimizerConfig& optimizer);
 
   /// Looks for a loop at kf (its bag of words computed and in `places`), closes it if found.
   LoopResult process(Map* map, KeyFrame* kf, const PlaceDatabase& places);

@@ -53,7 +53,8 @@ int search_by_projection(Frame* f, const std::vector<MapPoint*>& points, const P
 /// 60 deg off their mean viewing direction are skipped; several points may pair with one
 /// keypoint.
 /// @return (keypoint index in kf, point) pairs, in the order of `points`.
-std::vector<std::pair<int, MapPoint*>> search_for_fusion(const KeyFrame& kf, const std::vector<MapPoint*>& points,
+std::vector<std::pair<int, MapPoint*>> search_for_fusion(const KeyFrame& kf,
+                                                         const std::vector<MapPoint*>& points,
                                                          const PinholeCamera& cam, double radius);
 
 /// Pairs of keypoints of k1 and k2 that observe no map point, lie within

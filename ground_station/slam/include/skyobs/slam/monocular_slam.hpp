@@ -31,16 +31,17 @@ struct SlamConfig {
   OptimizerConfig optimizer;
   LocalMapperConfig local_mapper;
   LoopCloserConfig loop_closer;
-  bool loop_closing = true;         // run the LoopCloser after each keyframe's local mapping
-  bool keyframe_culling = true;     // remove redundant keyframes after each local mapping
-  double culling_redundancy = 0.9;  // [-] share of a keyframe's points seen by >= 3 others at its scale
-  double init_window = 100.0;       // [px] initialisation search window (ORB-SLAM's)
-  int init_min_matches = 100;       // [-] below, the initialisation restarts from this frame
-  double track_radius = 15.0;       // [px] motion-model search (ORB-SLAM's, monocular)
-  double local_map_radius = 4.0;    // [px] local-map search, times the level scale
-  int min_tracked = 30;             // [-] inliers below which tracking is lost
-  double keyframe_ratio = 0.9;      // [-] new keyframe when tracked < ratio x reference's
-  int max_keyframe_interval = 30;   // [frames] new keyframe at the latest after this many
+  bool loop_closing = true;      // run the LoopCloser after each keyframe's local mapping
+  bool keyframe_culling = true;  // remove redundant keyframes after each local mapping
+  double culling_redundancy =
+      0.9;                     // [-] share of a keyframe's points seen by >= 3 others at its scale
+  double init_window = 100.0;  // [px] initialisation search window (ORB-SLAM's)
+  int init_min_matches = 100;  // [-] below, the initialisation restarts from this frame
+  double track_radius = 15.0;  // [px] motion-model search (ORB-SLAM's, monocular)
+  double local_map_radius = 4.0;       // [px] local-map search, times the level scale
+  int min_tracked = 30;                // [-] inliers below which tracking is lost
+  double keyframe_ratio = 0.9;         // [-] new keyframe when tracked < ratio x reference's
+  int max_keyframe_interval = 30;      // [frames] new keyframe at the latest after this many
   int local_keyframe_neighbours = 10;  // [-] covisible keyframes added to the local map
   // [-] at most this many keyframes in the tracking's local map (0: no cap; ORB-SLAM2 stops
   // at 80). The keyframes that share points with the frame come first, most shared first,
@@ -48,7 +49,7 @@ struct SlamConfig {
   // mission): capped at 40, with the local BA at 20, the SLAM takes about 10 % less CPU but
   // the ring flown whole had 3x the ATE (docs/results/slam_tuning.md).
   int local_map_max_keyframes = 0;
-  int min_features = 100;           // [-] fewer in an image: the frame is skipped
+  int min_features = 100;  // [-] fewer in an image: the frame is skipped
   std::string vocabulary_path = default_vocabulary_path();  // ORB vocabulary (Vocabulary::load)
 
   /// @throws std::invalid_argument naming the field when a value is out of range.
@@ -71,18 +72,19 @@ struct TrackResult {
   std::string message;
   long frame_id = -1;
   int features = 0;
-  int tracked = 0;             // [-] inlier map points
+  int tracked = 0;  // [-] inlier map points
   bool new_keyframe = false;
-  bool relocalised = false;    // tracking was lost and the pose was found again in the map
-  bool loop_closed = false;    // the new keyframe closed a loop (the map was corrected)
-  bool global_ba_merged = false;  // the last loop's handed-over global BA was merged (if its solve was usable: LoopResult::global_ba)
+  bool relocalised = false;       // tracking was lost and the pose was found again in the map
+  bool loop_closed = false;       // the new keyframe closed a loop (the map was corrected)
+  bool global_ba_merged = false;  // the last loop's handed-over global BA was merged (if its solve
+                                  // was usable: LoopResult::global_ba)
   Eigen::Isometry3d X_MC = Eigen::Isometry3d::Identity();  // camera pose in the map (if tracked)
 };
 
 /// A keyframe's pose with its timestamp.
 struct StampedPose {
-  std::int64_t utime = 0;                                   // [us]
-  Eigen::Isometry3d X_MC = Eigen::Isometry3d::Identity();   // camera pose in the map M
+  std::int64_t utime = 0;                                  // [us]
+  Eigen::Isometry3d X_MC = Eigen::Isometry3d::Identity();  // camera pose in the map M
 };
 
 /// The monocular graph SLAM (ORB-SLAM2's tracking and local mapping, thesis 3.3): each call
@@ -101,9 +103,9 @@ struct StampedPose {
 /// others are culled (ORB-SLAM's KeyFrameCulling); then the LoopCloser runs (in the same
 /// step, so a closed loop corrects the map before the next image; only its global bundle
 /// adjustment may solve on a thread, on a copy of the map, merged back at a keyframe fixed
-/// by the data: LoopCloserConfig::global_ba_handover_keyframes). Relocalisation, after a first lost image that the motion model in a 4x
-/// window could not recover, queries the place database (ORB-SLAM's candidates) and matches
-/// by bag of words, then EPnP.
+/// by the data: LoopCloserConfig::global_ba_handover_keyframes). Relocalisation, after a first lost
+/// image that the motion model in a 4x window could not recover, queries the place database
+/// (ORB-SLAM's candidates) and matches by bag of words, then EPnP.
 class MonocularSlam {
  public:
   /// @throws std::invalid_argument if config is invalid; std::runtime_error if the
@@ -146,7 +148,8 @@ class MonocularSlam {
 
  private:
   TrackResult initialise(Frame f);
-  bool create_initial_map(Frame f, const TwoViewResult& r, const std::vector<std::pair<int, int>>& pairs);
+  bool create_initial_map(Frame f, const TwoViewResult& r,
+                          const std::vector<std::pair<int, int>>& pairs);
   TrackResult track_frame(Frame f);
   void track_local_map(Frame* f);
   bool relocalise(Frame* f);
@@ -180,7 +183,7 @@ class MonocularSlam {
   // Tracking.
   std::optional<Frame> last_;
   Eigen::Isometry3d velocity_ = Eigen::Isometry3d::Identity();  // X_C(k)C(k-1)
-  int skipped_ = 0;           // images since the last tracked one, not counting it
+  int skipped_ = 0;  // images since the last tracked one, not counting it
   bool lost_ = false;
   KeyFrame* reference_ = nullptr;
   long last_keyframe_frame_ = 0;

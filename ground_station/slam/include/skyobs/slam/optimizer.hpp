@@ -7,11 +7,11 @@
 #include <string>
 #include <vector>
 
-#include <Eigen/Core>
-#include <Eigen/Geometry>
 #include <ceres/evaluation_callback.h>
 #include <ceres/rotation.h>
 #include <ceres/sized_cost_function.h>
+#include <Eigen/Core>
+#include <Eigen/Geometry>
 
 #include "skyobs/slam/frame.hpp"
 #include "skyobs/slam/map.hpp"
@@ -53,8 +53,8 @@ struct ReprojectionError {
 /// SO(3): R(w + dw) = exp([J_l(w) dw]x) R(w) to first order. Either Jacobian may be null.
 /// Written out because automatic differentiation spends much of the pose optimisation's time
 /// in dual numbers (docs/results/slam_tuning.md).
-void evaluate_reprojection(const ReprojectionError& e, const double* pose, const double* p_M, double* r,
-                           double* J_pose, double* J_point);
+void evaluate_reprojection(const ReprojectionError& e, const double* pose, const double* p_M,
+                           double* r, double* J_pose, double* J_point);
 
 /// The rotation R(w) and left Jacobian J_l(w) of pose blocks [w t], computed once per
 /// evaluation point for all the reprojections of a pose (a keyframe has hundreds) instead of
@@ -89,9 +89,11 @@ class PoseLinearisations final : public ceres::EvaluationCallback {
 /// rotation of the pose comes from entry `index` of it.
 class ReprojectionCost final : public ceres::SizedCostFunction<2, 6, 3> {
  public:
-  explicit ReprojectionCost(const ReprojectionError& e, const PoseLinearisations* cache = nullptr, int index = -1)
+  explicit ReprojectionCost(const ReprojectionError& e, const PoseLinearisations* cache = nullptr,
+                            int index = -1)
       : e_(e), cache_(cache), index_(index) {}
-  bool Evaluate(double const* const* parameters, double* residuals, double** jacobians) const override;
+  bool Evaluate(double const* const* parameters, double* residuals,
+                double** jacobians) const override;
 
  private:
   ReprojectionError e_;
@@ -106,7 +108,8 @@ class PoseReprojectionCost final : public ceres::SizedCostFunction<2, 6> {
   PoseReprojectionCost(const ReprojectionError& e, const Eigen::Vector3d& p_M,
                        const PoseLinearisations* cache = nullptr, int index = -1)
       : e_(e), p_M_(p_M), cache_(cache), index_(index) {}
-  bool Evaluate(double const* const* parameters, double* residuals, double** jacobians) const override;
+  bool Evaluate(double const* const* parameters, double* residuals,
+                double** jacobians) const override;
 
  private:
   ReprojectionError e_;
@@ -130,8 +133,9 @@ void limit_blas_to_one_thread();
 /// Parameters of the optimisations.
 struct OptimizerConfig {
   double huber_delta = 2.447;  // [-] sqrt(5.991): chi2 95 %, 2 dof, in units of sigma
-  double chi2_outlier = 5.991; // [-] squared normalised residual beyond which an observation is an outlier
-  int pose_rounds = 4;         // [-] ORB-SLAM's pose optimisation: 4 rounds of 10 iterations
+  double chi2_outlier =
+      5.991;            // [-] squared normalised residual beyond which an observation is an outlier
+  int pose_rounds = 4;  // [-] ORB-SLAM's pose optimisation: 4 rounds of 10 iterations
   int pose_iterations = 10;
   // Stop the pose optimisation after a round that changes no outlier (every inlier inside the
   // Huber loss' quadratic zone): the rounds left would start at their own minimum. ORB-SLAM
@@ -147,7 +151,7 @@ struct OptimizerConfig {
     kCeresSolve,  // ceres::Solve, one residual block per match (DENSE_QR)
   };
   PoseSolver pose_solver = PoseSolver::kTinySolver;
-  int ba_iterations = 10;      // [-] local and initial bundle adjustments
+  int ba_iterations = 10;  // [-] local and initial bundle adjustments
   // [-] bundle adjustments freeing more keyframes solve the reduced camera system with a
   // sparse Cholesky (Ceres' SPARSE_SCHUR) instead of a dense one, whose n^3 stalls the global
   // BAs of a whole mission (docs/results/slam_tuning.md). Local BAs (dozens of keyframes)
@@ -158,9 +162,9 @@ struct OptimizerConfig {
   /// simplicial Cholesky, to the same cost and poses; conjugate gradients are the slowest
   /// (global_ba_bench; docs/results/slam_tuning.md).
   enum class LargeSolver {
-    kEigenSparseSchur,   // SPARSE_SCHUR, Eigen's simplicial Cholesky
-    kSuiteSparseSchur,   // SPARSE_SCHUR, CHOLMOD (supernodal; limit_blas_to_one_thread)
-    kIterativeSchur,     // ITERATIVE_SCHUR, conjugate gradients with the SCHUR_JACOBI preconditioner
+    kEigenSparseSchur,  // SPARSE_SCHUR, Eigen's simplicial Cholesky
+    kSuiteSparseSchur,  // SPARSE_SCHUR, CHOLMOD (supernodal; limit_blas_to_one_thread)
+    kIterativeSchur,    // ITERATIVE_SCHUR, conjugate gradients with the SCHUR_JACOBI preconditioner
   };
   LargeSolver large_solver = LargeSolver::kSuiteSparseSchur;
 };
@@ -173,9 +177,9 @@ struct OptimizationSummary {
   int inliers = 0;
   int outliers = 0;
   bool sparse = false;  // a bundle adjustment solved with SPARSE_SCHUR (dense_schur_max_keyframes)
-  int rounds = 0;       // pose optimisation: rounds solved (it stops once a round changes no outlier)
-  int iterations = 0;   // [-] Ceres iterations (of the last round for the pose optimisation)
-  int observations = 0; // [-] bundle adjustments: residual blocks
+  int rounds = 0;  // pose optimisation: rounds solved (it stops once a round changes no outlier)
+  int iterations = 0;    // [-] Ceres iterations (of the last round for the pose optimisation)
+  int observations = 0;  // [-] bundle adjustments: residual blocks
   // [s] Ceres' own wall-clock split of a bundle adjustment (diagnostics for benchmarks: no
   // result depends on them).
   double jacobian_s = 0.0;
@@ -227,14 +231,15 @@ struct BundleProblem {
   std::vector<std::array<double, 6>> poses;  // [w t] of each keyframe's X_CM
   std::vector<bool> fixed;                   // per keyframe
   int free_keyframes = 0;
-  std::vector<long> points;                  // map point ids
-  std::vector<Eigen::Vector3d> p_M;          // per point
-  std::vector<Observation> observations;     // by point, then by keyframe id
+  std::vector<long> points;               // map point ids
+  std::vector<Eigen::Vector3d> p_M;       // per point
+  std::vector<Observation> observations;  // by point, then by keyframe id
 };
 
 /// Copies the keyframes free_kfs (optimised) and fixed_kfs (held), the points and their
 /// observations by those keyframes.
-BundleProblem make_bundle_problem(const Map& map, const std::set<long>& free_kfs, const std::set<long>& fixed_kfs,
+BundleProblem make_bundle_problem(const Map& map, const std::set<long>& free_kfs,
+                                  const std::set<long>& fixed_kfs,
                                   const std::vector<MapPoint*>& points, const PinholeCamera& cam);
 
 /// The problem of global_bundle_adjustment: every keyframe and point, the first keyframe held.
@@ -243,7 +248,8 @@ BundleProblem make_global_bundle_problem(const Map& map, const PinholeCamera& ca
 /// Solves it in place (poses, p_M) with the Huber loss; then (*outlier)[k] tells whether
 /// observation k is beyond chi2_outlier or behind its camera. Setting *cancel (if given)
 /// stops Ceres at its next iteration; the solution is then not usable (converged false).
-OptimizationSummary solve_bundle_problem(BundleProblem* problem, int iterations, const OptimizerConfig& config,
-                                         std::vector<bool>* outlier, const std::atomic<bool>* cancel = nullptr);
+OptimizationSummary solve_bundle_problem(BundleProblem* problem, int iterations,
+                                         const OptimizerConfig& config, std::vector<bool>* outlier,
+                                         const std::atomic<bool>* cancel = nullptr);
 
 }  // namespace skyobs::slam

@@ -22,9 +22,9 @@ struct OrbConfig {
   int fast_threshold = 30;
   int min_fast_threshold = 12;  // [-] retried with when the first gives fewer than num_features
                                 //     corners (ORB-SLAM's minThFAST; low-contrast crop fields)
-  int grid_cols = 8;          // [-] cells over which the features are spread
+  int grid_cols = 8;            // [-] cells over which the features are spread
   int grid_rows = 6;
-  int oversample = 2;         // [-] FAST corners detected per feature kept
+  int oversample = 2;  // [-] FAST corners detected per feature kept
 
   /// @throws std::invalid_argument naming the field when a value is out of range.
   void validate() const;

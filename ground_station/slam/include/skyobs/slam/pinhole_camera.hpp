@@ -10,8 +10,8 @@ namespace skyobs::slam {
 /// p_C in the OpenCV optical frame C (x right, y down, z along the optical axis), pixel
 /// centres at integer coordinates.
 struct PinholeCamera {
-  int width = 800;   // [px]
-  int height = 600;  // [px]
+  int width = 800;    // [px]
+  int height = 600;   // [px]
   double fx = 677.6;  // [px]
   double fy = 677.6;  // [px]
   double cx = 399.5;  // [px]

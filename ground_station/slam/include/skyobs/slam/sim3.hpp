@@ -39,16 +39,16 @@ Sim3 align_sim3(const std::vector<Eigen::Vector3d>& p, const std::vector<Eigen::
 
 /// Parameters of the Sim(3) RANSAC between two keyframes.
 struct Sim3RansacConfig {
-  int iterations = 300;        // [-]
-  double chi2 = 9.21;          // [-] squared reprojection error in units of sigma^2 (chi2 99 %, 2 dof)
-  int min_inliers = 20;        // [-]
-  std::uint64_t seed = 5;      // [-] of the sampling
+  int iterations = 300;    // [-]
+  double chi2 = 9.21;      // [-] squared reprojection error in units of sigma^2 (chi2 99 %, 2 dof)
+  int min_inliers = 20;    // [-]
+  std::uint64_t seed = 5;  // [-] of the sampling
 };
 
 struct Sim3Result {
   bool success = false;
-  Sim3 S12;                       // camera 2 frame -> camera 1 frame
-  std::vector<bool> inliers;      // per correspondence
+  Sim3 S12;                   // camera 2 frame -> camera 1 frame
+  std::vector<bool> inliers;  // per correspondence
   int num_inliers = 0;
 };
 
@@ -59,10 +59,12 @@ struct Sim3Result {
 /// |pi(S12^-1 p1) - z2|^2 < chi2 sigma2^2; the best hypothesis is refit on its inliers.
 /// @param z1, z2 the keypoints [px]; sigma2_1, sigma2_2 their variances [px^2].
 /// @throws std::invalid_argument if the sizes differ.
-Sim3Result ransac_sim3(const std::vector<Eigen::Vector3d>& p1, const std::vector<Eigen::Vector3d>& p2,
-                       const std::vector<Eigen::Vector2d>& z1, const std::vector<Eigen::Vector2d>& z2,
-                       const std::vector<double>& sigma2_1, const std::vector<double>& sigma2_2,
-                       const PinholeCamera& cam, const Sim3RansacConfig& config = Sim3RansacConfig{});
+Sim3Result ransac_sim3(const std::vector<Eigen::Vector3d>& p1,
+                       const std::vector<Eigen::Vector3d>& p2,
+                       const std::vector<Eigen::Vector2d>& z1,
+                       const std::vector<Eigen::Vector2d>& z2, const std::vector<double>& sigma2_1,
+                       const std::vector<double>& sigma2_2, const PinholeCamera& cam,
+                       const Sim3RansacConfig& config = Sim3RansacConfig{});
 
 /// ORB-SLAM's OptimizeSim3: refines S12 on the reprojection errors of the correspondences in
 /// both images, |pi(S12 p2_i) - z1_i|^2 / sigma1_i^2 + |pi(S12^-1 p1_i) - z2_i|^2 / sigma2_i^2,
@@ -80,10 +82,12 @@ Sim3Result ransac_sim3(const std::vector<Eigen::Vector3d>& p1, const std::vector
 /// boustrophedon, and its loop then makes the map worse (docs/results/slam_tuning.md).
 /// Single-threaded Ceres, deterministic.
 /// @throws std::invalid_argument if the sizes differ.
-Sim3Result refine_sim3(const Sim3& S12, const std::vector<Eigen::Vector3d>& p1, const std::vector<Eigen::Vector3d>& p2,
-                       const std::vector<Eigen::Vector2d>& z1, const std::vector<Eigen::Vector2d>& z2,
-                       const std::vector<double>& sigma2_1, const std::vector<double>& sigma2_2,
-                       const std::vector<bool>& use, const PinholeCamera& cam,
+Sim3Result refine_sim3(const Sim3& S12, const std::vector<Eigen::Vector3d>& p1,
+                       const std::vector<Eigen::Vector3d>& p2,
+                       const std::vector<Eigen::Vector2d>& z1,
+                       const std::vector<Eigen::Vector2d>& z2, const std::vector<double>& sigma2_1,
+                       const std::vector<double>& sigma2_2, const std::vector<bool>& use,
+                       const PinholeCamera& cam,
                        const Sim3RansacConfig& config = Sim3RansacConfig{}, int iterations = 10);
 
 /// A relative similarity measured between two keyframes of the pose graph.

@@ -28,13 +28,13 @@ struct SlamFlows {
 
 /// Settings of the SLAM node.
 struct SlamNodeOptions {
-  int uav_id = 0;                  ///< [-] copied into the outputs
-  int graph_every = 100;           ///< [keyframes] a graph every this many new keyframes (thesis 3.5.1)
+  int uav_id = 0;         ///< [-] copied into the outputs
+  int graph_every = 100;  ///< [keyframes] a graph every this many new keyframes (thesis 3.5.1)
   dsaam::Time first_image_us = 0;  ///< [us] timestamp of the first image: the outputs start there
   /// [us] timestamp of the last image: its graph message is always a full one (the map at the
   /// end of the mission). Negative: no final graph.
   dsaam::Time last_image_us = -1;
-  EdgeFeatureRanges ranges;        ///< histogram ranges of the graph's edges
+  EdgeFeatureRanges ranges;  ///< histogram ranges of the graph's edges
 
   /// @throws std::invalid_argument naming the field when a value is out of range.
   void validate() const;
@@ -108,7 +108,7 @@ class SlamNode {
   std::map<std::string, int> status_counts_;
   int images_ = 0;
   int relocalisations_ = 0;
-  int keyframes_made_ = 0;          // keyframes made so far (culled ones included)
+  int keyframes_made_ = 0;  // keyframes made so far (culled ones included)
   int keyframes_at_last_graph_ = 0;
   std::int64_t next_graph_id_ = 0;
 };
@@ -116,8 +116,8 @@ class SlamNode {
 /// Told after each image was tracked (on the node's thread), with the wall time and the CPU
 /// time of this thread [s] that tracking took: for the mission's timing and analysis only,
 /// no result depends on them.
-using SlamTrackProbe =
-    std::function<void(const camera_image_t& msg, const SlamNode& node, double wall_s, double cpu_s)>;
+using SlamTrackProbe = std::function<void(const camera_image_t& msg, const SlamNode& node,
+                                          double wall_s, double cpu_s)>;
 /// Told after each full graph was filled, before it leaves (snapshots).
 using SlamGraphProbe = std::function<void(const covisibility_graph_t& graph, const SlamNode& node)>;
 

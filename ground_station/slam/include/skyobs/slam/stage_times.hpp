@@ -10,16 +10,16 @@ double thread_cpu_seconds();
 /// [s] CPU time spent in each stage of MonocularSlam::track, summed over the images. For
 /// reports and profiling: nothing in the SLAM reads these.
 struct StageTimes {
-  double extraction = 0.0;      // ORB features (pyramid, FAST, descriptors)
-  double initialisation = 0.0;  // two-view initialisation, before the map exists
-  double tracking = 0.0;        // motion model, local map, pose optimisation, relocalisation
-  double local_mapping = 0.0;   // keyframe insertion, triangulation, local bundle adjustment
-  double culling = 0.0;         // redundant-keyframe culling
-  double loop_detection = 0.0;  // loop closing of keyframes whose loop did not close
-  double loop_correction = 0.0; // loop closing of keyframes that closed one (incl. global BA)
+  double extraction = 0.0;       // ORB features (pyramid, FAST, descriptors)
+  double initialisation = 0.0;   // two-view initialisation, before the map exists
+  double tracking = 0.0;         // motion model, local map, pose optimisation, relocalisation
+  double local_mapping = 0.0;    // keyframe insertion, triangulation, local bundle adjustment
+  double culling = 0.0;          // redundant-keyframe culling
+  double loop_detection = 0.0;   // loop closing of keyframes whose loop did not close
+  double loop_correction = 0.0;  // loop closing of keyframes that closed one (incl. global BA)
   // Parts of the stages above (not added again in total()): which piece of a stage grows.
-  double pose_optimisation = 0.0;      // of tracking: the motion-model and local-map pose optimisations
-  double local_map_search = 0.0;       // of tracking: gathering the local map, projecting it
+  double pose_optimisation = 0.0;  // of tracking: the motion-model and local-map pose optimisations
+  double local_map_search = 0.0;   // of tracking: gathering the local map, projecting it
   double local_bundle_adjustment = 0.0;  // of local_mapping
   // of loop_correction: the CPU of the threads that solved handed-over global BAs (merged or
   // cancelled; LoopCloserConfig::global_ba_handover_keyframes), counted when they end. The
@@ -27,7 +27,8 @@ struct StageTimes {
   double global_ba_thread = 0.0;
 
   double total() const {
-    return extraction + initialisation + tracking + local_mapping + culling + loop_detection + loop_correction;
+    return extraction + initialisation + tracking + local_mapping + culling + loop_detection +
+           loop_correction;
   }
 };
 

@@ -10,12 +10,12 @@ namespace skyobs::slam {
 
 /// The similarity that best maps one trajectory onto another, and the residual error.
 struct AlignedError {
-  double scale = 1.0;                                    // [-] s
-  Eigen::Matrix3d R = Eigen::Matrix3d::Identity();       // R_WM
-  Eigen::Vector3d t = Eigen::Vector3d::Zero();           // [m] p_WM
-  double ate_rmse = 0.0;                                 // [m] sqrt(mean |s R p_M + t - p_W|^2)
-  double ate_max = 0.0;                                  // [m]
-  double trajectory_length = 0.0;                        // [m] of the ground truth
+  double scale = 1.0;                               // [-] s
+  Eigen::Matrix3d R = Eigen::Matrix3d::Identity();  // R_WM
+  Eigen::Vector3d t = Eigen::Vector3d::Zero();      // [m] p_WM
+  double ate_rmse = 0.0;                            // [m] sqrt(mean |s R p_M + t - p_W|^2)
+  double ate_max = 0.0;                             // [m]
+  double trajectory_length = 0.0;                   // [m] of the ground truth
 };
 
 /// Absolute trajectory error after Sim(3) alignment (Umeyama 1991, as evo's `evo_ape

@@ -79,7 +79,8 @@ class Vocabulary {
 
   /// Bag of words of an image's descriptors (CV_8UC1, 32 bytes a row); if fv is not null it
   /// receives the feature vector at `fv_level` levels below the root.
-  BowVector transform(const cv::Mat& descriptors, FeatureVector* fv = nullptr, int fv_level = 2) const;
+  BowVector transform(const cv::Mat& descriptors, FeatureVector* fv = nullptr,
+                      int fv_level = 2) const;
   /// DBoW2's L1 score of two L1-normalised bags, in [0, 1] (1: same bag).
   static double score(const BowVector& a, const BowVector& b);
 
@@ -88,8 +89,8 @@ class Vocabulary {
     Descriptor descriptor{};
     std::uint32_t first_child = 0;  // 0: leaf
     std::uint8_t children = 0;
-    int word = -1;      // leaves only
-    float idf = 0.0f;   // leaves only
+    int word = -1;     // leaves only
+    float idf = 0.0f;  // leaves only
   };
   void index_words();
 

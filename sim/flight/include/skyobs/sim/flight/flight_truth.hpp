@@ -5,9 +5,9 @@
 
 #include <Eigen/Core>
 
+#include "skyobs/firmware/aircraft_model.hpp"
 #include "skyobs/sim/sensors/sensor_suite.hpp"
 #include "skyobs/sim/wind/wind_field.hpp"
-#include "skyobs/firmware/aircraft_model.hpp"
 
 namespace skyobs::sim {
 

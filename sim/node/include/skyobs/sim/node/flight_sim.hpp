@@ -10,10 +10,10 @@
 #include <skyobs/aircraft_sensors_t.hpp>
 #include <skyobs/aircraft_state_t.hpp>
 
+#include "skyobs/firmware/aircraft_params.hpp"
 #include "skyobs/sim/flight/flight_truth.hpp"
 #include "skyobs/sim/sensors/sensor_suite.hpp"
 #include "skyobs/sim/wind/wind_field.hpp"
-#include "skyobs/firmware/aircraft_params.hpp"
 
 namespace skyobs::sim {
 

@@ -9,7 +9,8 @@
 
 namespace skyobs::sim {
 
-/// Flow names of one UAV's simulated flight (docs/architecture.md, data flows of the cloud mission).
+/// Flow names of one UAV's simulated flight (docs/architecture.md, data flows of the cloud
+/// mission).
 struct FlightSimFlows {
   std::string actuators;  ///< in:  actuator_command_t from firmware[i] (an observation flow)
   std::string sensors;    ///< out: aircraft_sensors_t to firmware[i]

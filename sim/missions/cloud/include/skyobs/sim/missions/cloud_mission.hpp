@@ -8,8 +8,8 @@
 
 #include "dsaam/node.hpp"
 #include "dsaam/time.hpp"
-#include "skyobs/sim/wind/wind_field.hpp"
 #include "skyobs/mission/cloud_config.hpp"
+#include "skyobs/sim/wind/wind_field.hpp"
 
 namespace skyobs::sim {
 class FlightSim;

@@ -6,9 +6,9 @@
 
 #include <nlohmann/json.hpp>
 
-#include "skyobs/sim/wind/wind_field.hpp"
 #include "skyobs/mission/cloud_config.hpp"
 #include "skyobs/mission/flow_log.hpp"
+#include "skyobs/sim/wind/wind_field.hpp"
 
 namespace skyobs::mission {
 

@@ -10,8 +10,8 @@
 #include "dsaam/lcm/lcm_transport.hpp"
 #include "dsaam/time.hpp"
 #include "dsaam/topology.hpp"
-#include "skyobs/sim/missions/cloud_mission.hpp"
 #include "skyobs/mission/flow_log.hpp"
+#include "skyobs/sim/missions/cloud_mission.hpp"
 
 namespace skyobs::mission {
 
@@ -42,8 +42,8 @@ CloudRunOutput RunCloudInProcess(CloudMission& mission,
 struct NodeTransportOptions {
   enum class Kind { kLcm, kDds };
   Kind kind = Kind::kLcm;
-  dsaam::lcm::LcmOptions lcm;  ///< kLcm: URL and timeouts
-  std::uint32_t dds_domain = 0;  ///< kDds: DDS domain id, one per run (0-230)
+  dsaam::lcm::LcmOptions lcm;     ///< kLcm: URL and timeouts
+  std::uint32_t dds_domain = 0;   ///< kDds: DDS domain id, one per run (0-230)
   double start_timeout_s = 30.0;  ///< kDds: wait this long for every peer at start
   double peer_timeout_s = 30.0;   ///< kDds: a peer silent this long has died
 };
@@ -57,8 +57,7 @@ bool CloudDdsAvailable();
 /// @throws std::invalid_argument for an unknown node; std::runtime_error for DDS in a build
 ///   without it; whatever the transport's run throws (a missing or dead peer, named).
 CloudRunOutput RunCloudNode(CloudMission& mission, const std::string& node,
-                            const NodeTransportOptions& transport,
-                            const ProgressFn& progress = {});
+                            const NodeTransportOptions& transport, const ProgressFn& progress = {});
 
 /// The parts of a one-process-per-node run, merged into canonical order.
 std::vector<LogEvent> MergeParts(const dsaam::Topology& topology,

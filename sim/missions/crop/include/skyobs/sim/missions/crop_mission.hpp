@@ -20,17 +20,17 @@ namespace skyobs::mission {
 /// of `skyobs crop` (and of the error-model dataset runs of thesis 3.5.1: overlap 30-90 %,
 /// turn radius 35-50 m).
 struct CropMissionOptions {
-  std::string config_path;                   ///< mission YAML
-  std::optional<double> overlap;             ///< [-] replaces coverage.overlap
-  std::optional<double> turn_radius;         ///< [m] replaces coverage.turn_radius
+  std::string config_path;            ///< mission YAML
+  std::optional<double> overlap;      ///< [-] replaces coverage.overlap
+  std::optional<double> turn_radius;  ///< [m] replaces coverage.turn_radius
   /// Replaces the mission's seed, from which the gusts are drawn (the ground texture keeps
   /// its own seed, ground.seed: the area stays the same field).
   std::optional<std::uint64_t> seed;
   double max_duration_s = std::numeric_limits<double>::infinity();  ///< [s] stop the flight then
-  double l1_distance = 25.0;                 ///< [m] L1 of the path follower (firmware default)
+  double l1_distance = 25.0;  ///< [m] L1 of the path follower (firmware default)
   /// Where the error-model snapshots go (DIR/snapshots/snapshot_NNN.json); empty: none.
   std::string out_dir;
-  int snapshot_every = 100;                  ///< [keyframes] thesis 3.5.1
+  int snapshot_every = 100;  ///< [keyframes] thesis 3.5.1
   /// Give each snapshot the Hessian baseline (CropGraphSample): some seconds per
   /// snapshot of a few hundred keyframes (error_model's hessian_baseline_bench).
   bool hessian_baseline = true;
@@ -48,23 +48,24 @@ struct CropMissionOptions {
 
 /// One error-model snapshot written during the run.
 struct CropSnapshot {
-  std::string path;          ///< DIR/snapshots/snapshot_NNN.json (error_model::write_graph)
-  std::int64_t graph_id = 0; ///< covisibility_graph_t.graph_id it was taken from
-  std::int64_t utime = 0;    ///< [us]
+  std::string path;           ///< DIR/snapshots/snapshot_NNN.json (error_model::write_graph)
+  std::int64_t graph_id = 0;  ///< covisibility_graph_t.graph_id it was taken from
+  std::int64_t utime = 0;     ///< [us]
   int keyframes = 0;
   int edges = 0;
-  int dropped_edges = 0;     ///< edges whose features could not be computed (see CropGraphSample)
-  int dropped_keyframes = 0; ///< keyframes outside the graph's largest component (see CropGraphSample)
-  bool baseline = false;     ///< the snapshot carries the Hessian baseline
+  int dropped_edges = 0;  ///< edges whose features could not be computed (see CropGraphSample)
+  int dropped_keyframes =
+      0;                  ///< keyframes outside the graph's largest component (see CropGraphSample)
+  bool baseline = false;  ///< the snapshot carries the Hessian baseline
   std::string baseline_message;  ///< why not, when asked for
 };
 
 /// A keyframe of the final map with its ground truth.
 struct CropKeyframe {
   long id = 0;
-  std::int64_t utime = 0;                                      ///< [us]
-  Eigen::Isometry3d X_MC = Eigen::Isometry3d::Identity();      ///< SLAM estimate, map frame M
-  Eigen::Isometry3d X_WC = Eigen::Isometry3d::Identity();      ///< ground truth
+  std::int64_t utime = 0;                                          ///< [us]
+  Eigen::Isometry3d X_MC = Eigen::Isometry3d::Identity();          ///< SLAM estimate, map frame M
+  Eigen::Isometry3d X_WC = Eigen::Isometry3d::Identity();          ///< ground truth
   Eigen::Isometry3d X_WC_aligned = Eigen::Isometry3d::Identity();  ///< estimate on W (Sim3, metres)
 };
 
@@ -73,14 +74,14 @@ struct CropRunResult {
   /// Simulation figures (report.json): the same options give the same bytes, except
   /// `frames_per_second`, the one wall-time figure the report carries.
   nlohmann::json report;
-  nlohmann::json timing;    ///< wall-time figures (timing.json)
-  nlohmann::json graph;     ///< the final covisibility graph for the figure (graph.json)
+  nlohmann::json timing;  ///< wall-time figures (timing.json)
+  nlohmann::json graph;   ///< the final covisibility graph for the figure (graph.json)
   std::vector<CropKeyframe> keyframes;  ///< final map, by id
   std::vector<CropSnapshot> snapshots;
 };
 
-/// The whole crop mission (docs/architecture.md, data flows): the coverage plan of the area, the closed-
-/// loop flight through the gusts (sim/gusts GuidedPathFlight, flown first: no node depends
+/// The whole crop mission (docs/architecture.md, data flows): the coverage plan of the area, the
+/// closed- loop flight through the gusts (sim/gusts GuidedPathFlight, flown first: no node depends
 /// on it), then over DSAAM (in-process transport) the camera node rendering each image at
 /// the camera rate (sim/camera DownCamera) into gs/slam (slam::WireSlamNode), which
 /// publishes the keyframes and every snapshot_every keyframes (and at the end) the

@@ -21,7 +21,8 @@ namespace skyobs::mission {
 /// loop_closer), with the same names; CropSlamSettingsJson lists them.
 /// @throws std::invalid_argument "<path>: slam.<section>.<key>: ..." on an unknown key, a
 ///         malformed value or one SlamConfig::validate refuses.
-slam::SlamConfig LoadCropSlamConfig(const std::string& config_path, const slam::PinholeCamera& camera);
+slam::SlamConfig LoadCropSlamConfig(const std::string& config_path,
+                                    const slam::PinholeCamera& camera);
 
 /// The settings the `slam:` section can change, with their values in `config`, nested as in
 /// the section (report.json's `slam_settings`).

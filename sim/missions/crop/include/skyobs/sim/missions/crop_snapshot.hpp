@@ -22,8 +22,8 @@ struct CropGraphSampleResult {
   /// keyframes left out of the sample: outside the largest component of the covisibility
   /// graph once the dropped edges are gone
   int dropped_keyframes = 0;
-  bool ok = false;        ///< the sample is valid (error_model::validate)
-  std::string message;    ///< why not
+  bool ok = false;      ///< the sample is valid (error_model::validate)
+  std::string message;  ///< why not
   /// The Hessian baseline was computed (sample.baseline_sigma filled), or why not.
   bool baseline = false;
   std::string baseline_message;

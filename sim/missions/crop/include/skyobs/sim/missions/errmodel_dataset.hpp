@@ -17,12 +17,12 @@ struct ErrmodelDatasetOptions {
   /// evaluation groups the graphs by their area (the snapshot's "mission" field).
   std::vector<std::string> mission_files;
   int runs = 10;
-  std::uint64_t seed = 1;  ///< draws every run's overlap, radius and gust seed
+  std::uint64_t seed = 1;                       ///< draws every run's overlap, radius and gust seed
   double overlap_min = 0.3, overlap_max = 0.9;  ///< [-]
   double radius_min = 35.0, radius_max = 50.0;  ///< [m]
   /// [s] stop each flight then (a small dataset for tests); infinity: the whole coverage.
   double max_duration_s = std::numeric_limits<double>::infinity();
-  int snapshot_every = 100;  ///< [keyframes]
+  int snapshot_every = 100;      ///< [keyframes]
   bool hessian_baseline = true;  ///< snapshots carry the Hessian baseline (CropGraphSample)
   /// Runs flown at once, each on its own threads (a run's SLAM keeps one core busy, its
   /// camera about half of another). The graphs do not depend on it, byte for byte.
@@ -42,15 +42,15 @@ struct ErrmodelDatasetOptions {
 /// One run of the dataset.
 struct ErrmodelDatasetRun {
   int index = 0;
-  std::string area;          ///< the mission's name (its file's `mission` key)
+  std::string area;  ///< the mission's name (its file's `mission` key)
   std::string mission_file;
-  double overlap = 0.0;      ///< [-]
-  double turn_radius = 0.0;  ///< [m]
-  std::uint64_t seed = 0;    ///< the mission seed (gusts)
+  double overlap = 0.0;             ///< [-]
+  double turn_radius = 0.0;         ///< [m]
+  std::uint64_t seed = 0;           ///< the mission seed (gusts)
   std::vector<std::string> graphs;  ///< file names in out_dir
   int keyframes = 0;
-  double ate_rmse_m = 0.0;   ///< [m] NaN when the run's report has none
-  bool resumed = false;      ///< found done in out_dir, not flown again
+  double ate_rmse_m = 0.0;  ///< [m] NaN when the run's report has none
+  bool resumed = false;     ///< found done in out_dir, not flown again
 };
 
 /// The parameters of run `index` (the same whatever the number of runs, so a dataset can be

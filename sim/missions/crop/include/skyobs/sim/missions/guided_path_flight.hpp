@@ -7,11 +7,11 @@
 
 #include <Eigen/Core>
 
+#include "skyobs/firmware/aircraft_model.hpp"
 #include "skyobs/firmware/dubins.hpp"
+#include "skyobs/firmware/trajectory_executor.hpp"
 #include "skyobs/sim/gusts/gusty_path_flight.hpp"
 #include "skyobs/sim/gusts/von_karman_gusts.hpp"
-#include "skyobs/firmware/aircraft_model.hpp"
-#include "skyobs/firmware/trajectory_executor.hpp"
 
 namespace skyobs::mission {
 
@@ -43,31 +43,31 @@ struct GuidedFlightConfig {
 
 /// One guidance step of the flight, as the firmware's path follower saw it.
 struct TrackingSample {
-  double t = 0.0;               // [s]
+  double t = 0.0;                                 // [s]
   Eigen::Vector3d p_W = Eigen::Vector3d::Zero();  // [m] [ENU] true position
-  int segment = 0;              // [-] segment tracked
-  bool arc = false;             // that segment is a turn
-  double path_distance = 0.0;   // [m] progress along the path
-  double cross_track = 0.0;     // [m] signed, > 0 left of the segment
-  double altitude_error = 0.0;  // [m] > 0 above the path
-  double turn_radius = 0.0;     // [m] commanded (signed, +inf straight)
-  double p_in = 0.0;            // [W] commanded
+  int segment = 0;                                // [-] segment tracked
+  bool arc = false;                               // that segment is a turn
+  double path_distance = 0.0;                     // [m] progress along the path
+  double cross_track = 0.0;                       // [m] signed, > 0 left of the segment
+  double altitude_error = 0.0;                    // [m] > 0 above the path
+  double turn_radius = 0.0;                       // [m] commanded (signed, +inf straight)
+  double p_in = 0.0;                              // [W] commanded
 };
 
 /// Cross-track and altitude figures of a flight, over its guidance steps.
 struct TrackingStats {
-  int steps = 0;                    // [-] guidance steps while following the path
-  double cross_track_rms = 0.0;     // [m] over all steps
-  double straight_max = 0.0;        // [m] max |cross track| on straight segments
-  double turn_max = 0.0;            // [m] max |cross track| on arcs
-  double altitude_rms = 0.0;        // [m]
-  double altitude_max = 0.0;        // [m] max |altitude error|
-  int num_segments = 0;             // [-] of the path
-  int segments_reached = 0;         // [-] highest segment index tracked + 1
+  int steps = 0;                 // [-] guidance steps while following the path
+  double cross_track_rms = 0.0;  // [m] over all steps
+  double straight_max = 0.0;     // [m] max |cross track| on straight segments
+  double turn_max = 0.0;         // [m] max |cross track| on arcs
+  double altitude_rms = 0.0;     // [m]
+  double altitude_max = 0.0;     // [m] max |altitude error|
+  int num_segments = 0;          // [-] of the path
+  int segments_reached = 0;      // [-] highest segment index tracked + 1
   /// The segment index never went back, and it only ever moved past a segment (more than
   /// one per step) when that segment was shorter than twice a step's flight at V + 10 m/s.
   bool in_order = true;
-  bool complete = false;            // the path's end was passed
+  bool complete = false;  // the path's end was passed
 
   /// "cross-track rms 0.41 m, max 1.2 m on straight segments, max 2.9 m in turns;
   /// altitude rms 0.8 m, max 2.6 m; 187/187 segments in order, complete".
@@ -76,8 +76,8 @@ struct TrackingStats {
 
 /// A flight through the von Karman gusts with the path follower in the loop.
 struct GuidedFlight {
-  std::vector<FlightSample> samples;   // camera mount poses at the requested rate
-  std::vector<TrackingSample> track;   // one per guidance step
+  std::vector<FlightSample> samples;  // camera mount poses at the requested rate
+  std::vector<TrackingSample> track;  // one per guidance step
   TrackingStats stats;
 };
 
