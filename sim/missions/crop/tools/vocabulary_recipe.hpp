@@ -1,8 +1,10 @@
 // SPDX-License-Identifier: MIT
 // How the crop mission's ORB vocabulary (data/orb_vocabulary.bin) is made: the descriptors
-// of images rendered by sim/camera over a crop-field area of its own (ground seed 303; the
-// tests and missions fly seed 101 and the mission seeds), trained with a fixed seed. Shared
-// by the slam_train_vocabulary tool and the test that checks the committed file.
+// of images rendered by sim/camera over the crop-field area of ground seed 303, trained with
+// a fixed seed. The tests fly seed 101; of the missions, crop_ring.yaml flies this same
+// area, so the ring's place recognition sees words learnt from its own ground (the other
+// four areas are unseen by the vocabulary). Shared by the slam_train_vocabulary tool and the
+// test that checks the committed file.
 #pragma once
 
 #include <cmath>
@@ -15,7 +17,7 @@
 
 namespace skyobs::slam::vocabulary_recipe {
 
-constexpr std::uint64_t kGroundSeed = 303;  // an area no test or loop flies over
+constexpr std::uint64_t kGroundSeed = 303;  // the ring mission's area (see above)
 
 /// Descriptors of a rows x cols grid of views 80 m apart, at 130-170 m, each turned by a
 /// different yaw (golden-angle steps) so that the words see every orientation of the rows.
