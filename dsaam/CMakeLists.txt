@@ -5,7 +5,7 @@
 skyobs_add_library(dsaam ALIAS dsaam::dsaam
   SOURCES
     src/node.cpp src/topology.cpp src/signal.cpp src/executor.cpp src/system.cpp src/tap.cpp
-    src/log.cpp
+    src/log.cpp src/identity.cpp src/envelope.cpp
     transports/inproc/src/inproc_transport.cpp
   PUBLIC_DEPS Threads::Threads)
 target_include_directories(dsaam PUBLIC
@@ -13,6 +13,15 @@ target_include_directories(dsaam PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/transports/inproc/include>
   $<INSTALL_INTERFACE:include>)
 set_target_properties(dsaam PROPERTIES EXPORT_NAME dsaam)
+# The envelope's header (dsaam.header_t) is an LCM type: lcm-gen's C++ is header-only, so
+# the library includes it (and LCM's lcm_coretypes.h) without linking LCM, and neither
+# appears in its public headers or its installed package.
+skyobs_lcm_library(dsaam_wire_types FILES types/header_t.lcm)
+add_dependencies(dsaam dsaam_wire_types_gen)
+target_include_directories(dsaam SYSTEM PRIVATE
+  $<BUILD_INTERFACE:${CMAKE_CURRENT_BINARY_DIR}/lcmgen/cpp>
+  $<BUILD_INTERFACE:$<TARGET_PROPERTY:PkgConfig::LCM,INTERFACE_INCLUDE_DIRECTORIES>>)
+set_source_files_properties(src/envelope.cpp PROPERTIES COMPILE_OPTIONS -fno-strict-aliasing)
 
 add_subdirectory(transports/lcm)
 if(SKYOBS_WITH_DDS)

@@ -1,6 +1,6 @@
 # SPDX-License-Identifier: MIT
 skyobs_add_test(dsaam_test
-  SOURCES node_test.cpp contract_test.cpp manual_node_test.cpp log_test.cpp
+  SOURCES node_test.cpp contract_test.cpp manual_node_test.cpp log_test.cpp envelope_test.cpp
   DEPS dsaam::dsaam GTest::gmock
   LABELS unit SANITIZED)
 
@@ -16,8 +16,8 @@ skyobs_add_test(dsaam_apps_test
 target_compile_definitions(dsaam_apps_test PRIVATE SKYOBS_BIN="$<TARGET_FILE:skyobs>")
 add_dependencies(dsaam_apps_test skyobs)
 
-skyobs_add_test(dsaam_lcm_wire_test
-  SOURCES lcm_wire_test.cpp
+skyobs_add_test(dsaam_lcm_fault_injector_test
+  SOURCES lcm_fault_injector_test.cpp
   DEPS dsaam::lcm GTest::gmock
   LABELS unit SANITIZED)
 
@@ -56,7 +56,7 @@ if(SKYOBS_WITH_DDS AND TARGET dsaam::dds)
   skyobs_add_executable(dds_node SOURCES dds_node.cpp DEPS dsaam::apps dsaam::dds CLI11::CLI11)
   skyobs_add_test(dsaam_dds_test
     SOURCES dds_test.cpp
-    DEPS dsaam::apps dsaam::dds dsaam::lcm dsaam_dds_types GTest::gmock
+    DEPS dsaam::apps dsaam::dds dsaam_dds_types GTest::gmock
     LABELS integration dds
     TIMEOUT 300)
   target_compile_definitions(dsaam_dds_test PRIVATE DDS_NODE_BIN="$<TARGET_FILE:dds_node>"
@@ -74,7 +74,7 @@ endif()
 # for the whole executable, so that roscore starts (~3 s) and stops (~3 s) once.
 if(TARGET dsaam::ros1)
   skyobs_add_executable(dsaam_ros1_test SOURCES ros1_test.cpp
-    DEPS dsaam::apps dsaam::ros1 dsaam::lcm dsaam_ros1_roscpp GTest::gmock GTest::gtest
+    DEPS dsaam::apps dsaam::ros1 dsaam_ros1_roscpp GTest::gmock GTest::gtest
          GTest::gtest_main Threads::Threads)
   target_compile_definitions(dsaam_ros1_test PRIVATE SKYOBS_BIN="$<TARGET_FILE:skyobs>")
   add_dependencies(dsaam_ros1_test skyobs)

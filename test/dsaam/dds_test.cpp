@@ -27,7 +27,7 @@
 #include "dsaam/apps/synthetic.hpp"
 #include "dsaam/apps/topology_spec.hpp"
 #include "dsaam/dds/dds_config.hpp"
-#include "dsaam/lcm/wire.hpp"
+#include "dsaam/identity.hpp"
 #include "dsaam/system.hpp"
 #include "dsaam_dds.h"  // after dds/dds.h
 
@@ -297,7 +297,7 @@ TEST(DdsRejectTest, StrangersSamplesAreRejectedAndNeverConsumed) {
       declare_synthetic_node(nodes.emplace_back(n.name), spec, states.emplace_back());
       nodes.back().declare(b);
     }
-    topology_id = dsaam::lcm::topology_id(b.build());
+    topology_id = dsaam::topology_id(b.build());
   }
   const std::string d = domain();
   const pid_t forger = fork();
@@ -323,11 +323,11 @@ TEST(DdsRejectTest, StrangersSamplesAreRejectedAndNeverConsumed) {
     const auto until = std::chrono::steady_clock::now() + std::chrono::seconds(60);  // or killed
     while (std::chrono::steady_clock::now() < until) {
       e.topology_id = topology_id ^ 1;  // another topology
-      e.source_id = dsaam::lcm::hash_name("a");
+      e.source_id = dsaam::hash_name("a");
       const dds_return_t rc = dds_write(w, &e);
       if (rc != DDS_RETCODE_OK) std::fprintf(stderr, "forger: %s\n", dds_strretcode(rc));
       e.topology_id = topology_id;  // this topology, a stranger
-      e.source_id = dsaam::lcm::hash_name("mallory");
+      e.source_id = dsaam::hash_name("mallory");
       dds_write(w, &e);
       std::this_thread::sleep_for(std::chrono::milliseconds(2));
     }

@@ -16,8 +16,9 @@
 #include <thread>
 #include <vector>
 
+#include "dsaam/envelope.hpp"
+#include "dsaam/identity.hpp"
 #include "dsaam/lcm/lcm_transport.hpp"
-#include "dsaam/lcm/wire.hpp"
 #include "dsaam/node.hpp"
 
 namespace {
@@ -71,7 +72,7 @@ TEST(LcmSinkTest, RejectsForgedDatagramsAndConsumesOnlyValidOnes) {
   a.declare(tb);
   b.declare(tb);
   const dsaam::Topology topo = tb.build();
-  const std::uint64_t topo_id = dsaam::lcm::topology_id(topo);
+  const std::uint64_t topo_id = dsaam::topology_id(topo);
 
   dsaam::lcm::LcmOptions lo;
   lo.url = url;
@@ -93,7 +94,7 @@ TEST(LcmSinkTest, RejectsForgedDatagramsAndConsumesOnlyValidOnes) {
     }
   });
   auto send = [&](std::int64_t seq, Time t, Time next, std::int64_t value,
-                  std::uint64_t source = dsaam::lcm::hash_name("a"), std::uint64_t topology = 0) {
+                  std::uint64_t source = dsaam::hash_name("a"), std::uint64_t topology = 0) {
     dsaam::Message m;
     m.t = t;
     m.next = next;
@@ -103,17 +104,17 @@ TEST(LcmSinkTest, RejectsForgedDatagramsAndConsumesOnlyValidOnes) {
     p->value = value;
     m.payload = p;
     std::vector<std::uint8_t> d;
-    dsaam::lcm::encode_data(dsaam::codec_for<dsaam::synthetic_t>(), m, source,
-                            topology ? topology : topo_id, d);
+    dsaam::encode_data(dsaam::codec_for<dsaam::synthetic_t>(), m, source,
+                       topology ? topology : topo_id, d);
     lcm_publish(l, "a/x", d.data(), static_cast<unsigned>(d.size()));
     std::this_thread::sleep_for(std::chrono::milliseconds(40));
   };
   std::this_thread::sleep_for(std::chrono::milliseconds(100));  // barrier
   const std::uint8_t junk[] = {1, 2, 3, 4, 5};
-  lcm_publish(l, "a/x", junk, sizeof junk);                     // malformed
-  send(0, 0, 1, 666, dsaam::lcm::hash_name("mallory"));         // unknown source
-  send(0, 0, 1, 667, dsaam::lcm::hash_name("a"), topo_id + 1);  // another topology
-  send(10, 10, 11, 668);                                        // beyond the buffer
+  lcm_publish(l, "a/x", junk, sizeof junk);                // malformed
+  send(0, 0, 1, 666, dsaam::hash_name("mallory"));         // unknown source
+  send(0, 0, 1, 667, dsaam::hash_name("a"), topo_id + 1);  // another topology
+  send(10, 10, 11, 668);                                   // beyond the buffer
   send(1, 7, 8, 669);  // out of order, and breaks the contract: #1 must be at t=1
   send(0, 0, 1, 100);  // the real #0: #1 above is now checked and rejected
   send(1, 1, 2, 101);
@@ -167,7 +168,7 @@ TEST(LcmSinkTest, LostCreditIsSentAgainWhileTheSinkWaits) {
   a.declare(tb);
   b.declare(tb);
   const dsaam::Topology topo = tb.build();
-  const std::uint64_t topo_id = dsaam::lcm::topology_id(topo);
+  const std::uint64_t topo_id = dsaam::topology_id(topo);
   dsaam::lcm::LcmOptions lo;
   lo.url = url;
   lo.start_timeout_s = 5;
@@ -215,8 +216,8 @@ TEST(LcmSinkTest, LostCreditIsSentAgainWhileTheSinkWaits) {
     p->utime = seq;
     m.payload = p;
     std::vector<std::uint8_t> d;
-    dsaam::lcm::encode_data(dsaam::codec_for<dsaam::synthetic_t>(), m, dsaam::lcm::hash_name("a"),
-                            topo_id, d);
+    dsaam::encode_data(dsaam::codec_for<dsaam::synthetic_t>(), m, dsaam::hash_name("a"), topo_id,
+                       d);
     lcm_publish(l, flow.c_str(), d.data(), static_cast<unsigned>(d.size()));
   };
   std::this_thread::sleep_for(std::chrono::milliseconds(100));  // barrier
@@ -265,7 +266,7 @@ TEST(LcmSinkTest, PeerAbortStopsTheNodeWithItsReason) {
   lcm_t* l = lcm_create(url.c_str());
   ASSERT_NE(l, nullptr);
   for (int i = 0; i < 100 && error.empty(); ++i) {
-    publish_hello(l, dsaam::lcm::topology_id(topo),
+    publish_hello(l, dsaam::topology_id(topo),
                   i < 20 ? dsaam::hello_t::PHASE_RUNNING : dsaam::hello_t::PHASE_ABORTED,
                   "sensor exploded");
     std::this_thread::sleep_for(std::chrono::milliseconds(10));

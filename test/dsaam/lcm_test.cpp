@@ -26,7 +26,7 @@
 #include <set>
 
 #include "dsaam/apps/topology_spec.hpp"
-#include "dsaam/lcm/wire.hpp"
+#include "dsaam/envelope.hpp"
 
 namespace {
 
@@ -253,9 +253,9 @@ TEST(LcmLoggerTest, LcmLoggerRecordsEveryFlowDecodableAsItsType) {
         dsaam::planet_vec2_t v;
         const int n = v.decode(e->data, 0, static_cast<int>(e->datalen));
         EXPECT_GT(n, 0) << ch;
-        const auto d = dsaam::lcm::decode_data(dsaam::codec_for<dsaam::planet_vec2_t>(),
-                                               static_cast<const std::uint8_t*>(e->data),
-                                               static_cast<std::size_t>(e->datalen));
+        const auto d = dsaam::decode_data(dsaam::codec_for<dsaam::planet_vec2_t>(),
+                                          static_cast<const std::uint8_t*>(e->data),
+                                          static_cast<std::size_t>(e->datalen));
         EXPECT_TRUE(d.ok) << d.error;
         EXPECT_EQ(d.message.t, v.utime);
         utimes[ch].insert(v.utime);

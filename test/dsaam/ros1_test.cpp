@@ -35,7 +35,7 @@
 #include "dsaam/apps/planets.hpp"
 #include "dsaam/apps/synthetic.hpp"
 #include "dsaam/apps/topology_spec.hpp"
-#include "dsaam/lcm/wire.hpp"
+#include "dsaam/identity.hpp"
 #include "dsaam/ros1/ros1_transport.hpp"
 #include "dsaam/system.hpp"
 #include "dsaam_ros1/Envelope.h"
@@ -438,7 +438,7 @@ TEST(Ros1RejectTest, StrangersMessagesAreRejectedAndNeverConsumed) {
       declare_synthetic_node(nodes.emplace_back(n.name), spec, states.emplace_back());
       nodes.back().declare(b);
     }
-    topology_id = dsaam::lcm::topology_id(b.build());
+    topology_id = dsaam::topology_id(b.build());
   }
   const std::string space = ns();
   const pid_t forger = fork();
@@ -455,10 +455,10 @@ TEST(Ros1RejectTest, StrangersMessagesAreRejectedAndNeverConsumed) {
     const auto until = Clock::now() + std::chrono::seconds(60);  // or killed
     while (Clock::now() < until && ros::ok()) {
       e.topology_id = topology_id ^ 1;  // another topology
-      e.source_id = dsaam::lcm::hash_name("a");
+      e.source_id = dsaam::hash_name("a");
       pub.publish(e);
       e.topology_id = topology_id;  // this topology, a stranger
-      e.source_id = dsaam::lcm::hash_name("mallory");
+      e.source_id = dsaam::hash_name("mallory");
       pub.publish(e);
       std::this_thread::sleep_for(std::chrono::milliseconds(2));
     }

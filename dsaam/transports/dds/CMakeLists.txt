@@ -17,12 +17,12 @@ add_library(dsaam_dds_types STATIC)
 target_link_libraries(dsaam_dds_types PRIVATE dsaam_dds_idl PUBLIC CycloneDDS::ddsc)
 target_include_directories(dsaam_dds_types PUBLIC ${CMAKE_CURRENT_BINARY_DIR})
 
-# The topology id and node ids are LCM's (dsaam/lcm/wire.hpp), so both transports agree.
+# The topology id and node ids are DSAAM's (dsaam/identity.hpp), so every transport agrees.
 skyobs_add_library(dsaam_dds ALIAS dsaam::dds
   SOURCES src/dds_config.cpp src/dds_transport.cpp
   INCLUDE ${CMAKE_CURRENT_SOURCE_DIR}/include
   PUBLIC_DEPS dsaam::dsaam
-  PRIVATE_DEPS dsaam::lcm dsaam_dds_types CycloneDDS::ddsc)
+  PRIVATE_DEPS dsaam_dds_types CycloneDDS::ddsc)
 add_dependencies(dsaam_dds dsaam_dds_idl_generate)
 
 if(SKYOBS_BUILD_BENCH)

@@ -30,10 +30,10 @@ target_include_directories(dsaam_ros1_roscpp SYSTEM INTERFACE ${roscpp_INCLUDE_D
                                                                ${_dsaam_ros1_gen})
 target_link_libraries(dsaam_ros1_roscpp INTERFACE ${roscpp_LIBRARIES})
 
-# The topology id and node ids are LCM's (dsaam/lcm/wire.hpp), so all transports agree.
+# The topology id and node ids are DSAAM's (dsaam/identity.hpp), so every transport agrees.
 skyobs_add_library(dsaam_ros1 ALIAS dsaam::ros1
   SOURCES src/ros1_transport.cpp
   INCLUDE ${CMAKE_CURRENT_SOURCE_DIR}/include
   PUBLIC_DEPS dsaam::dsaam
-  PRIVATE_DEPS dsaam::lcm dsaam_ros1_roscpp)
+  PRIVATE_DEPS dsaam_ros1_roscpp)
 add_dependencies(dsaam_ros1 dsaam_ros1_msgs)

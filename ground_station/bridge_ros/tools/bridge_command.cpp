@@ -24,10 +24,9 @@
 #include <vector>
 
 #include <CLI/CLI.hpp>
-#include <dsaam/header_t.hpp>
 
+#include "dsaam/envelope.hpp"
 #include "dsaam/lcm/udpm_receiver.hpp"
-#include "dsaam/lcm/wire.hpp"
 
 #include "skyobs/bridge_ros/cloud_view.hpp"
 #include "skyobs/mission/cloud_config.hpp"
@@ -78,11 +77,8 @@ class Bridge {
   // Over LCM, DSAAM's transport may send a message again (until its sink acknowledges
   // it): a datagram whose (channel, seq), from its DSAAM header, was seen is skipped.
   void Feed(const std::string& channel, const std::uint8_t* data, std::size_t size) {
-    const std::size_t header = dsaam::lcm::header_size();
-    dsaam::header_t h;
-    if (size >= header && h.decode(data, static_cast<int>(size - header),
-                                   static_cast<int>(header)) == static_cast<int>(header)) {
-      if (!seen_[channel].insert(h.seq).second) {
+    if (const auto h = dsaam::read_header(data, size)) {
+      if (!seen_[channel].insert(h->seq).second) {
         ++duplicates_;
         return;
       }

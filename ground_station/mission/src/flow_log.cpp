@@ -8,9 +8,8 @@
 #include <stdexcept>
 #include <tuple>
 
-#include <dsaam/header_t.hpp>
-
-#include "dsaam/lcm/wire.hpp"
+#include "dsaam/envelope.hpp"
+#include "dsaam/identity.hpp"
 
 namespace skyobs::mission {
 namespace {
@@ -47,7 +46,7 @@ void Sort(const std::map<std::string, std::size_t>& index, std::vector<LogEvent>
 
 FlowRecorder::FlowRecorder(const dsaam::Topology& topology)
     : topology_(topology),
-      topology_id_(dsaam::lcm::topology_id(topology)),
+      topology_id_(dsaam::topology_id(topology)),
       flow_index_(FlowIndex(topology)) {}
 
 void FlowRecorder::Record(const std::string& flow, const dsaam::Message& m) {
@@ -56,7 +55,7 @@ void FlowRecorder::Record(const std::string& flow, const dsaam::Message& m) {
   e.utime = m.t;
   e.channel = flow;
   e.seq = m.seq;
-  dsaam::lcm::encode_data(*f.codec, m, dsaam::lcm::hash_name(f.source), topology_id_, e.data);
+  dsaam::encode_data(*f.codec, m, dsaam::hash_name(f.source), topology_id_, e.data);
   std::lock_guard<std::mutex> lock(mu_);
   events_.push_back(std::move(e));
 }
@@ -99,7 +98,6 @@ std::vector<LogEvent> ReadLcmLog(const std::string& path) {
       lcm_eventlog_create(path.c_str(), "r"), lcm_eventlog_destroy);
   if (!log) throw std::runtime_error(path + ": cannot open the LCM log");
   std::vector<LogEvent> events;
-  const std::size_t header = dsaam::lcm::header_size();
   while (lcm_eventlog_event_t* le = lcm_eventlog_read_next_event(log.get())) {
     LogEvent e;
     e.utime = le->timestamp;
@@ -108,13 +106,12 @@ std::vector<LogEvent> ReadLcmLog(const std::string& path) {
     e.data.assign(bytes, bytes + le->datalen);
     const std::int64_t num = le->eventnum;
     lcm_eventlog_free_event(le);
-    dsaam::header_t h;
-    if (e.data.size() < header || h.decode(e.data.data(), static_cast<int>(e.data.size() - header),
-                                           static_cast<int>(header)) != static_cast<int>(header)) {
+    const auto h = dsaam::read_header(e.data.data(), e.data.size());
+    if (!h) {
       throw std::runtime_error(path + ": event " + std::to_string(num) + " on '" + e.channel +
                                "' has no DSAAM header (not a skyobs mission log?)");
     }
-    e.seq = static_cast<std::uint64_t>(h.seq);
+    e.seq = static_cast<std::uint64_t>(h->seq);
     events.push_back(std::move(e));
   }
   return events;

@@ -8,7 +8,7 @@
 #include <set>
 #include <stdexcept>
 
-#include "dsaam/lcm/wire.hpp"
+#include "dsaam/identity.hpp"
 #include "dsaam/log.hpp"
 #include "dsaam_dds.h"
 
@@ -187,7 +187,7 @@ class DdsInputPort final : public InputPort {
 };
 
 DdsTransport::DdsTransport(std::string node, DdsOptions options)
-    : node_(std::move(node)), opt_(std::move(options)), node_id_(lcm::hash_name(node_)) {
+    : node_(std::move(node)), opt_(std::move(options)), node_id_(hash_name(node_)) {
   const std::string config = cyclone_config(opt_);
   domain_ = dds_create_domain(static_cast<dds_domainid_t>(opt_.domain), config.c_str());
   if (domain_ < 0)
@@ -220,7 +220,7 @@ void DdsTransport::notify() {
 }
 
 void DdsTransport::connect(const Topology& topology) {
-  topology_ = lcm::topology_id(topology);
+  topology_ = topology_id(topology);
   // Every reader wakes the node's thread when a sample arrives (on Cyclone's thread).
   const std::unique_ptr<dds_listener_t, void (*)(dds_listener_t*)> listener(
       dds_create_listener(this), &dds_delete_listener);
@@ -264,7 +264,7 @@ void DdsTransport::connect(const Topology& topology) {
       i->flow = &f;
       i->queue = static_cast<std::int64_t>(me->queue);
       i->expected_t = f.start;
-      i->source_id = lcm::hash_name(f.source);
+      i->source_id = hash_name(f.source);
       i->topology = topology_;
       i->transport = this;
       // Only the source's samples enter the reader's cache: a stranger's samples (another

@@ -1,10 +1,10 @@
 // SPDX-License-Identifier: MIT
-// libFuzzer target: any bytes through the flow-datagram decoder of the LCM transport
-// (the path every received datagram takes). Build with -DDSAAM_FUZZ=ON and clang.
+// libFuzzer target: any bytes through the envelope decoder of DSAAM's core (the
+// path every LCM datagram a node receives takes). Build with -DDSAAM_FUZZ=ON and clang.
 #include <cstddef>
 #include <cstdint>
 
-#include "dsaam/lcm/wire.hpp"
+#include "dsaam/envelope.hpp"
 
 namespace {
 struct Payload {
@@ -14,7 +14,7 @@ struct Payload {
 }  // namespace
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
-  const auto r = dsaam::lcm::decode_data(dsaam::codec_for<Payload>(), data, size);
+  const auto r = dsaam::decode_data(dsaam::codec_for<Payload>(), data, size);
   if (r.ok && (r.message.next <= r.message.t || !r.message.payload)) __builtin_trap();
   return 0;
 }

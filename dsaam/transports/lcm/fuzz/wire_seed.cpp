@@ -6,7 +6,7 @@
 #include <string>
 #include <vector>
 
-#include "dsaam/lcm/wire.hpp"
+#include "dsaam/envelope.hpp"
 
 namespace {
 struct Payload {
@@ -27,7 +27,7 @@ int main(int argc, char** argv) {
     m.seq = static_cast<std::uint64_t>(i);
     m.payload = std::make_shared<Payload>(Payload{1.0 * i, -2.0, i});
     std::vector<std::uint8_t> d;
-    dsaam::lcm::encode_data(dsaam::codec_for<Payload>(), m, 11, 22, d);
+    dsaam::encode_data(dsaam::codec_for<Payload>(), m, 11, 22, d);
     const std::string path = std::string(argv[1]) + "/seed" + std::to_string(i);
     FILE* f = std::fopen(path.c_str(), "wb");
     if (!f) return 1;

@@ -9,8 +9,9 @@
 #include <dsaam/hello_t.hpp>
 #include <stdexcept>
 
+#include "dsaam/envelope.hpp"
 #include "dsaam/error.hpp"
-#include "dsaam/lcm/wire.hpp"
+#include "dsaam/identity.hpp"
 #include "dsaam/log.hpp"
 
 namespace dsaam::lcm {

@@ -11,7 +11,7 @@
 #include <set>
 #include <stdexcept>
 
-#include "dsaam/lcm/wire.hpp"
+#include "dsaam/identity.hpp"
 #include "dsaam/log.hpp"
 #include "dsaam_ros1/Ack.h"
 #include "dsaam_ros1/Envelope.h"
@@ -176,7 +176,7 @@ class RosInputPort final : public InputPort {
 };
 
 RosTransport::RosTransport(std::string node, RosOptions options)
-    : node_(std::move(node)), opt_(std::move(options)), node_id_(lcm::hash_name(node_)) {
+    : node_(std::move(node)), opt_(std::move(options)), node_id_(hash_name(node_)) {
   if (!valid_namespace(opt_.ns))
     throw std::invalid_argument("ROS namespace '" + opt_.ns +
                                 "': expected a letter, then letters, digits or '_'");
@@ -228,7 +228,7 @@ std::string RosTransport::where() const {
 }
 
 void RosTransport::connect(const Topology& topology) {
-  topology_ = lcm::topology_id(topology);
+  topology_ = topology_id(topology);
   ros::NodeHandle& nh = *ros_->nh;
   const ros::TransportHints nodelay = ros::TransportHints().tcpNoDelay();
   const std::string ns = ros_->ns;
@@ -273,7 +273,7 @@ void RosTransport::connect(const Topology& topology) {
       in.flow = &f;
       in.queue = static_cast<std::int64_t>(f.sinks[k].queue);
       in.expected_t = f.start;
-      in.source_id = lcm::hash_name(f.source);
+      in.source_id = hash_name(f.source);
       peers.insert(f.source);
       source_peers_.push_back(f.source);
       in.ack_pub = nh.advertise<dsaam_ros1::Ack>(ack_topic, 0, track(in.ack_subscribers, true),

@@ -13,8 +13,8 @@
 #include <skyobs/wind_sample_t.hpp>
 
 #include "dsaam/codec.hpp"
+#include "dsaam/envelope.hpp"
 #include "dsaam/error.hpp"
-#include "dsaam/lcm/wire.hpp"
 #include "dsaam/system.hpp"
 #include "skyobs/sim/missions/cloud_mission.hpp"
 
@@ -33,8 +33,8 @@ std::vector<Recorded> Collect(const std::vector<LogEvent>& log, const std::strin
   std::vector<Recorded> out;
   for (const LogEvent& e : log) {
     if (e.channel != channel) continue;
-    const dsaam::lcm::DecodedData d =
-        dsaam::lcm::decode_data(dsaam::codec_for<T>(), e.data.data(), e.data.size());
+    const dsaam::DecodedData d =
+        dsaam::decode_data(dsaam::codec_for<T>(), e.data.data(), e.data.size());
     if (!d.ok) {
       throw std::invalid_argument("replay: recorded '" + channel + "' at utime " +
                                   std::to_string(e.utime) + ": " + d.error);
@@ -43,7 +43,7 @@ std::vector<Recorded> Collect(const std::vector<LogEvent>& log, const std::strin
     r.t = d.message.t;
     r.next = d.message.next;
     r.payload = d.message.payload;
-    r.bytes.assign(e.data.begin(), e.data.end() - dsaam::lcm::header_size());
+    r.bytes.assign(e.data.begin(), e.data.end() - dsaam::header_size());
     out.push_back(std::move(r));
   }
   return out;

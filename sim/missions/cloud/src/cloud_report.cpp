@@ -15,7 +15,7 @@
 #include <skyobs/wind_sample_t.hpp>
 
 #include "dsaam/codec.hpp"
-#include "dsaam/lcm/wire.hpp"
+#include "dsaam/envelope.hpp"
 #include "skyobs/firmware/aircraft_model.hpp"
 #include "skyobs/planner/fleet_planner.hpp"
 
@@ -27,8 +27,8 @@ constexpr double kSecondsPerMicrosecond = 1e-6;
 
 template <class T>
 T Decode(const LogEvent& e) {
-  const dsaam::lcm::DecodedData d =
-      dsaam::lcm::decode_data(dsaam::codec_for<T>(), e.data.data(), e.data.size());
+  const dsaam::DecodedData d =
+      dsaam::decode_data(dsaam::codec_for<T>(), e.data.data(), e.data.size());
   if (!d.ok) {
     throw std::invalid_argument("cloud report: event on '" + e.channel + "' at utime " +
                                 std::to_string(e.utime) + ": " + d.error);

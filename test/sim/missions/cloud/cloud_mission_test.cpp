@@ -9,7 +9,8 @@
 #include <skyobs/wind_sample_t.hpp>
 
 #include "dsaam/codec.hpp"
-#include "dsaam/lcm/wire.hpp"
+#include "dsaam/envelope.hpp"
+#include "dsaam/identity.hpp"
 #include "skyobs/mission/cloud_config.hpp"
 #include "skyobs/sim/missions/cloud_mission.hpp"
 #include "skyobs/sim/missions/cloud_replay.hpp"
@@ -135,15 +136,15 @@ TEST_F(CloudMissionTest, ReplayNamesTheFirstDifference) {
   for (LogEvent& e : log) {
     if (e.channel != "firmware1/wind_sample" || e.utime != 5000000) continue;
     const auto& codec = dsaam::codec_for<wind_sample_t>();
-    dsaam::lcm::DecodedData d = dsaam::lcm::decode_data(codec, e.data.data(), e.data.size());
+    dsaam::DecodedData d = dsaam::decode_data(codec, e.data.data(), e.data.size());
     ASSERT_TRUE(d.ok) << d.error;
     auto s = std::make_shared<wind_sample_t>(
         *static_cast<const wind_sample_t*>(d.message.payload.get()));
     s->wind_W[2] += 1.0;
     d.message.payload = s;
     e.data.clear();
-    dsaam::lcm::encode_data(codec, d.message, dsaam::lcm::hash_name("firmware1"),
-                            dsaam::lcm::topology_id(topology), e.data);
+    dsaam::encode_data(codec, d.message, dsaam::hash_name("firmware1"),
+                       dsaam::topology_id(topology), e.data);
     changed = true;
   }
   ASSERT_TRUE(changed);

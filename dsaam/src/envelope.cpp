@@ -1,43 +1,47 @@
 // SPDX-License-Identifier: MIT
-#include "dsaam/lcm/wire.hpp"
+#include "dsaam/envelope.hpp"
 
-#include <zlib.h>
-
+#include <array>
 #include <dsaam/header_t.hpp>
 #include <exception>
 #include <string>
 
-namespace dsaam::lcm {
-
-std::uint64_t hash_name(const std::string& name) {
-  std::uint64_t h = 14695981039346656037ull;
-  for (unsigned char c : name) h = (h ^ c) * 1099511628211ull;
-  return h;
-}
-
-std::uint64_t topology_id(const Topology& topology) {
-  std::string s;
-  for (const auto& n : topology.nodes()) s += "node " + n + "\n";
-  for (const auto& f : topology.flows()) {
-    s += "flow " + f.name + " from " + f.source + " start " + std::to_string(f.start) + " " +
-         to_string(f.type) + " type " + (f.codec ? f.codec->type_name : "?") + " " +
-         std::to_string(f.codec ? f.codec->fingerprint : 0) + " to";
-    for (const auto& k : f.sinks) s += " " + k.node + ":" + std::to_string(k.queue);
-    s += "\n";
-  }
-  return hash_name(s);
-}
+namespace dsaam {
 
 namespace {
+
+// CRC-32 (IEEE 802.3, reflected, as zlib's crc32()): `crc` is the CRC of what came before,
+// 0 to start. Computed here so that the DSAAM library needs no compression library.
+std::uint32_t crc32(std::uint32_t crc, const std::uint8_t* p, std::size_t n) {
+  static const std::array<std::uint32_t, 256> table = [] {
+    std::array<std::uint32_t, 256> t{};
+    for (std::uint32_t i = 0; i < 256; ++i) {
+      std::uint32_t c = i;
+      for (int k = 0; k < 8; ++k) c = (c & 1) ? 0xEDB88320u ^ (c >> 1) : c >> 1;
+      t[i] = c;
+    }
+    return t;
+  }();
+  crc = ~crc;
+  for (std::size_t i = 0; i < n; ++i) crc = table[(crc ^ p[i]) & 0xFFu] ^ (crc >> 8);
+  return ~crc;
+}
+
 // CRC-32 of the payload and every header field but the CRC itself: any flipped bit of the
-// datagram is caught (the LCM fingerprint covers the header's type).
-std::int32_t datagram_crc(const std::uint8_t* payload, std::size_t n, const header_t& h) {
-  uLong crc = crc32(0L, payload, static_cast<uInt>(n));
+// envelope is caught (the LCM fingerprint covers the header's type).
+std::int32_t envelope_crc(const std::uint8_t* payload, std::size_t n, const header_t& h) {
+  std::uint32_t crc = crc32(0, payload, n);
   const std::int64_t fields[] = {h.utime,     h.next_utime,  h.seq,
                                  h.source_id, h.topology_id, h.payload_size};
-  crc = crc32(crc, reinterpret_cast<const Bytef*>(fields), sizeof fields);
+  crc = crc32(crc, reinterpret_cast<const std::uint8_t*>(fields), sizeof fields);
   return static_cast<std::int32_t>(crc);
 }
+
+bool decode_header(const std::uint8_t* data, std::size_t len, header_t& h) {
+  const std::size_t hs = header_size();
+  return len >= hs && h.decode(data + (len - hs), 0, static_cast<int>(hs)) == static_cast<int>(hs);
+}
+
 }  // namespace
 
 std::size_t header_size() {
@@ -57,7 +61,7 @@ void encode_data(const Codec& codec, const Message& m, std::uint64_t source_id,
   h.source_id = static_cast<std::int64_t>(source_id);
   h.topology_id = static_cast<std::int64_t>(topology);
   h.payload_size = static_cast<std::int32_t>(payload_size);
-  h.payload_crc = datagram_crc(out.data() + start, payload_size, h);
+  h.payload_crc = envelope_crc(out.data() + start, payload_size, h);
   const std::size_t hs = header_size();
   out.resize(out.size() + hs);
   h.encode(out.data() + start + payload_size, 0, static_cast<int>(hs));
@@ -72,7 +76,7 @@ DecodedData decode_data(const Codec& codec, const std::uint8_t* data, std::size_
     return d;
   }
   header_t h;
-  if (h.decode(data + (len - hs), 0, static_cast<int>(hs)) != static_cast<int>(hs)) {
+  if (!decode_header(data, len, h)) {
     d.error = "no valid DSAAM header at the end of the datagram (fingerprint mismatch)";
     return d;
   }
@@ -82,7 +86,7 @@ DecodedData decode_data(const Codec& codec, const std::uint8_t* data, std::size_
               std::to_string(payload_size);
     return d;
   }
-  if (datagram_crc(data, payload_size, h) != h.payload_crc) {
+  if (envelope_crc(data, payload_size, h) != h.payload_crc) {
     d.error = "CRC mismatch (corrupted datagram)";
     return d;
   }
@@ -116,4 +120,17 @@ DecodedData decode_data(const Codec& codec, const std::uint8_t* data, std::size_
   return d;
 }
 
-}  // namespace dsaam::lcm
+std::optional<EnvelopeHeader> read_header(const std::uint8_t* data, std::size_t len) {
+  header_t h;
+  if (!decode_header(data, len, h)) return std::nullopt;
+  EnvelopeHeader e;
+  e.t = h.utime;
+  e.next = h.next_utime;
+  e.seq = h.seq;
+  e.source_id = static_cast<std::uint64_t>(h.source_id);
+  e.topology = static_cast<std::uint64_t>(h.topology_id);
+  e.payload_size = h.payload_size;
+  return e;
+}
+
+}  // namespace dsaam
