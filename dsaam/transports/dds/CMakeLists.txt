@@ -19,7 +19,7 @@ target_include_directories(dsaam_dds_types PUBLIC ${CMAKE_CURRENT_BINARY_DIR})
 
 # The topology id and node ids are DSAAM's (dsaam/identity.hpp), so every transport agrees.
 skyobs_add_library(dsaam_dds ALIAS dsaam::dds
-  SOURCES src/dds_config.cpp src/dds_transport.cpp
+  SOURCES src/dds_config.cpp src/dds_entities.cpp src/dds_transport.cpp
   INCLUDE ${CMAKE_CURRENT_SOURCE_DIR}/include
   PUBLIC_DEPS dsaam::dsaam
   PRIVATE_DEPS dsaam_dds_types CycloneDDS::ddsc)

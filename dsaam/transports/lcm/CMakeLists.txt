@@ -4,7 +4,7 @@ file(GLOB DSAAM_LCM_TYPES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/types/*.
 skyobs_lcm_library(dsaam_lcm_types ALIAS dsaam::lcm_types FILES ${DSAAM_LCM_TYPES})
 set(DSAAM_LCM_PYTHON_DIR ${dsaam_lcm_types_PYTHON_DIR} CACHE INTERNAL "")
 skyobs_add_library(dsaam_lcm ALIAS dsaam::lcm
-  SOURCES src/fault_injector.cpp src/udpm_receiver.cpp src/lcm_transport.cpp
+  SOURCES src/fault_injector.cpp src/udpm_receiver.cpp src/channel_reader.cpp src/lcm_transport.cpp
   INCLUDE ${CMAKE_CURRENT_SOURCE_DIR}/include
   PUBLIC_DEPS dsaam::dsaam dsaam::lcm_types)
 

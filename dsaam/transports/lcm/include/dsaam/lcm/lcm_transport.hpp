@@ -3,20 +3,18 @@
 
 #include <atomic>
 #include <chrono>
-#include <condition_variable>
 #include <cstdint>
+#include <deque>
 #include <functional>
 #include <map>
 #include <memory>
-#include <mutex>
 #include <string>
-#include <thread>
+#include <utility>
 #include <vector>
 
+#include "dsaam/lcm/channel_reader.hpp"
 #include "dsaam/lcm/fault_injector.hpp"
-#include "dsaam/lcm/udpm_receiver.hpp"
-#include "dsaam/node.hpp"
-#include "dsaam/transport.hpp"
+#include "dsaam/peer_runtime.hpp"
 
 namespace dsaam::lcm {
 
@@ -43,102 +41,78 @@ struct LcmStats {
   std::uint64_t datagrams_in = 0;   ///< read from the network (all channels)
 };
 
-/// DSAAM over LCM, for one node per process. Each flow is the LCM channel of its name and
-/// carries the LCM encoding of the real payload type, followed by DSAAM's header
-/// (dsaam.header_t: t, next, seq, source, topology, CRC), so lcm-spy and lcm-logger decode
+/// DSAAM over LCM, for one node per process (the peer runtime over UDP multicast). Each
+/// flow is the LCM channel of its name and carries the flow's envelope (the LCM encoding of
+/// the payload, then dsaam.header_t: dsaam/envelope.hpp), so lcm-spy and lcm-logger decode
 /// every flow. Lossless over lossy UDP:
-/// - credit backpressure: a sink acknowledges consumption (dsaam.ack_t on channel
-///   DSAAM_ACK/<sink>/<source>, batched per source node); a source never has more than the
-///   sink's buffer emitted-but-unconsumed;
+/// - credits: a sink acknowledges consumption (dsaam.ack_t on channel
+///   DSAAM_ACK/<sink>/<source>, batched per source node) when its source may be blocked on
+///   it (CreditPolicy::kWhenBlocked);
 /// - reliability: sequence numbers; a sink that sees a gap, or waits idle, sends its
 ///   receive count (a NACK) and the source retransmits from there; duplicates are
 ///   dropped and re-acknowledged; out-of-order datagrams wait in the sink's buffer;
-/// - start barrier and liveness: dsaam.hello_t every hello_period_s; the node starts when
-///   every peer (source or sink of its flows) is present; a peer silent for
-///   peer_timeout_s, or one that aborted, stops this node with an error naming it.
-/// Receiving: on a udpm URL the node's own thread reads the group's socket (UdpmReceiver:
-/// no LCM read thread, the kernel drops other channels); on any other LCM provider, LCM
-/// subscriptions with unbounded queues. The socket receive buffer is raised
-/// (recv_buf_size), so neither drops what the kernel delivered.
-class LcmTransport final : public Transport {
+/// - presence: dsaam.hello_t on DSAAM_HELLO every hello_period_s; a node says hello once
+///   subscribed, so it is matched from the start.
+/// Receiving: the node's own thread reads its channels (ChannelReader); the socket receive
+/// buffer is raised (recv_buf_size), so nothing the kernel delivered is dropped.
+class LcmTransport final : public PeerTransport {
  public:
-  /// @param node the node this process hosts.
+  /// @param node the node this process hosts. @throws std::runtime_error if LCM cannot
+  ///        open the URL.
   LcmTransport(std::string node, LcmOptions options = {});
   ~LcmTransport() override;
 
-  void connect(const Topology& topology) override;
-  std::unique_ptr<OutputPort> open_output(const FlowDesc& flow, Signal& signal) override;
-  std::unique_ptr<InputPort> open_input(const FlowDesc& flow, std::size_t sink_index,
-                                        Signal& signal) override;
-
-  /// Runs `node` (attached to this transport) to the end: start barrier, run, then stay
-  /// until every sink has received everything and every source has finished.
-  /// @throws std::runtime_error on a missing or dead peer, ContractError, NodeError.
-  void run(Node& node);
-
   LcmStats stats() const;
-
-  // Internal state (implementation detail).
-  struct OutFlow;
-  struct InFlow;
+  std::vector<Counter> counters() const override;
+  std::vector<Counter> process_counters() const override;
 
  private:
-  friend class LcmOutputPort;
-  friend class LcmInputPort;
-  using Clock = std::chrono::steady_clock;
-  void publish(const std::string& channel, const std::vector<std::uint8_t>& data);
-  void hello_loop();
-  void pump(int timeout_ms);
-  void check_peers(Clock::time_point now);
-  void on_data(InFlow& in, const std::uint8_t* data, std::size_t len);
-  void on_acks(const std::uint8_t* data, std::size_t len);
-  void on_ack(OutFlow& out, const std::string& sink, std::int64_t consumed, std::int64_t received,
-              bool waiting);
-  void on_hello(const std::uint8_t* data, std::size_t len);
-  /// One dsaam.ack_t for these inputs (flag: NACK).
-  void send_acks(const std::vector<std::pair<InFlow*, bool>>& entries);
-  void send_hello(std::int8_t phase, const std::string& reason = {});
-  /// Timers of a waiting node: pending acks, NACKs and retransmissions. `idle` is how
-  /// long the node has been waiting.
-  void service(Clock::time_point now, Clock::duration idle);
-  void fail(const std::string& what);
-  void check();
-  bool delivered_all();
-  bool sources_done();
-  void reject(const std::string& flow, const std::string& why);
+  using Datagram = std::vector<std::uint8_t>;
+  /// What a source keeps of an output until every sink has received it.
+  struct Retained {
+    std::vector<std::int64_t> received;  // per sink: received without a gap
+    std::deque<Datagram> unacked;        // datagrams of seq [base, sent)
+    std::int64_t base = 0;
+    Clock::time_point last_retransmit{};
+  };
+  /// A sink's repair timers of an input.
+  struct Repair {
+    Clock::time_point last_nack{}, last_ack{};  // when our last NACK, ack or NACK went out
+    double nack_backoff = 1;
+    std::int64_t backoff_consumed = 0;  // `consumed` when nack_backoff was last reset
+  };
 
-  std::string node_;
+  void open_channels(const Topology& topology) override;
+  void announce(PeerPhase phase, Time t, const std::string& reason) override;
+  void send(PeerOutput& out, const Message& m) override;
+  void send_credit(PeerInput& in) override;
+  void poll(Clock::duration timeout, const std::function<bool()>& done) override;
+  void service(Clock::time_point now, Clock::duration idle) override;
+  bool delivered_all() override;
+  Clock::duration tick_period() const override;
+  void tick() override;
+
+  void publish(const std::string& channel, const Datagram& data);
+  void on_data(PeerInput& in, const std::uint8_t* data, std::size_t len);
+  void on_acks(const std::uint8_t* data, std::size_t len);
+  void on_ack(PeerOutput& out, const std::string& sink, std::int64_t consumed,
+              std::int64_t received, bool waiting);
+  void on_hello(const std::uint8_t* data, std::size_t len);
+  /// One dsaam.ack_t per source for these inputs (flag: NACK).
+  void send_acks(const std::vector<std::pair<PeerInput*, bool>>& entries);
+  /// Sends again what some sink of `out` has not received, from #from.
+  void retransmit(PeerOutput& out, std::int64_t from, Clock::time_point now);
+  std::int64_t min_received(const PeerOutput& out) const;
+
   LcmOptions opt_;
-  std::uint64_t node_id_ = 0;
-  std::uint64_t topology_ = 0;
   void* lcm_ = nullptr;  // lcm_t*
   std::unique_ptr<FaultInjector> faults_;
-  std::map<std::string, std::unique_ptr<OutFlow>> outs_;
-  std::map<std::string, std::unique_ptr<InFlow>> ins_;
-  std::vector<std::string> source_peers_;
-
-  mutable std::mutex mu_;  // peers' state, error, stats
-  struct Peer {
-    bool seen = false;
-    std::int8_t phase = 0;
-    Clock::time_point last_heard;
-  };
-  std::map<std::string, Peer> peer_state_;
-  std::string error_;
-  std::map<std::string, int> reject_logged_;
-  LcmStats stats_;
-  std::atomic<std::int8_t> phase_{0};
-  std::atomic<Time> time_{0};
-  std::vector<Signal*> signals_;
-  using Route = std::function<void(const std::uint8_t*, std::size_t)>;
-  std::map<std::string, Route> routes_;     // channel -> its handler
-  std::unique_ptr<UdpmReceiver> receiver_;  // udpm URLs; else LCM subscriptions of routes_
+  std::vector<Retained> retained_;  // by output index
+  std::vector<Repair> repair_;      // by input index
+  Datagram buf_;
+  std::unique_ptr<ChannelReader> reader_;  // this node's channels
+  std::atomic<std::uint64_t> retransmitted_{0}, acks_sent_{0}, nacks_sent_{0}, duplicates_{0};
   std::atomic<std::uint64_t> datagrams_out_{0};
-  std::uint64_t datagrams_in_ = 0;  // through LCM subscriptions
-  std::atomic<bool> stop_{false};
-  std::thread hello_thread_;  // presence broadcast (hello_loop)
-  std::mutex hello_mu_;       // with hello_cv_: wakes hello_loop to stop
-  std::condition_variable hello_cv_;
 };
 
 }  // namespace dsaam::lcm

@@ -2,29 +2,17 @@
 #pragma once
 
 #include <atomic>
-#include <chrono>
-#include <condition_variable>
 #include <cstdint>
-#include <map>
 #include <memory>
-#include <mutex>
 #include <string>
-#include <thread>
 #include <vector>
 
-#include "dsaam/node.hpp"
-#include "dsaam/transport.hpp"
+#include "dsaam/peer_runtime.hpp"
 
 namespace dsaam::ros1 {
 
-/// A node's phase, as its presence says (same phases as the DDS transport's).
-enum class Phase : std::uint8_t {
-  kWaiting = 0,  ///< its topics are advertised; waiting for its peers to connect
-  kMatched = 1,  ///< every peer that should subscribe to one of its topics has
-  kRunning = 2,  ///< running
-  kDone = 3,     ///< every event before the stop time done, everything sent consumed
-  kAborted = 4,  ///< stopped on an error (the presence says why)
-};
+/// A node's phase, as its presence says (the value on the wire).
+using Phase = PeerPhase;
 
 /// When a sink acknowledges what it consumed.
 enum class AckPolicy {
@@ -61,7 +49,7 @@ struct RosStats {
 /// written as `_XX` (hex), so distinct names give distinct, valid names.
 std::string ros_name(const std::string& name);
 
-/// DSAAM over ROS 1 (roscpp), for one node per process (same shape as dds::DdsTransport).
+/// DSAAM over ROS 1 (roscpp), for one node per process (the peer runtime over TCPROS).
 ///
 /// Flows. Each flow is a topic `/<ns>/flow_<ros_name(flow)>` of dsaam_ros1/Envelope (t,
 /// next, seq, source id, topology id, and the payload as the flow codec's bytes), over
@@ -69,97 +57,53 @@ std::string ros_name(const std::string& name);
 ///
 /// Backpressure (thesis 2.5: ROS sends asynchronously, so the source learns the room left
 /// in a sink's buffer from acknowledgements). Each sink publishes dsaam_ros1/Ack (its
-/// cumulative count of consumed messages) on `/<ns>/ack_<ros_name(flow)>`, to which the
-/// source subscribes. A source emits message #k only if k < consumed_s + queue_s for every
-/// sink s: the in-process rule (sent - consumed <= queue), so at most queue_s messages per
-/// sink are emitted and not consumed, wherever they are (roscpp's outgoing queue, the
+/// cumulative count of consumed messages: a credit) on `/<ns>/ack_<ros_name(flow)>`, to
+/// which the source subscribes; the peer runtime's window keeps at most queue_s messages
+/// per sink emitted and not consumed, wherever they are (roscpp's outgoing queue, the
 /// socket, roscpp's incoming queue, the sink's buffer). Roscpp's own queues are unbounded
-/// (size 0), so it never drops a message; the acks bound them.
+/// (size 0), so it never drops a message; the acks bound them. A source counts a message
+/// delivered once its sinks acknowledged it, so each sink acknowledges what it consumed
+/// last when it finishes.
 ///
-/// Start, stop, liveness. Every node publishes dsaam_ros1/Presence on `/<ns>/presence`
-/// every hello_period_s. A node says kMatched once every peer that subscribes to one of
-/// its topics (the sinks of its flows, the source of each flow it acks, every peer's
-/// presence) is connected, as roscpp's subscriber-connect callbacks name them; it starts
-/// once every peer has said so too: no message is published before the link that carries
-/// it exists. A peer missing after start_timeout_s is named; a running peer silent for
-/// peer_timeout_s has died; a peer that aborted stops this node with its reason.
+/// Start. A node is matched once every peer that subscribes to one of its topics (the sinks
+/// of its flows, the source of each flow it acks, every peer's presence, on
+/// `/<ns>/presence`) is connected, as roscpp's subscriber-connect callbacks name them.
 ///
 /// roscpp is a per-process singleton: one RosTransport per process.
-class RosTransport final : public Transport {
+class RosTransport final : public PeerTransport {
  public:
   /// Initialises roscpp as node `/<ns>/node_<ros_name(node)>` and checks the master.
   /// @throws std::invalid_argument on a bad namespace or timeout, std::runtime_error if
   ///         no ROS master answers at the URI (naming it) or roscpp is already initialised.
   RosTransport(std::string node, RosOptions options = {});
   ~RosTransport() override;
-  RosTransport(const RosTransport&) = delete;
-  RosTransport& operator=(const RosTransport&) = delete;
 
-  /// Advertises and subscribes the topics of this node's flows, and starts saying presence.
-  /// @pre `topology` outlives the transport.
-  void connect(const Topology& topology) override;
-  std::unique_ptr<OutputPort> open_output(const FlowDesc& flow, Signal& signal) override;
-  std::unique_ptr<InputPort> open_input(const FlowDesc& flow, std::size_t sink_index,
-                                        Signal& signal) override;
-
-  /// Runs `node` (attached to this transport) to the end: start barrier, run, then stay
-  /// until every sink has consumed everything and every source has finished.
-  /// @throws std::runtime_error on a missing or dead peer, ContractError, NodeError.
-  void run(Node& node);
-
-  const RosStats& stats() const { return stats_; }
+  RosStats stats() const;
+  std::vector<Counter> counters() const override;
+  std::vector<Counter> process_counters() const override;
   /// The master this process talks to.
   const std::string& master_uri() const { return master_uri_; }
 
   // Internal state (implementation detail).
   struct Ros;
-  struct OutFlow;
-  struct InFlow;
 
  private:
-  friend class RosOutputPort;
-  friend class RosInputPort;
-  using Clock = std::chrono::steady_clock;
-  struct Peer {
-    bool seen = false;
-    Phase phase = Phase::kWaiting;
-    Clock::time_point last_heard;
-  };
-
-  void presence_loop();
-  void publish_presence(Phase phase, const std::string& reason = {});
-  void send_ack(InFlow& in);
-  /// Runs the roscpp callbacks that are ready (data, acks, presence, connections), waiting
-  /// up to `timeout` for the first.
-  void service(std::chrono::microseconds timeout = std::chrono::microseconds(0));
-  bool matched(std::string* missing) const;
-  void check_peers(Clock::time_point now);
-  void fail(const std::string& what);
-  void check();
-  bool delivered_all() const;
-  bool sources_done();
+  void open_channels(const Topology& topology) override;
+  void announce(PeerPhase phase, Time t, const std::string& reason) override;
+  void send(PeerOutput& out, const Message& m) override;
+  void send_credit(PeerInput& in) override;
+  void poll(Clock::duration timeout, const std::function<bool()>& done) override;
+  bool matched(std::string* missing) override;
+  std::string unmatched_error(const std::string& missing, const std::string& within) const override;
+  void refresh(PeerOutput& out) override;
+  void refresh(PeerInput& in) override;
+  void check_medium() override;
   std::string where() const;
 
-  std::string node_;
   RosOptions opt_;
   std::string master_uri_;
-  std::uint64_t node_id_ = 0;
-  std::uint64_t topology_ = 0;
   std::unique_ptr<Ros> ros_;
-  std::map<std::string, std::unique_ptr<OutFlow>> outs_;
-  std::map<std::string, std::unique_ptr<InFlow>> ins_;
-  std::vector<std::string> source_peers_;
-  std::map<std::string, Peer> peers_;
-  std::map<std::string, int> reject_logged_;
-  std::string error_;
-  RosStats stats_;
-  // The node thread runs every roscpp callback; the presence thread only publishes.
-  std::atomic<Phase> phase_{Phase::kWaiting};
-  std::atomic<Time> time_{0};
-  std::mutex presence_mu_;  // with presence_cv_: stops presence_loop
-  std::condition_variable presence_cv_;
-  bool stop_ = false;
-  std::thread presence_thread_;
+  std::atomic<std::uint64_t> acks_sent_{0}, acks_received_{0};
 };
 
 }  // namespace dsaam::ros1
