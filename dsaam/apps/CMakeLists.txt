@@ -9,18 +9,8 @@ set(DSAAM_APPS_PYTHON_DIR ${dsaam_apps_types_PYTHON_DIR} CACHE INTERNAL "")
 skyobs_add_library(dsaam_apps ALIAS dsaam::apps
   SOURCES src/topology_spec.cpp src/synthetic.cpp src/planets.cpp src/cli.cpp
   INCLUDE ${CMAKE_CURRENT_SOURCE_DIR}/include
-  PUBLIC_DEPS dsaam::dsaam dsaam::lcm dsaam::apps_types
-  PRIVATE_DEPS yaml-cpp CLI11::CLI11)
+  PUBLIC_DEPS dsaam::dsaam dsaam::apps_types
+  PRIVATE_DEPS dsaam::transports yaml-cpp CLI11::CLI11)
 skyobs_add_executable(dsaam_cli SOURCES src/dsaam_main.cpp DEPS dsaam::apps)
 set_target_properties(dsaam_cli PROPERTIES OUTPUT_NAME dsaam)
 skyobs_add_command(dsaam SOURCES src/dsaam_main.cpp DEPS dsaam::apps)
-# `--transport dds` when the DDS transport is built (SKYOBS_WITH_DDS).
-if(TARGET dsaam::dds)
-  target_link_libraries(dsaam_apps PUBLIC dsaam::dds)
-  target_compile_definitions(dsaam_apps PRIVATE DSAAM_WITH_DDS)
-endif()
-# `--transport ros1` when the ROS 1 transport is built (SKYOBS_WITH_ROS).
-if(TARGET dsaam::ros1)
-  target_link_libraries(dsaam_apps PUBLIC dsaam::ros1)
-  target_compile_definitions(dsaam_apps PRIVATE DSAAM_WITH_ROS1)
-endif()

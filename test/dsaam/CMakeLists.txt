@@ -1,6 +1,7 @@
 # SPDX-License-Identifier: MIT
 skyobs_add_test(dsaam_test
   SOURCES node_test.cpp contract_test.cpp manual_node_test.cpp log_test.cpp envelope_test.cpp
+          peer_runtime_test.cpp
   DEPS dsaam::dsaam GTest::gmock
   LABELS unit SANITIZED)
 
@@ -8,6 +9,11 @@ skyobs_add_test(dsaam_determinism_test
   SOURCES determinism_test.cpp planets_test.cpp tap_test.cpp
   DEPS dsaam::apps GTest::gmock
   LABELS integration)
+
+skyobs_add_test(dsaam_transports_test
+  SOURCES transport_registry_test.cpp
+  DEPS dsaam::transports GTest::gmock
+  LABELS unit)
 
 skyobs_add_test(dsaam_apps_test
   SOURCES topology_spec_test.cpp

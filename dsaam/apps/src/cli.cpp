@@ -22,15 +22,10 @@
 #include "dsaam/apps/planets.hpp"
 #include "dsaam/apps/synthetic.hpp"
 #include "dsaam/apps/topology_spec.hpp"
-#include "dsaam/lcm/lcm_transport.hpp"
 #include "dsaam/log.hpp"
 #include "dsaam/system.hpp"
-#ifdef DSAAM_WITH_DDS
-#include "dsaam/dds/dds_transport.hpp"
-#endif
-#ifdef DSAAM_WITH_ROS1
-#include "dsaam/ros1/ros1_transport.hpp"
-#endif
+#include "dsaam/transport_cli.hpp"
+#include "dsaam/transports.hpp"
 
 namespace dsaam::apps {
 namespace {
@@ -120,17 +115,20 @@ class PlanetsWorkload final : public Workload {
 
 struct Options {
   std::string executor = "threads";
-  std::string transport = "inproc";
+  std::string transport;  // the in-process one unless told
   WaitPolicy wait;
   std::string cpus;
-  lcm::LcmOptions lcm;  // its timeouts are DDS's too
-  std::uint64_t seed = 1;
-  std::uint32_t dds_domain = 0;
-  std::vector<std::string> dds_interfaces = {"lo"};
-  std::vector<std::string> dds_peers = {"127.0.0.1"};
-  std::string ros_master;  // empty: ROS_MASTER_URI
-  std::string ros_namespace = "dsaam";
-  std::string ros_acks = "every";
+  PeerOptions timing;  // of every transport of one node per process
+  // The settings of each transport of one node per process, in the registry's order.
+  std::vector<std::pair<std::string, std::unique_ptr<TransportConfig>>> configs;
+
+  const TransportEntry& entry() const { return transports().at(transport); }
+  TransportConfig& config() const {
+    for (const auto& [name, c] : configs)
+      if (name == transport) return *c;
+    throw std::runtime_error("`node` runs over --transport " +
+                             or_list(transports().names(&TransportEntry::per_process)));
+  }
 };
 
 std::vector<int> parse_cpus(const std::string& list) {
@@ -208,134 +206,34 @@ OneNode declare_all(Workload& w, const std::string& name) {
   return one;
 }
 
-// Runs node `name` of the workload over `tr` (constructed, not yet connected), prints the
-// node's result lines, then calls print_stats(node, run_s, cpu) with the run's wall time and
-// the cost of this process (all its threads), for the summary of `run`/`planets`.
-template <typename Transport, typename PrintStats>
-int run_one_node(Workload& w, const std::string& name, Transport& tr, PrintStats&& print_stats) {
+void print_counters(const std::vector<Counter>& counters) {
+  for (const auto& [key, value] : counters) std::printf(" %s=%" PRIu64, key.c_str(), value);
+  std::printf("\n");
+}
+
+// Runs node `name` of the workload in this process over the chosen transport, prints the
+// node's result lines, then its stats line (the run's wall time and the transport's
+// counters, summed by `run`/`planets`) and the cost of this process (all its threads).
+int run_node(Workload& w, const std::string& name, const Options& o) {
+  const std::unique_ptr<PeerTransport> tr = o.config().make(name, o.timing);
   OneNode one = declare_all(w, name);
-  tr.connect(one.topo);
+  tr->connect(one.topo);
   Node& node = one.nodes[one.me];
-  node.attach(one.topo, tr, w.stop());
+  node.attach(one.topo, *tr, w.stop());
   const auto t0 = std::chrono::steady_clock::now();
-  tr.run(node);
+  tr->run(node);
   const double run_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   for (const auto& l : w.result(one.me, node)) std::cout << l << "\n";
   std::cout.flush();
-  print_stats(node, run_s, cpu_times(RUSAGE_SELF));
+  const CpuTimes c = cpu_times(RUSAGE_SELF);
+  std::printf("stats emitted=%" PRIu64 " queue_entries=%" PRIu64 " run_s=%.6f", node.emitted(),
+              node.queue_entries(), run_s);
+  print_counters(tr->counters());
+  std::printf("%s_process %-8s user_s=%.3f sys_s=%.3f", o.transport.c_str(), name.c_str(), c.user_s,
+              c.sys_s);
+  print_counters(tr->process_counters());
   std::fflush(stdout);
   return 0;
-}
-
-// The two stats lines of a transport whose sinks grant their sources flow control
-// messages (DDS credits, ROS 1 acks).
-[[maybe_unused]] void print_flow_control_stats(const char* transport, const char* control,
-                                               const std::string& name, const Node& node,
-                                               double run_s, const CpuTimes& c, std::uint64_t sent,
-                                               std::uint64_t control_sent,
-                                               std::uint64_t control_received,
-                                               std::uint64_t rejected, std::uint64_t max_buffered) {
-  std::printf("stats emitted=%" PRIu64 " queue_entries=%" PRIu64 " run_s=%.6f sent=%" PRIu64
-              " %s_sent=%" PRIu64 " %s_received=%" PRIu64 " rejected=%" PRIu64 "\n",
-              node.emitted(), node.queue_entries(), run_s, sent, control, control_sent, control,
-              control_received, rejected);
-  std::printf("%s_process %-8s user_s=%.3f sys_s=%.3f max_buffered=%" PRIu64 "\n", transport,
-              name.c_str(), c.user_s, c.sys_s, max_buffered);
-}
-
-// ---------------------------------------------------------------- one node over LCM
-
-int run_lcm_node(Workload& w, const std::string& name, const Options& o) {
-  lcm::LcmOptions lo = o.lcm;
-  lo.faults.seed = o.seed;
-  lcm::LcmTransport tr(name, lo);
-  return run_one_node(w, name, tr, [&](const Node& node, double run_s, const CpuTimes& c) {
-    const lcm::LcmStats s = tr.stats();
-    std::printf("stats emitted=%" PRIu64 " queue_entries=%" PRIu64 " run_s=%.6f sent=%" PRIu64
-                " retransmitted=%" PRIu64 " acks=%" PRIu64 " nacks=%" PRIu64 " duplicates=%" PRIu64
-                " rejected=%" PRIu64 " dropped=%" PRIu64 " duplicated=%" PRIu64
-                " reordered=%" PRIu64 " delayed=%" PRIu64 " datagrams_out=%" PRIu64
-                " datagrams_in=%" PRIu64 "\n",
-                node.emitted(), node.queue_entries(), run_s, s.data_sent, s.retransmitted,
-                s.acks_sent, s.nacks_sent, s.duplicates, s.rejected, s.dropped, s.duplicated,
-                s.reordered, s.delayed, s.datagrams_out, s.datagrams_in);
-    std::printf("lcm_process %-8s user_s=%.3f sys_s=%.3f datagrams_out=%" PRIu64
-                " datagrams_in=%" PRIu64 " acks_sent=%" PRIu64 "\n",
-                name.c_str(), c.user_s, c.sys_s, s.datagrams_out, s.datagrams_in, s.acks_sent);
-  });
-}
-
-// ---------------------------------------------------------------- one node over DDS
-
-int run_dds_node(Workload& w, const std::string& name, const Options& o) {
-#ifdef DSAAM_WITH_DDS
-  dds::DdsOptions d;
-  d.domain = o.dds_domain;
-  d.interfaces = o.dds_interfaces;
-  d.peers = o.dds_peers;
-  d.start_timeout_s = o.lcm.start_timeout_s;
-  d.peer_timeout_s = o.lcm.peer_timeout_s;
-  dds::DdsTransport tr(name, d);
-  return run_one_node(w, name, tr, [&](const Node& node, double run_s, const CpuTimes& c) {
-    const dds::DdsStats s = tr.stats();
-    print_flow_control_stats("dds", "credits", name, node, run_s, c, s.data_sent, s.credits_sent,
-                             s.credits_received, s.rejected, s.max_buffered);
-  });
-#else
-  (void)w;
-  (void)name;
-  (void)o;
-  throw std::runtime_error(
-      "this build has no DDS transport (SKYOBS_WITH_DDS is off: Cyclone DDS was not found)");
-#endif
-}
-
-// ---------------------------------------------------------------- one node over ROS 1
-
-#ifdef DSAAM_WITH_ROS1
-constexpr bool kWithRos1 = true;
-#else
-constexpr bool kWithRos1 = false;
-#endif
-#ifdef DSAAM_WITH_DDS
-constexpr bool kWithDds = true;
-#else
-constexpr bool kWithDds = false;
-#endif
-
-// Fails at once, before any process is spawned, for a transport this build lacks.
-void require_transport(const std::string& transport) {
-  if (transport == "ros1" && !kWithRos1)
-    throw std::runtime_error(
-        "this build has no ROS 1 transport (SKYOBS_WITH_ROS was off, or roscpp or gencpp was "
-        "not found, or catkin's python3 lacks catkin_pkg: reconfigure with "
-        "-DSKYOBS_WITH_ROS=ON -DPYTHON_EXECUTABLE=/usr/bin/python3)");
-  if (transport == "dds" && !kWithDds)
-    throw std::runtime_error(
-        "this build has no DDS transport (SKYOBS_WITH_DDS is off: Cyclone DDS was not found)");
-}
-
-int run_ros1_node(Workload& w, const std::string& name, const Options& o) {
-  require_transport("ros1");
-#ifdef DSAAM_WITH_ROS1
-  ros1::RosOptions r;
-  r.master_uri = o.ros_master;
-  r.ns = o.ros_namespace;
-  r.acks = o.ros_acks == "half" ? ros1::AckPolicy::kHalfBuffer : ros1::AckPolicy::kEveryMessage;
-  r.start_timeout_s = o.lcm.start_timeout_s;
-  r.peer_timeout_s = o.lcm.peer_timeout_s;
-  ros1::RosTransport tr(name, r);
-  return run_one_node(w, name, tr, [&](const Node& node, double run_s, const CpuTimes& c) {
-    const ros1::RosStats& s = tr.stats();
-    print_flow_control_stats("ros1", "acks", name, node, run_s, c, s.data_sent, s.acks_sent,
-                             s.acks_received, s.rejected, s.max_buffered);
-  });
-#else
-  (void)w;
-  (void)name;
-  (void)o;
-  return 1;
-#endif
 }
 
 // ---------------------------------------------------------------- one process per node
@@ -365,31 +263,15 @@ Totals run_processes(Workload& w, const std::vector<std::string>& workload_args,
     if (is_skyobs) args.push_back("dsaam");
     args.insert(args.end(), {"node", name});
     args.insert(args.end(), workload_args.begin(), workload_args.end());
-    auto num = [](double v) {
-      std::ostringstream os;
-      os.precision(17);
-      os << v;
-      return os.str();
-    };
-    if (o.transport == "dds") {
-      args.insert(args.end(), {"--transport", "dds", "--dds-domain", std::to_string(o.dds_domain),
-                               "--peer-timeout", num(o.lcm.peer_timeout_s), "--start-timeout",
-                               num(o.lcm.start_timeout_s)});
-      for (const auto& i : o.dds_interfaces) args.insert(args.end(), {"--dds-interface", i});
-      for (const auto& p : o.dds_peers) args.insert(args.end(), {"--dds-peer", p});
-    } else if (o.transport == "ros1") {
-      args.insert(args.end(),
-                  {"--transport", "ros1", "--ros-namespace", o.ros_namespace, "--ros-acks",
-                   o.ros_acks, "--peer-timeout", num(o.lcm.peer_timeout_s), "--start-timeout",
-                   num(o.lcm.start_timeout_s)});
-      if (!o.ros_master.empty()) args.insert(args.end(), {"--ros-master", o.ros_master});
-    } else {
-      args.insert(
-          args.end(),
-          {"--transport", "lcm", "--lcm-url", o.lcm.url, "--seed", std::to_string(o.seed), "--drop",
-           num(o.lcm.faults.drop), "--duplicate", num(o.lcm.faults.duplicate), "--reorder",
-           num(o.lcm.faults.reorder), "--delay", num(o.lcm.faults.delay), "--peer-timeout",
-           num(o.lcm.peer_timeout_s), "--start-timeout", num(o.lcm.start_timeout_s)});
+    args.insert(args.end(), {"--transport", o.transport});
+    for (const auto& opt : o.config().options()) {
+      const auto a = arguments(opt);
+      args.insert(args.end(), a.begin(), a.end());
+    }
+    PeerOptions timing = o.timing;
+    for (const auto& opt : peer_timing_options(timing)) {
+      const auto a = arguments(opt);
+      args.insert(args.end(), a.begin(), a.end());
     }
     int pipefd[2];
     if (pipe(pipefd) != 0) throw std::runtime_error("pipe failed");
@@ -460,8 +342,7 @@ Totals run_processes(Workload& w, const std::vector<std::string>& workload_args,
           else
             sums[key] += std::stoull(val);
         }
-      } else if (l.rfind("lcm_process ", 0) == 0 || l.rfind("dds_process ", 0) == 0 ||
-                 l.rfind("ros1_process ", 0) == 0) {
+      } else if (l.rfind(o.transport + "_process ", 0) == 0) {
         per_process += l + "\n";
       } else {
         lines.push_back(l);
@@ -475,26 +356,15 @@ Totals run_processes(Workload& w, const std::vector<std::string>& workload_args,
   ts << o.transport << ": processes=" << kids.size() << " processes_wall_s=" << wall;
   for (const auto& [k, v] : sums)
     if (k != "emitted" && k != "queue_entries") ts << " " << k << "=" << v;
-  if (t.messages > 0 && o.transport == "dds") {
-    char buf[64];
-    std::snprintf(buf, sizeof buf, "\ndds: credits_per_message=%.3f",
-                  static_cast<double>(sums["credits_sent"]) / static_cast<double>(t.messages));
-    ts << buf;
-  } else if (t.messages > 0 && o.transport == "ros1") {
-    char buf[64];
-    std::snprintf(buf, sizeof buf, "\nros1: acks_per_message=%.3f",
-                  static_cast<double>(sums["acks_sent"]) / static_cast<double>(t.messages));
-    ts << buf;
-  } else if (t.messages > 0) {
-    const double m = static_cast<double>(t.messages);
-    char buf[160];
-    std::snprintf(buf, sizeof buf,
-                  "\nlcm: acks_per_message=%.3f datagrams_in_per_message=%.3f"
-                  " datagrams_out_per_message=%.3f",
-                  static_cast<double>(sums["acks"]) / m,
-                  static_cast<double>(sums["datagrams_in"]) / m,
-                  static_cast<double>(sums["datagrams_out"]) / m);
-    ts << buf;
+  const auto& per_message = o.entry().per_message;
+  if (t.messages > 0 && !per_message.empty()) {
+    ts << "\n" << o.transport << ":";
+    for (const auto& [label, key] : per_message) {
+      char buf[96];
+      std::snprintf(buf, sizeof buf, " %s_per_message=%.3f", label.c_str(),
+                    static_cast<double>(sums[key]) / static_cast<double>(t.messages));
+      ts << buf;
+    }
   }
   if (!per_process.empty()) ts << "\n" << per_process.substr(0, per_process.size() - 1);
   t.transport_stats = ts.str();
@@ -511,6 +381,11 @@ int main(int argc, char** argv) {
   CLI::App app{"DSAAM: decentralised time management for distributed simulations", "dsaam"};
   app.require_subcommand(1);
   Options o;
+  const TransportRegistry& registry = transports();
+  const auto in_process = [](const TransportEntry& e) { return !e.per_process(); };
+  o.transport = registry.names(in_process).front();
+  for (const auto& e : registry.entries())
+    if (e.per_process()) o.configs.emplace_back(e.name, e.configure());
   auto add_exec = [&](CLI::App* sub, bool with_transport) {
     sub->add_option("--executor", o.executor, "threads (one per node) or single")
         ->check(CLI::IsMember({"threads", "single"}));
@@ -519,27 +394,13 @@ int main(int argc, char** argv) {
     sub->add_option("--cpus", o.cpus, "pin node threads to these CPUs, e.g. 0,1");
     if (!with_transport) return;
     sub->add_option("--transport", o.transport,
-                    "inproc, or lcm, dds or ros1 (one process per node)")
-        ->check(CLI::IsMember({"inproc", "lcm", "dds", "ros1"}));
-    sub->add_option("--dds-domain", o.dds_domain, "DDS domain id, one per run (dds)")
-        ->check(CLI::Range(0, 230));
-    sub->add_option("--dds-interface", o.dds_interfaces, "network interface(s) DDS uses (dds)");
-    sub->add_option("--dds-peer", o.dds_peers, "unicast discovery peer(s), one per host (dds)");
-    sub->add_option("--ros-master", o.ros_master, "ROS master URI (ros1; default: ROS_MASTER_URI)");
-    sub->add_option("--ros-namespace", o.ros_namespace,
-                    "ROS namespace of the run's nodes and topics, one per run (ros1)");
-    sub->add_option("--ros-acks", o.ros_acks,
-                    "every: ack each consumed message (thesis 2.5); half: when the source "
-                    "may wait or half the buffer is free (ros1)")
-        ->check(CLI::IsMember({"every", "half"}));
-    sub->add_option("--lcm-url", o.lcm.url, "LCM provider URL");
-    sub->add_option("--drop", o.lcm.faults.drop, "fraction of datagrams to drop (lcm)");
-    sub->add_option("--duplicate", o.lcm.faults.duplicate, "fraction of datagrams to send twice");
-    sub->add_option("--reorder", o.lcm.faults.reorder, "fraction of datagrams to reorder");
-    sub->add_option("--delay", o.lcm.faults.delay, "fraction of datagrams to delay 2 ms");
-    sub->add_option("--seed", o.seed, "seed of the fault injection");
-    sub->add_option("--peer-timeout", o.lcm.peer_timeout_s, "[s] a silent peer has died");
-    sub->add_option("--start-timeout", o.lcm.start_timeout_s, "[s] wait for peers at start");
+                    or_list(registry.names(in_process)) + ", or " +
+                        or_list(registry.names(&TransportEntry::per_process)) +
+                        " (one process per node)")
+        ->check(transport_names(registry.names()));
+    for (const auto& [name, config] : o.configs)
+      for (const auto& opt : config->options()) add_transport_option(*sub, opt);
+    for (const auto& opt : peer_timing_options(o.timing)) add_transport_option(*sub, opt);
   };
 
   std::string topo_path;
@@ -587,12 +448,7 @@ int main(int argc, char** argv) {
       return 0;
     }
     if (*node) {
-      if (o.transport == "inproc")
-        throw std::runtime_error("`node` runs over --transport lcm, dds or ros1");
-      require_transport(o.transport);
-      const auto run_node = o.transport == "dds"    ? run_dds_node
-                            : o.transport == "ros1" ? run_ros1_node
-                                                    : run_lcm_node;
+      o.config();  // a transport of one node per process
       if (node_topo == "planets") {
         PlanetsWorkload w(stop, queue);
         return run_node(w, node_name, o);
@@ -601,10 +457,9 @@ int main(int argc, char** argv) {
       return run_node(w, node_name, o);
     }
     if (*run) {
-      require_transport(o.transport);
       SyntheticWorkload w(load_topology(topo_path));
       const Totals t =
-          o.transport != "inproc" ? run_processes(w, {topo_path}, o, is_skyobs) : run_inproc(w, o);
+          o.entry().per_process() ? run_processes(w, {topo_path}, o, is_skyobs) : run_inproc(w, o);
       for (const auto& ls : t.lines)
         for (const auto& l : ls) std::cout << l << "\n";
       if (!t.transport_stats.empty()) std::cout << t.transport_stats << "\n";
@@ -614,20 +469,19 @@ int main(int argc, char** argv) {
       return 0;
     }
     if (*planets) {
-      require_transport(o.transport);
+      const bool per_process = o.entry().per_process();
       PlanetsWorkload w(stop, queue);
       std::printf("planets: 4 bodies, 8 flows, stop=%" PRId64 " ticks, queue=%zu, %s\n", stop,
                   queue,
-                  (o.transport != "inproc" ? "transport=" + o.transport + ", one process per node"
-                                           : "executor=" + o.executor)
+                  (per_process ? "transport=" + o.transport + ", one process per node"
+                               : "executor=" + o.executor)
                       .c_str());
       std::fflush(stdout);
-      const Totals t = o.transport != "inproc"
-                           ? run_processes(w,
-                                           {"planets", "--stop", std::to_string(stop), "--queue",
-                                            std::to_string(queue)},
-                                           o, is_skyobs)
-                           : run_inproc(w, o);
+      const Totals t = per_process ? run_processes(w,
+                                                   {"planets", "--stop", std::to_string(stop),
+                                                    "--queue", std::to_string(queue)},
+                                                   o, is_skyobs)
+                                   : run_inproc(w, o);
       w.summary(t.lines);
       if (print_state)
         for (const auto& ls : t.lines)

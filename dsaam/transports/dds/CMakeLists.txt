@@ -19,11 +19,12 @@ target_include_directories(dsaam_dds_types PUBLIC ${CMAKE_CURRENT_BINARY_DIR})
 
 # The topology id and node ids are DSAAM's (dsaam/identity.hpp), so every transport agrees.
 skyobs_add_library(dsaam_dds ALIAS dsaam::dds
-  SOURCES src/dds_config.cpp src/dds_entities.cpp src/dds_transport.cpp
+  SOURCES src/dds_config.cpp src/dds_entities.cpp src/dds_transport.cpp src/dds_registration.cpp
   INCLUDE ${CMAKE_CURRENT_SOURCE_DIR}/include
   PUBLIC_DEPS dsaam::dsaam
   PRIVATE_DEPS dsaam_dds_types CycloneDDS::ddsc)
 add_dependencies(dsaam_dds dsaam_dds_idl_generate)
+dsaam_add_transport(dds dsaam::dds)
 
 if(SKYOBS_BUILD_BENCH)
   # Cyclone's own reader resource limits as backpressure, without credits (README).

@@ -5,8 +5,10 @@ skyobs_lcm_library(dsaam_lcm_types ALIAS dsaam::lcm_types FILES ${DSAAM_LCM_TYPE
 set(DSAAM_LCM_PYTHON_DIR ${dsaam_lcm_types_PYTHON_DIR} CACHE INTERNAL "")
 skyobs_add_library(dsaam_lcm ALIAS dsaam::lcm
   SOURCES src/fault_injector.cpp src/udpm_receiver.cpp src/channel_reader.cpp src/lcm_transport.cpp
+          src/lcm_registration.cpp
   INCLUDE ${CMAKE_CURRENT_SOURCE_DIR}/include
   PUBLIC_DEPS dsaam::dsaam dsaam::lcm_types)
+dsaam_add_transport(lcm dsaam::lcm)
 
 # libFuzzer targets for the envelope decoder (DSAAM's core, the path every received
 # datagram takes) and the udpm framing (clang only; run by hand, not in CI):

@@ -32,8 +32,9 @@ target_link_libraries(dsaam_ros1_roscpp INTERFACE ${roscpp_LIBRARIES})
 
 # The topology id and node ids are DSAAM's (dsaam/identity.hpp), so every transport agrees.
 skyobs_add_library(dsaam_ros1 ALIAS dsaam::ros1
-  SOURCES src/ros1_transport.cpp
+  SOURCES src/ros1_transport.cpp src/ros1_registration.cpp
   INCLUDE ${CMAKE_CURRENT_SOURCE_DIR}/include
   PUBLIC_DEPS dsaam::dsaam
   PRIVATE_DEPS dsaam_ros1_roscpp)
 add_dependencies(dsaam_ros1 dsaam_ros1_msgs)
+dsaam_add_transport(ros1 dsaam::ros1)

@@ -11,18 +11,13 @@ skyobs_add_library(skyobs_cloud_mission ALIAS skyobs::cloud_mission
     src/cloud_replay.cpp
   INCLUDE ${CMAKE_CURRENT_SOURCE_DIR}/include
   PUBLIC_DEPS skyobs::mission yaml-cpp Eigen3::Eigen nlohmann_json::nlohmann_json dsaam::dsaam
-              dsaam::lcm skyobs::msgs skyobs::sim_wind
+              skyobs::msgs skyobs::sim_wind
   PRIVATE_DEPS skyobs::sim_flight_sim_node skyobs::firmware_node skyobs::mapper_node
                skyobs::planner_node skyobs::sim_random fmt::fmt)
 
-# `skyobs cloud --transport dds`, when Cyclone DDS was found (SKYOBS_WITH_DDS).
-if(TARGET dsaam::dds)
-  target_link_libraries(skyobs_cloud_mission PRIVATE dsaam::dds)
-  target_compile_definitions(skyobs_cloud_mission PRIVATE SKYOBS_MISSION_WITH_DDS)
-endif()
-
+# `skyobs cloud --transport NAME`: the transports of this build (dsaam::transports).
 skyobs_add_command(cloud SOURCES tools/cloud_command.cpp
-  DEPS skyobs::cloud_mission skyobs::util CLI11::CLI11 fmt::fmt)
+  DEPS skyobs::cloud_mission dsaam::transports skyobs::util CLI11::CLI11 fmt::fmt)
 target_compile_definitions(skyobs-cloud PRIVATE SKYOBS_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 
 skyobs_add_command(replay SOURCES tools/replay_command.cpp

@@ -3,6 +3,8 @@
 
 #include <stdexcept>
 
+#include "dsaam/transport_registry.hpp"
+
 namespace dsaam::inproc {
 namespace {
 
@@ -83,6 +85,12 @@ std::unique_ptr<InputPort> InprocTransport::open_input(const FlowDesc& flow, std
   Channel& ch = channel(flow);
   ch.sink_signals.at(sink_index) = &signal;
   return std::make_unique<InprocInput>(ch, sink_index);
+}
+
+void register_transport(TransportRegistry& registry) {
+  TransportEntry e;
+  e.name = "inproc";
+  registry.add(std::move(e));
 }
 
 }  // namespace dsaam::inproc

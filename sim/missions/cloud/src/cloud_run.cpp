@@ -8,10 +8,6 @@
 #include "dsaam/system.hpp"
 #include "dsaam/tap.hpp"
 
-#ifdef SKYOBS_MISSION_WITH_DDS
-#include "dsaam/dds/dds_transport.hpp"
-#endif
-
 namespace skyobs::mission {
 namespace {
 
@@ -52,46 +48,9 @@ CloudRunOutput RunCloudInProcess(CloudMission& mission, dsaam::Executor executor
   return out;
 }
 
-bool CloudDdsAvailable() {
-#ifdef SKYOBS_MISSION_WITH_DDS
-  return true;
-#else
-  return false;
-#endif
-}
-
-namespace {
-
-// Runs `me` over a transport with connect(topology) and run(node) (LcmTransport,
-// DdsTransport), taps on the flows it emits.
-template <class Transport>
-CloudRunOutput RunOver(Transport& transport, CloudMission& mission, dsaam::Node& me,
-                       const dsaam::Topology& topology, const ProgressFn& progress) {
-  FlowRecorder recorder(topology);
-  dsaam::Tap tap([&recorder, &progress](const std::string& flow, const dsaam::Message& m) {
-    recorder.Record(flow, m);
-    if (progress && flow == kProgressFlow) progress(m.t);
-  });
-  for (const dsaam::FlowDesc& f : topology.flows()) {
-    if (f.source == me.name()) me.add_tap(f.name, tap);
-  }
-  transport.connect(topology);
-  me.attach(topology, transport, mission.stop_utime());
-  const auto t0 = std::chrono::steady_clock::now();
-  transport.run(me);
-  tap.finish();
-  CloudRunOutput out;
-  out.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  out.log = recorder.TakeSorted();
-  out.ground_station = mission.wall_times();
-  out.messages = me.emitted();
-  return out;
-}
-
-}  // namespace
-
 CloudRunOutput RunCloudNode(CloudMission& mission, const std::string& node,
-                            const NodeTransportOptions& transport, const ProgressFn& progress) {
+                            const dsaam::TransportConfig& config, const dsaam::PeerOptions& timing,
+                            const ProgressFn& progress) {
   std::deque<dsaam::Node> nodes;
   dsaam::TopologyBuilder builder;
   dsaam::Node* me = nullptr;
@@ -103,22 +62,27 @@ CloudRunOutput RunCloudNode(CloudMission& mission, const std::string& node,
   }
   if (me == nullptr) throw std::invalid_argument("cloud mission: no node '" + node + "'");
   const dsaam::Topology topology = builder.build();
-  if (transport.kind == NodeTransportOptions::Kind::kLcm) {
-    dsaam::lcm::LcmTransport lcm(node, transport.lcm);
-    return RunOver(lcm, mission, *me, topology, progress);
+  const std::unique_ptr<dsaam::PeerTransport> transport = config.make(node, timing);
+  // Taps on the flows this node emits.
+  FlowRecorder recorder(topology);
+  dsaam::Tap tap([&recorder, &progress](const std::string& flow, const dsaam::Message& m) {
+    recorder.Record(flow, m);
+    if (progress && flow == kProgressFlow) progress(m.t);
+  });
+  for (const dsaam::FlowDesc& f : topology.flows()) {
+    if (f.source == me->name()) me->add_tap(f.name, tap);
   }
-#ifdef SKYOBS_MISSION_WITH_DDS
-  dsaam::dds::DdsOptions options;
-  options.domain = transport.dds_domain;
-  options.start_timeout_s = transport.start_timeout_s;
-  options.peer_timeout_s = transport.peer_timeout_s;
-  dsaam::dds::DdsTransport dds(node, options);
-  return RunOver(dds, mission, *me, topology, progress);
-#else
-  throw std::runtime_error(
-      "cloud mission: this build has no DDS transport (SKYOBS_WITH_DDS is off: Cyclone DDS "
-      "was not found)");
-#endif
+  transport->connect(topology);
+  me->attach(topology, *transport, mission.stop_utime());
+  const auto t0 = std::chrono::steady_clock::now();
+  transport->run(*me);
+  tap.finish();
+  CloudRunOutput out;
+  out.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  out.log = recorder.TakeSorted();
+  out.ground_station = mission.wall_times();
+  out.messages = me->emitted();
+  return out;
 }
 
 std::vector<LogEvent> MergeParts(const dsaam::Topology& topology,

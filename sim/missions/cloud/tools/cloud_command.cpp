@@ -18,6 +18,8 @@
 #include <CLI/CLI.hpp>
 #include <nlohmann/json.hpp>
 
+#include "dsaam/transport_cli.hpp"
+#include "dsaam/transports.hpp"
 #include "skyobs/mission/cloud_config.hpp"
 #include "skyobs/mission/flow_log.hpp"
 #include "skyobs/sim/missions/cloud_mission.hpp"
@@ -72,48 +74,54 @@ std::string DefaultConfig() {
   return std::string(SKYOBS_SOURCE_DIR) + "/launch/missions/cloud.yaml";
 }
 
-std::string DefaultLcmUrl() {
-  // One multicast port per run, so that missions running at once never hear each other.
-  const int port = 20000 + static_cast<int>(getpid() % 20000);
-  return "udpm://239.255.76.67:" + std::to_string(port) + "?ttl=0";
-}
-
-// Likewise one DDS domain per run (ids 1-230; 0, Cyclone's default, is left to others).
-std::uint32_t DefaultDdsDomain() {
-  return 1 + static_cast<std::uint32_t>(getpid() % 230);
-}
+// A transport of one node per process that the command offers: those of the build that
+// need no service of their own, since the command starts everything a run needs.
+struct NodeTransport {
+  std::string name;
+  std::unique_ptr<dsaam::TransportConfig> config;
+  // Where the run meets: as given, else one of its own, so that missions running at once
+  // never hear each other.
+  CLI::Option* channel = nullptr;
+};
 
 struct Options {
   std::string config = DefaultConfig();
-  std::string scenario, transport = "inproc", executor = "threads", out = "out/cloud";
+  std::string scenario, transport, executor = "threads", out = "out/cloud";
   std::optional<std::uint64_t> seed;
   std::optional<double> duration;
   std::optional<int> uavs;
-  std::string lcm_url;
-  std::optional<std::uint32_t> dds_domain;
+  std::vector<NodeTransport> node_transports;
   bool figures = true;
-  // One node over LCM or DDS (spawned by --transport lcm|dds).
+  // One node over a transport of one node per process (spawned by RunProcesses).
   std::string node, part;
+
+  // The chosen transport of one node per process, meeting where the run does; nullptr for
+  // the in-process one.
+  dsaam::TransportConfig* NodeConfig() {
+    for (NodeTransport& t : node_transports) {
+      if (t.name != transport) continue;
+      if (t.channel->count() == 0)
+        t.config->use_private_channel(static_cast<std::uint64_t>(getpid()));
+      return t.config.get();
+    }
+    return nullptr;
+  }
 };
 
-// Runs one node over LCM or DDS and writes its part of the log, with its wall times as JSON
-// beside it.
-int RunNode(const Options& o, CloudMission& mission) {
-  NodeTransportOptions transport;
-  transport.kind =
-      o.transport == "dds" ? NodeTransportOptions::Kind::kDds : NodeTransportOptions::Kind::kLcm;
-  transport.lcm.url = o.lcm_url.empty() ? DefaultLcmUrl() : o.lcm_url;
+// Runs one node over its transport and writes its part of the log, with its wall times as
+// JSON beside it.
+int RunNode(const Options& o, CloudMission& mission, const dsaam::TransportConfig& transport) {
+  dsaam::PeerOptions timing;
   // A plan can take a second or two on a loaded machine, and a node waits for the planner.
-  transport.lcm.start_timeout_s = transport.start_timeout_s = 30.0;
-  transport.lcm.peer_timeout_s = transport.peer_timeout_s = 30.0;
-  transport.dds_domain = o.dds_domain.value_or(0);
+  timing.start_timeout_s = 30.0;
+  timing.peer_timeout_s = 30.0;
   std::optional<Progress> progress;
   ProgressFn fn;
   if (o.node == "planner") {
     progress.emplace(mission.PlanTimes().size(), mission.config().duration_s);
     fn = [&progress](std::int64_t t) { (*progress)(t); };
   }
-  const CloudRunOutput out = RunCloudNode(mission, o.node, transport, fn);
+  const CloudRunOutput out = RunCloudNode(mission, o.node, transport, timing, fn);
   if (progress) progress->End();
   WriteLcmLog(o.part, out.log);
   const json times = {{"node", o.node},
@@ -125,16 +133,12 @@ int RunNode(const Options& o, CloudMission& mission) {
   return 0;
 }
 
-CloudRunOutput RunProcesses(const Options& o, CloudMission& mission, const fs::path& out_dir) {
+CloudRunOutput RunProcesses(const Options& o, CloudMission& mission, const fs::path& out_dir,
+                            dsaam::TransportConfig& transport) {
   const fs::path parts = out_dir / "parts";
   fs::create_directories(parts);
   std::vector<std::string> how = {"--transport", o.transport};
-  if (o.transport == "lcm") {
-    how.insert(how.end(), {"--lcm-url", o.lcm_url.empty() ? DefaultLcmUrl() : o.lcm_url});
-  } else {
-    how.insert(how.end(),
-               {"--dds-domain", std::to_string(o.dds_domain.value_or(DefaultDdsDomain()))});
-  }
+  for (const std::string& a : dsaam::arguments(transport.private_channel())) how.push_back(a);
   const std::string exe = skyobs::util::SelfExe();
   std::map<std::string, pid_t> kids;
   const auto t0 = Clock::now();
@@ -170,6 +174,19 @@ CloudRunOutput RunProcesses(const Options& o, CloudMission& mission, const fs::p
 
 int Main(int argc, char** argv) {
   Options o;
+  const dsaam::TransportRegistry& registry = dsaam::transports();
+  const auto in_process = [](const dsaam::TransportEntry& e) { return !e.per_process(); };
+  const auto offered = [](const dsaam::TransportEntry& e) {
+    return e.per_process() && !e.needs_service;
+  };
+  o.transport = registry.names(in_process).front();
+  std::vector<std::string> names = registry.names(in_process);
+  std::string per_process;
+  for (const std::string& name : registry.names(offered)) {
+    o.node_transports.push_back({name, registry.at(name).configure(), nullptr});
+    names.push_back(name);
+    per_process += (per_process.empty() ? "" : " | ") + name;
+  }
   CLI::App app{"skyobs cloud: the cloud mapping mission (thesis 1.4), SITL end to end"};
   app.add_option("--config", o.config, "mission file")->capture_default_str();
   app.add_option("--scenario", o.scenario, "all | no-info | no-energy (default: the file's)");
@@ -177,16 +194,15 @@ int Main(int argc, char** argv) {
   app.add_option("--duration", o.duration, "[s] simulated time (default: the file's)");
   app.add_option("--uavs", o.uavs, "fleet size (default: the file's)");
   app.add_option("--transport", o.transport,
-                 "inproc (one process) | lcm | dds (one process per node)")
-      ->check(CLI::IsMember({"inproc", "lcm", "dds"}))
+                 o.transport + " (one process) | " + per_process + " (one process per node)")
+      ->check(dsaam::transport_names(names, "skyobs cloud runs over"))
       ->capture_default_str();
   app.add_option("--executor", o.executor, "inproc: threads | single")
       ->check(CLI::IsMember({"threads", "single"}))
       ->capture_default_str();
-  app.add_option("--lcm-url", o.lcm_url, "lcm: LCM URL (default: a port of its own, ttl=0)");
-  app.add_option("--dds-domain", o.dds_domain,
-                 "dds: DDS domain id (default: one of its own, 1-230; loopback only)")
-      ->check(CLI::Range(0, 230));
+  for (NodeTransport& t : o.node_transports) {
+    t.channel = dsaam::add_transport_option(app, t.config->private_channel());
+  }
   app.add_option("--out", o.out, "output folder")->capture_default_str();
   app.add_flag("!--no-figures", o.figures, "skip the matplotlib figures");
   app.add_option("--node", o.node, "internal: run this node only, over --transport")->group("");
@@ -199,15 +215,17 @@ int Main(int argc, char** argv) {
   if (o.duration) config.duration_s = *o.duration;
   if (o.uavs) config.num_uavs = *o.uavs;
   config.Validate("command line");
-  if (o.transport == "dds" && !CloudDdsAvailable()) {
-    throw std::runtime_error(
-        "--transport dds: this build has no DDS transport (SKYOBS_WITH_DDS is off: Cyclone DDS "
-        "was not found)");
-  }
   CloudMission mission(config);
+  dsaam::TransportConfig* node_config = o.NodeConfig();
   if (!o.node.empty()) {
-    if (o.transport == "inproc") throw std::invalid_argument("--node needs --transport lcm|dds");
-    return RunNode(o, mission);
+    if (!node_config) {
+      std::string choices;
+      for (const NodeTransport& t : o.node_transports) {
+        choices += (choices.empty() ? "" : "|") + t.name;
+      }
+      throw std::invalid_argument("--node needs --transport " + choices);
+    }
+    return RunNode(o, mission, *node_config);
   }
 
   const auto t0 = Clock::now();
@@ -219,8 +237,8 @@ int Main(int argc, char** argv) {
                            config.duration_s, o.transport, out_dir.string());
 
   CloudRunOutput run;
-  if (o.transport != "inproc") {
-    run = RunProcesses(o, mission, out_dir);
+  if (node_config) {
+    run = RunProcesses(o, mission, out_dir, *node_config);
   } else {
     Progress progress(mission.PlanTimes().size(), config.duration_s);
     run = RunCloudInProcess(mission, dsaam::parse_executor(o.executor),
@@ -235,7 +253,7 @@ int Main(int argc, char** argv) {
   const double report_s = Since(t_report);
 
   json timing = {{"transport", o.transport},
-                 {"executor", o.transport == "inproc" ? o.executor : "one process per node"},
+                 {"executor", node_config ? "one process per node" : o.executor},
                  {"run_s", run.wall_s},
                  {"gp_fit_s", run.ground_station.gp_fit_s},
                  {"planning_s", run.ground_station.planning_s},

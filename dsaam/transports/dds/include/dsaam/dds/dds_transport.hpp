@@ -9,6 +9,7 @@
 
 #include "dsaam/dds/dds_config.hpp"
 #include "dsaam/peer_runtime.hpp"
+#include "dsaam/transport_registry.hpp"
 
 namespace dsaam::dds {
 
@@ -92,5 +93,8 @@ class DdsTransport final : public PeerTransport {
   std::vector<std::uint8_t> buf_;
   std::atomic<std::uint64_t> credits_sent_{0}, credits_received_{0};
 };
+
+/// Registers "dds" in `registry`: its command-line options and its node transports.
+void register_transport(TransportRegistry& registry);
 
 }  // namespace dsaam::dds

@@ -9,6 +9,10 @@
 #include "dsaam/spsc_queue.hpp"
 #include "dsaam/transport.hpp"
 
+namespace dsaam {
+class TransportRegistry;
+}  // namespace dsaam
+
 namespace dsaam::inproc {
 
 /// Nodes in one process, any threads. Each (flow, sink) pair is a bounded lock-free SPSC
@@ -33,5 +37,8 @@ class InprocTransport final : public Transport {
   Channel& channel(const FlowDesc& flow);
   std::map<std::string, std::unique_ptr<Channel>> channels_;
 };
+
+/// Registers "inproc": every node of a system in one process (System::run).
+void register_transport(TransportRegistry& registry);
 
 }  // namespace dsaam::inproc

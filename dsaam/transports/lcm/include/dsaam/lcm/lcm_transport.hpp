@@ -15,6 +15,7 @@
 #include "dsaam/lcm/channel_reader.hpp"
 #include "dsaam/lcm/fault_injector.hpp"
 #include "dsaam/peer_runtime.hpp"
+#include "dsaam/transport_registry.hpp"
 
 namespace dsaam::lcm {
 
@@ -114,5 +115,8 @@ class LcmTransport final : public PeerTransport {
   std::atomic<std::uint64_t> retransmitted_{0}, acks_sent_{0}, nacks_sent_{0}, duplicates_{0};
   std::atomic<std::uint64_t> datagrams_out_{0};
 };
+
+/// Registers "lcm" in `registry`: its command-line options and its node transports.
+void register_transport(TransportRegistry& registry);
 
 }  // namespace dsaam::lcm

@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "dsaam/peer_runtime.hpp"
+#include "dsaam/transport_registry.hpp"
 
 namespace dsaam::ros1 {
 
@@ -105,5 +106,8 @@ class RosTransport final : public PeerTransport {
   std::unique_ptr<Ros> ros_;
   std::atomic<std::uint64_t> acks_sent_{0}, acks_received_{0};
 };
+
+/// Registers "ros1" in `registry`: its command-line options and its node transports.
+void register_transport(TransportRegistry& registry);
 
 }  // namespace dsaam::ros1

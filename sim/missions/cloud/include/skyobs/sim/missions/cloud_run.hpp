@@ -7,9 +7,10 @@
 #include <vector>
 
 #include "dsaam/executor.hpp"
-#include "dsaam/lcm/lcm_transport.hpp"
+#include "dsaam/peer_runtime.hpp"
 #include "dsaam/time.hpp"
 #include "dsaam/topology.hpp"
+#include "dsaam/transport_registry.hpp"
 #include "skyobs/mission/flow_log.hpp"
 #include "skyobs/sim/missions/cloud_mission.hpp"
 
@@ -36,28 +37,15 @@ CloudRunOutput RunCloudInProcess(CloudMission& mission,
                                  dsaam::Executor executor = dsaam::Executor::kThreads,
                                  const ProgressFn& progress = {});
 
-/// How the nodes of a one-process-per-node run talk: LCM over UDP multicast, or Cyclone
-/// DDS (when this build has it: CloudDdsAvailable()). Both give the bits of the in-process
-/// run.
-struct NodeTransportOptions {
-  enum class Kind { kLcm, kDds };
-  Kind kind = Kind::kLcm;
-  dsaam::lcm::LcmOptions lcm;     ///< kLcm: URL and timeouts
-  std::uint32_t dds_domain = 0;   ///< kDds: DDS domain id, one per run (0-230)
-  double start_timeout_s = 30.0;  ///< kDds: wait this long for every peer at start
-  double peer_timeout_s = 30.0;   ///< kDds: a peer silent this long has died
-};
-
-/// True when this build has the DDS transport (Cyclone DDS was found).
-bool CloudDdsAvailable();
-
-/// Runs one node of the mission in this process over `transport` (one process per node),
+/// Runs one node of the mission in this process (one process per node) over a transport of
+/// the registry (dsaam/transports.hpp) set up by `transport`, with the peers' `timing`,
 /// recording the flows it emits; merging every node's part with MergeParts() gives the log
-/// of the in-process run, byte for byte.
-/// @throws std::invalid_argument for an unknown node; std::runtime_error for DDS in a build
-///   without it; whatever the transport's run throws (a missing or dead peer, named).
+/// of the in-process run, byte for byte, whatever the transport.
+/// @throws std::invalid_argument for an unknown node; whatever the transport throws (a
+///   medium it cannot open, a missing or dead peer, named).
 CloudRunOutput RunCloudNode(CloudMission& mission, const std::string& node,
-                            const NodeTransportOptions& transport, const ProgressFn& progress = {});
+                            const dsaam::TransportConfig& transport,
+                            const dsaam::PeerOptions& timing, const ProgressFn& progress = {});
 
 /// The parts of a one-process-per-node run, merged into canonical order.
 std::vector<LogEvent> MergeParts(const dsaam::Topology& topology,
