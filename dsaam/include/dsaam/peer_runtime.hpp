@@ -252,13 +252,11 @@ class PeerTransport : public Transport {
   PeerOutput* output(const std::string& flow);
   /// The peers of this node: sources and sinks of its flows, by name.
   std::vector<std::string> peers() const;
-  /// The sink nodes of this node's flows, and the source nodes of its inputs, by name.
+  /// The sinks of this node's flows, by name, each once.
   std::vector<std::string> sink_nodes() const;
-  std::vector<std::string> source_nodes() const { return source_peers_; }
   const std::string& node() const { return node_; }
   std::uint64_t node_id() const { return node_id_; }
   std::uint64_t topology_id() const { return topology_; }
-  const PeerOptions& peer_options() const { return options_; }
   PeerMedium& medium() { return medium_; }
   Time time() const { return time_.load(); }
   Signal* signal() const { return signal_.load(); }
