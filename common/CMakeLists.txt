@@ -1,7 +1,7 @@
 # SPDX-License-Identifier: MIT
 # common/: what firmware, ground station and simulation share, below all three (DSAAM stays
 # apart: it depends on nothing of skyobs).
-#   config  skyobs::config  the YAML readers of mission files and their sections
+#   config  skyobs::config  the strict reader of YAML files and their sections
 #   util    skyobs::util    command-line helpers: this executable's path, child processes,
 #                           files written atomically
 add_subdirectory(config)

@@ -1,7 +1,7 @@
 # SPDX-License-Identifier: MIT
 # GoogleTest suites mirroring the source tree; each folder declares its tests with
 # skyobs_add_test() (cmake/SkyobsHelpers.cmake).
-foreach(dir msgs dsaam firmware ground_station sim)
+foreach(dir msgs dsaam common firmware ground_station sim)
   if(dir IN_LIST SKYOBS_PARTS AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${dir}/CMakeLists.txt)
     add_subdirectory(${dir})
   endif()

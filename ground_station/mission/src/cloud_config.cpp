@@ -3,8 +3,6 @@
 
 #include <cmath>
 #include <filesystem>
-#include <fstream>
-#include <set>
 #include <sstream>
 #include <stdexcept>
 
@@ -96,94 +94,93 @@ void CloudMissionConfig::Validate(const std::string& where) const {
   }
 }
 
+namespace {
+
+CloudMissionConfig FromYaml(const YAML::Node& root, const std::string& where,
+                            const std::string& base_dir) {
+  return config::read_node(root, where, "", [&](Section& top) {
+    CloudMissionConfig c;
+    top.read("mission", c.name);
+    top.read("seed", c.seed);
+    top.read("duration", c.duration_s);
+    top.read("uavs", c.num_uavs);
+    std::string scenario = ToString(c.scenario);
+    top.read("scenario", scenario);
+    try {
+      c.scenario = ScenarioFromString(scenario);
+    } catch (const std::invalid_argument& e) {
+      throw top.error("scenario", e.what());
+    }
+    {
+      Section box = top.section("box");
+      box.read_vector("center", c.box_center, "[x, y, z]");
+      box.read_vector("size", c.box_size, "[x, y, z]");
+    }
+    {
+      Section start = top.section("start");
+      start.read_vector("position", c.start_position, "[x, y, z]");
+      const YAML::Node h = start.take("headings");
+      if (h.IsDefined() && !(h.IsScalar() && h.Scalar() == "random")) {
+        if (!h.IsSequence()) {
+          throw start.error("headings", "malformed value '" + config::text(h) +
+                                            "', expected random or [deg, ...], one per UAV");
+        }
+        std::vector<double> deg;
+        start.read("headings", deg);
+        for (double d : deg) c.headings_rad.push_back(d * kDeg);
+      }
+    }
+    {
+      Section p = top.section("planner");
+      p.read("replan_period", c.replan_period_s);
+      p.read("horizon_slices", c.horizon_slices);
+      p.read("dt", c.dt_s);
+      p.read("airspeed", c.airspeed);
+      p.read("random_samples", c.random_samples);
+      p.read("spsa_iterations", c.spsa_iterations);
+      p.read("max_conditioning_samples", c.max_conditioning_samples);
+    }
+    {
+      Section m = top.section("mapper");
+      m.read("retention_h_tol", c.retention_h_tol);
+      m.read("retention_min_age", c.retention_min_age_s);
+      m.read("restarts", c.optimizer_restarts);
+      m.read_vector("log_length_scale_bounds", c.log_length_scale_bounds, "[min, max]");
+      m.read_vector("log_sigma_bounds", c.log_sigma_bounds, "[min, max]");
+    }
+    {
+      Section s = top.section("sampling");
+      std::string mode = c.sampling == Sampling::kIdeal ? "ideal" : "kalman";
+      s.read("mode", mode);
+      if (mode == "kalman") {
+        c.sampling = Sampling::kKalman;
+      } else if (mode == "ideal") {
+        c.sampling = Sampling::kIdeal;
+      } else {
+        throw s.error("mode", "'" + mode + "', expected kalman or ideal");
+      }
+      s.read("noise", c.sample_noise);
+    }
+    // The wind field is the world's (sim::make_wind_field reads it, with its own keys).
+    c.wind_field = YAML::Clone(top.take("wind_field"));
+    c.source = where;
+    c.base_dir = base_dir;
+    c.Validate(where);
+    return c;
+  });
+}
+
+}  // namespace
+
 CloudMissionConfig CloudMissionConfigFromYaml(const std::string& text, const std::string& where,
                                               const std::string& base_dir) {
-  YAML::Node root;
-  try {
-    root = YAML::Load(text);
-  } catch (const YAML::Exception& e) {
-    throw std::invalid_argument(where + ": not valid YAML: " + e.what());
-  }
-  if (!root || !root.IsMap()) throw std::invalid_argument(where + ": expected a YAML mapping");
-  CloudMissionConfig c;
-  Section top(root, where + ":");
-  top.Read("mission", c.name);
-  top.Read("seed", c.seed);
-  top.Read("duration", c.duration_s);
-  top.Read("uavs", c.num_uavs);
-  std::string scenario = ToString(c.scenario);
-  top.Read("scenario", scenario);
-  try {
-    c.scenario = ScenarioFromString(scenario);
-  } catch (const std::invalid_argument& e) {
-    throw top.Error("scenario", e.what());
-  }
-  {
-    Section box(top.Child("box"), top.Where("box"));
-    box.ReadVector3("center", c.box_center);
-    box.ReadVector3("size", c.box_size);
-    box.RejectUnknown();
-  }
-  {
-    Section start(top.Child("start"), top.Where("start"));
-    start.ReadVector3("position", c.start_position);
-    YAML::Node h = start.Child("headings");
-    if (h && !(h.IsScalar() && h.as<std::string>() == "random")) {
-      std::vector<double> deg;
-      start.Read("headings", deg);
-      for (double d : deg) c.headings_rad.push_back(d * kDeg);
-    }
-    start.RejectUnknown();
-  }
-  {
-    Section p(top.Child("planner"), top.Where("planner"));
-    p.Read("replan_period", c.replan_period_s);
-    p.Read("horizon_slices", c.horizon_slices);
-    p.Read("dt", c.dt_s);
-    p.Read("airspeed", c.airspeed);
-    p.Read("random_samples", c.random_samples);
-    p.Read("spsa_iterations", c.spsa_iterations);
-    p.Read("max_conditioning_samples", c.max_conditioning_samples);
-    p.RejectUnknown();
-  }
-  {
-    Section m(top.Child("mapper"), top.Where("mapper"));
-    m.Read("retention_h_tol", c.retention_h_tol);
-    m.Read("retention_min_age", c.retention_min_age_s);
-    m.Read("restarts", c.optimizer_restarts);
-    m.ReadRange("log_length_scale_bounds", c.log_length_scale_bounds);
-    m.ReadRange("log_sigma_bounds", c.log_sigma_bounds);
-    m.RejectUnknown();
-  }
-  {
-    Section s(top.Child("sampling"), top.Where("sampling"));
-    std::string mode = c.sampling == Sampling::kIdeal ? "ideal" : "kalman";
-    s.Read("mode", mode);
-    if (mode == "kalman") {
-      c.sampling = Sampling::kKalman;
-    } else if (mode == "ideal") {
-      c.sampling = Sampling::kIdeal;
-    } else {
-      throw s.Error("mode", "'" + mode + "', expected kalman or ideal");
-    }
-    s.Read("noise", c.sample_noise);
-    s.RejectUnknown();
-  }
-  c.wind_field = YAML::Clone(top.Child("wind_field"));
-  c.base_dir = base_dir;
-  top.RejectUnknown();
-  c.Validate(where);
-  return c;
+  return FromYaml(config::load_text(text, where), where, base_dir);
 }
 
 CloudMissionConfig LoadCloudMissionConfig(const std::string& path) {
-  std::ifstream in(path);
-  if (!in) throw std::invalid_argument(path + ": cannot read the mission file");
-  std::stringstream ss;
-  ss << in.rdbuf();
   const std::filesystem::path p(path);
   const std::string dir = p.has_parent_path() ? p.parent_path().string() : ".";
-  return CloudMissionConfigFromYaml(ss.str(), path, dir);
+  return FromYaml(config::load_file(path), path, dir);
 }
 
 std::string ToYaml(const CloudMissionConfig& c) {

@@ -15,9 +15,9 @@ skyobs_add_library(skyobs_crop_mission ALIAS skyobs::crop_mission
     src/opencv_threads.cpp
   INCLUDE ${CMAKE_CURRENT_SOURCE_DIR}/include
   PUBLIC_DEPS skyobs::slam skyobs::error_model skyobs::sim_gusts skyobs::executor dsaam::dsaam
-              nlohmann_json::nlohmann_json Eigen3::Eigen
+              skyobs::config nlohmann_json::nlohmann_json Eigen3::Eigen
   PRIVATE_DEPS skyobs::slam_node skyobs::sim_camera skyobs::coverage skyobs::sim_random
-               skyobs::msgs skyobs::config skyobs::util yaml-cpp fmt::fmt opencv_core)
+               skyobs::msgs skyobs::util yaml-cpp fmt::fmt opencv_core)
 
 skyobs_add_command(crop SOURCES tools/crop_command.cpp
   DEPS skyobs::crop_mission skyobs::sim_camera skyobs::coverage skyobs::sim_gusts

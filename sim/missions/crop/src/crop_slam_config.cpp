@@ -1,7 +1,6 @@
 // SPDX-License-Identifier: MIT
 #include "skyobs/sim/missions/crop_slam_config.hpp"
 
-#include <map>
 #include <stdexcept>
 #include <variant>
 #include <vector>
@@ -59,41 +58,29 @@ std::vector<Setting> Settings(slam::SlamConfig* c) {
 
 }  // namespace
 
-slam::SlamConfig LoadCropSlamConfig(const std::string& config_path,
-                                    const slam::PinholeCamera& camera) {
+slam::SlamConfig read_crop_slam_config(config::Section& slam_section,
+                                       const slam::PinholeCamera& camera) {
   slam::SlamConfig config;
   config.camera = camera;
-  YAML::Node root;
-  try {
-    root = YAML::LoadFile(config_path);
-  } catch (const YAML::Exception& e) {
-    throw std::invalid_argument(config_path + ": not readable YAML: " + e.what());
-  }
-  const YAML::Node node = root.IsMap() ? root["slam"] : YAML::Node();
-  if (!node || node.IsNull()) return config;
-
-  config::Section top(node, config_path + ": slam");
-  std::map<std::string, config::Section> sections;  // the sub-sections, made when first read
-  auto section = [&](const std::string& name) -> config::Section& {
-    if (name.empty()) return top;
-    auto it = sections.find(name);
-    if (it == sections.end()) {
-      it = sections.try_emplace(name, top.Child(name.c_str()), top.Where(name)).first;
-    }
-    return it->second;
-  };
   for (const Setting& s : Settings(&config)) {
-    config::Section& sec = section(s.section);
-    std::visit([&](auto* field) { sec.Read(s.key, *field); }, s.field);
+    config::Section sec = *s.section ? slam_section.section(s.section) : slam_section;
+    std::visit([&](auto* field) { sec.read(s.key, *field); }, s.field);
   }
-  for (const auto& [name, s] : sections) s.RejectUnknown();
-  top.RejectUnknown();
-  try {
-    config.validate();
-  } catch (const std::invalid_argument& e) {
-    throw std::invalid_argument(config_path + ": slam: " + e.what());
-  }
+  // Each part's ranges are its own validate()'s, said at the part's section.
+  slam_section.section("orb").validate([&] { config.orb.validate(); });
+  slam_section.section("local_mapper").validate([&] { config.local_mapper.validate(); });
+  slam_section.section("loop_closer").validate([&] { config.loop_closer.validate(); });
+  slam_section.validate([&] { config.validate(); });
   return config;
+}
+
+slam::SlamConfig LoadCropSlamConfig(const std::string& config_path,
+                                    const slam::PinholeCamera& camera) {
+  const YAML::Node root = config::load_file(config_path);
+  const YAML::Node node = root.IsMap() ? root["slam"] : YAML::Node();
+  return config::read_node(node, config_path, "slam", [&](config::Section& slam_section) {
+    return read_crop_slam_config(slam_section, camera);
+  });
 }
 
 nlohmann::json CropSlamSettingsJson(const slam::SlamConfig& config) {

@@ -107,11 +107,11 @@ TEST(CropSlamConfigTest, ErrorsNameTheFileAndTheKey) {
   EXPECT_THAT(ErrorOf("slam: [1, 2]\n"), AllOf(HasSubstr("slam"), HasSubstr("expected a mapping")));
   // In range is SlamConfig::validate's to say, behind the file's name.
   EXPECT_THAT(ErrorOf("slam:\n  loop_closer: {max_correction_per_path: -0.1}\n"),
-              AllOf(HasSubstr(".yaml: slam: "), HasSubstr("max_correction_per_path")));
+              AllOf(HasSubstr(".yaml: slam.loop_closer: "), HasSubstr("max_correction_per_path")));
   EXPECT_THAT(ErrorOf("slam:\n  min_tracked: 3\n"),
               AllOf(HasSubstr(".yaml: slam: "), HasSubstr("min_tracked")));
   // A file that is not YAML.
-  EXPECT_THAT(ErrorOf("slam: {loop_closer: [\n"), HasSubstr("not readable YAML"));
+  EXPECT_THAT(ErrorOf("slam: {loop_closer: [\n"), HasSubstr("not valid YAML"));
 }
 
 }  // namespace

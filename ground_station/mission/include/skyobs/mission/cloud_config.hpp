@@ -69,8 +69,10 @@ struct CloudMissionConfig {
   Sampling sampling = Sampling::kKalman;
   double sample_noise = 0.25;  ///< [m/s] ideal mode's per-component noise
 
-  YAML::Node wind_field;  ///< the `wind_field:` section (sim::make_wind_field)
-  std::string base_dir;   ///< folder relative paths of `wind_field` are resolved against
+  /// The `wind_field:` section, the world's: sim::make_wind_field reads and checks it.
+  YAML::Node wind_field;
+  std::string base_dir;  ///< folder relative paths of `wind_field` are resolved against
+  std::string source;    ///< the file (or text) it was read from, naming it in messages
 
   /// Checks every value. @throws std::invalid_argument "<where>: <key>: <value>, expected ...".
   void Validate(const std::string& where) const;

@@ -5,6 +5,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "skyobs/config/yaml_section.hpp"
 #include "skyobs/slam/monocular_slam.hpp"
 
 namespace skyobs::mission {
@@ -18,9 +19,14 @@ namespace skyobs::mission {
 ///       local_mapper: {fusion_neighbours: 20}
 ///
 /// The keys are the fields of slam::SlamConfig and of its parts (orb, local_mapper,
-/// loop_closer), with the same names; CropSlamSettingsJson lists them.
-/// @throws std::invalid_argument "<path>: slam.<section>.<key>: ..." on an unknown key, a
-///         malformed value or one SlamConfig::validate refuses.
+/// loop_closer), with the same names; CropSlamSettingsJson lists them. Their ranges are
+/// those of the parts' validate().
+/// @throws std::invalid_argument "<file>: slam.<section>.<key>: ..." on a malformed value,
+///         "<file>: slam.<section>: ..." on one a validate() refuses.
+slam::SlamConfig read_crop_slam_config(config::Section& slam_section,
+                                       const slam::PinholeCamera& camera);
+
+/// read_crop_slam_config on the `slam:` section of the file at `config_path`.
 slam::SlamConfig LoadCropSlamConfig(const std::string& config_path,
                                     const slam::PinholeCamera& camera);
 

@@ -1,0 +1,3 @@
+# SPDX-License-Identifier: MIT
+# Suites of common/, one folder per component.
+add_subdirectory(config)
