@@ -1,6 +1,6 @@
 # SPDX-License-Identifier: MIT
 skyobs_add_test(aircraft_model_test SOURCES aircraft_model_test.cpp aircraft_params_test.cpp
-  DEPS skyobs::aircraft yaml-cpp GTest::gmock LABELS unit SANITIZED)
+  DEPS skyobs::aircraft GTest::gmock LABELS unit SANITIZED)
 skyobs_add_test(aircraft_command_test SOURCES aircraft_command_test.cpp
   DEPS skyobs::aircraft LABELS unit)
 target_compile_definitions(aircraft_command_test PRIVATE

@@ -3,7 +3,6 @@
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
-#include <yaml-cpp/yaml.h>
 
 #include <cmath>
 #include <cstdio>
@@ -11,6 +10,7 @@
 #include <stdexcept>
 #include <string>
 
+#include "skyobs/config/yaml_section.hpp"
 #include "skyobs/firmware/aircraft_model.hpp"
 
 namespace skyobs::firmware {
@@ -67,43 +67,67 @@ TEST(AircraftParamsTest, ValidateNamesFieldValueAndExpectation) {
   EXPECT_THROW(AircraftModel{p}, std::invalid_argument);
 }
 
+// The `aircraft:` section of the mission file "m.yaml" holding `text`.
+AircraftParams FromYaml(const std::string& text) {
+  return config::read_text(text, "m.yaml", [](config::Section& top) {
+    config::Section aircraft = top.section("aircraft");
+    return read_aircraft_params(aircraft);
+  });
+}
+
 TEST(AircraftParamsTest, YamlOverridesSomeKeysAndKeepsDefaults) {
   // Thinner air raises the stall speed to 12.79 m/s: V_min must follow.
-  const YAML::Node n = YAML::Load("air_density: 1.0\nmax_input_power: 80\nmin_airspeed: 13\n");
-  const AircraftParams p = AircraftParamsFromYaml(n, "test");
+  const AircraftParams p =
+      FromYaml("aircraft: {air_density: 1.0, max_input_power: 80, min_airspeed: 13}\n");
   EXPECT_EQ(p.air_density, 1.0);
   EXPECT_EQ(p.max_input_power, 80.0);
   EXPECT_EQ(p.min_airspeed, 13.0);
   EXPECT_EQ(p.mass, 0.9);
-  EXPECT_THAT(ErrorOf([] { AircraftParamsFromYaml(YAML::Load("air_density: 1.0"), "t"); }),
-              HasSubstr("stall speed"));
+  EXPECT_EQ(FromYaml("").mass, AircraftParams::Mako().mass);
   // Thinner air: larger C_L and smaller n_max at the same airspeed.
   EXPECT_GT(AircraftModel(p).LiftCoefficient(15.0), AircraftModel({}).LiftCoefficient(15.0));
 }
 
-TEST(AircraftParamsTest, YamlErrorsNameThePlace) {
-  EXPECT_THAT(ErrorOf([] { AircraftParamsFromYaml(YAML::Load("mas: 1"), "m.yaml: aircraft"); }),
-              HasSubstr("m.yaml: aircraft: unknown key 'mas'"));
-  EXPECT_THAT(
-      ErrorOf([] { AircraftParamsFromYaml(YAML::Load("mass: heavy"), "m.yaml: aircraft"); }),
-      HasSubstr("m.yaml: aircraft.mass: expected a number, got 'heavy'"));
-  EXPECT_THAT(ErrorOf([] { AircraftParamsFromYaml(YAML::Load("mass: 0"), "m.yaml: aircraft"); }),
-              HasSubstr("m.yaml: aircraft: AircraftParams.mass = 0"));
-  EXPECT_THAT(ErrorOf([] { AircraftParamsFromYaml(YAML::Load("[1, 2]"), "m.yaml: aircraft"); }),
-              HasSubstr("expected a map"));
+TEST(AircraftParamsTest, YamlErrorsNameFileSectionAndKey) {
+  // An unknown key, with the known ones.
+  EXPECT_THAT(ErrorOf([] { FromYaml("aircraft: {mas: 1}\n"); }),
+              HasSubstr("m.yaml: aircraft.mas: unknown key (known: air_density, aspect_ratio, "));
+  // A wrong type.
+  EXPECT_THAT(ErrorOf([] { FromYaml("aircraft: {mass: heavy}\n"); }),
+              HasSubstr("m.yaml: aircraft.mass: malformed value 'heavy', expected a number"));
+  EXPECT_THAT(ErrorOf([] { FromYaml("aircraft: [1, 2]\n"); }),
+              HasSubstr("m.yaml: aircraft: expected a mapping, got '[1, 2]'"));
+  // Out of the field's range, and out of the range other fields give it.
+  EXPECT_THAT(ErrorOf([] { FromYaml("aircraft: {mass: 0}\n"); }),
+              HasSubstr("m.yaml: aircraft.mass: 0, expected > 0"));
+  EXPECT_THAT(ErrorOf([] { FromYaml("aircraft: {oswald_efficiency: 1.2}\n"); }),
+              HasSubstr("m.yaml: aircraft.oswald_efficiency: 1.2, expected in (0, 1]"));
+  EXPECT_THAT(ErrorOf([] { FromYaml("aircraft: {air_density: 1.0}\n"); }),
+              HasSubstr("m.yaml: aircraft: AircraftParams.min_airspeed = 12: expected > the "
+                        "stall speed"));
+  EXPECT_THAT(ErrorOf([] { FromYaml("aircraft: {max_airspeed: 14}\n"); }),
+              HasSubstr("m.yaml: aircraft: AircraftParams.max_airspeed = 14: expected >= "
+                        "cruise_airspeed = 15"));
 }
 
-TEST(AircraftParamsTest, LoadsTheAircraftSectionOfAFile) {
+TEST(AircraftParamsTest, LoadsAnAircraftFile) {
   const std::string path = ::testing::TempDir() + "aircraft_params_test.yaml";
   {
     std::ofstream f(path);
-    f << "mission: cloud\naircraft:\n  mass: 1.1\n  min_airspeed: 13\n  battery_energy: 50000\n";
+    f << "aircraft:\n  mass: 1.1\n  min_airspeed: 13\n  battery_energy: 50000\n";
   }
   const AircraftParams p = LoadAircraftParams(path);
   EXPECT_EQ(p.mass, 1.1);
   EXPECT_EQ(p.battery_energy, 50000.0);
+  // The file holds the aircraft alone.
+  {
+    std::ofstream f(path);
+    f << "mission: cloud\naircraft: {mass: 1.1, min_airspeed: 13}\n";
+  }
+  EXPECT_THAT(ErrorOf([&] { LoadAircraftParams(path); }),
+              HasSubstr(path + ": mission: unknown key (known: aircraft)"));
   std::remove(path.c_str());
-  EXPECT_THAT(ErrorOf([&] { LoadAircraftParams(path); }), HasSubstr(path));
+  EXPECT_THAT(ErrorOf([&] { LoadAircraftParams(path); }), HasSubstr(path + ": cannot read"));
 }
 
 }  // namespace

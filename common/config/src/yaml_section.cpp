@@ -47,8 +47,7 @@ void check_unknown(const MapState& s) {
     if (s.known.count(key) == 0) {
       std::string known;
       for (const std::string& k : s.known) known += (known.empty() ? "" : ", ") + k;
-      const std::string place =
-          s.file + ": " + (s.path.empty() ? key : s.path + "." + key);
+      const std::string place = s.file + ": " + (s.path.empty() ? key : s.path + "." + key);
       throw std::invalid_argument(place + ": unknown key" +
                                   (known.empty() ? std::string(" (this section takes no key)")
                                                  : " (known: " + known + ")"));

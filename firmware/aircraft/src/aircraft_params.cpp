@@ -1,13 +1,13 @@
 // SPDX-License-Identifier: MIT
 #include "skyobs/firmware/aircraft_params.hpp"
 
-#include <yaml-cpp/yaml.h>
-
 #include <cmath>
 #include <sstream>
 #include <stdexcept>
 #include <utility>
 #include <vector>
+
+#include "skyobs/config/yaml_section.hpp"
 
 namespace skyobs::firmware {
 namespace {
@@ -26,54 +26,53 @@ void Require(bool ok, const char* field, double value, const std::string& expect
   }
 }
 
-// Every field with its YAML key, so that reading, validation and errors share one list.
-std::vector<std::pair<const char*, double AircraftParams::*>> Fields() {
+// Every field with its YAML key and the range it must lie in on its own, so that reading,
+// validation and errors share one list. The ranges between fields are Validate()'s.
+struct Field {
+  const char* name;
+  double AircraftParams::*member;
+  config::Limits limits;
+};
+
+std::vector<Field> Fields() {
+  using config::at_least;
+  using config::finite;
+  using config::in_open_closed;
+  using config::positive;
   return {
-      {"wing_span", &AircraftParams::wing_span},
-      {"wing_area", &AircraftParams::wing_area},
-      {"aspect_ratio", &AircraftParams::aspect_ratio},
-      {"cruise_airspeed", &AircraftParams::cruise_airspeed},
-      {"min_airspeed", &AircraftParams::min_airspeed},
-      {"max_airspeed", &AircraftParams::max_airspeed},
-      {"propulsion_efficiency", &AircraftParams::propulsion_efficiency},
-      {"max_lift_coefficient", &AircraftParams::max_lift_coefficient},
-      {"profile_drag_coefficient", &AircraftParams::profile_drag_coefficient},
-      {"oswald_efficiency", &AircraftParams::oswald_efficiency},
-      {"mass", &AircraftParams::mass},
-      {"gravity", &AircraftParams::gravity},
-      {"air_density", &AircraftParams::air_density},
-      {"min_input_power", &AircraftParams::min_input_power},
-      {"max_input_power", &AircraftParams::max_input_power},
-      {"battery_energy", &AircraftParams::battery_energy},
+      {"wing_span", &AircraftParams::wing_span, positive()},
+      {"wing_area", &AircraftParams::wing_area, positive()},
+      {"aspect_ratio", &AircraftParams::aspect_ratio, positive()},
+      {"cruise_airspeed", &AircraftParams::cruise_airspeed, finite()},
+      {"min_airspeed", &AircraftParams::min_airspeed, positive()},
+      {"max_airspeed", &AircraftParams::max_airspeed, finite()},
+      {"propulsion_efficiency", &AircraftParams::propulsion_efficiency, in_open_closed(0.0, 1.0)},
+      {"max_lift_coefficient", &AircraftParams::max_lift_coefficient, positive()},
+      {"profile_drag_coefficient", &AircraftParams::profile_drag_coefficient, at_least(0.0)},
+      {"oswald_efficiency", &AircraftParams::oswald_efficiency, in_open_closed(0.0, 1.0)},
+      {"mass", &AircraftParams::mass, positive()},
+      {"gravity", &AircraftParams::gravity, positive()},
+      {"air_density", &AircraftParams::air_density, positive()},
+      {"min_input_power", &AircraftParams::min_input_power, at_least(0.0)},
+      {"max_input_power", &AircraftParams::max_input_power, finite()},
+      {"battery_energy", &AircraftParams::battery_energy, positive()},
   };
 }
 
 }  // namespace
 
 void AircraftParams::Validate() const {
-  for (const auto& [name, member] : Fields()) {
-    Require(std::isfinite(this->*member), name, this->*member, "a finite number");
+  const std::vector<Field> fields = Fields();
+  for (const Field& f : fields) {
+    Require(std::isfinite(this->*f.member), f.name, this->*f.member, "a finite number");
   }
-  Require(wing_span > 0.0, "wing_span", wing_span, "> 0");
-  Require(wing_area > 0.0, "wing_area", wing_area, "> 0");
-  Require(aspect_ratio > 0.0, "aspect_ratio", aspect_ratio, "> 0");
-  Require(max_lift_coefficient > 0.0, "max_lift_coefficient", max_lift_coefficient, "> 0");
-  Require(mass > 0.0, "mass", mass, "> 0");
-  Require(gravity > 0.0, "gravity", gravity, "> 0");
-  Require(air_density > 0.0, "air_density", air_density, "> 0");
-  Require(battery_energy > 0.0, "battery_energy", battery_energy, "> 0");
-  Require(min_airspeed > 0.0, "min_airspeed", min_airspeed, "> 0");
-  Require(profile_drag_coefficient >= 0.0, "profile_drag_coefficient", profile_drag_coefficient,
-          ">= 0");
-  Require(propulsion_efficiency > 0.0 && propulsion_efficiency <= 1.0, "propulsion_efficiency",
-          propulsion_efficiency, "in (0, 1]");
-  Require(oswald_efficiency > 0.0 && oswald_efficiency <= 1.0, "oswald_efficiency",
-          oswald_efficiency, "in (0, 1]");
+  for (const Field& f : fields) {
+    Require(f.limits.contains(this->*f.member), f.name, this->*f.member, f.limits.text());
+  }
   Require(cruise_airspeed >= min_airspeed, "cruise_airspeed", cruise_airspeed,
           ">= min_airspeed = " + Num(min_airspeed));
   Require(max_airspeed >= cruise_airspeed, "max_airspeed", max_airspeed,
           ">= cruise_airspeed = " + Num(cruise_airspeed));
-  Require(min_input_power >= 0.0, "min_input_power", min_input_power, ">= 0");
   Require(max_input_power >= min_input_power, "max_input_power", max_input_power,
           ">= min_input_power = " + Num(min_input_power));
   // n_max(V) = C_Lmax / C_L(V) grows with V; the pull-up of eq. 1.30 and the minimum turn
@@ -84,46 +83,18 @@ void AircraftParams::Validate() const {
           "> the stall speed sqrt(2 m g / (rho S C_Lmax)) = " + Num(stall) + " m/s");
 }
 
-AircraftParams AircraftParamsFromYaml(const YAML::Node& map, const std::string& where) {
+AircraftParams read_aircraft_params(config::Section& aircraft) {
   AircraftParams p;
-  if (!map || map.IsNull()) return p;
-  if (!map.IsMap()) throw std::invalid_argument(where + ": expected a map of aircraft constants");
-  const auto fields = Fields();
-  for (const auto& entry : map) {
-    const std::string key = entry.first.as<std::string>();
-    bool known = false;
-    for (const auto& [name, member] : fields) {
-      if (key != name) continue;
-      known = true;
-      try {
-        p.*member = entry.second.as<double>();
-      } catch (const YAML::Exception&) {
-        throw std::invalid_argument(where + "." + key + ": expected a number, got '" +
-                                    YAML::Dump(entry.second) + "'");
-      }
-    }
-    if (!known) {
-      std::string names;
-      for (const auto& f : fields) names += std::string(names.empty() ? "" : ", ") + f.first;
-      throw std::invalid_argument(where + ": unknown key '" + key + "' (known: " + names + ")");
-    }
-  }
-  try {
-    p.Validate();
-  } catch (const std::invalid_argument& e) {
-    throw std::invalid_argument(where + ": " + e.what());
-  }
+  for (const Field& f : Fields()) aircraft.read(f.name, p.*f.member, f.limits);
+  aircraft.validate([&] { p.Validate(); });
   return p;
 }
 
 AircraftParams LoadAircraftParams(const std::string& path) {
-  YAML::Node root;
-  try {
-    root = YAML::LoadFile(path);
-  } catch (const YAML::Exception& e) {
-    throw std::invalid_argument("cannot load aircraft parameters from '" + path + "': " + e.what());
-  }
-  return AircraftParamsFromYaml(root["aircraft"], path + ": aircraft");
+  return config::read_file(path, [](config::Section& top) {
+    config::Section aircraft = top.section("aircraft");
+    return read_aircraft_params(aircraft);
+  });
 }
 
 }  // namespace skyobs::firmware

@@ -19,6 +19,7 @@
 #include <skyobs/keyframe_t.hpp>
 
 #include "dsaam/system.hpp"
+#include "skyobs/config/yaml_section.hpp"
 #include "skyobs/coverage/coverage_mission.hpp"
 #include "skyobs/error_model/model_io.hpp"
 #include "skyobs/firmware/aircraft_params.hpp"
@@ -89,6 +90,12 @@ double RelativeError(const std::vector<KeyframePosition>& traj, long start, long
   const slam::AlignedError e = slam::absolute_trajectory_error(p_M, p_W);
   const Eigen::Vector3d d_est = e.scale * e.R * (b->p_M - a->p_M);
   return (d_est - (b->p_W - a->p_W)).norm();
+}
+
+// The `aircraft:` section of a crop mission file.
+firmware::AircraftParams AircraftOf(const std::string& path) {
+  const YAML::Node root = config::load_file(path);
+  return config::read_node(root["aircraft"], path, "aircraft", firmware::read_aircraft_params);
 }
 
 json Number(double v) {
@@ -251,7 +258,7 @@ CropRunResult RunCropMission(const CropMissionOptions& options) {
   const sim::gusts::VonKarmanParams gust_params =
       sim::gusts::load_gust_params(options.config_path, mission.coverage.altitude);
   const sim::gusts::VonKarmanGusts gust_field(gust_params, sim::derive_seed(seed, "gusts"));
-  const firmware::AircraftModel aircraft(firmware::LoadAircraftParams(options.config_path));
+  const firmware::AircraftModel aircraft(AircraftOf(options.config_path));
   mission::GuidedFlightConfig flight_config;
   flight_config.executor.path_following.l1_distance = options.l1_distance;
   const mission::GuidedPathFlight flight(

@@ -23,6 +23,7 @@
 #include <CLI/CLI.hpp>
 #include <opencv2/imgcodecs.hpp>
 
+#include "skyobs/config/yaml_section.hpp"
 #include "skyobs/coverage/coverage_mission.hpp"
 #include "skyobs/firmware/aircraft_params.hpp"
 #include "skyobs/sim/camera/down_camera.hpp"
@@ -55,6 +56,12 @@ struct Options {
   bool figures = true;
 };
 
+// The `aircraft:` section of a crop mission file.
+firmware::AircraftParams AircraftOf(const std::string& path) {
+  const YAML::Node root = config::load_file(path);
+  return config::read_node(root["aircraft"], path, "aircraft", firmware::read_aircraft_params);
+}
+
 int FlyOnly(const Options& o) {
   using namespace skyobs::sim;  // NOLINT
   coverage::CoverageMission mission = coverage::load_coverage_mission(o.config);
@@ -67,7 +74,7 @@ int FlyOnly(const Options& o) {
   const gusts::VonKarmanParams gust_params =
       gusts::load_gust_params(o.config, mission.coverage.altitude);
   const gusts::VonKarmanGusts gust_field(gust_params, derive_seed(seed, "gusts"));
-  const firmware::AircraftModel aircraft(firmware::LoadAircraftParams(o.config));
+  const firmware::AircraftModel aircraft(AircraftOf(o.config));
   mission::GuidedFlightConfig flight_config;
   flight_config.executor.path_following.l1_distance = o.l1_distance;
   const mission::GuidedPathFlight flight(

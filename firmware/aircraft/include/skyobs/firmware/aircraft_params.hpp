@@ -3,8 +3,8 @@
 
 #include <string>
 
-namespace YAML {
-class Node;
+namespace skyobs::config {
+class Section;
 }
 
 namespace skyobs::firmware {
@@ -47,17 +47,16 @@ struct AircraftParams {
   void Validate() const;
 };
 
-/// Reads the parameters from a YAML map whose keys are the field names above (for
-/// instance the `aircraft:` section of a mission file in launch/missions/). Missing keys
-/// keep their Mako default; an unknown key or a non-number is an error. The result is
-/// validated.
-/// @param where names the map in error messages, e.g. "cloud.yaml: aircraft".
-/// @throws std::invalid_argument naming `where`, the key and the problem.
-AircraftParams AircraftParamsFromYaml(const YAML::Node& map, const std::string& where);
+/// Reads the `aircraft:` section of a mission file (launch/missions/): its keys are the
+/// field names above, every one optional (the Mako's value). The result is validated.
+/// @throws std::invalid_argument "<file>: aircraft.<key>: ..." on an unknown key, a value
+///   that is not a number or out of the field's range, "<file>: aircraft: ..." when the
+///   values disagree (AircraftParams::Validate).
+AircraftParams read_aircraft_params(config::Section& aircraft);
 
-/// Loads the `aircraft:` section of the YAML file at `path` (Mako defaults if the file
-/// has no such section). @throws std::invalid_argument if the file cannot be read or
-/// parsed, or as AircraftParamsFromYaml().
+/// Loads an aircraft file, whose only key is `aircraft:` (skyobs aircraft --config).
+/// @throws std::invalid_argument if the file cannot be read or parsed, holds another key,
+///   or as read_aircraft_params().
 AircraftParams LoadAircraftParams(const std::string& path);
 
 }  // namespace skyobs::firmware
