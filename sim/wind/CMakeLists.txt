@@ -12,7 +12,7 @@ skyobs_add_library(sim_wind ALIAS skyobs::sim_wind
     src/netcdf_export.cpp
     src/wind_field_loader.cpp
   INCLUDE ${CMAKE_CURRENT_SOURCE_DIR}/include
-  PUBLIC_DEPS Eigen3::Eigen yaml-cpp
+  PUBLIC_DEPS Eigen3::Eigen yaml-cpp skyobs::config
   PRIVATE_DEPS skyobs::sim_random PkgConfig::NETCDF fmt::fmt)
 
 skyobs_add_command(windfield

@@ -203,11 +203,11 @@ Section Section::section(const char* key) {
 
 List Section::list(const char* key) {
   const YAML::Node node = value(key);
-  const bool given = node.IsDefined() && !node.IsNull();  // `key:` alone: an empty list
-  if (given && !node.IsSequence()) {
+  // `key:` alone is refused: an empty list and no list may differ (no thermals, or random).
+  if (node.IsDefined() && !node.IsSequence()) {
     throw error(key, "expected a list, got '" + text(node) + "'");
   }
-  return List(*this, key, given ? node : YAML::Node(YAML::NodeType::Undefined));
+  return List(*this, key, node);
 }
 
 YAML::Node Section::take(const char* key) {

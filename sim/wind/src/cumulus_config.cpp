@@ -3,12 +3,13 @@
 
 #include <cmath>
 #include <limits>
-#include <set>
 #include <sstream>
 #include <stdexcept>
 
 #include <fmt/format.h>
 #include <yaml-cpp/yaml.h>
+
+#include "skyobs/config/yaml_section.hpp"
 
 namespace skyobs::sim {
 namespace {
@@ -74,90 +75,14 @@ void validate_thermal(const std::string& key, const ThermalParams& th) {
   check(key + ".decay_time", th.decay_time, kDuration);
 }
 
-// ---- YAML reading: every access names its key; leftover keys are errors. ----
+Range read_range(config::Section& s, const char* key, const Range& value) {
+  Eigen::Vector2d v(value.min, value.max);
+  s.read_vector(key, v, "[min, max]");
+  return Range{v[0], v[1]};
+}
 
-class MapReader {
- public:
-  MapReader(const YAML::Node& node, std::string key) : node_(node), key_(std::move(key)) {
-    if (!node_.IsMap()) fail(key_, "expected a mapping of keys to values");
-  }
-  ~MapReader() = default;
-
-  std::string key(const std::string& name) const { return key_ + "." + name; }
-
-  // The child node, or an undefined node if absent.
-  YAML::Node get(const std::string& name) {
-    seen_.insert(name);
-    return node_[name];
-  }
-
-  void read(const std::string& name, double& out) {
-    const YAML::Node n = get(name);
-    if (n) out = as_double(n, key(name));
-  }
-  void read(const std::string& name, int& out) {
-    const YAML::Node n = get(name);
-    if (n) out = as_int(n, key(name));
-  }
-  void read(const std::string& name, bool& out) {
-    const YAML::Node n = get(name);
-    if (!n) return;
-    try {
-      if (!n.IsScalar()) throw 0;
-      out = n.as<bool>();
-    } catch (...) {
-      fail(key(name), "expected true or false");
-    }
-  }
-  void read(const std::string& name, Eigen::Vector2d& out) {
-    const YAML::Node n = get(name);
-    if (!n) return;
-    if (!n.IsSequence() || n.size() != 2) fail(key(name), "expected a list of 2 numbers");
-    out = Eigen::Vector2d(as_double(n[0], key(name) + "[0]"), as_double(n[1], key(name) + "[1]"));
-  }
-  void read(const std::string& name, Range& out) {
-    const YAML::Node n = get(name);
-    if (!n) return;
-    if (!n.IsSequence() || n.size() != 2) fail(key(name), "expected [min, max]");
-    out.min = as_double(n[0], key(name) + "[0]");
-    out.max = as_double(n[1], key(name) + "[1]");
-  }
-
-  // Call once every key has been read.
-  void reject_unknown() const {
-    for (const auto& kv : node_) {
-      const std::string name = kv.first.as<std::string>();
-      if (!seen_.count(name)) fail(key(name), "unknown key");
-    }
-  }
-
-  static double as_double(const YAML::Node& n, const std::string& key) {
-    if (!n.IsScalar()) fail(key, "expected a number");
-    try {
-      return n.as<double>();
-    } catch (const YAML::Exception&) {
-      fail(key, fmt::format("'{}' is not a number", n.Scalar()));
-    }
-  }
-
-  static int as_int(const YAML::Node& n, const std::string& key) {
-    if (!n.IsScalar()) fail(key, "expected an integer");
-    try {
-      return n.as<int>();
-    } catch (const YAML::Exception&) {
-      fail(key, fmt::format("'{}' is not an integer", n.Scalar()));
-    }
-  }
-
- private:
-  YAML::Node node_;
-  std::string key_;
-  std::set<std::string> seen_;
-};
-
-ThermalParams read_thermal(const YAML::Node& node, const std::string& key) {
+ThermalParams read_thermal(config::Section r) {
   ThermalParams th;
-  MapReader r(node, key);
   r.read("x", th.x);
   r.read("y", th.y);
   r.read("radius", th.radius);
@@ -169,70 +94,7 @@ ThermalParams read_thermal(const YAML::Node& node, const std::string& key) {
   r.read("growth_time", th.growth_time);
   r.read("mature_time", th.mature_time);
   r.read("decay_time", th.decay_time);
-  r.reject_unknown();
   return th;
-}
-
-CumulusConfig read_config(const YAML::Node& section) {
-  CumulusConfig c;
-  MapReader r(section, "wind_field");
-
-  const YAML::Node seed = r.get("seed");
-  if (!seed) fail("wind_field.seed", "missing key (an integer >= 0 seeds the cloud)");
-  try {
-    if (!seed.IsScalar() || seed.Scalar().empty() || seed.Scalar()[0] == '-') throw 0;
-    c.seed = seed.as<std::uint64_t>();
-  } catch (...) {
-    fail("wind_field.seed", fmt::format("'{}' is not an integer >= 0",
-                                        seed.IsScalar() ? seed.Scalar() : "<not a scalar>"));
-  }
-  r.read("mean_wind", c.mean_wind);
-  r.read("ring_exponent", c.ring_exponent);
-
-  if (const YAML::Node list = r.get("thermals")) {
-    if (!list.IsSequence()) fail("wind_field.thermals", "expected a list of thermals");
-    std::vector<ThermalParams> thermals;
-    for (std::size_t i = 0; i < list.size(); ++i) {
-      thermals.push_back(read_thermal(list[i], fmt::format("wind_field.thermals[{}]", i)));
-    }
-    c.use_explicit_thermals = true;
-    c.thermals = std::move(thermals);
-  }
-
-  if (const YAML::Node n = r.get("random_thermals")) {
-    RandomThermalsConfig& g = c.random_thermals;
-    MapReader rr(n, "wind_field.random_thermals");
-    rr.read("count", g.count);
-    rr.read("center", g.center);
-    rr.read("spread_radius", g.spread_radius);
-    rr.read("min_spacing", g.min_spacing);
-    rr.read("first_at_center", g.first_at_center);
-    rr.read("radius", g.radius);
-    rr.read("peak_w", g.peak_w);
-    rr.read("z_center", g.z_center);
-    rr.read("half_height", g.half_height);
-    rr.read("rise_speed", g.rise_speed);
-    rr.read("t_birth", g.t_birth);
-    rr.read("growth_time", g.growth_time);
-    rr.read("mature_time", g.mature_time);
-    rr.read("decay_time", g.decay_time);
-    rr.reject_unknown();
-  }
-
-  if (const YAML::Node n = r.get("turbulence")) {
-    TurbulenceConfig& tc = c.turbulence;
-    MapReader rt(n, "wind_field.turbulence");
-    rt.read("sigma", tc.sigma);
-    rt.read("length_scale", tc.length_scale);
-    rt.read("min_wavelength", tc.min_wavelength);
-    rt.read("max_wavelength", tc.max_wavelength);
-    rt.read("num_shells", tc.num_shells);
-    rt.read("modes_per_shell", tc.modes_per_shell);
-    rt.read("correlation_time", tc.correlation_time);
-    rt.reject_unknown();
-  }
-  r.reject_unknown();
-  return c;
 }
 
 void emit_range(YAML::Emitter& out, const char* name, const Range& r) {
@@ -291,14 +153,59 @@ void validate(const CumulusConfig& c) {
   }
 }
 
-CumulusConfig cumulus_config_from_yaml(const YAML::Node& section, const std::string& where) {
-  try {
-    CumulusConfig c = read_config(section);
-    validate(c);
-    return c;
-  } catch (const std::invalid_argument& e) {
-    throw std::invalid_argument(fmt::format("{}: {}", where, e.what()));
+CumulusConfig read_cumulus_config(config::Section& r) {
+  CumulusConfig c;
+  r.require("seed", c.seed, "an integer >= 0 seeds the cloud");
+  r.read_vector("mean_wind", c.mean_wind, "[east, north]");
+  r.read("ring_exponent", c.ring_exponent);
+
+  config::List list = r.list("thermals");
+  if (list.present()) {
+    c.use_explicit_thermals = true;
+    for (std::size_t i = 0; i < list.size(); ++i)
+      c.thermals.push_back(read_thermal(list.section(i)));
   }
+
+  config::Section rr = r.section("random_thermals");
+  RandomThermalsConfig& g = c.random_thermals;
+  rr.read("count", g.count);
+  rr.read_vector("center", g.center, "[x, y]");
+  rr.read("spread_radius", g.spread_radius);
+  rr.read("min_spacing", g.min_spacing);
+  rr.read("first_at_center", g.first_at_center);
+  g.radius = read_range(rr, "radius", g.radius);
+  g.peak_w = read_range(rr, "peak_w", g.peak_w);
+  g.z_center = read_range(rr, "z_center", g.z_center);
+  g.half_height = read_range(rr, "half_height", g.half_height);
+  g.rise_speed = read_range(rr, "rise_speed", g.rise_speed);
+  g.t_birth = read_range(rr, "t_birth", g.t_birth);
+  g.growth_time = read_range(rr, "growth_time", g.growth_time);
+  g.mature_time = read_range(rr, "mature_time", g.mature_time);
+  g.decay_time = read_range(rr, "decay_time", g.decay_time);
+
+  config::Section rt = r.section("turbulence");
+  TurbulenceConfig& tc = c.turbulence;
+  rt.read("sigma", tc.sigma);
+  rt.read("length_scale", tc.length_scale);
+  rt.read("min_wavelength", tc.min_wavelength);
+  rt.read("max_wavelength", tc.max_wavelength);
+  rt.read("num_shells", tc.num_shells);
+  rt.read("modes_per_shell", tc.modes_per_shell);
+  rt.read("correlation_time", tc.correlation_time);
+
+  // A typo first: it may be why a value is out of range.
+  r.finish();
+  // validate() names the keys from "wind_field"; the file's name goes before.
+  try {
+    validate(c);
+  } catch (const std::invalid_argument& e) {
+    throw std::invalid_argument(r.file() + ": " + e.what());
+  }
+  return c;
+}
+
+CumulusConfig cumulus_config_from_yaml(const YAML::Node& section, const std::string& where) {
+  return config::read_node(section, where, "wind_field", read_cumulus_config);
 }
 
 std::string to_yaml(const CumulusConfig& c) {

@@ -3,54 +3,52 @@
 
 #include <stdexcept>
 
-#include <fmt/format.h>
 #include <yaml-cpp/yaml.h>
 
+#include "skyobs/config/yaml_section.hpp"
 #include "skyobs/sim/wind/cumulus_config.hpp"
 #include "skyobs/sim/wind/cumulus_wind_field.hpp"
 #include "skyobs/sim/wind/gridded_wind_field.hpp"
 
 namespace skyobs::sim {
 
+std::unique_ptr<WindField> make_wind_field(config::Section& wind_field,
+                                           const std::string& base_dir) {
+  if (wind_field.has("netcdf")) {
+    std::string path;
+    wind_field.read("netcdf", path);
+    // A gridded field takes no other parameter: a stray key is refused before the file is read.
+    wind_field.finish();
+    if (path.empty()) {
+      throw wind_field.error("netcdf", "expected the path of a NetCDF file, got ''");
+    }
+    if (path[0] != '/' && !base_dir.empty()) path = base_dir + "/" + path;
+    try {
+      return std::make_unique<GriddedWindField>(load_netcdf_wind_field(path));
+    } catch (const std::runtime_error& e) {
+      throw std::runtime_error(wind_field.where("netcdf") + ": " + e.what());
+    }
+  }
+  return std::make_unique<CumulusWindField>(read_cumulus_config(wind_field));
+}
+
 std::unique_ptr<WindField> make_wind_field(const YAML::Node& section, const std::string& base_dir,
                                            const std::string& where) {
-  if (section.IsMap() && section["netcdf"]) {
-    for (const auto& kv : section) {
-      const std::string key = kv.first.as<std::string>();
-      if (key != "netcdf") {
-        throw std::invalid_argument(fmt::format(
-            "{}: wind_field.{}: unknown key beside wind_field.netcdf (a gridded field takes "
-            "no other parameter)",
-            where, key));
-      }
-    }
-    const YAML::Node file = section["netcdf"];
-    if (!file.IsScalar() || file.Scalar().empty()) {
-      throw std::invalid_argument(
-          fmt::format("{}: wind_field.netcdf: expected the path of a NetCDF file", where));
-    }
-    std::string path = file.Scalar();
-    if (path[0] != '/' && !base_dir.empty()) path = base_dir + "/" + path;
-    return std::make_unique<GriddedWindField>(load_netcdf_wind_field(path));
-  }
-  return std::make_unique<CumulusWindField>(cumulus_config_from_yaml(section, where));
+  return config::read_node(section, where, "wind_field", [&](config::Section& wind_field) {
+    return make_wind_field(wind_field, base_dir);
+  });
 }
 
 std::unique_ptr<WindField> load_wind_field(const std::string& yaml_path) {
-  YAML::Node root;
-  try {
-    root = YAML::LoadFile(yaml_path);
-  } catch (const YAML::BadFile&) {
-    throw std::invalid_argument(fmt::format("{}: cannot read the file", yaml_path));
-  } catch (const YAML::Exception& e) {
-    throw std::invalid_argument(fmt::format("{}: not valid YAML: {}", yaml_path, e.what()));
-  }
-  if (!root.IsMap() || !root["wind_field"]) {
-    throw std::invalid_argument(fmt::format("{}: missing key 'wind_field'", yaml_path));
-  }
   const std::size_t slash = yaml_path.rfind('/');
   const std::string base_dir = slash == std::string::npos ? "." : yaml_path.substr(0, slash);
-  return make_wind_field(root["wind_field"], base_dir, yaml_path);
+  return config::read_file(yaml_path, [&](config::Section& top) {
+    if (!top.has("wind_field")) {
+      throw top.missing("wind_field", "the analytic cumulus's keys, or netcdf: FILE");
+    }
+    config::Section wind_field = top.section("wind_field");
+    return make_wind_field(wind_field, base_dir);
+  });
 }
 
 std::vector<Eigen::Vector3d> sample_wind(const WindField& field,

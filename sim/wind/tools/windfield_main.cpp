@@ -135,15 +135,18 @@ int main(int argc, char** argv) {
   std::string config, out, grid, field, points;
   CLI::App* exp =
       app.add_subcommand("export", "write the wind field of a config on a grid, as NetCDF");
-  exp->add_option("--config", config, "YAML file with a wind_field: section")->required();
+  exp->add_option("--config", config,
+                  "wind-field file: its one key wind_field: (sim/wind/config/cumulus_example.yaml)")
+      ->required();
   exp->add_option("--out", out, "NetCDF file to write")->required();
   exp->add_option("--grid", grid, "X0:X1:DX,Y0:Y1:DY,Z0:Z1:DZ,T0:T1:DT  [m, m, m, s]")->required();
 
   CLI::App* sample =
       app.add_subcommand("sample", "print CSV x,y,z,t,u,v,w for the points of a CSV x,y,z,t file");
   CLI::Option* field_opt = sample->add_option("--field", field, "NetCDF wind field");
-  CLI::Option* config_opt =
-      sample->add_option("--config", config, "YAML file with a wind_field: section");
+  CLI::Option* config_opt = sample->add_option(
+      "--config", config,
+      "wind-field file: its one key wind_field: (sim/wind/config/cumulus_example.yaml)");
   field_opt->excludes(config_opt);
   sample->add_option("--points", points, "CSV x,y,z,t (header optional; - for stdin)")->required();
 

@@ -156,6 +156,8 @@ TEST(YamlSectionTest, WrongTypesAreErrorsSayingWhatWasExpected) {
   EXPECT_EQ(ErrorOf("[1, 2]\n", values), "m.yaml: expected a mapping, got '[1, 2]'");
   EXPECT_EQ(ErrorOf("l: {a: 1}\n", [](Section& top) { top.list("l"); }),
             "m.yaml: l: expected a list, got '{a: 1}'");
+  EXPECT_EQ(ErrorOf("l:\n", [](Section& top) { top.list("l"); }),
+            "m.yaml: l: expected a list, got 'null'");
   EXPECT_EQ(ErrorOf("l: [1]\n", [](Section& top) { top.list("l").section(0); }),
             "m.yaml: l[0]: expected a mapping, got '1'");
 }

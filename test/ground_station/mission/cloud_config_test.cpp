@@ -72,6 +72,56 @@ TEST(CloudConfigTest, ErrorsNameTheFileAndTheKey) {
   EXPECT_THROW(LoadCloudMissionConfig("/nonexistent/cloud.yaml"), std::invalid_argument);
 }
 
+// Every section: an unknown key, a wrong type and an out-of-range value, each named with the
+// file and its section path.
+TEST(CloudConfigTest, EverySectionNamesItsKeys) {
+  const std::string w = kWind;
+  // Top level.
+  EXPECT_THAT(ErrorOf("uav: 2\n" + w), HasSubstr("test.yaml: uav: unknown key (known: "));
+  EXPECT_THAT(ErrorOf("seed: -1\n" + w),
+              HasSubstr("test.yaml: seed: malformed value '-1', expected an integer >= 0"));
+  EXPECT_THAT(ErrorOf("duration: 0\n" + w),
+              HasSubstr("test.yaml: duration: 0, expected in (0, 86400] s"));
+  EXPECT_THAT(ErrorOf("wind_field:\n"), HasSubstr("test.yaml: wind_field: missing section"));
+  // box
+  EXPECT_THAT(ErrorOf("box: {centre: [0, 0, 0]}\n" + w),
+              HasSubstr("test.yaml: box.centre: unknown key (known: center, size)"));
+  EXPECT_THAT(ErrorOf("box: {size: [1, 2]}\n" + w),
+              HasSubstr("test.yaml: box.size: malformed value '[1, 2]', expected [x, y, z] (3 "
+                        "numbers)"));
+  EXPECT_THAT(ErrorOf("box: {size: [1, 0, 2]}\n" + w), HasSubstr("test.yaml: box: "));
+  // start
+  EXPECT_THAT(ErrorOf("start: {heading: random}\n" + w),
+              HasSubstr("test.yaml: start.heading: unknown key (known: headings, position)"));
+  EXPECT_THAT(ErrorOf("start: {headings: north}\n" + w),
+              HasSubstr("test.yaml: start.headings: malformed value 'north', expected random or "
+                        "[deg, ...], one per UAV"));
+  EXPECT_THAT(ErrorOf("start: {position: [0, 0, .inf]}\n" + w),
+              HasSubstr("test.yaml: start.position[2]: .inf, expected a finite number"));
+  // planner
+  EXPECT_THAT(ErrorOf("planner: {dt: fast}\n" + w),
+              HasSubstr("test.yaml: planner.dt: malformed value 'fast', expected a number"));
+  EXPECT_THAT(ErrorOf("planner: {horizon_slices: 300, replan_period: 10}\n" + w),
+              HasSubstr("test.yaml: planner.horizon_slices: 300, expected in [1, 200]"));
+  // mapper
+  EXPECT_THAT(ErrorOf("mapper: {restart: 1}\n" + w),
+              HasSubstr("test.yaml: mapper.restart: unknown key (known: "));
+  EXPECT_THAT(ErrorOf("mapper: {restarts: 1.5}\n" + w),
+              HasSubstr("test.yaml: mapper.restarts: malformed value '1.5', expected an integer"));
+  EXPECT_THAT(ErrorOf("mapper: {log_sigma_bounds: [1, -1]}\n" + w),
+              HasSubstr("test.yaml: mapper.log_sigma_bounds: 1, expected finite, min < max"));
+  // sampling
+  EXPECT_THAT(ErrorOf("sampling: {nosie: 0.1}\n" + w),
+              HasSubstr("test.yaml: sampling.nosie: unknown key (known: mode, noise)"));
+  EXPECT_THAT(ErrorOf("sampling: {noise: [0.1]}\n" + w),
+              HasSubstr("test.yaml: sampling.noise: malformed value '[0.1]', expected a number"));
+  EXPECT_THAT(ErrorOf("sampling: {noise: 12}\n" + w),
+              HasSubstr("test.yaml: sampling.noise: 12, expected in [0, 10) m/s"));
+  // A section that is not a mapping.
+  EXPECT_THAT(ErrorOf("planner: 3\n" + w),
+              HasSubstr("test.yaml: planner: expected a mapping, got '3'"));
+}
+
 TEST(CloudConfigTest, ResolvedFileReadsBackToTheSameConfig) {
   const CloudMissionConfig a = Parse(
       "seed: 42\nuavs: 2\nscenario: no-energy\nstart: {headings: [10, -45]}\n"

@@ -126,20 +126,36 @@ TEST(CumulusConfigTest, UnknownKeysAreErrorsNamingTheKey) {
   EXPECT_THAT(error_of("{seed: 1, turbulence: {sigma: 1, length: 3}}"),
               AllOf(HasSubstr("wind_field.turbulence.length"), HasSubstr("unknown key")));
   EXPECT_THAT(error_of("{seed: 1, thermals: [{x: 0}, {radius: 1, rad: 2}]}"),
-              HasSubstr("wind_field.thermals[1].rad: unknown key"));
+              HasSubstr("mission.yaml: wind_field.thermals[1].rad: unknown key (known: "
+                        "decay_time, growth_time, half_height, mature_time, peak_w, radius, "
+                        "rise_speed, t_birth, x, y, z_center)"));
+  EXPECT_THAT(error_of("{seed: 1, random_thermals: {cont: 3}}"),
+              HasSubstr("mission.yaml: wind_field.random_thermals.cont: unknown key"));
+  // A typo is told before a value out of range, which it may explain.
+  EXPECT_THAT(error_of("{seed: 1, ring_exponent: 9, ring_exponnent: 2}"),
+              HasSubstr("wind_field.ring_exponnent: unknown key"));
 }
 
 TEST(CumulusConfigTest, MalformedValuesAreErrorsNamingTheKey) {
   EXPECT_THAT(error_of("{seed: 1, turbulence: {sigma: abc}}"),
-              AllOf(HasSubstr("wind_field.turbulence.sigma"), HasSubstr("'abc' is not a number")));
+              HasSubstr("mission.yaml: wind_field.turbulence.sigma: malformed value 'abc', "
+                        "expected a number"));
   EXPECT_THAT(error_of("{seed: 1, turbulence: {num_shells: 2.5}}"),
-              AllOf(HasSubstr("wind_field.turbulence.num_shells"), HasSubstr("not an integer")));
+              HasSubstr("mission.yaml: wind_field.turbulence.num_shells: malformed value '2.5', "
+                        "expected an integer"));
   EXPECT_THAT(error_of("{seed: 1, mean_wind: [1, 2, 3]}"),
               AllOf(HasSubstr("wind_field.mean_wind"), HasSubstr("2 numbers")));
   EXPECT_THAT(error_of("{seed: 1, random_thermals: {radius: 5}}"),
               AllOf(HasSubstr("wind_field.random_thermals.radius"), HasSubstr("[min, max]")));
   EXPECT_THAT(error_of("{seed: 1, thermals: {x: 1}}"),
               AllOf(HasSubstr("wind_field.thermals"), HasSubstr("list")));
+  // No value is not an empty list (which means no thermals): it is refused.
+  EXPECT_THAT(error_of("{seed: 1, thermals: }"),
+              HasSubstr("wind_field.thermals: expected a list, got 'null'"));
+  EXPECT_THAT(error_of("{seed: 1, thermals: [3]}"),
+              HasSubstr("wind_field.thermals[0]: expected a mapping, got '3'"));
+  EXPECT_THAT(error_of("{seed: 1, turbulence: 0.4}"),
+              HasSubstr("wind_field.turbulence: expected a mapping, got '0.4'"));
   EXPECT_THAT(error_of("[1, 2]"), AllOf(HasSubstr("wind_field"), HasSubstr("mapping")));
   EXPECT_THAT(
       error_of("{seed: 1, random_thermals: {first_at_center: maybe}}"),

@@ -27,9 +27,9 @@ std::string load_error(const std::string& path) {
   return "<no error>";
 }
 
-TEST(WindFieldLoaderTest, AnalyticSectionOfAMissionFile) {
+TEST(WindFieldLoaderTest, AnalyticField) {
   const std::string path = test::scratch_path("mission.yaml");
-  test::write_text(path, "other_section: {a: 1}\nwind_field:\n  seed: 5\n  mean_wind: [1, 2]\n");
+  test::write_text(path, "wind_field:\n  seed: 5\n  mean_wind: [1, 2]\n");
   const auto field = load_wind_field(path);
   CumulusConfig c;
   c.seed = 5;
@@ -74,11 +74,20 @@ TEST(WindFieldLoaderTest, ShippedExampleIsValidAndSpellsOutTheDefaults) {
 TEST(WindFieldLoaderTest, ErrorsNameTheFileAndKey) {
   const std::string path = test::scratch_path("mission.yaml");
   test::write_text(path, "planner: {}\n");
-  EXPECT_THAT(load_error(path), AllOf(HasSubstr(path), HasSubstr("missing key 'wind_field'")));
+  EXPECT_THAT(load_error(path), HasSubstr(path + ": wind_field: missing key (the analytic "
+                                                 "cumulus's keys, or netcdf: FILE)"));
+  // A wind-field file holds the field alone: a key beside it would be read by nothing.
+  test::write_text(path, "other_section: {a: 1}\nwind_field: {seed: 5}\n");
+  EXPECT_THAT(load_error(path),
+              HasSubstr(path + ": other_section: unknown key (known: wind_field)"));
   test::write_text(path, "wind_field: {netcdf: les.nc, seed: 3}\n");
-  EXPECT_THAT(load_error(path), AllOf(HasSubstr(path), HasSubstr("wind_field.seed")));
+  EXPECT_THAT(load_error(path), HasSubstr(path + ": wind_field.seed: unknown key (known: netcdf)"));
+  test::write_text(path, "wind_field: {netcdf: [a.nc]}\n");
+  EXPECT_THAT(load_error(path), HasSubstr(path + ": wind_field.netcdf: malformed value '[a.nc]', "
+                                                 "expected a string"));
   test::write_text(path, "wind_field: {netcdf: missing.nc}\n");
-  EXPECT_THAT(load_error(path), AllOf(HasSubstr("missing.nc"), HasSubstr("cannot open")));
+  EXPECT_THAT(load_error(path), AllOf(HasSubstr(path + ": wind_field.netcdf: "),
+                                      HasSubstr("missing.nc"), HasSubstr("cannot open")));
   test::write_text(path, "wind_field: {seed: 3, sigma: 1}\n");
   EXPECT_THAT(load_error(path), AllOf(HasSubstr(path), HasSubstr("wind_field.sigma: unknown key")));
   test::write_text(path, "wind_field: [unclosed\n");

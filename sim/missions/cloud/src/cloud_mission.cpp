@@ -29,7 +29,8 @@ dsaam::Time Micros(double seconds) {
 
 CloudMission::CloudMission(const CloudMissionConfig& config) : config_(config) {
   config_.Validate("cloud mission");
-  wind_ = sim::make_wind_field(config_.wind_field, config_.base_dir, "cloud mission");
+  wind_ = sim::make_wind_field(config_.wind_field, config_.base_dir,
+                               config_.source.empty() ? "cloud mission" : config_.source);
   const int n = config_.num_uavs;
 
   headings_ = config_.headings_rad;

@@ -167,5 +167,30 @@ TEST(CloudMissionNodes, NamesAndErrors) {
   }
 }
 
+// The mission file's wind_field: section, read by the world's reader, names the file too.
+TEST(CloudMissionConfigTest, WindFieldErrorsNameTheMissionFile) {
+  auto error_of = [](const std::string& wind_field) {
+    try {
+      CloudMission mission(CloudMissionConfigFromYaml(wind_field, "m.yaml", "."));
+    } catch (const std::exception& e) {
+      return std::string(e.what());
+    }
+    return std::string("(no error)");
+  };
+  EXPECT_THAT(error_of("wind_field: {seed: 1, sigma: 2}\n"),
+              HasSubstr("m.yaml: wind_field.sigma: unknown key (known: mean_wind, "));
+  EXPECT_THAT(error_of("wind_field: {seed: 1, turbulence: {sigma: x}}\n"),
+              HasSubstr("m.yaml: wind_field.turbulence.sigma: malformed value 'x', expected a "
+                        "number"));
+  EXPECT_THAT(error_of("wind_field: {seed: 1, ring_exponent: 9}\n"),
+              HasSubstr("m.yaml: wind_field.ring_exponent: 9 is out of range"));
+  EXPECT_THAT(error_of("wind_field: {mean_wind: [1, 2]}\n"),
+              HasSubstr("m.yaml: wind_field.seed: missing key"));
+  EXPECT_THAT(error_of("wind_field: {netcdf: les.nc, seed: 1}\n"),
+              HasSubstr("m.yaml: wind_field.seed: unknown key (known: netcdf)"));
+  EXPECT_THAT(error_of("wind_field: {netcdf: missing.nc}\n"),
+              HasSubstr("m.yaml: wind_field.netcdf: ./missing.nc: cannot open"));
+}
+
 }  // namespace
 }  // namespace skyobs::mission

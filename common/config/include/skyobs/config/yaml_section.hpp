@@ -140,8 +140,8 @@ class Section {
   /// The sub-mapping `key` (absent: an empty section).
   /// @throws std::invalid_argument when the key holds something else than a mapping.
   Section section(const char* key);
-  /// The list `key` (absent: an empty list).
-  /// @throws std::invalid_argument when the key holds something else than a list.
+  /// The list `key` (absent: an empty list, which List::present tells from `[]`).
+  /// @throws std::invalid_argument when the key holds something else than a list, or nothing.
   List list(const char* key);
   /// The value of `key` as it is, for a reader that checks it as a file of its own
   /// (read_node): the key is known here, what is below it is that reader's.

@@ -10,6 +10,9 @@
 namespace YAML {
 class Node;
 }
+namespace skyobs::config {
+class Section;
+}
 
 namespace skyobs::sim {
 
@@ -111,10 +114,14 @@ struct CumulusConfig {
 ///         "wind_field.turbulence.sigma"), the value and the expected range.
 void validate(const CumulusConfig& config);
 
-/// Reads a `wind_field:` section (the node given, not its parent) and validates it.
-/// @param where prefix of error messages, usually the file name.
-/// @throws std::invalid_argument "<where>: wind_field.<key>: ..." for a missing `seed`, an
+/// Reads a `wind_field:` section (whose path must be "wind_field": validate() names the keys
+/// from there) and validates it.
+/// @throws std::invalid_argument "<file>: wind_field.<key>: ..." for a missing `seed`, an
 ///         unknown key, a value of the wrong type or out of its range.
+CumulusConfig read_cumulus_config(config::Section& wind_field);
+
+/// read_cumulus_config on the node of a `wind_field:` section (the node given, not its
+/// parent); `where` names its file in messages.
 CumulusConfig cumulus_config_from_yaml(const YAML::Node& section, const std::string& where);
 
 /// The config as a `wind_field:` YAML document (every key written, defaults included), so
