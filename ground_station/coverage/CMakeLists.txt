@@ -6,8 +6,7 @@ skyobs_add_library(skyobs_coverage ALIAS skyobs::coverage
     src/coverage_planner.cpp
     src/coverage_mission.cpp
   INCLUDE ${CMAKE_CURRENT_SOURCE_DIR}/include
-  PUBLIC_DEPS Eigen3::Eigen skyobs::executor
-  PRIVATE_DEPS yaml-cpp skyobs::config)
+  PUBLIC_DEPS Eigen3::Eigen skyobs::executor skyobs::config)
 
 # The plan as the coverage_plan_t message, apart so the planner itself needs no LCM.
 skyobs_add_library(skyobs_coverage_msgs ALIAS skyobs::coverage_msgs

@@ -8,8 +8,8 @@ skyobs_add_library(sim_camera ALIAS skyobs::sim_camera
     src/down_camera.cpp
     src/scene_config.cpp
   INCLUDE ${CMAKE_CURRENT_SOURCE_DIR}/include
-  PUBLIC_DEPS skyobs::sim_ground Eigen3::Eigen opencv_core
-  PRIVATE_DEPS opencv_imgproc yaml-cpp skyobs::config)
+  PUBLIC_DEPS skyobs::sim_ground Eigen3::Eigen opencv_core skyobs::config
+  PRIVATE_DEPS opencv_imgproc)
 
 skyobs_add_command(camera
   SOURCES tools/camera_main.cpp

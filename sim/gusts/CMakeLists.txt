@@ -8,5 +8,5 @@ skyobs_add_library(sim_gusts ALIAS skyobs::sim_gusts
     src/gusty_path_flight.cpp
     src/gust_config.cpp
   INCLUDE ${CMAKE_CURRENT_SOURCE_DIR}/include
-  PUBLIC_DEPS Eigen3::Eigen skyobs::executor
-  PRIVATE_DEPS skyobs::sim_random skyobs::config yaml-cpp)
+  PUBLIC_DEPS Eigen3::Eigen skyobs::executor skyobs::config
+  PRIVATE_DEPS skyobs::sim_random)

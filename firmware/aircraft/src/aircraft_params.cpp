@@ -86,6 +86,7 @@ void AircraftParams::Validate() const {
 AircraftParams read_aircraft_params(config::Section& aircraft) {
   AircraftParams p;
   for (const Field& f : Fields()) aircraft.read(f.name, p.*f.member, f.limits);
+  aircraft.finish();  // a typo first: it may be why the values disagree
   aircraft.validate([&] { p.Validate(); });
   return p;
 }

@@ -2,65 +2,53 @@
 #include "skyobs/coverage/coverage_mission.hpp"
 
 #include <stdexcept>
+#include <string>
 
-#include <yaml-cpp/yaml.h>
-
-#include "skyobs/config/yaml_key.hpp"
+#include "skyobs/config/yaml_section.hpp"
 
 namespace skyobs::coverage {
-using config::kDeg;
-using config::read_key;
 
-CoverageMission load_coverage_mission(const std::string& path) {
-  YAML::Node root;
-  try {
-    root = YAML::LoadFile(path);
-  } catch (const YAML::Exception& e) {
-    throw std::runtime_error("mission '" + path + "': " + e.what());
-  }
-  const std::string where = "mission '" + path + "'";
+CoverageMission read_coverage_mission(config::Section& top) {
+  using config::kDeg;
   CoverageMission m;
-  read_key(root, "mission", m.name, where);
-  if (!root["area"] || !root["area"].IsSequence()) {
-    throw std::runtime_error(where + ": 'area' must be a list of [x, y] vertices in metres");
+  top.read("mission", m.name);
+
+  config::List area = top.list("area");
+  if (!area.present()) {
+    throw top.missing("area", "[[x, y], ...], the vertices of the area to map [m]");
   }
-  for (std::size_t i = 0; i < root["area"].size(); ++i) {
-    std::vector<double> xy;
-    try {
-      xy = root["area"][i].as<std::vector<double>>();
-    } catch (const YAML::Exception& e) {
-      throw std::runtime_error(where + ": area[" + std::to_string(i) + "]: " + e.what());
-    }
-    if (xy.size() != 2) {
-      throw std::runtime_error(where + ": area[" + std::to_string(i) + "] has " +
-                               std::to_string(xy.size()) + " numbers, expected [x, y]");
-    }
-    m.area.emplace_back(xy[0], xy[1]);
+  if (area.size() < 3) {
+    throw area.error(std::to_string(area.size()) + " vertices, expected at least 3 [x, y]");
   }
-  if (const YAML::Node c = root["coverage"]) {
-    read_key(c, "altitude", m.coverage.altitude, where + " coverage");
-    read_key(c, "airspeed", m.airspeed, where + " coverage");
-    read_key(c, "overlap", m.coverage.overlap, where + " coverage");
-    read_key(c, "turn_radius", m.coverage.turn_radius, where + " coverage");
-    if (c["sweep_angle_deg"]) {
-      double deg = 0.0;
-      read_key(c, "sweep_angle_deg", deg, where + " coverage");
-      m.coverage.sweep_angle = deg * kDeg;
-    }
+  for (std::size_t i = 0; i < area.size(); ++i) {
+    Eigen::Vector2d xy;
+    area.read_vector(i, xy, "[x, y]");
+    m.area.push_back(xy);
   }
-  if (const YAML::Node cam = root["camera"]) {
-    read_key(cam, "width", m.coverage.width_px, where + " camera");
-    read_key(cam, "height", m.coverage.height_px, where + " camera");
+
+  config::Section c = top.section("coverage");
+  c.read("altitude", m.coverage.altitude, config::positive());
+  c.read("airspeed", m.airspeed, config::positive());
+  // Beyond 0.95 the leg spacing falls under a tenth of the footprint and the legs explode.
+  c.read("overlap", m.coverage.overlap, config::in_closed(0.0, 0.95));
+  c.read("turn_radius", m.coverage.turn_radius, config::positive());
+  double sweep_deg = 0.0;
+  if (c.read("sweep_angle_deg", sweep_deg, config::finite())) {
+    m.coverage.sweep_angle = sweep_deg * kDeg;
+  }
+
+  // The footprint the legs are spaced for: the camera that flies (sim/camera reads the rest
+  // of the section).
+  config::Section cam = top.section("camera");
+  if (cam.present()) {
+    cam.read("width", m.coverage.width_px, config::positive());
+    cam.read("height", m.coverage.height_px, config::positive());
     double hfov_deg = m.coverage.hfov / kDeg;
-    read_key(cam, "hfov_deg", hfov_deg, where + " camera");
+    cam.read("hfov_deg", hfov_deg, config::in_open(0.0, 180.0));
     m.coverage.hfov = hfov_deg * kDeg;
   }
-  try {
-    m.coverage.validate();
-  } catch (const std::invalid_argument& e) {
-    throw std::runtime_error(where + ": " + e.what());
-  }
-  if (!(m.airspeed > 0.0)) throw std::runtime_error(where + ": coverage airspeed must be > 0 m/s");
+  c.finish();  // a typo first: it may be why the values disagree
+  c.validate([&] { m.coverage.validate(); });
   return m;
 }
 

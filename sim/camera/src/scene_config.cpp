@@ -4,70 +4,67 @@
 #include <filesystem>
 #include <stdexcept>
 
-#include <yaml-cpp/yaml.h>
-
-#include "skyobs/config/yaml_key.hpp"
+#include "skyobs/config/yaml_section.hpp"
 
 #include "skyobs/sim/ground/image_ground.hpp"
 
 namespace skyobs::sim::camera {
-using config::kDeg;
-using config::read_key;
+namespace {
 
-SceneConfig load_scene_config(const std::string& path, const SceneConfig& defaults) {
+// The keys of the procedural ground, which an orthophoto does not take.
+constexpr const char* kProceduralKeys[] = {"seed",        "tile_px",     "max_cached_tiles",
+                                           "block_size",  "parcel_size", "hedge_fraction",
+                                           "tree_density"};
+
+}  // namespace
+
+SceneConfig read_scene_config(config::Section& top, const SceneConfig& defaults) {
+  using config::kDeg;
   SceneConfig c = defaults;
-  YAML::Node root;
-  try {
-    root = YAML::LoadFile(path);
-  } catch (const YAML::Exception& e) {
-    throw std::runtime_error("scene config '" + path + "': " + e.what());
-  }
-  if (const YAML::Node cam = root["camera"]) {
-    const std::string where = "scene config '" + path + "' camera";
-    read_key(cam, "width", c.camera.width, where);
-    read_key(cam, "height", c.camera.height, where);
+  config::Section cam = top.section("camera");
+  if (cam.present()) {
+    cam.read("width", c.camera.width, config::at_least(8));
+    cam.read("height", c.camera.height, config::at_least(8));
     double hfov_deg = c.camera.hfov / kDeg;
-    read_key(cam, "hfov_deg", hfov_deg, where);
+    cam.read("hfov_deg", hfov_deg, config::in_open(0.0, 170.0));
     c.camera.hfov = hfov_deg * kDeg;
-    read_key(cam, "rate_hz", c.camera.rate_hz, where);
-    read_key(cam, "colour", c.camera.colour, where);
+    cam.read("rate_hz", c.camera.rate_hz, config::positive());
+    cam.read("colour", c.camera.colour);
   }
-  if (const YAML::Node g = root["ground"]) {
-    const std::string where = "scene config '" + path + "' ground";
-    if (g["image"]) {
-      read_key(g, "image", c.image_path, where);
-      std::filesystem::path p(c.image_path);
-      if (p.is_relative()) p = std::filesystem::path(path).parent_path() / p;
-      c.image_path = p.string();
-      if (!g["m_per_px"])
-        throw std::runtime_error(where + ": 'image' needs 'm_per_px' (its ground resolution)");
-      read_key(g, "m_per_px", c.image_m_per_px, where);
-      if (g["centre"]) {
-        std::vector<double> xy;
-        read_key(g, "centre", xy, where);
-        if (xy.size() != 2) throw std::runtime_error(where + ": 'centre' must be [x, y] in metres");
-        c.image_centre = {xy[0], xy[1]};
-      }
-    } else {
-      std::uint64_t seed = c.crop_fields.seed;
-      read_key(g, "seed", seed, where);
-      c.crop_fields.seed = seed;
-      read_key(g, "m_per_px", c.crop_fields.m_per_px, where);
-      read_key(g, "tile_px", c.crop_fields.tile_px, where);
-      read_key(g, "max_cached_tiles", c.crop_fields.max_cached_tiles, where);
-      read_key(g, "block_size", c.crop_fields.block_size, where);
-      read_key(g, "parcel_size", c.crop_fields.parcel_size, where);
-      read_key(g, "hedge_fraction", c.crop_fields.hedge_fraction, where);
-      read_key(g, "tree_density", c.crop_fields.tree_density, where);
+  cam.validate([&] { c.camera.validate(); });
+
+  config::Section g = top.section("ground");
+  if (g.has("image")) {
+    g.read("image", c.image_path);
+    std::filesystem::path p(c.image_path);
+    if (p.is_relative()) p = std::filesystem::path(g.file()).parent_path() / p;
+    c.image_path = p.string();
+    g.require("m_per_px", c.image_m_per_px, config::positive(), "the image's ground resolution");
+    g.read_vector("centre", c.image_centre, "[x, y]");
+    for (const char* key : kProceduralKeys) {
+      if (g.has(key)) throw g.error(key, "a key of the procedural ground, not used with 'image'");
     }
-  }
-  try {
-    c.camera.validate();
-    if (c.image_path.empty()) c.crop_fields.validate();
-  } catch (const std::invalid_argument& e) {
-    throw std::runtime_error("scene config '" + path + "': " + e.what());
+  } else {
+    ground::CropFieldConfig& f = c.crop_fields;
+    g.read("seed", f.seed);
+    g.read("m_per_px", f.m_per_px, config::positive());
+    g.read("tile_px", f.tile_px, config::at_least(64));
+    g.read("max_cached_tiles", f.max_cached_tiles, config::at_least(4));
+    g.read("block_size", f.block_size, config::positive());
+    g.read("parcel_size", f.parcel_size, config::positive());
+    g.read("hedge_fraction", f.hedge_fraction, config::in_closed(0.0, 1.0));
+    g.read("tree_density", f.tree_density, config::at_least(0.0));
+    if (g.has("centre")) throw g.error("centre", "the centre of an 'image', which is not given");
+    g.finish();  // a typo first: it may be why the values disagree
+    // Between keys (block and parcel sizes, a power-of-two tile, the tree density's bound).
+    g.validate([&] { f.validate(); });
   }
   return c;
+}
+
+SceneConfig load_scene_config(const std::string& path, const SceneConfig& defaults) {
+  return config::read_file(path,
+                           [&](config::Section& top) { return read_scene_config(top, defaults); });
 }
 
 std::unique_ptr<ground::GroundTexture> make_ground(const SceneConfig& config) {

@@ -9,19 +9,21 @@ skyobs_add_library(skyobs_crop_mission ALIAS skyobs::crop_mission
   SOURCES
     src/guided_path_flight.cpp
     src/crop_mission.cpp
+    src/crop_mission_file.cpp
     src/crop_slam_config.cpp
     src/crop_snapshot.cpp
     src/errmodel_dataset.cpp
     src/opencv_threads.cpp
   INCLUDE ${CMAKE_CURRENT_SOURCE_DIR}/include
-  PUBLIC_DEPS skyobs::slam skyobs::error_model skyobs::sim_gusts skyobs::executor dsaam::dsaam
-              skyobs::config nlohmann_json::nlohmann_json Eigen3::Eigen
-  PRIVATE_DEPS skyobs::slam_node skyobs::sim_camera skyobs::coverage skyobs::sim_random
-               skyobs::msgs skyobs::util yaml-cpp fmt::fmt opencv_core)
+  PUBLIC_DEPS skyobs::slam skyobs::error_model skyobs::sim_gusts skyobs::sim_camera
+              skyobs::coverage skyobs::aircraft skyobs::executor dsaam::dsaam skyobs::config
+              nlohmann_json::nlohmann_json Eigen3::Eigen
+  PRIVATE_DEPS skyobs::slam_node skyobs::sim_random skyobs::msgs skyobs::util fmt::fmt
+               opencv_core)
 
 skyobs_add_command(crop SOURCES tools/crop_command.cpp
   DEPS skyobs::crop_mission skyobs::sim_camera skyobs::coverage skyobs::sim_gusts
-       skyobs::sim_random skyobs::util CLI11::CLI11 yaml-cpp fmt::fmt opencv_imgcodecs)
+       skyobs::sim_random skyobs::util CLI11::CLI11 fmt::fmt opencv_imgcodecs)
 target_compile_definitions(skyobs-crop PRIVATE SKYOBS_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 configure_file(tools/plot_crop.py ${CMAKE_BINARY_DIR}/tools/plot_crop.py COPYONLY)
 

@@ -1,7 +1,7 @@
 # SPDX-License-Identifier: MIT
 skyobs_add_test(coverage_test
   SOURCES coverage_planner_test.cpp coverage_mission_test.cpp
-  DEPS skyobs::coverage
+  DEPS skyobs::coverage GTest::gmock
   LABELS unit SANITIZED)
 target_compile_definitions(coverage_test PRIVATE SKYOBS_LAUNCH_DIR="${SKYOBS_LAUNCH_DIR}")
 

@@ -1,24 +1,47 @@
 // SPDX-License-Identifier: MIT
 #include "skyobs/coverage/coverage_mission.hpp"
 
+#include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
-#include <filesystem>
-#include <fstream>
+#include <cmath>
 #include <stdexcept>
 #include <string>
 
 #include "coverage_checks.hpp"
+#include "skyobs/config/yaml_section.hpp"
 
 namespace {
 
-namespace fs = std::filesystem;
+using skyobs::config::Section;
 using skyobs::coverage::CoverageMission;
 using skyobs::coverage::CoveragePlan;
-using skyobs::coverage::load_coverage_mission;
 using skyobs::coverage::plan_coverage;
+using skyobs::coverage::read_coverage_mission;
 
 constexpr double kPi = 3.14159265358979323846;
+
+// The coverage part of a launch crop mission. The file's other keys are the other parts'
+// (test/sim/missions/crop reads the whole file); they are handed over unread here.
+CoverageMission load_coverage_mission(const std::string& path) {
+  return skyobs::config::read_file(path, [](Section& top) {
+    const CoverageMission m = read_coverage_mission(top);
+    for (const char* other : {"seed", "ground", "gusts", "aircraft", "slam"}) top.take(other);
+    Section camera = top.section("camera");
+    for (const char* other : {"rate_hz", "colour"}) camera.take(other);
+    return m;
+  });
+}
+
+// The message reading "m.yaml", holding `text`, fails with.
+std::string ErrorOf(const std::string& text) {
+  try {
+    skyobs::config::read_text(text, "m.yaml", read_coverage_mission);
+  } catch (const std::invalid_argument& e) {
+    return e.what();
+  }
+  return "(no error)";
+}
 
 class CropMission : public ::testing::TestWithParam<const char*> {};
 
@@ -68,26 +91,67 @@ TEST(CoverageMissionTest, TheRingIsFourKilometresAcrossAndItsLoopIsFlown) {
   EXPECT_GT(plan.num_cells, 2);  // the sweep splits the ring: its two sides are cells
 }
 
-TEST(CoverageMissionTest, NamesTheFileAndKeyOfBadValues) {
-  const fs::path dir = fs::temp_directory_path() / "skyobs_coverage_mission_test";
-  fs::create_directories(dir);
-  std::ofstream(dir / "noarea.yaml") << "mission: x\n";
-  EXPECT_THROW(load_coverage_mission((dir / "noarea.yaml").string()), std::runtime_error);
-  std::ofstream(dir / "badpt.yaml") << "area: [[0, 0], [1, 2, 3], [4, 4]]\n";
-  try {
-    load_coverage_mission((dir / "badpt.yaml").string());
-    FAIL() << "accepted a 3-number vertex";
-  } catch (const std::runtime_error& e) {
-    EXPECT_NE(std::string(e.what()).find("area[1]"), std::string::npos) << e.what();
-  }
-  std::ofstream(dir / "overlap.yaml")
-      << "area: [[0, 0], [100, 0], [0, 100]]\ncoverage: {overlap: 1.5}\n";
-  try {
-    load_coverage_mission((dir / "overlap.yaml").string());
-    FAIL() << "accepted overlap 1.5";
-  } catch (const std::runtime_error& e) {
-    EXPECT_NE(std::string(e.what()).find("overlap"), std::string::npos) << e.what();
-  }
+TEST(CoverageMissionTest, ReadsTheCoverageAndTheCamerasFootprint) {
+  const CoverageMission m = skyobs::config::read_text(
+      "mission: x\narea: [[0, 0], [100, 0], [0, 100]]\n"
+      "coverage: {altitude: 120, airspeed: 14, overlap: 0.7, turn_radius: 45,"
+      " sweep_angle_deg: 90}\ncamera: {width: 640, height: 480, hfov_deg: 50}\n",
+      "m.yaml", read_coverage_mission);
+  EXPECT_EQ(m.name, "x");
+  ASSERT_EQ(m.area.size(), 3u);
+  EXPECT_EQ(m.area[1], Eigen::Vector2d(100, 0));
+  EXPECT_EQ(m.coverage.altitude, 120.0);
+  EXPECT_EQ(m.airspeed, 14.0);
+  EXPECT_EQ(m.coverage.overlap, 0.7);
+  EXPECT_EQ(m.coverage.turn_radius, 45.0);
+  EXPECT_DOUBLE_EQ(m.coverage.sweep_angle, kPi / 2);
+  EXPECT_EQ(m.coverage.width_px, 640);
+  EXPECT_EQ(m.coverage.height_px, 480);
+  EXPECT_DOUBLE_EQ(m.coverage.hfov, 50.0 * kPi / 180.0);
+  // Without the sections: the thesis' values, the sweep chosen by the planner.
+  const CoverageMission d = skyobs::config::read_text("area: [[0, 0], [100, 0], [0, 100]]\n",
+                                                      "m.yaml", read_coverage_mission);
+  EXPECT_EQ(d.coverage.altitude, skyobs::coverage::CoverageConfig{}.altitude);
+  EXPECT_TRUE(std::isnan(d.coverage.sweep_angle));
+}
+
+// Each section: a missing, an unknown, a malformed and an out-of-range key, named with the
+// file and the section.
+TEST(CoverageMissionTest, NamesTheFileSectionAndKeyOfBadValues) {
+  const std::string area = "area: [[0, 0], [100, 0], [0, 100]]\n";
+  // area
+  EXPECT_EQ(ErrorOf("mission: x\n"),
+            "m.yaml: area: missing key ([[x, y], ...], the vertices of the area to map [m])");
+  EXPECT_EQ(ErrorOf("area: [[0, 0], [1, 2, 3], [4, 4]]\n"),
+            "m.yaml: area[1]: malformed value '[1, 2, 3]', expected [x, y] (2 numbers)");
+  EXPECT_EQ(ErrorOf("area: [[0, 0], [1, .nan], [4, 4]]\n"),
+            "m.yaml: area[1][1]: .nan, expected a finite number");
+  EXPECT_EQ(ErrorOf("area: [[0, 0], [1, 1]]\n"),
+            "m.yaml: area: 2 vertices, expected at least 3 [x, y]");
+  EXPECT_EQ(ErrorOf("area: {x: 0}\n"), "m.yaml: area: expected a list, got '{x: 0}'");
+  // top level
+  EXPECT_EQ(ErrorOf(area + "mission: [x]\n"),
+            "m.yaml: mission: malformed value '[x]', expected a string");
+  EXPECT_THAT(ErrorOf(area + "misson: x\n"),
+              ::testing::HasSubstr("m.yaml: misson: unknown key (known: area, camera, coverage, "
+                                   "mission)"));
+  // coverage
+  EXPECT_EQ(ErrorOf(area + "coverage: {overlap: 1.5}\n"),
+            "m.yaml: coverage.overlap: 1.5, expected in [0, 0.95]");
+  EXPECT_EQ(ErrorOf(area + "coverage: {turn_radius: wide}\n"),
+            "m.yaml: coverage.turn_radius: malformed value 'wide', expected a number");
+  EXPECT_EQ(ErrorOf(area + "coverage: {airspeed: 0}\n"),
+            "m.yaml: coverage.airspeed: 0, expected > 0");
+  EXPECT_EQ(ErrorOf(area + "coverage: {altitude: 150, altitute: 120}\n"),
+            "m.yaml: coverage.altitute: unknown key (known: airspeed, altitude, overlap, "
+            "sweep_angle_deg, turn_radius)");
+  // camera (the footprint's keys; the camera's other keys are sim/camera's)
+  EXPECT_EQ(ErrorOf(area + "camera: {hfov_deg: 180}\n"),
+            "m.yaml: camera.hfov_deg: 180, expected in (0, 180)");
+  EXPECT_EQ(ErrorOf(area + "camera: {width: 8.5}\n"),
+            "m.yaml: camera.width: malformed value '8.5', expected an integer");
+  EXPECT_EQ(ErrorOf(area + "camera: {widht: 800}\n"),
+            "m.yaml: camera.widht: unknown key (known: height, hfov_deg, width)");
 }
 
 }  // namespace

@@ -4,6 +4,7 @@ find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs features2d calib3
 skyobs_add_test(sim_camera_test
   SOURCES down_camera_test.cpp scene_config_test.cpp
   DEPS skyobs::sim_camera opencv_imgproc opencv_imgcodecs opencv_features2d opencv_calib3d
+       GTest::gmock
   LABELS unit)
 
 skyobs_add_test(sim_camera_cli_test

@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: MIT
 #include "skyobs/sim/camera/scene_config.hpp"
 
+#include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
 #include <filesystem>
@@ -9,6 +10,7 @@
 
 #include <opencv2/imgcodecs.hpp>
 
+#include "skyobs/config/yaml_section.hpp"
 #include "skyobs/sim/ground/image_ground.hpp"
 
 namespace {
@@ -57,21 +59,69 @@ TEST(SceneConfigTest, ReadsAnOrthophotoRelativeToTheFile) {
   EXPECT_EQ(out.at<cv::Vec3b>(0, 0), cv::Vec3b(10, 20, 30));
 }
 
-TEST(SceneConfigTest, NamesTheFileAndKeyOfBadValues) {
+// The message reading a mission file "m.yaml" holding `text` fails with.
+std::string ErrorOf(const std::string& text) {
+  try {
+    skyobs::config::read_text(text, "m.yaml", [](skyobs::config::Section& top) {
+      return skyobs::sim::camera::read_scene_config(top);
+    });
+  } catch (const std::invalid_argument& e) {
+    return e.what();
+  }
+  return "(no error)";
+}
+
+// Each section: an unknown, a malformed, an out-of-range and (an image's m_per_px) a missing
+// key, named with the file and the section.
+TEST(SceneConfigTest, NamesTheFileSectionAndKeyOfBadValues) {
+  // camera
+  EXPECT_EQ(ErrorOf("camera: {width: many}\n"),
+            "m.yaml: camera.width: malformed value 'many', expected an integer");
+  EXPECT_EQ(ErrorOf("camera: {colour: grey}\n"),
+            "m.yaml: camera.colour: malformed value 'grey', expected true or false");
+  EXPECT_EQ(ErrorOf("camera: {hfov_deg: 0}\n"), "m.yaml: camera.hfov_deg: 0, expected in (0, 170)");
+  EXPECT_EQ(ErrorOf("camera: {height: 4}\n"), "m.yaml: camera.height: 4, expected >= 8");
+  EXPECT_EQ(ErrorOf("camera: {rate_hz: -32}\n"), "m.yaml: camera.rate_hz: -32, expected > 0");
+  EXPECT_EQ(ErrorOf("camera: {rate: 32}\n"),
+            "m.yaml: camera.rate: unknown key (known: colour, height, hfov_deg, rate_hz, width)");
+  // procedural ground
+  EXPECT_EQ(ErrorOf("ground: {seed: -1}\n"),
+            "m.yaml: ground.seed: malformed value '-1', expected an integer >= 0");
+  EXPECT_EQ(ErrorOf("ground: {tile_px: 32}\n"), "m.yaml: ground.tile_px: 32, expected >= 64");
+  EXPECT_EQ(ErrorOf("ground: {hedge_fraction: 1.5}\n"),
+            "m.yaml: ground.hedge_fraction: 1.5, expected in [0, 1]");
+  EXPECT_THAT(ErrorOf("ground: {tile_px: 100}\n"),
+              ::testing::HasSubstr("m.yaml: ground: CropFieldConfig: tile_px 100 must be a power "
+                                   "of two"));
+  EXPECT_THAT(ErrorOf("ground: {sed: 3}\n"),
+              ::testing::HasSubstr("m.yaml: ground.sed: unknown key (known: block_size, "));
+  EXPECT_EQ(ErrorOf("ground: {centre: [0, 0]}\n"),
+            "m.yaml: ground.centre: the centre of an 'image', which is not given");
+  // orthophoto
+  EXPECT_EQ(ErrorOf("ground: {image: x.png}\n"),
+            "m.yaml: ground.m_per_px: missing key (the image's ground resolution)");
+  EXPECT_EQ(ErrorOf("ground: {image: x.png, m_per_px: 0}\n"),
+            "m.yaml: ground.m_per_px: 0, expected > 0");
+  EXPECT_EQ(ErrorOf("ground: {image: x.png, m_per_px: 1, centre: [1, 2, 3]}\n"),
+            "m.yaml: ground.centre: malformed value '[1, 2, 3]', expected [x, y] (2 numbers)");
+  EXPECT_EQ(ErrorOf("ground: {image: x.png, m_per_px: 1, seed: 3}\n"),
+            "m.yaml: ground.seed: a key of the procedural ground, not used with 'image'");
+  EXPECT_EQ(ErrorOf("ground: 3\n"), "m.yaml: ground: expected a mapping, got '3'");
+}
+
+TEST(SceneConfigTest, ASceneFileHoldsTheCameraAndTheGroundAlone) {
   const fs::path dir = scratch();
-  write(dir / "bad.yaml", "camera: {width: many}\n");
+  write(dir / "scene.yaml", "camera: {width: 640}\nground: {seed: 2}\n");
+  EXPECT_EQ(load_scene_config((dir / "scene.yaml").string()).camera.width, 640);
+  write(dir / "bad.yaml", "camera: {width: 640}\nmission: crop\n");
   try {
     load_scene_config((dir / "bad.yaml").string());
-    FAIL() << "accepted width: many";
-  } catch (const std::runtime_error& e) {
-    EXPECT_NE(std::string(e.what()).find("width"), std::string::npos) << e.what();
-    EXPECT_NE(std::string(e.what()).find("bad.yaml"), std::string::npos) << e.what();
+    FAIL() << "accepted mission:";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_THAT(e.what(), ::testing::HasSubstr("bad.yaml: mission: unknown key (known: camera, "
+                                               "ground)"));
   }
-  write(dir / "nores.yaml", "ground: {image: x.png}\n");
-  EXPECT_THROW(load_scene_config((dir / "nores.yaml").string()), std::runtime_error);
-  write(dir / "hfov.yaml", "camera: {hfov_deg: 0}\n");
-  EXPECT_THROW(load_scene_config((dir / "hfov.yaml").string()), std::runtime_error);
-  EXPECT_THROW(load_scene_config((dir / "missing.yaml").string()), std::runtime_error);
+  EXPECT_THROW(load_scene_config((dir / "missing.yaml").string()), std::invalid_argument);
 }
 
 }  // namespace

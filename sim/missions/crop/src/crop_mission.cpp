@@ -12,20 +12,14 @@
 #include <stdexcept>
 
 #include <fmt/format.h>
-#include <yaml-cpp/yaml.h>
 #include <opencv2/core/mat.hpp>
 #include <skyobs/camera_image_t.hpp>
 #include <skyobs/covisibility_graph_t.hpp>
 #include <skyobs/keyframe_t.hpp>
 
 #include "dsaam/system.hpp"
-#include "skyobs/config/yaml_section.hpp"
-#include "skyobs/coverage/coverage_mission.hpp"
 #include "skyobs/error_model/model_io.hpp"
-#include "skyobs/firmware/aircraft_params.hpp"
 #include "skyobs/sim/camera/down_camera.hpp"
-#include "skyobs/sim/camera/scene_config.hpp"
-#include "skyobs/sim/gusts/gust_config.hpp"
 #include "skyobs/sim/missions/crop_slam_config.hpp"
 #include "skyobs/sim/missions/crop_snapshot.hpp"
 #include "skyobs/sim/missions/guided_path_flight.hpp"
@@ -90,12 +84,6 @@ double RelativeError(const std::vector<KeyframePosition>& traj, long start, long
   const slam::AlignedError e = slam::absolute_trajectory_error(p_M, p_W);
   const Eigen::Vector3d d_est = e.scale * e.R * (b->p_M - a->p_M);
   return (d_est - (b->p_W - a->p_W)).norm();
-}
-
-// The `aircraft:` section of a crop mission file.
-firmware::AircraftParams AircraftOf(const std::string& path) {
-  const YAML::Node root = config::load_file(path);
-  return config::read_node(root["aircraft"], path, "aircraft", firmware::read_aircraft_params);
 }
 
 json Number(double v) {
@@ -238,27 +226,27 @@ void CropMissionOptions::validate() const {
 // checked on the ring's first 90 s, keyframes byte-identical.
 CropRunResult RunCropMission(const CropMissionOptions& options) {
   options.validate();
+  return RunCropMission(options, load_crop_mission_file(options.config_path));
+}
+
+CropRunResult RunCropMission(const CropMissionOptions& options, const CropMissionFile& file) {
+  options.validate();
   const OpenCvOnOneThread one_opencv_thread;
   const auto t_start = Clock::now();
   const std::string load_start = LoadAverage();
 
   // The world: area, coverage plan, gusts, aircraft, camera (as `skyobs crop --fly-only`).
-  coverage::CoverageMission mission = coverage::load_coverage_mission(options.config_path);
+  // The whole file was read before: a bad key fails at once, not after minutes of flying.
+  coverage::CoverageMission mission = file.mission;
   if (options.overlap) mission.coverage.overlap = *options.overlap;
   if (options.turn_radius) mission.coverage.turn_radius = *options.turn_radius;
-  const sim::camera::SceneConfig scene = sim::camera::load_scene_config(options.config_path);
-  // Read before the flight: a bad `slam:` key fails at once, not after minutes of flying.
-  const slam::SlamConfig slam_config = LoadCropSlamConfig(
-      options.config_path,
-      slam::PinholeCamera::from_hfov(scene.camera.width, scene.camera.height, scene.camera.hfov));
-  const std::uint64_t seed = options.seed
-                                 ? *options.seed
-                                 : YAML::LoadFile(options.config_path)["seed"].as<std::uint64_t>(1);
+  const sim::camera::SceneConfig& scene = file.scene;
+  const slam::SlamConfig& slam_config = file.slam;
+  const std::uint64_t seed = options.seed ? *options.seed : file.seed;
   const coverage::CoveragePlan plan = coverage::plan_coverage(mission.area, mission.coverage);
-  const sim::gusts::VonKarmanParams gust_params =
-      sim::gusts::load_gust_params(options.config_path, mission.coverage.altitude);
+  const sim::gusts::VonKarmanParams& gust_params = file.gusts;
   const sim::gusts::VonKarmanGusts gust_field(gust_params, sim::derive_seed(seed, "gusts"));
-  const firmware::AircraftModel aircraft(AircraftOf(options.config_path));
+  const firmware::AircraftModel aircraft(file.aircraft);
   mission::GuidedFlightConfig flight_config;
   flight_config.executor.path_following.l1_distance = options.l1_distance;
   const mission::GuidedPathFlight flight(
@@ -469,7 +457,7 @@ CropRunResult RunCropMission(const CropMissionOptions& options) {
   }
   json report;
   report["mission"] = mission.name;
-  report["config"] = fs::path(options.config_path).filename().string();
+  report["config"] = fs::path(file.path).filename().string();
   report["seed"] = seed;
   report["overlap"] = mission.coverage.overlap;
   report["turn_radius_m"] = mission.coverage.turn_radius;

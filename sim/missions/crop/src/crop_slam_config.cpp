@@ -5,8 +5,6 @@
 #include <variant>
 #include <vector>
 
-#include <yaml-cpp/yaml.h>
-
 #include "skyobs/config/yaml_section.hpp"
 
 namespace skyobs::mission {
@@ -66,21 +64,13 @@ slam::SlamConfig read_crop_slam_config(config::Section& slam_section,
     config::Section sec = *s.section ? slam_section.section(s.section) : slam_section;
     std::visit([&](auto* field) { sec.read(s.key, *field); }, s.field);
   }
+  slam_section.finish();  // a typo first: it may be why a value is out of range
   // Each part's ranges are its own validate()'s, said at the part's section.
   slam_section.section("orb").validate([&] { config.orb.validate(); });
   slam_section.section("local_mapper").validate([&] { config.local_mapper.validate(); });
   slam_section.section("loop_closer").validate([&] { config.loop_closer.validate(); });
   slam_section.validate([&] { config.validate(); });
   return config;
-}
-
-slam::SlamConfig LoadCropSlamConfig(const std::string& config_path,
-                                    const slam::PinholeCamera& camera) {
-  const YAML::Node root = config::load_file(config_path);
-  const YAML::Node node = root.IsMap() ? root["slam"] : YAML::Node();
-  return config::read_node(node, config_path, "slam", [&](config::Section& slam_section) {
-    return read_crop_slam_config(slam_section, camera);
-  });
 }
 
 nlohmann::json CropSlamSettingsJson(const slam::SlamConfig& config) {

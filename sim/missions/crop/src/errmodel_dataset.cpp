@@ -13,10 +13,10 @@
 #include <thread>
 
 #include <fmt/format.h>
-#include <yaml-cpp/yaml.h>
 #include <nlohmann/json.hpp>
 
 #include "skyobs/sim/missions/crop_mission.hpp"
+#include "skyobs/sim/missions/crop_mission_file.hpp"
 #include "skyobs/sim/random/rng.hpp"
 #include "skyobs/util/atomic_file.hpp"
 
@@ -29,15 +29,13 @@ using util::WriteFileAtomically;
 
 constexpr const char* kRunRecord = "dataset_run.json";  // written last: the run is complete
 
-std::string AreaName(const std::string& mission_file) {
-  YAML::Node root;
-  try {
-    root = YAML::LoadFile(mission_file);
-  } catch (const YAML::Exception& e) {
-    throw std::invalid_argument(mission_file + ": cannot read the mission file (" + e.what() + ")");
+// The area's name: the mission file's `mission`, which names the dataset's graphs.
+std::string AreaName(const CropMissionFile& file) {
+  if (file.mission.name.empty()) {
+    throw std::invalid_argument(file.path +
+                                ": mission: missing key (the area's name, for the graphs)");
   }
-  if (!root["mission"]) throw std::invalid_argument(mission_file + ": mission: missing key");
-  return root["mission"].as<std::string>();
+  return file.mission.name;
 }
 
 json ToJson(const ErrmodelDatasetRun& r) {
@@ -96,17 +94,30 @@ void ErrmodelDatasetOptions::validate() const {
   if (out_dir.empty()) fail("no output directory");
 }
 
-ErrmodelDatasetRun ErrmodelDatasetRunParameters(const ErrmodelDatasetOptions& options, int index) {
+namespace {
+
+const std::string& MissionFile(const ErrmodelDatasetOptions& options, int index) {
+  return options.mission_files[static_cast<std::size_t>(index) % options.mission_files.size()];
+}
+
+// The parameters of run `index`, whose mission file is `file`.
+ErrmodelDatasetRun RunParameters(const ErrmodelDatasetOptions& options, int index,
+                                 const CropMissionFile& file) {
   ErrmodelDatasetRun run;
   run.index = index;
-  run.mission_file =
-      options.mission_files[static_cast<std::size_t>(index) % options.mission_files.size()];
-  run.area = AreaName(run.mission_file);
+  run.mission_file = MissionFile(options, index);
+  run.area = AreaName(file);
   sim::Rng rng(sim::derive_seed(options.seed, fmt::format("errmodel-dataset/run{}", index)));
   run.overlap = rng.uniform(options.overlap_min, options.overlap_max);
   run.turn_radius = rng.uniform(options.radius_min, options.radius_max);
   run.seed = sim::derive_seed(options.seed, fmt::format("errmodel-dataset/run{}/mission", index));
   return run;
+}
+
+}  // namespace
+
+ErrmodelDatasetRun ErrmodelDatasetRunParameters(const ErrmodelDatasetOptions& options, int index) {
+  return RunParameters(options, index, load_crop_mission_file(MissionFile(options, index)));
 }
 
 namespace {
@@ -115,7 +126,9 @@ namespace {
 ErrmodelDatasetRun FlyRun(const ErrmodelDatasetOptions& options, int k,
                           std::mutex* progress_mutex) {
   const fs::path out_dir(options.out_dir);
-  ErrmodelDatasetRun run = ErrmodelDatasetRunParameters(options, k);
+  // Read once: the area's name, and the mission the run flies.
+  const CropMissionFile file = load_crop_mission_file(MissionFile(options, k));
+  ErrmodelDatasetRun run = RunParameters(options, k, file);
   const fs::path run_dir = out_dir / "runs" / fmt::format("run{:03d}", k);
   const bool done = ReadCompletedRun(run_dir, out_dir, &run);
   if (options.progress) {
@@ -135,7 +148,7 @@ ErrmodelDatasetRun FlyRun(const ErrmodelDatasetOptions& options, int k,
   crop.out_dir = run_dir.string();
   CropRunResult result;
   try {
-    result = RunCropMission(crop);
+    result = RunCropMission(crop, file);
   } catch (const std::exception& e) {
     throw std::runtime_error(
         fmt::format("errmodel dataset: run {} ({}, overlap {:.3f}, radius {:.1f} m, "

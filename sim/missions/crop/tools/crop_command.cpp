@@ -19,17 +19,12 @@
 #include <string>
 
 #include <fmt/format.h>
-#include <yaml-cpp/yaml.h>
 #include <CLI/CLI.hpp>
 #include <opencv2/imgcodecs.hpp>
 
-#include "skyobs/config/yaml_section.hpp"
-#include "skyobs/coverage/coverage_mission.hpp"
-#include "skyobs/firmware/aircraft_params.hpp"
 #include "skyobs/sim/camera/down_camera.hpp"
-#include "skyobs/sim/camera/scene_config.hpp"
-#include "skyobs/sim/gusts/gust_config.hpp"
 #include "skyobs/sim/missions/crop_mission.hpp"
+#include "skyobs/sim/missions/crop_mission_file.hpp"
 #include "skyobs/sim/missions/guided_path_flight.hpp"
 #include "skyobs/sim/random/rng.hpp"
 #include "skyobs/util/process.hpp"
@@ -56,25 +51,18 @@ struct Options {
   bool figures = true;
 };
 
-// The `aircraft:` section of a crop mission file.
-firmware::AircraftParams AircraftOf(const std::string& path) {
-  const YAML::Node root = config::load_file(path);
-  return config::read_node(root["aircraft"], path, "aircraft", firmware::read_aircraft_params);
-}
-
 int FlyOnly(const Options& o) {
   using namespace skyobs::sim;  // NOLINT
-  coverage::CoverageMission mission = coverage::load_coverage_mission(o.config);
+  const mission::CropMissionFile file = mission::load_crop_mission_file(o.config);
+  coverage::CoverageMission mission = file.mission;
   if (o.overlap) mission.coverage.overlap = *o.overlap;
   if (o.radius) mission.coverage.turn_radius = *o.radius;
-  const camera::SceneConfig scene = camera::load_scene_config(o.config);
-  const std::uint64_t seed =
-      o.seed ? *o.seed : YAML::LoadFile(o.config)["seed"].as<std::uint64_t>(1);
+  const camera::SceneConfig& scene = file.scene;
+  const std::uint64_t seed = o.seed ? *o.seed : file.seed;
   const coverage::CoveragePlan plan = coverage::plan_coverage(mission.area, mission.coverage);
-  const gusts::VonKarmanParams gust_params =
-      gusts::load_gust_params(o.config, mission.coverage.altitude);
+  const gusts::VonKarmanParams& gust_params = file.gusts;
   const gusts::VonKarmanGusts gust_field(gust_params, derive_seed(seed, "gusts"));
-  const firmware::AircraftModel aircraft(AircraftOf(o.config));
+  const firmware::AircraftModel aircraft(file.aircraft);
   mission::GuidedFlightConfig flight_config;
   flight_config.executor.path_following.l1_distance = o.l1_distance;
   const mission::GuidedPathFlight flight(

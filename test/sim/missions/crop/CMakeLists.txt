@@ -7,7 +7,7 @@ find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs)
 # whole crop_boustrophedon mission twice (about 1 s, a few under the sanitizers).
 skyobs_add_test(sim_guided_flight_test
   SOURCES guided_path_flight_test.cpp
-  DEPS skyobs::crop_mission skyobs::coverage skyobs::sim_random yaml-cpp
+  DEPS skyobs::crop_mission skyobs::coverage skyobs::sim_random
   LABELS integration SANITIZED)
 target_compile_definitions(sim_guided_flight_test PRIVATE SKYOBS_LAUNCH_DIR="${SKYOBS_LAUNCH_DIR}")
 
@@ -15,14 +15,15 @@ target_compile_definitions(sim_guided_flight_test PRIVATE SKYOBS_LAUNCH_DIR="${S
 # the same code under the sanitizers).
 skyobs_add_test(sim_guided_missions_test
   SOURCES guided_missions_test.cpp
-  DEPS skyobs::crop_mission skyobs::coverage skyobs::sim_random yaml-cpp
+  DEPS skyobs::crop_mission skyobs::coverage skyobs::sim_random
   LABELS integration)
 target_compile_definitions(sim_guided_missions_test PRIVATE SKYOBS_LAUNCH_DIR="${SKYOBS_LAUNCH_DIR}")
 
-# The crop missions' `slam:` section: SLAM experiments without a build.
+# The crop mission file read whole, and its `slam:` section: SLAM experiments without a
+# build.
 skyobs_add_test(mission_crop_unit_test
-  SOURCES crop_slam_config_test.cpp
-  DEPS skyobs::crop_mission
+  SOURCES crop_mission_file_test.cpp crop_slam_config_test.cpp
+  DEPS skyobs::crop_mission GTest::gmock
   LABELS unit)
 target_compile_definitions(mission_crop_unit_test PRIVATE SKYOBS_LAUNCH_DIR="${SKYOBS_LAUNCH_DIR}")
 

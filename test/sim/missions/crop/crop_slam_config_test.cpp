@@ -1,41 +1,35 @@
 // SPDX-License-Identifier: MIT
-// The crop missions' `slam:` section (LoadCropSlamConfig): what it changes, what it refuses.
+// The crop missions' `slam:` section (read_crop_slam_config): what it changes, what it
+// refuses.
 #include "skyobs/sim/missions/crop_slam_config.hpp"
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
-#include <filesystem>
-#include <fstream>
 #include <string>
 
-#include <unistd.h>
+#include "skyobs/sim/missions/crop_mission_file.hpp"
 
 namespace skyobs::mission {
 namespace {
 
-namespace fs = std::filesystem;
 using ::testing::AllOf;
 using ::testing::HasSubstr;
 
 const slam::PinholeCamera kCamera =
     slam::PinholeCamera::from_hfov(800, 600, 61.0 * 3.14159265358979323846 / 180.0);
 
-// A mission file holding `text` (the other sections do not matter to this loader).
-std::string Write(const std::string& text) {
-  static int n = 0;
-  const fs::path dir =
-      fs::temp_directory_path() / ("skyobs_crop_slam_config_" + std::to_string(::getpid()));
-  fs::create_directories(dir);
-  const fs::path p = dir / ("mission_" + std::to_string(n++) + ".yaml");
-  std::ofstream(p) << "mission: test\nseed: 3\n" << text;
-  return p.string();
+// The `slam:` section of a mission file "mission.yaml" holding `text`.
+slam::SlamConfig Read(const std::string& text) {
+  return config::read_text(text, "mission.yaml", [](config::Section& top) {
+    config::Section slam_section = top.section("slam");
+    return read_crop_slam_config(slam_section, kCamera);
+  });
 }
 
 std::string ErrorOf(const std::string& text) {
-  const std::string path = Write(text);
   try {
-    LoadCropSlamConfig(path, kCamera);
+    Read(text);
   } catch (const std::invalid_argument& e) {
     return e.what();
   }
@@ -43,7 +37,7 @@ std::string ErrorOf(const std::string& text) {
 }
 
 TEST(CropSlamConfigTest, WithoutASectionTheDefaultsAndTheScenesCamera) {
-  const slam::SlamConfig c = LoadCropSlamConfig(Write(""), kCamera);
+  const slam::SlamConfig c = Read("");
   const slam::SlamConfig d;
   EXPECT_EQ(c.camera.width, 800);
   EXPECT_EQ(c.camera.fx, kCamera.fx);
@@ -54,22 +48,21 @@ TEST(CropSlamConfigTest, WithoutASectionTheDefaultsAndTheScenesCamera) {
   // The shipped missions set nothing: their runs are the defaults' (README's figures).
   for (const char* name : {"boustrophedon", "hammer", "irregular", "l_shape", "ring"}) {
     const std::string path = std::string(SKYOBS_LAUNCH_DIR) + "/missions/crop_" + name + ".yaml";
-    EXPECT_EQ(CropSlamSettingsJson(LoadCropSlamConfig(path, kCamera)), CropSlamSettingsJson(d))
+    EXPECT_EQ(CropSlamSettingsJson(load_crop_mission_file(path).slam), CropSlamSettingsJson(d))
         << path;
   }
 }
 
 TEST(CropSlamConfigTest, TheSectionChangesTheFieldsItNames) {
-  const slam::SlamConfig c = LoadCropSlamConfig(
-      Write("slam:\n"
-            "  loop_closer: {max_correction_per_path: 0.003, min_pose_inliers: 90}\n"
-            "  local_mapper: {fusion_neighbours: 20, bundle_adjustment: false,"
-            " bundle_adjustment_max_keyframes: 30}\n"
-            "  orb: {fast_threshold: 20, scale_factor: 1.25}\n"
-            "  loop_closing: false\n"
-            "  culling_redundancy: 0.8\n"
-            "  local_map_max_keyframes: 80\n"),
-      kCamera);
+  const slam::SlamConfig c = Read(
+      "slam:\n"
+      "  loop_closer: {max_correction_per_path: 0.003, min_pose_inliers: 90}\n"
+      "  local_mapper: {fusion_neighbours: 20, bundle_adjustment: false,"
+      " bundle_adjustment_max_keyframes: 30}\n"
+      "  orb: {fast_threshold: 20, scale_factor: 1.25}\n"
+      "  loop_closing: false\n"
+      "  culling_redundancy: 0.8\n"
+      "  local_map_max_keyframes: 80\n");
   EXPECT_EQ(c.loop_closer.max_correction_per_path, 0.003);
   EXPECT_EQ(c.loop_closer.min_pose_inliers, 90);
   EXPECT_EQ(c.local_mapper.fusion_neighbours, 20);
@@ -110,8 +103,14 @@ TEST(CropSlamConfigTest, ErrorsNameTheFileAndTheKey) {
               AllOf(HasSubstr(".yaml: slam.loop_closer: "), HasSubstr("max_correction_per_path")));
   EXPECT_THAT(ErrorOf("slam:\n  min_tracked: 3\n"),
               AllOf(HasSubstr(".yaml: slam: "), HasSubstr("min_tracked")));
-  // A file that is not YAML.
-  EXPECT_THAT(ErrorOf("slam: {loop_closer: [\n"), HasSubstr("not valid YAML"));
+  EXPECT_THAT(ErrorOf("slam:\n  loop_closing: sometimes\n"),
+              HasSubstr("mission.yaml: slam.loop_closing: malformed value 'sometimes', expected "
+                        "true or false"));
+  EXPECT_THAT(ErrorOf("slam:\n  orb: {num_features: 10}\n"),
+              HasSubstr("mission.yaml: slam.orb: OrbConfig: num_features 10, expected >= 50"));
+  // A typo is told first: it may be why a value is out of range.
+  EXPECT_THAT(ErrorOf("slam:\n  min_tracked: 3\n  min_trackd: 30\n"),
+              HasSubstr("mission.yaml: slam.min_trackd: unknown key"));
 }
 
 }  // namespace

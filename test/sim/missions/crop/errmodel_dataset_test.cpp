@@ -157,5 +157,34 @@ TEST(ErrmodelDatasetTest, BadOptionsAreNamed) {
   EXPECT_THROW(ErrmodelDatasetRunParameters(bad, 0), std::invalid_argument);
 }
 
+// A run's mission file is read whole before anything flies; its `mission` key, which names
+// the area of the graphs, is required.
+TEST(ErrmodelDatasetTest, MissionFilesAreReadWholeAndNameTheirArea) {
+  const fs::path dir = fs::temp_directory_path() / "skyobs_errmodel_dataset_files";
+  fs::create_directories(dir);
+  const fs::path unnamed = dir / "unnamed.yaml";
+  std::ofstream(unnamed) << "area: [[0, 0], [400, 0], [400, 300]]\n";
+  const fs::path typo = dir / "typo.yaml";
+  std::ofstream(typo) << "mission: t\narea: [[0, 0], [400, 0], [400, 300]]\ngust: {w20: 1}\n";
+  auto message = [](const std::string& file) {
+    ErrmodelDatasetOptions o;
+    o.mission_files = {file};
+    try {
+      ErrmodelDatasetRunParameters(o, 0);
+    } catch (const std::invalid_argument& e) {
+      return std::string(e.what());
+    }
+    return std::string("no exception");
+  };
+  EXPECT_EQ(message(unnamed.string()),
+            unnamed.string() + ": mission: missing key (the area's name, for the graphs)");
+  EXPECT_NE(message(typo.string()).find(typo.string() + ": gust: unknown key"), std::string::npos)
+      << message(typo.string());
+  ErrmodelDatasetOptions o;
+  o.mission_files = {Mission("crop_ring.yaml")};
+  EXPECT_EQ(ErrmodelDatasetRunParameters(o, 0).area, "crop_ring");
+  fs::remove_all(dir);
+}
+
 }  // namespace
 }  // namespace skyobs::mission

@@ -5,11 +5,8 @@
 
 #include <string>
 
-#include <yaml-cpp/yaml.h>
-
-#include "skyobs/coverage/coverage_mission.hpp"
 #include "skyobs/coverage/coverage_planner.hpp"
-#include "skyobs/sim/gusts/gust_config.hpp"
+#include "skyobs/sim/missions/crop_mission_file.hpp"
 #include "skyobs/sim/missions/guided_path_flight.hpp"
 #include "skyobs/sim/random/rng.hpp"
 
@@ -21,12 +18,11 @@ class GuidedMissionsTest : public ::testing::TestWithParam<const char*> {};
 
 TEST_P(GuidedMissionsTest, FliesEverySegmentInOrderWithinAMetreRms) {
   const std::string path = std::string(SKYOBS_LAUNCH_DIR) + "/missions/" + GetParam() + ".yaml";
-  const skyobs::coverage::CoverageMission mission = skyobs::coverage::load_coverage_mission(path);
+  const skyobs::mission::CropMissionFile file = skyobs::mission::load_crop_mission_file(path);
+  const skyobs::coverage::CoverageMission& mission = file.mission;
   const skyobs::coverage::CoveragePlan plan =
       skyobs::coverage::plan_coverage(mission.area, mission.coverage);
-  const gusts::VonKarmanGusts field(
-      gusts::load_gust_params(path, mission.coverage.altitude),
-      derive_seed(YAML::LoadFile(path)["seed"].as<std::uint64_t>(), "gusts"));
+  const gusts::VonKarmanGusts field(file.gusts, derive_seed(file.seed, "gusts"));
   const skyobs::firmware::AircraftModel model(skyobs::firmware::AircraftParams::Mako());
   const skyobs::mission::TrackingStats s =
       skyobs::mission::GuidedPathFlight(

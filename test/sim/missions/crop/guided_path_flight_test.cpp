@@ -10,11 +10,8 @@
 #include <stdexcept>
 #include <string>
 
-#include <yaml-cpp/yaml.h>
-
-#include "skyobs/coverage/coverage_mission.hpp"
 #include "skyobs/coverage/coverage_planner.hpp"
-#include "skyobs/sim/gusts/gust_config.hpp"
+#include "skyobs/sim/missions/crop_mission_file.hpp"
 #include "skyobs/sim/random/rng.hpp"
 
 namespace {
@@ -50,11 +47,12 @@ struct Mission {
 
 Mission LoadMission(const std::string& name) {
   const std::string path = std::string(SKYOBS_LAUNCH_DIR) + "/missions/" + name + ".yaml";
+  const skyobs::mission::CropMissionFile file = skyobs::mission::load_crop_mission_file(path);
   Mission m;
-  m.mission = skyobs::coverage::load_coverage_mission(path);
+  m.mission = file.mission;
   m.plan = skyobs::coverage::plan_coverage(m.mission.area, m.mission.coverage);
-  m.gust_params = gusts::load_gust_params(path, m.mission.coverage.altitude);
-  m.seed = YAML::LoadFile(path)["seed"].as<std::uint64_t>();
+  m.gust_params = file.gusts;
+  m.seed = file.seed;
   return m;
 }
 
@@ -222,16 +220,6 @@ TEST(GuidedPathFlightTest, RejectsBadPathsAndSettingsWithTheirReason) {
   const skyobs::mission::GuidedPathFlight ok(
       Mako(), skyobs::mission::to_path_segments(RectanglePlan().segments, 150.0), kV, calm);
   EXPECT_THROW(ok.fly(0.0), std::invalid_argument);
-}
-
-TEST(GustConfigTest, ReadsTheMissionsGusts) {
-  const Mission m = LoadMission("crop_boustrophedon");
-  const auto expected = gusts::VonKarmanParams::low_altitude(150.0, 7.7);
-  for (int c = 0; c < 3; ++c) {
-    EXPECT_DOUBLE_EQ(m.gust_params.sigma[c], expected.sigma[c]);
-    EXPECT_DOUBLE_EQ(m.gust_params.length[c], expected.length[c]);
-  }
-  EXPECT_THROW(gusts::load_gust_params("/nonexistent/m.yaml", 150.0), std::runtime_error);
 }
 
 }  // namespace

@@ -9,6 +9,10 @@
 #include "skyobs/sim/camera/down_camera.hpp"
 #include "skyobs/sim/ground/crop_field_ground.hpp"
 
+namespace skyobs::config {
+class Section;
+}
+
 namespace skyobs::sim::camera {
 
 /// What the camera sees: its parameters and the ground, read from YAML:
@@ -17,7 +21,8 @@ namespace skyobs::sim::camera {
 ///   ground: {seed: 1, m_per_px: 0.25, tile_px: 512, max_cached_tiles: 48}   # procedural
 ///   ground: {image: fields.png, m_per_px: 0.25, centre: [0, 0]}              # orthophoto
 ///
-/// Every key is optional; a relative image path is relative to the YAML file.
+/// Every key is optional but an image's m_per_px; a relative image path is relative to the
+/// YAML file. The procedural ground's keys and an image's exclude each other.
 struct SceneConfig {
   CameraConfig camera;
   ground::CropFieldConfig crop_fields;
@@ -26,7 +31,14 @@ struct SceneConfig {
   Eigen::Vector2d image_centre = Eigen::Vector2d::Zero();  // [m] [ENU]
 };
 
-/// @throws std::runtime_error naming the file and the key on a bad file or value.
+/// Reads the `camera` and `ground` sections at the top of a mission file (a crop mission's:
+/// the file's reader checks the keys nobody reads), over `defaults`.
+/// @throws std::invalid_argument naming the file, section and key on a malformed or
+///   out-of-range value.
+SceneConfig read_scene_config(config::Section& top, const SceneConfig& defaults = SceneConfig{});
+
+/// Loads a scene file, whose only keys are `camera` and `ground` (skyobs camera --config).
+/// @throws std::invalid_argument naming the file and the key on a bad file or value.
 SceneConfig load_scene_config(const std::string& path, const SceneConfig& defaults = SceneConfig{});
 
 /// The ground the config describes.

@@ -12,6 +12,7 @@
 #include <nlohmann/json.hpp>
 
 #include "dsaam/executor.hpp"
+#include "skyobs/sim/missions/crop_mission_file.hpp"
 #include "skyobs/slam/monocular_slam.hpp"
 
 namespace skyobs::mission {
@@ -92,6 +93,11 @@ struct CropRunResult {
 /// @throws std::runtime_error / std::invalid_argument naming the file and key on a bad
 ///   mission file or option; the DSAAM errors of a broken run.
 CropRunResult RunCropMission(const CropMissionOptions& options);
+
+/// RunCropMission on a mission file already read (load_crop_mission_file), so that a caller
+/// that needs the file first (the error-model dataset, for the area's name) parses it once.
+/// @pre `file` is the file at options.config_path.
+CropRunResult RunCropMission(const CropMissionOptions& options, const CropMissionFile& file);
 
 /// Writes report.json, timing.json, graph.json and the TUM trajectories (keyframes_slam.tum
 /// in M, keyframes_truth.tum in W, keyframes_aligned.tum on W) into dir.

@@ -26,10 +26,6 @@ namespace skyobs::mission {
 slam::SlamConfig read_crop_slam_config(config::Section& slam_section,
                                        const slam::PinholeCamera& camera);
 
-/// read_crop_slam_config on the `slam:` section of the file at `config_path`.
-slam::SlamConfig LoadCropSlamConfig(const std::string& config_path,
-                                    const slam::PinholeCamera& camera);
-
 /// The settings the `slam:` section can change, with their values in `config`, nested as in
 /// the section (report.json's `slam_settings`).
 nlohmann::json CropSlamSettingsJson(const slam::SlamConfig& config);
