@@ -63,7 +63,8 @@ int main(int argc, char** argv) {
   app.add_option("--psi0", psi0, "[rad] initial heading, from +x counter-clockwise");
   app.add_option("--wind", wind_text, "[m/s] constant wind WX,WY,WZ (ENU)");
   app.add_option("--airspeed", airspeed, "[m/s] airspeed V (default: cruise airspeed)");
-  app.add_option("--config", config, "YAML file whose `aircraft:` section overrides the Mako");
+  app.add_option("--config", config,
+                 "aircraft file, its one key `aircraft:` overriding the Mako's constants");
   CLI11_PARSE(app, argc, argv);
 
   try {
