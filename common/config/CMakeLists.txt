@@ -3,4 +3,4 @@
 skyobs_add_library(skyobs_config ALIAS skyobs::config
   SOURCES src/yaml_section.cpp
   INCLUDE ${CMAKE_CURRENT_SOURCE_DIR}/include
-  PUBLIC_DEPS yaml-cpp Eigen3::Eigen)
+  PUBLIC_DEPS yaml-cpp Eigen3::Eigen skyobs::math)

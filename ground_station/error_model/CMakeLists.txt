@@ -21,14 +21,14 @@ skyobs_add_library(skyobs_error_model ALIAS skyobs::error_model
     src/model_io.cpp
     src/hessian_baseline.cpp
   INCLUDE ${CMAKE_CURRENT_SOURCE_DIR}/include
-  PUBLIC_DEPS Eigen3::Eigen
+  PUBLIC_DEPS Eigen3::Eigen skyobs::math
   PRIVATE_DEPS nlohmann_json::nlohmann_json Ceres::ceres)
 target_compile_definitions(skyobs_error_model PUBLIC EIGEN_DONT_PARALLELIZE)
 
 # `skyobs errmodel synth|train|eval|crossval|dataset` (see tools/errmodel_command.cpp).
 # `dataset` flies crop missions: it runs the simulation's skyobs-errmodel-dataset.
 skyobs_add_command(errmodel SOURCES tools/errmodel_command.cpp
-  DEPS skyobs::error_model CLI11::CLI11 nlohmann_json::nlohmann_json fmt::fmt)
+  DEPS skyobs::error_model skyobs::util CLI11::CLI11 nlohmann_json::nlohmann_json fmt::fmt)
 # The figure script of `errmodel eval` sits beside the command, which finds it there.
 configure_file(tools/plot_errmodel.py ${CMAKE_BINARY_DIR}/tools/plot_errmodel.py COPYONLY)
 

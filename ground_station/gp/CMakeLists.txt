@@ -23,4 +23,4 @@ skyobs_add_library(skyobs_gp ALIAS skyobs::gp
 # `skyobs gp fit --samples FILE.csv`: fits the hyperparameters, prints JSON;
 # `skyobs gp bench`: times the mapper's online step per GP.
 skyobs_add_command(gp SOURCES tools/gp_command.cpp tools/gp_bench.cpp
-  DEPS skyobs::gp CLI11::CLI11 nlohmann_json::nlohmann_json fmt::fmt)
+  DEPS skyobs::gp skyobs::util CLI11::CLI11 nlohmann_json::nlohmann_json fmt::fmt)

@@ -26,7 +26,7 @@ skyobs_add_library(skyobs_slam ALIAS skyobs::slam
     src/edge_features.cpp
     src/stage_times.cpp
   INCLUDE ${CMAKE_CURRENT_SOURCE_DIR}/include
-  PUBLIC_DEPS Eigen3::Eigen opencv_core opencv_features2d Ceres::ceres
+  PUBLIC_DEPS Eigen3::Eigen skyobs::math opencv_core opencv_features2d Ceres::ceres
   PRIVATE_DEPS opencv_imgproc opencv_calib3d Threads::Threads)
 # The committed vocabulary (data/orb_vocabulary.bin) is found through this directory.
 target_compile_definitions(skyobs_slam PRIVATE SKYOBS_SLAM_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data")

@@ -8,6 +8,6 @@ skyobs_add_library(sim_ground ALIAS skyobs::sim_ground
     src/crop_field_ground.cpp
     src/image_ground.cpp
   INCLUDE ${CMAKE_CURRENT_SOURCE_DIR}/include
-  PUBLIC_DEPS Eigen3::Eigen opencv_core
+  PUBLIC_DEPS Eigen3::Eigen skyobs::math opencv_core
   PRIVATE_DEPS opencv_imgproc opencv_imgcodecs)
 target_include_directories(sim_ground SYSTEM PUBLIC ${OpenCV_INCLUDE_DIRS})

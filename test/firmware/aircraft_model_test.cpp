@@ -5,11 +5,12 @@
 
 #include <array>
 #include <cmath>
+#include "skyobs/math/constants.hpp"
 
 namespace skyobs::firmware {
 namespace {
 
-constexpr double kPi = 3.14159265358979323846;
+using skyobs::math::kPi;
 // Tolerance tiers.
 constexpr double kExact = 1e-12;    // algebra, rounding only
 constexpr double kHand = 1e-9;      // against values computed by hand (15+ digits)

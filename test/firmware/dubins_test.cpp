@@ -7,6 +7,7 @@
 #include <cstdint>
 #include <random>
 #include <stdexcept>
+#include "skyobs/math/constants.hpp"
 
 namespace {
 
@@ -28,7 +29,7 @@ using skyobs::firmware::Pose2;
 using skyobs::firmware::shortest_dubins_path;
 using skyobs::firmware::wrap_angle;
 
-constexpr double kPi = 3.14159265358979323846;
+using skyobs::math::kPi;
 constexpr double kPosTol = 1e-6;  // [m]
 constexpr double kAngTol = 1e-9;  // [rad]
 

@@ -12,13 +12,14 @@
 #include <limits>
 #include <stdexcept>
 #include <vector>
+#include "skyobs/math/constants.hpp"
 
 namespace skyobs::firmware {
 namespace {
 
 using ::testing::HasSubstr;
 
-constexpr double kPi = 3.14159265358979323846;
+using skyobs::math::kPi;
 constexpr double kV = 15.0;     // [m/s] cruise, thesis 3.5.1
 constexpr double kDt = 0.1;     // [s] command period of the firmware
 constexpr double kAlt = 150.0;  // [m]

@@ -14,6 +14,7 @@
 #include <vector>
 
 #include "skyobs/firmware/trajectory_executor.hpp"
+#include "skyobs/math/constants.hpp"
 
 namespace skyobs::firmware {
 namespace {
@@ -29,7 +30,7 @@ static_assert(
 static_assert(noexcept(
     std::declval<TrajectoryExecutor&>().CommandAt(0, std::declval<const NavigationState&>())));
 
-constexpr double kPi = 3.14159265358979323846;
+using skyobs::math::kPi;
 
 // A boustrophedon of `legs` legs of 300 m, 80 m apart, joined by 40 m U-turns.
 std::vector<PathSegment> Boustrophedon(int legs) {

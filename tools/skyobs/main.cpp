@@ -1,7 +1,7 @@
 // SPDX-License-Identifier: MIT
 // `skyobs`: one command for every part of the stack. A command NAME is the executable
 // skyobs-NAME beside this one (git-style), which the part that implements it builds with
-// skyobs_add_command(); this dispatcher links nothing, so that building it builds no part.
+// skyobs_add_command(); this dispatcher links no part, so that building it builds none.
 #include <dirent.h>
 #include <unistd.h>
 
@@ -12,15 +12,10 @@
 #include <string>
 #include <vector>
 
+#include "skyobs/util/process.hpp"
+
 namespace {
 
-std::string self_dir() {
-  std::vector<char> buf(4096);
-  const ssize_t n = readlink("/proc/self/exe", buf.data(), buf.size() - 1);
-  if (n <= 0) return ".";
-  std::string path(buf.data(), static_cast<std::size_t>(n));
-  return path.substr(0, path.rfind('/'));
-}
 
 std::set<std::string> external_commands(const std::string& dir) {
   std::set<std::string> names;
@@ -47,7 +42,7 @@ void usage(std::ostream& os, const std::string& dir) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  const std::string dir = self_dir();
+  const std::string dir = skyobs::util::SelfDir();
   if (argc < 2 || !std::strcmp(argv[1], "--help") || !std::strcmp(argv[1], "-h")) {
     usage(argc < 2 ? std::cerr : std::cout, dir);
     return argc < 2 ? 2 : 0;

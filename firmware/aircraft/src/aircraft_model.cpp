@@ -3,11 +3,12 @@
 
 #include <algorithm>
 #include <cmath>
+#include "skyobs/math/constants.hpp"
 
 namespace skyobs::firmware {
 namespace {
 
-constexpr double kPi = 3.14159265358979323846;
+using skyobs::math::kPi;
 
 // sin(x) / x, accurate near 0 where the quotient would lose digits.
 double Sinc(double x) noexcept {

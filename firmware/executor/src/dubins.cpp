@@ -7,12 +7,13 @@
 #include <sstream>
 #include <stdexcept>
 #include <utility>
+#include "skyobs/math/constants.hpp"
 
 namespace skyobs::firmware {
 namespace {
 
-constexpr double kPi = 3.14159265358979323846;
-constexpr double kTwoPi = 2.0 * kPi;
+using skyobs::math::kPi;
+using skyobs::math::kTwoPi;
 // [m] a candidate word must land within this distance of the goal (and kHeadingTol in
 // heading); it rejects the tangent constructions that do not exist for this geometry.
 constexpr double kEndTol = 1e-6;

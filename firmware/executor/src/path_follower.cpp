@@ -7,11 +7,12 @@
 #include <limits>
 #include <sstream>
 #include <stdexcept>
+#include "skyobs/math/constants.hpp"
 
 namespace skyobs::firmware {
 namespace {
 
-constexpr double kPi = 3.14159265358979323846;
+using skyobs::math::kPi;
 // Relative slack on the aircraft limits, as TrajectoryExecutor's: a planner that clamps with
 // the same model is not refused for the last bit of rounding.
 constexpr double kLimitSlack = 1e-9;

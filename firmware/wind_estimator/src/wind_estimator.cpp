@@ -7,11 +7,12 @@
 #include <string>
 
 #include <Eigen/LU>
+#include "skyobs/math/constants.hpp"
 
 namespace skyobs::firmware {
 namespace {
 
-constexpr double kPi = 3.14159265358979323846;
+using skyobs::math::kPi;
 
 void Require(bool ok, const char* field, double value, const char* expected) {
   if (ok) return;

@@ -5,11 +5,12 @@
 #include <cmath>
 #include <sstream>
 #include <stdexcept>
+#include "skyobs/math/constants.hpp"
 
 namespace skyobs::coverage {
 namespace {
 
-constexpr double kPi = 3.14159265358979323846;
+using skyobs::math::kPi;
 // [m] interval ends closer than this are the same point (rounding of the intersections).
 constexpr double kGeomEps = 1e-9;
 // [-] sample lines across a leg's footprint band, besides the polygon vertices in it.

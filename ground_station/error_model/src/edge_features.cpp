@@ -4,11 +4,12 @@
 #include <cmath>
 #include <stdexcept>
 #include <string>
+#include "skyobs/math/constants.hpp"
 
 namespace skyobs::error_model {
 namespace {
 
-constexpr double kPi = 3.14159265358979323846;
+using skyobs::math::kPi;
 
 // Signed area (positive when counter-clockwise), shoelace formula.
 double signed_area(const std::vector<Eigen::Vector2d>& p) {

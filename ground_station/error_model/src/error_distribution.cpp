@@ -3,13 +3,14 @@
 
 #include <cmath>
 #include <stdexcept>
+#include "skyobs/math/constants.hpp"
 
 namespace skyobs::error_model {
 namespace {
 constexpr double kSqrtTwoOverPi = 0.79788456080286535588;  // sqrt(2 / pi)
 constexpr double kSqrtHalf = 0.70710678118654752440;       // 1 / sqrt(2)
 
-constexpr double kPi = 3.14159265358979323846;
+using skyobs::math::kPi;
 
 double dimensions(ErrorDistribution d) {
   return d == ErrorDistribution::kHalfNormal ? 1.0 : 3.0;

@@ -5,10 +5,11 @@
 #include <stdexcept>
 #include <string>
 #include <utility>
+#include "skyobs/math/constants.hpp"
 
 namespace skyobs::error_model {
 namespace {
-constexpr double kTwoPi = 6.28318530717958647692;
+using skyobs::math::kTwoPi;
 }  // namespace
 
 NormalSampler::NormalSampler(std::uint64_t seed) : engine_(seed) {}

@@ -43,6 +43,7 @@
 #include "skyobs/error_model/model_io.hpp"
 #include "skyobs/error_model/synthetic_graphs.hpp"
 #include "skyobs/error_model/trainer.hpp"
+#include "skyobs/util/process.hpp"
 
 namespace em = skyobs::error_model;
 using nlohmann::json;
@@ -205,10 +206,6 @@ void print_table(const em::Scoreboard& board, bool also_maxwell) {
   }
 }
 
-// The path of the directory of this executable: plot_errmodel.py is copied beside it.
-std::string self_dir() {
-  return std::filesystem::read_symlink("/proc/self/exe").parent_path().string();
-}
 
 // What plot_errmodel.py draws, written beside report.json:
 //   figures.json   meta data (below);
@@ -359,7 +356,7 @@ int main(int argc, char** argv) {
   const bool figures_on = !no_figures;
   try {
     if (dataset->parsed()) {
-      const std::string exe = self_dir() + "/skyobs-errmodel-dataset";
+      const std::string exe = skyobs::util::SelfDir() + "/skyobs-errmodel-dataset";
       if (access(exe.c_str(), X_OK) != 0) {
         throw std::runtime_error("dataset needs the simulation: " + exe +
                                  " is not built (configure with sim in SKYOBS_PARTS)");
@@ -556,7 +553,7 @@ int main(int argc, char** argv) {
                  largest);
       if (figures_on) {
         const std::string cmd =
-            fmt::format("/usr/bin/python3 '{}/plot_errmodel.py' '{}'", self_dir(), eval_out);
+            fmt::format("/usr/bin/python3 '{}/plot_errmodel.py' '{}'", skyobs::util::SelfDir(), eval_out);
         const int status = std::system(cmd.c_str());
         if (status != 0) {
           std::fprintf(stderr,

@@ -17,6 +17,7 @@
 #include "skyobs/gp/hyperparameter_optimizer.hpp"
 #include "skyobs/gp/log_marginal_likelihood.hpp"
 #include "skyobs/gp/samples_csv.hpp"
+#include "skyobs/util/json_number.hpp"
 
 namespace {
 
@@ -29,10 +30,6 @@ nlohmann::json ToJson(const Hyperparameters& h) {
           {"sigma_n", h.sigma_n}};
 }
 
-// JSON has no NaN or infinity: such values are written as null.
-nlohmann::json Number(double v) {
-  return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json();
-}
 
 int Fit(const std::string& samples_path, const skyobs::gp::OptimizerOptions& options,
         const std::vector<double>& init, bool verbose) {
@@ -56,7 +53,7 @@ int Fit(const std::string& samples_path, const skyobs::gp::OptimizerOptions& opt
   nlohmann::json out = {
       {"samples", samples.y.size()},
       {"hyperparameters", ToJson(summary.hyperparameters)},
-      {"log_marginal_likelihood", Number(summary.log_marginal_likelihood)},
+      {"log_marginal_likelihood", skyobs::util::json_number(summary.log_marginal_likelihood)},
       {"evaluations", summary.evaluations},
       {"subsample_evaluations", summary.subsample_evaluations},
       {"local_runs", summary.runs.size()},
@@ -77,7 +74,7 @@ int Fit(const std::string& samples_path, const skyobs::gp::OptimizerOptions& opt
     for (const auto& r : summary.runs) {
       runs.push_back({{"start", ToJson(Hyperparameters::FromLog(r.start))},
                       {"end", ToJson(Hyperparameters::FromLog(r.end))},
-                      {"log_marginal_likelihood", Number(r.log_marginal_likelihood)},
+                      {"log_marginal_likelihood", skyobs::util::json_number(r.log_marginal_likelihood)},
                       {"evaluations", r.evaluations},
                       {"subsample_evaluations", r.subsample_evaluations},
                       {"result", r.nlopt_message}});

@@ -7,14 +7,15 @@
 #include <stdexcept>
 
 #include "skyobs/config/yaml_section.hpp"
+#include "skyobs/math/constants.hpp"
 
 namespace skyobs::mission {
 namespace {
 
 using config::Section;
 
-constexpr double kPi = 3.14159265358979323846;
-constexpr double kDeg = kPi / 180.0;
+using skyobs::math::kDeg;
+using skyobs::math::kPi;
 
 void Check(bool ok, const std::string& where, const std::string& key, double value,
            const std::string& expected) {

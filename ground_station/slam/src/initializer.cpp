@@ -9,11 +9,12 @@
 #include <opencv2/calib3d.hpp>
 #include <opencv2/core/eigen.hpp>
 
+#include "skyobs/math/constants.hpp"
 #include "skyobs/slam/geometry.hpp"
 
 namespace skyobs::slam {
 namespace {
-constexpr double kPi = 3.14159265358979323846;
+using skyobs::math::kPi;
 constexpr double kChi2Dof1 = 3.841;          // [-] chi2 95 %, 1 dof (point to epipolar line)
 constexpr double kChi2Dof2 = 5.991;          // [-] chi2 95 %, 2 dof (point to point)
 constexpr double kMinCosParallax = 0.99998;  // [-] points of less parallax are not counted

@@ -4,11 +4,12 @@
 #include <cmath>
 #include <stdexcept>
 #include <string>
+#include "skyobs/math/constants.hpp"
 
 namespace skyobs::slam {
 
 PinholeCamera PinholeCamera::from_hfov(int width, int height, double hfov) {
-  constexpr double kPi = 3.14159265358979323846;
+  using skyobs::math::kPi;
   if (!(hfov > 0.0 && hfov < kPi)) {
     throw std::invalid_argument("PinholeCamera::from_hfov: hfov " + std::to_string(hfov) +
                                 " rad, expected in (0, pi)");

@@ -9,6 +9,7 @@
 #include <cstdlib>
 #include <string>
 
+#include "skyobs/math/constants.hpp"
 #include "skyobs/sim/camera/down_camera.hpp"
 #include "skyobs/sim/ground/crop_field_ground.hpp"
 #include "skyobs/sim/random/rng.hpp"
@@ -27,7 +28,7 @@ void run(bool colour, int frames) {
   Rng rng(derive_seed(2026, "camera_bench"));
   constexpr double kSpeed = 15.0;      // [m/s] thesis 3.5.1
   constexpr double kAltitude = 150.0;  // [m] thesis 3.5.1
-  constexpr double kDeg = 3.14159265358979323846 / 180.0;
+  using skyobs::math::kDeg;
   const double yaw = 0.4;
   const double dt = 1.0 / ccfg.rate_hz;
   // The first frame generates its tiles; time the flight after it, tiles met on the way

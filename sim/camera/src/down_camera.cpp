@@ -7,10 +7,11 @@
 #include <string>
 
 #include <opencv2/imgproc.hpp>
+#include "skyobs/math/constants.hpp"
 
 namespace skyobs::sim::camera {
 namespace {
-constexpr double kPi = 3.14159265358979323846;
+using skyobs::math::kPi;
 // [-] a corner ray must descend at least this much per metre to count as seeing the ground:
 // it keeps the footprint, and the texture it needs, finite.
 constexpr double kMinDescent = 1e-3;

@@ -7,11 +7,12 @@
 #include <stdexcept>
 
 #include <opencv2/imgproc.hpp>
+#include "skyobs/math/constants.hpp"
 
 namespace skyobs::sim::ground {
 namespace {
 
-constexpr double kPi = 3.14159265358979323846;
+using skyobs::math::kPi;
 constexpr int kMaxLevel = 5;  // [-] coarsest mip level (tile_px / 32)
 
 // Integer hash of a seed and up to three coordinates (splitmix64 rounds): the same inputs

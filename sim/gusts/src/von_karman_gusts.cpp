@@ -8,12 +8,13 @@
 
 #include <unsupported/Eigen/FFT>
 
+#include "skyobs/math/constants.hpp"
 #include "skyobs/sim/random/rng.hpp"
 
 namespace skyobs::sim::gusts {
 namespace {
 
-constexpr double kPi = 3.14159265358979323846;
+using skyobs::math::kPi;
 constexpr double kFeet = 0.3048;  // [m/ft]
 constexpr double kA = 1.339;      // [-] von Karman's constant of the spectra, MIL-F-8785C
 

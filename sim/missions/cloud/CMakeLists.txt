@@ -13,7 +13,7 @@ skyobs_add_library(skyobs_cloud_mission ALIAS skyobs::cloud_mission
   PUBLIC_DEPS skyobs::mission yaml-cpp Eigen3::Eigen nlohmann_json::nlohmann_json dsaam::dsaam
               skyobs::msgs skyobs::sim_wind
   PRIVATE_DEPS skyobs::sim_flight_sim_node skyobs::firmware_node skyobs::mapper_node
-               skyobs::planner_node skyobs::sim_random fmt::fmt)
+               skyobs::planner_node skyobs::sim_random skyobs::util fmt::fmt)
 
 # `skyobs cloud --transport NAME`: the transports of this build (dsaam::transports).
 skyobs_add_command(cloud SOURCES tools/cloud_command.cpp

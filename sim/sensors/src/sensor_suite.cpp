@@ -6,11 +6,12 @@
 #include <stdexcept>
 
 #include <fmt/format.h>
+#include "skyobs/math/constants.hpp"
 
 namespace skyobs::sim {
 namespace {
 
-constexpr double kPi = 3.14159265358979323846;
+using skyobs::math::kPi;
 
 void check_sigma(const char* key, double value) {
   if (!std::isfinite(value) || value < 0.0) {

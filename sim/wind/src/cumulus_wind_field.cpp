@@ -7,12 +7,13 @@
 #include <fmt/format.h>
 #include <Eigen/Geometry>
 
+#include "skyobs/math/constants.hpp"
 #include "skyobs/sim/random/rng.hpp"
 
 namespace skyobs::sim {
 namespace {
 
-constexpr double kPi = 3.14159265358979323846;
+using skyobs::math::kPi;
 constexpr int kPlacementAttempts = 2000;  // [-] rejection-sampling draws per placement
 constexpr int kPlacementRestarts = 50;    // [-] placements tried from scratch
 

@@ -10,6 +10,7 @@
 
 #include "coverage_checks.hpp"
 #include "skyobs/config/yaml_section.hpp"
+#include "skyobs/math/constants.hpp"
 
 namespace {
 
@@ -19,7 +20,7 @@ using skyobs::coverage::CoveragePlan;
 using skyobs::coverage::plan_coverage;
 using skyobs::coverage::read_coverage_mission;
 
-constexpr double kPi = 3.14159265358979323846;
+using skyobs::math::kPi;
 
 // The coverage part of a launch crop mission. The file's other keys are the other parts'
 // (test/sim/missions/crop reads the whole file); they are handed over unread here.

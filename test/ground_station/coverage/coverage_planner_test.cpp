@@ -10,6 +10,7 @@
 #include <tuple>
 
 #include "coverage_checks.hpp"
+#include "skyobs/math/constants.hpp"
 
 namespace {
 
@@ -21,7 +22,7 @@ using skyobs::coverage::wrap_angle;
 using Polygon = std::vector<Eigen::Vector2d>;
 using skyobs::coverage::testing::expect_valid_coverage;
 
-constexpr double kPi = 3.14159265358979323846;
+using skyobs::math::kPi;
 
 Polygon rectangle() {
   return {{0, 0}, {1200, 0}, {1200, 700}, {0, 700}};

@@ -5,12 +5,13 @@
 #include <stdexcept>
 
 #include <gtest/gtest.h>
+#include "skyobs/math/constants.hpp"
 
 namespace skyobs::error_model {
 namespace {
 
 constexpr double kTight = 1e-9;
-constexpr double kPi = 3.14159265358979323846;
+using skyobs::math::kPi;
 
 CameraIntrinsics test_camera() {
   CameraIntrinsics c;

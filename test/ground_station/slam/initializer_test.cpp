@@ -8,6 +8,7 @@
 #include <gtest/gtest.h>
 
 #include "rendered_sequence.hpp"
+#include "skyobs/math/constants.hpp"
 #include "skyobs/slam/geometry.hpp"
 #include "skyobs/slam/matcher.hpp"
 #include "skyobs/slam/orb_extractor.hpp"
@@ -15,7 +16,7 @@
 namespace skyobs::slam {
 namespace {
 
-constexpr double kDeg = M_PI / 180.0;
+using skyobs::math::kDeg;
 constexpr double kRotationTol = 1.0 * kDeg;   // [rad] with 0.5 px noise, RANSAC model unrefined
 constexpr double kDirectionTol = 3.0 * kDeg;  // [rad] of the baseline direction
 

@@ -11,6 +11,7 @@
 #include <opencv2/features2d.hpp>
 #include <opencv2/imgproc.hpp>
 
+#include "skyobs/math/constants.hpp"
 #include "skyobs/sim/ground/crop_field_ground.hpp"
 #include "skyobs/sim/ground/image_ground.hpp"
 
@@ -23,7 +24,7 @@ using skyobs::sim::ground::CropFieldConfig;
 using skyobs::sim::ground::CropFieldGround;
 using skyobs::sim::ground::ImageGround;
 
-constexpr double kDeg = 3.14159265358979323846 / 180.0;
+using skyobs::math::kDeg;
 constexpr double kSubPixel = 0.15;  // [px] tolerance of a projected mark's centroid
 
 // A black orthophoto (0.25 m/px, centred on the origin) with Gaussian marks at known points.

@@ -7,12 +7,13 @@
 #include <stdexcept>
 
 #include "skyobs/coverage/coverage_planner.hpp"
+#include "skyobs/math/constants.hpp"
 
 namespace {
 
 using namespace skyobs::sim;
 
-constexpr double kDeg = 3.14159265358979323846 / 180.0;
+using skyobs::math::kDeg;
 
 skyobs::coverage::DubinsPath rectangle_plan() {
   skyobs::coverage::CoverageConfig cfg;

@@ -7,13 +7,14 @@
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
+#include "skyobs/math/constants.hpp"
 
 namespace skyobs::sim {
 namespace {
 
 using ::testing::HasSubstr;
 
-constexpr double kPi = 3.14159265358979323846;
+using skyobs::math::kPi;
 constexpr double kStatTolerance = 0.05;  // [-] relative, on a std from >= 20000 samples
 
 SensorTruth cruise(double t) {

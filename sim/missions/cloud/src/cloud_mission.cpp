@@ -9,6 +9,7 @@
 #include "skyobs/firmware/firmware_node.hpp"
 #include "skyobs/mapper_node/mapper_node.hpp"
 #include "skyobs/mapper_node/wind_mapper.hpp"
+#include "skyobs/math/constants.hpp"
 #include "skyobs/planner/fleet_planner.hpp"
 #include "skyobs/planner/planner_node.hpp"
 #include "skyobs/sim/node/flight_sim.hpp"
@@ -19,7 +20,7 @@
 namespace skyobs::mission {
 namespace {
 
-constexpr double kPi = 3.14159265358979323846;
+using skyobs::math::kPi;
 
 dsaam::Time Micros(double seconds) {
   return static_cast<dsaam::Time>(std::llround(seconds * 1e6));

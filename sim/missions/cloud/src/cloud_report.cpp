@@ -18,6 +18,7 @@
 #include "dsaam/envelope.hpp"
 #include "skyobs/firmware/aircraft_model.hpp"
 #include "skyobs/planner/fleet_planner.hpp"
+#include "skyobs/util/json_number.hpp"
 
 namespace skyobs::mission {
 namespace {
@@ -111,10 +112,6 @@ struct Stats {
   }
 };
 
-json Num(double v) {
-  return std::isfinite(v) ? json(v) : json(nullptr);
-}
-
 const aircraft_state_t* At(const std::map<std::int64_t, aircraft_state_t>& m, std::int64_t t) {
   const auto it = m.find(t);
   return it == m.end() ? nullptr : &it->second;
@@ -175,10 +172,10 @@ json ComputeCloudReport(const CloudMissionConfig& config, const std::vector<doub
     json it;
     it["t"] = kSecondsPerMicrosecond * t_model;
     it["samples"] = model.num_samples;
-    it["rmse_w"] = Num(err.Rms());
-    it["std_mean"] = Num(std_w.Mean());
-    it["snd_mean"] = Num(snd.Mean());
-    it["snd_std"] = Num(snd.Std());
+    it["rmse_w"] = util::json_number(err.Rms());
+    it["std_mean"] = util::json_number(std_w.Mean());
+    it["snd_mean"] = util::json_number(snd.Mean());
+    it["snd_std"] = util::json_number(snd.Std());
     json hyper = json::array();
     for (int c = 0; c < 3; ++c) {
       const gp_hyperparameters_t& h = model.hyperparameters[c];
@@ -186,7 +183,7 @@ json ComputeCloudReport(const CloudMissionConfig& config, const std::vector<doub
                        {"l_t", h.length_scale_t},
                        {"sigma_f", h.sigma_f},
                        {"sigma_n", h.sigma_n},
-                       {"log_likelihood", Num(h.log_marginal_likelihood)}});
+                       {"log_likelihood", util::json_number(h.log_marginal_likelihood)}});
     }
     it["hyperparameters"] = hyper;
     // Open-loop position error after one replan period (fig. 1.14).
@@ -221,11 +218,11 @@ json ComputeCloudReport(const CloudMissionConfig& config, const std::vector<doub
         exy = std::hypot(x.p_WB[0] - end->p_WB[0], x.p_WB[1] - end->p_WB[1]);
         ez = std::abs(x.p_WB[2] - end->p_WB[2]);
       }
-      err_xy.push_back(Num(exy));
-      err_z.push_back(Num(ez));
+      err_xy.push_back(util::json_number(exy));
+      err_z.push_back(util::json_number(ez));
       const aircraft_state_t* now = At(m.truth[u], t_model);
-      bat.push_back(now ? Num(now->energy_j / battery) : json(nullptr));
-      alt.push_back(now ? Num(now->p_WB[2]) : json(nullptr));
+      bat.push_back(now ? util::json_number(now->energy_j / battery) : json(nullptr));
+      alt.push_back(now ? util::json_number(now->p_WB[2]) : json(nullptr));
     }
     it["pos_err_xy"] = err_xy;
     it["pos_err_z"] = err_z;
@@ -243,8 +240,8 @@ json ComputeCloudReport(const CloudMissionConfig& config, const std::vector<doub
     for (int u = 0; u < n; ++u) {
       const aircraft_state_t* s = At(m.truth[u], t);
       any = any || s != nullptr;
-      z.push_back(s ? Num(s->p_WB[2]) : json(nullptr));
-      b.push_back(s ? Num(s->energy_j / battery) : json(nullptr));
+      z.push_back(s ? util::json_number(s->p_WB[2]) : json(nullptr));
+      b.push_back(s ? util::json_number(s->energy_j / battery) : json(nullptr));
     }
     if (!any) continue;
     series["t"].push_back(kSecondsPerMicrosecond * t);
@@ -268,8 +265,8 @@ json ComputeCloudReport(const CloudMissionConfig& config, const std::vector<doub
   // End of mission: box RMSE on a 10 m grid (fig. 1.18).
   json end;
   end["wind_samples"] = num_samples;
-  end["sample_error_w_mean"] = Num(sample_err_w.Mean());
-  end["sample_error_w_std"] = Num(sample_err_w.Std());
+  end["sample_error_w_mean"] = util::json_number(sample_err_w.Mean());
+  end["sample_error_w_std"] = util::json_number(sample_err_w.Std());
   if (!m.models.empty()) {
     const auto& [t_last, last] = *m.models.rbegin();
     const std::vector<gp::GaussianProcess> gps = planner::GaussianProcessesFromModel(last);
@@ -290,14 +287,14 @@ json ComputeCloudReport(const CloudMissionConfig& config, const std::vector<doub
     }
     end["box_t"] = ts;
     end["box_points"] = box.n;
-    end["box_rmse_w"] = Num(box.Rms());
-    end["box_std_mean"] = Num(box_std.Mean());
+    end["box_rmse_w"] = util::json_number(box.Rms());
+    end["box_std_mean"] = util::json_number(box_std.Mean());
   }
   json final_battery = json::array(), final_altitude = json::array();
   for (int u = 0; u < n; ++u) {
     const aircraft_state_t& s = m.truth[u].rbegin()->second;
-    final_battery.push_back(Num(s.energy_j / battery));
-    final_altitude.push_back(Num(s.p_WB[2]));
+    final_battery.push_back(util::json_number(s.energy_j / battery));
+    final_altitude.push_back(util::json_number(s.p_WB[2]));
   }
   end["battery"] = final_battery;
   end["altitude"] = final_altitude;
@@ -344,13 +341,13 @@ json ComputeCloudReport(const CloudMissionConfig& config, const std::vector<doub
   Stats bat;
   for (const json& b : final_battery)
     if (b.is_number()) bat.Add(b.get<double>());
-  report["summary"] = {{"rmse_w_after_100s", Num(rmse_after_100.Mean())},
-                       {"snd_std_after_100s", Num(snd_std_after_100.Mean())},
-                       {"snd_std_pooled_after_100s", Num(snd_after_100.Std())},
-                       {"snd_mean_pooled_after_100s", Num(snd_after_100.Mean())},
-                       {"pos_err_xy_mean", Num(xy.Mean())},
-                       {"pos_err_z_mean", Num(z.Mean())},
-                       {"final_battery_mean", Num(bat.Mean())},
+  report["summary"] = {{"rmse_w_after_100s", util::json_number(rmse_after_100.Mean())},
+                       {"snd_std_after_100s", util::json_number(snd_std_after_100.Mean())},
+                       {"snd_std_pooled_after_100s", util::json_number(snd_after_100.Std())},
+                       {"snd_mean_pooled_after_100s", util::json_number(snd_after_100.Mean())},
+                       {"pos_err_xy_mean", util::json_number(xy.Mean())},
+                       {"pos_err_z_mean", util::json_number(z.Mean())},
+                       {"final_battery_mean", util::json_number(bat.Mean())},
                        {"box_rmse_w", end.value("box_rmse_w", json(nullptr))}};
   return report;
 }

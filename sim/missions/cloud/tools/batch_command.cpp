@@ -19,6 +19,7 @@
 #include <nlohmann/json.hpp>
 
 #include "skyobs/mission/cloud_config.hpp"
+#include "skyobs/util/json_number.hpp"
 #include "skyobs/util/process.hpp"
 
 namespace fs = std::filesystem;
@@ -78,8 +79,8 @@ MeanStd Of(const std::vector<double>& v) {
 }
 
 json ToJson(const MeanStd& m) {
-  return {{"mean", std::isfinite(m.mean) ? json(m.mean) : json(nullptr)},
-          {"std", std::isfinite(m.std) ? json(m.std) : json(nullptr)},
+  return {{"mean", skyobs::util::json_number(m.mean)},
+          {"std", skyobs::util::json_number(m.std)},
           {"n", m.n}};
 }
 

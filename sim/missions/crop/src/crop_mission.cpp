@@ -19,6 +19,7 @@
 
 #include "dsaam/system.hpp"
 #include "skyobs/error_model/model_io.hpp"
+#include "skyobs/math/constants.hpp"
 #include "skyobs/sim/camera/down_camera.hpp"
 #include "skyobs/sim/missions/crop_slam_config.hpp"
 #include "skyobs/sim/missions/crop_snapshot.hpp"
@@ -28,6 +29,7 @@
 #include "skyobs/slam/slam_node.hpp"
 #include "skyobs/slam/trajectory_error.hpp"
 #include "skyobs/slam/tum_trajectory.hpp"
+#include "skyobs/util/json_number.hpp"
 
 namespace skyobs::mission {
 namespace {
@@ -36,7 +38,7 @@ namespace fs = std::filesystem;
 using json = nlohmann::json;
 using Clock = std::chrono::steady_clock;
 
-constexpr double kPi = 3.14159265358979323846;
+using skyobs::math::kPi;
 
 double Since(Clock::time_point t0) {
   return std::chrono::duration<double>(Clock::now() - t0).count();
@@ -84,10 +86,6 @@ double RelativeError(const std::vector<KeyframePosition>& traj, long start, long
   const slam::AlignedError e = slam::absolute_trajectory_error(p_M, p_W);
   const Eigen::Vector3d d_est = e.scale * e.R * (b->p_M - a->p_M);
   return (d_est - (b->p_W - a->p_W)).norm();
-}
-
-json Number(double v) {
-  return std::isfinite(v) ? json(v) : json(nullptr);
 }
 
 json Vec(const Eigen::Vector3d& v) {
@@ -304,8 +302,8 @@ CropRunResult RunCropMission(const CropMissionOptions& options, const CropMissio
       }
       const double e_after = RelativeError(now, l["loop_keyframe"].get<long>(), end);
       l["end_keyframe_after_global_ba"] = end;
-      l["end_to_start_after_m"] = Number(e_after);
-      l["improvement"] = Number(l["end_to_start_before_m"].get<double>() / e_after);
+      l["end_to_start_after_m"] = util::json_number(e_after);
+      l["improvement"] = util::json_number(l["end_to_start_before_m"].get<double>() / e_after);
     }
     pending = false;
   };
@@ -364,11 +362,11 @@ CropRunResult RunCropMission(const CropMissionOptions& options, const CropMissio
                                  {"pose_inliers", loop.pose_inliers},
                                  {"matches", loop.matches},
                                  {"fused", loop.fused},
-                                 {"correction_per_path", Number(loop.correction / loop.path)},
-                                 {"end_to_start_before_m", Number(e_before)},
-                                 {"end_to_start_after_correction_m", Number(e_after)},
-                                 {"end_to_start_after_m", Number(e_after)},
-                                 {"improvement", Number(e_before / e_after)},
+                                 {"correction_per_path", util::json_number(loop.correction / loop.path)},
+                                 {"end_to_start_before_m", util::json_number(e_before)},
+                                 {"end_to_start_after_correction_m", util::json_number(e_after)},
+                                 {"end_to_start_after_m", util::json_number(e_after)},
+                                 {"improvement", util::json_number(e_before / e_after)},
                                  {"global_ba", "in the loop's step"}});
             // Handed over: the record's error after it waits for the merge.
             pending = loop.global_ba_handed_over;
@@ -461,7 +459,7 @@ CropRunResult RunCropMission(const CropMissionOptions& options, const CropMissio
   report["seed"] = seed;
   report["overlap"] = mission.coverage.overlap;
   report["turn_radius_m"] = mission.coverage.turn_radius;
-  report["max_duration_s"] = Number(options.max_duration_s);
+  report["max_duration_s"] = util::json_number(options.max_duration_s);
   report["slam_settings"] = CropSlamSettingsJson(slam_config);
   report["path_length_m"] = plan.length();
   report["flight_duration_s"] = samples.back().t;
@@ -529,8 +527,8 @@ CropRunResult RunCropMission(const CropMissionOptions& options, const CropMissio
     report["trajectory_length_m"] = a.trajectory_length;
     report["ate_percent_of_length"] = 100.0 * a.ate_rmse / a.trajectory_length;
     report["sim3_scale"] = a.scale;
-    report["rpe_trans_rmse_m"] = Number(rpe_t);
-    report["rpe_rot_rmse_deg"] = Number(rpe_r);
+    report["rpe_trans_rmse_m"] = util::json_number(rpe_t);
+    report["rpe_rot_rmse_deg"] = util::json_number(rpe_r);
     const auto& first = result.keyframes.front();
     const auto& last = result.keyframes.back();
     report["end_to_start_error_m"] =

@@ -8,6 +8,7 @@
 
 #include <string>
 
+#include "skyobs/math/constants.hpp"
 #include "skyobs/sim/missions/crop_slam_config.hpp"
 
 namespace skyobs::mission {
@@ -15,7 +16,7 @@ namespace {
 
 using ::testing::HasSubstr;
 
-constexpr double kPi = 3.14159265358979323846;
+using skyobs::math::kPi;
 
 // A small valid mission file, with `extra` appended.
 const char* const kArea = "mission: m\narea: [[0, 0], [400, 0], [400, 300], [0, 300]]\n";

@@ -11,6 +11,7 @@
 #include <string>
 
 #include "skyobs/coverage/coverage_planner.hpp"
+#include "skyobs/math/constants.hpp"
 #include "skyobs/sim/missions/crop_mission_file.hpp"
 #include "skyobs/sim/random/rng.hpp"
 
@@ -19,7 +20,7 @@ namespace {
 using namespace skyobs::sim;
 namespace fw = skyobs::firmware;
 
-constexpr double kPi = 3.14159265358979323846;
+using skyobs::math::kPi;
 constexpr double kV = 15.0;  // [m/s]
 
 gusts::VonKarmanParams Calm() {

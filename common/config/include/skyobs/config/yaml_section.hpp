@@ -26,11 +26,12 @@
 #include <type_traits>
 #include <utility>
 #include <vector>
+#include "skyobs/math/constants.hpp"
 
 namespace skyobs::config {
 
 /// [rad/deg] degrees to radians, for keys written in degrees.
-inline constexpr double kDeg = 3.14159265358979323846 / 180.0;
+using math::kDeg;  // re-exported: the readers convert degrees
 
 /// The interval a number must lie in, with its text for messages ("> 0", "in [0, 1)").
 /// NaN is never inside; an infinite bound is excluded, so every interval but finite() with

@@ -23,9 +23,9 @@ struct LogEvent {
   std::vector<std::uint8_t> data;
 };
 
-/// The recorder of DESIGN.md: a passive tap's callback that encodes every message of the
-/// flows of `topology`. Its log is in a canonical order, (utime, flow declaration index,
-/// seq), so that it is byte-identical for a seed whatever the transport, the thread
+/// The recorder (docs/architecture.md, passive taps): a passive tap's callback that encodes every
+/// message of the flows of `topology`. Its log is in a canonical order, (utime, flow declaration
+/// index, seq), so that it is byte-identical for a seed whatever the transport, the thread
 /// scheduling or the number of processes that recorded its parts.
 class FlowRecorder {
  public:

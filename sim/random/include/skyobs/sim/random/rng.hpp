@@ -5,6 +5,7 @@
 #include <cstdint>
 #include <random>
 #include <string_view>
+#include "skyobs/math/constants.hpp"
 
 namespace skyobs::sim {
 
@@ -48,7 +49,7 @@ class Rng {
       has_spare_ = false;
       return spare_;
     }
-    constexpr double kTwoPi = 6.283185307179586;
+    using skyobs::math::kTwoPi;
     const double u1 = 1.0 - uniform();  // in (0, 1]: log(u1) is finite
     const double u2 = uniform();
     const double r = std::sqrt(-2.0 * std::log(u1));
