@@ -16,7 +16,6 @@
 
 namespace {
 
-
 std::set<std::string> external_commands(const std::string& dir) {
   std::set<std::string> names;
   if (DIR* d = opendir(dir.c_str())) {

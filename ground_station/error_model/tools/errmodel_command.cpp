@@ -206,7 +206,6 @@ void print_table(const em::Scoreboard& board, bool also_maxwell) {
   }
 }
 
-
 // What plot_errmodel.py draws, written beside report.json:
 //   figures.json   meta data (below);
 //   pairs.f32      float32 records (e, sigma, baseline sigma or NaN, |p_k - p_l| true) [m],
@@ -552,8 +551,8 @@ int main(int argc, char** argv) {
       fmt::print("slowest inference {:.4f} s (largest graph {} keyframes)\n", worst_seconds,
                  largest);
       if (figures_on) {
-        const std::string cmd =
-            fmt::format("/usr/bin/python3 '{}/plot_errmodel.py' '{}'", skyobs::util::SelfDir(), eval_out);
+        const std::string cmd = fmt::format("/usr/bin/python3 '{}/plot_errmodel.py' '{}'",
+                                            skyobs::util::SelfDir(), eval_out);
         const int status = std::system(cmd.c_str());
         if (status != 0) {
           std::fprintf(stderr,

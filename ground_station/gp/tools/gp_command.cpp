@@ -30,7 +30,6 @@ nlohmann::json ToJson(const Hyperparameters& h) {
           {"sigma_n", h.sigma_n}};
 }
 
-
 int Fit(const std::string& samples_path, const skyobs::gp::OptimizerOptions& options,
         const std::vector<double>& init, bool verbose) {
   const skyobs::gp::Samples samples = skyobs::gp::ReadSamplesCsvFile(samples_path);
@@ -72,12 +71,13 @@ int Fit(const std::string& samples_path, const skyobs::gp::OptimizerOptions& opt
   if (verbose) {
     nlohmann::json runs = nlohmann::json::array();
     for (const auto& r : summary.runs) {
-      runs.push_back({{"start", ToJson(Hyperparameters::FromLog(r.start))},
-                      {"end", ToJson(Hyperparameters::FromLog(r.end))},
-                      {"log_marginal_likelihood", skyobs::util::json_number(r.log_marginal_likelihood)},
-                      {"evaluations", r.evaluations},
-                      {"subsample_evaluations", r.subsample_evaluations},
-                      {"result", r.nlopt_message}});
+      runs.push_back(
+          {{"start", ToJson(Hyperparameters::FromLog(r.start))},
+           {"end", ToJson(Hyperparameters::FromLog(r.end))},
+           {"log_marginal_likelihood", skyobs::util::json_number(r.log_marginal_likelihood)},
+           {"evaluations", r.evaluations},
+           {"subsample_evaluations", r.subsample_evaluations},
+           {"result", r.nlopt_message}});
     }
     out["runs"] = runs;
   }

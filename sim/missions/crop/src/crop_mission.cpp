@@ -354,20 +354,21 @@ CropRunResult RunCropMission(const CropMissionOptions& options, const CropMissio
             const long end = before_keyframe.empty() ? -1 : before_keyframe.back().id;
             const double e_before = RelativeError(before_keyframe, loop.loop_keyframe, end);
             const double e_after = RelativeError(after, loop.loop_keyframe, end);
-            loops.push_back(json{{"utime", msg.utime},
-                                 {"keyframe", loop.keyframe},
-                                 {"loop_keyframe", loop.loop_keyframe},
-                                 {"end_keyframe", end},
-                                 {"sim3_inliers", loop.sim3_inliers},
-                                 {"pose_inliers", loop.pose_inliers},
-                                 {"matches", loop.matches},
-                                 {"fused", loop.fused},
-                                 {"correction_per_path", util::json_number(loop.correction / loop.path)},
-                                 {"end_to_start_before_m", util::json_number(e_before)},
-                                 {"end_to_start_after_correction_m", util::json_number(e_after)},
-                                 {"end_to_start_after_m", util::json_number(e_after)},
-                                 {"improvement", util::json_number(e_before / e_after)},
-                                 {"global_ba", "in the loop's step"}});
+            loops.push_back(
+                json{{"utime", msg.utime},
+                     {"keyframe", loop.keyframe},
+                     {"loop_keyframe", loop.loop_keyframe},
+                     {"end_keyframe", end},
+                     {"sim3_inliers", loop.sim3_inliers},
+                     {"pose_inliers", loop.pose_inliers},
+                     {"matches", loop.matches},
+                     {"fused", loop.fused},
+                     {"correction_per_path", util::json_number(loop.correction / loop.path)},
+                     {"end_to_start_before_m", util::json_number(e_before)},
+                     {"end_to_start_after_correction_m", util::json_number(e_after)},
+                     {"end_to_start_after_m", util::json_number(e_after)},
+                     {"improvement", util::json_number(e_before / e_after)},
+                     {"global_ba", "in the loop's step"}});
             // Handed over: the record's error after it waits for the merge.
             pending = loop.global_ba_handed_over;
             if (pending) {
