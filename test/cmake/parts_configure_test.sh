@@ -14,7 +14,7 @@ targets=$(ninja -C "$build" -t targets all | cut -d: -f1)
 fails=0
 for t in skyobs-errmodel skyobs_mapper_node skyobs_planner_node skyobs_coverage skyobs_slam_node \
          skyobs_firmware_node; do
-  grep -qx "$t" <<< "$(sed 's#.*/##' <<< "$targets")" || grep -q "$t" <<< "$targets" || {
+  grep -q "$t" <<< "$targets" || {
     echo "FAIL: $t missing"; fails=$((fails + 1)); }
 done
 if grep -qE '(^|/)(sim_|skyobs_cloud_mission|skyobs_crop_mission|skyobs-cloud)' <<< "$targets"; then
