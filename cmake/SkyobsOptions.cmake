@@ -21,6 +21,14 @@ if(SKYOBS_WITH_ROS)
     if(NOT roscpp_FOUND)
       message(STATUS "skyobs: ROS 1 not found; the ROS bridge and transport are off")
       set(SKYOBS_WITH_ROS OFF)  # a normal variable: installing ROS turns it back on
+    elseif(NOT TARGET ROS::roscpp)
+      # Debian's ROS 1 ships catkin-style configs (<pkg>_INCLUDE_DIRS, <pkg>_LIBRARIES): roscpp's
+      # as one imported target, for the DSAAM transport and the rviz bridge alike. Its headers
+      # are system headers, not held to -Werror.
+      add_library(ROS::roscpp INTERFACE IMPORTED GLOBAL)
+      set_target_properties(ROS::roscpp PROPERTIES
+        INTERFACE_INCLUDE_DIRECTORIES "${roscpp_INCLUDE_DIRS}"
+        INTERFACE_LINK_LIBRARIES "${roscpp_LIBRARIES}")
     endif()
   endif()
 endif()

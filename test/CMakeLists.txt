@@ -1,6 +1,9 @@
 # SPDX-License-Identifier: MIT
 # GoogleTest suites mirroring the source tree; each folder declares its tests with
 # skyobs_add_test() (cmake/SkyobsHelpers.cmake).
+if(SKYOBS_WITH_ROS)
+  add_subdirectory(support)  # what the ROS tests of several parts share
+endif()
 foreach(dir msgs dsaam common firmware ground_station sim)
   if(dir IN_LIST SKYOBS_PARTS AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${dir}/CMakeLists.txt)
     add_subdirectory(${dir})

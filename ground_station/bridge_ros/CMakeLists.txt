@@ -3,13 +3,12 @@
 # mission in rviz. Built only with SKYOBS_WITH_ROS (cmake/SkyobsOptions.cmake finds roscpp).
 #   skyobs::bridge_ros   CloudView, GpMapView: decoded flows -> ROS messages, no transport
 #   skyobs-bridge_ros    `skyobs bridge_ros --lcm-url URL | --log FILE`: publishes them
-# Debian's ROS 1 ships catkin-style CMake configs (<pkg>_INCLUDE_DIRS, <pkg>_LIBRARIES),
-# gathered here into one interface target. Their headers are included as SYSTEM headers so
-# that -Werror holds our code only.
-# roscpp was found by cmake/SkyobsOptions.cmake; the rest may be missing on a partial ROS
-# install: then the bridge is off (with a message), never a broken build.
+# roscpp is ROS::roscpp (cmake/SkyobsOptions.cmake); the message packages' catkin-style
+# configs (<pkg>_INCLUDE_DIRS, <pkg>_LIBRARIES) join it here in one interface target, their
+# headers as SYSTEM headers so that -Werror holds our code only. They may be missing on a
+# partial ROS install: then the bridge is off (with a message), never a broken build.
 set(_skyobs_bridge_missing "")
-foreach(pkg roscpp rosgraph_msgs tf2_msgs geometry_msgs nav_msgs sensor_msgs visualization_msgs octomap)
+foreach(pkg rosgraph_msgs tf2_msgs geometry_msgs nav_msgs sensor_msgs visualization_msgs octomap)
   find_package(${pkg} QUIET)
   if(NOT ${pkg}_FOUND)
     list(APPEND _skyobs_bridge_missing ${pkg})
@@ -22,10 +21,10 @@ endif()
 
 add_library(skyobs_ros1 INTERFACE)
 target_include_directories(skyobs_ros1 SYSTEM INTERFACE
-  ${roscpp_INCLUDE_DIRS} ${rosgraph_msgs_INCLUDE_DIRS} ${tf2_msgs_INCLUDE_DIRS}
-  ${geometry_msgs_INCLUDE_DIRS} ${nav_msgs_INCLUDE_DIRS} ${sensor_msgs_INCLUDE_DIRS}
-  ${visualization_msgs_INCLUDE_DIRS} ${OCTOMAP_INCLUDE_DIRS})
-target_link_libraries(skyobs_ros1 INTERFACE ${roscpp_LIBRARIES} ${OCTOMAP_LIBRARIES})
+  ${rosgraph_msgs_INCLUDE_DIRS} ${tf2_msgs_INCLUDE_DIRS} ${geometry_msgs_INCLUDE_DIRS}
+  ${nav_msgs_INCLUDE_DIRS} ${sensor_msgs_INCLUDE_DIRS} ${visualization_msgs_INCLUDE_DIRS}
+  ${OCTOMAP_INCLUDE_DIRS})
+target_link_libraries(skyobs_ros1 INTERFACE ROS::roscpp ${OCTOMAP_LIBRARIES})
 add_library(skyobs::ros1 ALIAS skyobs_ros1)
 
 skyobs_add_library(skyobs_bridge_ros ALIAS skyobs::bridge_ros

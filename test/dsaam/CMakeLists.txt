@@ -80,7 +80,7 @@ endif()
 # for the whole executable, so that roscore starts (~3 s) and stops (~3 s) once.
 if(TARGET dsaam::ros1)
   skyobs_add_executable(dsaam_ros1_test SOURCES ros1_test.cpp
-    DEPS dsaam::apps dsaam::ros1 dsaam_ros1_roscpp GTest::gmock GTest::gtest
+    DEPS dsaam::apps dsaam::ros1 dsaam_ros1_roscpp skyobs_test_ros_master GTest::gmock GTest::gtest
          GTest::gtest_main Threads::Threads)
   target_compile_definitions(dsaam_ros1_test PRIVATE SKYOBS_BIN="$<TARGET_FILE:skyobs>")
   add_dependencies(dsaam_ros1_test skyobs)

@@ -10,12 +10,7 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
-#include <arpa/inet.h>
-#include <netinet/in.h>
 #include <signal.h>
-#include <sys/prctl.h>
-#include <sys/socket.h>
-#include <sys/stat.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -27,6 +22,7 @@
 #include <cstdlib>
 #include <deque>
 #include <fstream>
+#include <memory>
 #include <sstream>
 #include <string>
 #include <thread>
@@ -39,6 +35,7 @@
 #include "dsaam/ros1/ros1_transport.hpp"
 #include "dsaam/system.hpp"
 #include "dsaam_ros1/Envelope.h"
+#include "ros_master.hpp"
 #include "shell.hpp"
 
 namespace {
@@ -87,84 +84,20 @@ int wait_for(pid_t pid, std::chrono::seconds timeout) {
 
 // ---------------------------------------------------------------- the test's roscore
 
-int free_port() {
-  const int fd = socket(AF_INET, SOCK_STREAM, 0);
-  sockaddr_in a{};
-  a.sin_family = AF_INET;
-  a.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
-  a.sin_port = 0;
-  socklen_t len = sizeof a;
-  if (fd < 0 || bind(fd, reinterpret_cast<sockaddr*>(&a), sizeof a) != 0 ||
-      getsockname(fd, reinterpret_cast<sockaddr*>(&a), &len) != 0)
-    return -1;
-  close(fd);
-  return ntohs(a.sin_port);
-}
-
-bool accepts(int port) {
-  const int fd = socket(AF_INET, SOCK_STREAM, 0);
-  sockaddr_in a{};
-  a.sin_family = AF_INET;
-  a.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
-  a.sin_port = htons(static_cast<std::uint16_t>(port));
-  const bool ok = connect(fd, reinterpret_cast<sockaddr*>(&a), sizeof a) == 0;
-  close(fd);
-  return ok;
-}
-
-// roscore on a free port for the whole executable. Children inherit its environment.
+// roscore on a free port for the whole executable (test/support). Children inherit its
+// environment.
 class Roscore : public ::testing::Environment {
  public:
   void SetUp() override {
-    port_ = free_port();
-    ASSERT_GT(port_, 0) << "no free loopback port";
-    const std::string home = ::testing::TempDir() + "/ros1_home_" + std::to_string(getpid());
-    mkdir(home.c_str(), 0755);
-    uri_ = "http://127.0.0.1:" + std::to_string(port_);
-    setenv("ROS_MASTER_URI", uri_.c_str(), 1);
-    setenv("ROS_IP", "127.0.0.1", 1);
-    setenv("ROS_HOSTNAME", "127.0.0.1", 1);
-    setenv("ROS_HOME", home.c_str(), 1);
-    setenv("ROS_LOG_DIR", (home + "/log").c_str(), 1);
-    log_ = home + "/roscore.log";
-    const pid_t parent = getpid();
-    pid_ = fork();
-    if (pid_ == 0) {
-      // If this test process dies without its TearDown, roscore hears SIGTERM and stops the
-      // master and rosout it started.
-      prctl(PR_SET_PDEATHSIG, SIGTERM);
-      if (getppid() != parent) _exit(1);
-      if (!freopen(log_.c_str(), "w", stdout)) _exit(126);
-      dup2(STDOUT_FILENO, STDERR_FILENO);
-      const std::string port = std::to_string(port_);
-      execlp("roscore", "roscore", "-p", port.c_str(), static_cast<char*>(nullptr));
-      _exit(127);
-    }
-    ASSERT_GT(pid_, 0) << "fork failed";
-    const auto t0 = Clock::now();
-    while (!accepts(port_)) {
-      int status = 0;
-      if (waitpid(pid_, &status, WNOHANG) == pid_) {
-        pid_ = -1;
-        FAIL() << "roscore exited at start:\n" << slurp(log_);
-      }
-      if (Clock::now() - t0 > std::chrono::seconds(30)) FAIL() << "roscore not up in 30 s";
-      std::this_thread::sleep_for(std::chrono::milliseconds(50));
-    }
+    master_ = std::make_unique<skyobs::test::RosMaster>(::testing::TempDir() + "/ros1_home_" +
+                                                        std::to_string(getpid()));
+    uri_ = master_->uri();
   }
-  void TearDown() override {
-    if (pid_ <= 0) return;
-    kill(pid_, SIGINT);  // roscore stops its master and rosout, then exits
-    if (wait_for(pid_, std::chrono::seconds(20)) == -1)
-      ADD_FAILURE() << "roscore did not stop on SIGINT within 20 s (killed)";
-    pid_ = -1;
-  }
+  void TearDown() override { master_.reset(); }
   static const std::string& uri() { return uri_; }
 
  private:
-  int port_ = -1;
-  pid_t pid_ = -1;
-  std::string log_;
+  std::unique_ptr<skyobs::test::RosMaster> master_;
   static std::string uri_;
 };
 std::string Roscore::uri_;
@@ -414,7 +347,7 @@ TEST(Ros1LivenessTest, DeadNodeIsReportedByItsPeersWithinTheTimeout) {
 }
 
 TEST(Ros1MasterTest, NoMasterIsNamed) {
-  const int port = free_port();
+  const int port = skyobs::test::free_port();
   const std::string uri = "http://127.0.0.1:" + std::to_string(port);
   const auto [rc, out] = dsaam::test::sh(kSkyobs + " dsaam node red planets --transport ros1" +
                                          " --ros-master " + uri);

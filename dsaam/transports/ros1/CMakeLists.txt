@@ -24,11 +24,10 @@ foreach(msg Envelope Ack Presence)
 endforeach()
 add_custom_target(dsaam_ros1_msgs DEPENDS ${_dsaam_ros1_headers})
 
-# roscpp's catkin config: include dirs and libraries, as SYSTEM headers (not held to -Werror).
+# roscpp (ROS::roscpp, cmake/SkyobsOptions.cmake) with the generated wire types.
 add_library(dsaam_ros1_roscpp INTERFACE)
-target_include_directories(dsaam_ros1_roscpp SYSTEM INTERFACE ${roscpp_INCLUDE_DIRS}
-                                                               ${_dsaam_ros1_gen})
-target_link_libraries(dsaam_ros1_roscpp INTERFACE ${roscpp_LIBRARIES})
+target_include_directories(dsaam_ros1_roscpp SYSTEM INTERFACE ${_dsaam_ros1_gen})
+target_link_libraries(dsaam_ros1_roscpp INTERFACE ROS::roscpp)
 
 # The topology id and node ids are DSAAM's (dsaam/identity.hpp), so every transport agrees.
 skyobs_add_library(dsaam_ros1 ALIAS dsaam::ros1

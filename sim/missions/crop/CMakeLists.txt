@@ -5,19 +5,27 @@
 # `skyobs crop` (and `skyobs crop --fly-only`) and `skyobs errmodel dataset`.
 find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs features2d calib3d)
 find_package(Ceres REQUIRED)
-skyobs_add_library(skyobs_crop_mission ALIAS skyobs::crop_mission
+# What the mission flies: its file and the closed-loop flight along the coverage path. A
+# library of its own so that the flight's tests (sanitized too) need not build the rest.
+skyobs_add_library(skyobs_crop_flight ALIAS skyobs::crop_flight
   SOURCES
     src/guided_path_flight.cpp
-    src/crop_mission.cpp
     src/crop_mission_file.cpp
     src/crop_slam_config.cpp
+  INCLUDE ${CMAKE_CURRENT_SOURCE_DIR}/include
+  PUBLIC_DEPS skyobs::slam skyobs::sim_gusts skyobs::sim_camera skyobs::coverage skyobs::aircraft
+              skyobs::executor skyobs::config Eigen3::Eigen)
+
+skyobs_add_library(skyobs_crop_mission ALIAS skyobs::crop_mission
+  SOURCES
+    src/crop_mission.cpp
     src/crop_snapshot.cpp
     src/errmodel_dataset.cpp
     src/opencv_threads.cpp
   INCLUDE ${CMAKE_CURRENT_SOURCE_DIR}/include
-  PUBLIC_DEPS skyobs::slam skyobs::error_model skyobs::sim_gusts skyobs::sim_camera
-              skyobs::coverage skyobs::aircraft skyobs::executor dsaam::dsaam skyobs::config
-              nlohmann_json::nlohmann_json Eigen3::Eigen
+  PUBLIC_DEPS skyobs::crop_flight skyobs::slam skyobs::error_model skyobs::sim_gusts
+              skyobs::sim_camera skyobs::coverage skyobs::aircraft skyobs::executor dsaam::dsaam
+              skyobs::config nlohmann_json::nlohmann_json Eigen3::Eigen
   PRIVATE_DEPS skyobs::slam_node skyobs::sim_random skyobs::msgs skyobs::util fmt::fmt
                opencv_core)
 

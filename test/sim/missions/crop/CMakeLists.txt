@@ -7,7 +7,7 @@ find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs)
 # whole crop_boustrophedon mission twice (about 1 s, a few under the sanitizers).
 skyobs_add_test(sim_guided_flight_test
   SOURCES guided_path_flight_test.cpp
-  DEPS skyobs::crop_mission skyobs::coverage skyobs::sim_random
+  DEPS skyobs::crop_flight skyobs::coverage skyobs::sim_random
   LABELS integration SANITIZED)
 target_compile_definitions(sim_guided_flight_test PRIVATE SKYOBS_LAUNCH_DIR="${SKYOBS_LAUNCH_DIR}")
 
