@@ -5,3 +5,4 @@
 # assembly (and tests) links both the world and the station.
 add_subdirectory(cloud)  # skyobs::cloud_mission; `skyobs cloud`, `skyobs replay`, `skyobs batch`
 add_subdirectory(crop)   # skyobs::crop_mission; `skyobs crop`, `skyobs errmodel dataset`
+add_subdirectory(node)   # `skyobs node NAME --mission FILE`: one node, one process

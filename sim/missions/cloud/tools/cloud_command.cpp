@@ -92,8 +92,6 @@ struct Options {
   std::optional<int> uavs;
   std::vector<NodeTransport> node_transports;
   bool figures = true;
-  // One node over a transport of one node per process (spawned by RunProcesses).
-  std::string node, part;
 
   // The chosen transport of one node per process, meeting where the run does; nullptr for
   // the in-process one.
@@ -108,44 +106,19 @@ struct Options {
   }
 };
 
-// Runs one node over its transport and writes its part of the log, with its wall times as
-// JSON beside it.
-int RunNode(const Options& o, CloudMission& mission, const dsaam::TransportConfig& transport) {
-  dsaam::PeerOptions timing;
-  // A plan can take a second or two on a loaded machine, and a node waits for the planner.
-  timing.start_timeout_s = 30.0;
-  timing.peer_timeout_s = 30.0;
-  std::optional<Progress> progress;
-  ProgressFn fn;
-  if (o.node == "planner") {
-    progress.emplace(mission.PlanTimes().size(), mission.config().duration_s);
-    fn = [&progress](std::int64_t t) { (*progress)(t); };
-  }
-  const CloudRunOutput out = RunCloudNode(mission, o.node, transport, timing, fn);
-  if (progress) progress->End();
-  WriteLcmLog(o.part, out.log);
-  const json times = {{"node", o.node},
-                      {"wall_s", out.wall_s},
-                      {"gp_fit_s", out.ground_station.gp_fit_s},
-                      {"planning_s", out.ground_station.planning_s},
-                      {"messages", out.messages}};
-  skyobs::util::WriteFileAtomically(o.part + ".json", times.dump());
-  return 0;
-}
-
 CloudRunOutput RunProcesses(const Options& o, CloudMission& mission, const fs::path& out_dir,
                             dsaam::TransportConfig& transport) {
   const fs::path parts = out_dir / "parts";
   fs::create_directories(parts);
   std::vector<std::string> how = {"--transport", o.transport};
   for (const std::string& a : dsaam::arguments(transport.private_channel())) how.push_back(a);
-  const std::string exe = skyobs::util::SelfExe();
+  // Each node is `skyobs node NAME`, as a user would start it on any host.
+  const std::string exe = skyobs::util::SelfDir() + "/skyobs-node";
   std::map<std::string, pid_t> kids;
   const auto t0 = Clock::now();
   for (const std::string& name : mission.NodeNames()) {
     std::vector<std::string> args = {
-        exe,  "--config", (out_dir / "mission.yaml").string(), "--node",
-        name, "--part",   (parts / (name + ".lcm")).string()};
+        exe, name, "--mission", (out_dir / "mission.yaml").string(), "--out", parts.string()};
     args.insert(args.end(), how.begin(), how.end());
     kids[name] = skyobs::util::Spawn(args);
   }
@@ -161,7 +134,7 @@ CloudRunOutput RunProcesses(const Options& o, CloudMission& mission, const fs::p
   for (const auto& [name, pid] : kids) {
     const std::string part = (parts / (name + ".lcm")).string();
     logs.push_back(ReadLcmLog(part));
-    std::ifstream in(part + ".json");
+    std::ifstream in((parts / (name + ".json")).string());
     const json t = json::parse(in);
     run.ground_station.gp_fit_s += t.at("gp_fit_s").get<double>();
     run.ground_station.planning_s += t.at("planning_s").get<double>();
@@ -205,8 +178,6 @@ int Main(int argc, char** argv) {
   }
   app.add_option("--out", o.out, "output folder")->capture_default_str();
   app.add_flag("!--no-figures", o.figures, "skip the matplotlib figures");
-  app.add_option("--node", o.node, "internal: run this node only, over --transport")->group("");
-  app.add_option("--part", o.part, "internal: where --node writes its part of the log")->group("");
   CLI11_PARSE(app, argc, argv);
 
   CloudMissionConfig config = LoadCloudMissionConfig(o.config);
@@ -217,16 +188,6 @@ int Main(int argc, char** argv) {
   config.Validate("command line");
   CloudMission mission(config);
   dsaam::TransportConfig* node_config = o.NodeConfig();
-  if (!o.node.empty()) {
-    if (!node_config) {
-      std::string choices;
-      for (const NodeTransport& t : o.node_transports) {
-        choices += (choices.empty() ? "" : "|") + t.name;
-      }
-      throw std::invalid_argument("--node needs --transport " + choices);
-    }
-    return RunNode(o, mission, *node_config);
-  }
 
   const auto t0 = Clock::now();
   const fs::path out_dir(o.out);

@@ -1,0 +1,148 @@
+// SPDX-License-Identifier: MIT
+// `skyobs node NAME --mission FILE.yaml`: one node of a mission in a process of its own, over
+// a transport of one node per process. The node meets the mission's other nodes, wherever
+// and however they were started, at the transport's start barrier, which refuses a node of
+// another mission file or build (they declare another topology). It writes the events of
+// the flows it emits to OUT/NAME.lcm (the mission's log is the merge of every node's part,
+// in the canonical order) and its figures to OUT/NAME.json.
+#include <algorithm>
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+#include <sstream>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include <fmt/format.h>
+#include <yaml-cpp/yaml.h>
+#include <CLI/CLI.hpp>
+#include <nlohmann/json.hpp>
+
+#include "dsaam/transport_cli.hpp"
+#include "dsaam/transports.hpp"
+#include "skyobs/mission/cloud_config.hpp"
+#include "skyobs/mission/flow_log.hpp"
+#include "skyobs/sim/missions/cloud_mission.hpp"
+#include "skyobs/sim/missions/cloud_run.hpp"
+#include "skyobs/util/atomic_file.hpp"
+#include "skyobs/util/process.hpp"
+
+namespace fs = std::filesystem;
+using nlohmann::json;
+using namespace skyobs::mission;
+
+namespace {
+
+struct Options {
+  std::string node, mission, transport, out = "out/nodes";
+  double start_timeout_s = 30.0;
+};
+
+std::string read_text(const std::string& path) {
+  std::ifstream in(path);
+  if (!in) throw std::invalid_argument(path + ": cannot be read");
+  std::ostringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+// Which mission a file describes: a crop mission maps an `area`, the cloud mission flies in
+// a `wind_field`; the mission's own reader then checks every key.
+enum class MissionKind { kCloud, kCrop };
+
+MissionKind mission_kind(const std::string& text, const std::string& path) {
+  YAML::Node top;
+  try {
+    top = YAML::Load(text);
+  } catch (const YAML::Exception& e) {
+    throw std::invalid_argument(path + ": not YAML: " + e.what());
+  }
+  if (!top.IsMap()) throw std::invalid_argument(path + ": not a mission file (not a mapping)");
+  return top["area"] ? MissionKind::kCrop : MissionKind::kCloud;
+}
+
+int run_cloud_node(const Options& o, const std::string& text,
+                   const dsaam::TransportConfig& transport) {
+  const fs::path path(o.mission);
+  const std::string dir = path.has_parent_path() ? path.parent_path().string() : ".";
+  const CloudMissionConfig config = CloudMissionConfigFromYaml(text, o.mission, dir);
+  CloudMission mission(config);
+  const std::vector<std::string> names = mission.NodeNames();
+  if (std::find(names.begin(), names.end(), o.node) == names.end()) {
+    std::string list;
+    for (const std::string& n : names) list += (list.empty() ? "" : ", ") + n;
+    throw std::invalid_argument(fmt::format("the cloud mission of {} has no node '{}'; its "
+                                            "nodes: {}",
+                                            o.mission, o.node, list));
+  }
+  dsaam::PeerOptions timing;
+  timing.start_timeout_s = o.start_timeout_s;
+  // A plan can take a second or two on a loaded machine, and a node waits for the planner.
+  timing.peer_timeout_s = 30.0;
+  const CloudRunOutput out = RunCloudNode(mission, o.node, transport, timing, {});
+  fs::create_directories(o.out);
+  const std::string part = (fs::path(o.out) / (o.node + ".lcm")).string();
+  WriteLcmLog(part, out.log);
+  const json figures = {{"node", o.node},
+                        {"mission", o.mission},
+                        {"wall_s", out.wall_s},
+                        {"gp_fit_s", out.ground_station.gp_fit_s},
+                        {"planning_s", out.ground_station.planning_s},
+                        {"messages", out.messages}};
+  skyobs::util::WriteFileAtomically(fs::path(o.out) / (o.node + ".json"), figures.dump(1) + "\n");
+  std::cout << fmt::format("node {}: {} messages in {:.1f} s -> {}\n", o.node, out.messages,
+                           out.wall_s, part);
+  return 0;
+}
+
+int node_main(int argc, char** argv) {
+  Options o;
+  const dsaam::TransportRegistry& registry = dsaam::transports();
+  const auto per_process = [](const dsaam::TransportEntry& e) { return e.per_process(); };
+  const std::vector<std::string> names = registry.names(per_process);
+  if (names.empty())
+    throw std::runtime_error("this build has no transport of one node per process");
+  o.transport = names.front();
+  std::vector<std::unique_ptr<dsaam::TransportConfig>> configs;
+  CLI::App app{"skyobs node: one node of a mission in a process of its own"};
+  app.add_option("name", o.node, "the node (e.g. flight0, firmware0, mapper, planner)")
+      ->required();
+  app.add_option("--mission", o.mission, "mission file (launch/missions/*.yaml)")->required();
+  std::string choices;
+  for (const std::string& n : names) choices += (choices.empty() ? "" : " | ") + n;
+  app.add_option("--transport", o.transport, choices)
+      ->check(dsaam::transport_names(names, "skyobs node runs over"))
+      ->capture_default_str();
+  // Every transport's options; the chosen one's configuration runs the node.
+  for (const std::string& n : names) {
+    configs.push_back(registry.at(n).configure());
+    for (const dsaam::TransportOption& opt : configs.back()->options()) {
+      if (!app.get_option_no_throw(opt.flag)) dsaam::add_transport_option(app, opt);
+    }
+  }
+  app.add_option("--out", o.out, "where the node writes NAME.lcm and NAME.json")
+      ->capture_default_str();
+  app.add_option("--start-timeout", o.start_timeout_s, "[s] wait this long for every peer")
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
+  CLI11_PARSE(app, argc, argv);
+
+  const dsaam::TransportConfig* transport = nullptr;
+  for (std::size_t i = 0; i < names.size(); ++i) {
+    if (names[i] == o.transport) transport = configs[i].get();
+  }
+  const std::string text = read_text(o.mission);
+  if (mission_kind(text, o.mission) == MissionKind::kCloud)
+    return run_cloud_node(o, text, *transport);
+  throw std::invalid_argument(fmt::format(
+      "{}: a crop mission: its camera and SLAM run in one process (skyobs crop --mission {}); "
+      "skyobs node runs the cloud mission's nodes",
+      o.mission, o.mission));
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  return skyobs::util::GuardedMain("node", node_main, argc, argv, 1);
+}
