@@ -133,8 +133,8 @@ RosMaster::RosMaster(const std::string& home) {
     if (exited || std::chrono::steady_clock::now() > end) {
       if (exited) watchdog_ = -1;
       const std::string why = exited ? "exited at start" : "did not answer within 30 s";
-      throw std::runtime_error("RosMaster: roscore on " + uri_ + " " + why + "; " + log_ +
-                               ":\n" + slurp(log_));
+      throw std::runtime_error("RosMaster: roscore on " + uri_ + " " + why + "; " + log_ + ":\n" +
+                               slurp(log_));
     }
     std::this_thread::sleep_for(std::chrono::milliseconds(50));
   }

@@ -18,6 +18,7 @@
 #include <CLI/CLI.hpp>
 #include <nlohmann/json.hpp>
 
+#include "dsaam/identity.hpp"
 #include "dsaam/transport_cli.hpp"
 #include "dsaam/transports.hpp"
 #include "skyobs/mission/cloud_config.hpp"
@@ -92,6 +93,7 @@ struct Options {
   std::optional<int> uavs;
   std::vector<NodeTransport> node_transports;
   bool figures = true;
+  std::string parts;  // the nodes ran by hand and wrote their parts there
 
   // The chosen transport of one node per process, meeting where the run does; nullptr for
   // the in-process one.
@@ -105,6 +107,38 @@ struct Options {
     return nullptr;
   }
 };
+
+// The run of the mission's nodes started one per process (`skyobs node NAME --out DIR`,
+// by hand or by RunProcesses): each node's part of the log and its figures, from DIR. A part
+// missing, or of another mission (its topology), is an error naming it.
+CloudRunOutput MergeNodeParts(CloudMission& mission, const fs::path& dir) {
+  const dsaam::Topology topology = CloudTopology(mission);
+  const std::uint64_t id = dsaam::topology_id(topology);
+  CloudRunOutput run;
+  std::vector<std::vector<LogEvent>> logs;
+  for (const std::string& name : mission.NodeNames()) {
+    const fs::path part = dir / (name + ".lcm"), figures = dir / (name + ".json");
+    if (!fs::exists(part) || !fs::exists(figures))
+      throw std::runtime_error(
+          fmt::format("{}: no part of node '{}' ({}.lcm and {}.json, which "
+                      "`skyobs node {} --out {}` writes)",
+                      dir.string(), name, name, name, name, dir.string()));
+    std::ifstream in(figures);
+    const json t = json::parse(in);
+    if (t.at("topology_id").get<std::uint64_t>() != id)
+      throw std::runtime_error(
+          fmt::format("{}: node '{}' ran another mission (topology {:016x}, "
+                      "this one {:016x})",
+                      figures.string(), name, t.at("topology_id").get<std::uint64_t>(), id));
+    logs.push_back(ReadLcmLog(part.string()));
+    run.ground_station.gp_fit_s += t.at("gp_fit_s").get<double>();
+    run.ground_station.planning_s += t.at("planning_s").get<double>();
+    run.messages += t.at("messages").get<std::uint64_t>();
+    run.wall_s = std::max(run.wall_s, t.at("wall_s").get<double>());
+  }
+  run.log = MergeParts(topology, std::move(logs));
+  return run;
+}
 
 CloudRunOutput RunProcesses(const Options& o, CloudMission& mission, const fs::path& out_dir,
                             dsaam::TransportConfig& transport) {
@@ -127,20 +161,8 @@ CloudRunOutput RunProcesses(const Options& o, CloudMission& mission, const fs::p
     if (skyobs::util::Wait(pid) != 0) failed += (failed.empty() ? "" : ", ") + name;
   }
   if (!failed.empty()) throw std::runtime_error("node process(es) failed: " + failed);
-  CloudRunOutput run;
+  CloudRunOutput run = MergeNodeParts(mission, parts);
   run.wall_s = Since(t0);
-  const dsaam::Topology topology = CloudTopology(mission);
-  std::vector<std::vector<LogEvent>> logs;
-  for (const auto& [name, pid] : kids) {
-    const std::string part = (parts / (name + ".lcm")).string();
-    logs.push_back(ReadLcmLog(part));
-    std::ifstream in((parts / (name + ".json")).string());
-    const json t = json::parse(in);
-    run.ground_station.gp_fit_s += t.at("gp_fit_s").get<double>();
-    run.ground_station.planning_s += t.at("planning_s").get<double>();
-    run.messages += t.at("messages").get<std::uint64_t>();
-  }
-  run.log = MergeParts(topology, std::move(logs));
   fs::remove_all(parts);
   return run;
 }
@@ -177,6 +199,9 @@ int Main(int argc, char** argv) {
     t.channel = dsaam::add_transport_option(app, t.config->private_channel());
   }
   app.add_option("--out", o.out, "output folder")->capture_default_str();
+  app.add_option("--parts", o.parts,
+                 "merge the parts that `skyobs node NAME --out DIR` wrote in DIR, one per node, "
+                 "instead of running the mission");
   app.add_flag("!--no-figures", o.figures, "skip the matplotlib figures");
   CLI11_PARSE(app, argc, argv);
 
@@ -198,7 +223,9 @@ int Main(int argc, char** argv) {
                            config.duration_s, o.transport, out_dir.string());
 
   CloudRunOutput run;
-  if (node_config) {
+  if (!o.parts.empty()) {
+    run = MergeNodeParts(mission, o.parts);
+  } else if (node_config) {
     run = RunProcesses(o, mission, out_dir, *node_config);
   } else {
     Progress progress(mission.PlanTimes().size(), config.duration_s);
@@ -213,16 +240,17 @@ int Main(int argc, char** argv) {
   skyobs::util::WriteFileAtomically(out_dir / "report.json", report.dump(1) + "\n");
   const double report_s = Since(t_report);
 
-  json timing = {{"transport", o.transport},
-                 {"executor", node_config ? "one process per node" : o.executor},
-                 {"run_s", run.wall_s},
-                 {"gp_fit_s", run.ground_station.gp_fit_s},
-                 {"planning_s", run.ground_station.planning_s},
-                 {"simulation_s", std::max(0.0, run.wall_s - run.ground_station.gp_fit_s -
-                                                    run.ground_station.planning_s)},
-                 {"report_s", report_s},
-                 {"messages", run.messages},
-                 {"hardware_threads", std::thread::hardware_concurrency()}};
+  json timing = {
+      {"transport", o.transport},
+      {"executor", node_config || !o.parts.empty() ? "one process per node" : o.executor},
+      {"run_s", run.wall_s},
+      {"gp_fit_s", run.ground_station.gp_fit_s},
+      {"planning_s", run.ground_station.planning_s},
+      {"simulation_s",
+       std::max(0.0, run.wall_s - run.ground_station.gp_fit_s - run.ground_station.planning_s)},
+      {"report_s", report_s},
+      {"messages", run.messages},
+      {"hardware_threads", std::thread::hardware_concurrency()}};
   timing["wall_s"] = Since(t0);
   timing["real_time_factor"] = config.duration_s / timing["wall_s"].get<double>();
 

@@ -19,6 +19,7 @@
 #include <CLI/CLI.hpp>
 #include <nlohmann/json.hpp>
 
+#include "dsaam/identity.hpp"
 #include "dsaam/transport_cli.hpp"
 #include "dsaam/transports.hpp"
 #include "skyobs/mission/cloud_config.hpp"
@@ -72,9 +73,10 @@ int run_cloud_node(const Options& o, const std::string& text,
   if (std::find(names.begin(), names.end(), o.node) == names.end()) {
     std::string list;
     for (const std::string& n : names) list += (list.empty() ? "" : ", ") + n;
-    throw std::invalid_argument(fmt::format("the cloud mission of {} has no node '{}'; its "
-                                            "nodes: {}",
-                                            o.mission, o.node, list));
+    throw std::invalid_argument(
+        fmt::format("the cloud mission of {} has no node '{}'; its "
+                    "nodes: {}",
+                    o.mission, o.node, list));
   }
   dsaam::PeerOptions timing;
   timing.start_timeout_s = o.start_timeout_s;
@@ -86,6 +88,7 @@ int run_cloud_node(const Options& o, const std::string& text,
   WriteLcmLog(part, out.log);
   const json figures = {{"node", o.node},
                         {"mission", o.mission},
+                        {"topology_id", dsaam::topology_id(CloudTopology(mission))},
                         {"wall_s", out.wall_s},
                         {"gp_fit_s", out.ground_station.gp_fit_s},
                         {"planning_s", out.ground_station.planning_s},
@@ -106,8 +109,7 @@ int node_main(int argc, char** argv) {
   o.transport = names.front();
   std::vector<std::unique_ptr<dsaam::TransportConfig>> configs;
   CLI::App app{"skyobs node: one node of a mission in a process of its own"};
-  app.add_option("name", o.node, "the node (e.g. flight0, firmware0, mapper, planner)")
-      ->required();
+  app.add_option("name", o.node, "the node (e.g. flight0, firmware0, mapper, planner)")->required();
   app.add_option("--mission", o.mission, "mission file (launch/missions/*.yaml)")->required();
   std::string choices;
   for (const std::string& n : names) choices += (choices.empty() ? "" : " | ") + n;

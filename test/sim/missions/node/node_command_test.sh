@@ -1,0 +1,49 @@
+#!/bin/bash
+# SPDX-License-Identifier: MIT
+# skyobs node as users run it (ctest mission_node_cli): every node of the small cloud mission
+# started by hand over LCM (ttl=0, a port of its own), its parts merged by
+# `skyobs cloud --parts`, give the in-process log.lcm and report.json byte for byte; a node
+# the mission has not, a crop mission, a missing part and a part of another mission are
+# errors that name them.
+set -euo pipefail
+TOOLS=$1
+CONFIG=$2
+CROP=$3
+WORK=$(mktemp -d /tmp/skyobs_node_cli.XXXXXX)
+trap 'kill $(jobs -p) 2>/dev/null || true; rm -rf "$WORK"' EXIT
+fail() { echo "FAIL: $*" >&2; exit 1; }
+S="$TOOLS/skyobs"
+URL="udpm://239.255.76.68:$((20000 + $$ % 20000))?ttl=0"
+NODES="flight0 flight1 firmware0 firmware1 mapper planner"
+
+echo "== every node by hand, merged"
+"$S" cloud --config "$CONFIG" --no-figures --out "$WORK/inproc" > /dev/null
+pids=()
+for n in $NODES; do
+  "$S" node "$n" --mission "$CONFIG" --lcm-url "$URL" --out "$WORK/parts" > "$WORK/$n.out" 2>&1 &
+  pids+=($!)
+done
+for p in "${pids[@]}"; do wait "$p" || fail "a node failed: $(cat "$WORK"/*.out)"; done
+grep -q "^node planner: [0-9]* messages" "$WORK/planner.out" || fail "no planner line"
+"$S" cloud --config "$CONFIG" --no-figures --parts "$WORK/parts" --out "$WORK/merged" > /dev/null
+cmp "$WORK/inproc/log.lcm" "$WORK/merged/log.lcm" || fail "log.lcm differs"
+cmp "$WORK/inproc/report.json" "$WORK/merged/report.json" || fail "report.json differs"
+
+echo "== bad input"
+expect() {  # expect PATTERN COMMAND...: fails with status 1 and PATTERN on stderr
+  local pattern=$1; shift
+  set +e; "$@" > "$WORK/err.out" 2>&1; local rc=$?; set -e
+  [ $rc -eq 1 ] || fail "exit $rc, not 1: $*"
+  grep -q -- "$pattern" "$WORK/err.out" || fail "no '$pattern' from $*: $(cat "$WORK/err.out")"
+}
+expect "has no node 'pilot'; its nodes: flight0, flight1, firmware0, firmware1, mapper, planner" \
+  "$S" node pilot --mission "$CONFIG" --lcm-url "$URL"
+expect "a crop mission" "$S" node camera --mission "$CROP" --lcm-url "$URL"
+expect "/nonexistent.yaml: cannot be read" "$S" node mapper --mission /nonexistent.yaml
+expect "no part of node 'flight0'" \
+  "$S" cloud --config "$CONFIG" --no-figures --parts "$WORK/inproc" --out "$WORK/x"
+# A part of a mission of another fleet size: its topology differs.
+sed 's/^uavs: .*/uavs: 3/' "$CONFIG" > "$WORK/three.yaml"
+expect "ran another mission (topology" \
+  "$S" cloud --config "$WORK/three.yaml" --no-figures --parts "$WORK/parts" --out "$WORK/x"
+echo "PASS"
