@@ -6,6 +6,7 @@ skyobs_add_library(dsaam ALIAS dsaam::dsaam
   SOURCES
     src/node.cpp src/topology.cpp src/signal.cpp src/executor.cpp src/system.cpp src/tap.cpp
     src/log.cpp src/identity.cpp src/envelope.cpp src/peer_runtime.cpp src/transport_registry.cpp
+    src/pacing.cpp src/timing.cpp
     transports/inproc/src/inproc_transport.cpp
   PUBLIC_DEPS Threads::Threads)
 target_include_directories(dsaam PUBLIC

@@ -4,6 +4,7 @@
 #include <pthread.h>
 #include <sched.h>
 
+#include <algorithm>
 #include <exception>
 #include <mutex>
 #include <stdexcept>
@@ -39,6 +40,26 @@ std::exception_ptr RunControl::error() const {
 
 void wait_until_ready(Node& node, const WaitPolicy& wait, const std::atomic<bool>& abort) {
   Signal& sig = node.signal();
+  const Pacer::Clock::time_point wake = node.wake_time();
+  if (wake != Pacer::Clock::time_point::max()) {
+    // A paced node: sleep on the signal (a message, buffer space or the abort may come
+    // first) to shortly before the deadline, then spin to it (Pacer::sleep_until).
+    while (!node.ready()) {
+      if (abort.load(std::memory_order_acquire)) return;
+      const auto left = wake - Pacer::Clock::now();
+      if (left <= Pacer::kSpin) {
+        cpu_relax();
+        continue;
+      }
+      const std::uint32_t epoch = sig.prepare_wait();
+      if (node.ready() || abort.load(std::memory_order_seq_cst)) {
+        sig.cancel_wait();
+        return;
+      }
+      sig.commit_wait_for(epoch, left - Pacer::kSpin);
+    }
+    return;
+  }
   for (int spins = 0; !node.ready();) {
     if (abort.load(std::memory_order_acquire)) return;
     if (spins < wait.spin) {
@@ -144,7 +165,7 @@ void execute_single(const std::vector<Node*>& nodes) {
     for (std::size_t i = 0; i < nodes.size(); ++i) {
       if (done[i]) continue;
       Node& n = *nodes[i];
-      const std::uint64_t before = n.consumed() + n.emitted();
+      const std::uint64_t before = n.consumed() + n.emitted() + n.dropped();
       const RunStatus st = n.run();
       if (st == RunStatus::kOutputDue)
         throw TopologyError("node '" + n.name() +
@@ -154,11 +175,19 @@ void execute_single(const std::vector<Node*>& nodes) {
         done[i] = true;
         --remaining;
         progress = true;
-      } else if (n.consumed() + n.emitted() != before) {
+      } else if (n.consumed() + n.emitted() + n.dropped() != before) {
         progress = true;
       }
     }
     if (!progress) {
+      // Paced nodes wait for the clock: sleep to the first of their deadlines.
+      auto wake = Pacer::Clock::time_point::max();
+      for (std::size_t i = 0; i < nodes.size(); ++i)
+        if (!done[i]) wake = std::min(wake, nodes[i]->wake_time());
+      if (wake != Pacer::Clock::time_point::max()) {
+        Pacer::sleep_until(wake);
+        continue;
+      }
       std::string what = "DSAAM stalled (no node can progress; this is a bug):";
       for (std::size_t i = 0; i < nodes.size(); ++i)
         if (!done[i])

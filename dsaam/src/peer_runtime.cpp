@@ -2,6 +2,8 @@
 #include "dsaam/peer_runtime.hpp"
 
 #include <algorithm>
+#include <cinttypes>
+#include <cstdio>
 #include <exception>
 #include <stdexcept>
 
@@ -13,6 +15,13 @@ namespace dsaam {
 namespace {
 
 constexpr int kMaxLoggedRejects = 5;  // per flow and reason
+
+// The pacing note of a presence's reason text (see PeerTransport, "Synchronous start").
+constexpr const char* kPacingNote = "dsaam-pacing ";
+
+// How long before a deadline a paced node stops sleeping in the medium and spins: media
+// wait in whole milliseconds at worst, and one may return a little after its timeout.
+constexpr std::chrono::microseconds kPollSpin{300};
 
 }  // namespace
 
@@ -194,10 +203,15 @@ void PeerTransport::connect(const Topology& topology) {
   for (auto& [name, in] : inputs_) in.index = i++;
   std::sort(source_peers_.begin(), source_peers_.end());
   source_peers_.erase(std::unique(source_peers_.begin(), source_peers_.end()), source_peers_.end());
+  // A paced run starts together: every node of the topology takes part in the barrier.
+  if (options_.pacing.on())
+    for (const auto& n : topology.nodes())
+      if (n != node_) peers.push_back(n);
   {
     std::lock_guard<std::mutex> lock(mu_);
     for (const auto& p : peers) peers_[p];
   }
+  if (phase_ == PeerPhase::kMatched) mark_ready();
   open_channels(topology);
   presence_thread_ = std::thread([this] { presence_loop(); });
 }
@@ -281,15 +295,28 @@ void PeerTransport::on_presence(const std::string& node, std::uint64_t topology,
     std::lock_guard<std::mutex> lock(mu_);
     auto it = peers_.find(node);
     if (it == peers_.end()) return;  // another node of the system, or another system
+    double factor = 0;
+    std::int64_t ready = 0;
+    if (phase != PeerPhase::kAborted && reason.rfind(kPacingNote, 0) == 0 &&
+        std::sscanf(reason.c_str() + std::char_traits<char>::length(kPacingNote),
+                    "factor=%la ready_ns=%" SCNd64, &factor, &ready) != 2)
+      factor = -1;  // a note this version cannot read
     if (topology != topology_) {
       if (error_.empty())
         error_ = "node '" + node_ + "': peer '" + node +
                  "' runs a different topology (started from another file or version?)";
+    } else if (phase != PeerPhase::kAborted && factor != options_.pacing.factor) {
+      if (error_.empty())
+        error_ = "node '" + node_ + "': peer '" + node + "' paces at realtime factor " +
+                 (factor < 0 ? "'" + reason + "' (unreadable)" : pacing_factor_text(factor)) +
+                 " but this node at " + pacing_factor_text(options_.pacing.factor) +
+                 ": every process of a run must pace alike (--realtime)";
     } else {
       Peer& p = it->second;
       p.seen = true;
       p.phase = std::max(p.phase, phase);
       p.last_heard = Clock::now();
+      if (ready != 0 && p.ready_ns == 0) p.ready_ns = ready;
       if (phase == PeerPhase::kAborted && error_.empty())
         error_ = "node '" + node_ + "': peer '" + node + "' aborted: " + reason;
     }
@@ -388,12 +415,27 @@ std::string PeerTransport::seconds(double s) {
   return std::to_string(s).substr(0, 4);
 }
 
+std::string PeerTransport::pacing_note() const {
+  if (!options_.pacing.on()) return {};
+  char buf[96];
+  std::snprintf(buf, sizeof buf, "%sfactor=%a ready_ns=%" PRId64, kPacingNote,
+                options_.pacing.factor, ready_ns_.load());
+  return buf;
+}
+
+void PeerTransport::mark_ready() {
+  std::int64_t none = 0;
+  ready_ns_.compare_exchange_strong(none, Pacer::realtime_now_ns());
+}
+
 void PeerTransport::announce_now() {
   const PeerPhase phase = phase_.load();
   std::string reason;
   if (phase == PeerPhase::kAborted) {
     std::lock_guard<std::mutex> lock(mu_);
     reason = reason_;
+  } else {
+    reason = pacing_note();
   }
   announce(phase, time_.load(), reason);
 }
@@ -467,20 +509,29 @@ void PeerTransport::barrier(Clock::time_point t0) {
     check();
     std::string unmatched;
     if (phase_ == PeerPhase::kWaiting && matched(&unmatched)) {
+      mark_ready();
       phase_ = PeerPhase::kMatched;
       announce_now();
     }
+    const bool paced = options_.pacing.on();
     std::vector<std::string> absent, waiting;
+    std::int64_t last_ready = ready_ns_.load();
     {
       std::lock_guard<std::mutex> lock(mu_);
       for (const auto& [name, p] : peers_) {
         if (!p.seen)
           absent.push_back(name);
-        else if (p.phase < PeerPhase::kMatched)
+        else if (p.phase < PeerPhase::kMatched || (paced && p.ready_ns == 0))
           waiting.push_back(name);
+        last_ready = std::max(last_ready, p.ready_ns);
       }
     }
-    if (phase_ == PeerPhase::kMatched && absent.empty() && waiting.empty()) return;
+    if (phase_ == PeerPhase::kMatched && absent.empty() && waiting.empty()) {
+      // Every node's instant heard: the same maximum everywhere (see the class comment).
+      if (paced)
+        epoch_ns_ = last_ready + static_cast<std::int64_t>(options_.pacing.start_margin_s * 1e9);
+      return;
+    }
     if (Clock::now() - t0 > timeout) {
       const std::string within = "within " + seconds(options_.start_timeout_s) + " s";
       std::string why = "node '" + node_ + "': ";
@@ -502,6 +553,10 @@ void PeerTransport::run(Node& node) {
   const auto ready = [&node] { return node.ready(); };
   try {
     barrier(Clock::now());
+    if (options_.pacing.on()) {
+      pacer_ = std::make_unique<Pacer>(options_.pacing, epoch_ns_);
+      node.set_pacer(pacer_.get());
+    }
     phase_ = PeerPhase::kRunning;
     announce_now();
     {
@@ -513,14 +568,30 @@ void PeerTransport::run(Node& node) {
       check();
       if (node.run() == RunStatus::kFinished) break;
       time_ = node.time();
-      const auto idle_since = Clock::now();
+      auto idle_since = Clock::now();
       service(idle_since, {});  // credits out before we wait
       poll({}, ready);
       while (!node.ready()) {
         check();
-        poll(medium_.wait_slice, ready);
+        // A paced node waits in the medium to shortly before its deadline (media wait in
+        // whole milliseconds), then sleeps precisely to it: what arrives meanwhile waits
+        // in the medium. Waiting for a late message (drop_late), it polls the medium.
+        Clock::duration slice = medium_.wait_slice;
+        if (const auto wake = node.wake_time(); wake != Clock::time_point::max()) {
+          const auto left =
+              std::chrono::floor<std::chrono::milliseconds>(wake - Clock::now() - kPollSpin);
+          if (left.count() <= 0 && node.waits_for_clock()) {
+            Pacer::sleep_until(wake);
+            continue;
+          }
+          slice = std::max(Clock::duration::zero(), std::min(slice, Clock::duration(left)));
+        }
+        poll(slice, ready);
+        if (slice == Clock::duration::zero()) std::this_thread::sleep_for(kPollSpin / 6);
         const auto now = Clock::now();
         check_peers(now);
+        // Waiting for a deadline is not waiting for a peer: no repeat or NACK is due.
+        if (node.waits_for_clock()) idle_since = now;
         service(now, now - idle_since);
       }
     }

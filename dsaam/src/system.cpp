@@ -40,6 +40,7 @@ struct System::Running {
   RunOptions options;
   RunControl control;
   std::unique_ptr<ThreadGroup> group;
+  std::unique_ptr<Pacer> pacer;
   std::chrono::steady_clock::time_point t0;
 };
 
@@ -102,6 +103,11 @@ void System::start(const RunOptions& options, Transport* transport) {
   }
   r.control.wait = options.wait;
   r.control.nodes = r.nodes;
+  if (options.pacing.on()) {
+    // The threads start well within a millisecond; an event due before would be late.
+    r.pacer = std::make_unique<Pacer>(options.pacing, Pacer::realtime_now_ns() + 1000000);
+    for (Node* n : r.nodes) n->set_pacer(r.pacer.get());
+  }
   r.t0 = std::chrono::steady_clock::now();
   if (options.executor == Executor::kThreads)
     r.group = std::make_unique<ThreadGroup>(automatic, r.control, options.cpus);
@@ -137,6 +143,13 @@ RunStats System::join() {
   for (Node* n : r.nodes) {
     stats.messages += n->emitted();
     stats.queue_entries += n->queue_entries();
+    stats.dropped += n->dropped();
+  }
+  if (r.pacer) {
+    stats.timing.factor = r.pacer->factor();
+    stats.timing.epoch_realtime_ns = r.pacer->epoch_realtime_ns();
+    stats.timing.late_threshold_s = r.pacer->options().late_threshold_s;
+    for (Node* n : r.nodes) stats.timing.nodes.push_back(n->timing());
   }
   return stats;
 }

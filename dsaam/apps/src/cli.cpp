@@ -13,6 +13,7 @@
 #include <cstdio>
 #include <cstring>
 #include <deque>
+#include <fstream>
 #include <functional>
 #include <iostream>
 #include <map>
@@ -119,6 +120,10 @@ struct Options {
   WaitPolicy wait;
   std::string cpus;
   PeerOptions timing;  // of every transport of one node per process
+  // Real-time mode, as given (checked by pacing()).
+  std::string realtime, late_policy = "block";
+  std::int64_t late_tolerance_us = 0;
+  std::string timing_json;  // where to write the timing of a paced run, if anywhere
   // The settings of each transport of one node per process, in the registry's order.
   std::vector<std::pair<std::string, std::unique_ptr<TransportConfig>>> configs;
 
@@ -130,6 +135,88 @@ struct Options {
                              or_list(transports().names(&TransportEntry::per_process)));
   }
 };
+
+// The pacing of the command line: off without --realtime. @throws std::invalid_argument
+// naming the option and its value.
+PacingOptions pacing(const Options& o) {
+  PacingOptions p;
+  if (!o.realtime.empty()) p.factor = parse_pacing_factor(o.realtime, "--realtime");
+  parse_late_policy(o.late_policy, "--late-policy");
+  if (o.late_tolerance_us < 0)
+    throw std::invalid_argument("--late-tolerance-us " + std::to_string(o.late_tolerance_us) +
+                                ": expected >= 0");
+  return p;
+}
+
+// The late policy of the command line, given to every input of `node`.
+void set_late_policy(Node& node, const Options& o) {
+  node.set_late_policy(parse_late_policy(o.late_policy),
+                       std::chrono::microseconds(o.late_tolerance_us));
+}
+
+// The command-line arguments that give this run's pacing to a node process.
+std::vector<std::string> pacing_arguments(const Options& o) {
+  if (o.realtime.empty()) return {};
+  return {"--realtime",          o.realtime,
+          "--late-policy",       o.late_policy,
+          "--late-tolerance-us", std::to_string(o.late_tolerance_us)};
+}
+
+// A node process's timing as lines its parent reads back (timing_node, timing_flow).
+std::string timing_lines(const NodeTiming& n, const TimingStats& run) {
+  std::ostringstream os;
+  char factor[64];
+  std::snprintf(factor, sizeof factor, "%a", run.factor);
+  os << "timing_node " << n.node << " " << n.started << " " << n.first_event_ns << " "
+     << n.first_lateness_ns << " " << n.last_event_ns << " " << run.epoch_realtime_ns << " "
+     << factor << " " << run.late_threshold_s << "\n";
+  for (const auto& f : n.flows)
+    os << "timing_flow " << n.node << " " << f.flow << " " << (f.output ? "out" : "in") << " "
+       << f.on_time << " " << f.late << " " << f.dropped << " " << f.dropped_max_ns << " "
+       << f.lateness.to_text() << "\n";
+  return os.str();
+}
+
+// Reads a line of timing_lines() into `stats`; false if it is not one.
+bool read_timing_line(const std::string& line, TimingStats& stats) {
+  std::istringstream is(line);
+  std::string kind, node;
+  is >> kind >> node;
+  if (kind == "timing_node") {
+    NodeTiming n;
+    n.node = node;
+    std::string factor;
+    if (!(is >> n.started >> n.first_event_ns >> n.first_lateness_ns >> n.last_event_ns >>
+          stats.epoch_realtime_ns >> factor >> stats.late_threshold_s))
+      throw std::runtime_error("malformed timing line from a node process: " + line);
+    stats.factor = std::strtod(factor.c_str(), nullptr);
+    stats.nodes.push_back(n);
+    return true;
+  }
+  if (kind == "timing_flow") {
+    FlowTiming f;
+    std::string dir, hist;
+    if (stats.nodes.empty() || stats.nodes.back().node != node ||
+        !(is >> f.flow >> dir >> f.on_time >> f.late >> f.dropped >> f.dropped_max_ns) ||
+        !std::getline(is, hist) || !f.lateness.from_text(hist))
+      throw std::runtime_error("malformed timing line from a node process: " + line);
+    f.output = dir == "out";
+    stats.nodes.back().flows.push_back(std::move(f));
+    return true;
+  }
+  return false;
+}
+
+// The end of a paced run: its timing summary, and its JSON where asked.
+void report_timing(const TimingStats& timing, const Options& o) {
+  if (timing.factor <= 0) return;
+  std::cout << timing.summary();
+  std::cout.flush();
+  if (o.timing_json.empty()) return;
+  std::ofstream out(o.timing_json);
+  out << timing.to_json();
+  if (!out) throw std::runtime_error("--timing-json " + o.timing_json + ": cannot write it");
+}
 
 std::vector<int> parse_cpus(const std::string& list) {
   std::vector<int> cpus;
@@ -154,6 +241,7 @@ struct Totals {
   std::uint64_t messages = 0, queue_entries = 0;
   std::vector<std::vector<std::string>> lines;  // per node
   std::string transport_stats;
+  TimingStats timing;
 };
 
 // ---------------------------------------------------------------- in process
@@ -161,8 +249,13 @@ struct Totals {
 Totals run_inproc(Workload& w, const Options& o) {
   System sys;
   const auto names = w.node_names();
-  for (std::size_t i = 0; i < names.size(); ++i) w.declare(sys.add_node(names[i]), i);
+  for (std::size_t i = 0; i < names.size(); ++i) {
+    Node& n = sys.add_node(names[i]);
+    w.declare(n, i);
+    set_late_policy(n, o);
+  }
   RunOptions ro;
+  ro.pacing = pacing(o);
   ro.stop = w.stop();
   ro.executor = parse_executor(o.executor);
   ro.wait = o.wait;
@@ -176,6 +269,7 @@ Totals run_inproc(Workload& w, const Options& o) {
   t.sys_s = c1.sys_s - c0.sys_s;
   t.messages = st.messages;
   t.queue_entries = st.queue_entries;
+  t.timing = st.timing;
   for (std::size_t i = 0; i < names.size(); ++i) t.lines.push_back(w.result(i, *sys.nodes()[i]));
   return t;
 }
@@ -190,7 +284,7 @@ struct OneNode {
   std::size_t me = 0;
 };
 
-OneNode declare_all(Workload& w, const std::string& name) {
+OneNode declare_all(Workload& w, const std::string& name, const Options& o) {
   const auto names = w.node_names();
   OneNode one;
   one.me = names.size();
@@ -198,6 +292,7 @@ OneNode declare_all(Workload& w, const std::string& name) {
   for (std::size_t i = 0; i < names.size(); ++i) {
     one.nodes.emplace_back(names[i]);
     w.declare(one.nodes.back(), i);
+    set_late_policy(one.nodes.back(), o);
     one.nodes.back().declare(b);
     if (names[i] == name) one.me = i;
   }
@@ -215,8 +310,10 @@ void print_counters(const std::vector<Counter>& counters) {
 // node's result lines, then its stats line (the run's wall time and the transport's
 // counters, summed by `run`/`planets`) and the cost of this process (all its threads).
 int run_node(Workload& w, const std::string& name, const Options& o) {
-  const std::unique_ptr<PeerTransport> tr = o.config().make(name, o.timing);
-  OneNode one = declare_all(w, name);
+  PeerOptions timing = o.timing;
+  timing.pacing = pacing(o);
+  const std::unique_ptr<PeerTransport> tr = o.config().make(name, timing);
+  OneNode one = declare_all(w, name, o);
   tr->connect(one.topo);
   Node& node = one.nodes[one.me];
   node.attach(one.topo, *tr, w.stop());
@@ -233,6 +330,15 @@ int run_node(Workload& w, const std::string& name, const Options& o) {
               c.sys_s);
   print_counters(tr->process_counters());
   std::fflush(stdout);
+  if (const Pacer* p = tr->pacer()) {
+    TimingStats ts;
+    ts.factor = p->factor();
+    ts.epoch_realtime_ns = p->epoch_realtime_ns();
+    ts.late_threshold_s = p->options().late_threshold_s;
+    ts.nodes.push_back(node.timing());
+    std::cout << timing_lines(node.timing(), ts);
+    report_timing(ts, o);
+  }
   return 0;
 }
 
@@ -273,6 +379,8 @@ Totals run_processes(Workload& w, const std::vector<std::string>& workload_args,
       const auto a = arguments(opt);
       args.insert(args.end(), a.begin(), a.end());
     }
+    const auto paced = pacing_arguments(o);
+    args.insert(args.end(), paced.begin(), paced.end());
     int pipefd[2];
     if (pipe(pipefd) != 0) throw std::runtime_error("pipe failed");
     const pid_t pid = fork();
@@ -344,6 +452,8 @@ Totals run_processes(Workload& w, const std::vector<std::string>& workload_args,
         }
       } else if (l.rfind(o.transport + "_process ", 0) == 0) {
         per_process += l + "\n";
+      } else if (read_timing_line(l, t.timing) || l.rfind("timing: ", 0) == 0) {
+        // the node's timing, gathered here; its own summary of it
       } else {
         lines.push_back(l);
       }
@@ -401,6 +511,15 @@ int main(int argc, char** argv) {
     for (const auto& [name, config] : o.configs)
       for (const auto& opt : config->options()) add_transport_option(*sub, opt);
     for (const auto& opt : peer_timing_options(o.timing)) add_transport_option(*sub, opt);
+    sub->add_option("--realtime", o.realtime,
+                    "pace simulation time to wall time: FACTOR > 0 (1 real time, 0.5 half "
+                    "speed, 4 four times faster; [us] of simulation per [us] of wall time)");
+    sub->add_option("--late-policy", o.late_policy,
+                    "paced runs: block (wait for late messages) or drop_late (skip a message "
+                    "not there by its deadline + --late-tolerance-us)");
+    sub->add_option("--late-tolerance-us", o.late_tolerance_us,
+                    "[us] drop_late: how long after its deadline a message is awaited");
+    sub->add_option("--timing-json", o.timing_json, "paced runs: write the timing as JSON here");
   };
 
   std::string topo_path;
@@ -441,6 +560,7 @@ int main(int argc, char** argv) {
   const std::string exe = self_exe();
   const bool is_skyobs = exe.substr(exe.rfind('/') + 1) == "skyobs";  // else the dsaam binary
   try {
+    pacing(o);  // bad pacing options fail before anything starts
     if (*gen) {
       GenerateOptions go;
       go.stop = gen_stop;
@@ -466,6 +586,8 @@ int main(int argc, char** argv) {
       std::printf("total messages=%" PRIu64 " queue_entries=%" PRIu64
                   " wall_s=%.3f messages/s=%.0f\n",
                   t.messages, t.queue_entries, t.wall_s, rate(t));
+      std::fflush(stdout);
+      report_timing(t.timing, o);
       return 0;
     }
     if (*planets) {
@@ -491,6 +613,8 @@ int main(int argc, char** argv) {
       std::printf("messages: %" PRIu64 " queue_entries: %" PRIu64 "\n", t.messages,
                   t.queue_entries);
       std::printf("messages/s: %.0f\n", rate(t));
+      std::fflush(stdout);
+      report_timing(t.timing, o);
       return 0;
     }
   } catch (const std::exception& e) {

@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: MIT
 #pragma once
 
+#include <chrono>
 #include <cstddef>
 #include <cstdint>
 #include <functional>
@@ -11,9 +12,11 @@
 #include "dsaam/codec.hpp"
 #include "dsaam/error.hpp"
 #include "dsaam/message.hpp"
+#include "dsaam/pacing.hpp"
 #include "dsaam/signal.hpp"
 #include "dsaam/tap.hpp"
 #include "dsaam/time.hpp"
+#include "dsaam/timing.hpp"
 #include "dsaam/topology.hpp"
 #include "dsaam/transport.hpp"
 
@@ -29,6 +32,11 @@ struct OutputOptions {
 /// Options of an input (a flow this node consumes).
 struct InputOptions {
   std::size_t queue = 0;  ///< [messages] buffer size; 0 takes the node's default
+  /// What to do in a paced run with a message that is not there when the node needs it
+  /// (see Node, "Late messages"). Without pacing every input blocks.
+  LatePolicy late = LatePolicy::kBlock;
+  /// [us of wall time] drop_late: how long after its deadline a message is still awaited.
+  std::chrono::microseconds late_tolerance{0};
 };
 
 /// Builds the message of timestamp `t` into `msg` and returns the flow's next timestamp
@@ -68,6 +76,29 @@ struct RunControl;
 /// outputs are emitted — rules 1-3 of thesis 2.3 with the observation flows of 2.6.2.
 /// Rule 4 (no message lost) is the transport's: a full sink buffer blocks the source.
 /// Events at or after the stop time are never performed; the node then finishes.
+///
+/// Pacing (set_pacer(), PacingOptions). In a paced run the node performs no event of
+/// timestamp t before the deadline `epoch + t / factor`; the order of events and what the
+/// callbacks see do not change, only when they run. Each event's lateness (wall time when
+/// performed minus deadline) goes into timing(); a node whose events are more than
+/// behind_threshold_s late is named on stderr, at most once per warn_period_s.
+///
+/// Late messages (InputOptions::late). Under kBlock an input waits for its message, however
+/// late. Under kDropLate, in a paced run, when the input's event is due and its message m
+/// of timestamp T is not in the buffer by deadline(T) + tolerance, m is skipped: counted as
+/// dropped, logged the first time on the flow, discarded (never consumed) when it arrives,
+/// and the input's T becomes m's `next`. Until m arrives that next is unknown, so the input
+/// stands for messages that may still come in time: it holds back an event e = (t, class)
+/// only until every message that would have to be consumed before e is past its deadline
+/// plus the tolerance, i.e. until deadline(t - 1) + tolerance (deadline(t) + tolerance for an
+/// observation output, which follows the inputs of its own timestamp). The rules of
+/// consumption order are kept: a message whose timestamp the node has already passed (it
+/// emitted or consumed later, or observed at the same time) is dropped too, never consumed
+/// out of order. Buffers stay bounded: the source is never blocked by a skipped message,
+/// since it is discarded as soon as it arrives, also after the node's last event (the node
+/// finishes once every message before the stop time arrived or was skipped). What is lost
+/// is rule 4 and repeatability: a run that drops a message depends on the wall clock. A
+/// paced run in which nothing is dropped gives the bits of an unpaced run.
 ///
 /// @code
 ///   dsaam::Node& b = system.add_node("b");
@@ -135,6 +166,22 @@ class Node {
     });
   }
 
+  /// Sets the late policy and tolerance of every input declared so far (e.g. from a command
+  /// line, over the workload's own InputOptions). It changes no topology.
+  void set_late_policy(LatePolicy policy, std::chrono::microseconds tolerance);
+
+  /// Paces this node's events by `pacer` (see Pacing above), or not when null. Call after
+  /// attach() and before the first run(); `pacer` outlives the run. Resets timing().
+  void set_pacer(const Pacer* pacer);
+  /// The node's timing in a paced run (empty flows otherwise).
+  const NodeTiming& timing() const { return timing_; }
+  /// When a blocked node becomes ready by the clock alone (a deadline, or the end of a
+  /// drop_late input's tolerance); time_point::max() when only a message or buffer space
+  /// can unblock it. Executors sleep until then (Pacer::sleep_until) or until signalled.
+  Pacer::Clock::time_point wake_time() const { return wake_; }
+  /// True when the node waits for the deadline of its next event, and for nothing else.
+  bool waits_for_clock() const { return blocked_.clock; }
+
   /// Hands every message this node emits on its output `flow` to `tap` as well (a passive
   /// observer; see Tap). @throws TopologyError if the node does not publish `flow`.
   void add_tap(const std::string& flow, Tap& tap);
@@ -162,6 +209,8 @@ class Node {
   Time time() const { return time_; }
   std::uint64_t consumed() const { return consumed_; }
   std::uint64_t emitted() const { return emitted_; }
+  /// Messages skipped by drop_late inputs.
+  std::uint64_t dropped() const { return dropped_; }
   /// [entries] messages emitted times their number of sinks.
   std::uint64_t queue_entries() const { return queue_entries_; }
   bool finished() const { return finished_; }
@@ -195,12 +244,17 @@ class Node {
     Time next_t = 0;
     std::uint64_t seq = 0;
     std::unique_ptr<InputPort> port;
+    LatePolicy late = LatePolicy::kBlock;
+    std::chrono::nanoseconds tolerance{0};
+    bool missing = false;  // drop_late: message #seq skipped, not arrived; next_t unknown
   };
   enum class Kind { kNone, kOutput, kInput };
   struct Event {
     Kind kind = Kind::kNone;
     std::size_t index = 0;
+    bool clock = false;  // blocked until wake_ (a deadline)
   };
+  using Clock = Pacer::Clock;
 
   void add_output(const std::string& flow, const Codec& codec, OutputOptions options,
                   ProduceFn produce);
@@ -210,6 +264,15 @@ class Node {
   void stage(std::size_t index, std::shared_ptr<const void> payload, Time next);
   bool emit(Output& out);   // false: blocked
   bool consume(Input& in);  // false: blocked
+  RunStatus run_paced();
+  Event select_paced(Clock::time_point now, Clock::time_point* wake) const;
+  void check_message(const Input& in, const Message& m) const;
+  bool passed(const Input& in, std::size_t index) const;
+  void skip(Input& in, std::size_t index, Clock::time_point now, Clock::time_point deadline,
+            const char* how);
+  void discard_arrivals(Clock::time_point now);
+  void record(FlowTiming& flow, Time t, Clock::time_point deadline, Clock::time_point now);
+  void summarise_drops();
 
   std::string name_;
   std::size_t default_queue_;
@@ -225,7 +288,17 @@ class Node {
   std::uint64_t consumed_ = 0;
   std::uint64_t emitted_ = 0;
   std::uint64_t queue_entries_ = 0;
+  std::uint64_t dropped_ = 0;
+  int last_cls_ = -1;  // class of the last event performed (0, 1, 2; -1 before any)
   Signal signal_;
+  // Pacing.
+  const Pacer* pacer_ = nullptr;
+  NodeTiming timing_;
+  Clock::time_point wake_ = Clock::time_point::max();
+  Clock::time_point next_warning_{};
+  std::uint64_t behind_ = 0;  // events late beyond behind_threshold_s since the last warning
+  std::int64_t late_ns_ = 0, behind_ns_ = 0;
+  Clock::duration warn_period_{};
 };
 
 }  // namespace dsaam

@@ -17,6 +17,7 @@
 
 #include "dsaam/message.hpp"
 #include "dsaam/node.hpp"
+#include "dsaam/pacing.hpp"
 #include "dsaam/signal.hpp"
 #include "dsaam/topology.hpp"
 #include "dsaam/transport.hpp"
@@ -37,6 +38,9 @@ struct PeerOptions {
   double start_timeout_s = 10.0;  ///< [s] wait for every peer at start
   double peer_timeout_s = 5.0;    ///< [s] a running peer silent this long has died
   double hello_period_s = 0.05;   ///< [s] presence period
+  /// Real-time mode (off by default). Every process of a run must pace alike: a peer with
+  /// another factor is refused at the start barrier.
+  PacingOptions pacing;
 };
 
 /// When a sink tells its source how many messages it has consumed (a credit). Any policy
@@ -151,6 +155,17 @@ struct PeerMedium {
 /// until every sink has received everything it sent and every source has finished (they
 /// may still need its credits), then says it is done.
 ///
+/// Synchronous start (a paced run, PeerOptions::pacing). Every presence carries the node's
+/// pacing factor and, once it is matched, the CLOCK_REALTIME instant it became so (in the
+/// presence's reason text, which is otherwise empty before an abort, so no medium's wire
+/// type changes). A paced node waits at the barrier for every node of the topology, not only
+/// its peers, and takes as the epoch (the wall time of simulation time 0) the latest of
+/// those instants plus start_margin_s: the instant of the last node to become ready. Each
+/// node's instant is fixed once sent, and no node leaves the barrier before it has heard
+/// every one, so all agree on the same value; the margin lets the last node's presence
+/// reach every process before the epoch. A peer that paces at another factor (or not at
+/// all) is refused, as one of another topology is.
+///
 /// Threads: the node's thread runs run(), the ports and every hook but announce() and
 /// tick(), which the presence thread calls; reject() and fail() may be called from any
 /// thread.
@@ -175,6 +190,8 @@ class PeerTransport : public Transport {
 
   /// The node this process hosts.
   const std::string& node_name() const { return node_; }
+  /// The pacer of a paced run, once run() has passed the start barrier; null otherwise.
+  const Pacer* pacer() const { return pacer_.get(); }
   /// Figures of this process for the run's report, summed over the processes of a run.
   virtual std::vector<Counter> counters() const = 0;
   /// Figures of this process shown per process.
@@ -275,6 +292,7 @@ class PeerTransport : public Transport {
     bool seen = false;
     PeerPhase phase = PeerPhase::kWaiting;
     Clock::time_point last_heard;
+    std::int64_t ready_ns = 0;  // [ns, CLOCK_REALTIME] when it was matched; 0: not heard
   };
 
   bool try_send(PeerOutput& out, const Message& m);
@@ -284,6 +302,8 @@ class PeerTransport : public Transport {
   bool sources_done();
   void presence_loop();
   void say_goodbye();
+  std::string pacing_note() const;
+  void mark_ready();
 
   std::string node_;
   PeerOptions options_;
@@ -297,6 +317,9 @@ class PeerTransport : public Transport {
   std::atomic<PeerPhase> phase_{PeerPhase::kWaiting};
   std::atomic<Time> time_{0};
   std::atomic<std::uint64_t> data_sent_{0}, rejected_{0}, max_buffered_{0};
+  std::atomic<std::int64_t> ready_ns_{0};  // [ns, CLOCK_REALTIME] when this node was matched
+  std::int64_t epoch_ns_ = 0;              // [ns, CLOCK_REALTIME] the agreed epoch
+  std::unique_ptr<Pacer> pacer_;
 
   mutable std::mutex mu_;  // peers_, error_, reason_, reject_logged_
   std::map<std::string, Peer> peers_;

@@ -9,7 +9,9 @@
 
 #include "dsaam/executor.hpp"
 #include "dsaam/node.hpp"
+#include "dsaam/pacing.hpp"
 #include "dsaam/tap.hpp"
+#include "dsaam/timing.hpp"
 #include "dsaam/topology.hpp"
 #include "dsaam/transport.hpp"
 
@@ -21,6 +23,9 @@ struct RunOptions {
   Executor executor = Executor::kThreads;
   WaitPolicy wait;
   std::vector<int> cpus;  ///< optional pinning, see execute()
+  /// Real-time mode: off by default (as fast as possible). When on, the epoch (simulation
+  /// time 0) is 1 ms after start().
+  PacingOptions pacing;
 };
 
 /// Figures of a run. Wall time is for reports only; no result depends on it.
@@ -28,6 +33,8 @@ struct RunStats {
   double wall_s = 0;
   std::uint64_t messages = 0;       ///< messages emitted (unique)
   std::uint64_t queue_entries = 0;  ///< messages times sinks
+  std::uint64_t dropped = 0;        ///< messages skipped by drop_late inputs
+  TimingStats timing;               ///< a paced run's timing (factor 0 when not paced)
 };
 
 /// A whole DSAAM system in one process: declare nodes and their flows, then run it over

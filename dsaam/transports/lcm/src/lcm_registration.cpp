@@ -33,6 +33,7 @@ class LcmConfig final : public TransportConfig {
     o.start_timeout_s = timing.start_timeout_s;
     o.peer_timeout_s = timing.peer_timeout_s;
     o.hello_period_s = timing.hello_period_s;
+    o.pacing = timing.pacing;
     return std::make_unique<LcmTransport>(node, o);
   }
 

@@ -111,9 +111,10 @@ PeerMedium ros_medium(const RosOptions& o) {
 }  // namespace
 
 RosTransport::RosTransport(std::string node, RosOptions options)
-    : PeerTransport(std::move(node),
-                    {options.start_timeout_s, options.peer_timeout_s, options.hello_period_s},
-                    ros_medium(options)),
+    : PeerTransport(
+          std::move(node),
+          {options.start_timeout_s, options.peer_timeout_s, options.hello_period_s, options.pacing},
+          ros_medium(options)),
       opt_(std::move(options)) {
   const std::string& me = this->node();
   if (!valid_namespace(opt_.ns))

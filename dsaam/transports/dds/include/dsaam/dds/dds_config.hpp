@@ -5,6 +5,8 @@
 #include <string>
 #include <vector>
 
+#include "dsaam/pacing.hpp"
+
 namespace dsaam::dds {
 
 /// Where and how a DDS node talks. The defaults keep every packet on this host: the
@@ -22,6 +24,7 @@ struct DdsOptions {
   double start_timeout_s = 10.0;  ///< [s] wait for every peer at start
   double peer_timeout_s = 5.0;    ///< [s] a running peer silent this long has died
   double hello_period_s = 0.05;   ///< [s] presence period
+  PacingOptions pacing;           ///< real-time mode (PeerOptions::pacing)
 };
 
 /// The Cyclone DDS configuration (XML, for dds_create_domain) of `options`: the named

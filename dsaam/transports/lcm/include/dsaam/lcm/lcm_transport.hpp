@@ -29,6 +29,7 @@ struct LcmOptions {
   double start_timeout_s = 10.0;  ///< [s] wait for every peer at start
   double peer_timeout_s = 5.0;    ///< [s] a running peer silent this long has died
   double hello_period_s = 0.05;   ///< [s] presence broadcast period
+  PacingOptions pacing;           ///< real-time mode (PeerOptions::pacing)
   double nack_delay_s = 0.003;    ///< [s] idle time before a waiting sink asks again
   FaultOptions faults;            ///< injected on every datagram this process sends
 };
