@@ -20,11 +20,13 @@ double parse_pacing_factor(const std::string& text, const std::string& option) {
   char* end = nullptr;
   const double f = std::strtod(text.c_str(), &end);
   if (text.empty() || end == text.c_str() || *end != '\0')
-    throw std::invalid_argument(why + ": not a number (expected a pacing factor > 0, e.g. 1 "
-                                      "for real time, 0.5 for half speed)");
+    throw std::invalid_argument(why +
+                                ": not a number (expected a pacing factor > 0, e.g. 1 "
+                                "for real time, 0.5 for half speed)");
   if (!(f > 0) || !std::isfinite(f))
-    throw std::invalid_argument(why + ": expected a pacing factor > 0 (1 is real time, 0.5 "
-                                      "half speed, 4 four times faster)");
+    throw std::invalid_argument(why +
+                                ": expected a pacing factor > 0 (1 is real time, 0.5 "
+                                "half speed, 4 four times faster)");
   return f;
 }
 
@@ -39,8 +41,9 @@ std::string pacing_factor_text(double factor) {
 LatePolicy parse_late_policy(const std::string& text, const std::string& option) {
   if (text == "block") return LatePolicy::kBlock;
   if (text == "drop_late") return LatePolicy::kDropLate;
-  throw std::invalid_argument(option + " '" + text + "': unknown late policy (expected block or "
-                                                     "drop_late)");
+  throw std::invalid_argument(option + " '" + text +
+                              "': unknown late policy (expected block or "
+                              "drop_late)");
 }
 
 const char* to_string(LatePolicy policy) {
@@ -66,10 +69,10 @@ Pacer::Pacer(const PacingOptions& options, std::int64_t epoch_realtime_ns)
 
 Pacer::Clock::time_point Pacer::deadline(Time t) const {
   // Exact in integers at factor 1; otherwise a double, exact to the nanosecond for 100 days.
-  const std::int64_t ns = options_.factor == 1.0
-                              ? t * 1000
-                              : static_cast<std::int64_t>(std::llround(static_cast<double>(t) *
-                                                                       ns_per_tick_));
+  const std::int64_t ns =
+      options_.factor == 1.0
+          ? t * 1000
+          : static_cast<std::int64_t>(std::llround(static_cast<double>(t) * ns_per_tick_));
   return epoch_ + std::chrono::nanoseconds(ns);
 }
 

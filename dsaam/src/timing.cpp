@@ -197,7 +197,8 @@ FlowTiming TimingStats::total(bool output) const {
 }
 
 std::int64_t TimingStats::start_skew_ns() const {
-  std::int64_t lo = std::numeric_limits<std::int64_t>::max(), hi = std::numeric_limits<std::int64_t>::min();
+  std::int64_t lo = std::numeric_limits<std::int64_t>::max(),
+               hi = std::numeric_limits<std::int64_t>::min();
   int n = 0;
   for (const auto& node : nodes) {
     if (!node.started) continue;

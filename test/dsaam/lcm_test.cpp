@@ -290,4 +290,81 @@ TEST(LcmLoggerTest, LcmLoggerRecordsEveryFlowDecodableAsItsType) {
   }
 }
 
+// Real-time mode between processes: a paced run of a generated topology (its times scaled
+// to milliseconds, so that pacing sets the pace) gives the results of the unpaced run in
+// one process, takes at least its span over the factor, and its processes agree on one
+// epoch: the start skew is printed (a figure, not asserted).
+TEST(LcmRealtimeTest, PacedRunGivesTheUnpacedResultsAndStartsTogether) {
+  constexpr double kFactor = 20;
+  dsaam::apps::GenerateOptions g;
+  g.max_nodes = 4;
+  g.stop = 1000;
+  dsaam::apps::TopologySpec spec = dsaam::apps::generate_topology(17, g);
+  spec.stop *= 1000;
+  for (auto& f : spec.flows) {
+    f.start *= 1000;
+    for (auto& p : f.periods) p *= 1000;
+  }
+  const std::string topo = ::testing::TempDir() + "/lcm_paced.yaml";
+  std::ofstream(topo) << dsaam::apps::to_yaml(spec);
+  const auto [rc0, ref] = sh(kBin + " dsaam run " + topo + " --executor single");
+  ASSERT_EQ(rc0, 0) << ref;
+  const auto [rc1, paced] = sh(kBin + " dsaam run " + topo + " --transport lcm --lcm-url '" +
+                               url() + "' --realtime " + std::to_string(kFactor));
+  ASSERT_EQ(rc1, 0) << paced;
+  EXPECT_EQ(results(paced), results(ref));
+  EXPECT_THAT(paced,
+              ::testing::ContainsRegex("timing: emitted on_time=[0-9]+ late=[0-9]+ dropped=0"));
+  const auto skew = paced.find("timing: start skew");
+  ASSERT_NE(skew, std::string::npos) << paced;
+  std::cout << paced.substr(skew, paced.find('\n', skew) - skew) << "\n";
+  // Every process waited for its last deadline, at the latest timestamp of its node.
+  dsaam::Time last = 0;
+  std::istringstream lines(ref);
+  for (std::string l; std::getline(lines, l);)
+    if (l.rfind("node ", 0) == 0)
+      last = std::max<dsaam::Time>(last, std::stoll(l.substr(l.find(" t=") + 3)));
+  const auto wall = paced.find("processes_wall_s=");
+  ASSERT_NE(wall, std::string::npos);
+  EXPECT_GE(std::stod(paced.substr(wall + 17)), static_cast<double>(last) * 1e-6 / kFactor);
+  EXPECT_GT(last, 500000);
+}
+
+// Processes that pace differently are refused at the start barrier, naming what differs.
+TEST(LcmRealtimeTest, PeerThatPacesOtherwiseIsRefusedAtTheBarrier) {
+  const std::string topo = ::testing::TempDir() + "/lcm_two.yaml";
+  std::ofstream(topo) << "stop: 100000\nnodes: [{name: a}, {name: b}]\nflows:\n"
+                         "  - {name: a/x, from: a, to: [b], period: 1000}\n"
+                         "  - {name: b/x, from: b, to: [a], period: 1000}\n";
+  // Whichever process hears the other first refuses it; the other hears it abort.
+  for (const auto& [pa, pb, says] : std::vector<std::array<std::string, 3>>{
+           {"1", "2",
+            "peer 'b' paces at realtime factor 2 but this node at 1|peer 'a' paces at "
+            "realtime factor 1 but this node at 2"},
+           {"1", "",
+            "peer 'b' paces at realtime factor off but this node at 1|peer 'a' paces at "
+            "realtime factor 1 but this node at off"}}) {
+    const std::string u = url();
+    auto args = [&](const char* n, const std::string& factor) {
+      std::vector<std::string> a{kBin, "dsaam",           "node", n,
+                                 topo, "--transport",     "lcm",  "--lcm-url",
+                                 u,    "--start-timeout", "5"};
+      if (!factor.empty()) a.insert(a.end(), {"--realtime", factor});
+      return a;
+    };
+    const std::string out_a = ::testing::TempDir() + "/lcm_pace_a.out";
+    const std::string out_b = ::testing::TempDir() + "/lcm_pace_b.out";
+    const pid_t a = spawn(args("a", pa), out_a);
+    const pid_t b = spawn(args("b", pb), out_b);
+    int sa = 0, sb = 0;
+    waitpid(a, &sa, 0);
+    waitpid(b, &sb, 0);
+    EXPECT_NE(WEXITSTATUS(sa), 0);
+    EXPECT_NE(WEXITSTATUS(sb), 0);
+    const std::string both = slurp(out_a) + slurp(out_b);
+    EXPECT_THAT(both, ::testing::ContainsRegex(says));
+    EXPECT_THAT(both, HasSubstr("every process of a run must pace alike (--realtime)"));
+  }
+}
+
 }  // namespace

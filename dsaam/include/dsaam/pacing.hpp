@@ -51,8 +51,7 @@ enum class LatePolicy {
 };
 
 /// "block" or "drop_late". @throws std::invalid_argument naming `option` and the value.
-LatePolicy parse_late_policy(const std::string& text,
-                             const std::string& option = "--late-policy");
+LatePolicy parse_late_policy(const std::string& text, const std::string& option = "--late-policy");
 const char* to_string(LatePolicy policy);
 
 /// The wall clock of a paced run: its epoch and the deadline of each timestamp. Agreed on

@@ -39,10 +39,10 @@ class LatenessHistogram {
 /// inputs' consumptions against their deadlines.
 struct FlowTiming {
   std::string flow;
-  bool output = false;  ///< true: this node emits it; false: this node consumes it
-  std::uint64_t on_time = 0;  ///< performed at most late_threshold after the deadline
-  std::uint64_t late = 0;     ///< performed later than that
-  std::uint64_t dropped = 0;  ///< skipped by an input's drop_late policy (never consumed)
+  bool output = false;              ///< true: this node emits it; false: this node consumes it
+  std::uint64_t on_time = 0;        ///< performed at most late_threshold after the deadline
+  std::uint64_t late = 0;           ///< performed later than that
+  std::uint64_t dropped = 0;        ///< skipped by an input's drop_late policy (never consumed)
   std::int64_t dropped_max_ns = 0;  ///< [ns] largest lateness seen of a dropped message
   LatenessHistogram lateness;       ///< [ns] of every performed event
 };
@@ -60,7 +60,7 @@ struct NodeTiming {
 
 /// The timing of a paced run: every node's, with what they share.
 struct TimingStats {
-  double factor = 0;  ///< 0: the run was not paced (then nothing else is filled)
+  double factor = 0;                   ///< 0: the run was not paced (then nothing else is filled)
   std::int64_t epoch_realtime_ns = 0;  ///< [ns since the Unix epoch] simulation time 0
   double late_threshold_s = 0;         ///< [s] on time / late boundary
   std::vector<NodeTiming> nodes;
