@@ -394,6 +394,24 @@ TEST(DdsCliTest, RunAndPlanetsPrintTheInProcessLines) {
   EXPECT_THAT(result_lines(dds2), HasSubstr("node n0 "));
 }
 
+// A paced run over this transport: the unpaced state, its timing, and at least its span over
+// the factor in wall time (2000 ticks at 0.02: 0.1 s).
+TEST(DdsCliTest, PacedPlanetsGiveTheUnpacedStateAndTheirTiming) {
+  const std::string bin = SKYOBS_BIN;
+  const auto [rc0, ref] = sh(bin + " dsaam planets --stop 2000 --executor single");
+  ASSERT_EQ(rc0, 0) << ref;
+  const auto [rc1, paced] = sh(
+      bin + " dsaam planets --stop 2000 --realtime 0.02 --transport dds --dds-domain " + domain());
+  ASSERT_EQ(rc1, 0) << paced;
+  EXPECT_EQ(result_lines(paced), result_lines(ref));
+  EXPECT_THAT(paced,
+              ::testing::ContainsRegex("timing: emitted on_time=[0-9]+ late=[0-9]+ dropped=0"));
+  EXPECT_THAT(paced, HasSubstr("timing: start skew"));
+  const auto wall = paced.find("processes_wall_s=");
+  ASSERT_NE(wall, std::string::npos) << paced;
+  EXPECT_GE(std::stod(paced.substr(wall + 17)), 1999e-6 / 0.02);
+}
+
 TEST(DdsConfigTest, LoopbackUnicastByDefault) {
   const std::string x = dsaam::dds::cyclone_config({});
   EXPECT_THAT(x, HasSubstr("<NetworkInterface name=\"lo\"/>"));

@@ -119,8 +119,8 @@ TEST(RealtimeTest, PlanetsKeepTheirDigestWhenPaced) {
     std::vector<dsaam::apps::PlanetState> states(4);
     for (std::size_t i = 0; i < 4; ++i)
       dsaam::apps::declare_planet_node(
-          sys.add_node(dsaam::apps::body_name(dsaam::apps::kBodies[i])), dsaam::apps::kBodies[i],
-          3, states[i]);
+          sys.add_node(dsaam::apps::body_name(dsaam::apps::kBodies[i])), dsaam::apps::kBodies[i], 3,
+          states[i]);
     dsaam::RunOptions o;
     o.stop = 100000;
     o.executor = executor;
@@ -199,7 +199,8 @@ TEST(RealtimeTest, DropLateSkipsADelayedMessageCountsItAndDoesNotWaitForIt) {
   EXPECT_EQ(in.on_time + in.late + in.dropped, 40u);
   EXPECT_GE(in.dropped_max_ns, 20000000);
   // Logged once for the flow when it happened, then summarised.
-  EXPECT_THAT(log, ::testing::ContainsRegex("node .b. input .a/x.: message #[0-9]+ at t=[0-9]+ not there"));
+  EXPECT_THAT(
+      log, ::testing::ContainsRegex("node .b. input .a/x.: message #[0-9]+ at t=[0-9]+ not there"));
   EXPECT_THAT(log, HasSubstr("skipped as late (drop_late"));
   // The JSON carries the count.
   EXPECT_THAT(s.stats.timing.to_json(),
@@ -230,7 +231,8 @@ TEST(RealtimeCliTest, BadPacingOptionsAreErrorsNamingTheOptionAndValue) {
            {"--realtime abc", "--realtime abc: not a number"},
            {"--realtime 1x", "--realtime 1x: not a number"},
            {"--realtime inf", "--realtime inf: expected a pacing factor > 0"},
-           {"--realtime 1 --late-policy sometimes", "--late-policy 'sometimes': unknown late policy"},
+           {"--realtime 1 --late-policy sometimes",
+            "--late-policy 'sometimes': unknown late policy"},
            {"--realtime 1 --late-tolerance-us -5", "--late-tolerance-us -5: expected >= 0"},
        }) {
     const auto [rc, out] = sh(planets + args);
@@ -248,13 +250,15 @@ TEST(RealtimeCliTest, PacedPlanetsPrintTheirTimingAndWriteItAsJson) {
   ASSERT_EQ(rc, 0) << out;
   EXPECT_THAT(out, HasSubstr("final state digest: 79ad170bebe16502"));
   EXPECT_THAT(out, HasSubstr("timing: realtime factor 40"));
-  EXPECT_THAT(out, ::testing::ContainsRegex("timing: emitted on_time=[0-9]+ late=[0-9]+ dropped=0"));
+  EXPECT_THAT(out,
+              ::testing::ContainsRegex("timing: emitted on_time=[0-9]+ late=[0-9]+ dropped=0"));
   EXPECT_THAT(out, HasSubstr("timing: start skew"));
   std::ifstream in(json);
   const std::string text((std::istreambuf_iterator<char>(in)), {});
   EXPECT_THAT(text, HasSubstr("\"factor\": 40,"));
   EXPECT_THAT(text, HasSubstr("\"node\": \"yellow\""));
-  EXPECT_THAT(text, HasSubstr("\"flow\": \"red/pos\", \"direction\": \"emit\", \"messages\": 25000,"));
+  EXPECT_THAT(text,
+              HasSubstr("\"flow\": \"red/pos\", \"direction\": \"emit\", \"messages\": 25000,"));
 }
 
 }  // namespace

@@ -152,7 +152,8 @@ TEST(PacingTest, DeadlinesAreEpochPlusTimeOverFactor) {
   dsaam::PacingOptions o;
   o.factor = 1;
   const dsaam::Pacer now(o, dsaam::Pacer::realtime_now_ns());
-  EXPECT_LT(std::chrono::abs(now.epoch() - dsaam::Pacer::Clock::now()), std::chrono::milliseconds(1));
+  EXPECT_LT(std::chrono::abs(now.epoch() - dsaam::Pacer::Clock::now()),
+            std::chrono::milliseconds(1));
 }
 
 }  // namespace
