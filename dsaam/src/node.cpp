@@ -381,6 +381,7 @@ void Node::discard_arrivals(Clock::time_point now) {
     in.next_t = m->next;
     ++in.seq;
     in.missing = false;
+    --missing_;
     in.port->pop();
   }
 }
@@ -449,9 +450,18 @@ Node::Event Node::select_paced(Clock::time_point now, Clock::time_point* wake) c
 }
 
 RunStatus Node::run_paced() {
-  for (;;) {
-    const Clock::time_point now = Clock::now();
-    discard_arrivals(now);
+  // The clock is read for every event that may be early, and at least every kReread events
+  // of a node behind the clock: a reading costs as much as a cheap event, and a node that
+  // is behind measures its lateness to within the time of those few events.
+  constexpr int kReread = 8;
+  Clock::time_point now = Clock::now();
+  int reads = 0;
+  for (;; ++reads) {
+    if (reads == kReread) {
+      now = Clock::now();
+      reads = 0;
+    }
+    if (missing_ > 0) discard_arrivals(now);
     Clock::time_point wake = Clock::time_point::max();
     Event e = select_paced(now, &wake);
     if (e.kind == Kind::kNone) {
@@ -473,6 +483,7 @@ RunStatus Node::run_paced() {
     }
     const Time t = e.kind == Kind::kOutput ? outputs_[e.index].next_t : inputs_[e.index].next_t;
     const Clock::time_point deadline = pacer_->deadline(t);
+    if (now < deadline) now = Clock::now();
     if (now < deadline) {
       e.clock = true;
       blocked_ = e;
@@ -508,6 +519,7 @@ RunStatus Node::run_paced() {
     if (drops && (passed(in, e.index) || now >= deadline + in.tolerance)) {
       skip(in, e.index, now, deadline, "not there");
       in.missing = true;
+      ++missing_;
       continue;
     }
     blocked_ = e;

@@ -68,11 +68,10 @@ Pacer::Pacer(const PacingOptions& options, std::int64_t epoch_realtime_ns)
 }
 
 Pacer::Clock::time_point Pacer::deadline(Time t) const {
-  // Exact in integers at factor 1; otherwise a double, exact to the nanosecond for 100 days.
-  const std::int64_t ns =
-      options_.factor == 1.0
-          ? t * 1000
-          : static_cast<std::int64_t>(std::llround(static_cast<double>(t) * ns_per_tick_));
+  // Exact in integers at factor 1; otherwise a double, within a nanosecond for 100 days.
+  const std::int64_t ns = options_.factor == 1.0
+                              ? t * 1000
+                              : static_cast<std::int64_t>(static_cast<double>(t) * ns_per_tick_);
   return epoch_ + std::chrono::nanoseconds(ns);
 }
 

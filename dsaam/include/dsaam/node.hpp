@@ -289,7 +289,8 @@ class Node {
   std::uint64_t emitted_ = 0;
   std::uint64_t queue_entries_ = 0;
   std::uint64_t dropped_ = 0;
-  int last_cls_ = -1;  // class of the last event performed (0, 1, 2; -1 before any)
+  std::size_t missing_ = 0;  // drop_late inputs whose skipped message has not arrived
+  int last_cls_ = -1;        // class of the last event performed (0, 1, 2; -1 before any)
   Signal signal_;
   // Pacing.
   const Pacer* pacer_ = nullptr;
