@@ -33,7 +33,7 @@ double parse_pacing_factor(const std::string& text, const std::string& option) {
 std::string pacing_factor_text(double factor) {
   if (!(factor > 0)) return "off";
   std::ostringstream os;
-  os.precision(17);
+  os.precision(15);  // for people: 0.05, not 0.050000000000000003
   os << factor;
   return os.str();
 }
