@@ -14,6 +14,7 @@
 #include <fstream>
 #include <string>
 #include <thread>
+#include <tuple>
 #include <vector>
 
 #include "dsaam/apps/planets.hpp"
@@ -158,7 +159,7 @@ Stalled run_stalled(dsaam::LatePolicy policy, std::chrono::milliseconds stall) {
   dsaam::InputOptions in;
   in.late = policy;
   // Far beyond what a loaded machine delays a thread, far below the stall.
-  in.late_tolerance = std::chrono::milliseconds(20);
+  in.late_tolerance = std::chrono::milliseconds(50);
   b.subscribe<int>(
       "a/x",
       [&](const int& v, dsaam::Time t, dsaam::Time) {
@@ -173,6 +174,7 @@ Stalled run_stalled(dsaam::LatePolicy policy, std::chrono::milliseconds stall) {
   dsaam::RunOptions o;
   o.stop = 40000;
   o.pacing.factor = 1;
+  o.pacing.behind_threshold_s = 0.05;  // the stall's lateness, not a loaded machine's
   s.stats = sys.run(o);
   s.dropped = b.dropped();
   return s;
@@ -180,9 +182,9 @@ Stalled run_stalled(dsaam::LatePolicy policy, std::chrono::milliseconds stall) {
 
 TEST(RealtimeTest, DropLateSkipsADelayedMessageCountsItAndDoesNotWaitForIt) {
   ::testing::internal::CaptureStderr();
-  const Stalled s = run_stalled(dsaam::LatePolicy::kDropLate, std::chrono::milliseconds(300));
+  const Stalled s = run_stalled(dsaam::LatePolicy::kDropLate, std::chrono::milliseconds(500));
   const std::string log = ::testing::internal::GetCapturedStderr();
-  // Message #5 (t = 5 ms) came 300 ms late, beyond the 20 ms tolerance: skipped, never
+  // Message #5 (t = 5 ms) came 500 ms late, beyond the 50 ms tolerance: skipped, never
   // consumed; b went on (its tick at 12 ms) before it came. The messages that followed it
   // came after b had passed their timestamps (its ticks went on to 39 ms): skipped too,
   // never consumed out of order; the last one, at b's own last time, is consumed.
@@ -197,7 +199,7 @@ TEST(RealtimeTest, DropLateSkipsADelayedMessageCountsItAndDoesNotWaitForIt) {
   const dsaam::FlowTiming in = s.stats.timing.total(false);
   EXPECT_EQ(in.dropped, s.dropped);
   EXPECT_EQ(in.on_time + in.late + in.dropped, 40u);
-  EXPECT_GE(in.dropped_max_ns, 20000000);
+  EXPECT_GE(in.dropped_max_ns, 50000000);
   // Logged once for the flow when it happened, then summarised.
   EXPECT_THAT(
       log, ::testing::ContainsRegex("node .b. input .a/x.: message #[0-9]+ at t=[0-9]+ not there"));
@@ -209,7 +211,7 @@ TEST(RealtimeTest, DropLateSkipsADelayedMessageCountsItAndDoesNotWaitForIt) {
 
 TEST(RealtimeTest, BlockWaitsForADelayedMessageLosesNothingAndWarns) {
   ::testing::internal::CaptureStderr();
-  const Stalled s = run_stalled(dsaam::LatePolicy::kBlock, std::chrono::milliseconds(100));
+  const Stalled s = run_stalled(dsaam::LatePolicy::kBlock, std::chrono::milliseconds(150));
   const std::string log = ::testing::internal::GetCapturedStderr();
   ASSERT_EQ(s.consumed.size(), 40u);
   for (std::size_t k = 0; k < s.consumed.size(); ++k)
@@ -218,6 +220,46 @@ TEST(RealtimeTest, BlockWaitsForADelayedMessageLosesNothingAndWarns) {
   EXPECT_GT(s.tick_done, s.late_sent);  // lockstep: b's tick at 12 ms followed message #5
   EXPECT_GE(s.stats.timing.total(false).late, 1u);
   EXPECT_THAT(log, HasSubstr("dsaam: node 'b' is behind the wall clock: input 'a/x' at t=5000"));
+}
+
+// A node driven by its own loop (next() / send()) is paced too: the same sequence as
+// unpaced, each message emitted no sooner than its deadline.
+TEST(RealtimeTest, ManualNodeIsPacedAndKeepsItsSequence) {
+  auto run_manual = [](double factor) {
+    dsaam::System sys;
+    auto& a = sys.add_node("a");
+    auto& b = sys.add_node("b");
+    std::vector<std::string> seen;
+    std::vector<Clock::time_point> sent;
+    a.publish<int>("a", [](dsaam::Time t, int& v) {
+      v = static_cast<int>(t);
+      return t + 1000;
+    });
+    a.subscribe<int>("b", [](const int&, dsaam::Time, dsaam::Time) {});
+    const auto out = b.publish_manual<int>("b");
+    b.subscribe<int>("a", [&](const int&, dsaam::Time t, dsaam::Time) {
+      seen.push_back("a@" + std::to_string(t));
+    });
+    dsaam::RunOptions o;
+    o.stop = 20000;
+    o.pacing.factor = factor;
+    const auto t0 = Clock::now();
+    sys.start(o);
+    dsaam::Time t = -1;
+    while (b.next(&t)) {
+      seen.push_back("b@" + std::to_string(t));
+      b.send(out, static_cast<int>(t), t + 2000);
+    }
+    const dsaam::RunStats st = sys.join();
+    return std::make_tuple(seen, st, Clock::now() - t0);
+  };
+  const auto [ref, ref_stats, ref_wall] = run_manual(0);
+  const auto [paced, stats, wall] = run_manual(1);
+  EXPECT_EQ(paced, ref);
+  EXPECT_EQ(stats.messages, ref_stats.messages);
+  // b's last message (t = 18 ms) and a's (19 ms) left no sooner than their deadlines.
+  EXPECT_GE(wall, std::chrono::milliseconds(19));
+  EXPECT_EQ(stats.timing.total(true).lateness.count(), stats.messages);
 }
 
 const std::string kBin = SKYOBS_BIN;
