@@ -27,7 +27,7 @@ dsaam::Topology CloudTopology(CloudMission& mission) {
 }
 
 CloudRunOutput RunCloudInProcess(CloudMission& mission, dsaam::Executor executor,
-                                 const ProgressFn& progress) {
+                                 const ProgressFn& progress, const dsaam::PacingOptions& pacing) {
   dsaam::System system;
   for (const std::string& name : mission.NodeNames()) mission.Declare(system.add_node(name));
   const dsaam::Topology topology = system.topology();
@@ -39,12 +39,14 @@ CloudRunOutput RunCloudInProcess(CloudMission& mission, dsaam::Executor executor
   dsaam::RunOptions options;
   options.stop = mission.stop_utime();
   options.executor = executor;
+  options.pacing = pacing;
   const dsaam::RunStats stats = system.run(options);
   CloudRunOutput out;
   out.log = recorder.TakeSorted();
   out.ground_station = mission.wall_times();
   out.wall_s = stats.wall_s;
   out.messages = stats.messages;
+  out.timing = stats.timing;
   return out;
 }
 
@@ -82,6 +84,13 @@ CloudRunOutput RunCloudNode(CloudMission& mission, const std::string& node,
   out.log = recorder.TakeSorted();
   out.ground_station = mission.wall_times();
   out.messages = me->emitted();
+  if (timing.pacing.on()) {
+    out.timing.factor = timing.pacing.factor;
+    out.timing.late_threshold_s = timing.pacing.late_threshold_s;
+    if (const dsaam::Pacer* pacer = transport->pacer())
+      out.timing.epoch_realtime_ns = pacer->epoch_realtime_ns();
+    out.timing.nodes.push_back(me->timing());
+  }
   return out;
 }
 

@@ -19,6 +19,7 @@
 #include <nlohmann/json.hpp>
 
 #include "dsaam/identity.hpp"
+#include "dsaam/pacing.hpp"
 #include "dsaam/transport_cli.hpp"
 #include "dsaam/transports.hpp"
 #include "skyobs/mission/cloud_config.hpp"
@@ -94,6 +95,8 @@ struct Options {
   std::vector<NodeTransport> node_transports;
   bool figures = true;
   std::string parts;  // the nodes ran by hand and wrote their parts there
+  std::string realtime = "off";
+  dsaam::PacingOptions pacing;
 
   // The chosen transport of one node per process, meeting where the run does; nullptr for
   // the in-process one.
@@ -111,7 +114,8 @@ struct Options {
 // The run of the mission's nodes started one per process (`skyobs node NAME --out DIR`,
 // by hand or by RunProcesses): each node's part of the log and its figures, from DIR. A part
 // missing, or of another mission (its topology), is an error naming it.
-CloudRunOutput MergeNodeParts(CloudMission& mission, const fs::path& dir) {
+// A paced node's timing (its NAME.json "realtime") goes to `realtime`, one entry per node.
+CloudRunOutput MergeNodeParts(CloudMission& mission, const fs::path& dir, json* realtime) {
   const dsaam::Topology topology = CloudTopology(mission);
   const std::uint64_t id = dsaam::topology_id(topology);
   CloudRunOutput run;
@@ -135,16 +139,17 @@ CloudRunOutput MergeNodeParts(CloudMission& mission, const fs::path& dir) {
     run.ground_station.planning_s += t.at("planning_s").get<double>();
     run.messages += t.at("messages").get<std::uint64_t>();
     run.wall_s = std::max(run.wall_s, t.at("wall_s").get<double>());
+    if (t.contains("realtime")) realtime->push_back(t.at("realtime"));
   }
   run.log = MergeParts(topology, std::move(logs));
   return run;
 }
 
 CloudRunOutput RunProcesses(const Options& o, CloudMission& mission, const fs::path& out_dir,
-                            dsaam::TransportConfig& transport) {
+                            dsaam::TransportConfig& transport, json* realtime) {
   const fs::path parts = out_dir / "parts";
   fs::create_directories(parts);
-  std::vector<std::string> how = {"--transport", o.transport};
+  std::vector<std::string> how = {"--transport", o.transport, "--realtime", o.realtime};
   for (const std::string& a : dsaam::arguments(transport.private_channel())) how.push_back(a);
   // Each node is `skyobs node NAME`, as a user would start it on any host.
   const std::string exe = skyobs::util::SelfDir() + "/skyobs-node";
@@ -161,7 +166,7 @@ CloudRunOutput RunProcesses(const Options& o, CloudMission& mission, const fs::p
     if (skyobs::util::Wait(pid) != 0) failed += (failed.empty() ? "" : ", ") + name;
   }
   if (!failed.empty()) throw std::runtime_error("node process(es) failed: " + failed);
-  CloudRunOutput run = MergeNodeParts(mission, parts);
+  CloudRunOutput run = MergeNodeParts(mission, parts, realtime);
   run.wall_s = Since(t0);
   fs::remove_all(parts);
   return run;
@@ -202,8 +207,13 @@ int Main(int argc, char** argv) {
   app.add_option("--parts", o.parts,
                  "merge the parts that `skyobs node NAME --out DIR` wrote in DIR, one per node, "
                  "instead of running the mission");
+  app.add_option("--realtime", o.realtime,
+                 "pace at FACTOR x wall time (1: real time, 0.5: half speed; the same bits when "
+                 "nothing is late); off: as fast as possible")
+      ->capture_default_str();
   app.add_flag("!--no-figures", o.figures, "skip the matplotlib figures");
   CLI11_PARSE(app, argc, argv);
+  if (o.realtime != "off") o.pacing.factor = dsaam::parse_pacing_factor(o.realtime);
 
   CloudMissionConfig config = LoadCloudMissionConfig(o.config);
   if (!o.scenario.empty()) config.scenario = ScenarioFromString(o.scenario);
@@ -223,15 +233,21 @@ int Main(int argc, char** argv) {
                            config.duration_s, o.transport, out_dir.string());
 
   CloudRunOutput run;
+  json realtime = json::array();  // the nodes' timing against the wall clock, when paced
   if (!o.parts.empty()) {
-    run = MergeNodeParts(mission, o.parts);
+    run = MergeNodeParts(mission, o.parts, &realtime);
   } else if (node_config) {
-    run = RunProcesses(o, mission, out_dir, *node_config);
+    run = RunProcesses(o, mission, out_dir, *node_config, &realtime);
   } else {
     Progress progress(mission.PlanTimes().size(), config.duration_s);
-    run = RunCloudInProcess(mission, dsaam::parse_executor(o.executor),
-                            [&progress](std::int64_t t) { progress(t); });
+    run = RunCloudInProcess(
+        mission, dsaam::parse_executor(o.executor), [&progress](std::int64_t t) { progress(t); },
+        o.pacing);
     progress.End();
+    if (run.timing.factor > 0) {
+      realtime.push_back(json::parse(run.timing.to_json()));
+      std::cerr << run.timing.summary();
+    }
   }
   WriteLcmLog((out_dir / "log.lcm").string(), run.log);
 
@@ -251,6 +267,9 @@ int Main(int argc, char** argv) {
       {"report_s", report_s},
       {"messages", run.messages},
       {"hardware_threads", std::thread::hardware_concurrency()}};
+  // Paced: the timing of the run (in process) or of each node's process, against the wall
+  // clock: on time, late and dropped messages per flow, lateness, start skew.
+  if (!realtime.empty()) timing["realtime"] = realtime.size() == 1 ? realtime[0] : realtime;
   timing["wall_s"] = Since(t0);
   timing["real_time_factor"] = config.duration_s / timing["wall_s"].get<double>();
 

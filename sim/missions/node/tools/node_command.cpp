@@ -20,6 +20,7 @@
 #include <nlohmann/json.hpp>
 
 #include "dsaam/identity.hpp"
+#include "dsaam/pacing.hpp"
 #include "dsaam/transport_cli.hpp"
 #include "dsaam/transports.hpp"
 #include "skyobs/mission/cloud_config.hpp"
@@ -38,6 +39,7 @@ namespace {
 struct Options {
   std::string node, mission, transport, out = "out/nodes";
   double start_timeout_s = 30.0;
+  std::string realtime = "off";
 };
 
 std::string read_text(const std::string& path) {
@@ -82,17 +84,22 @@ int run_cloud_node(const Options& o, const std::string& text,
   timing.start_timeout_s = o.start_timeout_s;
   // A plan can take a second or two on a loaded machine, and a node waits for the planner.
   timing.peer_timeout_s = 30.0;
+  if (o.realtime != "off") timing.pacing.factor = dsaam::parse_pacing_factor(o.realtime);
   const CloudRunOutput out = RunCloudNode(mission, o.node, transport, timing, {});
   fs::create_directories(o.out);
   const std::string part = (fs::path(o.out) / (o.node + ".lcm")).string();
   WriteLcmLog(part, out.log);
-  const json figures = {{"node", o.node},
-                        {"mission", o.mission},
-                        {"topology_id", dsaam::topology_id(CloudTopology(mission))},
-                        {"wall_s", out.wall_s},
-                        {"gp_fit_s", out.ground_station.gp_fit_s},
-                        {"planning_s", out.ground_station.planning_s},
-                        {"messages", out.messages}};
+  json figures = {{"node", o.node},
+                  {"mission", o.mission},
+                  {"topology_id", dsaam::topology_id(CloudTopology(mission))},
+                  {"wall_s", out.wall_s},
+                  {"gp_fit_s", out.ground_station.gp_fit_s},
+                  {"planning_s", out.ground_station.planning_s},
+                  {"messages", out.messages}};
+  if (out.timing.factor > 0) {
+    figures["realtime"] = json::parse(out.timing.to_json());
+    std::cerr << out.timing.summary();
+  }
   skyobs::util::WriteFileAtomically(fs::path(o.out) / (o.node + ".json"), figures.dump(1) + "\n");
   std::cout << fmt::format("node {}: {} messages in {:.1f} s -> {}\n", o.node, out.messages,
                            out.wall_s, part);
@@ -123,6 +130,10 @@ int node_main(int argc, char** argv) {
       if (!app.get_option_no_throw(opt.flag)) dsaam::add_transport_option(app, opt);
     }
   }
+  app.add_option("--realtime", o.realtime,
+                 "pace at FACTOR x wall time (1: real time, 0.5: half speed), as every other "
+                 "node of the run; off: as fast as possible")
+      ->capture_default_str();
   app.add_option("--out", o.out, "where the node writes NAME.lcm and NAME.json")
       ->capture_default_str();
   app.add_option("--start-timeout", o.start_timeout_s, "[s] wait this long for every peer")

@@ -4,7 +4,7 @@
 # started by hand over LCM (ttl=0, a port of its own), its parts merged by
 # `skyobs cloud --parts`, give the in-process log.lcm and report.json byte for byte; a node
 # the mission has not, a crop mission, a missing part and a part of another mission are
-# errors that name them.
+# errors that name them. Paced (--realtime 20), the same bytes; a bad factor is an error.
 set -euo pipefail
 TOOLS=$1
 CONFIG=$2
@@ -29,6 +29,20 @@ grep -q "^node planner: [0-9]* messages" "$WORK/planner.out" || fail "no planner
 cmp "$WORK/inproc/log.lcm" "$WORK/merged/log.lcm" || fail "log.lcm differs"
 cmp "$WORK/inproc/report.json" "$WORK/merged/report.json" || fail "report.json differs"
 
+echo "== paced at 20x the wall clock: in process and node by node, the same bytes"
+"$S" cloud --config "$CONFIG" --no-figures --realtime 20 --out "$WORK/paced" > /dev/null 2>&1
+cmp "$WORK/inproc/log.lcm" "$WORK/paced/log.lcm" || fail "paced log.lcm differs"
+cmp "$WORK/inproc/report.json" "$WORK/paced/report.json" || fail "paced report.json differs"
+grep -q '"start_skew_ns"' "$WORK/paced/timing.json" || fail "no real-time figures in timing.json"
+t0=$(date +%s%N)
+"$S" cloud --config "$CONFIG" --no-figures --realtime 20 --transport lcm --out "$WORK/paced_lcm" \
+  > /dev/null 2>&1
+elapsed_ms=$(( ($(date +%s%N) - t0) / 1000000 ))
+# 40 s of simulation at 20x take at least 2 s of wall time.
+[ "$elapsed_ms" -ge 2000 ] || fail "a paced run took $elapsed_ms ms, under 40 s / 20"
+cmp "$WORK/inproc/log.lcm" "$WORK/paced_lcm/log.lcm" || fail "paced log.lcm over LCM differs"
+cmp "$WORK/inproc/report.json" "$WORK/paced_lcm/report.json" || fail "paced report over LCM differs"
+
 echo "== bad input"
 expect() {  # expect PATTERN COMMAND...: fails with status 1 and PATTERN on stderr
   local pattern=$1; shift
@@ -39,6 +53,8 @@ expect() {  # expect PATTERN COMMAND...: fails with status 1 and PATTERN on stde
 expect "has no node 'pilot'; its nodes: flight0, flight1, firmware0, firmware1, mapper, planner" \
   "$S" node pilot --mission "$CONFIG" --lcm-url "$URL"
 expect "a crop mission" "$S" node camera --mission "$CROP" --lcm-url "$URL"
+expect "realtime 0: expected a pacing factor > 0" "$S" node mapper --mission "$CONFIG" --realtime 0
+expect "realtime fast: not a number" "$S" cloud --config "$CONFIG" --realtime fast --out "$WORK/x"
 expect "/nonexistent.yaml: cannot be read" "$S" node mapper --mission /nonexistent.yaml
 expect "no part of node 'flight0'" \
   "$S" cloud --config "$CONFIG" --no-figures --parts "$WORK/inproc" --out "$WORK/x"

@@ -7,8 +7,10 @@
 #include <vector>
 
 #include "dsaam/executor.hpp"
+#include "dsaam/pacing.hpp"
 #include "dsaam/peer_runtime.hpp"
 #include "dsaam/time.hpp"
+#include "dsaam/timing.hpp"
 #include "dsaam/topology.hpp"
 #include "dsaam/transport_registry.hpp"
 #include "skyobs/mission/flow_log.hpp"
@@ -25,6 +27,9 @@ struct CloudRunOutput {
   GroundStationWallTimes ground_station;
   double wall_s = 0.0;         ///< [s] the DSAAM run
   std::uint64_t messages = 0;  ///< messages emitted
+  /// A paced run's timing against the wall clock (factor 0 when not paced): every node's
+  /// in process, this node's in a process of one node.
+  dsaam::TimingStats timing;
 };
 
 /// The mission's validated topology (every node declared on scratch nodes).
@@ -33,12 +38,15 @@ dsaam::Topology CloudTopology(CloudMission& mission);
 /// Runs the whole mission in this process over DSAAM's in-process transport, recording
 /// every flow through a passive tap. A mission runs once.
 /// @throws dsaam::TopologyError, dsaam::ContractError, dsaam::NodeError.
+/// `pacing`: off (as fast as possible) by default; paced, the same bits when nothing is late.
 CloudRunOutput RunCloudInProcess(CloudMission& mission,
                                  dsaam::Executor executor = dsaam::Executor::kThreads,
-                                 const ProgressFn& progress = {});
+                                 const ProgressFn& progress = {},
+                                 const dsaam::PacingOptions& pacing = {});
 
 /// Runs one node of the mission in this process (one process per node) over a transport of
-/// the registry (dsaam/transports.hpp) set up by `transport`, with the peers' `timing`,
+/// the registry (dsaam/transports.hpp) set up by `transport`, with the peers' `timing` (and
+/// its pacing, which every process of the run must share),
 /// recording the flows it emits; merging every node's part with MergeParts() gives the log
 /// of the in-process run, byte for byte, whatever the transport.
 /// @throws std::invalid_argument for an unknown node; whatever the transport throws (a
