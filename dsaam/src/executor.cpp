@@ -144,7 +144,7 @@ void execute_single(const std::vector<Node*>& nodes) {
     for (std::size_t i = 0; i < nodes.size(); ++i) {
       if (done[i]) continue;
       Node& n = *nodes[i];
-      const std::uint64_t before = n.consumed() + n.emitted();
+      const std::uint64_t before = n.progress();
       const RunStatus st = n.run();
       if (st == RunStatus::kOutputDue)
         throw TopologyError("node '" + n.name() +
@@ -154,7 +154,7 @@ void execute_single(const std::vector<Node*>& nodes) {
         done[i] = true;
         --remaining;
         progress = true;
-      } else if (n.consumed() + n.emitted() != before) {
+      } else if (n.progress() != before) {
         progress = true;
       }
     }

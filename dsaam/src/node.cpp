@@ -12,7 +12,15 @@ std::string to_string_time(Time t) {
 }
 
 const char* to_string(FlowType type) {
-  return type == FlowType::kPrediction ? "pred" : "obs";
+  switch (type) {
+    case FlowType::kPrediction:
+      return "pred";
+    case FlowType::kObservation:
+      return "obs";
+    case FlowType::kEvent:
+      break;
+  }
+  return "event";
 }
 
 Node::Node(std::string name, std::size_t default_queue)
@@ -33,6 +41,7 @@ void Node::add_output(const std::string& flow, const Codec& codec, OutputOptions
   out.codec = &codec;
   out.cls = options.type == FlowType::kPrediction ? 0 : 2;
   out.next_t = options.start;
+  if (options.type == FlowType::kEvent) start_event_output(out);
   out.options = std::move(options);
   out.produce = std::move(produce);
   outputs_.push_back(std::move(out));
@@ -86,6 +95,7 @@ void Node::attach(const Topology& topology, Transport& transport, Time stop) {
   for (auto& i : inputs_) {
     const FlowDesc& f = topology.flow(i.flow);
     i.next_t = f.start;
+    if (f.type == FlowType::kEvent) start_event_input(i);
     std::size_t k = 0;
     while (k < f.sinks.size() && f.sinks[k].node != name_) ++k;
     if (k == f.sinks.size())
@@ -129,6 +139,7 @@ bool Node::emit(Output& o) {
     std::shared_ptr<const void> payload;
     Time next;
     try {
+      const CallbackScope scope(*this, t);
       next = o.produce(t, payload);
     } catch (const std::exception& e) {
       throw NodeError("node '" + name_ + "': producer of flow '" + o.flow + "' at " +
@@ -157,6 +168,7 @@ bool Node::emit(Output& o) {
 }
 
 bool Node::consume(Input& in) {
+  if (in.event) return consume_event(in);
   const Message* m = in.port->front();
   if (m == nullptr) return false;
   if (m->t != in.next_t || m->seq != in.seq || m->next <= m->t) {
@@ -169,6 +181,7 @@ bool Node::consume(Input& in) {
     throw ContractError(os.str());
   }
   try {
+    const CallbackScope scope(*this, m->t);
     in.consume(*m);
   } catch (const std::exception& e) {
     throw NodeError("node '" + name_ + "': consumer of flow '" + in.flow + "' at " +
@@ -185,8 +198,10 @@ bool Node::consume(Input& in) {
 RunStatus Node::run() {
   if (!attached_) throw std::logic_error("node '" + name_ + "' run before attach");
   for (;;) {
+    if (has_events_ && !serve_events(false)) return RunStatus::kBlocked;
     const Event e = select();
     if (e.kind == Kind::kNone) {
+      if (has_events_ && !serve_events(true)) return RunStatus::kBlocked;
       finished_ = true;
       blocked_ = {};
       return RunStatus::kFinished;
@@ -199,6 +214,7 @@ RunStatus Node::run() {
     const bool done = e.kind == Kind::kOutput ? emit(outputs_[e.index]) : consume(inputs_[e.index]);
     if (!done) {
       blocked_ = e;
+      if (has_events_) request_events();
       return RunStatus::kBlocked;
     }
   }
@@ -206,7 +222,7 @@ RunStatus Node::run() {
 
 bool Node::manual() const {
   for (const auto& o : outputs_)
-    if (!o.produce) return true;
+    if (!o.produce && !o.event) return true;
   return false;
 }
 
@@ -232,6 +248,7 @@ void Node::stage(std::size_t index, std::shared_ptr<const void> payload, Time ne
 }
 
 bool Node::ready() {
+  if (has_events_ && events_due()) return true;
   switch (blocked_.kind) {
     case Kind::kOutput:
       return outputs_[blocked_.index].port->writable();

@@ -11,6 +11,59 @@
 
 namespace dsaam {
 
+namespace {
+
+// A directed circuit of flows whose emission at t may depend on the consumption of inputs at
+// t itself, as "nodes -(flow)-> ..." (empty if none): observation flows only, or with
+// `events` event flows too.
+//
+// Why event flows count. An event message at t is emitted from a callback at t, so its
+// source grants "no message before g" only with g = the timestamp of its next event: a sink
+// that must know there is nothing at t (to consume an input after it at t, or to emit an
+// observation at t) needs g > t, which its source gives only once it is past t itself.
+// Along a circuit of event and observation flows every node thus waits for its
+// predecessor to pass t, and all of them stay at t: a deadlock as soon as their next
+// events meet at one timestamp (spin_event_cycle_deadlocks, spin_event_obs_cycle_deadlocks).
+// A prediction flow at t needs only what came before t, which breaks the wait (the proof of
+// thesis 2.4.3 then holds along the circuit: spin_event_pred_loop_ok).
+std::string inclusive_circuit(const Topology& topo, const std::vector<std::string>& nodes,
+                              bool events) {
+  std::map<std::string, std::vector<std::pair<std::string, std::string>>> edges;
+  for (const auto& f : topo.flows())
+    if (f.type == FlowType::kObservation || (events && f.type == FlowType::kEvent))
+      for (const auto& s : f.sinks) edges[f.source].push_back({s.node, f.name});
+  std::map<std::string, int> color;                        // 0 new, 1 on stack, 2 done
+  std::vector<std::pair<std::string, std::string>> stack;  // (node, flow taken into it)
+  std::string cycle;
+  std::function<bool(const std::string&)> dfs = [&](const std::string& n) {
+    color[n] = 1;
+    for (const auto& edge : edges[n]) {
+      const std::string& to = edge.first;  // (no structured binding: lambdas capture it below)
+      stack.push_back(edge);
+      if (color[to] == 1) {
+        auto first =
+            std::find_if(stack.begin(), stack.end(), [&](const auto& e) { return e.first == to; });
+        cycle = to;
+        for (auto e = std::next(first); e != stack.end(); ++e)
+          cycle += " -(" + e->second + ")-> " + e->first;
+        return true;
+      }
+      if (color[to] == 0 && dfs(to)) return true;
+      stack.pop_back();
+    }
+    color[n] = 2;
+    return false;
+  };
+  for (const auto& n : nodes) {
+    if (color[n] != 0) continue;
+    stack.assign(1, {n, ""});
+    if (dfs(n)) return cycle;
+  }
+  return {};
+}
+
+}  // namespace
+
 const FlowDesc& Topology::flow(const std::string& flow) const {
   for (const auto& f : flows_)
     if (f.name == flow) return f;
@@ -115,42 +168,16 @@ Topology TopologyBuilder::build() const {
                            "' but is not among its declared sinks");
   }
 
-  // A directed cycle of observation flows deadlocks (thesis 2.6.2): depth-first search.
-  std::map<std::string, std::vector<std::pair<std::string, std::string>>> obs_edges;
-  for (const auto& f : topo.flows_)
-    if (f.type == FlowType::kObservation)
-      for (const auto& s : f.sinks) obs_edges[f.source].push_back({s.node, f.name});
-  std::map<std::string, int> color;                        // 0 new, 1 on stack, 2 done
-  std::vector<std::pair<std::string, std::string>> stack;  // (node, flow taken into it)
-  std::string cycle;
-  std::function<bool(const std::string&)> dfs = [&](const std::string& n) {
-    color[n] = 1;
-    for (const auto& edge : obs_edges[n]) {
-      const std::string& to = edge.first;  // (no structured binding: lambdas capture it below)
-      stack.push_back(edge);
-      if (color[to] == 1) {
-        auto first =
-            std::find_if(stack.begin(), stack.end(), [&](const auto& e) { return e.first == to; });
-        cycle = to;
-        for (auto e = std::next(first); e != stack.end(); ++e)
-          cycle += " -(" + e->second + ")-> " + e->first;
-        return true;
-      }
-      if (color[to] == 0 && dfs(to)) return true;
-      stack.pop_back();
-    }
-    color[n] = 2;
-    return false;
-  };
-  for (const auto& n : nodes_) {
-    if (color[n] != 0) continue;
-    stack.assign(1, {n, ""});
-    if (dfs(n)) {
-      problems.push_back("directed cycle of observation flows: " + cycle +
-                         " (it would deadlock; make one of them a prediction flow)");
-      break;
-    }
-  }
+  // A directed cycle of observation flows deadlocks (thesis 2.6.2), and so does one of
+  // event and observation flows (see inclusive_circuit()).
+  std::string cycle = inclusive_circuit(topo, nodes_, false);
+  if (!cycle.empty())
+    problems.push_back("directed cycle of observation flows: " + cycle +
+                       " (it would deadlock; make one of them a prediction flow)");
+  else if (!(cycle = inclusive_circuit(topo, nodes_, true)).empty())
+    problems.push_back("directed circuit of event and observation flows: " + cycle +
+                       " (it would deadlock: each node waits for the next to pass its own time; "
+                       "make one of them a prediction flow)");
 
   for (const auto& f : topo.flows_)
     if (!node_set.count(f.source))

@@ -1,6 +1,7 @@
 # SPDX-License-Identifier: MIT
 skyobs_add_test(dsaam_test
   SOURCES node_test.cpp contract_test.cpp manual_node_test.cpp log_test.cpp envelope_test.cpp
+          event_flow_test.cpp
           peer_runtime_test.cpp
   DEPS dsaam::dsaam GTest::gmock
   LABELS unit SANITIZED)

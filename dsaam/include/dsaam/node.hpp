@@ -3,6 +3,7 @@
 
 #include <cstddef>
 #include <cstdint>
+#include <deque>
 #include <functional>
 #include <memory>
 #include <string>
@@ -53,6 +54,12 @@ struct ManualOutput {
   std::size_t index;
 };
 
+/// Handle of an event output (publish_event()): its messages are sent with Node::emit().
+template <class T>
+struct EventOutput {
+  std::size_t index;
+};
+
 struct RunControl;
 
 /// A DSAAM node (thesis 2.3, 2.4.2): outputs and inputs with their callbacks, and the time
@@ -68,6 +75,20 @@ struct RunControl;
 /// outputs are emitted — rules 1-3 of thesis 2.3 with the observation flows of 2.6.2.
 /// Rule 4 (no message lost) is the transport's: a full sink buffer blocks the source.
 /// Events at or after the stop time are never performed; the node then finishes.
+///
+/// Event flows (thesis 2.6.2, FlowType::kEvent). An event output is not an event of its
+/// node: emit() sends a message from within a callback of the node, with that callback's
+/// timestamp t, so the emission takes the key of the callback it happens in. An event input
+/// has the key (T, 1) like any input, with T the timestamp of its oldest buffered message;
+/// when its buffer is empty, T is the input's horizon h, the source's last grant ("no
+/// message before h") or last message, a lower bound of the key of the next message. The
+/// node performs an event only when its key is below every such bound, so it consumes in
+/// the same order whenever grants arrive. When a horizon holds the node back, the node asks
+/// the source (InputPort::request) for the time it needs: that of its next other event (+1
+/// if that event goes after the input at equal timestamps), or what a sink of its own event
+/// outputs asks of it, if less. A source answers with a grant of g = the timestamp of its
+/// next event (horizons of its own event inputs included: it can emit nothing before) as
+/// soon as g reaches the request, and with a grant of kTimeMax when it finishes.
 ///
 /// @code
 ///   dsaam::Node& b = system.add_node("b");
@@ -127,7 +148,33 @@ class Node {
     stage(out.index, std::make_shared<T>(msg), next);
   }
 
+  /// Declares an event output (FlowType::kEvent; options.type is ignored): a flow whose
+  /// messages the node's callbacks send with emit() when they have one, instead of one
+  /// message per period. Its sinks advance by the node's grants in between.
+  /// @code
+  ///   auto kf = slam.publish_event<Keyframe>("slam/keyframe");
+  ///   slam.subscribe<Image>("camera/image", [&](const Image& im, Time t, Time) {
+  ///     if (auto k = tracker.track(im)) slam.emit(kf, *k);   // timestamp t
+  ///   });
+  /// @endcode
+  template <class T>
+  EventOutput<T> publish_event(const std::string& flow, OutputOptions options = {}) {
+    options.type = FlowType::kEvent;
+    add_output(flow, codec_for<T>(), std::move(options), nullptr);
+    return {outputs_.size() - 1};
+  }
+
+  /// Emits `msg` on the event output `out` at the timestamp of the callback this is called
+  /// from (or of the manual output due, between next() and send()). Any number of emissions
+  /// per callback; they leave, in order, before the node's next event.
+  /// @throws ContractError outside a callback of this node.
+  template <class T>
+  void emit(const EventOutput<T>& out, const T& msg) {
+    stage_event(out.index, std::make_shared<T>(msg));
+  }
+
   /// Declares an input on `flow` (published by another node) with payload type T.
+  /// On an event flow, `next` is t (delta = 0: the next message is at >= t).
   template <class T>
   void subscribe(const std::string& flow, Consumer<T> consumer, InputOptions options = {}) {
     add_input(flow, codec_for<T>(), options, [c = std::move(consumer)](const Message& m) {
@@ -162,6 +209,12 @@ class Node {
   Time time() const { return time_; }
   std::uint64_t consumed() const { return consumed_; }
   std::uint64_t emitted() const { return emitted_; }
+  /// Grants this node sent on its event outputs, and requests it made on its event inputs.
+  std::uint64_t grants() const { return grants_; }
+  std::uint64_t requests() const { return requests_; }
+  /// Everything the node did: consumptions, emissions, grants and requests (an executor's
+  /// measure of progress).
+  std::uint64_t progress() const { return consumed_ + emitted_ + grants_ + requests_; }
   /// [entries] messages emitted times their number of sinks.
   std::uint64_t queue_entries() const { return queue_entries_; }
   bool finished() const { return finished_; }
@@ -182,7 +235,11 @@ class Node {
     Time next_t = 0;
     std::uint64_t seq = 0;
     std::size_t num_sinks = 0;
-    bool pending = false;  // produced, not yet delivered to every sink (thesis' Em state)
+    bool pending = false;       // produced, not yet delivered to every sink (thesis' Em state)
+    bool event = false;         // event flow: entries (messages and grants) wait in `entries`
+    Time granted = 0;           // event flow: the last entry's t (no message before it)
+    Time forwarded = kTimeMax;  // event flow: the request last passed on to event inputs
+    std::deque<Message> entries;
     Message msg;
     std::unique_ptr<OutputPort> port;
     std::vector<Tap*> taps;
@@ -194,6 +251,9 @@ class Node {
     ConsumeFn consume;
     Time next_t = 0;
     std::uint64_t seq = 0;
+    bool event = false;         // event flow: next_t is the front message's t or horizon
+    Time horizon = 0;           // event flow: no message before it
+    Time requested = kTimeMax;  // event flow: the last request made (kTimeMax: none)
     std::unique_ptr<InputPort> port;
   };
   enum class Kind { kNone, kOutput, kInput };
@@ -210,6 +270,27 @@ class Node {
   void stage(std::size_t index, std::shared_ptr<const void> payload, Time next);
   bool emit(Output& out);   // false: blocked
   bool consume(Input& in);  // false: blocked
+  // Event flows (node_events.cpp).
+  void stage_event(std::size_t index, std::shared_ptr<const void> payload);
+  Time lower_bound() const;
+  void refresh_event_inputs();
+  bool serve_events(bool finishing);  // false: blocked on an event output (blocked_ set)
+  void request_events();
+  bool consume_event(Input& in);  // false: nothing buffered
+  bool events_due();
+  void start_event_output(Output& out);
+  void start_event_input(Input& in);
+  // Marks the callback running and its timestamp, for emit().
+  struct CallbackScope {
+    CallbackScope(Node& n, Time t) : node(n) {
+      node.in_callback_ = true;
+      node.callback_t_ = t;
+    }
+    ~CallbackScope() { node.in_callback_ = false; }
+    CallbackScope(const CallbackScope&) = delete;
+    CallbackScope& operator=(const CallbackScope&) = delete;
+    Node& node;
+  };
 
   std::string name_;
   std::size_t default_queue_;
@@ -225,6 +306,11 @@ class Node {
   std::uint64_t consumed_ = 0;
   std::uint64_t emitted_ = 0;
   std::uint64_t queue_entries_ = 0;
+  std::uint64_t grants_ = 0;
+  std::uint64_t requests_ = 0;
+  bool has_events_ = false;  // the node has event outputs or inputs
+  bool in_callback_ = false;
+  Time callback_t_ = 0;  // timestamp of the callback running (emit()'s timestamp)
   Signal signal_;
 };
 

@@ -10,13 +10,18 @@
 
 namespace dsaam {
 
-/// The two flow types (thesis 2.3 and 2.6.2).
+/// The three flow types (thesis 2.3 and 2.6.2).
 /// - Prediction: the message of timestamp T describes the state over [T, next) computed
 ///   from inputs strictly before T: consuming T forbids emitting T' <= T (rule 3).
 /// - Observation: the message of timestamp T is an instantaneous reading of inputs up to
 ///   and including T (a sensor): consuming T forbids emitting T' < T only. A directed cycle
 ///   of observation flows would deadlock and is rejected.
-enum class FlowType { kPrediction, kObservation };
+/// - Event (delta = 0): the source emits only when it has something (Node::publish_event,
+///   Node::emit), at the timestamp of the callback it emits from; no message says when the
+///   next one comes. A sink that would wait on it asks the source for a grant ("no message
+///   before g", thesis 2.6.2's NMR-like request). A directed circuit of event and
+///   observation flows alone would deadlock and is rejected.
+enum class FlowType { kPrediction, kObservation, kEvent };
 
 const char* to_string(FlowType type);
 
@@ -38,7 +43,8 @@ struct FlowDesc {
 
 /// The flows of a whole system, validated: every input has exactly one source, no node
 /// consumes its own flow, payload types agree, declared sinks exist, no directed cycle of
-/// observation flows (thesis 2.4.2.1 well-formedness and 2.6.2). Built by
+/// observation flows and no directed circuit made of event and observation flows only
+/// (thesis 2.4.2.1 well-formedness and 2.6.2). Built by
 /// `Topology::build(nodes)`; a violation throws TopologyError naming nodes and flows.
 class Topology {
  public:

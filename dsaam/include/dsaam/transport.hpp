@@ -22,6 +22,11 @@ class OutputPort {
   virtual bool try_send(const Message& m) = 0;
   /// True if a try_send() now would make progress (some pending sink has room).
   virtual bool writable() = 0;
+  /// Event flows: the smallest time a sink currently asks to be granted (InputPort::request)
+  /// that is after `granted`, or kTimeMax if none. A message on an event flow is a grant
+  /// when its payload is null: "no message before its t". Transports without event flows
+  /// keep this default (no requests).
+  virtual Time pending_request(Time /*granted*/) { return kTimeMax; }
 };
 
 /// The sink end of one flow in one node: its buffer, in timestamp order.
@@ -33,6 +38,10 @@ class InputPort {
   /// Consumes the front message and tells the source that buffer space is free.
   /// @pre front() != nullptr
   virtual void pop() = 0;
+  /// Event flows: asks the source for a message or a grant of "no message before `t`"; a
+  /// later request replaces an earlier one. The source's signal is notified.
+  /// @throws std::logic_error if the transport does not carry event flows.
+  virtual void request(Time t);
 };
 
 /// Connects nodes' ports. In-process, LCM, ROS 1 and DDS implement it. A transport is

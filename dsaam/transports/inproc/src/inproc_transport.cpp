@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: MIT
 #include "dsaam/inproc/inproc_transport.hpp"
 
+#include <algorithm>
 #include <stdexcept>
 
 #include "dsaam/transport_registry.hpp"
@@ -35,6 +36,16 @@ class InprocOutput final : public OutputPort {
     return false;
   }
 
+  Time pending_request(Time granted) override {
+    Time r = kTimeMax;
+    if (!ch_.requests) return r;
+    for (std::size_t k = 0; k < ch_.queues.size(); ++k) {
+      const Time q = ch_.requests[k].load(std::memory_order_acquire);
+      if (q > granted) r = std::min(r, q);
+    }
+    return r;
+  }
+
  private:
   InprocTransport::Channel& ch_;
   std::vector<bool> delivered_;
@@ -43,16 +54,22 @@ class InprocOutput final : public OutputPort {
 
 class InprocInput final : public InputPort {
  public:
-  InprocInput(InprocTransport::Channel& ch, std::size_t k) : ch_(ch), q_(*ch.queues[k]) {}
+  InprocInput(InprocTransport::Channel& ch, std::size_t k) : ch_(ch), q_(*ch.queues[k]), k_(k) {}
   const Message* front() override { return q_.front(); }
   void pop() override {
     q_.pop();
+    ch_.source_signal->notify();
+  }
+  void request(Time t) override {
+    if (!ch_.requests) throw std::logic_error("inproc transport: request on a flow of no events");
+    ch_.requests[k_].store(t, std::memory_order_release);
     ch_.source_signal->notify();
   }
 
  private:
   InprocTransport::Channel& ch_;
   SpscQueue<Message>& q_;
+  std::size_t k_;
 };
 
 }  // namespace
@@ -63,6 +80,10 @@ void InprocTransport::connect(const Topology& topology) {
     for (const auto& s : f.sinks)
       ch->queues.push_back(std::make_unique<SpscQueue<Message>>(s.queue));
     ch->sink_signals.assign(f.sinks.size(), nullptr);
+    if (f.type == FlowType::kEvent) {
+      ch->requests = std::make_unique<std::atomic<Time>[]>(f.sinks.size());
+      for (std::size_t k = 0; k < f.sinks.size(); ++k) ch->requests[k].store(kTimeMax);
+    }
     channels_[f.name] = std::move(ch);
   }
 }

@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: MIT
 #pragma once
 
+#include <atomic>
 #include <map>
 #include <memory>
 #include <string>
@@ -18,7 +19,9 @@ namespace dsaam::inproc {
 /// Nodes in one process, any threads. Each (flow, sink) pair is a bounded lock-free SPSC
 /// queue of the sink's buffer size; payloads are shared, never copied. A push notifies the
 /// sink's signal, a pop notifies the source's, so a blocked node sleeps until its peer
-/// acts. Works for one thread per node and for a single-threaded executor alike.
+/// acts. Works for one thread per node and for a single-threaded executor alike. On an
+/// event flow, grants share the queues with messages and a sink's request is an atomic that
+/// its source reads, with the source's signal notified.
 class InprocTransport final : public Transport {
  public:
   void connect(const Topology& topology) override;
@@ -31,6 +34,8 @@ class InprocTransport final : public Transport {
     std::vector<std::unique_ptr<SpscQueue<Message>>> queues;  // one per sink
     std::vector<Signal*> sink_signals;
     Signal* source_signal = nullptr;
+    /// Event flows: each sink's latest request (kTimeMax: none), written by the sink.
+    std::unique_ptr<std::atomic<Time>[]> requests;
   };
 
  private:
