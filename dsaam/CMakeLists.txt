@@ -5,7 +5,8 @@
 skyobs_add_library(dsaam ALIAS dsaam::dsaam
   SOURCES
     src/node.cpp src/node_events.cpp src/topology.cpp src/signal.cpp src/executor.cpp src/system.cpp
-    src/tap.cpp src/log.cpp src/identity.cpp src/envelope.cpp src/peer_runtime.cpp src/transport_registry.cpp
+    src/tap.cpp src/log.cpp src/identity.cpp src/envelope.cpp src/peer_runtime.cpp
+    src/transport_registry.cpp
     transports/inproc/src/inproc_transport.cpp
   PUBLIC_DEPS Threads::Threads)
 target_include_directories(dsaam PUBLIC

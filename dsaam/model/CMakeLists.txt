@@ -87,3 +87,14 @@ dsaam_spin_check(spin_polling_obs_cycle_livelocks obs_cycle QUEUE 1 STOP 8 SAFET
 # break rule 2.
 dsaam_spin_check(spin_fig28_early_emit_breaks_rule2 two_node_loop QUEUE 2 STOP 8
                  SAFETY assert:rule2 DEFINES MUTANT_LOOKAHEAD=1 NO_BE_ASSERT)
+
+# Event flows (thesis 2.6.2): a SLAM-like source emitting on any subset of its callbacks, in
+# a loop closed by a prediction flow; a chain of event flows whose middle node must pass on
+# its sink's request. Circuits of event flows, and of event and observation flows, deadlock
+# (the validator rejects both); a source granting beyond its time must break the grant rule.
+dsaam_spin_check(spin_event_loop_ok event_loop QUEUE 1 STOP 8 SAFETY pass NP pass)
+dsaam_spin_check(spin_event_chain_ok event_chain QUEUE 1 STOP 6 SAFETY pass)
+dsaam_spin_check(spin_event_cycle_deadlocks event_cycle QUEUE 1 STOP 6 SAFETY deadlock)
+dsaam_spin_check(spin_event_obs_cycle_deadlocks event_obs_cycle QUEUE 1 STOP 6 SAFETY deadlock)
+dsaam_spin_check(spin_event_grant_beyond_time_breaks_grant event_loop QUEUE 1 STOP 8
+                 SAFETY assert:grant DEFINES MUTANT_GRANT=1)

@@ -1,7 +1,7 @@
 /* SPDX-License-Identifier: MIT
  *
- * DSAAM node semantics (thesis ch. 2, sect. 2.4.2.2), extended with observation flows
- * (sect. 2.6.2), with bounded input buffers and a stop time.
+ * DSAAM node semantics (thesis ch. 2, sect. 2.4.2.2), extended with observation and event
+ * flows (sect. 2.6.2), with bounded input buffers and a stop time.
  *
  * This file is topology independent. gen_model.py prepends a generated header that
  * defines the topology tables below as preprocessor macros (so that they cost no state
@@ -23,6 +23,11 @@
  *   IN_NODE(j)      the node that owns input j
  *   NODE_NAME(n) OUT_NAME(k)  mtype constants naming nodes and flows (for printf only)
  *   SERVE_OPTIONS   one `SERVE(j)` per global input j
+ *   EVENTS          defined when the topology has event flows; then also
+ *   OUT_EV(k) IN_EV(j)  1 if output k / the source of input j is an event flow
+ *   REQ_CHANGED(n)  true when a sink of an event output of node n made a request the node
+ *                   has not looked at (fresh[j]; a flag, not a comparison of values, so
+ *                   that a request changed and changed back is not missed)
  *
  * Optional preprocessor switches (spin -D...):
  *   POLLING             busy-waiting node: Co on an empty buffer returns to Wa (and selects
@@ -34,11 +39,29 @@
  *                       invalid sequence of fig. 2.8). Used to show the rule asserts bite.
  *   NO_BE_ASSERT        drop the emission-time restatement of the be guard, so that such a
  *                       mutant is caught by the rule 2 check on the later consumption.
+ *   MUTANT_GRANT=d      deliberately broken source: it grants d beyond its time (the
+ *                       timestamp of its next event), so that it may still emit below a
+ *                       grant: the sink's `grant` assertion must catch it.
+ *
+ * Event flows (node.hpp, "Event flows"). An event output is no event of its node: after
+ * every callback (a consumption, or the emission of a pred/obs output) at t, the node may
+ * or may not emit on each of its event outputs at t (Ev: both choices are explored). An
+ * event input's key is (t, 1) of its front message, or (H, 1) with H its horizon when its
+ * buffer is empty. Its grants are the shared gr[k] ("no message before gr[k]" beyond those
+ * enqueued: a grant is written only once every earlier message of the flow is in its
+ * buffers), read by the sink when its buffer is empty; the implementation sends them in
+ * band, in order, and drains them at once, which gives the sink the same horizons. A sink
+ * whose smallest key is such a horizon asks its source (Rq: req[j]) for the timestamp it
+ * needs, or for what its own event sinks ask of it if less; a source grants its next
+ * event's timestamp when that reaches a request, from Wa, and also while blocked in Co or
+ * Em; STOP when it ends. Simplification: a node blocked serving an event message (Ev)
+ * answers no request meanwhile (the implementation does).
  */
 
 #define EV_NONE 0
 #define EV_OUT  1
 #define EV_IN   2
+#define EV_RQ   3   /* an event input with an empty buffer: its horizon holds the node back */
 
 /* Event keys: (time, class), class 0 = pred output, 1 = input, 2 = obs output.
  * Folded into one integer time*3+class; equal keys are broken by index order. */
@@ -53,6 +76,83 @@
 /* B_j: FIFO buffer of input j, holds up(t) = t+delta. Promela channel arrays share one
  * capacity, so it is QCAP and full(B_j) is len(B_j) >= IN_CAP(j). */
 chan B[NIN] = [QCAP] of { byte };
+
+#ifdef EVENTS
+#define NOREQ 255
+byte req[NIN];    /* event inputs: the sink's latest request (NOREQ: none) */
+bool fresh[NIN];  /* set with each new request, cleared when its source looks at it */
+byte gr[NOUT];    /* event outputs: the source's latest grant */
+#ifndef MUTANT_GRANT
+#define MUTANT_GRANT 0
+#endif
+
+/* The timestamp lb of node n's next event (STOP if none before it): no callback, hence no
+ * event emission, happens before it. Then a grant on each event output whose sinks ask for
+ * no more than lb. */
+inline grant_step() {
+  lb = STOP;
+  ii = 0;
+  do
+  :: ii < OUT_HI(n) - OUT_LO(n) ->
+     if
+     :: !OUT_EV(OUT_LO(n) + ii) && S[ii] < lb -> lb = S[ii]
+     :: else -> skip
+     fi;
+     ii++
+  :: else -> break
+  od;
+  ii = 0;
+  do
+  :: ii < IN_HI(n) - IN_LO(n) ->
+     if
+     :: !IN_EV(IN_LO(n) + ii) -> r = T[ii]
+     :: IN_EV(IN_LO(n) + ii) && len(B[IN_LO(n) + ii]) > 0 -> B[IN_LO(n) + ii]?<r>
+     :: IN_EV(IN_LO(n) + ii) && len(B[IN_LO(n) + ii]) == 0 ->
+        r = (H[ii] > gr[IN_SRC(IN_LO(n) + ii)] -> H[ii] : gr[IN_SRC(IN_LO(n) + ii)])
+     fi;
+     if
+     :: r < lb -> lb = r
+     :: else -> skip
+     fi;
+     ii++
+  :: else -> break
+  od;
+  ii = 0;
+  do
+  :: ii < OUT_HI(n) - OUT_LO(n) ->
+     if
+     :: OUT_EV(OUT_LO(n) + ii) ->
+        r = NOREQ;
+        jj = 0;
+        do
+        :: jj < NIN ->
+           if
+           :: (OUT_SINKS(OUT_LO(n) + ii) & (1 << jj)) != 0 ->
+              fresh[jj] = 0;
+              if
+              :: req[jj] != NOREQ && req[jj] > G[ii] && req[jj] < r -> r = req[jj]
+              :: else -> skip
+              fi
+           :: else -> skip
+           fi;
+           jj++
+        :: else -> break
+        od;
+        if
+        :: r != NOREQ && r <= lb && lb > G[ii] ->
+           G[ii] = lb;
+           gr[OUT_LO(n) + ii] = lb + MUTANT_GRANT;
+           printf("MSC: %e grants %e t=%d\n", NODE_NAME(n), OUT_NAME(OUT_LO(n) + ii), lb)
+        :: else -> skip
+        fi
+     :: else -> skip
+     fi;
+     ii++
+  :: else -> break
+  od;
+  ii = 0; jj = 0; r = 0
+}
+#endif
 
 byte fin_S[NOUT];                   /* S_k of every output when its node ended */
 byte fin_T[NIN];                    /* T_j of every input when its node ended */
@@ -70,6 +170,16 @@ byte ndone;                         /* number of nodes that ended */
               NODE_NAME(IN_NODE(j))) };                                                  \
   progress_snd_##j:                                                                      \
      skip
+
+#ifdef EVENTS
+/* SERVE for an event message (Ev); labels are per macro use, so these carry none. */
+#define EVSERVE(j)                                                                       \
+  :: atomic { (alpha & (1 << (j))) != 0 && len(B[j]) < IN_CAP(j) ->                       \
+       B[j]!msg;                                                                         \
+       alpha = alpha & ~(1 << (j));                                                      \
+       printf("MSC: %e emits %e t=%d to %e (event)\n", NODE_NAME(n), OUT_NAME(gk), msg,   \
+              NODE_NAME(IN_NODE(j))) }
+#endif
 
 proctype node(byte n)
 {
@@ -91,6 +201,12 @@ proctype node(byte n)
   /* Constant true flags, conjoined into the assertions only so that a violation names
    * the rule it breaks (pan prints the text of the failed assertion). */
   bool rule1 = 1, rule2 = 1, rule3 = 1, rule4 = 1, guard_be = 1, flow = 1;
+#ifdef EVENTS
+  byte H[MAXIN];    /* event inputs: horizon */
+  byte G[MAXOUT];   /* event outputs: last grant or message */
+  byte lb, r, need, cbt, ii, jj, bin;
+  bool grant = 1;   /* the grant rule: no message below a grant */
+#endif
 
   d_step {
     i = 0;
@@ -103,6 +219,30 @@ proctype node(byte n)
     :: i < IN_HI(n) - IN_LO(n) -> T[i] = OUT_START(IN_SRC(IN_LO(n) + i)); i++
     :: else -> break
     od;
+#ifdef EVENTS
+    /* An event output is never selected (S = STOP); it grants from its start. An event
+     * input has no T (STOP: every check on T skips it) but a horizon. */
+    i = 0;
+    do
+    :: i < OUT_HI(n) - OUT_LO(n) ->
+       if
+       :: OUT_EV(OUT_LO(n) + i) -> G[i] = S[i]; S[i] = STOP
+       :: else -> skip
+       fi;
+       i++
+    :: else -> break
+    od;
+    i = 0;
+    do
+    :: i < IN_HI(n) - IN_LO(n) ->
+       if
+       :: IN_EV(IN_LO(n) + i) -> H[i] = T[i]; T[i] = STOP
+       :: else -> skip
+       fi;
+       i++
+    :: else -> break
+    od;
+#endif
     i = 0
   };
 
@@ -113,6 +253,9 @@ Wa:
    * (The one-option `if` only carries the label: Spin refuses a goto onto a d_step.) */
   if
   :: d_step {
+#ifdef EVENTS
+    grant_step();
+#endif
     kind = EV_NONE; best = NOKEY; m = 0;
     i = 0;
     do
@@ -136,6 +279,26 @@ Wa:
        :: T[i] < STOP && KEY(T[i], 1) < best -> best = KEY(T[i], 1); kind = EV_IN; m = i
        :: else -> skip
        fi;
+#ifdef EVENTS
+       if
+       :: IN_EV(IN_LO(n) + i) ->
+          if
+          :: len(B[IN_LO(n) + i]) > 0 -> B[IN_LO(n) + i]?<r>; key = EV_IN
+          :: else ->  /* empty: the horizon follows the grants */
+             if
+             :: gr[IN_SRC(IN_LO(n) + i)] > H[i] -> H[i] = gr[IN_SRC(IN_LO(n) + i)]
+             :: else -> skip
+             fi;
+             r = H[i]; key = EV_RQ
+          fi;
+          if
+          :: r < STOP && KEY(r, 1) < best -> best = KEY(r, 1); kind = key; m = i
+          :: else -> skip
+          fi;
+          r = 0
+       :: else -> skip
+       fi;
+#endif
        i++
     :: else -> break
     od;
@@ -144,7 +307,13 @@ Wa:
   fi;
   if
   :: kind == EV_OUT -> goto Em
+#ifdef EVENTS
+  :: kind == EV_RQ -> goto Rq
+  :: kind == EV_IN && IN_EV(IN_LO(n) + m) -> goto CoEv
+  :: kind == EV_IN && !IN_EV(IN_LO(n) + m) -> goto Co
+#else
   :: kind == EV_IN -> goto Co
+#endif
   :: kind == EV_NONE -> goto Done
   fi;
 
@@ -183,13 +352,23 @@ Em:
        :: OUT_OBS(gk) -> lasto = S[m]
        :: else -> lastp = S[m]
        fi;
+#ifdef EVENTS
+       cbt = S[m];
+#endif
        S[m] = msg;
        P[m] = (P[m] + 1) % OUT_NP(gk);
        msg = 0
      };
+#ifdef EVENTS
+     goto Ev
+#else
      goto Wa
+#endif
 #ifdef POLLING
   :: alpha != 0 && POLL_BLOCKED -> skip   /* no unserved sink has room: busy-wait */
+#endif
+#ifdef EVENTS
+  :: REQ_CHANGED(n) -> d_step { grant_step() }  /* blocked, it still answers requests */
 #endif
   od;
 
@@ -206,6 +385,12 @@ Co:
   :: else -> skip
   fi;
 #endif
+#ifdef EVENTS
+  if
+  :: len(B[gk]) > 0 -> skip
+  :: REQ_CHANGED(n) -> d_step { grant_step() }; goto Co  /* blocked, it still grants */
+  fi;
+#endif
   atomic {
     B[gk]?nxt;
     assert(T[m] < STOP);
@@ -220,7 +405,142 @@ Co:
   };
 progress_rcv:   /* a visible progress state (labels inside atomic are invisible) */
   skip;
+#ifdef EVENTS
+  cbt = lastc;
+  goto Ev;
+
+CoEv:
+  /* Consume the front message of event input m at t. grant: never below its horizon (a
+   * grant its source gave, or an earlier message). */
+  gk = IN_LO(n) + m;
+  atomic {
+    B[gk]?nxt;
+    assert(nxt < STOP);
+    assert(grant && nxt >= H[m]);
+    assert(rule1 && nxt >= lastc);
+    assert(rule2 && nxt >= lastp && nxt > lasto);
+    printf("MSC: %e consumes %e t=%d (event)\n", NODE_NAME(n), OUT_NAME(IN_SRC(gk)), nxt);
+    lastc = nxt;
+    H[m] = nxt;
+    cbt = nxt;
+    nxt = 0
+  };
+progress_ev:
+  skip;
+  goto Ev;
+
+Rq:
+  /* Event input m holds the node back: ask its source for the timestamp needed to pass
+   * the node's smallest other key (best, input index bin, 255 for an output), or for what
+   * the sinks of the node's own event outputs ask of it, if less. */
+  gk = IN_LO(n) + m;
+  d_step {
+    best = NOKEY; bin = 255;
+    i = 0;
+    do
+    :: i < OUT_HI(n) - OUT_LO(n) ->
+       if
+       :: S[i] < STOP && OUT_KEY(S[i], OUT_OBS(OUT_LO(n) + i)) < best ->
+          best = OUT_KEY(S[i], OUT_OBS(OUT_LO(n) + i)); bin = 255
+       :: else -> skip
+       fi;
+       i++
+    :: else -> break
+    od;
+    i = 0;
+    do
+    :: i < IN_HI(n) - IN_LO(n) ->
+       if
+       :: !IN_EV(IN_LO(n) + i) -> r = T[i]
+       :: IN_EV(IN_LO(n) + i) && len(B[IN_LO(n) + i]) > 0 -> B[IN_LO(n) + i]?<r>
+       :: IN_EV(IN_LO(n) + i) && len(B[IN_LO(n) + i]) == 0 -> r = STOP
+       fi;
+       if
+       :: r < STOP && KEY(r, 1) < best -> best = KEY(r, 1); bin = i
+       :: else -> skip
+       fi;
+       i++
+    :: else -> break
+    od;
+    if
+    :: best == NOKEY -> need = STOP
+    :: best != NOKEY && best % 3 == 0 -> need = best / 3
+    :: best != NOKEY && best % 3 == 1 -> need = (bin < m -> best / 3 : best / 3 + 1)
+    :: best != NOKEY && best % 3 == 2 -> need = best / 3 + 1
+    fi;
+    i = 0;
+    do
+    :: i < OUT_HI(n) - OUT_LO(n) ->
+       if
+       :: OUT_EV(OUT_LO(n) + i) ->
+          jj = 0;
+          do
+          :: jj < NIN ->
+             if
+             :: (OUT_SINKS(OUT_LO(n) + i) & (1 << jj)) != 0 && req[jj] != NOREQ &&
+                req[jj] > G[i] && req[jj] > H[m] && req[jj] < need -> need = req[jj]
+             :: else -> skip
+             fi;
+             jj++
+          :: else -> break
+          od;
+          jj = 0
+       :: else -> skip
+       fi;
+       i++
+    :: else -> break
+    od;
+    if
+    :: need > STOP -> need = STOP
+    :: else -> skip
+    fi;
+    assert(need > H[m]);
+    if
+    :: req[gk] != need -> req[gk] = need; fresh[gk] = 1
+    :: else -> skip
+    fi;
+    i = 0; r = 0; best = 0; bin = 0
+  };
+  /* Wait for an answer (a message or a grant), or for a request to pass on or answer. */
+  if
+  :: len(B[gk]) > 0 || gr[IN_SRC(gk)] > H[m] || REQ_CHANGED(n) -> goto Wa
+  fi;
+
+Ev:
+  /* After a callback at cbt: each event output of the node emits at cbt, or not. */
+  ii = 0;
+  do
+  :: ii < OUT_HI(n) - OUT_LO(n) ->
+     if
+     :: OUT_EV(OUT_LO(n) + ii) ->
+        if
+        :: skip  /* nothing this time */
+        :: d_step {
+             assert(grant && cbt >= G[ii]);
+             m = ii; gk = OUT_LO(n) + ii;
+             alpha = OUT_SINKS(gk);
+             msg = cbt;
+             G[ii] = cbt;
+             if
+             :: cbt > lastp -> lastp = cbt
+             :: else -> skip
+             fi
+           };
+           do
+           EV_SERVE_OPTIONS
+           :: alpha == 0 -> break
+           od
+        fi
+     :: else -> skip
+     fi;
+     ii++
+  :: else -> break
+  od;
+  ii = 0; cbt = 0; msg = 0;
   goto Wa;
+#else
+  goto Wa;
+#endif
 
 Done:
   /* Every event ended. Rule 4 (nothing lost): every message enqueued for this node was
@@ -228,6 +548,19 @@ Done:
    * whole system: all buffers empty and every T_j equal to the final S of its source. */
   i = 0;
   d_step {
+#ifdef EVENTS
+    /* The last grant: a node that ended emits nothing more. */
+    do
+    :: i < OUT_HI(n) - OUT_LO(n) ->
+       if
+       :: OUT_EV(OUT_LO(n) + i) -> gr[OUT_LO(n) + i] = STOP; G[i] = STOP
+       :: else -> skip
+       fi;
+       i++
+    :: else -> break
+    od;
+    i = 0;
+#endif
     do
     :: i < IN_HI(n) - IN_LO(n) ->
        assert(rule4 && len(B[IN_LO(n) + i]) == 0);

@@ -13,11 +13,13 @@ Topology file format (one statement per line, '#' starts a comment):
     queue <q>                 capacity of every input buffer
     node  <name> ...          optional: fixes node order (else: order of appearance)
     flow  <name> <source> -> <sink>[:<q>] ... period <d>[,<d>...] [start <t>] [pred|obs]
+    flow  <name> <source> -> <sink>[:<q>] ... [start <t>] event
 
 A flow has one source node and any number of sink nodes (one input per sink, whose buffer
 holds `queue` messages unless a per-input size is given as <sink>:<q>); its period
 list is cycled through (a single value = constant period); it starts at timestamp 0 and
-is a prediction flow unless told otherwise. Outputs are indexed in flow order, inputs in
+is a prediction flow unless told otherwise. An event flow has no period: its source may
+emit after each of its callbacks (dsaam_node.pml, "Event flows"). Outputs are indexed in flow order, inputs in
 (flow, sink) order; these fixed orders break ties between events of equal key.
 """
 
@@ -28,9 +30,10 @@ import sys
 
 
 class Flow:
-    def __init__(self, name, source, sinks, caps, periods, start, obs, line):
+    def __init__(self, name, source, sinks, caps, periods, start, obs, line, ev=False):
         self.name, self.source, self.sinks, self.caps = name, source, sinks, caps
         self.periods, self.start, self.obs, self.line = periods, start, obs, line
+        self.ev = ev
 
 
 def parse(path):
@@ -66,13 +69,13 @@ def parse(path):
                 name, source = ident(args[0], where), ident(args[1], where)
                 rest = args[3:]
                 sinks, caps = [], []
-                while rest and rest[0] not in ("period", "start", "pred", "obs"):
+                while rest and rest[0] not in ("period", "start", "pred", "obs", "event"):
                     sink, _, cap = rest.pop(0).partition(":")
                     sinks.append(ident(sink, where))
                     caps.append(int(cap) if cap else None)
                     if cap and int(cap) < 1:
                         sys.exit(f"{where}: buffer size of {sink} must be >= 1")
-                periods, start, obs = None, 0, False
+                periods, start, obs, ev = None, 0, False, False
                 while rest:
                     w = rest.pop(0)
                     if w == "period" and rest:
@@ -81,8 +84,14 @@ def parse(path):
                         start = int(rest.pop(0))
                     elif w in ("pred", "obs"):
                         obs = w == "obs"
+                    elif w == "event":
+                        ev = True
                     else:
                         sys.exit(f"{where}: unexpected '{w}'")
+                if ev:
+                    if periods:
+                        sys.exit(f"{where}: event flow {name} has no period (delta = 0)")
+                    periods = [1]  # unused: the table needs a row
                 if not periods or any(p <= 0 for p in periods):
                     sys.exit(f"{where}: flow {name} needs positive periods")
                 if source in sinks or len(set(sinks)) != len(sinks):
@@ -92,7 +101,7 @@ def parse(path):
                 add_node(source)
                 for s in sinks:
                     add_node(s)
-                flows.append(Flow(name, source, sinks, caps, periods, start, obs, lineno))
+                flows.append(Flow(name, source, sinks, caps, periods, start, obs, lineno, ev))
             else:
                 sys.exit(f"{where}: cannot parse: {raw.strip()}")
     return stop, queue, nodes, flows
@@ -169,8 +178,8 @@ def generate(topo_path, stop, queue):
         L.append(f" *   {i} {n}: outputs {out_lo[i]}..{out_hi[i] - 1}, inputs {in_lo[i]}..{in_hi[i] - 1}")
     L.append(" * outputs:")
     for k, fl in enumerate(outputs):
-        kind = "obs" if fl.obs else "pred"
-        per = ",".join(map(str, fl.periods))
+        kind = "event" if fl.ev else "obs" if fl.obs else "pred"
+        per = "-" if fl.ev else ",".join(map(str, fl.periods))
         L.append(f" *   {k} {fl.name} ({kind}, period {per}, start {fl.start}) {fl.source} -> {' '.join(fl.sinks)}")
     L.append(" * inputs:")
     for j, (fl, sink) in enumerate(inputs):
@@ -208,6 +217,16 @@ def generate(topo_path, stop, queue):
     L.append("#define SERVE_OPTIONS " + " ".join(f"SERVE({j})" for j in range(nin)))
     blocked = " && ".join(f"((alpha & (1 << {j})) == 0 || len(B[{j}]) >= IN_CAP({j}))" for j in range(nin))
     L.append(f"#define POLL_BLOCKED ({blocked or '1'})")
+    if any(fl.ev for fl in flows):
+        L.append("#define EVENTS")
+        L.append("#define EV_SERVE_OPTIONS " + " ".join(f"EVSERVE({j})" for j in range(nin)))
+        L.append(cond_macro("OUT_EV", "k", [1 if fl.ev else 0 for fl in outputs]))
+        L.append(cond_macro("IN_EV", "j", [1 if fl.ev else 0 for fl, _ in inputs] or [0]))
+        changed = []
+        for nd in nodes:
+            js = [j for j, (fl, _) in enumerate(inputs) if fl.ev and fl.source == nd]
+            changed.append("(" + " || ".join(f"fresh[{j}]" for j in js) + ")" if js else "0")
+        L.append(cond_macro("REQ_CHANGED", "n", changed))
     L.append("")
 
     here = os.path.dirname(os.path.abspath(__file__))
@@ -217,6 +236,17 @@ def generate(topo_path, stop, queue):
     L.append("init {")
     L.append("  byte n;")
     L.append("  atomic {")
+    if any(fl.ev for fl in flows):
+        L.append("    n = 0;")
+        L.append("    do")
+        L.append("    :: n < NIN -> req[n] = NOREQ; n++")
+        L.append("    :: else -> break")
+        L.append("    od;")
+        L.append("    n = 0;")
+        L.append("    do")
+        L.append("    :: n < NOUT -> gr[n] = OUT_START(n); n++")
+        L.append("    :: else -> break")
+        L.append("    od;")
     L.append("    n = 0;")
     L.append("    do")
     L.append("    :: n < NNODES -> run node(n); n++")

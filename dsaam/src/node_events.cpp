@@ -15,8 +15,8 @@ void InputPort::request(Time) {
 
 void Node::start_event_output(Output& o) {
   o.event = true;
-  o.granted = o.next_t;   // the source emits nothing before the flow's start
-  o.next_t = kTimeMax;    // never an event of its own: select() and lower_bound() skip it
+  o.granted = o.next_t;  // the source emits nothing before the flow's start
+  o.next_t = kTimeMax;   // never an event of its own: select() and lower_bound() skip it
   has_events_ = true;
 }
 
@@ -119,15 +119,21 @@ bool Node::consume_event(Input& in) {
 }
 
 bool Node::serve_events(bool finishing) {
+  // Entries a sink has no room for yet hold the node back only before an event at a later
+  // timestamp: the node goes on at the same timestamp meanwhile, since the sink may need one
+  // of those events first (a message at t of another of its flows that goes before the event
+  // input at t), e.g. after more emissions in one callback than the sink's buffer holds.
   refresh_event_inputs();
   const Time lb = finishing ? kTimeMax : lower_bound();
+  bool blocked = false;
   for (std::size_t k = 0; k < outputs_.size(); ++k) {
     Output& o = outputs_[k];
     if (!o.event) continue;
     // A grant when a sink asks for no more than the node can promise, and a last one of
     // kTimeMax at the end: a finished node answers no request.
-    const bool due =
-        finishing ? o.granted < kTimeMax : lb > o.granted && o.port->pending_request(o.granted) <= lb;
+    o.seen_epoch = o.port->request_epoch();  // before reading the requests
+    const bool due = finishing ? o.granted < kTimeMax
+                               : lb > o.granted && o.port->pending_request(o.granted) <= lb;
     if (due) {
       Message g;  // null payload: a grant
       g.t = lb;
@@ -139,8 +145,11 @@ bool Node::serve_events(bool finishing) {
     while (!o.entries.empty()) {
       const Message& m = o.entries.front();
       if (!o.port->try_send(m)) {
-        blocked_ = {Kind::kOutput, k};
-        return false;
+        if ((finishing || lb > m.t) && !blocked) {
+          blocked_ = {Kind::kOutput, k};
+          blocked = true;
+        }
+        break;
       }
       if (m.payload) {
         for (Tap* tap : o.taps) tap->push(&o.flow, m);
@@ -152,7 +161,7 @@ bool Node::serve_events(bool finishing) {
       o.entries.pop_front();
     }
   }
-  return true;
+  return !blocked;
 }
 
 void Node::request_events() {
@@ -175,12 +184,7 @@ void Node::request_events() {
   // What the sinks of this node's event outputs ask of it: it can grant that only once its
   // own event inputs reach it, so it passes the request on (a chain of event flows
   // advances on one request per link, not on the farthest need of its last node).
-  Time forwarded = kTimeMax;
-  for (Output& o : outputs_)
-    if (o.event) {
-      o.forwarded = o.port->pending_request(o.granted);
-      forwarded = std::min(forwarded, o.forwarded);
-    }
+  // Only a request above this input's horizon is held back by it.
   for (std::size_t k = 0; k < inputs_.size(); ++k) {
     Input& in = inputs_[k];
     if (!in.event || in.port->front() != nullptr || in.horizon >= stop_) continue;
@@ -188,6 +192,10 @@ void Node::request_events() {
     // timestamps, bt + 1 otherwise.
     Time own = stop_;
     if (bt < stop_) own = (bc < 1 || (bc == 1 && bi < k)) ? bt : bt + 1;
+    Time forwarded = kTimeMax;
+    for (Output& o : outputs_)
+      if (o.event)
+        forwarded = std::min(forwarded, o.port->pending_request(std::max(o.granted, in.horizon)));
     const Time need = std::min({own, forwarded, stop_});
     if (need <= in.horizon || need == in.requested) continue;
     in.port->request(need);
@@ -200,9 +208,8 @@ bool Node::events_due() {
   for (Output& o : outputs_) {
     if (!o.event) continue;
     if (!o.entries.empty() && o.port->writable()) return true;
-    const Time r = o.port->pending_request(o.granted);
-    if (r != o.forwarded) return true;  // a new request to pass on or to answer
-    if (r != kTimeMax && r <= lower_bound()) return true;
+    // A request made since the node last served: to answer, or to pass on.
+    if (o.port->request_epoch() != o.seen_epoch) return true;
   }
   return false;
 }

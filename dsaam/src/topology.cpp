@@ -25,7 +25,7 @@ namespace {
 // predecessor to pass t, and all of them stay at t: a deadlock as soon as their next
 // events meet at one timestamp (spin_event_cycle_deadlocks, spin_event_obs_cycle_deadlocks).
 // A prediction flow at t needs only what came before t, which breaks the wait (the proof of
-// thesis 2.4.3 then holds along the circuit: spin_event_pred_loop_ok).
+// thesis 2.4.3 then holds along the circuit: spin_event_loop_ok, spin_event_chain_ok).
 std::string inclusive_circuit(const Topology& topo, const std::vector<std::string>& nodes,
                               bool events) {
   std::map<std::string, std::vector<std::pair<std::string, std::string>>> edges;

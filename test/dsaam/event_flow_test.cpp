@@ -47,7 +47,9 @@ constexpr Time kStop = 60;
 constexpr Time kTick = 5;  // [ticks] the sink's own periods
 
 // A keyframe on some images only: those at t % 7 == 3, valued 100 + t.
-bool keyframe_at(Time t) { return t % 7 == 3; }
+bool keyframe_at(Time t) {
+  return t % 7 == 3;
+}
 
 // camera -(pred, period 1)-> slam -(event: keyframes)-> sink, plus clock -(pred, 5)-> sink.
 // The sink also has a prediction and an observation output of period 5, so that every key
@@ -62,7 +64,10 @@ struct Keyframes {
     auto& slam = sys.add_node("slam");
     auto& clock = sys.add_node("clock");
     auto& sink = sys.add_node("sink");
-    camera.publish<int>("camera/image", [](Time t, int& v) { v = static_cast<int>(t); return t + 1; });
+    camera.publish<int>("camera/image", [](Time t, int& v) {
+      v = static_cast<int>(t);
+      return t + 1;
+    });
     auto kf = slam.publish_event<int>("slam/keyframe");
     slam.subscribe<int>(
         "camera/image",
@@ -70,9 +75,15 @@ struct Keyframes {
           if (keyframe_at(t)) slam.emit(kf, 100 + v);
         },
         queue(q));
-    clock.publish<int>("clock/tick", [](Time t, int& v) { v = static_cast<int>(t); return t + kTick; });
+    clock.publish<int>("clock/tick", [](Time t, int& v) {
+      v = static_cast<int>(t);
+      return t + kTick;
+    });
     sink.subscribe<int>(
-        "clock/tick", [this](const int& v, Time t, Time) { sink_log.push_back({"tick", t, v}); },
+        "clock/tick",
+        [this](const int& v, Time t, Time) {
+          sink_log.push_back({"tick", t, v});
+        },
         queue(q));
     sink.subscribe<int>(
         "slam/keyframe",
@@ -153,7 +164,10 @@ TEST(EventFlowTest, SilentSourceDoesNotHoldItsSinkBack) {
     dsaam::System sys;
     auto& src = sys.add_node("src");
     auto& sink = sys.add_node("sink");
-    src.publish<int>("src/beat", [](Time t, int& v) { v = 0; return t + 3; });
+    src.publish<int>("src/beat", [](Time t, int& v) {
+      v = 0;
+      return t + 3;
+    });
     src.publish_event<int>("src/never");
     std::vector<Time> beats;
     int events = 0;
@@ -213,13 +227,70 @@ TEST(EventFlowTest, EmissionsAtOneTimestampKeepTheirOrder) {
   auto& other = sys.add_node("other");
   other.subscribe<int>("src/clock", [](const int&, Time, Time) {});
   std::vector<std::pair<Time, int>> got;
-  sink.subscribe<int>("src/ev", [&](const int& v, Time t, Time) { got.push_back({t, v}); },
-                      queue(1));
+  sink.subscribe<int>(
+      "src/ev",
+      [&](const int& v, Time t, Time) {
+        got.push_back({t, v});
+      },
+      queue(1));
   dsaam::RunOptions opt;
   opt.stop = 12;
   opt.executor = Executor::kSingle;
   sys.run(opt);
   EXPECT_EQ(got, (std::vector<std::pair<Time, int>>{{6, 0}, {6, 1}, {6, 2}, {6, 3}}));
+}
+
+// More emissions in one callback than the sink's buffer holds, while the sink needs a later
+// message of the same source at the same timestamp first (its input 'src/p2' at t goes
+// before the event input at t): the source goes on at t with its emissions pending.
+TEST(EventFlowTest, BurstBeyondTheSinkBufferAtOneTimestamp) {
+  for (const Executor ex : {Executor::kSingle, Executor::kThreads}) {
+    dsaam::System sys;
+    auto& src = sys.add_node("src");
+    auto& sink = sys.add_node("sink");
+    auto ev = src.publish_event<int>("src/ev");
+    src.publish<int>("src/p1", [&src, ev](Time t, int& v) {
+      v = 0;
+      for (int k = 0; k < 3; ++k) src.emit(ev, static_cast<int>(t) + k);
+      return t + 10;
+    });
+    src.publish<int>("src/p2", [](Time t, int& v) {
+      v = -1;
+      return t + 10;
+    });
+    auto& other = sys.add_node("other");
+    other.subscribe<int>("src/p1", [](const int&, Time, Time) {});
+    std::vector<std::pair<Time, int>> got;
+    sink.subscribe<int>(
+        "src/p2",
+        [&](const int& v, Time t, Time) {
+          got.push_back({t, v});
+        },
+        queue(1));
+    sink.subscribe<int>(
+        "src/ev",
+        [&](const int& v, Time t, Time) {
+          got.push_back({t, v});
+        },
+        queue(1));
+    dsaam::RunOptions opt;
+    opt.stop = 25;
+    opt.executor = ex;
+    sys.run(opt);
+    EXPECT_EQ(got, (std::vector<std::pair<Time, int>>{{0, -1},
+                                                      {0, 0},
+                                                      {0, 1},
+                                                      {0, 2},
+                                                      {10, -1},
+                                                      {10, 10},
+                                                      {10, 11},
+                                                      {10, 12},
+                                                      {20, -1},
+                                                      {20, 20},
+                                                      {20, 21},
+                                                      {20, 22}}))
+        << dsaam::to_string(ex);
+  }
 }
 
 // a -(event)-> b -(event)-> c -(pred)-> a: b has no event of its own but its event input,
@@ -294,7 +365,8 @@ TEST(EventFlowTopologyTest, RejectsACircuitOfEventAndObservationFlows) {
   auto& b = sys.add_node("b");
   auto& c = sys.add_node("c");
   a.publish_event<int>("a/ev");
-  b.publish<int>("b/obs", [](Time t, int&) { return t + 1; }, at(0, FlowType::kObservation));
+  b.publish<int>(
+      "b/obs", [](Time t, int&) { return t + 1; }, at(0, FlowType::kObservation));
   c.publish_event<int>("c/ev");
   b.subscribe<int>("a/ev", [](const int&, Time, Time) {});
   c.subscribe<int>("b/obs", [](const int&, Time, Time) {});
@@ -321,8 +393,10 @@ TEST(EventFlowTopologyTest, ObservationCycleMessageUnchanged) {
   dsaam::System sys;
   auto& a = sys.add_node("a");
   auto& b = sys.add_node("b");
-  a.publish<int>("a/obs", [](Time t, int&) { return t + 1; }, at(0, FlowType::kObservation));
-  b.publish<int>("b/obs", [](Time t, int&) { return t + 1; }, at(0, FlowType::kObservation));
+  a.publish<int>(
+      "a/obs", [](Time t, int&) { return t + 1; }, at(0, FlowType::kObservation));
+  b.publish<int>(
+      "b/obs", [](Time t, int&) { return t + 1; }, at(0, FlowType::kObservation));
   a.subscribe<int>("b/obs", [](const int&, Time, Time) {});
   b.subscribe<int>("a/obs", [](const int&, Time, Time) {});
   EXPECT_THAT(topology_error(sys), HasSubstr("directed cycle of observation flows: a"));

@@ -235,10 +235,10 @@ class Node {
     Time next_t = 0;
     std::uint64_t seq = 0;
     std::size_t num_sinks = 0;
-    bool pending = false;       // produced, not yet delivered to every sink (thesis' Em state)
-    bool event = false;         // event flow: entries (messages and grants) wait in `entries`
-    Time granted = 0;           // event flow: the last entry's t (no message before it)
-    Time forwarded = kTimeMax;  // event flow: the request last passed on to event inputs
+    bool pending = false;          // produced, not yet delivered to every sink (thesis' Em state)
+    bool event = false;            // event flow: entries (messages and grants) wait in `entries`
+    Time granted = 0;              // event flow: the last entry's t (no message before it)
+    std::uint64_t seen_epoch = 0;  // event flow: request_epoch() when last served
     std::deque<Message> entries;
     Message msg;
     std::unique_ptr<OutputPort> port;

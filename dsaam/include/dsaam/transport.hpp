@@ -2,6 +2,7 @@
 #pragma once
 
 #include <cstddef>
+#include <cstdint>
 #include <memory>
 
 #include "dsaam/message.hpp"
@@ -27,6 +28,9 @@ class OutputPort {
   /// when its payload is null: "no message before its t". Transports without event flows
   /// keep this default (no requests).
   virtual Time pending_request(Time /*granted*/) { return kTimeMax; }
+  /// Event flows: a count that changes with every request a sink makes (a value changed
+  /// and changed back still changes it), so that the source knows when to look again.
+  virtual std::uint64_t request_epoch() { return 0; }
 };
 
 /// The sink end of one flow in one node: its buffer, in timestamp order.

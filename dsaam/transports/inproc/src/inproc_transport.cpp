@@ -46,6 +46,10 @@ class InprocOutput final : public OutputPort {
     return r;
   }
 
+  std::uint64_t request_epoch() override {
+    return ch_.request_epoch.load(std::memory_order_acquire);
+  }
+
  private:
   InprocTransport::Channel& ch_;
   std::vector<bool> delivered_;
@@ -63,6 +67,7 @@ class InprocInput final : public InputPort {
   void request(Time t) override {
     if (!ch_.requests) throw std::logic_error("inproc transport: request on a flow of no events");
     ch_.requests[k_].store(t, std::memory_order_release);
+    ch_.request_epoch.fetch_add(1, std::memory_order_acq_rel);
     ch_.source_signal->notify();
   }
 

@@ -36,6 +36,7 @@ class InprocTransport final : public Transport {
     Signal* source_signal = nullptr;
     /// Event flows: each sink's latest request (kTimeMax: none), written by the sink.
     std::unique_ptr<std::atomic<Time>[]> requests;
+    std::atomic<std::uint64_t> request_epoch{0};  ///< +1 with every request
   };
 
  private:
