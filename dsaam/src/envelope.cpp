@@ -67,7 +67,9 @@ void encode_data(const Codec& codec, const Message& m, std::uint64_t source_id,
   h.encode(out.data() + start + payload_size, 0, static_cast<int>(hs));
 }
 
-DecodedData decode_data(const Codec& codec, const std::uint8_t* data, std::size_t len) {
+namespace {
+
+DecodedData decode(const Codec& codec, const std::uint8_t* data, std::size_t len, bool event) {
   DecodedData d;
   const std::size_t hs = header_size();
   if (len < hs) {
@@ -90,7 +92,7 @@ DecodedData decode_data(const Codec& codec, const std::uint8_t* data, std::size_
     d.error = "CRC mismatch (corrupted datagram)";
     return d;
   }
-  if (h.next_utime <= h.utime) {
+  if (event ? h.next_utime < h.utime : h.next_utime <= h.utime) {
     d.error = "next timestamp " + std::to_string(h.next_utime) +
               " is not after t=" + std::to_string(h.utime);
     return d;
@@ -100,6 +102,15 @@ DecodedData decode_data(const Codec& codec, const std::uint8_t* data, std::size_
     return d;
   }
   std::shared_ptr<const void> payload;
+  if (event && payload_size == 0) {  // a grant
+    d.ok = true;
+    d.message.t = h.utime;
+    d.message.next = h.next_utime;
+    d.message.seq = static_cast<std::uint64_t>(h.seq);
+    d.source_id = static_cast<std::uint64_t>(h.source_id);
+    d.topology = static_cast<std::uint64_t>(h.topology_id);
+    return d;
+  }
   try {
     payload = codec.decode(data, payload_size);
   } catch (const std::exception& e) {
@@ -118,6 +129,16 @@ DecodedData decode_data(const Codec& codec, const std::uint8_t* data, std::size_
   d.source_id = static_cast<std::uint64_t>(h.source_id);
   d.topology = static_cast<std::uint64_t>(h.topology_id);
   return d;
+}
+
+}  // namespace
+
+DecodedData decode_data(const Codec& codec, const std::uint8_t* data, std::size_t len) {
+  return decode(codec, data, len, false);
+}
+
+DecodedData decode_event_data(const Codec& codec, const std::uint8_t* data, std::size_t len) {
+  return decode(codec, data, len, true);
 }
 
 std::optional<EnvelopeHeader> read_header(const std::uint8_t* data, std::size_t len) {

@@ -53,9 +53,10 @@ PeerInput::Placed PeerInput::place(Message m) {
 
 bool PeerInput::advance(std::string* breach) {
   bool progressed = false;
+  const bool event = flow->type == FlowType::kEvent;
   while (received < consumed + queue && held_[slot(received)]) {
     const std::size_t k = slot(received);
-    if (slots_[k].t != expected_t) {
+    if (event ? slots_[k].t < expected_t : slots_[k].t != expected_t) {
       if (breach)
         *breach = "message #" + std::to_string(received) + " has t=" + std::to_string(slots_[k].t) +
                   " but the flow's next timestamp is t=" + std::to_string(expected_t) +
@@ -107,6 +108,16 @@ class PeerOutputPort final : public OutputPort {
     if (!o_.open()) t_.refresh(o_);
     return o_.open();
   }
+  Time pending_request(Time granted) override {
+    Time r = kTimeMax;
+    for (const Time q : o_.requests)
+      if (q > granted) r = std::min(r, q);
+    return r;
+  }
+  std::uint64_t request_epoch() override {
+    t_.refresh(o_);  // media read on demand take the credits that carry requests now
+    return o_.request_epoch;
+  }
 
  private:
   PeerTransport& t_;
@@ -123,6 +134,12 @@ class PeerInputPort final : public InputPort {
   void pop() override {
     in_.pop();
     if (in_.credit_due(t_.medium_.credits)) t_.send_credit(in_);
+  }
+  void request(Time t) override {
+    if (in_.flow->type != FlowType::kEvent)
+      throw std::logic_error("request on flow '" + in_.flow->name + "', not an event flow");
+    in_.request = t;
+    t_.send_credit(in_);
   }
 
  private:
@@ -176,6 +193,7 @@ void PeerTransport::connect(const Topology& topology) {
       for (const SinkDesc& k : f.sinks) {
         o.consumed.push_back(0);
         o.queue.push_back(static_cast<std::int64_t>(k.queue));
+        o.requests.push_back(kTimeMax);
         peers.push_back(k.node);
       }
       outputs_.emplace(f.name, std::move(o));
@@ -313,10 +331,15 @@ bool PeerTransport::admit(const PeerInput& in, std::uint64_t topology, std::uint
 bool PeerTransport::deliver(PeerInput& in, Time t, Time next, std::uint64_t seq,
                             const std::uint8_t* payload, std::size_t size) {
   const std::string msg = "message #" + std::to_string(seq);
+  const bool event = in.flow->type == FlowType::kEvent;
   std::string why;
   if (static_cast<std::int64_t>(seq) != in.received)
     why = msg + " where #" + std::to_string(in.received) + " was due (lost or duplicated)";
-  else if (t != in.expected_t || next <= t)
+  else if (event && (t < in.expected_t || next < t))
+    why = msg + " has t=" + std::to_string(t) + ", next=" + std::to_string(next) +
+          " but the event flow was granted up to t=" + std::to_string(in.expected_t) +
+          " (time contract)";
+  else if (!event && (t != in.expected_t || next <= t))
     why = msg + " has t=" + std::to_string(t) + ", next=" + std::to_string(next) +
           " but the flow's next timestamp is t=" + std::to_string(in.expected_t) +
           " (time contract)";
@@ -324,7 +347,7 @@ bool PeerTransport::deliver(PeerInput& in, Time t, Time next, std::uint64_t seq,
     why = msg + " is beyond the sink's buffer (consumed " + std::to_string(in.consumed) +
           ", queue " + std::to_string(in.queue) + "): the source ignored " + medium_.credit_word;
   Message m;
-  if (why.empty()) {
+  if (why.empty() && !(event && size == 0)) {  // an event flow's empty payload: a grant
     m.payload = in.flow->codec->decode(payload, size);
     if (!m.payload) why = msg + " does not decode";
   }
@@ -344,6 +367,14 @@ bool PeerTransport::deliver(PeerInput& in, Time t, Time next, std::uint64_t seq,
     if (max_buffered_.compare_exchange_weak(seen, buffered)) break;
   if (in.credit_due(medium_.credits)) send_credit(in);
   return true;
+}
+
+void PeerTransport::on_request(PeerOutput& out, std::size_t sink, Time request) {
+  if (out.flow->type != FlowType::kEvent || sink >= out.requests.size()) return;
+  if (out.requests[sink] == request) return;
+  out.requests[sink] = request;
+  ++out.request_epoch;
+  notify();
 }
 
 void PeerTransport::reject(const std::string& flow, const std::string& why) {

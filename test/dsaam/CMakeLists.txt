@@ -89,3 +89,9 @@ if(TARGET dsaam::ros1)
            WORKING_DIRECTORY ${CMAKE_BINARY_DIR})
   set_tests_properties(dsaam_ros1_test PROPERTIES LABELS "integration;ros" TIMEOUT 300)
 endif()
+
+skyobs_add_test(dsaam_lcm_event_test
+  SOURCES lcm_event_test.cpp
+  DEPS dsaam::dsaam dsaam::lcm
+  LABELS integration lcm
+  TIMEOUT 300)

@@ -17,7 +17,8 @@ namespace dsaam {
 struct Codec {
   std::string type_name;      ///< same on every process for the same type
   std::uint64_t fingerprint;  ///< changes whenever the encoding changes
-  /// Appends the encoding of `*payload` to `out`.
+  /// Appends the encoding of `*payload` to `out`; nothing for a null payload (a grant of an
+  /// event flow, which no type encodes in zero bytes: LCM types hold their fingerprint).
   void (*encode)(const void* payload, std::vector<std::uint8_t>& out);
   /// Decodes `len` bytes; returns nullptr if they are not a valid encoding of the type.
   std::shared_ptr<const void> (*decode)(const std::uint8_t* data, std::size_t len);
@@ -54,6 +55,7 @@ const Codec& codec_for() {
       c.type_name = T::getTypeName();
       c.fingerprint = static_cast<std::uint64_t>(T::getHash());
       c.encode = [](const void* p, std::vector<std::uint8_t>& out) {
+        if (!p) return;
         const T& v = *static_cast<const T*>(p);
         const std::size_t old = out.size();
         const int n = v.getEncodedSize();
@@ -70,6 +72,7 @@ const Codec& codec_for() {
       c.type_name = typeid(T).name();
       c.fingerprint = internal::fnv1a<T>(typeid(T).name());
       c.encode = [](const void* p, std::vector<std::uint8_t>& out) {
+        if (!p) return;
         const auto* b = static_cast<const std::uint8_t*>(p);
         out.insert(out.end(), b, b + sizeof(T));
       };

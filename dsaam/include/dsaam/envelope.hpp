@@ -36,6 +36,10 @@ struct DecodedData {
 /// payload decodes with `codec` to exactly its size.
 DecodedData decode_data(const Codec& codec, const std::uint8_t* data, std::size_t len);
 
+/// As decode_data, for an event flow (FlowType::kEvent): next >= t (delta = 0), and an
+/// empty payload is a grant ("no message before t"; `message.payload` null).
+DecodedData decode_event_data(const Codec& codec, const std::uint8_t* data, std::size_t len);
+
 /// DSAAM's metadata of an envelope, as its header says.
 struct EnvelopeHeader {
   Time t = 0;

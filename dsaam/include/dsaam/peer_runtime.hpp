@@ -62,6 +62,10 @@ struct PeerOutput {
   std::size_t index = 0;                      ///< rank among this node's outputs (by name)
   std::vector<std::int64_t> consumed, queue;  ///< per sink, in flow->sinks order
   std::int64_t sent = 0;                      ///< messages emitted
+  /// Event flows: each sink's latest request (kTimeMax: none), as its credits carry it, and
+  /// a count of their changes (OutputPort::request_epoch).
+  std::vector<Time> requests;
+  std::uint64_t request_epoch = 0;
 
   /// The rule of backpressure (thesis 2.3, rule 4), the in-process one: message #sent may
   /// go only if every sink will have room for it, i.e. a source never has more than a
@@ -85,7 +89,11 @@ class PeerInput {
   std::int64_t consumed = 0;  ///< messages consumed
   std::int64_t received = 0;  ///< messages received without a gap and checked
   std::int64_t credited = 0;  ///< `consumed` in the last credit sent
-  Time expected_t = 0;        ///< timestamp message #received must carry
+  Time expected_t = 0;        ///< timestamp message #received must carry (event flows: at
+                              ///< least; a grant or a message at t makes it t)
+  /// Event flows: the time the sink asks its source to grant (InputPort::request), carried
+  /// by every credit of the flow; kTimeMax when it asks nothing.
+  Time request = kTimeMax;
 
   enum class Placed { kHeld, kDuplicate, kBeyond };
   /// Puts message #m.seq into the buffer: kDuplicate if it was received or is held,
@@ -191,10 +199,13 @@ class PeerTransport : public Transport {
   virtual void open_channels(const Topology& topology) = 0;
   /// Says this node's presence (presence thread, or node thread at a phase change).
   virtual void announce(PeerPhase phase, Time t, const std::string& reason) = 0;
-  /// Sends message #out.sent of `out` to its sinks (its window has room).
+  /// Sends message #out.sent of `out` to its sinks (its window has room). On an event flow
+  /// a message with a null payload is a grant: it travels as a message with an empty
+  /// payload (Codec::encode writes nothing for it).
   virtual void send(PeerOutput& out, const Message& m) = 0;
   /// Tells the source of `in` that `in.consumed` messages are consumed, and records it
-  /// (in.credited = in.consumed).
+  /// (in.credited = in.consumed). On an event flow the credit also carries `in.request`,
+  /// which the source hands to on_request(): requests travel as credits do.
   virtual void send_credit(PeerInput& in) = 0;
   /// Delivers what arrived, waiting up to `timeout` for something, or until `done`.
   virtual void poll(Clock::duration timeout, const std::function<bool()>& done) = 0;
@@ -233,6 +244,9 @@ class PeerTransport : public Transport {
   /// Sends the credit that becomes due. @return false if it failed the node.
   bool deliver(PeerInput& in, Time t, Time next, std::uint64_t seq, const std::uint8_t* payload,
                std::size_t size);
+  /// The request of sink `sink` (its index in out.flow->sinks) that a credit of an event
+  /// flow carried: the node's thread is woken to answer it. Ignored on other flows.
+  void on_request(PeerOutput& out, std::size_t sink, Time request);
   /// Counts and logs (a few times per flow and reason) a refused message. Any thread.
   void reject(const std::string& flow, const std::string& why);
   /// Stops the node with `what` (the first error is kept). Any thread.

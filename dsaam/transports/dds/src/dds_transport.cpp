@@ -171,6 +171,7 @@ void DdsTransport::send_credit(PeerInput& in) {
   c.sink = const_cast<char*>(node().c_str());
   c.flow = const_cast<char*>(in.flow->name.c_str());
   c.consumed = in.consumed;
+  c.request = in.request;
   const dds_return_t rc = dds_write(credit_writers_.at(in.flow->source), &c);
   if (rc != DDS_RETCODE_OK)
     return fail("node '" + node() + "': writing a credit of flow '" + in.flow->name +
@@ -195,6 +196,7 @@ void DdsTransport::take_credits() {
       return false;
     }
     o->consumed[s] = std::max(o->consumed[s], static_cast<std::int64_t>(c.consumed));
+    on_request(*o, s, c.request);
     return true;
   });
 }

@@ -94,7 +94,8 @@ void LcmTransport::send(PeerOutput& out, const Message& m) {
 }
 
 void LcmTransport::on_data(PeerInput& in, const std::uint8_t* data, std::size_t len) {
-  DecodedData d = decode_data(*in.flow->codec, data, len);
+  DecodedData d = in.flow->type == FlowType::kEvent ? decode_event_data(*in.flow->codec, data, len)
+                                                    : decode_data(*in.flow->codec, data, len);
   if (!d.ok) return reject(in.flow->name, d.error);
   if (!admit(in, d.topology, d.source_id)) return;
   const std::uint64_t seq = d.message.seq;
@@ -127,11 +128,11 @@ void LcmTransport::on_acks(const std::uint8_t* data, std::size_t len) {
     return reject("DSAAM_ACK/" + a.sink, "ack of another topology");
   for (std::size_t e = 0; e < static_cast<std::size_t>(a.num_flows); ++e)
     if (PeerOutput* out = output(a.flow[e]))  // else another source's flow, in the same batch
-      on_ack(*out, a.sink, a.consumed[e], a.received[e], a.waiting[e] != 0);
+      on_ack(*out, a.sink, a.consumed[e], a.received[e], a.waiting[e] != 0, a.request[e]);
 }
 
 void LcmTransport::on_ack(PeerOutput& out, const std::string& sink, std::int64_t consumed,
-                          std::int64_t received, bool waiting) {
+                          std::int64_t received, bool waiting, Time request) {
   const std::size_t s = out.sink(sink);
   if (s == out.flow->sinks.size())
     return reject(out.flow->name, "ack from '" + sink + "', which is not a sink of the flow");
@@ -141,6 +142,7 @@ void LcmTransport::on_ack(PeerOutput& out, const std::string& sink, std::int64_t
                                       std::to_string(received) + " of " + std::to_string(out.sent) +
                                       " sent");
   Retained& r = retained_[out.index];
+  on_request(out, s, request);
   out.consumed[s] = std::max(out.consumed[s], consumed);
   r.received[s] = std::max(r.received[s], received);
   for (const std::int64_t keep = min_received(out); r.base < keep && !r.unacked.empty(); ++r.base)
@@ -181,6 +183,7 @@ void LcmTransport::send_acks(const std::vector<std::pair<PeerInput*, bool>>& ent
     a.consumed.push_back(in->consumed);
     a.received.push_back(in->received);
     a.waiting.push_back(nack ? 1 : 0);
+    a.request.push_back(in->request);
     in->credited = in->consumed;
     Repair& r = repair_[in->index];
     r.last_ack = now;

@@ -3,3 +3,5 @@
 uint64 topology_id
 string sink          # sink node name
 int64 consumed       # messages of the flow the sink has consumed (cumulative)
+int64 request        # [us] event flows: the time the sink asks its source to grant
+                     # (PeerInput::request); INT64_MAX: none, other flows

@@ -183,6 +183,7 @@ void RosTransport::open_channels(const Topology&) {
                         "' claims to have consumed " + std::to_string(a->consumed) + " of " +
                         std::to_string(out.sent) + " sent");
           out.consumed[s] = std::max(out.consumed[s], a->consumed);
+          on_request(out, s, a->request);
         };
     o.ack_sub = nh.subscribe<dsaam_ros1::Ack>(ns + "/ack_" + ros_name(name), 0, on_ack,
                                               ros::VoidConstPtr(), nodelay);
@@ -230,6 +231,7 @@ void RosTransport::send_credit(PeerInput& in) {
   a.topology_id = topology_id();
   a.sink = node();
   a.consumed = in.consumed;
+  a.request = in.request;
   ros_->ins[in.index].ack_pub.publish(a);
   in.credited = in.consumed;
   ++acks_sent_;

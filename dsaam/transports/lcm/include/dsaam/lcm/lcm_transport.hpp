@@ -97,7 +97,7 @@ class LcmTransport final : public PeerTransport {
   void on_data(PeerInput& in, const std::uint8_t* data, std::size_t len);
   void on_acks(const std::uint8_t* data, std::size_t len);
   void on_ack(PeerOutput& out, const std::string& sink, std::int64_t consumed,
-              std::int64_t received, bool waiting);
+              std::int64_t received, bool waiting, Time request);
   void on_hello(const std::uint8_t* data, std::size_t len);
   /// One dsaam.ack_t per source for these inputs (flag: NACK).
   void send_acks(const std::vector<std::pair<PeerInput*, bool>>& entries);
