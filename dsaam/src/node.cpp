@@ -16,7 +16,15 @@ std::string to_string_time(Time t) {
 }
 
 const char* to_string(FlowType type) {
-  return type == FlowType::kPrediction ? "pred" : "obs";
+  switch (type) {
+    case FlowType::kPrediction:
+      return "pred";
+    case FlowType::kObservation:
+      return "obs";
+    case FlowType::kEvent:
+      break;
+  }
+  return "event";
 }
 
 Node::Node(std::string name, std::size_t default_queue)
@@ -37,6 +45,7 @@ void Node::add_output(const std::string& flow, const Codec& codec, OutputOptions
   out.codec = &codec;
   out.cls = options.type == FlowType::kPrediction ? 0 : 2;
   out.next_t = options.start;
+  if (options.type == FlowType::kEvent) start_event_output(out);
   out.options = std::move(options);
   out.produce = std::move(produce);
   outputs_.push_back(std::move(out));
@@ -92,6 +101,7 @@ void Node::attach(const Topology& topology, Transport& transport, Time stop) {
   for (auto& i : inputs_) {
     const FlowDesc& f = topology.flow(i.flow);
     i.next_t = f.start;
+    if (f.type == FlowType::kEvent) start_event_input(i);
     std::size_t k = 0;
     while (k < f.sinks.size() && f.sinks[k].node != name_) ++k;
     if (k == f.sinks.size())
@@ -135,6 +145,7 @@ bool Node::emit(Output& o) {
     std::shared_ptr<const void> payload;
     Time next;
     try {
+      const CallbackScope scope(*this, t);
       next = o.produce(t, payload);
     } catch (const std::exception& e) {
       throw NodeError("node '" + name_ + "': producer of flow '" + o.flow + "' at " +
@@ -176,10 +187,12 @@ void Node::check_message(const Input& in, const Message& m) const {
 }
 
 bool Node::consume(Input& in) {
+  if (in.event) return consume_event(in);
   const Message* m = in.port->front();
   if (m == nullptr) return false;
   check_message(in, *m);
   try {
+    const CallbackScope scope(*this, m->t);
     in.consume(*m);
   } catch (const std::exception& e) {
     throw NodeError("node '" + name_ + "': consumer of flow '" + in.flow + "' at " +
@@ -198,8 +211,10 @@ RunStatus Node::run() {
   if (!attached_) throw std::logic_error("node '" + name_ + "' run before attach");
   if (pacer_) return run_paced();
   for (;;) {
+    if (has_events_ && !serve_events(false)) return RunStatus::kBlocked;
     const Event e = select();
     if (e.kind == Kind::kNone) {
+      if (has_events_ && !serve_events(true)) return RunStatus::kBlocked;
       finished_ = true;
       blocked_ = {};
       return RunStatus::kFinished;
@@ -212,6 +227,7 @@ RunStatus Node::run() {
     const bool done = e.kind == Kind::kOutput ? emit(outputs_[e.index]) : consume(inputs_[e.index]);
     if (!done) {
       blocked_ = e;
+      if (has_events_) request_events();
       return RunStatus::kBlocked;
     }
   }
@@ -219,7 +235,7 @@ RunStatus Node::run() {
 
 bool Node::manual() const {
   for (const auto& o : outputs_)
-    if (!o.produce) return true;
+    if (!o.produce && !o.event) return true;
   return false;
 }
 
@@ -245,6 +261,7 @@ void Node::stage(std::size_t index, std::shared_ptr<const void> payload, Time ne
 }
 
 bool Node::ready() {
+  if (has_events_ && events_due()) return true;
   if (blocked_.clock) return Clock::now() >= wake_;
   switch (blocked_.kind) {
     case Kind::kOutput:
@@ -299,6 +316,12 @@ void Node::set_pacer(const Pacer* pacer) {
   timing_.node = name_;
   wake_ = Clock::time_point::max();
   if (!pacer_) return;
+  // A paced node's loop (run_paced) has deadlines for timestamps it knows in advance; an
+  // event flow's grants and requests have none yet. Refused rather than run unpaced.
+  if (has_events_)
+    throw ContractError("node '" + name_ +
+                        "': event flows cannot be paced (--realtime): run this topology "
+                        "unpaced, or make its event flows prediction or observation flows");
   for (const auto& o : outputs_) {
     timing_.flows.emplace_back();
     timing_.flows.back().flow = o.flow;

@@ -1,7 +1,7 @@
 # SPDX-License-Identifier: MIT
 skyobs_add_test(dsaam_test
   SOURCES node_test.cpp contract_test.cpp manual_node_test.cpp log_test.cpp envelope_test.cpp
-          peer_runtime_test.cpp timing_test.cpp
+          event_flow_test.cpp peer_runtime_test.cpp timing_test.cpp
   DEPS dsaam::dsaam GTest::gmock
   LABELS unit SANITIZED)
 
@@ -96,3 +96,9 @@ if(TARGET dsaam::ros1)
            WORKING_DIRECTORY ${CMAKE_BINARY_DIR})
   set_tests_properties(dsaam_ros1_test PROPERTIES LABELS "integration;ros" TIMEOUT 300)
 endif()
+
+skyobs_add_test(dsaam_lcm_event_test
+  SOURCES lcm_event_test.cpp
+  DEPS dsaam::dsaam dsaam::lcm
+  LABELS integration lcm
+  TIMEOUT 300)
