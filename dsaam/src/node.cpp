@@ -344,7 +344,7 @@ void Node::record(FlowTiming& f, Time t, Clock::time_point deadline, Clock::time
   next_warning_ = now + warn_period_;
 }
 
-bool Node::passed(const Input& in, std::size_t) const {
+bool Node::passed(const Input& in) const {
   // The node performed an event after the key (in.next_t, 1): consuming that message now
   // would break the order of consumption (thesis 2.3, rules 1-3).
   if (last_cls_ < 0) return false;
@@ -503,7 +503,7 @@ RunStatus Node::run_paced() {
     Input& in = inputs_[e.index];
     const bool drops = in.late == LatePolicy::kDropLate;
     if (in.port->front() != nullptr) {
-      if (drops && passed(in, e.index)) {
+      if (drops && passed(in)) {
         const Message* m = in.port->front();
         check_message(in, *m);
         skip(in, e.index, now, deadline, "came");
@@ -516,7 +516,7 @@ RunStatus Node::run_paced() {
       record(timing_.flows[outputs_.size() + e.index], t, deadline, now);
       continue;
     }
-    if (drops && (passed(in, e.index) || now >= deadline + in.tolerance)) {
+    if (drops && (passed(in) || now >= deadline + in.tolerance)) {
       skip(in, e.index, now, deadline, "not there");
       in.missing = true;
       ++missing_;

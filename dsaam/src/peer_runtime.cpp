@@ -296,10 +296,10 @@ void PeerTransport::on_presence(const std::string& node, std::uint64_t topology,
     auto it = peers_.find(node);
     if (it == peers_.end()) return;  // another node of the system, or another system
     double factor = 0;
-    std::int64_t ready = 0;
+    std::int64_t proposal = 0;
     if (phase != PeerPhase::kAborted && reason.rfind(kPacingNote, 0) == 0 &&
         std::sscanf(reason.c_str() + std::char_traits<char>::length(kPacingNote),
-                    "factor=%la ready_ns=%" SCNd64, &factor, &ready) != 2)
+                    "factor=%la epoch_ns=%" SCNd64, &factor, &proposal) != 2)
       factor = -1;  // a note this version cannot read
     if (topology != topology_) {
       if (error_.empty())
@@ -316,7 +316,7 @@ void PeerTransport::on_presence(const std::string& node, std::uint64_t topology,
       p.seen = true;
       p.phase = std::max(p.phase, phase);
       p.last_heard = Clock::now();
-      if (ready != 0 && p.ready_ns == 0) p.ready_ns = ready;
+      if (proposal != 0 && p.epoch_ns == 0) p.epoch_ns = proposal;
       if (phase == PeerPhase::kAborted && error_.empty())
         error_ = "node '" + node_ + "': peer '" + node + "' aborted: " + reason;
     }
@@ -415,11 +415,16 @@ std::string PeerTransport::seconds(double s) {
   return std::to_string(s).substr(0, 4);
 }
 
+std::int64_t PeerTransport::epoch_proposal() const {
+  const std::int64_t ready = ready_ns_.load();
+  return ready == 0 ? 0 : ready + static_cast<std::int64_t>(options_.pacing.start_margin_s * 1e9);
+}
+
 std::string PeerTransport::pacing_note() const {
   if (!options_.pacing.on()) return {};
   char buf[96];
-  std::snprintf(buf, sizeof buf, "%sfactor=%a ready_ns=%" PRId64, kPacingNote,
-                options_.pacing.factor, ready_ns_.load());
+  std::snprintf(buf, sizeof buf, "%sfactor=%a epoch_ns=%" PRId64, kPacingNote,
+                options_.pacing.factor, epoch_proposal());
   return buf;
 }
 
@@ -515,21 +520,20 @@ void PeerTransport::barrier(Clock::time_point t0) {
     }
     const bool paced = options_.pacing.on();
     std::vector<std::string> absent, waiting;
-    std::int64_t last_ready = ready_ns_.load();
+    std::int64_t epoch = epoch_proposal();
     {
       std::lock_guard<std::mutex> lock(mu_);
       for (const auto& [name, p] : peers_) {
         if (!p.seen)
           absent.push_back(name);
-        else if (p.phase < PeerPhase::kMatched || (paced && p.ready_ns == 0))
+        else if (p.phase < PeerPhase::kMatched || (paced && p.epoch_ns == 0))
           waiting.push_back(name);
-        last_ready = std::max(last_ready, p.ready_ns);
+        epoch = std::max(epoch, p.epoch_ns);
       }
     }
     if (phase_ == PeerPhase::kMatched && absent.empty() && waiting.empty()) {
-      // Every node's instant heard: the same maximum everywhere (see the class comment).
-      if (paced)
-        epoch_ns_ = last_ready + static_cast<std::int64_t>(options_.pacing.start_margin_s * 1e9);
+      // Every node's proposal heard: the same maximum everywhere (see the class comment).
+      if (paced) epoch_ns_ = epoch;
       return;
     }
     if (Clock::now() - t0 > timeout) {

@@ -267,7 +267,7 @@ class Node {
   RunStatus run_paced();
   Event select_paced(Clock::time_point now, Clock::time_point* wake) const;
   void check_message(const Input& in, const Message& m) const;
-  bool passed(const Input& in, std::size_t index) const;
+  bool passed(const Input& in) const;
   void skip(Input& in, std::size_t index, Clock::time_point now, Clock::time_point deadline,
             const char* how);
   void discard_arrivals(Clock::time_point now);

@@ -156,15 +156,15 @@ struct PeerMedium {
 /// may still need its credits), then says it is done.
 ///
 /// Synchronous start (a paced run, PeerOptions::pacing). Every presence carries the node's
-/// pacing factor and, once it is matched, the CLOCK_REALTIME instant it became so (in the
-/// presence's reason text, which is otherwise empty before an abort, so no medium's wire
-/// type changes). A paced node waits at the barrier for every node of the topology, not only
-/// its peers, and takes as the epoch (the wall time of simulation time 0) the latest of
-/// those instants plus start_margin_s: the instant of the last node to become ready. Each
-/// node's instant is fixed once sent, and no node leaves the barrier before it has heard
-/// every one, so all agree on the same value; the margin lets the last node's presence
-/// reach every process before the epoch. A peer that paces at another factor (or not at
-/// all) is refused, as one of another topology is.
+/// pacing factor and, once it is matched, its proposal for the epoch (the wall time of
+/// simulation time 0): the CLOCK_REALTIME instant it became matched plus start_margin_s. It
+/// travels in the presence's reason text, otherwise empty before an abort, so no medium's
+/// wire type changes. A paced node waits at the barrier for every node of the topology, not
+/// only its peers, and takes the latest proposal as the epoch: that of the last node to
+/// become ready. Each proposal is fixed once sent, and no node leaves the barrier before it
+/// has heard every one, so all agree on the same value; the margin lets the last node's
+/// presence reach every process before the epoch comes. A peer that paces at another factor
+/// (or not at all) is refused, as one of another topology is.
 ///
 /// Threads: the node's thread runs run(), the ports and every hook but announce() and
 /// tick(), which the presence thread calls; reject() and fail() may be called from any
@@ -292,7 +292,7 @@ class PeerTransport : public Transport {
     bool seen = false;
     PeerPhase phase = PeerPhase::kWaiting;
     Clock::time_point last_heard;
-    std::int64_t ready_ns = 0;  // [ns, CLOCK_REALTIME] when it was matched; 0: not heard
+    std::int64_t epoch_ns = 0;  // [ns, CLOCK_REALTIME] its epoch proposal; 0: not heard
   };
 
   bool try_send(PeerOutput& out, const Message& m);
@@ -303,6 +303,7 @@ class PeerTransport : public Transport {
   void presence_loop();
   void say_goodbye();
   std::string pacing_note() const;
+  std::int64_t epoch_proposal() const;
   void mark_ready();
 
   std::string node_;
