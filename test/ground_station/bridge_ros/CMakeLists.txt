@@ -17,8 +17,8 @@ endif()
 # A roscore of its own on a free port, the small cloud mission recorded, the bridge
 # replaying it (from the file, and live over LCM from lcm-logplayer), a roscpp checker.
 skyobs_add_test(bridge_ros_topics_test
-  SOURCES bridge_topics_test.cpp ros_master.cpp
-  DEPS skyobs::ros1 skyobs::mission skyobs::msgs dsaam::lcm
+  SOURCES bridge_topics_test.cpp
+  DEPS skyobs_test_ros_master skyobs::ros1 skyobs::mission skyobs::msgs dsaam::lcm
   LABELS integration ros
   TIMEOUT 120)
 target_compile_definitions(bridge_ros_topics_test PRIVATE

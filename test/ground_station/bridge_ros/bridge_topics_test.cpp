@@ -138,7 +138,7 @@ class BridgeTopicsTest : public ::testing::Test {
                         ("bridge_ros_topics_" + std::to_string(getpid())));
     fs::remove_all(*dir_);
     fs::create_directories(*dir_);
-    master_ = new RosMaster((*dir_ / "ros").string());
+    master_ = new skyobs::test::RosMaster((*dir_ / "ros").string());
     Shell(std::string(SKYOBS_TOOLS_DIR) + "/skyobs cloud --config " + SKYOBS_SMALL_CONFIG +
           " --out " + (*dir_ / "run").string() + " --no-figures > " +
           (*dir_ / "cloud.txt").string() + " 2>&1");
@@ -157,10 +157,10 @@ class BridgeTopicsTest : public ::testing::Test {
   static std::string LogPath() { return (*dir_ / "run" / "log.lcm").string(); }
 
   static fs::path* dir_;
-  static RosMaster* master_;
+  static skyobs::test::RosMaster* master_;
 };
 fs::path* BridgeTopicsTest::dir_ = nullptr;
-RosMaster* BridgeTopicsTest::master_ = nullptr;
+skyobs::test::RosMaster* BridgeTopicsTest::master_ = nullptr;
 
 std::map<std::string, long> ChannelCounts(const std::vector<mission::LogEvent>& events) {
   std::map<std::string, long> n;
@@ -352,7 +352,8 @@ TEST_F(BridgeTopicsTest, LiveOverLcmFromLogPlayerDropsNothing) {
   const auto events = mission::ReadLcmLog(LogPath());
   const auto channels = ChannelCounts(events);
   // A port of this test's own, ttl=0: the datagrams stay on this host.
-  const std::string url = "udpm://239.255.76.67:" + std::to_string(FreePort()) + "?ttl=0";
+  const std::string url =
+      "udpm://239.255.76.67:" + std::to_string(skyobs::test::free_port()) + "?ttl=0";
   Child bridge(std::string(SKYOBS_TOOLS_DIR) + "/skyobs bridge_ros --lcm-url '" + url +
                "' --config " + (*dir_ / "run" / "mission.yaml").string() + " --ns /live --out " +
                (*dir_ / "live").string());
@@ -381,7 +382,8 @@ TEST_F(BridgeTopicsTest, LiveOverLcmFromLogPlayerDropsNothing) {
 // has ended, so that the whole mission waits in its socket. Checks that the bridge never
 // changed the mission and showed all of it, once.
 void ExpectLiveMissionFullyShown(const fs::path& dir, const std::string& log, bool stall_bridge) {
-  const std::string url = "udpm://239.255.76.67:" + std::to_string(FreePort()) + "?ttl=0";
+  const std::string url =
+      "udpm://239.255.76.67:" + std::to_string(skyobs::test::free_port()) + "?ttl=0";
   Child bridge(std::string(SKYOBS_TOOLS_DIR) + "/skyobs bridge_ros --lcm-url '" + url +
                "' --config " + SKYOBS_SMALL_CONFIG + " --ns /mission --out " +
                (dir / "mission_view").string());
