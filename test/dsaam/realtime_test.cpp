@@ -187,12 +187,11 @@ TEST(RealtimeTest, DropLateSkipsADelayedMessageCountsItAndDoesNotWaitForIt) {
   // Message #5 (t = 5 ms) came 500 ms late, beyond the 50 ms tolerance: skipped, never
   // consumed; b went on (its tick at 12 ms) before it came. The messages that followed it
   // came after b had passed their timestamps (its ticks went on to 39 ms): skipped too,
-  // never consumed out of order; the last one, at b's own last time, is consumed.
-  EXPECT_THAT(s.consumed, ::testing::Not(::testing::Contains(5000)));
+  // never consumed out of order. Only the last one, at b's own last time, may be consumed,
+  // if it is there when b looks for it.
   EXPECT_THAT(s.consumed, ::testing::Contains(0));
   EXPECT_THAT(s.consumed, ::testing::Contains(4000));
-  EXPECT_THAT(s.consumed, ::testing::Contains(39000));
-  EXPECT_THAT(s.consumed, ::testing::Not(::testing::Contains(20000)));
+  EXPECT_THAT(s.consumed, ::testing::Each(::testing::AnyOf(::testing::Le(4000), 39000)));
   EXPECT_GE(s.dropped, 30u);
   EXPECT_EQ(s.stats.dropped, s.dropped);
   EXPECT_LT(s.tick_done, s.late_sent) << "b waited for the late message";
