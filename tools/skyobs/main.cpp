@@ -41,7 +41,7 @@ void usage(std::ostream& os, const std::string& dir) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  const std::string dir = skyobs::util::SelfDir();
+  const std::string dir = skyobs::util::self_dir();
   if (argc < 2 || !std::strcmp(argv[1], "--help") || !std::strcmp(argv[1], "-h")) {
     usage(argc < 2 ? std::cerr : std::cout, dir);
     return argc < 2 ? 2 : 0;

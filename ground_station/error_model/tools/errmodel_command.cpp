@@ -355,7 +355,7 @@ int main(int argc, char** argv) {
   const bool figures_on = !no_figures;
   try {
     if (dataset->parsed()) {
-      const std::string exe = skyobs::util::SelfDir() + "/skyobs-errmodel-dataset";
+      const std::string exe = skyobs::util::self_dir() + "/skyobs-errmodel-dataset";
       if (access(exe.c_str(), X_OK) != 0) {
         throw std::runtime_error("dataset needs the simulation: " + exe +
                                  " is not built (configure with sim in SKYOBS_PARTS)");
@@ -552,7 +552,7 @@ int main(int argc, char** argv) {
                  largest);
       if (figures_on) {
         const std::string cmd = fmt::format("/usr/bin/python3 '{}/plot_errmodel.py' '{}'",
-                                            skyobs::util::SelfDir(), eval_out);
+                                            skyobs::util::self_dir(), eval_out);
         const int status = std::system(cmd.c_str());
         if (status != 0) {
           std::fprintf(stderr,

@@ -193,7 +193,7 @@ int Main(int argc, char** argv) {
       if (!fs::exists(j.dir / "report.json")) todo.push_back(j);  // resumable
     }
   }
-  const std::string cloud = skyobs::util::SelfDir() + "/skyobs-cloud";
+  const std::string cloud = skyobs::util::self_dir() + "/skyobs-cloud";
   const bool tty = isatty(STDERR_FILENO);
   std::fprintf(stderr, "batch: %zu runs, %zu already done, %d at once -> %s\n", all.size(),
                all.size() - todo.size(), jobs, out.c_str());
@@ -214,7 +214,7 @@ int Main(int argc, char** argv) {
       if (!config.empty()) args.insert(args.end(), {"--config", config});
       if (duration > 0) args.insert(args.end(), {"--duration", fmt::format("{}", duration)});
       if (uavs > 0) args.insert(args.end(), {"--uavs", std::to_string(uavs)});
-      running[skyobs::util::Spawn(args, (j.dir / "cloud.log").string())] = j;
+      running[skyobs::util::spawn(args, (j.dir / "cloud.log").string())] = j;
     }
     int status = 0;
     const pid_t pid = wait(&status);
@@ -243,7 +243,7 @@ int Main(int argc, char** argv) {
   std::cout << summary;
   if (figures) {
     const std::string cmd =
-        fmt::format("/usr/bin/python3 '{}/plot_batch.py' '{}'", skyobs::util::SelfDir(), out);
+        fmt::format("/usr/bin/python3 '{}/plot_batch.py' '{}'", skyobs::util::self_dir(), out);
     if (std::system(cmd.c_str()) != 0) std::cerr << "batch: the figures failed (" << cmd << ")\n";
   }
   std::cout << "batch: " << (fs::path(out) / "batch.json").string() << "\n";
@@ -258,5 +258,5 @@ int Main(int argc, char** argv) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  return skyobs::util::GuardedMain("batch", Main, argc, argv, 2);
+  return skyobs::util::guarded_main("batch", Main, argc, argv, 2);
 }

@@ -129,7 +129,7 @@ int RunNode(const Options& o, CloudMission& mission, const dsaam::TransportConfi
                       {"gp_fit_s", out.ground_station.gp_fit_s},
                       {"planning_s", out.ground_station.planning_s},
                       {"messages", out.messages}};
-  skyobs::util::WriteFileAtomically(o.part + ".json", times.dump());
+  skyobs::util::write_file_atomically(o.part + ".json", times.dump());
   return 0;
 }
 
@@ -139,7 +139,7 @@ CloudRunOutput RunProcesses(const Options& o, CloudMission& mission, const fs::p
   fs::create_directories(parts);
   std::vector<std::string> how = {"--transport", o.transport};
   for (const std::string& a : dsaam::arguments(transport.private_channel())) how.push_back(a);
-  const std::string exe = skyobs::util::SelfExe();
+  const std::string exe = skyobs::util::self_exe();
   std::map<std::string, pid_t> kids;
   const auto t0 = Clock::now();
   for (const std::string& name : mission.NodeNames()) {
@@ -147,11 +147,11 @@ CloudRunOutput RunProcesses(const Options& o, CloudMission& mission, const fs::p
         exe,  "--config", (out_dir / "mission.yaml").string(), "--node",
         name, "--part",   (parts / (name + ".lcm")).string()};
     args.insert(args.end(), how.begin(), how.end());
-    kids[name] = skyobs::util::Spawn(args);
+    kids[name] = skyobs::util::spawn(args);
   }
   std::string failed;
   for (const auto& [name, pid] : kids) {
-    if (skyobs::util::Wait(pid) != 0) failed += (failed.empty() ? "" : ", ") + name;
+    if (skyobs::util::wait(pid) != 0) failed += (failed.empty() ? "" : ", ") + name;
   }
   if (!failed.empty()) throw std::runtime_error("node process(es) failed: " + failed);
   CloudRunOutput run;
@@ -231,7 +231,7 @@ int Main(int argc, char** argv) {
   const auto t0 = Clock::now();
   const fs::path out_dir(o.out);
   fs::create_directories(out_dir / "figures");
-  skyobs::util::WriteFileAtomically(out_dir / "mission.yaml", ToYaml(config));
+  skyobs::util::write_file_atomically(out_dir / "mission.yaml", ToYaml(config));
   std::cerr << fmt::format("cloud: scenario {}, seed {}, {} UAVs, {} s, transport {} -> {}\n",
                            ToString(config.scenario), config.seed, config.num_uavs,
                            config.duration_s, o.transport, out_dir.string());
@@ -249,7 +249,7 @@ int Main(int argc, char** argv) {
 
   const auto t_report = Clock::now();
   const json report = ComputeCloudReport(config, mission.headings(), *mission.wind(), run.log);
-  skyobs::util::WriteFileAtomically(out_dir / "report.json", report.dump(1) + "\n");
+  skyobs::util::write_file_atomically(out_dir / "report.json", report.dump(1) + "\n");
   const double report_s = Since(t_report);
 
   json timing = {{"transport", o.transport},
@@ -268,15 +268,15 @@ int Main(int argc, char** argv) {
   if (o.figures) {
     const auto t_fig = Clock::now();
     const std::string cmd = fmt::format("/usr/bin/python3 '{}/plot_cloud.py' '{}'",
-                                        skyobs::util::SelfDir(), out_dir.string());
+                                        skyobs::util::self_dir(), out_dir.string());
     if (std::system(cmd.c_str()) != 0) {
       std::cerr << "cloud: the figures failed (" << cmd << "); the report is complete\n";
     }
     timing["figures_s"] = Since(t_fig);
   }
-  skyobs::util::WriteFileAtomically(out_dir / "timing.json", timing.dump(1) + "\n");
+  skyobs::util::write_file_atomically(out_dir / "timing.json", timing.dump(1) + "\n");
   const std::string summary = CloudSummary(report, timing);
-  skyobs::util::WriteFileAtomically(out_dir / "summary.txt", summary);
+  skyobs::util::write_file_atomically(out_dir / "summary.txt", summary);
   std::cout << summary << "log: " << (out_dir / "log.lcm").string() << " (" << run.log.size()
             << " events)\n"
             << "report: " << (out_dir / "report.json").string() << "\n";
@@ -286,5 +286,5 @@ int Main(int argc, char** argv) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  return skyobs::util::GuardedMain("cloud", Main, argc, argv, 1);
+  return skyobs::util::guarded_main("cloud", Main, argc, argv, 1);
 }

@@ -56,5 +56,5 @@ int Main(int argc, char** argv) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  return skyobs::util::GuardedMain("replay", Main, argc, argv, 2);
+  return skyobs::util::guarded_main("replay", Main, argc, argv, 2);
 }

@@ -25,7 +25,7 @@ namespace {
 
 namespace fs = std::filesystem;
 using nlohmann::json;
-using util::WriteFileAtomically;
+using util::write_file_atomically;
 
 constexpr const char* kRunRecord = "dataset_run.json";  // written last: the run is complete
 
@@ -167,7 +167,7 @@ ErrmodelDatasetRun FlyRun(const ErrmodelDatasetOptions& options, int k,
           ? result.report["keyframes"].get<int>()
           : 0;
   run.ate_rmse_m = NumberOr(result.report, "ate_rmse_m");
-  WriteFileAtomically(run_dir / kRunRecord, ToJson(run).dump(1) + "\n");
+  write_file_atomically(run_dir / kRunRecord, ToJson(run).dump(1) + "\n");
   return run;
 }
 
@@ -211,7 +211,7 @@ std::vector<ErrmodelDatasetRun> MakeErrmodelDataset(const ErrmodelDatasetOptions
       {"max_duration_s",
        std::isfinite(options.max_duration_s) ? json(options.max_duration_s) : json(nullptr)},
       {"runs", all}};
-  WriteFileAtomically(out_dir / "runs" / "dataset.json", dataset.dump(1) + "\n");
+  write_file_atomically(out_dir / "runs" / "dataset.json", dataset.dump(1) + "\n");
   return runs;
 }
 

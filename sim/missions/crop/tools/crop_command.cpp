@@ -195,7 +195,7 @@ int Main(int argc, char** argv) {
   mission::WriteCropOutputs(o.out, result);
   if (o.figures) {
     const std::string cmd =
-        fmt::format("/usr/bin/python3 '{}/plot_crop.py' '{}'", util::SelfDir(), o.out);
+        fmt::format("/usr/bin/python3 '{}/plot_crop.py' '{}'", util::self_dir(), o.out);
     if (std::system(cmd.c_str()) != 0) {
       std::cerr << "crop: the figure failed (" << cmd << "); the report is complete\n";
     }
@@ -208,5 +208,5 @@ int Main(int argc, char** argv) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  return skyobs::util::GuardedMain("crop", Main, argc, argv, 1);
+  return skyobs::util::guarded_main("crop", Main, argc, argv, 1);
 }

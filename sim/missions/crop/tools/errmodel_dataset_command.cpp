@@ -73,5 +73,5 @@ int Main(int argc, char** argv) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  return skyobs::util::GuardedMain("errmodel", Main, argc, argv, 1);
+  return skyobs::util::guarded_main("errmodel", Main, argc, argv, 1);
 }

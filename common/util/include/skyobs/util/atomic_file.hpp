@@ -12,7 +12,7 @@ namespace skyobs::util {
 /// half a file: `skyobs batch` and `skyobs errmodel dataset` resume on the files a run
 /// wrote last. Header-only: the cloud and the crop missions' libraries both use it.
 /// @throws std::runtime_error naming the file when it cannot be written.
-inline void WriteFileAtomically(const std::filesystem::path& path, const std::string& text) {
+inline void write_file_atomically(const std::filesystem::path& path, const std::string& text) {
   const std::filesystem::path tmp = path.string() + ".tmp";
   {
     std::ofstream out(tmp, std::ios::binary);

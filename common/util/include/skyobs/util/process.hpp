@@ -14,7 +14,7 @@
 namespace skyobs::util {
 
 /// Absolute path of the running executable.
-inline std::string SelfExe() {
+inline std::string self_exe() {
   std::vector<char> buf(4096);
   const ssize_t n = readlink("/proc/self/exe", buf.data(), buf.size() - 1);
   if (n <= 0) throw std::runtime_error("cannot read /proc/self/exe");
@@ -22,14 +22,14 @@ inline std::string SelfExe() {
 }
 
 /// Folder of the running executable (build/tools: the skyobs-* commands and scripts).
-inline std::string SelfDir() {
-  const std::string exe = SelfExe();
+inline std::string self_dir() {
+  const std::string exe = self_exe();
   return exe.substr(0, exe.rfind('/'));
 }
 
 /// Starts `args` (args[0] an absolute path) with stdout/stderr redirected to `log_path`
 /// when it is not empty. @return the child's pid.
-inline pid_t Spawn(const std::vector<std::string>& args, const std::string& log_path = {}) {
+inline pid_t spawn(const std::vector<std::string>& args, const std::string& log_path = {}) {
   const pid_t pid = fork();
   if (pid < 0) throw std::runtime_error("fork failed");
   if (pid == 0) {
@@ -47,7 +47,7 @@ inline pid_t Spawn(const std::vector<std::string>& args, const std::string& log_
 }
 
 /// Waits for `pid`; @return its exit code (128 + signal if killed).
-inline int Wait(pid_t pid) {
+inline int wait(pid_t pid) {
   int status = 0;
   if (waitpid(pid, &status, 0) < 0) return 255;
   if (WIFEXITED(status)) return WEXITSTATUS(status);
@@ -57,8 +57,8 @@ inline int Wait(pid_t pid) {
 
 /// Runs a command's main, turning an exception into "skyobs NAME: what" on stderr and
 /// `error_code`.
-inline int GuardedMain(const char* name, int (*main)(int, char**), int argc, char** argv,
-                       int error_code) {
+inline int guarded_main(const char* name, int (*main)(int, char**), int argc, char** argv,
+                        int error_code) {
   try {
     return main(argc, argv);
   } catch (const std::exception& e) {
