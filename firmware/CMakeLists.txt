@@ -7,7 +7,7 @@
 #   executor        skyobs::executor        open-loop (R, P_in) plans, refusal rules, safe loiter;
 #                                          Dubins paths and the L1 path follower
 #   node            skyobs::firmware        Firmware: the step path of one UAV, transport-free
-#                   skyobs::firmware_node   WireFirmware(): its DSAAM flows
+#                   skyobs::firmware_node   wire_firmware(): its DSAAM flows
 add_subdirectory(aircraft)
 add_subdirectory(wind_estimator)
 add_subdirectory(executor)

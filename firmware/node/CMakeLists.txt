@@ -1,5 +1,5 @@
 # SPDX-License-Identifier: MIT
-# The firmware of one UAV: Firmware (transport-free, the step path) and WireFirmware(), which
+# The firmware of one UAV: Firmware (transport-free, the step path) and wire_firmware(), which
 # declares its DSAAM flows.
 skyobs_add_library(skyobs_firmware ALIAS skyobs::firmware
   SOURCES src/firmware.cpp

@@ -37,7 +37,7 @@ CommandRun RunCommand(const std::string& args) {
   return run;
 }
 
-std::vector<double> Fields(const std::string& line) {
+std::vector<double> fields(const std::string& line) {
   std::vector<double> v;
   std::stringstream ss(line);
   std::string f;
@@ -58,12 +58,12 @@ TEST(AircraftCommandTest, PrintsHeaderAndClosedFormRows) {
   x0.gamma = 0.05;
   x0.energy_j = AircraftParams::Mako().battery_energy;
   for (std::size_t i = 1; i < run.lines.size(); ++i) {
-    const std::vector<double> row = Fields(run.lines[i]);
+    const std::vector<double> row = fields(run.lines[i]);
     ASSERT_EQ(row.size(), 7u);
     const double t = 0.5 * static_cast<double>(i - 1);
     EXPECT_NEAR(row[0], t, 1e-9);
     const AircraftState x =
-        model.Propagate(x0, AircraftCommand{40.0, 60.0, 15.0}, t, Eigen::Vector3d(2, -1, 0.5));
+        model.propagate(x0, AircraftCommand{40.0, 60.0, 15.0}, t, Eigen::Vector3d(2, -1, 0.5));
     EXPECT_NEAR(row[1], x.p_WB.x(), 1e-6);
     EXPECT_NEAR(row[2], x.p_WB.y(), 1e-6);
     EXPECT_NEAR(row[3], x.p_WB.z(), 1e-6);
@@ -77,7 +77,7 @@ TEST(AircraftCommandTest, InfRadiusIsStraightAndDurationEndsTheTable) {
   const CommandRun run = RunCommand("--power 32.7919568353002 --radius inf --duration 1 --dt 0.3");
   ASSERT_EQ(run.status, 0);
   ASSERT_EQ(run.lines.size(), 6u);  // 0, 0.3, 0.6, 0.9, then 1.0
-  const std::vector<double> last = Fields(run.lines.back());
+  const std::vector<double> last = fields(run.lines.back());
   EXPECT_NEAR(last[0], 1.0, 1e-9);
   EXPECT_NEAR(last[1], 15.0, 1e-6);  // level cruise east
   EXPECT_NEAR(last[2], 0.0, 1e-6);

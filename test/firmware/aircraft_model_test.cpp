@@ -48,23 +48,23 @@ class Rk4Reference {
 
   // Integrates from `s` for `duration` with step h, landing exactly on the end of the pull
   // (an event: gamma is linear there, so the crossing time is exact).
-  OdeState Integrate(OdeState s, double duration, double h) {
+  OdeState integrate(OdeState s, double duration, double h) {
     double t = 0.0;
     while (t < duration) {
-      double step = std::min(h, duration - t);
+      double dt = std::min(h, duration - t);
       if (pulling_) {
         const double to_target = (gamma_target_ - s.y[4]) / gamma_rate_;
-        if (to_target <= step) {
-          step = to_target;
-          s = Step(s, step);
+        if (to_target <= dt) {
+          dt = to_target;
+          s = step(s, dt);
           s.y[4] = gamma_target_;
           pulling_ = false;
-          t += step;
+          t += dt;
           continue;
         }
       }
-      s = Step(s, step);
-      t += step;
+      s = step(s, dt);
+      t += dt;
     }
     return s;
   }
@@ -72,7 +72,7 @@ class Rk4Reference {
   double gamma_target() const { return gamma_target_; }
 
  private:
-  std::array<double, 6> Rate(const std::array<double, 6>& y) const {
+  std::array<double, 6> rate(const std::array<double, 6>& y) const {
     const double horizontal = v_ * std::cos(y[4]);
     return {horizontal * std::cos(y[3]) + wind_.x(),
             horizontal * std::sin(y[3]) + wind_.y(),
@@ -81,16 +81,16 @@ class Rk4Reference {
             pulling_ ? gamma_rate_ : 0.0,
             -p_in_};
   }
-  OdeState Step(const OdeState& s, double h) const {
+  OdeState step(const OdeState& s, double h) const {
     auto add = [](const std::array<double, 6>& a, const std::array<double, 6>& b, double f) {
       std::array<double, 6> r{};
       for (int i = 0; i < 6; ++i) r[i] = a[i] + f * b[i];
       return r;
     };
-    const auto k1 = Rate(s.y);
-    const auto k2 = Rate(add(s.y, k1, h / 2));
-    const auto k3 = Rate(add(s.y, k2, h / 2));
-    const auto k4 = Rate(add(s.y, k3, h));
+    const auto k1 = rate(s.y);
+    const auto k2 = rate(add(s.y, k1, h / 2));
+    const auto k3 = rate(add(s.y, k2, h / 2));
+    const auto k4 = rate(add(s.y, k3, h));
     OdeState out;
     for (int i = 0; i < 6; ++i) out.y[i] = s.y[i] + h / 6 * (k1[i] + 2 * k2[i] + 2 * k3[i] + k4[i]);
     return out;
@@ -118,7 +118,7 @@ TEST_P(ClosedFormVsRk4, AgreesAtEverySecond) {
   cmd.turn_radius = c.radius;
   cmd.p_in = c.p_in;
   cmd.airspeed = c.airspeed;
-  ASSERT_TRUE(model.WithinLimits(cmd)) << c.name;
+  ASSERT_TRUE(model.within_limits(cmd)) << c.name;
 
   AircraftState x0;
   x0.p_WB = Eigen::Vector3d(10.0, -20.0, 800.0);
@@ -130,13 +130,13 @@ TEST_P(ClosedFormVsRk4, AgreesAtEverySecond) {
   OdeState s;
   s.y = {x0.p_WB.x(), x0.p_WB.y(), x0.p_WB.z(), x0.psi, x0.gamma, x0.energy_j};
   for (int k = 1; k <= static_cast<int>(c.duration); ++k) {
-    s = ref.Integrate(s, 1.0, 1e-3);
-    const AircraftState x = model.Propagate(x0, cmd, k, c.wind);
+    s = ref.integrate(s, 1.0, 1e-3);
+    const AircraftState x = model.propagate(x0, cmd, k, c.wind);
     SCOPED_TRACE(std::string(c.name) + " t=" + std::to_string(k));
     EXPECT_NEAR(x.p_WB.x(), s.y[0], kRk4Pos);
     EXPECT_NEAR(x.p_WB.y(), s.y[1], kRk4Pos);
     EXPECT_NEAR(x.p_WB.z(), s.y[2], kRk4Pos);
-    EXPECT_NEAR(WrapAngle(x.psi - s.y[3]), 0.0, kRk4Angle);
+    EXPECT_NEAR(wrap_heading(x.psi - s.y[3]), 0.0, kRk4Angle);
     EXPECT_NEAR(x.gamma, s.y[4], kRk4Angle);
     EXPECT_NEAR(x.energy_j, s.y[5], 1e-6);
   }
@@ -175,13 +175,13 @@ INSTANTIATE_TEST_SUITE_P(
 TEST(AircraftModelTest, HandComputedCruiseValues) {
   const AircraftModel model(AircraftParams::Mako());
   EXPECT_NEAR(model.weight(), 8.829, kExact);
-  EXPECT_NEAR(model.LiftCoefficient(15.0), 0.237278911564626, kHand);
-  EXPECT_NEAR(model.MaxLoadFactor(15.0), 1.68577981651376, kHand);
-  EXPECT_NEAR(model.MinTurnRadius(15.0), 16.8999709582699, kHand);
-  EXPECT_NEAR(model.LevelFlightPower(15.0, kStraight), 32.7919568353002, kHand);
+  EXPECT_NEAR(model.lift_coefficient(15.0), 0.237278911564626, kHand);
+  EXPECT_NEAR(model.max_load_factor(15.0), 1.68577981651376, kHand);
+  EXPECT_NEAR(model.min_turn_radius(15.0), 16.8999709582699, kHand);
+  EXPECT_NEAR(model.level_flight_power(15.0, kStraight), 32.7919568353002, kHand);
 
   AircraftCommand level{kStraight, 32.7919568353002, 15.0};
-  const FlightPerformance f = model.Performance(level);
+  const FlightPerformance f = model.performance(level);
   EXPECT_NEAR(f.drag_coefficient, 0.0264384635608367, kHand);
   EXPECT_NEAR(f.drag, 0.983758705059007, kHand);  // eq. 1.20 with rho: not 0.803 N
   EXPECT_NEAR(f.aero_power, 14.7563805758851, kHand);
@@ -195,12 +195,12 @@ TEST(AircraftModelTest, HandComputedCruiseValues) {
 // n = sqrt(1 + tan^2) = 1.10019089176226, P_aero = 15.1249741314329 W.
 TEST(AircraftModelTest, HandComputedTurnValues) {
   const AircraftModel model(AircraftParams::Mako());
-  const FlightPerformance f = model.Performance(AircraftCommand{-50.0, 0.0, 15.0});
+  const FlightPerformance f = model.performance(AircraftCommand{-50.0, 0.0, 15.0});
   EXPECT_NEAR(f.bank_angle, std::atan(0.458715596330275), kHand);
   EXPECT_NEAR(f.load_factor, 1.10019089176226, kHand);
   EXPECT_NEAR(f.aero_power, 15.1249741314329, kHand);
   EXPECT_NEAR(f.climb_rate, -15.1249741314329 / 8.829, kHand);  // glide: motor off
-  EXPECT_NEAR(model.LevelFlightPower(15.0, 50.0), 15.1249741314329 / 0.45, kHand);
+  EXPECT_NEAR(model.level_flight_power(15.0, 50.0), 15.1249741314329 / 0.45, kHand);
 }
 
 // Level flight at the level power: nothing moves but x, y and the battery.
@@ -209,8 +209,8 @@ TEST(AircraftModelTest, LevelStraightFlightIsAStraightLine) {
   AircraftState x0;
   x0.psi = kPi / 2;  // north
   x0.energy_j = 1000.0;
-  const AircraftCommand cmd{kStraight, model.LevelFlightPower(15.0, kStraight), 15.0};
-  const AircraftState x = model.Propagate(x0, cmd, 10.0, Eigen::Vector3d(1.0, 0.0, 0.0));
+  const AircraftCommand cmd{kStraight, model.level_flight_power(15.0, kStraight), 15.0};
+  const AircraftState x = model.propagate(x0, cmd, 10.0, Eigen::Vector3d(1.0, 0.0, 0.0));
   EXPECT_NEAR(x.p_WB.x(), 10.0, 1e-9);  // wind only
   EXPECT_NEAR(x.p_WB.y(), 150.0, 1e-9);
   EXPECT_NEAR(x.p_WB.z(), 0.0, 1e-9);
@@ -222,16 +222,16 @@ TEST(AircraftModelTest, LevelStraightFlightIsAStraightLine) {
 TEST(AircraftModelTest, LevelTurnClosesItsCircle) {
   const AircraftModel model(AircraftParams::Mako());
   const double r = 40.0;
-  const AircraftCommand cmd{r, model.LevelFlightPower(15.0, r), 15.0};
+  const AircraftCommand cmd{r, model.level_flight_power(15.0, r), 15.0};
   AircraftState x0;
   const double period = 2 * kPi * r / 15.0;
-  const AircraftState quarter = model.Propagate(x0, cmd, period / 4);
+  const AircraftState quarter = model.propagate(x0, cmd, period / 4);
   EXPECT_NEAR(quarter.p_WB.x(), r, 1e-9);  // heading east, turning left: centre at (0, R)
   EXPECT_NEAR(quarter.p_WB.y(), r, 1e-9);
   EXPECT_NEAR(quarter.psi, kPi / 2, 1e-12);
-  const AircraftState full = model.Propagate(x0, cmd, period);
+  const AircraftState full = model.propagate(x0, cmd, period);
   EXPECT_NEAR(full.p_WB.norm(), 0.0, 1e-9);
-  EXPECT_NEAR(WrapAngle(full.psi), 0.0, 1e-12);
+  EXPECT_NEAR(wrap_heading(full.psi), 0.0, 1e-12);
 }
 
 // The corrected eq. 1.39 against the printed one: after a pull-up in a turn the printed form
@@ -240,16 +240,16 @@ TEST(AircraftModelTest, HeadingOverPullMatchesCorrectedEq139NotPrinted) {
   const AircraftParams params = AircraftParams::Mako();
   const AircraftModel model(params);
   const AircraftCommand cmd{30.0, 100.0, 15.0};
-  const double t_pull = model.PullDuration(0.0, cmd);
+  const double t_pull = model.pull_duration(0.0, cmd);
   ASSERT_GT(t_pull, 0.1);
   const double t = 5.0;
-  const FlightPerformance f = model.Performance(cmd);
+  const FlightPerformance f = model.performance(cmd);
   const double n_max = f.max_load_factor;
   const double r_pull = 15.0 * 15.0 / (params.gravity * (n_max - 1.0));  // eq. 1.30, u = +1
   const double g1 = f.gamma_target;
   const double corrected = r_pull / 30.0 * std::sin(g1) + 15.0 / 30.0 * std::cos(g1) * (t - t_pull);
   const double printed = 15.0 / 30.0 * std::sin(g1) + g1 * (t - t_pull);
-  const AircraftState x = model.Propagate(AircraftState{}, cmd, t);
+  const AircraftState x = model.propagate(AircraftState{}, cmd, t);
   EXPECT_NEAR(x.psi, corrected, kExact * 10);
   EXPECT_GT(std::abs(x.psi - printed), 0.1);
 }
@@ -264,10 +264,10 @@ TEST(AircraftModelTest, PropagationComposes) {
   for (const AircraftCommand& cmd :
        {AircraftCommand{25.0, 90.0, 15.0}, AircraftCommand{-kStraight, 0.0, 20.0}}) {
     AircraftState stepped = x0;
-    for (int k = 0; k < 100; ++k) stepped = model.Propagate(stepped, cmd, 0.1, wind);
-    const AircraftState once = model.Propagate(x0, cmd, 10.0, wind);
+    for (int k = 0; k < 100; ++k) stepped = model.propagate(stepped, cmd, 0.1, wind);
+    const AircraftState once = model.propagate(x0, cmd, 10.0, wind);
     EXPECT_NEAR((stepped.p_WB - once.p_WB).norm(), 0.0, 1e-9);
-    EXPECT_NEAR(WrapAngle(stepped.psi - once.psi), 0.0, 1e-12);
+    EXPECT_NEAR(wrap_heading(stepped.psi - once.psi), 0.0, 1e-12);
     EXPECT_NEAR(stepped.gamma, once.gamma, 1e-12);
     EXPECT_NEAR(stepped.energy_j, once.energy_j, 1e-9);
   }
@@ -280,12 +280,12 @@ TEST(AircraftModelTest, ZeroDurationIsIdentityAndBadDurationIsReported) {
   x0.psi = 0.5;
   x0.gamma = 0.1;
   const AircraftCommand cmd{50.0, 30.0, 15.0};
-  const AircraftState same = model.Propagate(x0, cmd, 0.0);
+  const AircraftState same = model.propagate(x0, cmd, 0.0);
   EXPECT_EQ(same.p_WB, x0.p_WB);
   EXPECT_EQ(same.gamma, x0.gamma);
   for (double bad : {-1.0, std::nan(""), kStraight}) {
     CommandReport report;
-    const AircraftState s = model.Propagate(x0, cmd, bad, Eigen::Vector3d::Zero(), &report);
+    const AircraftState s = model.propagate(x0, cmd, bad, Eigen::Vector3d::Zero(), &report);
     EXPECT_TRUE(report.duration_invalid) << bad;
     EXPECT_EQ(s.p_WB, x0.p_WB);
   }
@@ -313,8 +313,8 @@ TEST(AircraftModelTest, ClampsAndReportsEachLimit) {
     CommandReport r;
     const AircraftCommand c = model.Clamp(AircraftCommand{20.0, -3.0, 5.0}, &r);
     EXPECT_TRUE(r.airspeed_clamped && r.turn_radius_clamped && r.p_in_clamped);
-    EXPECT_NEAR(c.turn_radius, model.MinTurnRadius(12.0), kExact);
-    EXPECT_NEAR(model.MinTurnRadius(12.0), 36.2, 0.1);
+    EXPECT_NEAR(c.turn_radius, model.min_turn_radius(12.0), kExact);
+    EXPECT_NEAR(model.min_turn_radius(12.0), 36.2, 0.1);
     EXPECT_EQ(c.p_in, 0.0);
   }
   {
@@ -335,17 +335,17 @@ TEST(AircraftModelTest, ClampsAndReportsEachLimit) {
   CommandReport none;
   model.Clamp(AircraftCommand{17.0, 30.0, 15.0}, &none);
   EXPECT_FALSE(none.any());
-  EXPECT_TRUE(model.WithinLimits(AircraftCommand{-kStraight, 0.0, 12.0}));
+  EXPECT_TRUE(model.within_limits(AircraftCommand{-kStraight, 0.0, 12.0}));
 }
 
-// Propagate flies the clamped command, so an out-of-range command equals its clamp.
+// propagate flies the clamped command, so an out-of-range command equals its clamp.
 TEST(AircraftModelTest, PropagateFliesTheClampedCommand) {
   const AircraftModel model(AircraftParams::Mako());
   AircraftState x0;
   CommandReport r;
   const AircraftCommand bad{3.0, 400.0, 15.0};
-  const AircraftState a = model.Propagate(x0, bad, 4.0, Eigen::Vector3d::Zero(), &r);
-  const AircraftState b = model.Propagate(x0, model.Clamp(bad), 4.0);
+  const AircraftState a = model.propagate(x0, bad, 4.0, Eigen::Vector3d::Zero(), &r);
+  const AircraftState b = model.propagate(x0, model.Clamp(bad), 4.0);
   EXPECT_TRUE(r.turn_radius_clamped && r.p_in_clamped);
   EXPECT_EQ(a.p_WB, b.p_WB);
   EXPECT_EQ(a.psi, b.psi);
@@ -356,7 +356,7 @@ TEST(AircraftModelTest, ClimbRateBeyondAirspeedIsHeldAtVertical) {
   params.max_input_power = 1000.0;  // eta P = 450 W lifts 8.8 N at 50 m/s > V
   const AircraftModel model(params);
   CommandReport r;
-  const FlightPerformance f = model.Performance(AircraftCommand{kStraight, 1000.0, 15.0}, &r);
+  const FlightPerformance f = model.performance(AircraftCommand{kStraight, 1000.0, 15.0}, &r);
   EXPECT_TRUE(r.climb_clamped);
   EXPECT_NEAR(f.gamma_target, kPi / 2, kExact);
 }
@@ -365,16 +365,16 @@ TEST(AircraftModelTest, ClimbRateBeyondAirspeedIsHeldAtVertical) {
 TEST(AircraftModelTest, PullDurationFollowsEq132) {
   const AircraftModel model(AircraftParams::Mako());
   const AircraftCommand up{kStraight, 100.0, 15.0};
-  const FlightPerformance f = model.Performance(up);
+  const FlightPerformance f = model.performance(up);
   ASSERT_GT(f.gamma_target, 0.0);
-  EXPECT_NEAR(model.PullDuration(0.0, up),
+  EXPECT_NEAR(model.pull_duration(0.0, up),
               f.gamma_target * 15.0 / (9.81 * (f.max_load_factor - 1.0)), kExact);
   const AircraftCommand down{kStraight, 0.0, 15.0};
-  const FlightPerformance g = model.Performance(down);
-  EXPECT_NEAR(model.PullDuration(0.0, down),
+  const FlightPerformance g = model.performance(down);
+  EXPECT_NEAR(model.pull_duration(0.0, down),
               -g.gamma_target * 15.0 / (9.81 * (g.max_load_factor + 1.0)), kExact);
   // Already at the target: no pull.
-  EXPECT_EQ(model.PullDuration(g.gamma_target, down), 0.0);
+  EXPECT_EQ(model.pull_duration(g.gamma_target, down), 0.0);
 }
 
 TEST(AircraftModelTest, AttitudeFollowsRep103) {
@@ -382,22 +382,22 @@ TEST(AircraftModelTest, AttitudeFollowsRep103) {
   AircraftState x;
   x.psi = 1.0;
   x.gamma = 0.1;
-  const Attitude left = model.AttitudeOf(x, AircraftCommand{50.0, 30.0, 15.0});
+  const Attitude left = model.attitude_of(x, AircraftCommand{50.0, 30.0, 15.0});
   EXPECT_LT(left.roll, 0.0);  // left turn: left wing down, roll < 0
   EXPECT_NEAR(left.roll, -std::atan(225.0 / (9.81 * 50.0)), kExact);
   EXPECT_EQ(left.pitch, -0.1);  // nose up: pitch < 0
   EXPECT_EQ(left.yaw, 1.0);
-  EXPECT_GT(model.AttitudeOf(x, AircraftCommand{-50.0, 30.0, 15.0}).roll, 0.0);
-  const Eigen::Vector3d v = AircraftModel::AirVelocity(x, 15.0);
+  EXPECT_GT(model.attitude_of(x, AircraftCommand{-50.0, 30.0, 15.0}).roll, 0.0);
+  const Eigen::Vector3d v = AircraftModel::air_velocity(x, 15.0);
   EXPECT_NEAR(v.norm(), 15.0, kExact);
   EXPECT_NEAR(v.z(), 15.0 * std::sin(0.1), kExact);
 }
 
 TEST(AircraftModelTest, WrapAngleIsHalfOpen) {
-  EXPECT_NEAR(WrapAngle(3 * kPi), kPi, 1e-12);
-  EXPECT_NEAR(WrapAngle(-kPi), kPi, 1e-12);
-  EXPECT_NEAR(WrapAngle(-3 * kPi / 2), kPi / 2, 1e-12);
-  EXPECT_EQ(WrapAngle(0.25), 0.25);
+  EXPECT_NEAR(wrap_heading(3 * kPi), kPi, 1e-12);
+  EXPECT_NEAR(wrap_heading(-kPi), kPi, 1e-12);
+  EXPECT_NEAR(wrap_heading(-3 * kPi / 2), kPi / 2, 1e-12);
+  EXPECT_EQ(wrap_heading(0.25), 0.25);
 }
 
 }  // namespace

@@ -85,7 +85,7 @@ TEST(AircraftParamsTest, YamlOverridesSomeKeysAndKeepsDefaults) {
   EXPECT_EQ(p.mass, 0.9);
   EXPECT_EQ(FromYaml("").mass, AircraftParams::Mako().mass);
   // Thinner air: larger C_L and smaller n_max at the same airspeed.
-  EXPECT_GT(AircraftModel(p).LiftCoefficient(15.0), AircraftModel({}).LiftCoefficient(15.0));
+  EXPECT_GT(AircraftModel(p).lift_coefficient(15.0), AircraftModel({}).lift_coefficient(15.0));
 }
 
 TEST(AircraftParamsTest, YamlErrorsNameFileSectionAndKey) {
@@ -116,7 +116,7 @@ TEST(AircraftParamsTest, LoadsAnAircraftFile) {
     std::ofstream f(path);
     f << "aircraft:\n  mass: 1.1\n  min_airspeed: 13\n  battery_energy: 50000\n";
   }
-  const AircraftParams p = LoadAircraftParams(path);
+  const AircraftParams p = load_aircraft_params(path);
   EXPECT_EQ(p.mass, 1.1);
   EXPECT_EQ(p.battery_energy, 50000.0);
   // The file holds the aircraft alone.
@@ -124,10 +124,10 @@ TEST(AircraftParamsTest, LoadsAnAircraftFile) {
     std::ofstream f(path);
     f << "mission: cloud\naircraft: {mass: 1.1, min_airspeed: 13}\n";
   }
-  EXPECT_THAT(ErrorOf([&] { LoadAircraftParams(path); }),
+  EXPECT_THAT(ErrorOf([&] { load_aircraft_params(path); }),
               HasSubstr(path + ": mission: unknown key (known: aircraft)"));
   std::remove(path.c_str());
-  EXPECT_THAT(ErrorOf([&] { LoadAircraftParams(path); }), HasSubstr(path + ": cannot read"));
+  EXPECT_THAT(ErrorOf([&] { load_aircraft_params(path); }), HasSubstr(path + ": cannot read"));
 }
 
 }  // namespace

@@ -10,7 +10,7 @@ std::atomic<long> g_allocations{0};
 }  // namespace skyobs::firmware::test
 
 namespace {
-void* Allocate(std::size_t n) {
+void* allocate(std::size_t n) {
   using skyobs::firmware::test::g_allocations;
   if (skyobs::firmware::test::g_counting.load()) g_allocations.fetch_add(1);
   if (void* p = std::malloc(n == 0 ? 1 : n)) return p;
@@ -19,10 +19,10 @@ void* Allocate(std::size_t n) {
 }  // namespace
 
 void* operator new(std::size_t n) {
-  return Allocate(n);
+  return allocate(n);
 }
 void* operator new[](std::size_t n) {
-  return Allocate(n);
+  return allocate(n);
 }
 void* operator new(std::size_t n, const std::nothrow_t&) noexcept {
   using skyobs::firmware::test::g_allocations;

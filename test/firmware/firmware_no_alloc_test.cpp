@@ -21,19 +21,19 @@ using test::g_counting;
 
 // Every event of the step path is declared noexcept.
 static_assert(
-    noexcept(std::declval<Firmware&>().OnSensors(std::declval<const aircraft_sensors_t&>())));
+    noexcept(std::declval<Firmware&>().on_sensors(std::declval<const aircraft_sensors_t&>())));
 static_assert(noexcept(std::declval<Firmware&>().OnPlan(std::declval<const control_plan_t&>(), 0)));
 static_assert(noexcept(
-    std::declval<Firmware&>().FillActuatorCommand(0, std::declval<actuator_command_t&>())));
-static_assert(noexcept(std::declval<Firmware&>().FillWindSample(0,
-                                                                std::declval<wind_sample_t&>())));
-static_assert(noexcept(std::declval<Firmware&>().FillState(0, std::declval<aircraft_state_t&>())));
-static_assert(noexcept(std::declval<const AircraftModel&>().Propagate(
+    std::declval<Firmware&>().fill_actuator_command(0, std::declval<actuator_command_t&>())));
+static_assert(noexcept(std::declval<Firmware&>().fill_wind_sample(0,
+                                                                  std::declval<wind_sample_t&>())));
+static_assert(noexcept(std::declval<Firmware&>().fill_state(0, std::declval<aircraft_state_t&>())));
+static_assert(noexcept(std::declval<const AircraftModel&>().propagate(
     std::declval<const AircraftState&>(), std::declval<const AircraftCommand&>(), 1.0,
     std::declval<const Eigen::Vector3d&>(), nullptr)));
 static_assert(std::is_trivially_copyable_v<Plan>);
 
-control_plan_t MakePlan(std::int64_t id, std::int64_t start, double radius) {
+control_plan_t make_plan(std::int64_t id, std::int64_t start, double radius) {
   control_plan_t p{};
   p.utime = start;
   p.plan_id = id;
@@ -46,14 +46,14 @@ control_plan_t MakePlan(std::int64_t id, std::int64_t start, double radius) {
   return p;
 }
 
-void RunSteps(WindEstimatorConfig::Mode mode) {
+void run_steps(WindEstimatorConfig::Mode mode) {
   FirmwareConfig config;
   config.wind.mode = mode;
   Firmware fw(config);  // start-up: may allocate
   // Messages built before the loop, as DSAAM hands them over already decoded.
   std::vector<control_plan_t> plans;
-  for (int i = 0; i < 6; ++i) plans.push_back(MakePlan(i, i * 10000000, i % 2 ? -70.0 : 90.0));
-  control_plan_t refused = MakePlan(0, 0, 5.0);  // stale and below R_min
+  for (int i = 0; i < 6; ++i) plans.push_back(make_plan(i, i * 10000000, i % 2 ? -70.0 : 90.0));
+  control_plan_t refused = make_plan(0, 0, 5.0);  // stale and below R_min
   aircraft_sensors_t s{};
   s.gps_fix = 1;
   s.airspeed = 15.0;
@@ -71,15 +71,15 @@ void RunSteps(WindEstimatorConfig::Mode mode) {
     s.v_WB_W[1] = 15.0 * std::sin(0.01 * k);
     s.yaw = 0.01 * k;
     s.airspeed = k % 50 == 7 ? std::nan("") : 15.0;  // some rejected readings too
-    fw.OnSensors(s);
+    fw.on_sensors(s);
     if (k % 100 == 0) {
       fw.OnPlan(plans[static_cast<std::size_t>(k / 100)], t);
       fw.OnPlan(refused, t);
     }
-    fw.FillActuatorCommand(t, cmd);
+    fw.fill_actuator_command(t, cmd);
     if (k % 10 == 0) {
-      fw.FillWindSample(t, w);
-      fw.FillState(t, st);
+      fw.fill_wind_sample(t, w);
+      fw.fill_state(t, st);
     }
   }
   g_counting = false;
@@ -92,10 +92,10 @@ void RunSteps(WindEstimatorConfig::Mode mode) {
 }
 
 TEST(FirmwareNoAllocTest, KalmanStepsAllocateNothing) {
-  RunSteps(WindEstimatorConfig::Mode::kKalman);
+  run_steps(WindEstimatorConfig::Mode::kKalman);
 }
 TEST(FirmwareNoAllocTest, IdealStepsAllocateNothing) {
-  RunSteps(WindEstimatorConfig::Mode::kIdeal);
+  run_steps(WindEstimatorConfig::Mode::kIdeal);
 }
 
 // The counter works: an allocation in the counted region is seen.

@@ -31,7 +31,7 @@ struct Record {
 
   // FNV-1a over the LCM encoding: canonical bytes, no struct padding.
   template <class T>
-  static void Mix(std::uint64_t& digest, const T& msg) {
+  static void mix(std::uint64_t& digest, const T& msg) {
     std::vector<unsigned char> buf(static_cast<std::size_t>(msg.getEncodedSize()));
     msg.encode(buf.data(), 0, static_cast<int>(buf.size()));
     for (unsigned char b : buf) digest = (digest ^ b) * 1099511628211ull;
@@ -43,7 +43,7 @@ Record RunMission(dsaam::Executor executor) {
   FirmwareConfig config;
   Firmware firmware(config);
   const AircraftModel model(config.aircraft);
-  const FirmwareFlows flows = FirmwareFlows::ForUav(0);
+  const FirmwareFlows flows = FirmwareFlows::for_uav(0);
 
   dsaam::System sys;
   // Scripted flight: truth flies the last command consumed; sensors carry seeded noise.
@@ -56,13 +56,13 @@ Record RunMission(dsaam::Executor executor) {
   std::normal_distribution<double> n(0.0, 1.0);
   const WindEstimatorConfig noise;
   flight.publish<aircraft_sensors_t>(flows.sensors, [&](dsaam::Time t, aircraft_sensors_t& s) {
-    if (t > 0) truth = model.Propagate(truth, flown, 1e-6 * kTenth, kWind);
+    if (t > 0) truth = model.propagate(truth, flown, 1e-6 * kTenth, kWind);
     if (t % kSecond == 0) rec.truth.push_back(truth);
     s.utime = t;
     s.uav_id = 0;
     s.gps_fix = 1;
-    const Eigen::Vector3d v = AircraftModel::AirVelocity(truth, flown.airspeed) + kWind;
-    const Attitude att = model.AttitudeOf(truth, flown);
+    const Eigen::Vector3d v = AircraftModel::air_velocity(truth, flown.airspeed) + kWind;
+    const Attitude att = model.attitude_of(truth, flown);
     for (int i = 0; i < 3; ++i) {
       s.p_WB[i] = truth.p_WB[i];
       s.v_WB_W[i] = v[i] + noise.gps_velocity_std * n(rng);
@@ -78,12 +78,12 @@ Record RunMission(dsaam::Executor executor) {
                                        [&](const actuator_command_t& c, dsaam::Time, dsaam::Time) {
                                          flown = AircraftCommand{c.turn_radius, c.p_in, c.airspeed};
                                          rec.commands.push_back(c);
-                                         Record::Mix(rec.flight_digest, c);
+                                         Record::mix(rec.flight_digest, c);
                                        });
 
   // Firmware under test.
   auto& fw_node = sys.add_node("firmware0");
-  WireFirmware(fw_node, firmware, flows);
+  wire_firmware(fw_node, firmware, flows);
 
   // Scripted planner: a plan every 10 s from 10 s, alternating turn directions.
   auto& planner = sys.add_node("planner");
@@ -109,12 +109,12 @@ Record RunMission(dsaam::Executor executor) {
   ground.subscribe<wind_sample_t>(flows.wind_sample,
                                   [&](const wind_sample_t& w, dsaam::Time, dsaam::Time) {
                                     rec.samples.push_back(w);
-                                    Record::Mix(rec.ground_digest, w);
+                                    Record::mix(rec.ground_digest, w);
                                   });
   ground.subscribe<aircraft_state_t>(flows.state,
                                      [&](const aircraft_state_t& s, dsaam::Time, dsaam::Time) {
                                        rec.states.push_back(s);
-                                       Record::Mix(rec.ground_digest, s);
+                                       Record::mix(rec.ground_digest, s);
                                      });
 
   dsaam::RunOptions options;

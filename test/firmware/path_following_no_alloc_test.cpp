@@ -22,18 +22,18 @@ namespace {
 using test::g_allocations;
 using test::g_counting;
 
-static_assert(noexcept(std::declval<PathFollower&>().SetPath(nullptr, 0, 15.0)));
+static_assert(noexcept(std::declval<PathFollower&>().set_path(nullptr, 0, 15.0)));
 static_assert(
-    noexcept(std::declval<PathFollower&>().Update(std::declval<const NavigationState&>())));
+    noexcept(std::declval<PathFollower&>().update(std::declval<const NavigationState&>())));
 static_assert(
-    noexcept(std::declval<TrajectoryExecutor&>().SubmitPath(std::declval<const PathPlan&>(), 0)));
+    noexcept(std::declval<TrajectoryExecutor&>().submit_path(std::declval<const PathPlan&>(), 0)));
 static_assert(noexcept(
-    std::declval<TrajectoryExecutor&>().CommandAt(0, std::declval<const NavigationState&>())));
+    std::declval<TrajectoryExecutor&>().command_at(0, std::declval<const NavigationState&>())));
 
 using skyobs::math::kPi;
 
 // A boustrophedon of `legs` legs of 300 m, 80 m apart, joined by 40 m U-turns.
-std::vector<PathSegment> Boustrophedon(int legs) {
+std::vector<PathSegment> boustrophedon(int legs) {
   std::vector<PathSegment> p;
   for (int i = 0; i < legs; ++i) {
     const bool east = i % 2 == 0;
@@ -56,8 +56,8 @@ std::vector<PathSegment> Boustrophedon(int legs) {
 TEST(PathFollowingNoAllocTest, SubmittingAndFollowingPathsAllocatesNothing) {
   const AircraftModel model(AircraftParams::Mako());
   TrajectoryExecutor exec(model, ExecutorConfig{});  // start-up: reserves the segments
-  const std::vector<PathSegment> first = Boustrophedon(5);
-  std::vector<PathSegment> second = Boustrophedon(3);
+  const std::vector<PathSegment> first = boustrophedon(5);
+  std::vector<PathSegment> second = boustrophedon(3);
   std::vector<PathSegment> broken = second;
   broken[1].length = -1.0;
   AircraftState x;
@@ -70,7 +70,7 @@ TEST(PathFollowingNoAllocTest, SubmittingAndFollowingPathsAllocatesNothing) {
   plan.path_id = 1;
   plan.segments = first.data();
   plan.num_segments = static_cast<int>(first.size());
-  const PathStatus accepted = exec.SubmitPath(plan, 0);
+  const PathStatus accepted = exec.submit_path(plan, 0);
   int segments_seen = 0;
   int refused = 0;
   for (int k = 0; k < 3000; ++k) {
@@ -80,20 +80,20 @@ TEST(PathFollowingNoAllocTest, SubmittingAndFollowingPathsAllocatesNothing) {
       bad.path_id = 2;
       bad.publish_utime = t;
       bad.segments = broken.data();
-      refused += exec.SubmitPath(bad, t) != PathStatus::kAccepted;
+      refused += exec.submit_path(bad, t) != PathStatus::kAccepted;
       PathPlan next = bad;
       next.path_id = 3;
       next.segments = second.data();
       next.num_segments = static_cast<int>(second.size());
-      refused += exec.SubmitPath(next, t) != PathStatus::kAccepted;
+      refused += exec.submit_path(next, t) != PathStatus::kAccepted;
     }
     NavigationState nav;
     nav.p_WB = x.p_WB;
-    nav.v_WB_W = AircraftModel::AirVelocity(x, 15.0) + wind;
+    nav.v_WB_W = AircraftModel::air_velocity(x, 15.0) + wind;
     nav.psi = x.psi;
-    const ExecutorCommand c = exec.CommandAt(t, nav);
+    const ExecutorCommand c = exec.command_at(t, nav);
     segments_seen = std::max(segments_seen, c.segment_index + 1);
-    x = model.Propagate(x, c.command, 0.1, wind);
+    x = model.propagate(x, c.command, 0.1, wind);
   }
   g_counting = false;
   EXPECT_EQ(g_allocations.load(), 0);

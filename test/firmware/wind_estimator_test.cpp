@@ -25,18 +25,18 @@ class SensorScript {
  public:
   SensorScript(std::uint64_t seed, bool noisy, const WindEstimatorConfig& noise = {})
       : model_(AircraftParams::Mako()), noise_(noise), noisy_(noisy), rng_(seed) {
-    command_ = AircraftCommand{60.0, model_.LevelFlightPower(15.0, 60.0), 15.0};
+    command_ = AircraftCommand{60.0, model_.level_flight_power(15.0, 60.0), 15.0};
     state_.p_WB = Eigen::Vector3d(0, 0, 800);
   }
 
   // The reading at time k * 0.1 s in wind `wind_W`, then the truth advances one period.
-  AirDataSample Next(const Eigen::Vector3d& wind_W) {
+  AirDataSample next(const Eigen::Vector3d& wind_W) {
     AirDataSample s;
     s.utime = utime_;
     s.gps_fix = true;
-    const Attitude att = model_.AttitudeOf(state_, command_);
+    const Attitude att = model_.attitude_of(state_, command_);
     s.p_WB = state_.p_WB;
-    s.v_WB_W = AircraftModel::AirVelocity(state_, command_.airspeed) + wind_W;
+    s.v_WB_W = AircraftModel::air_velocity(state_, command_.airspeed) + wind_W;
     s.airspeed = command_.airspeed;
     s.roll = att.roll;
     s.pitch = att.pitch;
@@ -48,7 +48,7 @@ class SensorScript {
       s.pitch += noise_.attitude_std * n_(rng_);
       s.yaw += noise_.attitude_std * n_(rng_);
     }
-    state_ = model_.Propagate(state_, command_, 1e-6 * kSensorPeriodUs, wind_W);
+    state_ = model_.propagate(state_, command_, 1e-6 * kSensorPeriodUs, wind_W);
     utime_ += kSensorPeriodUs;
     return s;
   }
@@ -69,7 +69,7 @@ struct ErrorStats {
   Eigen::Vector3d std = Eigen::Vector3d::Zero();
 };
 
-ErrorStats Stats(const std::vector<Eigen::Vector3d>& errors) {
+ErrorStats stats(const std::vector<Eigen::Vector3d>& errors) {
   ErrorStats s;
   for (const auto& e : errors) s.mean += e;
   s.mean /= static_cast<double>(errors.size());
@@ -88,7 +88,7 @@ std::vector<Eigen::Vector3d> Fly(WindEstimator& est, SensorScript& script, doubl
   for (int k = 0; k < steps; ++k) {
     const double t = 0.1 * k;
     const Eigen::Vector3d w = wind(t);
-    EXPECT_TRUE(est.Update(script.Next(w)).accepted());
+    EXPECT_TRUE(est.update(script.next(w)).accepted());
     if (k % 10 == 9 && t >= warmup) {
       const WindEstimate sample = est.Sample();
       EXPECT_TRUE(sample.valid);
@@ -104,7 +104,7 @@ TEST(WindEstimatorTest, ConstantWindErrorStdIsThatOfTheThesis) {
   WindEstimator est(WindEstimatorConfig{});
   SensorScript script(/*seed=*/42, /*noisy=*/true);
   const auto errors = Fly(est, script, 600.0, 10.0, [](double) { return kWind; });
-  const ErrorStats s = Stats(errors);
+  const ErrorStats s = stats(errors);
   std::cout << "1 Hz sample error std [m/s]: " << s.std.transpose() << "\n";
   for (int i = 0; i < 3; ++i) {
     SCOPED_TRACE(i);
@@ -126,7 +126,7 @@ TEST(WindEstimatorTest, ReportedVarianceIsConsistentForARandomWalkWind) {
   double nees = 0.0;
   int count = 0;
   for (int k = 0; k < 6000; ++k) {
-    ASSERT_TRUE(est.Update(script.Next(wind)).accepted());
+    ASSERT_TRUE(est.update(script.next(wind)).accepted());
     if (k >= 100 && k % 10 == 9) {
       const WindEstimate e = est.Sample();
       nees += ((e.wind_W - wind).cwiseAbs2().cwiseQuotient(e.wind_var)).sum();
@@ -150,7 +150,7 @@ TEST(WindEstimatorTest, TracksAWindStepWithinFiveSeconds) {
   for (int k = 0; k < 1200; ++k) {
     const double t = 0.1 * k;
     const Eigen::Vector3d w = t < t_step - 1e-9 ? before : after;
-    ASSERT_TRUE(est.Update(script.Next(w)).accepted());
+    ASSERT_TRUE(est.update(script.next(w)).accepted());
     const WindEstimate e = est.current();
     if (k == static_cast<int>(t_step * 10)) first_error = (e.wind_W - w).cwiseAbs().maxCoeff();
     const bool settled = t >= 10.0 && (t < t_step || t >= t_step + 5.0);
@@ -166,8 +166,8 @@ TEST(WindEstimatorTest, TracksAWindStepWithinFiveSeconds) {
 TEST(WindEstimatorTest, NoiseFreeTriangleIsTheTrueWind) {
   SensorScript script(1, /*noisy=*/false);
   for (int k = 0; k < 200; ++k) {
-    const AirDataSample s = script.Next(kWind);
-    EXPECT_NEAR((WindEstimator::WindTriangle(s) - kWind).norm(), 0.0, 1e-12);
+    const AirDataSample s = script.next(kWind);
+    EXPECT_NEAR((WindEstimator::wind_triangle(s) - kWind).norm(), 0.0, 1e-12);
   }
 }
 
@@ -183,7 +183,7 @@ TEST(WindEstimatorTest, TriangleCovarianceMatchesMonteCarlo) {
   std::mt19937_64 rng(5);
   std::normal_distribution<double> n(0.0, 1.0);
   Eigen::Matrix3d mc = Eigen::Matrix3d::Zero();
-  const Eigen::Vector3d mean = WindEstimator::WindTriangle(s);
+  const Eigen::Vector3d mean = WindEstimator::wind_triangle(s);
   const int trials = 200000;
   for (int i = 0; i < trials; ++i) {
     AirDataSample p = s;
@@ -191,11 +191,11 @@ TEST(WindEstimatorTest, TriangleCovarianceMatchesMonteCarlo) {
     p.airspeed += config.airspeed_std * n(rng);
     p.pitch += config.attitude_std * n(rng);
     p.yaw += config.attitude_std * n(rng);
-    const Eigen::Vector3d d = WindEstimator::WindTriangle(p) - mean;
+    const Eigen::Vector3d d = WindEstimator::wind_triangle(p) - mean;
     mc += d * d.transpose();
   }
   mc /= trials;
-  const Eigen::Matrix3d r = est.TriangleCovariance(s);
+  const Eigen::Matrix3d r = est.triangle_covariance(s);
   EXPECT_LT((mc - r).cwiseAbs().maxCoeff(), 0.01) << "MC\n" << mc << "\nlinear\n" << r;
 }
 
@@ -206,7 +206,7 @@ TEST(WindEstimatorTest, IdealModeIsTruthPlusThesisNoise) {
   WindEstimator est(config);
   SensorScript script(1, /*noisy=*/false);
   const auto errors = Fly(est, script, 3000.0, 0.0, [](double) { return kWind; });
-  const ErrorStats s = Stats(errors);
+  const ErrorStats s = stats(errors);
   for (int i = 0; i < 3; ++i) {
     EXPECT_NEAR(s.std[i], 0.25, 0.02) << i;  // 3000 samples: std error of the std ~0.003
     EXPECT_LT(std::abs(s.mean[i]), 0.02) << i;
@@ -219,7 +219,7 @@ TEST(WindEstimatorTest, IdealModeIsTruthPlusThesisNoise) {
     c.seed = seed;
     WindEstimator e(c);
     SensorScript sc(1, false);
-    e.Update(sc.Next(kWind));
+    e.update(sc.next(kWind));
     return e.Sample().wind_W;
   };
   EXPECT_EQ(first_samples(11), first_samples(11));
@@ -230,7 +230,7 @@ TEST(WindEstimatorTest, InvalidBeforeTheFirstReading) {
   WindEstimator est(WindEstimatorConfig{});
   EXPECT_FALSE(est.Sample().valid);
   SensorScript script(1, true);
-  est.Update(script.Next(kWind));
+  est.update(script.next(kWind));
   EXPECT_TRUE(est.Sample().valid);
 }
 
@@ -268,16 +268,16 @@ TEST(WindEstimatorTest, RejectsBadReadingsWithoutCorruptingTheFilter) {
   WindEstimator clean(WindEstimatorConfig{}), spoiled(WindEstimatorConfig{});
   SensorScript script(21, true);
   for (int k = 0; k < 300; ++k) {
-    const AirDataSample s = script.Next(kWind);
-    ASSERT_TRUE(clean.Update(s).accepted());
-    ASSERT_TRUE(spoiled.Update(s).accepted());
+    const AirDataSample s = script.next(kWind);
+    ASSERT_TRUE(clean.update(s).accepted());
+    ASSERT_TRUE(spoiled.update(s).accepted());
     if (k >= 10 && k % 10 == 0) {
       const BadInput& b = bad[static_cast<std::size_t>(k / 10) % bad.size()];
       AirDataSample worse = s;
       worse.utime += kSensorPeriodUs / 2;  // between two good readings
       b.spoil(worse);
       const WindEstimate before = spoiled.current();
-      const WindInputResult r = spoiled.Update(worse);
+      const WindInputResult r = spoiled.update(worse);
       EXPECT_EQ(r.status, b.status) << b.name;
       EXPECT_STREQ(r.field, b.field) << b.name;
       EXPECT_EQ(spoiled.last_rejection().status, b.status) << b.name;

@@ -23,7 +23,7 @@ using skyobs::firmware::AircraftState;
 using skyobs::firmware::CommandReport;
 
 // A number, or inf / +inf / -inf / straight for straight flight.
-double ParseRadius(const std::string& text) {
+double parse_radius(const std::string& text) {
   if (text == "straight") return skyobs::firmware::kStraight;
   char* end = nullptr;
   const double r = std::strtod(text.c_str(), &end);
@@ -34,7 +34,7 @@ double ParseRadius(const std::string& text) {
   return r;
 }
 
-Eigen::Vector3d ParseWind(const std::string& text) {
+Eigen::Vector3d parse_wind(const std::string& text) {
   Eigen::Vector3d w;
   char tail = 0;
   if (std::sscanf(text.c_str(), "%lf,%lf,%lf%c", &w.x(), &w.y(), &w.z(), &tail) != 3 ||
@@ -69,17 +69,17 @@ int main(int argc, char** argv) {
 
   try {
     const AircraftParams params =
-        config.empty() ? AircraftParams::Mako() : skyobs::firmware::LoadAircraftParams(config);
+        config.empty() ? AircraftParams::Mako() : skyobs::firmware::load_aircraft_params(config);
     const AircraftModel model(params);
     AircraftCommand command;
-    command.turn_radius = ParseRadius(radius_text);
+    command.turn_radius = parse_radius(radius_text);
     command.p_in = power;
     command.airspeed = std::isnan(airspeed) ? params.cruise_airspeed : airspeed;
-    const Eigen::Vector3d wind = ParseWind(wind_text);
+    const Eigen::Vector3d wind = parse_wind(wind_text);
 
     CommandReport report;
     const AircraftCommand applied = model.Clamp(command, &report);
-    model.Performance(applied, &report);  // adds climb_clamped
+    model.performance(applied, &report);  // adds climb_clamped
     if (report.any()) {
       std::cerr << "skyobs aircraft: command outside the limits (" << report.ToString()
                 << "); flying R = " << applied.turn_radius << " m, P_in = " << applied.p_in
@@ -87,13 +87,13 @@ int main(int argc, char** argv) {
     }
 
     AircraftState start;
-    start.psi = skyobs::firmware::WrapAngle(psi0);
+    start.psi = skyobs::firmware::wrap_heading(psi0);
     start.gamma = gamma0;
     start.energy_j = params.battery_energy;
     std::cout << "t,x,y,z,psi,gamma,energy_j\n";
     // Every row from the start state: closed form, no accumulated stepping error.
     const auto print = [&](double t) {
-      const AircraftState s = model.Propagate(start, applied, t, wind);
+      const AircraftState s = model.propagate(start, applied, t, wind);
       std::cout << fmt::format("{:.6f},{:.6f},{:.6f},{:.6f},{:.9f},{:.9f},{:.3f}\n", t, s.p_WB.x(),
                                s.p_WB.y(), s.p_WB.z(), s.psi, s.gamma, s.energy_j);
     };

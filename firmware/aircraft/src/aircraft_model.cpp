@@ -11,7 +11,7 @@ namespace {
 using skyobs::math::kPi;
 
 // sin(x) / x, accurate near 0 where the quotient would lose digits.
-double Sinc(double x) noexcept {
+double sinc(double x) noexcept {
   if (std::abs(x) < 1e-4) return 1.0 - x * x / 6.0;  // next term x^4/120 < 1e-18
   return std::sin(x) / x;
 }
@@ -23,8 +23,8 @@ struct Pull {
   double duration = 0.0;    // [s] Delta_gamma / gamma_dot (eq. 1.32)
 };
 
-Pull PullTowards(double gamma0, double gamma_target, double airspeed, double max_load_factor,
-                 double gravity) noexcept {
+Pull pull_towards(double gamma0, double gamma_target, double airspeed, double max_load_factor,
+                  double gravity) noexcept {
   Pull pull;
   const double delta = gamma_target - gamma0;  // eq. 1.28
   if (delta == 0.0) return pull;
@@ -38,7 +38,7 @@ Pull PullTowards(double gamma0, double gamma_target, double airspeed, double max
 
 }  // namespace
 
-double WrapAngle(double angle) noexcept {
+double wrap_heading(double angle) noexcept {
   double a = std::remainder(angle, 2.0 * kPi);  // in [-pi, pi]
   if (a <= -kPi) a += 2.0 * kPi;
   return a;
@@ -66,26 +66,26 @@ AircraftModel::AircraftModel(const AircraftParams& params) : params_(params) {
   induced_factor_ = 1.0 / (kPi * params_.aspect_ratio * params_.oswald_efficiency);
 }
 
-double AircraftModel::LiftCoefficient(double airspeed) const noexcept {
+double AircraftModel::lift_coefficient(double airspeed) const noexcept {
   return 2.0 * weight_ / (params_.air_density * airspeed * airspeed * params_.wing_area);
 }
 
-double AircraftModel::MaxLoadFactor(double airspeed) const noexcept {
-  return params_.max_lift_coefficient / LiftCoefficient(airspeed);
+double AircraftModel::max_load_factor(double airspeed) const noexcept {
+  return params_.max_lift_coefficient / lift_coefficient(airspeed);
 }
 
-double AircraftModel::MinTurnRadius(double airspeed) const noexcept {
+double AircraftModel::min_turn_radius(double airspeed) const noexcept {
   // n = 1/cos(phi) and tan(phi) = V^2 / (g R), so tan(phi) = sqrt(n^2 - 1).
-  const double n_max = MaxLoadFactor(airspeed);
+  const double n_max = max_load_factor(airspeed);
   return airspeed * airspeed / (params_.gravity * std::sqrt(n_max * n_max - 1.0));
 }
 
-double AircraftModel::LevelFlightPower(double airspeed, double turn_radius) const noexcept {
+double AircraftModel::level_flight_power(double airspeed, double turn_radius) const noexcept {
   AircraftCommand level;
   level.airspeed = airspeed;
   level.turn_radius = turn_radius;
   level.p_in = 0.0;
-  return Performance(level).aero_power / params_.propulsion_efficiency;
+  return performance(level).aero_power / params_.propulsion_efficiency;
 }
 
 AircraftCommand AircraftModel::Clamp(const AircraftCommand& command,
@@ -103,14 +103,14 @@ AircraftCommand AircraftModel::Clamp(const AircraftCommand& command,
     c.turn_radius = kStraight;
     r.invalid = true;
   } else {
-    const double r_min = MinTurnRadius(c.airspeed);
+    const double r_min = min_turn_radius(c.airspeed);
     if (std::abs(c.turn_radius) < r_min) {
       c.turn_radius = std::copysign(r_min, c.turn_radius);
       r.turn_radius_clamped = true;
     }
   }
   if (std::isnan(c.p_in)) {
-    c.p_in = std::clamp(LevelFlightPower(c.airspeed, c.turn_radius), params_.min_input_power,
+    c.p_in = std::clamp(level_flight_power(c.airspeed, c.turn_radius), params_.min_input_power,
                         params_.max_input_power);
     r.invalid = true;
   } else if (c.p_in < params_.min_input_power || c.p_in > params_.max_input_power) {
@@ -126,13 +126,13 @@ AircraftCommand AircraftModel::Clamp(const AircraftCommand& command,
   return c;
 }
 
-bool AircraftModel::WithinLimits(const AircraftCommand& command) const noexcept {
+bool AircraftModel::within_limits(const AircraftCommand& command) const noexcept {
   CommandReport r;
   Clamp(command, &r);
   return !r.any();
 }
 
-FlightPerformance AircraftModel::Performance(const AircraftCommand& command,
+FlightPerformance AircraftModel::performance(const AircraftCommand& command,
                                              CommandReport* report) const noexcept {
   const AircraftCommand c = Clamp(command, report);
   const double v = c.airspeed;
@@ -143,7 +143,7 @@ FlightPerformance AircraftModel::Performance(const AircraftCommand& command,
   const double tan_phi = v * v / (g * std::abs(c.turn_radius));
   f.bank_angle = std::atan(tan_phi);
   f.load_factor = std::sqrt(1.0 + tan_phi * tan_phi);
-  f.lift_coefficient = LiftCoefficient(v);
+  f.lift_coefficient = lift_coefficient(v);
   f.max_load_factor = params_.max_lift_coefficient / f.lift_coefficient;
   const double n_cl = f.load_factor * f.lift_coefficient;
   f.drag_coefficient = params_.profile_drag_coefficient + induced_factor_ * n_cl * n_cl;
@@ -161,14 +161,14 @@ FlightPerformance AircraftModel::Performance(const AircraftCommand& command,
   return f;
 }
 
-double AircraftModel::PullDuration(double gamma0, const AircraftCommand& command) const noexcept {
+double AircraftModel::pull_duration(double gamma0, const AircraftCommand& command) const noexcept {
   const AircraftCommand c = Clamp(command);
-  const FlightPerformance f = Performance(c);
-  return PullTowards(gamma0, f.gamma_target, c.airspeed, f.max_load_factor, params_.gravity)
+  const FlightPerformance f = performance(c);
+  return pull_towards(gamma0, f.gamma_target, c.airspeed, f.max_load_factor, params_.gravity)
       .duration;
 }
 
-AircraftState AircraftModel::Propagate(const AircraftState& state, const AircraftCommand& command,
+AircraftState AircraftModel::propagate(const AircraftState& state, const AircraftCommand& command,
                                        double duration, const Eigen::Vector3d& v_wind_W,
                                        CommandReport* report) const noexcept {
   if (!std::isfinite(duration) || duration < 0.0) {
@@ -176,9 +176,10 @@ AircraftState AircraftModel::Propagate(const AircraftState& state, const Aircraf
     return state;
   }
   const AircraftCommand c = Clamp(command, report);
-  const FlightPerformance f = Performance(c, report);
+  const FlightPerformance f = performance(c, report);
   const double v = c.airspeed;
-  const Pull pull = PullTowards(state.gamma, f.gamma_target, v, f.max_load_factor, params_.gravity);
+  const Pull pull =
+      pull_towards(state.gamma, f.gamma_target, v, f.max_load_factor, params_.gravity);
 
   // Pull phase (eqs. 1.32-1.34), tau = Delta_t_pull(t). Over it gamma is linear in time, so
   //   dz = int V sin(gamma) = (V / gamma_dot) (cos g0 - cos g1) = V tau sin(g_mid) sinc(dg/2)
@@ -189,7 +190,7 @@ AircraftState AircraftModel::Propagate(const AircraftState& state, const Aircraf
   const double gamma1 = tau == pull.duration ? f.gamma_target : state.gamma + pull.gamma_rate * tau;
   const double dgamma = gamma1 - state.gamma;
   const double gamma_mid = 0.5 * (state.gamma + gamma1);
-  const double pull_factor = v * tau * Sinc(0.5 * dgamma);
+  const double pull_factor = v * tau * sinc(0.5 * dgamma);
   double dz = pull_factor * std::sin(gamma_mid);
   double ds = pull_factor * std::cos(gamma_mid);
 
@@ -206,7 +207,7 @@ AircraftState AircraftModel::Propagate(const AircraftState& state, const Aircraf
   // Eq. 1.41, x = x0 + R (sin psi1 - sin psi0), y = y0 + R (cos psi0 - cos psi1), written as
   // the chord 2 R sin(dpsi/2) = ds sinc(dpsi/2) along psi0 + dpsi/2: exact, and it tends to
   // the straight line ds (cos psi0, sin psi0) as R -> infinity instead of cancelling.
-  const double chord = ds * Sinc(0.5 * dpsi);
+  const double chord = ds * sinc(0.5 * dpsi);
   const double chord_heading = state.psi + 0.5 * dpsi;
 
   AircraftState next;
@@ -214,21 +215,21 @@ AircraftState AircraftModel::Propagate(const AircraftState& state, const Aircraf
   next.p_WB.x() += chord * std::cos(chord_heading);
   next.p_WB.y() += chord * std::sin(chord_heading);
   next.p_WB.z() += dz;
-  next.psi = WrapAngle(state.psi + dpsi);
+  next.psi = wrap_heading(state.psi + dpsi);
   next.gamma = gamma1;
   next.energy_j = state.energy_j - c.p_in * duration;  // eq. 1.42
   return next;
 }
 
-Eigen::Vector3d AircraftModel::AirVelocity(const AircraftState& state, double airspeed) noexcept {
+Eigen::Vector3d AircraftModel::air_velocity(const AircraftState& state, double airspeed) noexcept {
   const double horizontal = airspeed * std::cos(state.gamma);
   return Eigen::Vector3d(horizontal * std::cos(state.psi), horizontal * std::sin(state.psi),
                          airspeed * std::sin(state.gamma));
 }
 
-Attitude AircraftModel::AttitudeOf(const AircraftState& state,
-                                   const AircraftCommand& command) const noexcept {
-  const FlightPerformance f = Performance(command);
+Attitude AircraftModel::attitude_of(const AircraftState& state,
+                                    const AircraftCommand& command) const noexcept {
+  const FlightPerformance f = performance(command);
   const AircraftCommand c = Clamp(command);
   Attitude a;
   // A left turn (R > 0) lowers the left wing: roll < 0 in REP-103 (roll > 0 right wing down).

@@ -34,7 +34,7 @@ struct Field {
   config::Limits limits;
 };
 
-std::vector<Field> Fields() {
+std::vector<Field> fields() {
   using config::at_least;
   using config::finite;
   using config::in_open_closed;
@@ -62,11 +62,11 @@ std::vector<Field> Fields() {
 }  // namespace
 
 void AircraftParams::Validate() const {
-  const std::vector<Field> fields = Fields();
-  for (const Field& f : fields) {
+  const std::vector<Field> all = fields();
+  for (const Field& f : all) {
     Require(std::isfinite(this->*f.member), f.name, this->*f.member, "a finite number");
   }
-  for (const Field& f : fields) {
+  for (const Field& f : all) {
     Require(f.limits.contains(this->*f.member), f.name, this->*f.member, f.limits.text());
   }
   Require(cruise_airspeed >= min_airspeed, "cruise_airspeed", cruise_airspeed,
@@ -85,13 +85,13 @@ void AircraftParams::Validate() const {
 
 AircraftParams read_aircraft_params(config::Section& aircraft) {
   AircraftParams p;
-  for (const Field& f : Fields()) aircraft.read(f.name, p.*f.member, f.limits);
+  for (const Field& f : fields()) aircraft.read(f.name, p.*f.member, f.limits);
   aircraft.finish();  // a typo first: it may be why the values disagree
   aircraft.validate([&] { p.Validate(); });
   return p;
 }
 
-AircraftParams LoadAircraftParams(const std::string& path) {
+AircraftParams load_aircraft_params(const std::string& path) {
   return config::read_file(path, [](config::Section& top) {
     config::Section aircraft = top.section("aircraft");
     return read_aircraft_params(aircraft);

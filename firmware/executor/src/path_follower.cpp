@@ -24,52 +24,52 @@ constexpr double kMinCrabCosine = 0.1;
 // [m/s^2] a lateral acceleration below this is straight flight (R would exceed 2e8 m).
 constexpr double kStraightAcceleration = 1e-6;
 
-Eigen::Vector2d Direction(double psi) {
+Eigen::Vector2d direction(double psi) {
   return {std::cos(psi), std::sin(psi)};
 }
-Eigen::Vector2d LeftNormal(double psi) {
+Eigen::Vector2d left_normal(double psi) {
   return {-std::sin(psi), std::cos(psi)};
 }
-double Cross(const Eigen::Vector2d& a, const Eigen::Vector2d& b) {
+double cross(const Eigen::Vector2d& a, const Eigen::Vector2d& b) {
   return a.x() * b.y() - a.y() * b.x();
 }
 
-Eigen::Vector2d ArcCentre(const PathSegment& seg) {
-  return seg.p_W.head<2>() + seg.turn_radius * LeftNormal(seg.psi);
+Eigen::Vector2d arc_centre(const PathSegment& seg) {
+  return seg.p_W.head<2>() + seg.turn_radius * left_normal(seg.psi);
 }
 
 // Angle in the direction of travel from the arc's start radius to the radius through p,
 // in (-pi, pi].
-double TravelAngle(const PathSegment& seg, const Eigen::Vector2d& p) {
-  const Eigen::Vector2d c = ArcCentre(seg);
+double travel_angle(const PathSegment& seg, const Eigen::Vector2d& p) {
+  const Eigen::Vector2d c = arc_centre(seg);
   const Eigen::Vector2d radial0 = seg.p_W.head<2>() - c;
   const Eigen::Vector2d m = p - c;
-  const double ccw = std::atan2(Cross(radial0, m), radial0.dot(m));
+  const double ccw = std::atan2(cross(radial0, m), radial0.dot(m));
   return seg.turn_radius > 0.0 ? ccw : -ccw;
 }
 
 // Along-track coordinate of p on the segment, unclamped: the projection on the line, or the
 // arc length of the angle around the centre, unwrapped to the value nearest `previous`.
-double AlongTrack(const PathSegment& seg, const Eigen::Vector2d& p, double previous) {
-  if (seg.is_straight()) return (p - seg.p_W.head<2>()).dot(Direction(seg.psi));
+double along_track(const PathSegment& seg, const Eigen::Vector2d& p, double previous) {
+  if (seg.is_straight()) return (p - seg.p_W.head<2>()).dot(direction(seg.psi));
   const double rho = std::abs(seg.turn_radius);
-  if ((p - ArcCentre(seg)).norm() < 1e-9 * rho) return previous;  // at the centre: any angle
+  if ((p - arc_centre(seg)).norm() < 1e-9 * rho) return previous;  // at the centre: any angle
   const double phi_previous = previous / rho;
-  return rho * (phi_previous + WrapAngle(TravelAngle(seg, p) - phi_previous));
+  return rho * (phi_previous + wrap_heading(travel_angle(seg, p) - phi_previous));
 }
 
 // Signed distance from p to the segment's line or circle, > 0 on its left.
-double CrossTrack(const PathSegment& seg, const Eigen::Vector2d& p) {
-  if (seg.is_straight()) return (p - seg.p_W.head<2>()).dot(LeftNormal(seg.psi));
+double cross_track(const PathSegment& seg, const Eigen::Vector2d& p) {
+  if (seg.is_straight()) return (p - seg.p_W.head<2>()).dot(left_normal(seg.psi));
   const double rho = std::abs(seg.turn_radius);
   // Left of a left turn is inside its circle; left of a right turn is outside.
-  return std::copysign(1.0, seg.turn_radius) * (rho - (p - ArcCentre(seg)).norm());
+  return std::copysign(1.0, seg.turn_radius) * (rho - (p - arc_centre(seg)).norm());
 }
 
 // The larger root u of |e + u t - p| = L, t a unit vector: the exit of the L circle around
 // p along the line through e. Assumes |e - p| < L; returns the tangency point otherwise.
-double LineExit(const Eigen::Vector2d& e, const Eigen::Vector2d& t, const Eigen::Vector2d& p,
-                double l) {
+double line_exit(const Eigen::Vector2d& e, const Eigen::Vector2d& t, const Eigen::Vector2d& p,
+                 double l) {
   const Eigen::Vector2d d = e - p;
   const double b = d.dot(t);
   return -b + std::sqrt(std::max(0.0, b * b - d.squaredNorm() + l * l));
@@ -77,13 +77,13 @@ double LineExit(const Eigen::Vector2d& e, const Eigen::Vector2d& t, const Eigen:
 
 }  // namespace
 
-Eigen::Vector2d PathSegment::PointAt(double s) const noexcept {
-  if (is_straight()) return p_W.head<2>() + s * Direction(psi);
-  return ArcCentre(*this) - turn_radius * LeftNormal(psi + s / turn_radius);
+Eigen::Vector2d PathSegment::point_at(double s) const noexcept {
+  if (is_straight()) return p_W.head<2>() + s * direction(psi);
+  return arc_centre(*this) - turn_radius * left_normal(psi + s / turn_radius);
 }
 
-double PathSegment::HeadingAt(double s) const noexcept {
-  return is_straight() ? WrapAngle(psi) : WrapAngle(psi + s / turn_radius);
+double PathSegment::heading_at(double s) const noexcept {
+  return is_straight() ? wrap_heading(psi) : wrap_heading(psi + s / turn_radius);
 }
 
 const char* ToString(PathStatus status) noexcept {
@@ -170,23 +170,24 @@ PathStatus PathFollower::Check(const PathSegment* segments, int n, double v) noe
                   p.max_airspeed);
     return PathStatus::kBreaksLimits;
   }
-  const double r_min = std::max(model_.MinTurnRadius(std::clamp(v, p.min_airspeed, p.max_airspeed)),
-                                0.5 * config_.l1_distance);
+  const double r_min =
+      std::max(model_.min_turn_radius(std::clamp(v, p.min_airspeed, p.max_airspeed)),
+               0.5 * config_.l1_distance);
   for (int i = 0; i < n; ++i) {
     const double r = segments[i].turn_radius;
     if (std::abs(r) < r_min * (1 - kLimitSlack)) {
       std::snprintf(msg, size,
                     "segment %d turn radius %g m below %g m (R_min %g m at %g m/s, L1 / 2 = "
                     "%g m)",
-                    i, r, r_min, model_.MinTurnRadius(v), v, 0.5 * config_.l1_distance);
+                    i, r, r_min, model_.min_turn_radius(v), v, 0.5 * config_.l1_distance);
       return PathStatus::kBreaksLimits;
     }
   }
   for (int i = 1; i < n; ++i) {
     const PathSegment& a = segments[i - 1];
     const PathSegment& b = segments[i];
-    const double gap = (a.PointAt(a.length) - b.p_W.head<2>()).norm();
-    const double turn = std::abs(WrapAngle(a.HeadingAt(a.length) - b.psi));
+    const double gap = (a.point_at(a.length) - b.p_W.head<2>()).norm();
+    const double turn = std::abs(wrap_heading(a.heading_at(a.length) - b.psi));
     if (gap > config_.continuity_tolerance || turn > config_.heading_tolerance) {
       std::snprintf(msg, size,
                     "segment %d starts %g m and %g rad from the end of segment %d (tolerance "
@@ -198,8 +199,8 @@ PathStatus PathFollower::Check(const PathSegment* segments, int n, double v) noe
   return PathStatus::kAccepted;
 }
 
-PathStatus PathFollower::SetPath(const PathSegment* segments, int num_segments,
-                                 double airspeed) noexcept {
+PathStatus PathFollower::set_path(const PathSegment* segments, int num_segments,
+                                  double airspeed) noexcept {
   const PathStatus status = Check(segments, num_segments, airspeed);
   if (status != PathStatus::kAccepted) return status;
   segments_.clear();
@@ -213,81 +214,81 @@ PathStatus PathFollower::SetPath(const PathSegment* segments, int num_segments,
   length_ = distance;
   airspeed_ = airspeed;
   message_[0] = '\0';
-  Restart();
+  restart();
   return PathStatus::kAccepted;
 }
 
-void PathFollower::Restart() noexcept {
+void PathFollower::restart() noexcept {
   index_ = 0;
   local_ = 0.0;
   complete_ = false;
   last_ = PathGuidance{};
 }
 
-bool PathFollower::FindExit(const PathSegment& seg, const Eigen::Vector2d& p, double s_from,
-                            Eigen::Vector2d* exit) const noexcept {
+bool PathFollower::find_exit(const PathSegment& seg, const Eigen::Vector2d& p, double s_from,
+                             Eigen::Vector2d* exit) const noexcept {
   const double l1 = config_.l1_distance;
-  const Eigen::Vector2d from = seg.PointAt(s_from);
+  const Eigen::Vector2d from = seg.point_at(s_from);
   if ((from - p).norm() >= l1) {  // only after a gap within the continuity tolerance
     *exit = from;
     return true;
   }
   double s_exit = 0.0;
   if (seg.is_straight()) {
-    s_exit = LineExit(seg.p_W.head<2>(), Direction(seg.psi), p, l1);
+    s_exit = line_exit(seg.p_W.head<2>(), direction(seg.psi), p, l1);
   } else {
     // |c + rho u(phi) - p|^2 = rho^2 + |m|^2 - 2 rho |m| cos(phi - theta_m), m = p - c and
     // theta_m the travel angle of m: inside the L1 circle where cos(phi - theta_m) > k.
     const double rho = std::abs(seg.turn_radius);
-    const double m = (p - ArcCentre(seg)).norm();
+    const double m = (p - arc_centre(seg)).norm();
     if (m < 1e-9 * rho) return false;  // at the centre: the whole circle is within L1
     const double k = (rho * rho + m * m - l1 * l1) / (2.0 * rho * m);
     if (k <= -1.0) return false;  // the whole circle is within L1
     const double alpha = std::acos(std::min(k, 1.0));
     const double phi_from = s_from / rho;
-    const double delta = WrapAngle(phi_from - TravelAngle(seg, p));  // |delta| < alpha
+    const double delta = wrap_heading(phi_from - travel_angle(seg, p));  // |delta| < alpha
     s_exit = rho * (phi_from + std::max(0.0, alpha - delta));
   }
   if (s_exit > seg.length) return false;
-  *exit = seg.PointAt(std::max(s_exit, s_from));
+  *exit = seg.point_at(std::max(s_exit, s_from));
   return true;
 }
 
-PathSegment PathFollower::Extension() const noexcept {
+PathSegment PathFollower::extension() const noexcept {
   const PathSegment& last = segments_.back();
   PathSegment ext;
-  const Eigen::Vector2d end = last.PointAt(last.length);
+  const Eigen::Vector2d end = last.point_at(last.length);
   ext.p_W = Eigen::Vector3d(end.x(), end.y(), last.p_W.z());
-  ext.psi = last.HeadingAt(last.length);
+  ext.psi = last.heading_at(last.length);
   ext.turn_radius = kStraight;
   ext.length = std::numeric_limits<double>::infinity();
   return ext;
 }
 
-Eigen::Vector2d PathFollower::ReferencePoint(const Eigen::Vector2d& p) const noexcept {
-  const PathSegment ext = Extension();
+Eigen::Vector2d PathFollower::reference_point(const Eigen::Vector2d& p) const noexcept {
+  const PathSegment ext = extension();
   // Past the end the path goes on along its last tangent.
   const PathSegment& current = complete_ ? ext : segments_[static_cast<std::size_t>(index_)];
-  const double s_local = complete_ ? AlongTrack(ext, p, 0.0) : local_;
+  const double s_local = complete_ ? along_track(ext, p, 0.0) : local_;
   const double s0 = std::clamp(s_local, 0.0, current.length);
-  const Eigen::Vector2d closest = current.PointAt(s0);
+  const Eigen::Vector2d closest = current.point_at(s0);
   if ((closest - p).norm() >= config_.l1_distance) return closest;
   Eigen::Vector2d exit;
-  if (FindExit(current, p, s0, &exit)) return exit;
+  if (find_exit(current, p, s0, &exit)) return exit;
   for (int j = index_ + 1; j < num_segments(); ++j) {
-    if (FindExit(segments_[static_cast<std::size_t>(j)], p, 0.0, &exit)) return exit;
+    if (find_exit(segments_[static_cast<std::size_t>(j)], p, 0.0, &exit)) return exit;
   }
-  FindExit(ext, p, 0.0, &exit);  // an endless line always leaves the L1 circle
+  find_exit(ext, p, 0.0, &exit);  // an endless line always leaves the L1 circle
   return exit;
 }
 
-PathGuidance PathFollower::Update(const NavigationState& nav) noexcept {
+PathGuidance PathFollower::update(const NavigationState& nav) noexcept {
   PathGuidance g;
   const double v_air = airspeed_;
   if (segments_.empty()) {
     g.command.airspeed = v_air;
     g.command.turn_radius = kStraight;
-    g.command.p_in = model_.LevelFlightPower(v_air, kStraight);
+    g.command.p_in = model_.level_flight_power(v_air, kStraight);
     g.command = model_.Clamp(g.command);
     g.complete = true;
     last_ = g;
@@ -299,7 +300,7 @@ PathGuidance PathFollower::Update(const NavigationState& nav) noexcept {
     if (last_.segment_index < 0) {  // none yet: straight and level
       last_.command.airspeed = v_air;
       last_.command.turn_radius = kStraight;
-      last_.command.p_in = model_.LevelFlightPower(v_air, kStraight);
+      last_.command.p_in = model_.level_flight_power(v_air, kStraight);
       last_.command = model_.Clamp(last_.command);
       last_.segment_index = index_;
     }
@@ -308,11 +309,11 @@ PathGuidance PathFollower::Update(const NavigationState& nav) noexcept {
   const Eigen::Vector2d p = nav.p_WB.head<2>();
 
   // 1. Progress: only the current segment, then the next once its end is passed.
-  local_ = AlongTrack(segments_[static_cast<std::size_t>(index_)], p, local_);
+  local_ = along_track(segments_[static_cast<std::size_t>(index_)], p, local_);
   while (local_ >= segments_[static_cast<std::size_t>(index_)].length &&
          index_ + 1 < num_segments()) {
     ++index_;
-    local_ = AlongTrack(segments_[static_cast<std::size_t>(index_)], p, 0.0);
+    local_ = along_track(segments_[static_cast<std::size_t>(index_)], p, 0.0);
   }
   const PathSegment& seg = segments_[static_cast<std::size_t>(index_)];
   if (index_ + 1 == num_segments() && local_ >= seg.length) complete_ = true;
@@ -320,34 +321,34 @@ PathGuidance PathFollower::Update(const NavigationState& nav) noexcept {
   g.path_distance =
       start_distance_[static_cast<std::size_t>(index_)] + std::clamp(local_, 0.0, seg.length);
   if (complete_) {  // measured on the last tangent, which the follower now tracks
-    const PathSegment ext = Extension();
-    g.along_track = seg.length + AlongTrack(ext, p, 0.0);
-    g.cross_track = CrossTrack(ext, p);
+    const PathSegment ext = extension();
+    g.along_track = seg.length + along_track(ext, p, 0.0);
+    g.cross_track = cross_track(ext, p);
   } else {
     g.along_track = local_;
-    g.cross_track = CrossTrack(seg, p);
+    g.cross_track = cross_track(seg, p);
   }
   g.altitude_error = nav.p_WB.z() - seg.p_W.z();
   g.complete = complete_;
 
   // 2-3. Reference point and the L1 lateral acceleration (Park, Deyst & How 2004, eq. 1).
-  const Eigen::Vector2d ref = ReferencePoint(p);
+  const Eigen::Vector2d ref = reference_point(p);
   Eigen::Vector2d v_ground = nav.v_WB_W.head<2>();
   double speed = v_ground.norm();
   if (speed < kMinGroundSpeed) {
-    v_ground = v_air * Direction(nav.psi);
+    v_ground = v_air * direction(nav.psi);
     speed = v_air;
   }
   const Eigen::Vector2d u = v_ground / speed;
   const Eigen::Vector2d los = ref - p;
-  const double eta = los.norm() > 0.0 ? std::atan2(Cross(u, los), u.dot(los)) : 0.0;
+  const double eta = los.norm() > 0.0 ? std::atan2(cross(u, los), u.dot(los)) : 0.0;
   const double sin_eta = std::abs(eta) > 0.5 * kPi ? std::copysign(1.0, eta) : std::sin(eta);
   const double a = 2.0 * speed * speed * sin_eta / config_.l1_distance;
   g.lateral_acceleration = a;
 
   // 4. The air-relative turn radius that gives the course rate a / V_g.
   const double chi = std::atan2(u.y(), u.x());
-  const double cos_crab = std::max(kMinCrabCosine, std::cos(WrapAngle(nav.psi - chi)));
+  const double cos_crab = std::max(kMinCrabCosine, std::cos(wrap_heading(nav.psi - chi)));
   AircraftCommand c;
   c.airspeed = v_air;
   c.turn_radius = std::abs(a) < kStraightAcceleration ? kStraight : v_air * v_air * cos_crab / a;
@@ -355,7 +356,7 @@ PathGuidance PathFollower::Update(const NavigationState& nav) noexcept {
 
   // 5. Altitude hold through the power balance, eq. 1.23: V_climb = (eta_p P_in - P_aero) / W.
   const double climb = -g.altitude_error / config_.altitude_time_constant;
-  c.p_in = model_.LevelFlightPower(c.airspeed, c.turn_radius) +
+  c.p_in = model_.level_flight_power(c.airspeed, c.turn_radius) +
            model_.weight() * climb / model_.params().propulsion_efficiency;
   g.command = model_.Clamp(c);
   last_ = g;

@@ -15,7 +15,7 @@ namespace {
 // lands exactly on R_min or P_max) is not refused for the last bit of rounding.
 constexpr double kLimitSlack = 1e-9;
 
-const ExecutorConfig& Validated(const ExecutorConfig& config, const AircraftModel& model) {
+const ExecutorConfig& validated(const ExecutorConfig& config, const AircraftModel& model) {
   config.Validate(model);
   return config;
 }
@@ -44,7 +44,7 @@ const char* ToString(PlanStatus status) noexcept {
 
 void ExecutorConfig::Validate(const AircraftModel& model) const {
   const double v = model.params().cruise_airspeed;
-  const double r_min = model.MinTurnRadius(v);
+  const double r_min = model.min_turn_radius(v);
   if (!std::isfinite(loiter_radius) || std::abs(loiter_radius) < r_min) {
     std::ostringstream os;
     os << "ExecutorConfig.loiter_radius = " << loiter_radius
@@ -65,10 +65,10 @@ void ExecutorConfig::Validate(const AircraftModel& model) const {
 
 TrajectoryExecutor::TrajectoryExecutor(const AircraftModel& model, const ExecutorConfig& config)
     : model_(model),
-      config_(Validated(config, model)),
+      config_(validated(config, model)),
       follower_(model, config.path_following, config.max_path_segments) {}
 
-int TrajectoryExecutor::PendingBefore(std::int64_t start_utime) const noexcept {
+int TrajectoryExecutor::pending_before(std::int64_t start_utime) const noexcept {
   int n = 0;
   while (n < num_pending_ && pending_[static_cast<std::size_t>(n)].start_utime < start_utime) ++n;
   return n;
@@ -145,7 +145,7 @@ PlanStatus TrajectoryExecutor::Check(const Plan& plan, std::int64_t now) noexcep
                   p.min_airspeed, p.max_airspeed);
     return refuse(PlanStatus::kBreaksLimits);
   }
-  const double r_min = model_.MinTurnRadius(std::clamp(v, p.min_airspeed, p.max_airspeed));
+  const double r_min = model_.min_turn_radius(std::clamp(v, p.min_airspeed, p.max_airspeed));
   for (int k = 0; k < plan.num_slices; ++k) {
     const std::size_t i = static_cast<std::size_t>(k);
     const double r = plan.turn_radius[i];
@@ -165,7 +165,7 @@ PlanStatus TrajectoryExecutor::Check(const Plan& plan, std::int64_t now) noexcep
     }
   }
   // Plans starting at or after this one's start are superseded; count what would stay.
-  if (PendingBefore(plan.start_utime) == kMaxPendingPlans) {
+  if (pending_before(plan.start_utime) == kMaxPendingPlans) {
     std::snprintf(msg, size, "plan %lld refused: %d plans already wait for their start", id,
                   kMaxPendingPlans);
     return refuse(PlanStatus::kQueueFull);
@@ -173,14 +173,14 @@ PlanStatus TrajectoryExecutor::Check(const Plan& plan, std::int64_t now) noexcep
   return PlanStatus::kAccepted;
 }
 
-PlanStatus TrajectoryExecutor::Submit(const Plan& plan, std::int64_t now) noexcept {
+PlanStatus TrajectoryExecutor::submit(const Plan& plan, std::int64_t now) noexcept {
   report_.plan_id = plan.plan_id;
   const PlanStatus status = Check(plan, now);
   if (status != PlanStatus::kAccepted) return status;
 
   // Hand-over: the new plan rules from its start on. Pending plans that start later are
   // superseded; earlier ones still fly until it starts.
-  const int kept = PendingBefore(plan.start_utime);
+  const int kept = pending_before(plan.start_utime);
   pending_[static_cast<std::size_t>(kept)] = plan;
   num_pending_ = kept + 1;
   last_accepted_id_ = plan.plan_id;
@@ -191,7 +191,7 @@ PlanStatus TrajectoryExecutor::Submit(const Plan& plan, std::int64_t now) noexce
                 static_cast<long long>(plan.plan_id), plan.num_slices,
                 static_cast<long long>(plan.slice_duration_us),
                 static_cast<long long>(plan.start_utime));
-  CommandAt(now);  // a plan starting now takes over at once
+  command_at(now);  // a plan starting now takes over at once
   return PlanStatus::kAccepted;
 }
 
@@ -199,21 +199,21 @@ ExecutorCommand TrajectoryExecutor::Fly(const AircraftCommand& command, std::int
                                         int slice) const noexcept {
   ExecutorCommand out;
   out.command = model_.Clamp(command);  // a no-op for accepted plans, up to kLimitSlack
-  out.gamma_target = model_.Performance(out.command).gamma_target;
+  out.gamma_target = model_.performance(out.command).gamma_target;
   out.plan_id = plan_id;
   out.slice_index = slice;
   return out;
 }
 
-ExecutorCommand TrajectoryExecutor::Loiter() const noexcept {
+ExecutorCommand TrajectoryExecutor::loiter() const noexcept {
   AircraftCommand c;
   c.airspeed = model_.params().cruise_airspeed;
   c.turn_radius = config_.loiter_radius;
-  c.p_in = model_.LevelFlightPower(c.airspeed, c.turn_radius);
+  c.p_in = model_.level_flight_power(c.airspeed, c.turn_radius);
   return Fly(c, -1, -1);
 }
 
-void TrajectoryExecutor::PromotePlans(std::int64_t now) noexcept {
+void TrajectoryExecutor::promote_plans(std::int64_t now) noexcept {
   // Promote every pending plan whose start has come; the latest such one rules.
   int promoted = 0;
   while (promoted < num_pending_ &&
@@ -231,20 +231,20 @@ void TrajectoryExecutor::PromotePlans(std::int64_t now) noexcept {
   }
 }
 
-ExecutorCommand TrajectoryExecutor::CommandAt(std::int64_t now) noexcept {
-  PromotePlans(now);
+ExecutorCommand TrajectoryExecutor::command_at(std::int64_t now) noexcept {
+  promote_plans(now);
   if (path_active_) return path_command_;
-  return PlanCommand(now);
+  return plan_command(now);
 }
 
-ExecutorCommand TrajectoryExecutor::CommandAt(std::int64_t now,
-                                              const NavigationState& nav) noexcept {
-  PromotePlans(now);
-  if (!path_active_) return PlanCommand(now);
-  const PathGuidance g = follower_.Update(nav);
+ExecutorCommand TrajectoryExecutor::command_at(std::int64_t now,
+                                               const NavigationState& nav) noexcept {
+  promote_plans(now);
+  if (!path_active_) return plan_command(now);
+  const PathGuidance g = follower_.update(nav);
   if (g.complete) {
     path_active_ = false;  // the path is flown: the safe default takes over
-    return PlanCommand(now);
+    return plan_command(now);
   }
   path_command_ = Fly(g.command, path_id_, -1);
   path_command_.segment_index = g.segment_index;
@@ -252,7 +252,7 @@ ExecutorCommand TrajectoryExecutor::CommandAt(std::int64_t now,
   return path_command_;
 }
 
-PathStatus TrajectoryExecutor::SubmitPath(const PathPlan& path, std::int64_t now) noexcept {
+PathStatus TrajectoryExecutor::submit_path(const PathPlan& path, std::int64_t now) noexcept {
   path_report_.path_id = path.path_id;
   char* msg = path_report_.message.data();
   const std::size_t size = path_report_.message.size();
@@ -278,7 +278,7 @@ PathStatus TrajectoryExecutor::SubmitPath(const PathPlan& path, std::int64_t now
                   static_cast<long long>(config_.max_plan_age_us));
     return refuse(PathStatus::kStale);
   }
-  const PathStatus status = follower_.SetPath(path.segments, path.num_segments, path.airspeed);
+  const PathStatus status = follower_.set_path(path.segments, path.num_segments, path.airspeed);
   if (status != PathStatus::kAccepted) {
     std::snprintf(msg, size, "path %lld refused: %s", id, follower_.last_message());
     return refuse(status);
@@ -293,7 +293,7 @@ PathStatus TrajectoryExecutor::SubmitPath(const PathPlan& path, std::int64_t now
   AircraftCommand level;
   level.airspeed = path.airspeed;
   level.turn_radius = kStraight;
-  level.p_in = model_.LevelFlightPower(level.airspeed, kStraight);
+  level.p_in = model_.level_flight_power(level.airspeed, kStraight);
   path_command_ = Fly(level, path_id_, -1);
   path_command_.segment_index = 0;
   path_report_.status = PathStatus::kAccepted;
@@ -302,9 +302,9 @@ PathStatus TrajectoryExecutor::SubmitPath(const PathPlan& path, std::int64_t now
   return PathStatus::kAccepted;
 }
 
-ExecutorCommand TrajectoryExecutor::PlanCommand(std::int64_t now) const noexcept {
+ExecutorCommand TrajectoryExecutor::plan_command(std::int64_t now) const noexcept {
   if (current_.plan_id < 0 || now < current_.start_utime || now >= current_.end_utime()) {
-    return Loiter();
+    return loiter();
   }
   const int k = static_cast<int>((now - current_.start_utime) / current_.slice_duration_us);
   AircraftCommand c;

@@ -11,7 +11,7 @@ namespace {
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 constexpr double kInf = std::numeric_limits<double>::infinity();
 
-AirDataSample ToAirData(const aircraft_sensors_t& s) {
+AirDataSample to_air_data(const aircraft_sensors_t& s) {
   AirDataSample a;
   a.utime = s.utime;
   a.gps_fix = s.gps_fix != 0;
@@ -31,12 +31,12 @@ Firmware::Firmware(const FirmwareConfig& config)
       model_(config.aircraft),
       estimator_(config.wind),
       executor_(model_, config.executor) {
-  command_ = executor_.Loiter();
+  command_ = executor_.loiter();
 }
 
-void Firmware::OnSensors(const aircraft_sensors_t& sensors) noexcept {
-  const AirDataSample sample = ToAirData(sensors);
-  if (!estimator_.Update(sample).accepted()) {
+void Firmware::on_sensors(const aircraft_sensors_t& sensors) noexcept {
+  const AirDataSample sample = to_air_data(sensors);
+  if (!estimator_.update(sample).accepted()) {
     ++counters_.sensors_rejected;
     return;
   }
@@ -70,7 +70,7 @@ PlanStatus Firmware::OnPlan(const control_plan_t& msg, std::int64_t now_utime) n
       plan.p_in[k] = msg.p_in[k];
     }
   }  // else: too many slices, refused by the executor without copying
-  const PlanStatus status = executor_.Submit(plan, now_utime);
+  const PlanStatus status = executor_.submit(plan, now_utime);
   if (status == PlanStatus::kAccepted) {
     ++counters_.plans_accepted;
   } else {
@@ -79,7 +79,7 @@ PlanStatus Firmware::OnPlan(const control_plan_t& msg, std::int64_t now_utime) n
   return status;
 }
 
-void Firmware::WriteCommand(actuator_command_t& out) const noexcept {
+void Firmware::write_command(actuator_command_t& out) const noexcept {
   out.utime = command_utime_;
   out.uav_id = uav_id_;
   out.plan_id = command_.plan_id;
@@ -90,13 +90,13 @@ void Firmware::WriteCommand(actuator_command_t& out) const noexcept {
   out.gamma_target = command_.gamma_target;
 }
 
-void Firmware::FillActuatorCommand(std::int64_t utime, actuator_command_t& out) noexcept {
-  command_ = executor_.CommandAt(utime);
+void Firmware::fill_actuator_command(std::int64_t utime, actuator_command_t& out) noexcept {
+  command_ = executor_.command_at(utime);
   command_utime_ = utime;
-  WriteCommand(out);
+  write_command(out);
 }
 
-void Firmware::FillWindSample(std::int64_t utime, wind_sample_t& out) noexcept {
+void Firmware::fill_wind_sample(std::int64_t utime, wind_sample_t& out) noexcept {
   out.uav_id = uav_id_;
   const WindEstimate e = estimator_.Sample();
   if (!e.valid) {
@@ -116,10 +116,10 @@ void Firmware::FillWindSample(std::int64_t utime, wind_sample_t& out) noexcept {
   }
 }
 
-void Firmware::FillState(std::int64_t utime, aircraft_state_t& out) noexcept {
+void Firmware::fill_state(std::int64_t utime, aircraft_state_t& out) noexcept {
   out.utime = utime;
   out.uav_id = uav_id_;
-  WriteCommand(out.command);  // the last command sent, stamped with when it was sent
+  write_command(out.command);  // the last command sent, stamped with when it was sent
   if (!has_reading_) {
     for (int i = 0; i < 3; ++i) {
       out.p_WB[i] = kNaN;
@@ -130,16 +130,16 @@ void Firmware::FillState(std::int64_t utime, aircraft_state_t& out) noexcept {
   }
   AircraftState x;
   x.p_WB = reading_.p_WB;
-  x.psi = WrapAngle(reading_.yaw);
+  x.psi = wrap_heading(reading_.yaw);
   x.gamma = -reading_.pitch;  // REP-103 pitch > 0 is nose down
   x.energy_j = energy_j_;
   const WindEstimate& wind = estimator_.current();
   const Eigen::Vector3d v_wind_W = wind.valid ? wind.wind_W : Eigen::Vector3d::Zero();
   const double dt = 1e-6 * static_cast<double>(utime - reading_.utime);
-  // A state asked for before the reading (dt < 0) is the reading itself: Propagate()
+  // A state asked for before the reading (dt < 0) is the reading itself: propagate()
   // refuses negative durations and returns its input.
-  const AircraftState now = model_.Propagate(x, command_.command, dt, v_wind_W);
-  const Eigen::Vector3d v = AircraftModel::AirVelocity(now, command_.command.airspeed) + v_wind_W;
+  const AircraftState now = model_.propagate(x, command_.command, dt, v_wind_W);
+  const Eigen::Vector3d v = AircraftModel::air_velocity(now, command_.command.airspeed) + v_wind_W;
   for (int i = 0; i < 3; ++i) {
     out.p_WB[i] = now.p_WB[i];
     out.v_WB_W[i] = v[i];

@@ -3,7 +3,7 @@
 
 namespace skyobs::firmware {
 
-FirmwareFlows FirmwareFlows::ForUav(int uav_id) {
+FirmwareFlows FirmwareFlows::for_uav(int uav_id) {
   const std::string i = std::to_string(uav_id);
   FirmwareFlows f;
   f.sensors = "flight" + i + "/sensors";
@@ -14,11 +14,11 @@ FirmwareFlows FirmwareFlows::ForUav(int uav_id) {
   return f;
 }
 
-void WireFirmware(dsaam::Node& node, Firmware& firmware, const FirmwareFlows& flows,
-                  const FirmwareTiming& timing) {
+void wire_firmware(dsaam::Node& node, Firmware& firmware, const FirmwareFlows& flows,
+                   const FirmwareTiming& timing) {
   node.subscribe<aircraft_sensors_t>(
       flows.sensors, [&firmware](const aircraft_sensors_t& msg, dsaam::Time, dsaam::Time) {
-        firmware.OnSensors(msg);
+        firmware.on_sensors(msg);
       });
   if (!flows.plan.empty()) {
     node.subscribe<control_plan_t>(
@@ -29,7 +29,7 @@ void WireFirmware(dsaam::Node& node, Firmware& firmware, const FirmwareFlows& fl
   node.publish<actuator_command_t>(
       flows.actuators,
       [&firmware, period = timing.actuator_period_us](dsaam::Time t, actuator_command_t& msg) {
-        firmware.FillActuatorCommand(t, msg);
+        firmware.fill_actuator_command(t, msg);
         return t + period;
       },
       dsaam::OutputOptions{timing.start_us, dsaam::FlowType::kObservation, {}});
@@ -37,14 +37,14 @@ void WireFirmware(dsaam::Node& node, Firmware& firmware, const FirmwareFlows& fl
   node.publish<wind_sample_t>(
       flows.wind_sample,
       [&firmware, period = timing.sample_period_us](dsaam::Time t, wind_sample_t& msg) {
-        firmware.FillWindSample(t, msg);
+        firmware.fill_wind_sample(t, msg);
         return t + period;
       },
       dsaam::OutputOptions{sample_start, dsaam::FlowType::kPrediction, {}});
   node.publish<aircraft_state_t>(
       flows.state,
       [&firmware, period = timing.sample_period_us](dsaam::Time t, aircraft_state_t& msg) {
-        firmware.FillState(t, msg);
+        firmware.fill_state(t, msg);
         return t + period;
       },
       dsaam::OutputOptions{sample_start, dsaam::FlowType::kPrediction, {}});

@@ -22,7 +22,7 @@ void Require(bool ok, const char* field, double value, const char* expected) {
   throw std::invalid_argument(os.str());
 }
 
-WindInputResult Reject(WindInputStatus status, const char* field) {
+WindInputResult reject(WindInputStatus status, const char* field) {
   WindInputResult r;
   r.status = status;
   r.field = field;
@@ -30,7 +30,7 @@ WindInputResult Reject(WindInputStatus status, const char* field) {
 }
 
 // Body x axis in ENU: R_WB e_x with R_WB = Rz(yaw) Ry(pitch) Rx(roll).
-Eigen::Vector3d BodyX(double pitch, double yaw) {
+Eigen::Vector3d body_x(double pitch, double yaw) {
   return Eigen::Vector3d(std::cos(pitch) * std::cos(yaw), std::cos(pitch) * std::sin(yaw),
                          -std::sin(pitch));
 }
@@ -86,12 +86,12 @@ WindEstimator::WindEstimator(const WindEstimatorConfig& config)
   config_.Validate();
 }
 
-Eigen::Vector3d WindEstimator::WindTriangle(const AirDataSample& s) noexcept {
-  return s.v_WB_W - s.airspeed * BodyX(s.pitch, s.yaw);
+Eigen::Vector3d WindEstimator::wind_triangle(const AirDataSample& s) noexcept {
+  return s.v_WB_W - s.airspeed * body_x(s.pitch, s.yaw);
 }
 
-Eigen::Matrix3d WindEstimator::TriangleCovariance(const AirDataSample& s) const noexcept {
-  const Eigen::Vector3d x = BodyX(s.pitch, s.yaw);
+Eigen::Matrix3d WindEstimator::triangle_covariance(const AirDataSample& s) const noexcept {
+  const Eigen::Vector3d x = body_x(s.pitch, s.yaw);
   const double v = s.airspeed;
   const Eigen::Vector3d j_yaw = v * Eigen::Vector3d(-std::cos(s.pitch) * std::sin(s.yaw),
                                                     std::cos(s.pitch) * std::cos(s.yaw), 0.0);
@@ -106,28 +106,28 @@ Eigen::Matrix3d WindEstimator::TriangleCovariance(const AirDataSample& s) const 
 }
 
 WindInputResult WindEstimator::Check(const AirDataSample& s) const noexcept {
-  if (!s.gps_fix) return Reject(WindInputStatus::kNoGpsFix, "gps_fix");
-  if (!s.p_WB.allFinite()) return Reject(WindInputStatus::kNotFinite, "p_WB");
-  if (!s.v_WB_W.allFinite()) return Reject(WindInputStatus::kNotFinite, "v_WB_W");
-  if (!std::isfinite(s.airspeed)) return Reject(WindInputStatus::kNotFinite, "airspeed");
-  if (!std::isfinite(s.roll)) return Reject(WindInputStatus::kNotFinite, "roll");
-  if (!std::isfinite(s.pitch)) return Reject(WindInputStatus::kNotFinite, "pitch");
-  if (!std::isfinite(s.yaw)) return Reject(WindInputStatus::kNotFinite, "yaw");
+  if (!s.gps_fix) return reject(WindInputStatus::kNoGpsFix, "gps_fix");
+  if (!s.p_WB.allFinite()) return reject(WindInputStatus::kNotFinite, "p_WB");
+  if (!s.v_WB_W.allFinite()) return reject(WindInputStatus::kNotFinite, "v_WB_W");
+  if (!std::isfinite(s.airspeed)) return reject(WindInputStatus::kNotFinite, "airspeed");
+  if (!std::isfinite(s.roll)) return reject(WindInputStatus::kNotFinite, "roll");
+  if (!std::isfinite(s.pitch)) return reject(WindInputStatus::kNotFinite, "pitch");
+  if (!std::isfinite(s.yaw)) return reject(WindInputStatus::kNotFinite, "yaw");
   if (s.p_WB.cwiseAbs().maxCoeff() > config_.max_position)
-    return Reject(WindInputStatus::kOutOfRange, "p_WB");
+    return reject(WindInputStatus::kOutOfRange, "p_WB");
   if (s.v_WB_W.norm() > config_.max_ground_speed)
-    return Reject(WindInputStatus::kOutOfRange, "v_WB_W");
+    return reject(WindInputStatus::kOutOfRange, "v_WB_W");
   if (s.airspeed < config_.min_airspeed || s.airspeed > config_.max_airspeed)
-    return Reject(WindInputStatus::kOutOfRange, "airspeed");
-  if (std::abs(s.roll) > config_.max_abs_roll) return Reject(WindInputStatus::kOutOfRange, "roll");
+    return reject(WindInputStatus::kOutOfRange, "airspeed");
+  if (std::abs(s.roll) > config_.max_abs_roll) return reject(WindInputStatus::kOutOfRange, "roll");
   if (std::abs(s.pitch) > config_.max_abs_pitch)
-    return Reject(WindInputStatus::kOutOfRange, "pitch");
+    return reject(WindInputStatus::kOutOfRange, "pitch");
   if (current_.valid && s.utime <= current_.utime)
-    return Reject(WindInputStatus::kTimeNotIncreasing, "utime");
+    return reject(WindInputStatus::kTimeNotIncreasing, "utime");
   return WindInputResult{};
 }
 
-WindInputResult WindEstimator::Update(const AirDataSample& s) noexcept {
+WindInputResult WindEstimator::update(const AirDataSample& s) noexcept {
   const WindInputResult check = Check(s);
   if (!check.accepted()) {
     ++rejected_;
@@ -135,16 +135,16 @@ WindInputResult WindEstimator::Update(const AirDataSample& s) noexcept {
     return check;
   }
   ++accepted_;
-  const Eigen::Vector3d z = WindTriangle(s);
+  const Eigen::Vector3d z = wind_triangle(s);
   if (config_.mode == WindEstimatorConfig::Mode::kIdeal || !current_.valid) {
     // First reading (or ideal mode): the triangle itself, with its own covariance.
     current_.wind_W = z;
-    covariance_ = TriangleCovariance(s);
+    covariance_ = triangle_covariance(s);
   } else {
     const double dt = 1e-6 * static_cast<double>(s.utime - current_.utime);
     const double q = config_.wind_random_walk;
     const Eigen::Matrix3d p_prior = covariance_ + q * q * dt * Eigen::Matrix3d::Identity();
-    const Eigen::Matrix3d r = TriangleCovariance(s);
+    const Eigen::Matrix3d r = triangle_covariance(s);
     const Eigen::Matrix3d k = p_prior * (p_prior + r).inverse();
     const Eigen::Matrix3d i_k = Eigen::Matrix3d::Identity() - k;
     current_.wind_W += k * (z - current_.wind_W);
@@ -158,7 +158,7 @@ WindInputResult WindEstimator::Update(const AirDataSample& s) noexcept {
   return check;
 }
 
-double WindEstimator::Gaussian() noexcept {
+double WindEstimator::gaussian() noexcept {
   if (has_spare_) {
     has_spare_ = false;
     return spare_gaussian_;
@@ -177,7 +177,7 @@ WindEstimate WindEstimator::Sample() noexcept {
   WindEstimate out = current_;
   if (!out.valid || config_.mode == WindEstimatorConfig::Mode::kKalman) return out;
   const double s = config_.ideal_noise_std;
-  for (int i = 0; i < 3; ++i) out.wind_W[i] += s * Gaussian();
+  for (int i = 0; i < 3; ++i) out.wind_W[i] += s * gaussian();
   out.wind_var.setConstant(s * s);
   return out;
 }

@@ -170,7 +170,7 @@ void CloudView::Advance(std::int64_t utime, ViewUpdate& update) {
 geometry_msgs::Pose CloudView::PoseOf(const firmware::AircraftState& x,
                                       const firmware::AircraftCommand& u) const {
   // R_WB = Rz(yaw) Ry(pitch) Rx(roll), FLU body in ENU (msgs/aircraft_sensors_t.lcm).
-  const firmware::Attitude a = model_.AttitudeOf(x, u);
+  const firmware::Attitude a = model_.attitude_of(x, u);
   const Eigen::Quaterniond q = Eigen::AngleAxisd(a.yaw, Eigen::Vector3d::UnitZ()) *
                                Eigen::AngleAxisd(a.pitch, Eigen::Vector3d::UnitY()) *
                                Eigen::AngleAxisd(a.roll, Eigen::Vector3d::UnitX());
@@ -302,9 +302,9 @@ void CloudView::RollOut(int uav_id, const control_plan_t& plan) {
   auto fly = [&](const firmware::AircraftCommand& u, std::int64_t end) {
     const Eigen::Vector3d wind = map_.MeanWind(x.p_WB, 1e-6 * static_cast<double>(t));
     for (std::int64_t ts = t + step; ts < end; ts += step) {
-      emit(model_.Propagate(x, u, 1e-6 * static_cast<double>(ts - t), wind), u, ts);
+      emit(model_.propagate(x, u, 1e-6 * static_cast<double>(ts - t), wind), u, ts);
     }
-    x = model_.Propagate(x, u, 1e-6 * static_cast<double>(end - t), wind);
+    x = model_.propagate(x, u, 1e-6 * static_cast<double>(end - t), wind);
     t = end;
   };
   if (t < plan.start_utime) fly(CommandOf(s0), plan.start_utime);

@@ -44,7 +44,7 @@ ControlLimits ControlLimits::FromAircraft(const firmware::AircraftModel& model, 
       step_fraction > 0.0 && step_fraction <= 1.0,
       "ControlLimits::FromAircraft: step_fraction " + Num(step_fraction) + ", expected in (0, 1]");
   ControlLimits limits;
-  limits.max_curvature = 1.0 / model.MinTurnRadius(airspeed);
+  limits.max_curvature = 1.0 / model.min_turn_radius(airspeed);
   limits.min_p_in = p.min_input_power;
   limits.max_p_in = p.max_input_power;
   limits.max_curvature_step = step_fraction * 2.0 * limits.max_curvature;

@@ -116,7 +116,7 @@ std::vector<control_plan_t> FleetPlanner::Plan(std::int64_t start_utime) {
     const double lag = kSecondsPerMicrosecond * (start_utime - s->utime);
     if (lag > 0.0) {
       start.state =
-          model_.Propagate(start.state, u, lag, wind_->MeanWind(start.state.p_WB, t0 - lag));
+          model_.propagate(start.state, u, lag, wind_->MeanWind(start.state.p_WB, t0 - lag));
     }
     start.command = FromCommand(model_.Clamp(u));
     starts.push_back(start);

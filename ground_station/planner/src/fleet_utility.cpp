@@ -23,7 +23,7 @@ void Rollout(const firmware::AircraftModel& model, const WindModel& wind, double
       const double t = t0 + i * dt;
       const Eigen::Vector3d v_wind_W = wind.MeanWind(states[i].p_WB, t);
       states[i + 1] =
-          model.Propagate(states[i], ToCommand(set.Control(u, j, i), airspeed), dt, v_wind_W);
+          model.propagate(states[i], ToCommand(set.Control(u, j, i), airspeed), dt, v_wind_W);
       out->samples.row(j * m + i) << states[i + 1].p_WB.transpose(), t + dt;
     }
   }
@@ -70,7 +70,7 @@ FleetUtility::FleetUtility(const firmware::AircraftModel& model, const WindModel
   climb.p_in = model_.params().max_input_power;
   climb.airspeed = options_.airspeed;
   firmware::CommandReport report;
-  max_climb_rate_ = model_.Performance(climb, &report).climb_rate;
+  max_climb_rate_ = model_.performance(climb, &report).climb_rate;
   if (report.airspeed_clamped || !(max_climb_rate_ > 0.0)) {
     throw std::invalid_argument("planner::FleetUtility: airspeed " +
                                 std::to_string(options_.airspeed) +

@@ -59,7 +59,7 @@ Instance MakeInstance(int num_uavs, int samples_per_gp, std::uint64_t seed) {
     u.turn_radius = 60.0 + 40.0 * j;
     u.p_in = 35.0;
     for (int k = 0; k < steps; ++k) {
-      x = model.Propagate(x, u, 1.0, TrueWind(x.p_WB, k));
+      x = model.propagate(x, u, 1.0, TrueWind(x.p_WB, k));
       const Eigen::Vector3d w = TrueWind(x.p_WB, k + 1.0);
       const gp::Input in(x.p_WB.x(), x.p_WB.y(), x.p_WB.z(), k + 1.0);
       for (int c = 0; c < 3; ++c) {

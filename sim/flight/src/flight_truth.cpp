@@ -41,8 +41,8 @@ const FlightTruthSample& FlightTruth::advance_to(double t_end,
     const double tb = i + 1 == n ? t_end : t_start + span * static_cast<double>(i + 1) / n;
     const double h = tb - ta;
     const Eigen::Vector3d w0 = wind_->wind(x.p_WB, ta);
-    const Eigen::Vector3d p_mid = model_.Propagate(x, command, 0.5 * h, w0).p_WB;
-    x = model_.Propagate(x, command, h, wind_->wind(p_mid, ta + 0.5 * h));
+    const Eigen::Vector3d p_mid = model_.propagate(x, command, 0.5 * h, w0).p_WB;
+    x = model_.propagate(x, command, h, wind_->wind(p_mid, ta + 0.5 * h));
   }
   truth_.t = t_end;
   truth_.state = x;
@@ -54,8 +54,8 @@ void FlightTruth::refresh(const firmware::AircraftCommand& command) {
   truth_.command = model_.Clamp(command);
   truth_.wind_W = wind_->wind(truth_.state.p_WB, truth_.t);
   truth_.v_WB_W =
-      firmware::AircraftModel::AirVelocity(truth_.state, truth_.command.airspeed) + truth_.wind_W;
-  truth_.attitude = model_.AttitudeOf(truth_.state, truth_.command);
+      firmware::AircraftModel::air_velocity(truth_.state, truth_.command.airspeed) + truth_.wind_W;
+  truth_.attitude = model_.attitude_of(truth_.state, truth_.command);
 }
 
 SensorTruth FlightTruth::sensor_truth() const {

@@ -25,7 +25,7 @@ firmware::AircraftState initial_state(const FlightSimConfig& c) {
 firmware::AircraftCommand cruise(const firmware::AircraftModel& model) {
   const double v = model.params().cruise_airspeed;
   return firmware::AircraftCommand{firmware::kStraight,
-                                   model.LevelFlightPower(v, firmware::kStraight), v};
+                                   model.level_flight_power(v, firmware::kStraight), v};
 }
 
 }  // namespace

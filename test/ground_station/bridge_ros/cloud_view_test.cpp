@@ -140,7 +140,7 @@ control_plan_t StraightPlan(int uav, std::int64_t start, int slices) {
   p.turn_radius.assign(static_cast<std::size_t>(slices), kInf);
   // Level-flight power, so that the straight line stays level.
   const firmware::AircraftModel model(firmware::AircraftParams::Mako());
-  p.p_in.assign(static_cast<std::size_t>(slices), model.LevelFlightPower(15.0, kInf));
+  p.p_in.assign(static_cast<std::size_t>(slices), model.level_flight_power(15.0, kInf));
   p.utility = 0.75;
   return p;
 }
@@ -152,7 +152,7 @@ TEST(CloudViewTest, StraightPlanInStillAirRollsOutAlongTheHeading) {
   // The state is 2 s before the plan's start, flying straight east: propagated first.
   const firmware::AircraftModel model(firmware::AircraftParams::Mako());
   aircraft_state_t s = State(0, 8'000'000, {0, 0, 900}, 0.0);
-  s.command.p_in = model.LevelFlightPower(15.0, kInf);
+  s.command.p_in = model.level_flight_power(15.0, kInf);
   view.OnState(s, true);
   const ViewUpdate u = view.OnPlan(StraightPlan(0, 10'000'000, 20));
   ASSERT_EQ(u.planned_paths, std::vector<int>{0});

@@ -19,13 +19,14 @@ ControlLimits MakoLimits() {
 TEST(FeasibleSetTest, LimitsFollowTheAircraft) {
   const AircraftModel model(AircraftParams::Mako());
   const ControlLimits limits = ControlLimits::FromAircraft(model, 15.0, 0.25);
-  EXPECT_DOUBLE_EQ(limits.max_curvature, 1.0 / model.MinTurnRadius(15.0));
+  EXPECT_DOUBLE_EQ(limits.max_curvature, 1.0 / model.min_turn_radius(15.0));
   EXPECT_DOUBLE_EQ(limits.max_p_in, model.params().max_input_power);
   EXPECT_DOUBLE_EQ(limits.max_curvature_step, 0.5 * limits.max_curvature);
   // Every command of the box is within the aircraft's limits (R >= R_min, P in range).
   for (double kappa : {-limits.max_curvature, -1e-9, 0.0, 1e-9, limits.max_curvature}) {
     for (double p : {limits.min_p_in, limits.max_p_in}) {
-      EXPECT_TRUE(model.WithinLimits(ToCommand(SliceControl{kappa, p}, 15.0))) << kappa << " " << p;
+      EXPECT_TRUE(model.within_limits(ToCommand(SliceControl{kappa, p}, 15.0)))
+          << kappa << " " << p;
     }
   }
   EXPECT_THROW(ControlLimits::FromAircraft(model, 40.0), std::invalid_argument);
@@ -42,9 +43,9 @@ TEST(FeasibleSetTest, CurvatureIsContinuousThroughStraightFlight) {
   // continuous in kappa across 0.
   const AircraftModel model(AircraftParams::Mako());
   firmware::AircraftState x;
-  const auto straight = model.Propagate(x, ToCommand(SliceControl{0.0, 30.0}, 15.0), 1.0);
+  const auto straight = model.propagate(x, ToCommand(SliceControl{0.0, 30.0}, 15.0), 1.0);
   for (double kappa : {-1e-12, 1e-12}) {
-    const auto near = model.Propagate(x, ToCommand(SliceControl{kappa, 30.0}, 15.0), 1.0);
+    const auto near = model.propagate(x, ToCommand(SliceControl{kappa, 30.0}, 15.0), 1.0);
     EXPECT_NEAR((near.p_WB - straight.p_WB).norm(), 0.0, 1e-9);
   }
 }

@@ -86,7 +86,7 @@ TEST(FleetPlannerTest, PlansEveryUavFromTheMessages) {
       u.turn_radius = p.turn_radius[i];
       u.p_in = p.p_in[i];
       u.airspeed = p.airspeed;
-      EXPECT_TRUE(model.WithinLimits(u)) << j << " " << i;
+      EXPECT_TRUE(model.within_limits(u)) << j << " " << i;
       EXPECT_NE(u.turn_radius, 0.0);
     }
     EXPECT_EQ(p.utility, planner.last_result()->utility.total);

@@ -58,7 +58,7 @@ TEST(FleetUtilityTest, RolloutFollowsTheAircraftModelInThePredictedWind) {
   ASSERT_EQ(traj.samples.rows(), 60);
   firmware::AircraftState x = f.starts[1].state;
   for (int i = 0; i < 20; ++i) {
-    x = f.model.Propagate(x, ToCommand(set.Control(u, 1, i), 15.0), 1.0, f.wind.uniform);
+    x = f.model.propagate(x, ToCommand(set.Control(u, 1, i), 15.0), 1.0, f.wind.uniform);
   }
   EXPECT_EQ(traj.states[1][20].p_WB, x.p_WB);
   EXPECT_EQ(traj.samples.row(20 + 19).head<3>().transpose(), x.p_WB);
@@ -99,7 +99,7 @@ TEST(FleetUtilityTest, GoalUtilityRewardsApproachingTheBox) {
   const FeasibleSet glide_set = f.Set();
   EXPECT_LT(utility.Evaluate(glide_set, f.starts, 0.0, glide_set.Hold()).goal, 0.0);
   // Inside the box in level flight: d_b stays 0, so does U_G.
-  const double level = f.model.LevelFlightPower(15.0, firmware::kStraight);
+  const double level = f.model.level_flight_power(15.0, firmware::kStraight);
   for (auto& s : f.starts) {
     s.state.p_WB.z() = 1000.0;
     s.command = SliceControl{0.0, level};

@@ -46,7 +46,7 @@ TEST(PlannerTest, ThreeUavsSpreadOutOverAUtilityMap) {
   options.weights = {0.0, 1.0, 0.0};
   options.goal.lower = options.goal.upper = Eigen::Vector3d::Zero();
   options.seed = 2;
-  const double level = model.LevelFlightPower(15.0, firmware::kStraight);
+  const double level = model.level_flight_power(15.0, firmware::kStraight);
   Planner fleet(model, current, &map, options);
   const PlanResult plan = fleet.Plan(SameStart(3, {0, 0, 800}, 0.3, {0.0, level}), 0.0);
   EXPECT_GT(MinPairwiseDistance(plan, 20), 3 * map.rho);
@@ -77,7 +77,7 @@ TEST(PlannerTest, CirclesInAnUpdraftAndClimbsForLessEnergyThanAStraightClimb) {
   options.goal.lower = Eigen::Vector3d(-5000, -5000, 840);
   options.goal.upper = Eigen::Vector3d(5000, 5000, 860);
   options.seed = 4;
-  const double level = model.LevelFlightPower(15.0, firmware::kStraight);
+  const double level = model.level_flight_power(15.0, firmware::kStraight);
   const std::vector<UavStart> start = SameStart(1, {0, 0, 800}, 0.0, {0.0, level});
   Planner planner(model, thermal, nullptr, options);
   const PlanResult plan = planner.Plan(start, 0.0);
@@ -85,7 +85,7 @@ TEST(PlannerTest, CirclesInAnUpdraftAndClimbsForLessEnergyThanAStraightClimb) {
   const auto& x = plan.trajectory.states[0];
   double turned = 0.0, farthest = 0.0;
   for (int k = 1; k <= 20; ++k) {
-    turned += std::abs(firmware::WrapAngle(x[k].psi - x[k - 1].psi));
+    turned += std::abs(firmware::wrap_heading(x[k].psi - x[k - 1].psi));
     farthest = std::max(farthest, x[k].p_WB.head<2>().norm());
   }
   EXPECT_GT(turned, 2.0 * M_PI);              // at least one full circle
@@ -150,7 +150,7 @@ TEST(PlannerTest, SameSeedSamePlanBitForBit) {
   EXPECT_TRUE(set.Contains(pa.controls));
   for (const auto& uav : pa.commands) {
     ASSERT_EQ(uav.size(), 20u);
-    for (const auto& u : uav) EXPECT_TRUE(model.WithinLimits(u));
+    for (const auto& u : uav) EXPECT_TRUE(model.within_limits(u));
   }
 }
 

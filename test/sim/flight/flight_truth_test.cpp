@@ -46,7 +46,7 @@ TEST(FlightTruthTest, StillAirMatchesTheClosedForm) {
   const AircraftModel model(AircraftParams::Mako());
   FlightTruth truth(model, std::make_shared<UniformWindField>(), start(), kClimbingTurn, 0.0);
   const FlightTruthSample end = fly(truth, kClimbingTurn, 10.0);
-  const AircraftState closed = model.Propagate(start(), kClimbingTurn, 10.0);
+  const AircraftState closed = model.propagate(start(), kClimbingTurn, 10.0);
   EXPECT_NEAR((end.state.p_WB - closed.p_WB).norm(), 0.0, kPositionTolerance);
   EXPECT_NEAR(end.state.psi, closed.psi, 1e-10);
   EXPECT_NEAR(end.state.gamma, closed.gamma, 1e-12);
@@ -60,18 +60,18 @@ TEST(FlightTruthTest, UniformWindAddsWindTimesTime) {
   const Eigen::Vector3d wind(3.0, -2.0, 0.5);
   FlightTruth truth(model, std::make_shared<UniformWindField>(wind), start(), kClimbingTurn, 0.0);
   const FlightTruthSample end = fly(truth, kClimbingTurn, 10.0);
-  const AircraftState still = model.Propagate(start(), kClimbingTurn, 10.0);
+  const AircraftState still = model.propagate(start(), kClimbingTurn, 10.0);
   EXPECT_NEAR((end.state.p_WB - (still.p_WB + wind * 10.0)).norm(), 0.0, kPositionTolerance);
   EXPECT_NEAR(end.state.energy_j, still.energy_j, 1e-8);  // wind costs no battery energy
   // Ground velocity = air velocity + wind.
-  EXPECT_NEAR((end.v_WB_W - (AircraftModel::AirVelocity(end.state, 15.0) + wind)).norm(), 0.0,
+  EXPECT_NEAR((end.v_WB_W - (AircraftModel::air_velocity(end.state, 15.0) + wind)).norm(), 0.0,
               1e-12);
   EXPECT_EQ(end.wind_W, wind);
 }
 
 TEST(FlightTruthTest, UpdraftClimbsFasterAtTheSamePower) {
   const AircraftModel model(AircraftParams::Mako());
-  const AircraftCommand level{60.0, model.LevelFlightPower(15.0, 60.0), 15.0};
+  const AircraftCommand level{60.0, model.level_flight_power(15.0, 60.0), 15.0};
   FlightTruth still(model, std::make_shared<UniformWindField>(), start(), level, 0.0);
   FlightTruth lifted(model, std::make_shared<UniformWindField>(Eigen::Vector3d(0, 0, 2.0)), start(),
                      level, 0.0);
@@ -96,7 +96,7 @@ TEST(FlightTruthTest, CirclingInACumulusThermalGainsWhatTheUpdraftGives) {
   c.turbulence.sigma = 0.0;
   auto cloud = std::make_shared<CumulusWindField>(c);
   const AircraftModel model(AircraftParams::Mako());
-  const AircraftCommand circle{50.0, model.LevelFlightPower(15.0, 50.0), 15.0};
+  const AircraftCommand circle{50.0, model.level_flight_power(15.0, 50.0), 15.0};
   // Start on the circle of radius 50 m around the thermal axis, flying tangentially.
   AircraftState x = start();
   x.p_WB = Eigen::Vector3d(50.0, 0.0, 900.0);

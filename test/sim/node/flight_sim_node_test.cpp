@@ -90,7 +90,7 @@ TEST(FlightSimNodeTest, TruthIsTheAircraftFlownThroughTheWindWithTheCommandsRece
   x0.p_WB = Eigen::Vector3d(0, 0, 800);
   x0.energy_j = model.params().battery_energy;
   const firmware::AircraftCommand cruise{firmware::kStraight,
-                                         model.LevelFlightPower(15.0, firmware::kStraight), 15.0};
+                                         model.level_flight_power(15.0, firmware::kStraight), 15.0};
   FlightTruth expected(model, cloud(), x0, cruise, 0.0);
   for (std::size_t k = 0; k < rec.truth.size(); ++k) {
     const aircraft_state_t& s = rec.truth[k];

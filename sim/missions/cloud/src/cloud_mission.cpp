@@ -137,7 +137,7 @@ void CloudMission::Declare(dsaam::Node& node) {
     if (name == "firmware" + std::to_string(i)) {
       firmware::FirmwareTiming ft;
       ft.sample_period_us = sample_period;
-      firmware::WireFirmware(node, *firmwares_[i], firmware::FirmwareFlows::ForUav(i), ft);
+      firmware::wire_firmware(node, *firmwares_[i], firmware::FirmwareFlows::for_uav(i), ft);
       return;
     }
   }

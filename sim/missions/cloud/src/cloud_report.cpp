@@ -212,7 +212,7 @@ json ComputeCloudReport(const CloudMissionConfig& config, const std::vector<doub
           cmd.turn_radius = p.turn_radius[j];
           cmd.p_in = p.p_in[j];
           cmd.airspeed = p.airspeed;
-          x = aircraft.Propagate(x, cmd, d, wind, nullptr);
+          x = aircraft.propagate(x, cmd, d, wind, nullptr);
           t += d;
         }
         exy = std::hypot(x.p_WB[0] - end->p_WB[0], x.p_WB[1] - end->p_WB[1]);

@@ -71,7 +71,7 @@ GuidedPathFlight::GuidedPathFlight(const firmware::AircraftModel& model,
   plan.airspeed = airspeed_;
   plan.segments = path_.data();
   plan.num_segments = static_cast<int>(path_.size());
-  if (probe.SubmitPath(plan, 0) != firmware::PathStatus::kAccepted) {
+  if (probe.submit_path(plan, 0) != firmware::PathStatus::kAccepted) {
     throw std::invalid_argument(std::string("GuidedPathFlight: ") +
                                 probe.last_path_report().message.data());
   }
@@ -88,7 +88,7 @@ GuidedFlight GuidedPathFlight::fly(double rate_hz, double max_duration) const {
   plan.airspeed = airspeed_;
   plan.segments = path_.data();
   plan.num_segments = static_cast<int>(path_.size());
-  exec.SubmitPath(plan, 0);  // accepted: the constructor checked it
+  exec.submit_path(plan, 0);  // accepted: the constructor checked it
 
   const double v = airspeed_;
   // The gust at time t [s] for heading psi, in ENU.
@@ -96,7 +96,7 @@ GuidedFlight GuidedPathFlight::fly(double rate_hz, double max_duration) const {
 
   firmware::AircraftState x;
   x.p_WB = path_.front().p_W + config_.initial_offset;
-  x.psi = firmware::WrapAngle(path_.front().psi + config_.initial_heading_offset);
+  x.psi = firmware::wrap_heading(path_.front().psi + config_.initial_heading_offset);
   x.energy_j = model_.params().battery_energy;
 
   const std::int64_t control_us = std::llround(config_.control_period * 1e6);
@@ -113,7 +113,7 @@ GuidedFlight GuidedPathFlight::fly(double rate_hz, double max_duration) const {
   double e2 = 0.0;
   double h2 = 0.0;
   int last_segment = 0;
-  firmware::AircraftCommand u = exec.CommandAt(0).command;
+  firmware::AircraftCommand u = exec.command_at(0).command;
   double progress = 0.0;
 
   std::int64_t t_us = 0;
@@ -125,9 +125,9 @@ GuidedFlight GuidedPathFlight::fly(double rate_hz, double max_duration) const {
     if (t_us == next_control) {
       firmware::NavigationState nav;
       nav.p_WB = x.p_WB;
-      nav.v_WB_W = firmware::AircraftModel::AirVelocity(x, v) + gust_W(t, x.psi);
+      nav.v_WB_W = firmware::AircraftModel::air_velocity(x, v) + gust_W(t, x.psi);
       nav.psi = x.psi;
-      const firmware::ExecutorCommand c = exec.CommandAt(t_us, nav);
+      const firmware::ExecutorCommand c = exec.command_at(t_us, nav);
       if (!c.following_path()) {
         st.complete = true;
         break;
@@ -183,8 +183,8 @@ GuidedFlight GuidedPathFlight::fly(double rate_hz, double max_duration) const {
     const double h = static_cast<double>(span) * kMicro / static_cast<double>(n);
     for (std::int64_t i = 0; i < n; ++i) {
       const double ti = t + static_cast<double>(i) * h;
-      const firmware::AircraftState mid = model_.Propagate(x, u, 0.5 * h, gust_W(ti, x.psi));
-      x = model_.Propagate(x, u, h, gust_W(ti + 0.5 * h, mid.psi));
+      const firmware::AircraftState mid = model_.propagate(x, u, 0.5 * h, gust_W(ti, x.psi));
+      x = model_.propagate(x, u, h, gust_W(ti + 0.5 * h, mid.psi));
     }
     t_us = t_next;
   }

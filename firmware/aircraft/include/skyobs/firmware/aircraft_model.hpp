@@ -38,7 +38,7 @@ struct CommandReport {
   bool turn_radius_clamped = false;  ///< |R| < R_min(V): set to R_min with R's sign
   bool p_in_clamped = false;         ///< P_in outside [P_min, P_max]
   bool climb_clamped = false;        ///< |V_climb| > V: sin(gamma_target) held at +-1
-  bool duration_invalid = false;     ///< Propagate() got a negative or non-finite duration
+  bool duration_invalid = false;     ///< propagate() got a negative or non-finite duration
 
   /// True if anything was changed or refused.
   bool any() const {
@@ -86,15 +86,15 @@ struct Attitude {
 /// and allocation-free (firmware step path); a command is first clamped to the limits
 /// (Clamp), and what was changed is reported.
 ///
-/// Propagation composes: Propagate(Propagate(x, u, a), u, b) equals
-/// Propagate(x, u, a + b) to rounding, so the simulator may step at any rate.
+/// Propagation composes: propagate(propagate(x, u, a), u, b) equals
+/// propagate(x, u, a + b) to rounding, so the simulator may step at any rate.
 ///
 /// @code
 ///   AircraftModel model(AircraftParams::Mako());
 ///   AircraftState x;  x.energy_j = model.params().battery_energy;
 ///   AircraftCommand u{/*turn_radius=*/50.0, /*p_in=*/40.0, /*airspeed=*/15.0};
 ///   CommandReport report;
-///   x = model.Propagate(x, u, /*duration=*/1.0, Eigen::Vector3d(2, 0, 0), &report);
+///   x = model.propagate(x, u, /*duration=*/1.0, Eigen::Vector3d(2, 0, 0), &report);
 /// @endcode
 class AircraftModel {
  public:
@@ -106,48 +106,48 @@ class AircraftModel {
   double weight() const { return weight_; }
 
   /// [-] C_L = 2 W / (rho V^2 S) at airspeed V (eq. 1.26).
-  double LiftCoefficient(double airspeed) const noexcept;
+  double lift_coefficient(double airspeed) const noexcept;
   /// [-] n_max = C_Lmax / C_L (eq. 1.27).
-  double MaxLoadFactor(double airspeed) const noexcept;
+  double max_load_factor(double airspeed) const noexcept;
   /// [m] smallest |R| at airspeed V: the turn whose load factor is n_max,
   /// V^2 / (g sqrt(n_max^2 - 1)).
-  double MinTurnRadius(double airspeed) const noexcept;
+  double min_turn_radius(double airspeed) const noexcept;
   /// [W] the P_in of level flight (V_climb = 0) for this airspeed and turn radius,
   /// P_aero / eta_p; may lie outside [P_min, P_max].
-  double LevelFlightPower(double airspeed, double turn_radius) const noexcept;
+  double level_flight_power(double airspeed, double turn_radius) const noexcept;
 
   /// The command brought within the limits, in this order: a NaN airspeed becomes
   /// V_cruise, then V is clamped to [V_min, V_max]; a NaN or zero R becomes straight, then
-  /// |R| is raised to MinTurnRadius(V) keeping R's sign; a NaN P_in becomes the level-flight
+  /// |R| is raised to min_turn_radius(V) keeping R's sign; a NaN P_in becomes the level-flight
   /// power, then P_in is clamped to [P_min, P_max]. NaN and R = 0 set `invalid`.
   AircraftCommand Clamp(const AircraftCommand& command,
                         CommandReport* report = nullptr) const noexcept;
   /// True if Clamp() would leave the command unchanged.
-  bool WithinLimits(const AircraftCommand& command) const noexcept;
+  bool within_limits(const AircraftCommand& command) const noexcept;
 
   /// Steady-flight figures of `command` (clamped first; `report` says how).
-  FlightPerformance Performance(const AircraftCommand& command,
+  FlightPerformance performance(const AircraftCommand& command,
                                 CommandReport* report = nullptr) const noexcept;
 
   /// [s] duration of the pull-up or pull-down from flight-path angle `gamma0` to the
   /// target of `command` (eq. 1.32's Delta_gamma / gamma_dot); 0 if already there.
-  double PullDuration(double gamma0, const AircraftCommand& command) const noexcept;
+  double pull_duration(double gamma0, const AircraftCommand& command) const noexcept;
 
   /// The state after flying `command` (clamped first) for `duration` seconds from
   /// `state`, in wind `v_wind_W` [m/s] [ENU] (constant over the duration). Closed form,
   /// exact for the model. psi is wrapped to (-pi, pi]. A negative or non-finite duration
   /// returns `state` unchanged and sets report->duration_invalid.
-  AircraftState Propagate(const AircraftState& state, const AircraftCommand& command,
+  AircraftState propagate(const AircraftState& state, const AircraftCommand& command,
                           double duration,
                           const Eigen::Vector3d& v_wind_W = Eigen::Vector3d::Zero(),
                           CommandReport* report = nullptr) const noexcept;
 
   /// [m/s] [ENU] air-relative velocity V (cos g cos psi, cos g sin psi, sin g) of `state`
   /// at `airspeed`. Add the wind for the ground velocity v_WB_W.
-  static Eigen::Vector3d AirVelocity(const AircraftState& state, double airspeed) noexcept;
+  static Eigen::Vector3d air_velocity(const AircraftState& state, double airspeed) noexcept;
 
   /// The attitude of `state` flying `command` (clamped first): see Attitude.
-  Attitude AttitudeOf(const AircraftState& state, const AircraftCommand& command) const noexcept;
+  Attitude attitude_of(const AircraftState& state, const AircraftCommand& command) const noexcept;
 
  private:
   AircraftParams params_;
@@ -155,7 +155,8 @@ class AircraftModel {
   double induced_factor_;  // [-] k = 1 / (pi AR e), eq. 1.19
 };
 
-/// `angle` wrapped to (-pi, pi].
-double WrapAngle(double angle) noexcept;
+/// `angle` wrapped to (-pi, pi] by std::remainder (dubins.hpp's wrap_angle takes std::fmod;
+/// the two may differ in the last bit).
+double wrap_heading(double angle) noexcept;
 
 }  // namespace skyobs::firmware

@@ -57,6 +57,6 @@ AircraftParams read_aircraft_params(config::Section& aircraft);
 /// Loads an aircraft file, whose only key is `aircraft:` (skyobs aircraft --config).
 /// @throws std::invalid_argument if the file cannot be read or parsed, holds another key,
 ///   or as read_aircraft_params().
-AircraftParams LoadAircraftParams(const std::string& path);
+AircraftParams load_aircraft_params(const std::string& path);
 
 }  // namespace skyobs::firmware

@@ -29,9 +29,9 @@ struct PathSegment {
 
   bool is_straight() const { return !std::isfinite(turn_radius); }
   /// [m] [ENU] horizontal point after s metres along the segment (or its continuation).
-  Eigen::Vector2d PointAt(double s) const noexcept;
+  Eigen::Vector2d point_at(double s) const noexcept;
   /// [rad] heading after s metres, wrapped to (-pi, pi].
-  double HeadingAt(double s) const noexcept;
+  double heading_at(double s) const noexcept;
 };
 
 /// Configuration of PathFollower.
@@ -97,7 +97,7 @@ struct PathGuidance {
 /// guidance logic for trajectory tracking", AIAA GNC 2004) on a Dubins path, with altitude
 /// hold, commanding the Mako model (turn radius, power, airspeed; thesis appendix 1.B).
 ///
-/// Each Update():
+/// Each update():
 ///  1. Progress. The aircraft's along-track coordinate on the current segment (its
 ///     projection on the line, or its angle around the arc's centre, unwrapped from the
 ///     previous step so an arc may turn more than pi) moves the follower to the next segment
@@ -136,16 +136,16 @@ class PathFollower {
   /// segment 3 (tolerance 0.5 m)". Checks, in order: count in [1, capacity], finite values,
   /// length > 0 and R != 0, airspeed within the limits, |R| >= max(R_min(V), L1 / 2),
   /// continuity.
-  PathStatus SetPath(const PathSegment* segments, int num_segments, double airspeed) noexcept;
+  PathStatus set_path(const PathSegment* segments, int num_segments, double airspeed) noexcept;
 
   /// One guidance step from the navigation state (see the class comment). A non-finite
   /// estimate changes nothing and returns the last step's output again (straight and level
   /// before the first).
   /// @pre a path was set (otherwise: a straight level command at cruise, complete = true).
-  PathGuidance Update(const NavigationState& nav) noexcept;
+  PathGuidance update(const NavigationState& nav) noexcept;
 
   /// Restarts the current path at its first segment.
-  void Restart() noexcept;
+  void restart() noexcept;
 
   bool has_path() const { return !segments_.empty(); }
   int num_segments() const { return static_cast<int>(segments_.size()); }
@@ -155,20 +155,20 @@ class PathFollower {
   /// [m] total length of the path.
   double length() const { return length_; }
   double airspeed() const { return airspeed_; }
-  /// The last Update()'s output.
+  /// The last update()'s output.
   const PathGuidance& last_guidance() const { return last_; }
-  /// Why the last SetPath() refused a path, or "" after an accepted one.
+  /// Why the last set_path() refused a path, or "" after an accepted one.
   const char* last_message() const { return message_.data(); }
   const PathFollowerConfig& config() const { return config_; }
 
  private:
   PathStatus Check(const PathSegment* segments, int num_segments, double airspeed) noexcept;
   // The first point of `seg` at or after s_from at distance L1 from p, if any.
-  bool FindExit(const PathSegment& seg, const Eigen::Vector2d& p, double s_from,
-                Eigen::Vector2d* exit) const noexcept;
+  bool find_exit(const PathSegment& seg, const Eigen::Vector2d& p, double s_from,
+                 Eigen::Vector2d* exit) const noexcept;
   // The endless line along the path's last tangent, from its end.
-  PathSegment Extension() const noexcept;
-  Eigen::Vector2d ReferencePoint(const Eigen::Vector2d& p) const noexcept;
+  PathSegment extension() const noexcept;
+  Eigen::Vector2d reference_point(const Eigen::Vector2d& p) const noexcept;
 
   AircraftModel model_;
   PathFollowerConfig config_;

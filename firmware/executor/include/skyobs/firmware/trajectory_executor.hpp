@@ -89,19 +89,19 @@ struct PathPlan {
   int num_segments = 0;                   ///< [-] in [1, ExecutorConfig::max_path_segments]
 };
 
-/// Outcome of the last SubmitPath(), as PlanReport.
+/// Outcome of the last submit_path(), as PlanReport.
 struct PathReport {
   PathStatus status = PathStatus::kAccepted;
   std::int64_t path_id = -1;
-  std::array<char, 200> message{};  ///< NUL-terminated, empty before the first SubmitPath()
+  std::array<char, 200> message{};  ///< NUL-terminated, empty before the first submit_path()
 };
 
-/// Outcome of the last Submit(): status and a human-readable message, e.g.
+/// Outcome of the last submit(): status and a human-readable message, e.g.
 /// "plan 7 refused: slice 3 turn radius 10 m below the minimum 16.9 m at 15 m/s".
 struct PlanReport {
   PlanStatus status = PlanStatus::kAccepted;
   std::int64_t plan_id = -1;
-  std::array<char, 160> message{};  ///< NUL-terminated, empty before the first Submit()
+  std::array<char, 160> message{};  ///< NUL-terminated, empty before the first submit()
 };
 
 /// Executes plans of (R, P_in) slices in open loop (thesis 1.4.1.3): at any time the
@@ -111,9 +111,9 @@ struct PlanReport {
 /// if need be (hand-over); until then the previous plan continues. noexcept and
 /// allocation-free after construction.
 ///
-/// Path-following mode (crop mission, thesis 3.5.1): an accepted PathPlan (SubmitPath) is
+/// Path-following mode (crop mission, thesis 3.5.1): an accepted PathPlan (submit_path) is
 /// flown in closed loop by a PathFollower from the time it is received, replacing the plan
-/// in force and any pending plan; CommandAt(now, nav) then returns the guidance command.
+/// in force and any pending plan; command_at(now, nav) then returns the guidance command.
 /// The mode ends when the path's end is passed (loiter follows) or when a plan accepted
 /// after the path starts (the plan's usual hand-over).
 class TrajectoryExecutor {
@@ -125,23 +125,23 @@ class TrajectoryExecutor {
   /// (also a negative plan_id), not
   /// finite, stale (plan_id <= the last accepted id, now - publish_utime > max_plan_age_us,
   /// or end_utime() <= now), starts in the past (start_utime < now), breaks the limits of
-  /// the aircraft model (exactly its Clamp: airspeed, |R| >= MinTurnRadius(V), P_in range),
+  /// the aircraft model (exactly its Clamp: airspeed, |R| >= min_turn_radius(V), P_in range),
   /// queue full.
-  PlanStatus Submit(const Plan& plan, std::int64_t now_utime) noexcept;
+  PlanStatus submit(const Plan& plan, std::int64_t now_utime) noexcept;
 
   /// The command in force at `now_utime` [us]. Plans whose start has come take over.
   /// In path-following mode, with no state estimate to steer by, it repeats the last
   /// guidance command (straight and level at the path's airspeed before the first).
   /// @pre now_utime does not decrease between calls.
-  ExecutorCommand CommandAt(std::int64_t now_utime) noexcept;
+  ExecutorCommand command_at(std::int64_t now_utime) noexcept;
 
-  /// As CommandAt(now_utime), but in path-following mode one guidance step from `nav`.
-  ExecutorCommand CommandAt(std::int64_t now_utime, const NavigationState& nav) noexcept;
+  /// As command_at(now_utime), but in path-following mode one guidance step from `nav`.
+  ExecutorCommand command_at(std::int64_t now_utime, const NavigationState& nav) noexcept;
 
   /// Offers `path`, received at `now_utime` [us]. Refusal rules, in order: path_id < 0
   /// (malformed); stale (path_id <= the last accepted path id, or now - publish_utime >
-  /// max_plan_age_us); then PathFollower::SetPath's checks. A refused path changes nothing.
-  PathStatus SubmitPath(const PathPlan& path, std::int64_t now_utime) noexcept;
+  /// max_plan_age_us); then PathFollower::set_path's checks. A refused path changes nothing.
+  PathStatus submit_path(const PathPlan& path, std::int64_t now_utime) noexcept;
 
   /// True while a path is being followed.
   bool following_path() const { return path_active_; }
@@ -149,7 +149,7 @@ class TrajectoryExecutor {
   const PathReport& last_path_report() const { return path_report_; }
 
   /// The safe default: level loiter at cruise airspeed on `loiter_radius`.
-  ExecutorCommand Loiter() const noexcept;
+  ExecutorCommand loiter() const noexcept;
 
   const PlanReport& last_report() const { return report_; }
   /// The plan in force (plan_id -1 if none yet).
@@ -159,11 +159,11 @@ class TrajectoryExecutor {
 
  private:
   PlanStatus Check(const Plan& plan, std::int64_t now_utime) noexcept;
-  int PendingBefore(std::int64_t start_utime) const noexcept;  // pending plans starting earlier
+  int pending_before(std::int64_t start_utime) const noexcept;  // pending plans starting earlier
   ExecutorCommand Fly(const AircraftCommand& command, std::int64_t plan_id,
                       int slice) const noexcept;
-  void PromotePlans(std::int64_t now_utime) noexcept;  // ends the path mode if one starts
-  ExecutorCommand PlanCommand(std::int64_t now_utime) const noexcept;
+  void promote_plans(std::int64_t now_utime) noexcept;  // ends the path mode if one starts
+  ExecutorCommand plan_command(std::int64_t now_utime) const noexcept;
 
   AircraftModel model_;  // a copy: small, and no lifetime to watch
   ExecutorConfig config_;

@@ -36,11 +36,11 @@ struct FirmwareCounters {
 /// transport: each method is one event of its data flow (below, and docs/architecture.md),
 /// and takes its time and inputs as arguments. firmware_node.hpp wires it to DSAAM flows.
 ///
-///   sensors (0.1 s)  -> OnSensors()         wind estimator update, latest reading kept
+///   sensors (0.1 s)  -> on_sensors()         wind estimator update, latest reading kept
 ///   plan (10 s)      -> OnPlan()            executor: accept or refuse
-///   actuators (0.1 s) <- FillActuatorCommand()  executor's command in force
-///   wind_sample (1 s) <- FillWindSample()   the estimate (ideal mode: plus noise)
-///   state (1 s)       <- FillState()        the latest reading propagated to the time asked
+///   actuators (0.1 s) <- fill_actuator_command()  executor's command in force
+///   wind_sample (1 s) <- fill_wind_sample()   the estimate (ideal mode: plus noise)
+///   state (1 s)       <- fill_state()        the latest reading propagated to the time asked
 ///
 /// After construction nothing allocates and nothing throws: every event is noexcept, uses
 /// fixed-size storage, and bad inputs are refused and counted.
@@ -51,25 +51,25 @@ class Firmware {
 
   /// A sensor reading. Rejected readings (no fix, NaN, out of range, time not increasing)
   /// change nothing but the counters.
-  void OnSensors(const aircraft_sensors_t& sensors) noexcept;
+  void on_sensors(const aircraft_sensors_t& sensors) noexcept;
 
   /// A plan received at `now_utime` [us]. Plans for another uav_id are ignored and
-  /// counted; others go to TrajectoryExecutor::Submit(). Returns its verdict (kMalformed
+  /// counted; others go to TrajectoryExecutor::submit(). Returns its verdict (kMalformed
   /// for a wrong uav_id too).
   PlanStatus OnPlan(const control_plan_t& plan, std::int64_t now_utime) noexcept;
 
-  /// The command in force at `utime` [us] (also remembered for FillState()).
-  void FillActuatorCommand(std::int64_t utime, actuator_command_t& out) noexcept;
+  /// The command in force at `utime` [us] (also remembered for fill_state()).
+  void fill_actuator_command(std::int64_t utime, actuator_command_t& out) noexcept;
 
   /// The wind estimate at the time of the latest accepted reading. Before any reading:
   /// wind_W = NaN, wind_var = +inf, p_WB = NaN.
-  void FillWindSample(std::int64_t utime, wind_sample_t& out) noexcept;
+  void fill_wind_sample(std::int64_t utime, wind_sample_t& out) noexcept;
 
   /// The state at `utime` [us]: the latest accepted reading (GPS position, yaw as psi, -pitch
   /// as gamma, battery energy) propagated by the aircraft model under the last command, in
   /// the estimated wind. A prediction: DSAAM emits it before the readings of `utime` are
   /// consumed. Before any reading: NaN everywhere but utime, uav_id and command.
-  void FillState(std::int64_t utime, aircraft_state_t& out) noexcept;
+  void fill_state(std::int64_t utime, aircraft_state_t& out) noexcept;
 
   const FirmwareCounters& counters() const { return counters_; }
   const WindEstimator& wind_estimator() const { return estimator_; }
@@ -78,7 +78,7 @@ class Firmware {
   int uav_id() const { return uav_id_; }
 
  private:
-  void WriteCommand(actuator_command_t& out) const noexcept;
+  void write_command(actuator_command_t& out) const noexcept;
 
   int uav_id_;
   AircraftModel model_;

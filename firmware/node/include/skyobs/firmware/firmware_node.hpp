@@ -19,7 +19,7 @@ struct FirmwareFlows {
 
   /// The default names for UAV `uav_id`: "flight<i>/sensors", "planner/plan<i>",
   /// "firmware<i>/actuators", "firmware<i>/wind_sample", "firmware<i>/state".
-  static FirmwareFlows ForUav(int uav_id);
+  static FirmwareFlows for_uav(int uav_id);
 };
 
 /// Periods of the firmware's outputs: 0.1 s actuators, 1 s samples and state.
@@ -31,7 +31,7 @@ struct FirmwareTiming {
 
 /// Declares the firmware's flows on `node`, each one calling `firmware` (which must outlive
 /// the run):
-///  - sensors in, consumed in order into Firmware::OnSensors();
+///  - sensors in, consumed in order into Firmware::on_sensors();
 ///  - plan in (if named), into Firmware::OnPlan() with the message's DSAAM time as "now";
 ///  - actuators out every actuator period from start_us, an observation flow, so the command
 ///    of time T follows the readings of T (thesis 2.6.2);
@@ -39,7 +39,7 @@ struct FirmwareTiming {
 ///    prediction flows (the planner's plan flow back is the observation one, so there is no
 ///    observation cycle): they carry what is known before the readings of their time.
 /// @throws dsaam::TopologyError on a duplicate flow.
-void WireFirmware(dsaam::Node& node, Firmware& firmware, const FirmwareFlows& flows,
-                  const FirmwareTiming& timing = {});
+void wire_firmware(dsaam::Node& node, Firmware& firmware, const FirmwareFlows& flows,
+                   const FirmwareTiming& timing = {});
 
 }  // namespace skyobs::firmware

@@ -65,7 +65,7 @@ enum class WindInputStatus {
   kTimeNotIncreasing,  ///< utime <= the last accepted reading's
 };
 
-/// Outcome of WindEstimator::Update(): the status and, if rejected, the field at fault.
+/// Outcome of WindEstimator::update(): the status and, if rejected, the field at fault.
 struct WindInputResult {
   WindInputStatus status = WindInputStatus::kAccepted;
   const char* field = "";  ///< e.g. "airspeed"; static storage, empty when accepted
@@ -100,7 +100,7 @@ class WindEstimator {
   explicit WindEstimator(const WindEstimatorConfig& config);
 
   /// Fuses one reading. A rejected reading leaves the estimator untouched.
-  WindInputResult Update(const AirDataSample& sample) noexcept;
+  WindInputResult update(const AirDataSample& sample) noexcept;
 
   /// The estimate to publish now (1 Hz). kKalman: the filter state and diag(P). kIdeal: the
   /// last triangle plus a fresh noise draw, variance ideal_noise_std^2. Invalid (valid =
@@ -115,13 +115,13 @@ class WindEstimator {
   const WindInputResult& last_rejection() const { return last_rejection_; }
 
   /// [m/s] [ENU] the wind triangle w = v_WB_W - V x_B of one reading.
-  static Eigen::Vector3d WindTriangle(const AirDataSample& sample) noexcept;
-  /// [m^2/s^2] covariance R_w of WindTriangle() under the configured sensor noise.
-  Eigen::Matrix3d TriangleCovariance(const AirDataSample& sample) const noexcept;
+  static Eigen::Vector3d wind_triangle(const AirDataSample& sample) noexcept;
+  /// [m^2/s^2] covariance R_w of wind_triangle() under the configured sensor noise.
+  Eigen::Matrix3d triangle_covariance(const AirDataSample& sample) const noexcept;
 
  private:
   WindInputResult Check(const AirDataSample& sample) const noexcept;
-  double Gaussian() noexcept;  // N(0, 1) by Box-Muller on rng_: the same on every platform
+  double gaussian() noexcept;  // N(0, 1) by Box-Muller on rng_: the same on every platform
 
   WindEstimatorConfig config_;
   WindEstimate current_;

@@ -60,9 +60,9 @@ struct ViewUpdate {
 /// is fed the decoded flows of the mission (any order within a flow's time order; a
 /// recorded log is in time order) and keeps the ROS messages that show it:
 ///  - tf world -> uav_i from the states, with the attitude the aircraft model implies
-///    (firmware::AircraftModel::AttitudeOf: roll from the commanded turn);
+///    (firmware::AircraftModel::attitude_of: roll from the commanded turn);
 ///  - nav_msgs/Path of each UAV's executed trajectory (one pose per path_period_s) and of
-///    its current plan, rolled out with firmware::AircraftModel::Propagate, slice by slice,
+///    its current plan, rolled out with firmware::AircraftModel::propagate, slice by slice,
 ///    in the GP's mean wind at the start of each slice (the wind the planner assumed,
 ///    thesis 1.3), from the UAV's last state at or before the plan's start, itself
 ///    propagated to the start with the command it was flying;

@@ -17,7 +17,7 @@ struct MapperFlows {
   std::string model;                      ///< out: gp_model_t, to gs/planner
 
   /// The default names for a fleet of num_uavs: "firmware<i>/wind_sample" (as
-  /// firmware::FirmwareFlows::ForUav()) and "mapper/gp_model".
+  /// firmware::FirmwareFlows::for_uav()) and "mapper/gp_model".
   static MapperFlows ForFleet(int num_uavs);
 };
 

@@ -18,7 +18,7 @@ struct PlannerFlows {
   std::vector<std::string> plans;   ///< out: control_plan_t, one flow per UAV (observation)
   /// The default names for a fleet of num_uavs: "mapper/gp_model" (as
   /// mapper::MapperFlows::ForFleet()), "firmware<i>/state" and "planner/plan<i>" (as
-  /// firmware::FirmwareFlows::ForUav()).
+  /// firmware::FirmwareFlows::for_uav()).
   static PlannerFlows ForFleet(int num_uavs);
 };
 

@@ -29,7 +29,7 @@ struct FlightTruthSample {
 /// Between two commands the flight is integrated in substeps h <= max_substep: the air-
 /// relative motion over each substep is the model's closed form (exact, and it composes),
 /// and the wind over the substep is taken at the substep's midpoint,
-///   p_mid = Propagate(x, u, h/2, wind(p, t)).p,   x <- Propagate(x, u, h, wind(p_mid, t + h/2)),
+///   p_mid = propagate(x, u, h/2, wind(p, t)).p,   x <- propagate(x, u, h, wind(p_mid, t + h/2)),
 /// a second-order (midpoint) scheme for the wind's variation along the path; exact for a
 /// uniform wind.
 ///

@@ -16,7 +16,7 @@ struct FlightSimFlows {
   std::string sensors;    ///< out: aircraft_sensors_t to firmware[i]
   std::string truth;      ///< out: aircraft_state_t, the truth; empty: not published
 
-  /// The default names, matching firmware::FirmwareFlows::ForUav(): "firmware<i>/actuators",
+  /// The default names, matching firmware::FirmwareFlows::for_uav(): "firmware<i>/actuators",
   /// "flight<i>/sensors", "flight<i>/truth".
   static FlightSimFlows for_uav(int uav_id);
 };
