@@ -108,7 +108,7 @@ sensor_msgs::PointCloud2 GpMapView::Slice(double altitude, double t, const ros::
       const double y = y0 + j * h;
       gp::Input input;
       input << x, y, altitude, t;
-      const gp::GaussianProcess::Prediction w = gp_w.Predict(input);  // thesis eq. 1.2
+      const gp::GaussianProcess::Prediction w = gp_w.predict(input);  // thesis eq. 1.2
       *ix = static_cast<float>(x);
       *iy = static_cast<float>(y);
       *iz = static_cast<float>(altitude);

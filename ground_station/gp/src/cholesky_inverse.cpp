@@ -14,7 +14,7 @@ constexpr Eigen::Index kBaseSize = 32;
 using BaseBlock =
     Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::ColMajor, kBaseSize, kBaseSize>;
 
-void CheckSquare(const Eigen::Ref<Eigen::MatrixXd>& A, const char* where) {
+void check_square(const Eigen::Ref<Eigen::MatrixXd>& A, const char* where) {
   if (A.rows() != A.cols()) {
     throw std::invalid_argument(std::string("gp::") + where + ": matrix is " +
                                 std::to_string(A.rows()) + " x " + std::to_string(A.cols()) +
@@ -22,8 +22,8 @@ void CheckSquare(const Eigen::Ref<Eigen::MatrixXd>& A, const char* where) {
   }
 }
 
-void CheckWorkspace(Eigen::Index n, const Eigen::Ref<Eigen::MatrixXd>& workspace,
-                    const char* where) {
+void check_workspace(Eigen::Index n, const Eigen::Ref<Eigen::MatrixXd>& workspace,
+                     const char* where) {
   const Eigen::Index rows = n - n / 2;
   const Eigen::Index cols = n / 2;
   if (workspace.rows() < rows || workspace.cols() < cols) {
@@ -34,7 +34,7 @@ void CheckWorkspace(Eigen::Index n, const Eigen::Ref<Eigen::MatrixXd>& workspace
   }
 }
 
-void InvertLower(Eigen::Ref<Eigen::MatrixXd> L) {
+void invert_lower(Eigen::Ref<Eigen::MatrixXd> L) {
   const Eigen::Index n = L.rows();
   if (n <= kBaseSize) {
     BaseBlock inverse = BaseBlock::Identity(n, n);
@@ -48,12 +48,12 @@ void InvertLower(Eigen::Ref<Eigen::MatrixXd> L) {
   L.topLeftCorner(n1, n1).triangularView<Eigen::Lower>().solveInPlace<Eigen::OnTheRight>(B);
   L.bottomRightCorner(n2, n2).triangularView<Eigen::Lower>().solveInPlace(B);
   B = -B;
-  InvertLower(L.topLeftCorner(n1, n1));
-  InvertLower(L.bottomRightCorner(n2, n2));
+  invert_lower(L.topLeftCorner(n1, n1));
+  invert_lower(L.bottomRightCorner(n2, n2));
 }
 
-void LowerTransposeTimesLower(Eigen::Ref<Eigen::MatrixXd> U,
-                              Eigen::Ref<Eigen::MatrixXd> workspace) {
+void lower_transpose_times_lower(Eigen::Ref<Eigen::MatrixXd> U,
+                                 Eigen::Ref<Eigen::MatrixXd> workspace) {
   const Eigen::Index n = U.rows();
   if (n <= kBaseSize) {
     const BaseBlock lower = U.triangularView<Eigen::Lower>();
@@ -67,33 +67,34 @@ void LowerTransposeTimesLower(Eigen::Ref<Eigen::MatrixXd> U,
   auto A = U.topLeftCorner(n1, n1);
   auto B = U.bottomLeftCorner(n2, n1);
   auto C = U.bottomRightCorner(n2, n2);
-  LowerTransposeTimesLower(A, workspace);
+  lower_transpose_times_lower(A, workspace);
   A.selfadjointView<Eigen::Lower>().rankUpdate(B.transpose());  // A^T A + B^T B
   auto CtB = workspace.topLeftCorner(n2, n1);
   CtB.noalias() = C.transpose().triangularView<Eigen::Upper>() * B;
   B = CtB;
-  LowerTransposeTimesLower(C, workspace);
+  lower_transpose_times_lower(C, workspace);
 }
 
 }  // namespace
 
-void InvertLowerTriangularInPlace(Eigen::Ref<Eigen::MatrixXd> L) {
-  CheckSquare(L, "InvertLowerTriangularInPlace");
-  InvertLower(L);
+void invert_lower_triangular_in_place(Eigen::Ref<Eigen::MatrixXd> L) {
+  check_square(L, "InvertLowerTriangularInPlace");
+  invert_lower(L);
 }
 
-void LowerTransposeTimesLowerInPlace(Eigen::Ref<Eigen::MatrixXd> U,
-                                     Eigen::Ref<Eigen::MatrixXd> workspace) {
-  CheckSquare(U, "LowerTransposeTimesLowerInPlace");
-  CheckWorkspace(U.rows(), workspace, "LowerTransposeTimesLowerInPlace");
-  LowerTransposeTimesLower(U, workspace);
+void lower_transpose_times_lower_in_place(Eigen::Ref<Eigen::MatrixXd> U,
+                                          Eigen::Ref<Eigen::MatrixXd> workspace) {
+  check_square(U, "LowerTransposeTimesLowerInPlace");
+  check_workspace(U.rows(), workspace, "LowerTransposeTimesLowerInPlace");
+  lower_transpose_times_lower(U, workspace);
 }
 
-void CholeskyInverseInPlace(Eigen::Ref<Eigen::MatrixXd> L, Eigen::Ref<Eigen::MatrixXd> workspace) {
-  CheckSquare(L, "CholeskyInverseInPlace");
-  CheckWorkspace(L.rows(), workspace, "CholeskyInverseInPlace");
-  InvertLower(L);
-  LowerTransposeTimesLower(L, workspace);
+void cholesky_inverse_in_place(Eigen::Ref<Eigen::MatrixXd> L,
+                               Eigen::Ref<Eigen::MatrixXd> workspace) {
+  check_square(L, "CholeskyInverseInPlace");
+  check_workspace(L.rows(), workspace, "CholeskyInverseInPlace");
+  invert_lower(L);
+  lower_transpose_times_lower(L, workspace);
 }
 
 }  // namespace skyobs::gp

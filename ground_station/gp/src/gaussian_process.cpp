@@ -17,7 +17,7 @@ constexpr double kLog2Pi = 1.8378770664093454836;  // log(2 pi)
 
 GaussianProcess::GaussianProcess(const Hyperparameters& hyperparameters)
     : kernel_(hyperparameters), X_(0, kInputDim) {
-  Refactor();
+  refactor();
 }
 
 void GaussianProcess::AddSample(const Input& x, double y) {
@@ -32,76 +32,76 @@ void GaussianProcess::AddSample(const Input& x, double y) {
   y_.conservativeResize(n + 1);
   y_[n] = y;
   Eigen::VectorXd a(n + 1);
-  a.head(n) = kernel_.Column(X_.topRows(n), x);
-  a[n] = kernel_.PriorVariance() + kernel_.NoiseVariance();
-  if (!cholesky_.Append(a)) Refactor();
-  UpdateAlpha();
+  a.head(n) = kernel_.column(X_.topRows(n), x);
+  a[n] = kernel_.prior_variance() + kernel_.noise_variance();
+  if (!cholesky_.append(a)) refactor();
+  update_alpha();
 }
 
-void GaussianProcess::RemoveOldest(int count) {
+void GaussianProcess::remove_oldest(int count) {
   if (count < 0 || count > size()) {
     throw std::invalid_argument(
-        "gp::GaussianProcess::RemoveOldest: count = " + std::to_string(count) +
+        "gp::GaussianProcess::remove_oldest: count = " + std::to_string(count) +
         ", expected in [0, " + std::to_string(size()) + "]");
   }
   if (count == 0) return;
   const Eigen::Index m = size() - count;
   X_ = X_.bottomRows(m).eval();
   y_ = y_.tail(m).eval();
-  cholesky_.RemoveLeading(count);
-  UpdateAlpha();
+  cholesky_.remove_leading(count);
+  update_alpha();
 }
 
-void GaussianProcess::SetHyperparameters(const Hyperparameters& hyperparameters) {
+void GaussianProcess::set_hyperparameters(const Hyperparameters& hyperparameters) {
   kernel_ = SeArdKernel(hyperparameters);
-  Refactor();
+  refactor();
 }
 
-OptimizerSummary GaussianProcess::OptimizeHyperparameters(const OptimizerOptions& options) {
+OptimizerSummary GaussianProcess::optimize_hyperparameters(const OptimizerOptions& options) {
   gp::LogMarginalLikelihood likelihood(X_, y_);
   const OptimizerSummary summary =
-      HyperparameterOptimizer(options).Optimize(likelihood, hyperparameters());
-  if (summary.IsSolutionUsable()) SetHyperparameters(summary.hyperparameters);
+      HyperparameterOptimizer(options).optimize(likelihood, hyperparameters());
+  if (summary.is_solution_usable()) set_hyperparameters(summary.hyperparameters);
   return summary;
 }
 
-GaussianProcess::Prediction GaussianProcess::Predict(const Input& x) const {
+GaussianProcess::Prediction GaussianProcess::predict(const Input& x) const {
   Prediction p;
-  const double prior = kernel_.PriorVariance();
+  const double prior = kernel_.prior_variance();
   if (size() == 0) {
     p.variance = prior;
     return p;
   }
-  const Eigen::VectorXd k = kernel_.Column(X_, x);
+  const Eigen::VectorXd k = kernel_.column(X_, x);
   p.mean = k.dot(alpha_);
-  p.variance = std::clamp(prior - cholesky_.SolveL(k).squaredNorm(), 0.0, prior);
+  p.variance = std::clamp(prior - cholesky_.solve_l(k).squaredNorm(), 0.0, prior);
   return p;
 }
 
-Eigen::MatrixXd GaussianProcess::ConditionalCovariance(const Inputs& X_new) const {
-  Eigen::MatrixXd S = kernel_.Matrix(X_new, X_new);
+Eigen::MatrixXd GaussianProcess::conditional_covariance(const Inputs& X_new) const {
+  Eigen::MatrixXd S = kernel_.matrix(X_new, X_new);
   if (size() == 0) return S;
-  Eigen::MatrixXd V = kernel_.Matrix(X_, X_new);  // n x m
+  Eigen::MatrixXd V = kernel_.matrix(X_, X_new);  // n x m
   cholesky_.matrixL().triangularView<Eigen::Lower>().solveInPlace(V);
   S.selfadjointView<Eigen::Lower>().rankUpdate(V.transpose(), -1.0);
   return Eigen::MatrixXd(S.selfadjointView<Eigen::Lower>());
 }
 
-double GaussianProcess::LogMarginalLikelihood() const {
-  const Eigen::VectorXd v = cholesky_.SolveL(y_);
-  return -0.5 * v.squaredNorm() - 0.5 * cholesky_.LogDeterminant() -
+double GaussianProcess::log_marginal_likelihood() const {
+  const Eigen::VectorXd v = cholesky_.solve_l(y_);
+  return -0.5 * v.squaredNorm() - 0.5 * cholesky_.log_determinant() -
          0.5 * static_cast<double>(size()) * kLog2Pi;
 }
 
-void GaussianProcess::Refactor() {
-  Eigen::MatrixXd K = kernel_.Matrix(X_, X_);
-  K.diagonal().array() += kernel_.NoiseVariance();
+void GaussianProcess::refactor() {
+  Eigen::MatrixXd K = kernel_.matrix(X_, X_);
+  K.diagonal().array() += kernel_.noise_variance();
   cholesky_.Factor(K);
-  UpdateAlpha();
+  update_alpha();
 }
 
-void GaussianProcess::UpdateAlpha() {
-  alpha_ = cholesky_.Solve(y_);
+void GaussianProcess::update_alpha() {
+  alpha_ = cholesky_.solve(y_);
 }
 
 }  // namespace skyobs::gp

@@ -28,8 +28,8 @@ struct Objective {
 
 // max_i |projected gradient_i| of L: a component is zero where x sits on a bound and the
 // gradient points out of the box.
-double ProjectedGradientNorm(const LogHyperparameters& x, const LogHyperparameters& g,
-                             const HyperparameterBounds& bounds) {
+double projected_gradient_norm(const LogHyperparameters& x, const LogHyperparameters& g,
+                               const HyperparameterBounds& bounds) {
   double norm = 0.0;
   for (int i = 0; i < kNumHyperparameters; ++i) {
     const bool blocked =
@@ -41,7 +41,7 @@ double ProjectedGradientNorm(const LogHyperparameters& x, const LogHyperparamete
 
 // NLopt minimises f = -scale L. Exceptions must not cross NLopt's C frames: they are kept
 // and the run is stopped.
-double NegativeLogLikelihood(unsigned n, const double* x, double* grad, void* data) {
+double negative_log_likelihood(unsigned n, const double* x, double* grad, void* data) {
   auto* objective = static_cast<Objective*>(data);
   try {
     const Eigen::Map<const LogHyperparameters> theta(x, static_cast<Eigen::Index>(n));
@@ -50,7 +50,7 @@ double NegativeLogLikelihood(unsigned n, const double* x, double* grad, void* da
     objective->max_jitter = std::max(objective->max_jitter, objective->likelihood->last_jitter());
     if (grad != nullptr) {
       Eigen::Map<LogHyperparameters>(grad, n) = -objective->scale * g;
-      if (ProjectedGradientNorm(theta, g, *objective->bounds) < objective->gradient_tolerance) {
+      if (projected_gradient_norm(theta, g, *objective->bounds) < objective->gradient_tolerance) {
         // Stationary: NLopt returns FORCED_STOP with the best point, which is this one or
         // one at least as good.
         objective->gradient_tolerance_reached = true;
@@ -64,7 +64,7 @@ double NegativeLogLikelihood(unsigned n, const double* x, double* grad, void* da
   }
 }
 
-const char* NloptResultName(nlopt_result r) {
+const char* nlopt_result_name(nlopt_result r) {
   switch (r) {
     case NLOPT_SUCCESS:
       return "SUCCESS";
@@ -95,7 +95,7 @@ const char* NloptResultName(nlopt_result r) {
 
 // A uniform double in [0, 1) from the 53 high bits: std::uniform_real_distribution is
 // implementation-defined, mt19937_64's output sequence is not.
-double Uniform01(std::mt19937_64& rng) {
+double uniform01(std::mt19937_64& rng) {
   return static_cast<double>(rng() >> 11) * 0x1.0p-53;
 }
 
@@ -104,8 +104,8 @@ double Uniform01(std::mt19937_64& rng) {
 // length, i.e. of the size of the gradient: for -L that is n times the size of a
 // reasonable step in log hyperparameters, and the line search then spends evaluations
 // coming back (4 of 28 from one warm start at n = 600). Later steps, and the tolerances
-// other than ftol_abs (scaled in MinimiseOn), do not depend on the scale.
-double ObjectiveScale(int num_samples) {
+// other than ftol_abs (scaled in minimise_on), do not depend on the scale.
+double objective_scale(int num_samples) {
   return std::ldexp(1.0, -std::ilogb(std::max(num_samples, 1)));
 }
 
@@ -118,10 +118,10 @@ struct Phase {
   bool usable = false;
 };
 
-Phase MinimiseOn(nlopt_opt opt, Objective& objective, LogMarginalLikelihood& likelihood,
-                 double absolute_function_tolerance, LogHyperparameters* x) {
+Phase minimise_on(nlopt_opt opt, Objective& objective, LogMarginalLikelihood& likelihood,
+                  double absolute_function_tolerance, LogHyperparameters* x) {
   objective.likelihood = &likelihood;
-  objective.scale = ObjectiveScale(likelihood.num_samples());
+  objective.scale = objective_scale(likelihood.num_samples());
   objective.error = nullptr;
   objective.gradient_tolerance_reached = false;
   nlopt_set_ftol_abs(opt, absolute_function_tolerance * objective.scale);
@@ -132,7 +132,7 @@ Phase MinimiseOn(nlopt_opt opt, Objective& objective, LogMarginalLikelihood& lik
   phase.evaluations = likelihood.evaluations() - evaluations_before;
   const bool stationary =
       phase.result == NLOPT_FORCED_STOP && objective.gradient_tolerance_reached && !objective.error;
-  phase.message = stationary ? "GTOL_REACHED" : NloptResultName(phase.result);
+  phase.message = stationary ? "GTOL_REACHED" : nlopt_result_name(phase.result);
   if (objective.error) {
     try {
       std::rethrow_exception(objective.error);
@@ -170,7 +170,7 @@ const char* ToString(RestartStrategy strategy) {
   return "unknown";
 }
 
-std::string OptimizerSummary::BriefReport() const {
+std::string OptimizerSummary::brief_report() const {
   std::ostringstream s;
   s << "gp::HyperparameterOptimizer: " << ToString(status) << ", log marginal likelihood "
     << log_marginal_likelihood << ", " << evaluations << " evaluations in " << runs.size()
@@ -178,7 +178,7 @@ std::string OptimizerSummary::BriefReport() const {
   return s.str();
 }
 
-OptimizerOptions OptimizerOptions::Online() {
+OptimizerOptions OptimizerOptions::online() {
   OptimizerOptions o;
   o.restarts = 1;
   o.restart_subsample_stride = 2;
@@ -211,12 +211,12 @@ HyperparameterOptimizer::HyperparameterOptimizer(const OptimizerOptions& options
   }
 }
 
-OptimizerSummary HyperparameterOptimizer::Optimize(LogMarginalLikelihood& likelihood,
+OptimizerSummary HyperparameterOptimizer::optimize(LogMarginalLikelihood& likelihood,
                                                    const Hyperparameters& initial) const {
   const HyperparameterBounds& bounds = options_.bounds;
   OptimizerSummary summary;
   summary.hyperparameters = initial;
-  const LogHyperparameters warm_start = bounds.Clamp(initial.ToLog());
+  const LogHyperparameters warm_start = bounds.Clamp(initial.to_log());
 
   // Seeded through seed_seq (its algorithm, like mt19937_64's, is fixed by the standard):
   // mt19937_64 seeded directly with small integers gives visibly correlated first draws.
@@ -233,7 +233,7 @@ OptimizerSummary HyperparameterOptimizer::Optimize(LogMarginalLikelihood& likeli
   objective.opt = opt;
   nlopt_set_lower_bounds(opt, bounds.log_lower.data());
   nlopt_set_upper_bounds(opt, bounds.log_upper.data());
-  nlopt_set_min_objective(opt, &NegativeLogLikelihood, &objective);
+  nlopt_set_min_objective(opt, &negative_log_likelihood, &objective);
   nlopt_set_ftol_rel(opt, options_.relative_function_tolerance);
   nlopt_set_xtol_rel(opt, options_.relative_parameter_tolerance);
   nlopt_set_maxeval(opt, options_.max_evaluations_per_run);
@@ -244,7 +244,7 @@ OptimizerSummary HyperparameterOptimizer::Optimize(LogMarginalLikelihood& likeli
   if (options_.restarts > 0 && options_.restart_subsample_stride > 1 &&
       likelihood.num_samples() >= options_.restart_subsample_min_samples) {
     subsample = std::make_unique<LogMarginalLikelihood>(
-        likelihood.Subsample(options_.restart_subsample_stride));
+        likelihood.subsample(options_.restart_subsample_stride));
   }
 
   int reference_run = -2;  // the best run whose basin's subsample optimum is known (-2: none)
@@ -257,13 +257,13 @@ OptimizerSummary HyperparameterOptimizer::Optimize(LogMarginalLikelihood& likeli
     } else if (options_.restart_strategy == RestartStrategy::kUniform) {
       for (int i = 0; i < kNumHyperparameters; ++i) {
         local.start[i] =
-            bounds.log_lower[i] + (bounds.log_upper[i] - bounds.log_lower[i]) * Uniform01(rng);
+            bounds.log_lower[i] + (bounds.log_upper[i] - bounds.log_lower[i]) * uniform01(rng);
       }
     } else {
       const LogHyperparameters& centre =
           summary.best_run >= 0 ? summary.runs[summary.best_run].end : warm_start;
       for (int i = 0; i < kNumHyperparameters; ++i) {
-        local.start[i] = centre[i] + options_.basin_hopping_step * (2.0 * Uniform01(rng) - 1.0);
+        local.start[i] = centre[i] + options_.basin_hopping_step * (2.0 * uniform01(rng) - 1.0);
       }
       local.start = bounds.Clamp(local.start);
     }
@@ -277,15 +277,15 @@ OptimizerSummary HyperparameterOptimizer::Optimize(LogMarginalLikelihood& likeli
       if (reference_run != summary.best_run) {
         LogHyperparameters reference_end =
             summary.best_run >= 0 ? summary.runs[summary.best_run].end : warm_start;
-        const Phase reference = MinimiseOn(opt, objective, *subsample,
-                                           options_.absolute_function_tolerance, &reference_end);
+        const Phase reference = minimise_on(opt, objective, *subsample,
+                                            options_.absolute_function_tolerance, &reference_end);
         summary.subsample_evaluations += reference.evaluations;
         reference_run = summary.best_run;
         reference_log_likelihood = reference.log_marginal_likelihood;  // -inf if unusable
       }
       LogHyperparameters coarse_end = local.start;
-      const Phase coarse =
-          MinimiseOn(opt, objective, *subsample, options_.absolute_function_tolerance, &coarse_end);
+      const Phase coarse = minimise_on(opt, objective, *subsample,
+                                       options_.absolute_function_tolerance, &coarse_end);
       local.subsample_evaluations = coarse.evaluations;
       summary.subsample_evaluations += coarse.evaluations;
       if (coarse.usable && !(coarse.log_marginal_likelihood >
@@ -307,7 +307,7 @@ OptimizerSummary HyperparameterOptimizer::Optimize(LogMarginalLikelihood& likeli
       coarse_message = "subsample " + coarse.message + ", then ";
     }
     const Phase fine =
-        MinimiseOn(opt, objective, likelihood, options_.absolute_function_tolerance, &local.end);
+        minimise_on(opt, objective, likelihood, options_.absolute_function_tolerance, &local.end);
     local.evaluations = fine.evaluations;
     local.nlopt_result = static_cast<int>(fine.result);
     local.nlopt_message = coarse_message + fine.message;
@@ -332,7 +332,7 @@ OptimizerSummary HyperparameterOptimizer::Optimize(LogMarginalLikelihood& likeli
     return summary;
   }
   const LocalRun& best = summary.runs[summary.best_run];
-  summary.hyperparameters = Hyperparameters::FromLog(best.end);
+  summary.hyperparameters = Hyperparameters::from_log(best.end);
   summary.log_marginal_likelihood = best.log_marginal_likelihood;
   const bool converged =
       best.nlopt_result != NLOPT_MAXEVAL_REACHED && best.nlopt_result != NLOPT_MAXTIME_REACHED;

@@ -12,7 +12,7 @@ const char* const kNames[kNumHyperparameters] = {"l_x", "l_y", "l_z", "l_t", "si
 
 }  // namespace
 
-LogHyperparameters Hyperparameters::ToLog() const {
+LogHyperparameters Hyperparameters::to_log() const {
   LogHyperparameters v;
   v << length_scales, sigma_f, sigma_n;
   for (int i = 0; i < kNumHyperparameters; ++i) {
@@ -24,7 +24,7 @@ LogHyperparameters Hyperparameters::ToLog() const {
   return v.array().log().matrix();
 }
 
-Hyperparameters Hyperparameters::FromLog(const LogHyperparameters& log_theta) {
+Hyperparameters Hyperparameters::from_log(const LogHyperparameters& log_theta) {
   const LogHyperparameters v = log_theta.array().exp().matrix();
   Hyperparameters h;
   h.length_scales = v.head<kInputDim>();

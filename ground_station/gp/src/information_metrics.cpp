@@ -10,8 +10,8 @@
 namespace skyobs::gp {
 namespace {
 
-RobustCholesky FactorMeasurementCovariance(const Eigen::MatrixXd& S, double sigma_n,
-                                           const char* where) {
+RobustCholesky factor_measurement_covariance(const Eigen::MatrixXd& S, double sigma_n,
+                                             const char* where) {
   if (S.rows() != S.cols() || !(sigma_n > 0.0)) {
     throw std::invalid_argument(std::string("gp::") + where + ": covariance " +
                                 std::to_string(S.rows()) + " x " + std::to_string(S.cols()) +
@@ -27,18 +27,18 @@ RobustCholesky FactorMeasurementCovariance(const Eigen::MatrixXd& S, double sigm
 
 }  // namespace
 
-double TOptimality(const Eigen::MatrixXd& conditional_covariance, double sigma_n) {
+double t_optimality(const Eigen::MatrixXd& conditional_covariance, double sigma_n) {
   const RobustCholesky c =
-      FactorMeasurementCovariance(conditional_covariance, sigma_n, "TOptimality");
+      factor_measurement_covariance(conditional_covariance, sigma_n, "TOptimality");
   // tr(A^-1) = tr(L^-T L^-1) = |L^-1|_F^2.
   Eigen::MatrixXd L_inverse = Eigen::MatrixXd::Identity(c.size(), c.size());
   c.matrixL().triangularView<Eigen::Lower>().solveInPlace(L_inverse);
   return L_inverse.squaredNorm();
 }
 
-double DOptimality(const Eigen::MatrixXd& conditional_covariance, double sigma_n) {
-  return -FactorMeasurementCovariance(conditional_covariance, sigma_n, "DOptimality")
-              .LogDeterminant();
+double d_optimality(const Eigen::MatrixXd& conditional_covariance, double sigma_n) {
+  return -factor_measurement_covariance(conditional_covariance, sigma_n, "DOptimality")
+              .log_determinant();
 }
 
 }  // namespace skyobs::gp

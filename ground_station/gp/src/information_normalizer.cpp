@@ -16,7 +16,7 @@ constexpr double kDegenerateAnchors = 1e-9;  // [-]
 
 // Velocity of a straight trajectory along spatial axis `axis` (0 x, 1 y, 2 z); along z,
 // climbing at vz with the horizontal part along `horizontal_axis`.
-Eigen::Vector3d Velocity(int axis, int horizontal_axis, double airspeed, double vz) {
+Eigen::Vector3d velocity(int axis, int horizontal_axis, double airspeed, double vz) {
   Eigen::Vector3d v = Eigen::Vector3d::Zero();
   if (axis != 2) {
     v[axis] = airspeed;
@@ -51,13 +51,13 @@ InformationNormalizer::InformationNormalizer(const Hyperparameters& hyperparamet
   }
   const int shorter_horizontal = l[1] < l[0] ? 1 : 0;
   const int longer_horizontal = l[1] > l[0] ? 1 : 0;
-  v_best_W_ = Velocity(shortest, shorter_horizontal, options.airspeed, options.max_climb_rate);
-  v_passable_W_ = Velocity(longest, longer_horizontal, options.airspeed, options.max_climb_rate);
-  v_best_ = TOptimalityAlong(kernel, v_best_W_);
-  v_passable_ = TOptimalityAlong(kernel, v_passable_W_);
+  v_best_W_ = velocity(shortest, shorter_horizontal, options.airspeed, options.max_climb_rate);
+  v_passable_W_ = velocity(longest, longer_horizontal, options.airspeed, options.max_climb_rate);
+  v_best_ = t_optimality_along(kernel, v_best_W_);
+  v_passable_ = t_optimality_along(kernel, v_passable_W_);
   if (std::abs(v_best_ - v_passable_) <= kDegenerateAnchors * std::abs(v_best_)) {
     v_passable_W_.setZero();
-    v_passable_ = TOptimalityAlong(kernel, v_passable_W_);
+    v_passable_ = t_optimality_along(kernel, v_passable_W_);
   }
 }
 
@@ -70,14 +70,14 @@ double InformationNormalizer::Utility(double v_t) const {
   return std::clamp(u, 0.0, 1.0);
 }
 
-double InformationNormalizer::TOptimalityAlong(const SeArdKernel& kernel,
-                                               const Eigen::Vector3d& v_W) const {
+double InformationNormalizer::t_optimality_along(const SeArdKernel& kernel,
+                                                 const Eigen::Vector3d& v_W) const {
   Inputs X(options_.num_samples, kInputDim);
   for (int k = 0; k < options_.num_samples; ++k) {
     const double t = k * options_.sample_period;
     X.row(k) << (t * v_W).transpose(), t;
   }
-  return TOptimality(kernel.Matrix(X, X), kernel.hyperparameters().sigma_n);
+  return t_optimality(kernel.matrix(X, X), kernel.hyperparameters().sigma_n);
 }
 
 }  // namespace skyobs::gp

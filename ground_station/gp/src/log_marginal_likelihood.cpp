@@ -35,9 +35,9 @@ LogMarginalLikelihood::LogMarginalLikelihood(const Inputs& X, const Eigen::Vecto
   gradient_terms_.resize(n);
 }
 
-LogMarginalLikelihood LogMarginalLikelihood::Subsample(int stride) const {
+LogMarginalLikelihood LogMarginalLikelihood::subsample(int stride) const {
   if (stride < 1) {
-    throw std::invalid_argument("gp::LogMarginalLikelihood::Subsample: stride = " +
+    throw std::invalid_argument("gp::LogMarginalLikelihood::subsample: stride = " +
                                 std::to_string(stride) + ", expected >= 1");
   }
   const Eigen::Index n = y_.size();
@@ -64,7 +64,7 @@ double LogMarginalLikelihood::Evaluate(const LogHyperparameters& log_theta,
     if (gradient != nullptr) gradient->setZero();
     return 0.0;
   }
-  const Hyperparameters h = Hyperparameters::FromLog(log_theta);
+  const Hyperparameters h = Hyperparameters::from_log(log_theta);
   const double sf2 = h.sigma_f * h.sigma_f;
   const double sn2 = h.sigma_n * h.sigma_n;
   const Eigen::Array<double, kInputDim, 1> half_inv_l2 =
@@ -97,7 +97,7 @@ double LogMarginalLikelihood::Evaluate(const LogHyperparameters& log_theta,
   if (gradient != nullptr) {
     // Lower triangle of K^-1 = L^-T L^-1 (potri), in place on a copy of L.
     K_inverse_.triangularView<Eigen::Lower>() = L;
-    CholeskyInverseInPlace(K_inverse_, inverse_workspace_);
+    cholesky_inverse_in_place(K_inverse_, inverse_workspace_);
     // Sums over the full symmetric matrices from their lower triangles: off-diagonal terms
     // count twice, D_d has a zero diagonal, K_f has sigma_f^2 on its diagonal.
     Eigen::Array<double, kInputDim, 1> g_length = Eigen::Array<double, kInputDim, 1>::Zero();

@@ -9,7 +9,7 @@
 namespace skyobs::gp {
 namespace {
 
-// A new pivot d^2 below this fraction of its diagonal entry is rejected by Append(): the
+// A new pivot d^2 below this fraction of its diagonal entry is rejected by append(): the
 // factor would lose all precision in that row.
 constexpr double kMinRelativePivot = 1e-10;  // [-]
 
@@ -35,7 +35,7 @@ double RobustCholesky::Factor(const Eigen::MatrixXd& A) {
   const double diag_sum = A.diagonal().sum();
   const double scale = n > 0 && diag_sum > 0.0 ? diag_sum / static_cast<double>(n) : 1.0;
   // The strictly upper triangle of L_ is zero from here on: neither the copy of A's lower
-  // triangle nor Eigen's in-place LLT<Lower> write there, nor do Append and RemoveLeading.
+  // triangle nor Eigen's in-place LLT<Lower> write there, nor do append and remove_leading.
   if (L_.rows() != n) L_.setZero(n, n);
   double jitter = 0.0;
   for (int attempt = 0; attempt <= options_.max_attempts; ++attempt) {
@@ -70,14 +70,14 @@ double RobustCholesky::Factor(const Eigen::MatrixXd& A) {
                            std::to_string(jitter) + ", expected a positive semi-definite matrix");
 }
 
-bool RobustCholesky::Append(const Eigen::VectorXd& a) {
+bool RobustCholesky::append(const Eigen::VectorXd& a) {
   const Eigen::Index n = L_.rows();
   if (a.size() != n + 1 || !a.allFinite()) {
-    throw std::invalid_argument("gp::RobustCholesky::Append: column of size " +
+    throw std::invalid_argument("gp::RobustCholesky::append: column of size " +
                                 std::to_string(a.size()) + ", expected " + std::to_string(n + 1) +
                                 " finite entries");
   }
-  const Eigen::VectorXd l = SolveL(a.head(n));
+  const Eigen::VectorXd l = solve_l(a.head(n));
   const double a_nn = a[n] + jitter_;
   const double d2 = a_nn - l.squaredNorm();
   if (!(d2 > kMinRelativePivot * std::abs(a_nn))) return false;
@@ -88,11 +88,11 @@ bool RobustCholesky::Append(const Eigen::VectorXd& a) {
   return true;
 }
 
-void RobustCholesky::RemoveLeading(int count) {
+void RobustCholesky::remove_leading(int count) {
   const int n = size();
   if (count < 0 || count > n) {
     throw std::invalid_argument(
-        "gp::RobustCholesky::RemoveLeading: count = " + std::to_string(count) +
+        "gp::RobustCholesky::remove_leading: count = " + std::to_string(count) +
         ", expected in [0, " + std::to_string(n) + "]");
   }
   if (count == 0) return;
@@ -101,28 +101,28 @@ void RobustCholesky::RemoveLeading(int count) {
   Eigen::VectorXd v(m);
   for (int k = 0; k < count; ++k) {
     v = L_.col(k).tail(m);
-    CholeskyRankOneUpdate(L22, v);
+    cholesky_rank_one_update(L22, v);
   }
   L_ = std::move(L22);
 }
 
-Eigen::VectorXd RobustCholesky::Solve(const Eigen::VectorXd& b) const {
-  Eigen::VectorXd x = SolveL(b);
+Eigen::VectorXd RobustCholesky::solve(const Eigen::VectorXd& b) const {
+  Eigen::VectorXd x = solve_l(b);
   L_.triangularView<Eigen::Lower>().transpose().solveInPlace(x);
   return x;
 }
 
-Eigen::VectorXd RobustCholesky::SolveL(const Eigen::VectorXd& b) const {
+Eigen::VectorXd RobustCholesky::solve_l(const Eigen::VectorXd& b) const {
   Eigen::VectorXd x = b;
   L_.triangularView<Eigen::Lower>().solveInPlace(x);
   return x;
 }
 
-double RobustCholesky::LogDeterminant() const {
+double RobustCholesky::log_determinant() const {
   return 2.0 * L_.diagonal().array().log().sum();
 }
 
-void CholeskyRankOneUpdate(Eigen::Ref<Eigen::MatrixXd> L, Eigen::Ref<Eigen::VectorXd> v) {
+void cholesky_rank_one_update(Eigen::Ref<Eigen::MatrixXd> L, Eigen::Ref<Eigen::VectorXd> v) {
   // Givens-like sweep: column k of L and v are rotated so that v_k vanishes.
   const Eigen::Index n = L.rows();
   for (Eigen::Index k = 0; k < n; ++k) {

@@ -19,20 +19,21 @@ SampleRetention::SampleRetention(const Options& options) : options_(options) {
   }
 }
 
-double SampleRetention::MaxAge(double l_t) const {
+double SampleRetention::max_age(double l_t) const {
   if (!std::isfinite(l_t) || l_t <= 0.0) {
-    throw std::invalid_argument("gp::SampleRetention::MaxAge: l_t = " + std::to_string(l_t) +
+    throw std::invalid_argument("gp::SampleRetention::max_age: l_t = " + std::to_string(l_t) +
                                 " s, expected a finite value > 0");
   }
   return std::max(options_.min_age, l_t * std::sqrt(-2.0 * std::log(options_.h_tol)));
 }
 
-int SampleRetention::CountExpired(const Eigen::VectorXd& times, double t_newest, double l_t) const {
-  const double max_age = MaxAge(l_t);
+int SampleRetention::count_expired(const Eigen::VectorXd& times, double t_newest,
+                                   double l_t) const {
+  const double limit = max_age(l_t);
   // rho < h_tol <=> age > l_t sqrt(-2 log h_tol): a sample exactly at the limit stays.
   const double* end = times.data() + times.size();
   const double* first_kept =
-      std::find_if(times.data(), end, [&](double t) { return !(t_newest - t > max_age); });
+      std::find_if(times.data(), end, [&](double t) { return !(t_newest - t > limit); });
   return static_cast<int>(first_kept - times.data());
 }
 

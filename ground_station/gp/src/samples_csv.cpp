@@ -14,7 +14,7 @@ namespace skyobs::gp {
 namespace {
 
 // Parses exactly five comma-separated finite numbers.
-bool ParseRow(const std::string& line, std::array<double, 5>& row) {
+bool parse_row(const std::string& line, std::array<double, 5>& row) {
   const char* p = line.c_str();
   for (int i = 0; i < 5; ++i) {
     char* end = nullptr;
@@ -33,7 +33,7 @@ bool ParseRow(const std::string& line, std::array<double, 5>& row) {
 
 }  // namespace
 
-Samples ReadSamplesCsv(std::istream& in, const std::string& source_name) {
+Samples read_samples_csv(std::istream& in, const std::string& source_name) {
   std::vector<std::array<double, 5>> rows;
   std::string line;
   int line_number = 0;
@@ -41,7 +41,7 @@ Samples ReadSamplesCsv(std::istream& in, const std::string& source_name) {
     ++line_number;
     if (line.find_first_not_of(" \t\r") == std::string::npos) continue;
     std::array<double, 5> row{};
-    if (!ParseRow(line, row)) {
+    if (!parse_row(line, row)) {
       if (rows.empty() && line_number == 1) continue;  // header
       throw std::runtime_error(source_name + ":" + std::to_string(line_number) + ": '" + line +
                                "', expected 5 finite numbers x,y,z,t,value");
@@ -59,10 +59,10 @@ Samples ReadSamplesCsv(std::istream& in, const std::string& source_name) {
   return s;
 }
 
-Samples ReadSamplesCsvFile(const std::string& path) {
+Samples read_samples_csv_file(const std::string& path) {
   std::ifstream in(path);
-  if (!in) throw std::runtime_error("gp::ReadSamplesCsvFile: cannot open '" + path + "'");
-  return ReadSamplesCsv(in, path);
+  if (!in) throw std::runtime_error("gp::read_samples_csv_file: cannot open '" + path + "'");
+  return read_samples_csv(in, path);
 }
 
 }  // namespace skyobs::gp

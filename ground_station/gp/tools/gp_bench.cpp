@@ -31,20 +31,20 @@ constexpr int kOnlineStepSeconds = 10;  // [s] the mapper relearns every 10 s
 
 // A uniform double in [0, 1) and a standard normal (Box-Muller) from mt19937_64, whose
 // sequence the standard fixes: the same samples on every platform.
-double Uniform01(std::mt19937_64& rng) {
+double uniform01(std::mt19937_64& rng) {
   return static_cast<double>(rng() >> 11) * 0x1.0p-53;
 }
 double Uniform(std::mt19937_64& rng, double lo, double hi) {
-  return lo + (hi - lo) * Uniform01(rng);
+  return lo + (hi - lo) * uniform01(rng);
 }
-double Normal(std::mt19937_64& rng) {
-  const double u = 1.0 - Uniform01(rng);  // (0, 1]
-  return std::sqrt(-2.0 * std::log(u)) * std::cos(2.0 * M_PI * Uniform01(rng));
+double normal(std::mt19937_64& rng) {
+  const double u = 1.0 - uniform01(rng);  // (0, 1]
+  return std::sqrt(-2.0 * std::log(u)) * std::cos(2.0 * M_PI * uniform01(rng));
 }
 
 // Vertical wind [m/s] of bench_vs_sklearn.py: a thermal of 60 m radius drifting east at
 // 1 m/s and weakening, layered in altitude, plus a travelling ripple.
-double WindW(double x, double y, double z, double t) {
+double wind_w(double x, double y, double z, double t) {
   const double x0 = -50.0 + 1.0 * t;
   const double y0 = 20.0;
   const double r2 = (x - x0) * (x - x0) + (y - y0) * (y - y0);
@@ -54,7 +54,7 @@ double WindW(double x, double y, double z, double t) {
 }
 
 // n samples, kNumUavs UAVs at 1 Hz, in time order (as the mapper keeps them).
-void FlightSamples(int n, std::uint64_t seed, Inputs* X, Eigen::VectorXd* y) {
+void flight_samples(int n, std::uint64_t seed, Inputs* X, Eigen::VectorXd* y) {
   std::mt19937_64 rng(seed);
   const int per_uav = n / kNumUavs;
   X->resize(per_uav * kNumUavs, kInputDim);
@@ -72,7 +72,7 @@ void FlightSamples(int n, std::uint64_t seed, Inputs* X, Eigen::VectorXd* y) {
       const double t = k;
       const int row = k * kNumUavs + uav;  // time order, UAVs interleaved
       X->row(row) << p.x(), p.y(), p.z(), t;
-      (*y)[row] = WindW(p.x(), p.y(), p.z(), t) + kSampleNoise * Normal(rng);
+      (*y)[row] = wind_w(p.x(), p.y(), p.z(), t) + kSampleNoise * normal(rng);
     }
   }
 }
@@ -83,7 +83,7 @@ struct Stats {
   double max = 0.0;
 };
 
-Stats Summarise(std::vector<double> v) {
+Stats summarise(std::vector<double> v) {
   std::sort(v.begin(), v.end());
   return {v[v.size() / 2], v.front(), v.back()};
 }
@@ -91,14 +91,14 @@ Stats Summarise(std::vector<double> v) {
 // Processor time of f (one thread), robust to the preemption of a shared machine, unlike
 // the wall-clock figures per GP.
 template <typename F>
-Stats CpuTime(int repeats, F&& f) {
+Stats cpu_time(int repeats, F&& f) {
   std::vector<double> seconds;
   for (int r = 0; r < repeats; ++r) {
     const std::clock_t start = std::clock();
     f();
     seconds.push_back(static_cast<double>(std::clock() - start) / CLOCKS_PER_SEC);
   }
-  return Summarise(seconds);
+  return summarise(seconds);
 }
 
 std::string LoadAverage() {
@@ -108,25 +108,25 @@ std::string LoadAverage() {
   return fmt::format("{:.2f} {:.2f} {:.2f}", one, five, fifteen);
 }
 
-void PrintEvaluationCost(const Inputs& X, const Eigen::VectorXd& y, const Hyperparameters& h,
-                         int repeats) {
+void print_evaluation_cost(const Inputs& X, const Eigen::VectorXd& y, const Hyperparameters& h,
+                           int repeats) {
   const int n = static_cast<int>(y.size());
   LogMarginalLikelihood likelihood(X, y);
-  const LogHyperparameters theta = h.ToLog();
+  const LogHyperparameters theta = h.to_log();
   LogHyperparameters gradient;
   likelihood.Evaluate(theta, &gradient);  // workspace
   const int r = std::max(3, 3 * repeats);
-  const Stats value = CpuTime(r, [&] { likelihood.Evaluate(theta); });
-  const Stats both = CpuTime(r, [&] { likelihood.Evaluate(theta, &gradient); });
-  Eigen::MatrixXd K = SeArdKernel(h).Matrix(X, X);
+  const Stats value = cpu_time(r, [&] { likelihood.Evaluate(theta); });
+  const Stats both = cpu_time(r, [&] { likelihood.Evaluate(theta, &gradient); });
+  Eigen::MatrixXd K = SeArdKernel(h).matrix(X, X);
   K.diagonal().array() += h.sigma_n * h.sigma_n;
   RobustCholesky cholesky;
-  const Stats factor = CpuTime(r, [&] { cholesky.Factor(K); });
+  const Stats factor = cpu_time(r, [&] { cholesky.Factor(K); });
   Eigen::MatrixXd inverse(n, n);
   Eigen::MatrixXd workspace(n - n / 2, n / 2);
-  const Stats invert = CpuTime(r, [&] {
+  const Stats invert = cpu_time(r, [&] {
     inverse.triangularView<Eigen::Lower>() = cholesky.matrixL();
-    CholeskyInverseInPlace(inverse, workspace);
+    cholesky_inverse_in_place(inverse, workspace);
   });
   fmt::print(
       "  one evaluation (median processor time of {}): value {:.2f} ms, value + gradient "
@@ -137,7 +137,7 @@ void PrintEvaluationCost(const Inputs& X, const Eigen::VectorXd& y, const Hyperp
 
 }  // namespace
 
-int RunBench(const BenchOptions& options) {
+int run_bench(const BenchOptions& options) {
   fmt::print(
       "skyobs gp bench: the mapper's online hyperparameter step per GP; {} repeats, "
       "seed {}, load average {}\n",
@@ -149,7 +149,7 @@ int RunBench(const BenchOptions& options) {
   for (const int size : options.sizes) {
     Inputs X;
     Eigen::VectorXd y;
-    FlightSamples(size, options.seed + static_cast<std::uint64_t>(size), &X, &y);
+    flight_samples(size, options.seed + static_cast<std::uint64_t>(size), &X, &y);
     const int n = static_cast<int>(y.size());
     const int previous_n = std::max(1, n - kOnlineStepSeconds * kNumUavs);
 
@@ -158,10 +158,10 @@ int RunBench(const BenchOptions& options) {
     offline.seed = options.seed;
     LogMarginalLikelihood previous_likelihood(X.topRows(previous_n), y.head(previous_n));
     const OptimizerSummary previous =
-        HyperparameterOptimizer(offline).Optimize(previous_likelihood, initial);
+        HyperparameterOptimizer(offline).optimize(previous_likelihood, initial);
     LogMarginalLikelihood full_likelihood(X, y);
     const OptimizerSummary reference =
-        HyperparameterOptimizer(offline).Optimize(full_likelihood, initial);
+        HyperparameterOptimizer(offline).optimize(full_likelihood, initial);
     const Hyperparameters& warm = previous.hyperparameters;
     fmt::print(
         "n = {}: warm start = fit on the first {} samples ({} restarts): l = [{:.1f}, "
@@ -177,14 +177,14 @@ int RunBench(const BenchOptions& options) {
       const char* name;
       OptimizerOptions options;
     };
-    OptimizerOptions online0 = OptimizerOptions::Online();
+    OptimizerOptions online0 = OptimizerOptions::online();
     online0.restarts = 0;
     OptimizerOptions tight0;
     tight0.restarts = 0;
     OptimizerOptions tight1;
     tight1.restarts = 1;
     const Mode modes[] = {{"online, warm start only       ", online0},
-                          {"online, warm start + 1 restart", OptimizerOptions::Online()},
+                          {"online, warm start + 1 restart", OptimizerOptions::online()},
                           {"tight,  warm start only       ", tight0},
                           {"tight,  warm start + 1 restart", tight1}};
     std::vector<double> medians;
@@ -195,25 +195,25 @@ int RunBench(const BenchOptions& options) {
       std::vector<double> seconds;
       std::vector<double> cpu_seconds;
       for (int r = 0; r < options.repeats; ++r) {
-        gp.SetHyperparameters(warm);  // untimed: the state a new step starts from
+        gp.set_hyperparameters(warm);  // untimed: the state a new step starts from
         const auto start = Clock::now();
         const std::clock_t cpu_start = std::clock();
-        summary = gp.OptimizeHyperparameters(o);
+        summary = gp.optimize_hyperparameters(o);
         cpu_seconds.push_back(static_cast<double>(std::clock() - cpu_start) / CLOCKS_PER_SEC);
         seconds.push_back(std::chrono::duration<double>(Clock::now() - start).count());
       }
-      const Stats s = Summarise(seconds);
+      const Stats s = summarise(seconds);
       medians.push_back(s.median);
       fmt::print(
           "  {}: {:.3f} s per GP (median; min {:.3f}, max {:.3f}; processor time "
           "{:.3f} s), {} evaluations (+ {} on the subsample), log L = {:.4f} ({:+.4f} "
           "vs reference), {}\n",
-          mode.name, s.median, s.min, s.max, Summarise(cpu_seconds).median, summary.evaluations,
+          mode.name, s.median, s.min, s.max, summarise(cpu_seconds).median, summary.evaluations,
           summary.subsample_evaluations, summary.log_marginal_likelihood,
           summary.log_marginal_likelihood - reference.log_marginal_likelihood,
           ToString(summary.status));
     }
-    PrintEvaluationCost(X, y, warm, options.repeats);
+    print_evaluation_cost(X, y, warm, options.repeats);
     fmt::print("online seconds/GP at n = {}: {:.3f} (warm start only), {:.3f} (+ 1 restart)\n", n,
                medians[0], medians[1]);
   }

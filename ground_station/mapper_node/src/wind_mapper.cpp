@@ -50,9 +50,9 @@ void WindMapper::AddSample(std::int64_t utime, int uav_id, const Eigen::Vector3d
 
   double l_t = 0.0;
   for (const auto& g : gps_) l_t = std::max(l_t, g.hyperparameters().length_scales[3]);
-  const int expired = retention_.CountExpired(gps_[0].inputs().col(3), t, l_t);
+  const int expired = retention_.count_expired(gps_[0].inputs().col(3), t, l_t);
   if (expired > 0) {
-    for (auto& g : gps_) g.RemoveOldest(expired);
+    for (auto& g : gps_) g.remove_oldest(expired);
     samples_.erase(samples_.begin(), samples_.begin() + expired);
   }
 }
@@ -65,7 +65,7 @@ std::array<gp::OptimizerSummary, WindMapper::kNumComponents> WindMapper::LearnHy
       gp::OptimizerOptions o = options_.optimizer;
       // A fresh, reproducible restart sequence per step and component.
       o.seed = options_.seed + static_cast<std::uint64_t>(learning_steps_ * kNumComponents + c);
-      summaries[c] = gps_[c].OptimizeHyperparameters(o);
+      summaries[c] = gps_[c].optimize_hyperparameters(o);
     } catch (...) {
       errors[c] = std::current_exception();
     }
@@ -95,7 +95,7 @@ void WindMapper::FillModel(std::int64_t utime, gp_model_t& msg) {
     out.length_scale_t = h.length_scales[3];
     out.sigma_f = h.sigma_f;
     out.sigma_n = h.sigma_n;
-    out.log_marginal_likelihood = gps_[c].LogMarginalLikelihood();
+    out.log_marginal_likelihood = gps_[c].log_marginal_likelihood();
   }
   msg.num_samples = static_cast<std::int32_t>(samples_.size());
   msg.samples.assign(samples_.begin(), samples_.end());

@@ -15,7 +15,7 @@ gp::Hyperparameters FromMessage(const gp_hyperparameters_t& m) {
   h.length_scales << m.length_scale[0], m.length_scale[1], m.length_scale[2], m.length_scale_t;
   h.sigma_f = m.sigma_f;
   h.sigma_n = m.sigma_n;
-  h.ToLog();  // validates: throws unless all finite and > 0
+  h.to_log();  // validates: throws unless all finite and > 0
   return h;
 }
 

@@ -45,14 +45,14 @@ GpWindModel::Component GpWindModel::Snapshot(const gp::GaussianProcess& gp) {
     return c;
   }
   // K = K_f(X, X) + (sigma_n^2 + jitter) I, the matrix the GP factors (eq. 1.2).
-  Eigen::MatrixXd K = gp.kernel().Matrix(gp.inputs(), gp.inputs());
-  K.diagonal().array() += gp.kernel().NoiseVariance() + gp.jitter();
+  Eigen::MatrixXd K = gp.kernel().matrix(gp.inputs(), gp.inputs());
+  K.diagonal().array() += gp.kernel().noise_variance() + gp.jitter();
   gp::RobustCholesky factor;
   factor.Factor(K);
   Eigen::VectorXd alpha = gp.targets();
   factor.matrixL().triangularView<Eigen::Lower>().solveInPlace(alpha);
   factor.matrixL().triangularView<Eigen::Lower>().transpose().solveInPlace(alpha);
-  c.weights = gp.kernel().PriorVariance() * alpha;
+  c.weights = gp.kernel().prior_variance() * alpha;
   return c;
 }
 
@@ -148,8 +148,8 @@ void GpInformationModel::Factor(Component* c) const {
   const Eigen::Array4d inverse_l = c->kernel.hyperparameters().length_scales.array().inverse();
   c->scaled_subset = c->subset.array().rowwise() * inverse_l.transpose();
   if (c->subset.rows() == 0) return;
-  Eigen::MatrixXd K = c->kernel.Matrix(c->subset, c->subset);
-  K.diagonal().array() += c->kernel.NoiseVariance();
+  Eigen::MatrixXd K = c->kernel.matrix(c->subset, c->subset);
+  K.diagonal().array() += c->kernel.noise_variance();
   c->factor.Factor(K);
 }
 
@@ -200,13 +200,13 @@ double GpInformationModel::Utility(const SamplePoints& X_new, int num_uavs) cons
     const gp::Hyperparameters& h = c.kernel.hyperparameters();
     scaled_new_ = X_new.array().rowwise() * h.length_scales.array().inverse().transpose();
     // Sigma_new|S = K_f(X_new, X_new) - V^T V, V = L^-1 K_f(S, X_new) (eq. 1.5).
-    KernelMatrix(scaled_new_, scaled_new_, c.kernel.PriorVariance(), &sigma_);
+    KernelMatrix(scaled_new_, scaled_new_, c.kernel.prior_variance(), &sigma_);
     if (c.subset.rows() > 0) {
-      KernelMatrix(c.scaled_subset, scaled_new_, c.kernel.PriorVariance(), &V_);
+      KernelMatrix(c.scaled_subset, scaled_new_, c.kernel.prior_variance(), &V_);
       c.factor.matrixL().triangularView<Eigen::Lower>().solveInPlace(V_);
       sigma_.selfadjointView<Eigen::Lower>().rankUpdate(V_.transpose(), -1.0);
     }
-    const double v = gp::TOptimality(sigma_, h.sigma_n) / num_uavs;
+    const double v = gp::t_optimality(sigma_, h.sigma_n) / num_uavs;
     sum += c.normalizer.Utility(v);
   }
   return sum / static_cast<double>(components_.size());

@@ -14,7 +14,7 @@ namespace {
 
 using testing::kAlgebra;
 
-Eigen::MatrixXd RandomLowerFactor(int n, unsigned seed) {
+Eigen::MatrixXd random_lower_factor(int n, unsigned seed) {
   std::mt19937_64 rng(seed);
   std::normal_distribution<double> normal(0.0, 1.0);
   Eigen::MatrixXd A(n, n);
@@ -28,9 +28,9 @@ const int kSizes[] = {1, 2, 7, 31, 32, 33, 64, 65, 100, 257};
 
 TEST(CholeskyInverseTest, TriangularInverseEqualsDenseSolve) {
   for (const int n : kSizes) {
-    const Eigen::MatrixXd L = RandomLowerFactor(n, 10 + n);
+    const Eigen::MatrixXd L = random_lower_factor(n, 10 + n);
     Eigen::MatrixXd U = L;
-    InvertLowerTriangularInPlace(U);
+    invert_lower_triangular_in_place(U);
     const Eigen::MatrixXd expected =
         L.triangularView<Eigen::Lower>().solve(Eigen::MatrixXd::Identity(n, n));
     EXPECT_LT((U - expected).norm(), kAlgebra * expected.norm()) << "n = " << n;
@@ -39,11 +39,11 @@ TEST(CholeskyInverseTest, TriangularInverseEqualsDenseSolve) {
 
 TEST(CholeskyInverseTest, InverseEqualsDenseInverseOnTheLowerTriangle) {
   for (const int n : kSizes) {
-    const Eigen::MatrixXd L = RandomLowerFactor(n, 20 + n);
+    const Eigen::MatrixXd L = random_lower_factor(n, 20 + n);
     const Eigen::MatrixXd expected = (L * L.transpose()).inverse();
     Eigen::MatrixXd X = L;
     Eigen::MatrixXd workspace(n - n / 2, n / 2);
-    CholeskyInverseInPlace(X, workspace);
+    cholesky_inverse_in_place(X, workspace);
     const Eigen::MatrixXd lower = X.triangularView<Eigen::Lower>();
     const Eigen::MatrixXd expected_lower = expected.triangularView<Eigen::Lower>();
     EXPECT_LT((lower - expected_lower).norm(), kAlgebra * expected.norm()) << "n = " << n;
@@ -52,13 +52,13 @@ TEST(CholeskyInverseTest, InverseEqualsDenseInverseOnTheLowerTriangle) {
 
 TEST(CholeskyInverseTest, StrictlyUpperTriangleIsNeitherReadNorWritten) {
   const int n = 77;
-  const Eigen::MatrixXd L = RandomLowerFactor(n, 3);
+  const Eigen::MatrixXd L = random_lower_factor(n, 3);
   Eigen::MatrixXd clean = L;
   Eigen::MatrixXd dirty = L;
   dirty.triangularView<Eigen::StrictlyUpper>().setConstant(-123.0);
   Eigen::MatrixXd workspace(n, n);  // larger than needed is fine
-  CholeskyInverseInPlace(clean, workspace);
-  CholeskyInverseInPlace(dirty, workspace);
+  cholesky_inverse_in_place(clean, workspace);
+  cholesky_inverse_in_place(dirty, workspace);
   EXPECT_TRUE(
       (dirty.triangularView<Eigen::StrictlyUpper>().toDenseMatrix().array() == -123.0).count() ==
       n * (n - 1) / 2);
@@ -69,13 +69,13 @@ TEST(CholeskyInverseTest, StrictlyUpperTriangleIsNeitherReadNorWritten) {
 
 TEST(CholeskyInverseTest, WorksOnBlocksOfALargerMatrix) {
   const int n = 50;
-  const Eigen::MatrixXd L = RandomLowerFactor(n, 4);
+  const Eigen::MatrixXd L = random_lower_factor(n, 4);
   Eigen::MatrixXd big = Eigen::MatrixXd::Zero(n + 9, n + 5);
   big.block(6, 2, n, n) = L;
   Eigen::MatrixXd workspace(n - n / 2, n / 2);
-  CholeskyInverseInPlace(big.block(6, 2, n, n), workspace);
+  cholesky_inverse_in_place(big.block(6, 2, n, n), workspace);
   Eigen::MatrixXd X = L;
-  CholeskyInverseInPlace(X, workspace);
+  cholesky_inverse_in_place(X, workspace);
   const Eigen::MatrixXd in_block = big.block(6, 2, n, n).triangularView<Eigen::Lower>();
   const Eigen::MatrixXd alone = X.triangularView<Eigen::Lower>();
   EXPECT_EQ(in_block, alone);
@@ -86,14 +86,14 @@ TEST(CholeskyInverseTest, WorksOnBlocksOfALargerMatrix) {
 TEST(CholeskyInverseTest, RejectsBadSizes) {
   Eigen::MatrixXd rectangular(4, 3);
   Eigen::MatrixXd workspace(2, 2);
-  EXPECT_THROW(CholeskyInverseInPlace(rectangular, workspace), std::invalid_argument);
-  EXPECT_THROW(InvertLowerTriangularInPlace(rectangular), std::invalid_argument);
+  EXPECT_THROW(cholesky_inverse_in_place(rectangular, workspace), std::invalid_argument);
+  EXPECT_THROW(invert_lower_triangular_in_place(rectangular), std::invalid_argument);
   Eigen::MatrixXd L = Eigen::MatrixXd::Identity(9, 9);
   Eigen::MatrixXd small(4, 4);  // needs 5 x 4
-  EXPECT_THROW(CholeskyInverseInPlace(L, small), std::invalid_argument);
-  EXPECT_THROW(LowerTransposeTimesLowerInPlace(L, small), std::invalid_argument);
+  EXPECT_THROW(cholesky_inverse_in_place(L, small), std::invalid_argument);
+  EXPECT_THROW(lower_transpose_times_lower_in_place(L, small), std::invalid_argument);
   Eigen::MatrixXd enough(5, 4);
-  EXPECT_NO_THROW(CholeskyInverseInPlace(L, enough));
+  EXPECT_NO_THROW(cholesky_inverse_in_place(L, enough));
   EXPECT_TRUE(L.isIdentity(0.0));
 }
 

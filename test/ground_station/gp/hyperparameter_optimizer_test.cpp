@@ -13,11 +13,11 @@
 namespace skyobs::gp {
 namespace {
 
-using testing::FlightSamples;
+using testing::flight_samples;
 
 class HyperparameterOptimizerTest : public ::testing::Test {
  protected:
-  void SetUp() override { FlightSamples(90, 21, &X_, &y_); }
+  void SetUp() override { flight_samples(90, 21, &X_, &y_); }
   Inputs X_;
   Eigen::VectorXd y_;
 };
@@ -25,16 +25,16 @@ class HyperparameterOptimizerTest : public ::testing::Test {
 TEST_F(HyperparameterOptimizerTest, ImprovesLikelihoodAndStaysInBounds) {
   LogMarginalLikelihood lml(X_, y_);
   const Hyperparameters initial;  // l = 10, sigma_f = 1, sigma_n = 0.1
-  const double initial_value = lml.Evaluate(initial.ToLog());
+  const double initial_value = lml.Evaluate(initial.to_log());
   OptimizerOptions options;
   options.restarts = 3;
-  const OptimizerSummary s = HyperparameterOptimizer(options).Optimize(lml, initial);
-  ASSERT_TRUE(s.IsSolutionUsable()) << s.BriefReport();
-  EXPECT_EQ(s.status, OptimizerStatus::kConverged) << s.BriefReport();
+  const OptimizerSummary s = HyperparameterOptimizer(options).optimize(lml, initial);
+  ASSERT_TRUE(s.is_solution_usable()) << s.brief_report();
+  EXPECT_EQ(s.status, OptimizerStatus::kConverged) << s.brief_report();
   EXPECT_GT(s.log_marginal_likelihood, initial_value + 1.0);
   EXPECT_EQ(s.runs.size(), 4u);
   EXPECT_EQ(s.evaluations, lml.evaluations() - 1);
-  const LogHyperparameters theta = s.hyperparameters.ToLog();
+  const LogHyperparameters theta = s.hyperparameters.to_log();
   EXPECT_TRUE((theta.array() >= options.bounds.log_lower.array() - 1e-12).all());
   EXPECT_TRUE((theta.array() <= options.bounds.log_upper.array() + 1e-12).all());
   // The reported value is the likelihood at the reported point.
@@ -50,18 +50,18 @@ TEST_F(HyperparameterOptimizerTest, SameSeedSameBitsAndMoreRestartsNeverWorse) {
   options.restarts = 4;
   options.seed = 77;
   LogMarginalLikelihood lml(X_, y_);
-  const OptimizerSummary a = HyperparameterOptimizer(options).Optimize(lml, Hyperparameters{});
-  const OptimizerSummary b = HyperparameterOptimizer(options).Optimize(lml, Hyperparameters{});
-  EXPECT_EQ(a.hyperparameters.ToLog(), b.hyperparameters.ToLog());
+  const OptimizerSummary a = HyperparameterOptimizer(options).optimize(lml, Hyperparameters{});
+  const OptimizerSummary b = HyperparameterOptimizer(options).optimize(lml, Hyperparameters{});
+  EXPECT_EQ(a.hyperparameters.to_log(), b.hyperparameters.to_log());
   EXPECT_EQ(a.log_marginal_likelihood, b.log_marginal_likelihood);
   EXPECT_EQ(a.evaluations, b.evaluations);
   // Restart points are a prefix of the same seeded sequence.
   options.restarts = 1;
-  const OptimizerSummary fewer = HyperparameterOptimizer(options).Optimize(lml, Hyperparameters{});
+  const OptimizerSummary fewer = HyperparameterOptimizer(options).optimize(lml, Hyperparameters{});
   EXPECT_EQ(fewer.runs[1].start, a.runs[1].start);
   EXPECT_GE(a.log_marginal_likelihood, fewer.log_marginal_likelihood);
   options.seed = 78;
-  const OptimizerSummary other = HyperparameterOptimizer(options).Optimize(lml, Hyperparameters{});
+  const OptimizerSummary other = HyperparameterOptimizer(options).optimize(lml, Hyperparameters{});
   EXPECT_NE(other.runs[1].start, a.runs[1].start);
 }
 
@@ -72,10 +72,10 @@ TEST_F(HyperparameterOptimizerTest, RestartStrategiesPlaceTheirStarts) {
   LogMarginalLikelihood lml(X_, y_);
   options.restart_strategy = RestartStrategy::kBasinHopping;
   options.basin_hopping_step = 0.5;
-  const OptimizerSummary basin = HyperparameterOptimizer(options).Optimize(lml, Hyperparameters{});
+  const OptimizerSummary basin = HyperparameterOptimizer(options).optimize(lml, Hyperparameters{});
   options.restart_strategy = RestartStrategy::kUniform;
   const OptimizerSummary uniform =
-      HyperparameterOptimizer(options).Optimize(lml, Hyperparameters{});
+      HyperparameterOptimizer(options).optimize(lml, Hyperparameters{});
   // Basin hopping: within one step of the best optimum found before the restart.
   for (int run = 1; run <= options.restarts; ++run) {
     int best = 0;
@@ -106,11 +106,11 @@ TEST_F(HyperparameterOptimizerTest, ReportsNoConvergenceWhenOutOfEvaluations) {
   options.restarts = 0;
   options.max_evaluations_per_run = 2;
   LogMarginalLikelihood lml(X_, y_);
-  const OptimizerSummary s = HyperparameterOptimizer(options).Optimize(lml, Hyperparameters{});
+  const OptimizerSummary s = HyperparameterOptimizer(options).optimize(lml, Hyperparameters{});
   EXPECT_EQ(s.status, OptimizerStatus::kNoConvergence);
-  EXPECT_TRUE(s.IsSolutionUsable());
+  EXPECT_TRUE(s.is_solution_usable());
   EXPECT_NE(s.message.find("MAXEVAL_REACHED"), std::string::npos) << s.message;
-  EXPECT_NE(s.BriefReport().find("NO_CONVERGENCE"), std::string::npos);
+  EXPECT_NE(s.brief_report().find("NO_CONVERGENCE"), std::string::npos);
 }
 
 TEST_F(HyperparameterOptimizerTest, StopsWhereTheProjectedGradientVanishes) {
@@ -118,13 +118,13 @@ TEST_F(HyperparameterOptimizerTest, StopsWhereTheProjectedGradientVanishes) {
   options.restarts = 0;
   options.projected_gradient_tolerance = 1e6;  // any point is stationary enough
   LogMarginalLikelihood lml(X_, y_);
-  const OptimizerSummary s = HyperparameterOptimizer(options).Optimize(lml, Hyperparameters{});
-  EXPECT_EQ(s.status, OptimizerStatus::kConverged) << s.BriefReport();
+  const OptimizerSummary s = HyperparameterOptimizer(options).optimize(lml, Hyperparameters{});
+  EXPECT_EQ(s.status, OptimizerStatus::kConverged) << s.brief_report();
   EXPECT_EQ(s.evaluations, 1);
   EXPECT_EQ(s.runs[0].nlopt_message, "GTOL_REACHED");
   // Without the test, the same run goes on to a tolerance on -L or on theta.
   options.projected_gradient_tolerance = 0.0;
-  const OptimizerSummary full = HyperparameterOptimizer(options).Optimize(lml, Hyperparameters{});
+  const OptimizerSummary full = HyperparameterOptimizer(options).optimize(lml, Hyperparameters{});
   EXPECT_GT(full.evaluations, 5);
   EXPECT_NE(full.runs[0].nlopt_message, "GTOL_REACHED");
 }
@@ -135,17 +135,17 @@ TEST_F(HyperparameterOptimizerTest, WarmStartOutsideBoundsIsClamped) {
   Hyperparameters initial;
   initial.length_scales << 1000.0, 0.01, 10.0, 10.0;
   LogMarginalLikelihood lml(X_, y_);
-  const OptimizerSummary s = HyperparameterOptimizer(options).Optimize(lml, initial);
+  const OptimizerSummary s = HyperparameterOptimizer(options).optimize(lml, initial);
   EXPECT_EQ(s.runs[0].start[0], 5.0);
   EXPECT_EQ(s.runs[0].start[1], 0.0);
-  EXPECT_TRUE(s.IsSolutionUsable());
+  EXPECT_TRUE(s.is_solution_usable());
 }
 
 // The online preset on the mapper's situation: the warm start is the optimum without the
 // last 10 s of samples (3 UAVs at 1 Hz). It must land within 0.01 of the tight fit from
 // the same start, in fewer evaluations.
 TEST(HyperparameterOptimizerOnlineTest, WarmStartRunStaysWithinHundredthOfTightFit) {
-  const OptimizerOptions online = OptimizerOptions::Online();
+  const OptimizerOptions online = OptimizerOptions::online();
   EXPECT_EQ(online.restarts, 1);
   EXPECT_GT(online.absolute_function_tolerance, 0.0);
   int online_evaluations = 0;
@@ -153,22 +153,22 @@ TEST(HyperparameterOptimizerOnlineTest, WarmStartRunStaysWithinHundredthOfTightF
   for (const unsigned seed : {31u, 32u, 33u}) {
     Inputs X;
     Eigen::VectorXd y;
-    FlightSamples(180, seed, &X, &y, 0.25);
+    flight_samples(180, seed, &X, &y, 0.25);
     const int previous_n = 180 - 30;
     OptimizerOptions offline;
     offline.restarts = 4;
     LogMarginalLikelihood previous(X.topRows(previous_n), y.head(previous_n));
     const Hyperparameters warm =
-        HyperparameterOptimizer(offline).Optimize(previous, Hyperparameters{}).hyperparameters;
+        HyperparameterOptimizer(offline).optimize(previous, Hyperparameters{}).hyperparameters;
 
     OptimizerOptions tight;
     tight.restarts = 0;
     OptimizerOptions fast = online;
     fast.restarts = 0;
     LogMarginalLikelihood lml(X, y);
-    const OptimizerSummary t = HyperparameterOptimizer(tight).Optimize(lml, warm);
-    const OptimizerSummary f = HyperparameterOptimizer(fast).Optimize(lml, warm);
-    ASSERT_EQ(f.status, OptimizerStatus::kConverged) << f.BriefReport();
+    const OptimizerSummary t = HyperparameterOptimizer(tight).optimize(lml, warm);
+    const OptimizerSummary f = HyperparameterOptimizer(fast).optimize(lml, warm);
+    ASSERT_EQ(f.status, OptimizerStatus::kConverged) << f.brief_report();
     EXPECT_LE(f.log_marginal_likelihood, t.log_marginal_likelihood + 1e-6) << "seed " << seed;
     EXPECT_GT(f.log_marginal_likelihood, t.log_marginal_likelihood - 0.01) << "seed " << seed;
     online_evaluations += f.evaluations;
@@ -180,7 +180,7 @@ TEST(HyperparameterOptimizerOnlineTest, WarmStartRunStaysWithinHundredthOfTightF
 TEST(HyperparameterOptimizerOnlineTest, AbsoluteFunctionToleranceStopsARun) {
   Inputs X;
   Eigen::VectorXd y;
-  FlightSamples(90, 21, &X, &y);
+  flight_samples(90, 21, &X, &y);
   OptimizerOptions options;
   options.restarts = 0;
   options.projected_gradient_tolerance = 0.0;
@@ -188,8 +188,8 @@ TEST(HyperparameterOptimizerOnlineTest, AbsoluteFunctionToleranceStopsARun) {
   options.relative_parameter_tolerance = 0.0;
   options.absolute_function_tolerance = 1e-3;
   LogMarginalLikelihood lml(X, y);
-  const OptimizerSummary s = HyperparameterOptimizer(options).Optimize(lml, Hyperparameters{});
-  EXPECT_EQ(s.runs[0].nlopt_message, "FTOL_REACHED") << s.BriefReport();
+  const OptimizerSummary s = HyperparameterOptimizer(options).optimize(lml, Hyperparameters{});
+  EXPECT_EQ(s.runs[0].nlopt_message, "FTOL_REACHED") << s.brief_report();
   EXPECT_LT(s.evaluations, options.max_evaluations_per_run);
 }
 
@@ -201,7 +201,7 @@ TEST(HyperparameterOptimizerOnlineTest, AbsoluteFunctionToleranceStopsARun) {
 TEST(HyperparameterOptimizerScreeningTest, ScreenedRestartsEscapeAPlateauLikeFullRestarts) {
   Inputs X;
   Eigen::VectorXd y;
-  FlightSamples(240, 41, &X, &y, 0.25);
+  flight_samples(240, 41, &X, &y, 0.25);
   Hyperparameters plateau;
   plateau.length_scales = Input::Constant(1.0);
   plateau.sigma_f = 1.0;
@@ -215,9 +215,9 @@ TEST(HyperparameterOptimizerScreeningTest, ScreenedRestartsEscapeAPlateauLikeFul
     screened.restart_subsample_stride = 2;
     screened.restart_subsample_min_samples = 200;
     LogMarginalLikelihood lml(X, y);
-    const OptimizerSummary f = HyperparameterOptimizer(full).Optimize(lml, plateau);
-    const OptimizerSummary s = HyperparameterOptimizer(screened).Optimize(lml, plateau);
-    ASSERT_TRUE(s.IsSolutionUsable()) << s.BriefReport();
+    const OptimizerSummary f = HyperparameterOptimizer(full).optimize(lml, plateau);
+    const OptimizerSummary s = HyperparameterOptimizer(screened).optimize(lml, plateau);
+    ASSERT_TRUE(s.is_solution_usable()) << s.brief_report();
     EXPECT_EQ(f.subsample_evaluations, 0);
     EXPECT_GT(s.subsample_evaluations, 0);
     // The warm-start run is the same in both and stays on the plateau.
@@ -228,7 +228,7 @@ TEST(HyperparameterOptimizerScreeningTest, ScreenedRestartsEscapeAPlateauLikeFul
     EXPECT_NE(s.best_run, 0) << "seed " << seed;
     EXPECT_LT(s.evaluations, f.evaluations) << "seed " << seed;
     // The reported value is the likelihood at the reported point, on all the samples.
-    EXPECT_NEAR(lml.Evaluate(s.hyperparameters.ToLog()), s.log_marginal_likelihood, 1e-9);
+    EXPECT_NEAR(lml.Evaluate(s.hyperparameters.to_log()), s.log_marginal_likelihood, 1e-9);
     for (const LocalRun& r : s.runs) {
       const bool screened_out = r.nlopt_message.rfind("SCREENED_OUT", 0) == 0;
       if (screened_out) {
@@ -246,26 +246,26 @@ TEST(HyperparameterOptimizerScreeningTest, ScreenedRestartsEscapeAPlateauLikeFul
 TEST(HyperparameterOptimizerScreeningTest, RestartInTheSameBasinIsScreenedOut) {
   Inputs X;
   Eigen::VectorXd y;
-  FlightSamples(240, 42, &X, &y, 0.25);
+  flight_samples(240, 42, &X, &y, 0.25);
   LogMarginalLikelihood previous(X.topRows(210), y.head(210));
   OptimizerOptions offline;
   offline.restarts = 4;
   const Hyperparameters warm =
-      HyperparameterOptimizer(offline).Optimize(previous, Hyperparameters{}).hyperparameters;
-  OptimizerOptions online = OptimizerOptions::Online();
+      HyperparameterOptimizer(offline).optimize(previous, Hyperparameters{}).hyperparameters;
+  OptimizerOptions online = OptimizerOptions::online();
   online.restart_subsample_min_samples = 200;
   OptimizerOptions warm_only = online;
   warm_only.restarts = 0;
   LogMarginalLikelihood lml(X, y);
-  const OptimizerSummary a = HyperparameterOptimizer(online).Optimize(lml, warm);
-  const OptimizerSummary b = HyperparameterOptimizer(online).Optimize(lml, warm);
-  const OptimizerSummary w = HyperparameterOptimizer(warm_only).Optimize(lml, warm);
+  const OptimizerSummary a = HyperparameterOptimizer(online).optimize(lml, warm);
+  const OptimizerSummary b = HyperparameterOptimizer(online).optimize(lml, warm);
+  const OptimizerSummary w = HyperparameterOptimizer(warm_only).optimize(lml, warm);
   ASSERT_EQ(a.runs.size(), 2u);
   EXPECT_EQ(a.runs[1].nlopt_message.rfind("SCREENED_OUT", 0), 0u) << a.runs[1].nlopt_message;
   EXPECT_EQ(a.evaluations, w.evaluations);
   EXPECT_GT(a.subsample_evaluations, 0);
-  EXPECT_EQ(a.hyperparameters.ToLog(), w.hyperparameters.ToLog());
-  EXPECT_EQ(a.hyperparameters.ToLog(), b.hyperparameters.ToLog());
+  EXPECT_EQ(a.hyperparameters.to_log(), w.hyperparameters.to_log());
+  EXPECT_EQ(a.hyperparameters.to_log(), b.hyperparameters.to_log());
   EXPECT_EQ(a.subsample_evaluations, b.subsample_evaluations);
   EXPECT_EQ(a.runs[1].end, b.runs[1].end);
 }
@@ -274,12 +274,12 @@ TEST(HyperparameterOptimizerScreeningTest, RestartInTheSameBasinIsScreenedOut) {
 TEST(HyperparameterOptimizerScreeningTest, SmallSetsRestartOnAllSamples) {
   Inputs X;
   Eigen::VectorXd y;
-  FlightSamples(90, 21, &X, &y);
-  OptimizerOptions options = OptimizerOptions::Online();
+  flight_samples(90, 21, &X, &y);
+  OptimizerOptions options = OptimizerOptions::online();
   ASSERT_GT(options.restart_subsample_stride, 1);
   ASSERT_GT(options.restart_subsample_min_samples, 90);
   LogMarginalLikelihood lml(X, y);
-  const OptimizerSummary s = HyperparameterOptimizer(options).Optimize(lml, Hyperparameters{});
+  const OptimizerSummary s = HyperparameterOptimizer(options).optimize(lml, Hyperparameters{});
   EXPECT_EQ(s.subsample_evaluations, 0);
   EXPECT_GT(s.runs[1].evaluations, 0);
 }

@@ -14,14 +14,14 @@ TEST(HyperparametersTest, LogRoundTrip) {
   h.length_scales << 1.0, 2.0, 148.0, 7.5;
   h.sigma_f = 0.3;
   h.sigma_n = 1e-4;
-  const LogHyperparameters v = h.ToLog();
+  const LogHyperparameters v = h.to_log();
   EXPECT_NEAR(v[2], std::log(148.0), 1e-15);
   EXPECT_NEAR(v[4], std::log(0.3), 1e-15);
-  const Hyperparameters back = Hyperparameters::FromLog(v);
+  const Hyperparameters back = Hyperparameters::from_log(v);
   EXPECT_NEAR(back.length_scales[3], 7.5, 1e-14);
   EXPECT_NEAR(back.sigma_n, 1e-4, 1e-19);
   h.sigma_f = 0.0;
-  EXPECT_THROW(h.ToLog(), std::invalid_argument);
+  EXPECT_THROW(h.to_log(), std::invalid_argument);
 }
 
 TEST(HyperparameterBoundsTest, ThesisBoundsAndClamp) {

@@ -20,10 +20,10 @@ TEST(InformationMetricsTest, TAndDOptimalityEqualDenseFormulas) {
   A << 2.0, 0.5, 0.1, 0.5, 1.0, 0.2, 0.1, 0.2, 0.7;
   const double sigma_n = 0.3;
   const Eigen::MatrixXd M = A + sigma_n * sigma_n * Eigen::MatrixXd::Identity(3, 3);
-  EXPECT_NEAR(TOptimality(A, sigma_n), M.inverse().trace(), kAlgebra);
-  EXPECT_NEAR(DOptimality(A, sigma_n), -std::log(M.determinant()), kAlgebra);
-  EXPECT_THROW(TOptimality(A, 0.0), std::invalid_argument);
-  EXPECT_THROW(DOptimality(Eigen::MatrixXd::Zero(2, 3), 0.1), std::invalid_argument);
+  EXPECT_NEAR(t_optimality(A, sigma_n), M.inverse().trace(), kAlgebra);
+  EXPECT_NEAR(d_optimality(A, sigma_n), -std::log(M.determinant()), kAlgebra);
+  EXPECT_THROW(t_optimality(A, 0.0), std::invalid_argument);
+  EXPECT_THROW(d_optimality(Eigen::MatrixXd::Zero(2, 3), 0.1), std::invalid_argument);
 }
 
 TEST(InformationMetricsTest, SampledPlacesAreLessInformative) {
@@ -39,15 +39,15 @@ TEST(InformationMetricsTest, SampledPlacesAreLessInformative) {
     revisit.row(k) << 15.0 * k, 0.0, 800.0, 20.0 + k;
     fresh.row(k) << 15.0 * k, 500.0, 800.0, 20.0 + k;
   }
-  // Smaller v is more informative (see TOptimality).
-  EXPECT_LT(TOptimality(gp.ConditionalCovariance(fresh), h.sigma_n),
-            TOptimality(gp.ConditionalCovariance(revisit), h.sigma_n));
-  EXPECT_LT(DOptimality(gp.ConditionalCovariance(fresh), h.sigma_n),
-            DOptimality(gp.ConditionalCovariance(revisit), h.sigma_n));
+  // Smaller v is more informative (see t_optimality).
+  EXPECT_LT(t_optimality(gp.conditional_covariance(fresh), h.sigma_n),
+            t_optimality(gp.conditional_covariance(revisit), h.sigma_n));
+  EXPECT_LT(d_optimality(gp.conditional_covariance(fresh), h.sigma_n),
+            d_optimality(gp.conditional_covariance(revisit), h.sigma_n));
   // An empty model: m independent points give m / (sigma_f^2 + sigma_n^2).
   Inputs far(3, kInputDim);
   far << 0, 0, 0, 0, 1e4, 0, 0, 0, 0, 1e4, 0, 0;
-  EXPECT_NEAR(TOptimality(GaussianProcess(h).ConditionalCovariance(far), h.sigma_n),
+  EXPECT_NEAR(t_optimality(GaussianProcess(h).conditional_covariance(far), h.sigma_n),
               3.0 / (1.0 + 0.0625), kAlgebra);
 }
 

@@ -18,7 +18,7 @@ InformationNormalizer::Options Mako() {
   return o;
 }
 
-Hyperparameters WithLengthScales(double lx, double ly, double lz, double lt) {
+Hyperparameters with_length_scales(double lx, double ly, double lz, double lt) {
   Hyperparameters h;
   h.length_scales << lx, ly, lz, lt;
   h.sigma_f = 1.0;
@@ -27,7 +27,7 @@ Hyperparameters WithLengthScales(double lx, double ly, double lz, double lt) {
 }
 
 TEST(InformationNormalizerTest, AnchorsMapToOneAndOneHalf) {
-  const InformationNormalizer n(WithLengthScales(30, 80, 50, 60), Mako());
+  const InformationNormalizer n(with_length_scales(30, 80, 50, 60), Mako());
   EXPECT_DOUBLE_EQ(n.Utility(n.v_best()), 1.0);
   EXPECT_DOUBLE_EQ(n.Utility(n.v_passable()), 0.5);
   // The best trajectory decorrelates its samples fastest: the smaller v_T.
@@ -41,36 +41,36 @@ TEST(InformationNormalizerTest, AnchorsMapToOneAndOneHalf) {
 }
 
 TEST(InformationNormalizerTest, ShortestVerticalMeansMaximumClimb) {
-  const InformationNormalizer n(WithLengthScales(80, 30, 5, 60), Mako());
+  const InformationNormalizer n(with_length_scales(80, 30, 5, 60), Mako());
   EXPECT_NEAR(n.v_best_W().z(), 2.0, 1e-15);
   EXPECT_EQ(n.v_best_W().x(), 0.0);
   EXPECT_NEAR(n.v_best_W().norm(), 15.0, 1e-12);  // horizontal along l_y, the shorter
   EXPECT_EQ(n.v_passable_W(), Eigen::Vector3d(15, 0, 0));
-  const InformationNormalizer longest_z(WithLengthScales(30, 40, 140, 60), Mako());
+  const InformationNormalizer longest_z(with_length_scales(30, 40, 140, 60), Mako());
   EXPECT_NEAR(longest_z.v_passable_W().z(), 2.0, 1e-15);
   EXPECT_GT(longest_z.v_passable_W().y(), 14.0);
 }
 
 TEST(InformationNormalizerTest, UtilityOfTrajectoriesOnAModel) {
-  const Hyperparameters h = WithLengthScales(30, 80, 50, 60);
+  const Hyperparameters h = with_length_scales(30, 80, 50, 60);
   const InformationNormalizer n(h, Mako());
   GaussianProcess gp(h);
   // The empty model, along the best direction: utility 1.
   Inputs best(20, kInputDim);
   for (int k = 0; k < 20; ++k) best.row(k) << 15.0 * k, 0.0, 0.0, k;
-  EXPECT_NEAR(n.Utility(TOptimality(gp.ConditionalCovariance(best), h.sigma_n)), 1.0, 1e-12);
+  EXPECT_NEAR(n.Utility(t_optimality(gp.conditional_covariance(best), h.sigma_n)), 1.0, 1e-12);
   // Once those places are sampled, flying them again is worth less, and less again after a
   // second pass.
   for (int k = 0; k < 20; ++k) gp.AddSample(best.row(k).transpose(), 0.0);
-  const double once = n.Utility(TOptimality(gp.ConditionalCovariance(best), h.sigma_n));
+  const double once = n.Utility(t_optimality(gp.conditional_covariance(best), h.sigma_n));
   for (int k = 0; k < 20; ++k) gp.AddSample(best.row(k).transpose(), 0.0);
-  const double twice = n.Utility(TOptimality(gp.ConditionalCovariance(best), h.sigma_n));
+  const double twice = n.Utility(t_optimality(gp.conditional_covariance(best), h.sigma_n));
   EXPECT_LT(once, 0.9);
   EXPECT_LT(twice, once - 0.05);
 }
 
 TEST(InformationNormalizerTest, IsotropicLengthScalesStayDefined) {
-  const InformationNormalizer n(WithLengthScales(40, 40, 40, 60), Mako());
+  const InformationNormalizer n(with_length_scales(40, 40, 40, 60), Mako());
   EXPECT_LT(n.v_best(), n.v_passable());
   EXPECT_EQ(n.v_passable_W(), Eigen::Vector3d::Zero());  // stationary anchor
   EXPECT_DOUBLE_EQ(n.Utility(n.v_best()), 1.0);
@@ -79,9 +79,9 @@ TEST(InformationNormalizerTest, IsotropicLengthScalesStayDefined) {
 
 TEST(InformationNormalizerTest, RejectsBadOptions) {
   InformationNormalizer::Options o;  // max_climb_rate unset
-  EXPECT_THROW(InformationNormalizer(WithLengthScales(1, 2, 3, 4), o), std::invalid_argument);
+  EXPECT_THROW(InformationNormalizer(with_length_scales(1, 2, 3, 4), o), std::invalid_argument);
   o.max_climb_rate = 20.0;  // above the airspeed
-  EXPECT_THROW(InformationNormalizer(WithLengthScales(1, 2, 3, 4), o), std::invalid_argument);
+  EXPECT_THROW(InformationNormalizer(with_length_scales(1, 2, 3, 4), o), std::invalid_argument);
 }
 
 }  // namespace

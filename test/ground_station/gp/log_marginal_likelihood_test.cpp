@@ -12,14 +12,14 @@
 namespace skyobs::gp {
 namespace {
 
-using testing::FlightSamples;
+using testing::flight_samples;
 using testing::kAlgebra;
 using testing::kNumeric;
 
 // Eq. 1.4 the long way: dense K, an LU solve and an LU determinant.
-double DenseLogMarginalLikelihood(const Inputs& X, const Eigen::VectorXd& y,
-                                  const Hyperparameters& h) {
-  Eigen::MatrixXd K = SeArdKernel(h).Matrix(X, X);
+double dense_log_marginal_likelihood(const Inputs& X, const Eigen::VectorXd& y,
+                                     const Hyperparameters& h) {
+  Eigen::MatrixXd K = SeArdKernel(h).matrix(X, X);
   K.diagonal().array() += h.sigma_n * h.sigma_n;
   const Eigen::FullPivLU<Eigen::MatrixXd> lu(K);
   const double n = static_cast<double>(y.size());
@@ -27,26 +27,27 @@ double DenseLogMarginalLikelihood(const Inputs& X, const Eigen::VectorXd& y,
          0.5 * n * std::log(2.0 * M_PI);
 }
 
-LogHyperparameters Theta(double lx, double ly, double lz, double lt, double sf, double sn) {
+LogHyperparameters theta(double lx, double ly, double lz, double lt, double sf, double sn) {
   Hyperparameters h;
   h.length_scales << lx, ly, lz, lt;
   h.sigma_f = sf;
   h.sigma_n = sn;
-  return h.ToLog();
+  return h.to_log();
 }
 
 TEST(LogMarginalLikelihoodTest, EqualsDenseComputation) {
   Inputs X;
   Eigen::VectorXd y;
-  FlightSamples(40, 11, &X, &y);
+  flight_samples(40, 11, &X, &y);
   LogMarginalLikelihood lml(X, y);
-  for (const LogHyperparameters& theta :
-       {Theta(30, 40, 20, 15, 1.5, 0.3), Theta(5, 80, 3, 100, 0.7, 0.05),
-        Theta(120, 120, 120, 2, 3.0, 1.0)}) {
-    const double expected = DenseLogMarginalLikelihood(X, y, Hyperparameters::FromLog(theta));
+  for (const LogHyperparameters& log_theta :
+       {theta(30, 40, 20, 15, 1.5, 0.3), theta(5, 80, 3, 100, 0.7, 0.05),
+        theta(120, 120, 120, 2, 3.0, 1.0)}) {
+    const double expected =
+        dense_log_marginal_likelihood(X, y, Hyperparameters::from_log(log_theta));
     LogHyperparameters g;
-    EXPECT_NEAR(lml.Evaluate(theta, &g), expected, kAlgebra * std::abs(expected));
-    EXPECT_NEAR(lml.Evaluate(theta), expected, kAlgebra * std::abs(expected));
+    EXPECT_NEAR(lml.Evaluate(log_theta, &g), expected, kAlgebra * std::abs(expected));
+    EXPECT_NEAR(lml.Evaluate(log_theta), expected, kAlgebra * std::abs(expected));
     EXPECT_EQ(lml.last_jitter(), 0.0);
   }
   EXPECT_EQ(lml.evaluations(), 6);
@@ -56,22 +57,22 @@ TEST(LogMarginalLikelihoodTest, GradientMatchesCentralDifferences) {
   Inputs X;
   Eigen::VectorXd y;
   // 150 samples: several levels of the recursive inverse (base blocks of 32).
-  FlightSamples(150, 12, &X, &y);
+  flight_samples(150, 12, &X, &y);
   LogMarginalLikelihood lml(X, y);
-  for (const LogHyperparameters& theta :
-       {Theta(30, 40, 20, 15, 1.5, 0.3), Theta(5, 80, 3, 100, 0.7, 0.05),
-        Theta(1.5, 2.0, 140, 40, 0.2, 0.4)}) {
+  for (const LogHyperparameters& log_theta :
+       {theta(30, 40, 20, 15, 1.5, 0.3), theta(5, 80, 3, 100, 0.7, 0.05),
+        theta(1.5, 2.0, 140, 40, 0.2, 0.4)}) {
     LogHyperparameters g;
-    lml.Evaluate(theta, &g);
+    lml.Evaluate(log_theta, &g);
     for (int i = 0; i < kNumHyperparameters; ++i) {
       constexpr double kStep = 1e-5;
-      LogHyperparameters plus = theta;
-      LogHyperparameters minus = theta;
+      LogHyperparameters plus = log_theta;
+      LogHyperparameters minus = log_theta;
       plus[i] += kStep;
       minus[i] -= kStep;
       const double numeric = (lml.Evaluate(plus) - lml.Evaluate(minus)) / (2.0 * kStep);
       EXPECT_NEAR(g[i], numeric, kNumeric * std::max(1.0, std::abs(numeric)))
-          << "component " << i << " at theta = " << theta.transpose();
+          << "component " << i << " at theta = " << log_theta.transpose();
     }
   }
 }
@@ -89,9 +90,9 @@ TEST(LogMarginalLikelihoodTest, DuplicateAndCollinearInputsGiveFiniteValues) {
   }
   LogMarginalLikelihood lml(X, y);
   for (const double sigma_n : {std::exp(-10.0), 1e-9}) {
-    const LogHyperparameters theta = Theta(148, 148, 148, 148, 2.0, sigma_n);
+    const LogHyperparameters log_theta = theta(148, 148, 148, 148, 2.0, sigma_n);
     LogHyperparameters g;
-    const double value = lml.Evaluate(theta, &g);
+    const double value = lml.Evaluate(log_theta, &g);
     EXPECT_TRUE(std::isfinite(value)) << sigma_n;
     EXPECT_TRUE(g.allFinite()) << sigma_n;
   }
@@ -101,9 +102,9 @@ TEST(LogMarginalLikelihoodTest, DuplicateAndCollinearInputsGiveFiniteValues) {
 TEST(LogMarginalLikelihoodTest, SubsampleIsTheLikelihoodOfEveryKthSample) {
   Inputs X;
   Eigen::VectorXd y;
-  FlightSamples(10, 5, &X, &y);
+  flight_samples(10, 5, &X, &y);
   const LogMarginalLikelihood full(X, y);
-  LogMarginalLikelihood every_third = full.Subsample(3);  // samples 0, 3, 6, 9
+  LogMarginalLikelihood every_third = full.subsample(3);  // samples 0, 3, 6, 9
   ASSERT_EQ(every_third.num_samples(), 4);
   Inputs Xs(4, kInputDim);
   Eigen::VectorXd ys(4);
@@ -112,20 +113,20 @@ TEST(LogMarginalLikelihoodTest, SubsampleIsTheLikelihoodOfEveryKthSample) {
     ys[i] = y[3 * i];
   }
   LogMarginalLikelihood direct(Xs, ys);
-  const LogHyperparameters theta = Theta(20.0, 30.0, 15.0, 40.0, 1.2, 0.3);
+  const LogHyperparameters log_theta = theta(20.0, 30.0, 15.0, 40.0, 1.2, 0.3);
   LogHyperparameters g_sub;
   LogHyperparameters g_direct;
-  EXPECT_EQ(every_third.Evaluate(theta, &g_sub), direct.Evaluate(theta, &g_direct));
+  EXPECT_EQ(every_third.Evaluate(log_theta, &g_sub), direct.Evaluate(log_theta, &g_direct));
   EXPECT_EQ(g_sub, g_direct);
-  EXPECT_EQ(full.Subsample(1).num_samples(), 10);
-  EXPECT_EQ(full.Subsample(20).num_samples(), 1);
-  EXPECT_THROW(full.Subsample(0), std::invalid_argument);
+  EXPECT_EQ(full.subsample(1).num_samples(), 10);
+  EXPECT_EQ(full.subsample(20).num_samples(), 1);
+  EXPECT_THROW(full.subsample(0), std::invalid_argument);
 }
 
 TEST(LogMarginalLikelihoodTest, EmptyTrainingSet) {
   LogMarginalLikelihood lml(Inputs(0, kInputDim), Eigen::VectorXd(0));
   LogHyperparameters g = LogHyperparameters::Ones();
-  EXPECT_EQ(lml.Evaluate(Theta(10, 10, 10, 10, 1, 0.1), &g), 0.0);
+  EXPECT_EQ(lml.Evaluate(theta(10, 10, 10, 10, 1, 0.1), &g), 0.0);
   EXPECT_TRUE(g.isZero(0.0));
 }
 

@@ -15,7 +15,7 @@ namespace {
 
 using testing::kAlgebra;
 
-Eigen::MatrixXd RandomSpd(int n, unsigned seed) {
+Eigen::MatrixXd random_spd(int n, unsigned seed) {
   std::mt19937_64 rng(seed);
   std::normal_distribution<double> normal(0.0, 1.0);
   Eigen::MatrixXd A(n, n);
@@ -24,13 +24,13 @@ Eigen::MatrixXd RandomSpd(int n, unsigned seed) {
 }
 
 TEST(RobustCholeskyTest, FactorsPositiveDefiniteWithoutJitter) {
-  const Eigen::MatrixXd A = RandomSpd(30, 1);
+  const Eigen::MatrixXd A = random_spd(30, 1);
   RobustCholesky c;
   EXPECT_EQ(c.Factor(A), 0.0);
   const Eigen::MatrixXd& L = c.matrixL();
   EXPECT_LT((L * L.transpose() - A).norm(), kAlgebra * A.norm());
   EXPECT_TRUE(L.triangularView<Eigen::StrictlyUpper>().toDenseMatrix().isZero(0.0));
-  EXPECT_NEAR(c.LogDeterminant(), std::log(A.determinant()), kAlgebra * 100);
+  EXPECT_NEAR(c.log_determinant(), std::log(A.determinant()), kAlgebra * 100);
 }
 
 TEST(RobustCholeskyTest, SingularMatrixGetsReportedJitterAndStaysFinite) {
@@ -45,7 +45,7 @@ TEST(RobustCholeskyTest, SingularMatrixGetsReportedJitterAndStaysFinite) {
   Eigen::MatrixXd expected = A;
   expected.diagonal().array() += jitter;
   EXPECT_LT((L * L.transpose() - expected).norm(), 1e-6 * A.norm());
-  EXPECT_TRUE(c.Solve(Eigen::VectorXd::Ones(20)).allFinite());
+  EXPECT_TRUE(c.solve(Eigen::VectorXd::Ones(20)).allFinite());
 }
 
 TEST(RobustCholeskyTest, IndefiniteMatrixThrows) {
@@ -67,7 +67,7 @@ TEST(RobustCholeskyTest, NonFiniteInputThrows) {
 // unblocked (small) and the blocked (large) paths of Eigen's LLT.
 TEST(RobustCholeskyTest, EveryNonFiniteEntryThrows) {
   for (const int n : {5, 200}) {
-    const Eigen::MatrixXd good = RandomSpd(n, 7);
+    const Eigen::MatrixXd good = random_spd(n, 7);
     const double inf = std::numeric_limits<double>::infinity();
     struct Bad {
       int i, j;
@@ -92,11 +92,11 @@ TEST(RobustCholeskyTest, EveryNonFiniteEntryThrows) {
 
 TEST(RobustCholeskyTest, RefactoringKeepsTheUpperTriangleZero) {
   RobustCholesky c;
-  c.Factor(RandomSpd(40, 8));
+  c.Factor(random_spd(40, 8));
   c.Factor(Eigen::MatrixXd::Constant(40, 40, 4.0));  // jittered retries on the same storage
   EXPECT_GT(c.jitter(), 0.0);
   EXPECT_TRUE(c.matrixL().triangularView<Eigen::StrictlyUpper>().toDenseMatrix().isZero(0.0));
-  const Eigen::MatrixXd A = RandomSpd(40, 9);
+  const Eigen::MatrixXd A = random_spd(40, 9);
   c.Factor(A);
   EXPECT_EQ(c.jitter(), 0.0);
   EXPECT_TRUE(c.matrixL().triangularView<Eigen::StrictlyUpper>().toDenseMatrix().isZero(0.0));
@@ -104,11 +104,11 @@ TEST(RobustCholeskyTest, RefactoringKeepsTheUpperTriangleZero) {
 }
 
 TEST(RobustCholeskyTest, AppendEqualsFullFactorisation) {
-  const Eigen::MatrixXd A = RandomSpd(25, 2);
+  const Eigen::MatrixXd A = random_spd(25, 2);
   RobustCholesky incremental;
   incremental.Factor(A.topLeftCorner(10, 10));
   for (int n = 10; n < 25; ++n) {
-    ASSERT_TRUE(incremental.Append(A.col(n).head(n + 1)));
+    ASSERT_TRUE(incremental.append(A.col(n).head(n + 1)));
   }
   RobustCholesky full;
   full.Factor(A);
@@ -122,28 +122,28 @@ TEST(RobustCholeskyTest, AppendRefusesADuplicateRow) {
   c.Factor(A);
   Eigen::VectorXd a(3);
   a << 1.0, 2.0, 2.0;  // the new row equals row 1: the 3 x 3 matrix is singular
-  EXPECT_FALSE(c.Append(a));
+  EXPECT_FALSE(c.append(a));
   EXPECT_EQ(c.size(), 2);
 }
 
 TEST(RobustCholeskyTest, RemoveLeadingEqualsRefactorOfTrailingBlock) {
-  const Eigen::MatrixXd A = RandomSpd(30, 3);
+  const Eigen::MatrixXd A = random_spd(30, 3);
   RobustCholesky c;
   c.Factor(A);
-  c.RemoveLeading(7);
+  c.remove_leading(7);
   RobustCholesky expected;
   expected.Factor(A.bottomRightCorner(23, 23));
   ASSERT_EQ(c.size(), 23);
   EXPECT_LT((c.matrixL() - expected.matrixL()).norm(), kAlgebra * expected.matrixL().norm());
-  EXPECT_THROW(c.RemoveLeading(24), std::invalid_argument);
+  EXPECT_THROW(c.remove_leading(24), std::invalid_argument);
 }
 
 TEST(RobustCholeskyTest, RankOneUpdate) {
-  const Eigen::MatrixXd A = RandomSpd(12, 4);
+  const Eigen::MatrixXd A = random_spd(12, 4);
   Eigen::MatrixXd L = A.llt().matrixL();
   Eigen::VectorXd v = Eigen::VectorXd::LinSpaced(12, -1.0, 2.0);
   const Eigen::MatrixXd expected = A + v * v.transpose();
-  CholeskyRankOneUpdate(L, v);
+  cholesky_rank_one_update(L, v);
   const Eigen::MatrixXd Lt = L.triangularView<Eigen::Lower>();
   EXPECT_LT((Lt * Lt.transpose() - expected).norm(), kAlgebra * expected.norm());
 }

@@ -22,8 +22,8 @@ class SklearnReferenceTest : public ::testing::Test {
     std::ifstream in(SKYOBS_GP_TEST_DATA_DIR "/sklearn_reference.json");
     ASSERT_TRUE(in) << "missing " SKYOBS_GP_TEST_DATA_DIR "/sklearn_reference.json";
     ref_ = nlohmann::json::parse(in);
-    samples_ = ReadSamplesCsvFile(std::string(SKYOBS_GP_TEST_DATA_DIR "/") +
-                                  ref_["samples_csv"].get<std::string>());
+    samples_ = read_samples_csv_file(std::string(SKYOBS_GP_TEST_DATA_DIR "/") +
+                                     ref_["samples_csv"].get<std::string>());
     const auto& h = ref_["hyperparameters"];
     for (int d = 0; d < kInputDim; ++d) hyper_.length_scales[d] = h["length_scales"][d];
     hyper_.sigma_f = h["sigma_f"];
@@ -39,7 +39,7 @@ TEST_F(SklearnReferenceTest, LikelihoodAndGradient) {
   LogMarginalLikelihood lml(samples_.X, samples_.y);
   LogHyperparameters g;
   const double expected = ref_["log_marginal_likelihood"];
-  EXPECT_NEAR(lml.Evaluate(hyper_.ToLog(), &g), expected, kReference * std::abs(expected));
+  EXPECT_NEAR(lml.Evaluate(hyper_.to_log(), &g), expected, kReference * std::abs(expected));
   for (int i = 0; i < kNumHyperparameters; ++i) {
     const double e = ref_["log_marginal_likelihood_gradient"][i];
     EXPECT_NEAR(g[i], e, kReference * std::max(1.0, std::abs(e))) << "component " << i;
@@ -55,7 +55,7 @@ TEST_F(SklearnReferenceTest, Predictions) {
   ASSERT_EQ(inputs.size(), 4u);
   for (std::size_t i = 0; i < inputs.size(); ++i) {
     const Input x(inputs[i][0], inputs[i][1], inputs[i][2], inputs[i][3]);
-    const GaussianProcess::Prediction p = gp.Predict(x);
+    const GaussianProcess::Prediction p = gp.predict(x);
     EXPECT_NEAR(p.mean, ref_["predictive_mean"][i].get<double>(), kReference);
     // sklearn's std includes the WhiteKernel noise, ours is of the latent f.
     const double std_with_noise = std::sqrt(p.variance + hyper_.sigma_n * hyper_.sigma_n);
@@ -67,10 +67,10 @@ TEST_F(SklearnReferenceTest, OptimumAtLeastAsGoodAsSklearnFromTheSameStart) {
   LogMarginalLikelihood lml(samples_.X, samples_.y);
   OptimizerOptions options;
   options.restarts = 0;
-  const OptimizerSummary s = HyperparameterOptimizer(options).Optimize(lml, hyper_);
-  ASSERT_TRUE(s.IsSolutionUsable()) << s.BriefReport();
+  const OptimizerSummary s = HyperparameterOptimizer(options).optimize(lml, hyper_);
+  ASSERT_TRUE(s.is_solution_usable()) << s.brief_report();
   const double sklearn_value = ref_["fitted_log_marginal_likelihood"];
-  EXPECT_GE(s.log_marginal_likelihood, sklearn_value - 1e-6) << s.BriefReport();
+  EXPECT_GE(s.log_marginal_likelihood, sklearn_value - 1e-6) << s.brief_report();
   // And the likelihood at sklearn's optimum is what sklearn says it is.
   LogHyperparameters sklearn_theta;
   for (int i = 0; i < kNumHyperparameters; ++i) {

@@ -17,8 +17,8 @@ inline constexpr double kNumeric = 1e-5;  // central differences
 
 // n samples at 1 Hz along `legs` straight legs (15 m/s, climbing or sinking), of a smooth
 // field plus N(0, noise^2) noise, as a UAV would measure them.
-inline void FlightSamples(int n, unsigned seed, Inputs* X, Eigen::VectorXd* y, double noise = 0.2,
-                          int legs = 3) {
+inline void flight_samples(int n, unsigned seed, Inputs* X, Eigen::VectorXd* y, double noise = 0.2,
+                           int legs = 3) {
   std::mt19937_64 rng(seed);
   std::normal_distribution<double> normal(0.0, 1.0);
   X->resize(n, kInputDim);

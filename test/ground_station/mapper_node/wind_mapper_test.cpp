@@ -77,7 +77,7 @@ TEST(WindMapperTest, LearningImprovesTheFitAndIsReproducible) {
   a.FillModel(60 * kSecond, after);
   b.FillModel(60 * kSecond, again);
   for (int c = 0; c < 3; ++c) {
-    EXPECT_TRUE(summaries[c].IsSolutionUsable()) << summaries[c].BriefReport();
+    EXPECT_TRUE(summaries[c].is_solution_usable()) << summaries[c].brief_report();
     EXPECT_GT(after.hyperparameters[c].log_marginal_likelihood,
               before.hyperparameters[c].log_marginal_likelihood);
     EXPECT_EQ(after.hyperparameters[c].sigma_f, again.hyperparameters[c].sigma_f);
@@ -88,7 +88,7 @@ TEST(WindMapperTest, LearningImprovesTheFitAndIsReproducible) {
   // The map predicts the field between samples.
   const Eigen::Vector3d p = 0.5 * (Position(0, 30) + Position(0, 31));
   for (int c = 0; c < 2; ++c) {
-    EXPECT_NEAR(a.gp(c).Predict(gp::Input(p.x(), p.y(), p.z(), 30.5)).mean, Wind(p, 30.5)[c], 0.05);
+    EXPECT_NEAR(a.gp(c).predict(gp::Input(p.x(), p.y(), p.z(), 30.5)).mean, Wind(p, 30.5)[c], 0.05);
   }
 }
 

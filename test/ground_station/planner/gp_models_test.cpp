@@ -14,7 +14,7 @@ namespace {
 using firmware::AircraftModel;
 using firmware::AircraftParams;
 
-constexpr double kPrediction = 1e-4;  // [m/s] against Predict (GpWindModel is single precision)
+constexpr double kPrediction = 1e-4;  // [m/s] against predict (GpWindModel is single precision)
 
 gp::Hyperparameters Hyper() {
   gp::Hyperparameters h;
@@ -53,9 +53,9 @@ TEST(GpWindModelTest, MatchesThePosteriorMeanOfEachGp) {
     const double t = 3.0 * i;
     const Eigen::Vector3d v = wind.MeanWind(p, t);
     const gp::Input x(p.x(), p.y(), p.z(), t);
-    EXPECT_NEAR(v.x(), gx.Predict(x).mean, kPrediction);
-    EXPECT_NEAR(v.y(), gy.Predict(x).mean, kPrediction);
-    EXPECT_NEAR(v.z(), gz.Predict(x).mean, kPrediction);
+    EXPECT_NEAR(v.x(), gx.predict(x).mean, kPrediction);
+    EXPECT_NEAR(v.y(), gy.predict(x).mean, kPrediction);
+    EXPECT_NEAR(v.z(), gz.predict(x).mean, kPrediction);
     // The per-time cache gives the same bits on a second call.
     EXPECT_EQ(wind.MeanWind(p, t), v);
   }
@@ -75,7 +75,7 @@ TEST(GpInformationModelTest, IsExactWhenConditionedOnAllSamples) {
   const SamplePoints X = Line({-50, 0, 800}, {15, 0, 0}, 50, 20);
   const gp::InformationNormalizer normalizer(Hyper(), {15.0, 1.0, 20, 3.0});
   const double expected =
-      normalizer.Utility(gp::TOptimality(g.ConditionalCovariance(X), Hyper().sigma_n));
+      normalizer.Utility(gp::t_optimality(g.conditional_covariance(X), Hyper().sigma_n));
   EXPECT_NEAR(info.Utility(X, 1), expected, 1e-9);
   info.Prepare(X.topRows(1), 300.0);
   EXPECT_EQ(info.conditioning_size(0), 50);
@@ -119,7 +119,7 @@ TEST(GpInformationModelTest, SubsetKeepsTheSamplesNearestTheFleet) {
   const SamplePoints X = Line({-50, 0, 800}, {15, 0, 0}, 100, 20);
   const gp::InformationNormalizer normalizer(Hyper(), {15.0, 1.0, 20, 3.0});
   const double exact =
-      normalizer.Utility(gp::TOptimality(g.ConditionalCovariance(X), Hyper().sigma_n));
+      normalizer.Utility(gp::t_optimality(g.conditional_covariance(X), Hyper().sigma_n));
   EXPECT_NEAR(subset.Utility(X, 1), exact, 1e-9);
   // Without Prepare the newest (far) samples were kept: the value is then wrong.
   GpInformationModel newest({&g}, InfoOptions(100));

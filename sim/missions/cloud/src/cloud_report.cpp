@@ -158,7 +158,7 @@ json ComputeCloudReport(const CloudMissionConfig& config, const std::vector<doub
         if (s == nullptr) continue;
         const Eigen::Vector3d p(s->p_WB[0], s->p_WB[1], s->p_WB[2]);
         const double ts = kSecondsPerMicrosecond * t;
-        const gp::GaussianProcess::Prediction pr = gps[2].Predict(InputAt(p, ts));
+        const gp::GaussianProcess::Prediction pr = gps[2].predict(InputAt(p, ts));
         const double w = truth.wind(p, ts)[2];
         const double sd = std::sqrt(pr.variance);
         err.Add(w - pr.mean);
@@ -207,7 +207,7 @@ json ComputeCloudReport(const CloudMissionConfig& config, const std::vector<doub
         for (int j = 0; j < p.num_slices && t < t_end - 1e-9; ++j) {
           const double d = std::min(slice, t_end - t);
           Eigen::Vector3d wind;
-          for (int c = 0; c < 3; ++c) wind[c] = gps[c].Predict(InputAt(x.p_WB, t)).mean;
+          for (int c = 0; c < 3; ++c) wind[c] = gps[c].predict(InputAt(x.p_WB, t)).mean;
           firmware::AircraftCommand cmd;
           cmd.turn_radius = p.turn_radius[j];
           cmd.p_in = p.p_in[j];
@@ -279,7 +279,7 @@ json ComputeCloudReport(const CloudMissionConfig& config, const std::vector<doub
       for (double y = lo[1]; y <= hi[1] + 1e-9; y += kGrid) {
         for (double z = lo[2]; z <= hi[2] + 1e-9; z += kGrid) {
           const Eigen::Vector3d p(x, y, z);
-          const gp::GaussianProcess::Prediction pr = gps[2].Predict(InputAt(p, ts));
+          const gp::GaussianProcess::Prediction pr = gps[2].predict(InputAt(p, ts));
           box.Add(truth.wind(p, ts)[2] - pr.mean);
           box_std.Add(std::sqrt(pr.variance));
         }

@@ -26,13 +26,13 @@ class GaussianProcess {
   /// @throws std::invalid_argument if x or y is not finite.
   void AddSample(const Input& x, double y);
   /// Drops the `count` oldest samples. @pre 0 <= count <= size().
-  void RemoveOldest(int count);
+  void remove_oldest(int count);
   /// Sets the hyperparameters and refactors, O(n^3).
-  void SetHyperparameters(const Hyperparameters& hyperparameters);
+  void set_hyperparameters(const Hyperparameters& hyperparameters);
 
   /// Learns the hyperparameters from the current samples (HyperparameterOptimizer, warm
   /// started at the current ones) and adopts the result if it is usable.
-  OptimizerSummary OptimizeHyperparameters(const OptimizerOptions& options = {});
+  OptimizerSummary optimize_hyperparameters(const OptimizerOptions& options = {});
 
   struct Prediction {
     double mean = 0.0;      ///< [m/s]
@@ -40,13 +40,13 @@ class GaussianProcess {
   };
   /// Posterior of f at x, eq. 1.2. The variance is clamped to [0, sigma_f^2], the bounds it
   /// has in exact arithmetic, against rounding.
-  Prediction Predict(const Input& x) const;
+  Prediction predict(const Input& x) const;
   /// Conditional covariance of f at new points given the samples, eq. 1.5:
   ///   Sigma_new|X = K_f(X_new, X_new) - K_f(X_new, X) K^-1 K_f(X, X_new),
   /// O(n m^2 + m n^2). Noise-free: eq. 1.6 adds the measurement noise.
-  Eigen::MatrixXd ConditionalCovariance(const Inputs& X_new) const;
+  Eigen::MatrixXd conditional_covariance(const Inputs& X_new) const;
   /// Log marginal likelihood of the samples at the current hyperparameters (eq. 1.4), O(n).
-  double LogMarginalLikelihood() const;
+  double log_marginal_likelihood() const;
 
   int size() const { return static_cast<int>(y_.size()); }
   const Inputs& inputs() const { return X_; }
@@ -57,8 +57,8 @@ class GaussianProcess {
   double jitter() const { return cholesky_.jitter(); }
 
  private:
-  void Refactor();
-  void UpdateAlpha();
+  void refactor();
+  void update_alpha();
 
   SeArdKernel kernel_;
   Inputs X_;

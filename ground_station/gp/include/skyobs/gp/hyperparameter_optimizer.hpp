@@ -44,7 +44,7 @@ struct OptimizerOptions {
   /// [-] ...or changes every log hyperparameter by less than this, relatively.
   double relative_parameter_tolerance = 1e-8;
   /// [-] ...or changes L by less than this (NLopt's ftol_abs); 0 disables the test.
-  /// (Online() uses it: a difference of 1e-5 in a log likelihood is a likelihood ratio of
+  /// (online() uses it: a difference of 1e-5 in a log likelihood is a likelihood ratio of
   /// 1.00001, whatever n.)
   double absolute_function_tolerance = 0.0;
   /// [-] ...or when every component of the projected gradient of L (zero where a bound
@@ -54,7 +54,7 @@ struct OptimizerOptions {
   /// [-] L-BFGS memory (number of correction pairs).
   int lbfgs_memory = 10;
   /// [-] coarse-to-fine restarts, k: a restart's local run first converges on every k-th
-  /// sample (LogMarginalLikelihood::Subsample, evaluations about k^3 times cheaper). It goes
+  /// sample (LogMarginalLikelihood::subsample, evaluations about k^3 times cheaper). It goes
   /// on from there on all the samples only if its subsample optimum beats, by more than
   /// restart_screening_margin, the subsample optimum of the best run's basin (reached
   /// from that run's end); otherwise it is screened out (nlopt_message "SCREENED_OUT") and
@@ -85,7 +85,7 @@ struct OptimizerOptions {
   /// fifth of the cost of one on all the samples), and the mission's figures stay within
   /// their spread of the tight tolerances (1e-5, restarts on all the samples); figures of
   /// `skyobs gp bench` and `skyobs batch`: ground_station/gp/README.md.
-  static OptimizerOptions Online();
+  static OptimizerOptions online();
 };
 
 /// How an optimisation ended (Ceres' TerminationType, simplified).
@@ -106,7 +106,7 @@ struct LocalRun {
   std::string nlopt_message;             ///< e.g. "FTOL_REACHED"
 };
 
-/// What HyperparameterOptimizer::Optimize did, in the manner of ceres::Solver::Summary.
+/// What HyperparameterOptimizer::optimize did, in the manner of ceres::Solver::Summary.
 struct OptimizerSummary {
   OptimizerStatus status = OptimizerStatus::kFailure;
   std::string message;                   ///< why it stopped, for logs
@@ -118,9 +118,9 @@ struct OptimizerSummary {
   double max_jitter = 0.0;               ///< largest Cholesky jitter seen at any evaluation
   std::vector<LocalRun> runs;
 
-  bool IsSolutionUsable() const { return status != OptimizerStatus::kFailure; }
+  bool is_solution_usable() const { return status != OptimizerStatus::kFailure; }
   /// One line: status, L, evaluations, runs.
-  std::string BriefReport() const;
+  std::string brief_report() const;
 };
 
 /// Type-II maximum likelihood of the GP hyperparameters (thesis 1.2.2, 1.4.1.3): maximises
@@ -137,7 +137,7 @@ class HyperparameterOptimizer {
 
   /// @param likelihood the training set's likelihood (its workspace is reused)
   /// @param initial warm start; clamped into the bounds
-  OptimizerSummary Optimize(LogMarginalLikelihood& likelihood,
+  OptimizerSummary optimize(LogMarginalLikelihood& likelihood,
                             const Hyperparameters& initial) const;
 
   const OptimizerOptions& options() const { return options_; }

@@ -29,8 +29,8 @@ struct Hyperparameters {
 
   /// The optimiser's variables. @throws std::invalid_argument unless every value is finite
   /// and > 0.
-  LogHyperparameters ToLog() const;
-  static Hyperparameters FromLog(const LogHyperparameters& log_theta);
+  LogHyperparameters to_log() const;
+  static Hyperparameters from_log(const LogHyperparameters& log_theta);
 };
 
 /// Box bounds on the hyperparameters, thesis 1.4.1.3: length scales in [1, e^5] (m, resp. s),

@@ -47,7 +47,7 @@ class InformationNormalizer {
   const Eigen::Vector3d& v_passable_W() const { return v_passable_W_; }
 
  private:
-  double TOptimalityAlong(const SeArdKernel& kernel, const Eigen::Vector3d& v_W) const;
+  double t_optimality_along(const SeArdKernel& kernel, const Eigen::Vector3d& v_W) const;
 
   Options options_;
   Eigen::Vector3d v_best_W_;

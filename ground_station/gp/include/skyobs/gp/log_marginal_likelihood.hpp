@@ -23,7 +23,7 @@ namespace skyobs::gp {
 ///   dL/dlog sigma_n = sigma_n^2 tr(W).
 ///
 /// One evaluation costs one Cholesky factorisation (Eigen's blocked LLT, n^3/3 flops) and,
-/// with the gradient, the inverse from it (CholeskyInverseInPlace, 2n^3/3), plus O(n^2) for
+/// with the gradient, the inverse from it (cholesky_inverse_in_place, 2n^3/3), plus O(n^2) for
 /// the kernel and the gradient sums, D_d recomputed from X in both (cheaper than reading
 /// it back from memory). When K is not numerically positive definite, the jitter of
 /// RobustCholesky is added to its diagonal (last_jitter()); the gradient is then that of
@@ -45,7 +45,7 @@ class LogMarginalLikelihood {
   /// The likelihood of every stride-th sample (samples 0, stride, 2 stride, ...): in the
   /// mapper's time-ordered set, the same paths at a stride-th of the sampling rate.
   /// @throws std::invalid_argument if stride < 1.
-  LogMarginalLikelihood Subsample(int stride) const;
+  LogMarginalLikelihood subsample(int stride) const;
   /// Jitter added to K's diagonal at the last evaluation (0 if none was needed).
   double last_jitter() const { return cholesky_.jitter(); }
   /// Number of Evaluate() calls so far.
@@ -58,7 +58,7 @@ class LogMarginalLikelihood {
   RobustCholesky cholesky_;
   Eigen::VectorXd alpha_;              // K^-1 y
   Eigen::MatrixXd K_inverse_;          // lower triangle of K^-1
-  Eigen::MatrixXd inverse_workspace_;  // for CholeskyInverseInPlace
+  Eigen::MatrixXd inverse_workspace_;  // for cholesky_inverse_in_place
   Eigen::ArrayXd gradient_terms_;      // W_ij K_f,ij of one column
   int evaluations_ = 0;
 };

@@ -36,12 +36,12 @@ class RobustCholesky {
   /// Returns false, and leaves the factor unchanged, when the new pivot is not safely
   /// positive (the new sample duplicates old ones): the caller then refactors the whole
   /// matrix with Factor(), which escalates the jitter.
-  bool Append(const Eigen::VectorXd& a);
+  bool append(const Eigen::VectorXd& a);
 
   /// Drops the first `count` rows and columns of A. The factor of the trailing block is the
   /// trailing block of L updated by the `count` rank-one terms of the dropped columns:
   /// A22 = L21 L21^T + L22 L22^T. O(count n^2). @pre 0 <= count <= size().
-  void RemoveLeading(int count);
+  void remove_leading(int count);
 
   int size() const { return static_cast<int>(L_.rows()); }
   double jitter() const { return jitter_; }
@@ -49,11 +49,11 @@ class RobustCholesky {
   const Eigen::MatrixXd& matrixL() const { return L_; }
 
   /// x = (A + jI)^-1 b.
-  Eigen::VectorXd Solve(const Eigen::VectorXd& b) const;
+  Eigen::VectorXd solve(const Eigen::VectorXd& b) const;
   /// L^-1 b.
-  Eigen::VectorXd SolveL(const Eigen::VectorXd& b) const;
+  Eigen::VectorXd solve_l(const Eigen::VectorXd& b) const;
   /// log det(A + j I) = 2 sum log L_ii.
-  double LogDeterminant() const;
+  double log_determinant() const;
 
  private:
   Options options_;
@@ -63,6 +63,6 @@ class RobustCholesky {
 
 /// L' with L' L'^T = L L^T + v v^T, in place on the lower triangle of L (O(n^2)); v is
 /// overwritten. @pre L lower triangular with positive diagonal, v.size() == L.rows().
-void CholeskyRankOneUpdate(Eigen::Ref<Eigen::MatrixXd> L, Eigen::Ref<Eigen::VectorXd> v);
+void cholesky_rank_one_update(Eigen::Ref<Eigen::MatrixXd> L, Eigen::Ref<Eigen::VectorXd> v);
 
 }  // namespace skyobs::gp

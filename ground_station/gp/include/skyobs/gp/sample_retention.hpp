@@ -34,12 +34,12 @@ class SampleRetention {
   explicit SampleRetention(const Options& options);
 
   /// [s] Age beyond which a sample is dropped, for the time length scale l_t [s] > 0.
-  double MaxAge(double l_t) const;
+  double max_age(double l_t) const;
 
   /// Number of leading samples to drop from `times` (sample times [s], oldest first, as a
   /// GaussianProcess keeps them), the newest sample being at t_newest [s].
   /// @pre times is non-decreasing.
-  int CountExpired(const Eigen::VectorXd& times, double t_newest, double l_t) const;
+  int count_expired(const Eigen::VectorXd& times, double t_newest, double l_t) const;
 
   const Options& options() const { return options_; }
 

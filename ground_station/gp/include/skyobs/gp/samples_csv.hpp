@@ -18,8 +18,8 @@ struct Samples {
 /// Reads CSV rows `x,y,z,t,value` (ENU metres, seconds, m/s). A first line that does not
 /// parse as numbers is taken as a header; blank lines are skipped.
 /// @throws std::runtime_error naming the source and line when a row has not 5 finite numbers.
-Samples ReadSamplesCsv(std::istream& in, const std::string& source_name);
+Samples read_samples_csv(std::istream& in, const std::string& source_name);
 /// Same, from a file. @throws std::runtime_error if the file cannot be opened.
-Samples ReadSamplesCsvFile(const std::string& path);
+Samples read_samples_csv_file(const std::string& path);
 
 }  // namespace skyobs::gp

@@ -33,13 +33,13 @@ class SeArdKernel {
   /// k_f(a, b).
   double operator()(const Input& a, const Input& b) const;
   /// [k_f(A_i, B_j)]_ij, rows(A) x rows(B).
-  Eigen::MatrixXd Matrix(const Inputs& A, const Inputs& B) const;
+  Eigen::MatrixXd matrix(const Inputs& A, const Inputs& B) const;
   /// [k_f(A_i, b)]_i.
-  Eigen::VectorXd Column(const Inputs& A, const Input& b) const;
+  Eigen::VectorXd column(const Inputs& A, const Input& b) const;
   /// k_f(x, x) = sigma_f^2, the prior variance of f.
-  double PriorVariance() const { return hyperparameters_.sigma_f * hyperparameters_.sigma_f; }
+  double prior_variance() const { return hyperparameters_.sigma_f * hyperparameters_.sigma_f; }
   /// sigma_n^2, the measurement noise variance.
-  double NoiseVariance() const { return hyperparameters_.sigma_n * hyperparameters_.sigma_n; }
+  double noise_variance() const { return hyperparameters_.sigma_n * hyperparameters_.sigma_n; }
 
  private:
   Hyperparameters hyperparameters_;

@@ -26,8 +26,8 @@ struct WindMapperOptions {
     return h;
   }();
   /// Online learning: a warm start from the previous optimum plus one basin-hopping
-  /// restart, with the online tolerances (gp::OptimizerOptions::Online()).
-  gp::OptimizerOptions optimizer = gp::OptimizerOptions::Online();
+  /// restart, with the online tolerances (gp::OptimizerOptions::online()).
+  gp::OptimizerOptions optimizer = gp::OptimizerOptions::online();
   gp::SampleRetention::Options retention;  ///< h_tol = 0.1, 60 s (thesis 1.4.1.3)
   std::uint64_t seed = 0;                  ///< seed of the optimiser's restarts
   /// Learn the three GPs' hyperparameters on three threads at once. They share nothing

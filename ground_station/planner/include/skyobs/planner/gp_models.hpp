@@ -23,7 +23,7 @@ namespace skyobs::planner {
 /// For speed the spatial kernel and the sum are evaluated in single precision (twice the
 /// SIMD lanes; the planner's hot spot), on positions taken relative to the samples' mean:
 /// the mean wind is then within about 1e-5 of sum_s |w_s k_s| (tested against
-/// gp::GaussianProcess::Predict to 1e-4 m/s), far below the GP's own uncertainty.
+/// gp::GaussianProcess::predict to 1e-4 m/s), far below the GP's own uncertainty.
 /// (gp::GaussianProcess keeps K^-1 y but does not expose it; with an accessor the construction
 /// would be O(n).)
 class GpWindModel : public WindModel {
@@ -104,7 +104,7 @@ class GpInformationModel : public InformationModel {
   };
   void Factor(Component* c) const;
   // K_f(A, B) from inputs already divided by the length scales, into *K (resized only
-  // when its shape changes), as gp::SeArdKernel::Matrix computes it.
+  // when its shape changes), as gp::SeArdKernel::matrix computes it.
   static void KernelMatrix(const Eigen::ArrayXXd& A, const Eigen::ArrayXXd& B, double prior,
                            Eigen::MatrixXd* K);
   Options options_;
