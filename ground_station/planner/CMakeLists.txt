@@ -28,7 +28,7 @@ skyobs_add_library(skyobs_fleet_planner ALIAS skyobs::fleet_planner
   INCLUDE ${CMAKE_CURRENT_SOURCE_DIR}/include
   PUBLIC_DEPS skyobs::planner_gp skyobs::msgs)
 
-# skyobs::planner_node: WirePlanner(), gs/planner's DSAAM flows.
+# skyobs::planner_node: wire_planner(), gs/planner's DSAAM flows.
 skyobs_add_library(skyobs_planner_node ALIAS skyobs::planner_node
   SOURCES src/planner_node.cpp
   INCLUDE ${CMAKE_CURRENT_SOURCE_DIR}/include

@@ -66,7 +66,7 @@ GpMapView::GpMapView(const GpMapViewConfig& config) : config_(config) {
 }
 
 void GpMapView::SetModel(const gp_model_t& model) {
-  auto gps = planner::GaussianProcessesFromModel(model);
+  auto gps = planner::gaussian_processes_from_model(model);
   wind_ = std::make_unique<planner::GpWindModel>(gps[0], gps[1], gps[2]);
   gps_ = std::move(gps);
   model_utime_ = model.utime;

@@ -19,7 +19,7 @@ std::string Num(double v) {
 
 }  // namespace
 
-firmware::AircraftCommand ToCommand(const SliceControl& control, double airspeed) {
+firmware::AircraftCommand to_command(const SliceControl& control, double airspeed) {
   firmware::AircraftCommand command;
   command.turn_radius = control.curvature == 0.0 ? firmware::kStraight : 1.0 / control.curvature;
   command.p_in = control.p_in;
@@ -27,22 +27,22 @@ firmware::AircraftCommand ToCommand(const SliceControl& control, double airspeed
   return command;
 }
 
-SliceControl FromCommand(const firmware::AircraftCommand& command) {
+SliceControl from_command(const firmware::AircraftCommand& command) {
   SliceControl control;
   control.curvature = std::isinf(command.turn_radius) ? 0.0 : 1.0 / command.turn_radius;
   control.p_in = command.p_in;
   return control;
 }
 
-ControlLimits ControlLimits::FromAircraft(const firmware::AircraftModel& model, double airspeed,
-                                          double step_fraction) {
+ControlLimits ControlLimits::from_aircraft(const firmware::AircraftModel& model, double airspeed,
+                                           double step_fraction) {
   const auto& p = model.params();
   Require(airspeed >= p.min_airspeed && airspeed <= p.max_airspeed,
-          "ControlLimits::FromAircraft: airspeed " + Num(airspeed) + " m/s, expected within [" +
+          "ControlLimits::from_aircraft: airspeed " + Num(airspeed) + " m/s, expected within [" +
               Num(p.min_airspeed) + ", " + Num(p.max_airspeed) + "]");
   Require(
       step_fraction > 0.0 && step_fraction <= 1.0,
-      "ControlLimits::FromAircraft: step_fraction " + Num(step_fraction) + ", expected in (0, 1]");
+      "ControlLimits::from_aircraft: step_fraction " + Num(step_fraction) + ", expected in (0, 1]");
   ControlLimits limits;
   limits.max_curvature = 1.0 / model.min_turn_radius(airspeed);
   limits.min_p_in = p.min_input_power;
@@ -89,21 +89,21 @@ FeasibleSet::FeasibleSet(const ControlLimits& limits, int num_slices,
   }
 }
 
-SliceControl FeasibleSet::Control(const Eigen::VectorXd& u, int uav, int slice) const {
-  const int k = Index(uav, slice, num_slices_);
+SliceControl FeasibleSet::control(const Eigen::VectorXd& u, int uav, int slice) const {
+  const int k = index(uav, slice, num_slices_);
   return SliceControl{u[k], u[k + 1]};
 }
 
-void FeasibleSet::Project(Eigen::VectorXd* u) const {
+void FeasibleSet::project(Eigen::VectorXd* u) const {
   Require(u != nullptr && u->size() == dimension(),
-          "FeasibleSet::Project: vector of size " + std::to_string(u ? u->size() : -1) +
+          "FeasibleSet::project: vector of size " + std::to_string(u ? u->size() : -1) +
               ", expected " + std::to_string(dimension()));
   Eigen::VectorXd& x = *u;
   const double step[2] = {limits_.max_curvature_step, limits_.max_p_in_step};
   for (int j = 0; j < num_uavs(); ++j) {
     double previous[2] = {initial_[j].curvature, initial_[j].p_in};
     for (int i = 0; i < num_slices_; ++i) {
-      const int k = Index(j, i, num_slices_);
+      const int k = index(j, i, num_slices_);
       for (int v = 0; v < 2; ++v) {
         double value = std::isnan(x[k + v]) ? previous[v] : x[k + v];
         const double lo = std::max(lower_[k + v], previous[v] - step[v]);
@@ -122,7 +122,7 @@ bool FeasibleSet::Contains(const Eigen::VectorXd& u, double tolerance) const {
   for (int j = 0; j < num_uavs(); ++j) {
     double previous[2] = {initial_[j].curvature, initial_[j].p_in};
     for (int i = 0; i < num_slices_; ++i) {
-      const int k = Index(j, i, num_slices_);
+      const int k = index(j, i, num_slices_);
       for (int v = 0; v < 2; ++v) {
         const double value = u[k + v];
         if (!(value >= lower_[k + v] - tolerance && value <= upper_[k + v] + tolerance &&
@@ -136,11 +136,11 @@ bool FeasibleSet::Contains(const Eigen::VectorXd& u, double tolerance) const {
   return true;
 }
 
-Eigen::VectorXd FeasibleSet::Hold() const {
+Eigen::VectorXd FeasibleSet::hold() const {
   Eigen::VectorXd u(dimension());
   for (int j = 0; j < num_uavs(); ++j) {
     for (int i = 0; i < num_slices_; ++i) {
-      const int k = Index(j, i, num_slices_);
+      const int k = index(j, i, num_slices_);
       u[k] = initial_[j].curvature;
       u[k + 1] = initial_[j].p_in;
     }
@@ -148,14 +148,14 @@ Eigen::VectorXd FeasibleSet::Hold() const {
   return u;
 }
 
-Eigen::VectorXd FeasibleSet::RandomSequence(Rng* rng) const {
-  Require(rng != nullptr, "FeasibleSet::RandomSequence: null rng");
+Eigen::VectorXd FeasibleSet::random_sequence(Rng* rng) const {
+  Require(rng != nullptr, "FeasibleSet::random_sequence: null rng");
   Eigen::VectorXd u(dimension());
   const double step[2] = {limits_.max_curvature_step, limits_.max_p_in_step};
   for (int j = 0; j < num_uavs(); ++j) {
     double previous[2] = {initial_[j].curvature, initial_[j].p_in};
     for (int i = 0; i < num_slices_; ++i) {
-      const int k = Index(j, i, num_slices_);
+      const int k = index(j, i, num_slices_);
       for (int v = 0; v < 2; ++v) {
         const double lo = std::max(lower_[k + v], previous[v] - step[v]);
         const double hi = std::min(upper_[k + v], previous[v] + step[v]);

@@ -10,7 +10,7 @@ namespace {
 
 constexpr double kSecondsPerMicrosecond = 1e-6;  // [s/us]
 
-gp::Hyperparameters FromMessage(const gp_hyperparameters_t& m) {
+gp::Hyperparameters from_message(const gp_hyperparameters_t& m) {
   gp::Hyperparameters h;
   h.length_scales << m.length_scale[0], m.length_scale[1], m.length_scale[2], m.length_scale_t;
   h.sigma_f = m.sigma_f;
@@ -21,9 +21,9 @@ gp::Hyperparameters FromMessage(const gp_hyperparameters_t& m) {
 
 }  // namespace
 
-std::vector<gp::GaussianProcess> GaussianProcessesFromModel(const gp_model_t& model) {
+std::vector<gp::GaussianProcess> gaussian_processes_from_model(const gp_model_t& model) {
   std::vector<gp::GaussianProcess> gps;
-  for (int c = 0; c < 3; ++c) gps.emplace_back(FromMessage(model.hyperparameters[c]));
+  for (int c = 0; c < 3; ++c) gps.emplace_back(from_message(model.hyperparameters[c]));
   for (const gp_sample_t& s : model.samples) {
     const gp::Input x(s.p_W[0], s.p_W[1], s.p_W[2], kSecondsPerMicrosecond * s.utime);
     for (int c = 0; c < 3; ++c) gps[c].AddSample(x, s.wind_W[c]);
@@ -39,14 +39,14 @@ FleetPlanner::FleetPlanner(const FleetPlannerConfig& config)
   }
   config_.planner.Validate();
   // Checks the weights and the airspeed now rather than at the first plan.
-  ControlLimits::FromAircraft(model_, config_.planner.airspeed, config_.planner.step_fraction);
+  ControlLimits::from_aircraft(model_, config_.planner.airspeed, config_.planner.step_fraction);
   states_.resize(config_.num_uavs);
 }
 
 FleetPlanner::~FleetPlanner() = default;
 
 void FleetPlanner::SetModel(const gp_model_t& model) {
-  std::vector<gp::GaussianProcess> gps = GaussianProcessesFromModel(model);
+  std::vector<gp::GaussianProcess> gps = gaussian_processes_from_model(model);
   GpInformationModel::Options io;
   io.airspeed = config_.planner.airspeed;
   io.sample_period = config_.planner.dt;
@@ -58,15 +58,16 @@ void FleetPlanner::SetModel(const gp_model_t& model) {
   uo.airspeed = config_.planner.airspeed;
   uo.dt = config_.planner.dt;
   uo.goal = config_.planner.goal;
-  uo.weights = UtilityWeights::NoInformation();
+  uo.weights = UtilityWeights::no_information();
   io.max_climb_rate = FleetUtility(model_, *wind_, nullptr, uo).max_climb_rate();
   information_ = std::make_unique<GpInformationModel>(
       std::vector<const gp::GaussianProcess*>{&gps_[0], &gps_[1], &gps_[2]}, io);
 }
 
-void FleetPlanner::SetState(const aircraft_state_t& state) {
-  const std::string where = "planner::FleetPlanner::SetState: UAV " + std::to_string(state.uav_id) +
-                            " at utime " + std::to_string(state.utime);
+void FleetPlanner::set_state(const aircraft_state_t& state) {
+  const std::string where = "planner::FleetPlanner::set_state: UAV " +
+                            std::to_string(state.uav_id) + " at utime " +
+                            std::to_string(state.utime);
   if (state.uav_id < 0 || state.uav_id >= config_.num_uavs) {
     throw std::invalid_argument(where + ": uav_id outside [0, " + std::to_string(config_.num_uavs) +
                                 ")");
@@ -90,16 +91,16 @@ bool FleetPlanner::ready() const {
   return true;
 }
 
-std::vector<control_plan_t> FleetPlanner::Plan(std::int64_t start_utime) {
+std::vector<control_plan_t> FleetPlanner::plan(std::int64_t start_utime) {
   if (!ready()) {
-    throw std::logic_error("planner::FleetPlanner::Plan at utime " + std::to_string(start_utime) +
+    throw std::logic_error("planner::FleetPlanner::plan at utime " + std::to_string(start_utime) +
                            ": no model or not every UAV's state yet");
   }
   const double t0 = kSecondsPerMicrosecond * start_utime;
   std::vector<UavStart> starts;
   for (const auto& s : states_) {
     if (s->utime > start_utime) {
-      throw std::invalid_argument("planner::FleetPlanner::Plan: state of UAV " +
+      throw std::invalid_argument("planner::FleetPlanner::plan: state of UAV " +
                                   std::to_string(s->uav_id) + " at utime " +
                                   std::to_string(s->utime) + " is newer than the plan start " +
                                   std::to_string(start_utime));
@@ -118,13 +119,13 @@ std::vector<control_plan_t> FleetPlanner::Plan(std::int64_t start_utime) {
       start.state =
           model_.propagate(start.state, u, lag, wind_->MeanWind(start.state.p_WB, t0 - lag));
     }
-    start.command = FromCommand(model_.Clamp(u));
+    start.command = from_command(model_.Clamp(u));
     starts.push_back(start);
   }
   PlannerOptions options = config_.planner;
   options.seed = config_.seed + static_cast<std::uint64_t>(plans_);
   Planner planner(model_, *wind_, information_.get(), options);
-  PlanResult result = planner.Plan(starts, t0);
+  PlanResult result = planner.plan(starts, t0);
 
   std::vector<control_plan_t> plans(config_.num_uavs);
   for (int j = 0; j < config_.num_uavs; ++j) {

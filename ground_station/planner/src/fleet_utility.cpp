@@ -8,7 +8,7 @@
 
 namespace skyobs::planner {
 
-void Rollout(const firmware::AircraftModel& model, const WindModel& wind, double airspeed,
+void rollout(const firmware::AircraftModel& model, const WindModel& wind, double airspeed,
              double dt, const FeasibleSet& set, const std::vector<UavStart>& starts, double t0,
              const Eigen::VectorXd& u, FleetTrajectory* out) {
   const int n = set.num_uavs();
@@ -23,13 +23,13 @@ void Rollout(const firmware::AircraftModel& model, const WindModel& wind, double
       const double t = t0 + i * dt;
       const Eigen::Vector3d v_wind_W = wind.MeanWind(states[i].p_WB, t);
       states[i + 1] =
-          model.propagate(states[i], ToCommand(set.Control(u, j, i), airspeed), dt, v_wind_W);
+          model.propagate(states[i], to_command(set.control(u, j, i), airspeed), dt, v_wind_W);
       out->samples.row(j * m + i) << states[i + 1].p_WB.transpose(), t + dt;
     }
   }
 }
 
-double GoalBox::Distance(const Eigen::Vector3d& p_W) const {
+double GoalBox::distance(const Eigen::Vector3d& p_W) const {
   const Eigen::Vector3d outside =
       (lower - p_W).cwiseMax(p_W - upper).cwiseMax(Eigen::Vector3d::Zero());
   return outside.norm();
@@ -84,7 +84,7 @@ UtilityTerms FleetUtility::Evaluate(const FeasibleSet& set, const std::vector<Ua
                                     double t0, const Eigen::VectorXd& u,
                                     FleetTrajectory* trajectory) const {
   FleetTrajectory& traj = trajectory != nullptr ? *trajectory : buffer_;
-  Rollout(model_, wind_, options_.airspeed, options_.dt, set, starts, t0, u, &traj);
+  rollout(model_, wind_, options_.airspeed, options_.dt, set, starts, t0, u, &traj);
   const int n = set.num_uavs();
   const int m = set.num_slices();
   const double horizon = m * options_.dt;
@@ -93,11 +93,11 @@ UtilityTerms FleetUtility::Evaluate(const FeasibleSet& set, const std::vector<Ua
   const double p_max = model_.params().max_input_power;
   for (int j = 0; j < n; ++j) {
     double energy = 0.0;  // [J] sum_i P_in,i dt, eq. 1.7
-    for (int i = 0; i < m; ++i) energy += set.Control(u, j, i).p_in * options_.dt;
+    for (int i = 0; i < m; ++i) energy += set.control(u, j, i).p_in * options_.dt;
     terms.energy += 1.0 - energy / (p_max * horizon);
     // Eq. 1.9 with the sign that rewards approaching the box (see the class comment).
-    const double approach = options_.goal.Distance(traj.states[j][0].p_WB) -
-                            options_.goal.Distance(traj.states[j][m].p_WB);
+    const double approach = options_.goal.distance(traj.states[j][0].p_WB) -
+                            options_.goal.distance(traj.states[j][m].p_WB);
     terms.goal += std::clamp(approach / (max_climb_rate_ * horizon), -1.0, 1.0);
   }
   terms.energy /= n;

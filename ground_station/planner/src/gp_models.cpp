@@ -24,12 +24,12 @@ constexpr double kMaxSquaredDistance = 2.0 * gp::kMaxHalfSquaredDistance;  // [-
 
 GpWindModel::GpWindModel(const gp::GaussianProcess& gp_x, const gp::GaussianProcess& gp_y,
                          const gp::GaussianProcess& gp_z) {
-  components_.push_back(Snapshot(gp_x));
-  components_.push_back(Snapshot(gp_y));
-  components_.push_back(Snapshot(gp_z));
+  components_.push_back(snapshot(gp_x));
+  components_.push_back(snapshot(gp_y));
+  components_.push_back(snapshot(gp_z));
 }
 
-GpWindModel::Component GpWindModel::Snapshot(const gp::GaussianProcess& gp) {
+GpWindModel::Component GpWindModel::snapshot(const gp::GaussianProcess& gp) {
   Component c;
   const gp::Hyperparameters& h = gp.hyperparameters();
   c.inverse_length_scales = h.length_scales.array().inverse();
@@ -56,7 +56,7 @@ GpWindModel::Component GpWindModel::Snapshot(const gp::GaussianProcess& gp) {
   return c;
 }
 
-const std::vector<Eigen::VectorXf>& GpWindModel::TimeWeights(double t) const {
+const std::vector<Eigen::VectorXf>& GpWindModel::time_weights(double t) const {
   for (std::size_t i = 0; i < cached_times_.size(); ++i) {
     if (cached_times_[i] == t) return cached_weights_[i];
   }
@@ -77,7 +77,7 @@ const std::vector<Eigen::VectorXf>& GpWindModel::TimeWeights(double t) const {
 }
 
 Eigen::Vector3d GpWindModel::MeanWind(const Eigen::Vector3d& p_W, double t) const {
-  const std::vector<Eigen::VectorXf>& weights = TimeWeights(t);
+  const std::vector<Eigen::VectorXf>& weights = time_weights(t);
   Eigen::Vector3d v_W;
   for (int k = 0; k < 3; ++k) {
     const Component& c = components_[k];
@@ -131,8 +131,8 @@ GpInformationModel::GpInformationModel(const std::vector<const gp::GaussianProce
   }
 }
 
-void GpInformationModel::KernelMatrix(const Eigen::ArrayXXd& A, const Eigen::ArrayXXd& B,
-                                      double prior, Eigen::MatrixXd* K) {
+void GpInformationModel::kernel_matrix(const Eigen::ArrayXXd& A, const Eigen::ArrayXXd& B,
+                                       double prior, Eigen::MatrixXd* K) {
   K->resize(A.rows(), B.rows());
   Eigen::ArrayXd half_r2(A.rows());
   for (Eigen::Index j = 0; j < B.rows(); ++j) {
@@ -153,10 +153,10 @@ void GpInformationModel::Factor(Component* c) const {
   c->factor.Factor(K);
 }
 
-void GpInformationModel::Prepare(const SamplePoints& starts, double reach) {
+void GpInformationModel::prepare(const SamplePoints& starts, double reach) {
   if (starts.rows() == 0 || !(reach >= 0.0)) {
     throw std::invalid_argument(
-        "planner::GpInformationModel::Prepare: " + std::to_string(starts.rows()) +
+        "planner::GpInformationModel::prepare: " + std::to_string(starts.rows()) +
         " starts, reach " + std::to_string(reach) + " m, expected >= 1 start, reach >= 0");
   }
   for (Component& c : components_) {
@@ -200,9 +200,9 @@ double GpInformationModel::Utility(const SamplePoints& X_new, int num_uavs) cons
     const gp::Hyperparameters& h = c.kernel.hyperparameters();
     scaled_new_ = X_new.array().rowwise() * h.length_scales.array().inverse().transpose();
     // Sigma_new|S = K_f(X_new, X_new) - V^T V, V = L^-1 K_f(S, X_new) (eq. 1.5).
-    KernelMatrix(scaled_new_, scaled_new_, c.kernel.prior_variance(), &sigma_);
+    kernel_matrix(scaled_new_, scaled_new_, c.kernel.prior_variance(), &sigma_);
     if (c.subset.rows() > 0) {
-      KernelMatrix(c.scaled_subset, scaled_new_, c.kernel.prior_variance(), &V_);
+      kernel_matrix(c.scaled_subset, scaled_new_, c.kernel.prior_variance(), &V_);
       c.factor.matrixL().triangularView<Eigen::Lower>().solveInPlace(V_);
       sigma_.selfadjointView<Eigen::Lower>().rankUpdate(V_.transpose(), -1.0);
     }

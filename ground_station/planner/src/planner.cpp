@@ -7,7 +7,7 @@
 namespace skyobs::planner {
 namespace {
 
-FleetUtility::Options UtilityOptions(const PlannerOptions& o) {
+FleetUtility::Options utility_options(const PlannerOptions& o) {
   FleetUtility::Options u;
   u.airspeed = o.airspeed;
   u.dt = o.dt;
@@ -39,17 +39,17 @@ Planner::Planner(const firmware::AircraftModel& model, const WindModel& wind,
     : model_(model),
       information_(information),
       options_((options.Validate(), options)),
-      limits_(ControlLimits::FromAircraft(model, options.airspeed, options.step_fraction)),
-      utility_(model, wind, information, UtilityOptions(options)) {}
+      limits_(ControlLimits::from_aircraft(model, options.airspeed, options.step_fraction)),
+      utility_(model, wind, information, utility_options(options)) {}
 
-PlanResult Planner::Plan(const std::vector<UavStart>& starts, double t0) {
-  if (starts.empty()) throw std::invalid_argument("planner::Planner::Plan: no UAV in starts");
+PlanResult Planner::plan(const std::vector<UavStart>& starts, double t0) {
+  if (starts.empty()) throw std::invalid_argument("planner::Planner::plan: no UAV in starts");
   std::vector<SliceControl> initial;
   SamplePoints start_points(static_cast<Eigen::Index>(starts.size()), 4);
   for (std::size_t j = 0; j < starts.size(); ++j) {
     const auto& s = starts[j].state;
     if (!(s.p_WB.allFinite() && std::isfinite(s.psi) && std::isfinite(s.gamma))) {
-      throw std::invalid_argument("planner::Planner::Plan: start state of UAV " +
+      throw std::invalid_argument("planner::Planner::plan: start state of UAV " +
                                   std::to_string(j) + " is not finite");
     }
     initial.push_back(starts[j].command);
@@ -57,7 +57,7 @@ PlanResult Planner::Plan(const std::vector<UavStart>& starts, double t0) {
   }
   const FeasibleSet set(limits_, options_.num_slices, initial);
   if (information_ != nullptr && options_.weights.information != 0.0) {
-    information_->Prepare(start_points, options_.airspeed * options_.num_slices * options_.dt);
+    information_->prepare(start_points, options_.airspeed * options_.num_slices * options_.dt);
   }
   Rng rng(options_.seed);
   PlanResult result;
@@ -69,10 +69,10 @@ PlanResult Planner::Plan(const std::vector<UavStart>& starts, double t0) {
 
   // Phase 1 (thesis 1.3.2.1): the best of holding the current commands and of the
   // constrained random sequences.
-  Eigen::VectorXd best = set.Hold();
+  Eigen::VectorXd best = set.hold();
   double best_value = evaluate(best);
   for (int r = 0; r < options_.num_random; ++r) {
-    Eigen::VectorXd u = set.RandomSequence(&rng);
+    Eigen::VectorXd u = set.random_sequence(&rng);
     const double value = evaluate(u);
     if (value > best_value) {
       best_value = value;
@@ -97,7 +97,7 @@ PlanResult Planner::Plan(const std::vector<UavStart>& starts, double t0) {
   };
   auto project = [&](Eigen::VectorXd* z) {
     u_buffer = to_controls(*z);
-    set.Project(&u_buffer);
+    set.project(&u_buffer);
     *z = to_scaled(u_buffer);
   };
   SpsaOptions spsa;
@@ -110,7 +110,7 @@ PlanResult Planner::Plan(const std::vector<UavStart>& starts, double t0) {
   Eigen::VectorXd u;
   if (options_.spsa_iterations > 0) {
     const SpsaSummary summary =
-        MaximizeSpsa(objective, project, to_scaled(best), best_value, spsa, &rng);
+        maximize_spsa(objective, project, to_scaled(best), best_value, spsa, &rng);
     result.spsa_gain = summary.a;
     u = to_controls(summary.x);
   } else {
@@ -118,13 +118,13 @@ PlanResult Planner::Plan(const std::vector<UavStart>& starts, double t0) {
   }
   // Scaling there and back can move a variable by an ulp; the plan returned is exactly
   // feasible.
-  set.Project(&u);
+  set.project(&u);
   result.controls = u;
   result.utility = utility_.Evaluate(set, starts, t0, u, &result.trajectory);
   result.commands.resize(starts.size());
   for (int j = 0; j < set.num_uavs(); ++j) {
     for (int i = 0; i < set.num_slices(); ++i) {
-      result.commands[j].push_back(ToCommand(set.Control(u, j, i), options_.airspeed));
+      result.commands[j].push_back(to_command(set.control(u, j, i), options_.airspeed));
     }
   }
   return result;

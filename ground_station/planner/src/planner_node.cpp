@@ -18,11 +18,11 @@ PlannerFlows PlannerFlows::ForFleet(int num_uavs) {
   return f;
 }
 
-void WirePlanner(dsaam::Node& node, FleetPlanner& planner, const PlannerFlows& flows,
-                 const PlannerTiming& timing, PlannerWallTimeProbe probe) {
+void wire_planner(dsaam::Node& node, FleetPlanner& planner, const PlannerFlows& flows,
+                  const PlannerTiming& timing, PlannerWallTimeProbe probe) {
   const std::size_t n = static_cast<std::size_t>(planner.num_uavs());
   if (flows.states.size() != n || flows.plans.size() != n) {
-    throw std::invalid_argument("planner::WirePlanner: " + std::to_string(flows.states.size()) +
+    throw std::invalid_argument("planner::wire_planner: " + std::to_string(flows.states.size()) +
                                 " state and " + std::to_string(flows.plans.size()) +
                                 " plan flows, expected " + std::to_string(n) + " of each");
   }
@@ -30,7 +30,7 @@ void WirePlanner(dsaam::Node& node, FleetPlanner& planner, const PlannerFlows& f
                                                      dsaam::Time) { planner.SetModel(msg); });
   for (const std::string& flow : flows.states) {
     node.subscribe<aircraft_state_t>(flow, [&planner](const aircraft_state_t& msg, dsaam::Time,
-                                                      dsaam::Time) { planner.SetState(msg); });
+                                                      dsaam::Time) { planner.set_state(msg); });
   }
   // The joint plan of the current period, shared by the plan flows' producers.
   struct Cache {
@@ -48,7 +48,7 @@ void WirePlanner(dsaam::Node& node, FleetPlanner& planner, const PlannerFlows& f
             cache->plans.clear();
             if (planner.ready()) {
               const auto t0 = std::chrono::steady_clock::now();
-              cache->plans = planner.Plan(t);
+              cache->plans = planner.plan(t);
               if (probe) {
                 probe(std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
               }

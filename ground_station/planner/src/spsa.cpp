@@ -29,12 +29,12 @@ void SpsaOptions::Validate(int dimension) const {
   }
 }
 
-SpsaSummary MaximizeSpsa(const std::function<double(const Eigen::VectorXd&)>& objective,
-                         const std::function<void(Eigen::VectorXd*)>& project,
-                         const Eigen::VectorXd& x0, double f0, const SpsaOptions& options,
-                         Rng* rng) {
+SpsaSummary maximize_spsa(const std::function<double(const Eigen::VectorXd&)>& objective,
+                          const std::function<void(Eigen::VectorXd*)>& project,
+                          const Eigen::VectorXd& x0, double f0, const SpsaOptions& options,
+                          Rng* rng) {
   options.Validate(static_cast<int>(x0.size()));
-  if (rng == nullptr) throw std::invalid_argument("planner::MaximizeSpsa: null rng");
+  if (rng == nullptr) throw std::invalid_argument("planner::maximize_spsa: null rng");
   const Eigen::Index p = x0.size();
 
   SpsaSummary summary;
@@ -45,7 +45,7 @@ SpsaSummary MaximizeSpsa(const std::function<double(const Eigen::VectorXd&)>& ob
   // One two-sided estimate at x with perturbation c_k (eq. 1.13); also keeps the best
   // feasible point evaluated.
   auto estimate = [&](const Eigen::VectorXd& x, const Eigen::VectorXd& c_k) {
-    for (Eigen::Index i = 0; i < p; ++i) delta[i] = rng->Sign();
+    for (Eigen::Index i = 0; i < p; ++i) delta[i] = rng->sign();
     plus = x + c_k.cwiseProduct(delta);
     minus = x - c_k.cwiseProduct(delta);
     project(&plus);

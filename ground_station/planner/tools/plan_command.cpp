@@ -28,7 +28,7 @@ namespace planner = skyobs::planner;
 
 // The synthetic field the samples are drawn from: a steady 3 m/s updraft of 80 m radius
 // at the origin in a 2 m/s westerly, slowly drifting.
-Eigen::Vector3d TrueWind(const Eigen::Vector3d& p, double t) {
+Eigen::Vector3d true_wind(const Eigen::Vector3d& p, double t) {
   const Eigen::Vector2d centre(2.0 * t * 0.5, 0.0);
   const double r2 = (p.head<2>() - centre).squaredNorm();
   return Eigen::Vector3d(2.0, 0.3 * std::sin(p.y() / 150.0),
@@ -41,7 +41,7 @@ struct Instance {
   double t0 = 0.0;
 };
 
-Instance MakeInstance(int num_uavs, int samples_per_gp, std::uint64_t seed) {
+Instance make_instance(int num_uavs, int samples_per_gp, std::uint64_t seed) {
   Instance instance;
   gp::Hyperparameters h;
   h.length_scales << 60.0, 60.0, 30.0, 100.0;
@@ -59,8 +59,8 @@ Instance MakeInstance(int num_uavs, int samples_per_gp, std::uint64_t seed) {
     u.turn_radius = 60.0 + 40.0 * j;
     u.p_in = 35.0;
     for (int k = 0; k < steps; ++k) {
-      x = model.propagate(x, u, 1.0, TrueWind(x.p_WB, k));
-      const Eigen::Vector3d w = TrueWind(x.p_WB, k + 1.0);
+      x = model.propagate(x, u, 1.0, true_wind(x.p_WB, k));
+      const Eigen::Vector3d w = true_wind(x.p_WB, k + 1.0);
       const gp::Input in(x.p_WB.x(), x.p_WB.y(), x.p_WB.z(), k + 1.0);
       for (int c = 0; c < 3; ++c) {
         // Noise: a sum of 4 uniforms, roughly Gaussian, sigma = sigma_n.
@@ -71,21 +71,21 @@ Instance MakeInstance(int num_uavs, int samples_per_gp, std::uint64_t seed) {
     }
     planner::UavStart start;
     start.state = x;
-    start.command = planner::FromCommand(u);
+    start.command = planner::from_command(u);
     instance.starts.push_back(start);
   }
   instance.t0 = steps;
   return instance;
 }
 
-int Bench(int repeats, int num_uavs, int samples, int conditioning, double initial_step,
+int bench(int repeats, int num_uavs, int samples, int conditioning, double initial_step,
           std::uint64_t seed) {
   const AircraftModel model(AircraftParams::Mako());
-  const Instance instance = MakeInstance(num_uavs, samples, seed);
+  const Instance instance = make_instance(num_uavs, samples, seed);
   planner::PlannerOptions options;
   options.goal.lower = Eigen::Vector3d(-200.0, -200.0, 990.0);
   options.goal.upper = Eigen::Vector3d(200.0, 200.0, 1010.0);
-  options.weights = planner::UtilityWeights::All();
+  options.weights = planner::UtilityWeights::all();
   options.initial_step = initial_step;
 
   using Clock = std::chrono::steady_clock;  // measures the bench only, not an algorithm input
@@ -98,7 +98,7 @@ int Bench(int repeats, int num_uavs, int samples, int conditioning, double initi
   io.max_climb_rate = planner::FleetUtility(
                           model, wind, nullptr,
                           planner::FleetUtility::Options{options.airspeed, options.dt, options.goal,
-                                                         planner::UtilityWeights::NoInformation()})
+                                                         planner::UtilityWeights::no_information()})
                           .max_climb_rate();
   io.max_conditioning_samples = conditioning;
   planner::GpInformationModel information({&instance.gps[0], &instance.gps[1], &instance.gps[2]},
@@ -117,7 +117,7 @@ int Bench(int repeats, int num_uavs, int samples, int conditioning, double initi
     options.seed = seed + static_cast<std::uint64_t>(r);
     planner::Planner p(model, wind, &information, options);
     const auto begin = Clock::now();
-    const planner::PlanResult plan = p.Plan(instance.starts, instance.t0);
+    const planner::PlanResult plan = p.plan(instance.starts, instance.t0);
     seconds.push_back(std::chrono::duration<double>(Clock::now() - begin).count());
     utilities.push_back(plan.utility.total);
     fmt::print(
@@ -143,26 +143,28 @@ int Bench(int repeats, int num_uavs, int samples, int conditioning, double initi
 int main(int argc, char** argv) {
   CLI::App app{"skyobs plan: the fleet trajectory planner (thesis 1.3)"};
   app.require_subcommand(1);
-  CLI::App* bench = app.add_subcommand("bench", "plan a representative instance repeatedly");
+  CLI::App* bench_command =
+      app.add_subcommand("bench", "plan a representative instance repeatedly");
   int repeats = 5;
   int num_uavs = 3;
   int samples = 600;
   int conditioning = planner::GpInformationModel::Options{}.max_conditioning_samples;
   std::uint64_t seed = 1;
   double initial_step = planner::PlannerOptions{}.initial_step;
-  bench->add_option("--initial-step", initial_step, "SPSA's first step over its perturbation")
+  bench_command
+      ->add_option("--initial-step", initial_step, "SPSA's first step over its perturbation")
       ->check(CLI::PositiveNumber);
-  bench->add_option("--repeats", repeats, "plans to time")->check(CLI::PositiveNumber);
-  bench->add_option("--uavs", num_uavs, "fleet size")->check(CLI::PositiveNumber);
-  bench->add_option("--samples", samples, "samples per GP")->check(CLI::PositiveNumber);
-  bench
+  bench_command->add_option("--repeats", repeats, "plans to time")->check(CLI::PositiveNumber);
+  bench_command->add_option("--uavs", num_uavs, "fleet size")->check(CLI::PositiveNumber);
+  bench_command->add_option("--samples", samples, "samples per GP")->check(CLI::PositiveNumber);
+  bench_command
       ->add_option("--conditioning", conditioning,
                    "max samples per GP the information is conditioned on")
       ->check(CLI::NonNegativeNumber);
-  bench->add_option("--seed", seed, "seed of the instance and of the plans");
+  bench_command->add_option("--seed", seed, "seed of the instance and of the plans");
   CLI11_PARSE(app, argc, argv);
   try {
-    return Bench(repeats, num_uavs, samples, conditioning, initial_step, seed);
+    return bench(repeats, num_uavs, samples, conditioning, initial_step, seed);
   } catch (const std::exception& e) {
     fmt::print(stderr, "skyobs plan: {}\n", e.what());
     return 1;

@@ -53,7 +53,7 @@ aircraft_state_t State(int uav, std::int64_t utime) {
 
 FleetPlannerConfig Config() {
   FleetPlannerConfig c;
-  c.planner.weights = UtilityWeights::All();
+  c.planner.weights = UtilityWeights::all();
   c.planner.goal.lower = Eigen::Vector3d(-200, -200, 990);
   c.planner.goal.upper = Eigen::Vector3d(200, 200, 1010);
   c.planner.num_random = 30;
@@ -65,11 +65,11 @@ FleetPlannerConfig Config() {
 TEST(FleetPlannerTest, PlansEveryUavFromTheMessages) {
   FleetPlanner planner(Config());
   EXPECT_FALSE(planner.ready());
-  EXPECT_THROW(planner.Plan(100000000), std::logic_error);
+  EXPECT_THROW(planner.plan(100000000), std::logic_error);
   planner.SetModel(Model(90));
-  for (int j = 0; j < 3; ++j) planner.SetState(State(j, 99500000));
+  for (int j = 0; j < 3; ++j) planner.set_state(State(j, 99500000));
   ASSERT_TRUE(planner.ready());
-  const std::vector<control_plan_t> plans = planner.Plan(100000000);
+  const std::vector<control_plan_t> plans = planner.plan(100000000);
   ASSERT_EQ(plans.size(), 3u);
   const firmware::AircraftModel model(firmware::AircraftParams::Mako());
   for (int j = 0; j < 3; ++j) {
@@ -93,15 +93,15 @@ TEST(FleetPlannerTest, PlansEveryUavFromTheMessages) {
     EXPECT_GE(p.utility_information, 0.0);
     EXPECT_LE(p.utility_information, 1.0);
   }
-  EXPECT_EQ(planner.Plan(100000000)[0].plan_id, 1);
+  EXPECT_EQ(planner.plan(100000000)[0].plan_id, 1);
 }
 
 TEST(FleetPlannerTest, SameMessagesSamePlans) {
   auto run = [] {
     FleetPlanner planner(Config());
     planner.SetModel(Model(60));
-    for (int j = 0; j < 3; ++j) planner.SetState(State(j, 99000000 + 100000 * j));
-    return planner.Plan(100000000);
+    for (int j = 0; j < 3; ++j) planner.set_state(State(j, 99000000 + 100000 * j));
+    return planner.plan(100000000);
   };
   const auto a = run();
   const auto b = run();
@@ -113,16 +113,16 @@ TEST(FleetPlannerTest, SameMessagesSamePlans) {
 
 TEST(FleetPlannerTest, BadMessagesThrow) {
   FleetPlanner planner(Config());
-  EXPECT_THROW(planner.SetState(State(3, 0)), std::invalid_argument);
+  EXPECT_THROW(planner.set_state(State(3, 0)), std::invalid_argument);
   aircraft_state_t zero_radius = State(0, 0);
   zero_radius.command.turn_radius = 0.0;
-  EXPECT_THROW(planner.SetState(zero_radius), std::invalid_argument);
+  EXPECT_THROW(planner.set_state(zero_radius), std::invalid_argument);
   gp_model_t bad = Model(10);
   bad.hyperparameters[1].sigma_n = -1.0;
   EXPECT_THROW(planner.SetModel(bad), std::invalid_argument);
   planner.SetModel(Model(10));
-  for (int j = 0; j < 3; ++j) planner.SetState(State(j, 200000000));
-  EXPECT_THROW(planner.Plan(100000000), std::invalid_argument);  // states from the future
+  for (int j = 0; j < 3; ++j) planner.set_state(State(j, 200000000));
+  EXPECT_THROW(planner.plan(100000000), std::invalid_argument);  // states from the future
   FleetPlannerConfig config = Config();
   config.num_uavs = 0;
   EXPECT_THROW(FleetPlanner{config}, std::invalid_argument);

@@ -69,7 +69,7 @@ std::vector<std::vector<control_plan_t>> RunMission(dsaam::Executor executor) {
   config.planner.spsa_iterations = 30;
   config.seed = 3;
   FleetPlanner planner(config);
-  WirePlanner(system.add_node("planner"), planner, flows);
+  wire_planner(system.add_node("planner"), planner, flows);
   std::vector<std::vector<control_plan_t>> received(3);
   dsaam::Node& sink = system.add_node("sink");
   for (int uav = 0; uav < 3; ++uav) {
@@ -115,7 +115,7 @@ TEST(PlannerNodeTest, SameSeedSamePlansWhateverTheExecutor) {
 TEST(PlannerNodeTest, MismatchedFlowsThrow) {
   dsaam::System system;
   FleetPlanner planner(FleetPlannerConfig{});
-  EXPECT_THROW(WirePlanner(system.add_node("planner"), planner, PlannerFlows::ForFleet(2)),
+  EXPECT_THROW(wire_planner(system.add_node("planner"), planner, PlannerFlows::ForFleet(2)),
                std::invalid_argument);
 }
 

@@ -14,8 +14,8 @@ namespace {
 using firmware::AircraftModel;
 using firmware::AircraftParams;
 
-std::vector<UavStart> SameStart(int n, const Eigen::Vector3d& p_W, double psi,
-                                const SliceControl& command) {
+std::vector<UavStart> same_start(int n, const Eigen::Vector3d& p_W, double psi,
+                                 const SliceControl& command) {
   UavStart s;
   s.state.p_WB = p_W;
   s.state.psi = psi;
@@ -23,7 +23,7 @@ std::vector<UavStart> SameStart(int n, const Eigen::Vector3d& p_W, double psi,
   return std::vector<UavStart>(n, s);
 }
 
-double MinPairwiseDistance(const PlanResult& plan, int slice) {
+double min_pairwise_distance(const PlanResult& plan, int slice) {
   double d = INFINITY;
   const auto& x = plan.trajectory.states;
   for (std::size_t a = 0; a < x.size(); ++a) {
@@ -48,18 +48,18 @@ TEST(PlannerTest, ThreeUavsSpreadOutOverAUtilityMap) {
   options.seed = 2;
   const double level = model.level_flight_power(15.0, firmware::kStraight);
   Planner fleet(model, current, &map, options);
-  const PlanResult plan = fleet.Plan(SameStart(3, {0, 0, 800}, 0.3, {0.0, level}), 0.0);
-  EXPECT_GT(MinPairwiseDistance(plan, 20), 3 * map.rho);
+  const PlanResult plan = fleet.plan(same_start(3, {0, 0, 800}, 0.3, {0.0, level}), 0.0);
+  EXPECT_GT(min_pairwise_distance(plan, 20), 3 * map.rho);
 
   // The same search for one UAV, its plan replicated for the fleet.
   Planner single(model, current, &map, options);
-  const PlanResult alone = single.Plan(SameStart(1, {0, 0, 800}, 0.3, {0.0, level}), 0.0);
+  const PlanResult alone = single.plan(same_start(1, {0, 0, 800}, 0.3, {0.0, level}), 0.0);
   Eigen::VectorXd replicated(3 * alone.controls.size());
   replicated << alone.controls, alone.controls, alone.controls;
   const FeasibleSet set(fleet.limits(), options.num_slices,
                         std::vector<SliceControl>(3, SliceControl{0.0, level}));
   const UtilityTerms together =
-      fleet.utility().Evaluate(set, SameStart(3, {0, 0, 800}, 0.3, {0.0, level}), 0.0, replicated);
+      fleet.utility().Evaluate(set, same_start(3, {0, 0, 800}, 0.3, {0.0, level}), 0.0, replicated);
   EXPECT_GT(plan.utility.information, together.information + 0.3);
   EXPECT_GE(plan.utility.total, plan.random_search_utility.total);
 }
@@ -72,15 +72,15 @@ TEST(PlannerTest, CirclesInAnUpdraftAndClimbsForLessEnergyThanAStraightClimb) {
   thermal.updraft = 3.0;
   thermal.radius = 50.0;
   PlannerOptions options;
-  options.weights = UtilityWeights::NoInformation();
+  options.weights = UtilityWeights::no_information();
   // 40 m above: once there, climbing further earns nothing and energy decides.
   options.goal.lower = Eigen::Vector3d(-5000, -5000, 840);
   options.goal.upper = Eigen::Vector3d(5000, 5000, 860);
   options.seed = 4;
   const double level = model.level_flight_power(15.0, firmware::kStraight);
-  const std::vector<UavStart> start = SameStart(1, {0, 0, 800}, 0.0, {0.0, level});
+  const std::vector<UavStart> start = same_start(1, {0, 0, 800}, 0.0, {0.0, level});
   Planner planner(model, thermal, nullptr, options);
-  const PlanResult plan = planner.Plan(start, 0.0);
+  const PlanResult plan = planner.plan(start, 0.0);
 
   const auto& x = plan.trajectory.states[0];
   double turned = 0.0, farthest = 0.0;
@@ -101,7 +101,7 @@ TEST(PlannerTest, CirclesInAnUpdraftAndClimbsForLessEnergyThanAStraightClimb) {
     o.num_random = 0;
     o.spsa_iterations = 0;
     Planner hold(model, thermal, nullptr, o);
-    const PlanResult r = hold.Plan(SameStart(1, {0, 0, 800}, 0.0, {0.0, p_in}), 0.0);
+    const PlanResult r = hold.plan(same_start(1, {0, 0, 800}, 0.0, {0.0, p_in}), 0.0);
     return r.trajectory.states[0][20].p_WB.z() - 800.0;
   };
   const double p_max = model.params().max_input_power;
@@ -124,27 +124,27 @@ TEST(PlannerTest, SameSeedSamePlanBitForBit) {
   wind.updraft = 2.0;
   testing::CoverageMap map;
   PlannerOptions options;
-  options.weights = UtilityWeights::All();
+  options.weights = UtilityWeights::all();
   options.goal.lower = Eigen::Vector3d(-200, -200, 990);
   options.goal.upper = Eigen::Vector3d(200, 200, 1010);
   options.num_random = 50;
   options.spsa_iterations = 100;
   options.seed = 17;
-  std::vector<UavStart> starts = SameStart(3, {0, 0, 800}, 0.0, {0.01, 40.0});
+  std::vector<UavStart> starts = same_start(3, {0, 0, 800}, 0.0, {0.01, 40.0});
   starts[1].state.p_WB.x() = 50.0;
   starts[2].state.psi = 2.0;
   Planner a(model, wind, &map, options);
   Planner b(model, wind, &map, options);
-  const PlanResult pa = a.Plan(starts, 10.0);
-  const PlanResult pb = b.Plan(starts, 10.0);
+  const PlanResult pa = a.plan(starts, 10.0);
+  const PlanResult pb = b.plan(starts, 10.0);
   EXPECT_TRUE(pa.controls == pb.controls);
   EXPECT_EQ(pa.utility.total, pb.utility.total);
   EXPECT_EQ(pa.evaluations, 1 + 50 + 8 + 200 + 1);
   // Planning twice with one planner gives the same plan too (no state carried over).
-  EXPECT_TRUE(a.Plan(starts, 10.0).controls == pa.controls);
+  EXPECT_TRUE(a.plan(starts, 10.0).controls == pa.controls);
   options.seed = 18;
   Planner c(model, wind, &map, options);
-  EXPECT_FALSE(c.Plan(starts, 10.0).controls == pa.controls);
+  EXPECT_FALSE(c.plan(starts, 10.0).controls == pa.controls);
   // The plan is feasible and its commands are within the aircraft's limits.
   const FeasibleSet set(a.limits(), 20, {{0.01, 40.0}, {0.01, 40.0}, {0.01, 40.0}});
   EXPECT_TRUE(set.Contains(pa.controls));
@@ -158,12 +158,12 @@ TEST(PlannerTest, BadInputThrows) {
   const AircraftModel model(AircraftParams::Mako());
   testing::SyntheticWind wind;
   PlannerOptions options;
-  options.weights = UtilityWeights::NoInformation();
+  options.weights = UtilityWeights::no_information();
   options.goal.lower = options.goal.upper = Eigen::Vector3d::Zero();
   Planner p(model, wind, nullptr, options);
-  EXPECT_THROW(p.Plan({}, 0.0), std::invalid_argument);
-  auto starts = SameStart(1, {NAN, 0, 0}, 0.0, {0.0, 0.0});
-  EXPECT_THROW(p.Plan(starts, 0.0), std::invalid_argument);
+  EXPECT_THROW(p.plan({}, 0.0), std::invalid_argument);
+  auto starts = same_start(1, {NAN, 0, 0}, 0.0, {0.0, 0.0});
+  EXPECT_THROW(p.plan(starts, 0.0), std::invalid_argument);
   options.c_fraction = 0.0;
   EXPECT_THROW(Planner(model, wind, nullptr, options), std::invalid_argument);
   options = PlannerOptions{};  // All weights, no information model

@@ -89,13 +89,13 @@ CloudMission::CloudMission(const CloudMissionConfig& config) : config_(config) {
   pc.planner.goal.upper = config_.box_center + 0.5 * config_.box_size;
   switch (config_.scenario) {
     case Scenario::kAll:
-      pc.planner.weights = planner::UtilityWeights::All();
+      pc.planner.weights = planner::UtilityWeights::all();
       break;
     case Scenario::kNoInformation:
-      pc.planner.weights = planner::UtilityWeights::NoInformation();
+      pc.planner.weights = planner::UtilityWeights::no_information();
       break;
     case Scenario::kNoEnergy:
-      pc.planner.weights = planner::UtilityWeights::NoEnergy();
+      pc.planner.weights = planner::UtilityWeights::no_energy();
       break;
   }
   pc.max_conditioning_samples = config_.max_conditioning_samples;
@@ -156,11 +156,11 @@ void CloudMission::Declare(dsaam::Node& node) {
     planner::PlannerTiming pt;
     pt.plan_period_us = replan;
     pt.start_us = replan;
-    planner::WirePlanner(node, *planner_, planner::PlannerFlows::ForFleet(config_.num_uavs), pt,
-                         [this](double s) {
-                           wall_times_.planning_s += s;
-                           ++wall_times_.plans;
-                         });
+    planner::wire_planner(node, *planner_, planner::PlannerFlows::ForFleet(config_.num_uavs), pt,
+                          [this](double s) {
+                            wall_times_.planning_s += s;
+                            ++wall_times_.plans;
+                          });
     return;
   }
   throw std::invalid_argument("cloud mission: no node '" + name + "'");

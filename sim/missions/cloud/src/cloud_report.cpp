@@ -150,7 +150,7 @@ json ComputeCloudReport(const CloudMissionConfig& config, const std::vector<doub
   Stats snd_after_100;
   for (const auto& [t_model, model] : m.models) {
     if (t_model + replan_us > end_us) continue;  // nothing executed after it in the mission
-    const std::vector<gp::GaussianProcess> gps = planner::GaussianProcessesFromModel(model);
+    const std::vector<gp::GaussianProcess> gps = planner::gaussian_processes_from_model(model);
     Stats err, std_w, snd;
     for (int u = 0; u < n; ++u) {
       for (std::int64_t t = t_model; t < t_model + replan_us; t += dt_us) {
@@ -269,7 +269,7 @@ json ComputeCloudReport(const CloudMissionConfig& config, const std::vector<doub
   end["sample_error_w_std"] = util::json_number(sample_err_w.Std());
   if (!m.models.empty()) {
     const auto& [t_last, last] = *m.models.rbegin();
-    const std::vector<gp::GaussianProcess> gps = planner::GaussianProcessesFromModel(last);
+    const std::vector<gp::GaussianProcess> gps = planner::gaussian_processes_from_model(last);
     const double ts = kSecondsPerMicrosecond * t_last;
     const Eigen::Vector3d lo = config.box_center - 0.5 * config.box_size;
     const Eigen::Vector3d hi = config.box_center + 0.5 * config.box_size;

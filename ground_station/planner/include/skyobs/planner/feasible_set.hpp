@@ -26,9 +26,9 @@ struct SliceControl {
 
 /// The aircraft command of `control` at airspeed `airspeed` [m/s]: R = 1 / kappa, or
 /// straight flight when kappa = 0.
-firmware::AircraftCommand ToCommand(const SliceControl& control, double airspeed);
+firmware::AircraftCommand to_command(const SliceControl& control, double airspeed);
 /// The slice control of `command`: kappa = 1 / R (0 for R = +-inf).
-SliceControl FromCommand(const firmware::AircraftCommand& command);
+SliceControl from_command(const firmware::AircraftCommand& command);
 
 /// Bounds of the controls and their rate limits, eq. 1.11: |u_i - u_(i-1)| <= Delta u_max.
 struct ControlLimits {
@@ -45,8 +45,8 @@ struct ControlLimits {
   /// trajectories "not overly dynamic", thesis 1.4.1.2).
   /// @throws std::invalid_argument unless airspeed is within the model's limits and
   /// 0 < step_fraction <= 1.
-  static ControlLimits FromAircraft(const firmware::AircraftModel& model, double airspeed,
-                                    double step_fraction = 0.25);
+  static ControlLimits from_aircraft(const firmware::AircraftModel& model, double airspeed,
+                                     double step_fraction = 0.25);
   /// @throws std::invalid_argument naming the field unless all are finite and as documented.
   void Validate() const;
 };
@@ -63,7 +63,7 @@ class Rng {
   /// Uniform in [lo, hi).
   double Uniform(double lo, double hi) { return lo + (hi - lo) * Uniform(); }
   /// -1 or +1 with probability 1/2 each (symmetric Bernoulli).
-  double Sign() { return (engine_() >> 63) != 0 ? 1.0 : -1.0; }
+  double sign() { return (engine_() >> 63) != 0 ? 1.0 : -1.0; }
 
  private:
   std::mt19937_64 engine_;
@@ -90,8 +90,8 @@ class FeasibleSet {
   const Eigen::VectorXd& lower() const { return lower_; }
   const Eigen::VectorXd& upper() const { return upper_; }
 
-  static int Index(int uav, int slice, int num_slices) { return 2 * (uav * num_slices + slice); }
-  SliceControl Control(const Eigen::VectorXd& u, int uav, int slice) const;
+  static int index(int uav, int slice, int num_slices) { return 2 * (uav * num_slices + slice); }
+  SliceControl control(const Eigen::VectorXd& u, int uav, int slice) const;
 
   /// The projection Pi of eq. 1.12: maps any vector into the feasible set, and leaves a
   /// feasible vector unchanged. Slice by slice, each variable is clamped into the box
@@ -101,15 +101,15 @@ class FeasibleSet {
   /// satisfies what eq. 1.12 needs: feasibility and identity on the set.) A NaN variable
   /// takes its previous slice's value.
   /// @throws std::invalid_argument if u has the wrong size.
-  void Project(Eigen::VectorXd* u) const;
+  void project(Eigen::VectorXd* u) const;
   /// True if u meets every bound and rate limit within `tolerance`.
   bool Contains(const Eigen::VectorXd& u, double tolerance = 1e-12) const;
 
   /// Every UAV holds its current command u_0^(j).
-  Eigen::VectorXd Hold() const;
+  Eigen::VectorXd hold() const;
   /// A constrained random sequence (thesis 1.3.2.1): per UAV and variable a random walk
   /// from u_0 with steps uniform in [-step, step], projected.
-  Eigen::VectorXd RandomSequence(Rng* rng) const;
+  Eigen::VectorXd random_sequence(Rng* rng) const;
 
  private:
   ControlLimits limits_;

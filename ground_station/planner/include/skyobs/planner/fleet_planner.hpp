@@ -30,7 +30,7 @@ struct FleetPlannerConfig {
 /// (time input in seconds: utime * 1e-6). The planner and the mission report both rebuild
 /// the map this way. O(n^3).
 /// @throws std::invalid_argument on non-finite or non-positive hyperparameters.
-std::vector<gp::GaussianProcess> GaussianProcessesFromModel(const gp_model_t& model);
+std::vector<gp::GaussianProcess> gaussian_processes_from_model(const gp_model_t& model);
 
 /// gs/planner without its transport (thesis 1.3, 1.4.1.3): keeps the latest wind model of
 /// gs/mapper and the latest state of each UAV, and plans the fleet's next Delta T on
@@ -50,7 +50,7 @@ class FleetPlanner {
   /// Adopts the state of UAV msg.uav_id.
   /// @throws std::invalid_argument if uav_id is outside [0, num_uavs) or the state or its
   /// command is not usable (non-finite values, R = 0).
-  void SetState(const aircraft_state_t& state);
+  void set_state(const aircraft_state_t& state);
   int num_uavs() const { return config_.num_uavs; }
   /// True once a model and a state of every UAV have been received.
   bool ready() const;
@@ -58,7 +58,7 @@ class FleetPlanner {
   /// The fleet's plans starting at start_utime [us], in UAV order; plan_id = plan count.
   /// @throws std::logic_error unless ready(); std::invalid_argument if a state is newer
   /// than start_utime.
-  std::vector<control_plan_t> Plan(std::int64_t start_utime);
+  std::vector<control_plan_t> plan(std::int64_t start_utime);
   /// The last plan's result (utilities, trajectory), if any.
   const std::optional<PlanResult>& last_result() const { return last_result_; }
 

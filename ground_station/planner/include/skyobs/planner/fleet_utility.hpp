@@ -29,8 +29,8 @@ struct FleetTrajectory {
 /// Rolls a plan out with the aircraft model in the predicted wind (thesis 1.3.2.1): each
 /// slice is flown with the closed-form propagation of appendix 1.B in the mean wind
 /// predicted at the slice's start point and time, held over the slice.
-/// @pre u is feasible (FeasibleSet::Project), starts has one entry per UAV.
-void Rollout(const firmware::AircraftModel& model, const WindModel& wind, double airspeed,
+/// @pre u is feasible (FeasibleSet::project), starts has one entry per UAV.
+void rollout(const firmware::AircraftModel& model, const WindModel& wind, double airspeed,
              double dt, const FeasibleSet& set, const std::vector<UavStart>& starts, double t0,
              const Eigen::VectorXd& u, FleetTrajectory* out);
 
@@ -39,7 +39,7 @@ struct GoalBox {
   Eigen::Vector3d lower = Eigen::Vector3d::Zero();  ///< [m] [ENU]
   Eigen::Vector3d upper = Eigen::Vector3d::Zero();  ///< [m] [ENU]
   /// [m] d_b(p): distance from p_W to the box, 0 inside (thesis eq. 1.9).
-  double Distance(const Eigen::Vector3d& p_W) const;
+  double distance(const Eigen::Vector3d& p_W) const;
   /// @throws std::invalid_argument unless finite and lower <= upper.
   void Validate() const;
 };
@@ -49,9 +49,9 @@ struct UtilityWeights {
   double energy = 1.0 / 3.0;
   double information = 1.0 / 3.0;
   double goal = 1.0 / 3.0;
-  static UtilityWeights All() { return {1.0 / 3.0, 1.0 / 3.0, 1.0 / 3.0}; }
-  static UtilityWeights NoInformation() { return {0.5, 0.0, 0.5}; }
-  static UtilityWeights NoEnergy() { return {0.0, 0.5, 0.5}; }
+  static UtilityWeights all() { return {1.0 / 3.0, 1.0 / 3.0, 1.0 / 3.0}; }
+  static UtilityWeights no_information() { return {0.5, 0.0, 0.5}; }
+  static UtilityWeights no_energy() { return {0.0, 0.5, 0.5}; }
 };
 
 /// The fleet utilities of one plan.

@@ -41,11 +41,11 @@ class GpWindModel : public WindModel {
     Eigen::Array3d origin;         // mean scaled position of the samples
     Eigen::ArrayXXf scaled_space;  // n x 3, scaled positions - origin, single precision
   };
-  static Component Snapshot(const gp::GaussianProcess& gp);
+  static Component snapshot(const gp::GaussianProcess& gp);
   // The weights times the time factor exp(-1/2 ((t - t_s) / l_t)^2) of every sample, per
   // component, at time t: a plan asks for the wind at only m distinct times, so this
   // leaves three dimensions of the kernel to evaluate per call.
-  const std::vector<Eigen::VectorXf>& TimeWeights(double t) const;
+  const std::vector<Eigen::VectorXf>& time_weights(double t) const;
   std::vector<Component> components_;
   mutable std::vector<double> cached_times_;  // (not thread-safe)
   mutable std::vector<std::vector<Eigen::VectorXf>> cached_weights_;
@@ -64,7 +64,7 @@ class GpWindModel : public WindModel {
 ///
 /// Departure from the thesis for speed (a plan evaluates U_I about 10^3 times): the new
 /// samples are conditioned on a subset S of at most `max_conditioning_samples` samples of
-/// each GP, those most correlated with what the fleet can reach (see Prepare), instead of
+/// each GP, those most correlated with what the fleet can reach (see prepare), instead of
 /// on all n. With n <= max_conditioning_samples the result is exact; the samples left out
 /// are the ones whose kernel with any reachable point is smallest, so it only
 /// overestimates the information where many samples overlap. Cost per evaluation:
@@ -78,7 +78,7 @@ class GpInformationModel : public InformationModel {
     double max_climb_rate = 0.0;         ///< [m/s] V_zmax (FleetUtility::max_climb_rate), > 0
     int max_conditioning_samples = 100;  ///< |S| at most, >= 0
   };
-  /// Copies what it needs from `gps` (at least one). Until Prepare() is called, S is the
+  /// Copies what it needs from `gps` (at least one). Until prepare() is called, S is the
   /// newest max_conditioning_samples samples of each GP.
   /// @throws std::invalid_argument on an empty list, a null GP or bad options.
   GpInformationModel(const std::vector<const gp::GaussianProcess*>& gps, const Options& options);
@@ -87,10 +87,10 @@ class GpInformationModel : public InformationModel {
   ///   min_j sum_d (max(0, |x_s,d - p_j,d| - reach) / l_d)^2 + (max(0, t0 - t_s) / l_t)^2
   /// over the starts (p_j, t0), i.e. the largest bound on their prior correlation with
   /// any point the fleet can reach; ties go to the newer sample. Refactors K_SS.
-  void Prepare(const SamplePoints& starts, double reach) override;
+  void prepare(const SamplePoints& starts, double reach) override;
   double Utility(const SamplePoints& X_new, int num_uavs) const override;
 
-  /// |S| of GP k after the last Prepare.
+  /// |S| of GP k after the last prepare().
   int conditioning_size(int k) const { return static_cast<int>(components_[k].subset.rows()); }
 
  private:
@@ -105,8 +105,8 @@ class GpInformationModel : public InformationModel {
   void Factor(Component* c) const;
   // K_f(A, B) from inputs already divided by the length scales, into *K (resized only
   // when its shape changes), as gp::SeArdKernel::matrix computes it.
-  static void KernelMatrix(const Eigen::ArrayXXd& A, const Eigen::ArrayXXd& B, double prior,
-                           Eigen::MatrixXd* K);
+  static void kernel_matrix(const Eigen::ArrayXXd& A, const Eigen::ArrayXXd& B, double prior,
+                            Eigen::MatrixXd* K);
   Options options_;
   std::vector<Component> components_;
   // Scratch of Utility (not thread-safe).

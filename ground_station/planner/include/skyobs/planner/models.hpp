@@ -26,7 +26,7 @@ class InformationModel {
   /// Called once before a plan with the fleet's start points (one row per UAV) and the
   /// largest distance [m] a UAV can fly over the horizon; lets an implementation focus
   /// on what the plan can reach. Default: nothing.
-  virtual void Prepare(const SamplePoints& starts, double reach) {
+  virtual void prepare(const SamplePoints& starts, double reach) {
     (void)starts;
     (void)reach;
   }

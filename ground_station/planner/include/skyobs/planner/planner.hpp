@@ -61,7 +61,7 @@ class Planner {
 
   /// The plan of the fleet from `starts` at t0 [s].
   /// @throws std::invalid_argument if starts is empty or a state is not finite.
-  PlanResult Plan(const std::vector<UavStart>& starts, double t0);
+  PlanResult plan(const std::vector<UavStart>& starts, double t0);
 
  private:
   const firmware::AircraftModel& model_;

@@ -35,7 +35,7 @@ using PlannerWallTimeProbe = std::function<void(double wall_s)>;
 
 /// Declares gs/planner's flows on `node`, calling `planner` (which must outlive the run):
 ///  - model in, into FleetPlanner::SetModel();
-///  - each state flow in, into FleetPlanner::SetState();
+///  - each state flow in, into FleetPlanner::set_state();
 ///  - each plan flow out every plan period from start_us, observation flows: the plan of
 ///    time T starts at T and follows the model and the states of T. The fleet is planned
 ///    once per period, by whichever plan flow's producer runs first at T; the others
@@ -44,7 +44,7 @@ using PlannerWallTimeProbe = std::function<void(double wall_s)>;
 ///    which the firmware refuses as malformed and so keeps flying what it flies.
 /// @throws dsaam::TopologyError on a duplicate flow; std::invalid_argument if the flows
 /// do not name one state and one plan flow per UAV of `planner`.
-void WirePlanner(dsaam::Node& node, FleetPlanner& planner, const PlannerFlows& flows,
-                 const PlannerTiming& timing = {}, PlannerWallTimeProbe probe = {});
+void wire_planner(dsaam::Node& node, FleetPlanner& planner, const PlannerFlows& flows,
+                  const PlannerTiming& timing = {}, PlannerWallTimeProbe probe = {});
 
 }  // namespace skyobs::planner

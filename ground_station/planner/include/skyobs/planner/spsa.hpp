@@ -30,7 +30,7 @@ struct SpsaOptions {
   void Validate(int dimension) const;  ///< @throws std::invalid_argument
 };
 
-/// What MaximizeSpsa did.
+/// What maximize_spsa did.
 struct SpsaSummary {
   Eigen::VectorXd x;    ///< best feasible point evaluated (x0 if nothing beat it)
   double value = 0.0;   ///< objective at x
@@ -52,9 +52,9 @@ struct SpsaSummary {
 ///
 /// @param x0 feasible start, @param f0 objective(x0). Deterministic given `rng`'s state.
 /// @throws std::invalid_argument on bad options.
-SpsaSummary MaximizeSpsa(const std::function<double(const Eigen::VectorXd&)>& objective,
-                         const std::function<void(Eigen::VectorXd*)>& project,
-                         const Eigen::VectorXd& x0, double f0, const SpsaOptions& options,
-                         Rng* rng);
+SpsaSummary maximize_spsa(const std::function<double(const Eigen::VectorXd&)>& objective,
+                          const std::function<void(Eigen::VectorXd*)>& project,
+                          const Eigen::VectorXd& x0, double f0, const SpsaOptions& options,
+                          Rng* rng);
 
 }  // namespace skyobs::planner
