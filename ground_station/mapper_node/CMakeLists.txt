@@ -1,7 +1,7 @@
 # SPDX-License-Identifier: MIT
 # gs/mapper: the wind map of the cloud mission (thesis 1.2). WindMapper (transport-free: three
 # GPs over one training set, retention, hyperparameter learning, gp_model_t snapshots) and
-# WireMapper(), which declares its DSAAM flows.
+# wire_mapper(), which declares its DSAAM flows.
 skyobs_add_library(skyobs_mapper ALIAS skyobs::mapper
   SOURCES src/wind_mapper.cpp
   INCLUDE ${CMAKE_CURRENT_SOURCE_DIR}/include

@@ -16,8 +16,8 @@ MapperFlows MapperFlows::ForFleet(int num_uavs) {
   return f;
 }
 
-void WireMapper(dsaam::Node& node, WindMapper& mapper, const MapperFlows& flows,
-                const MapperTiming& timing, MapperWallTimeProbe probe) {
+void wire_mapper(dsaam::Node& node, WindMapper& mapper, const MapperFlows& flows,
+                 const MapperTiming& timing, MapperWallTimeProbe probe) {
   for (const std::string& flow : flows.wind_samples) {
     node.subscribe<wind_sample_t>(
         flow, [&mapper](const wind_sample_t& msg, dsaam::Time, dsaam::Time) {
@@ -30,8 +30,8 @@ void WireMapper(dsaam::Node& node, WindMapper& mapper, const MapperFlows& flows,
       [&mapper, period = timing.model_period_us, probe = std::move(probe)](dsaam::Time t,
                                                                            gp_model_t& msg) {
         const auto t0 = std::chrono::steady_clock::now();
-        mapper.LearnHyperparameters();
-        mapper.FillModel(t, msg);
+        mapper.learn_hyperparameters();
+        mapper.fill_model(t, msg);
         if (probe)
           probe(std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
         return t + period;

@@ -57,7 +57,7 @@ void WindMapper::AddSample(std::int64_t utime, int uav_id, const Eigen::Vector3d
   }
 }
 
-std::array<gp::OptimizerSummary, WindMapper::kNumComponents> WindMapper::LearnHyperparameters() {
+std::array<gp::OptimizerSummary, WindMapper::kNumComponents> WindMapper::learn_hyperparameters() {
   std::array<gp::OptimizerSummary, kNumComponents> summaries;
   std::array<std::exception_ptr, kNumComponents> errors;
   auto learn = [this, &summaries, &errors](int c) {
@@ -85,7 +85,7 @@ std::array<gp::OptimizerSummary, WindMapper::kNumComponents> WindMapper::LearnHy
   return summaries;
 }
 
-void WindMapper::FillModel(std::int64_t utime, gp_model_t& msg) {
+void WindMapper::fill_model(std::int64_t utime, gp_model_t& msg) {
   msg.utime = utime;
   msg.model_id = model_id_++;
   for (int c = 0; c < kNumComponents; ++c) {

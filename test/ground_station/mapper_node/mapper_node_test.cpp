@@ -47,7 +47,7 @@ Received RunMission(dsaam::Executor executor) {
         dsaam::OutputOptions{kSecond, dsaam::FlowType::kPrediction, {}});
   }
   dsaam::Node& mapper_node = system.add_node("mapper");
-  WireMapper(mapper_node, mapper, flows);
+  wire_mapper(mapper_node, mapper, flows);
   Received received;
   dsaam::Node& planner = system.add_node("planner");
   planner.subscribe<gp_model_t>(flows.model, [&](const gp_model_t& m, dsaam::Time, dsaam::Time) {

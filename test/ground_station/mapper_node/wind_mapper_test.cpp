@@ -13,27 +13,27 @@ namespace {
 constexpr std::int64_t kSecond = 1000000;  // [us]
 
 // Three UAVs circling at 15 m/s in a smooth field; sample k of UAV i at k s.
-Eigen::Vector3d Position(int uav, int k) {
+Eigen::Vector3d position(int uav, int k) {
   const double a = 0.05 * k + 2.1 * uav;
   return Eigen::Vector3d(100.0 * uav + 300.0 * std::cos(a), 300.0 * std::sin(a),
                          800.0 + 20.0 * uav + 0.5 * k);
 }
 
-Eigen::Vector3d Wind(const Eigen::Vector3d& p, double t) {
+Eigen::Vector3d wind(const Eigen::Vector3d& p, double t) {
   return Eigen::Vector3d(
       2.0 + 0.5 * std::sin(p.x() / 150.0), -1.0 + 0.3 * std::cos(p.y() / 120.0),
       1.5 * std::exp(-(p.x() * p.x() + p.y() * p.y()) / (2 * 200.0 * 200.0)) * std::cos(t / 100.0));
 }
 
 // Feeds samples k = first..last of the three UAVs; `fed` (optional) gets what was fed, for
-// comparisons: recomputing Wind() at a call site of its own can differ in the last bit (the
+// comparisons: recomputing wind() at a call site of its own can differ in the last bit (the
 // compiler may fold the libm calls there at compile time, correctly rounded, while the
 // runtime libm's FMA variants round otherwise).
 void Feed(WindMapper& mapper, int first, int last, std::vector<Eigen::Vector3d>* fed = nullptr) {
   for (int k = first; k <= last; ++k) {
     for (int uav = 0; uav < 3; ++uav) {
-      const Eigen::Vector3d p = Position(uav, k);
-      const Eigen::Vector3d w = Wind(p, k);
+      const Eigen::Vector3d p = position(uav, k);
+      const Eigen::Vector3d w = wind(p, k);
       mapper.AddSample(k * kSecond, uav, p, w);
       if (fed != nullptr) fed->push_back(w);
     }
@@ -51,12 +51,12 @@ TEST(WindMapperTest, RetentionDropsSamplesOfAllThreeGps) {
     EXPECT_EQ(mapper.gp(c).inputs()(0, 3), 92.0);
   }
   gp_model_t msg;
-  mapper.FillModel(200 * kSecond, msg);
+  mapper.fill_model(200 * kSecond, msg);
   ASSERT_EQ(msg.num_samples, mapper.num_samples());
   EXPECT_EQ(msg.samples.front().utime, 92 * kSecond);
   EXPECT_EQ(msg.samples.back().utime, 199 * kSecond);
   EXPECT_EQ(msg.samples.back().uav_id, 2);
-  const Eigen::Vector3d p = Position(2, 199);
+  const Eigen::Vector3d p = position(2, 199);
   EXPECT_EQ(msg.samples.back().p_W[1], p.y());
   EXPECT_EQ(msg.samples.back().wind_W[2], fed.back().z());
 }
@@ -69,13 +69,13 @@ TEST(WindMapperTest, LearningImprovesTheFitAndIsReproducible) {
   Feed(a, 0, 59);
   Feed(b, 0, 59);
   gp_model_t before;
-  a.FillModel(60 * kSecond, before);
-  const auto summaries = a.LearnHyperparameters();
-  b.LearnHyperparameters();
+  a.fill_model(60 * kSecond, before);
+  const auto summaries = a.learn_hyperparameters();
+  b.learn_hyperparameters();
   gp_model_t after;
   gp_model_t again;
-  a.FillModel(60 * kSecond, after);
-  b.FillModel(60 * kSecond, again);
+  a.fill_model(60 * kSecond, after);
+  b.fill_model(60 * kSecond, again);
   for (int c = 0; c < 3; ++c) {
     EXPECT_TRUE(summaries[c].is_solution_usable()) << summaries[c].brief_report();
     EXPECT_GT(after.hyperparameters[c].log_marginal_likelihood,
@@ -86,9 +86,9 @@ TEST(WindMapperTest, LearningImprovesTheFitAndIsReproducible) {
   EXPECT_EQ(after.model_id, before.model_id + 1);
   EXPECT_EQ(a.learning_steps(), 1);
   // The map predicts the field between samples.
-  const Eigen::Vector3d p = 0.5 * (Position(0, 30) + Position(0, 31));
+  const Eigen::Vector3d p = 0.5 * (position(0, 30) + position(0, 31));
   for (int c = 0; c < 2; ++c) {
-    EXPECT_NEAR(a.gp(c).predict(gp::Input(p.x(), p.y(), p.z(), 30.5)).mean, Wind(p, 30.5)[c], 0.05);
+    EXPECT_NEAR(a.gp(c).predict(gp::Input(p.x(), p.y(), p.z(), 30.5)).mean, wind(p, 30.5)[c], 0.05);
   }
 }
 
@@ -102,8 +102,8 @@ TEST(WindMapperTest, TheThreeGpsOnThreadsGiveTheBitsOfOneThread) {
   for (int step = 0; step < 3; ++step) {  // warm starts from the previous step's optimum
     Feed(a, 20 * step, 20 * step + 19);
     Feed(b, 20 * step, 20 * step + 19);
-    const auto sa = a.LearnHyperparameters();
-    const auto sb = b.LearnHyperparameters();
+    const auto sa = a.learn_hyperparameters();
+    const auto sb = b.learn_hyperparameters();
     for (int c = 0; c < 3; ++c) {
       EXPECT_EQ(sa[c].evaluations, sb[c].evaluations) << "step " << step << " component " << c;
       EXPECT_EQ(sa[c].log_marginal_likelihood, sb[c].log_marginal_likelihood);
@@ -111,8 +111,8 @@ TEST(WindMapperTest, TheThreeGpsOnThreadsGiveTheBitsOfOneThread) {
   }
   gp_model_t ma;
   gp_model_t mb;
-  a.FillModel(60 * kSecond, ma);
-  b.FillModel(60 * kSecond, mb);
+  a.fill_model(60 * kSecond, ma);
+  b.fill_model(60 * kSecond, mb);
   for (int c = 0; c < 3; ++c) {
     const gp_hyperparameters_t& x = ma.hyperparameters[c];
     const gp_hyperparameters_t& y = mb.hyperparameters[c];

@@ -145,11 +145,11 @@ void CloudMission::Declare(dsaam::Node& node) {
     mapper::MapperTiming mt;
     mt.model_period_us = replan;
     mt.start_us = replan;
-    mapper::WireMapper(node, *mapper_, mapper::MapperFlows::ForFleet(config_.num_uavs), mt,
-                       [this](double s) {
-                         wall_times_.gp_fit_s += s;
-                         ++wall_times_.gp_fits;
-                       });
+    mapper::wire_mapper(node, *mapper_, mapper::MapperFlows::ForFleet(config_.num_uavs), mt,
+                        [this](double s) {
+                          wall_times_.gp_fit_s += s;
+                          ++wall_times_.gp_fits;
+                        });
     return;
   }
   if (name == "planner") {

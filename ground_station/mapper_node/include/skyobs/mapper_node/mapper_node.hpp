@@ -37,7 +37,7 @@ using MapperWallTimeProbe = std::function<void(double wall_s)>;
 ///  - model out every model period from start_us, a prediction flow: the model of time T
 ///    learns its hyperparameters from, and carries, the samples of timestamps before T.
 /// @throws dsaam::TopologyError on a duplicate flow.
-void WireMapper(dsaam::Node& node, WindMapper& mapper, const MapperFlows& flows,
-                const MapperTiming& timing = {}, MapperWallTimeProbe probe = {});
+void wire_mapper(dsaam::Node& node, WindMapper& mapper, const MapperFlows& flows,
+                 const MapperTiming& timing = {}, MapperWallTimeProbe probe = {});
 
 }  // namespace skyobs::mapper

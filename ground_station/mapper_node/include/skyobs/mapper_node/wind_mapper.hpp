@@ -62,15 +62,15 @@ class WindMapper {
   /// Learns the hyperparameters of the three GPs from the current samples (the step the
   /// thesis runs between planning iterations). Each GP keeps its previous hyperparameters
   /// when its optimisation fails; the summaries say what happened.
-  std::array<gp::OptimizerSummary, kNumComponents> LearnHyperparameters();
+  std::array<gp::OptimizerSummary, kNumComponents> learn_hyperparameters();
 
   /// The snapshot for the planner: samples (oldest first) and hyperparameters; the
   /// log marginal likelihoods are those of the current samples.
-  void FillModel(std::int64_t utime, gp_model_t& msg);
+  void fill_model(std::int64_t utime, gp_model_t& msg);
 
   const gp::GaussianProcess& gp(int component) const { return gps_.at(component); }
   int num_samples() const { return static_cast<int>(samples_.size()); }
-  /// Number of LearnHyperparameters() calls so far.
+  /// Number of learn_hyperparameters() calls so far.
   std::int64_t learning_steps() const { return learning_steps_; }
 
  private:
