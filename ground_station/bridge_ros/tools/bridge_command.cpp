@@ -256,7 +256,7 @@ CloudViewConfig ViewConfig(const Options& o) {
     const fs::path beside = fs::path(o.log).parent_path() / "mission.yaml";
     if (fs::exists(beside)) config = beside.string();
   }
-  if (!config.empty()) mission = skyobs::mission::LoadCloudMissionConfig(config);
+  if (!config.empty()) mission = skyobs::mission::load_cloud_mission_config(config);
   CloudViewConfig view;
   view.num_uavs = o.uavs > 0 ? o.uavs : mission.num_uavs;
   view.map.box_center = mission.box_center;
@@ -326,7 +326,7 @@ int Run(const Options& o) {
     return 0;
   }
 
-  const auto events = skyobs::mission::ReadLcmLog(o.log);
+  const auto events = skyobs::mission::read_lcm_log(o.log);
   if (o.wait_subscribers > 0 && !bridge.WaitForSubscribers(o.wait_subscribers)) {
     std::cerr << "skyobs bridge_ros: not every topic had a subscriber after " << o.wait_subscribers
               << " s; playing anyway\n";

@@ -41,7 +41,7 @@ const char* ToString(Scenario scenario) {
   return "?";
 }
 
-Scenario ScenarioFromString(const std::string& name) {
+Scenario scenario_from_string(const std::string& name) {
   if (name == "all") return Scenario::kAll;
   if (name == "no-info") return Scenario::kNoInformation;
   if (name == "no-energy") return Scenario::kNoEnergy;
@@ -108,7 +108,7 @@ CloudMissionConfig FromYaml(const YAML::Node& root, const std::string& where,
     std::string scenario = ToString(c.scenario);
     top.read("scenario", scenario);
     try {
-      c.scenario = ScenarioFromString(scenario);
+      c.scenario = scenario_from_string(scenario);
     } catch (const std::invalid_argument& e) {
       throw top.error("scenario", e.what());
     }
@@ -173,18 +173,18 @@ CloudMissionConfig FromYaml(const YAML::Node& root, const std::string& where,
 
 }  // namespace
 
-CloudMissionConfig CloudMissionConfigFromYaml(const std::string& text, const std::string& where,
-                                              const std::string& base_dir) {
+CloudMissionConfig cloud_mission_config_from_yaml(const std::string& text, const std::string& where,
+                                                  const std::string& base_dir) {
   return FromYaml(config::load_text(text, where), where, base_dir);
 }
 
-CloudMissionConfig LoadCloudMissionConfig(const std::string& path) {
+CloudMissionConfig load_cloud_mission_config(const std::string& path) {
   const std::filesystem::path p(path);
   const std::string dir = p.has_parent_path() ? p.parent_path().string() : ".";
   return FromYaml(config::load_file(path), path, dir);
 }
 
-std::string ToYaml(const CloudMissionConfig& c) {
+std::string to_yaml(const CloudMissionConfig& c) {
   YAML::Emitter e;
   e.SetDoublePrecision(17);
   auto vec = [&e](const Eigen::Vector3d& v) {

@@ -14,13 +14,13 @@
 namespace skyobs::mission {
 namespace {
 
-std::map<std::string, std::size_t> FlowIndex(const dsaam::Topology& topology) {
+std::map<std::string, std::size_t> flow_index(const dsaam::Topology& topology) {
   std::map<std::string, std::size_t> index;
   for (std::size_t i = 0; i < topology.flows().size(); ++i) index[topology.flows()[i].name] = i;
   return index;
 }
 
-void Sort(const std::map<std::string, std::size_t>& index, std::vector<LogEvent>& events) {
+void sort(const std::map<std::string, std::size_t>& index, std::vector<LogEvent>& events) {
   std::vector<std::size_t> flow(events.size());
   for (std::size_t i = 0; i < events.size(); ++i) {
     const auto it = index.find(events[i].channel);
@@ -47,9 +47,9 @@ void Sort(const std::map<std::string, std::size_t>& index, std::vector<LogEvent>
 FlowRecorder::FlowRecorder(const dsaam::Topology& topology)
     : topology_(topology),
       topology_id_(dsaam::topology_id(topology)),
-      flow_index_(FlowIndex(topology)) {}
+      flow_index_(flow_index(topology)) {}
 
-void FlowRecorder::Record(const std::string& flow, const dsaam::Message& m) {
+void FlowRecorder::record(const std::string& flow, const dsaam::Message& m) {
   const dsaam::FlowDesc& f = topology_.flow(flow);
   LogEvent e;
   e.utime = m.t;
@@ -60,21 +60,21 @@ void FlowRecorder::Record(const std::string& flow, const dsaam::Message& m) {
   events_.push_back(std::move(e));
 }
 
-std::vector<LogEvent> FlowRecorder::TakeSorted() {
+std::vector<LogEvent> FlowRecorder::take_sorted() {
   std::vector<LogEvent> events;
   {
     std::lock_guard<std::mutex> lock(mu_);
     events.swap(events_);
   }
-  Sort(flow_index_, events);
+  sort(flow_index_, events);
   return events;
 }
 
-void SortCanonically(const dsaam::Topology& topology, std::vector<LogEvent>& events) {
-  Sort(FlowIndex(topology), events);
+void sort_canonically(const dsaam::Topology& topology, std::vector<LogEvent>& events) {
+  sort(flow_index(topology), events);
 }
 
-void WriteLcmLog(const std::string& path, const std::vector<LogEvent>& events) {
+void write_lcm_log(const std::string& path, const std::vector<LogEvent>& events) {
   std::unique_ptr<lcm_eventlog_t, void (*)(lcm_eventlog_t*)> log(
       lcm_eventlog_create(path.c_str(), "w"), lcm_eventlog_destroy);
   if (!log) throw std::runtime_error(path + ": cannot create the LCM log");
@@ -93,7 +93,7 @@ void WriteLcmLog(const std::string& path, const std::vector<LogEvent>& events) {
   }
 }
 
-std::vector<LogEvent> ReadLcmLog(const std::string& path) {
+std::vector<LogEvent> read_lcm_log(const std::string& path) {
   std::unique_ptr<lcm_eventlog_t, void (*)(lcm_eventlog_t*)> log(
       lcm_eventlog_create(path.c_str(), "r"), lcm_eventlog_destroy);
   if (!log) throw std::runtime_error(path + ": cannot open the LCM log");

@@ -169,7 +169,7 @@ std::map<std::string, long> ChannelCounts(const std::vector<mission::LogEvent>& 
 }
 
 TEST_F(BridgeTopicsTest, ReplayPublishesEveryTopicWithItsTypesFramesAndCounts) {
-  const auto events = mission::ReadLcmLog(LogPath());
+  const auto events = mission::read_lcm_log(LogPath());
   const auto channels = ChannelCounts(events);
   ros::NodeHandle nh;
   Checker checker(nh);
@@ -349,7 +349,7 @@ class Child {
 };
 
 TEST_F(BridgeTopicsTest, LiveOverLcmFromLogPlayerDropsNothing) {
-  const auto events = mission::ReadLcmLog(LogPath());
+  const auto events = mission::read_lcm_log(LogPath());
   const auto channels = ChannelCounts(events);
   // A port of this test's own, ttl=0: the datagrams stay on this host.
   const std::string url = "udpm://239.255.76.67:" + std::to_string(FreePort()) + "?ttl=0";
@@ -399,7 +399,7 @@ void ExpectLiveMissionFullyShown(const fs::path& dir, const std::string& log, bo
   EXPECT_EQ(Read((run / "log.lcm").string()), Read(log));
   // And it showed all of it, once: every message of the log, no repeat (DSAAM's
   // retransmissions are skipped by seq).
-  const auto channels = ChannelCounts(mission::ReadLcmLog(log));
+  const auto channels = ChannelCounts(mission::read_lcm_log(log));
   long truths = 0;
   for (int i = 0; i < kUavs; ++i) truths += channels.at("flight" + std::to_string(i) + "/truth");
   EXPECT_EQ(published.at("/tf"), truths) << output;

@@ -14,13 +14,13 @@ using ::testing::HasSubstr;
 
 constexpr const char* kWind = "wind_field: {seed: 1}\n";
 
-CloudMissionConfig Parse(const std::string& text) {
-  return CloudMissionConfigFromYaml(text, "test.yaml", ".");
+CloudMissionConfig parse(const std::string& text) {
+  return cloud_mission_config_from_yaml(text, "test.yaml", ".");
 }
 
 std::string ErrorOf(const std::string& text) {
   try {
-    Parse(text);
+    parse(text);
   } catch (const std::invalid_argument& e) {
     return e.what();
   }
@@ -29,7 +29,7 @@ std::string ErrorOf(const std::string& text) {
 
 TEST(CloudConfigTest, ShippedMissionIsTheThesisSetup) {
   const CloudMissionConfig c =
-      LoadCloudMissionConfig(std::string(SKYOBS_SOURCE_DIR) + "/launch/missions/cloud.yaml");
+      load_cloud_mission_config(std::string(SKYOBS_SOURCE_DIR) + "/launch/missions/cloud.yaml");
   EXPECT_EQ(c.num_uavs, 3);
   EXPECT_EQ(c.duration_s, 300.0);
   EXPECT_EQ(c.scenario, Scenario::kAll);
@@ -69,7 +69,7 @@ TEST(CloudConfigTest, ErrorsNameTheFileAndTheKey) {
               HasSubstr("planner.replan_period"));
   EXPECT_THAT(ErrorOf("seed: 1\n"), HasSubstr("wind_field"));
   EXPECT_THAT(ErrorOf("seed: [1\n"), HasSubstr("not valid YAML"));
-  EXPECT_THROW(LoadCloudMissionConfig("/nonexistent/cloud.yaml"), std::invalid_argument);
+  EXPECT_THROW(load_cloud_mission_config("/nonexistent/cloud.yaml"), std::invalid_argument);
 }
 
 // Every section: an unknown key, a wrong type and an out-of-range value, each named with the
@@ -123,12 +123,12 @@ TEST(CloudConfigTest, EverySectionNamesItsKeys) {
 }
 
 TEST(CloudConfigTest, ResolvedFileReadsBackToTheSameConfig) {
-  const CloudMissionConfig a = Parse(
+  const CloudMissionConfig a = parse(
       "seed: 42\nuavs: 2\nscenario: no-energy\nstart: {headings: [10, -45]}\n"
       "planner: {spsa_iterations: 7}\nsampling: {mode: ideal, noise: 0.3}\n"
       "mapper: {log_sigma_bounds: [-3, 4]}\n"
       "wind_field: {seed: 3, mean_wind: [1.5, 0]}\n");
-  const CloudMissionConfig b = Parse(ToYaml(a));
+  const CloudMissionConfig b = parse(to_yaml(a));
   EXPECT_EQ(b.seed, 42u);
   EXPECT_EQ(b.num_uavs, 2);
   EXPECT_EQ(b.scenario, Scenario::kNoEnergy);
@@ -139,14 +139,14 @@ TEST(CloudConfigTest, ResolvedFileReadsBackToTheSameConfig) {
   EXPECT_EQ(b.sample_noise, 0.3);
   EXPECT_EQ(b.log_sigma_bounds, Eigen::Vector2d(-3, 4));
   EXPECT_EQ(b.wind_field["seed"].as<int>(), 3);
-  EXPECT_EQ(ToYaml(b), ToYaml(a));
+  EXPECT_EQ(to_yaml(b), to_yaml(a));
 }
 
 TEST(CloudConfigTest, ScenarioNames) {
   for (Scenario s : {Scenario::kAll, Scenario::kNoInformation, Scenario::kNoEnergy}) {
-    EXPECT_EQ(ScenarioFromString(ToString(s)), s);
+    EXPECT_EQ(scenario_from_string(ToString(s)), s);
   }
-  EXPECT_THROW(ScenarioFromString("All"), std::invalid_argument);
+  EXPECT_THROW(scenario_from_string("All"), std::invalid_argument);
 }
 
 }  // namespace

@@ -18,7 +18,7 @@ namespace skyobs::mission {
 namespace {
 
 // Two sources of two flows, declared in the order b/x, a/y.
-dsaam::Topology TwoFlows() {
+dsaam::Topology two_flows() {
   dsaam::Node a("a"), b("b"), sink("sink");
   auto producer = [](dsaam::Time t, wind_sample_t&) { return t + 10; };
   b.publish<wind_sample_t>("b/x", producer);
@@ -45,18 +45,18 @@ dsaam::Message Sample(dsaam::Time t, std::uint64_t seq, double w) {
 }
 
 TEST(FlowLogTest, CanonicalOrderWhateverTheRecordingOrder) {
-  const dsaam::Topology topo = TwoFlows();
+  const dsaam::Topology topo = two_flows();
   FlowRecorder r1(topo), r2(topo);
-  r1.Record("a/y", Sample(0, 0, 1));
-  r1.Record("b/x", Sample(0, 0, 2));
-  r1.Record("b/x", Sample(10, 1, 3));
-  r1.Record("a/y", Sample(10, 1, 4));
-  r2.Record("b/x", Sample(10, 1, 3));
-  r2.Record("b/x", Sample(0, 0, 2));
-  r2.Record("a/y", Sample(10, 1, 4));
-  r2.Record("a/y", Sample(0, 0, 1));
-  const auto e1 = r1.TakeSorted();
-  const auto e2 = r2.TakeSorted();
+  r1.record("a/y", Sample(0, 0, 1));
+  r1.record("b/x", Sample(0, 0, 2));
+  r1.record("b/x", Sample(10, 1, 3));
+  r1.record("a/y", Sample(10, 1, 4));
+  r2.record("b/x", Sample(10, 1, 3));
+  r2.record("b/x", Sample(0, 0, 2));
+  r2.record("a/y", Sample(10, 1, 4));
+  r2.record("a/y", Sample(0, 0, 1));
+  const auto e1 = r1.take_sorted();
+  const auto e2 = r2.take_sorted();
   ASSERT_EQ(e1.size(), 4u);
   ASSERT_EQ(e2.size(), 4u);
   // Time first, then the flow's declaration order (b/x before a/y), then seq.
@@ -67,17 +67,17 @@ TEST(FlowLogTest, CanonicalOrderWhateverTheRecordingOrder) {
     EXPECT_EQ(e1[i].channel, e2[i].channel);
     EXPECT_EQ(e1[i].data, e2[i].data);
   }
-  EXPECT_THROW(r1.Record("c/z", Sample(0, 0, 1)), std::out_of_range);
+  EXPECT_THROW(r1.record("c/z", Sample(0, 0, 1)), std::out_of_range);
 }
 
 TEST(FlowLogTest, LcmLogRoundTripAndPayloadDecodesAsItsOwnType) {
-  const dsaam::Topology topo = TwoFlows();
+  const dsaam::Topology topo = two_flows();
   FlowRecorder r(topo);
-  for (int k = 0; k < 5; ++k) r.Record("a/y", Sample(10 * k, k, 0.5 * k));
-  const auto events = r.TakeSorted();
+  for (int k = 0; k < 5; ++k) r.record("a/y", Sample(10 * k, k, 0.5 * k));
+  const auto events = r.take_sorted();
   const std::string path = "/tmp/skyobs_flow_log_test_" + std::to_string(getpid()) + ".lcm";
-  WriteLcmLog(path, events);
-  const auto back = ReadLcmLog(path);
+  write_lcm_log(path, events);
+  const auto back = read_lcm_log(path);
   ASSERT_EQ(back.size(), events.size());
   for (std::size_t i = 0; i < back.size(); ++i) {
     EXPECT_EQ(back[i].utime, events[i].utime);
@@ -93,12 +93,12 @@ TEST(FlowLogTest, LcmLogRoundTripAndPayloadDecodesAsItsOwnType) {
 }
 
 TEST(FlowLogTest, ForeignOrMissingLogsAreClearErrors) {
-  EXPECT_THROW(ReadLcmLog("/nonexistent/log.lcm"), std::runtime_error);
+  EXPECT_THROW(read_lcm_log("/nonexistent/log.lcm"), std::runtime_error);
   // An LCM log whose event has no DSAAM header.
   const std::string path = "/tmp/skyobs_flow_log_bad_" + std::to_string(getpid()) + ".lcm";
-  WriteLcmLog(path, {LogEvent{5, "x", 0, {1, 2, 3}}});
+  write_lcm_log(path, {LogEvent{5, "x", 0, {1, 2, 3}}});
   try {
-    ReadLcmLog(path);
+    read_lcm_log(path);
     ADD_FAILURE() << "no error";
   } catch (const std::runtime_error& e) {
     EXPECT_NE(std::string(e.what()).find("no DSAAM header"), std::string::npos) << e.what();

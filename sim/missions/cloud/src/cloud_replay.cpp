@@ -204,12 +204,12 @@ ReplayResult ReplayGroundStation(const CloudMissionConfig& config,
   const dsaam::Topology topology = system.topology();
   FlowRecorder recorder(topology);
   system.tap({"mapper/gp_model"}, [&recorder](const std::string& flow, const dsaam::Message& m) {
-    recorder.Record(flow, m);
+    recorder.record(flow, m);
   });
   for (int i = 0; i < n; ++i) {
     system.tap({"planner/plan" + std::to_string(i)},
                [&recorder](const std::string& flow, const dsaam::Message& m) {
-                 recorder.Record(flow, m);
+                 recorder.record(flow, m);
                });
   }
   dsaam::RunOptions options;
@@ -219,7 +219,7 @@ ReplayResult ReplayGroundStation(const CloudMissionConfig& config,
   } catch (const dsaam::NodeError& e) {
     result.first_difference = e.what();
   }
-  result.log = recorder.TakeSorted();
+  result.log = recorder.take_sorted();
   if (result.first_difference.empty()) {
     if (models->remaining() > 0) {
       result.first_difference = "'mapper/gp_model': " + std::to_string(models->remaining()) +

@@ -33,7 +33,7 @@ CloudRunOutput RunCloudInProcess(CloudMission& mission, dsaam::Executor executor
   const dsaam::Topology topology = system.topology();
   FlowRecorder recorder(topology);
   system.tap({}, [&recorder, &progress](const std::string& flow, const dsaam::Message& m) {
-    recorder.Record(flow, m);
+    recorder.record(flow, m);
     if (progress && flow == kProgressFlow) progress(m.t);
   });
   dsaam::RunOptions options;
@@ -41,7 +41,7 @@ CloudRunOutput RunCloudInProcess(CloudMission& mission, dsaam::Executor executor
   options.executor = executor;
   const dsaam::RunStats stats = system.run(options);
   CloudRunOutput out;
-  out.log = recorder.TakeSorted();
+  out.log = recorder.take_sorted();
   out.ground_station = mission.wall_times();
   out.wall_s = stats.wall_s;
   out.messages = stats.messages;
@@ -66,7 +66,7 @@ CloudRunOutput RunCloudNode(CloudMission& mission, const std::string& node,
   // Taps on the flows this node emits.
   FlowRecorder recorder(topology);
   dsaam::Tap tap([&recorder, &progress](const std::string& flow, const dsaam::Message& m) {
-    recorder.Record(flow, m);
+    recorder.record(flow, m);
     if (progress && flow == kProgressFlow) progress(m.t);
   });
   for (const dsaam::FlowDesc& f : topology.flows()) {
@@ -79,7 +79,7 @@ CloudRunOutput RunCloudNode(CloudMission& mission, const std::string& node,
   tap.finish();
   CloudRunOutput out;
   out.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  out.log = recorder.TakeSorted();
+  out.log = recorder.take_sorted();
   out.ground_station = mission.wall_times();
   out.messages = me->emitted();
   return out;
@@ -91,7 +91,7 @@ std::vector<LogEvent> MergeParts(const dsaam::Topology& topology,
   for (auto& p : parts) {
     for (auto& e : p) all.push_back(std::move(e));
   }
-  SortCanonically(topology, all);
+  sort_canonically(topology, all);
   return all;
 }
 

@@ -185,7 +185,7 @@ int Main(int argc, char** argv) {
 
   std::vector<Job> todo, all;
   for (const std::string& s : Split(scenarios)) {
-    skyobs::mission::ScenarioFromString(s);  // rejects a bad name before anything runs
+    skyobs::mission::scenario_from_string(s);  // rejects a bad name before anything runs
     for (int k = 0; k < runs; ++k) {
       const std::uint64_t seed = first_seed + k;
       Job j{s, seed, fs::path(out) / s / fmt::format("seed-{}", seed)};

@@ -123,7 +123,7 @@ int RunNode(const Options& o, CloudMission& mission, const dsaam::TransportConfi
   }
   const CloudRunOutput out = RunCloudNode(mission, o.node, transport, timing, fn);
   if (progress) progress->End();
-  WriteLcmLog(o.part, out.log);
+  write_lcm_log(o.part, out.log);
   const json times = {{"node", o.node},
                       {"wall_s", out.wall_s},
                       {"gp_fit_s", out.ground_station.gp_fit_s},
@@ -160,7 +160,7 @@ CloudRunOutput RunProcesses(const Options& o, CloudMission& mission, const fs::p
   std::vector<std::vector<LogEvent>> logs;
   for (const auto& [name, pid] : kids) {
     const std::string part = (parts / (name + ".lcm")).string();
-    logs.push_back(ReadLcmLog(part));
+    logs.push_back(read_lcm_log(part));
     std::ifstream in(part + ".json");
     const json t = json::parse(in);
     run.ground_station.gp_fit_s += t.at("gp_fit_s").get<double>();
@@ -209,8 +209,8 @@ int Main(int argc, char** argv) {
   app.add_option("--part", o.part, "internal: where --node writes its part of the log")->group("");
   CLI11_PARSE(app, argc, argv);
 
-  CloudMissionConfig config = LoadCloudMissionConfig(o.config);
-  if (!o.scenario.empty()) config.scenario = ScenarioFromString(o.scenario);
+  CloudMissionConfig config = load_cloud_mission_config(o.config);
+  if (!o.scenario.empty()) config.scenario = scenario_from_string(o.scenario);
   if (o.seed) config.seed = *o.seed;
   if (o.duration) config.duration_s = *o.duration;
   if (o.uavs) config.num_uavs = *o.uavs;
@@ -231,7 +231,7 @@ int Main(int argc, char** argv) {
   const auto t0 = Clock::now();
   const fs::path out_dir(o.out);
   fs::create_directories(out_dir / "figures");
-  skyobs::util::write_file_atomically(out_dir / "mission.yaml", ToYaml(config));
+  skyobs::util::write_file_atomically(out_dir / "mission.yaml", to_yaml(config));
   std::cerr << fmt::format("cloud: scenario {}, seed {}, {} UAVs, {} s, transport {} -> {}\n",
                            ToString(config.scenario), config.seed, config.num_uavs,
                            config.duration_s, o.transport, out_dir.string());
@@ -245,7 +245,7 @@ int Main(int argc, char** argv) {
                             [&progress](std::int64_t t) { progress(t); });
     progress.End();
   }
-  WriteLcmLog((out_dir / "log.lcm").string(), run.log);
+  write_lcm_log((out_dir / "log.lcm").string(), run.log);
 
   const auto t_report = Clock::now();
   const json report = ComputeCloudReport(config, mission.headings(), *mission.wind(), run.log);

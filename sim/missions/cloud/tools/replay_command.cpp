@@ -31,11 +31,11 @@ int Main(int argc, char** argv) {
   if (config_path.empty()) {
     config_path = (fs::path(log_path).parent_path() / "mission.yaml").string();
   }
-  const CloudMissionConfig config = LoadCloudMissionConfig(config_path);
-  const std::vector<LogEvent> log = ReadLcmLog(log_path);
+  const CloudMissionConfig config = load_cloud_mission_config(config_path);
+  const std::vector<LogEvent> log = read_lcm_log(log_path);
   const ReplayResult r = ReplayGroundStation(config, log);
   fs::create_directories(out);
-  WriteLcmLog((fs::path(out) / "replay.lcm").string(), r.log);
+  write_lcm_log((fs::path(out) / "replay.lcm").string(), r.log);
   const nlohmann::json j = {{"log", log_path},
                             {"config", config_path},
                             {"identical", r.identical},

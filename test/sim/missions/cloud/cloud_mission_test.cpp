@@ -23,7 +23,7 @@ namespace {
 using ::testing::HasSubstr;
 
 CloudMissionConfig Small() {
-  return LoadCloudMissionConfig(std::string(SKYOBS_TEST_DIR) + "/cloud_small.yaml");
+  return load_cloud_mission_config(std::string(SKYOBS_TEST_DIR) + "/cloud_small.yaml");
 }
 
 struct MissionRun {
@@ -172,7 +172,7 @@ TEST(CloudMissionNodes, NamesAndErrors) {
 TEST(CloudMissionConfigTest, WindFieldErrorsNameTheMissionFile) {
   auto error_of = [](const std::string& wind_field) {
     try {
-      CloudMission mission(CloudMissionConfigFromYaml(wind_field, "m.yaml", "."));
+      CloudMission mission(cloud_mission_config_from_yaml(wind_field, "m.yaml", "."));
     } catch (const std::exception& e) {
       return std::string(e.what());
     }

@@ -20,7 +20,7 @@ enum class Scenario {
 /// "all", "no-info", "no-energy".
 const char* ToString(Scenario scenario);
 /// @throws std::invalid_argument naming the value and the accepted ones.
-Scenario ScenarioFromString(const std::string& name);
+Scenario scenario_from_string(const std::string& name);
 
 /// How the firmware makes its 1 Hz wind samples (firmware::WindEstimatorConfig::Mode).
 enum class Sampling {
@@ -81,14 +81,14 @@ struct CloudMissionConfig {
 /// Reads and validates a mission file. An unknown key, a malformed or out-of-range value
 /// or a missing file is an error naming the file and the key.
 /// @throws std::invalid_argument.
-CloudMissionConfig LoadCloudMissionConfig(const std::string& path);
-/// As LoadCloudMissionConfig, from YAML text; `where` names it in errors.
-CloudMissionConfig CloudMissionConfigFromYaml(const std::string& text, const std::string& where,
-                                              const std::string& base_dir);
+CloudMissionConfig load_cloud_mission_config(const std::string& path);
+/// As load_cloud_mission_config, from YAML text; `where` names it in errors.
+CloudMissionConfig cloud_mission_config_from_yaml(const std::string& text, const std::string& where,
+                                                  const std::string& base_dir);
 
-/// The config as a complete mission file (every key written), which LoadCloudMissionConfig
+/// The config as a complete mission file (every key written), which load_cloud_mission_config
 /// reads back to the same config: kept beside each mission's outputs (mission.yaml) so a
 /// replay or a rerun uses exactly what made them. Relative NetCDF paths become absolute.
-std::string ToYaml(const CloudMissionConfig& config);
+std::string to_yaml(const CloudMissionConfig& config);
 
 }  // namespace skyobs::mission

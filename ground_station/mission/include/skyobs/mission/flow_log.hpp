@@ -32,9 +32,9 @@ class FlowRecorder {
   explicit FlowRecorder(const dsaam::Topology& topology);
 
   /// Encodes `m` of `flow`. Thread-safe. @throws std::out_of_range for an unknown flow.
-  void Record(const std::string& flow, const dsaam::Message& m);
+  void record(const std::string& flow, const dsaam::Message& m);
   /// The events recorded so far, in canonical order (leaves the recorder empty).
-  std::vector<LogEvent> TakeSorted();
+  std::vector<LogEvent> take_sorted();
 
  private:
   const dsaam::Topology& topology_;
@@ -46,14 +46,14 @@ class FlowRecorder {
 
 /// Sorts events into the canonical order of `topology` (see FlowRecorder).
 /// @throws std::invalid_argument for a channel that is not a flow of the topology.
-void SortCanonically(const dsaam::Topology& topology, std::vector<LogEvent>& events);
+void sort_canonically(const dsaam::Topology& topology, std::vector<LogEvent>& events);
 
 /// Writes an LCM event log (lcm-logplayer's format); event numbers count from 0.
 /// @throws std::runtime_error naming the path if it cannot be written.
-void WriteLcmLog(const std::string& path, const std::vector<LogEvent>& events);
+void write_lcm_log(const std::string& path, const std::vector<LogEvent>& events);
 /// Reads an LCM event log. The seq of each event is read from its DSAAM header.
 /// @throws std::runtime_error naming the path and the event if it cannot be read, or an
 /// event is too short to hold a DSAAM header.
-std::vector<LogEvent> ReadLcmLog(const std::string& path);
+std::vector<LogEvent> read_lcm_log(const std::string& path);
 
 }  // namespace skyobs::mission
