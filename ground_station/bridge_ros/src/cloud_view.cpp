@@ -13,7 +13,7 @@ namespace {
 
 constexpr std::int64_t kHistoryUs = 60'000'000;  // [us] states kept for the roll-outs
 
-[[noreturn]] void Invalid(const std::string& field, double value, const std::string& expected) {
+[[noreturn]] void invalid(const std::string& field, double value, const std::string& expected) {
   std::ostringstream s;
   s << "bridge_ros::CloudViewConfig: " << field << " = " << value << ", expected " << expected;
   throw std::invalid_argument(s.str());
@@ -23,7 +23,7 @@ std::int64_t Micros(double seconds) {
   return static_cast<std::int64_t>(std::llround(seconds * 1e6));
 }
 
-firmware::AircraftState ToAircraft(const aircraft_state_t& s) {
+firmware::AircraftState to_aircraft(const aircraft_state_t& s) {
   firmware::AircraftState x;
   x.p_WB = Eigen::Vector3d(s.p_WB[0], s.p_WB[1], s.p_WB[2]);
   x.psi = s.psi;
@@ -32,7 +32,7 @@ firmware::AircraftState ToAircraft(const aircraft_state_t& s) {
   return x;
 }
 
-firmware::AircraftCommand CommandOf(const aircraft_state_t& s) {
+firmware::AircraftCommand command_of(const aircraft_state_t& s) {
   firmware::AircraftCommand u;
   u.turn_radius = s.command.turn_radius;
   u.p_in = s.command.p_in;
@@ -41,7 +41,7 @@ firmware::AircraftCommand CommandOf(const aircraft_state_t& s) {
   return u;
 }
 
-std_msgs::ColorRGBA Rgba(double r, double g, double b, double a = 1.0) {
+std_msgs::ColorRGBA rgba(double r, double g, double b, double a = 1.0) {
   std_msgs::ColorRGBA c;
   c.r = static_cast<float>(r);
   c.g = static_cast<float>(g);
@@ -50,7 +50,7 @@ std_msgs::ColorRGBA Rgba(double r, double g, double b, double a = 1.0) {
   return c;
 }
 
-geometry_msgs::Point Point(const Eigen::Vector3d& p) {
+geometry_msgs::Point point(const Eigen::Vector3d& p) {
   geometry_msgs::Point q;
   q.x = p.x();
   q.y = p.y();
@@ -59,25 +59,25 @@ geometry_msgs::Point Point(const Eigen::Vector3d& p) {
 }
 
 // The colours the operator (and the rviz screenshot test) looks for.
-const std_msgs::ColorRGBA kBoxColor = Rgba(1.0, 0.0, 1.0);  // magenta
-const std_msgs::ColorRGBA kUavColor = Rgba(1.0, 1.0, 0.0);  // yellow
+const std_msgs::ColorRGBA kBoxColor = rgba(1.0, 0.0, 1.0);  // magenta
+const std_msgs::ColorRGBA kUavColor = rgba(1.0, 1.0, 0.0);  // yellow
 
 // Vertical wind on a diverging scale: blue (sink) - white (0) - red (updraft).
-std_msgs::ColorRGBA DivergingColor(double w, double w_max) {
+std_msgs::ColorRGBA diverging_color(double w, double w_max) {
   const double s = std::clamp(w / w_max, -1.0, 1.0);
-  return s >= 0 ? Rgba(1.0, 1.0 - s, 1.0 - s) : Rgba(1.0 + s, 1.0 + s, 1.0);
+  return s >= 0 ? rgba(1.0, 1.0 - s, 1.0 - s) : rgba(1.0 + s, 1.0 + s, 1.0);
 }
 
 // Low utility red, high utility green.
-std_msgs::ColorRGBA UtilityColor(double u, double lo, double hi) {
+std_msgs::ColorRGBA utility_color(double u, double lo, double hi) {
   const double s = std::clamp((u - lo) / (hi - lo), 0.0, 1.0);
-  return Rgba(1.0 - s, s, 0.2);
+  return rgba(1.0 - s, s, 0.2);
 }
 
 // A glider seen as flat triangles, in the body frame (FLU) at life size for a 1.3 m span:
 // fuselage, wing, tailplane and fin. Both windings of every triangle, so it shows from
 // above and below.
-std::vector<Eigen::Vector3d> GliderTriangles() {
+std::vector<Eigen::Vector3d> glider_triangles() {
   const std::vector<Eigen::Vector3d> one_side = {
       // fuselage
       {0.6, 0.0, 0.0},
@@ -110,7 +110,7 @@ std::vector<Eigen::Vector3d> GliderTriangles() {
 
 }  // namespace
 
-ros::Time StampOf(std::int64_t utime) {
+ros::Time stamp_of(std::int64_t utime) {
   if (utime < 0)
     throw std::invalid_argument("bridge_ros::StampOf: utime " + std::to_string(utime) + " < 0");
   return ros::Time(static_cast<std::uint32_t>(utime / 1'000'000),
@@ -118,18 +118,18 @@ ros::Time StampOf(std::int64_t utime) {
 }
 
 void CloudViewConfig::Validate() const {
-  if (num_uavs < 1 || num_uavs > 64) Invalid("num_uavs", num_uavs, "in [1, 64]");
+  if (num_uavs < 1 || num_uavs > 64) invalid("num_uavs", num_uavs, "in [1, 64]");
   map.Validate();
   if (world_frame.empty())
     throw std::invalid_argument("bridge_ros::CloudViewConfig: world_frame is empty");
-  if (!(path_period_s > 0)) Invalid("path_period_s", path_period_s, "> 0");
-  if (!(marker_period_s > 0)) Invalid("marker_period_s", marker_period_s, "> 0");
-  if (!(slice_resample_dz > 0)) Invalid("slice_resample_dz", slice_resample_dz, "> 0");
-  if (!(rollout_step_s > 0)) Invalid("rollout_step_s", rollout_step_s, "> 0");
-  if (max_wind_arrows < 0) Invalid("max_wind_arrows", max_wind_arrows, ">= 0");
-  if (!(wind_arrow_scale > 0)) Invalid("wind_arrow_scale", wind_arrow_scale, "> 0");
-  if (!(uav_model_scale > 0)) Invalid("uav_model_scale", uav_model_scale, "> 0");
-  if (!(utility_max > utility_min)) Invalid("utility_max", utility_max, "> utility_min");
+  if (!(path_period_s > 0)) invalid("path_period_s", path_period_s, "> 0");
+  if (!(marker_period_s > 0)) invalid("marker_period_s", marker_period_s, "> 0");
+  if (!(slice_resample_dz > 0)) invalid("slice_resample_dz", slice_resample_dz, "> 0");
+  if (!(rollout_step_s > 0)) invalid("rollout_step_s", rollout_step_s, "> 0");
+  if (max_wind_arrows < 0) invalid("max_wind_arrows", max_wind_arrows, ">= 0");
+  if (!(wind_arrow_scale > 0)) invalid("wind_arrow_scale", wind_arrow_scale, "> 0");
+  if (!(uav_model_scale > 0)) invalid("uav_model_scale", uav_model_scale, "> 0");
+  if (!(utility_max > utility_min)) invalid("utility_max", utility_max, "> utility_min");
 }
 
 CloudView::CloudView(const CloudViewConfig& config)
@@ -156,10 +156,10 @@ CloudView::Uav& CloudView::At(int uav_id, const char* where) {
   return uavs_[static_cast<std::size_t>(uav_id)];
 }
 
-void CloudView::Advance(std::int64_t utime, ViewUpdate& update) {
+void CloudView::advance(std::int64_t utime, ViewUpdate& update) {
   if (utime > utime_) {
     utime_ = utime;
-    update.clock = StampOf(utime);
+    update.clock = stamp_of(utime);
   }
   if (!last_marker_utime_ || utime_ - *last_marker_utime_ >= Micros(config_.marker_period_s)) {
     last_marker_utime_ = utime_;
@@ -167,15 +167,15 @@ void CloudView::Advance(std::int64_t utime, ViewUpdate& update) {
   }
 }
 
-geometry_msgs::Pose CloudView::PoseOf(const firmware::AircraftState& x,
-                                      const firmware::AircraftCommand& u) const {
+geometry_msgs::Pose CloudView::pose_of(const firmware::AircraftState& x,
+                                       const firmware::AircraftCommand& u) const {
   // R_WB = Rz(yaw) Ry(pitch) Rx(roll), FLU body in ENU (msgs/aircraft_sensors_t.lcm).
   const firmware::Attitude a = model_.attitude_of(x, u);
   const Eigen::Quaterniond q = Eigen::AngleAxisd(a.yaw, Eigen::Vector3d::UnitZ()) *
                                Eigen::AngleAxisd(a.pitch, Eigen::Vector3d::UnitY()) *
                                Eigen::AngleAxisd(a.roll, Eigen::Vector3d::UnitX());
   geometry_msgs::Pose pose;
-  pose.position = Point(x.p_WB);
+  pose.position = point(x.p_WB);
   pose.orientation.x = q.x();
   pose.orientation.y = q.y();
   pose.orientation.z = q.z();
@@ -183,12 +183,12 @@ geometry_msgs::Pose CloudView::PoseOf(const firmware::AircraftState& x,
   return pose;
 }
 
-ViewUpdate CloudView::OnState(const aircraft_state_t& state, bool truth) {
+ViewUpdate CloudView::on_state(const aircraft_state_t& state, bool truth) {
   ViewUpdate update;
   Uav& uav = At(state.uav_id, "OnState");
   if (truth) uav.has_truth = true;
   if (!truth && uav.has_truth) {  // the truth is shown; the estimate only moves the clock
-    Advance(state.utime, update);
+    advance(state.utime, update);
     return update;
   }
   uav.history.push_back(state);
@@ -196,10 +196,10 @@ ViewUpdate CloudView::OnState(const aircraft_state_t& state, bool truth) {
     uav.history.pop_front();
   }
   uav.latest = state;
-  const geometry_msgs::Pose pose = PoseOf(ToAircraft(state), CommandOf(state));
+  const geometry_msgs::Pose pose = pose_of(to_aircraft(state), command_of(state));
 
   geometry_msgs::TransformStamped tf;
-  tf.header.stamp = StampOf(state.utime);
+  tf.header.stamp = stamp_of(state.utime);
   tf.header.frame_id = config_.world_frame;
   tf.child_frame_id = uav_frame(state.uav_id);
   tf.transform.translation.x = pose.position.x;
@@ -221,40 +221,40 @@ ViewUpdate CloudView::OnState(const aircraft_state_t& state, bool truth) {
   }
   if (map_.has_model() && (!uav.slice_altitude || std::abs(state.p_WB[2] - *uav.slice_altitude) >=
                                                       config_.slice_resample_dz)) {
-    Resample(state.uav_id, state.p_WB[2], update);
+    resample(state.uav_id, state.p_WB[2], update);
   }
-  Advance(state.utime, update);
+  advance(state.utime, update);
   return update;
 }
 
-void CloudView::Resample(int uav, double altitude, ViewUpdate& update) {
+void CloudView::resample(int uav, double altitude, ViewUpdate& update) {
   Uav& u = uavs_[static_cast<std::size_t>(uav)];
   const std::int64_t t = std::max(utime_, u.latest ? u.latest->utime : 0);
-  u.slice = map_.Slice(altitude, 1e-6 * static_cast<double>(t), StampOf(t));
+  u.slice = map_.slice(altitude, 1e-6 * static_cast<double>(t), stamp_of(t));
   u.slice_altitude = altitude;
   update.slices.push_back(uav);
 }
 
-ViewUpdate CloudView::OnWindSample(const wind_sample_t& sample) {
+ViewUpdate CloudView::on_wind_sample(const wind_sample_t& sample) {
   ViewUpdate update;
   At(sample.uav_id, "OnWindSample");
   samples_.push_back(sample);
   ++wind_sample_count_;
   while (static_cast<int>(samples_.size()) > config_.max_wind_arrows) samples_.pop_front();
-  Advance(sample.utime, update);
+  advance(sample.utime, update);
   return update;
 }
 
-ViewUpdate CloudView::OnGpModel(const gp_model_t& model) {
+ViewUpdate CloudView::on_gp_model(const gp_model_t& model) {
   ViewUpdate update;
   map_.SetModel(model);
-  octree_ = map_.BuildOctree();
+  octree_ = map_.build_octree();
   octree_markers_.markers.assign(
-      1, map_.OctreeMarker(*octree_, StampOf(std::max<std::int64_t>(model.utime, 0))));
+      1, map_.octree_marker(*octree_, stamp_of(std::max<std::int64_t>(model.utime, 0))));
   update.octree = true;
-  Advance(model.utime, update);
+  advance(model.utime, update);
   for (int i = 0; i < config_.num_uavs; ++i) {
-    if (uavs_[i].latest) Resample(i, uavs_[i].latest->p_WB[2], update);
+    if (uavs_[i].latest) resample(i, uavs_[i].latest->p_WB[2], update);
   }
   return update;
 }
@@ -270,32 +270,32 @@ ViewUpdate CloudView::OnPlan(const control_plan_t& plan) {
         ": expected num_slices >= 0 matching its arrays and slice_duration_us > 0");
   }
   uav.plan_utility = plan.utility;
-  RollOut(plan.uav_id, plan);
+  roll_out(plan.uav_id, plan);
   update.planned_paths.push_back(plan.uav_id);
-  Advance(plan.utime, update);
+  advance(plan.utime, update);
   return update;
 }
 
-void CloudView::RollOut(int uav_id, const control_plan_t& plan) {
+void CloudView::roll_out(int uav_id, const control_plan_t& plan) {
   Uav& uav = uavs_[static_cast<std::size_t>(uav_id)];
   nav_msgs::Path& path = uav.planned;
   path.poses.clear();
-  path.header.stamp = StampOf(std::max<std::int64_t>(plan.start_utime, 0));
+  path.header.stamp = stamp_of(std::max<std::int64_t>(plan.start_utime, 0));
   if (uav.history.empty()) return;  // nothing to start from: an empty path
   // The last state at or before the plan's start (the first one if all are later).
   auto it = std::upper_bound(uav.history.begin(), uav.history.end(), plan.start_utime,
                              [](std::int64_t t, const aircraft_state_t& s) { return t < s.utime; });
   const aircraft_state_t& s0 = it == uav.history.begin() ? *it : *std::prev(it);
 
-  firmware::AircraftState x = ToAircraft(s0);
+  firmware::AircraftState x = to_aircraft(s0);
   std::int64_t t = s0.utime;
   const std::int64_t step = Micros(config_.rollout_step_s);
   auto emit = [&](const firmware::AircraftState& xs, const firmware::AircraftCommand& u,
                   std::int64_t ts) {
     geometry_msgs::PoseStamped p;
     p.header.frame_id = config_.world_frame;
-    p.header.stamp = StampOf(std::max<std::int64_t>(ts, 0));
-    p.pose = PoseOf(xs, u);
+    p.header.stamp = stamp_of(std::max<std::int64_t>(ts, 0));
+    p.pose = pose_of(xs, u);
     path.poses.push_back(p);
   };
   // Flies [t, end) with u in the mean wind at the start of the interval, one pose per step.
@@ -307,7 +307,7 @@ void CloudView::RollOut(int uav_id, const control_plan_t& plan) {
     x = model_.propagate(x, u, 1e-6 * static_cast<double>(end - t), wind);
     t = end;
   };
-  if (t < plan.start_utime) fly(CommandOf(s0), plan.start_utime);
+  if (t < plan.start_utime) fly(command_of(s0), plan.start_utime);
   for (int k = 0; k < plan.num_slices; ++k) {
     const std::int64_t a = plan.start_utime + k * plan.slice_duration_us;
     const std::int64_t b = a + plan.slice_duration_us;
@@ -343,22 +343,22 @@ std::optional<ViewUpdate> CloudView::Feed(const std::string& channel, const std:
   if (channel.rfind("flight", 0) == 0 && ends_with("/truth")) {
     aircraft_state_t m;
     decode(m);
-    return OnState(m, /*truth=*/true);
+    return on_state(m, /*truth=*/true);
   }
   if (channel.rfind("firmware", 0) == 0 && ends_with("/state")) {
     aircraft_state_t m;
     decode(m);
-    return OnState(m, /*truth=*/false);
+    return on_state(m, /*truth=*/false);
   }
   if (channel.rfind("firmware", 0) == 0 && ends_with("/wind_sample")) {
     wind_sample_t m;
     decode(m);
-    return OnWindSample(m);
+    return on_wind_sample(m);
   }
   if (channel == "mapper/gp_model") {
     gp_model_t m;
     decode(m);
-    return OnGpModel(m);
+    return on_gp_model(m);
   }
   if (channel.rfind("planner/plan", 0) == 0) {
     control_plan_t m;
@@ -379,9 +379,9 @@ std::vector<std::string> CloudView::channels() const {
   return c;
 }
 
-visualization_msgs::MarkerArray CloudView::Markers() const {
+visualization_msgs::MarkerArray CloudView::markers() const {
   visualization_msgs::MarkerArray array;
-  const ros::Time stamp = StampOf(utime_);
+  const ros::Time stamp = stamp_of(utime_);
   auto marker = [&](const std::string& ns, int id, int type) {
     visualization_msgs::Marker m;
     m.header.frame_id = config_.world_frame;
@@ -392,7 +392,7 @@ visualization_msgs::MarkerArray CloudView::Markers() const {
     m.action = visualization_msgs::Marker::ADD;
     m.pose.orientation.w = 1.0;
     m.scale.x = m.scale.y = m.scale.z = 1.0;
-    m.color = Rgba(1, 1, 1);
+    m.color = rgba(1, 1, 1);
     return m;
   };
 
@@ -408,22 +408,22 @@ visualization_msgs::MarkerArray CloudView::Markers() const {
   for (int i = 0; i < 8; ++i) {
     for (int bit : {1, 2, 4}) {
       if (!(i & bit)) {
-        box.points.push_back(Point(corner(i)));
-        box.points.push_back(Point(corner(i | bit)));
+        box.points.push_back(point(corner(i)));
+        box.points.push_back(point(corner(i | bit)));
       }
     }
   }
   array.markers.push_back(box);
 
-  static const std::vector<Eigen::Vector3d> glider = GliderTriangles();
+  static const std::vector<Eigen::Vector3d> glider = glider_triangles();
   for (int i = 0; i < config_.num_uavs; ++i) {
     const Uav& uav = uavs_[static_cast<std::size_t>(i)];
     if (!uav.latest) continue;
     visualization_msgs::Marker model = marker("uav", i, visualization_msgs::Marker::TRIANGLE_LIST);
-    model.pose = PoseOf(ToAircraft(*uav.latest), CommandOf(*uav.latest));
+    model.pose = pose_of(to_aircraft(*uav.latest), command_of(*uav.latest));
     model.scale.x = model.scale.y = model.scale.z = config_.uav_model_scale;
     model.color = kUavColor;
-    for (const auto& p : glider) model.points.push_back(Point(p));
+    for (const auto& p : glider) model.points.push_back(point(p));
     array.markers.push_back(model);
 
     // A sphere at the glider's centre: seen from any side, where the flat model is edge-on.
@@ -435,7 +435,7 @@ visualization_msgs::MarkerArray CloudView::Markers() const {
 
     visualization_msgs::Marker label =
         marker("uav_label", i, visualization_msgs::Marker::TEXT_VIEW_FACING);
-    label.pose.position = Point(Eigen::Vector3d(uav.latest->p_WB[0], uav.latest->p_WB[1],
+    label.pose.position = point(Eigen::Vector3d(uav.latest->p_WB[0], uav.latest->p_WB[1],
                                                 uav.latest->p_WB[2] + config_.uav_model_scale));
     label.scale.z = 0.75 * config_.uav_model_scale;  // [m] text height
     label.text = uav_frame(i);
@@ -444,7 +444,7 @@ visualization_msgs::MarkerArray CloudView::Markers() const {
     if (uav.plan_utility && !uav.planned.poses.empty()) {
       visualization_msgs::Marker plan = marker("plans", i, visualization_msgs::Marker::LINE_STRIP);
       plan.scale.x = 2.0;
-      plan.color = UtilityColor(*uav.plan_utility, config_.utility_min, config_.utility_max);
+      plan.color = utility_color(*uav.plan_utility, config_.utility_min, config_.utility_max);
       for (const auto& p : uav.planned.poses) plan.points.push_back(p.pose.position);
       array.markers.push_back(plan);
     }
@@ -458,12 +458,12 @@ visualization_msgs::MarkerArray CloudView::Markers() const {
                visualization_msgs::Marker::ARROW);
     const Eigen::Vector3d p(s.p_WB[0], s.p_WB[1], s.p_WB[2]);
     const Eigen::Vector3d wind(s.wind_W[0], s.wind_W[1], s.wind_W[2]);
-    arrow.points.push_back(Point(p));
-    arrow.points.push_back(Point(p + config_.wind_arrow_scale * wind));
+    arrow.points.push_back(point(p));
+    arrow.points.push_back(point(p + config_.wind_arrow_scale * wind));
     arrow.scale.x = 1.0;  // shaft diameter [m]
     arrow.scale.y = 2.5;  // head diameter [m]
     arrow.scale.z = 4.0;  // head length [m]
-    arrow.color = DivergingColor(wind.z(), config_.map.color_w_max);
+    arrow.color = diverging_color(wind.z(), config_.map.color_w_max);
     array.markers.push_back(arrow);
   }
   return array;

@@ -13,7 +13,7 @@
 namespace skyobs::bridge_ros {
 namespace {
 
-[[noreturn]] void Invalid(const std::string& field, double value, const std::string& expected) {
+[[noreturn]] void invalid(const std::string& field, double value, const std::string& expected) {
   std::ostringstream s;
   s << "bridge_ros::GpMapViewConfig: " << field << " = " << value << ", expected " << expected;
   throw std::invalid_argument(s.str());
@@ -21,7 +21,7 @@ namespace {
 
 // Voxel indices k whose centres (k + 1/2) h lie in [lo, hi] (octomap's grid: keys are
 // centred on half-integer multiples of the resolution).
-std::pair<long, long> CentreRange(double lo, double hi, double h) {
+std::pair<long, long> centre_range(double lo, double hi, double h) {
   return {static_cast<long>(std::ceil(lo / h - 0.5)), static_cast<long>(std::floor(hi / h - 0.5))};
 }
 
@@ -29,36 +29,36 @@ std::pair<long, long> CentreRange(double lo, double hi, double h) {
 
 void GpMapViewConfig::Validate() const {
   for (int k = 0; k < 3; ++k) {
-    if (!std::isfinite(box_center[k])) Invalid("box_center", box_center[k], "finite");
+    if (!std::isfinite(box_center[k])) invalid("box_center", box_center[k], "finite");
     if (!(box_size[k] > 0.0) || !std::isfinite(box_size[k])) {
-      Invalid("box_size", box_size[k], "finite and > 0");
+      invalid("box_size", box_size[k], "finite and > 0");
     }
   }
-  if (!(voxel_size > 0.0) || !std::isfinite(voxel_size)) Invalid("voxel_size", voxel_size, "> 0");
+  if (!(voxel_size > 0.0) || !std::isfinite(voxel_size)) invalid("voxel_size", voxel_size, "> 0");
   if (!std::isfinite(updraft_threshold)) {
-    Invalid("updraft_threshold", updraft_threshold, "finite");
+    invalid("updraft_threshold", updraft_threshold, "finite");
   }
   if (!(color_w_max > updraft_threshold) || !std::isfinite(color_w_max)) {
-    Invalid("color_w_max", color_w_max, "finite and > updraft_threshold");
+    invalid("color_w_max", color_w_max, "finite and > updraft_threshold");
   }
   if (!(slice_resolution > 0.0) || !std::isfinite(slice_resolution)) {
-    Invalid("slice_resolution", slice_resolution, "> 0");
+    invalid("slice_resolution", slice_resolution, "> 0");
   }
   if (!(slice_margin >= 0.0) || !std::isfinite(slice_margin)) {
-    Invalid("slice_margin", slice_margin, ">= 0");
+    invalid("slice_margin", slice_margin, ">= 0");
   }
   // Bound the work per slice and per octree (they are recomputed online).
   const double nx = (box_size.x() + 2 * slice_margin) / slice_resolution + 1;
   const double ny = (box_size.y() + 2 * slice_margin) / slice_resolution + 1;
-  if (nx * ny > 1e6) Invalid("slice points", nx * ny, "<= 1e6 (coarser slice_resolution)");
+  if (nx * ny > 1e6) invalid("slice points", nx * ny, "<= 1e6 (coarser slice_resolution)");
   const double top = box_center.z() + 0.5 * box_size.z();
   if (!std::isnan(octree_bottom) && !(octree_bottom < top && std::isfinite(octree_bottom))) {
-    Invalid("octree_bottom", octree_bottom,
+    invalid("octree_bottom", octree_bottom,
             "NaN (the box's bottom) or finite and below the box's top");
   }
   const double height = std::isnan(octree_bottom) ? box_size.z() : top - octree_bottom;
   const double voxels = box_size.x() * box_size.y() * height / std::pow(voxel_size, 3);
-  if (voxels > 4e6) Invalid("octree voxels", voxels, "<= 4e6 (larger voxel_size)");
+  if (voxels > 4e6) invalid("octree voxels", voxels, "<= 4e6 (larger voxel_size)");
 }
 
 GpMapView::GpMapView(const GpMapViewConfig& config) : config_(config) {
@@ -77,8 +77,8 @@ Eigen::Vector3d GpMapView::MeanWind(const Eigen::Vector3d& p_W, double t) const 
   return wind_->MeanWind(p_W, t);
 }
 
-sensor_msgs::PointCloud2 GpMapView::Slice(double altitude, double t, const ros::Time& stamp) const {
-  if (!has_model()) throw std::logic_error("bridge_ros::GpMapView::Slice: no GP model yet");
+sensor_msgs::PointCloud2 GpMapView::slice(double altitude, double t, const ros::Time& stamp) const {
+  if (!has_model()) throw std::logic_error("bridge_ros::GpMapView::slice: no GP model yet");
   const double h = config_.slice_resolution;
   const Eigen::Vector3d lo = config_.box_center - 0.5 * config_.box_size;
   const double x0 = lo.x() - config_.slice_margin;
@@ -119,7 +119,7 @@ sensor_msgs::PointCloud2 GpMapView::Slice(double altitude, double t, const ros::
   return cloud;
 }
 
-octomap::ColorOcTreeNode::Color GpMapView::ColorForUpdraft(double w) const {
+octomap::ColorOcTreeNode::Color GpMapView::color_for_updraft(double w) const {
   const double s = std::clamp(
       (w - config_.updraft_threshold) / (config_.color_w_max - config_.updraft_threshold), 0.0,
       1.0);
@@ -127,16 +127,16 @@ octomap::ColorOcTreeNode::Color GpMapView::ColorForUpdraft(double w) const {
                                          0);
 }
 
-std::unique_ptr<octomap::ColorOcTree> GpMapView::BuildOctree() const {
-  if (!has_model()) throw std::logic_error("bridge_ros::GpMapView::BuildOctree: no GP model yet");
+std::unique_ptr<octomap::ColorOcTree> GpMapView::build_octree() const {
+  if (!has_model()) throw std::logic_error("bridge_ros::GpMapView::build_octree: no GP model yet");
   const double h = config_.voxel_size;
   auto tree = std::make_unique<octomap::ColorOcTree>(h);
   const Eigen::Vector3d lo = config_.box_center - 0.5 * config_.box_size;
   const Eigen::Vector3d hi = config_.box_center + 0.5 * config_.box_size;
-  const auto [i0, i1] = CentreRange(lo.x(), hi.x(), h);
-  const auto [j0, j1] = CentreRange(lo.y(), hi.y(), h);
+  const auto [i0, i1] = centre_range(lo.x(), hi.x(), h);
+  const auto [j0, j1] = centre_range(lo.y(), hi.y(), h);
   const double bottom = std::isnan(config_.octree_bottom) ? lo.z() : config_.octree_bottom;
-  const auto [k0, k1] = CentreRange(bottom, hi.z(), h);
+  const auto [k0, k1] = centre_range(bottom, hi.z(), h);
   const double t = 1e-6 * static_cast<double>(model_utime_);
   for (long i = i0; i <= i1; ++i) {
     for (long j = j0; j <= j1; ++j) {
@@ -148,7 +148,7 @@ std::unique_ptr<octomap::ColorOcTree> GpMapView::BuildOctree() const {
                                       static_cast<float>(p.z()));
         tree->updateNode(centre, updraft, /*lazy_eval=*/true);
         if (updraft) {
-          const auto c = ColorForUpdraft(w);
+          const auto c = color_for_updraft(w);
           tree->setNodeColor(centre.x(), centre.y(), centre.z(), c.r, c.g, c.b);
         }
       }
@@ -158,8 +158,8 @@ std::unique_ptr<octomap::ColorOcTree> GpMapView::BuildOctree() const {
   return tree;
 }
 
-visualization_msgs::Marker GpMapView::OctreeMarker(const octomap::ColorOcTree& tree,
-                                                   const ros::Time& stamp) const {
+visualization_msgs::Marker GpMapView::octree_marker(const octomap::ColorOcTree& tree,
+                                                    const ros::Time& stamp) const {
   visualization_msgs::Marker m;
   m.header.frame_id = config_.frame_id;
   m.header.stamp = stamp;

@@ -61,15 +61,15 @@ class Bridge {
       : view_(config), out_(o.out) {
     // tf2's wire protocol (what tf2_ros::TransformBroadcaster sends) on a publisher of our
     // own, for its deep queue: the broadcaster's (100) drops transforms of a fast replay.
-    tf_ = Advertise<tf2_msgs::TFMessage>(nh, "/tf", false);
-    clock_ = Advertise<rosgraph_msgs::Clock>(nh, "/clock", false);
-    markers_ = Advertise<visualization_msgs::MarkerArray>(nh, o.ns + "/markers", true);
-    octomap_ = Advertise<visualization_msgs::MarkerArray>(nh, o.ns + "/gp_octomap", true);
+    tf_ = advertise<tf2_msgs::TFMessage>(nh, "/tf", false);
+    clock_ = advertise<rosgraph_msgs::Clock>(nh, "/clock", false);
+    markers_ = advertise<visualization_msgs::MarkerArray>(nh, o.ns + "/markers", true);
+    octomap_ = advertise<visualization_msgs::MarkerArray>(nh, o.ns + "/gp_octomap", true);
     for (int i = 0; i < config.num_uavs; ++i) {
       const std::string uav = o.ns + "/" + view_.uav_frame(i);
-      path_.push_back(Advertise<nav_msgs::Path>(nh, uav + "/path", true));
-      plan_.push_back(Advertise<nav_msgs::Path>(nh, uav + "/plan", true));
-      slice_.push_back(Advertise<sensor_msgs::PointCloud2>(nh, uav + "/gp_slice", true));
+      path_.push_back(advertise<nav_msgs::Path>(nh, uav + "/path", true));
+      plan_.push_back(advertise<nav_msgs::Path>(nh, uav + "/plan", true));
+      slice_.push_back(advertise<sensor_msgs::PointCloud2>(nh, uav + "/gp_slice", true));
     }
   }
 
@@ -92,21 +92,21 @@ class Bridge {
       return;
     }
     if (update) {
-      Publish(*update);
+      publish(*update);
       stale_markers_ = !update->markers;
     }
   }
 
   // Publishes the marker array if inputs arrived since it was last sent (it is sent every
   // marker_period_s of sim time otherwise): at the end of a log, or when the traffic pauses.
-  void FlushMarkers() {
+  void flush_markers() {
     if (!stale_markers_) return;
-    Send(markers_, view_.Markers());
+    send(markers_, view_.markers());
     stale_markers_ = false;
   }
 
   // Waits (wall time) until every publisher has a subscriber, or `timeout` [s].
-  bool WaitForSubscribers(double timeout) {
+  bool wait_for_subscribers(double timeout) {
     const auto end = std::chrono::steady_clock::now() + std::chrono::duration<double>(timeout);
     while (ros::ok() && std::chrono::steady_clock::now() < end) {
       bool all = true;
@@ -119,7 +119,7 @@ class Bridge {
 
   std::vector<std::string> channels() const { return view_.channels(); }
 
-  void PrintCounts() const {
+  void print_counts() const {
     for (const auto& [name, pub] : publishers_) {
       std::printf("published %s %ld\n", name.c_str(), counts_.count(name) ? counts_.at(name) : 0L);
     }
@@ -136,34 +136,34 @@ class Bridge {
 
  private:
   template <class T>
-  ros::Publisher* Advertise(ros::NodeHandle& nh, const std::string& topic, bool latch) {
+  ros::Publisher* advertise(ros::NodeHandle& nh, const std::string& topic, bool latch) {
     auto pub = std::make_unique<ros::Publisher>(nh.advertise<T>(topic, kQueue, latch));
     ros::Publisher* raw = pub.get();
     publishers_[topic] = std::move(pub);
     return raw;
   }
   template <class T>
-  void Send(ros::Publisher* pub, const T& msg) {
+  void send(ros::Publisher* pub, const T& msg) {
     pub->publish(msg);
     ++counts_[pub->getTopic()];
   }
 
-  void Publish(const ViewUpdate& u) {
+  void publish(const ViewUpdate& u) {
     if (u.clock) {
       rosgraph_msgs::Clock c;
       c.clock = *u.clock;
-      Send(clock_, c);
+      send(clock_, c);
     }
     if (!u.transforms.empty()) {
       tf2_msgs::TFMessage m;
       m.transforms = u.transforms;
-      Send(tf_, m);
+      send(tf_, m);
     }
-    for (int i : u.executed_paths) Send(path_[i], view_.executed_path(i));
-    for (int i : u.planned_paths) Send(plan_[i], view_.planned_path(i));
-    for (int i : u.slices) Send(slice_[i], view_.slice(i));
+    for (int i : u.executed_paths) send(path_[i], view_.executed_path(i));
+    for (int i : u.planned_paths) send(plan_[i], view_.planned_path(i));
+    for (int i : u.slices) send(slice_[i], view_.slice(i));
     if (u.octree) {
-      Send(octomap_, view_.octree_markers());
+      send(octomap_, view_.octree_markers());
       if (!out_.empty()) {
         fs::create_directories(out_);
         const std::string path = (fs::path(out_) / "gp_map.ot").string();
@@ -172,7 +172,7 @@ class Bridge {
           ROS_WARN("skyobs bridge_ros: cannot write %s", path.c_str());
       }
     }
-    if (u.markers) Send(markers_, view_.Markers());
+    if (u.markers) send(markers_, view_.markers());
   }
 
   CloudView view_;
@@ -200,19 +200,19 @@ struct Datagram {
 // so that while the bridge computes an octree from a GP model the mission's datagrams
 // wait in memory rather than overflow the socket. (LCM's own receive path takes every
 // channel of the mission into the system's default buffer, about 200 KiB: on a loaded
-// machine it overflows and the bridge loses transforms.) Stop() reads what the socket
+// machine it overflows and the bridge loses transforms.) stop() reads what the socket
 // still holds before the thread ends: the datagrams that arrived before it are all shown.
 class UdpmTap {
  public:
   UdpmTap(dsaam::lcm::UdpmAddress address, const std::vector<std::string>& channels)
-      : receiver_(WithReceiveBuffer(std::move(address)), channels), thread_([this] { Read(); }) {}
-  ~UdpmTap() { Stop(); }
+      : receiver_(with_receive_buffer(std::move(address)), channels), thread_([this] { Read(); }) {}
+  ~UdpmTap() { stop(); }
   UdpmTap(const UdpmTap&) = delete;
   UdpmTap& operator=(const UdpmTap&) = delete;
 
   // Moves the queued datagrams to `out`, waiting up to `timeout` for the first one.
   // @return false if none came.
-  bool Take(std::deque<Datagram>& out, std::chrono::milliseconds timeout) {
+  bool take(std::deque<Datagram>& out, std::chrono::milliseconds timeout) {
     std::unique_lock<std::mutex> lock(mu_);
     cv_.wait_for(lock, timeout, [this] { return !queue_.empty(); });
     if (queue_.empty()) return false;
@@ -220,13 +220,13 @@ class UdpmTap {
     queue_.clear();
     return true;
   }
-  void Stop() {
+  void stop() {
     stop_ = true;
     if (thread_.joinable()) thread_.join();
   }
 
  private:
-  static dsaam::lcm::UdpmAddress WithReceiveBuffer(dsaam::lcm::UdpmAddress a) {
+  static dsaam::lcm::UdpmAddress with_receive_buffer(dsaam::lcm::UdpmAddress a) {
     if (a.recv_buf == 0) a.recv_buf = dsaam::lcm::kDefaultRecvBuf;
     return a;
   }
@@ -249,7 +249,7 @@ class UdpmTap {
   std::thread thread_;  // last: it starts reading once the rest is built
 };
 
-CloudViewConfig ViewConfig(const Options& o) {
+CloudViewConfig view_config(const Options& o) {
   skyobs::mission::CloudMissionConfig mission;  // the defaults: the thesis' box, 3 UAVs
   std::string config = o.config;
   if (config.empty() && !o.log.empty()) {
@@ -268,8 +268,8 @@ CloudViewConfig ViewConfig(const Options& o) {
   return view;
 }
 
-int Run(const Options& o) {
-  const CloudViewConfig config = ViewConfig(o);
+int run(const Options& o) {
+  const CloudViewConfig config = view_config(o);
   ros::NodeHandle nh;
   Bridge bridge(nh, config, o);
 
@@ -283,18 +283,18 @@ int Run(const Options& o) {
       batch.clear();
     };
     while (ros::ok()) {
-      if (tap.Take(batch, std::chrono::milliseconds(100)))
+      if (tap.take(batch, std::chrono::milliseconds(100)))
         feed();
       else
-        bridge.FlushMarkers();  // 100 ms without traffic
+        bridge.flush_markers();  // 100 ms without traffic
     }
     // Stopped (SIGINT): what has already arrived is still shown and counted. A bridge behind
     // a mission that just ended (a loaded machine: each model becomes an octree) would
     // otherwise leave the end of the mission unshown.
-    tap.Stop();
-    while (tap.Take(batch, std::chrono::milliseconds(0))) feed();
-    bridge.FlushMarkers();
-    bridge.PrintCounts();
+    tap.stop();
+    while (tap.take(batch, std::chrono::milliseconds(0))) feed();
+    bridge.flush_markers();
+    bridge.print_counts();
     return 0;
   }
   if (!o.lcm_url.empty()) {
@@ -314,20 +314,20 @@ int Run(const Options& o) {
     std::printf("skyobs bridge_ros: listening on %s\n", o.lcm_url.c_str());
     std::fflush(stdout);
     while (ros::ok()) {
-      if (lcm.handleTimeout(100) == 0) bridge.FlushMarkers();  // 100 ms without traffic
+      if (lcm.handleTimeout(100) == 0) bridge.flush_markers();  // 100 ms without traffic
     }
     // Stopped (SIGINT): what has already arrived is still shown and counted. A bridge behind
     // a mission that just ended (a loaded machine: each model becomes an octree) would
     // otherwise leave the end of the mission in its socket.
     while (lcm.handleTimeout(0) > 0) {
     }
-    bridge.FlushMarkers();
-    bridge.PrintCounts();
+    bridge.flush_markers();
+    bridge.print_counts();
     return 0;
   }
 
   const auto events = skyobs::mission::read_lcm_log(o.log);
-  if (o.wait_subscribers > 0 && !bridge.WaitForSubscribers(o.wait_subscribers)) {
+  if (o.wait_subscribers > 0 && !bridge.wait_for_subscribers(o.wait_subscribers)) {
     std::cerr << "skyobs bridge_ros: not every topic had a subscriber after " << o.wait_subscribers
               << " s; playing anyway\n";
   }
@@ -342,9 +342,9 @@ int Run(const Options& o) {
     }
     bridge.Feed(e.channel, e.data.data(), e.data.size());
   }
-  bridge.FlushMarkers();
+  bridge.flush_markers();
   std::printf("skyobs bridge_ros: played %zu events of %s\n", events.size(), o.log.c_str());
-  bridge.PrintCounts();
+  bridge.print_counts();
   if (o.exit_at_end) {
     // Let the publishers' threads hand the last messages to their subscribers.
     std::this_thread::sleep_for(std::chrono::milliseconds(500));
@@ -387,7 +387,7 @@ int main(int argc, char** argv) {
   }
   if (o.out.empty() && !o.log.empty()) o.out = fs::path(o.log).parent_path().string();
   try {
-    return Run(o);
+    return run(o);
   } catch (const std::exception& e) {
     std::cerr << "skyobs bridge_ros: " << e.what() << "\n";
     return 1;

@@ -39,7 +39,7 @@ namespace fs = std::filesystem;
 
 constexpr int kUavs = 2;  // test/sim/missions/cloud/cloud_small.yaml
 
-std::string Shell(const std::string& command) {
+std::string shell(const std::string& command) {
   const int rc = std::system(command.c_str());
   if (rc != 0) throw std::runtime_error("command failed (" + std::to_string(rc) + "): " + command);
   return command;
@@ -53,7 +53,7 @@ std::string Read(const std::string& path) {
 }
 
 // "published TOPIC N" lines of the bridge's output.
-std::map<std::string, long> PublishedCounts(const std::string& output) {
+std::map<std::string, long> published_counts(const std::string& output) {
   std::map<std::string, long> counts;
   std::istringstream in(output);
   std::string word, topic;
@@ -102,7 +102,7 @@ class Checker {
   }
 
   // Waits until nothing has arrived for `quiet` [s].
-  void WaitQuiet(double quiet) {
+  void wait_quiet(double quiet) {
     long last = -1;
     for (;;) {
       std::this_thread::sleep_for(std::chrono::duration<double>(quiet));
@@ -139,7 +139,7 @@ class BridgeTopicsTest : public ::testing::Test {
     fs::remove_all(*dir_);
     fs::create_directories(*dir_);
     master_ = new RosMaster((*dir_ / "ros").string());
-    Shell(std::string(SKYOBS_TOOLS_DIR) + "/skyobs cloud --config " + SKYOBS_SMALL_CONFIG +
+    shell(std::string(SKYOBS_TOOLS_DIR) + "/skyobs cloud --config " + SKYOBS_SMALL_CONFIG +
           " --out " + (*dir_ / "run").string() + " --no-figures > " +
           (*dir_ / "cloud.txt").string() + " 2>&1");
     int argc = 1;
@@ -154,7 +154,7 @@ class BridgeTopicsTest : public ::testing::Test {
     fs::remove_all(*dir_);
     delete dir_;
   }
-  static std::string LogPath() { return (*dir_ / "run" / "log.lcm").string(); }
+  static std::string log_path() { return (*dir_ / "run" / "log.lcm").string(); }
 
   static fs::path* dir_;
   static RosMaster* master_;
@@ -162,15 +162,15 @@ class BridgeTopicsTest : public ::testing::Test {
 fs::path* BridgeTopicsTest::dir_ = nullptr;
 RosMaster* BridgeTopicsTest::master_ = nullptr;
 
-std::map<std::string, long> ChannelCounts(const std::vector<mission::LogEvent>& events) {
+std::map<std::string, long> channel_counts(const std::vector<mission::LogEvent>& events) {
   std::map<std::string, long> n;
   for (const auto& e : events) ++n[e.channel];
   return n;
 }
 
 TEST_F(BridgeTopicsTest, ReplayPublishesEveryTopicWithItsTypesFramesAndCounts) {
-  const auto events = mission::read_lcm_log(LogPath());
-  const auto channels = ChannelCounts(events);
+  const auto events = mission::read_lcm_log(log_path());
+  const auto channels = channel_counts(events);
   ros::NodeHandle nh;
   Checker checker(nh);
   ros::AsyncSpinner spinner(1);
@@ -178,12 +178,12 @@ TEST_F(BridgeTopicsTest, ReplayPublishesEveryTopicWithItsTypesFramesAndCounts) {
 
   const fs::path out = *dir_ / "out";
   const fs::path output = *dir_ / "bridge.txt";
-  Shell(std::string(SKYOBS_TOOLS_DIR) + "/skyobs bridge_ros --log " + LogPath() +
+  shell(std::string(SKYOBS_TOOLS_DIR) + "/skyobs bridge_ros --log " + log_path() +
         " --speed 0 --wait-subscribers 30 --exit-at-end --updraft-threshold -0.1 --out " +
         out.string() + " > " + output.string() + " 2>&1");
-  checker.WaitQuiet(1.0);
+  checker.wait_quiet(1.0);
   spinner.stop();
-  const auto published = PublishedCounts(Read(output.string()));
+  const auto published = published_counts(Read(output.string()));
   Received& r = checker.r;
 
   // Types, from the connection headers.
@@ -315,10 +315,10 @@ class Child {
     out_ = fdopen(fds[0], "r");
   }
   ~Child() {
-    Stop();
+    stop();
     if (out_) fclose(out_);
   }
-  bool WaitForLine(const std::string& text) {
+  bool wait_for_line(const std::string& text) {
     char line[4096];
     while (fgets(line, sizeof line, out_)) {
       output_ += line;
@@ -326,9 +326,9 @@ class Child {
     }
     return false;
   }
-  void Signal(int signal) { kill(pid_, signal); }
+  void signal(int signal) { kill(pid_, signal); }
   // SIGINT, then everything it printed.
-  std::string Stop() {
+  std::string stop() {
     if (pid_ > 0) {
       kill(pid_, SIGINT);
       char line[4096];
@@ -349,19 +349,19 @@ class Child {
 };
 
 TEST_F(BridgeTopicsTest, LiveOverLcmFromLogPlayerDropsNothing) {
-  const auto events = mission::read_lcm_log(LogPath());
-  const auto channels = ChannelCounts(events);
+  const auto events = mission::read_lcm_log(log_path());
+  const auto channels = channel_counts(events);
   // A port of this test's own, ttl=0: the datagrams stay on this host.
-  const std::string url = "udpm://239.255.76.67:" + std::to_string(FreePort()) + "?ttl=0";
+  const std::string url = "udpm://239.255.76.67:" + std::to_string(free_port()) + "?ttl=0";
   Child bridge(std::string(SKYOBS_TOOLS_DIR) + "/skyobs bridge_ros --lcm-url '" + url +
                "' --config " + (*dir_ / "run" / "mission.yaml").string() + " --ns /live --out " +
                (*dir_ / "live").string());
-  ASSERT_TRUE(bridge.WaitForLine("listening on"));
+  ASSERT_TRUE(bridge.wait_for_line("listening on"));
   // 40 s of mission at 16x: 2.5 s.
-  Shell("lcm-logplayer -s 16 -l '" + url + "' " + LogPath() + " > /dev/null 2>&1");
+  shell("lcm-logplayer -s 16 -l '" + url + "' " + log_path() + " > /dev/null 2>&1");
   std::this_thread::sleep_for(std::chrono::seconds(1));
-  const std::string output = bridge.Stop();
-  const auto published = PublishedCounts(output);
+  const std::string output = bridge.stop();
+  const auto published = published_counts(output);
   long truths = 0;
   for (int i = 0; i < kUavs; ++i) truths += channels.at("flight" + std::to_string(i) + "/truth");
   // Every truth became a transform, every plan a path, every model an octree.
@@ -380,26 +380,27 @@ TEST_F(BridgeTopicsTest, LiveOverLcmFromLogPlayerDropsNothing) {
 // `stall_bridge`, the bridge is frozen (SIGSTOP) from before the mission starts until it
 // has ended, so that the whole mission waits in its socket. Checks that the bridge never
 // changed the mission and showed all of it, once.
-void ExpectLiveMissionFullyShown(const fs::path& dir, const std::string& log, bool stall_bridge) {
-  const std::string url = "udpm://239.255.76.67:" + std::to_string(FreePort()) + "?ttl=0";
+void expect_live_mission_fully_shown(const fs::path& dir, const std::string& log,
+                                     bool stall_bridge) {
+  const std::string url = "udpm://239.255.76.67:" + std::to_string(free_port()) + "?ttl=0";
   Child bridge(std::string(SKYOBS_TOOLS_DIR) + "/skyobs bridge_ros --lcm-url '" + url +
                "' --config " + SKYOBS_SMALL_CONFIG + " --ns /mission --out " +
                (dir / "mission_view").string());
-  ASSERT_TRUE(bridge.WaitForLine("listening on"));
-  if (stall_bridge) bridge.Signal(SIGSTOP);
+  ASSERT_TRUE(bridge.wait_for_line("listening on"));
+  if (stall_bridge) bridge.signal(SIGSTOP);
   const fs::path run = dir / "run_lcm";
-  Shell(std::string(SKYOBS_TOOLS_DIR) + "/skyobs cloud --transport lcm --lcm-url '" + url +
+  shell(std::string(SKYOBS_TOOLS_DIR) + "/skyobs cloud --transport lcm --lcm-url '" + url +
         "' --config " + SKYOBS_SMALL_CONFIG + " --out " + run.string() + " --no-figures > " +
         (dir / "cloud_lcm.txt").string() + " 2>&1");
-  if (stall_bridge) bridge.Signal(SIGCONT);
+  if (stall_bridge) bridge.signal(SIGCONT);
   std::this_thread::sleep_for(std::chrono::seconds(1));
-  const std::string output = bridge.Stop();
-  const auto published = PublishedCounts(output);
+  const std::string output = bridge.stop();
+  const auto published = published_counts(output);
   // The bridge never changed the mission: its log is the in-process run's, byte for byte.
   EXPECT_EQ(Read((run / "log.lcm").string()), Read(log));
   // And it showed all of it, once: every message of the log, no repeat (DSAAM's
   // retransmissions are skipped by seq).
-  const auto channels = ChannelCounts(mission::read_lcm_log(log));
+  const auto channels = channel_counts(mission::read_lcm_log(log));
   long truths = 0;
   for (int i = 0; i < kUavs; ++i) truths += channels.at("flight" + std::to_string(i) + "/truth");
   EXPECT_EQ(published.at("/tf"), truths) << output;
@@ -414,7 +415,7 @@ void ExpectLiveMissionFullyShown(const fs::path& dir, const std::string& log, bo
 }
 
 TEST_F(BridgeTopicsTest, LiveMissionOverLcmIsUnchangedAndFullyShown) {
-  ExpectLiveMissionFullyShown(*dir_, LogPath(), /*stall_bridge=*/false);
+  expect_live_mission_fully_shown(*dir_, log_path(), /*stall_bridge=*/false);
 }
 
 // A bridge that cannot keep up (a loaded machine, an octree being computed) loses nothing:
@@ -422,7 +423,7 @@ TEST_F(BridgeTopicsTest, LiveMissionOverLcmIsUnchangedAndFullyShown) {
 // mission. (With LCM's own receive path, every channel into the system's default buffer,
 // most transforms are lost: docs/results/slam_tuning.md.)
 TEST_F(BridgeTopicsTest, LiveMissionWaitsInTheSocketOfAFrozenBridge) {
-  ExpectLiveMissionFullyShown(*dir_, LogPath(), /*stall_bridge=*/true);
+  expect_live_mission_fully_shown(*dir_, log_path(), /*stall_bridge=*/true);
 }
 
 }  // namespace

@@ -77,7 +77,7 @@ CloudViewConfig Config() {
 TEST(CloudViewTest, TransformIsWorldToBodyWithHeadingFromEast) {
   CloudView view(Config());
   // Heading pi/2: flying north. Straight flight: no roll, level: no pitch.
-  const ViewUpdate u = view.OnState(State(1, 2'500'000, {10, 20, 900}, M_PI / 2), /*truth=*/true);
+  const ViewUpdate u = view.on_state(State(1, 2'500'000, {10, 20, 900}, M_PI / 2), /*truth=*/true);
   ASSERT_EQ(u.transforms.size(), 1u);
   const auto& tf = u.transforms[0];
   EXPECT_EQ(tf.header.frame_id, "world");
@@ -95,7 +95,7 @@ TEST(CloudViewTest, TransformIsWorldToBodyWithHeadingFromEast) {
 
 TEST(CloudViewTest, LeftTurnBanksLeft) {
   CloudView view(Config());
-  const ViewUpdate u = view.OnState(State(0, 0, {0, 0, 900}, 0.0, /*turn_radius=*/40.0), true);
+  const ViewUpdate u = view.on_state(State(0, 0, {0, 0, 900}, 0.0, /*turn_radius=*/40.0), true);
   const auto& r = u.transforms.at(0).transform.rotation;
   const Eigen::Quaterniond q(r.w, r.x, r.y, r.z);
   // Banked left: the left wing (body +y) points down.
@@ -104,9 +104,9 @@ TEST(CloudViewTest, LeftTurnBanksLeft) {
 
 TEST(CloudViewTest, TruthHidesTheEstimateButBothMoveTheClock) {
   CloudView view(Config());
-  EXPECT_EQ(view.OnState(State(0, 0, {0, 0, 900}, 0), false).transforms.size(), 1u);
-  EXPECT_EQ(view.OnState(State(0, 100'000, {1, 0, 900}, 0), true).transforms.size(), 1u);
-  const ViewUpdate u = view.OnState(State(0, 1'000'000, {5, 0, 900}, 0), false);
+  EXPECT_EQ(view.on_state(State(0, 0, {0, 0, 900}, 0), false).transforms.size(), 1u);
+  EXPECT_EQ(view.on_state(State(0, 100'000, {1, 0, 900}, 0), true).transforms.size(), 1u);
+  const ViewUpdate u = view.on_state(State(0, 1'000'000, {5, 0, 900}, 0), false);
   EXPECT_TRUE(u.transforms.empty());
   ASSERT_TRUE(u.clock.has_value());
   // The path's first pose came from the estimate; the truth 0.1 s later is too soon for
@@ -119,7 +119,7 @@ TEST(CloudViewTest, ExecutedPathHasOnePosePerPeriod) {
   CloudView view(Config());
   int published = 0;
   for (int k = 0; k <= 40; ++k) {  // 4 s of truth at 10 Hz
-    const ViewUpdate u = view.OnState(State(0, k * 100'000, {1.5 * k, 0, 900}, 0), true);
+    const ViewUpdate u = view.on_state(State(0, k * 100'000, {1.5 * k, 0, 900}, 0), true);
     published += static_cast<int>(u.executed_paths.size());
   }
   EXPECT_EQ(published, 5);  // t = 0, 1, 2, 3, 4 s
@@ -128,7 +128,7 @@ TEST(CloudViewTest, ExecutedPathHasOnePosePerPeriod) {
   EXPECT_NEAR(view.executed_path(0).poses[2].pose.position.x, 30.0, kExact);
 }
 
-control_plan_t StraightPlan(int uav, std::int64_t start, int slices) {
+control_plan_t straight_plan(int uav, std::int64_t start, int slices) {
   control_plan_t p{};
   p.utime = start;
   p.uav_id = uav;
@@ -153,8 +153,8 @@ TEST(CloudViewTest, StraightPlanInStillAirRollsOutAlongTheHeading) {
   const firmware::AircraftModel model(firmware::AircraftParams::Mako());
   aircraft_state_t s = State(0, 8'000'000, {0, 0, 900}, 0.0);
   s.command.p_in = model.level_flight_power(15.0, kInf);
-  view.OnState(s, true);
-  const ViewUpdate u = view.OnPlan(StraightPlan(0, 10'000'000, 20));
+  view.on_state(s, true);
+  const ViewUpdate u = view.OnPlan(straight_plan(0, 10'000'000, 20));
   ASSERT_EQ(u.planned_paths, std::vector<int>{0});
   const nav_msgs::Path& path = view.planned_path(0);
   ASSERT_FALSE(path.poses.empty());
@@ -169,7 +169,7 @@ TEST(CloudViewTest, StraightPlanInStillAirRollsOutAlongTheHeading) {
   }
   // The plan is drawn in the marker array, coloured by its utility (0.75 of [0, 1]).
   bool found = false;
-  for (const auto& m : view.Markers().markers) {
+  for (const auto& m : view.markers().markers) {
     if (m.ns != "plans") continue;
     found = true;
     EXPECT_EQ(m.points.size(), path.poses.size());
@@ -184,12 +184,12 @@ TEST(CloudViewTest, PlanRollOutDriftsWithTheMeanWind) {
   // A uniform 2 m/s north wind everywhere: the GP mean is close to it near the samples.
   gp_model_t m = Model(0.0, 0.0);
   for (auto& s : m.samples) s.wind_W[1] = 2.0;
-  windy.OnGpModel(m);
+  windy.on_gp_model(m);
   const aircraft_state_t s = State(0, 10'000'000, {0, 0, 1000}, 0.0);
-  still.OnState(s, true);
-  windy.OnState(s, true);
-  still.OnPlan(StraightPlan(0, 10'000'000, 5));
-  windy.OnPlan(StraightPlan(0, 10'000'000, 5));
+  still.on_state(s, true);
+  windy.on_state(s, true);
+  still.OnPlan(straight_plan(0, 10'000'000, 5));
+  windy.OnPlan(straight_plan(0, 10'000'000, 5));
   const double drift = windy.planned_path(0).poses.back().pose.position.y -
                        still.planned_path(0).poses.back().pose.position.y;
   // Each 1 s slice flies in the mean wind at its start (thesis 1.3): the drift is the sum.
@@ -207,7 +207,7 @@ TEST(CloudViewTest, PlanRollOutDriftsWithTheMeanWind) {
 
 TEST(CloudViewTest, OctreeIsOccupiedWhereTheUpdraftExceedsTheThreshold) {
   CloudView view(Config());
-  const ViewUpdate u = view.OnGpModel(Model(/*east=*/2.0, /*west=*/-1.0));
+  const ViewUpdate u = view.on_gp_model(Model(/*east=*/2.0, /*west=*/-1.0));
   EXPECT_TRUE(u.octree);
   const octomap::ColorOcTree* tree = view.octree();
   ASSERT_NE(tree, nullptr);
@@ -251,7 +251,7 @@ TEST(CloudViewTest, OctreeIsOccupiedWhereTheUpdraftExceedsTheThreshold) {
 
 TEST(CloudViewTest, OctreeWithoutUpdraftsDeletesItsMarker) {
   CloudView view(Config());
-  view.OnGpModel(Model(0.0, 0.0));  // no updraft anywhere
+  view.on_gp_model(Model(0.0, 0.0));  // no updraft anywhere
   ASSERT_EQ(view.octree_markers().markers.size(), 1u);
   const auto& m = view.octree_markers().markers[0];
   EXPECT_TRUE(m.points.empty());
@@ -262,7 +262,7 @@ TEST(CloudViewTest, OctreeReachesDownToOctreeBottom) {
   CloudViewConfig c = Config();
   c.map.octree_bottom = 900.0;  // voxel centres 905 ... 1005: 11 layers
   CloudView view(c);
-  view.OnGpModel(Model(2.0, -1.0));
+  view.on_gp_model(Model(2.0, -1.0));
   std::size_t leaves = 0;
   double z_min = 1e9;
   for (auto it = view.octree()->begin_leafs(); it != view.octree()->end_leafs(); ++it) {
@@ -277,8 +277,8 @@ TEST(CloudViewTest, OctreeReachesDownToOctreeBottom) {
 
 TEST(CloudViewTest, SliceAtTheUavAltitudeHasWAndItsStd) {
   CloudView view(Config());
-  view.OnGpModel(Model(2.0, -1.0));
-  const ViewUpdate u = view.OnState(State(1, 11'000'000, {0, 0, 1000}, 0.0), true);
+  view.on_gp_model(Model(2.0, -1.0));
+  const ViewUpdate u = view.on_state(State(1, 11'000'000, {0, 0, 1000}, 0.0), true);
   ASSERT_EQ(u.slices, std::vector<int>{1});
   const sensor_msgs::PointCloud2& cloud = view.slice(1);
   EXPECT_EQ(cloud.header.frame_id, "world");
@@ -303,8 +303,8 @@ TEST(CloudViewTest, SliceAtTheUavAltitudeHasWAndItsStd) {
   EXPECT_GT(std_max, 1.0);  // 150 m from it at the box corners, near sigma_f
   EXPECT_LE(std_max, 2.0 + 1e-6);
   // A small climb keeps the slice, a climb of slice_resample_dz redoes it.
-  EXPECT_TRUE(view.OnState(State(1, 11'100'000, {0, 0, 1005}, 0.0), true).slices.empty());
-  EXPECT_EQ(view.OnState(State(1, 11'200'000, {0, 0, 1010}, 0.0), true).slices,
+  EXPECT_TRUE(view.on_state(State(1, 11'100'000, {0, 0, 1005}, 0.0), true).slices.empty());
+  EXPECT_EQ(view.on_state(State(1, 11'200'000, {0, 0, 1010}, 0.0), true).slices,
             std::vector<int>{1});
 }
 
@@ -312,18 +312,18 @@ TEST(CloudViewTest, MarkersShowTheBoxUavsAndWindArrows) {
   CloudViewConfig c = Config();
   c.max_wind_arrows = 3;
   CloudView view(c);
-  view.OnState(State(0, 0, {0, 0, 900}, 0.0), true);
+  view.on_state(State(0, 0, {0, 0, 900}, 0.0), true);
   for (int k = 0; k < 5; ++k) {
     wind_sample_t s{};
     s.utime = k * 1'000'000;
     s.uav_id = 0;
     s.p_WB[2] = 900;
     s.wind_W[2] = 1.0;
-    view.OnWindSample(s);
+    view.on_wind_sample(s);
   }
   int boxes = 0, uavs = 0, arrows = 0, spheres = 0;
   std::vector<int> arrow_ids;
-  for (const auto& m : view.Markers().markers) {
+  for (const auto& m : view.markers().markers) {
     EXPECT_EQ(m.header.frame_id, "world");
     if (m.ns == "box") {
       ++boxes;
@@ -379,8 +379,8 @@ TEST(CloudViewTest, ChannelsAreExactlyTheOnesFeedShows) {
 
 TEST(CloudViewTest, RejectsBadInput) {
   CloudView view(Config());
-  EXPECT_THROW(view.OnState(State(2, 0, {0, 0, 0}, 0), true), std::invalid_argument);
-  control_plan_t bad = StraightPlan(0, 0, 3);
+  EXPECT_THROW(view.on_state(State(2, 0, {0, 0, 0}, 0), true), std::invalid_argument);
+  control_plan_t bad = straight_plan(0, 0, 3);
   bad.num_slices = 4;
   EXPECT_THROW(view.OnPlan(bad), std::invalid_argument);
   CloudViewConfig c = Config();

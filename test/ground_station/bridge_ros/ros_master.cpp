@@ -19,7 +19,7 @@
 namespace skyobs::bridge_ros::test {
 namespace {
 
-sockaddr_in Loopback(int port) {
+sockaddr_in loopback(int port) {
   sockaddr_in a{};
   a.sin_family = AF_INET;
   a.sin_port = htons(static_cast<std::uint16_t>(port));
@@ -27,10 +27,10 @@ sockaddr_in Loopback(int port) {
   return a;
 }
 
-bool Answers(int port) {
+bool answers(int port) {
   const int fd = socket(AF_INET, SOCK_STREAM, 0);
   if (fd < 0) return false;
-  const sockaddr_in a = Loopback(port);
+  const sockaddr_in a = loopback(port);
   const bool ok = connect(fd, reinterpret_cast<const sockaddr*>(&a), sizeof a) == 0;
   close(fd);
   return ok;
@@ -38,7 +38,7 @@ bool Answers(int port) {
 
 // The watchdog: starts roscore in a process group of its own, then waits for the test
 // process to close (or, dying, to drop) its end of the pipe, and stops the group.
-[[noreturn]] void Watchdog(int read_fd, const std::string& port, const std::string& log) {
+[[noreturn]] void watchdog(int read_fd, const std::string& port, const std::string& log) {
   const pid_t core = fork();
   if (core == 0) {
     setpgid(0, 0);
@@ -71,10 +71,10 @@ bool Answers(int port) {
 
 }  // namespace
 
-int FreePort() {
+int free_port() {
   const int fd = socket(AF_INET, SOCK_STREAM, 0);
   if (fd < 0) throw std::runtime_error("FreePort: socket() failed");
-  sockaddr_in a = Loopback(0);
+  sockaddr_in a = loopback(0);
   socklen_t len = sizeof a;
   if (bind(fd, reinterpret_cast<sockaddr*>(&a), sizeof a) != 0 ||
       getsockname(fd, reinterpret_cast<sockaddr*>(&a), &len) != 0) {
@@ -86,7 +86,7 @@ int FreePort() {
 }
 
 RosMaster::RosMaster(const std::string& home) {
-  const int port = FreePort();
+  const int port = free_port();
   uri_ = "http://127.0.0.1:" + std::to_string(port) + "/";
   mkdir(home.c_str(), 0755);
   const std::string logs = home + "/log";
@@ -103,13 +103,13 @@ RosMaster::RosMaster(const std::string& home) {
   if (watchdog_ < 0) throw std::runtime_error("RosMaster: fork() failed");
   if (watchdog_ == 0) {
     close(fds[1]);
-    Watchdog(fds[0], std::to_string(port), home + "/roscore.log");
+    watchdog(fds[0], std::to_string(port), home + "/roscore.log");
   }
   close(fds[0]);
   pipe_fd_ = fds[1];
 
   const auto end = std::chrono::steady_clock::now() + std::chrono::seconds(30);
-  while (!Answers(port)) {
+  while (!answers(port)) {
     if (std::chrono::steady_clock::now() > end) {
       throw std::runtime_error("RosMaster: roscore did not answer on " + uri_ +
                                " within 30 s (see " + home + "/roscore.log)");

@@ -7,7 +7,7 @@
 namespace skyobs::bridge_ros::test {
 
 /// A free TCP port on 127.0.0.1 (bound then released: free at the time of the call).
-int FreePort();
+int free_port();
 
 /// A roscore of the test's own on a free port, in a folder of its own (ROS_HOME,
 /// ROS_LOG_DIR), exported to this process (ROS_MASTER_URI, ROS_IP) so that ros::init and

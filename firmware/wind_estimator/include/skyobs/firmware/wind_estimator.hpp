@@ -103,7 +103,7 @@ class WindEstimator {
   WindInputResult update(const AirDataSample& sample) noexcept;
 
   /// The estimate to publish now (1 Hz). kKalman: the filter state and diag(P). kIdeal: the
-  /// last triangle plus a fresh noise draw, variance ideal_noise_std^2. Invalid (valid =
+  /// last triangle plus a fresh noise draw, variance ideal_noise_std^2. invalid (valid =
   /// false) before the first accepted reading.
   WindEstimate Sample() noexcept;
 

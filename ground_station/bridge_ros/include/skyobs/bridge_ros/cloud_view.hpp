@@ -82,11 +82,11 @@ class CloudView {
 
   /// A state of UAV state.uav_id; `truth` for flight<i>/truth.
   /// @throws std::invalid_argument on a uav_id outside [0, num_uavs).
-  ViewUpdate OnState(const aircraft_state_t& state, bool truth);
+  ViewUpdate on_state(const aircraft_state_t& state, bool truth);
   /// @throws std::invalid_argument on a uav_id outside [0, num_uavs).
-  ViewUpdate OnWindSample(const wind_sample_t& sample);
+  ViewUpdate on_wind_sample(const wind_sample_t& sample);
   /// @throws std::invalid_argument on bad hyperparameters.
-  ViewUpdate OnGpModel(const gp_model_t& model);
+  ViewUpdate on_gp_model(const gp_model_t& model);
   /// @throws std::invalid_argument on a uav_id outside [0, num_uavs) or a malformed plan.
   ViewUpdate OnPlan(const control_plan_t& plan);
 
@@ -106,7 +106,7 @@ class CloudView {
   const nav_msgs::Path& planned_path(int uav) const { return uavs_.at(uav).planned; }
   const sensor_msgs::PointCloud2& slice(int uav) const { return uavs_.at(uav).slice; }
   /// The whole marker array (box, UAVs, wind arrows, plans), stamped with the sim time.
-  visualization_msgs::MarkerArray Markers() const;
+  visualization_msgs::MarkerArray markers() const;
   /// The latest octree (null before the first GP model) and its marker array.
   const octomap::ColorOcTree* octree() const { return octree_.get(); }
   const visualization_msgs::MarkerArray& octree_markers() const { return octree_markers_; }
@@ -129,11 +129,11 @@ class CloudView {
     std::optional<double> slice_altitude;
   };
   Uav& At(int uav_id, const char* where);
-  void Advance(std::int64_t utime, ViewUpdate& update);
-  geometry_msgs::Pose PoseOf(const firmware::AircraftState& x,
-                             const firmware::AircraftCommand& u) const;
-  void Resample(int uav, double altitude, ViewUpdate& update);
-  void RollOut(int uav, const control_plan_t& plan);
+  void advance(std::int64_t utime, ViewUpdate& update);
+  geometry_msgs::Pose pose_of(const firmware::AircraftState& x,
+                              const firmware::AircraftCommand& u) const;
+  void resample(int uav, double altitude, ViewUpdate& update);
+  void roll_out(int uav, const control_plan_t& plan);
 
   CloudViewConfig config_;
   GpMapView map_;
@@ -148,6 +148,6 @@ class CloudView {
 };
 
 /// ros::Time of a sim time [us] (>= 0).
-ros::Time StampOf(std::int64_t utime);
+ros::Time stamp_of(std::int64_t utime);
 
 }  // namespace skyobs::bridge_ros

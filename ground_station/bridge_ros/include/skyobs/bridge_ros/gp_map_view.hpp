@@ -61,22 +61,22 @@ class GpMapView {
   /// [s]: a grid of points with float32 fields x, y, z, w (posterior mean of the vertical
   /// wind [m/s]) and w_std (its posterior standard deviation [m/s]), row-major in x then
   /// y. Stamped `stamp`. @pre has_model().
-  sensor_msgs::PointCloud2 Slice(double altitude, double t, const ros::Time& stamp) const;
+  sensor_msgs::PointCloud2 slice(double altitude, double t, const ros::Time& stamp) const;
 
   /// The ColorOcTree of the box (from octree_bottom up) at the snapshot's time: one voxel of
   /// `voxel_size` per cell of octomap's grid whose centre lies in that volume, occupied
   /// where the mean w exceeds `updraft_threshold`, free elsewhere; occupied voxels are
-  /// coloured by w (ColorForUpdraft). @pre has_model().
-  std::unique_ptr<octomap::ColorOcTree> BuildOctree() const;
+  /// coloured by w (color_for_updraft). @pre has_model().
+  std::unique_ptr<octomap::ColorOcTree> build_octree() const;
 
   /// The occupied leaves of `tree` as one CUBE_LIST marker (namespace "gp_octomap", id 0)
   /// with a colour per cube; a DELETE of that marker when none is occupied (rviz rejects an
   /// empty CUBE_LIST).
-  visualization_msgs::Marker OctreeMarker(const octomap::ColorOcTree& tree,
-                                          const ros::Time& stamp) const;
+  visualization_msgs::Marker octree_marker(const octomap::ColorOcTree& tree,
+                                           const ros::Time& stamp) const;
 
   /// Yellow at the threshold to red at color_w_max (clamped), as 8-bit RGB.
-  octomap::ColorOcTreeNode::Color ColorForUpdraft(double w) const;
+  octomap::ColorOcTreeNode::Color color_for_updraft(double w) const;
 
   const GpMapViewConfig& config() const { return config_; }
 
