@@ -186,8 +186,8 @@ void SlamNode::fill_graph(std::int64_t utime, covisibility_graph_t* msg) {
   msg->num_edges = static_cast<std::int32_t>(msg->edges.size());
 }
 
-void WireSlamNode(dsaam::Node& node, SlamNode& slam, const SlamFlows& flows,
-                  SlamTrackProbe on_track, SlamGraphProbe on_graph) {
+void wire_slam_node(dsaam::Node& node, SlamNode& slam, const SlamFlows& flows,
+                    SlamTrackProbe on_track, SlamGraphProbe on_graph) {
   // The outputs follow the images: each names the next image's timestamp as its own next.
   auto next_image = std::make_shared<dsaam::Time>(slam.options().first_image_us);
   node.subscribe<camera_image_t>(flows.images, [&slam, next_image, probe = std::move(on_track)](

@@ -22,7 +22,7 @@ namespace {
 using test_data::Renderer;
 using test_data::Shot;
 
-camera_image_t Message(std::int64_t utime, const cv::Mat& grey, const Eigen::Isometry3d& X_WC) {
+camera_image_t message(std::int64_t utime, const cv::Mat& grey, const Eigen::Isometry3d& X_WC) {
   camera_image_t m{};
   m.utime = utime;
   m.width = grey.cols;
@@ -40,10 +40,10 @@ camera_image_t Message(std::int64_t utime, const cv::Mat& grey, const Eigen::Iso
   return m;
 }
 
-camera_image_t Rgb(std::int64_t utime, const cv::Mat& grey, const Eigen::Isometry3d& X_WC) {
+camera_image_t rgb(std::int64_t utime, const cv::Mat& grey, const Eigen::Isometry3d& X_WC) {
   cv::Mat rgb;
   cv::cvtColor(grey, rgb, cv::COLOR_GRAY2RGB);
-  camera_image_t m = Message(utime, grey, X_WC);
+  camera_image_t m = message(utime, grey, X_WC);
   m.encoding = camera_image_t::ENCODING_RGB8;
   m.step = 3 * grey.cols;
   m.num_bytes = m.step * grey.rows;
@@ -59,7 +59,7 @@ TEST(SlamNodeTest, DecodesGoodMessagesAndNamesWhatIsWrongWithBadOnes) {
   for (int v = 0; v < 6; ++v) {
     for (int u = 0; u < 8; ++u) grey.at<std::uint8_t>(v, u) = static_cast<std::uint8_t>(10 * v + u);
   }
-  const camera_image_t mono = Message(0, grey, Eigen::Isometry3d::Identity());
+  const camera_image_t mono = message(0, grey, Eigen::Isometry3d::Identity());
   DecodedImage d = decode_image(mono, cam);
   ASSERT_TRUE(d.ok) << d.message;
   EXPECT_EQ(cv::norm(d.image, grey, cv::NORM_INF), 0.0);
@@ -74,7 +74,7 @@ TEST(SlamNodeTest, DecodesGoodMessagesAndNamesWhatIsWrongWithBadOnes) {
   ASSERT_TRUE(d.ok) << d.message;
   EXPECT_EQ(cv::norm(d.image, grey, cv::NORM_INF), 0.0);
 
-  d = decode_image(Rgb(0, grey, Eigen::Isometry3d::Identity()), cam);
+  d = decode_image(rgb(0, grey, Eigen::Isometry3d::Identity()), cam);
   ASSERT_TRUE(d.ok) << d.message;
   EXPECT_LE(cv::norm(d.image, grey, cv::NORM_INF), 1.0);  // RGB -> grey rounding
 
@@ -120,14 +120,14 @@ TEST(SlamNodeTest, BadInputGivesAStatusAndTheSlamRelocalisesOverDsaam) {
   const std::int64_t period = 93750;  // [us] every third image of the 32 Hz camera
   for (std::size_t k = 0; k < 34; ++k) {
     const cv::Mat image = renderer.render(shots[k]);
-    camera_image_t m = Message(utime, image, shots[k].X_WC);
+    camera_image_t m = message(utime, image, shots[k].X_WC);
     if (k == 22)
-      m = Message(utime, cv::Mat(480, 640, CV_8UC1, cv::Scalar(90)), shots[k].X_WC);  // wrong size
+      m = message(utime, cv::Mat(480, 640, CV_8UC1, cv::Scalar(90)), shots[k].X_WC);  // wrong size
     if (k == 23) m.encoding = 5;       // unknown encoding
     if (k == 24) m.data.resize(1000);  // truncated
     if (k == 25)
-      m = Message(utime, cv::Mat(600, 800, CV_8UC1, cv::Scalar(0)), shots[k].X_WC);  // blank
-    if (k == 26) m = Rgb(utime, image, shots[k].X_WC);                               // colour: fine
+      m = message(utime, cv::Mat(600, 800, CV_8UC1, cv::Scalar(0)), shots[k].X_WC);  // blank
+    if (k == 26) m = rgb(utime, image, shots[k].X_WC);                               // colour: fine
     messages.push_back(std::move(m));
     utime += period;
   }
@@ -137,7 +137,7 @@ TEST(SlamNodeTest, BadInputGivesAStatusAndTheSlamRelocalisesOverDsaam) {
     Eigen::Isometry3d X_WC = shots[k].X_WC;
     X_WC.linear() =
         X_WC.linear() * Eigen::AngleAxisd(M_PI, Eigen::Vector3d::UnitZ()).toRotationMatrix();
-    messages.push_back(Message(utime, turned, X_WC));
+    messages.push_back(message(utime, turned, X_WC));
     utime += period;
   }
 
@@ -158,12 +158,12 @@ TEST(SlamNodeTest, BadInputGivesAStatusAndTheSlamRelocalisesOverDsaam) {
   });
   std::vector<std::string> statuses;
   int relocalised = -1;
-  WireSlamNode(system.add_node("slam"), slam, SlamFlows{},
-               [&](const camera_image_t&, const SlamNode& node, double, double) {
-                 statuses.push_back(to_string(node.last().status));
-                 if (node.last().relocalised && relocalised < 0)
-                   relocalised = static_cast<int>(statuses.size()) - 1;
-               });
+  wire_slam_node(system.add_node("slam"), slam, SlamFlows{},
+                 [&](const camera_image_t&, const SlamNode& node, double, double) {
+                   statuses.push_back(to_string(node.last().status));
+                   if (node.last().relocalised && relocalised < 0)
+                     relocalised = static_cast<int>(statuses.size()) - 1;
+                 });
   std::vector<keyframe_t> keyframes;
   int null_keyframes = 0;
   std::vector<covisibility_graph_t> graphs;

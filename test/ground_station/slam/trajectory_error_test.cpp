@@ -43,7 +43,7 @@ TEST(SlamTrajectoryErrorTest, RmseOfIsotropicNoiseIsItsScale) {
   EXPECT_NEAR(e.ate_rmse, 0.1 * std::sqrt(3.0), 0.01);
 }
 
-std::vector<Eigen::Vector3d> ReadTumPositions(const std::string& path) {
+std::vector<Eigen::Vector3d> read_tum_positions(const std::string& path) {
   std::ifstream in(path);
   EXPECT_TRUE(in) << path;
   std::vector<Eigen::Vector3d> p;
@@ -63,8 +63,8 @@ std::vector<Eigen::Vector3d> ReadTumPositions(const std::string& path) {
 // `evo_ape tum truth.tum estimate.tum --align --correct_scale` through evo's Python API).
 TEST(SlamTrajectoryErrorTest, AgreesWithEvoOnACommittedPair) {
   const std::string dir = std::string(SKYOBS_SLAM_TEST_DATA_DIR) + "/evo_pair/";
-  const auto p_W = ReadTumPositions(dir + "truth.tum");
-  const auto p_M = ReadTumPositions(dir + "estimate.tum");
+  const auto p_W = read_tum_positions(dir + "truth.tum");
+  const auto p_M = read_tum_positions(dir + "estimate.tum");
   ASSERT_EQ(p_W.size(), 31u);
   std::ifstream in(dir + "evo_ape.txt");
   std::string line, key;

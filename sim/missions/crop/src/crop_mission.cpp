@@ -330,7 +330,7 @@ CropRunResult RunCropMission(const CropMissionOptions& options, const CropMissio
       dsaam::OutputOptions{utimes.front(), dsaam::FlowType::kPrediction, {}});
 
   dsaam::Node& slam_dsaam = system.add_node("slam");
-  slam::WireSlamNode(
+  slam::wire_slam_node(
       slam_dsaam, *slam_node, flows,
       [&](const camera_image_t& msg, const slam::SlamNode& node, double wall_s, double cpu_s) {
         track_s += wall_s;

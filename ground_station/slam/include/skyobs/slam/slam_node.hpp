@@ -127,7 +127,7 @@ using SlamGraphProbe = std::function<void(const covisibility_graph_t& graph, con
 ///    flows: emitted after the image of that timestamp was consumed), next timestamp that
 ///    of the next image, starting at options.first_image_us.
 /// @throws dsaam::TopologyError on a duplicate flow.
-void WireSlamNode(dsaam::Node& node, SlamNode& slam, const SlamFlows& flows = {},
-                  SlamTrackProbe on_track = {}, SlamGraphProbe on_graph = {});
+void wire_slam_node(dsaam::Node& node, SlamNode& slam, const SlamFlows& flows = {},
+                    SlamTrackProbe on_track = {}, SlamGraphProbe on_graph = {});
 
 }  // namespace skyobs::slam

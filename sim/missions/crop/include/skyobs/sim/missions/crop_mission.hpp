@@ -84,7 +84,7 @@ struct CropRunResult {
 /// The whole crop mission (docs/architecture.md, data flows): the coverage plan of the area, the
 /// closed- loop flight through the gusts (sim/gusts GuidedPathFlight, flown first: no node depends
 /// on it), then over DSAAM (in-process transport) the camera node rendering each image at
-/// the camera rate (sim/camera DownCamera) into gs/slam (slam::WireSlamNode), which
+/// the camera rate (sim/camera DownCamera) into gs/slam (slam::wire_slam_node), which
 /// publishes the keyframes and every snapshot_every keyframes (and at the end) the
 /// covisibility graph; each graph also gives an error-model snapshot (CropGraphSample) in
 /// out_dir/snapshots. The report: ATE after Sim3 (Umeyama) alignment and RPE of the final
