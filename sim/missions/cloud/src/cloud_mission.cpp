@@ -105,7 +105,7 @@ CloudMission::CloudMission(const CloudMissionConfig& config) : config_(config) {
 
 CloudMission::~CloudMission() = default;
 
-std::vector<std::string> CloudMission::NodeNames() const {
+std::vector<std::string> CloudMission::node_names() const {
   std::vector<std::string> names;
   for (int i = 0; i < config_.num_uavs; ++i) names.push_back("flight" + std::to_string(i));
   for (int i = 0; i < config_.num_uavs; ++i) names.push_back("firmware" + std::to_string(i));
@@ -118,14 +118,14 @@ dsaam::Time CloudMission::stop_utime() const {
   return Micros(config_.duration_s) + 1;
 }
 
-std::vector<dsaam::Time> CloudMission::PlanTimes() const {
+std::vector<dsaam::Time> CloudMission::plan_times() const {
   std::vector<dsaam::Time> times;
   const dsaam::Time period = Micros(config_.replan_period_s);
   for (dsaam::Time t = period; t < stop_utime(); t += period) times.push_back(t);
   return times;
 }
 
-void CloudMission::Declare(dsaam::Node& node) {
+void CloudMission::declare(dsaam::Node& node) {
   const std::string& name = node.name();
   const dsaam::Time sample_period = Micros(config_.dt_s);
   const dsaam::Time replan = Micros(config_.replan_period_s);

@@ -29,7 +29,7 @@ struct Recorded {
 };
 
 template <class T>
-std::vector<Recorded> Collect(const std::vector<LogEvent>& log, const std::string& channel) {
+std::vector<Recorded> collect(const std::vector<LogEvent>& log, const std::string& channel) {
   std::vector<Recorded> out;
   for (const LogEvent& e : log) {
     if (e.channel != channel) continue;
@@ -49,37 +49,37 @@ std::vector<Recorded> Collect(const std::vector<LogEvent>& log, const std::strin
   return out;
 }
 
-std::string Seconds(dsaam::Time t) {
+std::string seconds(dsaam::Time t) {
   std::ostringstream os;
   os << 1e-6 * t << " s";
   return os.str();
 }
 
 template <class V>
-std::string Pair(const V& a, const V& b) {
+std::string pair(const V& a, const V& b) {
   std::ostringstream os;
   os.precision(17);
   os << a << " (replayed) vs " << b << " (recorded)";
   return os.str();
 }
 
-std::string DiffPlan(const control_plan_t& a, const control_plan_t& b) {
-  if (a.num_slices != b.num_slices) return "num_slices " + Pair(a.num_slices, b.num_slices);
-  if (a.plan_id != b.plan_id) return "plan_id " + Pair(a.plan_id, b.plan_id);
+std::string diff_plan(const control_plan_t& a, const control_plan_t& b) {
+  if (a.num_slices != b.num_slices) return "num_slices " + pair(a.num_slices, b.num_slices);
+  if (a.plan_id != b.plan_id) return "plan_id " + pair(a.plan_id, b.plan_id);
   for (int j = 0; j < a.num_slices; ++j) {
     if (a.turn_radius[j] != b.turn_radius[j]) {
-      return "turn_radius[" + std::to_string(j) + "] " + Pair(a.turn_radius[j], b.turn_radius[j]);
+      return "turn_radius[" + std::to_string(j) + "] " + pair(a.turn_radius[j], b.turn_radius[j]);
     }
     if (a.p_in[j] != b.p_in[j]) {
-      return "p_in[" + std::to_string(j) + "] " + Pair(a.p_in[j], b.p_in[j]);
+      return "p_in[" + std::to_string(j) + "] " + pair(a.p_in[j], b.p_in[j]);
     }
   }
-  if (a.utility != b.utility) return "utility " + Pair(a.utility, b.utility);
+  if (a.utility != b.utility) return "utility " + pair(a.utility, b.utility);
   return "encoding";
 }
 
-std::string DiffModel(const gp_model_t& a, const gp_model_t& b) {
-  if (a.num_samples != b.num_samples) return "num_samples " + Pair(a.num_samples, b.num_samples);
+std::string diff_model(const gp_model_t& a, const gp_model_t& b) {
+  if (a.num_samples != b.num_samples) return "num_samples " + pair(a.num_samples, b.num_samples);
   static const char* kComponent[3] = {"u", "v", "w"};
   for (int c = 0; c < 3; ++c) {
     const gp_hyperparameters_t &ha = a.hyperparameters[c], &hb = b.hyperparameters[c];
@@ -87,19 +87,19 @@ std::string DiffModel(const gp_model_t& a, const gp_model_t& b) {
     for (int d = 0; d < 3; ++d) {
       if (ha.length_scale[d] != hb.length_scale[d]) {
         return g + "length_scale[" + std::to_string(d) + "] " +
-               Pair(ha.length_scale[d], hb.length_scale[d]);
+               pair(ha.length_scale[d], hb.length_scale[d]);
       }
     }
     if (ha.length_scale_t != hb.length_scale_t) {
-      return g + "length_scale_t " + Pair(ha.length_scale_t, hb.length_scale_t);
+      return g + "length_scale_t " + pair(ha.length_scale_t, hb.length_scale_t);
     }
-    if (ha.sigma_f != hb.sigma_f) return g + "sigma_f " + Pair(ha.sigma_f, hb.sigma_f);
-    if (ha.sigma_n != hb.sigma_n) return g + "sigma_n " + Pair(ha.sigma_n, hb.sigma_n);
+    if (ha.sigma_f != hb.sigma_f) return g + "sigma_f " + pair(ha.sigma_f, hb.sigma_f);
+    if (ha.sigma_n != hb.sigma_n) return g + "sigma_n " + pair(ha.sigma_n, hb.sigma_n);
   }
   for (int s = 0; s < a.num_samples; ++s) {
     if (a.samples[s].utime != b.samples[s].utime) {
       return "samples[" + std::to_string(s) + "].utime " +
-             Pair(a.samples[s].utime, b.samples[s].utime);
+             pair(a.samples[s].utime, b.samples[s].utime);
     }
   }
   return "encoding (samples' values)";
@@ -114,15 +114,15 @@ class Checker {
       : flow_(std::move(flow)), recorded_(std::move(recorded)), compared_(compared), diff_(diff) {}
 
   void operator()(const T& msg, dsaam::Time t, dsaam::Time next) {
-    const std::string at = "'" + flow_ + "' at t = " + Seconds(t);
+    const std::string at = "'" + flow_ + "' at t = " + seconds(t);
     if (index_ >= recorded_.size()) {
       throw std::runtime_error(at + ": the replay emits a message the recording does not have");
     }
     const Recorded& r = recorded_[index_++];
     if (r.t != t || r.next != next) {
-      throw std::runtime_error(at + ": timestamps (" + Seconds(t) + ", next " + Seconds(next) +
-                               ") differ from the recording's (" + Seconds(r.t) + ", next " +
-                               Seconds(r.next) + ")");
+      throw std::runtime_error(at + ": timestamps (" + seconds(t) + ", next " + seconds(next) +
+                               ") differ from the recording's (" + seconds(r.t) + ", next " +
+                               seconds(r.next) + ")");
     }
     std::vector<std::uint8_t> bytes;
     dsaam::codec_for<T>().encode(&msg, bytes);
@@ -146,7 +146,7 @@ class Checker {
 
 // Publishes a recorded flow again with its recorded times.
 template <class T>
-void Republish(dsaam::Node& node, const std::string& flow, std::vector<Recorded> recorded) {
+void republish(dsaam::Node& node, const std::string& flow, std::vector<Recorded> recorded) {
   if (recorded.empty()) throw std::invalid_argument("replay: the log has no '" + flow + "'");
   const dsaam::Time start = recorded.front().t;
   auto data = std::make_shared<std::vector<Recorded>>(std::move(recorded));
@@ -157,7 +157,7 @@ void Republish(dsaam::Node& node, const std::string& flow, std::vector<Recorded>
         if (*index >= data->size()) {
           // The recording ended (the mission's stop): nothing more will be asked before it.
           throw std::runtime_error("replay: '" + flow +
-                                   "' asked beyond the recording at t = " + Seconds(t));
+                                   "' asked beyond the recording at t = " + seconds(t));
         }
         const Recorded& r = (*data)[(*index)++];
         msg = *static_cast<const T*>(r.payload.get());
@@ -168,27 +168,27 @@ void Republish(dsaam::Node& node, const std::string& flow, std::vector<Recorded>
 
 }  // namespace
 
-ReplayResult ReplayGroundStation(const CloudMissionConfig& config,
-                                 const std::vector<LogEvent>& log) {
+ReplayResult replay_ground_station(const CloudMissionConfig& config,
+                                   const std::vector<LogEvent>& log) {
   CloudMission mission(config);
   const int n = config.num_uavs;
   dsaam::System system;
   dsaam::Node& onboard = system.add_node("replay/onboard");
   for (int i = 0; i < n; ++i) {
     const std::string id = std::to_string(i);
-    Republish<wind_sample_t>(onboard, "firmware" + id + "/wind_sample",
-                             Collect<wind_sample_t>(log, "firmware" + id + "/wind_sample"));
-    Republish<aircraft_state_t>(onboard, "firmware" + id + "/state",
-                                Collect<aircraft_state_t>(log, "firmware" + id + "/state"));
+    republish<wind_sample_t>(onboard, "firmware" + id + "/wind_sample",
+                             collect<wind_sample_t>(log, "firmware" + id + "/wind_sample"));
+    republish<aircraft_state_t>(onboard, "firmware" + id + "/state",
+                                collect<aircraft_state_t>(log, "firmware" + id + "/state"));
   }
-  mission.Declare(system.add_node("mapper"));
-  mission.Declare(system.add_node("planner"));
+  mission.declare(system.add_node("mapper"));
+  mission.declare(system.add_node("planner"));
 
   ReplayResult result;
   dsaam::Node& check = system.add_node("replay/check");
   auto models = std::make_shared<Checker<gp_model_t>>("mapper/gp_model",
-                                                      Collect<gp_model_t>(log, "mapper/gp_model"),
-                                                      &result.models_compared, &DiffModel);
+                                                      collect<gp_model_t>(log, "mapper/gp_model"),
+                                                      &result.models_compared, &diff_model);
   check.subscribe<gp_model_t>(
       "mapper/gp_model",
       [models](const gp_model_t& m, dsaam::Time t, dsaam::Time next) { (*models)(m, t, next); });
@@ -196,7 +196,7 @@ ReplayResult ReplayGroundStation(const CloudMissionConfig& config,
   for (int i = 0; i < n; ++i) {
     const std::string flow = "planner/plan" + std::to_string(i);
     plans.push_back(std::make_shared<Checker<control_plan_t>>(
-        flow, Collect<control_plan_t>(log, flow), &result.plans_compared, &DiffPlan));
+        flow, collect<control_plan_t>(log, flow), &result.plans_compared, &diff_plan));
     auto c = plans.back();
     check.subscribe<control_plan_t>(
         flow, [c](const control_plan_t& m, dsaam::Time t, dsaam::Time next) { (*c)(m, t, next); });

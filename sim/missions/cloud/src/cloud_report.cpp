@@ -27,7 +27,7 @@ using nlohmann::json;
 constexpr double kSecondsPerMicrosecond = 1e-6;
 
 template <class T>
-T Decode(const LogEvent& e) {
+T decode(const LogEvent& e) {
   const dsaam::DecodedData d =
       dsaam::decode_data(dsaam::codec_for<T>(), e.data.data(), e.data.size());
   if (!d.ok) {
@@ -45,7 +45,7 @@ struct MissionLog {
   std::map<std::int64_t, gp_model_t> models;
 };
 
-bool Matches(const std::string& channel, const std::string& prefix, const std::string& suffix,
+bool matches(const std::string& channel, const std::string& prefix, const std::string& suffix,
              int* index) {
   if (channel.size() <= prefix.size() + suffix.size()) return false;
   if (channel.compare(0, prefix.size(), prefix) != 0) return false;
@@ -57,7 +57,7 @@ bool Matches(const std::string& channel, const std::string& prefix, const std::s
   return true;
 }
 
-MissionLog Split(const std::vector<LogEvent>& log, int n) {
+MissionLog split(const std::vector<LogEvent>& log, int n) {
   MissionLog m;
   m.truth.resize(n);
   m.states.resize(n);
@@ -70,20 +70,20 @@ MissionLog Split(const std::vector<LogEvent>& log, int n) {
                                   std::to_string(i) + " in a mission of " + std::to_string(n));
   };
   for (const LogEvent& e : log) {
-    if (Matches(e.channel, "flight", "/truth", &i)) {
+    if (matches(e.channel, "flight", "/truth", &i)) {
       check(i, e.channel);
-      m.truth[i][e.utime] = Decode<aircraft_state_t>(e);
-    } else if (Matches(e.channel, "firmware", "/state", &i)) {
+      m.truth[i][e.utime] = decode<aircraft_state_t>(e);
+    } else if (matches(e.channel, "firmware", "/state", &i)) {
       check(i, e.channel);
-      m.states[i][e.utime] = Decode<aircraft_state_t>(e);
-    } else if (Matches(e.channel, "planner/plan", "", &i)) {
+      m.states[i][e.utime] = decode<aircraft_state_t>(e);
+    } else if (matches(e.channel, "planner/plan", "", &i)) {
       check(i, e.channel);
-      m.plans[i][e.utime] = Decode<control_plan_t>(e);
-    } else if (Matches(e.channel, "firmware", "/wind_sample", &i)) {
+      m.plans[i][e.utime] = decode<control_plan_t>(e);
+    } else if (matches(e.channel, "firmware", "/wind_sample", &i)) {
       check(i, e.channel);
-      m.samples[i][e.utime] = Decode<wind_sample_t>(e);
+      m.samples[i][e.utime] = decode<wind_sample_t>(e);
     } else if (e.channel == "mapper/gp_model") {
-      m.models[e.utime] = Decode<gp_model_t>(e);
+      m.models[e.utime] = decode<gp_model_t>(e);
     }
   }
   for (int u = 0; u < n; ++u) {
@@ -103,11 +103,11 @@ struct Stats {
     sum2 += v * v;
     ++n;
   }
-  double Mean() const { return n ? sum / n : std::nan(""); }
-  double Rms() const { return n ? std::sqrt(sum2 / n) : std::nan(""); }
-  double Std() const {
+  double mean() const { return n ? sum / n : std::nan(""); }
+  double rms() const { return n ? std::sqrt(sum2 / n) : std::nan(""); }
+  double std() const {
     if (n < 2) return std::nan("");
-    const double m = Mean();
+    const double m = mean();
     return std::sqrt(std::max(0.0, (sum2 - n * m * m) / (n - 1)));
   }
 };
@@ -117,16 +117,16 @@ const aircraft_state_t* At(const std::map<std::int64_t, aircraft_state_t>& m, st
   return it == m.end() ? nullptr : &it->second;
 }
 
-gp::Input InputAt(const Eigen::Vector3d& p, double t) {
+gp::Input input_at(const Eigen::Vector3d& p, double t) {
   return gp::Input(p[0], p[1], p[2], t);
 }
 
 }  // namespace
 
-json ComputeCloudReport(const CloudMissionConfig& config, const std::vector<double>& headings,
-                        const sim::WindField& truth, const std::vector<LogEvent>& log) {
+json compute_cloud_report(const CloudMissionConfig& config, const std::vector<double>& headings,
+                          const sim::WindField& truth, const std::vector<LogEvent>& log) {
   const int n = config.num_uavs;
-  const MissionLog m = Split(log, n);
+  const MissionLog m = split(log, n);
   const firmware::AircraftModel aircraft(firmware::AircraftParams::Mako());
   const double battery = aircraft.params().battery_energy;
   const auto replan_us = static_cast<std::int64_t>(std::llround(config.replan_period_s * 1e6));
@@ -158,7 +158,7 @@ json ComputeCloudReport(const CloudMissionConfig& config, const std::vector<doub
         if (s == nullptr) continue;
         const Eigen::Vector3d p(s->p_WB[0], s->p_WB[1], s->p_WB[2]);
         const double ts = kSecondsPerMicrosecond * t;
-        const gp::GaussianProcess::Prediction pr = gps[2].predict(InputAt(p, ts));
+        const gp::GaussianProcess::Prediction pr = gps[2].predict(input_at(p, ts));
         const double w = truth.wind(p, ts)[2];
         const double sd = std::sqrt(pr.variance);
         err.Add(w - pr.mean);
@@ -172,10 +172,10 @@ json ComputeCloudReport(const CloudMissionConfig& config, const std::vector<doub
     json it;
     it["t"] = kSecondsPerMicrosecond * t_model;
     it["samples"] = model.num_samples;
-    it["rmse_w"] = util::json_number(err.Rms());
-    it["std_mean"] = util::json_number(std_w.Mean());
-    it["snd_mean"] = util::json_number(snd.Mean());
-    it["snd_std"] = util::json_number(snd.Std());
+    it["rmse_w"] = util::json_number(err.rms());
+    it["std_mean"] = util::json_number(std_w.mean());
+    it["snd_mean"] = util::json_number(snd.mean());
+    it["snd_std"] = util::json_number(snd.std());
     json hyper = json::array();
     for (int c = 0; c < 3; ++c) {
       const gp_hyperparameters_t& h = model.hyperparameters[c];
@@ -207,7 +207,7 @@ json ComputeCloudReport(const CloudMissionConfig& config, const std::vector<doub
         for (int j = 0; j < p.num_slices && t < t_end - 1e-9; ++j) {
           const double d = std::min(slice, t_end - t);
           Eigen::Vector3d wind;
-          for (int c = 0; c < 3; ++c) wind[c] = gps[c].predict(InputAt(x.p_WB, t)).mean;
+          for (int c = 0; c < 3; ++c) wind[c] = gps[c].predict(input_at(x.p_WB, t)).mean;
           firmware::AircraftCommand cmd;
           cmd.turn_radius = p.turn_radius[j];
           cmd.p_in = p.p_in[j];
@@ -265,8 +265,8 @@ json ComputeCloudReport(const CloudMissionConfig& config, const std::vector<doub
   // End of mission: box RMSE on a 10 m grid (fig. 1.18).
   json end;
   end["wind_samples"] = num_samples;
-  end["sample_error_w_mean"] = util::json_number(sample_err_w.Mean());
-  end["sample_error_w_std"] = util::json_number(sample_err_w.Std());
+  end["sample_error_w_mean"] = util::json_number(sample_err_w.mean());
+  end["sample_error_w_std"] = util::json_number(sample_err_w.std());
   if (!m.models.empty()) {
     const auto& [t_last, last] = *m.models.rbegin();
     const std::vector<gp::GaussianProcess> gps = planner::gaussian_processes_from_model(last);
@@ -279,7 +279,7 @@ json ComputeCloudReport(const CloudMissionConfig& config, const std::vector<doub
       for (double y = lo[1]; y <= hi[1] + 1e-9; y += kGrid) {
         for (double z = lo[2]; z <= hi[2] + 1e-9; z += kGrid) {
           const Eigen::Vector3d p(x, y, z);
-          const gp::GaussianProcess::Prediction pr = gps[2].predict(InputAt(p, ts));
+          const gp::GaussianProcess::Prediction pr = gps[2].predict(input_at(p, ts));
           box.Add(truth.wind(p, ts)[2] - pr.mean);
           box_std.Add(std::sqrt(pr.variance));
         }
@@ -287,8 +287,8 @@ json ComputeCloudReport(const CloudMissionConfig& config, const std::vector<doub
     }
     end["box_t"] = ts;
     end["box_points"] = box.n;
-    end["box_rmse_w"] = util::json_number(box.Rms());
-    end["box_std_mean"] = util::json_number(box_std.Mean());
+    end["box_rmse_w"] = util::json_number(box.rms());
+    end["box_std_mean"] = util::json_number(box_std.mean());
   }
   json final_battery = json::array(), final_altitude = json::array();
   for (int u = 0; u < n; ++u) {
@@ -341,18 +341,18 @@ json ComputeCloudReport(const CloudMissionConfig& config, const std::vector<doub
   Stats bat;
   for (const json& b : final_battery)
     if (b.is_number()) bat.Add(b.get<double>());
-  report["summary"] = {{"rmse_w_after_100s", util::json_number(rmse_after_100.Mean())},
-                       {"snd_std_after_100s", util::json_number(snd_std_after_100.Mean())},
-                       {"snd_std_pooled_after_100s", util::json_number(snd_after_100.Std())},
-                       {"snd_mean_pooled_after_100s", util::json_number(snd_after_100.Mean())},
-                       {"pos_err_xy_mean", util::json_number(xy.Mean())},
-                       {"pos_err_z_mean", util::json_number(z.Mean())},
-                       {"final_battery_mean", util::json_number(bat.Mean())},
+  report["summary"] = {{"rmse_w_after_100s", util::json_number(rmse_after_100.mean())},
+                       {"snd_std_after_100s", util::json_number(snd_std_after_100.mean())},
+                       {"snd_std_pooled_after_100s", util::json_number(snd_after_100.std())},
+                       {"snd_mean_pooled_after_100s", util::json_number(snd_after_100.mean())},
+                       {"pos_err_xy_mean", util::json_number(xy.mean())},
+                       {"pos_err_z_mean", util::json_number(z.mean())},
+                       {"final_battery_mean", util::json_number(bat.mean())},
                        {"box_rmse_w", end.value("box_rmse_w", json(nullptr))}};
   return report;
 }
 
-std::string CloudSummary(const json& report, const json& timing) {
+std::string cloud_summary(const json& report, const json& timing) {
   const json& s = report.at("summary");
   auto num = [](const json& v) { return v.is_number() ? v.get<double>() : std::nan(""); };
   auto mark = [](bool ok) { return ok ? "PASS" : "MISS"; };

@@ -15,21 +15,21 @@ constexpr const char* kProgressFlow = "planner/plan0";
 
 }  // namespace
 
-dsaam::Topology CloudTopology(CloudMission& mission) {
+dsaam::Topology cloud_topology(CloudMission& mission) {
   std::deque<dsaam::Node> nodes;
   dsaam::TopologyBuilder builder;
-  for (const std::string& name : mission.NodeNames()) {
+  for (const std::string& name : mission.node_names()) {
     nodes.emplace_back(name);
-    mission.Declare(nodes.back());
+    mission.declare(nodes.back());
     nodes.back().declare(builder);
   }
   return builder.build();
 }
 
-CloudRunOutput RunCloudInProcess(CloudMission& mission, dsaam::Executor executor,
-                                 const ProgressFn& progress) {
+CloudRunOutput run_cloud_in_process(CloudMission& mission, dsaam::Executor executor,
+                                    const ProgressFn& progress) {
   dsaam::System system;
-  for (const std::string& name : mission.NodeNames()) mission.Declare(system.add_node(name));
+  for (const std::string& name : mission.node_names()) mission.declare(system.add_node(name));
   const dsaam::Topology topology = system.topology();
   FlowRecorder recorder(topology);
   system.tap({}, [&recorder, &progress](const std::string& flow, const dsaam::Message& m) {
@@ -48,15 +48,15 @@ CloudRunOutput RunCloudInProcess(CloudMission& mission, dsaam::Executor executor
   return out;
 }
 
-CloudRunOutput RunCloudNode(CloudMission& mission, const std::string& node,
-                            const dsaam::TransportConfig& config, const dsaam::PeerOptions& timing,
-                            const ProgressFn& progress) {
+CloudRunOutput run_cloud_node(CloudMission& mission, const std::string& node,
+                              const dsaam::TransportConfig& config,
+                              const dsaam::PeerOptions& timing, const ProgressFn& progress) {
   std::deque<dsaam::Node> nodes;
   dsaam::TopologyBuilder builder;
   dsaam::Node* me = nullptr;
-  for (const std::string& name : mission.NodeNames()) {
+  for (const std::string& name : mission.node_names()) {
     nodes.emplace_back(name);
-    mission.Declare(nodes.back());
+    mission.declare(nodes.back());
     nodes.back().declare(builder);
     if (name == node) me = &nodes.back();
   }
@@ -85,8 +85,8 @@ CloudRunOutput RunCloudNode(CloudMission& mission, const std::string& node,
   return out;
 }
 
-std::vector<LogEvent> MergeParts(const dsaam::Topology& topology,
-                                 std::vector<std::vector<LogEvent>> parts) {
+std::vector<LogEvent> merge_parts(const dsaam::Topology& topology,
+                                  std::vector<std::vector<LogEvent>> parts) {
   std::vector<LogEvent> all;
   for (auto& p : parts) {
     for (auto& e : p) all.push_back(std::move(e));

@@ -35,7 +35,7 @@ struct Job {
   fs::path dir;
 };
 
-std::vector<std::string> Split(const std::string& s) {
+std::vector<std::string> split(const std::string& s) {
   std::vector<std::string> out;
   std::stringstream ss(s);
   std::string item;
@@ -45,7 +45,7 @@ std::vector<std::string> Split(const std::string& s) {
   return out;
 }
 
-void Bar(std::size_t done, std::size_t total, std::size_t failed, double elapsed, bool tty) {
+void bar(std::size_t done, std::size_t total, std::size_t failed, double elapsed, bool tty) {
   constexpr int kWidth = 30;
   const int fill = total ? static_cast<int>(kWidth * done / total) : kWidth;
   const double eta = done ? elapsed / done * (total - done) : 0.0;
@@ -61,7 +61,7 @@ struct MeanStd {
   int n = 0;
 };
 
-MeanStd Of(const std::vector<double>& v) {
+MeanStd of(const std::vector<double>& v) {
   MeanStd m;
   std::vector<double> f;
   for (double x : v) {
@@ -89,7 +89,7 @@ double Num(const json& v) {
 }
 
 // Mean and std over runs, per iteration and at the end, per scenario.
-json Aggregate(const std::map<std::string, std::vector<json>>& reports) {
+json aggregate(const std::map<std::string, std::vector<json>>& reports) {
   json out = json::object();
   for (const auto& [scenario, runs] : reports) {
     json s;
@@ -116,22 +116,22 @@ json Aggregate(const std::map<std::string, std::vector<json>>& reports) {
     json its = json::array();
     for (const auto& [t, m] : per_t) {
       json it = {{"t", t}};
-      for (const auto& [key, v] : m) it[key] = ToJson(Of(v));
+      for (const auto& [key, v] : m) it[key] = ToJson(of(v));
       its.push_back(it);
     }
     s["iterations"] = its;
     s["final_battery"] = battery;
     s["box_rmse_w"] = box;
-    s["final_battery_stats"] = ToJson(Of(battery));
-    s["box_rmse_w_stats"] = ToJson(Of(box));
-    s["rmse_w_after_100s"] = ToJson(Of(rmse100));
-    s["snd_std_after_100s"] = ToJson(Of(snd100));
+    s["final_battery_stats"] = ToJson(of(battery));
+    s["box_rmse_w_stats"] = ToJson(of(box));
+    s["rmse_w_after_100s"] = ToJson(of(rmse100));
+    s["snd_std_after_100s"] = ToJson(of(snd100));
     out[scenario] = s;
   }
   return out;
 }
 
-std::string Summary(const json& agg) {
+std::string summary(const json& agg) {
   std::ostringstream os;
   os << "skyobs batch: comparisons across scenarios (mean +- std over runs)\n";
   for (const auto& [name, s] : agg.items()) {
@@ -159,7 +159,7 @@ std::string Summary(const json& agg) {
   return os.str();
 }
 
-int Main(int argc, char** argv) {
+int command_main(int argc, char** argv) {
   int runs = 3, jobs = 2;
   std::uint64_t first_seed = 1;
   std::string scenarios = "all,no-info,no-energy", out = "out/batch", config;
@@ -184,7 +184,7 @@ int Main(int argc, char** argv) {
   CLI11_PARSE(app, argc, argv);
 
   std::vector<Job> todo, all;
-  for (const std::string& s : Split(scenarios)) {
+  for (const std::string& s : split(scenarios)) {
     skyobs::mission::scenario_from_string(s);  // rejects a bad name before anything runs
     for (int k = 0; k < runs; ++k) {
       const std::uint64_t seed = first_seed + k;
@@ -202,7 +202,7 @@ int Main(int argc, char** argv) {
   std::deque<Job> queue(todo.begin(), todo.end());
   std::size_t done = all.size() - todo.size(), failed = 0;
   std::vector<std::string> failures;
-  Bar(done, all.size(), failed, 0.0, tty);
+  bar(done, all.size(), failed, 0.0, tty);
   while (!queue.empty() || !running.empty()) {
     while (!queue.empty() && static_cast<int>(running.size()) < jobs) {
       Job j = queue.front();
@@ -227,7 +227,7 @@ int Main(int argc, char** argv) {
     }
     ++done;
     running.erase(it);
-    Bar(done, all.size(), failed, std::chrono::duration<double>(Clock::now() - t0).count(), tty);
+    bar(done, all.size(), failed, std::chrono::duration<double>(Clock::now() - t0).count(), tty);
   }
   if (tty) std::fprintf(stderr, "\n");
 
@@ -236,11 +236,11 @@ int Main(int argc, char** argv) {
     std::ifstream in(j.dir / "report.json");
     if (in) reports[j.scenario].push_back(json::parse(in));
   }
-  const json agg = Aggregate(reports);
+  const json agg = aggregate(reports);
   std::ofstream(fs::path(out) / "batch.json") << agg.dump(1) << "\n";
-  const std::string summary = Summary(agg);
-  std::ofstream(fs::path(out) / "summary.txt") << summary;
-  std::cout << summary;
+  const std::string text = summary(agg);
+  std::ofstream(fs::path(out) / "summary.txt") << text;
+  std::cout << text;
   if (figures) {
     const std::string cmd =
         fmt::format("/usr/bin/python3 '{}/plot_batch.py' '{}'", skyobs::util::self_dir(), out);
@@ -258,5 +258,5 @@ int Main(int argc, char** argv) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  return skyobs::util::guarded_main("batch", Main, argc, argv, 2);
+  return skyobs::util::guarded_main("batch", command_main, argc, argv, 2);
 }

@@ -36,7 +36,7 @@ namespace {
 
 using Clock = std::chrono::steady_clock;
 
-double Since(Clock::time_point t0) {
+double since(Clock::time_point t0) {
   return std::chrono::duration<double>(Clock::now() - t0).count();
 }
 
@@ -54,10 +54,10 @@ class Progress {
     if (!tty_ && tenth == last_tenth_ && done_ != plans_) return;
     last_tenth_ = tenth;
     std::fprintf(stderr, "%scloud: plan %zu/%zu  t = %.0f/%.0f s  %.1f s wall%s", tty_ ? "\r" : "",
-                 done_, plans_, t, duration_s_, Since(t0_), tty_ ? "" : "\n");
+                 done_, plans_, t, duration_s_, since(t0_), tty_ ? "" : "\n");
     std::fflush(stderr);
   }
-  void End() {
+  void end() {
     if (tty_ && done_ > 0) std::fprintf(stderr, "\n");
   }
 
@@ -70,7 +70,7 @@ class Progress {
   Clock::time_point t0_;
 };
 
-std::string DefaultConfig() {
+std::string default_config() {
   return std::string(SKYOBS_SOURCE_DIR) + "/launch/missions/cloud.yaml";
 }
 
@@ -85,19 +85,19 @@ struct NodeTransport {
 };
 
 struct Options {
-  std::string config = DefaultConfig();
+  std::string config = default_config();
   std::string scenario, transport, executor = "threads", out = "out/cloud";
   std::optional<std::uint64_t> seed;
   std::optional<double> duration;
   std::optional<int> uavs;
   std::vector<NodeTransport> node_transports;
   bool figures = true;
-  // One node over a transport of one node per process (spawned by RunProcesses).
+  // One node over a transport of one node per process (spawned by run_processes).
   std::string node, part;
 
   // The chosen transport of one node per process, meeting where the run does; nullptr for
   // the in-process one.
-  dsaam::TransportConfig* NodeConfig() {
+  dsaam::TransportConfig* node_config() {
     for (NodeTransport& t : node_transports) {
       if (t.name != transport) continue;
       if (t.channel->count() == 0)
@@ -110,7 +110,7 @@ struct Options {
 
 // Runs one node over its transport and writes its part of the log, with its wall times as
 // JSON beside it.
-int RunNode(const Options& o, CloudMission& mission, const dsaam::TransportConfig& transport) {
+int run_node(const Options& o, CloudMission& mission, const dsaam::TransportConfig& transport) {
   dsaam::PeerOptions timing;
   // A plan can take a second or two on a loaded machine, and a node waits for the planner.
   timing.start_timeout_s = 30.0;
@@ -118,11 +118,11 @@ int RunNode(const Options& o, CloudMission& mission, const dsaam::TransportConfi
   std::optional<Progress> progress;
   ProgressFn fn;
   if (o.node == "planner") {
-    progress.emplace(mission.PlanTimes().size(), mission.config().duration_s);
+    progress.emplace(mission.plan_times().size(), mission.config().duration_s);
     fn = [&progress](std::int64_t t) { (*progress)(t); };
   }
-  const CloudRunOutput out = RunCloudNode(mission, o.node, transport, timing, fn);
-  if (progress) progress->End();
+  const CloudRunOutput out = run_cloud_node(mission, o.node, transport, timing, fn);
+  if (progress) progress->end();
   write_lcm_log(o.part, out.log);
   const json times = {{"node", o.node},
                       {"wall_s", out.wall_s},
@@ -133,8 +133,8 @@ int RunNode(const Options& o, CloudMission& mission, const dsaam::TransportConfi
   return 0;
 }
 
-CloudRunOutput RunProcesses(const Options& o, CloudMission& mission, const fs::path& out_dir,
-                            dsaam::TransportConfig& transport) {
+CloudRunOutput run_processes(const Options& o, CloudMission& mission, const fs::path& out_dir,
+                             dsaam::TransportConfig& transport) {
   const fs::path parts = out_dir / "parts";
   fs::create_directories(parts);
   std::vector<std::string> how = {"--transport", o.transport};
@@ -142,7 +142,7 @@ CloudRunOutput RunProcesses(const Options& o, CloudMission& mission, const fs::p
   const std::string exe = skyobs::util::self_exe();
   std::map<std::string, pid_t> kids;
   const auto t0 = Clock::now();
-  for (const std::string& name : mission.NodeNames()) {
+  for (const std::string& name : mission.node_names()) {
     std::vector<std::string> args = {
         exe,  "--config", (out_dir / "mission.yaml").string(), "--node",
         name, "--part",   (parts / (name + ".lcm")).string()};
@@ -155,8 +155,8 @@ CloudRunOutput RunProcesses(const Options& o, CloudMission& mission, const fs::p
   }
   if (!failed.empty()) throw std::runtime_error("node process(es) failed: " + failed);
   CloudRunOutput run;
-  run.wall_s = Since(t0);
-  const dsaam::Topology topology = CloudTopology(mission);
+  run.wall_s = since(t0);
+  const dsaam::Topology topology = cloud_topology(mission);
   std::vector<std::vector<LogEvent>> logs;
   for (const auto& [name, pid] : kids) {
     const std::string part = (parts / (name + ".lcm")).string();
@@ -167,12 +167,12 @@ CloudRunOutput RunProcesses(const Options& o, CloudMission& mission, const fs::p
     run.ground_station.planning_s += t.at("planning_s").get<double>();
     run.messages += t.at("messages").get<std::uint64_t>();
   }
-  run.log = MergeParts(topology, std::move(logs));
+  run.log = merge_parts(topology, std::move(logs));
   fs::remove_all(parts);
   return run;
 }
 
-int Main(int argc, char** argv) {
+int command_main(int argc, char** argv) {
   Options o;
   const dsaam::TransportRegistry& registry = dsaam::transports();
   const auto in_process = [](const dsaam::TransportEntry& e) { return !e.per_process(); };
@@ -216,7 +216,7 @@ int Main(int argc, char** argv) {
   if (o.uavs) config.num_uavs = *o.uavs;
   config.Validate("command line");
   CloudMission mission(config);
-  dsaam::TransportConfig* node_config = o.NodeConfig();
+  dsaam::TransportConfig* node_config = o.node_config();
   if (!o.node.empty()) {
     if (!node_config) {
       std::string choices;
@@ -225,7 +225,7 @@ int Main(int argc, char** argv) {
       }
       throw std::invalid_argument("--node needs --transport " + choices);
     }
-    return RunNode(o, mission, *node_config);
+    return run_node(o, mission, *node_config);
   }
 
   const auto t0 = Clock::now();
@@ -238,19 +238,19 @@ int Main(int argc, char** argv) {
 
   CloudRunOutput run;
   if (node_config) {
-    run = RunProcesses(o, mission, out_dir, *node_config);
+    run = run_processes(o, mission, out_dir, *node_config);
   } else {
-    Progress progress(mission.PlanTimes().size(), config.duration_s);
-    run = RunCloudInProcess(mission, dsaam::parse_executor(o.executor),
-                            [&progress](std::int64_t t) { progress(t); });
-    progress.End();
+    Progress progress(mission.plan_times().size(), config.duration_s);
+    run = run_cloud_in_process(mission, dsaam::parse_executor(o.executor),
+                               [&progress](std::int64_t t) { progress(t); });
+    progress.end();
   }
   write_lcm_log((out_dir / "log.lcm").string(), run.log);
 
   const auto t_report = Clock::now();
-  const json report = ComputeCloudReport(config, mission.headings(), *mission.wind(), run.log);
+  const json report = compute_cloud_report(config, mission.headings(), *mission.wind(), run.log);
   skyobs::util::write_file_atomically(out_dir / "report.json", report.dump(1) + "\n");
-  const double report_s = Since(t_report);
+  const double report_s = since(t_report);
 
   json timing = {{"transport", o.transport},
                  {"executor", node_config ? "one process per node" : o.executor},
@@ -262,7 +262,7 @@ int Main(int argc, char** argv) {
                  {"report_s", report_s},
                  {"messages", run.messages},
                  {"hardware_threads", std::thread::hardware_concurrency()}};
-  timing["wall_s"] = Since(t0);
+  timing["wall_s"] = since(t0);
   timing["real_time_factor"] = config.duration_s / timing["wall_s"].get<double>();
 
   if (o.figures) {
@@ -272,10 +272,10 @@ int Main(int argc, char** argv) {
     if (std::system(cmd.c_str()) != 0) {
       std::cerr << "cloud: the figures failed (" << cmd << "); the report is complete\n";
     }
-    timing["figures_s"] = Since(t_fig);
+    timing["figures_s"] = since(t_fig);
   }
   skyobs::util::write_file_atomically(out_dir / "timing.json", timing.dump(1) + "\n");
-  const std::string summary = CloudSummary(report, timing);
+  const std::string summary = cloud_summary(report, timing);
   skyobs::util::write_file_atomically(out_dir / "summary.txt", summary);
   std::cout << summary << "log: " << (out_dir / "log.lcm").string() << " (" << run.log.size()
             << " events)\n"
@@ -286,5 +286,5 @@ int Main(int argc, char** argv) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  return skyobs::util::guarded_main("cloud", Main, argc, argv, 1);
+  return skyobs::util::guarded_main("cloud", command_main, argc, argv, 1);
 }

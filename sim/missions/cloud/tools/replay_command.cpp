@@ -19,7 +19,7 @@ using namespace skyobs::mission;
 
 namespace {
 
-int Main(int argc, char** argv) {
+int command_main(int argc, char** argv) {
   std::string log_path, out = "out/replay", config_path;
   CLI::App app{
       "skyobs replay: a recorded cloud mission's onboard flows through a fresh ground station"};
@@ -33,7 +33,7 @@ int Main(int argc, char** argv) {
   }
   const CloudMissionConfig config = load_cloud_mission_config(config_path);
   const std::vector<LogEvent> log = read_lcm_log(log_path);
-  const ReplayResult r = ReplayGroundStation(config, log);
+  const ReplayResult r = replay_ground_station(config, log);
   fs::create_directories(out);
   write_lcm_log((fs::path(out) / "replay.lcm").string(), r.log);
   const nlohmann::json j = {{"log", log_path},
@@ -56,5 +56,5 @@ int Main(int argc, char** argv) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  return skyobs::util::guarded_main("replay", Main, argc, argv, 2);
+  return skyobs::util::guarded_main("replay", command_main, argc, argv, 2);
 }

@@ -40,7 +40,7 @@ using Clock = std::chrono::steady_clock;
 
 using skyobs::math::kPi;
 
-double Since(Clock::time_point t0) {
+double since(Clock::time_point t0) {
   return std::chrono::duration<double>(Clock::now() - t0).count();
 }
 
@@ -58,7 +58,7 @@ struct KeyframePosition {
   Eigen::Vector3d p_W;
 };
 
-std::vector<KeyframePosition> Positions(const slam::MonocularSlam& slam,
+std::vector<KeyframePosition> positions(const slam::MonocularSlam& slam,
                                         const std::map<std::int64_t, Eigen::Isometry3d>& truth) {
   std::vector<KeyframePosition> out;
   for (const auto& [id, kf] : slam.map().keyframes()) {
@@ -71,7 +71,7 @@ std::vector<KeyframePosition> Positions(const slam::MonocularSlam& slam,
 // [m] || (p^_end - p^_start) - (p_end - p_start) || (thesis eq. 3.5) with the estimate
 // aligned on W by the Sim3 of the whole trajectory; NaN if a keyframe is missing or there
 // are fewer than 3.
-double RelativeError(const std::vector<KeyframePosition>& traj, long start, long end) {
+double relative_error(const std::vector<KeyframePosition>& traj, long start, long end) {
   if (traj.size() < 3) return std::nan("");
   std::vector<Eigen::Vector3d> p_M, p_W;
   const KeyframePosition* a = nullptr;
@@ -88,12 +88,12 @@ double RelativeError(const std::vector<KeyframePosition>& traj, long start, long
   return (d_est - (b->p_W - a->p_W)).norm();
 }
 
-json Vec(const Eigen::Vector3d& v) {
+json vec(const Eigen::Vector3d& v) {
   return json::array({v.x(), v.y(), v.z()});
 }
 
-void FillImage(const sim::camera::CameraImage& shot, const Eigen::Matrix3d& K,
-               camera_image_t* msg) {
+void fill_image(const sim::camera::CameraImage& shot, const Eigen::Matrix3d& K,
+                camera_image_t* msg) {
   const cv::Mat& im = shot.image;
   const int bpp = im.channels();
   msg->utime = shot.utime;
@@ -131,7 +131,7 @@ void FillImage(const sim::camera::CameraImage& shot, const Eigen::Matrix3d& K,
   msg->q_WC[3] = q.z();
 }
 
-void WriteText(const fs::path& path, const std::string& text) {
+void write_text(const fs::path& path, const std::string& text) {
   std::ofstream out(path);
   if (!out) throw std::runtime_error("cannot write '" + path.string() + "'");
   out << text;
@@ -140,7 +140,7 @@ void WriteText(const fs::path& path, const std::string& text) {
 
 // Relative pose error between consecutive keyframes of the aligned trajectory (evo_rpe,
 // delta 1 frame): E_k = (Q_k^-1 Q_k+1)^-1 (P_k^-1 P_k+1), P the estimate, Q the truth.
-void Rpe(const std::vector<CropKeyframe>& kfs, double* trans_rmse, double* rot_rmse_deg) {
+void rpe(const std::vector<CropKeyframe>& kfs, double* trans_rmse, double* rot_rmse_deg) {
   double st = 0.0, sr = 0.0;
   std::size_t n = 0;
   for (std::size_t k = 0; k + 1 < kfs.size(); ++k) {
@@ -156,7 +156,7 @@ void Rpe(const std::vector<CropKeyframe>& kfs, double* trans_rmse, double* rot_r
   *rot_rmse_deg = n > 0 ? std::sqrt(sr / static_cast<double>(n)) : std::nan("");
 }
 
-json StageTimesJson(const slam::StageTimes& t) {
+json stage_times_json(const slam::StageTimes& t) {
   return json{{"extraction", t.extraction},
               {"initialisation", t.initialisation},
               {"tracking", t.tracking},
@@ -174,7 +174,7 @@ json StageTimesJson(const slam::StageTimes& t) {
 
 // The SLAM's cumulative CPU times when a graph is published, with the map's size then: the
 // differences between windows show which stage grows with the map.
-json StageWindow(const slam::SlamNode& node, double track_cpu_s) {
+json stage_window(const slam::SlamNode& node, double track_cpu_s) {
   const slam::Map& map = node.slam().map();
   return json{{"images", node.images()},
               {"keyframes", map.num_keyframes()},
@@ -183,7 +183,7 @@ json StageWindow(const slam::SlamNode& node, double track_cpu_s) {
               {"local_map_frames", node.slam().local_map_totals().frames},
               {"local_map_keyframes_sum", node.slam().local_map_totals().keyframes},
               {"local_map_points_sum", node.slam().local_map_totals().points},
-              {"stages_cpu_s", StageTimesJson(node.slam().stage_times())}};
+              {"stages_cpu_s", stage_times_json(node.slam().stage_times())}};
 }
 
 }  // namespace
@@ -222,12 +222,12 @@ void CropMissionOptions::validate() const {
 // run's first minutes OpenCV's TBB worker took 11 % of a core, four fifths of it spinning
 // (sched_yield). Results do not change with the thread count (OpenCV splits rows, not sums):
 // checked on the ring's first 90 s, keyframes byte-identical.
-CropRunResult RunCropMission(const CropMissionOptions& options) {
+CropRunResult run_crop_mission(const CropMissionOptions& options) {
   options.validate();
-  return RunCropMission(options, load_crop_mission_file(options.config_path));
+  return run_crop_mission(options, load_crop_mission_file(options.config_path));
 }
 
-CropRunResult RunCropMission(const CropMissionOptions& options, const CropMissionFile& file) {
+CropRunResult run_crop_mission(const CropMissionOptions& options, const CropMissionFile& file) {
   options.validate();
   const OpenCvOnOneThread one_opencv_thread;
   const auto t_start = Clock::now();
@@ -252,7 +252,7 @@ CropRunResult RunCropMission(const CropMissionOptions& options, const CropMissio
       mission.airspeed, gust_field, flight_config);
   const auto t_flight = Clock::now();
   const mission::GuidedFlight flown = flight.fly(scene.camera.rate_hz, options.max_duration_s);
-  const double flight_s = Since(t_flight);
+  const double flight_s = since(t_flight);
   const auto& samples = flown.samples;
   if (samples.size() < 2)
     throw std::runtime_error("crop mission: the flight gave fewer than 2 images");
@@ -294,13 +294,13 @@ CropRunResult RunCropMission(const CropMissionOptions& options, const CropMissio
     if (usable) {
       // 100 keyframes on, culling may have removed the end keyframe: the last one before it
       // that is left stands in (the loop keyframe, a loop edge's, stays).
-      const std::vector<KeyframePosition> now = Positions(node.slam(), node.truth());
+      const std::vector<KeyframePosition> now = positions(node.slam(), node.truth());
       long end = -1;
       for (const KeyframePosition& k : now) {
         if (k.id <= l["end_keyframe"].get<long>() && k.id != l["loop_keyframe"].get<long>())
           end = k.id;
       }
-      const double e_after = RelativeError(now, l["loop_keyframe"].get<long>(), end);
+      const double e_after = relative_error(now, l["loop_keyframe"].get<long>(), end);
       l["end_keyframe_after_global_ba"] = end;
       l["end_to_start_after_m"] = util::json_number(e_after);
       l["improvement"] = util::json_number(l["end_to_start_before_m"].get<double>() / e_after);
@@ -321,9 +321,9 @@ CropRunResult RunCropMission(const CropMissionOptions& options, const CropMissio
         const auto t0 = Clock::now();
         const std::size_t k = next_shot++;
         const auto& s = samples[k];
-        FillImage(camera.render(t, sim::camera::camera_pose(s.p_W, s.roll, s.pitch, s.yaw)), K,
-                  &msg);
-        render_s += Since(t0);
+        fill_image(camera.render(t, sim::camera::camera_pose(s.p_W, s.roll, s.pitch, s.yaw)), K,
+                   &msg);
+        render_s += since(t0);
         const dsaam::Time period = std::llround(1e6 / scene.camera.rate_hz);
         return k + 1 < utimes.size() ? utimes[k + 1] : t + period;
       },
@@ -349,11 +349,11 @@ CropRunResult RunCropMission(const CropMissionOptions& options, const CropMissio
           if (r.loop_closed) settle_loop(node, false);  // a newer loop dropped its BA
           if (r.loop_closed && !node.slam().loops().empty()) {
             const slam::LoopResult& loop = node.slam().loops().back();
-            const std::vector<KeyframePosition> after = Positions(node.slam(), node.truth());
+            const std::vector<KeyframePosition> after = positions(node.slam(), node.truth());
             // The end of the trajectory before the loop: the keyframe before the closing one.
             const long end = before_keyframe.empty() ? -1 : before_keyframe.back().id;
-            const double e_before = RelativeError(before_keyframe, loop.loop_keyframe, end);
-            const double e_after = RelativeError(after, loop.loop_keyframe, end);
+            const double e_before = relative_error(before_keyframe, loop.loop_keyframe, end);
+            const double e_after = relative_error(after, loop.loop_keyframe, end);
             loops.push_back(
                 json{{"utime", msg.utime},
                      {"keyframe", loop.keyframe},
@@ -377,7 +377,7 @@ CropRunResult RunCropMission(const CropMissionOptions& options, const CropMissio
             }
             before_keyframe = after;
           } else {
-            before_keyframe = Positions(node.slam(), node.truth());
+            before_keyframe = positions(node.slam(), node.truth());
           }
         }
         if (options.progress)
@@ -385,12 +385,12 @@ CropRunResult RunCropMission(const CropMissionOptions& options, const CropMissio
                            node.slam().map().num_keyframes());
       },
       [&](const covisibility_graph_t& graph, const slam::SlamNode& node) {
-        stage_windows.push_back(StageWindow(node, track_cpu_s));
+        stage_windows.push_back(stage_window(node, track_cpu_s));
         if (snapshot_dir.empty()) return;
         const auto t0 = Clock::now();
         const CropGraphSampleResult s =
-            CropGraphSample(node.slam(), node.truth(), options.hessian_baseline,
-                            options.hessian_baseline_max_keyframes);
+            crop_graph_sample(node.slam(), node.truth(), options.hessian_baseline,
+                              options.hessian_baseline_max_keyframes);
         CropSnapshot snap;
         snap.graph_id = graph.graph_id;
         snap.utime = graph.utime;
@@ -415,7 +415,7 @@ CropRunResult RunCropMission(const CropMissionOptions& options, const CropMissio
                                            {"dropped_keyframes", snap.dropped_keyframes},
                                            {"reason", s.message}});
         }
-        snapshot_s += Since(t0);
+        snapshot_s += since(t0);
       });
 
   // Passive taps: what the flows carried (the report's graph is the last one published).
@@ -438,7 +438,7 @@ CropRunResult RunCropMission(const CropMissionOptions& options, const CropMissio
   // The last loop's global BA, if still handed over, into the final map.
   slam_node->finish();
   settle_loop(*slam_node, true);
-  const double run_s = Since(t_run);
+  const double run_s = since(t_run);
 
   // The final map against the truth.
   const slam::SlamNode& node = *slam_node;
@@ -461,7 +461,7 @@ CropRunResult RunCropMission(const CropMissionOptions& options, const CropMissio
   report["overlap"] = mission.coverage.overlap;
   report["turn_radius_m"] = mission.coverage.turn_radius;
   report["max_duration_s"] = util::json_number(options.max_duration_s);
-  report["slam_settings"] = CropSlamSettingsJson(slam_config);
+  report["slam_settings"] = crop_slam_settings_json(slam_config);
   report["path_length_m"] = plan.length();
   report["flight_duration_s"] = samples.back().t;
   report["flight_complete"] = flown.stats.complete;
@@ -522,7 +522,7 @@ CropRunResult RunCropMission(const CropMissionOptions& options, const CropMissio
       k.X_WC_aligned.translation() = a.scale * a.R * k.X_MC.translation() + a.t;
     }
     double rpe_t = 0.0, rpe_r = 0.0;
-    Rpe(result.keyframes, &rpe_t, &rpe_r);
+    rpe(result.keyframes, &rpe_t, &rpe_r);
     report["ate_rmse_m"] = a.ate_rmse;
     report["ate_max_m"] = a.ate_max;
     report["trajectory_length_m"] = a.trajectory_length;
@@ -541,8 +541,8 @@ CropRunResult RunCropMission(const CropMissionOptions& options, const CropMissio
       index[k.id] = static_cast<int>(graph["keyframes"].size());
       graph["keyframes"].push_back(json{{"id", k.id},
                                         {"t", 1e-6 * static_cast<double>(k.utime)},
-                                        {"truth", Vec(k.X_WC.translation())},
-                                        {"aligned", Vec(k.X_WC_aligned.translation())}});
+                                        {"truth", vec(k.X_WC.translation())},
+                                        {"aligned", vec(k.X_WC_aligned.translation())}});
     }
     // The edges as the last covisibility_graph_t carried them (the map at the end).
     for (const auto& e : final_graph.edges) {
@@ -579,7 +579,7 @@ CropRunResult RunCropMission(const CropMissionOptions& options, const CropMissio
   timing["images"] = node.images();
   timing["slam_frames_per_second"] = report["frames_per_second"];
   timing["slam_track_cpu_s"] = track_cpu_s;
-  timing["slam_stages_cpu_s"] = StageTimesJson(slam_node->slam().stage_times());
+  timing["slam_stages_cpu_s"] = stage_times_json(slam_node->slam().stage_times());
   timing["slam_stage_windows"] = std::move(stage_windows);
   // Load-independent: images per CPU second of the SLAM, its thread's and those of the
   // global BAs handed over to threads of their own (what one core would have to give).
@@ -589,10 +589,10 @@ CropRunResult RunCropMission(const CropMissionOptions& options, const CropMissio
       track_cpu_s + ba_thread_cpu_s > 0.0 ? node.images() / (track_cpu_s + ba_thread_cpu_s) : 0.0;
   timing["render_frames_per_second"] = render_s > 0.0 ? node.images() / render_s : 0.0;
   timing["pipeline_frames_per_second"] = run_s > 0.0 ? node.images() / run_s : 0.0;
-  timing["real_time_factor"] = samples.back().t / Since(t_start);
+  timing["real_time_factor"] = samples.back().t / since(t_start);
   timing["load_average_start"] = load_start;
   timing["load_average_end"] = LoadAverage();
-  timing["wall_s"] = Since(t_start);
+  timing["wall_s"] = since(t_start);
 
   result.report = std::move(report);
   result.timing = std::move(timing);
@@ -600,12 +600,12 @@ CropRunResult RunCropMission(const CropMissionOptions& options, const CropMissio
   return result;
 }
 
-void WriteCropOutputs(const std::string& dir, const CropRunResult& result) {
+void write_crop_outputs(const std::string& dir, const CropRunResult& result) {
   const fs::path out(dir);
   fs::create_directories(out);
-  WriteText(out / "report.json", result.report.dump(1) + "\n");
-  WriteText(out / "timing.json", result.timing.dump(1) + "\n");
-  WriteText(out / "graph.json", result.graph.dump() + "\n");
+  write_text(out / "report.json", result.report.dump(1) + "\n");
+  write_text(out / "timing.json", result.timing.dump(1) + "\n");
+  write_text(out / "graph.json", result.graph.dump() + "\n");
   std::vector<slam::StampedPose> slam_poses, truth, aligned;
   for (const auto& k : result.keyframes) {
     slam_poses.push_back(slam::StampedPose{k.utime, k.X_MC});
@@ -615,14 +615,14 @@ void WriteCropOutputs(const std::string& dir, const CropRunResult& result) {
   auto write_tum = [&out](const char* name, const std::vector<slam::StampedPose>& poses) {
     std::ostringstream s;
     slam::write_tum(s, poses);
-    WriteText(out / name, s.str());
+    write_text(out / name, s.str());
   };
   write_tum("keyframes_slam.tum", slam_poses);
   write_tum("keyframes_truth.tum", truth);
   write_tum("keyframes_aligned.tum", aligned);
 }
 
-std::string CropSummary(const CropRunResult& result) {
+std::string crop_summary(const CropRunResult& result) {
   const json& r = result.report;
   const json& t = result.timing;
   auto num = [&r](const char* k, const char* fmt_spec) -> std::string {

@@ -20,7 +20,7 @@ struct Setting {
 // The one table both the reader and the report use. Not every field is here: the camera
 // comes from the scene, the vocabulary is the project's, and the initialiser's and the
 // optimiser's settings have not been needed by an experiment yet.
-std::vector<Setting> Settings(slam::SlamConfig* c) {
+std::vector<Setting> settings(slam::SlamConfig* c) {
   return {
       {"orb", "num_features", &c->orb.num_features},
       {"orb", "scale_factor", &c->orb.scale_factor},
@@ -60,7 +60,7 @@ slam::SlamConfig read_crop_slam_config(config::Section& slam_section,
                                        const slam::PinholeCamera& camera) {
   slam::SlamConfig config;
   config.camera = camera;
-  for (const Setting& s : Settings(&config)) {
+  for (const Setting& s : settings(&config)) {
     config::Section sec = *s.section ? slam_section.section(s.section) : slam_section;
     std::visit([&](auto* field) { sec.read(s.key, *field); }, s.field);
   }
@@ -73,10 +73,10 @@ slam::SlamConfig read_crop_slam_config(config::Section& slam_section,
   return config;
 }
 
-nlohmann::json CropSlamSettingsJson(const slam::SlamConfig& config) {
+nlohmann::json crop_slam_settings_json(const slam::SlamConfig& config) {
   slam::SlamConfig copy = config;
   nlohmann::json out = nlohmann::json::object();
-  for (const Setting& s : Settings(&copy)) {
+  for (const Setting& s : settings(&copy)) {
     nlohmann::json& at = *s.section ? out[s.section] : out;
     std::visit([&](auto* field) { at[s.key] = *field; }, s.field);
   }

@@ -14,9 +14,9 @@ namespace skyobs::mission {
 namespace {
 
 // The map's bundle adjustment as plain values (keyframes in `index` order), aligned by `a`.
-error_model::BundleAdjustmentDescription BundleAdjustmentOf(const slam::MonocularSlam& slam,
-                                                            const std::map<long, int>& index,
-                                                            const slam::Sim3& a) {
+error_model::BundleAdjustmentDescription bundle_adjustment_of(const slam::MonocularSlam& slam,
+                                                              const std::map<long, int>& index,
+                                                              const slam::Sim3& a) {
   const slam::Map& map = slam.map();
   const slam::PinholeCamera& cam = slam.config().camera;
   error_model::BundleAdjustmentDescription ba;
@@ -66,9 +66,9 @@ error_model::BundleAdjustmentDescription BundleAdjustmentOf(const slam::Monocula
 
 }  // namespace
 
-CropGraphSampleResult CropGraphSample(const slam::MonocularSlam& slam,
-                                      const std::map<std::int64_t, Eigen::Isometry3d>& truth,
-                                      bool hessian_baseline, int baseline_max_keyframes) {
+CropGraphSampleResult crop_graph_sample(const slam::MonocularSlam& slam,
+                                        const std::map<std::int64_t, Eigen::Isometry3d>& truth,
+                                        bool hessian_baseline, int baseline_max_keyframes) {
   CropGraphSampleResult out;
   const slam::Map& map = slam.map();
   std::map<long, int> index;
@@ -170,7 +170,7 @@ CropGraphSampleResult CropGraphSample(const slam::MonocularSlam& slam,
   } else if (out.ok && hessian_baseline) {
     try {
       out.sample.baseline_sigma =
-          error_model::compute_hessian_baseline(BundleAdjustmentOf(slam, index, a)).sigma();
+          error_model::compute_hessian_baseline(bundle_adjustment_of(slam, index, a)).sigma();
       out.baseline = true;
     } catch (const std::exception& e) {  // invalid_argument or runtime_error: named, not fatal
       out.baseline_message = e.what();

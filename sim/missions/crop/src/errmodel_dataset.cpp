@@ -30,7 +30,7 @@ using util::write_file_atomically;
 constexpr const char* kRunRecord = "dataset_run.json";  // written last: the run is complete
 
 // The area's name: the mission file's `mission`, which names the dataset's graphs.
-std::string AreaName(const CropMissionFile& file) {
+std::string area_name(const CropMissionFile& file) {
   if (file.mission.name.empty()) {
     throw std::invalid_argument(file.path +
                                 ": mission: missing key (the area's name, for the graphs)");
@@ -51,12 +51,12 @@ json ToJson(const ErrmodelDatasetRun& r) {
 }
 
 // A number of a report, or NaN when it is absent or null (e.g. no ATE for too few keyframes).
-double NumberOr(const json& j, const char* key) {
+double number_or(const json& j, const char* key) {
   return j.contains(key) && j[key].is_number() ? j[key].get<double>() : std::nan("");
 }
 
 // A run a previous call completed, if its record and every graph it lists are there.
-bool ReadCompletedRun(const fs::path& run_dir, const fs::path& out_dir, ErrmodelDatasetRun* run) {
+bool read_completed_run(const fs::path& run_dir, const fs::path& out_dir, ErrmodelDatasetRun* run) {
   std::ifstream in(run_dir / kRunRecord);
   if (!in) return false;
   const json j = json::parse(in, nullptr, /*allow_exceptions=*/false);
@@ -67,7 +67,7 @@ bool ReadCompletedRun(const fs::path& run_dir, const fs::path& out_dir, Errmodel
   }
   run->graphs = std::move(graphs);
   run->keyframes = j["keyframes"].get<int>();
-  run->ate_rmse_m = NumberOr(j, "ate_rmse_m");
+  run->ate_rmse_m = number_or(j, "ate_rmse_m");
   run->resumed = true;
   return true;
 }
@@ -96,17 +96,17 @@ void ErrmodelDatasetOptions::validate() const {
 
 namespace {
 
-const std::string& MissionFile(const ErrmodelDatasetOptions& options, int index) {
+const std::string& mission_file(const ErrmodelDatasetOptions& options, int index) {
   return options.mission_files[static_cast<std::size_t>(index) % options.mission_files.size()];
 }
 
 // The parameters of run `index`, whose mission file is `file`.
-ErrmodelDatasetRun RunParameters(const ErrmodelDatasetOptions& options, int index,
-                                 const CropMissionFile& file) {
+ErrmodelDatasetRun run_parameters(const ErrmodelDatasetOptions& options, int index,
+                                  const CropMissionFile& file) {
   ErrmodelDatasetRun run;
   run.index = index;
-  run.mission_file = MissionFile(options, index);
-  run.area = AreaName(file);
+  run.mission_file = mission_file(options, index);
+  run.area = area_name(file);
   sim::Rng rng(sim::derive_seed(options.seed, fmt::format("errmodel-dataset/run{}", index)));
   run.overlap = rng.uniform(options.overlap_min, options.overlap_max);
   run.turn_radius = rng.uniform(options.radius_min, options.radius_max);
@@ -116,21 +116,22 @@ ErrmodelDatasetRun RunParameters(const ErrmodelDatasetOptions& options, int inde
 
 }  // namespace
 
-ErrmodelDatasetRun ErrmodelDatasetRunParameters(const ErrmodelDatasetOptions& options, int index) {
-  return RunParameters(options, index, load_crop_mission_file(MissionFile(options, index)));
+ErrmodelDatasetRun errmodel_dataset_run_parameters(const ErrmodelDatasetOptions& options,
+                                                   int index) {
+  return run_parameters(options, index, load_crop_mission_file(mission_file(options, index)));
 }
 
 namespace {
 
 // Flies run k (or finds it done) into out_dir; `progress` is called under `progress_mutex`.
-ErrmodelDatasetRun FlyRun(const ErrmodelDatasetOptions& options, int k,
-                          std::mutex* progress_mutex) {
+ErrmodelDatasetRun fly_run(const ErrmodelDatasetOptions& options, int k,
+                           std::mutex* progress_mutex) {
   const fs::path out_dir(options.out_dir);
   // Read once: the area's name, and the mission the run flies.
-  const CropMissionFile file = load_crop_mission_file(MissionFile(options, k));
-  ErrmodelDatasetRun run = RunParameters(options, k, file);
+  const CropMissionFile file = load_crop_mission_file(mission_file(options, k));
+  ErrmodelDatasetRun run = run_parameters(options, k, file);
   const fs::path run_dir = out_dir / "runs" / fmt::format("run{:03d}", k);
-  const bool done = ReadCompletedRun(run_dir, out_dir, &run);
+  const bool done = read_completed_run(run_dir, out_dir, &run);
   if (options.progress) {
     const std::lock_guard<std::mutex> lock(*progress_mutex);
     options.progress(k, run.area, done);
@@ -148,14 +149,14 @@ ErrmodelDatasetRun FlyRun(const ErrmodelDatasetOptions& options, int k,
   crop.out_dir = run_dir.string();
   CropRunResult result;
   try {
-    result = RunCropMission(crop, file);
+    result = run_crop_mission(crop, file);
   } catch (const std::exception& e) {
     throw std::runtime_error(
         fmt::format("errmodel dataset: run {} ({}, overlap {:.3f}, radius {:.1f} m, "
                     "seed {}): {}",
                     k, run.mission_file, run.overlap, run.turn_radius, run.seed, e.what()));
   }
-  WriteCropOutputs(run_dir.string(), result);
+  write_crop_outputs(run_dir.string(), result);
   for (const CropSnapshot& s : result.snapshots) {
     const std::string name =
         fmt::format("{}_run{:03d}_{}", run.area, k, fs::path(s.path).filename().string());
@@ -166,14 +167,14 @@ ErrmodelDatasetRun FlyRun(const ErrmodelDatasetOptions& options, int k,
       result.report.contains("keyframes") && result.report["keyframes"].is_number_integer()
           ? result.report["keyframes"].get<int>()
           : 0;
-  run.ate_rmse_m = NumberOr(result.report, "ate_rmse_m");
+  run.ate_rmse_m = number_or(result.report, "ate_rmse_m");
   write_file_atomically(run_dir / kRunRecord, ToJson(run).dump(1) + "\n");
   return run;
 }
 
 }  // namespace
 
-std::vector<ErrmodelDatasetRun> MakeErrmodelDataset(const ErrmodelDatasetOptions& options) {
+std::vector<ErrmodelDatasetRun> make_errmodel_dataset(const ErrmodelDatasetOptions& options) {
   options.validate();
   const fs::path out_dir(options.out_dir);
   fs::create_directories(out_dir / "runs");
@@ -187,7 +188,7 @@ std::vector<ErrmodelDatasetRun> MakeErrmodelDataset(const ErrmodelDatasetOptions
   auto work = [&] {
     for (int k = next++; k < options.runs && !failed; k = next++) {
       try {
-        runs[static_cast<std::size_t>(k)] = FlyRun(options, k, &progress_mutex);
+        runs[static_cast<std::size_t>(k)] = fly_run(options, k, &progress_mutex);
       } catch (...) {
         failures[static_cast<std::size_t>(k)] = std::current_exception();
         failed = true;  // no new run starts; those under way finish

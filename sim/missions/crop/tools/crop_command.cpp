@@ -51,7 +51,7 @@ struct Options {
   bool figures = true;
 };
 
-int FlyOnly(const Options& o) {
+int fly_only(const Options& o) {
   using namespace skyobs::sim;  // NOLINT
   const mission::CropMissionFile file = mission::load_crop_mission_file(o.config);
   coverage::CoverageMission mission = file.mission;
@@ -133,12 +133,12 @@ struct Progress {
                  tty ? "\rcrop: t = %.0f s, %zu keyframes   " : "crop: t = %.0f s, %zu keyframes\n",
                  t, keyframes);
   }
-  void End() const {
+  void end() const {
     if (tty) std::fprintf(stderr, "\n");
   }
 };
 
-int Main(int argc, char** argv) {
+int command_main(int argc, char** argv) {
   CLI::App app{"skyobs crop: the crop-field mission (thesis chapter 3)"};
   Options o;
   app.add_flag("--fly-only", o.fly_only,
@@ -172,7 +172,7 @@ int Main(int argc, char** argv) {
       ->capture_default_str();
   CLI11_PARSE(app, argc, argv);
 
-  if (o.fly_only) return FlyOnly(o);
+  if (o.fly_only) return fly_only(o);
 
   mission::CropMissionOptions m;
   m.config_path = o.config;
@@ -190,9 +190,9 @@ int Main(int argc, char** argv) {
   m.progress = [&progress](double t, std::size_t k) { progress(t, k); };
   // Old snapshots of an earlier run in the same folder would read as this one's.
   fs::remove_all(fs::path(o.out) / "snapshots");
-  const mission::CropRunResult result = mission::RunCropMission(m);
-  progress.End();
-  mission::WriteCropOutputs(o.out, result);
+  const mission::CropRunResult result = mission::run_crop_mission(m);
+  progress.end();
+  mission::write_crop_outputs(o.out, result);
   if (o.figures) {
     const std::string cmd =
         fmt::format("/usr/bin/python3 '{}/plot_crop.py' '{}'", util::self_dir(), o.out);
@@ -200,7 +200,7 @@ int Main(int argc, char** argv) {
       std::cerr << "crop: the figure failed (" << cmd << "); the report is complete\n";
     }
   }
-  std::cout << mission::CropSummary(result)
+  std::cout << mission::crop_summary(result)
             << "report: " << (fs::path(o.out) / "report.json").string() << "\n";
   return 0;
 }
@@ -208,5 +208,5 @@ int Main(int argc, char** argv) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  return skyobs::util::guarded_main("crop", Main, argc, argv, 1);
+  return skyobs::util::guarded_main("crop", command_main, argc, argv, 1);
 }

@@ -1,6 +1,6 @@
 // SPDX-License-Identifier: MIT
 // `skyobs errmodel dataset`: flies crop missions into a dataset directory for `skyobs
-// errmodel train|crossval|eval` (skyobs::mission::MakeErrmodelDataset: overlap 30-90 %, turn
+// errmodel train|crossval|eval` (skyobs::mission::make_errmodel_dataset: overlap 30-90 %, turn
 // radius 35-50 m, a snapshot every 100 keyframes). `skyobs errmodel` runs this executable
 // (skyobs-errmodel-dataset) for its `dataset` subcommand: the error model belongs to the
 // ground station, flying missions to the simulation.
@@ -18,7 +18,7 @@
 
 namespace {
 
-int Main(int argc, char** argv) {
+int command_main(int argc, char** argv) {
   CLI::App app{"skyobs errmodel dataset: fly crop missions into a dataset directory"};
   app.name("skyobs errmodel dataset");
   skyobs::mission::ErrmodelDatasetOptions options;
@@ -56,7 +56,7 @@ int Main(int argc, char** argv) {
     fmt::print(stderr, "errmodel dataset: run {}/{} {}{}\n", run + 1, options.runs, area,
                done ? " (done before)" : "");
   };
-  const auto runs = skyobs::mission::MakeErrmodelDataset(options);
+  const auto runs = skyobs::mission::make_errmodel_dataset(options);
   std::size_t graphs = 0;
   for (const auto& r : runs) {
     fmt::print(
@@ -73,5 +73,5 @@ int Main(int argc, char** argv) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  return skyobs::util::guarded_main("errmodel", Main, argc, argv, 1);
+  return skyobs::util::guarded_main("errmodel", command_main, argc, argv, 1);
 }

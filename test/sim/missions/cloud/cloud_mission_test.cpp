@@ -22,7 +22,7 @@ namespace {
 
 using ::testing::HasSubstr;
 
-CloudMissionConfig Small() {
+CloudMissionConfig small() {
   return load_cloud_mission_config(std::string(SKYOBS_TEST_DIR) + "/cloud_small.yaml");
 }
 
@@ -35,15 +35,15 @@ MissionRun Fly(const CloudMissionConfig& config, dsaam::Executor executor) {
   CloudMission mission(config);
   int progress = 0;
   CloudRunOutput out =
-      RunCloudInProcess(mission, executor, [&progress](dsaam::Time) { ++progress; });
-  EXPECT_EQ(progress, static_cast<int>(mission.PlanTimes().size()));
+      run_cloud_in_process(mission, executor, [&progress](dsaam::Time) { ++progress; });
+  EXPECT_EQ(progress, static_cast<int>(mission.plan_times().size()));
   MissionRun r;
-  r.report = ComputeCloudReport(config, mission.headings(), *mission.wind(), out.log);
+  r.report = compute_cloud_report(config, mission.headings(), *mission.wind(), out.log);
   r.log = std::move(out.log);
   return r;
 }
 
-bool SameLog(const std::vector<LogEvent>& a, const std::vector<LogEvent>& b) {
+bool same_log(const std::vector<LogEvent>& a, const std::vector<LogEvent>& b) {
   if (a.size() != b.size()) return false;
   for (std::size_t i = 0; i < a.size(); ++i) {
     if (a[i].utime != b[i].utime || a[i].channel != b[i].channel || a[i].data != b[i].data) {
@@ -56,7 +56,7 @@ bool SameLog(const std::vector<LogEvent>& a, const std::vector<LogEvent>& b) {
 class CloudMissionTest : public ::testing::Test {
  protected:
   static void SetUpTestSuite() {
-    threads_ = new MissionRun(Fly(Small(), dsaam::Executor::kThreads));
+    threads_ = new MissionRun(Fly(small(), dsaam::Executor::kThreads));
   }
   static void TearDownTestSuite() { delete threads_; }
   static MissionRun* threads_;
@@ -64,7 +64,7 @@ class CloudMissionTest : public ::testing::Test {
 MissionRun* CloudMissionTest::threads_ = nullptr;
 
 TEST_F(CloudMissionTest, EveryFlowIsRecordedAtItsRate) {
-  const CloudMissionConfig c = Small();
+  const CloudMissionConfig c = small();
   std::map<std::string, int> count;
   for (const LogEvent& e : threads_->log) ++count[e.channel];
   // [0, 40 s]: 0.1 s flows 401 messages, 1 s flows 40 (from 1 s), plans and models 4.
@@ -84,13 +84,13 @@ TEST_F(CloudMissionTest, EveryFlowIsRecordedAtItsRate) {
 }
 
 TEST_F(CloudMissionTest, SameSeedSameBitsWhateverTheExecutor) {
-  const MissionRun single = Fly(Small(), dsaam::Executor::kSingle);
-  EXPECT_TRUE(SameLog(single.log, threads_->log));
+  const MissionRun single = Fly(small(), dsaam::Executor::kSingle);
+  EXPECT_TRUE(same_log(single.log, threads_->log));
   EXPECT_EQ(single.report.dump(), threads_->report.dump());
-  CloudMissionConfig other = Small();
+  CloudMissionConfig other = small();
   other.seed = 8;
   const MissionRun different = Fly(other, dsaam::Executor::kSingle);
-  EXPECT_FALSE(SameLog(different.log, threads_->log));
+  EXPECT_FALSE(same_log(different.log, threads_->log));
 }
 
 TEST_F(CloudMissionTest, ReportHasThePerIterationMetrics) {
@@ -121,7 +121,7 @@ TEST_F(CloudMissionTest, ReportHasThePerIterationMetrics) {
 }
 
 TEST_F(CloudMissionTest, ReplayReproducesEveryModelAndPlan) {
-  const ReplayResult r = ReplayGroundStation(Small(), threads_->log);
+  const ReplayResult r = replay_ground_station(small(), threads_->log);
   EXPECT_TRUE(r.identical) << r.first_difference;
   EXPECT_EQ(r.models_compared, 4);
   EXPECT_EQ(r.plans_compared, 8);
@@ -129,8 +129,8 @@ TEST_F(CloudMissionTest, ReplayReproducesEveryModelAndPlan) {
 
 TEST_F(CloudMissionTest, ReplayNamesTheFirstDifference) {
   // Change one recorded wind sample (UAV 1 at 5 s): the model of 10 s learns from it.
-  CloudMission mission(Small());
-  const dsaam::Topology topology = CloudTopology(mission);
+  CloudMission mission(small());
+  const dsaam::Topology topology = cloud_topology(mission);
   std::vector<LogEvent> log = threads_->log;
   bool changed = false;
   for (LogEvent& e : log) {
@@ -148,19 +148,19 @@ TEST_F(CloudMissionTest, ReplayNamesTheFirstDifference) {
     changed = true;
   }
   ASSERT_TRUE(changed);
-  const ReplayResult r = ReplayGroundStation(Small(), log);
+  const ReplayResult r = replay_ground_station(small(), log);
   EXPECT_FALSE(r.identical);
   EXPECT_THAT(r.first_difference, HasSubstr("'mapper/gp_model' at t = 10 s"));
   EXPECT_EQ(r.models_compared, 0);
 }
 
 TEST(CloudMissionNodes, NamesAndErrors) {
-  CloudMission mission(Small());
-  EXPECT_EQ(mission.NodeNames(), (std::vector<std::string>{"flight0", "flight1", "firmware0",
-                                                           "firmware1", "mapper", "planner"}));
+  CloudMission mission(small());
+  EXPECT_EQ(mission.node_names(), (std::vector<std::string>{"flight0", "flight1", "firmware0",
+                                                            "firmware1", "mapper", "planner"}));
   dsaam::Node stranger("stranger");
-  EXPECT_THROW(mission.Declare(stranger), std::invalid_argument);
-  EXPECT_EQ(mission.PlanTimes().size(), 4u);
+  EXPECT_THROW(mission.declare(stranger), std::invalid_argument);
+  EXPECT_EQ(mission.plan_times().size(), 4u);
   EXPECT_EQ(mission.headings().size(), 2u);
   for (double h : mission.headings()) {
     EXPECT_GT(h, -M_PI);

@@ -34,7 +34,7 @@ skyobs_add_test(mission_opencv_threads_test
   LABELS unit)
 target_include_directories(mission_opencv_threads_test SYSTEM PRIVATE ${OpenCV_INCLUDE_DIRS})
 
-# The crop mission: RunCropMission on a short flight twice (report, snapshots, same bits
+# The crop mission: run_crop_mission on a short flight twice (report, snapshots, same bits
 # under another executor; ~20 s), and `skyobs crop` as users run it (~15 s).
 skyobs_add_test(mission_crop_test
   SOURCES crop_mission_test.cpp

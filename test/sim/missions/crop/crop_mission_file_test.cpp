@@ -54,7 +54,7 @@ TEST_P(ShippedCropMission, LoadsWithTheThesisSetup) {
   }
   EXPECT_EQ(f.aircraft.mass, firmware::AircraftParams::Mako().mass);
   EXPECT_EQ(f.slam.camera.width, 800);
-  EXPECT_EQ(CropSlamSettingsJson(f.slam), CropSlamSettingsJson(slam::SlamConfig{}));
+  EXPECT_EQ(crop_slam_settings_json(f.slam), crop_slam_settings_json(slam::SlamConfig{}));
 }
 
 INSTANTIATE_TEST_SUITE_P(LaunchMissions, ShippedCropMission,

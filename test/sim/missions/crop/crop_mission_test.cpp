@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: MIT
-// The crop mission as a library call (RunCropMission): a short flight over a launch area
+// The crop mission as a library call (run_crop_mission): a short flight over a launch area
 // through the camera and gs/slam, its report, the error-model snapshots, and the same
 // options giving the same keyframes, report and snapshots.
 #include "skyobs/sim/missions/crop_mission.hpp"
@@ -20,20 +20,20 @@ namespace {
 
 namespace fs = std::filesystem;
 
-std::string Mission(const std::string& name) {
+std::string mission(const std::string& name) {
   return std::string(SKYOBS_LAUNCH_DIR) + "/missions/" + name;
 }
 
-std::string Slurp(const fs::path& p) {
+std::string slurp(const fs::path& p) {
   std::ifstream in(p);
   std::stringstream s;
   s << in.rdbuf();
   return s.str();
 }
 
-CropMissionOptions Short(const fs::path& out) {
+CropMissionOptions short_flight(const fs::path& out) {
   CropMissionOptions o;
-  o.config_path = Mission("crop_boustrophedon.yaml");
+  o.config_path = mission("crop_boustrophedon.yaml");
   o.max_duration_s = 3.0;  // 97 images
   o.snapshot_every = 3;
   o.hessian_baseline_max_keyframes =
@@ -49,10 +49,10 @@ TEST(CropMissionTest, AShortRunReportsSnapshotsAndRepeatsBitForBit) {
   const fs::path b_dir = fs::temp_directory_path() / "skyobs_crop_mission_test_b";
   fs::remove_all(a_dir);
   fs::remove_all(b_dir);
-  const CropRunResult a = RunCropMission(Short(a_dir));
-  CropMissionOptions ob = Short(b_dir);
+  const CropRunResult a = run_crop_mission(short_flight(a_dir));
+  CropMissionOptions ob = short_flight(b_dir);
   ob.executor = dsaam::Executor::kSingle;  // another schedule, the same bits
-  const CropRunResult b = RunCropMission(ob);
+  const CropRunResult b = run_crop_mission(ob);
 
   const nlohmann::json& r = a.report;
   EXPECT_EQ(r["mission"], "crop_boustrophedon");
@@ -133,7 +133,7 @@ TEST(CropMissionTest, AShortRunReportsSnapshotsAndRepeatsBitForBit) {
   for (std::size_t s = 0; s < a.snapshots.size(); ++s) {
     const CropSnapshot& snap = a.snapshots[s];
     EXPECT_EQ(fs::path(snap.path).parent_path(), a_dir / "snapshots");
-    EXPECT_EQ(Slurp(snap.path), Slurp(b.snapshots[s].path)) << snap.path;
+    EXPECT_EQ(slurp(snap.path), slurp(b.snapshots[s].path)) << snap.path;
     const error_model::NamedSample read = error_model::read_graph(snap.path);
     EXPECT_EQ(read.mission, "crop_boustrophedon");
     EXPECT_EQ(read.sample.num_keyframes(), snap.keyframes);
@@ -161,7 +161,7 @@ TEST(CropMissionTest, AShortRunReportsSnapshotsAndRepeatsBitForBit) {
   EXPECT_EQ(last.sample.num_keyframes(), r["keyframes"].get<int>());
 
   // The outputs on disk: TUM trajectories with one line per keyframe.
-  WriteCropOutputs(a_dir.string(), a);
+  write_crop_outputs(a_dir.string(), a);
   for (const char* name : {"keyframes_slam.tum", "keyframes_truth.tum", "keyframes_aligned.tum"}) {
     std::ifstream in(a_dir / name);
     int lines = 0;
@@ -176,15 +176,15 @@ TEST(CropMissionTest, AShortRunReportsSnapshotsAndRepeatsBitForBit) {
     }
     EXPECT_EQ(lines, r["keyframes"].get<int>()) << name;
   }
-  EXPECT_EQ(nlohmann::json::parse(Slurp(a_dir / "report.json")), a.report);
+  EXPECT_EQ(nlohmann::json::parse(slurp(a_dir / "report.json")), a.report);
 }
 
 TEST(CropMissionTest, RejectsBadOptionsNamingThem) {
   CropMissionOptions o;
-  o.config_path = Mission("crop_ring.yaml");
+  o.config_path = mission("crop_ring.yaml");
   auto message = [](const CropMissionOptions& opt) {
     try {
-      RunCropMission(opt);
+      run_crop_mission(opt);
     } catch (const std::exception& e) {
       return std::string(e.what());
     }

@@ -44,11 +44,12 @@ TEST(CropSlamConfigTest, WithoutASectionTheDefaultsAndTheScenesCamera) {
   EXPECT_EQ(c.loop_closer.max_correction_per_path, d.loop_closer.max_correction_per_path);
   EXPECT_EQ(c.local_mapper.fusion_neighbours, d.local_mapper.fusion_neighbours);
   EXPECT_EQ(c.orb.fast_threshold, d.orb.fast_threshold);
-  EXPECT_EQ(CropSlamSettingsJson(c), CropSlamSettingsJson(d));
+  EXPECT_EQ(crop_slam_settings_json(c), crop_slam_settings_json(d));
   // The shipped missions set nothing: their runs are the defaults' (README's figures).
   for (const char* name : {"boustrophedon", "hammer", "irregular", "l_shape", "ring"}) {
     const std::string path = std::string(SKYOBS_LAUNCH_DIR) + "/missions/crop_" + name + ".yaml";
-    EXPECT_EQ(CropSlamSettingsJson(load_crop_mission_file(path).slam), CropSlamSettingsJson(d))
+    EXPECT_EQ(crop_slam_settings_json(load_crop_mission_file(path).slam),
+              crop_slam_settings_json(d))
         << path;
   }
 }
@@ -78,7 +79,7 @@ TEST(CropSlamConfigTest, TheSectionChangesTheFieldsItNames) {
   EXPECT_EQ(c.orb.num_features, slam::OrbConfig{}.num_features);
   EXPECT_TRUE(c.keyframe_culling);
   // The report's record of them, nested as in the section.
-  const nlohmann::json j = CropSlamSettingsJson(c);
+  const nlohmann::json j = crop_slam_settings_json(c);
   EXPECT_EQ(j.at("loop_closer").at("max_correction_per_path").get<double>(), 0.003);
   EXPECT_EQ(j.at("local_mapper").at("fusion_neighbours").get<int>(), 20);
   EXPECT_EQ(j.at("loop_closing").get<bool>(), false);

@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: MIT
-// The error model's dataset from crop missions (MakeErrmodelDataset, `skyobs errmodel
+// The error model's dataset from crop missions (make_errmodel_dataset, `skyobs errmodel
 // dataset`): runs over the areas in turn with overlap and radius drawn in the thesis' ranges,
 // graphs readable by the error model and named by area, byte-identical when made again,
 // resumed when made again in the same folder, bad options named.
@@ -21,22 +21,22 @@ namespace {
 
 namespace fs = std::filesystem;
 
-std::string Mission(const std::string& name) {
+std::string mission(const std::string& name) {
   return std::string(SKYOBS_LAUNCH_DIR) + "/missions/" + name;
 }
 
-std::string Slurp(const fs::path& p) {
+std::string slurp(const fs::path& p) {
   std::ifstream in(p);
   std::stringstream s;
   s << in.rdbuf();
   return s.str();
 }
 
-ErrmodelDatasetOptions Small(const fs::path& out) {
+ErrmodelDatasetOptions small(const fs::path& out) {
   ErrmodelDatasetOptions o;
   // Two areas whose SLAM initialises within the first seconds (crop_l_shape's does not
   // within 4 s: its first images see little texture).
-  o.mission_files = {Mission("crop_boustrophedon.yaml"), Mission("crop_hammer.yaml")};
+  o.mission_files = {mission("crop_boustrophedon.yaml"), mission("crop_hammer.yaml")};
   o.runs = 2;
   o.seed = 5;
   o.max_duration_s = 3.0;
@@ -46,12 +46,12 @@ ErrmodelDatasetOptions Small(const fs::path& out) {
 }
 
 TEST(ErrmodelDatasetTest, RunParametersAreDrawnInTheThesisRangesFromTheSeedAndIndexOnly) {
-  ErrmodelDatasetOptions o = Small("/unused");
-  o.mission_files = {Mission("crop_boustrophedon.yaml"), Mission("crop_hammer.yaml"),
-                     Mission("crop_ring.yaml")};
+  ErrmodelDatasetOptions o = small("/unused");
+  o.mission_files = {mission("crop_boustrophedon.yaml"), mission("crop_hammer.yaml"),
+                     mission("crop_ring.yaml")};
   std::set<double> overlaps;
   for (int k = 0; k < 30; ++k) {
-    const ErrmodelDatasetRun r = ErrmodelDatasetRunParameters(o, k);
+    const ErrmodelDatasetRun r = errmodel_dataset_run_parameters(o, k);
     EXPECT_EQ(r.area, std::string(k % 3 == 0   ? "crop_boustrophedon"
                                   : k % 3 == 1 ? "crop_hammer"
                                                : "crop_ring"));
@@ -63,15 +63,15 @@ TEST(ErrmodelDatasetTest, RunParametersAreDrawnInTheThesisRangesFromTheSeedAndIn
     // Independent of the number of runs: a dataset can be extended.
     ErrmodelDatasetOptions more = o;
     more.runs = 100;
-    const ErrmodelDatasetRun again = ErrmodelDatasetRunParameters(more, k);
+    const ErrmodelDatasetRun again = errmodel_dataset_run_parameters(more, k);
     EXPECT_EQ(again.overlap, r.overlap);
     EXPECT_EQ(again.seed, r.seed);
   }
   EXPECT_EQ(overlaps.size(), 30u);
   ErrmodelDatasetOptions other = o;
   other.seed = 6;
-  EXPECT_NE(ErrmodelDatasetRunParameters(other, 0).overlap,
-            ErrmodelDatasetRunParameters(o, 0).overlap);
+  EXPECT_NE(errmodel_dataset_run_parameters(other, 0).overlap,
+            errmodel_dataset_run_parameters(o, 0).overlap);
 }
 
 TEST(ErrmodelDatasetTest, MakesReadableGraphsByAreaRepeatsBitForBitAndResumes) {
@@ -79,7 +79,7 @@ TEST(ErrmodelDatasetTest, MakesReadableGraphsByAreaRepeatsBitForBitAndResumes) {
   const fs::path b = fs::temp_directory_path() / "skyobs_errmodel_dataset_b";
   fs::remove_all(a);
   fs::remove_all(b);
-  const std::vector<ErrmodelDatasetRun> runs = MakeErrmodelDataset(Small(a));
+  const std::vector<ErrmodelDatasetRun> runs = make_errmodel_dataset(small(a));
   ASSERT_EQ(runs.size(), 2u);
   EXPECT_EQ(runs[0].area, "crop_boustrophedon");
   EXPECT_EQ(runs[1].area, "crop_hammer");
@@ -103,29 +103,29 @@ TEST(ErrmodelDatasetTest, MakesReadableGraphsByAreaRepeatsBitForBitAndResumes) {
   EXPECT_TRUE(fs::exists(a / "runs" / "dataset.json"));
 
   // Both runs at once, into another folder: the same bytes as one after the other.
-  ErrmodelDatasetOptions ob = Small(b);
+  ErrmodelDatasetOptions ob = small(b);
   ob.jobs = 2;
-  const std::vector<ErrmodelDatasetRun> again = MakeErrmodelDataset(ob);
+  const std::vector<ErrmodelDatasetRun> again = make_errmodel_dataset(ob);
   ASSERT_EQ(again.size(), 2u);
   for (std::size_t r = 0; r < 2; ++r) {
     EXPECT_EQ(again[r].index, static_cast<int>(r));
     ASSERT_EQ(again[r].graphs, runs[r].graphs);
-    for (const std::string& g : again[r].graphs) EXPECT_EQ(Slurp(a / g), Slurp(b / g)) << g;
+    for (const std::string& g : again[r].graphs) EXPECT_EQ(slurp(a / g), slurp(b / g)) << g;
   }
-  EXPECT_EQ(Slurp(a / "runs" / "dataset.json"), Slurp(b / "runs" / "dataset.json"));
+  EXPECT_EQ(slurp(a / "runs" / "dataset.json"), slurp(b / "runs" / "dataset.json"));
 
   // Made again in the same folder: nothing is flown again, nothing changes.
-  const std::string index = Slurp(a / "runs" / "dataset.json");
-  const std::vector<ErrmodelDatasetRun> resumed = MakeErrmodelDataset(Small(a));
+  const std::string index = slurp(a / "runs" / "dataset.json");
+  const std::vector<ErrmodelDatasetRun> resumed = make_errmodel_dataset(small(a));
   for (const ErrmodelDatasetRun& r : resumed) EXPECT_TRUE(r.resumed) << r.index;
-  EXPECT_EQ(Slurp(a / "runs" / "dataset.json"), index);
+  EXPECT_EQ(slurp(a / "runs" / "dataset.json"), index);
   // A run whose record is gone is flown again, to the same bytes.
-  const std::string first = Slurp(a / runs[0].graphs[0]);
+  const std::string first = slurp(a / runs[0].graphs[0]);
   fs::remove(a / "runs" / "run000" / "dataset_run.json");
-  const std::vector<ErrmodelDatasetRun> redone = MakeErrmodelDataset(Small(a));
+  const std::vector<ErrmodelDatasetRun> redone = make_errmodel_dataset(small(a));
   EXPECT_FALSE(redone[0].resumed);
   EXPECT_TRUE(redone[1].resumed);
-  EXPECT_EQ(Slurp(a / runs[0].graphs[0]), first);
+  EXPECT_EQ(slurp(a / runs[0].graphs[0]), first);
   fs::remove_all(a);
   fs::remove_all(b);
 }
@@ -139,7 +139,7 @@ TEST(ErrmodelDatasetTest, BadOptionsAreNamed) {
     }
     return std::string("no exception");
   };
-  ErrmodelDatasetOptions o = Small("/tmp/x");
+  ErrmodelDatasetOptions o = small("/tmp/x");
   ErrmodelDatasetOptions bad = o;
   bad.runs = 0;
   EXPECT_NE(message(bad).find("runs = 0"), std::string::npos) << message(bad);
@@ -154,7 +154,7 @@ TEST(ErrmodelDatasetTest, BadOptionsAreNamed) {
   EXPECT_NE(message(bad).find("no mission file"), std::string::npos) << message(bad);
   bad = o;
   bad.mission_files = {"/nonexistent/crop.yaml"};
-  EXPECT_THROW(ErrmodelDatasetRunParameters(bad, 0), std::invalid_argument);
+  EXPECT_THROW(errmodel_dataset_run_parameters(bad, 0), std::invalid_argument);
 }
 
 // A run's mission file is read whole before anything flies; its `mission` key, which names
@@ -170,7 +170,7 @@ TEST(ErrmodelDatasetTest, MissionFilesAreReadWholeAndNameTheirArea) {
     ErrmodelDatasetOptions o;
     o.mission_files = {file};
     try {
-      ErrmodelDatasetRunParameters(o, 0);
+      errmodel_dataset_run_parameters(o, 0);
     } catch (const std::invalid_argument& e) {
       return std::string(e.what());
     }
@@ -181,8 +181,8 @@ TEST(ErrmodelDatasetTest, MissionFilesAreReadWholeAndNameTheirArea) {
   EXPECT_NE(message(typo.string()).find(typo.string() + ": gust: unknown key"), std::string::npos)
       << message(typo.string());
   ErrmodelDatasetOptions o;
-  o.mission_files = {Mission("crop_ring.yaml")};
-  EXPECT_EQ(ErrmodelDatasetRunParameters(o, 0).area, "crop_ring");
+  o.mission_files = {mission("crop_ring.yaml")};
+  EXPECT_EQ(errmodel_dataset_run_parameters(o, 0).area, "crop_ring");
   fs::remove_all(dir);
 }
 

@@ -23,13 +23,13 @@ namespace fw = skyobs::firmware;
 using skyobs::math::kPi;
 constexpr double kV = 15.0;  // [m/s]
 
-gusts::VonKarmanParams Calm() {
+gusts::VonKarmanParams calm() {
   gusts::VonKarmanParams p;
   p.sigma = {0.0, 0.0, 0.0};
   return p;
 }
 
-skyobs::coverage::CoveragePlan RectanglePlan() {
+skyobs::coverage::CoveragePlan rectangle_plan() {
   return plan_coverage({{0, 0}, {1200, 0}, {1200, 500}, {0, 500}},
                        skyobs::coverage::CoverageConfig{});
 }
@@ -46,7 +46,7 @@ struct Mission {
   std::uint64_t seed = 0;
 };
 
-Mission LoadMission(const std::string& name) {
+Mission load_mission(const std::string& name) {
   const std::string path = std::string(SKYOBS_LAUNCH_DIR) + "/missions/" + name + ".yaml";
   const skyobs::mission::CropMissionFile file = skyobs::mission::load_crop_mission_file(path);
   Mission m;
@@ -62,7 +62,7 @@ Mission LoadMission(const std::string& name) {
 // lateral ground speed, the guidance turns the air velocity), so
 //   E[e^2] = int |H(j w)|^2 Phi_v(w / V) / V dw,  |H|^2 = w^2 / ((w0^2 - w^2)^2 + 2 w0^2 w^2),
 // over the synthesised band Omega < pi / spacing (1 m).
-double LinearCrossTrackRms(const gusts::VonKarmanParams& p, double l1) {
+double linear_cross_track_rms(const gusts::VonKarmanParams& p, double l1) {
   const double w0 = std::sqrt(2.0) * kV / l1;
   double sum = 0.0;
   const int n = 200000;
@@ -76,10 +76,10 @@ double LinearCrossTrackRms(const gusts::VonKarmanParams& p, double l1) {
 }
 
 TEST(GuidedPathFlightTest, CalmFlightTracksThePathInOrderAtTheCameraRate) {
-  const gusts::VonKarmanGusts calm(Calm(), 1, 1.0, 4096);
-  const skyobs::coverage::CoveragePlan plan = RectanglePlan();
+  const gusts::VonKarmanGusts calm_air(calm(), 1, 1.0, 4096);
+  const skyobs::coverage::CoveragePlan plan = rectangle_plan();
   const skyobs::mission::GuidedPathFlight flight(
-      Mako(), skyobs::mission::to_path_segments(plan.segments, 150.0), kV, calm);
+      Mako(), skyobs::mission::to_path_segments(plan.segments, 150.0), kV, calm_air);
   const skyobs::mission::GuidedFlight f = flight.fly(32.0);
   const skyobs::mission::TrackingStats& s = f.stats;
   EXPECT_TRUE(s.complete);
@@ -121,16 +121,16 @@ TEST(GuidedPathFlightTest, CalmFlightTracksThePathInOrderAtTheCameraRate) {
 }
 
 TEST(GuidedPathFlightTest, ConvergesFromAnOffsetStart) {
-  const gusts::VonKarmanGusts calm(Calm(), 1, 1.0, 4096);
+  const gusts::VonKarmanGusts calm_air(calm(), 1, 1.0, 4096);
   skyobs::mission::GuidedFlightConfig config;
   config.initial_offset = Eigen::Vector3d(0.0, 0.0, -8.0);
-  const skyobs::coverage::CoveragePlan plan = RectanglePlan();
+  const skyobs::coverage::CoveragePlan plan = rectangle_plan();
   // 20 m left of the first leg, whichever way it points.
   const double psi0 = plan.segments.front().start.psi;
   config.initial_offset.head<2>() = 20.0 * Eigen::Vector2d(-std::sin(psi0), std::cos(psi0));
   config.initial_heading_offset = 0.3;  // and heading away from it
   const skyobs::mission::GuidedPathFlight flight(
-      Mako(), skyobs::mission::to_path_segments(plan.segments, 150.0), kV, calm, config);
+      Mako(), skyobs::mission::to_path_segments(plan.segments, 150.0), kV, calm_air, config);
   const skyobs::mission::GuidedFlight f = flight.fly(10.0, 40.0);
   ASSERT_EQ(f.track.size(), 401u);  // guidance every 0.1 s for 40 s
   EXPECT_NEAR(f.track.front().cross_track, 20.0, 1e-9);
@@ -148,14 +148,14 @@ TEST(GuidedPathFlightTest, ConvergesFromAnOffsetStart) {
 // The crop mission of launch/missions/crop_boustrophedon.yaml, flown whole through its
 // light turbulence (w20 = 7.7 m/s: sigma_v = 0.96 m/s, L_v = 287 m at 150 m) and in calm air.
 TEST(GuidedPathFlightTest, BoustrophedonMissionInItsGustsStaysWithinAMetreRms) {
-  const Mission m = LoadMission("crop_boustrophedon");
+  const Mission m = load_mission("crop_boustrophedon");
   const auto path = skyobs::mission::to_path_segments(m.plan.segments, m.mission.coverage.altitude);
   const gusts::VonKarmanGusts gusty(m.gust_params, derive_seed(m.seed, "gusts"));  // as skyobs crop
-  const gusts::VonKarmanGusts calm(Calm(), 1, 1.0, 4096);
+  const gusts::VonKarmanGusts calm_air(calm(), 1, 1.0, 4096);
   const skyobs::mission::TrackingStats g =
       skyobs::mission::GuidedPathFlight(Mako(), path, m.mission.airspeed, gusty).fly(32.0).stats;
   const skyobs::mission::TrackingStats c =
-      skyobs::mission::GuidedPathFlight(Mako(), path, m.mission.airspeed, calm).fly(32.0).stats;
+      skyobs::mission::GuidedPathFlight(Mako(), path, m.mission.airspeed, calm_air).fly(32.0).stats;
   SCOPED_TRACE("gusts: " + g.summary());
   SCOPED_TRACE("calm:  " + c.summary());
   for (const skyobs::mission::TrackingStats* s : {&g, &c}) {
@@ -167,7 +167,7 @@ TEST(GuidedPathFlightTest, BoustrophedonMissionInItsGustsStaysWithinAMetreRms) {
   // this path) and the response to the gusts, which the linearised loop predicts (0.30 m
   // at L1 = 25 m); they are independent, so their variances add.
   const double l1 = fw::PathFollowerConfig{}.l1_distance;
-  const double predicted = LinearCrossTrackRms(m.gust_params, l1);
+  const double predicted = linear_cross_track_rms(m.gust_params, l1);
   EXPECT_GT(predicted, 0.2);
   EXPECT_LT(predicted, 0.4);
   const double gust_part = std::sqrt(
@@ -186,7 +186,7 @@ TEST(GuidedPathFlightTest, BoustrophedonMissionInItsGustsStaysWithinAMetreRms) {
 }
 
 TEST(GuidedPathFlightTest, TheSameSeedFliesTheSameBits) {
-  const Mission m = LoadMission("crop_boustrophedon");
+  const Mission m = load_mission("crop_boustrophedon");
   const auto path = skyobs::mission::to_path_segments(m.plan.segments, m.mission.coverage.altitude);
   const gusts::VonKarmanGusts a(m.gust_params, 5), b(m.gust_params, 5), other(m.gust_params, 6);
   const auto fa = skyobs::mission::GuidedPathFlight(Mako(), path, kV, a).fly(32.0, 200.0);
@@ -201,25 +201,25 @@ TEST(GuidedPathFlightTest, TheSameSeedFliesTheSameBits) {
 }
 
 TEST(GuidedPathFlightTest, RejectsBadPathsAndSettingsWithTheirReason) {
-  const gusts::VonKarmanGusts calm(Calm(), 1, 1.0, 4096);
-  auto path = skyobs::mission::to_path_segments(RectanglePlan().segments, 150.0);
+  const gusts::VonKarmanGusts calm_air(calm(), 1, 1.0, 4096);
+  auto path = skyobs::mission::to_path_segments(rectangle_plan().segments, 150.0);
   skyobs::mission::GuidedFlightConfig config;
   config.control_period = 0.0;
-  EXPECT_THROW(skyobs::mission::GuidedPathFlight(Mako(), path, kV, calm, config),
+  EXPECT_THROW(skyobs::mission::GuidedPathFlight(Mako(), path, kV, calm_air, config),
                std::invalid_argument);
   config = skyobs::mission::GuidedFlightConfig{};
   config.max_substep = 0.5;  // above the control period
-  EXPECT_THROW(skyobs::mission::GuidedPathFlight(Mako(), path, kV, calm, config),
+  EXPECT_THROW(skyobs::mission::GuidedPathFlight(Mako(), path, kV, calm_air, config),
                std::invalid_argument);
   path[1].p_W.x() += 5.0;
   try {
-    skyobs::mission::GuidedPathFlight(Mako(), path, kV, calm);
+    skyobs::mission::GuidedPathFlight(Mako(), path, kV, calm_air);
     FAIL() << "no throw";
   } catch (const std::invalid_argument& e) {
     EXPECT_NE(std::string(e.what()).find("segment 1 starts 5 m"), std::string::npos) << e.what();
   }
   const skyobs::mission::GuidedPathFlight ok(
-      Mako(), skyobs::mission::to_path_segments(RectanglePlan().segments, 150.0), kV, calm);
+      Mako(), skyobs::mission::to_path_segments(rectangle_plan().segments, 150.0), kV, calm_air);
   EXPECT_THROW(ok.fly(0.0), std::invalid_argument);
 }
 

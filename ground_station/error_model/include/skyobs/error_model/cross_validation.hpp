@@ -25,7 +25,7 @@ std::vector<NamedSample> select_mission(const std::vector<NamedSample>& named,
 std::vector<std::string> missions_of(const std::vector<NamedSample>& named);
 
 /// The run a graph belongs to: its name up to "_snapshot_" (the dataset's
-/// <area>_run<NNN>_snapshot_<MMM>, skyobs::mission::MakeErrmodelDataset), else the whole
+/// <area>_run<NNN>_snapshot_<MMM>, skyobs::mission::make_errmodel_dataset), else the whole
 /// name. Snapshots of one run share its drift, so a validation split takes whole runs.
 std::string run_of(const std::string& name);
 

@@ -65,14 +65,14 @@ class CloudMission {
   const std::vector<double>& headings() const { return headings_; }
 
   /// Node names in declaration order: flight0.., firmware0.., mapper, planner.
-  std::vector<std::string> NodeNames() const;
-  /// Declares the flows of the node called `node.name()` (one of NodeNames()).
+  std::vector<std::string> node_names() const;
+  /// Declares the flows of the node called `node.name()` (one of node_names()).
   /// @throws std::invalid_argument for another name; dsaam::TopologyError if declared twice.
-  void Declare(dsaam::Node& node);
+  void declare(dsaam::Node& node);
   /// Run stop time [us]: just after the messages of t = duration.
   dsaam::Time stop_utime() const;
   /// Timestamps of the plans [us] (and of the models): replan period, 2 x, ... <= duration.
-  std::vector<dsaam::Time> PlanTimes() const;
+  std::vector<dsaam::Time> plan_times() const;
 
   GroundStationWallTimes& wall_times() { return wall_times_; }
 

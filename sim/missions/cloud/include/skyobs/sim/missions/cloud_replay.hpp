@@ -24,7 +24,7 @@ struct ReplayResult {
 /// under DSAAM time, and every model and plan it emits is compared with the recorded one.
 /// The replay stops at the first difference, which it names.
 /// @throws std::invalid_argument if the log lacks the onboard flows of the config's fleet.
-ReplayResult ReplayGroundStation(const CloudMissionConfig& config,
-                                 const std::vector<LogEvent>& log);
+ReplayResult replay_ground_station(const CloudMissionConfig& config,
+                                   const std::vector<LogEvent>& log);
 
 }  // namespace skyobs::mission

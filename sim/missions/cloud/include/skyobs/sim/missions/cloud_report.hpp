@@ -29,12 +29,12 @@ namespace skyobs::mission {
 /// models of 50-100 s (1.19). The predicted std is that of the latent wind f, since the
 /// truth compared is noise-free.
 /// @throws std::invalid_argument if the log lacks a flow of the mission or is inconsistent.
-nlohmann::json ComputeCloudReport(const CloudMissionConfig& config,
-                                  const std::vector<double>& headings, const sim::WindField& truth,
-                                  const std::vector<LogEvent>& log);
+nlohmann::json compute_cloud_report(const CloudMissionConfig& config,
+                                    const std::vector<double>& headings,
+                                    const sim::WindField& truth, const std::vector<LogEvent>& log);
 
 /// The thesis' quality targets checked against a report (README, issue of the mission):
 /// one line per target, "PASS"/"MISS", and the figures.
-std::string CloudSummary(const nlohmann::json& report, const nlohmann::json& timing);
+std::string cloud_summary(const nlohmann::json& report, const nlohmann::json& timing);
 
 }  // namespace skyobs::mission

@@ -28,27 +28,27 @@ struct CloudRunOutput {
 };
 
 /// The mission's validated topology (every node declared on scratch nodes).
-dsaam::Topology CloudTopology(CloudMission& mission);
+dsaam::Topology cloud_topology(CloudMission& mission);
 
 /// Runs the whole mission in this process over DSAAM's in-process transport, recording
 /// every flow through a passive tap. A mission runs once.
 /// @throws dsaam::TopologyError, dsaam::ContractError, dsaam::NodeError.
-CloudRunOutput RunCloudInProcess(CloudMission& mission,
-                                 dsaam::Executor executor = dsaam::Executor::kThreads,
-                                 const ProgressFn& progress = {});
+CloudRunOutput run_cloud_in_process(CloudMission& mission,
+                                    dsaam::Executor executor = dsaam::Executor::kThreads,
+                                    const ProgressFn& progress = {});
 
 /// Runs one node of the mission in this process (one process per node) over a transport of
 /// the registry (dsaam/transports.hpp) set up by `transport`, with the peers' `timing`,
-/// recording the flows it emits; merging every node's part with MergeParts() gives the log
+/// recording the flows it emits; merging every node's part with merge_parts() gives the log
 /// of the in-process run, byte for byte, whatever the transport.
 /// @throws std::invalid_argument for an unknown node; whatever the transport throws (a
 ///   medium it cannot open, a missing or dead peer, named).
-CloudRunOutput RunCloudNode(CloudMission& mission, const std::string& node,
-                            const dsaam::TransportConfig& transport,
-                            const dsaam::PeerOptions& timing, const ProgressFn& progress = {});
+CloudRunOutput run_cloud_node(CloudMission& mission, const std::string& node,
+                              const dsaam::TransportConfig& transport,
+                              const dsaam::PeerOptions& timing, const ProgressFn& progress = {});
 
 /// The parts of a one-process-per-node run, merged into canonical order.
-std::vector<LogEvent> MergeParts(const dsaam::Topology& topology,
-                                 std::vector<std::vector<LogEvent>> parts);
+std::vector<LogEvent> merge_parts(const dsaam::Topology& topology,
+                                  std::vector<std::vector<LogEvent>> parts);
 
 }  // namespace skyobs::mission

@@ -32,7 +32,7 @@ struct CropMissionOptions {
   /// Where the error-model snapshots go (DIR/snapshots/snapshot_NNN.json); empty: none.
   std::string out_dir;
   int snapshot_every = 100;  ///< [keyframes] thesis 3.5.1
-  /// Give each snapshot the Hessian baseline (CropGraphSample): some seconds per
+  /// Give each snapshot the Hessian baseline (crop_graph_sample): some seconds per
   /// snapshot of a few hundred keyframes (error_model's hessian_baseline_bench).
   bool hessian_baseline = true;
   /// [keyframes] larger snapshots go without the baseline (and say so): its dense inverse
@@ -54,10 +54,10 @@ struct CropSnapshot {
   std::int64_t utime = 0;     ///< [us]
   int keyframes = 0;
   int edges = 0;
-  int dropped_edges = 0;  ///< edges whose features could not be computed (see CropGraphSample)
+  int dropped_edges = 0;  ///< edges whose features could not be computed (see crop_graph_sample)
   int dropped_keyframes =
-      0;                  ///< keyframes outside the graph's largest component (see CropGraphSample)
-  bool baseline = false;  ///< the snapshot carries the Hessian baseline
+      0;  ///< keyframes outside the graph's largest component (see crop_graph_sample)
+  bool baseline = false;         ///< the snapshot carries the Hessian baseline
   std::string baseline_message;  ///< why not, when asked for
 };
 
@@ -86,25 +86,25 @@ struct CropRunResult {
 /// on it), then over DSAAM (in-process transport) the camera node rendering each image at
 /// the camera rate (sim/camera DownCamera) into gs/slam (slam::wire_slam_node), which
 /// publishes the keyframes and every snapshot_every keyframes (and at the end) the
-/// covisibility graph; each graph also gives an error-model snapshot (CropGraphSample) in
+/// covisibility graph; each graph also gives an error-model snapshot (crop_graph_sample) in
 /// out_dir/snapshots. The report: ATE after Sim3 (Umeyama) alignment and RPE of the final
 /// keyframe trajectory, counts, loop closures with the error between each closing
 /// keyframe's predecessor and the loop keyframe before and after the correction.
 /// @throws std::runtime_error / std::invalid_argument naming the file and key on a bad
 ///   mission file or option; the DSAAM errors of a broken run.
-CropRunResult RunCropMission(const CropMissionOptions& options);
+CropRunResult run_crop_mission(const CropMissionOptions& options);
 
-/// RunCropMission on a mission file already read (load_crop_mission_file), so that a caller
+/// run_crop_mission on a mission file already read (load_crop_mission_file), so that a caller
 /// that needs the file first (the error-model dataset, for the area's name) parses it once.
 /// @pre `file` is the file at options.config_path.
-CropRunResult RunCropMission(const CropMissionOptions& options, const CropMissionFile& file);
+CropRunResult run_crop_mission(const CropMissionOptions& options, const CropMissionFile& file);
 
 /// Writes report.json, timing.json, graph.json and the TUM trajectories (keyframes_slam.tum
 /// in M, keyframes_truth.tum in W, keyframes_aligned.tum on W) into dir.
 /// @throws std::runtime_error when a file cannot be written.
-void WriteCropOutputs(const std::string& dir, const CropRunResult& result);
+void write_crop_outputs(const std::string& dir, const CropRunResult& result);
 
 /// One line per figure, for the terminal.
-std::string CropSummary(const CropRunResult& result);
+std::string crop_summary(const CropRunResult& result);
 
 }  // namespace skyobs::mission

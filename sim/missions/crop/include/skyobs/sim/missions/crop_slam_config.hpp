@@ -19,7 +19,7 @@ namespace skyobs::mission {
 ///       local_mapper: {fusion_neighbours: 20}
 ///
 /// The keys are the fields of slam::SlamConfig and of its parts (orb, local_mapper,
-/// loop_closer), with the same names; CropSlamSettingsJson lists them. Their ranges are
+/// loop_closer), with the same names; crop_slam_settings_json lists them. Their ranges are
 /// those of the parts' validate().
 /// @throws std::invalid_argument "<file>: slam.<section>.<key>: ..." on a malformed value,
 ///         "<file>: slam.<section>: ..." on one a validate() refuses.
@@ -28,6 +28,6 @@ slam::SlamConfig read_crop_slam_config(config::Section& slam_section,
 
 /// The settings the `slam:` section can change, with their values in `config`, nested as in
 /// the section (report.json's `slam_settings`).
-nlohmann::json CropSlamSettingsJson(const slam::SlamConfig& config);
+nlohmann::json crop_slam_settings_json(const slam::SlamConfig& config);
 
 }  // namespace skyobs::mission

@@ -51,9 +51,8 @@ struct CropGraphSampleResult {
 /// baseline_max_keyframes keyframes, whose dense baseline would cost too much (its message
 /// says so).
 /// @throws std::logic_error if a keyframe has no truth.
-CropGraphSampleResult CropGraphSample(const slam::MonocularSlam& slam,
-                                      const std::map<std::int64_t, Eigen::Isometry3d>& truth,
-                                      bool hessian_baseline = false,
-                                      int baseline_max_keyframes = std::numeric_limits<int>::max());
+CropGraphSampleResult crop_graph_sample(
+    const slam::MonocularSlam& slam, const std::map<std::int64_t, Eigen::Isometry3d>& truth,
+    bool hessian_baseline = false, int baseline_max_keyframes = std::numeric_limits<int>::max());
 
 }  // namespace skyobs::mission

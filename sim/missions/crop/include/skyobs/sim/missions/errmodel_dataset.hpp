@@ -23,7 +23,7 @@ struct ErrmodelDatasetOptions {
   /// [s] stop each flight then (a small dataset for tests); infinity: the whole coverage.
   double max_duration_s = std::numeric_limits<double>::infinity();
   int snapshot_every = 100;      ///< [keyframes]
-  bool hessian_baseline = true;  ///< snapshots carry the Hessian baseline (CropGraphSample)
+  bool hessian_baseline = true;  ///< snapshots carry the Hessian baseline (crop_graph_sample)
   /// Runs flown at once, each on its own threads (a run's SLAM keeps one core busy, its
   /// camera about half of another). The graphs do not depend on it, byte for byte.
   int jobs = 1;
@@ -55,14 +55,15 @@ struct ErrmodelDatasetRun {
 
 /// The parameters of run `index` (the same whatever the number of runs, so a dataset can be
 /// extended): area, overlap, radius and seed drawn from (seed, index) only.
-ErrmodelDatasetRun ErrmodelDatasetRunParameters(const ErrmodelDatasetOptions& options, int index);
+ErrmodelDatasetRun errmodel_dataset_run_parameters(const ErrmodelDatasetOptions& options,
+                                                   int index);
 
 /// Flies the runs, `jobs` at a time (each also uses a thread per DSAAM node), skipping
 /// those a previous call completed (a run is complete once its graphs are in out_dir and its
 /// run folder holds dataset_run.json, written last: an interrupted dataset resumes), and
 /// writes runs/dataset.json. Same options, same graph files, byte for byte, whatever `jobs`.
-/// @throws std::invalid_argument on bad options; what RunCropMission throws, naming the run
+/// @throws std::invalid_argument on bad options; what run_crop_mission throws, naming the run
 ///   (with jobs > 1, the lowest-numbered failed run's, once the runs under way are done).
-std::vector<ErrmodelDatasetRun> MakeErrmodelDataset(const ErrmodelDatasetOptions& options);
+std::vector<ErrmodelDatasetRun> make_errmodel_dataset(const ErrmodelDatasetOptions& options);
 
 }  // namespace skyobs::mission

@@ -4,7 +4,7 @@
 namespace skyobs::mission {
 
 /// OpenCV on one thread while at least one scope lives, its thread count restored when the
-/// last one ends. RunCropMission holds one for the mission's length: its figures are for one
+/// last one ends. run_crop_mission holds one for the mission's length: its figures are for one
 /// core, and OpenCV's default pool (TBB here) would run part of the ORB pyramid and the
 /// camera's warps on workers that no stage timer sees.
 ///
