@@ -10,7 +10,7 @@
 
 namespace {
 
-dsaam::FlowDesc Flow(std::size_t sinks, std::size_t queue) {
+dsaam::FlowDesc flow(std::size_t sinks, std::size_t queue) {
   dsaam::FlowDesc f;
   f.name = "a/x";
   f.source = "a";
@@ -18,7 +18,7 @@ dsaam::FlowDesc Flow(std::size_t sinks, std::size_t queue) {
   return f;
 }
 
-dsaam::Message Msg(std::uint64_t seq, dsaam::Time t, dsaam::Time next) {
+dsaam::Message msg(std::uint64_t seq, dsaam::Time t, dsaam::Time next) {
   dsaam::Message m;
   m.seq = seq;
   m.t = t;
@@ -27,7 +27,7 @@ dsaam::Message Msg(std::uint64_t seq, dsaam::Time t, dsaam::Time next) {
 }
 
 TEST(PeerWindowTest, SourceWaitsForTheSlowestSinksCredit) {
-  const dsaam::FlowDesc f = Flow(2, 3);
+  const dsaam::FlowDesc f = flow(2, 3);
   dsaam::PeerOutput o;
   o.flow = &f;
   o.consumed = {0, 0};
@@ -43,23 +43,23 @@ TEST(PeerWindowTest, SourceWaitsForTheSlowestSinksCredit) {
 }
 
 TEST(PeerWindowTest, SinkHoldsReorderedMessagesAndChecksThemInOrder) {
-  const dsaam::FlowDesc f = Flow(1, 3);
+  const dsaam::FlowDesc f = flow(1, 3);
   dsaam::PeerInput in(f, 0, 3, 42);
   using Placed = dsaam::PeerInput::Placed;
-  EXPECT_EQ(in.place(Msg(3, 3, 4)), Placed::kBeyond);  // #0..#2 fit
-  EXPECT_EQ(in.place(Msg(2, 2, 3)), Placed::kHeld);
-  EXPECT_EQ(in.place(Msg(2, 2, 3)), Placed::kDuplicate);
+  EXPECT_EQ(in.place(msg(3, 3, 4)), Placed::kBeyond);  // #0..#2 fit
+  EXPECT_EQ(in.place(msg(2, 2, 3)), Placed::kHeld);
+  EXPECT_EQ(in.place(msg(2, 2, 3)), Placed::kDuplicate);
   std::string breach;
   EXPECT_FALSE(in.advance(&breach));  // #0 is missing
   EXPECT_EQ(in.ahead(), 1u);
   EXPECT_EQ(in.front(), nullptr);
-  EXPECT_EQ(in.place(Msg(1, 7, 8)), Placed::kHeld);  // breaks the contract: #1 is at t=1
-  EXPECT_EQ(in.place(Msg(0, 0, 1)), Placed::kHeld);
+  EXPECT_EQ(in.place(msg(1, 7, 8)), Placed::kHeld);  // breaks the contract: #1 is at t=1
+  EXPECT_EQ(in.place(msg(0, 0, 1)), Placed::kHeld);
   EXPECT_TRUE(in.advance(&breach));
   EXPECT_EQ(breach, "message #1 has t=7 but the flow's next timestamp is t=1 (time contract)");
   EXPECT_EQ(in.received, 1);
-  EXPECT_EQ(in.place(Msg(0, 0, 1)), Placed::kDuplicate);
-  EXPECT_EQ(in.place(Msg(1, 1, 2)), Placed::kHeld);  // the valid #1 takes the dropped one's place
+  EXPECT_EQ(in.place(msg(0, 0, 1)), Placed::kDuplicate);
+  EXPECT_EQ(in.place(msg(1, 1, 2)), Placed::kHeld);  // the valid #1 takes the dropped one's place
   breach.clear();
   EXPECT_TRUE(in.advance(&breach));
   EXPECT_EQ(breach, "");
@@ -69,14 +69,14 @@ TEST(PeerWindowTest, SinkHoldsReorderedMessagesAndChecksThemInOrder) {
   EXPECT_EQ(in.front()->seq, 0u);
   in.pop();
   EXPECT_EQ(in.front()->seq, 1u);
-  EXPECT_EQ(in.place(Msg(3, 3, 4)), Placed::kHeld);  // room again
+  EXPECT_EQ(in.place(msg(3, 3, 4)), Placed::kHeld);  // room again
 }
 
 TEST(PeerWindowTest, CreditPoliciesAgreeOnTheBoundAndDifferInHowOften) {
-  const dsaam::FlowDesc f = Flow(1, 4);
+  const dsaam::FlowDesc f = flow(1, 4);
   dsaam::PeerInput in(f, 0, 4, 42);
   using P = dsaam::CreditPolicy;
-  for (std::uint64_t k = 0; k < 3; ++k) in.place(Msg(k, static_cast<dsaam::Time>(k), k + 1));
+  for (std::uint64_t k = 0; k < 3; ++k) in.place(msg(k, static_cast<dsaam::Time>(k), k + 1));
   in.advance(nullptr);
   for (P p : {P::kWhenBlocked, P::kHalfBuffer, P::kEveryMessage})
     EXPECT_FALSE(in.credit_due(p)) << "nothing consumed yet";
@@ -87,7 +87,7 @@ TEST(PeerWindowTest, CreditPoliciesAgreeOnTheBoundAndDifferInHowOften) {
   in.pop();
   EXPECT_TRUE(in.credit_due(P::kHalfBuffer));  // half the buffer is free
   EXPECT_FALSE(in.credit_due(P::kWhenBlocked));
-  in.place(Msg(3, 3, 4));
+  in.place(msg(3, 3, 4));
   in.advance(nullptr);
   EXPECT_TRUE(in.credit_due(P::kWhenBlocked));  // the source has sent all it may
   in.credited = in.consumed;

@@ -39,7 +39,7 @@ struct Values {
   Eigen::Vector3d p = Eigen::Vector3d::Zero();
 };
 
-void ReadValues(Section& top, Values& v) {
+void read_values(Section& top, Values& v) {
   Section s = top.section("s");
   s.read("flag", v.flag);
   s.read("count", v.count);
@@ -56,7 +56,7 @@ TEST(YamlSectionTest, ReadsEveryTypeAndKeepsWhatIsAbsent) {
   read_text(
       "s: {flag: true, count: 7, seed: 18446744073709551615, scale: 1.25, ratio: 0.5,"
       " name: ring, list: [1, 2.5], p: [1, 2, 3]}\n",
-      "m.yaml", [&](Section& top) { ReadValues(top, v); });
+      "m.yaml", [&](Section& top) { read_values(top, v); });
   EXPECT_TRUE(v.flag);
   EXPECT_EQ(v.count, 7);
   EXPECT_EQ(v.seed, std::numeric_limits<std::uint64_t>::max());
@@ -67,7 +67,7 @@ TEST(YamlSectionTest, ReadsEveryTypeAndKeepsWhatIsAbsent) {
   EXPECT_EQ(v.p, Eigen::Vector3d(1, 2, 3));
 
   Values d;
-  read_text("s: {count: 3}\n", "m.yaml", [&](Section& top) { ReadValues(top, d); });
+  read_text("s: {count: 3}\n", "m.yaml", [&](Section& top) { read_values(top, d); });
   EXPECT_EQ(d.count, 3);
   EXPECT_EQ(d.name, "unset");
   EXPECT_EQ(d.ratio, 0.0);
@@ -87,7 +87,7 @@ TEST(YamlSectionTest, ReadsEveryTypeAndKeepsWhatIsAbsent) {
 TEST(YamlSectionTest, UnknownKeysAreErrorsNamingFileSectionAndKey) {
   auto values = [](Section& top) {
     Values v;
-    ReadValues(top, v);
+    read_values(top, v);
   };
   EXPECT_EQ(ErrorOf("s: {count: 1, cuont: 2}\n", values),
             "m.yaml: s.cuont: unknown key (known: count, flag, list, name, p, ratio, scale, "
@@ -128,7 +128,7 @@ TEST(YamlSectionTest, UnknownKeysAreErrorsNamingFileSectionAndKey) {
 TEST(YamlSectionTest, WrongTypesAreErrorsSayingWhatWasExpected) {
   auto values = [](Section& top) {
     Values v;
-    ReadValues(top, v);
+    read_values(top, v);
   };
   EXPECT_EQ(ErrorOf("s: {flag: maybe}\n", values),
             "m.yaml: s.flag: malformed value 'maybe', expected true or false");
@@ -165,7 +165,7 @@ TEST(YamlSectionTest, WrongTypesAreErrorsSayingWhatWasExpected) {
 TEST(YamlSectionTest, OutOfRangeValuesAreErrorsSayingTheRange) {
   auto values = [](Section& top) {
     Values v;
-    ReadValues(top, v);
+    read_values(top, v);
   };
   EXPECT_EQ(ErrorOf("s: {ratio: 1.5}\n", values), "m.yaml: s.ratio: 1.5, expected in [0, 0.95]");
   EXPECT_EQ(ErrorOf("s: {ratio: .nan}\n", values), "m.yaml: s.ratio: .nan, expected in [0, 0.95]");
