@@ -18,7 +18,7 @@ struct CommandRun {
   std::vector<std::string> lines;
 };
 
-CommandRun RunCommand(const std::string& args) {
+CommandRun run_command(const std::string& args) {
   CommandRun run;
   const std::string cmd = std::string(SKYOBS_AIRCRAFT_EXE) + " " + args + " 2>/dev/null";
   FILE* pipe = popen(cmd.c_str(), "r");
@@ -46,17 +46,17 @@ std::vector<double> fields(const std::string& line) {
 }
 
 TEST(AircraftCommandTest, PrintsHeaderAndClosedFormRows) {
-  const CommandRun run = RunCommand(
+  const CommandRun run = run_command(
       "--power 60 --radius 40 --duration 10 --dt 0.5 --gamma0 0.05 "
       "--psi0 1.0 --wind 2,-1,0.5");
   ASSERT_EQ(run.status, 0);
   ASSERT_EQ(run.lines.size(), 22u);  // header + t = 0, 0.5, ..., 10
   EXPECT_EQ(run.lines[0], "t,x,y,z,psi,gamma,energy_j");
-  const AircraftModel model(AircraftParams::Mako());
+  const AircraftModel model(AircraftParams::mako());
   AircraftState x0;
   x0.psi = 1.0;
   x0.gamma = 0.05;
-  x0.energy_j = AircraftParams::Mako().battery_energy;
+  x0.energy_j = AircraftParams::mako().battery_energy;
   for (std::size_t i = 1; i < run.lines.size(); ++i) {
     const std::vector<double> row = fields(run.lines[i]);
     ASSERT_EQ(row.size(), 7u);
@@ -74,7 +74,7 @@ TEST(AircraftCommandTest, PrintsHeaderAndClosedFormRows) {
 }
 
 TEST(AircraftCommandTest, InfRadiusIsStraightAndDurationEndsTheTable) {
-  const CommandRun run = RunCommand("--power 32.7919568353002 --radius inf --duration 1 --dt 0.3");
+  const CommandRun run = run_command("--power 32.7919568353002 --radius inf --duration 1 --dt 0.3");
   ASSERT_EQ(run.status, 0);
   ASSERT_EQ(run.lines.size(), 6u);  // 0, 0.3, 0.6, 0.9, then 1.0
   const std::vector<double> last = fields(run.lines.back());
@@ -85,10 +85,10 @@ TEST(AircraftCommandTest, InfRadiusIsStraightAndDurationEndsTheTable) {
 }
 
 TEST(AircraftCommandTest, RejectsBadArguments) {
-  EXPECT_NE(RunCommand("--power 30 --radius 0 --duration 1 --dt 0.1").status, 0);
-  EXPECT_NE(RunCommand("--power 30 --radius 50 --duration 1 --dt 0.1 --wind 1,2").status, 0);
-  EXPECT_NE(RunCommand("--power 30 --radius 50 --duration 1 --dt 0").status, 0);
-  EXPECT_NE(RunCommand("--radius 50 --duration 1 --dt 0.1").status, 0);
+  EXPECT_NE(run_command("--power 30 --radius 0 --duration 1 --dt 0.1").status, 0);
+  EXPECT_NE(run_command("--power 30 --radius 50 --duration 1 --dt 0.1 --wind 1,2").status, 0);
+  EXPECT_NE(run_command("--power 30 --radius 50 --duration 1 --dt 0").status, 0);
+  EXPECT_NE(run_command("--radius 50 --duration 1 --dt 0.1").status, 0);
 }
 
 }  // namespace

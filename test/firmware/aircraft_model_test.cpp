@@ -112,7 +112,7 @@ class ClosedFormVsRk4 : public ::testing::TestWithParam<Case> {};
 
 TEST_P(ClosedFormVsRk4, AgreesAtEverySecond) {
   const Case c = GetParam();
-  const AircraftParams params = AircraftParams::Mako();
+  const AircraftParams params = AircraftParams::mako();
   const AircraftModel model(params);
   AircraftCommand cmd;
   cmd.turn_radius = c.radius;
@@ -173,7 +173,7 @@ INSTANTIATE_TEST_SUITE_P(
 //   P_aero = D V = 14.7563805758851 W; level P_in = P_aero / 0.45 = 32.7919568353002 W
 //   R_min = V^2 / (g sqrt(n_max^2 - 1)) = 16.8999709582699 m
 TEST(AircraftModelTest, HandComputedCruiseValues) {
-  const AircraftModel model(AircraftParams::Mako());
+  const AircraftModel model(AircraftParams::mako());
   EXPECT_NEAR(model.weight(), 8.829, kExact);
   EXPECT_NEAR(model.lift_coefficient(15.0), 0.237278911564626, kHand);
   EXPECT_NEAR(model.max_load_factor(15.0), 1.68577981651376, kHand);
@@ -194,7 +194,7 @@ TEST(AircraftModelTest, HandComputedCruiseValues) {
 // A 50 m turn at cruise: tan(phi) = 225 / (9.81 * 50) = 0.458715596330275,
 // n = sqrt(1 + tan^2) = 1.10019089176226, P_aero = 15.1249741314329 W.
 TEST(AircraftModelTest, HandComputedTurnValues) {
-  const AircraftModel model(AircraftParams::Mako());
+  const AircraftModel model(AircraftParams::mako());
   const FlightPerformance f = model.performance(AircraftCommand{-50.0, 0.0, 15.0});
   EXPECT_NEAR(f.bank_angle, std::atan(0.458715596330275), kHand);
   EXPECT_NEAR(f.load_factor, 1.10019089176226, kHand);
@@ -205,7 +205,7 @@ TEST(AircraftModelTest, HandComputedTurnValues) {
 
 // Level flight at the level power: nothing moves but x, y and the battery.
 TEST(AircraftModelTest, LevelStraightFlightIsAStraightLine) {
-  const AircraftModel model(AircraftParams::Mako());
+  const AircraftModel model(AircraftParams::mako());
   AircraftState x0;
   x0.psi = kPi / 2;  // north
   x0.energy_j = 1000.0;
@@ -220,7 +220,7 @@ TEST(AircraftModelTest, LevelStraightFlightIsAStraightLine) {
 
 // A level left turn closes its circle after 2 pi R / V and goes round counter-clockwise.
 TEST(AircraftModelTest, LevelTurnClosesItsCircle) {
-  const AircraftModel model(AircraftParams::Mako());
+  const AircraftModel model(AircraftParams::mako());
   const double r = 40.0;
   const AircraftCommand cmd{r, model.level_flight_power(15.0, r), 15.0};
   AircraftState x0;
@@ -237,7 +237,7 @@ TEST(AircraftModelTest, LevelTurnClosesItsCircle) {
 // The corrected eq. 1.39 against the printed one: after a pull-up in a turn the printed form
 // is off by far more than the RK4 error; the corrected form is the exact integral.
 TEST(AircraftModelTest, HeadingOverPullMatchesCorrectedEq139NotPrinted) {
-  const AircraftParams params = AircraftParams::Mako();
+  const AircraftParams params = AircraftParams::mako();
   const AircraftModel model(params);
   const AircraftCommand cmd{30.0, 100.0, 15.0};
   const double t_pull = model.pull_duration(0.0, cmd);
@@ -256,7 +256,7 @@ TEST(AircraftModelTest, HeadingOverPullMatchesCorrectedEq139NotPrinted) {
 
 // The simulator steps at 0.1 s; the executor hands over mid-slice: propagation composes.
 TEST(AircraftModelTest, PropagationComposes) {
-  const AircraftModel model(AircraftParams::Mako());
+  const AircraftModel model(AircraftParams::mako());
   AircraftState x0;
   x0.gamma = -0.1;
   x0.energy_j = 5000;
@@ -274,7 +274,7 @@ TEST(AircraftModelTest, PropagationComposes) {
 }
 
 TEST(AircraftModelTest, ZeroDurationIsIdentityAndBadDurationIsReported) {
-  const AircraftModel model(AircraftParams::Mako());
+  const AircraftModel model(AircraftParams::mako());
   AircraftState x0;
   x0.p_WB = Eigen::Vector3d(1, 2, 3);
   x0.psi = 0.5;
@@ -292,18 +292,18 @@ TEST(AircraftModelTest, ZeroDurationIsIdentityAndBadDurationIsReported) {
 }
 
 TEST(AircraftModelTest, ClampsAndReportsEachLimit) {
-  const AircraftParams params = AircraftParams::Mako();
+  const AircraftParams params = AircraftParams::mako();
   const AircraftModel model(params);
   {
     CommandReport r;
-    const AircraftCommand c = model.Clamp(AircraftCommand{-5.0, 30.0, 15.0}, &r);
+    const AircraftCommand c = model.clamp(AircraftCommand{-5.0, 30.0, 15.0}, &r);
     EXPECT_TRUE(r.turn_radius_clamped);
     EXPECT_FALSE(r.p_in_clamped || r.airspeed_clamped || r.invalid);
     EXPECT_NEAR(c.turn_radius, -16.8999709582699, kHand);  // sign kept
   }
   {
     CommandReport r;
-    const AircraftCommand c = model.Clamp(AircraftCommand{kStraight, 500.0, 30.0}, &r);
+    const AircraftCommand c = model.clamp(AircraftCommand{kStraight, 500.0, 30.0}, &r);
     EXPECT_TRUE(r.p_in_clamped && r.airspeed_clamped);
     EXPECT_EQ(c.p_in, params.max_input_power);
     EXPECT_EQ(c.airspeed, params.max_airspeed);
@@ -311,7 +311,7 @@ TEST(AircraftModelTest, ClampsAndReportsEachLimit) {
   {
     // The minimum radius follows the clamped airspeed: at V_min = 12 m/s it is 36.3 m.
     CommandReport r;
-    const AircraftCommand c = model.Clamp(AircraftCommand{20.0, -3.0, 5.0}, &r);
+    const AircraftCommand c = model.clamp(AircraftCommand{20.0, -3.0, 5.0}, &r);
     EXPECT_TRUE(r.airspeed_clamped && r.turn_radius_clamped && r.p_in_clamped);
     EXPECT_NEAR(c.turn_radius, model.min_turn_radius(12.0), kExact);
     EXPECT_NEAR(model.min_turn_radius(12.0), 36.2, 0.1);
@@ -320,32 +320,32 @@ TEST(AircraftModelTest, ClampsAndReportsEachLimit) {
   {
     CommandReport r;
     const AircraftCommand c =
-        model.Clamp(AircraftCommand{std::nan(""), std::nan(""), std::nan("")}, &r);
+        model.clamp(AircraftCommand{std::nan(""), std::nan(""), std::nan("")}, &r);
     EXPECT_TRUE(r.invalid);
     EXPECT_EQ(c.turn_radius, kStraight);
     EXPECT_EQ(c.airspeed, params.cruise_airspeed);
     EXPECT_NEAR(c.p_in, 32.7919568353002, kHand);  // level flight: the safest guess
-    EXPECT_EQ(r.ToString(), "invalid");
+    EXPECT_EQ(r.to_string(), "invalid");
   }
   {
     CommandReport r;
-    model.Clamp(AircraftCommand{0.0, 30.0, 15.0}, &r);
+    model.clamp(AircraftCommand{0.0, 30.0, 15.0}, &r);
     EXPECT_TRUE(r.invalid);
   }
   CommandReport none;
-  model.Clamp(AircraftCommand{17.0, 30.0, 15.0}, &none);
+  model.clamp(AircraftCommand{17.0, 30.0, 15.0}, &none);
   EXPECT_FALSE(none.any());
   EXPECT_TRUE(model.within_limits(AircraftCommand{-kStraight, 0.0, 12.0}));
 }
 
 // propagate flies the clamped command, so an out-of-range command equals its clamp.
 TEST(AircraftModelTest, PropagateFliesTheClampedCommand) {
-  const AircraftModel model(AircraftParams::Mako());
+  const AircraftModel model(AircraftParams::mako());
   AircraftState x0;
   CommandReport r;
   const AircraftCommand bad{3.0, 400.0, 15.0};
   const AircraftState a = model.propagate(x0, bad, 4.0, Eigen::Vector3d::Zero(), &r);
-  const AircraftState b = model.propagate(x0, model.Clamp(bad), 4.0);
+  const AircraftState b = model.propagate(x0, model.clamp(bad), 4.0);
   EXPECT_TRUE(r.turn_radius_clamped && r.p_in_clamped);
   EXPECT_EQ(a.p_WB, b.p_WB);
   EXPECT_EQ(a.psi, b.psi);
@@ -363,7 +363,7 @@ TEST(AircraftModelTest, ClimbRateBeyondAirspeedIsHeldAtVertical) {
 
 // Pull timing of eqs. 1.29-1.32 from level flight: gamma_dot = u g (n_max - u) / V.
 TEST(AircraftModelTest, PullDurationFollowsEq132) {
-  const AircraftModel model(AircraftParams::Mako());
+  const AircraftModel model(AircraftParams::mako());
   const AircraftCommand up{kStraight, 100.0, 15.0};
   const FlightPerformance f = model.performance(up);
   ASSERT_GT(f.gamma_target, 0.0);
@@ -378,7 +378,7 @@ TEST(AircraftModelTest, PullDurationFollowsEq132) {
 }
 
 TEST(AircraftModelTest, AttitudeFollowsRep103) {
-  const AircraftModel model(AircraftParams::Mako());
+  const AircraftModel model(AircraftParams::mako());
   AircraftState x;
   x.psi = 1.0;
   x.gamma = 0.1;

@@ -18,7 +18,7 @@ namespace {
 
 using ::testing::HasSubstr;
 
-std::string ErrorOf(const std::function<void()>& f) {
+std::string error_of(const std::function<void()>& f) {
   try {
     f();
   } catch (const std::invalid_argument& e) {
@@ -28,7 +28,7 @@ std::string ErrorOf(const std::function<void()>& f) {
 }
 
 TEST(AircraftParamsTest, DefaultsAreTable11) {
-  const AircraftParams p = AircraftParams::Mako();
+  const AircraftParams p = AircraftParams::mako();
   EXPECT_EQ(p.wing_span, 1.288);
   EXPECT_EQ(p.wing_area, 0.27);
   EXPECT_EQ(p.aspect_ratio, 6.14);
@@ -42,7 +42,7 @@ TEST(AircraftParamsTest, DefaultsAreTable11) {
   EXPECT_EQ(p.mass, 0.9);
   EXPECT_EQ(p.gravity, 9.81);
   EXPECT_EQ(p.air_density, 1.225);
-  EXPECT_NO_THROW(p.Validate());
+  EXPECT_NO_THROW(p.validate());
   // Table 1.1 is self-consistent: AR = B^2 / S to 3 digits.
   EXPECT_NEAR(p.wing_span * p.wing_span / p.wing_area, p.aspect_ratio, 0.01);
 }
@@ -50,25 +50,25 @@ TEST(AircraftParamsTest, DefaultsAreTable11) {
 TEST(AircraftParamsTest, ValidateNamesFieldValueAndExpectation) {
   AircraftParams p;
   p.mass = -1.0;
-  EXPECT_THAT(ErrorOf([&] { p.Validate(); }), HasSubstr("AircraftParams.mass = -1: expected > 0"));
+  EXPECT_THAT(error_of([&] { p.validate(); }), HasSubstr("AircraftParams.mass = -1: expected > 0"));
   p = AircraftParams{};
   p.propulsion_efficiency = 1.5;
-  EXPECT_THAT(ErrorOf([&] { p.Validate(); }), HasSubstr("propulsion_efficiency = 1.5"));
+  EXPECT_THAT(error_of([&] { p.validate(); }), HasSubstr("propulsion_efficiency = 1.5"));
   p = AircraftParams{};
   p.air_density = std::nan("");
-  EXPECT_THAT(ErrorOf([&] { p.Validate(); }), HasSubstr("air_density = nan: expected a finite"));
+  EXPECT_THAT(error_of([&] { p.validate(); }), HasSubstr("air_density = nan: expected a finite"));
   // Below the stall speed (11.55 m/s for the Mako) n_max < 1: no turn, no pull-up.
   p = AircraftParams{};
   p.min_airspeed = 11.0;
-  EXPECT_THAT(ErrorOf([&] { p.Validate(); }), HasSubstr("stall speed"));
+  EXPECT_THAT(error_of([&] { p.validate(); }), HasSubstr("stall speed"));
   p = AircraftParams{};
   p.max_input_power = -2.0;
-  EXPECT_THAT(ErrorOf([&] { p.Validate(); }), HasSubstr("max_input_power = -2"));
+  EXPECT_THAT(error_of([&] { p.validate(); }), HasSubstr("max_input_power = -2"));
   EXPECT_THROW(AircraftModel{p}, std::invalid_argument);
 }
 
 // The `aircraft:` section of the mission file "m.yaml" holding `text`.
-AircraftParams FromYaml(const std::string& text) {
+AircraftParams from_yaml(const std::string& text) {
   return config::read_text(text, "m.yaml", [](config::Section& top) {
     config::Section aircraft = top.section("aircraft");
     return read_aircraft_params(aircraft);
@@ -78,34 +78,34 @@ AircraftParams FromYaml(const std::string& text) {
 TEST(AircraftParamsTest, YamlOverridesSomeKeysAndKeepsDefaults) {
   // Thinner air raises the stall speed to 12.79 m/s: V_min must follow.
   const AircraftParams p =
-      FromYaml("aircraft: {air_density: 1.0, max_input_power: 80, min_airspeed: 13}\n");
+      from_yaml("aircraft: {air_density: 1.0, max_input_power: 80, min_airspeed: 13}\n");
   EXPECT_EQ(p.air_density, 1.0);
   EXPECT_EQ(p.max_input_power, 80.0);
   EXPECT_EQ(p.min_airspeed, 13.0);
   EXPECT_EQ(p.mass, 0.9);
-  EXPECT_EQ(FromYaml("").mass, AircraftParams::Mako().mass);
+  EXPECT_EQ(from_yaml("").mass, AircraftParams::mako().mass);
   // Thinner air: larger C_L and smaller n_max at the same airspeed.
   EXPECT_GT(AircraftModel(p).lift_coefficient(15.0), AircraftModel({}).lift_coefficient(15.0));
 }
 
 TEST(AircraftParamsTest, YamlErrorsNameFileSectionAndKey) {
   // An unknown key, with the known ones.
-  EXPECT_THAT(ErrorOf([] { FromYaml("aircraft: {mas: 1}\n"); }),
+  EXPECT_THAT(error_of([] { from_yaml("aircraft: {mas: 1}\n"); }),
               HasSubstr("m.yaml: aircraft.mas: unknown key (known: air_density, aspect_ratio, "));
   // A wrong type.
-  EXPECT_THAT(ErrorOf([] { FromYaml("aircraft: {mass: heavy}\n"); }),
+  EXPECT_THAT(error_of([] { from_yaml("aircraft: {mass: heavy}\n"); }),
               HasSubstr("m.yaml: aircraft.mass: malformed value 'heavy', expected a number"));
-  EXPECT_THAT(ErrorOf([] { FromYaml("aircraft: [1, 2]\n"); }),
+  EXPECT_THAT(error_of([] { from_yaml("aircraft: [1, 2]\n"); }),
               HasSubstr("m.yaml: aircraft: expected a mapping, got '[1, 2]'"));
   // Out of the field's range, and out of the range other fields give it.
-  EXPECT_THAT(ErrorOf([] { FromYaml("aircraft: {mass: 0}\n"); }),
+  EXPECT_THAT(error_of([] { from_yaml("aircraft: {mass: 0}\n"); }),
               HasSubstr("m.yaml: aircraft.mass: 0, expected > 0"));
-  EXPECT_THAT(ErrorOf([] { FromYaml("aircraft: {oswald_efficiency: 1.2}\n"); }),
+  EXPECT_THAT(error_of([] { from_yaml("aircraft: {oswald_efficiency: 1.2}\n"); }),
               HasSubstr("m.yaml: aircraft.oswald_efficiency: 1.2, expected in (0, 1]"));
-  EXPECT_THAT(ErrorOf([] { FromYaml("aircraft: {air_density: 1.0}\n"); }),
+  EXPECT_THAT(error_of([] { from_yaml("aircraft: {air_density: 1.0}\n"); }),
               HasSubstr("m.yaml: aircraft: AircraftParams.min_airspeed = 12: expected > the "
                         "stall speed"));
-  EXPECT_THAT(ErrorOf([] { FromYaml("aircraft: {max_airspeed: 14}\n"); }),
+  EXPECT_THAT(error_of([] { from_yaml("aircraft: {max_airspeed: 14}\n"); }),
               HasSubstr("m.yaml: aircraft: AircraftParams.max_airspeed = 14: expected >= "
                         "cruise_airspeed = 15"));
 }
@@ -124,10 +124,10 @@ TEST(AircraftParamsTest, LoadsAnAircraftFile) {
     std::ofstream f(path);
     f << "mission: cloud\naircraft: {mass: 1.1, min_airspeed: 13}\n";
   }
-  EXPECT_THAT(ErrorOf([&] { load_aircraft_params(path); }),
+  EXPECT_THAT(error_of([&] { load_aircraft_params(path); }),
               HasSubstr(path + ": mission: unknown key (known: aircraft)"));
   std::remove(path.c_str());
-  EXPECT_THAT(ErrorOf([&] { load_aircraft_params(path); }), HasSubstr(path + ": cannot read"));
+  EXPECT_THAT(error_of([&] { load_aircraft_params(path); }), HasSubstr(path + ": cannot read"));
 }
 
 }  // namespace

@@ -22,7 +22,8 @@ using test::g_counting;
 // Every event of the step path is declared noexcept.
 static_assert(
     noexcept(std::declval<Firmware&>().on_sensors(std::declval<const aircraft_sensors_t&>())));
-static_assert(noexcept(std::declval<Firmware&>().OnPlan(std::declval<const control_plan_t&>(), 0)));
+static_assert(noexcept(std::declval<Firmware&>().on_plan(std::declval<const control_plan_t&>(),
+                                                         0)));
 static_assert(noexcept(
     std::declval<Firmware&>().fill_actuator_command(0, std::declval<actuator_command_t&>())));
 static_assert(noexcept(std::declval<Firmware&>().fill_wind_sample(0,
@@ -73,8 +74,8 @@ void run_steps(WindEstimatorConfig::Mode mode) {
     s.airspeed = k % 50 == 7 ? std::nan("") : 15.0;  // some rejected readings too
     fw.on_sensors(s);
     if (k % 100 == 0) {
-      fw.OnPlan(plans[static_cast<std::size_t>(k / 100)], t);
-      fw.OnPlan(refused, t);
+      fw.on_plan(plans[static_cast<std::size_t>(k / 100)], t);
+      fw.on_plan(refused, t);
     }
     fw.fill_actuator_command(t, cmd);
     if (k % 10 == 0) {

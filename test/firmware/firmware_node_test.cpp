@@ -38,7 +38,7 @@ struct Record {
   }
 };
 
-Record RunMission(dsaam::Executor executor) {
+Record run_mission(dsaam::Executor executor) {
   Record rec;
   FirmwareConfig config;
   Firmware firmware(config);
@@ -125,7 +125,7 @@ Record RunMission(dsaam::Executor executor) {
 }
 
 TEST(FirmwareNodeTest, FliesPlansAndPublishesSamplesAndStates) {
-  const Record rec = RunMission(dsaam::Executor::kSingle);
+  const Record rec = run_mission(dsaam::Executor::kSingle);
   ASSERT_EQ(rec.commands.size(), 400u);  // 0 to 39.9 s every 0.1 s
   ASSERT_EQ(rec.samples.size(), 39u);    // 1 to 39 s every second
   ASSERT_EQ(rec.states.size(), 39u);
@@ -167,8 +167,8 @@ TEST(FirmwareNodeTest, FliesPlansAndPublishesSamplesAndStates) {
 }
 
 TEST(FirmwareNodeTest, SameBitsWithEitherExecutor) {
-  const Record single = RunMission(dsaam::Executor::kSingle);
-  const Record threads = RunMission(dsaam::Executor::kThreads);
+  const Record single = run_mission(dsaam::Executor::kSingle);
+  const Record threads = run_mission(dsaam::Executor::kThreads);
   EXPECT_EQ(single.flight_digest, threads.flight_digest);
   EXPECT_EQ(single.ground_digest, threads.ground_digest);
   EXPECT_EQ(single.commands.size(), threads.commands.size());

@@ -50,14 +50,14 @@ control_plan_t plan_message(int uav_id, std::int64_t id, std::int64_t start, int
   return p;
 }
 
-FirmwareConfig Config() {
+FirmwareConfig config() {
   FirmwareConfig c;
   c.uav_id = 2;
   return c;
 }
 
 TEST(FirmwareTest, LoitersAndPublishesNoEstimateBeforeAnyInput) {
-  Firmware fw(Config());
+  Firmware fw(config());
   actuator_command_t cmd{};
   fw.fill_actuator_command(0, cmd);
   EXPECT_EQ(cmd.uav_id, 2);
@@ -77,7 +77,7 @@ TEST(FirmwareTest, LoitersAndPublishesNoEstimateBeforeAnyInput) {
 
 // With noise-free sensors the wind estimate is exact, so the predicted state is the truth.
 TEST(FirmwareTest, StateIsTheLatestReadingPropagatedByTheModel) {
-  Firmware fw(Config());
+  Firmware fw(config());
   const AircraftModel& model = fw.model();
   const Eigen::Vector3d wind(2.0, -1.0, 0.5);
   AircraftState truth;
@@ -119,7 +119,7 @@ TEST(FirmwareTest, StateIsTheLatestReadingPropagatedByTheModel) {
 }
 
 TEST(FirmwareTest, RejectedReadingsAreCountedAndIgnored) {
-  Firmware fw(Config());
+  Firmware fw(config());
   AircraftState x;
   const AircraftCommand cmd{50.0, 33.0, 15.0};
   fw.on_sensors(sensors_of(fw.model(), x, cmd, Eigen::Vector3d::Zero(), 0));
@@ -135,10 +135,10 @@ TEST(FirmwareTest, RejectedReadingsAreCountedAndIgnored) {
 }
 
 TEST(FirmwareTest, ExecutesPlansForItsUavOnly) {
-  Firmware fw(Config());
-  EXPECT_EQ(fw.OnPlan(plan_message(1, 1, 0, 20), 0), PlanStatus::kMalformed);
+  Firmware fw(config());
+  EXPECT_EQ(fw.on_plan(plan_message(1, 1, 0, 20), 0), PlanStatus::kMalformed);
   EXPECT_EQ(fw.counters().plans_wrong_uav, 1u);
-  EXPECT_EQ(fw.OnPlan(plan_message(2, 1, 0, 20), 0), PlanStatus::kAccepted);
+  EXPECT_EQ(fw.on_plan(plan_message(2, 1, 0, 20), 0), PlanStatus::kAccepted);
   actuator_command_t cmd{};
   fw.fill_actuator_command(3 * kSecond + 5, cmd);
   EXPECT_EQ(cmd.plan_id, 1);
@@ -151,9 +151,9 @@ TEST(FirmwareTest, ExecutesPlansForItsUavOnly) {
   // Arrays that disagree with num_slices, or too many slices: refused, plan 1 continues.
   control_plan_t broken = plan_message(2, 2, 4 * kSecond, 20);
   broken.p_in.pop_back();
-  EXPECT_EQ(fw.OnPlan(broken, 4 * kSecond), PlanStatus::kMalformed);
+  EXPECT_EQ(fw.on_plan(broken, 4 * kSecond), PlanStatus::kMalformed);
   const control_plan_t huge = plan_message(2, 3, 4 * kSecond, kMaxPlanSlices + 1);
-  EXPECT_EQ(fw.OnPlan(huge, 4 * kSecond), PlanStatus::kMalformed);
+  EXPECT_EQ(fw.on_plan(huge, 4 * kSecond), PlanStatus::kMalformed);
   EXPECT_THAT(fw.executor().last_report().message.data(), ::testing::HasSubstr("65 slices"));
   EXPECT_EQ(fw.counters().plans_refused, 2u);
   fw.fill_actuator_command(4 * kSecond, cmd);
@@ -161,13 +161,13 @@ TEST(FirmwareTest, ExecutesPlansForItsUavOnly) {
 }
 
 TEST(FirmwareTest, BadConfigurationThrows) {
-  FirmwareConfig c = Config();
+  FirmwareConfig c = config();
   c.executor.loiter_radius = 5.0;
   EXPECT_THROW(Firmware{c}, std::invalid_argument);
-  c = Config();
+  c = config();
   c.aircraft.mass = 0.0;
   EXPECT_THROW(Firmware{c}, std::invalid_argument);
-  c = Config();
+  c = config();
   c.wind.wind_random_walk = -1.0;
   EXPECT_THROW(Firmware{c}, std::invalid_argument);
 }

@@ -83,7 +83,7 @@ double max_abs_cross_track_after(const std::vector<Step>& steps, double t) {
 
 class PathFollowerTest : public ::testing::Test {
  protected:
-  AircraftModel model_{AircraftParams::Mako()};
+  AircraftModel model_{AircraftParams::mako()};
   PathFollower follower_{model_, PathFollowerConfig{}, 64};
 };
 
@@ -402,7 +402,7 @@ TEST_F(PathFollowerTest, RefusesBadPathsAndKeepsTheCurrentOne) {
 }
 
 TEST(PathFollowerConfigTest, RejectsNonPositiveValuesNamingThem) {
-  const AircraftModel model(AircraftParams::Mako());
+  const AircraftModel model(AircraftParams::mako());
   PathFollowerConfig c;
   c.l1_distance = 0.0;
   try {

@@ -54,7 +54,7 @@ std::vector<PathSegment> boustrophedon(int legs) {
 }
 
 TEST(PathFollowingNoAllocTest, SubmittingAndFollowingPathsAllocatesNothing) {
-  const AircraftModel model(AircraftParams::Mako());
+  const AircraftModel model(AircraftParams::mako());
   TrajectoryExecutor exec(model, ExecutorConfig{});  // start-up: reserves the segments
   const std::vector<PathSegment> first = boustrophedon(5);
   std::vector<PathSegment> second = boustrophedon(3);

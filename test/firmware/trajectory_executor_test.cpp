@@ -37,7 +37,7 @@ Plan make_plan(std::int64_t id, std::int64_t start, int slices = 20) {
 
 class ExecutorTest : public ::testing::Test {
  protected:
-  AircraftModel model_{AircraftParams::Mako()};
+  AircraftModel model_{AircraftParams::mako()};
   TrajectoryExecutor exec_{model_, ExecutorConfig{}};
 };
 
@@ -246,7 +246,7 @@ TEST_F(ExecutorTest, AcceptsPlansAtTheLimitsAndStraightSlices) {
 }
 
 TEST(ExecutorConfigTest, LoiterRadiusMustBeFlyable) {
-  const AircraftModel model(AircraftParams::Mako());
+  const AircraftModel model(AircraftParams::mako());
   ExecutorConfig c;
   c.loiter_radius = 10.0;
   EXPECT_THAT([&] { TrajectoryExecutor e(model, c); },
@@ -390,7 +390,7 @@ TEST_F(ExecutorTest, RefusedPathsChangeNothingAndSayWhy) {
 }
 
 TEST(ExecutorConfigTest, PathFollowingSettingsAreChecked) {
-  const AircraftModel model(AircraftParams::Mako());
+  const AircraftModel model(AircraftParams::mako());
   ExecutorConfig c;
   c.path_following.l1_distance = -1.0;
   EXPECT_THAT([&] { TrajectoryExecutor e(model, c); },

@@ -24,7 +24,7 @@ constexpr std::int64_t kSamplePeriodUs = 1000000;  // 1 s wind samples
 class SensorScript {
  public:
   SensorScript(std::uint64_t seed, bool noisy, const WindEstimatorConfig& noise = {})
-      : model_(AircraftParams::Mako()), noise_(noise), noisy_(noisy), rng_(seed) {
+      : model_(AircraftParams::mako()), noise_(noise), noisy_(noisy), rng_(seed) {
     command_ = AircraftCommand{60.0, model_.level_flight_power(15.0, 60.0), 15.0};
     state_.p_WB = Eigen::Vector3d(0, 0, 800);
   }
@@ -81,7 +81,7 @@ ErrorStats stats(const std::vector<Eigen::Vector3d>& errors) {
 // Runs `seconds` of 10 Hz readings through `est`; collects the 1 Hz sample errors after
 // `warmup` seconds. `wind(t)` gives the true wind.
 template <class WindFn>
-std::vector<Eigen::Vector3d> Fly(WindEstimator& est, SensorScript& script, double seconds,
+std::vector<Eigen::Vector3d> fly(WindEstimator& est, SensorScript& script, double seconds,
                                  double warmup, WindFn wind) {
   std::vector<Eigen::Vector3d> errors;
   const int steps = static_cast<int>(seconds * 10);
@@ -90,7 +90,7 @@ std::vector<Eigen::Vector3d> Fly(WindEstimator& est, SensorScript& script, doubl
     const Eigen::Vector3d w = wind(t);
     EXPECT_TRUE(est.update(script.next(w)).accepted());
     if (k % 10 == 9 && t >= warmup) {
-      const WindEstimate sample = est.Sample();
+      const WindEstimate sample = est.sample();
       EXPECT_TRUE(sample.valid);
       errors.push_back(sample.wind_W - w);
     }
@@ -103,7 +103,7 @@ const Eigen::Vector3d kWind(3.0, -2.0, 0.8);
 TEST(WindEstimatorTest, ConstantWindErrorStdIsThatOfTheThesis) {
   WindEstimator est(WindEstimatorConfig{});
   SensorScript script(/*seed=*/42, /*noisy=*/true);
-  const auto errors = Fly(est, script, 600.0, 10.0, [](double) { return kWind; });
+  const auto errors = fly(est, script, 600.0, 10.0, [](double) { return kWind; });
   const ErrorStats s = stats(errors);
   std::cout << "1 Hz sample error std [m/s]: " << s.std.transpose() << "\n";
   for (int i = 0; i < 3; ++i) {
@@ -128,7 +128,7 @@ TEST(WindEstimatorTest, ReportedVarianceIsConsistentForARandomWalkWind) {
   for (int k = 0; k < 6000; ++k) {
     ASSERT_TRUE(est.update(script.next(wind)).accepted());
     if (k >= 100 && k % 10 == 9) {
-      const WindEstimate e = est.Sample();
+      const WindEstimate e = est.sample();
       nees += ((e.wind_W - wind).cwiseAbs2().cwiseQuotient(e.wind_var)).sum();
       ++count;
     }
@@ -205,13 +205,13 @@ TEST(WindEstimatorTest, IdealModeIsTruthPlusThesisNoise) {
   config.seed = 11;
   WindEstimator est(config);
   SensorScript script(1, /*noisy=*/false);
-  const auto errors = Fly(est, script, 3000.0, 0.0, [](double) { return kWind; });
+  const auto errors = fly(est, script, 3000.0, 0.0, [](double) { return kWind; });
   const ErrorStats s = stats(errors);
   for (int i = 0; i < 3; ++i) {
     EXPECT_NEAR(s.std[i], 0.25, 0.02) << i;  // 3000 samples: std error of the std ~0.003
     EXPECT_LT(std::abs(s.mean[i]), 0.02) << i;
   }
-  EXPECT_EQ(est.Sample().wind_var, Eigen::Vector3d::Constant(0.0625));
+  EXPECT_EQ(est.sample().wind_var, Eigen::Vector3d::Constant(0.0625));
 
   // Seeded: the same seed draws the same samples, another seed others.
   auto first_samples = [&](std::uint64_t seed) {
@@ -220,7 +220,7 @@ TEST(WindEstimatorTest, IdealModeIsTruthPlusThesisNoise) {
     WindEstimator e(c);
     SensorScript sc(1, false);
     e.update(sc.next(kWind));
-    return e.Sample().wind_W;
+    return e.sample().wind_W;
   };
   EXPECT_EQ(first_samples(11), first_samples(11));
   EXPECT_NE(first_samples(11), first_samples(12));
@@ -228,10 +228,10 @@ TEST(WindEstimatorTest, IdealModeIsTruthPlusThesisNoise) {
 
 TEST(WindEstimatorTest, InvalidBeforeTheFirstReading) {
   WindEstimator est(WindEstimatorConfig{});
-  EXPECT_FALSE(est.Sample().valid);
+  EXPECT_FALSE(est.sample().valid);
   SensorScript script(1, true);
   est.update(script.next(kWind));
-  EXPECT_TRUE(est.Sample().valid);
+  EXPECT_TRUE(est.sample().valid);
 }
 
 struct BadInput {
@@ -291,7 +291,7 @@ TEST(WindEstimatorTest, RejectsBadReadingsWithoutCorruptingTheFilter) {
   // Bit for bit the filter that never saw the bad readings.
   EXPECT_EQ(spoiled.current().wind_W, clean.current().wind_W);
   EXPECT_EQ(spoiled.current().wind_var, clean.current().wind_var);
-  EXPECT_STREQ(ToString(WindInputStatus::kNotFinite), "not finite");
+  EXPECT_STREQ(to_string(WindInputStatus::kNotFinite), "not finite");
 }
 
 TEST(WindEstimatorTest, ConfigErrorsNameTheField) {

@@ -27,8 +27,8 @@ using skyobs::msgs::testing::record_fields;
 using skyobs::msgs::testing::TypeNames;
 namespace samples = skyobs::msgs::testing::samples;
 
-// EXPECT_TRUE(Contains(error, "...")) prints both strings when it fails.
-::testing::AssertionResult Contains(const std::string& text, const std::string& part) {
+// EXPECT_TRUE(contains(error, "...")) prints both strings when it fails.
+::testing::AssertionResult contains(const std::string& text, const std::string& part) {
   if (text.find(part) != std::string::npos) {
     return ::testing::AssertionSuccess();
   }
@@ -59,7 +59,7 @@ TYPED_TEST(MsgsDecodeSafetyTest, RejectsEveryTruncation) {
       const std::vector<std::uint8_t> prefix(bytes.begin(), bytes.begin() + len);
       const auto decoded = skyobs::msgs::decode<TypeParam>(prefix);
       ASSERT_FALSE(decoded.ok()) << "prefix of " << len << " of " << bytes.size() << " bytes";
-      ASSERT_TRUE(Contains(decoded.error(), type_prefix<TypeParam>()));
+      ASSERT_TRUE(contains(decoded.error(), type_prefix<TypeParam>()));
     }
   }
   EXPECT_FALSE(skyobs::msgs::decode<TypeParam>(nullptr, 0).ok());
@@ -72,7 +72,7 @@ TYPED_TEST(MsgsDecodeSafetyTest, RejectsTrailingBytes) {
     bytes.insert(bytes.end(), static_cast<std::size_t>(extra), std::uint8_t{0});
     const auto decoded = skyobs::msgs::decode<TypeParam>(bytes);
     ASSERT_FALSE(decoded.ok());
-    EXPECT_TRUE(Contains(decoded.error(), std::to_string(extra) + " trailing bytes"));
+    EXPECT_TRUE(contains(decoded.error(), std::to_string(extra) + " trailing bytes"));
   }
 }
 
@@ -84,7 +84,7 @@ TYPED_TEST(MsgsDecodeSafetyTest, RejectsWrongFingerprint) {
     wrong[static_cast<std::size_t>(bit / 8)] ^= static_cast<std::uint8_t>(1u << (bit % 8));
     const auto decoded = skyobs::msgs::decode<TypeParam>(wrong);
     ASSERT_FALSE(decoded.ok()) << "bit " << bit;
-    EXPECT_TRUE(Contains(decoded.error(), "fingerprint"));
+    EXPECT_TRUE(contains(decoded.error(), "fingerprint"));
   }
   // Every other type's bytes are rejected as well.
   skyobs::msgs::testing::for_each_type([&](auto other) {
@@ -125,7 +125,7 @@ TYPED_TEST(MsgsDecodeSafetyTest, RejectsNegativeAndOverlongCounts) {
         patch(patched, f.offset, value, f.field->size);
         const auto decoded = skyobs::msgs::decode<TypeParam>(patched);
         ASSERT_FALSE(decoded.ok()) << f.path << " = " << value;
-        EXPECT_TRUE(Contains(decoded.error(), std::string(f.field->name) + " = " +
+        EXPECT_TRUE(contains(decoded.error(), std::string(f.field->name) + " = " +
                                                   std::to_string(value) + " is not a count"));
       }
       std::vector<std::int64_t> others = huge;
@@ -139,7 +139,7 @@ TYPED_TEST(MsgsDecodeSafetyTest, RejectsNegativeAndOverlongCounts) {
           EXPECT_EQ(skyobs::msgs::encode(decoded.value()), patched) << f.path << " = " << value;
         } else {
           huge_rejected += value >= (1 << 20) ? 1 : 0;
-          EXPECT_TRUE(Contains(decoded.error(), type_prefix<TypeParam>()));
+          EXPECT_TRUE(contains(decoded.error(), type_prefix<TypeParam>()));
         }
       }
     }
@@ -174,7 +174,7 @@ TYPED_TEST(MsgsDecodeSafetyTest, SurvivesRandomCorruption) {
       ++accepted;
       ASSERT_EQ(skyobs::msgs::encode(decoded.value()), bytes) << "trial " << trial;
     } else {
-      ASSERT_TRUE(Contains(decoded.error(), type_prefix<TypeParam>()));
+      ASSERT_TRUE(contains(decoded.error(), type_prefix<TypeParam>()));
     }
   }
   this->RecordProperty("accepted", accepted);
@@ -205,7 +205,7 @@ TEST(MsgsRawLcmDecodeTest, ZeroStringLengthThrowsInsteadOfFailing) {
   EXPECT_THROW(raw.decode(bytes.data(), 0, static_cast<int>(bytes.size())), std::length_error);
   const auto decoded = skyobs::msgs::decode<skyobs::mission_status_t>(bytes);
   ASSERT_FALSE(decoded.ok());
-  EXPECT_TRUE(Contains(decoded.error(), "field message: string has length 0"));
+  EXPECT_TRUE(contains(decoded.error(), "field message: string has length 0"));
 }
 
 TEST(MsgsDecodeErrorTest, NamesTheArrayThatIsCut) {
@@ -225,7 +225,7 @@ TEST(MsgsDecodeErrorTest, RejectsBooleanOtherThanZeroOrOne) {
   bytes[8 + 8 + 4] = 7;  // gps_fix
   const auto decoded = skyobs::msgs::decode<skyobs::aircraft_sensors_t>(bytes);
   ASSERT_FALSE(decoded.ok());
-  EXPECT_TRUE(Contains(decoded.error(), "field gps_fix: boolean is 7, not 0 or 1"));
+  EXPECT_TRUE(contains(decoded.error(), "field gps_fix: boolean is 7, not 0 or 1"));
 }
 
 TEST(MsgsDecodeErrorTest, RejectsBadStrings) {
@@ -248,7 +248,7 @@ TEST(MsgsDecodeErrorTest, RejectsBadStrings) {
     bytes[c.at] = c.byte;
     const auto decoded = skyobs::msgs::decode<skyobs::mission_status_t>(bytes);
     ASSERT_FALSE(decoded.ok()) << c.expected;
-    EXPECT_TRUE(Contains(decoded.error(), std::string("field message: string ") + c.expected));
+    EXPECT_TRUE(contains(decoded.error(), std::string("field message: string ") + c.expected));
   }
 }
 

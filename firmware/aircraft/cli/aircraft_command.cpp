@@ -69,7 +69,7 @@ int main(int argc, char** argv) {
 
   try {
     const AircraftParams params =
-        config.empty() ? AircraftParams::Mako() : skyobs::firmware::load_aircraft_params(config);
+        config.empty() ? AircraftParams::mako() : skyobs::firmware::load_aircraft_params(config);
     const AircraftModel model(params);
     AircraftCommand command;
     command.turn_radius = parse_radius(radius_text);
@@ -78,10 +78,10 @@ int main(int argc, char** argv) {
     const Eigen::Vector3d wind = parse_wind(wind_text);
 
     CommandReport report;
-    const AircraftCommand applied = model.Clamp(command, &report);
+    const AircraftCommand applied = model.clamp(command, &report);
     model.performance(applied, &report);  // adds climb_clamped
     if (report.any()) {
-      std::cerr << "skyobs aircraft: command outside the limits (" << report.ToString()
+      std::cerr << "skyobs aircraft: command outside the limits (" << report.to_string()
                 << "); flying R = " << applied.turn_radius << " m, P_in = " << applied.p_in
                 << " W, V = " << applied.airspeed << " m/s\n";
     }

@@ -30,7 +30,7 @@ Pull pull_towards(double gamma0, double gamma_target, double airspeed, double ma
   if (delta == 0.0) return pull;
   pull.u = delta > 0.0 ? 1.0 : -1.0;
   // R_pull = V^2 / (g (n_max - u)) and gamma_dot = u V / R_pull = u g (n_max - u) / V.
-  // n_max > 1 (AircraftParams::Validate), so the pull-up rate is positive.
+  // n_max > 1 (AircraftParams::validate), so the pull-up rate is positive.
   pull.gamma_rate = pull.u * gravity * (max_load_factor - pull.u) / airspeed;
   pull.duration = delta / pull.gamma_rate;
   return pull;
@@ -44,7 +44,7 @@ double wrap_heading(double angle) noexcept {
   return a;
 }
 
-std::string CommandReport::ToString() const {
+std::string CommandReport::to_string() const {
   std::string s;
   auto add = [&s](bool flag, const char* name) {
     if (!flag) return;
@@ -61,7 +61,7 @@ std::string CommandReport::ToString() const {
 }
 
 AircraftModel::AircraftModel(const AircraftParams& params) : params_(params) {
-  params_.Validate();
+  params_.validate();
   weight_ = params_.mass * params_.gravity;
   induced_factor_ = 1.0 / (kPi * params_.aspect_ratio * params_.oswald_efficiency);
 }
@@ -88,7 +88,7 @@ double AircraftModel::level_flight_power(double airspeed, double turn_radius) co
   return performance(level).aero_power / params_.propulsion_efficiency;
 }
 
-AircraftCommand AircraftModel::Clamp(const AircraftCommand& command,
+AircraftCommand AircraftModel::clamp(const AircraftCommand& command,
                                      CommandReport* report) const noexcept {
   CommandReport r;
   AircraftCommand c = command;
@@ -128,13 +128,13 @@ AircraftCommand AircraftModel::Clamp(const AircraftCommand& command,
 
 bool AircraftModel::within_limits(const AircraftCommand& command) const noexcept {
   CommandReport r;
-  Clamp(command, &r);
+  clamp(command, &r);
   return !r.any();
 }
 
 FlightPerformance AircraftModel::performance(const AircraftCommand& command,
                                              CommandReport* report) const noexcept {
-  const AircraftCommand c = Clamp(command, report);
+  const AircraftCommand c = clamp(command, report);
   const double v = c.airspeed;
   const double g = params_.gravity;
   FlightPerformance f;
@@ -162,7 +162,7 @@ FlightPerformance AircraftModel::performance(const AircraftCommand& command,
 }
 
 double AircraftModel::pull_duration(double gamma0, const AircraftCommand& command) const noexcept {
-  const AircraftCommand c = Clamp(command);
+  const AircraftCommand c = clamp(command);
   const FlightPerformance f = performance(c);
   return pull_towards(gamma0, f.gamma_target, c.airspeed, f.max_load_factor, params_.gravity)
       .duration;
@@ -175,7 +175,7 @@ AircraftState AircraftModel::propagate(const AircraftState& state, const Aircraf
     if (report) report->duration_invalid = true;
     return state;
   }
-  const AircraftCommand c = Clamp(command, report);
+  const AircraftCommand c = clamp(command, report);
   const FlightPerformance f = performance(c, report);
   const double v = c.airspeed;
   const Pull pull =
@@ -230,7 +230,7 @@ Eigen::Vector3d AircraftModel::air_velocity(const AircraftState& state, double a
 Attitude AircraftModel::attitude_of(const AircraftState& state,
                                     const AircraftCommand& command) const noexcept {
   const FlightPerformance f = performance(command);
-  const AircraftCommand c = Clamp(command);
+  const AircraftCommand c = clamp(command);
   Attitude a;
   // A left turn (R > 0) lowers the left wing: roll < 0 in REP-103 (roll > 0 right wing down).
   a.roll = c.turn_radius > 0.0 ? -f.bank_angle : f.bank_angle;

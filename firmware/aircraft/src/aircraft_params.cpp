@@ -12,22 +12,22 @@
 namespace skyobs::firmware {
 namespace {
 
-std::string Num(double v) {
+std::string num(double v) {
   std::ostringstream os;
   os.precision(17);
   os << v;
   return os.str();
 }
 
-void Require(bool ok, const char* field, double value, const std::string& expected) {
+void require(bool ok, const char* field, double value, const std::string& expected) {
   if (!ok) {
-    throw std::invalid_argument("AircraftParams." + std::string(field) + " = " + Num(value) +
+    throw std::invalid_argument("AircraftParams." + std::string(field) + " = " + num(value) +
                                 ": expected " + expected);
   }
 }
 
 // Every field with its YAML key and the range it must lie in on its own, so that reading,
-// validation and errors share one list. The ranges between fields are Validate()'s.
+// validation and errors share one list. The ranges between fields are validate()'s.
 struct Field {
   const char* name;
   double AircraftParams::*member;
@@ -61,33 +61,33 @@ std::vector<Field> fields() {
 
 }  // namespace
 
-void AircraftParams::Validate() const {
+void AircraftParams::validate() const {
   const std::vector<Field> all = fields();
   for (const Field& f : all) {
-    Require(std::isfinite(this->*f.member), f.name, this->*f.member, "a finite number");
+    require(std::isfinite(this->*f.member), f.name, this->*f.member, "a finite number");
   }
   for (const Field& f : all) {
-    Require(f.limits.contains(this->*f.member), f.name, this->*f.member, f.limits.text());
+    require(f.limits.contains(this->*f.member), f.name, this->*f.member, f.limits.text());
   }
-  Require(cruise_airspeed >= min_airspeed, "cruise_airspeed", cruise_airspeed,
-          ">= min_airspeed = " + Num(min_airspeed));
-  Require(max_airspeed >= cruise_airspeed, "max_airspeed", max_airspeed,
-          ">= cruise_airspeed = " + Num(cruise_airspeed));
-  Require(max_input_power >= min_input_power, "max_input_power", max_input_power,
-          ">= min_input_power = " + Num(min_input_power));
+  require(cruise_airspeed >= min_airspeed, "cruise_airspeed", cruise_airspeed,
+          ">= min_airspeed = " + num(min_airspeed));
+  require(max_airspeed >= cruise_airspeed, "max_airspeed", max_airspeed,
+          ">= cruise_airspeed = " + num(cruise_airspeed));
+  require(max_input_power >= min_input_power, "max_input_power", max_input_power,
+          ">= min_input_power = " + num(min_input_power));
   // n_max(V) = C_Lmax / C_L(V) grows with V; the pull-up of eq. 1.30 and the minimum turn
   // radius need n_max > 1, i.e. V above the stall speed, from V_min on.
   const double stall =
       std::sqrt(2.0 * mass * gravity / (air_density * wing_area * max_lift_coefficient));
-  Require(min_airspeed > stall, "min_airspeed", min_airspeed,
-          "> the stall speed sqrt(2 m g / (rho S C_Lmax)) = " + Num(stall) + " m/s");
+  require(min_airspeed > stall, "min_airspeed", min_airspeed,
+          "> the stall speed sqrt(2 m g / (rho S C_Lmax)) = " + num(stall) + " m/s");
 }
 
 AircraftParams read_aircraft_params(config::Section& aircraft) {
   AircraftParams p;
   for (const Field& f : fields()) aircraft.read(f.name, p.*f.member, f.limits);
   aircraft.finish();  // a typo first: it may be why the values disagree
-  aircraft.validate([&] { p.Validate(); });
+  aircraft.validate([&] { p.validate(); });
   return p;
 }
 

@@ -86,7 +86,7 @@ double PathSegment::heading_at(double s) const noexcept {
   return is_straight() ? wrap_heading(psi) : wrap_heading(psi + s / turn_radius);
 }
 
-const char* ToString(PathStatus status) noexcept {
+const char* to_string(PathStatus status) noexcept {
   switch (status) {
     case PathStatus::kAccepted:
       return "accepted";
@@ -106,7 +106,7 @@ const char* ToString(PathStatus status) noexcept {
   return "unknown";
 }
 
-void PathFollowerConfig::Validate() const {
+void PathFollowerConfig::validate() const {
   auto positive = [](double value, const char* name) {
     if (!std::isfinite(value) || !(value > 0.0)) {
       std::ostringstream os;
@@ -123,7 +123,7 @@ void PathFollowerConfig::Validate() const {
 PathFollower::PathFollower(const AircraftModel& model, const PathFollowerConfig& config,
                            int max_segments)
     : model_(model), config_(config), capacity_(max_segments) {
-  config_.Validate();
+  config_.validate();
   if (max_segments < 1) {
     throw std::invalid_argument("PathFollower: max_segments = " + std::to_string(max_segments) +
                                 ": expected >= 1");
@@ -133,7 +133,7 @@ PathFollower::PathFollower(const AircraftModel& model, const PathFollowerConfig&
   airspeed_ = model_.params().cruise_airspeed;
 }
 
-PathStatus PathFollower::Check(const PathSegment* segments, int n, double v) noexcept {
+PathStatus PathFollower::check(const PathSegment* segments, int n, double v) noexcept {
   char* msg = message_.data();
   const std::size_t size = message_.size();
   if (n < 1 || segments == nullptr) {
@@ -201,7 +201,7 @@ PathStatus PathFollower::Check(const PathSegment* segments, int n, double v) noe
 
 PathStatus PathFollower::set_path(const PathSegment* segments, int num_segments,
                                   double airspeed) noexcept {
-  const PathStatus status = Check(segments, num_segments, airspeed);
+  const PathStatus status = check(segments, num_segments, airspeed);
   if (status != PathStatus::kAccepted) return status;
   segments_.clear();
   start_distance_.clear();
@@ -289,7 +289,7 @@ PathGuidance PathFollower::update(const NavigationState& nav) noexcept {
     g.command.airspeed = v_air;
     g.command.turn_radius = kStraight;
     g.command.p_in = model_.level_flight_power(v_air, kStraight);
-    g.command = model_.Clamp(g.command);
+    g.command = model_.clamp(g.command);
     g.complete = true;
     last_ = g;
     return g;
@@ -301,7 +301,7 @@ PathGuidance PathFollower::update(const NavigationState& nav) noexcept {
       last_.command.airspeed = v_air;
       last_.command.turn_radius = kStraight;
       last_.command.p_in = model_.level_flight_power(v_air, kStraight);
-      last_.command = model_.Clamp(last_.command);
+      last_.command = model_.clamp(last_.command);
       last_.segment_index = index_;
     }
     return last_;
@@ -352,13 +352,13 @@ PathGuidance PathFollower::update(const NavigationState& nav) noexcept {
   AircraftCommand c;
   c.airspeed = v_air;
   c.turn_radius = std::abs(a) < kStraightAcceleration ? kStraight : v_air * v_air * cos_crab / a;
-  c = model_.Clamp(c);  // |R| >= R_min(V)
+  c = model_.clamp(c);  // |R| >= R_min(V)
 
   // 5. Altitude hold through the power balance, eq. 1.23: V_climb = (eta_p P_in - P_aero) / W.
   const double climb = -g.altitude_error / config_.altitude_time_constant;
   c.p_in = model_.level_flight_power(c.airspeed, c.turn_radius) +
            model_.weight() * climb / model_.params().propulsion_efficiency;
-  g.command = model_.Clamp(c);
+  g.command = model_.clamp(c);
   last_ = g;
   return g;
 }

@@ -16,13 +16,13 @@ namespace {
 constexpr double kLimitSlack = 1e-9;
 
 const ExecutorConfig& validated(const ExecutorConfig& config, const AircraftModel& model) {
-  config.Validate(model);
+  config.validate(model);
   return config;
 }
 
 }  // namespace
 
-const char* ToString(PlanStatus status) noexcept {
+const char* to_string(PlanStatus status) noexcept {
   switch (status) {
     case PlanStatus::kAccepted:
       return "accepted";
@@ -42,7 +42,7 @@ const char* ToString(PlanStatus status) noexcept {
   return "unknown";
 }
 
-void ExecutorConfig::Validate(const AircraftModel& model) const {
+void ExecutorConfig::validate(const AircraftModel& model) const {
   const double v = model.params().cruise_airspeed;
   const double r_min = model.min_turn_radius(v);
   if (!std::isfinite(loiter_radius) || std::abs(loiter_radius) < r_min) {
@@ -56,7 +56,7 @@ void ExecutorConfig::Validate(const AircraftModel& model) const {
     throw std::invalid_argument(
         "ExecutorConfig.max_plan_age_us = " + std::to_string(max_plan_age_us) + ": expected >= 0");
   }
-  path_following.Validate();
+  path_following.validate();
   if (max_path_segments < 1) {
     throw std::invalid_argument("ExecutorConfig.max_path_segments = " +
                                 std::to_string(max_path_segments) + ": expected >= 1");
@@ -74,7 +74,7 @@ int TrajectoryExecutor::pending_before(std::int64_t start_utime) const noexcept 
   return n;
 }
 
-PlanStatus TrajectoryExecutor::Check(const Plan& plan, std::int64_t now) noexcept {
+PlanStatus TrajectoryExecutor::check(const Plan& plan, std::int64_t now) noexcept {
   char* msg = report_.message.data();
   const std::size_t size = report_.message.size();
   const long long id = static_cast<long long>(plan.plan_id);
@@ -175,7 +175,7 @@ PlanStatus TrajectoryExecutor::Check(const Plan& plan, std::int64_t now) noexcep
 
 PlanStatus TrajectoryExecutor::submit(const Plan& plan, std::int64_t now) noexcept {
   report_.plan_id = plan.plan_id;
-  const PlanStatus status = Check(plan, now);
+  const PlanStatus status = check(plan, now);
   if (status != PlanStatus::kAccepted) return status;
 
   // Hand-over: the new plan rules from its start on. Pending plans that start later are
@@ -195,10 +195,10 @@ PlanStatus TrajectoryExecutor::submit(const Plan& plan, std::int64_t now) noexce
   return PlanStatus::kAccepted;
 }
 
-ExecutorCommand TrajectoryExecutor::Fly(const AircraftCommand& command, std::int64_t plan_id,
+ExecutorCommand TrajectoryExecutor::fly(const AircraftCommand& command, std::int64_t plan_id,
                                         int slice) const noexcept {
   ExecutorCommand out;
-  out.command = model_.Clamp(command);  // a no-op for accepted plans, up to kLimitSlack
+  out.command = model_.clamp(command);  // a no-op for accepted plans, up to kLimitSlack
   out.gamma_target = model_.performance(out.command).gamma_target;
   out.plan_id = plan_id;
   out.slice_index = slice;
@@ -210,7 +210,7 @@ ExecutorCommand TrajectoryExecutor::loiter() const noexcept {
   c.airspeed = model_.params().cruise_airspeed;
   c.turn_radius = config_.loiter_radius;
   c.p_in = model_.level_flight_power(c.airspeed, c.turn_radius);
-  return Fly(c, -1, -1);
+  return fly(c, -1, -1);
 }
 
 void TrajectoryExecutor::promote_plans(std::int64_t now) noexcept {
@@ -246,7 +246,7 @@ ExecutorCommand TrajectoryExecutor::command_at(std::int64_t now,
     path_active_ = false;  // the path is flown: the safe default takes over
     return plan_command(now);
   }
-  path_command_ = Fly(g.command, path_id_, -1);
+  path_command_ = fly(g.command, path_id_, -1);
   path_command_.segment_index = g.segment_index;
   path_command_.cross_track = g.cross_track;
   return path_command_;
@@ -294,7 +294,7 @@ PathStatus TrajectoryExecutor::submit_path(const PathPlan& path, std::int64_t no
   level.airspeed = path.airspeed;
   level.turn_radius = kStraight;
   level.p_in = model_.level_flight_power(level.airspeed, kStraight);
-  path_command_ = Fly(level, path_id_, -1);
+  path_command_ = fly(level, path_id_, -1);
   path_command_.segment_index = 0;
   path_report_.status = PathStatus::kAccepted;
   std::snprintf(msg, size, "path %lld accepted: %d segments, %.1f m at %g m/s", id,
@@ -311,7 +311,7 @@ ExecutorCommand TrajectoryExecutor::plan_command(std::int64_t now) const noexcep
   c.airspeed = current_.airspeed;
   c.turn_radius = current_.turn_radius[static_cast<std::size_t>(k)];
   c.p_in = current_.p_in[static_cast<std::size_t>(k)];
-  return Fly(c, current_.plan_id, k);
+  return fly(c, current_.plan_id, k);
 }
 
 }  // namespace skyobs::firmware

@@ -47,7 +47,7 @@ void Firmware::on_sensors(const aircraft_sensors_t& sensors) noexcept {
   has_reading_ = true;
 }
 
-PlanStatus Firmware::OnPlan(const control_plan_t& msg, std::int64_t now_utime) noexcept {
+PlanStatus Firmware::on_plan(const control_plan_t& msg, std::int64_t now_utime) noexcept {
   if (msg.uav_id != uav_id_) {
     ++counters_.plans_wrong_uav;
     return PlanStatus::kMalformed;
@@ -98,7 +98,7 @@ void Firmware::fill_actuator_command(std::int64_t utime, actuator_command_t& out
 
 void Firmware::fill_wind_sample(std::int64_t utime, wind_sample_t& out) noexcept {
   out.uav_id = uav_id_;
-  const WindEstimate e = estimator_.Sample();
+  const WindEstimate e = estimator_.sample();
   if (!e.valid) {
     out.utime = utime;
     for (int i = 0; i < 3; ++i) {

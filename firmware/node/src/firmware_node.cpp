@@ -23,7 +23,7 @@ void wire_firmware(dsaam::Node& node, Firmware& firmware, const FirmwareFlows& f
   if (!flows.plan.empty()) {
     node.subscribe<control_plan_t>(
         flows.plan, [&firmware](const control_plan_t& msg, dsaam::Time t, dsaam::Time) {
-          firmware.OnPlan(msg, t);
+          firmware.on_plan(msg, t);
         });
   }
   node.publish<actuator_command_t>(

@@ -14,7 +14,7 @@ namespace {
 
 using skyobs::math::kPi;
 
-void Require(bool ok, const char* field, double value, const char* expected) {
+void require(bool ok, const char* field, double value, const char* expected) {
   if (ok) return;
   std::ostringstream os;
   os.precision(17);
@@ -37,7 +37,7 @@ Eigen::Vector3d body_x(double pitch, double yaw) {
 
 }  // namespace
 
-const char* ToString(WindInputStatus status) noexcept {
+const char* to_string(WindInputStatus status) noexcept {
   switch (status) {
     case WindInputStatus::kAccepted:
       return "accepted";
@@ -53,37 +53,37 @@ const char* ToString(WindInputStatus status) noexcept {
   return "unknown";
 }
 
-void WindEstimatorConfig::Validate() const {
-  Require(std::isfinite(gps_velocity_std) && gps_velocity_std >= 0, "gps_velocity_std",
+void WindEstimatorConfig::validate() const {
+  require(std::isfinite(gps_velocity_std) && gps_velocity_std >= 0, "gps_velocity_std",
           gps_velocity_std, "a finite number >= 0");
-  Require(std::isfinite(airspeed_std) && airspeed_std >= 0, "airspeed_std", airspeed_std,
+  require(std::isfinite(airspeed_std) && airspeed_std >= 0, "airspeed_std", airspeed_std,
           "a finite number >= 0");
-  Require(std::isfinite(attitude_std) && attitude_std >= 0, "attitude_std", attitude_std,
+  require(std::isfinite(attitude_std) && attitude_std >= 0, "attitude_std", attitude_std,
           "a finite number >= 0");
-  Require(std::isfinite(wind_random_walk) && wind_random_walk > 0, "wind_random_walk",
+  require(std::isfinite(wind_random_walk) && wind_random_walk > 0, "wind_random_walk",
           wind_random_walk, "a finite number > 0 (the filter would stop listening)");
-  Require(std::isfinite(ideal_noise_std) && ideal_noise_std >= 0, "ideal_noise_std",
+  require(std::isfinite(ideal_noise_std) && ideal_noise_std >= 0, "ideal_noise_std",
           ideal_noise_std, "a finite number >= 0");
-  Require(
+  require(
       mode == Mode::kIdeal || gps_velocity_std > 0 || airspeed_std > 0 || attitude_std > 0,
       "gps_velocity_std", gps_velocity_std,
       "some sensor noise > 0 in Kalman mode (a noise-free triangle needs no filter: use kIdeal)");
-  Require(std::isfinite(max_ground_speed) && max_ground_speed > 0, "max_ground_speed",
+  require(std::isfinite(max_ground_speed) && max_ground_speed > 0, "max_ground_speed",
           max_ground_speed, "a finite number > 0");
-  Require(std::isfinite(min_airspeed) && min_airspeed >= 0, "min_airspeed", min_airspeed,
+  require(std::isfinite(min_airspeed) && min_airspeed >= 0, "min_airspeed", min_airspeed,
           "a finite number >= 0");
-  Require(std::isfinite(max_airspeed) && max_airspeed > min_airspeed, "max_airspeed", max_airspeed,
+  require(std::isfinite(max_airspeed) && max_airspeed > min_airspeed, "max_airspeed", max_airspeed,
           "finite and > min_airspeed");
-  Require(max_abs_roll > 0 && max_abs_roll <= kPi, "max_abs_roll", max_abs_roll, "in (0, pi]");
-  Require(max_abs_pitch > 0 && max_abs_pitch < kPi / 2, "max_abs_pitch", max_abs_pitch,
+  require(max_abs_roll > 0 && max_abs_roll <= kPi, "max_abs_roll", max_abs_roll, "in (0, pi]");
+  require(max_abs_pitch > 0 && max_abs_pitch < kPi / 2, "max_abs_pitch", max_abs_pitch,
           "in (0, pi/2)");
-  Require(std::isfinite(max_position) && max_position > 0, "max_position", max_position,
+  require(std::isfinite(max_position) && max_position > 0, "max_position", max_position,
           "a finite number > 0");
 }
 
 WindEstimator::WindEstimator(const WindEstimatorConfig& config)
     : config_(config), rng_(config.seed) {
-  config_.Validate();
+  config_.validate();
 }
 
 Eigen::Vector3d WindEstimator::wind_triangle(const AirDataSample& s) noexcept {
@@ -105,7 +105,7 @@ Eigen::Matrix3d WindEstimator::triangle_covariance(const AirDataSample& s) const
          st2 * (j_yaw * j_yaw.transpose() + j_pitch * j_pitch.transpose());
 }
 
-WindInputResult WindEstimator::Check(const AirDataSample& s) const noexcept {
+WindInputResult WindEstimator::check(const AirDataSample& s) const noexcept {
   if (!s.gps_fix) return reject(WindInputStatus::kNoGpsFix, "gps_fix");
   if (!s.p_WB.allFinite()) return reject(WindInputStatus::kNotFinite, "p_WB");
   if (!s.v_WB_W.allFinite()) return reject(WindInputStatus::kNotFinite, "v_WB_W");
@@ -128,11 +128,11 @@ WindInputResult WindEstimator::Check(const AirDataSample& s) const noexcept {
 }
 
 WindInputResult WindEstimator::update(const AirDataSample& s) noexcept {
-  const WindInputResult check = Check(s);
-  if (!check.accepted()) {
+  const WindInputResult verdict = check(s);
+  if (!verdict.accepted()) {
     ++rejected_;
-    last_rejection_ = check;
-    return check;
+    last_rejection_ = verdict;
+    return verdict;
   }
   ++accepted_;
   const Eigen::Vector3d z = wind_triangle(s);
@@ -155,7 +155,7 @@ WindInputResult WindEstimator::update(const AirDataSample& s) noexcept {
   current_.utime = s.utime;
   current_.p_WB = s.p_WB;
   current_.wind_var = covariance_.diagonal();
-  return check;
+  return verdict;
 }
 
 double WindEstimator::gaussian() noexcept {
@@ -173,7 +173,7 @@ double WindEstimator::gaussian() noexcept {
   return radius * std::cos(2.0 * kPi * u2);
 }
 
-WindEstimate WindEstimator::Sample() noexcept {
+WindEstimate WindEstimator::sample() noexcept {
   WindEstimate out = current_;
   if (!out.valid || config_.mode == WindEstimatorConfig::Mode::kKalman) return out;
   const double s = config_.ideal_noise_std;

@@ -19,7 +19,7 @@ constexpr std::int64_t kHistoryUs = 60'000'000;  // [us] states kept for the rol
   throw std::invalid_argument(s.str());
 }
 
-std::int64_t Micros(double seconds) {
+std::int64_t micros(double seconds) {
   return static_cast<std::int64_t>(std::llround(seconds * 1e6));
 }
 
@@ -117,9 +117,9 @@ ros::Time stamp_of(std::int64_t utime) {
                    static_cast<std::uint32_t>((utime % 1'000'000) * 1000));
 }
 
-void CloudViewConfig::Validate() const {
+void CloudViewConfig::validate() const {
   if (num_uavs < 1 || num_uavs > 64) invalid("num_uavs", num_uavs, "in [1, 64]");
-  map.Validate();
+  map.validate();
   if (world_frame.empty())
     throw std::invalid_argument("bridge_ros::CloudViewConfig: world_frame is empty");
   if (!(path_period_s > 0)) invalid("path_period_s", path_period_s, "> 0");
@@ -134,8 +134,8 @@ void CloudViewConfig::Validate() const {
 
 CloudView::CloudView(const CloudViewConfig& config)
     : config_(config),
-      map_((config.Validate(), config.map)),
-      model_(firmware::AircraftParams::Mako()),
+      map_((config.validate(), config.map)),
+      model_(firmware::AircraftParams::mako()),
       uavs_(static_cast<std::size_t>(config.num_uavs)) {
   for (int i = 0; i < config_.num_uavs; ++i) {
     uavs_[i].executed.header.frame_id = config_.world_frame;
@@ -147,7 +147,7 @@ std::string CloudView::uav_frame(int uav) const {
   return config_.uav_frame_prefix + std::to_string(uav);
 }
 
-CloudView::Uav& CloudView::At(int uav_id, const char* where) {
+CloudView::Uav& CloudView::at(int uav_id, const char* where) {
   if (uav_id < 0 || uav_id >= config_.num_uavs) {
     throw std::invalid_argument(std::string("bridge_ros::CloudView::") + where + ": uav_id " +
                                 std::to_string(uav_id) + ", expected in [0, " +
@@ -161,7 +161,7 @@ void CloudView::advance(std::int64_t utime, ViewUpdate& update) {
     utime_ = utime;
     update.clock = stamp_of(utime);
   }
-  if (!last_marker_utime_ || utime_ - *last_marker_utime_ >= Micros(config_.marker_period_s)) {
+  if (!last_marker_utime_ || utime_ - *last_marker_utime_ >= micros(config_.marker_period_s)) {
     last_marker_utime_ = utime_;
     update.markers = true;
   }
@@ -185,7 +185,7 @@ geometry_msgs::Pose CloudView::pose_of(const firmware::AircraftState& x,
 
 ViewUpdate CloudView::on_state(const aircraft_state_t& state, bool truth) {
   ViewUpdate update;
-  Uav& uav = At(state.uav_id, "OnState");
+  Uav& uav = at(state.uav_id, "OnState");
   if (truth) uav.has_truth = true;
   if (!truth && uav.has_truth) {  // the truth is shown; the estimate only moves the clock
     advance(state.utime, update);
@@ -208,7 +208,7 @@ ViewUpdate CloudView::on_state(const aircraft_state_t& state, bool truth) {
   tf.transform.rotation = pose.orientation;
   update.transforms.push_back(tf);
 
-  if (!uav.has_path_pose || state.utime - uav.last_path_utime >= Micros(config_.path_period_s)) {
+  if (!uav.has_path_pose || state.utime - uav.last_path_utime >= micros(config_.path_period_s)) {
     geometry_msgs::PoseStamped p;
     p.header.stamp = tf.header.stamp;
     p.header.frame_id = config_.world_frame;
@@ -237,7 +237,7 @@ void CloudView::resample(int uav, double altitude, ViewUpdate& update) {
 
 ViewUpdate CloudView::on_wind_sample(const wind_sample_t& sample) {
   ViewUpdate update;
-  At(sample.uav_id, "OnWindSample");
+  at(sample.uav_id, "OnWindSample");
   samples_.push_back(sample);
   ++wind_sample_count_;
   while (static_cast<int>(samples_.size()) > config_.max_wind_arrows) samples_.pop_front();
@@ -247,7 +247,7 @@ ViewUpdate CloudView::on_wind_sample(const wind_sample_t& sample) {
 
 ViewUpdate CloudView::on_gp_model(const gp_model_t& model) {
   ViewUpdate update;
-  map_.SetModel(model);
+  map_.set_model(model);
   octree_ = map_.build_octree();
   octree_markers_.markers.assign(
       1, map_.octree_marker(*octree_, stamp_of(std::max<std::int64_t>(model.utime, 0))));
@@ -259,13 +259,13 @@ ViewUpdate CloudView::on_gp_model(const gp_model_t& model) {
   return update;
 }
 
-ViewUpdate CloudView::OnPlan(const control_plan_t& plan) {
+ViewUpdate CloudView::on_plan(const control_plan_t& plan) {
   ViewUpdate update;
-  Uav& uav = At(plan.uav_id, "OnPlan");
+  Uav& uav = at(plan.uav_id, "OnPlan");
   if (plan.num_slices < 0 || static_cast<std::size_t>(plan.num_slices) != plan.turn_radius.size() ||
       plan.turn_radius.size() != plan.p_in.size() || plan.slice_duration_us <= 0) {
     throw std::invalid_argument(
-        "bridge_ros::CloudView::OnPlan: plan " + std::to_string(plan.plan_id) + " of uav " +
+        "bridge_ros::CloudView::on_plan: plan " + std::to_string(plan.plan_id) + " of uav " +
         std::to_string(plan.uav_id) +
         ": expected num_slices >= 0 matching its arrays and slice_duration_us > 0");
   }
@@ -289,7 +289,7 @@ void CloudView::roll_out(int uav_id, const control_plan_t& plan) {
 
   firmware::AircraftState x = to_aircraft(s0);
   std::int64_t t = s0.utime;
-  const std::int64_t step = Micros(config_.rollout_step_s);
+  const std::int64_t step = micros(config_.rollout_step_s);
   auto emit = [&](const firmware::AircraftState& xs, const firmware::AircraftCommand& u,
                   std::int64_t ts) {
     geometry_msgs::PoseStamped p;
@@ -300,7 +300,7 @@ void CloudView::roll_out(int uav_id, const control_plan_t& plan) {
   };
   // Flies [t, end) with u in the mean wind at the start of the interval, one pose per step.
   auto fly = [&](const firmware::AircraftCommand& u, std::int64_t end) {
-    const Eigen::Vector3d wind = map_.MeanWind(x.p_WB, 1e-6 * static_cast<double>(t));
+    const Eigen::Vector3d wind = map_.mean_wind(x.p_WB, 1e-6 * static_cast<double>(t));
     for (std::int64_t ts = t + step; ts < end; ts += step) {
       emit(model_.propagate(x, u, 1e-6 * static_cast<double>(ts - t), wind), u, ts);
     }
@@ -328,11 +328,11 @@ void CloudView::roll_out(int uav_id, const control_plan_t& plan) {
   }
 }
 
-std::optional<ViewUpdate> CloudView::Feed(const std::string& channel, const std::uint8_t* data,
+std::optional<ViewUpdate> CloudView::feed(const std::string& channel, const std::uint8_t* data,
                                           std::size_t size) {
   auto decode = [&](auto& msg) {
     if (msg.decode(data, 0, static_cast<int>(size)) < 0) {
-      throw std::invalid_argument("bridge_ros::CloudView::Feed: channel '" + channel + "': " +
+      throw std::invalid_argument("bridge_ros::CloudView::feed: channel '" + channel + "': " +
                                   std::to_string(size) + " bytes do not decode as its type");
     }
   };
@@ -363,7 +363,7 @@ std::optional<ViewUpdate> CloudView::Feed(const std::string& channel, const std:
   if (channel.rfind("planner/plan", 0) == 0) {
     control_plan_t m;
     decode(m);
-    return OnPlan(m);
+    return on_plan(m);
   }
   return std::nullopt;
 }

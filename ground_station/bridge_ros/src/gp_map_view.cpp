@@ -27,7 +27,7 @@ std::pair<long, long> centre_range(double lo, double hi, double h) {
 
 }  // namespace
 
-void GpMapViewConfig::Validate() const {
+void GpMapViewConfig::validate() const {
   for (int k = 0; k < 3; ++k) {
     if (!std::isfinite(box_center[k])) invalid("box_center", box_center[k], "finite");
     if (!(box_size[k] > 0.0) || !std::isfinite(box_size[k])) {
@@ -62,19 +62,19 @@ void GpMapViewConfig::Validate() const {
 }
 
 GpMapView::GpMapView(const GpMapViewConfig& config) : config_(config) {
-  config_.Validate();
+  config_.validate();
 }
 
-void GpMapView::SetModel(const gp_model_t& model) {
+void GpMapView::set_model(const gp_model_t& model) {
   auto gps = planner::gaussian_processes_from_model(model);
   wind_ = std::make_unique<planner::GpWindModel>(gps[0], gps[1], gps[2]);
   gps_ = std::move(gps);
   model_utime_ = model.utime;
 }
 
-Eigen::Vector3d GpMapView::MeanWind(const Eigen::Vector3d& p_W, double t) const {
+Eigen::Vector3d GpMapView::mean_wind(const Eigen::Vector3d& p_W, double t) const {
   if (!wind_) return Eigen::Vector3d::Zero();
-  return wind_->MeanWind(p_W, t);
+  return wind_->mean_wind(p_W, t);
 }
 
 sensor_msgs::PointCloud2 GpMapView::slice(double altitude, double t, const ros::Time& stamp) const {
@@ -142,7 +142,7 @@ std::unique_ptr<octomap::ColorOcTree> GpMapView::build_octree() const {
     for (long j = j0; j <= j1; ++j) {
       for (long k = k0; k <= k1; ++k) {
         const Eigen::Vector3d p((i + 0.5) * h, (j + 0.5) * h, (k + 0.5) * h);
-        const double w = wind_->MeanWind(p, t).z();
+        const double w = wind_->mean_wind(p, t).z();
         const bool updraft = w > config_.updraft_threshold;
         const octomap::point3d centre(static_cast<float>(p.x()), static_cast<float>(p.y()),
                                       static_cast<float>(p.z()));

@@ -76,7 +76,7 @@ class Bridge {
   // Feeds one datagram; a datagram that does not decode is reported once per channel.
   // Over LCM, DSAAM's transport may send a message again (until its sink acknowledges
   // it): a datagram whose (channel, seq), from its DSAAM header, was seen is skipped.
-  void Feed(const std::string& channel, const std::uint8_t* data, std::size_t size) {
+  void feed(const std::string& channel, const std::uint8_t* data, std::size_t size) {
     if (const auto h = dsaam::read_header(data, size)) {
       if (!seen_[channel].insert(h->seq).second) {
         ++duplicates_;
@@ -85,7 +85,7 @@ class Bridge {
     }
     std::optional<ViewUpdate> update;
     try {
-      update = view_.Feed(channel, data, size);
+      update = view_.feed(channel, data, size);
     } catch (const std::exception& e) {
       if (bad_channels_.insert(channel).second) ROS_WARN("skyobs bridge_ros: %s", e.what());
       ++dropped_;
@@ -205,7 +205,7 @@ struct Datagram {
 class UdpmTap {
  public:
   UdpmTap(dsaam::lcm::UdpmAddress address, const std::vector<std::string>& channels)
-      : receiver_(with_receive_buffer(std::move(address)), channels), thread_([this] { Read(); }) {}
+      : receiver_(with_receive_buffer(std::move(address)), channels), thread_([this] { read(); }) {}
   ~UdpmTap() { stop(); }
   UdpmTap(const UdpmTap&) = delete;
   UdpmTap& operator=(const UdpmTap&) = delete;
@@ -230,7 +230,7 @@ class UdpmTap {
     if (a.recv_buf == 0) a.recv_buf = dsaam::lcm::kDefaultRecvBuf;
     return a;
   }
-  void Read() {
+  void read() {
     const auto push = [this](const std::string& channel, const std::uint8_t* d, std::size_t n) {
       std::lock_guard<std::mutex> lock(mu_);
       queue_.push_back({channel, std::vector<std::uint8_t>(d, d + n)});
@@ -279,7 +279,7 @@ int run(const Options& o) {
     std::fflush(stdout);
     std::deque<Datagram> batch;
     auto feed = [&] {
-      for (const auto& d : batch) bridge.Feed(d.channel, d.data.data(), d.data.size());
+      for (const auto& d : batch) bridge.feed(d.channel, d.data.data(), d.data.size());
       batch.clear();
     };
     while (ros::ok()) {
@@ -307,7 +307,7 @@ int run(const Options& o) {
     lcm::Subscription* sub = lcm.subscribeFunction(
         ".*",
         +[](const lcm::ReceiveBuffer* rbuf, const std::string& channel, Bridge* b) {
-          b->Feed(channel, static_cast<const std::uint8_t*>(rbuf->data), rbuf->data_size);
+          b->feed(channel, static_cast<const std::uint8_t*>(rbuf->data), rbuf->data_size);
         },
         &bridge);
     sub->setQueueCapacity(kLcmQueueCapacity);
@@ -340,7 +340,7 @@ int run(const Options& o) {
           wall0 + std::chrono::duration_cast<std::chrono::steady_clock::duration>(
                       std::chrono::duration<double>(1e-6 * (e.utime - t0) / o.speed)));
     }
-    bridge.Feed(e.channel, e.data.data(), e.data.size());
+    bridge.feed(e.channel, e.data.data(), e.data.size());
   }
   bridge.flush_markers();
   std::printf("skyobs bridge_ros: played %zu events of %s\n", events.size(), o.log.c_str());

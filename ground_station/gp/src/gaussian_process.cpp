@@ -20,10 +20,10 @@ GaussianProcess::GaussianProcess(const Hyperparameters& hyperparameters)
   refactor();
 }
 
-void GaussianProcess::AddSample(const Input& x, double y) {
+void GaussianProcess::add_sample(const Input& x, double y) {
   if (!x.allFinite() || !std::isfinite(y)) {
     throw std::invalid_argument(
-        "gp::GaussianProcess::AddSample: non-finite sample, expected "
+        "gp::GaussianProcess::add_sample: non-finite sample, expected "
         "finite (x, y, z, t) and value");
   }
   const Eigen::Index n = y_.size();
@@ -96,7 +96,7 @@ double GaussianProcess::log_marginal_likelihood() const {
 void GaussianProcess::refactor() {
   Eigen::MatrixXd K = kernel_.matrix(X_, X_);
   K.diagonal().array() += kernel_.noise_variance();
-  cholesky_.Factor(K);
+  cholesky_.factor(K);
   update_alpha();
 }
 

@@ -46,7 +46,7 @@ double negative_log_likelihood(unsigned n, const double* x, double* grad, void* 
   try {
     const Eigen::Map<const LogHyperparameters> theta(x, static_cast<Eigen::Index>(n));
     LogHyperparameters g;
-    const double value = objective->likelihood->Evaluate(theta, grad != nullptr ? &g : nullptr);
+    const double value = objective->likelihood->evaluate(theta, grad != nullptr ? &g : nullptr);
     objective->max_jitter = std::max(objective->max_jitter, objective->likelihood->last_jitter());
     if (grad != nullptr) {
       Eigen::Map<LogHyperparameters>(grad, n) = -objective->scale * g;
@@ -148,7 +148,7 @@ Phase minimise_on(nlopt_opt opt, Objective& objective, LogMarginalLikelihood& li
 
 }  // namespace
 
-const char* ToString(OptimizerStatus status) {
+const char* to_string(OptimizerStatus status) {
   switch (status) {
     case OptimizerStatus::kConverged:
       return "CONVERGED";
@@ -160,7 +160,7 @@ const char* ToString(OptimizerStatus status) {
   return "UNKNOWN";
 }
 
-const char* ToString(RestartStrategy strategy) {
+const char* to_string(RestartStrategy strategy) {
   switch (strategy) {
     case RestartStrategy::kBasinHopping:
       return "basin_hopping";
@@ -172,7 +172,7 @@ const char* ToString(RestartStrategy strategy) {
 
 std::string OptimizerSummary::brief_report() const {
   std::ostringstream s;
-  s << "gp::HyperparameterOptimizer: " << ToString(status) << ", log marginal likelihood "
+  s << "gp::HyperparameterOptimizer: " << to_string(status) << ", log marginal likelihood "
     << log_marginal_likelihood << ", " << evaluations << " evaluations in " << runs.size()
     << " runs (best " << best_run << "): " << message;
   return s.str();
@@ -189,7 +189,7 @@ OptimizerOptions OptimizerOptions::online() {
 
 HyperparameterOptimizer::HyperparameterOptimizer(const OptimizerOptions& options)
     : options_(options) {
-  options.bounds.Validate();
+  options.bounds.validate();
   if (options.restarts < 0 || options.max_evaluations_per_run < 1 || options.lbfgs_memory < 1 ||
       !(options.relative_function_tolerance >= 0.0) ||
       !(options.relative_parameter_tolerance >= 0.0) ||
@@ -216,7 +216,7 @@ OptimizerSummary HyperparameterOptimizer::optimize(LogMarginalLikelihood& likeli
   const HyperparameterBounds& bounds = options_.bounds;
   OptimizerSummary summary;
   summary.hyperparameters = initial;
-  const LogHyperparameters warm_start = bounds.Clamp(initial.to_log());
+  const LogHyperparameters warm_start = bounds.clamp(initial.to_log());
 
   // Seeded through seed_seq (its algorithm, like mt19937_64's, is fixed by the standard):
   // mt19937_64 seeded directly with small integers gives visibly correlated first draws.
@@ -265,7 +265,7 @@ OptimizerSummary HyperparameterOptimizer::optimize(LogMarginalLikelihood& likeli
       for (int i = 0; i < kNumHyperparameters; ++i) {
         local.start[i] = centre[i] + options_.basin_hopping_step * (2.0 * uniform01(rng) - 1.0);
       }
-      local.start = bounds.Clamp(local.start);
+      local.start = bounds.clamp(local.start);
     }
     local.end = local.start;
     std::string coarse_message;
@@ -328,7 +328,7 @@ OptimizerSummary HyperparameterOptimizer::optimize(LogMarginalLikelihood& likeli
   if (summary.best_run < 0) {
     summary.status = OptimizerStatus::kFailure;
     summary.message = "no local run succeeded; " + first_error;
-    summary.log_marginal_likelihood = likelihood.Evaluate(warm_start);
+    summary.log_marginal_likelihood = likelihood.evaluate(warm_start);
     return summary;
   }
   const LocalRun& best = summary.runs[summary.best_run];

@@ -33,7 +33,7 @@ Hyperparameters Hyperparameters::from_log(const LogHyperparameters& log_theta) {
   return h;
 }
 
-void HyperparameterBounds::Validate() const {
+void HyperparameterBounds::validate() const {
   for (int i = 0; i < kNumHyperparameters; ++i) {
     if (!std::isfinite(log_lower[i]) || !std::isfinite(log_upper[i]) ||
         log_lower[i] > log_upper[i]) {
@@ -45,7 +45,7 @@ void HyperparameterBounds::Validate() const {
   }
 }
 
-LogHyperparameters HyperparameterBounds::Clamp(const LogHyperparameters& log_theta) const {
+LogHyperparameters HyperparameterBounds::clamp(const LogHyperparameters& log_theta) const {
   return log_theta.cwiseMax(log_lower).cwiseMin(log_upper);
 }
 

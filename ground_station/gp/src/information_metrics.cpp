@@ -21,7 +21,7 @@ RobustCholesky factor_measurement_covariance(const Eigen::MatrixXd& S, double si
   Eigen::MatrixXd A = S;
   A.diagonal().array() += sigma_n * sigma_n;
   RobustCholesky cholesky;
-  cholesky.Factor(A);
+  cholesky.factor(A);
   return cholesky;
 }
 

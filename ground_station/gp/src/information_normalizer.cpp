@@ -61,9 +61,9 @@ InformationNormalizer::InformationNormalizer(const Hyperparameters& hyperparamet
   }
 }
 
-double InformationNormalizer::Utility(double v_t) const {
+double InformationNormalizer::utility(double v_t) const {
   if (!std::isfinite(v_t)) {
-    throw std::invalid_argument("gp::InformationNormalizer::Utility: v_T = " + std::to_string(v_t) +
+    throw std::invalid_argument("gp::InformationNormalizer::utility: v_T = " + std::to_string(v_t) +
                                 ", expected a finite value");
   }
   const double u = (v_t + v_best_ - 2.0 * v_passable_) / (2.0 * (v_best_ - v_passable_));

@@ -51,11 +51,11 @@ LogMarginalLikelihood LogMarginalLikelihood::subsample(int stride) const {
   return LogMarginalLikelihood(X, y);
 }
 
-double LogMarginalLikelihood::Evaluate(const LogHyperparameters& log_theta,
+double LogMarginalLikelihood::evaluate(const LogHyperparameters& log_theta,
                                        LogHyperparameters* gradient) {
   if (!log_theta.allFinite()) {
     throw std::invalid_argument(
-        "gp::LogMarginalLikelihood::Evaluate: non-finite log "
+        "gp::LogMarginalLikelihood::evaluate: non-finite log "
         "hyperparameters, expected finite values");
   }
   ++evaluations_;
@@ -83,7 +83,7 @@ double LogMarginalLikelihood::Evaluate(const LogHyperparameters& log_theta,
     col = (col > kMaxHalfSquaredDistance).select(0.0, sf2 * (-col).exp());
     K_(j, j) = sf2 + sn2;
   }
-  cholesky_.Factor(K_);
+  cholesky_.factor(K_);
   const Eigen::MatrixXd& L = cholesky_.matrixL();
 
   Eigen::VectorXd& alpha = alpha_;

@@ -25,9 +25,9 @@ RobustCholesky::RobustCholesky(const Options& options) : options_(options) {
   }
 }
 
-double RobustCholesky::Factor(const Eigen::MatrixXd& A) {
+double RobustCholesky::factor(const Eigen::MatrixXd& A) {
   if (A.rows() != A.cols()) {
-    throw std::invalid_argument("gp::RobustCholesky::Factor: matrix is " +
+    throw std::invalid_argument("gp::RobustCholesky::factor: matrix is " +
                                 std::to_string(A.rows()) + " x " + std::to_string(A.cols()) +
                                 ", expected square");
   }
@@ -56,7 +56,7 @@ double RobustCholesky::Factor(const Eigen::MatrixXd& A) {
         if (!A.col(j).tail(n - j).allFinite()) {
           L_.resize(0, 0);
           jitter_ = 0.0;
-          throw std::invalid_argument("gp::RobustCholesky::Factor: non-finite entry in column " +
+          throw std::invalid_argument("gp::RobustCholesky::factor: non-finite entry in column " +
                                       std::to_string(j) + ", expected a finite matrix");
         }
       }
@@ -65,7 +65,7 @@ double RobustCholesky::Factor(const Eigen::MatrixXd& A) {
   }
   L_.resize(0, 0);
   jitter_ = 0.0;
-  throw std::runtime_error("gp::RobustCholesky::Factor: " + std::to_string(n) + " x " +
+  throw std::runtime_error("gp::RobustCholesky::factor: " + std::to_string(n) + " x " +
                            std::to_string(n) + " matrix not positive definite even with jitter " +
                            std::to_string(jitter) + ", expected a positive semi-definite matrix");
 }

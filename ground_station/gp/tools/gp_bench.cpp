@@ -34,7 +34,7 @@ constexpr int kOnlineStepSeconds = 10;  // [s] the mapper relearns every 10 s
 double uniform01(std::mt19937_64& rng) {
   return static_cast<double>(rng() >> 11) * 0x1.0p-53;
 }
-double Uniform(std::mt19937_64& rng, double lo, double hi) {
+double uniform(std::mt19937_64& rng, double lo, double hi) {
   return lo + (hi - lo) * uniform01(rng);
 }
 double normal(std::mt19937_64& rng) {
@@ -60,13 +60,13 @@ void flight_samples(int n, std::uint64_t seed, Inputs* X, Eigen::VectorXd* y) {
   X->resize(per_uav * kNumUavs, kInputDim);
   y->resize(per_uav * kNumUavs);
   for (int uav = 0; uav < kNumUavs; ++uav) {
-    Eigen::Vector3d p(Uniform(rng, -300, 300), Uniform(rng, -300, 300), Uniform(rng, 750, 900));
-    double heading = Uniform(rng, 0.0, 2.0 * M_PI);
-    double climb = Uniform(rng, -1.0, 1.0);
+    Eigen::Vector3d p(uniform(rng, -300, 300), uniform(rng, -300, 300), uniform(rng, 750, 900));
+    double heading = uniform(rng, 0.0, 2.0 * M_PI);
+    double climb = uniform(rng, -1.0, 1.0);
     for (int k = 0; k < per_uav; ++k) {
       if (k % kLegSamples == 0) {
-        heading += Uniform(rng, -1.5, 1.5);
-        climb = Uniform(rng, -1.0, 1.0);
+        heading += uniform(rng, -1.5, 1.5);
+        climb = uniform(rng, -1.0, 1.0);
       }
       p += Eigen::Vector3d(kAirspeed * std::cos(heading), kAirspeed * std::sin(heading), climb);
       const double t = k;
@@ -101,7 +101,7 @@ Stats cpu_time(int repeats, F&& f) {
   return summarise(seconds);
 }
 
-std::string LoadAverage() {
+std::string load_average() {
   std::ifstream in("/proc/loadavg");
   double one = 0, five = 0, fifteen = 0;
   if (!(in >> one >> five >> fifteen)) return "unknown";
@@ -114,14 +114,14 @@ void print_evaluation_cost(const Inputs& X, const Eigen::VectorXd& y, const Hype
   LogMarginalLikelihood likelihood(X, y);
   const LogHyperparameters theta = h.to_log();
   LogHyperparameters gradient;
-  likelihood.Evaluate(theta, &gradient);  // workspace
+  likelihood.evaluate(theta, &gradient);  // workspace
   const int r = std::max(3, 3 * repeats);
-  const Stats value = cpu_time(r, [&] { likelihood.Evaluate(theta); });
-  const Stats both = cpu_time(r, [&] { likelihood.Evaluate(theta, &gradient); });
+  const Stats value = cpu_time(r, [&] { likelihood.evaluate(theta); });
+  const Stats both = cpu_time(r, [&] { likelihood.evaluate(theta, &gradient); });
   Eigen::MatrixXd K = SeArdKernel(h).matrix(X, X);
   K.diagonal().array() += h.sigma_n * h.sigma_n;
   RobustCholesky cholesky;
-  const Stats factor = cpu_time(r, [&] { cholesky.Factor(K); });
+  const Stats factor = cpu_time(r, [&] { cholesky.factor(K); });
   Eigen::MatrixXd inverse(n, n);
   Eigen::MatrixXd workspace(n - n / 2, n / 2);
   const Stats invert = cpu_time(r, [&] {
@@ -130,7 +130,7 @@ void print_evaluation_cost(const Inputs& X, const Eigen::VectorXd& y, const Hype
   });
   fmt::print(
       "  one evaluation (median processor time of {}): value {:.2f} ms, value + gradient "
-      "{:.2f} ms; in them, Cholesky (RobustCholesky::Factor) {:.2f} ms, inverse "
+      "{:.2f} ms; in them, Cholesky (RobustCholesky::factor) {:.2f} ms, inverse "
       "(CholeskyInverseInPlace) {:.2f} ms\n",
       r, 1e3 * value.median, 1e3 * both.median, 1e3 * factor.median, 1e3 * invert.median);
 }
@@ -141,7 +141,7 @@ int run_bench(const BenchOptions& options) {
   fmt::print(
       "skyobs gp bench: the mapper's online hyperparameter step per GP; {} repeats, "
       "seed {}, load average {}\n",
-      options.repeats, options.seed, LoadAverage());
+      options.repeats, options.seed, load_average());
   Hyperparameters initial;  // bench_vs_sklearn.py's starting point
   initial.length_scales = Input::Constant(10.0);
   initial.sigma_f = 1.0;
@@ -172,7 +172,7 @@ int run_bench(const BenchOptions& options) {
         reference.log_marginal_likelihood);
 
     GaussianProcess gp(warm);
-    for (int i = 0; i < n; ++i) gp.AddSample(X.row(i).transpose(), y[i]);
+    for (int i = 0; i < n; ++i) gp.add_sample(X.row(i).transpose(), y[i]);
     struct Mode {
       const char* name;
       OptimizerOptions options;
@@ -211,13 +211,13 @@ int run_bench(const BenchOptions& options) {
           mode.name, s.median, s.min, s.max, summarise(cpu_seconds).median, summary.evaluations,
           summary.subsample_evaluations, summary.log_marginal_likelihood,
           summary.log_marginal_likelihood - reference.log_marginal_likelihood,
-          ToString(summary.status));
+          to_string(summary.status));
     }
     print_evaluation_cost(X, y, warm, options.repeats);
     fmt::print("online seconds/GP at n = {}: {:.3f} (warm start only), {:.3f} (+ 1 restart)\n", n,
                medians[0], medians[1]);
   }
-  fmt::print("load average after: {}\n", LoadAverage());
+  fmt::print("load average after: {}\n", load_average());
   return 0;
 }
 

@@ -23,7 +23,7 @@ namespace {
 
 using skyobs::gp::Hyperparameters;
 
-nlohmann::json ToJson(const Hyperparameters& h) {
+nlohmann::json to_json(const Hyperparameters& h) {
   return {{"length_scales",
            {h.length_scales[0], h.length_scales[1], h.length_scales[2], h.length_scales[3]}},
           {"sigma_f", h.sigma_f},
@@ -51,16 +51,16 @@ int fit(const std::string& samples_path, const skyobs::gp::OptimizerOptions& opt
 
   nlohmann::json out = {
       {"samples", samples.y.size()},
-      {"hyperparameters", ToJson(summary.hyperparameters)},
+      {"hyperparameters", to_json(summary.hyperparameters)},
       {"log_marginal_likelihood", skyobs::util::json_number(summary.log_marginal_likelihood)},
       {"evaluations", summary.evaluations},
       {"subsample_evaluations", summary.subsample_evaluations},
       {"local_runs", summary.runs.size()},
       {"seconds", seconds},
-      {"status", skyobs::gp::ToString(summary.status)},
+      {"status", skyobs::gp::to_string(summary.status)},
       {"message", summary.message},
       {"max_jitter", summary.max_jitter},
-      {"restart_strategy", skyobs::gp::ToString(options.restart_strategy)},
+      {"restart_strategy", skyobs::gp::to_string(options.restart_strategy)},
       {"restart_subsample_stride", options.restart_subsample_stride},
       {"tolerances",
        {{"ftol_rel", options.relative_function_tolerance},
@@ -72,8 +72,8 @@ int fit(const std::string& samples_path, const skyobs::gp::OptimizerOptions& opt
     nlohmann::json runs = nlohmann::json::array();
     for (const auto& r : summary.runs) {
       runs.push_back(
-          {{"start", ToJson(Hyperparameters::from_log(r.start))},
-           {"end", ToJson(Hyperparameters::from_log(r.end))},
+          {{"start", to_json(Hyperparameters::from_log(r.start))},
+           {"end", to_json(Hyperparameters::from_log(r.end))},
            {"log_marginal_likelihood", skyobs::util::json_number(r.log_marginal_likelihood)},
            {"evaluations", r.evaluations},
            {"subsample_evaluations", r.subsample_evaluations},

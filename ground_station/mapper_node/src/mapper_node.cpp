@@ -7,7 +7,7 @@
 
 namespace skyobs::mapper {
 
-MapperFlows MapperFlows::ForFleet(int num_uavs) {
+MapperFlows MapperFlows::for_fleet(int num_uavs) {
   MapperFlows f;
   for (int i = 0; i < num_uavs; ++i) {
     f.wind_samples.push_back("firmware" + std::to_string(i) + "/wind_sample");
@@ -21,8 +21,8 @@ void wire_mapper(dsaam::Node& node, WindMapper& mapper, const MapperFlows& flows
   for (const std::string& flow : flows.wind_samples) {
     node.subscribe<wind_sample_t>(
         flow, [&mapper](const wind_sample_t& msg, dsaam::Time, dsaam::Time) {
-          mapper.AddSample(msg.utime, msg.uav_id, Eigen::Map<const Eigen::Vector3d>(msg.p_WB),
-                           Eigen::Map<const Eigen::Vector3d>(msg.wind_W));
+          mapper.add_sample(msg.utime, msg.uav_id, Eigen::Map<const Eigen::Vector3d>(msg.p_WB),
+                            Eigen::Map<const Eigen::Vector3d>(msg.wind_W));
         });
   }
   node.publish<gp_model_t>(

@@ -23,16 +23,16 @@ WindMapper::WindMapper(const WindMapperOptions& options)
   gp::HyperparameterOptimizer{options.optimizer};  // validates the options
 }
 
-void WindMapper::AddSample(std::int64_t utime, int uav_id, const Eigen::Vector3d& p_W,
-                           const Eigen::Vector3d& wind_W) {
+void WindMapper::add_sample(std::int64_t utime, int uav_id, const Eigen::Vector3d& p_W,
+                            const Eigen::Vector3d& wind_W) {
   if (!p_W.allFinite() || !wind_W.allFinite()) {
-    throw std::invalid_argument("mapper::WindMapper::AddSample: non-finite sample from UAV " +
+    throw std::invalid_argument("mapper::WindMapper::add_sample: non-finite sample from UAV " +
                                 std::to_string(uav_id) + " at utime " + std::to_string(utime) +
                                 ", expected finite p_W and wind_W");
   }
   if (!samples_.empty() && utime < samples_.back().utime) {
     throw std::invalid_argument(
-        "mapper::WindMapper::AddSample: sample from UAV " + std::to_string(uav_id) + " at utime " +
+        "mapper::WindMapper::add_sample: sample from UAV " + std::to_string(uav_id) + " at utime " +
         std::to_string(utime) + " older than the newest at " +
         std::to_string(samples_.back().utime) + ", expected samples in time order");
   }
@@ -44,7 +44,7 @@ void WindMapper::AddSample(std::int64_t utime, int uav_id, const Eigen::Vector3d
   for (int c = 0; c < kNumComponents; ++c) {
     s.p_W[c] = p_W[c];
     s.wind_W[c] = wind_W[c];
-    gps_[c].AddSample(x, wind_W[c]);
+    gps_[c].add_sample(x, wind_W[c]);
   }
   samples_.push_back(s);
 

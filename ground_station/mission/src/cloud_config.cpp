@@ -17,7 +17,7 @@ using config::Section;
 using skyobs::math::kDeg;
 using skyobs::math::kPi;
 
-void Check(bool ok, const std::string& where, const std::string& key, double value,
+void check(bool ok, const std::string& where, const std::string& key, double value,
            const std::string& expected) {
   if (!ok || std::isnan(value)) {
     std::ostringstream os;
@@ -29,7 +29,7 @@ void Check(bool ok, const std::string& where, const std::string& key, double val
 
 }  // namespace
 
-const char* ToString(Scenario scenario) {
+const char* to_string(Scenario scenario) {
   switch (scenario) {
     case Scenario::kAll:
       return "all";
@@ -48,11 +48,11 @@ Scenario scenario_from_string(const std::string& name) {
   throw std::invalid_argument("scenario '" + name + "', expected all, no-info or no-energy");
 }
 
-void CloudMissionConfig::Validate(const std::string& where) const {
+void CloudMissionConfig::validate(const std::string& where) const {
   auto finite = [](const Eigen::Vector3d& v) { return v.allFinite(); };
-  Check(duration_s > 0 && duration_s <= 24 * 3600, where, "duration", duration_s,
+  check(duration_s > 0 && duration_s <= 24 * 3600, where, "duration", duration_s,
         "in (0, 86400] s");
-  Check(num_uavs >= 1 && num_uavs <= 16, where, "uavs", num_uavs, "in [1, 16]");
+  check(num_uavs >= 1 && num_uavs <= 16, where, "uavs", num_uavs, "in [1, 16]");
   if (!finite(box_center) || !finite(box_size) || (box_size.array() <= 0).any()) {
     throw std::invalid_argument(where + ": box: center and size must be finite, size > 0");
   }
@@ -63,32 +63,32 @@ void CloudMissionConfig::Validate(const std::string& where) const {
     throw std::invalid_argument(where + ": start.headings: " + std::to_string(headings_rad.size()) +
                                 " headings for " + std::to_string(num_uavs) + " UAVs");
   }
-  for (double h : headings_rad) Check(std::isfinite(h), where, "start.headings", h, "finite");
-  Check(replan_period_s >= dt_s && replan_period_s <= horizon_slices * dt_s, where,
+  for (double h : headings_rad) check(std::isfinite(h), where, "start.headings", h, "finite");
+  check(replan_period_s >= dt_s && replan_period_s <= horizon_slices * dt_s, where,
         "planner.replan_period", replan_period_s, "in [dt, horizon_slices * dt]");
-  Check(std::fmod(replan_period_s * 1e6, 1.0) == 0.0, where, "planner.replan_period",
+  check(std::fmod(replan_period_s * 1e6, 1.0) == 0.0, where, "planner.replan_period",
         replan_period_s, "a whole number of microseconds");
-  Check(horizon_slices >= 1 && horizon_slices <= 200, where, "planner.horizon_slices",
+  check(horizon_slices >= 1 && horizon_slices <= 200, where, "planner.horizon_slices",
         horizon_slices, "in [1, 200]");
-  Check(dt_s > 0 && dt_s <= 60 && std::fmod(dt_s * 1e6, 1.0) == 0.0, where, "planner.dt", dt_s,
+  check(dt_s > 0 && dt_s <= 60 && std::fmod(dt_s * 1e6, 1.0) == 0.0, where, "planner.dt", dt_s,
         "in (0, 60] s, a whole number of microseconds");
-  Check(airspeed > 0 && airspeed < 100, where, "planner.airspeed", airspeed, "in (0, 100) m/s");
-  Check(random_samples >= 1, where, "planner.random_samples", random_samples, ">= 1");
-  Check(spsa_iterations >= 0, where, "planner.spsa_iterations", spsa_iterations, ">= 0");
-  Check(max_conditioning_samples >= 0, where, "planner.max_conditioning_samples",
+  check(airspeed > 0 && airspeed < 100, where, "planner.airspeed", airspeed, "in (0, 100) m/s");
+  check(random_samples >= 1, where, "planner.random_samples", random_samples, ">= 1");
+  check(spsa_iterations >= 0, where, "planner.spsa_iterations", spsa_iterations, ">= 0");
+  check(max_conditioning_samples >= 0, where, "planner.max_conditioning_samples",
         max_conditioning_samples, ">= 0");
-  Check(retention_h_tol > 0 && retention_h_tol < 1, where, "mapper.retention_h_tol",
+  check(retention_h_tol > 0 && retention_h_tol < 1, where, "mapper.retention_h_tol",
         retention_h_tol, "in (0, 1)");
-  Check(retention_min_age_s >= 0 && std::isfinite(retention_min_age_s), where,
+  check(retention_min_age_s >= 0 && std::isfinite(retention_min_age_s), where,
         "mapper.retention_min_age", retention_min_age_s, ">= 0 s");
-  Check(optimizer_restarts >= 0 && optimizer_restarts <= 100, where, "mapper.restarts",
+  check(optimizer_restarts >= 0 && optimizer_restarts <= 100, where, "mapper.restarts",
         optimizer_restarts, "in [0, 100]");
-  Check(log_length_scale_bounds.allFinite() &&
+  check(log_length_scale_bounds.allFinite() &&
             log_length_scale_bounds[1] > log_length_scale_bounds[0],
         where, "mapper.log_length_scale_bounds", log_length_scale_bounds[0], "finite, min < max");
-  Check(log_sigma_bounds.allFinite() && log_sigma_bounds[1] > log_sigma_bounds[0], where,
+  check(log_sigma_bounds.allFinite() && log_sigma_bounds[1] > log_sigma_bounds[0], where,
         "mapper.log_sigma_bounds", log_sigma_bounds[0], "finite, min < max");
-  Check(sample_noise >= 0 && sample_noise < 10, where, "sampling.noise", sample_noise,
+  check(sample_noise >= 0 && sample_noise < 10, where, "sampling.noise", sample_noise,
         "in [0, 10) m/s");
   if (!wind_field || wind_field.IsNull()) {
     throw std::invalid_argument(where + ": wind_field: missing section");
@@ -97,15 +97,15 @@ void CloudMissionConfig::Validate(const std::string& where) const {
 
 namespace {
 
-CloudMissionConfig FromYaml(const YAML::Node& root, const std::string& where,
-                            const std::string& base_dir) {
+CloudMissionConfig from_yaml(const YAML::Node& root, const std::string& where,
+                             const std::string& base_dir) {
   return config::read_node(root, where, "", [&](Section& top) {
     CloudMissionConfig c;
     top.read("mission", c.name);
     top.read("seed", c.seed);
     top.read("duration", c.duration_s);
     top.read("uavs", c.num_uavs);
-    std::string scenario = ToString(c.scenario);
+    std::string scenario = to_string(c.scenario);
     top.read("scenario", scenario);
     try {
       c.scenario = scenario_from_string(scenario);
@@ -166,7 +166,7 @@ CloudMissionConfig FromYaml(const YAML::Node& root, const std::string& where,
     c.wind_field = YAML::Clone(top.take("wind_field"));
     c.source = where;
     c.base_dir = base_dir;
-    c.Validate(where);
+    c.validate(where);
     return c;
   });
 }
@@ -175,13 +175,13 @@ CloudMissionConfig FromYaml(const YAML::Node& root, const std::string& where,
 
 CloudMissionConfig cloud_mission_config_from_yaml(const std::string& text, const std::string& where,
                                                   const std::string& base_dir) {
-  return FromYaml(config::load_text(text, where), where, base_dir);
+  return from_yaml(config::load_text(text, where), where, base_dir);
 }
 
 CloudMissionConfig load_cloud_mission_config(const std::string& path) {
   const std::filesystem::path p(path);
   const std::string dir = p.has_parent_path() ? p.parent_path().string() : ".";
-  return FromYaml(config::load_file(path), path, dir);
+  return from_yaml(config::load_file(path), path, dir);
 }
 
 std::string to_yaml(const CloudMissionConfig& c) {
@@ -198,7 +198,7 @@ std::string to_yaml(const CloudMissionConfig& c) {
   e << YAML::Key << "seed" << YAML::Value << c.seed;
   e << YAML::Key << "duration" << YAML::Value << c.duration_s;
   e << YAML::Key << "uavs" << YAML::Value << c.num_uavs;
-  e << YAML::Key << "scenario" << YAML::Value << ToString(c.scenario);
+  e << YAML::Key << "scenario" << YAML::Value << to_string(c.scenario);
   e << YAML::Key << "box" << YAML::Value << YAML::BeginMap;
   e << YAML::Key << "center" << YAML::Value;
   vec(c.box_center);

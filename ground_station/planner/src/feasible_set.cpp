@@ -9,11 +9,11 @@
 namespace skyobs::planner {
 namespace {
 
-void Require(bool ok, const std::string& what) {
+void require(bool ok, const std::string& what) {
   if (!ok) throw std::invalid_argument("planner::" + what);
 }
 
-std::string Num(double v) {
+std::string num(double v) {
   return std::to_string(v);
 }
 
@@ -37,42 +37,42 @@ SliceControl from_command(const firmware::AircraftCommand& command) {
 ControlLimits ControlLimits::from_aircraft(const firmware::AircraftModel& model, double airspeed,
                                            double step_fraction) {
   const auto& p = model.params();
-  Require(airspeed >= p.min_airspeed && airspeed <= p.max_airspeed,
-          "ControlLimits::from_aircraft: airspeed " + Num(airspeed) + " m/s, expected within [" +
-              Num(p.min_airspeed) + ", " + Num(p.max_airspeed) + "]");
-  Require(
+  require(airspeed >= p.min_airspeed && airspeed <= p.max_airspeed,
+          "ControlLimits::from_aircraft: airspeed " + num(airspeed) + " m/s, expected within [" +
+              num(p.min_airspeed) + ", " + num(p.max_airspeed) + "]");
+  require(
       step_fraction > 0.0 && step_fraction <= 1.0,
-      "ControlLimits::from_aircraft: step_fraction " + Num(step_fraction) + ", expected in (0, 1]");
+      "ControlLimits::from_aircraft: step_fraction " + num(step_fraction) + ", expected in (0, 1]");
   ControlLimits limits;
   limits.max_curvature = 1.0 / model.min_turn_radius(airspeed);
   limits.min_p_in = p.min_input_power;
   limits.max_p_in = p.max_input_power;
   limits.max_curvature_step = step_fraction * 2.0 * limits.max_curvature;
   limits.max_p_in_step = step_fraction * (limits.max_p_in - limits.min_p_in);
-  limits.Validate();
+  limits.validate();
   return limits;
 }
 
-void ControlLimits::Validate() const {
+void ControlLimits::validate() const {
   auto positive = [](double v, const char* name) {
-    Require(std::isfinite(v) && v > 0.0,
-            std::string("ControlLimits: ") + name + " = " + Num(v) + ", expected finite and > 0");
+    require(std::isfinite(v) && v > 0.0,
+            std::string("ControlLimits: ") + name + " = " + num(v) + ", expected finite and > 0");
   };
   positive(max_curvature, "max_curvature");
   positive(max_curvature_step, "max_curvature_step");
   positive(max_p_in_step, "max_p_in_step");
-  Require(std::isfinite(min_p_in) && std::isfinite(max_p_in) && min_p_in < max_p_in,
-          "ControlLimits: p_in range [" + Num(min_p_in) + ", " + Num(max_p_in) +
+  require(std::isfinite(min_p_in) && std::isfinite(max_p_in) && min_p_in < max_p_in,
+          "ControlLimits: p_in range [" + num(min_p_in) + ", " + num(max_p_in) +
               "], expected finite with min < max");
 }
 
 FeasibleSet::FeasibleSet(const ControlLimits& limits, int num_slices,
                          std::vector<SliceControl> initial)
     : limits_(limits), num_slices_(num_slices), initial_(std::move(initial)) {
-  limits_.Validate();
-  Require(num_slices_ >= 1,
+  limits_.validate();
+  require(num_slices_ >= 1,
           "FeasibleSet: num_slices = " + std::to_string(num_slices_) + ", expected >= 1");
-  Require(!initial_.empty(), "FeasibleSet: no UAV (initial commands empty)");
+  require(!initial_.empty(), "FeasibleSet: no UAV (initial commands empty)");
   for (SliceControl& u0 : initial_) {
     if (std::isnan(u0.curvature)) u0.curvature = 0.0;
     if (std::isnan(u0.p_in)) u0.p_in = limits_.min_p_in;
@@ -95,7 +95,7 @@ SliceControl FeasibleSet::control(const Eigen::VectorXd& u, int uav, int slice) 
 }
 
 void FeasibleSet::project(Eigen::VectorXd* u) const {
-  Require(u != nullptr && u->size() == dimension(),
+  require(u != nullptr && u->size() == dimension(),
           "FeasibleSet::project: vector of size " + std::to_string(u ? u->size() : -1) +
               ", expected " + std::to_string(dimension()));
   Eigen::VectorXd& x = *u;
@@ -116,7 +116,7 @@ void FeasibleSet::project(Eigen::VectorXd* u) const {
   }
 }
 
-bool FeasibleSet::Contains(const Eigen::VectorXd& u, double tolerance) const {
+bool FeasibleSet::contains(const Eigen::VectorXd& u, double tolerance) const {
   if (u.size() != dimension()) return false;
   const double step[2] = {limits_.max_curvature_step, limits_.max_p_in_step};
   for (int j = 0; j < num_uavs(); ++j) {
@@ -149,7 +149,7 @@ Eigen::VectorXd FeasibleSet::hold() const {
 }
 
 Eigen::VectorXd FeasibleSet::random_sequence(Rng* rng) const {
-  Require(rng != nullptr, "FeasibleSet::random_sequence: null rng");
+  require(rng != nullptr, "FeasibleSet::random_sequence: null rng");
   Eigen::VectorXd u(dimension());
   const double step[2] = {limits_.max_curvature_step, limits_.max_p_in_step};
   for (int j = 0; j < num_uavs(); ++j) {
@@ -161,7 +161,7 @@ Eigen::VectorXd FeasibleSet::random_sequence(Rng* rng) const {
         const double hi = std::min(upper_[k + v], previous[v] + step[v]);
         // Uniform over the reachable interval rather than a clamped step, so that the
         // walk does not pile up on the box bounds.
-        previous[v] = u[k + v] = rng->Uniform(lo, hi);
+        previous[v] = u[k + v] = rng->uniform(lo, hi);
       }
     }
   }

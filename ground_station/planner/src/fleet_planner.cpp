@@ -26,7 +26,7 @@ std::vector<gp::GaussianProcess> gaussian_processes_from_model(const gp_model_t&
   for (int c = 0; c < 3; ++c) gps.emplace_back(from_message(model.hyperparameters[c]));
   for (const gp_sample_t& s : model.samples) {
     const gp::Input x(s.p_W[0], s.p_W[1], s.p_W[2], kSecondsPerMicrosecond * s.utime);
-    for (int c = 0; c < 3; ++c) gps[c].AddSample(x, s.wind_W[c]);
+    for (int c = 0; c < 3; ++c) gps[c].add_sample(x, s.wind_W[c]);
   }
   return gps;
 }
@@ -37,7 +37,7 @@ FleetPlanner::FleetPlanner(const FleetPlannerConfig& config)
     throw std::invalid_argument("planner::FleetPlanner: num_uavs = " +
                                 std::to_string(config_.num_uavs) + ", expected >= 1");
   }
-  config_.planner.Validate();
+  config_.planner.validate();
   // Checks the weights and the airspeed now rather than at the first plan.
   ControlLimits::from_aircraft(model_, config_.planner.airspeed, config_.planner.step_fraction);
   states_.resize(config_.num_uavs);
@@ -45,7 +45,7 @@ FleetPlanner::FleetPlanner(const FleetPlannerConfig& config)
 
 FleetPlanner::~FleetPlanner() = default;
 
-void FleetPlanner::SetModel(const gp_model_t& model) {
+void FleetPlanner::set_model(const gp_model_t& model) {
   std::vector<gp::GaussianProcess> gps = gaussian_processes_from_model(model);
   GpInformationModel::Options io;
   io.airspeed = config_.planner.airspeed;
@@ -117,9 +117,9 @@ std::vector<control_plan_t> FleetPlanner::plan(std::int64_t start_utime) {
     const double lag = kSecondsPerMicrosecond * (start_utime - s->utime);
     if (lag > 0.0) {
       start.state =
-          model_.propagate(start.state, u, lag, wind_->MeanWind(start.state.p_WB, t0 - lag));
+          model_.propagate(start.state, u, lag, wind_->mean_wind(start.state.p_WB, t0 - lag));
     }
-    start.command = from_command(model_.Clamp(u));
+    start.command = from_command(model_.clamp(u));
     starts.push_back(start);
   }
   PlannerOptions options = config_.planner;

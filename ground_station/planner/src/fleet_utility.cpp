@@ -21,7 +21,7 @@ void rollout(const firmware::AircraftModel& model, const WindModel& wind, double
     states[0] = starts[j].state;
     for (int i = 0; i < m; ++i) {
       const double t = t0 + i * dt;
-      const Eigen::Vector3d v_wind_W = wind.MeanWind(states[i].p_WB, t);
+      const Eigen::Vector3d v_wind_W = wind.mean_wind(states[i].p_WB, t);
       states[i + 1] =
           model.propagate(states[i], to_command(set.control(u, j, i), airspeed), dt, v_wind_W);
       out->samples.row(j * m + i) << states[i + 1].p_WB.transpose(), t + dt;
@@ -35,7 +35,7 @@ double GoalBox::distance(const Eigen::Vector3d& p_W) const {
   return outside.norm();
 }
 
-void GoalBox::Validate() const {
+void GoalBox::validate() const {
   if (!(lower.allFinite() && upper.allFinite() && (lower.array() <= upper.array()).all())) {
     throw std::invalid_argument("planner::GoalBox: lower (" + std::to_string(lower.x()) + ", " +
                                 std::to_string(lower.y()) + ", " + std::to_string(lower.z()) +
@@ -64,7 +64,7 @@ FleetUtility::FleetUtility(const firmware::AircraftModel& model, const WindModel
     throw std::invalid_argument("planner::FleetUtility: dt = " + std::to_string(options_.dt) +
                                 " s, expected > 0");
   }
-  options_.goal.Validate();
+  options_.goal.validate();
   firmware::AircraftCommand climb;
   climb.turn_radius = firmware::kStraight;
   climb.p_in = model_.params().max_input_power;
@@ -80,7 +80,7 @@ FleetUtility::FleetUtility(const firmware::AircraftModel& model, const WindModel
   }
 }
 
-UtilityTerms FleetUtility::Evaluate(const FeasibleSet& set, const std::vector<UavStart>& starts,
+UtilityTerms FleetUtility::evaluate(const FeasibleSet& set, const std::vector<UavStart>& starts,
                                     double t0, const Eigen::VectorXd& u,
                                     FleetTrajectory* trajectory) const {
   FleetTrajectory& traj = trajectory != nullptr ? *trajectory : buffer_;
@@ -103,7 +103,7 @@ UtilityTerms FleetUtility::Evaluate(const FeasibleSet& set, const std::vector<Ua
   terms.energy /= n;
   terms.goal /= n;
   const auto& w = options_.weights;
-  if (w.information != 0.0) terms.information = information_->Utility(traj.samples, n);
+  if (w.information != 0.0) terms.information = information_->utility(traj.samples, n);
   terms.total = w.energy * terms.energy + w.information * terms.information + w.goal * terms.goal;
   return terms;
 }

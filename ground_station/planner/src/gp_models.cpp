@@ -48,7 +48,7 @@ GpWindModel::Component GpWindModel::snapshot(const gp::GaussianProcess& gp) {
   Eigen::MatrixXd K = gp.kernel().matrix(gp.inputs(), gp.inputs());
   K.diagonal().array() += gp.kernel().noise_variance() + gp.jitter();
   gp::RobustCholesky factor;
-  factor.Factor(K);
+  factor.factor(K);
   Eigen::VectorXd alpha = gp.targets();
   factor.matrixL().triangularView<Eigen::Lower>().solveInPlace(alpha);
   factor.matrixL().triangularView<Eigen::Lower>().transpose().solveInPlace(alpha);
@@ -76,7 +76,7 @@ const std::vector<Eigen::VectorXf>& GpWindModel::time_weights(double t) const {
   return cached_weights_.back();
 }
 
-Eigen::Vector3d GpWindModel::MeanWind(const Eigen::Vector3d& p_W, double t) const {
+Eigen::Vector3d GpWindModel::mean_wind(const Eigen::Vector3d& p_W, double t) const {
   const std::vector<Eigen::VectorXf>& weights = time_weights(t);
   Eigen::Vector3d v_W;
   for (int k = 0; k < 3; ++k) {
@@ -126,7 +126,7 @@ GpInformationModel::GpInformationModel(const std::vector<const gp::GaussianProce
                 gp::RobustCholesky()};
     const int keep = std::min<int>(g.size(), options_.max_conditioning_samples);
     c.subset = c.all_inputs.bottomRows(keep);
-    Factor(&c);
+    factor(&c);
     components_.push_back(std::move(c));
   }
 }
@@ -144,13 +144,13 @@ void GpInformationModel::kernel_matrix(const Eigen::ArrayXXd& A, const Eigen::Ar
   }
 }
 
-void GpInformationModel::Factor(Component* c) const {
+void GpInformationModel::factor(Component* c) const {
   const Eigen::Array4d inverse_l = c->kernel.hyperparameters().length_scales.array().inverse();
   c->scaled_subset = c->subset.array().rowwise() * inverse_l.transpose();
   if (c->subset.rows() == 0) return;
   Eigen::MatrixXd K = c->kernel.matrix(c->subset, c->subset);
   K.diagonal().array() += c->kernel.noise_variance();
-  c->factor.Factor(K);
+  c->factor.factor(K);
 }
 
 void GpInformationModel::prepare(const SamplePoints& starts, double reach) {
@@ -185,14 +185,14 @@ void GpInformationModel::prepare(const SamplePoints& starts, double reach) {
     std::sort(chosen.begin(), chosen.end());
     c.subset.resize(keep, gp::kInputDim);
     for (int i = 0; i < keep; ++i) c.subset.row(i) = c.all_inputs.row(chosen[i]);
-    Factor(&c);
+    factor(&c);
   }
 }
 
-double GpInformationModel::Utility(const SamplePoints& X_new, int num_uavs) const {
+double GpInformationModel::utility(const SamplePoints& X_new, int num_uavs) const {
   if (num_uavs < 1 || X_new.rows() % num_uavs != 0) {
     throw std::invalid_argument(
-        "planner::GpInformationModel::Utility: " + std::to_string(X_new.rows()) + " samples for " +
+        "planner::GpInformationModel::utility: " + std::to_string(X_new.rows()) + " samples for " +
         std::to_string(num_uavs) + " UAVs, expected a positive multiple of the UAV count");
   }
   double sum = 0.0;
@@ -207,7 +207,7 @@ double GpInformationModel::Utility(const SamplePoints& X_new, int num_uavs) cons
       sigma_.selfadjointView<Eigen::Lower>().rankUpdate(V_.transpose(), -1.0);
     }
     const double v = gp::t_optimality(sigma_, h.sigma_n) / num_uavs;
-    sum += c.normalizer.Utility(v);
+    sum += c.normalizer.utility(v);
   }
   return sum / static_cast<double>(components_.size());
 }

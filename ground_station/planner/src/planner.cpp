@@ -18,7 +18,7 @@ FleetUtility::Options utility_options(const PlannerOptions& o) {
 
 }  // namespace
 
-void PlannerOptions::Validate() const {
+void PlannerOptions::validate() const {
   auto fail = [](const std::string& what) {
     throw std::invalid_argument("planner::PlannerOptions: " + what);
   };
@@ -31,14 +31,14 @@ void PlannerOptions::Validate() const {
   if (!(c_fraction > 0.0 && c_fraction < 1.0)) {
     fail("c_fraction = " + std::to_string(c_fraction) + ", expected in (0, 1)");
   }
-  goal.Validate();
+  goal.validate();
 }
 
 Planner::Planner(const firmware::AircraftModel& model, const WindModel& wind,
                  InformationModel* information, const PlannerOptions& options)
     : model_(model),
       information_(information),
-      options_((options.Validate(), options)),
+      options_((options.validate(), options)),
       limits_(ControlLimits::from_aircraft(model, options.airspeed, options.step_fraction)),
       utility_(model, wind, information, utility_options(options)) {}
 
@@ -64,7 +64,7 @@ PlanResult Planner::plan(const std::vector<UavStart>& starts, double t0) {
 
   auto evaluate = [&](const Eigen::VectorXd& u) {
     ++result.evaluations;
-    return utility_.Evaluate(set, starts, t0, u).total;
+    return utility_.evaluate(set, starts, t0, u).total;
   };
 
   // Phase 1 (thesis 1.3.2.1): the best of holding the current commands and of the
@@ -79,7 +79,7 @@ PlanResult Planner::plan(const std::vector<UavStart>& starts, double t0) {
       best = std::move(u);
     }
   }
-  result.random_search_utility = utility_.Evaluate(set, starts, t0, best);
+  result.random_search_utility = utility_.evaluate(set, starts, t0, best);
 
   // Phase 2 (thesis 1.3.2.2): SPSA in variables scaled to [0, 1] by their box.
   const Eigen::VectorXd lower = set.lower();
@@ -120,7 +120,7 @@ PlanResult Planner::plan(const std::vector<UavStart>& starts, double t0) {
   // feasible.
   set.project(&u);
   result.controls = u;
-  result.utility = utility_.Evaluate(set, starts, t0, u, &result.trajectory);
+  result.utility = utility_.evaluate(set, starts, t0, u, &result.trajectory);
   result.commands.resize(starts.size());
   for (int j = 0; j < set.num_uavs(); ++j) {
     for (int i = 0; i < set.num_slices(); ++i) {

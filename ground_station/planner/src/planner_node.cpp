@@ -8,7 +8,7 @@
 
 namespace skyobs::planner {
 
-PlannerFlows PlannerFlows::ForFleet(int num_uavs) {
+PlannerFlows PlannerFlows::for_fleet(int num_uavs) {
   PlannerFlows f;
   f.model = "mapper/gp_model";
   for (int i = 0; i < num_uavs; ++i) {
@@ -27,7 +27,7 @@ void wire_planner(dsaam::Node& node, FleetPlanner& planner, const PlannerFlows& 
                                 " plan flows, expected " + std::to_string(n) + " of each");
   }
   node.subscribe<gp_model_t>(flows.model, [&planner](const gp_model_t& msg, dsaam::Time,
-                                                     dsaam::Time) { planner.SetModel(msg); });
+                                                     dsaam::Time) { planner.set_model(msg); });
   for (const std::string& flow : flows.states) {
     node.subscribe<aircraft_state_t>(flow, [&planner](const aircraft_state_t& msg, dsaam::Time,
                                                       dsaam::Time) { planner.set_state(msg); });

@@ -7,7 +7,7 @@
 
 namespace skyobs::planner {
 
-void SpsaOptions::Validate(int dimension) const {
+void SpsaOptions::validate(int dimension) const {
   auto fail = [](const std::string& what) {
     throw std::invalid_argument("planner::SpsaOptions: " + what);
   };
@@ -33,7 +33,7 @@ SpsaSummary maximize_spsa(const std::function<double(const Eigen::VectorXd&)>& o
                           const std::function<void(Eigen::VectorXd*)>& project,
                           const Eigen::VectorXd& x0, double f0, const SpsaOptions& options,
                           Rng* rng) {
-  options.Validate(static_cast<int>(x0.size()));
+  options.validate(static_cast<int>(x0.size()));
   if (rng == nullptr) throw std::invalid_argument("planner::maximize_spsa: null rng");
   const Eigen::Index p = x0.size();
 

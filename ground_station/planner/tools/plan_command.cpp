@@ -50,7 +50,7 @@ Instance make_instance(int num_uavs, int samples_per_gp, std::uint64_t seed) {
   instance.gps.assign(3, gp::GaussianProcess(h));
   planner::Rng rng(seed);
   const int steps = samples_per_gp / num_uavs;
-  const AircraftModel model(AircraftParams::Mako());
+  const AircraftModel model(AircraftParams::mako());
   for (int j = 0; j < num_uavs; ++j) {
     AircraftState x;
     x.p_WB = Eigen::Vector3d(-100.0 + 100.0 * j, -150.0, 800.0 + 5.0 * j);
@@ -65,8 +65,8 @@ Instance make_instance(int num_uavs, int samples_per_gp, std::uint64_t seed) {
       for (int c = 0; c < 3; ++c) {
         // Noise: a sum of 4 uniforms, roughly Gaussian, sigma = sigma_n.
         double noise = 0.0;
-        for (int q = 0; q < 4; ++q) noise += rng.Uniform(-0.5, 0.5);
-        instance.gps[c].AddSample(in, w[c] + noise * h.sigma_n * std::sqrt(3.0));
+        for (int q = 0; q < 4; ++q) noise += rng.uniform(-0.5, 0.5);
+        instance.gps[c].add_sample(in, w[c] + noise * h.sigma_n * std::sqrt(3.0));
       }
     }
     planner::UavStart start;
@@ -80,7 +80,7 @@ Instance make_instance(int num_uavs, int samples_per_gp, std::uint64_t seed) {
 
 int bench(int repeats, int num_uavs, int samples, int conditioning, double initial_step,
           std::uint64_t seed) {
-  const AircraftModel model(AircraftParams::Mako());
+  const AircraftModel model(AircraftParams::mako());
   const Instance instance = make_instance(num_uavs, samples, seed);
   planner::PlannerOptions options;
   options.goal.lower = Eigen::Vector3d(-200.0, -200.0, 990.0);

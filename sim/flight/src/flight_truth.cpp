@@ -51,7 +51,7 @@ const FlightTruthSample& FlightTruth::advance_to(double t_end,
 }
 
 void FlightTruth::refresh(const firmware::AircraftCommand& command) {
-  truth_.command = model_.Clamp(command);
+  truth_.command = model_.clamp(command);
   truth_.wind_W = wind_->wind(truth_.state.p_WB, truth_.t);
   truth_.v_WB_W =
       firmware::AircraftModel::air_velocity(truth_.state, truth_.command.airspeed) + truth_.wind_W;

@@ -67,7 +67,7 @@ void FlightSim::on_actuators(const actuator_command_t& msg) {
   advance(msg.utime);
   command_ = firmware::AircraftCommand{msg.turn_radius, msg.p_in, msg.airspeed};
   firmware::CommandReport report;
-  model_.Clamp(command_, &report);
+  model_.clamp(command_, &report);
   if (report.any()) ++commands_clamped_;
   command_msg_ = msg;
 }

@@ -19,7 +19,7 @@ namespace {
 using ::testing::HasSubstr;
 
 // The message read_text(text, "m.yaml", read) fails with.
-std::string ErrorOf(const std::string& text, const std::function<void(Section&)>& read) {
+std::string error_of(const std::string& text, const std::function<void(Section&)>& read) {
   try {
     read_text(text, "m.yaml", read);
   } catch (const std::invalid_argument& e) {
@@ -74,7 +74,7 @@ TEST(YamlSectionTest, ReadsEveryTypeAndKeepsWhatIsAbsent) {
   // An absent section, a section without a value and an empty file read as empty.
   for (const char* text : {"", "s:\n", "s: {}\n", "other: 1\n"}) {
     bool present = true;
-    const std::string error = ErrorOf(text, [&](Section& top) {
+    const std::string error = error_of(text, [&](Section& top) {
       Section s = top.section("s");
       present = s.present();
       top.take("other");
@@ -89,39 +89,39 @@ TEST(YamlSectionTest, UnknownKeysAreErrorsNamingFileSectionAndKey) {
     Values v;
     read_values(top, v);
   };
-  EXPECT_EQ(ErrorOf("s: {count: 1, cuont: 2}\n", values),
+  EXPECT_EQ(error_of("s: {count: 1, cuont: 2}\n", values),
             "m.yaml: s.cuont: unknown key (known: count, flag, list, name, p, ratio, scale, "
             "seed)");
-  EXPECT_EQ(ErrorOf("s: {}\nt: 1\n", values), "m.yaml: t: unknown key (known: s)");
+  EXPECT_EQ(error_of("s: {}\nt: 1\n", values), "m.yaml: t: unknown key (known: s)");
   // In a section of a section, and in a mapping of a list.
-  EXPECT_EQ(ErrorOf("a: {b: {c: 1, d: 2}}\n",
-                    [](Section& top) {
-                      int c = 0;
-                      top.section("a").section("b").read("c", c);
-                    }),
+  EXPECT_EQ(error_of("a: {b: {c: 1, d: 2}}\n",
+                     [](Section& top) {
+                       int c = 0;
+                       top.section("a").section("b").read("c", c);
+                     }),
             "m.yaml: a.b.d: unknown key (known: c)");
-  EXPECT_EQ(ErrorOf("a: {l: [{x: 1}, {x: 2, y: 3}]}\n",
-                    [](Section& top) {
-                      List l = top.section("a").list("l");
-                      for (std::size_t i = 0; i < l.size(); ++i) {
-                        double x = 0.0;
-                        l.section(i).read("x", x);
-                      }
-                    }),
+  EXPECT_EQ(error_of("a: {l: [{x: 1}, {x: 2, y: 3}]}\n",
+                     [](Section& top) {
+                       List l = top.section("a").list("l");
+                       for (std::size_t i = 0; i < l.size(); ++i) {
+                         double x = 0.0;
+                         l.section(i).read("x", x);
+                       }
+                     }),
             "m.yaml: a.l[1].y: unknown key (known: x)");
   // The first unknown key in the file's order.
-  EXPECT_THAT(ErrorOf("z: 1\ns: {zz: 1}\n", values), HasSubstr("m.yaml: z: unknown key"));
+  EXPECT_THAT(error_of("z: 1\ns: {zz: 1}\n", values), HasSubstr("m.yaml: z: unknown key"));
   // A section read by two readers knows the keys of both.
-  EXPECT_EQ(ErrorOf("camera: {width: 8, rate_hz: 32}\n",
-                    [](Section& top) {
-                      int width = 0;
-                      double rate = 0.0;
-                      top.section("camera").read("width", width);
-                      top.section("camera").read("rate_hz", rate);
-                    }),
+  EXPECT_EQ(error_of("camera: {width: 8, rate_hz: 32}\n",
+                     [](Section& top) {
+                       int width = 0;
+                       double rate = 0.0;
+                       top.section("camera").read("width", width);
+                       top.section("camera").read("rate_hz", rate);
+                     }),
             "(no error)");
   // A section nobody reads a key of.
-  EXPECT_EQ(ErrorOf("s: {a: 1}\n", [](Section& top) { top.section("s"); }),
+  EXPECT_EQ(error_of("s: {a: 1}\n", [](Section& top) { top.section("s"); }),
             "m.yaml: s.a: unknown key (this section takes no key)");
 }
 
@@ -130,35 +130,35 @@ TEST(YamlSectionTest, WrongTypesAreErrorsSayingWhatWasExpected) {
     Values v;
     read_values(top, v);
   };
-  EXPECT_EQ(ErrorOf("s: {flag: maybe}\n", values),
+  EXPECT_EQ(error_of("s: {flag: maybe}\n", values),
             "m.yaml: s.flag: malformed value 'maybe', expected true or false");
-  EXPECT_EQ(ErrorOf("s: {count: 2.5}\n", values),
+  EXPECT_EQ(error_of("s: {count: 2.5}\n", values),
             "m.yaml: s.count: malformed value '2.5', expected an integer");
-  EXPECT_EQ(ErrorOf("s: {seed: -3}\n", values),
+  EXPECT_EQ(error_of("s: {seed: -3}\n", values),
             "m.yaml: s.seed: malformed value '-3', expected an integer >= 0");
-  EXPECT_EQ(ErrorOf("s: {ratio: abc}\n", values),
+  EXPECT_EQ(error_of("s: {ratio: abc}\n", values),
             "m.yaml: s.ratio: malformed value 'abc', expected a number");
-  EXPECT_EQ(ErrorOf("s: {ratio: [1]}\n", values),
+  EXPECT_EQ(error_of("s: {ratio: [1]}\n", values),
             "m.yaml: s.ratio: malformed value '[1]', expected a number");
-  EXPECT_EQ(ErrorOf("s: {ratio:}\n", values),
+  EXPECT_EQ(error_of("s: {ratio:}\n", values),
             "m.yaml: s.ratio: malformed value 'null', expected a number");
-  EXPECT_EQ(ErrorOf("s: {name: {a: 1}}\n", values),
+  EXPECT_EQ(error_of("s: {name: {a: 1}}\n", values),
             "m.yaml: s.name: malformed value '{a: 1}', expected a string");
-  EXPECT_EQ(ErrorOf("s: {list: 3}\n", values),
+  EXPECT_EQ(error_of("s: {list: 3}\n", values),
             "m.yaml: s.list: malformed value '3', expected a list of numbers");
-  EXPECT_EQ(ErrorOf("s: {list: [1, x]}\n", values),
+  EXPECT_EQ(error_of("s: {list: [1, x]}\n", values),
             "m.yaml: s.list[1]: malformed value 'x', expected a number");
-  EXPECT_EQ(ErrorOf("s: {p: [1, 2]}\n", values),
+  EXPECT_EQ(error_of("s: {p: [1, 2]}\n", values),
             "m.yaml: s.p: malformed value '[1, 2]', expected [x, y, z] (3 numbers)");
-  EXPECT_EQ(ErrorOf("s: {p: [1, 2, z]}\n", values),
+  EXPECT_EQ(error_of("s: {p: [1, 2, z]}\n", values),
             "m.yaml: s.p: malformed value '[1, 2, z]', expected [x, y, z] (3 numbers)");
-  EXPECT_EQ(ErrorOf("s: 5\n", values), "m.yaml: s: expected a mapping, got '5'");
-  EXPECT_EQ(ErrorOf("[1, 2]\n", values), "m.yaml: expected a mapping, got '[1, 2]'");
-  EXPECT_EQ(ErrorOf("l: {a: 1}\n", [](Section& top) { top.list("l"); }),
+  EXPECT_EQ(error_of("s: 5\n", values), "m.yaml: s: expected a mapping, got '5'");
+  EXPECT_EQ(error_of("[1, 2]\n", values), "m.yaml: expected a mapping, got '[1, 2]'");
+  EXPECT_EQ(error_of("l: {a: 1}\n", [](Section& top) { top.list("l"); }),
             "m.yaml: l: expected a list, got '{a: 1}'");
-  EXPECT_EQ(ErrorOf("l:\n", [](Section& top) { top.list("l"); }),
+  EXPECT_EQ(error_of("l:\n", [](Section& top) { top.list("l"); }),
             "m.yaml: l: expected a list, got 'null'");
-  EXPECT_EQ(ErrorOf("l: [1]\n", [](Section& top) { top.list("l").section(0); }),
+  EXPECT_EQ(error_of("l: [1]\n", [](Section& top) { top.list("l").section(0); }),
             "m.yaml: l[0]: expected a mapping, got '1'");
 }
 
@@ -167,16 +167,16 @@ TEST(YamlSectionTest, OutOfRangeValuesAreErrorsSayingTheRange) {
     Values v;
     read_values(top, v);
   };
-  EXPECT_EQ(ErrorOf("s: {ratio: 1.5}\n", values), "m.yaml: s.ratio: 1.5, expected in [0, 0.95]");
-  EXPECT_EQ(ErrorOf("s: {ratio: .nan}\n", values), "m.yaml: s.ratio: .nan, expected in [0, 0.95]");
-  EXPECT_EQ(ErrorOf("s: {list: [1, -2]}\n", values), "m.yaml: s.list[1]: -2, expected >= 0");
-  EXPECT_EQ(ErrorOf("s: {p: [1, .inf, 0]}\n", values),
+  EXPECT_EQ(error_of("s: {ratio: 1.5}\n", values), "m.yaml: s.ratio: 1.5, expected in [0, 0.95]");
+  EXPECT_EQ(error_of("s: {ratio: .nan}\n", values), "m.yaml: s.ratio: .nan, expected in [0, 0.95]");
+  EXPECT_EQ(error_of("s: {list: [1, -2]}\n", values), "m.yaml: s.list[1]: -2, expected >= 0");
+  EXPECT_EQ(error_of("s: {p: [1, .inf, 0]}\n", values),
             "m.yaml: s.p[1]: .inf, expected a finite number");
-  EXPECT_EQ(ErrorOf("n: 0\n",
-                    [](Section& top) {
-                      int n = 1;
-                      top.read("n", n, positive());
-                    }),
+  EXPECT_EQ(error_of("n: 0\n",
+                     [](Section& top) {
+                       int n = 1;
+                       top.read("n", n, positive());
+                     }),
             "m.yaml: n: 0, expected > 0");
 }
 
@@ -199,46 +199,46 @@ TEST(YamlSectionTest, LimitsSayWhatTheyHold) {
 }
 
 TEST(YamlSectionTest, RequiredKeysAreErrorsWhenMissing) {
-  EXPECT_EQ(ErrorOf("s: {}\n",
-                    [](Section& top) {
-                      std::uint64_t seed = 0;
-                      top.section("s").require("seed", seed, "an integer >= 0 seeds the cloud");
-                    }),
+  EXPECT_EQ(error_of("s: {}\n",
+                     [](Section& top) {
+                       std::uint64_t seed = 0;
+                       top.section("s").require("seed", seed, "an integer >= 0 seeds the cloud");
+                     }),
             "m.yaml: s.seed: missing key (an integer >= 0 seeds the cloud)");
-  EXPECT_EQ(ErrorOf("s: {seed: 0}\n",
-                    [](Section& top) {
-                      int seed = 0;
-                      top.section("s").require("seed", seed, positive(), "the seed");
-                    }),
+  EXPECT_EQ(error_of("s: {seed: 0}\n",
+                     [](Section& top) {
+                       int seed = 0;
+                       top.section("s").require("seed", seed, positive(), "the seed");
+                     }),
             "m.yaml: s.seed: 0, expected > 0");
 }
 
 TEST(YamlSectionTest, ValidateAndTakeGiveThePlace) {
-  EXPECT_EQ(ErrorOf("s: {a: 1}\n",
-                    [](Section& top) {
-                      Section s = top.section("s");
-                      int a = 0;
-                      s.read("a", a);
-                      s.validate([] { throw std::invalid_argument("a and b disagree"); });
-                    }),
+  EXPECT_EQ(error_of("s: {a: 1}\n",
+                     [](Section& top) {
+                       Section s = top.section("s");
+                       int a = 0;
+                       s.read("a", a);
+                       s.validate([] { throw std::invalid_argument("a and b disagree"); });
+                     }),
             "m.yaml: s: a and b disagree");
   // A taken key is read elsewhere, as a file of its own.
   YAML::Node taken;
-  EXPECT_EQ(ErrorOf("w: {seed: 1, x: 2}\n", [&](Section& top) { taken = top.take("w"); }),
+  EXPECT_EQ(error_of("w: {seed: 1, x: 2}\n", [&](Section& top) { taken = top.take("w"); }),
             "(no error)");
-  EXPECT_EQ(ErrorOf("w: {seed: 1, x: 2}\n",
-                    [&](Section&) {
-                      read_node(taken, "m.yaml", "w", [](Section& w) {
-                        int seed = 0;
-                        w.read("seed", seed);
-                      });
-                    }),
+  EXPECT_EQ(error_of("w: {seed: 1, x: 2}\n",
+                     [&](Section&) {
+                       read_node(taken, "m.yaml", "w", [](Section& w) {
+                         int seed = 0;
+                         w.read("seed", seed);
+                       });
+                     }),
             "m.yaml: w.x: unknown key (known: seed)");
-  EXPECT_EQ(ErrorOf("", [](Section& top) { throw top.error("", "empty"); }), "m.yaml: empty");
+  EXPECT_EQ(error_of("", [](Section& top) { throw top.error("", "empty"); }), "m.yaml: empty");
 }
 
 TEST(YamlSectionTest, FilesThatCannotBeReadNameThemselves) {
-  EXPECT_THAT(ErrorOf("a: [1\n", [](Section&) {}), HasSubstr("m.yaml: not valid YAML: "));
+  EXPECT_THAT(error_of("a: [1\n", [](Section&) {}), HasSubstr("m.yaml: not valid YAML: "));
   try {
     read_file("/nonexistent/m.yaml", [](Section&) {});
     FAIL();

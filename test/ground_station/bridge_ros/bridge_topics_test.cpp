@@ -45,7 +45,7 @@ std::string shell(const std::string& command) {
   return command;
 }
 
-std::string Read(const std::string& path) {
+std::string read(const std::string& path) {
   std::ifstream in(path);
   std::stringstream s;
   s << in.rdbuf();
@@ -79,24 +79,24 @@ struct Received {
 class Checker {
  public:
   explicit Checker(ros::NodeHandle& nh) {
-    Add<tf2_msgs::TFMessage>(nh, "/tf",
+    add<tf2_msgs::TFMessage>(nh, "/tf",
                              [this](const tf2_msgs::TFMessage& m) { r.tf.push_back(m); });
-    Add<rosgraph_msgs::Clock>(nh, "/clock",
+    add<rosgraph_msgs::Clock>(nh, "/clock",
                               [this](const rosgraph_msgs::Clock& m) { r.last_clock = m; });
     for (const char* t : {"/skyobs/markers", "/skyobs/gp_octomap"}) {
       const std::string topic = t;
-      Add<visualization_msgs::MarkerArray>(
+      add<visualization_msgs::MarkerArray>(
           nh, topic,
           [this, topic](const visualization_msgs::MarkerArray& m) { r.last_markers[topic] = m; });
     }
     for (int i = 0; i < kUavs; ++i) {
       const std::string uav = "/skyobs/uav_" + std::to_string(i);
       for (const std::string& topic : {uav + "/path", uav + "/plan"}) {
-        Add<nav_msgs::Path>(nh, topic,
+        add<nav_msgs::Path>(nh, topic,
                             [this, topic](const nav_msgs::Path& m) { r.last_path[topic] = m; });
       }
       const std::string topic = uav + "/gp_slice";
-      Add<sensor_msgs::PointCloud2>(
+      add<sensor_msgs::PointCloud2>(
           nh, topic, [this, topic](const sensor_msgs::PointCloud2& m) { r.last_cloud[topic] = m; });
     }
   }
@@ -118,7 +118,7 @@ class Checker {
 
  private:
   template <class T, class F>
-  void Add(ros::NodeHandle& nh, const std::string& topic, F on_message) {
+  void add(ros::NodeHandle& nh, const std::string& topic, F on_message) {
     boost::function<void(const ros::MessageEvent<T const>&)> cb =
         [this, topic, on_message](const ros::MessageEvent<T const>& e) {
           std::lock_guard<std::mutex> lock(r.mu);
@@ -183,7 +183,7 @@ TEST_F(BridgeTopicsTest, ReplayPublishesEveryTopicWithItsTypesFramesAndCounts) {
         out.string() + " > " + output.string() + " 2>&1");
   checker.wait_quiet(1.0);
   spinner.stop();
-  const auto published = published_counts(Read(output.string()));
+  const auto published = published_counts(read(output.string()));
   Received& r = checker.r;
 
   // Types, from the connection headers.
@@ -199,7 +199,7 @@ TEST_F(BridgeTopicsTest, ReplayPublishesEveryTopicWithItsTypesFramesAndCounts) {
   }
 
   // Counts: everything published arrived, and matches the log.
-  ASSERT_EQ(published.size(), 4u + 3u * kUavs) << Read(output.string());
+  ASSERT_EQ(published.size(), 4u + 3u * kUavs) << read(output.string());
   for (const auto& [topic, n] : published) {
     EXPECT_EQ(r.counts[topic], n) << topic;
     EXPECT_GT(n, 0) << topic;
@@ -397,7 +397,7 @@ void expect_live_mission_fully_shown(const fs::path& dir, const std::string& log
   const std::string output = bridge.stop();
   const auto published = published_counts(output);
   // The bridge never changed the mission: its log is the in-process run's, byte for byte.
-  EXPECT_EQ(Read((run / "log.lcm").string()), Read(log));
+  EXPECT_EQ(read((run / "log.lcm").string()), read(log));
   // And it showed all of it, once: every message of the log, no repeat (DSAAM's
   // retransmissions are skipped by seq).
   const auto channels = channel_counts(mission::read_lcm_log(log));

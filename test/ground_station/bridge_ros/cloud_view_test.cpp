@@ -20,7 +20,7 @@ constexpr double kExact = 1e-12;
 constexpr double kTight = 1e-9;
 constexpr double kInf = std::numeric_limits<double>::infinity();
 
-aircraft_state_t State(int uav, std::int64_t utime, Eigen::Vector3d p, double psi,
+aircraft_state_t state(int uav, std::int64_t utime, Eigen::Vector3d p, double psi,
                        double turn_radius = kInf) {
   aircraft_state_t s{};
   s.utime = utime;
@@ -40,7 +40,7 @@ aircraft_state_t State(int uav, std::int64_t utime, Eigen::Vector3d p, double ps
   return s;
 }
 
-gp_model_t Model(double w_east, double w_west) {
+gp_model_t model(double w_east, double w_west) {
   // Samples at z = 1000 on a line x in [-200, 200]: w = w_east for x > 0, w_west for x < 0.
   gp_model_t m{};
   m.utime = 10'000'000;
@@ -67,7 +67,7 @@ gp_model_t Model(double w_east, double w_west) {
   return m;
 }
 
-CloudViewConfig Config() {
+CloudViewConfig config() {
   CloudViewConfig c;
   c.num_uavs = 2;
   c.map.slice_margin = 0.0;
@@ -75,9 +75,9 @@ CloudViewConfig Config() {
 }
 
 TEST(CloudViewTest, TransformIsWorldToBodyWithHeadingFromEast) {
-  CloudView view(Config());
+  CloudView view(config());
   // Heading pi/2: flying north. Straight flight: no roll, level: no pitch.
-  const ViewUpdate u = view.on_state(State(1, 2'500'000, {10, 20, 900}, M_PI / 2), /*truth=*/true);
+  const ViewUpdate u = view.on_state(state(1, 2'500'000, {10, 20, 900}, M_PI / 2), /*truth=*/true);
   ASSERT_EQ(u.transforms.size(), 1u);
   const auto& tf = u.transforms[0];
   EXPECT_EQ(tf.header.frame_id, "world");
@@ -94,8 +94,8 @@ TEST(CloudViewTest, TransformIsWorldToBodyWithHeadingFromEast) {
 }
 
 TEST(CloudViewTest, LeftTurnBanksLeft) {
-  CloudView view(Config());
-  const ViewUpdate u = view.on_state(State(0, 0, {0, 0, 900}, 0.0, /*turn_radius=*/40.0), true);
+  CloudView view(config());
+  const ViewUpdate u = view.on_state(state(0, 0, {0, 0, 900}, 0.0, /*turn_radius=*/40.0), true);
   const auto& r = u.transforms.at(0).transform.rotation;
   const Eigen::Quaterniond q(r.w, r.x, r.y, r.z);
   // Banked left: the left wing (body +y) points down.
@@ -103,10 +103,10 @@ TEST(CloudViewTest, LeftTurnBanksLeft) {
 }
 
 TEST(CloudViewTest, TruthHidesTheEstimateButBothMoveTheClock) {
-  CloudView view(Config());
-  EXPECT_EQ(view.on_state(State(0, 0, {0, 0, 900}, 0), false).transforms.size(), 1u);
-  EXPECT_EQ(view.on_state(State(0, 100'000, {1, 0, 900}, 0), true).transforms.size(), 1u);
-  const ViewUpdate u = view.on_state(State(0, 1'000'000, {5, 0, 900}, 0), false);
+  CloudView view(config());
+  EXPECT_EQ(view.on_state(state(0, 0, {0, 0, 900}, 0), false).transforms.size(), 1u);
+  EXPECT_EQ(view.on_state(state(0, 100'000, {1, 0, 900}, 0), true).transforms.size(), 1u);
+  const ViewUpdate u = view.on_state(state(0, 1'000'000, {5, 0, 900}, 0), false);
   EXPECT_TRUE(u.transforms.empty());
   ASSERT_TRUE(u.clock.has_value());
   // The path's first pose came from the estimate; the truth 0.1 s later is too soon for
@@ -116,10 +116,10 @@ TEST(CloudViewTest, TruthHidesTheEstimateButBothMoveTheClock) {
 }
 
 TEST(CloudViewTest, ExecutedPathHasOnePosePerPeriod) {
-  CloudView view(Config());
+  CloudView view(config());
   int published = 0;
   for (int k = 0; k <= 40; ++k) {  // 4 s of truth at 10 Hz
-    const ViewUpdate u = view.on_state(State(0, k * 100'000, {1.5 * k, 0, 900}, 0), true);
+    const ViewUpdate u = view.on_state(state(0, k * 100'000, {1.5 * k, 0, 900}, 0), true);
     published += static_cast<int>(u.executed_paths.size());
   }
   EXPECT_EQ(published, 5);  // t = 0, 1, 2, 3, 4 s
@@ -139,22 +139,22 @@ control_plan_t straight_plan(int uav, std::int64_t start, int slices) {
   p.num_slices = slices;
   p.turn_radius.assign(static_cast<std::size_t>(slices), kInf);
   // Level-flight power, so that the straight line stays level.
-  const firmware::AircraftModel model(firmware::AircraftParams::Mako());
+  const firmware::AircraftModel model(firmware::AircraftParams::mako());
   p.p_in.assign(static_cast<std::size_t>(slices), model.level_flight_power(15.0, kInf));
   p.utility = 0.75;
   return p;
 }
 
 TEST(CloudViewTest, StraightPlanInStillAirRollsOutAlongTheHeading) {
-  CloudViewConfig c = Config();
+  CloudViewConfig c = config();
   c.rollout_step_s = 0.5;
   CloudView view(c);
   // The state is 2 s before the plan's start, flying straight east: propagated first.
-  const firmware::AircraftModel model(firmware::AircraftParams::Mako());
-  aircraft_state_t s = State(0, 8'000'000, {0, 0, 900}, 0.0);
+  const firmware::AircraftModel model(firmware::AircraftParams::mako());
+  aircraft_state_t s = state(0, 8'000'000, {0, 0, 900}, 0.0);
   s.command.p_in = model.level_flight_power(15.0, kInf);
   view.on_state(s, true);
-  const ViewUpdate u = view.OnPlan(straight_plan(0, 10'000'000, 20));
+  const ViewUpdate u = view.on_plan(straight_plan(0, 10'000'000, 20));
   ASSERT_EQ(u.planned_paths, std::vector<int>{0});
   const nav_msgs::Path& path = view.planned_path(0);
   ASSERT_FALSE(path.poses.empty());
@@ -180,16 +180,16 @@ TEST(CloudViewTest, StraightPlanInStillAirRollsOutAlongTheHeading) {
 }
 
 TEST(CloudViewTest, PlanRollOutDriftsWithTheMeanWind) {
-  CloudView still(Config()), windy(Config());
+  CloudView still(config()), windy(config());
   // A uniform 2 m/s north wind everywhere: the GP mean is close to it near the samples.
-  gp_model_t m = Model(0.0, 0.0);
+  gp_model_t m = model(0.0, 0.0);
   for (auto& s : m.samples) s.wind_W[1] = 2.0;
   windy.on_gp_model(m);
-  const aircraft_state_t s = State(0, 10'000'000, {0, 0, 1000}, 0.0);
+  const aircraft_state_t s = state(0, 10'000'000, {0, 0, 1000}, 0.0);
   still.on_state(s, true);
   windy.on_state(s, true);
-  still.OnPlan(straight_plan(0, 10'000'000, 5));
-  windy.OnPlan(straight_plan(0, 10'000'000, 5));
+  still.on_plan(straight_plan(0, 10'000'000, 5));
+  windy.on_plan(straight_plan(0, 10'000'000, 5));
   const double drift = windy.planned_path(0).poses.back().pose.position.y -
                        still.planned_path(0).poses.back().pose.position.y;
   // Each 1 s slice flies in the mean wind at its start (thesis 1.3): the drift is the sum.
@@ -198,7 +198,7 @@ TEST(CloudViewTest, PlanRollOutDriftsWithTheMeanWind) {
     const double t = p.header.stamp.toSec();
     if (t < 15.0 && std::abs(t - std::round(t)) < 1e-9) {
       const Eigen::Vector3d p_W(p.pose.position.x, p.pose.position.y, p.pose.position.z);
-      expected += windy.map().MeanWind(p_W, t).y() * 1.0;
+      expected += windy.map().mean_wind(p_W, t).y() * 1.0;
     }
   }
   EXPECT_NEAR(drift, expected, 1e-9);
@@ -206,8 +206,8 @@ TEST(CloudViewTest, PlanRollOutDriftsWithTheMeanWind) {
 }
 
 TEST(CloudViewTest, OctreeIsOccupiedWhereTheUpdraftExceedsTheThreshold) {
-  CloudView view(Config());
-  const ViewUpdate u = view.on_gp_model(Model(/*east=*/2.0, /*west=*/-1.0));
+  CloudView view(config());
+  const ViewUpdate u = view.on_gp_model(model(/*east=*/2.0, /*west=*/-1.0));
   EXPECT_TRUE(u.octree);
   const octomap::ColorOcTree* tree = view.octree();
   ASSERT_NE(tree, nullptr);
@@ -250,8 +250,8 @@ TEST(CloudViewTest, OctreeIsOccupiedWhereTheUpdraftExceedsTheThreshold) {
 }
 
 TEST(CloudViewTest, OctreeWithoutUpdraftsDeletesItsMarker) {
-  CloudView view(Config());
-  view.on_gp_model(Model(0.0, 0.0));  // no updraft anywhere
+  CloudView view(config());
+  view.on_gp_model(model(0.0, 0.0));  // no updraft anywhere
   ASSERT_EQ(view.octree_markers().markers.size(), 1u);
   const auto& m = view.octree_markers().markers[0];
   EXPECT_TRUE(m.points.empty());
@@ -259,10 +259,10 @@ TEST(CloudViewTest, OctreeWithoutUpdraftsDeletesItsMarker) {
 }
 
 TEST(CloudViewTest, OctreeReachesDownToOctreeBottom) {
-  CloudViewConfig c = Config();
+  CloudViewConfig c = config();
   c.map.octree_bottom = 900.0;  // voxel centres 905 ... 1005: 11 layers
   CloudView view(c);
-  view.on_gp_model(Model(2.0, -1.0));
+  view.on_gp_model(model(2.0, -1.0));
   std::size_t leaves = 0;
   double z_min = 1e9;
   for (auto it = view.octree()->begin_leafs(); it != view.octree()->end_leafs(); ++it) {
@@ -276,9 +276,9 @@ TEST(CloudViewTest, OctreeReachesDownToOctreeBottom) {
 }
 
 TEST(CloudViewTest, SliceAtTheUavAltitudeHasWAndItsStd) {
-  CloudView view(Config());
-  view.on_gp_model(Model(2.0, -1.0));
-  const ViewUpdate u = view.on_state(State(1, 11'000'000, {0, 0, 1000}, 0.0), true);
+  CloudView view(config());
+  view.on_gp_model(model(2.0, -1.0));
+  const ViewUpdate u = view.on_state(state(1, 11'000'000, {0, 0, 1000}, 0.0), true);
   ASSERT_EQ(u.slices, std::vector<int>{1});
   const sensor_msgs::PointCloud2& cloud = view.slice(1);
   EXPECT_EQ(cloud.header.frame_id, "world");
@@ -303,16 +303,16 @@ TEST(CloudViewTest, SliceAtTheUavAltitudeHasWAndItsStd) {
   EXPECT_GT(std_max, 1.0);  // 150 m from it at the box corners, near sigma_f
   EXPECT_LE(std_max, 2.0 + 1e-6);
   // A small climb keeps the slice, a climb of slice_resample_dz redoes it.
-  EXPECT_TRUE(view.on_state(State(1, 11'100'000, {0, 0, 1005}, 0.0), true).slices.empty());
-  EXPECT_EQ(view.on_state(State(1, 11'200'000, {0, 0, 1010}, 0.0), true).slices,
+  EXPECT_TRUE(view.on_state(state(1, 11'100'000, {0, 0, 1005}, 0.0), true).slices.empty());
+  EXPECT_EQ(view.on_state(state(1, 11'200'000, {0, 0, 1010}, 0.0), true).slices,
             std::vector<int>{1});
 }
 
 TEST(CloudViewTest, MarkersShowTheBoxUavsAndWindArrows) {
-  CloudViewConfig c = Config();
+  CloudViewConfig c = config();
   c.max_wind_arrows = 3;
   CloudView view(c);
-  view.on_state(State(0, 0, {0, 0, 900}, 0.0), true);
+  view.on_state(state(0, 0, {0, 0, 900}, 0.0), true);
   for (int k = 0; k < 5; ++k) {
     wind_sample_t s{};
     s.utime = k * 1'000'000;
@@ -351,42 +351,42 @@ TEST(CloudViewTest, MarkersShowTheBoxUavsAndWindArrows) {
 }
 
 TEST(CloudViewTest, FeedDecodesDatagramsWithTrailingBytes) {
-  CloudView view(Config());
-  const aircraft_state_t s = State(1, 3'000'000, {1, 2, 3}, 0.5);
+  CloudView view(config());
+  const aircraft_state_t s = state(1, 3'000'000, {1, 2, 3}, 0.5);
   std::vector<std::uint8_t> data(static_cast<std::size_t>(s.getEncodedSize()) + 40, 0xAB);
   ASSERT_GT(s.encode(data.data(), 0, static_cast<int>(data.size())), 0);
-  const auto u = view.Feed("flight1/truth", data.data(), data.size());
+  const auto u = view.feed("flight1/truth", data.data(), data.size());
   ASSERT_TRUE(u.has_value());
   EXPECT_EQ(u->transforms.size(), 1u);
-  EXPECT_FALSE(view.Feed("flight1/sensors", data.data(), data.size()).has_value());
-  EXPECT_THROW(view.Feed("mapper/gp_model", data.data(), 8), std::invalid_argument);
+  EXPECT_FALSE(view.feed("flight1/sensors", data.data(), data.size()).has_value());
+  EXPECT_THROW(view.feed("mapper/gp_model", data.data(), 8), std::invalid_argument);
 }
 
 TEST(CloudViewTest, ChannelsAreExactlyTheOnesFeedShows) {
-  const CloudView view(Config());
+  const CloudView view(config());
   const std::vector<std::string> channels = view.channels();
-  EXPECT_EQ(channels.size(), 1u + 4u * static_cast<std::size_t>(Config().num_uavs));
+  EXPECT_EQ(channels.size(), 1u + 4u * static_cast<std::size_t>(config().num_uavs));
   // Feed decodes each (two bytes are no message of any of them) ...
-  CloudView fed(Config());
+  CloudView fed(config());
   const std::uint8_t two[2] = {1, 2};
-  for (const auto& c : channels) EXPECT_THROW(fed.Feed(c, two, 2), std::invalid_argument) << c;
+  for (const auto& c : channels) EXPECT_THROW(fed.feed(c, two, 2), std::invalid_argument) << c;
   // ... and ignores the mission's other channels, which are not listed.
   for (const std::string c : {"flight0/sensors", "firmware1/actuators", "DSAAM_HELLO"}) {
-    EXPECT_FALSE(fed.Feed(c, two, 2).has_value()) << c;
+    EXPECT_FALSE(fed.feed(c, two, 2).has_value()) << c;
     EXPECT_EQ(std::count(channels.begin(), channels.end(), c), 0) << c;
   }
 }
 
 TEST(CloudViewTest, RejectsBadInput) {
-  CloudView view(Config());
-  EXPECT_THROW(view.on_state(State(2, 0, {0, 0, 0}, 0), true), std::invalid_argument);
+  CloudView view(config());
+  EXPECT_THROW(view.on_state(state(2, 0, {0, 0, 0}, 0), true), std::invalid_argument);
   control_plan_t bad = straight_plan(0, 0, 3);
   bad.num_slices = 4;
-  EXPECT_THROW(view.OnPlan(bad), std::invalid_argument);
-  CloudViewConfig c = Config();
+  EXPECT_THROW(view.on_plan(bad), std::invalid_argument);
+  CloudViewConfig c = config();
   c.map.voxel_size = 0.0;
   EXPECT_THROW(CloudView{c}, std::invalid_argument);
-  c = Config();
+  c = config();
   c.num_uavs = 0;
   EXPECT_THROW(CloudView{c}, std::invalid_argument);
 }

@@ -35,7 +35,7 @@ CoverageMission load_coverage_mission(const std::string& path) {
 }
 
 // The message reading "m.yaml", holding `text`, fails with.
-std::string ErrorOf(const std::string& text) {
+std::string error_of(const std::string& text) {
   try {
     skyobs::config::read_text(text, "m.yaml", read_coverage_mission);
   } catch (const std::invalid_argument& e) {
@@ -121,37 +121,37 @@ TEST(CoverageMissionTest, ReadsTheCoverageAndTheCamerasFootprint) {
 TEST(CoverageMissionTest, NamesTheFileSectionAndKeyOfBadValues) {
   const std::string area = "area: [[0, 0], [100, 0], [0, 100]]\n";
   // area
-  EXPECT_EQ(ErrorOf("mission: x\n"),
+  EXPECT_EQ(error_of("mission: x\n"),
             "m.yaml: area: missing key ([[x, y], ...], the vertices of the area to map [m])");
-  EXPECT_EQ(ErrorOf("area: [[0, 0], [1, 2, 3], [4, 4]]\n"),
+  EXPECT_EQ(error_of("area: [[0, 0], [1, 2, 3], [4, 4]]\n"),
             "m.yaml: area[1]: malformed value '[1, 2, 3]', expected [x, y] (2 numbers)");
-  EXPECT_EQ(ErrorOf("area: [[0, 0], [1, .nan], [4, 4]]\n"),
+  EXPECT_EQ(error_of("area: [[0, 0], [1, .nan], [4, 4]]\n"),
             "m.yaml: area[1][1]: .nan, expected a finite number");
-  EXPECT_EQ(ErrorOf("area: [[0, 0], [1, 1]]\n"),
+  EXPECT_EQ(error_of("area: [[0, 0], [1, 1]]\n"),
             "m.yaml: area: 2 vertices, expected at least 3 [x, y]");
-  EXPECT_EQ(ErrorOf("area: {x: 0}\n"), "m.yaml: area: expected a list, got '{x: 0}'");
+  EXPECT_EQ(error_of("area: {x: 0}\n"), "m.yaml: area: expected a list, got '{x: 0}'");
   // top level
-  EXPECT_EQ(ErrorOf(area + "mission: [x]\n"),
+  EXPECT_EQ(error_of(area + "mission: [x]\n"),
             "m.yaml: mission: malformed value '[x]', expected a string");
-  EXPECT_THAT(ErrorOf(area + "misson: x\n"),
+  EXPECT_THAT(error_of(area + "misson: x\n"),
               ::testing::HasSubstr("m.yaml: misson: unknown key (known: area, camera, coverage, "
                                    "mission)"));
   // coverage
-  EXPECT_EQ(ErrorOf(area + "coverage: {overlap: 1.5}\n"),
+  EXPECT_EQ(error_of(area + "coverage: {overlap: 1.5}\n"),
             "m.yaml: coverage.overlap: 1.5, expected in [0, 0.95]");
-  EXPECT_EQ(ErrorOf(area + "coverage: {turn_radius: wide}\n"),
+  EXPECT_EQ(error_of(area + "coverage: {turn_radius: wide}\n"),
             "m.yaml: coverage.turn_radius: malformed value 'wide', expected a number");
-  EXPECT_EQ(ErrorOf(area + "coverage: {airspeed: 0}\n"),
+  EXPECT_EQ(error_of(area + "coverage: {airspeed: 0}\n"),
             "m.yaml: coverage.airspeed: 0, expected > 0");
-  EXPECT_EQ(ErrorOf(area + "coverage: {altitude: 150, altitute: 120}\n"),
+  EXPECT_EQ(error_of(area + "coverage: {altitude: 150, altitute: 120}\n"),
             "m.yaml: coverage.altitute: unknown key (known: airspeed, altitude, overlap, "
             "sweep_angle_deg, turn_radius)");
   // camera (the footprint's keys; the camera's other keys are sim/camera's)
-  EXPECT_EQ(ErrorOf(area + "camera: {hfov_deg: 180}\n"),
+  EXPECT_EQ(error_of(area + "camera: {hfov_deg: 180}\n"),
             "m.yaml: camera.hfov_deg: 180, expected in (0, 180)");
-  EXPECT_EQ(ErrorOf(area + "camera: {width: 8.5}\n"),
+  EXPECT_EQ(error_of(area + "camera: {width: 8.5}\n"),
             "m.yaml: camera.width: malformed value '8.5', expected an integer");
-  EXPECT_EQ(ErrorOf(area + "camera: {widht: 800}\n"),
+  EXPECT_EQ(error_of(area + "camera: {widht: 800}\n"),
             "m.yaml: camera.widht: unknown key (known: height, hfov_deg, width)");
 }
 

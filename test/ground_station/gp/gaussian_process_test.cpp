@@ -25,7 +25,7 @@ Hyperparameters typical() {
 
 GaussianProcess build(const Inputs& X, const Eigen::VectorXd& y, const Hyperparameters& h) {
   GaussianProcess gp(h);
-  for (Eigen::Index i = 0; i < X.rows(); ++i) gp.AddSample(X.row(i).transpose(), y[i]);
+  for (Eigen::Index i = 0; i < X.rows(); ++i) gp.add_sample(X.row(i).transpose(), y[i]);
   return gp;
 }
 
@@ -93,7 +93,7 @@ TEST(GaussianProcessTest, LikelihoodAgreesWithLikelihoodObject) {
   flight_samples(70, 34, &X, &y);
   const GaussianProcess gp = build(X, y, typical());
   LogMarginalLikelihood lml(X, y);
-  EXPECT_NEAR(gp.log_marginal_likelihood(), lml.Evaluate(typical().to_log()), kAlgebra * 100);
+  EXPECT_NEAR(gp.log_marginal_likelihood(), lml.evaluate(typical().to_log()), kAlgebra * 100);
 }
 
 TEST(GaussianProcessTest, DuplicateSamplesStayFiniteWithReportedJitter) {
@@ -101,7 +101,7 @@ TEST(GaussianProcessTest, DuplicateSamplesStayFiniteWithReportedJitter) {
   h.sigma_n = 1e-9;  // below the optimiser's bound: K is singular in double precision
   GaussianProcess gp(h);
   for (int i = 0; i < 30; ++i) {
-    gp.AddSample(Input(15.0 * (i / 3), 0.0, 800.0, i / 3), 0.1 * (i / 3));  // each one 3 times
+    gp.add_sample(Input(15.0 * (i / 3), 0.0, 800.0, i / 3), 0.1 * (i / 3));  // each one 3 times
   }
   EXPECT_EQ(gp.size(), 30);
   EXPECT_GT(gp.jitter(), 0.0);
@@ -149,8 +149,8 @@ TEST(GaussianProcessTest, OptimizeAdoptsUsableHyperparameters) {
 
 TEST(GaussianProcessTest, RejectsNonFiniteSamples) {
   GaussianProcess gp;
-  EXPECT_THROW(gp.AddSample(Input(0, 0, std::nan(""), 0), 1.0), std::invalid_argument);
-  EXPECT_THROW(gp.AddSample(Input::Zero(), INFINITY), std::invalid_argument);
+  EXPECT_THROW(gp.add_sample(Input(0, 0, std::nan(""), 0), 1.0), std::invalid_argument);
+  EXPECT_THROW(gp.add_sample(Input::Zero(), INFINITY), std::invalid_argument);
   EXPECT_THROW(gp.remove_oldest(1), std::invalid_argument);
 }
 

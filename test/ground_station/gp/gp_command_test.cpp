@@ -10,7 +10,7 @@
 namespace {
 
 // Runs a command, returns its standard output and exit status.
-std::string RunCommand(const std::string& command, int* status) {
+std::string run_command(const std::string& command, int* status) {
   std::string out;
   FILE* pipe = popen(command.c_str(), "r");
   if (pipe == nullptr) return out;
@@ -25,9 +25,10 @@ const std::string kSamples = SKYOBS_GP_TEST_DATA_DIR "/sklearn_reference_samples
 
 TEST(GpCommandTest, FitPrintsJson) {
   int status = -1;
-  const std::string out = RunCommand(std::string(SKYOBS_GP_COMMAND) + " fit --samples " + kSamples +
-                                         " --restarts 2 --seed 3 --init 30,40,20,15,1.5,0.3",
-                                     &status);
+  const std::string out =
+      run_command(std::string(SKYOBS_GP_COMMAND) + " fit --samples " + kSamples +
+                      " --restarts 2 --seed 3 --init 30,40,20,15,1.5,0.3",
+                  &status);
   ASSERT_EQ(status, 0) << out;
   const nlohmann::json j = nlohmann::json::parse(out);
   EXPECT_EQ(j["samples"], 24);
@@ -40,9 +41,9 @@ TEST(GpCommandTest, FitPrintsJson) {
   EXPECT_GT(j["log_marginal_likelihood"].get<double>(), -7.6);
   // Same seed, same answer.
   const nlohmann::json again = nlohmann::json::parse(
-      RunCommand(std::string(SKYOBS_GP_COMMAND) + " fit --samples " + kSamples +
-                     " --restarts 2 --seed 3 --init 30,40,20,15,1.5,0.3",
-                 &status));
+      run_command(std::string(SKYOBS_GP_COMMAND) + " fit --samples " + kSamples +
+                      " --restarts 2 --seed 3 --init 30,40,20,15,1.5,0.3",
+                  &status));
   EXPECT_EQ(again["hyperparameters"], j["hyperparameters"]);
 }
 
@@ -50,20 +51,20 @@ TEST(GpCommandTest, OnlinePresetAndExplicitOptions) {
   int status = -1;
   const std::string fit = std::string(SKYOBS_GP_COMMAND) + " fit --samples " + kSamples +
                           " --init 30,40,20,15,1.5,0.3 --online";
-  const nlohmann::json online = nlohmann::json::parse(RunCommand(fit, &status));
+  const nlohmann::json online = nlohmann::json::parse(run_command(fit, &status));
   ASSERT_EQ(status, 0);
   EXPECT_EQ(online["local_runs"], 2);  // warm start + one restart
   EXPECT_EQ(online["tolerances"]["ftol_abs"], 1e-4);
   EXPECT_EQ(online["tolerances"]["gtol"], 1e-2);
   EXPECT_EQ(online["restart_subsample_stride"], 2);
   const nlohmann::json zero =
-      nlohmann::json::parse(RunCommand(fit + " --restarts 0 --gtol 1e-3", &status));
+      nlohmann::json::parse(run_command(fit + " --restarts 0 --gtol 1e-3", &status));
   ASSERT_EQ(status, 0);
   EXPECT_EQ(zero["local_runs"], 1);
   EXPECT_EQ(zero["tolerances"]["gtol"], 1e-3);
   EXPECT_EQ(zero["tolerances"]["ftol_abs"], 1e-4);
   const nlohmann::json stride =
-      nlohmann::json::parse(RunCommand(fit + " --subsample-stride 1", &status));
+      nlohmann::json::parse(run_command(fit + " --subsample-stride 1", &status));
   ASSERT_EQ(status, 0);
   EXPECT_EQ(stride["restart_subsample_stride"], 1);
   EXPECT_EQ(stride["subsample_evaluations"], 0);
@@ -73,7 +74,7 @@ TEST(GpCommandTest, OnlinePresetAndExplicitOptions) {
 
 TEST(GpCommandTest, BenchPrintsTheOnlineFigures) {
   int status = -1;
-  const std::string out = RunCommand(
+  const std::string out = run_command(
       std::string(SKYOBS_GP_COMMAND) + " bench --sizes 45 --repeats 1 --restarts 1", &status);
   ASSERT_EQ(status, 0) << out;
   EXPECT_NE(out.find("n = 45"), std::string::npos) << out;
@@ -84,12 +85,12 @@ TEST(GpCommandTest, BenchPrintsTheOnlineFigures) {
 
 TEST(GpCommandTest, BadInputFailsWithAMessage) {
   int status = -1;
-  RunCommand(std::string(SKYOBS_GP_COMMAND) + " fit --samples /nonexistent.csv 2>/dev/null",
-             &status);
+  run_command(std::string(SKYOBS_GP_COMMAND) + " fit --samples /nonexistent.csv 2>/dev/null",
+              &status);
   EXPECT_NE(status, 0);
-  RunCommand(std::string(SKYOBS_GP_COMMAND) + " fit --samples " + kSamples +
-                 " --init 1,2,3,4,5,-1 2>/dev/null",
-             &status);
+  run_command(std::string(SKYOBS_GP_COMMAND) + " fit --samples " + kSamples +
+                  " --init 1,2,3,4,5,-1 2>/dev/null",
+              &status);
   EXPECT_NE(status, 0);
 }
 

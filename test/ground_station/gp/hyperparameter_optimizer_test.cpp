@@ -25,7 +25,7 @@ class HyperparameterOptimizerTest : public ::testing::Test {
 TEST_F(HyperparameterOptimizerTest, ImprovesLikelihoodAndStaysInBounds) {
   LogMarginalLikelihood lml(X_, y_);
   const Hyperparameters initial;  // l = 10, sigma_f = 1, sigma_n = 0.1
-  const double initial_value = lml.Evaluate(initial.to_log());
+  const double initial_value = lml.evaluate(initial.to_log());
   OptimizerOptions options;
   options.restarts = 3;
   const OptimizerSummary s = HyperparameterOptimizer(options).optimize(lml, initial);
@@ -38,7 +38,7 @@ TEST_F(HyperparameterOptimizerTest, ImprovesLikelihoodAndStaysInBounds) {
   EXPECT_TRUE((theta.array() >= options.bounds.log_lower.array() - 1e-12).all());
   EXPECT_TRUE((theta.array() <= options.bounds.log_upper.array() + 1e-12).all());
   // The reported value is the likelihood at the reported point.
-  EXPECT_NEAR(lml.Evaluate(theta), s.log_marginal_likelihood, 1e-9);
+  EXPECT_NEAR(lml.evaluate(theta), s.log_marginal_likelihood, 1e-9);
   // The noise the data were made with (0.2 m/s) is found within a factor of two.
   EXPECT_GT(s.hyperparameters.sigma_n, 0.1);
   EXPECT_LT(s.hyperparameters.sigma_n, 0.4);
@@ -228,7 +228,7 @@ TEST(HyperparameterOptimizerScreeningTest, ScreenedRestartsEscapeAPlateauLikeFul
     EXPECT_NE(s.best_run, 0) << "seed " << seed;
     EXPECT_LT(s.evaluations, f.evaluations) << "seed " << seed;
     // The reported value is the likelihood at the reported point, on all the samples.
-    EXPECT_NEAR(lml.Evaluate(s.hyperparameters.to_log()), s.log_marginal_likelihood, 1e-9);
+    EXPECT_NEAR(lml.evaluate(s.hyperparameters.to_log()), s.log_marginal_likelihood, 1e-9);
     for (const LocalRun& r : s.runs) {
       const bool screened_out = r.nlopt_message.rfind("SCREENED_OUT", 0) == 0;
       if (screened_out) {

@@ -37,11 +37,11 @@ TEST(HyperparameterBoundsTest, ThesisBoundsAndClamp) {
   }
   LogHyperparameters v;
   v << -1.0, 2.0, 7.0, 5.0, -12.0, 3.0;
-  const LogHyperparameters c = b.Clamp(v);
+  const LogHyperparameters c = b.clamp(v);
   EXPECT_EQ(c, (LogHyperparameters() << 0.0, 2.0, 5.0, 5.0, -10.0, 3.0).finished());
   HyperparameterBounds bad;
   bad.log_upper[5] = -11.0;
-  EXPECT_THROW(bad.Validate(), std::invalid_argument);
+  EXPECT_THROW(bad.validate(), std::invalid_argument);
 }
 
 }  // namespace

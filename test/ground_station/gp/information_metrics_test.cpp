@@ -32,7 +32,7 @@ TEST(InformationMetricsTest, SampledPlacesAreLessInformative) {
   h.sigma_f = 1.0;
   h.sigma_n = 0.25;
   GaussianProcess gp(h);
-  for (int k = 0; k < 20; ++k) gp.AddSample(Input(15.0 * k, 0.0, 800.0, k), 0.0);
+  for (int k = 0; k < 20; ++k) gp.add_sample(Input(15.0 * k, 0.0, 800.0, k), 0.0);
   Inputs revisit(10, kInputDim);
   Inputs fresh(10, kInputDim);
   for (int k = 0; k < 10; ++k) {

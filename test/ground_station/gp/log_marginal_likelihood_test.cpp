@@ -46,8 +46,8 @@ TEST(LogMarginalLikelihoodTest, EqualsDenseComputation) {
     const double expected =
         dense_log_marginal_likelihood(X, y, Hyperparameters::from_log(log_theta));
     LogHyperparameters g;
-    EXPECT_NEAR(lml.Evaluate(log_theta, &g), expected, kAlgebra * std::abs(expected));
-    EXPECT_NEAR(lml.Evaluate(log_theta), expected, kAlgebra * std::abs(expected));
+    EXPECT_NEAR(lml.evaluate(log_theta, &g), expected, kAlgebra * std::abs(expected));
+    EXPECT_NEAR(lml.evaluate(log_theta), expected, kAlgebra * std::abs(expected));
     EXPECT_EQ(lml.last_jitter(), 0.0);
   }
   EXPECT_EQ(lml.evaluations(), 6);
@@ -63,14 +63,14 @@ TEST(LogMarginalLikelihoodTest, GradientMatchesCentralDifferences) {
        {theta(30, 40, 20, 15, 1.5, 0.3), theta(5, 80, 3, 100, 0.7, 0.05),
         theta(1.5, 2.0, 140, 40, 0.2, 0.4)}) {
     LogHyperparameters g;
-    lml.Evaluate(log_theta, &g);
+    lml.evaluate(log_theta, &g);
     for (int i = 0; i < kNumHyperparameters; ++i) {
       constexpr double kStep = 1e-5;
       LogHyperparameters plus = log_theta;
       LogHyperparameters minus = log_theta;
       plus[i] += kStep;
       minus[i] -= kStep;
-      const double numeric = (lml.Evaluate(plus) - lml.Evaluate(minus)) / (2.0 * kStep);
+      const double numeric = (lml.evaluate(plus) - lml.evaluate(minus)) / (2.0 * kStep);
       EXPECT_NEAR(g[i], numeric, kNumeric * std::max(1.0, std::abs(numeric)))
           << "component " << i << " at theta = " << log_theta.transpose();
     }
@@ -92,7 +92,7 @@ TEST(LogMarginalLikelihoodTest, DuplicateAndCollinearInputsGiveFiniteValues) {
   for (const double sigma_n : {std::exp(-10.0), 1e-9}) {
     const LogHyperparameters log_theta = theta(148, 148, 148, 148, 2.0, sigma_n);
     LogHyperparameters g;
-    const double value = lml.Evaluate(log_theta, &g);
+    const double value = lml.evaluate(log_theta, &g);
     EXPECT_TRUE(std::isfinite(value)) << sigma_n;
     EXPECT_TRUE(g.allFinite()) << sigma_n;
   }
@@ -116,7 +116,7 @@ TEST(LogMarginalLikelihoodTest, SubsampleIsTheLikelihoodOfEveryKthSample) {
   const LogHyperparameters log_theta = theta(20.0, 30.0, 15.0, 40.0, 1.2, 0.3);
   LogHyperparameters g_sub;
   LogHyperparameters g_direct;
-  EXPECT_EQ(every_third.Evaluate(log_theta, &g_sub), direct.Evaluate(log_theta, &g_direct));
+  EXPECT_EQ(every_third.evaluate(log_theta, &g_sub), direct.evaluate(log_theta, &g_direct));
   EXPECT_EQ(g_sub, g_direct);
   EXPECT_EQ(full.subsample(1).num_samples(), 10);
   EXPECT_EQ(full.subsample(20).num_samples(), 1);
@@ -126,7 +126,7 @@ TEST(LogMarginalLikelihoodTest, SubsampleIsTheLikelihoodOfEveryKthSample) {
 TEST(LogMarginalLikelihoodTest, EmptyTrainingSet) {
   LogMarginalLikelihood lml(Inputs(0, kInputDim), Eigen::VectorXd(0));
   LogHyperparameters g = LogHyperparameters::Ones();
-  EXPECT_EQ(lml.Evaluate(theta(10, 10, 10, 10, 1, 0.1), &g), 0.0);
+  EXPECT_EQ(lml.evaluate(theta(10, 10, 10, 10, 1, 0.1), &g), 0.0);
   EXPECT_TRUE(g.isZero(0.0));
 }
 
@@ -138,7 +138,7 @@ TEST(LogMarginalLikelihoodTest, RejectsBadInput) {
   LogMarginalLikelihood lml(Inputs::Zero(3, kInputDim), Eigen::VectorXd::Zero(3));
   LogHyperparameters theta = LogHyperparameters::Zero();
   theta[2] = INFINITY;
-  EXPECT_THROW(lml.Evaluate(theta), std::invalid_argument);
+  EXPECT_THROW(lml.evaluate(theta), std::invalid_argument);
 }
 
 }  // namespace

@@ -26,7 +26,7 @@ Eigen::MatrixXd random_spd(int n, unsigned seed) {
 TEST(RobustCholeskyTest, FactorsPositiveDefiniteWithoutJitter) {
   const Eigen::MatrixXd A = random_spd(30, 1);
   RobustCholesky c;
-  EXPECT_EQ(c.Factor(A), 0.0);
+  EXPECT_EQ(c.factor(A), 0.0);
   const Eigen::MatrixXd& L = c.matrixL();
   EXPECT_LT((L * L.transpose() - A).norm(), kAlgebra * A.norm());
   EXPECT_TRUE(L.triangularView<Eigen::StrictlyUpper>().toDenseMatrix().isZero(0.0));
@@ -37,7 +37,7 @@ TEST(RobustCholeskyTest, SingularMatrixGetsReportedJitterAndStaysFinite) {
   // Rank one: every row the same.
   const Eigen::MatrixXd A = Eigen::MatrixXd::Constant(20, 20, 4.0);
   RobustCholesky c;
-  const double jitter = c.Factor(A);
+  const double jitter = c.factor(A);
   EXPECT_GT(jitter, 0.0);
   EXPECT_EQ(c.jitter(), jitter);
   EXPECT_TRUE(c.matrixL().allFinite());
@@ -52,17 +52,17 @@ TEST(RobustCholeskyTest, IndefiniteMatrixThrows) {
   Eigen::MatrixXd A = Eigen::MatrixXd::Identity(3, 3);
   A(2, 2) = -5.0;
   RobustCholesky c;
-  EXPECT_THROW(c.Factor(A), std::runtime_error);
+  EXPECT_THROW(c.factor(A), std::runtime_error);
 }
 
 TEST(RobustCholeskyTest, NonFiniteInputThrows) {
   Eigen::MatrixXd A = Eigen::MatrixXd::Identity(3, 3);
   A(2, 1) = std::nan("");
   RobustCholesky c;
-  EXPECT_THROW(c.Factor(A), std::invalid_argument);
+  EXPECT_THROW(c.factor(A), std::invalid_argument);
 }
 
-// Factor() scans A for non-finite entries only after a failed factorisation, or when the
+// factor() scans A for non-finite entries only after a failed factorisation, or when the
 // factor's diagonal is not finite: every kind of bad entry must still be caught, in the
 // unblocked (small) and the blocked (large) paths of Eigen's LLT.
 TEST(RobustCholeskyTest, EveryNonFiniteEntryThrows) {
@@ -79,25 +79,25 @@ TEST(RobustCholeskyTest, EveryNonFiniteEntryThrows) {
       Eigen::MatrixXd A = good;
       A(bad.i, bad.j) = bad.value;
       RobustCholesky c;
-      EXPECT_THROW(c.Factor(A), std::invalid_argument)
+      EXPECT_THROW(c.factor(A), std::invalid_argument)
           << "n = " << n << ", A(" << bad.i << ", " << bad.j << ") = " << bad.value;
     }
     // The strictly upper triangle is not read.
     Eigen::MatrixXd A = good;
     A(0, n - 1) = std::nan("");
     RobustCholesky c;
-    EXPECT_EQ(c.Factor(A), 0.0);
+    EXPECT_EQ(c.factor(A), 0.0);
   }
 }
 
 TEST(RobustCholeskyTest, RefactoringKeepsTheUpperTriangleZero) {
   RobustCholesky c;
-  c.Factor(random_spd(40, 8));
-  c.Factor(Eigen::MatrixXd::Constant(40, 40, 4.0));  // jittered retries on the same storage
+  c.factor(random_spd(40, 8));
+  c.factor(Eigen::MatrixXd::Constant(40, 40, 4.0));  // jittered retries on the same storage
   EXPECT_GT(c.jitter(), 0.0);
   EXPECT_TRUE(c.matrixL().triangularView<Eigen::StrictlyUpper>().toDenseMatrix().isZero(0.0));
   const Eigen::MatrixXd A = random_spd(40, 9);
-  c.Factor(A);
+  c.factor(A);
   EXPECT_EQ(c.jitter(), 0.0);
   EXPECT_TRUE(c.matrixL().triangularView<Eigen::StrictlyUpper>().toDenseMatrix().isZero(0.0));
   EXPECT_LT((c.matrixL() * c.matrixL().transpose() - A).norm(), kAlgebra * A.norm());
@@ -106,12 +106,12 @@ TEST(RobustCholeskyTest, RefactoringKeepsTheUpperTriangleZero) {
 TEST(RobustCholeskyTest, AppendEqualsFullFactorisation) {
   const Eigen::MatrixXd A = random_spd(25, 2);
   RobustCholesky incremental;
-  incremental.Factor(A.topLeftCorner(10, 10));
+  incremental.factor(A.topLeftCorner(10, 10));
   for (int n = 10; n < 25; ++n) {
     ASSERT_TRUE(incremental.append(A.col(n).head(n + 1)));
   }
   RobustCholesky full;
-  full.Factor(A);
+  full.factor(A);
   EXPECT_LT((incremental.matrixL() - full.matrixL()).norm(), kAlgebra * full.matrixL().norm());
 }
 
@@ -119,7 +119,7 @@ TEST(RobustCholeskyTest, AppendRefusesADuplicateRow) {
   Eigen::MatrixXd A = Eigen::MatrixXd::Constant(2, 2, 1.0);
   A(1, 1) = 2.0;
   RobustCholesky c;
-  c.Factor(A);
+  c.factor(A);
   Eigen::VectorXd a(3);
   a << 1.0, 2.0, 2.0;  // the new row equals row 1: the 3 x 3 matrix is singular
   EXPECT_FALSE(c.append(a));
@@ -129,10 +129,10 @@ TEST(RobustCholeskyTest, AppendRefusesADuplicateRow) {
 TEST(RobustCholeskyTest, RemoveLeadingEqualsRefactorOfTrailingBlock) {
   const Eigen::MatrixXd A = random_spd(30, 3);
   RobustCholesky c;
-  c.Factor(A);
+  c.factor(A);
   c.remove_leading(7);
   RobustCholesky expected;
-  expected.Factor(A.bottomRightCorner(23, 23));
+  expected.factor(A.bottomRightCorner(23, 23));
   ASSERT_EQ(c.size(), 23);
   EXPECT_LT((c.matrixL() - expected.matrixL()).norm(), kAlgebra * expected.matrixL().norm());
   EXPECT_THROW(c.remove_leading(24), std::invalid_argument);

@@ -39,7 +39,7 @@ TEST_F(SklearnReferenceTest, LikelihoodAndGradient) {
   LogMarginalLikelihood lml(samples_.X, samples_.y);
   LogHyperparameters g;
   const double expected = ref_["log_marginal_likelihood"];
-  EXPECT_NEAR(lml.Evaluate(hyper_.to_log(), &g), expected, kReference * std::abs(expected));
+  EXPECT_NEAR(lml.evaluate(hyper_.to_log(), &g), expected, kReference * std::abs(expected));
   for (int i = 0; i < kNumHyperparameters; ++i) {
     const double e = ref_["log_marginal_likelihood_gradient"][i];
     EXPECT_NEAR(g[i], e, kReference * std::max(1.0, std::abs(e))) << "component " << i;
@@ -49,7 +49,7 @@ TEST_F(SklearnReferenceTest, LikelihoodAndGradient) {
 TEST_F(SklearnReferenceTest, Predictions) {
   GaussianProcess gp(hyper_);
   for (Eigen::Index i = 0; i < samples_.X.rows(); ++i) {
-    gp.AddSample(samples_.X.row(i).transpose(), samples_.y[i]);
+    gp.add_sample(samples_.X.row(i).transpose(), samples_.y[i]);
   }
   const auto& inputs = ref_["test_inputs"];
   ASSERT_EQ(inputs.size(), 4u);
@@ -76,7 +76,7 @@ TEST_F(SklearnReferenceTest, OptimumAtLeastAsGoodAsSklearnFromTheSameStart) {
   for (int i = 0; i < kNumHyperparameters; ++i) {
     sklearn_theta[i] = ref_["fitted_log_hyperparameters"][i];
   }
-  EXPECT_NEAR(lml.Evaluate(sklearn_theta), sklearn_value, kReference * std::abs(sklearn_value));
+  EXPECT_NEAR(lml.evaluate(sklearn_theta), sklearn_value, kReference * std::abs(sklearn_value));
 }
 
 }  // namespace

@@ -21,12 +21,12 @@ struct Received {
 
 // Three fake UAVs publish a wind sample every second from t = 1 s, the mapper publishes a
 // model every 10 s, a fake planner keeps them.
-Received RunMission(dsaam::Executor executor) {
+Received run_mission(dsaam::Executor executor) {
   dsaam::System system;
   WindMapperOptions options;
   options.seed = 7;
   WindMapper mapper(options);
-  const MapperFlows flows = MapperFlows::ForFleet(3);
+  const MapperFlows flows = MapperFlows::for_fleet(3);
   for (int uav = 0; uav < 3; ++uav) {
     dsaam::Node& node = system.add_node("firmware" + std::to_string(uav));
     node.publish<wind_sample_t>(
@@ -61,7 +61,7 @@ Received RunMission(dsaam::Executor executor) {
 }
 
 TEST(MapperNodeTest, PublishesAModelEveryTenSecondsFromEarlierSamples) {
-  const Received r = RunMission(dsaam::Executor::kSingle);
+  const Received r = run_mission(dsaam::Executor::kSingle);
   ASSERT_EQ(r.models.size(), 3u);
   for (std::size_t i = 0; i < r.models.size(); ++i) {
     const gp_model_t& m = r.models[i];
@@ -80,8 +80,8 @@ TEST(MapperNodeTest, PublishesAModelEveryTenSecondsFromEarlierSamples) {
 }
 
 TEST(MapperNodeTest, SameBitsWhateverTheExecutor) {
-  const Received single = RunMission(dsaam::Executor::kSingle);
-  const Received threads = RunMission(dsaam::Executor::kThreads);
+  const Received single = run_mission(dsaam::Executor::kSingle);
+  const Received threads = run_mission(dsaam::Executor::kThreads);
   ASSERT_EQ(single.models.size(), threads.models.size());
   for (std::size_t i = 0; i < single.models.size(); ++i) {
     std::vector<std::uint8_t> a(single.models[i].getEncodedSize());

@@ -29,12 +29,12 @@ Eigen::Vector3d wind(const Eigen::Vector3d& p, double t) {
 // comparisons: recomputing wind() at a call site of its own can differ in the last bit (the
 // compiler may fold the libm calls there at compile time, correctly rounded, while the
 // runtime libm's FMA variants round otherwise).
-void Feed(WindMapper& mapper, int first, int last, std::vector<Eigen::Vector3d>* fed = nullptr) {
+void feed(WindMapper& mapper, int first, int last, std::vector<Eigen::Vector3d>* fed = nullptr) {
   for (int k = first; k <= last; ++k) {
     for (int uav = 0; uav < 3; ++uav) {
       const Eigen::Vector3d p = position(uav, k);
       const Eigen::Vector3d w = wind(p, k);
-      mapper.AddSample(k * kSecond, uav, p, w);
+      mapper.add_sample(k * kSecond, uav, p, w);
       if (fed != nullptr) fed->push_back(w);
     }
   }
@@ -43,7 +43,7 @@ void Feed(WindMapper& mapper, int first, int last, std::vector<Eigen::Vector3d>*
 TEST(WindMapperTest, RetentionDropsSamplesOfAllThreeGps) {
   WindMapper mapper;  // l_t = 50 s initially: samples older than 107.3 s go
   std::vector<Eigen::Vector3d> fed;
-  Feed(mapper, 0, 199, &fed);
+  feed(mapper, 0, 199, &fed);
   // Kept: ages <= 107.30 s from t = 199 s, i.e. k >= 92 (199 - 91 = 108 > 107.3).
   EXPECT_EQ(mapper.num_samples(), 3 * (199 - 92 + 1));
   for (int c = 0; c < 3; ++c) {
@@ -66,8 +66,8 @@ TEST(WindMapperTest, LearningImprovesTheFitAndIsReproducible) {
   options.seed = 42;
   WindMapper a(options);
   WindMapper b(options);
-  Feed(a, 0, 59);
-  Feed(b, 0, 59);
+  feed(a, 0, 59);
+  feed(b, 0, 59);
   gp_model_t before;
   a.fill_model(60 * kSecond, before);
   const auto summaries = a.learn_hyperparameters();
@@ -100,8 +100,8 @@ TEST(WindMapperTest, TheThreeGpsOnThreadsGiveTheBitsOfOneThread) {
   WindMapper a(parallel);
   WindMapper b(serial);
   for (int step = 0; step < 3; ++step) {  // warm starts from the previous step's optimum
-    Feed(a, 20 * step, 20 * step + 19);
-    Feed(b, 20 * step, 20 * step + 19);
+    feed(a, 20 * step, 20 * step + 19);
+    feed(b, 20 * step, 20 * step + 19);
     const auto sa = a.learn_hyperparameters();
     const auto sb = b.learn_hyperparameters();
     for (int c = 0; c < 3; ++c) {
@@ -126,11 +126,11 @@ TEST(WindMapperTest, TheThreeGpsOnThreadsGiveTheBitsOfOneThread) {
 
 TEST(WindMapperTest, RejectsSamplesOutOfOrderOrNotFinite) {
   WindMapper mapper;
-  mapper.AddSample(5 * kSecond, 0, Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero());
-  EXPECT_THROW(mapper.AddSample(4 * kSecond, 1, Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero()),
+  mapper.add_sample(5 * kSecond, 0, Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero());
+  EXPECT_THROW(mapper.add_sample(4 * kSecond, 1, Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero()),
                std::invalid_argument);
   EXPECT_THROW(
-      mapper.AddSample(6 * kSecond, 1, Eigen::Vector3d(0, NAN, 0), Eigen::Vector3d::Zero()),
+      mapper.add_sample(6 * kSecond, 1, Eigen::Vector3d(0, NAN, 0), Eigen::Vector3d::Zero()),
       std::invalid_argument);
   EXPECT_EQ(mapper.num_samples(), 1);
 }

@@ -18,7 +18,7 @@ CloudMissionConfig parse(const std::string& text) {
   return cloud_mission_config_from_yaml(text, "test.yaml", ".");
 }
 
-std::string ErrorOf(const std::string& text) {
+std::string error_of(const std::string& text) {
   try {
     parse(text);
   } catch (const std::invalid_argument& e) {
@@ -52,23 +52,23 @@ TEST(CloudConfigTest, ShippedMissionIsTheThesisSetup) {
 
 TEST(CloudConfigTest, ErrorsNameTheFileAndTheKey) {
   EXPECT_THAT(
-      ErrorOf(std::string("planner: {spsa_iteration: 3}\n") + kWind),
+      error_of(std::string("planner: {spsa_iteration: 3}\n") + kWind),
       AllOf(HasSubstr("test.yaml"), HasSubstr("planner.spsa_iteration"), HasSubstr("unknown key")));
-  EXPECT_THAT(ErrorOf(std::string("duration: soon\n") + kWind),
+  EXPECT_THAT(error_of(std::string("duration: soon\n") + kWind),
               AllOf(HasSubstr("duration"), HasSubstr("malformed")));
-  EXPECT_THAT(ErrorOf(std::string("uavs: 0\n") + kWind), HasSubstr("uavs"));
-  EXPECT_THAT(ErrorOf(std::string("mapper: {retention_h_tol: 1.5}\n") + kWind),
+  EXPECT_THAT(error_of(std::string("uavs: 0\n") + kWind), HasSubstr("uavs"));
+  EXPECT_THAT(error_of(std::string("mapper: {retention_h_tol: 1.5}\n") + kWind),
               HasSubstr("mapper.retention_h_tol"));
-  EXPECT_THAT(ErrorOf(std::string("sampling: {mode: perfect}\n") + kWind),
+  EXPECT_THAT(error_of(std::string("sampling: {mode: perfect}\n") + kWind),
               HasSubstr("sampling.mode"));
-  EXPECT_THAT(ErrorOf(std::string("scenario: greedy\n") + kWind), HasSubstr("scenario"));
-  EXPECT_THAT(ErrorOf(std::string("box: {size: [1, 2]}\n") + kWind), HasSubstr("box.size"));
-  EXPECT_THAT(ErrorOf(std::string("uavs: 2\nstart: {headings: [0, 90, 180]}\n") + kWind),
+  EXPECT_THAT(error_of(std::string("scenario: greedy\n") + kWind), HasSubstr("scenario"));
+  EXPECT_THAT(error_of(std::string("box: {size: [1, 2]}\n") + kWind), HasSubstr("box.size"));
+  EXPECT_THAT(error_of(std::string("uavs: 2\nstart: {headings: [0, 90, 180]}\n") + kWind),
               HasSubstr("start.headings"));
-  EXPECT_THAT(ErrorOf(std::string("planner: {replan_period: 30}\n") + kWind),
+  EXPECT_THAT(error_of(std::string("planner: {replan_period: 30}\n") + kWind),
               HasSubstr("planner.replan_period"));
-  EXPECT_THAT(ErrorOf("seed: 1\n"), HasSubstr("wind_field"));
-  EXPECT_THAT(ErrorOf("seed: [1\n"), HasSubstr("not valid YAML"));
+  EXPECT_THAT(error_of("seed: 1\n"), HasSubstr("wind_field"));
+  EXPECT_THAT(error_of("seed: [1\n"), HasSubstr("not valid YAML"));
   EXPECT_THROW(load_cloud_mission_config("/nonexistent/cloud.yaml"), std::invalid_argument);
 }
 
@@ -77,48 +77,48 @@ TEST(CloudConfigTest, ErrorsNameTheFileAndTheKey) {
 TEST(CloudConfigTest, EverySectionNamesItsKeys) {
   const std::string w = kWind;
   // Top level.
-  EXPECT_THAT(ErrorOf("uav: 2\n" + w), HasSubstr("test.yaml: uav: unknown key (known: "));
-  EXPECT_THAT(ErrorOf("seed: -1\n" + w),
+  EXPECT_THAT(error_of("uav: 2\n" + w), HasSubstr("test.yaml: uav: unknown key (known: "));
+  EXPECT_THAT(error_of("seed: -1\n" + w),
               HasSubstr("test.yaml: seed: malformed value '-1', expected an integer >= 0"));
-  EXPECT_THAT(ErrorOf("duration: 0\n" + w),
+  EXPECT_THAT(error_of("duration: 0\n" + w),
               HasSubstr("test.yaml: duration: 0, expected in (0, 86400] s"));
-  EXPECT_THAT(ErrorOf("wind_field:\n"), HasSubstr("test.yaml: wind_field: missing section"));
+  EXPECT_THAT(error_of("wind_field:\n"), HasSubstr("test.yaml: wind_field: missing section"));
   // box
-  EXPECT_THAT(ErrorOf("box: {centre: [0, 0, 0]}\n" + w),
+  EXPECT_THAT(error_of("box: {centre: [0, 0, 0]}\n" + w),
               HasSubstr("test.yaml: box.centre: unknown key (known: center, size)"));
-  EXPECT_THAT(ErrorOf("box: {size: [1, 2]}\n" + w),
+  EXPECT_THAT(error_of("box: {size: [1, 2]}\n" + w),
               HasSubstr("test.yaml: box.size: malformed value '[1, 2]', expected [x, y, z] (3 "
                         "numbers)"));
-  EXPECT_THAT(ErrorOf("box: {size: [1, 0, 2]}\n" + w), HasSubstr("test.yaml: box: "));
+  EXPECT_THAT(error_of("box: {size: [1, 0, 2]}\n" + w), HasSubstr("test.yaml: box: "));
   // start
-  EXPECT_THAT(ErrorOf("start: {heading: random}\n" + w),
+  EXPECT_THAT(error_of("start: {heading: random}\n" + w),
               HasSubstr("test.yaml: start.heading: unknown key (known: headings, position)"));
-  EXPECT_THAT(ErrorOf("start: {headings: north}\n" + w),
+  EXPECT_THAT(error_of("start: {headings: north}\n" + w),
               HasSubstr("test.yaml: start.headings: malformed value 'north', expected random or "
                         "[deg, ...], one per UAV"));
-  EXPECT_THAT(ErrorOf("start: {position: [0, 0, .inf]}\n" + w),
+  EXPECT_THAT(error_of("start: {position: [0, 0, .inf]}\n" + w),
               HasSubstr("test.yaml: start.position[2]: .inf, expected a finite number"));
   // planner
-  EXPECT_THAT(ErrorOf("planner: {dt: fast}\n" + w),
+  EXPECT_THAT(error_of("planner: {dt: fast}\n" + w),
               HasSubstr("test.yaml: planner.dt: malformed value 'fast', expected a number"));
-  EXPECT_THAT(ErrorOf("planner: {horizon_slices: 300, replan_period: 10}\n" + w),
+  EXPECT_THAT(error_of("planner: {horizon_slices: 300, replan_period: 10}\n" + w),
               HasSubstr("test.yaml: planner.horizon_slices: 300, expected in [1, 200]"));
   // mapper
-  EXPECT_THAT(ErrorOf("mapper: {restart: 1}\n" + w),
+  EXPECT_THAT(error_of("mapper: {restart: 1}\n" + w),
               HasSubstr("test.yaml: mapper.restart: unknown key (known: "));
-  EXPECT_THAT(ErrorOf("mapper: {restarts: 1.5}\n" + w),
+  EXPECT_THAT(error_of("mapper: {restarts: 1.5}\n" + w),
               HasSubstr("test.yaml: mapper.restarts: malformed value '1.5', expected an integer"));
-  EXPECT_THAT(ErrorOf("mapper: {log_sigma_bounds: [1, -1]}\n" + w),
+  EXPECT_THAT(error_of("mapper: {log_sigma_bounds: [1, -1]}\n" + w),
               HasSubstr("test.yaml: mapper.log_sigma_bounds: 1, expected finite, min < max"));
   // sampling
-  EXPECT_THAT(ErrorOf("sampling: {nosie: 0.1}\n" + w),
+  EXPECT_THAT(error_of("sampling: {nosie: 0.1}\n" + w),
               HasSubstr("test.yaml: sampling.nosie: unknown key (known: mode, noise)"));
-  EXPECT_THAT(ErrorOf("sampling: {noise: [0.1]}\n" + w),
+  EXPECT_THAT(error_of("sampling: {noise: [0.1]}\n" + w),
               HasSubstr("test.yaml: sampling.noise: malformed value '[0.1]', expected a number"));
-  EXPECT_THAT(ErrorOf("sampling: {noise: 12}\n" + w),
+  EXPECT_THAT(error_of("sampling: {noise: 12}\n" + w),
               HasSubstr("test.yaml: sampling.noise: 12, expected in [0, 10) m/s"));
   // A section that is not a mapping.
-  EXPECT_THAT(ErrorOf("planner: 3\n" + w),
+  EXPECT_THAT(error_of("planner: 3\n" + w),
               HasSubstr("test.yaml: planner: expected a mapping, got '3'"));
 }
 
@@ -144,7 +144,7 @@ TEST(CloudConfigTest, ResolvedFileReadsBackToTheSameConfig) {
 
 TEST(CloudConfigTest, ScenarioNames) {
   for (Scenario s : {Scenario::kAll, Scenario::kNoInformation, Scenario::kNoEnergy}) {
-    EXPECT_EQ(scenario_from_string(ToString(s)), s);
+    EXPECT_EQ(scenario_from_string(to_string(s)), s);
   }
   EXPECT_THROW(scenario_from_string("All"), std::invalid_argument);
 }

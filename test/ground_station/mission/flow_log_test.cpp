@@ -32,7 +32,7 @@ dsaam::Topology two_flows() {
   return builder.build();
 }
 
-dsaam::Message Sample(dsaam::Time t, std::uint64_t seq, double w) {
+dsaam::Message sample(dsaam::Time t, std::uint64_t seq, double w) {
   auto s = std::make_shared<wind_sample_t>();
   s->utime = t;
   s->wind_W[2] = w;
@@ -47,14 +47,14 @@ dsaam::Message Sample(dsaam::Time t, std::uint64_t seq, double w) {
 TEST(FlowLogTest, CanonicalOrderWhateverTheRecordingOrder) {
   const dsaam::Topology topo = two_flows();
   FlowRecorder r1(topo), r2(topo);
-  r1.record("a/y", Sample(0, 0, 1));
-  r1.record("b/x", Sample(0, 0, 2));
-  r1.record("b/x", Sample(10, 1, 3));
-  r1.record("a/y", Sample(10, 1, 4));
-  r2.record("b/x", Sample(10, 1, 3));
-  r2.record("b/x", Sample(0, 0, 2));
-  r2.record("a/y", Sample(10, 1, 4));
-  r2.record("a/y", Sample(0, 0, 1));
+  r1.record("a/y", sample(0, 0, 1));
+  r1.record("b/x", sample(0, 0, 2));
+  r1.record("b/x", sample(10, 1, 3));
+  r1.record("a/y", sample(10, 1, 4));
+  r2.record("b/x", sample(10, 1, 3));
+  r2.record("b/x", sample(0, 0, 2));
+  r2.record("a/y", sample(10, 1, 4));
+  r2.record("a/y", sample(0, 0, 1));
   const auto e1 = r1.take_sorted();
   const auto e2 = r2.take_sorted();
   ASSERT_EQ(e1.size(), 4u);
@@ -67,13 +67,13 @@ TEST(FlowLogTest, CanonicalOrderWhateverTheRecordingOrder) {
     EXPECT_EQ(e1[i].channel, e2[i].channel);
     EXPECT_EQ(e1[i].data, e2[i].data);
   }
-  EXPECT_THROW(r1.record("c/z", Sample(0, 0, 1)), std::out_of_range);
+  EXPECT_THROW(r1.record("c/z", sample(0, 0, 1)), std::out_of_range);
 }
 
 TEST(FlowLogTest, LcmLogRoundTripAndPayloadDecodesAsItsOwnType) {
   const dsaam::Topology topo = two_flows();
   FlowRecorder r(topo);
-  for (int k = 0; k < 5; ++k) r.record("a/y", Sample(10 * k, k, 0.5 * k));
+  for (int k = 0; k < 5; ++k) r.record("a/y", sample(10 * k, k, 0.5 * k));
   const auto events = r.take_sorted();
   const std::string path = "/tmp/skyobs_flow_log_test_" + std::to_string(getpid()) + ".lcm";
   write_lcm_log(path, events);

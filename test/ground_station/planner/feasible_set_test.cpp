@@ -13,11 +13,11 @@ using firmware::AircraftModel;
 using firmware::AircraftParams;
 
 ControlLimits mako_limits() {
-  return ControlLimits::from_aircraft(AircraftModel(AircraftParams::Mako()), 15.0);
+  return ControlLimits::from_aircraft(AircraftModel(AircraftParams::mako()), 15.0);
 }
 
 TEST(FeasibleSetTest, LimitsFollowTheAircraft) {
-  const AircraftModel model(AircraftParams::Mako());
+  const AircraftModel model(AircraftParams::mako());
   const ControlLimits limits = ControlLimits::from_aircraft(model, 15.0, 0.25);
   EXPECT_DOUBLE_EQ(limits.max_curvature, 1.0 / model.min_turn_radius(15.0));
   EXPECT_DOUBLE_EQ(limits.max_p_in, model.params().max_input_power);
@@ -41,7 +41,7 @@ TEST(FeasibleSetTest, CurvatureIsContinuousThroughStraightFlight) {
   EXPECT_EQ(from_command(firmware::AircraftCommand{}).curvature, 0.0);
   // A tiny curvature of either sign flies (almost) the straight line: the rollout is
   // continuous in kappa across 0.
-  const AircraftModel model(AircraftParams::Mako());
+  const AircraftModel model(AircraftParams::mako());
   firmware::AircraftState x;
   const auto straight = model.propagate(x, to_command(SliceControl{0.0, 30.0}, 15.0), 1.0);
   for (double kappa : {-1e-12, 1e-12}) {
@@ -58,18 +58,18 @@ TEST(FeasibleSetTest, ProjectionAlwaysKeepsTheConstraints) {
     Eigen::VectorXd u(set.dimension());
     for (int k = 0; k < u.size(); ++k) {
       // Up to three times the box, either side, and the odd NaN.
-      u[k] = rng.Uniform(-3.0, 3.0) * set.upper()[k];
-      if (rng.Uniform() < 0.01) u[k] = std::numeric_limits<double>::quiet_NaN();
+      u[k] = rng.uniform(-3.0, 3.0) * set.upper()[k];
+      if (rng.uniform() < 0.01) u[k] = std::numeric_limits<double>::quiet_NaN();
     }
     set.project(&u);
-    ASSERT_TRUE(set.Contains(u)) << "trial " << trial;
+    ASSERT_TRUE(set.contains(u)) << "trial " << trial;
     // Idempotent: a feasible vector is left unchanged.
     Eigen::VectorXd again = u;
     set.project(&again);
     ASSERT_TRUE(again == u) << "trial " << trial;
   }
-  EXPECT_TRUE(set.Contains(set.hold()));
-  for (int trial = 0; trial < 100; ++trial) EXPECT_TRUE(set.Contains(set.random_sequence(&rng)));
+  EXPECT_TRUE(set.contains(set.hold()));
+  for (int trial = 0; trial < 100; ++trial) EXPECT_TRUE(set.contains(set.random_sequence(&rng)));
   Eigen::VectorXd wrong(3);
   EXPECT_THROW(set.project(&wrong), std::invalid_argument);
 }
@@ -104,8 +104,8 @@ TEST(FeasibleSetTest, RngIsReproducibleAndInRange) {
   Rng a(42), b(42);
   double signs = 0.0;
   for (int i = 0; i < 1000; ++i) {
-    const double u = a.Uniform();
-    EXPECT_EQ(u, b.Uniform());
+    const double u = a.uniform();
+    EXPECT_EQ(u, b.uniform());
     EXPECT_GE(u, 0.0);
     EXPECT_LT(u, 1.0);
     signs += a.sign();

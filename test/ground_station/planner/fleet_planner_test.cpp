@@ -8,7 +8,7 @@
 namespace skyobs::planner {
 namespace {
 
-gp_model_t Model(int n) {
+gp_model_t model(int n) {
   gp_model_t m{};
   m.utime = 100000000;
   for (int c = 0; c < 3; ++c) {
@@ -36,7 +36,7 @@ gp_model_t Model(int n) {
   return m;
 }
 
-aircraft_state_t State(int uav, std::int64_t utime) {
+aircraft_state_t state(int uav, std::int64_t utime) {
   aircraft_state_t s{};
   s.utime = utime;
   s.uav_id = uav;
@@ -51,7 +51,7 @@ aircraft_state_t State(int uav, std::int64_t utime) {
   return s;
 }
 
-FleetPlannerConfig Config() {
+FleetPlannerConfig config() {
   FleetPlannerConfig c;
   c.planner.weights = UtilityWeights::all();
   c.planner.goal.lower = Eigen::Vector3d(-200, -200, 990);
@@ -63,15 +63,15 @@ FleetPlannerConfig Config() {
 }
 
 TEST(FleetPlannerTest, PlansEveryUavFromTheMessages) {
-  FleetPlanner planner(Config());
+  FleetPlanner planner(config());
   EXPECT_FALSE(planner.ready());
   EXPECT_THROW(planner.plan(100000000), std::logic_error);
-  planner.SetModel(Model(90));
-  for (int j = 0; j < 3; ++j) planner.set_state(State(j, 99500000));
+  planner.set_model(model(90));
+  for (int j = 0; j < 3; ++j) planner.set_state(state(j, 99500000));
   ASSERT_TRUE(planner.ready());
   const std::vector<control_plan_t> plans = planner.plan(100000000);
   ASSERT_EQ(plans.size(), 3u);
-  const firmware::AircraftModel model(firmware::AircraftParams::Mako());
+  const firmware::AircraftModel model(firmware::AircraftParams::mako());
   for (int j = 0; j < 3; ++j) {
     const control_plan_t& p = plans[j];
     EXPECT_EQ(p.uav_id, j);
@@ -98,9 +98,9 @@ TEST(FleetPlannerTest, PlansEveryUavFromTheMessages) {
 
 TEST(FleetPlannerTest, SameMessagesSamePlans) {
   auto run = [] {
-    FleetPlanner planner(Config());
-    planner.SetModel(Model(60));
-    for (int j = 0; j < 3; ++j) planner.set_state(State(j, 99000000 + 100000 * j));
+    FleetPlanner planner(config());
+    planner.set_model(model(60));
+    for (int j = 0; j < 3; ++j) planner.set_state(state(j, 99000000 + 100000 * j));
     return planner.plan(100000000);
   };
   const auto a = run();
@@ -112,20 +112,20 @@ TEST(FleetPlannerTest, SameMessagesSamePlans) {
 }
 
 TEST(FleetPlannerTest, BadMessagesThrow) {
-  FleetPlanner planner(Config());
-  EXPECT_THROW(planner.set_state(State(3, 0)), std::invalid_argument);
-  aircraft_state_t zero_radius = State(0, 0);
+  FleetPlanner planner(config());
+  EXPECT_THROW(planner.set_state(state(3, 0)), std::invalid_argument);
+  aircraft_state_t zero_radius = state(0, 0);
   zero_radius.command.turn_radius = 0.0;
   EXPECT_THROW(planner.set_state(zero_radius), std::invalid_argument);
-  gp_model_t bad = Model(10);
+  gp_model_t bad = model(10);
   bad.hyperparameters[1].sigma_n = -1.0;
-  EXPECT_THROW(planner.SetModel(bad), std::invalid_argument);
-  planner.SetModel(Model(10));
-  for (int j = 0; j < 3; ++j) planner.set_state(State(j, 200000000));
+  EXPECT_THROW(planner.set_model(bad), std::invalid_argument);
+  planner.set_model(model(10));
+  for (int j = 0; j < 3; ++j) planner.set_state(state(j, 200000000));
   EXPECT_THROW(planner.plan(100000000), std::invalid_argument);  // states from the future
-  FleetPlannerConfig config = Config();
-  config.num_uavs = 0;
-  EXPECT_THROW(FleetPlanner{config}, std::invalid_argument);
+  FleetPlannerConfig c = config();
+  c.num_uavs = 0;
+  EXPECT_THROW(FleetPlanner{c}, std::invalid_argument);
 }
 
 }  // namespace

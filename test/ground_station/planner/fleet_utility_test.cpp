@@ -14,7 +14,7 @@ using firmware::AircraftParams;
 constexpr double kTight = 1e-12;  // rounding only
 
 struct Fixture {
-  AircraftModel model{AircraftParams::Mako()};
+  AircraftModel model{AircraftParams::mako()};
   testing::SyntheticWind wind;
   testing::CoverageMap coverage;
   ControlLimits limits = ControlLimits::from_aircraft(model, 15.0);
@@ -44,7 +44,7 @@ TEST(GoalBoxTest, DistanceIsZeroInsideAndEuclideanOutside) {
   EXPECT_DOUBLE_EQ(b.distance(Eigen::Vector3d(5, 5, -3)), 3.0);
   EXPECT_DOUBLE_EQ(b.distance(Eigen::Vector3d(13, 14, 1)), 5.0);
   GoalBox bad{Eigen::Vector3d(1, 0, 0), Eigen::Vector3d(0, 1, 1)};
-  EXPECT_THROW(bad.Validate(), std::invalid_argument);
+  EXPECT_THROW(bad.validate(), std::invalid_argument);
 }
 
 TEST(FleetUtilityTest, RolloutFollowsTheAircraftModelInThePredictedWind) {
@@ -72,10 +72,10 @@ TEST(FleetUtilityTest, EnergyUtilityIsOneGlidingAndZeroAtFullPower) {
   const FleetUtility utility(f.model, f.wind, nullptr, f.options);
   const FeasibleSet set = f.set();
   Eigen::VectorXd u = set.hold();
-  EXPECT_NEAR(utility.Evaluate(set, f.starts, 0.0, u).energy, 1.0, kTight);
+  EXPECT_NEAR(utility.evaluate(set, f.starts, 0.0, u).energy, 1.0, kTight);
   for (int k = 1; k < u.size(); k += 2) u[k] = f.model.params().max_input_power;
   set.project(&u);  // ramps up from 0 at one step per slice
-  const double ramp = utility.Evaluate(set, f.starts, 0.0, u).energy;
+  const double ramp = utility.evaluate(set, f.starts, 0.0, u).energy;
   // 25, 50, 75 W, then 100 W for 17 slices: 1 - (150 + 1700) / 2000.
   EXPECT_NEAR(ramp, 1.0 - 1850.0 / 2000.0, kTight);
 }
@@ -91,13 +91,13 @@ TEST(FleetUtilityTest, GoalUtilityRewardsApproachingTheBox) {
   const FeasibleSet set = f.set();
   // A straight climb at full power from below the box approaches at about V_zmax: U_G
   // near 1 (less the pull-up), and the thesis' printed sign would have made it -1.
-  const UtilityTerms climb = utility.Evaluate(set, f.starts, 0.0, set.hold());
+  const UtilityTerms climb = utility.evaluate(set, f.starts, 0.0, set.hold());
   EXPECT_GT(climb.goal, 0.9);
   EXPECT_LE(climb.goal, 1.0);
   // Gliding down from below the box moves away from it.
   for (auto& s : f.starts) s.command = SliceControl{0.0, 0.0};
   const FeasibleSet glide_set = f.set();
-  EXPECT_LT(utility.Evaluate(glide_set, f.starts, 0.0, glide_set.hold()).goal, 0.0);
+  EXPECT_LT(utility.evaluate(glide_set, f.starts, 0.0, glide_set.hold()).goal, 0.0);
   // Inside the box in level flight: d_b stays 0, so does U_G.
   const double level = f.model.level_flight_power(15.0, firmware::kStraight);
   for (auto& s : f.starts) {
@@ -105,7 +105,7 @@ TEST(FleetUtilityTest, GoalUtilityRewardsApproachingTheBox) {
     s.command = SliceControl{0.0, level};
   }
   const FeasibleSet level_set = f.set();
-  EXPECT_EQ(utility.Evaluate(level_set, f.starts, 0.0, level_set.hold()).goal, 0.0);
+  EXPECT_EQ(utility.evaluate(level_set, f.starts, 0.0, level_set.hold()).goal, 0.0);
 }
 
 TEST(FleetUtilityTest, EveryUtilityStaysInItsRange) {
@@ -124,7 +124,7 @@ TEST(FleetUtilityTest, EveryUtilityStaysInItsRange) {
     Rng rng(11);
     double max_goal = -2.0;
     for (int trial = 0; trial < 200; ++trial) {
-      const UtilityTerms t = utility.Evaluate(set, f.starts, 0.0, set.random_sequence(&rng));
+      const UtilityTerms t = utility.evaluate(set, f.starts, 0.0, set.random_sequence(&rng));
       ASSERT_GE(t.energy, 0.0);
       ASSERT_LE(t.energy, 1.0);
       ASSERT_GE(t.information, 0.0);

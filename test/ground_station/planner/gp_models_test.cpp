@@ -31,7 +31,7 @@ gp::GaussianProcess circle_gp(int n, const Eigen::Vector2d& centre, double phase
     const double a = phase + 0.25 * k;
     const gp::Input x(centre.x() + 60 * std::cos(a), centre.y() + 60 * std::sin(a), 800 + 0.5 * k,
                       k);
-    g.AddSample(x, std::sin(0.03 * x[0]) + 0.5 * std::cos(0.02 * x[1]));
+    g.add_sample(x, std::sin(0.03 * x[0]) + 0.5 * std::cos(0.02 * x[1]));
   }
   return g;
 }
@@ -51,16 +51,16 @@ TEST(GpWindModelTest, MatchesThePosteriorMeanOfEachGp) {
   for (int i = 0; i < 20; ++i) {
     const Eigen::Vector3d p(-80 + 8.0 * i, 40 - 3.0 * i, 790 + i);
     const double t = 3.0 * i;
-    const Eigen::Vector3d v = wind.MeanWind(p, t);
+    const Eigen::Vector3d v = wind.mean_wind(p, t);
     const gp::Input x(p.x(), p.y(), p.z(), t);
     EXPECT_NEAR(v.x(), gx.predict(x).mean, kPrediction);
     EXPECT_NEAR(v.y(), gy.predict(x).mean, kPrediction);
     EXPECT_NEAR(v.z(), gz.predict(x).mean, kPrediction);
     // The per-time cache gives the same bits on a second call.
-    EXPECT_EQ(wind.MeanWind(p, t), v);
+    EXPECT_EQ(wind.mean_wind(p, t), v);
   }
   const gp::GaussianProcess empty(hyper());
-  EXPECT_EQ(GpWindModel(empty, empty, empty).MeanWind({1, 2, 3}, 4), Eigen::Vector3d::Zero());
+  EXPECT_EQ(GpWindModel(empty, empty, empty).mean_wind({1, 2, 3}, 4), Eigen::Vector3d::Zero());
 }
 
 SamplePoints line(const Eigen::Vector3d& p0, const Eigen::Vector3d& v, double t0, int m) {
@@ -75,11 +75,11 @@ TEST(GpInformationModelTest, IsExactWhenConditionedOnAllSamples) {
   const SamplePoints X = line({-50, 0, 800}, {15, 0, 0}, 50, 20);
   const gp::InformationNormalizer normalizer(hyper(), {15.0, 1.0, 20, 3.0});
   const double expected =
-      normalizer.Utility(gp::t_optimality(g.conditional_covariance(X), hyper().sigma_n));
-  EXPECT_NEAR(info.Utility(X, 1), expected, 1e-9);
+      normalizer.utility(gp::t_optimality(g.conditional_covariance(X), hyper().sigma_n));
+  EXPECT_NEAR(info.utility(X, 1), expected, 1e-9);
   info.prepare(X.topRows(1), 300.0);
   EXPECT_EQ(info.conditioning_size(0), 50);
-  EXPECT_NEAR(info.Utility(X, 1), expected, 1e-9);
+  EXPECT_NEAR(info.utility(X, 1), expected, 1e-9);
 }
 
 TEST(GpInformationModelTest, SampledPlacesAreWorthLessAndTheRangeIsKept) {
@@ -95,8 +95,8 @@ TEST(GpInformationModelTest, SampledPlacesAreWorthLessAndTheRangeIsKept) {
     visited.row(k) << 60 * std::cos(a), 60 * std::sin(a), 850, 121 + k;
   }
   fresh = line({1000, 1000, 800}, {15, 0, 0}, 120, 20);
-  const double u_visited = info.Utility(visited, 1);
-  const double u_fresh = info.Utility(fresh, 1);
+  const double u_visited = info.utility(visited, 1);
+  const double u_fresh = info.utility(fresh, 1);
   EXPECT_GE(u_visited, 0.0);
   EXPECT_LE(u_fresh, 1.0);
   EXPECT_LT(u_visited + 0.2, u_fresh);
@@ -104,32 +104,32 @@ TEST(GpInformationModelTest, SampledPlacesAreWorthLessAndTheRangeIsKept) {
   SamplePoints twice(40, 4), apart(40, 4);
   twice << fresh, fresh;
   apart << fresh, line({1000, 1300, 800}, {15, 0, 0}, 120, 20);
-  EXPECT_LT(info.Utility(twice, 2) + 0.2, info.Utility(apart, 2));
-  EXPECT_THROW(info.Utility(fresh, 3), std::invalid_argument);
+  EXPECT_LT(info.utility(twice, 2) + 0.2, info.utility(apart, 2));
+  EXPECT_THROW(info.utility(fresh, 3), std::invalid_argument);
 }
 
 TEST(GpInformationModelTest, SubsetKeepsTheSamplesNearestTheFleet) {
   // 100 samples near the fleet and 100 far away: conditioning on 100 keeps the near ones
   // and gives (to rounding) the exact value.
   gp::GaussianProcess g = circle_gp(100, {0, 0}, 0.0);
-  for (int k = 0; k < 100; ++k) g.AddSample(gp::Input(5000 + k, 5000, 800, 50 + k), 0.3);
+  for (int k = 0; k < 100; ++k) g.add_sample(gp::Input(5000 + k, 5000, 800, 50 + k), 0.3);
   GpInformationModel subset({&g}, info_options(100));
   const SamplePoints starts = (SamplePoints(1, 4) << 0, 0, 800, 100).finished();
   subset.prepare(starts, 300.0);
   const SamplePoints X = line({-50, 0, 800}, {15, 0, 0}, 100, 20);
   const gp::InformationNormalizer normalizer(hyper(), {15.0, 1.0, 20, 3.0});
   const double exact =
-      normalizer.Utility(gp::t_optimality(g.conditional_covariance(X), hyper().sigma_n));
-  EXPECT_NEAR(subset.Utility(X, 1), exact, 1e-9);
+      normalizer.utility(gp::t_optimality(g.conditional_covariance(X), hyper().sigma_n));
+  EXPECT_NEAR(subset.utility(X, 1), exact, 1e-9);
   // Without prepare the newest (far) samples were kept: the value is then wrong.
   GpInformationModel newest({&g}, info_options(100));
-  EXPECT_GT(std::abs(newest.Utility(X, 1) - exact), 1e-3);
+  EXPECT_GT(std::abs(newest.utility(X, 1) - exact), 1e-3);
 }
 
 // With the real GP (empty: the start of a mission) as the information model, three UAVs
 // started together spread out: the joint T-optimality penalises correlated samples.
 TEST(GpInformationModelTest, PlannerSpreadsTheFleetOnAnEmptyModel) {
-  const AircraftModel model(AircraftParams::Mako());
+  const AircraftModel model(AircraftParams::mako());
   const gp::GaussianProcess empty(hyper());
   const GpWindModel wind(empty, empty, empty);
   GpInformationModel info({&empty, &empty, &empty}, info_options(100));

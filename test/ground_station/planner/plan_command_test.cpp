@@ -8,7 +8,7 @@
 namespace {
 
 // Runs `command`, returns its standard output and sets *status to its exit status.
-std::string RunCommand(const std::string& command, int* status) {
+std::string run_command(const std::string& command, int* status) {
   FILE* pipe = popen(command.c_str(), "r");
   if (pipe == nullptr) throw std::runtime_error("popen failed: " + command);
   std::string out;
@@ -21,7 +21,7 @@ std::string RunCommand(const std::string& command, int* status) {
 TEST(PlanCommandTest, BenchPrintsSecondsPerPlanLast) {
   int status = -1;
   const std::string out =
-      RunCommand(std::string(SKYOBS_PLAN_COMMAND) + " bench --repeats 1", &status);
+      run_command(std::string(SKYOBS_PLAN_COMMAND) + " bench --repeats 1", &status);
   EXPECT_EQ(status, 0) << out;
   EXPECT_TRUE(std::regex_search(out, std::regex("plan 0: [0-9.]+ s, 1010 evaluations, U_tot")))
       << out;
@@ -30,9 +30,9 @@ TEST(PlanCommandTest, BenchPrintsSecondsPerPlanLast) {
 
 TEST(PlanCommandTest, BadArgumentsFail) {
   int status = 0;
-  RunCommand(std::string(SKYOBS_PLAN_COMMAND) + " bench --repeats 0 2>/dev/null", &status);
+  run_command(std::string(SKYOBS_PLAN_COMMAND) + " bench --repeats 0 2>/dev/null", &status);
   EXPECT_NE(status, 0);
-  RunCommand(std::string(SKYOBS_PLAN_COMMAND) + " 2>/dev/null", &status);
+  run_command(std::string(SKYOBS_PLAN_COMMAND) + " 2>/dev/null", &status);
   EXPECT_NE(status, 0);
 }
 

@@ -15,9 +15,9 @@ constexpr dsaam::Time kSecond = 1000000;  // [us]
 
 // A fake mapper publishes a model every 10 s, three fake UAVs their state every second
 // (flying straight east at 15 m/s), a fake firmware sink keeps the plans.
-std::vector<std::vector<control_plan_t>> RunMission(dsaam::Executor executor) {
+std::vector<std::vector<control_plan_t>> run_mission(dsaam::Executor executor) {
   dsaam::System system;
-  const PlannerFlows flows = PlannerFlows::ForFleet(3);
+  const PlannerFlows flows = PlannerFlows::for_fleet(3);
   dsaam::Node& mapper = system.add_node("mapper");
   mapper.publish<gp_model_t>(
       flows.model,
@@ -86,7 +86,7 @@ std::vector<std::vector<control_plan_t>> RunMission(dsaam::Executor executor) {
 }
 
 TEST(PlannerNodeTest, PublishesAJointPlanEveryTenSeconds) {
-  const auto received = RunMission(dsaam::Executor::kSingle);
+  const auto received = run_mission(dsaam::Executor::kSingle);
   for (int uav = 0; uav < 3; ++uav) {
     ASSERT_EQ(received[uav].size(), 2u) << uav;
     for (int k = 0; k < 2; ++k) {
@@ -101,8 +101,8 @@ TEST(PlannerNodeTest, PublishesAJointPlanEveryTenSeconds) {
 }
 
 TEST(PlannerNodeTest, SameSeedSamePlansWhateverTheExecutor) {
-  const auto single = RunMission(dsaam::Executor::kSingle);
-  const auto threads = RunMission(dsaam::Executor::kThreads);
+  const auto single = run_mission(dsaam::Executor::kSingle);
+  const auto threads = run_mission(dsaam::Executor::kThreads);
   for (int uav = 0; uav < 3; ++uav) {
     ASSERT_EQ(single[uav].size(), threads[uav].size());
     for (std::size_t k = 0; k < single[uav].size(); ++k) {
@@ -115,7 +115,7 @@ TEST(PlannerNodeTest, SameSeedSamePlansWhateverTheExecutor) {
 TEST(PlannerNodeTest, MismatchedFlowsThrow) {
   dsaam::System system;
   FleetPlanner planner(FleetPlannerConfig{});
-  EXPECT_THROW(wire_planner(system.add_node("planner"), planner, PlannerFlows::ForFleet(2)),
+  EXPECT_THROW(wire_planner(system.add_node("planner"), planner, PlannerFlows::for_fleet(2)),
                std::invalid_argument);
 }
 

@@ -38,7 +38,7 @@ double min_pairwise_distance(const PlanResult& plan, int slice) {
 // together spread out rather than visit the same places, and beat the best plan of one
 // UAV flown by all three.
 TEST(PlannerTest, ThreeUavsSpreadOutOverAUtilityMap) {
-  const AircraftModel model(AircraftParams::Mako());
+  const AircraftModel model(AircraftParams::mako());
   testing::SyntheticWind current;
   current.uniform = Eigen::Vector3d(3.0, 1.0, 0.0);
   testing::CoverageMap map;
@@ -59,7 +59,7 @@ TEST(PlannerTest, ThreeUavsSpreadOutOverAUtilityMap) {
   const FeasibleSet set(fleet.limits(), options.num_slices,
                         std::vector<SliceControl>(3, SliceControl{0.0, level}));
   const UtilityTerms together =
-      fleet.utility().Evaluate(set, same_start(3, {0, 0, 800}, 0.3, {0.0, level}), 0.0, replicated);
+      fleet.utility().evaluate(set, same_start(3, {0, 0, 800}, 0.3, {0.0, level}), 0.0, replicated);
   EXPECT_GT(plan.utility.information, together.information + 0.3);
   EXPECT_GE(plan.utility.total, plan.random_search_utility.total);
 }
@@ -67,7 +67,7 @@ TEST(PlannerTest, ThreeUavsSpreadOutOverAUtilityMap) {
 // Energy and goal only, started in an updraft below the box: the plan circles in the
 // updraft and climbs, for less energy than the cheapest straight climb to the same height.
 TEST(PlannerTest, CirclesInAnUpdraftAndClimbsForLessEnergyThanAStraightClimb) {
-  const AircraftModel model(AircraftParams::Mako());
+  const AircraftModel model(AircraftParams::mako());
   testing::SyntheticWind thermal;
   thermal.updraft = 3.0;
   thermal.radius = 50.0;
@@ -118,7 +118,7 @@ TEST(PlannerTest, CirclesInAnUpdraftAndClimbsForLessEnergyThanAStraightClimb) {
 }
 
 TEST(PlannerTest, SameSeedSamePlanBitForBit) {
-  const AircraftModel model(AircraftParams::Mako());
+  const AircraftModel model(AircraftParams::mako());
   testing::SyntheticWind wind;
   wind.uniform = Eigen::Vector3d(2, 0, 0);
   wind.updraft = 2.0;
@@ -147,7 +147,7 @@ TEST(PlannerTest, SameSeedSamePlanBitForBit) {
   EXPECT_FALSE(c.plan(starts, 10.0).controls == pa.controls);
   // The plan is feasible and its commands are within the aircraft's limits.
   const FeasibleSet set(a.limits(), 20, {{0.01, 40.0}, {0.01, 40.0}, {0.01, 40.0}});
-  EXPECT_TRUE(set.Contains(pa.controls));
+  EXPECT_TRUE(set.contains(pa.controls));
   for (const auto& uav : pa.commands) {
     ASSERT_EQ(uav.size(), 20u);
     for (const auto& u : uav) EXPECT_TRUE(model.within_limits(u));
@@ -155,7 +155,7 @@ TEST(PlannerTest, SameSeedSamePlanBitForBit) {
 }
 
 TEST(PlannerTest, BadInputThrows) {
-  const AircraftModel model(AircraftParams::Mako());
+  const AircraftModel model(AircraftParams::mako());
   testing::SyntheticWind wind;
   PlannerOptions options;
   options.weights = UtilityWeights::no_information();

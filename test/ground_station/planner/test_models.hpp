@@ -19,7 +19,7 @@ class SyntheticWind : public WindModel {
   double updraft = 0.0;                               // [m/s] w0
   double radius = 50.0;                               // [m]
   Eigen::Vector2d centre = Eigen::Vector2d::Zero();   // [m]
-  Eigen::Vector3d MeanWind(const Eigen::Vector3d& p_W, double) const override {
+  Eigen::Vector3d mean_wind(const Eigen::Vector3d& p_W, double) const override {
     const double r2 = (p_W.head<2>() - centre).squaredNorm();
     return uniform + Eigen::Vector3d(0, 0, updraft * std::exp(-r2 / (2 * radius * radius)));
   }
@@ -34,7 +34,7 @@ class CoverageMap : public InformationModel {
  public:
   double scale = 400.0;  // [m]
   double rho = 30.0;     // [m]
-  double Utility(const SamplePoints& X, int num_uavs) const override {
+  double utility(const SamplePoints& X, int num_uavs) const override {
     const int m = static_cast<int>(X.rows()) / num_uavs;
     double sum = 0.0;
     for (int i = 0; i < m; ++i) {

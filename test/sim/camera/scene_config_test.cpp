@@ -60,7 +60,7 @@ TEST(SceneConfigTest, ReadsAnOrthophotoRelativeToTheFile) {
 }
 
 // The message reading a mission file "m.yaml" holding `text` fails with.
-std::string ErrorOf(const std::string& text) {
+std::string error_of(const std::string& text) {
   try {
     skyobs::config::read_text(text, "m.yaml", [](skyobs::config::Section& top) {
       return skyobs::sim::camera::read_scene_config(top);
@@ -75,38 +75,39 @@ std::string ErrorOf(const std::string& text) {
 // key, named with the file and the section.
 TEST(SceneConfigTest, NamesTheFileSectionAndKeyOfBadValues) {
   // camera
-  EXPECT_EQ(ErrorOf("camera: {width: many}\n"),
+  EXPECT_EQ(error_of("camera: {width: many}\n"),
             "m.yaml: camera.width: malformed value 'many', expected an integer");
-  EXPECT_EQ(ErrorOf("camera: {colour: grey}\n"),
+  EXPECT_EQ(error_of("camera: {colour: grey}\n"),
             "m.yaml: camera.colour: malformed value 'grey', expected true or false");
-  EXPECT_EQ(ErrorOf("camera: {hfov_deg: 0}\n"), "m.yaml: camera.hfov_deg: 0, expected in (0, 170)");
-  EXPECT_EQ(ErrorOf("camera: {height: 4}\n"), "m.yaml: camera.height: 4, expected >= 8");
-  EXPECT_EQ(ErrorOf("camera: {rate_hz: -32}\n"), "m.yaml: camera.rate_hz: -32, expected > 0");
-  EXPECT_EQ(ErrorOf("camera: {rate: 32}\n"),
+  EXPECT_EQ(error_of("camera: {hfov_deg: 0}\n"),
+            "m.yaml: camera.hfov_deg: 0, expected in (0, 170)");
+  EXPECT_EQ(error_of("camera: {height: 4}\n"), "m.yaml: camera.height: 4, expected >= 8");
+  EXPECT_EQ(error_of("camera: {rate_hz: -32}\n"), "m.yaml: camera.rate_hz: -32, expected > 0");
+  EXPECT_EQ(error_of("camera: {rate: 32}\n"),
             "m.yaml: camera.rate: unknown key (known: colour, height, hfov_deg, rate_hz, width)");
   // procedural ground
-  EXPECT_EQ(ErrorOf("ground: {seed: -1}\n"),
+  EXPECT_EQ(error_of("ground: {seed: -1}\n"),
             "m.yaml: ground.seed: malformed value '-1', expected an integer >= 0");
-  EXPECT_EQ(ErrorOf("ground: {tile_px: 32}\n"), "m.yaml: ground.tile_px: 32, expected >= 64");
-  EXPECT_EQ(ErrorOf("ground: {hedge_fraction: 1.5}\n"),
+  EXPECT_EQ(error_of("ground: {tile_px: 32}\n"), "m.yaml: ground.tile_px: 32, expected >= 64");
+  EXPECT_EQ(error_of("ground: {hedge_fraction: 1.5}\n"),
             "m.yaml: ground.hedge_fraction: 1.5, expected in [0, 1]");
-  EXPECT_THAT(ErrorOf("ground: {tile_px: 100}\n"),
+  EXPECT_THAT(error_of("ground: {tile_px: 100}\n"),
               ::testing::HasSubstr("m.yaml: ground: CropFieldConfig: tile_px 100 must be a power "
                                    "of two"));
-  EXPECT_THAT(ErrorOf("ground: {sed: 3}\n"),
+  EXPECT_THAT(error_of("ground: {sed: 3}\n"),
               ::testing::HasSubstr("m.yaml: ground.sed: unknown key (known: block_size, "));
-  EXPECT_EQ(ErrorOf("ground: {centre: [0, 0]}\n"),
+  EXPECT_EQ(error_of("ground: {centre: [0, 0]}\n"),
             "m.yaml: ground.centre: the centre of an 'image', which is not given");
   // orthophoto
-  EXPECT_EQ(ErrorOf("ground: {image: x.png}\n"),
+  EXPECT_EQ(error_of("ground: {image: x.png}\n"),
             "m.yaml: ground.m_per_px: missing key (the image's ground resolution)");
-  EXPECT_EQ(ErrorOf("ground: {image: x.png, m_per_px: 0}\n"),
+  EXPECT_EQ(error_of("ground: {image: x.png, m_per_px: 0}\n"),
             "m.yaml: ground.m_per_px: 0, expected > 0");
-  EXPECT_EQ(ErrorOf("ground: {image: x.png, m_per_px: 1, centre: [1, 2, 3]}\n"),
+  EXPECT_EQ(error_of("ground: {image: x.png, m_per_px: 1, centre: [1, 2, 3]}\n"),
             "m.yaml: ground.centre: malformed value '[1, 2, 3]', expected [x, y] (2 numbers)");
-  EXPECT_EQ(ErrorOf("ground: {image: x.png, m_per_px: 1, seed: 3}\n"),
+  EXPECT_EQ(error_of("ground: {image: x.png, m_per_px: 1, seed: 3}\n"),
             "m.yaml: ground.seed: a key of the procedural ground, not used with 'image'");
-  EXPECT_EQ(ErrorOf("ground: 3\n"), "m.yaml: ground: expected a mapping, got '3'");
+  EXPECT_EQ(error_of("ground: 3\n"), "m.yaml: ground: expected a mapping, got '3'");
 }
 
 TEST(SceneConfigTest, ASceneFileHoldsTheCameraAndTheGroundAlone) {

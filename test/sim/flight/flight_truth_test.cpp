@@ -27,7 +27,7 @@ AircraftState start() {
   x.p_WB = Eigen::Vector3d(0, 0, 800);
   x.psi = 0.3;
   x.gamma = 0.0;
-  x.energy_j = AircraftParams::Mako().battery_energy;
+  x.energy_j = AircraftParams::mako().battery_energy;
   return x;
 }
 
@@ -43,7 +43,7 @@ FlightTruthSample fly(FlightTruth& truth, const AircraftCommand& command, double
 }
 
 TEST(FlightTruthTest, StillAirMatchesTheClosedForm) {
-  const AircraftModel model(AircraftParams::Mako());
+  const AircraftModel model(AircraftParams::mako());
   FlightTruth truth(model, std::make_shared<UniformWindField>(), start(), kClimbingTurn, 0.0);
   const FlightTruthSample end = fly(truth, kClimbingTurn, 10.0);
   const AircraftState closed = model.propagate(start(), kClimbingTurn, 10.0);
@@ -56,7 +56,7 @@ TEST(FlightTruthTest, StillAirMatchesTheClosedForm) {
 }
 
 TEST(FlightTruthTest, UniformWindAddsWindTimesTime) {
-  const AircraftModel model(AircraftParams::Mako());
+  const AircraftModel model(AircraftParams::mako());
   const Eigen::Vector3d wind(3.0, -2.0, 0.5);
   FlightTruth truth(model, std::make_shared<UniformWindField>(wind), start(), kClimbingTurn, 0.0);
   const FlightTruthSample end = fly(truth, kClimbingTurn, 10.0);
@@ -70,7 +70,7 @@ TEST(FlightTruthTest, UniformWindAddsWindTimesTime) {
 }
 
 TEST(FlightTruthTest, UpdraftClimbsFasterAtTheSamePower) {
-  const AircraftModel model(AircraftParams::Mako());
+  const AircraftModel model(AircraftParams::mako());
   const AircraftCommand level{60.0, model.level_flight_power(15.0, 60.0), 15.0};
   FlightTruth still(model, std::make_shared<UniformWindField>(), start(), level, 0.0);
   FlightTruth lifted(model, std::make_shared<UniformWindField>(Eigen::Vector3d(0, 0, 2.0)), start(),
@@ -95,7 +95,7 @@ TEST(FlightTruthTest, CirclingInACumulusThermalGainsWhatTheUpdraftGives) {
   c.thermals = {th};
   c.turbulence.sigma = 0.0;
   auto cloud = std::make_shared<CumulusWindField>(c);
-  const AircraftModel model(AircraftParams::Mako());
+  const AircraftModel model(AircraftParams::mako());
   const AircraftCommand circle{50.0, model.level_flight_power(15.0, 50.0), 15.0};
   // Start on the circle of radius 50 m around the thermal axis, flying tangentially.
   AircraftState x = start();
@@ -119,7 +119,7 @@ TEST(FlightTruthTest, MidpointSubstepsConvergeInSecondOrder) {
   c.seed = 2;
   c.mean_wind = Eigen::Vector2d(3.0, 1.0);
   auto cloud = std::make_shared<CumulusWindField>(c);
-  const AircraftModel model(AircraftParams::Mako());
+  const AircraftModel model(AircraftParams::mako());
   auto end_point = [&](double substep) {
     FlightTruth truth(model, cloud, start(), kClimbingTurn, 0.0, substep);
     return fly(truth, kClimbingTurn, 20.0).state.p_WB;
@@ -132,7 +132,7 @@ TEST(FlightTruthTest, MidpointSubstepsConvergeInSecondOrder) {
 }
 
 TEST(FlightTruthTest, SensorTruthAndErrors) {
-  const AircraftModel model(AircraftParams::Mako());
+  const AircraftModel model(AircraftParams::mako());
   FlightTruth truth(model, std::make_shared<UniformWindField>(Eigen::Vector3d(1, 0, 0)), start(),
                     kClimbingTurn, 5.0);
   truth.advance_to(5.1, kClimbingTurn);

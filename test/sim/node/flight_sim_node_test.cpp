@@ -85,7 +85,7 @@ TEST(FlightSimNodeTest, TruthIsTheAircraftFlownThroughTheWindWithTheCommandsRece
   ASSERT_EQ(rec.truth.size(), 200u);
 
   // The same flight without DSAAM: command k applies over [k, k + 1) tenths.
-  const firmware::AircraftModel model(firmware::AircraftParams::Mako());
+  const firmware::AircraftModel model(firmware::AircraftParams::mako());
   firmware::AircraftState x0;
   x0.p_WB = Eigen::Vector3d(0, 0, 800);
   x0.energy_j = model.params().battery_energy;

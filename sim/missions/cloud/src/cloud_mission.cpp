@@ -22,14 +22,14 @@ namespace {
 
 using skyobs::math::kPi;
 
-dsaam::Time Micros(double seconds) {
+dsaam::Time micros(double seconds) {
   return static_cast<dsaam::Time>(std::llround(seconds * 1e6));
 }
 
 }  // namespace
 
 CloudMission::CloudMission(const CloudMissionConfig& config) : config_(config) {
-  config_.Validate("cloud mission");
+  config_.validate("cloud mission");
   wind_ = sim::make_wind_field(config_.wind_field, config_.base_dir,
                                config_.source.empty() ? "cloud mission" : config_.source);
   const int n = config_.num_uavs;
@@ -115,20 +115,20 @@ std::vector<std::string> CloudMission::node_names() const {
 }
 
 dsaam::Time CloudMission::stop_utime() const {
-  return Micros(config_.duration_s) + 1;
+  return micros(config_.duration_s) + 1;
 }
 
 std::vector<dsaam::Time> CloudMission::plan_times() const {
   std::vector<dsaam::Time> times;
-  const dsaam::Time period = Micros(config_.replan_period_s);
+  const dsaam::Time period = micros(config_.replan_period_s);
   for (dsaam::Time t = period; t < stop_utime(); t += period) times.push_back(t);
   return times;
 }
 
 void CloudMission::declare(dsaam::Node& node) {
   const std::string& name = node.name();
-  const dsaam::Time sample_period = Micros(config_.dt_s);
-  const dsaam::Time replan = Micros(config_.replan_period_s);
+  const dsaam::Time sample_period = micros(config_.dt_s);
+  const dsaam::Time replan = micros(config_.replan_period_s);
   for (int i = 0; i < config_.num_uavs; ++i) {
     if (name == "flight" + std::to_string(i)) {
       sim::wire_flight_sim(node, *flights_[i], sim::FlightSimFlows::for_uav(i));
@@ -145,7 +145,7 @@ void CloudMission::declare(dsaam::Node& node) {
     mapper::MapperTiming mt;
     mt.model_period_us = replan;
     mt.start_us = replan;
-    mapper::wire_mapper(node, *mapper_, mapper::MapperFlows::ForFleet(config_.num_uavs), mt,
+    mapper::wire_mapper(node, *mapper_, mapper::MapperFlows::for_fleet(config_.num_uavs), mt,
                         [this](double s) {
                           wall_times_.gp_fit_s += s;
                           ++wall_times_.gp_fits;
@@ -156,7 +156,7 @@ void CloudMission::declare(dsaam::Node& node) {
     planner::PlannerTiming pt;
     pt.plan_period_us = replan;
     pt.start_us = replan;
-    planner::wire_planner(node, *planner_, planner::PlannerFlows::ForFleet(config_.num_uavs), pt,
+    planner::wire_planner(node, *planner_, planner::PlannerFlows::for_fleet(config_.num_uavs), pt,
                           [this](double s) {
                             wall_times_.planning_s += s;
                             ++wall_times_.plans;

@@ -98,7 +98,7 @@ MissionLog split(const std::vector<LogEvent>& log, int n) {
 struct Stats {
   double sum = 0, sum2 = 0;
   int n = 0;
-  void Add(double v) {
+  void add(double v) {
     sum += v;
     sum2 += v * v;
     ++n;
@@ -112,7 +112,7 @@ struct Stats {
   }
 };
 
-const aircraft_state_t* At(const std::map<std::int64_t, aircraft_state_t>& m, std::int64_t t) {
+const aircraft_state_t* at(const std::map<std::int64_t, aircraft_state_t>& m, std::int64_t t) {
   const auto it = m.find(t);
   return it == m.end() ? nullptr : &it->second;
 }
@@ -127,7 +127,7 @@ json compute_cloud_report(const CloudMissionConfig& config, const std::vector<do
                           const sim::WindField& truth, const std::vector<LogEvent>& log) {
   const int n = config.num_uavs;
   const MissionLog m = split(log, n);
-  const firmware::AircraftModel aircraft(firmware::AircraftParams::Mako());
+  const firmware::AircraftModel aircraft(firmware::AircraftParams::mako());
   const double battery = aircraft.params().battery_energy;
   const auto replan_us = static_cast<std::int64_t>(std::llround(config.replan_period_s * 1e6));
   const auto dt_us = static_cast<std::int64_t>(std::llround(config.dt_s * 1e6));
@@ -135,7 +135,7 @@ json compute_cloud_report(const CloudMissionConfig& config, const std::vector<do
 
   json report;
   report["mission"] = config.name;
-  report["scenario"] = ToString(config.scenario);
+  report["scenario"] = to_string(config.scenario);
   report["seed"] = config.seed;
   report["duration_s"] = config.duration_s;
   report["uavs"] = n;
@@ -154,18 +154,18 @@ json compute_cloud_report(const CloudMissionConfig& config, const std::vector<do
     Stats err, std_w, snd;
     for (int u = 0; u < n; ++u) {
       for (std::int64_t t = t_model; t < t_model + replan_us; t += dt_us) {
-        const aircraft_state_t* s = At(m.truth[u], t);
+        const aircraft_state_t* s = at(m.truth[u], t);
         if (s == nullptr) continue;
         const Eigen::Vector3d p(s->p_WB[0], s->p_WB[1], s->p_WB[2]);
         const double ts = kSecondsPerMicrosecond * t;
         const gp::GaussianProcess::Prediction pr = gps[2].predict(input_at(p, ts));
         const double w = truth.wind(p, ts)[2];
         const double sd = std::sqrt(pr.variance);
-        err.Add(w - pr.mean);
-        std_w.Add(sd);
+        err.add(w - pr.mean);
+        std_w.add(sd);
         if (sd > 0) {
-          snd.Add((w - pr.mean) / sd);
-          if (t_model >= 100000000) snd_after_100.Add((w - pr.mean) / sd);
+          snd.add((w - pr.mean) / sd);
+          if (t_model >= 100000000) snd_after_100.add((w - pr.mean) / sd);
         }
       }
     }
@@ -189,9 +189,9 @@ json compute_cloud_report(const CloudMissionConfig& config, const std::vector<do
     // Open-loop position error after one replan period (fig. 1.14).
     json err_xy = json::array(), err_z = json::array(), bat = json::array(), alt = json::array();
     for (int u = 0; u < n; ++u) {
-      const aircraft_state_t* s = At(m.states[u], t_model);
+      const aircraft_state_t* s = at(m.states[u], t_model);
       const auto plan = m.plans[u].find(t_model);
-      const aircraft_state_t* end = At(m.truth[u], t_model + replan_us);
+      const aircraft_state_t* end = at(m.truth[u], t_model + replan_us);
       double exy = std::nan(""), ez = std::nan("");
       if (s != nullptr && plan != m.plans[u].end() && plan->second.num_slices > 0 &&
           end != nullptr) {
@@ -220,7 +220,7 @@ json compute_cloud_report(const CloudMissionConfig& config, const std::vector<do
       }
       err_xy.push_back(util::json_number(exy));
       err_z.push_back(util::json_number(ez));
-      const aircraft_state_t* now = At(m.truth[u], t_model);
+      const aircraft_state_t* now = at(m.truth[u], t_model);
       bat.push_back(now ? util::json_number(now->energy_j / battery) : json(nullptr));
       alt.push_back(now ? util::json_number(now->p_WB[2]) : json(nullptr));
     }
@@ -238,7 +238,7 @@ json compute_cloud_report(const CloudMissionConfig& config, const std::vector<do
     json z = json::array(), b = json::array();
     bool any = false;
     for (int u = 0; u < n; ++u) {
-      const aircraft_state_t* s = At(m.truth[u], t);
+      const aircraft_state_t* s = at(m.truth[u], t);
       any = any || s != nullptr;
       z.push_back(s ? util::json_number(s->p_WB[2]) : json(nullptr));
       b.push_back(s ? util::json_number(s->energy_j / battery) : json(nullptr));
@@ -257,7 +257,7 @@ json compute_cloud_report(const CloudMissionConfig& config, const std::vector<do
     for (const auto& [t, s] : m.samples[u]) {
       if (!std::isfinite(s.wind_W[2])) continue;
       const Eigen::Vector3d p(s.p_WB[0], s.p_WB[1], s.p_WB[2]);
-      sample_err_w.Add(s.wind_W[2] - truth.wind(p, kSecondsPerMicrosecond * s.utime)[2]);
+      sample_err_w.add(s.wind_W[2] - truth.wind(p, kSecondsPerMicrosecond * s.utime)[2]);
       ++num_samples;
     }
   }
@@ -280,8 +280,8 @@ json compute_cloud_report(const CloudMissionConfig& config, const std::vector<do
         for (double z = lo[2]; z <= hi[2] + 1e-9; z += kGrid) {
           const Eigen::Vector3d p(x, y, z);
           const gp::GaussianProcess::Prediction pr = gps[2].predict(input_at(p, ts));
-          box.Add(truth.wind(p, ts)[2] - pr.mean);
-          box_std.Add(std::sqrt(pr.variance));
+          box.add(truth.wind(p, ts)[2] - pr.mean);
+          box_std.add(std::sqrt(pr.variance));
         }
       }
     }
@@ -330,17 +330,17 @@ json compute_cloud_report(const CloudMissionConfig& config, const std::vector<do
   Stats rmse_after_100, snd_std_after_100, xy, z;
   for (const json& it : iterations) {
     if (it["t"].get<double>() >= 100.0 && it["rmse_w"].is_number()) {
-      rmse_after_100.Add(it["rmse_w"].get<double>());
-      if (it["snd_std"].is_number()) snd_std_after_100.Add(it["snd_std"].get<double>());
+      rmse_after_100.add(it["rmse_w"].get<double>());
+      if (it["snd_std"].is_number()) snd_std_after_100.add(it["snd_std"].get<double>());
     }
     for (const json& v : it["pos_err_xy"])
-      if (v.is_number()) xy.Add(v.get<double>());
+      if (v.is_number()) xy.add(v.get<double>());
     for (const json& v : it["pos_err_z"])
-      if (v.is_number()) z.Add(v.get<double>());
+      if (v.is_number()) z.add(v.get<double>());
   }
   Stats bat;
   for (const json& b : final_battery)
-    if (b.is_number()) bat.Add(b.get<double>());
+    if (b.is_number()) bat.add(b.get<double>());
   report["summary"] = {{"rmse_w_after_100s", util::json_number(rmse_after_100.mean())},
                        {"snd_std_after_100s", util::json_number(snd_std_after_100.mean())},
                        {"snd_std_pooled_after_100s", util::json_number(snd_after_100.std())},

@@ -78,13 +78,13 @@ MeanStd of(const std::vector<double>& v) {
   return m;
 }
 
-json ToJson(const MeanStd& m) {
+json to_json(const MeanStd& m) {
   return {{"mean", skyobs::util::json_number(m.mean)},
           {"std", skyobs::util::json_number(m.std)},
           {"n", m.n}};
 }
 
-double Num(const json& v) {
+double num(const json& v) {
   return v.is_number() ? v.get<double>() : NAN;
 }
 
@@ -100,32 +100,32 @@ json aggregate(const std::map<std::string, std::vector<json>>& reports) {
       for (const json& it : r.at("iterations")) {
         auto& m = per_t[it.at("t").get<double>()];
         for (const char* key : {"rmse_w", "std_mean", "snd_mean", "snd_std"}) {
-          m[key].push_back(Num(it.at(key)));
+          m[key].push_back(num(it.at(key)));
         }
         double alt = 0, bat = 0;
-        for (const json& z : it.at("altitude")) alt += Num(z) / it.at("altitude").size();
-        for (const json& b : it.at("battery")) bat += Num(b) / it.at("battery").size();
+        for (const json& z : it.at("altitude")) alt += num(z) / it.at("altitude").size();
+        for (const json& b : it.at("battery")) bat += num(b) / it.at("battery").size();
         m["altitude"].push_back(alt);
         m["battery"].push_back(bat);
       }
-      battery.push_back(Num(r.at("summary").at("final_battery_mean")));
-      box.push_back(Num(r.at("summary").at("box_rmse_w")));
-      rmse100.push_back(Num(r.at("summary").at("rmse_w_after_100s")));
-      snd100.push_back(Num(r.at("summary").at("snd_std_after_100s")));
+      battery.push_back(num(r.at("summary").at("final_battery_mean")));
+      box.push_back(num(r.at("summary").at("box_rmse_w")));
+      rmse100.push_back(num(r.at("summary").at("rmse_w_after_100s")));
+      snd100.push_back(num(r.at("summary").at("snd_std_after_100s")));
     }
     json its = json::array();
     for (const auto& [t, m] : per_t) {
       json it = {{"t", t}};
-      for (const auto& [key, v] : m) it[key] = ToJson(of(v));
+      for (const auto& [key, v] : m) it[key] = to_json(of(v));
       its.push_back(it);
     }
     s["iterations"] = its;
     s["final_battery"] = battery;
     s["box_rmse_w"] = box;
-    s["final_battery_stats"] = ToJson(of(battery));
-    s["box_rmse_w_stats"] = ToJson(of(box));
-    s["rmse_w_after_100s"] = ToJson(of(rmse100));
-    s["snd_std_after_100s"] = ToJson(of(snd100));
+    s["final_battery_stats"] = to_json(of(battery));
+    s["box_rmse_w_stats"] = to_json(of(box));
+    s["rmse_w_after_100s"] = to_json(of(rmse100));
+    s["snd_std_after_100s"] = to_json(of(snd100));
     out[scenario] = s;
   }
   return out;
@@ -138,17 +138,17 @@ std::string summary(const json& agg) {
     os << fmt::format(
         "  {:<10} runs {:>3}  battery left {:.2f} +- {:.2f} %  box RMSE w {:.3f} +- {:.3f} m/s  "
         "RMSE w after 100 s {:.3f}  snd std {:.3f}\n",
-        name, s.at("runs").get<int>(), 100 * Num(s["final_battery_stats"]["mean"]),
-        100 * Num(s["final_battery_stats"]["std"]), Num(s["box_rmse_w_stats"]["mean"]),
-        Num(s["box_rmse_w_stats"]["std"]), Num(s["rmse_w_after_100s"]["mean"]),
-        Num(s["snd_std_after_100s"]["mean"]));
+        name, s.at("runs").get<int>(), 100 * num(s["final_battery_stats"]["mean"]),
+        100 * num(s["final_battery_stats"]["std"]), num(s["box_rmse_w_stats"]["mean"]),
+        num(s["box_rmse_w_stats"]["std"]), num(s["rmse_w_after_100s"]["mean"]),
+        num(s["snd_std_after_100s"]["mean"]));
   }
   // Thesis 1.4.2.3: energy-aware scenarios save 20-25 % of what 'No energy' consumes.
   if (agg.contains("no-energy")) {
-    const double used_ne = 1.0 - Num(agg["no-energy"]["final_battery_stats"]["mean"]);
+    const double used_ne = 1.0 - num(agg["no-energy"]["final_battery_stats"]["mean"]);
     for (const char* s : {"all", "no-info"}) {
       if (!agg.contains(s)) continue;
-      const double used = 1.0 - Num(agg[s]["final_battery_stats"]["mean"]);
+      const double used = 1.0 - num(agg[s]["final_battery_stats"]["mean"]);
       const double saving = (used_ne - used) / used_ne;
       os << fmt::format(
           "{} '{}' uses {:.1f} % less battery than 'no-energy' ({:.2f} vs {:.2f} % consumed; "

@@ -214,7 +214,7 @@ int command_main(int argc, char** argv) {
   if (o.seed) config.seed = *o.seed;
   if (o.duration) config.duration_s = *o.duration;
   if (o.uavs) config.num_uavs = *o.uavs;
-  config.Validate("command line");
+  config.validate("command line");
   CloudMission mission(config);
   dsaam::TransportConfig* node_config = o.node_config();
   if (!o.node.empty()) {
@@ -233,7 +233,7 @@ int command_main(int argc, char** argv) {
   fs::create_directories(out_dir / "figures");
   skyobs::util::write_file_atomically(out_dir / "mission.yaml", to_yaml(config));
   std::cerr << fmt::format("cloud: scenario {}, seed {}, {} UAVs, {} s, transport {} -> {}\n",
-                           ToString(config.scenario), config.seed, config.num_uavs,
+                           to_string(config.scenario), config.seed, config.num_uavs,
                            config.duration_s, o.transport, out_dir.string());
 
   CloudRunOutput run;

@@ -44,7 +44,7 @@ double since(Clock::time_point t0) {
   return std::chrono::duration<double>(Clock::now() - t0).count();
 }
 
-std::string LoadAverage() {
+std::string load_average() {
   std::ifstream in("/proc/loadavg");
   std::string a, b, c;
   in >> a >> b >> c;
@@ -231,7 +231,7 @@ CropRunResult run_crop_mission(const CropMissionOptions& options, const CropMiss
   options.validate();
   const OpenCvOnOneThread one_opencv_thread;
   const auto t_start = Clock::now();
-  const std::string load_start = LoadAverage();
+  const std::string load_start = load_average();
 
   // The world: area, coverage plan, gusts, aircraft, camera (as `skyobs crop --fly-only`).
   // The whole file was read before: a bad key fails at once, not after minutes of flying.
@@ -591,7 +591,7 @@ CropRunResult run_crop_mission(const CropMissionOptions& options, const CropMiss
   timing["pipeline_frames_per_second"] = run_s > 0.0 ? node.images() / run_s : 0.0;
   timing["real_time_factor"] = samples.back().t / since(t_start);
   timing["load_average_start"] = load_start;
-  timing["load_average_end"] = LoadAverage();
+  timing["load_average_end"] = load_average();
   timing["wall_s"] = since(t_start);
 
   result.report = std::move(report);

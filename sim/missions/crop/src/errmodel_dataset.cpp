@@ -38,7 +38,7 @@ std::string area_name(const CropMissionFile& file) {
   return file.mission.name;
 }
 
-json ToJson(const ErrmodelDatasetRun& r) {
+json to_json(const ErrmodelDatasetRun& r) {
   return {{"index", r.index},
           {"area", r.area},
           {"mission_file", r.mission_file},
@@ -168,7 +168,7 @@ ErrmodelDatasetRun fly_run(const ErrmodelDatasetOptions& options, int k,
           ? result.report["keyframes"].get<int>()
           : 0;
   run.ate_rmse_m = number_or(result.report, "ate_rmse_m");
-  write_file_atomically(run_dir / kRunRecord, ToJson(run).dump(1) + "\n");
+  write_file_atomically(run_dir / kRunRecord, to_json(run).dump(1) + "\n");
   return run;
 }
 
@@ -203,7 +203,7 @@ std::vector<ErrmodelDatasetRun> make_errmodel_dataset(const ErrmodelDatasetOptio
     if (f) std::rethrow_exception(f);
   }
   json all = json::array();
-  for (const ErrmodelDatasetRun& r : runs) all.push_back(ToJson(r));
+  for (const ErrmodelDatasetRun& r : runs) all.push_back(to_json(r));
   const json dataset = {
       {"seed", options.seed},
       {"overlap", {options.overlap_min, options.overlap_max}},

@@ -31,7 +31,7 @@ struct MissionRun {
   nlohmann::json report;
 };
 
-MissionRun Fly(const CloudMissionConfig& config, dsaam::Executor executor) {
+MissionRun fly(const CloudMissionConfig& config, dsaam::Executor executor) {
   CloudMission mission(config);
   int progress = 0;
   CloudRunOutput out =
@@ -56,7 +56,7 @@ bool same_log(const std::vector<LogEvent>& a, const std::vector<LogEvent>& b) {
 class CloudMissionTest : public ::testing::Test {
  protected:
   static void SetUpTestSuite() {
-    threads_ = new MissionRun(Fly(small(), dsaam::Executor::kThreads));
+    threads_ = new MissionRun(fly(small(), dsaam::Executor::kThreads));
   }
   static void TearDownTestSuite() { delete threads_; }
   static MissionRun* threads_;
@@ -84,12 +84,12 @@ TEST_F(CloudMissionTest, EveryFlowIsRecordedAtItsRate) {
 }
 
 TEST_F(CloudMissionTest, SameSeedSameBitsWhateverTheExecutor) {
-  const MissionRun single = Fly(small(), dsaam::Executor::kSingle);
+  const MissionRun single = fly(small(), dsaam::Executor::kSingle);
   EXPECT_TRUE(same_log(single.log, threads_->log));
   EXPECT_EQ(single.report.dump(), threads_->report.dump());
   CloudMissionConfig other = small();
   other.seed = 8;
-  const MissionRun different = Fly(other, dsaam::Executor::kSingle);
+  const MissionRun different = fly(other, dsaam::Executor::kSingle);
   EXPECT_FALSE(same_log(different.log, threads_->log));
 }
 

@@ -21,13 +21,13 @@ using skyobs::math::kPi;
 // A small valid mission file, with `extra` appended.
 const char* const kArea = "mission: m\narea: [[0, 0], [400, 0], [400, 300], [0, 300]]\n";
 
-CropMissionFile Read(const std::string& text) {
+CropMissionFile read(const std::string& text) {
   return config::read_text(text, "m.yaml", read_crop_mission_file);
 }
 
-std::string ErrorOf(const std::string& extra) {
+std::string error_of(const std::string& extra) {
   try {
-    Read(kArea + extra);
+    read(kArea + extra);
   } catch (const std::invalid_argument& e) {
     return e.what();
   }
@@ -52,7 +52,7 @@ TEST_P(ShippedCropMission, LoadsWithTheThesisSetup) {
     EXPECT_EQ(f.gusts.sigma[c], light.sigma[c]);
     EXPECT_EQ(f.gusts.length[c], light.length[c]);
   }
-  EXPECT_EQ(f.aircraft.mass, firmware::AircraftParams::Mako().mass);
+  EXPECT_EQ(f.aircraft.mass, firmware::AircraftParams::mako().mass);
   EXPECT_EQ(f.slam.camera.width, 800);
   EXPECT_EQ(crop_slam_settings_json(f.slam), crop_slam_settings_json(slam::SlamConfig{}));
 }
@@ -62,7 +62,7 @@ INSTANTIATE_TEST_SUITE_P(LaunchMissions, ShippedCropMission,
                                            "crop_l_shape", "crop_irregular"));
 
 TEST(CropMissionFileTest, EachSectionReachesItsPart) {
-  const CropMissionFile f = Read(std::string(kArea) +
+  const CropMissionFile f = read(std::string(kArea) +
                                  "seed: 12\n"
                                  "coverage: {altitude: 120, overlap: 0.7}\n"
                                  "camera: {width: 640, height: 480, hfov_deg: 50, rate_hz: 20}\n"
@@ -86,45 +86,45 @@ TEST(CropMissionFileTest, EachSectionReachesItsPart) {
   EXPECT_EQ(f.slam.min_tracked, 40);
   EXPECT_EQ(f.slam.camera.width, 640);  // the scene's camera
   // The defaults: seed 1, calm air at the thesis' altitude.
-  const CropMissionFile d = Read(kArea);
+  const CropMissionFile d = read(kArea);
   EXPECT_EQ(d.seed, 1u);
   EXPECT_EQ(d.gusts.sigma[0], 0.0);
 }
 
 // A key no part reads, at the top and in each section, names the file and the section.
 TEST(CropMissionFileTest, AKeyNoPartReadsIsAnError) {
-  EXPECT_EQ(ErrorOf("gust: {w20: 7.7}\n"),
+  EXPECT_EQ(error_of("gust: {w20: 7.7}\n"),
             "m.yaml: gust: unknown key (known: aircraft, area, camera, coverage, ground, gusts, "
             "mission, seed, slam)");
-  EXPECT_THAT(ErrorOf("coverage: {overlapp: 0.6}\n"),
+  EXPECT_THAT(error_of("coverage: {overlapp: 0.6}\n"),
               HasSubstr("m.yaml: coverage.overlapp: unknown key (known: "));
   // The camera section is read by two parts: the key either knows is known.
-  EXPECT_EQ(ErrorOf("camera: {width: 640, rate_hz: 20, colour: true}\n"), "(no error)");
-  EXPECT_EQ(ErrorOf("camera: {rate: 20}\n"),
+  EXPECT_EQ(error_of("camera: {width: 640, rate_hz: 20, colour: true}\n"), "(no error)");
+  EXPECT_EQ(error_of("camera: {rate: 20}\n"),
             "m.yaml: camera.rate: unknown key (known: colour, height, hfov_deg, rate_hz, width)");
-  EXPECT_THAT(ErrorOf("ground: {seeds: 3}\n"), HasSubstr("m.yaml: ground.seeds: unknown key"));
-  EXPECT_EQ(ErrorOf("gusts: {w_20: 7.7}\n"),
+  EXPECT_THAT(error_of("ground: {seeds: 3}\n"), HasSubstr("m.yaml: ground.seeds: unknown key"));
+  EXPECT_EQ(error_of("gusts: {w_20: 7.7}\n"),
             "m.yaml: gusts.w_20: unknown key (known: length, sigma, w20)");
-  EXPECT_THAT(ErrorOf("aircraft: {mas: 1}\n"), HasSubstr("m.yaml: aircraft.mas: unknown key"));
-  EXPECT_THAT(ErrorOf("slam: {orb: {features: 900}}\n"),
+  EXPECT_THAT(error_of("aircraft: {mas: 1}\n"), HasSubstr("m.yaml: aircraft.mas: unknown key"));
+  EXPECT_THAT(error_of("slam: {orb: {features: 900}}\n"),
               HasSubstr("m.yaml: slam.orb.features: unknown key"));
 }
 
 // The top level's own keys: a wrong type, an out-of-range value, a missing area.
 TEST(CropMissionFileTest, TheTopLevelsKeys) {
-  EXPECT_EQ(ErrorOf("seed: one\n"),
+  EXPECT_EQ(error_of("seed: one\n"),
             "m.yaml: seed: malformed value 'one', expected an integer >= 0");
-  EXPECT_EQ(ErrorOf("seed: -4\n"), "m.yaml: seed: malformed value '-4', expected an integer >= 0");
+  EXPECT_EQ(error_of("seed: -4\n"), "m.yaml: seed: malformed value '-4', expected an integer >= 0");
   try {
-    Read("seed: 1\n");
+    read("seed: 1\n");
     FAIL() << "accepted a mission without an area";
   } catch (const std::invalid_argument& e) {
     EXPECT_THAT(e.what(), HasSubstr("m.yaml: area: missing key"));
   }
   // A section's error from the whole file: in range, with its path.
-  EXPECT_EQ(ErrorOf("coverage: {turn_radius: -40}\n"),
+  EXPECT_EQ(error_of("coverage: {turn_radius: -40}\n"),
             "m.yaml: coverage.turn_radius: -40, expected > 0");
-  EXPECT_EQ(ErrorOf("gusts: {w20: -1}\n"), "m.yaml: gusts.w20: -1, expected >= 0");
+  EXPECT_EQ(error_of("gusts: {w20: -1}\n"), "m.yaml: gusts.w20: -1, expected >= 0");
   try {
     load_crop_mission_file("/nonexistent/crop.yaml");
     FAIL();

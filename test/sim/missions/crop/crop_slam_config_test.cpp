@@ -20,16 +20,16 @@ const slam::PinholeCamera kCamera =
     slam::PinholeCamera::from_hfov(800, 600, 61.0 * 3.14159265358979323846 / 180.0);
 
 // The `slam:` section of a mission file "mission.yaml" holding `text`.
-slam::SlamConfig Read(const std::string& text) {
+slam::SlamConfig read(const std::string& text) {
   return config::read_text(text, "mission.yaml", [](config::Section& top) {
     config::Section slam_section = top.section("slam");
     return read_crop_slam_config(slam_section, kCamera);
   });
 }
 
-std::string ErrorOf(const std::string& text) {
+std::string error_of(const std::string& text) {
   try {
-    Read(text);
+    read(text);
   } catch (const std::invalid_argument& e) {
     return e.what();
   }
@@ -37,7 +37,7 @@ std::string ErrorOf(const std::string& text) {
 }
 
 TEST(CropSlamConfigTest, WithoutASectionTheDefaultsAndTheScenesCamera) {
-  const slam::SlamConfig c = Read("");
+  const slam::SlamConfig c = read("");
   const slam::SlamConfig d;
   EXPECT_EQ(c.camera.width, 800);
   EXPECT_EQ(c.camera.fx, kCamera.fx);
@@ -55,7 +55,7 @@ TEST(CropSlamConfigTest, WithoutASectionTheDefaultsAndTheScenesCamera) {
 }
 
 TEST(CropSlamConfigTest, TheSectionChangesTheFieldsItNames) {
-  const slam::SlamConfig c = Read(
+  const slam::SlamConfig c = read(
       "slam:\n"
       "  loop_closer: {max_correction_per_path: 0.003, min_pose_inliers: 90}\n"
       "  local_mapper: {fusion_neighbours: 20, bundle_adjustment: false,"
@@ -88,29 +88,30 @@ TEST(CropSlamConfigTest, TheSectionChangesTheFieldsItNames) {
 
 TEST(CropSlamConfigTest, ErrorsNameTheFileAndTheKey) {
   EXPECT_THAT(
-      ErrorOf("slam:\n  loop_closer: {max_corection_per_path: 0.003}\n"),
+      error_of("slam:\n  loop_closer: {max_corection_per_path: 0.003}\n"),
       AllOf(HasSubstr(".yaml: slam.loop_closer.max_corection_per_path"), HasSubstr("unknown key"),
             HasSubstr("max_correction_per_path")));  // the known keys are listed
-  EXPECT_THAT(ErrorOf("slam:\n  loop_closr: {max_correction_per_path: 0.003}\n"),
+  EXPECT_THAT(error_of("slam:\n  loop_closr: {max_correction_per_path: 0.003}\n"),
               AllOf(HasSubstr("slam.loop_closr"), HasSubstr("unknown key")));
   EXPECT_THAT(
-      ErrorOf("slam:\n  local_mapper: {fusion_neighbours: many}\n"),
+      error_of("slam:\n  local_mapper: {fusion_neighbours: many}\n"),
       AllOf(HasSubstr("slam.local_mapper.fusion_neighbours"), HasSubstr("malformed value 'many'")));
-  EXPECT_THAT(ErrorOf("slam:\n  orb: 5\n"),
+  EXPECT_THAT(error_of("slam:\n  orb: 5\n"),
               AllOf(HasSubstr("slam.orb"), HasSubstr("expected a mapping")));
-  EXPECT_THAT(ErrorOf("slam: [1, 2]\n"), AllOf(HasSubstr("slam"), HasSubstr("expected a mapping")));
+  EXPECT_THAT(error_of("slam: [1, 2]\n"),
+              AllOf(HasSubstr("slam"), HasSubstr("expected a mapping")));
   // In range is SlamConfig::validate's to say, behind the file's name.
-  EXPECT_THAT(ErrorOf("slam:\n  loop_closer: {max_correction_per_path: -0.1}\n"),
+  EXPECT_THAT(error_of("slam:\n  loop_closer: {max_correction_per_path: -0.1}\n"),
               AllOf(HasSubstr(".yaml: slam.loop_closer: "), HasSubstr("max_correction_per_path")));
-  EXPECT_THAT(ErrorOf("slam:\n  min_tracked: 3\n"),
+  EXPECT_THAT(error_of("slam:\n  min_tracked: 3\n"),
               AllOf(HasSubstr(".yaml: slam: "), HasSubstr("min_tracked")));
-  EXPECT_THAT(ErrorOf("slam:\n  loop_closing: sometimes\n"),
+  EXPECT_THAT(error_of("slam:\n  loop_closing: sometimes\n"),
               HasSubstr("mission.yaml: slam.loop_closing: malformed value 'sometimes', expected "
                         "true or false"));
-  EXPECT_THAT(ErrorOf("slam:\n  orb: {num_features: 10}\n"),
+  EXPECT_THAT(error_of("slam:\n  orb: {num_features: 10}\n"),
               HasSubstr("mission.yaml: slam.orb: OrbConfig: num_features 10, expected >= 50"));
   // A typo is told first: it may be why a value is out of range.
-  EXPECT_THAT(ErrorOf("slam:\n  min_tracked: 3\n  min_trackd: 30\n"),
+  EXPECT_THAT(error_of("slam:\n  min_tracked: 3\n  min_trackd: 30\n"),
               HasSubstr("mission.yaml: slam.min_trackd: unknown key"));
 }
 

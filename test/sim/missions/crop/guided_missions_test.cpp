@@ -23,7 +23,7 @@ TEST_P(GuidedMissionsTest, FliesEverySegmentInOrderWithinAMetreRms) {
   const skyobs::coverage::CoveragePlan plan =
       skyobs::coverage::plan_coverage(mission.area, mission.coverage);
   const gusts::VonKarmanGusts field(file.gusts, derive_seed(file.seed, "gusts"));
-  const skyobs::firmware::AircraftModel model(skyobs::firmware::AircraftParams::Mako());
+  const skyobs::firmware::AircraftModel model(skyobs::firmware::AircraftParams::mako());
   const skyobs::mission::TrackingStats s =
       skyobs::mission::GuidedPathFlight(
           model, skyobs::mission::to_path_segments(plan.segments, mission.coverage.altitude),

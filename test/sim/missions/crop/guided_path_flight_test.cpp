@@ -34,8 +34,8 @@ skyobs::coverage::CoveragePlan rectangle_plan() {
                        skyobs::coverage::CoverageConfig{});
 }
 
-const fw::AircraftModel& Mako() {
-  static const fw::AircraftModel model(fw::AircraftParams::Mako());
+const fw::AircraftModel& mako() {
+  static const fw::AircraftModel model(fw::AircraftParams::mako());
   return model;
 }
 
@@ -79,7 +79,7 @@ TEST(GuidedPathFlightTest, CalmFlightTracksThePathInOrderAtTheCameraRate) {
   const gusts::VonKarmanGusts calm_air(calm(), 1, 1.0, 4096);
   const skyobs::coverage::CoveragePlan plan = rectangle_plan();
   const skyobs::mission::GuidedPathFlight flight(
-      Mako(), skyobs::mission::to_path_segments(plan.segments, 150.0), kV, calm_air);
+      mako(), skyobs::mission::to_path_segments(plan.segments, 150.0), kV, calm_air);
   const skyobs::mission::GuidedFlight f = flight.fly(32.0);
   const skyobs::mission::TrackingStats& s = f.stats;
   EXPECT_TRUE(s.complete);
@@ -130,7 +130,7 @@ TEST(GuidedPathFlightTest, ConvergesFromAnOffsetStart) {
   config.initial_offset.head<2>() = 20.0 * Eigen::Vector2d(-std::sin(psi0), std::cos(psi0));
   config.initial_heading_offset = 0.3;  // and heading away from it
   const skyobs::mission::GuidedPathFlight flight(
-      Mako(), skyobs::mission::to_path_segments(plan.segments, 150.0), kV, calm_air, config);
+      mako(), skyobs::mission::to_path_segments(plan.segments, 150.0), kV, calm_air, config);
   const skyobs::mission::GuidedFlight f = flight.fly(10.0, 40.0);
   ASSERT_EQ(f.track.size(), 401u);  // guidance every 0.1 s for 40 s
   EXPECT_NEAR(f.track.front().cross_track, 20.0, 1e-9);
@@ -153,9 +153,9 @@ TEST(GuidedPathFlightTest, BoustrophedonMissionInItsGustsStaysWithinAMetreRms) {
   const gusts::VonKarmanGusts gusty(m.gust_params, derive_seed(m.seed, "gusts"));  // as skyobs crop
   const gusts::VonKarmanGusts calm_air(calm(), 1, 1.0, 4096);
   const skyobs::mission::TrackingStats g =
-      skyobs::mission::GuidedPathFlight(Mako(), path, m.mission.airspeed, gusty).fly(32.0).stats;
+      skyobs::mission::GuidedPathFlight(mako(), path, m.mission.airspeed, gusty).fly(32.0).stats;
   const skyobs::mission::TrackingStats c =
-      skyobs::mission::GuidedPathFlight(Mako(), path, m.mission.airspeed, calm_air).fly(32.0).stats;
+      skyobs::mission::GuidedPathFlight(mako(), path, m.mission.airspeed, calm_air).fly(32.0).stats;
   SCOPED_TRACE("gusts: " + g.summary());
   SCOPED_TRACE("calm:  " + c.summary());
   for (const skyobs::mission::TrackingStats* s : {&g, &c}) {
@@ -189,9 +189,9 @@ TEST(GuidedPathFlightTest, TheSameSeedFliesTheSameBits) {
   const Mission m = load_mission("crop_boustrophedon");
   const auto path = skyobs::mission::to_path_segments(m.plan.segments, m.mission.coverage.altitude);
   const gusts::VonKarmanGusts a(m.gust_params, 5), b(m.gust_params, 5), other(m.gust_params, 6);
-  const auto fa = skyobs::mission::GuidedPathFlight(Mako(), path, kV, a).fly(32.0, 200.0);
-  const auto fb = skyobs::mission::GuidedPathFlight(Mako(), path, kV, b).fly(32.0, 200.0);
-  const auto fo = skyobs::mission::GuidedPathFlight(Mako(), path, kV, other).fly(32.0, 200.0);
+  const auto fa = skyobs::mission::GuidedPathFlight(mako(), path, kV, a).fly(32.0, 200.0);
+  const auto fb = skyobs::mission::GuidedPathFlight(mako(), path, kV, b).fly(32.0, 200.0);
+  const auto fo = skyobs::mission::GuidedPathFlight(mako(), path, kV, other).fly(32.0, 200.0);
   ASSERT_EQ(fa.samples.size(), fb.samples.size());
   for (std::size_t k = 0; k < fa.samples.size(); ++k) {
     ASSERT_EQ(fa.samples[k].p_W, fb.samples[k].p_W);
@@ -205,21 +205,21 @@ TEST(GuidedPathFlightTest, RejectsBadPathsAndSettingsWithTheirReason) {
   auto path = skyobs::mission::to_path_segments(rectangle_plan().segments, 150.0);
   skyobs::mission::GuidedFlightConfig config;
   config.control_period = 0.0;
-  EXPECT_THROW(skyobs::mission::GuidedPathFlight(Mako(), path, kV, calm_air, config),
+  EXPECT_THROW(skyobs::mission::GuidedPathFlight(mako(), path, kV, calm_air, config),
                std::invalid_argument);
   config = skyobs::mission::GuidedFlightConfig{};
   config.max_substep = 0.5;  // above the control period
-  EXPECT_THROW(skyobs::mission::GuidedPathFlight(Mako(), path, kV, calm_air, config),
+  EXPECT_THROW(skyobs::mission::GuidedPathFlight(mako(), path, kV, calm_air, config),
                std::invalid_argument);
   path[1].p_W.x() += 5.0;
   try {
-    skyobs::mission::GuidedPathFlight(Mako(), path, kV, calm_air);
+    skyobs::mission::GuidedPathFlight(mako(), path, kV, calm_air);
     FAIL() << "no throw";
   } catch (const std::invalid_argument& e) {
     EXPECT_NE(std::string(e.what()).find("segment 1 starts 5 m"), std::string::npos) << e.what();
   }
   const skyobs::mission::GuidedPathFlight ok(
-      Mako(), skyobs::mission::to_path_segments(rectangle_plan().segments, 150.0), kV, calm_air);
+      mako(), skyobs::mission::to_path_segments(rectangle_plan().segments, 150.0), kV, calm_air);
   EXPECT_THROW(ok.fly(0.0), std::invalid_argument);
 }
 

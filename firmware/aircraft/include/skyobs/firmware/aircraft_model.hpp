@@ -31,9 +31,9 @@ struct AircraftState {
   double energy_j = 0.0;  ///< [J] battery energy J; a ledger, it is not floored at 0
 };
 
-/// Which limits a command broke and how it was changed (see AircraftModel::Clamp).
+/// Which limits a command broke and how it was changed (see AircraftModel::clamp).
 struct CommandReport {
-  bool invalid = false;              ///< a NaN field or R = 0, replaced (see Clamp)
+  bool invalid = false;              ///< a NaN field or R = 0, replaced (see clamp)
   bool airspeed_clamped = false;     ///< V outside [V_min, V_max]
   bool turn_radius_clamped = false;  ///< |R| < R_min(V): set to R_min with R's sign
   bool p_in_clamped = false;         ///< P_in outside [P_min, P_max]
@@ -47,7 +47,7 @@ struct CommandReport {
   }
   /// The flags that are set, e.g. "turn_radius_clamped p_in_clamped", or "" (allocates:
   /// for logs and command-line tools, not for the control loop).
-  std::string ToString() const;
+  std::string to_string() const;
 };
 
 /// Steady-flight figures of a command (thesis eqs. 1.16-1.23, 1.26-1.28).
@@ -84,13 +84,13 @@ struct Attitude {
 ///
 /// Ground motion is air motion plus a constant wind. Every propagation method is noexcept
 /// and allocation-free (firmware step path); a command is first clamped to the limits
-/// (Clamp), and what was changed is reported.
+/// (clamp), and what was changed is reported.
 ///
 /// Propagation composes: propagate(propagate(x, u, a), u, b) equals
 /// propagate(x, u, a + b) to rounding, so the simulator may step at any rate.
 ///
 /// @code
-///   AircraftModel model(AircraftParams::Mako());
+///   AircraftModel model(AircraftParams::mako());
 ///   AircraftState x;  x.energy_j = model.params().battery_energy;
 ///   AircraftCommand u{/*turn_radius=*/50.0, /*p_in=*/40.0, /*airspeed=*/15.0};
 ///   CommandReport report;
@@ -98,7 +98,7 @@ struct Attitude {
 /// @endcode
 class AircraftModel {
  public:
-  /// @throws std::invalid_argument if `params` fails AircraftParams::Validate().
+  /// @throws std::invalid_argument if `params` fails AircraftParams::validate().
   explicit AircraftModel(const AircraftParams& params);
 
   const AircraftParams& params() const { return params_; }
@@ -120,9 +120,9 @@ class AircraftModel {
   /// V_cruise, then V is clamped to [V_min, V_max]; a NaN or zero R becomes straight, then
   /// |R| is raised to min_turn_radius(V) keeping R's sign; a NaN P_in becomes the level-flight
   /// power, then P_in is clamped to [P_min, P_max]. NaN and R = 0 set `invalid`.
-  AircraftCommand Clamp(const AircraftCommand& command,
+  AircraftCommand clamp(const AircraftCommand& command,
                         CommandReport* report = nullptr) const noexcept;
-  /// True if Clamp() would leave the command unchanged.
+  /// True if clamp() would leave the command unchanged.
   bool within_limits(const AircraftCommand& command) const noexcept;
 
   /// Steady-flight figures of `command` (clamped first; `report` says how).

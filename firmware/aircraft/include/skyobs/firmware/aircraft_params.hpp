@@ -38,20 +38,20 @@ struct AircraftParams {
   double battery_energy = 79920.0;
 
   /// The Mako of thesis table 1.1 (the default-constructed value).
-  static AircraftParams Mako() { return AircraftParams{}; }
+  static AircraftParams mako() { return AircraftParams{}; }
 
   /// Checks every value is finite and physical: positive sizes, efficiencies in (0, 1],
   /// 0 < V_min <= V_cruise <= V_max, 0 <= P_min <= P_max, and V_min above the stall speed
   /// sqrt(2 m g / (rho S C_Lmax)) so that n_max > 1 over the whole speed range.
   /// @throws std::invalid_argument naming the field, its value and what was expected.
-  void Validate() const;
+  void validate() const;
 };
 
 /// Reads the `aircraft:` section of a mission file (launch/missions/): its keys are the
 /// field names above, every one optional (the Mako's value). The result is validated.
 /// @throws std::invalid_argument "<file>: aircraft.<key>: ..." on an unknown key, a value
 ///   that is not a number or out of the field's range, "<file>: aircraft: ..." when the
-///   values disagree (AircraftParams::Validate).
+///   values disagree (AircraftParams::validate).
 AircraftParams read_aircraft_params(config::Section& aircraft);
 
 /// Loads an aircraft file, whose only key is `aircraft:` (skyobs aircraft --config).

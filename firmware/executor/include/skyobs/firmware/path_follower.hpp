@@ -56,7 +56,7 @@ struct PathFollowerConfig {
   double heading_tolerance = 0.01;
 
   /// @throws std::invalid_argument naming the field if a value is not finite and positive.
-  void Validate() const;
+  void validate() const;
 };
 
 /// What the path follower knows of the aircraft: the navigation estimate (GPS position and
@@ -79,7 +79,7 @@ enum class PathStatus {
 };
 
 /// "accepted", "malformed", ...
-const char* ToString(PathStatus status) noexcept;
+const char* to_string(PathStatus status) noexcept;
 
 /// Output of one guidance step.
 struct PathGuidance {
@@ -118,7 +118,7 @@ struct PathGuidance {
 ///     of the ground velocity turns at chi_dot = V_a psi_dot cos(psi - chi) / V_g; the
 ///     course rate a / V_g asks for R = V_a^2 cos(psi - chi) / a (the crab angle psi - chi
 ///     is a few degrees in gusts; the flight-path angle, below 0.25 rad, is neglected).
-///     R is then held to |R| >= R_min(V_a) by AircraftModel::Clamp.
+///     R is then held to |R| >= R_min(V_a) by AircraftModel::clamp.
 ///  5. Altitude hold: V_climb = (h_ref - h) / tau, P_in = P_level(V_a, R) + W V_climb / eta_p
 ///     (eq. 1.23 solved for P_in), clamped to [P_min, P_max].
 ///
@@ -127,7 +127,7 @@ struct PathGuidance {
 class PathFollower {
  public:
   /// Reserves room for `max_segments` segments (the only allocation).
-  /// @throws std::invalid_argument if `config` fails Validate() or max_segments < 1.
+  /// @throws std::invalid_argument if `config` fails validate() or max_segments < 1.
   PathFollower(const AircraftModel& model, const PathFollowerConfig& config,
                int max_segments = kDefaultMaxPathSegments);
 
@@ -162,7 +162,7 @@ class PathFollower {
   const PathFollowerConfig& config() const { return config_; }
 
  private:
-  PathStatus Check(const PathSegment* segments, int num_segments, double airspeed) noexcept;
+  PathStatus check(const PathSegment* segments, int num_segments, double airspeed) noexcept;
   // The first point of `seg` at or after s_from at distance L1 from p, if any.
   bool find_exit(const PathSegment& seg, const Eigen::Vector2d& p, double s_from,
                  Eigen::Vector2d* exit) const noexcept;

@@ -46,7 +46,7 @@ enum class PlanStatus {
 };
 
 /// "accepted", "malformed", ...
-const char* ToString(PlanStatus status) noexcept;
+const char* to_string(PlanStatus status) noexcept;
 
 /// Configuration of TrajectoryExecutor.
 struct ExecutorConfig {
@@ -63,8 +63,8 @@ struct ExecutorConfig {
 
   /// @throws std::invalid_argument if loiter_radius is not finite, or below the minimum
   /// turn radius at cruise airspeed of `model`, or max_plan_age_us < 0, or path_following
-  /// fails PathFollowerConfig::Validate(), or max_path_segments < 1.
-  void Validate(const AircraftModel& model) const;
+  /// fails PathFollowerConfig::validate(), or max_path_segments < 1.
+  void validate(const AircraftModel& model) const;
 };
 
 /// What the executor flies at a given time.
@@ -118,14 +118,14 @@ struct PlanReport {
 /// after the path starts (the plan's usual hand-over).
 class TrajectoryExecutor {
  public:
-  /// @throws std::invalid_argument if `config` fails ExecutorConfig::Validate().
+  /// @throws std::invalid_argument if `config` fails ExecutorConfig::validate().
   TrajectoryExecutor(const AircraftModel& model, const ExecutorConfig& config);
 
   /// Offers `plan`, received at `now_utime` [us]. Refusal rules, in order: malformed
   /// (also a negative plan_id), not
   /// finite, stale (plan_id <= the last accepted id, now - publish_utime > max_plan_age_us,
   /// or end_utime() <= now), starts in the past (start_utime < now), breaks the limits of
-  /// the aircraft model (exactly its Clamp: airspeed, |R| >= min_turn_radius(V), P_in range),
+  /// the aircraft model (exactly its clamp: airspeed, |R| >= min_turn_radius(V), P_in range),
   /// queue full.
   PlanStatus submit(const Plan& plan, std::int64_t now_utime) noexcept;
 
@@ -158,9 +158,9 @@ class TrajectoryExecutor {
   std::int64_t last_accepted_id() const { return last_accepted_id_; }
 
  private:
-  PlanStatus Check(const Plan& plan, std::int64_t now_utime) noexcept;
+  PlanStatus check(const Plan& plan, std::int64_t now_utime) noexcept;
   int pending_before(std::int64_t start_utime) const noexcept;  // pending plans starting earlier
-  ExecutorCommand Fly(const AircraftCommand& command, std::int64_t plan_id,
+  ExecutorCommand fly(const AircraftCommand& command, std::int64_t plan_id,
                       int slice) const noexcept;
   void promote_plans(std::int64_t now_utime) noexcept;  // ends the path mode if one starts
   ExecutorCommand plan_command(std::int64_t now_utime) const noexcept;

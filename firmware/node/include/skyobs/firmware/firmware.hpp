@@ -37,7 +37,7 @@ struct FirmwareCounters {
 /// and takes its time and inputs as arguments. firmware_node.hpp wires it to DSAAM flows.
 ///
 ///   sensors (0.1 s)  -> on_sensors()         wind estimator update, latest reading kept
-///   plan (10 s)      -> OnPlan()            executor: accept or refuse
+///   plan (10 s)      -> on_plan()            executor: accept or refuse
 ///   actuators (0.1 s) <- fill_actuator_command()  executor's command in force
 ///   wind_sample (1 s) <- fill_wind_sample()   the estimate (ideal mode: plus noise)
 ///   state (1 s)       <- fill_state()        the latest reading propagated to the time asked
@@ -56,7 +56,7 @@ class Firmware {
   /// A plan received at `now_utime` [us]. Plans for another uav_id are ignored and
   /// counted; others go to TrajectoryExecutor::submit(). Returns its verdict (kMalformed
   /// for a wrong uav_id too).
-  PlanStatus OnPlan(const control_plan_t& plan, std::int64_t now_utime) noexcept;
+  PlanStatus on_plan(const control_plan_t& plan, std::int64_t now_utime) noexcept;
 
   /// The command in force at `utime` [us] (also remembered for fill_state()).
   void fill_actuator_command(std::int64_t utime, actuator_command_t& out) noexcept;

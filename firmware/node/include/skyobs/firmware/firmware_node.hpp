@@ -32,7 +32,7 @@ struct FirmwareTiming {
 /// Declares the firmware's flows on `node`, each one calling `firmware` (which must outlive
 /// the run):
 ///  - sensors in, consumed in order into Firmware::on_sensors();
-///  - plan in (if named), into Firmware::OnPlan() with the message's DSAAM time as "now";
+///  - plan in (if named), into Firmware::on_plan() with the message's DSAAM time as "now";
 ///  - actuators out every actuator period from start_us, an observation flow, so the command
 ///    of time T follows the readings of T (thesis 2.6.2);
 ///  - wind_sample and state out every sample period from start_us + sample_period_us,

@@ -53,7 +53,7 @@ struct WindEstimatorConfig {
   double max_position = 1e6;       ///< [m] |p_WB| per axis, far beyond any mission area
 
   /// @throws std::invalid_argument naming the field, its value and what was expected.
-  void Validate() const;
+  void validate() const;
 };
 
 /// Why a reading was rejected (or kAccepted).
@@ -73,7 +73,7 @@ struct WindInputResult {
 };
 
 /// "accepted", "no GPS fix", "not finite", "out of range", "time not increasing".
-const char* ToString(WindInputStatus status) noexcept;
+const char* to_string(WindInputStatus status) noexcept;
 
 /// A wind estimate, the content of msgs/wind_sample_t.lcm.
 struct WindEstimate {
@@ -96,7 +96,7 @@ struct WindEstimate {
 /// H = I, Joseph form. Fixed-size Eigen, no allocation, nothing throws after construction.
 class WindEstimator {
  public:
-  /// @throws std::invalid_argument if `config` fails Validate().
+  /// @throws std::invalid_argument if `config` fails validate().
   explicit WindEstimator(const WindEstimatorConfig& config);
 
   /// Fuses one reading. A rejected reading leaves the estimator untouched.
@@ -105,7 +105,7 @@ class WindEstimator {
   /// The estimate to publish now (1 Hz). kKalman: the filter state and diag(P). kIdeal: the
   /// last triangle plus a fresh noise draw, variance ideal_noise_std^2. invalid (valid =
   /// false) before the first accepted reading.
-  WindEstimate Sample() noexcept;
+  WindEstimate sample() noexcept;
 
   /// The filter's current estimate (kKalman) or the last triangle (kIdeal), no noise drawn.
   const WindEstimate& current() const { return current_; }
@@ -120,7 +120,7 @@ class WindEstimator {
   Eigen::Matrix3d triangle_covariance(const AirDataSample& sample) const noexcept;
 
  private:
-  WindInputResult Check(const AirDataSample& sample) const noexcept;
+  WindInputResult check(const AirDataSample& sample) const noexcept;
   double gaussian() noexcept;  // N(0, 1) by Box-Muller on rng_: the same on every platform
 
   WindEstimatorConfig config_;

@@ -42,7 +42,7 @@ struct CloudViewConfig {
   double utility_max = 1.0;               ///< [-] U_tot drawn green
 
   /// @throws std::invalid_argument naming the field, its value and what was expected.
-  void Validate() const;
+  void validate() const;
 };
 
 /// What one input changed: the outputs a publisher should send now.
@@ -88,7 +88,7 @@ class CloudView {
   /// @throws std::invalid_argument on bad hyperparameters.
   ViewUpdate on_gp_model(const gp_model_t& model);
   /// @throws std::invalid_argument on a uav_id outside [0, num_uavs) or a malformed plan.
-  ViewUpdate OnPlan(const control_plan_t& plan);
+  ViewUpdate on_plan(const control_plan_t& plan);
 
   /// Decodes one LCM datagram of the mission (channel names of the cloud mission:
   /// flight<i>/truth, firmware<i>/state, firmware<i>/wind_sample, mapper/gp_model,
@@ -96,9 +96,9 @@ class CloudView {
   /// channels (flight<i>/sensors, firmware<i>/actuators, DSAAM's own) are ignored.
   /// @return nullopt for an ignored channel.
   /// @throws std::invalid_argument if a known channel's data does not decode.
-  std::optional<ViewUpdate> Feed(const std::string& channel, const std::uint8_t* data,
+  std::optional<ViewUpdate> feed(const std::string& channel, const std::uint8_t* data,
                                  std::size_t size);
-  /// The channels Feed shows for this view's UAVs (exact names): a live tap needs to
+  /// The channels feed shows for this view's UAVs (exact names): a live tap needs to
   /// receive these only.
   std::vector<std::string> channels() const;
 
@@ -128,7 +128,7 @@ class CloudView {
     sensor_msgs::PointCloud2 slice;
     std::optional<double> slice_altitude;
   };
-  Uav& At(int uav_id, const char* where);
+  Uav& at(int uav_id, const char* where);
   void advance(std::int64_t utime, ViewUpdate& update);
   geometry_msgs::Pose pose_of(const firmware::AircraftState& x,
                               const firmware::AircraftCommand& u) const;

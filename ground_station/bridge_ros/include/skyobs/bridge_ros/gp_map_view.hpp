@@ -34,7 +34,7 @@ struct GpMapViewConfig {
   std::string frame_id = "world";
 
   /// @throws std::invalid_argument naming the field, its value and what was expected.
-  void Validate() const;
+  void validate() const;
 };
 
 /// The wind map of gs/mapper (a gp_model_t snapshot: the three GPs u, v, w of thesis 1.2)
@@ -48,14 +48,14 @@ class GpMapView {
 
   /// Adopts a new snapshot (rebuilds the three posteriors, O(n^3)).
   /// @throws std::invalid_argument on a snapshot with bad hyperparameters.
-  void SetModel(const gp_model_t& model);
+  void set_model(const gp_model_t& model);
   bool has_model() const { return !gps_.empty(); }
   /// [us] utime of the snapshot in use (0 before the first).
   std::int64_t model_utime() const { return model_utime_; }
 
   /// [m/s] [ENU] posterior mean wind at `p_W` and time `t` [s] (thesis eq. 1.2); zero
   /// before the first snapshot.
-  Eigen::Vector3d MeanWind(const Eigen::Vector3d& p_W, double t) const;
+  Eigen::Vector3d mean_wind(const Eigen::Vector3d& p_W, double t) const;
 
   /// The horizontal slice z = `altitude` [m] over the box (plus the margin) at time `t`
   /// [s]: a grid of points with float32 fields x, y, z, w (posterior mean of the vertical

@@ -24,7 +24,7 @@ class GaussianProcess {
   /// Adds the measurement y at x. O(n^2), or O(n^3) when the sample nearly duplicates
   /// others and the factor must be redone with more jitter (see jitter()).
   /// @throws std::invalid_argument if x or y is not finite.
-  void AddSample(const Input& x, double y);
+  void add_sample(const Input& x, double y);
   /// Drops the `count` oldest samples. @pre 0 <= count <= size().
   void remove_oldest(int count);
   /// Sets the hyperparameters and refactors, O(n^3).

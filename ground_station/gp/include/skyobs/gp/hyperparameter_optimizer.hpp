@@ -146,7 +146,7 @@ class HyperparameterOptimizer {
   OptimizerOptions options_;
 };
 
-const char* ToString(OptimizerStatus status);
-const char* ToString(RestartStrategy strategy);
+const char* to_string(OptimizerStatus status);
+const char* to_string(RestartStrategy strategy);
 
 }  // namespace skyobs::gp

@@ -41,9 +41,9 @@ struct HyperparameterBounds {
   LogHyperparameters log_upper = (LogHyperparameters() << 5, 5, 5, 5, 10, 10).finished();
 
   /// @throws std::invalid_argument unless lower <= upper, all finite.
-  void Validate() const;
+  void validate() const;
   /// log_theta clamped into the box.
-  LogHyperparameters Clamp(const LogHyperparameters& log_theta) const;
+  LogHyperparameters clamp(const LogHyperparameters& log_theta) const;
 };
 
 }  // namespace skyobs::gp

@@ -40,7 +40,7 @@ class InformationNormalizer {
   double v_best() const { return v_best_; }          ///< v_Tb
   double v_passable() const { return v_passable_; }  ///< v_Tp
   /// U_I(v), eq. 1.8, in [0, 1].
-  double Utility(double v_t) const;
+  double utility(double v_t) const;
 
   /// [m/s] [ENU] velocity of the best and passable trajectories.
   const Eigen::Vector3d& v_best_W() const { return v_best_W_; }

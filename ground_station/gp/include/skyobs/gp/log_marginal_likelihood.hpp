@@ -39,7 +39,7 @@ class LogMarginalLikelihood {
 
   /// L(theta) and, if gradient is not null, dL/dtheta. Never NaN for finite theta.
   /// @throws std::invalid_argument if theta is not finite.
-  double Evaluate(const LogHyperparameters& log_theta, LogHyperparameters* gradient = nullptr);
+  double evaluate(const LogHyperparameters& log_theta, LogHyperparameters* gradient = nullptr);
 
   int num_samples() const { return static_cast<int>(y_.size()); }
   /// The likelihood of every stride-th sample (samples 0, stride, 2 stride, ...): in the
@@ -48,7 +48,7 @@ class LogMarginalLikelihood {
   LogMarginalLikelihood subsample(int stride) const;
   /// Jitter added to K's diagonal at the last evaluation (0 if none was needed).
   double last_jitter() const { return cholesky_.jitter(); }
-  /// Number of Evaluate() calls so far.
+  /// Number of evaluate() calls so far.
   int evaluations() const { return evaluations_; }
 
  private:

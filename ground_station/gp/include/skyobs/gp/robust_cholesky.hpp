@@ -29,13 +29,13 @@ class RobustCholesky {
   /// @throws std::invalid_argument if A is not square or has a non-finite entry in its lower
   ///         triangle; std::runtime_error if no jitter of the sequence makes it positive
   ///         definite (A is then indefinite, not just ill-conditioned).
-  double Factor(const Eigen::MatrixXd& A);
+  double factor(const Eigen::MatrixXd& A);
 
   /// Appends a row and column to A: a = [A(old, new); A(new, new)], of size n + 1. The
   /// current jitter is added to the new diagonal entry. O(n^2).
   /// Returns false, and leaves the factor unchanged, when the new pivot is not safely
   /// positive (the new sample duplicates old ones): the caller then refactors the whole
-  /// matrix with Factor(), which escalates the jitter.
+  /// matrix with factor(), which escalates the jitter.
   bool append(const Eigen::VectorXd& a);
 
   /// Drops the first `count` rows and columns of A. The factor of the trailing block is the

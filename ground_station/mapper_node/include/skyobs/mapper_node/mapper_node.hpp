@@ -18,7 +18,7 @@ struct MapperFlows {
 
   /// The default names for a fleet of num_uavs: "firmware<i>/wind_sample" (as
   /// firmware::FirmwareFlows::for_uav()) and "mapper/gp_model".
-  static MapperFlows ForFleet(int num_uavs);
+  static MapperFlows for_fleet(int num_uavs);
 };
 
 /// Period of the model output: 10 s, the re-planning period of thesis 1.4.1.3.
@@ -33,7 +33,7 @@ using MapperWallTimeProbe = std::function<void(double wall_s)>;
 
 /// Declares the mapper's flows on `node`, each calling `mapper` (which must outlive the run):
 ///  - every wind sample flow in, in the order given (ties at one timestamp go in that order),
-///    into WindMapper::AddSample();
+///    into WindMapper::add_sample();
 ///  - model out every model period from start_us, a prediction flow: the model of time T
 ///    learns its hyperparameters from, and carries, the samples of timestamps before T.
 /// @throws dsaam::TopologyError on a duplicate flow.

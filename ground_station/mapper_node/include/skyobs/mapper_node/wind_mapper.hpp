@@ -56,8 +56,8 @@ class WindMapper {
   /// samples that retention says have expired. O(n^2) (plus O(k n^2) to drop k samples).
   /// @throws std::invalid_argument if a value is not finite or utime is older than the
   ///         newest sample (samples must come in time order, as DSAAM delivers them).
-  void AddSample(std::int64_t utime, int uav_id, const Eigen::Vector3d& p_W,
-                 const Eigen::Vector3d& wind_W);
+  void add_sample(std::int64_t utime, int uav_id, const Eigen::Vector3d& p_W,
+                  const Eigen::Vector3d& wind_W);
 
   /// Learns the hyperparameters of the three GPs from the current samples (the step the
   /// thesis runs between planning iterations). Each GP keeps its previous hyperparameters

@@ -18,7 +18,7 @@ enum class Scenario {
 };
 
 /// "all", "no-info", "no-energy".
-const char* ToString(Scenario scenario);
+const char* to_string(Scenario scenario);
 /// @throws std::invalid_argument naming the value and the accepted ones.
 Scenario scenario_from_string(const std::string& name);
 
@@ -75,7 +75,7 @@ struct CloudMissionConfig {
   std::string source;    ///< the file (or text) it was read from, naming it in messages
 
   /// Checks every value. @throws std::invalid_argument "<where>: <key>: <value>, expected ...".
-  void Validate(const std::string& where) const;
+  void validate(const std::string& where) const;
 };
 
 /// Reads and validates a mission file. An unknown key, a malformed or out-of-range value

@@ -48,7 +48,7 @@ struct ControlLimits {
   static ControlLimits from_aircraft(const firmware::AircraftModel& model, double airspeed,
                                      double step_fraction = 0.25);
   /// @throws std::invalid_argument naming the field unless all are finite and as documented.
-  void Validate() const;
+  void validate() const;
 };
 
 /// Deterministic random numbers for the planner: std::mt19937_64 (whose sequence the C++
@@ -59,9 +59,9 @@ class Rng {
  public:
   explicit Rng(std::uint64_t seed) : engine_(seed) {}
   /// Uniform in [0, 1), 53 random bits.
-  double Uniform() { return static_cast<double>(engine_() >> 11) * 0x1.0p-53; }
+  double uniform() { return static_cast<double>(engine_() >> 11) * 0x1.0p-53; }
   /// Uniform in [lo, hi).
-  double Uniform(double lo, double hi) { return lo + (hi - lo) * Uniform(); }
+  double uniform(double lo, double hi) { return lo + (hi - lo) * uniform(); }
   /// -1 or +1 with probability 1/2 each (symmetric Bernoulli).
   double sign() { return (engine_() >> 63) != 0 ? 1.0 : -1.0; }
 
@@ -103,7 +103,7 @@ class FeasibleSet {
   /// @throws std::invalid_argument if u has the wrong size.
   void project(Eigen::VectorXd* u) const;
   /// True if u meets every bound and rate limit within `tolerance`.
-  bool Contains(const Eigen::VectorXd& u, double tolerance = 1e-12) const;
+  bool contains(const Eigen::VectorXd& u, double tolerance = 1e-12) const;
 
   /// Every UAV holds its current command u_0^(j).
   Eigen::VectorXd hold() const;

@@ -46,7 +46,7 @@ class FleetPlanner {
   /// Adopts the wind model: the three GPs over the shared samples (time input in seconds,
   /// utime 1e-6), their posterior mean and information models. O(n^3).
   /// @throws std::invalid_argument on bad hyperparameters or samples.
-  void SetModel(const gp_model_t& model);
+  void set_model(const gp_model_t& model);
   /// Adopts the state of UAV msg.uav_id.
   /// @throws std::invalid_argument if uav_id is outside [0, num_uavs) or the state or its
   /// command is not usable (non-finite values, R = 0).

@@ -41,7 +41,7 @@ struct GoalBox {
   /// [m] d_b(p): distance from p_W to the box, 0 inside (thesis eq. 1.9).
   double distance(const Eigen::Vector3d& p_W) const;
   /// @throws std::invalid_argument unless finite and lower <= upper.
-  void Validate() const;
+  void validate() const;
 };
 
 /// The weights of eq. 1.10, and the scenarios of thesis 1.4.1.4.
@@ -75,7 +75,7 @@ struct UtilityTerms {
 /// horizontal one at airspeed (or a wind-aided one) can exceed it by V / V_zmax (about 4
 /// for the Mako): U_G is clipped to [-1, 1] so each term stays within a unit range.
 ///
-/// Not thread-safe: Evaluate reuses an internal trajectory buffer.
+/// Not thread-safe: evaluate reuses an internal trajectory buffer.
 class FleetUtility {
  public:
   struct Options {
@@ -97,7 +97,7 @@ class FleetUtility {
 
   /// The utilities of plan u (feasible) from `starts` at t0 [s]. If `trajectory` is not
   /// null it receives the rolled-out trajectories.
-  UtilityTerms Evaluate(const FeasibleSet& set, const std::vector<UavStart>& starts, double t0,
+  UtilityTerms evaluate(const FeasibleSet& set, const std::vector<UavStart>& starts, double t0,
                         const Eigen::VectorXd& u, FleetTrajectory* trajectory = nullptr) const;
 
  private:

@@ -17,7 +17,7 @@ namespace skyobs::planner {
 /// posterior mean of eq. 1.2, mean(x*) = k_f(x*, X) K^-1 y, per component.
 ///
 /// A snapshot: K^-1 y is computed at construction (O(n^3) per GP, once per model update)
-/// and each MeanWind costs 3 n vectorised exponentials, the planner's inner loop. The GPs
+/// and each mean_wind costs 3 n vectorised exponentials, the planner's inner loop. The GPs
 /// are copied from, not referenced. Not thread-safe (a cache of per-time factors).
 ///
 /// For speed the spatial kernel and the sum are evaluated in single precision (twice the
@@ -31,7 +31,7 @@ class GpWindModel : public WindModel {
   /// @param gp_x, gp_y, gp_z GPs of the east, north and up wind [m/s].
   GpWindModel(const gp::GaussianProcess& gp_x, const gp::GaussianProcess& gp_y,
               const gp::GaussianProcess& gp_z);
-  Eigen::Vector3d MeanWind(const Eigen::Vector3d& p_W, double t) const override;
+  Eigen::Vector3d mean_wind(const Eigen::Vector3d& p_W, double t) const override;
 
  private:
   struct Component {
@@ -54,7 +54,7 @@ class GpWindModel : public WindModel {
 
 /// The planner's InformationModel over one or more GPs (thesis eq. 1.8): for each GP,
 ///
-///   v = v_T(Sigma_new|S) / N,   U_I,gp = InformationNormalizer(gp).Utility(v),
+///   v = v_T(Sigma_new|S) / N,   U_I,gp = InformationNormalizer(gp).utility(v),
 ///
 /// Sigma_new|S the joint conditional covariance (eq. 1.5) of the fleet's N m new samples
 /// and v_T its T-optimality (eq. 1.6); U_I is the mean of U_I,gp over the GPs. Dividing by
@@ -88,7 +88,7 @@ class GpInformationModel : public InformationModel {
   /// over the starts (p_j, t0), i.e. the largest bound on their prior correlation with
   /// any point the fleet can reach; ties go to the newer sample. Refactors K_SS.
   void prepare(const SamplePoints& starts, double reach) override;
-  double Utility(const SamplePoints& X_new, int num_uavs) const override;
+  double utility(const SamplePoints& X_new, int num_uavs) const override;
 
   /// |S| of GP k after the last prepare().
   int conditioning_size(int k) const { return static_cast<int>(components_[k].subset.rows()); }
@@ -102,14 +102,14 @@ class GpInformationModel : public InformationModel {
     Eigen::ArrayXXd scaled_subset;  // subset / length scales
     gp::RobustCholesky factor;      // of K_f(S, S) + sigma_n^2 I
   };
-  void Factor(Component* c) const;
+  void factor(Component* c) const;
   // K_f(A, B) from inputs already divided by the length scales, into *K (resized only
   // when its shape changes), as gp::SeArdKernel::matrix computes it.
   static void kernel_matrix(const Eigen::ArrayXXd& A, const Eigen::ArrayXXd& B, double prior,
                             Eigen::MatrixXd* K);
   Options options_;
   std::vector<Component> components_;
-  // Scratch of Utility (not thread-safe).
+  // Scratch of utility (not thread-safe).
   mutable Eigen::ArrayXXd scaled_new_;
   mutable Eigen::MatrixXd sigma_;
   mutable Eigen::MatrixXd V_;

@@ -11,12 +11,12 @@ using SamplePoints = Eigen::Matrix<double, Eigen::Dynamic, 4>;
 
 /// The predicted wind the planner rolls its trajectories out in (the GP posterior mean in
 /// the mission, thesis 1.3.2.1). Implementations must be deterministic and cheap: a plan
-/// calls MeanWind N m times per evaluated trajectory set (about 6e4 times).
+/// calls mean_wind N m times per evaluated trajectory set (about 6e4 times).
 class WindModel {
  public:
   virtual ~WindModel() = default;
   /// [m/s] [ENU] mean wind at position p_W [m] [ENU] and time t [s].
-  virtual Eigen::Vector3d MeanWind(const Eigen::Vector3d& p_W, double t) const = 0;
+  virtual Eigen::Vector3d mean_wind(const Eigen::Vector3d& p_W, double t) const = 0;
 };
 
 /// The information the fleet's next samples bring (thesis eq. 1.8).
@@ -33,7 +33,7 @@ class InformationModel {
   /// U_I in [0, 1] of the new samples X_new, taken jointly: `num_uavs` consecutive blocks
   /// of equal size, one per UAV, sampled at the fleet's sampling rate. 1 is as
   /// informative as the best rectilinear trajectory of one UAV on an empty model.
-  virtual double Utility(const SamplePoints& X_new, int num_uavs) const = 0;
+  virtual double utility(const SamplePoints& X_new, int num_uavs) const = 0;
 };
 
 }  // namespace skyobs::planner

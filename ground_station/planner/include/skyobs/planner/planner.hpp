@@ -30,7 +30,7 @@ struct PlannerOptions {
   GoalBox goal;                 ///< box b of eq. 1.9
   UtilityWeights weights;       ///< eq. 1.10
   std::uint64_t seed = 0;       ///< the plan's random draws; same seed, same plan
-  void Validate() const;        ///< @throws std::invalid_argument naming the field
+  void validate() const;        ///< @throws std::invalid_argument naming the field
 };
 
 /// A fleet plan and how it was found.

@@ -17,9 +17,9 @@ struct PlannerFlows {
   std::vector<std::string> states;  ///< in:  aircraft_state_t, one flow per UAV
   std::vector<std::string> plans;   ///< out: control_plan_t, one flow per UAV (observation)
   /// The default names for a fleet of num_uavs: "mapper/gp_model" (as
-  /// mapper::MapperFlows::ForFleet()), "firmware<i>/state" and "planner/plan<i>" (as
+  /// mapper::MapperFlows::for_fleet()), "firmware<i>/state" and "planner/plan<i>" (as
   /// firmware::FirmwareFlows::for_uav()).
-  static PlannerFlows ForFleet(int num_uavs);
+  static PlannerFlows for_fleet(int num_uavs);
 };
 
 /// Period of the plans (thesis 1.4.1.3: re-planning every 10 s, each UAV flying the first
@@ -34,7 +34,7 @@ struct PlannerTiming {
 using PlannerWallTimeProbe = std::function<void(double wall_s)>;
 
 /// Declares gs/planner's flows on `node`, calling `planner` (which must outlive the run):
-///  - model in, into FleetPlanner::SetModel();
+///  - model in, into FleetPlanner::set_model();
 ///  - each state flow in, into FleetPlanner::set_state();
 ///  - each plan flow out every plan period from start_us, observation flows: the plan of
 ///    time T starts at T and follows the model and the states of T. The fleet is planned

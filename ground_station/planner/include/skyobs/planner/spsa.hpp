@@ -27,7 +27,7 @@ struct SpsaOptions {
   /// as noise, so |g_hat| overstates the useful slope by about sqrt(p) and a step of c
   /// converges slowly; beyond 2 there is no clear gain (docs/results/slam_tuning.md).
   double initial_step = 2.0;
-  void Validate(int dimension) const;  ///< @throws std::invalid_argument
+  void validate(int dimension) const;  ///< @throws std::invalid_argument
 };
 
 /// What maximize_spsa did.
