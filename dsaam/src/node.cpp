@@ -113,8 +113,15 @@ void Node::attach(const Topology& topology, Transport& transport, Time stop) {
 }
 
 Node::Event Node::select() const {
+  Time t;
+  int cls;
+  return select(&t, &cls);
+}
+
+Node::Event Node::select(Time* best_t_out, int* best_cls_out) const {
   // Smallest (time, class, index); class 0 = prediction output, 1 = input, 2 = observation
-  // output. Linear scans: nodes have a handful of flows, and this beats a heap there.
+  // output. Linear scans: nodes have a handful of flows, and this beats a heap there. An
+  // input whose message a paced run skipped (missing) has no known timestamp: left out.
   Event best;
   Time best_t = kTimeMax;
   int best_cls = 3;
@@ -129,13 +136,15 @@ Node::Event Node::select() const {
   }
   for (std::size_t k = 0; k < inputs_.size(); ++k) {
     const Input& i = inputs_[k];
-    if (i.next_t >= stop_) continue;
+    if (i.missing || i.next_t >= stop_) continue;
     if (i.next_t < best_t || (i.next_t == best_t && 1 < best_cls)) {
       best = {Kind::kInput, k};
       best_t = i.next_t;
       best_cls = 1;
     }
   }
+  *best_t_out = best_t;
+  *best_cls_out = best_cls;
   return best;
 }
 
@@ -427,27 +436,9 @@ void Node::summarise_drops() {
 
 Node::Event Node::select_paced(Clock::time_point now, Clock::time_point* wake) const {
   // The events of known timestamps, as select() orders them; missing inputs are left out.
-  Event best;
-  Time best_t = kTimeMax;
-  int best_cls = 3;
-  for (std::size_t k = 0; k < outputs_.size(); ++k) {
-    const Output& o = outputs_[k];
-    if (o.next_t >= stop_) continue;
-    if (o.next_t < best_t || (o.next_t == best_t && o.cls < best_cls)) {
-      best = {Kind::kOutput, k};
-      best_t = o.next_t;
-      best_cls = o.cls;
-    }
-  }
-  for (std::size_t k = 0; k < inputs_.size(); ++k) {
-    const Input& i = inputs_[k];
-    if (i.missing || i.next_t >= stop_) continue;
-    if (i.next_t < best_t || (i.next_t == best_t && 1 < best_cls)) {
-      best = {Kind::kInput, k};
-      best_t = i.next_t;
-      best_cls = 1;
-    }
-  }
+  Time best_t;
+  int best_cls;
+  const Event best = select(&best_t, &best_cls);
   // A missing input may still bring, in time, a message to consume before `best`: one of
   // timestamp < best_t (<= best_t before an observation output, or an input declared
   // later). It holds `best` back until all of those are past their deadline + tolerance.

@@ -321,6 +321,7 @@ class Node {
   void add_input(const std::string& flow, const Codec& codec, InputOptions options,
                  ConsumeFn consume);
   Event select() const;
+  Event select(Time* best_t, int* best_cls) const;  // with the event's key
   void stage(std::size_t index, std::shared_ptr<const void> payload, Time next);
   bool emit(Output& out);   // false: blocked
   bool consume(Input& in);  // false: blocked

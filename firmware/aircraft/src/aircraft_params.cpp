@@ -12,29 +12,29 @@
 namespace skyobs::firmware {
 namespace {
 
-std::string Num(double v) {
+std::string num(double v) {
   std::ostringstream os;
   os.precision(17);
   os << v;
   return os.str();
 }
 
-void Require(bool ok, const char* field, double value, const std::string& expected) {
+void require(bool ok, const char* field, double value, const std::string& expected) {
   if (!ok) {
-    throw std::invalid_argument("AircraftParams." + std::string(field) + " = " + Num(value) +
+    throw std::invalid_argument("AircraftParams." + std::string(field) + " = " + num(value) +
                                 ": expected " + expected);
   }
 }
 
 // Every field with its YAML key and the range it must lie in on its own, so that reading,
-// validation and errors share one list. The ranges between fields are Validate()'s.
+// validation and errors share one list. The ranges between fields are validate()'s.
 struct Field {
   const char* name;
   double AircraftParams::*member;
   config::Limits limits;
 };
 
-std::vector<Field> Fields() {
+std::vector<Field> fields() {
   using config::at_least;
   using config::finite;
   using config::in_open_closed;
@@ -61,37 +61,37 @@ std::vector<Field> Fields() {
 
 }  // namespace
 
-void AircraftParams::Validate() const {
-  const std::vector<Field> fields = Fields();
-  for (const Field& f : fields) {
-    Require(std::isfinite(this->*f.member), f.name, this->*f.member, "a finite number");
+void AircraftParams::validate() const {
+  const std::vector<Field> all = fields();
+  for (const Field& f : all) {
+    require(std::isfinite(this->*f.member), f.name, this->*f.member, "a finite number");
   }
-  for (const Field& f : fields) {
-    Require(f.limits.contains(this->*f.member), f.name, this->*f.member, f.limits.text());
+  for (const Field& f : all) {
+    require(f.limits.contains(this->*f.member), f.name, this->*f.member, f.limits.text());
   }
-  Require(cruise_airspeed >= min_airspeed, "cruise_airspeed", cruise_airspeed,
-          ">= min_airspeed = " + Num(min_airspeed));
-  Require(max_airspeed >= cruise_airspeed, "max_airspeed", max_airspeed,
-          ">= cruise_airspeed = " + Num(cruise_airspeed));
-  Require(max_input_power >= min_input_power, "max_input_power", max_input_power,
-          ">= min_input_power = " + Num(min_input_power));
+  require(cruise_airspeed >= min_airspeed, "cruise_airspeed", cruise_airspeed,
+          ">= min_airspeed = " + num(min_airspeed));
+  require(max_airspeed >= cruise_airspeed, "max_airspeed", max_airspeed,
+          ">= cruise_airspeed = " + num(cruise_airspeed));
+  require(max_input_power >= min_input_power, "max_input_power", max_input_power,
+          ">= min_input_power = " + num(min_input_power));
   // n_max(V) = C_Lmax / C_L(V) grows with V; the pull-up of eq. 1.30 and the minimum turn
   // radius need n_max > 1, i.e. V above the stall speed, from V_min on.
   const double stall =
       std::sqrt(2.0 * mass * gravity / (air_density * wing_area * max_lift_coefficient));
-  Require(min_airspeed > stall, "min_airspeed", min_airspeed,
-          "> the stall speed sqrt(2 m g / (rho S C_Lmax)) = " + Num(stall) + " m/s");
+  require(min_airspeed > stall, "min_airspeed", min_airspeed,
+          "> the stall speed sqrt(2 m g / (rho S C_Lmax)) = " + num(stall) + " m/s");
 }
 
 AircraftParams read_aircraft_params(config::Section& aircraft) {
   AircraftParams p;
-  for (const Field& f : Fields()) aircraft.read(f.name, p.*f.member, f.limits);
+  for (const Field& f : fields()) aircraft.read(f.name, p.*f.member, f.limits);
   aircraft.finish();  // a typo first: it may be why the values disagree
-  aircraft.validate([&] { p.Validate(); });
+  aircraft.validate([&] { p.validate(); });
   return p;
 }
 
-AircraftParams LoadAircraftParams(const std::string& path) {
+AircraftParams load_aircraft_params(const std::string& path) {
   return config::read_file(path, [](config::Section& top) {
     config::Section aircraft = top.section("aircraft");
     return read_aircraft_params(aircraft);

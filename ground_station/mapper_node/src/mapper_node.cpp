@@ -7,7 +7,7 @@
 
 namespace skyobs::mapper {
 
-MapperFlows MapperFlows::ForFleet(int num_uavs) {
+MapperFlows MapperFlows::for_fleet(int num_uavs) {
   MapperFlows f;
   for (int i = 0; i < num_uavs; ++i) {
     f.wind_samples.push_back("firmware" + std::to_string(i) + "/wind_sample");
@@ -16,13 +16,13 @@ MapperFlows MapperFlows::ForFleet(int num_uavs) {
   return f;
 }
 
-void WireMapper(dsaam::Node& node, WindMapper& mapper, const MapperFlows& flows,
-                const MapperTiming& timing, MapperWallTimeProbe probe) {
+void wire_mapper(dsaam::Node& node, WindMapper& mapper, const MapperFlows& flows,
+                 const MapperTiming& timing, MapperWallTimeProbe probe) {
   for (const std::string& flow : flows.wind_samples) {
     node.subscribe<wind_sample_t>(
         flow, [&mapper](const wind_sample_t& msg, dsaam::Time, dsaam::Time) {
-          mapper.AddSample(msg.utime, msg.uav_id, Eigen::Map<const Eigen::Vector3d>(msg.p_WB),
-                           Eigen::Map<const Eigen::Vector3d>(msg.wind_W));
+          mapper.add_sample(msg.utime, msg.uav_id, Eigen::Map<const Eigen::Vector3d>(msg.p_WB),
+                            Eigen::Map<const Eigen::Vector3d>(msg.wind_W));
         });
   }
   node.publish<gp_model_t>(
@@ -30,8 +30,8 @@ void WireMapper(dsaam::Node& node, WindMapper& mapper, const MapperFlows& flows,
       [&mapper, period = timing.model_period_us, probe = std::move(probe)](dsaam::Time t,
                                                                            gp_model_t& msg) {
         const auto t0 = std::chrono::steady_clock::now();
-        mapper.LearnHyperparameters();
-        mapper.FillModel(t, msg);
+        mapper.learn_hyperparameters();
+        mapper.fill_model(t, msg);
         if (probe)
           probe(std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
         return t + period;

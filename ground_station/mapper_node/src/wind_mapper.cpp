@@ -23,16 +23,16 @@ WindMapper::WindMapper(const WindMapperOptions& options)
   gp::HyperparameterOptimizer{options.optimizer};  // validates the options
 }
 
-void WindMapper::AddSample(std::int64_t utime, int uav_id, const Eigen::Vector3d& p_W,
-                           const Eigen::Vector3d& wind_W) {
+void WindMapper::add_sample(std::int64_t utime, int uav_id, const Eigen::Vector3d& p_W,
+                            const Eigen::Vector3d& wind_W) {
   if (!p_W.allFinite() || !wind_W.allFinite()) {
-    throw std::invalid_argument("mapper::WindMapper::AddSample: non-finite sample from UAV " +
+    throw std::invalid_argument("mapper::WindMapper::add_sample: non-finite sample from UAV " +
                                 std::to_string(uav_id) + " at utime " + std::to_string(utime) +
                                 ", expected finite p_W and wind_W");
   }
   if (!samples_.empty() && utime < samples_.back().utime) {
     throw std::invalid_argument(
-        "mapper::WindMapper::AddSample: sample from UAV " + std::to_string(uav_id) + " at utime " +
+        "mapper::WindMapper::add_sample: sample from UAV " + std::to_string(uav_id) + " at utime " +
         std::to_string(utime) + " older than the newest at " +
         std::to_string(samples_.back().utime) + ", expected samples in time order");
   }
@@ -44,20 +44,20 @@ void WindMapper::AddSample(std::int64_t utime, int uav_id, const Eigen::Vector3d
   for (int c = 0; c < kNumComponents; ++c) {
     s.p_W[c] = p_W[c];
     s.wind_W[c] = wind_W[c];
-    gps_[c].AddSample(x, wind_W[c]);
+    gps_[c].add_sample(x, wind_W[c]);
   }
   samples_.push_back(s);
 
   double l_t = 0.0;
   for (const auto& g : gps_) l_t = std::max(l_t, g.hyperparameters().length_scales[3]);
-  const int expired = retention_.CountExpired(gps_[0].inputs().col(3), t, l_t);
+  const int expired = retention_.count_expired(gps_[0].inputs().col(3), t, l_t);
   if (expired > 0) {
-    for (auto& g : gps_) g.RemoveOldest(expired);
+    for (auto& g : gps_) g.remove_oldest(expired);
     samples_.erase(samples_.begin(), samples_.begin() + expired);
   }
 }
 
-std::array<gp::OptimizerSummary, WindMapper::kNumComponents> WindMapper::LearnHyperparameters() {
+std::array<gp::OptimizerSummary, WindMapper::kNumComponents> WindMapper::learn_hyperparameters() {
   std::array<gp::OptimizerSummary, kNumComponents> summaries;
   std::array<std::exception_ptr, kNumComponents> errors;
   auto learn = [this, &summaries, &errors](int c) {
@@ -65,7 +65,7 @@ std::array<gp::OptimizerSummary, WindMapper::kNumComponents> WindMapper::LearnHy
       gp::OptimizerOptions o = options_.optimizer;
       // A fresh, reproducible restart sequence per step and component.
       o.seed = options_.seed + static_cast<std::uint64_t>(learning_steps_ * kNumComponents + c);
-      summaries[c] = gps_[c].OptimizeHyperparameters(o);
+      summaries[c] = gps_[c].optimize_hyperparameters(o);
     } catch (...) {
       errors[c] = std::current_exception();
     }
@@ -85,7 +85,7 @@ std::array<gp::OptimizerSummary, WindMapper::kNumComponents> WindMapper::LearnHy
   return summaries;
 }
 
-void WindMapper::FillModel(std::int64_t utime, gp_model_t& msg) {
+void WindMapper::fill_model(std::int64_t utime, gp_model_t& msg) {
   msg.utime = utime;
   msg.model_id = model_id_++;
   for (int c = 0; c < kNumComponents; ++c) {
@@ -95,7 +95,7 @@ void WindMapper::FillModel(std::int64_t utime, gp_model_t& msg) {
     out.length_scale_t = h.length_scales[3];
     out.sigma_f = h.sigma_f;
     out.sigma_n = h.sigma_n;
-    out.log_marginal_likelihood = gps_[c].LogMarginalLikelihood();
+    out.log_marginal_likelihood = gps_[c].log_marginal_likelihood();
   }
   msg.num_samples = static_cast<std::int32_t>(samples_.size());
   msg.samples.assign(samples_.begin(), samples_.end());

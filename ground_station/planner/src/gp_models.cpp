@@ -24,12 +24,12 @@ constexpr double kMaxSquaredDistance = 2.0 * gp::kMaxHalfSquaredDistance;  // [-
 
 GpWindModel::GpWindModel(const gp::GaussianProcess& gp_x, const gp::GaussianProcess& gp_y,
                          const gp::GaussianProcess& gp_z) {
-  components_.push_back(Snapshot(gp_x));
-  components_.push_back(Snapshot(gp_y));
-  components_.push_back(Snapshot(gp_z));
+  components_.push_back(snapshot(gp_x));
+  components_.push_back(snapshot(gp_y));
+  components_.push_back(snapshot(gp_z));
 }
 
-GpWindModel::Component GpWindModel::Snapshot(const gp::GaussianProcess& gp) {
+GpWindModel::Component GpWindModel::snapshot(const gp::GaussianProcess& gp) {
   Component c;
   const gp::Hyperparameters& h = gp.hyperparameters();
   c.inverse_length_scales = h.length_scales.array().inverse();
@@ -45,18 +45,18 @@ GpWindModel::Component GpWindModel::Snapshot(const gp::GaussianProcess& gp) {
     return c;
   }
   // K = K_f(X, X) + (sigma_n^2 + jitter) I, the matrix the GP factors (eq. 1.2).
-  Eigen::MatrixXd K = gp.kernel().Matrix(gp.inputs(), gp.inputs());
-  K.diagonal().array() += gp.kernel().NoiseVariance() + gp.jitter();
+  Eigen::MatrixXd K = gp.kernel().matrix(gp.inputs(), gp.inputs());
+  K.diagonal().array() += gp.kernel().noise_variance() + gp.jitter();
   gp::RobustCholesky factor;
-  factor.Factor(K);
+  factor.factor(K);
   Eigen::VectorXd alpha = gp.targets();
   factor.matrixL().triangularView<Eigen::Lower>().solveInPlace(alpha);
   factor.matrixL().triangularView<Eigen::Lower>().transpose().solveInPlace(alpha);
-  c.weights = gp.kernel().PriorVariance() * alpha;
+  c.weights = gp.kernel().prior_variance() * alpha;
   return c;
 }
 
-const std::vector<Eigen::VectorXf>& GpWindModel::TimeWeights(double t) const {
+const std::vector<Eigen::VectorXf>& GpWindModel::time_weights(double t) const {
   for (std::size_t i = 0; i < cached_times_.size(); ++i) {
     if (cached_times_[i] == t) return cached_weights_[i];
   }
@@ -76,8 +76,8 @@ const std::vector<Eigen::VectorXf>& GpWindModel::TimeWeights(double t) const {
   return cached_weights_.back();
 }
 
-Eigen::Vector3d GpWindModel::MeanWind(const Eigen::Vector3d& p_W, double t) const {
-  const std::vector<Eigen::VectorXf>& weights = TimeWeights(t);
+Eigen::Vector3d GpWindModel::mean_wind(const Eigen::Vector3d& p_W, double t) const {
+  const std::vector<Eigen::VectorXf>& weights = time_weights(t);
   Eigen::Vector3d v_W;
   for (int k = 0; k < 3; ++k) {
     const Component& c = components_[k];
@@ -126,13 +126,13 @@ GpInformationModel::GpInformationModel(const std::vector<const gp::GaussianProce
                 gp::RobustCholesky()};
     const int keep = std::min<int>(g.size(), options_.max_conditioning_samples);
     c.subset = c.all_inputs.bottomRows(keep);
-    Factor(&c);
+    factor(&c);
     components_.push_back(std::move(c));
   }
 }
 
-void GpInformationModel::KernelMatrix(const Eigen::ArrayXXd& A, const Eigen::ArrayXXd& B,
-                                      double prior, Eigen::MatrixXd* K) {
+void GpInformationModel::kernel_matrix(const Eigen::ArrayXXd& A, const Eigen::ArrayXXd& B,
+                                       double prior, Eigen::MatrixXd* K) {
   K->resize(A.rows(), B.rows());
   Eigen::ArrayXd half_r2(A.rows());
   for (Eigen::Index j = 0; j < B.rows(); ++j) {
@@ -144,19 +144,19 @@ void GpInformationModel::KernelMatrix(const Eigen::ArrayXXd& A, const Eigen::Arr
   }
 }
 
-void GpInformationModel::Factor(Component* c) const {
+void GpInformationModel::factor(Component* c) const {
   const Eigen::Array4d inverse_l = c->kernel.hyperparameters().length_scales.array().inverse();
   c->scaled_subset = c->subset.array().rowwise() * inverse_l.transpose();
   if (c->subset.rows() == 0) return;
-  Eigen::MatrixXd K = c->kernel.Matrix(c->subset, c->subset);
-  K.diagonal().array() += c->kernel.NoiseVariance();
-  c->factor.Factor(K);
+  Eigen::MatrixXd K = c->kernel.matrix(c->subset, c->subset);
+  K.diagonal().array() += c->kernel.noise_variance();
+  c->factor.factor(K);
 }
 
-void GpInformationModel::Prepare(const SamplePoints& starts, double reach) {
+void GpInformationModel::prepare(const SamplePoints& starts, double reach) {
   if (starts.rows() == 0 || !(reach >= 0.0)) {
     throw std::invalid_argument(
-        "planner::GpInformationModel::Prepare: " + std::to_string(starts.rows()) +
+        "planner::GpInformationModel::prepare: " + std::to_string(starts.rows()) +
         " starts, reach " + std::to_string(reach) + " m, expected >= 1 start, reach >= 0");
   }
   for (Component& c : components_) {
@@ -185,14 +185,14 @@ void GpInformationModel::Prepare(const SamplePoints& starts, double reach) {
     std::sort(chosen.begin(), chosen.end());
     c.subset.resize(keep, gp::kInputDim);
     for (int i = 0; i < keep; ++i) c.subset.row(i) = c.all_inputs.row(chosen[i]);
-    Factor(&c);
+    factor(&c);
   }
 }
 
-double GpInformationModel::Utility(const SamplePoints& X_new, int num_uavs) const {
+double GpInformationModel::utility(const SamplePoints& X_new, int num_uavs) const {
   if (num_uavs < 1 || X_new.rows() % num_uavs != 0) {
     throw std::invalid_argument(
-        "planner::GpInformationModel::Utility: " + std::to_string(X_new.rows()) + " samples for " +
+        "planner::GpInformationModel::utility: " + std::to_string(X_new.rows()) + " samples for " +
         std::to_string(num_uavs) + " UAVs, expected a positive multiple of the UAV count");
   }
   double sum = 0.0;
@@ -200,14 +200,14 @@ double GpInformationModel::Utility(const SamplePoints& X_new, int num_uavs) cons
     const gp::Hyperparameters& h = c.kernel.hyperparameters();
     scaled_new_ = X_new.array().rowwise() * h.length_scales.array().inverse().transpose();
     // Sigma_new|S = K_f(X_new, X_new) - V^T V, V = L^-1 K_f(S, X_new) (eq. 1.5).
-    KernelMatrix(scaled_new_, scaled_new_, c.kernel.PriorVariance(), &sigma_);
+    kernel_matrix(scaled_new_, scaled_new_, c.kernel.prior_variance(), &sigma_);
     if (c.subset.rows() > 0) {
-      KernelMatrix(c.scaled_subset, scaled_new_, c.kernel.PriorVariance(), &V_);
+      kernel_matrix(c.scaled_subset, scaled_new_, c.kernel.prior_variance(), &V_);
       c.factor.matrixL().triangularView<Eigen::Lower>().solveInPlace(V_);
       sigma_.selfadjointView<Eigen::Lower>().rankUpdate(V_.transpose(), -1.0);
     }
-    const double v = gp::TOptimality(sigma_, h.sigma_n) / num_uavs;
-    sum += c.normalizer.Utility(v);
+    const double v = gp::t_optimality(sigma_, h.sigma_n) / num_uavs;
+    sum += c.normalizer.utility(v);
   }
   return sum / static_cast<double>(components_.size());
 }

@@ -13,28 +13,28 @@ namespace {
 constexpr std::int64_t kSecond = 1000000;  // [us]
 
 // Three UAVs circling at 15 m/s in a smooth field; sample k of UAV i at k s.
-Eigen::Vector3d Position(int uav, int k) {
+Eigen::Vector3d position(int uav, int k) {
   const double a = 0.05 * k + 2.1 * uav;
   return Eigen::Vector3d(100.0 * uav + 300.0 * std::cos(a), 300.0 * std::sin(a),
                          800.0 + 20.0 * uav + 0.5 * k);
 }
 
-Eigen::Vector3d Wind(const Eigen::Vector3d& p, double t) {
+Eigen::Vector3d wind(const Eigen::Vector3d& p, double t) {
   return Eigen::Vector3d(
       2.0 + 0.5 * std::sin(p.x() / 150.0), -1.0 + 0.3 * std::cos(p.y() / 120.0),
       1.5 * std::exp(-(p.x() * p.x() + p.y() * p.y()) / (2 * 200.0 * 200.0)) * std::cos(t / 100.0));
 }
 
 // Feeds samples k = first..last of the three UAVs; `fed` (optional) gets what was fed, for
-// comparisons: recomputing Wind() at a call site of its own can differ in the last bit (the
+// comparisons: recomputing wind() at a call site of its own can differ in the last bit (the
 // compiler may fold the libm calls there at compile time, correctly rounded, while the
 // runtime libm's FMA variants round otherwise).
-void Feed(WindMapper& mapper, int first, int last, std::vector<Eigen::Vector3d>* fed = nullptr) {
+void feed(WindMapper& mapper, int first, int last, std::vector<Eigen::Vector3d>* fed = nullptr) {
   for (int k = first; k <= last; ++k) {
     for (int uav = 0; uav < 3; ++uav) {
-      const Eigen::Vector3d p = Position(uav, k);
-      const Eigen::Vector3d w = Wind(p, k);
-      mapper.AddSample(k * kSecond, uav, p, w);
+      const Eigen::Vector3d p = position(uav, k);
+      const Eigen::Vector3d w = wind(p, k);
+      mapper.add_sample(k * kSecond, uav, p, w);
       if (fed != nullptr) fed->push_back(w);
     }
   }
@@ -43,7 +43,7 @@ void Feed(WindMapper& mapper, int first, int last, std::vector<Eigen::Vector3d>*
 TEST(WindMapperTest, RetentionDropsSamplesOfAllThreeGps) {
   WindMapper mapper;  // l_t = 50 s initially: samples older than 107.3 s go
   std::vector<Eigen::Vector3d> fed;
-  Feed(mapper, 0, 199, &fed);
+  feed(mapper, 0, 199, &fed);
   // Kept: ages <= 107.30 s from t = 199 s, i.e. k >= 92 (199 - 91 = 108 > 107.3).
   EXPECT_EQ(mapper.num_samples(), 3 * (199 - 92 + 1));
   for (int c = 0; c < 3; ++c) {
@@ -51,12 +51,12 @@ TEST(WindMapperTest, RetentionDropsSamplesOfAllThreeGps) {
     EXPECT_EQ(mapper.gp(c).inputs()(0, 3), 92.0);
   }
   gp_model_t msg;
-  mapper.FillModel(200 * kSecond, msg);
+  mapper.fill_model(200 * kSecond, msg);
   ASSERT_EQ(msg.num_samples, mapper.num_samples());
   EXPECT_EQ(msg.samples.front().utime, 92 * kSecond);
   EXPECT_EQ(msg.samples.back().utime, 199 * kSecond);
   EXPECT_EQ(msg.samples.back().uav_id, 2);
-  const Eigen::Vector3d p = Position(2, 199);
+  const Eigen::Vector3d p = position(2, 199);
   EXPECT_EQ(msg.samples.back().p_W[1], p.y());
   EXPECT_EQ(msg.samples.back().wind_W[2], fed.back().z());
 }
@@ -66,18 +66,18 @@ TEST(WindMapperTest, LearningImprovesTheFitAndIsReproducible) {
   options.seed = 42;
   WindMapper a(options);
   WindMapper b(options);
-  Feed(a, 0, 59);
-  Feed(b, 0, 59);
+  feed(a, 0, 59);
+  feed(b, 0, 59);
   gp_model_t before;
-  a.FillModel(60 * kSecond, before);
-  const auto summaries = a.LearnHyperparameters();
-  b.LearnHyperparameters();
+  a.fill_model(60 * kSecond, before);
+  const auto summaries = a.learn_hyperparameters();
+  b.learn_hyperparameters();
   gp_model_t after;
   gp_model_t again;
-  a.FillModel(60 * kSecond, after);
-  b.FillModel(60 * kSecond, again);
+  a.fill_model(60 * kSecond, after);
+  b.fill_model(60 * kSecond, again);
   for (int c = 0; c < 3; ++c) {
-    EXPECT_TRUE(summaries[c].IsSolutionUsable()) << summaries[c].BriefReport();
+    EXPECT_TRUE(summaries[c].is_solution_usable()) << summaries[c].brief_report();
     EXPECT_GT(after.hyperparameters[c].log_marginal_likelihood,
               before.hyperparameters[c].log_marginal_likelihood);
     EXPECT_EQ(after.hyperparameters[c].sigma_f, again.hyperparameters[c].sigma_f);
@@ -86,9 +86,9 @@ TEST(WindMapperTest, LearningImprovesTheFitAndIsReproducible) {
   EXPECT_EQ(after.model_id, before.model_id + 1);
   EXPECT_EQ(a.learning_steps(), 1);
   // The map predicts the field between samples.
-  const Eigen::Vector3d p = 0.5 * (Position(0, 30) + Position(0, 31));
+  const Eigen::Vector3d p = 0.5 * (position(0, 30) + position(0, 31));
   for (int c = 0; c < 2; ++c) {
-    EXPECT_NEAR(a.gp(c).Predict(gp::Input(p.x(), p.y(), p.z(), 30.5)).mean, Wind(p, 30.5)[c], 0.05);
+    EXPECT_NEAR(a.gp(c).predict(gp::Input(p.x(), p.y(), p.z(), 30.5)).mean, wind(p, 30.5)[c], 0.05);
   }
 }
 
@@ -100,10 +100,10 @@ TEST(WindMapperTest, TheThreeGpsOnThreadsGiveTheBitsOfOneThread) {
   WindMapper a(parallel);
   WindMapper b(serial);
   for (int step = 0; step < 3; ++step) {  // warm starts from the previous step's optimum
-    Feed(a, 20 * step, 20 * step + 19);
-    Feed(b, 20 * step, 20 * step + 19);
-    const auto sa = a.LearnHyperparameters();
-    const auto sb = b.LearnHyperparameters();
+    feed(a, 20 * step, 20 * step + 19);
+    feed(b, 20 * step, 20 * step + 19);
+    const auto sa = a.learn_hyperparameters();
+    const auto sb = b.learn_hyperparameters();
     for (int c = 0; c < 3; ++c) {
       EXPECT_EQ(sa[c].evaluations, sb[c].evaluations) << "step " << step << " component " << c;
       EXPECT_EQ(sa[c].log_marginal_likelihood, sb[c].log_marginal_likelihood);
@@ -111,8 +111,8 @@ TEST(WindMapperTest, TheThreeGpsOnThreadsGiveTheBitsOfOneThread) {
   }
   gp_model_t ma;
   gp_model_t mb;
-  a.FillModel(60 * kSecond, ma);
-  b.FillModel(60 * kSecond, mb);
+  a.fill_model(60 * kSecond, ma);
+  b.fill_model(60 * kSecond, mb);
   for (int c = 0; c < 3; ++c) {
     const gp_hyperparameters_t& x = ma.hyperparameters[c];
     const gp_hyperparameters_t& y = mb.hyperparameters[c];
@@ -126,11 +126,11 @@ TEST(WindMapperTest, TheThreeGpsOnThreadsGiveTheBitsOfOneThread) {
 
 TEST(WindMapperTest, RejectsSamplesOutOfOrderOrNotFinite) {
   WindMapper mapper;
-  mapper.AddSample(5 * kSecond, 0, Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero());
-  EXPECT_THROW(mapper.AddSample(4 * kSecond, 1, Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero()),
+  mapper.add_sample(5 * kSecond, 0, Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero());
+  EXPECT_THROW(mapper.add_sample(4 * kSecond, 1, Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero()),
                std::invalid_argument);
   EXPECT_THROW(
-      mapper.AddSample(6 * kSecond, 1, Eigen::Vector3d(0, NAN, 0), Eigen::Vector3d::Zero()),
+      mapper.add_sample(6 * kSecond, 1, Eigen::Vector3d(0, NAN, 0), Eigen::Vector3d::Zero()),
       std::invalid_argument);
   EXPECT_EQ(mapper.num_samples(), 1);
 }

@@ -22,14 +22,14 @@ namespace {
 
 using skyobs::math::kPi;
 
-dsaam::Time Micros(double seconds) {
+dsaam::Time micros(double seconds) {
   return static_cast<dsaam::Time>(std::llround(seconds * 1e6));
 }
 
 }  // namespace
 
 CloudMission::CloudMission(const CloudMissionConfig& config) : config_(config) {
-  config_.Validate("cloud mission");
+  config_.validate("cloud mission");
   wind_ = sim::make_wind_field(config_.wind_field, config_.base_dir,
                                config_.source.empty() ? "cloud mission" : config_.source);
   const int n = config_.num_uavs;
@@ -89,13 +89,13 @@ CloudMission::CloudMission(const CloudMissionConfig& config) : config_(config) {
   pc.planner.goal.upper = config_.box_center + 0.5 * config_.box_size;
   switch (config_.scenario) {
     case Scenario::kAll:
-      pc.planner.weights = planner::UtilityWeights::All();
+      pc.planner.weights = planner::UtilityWeights::all();
       break;
     case Scenario::kNoInformation:
-      pc.planner.weights = planner::UtilityWeights::NoInformation();
+      pc.planner.weights = planner::UtilityWeights::no_information();
       break;
     case Scenario::kNoEnergy:
-      pc.planner.weights = planner::UtilityWeights::NoEnergy();
+      pc.planner.weights = planner::UtilityWeights::no_energy();
       break;
   }
   pc.max_conditioning_samples = config_.max_conditioning_samples;
@@ -105,7 +105,7 @@ CloudMission::CloudMission(const CloudMissionConfig& config) : config_(config) {
 
 CloudMission::~CloudMission() = default;
 
-std::vector<std::string> CloudMission::NodeNames() const {
+std::vector<std::string> CloudMission::node_names() const {
   std::vector<std::string> names;
   for (int i = 0; i < config_.num_uavs; ++i) names.push_back("flight" + std::to_string(i));
   for (int i = 0; i < config_.num_uavs; ++i) names.push_back("firmware" + std::to_string(i));
@@ -115,20 +115,20 @@ std::vector<std::string> CloudMission::NodeNames() const {
 }
 
 dsaam::Time CloudMission::stop_utime() const {
-  return Micros(config_.duration_s) + 1;
+  return micros(config_.duration_s) + 1;
 }
 
-std::vector<dsaam::Time> CloudMission::PlanTimes() const {
+std::vector<dsaam::Time> CloudMission::plan_times() const {
   std::vector<dsaam::Time> times;
-  const dsaam::Time period = Micros(config_.replan_period_s);
+  const dsaam::Time period = micros(config_.replan_period_s);
   for (dsaam::Time t = period; t < stop_utime(); t += period) times.push_back(t);
   return times;
 }
 
-void CloudMission::Declare(dsaam::Node& node) {
+void CloudMission::declare(dsaam::Node& node) {
   const std::string& name = node.name();
-  const dsaam::Time sample_period = Micros(config_.dt_s);
-  const dsaam::Time replan = Micros(config_.replan_period_s);
+  const dsaam::Time sample_period = micros(config_.dt_s);
+  const dsaam::Time replan = micros(config_.replan_period_s);
   for (int i = 0; i < config_.num_uavs; ++i) {
     if (name == "flight" + std::to_string(i)) {
       sim::wire_flight_sim(node, *flights_[i], sim::FlightSimFlows::for_uav(i));
@@ -137,7 +137,7 @@ void CloudMission::Declare(dsaam::Node& node) {
     if (name == "firmware" + std::to_string(i)) {
       firmware::FirmwareTiming ft;
       ft.sample_period_us = sample_period;
-      firmware::WireFirmware(node, *firmwares_[i], firmware::FirmwareFlows::ForUav(i), ft);
+      firmware::wire_firmware(node, *firmwares_[i], firmware::FirmwareFlows::for_uav(i), ft);
       return;
     }
   }
@@ -145,22 +145,22 @@ void CloudMission::Declare(dsaam::Node& node) {
     mapper::MapperTiming mt;
     mt.model_period_us = replan;
     mt.start_us = replan;
-    mapper::WireMapper(node, *mapper_, mapper::MapperFlows::ForFleet(config_.num_uavs), mt,
-                       [this](double s) {
-                         wall_times_.gp_fit_s += s;
-                         ++wall_times_.gp_fits;
-                       });
+    mapper::wire_mapper(node, *mapper_, mapper::MapperFlows::for_fleet(config_.num_uavs), mt,
+                        [this](double s) {
+                          wall_times_.gp_fit_s += s;
+                          ++wall_times_.gp_fits;
+                        });
     return;
   }
   if (name == "planner") {
     planner::PlannerTiming pt;
     pt.plan_period_us = replan;
     pt.start_us = replan;
-    planner::WirePlanner(node, *planner_, planner::PlannerFlows::ForFleet(config_.num_uavs), pt,
-                         [this](double s) {
-                           wall_times_.planning_s += s;
-                           ++wall_times_.plans;
-                         });
+    planner::wire_planner(node, *planner_, planner::PlannerFlows::for_fleet(config_.num_uavs), pt,
+                          [this](double s) {
+                            wall_times_.planning_s += s;
+                            ++wall_times_.plans;
+                          });
     return;
   }
   throw std::invalid_argument("cloud mission: no node '" + name + "'");

@@ -27,7 +27,7 @@ using nlohmann::json;
 constexpr double kSecondsPerMicrosecond = 1e-6;
 
 template <class T>
-T Decode(const LogEvent& e) {
+T decode(const LogEvent& e) {
   const dsaam::DecodedData d =
       dsaam::decode_data(dsaam::codec_for<T>(), e.data.data(), e.data.size());
   if (!d.ok) {
@@ -45,7 +45,7 @@ struct MissionLog {
   std::map<std::int64_t, gp_model_t> models;
 };
 
-bool Matches(const std::string& channel, const std::string& prefix, const std::string& suffix,
+bool matches(const std::string& channel, const std::string& prefix, const std::string& suffix,
              int* index) {
   if (channel.size() <= prefix.size() + suffix.size()) return false;
   if (channel.compare(0, prefix.size(), prefix) != 0) return false;
@@ -57,7 +57,7 @@ bool Matches(const std::string& channel, const std::string& prefix, const std::s
   return true;
 }
 
-MissionLog Split(const std::vector<LogEvent>& log, int n) {
+MissionLog split(const std::vector<LogEvent>& log, int n) {
   MissionLog m;
   m.truth.resize(n);
   m.states.resize(n);
@@ -70,20 +70,20 @@ MissionLog Split(const std::vector<LogEvent>& log, int n) {
                                   std::to_string(i) + " in a mission of " + std::to_string(n));
   };
   for (const LogEvent& e : log) {
-    if (Matches(e.channel, "flight", "/truth", &i)) {
+    if (matches(e.channel, "flight", "/truth", &i)) {
       check(i, e.channel);
-      m.truth[i][e.utime] = Decode<aircraft_state_t>(e);
-    } else if (Matches(e.channel, "firmware", "/state", &i)) {
+      m.truth[i][e.utime] = decode<aircraft_state_t>(e);
+    } else if (matches(e.channel, "firmware", "/state", &i)) {
       check(i, e.channel);
-      m.states[i][e.utime] = Decode<aircraft_state_t>(e);
-    } else if (Matches(e.channel, "planner/plan", "", &i)) {
+      m.states[i][e.utime] = decode<aircraft_state_t>(e);
+    } else if (matches(e.channel, "planner/plan", "", &i)) {
       check(i, e.channel);
-      m.plans[i][e.utime] = Decode<control_plan_t>(e);
-    } else if (Matches(e.channel, "firmware", "/wind_sample", &i)) {
+      m.plans[i][e.utime] = decode<control_plan_t>(e);
+    } else if (matches(e.channel, "firmware", "/wind_sample", &i)) {
       check(i, e.channel);
-      m.samples[i][e.utime] = Decode<wind_sample_t>(e);
+      m.samples[i][e.utime] = decode<wind_sample_t>(e);
     } else if (e.channel == "mapper/gp_model") {
-      m.models[e.utime] = Decode<gp_model_t>(e);
+      m.models[e.utime] = decode<gp_model_t>(e);
     }
   }
   for (int u = 0; u < n; ++u) {
@@ -98,36 +98,36 @@ MissionLog Split(const std::vector<LogEvent>& log, int n) {
 struct Stats {
   double sum = 0, sum2 = 0;
   int n = 0;
-  void Add(double v) {
+  void add(double v) {
     sum += v;
     sum2 += v * v;
     ++n;
   }
-  double Mean() const { return n ? sum / n : std::nan(""); }
-  double Rms() const { return n ? std::sqrt(sum2 / n) : std::nan(""); }
-  double Std() const {
+  double mean() const { return n ? sum / n : std::nan(""); }
+  double rms() const { return n ? std::sqrt(sum2 / n) : std::nan(""); }
+  double std() const {
     if (n < 2) return std::nan("");
-    const double m = Mean();
+    const double m = mean();
     return std::sqrt(std::max(0.0, (sum2 - n * m * m) / (n - 1)));
   }
 };
 
-const aircraft_state_t* At(const std::map<std::int64_t, aircraft_state_t>& m, std::int64_t t) {
+const aircraft_state_t* at(const std::map<std::int64_t, aircraft_state_t>& m, std::int64_t t) {
   const auto it = m.find(t);
   return it == m.end() ? nullptr : &it->second;
 }
 
-gp::Input InputAt(const Eigen::Vector3d& p, double t) {
+gp::Input input_at(const Eigen::Vector3d& p, double t) {
   return gp::Input(p[0], p[1], p[2], t);
 }
 
 }  // namespace
 
-json ComputeCloudReport(const CloudMissionConfig& config, const std::vector<double>& headings,
-                        const sim::WindField& truth, const std::vector<LogEvent>& log) {
+json compute_cloud_report(const CloudMissionConfig& config, const std::vector<double>& headings,
+                          const sim::WindField& truth, const std::vector<LogEvent>& log) {
   const int n = config.num_uavs;
-  const MissionLog m = Split(log, n);
-  const firmware::AircraftModel aircraft(firmware::AircraftParams::Mako());
+  const MissionLog m = split(log, n);
+  const firmware::AircraftModel aircraft(firmware::AircraftParams::mako());
   const double battery = aircraft.params().battery_energy;
   const auto replan_us = static_cast<std::int64_t>(std::llround(config.replan_period_s * 1e6));
   const auto dt_us = static_cast<std::int64_t>(std::llround(config.dt_s * 1e6));
@@ -135,7 +135,7 @@ json ComputeCloudReport(const CloudMissionConfig& config, const std::vector<doub
 
   json report;
   report["mission"] = config.name;
-  report["scenario"] = ToString(config.scenario);
+  report["scenario"] = to_string(config.scenario);
   report["seed"] = config.seed;
   report["duration_s"] = config.duration_s;
   report["uavs"] = n;
@@ -150,32 +150,32 @@ json ComputeCloudReport(const CloudMissionConfig& config, const std::vector<doub
   Stats snd_after_100;
   for (const auto& [t_model, model] : m.models) {
     if (t_model + replan_us > end_us) continue;  // nothing executed after it in the mission
-    const std::vector<gp::GaussianProcess> gps = planner::GaussianProcessesFromModel(model);
+    const std::vector<gp::GaussianProcess> gps = planner::gaussian_processes_from_model(model);
     Stats err, std_w, snd;
     for (int u = 0; u < n; ++u) {
       for (std::int64_t t = t_model; t < t_model + replan_us; t += dt_us) {
-        const aircraft_state_t* s = At(m.truth[u], t);
+        const aircraft_state_t* s = at(m.truth[u], t);
         if (s == nullptr) continue;
         const Eigen::Vector3d p(s->p_WB[0], s->p_WB[1], s->p_WB[2]);
         const double ts = kSecondsPerMicrosecond * t;
-        const gp::GaussianProcess::Prediction pr = gps[2].Predict(InputAt(p, ts));
+        const gp::GaussianProcess::Prediction pr = gps[2].predict(input_at(p, ts));
         const double w = truth.wind(p, ts)[2];
         const double sd = std::sqrt(pr.variance);
-        err.Add(w - pr.mean);
-        std_w.Add(sd);
+        err.add(w - pr.mean);
+        std_w.add(sd);
         if (sd > 0) {
-          snd.Add((w - pr.mean) / sd);
-          if (t_model >= 100000000) snd_after_100.Add((w - pr.mean) / sd);
+          snd.add((w - pr.mean) / sd);
+          if (t_model >= 100000000) snd_after_100.add((w - pr.mean) / sd);
         }
       }
     }
     json it;
     it["t"] = kSecondsPerMicrosecond * t_model;
     it["samples"] = model.num_samples;
-    it["rmse_w"] = util::json_number(err.Rms());
-    it["std_mean"] = util::json_number(std_w.Mean());
-    it["snd_mean"] = util::json_number(snd.Mean());
-    it["snd_std"] = util::json_number(snd.Std());
+    it["rmse_w"] = util::json_number(err.rms());
+    it["std_mean"] = util::json_number(std_w.mean());
+    it["snd_mean"] = util::json_number(snd.mean());
+    it["snd_std"] = util::json_number(snd.std());
     json hyper = json::array();
     for (int c = 0; c < 3; ++c) {
       const gp_hyperparameters_t& h = model.hyperparameters[c];
@@ -189,9 +189,9 @@ json ComputeCloudReport(const CloudMissionConfig& config, const std::vector<doub
     // Open-loop position error after one replan period (fig. 1.14).
     json err_xy = json::array(), err_z = json::array(), bat = json::array(), alt = json::array();
     for (int u = 0; u < n; ++u) {
-      const aircraft_state_t* s = At(m.states[u], t_model);
+      const aircraft_state_t* s = at(m.states[u], t_model);
       const auto plan = m.plans[u].find(t_model);
-      const aircraft_state_t* end = At(m.truth[u], t_model + replan_us);
+      const aircraft_state_t* end = at(m.truth[u], t_model + replan_us);
       double exy = std::nan(""), ez = std::nan("");
       if (s != nullptr && plan != m.plans[u].end() && plan->second.num_slices > 0 &&
           end != nullptr) {
@@ -207,12 +207,12 @@ json ComputeCloudReport(const CloudMissionConfig& config, const std::vector<doub
         for (int j = 0; j < p.num_slices && t < t_end - 1e-9; ++j) {
           const double d = std::min(slice, t_end - t);
           Eigen::Vector3d wind;
-          for (int c = 0; c < 3; ++c) wind[c] = gps[c].Predict(InputAt(x.p_WB, t)).mean;
+          for (int c = 0; c < 3; ++c) wind[c] = gps[c].predict(input_at(x.p_WB, t)).mean;
           firmware::AircraftCommand cmd;
           cmd.turn_radius = p.turn_radius[j];
           cmd.p_in = p.p_in[j];
           cmd.airspeed = p.airspeed;
-          x = aircraft.Propagate(x, cmd, d, wind, nullptr);
+          x = aircraft.propagate(x, cmd, d, wind, nullptr);
           t += d;
         }
         exy = std::hypot(x.p_WB[0] - end->p_WB[0], x.p_WB[1] - end->p_WB[1]);
@@ -220,7 +220,7 @@ json ComputeCloudReport(const CloudMissionConfig& config, const std::vector<doub
       }
       err_xy.push_back(util::json_number(exy));
       err_z.push_back(util::json_number(ez));
-      const aircraft_state_t* now = At(m.truth[u], t_model);
+      const aircraft_state_t* now = at(m.truth[u], t_model);
       bat.push_back(now ? util::json_number(now->energy_j / battery) : json(nullptr));
       alt.push_back(now ? util::json_number(now->p_WB[2]) : json(nullptr));
     }
@@ -238,7 +238,7 @@ json ComputeCloudReport(const CloudMissionConfig& config, const std::vector<doub
     json z = json::array(), b = json::array();
     bool any = false;
     for (int u = 0; u < n; ++u) {
-      const aircraft_state_t* s = At(m.truth[u], t);
+      const aircraft_state_t* s = at(m.truth[u], t);
       any = any || s != nullptr;
       z.push_back(s ? util::json_number(s->p_WB[2]) : json(nullptr));
       b.push_back(s ? util::json_number(s->energy_j / battery) : json(nullptr));
@@ -257,7 +257,7 @@ json ComputeCloudReport(const CloudMissionConfig& config, const std::vector<doub
     for (const auto& [t, s] : m.samples[u]) {
       if (!std::isfinite(s.wind_W[2])) continue;
       const Eigen::Vector3d p(s.p_WB[0], s.p_WB[1], s.p_WB[2]);
-      sample_err_w.Add(s.wind_W[2] - truth.wind(p, kSecondsPerMicrosecond * s.utime)[2]);
+      sample_err_w.add(s.wind_W[2] - truth.wind(p, kSecondsPerMicrosecond * s.utime)[2]);
       ++num_samples;
     }
   }
@@ -265,11 +265,11 @@ json ComputeCloudReport(const CloudMissionConfig& config, const std::vector<doub
   // End of mission: box RMSE on a 10 m grid (fig. 1.18).
   json end;
   end["wind_samples"] = num_samples;
-  end["sample_error_w_mean"] = util::json_number(sample_err_w.Mean());
-  end["sample_error_w_std"] = util::json_number(sample_err_w.Std());
+  end["sample_error_w_mean"] = util::json_number(sample_err_w.mean());
+  end["sample_error_w_std"] = util::json_number(sample_err_w.std());
   if (!m.models.empty()) {
     const auto& [t_last, last] = *m.models.rbegin();
-    const std::vector<gp::GaussianProcess> gps = planner::GaussianProcessesFromModel(last);
+    const std::vector<gp::GaussianProcess> gps = planner::gaussian_processes_from_model(last);
     const double ts = kSecondsPerMicrosecond * t_last;
     const Eigen::Vector3d lo = config.box_center - 0.5 * config.box_size;
     const Eigen::Vector3d hi = config.box_center + 0.5 * config.box_size;
@@ -279,16 +279,16 @@ json ComputeCloudReport(const CloudMissionConfig& config, const std::vector<doub
       for (double y = lo[1]; y <= hi[1] + 1e-9; y += kGrid) {
         for (double z = lo[2]; z <= hi[2] + 1e-9; z += kGrid) {
           const Eigen::Vector3d p(x, y, z);
-          const gp::GaussianProcess::Prediction pr = gps[2].Predict(InputAt(p, ts));
-          box.Add(truth.wind(p, ts)[2] - pr.mean);
-          box_std.Add(std::sqrt(pr.variance));
+          const gp::GaussianProcess::Prediction pr = gps[2].predict(input_at(p, ts));
+          box.add(truth.wind(p, ts)[2] - pr.mean);
+          box_std.add(std::sqrt(pr.variance));
         }
       }
     }
     end["box_t"] = ts;
     end["box_points"] = box.n;
-    end["box_rmse_w"] = util::json_number(box.Rms());
-    end["box_std_mean"] = util::json_number(box_std.Mean());
+    end["box_rmse_w"] = util::json_number(box.rms());
+    end["box_std_mean"] = util::json_number(box_std.mean());
   }
   json final_battery = json::array(), final_altitude = json::array();
   for (int u = 0; u < n; ++u) {
@@ -330,29 +330,29 @@ json ComputeCloudReport(const CloudMissionConfig& config, const std::vector<doub
   Stats rmse_after_100, snd_std_after_100, xy, z;
   for (const json& it : iterations) {
     if (it["t"].get<double>() >= 100.0 && it["rmse_w"].is_number()) {
-      rmse_after_100.Add(it["rmse_w"].get<double>());
-      if (it["snd_std"].is_number()) snd_std_after_100.Add(it["snd_std"].get<double>());
+      rmse_after_100.add(it["rmse_w"].get<double>());
+      if (it["snd_std"].is_number()) snd_std_after_100.add(it["snd_std"].get<double>());
     }
     for (const json& v : it["pos_err_xy"])
-      if (v.is_number()) xy.Add(v.get<double>());
+      if (v.is_number()) xy.add(v.get<double>());
     for (const json& v : it["pos_err_z"])
-      if (v.is_number()) z.Add(v.get<double>());
+      if (v.is_number()) z.add(v.get<double>());
   }
   Stats bat;
   for (const json& b : final_battery)
-    if (b.is_number()) bat.Add(b.get<double>());
-  report["summary"] = {{"rmse_w_after_100s", util::json_number(rmse_after_100.Mean())},
-                       {"snd_std_after_100s", util::json_number(snd_std_after_100.Mean())},
-                       {"snd_std_pooled_after_100s", util::json_number(snd_after_100.Std())},
-                       {"snd_mean_pooled_after_100s", util::json_number(snd_after_100.Mean())},
-                       {"pos_err_xy_mean", util::json_number(xy.Mean())},
-                       {"pos_err_z_mean", util::json_number(z.Mean())},
-                       {"final_battery_mean", util::json_number(bat.Mean())},
+    if (b.is_number()) bat.add(b.get<double>());
+  report["summary"] = {{"rmse_w_after_100s", util::json_number(rmse_after_100.mean())},
+                       {"snd_std_after_100s", util::json_number(snd_std_after_100.mean())},
+                       {"snd_std_pooled_after_100s", util::json_number(snd_after_100.std())},
+                       {"snd_mean_pooled_after_100s", util::json_number(snd_after_100.mean())},
+                       {"pos_err_xy_mean", util::json_number(xy.mean())},
+                       {"pos_err_z_mean", util::json_number(z.mean())},
+                       {"final_battery_mean", util::json_number(bat.mean())},
                        {"box_rmse_w", end.value("box_rmse_w", json(nullptr))}};
   return report;
 }
 
-std::string CloudSummary(const json& report, const json& timing) {
+std::string cloud_summary(const json& report, const json& timing) {
   const json& s = report.at("summary");
   auto num = [](const json& v) { return v.is_number() ? v.get<double>() : std::nan(""); };
   auto mark = [](bool ok) { return ok ? "PASS" : "MISS"; };

@@ -15,25 +15,26 @@ constexpr const char* kProgressFlow = "planner/plan0";
 
 }  // namespace
 
-dsaam::Topology CloudTopology(CloudMission& mission) {
+dsaam::Topology cloud_topology(CloudMission& mission) {
   std::deque<dsaam::Node> nodes;
   dsaam::TopologyBuilder builder;
-  for (const std::string& name : mission.NodeNames()) {
+  for (const std::string& name : mission.node_names()) {
     nodes.emplace_back(name);
-    mission.Declare(nodes.back());
+    mission.declare(nodes.back());
     nodes.back().declare(builder);
   }
   return builder.build();
 }
 
-CloudRunOutput RunCloudInProcess(CloudMission& mission, dsaam::Executor executor,
-                                 const ProgressFn& progress, const dsaam::PacingOptions& pacing) {
+CloudRunOutput run_cloud_in_process(CloudMission& mission, dsaam::Executor executor,
+                                    const ProgressFn& progress,
+                                    const dsaam::PacingOptions& pacing) {
   dsaam::System system;
-  for (const std::string& name : mission.NodeNames()) mission.Declare(system.add_node(name));
+  for (const std::string& name : mission.node_names()) mission.declare(system.add_node(name));
   const dsaam::Topology topology = system.topology();
   FlowRecorder recorder(topology);
   system.tap({}, [&recorder, &progress](const std::string& flow, const dsaam::Message& m) {
-    recorder.Record(flow, m);
+    recorder.record(flow, m);
     if (progress && flow == kProgressFlow) progress(m.t);
   });
   dsaam::RunOptions options;
@@ -42,7 +43,7 @@ CloudRunOutput RunCloudInProcess(CloudMission& mission, dsaam::Executor executor
   options.pacing = pacing;
   const dsaam::RunStats stats = system.run(options);
   CloudRunOutput out;
-  out.log = recorder.TakeSorted();
+  out.log = recorder.take_sorted();
   out.ground_station = mission.wall_times();
   out.wall_s = stats.wall_s;
   out.messages = stats.messages;
@@ -50,15 +51,15 @@ CloudRunOutput RunCloudInProcess(CloudMission& mission, dsaam::Executor executor
   return out;
 }
 
-CloudRunOutput RunCloudNode(CloudMission& mission, const std::string& node,
-                            const dsaam::TransportConfig& config, const dsaam::PeerOptions& timing,
-                            const ProgressFn& progress) {
+CloudRunOutput run_cloud_node(CloudMission& mission, const std::string& node,
+                              const dsaam::TransportConfig& config,
+                              const dsaam::PeerOptions& timing, const ProgressFn& progress) {
   std::deque<dsaam::Node> nodes;
   dsaam::TopologyBuilder builder;
   dsaam::Node* me = nullptr;
-  for (const std::string& name : mission.NodeNames()) {
+  for (const std::string& name : mission.node_names()) {
     nodes.emplace_back(name);
-    mission.Declare(nodes.back());
+    mission.declare(nodes.back());
     nodes.back().declare(builder);
     if (name == node) me = &nodes.back();
   }
@@ -68,7 +69,7 @@ CloudRunOutput RunCloudNode(CloudMission& mission, const std::string& node,
   // Taps on the flows this node emits.
   FlowRecorder recorder(topology);
   dsaam::Tap tap([&recorder, &progress](const std::string& flow, const dsaam::Message& m) {
-    recorder.Record(flow, m);
+    recorder.record(flow, m);
     if (progress && flow == kProgressFlow) progress(m.t);
   });
   for (const dsaam::FlowDesc& f : topology.flows()) {
@@ -81,7 +82,7 @@ CloudRunOutput RunCloudNode(CloudMission& mission, const std::string& node,
   tap.finish();
   CloudRunOutput out;
   out.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  out.log = recorder.TakeSorted();
+  out.log = recorder.take_sorted();
   out.ground_station = mission.wall_times();
   out.messages = me->emitted();
   if (timing.pacing.on()) {
@@ -94,13 +95,13 @@ CloudRunOutput RunCloudNode(CloudMission& mission, const std::string& node,
   return out;
 }
 
-std::vector<LogEvent> MergeParts(const dsaam::Topology& topology,
-                                 std::vector<std::vector<LogEvent>> parts) {
+std::vector<LogEvent> merge_parts(const dsaam::Topology& topology,
+                                  std::vector<std::vector<LogEvent>> parts) {
   std::vector<LogEvent> all;
   for (auto& p : parts) {
     for (auto& e : p) all.push_back(std::move(e));
   }
-  SortCanonically(topology, all);
+  sort_canonically(topology, all);
   return all;
 }
 

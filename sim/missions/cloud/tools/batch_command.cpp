@@ -35,7 +35,7 @@ struct Job {
   fs::path dir;
 };
 
-std::vector<std::string> Split(const std::string& s) {
+std::vector<std::string> split(const std::string& s) {
   std::vector<std::string> out;
   std::stringstream ss(s);
   std::string item;
@@ -45,7 +45,7 @@ std::vector<std::string> Split(const std::string& s) {
   return out;
 }
 
-void Bar(std::size_t done, std::size_t total, std::size_t failed, double elapsed, bool tty) {
+void bar(std::size_t done, std::size_t total, std::size_t failed, double elapsed, bool tty) {
   constexpr int kWidth = 30;
   const int fill = total ? static_cast<int>(kWidth * done / total) : kWidth;
   const double eta = done ? elapsed / done * (total - done) : 0.0;
@@ -61,7 +61,7 @@ struct MeanStd {
   int n = 0;
 };
 
-MeanStd Of(const std::vector<double>& v) {
+MeanStd of(const std::vector<double>& v) {
   MeanStd m;
   std::vector<double> f;
   for (double x : v) {
@@ -78,18 +78,18 @@ MeanStd Of(const std::vector<double>& v) {
   return m;
 }
 
-json ToJson(const MeanStd& m) {
+json to_json(const MeanStd& m) {
   return {{"mean", skyobs::util::json_number(m.mean)},
           {"std", skyobs::util::json_number(m.std)},
           {"n", m.n}};
 }
 
-double Num(const json& v) {
+double num(const json& v) {
   return v.is_number() ? v.get<double>() : NAN;
 }
 
 // Mean and std over runs, per iteration and at the end, per scenario.
-json Aggregate(const std::map<std::string, std::vector<json>>& reports) {
+json aggregate(const std::map<std::string, std::vector<json>>& reports) {
   json out = json::object();
   for (const auto& [scenario, runs] : reports) {
     json s;
@@ -100,55 +100,55 @@ json Aggregate(const std::map<std::string, std::vector<json>>& reports) {
       for (const json& it : r.at("iterations")) {
         auto& m = per_t[it.at("t").get<double>()];
         for (const char* key : {"rmse_w", "std_mean", "snd_mean", "snd_std"}) {
-          m[key].push_back(Num(it.at(key)));
+          m[key].push_back(num(it.at(key)));
         }
         double alt = 0, bat = 0;
-        for (const json& z : it.at("altitude")) alt += Num(z) / it.at("altitude").size();
-        for (const json& b : it.at("battery")) bat += Num(b) / it.at("battery").size();
+        for (const json& z : it.at("altitude")) alt += num(z) / it.at("altitude").size();
+        for (const json& b : it.at("battery")) bat += num(b) / it.at("battery").size();
         m["altitude"].push_back(alt);
         m["battery"].push_back(bat);
       }
-      battery.push_back(Num(r.at("summary").at("final_battery_mean")));
-      box.push_back(Num(r.at("summary").at("box_rmse_w")));
-      rmse100.push_back(Num(r.at("summary").at("rmse_w_after_100s")));
-      snd100.push_back(Num(r.at("summary").at("snd_std_after_100s")));
+      battery.push_back(num(r.at("summary").at("final_battery_mean")));
+      box.push_back(num(r.at("summary").at("box_rmse_w")));
+      rmse100.push_back(num(r.at("summary").at("rmse_w_after_100s")));
+      snd100.push_back(num(r.at("summary").at("snd_std_after_100s")));
     }
     json its = json::array();
     for (const auto& [t, m] : per_t) {
       json it = {{"t", t}};
-      for (const auto& [key, v] : m) it[key] = ToJson(Of(v));
+      for (const auto& [key, v] : m) it[key] = to_json(of(v));
       its.push_back(it);
     }
     s["iterations"] = its;
     s["final_battery"] = battery;
     s["box_rmse_w"] = box;
-    s["final_battery_stats"] = ToJson(Of(battery));
-    s["box_rmse_w_stats"] = ToJson(Of(box));
-    s["rmse_w_after_100s"] = ToJson(Of(rmse100));
-    s["snd_std_after_100s"] = ToJson(Of(snd100));
+    s["final_battery_stats"] = to_json(of(battery));
+    s["box_rmse_w_stats"] = to_json(of(box));
+    s["rmse_w_after_100s"] = to_json(of(rmse100));
+    s["snd_std_after_100s"] = to_json(of(snd100));
     out[scenario] = s;
   }
   return out;
 }
 
-std::string Summary(const json& agg) {
+std::string summary(const json& agg) {
   std::ostringstream os;
   os << "skyobs batch: comparisons across scenarios (mean +- std over runs)\n";
   for (const auto& [name, s] : agg.items()) {
     os << fmt::format(
         "  {:<10} runs {:>3}  battery left {:.2f} +- {:.2f} %  box RMSE w {:.3f} +- {:.3f} m/s  "
         "RMSE w after 100 s {:.3f}  snd std {:.3f}\n",
-        name, s.at("runs").get<int>(), 100 * Num(s["final_battery_stats"]["mean"]),
-        100 * Num(s["final_battery_stats"]["std"]), Num(s["box_rmse_w_stats"]["mean"]),
-        Num(s["box_rmse_w_stats"]["std"]), Num(s["rmse_w_after_100s"]["mean"]),
-        Num(s["snd_std_after_100s"]["mean"]));
+        name, s.at("runs").get<int>(), 100 * num(s["final_battery_stats"]["mean"]),
+        100 * num(s["final_battery_stats"]["std"]), num(s["box_rmse_w_stats"]["mean"]),
+        num(s["box_rmse_w_stats"]["std"]), num(s["rmse_w_after_100s"]["mean"]),
+        num(s["snd_std_after_100s"]["mean"]));
   }
   // Thesis 1.4.2.3: energy-aware scenarios save 20-25 % of what 'No energy' consumes.
   if (agg.contains("no-energy")) {
-    const double used_ne = 1.0 - Num(agg["no-energy"]["final_battery_stats"]["mean"]);
+    const double used_ne = 1.0 - num(agg["no-energy"]["final_battery_stats"]["mean"]);
     for (const char* s : {"all", "no-info"}) {
       if (!agg.contains(s)) continue;
-      const double used = 1.0 - Num(agg[s]["final_battery_stats"]["mean"]);
+      const double used = 1.0 - num(agg[s]["final_battery_stats"]["mean"]);
       const double saving = (used_ne - used) / used_ne;
       os << fmt::format(
           "{} '{}' uses {:.1f} % less battery than 'no-energy' ({:.2f} vs {:.2f} % consumed; "
@@ -159,7 +159,7 @@ std::string Summary(const json& agg) {
   return os.str();
 }
 
-int Main(int argc, char** argv) {
+int command_main(int argc, char** argv) {
   int runs = 3, jobs = 2;
   std::uint64_t first_seed = 1;
   std::string scenarios = "all,no-info,no-energy", out = "out/batch", config;
@@ -184,8 +184,8 @@ int Main(int argc, char** argv) {
   CLI11_PARSE(app, argc, argv);
 
   std::vector<Job> todo, all;
-  for (const std::string& s : Split(scenarios)) {
-    skyobs::mission::ScenarioFromString(s);  // rejects a bad name before anything runs
+  for (const std::string& s : split(scenarios)) {
+    skyobs::mission::scenario_from_string(s);  // rejects a bad name before anything runs
     for (int k = 0; k < runs; ++k) {
       const std::uint64_t seed = first_seed + k;
       Job j{s, seed, fs::path(out) / s / fmt::format("seed-{}", seed)};
@@ -193,7 +193,7 @@ int Main(int argc, char** argv) {
       if (!fs::exists(j.dir / "report.json")) todo.push_back(j);  // resumable
     }
   }
-  const std::string cloud = skyobs::util::SelfDir() + "/skyobs-cloud";
+  const std::string cloud = skyobs::util::self_dir() + "/skyobs-cloud";
   const bool tty = isatty(STDERR_FILENO);
   std::fprintf(stderr, "batch: %zu runs, %zu already done, %d at once -> %s\n", all.size(),
                all.size() - todo.size(), jobs, out.c_str());
@@ -202,7 +202,7 @@ int Main(int argc, char** argv) {
   std::deque<Job> queue(todo.begin(), todo.end());
   std::size_t done = all.size() - todo.size(), failed = 0;
   std::vector<std::string> failures;
-  Bar(done, all.size(), failed, 0.0, tty);
+  bar(done, all.size(), failed, 0.0, tty);
   while (!queue.empty() || !running.empty()) {
     while (!queue.empty() && static_cast<int>(running.size()) < jobs) {
       Job j = queue.front();
@@ -214,7 +214,7 @@ int Main(int argc, char** argv) {
       if (!config.empty()) args.insert(args.end(), {"--config", config});
       if (duration > 0) args.insert(args.end(), {"--duration", fmt::format("{}", duration)});
       if (uavs > 0) args.insert(args.end(), {"--uavs", std::to_string(uavs)});
-      running[skyobs::util::Spawn(args, (j.dir / "cloud.log").string())] = j;
+      running[skyobs::util::spawn(args, (j.dir / "cloud.log").string())] = j;
     }
     int status = 0;
     const pid_t pid = wait(&status);
@@ -227,7 +227,7 @@ int Main(int argc, char** argv) {
     }
     ++done;
     running.erase(it);
-    Bar(done, all.size(), failed, std::chrono::duration<double>(Clock::now() - t0).count(), tty);
+    bar(done, all.size(), failed, std::chrono::duration<double>(Clock::now() - t0).count(), tty);
   }
   if (tty) std::fprintf(stderr, "\n");
 
@@ -236,14 +236,14 @@ int Main(int argc, char** argv) {
     std::ifstream in(j.dir / "report.json");
     if (in) reports[j.scenario].push_back(json::parse(in));
   }
-  const json agg = Aggregate(reports);
+  const json agg = aggregate(reports);
   std::ofstream(fs::path(out) / "batch.json") << agg.dump(1) << "\n";
-  const std::string summary = Summary(agg);
-  std::ofstream(fs::path(out) / "summary.txt") << summary;
-  std::cout << summary;
+  const std::string text = summary(agg);
+  std::ofstream(fs::path(out) / "summary.txt") << text;
+  std::cout << text;
   if (figures) {
     const std::string cmd =
-        fmt::format("/usr/bin/python3 '{}/plot_batch.py' '{}'", skyobs::util::SelfDir(), out);
+        fmt::format("/usr/bin/python3 '{}/plot_batch.py' '{}'", skyobs::util::self_dir(), out);
     if (std::system(cmd.c_str()) != 0) std::cerr << "batch: the figures failed (" << cmd << ")\n";
   }
   std::cout << "batch: " << (fs::path(out) / "batch.json").string() << "\n";
@@ -258,5 +258,5 @@ int Main(int argc, char** argv) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  return skyobs::util::GuardedMain("batch", Main, argc, argv, 2);
+  return skyobs::util::guarded_main("batch", command_main, argc, argv, 2);
 }

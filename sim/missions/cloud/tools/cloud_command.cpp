@@ -38,7 +38,7 @@ namespace {
 
 using Clock = std::chrono::steady_clock;
 
-double Since(Clock::time_point t0) {
+double since(Clock::time_point t0) {
   return std::chrono::duration<double>(Clock::now() - t0).count();
 }
 
@@ -56,10 +56,10 @@ class Progress {
     if (!tty_ && tenth == last_tenth_ && done_ != plans_) return;
     last_tenth_ = tenth;
     std::fprintf(stderr, "%scloud: plan %zu/%zu  t = %.0f/%.0f s  %.1f s wall%s", tty_ ? "\r" : "",
-                 done_, plans_, t, duration_s_, Since(t0_), tty_ ? "" : "\n");
+                 done_, plans_, t, duration_s_, since(t0_), tty_ ? "" : "\n");
     std::fflush(stderr);
   }
-  void End() {
+  void end() {
     if (tty_ && done_ > 0) std::fprintf(stderr, "\n");
   }
 
@@ -72,7 +72,7 @@ class Progress {
   Clock::time_point t0_;
 };
 
-std::string DefaultConfig() {
+std::string default_config() {
   return std::string(SKYOBS_SOURCE_DIR) + "/launch/missions/cloud.yaml";
 }
 
@@ -87,7 +87,7 @@ struct NodeTransport {
 };
 
 struct Options {
-  std::string config = DefaultConfig();
+  std::string config = default_config();
   std::string scenario, transport, executor = "threads", out = "out/cloud";
   std::optional<std::uint64_t> seed;
   std::optional<double> duration;
@@ -100,7 +100,7 @@ struct Options {
 
   // The chosen transport of one node per process, meeting where the run does; nullptr for
   // the in-process one.
-  dsaam::TransportConfig* NodeConfig() {
+  dsaam::TransportConfig* node_config() {
     for (NodeTransport& t : node_transports) {
       if (t.name != transport) continue;
       if (t.channel->count() == 0)
@@ -112,15 +112,15 @@ struct Options {
 };
 
 // The run of the mission's nodes started one per process (`skyobs node NAME --out DIR`,
-// by hand or by RunProcesses): each node's part of the log and its figures, from DIR. A part
+// by hand or by run_processes): each node's part of the log and its figures, from DIR. A part
 // missing, or of another mission (its topology), is an error naming it.
 // A paced node's timing (its NAME.json "realtime") goes to `realtime`, one entry per node.
-CloudRunOutput MergeNodeParts(CloudMission& mission, const fs::path& dir, json* realtime) {
-  const dsaam::Topology topology = CloudTopology(mission);
+CloudRunOutput merge_node_parts(CloudMission& mission, const fs::path& dir, json* realtime) {
+  const dsaam::Topology topology = cloud_topology(mission);
   const std::uint64_t id = dsaam::topology_id(topology);
   CloudRunOutput run;
   std::vector<std::vector<LogEvent>> logs;
-  for (const std::string& name : mission.NodeNames()) {
+  for (const std::string& name : mission.node_names()) {
     const fs::path part = dir / (name + ".lcm"), figures = dir / (name + ".json");
     if (!fs::exists(part) || !fs::exists(figures))
       throw std::runtime_error(
@@ -134,45 +134,45 @@ CloudRunOutput MergeNodeParts(CloudMission& mission, const fs::path& dir, json* 
           fmt::format("{}: node '{}' ran another mission (topology {:016x}, "
                       "this one {:016x})",
                       figures.string(), name, t.at("topology_id").get<std::uint64_t>(), id));
-    logs.push_back(ReadLcmLog(part.string()));
+    logs.push_back(read_lcm_log(part.string()));
     run.ground_station.gp_fit_s += t.at("gp_fit_s").get<double>();
     run.ground_station.planning_s += t.at("planning_s").get<double>();
     run.messages += t.at("messages").get<std::uint64_t>();
     run.wall_s = std::max(run.wall_s, t.at("wall_s").get<double>());
     if (t.contains("realtime")) realtime->push_back(t.at("realtime"));
   }
-  run.log = MergeParts(topology, std::move(logs));
+  run.log = merge_parts(topology, std::move(logs));
   return run;
 }
 
-CloudRunOutput RunProcesses(const Options& o, CloudMission& mission, const fs::path& out_dir,
-                            dsaam::TransportConfig& transport, json* realtime) {
+CloudRunOutput run_processes(const Options& o, CloudMission& mission, const fs::path& out_dir,
+                             dsaam::TransportConfig& transport, json* realtime) {
   const fs::path parts = out_dir / "parts";
   fs::create_directories(parts);
   std::vector<std::string> how = {"--transport", o.transport, "--realtime", o.realtime};
   for (const std::string& a : dsaam::arguments(transport.private_channel())) how.push_back(a);
   // Each node is `skyobs node NAME`, as a user would start it on any host.
-  const std::string exe = skyobs::util::SelfDir() + "/skyobs-node";
+  const std::string exe = skyobs::util::self_dir() + "/skyobs-node";
   std::map<std::string, pid_t> kids;
   const auto t0 = Clock::now();
-  for (const std::string& name : mission.NodeNames()) {
+  for (const std::string& name : mission.node_names()) {
     std::vector<std::string> args = {
         exe, name, "--mission", (out_dir / "mission.yaml").string(), "--out", parts.string()};
     args.insert(args.end(), how.begin(), how.end());
-    kids[name] = skyobs::util::Spawn(args);
+    kids[name] = skyobs::util::spawn(args);
   }
   std::string failed;
   for (const auto& [name, pid] : kids) {
-    if (skyobs::util::Wait(pid) != 0) failed += (failed.empty() ? "" : ", ") + name;
+    if (skyobs::util::wait(pid) != 0) failed += (failed.empty() ? "" : ", ") + name;
   }
   if (!failed.empty()) throw std::runtime_error("node process(es) failed: " + failed);
-  CloudRunOutput run = MergeNodeParts(mission, parts, realtime);
-  run.wall_s = Since(t0);
+  CloudRunOutput run = merge_node_parts(mission, parts, realtime);
+  run.wall_s = since(t0);
   fs::remove_all(parts);
   return run;
 }
 
-int Main(int argc, char** argv) {
+int command_main(int argc, char** argv) {
   Options o;
   const dsaam::TransportRegistry& registry = dsaam::transports();
   const auto in_process = [](const dsaam::TransportEntry& e) { return !e.per_process(); };
@@ -215,46 +215,46 @@ int Main(int argc, char** argv) {
   CLI11_PARSE(app, argc, argv);
   if (o.realtime != "off") o.pacing.factor = dsaam::parse_pacing_factor(o.realtime);
 
-  CloudMissionConfig config = LoadCloudMissionConfig(o.config);
-  if (!o.scenario.empty()) config.scenario = ScenarioFromString(o.scenario);
+  CloudMissionConfig config = load_cloud_mission_config(o.config);
+  if (!o.scenario.empty()) config.scenario = scenario_from_string(o.scenario);
   if (o.seed) config.seed = *o.seed;
   if (o.duration) config.duration_s = *o.duration;
   if (o.uavs) config.num_uavs = *o.uavs;
-  config.Validate("command line");
+  config.validate("command line");
   CloudMission mission(config);
-  dsaam::TransportConfig* node_config = o.NodeConfig();
+  dsaam::TransportConfig* node_config = o.node_config();
 
   const auto t0 = Clock::now();
   const fs::path out_dir(o.out);
   fs::create_directories(out_dir / "figures");
-  skyobs::util::WriteFileAtomically(out_dir / "mission.yaml", ToYaml(config));
+  skyobs::util::write_file_atomically(out_dir / "mission.yaml", to_yaml(config));
   std::cerr << fmt::format("cloud: scenario {}, seed {}, {} UAVs, {} s, transport {} -> {}\n",
-                           ToString(config.scenario), config.seed, config.num_uavs,
+                           to_string(config.scenario), config.seed, config.num_uavs,
                            config.duration_s, o.transport, out_dir.string());
 
   CloudRunOutput run;
   json realtime = json::array();  // the nodes' timing against the wall clock, when paced
   if (!o.parts.empty()) {
-    run = MergeNodeParts(mission, o.parts, &realtime);
+    run = merge_node_parts(mission, o.parts, &realtime);
   } else if (node_config) {
-    run = RunProcesses(o, mission, out_dir, *node_config, &realtime);
+    run = run_processes(o, mission, out_dir, *node_config, &realtime);
   } else {
-    Progress progress(mission.PlanTimes().size(), config.duration_s);
-    run = RunCloudInProcess(
+    Progress progress(mission.plan_times().size(), config.duration_s);
+    run = run_cloud_in_process(
         mission, dsaam::parse_executor(o.executor), [&progress](std::int64_t t) { progress(t); },
         o.pacing);
-    progress.End();
+    progress.end();
     if (run.timing.factor > 0) {
       realtime.push_back(json::parse(run.timing.to_json()));
       std::cerr << run.timing.summary();
     }
   }
-  WriteLcmLog((out_dir / "log.lcm").string(), run.log);
+  write_lcm_log((out_dir / "log.lcm").string(), run.log);
 
   const auto t_report = Clock::now();
-  const json report = ComputeCloudReport(config, mission.headings(), *mission.wind(), run.log);
-  skyobs::util::WriteFileAtomically(out_dir / "report.json", report.dump(1) + "\n");
-  const double report_s = Since(t_report);
+  const json report = compute_cloud_report(config, mission.headings(), *mission.wind(), run.log);
+  skyobs::util::write_file_atomically(out_dir / "report.json", report.dump(1) + "\n");
+  const double report_s = since(t_report);
 
   json timing = {
       {"transport", o.transport},
@@ -270,21 +270,21 @@ int Main(int argc, char** argv) {
   // Paced: the timing of the run (in process) or of each node's process, against the wall
   // clock: on time, late and dropped messages per flow, lateness, start skew.
   if (!realtime.empty()) timing["realtime"] = realtime.size() == 1 ? realtime[0] : realtime;
-  timing["wall_s"] = Since(t0);
+  timing["wall_s"] = since(t0);
   timing["real_time_factor"] = config.duration_s / timing["wall_s"].get<double>();
 
   if (o.figures) {
     const auto t_fig = Clock::now();
     const std::string cmd = fmt::format("/usr/bin/python3 '{}/plot_cloud.py' '{}'",
-                                        skyobs::util::SelfDir(), out_dir.string());
+                                        skyobs::util::self_dir(), out_dir.string());
     if (std::system(cmd.c_str()) != 0) {
       std::cerr << "cloud: the figures failed (" << cmd << "); the report is complete\n";
     }
-    timing["figures_s"] = Since(t_fig);
+    timing["figures_s"] = since(t_fig);
   }
-  skyobs::util::WriteFileAtomically(out_dir / "timing.json", timing.dump(1) + "\n");
-  const std::string summary = CloudSummary(report, timing);
-  skyobs::util::WriteFileAtomically(out_dir / "summary.txt", summary);
+  skyobs::util::write_file_atomically(out_dir / "timing.json", timing.dump(1) + "\n");
+  const std::string summary = cloud_summary(report, timing);
+  skyobs::util::write_file_atomically(out_dir / "summary.txt", summary);
   std::cout << summary << "log: " << (out_dir / "log.lcm").string() << " (" << run.log.size()
             << " events)\n"
             << "report: " << (out_dir / "report.json").string() << "\n";
@@ -294,5 +294,5 @@ int Main(int argc, char** argv) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  return skyobs::util::GuardedMain("cloud", Main, argc, argv, 1);
+  return skyobs::util::guarded_main("cloud", command_main, argc, argv, 1);
 }

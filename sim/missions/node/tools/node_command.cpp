@@ -69,9 +69,9 @@ int run_cloud_node(const Options& o, const std::string& text,
                    const dsaam::TransportConfig& transport) {
   const fs::path path(o.mission);
   const std::string dir = path.has_parent_path() ? path.parent_path().string() : ".";
-  const CloudMissionConfig config = CloudMissionConfigFromYaml(text, o.mission, dir);
+  const CloudMissionConfig config = cloud_mission_config_from_yaml(text, o.mission, dir);
   CloudMission mission(config);
-  const std::vector<std::string> names = mission.NodeNames();
+  const std::vector<std::string> names = mission.node_names();
   if (std::find(names.begin(), names.end(), o.node) == names.end()) {
     std::string list;
     for (const std::string& n : names) list += (list.empty() ? "" : ", ") + n;
@@ -85,13 +85,13 @@ int run_cloud_node(const Options& o, const std::string& text,
   // A plan can take a second or two on a loaded machine, and a node waits for the planner.
   timing.peer_timeout_s = 30.0;
   if (o.realtime != "off") timing.pacing.factor = dsaam::parse_pacing_factor(o.realtime);
-  const CloudRunOutput out = RunCloudNode(mission, o.node, transport, timing, {});
+  const CloudRunOutput out = run_cloud_node(mission, o.node, transport, timing, {});
   fs::create_directories(o.out);
   const std::string part = (fs::path(o.out) / (o.node + ".lcm")).string();
-  WriteLcmLog(part, out.log);
+  write_lcm_log(part, out.log);
   json figures = {{"node", o.node},
                   {"mission", o.mission},
-                  {"topology_id", dsaam::topology_id(CloudTopology(mission))},
+                  {"topology_id", dsaam::topology_id(cloud_topology(mission))},
                   {"wall_s", out.wall_s},
                   {"gp_fit_s", out.ground_station.gp_fit_s},
                   {"planning_s", out.ground_station.planning_s},
@@ -100,7 +100,7 @@ int run_cloud_node(const Options& o, const std::string& text,
     figures["realtime"] = json::parse(out.timing.to_json());
     std::cerr << out.timing.summary();
   }
-  skyobs::util::WriteFileAtomically(fs::path(o.out) / (o.node + ".json"), figures.dump(1) + "\n");
+  skyobs::util::write_file_atomically(fs::path(o.out) / (o.node + ".json"), figures.dump(1) + "\n");
   std::cout << fmt::format("node {}: {} messages in {:.1f} s -> {}\n", o.node, out.messages,
                            out.wall_s, part);
   return 0;
@@ -157,5 +157,5 @@ int node_main(int argc, char** argv) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  return skyobs::util::GuardedMain("node", node_main, argc, argv, 1);
+  return skyobs::util::guarded_main("node", node_main, argc, argv, 1);
 }

@@ -42,7 +42,7 @@ struct CloudViewConfig {
   double utility_max = 1.0;               ///< [-] U_tot drawn green
 
   /// @throws std::invalid_argument naming the field, its value and what was expected.
-  void Validate() const;
+  void validate() const;
 };
 
 /// What one input changed: the outputs a publisher should send now.
@@ -60,9 +60,9 @@ struct ViewUpdate {
 /// is fed the decoded flows of the mission (any order within a flow's time order; a
 /// recorded log is in time order) and keeps the ROS messages that show it:
 ///  - tf world -> uav_i from the states, with the attitude the aircraft model implies
-///    (firmware::AircraftModel::AttitudeOf: roll from the commanded turn);
+///    (firmware::AircraftModel::attitude_of: roll from the commanded turn);
 ///  - nav_msgs/Path of each UAV's executed trajectory (one pose per path_period_s) and of
-///    its current plan, rolled out with firmware::AircraftModel::Propagate, slice by slice,
+///    its current plan, rolled out with firmware::AircraftModel::propagate, slice by slice,
 ///    in the GP's mean wind at the start of each slice (the wind the planner assumed,
 ///    thesis 1.3), from the UAV's last state at or before the plan's start, itself
 ///    propagated to the start with the command it was flying;
@@ -82,13 +82,13 @@ class CloudView {
 
   /// A state of UAV state.uav_id; `truth` for flight<i>/truth.
   /// @throws std::invalid_argument on a uav_id outside [0, num_uavs).
-  ViewUpdate OnState(const aircraft_state_t& state, bool truth);
+  ViewUpdate on_state(const aircraft_state_t& state, bool truth);
   /// @throws std::invalid_argument on a uav_id outside [0, num_uavs).
-  ViewUpdate OnWindSample(const wind_sample_t& sample);
+  ViewUpdate on_wind_sample(const wind_sample_t& sample);
   /// @throws std::invalid_argument on bad hyperparameters.
-  ViewUpdate OnGpModel(const gp_model_t& model);
+  ViewUpdate on_gp_model(const gp_model_t& model);
   /// @throws std::invalid_argument on a uav_id outside [0, num_uavs) or a malformed plan.
-  ViewUpdate OnPlan(const control_plan_t& plan);
+  ViewUpdate on_plan(const control_plan_t& plan);
 
   /// Decodes one LCM datagram of the mission (channel names of the cloud mission:
   /// flight<i>/truth, firmware<i>/state, firmware<i>/wind_sample, mapper/gp_model,
@@ -96,9 +96,9 @@ class CloudView {
   /// channels (flight<i>/sensors, firmware<i>/actuators, DSAAM's own) are ignored.
   /// @return nullopt for an ignored channel.
   /// @throws std::invalid_argument if a known channel's data does not decode.
-  std::optional<ViewUpdate> Feed(const std::string& channel, const std::uint8_t* data,
+  std::optional<ViewUpdate> feed(const std::string& channel, const std::uint8_t* data,
                                  std::size_t size);
-  /// The channels Feed shows for this view's UAVs (exact names): a live tap needs to
+  /// The channels feed shows for this view's UAVs (exact names): a live tap needs to
   /// receive these only.
   std::vector<std::string> channels() const;
 
@@ -106,7 +106,7 @@ class CloudView {
   const nav_msgs::Path& planned_path(int uav) const { return uavs_.at(uav).planned; }
   const sensor_msgs::PointCloud2& slice(int uav) const { return uavs_.at(uav).slice; }
   /// The whole marker array (box, UAVs, wind arrows, plans), stamped with the sim time.
-  visualization_msgs::MarkerArray Markers() const;
+  visualization_msgs::MarkerArray markers() const;
   /// The latest octree (null before the first GP model) and its marker array.
   const octomap::ColorOcTree* octree() const { return octree_.get(); }
   const visualization_msgs::MarkerArray& octree_markers() const { return octree_markers_; }
@@ -128,12 +128,12 @@ class CloudView {
     sensor_msgs::PointCloud2 slice;
     std::optional<double> slice_altitude;
   };
-  Uav& At(int uav_id, const char* where);
-  void Advance(std::int64_t utime, ViewUpdate& update);
-  geometry_msgs::Pose PoseOf(const firmware::AircraftState& x,
-                             const firmware::AircraftCommand& u) const;
-  void Resample(int uav, double altitude, ViewUpdate& update);
-  void RollOut(int uav, const control_plan_t& plan);
+  Uav& at(int uav_id, const char* where);
+  void advance(std::int64_t utime, ViewUpdate& update);
+  geometry_msgs::Pose pose_of(const firmware::AircraftState& x,
+                              const firmware::AircraftCommand& u) const;
+  void resample(int uav, double altitude, ViewUpdate& update);
+  void roll_out(int uav, const control_plan_t& plan);
 
   CloudViewConfig config_;
   GpMapView map_;
@@ -148,6 +148,6 @@ class CloudView {
 };
 
 /// ros::Time of a sim time [us] (>= 0).
-ros::Time StampOf(std::int64_t utime);
+ros::Time stamp_of(std::int64_t utime);
 
 }  // namespace skyobs::bridge_ros

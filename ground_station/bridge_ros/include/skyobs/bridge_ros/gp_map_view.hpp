@@ -34,7 +34,7 @@ struct GpMapViewConfig {
   std::string frame_id = "world";
 
   /// @throws std::invalid_argument naming the field, its value and what was expected.
-  void Validate() const;
+  void validate() const;
 };
 
 /// The wind map of gs/mapper (a gp_model_t snapshot: the three GPs u, v, w of thesis 1.2)
@@ -48,35 +48,35 @@ class GpMapView {
 
   /// Adopts a new snapshot (rebuilds the three posteriors, O(n^3)).
   /// @throws std::invalid_argument on a snapshot with bad hyperparameters.
-  void SetModel(const gp_model_t& model);
+  void set_model(const gp_model_t& model);
   bool has_model() const { return !gps_.empty(); }
   /// [us] utime of the snapshot in use (0 before the first).
   std::int64_t model_utime() const { return model_utime_; }
 
   /// [m/s] [ENU] posterior mean wind at `p_W` and time `t` [s] (thesis eq. 1.2); zero
   /// before the first snapshot.
-  Eigen::Vector3d MeanWind(const Eigen::Vector3d& p_W, double t) const;
+  Eigen::Vector3d mean_wind(const Eigen::Vector3d& p_W, double t) const;
 
   /// The horizontal slice z = `altitude` [m] over the box (plus the margin) at time `t`
   /// [s]: a grid of points with float32 fields x, y, z, w (posterior mean of the vertical
   /// wind [m/s]) and w_std (its posterior standard deviation [m/s]), row-major in x then
   /// y. Stamped `stamp`. @pre has_model().
-  sensor_msgs::PointCloud2 Slice(double altitude, double t, const ros::Time& stamp) const;
+  sensor_msgs::PointCloud2 slice(double altitude, double t, const ros::Time& stamp) const;
 
   /// The ColorOcTree of the box (from octree_bottom up) at the snapshot's time: one voxel of
   /// `voxel_size` per cell of octomap's grid whose centre lies in that volume, occupied
   /// where the mean w exceeds `updraft_threshold`, free elsewhere; occupied voxels are
-  /// coloured by w (ColorForUpdraft). @pre has_model().
-  std::unique_ptr<octomap::ColorOcTree> BuildOctree() const;
+  /// coloured by w (color_for_updraft). @pre has_model().
+  std::unique_ptr<octomap::ColorOcTree> build_octree() const;
 
   /// The occupied leaves of `tree` as one CUBE_LIST marker (namespace "gp_octomap", id 0)
   /// with a colour per cube; a DELETE of that marker when none is occupied (rviz rejects an
   /// empty CUBE_LIST).
-  visualization_msgs::Marker OctreeMarker(const octomap::ColorOcTree& tree,
-                                          const ros::Time& stamp) const;
+  visualization_msgs::Marker octree_marker(const octomap::ColorOcTree& tree,
+                                           const ros::Time& stamp) const;
 
   /// Yellow at the threshold to red at color_w_max (clamped), as 8-bit RGB.
-  octomap::ColorOcTreeNode::Color ColorForUpdraft(double w) const;
+  octomap::ColorOcTreeNode::Color color_for_updraft(double w) const;
 
   const GpMapViewConfig& config() const { return config_; }
 

@@ -17,8 +17,8 @@ struct MapperFlows {
   std::string model;                      ///< out: gp_model_t, to gs/planner
 
   /// The default names for a fleet of num_uavs: "firmware<i>/wind_sample" (as
-  /// firmware::FirmwareFlows::ForUav()) and "mapper/gp_model".
-  static MapperFlows ForFleet(int num_uavs);
+  /// firmware::FirmwareFlows::for_uav()) and "mapper/gp_model".
+  static MapperFlows for_fleet(int num_uavs);
 };
 
 /// Period of the model output: 10 s, the re-planning period of thesis 1.4.1.3.
@@ -33,11 +33,11 @@ using MapperWallTimeProbe = std::function<void(double wall_s)>;
 
 /// Declares the mapper's flows on `node`, each calling `mapper` (which must outlive the run):
 ///  - every wind sample flow in, in the order given (ties at one timestamp go in that order),
-///    into WindMapper::AddSample();
+///    into WindMapper::add_sample();
 ///  - model out every model period from start_us, a prediction flow: the model of time T
 ///    learns its hyperparameters from, and carries, the samples of timestamps before T.
 /// @throws dsaam::TopologyError on a duplicate flow.
-void WireMapper(dsaam::Node& node, WindMapper& mapper, const MapperFlows& flows,
-                const MapperTiming& timing = {}, MapperWallTimeProbe probe = {});
+void wire_mapper(dsaam::Node& node, WindMapper& mapper, const MapperFlows& flows,
+                 const MapperTiming& timing = {}, MapperWallTimeProbe probe = {});
 
 }  // namespace skyobs::mapper

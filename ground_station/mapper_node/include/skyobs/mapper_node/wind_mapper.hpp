@@ -26,8 +26,8 @@ struct WindMapperOptions {
     return h;
   }();
   /// Online learning: a warm start from the previous optimum plus one basin-hopping
-  /// restart, with the online tolerances (gp::OptimizerOptions::Online()).
-  gp::OptimizerOptions optimizer = gp::OptimizerOptions::Online();
+  /// restart, with the online tolerances (gp::OptimizerOptions::online()).
+  gp::OptimizerOptions optimizer = gp::OptimizerOptions::online();
   gp::SampleRetention::Options retention;  ///< h_tol = 0.1, 60 s (thesis 1.4.1.3)
   std::uint64_t seed = 0;                  ///< seed of the optimiser's restarts
   /// Learn the three GPs' hyperparameters on three threads at once. They share nothing
@@ -56,21 +56,21 @@ class WindMapper {
   /// samples that retention says have expired. O(n^2) (plus O(k n^2) to drop k samples).
   /// @throws std::invalid_argument if a value is not finite or utime is older than the
   ///         newest sample (samples must come in time order, as DSAAM delivers them).
-  void AddSample(std::int64_t utime, int uav_id, const Eigen::Vector3d& p_W,
-                 const Eigen::Vector3d& wind_W);
+  void add_sample(std::int64_t utime, int uav_id, const Eigen::Vector3d& p_W,
+                  const Eigen::Vector3d& wind_W);
 
   /// Learns the hyperparameters of the three GPs from the current samples (the step the
   /// thesis runs between planning iterations). Each GP keeps its previous hyperparameters
   /// when its optimisation fails; the summaries say what happened.
-  std::array<gp::OptimizerSummary, kNumComponents> LearnHyperparameters();
+  std::array<gp::OptimizerSummary, kNumComponents> learn_hyperparameters();
 
   /// The snapshot for the planner: samples (oldest first) and hyperparameters; the
   /// log marginal likelihoods are those of the current samples.
-  void FillModel(std::int64_t utime, gp_model_t& msg);
+  void fill_model(std::int64_t utime, gp_model_t& msg);
 
   const gp::GaussianProcess& gp(int component) const { return gps_.at(component); }
   int num_samples() const { return static_cast<int>(samples_.size()); }
-  /// Number of LearnHyperparameters() calls so far.
+  /// Number of learn_hyperparameters() calls so far.
   std::int64_t learning_steps() const { return learning_steps_; }
 
  private:

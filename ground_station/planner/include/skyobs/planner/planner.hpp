@@ -30,7 +30,7 @@ struct PlannerOptions {
   GoalBox goal;                 ///< box b of eq. 1.9
   UtilityWeights weights;       ///< eq. 1.10
   std::uint64_t seed = 0;       ///< the plan's random draws; same seed, same plan
-  void Validate() const;        ///< @throws std::invalid_argument naming the field
+  void validate() const;        ///< @throws std::invalid_argument naming the field
 };
 
 /// A fleet plan and how it was found.
@@ -61,7 +61,7 @@ class Planner {
 
   /// The plan of the fleet from `starts` at t0 [s].
   /// @throws std::invalid_argument if starts is empty or a state is not finite.
-  PlanResult Plan(const std::vector<UavStart>& starts, double t0);
+  PlanResult plan(const std::vector<UavStart>& starts, double t0);
 
  private:
   const firmware::AircraftModel& model_;

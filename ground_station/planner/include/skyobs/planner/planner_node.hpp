@@ -17,9 +17,9 @@ struct PlannerFlows {
   std::vector<std::string> states;  ///< in:  aircraft_state_t, one flow per UAV
   std::vector<std::string> plans;   ///< out: control_plan_t, one flow per UAV (observation)
   /// The default names for a fleet of num_uavs: "mapper/gp_model" (as
-  /// mapper::MapperFlows::ForFleet()), "firmware<i>/state" and "planner/plan<i>" (as
-  /// firmware::FirmwareFlows::ForUav()).
-  static PlannerFlows ForFleet(int num_uavs);
+  /// mapper::MapperFlows::for_fleet()), "firmware<i>/state" and "planner/plan<i>" (as
+  /// firmware::FirmwareFlows::for_uav()).
+  static PlannerFlows for_fleet(int num_uavs);
 };
 
 /// Period of the plans (thesis 1.4.1.3: re-planning every 10 s, each UAV flying the first
@@ -34,8 +34,8 @@ struct PlannerTiming {
 using PlannerWallTimeProbe = std::function<void(double wall_s)>;
 
 /// Declares gs/planner's flows on `node`, calling `planner` (which must outlive the run):
-///  - model in, into FleetPlanner::SetModel();
-///  - each state flow in, into FleetPlanner::SetState();
+///  - model in, into FleetPlanner::set_model();
+///  - each state flow in, into FleetPlanner::set_state();
 ///  - each plan flow out every plan period from start_us, observation flows: the plan of
 ///    time T starts at T and follows the model and the states of T. The fleet is planned
 ///    once per period, by whichever plan flow's producer runs first at T; the others
@@ -44,7 +44,7 @@ using PlannerWallTimeProbe = std::function<void(double wall_s)>;
 ///    which the firmware refuses as malformed and so keeps flying what it flies.
 /// @throws dsaam::TopologyError on a duplicate flow; std::invalid_argument if the flows
 /// do not name one state and one plan flow per UAV of `planner`.
-void WirePlanner(dsaam::Node& node, FleetPlanner& planner, const PlannerFlows& flows,
-                 const PlannerTiming& timing = {}, PlannerWallTimeProbe probe = {});
+void wire_planner(dsaam::Node& node, FleetPlanner& planner, const PlannerFlows& flows,
+                  const PlannerTiming& timing = {}, PlannerWallTimeProbe probe = {});
 
 }  // namespace skyobs::planner
