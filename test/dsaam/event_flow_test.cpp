@@ -12,6 +12,7 @@
 #include "dsaam/error.hpp"
 #include "dsaam/node.hpp"
 #include "dsaam/system.hpp"
+#include "flow_options.hpp"
 
 namespace {
 
@@ -30,18 +31,8 @@ std::ostream& operator<<(std::ostream& os, const Seen& s) {
   return os << s.what << "@" << s.t << "=" << s.value;
 }
 
-dsaam::OutputOptions at(Time start, FlowType type = FlowType::kPrediction) {
-  dsaam::OutputOptions o;
-  o.start = start;
-  o.type = type;
-  return o;
-}
-
-dsaam::InputOptions queue(std::size_t q) {
-  dsaam::InputOptions o;
-  o.queue = q;
-  return o;
-}
+using dsaam::test::out_opts;
+using dsaam::test::queue;
 
 constexpr Time kStop = 60;
 constexpr Time kTick = 5;  // [ticks] the sink's own periods
@@ -99,7 +90,7 @@ struct Keyframes {
           v = 0;
           return t + kTick;
         },
-        at(0));
+        out_opts(0));
     sink.publish<int>(
         "sink/obs",
         [this](Time t, int& v) {
@@ -107,7 +98,7 @@ struct Keyframes {
           v = 0;
           return t + kTick;
         },
-        at(0, FlowType::kObservation));
+        out_opts(0, FlowType::kObservation));
     dsaam::RunOptions opt;
     opt.stop = kStop;
     opt.executor = executor;
@@ -392,7 +383,7 @@ TEST(EventFlowTopologyTest, RejectsACircuitOfEventAndObservationFlows) {
   auto& c = sys.add_node("c");
   a.publish_event<int>("a/ev");
   b.publish<int>(
-      "b/obs", [](Time t, int&) { return t + 1; }, at(0, FlowType::kObservation));
+      "b/obs", [](Time t, int&) { return t + 1; }, out_opts(0, FlowType::kObservation));
   c.publish_event<int>("c/ev");
   b.subscribe<int>("a/ev", [](const int&, Time, Time) {});
   c.subscribe<int>("b/obs", [](const int&, Time, Time) {});
@@ -420,9 +411,9 @@ TEST(EventFlowTopologyTest, ObservationCycleMessageUnchanged) {
   auto& a = sys.add_node("a");
   auto& b = sys.add_node("b");
   a.publish<int>(
-      "a/obs", [](Time t, int&) { return t + 1; }, at(0, FlowType::kObservation));
+      "a/obs", [](Time t, int&) { return t + 1; }, out_opts(0, FlowType::kObservation));
   b.publish<int>(
-      "b/obs", [](Time t, int&) { return t + 1; }, at(0, FlowType::kObservation));
+      "b/obs", [](Time t, int&) { return t + 1; }, out_opts(0, FlowType::kObservation));
   a.subscribe<int>("b/obs", [](const int&, Time, Time) {});
   b.subscribe<int>("a/obs", [](const int&, Time, Time) {});
   EXPECT_THAT(topology_error(sys), HasSubstr("directed cycle of observation flows: a"));

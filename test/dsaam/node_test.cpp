@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "dsaam/system.hpp"
+#include "flow_options.hpp"
 
 namespace {
 
@@ -27,18 +28,8 @@ std::ostream& operator<<(std::ostream& os, const Event& e) {
   return os << e.what << "@" << e.t;
 }
 
-dsaam::OutputOptions out_opts(Time start, FlowType type = FlowType::kPrediction) {
-  dsaam::OutputOptions o;
-  o.start = start;
-  o.type = type;
-  return o;
-}
-
-dsaam::InputOptions queue(std::size_t q) {
-  dsaam::InputOptions o;
-  o.queue = q;
-  return o;
-}
+using dsaam::test::out_opts;
+using dsaam::test::queue;
 
 // Declares a periodic output that logs its emissions.
 void periodic(dsaam::Node& n, const std::string& flow, Time period, std::vector<Event>& log,
