@@ -140,9 +140,13 @@ TEST(EventFlowTest, SinkSeesExactlyTheEmittedMessagesInKeyOrder) {
       EXPECT_EQ(k.sink_log, expected);
       // Only real keyframes travel: 9 of the 60 images (t = 3, 10, ..., 59).
       EXPECT_EQ(k.slam_emitted, 9u);
-      // The sink advanced on grants in between, and asked for them.
-      EXPECT_GT(k.slam_grants, 0u);
-      EXPECT_GT(k.sink_requests, 0u);
+      // The sink advanced on grants in between, and asked for them. How often it has to
+      // ask depends on how the threads interleave (a grant may already be there), so the
+      // counts are pinned only on the single executor, whose order is fixed.
+      if (ex == Executor::kSingle) {
+        EXPECT_GT(k.slam_grants, 0u);
+        EXPECT_GT(k.sink_requests, 0u);
+      }
       // One request per wait at most, answered by one grant: far fewer than the 60 images.
       EXPECT_LE(k.slam_grants, k.sink_requests + 1);
     }
