@@ -10,6 +10,7 @@
   one, so put it on the package path first:
     export ROS_PACKAGE_PATH=$PWD/build/ros:$ROS_PACKAGE_PATH
     roslaunch launch/cloud_mission.launch                      # the mission, live
+    roslaunch launch/cloud_mission.launch realtime:=1          # live, at the wall clock's pace
     roslaunch launch/cloud_mission.launch log:=$PWD/out/log.lcm speed:=2
   Topics: /tf (world -> uav_i), /clock (sim time; /use_sim_time is set), /skyobs/markers,
   /skyobs/gp_octomap, /skyobs/uav_i/{path,plan,gp_slice}; the GP octree is saved as
@@ -19,6 +20,7 @@
   <arg name="config" default="$(dirname)/missions/cloud.yaml" doc="mission file (live)"/>
   <arg name="out" default="/tmp/skyobs_cloud" doc="output folder of the live mission and of gp_map.ot"/>
   <arg name="lcm_url" default="udpm://239.255.76.67:7681?ttl=0" doc="LCM URL of the mission (ttl=0: this host)"/>
+  <arg name="realtime" default="off" doc="live mission pace: FACTOR x wall time (1: real time), off: as fast as possible"/>
   <arg name="log" default="" doc="a recorded log.lcm to play instead of running the mission"/>
   <arg name="player" default="lcm-logplayer" doc="who reads log: lcm-logplayer | bridge"/>
   <arg name="speed" default="1" doc="log playback speed (0 with player:=bridge: at once)"/>
@@ -36,7 +38,7 @@
     <node pkg="skyobs" type="skyobs" name="bridge" output="screen"
           args="bridge_ros --lcm-url $(arg lcm_url) --config $(arg config) --out $(arg out)"/>
     <node pkg="skyobs" type="skyobs" name="mission" output="screen" launch-prefix="$(arg late)"
-          args="cloud --transport lcm --lcm-url $(arg lcm_url) --config $(arg config) --out $(arg out) --no-figures"/>
+          args="cloud --transport lcm --lcm-url $(arg lcm_url) --config $(arg config) --out $(arg out) --realtime $(arg realtime) --no-figures"/>
   </group>
 
   <group if="$(eval arg('log') != '' and arg('player') == 'lcm-logplayer')">

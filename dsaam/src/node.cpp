@@ -325,12 +325,6 @@ void Node::set_pacer(const Pacer* pacer) {
   timing_.node = name_;
   wake_ = Clock::time_point::max();
   if (!pacer_) return;
-  // A paced node's loop (run_paced) has deadlines for timestamps it knows in advance; an
-  // event flow's grants and requests have none yet. Refused rather than run unpaced.
-  if (has_events_)
-    throw ContractError("node '" + name_ +
-                        "': event flows cannot be paced (--realtime): run this topology "
-                        "unpaced, or make its event flows prediction or observation flows");
   for (const auto& o : outputs_) {
     timing_.flows.emplace_back();
     timing_.flows.back().flow = o.flow;
@@ -476,9 +470,20 @@ RunStatus Node::run_paced() {
       reads = 0;
     }
     if (missing_ > 0) discard_arrivals(now);
+    // Event outputs: what the last callback emitted leaves now, and grants as in run(). A
+    // grant promises nothing about the wall clock, so it may leave ahead of it: each of the
+    // sink's events still waits for its own deadline.
+    if (has_events_ && !serve_events(false)) {
+      wake_ = Clock::time_point::max();
+      return RunStatus::kBlocked;
+    }
     Clock::time_point wake = Clock::time_point::max();
     Event e = select_paced(now, &wake);
     if (e.kind == Kind::kNone) {
+      if (has_events_ && !serve_events(true)) {
+        wake_ = Clock::time_point::max();
+        return RunStatus::kBlocked;
+      }
       if (!finished_) summarise_drops();
       finished_ = true;
       blocked_ = {};
@@ -502,6 +507,7 @@ RunStatus Node::run_paced() {
       e.clock = true;
       blocked_ = e;
       wake_ = deadline;
+      if (has_events_) request_events();  // as run() does whenever it blocks
       return RunStatus::kBlocked;
     }
     if (e.kind == Kind::kOutput) {
@@ -509,12 +515,28 @@ RunStatus Node::run_paced() {
       if (!emit(o)) {
         blocked_ = e;
         wake_ = Clock::time_point::max();
+        if (has_events_) request_events();
         return RunStatus::kBlocked;
       }
       record(timing_.flows[e.index], t, deadline, now);
       continue;
     }
     Input& in = inputs_[e.index];
+    if (in.event) {
+      // An event input blocks whatever its policy: a message of it is not known to come
+      // before it arrives, so none can be late. At its horizon's deadline the node takes a
+      // message or a grant that arrived, or asks its source for one (request_events).
+      const std::uint64_t consumed = consumed_;
+      if (consume(in)) {
+        if (consumed_ > consumed)
+          record(timing_.flows[outputs_.size() + e.index], t, deadline, now);
+        continue;
+      }
+      blocked_ = e;
+      wake_ = Clock::time_point::max();
+      request_events();
+      return RunStatus::kBlocked;
+    }
     const bool drops = in.late == LatePolicy::kDropLate;
     if (in.port->front() != nullptr) {
       if (drops && passed(in)) {

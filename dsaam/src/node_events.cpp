@@ -152,6 +152,8 @@ bool Node::serve_events(bool finishing) {
         break;
       }
       if (m.payload) {
+        // Paced: its lateness is that of the callback it was emitted from, sent at once.
+        if (pacer_) record(timing_.flows[k], m.t, pacer_->deadline(m.t), Clock::now());
         for (Tap* tap : o.taps) tap->push(&o.flow, m);
         ++emitted_;
         queue_entries_ += o.num_sinks;

@@ -16,8 +16,30 @@ namespace {
 
 constexpr int kMaxLoggedRejects = 5;  // per flow and reason
 
-// The pacing note of a presence's reason text (see PeerTransport, "Synchronous start").
-constexpr const char* kPacingNote = "dsaam-pacing ";
+// The run note of a presence's reason text (see PeerTransport, "Identity and synchronous
+// start"): who the node is besides its topology, how it paces, when it proposes to start.
+constexpr const char* kRunNote = "dsaam-run ";
+
+struct RunNote {
+  std::uint64_t config = 0, build = 0;
+  double factor = 0;
+  std::int64_t epoch_ns = 0;
+};
+
+// An empty reason is a note of zeros: a peer that tells no identity and does not pace.
+bool read_run_note(const std::string& reason, RunNote* note) {
+  if (reason.empty()) return true;
+  if (reason.rfind(kRunNote, 0) != 0) return false;
+  return std::sscanf(reason.c_str() + std::char_traits<char>::length(kRunNote),
+                     "config=%" SCNx64 " build=%" SCNx64 " factor=%la epoch_ns=%" SCNd64,
+                     &note->config, &note->build, &note->factor, &note->epoch_ns) == 4;
+}
+
+std::string hex(std::uint64_t id) {
+  char buf[24];
+  std::snprintf(buf, sizeof buf, "%016" PRIx64, id);
+  return buf;
+}
 
 // How long before a deadline a paced node stops sleeping in the medium and spins: media
 // wait in whole milliseconds at worst, and one may return a little after its timeout.
@@ -177,7 +199,17 @@ PeerTransport::PeerTransport(std::string node, PeerOptions options, PeerMedium m
       options_(options),
       medium_(std::move(medium)),
       node_id_(hash_name(node_)),
-      phase_(medium_.matches ? PeerPhase::kWaiting : PeerPhase::kMatched) {}
+      phase_(medium_.matches ? PeerPhase::kWaiting : PeerPhase::kMatched) {
+  const PeerOptions& o = options_;
+  if (!(o.start_timeout_s > 0) || !(o.peer_timeout_s > 0) || !(o.hello_period_s > 0) ||
+      o.hello_period_s >= o.peer_timeout_s)
+    throw std::invalid_argument(medium_.name + " transport of node '" + node_ +
+                                "': timeouts must be > 0 and the hello period below the peer "
+                                "timeout (start " +
+                                seconds(o.start_timeout_s) + " s, peer " +
+                                seconds(o.peer_timeout_s) + " s, hello " +
+                                seconds(o.hello_period_s) + " s)");
+}
 
 PeerTransport::~PeerTransport() {
   stop_presence();
@@ -313,20 +345,29 @@ void PeerTransport::on_presence(const std::string& node, std::uint64_t topology,
     std::lock_guard<std::mutex> lock(mu_);
     auto it = peers_.find(node);
     if (it == peers_.end()) return;  // another node of the system, or another system
-    double factor = 0;
-    std::int64_t proposal = 0;
-    if (phase != PeerPhase::kAborted && reason.rfind(kPacingNote, 0) == 0 &&
-        std::sscanf(reason.c_str() + std::char_traits<char>::length(kPacingNote),
-                    "factor=%la epoch_ns=%" SCNd64, &factor, &proposal) != 2)
-      factor = -1;  // a note this version cannot read
+    RunNote note;
+    const bool readable = phase == PeerPhase::kAborted || read_run_note(reason, &note);
+    const std::string peer = "node '" + node_ + "': peer '" + node + "' ";
     if (topology != topology_) {
       if (error_.empty())
-        error_ = "node '" + node_ + "': peer '" + node +
-                 "' runs a different topology (started from another file or version?)";
-    } else if (phase != PeerPhase::kAborted && factor != options_.pacing.factor) {
+        error_ = peer + "runs a different topology (started from another file or version?)";
+    } else if (phase == PeerPhase::kAborted) {
+      if (error_.empty()) error_ = peer + "aborted: " + reason;
+    } else if (!readable || note.build != options_.identity.build) {
       if (error_.empty())
-        error_ = "node '" + node_ + "': peer '" + node + "' paces at realtime factor " +
-                 (factor < 0 ? "'" + reason + "' (unreadable)" : pacing_factor_text(factor)) +
+        error_ = peer + "was built from other sources (build " +
+                 (readable ? hex(note.build) : "'" + reason + "', unreadable") + "; this node's " +
+                 hex(options_.identity.build) +
+                 (options_.identity.build_text.empty() ? "" : ", " + options_.identity.build_text) +
+                 "): every process of a run must run the same build";
+    } else if (note.config != options_.identity.config) {
+      if (error_.empty())
+        error_ = peer + "was started from another configuration (" + hex(note.config) +
+                 "; this node's " + hex(options_.identity.config) +
+                 "): every process of a run must be given the same mission file and options";
+    } else if (note.factor != options_.pacing.factor) {
+      if (error_.empty())
+        error_ = peer + "paces at realtime factor " + pacing_factor_text(note.factor) +
                  " but this node at " + pacing_factor_text(options_.pacing.factor) +
                  ": every process of a run must pace alike (--realtime)";
     } else {
@@ -334,9 +375,7 @@ void PeerTransport::on_presence(const std::string& node, std::uint64_t topology,
       p.seen = true;
       p.phase = std::max(p.phase, phase);
       p.last_heard = Clock::now();
-      if (proposal != 0 && p.epoch_ns == 0) p.epoch_ns = proposal;
-      if (phase == PeerPhase::kAborted && error_.empty())
-        error_ = "node '" + node_ + "': peer '" + node + "' aborted: " + reason;
+      if (note.epoch_ns != 0 && p.epoch_ns == 0) p.epoch_ns = note.epoch_ns;
     }
     failed = !error_.empty();
   }
@@ -451,11 +490,12 @@ std::int64_t PeerTransport::epoch_proposal() const {
   return ready == 0 ? 0 : ready + static_cast<std::int64_t>(options_.pacing.start_margin_s * 1e9);
 }
 
-std::string PeerTransport::pacing_note() const {
-  if (!options_.pacing.on()) return {};
-  char buf[96];
-  std::snprintf(buf, sizeof buf, "%sfactor=%a epoch_ns=%" PRId64, kPacingNote,
-                options_.pacing.factor, epoch_proposal());
+std::string PeerTransport::run_note() const {
+  char buf[160];
+  std::snprintf(buf, sizeof buf,
+                "%sconfig=%016" PRIx64 " build=%016" PRIx64 " factor=%a epoch_ns=%" PRId64,
+                kRunNote, options_.identity.config, options_.identity.build, options_.pacing.factor,
+                options_.pacing.on() ? epoch_proposal() : 0);
   return buf;
 }
 
@@ -471,7 +511,7 @@ void PeerTransport::announce_now() {
     std::lock_guard<std::mutex> lock(mu_);
     reason = reason_;
   } else {
-    reason = pacing_note();
+    reason = run_note();
   }
   announce(phase, time_.load(), reason);
 }

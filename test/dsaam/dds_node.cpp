@@ -81,8 +81,8 @@ int main(int argc, char** argv) {
   app.add_option("--stop", stop, "[ticks] stop time (planets)")->check(CLI::PositiveNumber);
   app.add_option("--queue", queue, "sink buffer size (planets)")->check(CLI::PositiveNumber);
   app.add_option("--domain", o.domain, "DDS domain id")->required();
-  app.add_option("--start-timeout", o.start_timeout_s, "[s] wait for peers at start");
-  app.add_option("--peer-timeout", o.peer_timeout_s, "[s] a silent peer has died");
+  app.add_option("--start-timeout", o.peer.start_timeout_s, "[s] wait for peers at start");
+  app.add_option("--peer-timeout", o.peer.peer_timeout_s, "[s] a silent peer has died");
   app.add_option("--interface", o.interfaces, "network interface(s) (default lo)");
   app.add_option("--peer", o.peers, "discovery peer address(es) (default 127.0.0.1)");
   CLI11_PARSE(app, argc, argv);

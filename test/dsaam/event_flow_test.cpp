@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <chrono>
 #include <string>
 #include <tuple>
 #include <vector>
@@ -12,6 +13,7 @@
 #include "dsaam/error.hpp"
 #include "dsaam/node.hpp"
 #include "dsaam/system.hpp"
+#include "dsaam/timing.hpp"
 #include "flow_options.hpp"
 
 namespace {
@@ -48,8 +50,9 @@ bool keyframe_at(Time t) {
 struct Keyframes {
   std::vector<Seen> sink_log;
   std::uint64_t slam_emitted = 0, slam_grants = 0, sink_requests = 0;
+  dsaam::TimingStats timing;
 
-  void run(Executor executor, std::size_t q) {
+  void run(Executor executor, std::size_t q, double pacing_factor = 0) {
     dsaam::System sys;
     auto& camera = sys.add_node("camera");
     auto& slam = sys.add_node("slam");
@@ -102,7 +105,8 @@ struct Keyframes {
     dsaam::RunOptions opt;
     opt.stop = kStop;
     opt.executor = executor;
-    sys.run(opt);
+    opt.pacing.factor = pacing_factor;
+    timing = sys.run(opt).timing;
     slam_emitted = slam.emitted();
     slam_grants = slam.grants();
     sink_requests = sink.requests();
@@ -179,30 +183,28 @@ TEST(EventFlowTest, SilentSourceDoesNotHoldItsSinkBack) {
   }
 }
 
-// The real-time mode has no deadlines for grants and requests: a paced run of event flows
-// is refused, naming the node, before any event.
-TEST(EventFlowTest, PacedRunOfEventFlowsIsRefused) {
-  dsaam::System sys;
-  auto& src = sys.add_node("src");
-  auto& sink = sys.add_node("sink");
-  src.publish<int>("src/beat", [](Time t, int& v) {
-    v = 0;
-    return t + 3;
-  });
-  src.publish_event<int>("src/ev");
-  int seen = 0;
-  sink.subscribe<int>("src/beat", [&](const int&, Time, Time) { ++seen; });
-  sink.subscribe<int>("src/ev", [](const int&, Time, Time) {});
-  dsaam::RunOptions opt;
-  opt.stop = 30;
-  opt.pacing.factor = 1000.0;
-  try {
-    sys.run(opt);
-    FAIL() << "a paced run of event flows ran";
-  } catch (const dsaam::ContractError& e) {
-    EXPECT_THAT(e.what(), HasSubstr("event flows cannot be paced"));
+// Paced, event flows give the unpaced events: the emissions leave after their callbacks,
+// the grants and requests whenever due, and every event of the sink waits for its deadline
+// (60 ticks at 1/1000 of real time: 60 ms at least).
+TEST(EventFlowTest, PacedRunGivesTheUnpacedEvents) {
+  const std::vector<Seen> expected = expected_sink_log();
+  for (const Executor ex : {Executor::kThreads, Executor::kSingle}) {
+    SCOPED_TRACE(dsaam::to_string(ex));
+    Keyframes k;
+    const auto t0 = std::chrono::steady_clock::now();
+    k.run(ex, 2, 1e-3);
+    EXPECT_GE(std::chrono::steady_clock::now() - t0, std::chrono::milliseconds(59));
+    EXPECT_EQ(k.sink_log, expected);
+    EXPECT_EQ(k.slam_emitted, 9u);
+    // The keyframes are in the emitted figures, the sink's consumptions in the consumed ones.
+    std::uint64_t keyframes_emitted = 0, keyframes_consumed = 0;
+    for (const dsaam::NodeTiming& n : k.timing.nodes)
+      for (const dsaam::FlowTiming& f : n.flows)
+        if (f.flow == "slam/keyframe")
+          (f.output ? keyframes_emitted : keyframes_consumed) += f.on_time + f.late + f.dropped;
+    EXPECT_EQ(keyframes_emitted, 9u);
+    EXPECT_EQ(keyframes_consumed, 9u);
   }
-  EXPECT_EQ(seen, 0);
 }
 
 // A sink whose only input is an event flow ends on the source's last grant.

@@ -76,7 +76,7 @@ TEST(LcmSinkTest, RejectsForgedDatagramsAndConsumesOnlyValidOnes) {
 
   dsaam::lcm::LcmOptions lo;
   lo.url = url;
-  lo.start_timeout_s = 5;
+  lo.peer.start_timeout_s = 5;
   dsaam::lcm::LcmTransport tr("b", lo);
   tr.connect(topo);
   b.attach(topo, tr, /*stop=*/4);
@@ -171,7 +171,7 @@ TEST(LcmSinkTest, LostCreditIsSentAgainWhileTheSinkWaits) {
   const std::uint64_t topo_id = dsaam::topology_id(topo);
   dsaam::lcm::LcmOptions lo;
   lo.url = url;
-  lo.start_timeout_s = 5;
+  lo.peer.start_timeout_s = 5;
   dsaam::lcm::LcmTransport tr("b", lo);
   tr.connect(topo);
   b.attach(topo, tr, /*stop=*/2);
@@ -266,15 +266,57 @@ TEST(LcmSinkTest, PeerAbortStopsTheNodeWithItsReason) {
   lcm_t* l = lcm_create(url.c_str());
   ASSERT_NE(l, nullptr);
   for (int i = 0; i < 100 && error.empty(); ++i) {
+    const bool running = i < 20;
     publish_hello(l, dsaam::topology_id(topo),
-                  i < 20 ? dsaam::hello_t::PHASE_RUNNING : dsaam::hello_t::PHASE_ABORTED,
-                  "sensor exploded");
+                  running ? dsaam::hello_t::PHASE_RUNNING : dsaam::hello_t::PHASE_ABORTED,
+                  running ? "" : "sensor exploded");
     std::this_thread::sleep_for(std::chrono::milliseconds(10));
   }
   runner.join();
   lcm_destroy(l);
   EXPECT_NE(error.find("node 'b': peer 'a' aborted: sensor exploded"), std::string::npos) << error;
   EXPECT_NE(error.find("waiting for input 'a/x' at t=0"), std::string::npos) << error;
+}
+
+// Identity: a peer of the same topology whose run note tells another build, or one that
+// cannot be read, is refused at the barrier with both builds; this node's own is spelt out.
+TEST(LcmSinkTest, PeerOfAnotherBuildIsRefusedWithBothBuilds) {
+  const std::string url =
+      "udpm://239.255.76.67:" + std::to_string(20000 + (getpid() + 4241) % 30000) + "?ttl=0";
+  for (const auto& [note, says] : std::vector<std::pair<std::string, std::string>>{
+           {"dsaam-run config=0000000000000000 build=0000000000000001 factor=0x0p+0 epoch_ns=0",
+            "node 'b': peer 'a' was built from other sources (build 0000000000000001; this "
+            "node's 0000000000000002, skyobs test): every process of a run must run the same "
+            "build"},
+           {"dsaam-pacing factor=0x1p+0",
+            "peer 'a' was built from other sources (build 'dsaam-pacing factor=0x1p+0', "
+            "unreadable; this node's 0000000000000002"}}) {
+    dsaam::Node a("a"), b("b");
+    a.publish<dsaam::synthetic_t>("a/x", [](Time t, dsaam::synthetic_t&) { return t + 1; });
+    b.subscribe<dsaam::synthetic_t>("a/x", [](const dsaam::synthetic_t&, Time, Time) {});
+    dsaam::TopologyBuilder tb;
+    a.declare(tb);
+    b.declare(tb);
+    const dsaam::Topology topo = tb.build();
+    dsaam::lcm::LcmOptions lo;
+    lo.url = url;
+    lo.peer.identity.build = 2;
+    lo.peer.identity.build_text = "skyobs test";
+    dsaam::lcm::LcmTransport tr("b", lo);
+    tr.connect(topo);
+    b.attach(topo, tr, 100);
+    std::string error;
+    std::thread runner = run_in_background(tr, b, error);
+    lcm_t* l = lcm_create(url.c_str());
+    ASSERT_NE(l, nullptr);
+    for (int i = 0; i < 200 && error.empty(); ++i) {
+      publish_hello(l, dsaam::topology_id(topo), dsaam::hello_t::PHASE_WAITING, note);
+      std::this_thread::sleep_for(std::chrono::milliseconds(10));
+    }
+    runner.join();
+    lcm_destroy(l);
+    EXPECT_NE(error.find(says), std::string::npos) << error;
+  }
 }
 
 }  // namespace

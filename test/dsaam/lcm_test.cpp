@@ -31,6 +31,7 @@
 namespace {
 
 using ::testing::HasSubstr;
+using ::testing::Not;
 
 using dsaam::test::sh;
 
@@ -365,6 +366,38 @@ TEST(LcmRealtimeTest, PeerThatPacesOtherwiseIsRefusedAtTheBarrier) {
     EXPECT_THAT(both, ::testing::ContainsRegex(says));
     EXPECT_THAT(both, HasSubstr("every process of a run must pace alike (--realtime)"));
   }
+}
+
+// Processes of the same topology started from different configurations (here a period
+// the topology does not show) would compute different data without any error: the start
+// barrier refuses them, saying so.
+TEST(LcmRealtimeTest, PeerOfAnotherConfigurationIsRefusedAtTheBarrier) {
+  const std::string dir = ::testing::TempDir();
+  auto topo = [&](const std::string& name, int period) {
+    const std::string path = dir + "/" + name;
+    std::ofstream(path) << "stop: 100000\nnodes: [{name: a}, {name: b}]\nflows:\n"
+                           "  - {name: a/x, from: a, to: [b], period: "
+                        << period << "}\n  - {name: b/x, from: b, to: [a], period: 1000}\n";
+    return path;
+  };
+  const std::string u = url();
+  auto args = [&](const char* n, const std::string& file) {
+    return std::vector<std::string>{kBin, "dsaam",           "node", n,
+                                    file, "--transport",     "lcm",  "--lcm-url",
+                                    u,    "--start-timeout", "5"};
+  };
+  const std::string out_a = dir + "/lcm_config_a.out", out_b = dir + "/lcm_config_b.out";
+  const pid_t a = spawn(args("a", topo("lcm_config_a.yaml", 1000)), out_a);
+  const pid_t b = spawn(args("b", topo("lcm_config_b.yaml", 2000)), out_b);
+  int sa = 0, sb = 0;
+  waitpid(a, &sa, 0);
+  waitpid(b, &sb, 0);
+  EXPECT_NE(WEXITSTATUS(sa), 0);
+  EXPECT_NE(WEXITSTATUS(sb), 0);
+  const std::string both = slurp(out_a) + slurp(out_b);
+  EXPECT_THAT(both, ::testing::ContainsRegex("peer '[ab]' was started from another configuration "
+                                             "\\([0-9a-f]{16}; this node's [0-9a-f]{16}\\)"));
+  EXPECT_THAT(both, Not(HasSubstr("different topology")));
 }
 
 }  // namespace

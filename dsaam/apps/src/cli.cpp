@@ -23,6 +23,7 @@
 #include "dsaam/apps/planets.hpp"
 #include "dsaam/apps/synthetic.hpp"
 #include "dsaam/apps/topology_spec.hpp"
+#include "dsaam/identity.hpp"
 #include "dsaam/log.hpp"
 #include "dsaam/system.hpp"
 #include "dsaam/transport_cli.hpp"
@@ -41,6 +42,9 @@ class Workload {
   virtual std::vector<std::string> node_names() const = 0;
   virtual void declare(Node& node, std::size_t i) = 0;
   virtual Time stop() const = 0;
+  /// What the processes of one run must agree on besides the topology (the data each node
+  /// computes from): its hash is the run's RunIdentity::config.
+  virtual std::string identity() const = 0;
   /// Lines a node prints as its result (in process and in its own process alike).
   virtual std::vector<std::string> result(std::size_t i, const Node& node) const = 0;
   /// Everything after the per-node results, given the result lines of all nodes.
@@ -56,6 +60,7 @@ class SyntheticWorkload final : public Workload {
     for (const auto& s : spec_.nodes) n.push_back(s.name);
     return n;
   }
+  std::string identity() const override { return to_yaml(spec_); }
   void declare(Node& node, std::size_t i) override {
     declare_synthetic_node(node, spec_, states_[i]);
   }
@@ -80,6 +85,9 @@ class PlanetsWorkload final : public Workload {
   }
   void declare(Node& node, std::size_t i) override {
     declare_planet_node(node, kBodies[i], queue_, states_[i]);
+  }
+  std::string identity() const override {
+    return "planets stop " + std::to_string(stop_) + " queue " + std::to_string(queue_);
   }
   Time stop() const override { return stop_; }
   std::vector<std::string> result(std::size_t i, const Node&) const override {
@@ -312,6 +320,7 @@ void print_counters(const std::vector<Counter>& counters) {
 int run_node(Workload& w, const std::string& name, const Options& o) {
   PeerOptions timing = o.timing;
   timing.pacing = pacing(o);
+  timing.identity.config = hash_name(w.identity());
   const std::unique_ptr<PeerTransport> tr = o.config().make(name, timing);
   OneNode one = declare_all(w, name, o);
   tr->connect(one.topo);

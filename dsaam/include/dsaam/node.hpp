@@ -120,6 +120,10 @@ struct RunControl;
 /// outputs asks of it, if less. A source answers with a grant of g = the timestamp of its
 /// next event (horizons of its own event inputs included: it can emit nothing before) as
 /// soon as g reaches the request, and with a grant of kTimeMax when it finishes.
+/// Paced, an emitted message leaves right after its callback (which ran at its deadline),
+/// and grants and requests whenever due: they carry no data, and every event they let a sink
+/// perform still waits for its own deadline. An event input always blocks, whatever its late
+/// policy: nothing tells its node that a message is coming, so none can be late.
 ///
 /// @code
 ///   dsaam::Node& b = system.add_node("b");

@@ -18,6 +18,7 @@
 #include "dsaam/message.hpp"
 #include "dsaam/node.hpp"
 #include "dsaam/pacing.hpp"
+#include "dsaam/peer_options.hpp"
 #include "dsaam/signal.hpp"
 #include "dsaam/topology.hpp"
 #include "dsaam/transport.hpp"
@@ -31,16 +32,6 @@ enum class PeerPhase : std::uint8_t {
   kRunning = 2,  ///< running
   kDone = 3,     ///< every event before the stop time done, everything sent delivered
   kAborted = 4,  ///< stopped on an error (the presence says why)
-};
-
-/// Timing of a run of one node per process, whatever the medium.
-struct PeerOptions {
-  double start_timeout_s = 10.0;  ///< [s] wait for every peer at start
-  double peer_timeout_s = 5.0;    ///< [s] a running peer silent this long has died
-  double hello_period_s = 0.05;   ///< [s] presence period
-  /// Real-time mode (off by default). Every process of a run must pace alike: a peer with
-  /// another factor is refused at the start barrier.
-  PacingOptions pacing;
 };
 
 /// When a sink tells its source how many messages it has consumed (a credit). Any policy
@@ -163,16 +154,16 @@ struct PeerMedium {
 /// until every sink has received everything it sent and every source has finished (they
 /// may still need its credits), then says it is done.
 ///
-/// Synchronous start (a paced run, PeerOptions::pacing). Every presence carries the node's
-/// pacing factor and, once it is matched, its proposal for the epoch (the wall time of
-/// simulation time 0): the CLOCK_REALTIME instant it became matched plus start_margin_s. It
-/// travels in the presence's reason text, otherwise empty before an abort, so no medium's
-/// wire type changes. A paced node waits at the barrier for every node of the topology, not
-/// only its peers, and takes the latest proposal as the epoch: that of the last node to
-/// become ready. Each proposal is fixed once sent, and no node leaves the barrier before it
-/// has heard every one, so all agree on the same value; the margin lets the last node's
-/// presence reach every process before the epoch comes. A peer that paces at another factor
-/// (or not at all) is refused, as one of another topology is.
+/// Identity and synchronous start. Every presence but an abort carries a run note in its
+/// reason text (so no medium's wire type changes): the node's RunIdentity, its pacing factor
+/// and, in a paced run once it is matched, its proposal for the epoch (the wall time of
+/// simulation time 0): the CLOCK_REALTIME instant it became matched plus start_margin_s. A
+/// peer of another topology, build, configuration or pacing factor is refused, in that
+/// order, with what differs. A paced node waits at the barrier for every node of the
+/// topology, not only its peers, and takes the latest proposal as the epoch: that of the last
+/// node to become ready. Each proposal is fixed once sent, and no node leaves the barrier
+/// before it has heard every one, so all agree on the same value; the margin lets the last
+/// node's presence reach every process before the epoch comes.
 ///
 /// Threads: the node's thread runs run(), the ports and every hook but announce() and
 /// tick(), which the presence thread calls; reject() and fail() may be called from any
@@ -316,7 +307,7 @@ class PeerTransport : public Transport {
   bool sources_done();
   void presence_loop();
   void say_goodbye();
-  std::string pacing_note() const;
+  std::string run_note() const;
   std::int64_t epoch_proposal() const;
   void mark_ready();
 

@@ -135,19 +135,17 @@ const TrackResult& SlamNode::on_image(const camera_image_t& msg) {
   return last_;
 }
 
-void SlamNode::fill_keyframe(std::int64_t utime, keyframe_t* msg) const {
-  msg->utime = utime;
-  msg->uav_id = options_.uav_id;
-  msg->pose = keyframe_pose_t{};
-  msg->pose.keyframe_id = -1;
-  msg->pose.utime = last_utime_;
-  msg->landmark_count = 0;
-  if (!last_.new_keyframe || slam_.map().num_keyframes() == 0) return;
+bool SlamNode::fill_keyframe(std::int64_t utime, keyframe_t* msg) const {
+  if (!last_.new_keyframe || slam_.map().num_keyframes() == 0) return false;
   // The keyframe of the last image is the newest one, unless culling removed it at once.
   const KeyFrame& kf = *slam_.map().keyframes().rbegin()->second;
-  if (kf.frame().utime != last_utime_) return;
+  if (kf.frame().utime != last_utime_) return false;
+  *msg = keyframe_t{};
+  msg->utime = utime;
+  msg->uav_id = options_.uav_id;
   msg->pose = pose_message(kf, truth_);
   msg->landmark_count = landmark_count(kf);
+  return true;
 }
 
 bool SlamNode::graph_due() const {
@@ -155,16 +153,15 @@ bool SlamNode::graph_due() const {
   return keyframes_made_ - keyframes_at_last_graph_ >= options_.graph_every;
 }
 
-void SlamNode::fill_graph(std::int64_t utime, covisibility_graph_t* msg) {
+bool SlamNode::fill_graph(std::int64_t utime, covisibility_graph_t* msg) {
+  if (!graph_due()) return false;
   *msg = covisibility_graph_t{};
   msg->utime = utime;
   msg->uav_id = options_.uav_id;
-  msg->graph_id = -1;
   msg->parallax_hist_max = options_.ranges.parallax_max;
   msg->distance_hist_max = options_.ranges.distance_max;
   msg->observations_hist_max = options_.ranges.observations_max;
   msg->saliency_hist_max = options_.ranges.saliency_max;
-  if (!graph_due()) return;
   msg->graph_id = next_graph_id_++;
   keyframes_at_last_graph_ = keyframes_made_;
   const Map& map = slam_.map();
@@ -184,40 +181,34 @@ void SlamNode::fill_graph(std::int64_t utime, covisibility_graph_t* msg) {
     msg->edges.push_back(e);
   }
   msg->num_edges = static_cast<std::int32_t>(msg->edges.size());
+  return true;
 }
 
 void wire_slam_node(dsaam::Node& node, SlamNode& slam, const SlamFlows& flows,
                     SlamTrackProbe on_track, SlamGraphProbe on_graph) {
-  // The outputs follow the images: each names the next image's timestamp as its own next.
-  auto next_image = std::make_shared<dsaam::Time>(slam.options().first_image_us);
-  node.subscribe<camera_image_t>(flows.images, [&slam, next_image, probe = std::move(on_track)](
-                                                   const camera_image_t& msg, dsaam::Time,
-                                                   dsaam::Time next) {
-    const auto t0 = std::chrono::steady_clock::now();
-    const double cpu0 = thread_cpu_seconds();
-    slam.on_image(msg);
-    *next_image = next;
-    if (probe) {
-      probe(msg, slam, std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(),
-            thread_cpu_seconds() - cpu0);
-    }
-  });
-  const dsaam::OutputOptions out{slam.options().first_image_us, dsaam::FlowType::kObservation, {}};
-  node.publish<keyframe_t>(
-      flows.keyframes,
-      [&slam, next_image](dsaam::Time t, keyframe_t& msg) {
-        slam.fill_keyframe(t, &msg);
-        return *next_image;
-      },
-      out);
-  node.publish<covisibility_graph_t>(
-      flows.graph,
-      [&slam, next_image, probe = std::move(on_graph)](dsaam::Time t, covisibility_graph_t& msg) {
-        slam.fill_graph(t, &msg);
-        if (msg.graph_id >= 0 && probe) probe(msg, slam);
-        return *next_image;
-      },
-      out);
+  const dsaam::OutputOptions out{slam.options().first_image_us, dsaam::FlowType::kEvent, {}};
+  const auto keyframes = node.publish_event<keyframe_t>(flows.keyframes, out);
+  const auto graphs = node.publish_event<covisibility_graph_t>(flows.graph, out);
+  node.subscribe<camera_image_t>(
+      flows.images,
+      [&node, &slam, keyframes, graphs, track_probe = std::move(on_track),
+       graph_probe = std::move(on_graph)](const camera_image_t& msg, dsaam::Time t, dsaam::Time) {
+        const auto t0 = std::chrono::steady_clock::now();
+        const double cpu0 = thread_cpu_seconds();
+        slam.on_image(msg);
+        if (track_probe) {
+          track_probe(msg, slam,
+                      std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(),
+                      thread_cpu_seconds() - cpu0);
+        }
+        keyframe_t kf;
+        if (slam.fill_keyframe(t, &kf)) node.emit(keyframes, kf);
+        covisibility_graph_t graph;
+        if (slam.fill_graph(t, &graph)) {
+          if (graph_probe) graph_probe(graph, slam);
+          node.emit(graphs, graph);
+        }
+      });
 }
 
 }  // namespace skyobs::slam

@@ -2,7 +2,8 @@
 # SPDX-License-Identifier: MIT
 # rviz under Xvfb, started with the bridge by launch/cloud_mission.launch on a recorded
 # small cloud mission; a screenshot (xwd -> netpbm -> PNG) must show the mission box
-# (magenta) and the UAVs (yellow). The PNG is kept: OUT_DIR/cloud_rviz.png.
+# (magenta) and the UAVs (yellow). The PNG is kept: OUT_DIR/cloud_rviz.png. Before, the
+# launch file's realtime:= argument is checked on the live mission's command line.
 # Everything started here (Xvfb, roslaunch with its roscore, bridge and rviz) is stopped on
 # exit, failure included.
 # Usage: rviz_screenshot_test.sh TOOLS_DIR ROS_PACKAGE_ROOT LAUNCH_DIR SMALL_CONFIG OUT_DIR
@@ -38,6 +39,12 @@ port=$(free_port)
 export ROS_MASTER_URI=http://127.0.0.1:$port/ ROS_IP=127.0.0.1 ROS_HOME=$work/ros ROS_LOG_DIR=$work/ros/log
 export ROS_PACKAGE_PATH=$ros_root${ROS_PACKAGE_PATH:+:$ROS_PACKAGE_PATH}
 unset ROS_HOSTNAME
+# The live mission's pace reaches its command (realtime:=FACTOR; roslaunch only parses).
+args=$(roslaunch --args /mission "$launch_dir/cloud_mission.launch" realtime:=1)
+case "$args" in
+  *" cloud --transport lcm "*" --realtime 1 "*) ;;
+  *) echo "FAIL: realtime:=1 is not on the mission's command line: $args"; exit 1 ;;
+esac
 # Software OpenGL (no GPU under Xvfb).
 export LIBGL_ALWAYS_SOFTWARE=1
 setsid roslaunch -p "$port" "$launch_dir/cloud_mission.launch" log:="$work/run/log.lcm" player:=bridge \

@@ -165,19 +165,15 @@ TEST(SlamNodeTest, BadInputGivesAStatusAndTheSlamRelocalisesOverDsaam) {
                      relocalised = static_cast<int>(statuses.size()) - 1;
                  });
   std::vector<keyframe_t> keyframes;
-  int null_keyframes = 0;
   std::vector<covisibility_graph_t> graphs;
   system.tap<keyframe_t>("slam/keyframe", [&](const keyframe_t& m, dsaam::Time t, dsaam::Time) {
     EXPECT_EQ(m.utime, t);
-    if (m.pose.keyframe_id >= 0) {
-      keyframes.push_back(m);
-    } else {
-      ++null_keyframes;
-    }
+    keyframes.push_back(m);
   });
   system.tap<covisibility_graph_t>("slam/covisibility_graph",
-                                   [&](const covisibility_graph_t& m, dsaam::Time, dsaam::Time) {
-                                     if (m.graph_id >= 0) graphs.push_back(m);
+                                   [&](const covisibility_graph_t& m, dsaam::Time t, dsaam::Time) {
+                                     EXPECT_EQ(m.utime, t);
+                                     graphs.push_back(m);
                                    });
   dsaam::RunOptions run;
   run.stop = messages.back().utime + 1;
@@ -198,8 +194,10 @@ TEST(SlamNodeTest, BadInputGivesAStatusAndTheSlamRelocalisesOverDsaam) {
   EXPECT_EQ(slam.status_counts().at("bad_image"), 3);
   EXPECT_EQ(slam.relocalisations(), 1);
 
-  // One message per image on each flow; keyframes carry the image's truth.
-  EXPECT_EQ(keyframes.size() + null_keyframes, messages.size());
+  // Event flows: a message only for an image that made a keyframe (or completed a graph),
+  // none for the others; keyframes carry the image's truth.
+  ASSERT_LT(keyframes.size(), messages.size() / 2);
+  for (const auto& k : keyframes) EXPECT_GE(k.pose.keyframe_id, 0);
   EXPECT_EQ(static_cast<int>(keyframes.size()),
             slam.keyframes_made() - 1);  // the first comes with the second
   std::map<std::int64_t, const camera_image_t*> by_utime;

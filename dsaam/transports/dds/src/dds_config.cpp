@@ -27,8 +27,9 @@ std::string cyclone_config(const DdsOptions& o) {
     throw std::invalid_argument("dds options: no network interface named (e.g. \"lo\")");
   if (o.peers.empty())
     throw std::invalid_argument("dds options: no discovery peer named (e.g. \"127.0.0.1\")");
-  if (!(o.peer_timeout_s >= 0.1 && o.peer_timeout_s <= 3600))
-    throw std::invalid_argument("dds options: peer_timeout_s " + std::to_string(o.peer_timeout_s) +
+  if (!(o.peer.peer_timeout_s >= 0.1 && o.peer.peer_timeout_s <= 3600))
+    throw std::invalid_argument("dds options: peer_timeout_s " +
+                                std::to_string(o.peer.peer_timeout_s) +
                                 " is out of range (0.1-3600 s)");
   if (o.max_participants < 1 || o.max_participants > 120)
     throw std::invalid_argument("dds options: max_participants " +
@@ -57,7 +58,7 @@ std::string cyclone_config(const DdsOptions& o) {
   // timeout, not Cyclone's 10 s, so that a rerun on the same domain soon after a crash does
   // not wait for the acknowledgements of a dead reader.
   char lease[32];
-  std::snprintf(lease, sizeof lease, "%.3f s", o.peer_timeout_s);
+  std::snprintf(lease, sizeof lease, "%.3f s", o.peer.peer_timeout_s);
   x += std::string("</Peers><LeaseDuration>") + lease + "</LeaseDuration>";
   x += "</Discovery><Internal><WriterLingerDuration>50 ms</WriterLingerDuration>"
        "</Internal></Domain></CycloneDDS>";

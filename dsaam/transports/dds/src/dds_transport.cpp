@@ -37,11 +37,7 @@ PeerMedium dds_medium(const DdsOptions& o) {
 }  // namespace
 
 DdsTransport::DdsTransport(std::string node, DdsOptions options)
-    : PeerTransport(
-          std::move(node),
-          {options.start_timeout_s, options.peer_timeout_s, options.hello_period_s, options.pacing},
-          dds_medium(options)),
-      opt_(std::move(options)) {
+    : PeerTransport(std::move(node), options.peer, dds_medium(options)), opt_(std::move(options)) {
   const std::string config = cyclone_config(opt_);
   domain_ = dds_create_domain(static_cast<dds_domainid_t>(opt_.domain), config.c_str());
   if (domain_ < 0)

@@ -30,10 +30,7 @@ class LcmConfig final : public TransportConfig {
   std::unique_ptr<PeerTransport> make(const std::string& node,
                                       const PeerOptions& timing) const override {
     LcmOptions o = o_;
-    o.start_timeout_s = timing.start_timeout_s;
-    o.peer_timeout_s = timing.peer_timeout_s;
-    o.hello_period_s = timing.hello_period_s;
-    o.pacing = timing.pacing;
+    o.peer = timing;
     return std::make_unique<LcmTransport>(node, o);
   }
 

@@ -38,11 +38,7 @@ PeerMedium lcm_medium() {
 }  // namespace
 
 LcmTransport::LcmTransport(std::string node, LcmOptions options)
-    : PeerTransport(
-          std::move(node),
-          {options.start_timeout_s, options.peer_timeout_s, options.hello_period_s, options.pacing},
-          lcm_medium()),
-      opt_(std::move(options)) {
+    : PeerTransport(std::move(node), options.peer, lcm_medium()), opt_(std::move(options)) {
   FaultOptions f = opt_.faults;
   f.seed = f.seed * 0x9e3779b97f4a7c15ull + node_id();  // seeded from the run seed and the node
   faults_ = std::make_unique<FaultInjector>(f, [this](const std::string& ch, const Datagram& d) {

@@ -4,4 +4,4 @@ string node          # DSAAM node name
 uint64 topology_id
 uint8 phase          # dsaam::ros1::Phase
 int64 utime          # [us] sim time reached by the node
-string reason        # why, when phase is aborted; else the pacing note of a paced run
+string reason        # why, when phase is aborted; else the run note (identity, pacing)

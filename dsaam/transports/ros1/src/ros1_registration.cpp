@@ -35,10 +35,7 @@ class RosConfig final : public TransportConfig {
                                       const PeerOptions& timing) const override {
     RosOptions o = o_;
     o.acks = acks_ == "half" ? AckPolicy::kHalfBuffer : AckPolicy::kEveryMessage;
-    o.start_timeout_s = timing.start_timeout_s;
-    o.peer_timeout_s = timing.peer_timeout_s;
-    o.hello_period_s = timing.hello_period_s;
-    o.pacing = timing.pacing;
+    o.peer = timing;
     return std::make_unique<RosTransport>(node, o);
   }
 

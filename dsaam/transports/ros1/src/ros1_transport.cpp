@@ -102,32 +102,20 @@ PeerMedium ros_medium(const RosOptions& o) {
   m.unknown_source = "a message from an unknown source";
   m.credit_word = "its acks";
   m.goodbye = std::chrono::duration_cast<std::chrono::microseconds>(
-      std::chrono::duration<double>(kLingerPeriods * o.hello_period_s));
+      std::chrono::duration<double>(kLingerPeriods * o.peer.hello_period_s));
   m.goodbye_repeat = std::chrono::duration_cast<std::chrono::microseconds>(
-      std::chrono::duration<double>(o.hello_period_s));
+      std::chrono::duration<double>(o.peer.hello_period_s));
   return m;
 }
 
 }  // namespace
 
 RosTransport::RosTransport(std::string node, RosOptions options)
-    : PeerTransport(
-          std::move(node),
-          {options.start_timeout_s, options.peer_timeout_s, options.hello_period_s, options.pacing},
-          ros_medium(options)),
-      opt_(std::move(options)) {
+    : PeerTransport(std::move(node), options.peer, ros_medium(options)), opt_(std::move(options)) {
   const std::string& me = this->node();
   if (!valid_namespace(opt_.ns))
     throw std::invalid_argument("ROS namespace '" + opt_.ns +
                                 "': expected a letter, then letters, digits or '_'");
-  if (!(opt_.start_timeout_s > 0) || !(opt_.peer_timeout_s > 0) || !(opt_.hello_period_s > 0) ||
-      opt_.hello_period_s >= opt_.peer_timeout_s)
-    throw std::invalid_argument("ROS transport of node '" + me +
-                                "': timeouts must be > 0 and the hello period below the peer "
-                                "timeout (start " +
-                                seconds(opt_.start_timeout_s) + " s, peer " +
-                                seconds(opt_.peer_timeout_s) + " s, hello " +
-                                seconds(opt_.hello_period_s) + " s)");
   if (ros::isInitialized())
     throw std::runtime_error("node '" + me +
                              "': roscpp is already initialised in this process (one "

@@ -113,11 +113,12 @@ struct Options {
 
 // The run of the mission's nodes started one per process (`skyobs node NAME --out DIR`,
 // by hand or by run_processes): each node's part of the log and its figures, from DIR. A part
-// missing, or of another mission (its topology), is an error naming it.
+// missing, or of another mission (its topology or its configuration), is an error naming it.
 // A paced node's timing (its NAME.json "realtime") goes to `realtime`, one entry per node.
 CloudRunOutput merge_node_parts(CloudMission& mission, const fs::path& dir, json* realtime) {
   const dsaam::Topology topology = cloud_topology(mission);
   const std::uint64_t id = dsaam::topology_id(topology);
+  const std::uint64_t config_id = dsaam::hash_name(to_yaml(mission.config()));
   CloudRunOutput run;
   std::vector<std::vector<LogEvent>> logs;
   for (const std::string& name : mission.node_names()) {
@@ -134,6 +135,11 @@ CloudRunOutput merge_node_parts(CloudMission& mission, const fs::path& dir, json
           fmt::format("{}: node '{}' ran another mission (topology {:016x}, "
                       "this one {:016x})",
                       figures.string(), name, t.at("topology_id").get<std::uint64_t>(), id));
+    if (t.value("config_id", std::uint64_t{0}) != config_id)
+      throw std::runtime_error(
+          fmt::format("{}: node '{}' ran another configuration of this mission ({:016x}, this "
+                      "one {:016x}): another seed, scenario or duration?",
+                      figures.string(), name, t.value("config_id", std::uint64_t{0}), config_id));
     logs.push_back(read_lcm_log(part.string()));
     run.ground_station.gp_fit_s += t.at("gp_fit_s").get<double>();
     run.ground_station.planning_s += t.at("planning_s").get<double>();

@@ -419,20 +419,18 @@ CropRunResult run_crop_mission(const CropMissionOptions& options, const CropMiss
       });
 
   // Passive taps: what the flows carried (the report's graph is the last one published).
-  std::size_t keyframe_messages = 0, null_keyframe_messages = 0;
+  std::size_t keyframe_messages = 0;
   covisibility_graph_t final_graph{};
   final_graph.graph_id = -1;
-  system.tap<keyframe_t>(flows.keyframes, [&](const keyframe_t& m, dsaam::Time, dsaam::Time) {
-    ++(m.pose.keyframe_id >= 0 ? keyframe_messages : null_keyframe_messages);
-  });
-  system.tap<covisibility_graph_t>(flows.graph,
-                                   [&](const covisibility_graph_t& m, dsaam::Time, dsaam::Time) {
-                                     if (m.graph_id >= 0) final_graph = m;
-                                   });
+  system.tap<keyframe_t>(flows.keyframes,
+                         [&](const keyframe_t&, dsaam::Time, dsaam::Time) { ++keyframe_messages; });
+  system.tap<covisibility_graph_t>(flows.graph, [&](const covisibility_graph_t& m, dsaam::Time,
+                                                    dsaam::Time) { final_graph = m; });
 
   dsaam::RunOptions run_options;
   run_options.stop = utimes.back() + 1;
   run_options.executor = options.executor;
+  run_options.pacing = options.pacing;
   const auto t_run = Clock::now();
   const dsaam::RunStats stats = system.run(run_options);
   // The last loop's global BA, if still handed over, into the final map.
@@ -492,7 +490,6 @@ CropRunResult run_crop_mission(const CropMissionOptions& options, const CropMiss
   report["lost_images"] = lost_images;
   report["longest_lost_s"] = static_cast<double>(longest_lost) / scene.camera.rate_hz;
   report["graphs_published"] = node.graphs_published();
-  report["null_keyframe_messages"] = null_keyframe_messages;
   json snaps = json::array();
   for (const auto& s : result.snapshots) {
     snaps.push_back(json{
@@ -593,6 +590,8 @@ CropRunResult run_crop_mission(const CropMissionOptions& options, const CropMiss
   timing["load_average_start"] = load_start;
   timing["load_average_end"] = load_average();
   timing["wall_s"] = since(t_start);
+  if (stats.timing.factor > 0) timing["realtime"] = json::parse(stats.timing.to_json());
+  result.realtime = stats.timing;
 
   result.report = std::move(report);
   result.timing = std::move(timing);

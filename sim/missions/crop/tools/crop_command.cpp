@@ -49,6 +49,7 @@ struct Options {
   int baseline_max_keyframes = mission::CropMissionOptions{}.hessian_baseline_max_keyframes;
   bool baseline = true;
   bool figures = true;
+  std::string realtime = "off";
 };
 
 int fly_only(const Options& o) {
@@ -170,6 +171,10 @@ int command_main(int argc, char** argv) {
          "[keyframes] larger snapshots go without the Hessian baseline (its cost grows as n^3)")
       ->check(CLI::Range(3, 1000000))
       ->capture_default_str();
+  app.add_option("--realtime", o.realtime,
+                 "pace at FACTOR x wall time (1: real time, 0.5: half speed; the same outputs); "
+                 "off: as fast as possible")
+      ->capture_default_str();
   CLI11_PARSE(app, argc, argv);
 
   if (o.fly_only) return fly_only(o);
@@ -186,12 +191,14 @@ int command_main(int argc, char** argv) {
   m.hessian_baseline = o.baseline;
   m.hessian_baseline_max_keyframes = o.baseline_max_keyframes;
   m.executor = o.executor == "single" ? dsaam::Executor::kSingle : dsaam::Executor::kThreads;
+  if (o.realtime != "off") m.pacing.factor = dsaam::parse_pacing_factor(o.realtime);
   Progress progress;
   m.progress = [&progress](double t, std::size_t k) { progress(t, k); };
   // Old snapshots of an earlier run in the same folder would read as this one's.
   fs::remove_all(fs::path(o.out) / "snapshots");
   const mission::CropRunResult result = mission::run_crop_mission(m);
   progress.end();
+  if (result.realtime.factor > 0) std::cerr << result.realtime.summary();
   mission::write_crop_outputs(o.out, result);
   if (o.figures) {
     const std::string cmd =

@@ -2,7 +2,7 @@
 // `skyobs node NAME --mission FILE.yaml`: one node of a mission in a process of its own, over
 // a transport of one node per process. The node meets the mission's other nodes, wherever
 // and however they were started, at the transport's start barrier, which refuses a node of
-// another mission file or build (they declare another topology). It writes the events of
+// another mission file or build, saying which differs. It writes the events of
 // the flows it emits to OUT/NAME.lcm (the mission's log is the merge of every node's part,
 // in the canonical order) and its figures to OUT/NAME.json.
 #include <algorithm>
@@ -28,6 +28,7 @@
 #include "skyobs/sim/missions/cloud_mission.hpp"
 #include "skyobs/sim/missions/cloud_run.hpp"
 #include "skyobs/util/atomic_file.hpp"
+#include "skyobs/util/build_info.hpp"
 #include "skyobs/util/process.hpp"
 
 namespace fs = std::filesystem;
@@ -85,6 +86,11 @@ int run_cloud_node(const Options& o, const std::string& text,
   // A plan can take a second or two on a loaded machine, and a node waits for the planner.
   timing.peer_timeout_s = 30.0;
   if (o.realtime != "off") timing.pacing.factor = dsaam::parse_pacing_factor(o.realtime);
+  // The configuration in its canonical form: another layout or comments of the same mission
+  // are the same run, another seed or fleet is not.
+  timing.identity.config = dsaam::hash_name(to_yaml(config));
+  timing.identity.build = skyobs::util::build_id();
+  timing.identity.build_text = skyobs::util::build_text();
   const CloudRunOutput out = run_cloud_node(mission, o.node, transport, timing, {});
   fs::create_directories(o.out);
   const std::string part = (fs::path(o.out) / (o.node + ".lcm")).string();
@@ -92,6 +98,8 @@ int run_cloud_node(const Options& o, const std::string& text,
   json figures = {{"node", o.node},
                   {"mission", o.mission},
                   {"topology_id", dsaam::topology_id(cloud_topology(mission))},
+                  {"config_id", timing.identity.config},
+                  {"build", timing.identity.build_text},
                   {"wall_s", out.wall_s},
                   {"gp_fit_s", out.ground_station.gp_fit_s},
                   {"planning_s", out.ground_station.planning_s},

@@ -3,17 +3,26 @@
 // figures) and the whole mission (report, trajectories, snapshots, figure).
 #include <gtest/gtest.h>
 
+#include <chrono>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
 #include <string>
 
+#include <nlohmann/json.hpp>
 #include <opencv2/imgcodecs.hpp>
 
 namespace {
 
 namespace fs = std::filesystem;
+
+std::string slurp(const fs::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  std::stringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
 
 int run(const std::string& args, std::string* out) {
   const std::string cmd = std::string(SKYOBS_CROP_BIN) + " " + args + " 2>&1";
@@ -144,6 +153,31 @@ TEST(CropCliTest, RunsTheMissionAndWritesReportTrajectoriesSnapshotsAndFigure) {
     EXPECT_TRUE(fs::exists(dir / name)) << name;
   }
   EXPECT_FALSE(fs::exists(dir / "snapshots" / "snapshot_999.json"));
+
+  // Paced at twice the wall clock: at least 1 s for the 2 s, the same map, snapshot and
+  // report but for its one wall-time figure, and the timing of every flow in timing.json.
+  const fs::path paced = dir / "paced";
+  const auto t0 = std::chrono::steady_clock::now();
+  ASSERT_EQ(run("--config " + mission + " --out " + paced.string() +
+                    " --max-duration 2 --seed 5 --overlap 0.5 --radius 38 --snapshot-every 3"
+                    " --no-figures --realtime 2",
+                &out),
+            0)
+      << out;
+  EXPECT_GE(std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(), 1.0);
+  EXPECT_NE(out.find("timing: realtime factor 2"), std::string::npos) << out;
+  for (const char* name : {"keyframes_slam.tum", "graph.json", "snapshots/snapshot_000.json"})
+    EXPECT_EQ(slurp(paced / name), slurp(dir / name)) << name;
+  auto without_wall = [](const fs::path& p) {
+    nlohmann::json j = nlohmann::json::parse(slurp(p));
+    j.erase("frames_per_second");
+    return j.dump();
+  };
+  EXPECT_EQ(without_wall(paced / "report.json"), without_wall(dir / "report.json"));
+  const nlohmann::json timing = nlohmann::json::parse(slurp(paced / "timing.json"));
+  ASSERT_TRUE(timing.contains("realtime")) << timing.dump();
+  EXPECT_EQ(timing["realtime"]["factor"], 2.0);
+  EXPECT_EQ(timing["realtime"]["outputs"]["dropped"], 0);
 }
 
 TEST(CropCliTest, FailsWithAMessageOnABadOption) {

@@ -4,7 +4,8 @@
 # started by hand over LCM (ttl=0, a port of its own), its parts merged by
 # `skyobs cloud --parts`, give the in-process log.lcm and report.json byte for byte; a node
 # the mission has not, a crop mission, a missing part and a part of another mission are
-# errors that name them. Paced (--realtime 20), the same bytes; a bad factor is an error.
+# errors that name them. Paced (--realtime 20), the same bytes; a bad factor is an error. A
+# node of another configuration is refused at the start barrier.
 set -euo pipefail
 TOOLS=$1
 CONFIG=$2
@@ -62,4 +63,22 @@ expect "no part of node 'flight0'" \
 sed 's/^uavs: .*/uavs: 3/' "$CONFIG" > "$WORK/three.yaml"
 expect "ran another mission (topology" \
   "$S" cloud --config "$WORK/three.yaml" --no-figures --parts "$WORK/parts" --out "$WORK/x"
+# A node started from another configuration of the same mission (the topology does not
+# show a seed) is refused at the start barrier, and so are its peers' runs.
+echo "== a node of another configuration"
+sed 's/^seed: .*/seed: 9/' "$CONFIG" > "$WORK/seed9.yaml"
+pids=()
+for n in $NODES; do
+  file="$CONFIG"; [ "$n" = mapper ] && file="$WORK/seed9.yaml"
+  "$S" node "$n" --mission "$file" --lcm-url "$URL" --start-timeout 10 --out "$WORK/mixed" \
+    > "$WORK/mixed_$n.out" 2>&1 &
+  pids+=($!)
+done
+for p in "${pids[@]}"; do
+  if wait "$p"; then fail "a node of a mixed run succeeded: $(cat "$WORK"/mixed_*.out)"; fi
+done
+grep -q "was started from another configuration" "$WORK"/mixed_*.out ||
+  fail "no configuration refusal: $(cat "$WORK"/mixed_*.out)"
+expect "ran another configuration of this mission" \
+  "$S" cloud --config "$WORK/seed9.yaml" --no-figures --parts "$WORK/parts" --out "$WORK/x"
 echo "PASS"

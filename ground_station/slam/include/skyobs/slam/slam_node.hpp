@@ -56,12 +56,10 @@ DecodedImage decode_image(const camera_image_t& msg, const PinholeCamera& camera
 /// the outputs carry. The ground-truth pose of each image (evaluation only: the SLAM never
 /// sees it) is kept for the images that made keyframes, to be published beside the estimate.
 ///
-/// DSAAM flows name their next timestamp when they emit, and a keyframe (or a graph) is made
-/// at an image that cannot be known in advance, so both outputs carry one message per image,
-/// at the image's timestamp, after it was tracked (observation flows): a *null message*
-/// (Chandy & Misra's conservative synchronisation) when the image made nothing. Null
-/// messages are keyframe_t with pose.keyframe_id = -1 and covisibility_graph_t with
-/// graph_id = -1 and no keyframes; consumers skip them.
+/// A keyframe (or a graph) is made at an image that cannot be known in advance, so both
+/// outputs are event flows (thesis 2.6.2): a message leaves only when the image made one, at
+/// the image's timestamp, after it was tracked; in between, DSAAM's grants tell a sink that
+/// nothing comes before the next image.
 class SlamNode {
  public:
   /// @throws std::invalid_argument on a bad config or options; std::runtime_error if the
@@ -73,15 +71,16 @@ class SlamNode {
   /// relocalises when the camera sees mapped ground again. Never throws on bad input.
   const TrackResult& on_image(const camera_image_t& msg);
 
-  /// The keyframe_t of the last image (a null message if it made no keyframe).
-  void fill_keyframe(std::int64_t utime, keyframe_t* msg) const;
+  /// The keyframe_t of the last image, stamped `utime`; false (msg untouched) when the image
+  /// made no keyframe.
+  bool fill_keyframe(std::int64_t utime, keyframe_t* msg) const;
   /// True when the last image completes graph_every new keyframes, or is the last one.
   bool graph_due() const;
-  /// The covisibility_graph_t of the last image: the whole graph when graph_due(), with the
-  /// current poses and the edge features (covisibility_edge_features); else a null message.
-  /// overlap_area is 0: the map frame has no ground plane (the error-model snapshots compute
-  /// it in W).
-  void fill_graph(std::int64_t utime, covisibility_graph_t* msg);
+  /// The covisibility_graph_t of the last image when graph_due(): the whole graph, with the
+  /// current poses and the edge features (covisibility_edge_features); false (msg untouched)
+  /// otherwise. overlap_area is 0: the map frame has no ground plane (the error-model
+  /// snapshots compute it in W).
+  bool fill_graph(std::int64_t utime, covisibility_graph_t* msg);
 
   const MonocularSlam& slam() const { return slam_; }
   /// The end of the stream: MonocularSlam::finish (a handed-over global BA merged).
@@ -123,9 +122,8 @@ using SlamGraphProbe = std::function<void(const covisibility_graph_t& graph, con
 
 /// Declares gs/slam's flows on `node`, each calling `slam` (which must outlive the run):
 ///  - images in, into SlamNode::on_image();
-///  - keyframes out, then graph out, one message per image at its timestamp (observation
-///    flows: emitted after the image of that timestamp was consumed), next timestamp that
-///    of the next image, starting at options.first_image_us.
+///  - keyframes out, then graph out: event flows, emitted from the image's callback at its
+///    timestamp when the image made a keyframe or completed a graph.
 /// @throws dsaam::TopologyError on a duplicate flow.
 void wire_slam_node(dsaam::Node& node, SlamNode& slam, const SlamFlows& flows = {},
                     SlamTrackProbe on_track = {}, SlamGraphProbe on_graph = {});

@@ -5,7 +5,7 @@
 #include <string>
 #include <vector>
 
-#include "dsaam/pacing.hpp"
+#include "dsaam/peer_options.hpp"
 
 namespace dsaam::dds {
 
@@ -21,10 +21,7 @@ struct DdsOptions {
   /// Participants per host and domain that unicast discovery reaches (Cyclone's
   /// MaxAutoParticipantIndex + 1): at least the number of nodes run on one host.
   int max_participants = 32;
-  double start_timeout_s = 10.0;  ///< [s] wait for every peer at start
-  double peer_timeout_s = 5.0;    ///< [s] a running peer silent this long has died
-  double hello_period_s = 0.05;   ///< [s] presence period
-  PacingOptions pacing;           ///< real-time mode (PeerOptions::pacing)
+  PeerOptions peer;  ///< start, liveness, pacing and identity of the run
 };
 
 /// The Cyclone DDS configuration (XML, for dds_create_domain) of `options`: the named

@@ -26,12 +26,9 @@ inline constexpr const char* kDefaultUrl = "udpm://239.255.76.67:7667?ttl=0";
 
 struct LcmOptions {
   std::string url = kDefaultUrl;
-  double start_timeout_s = 10.0;  ///< [s] wait for every peer at start
-  double peer_timeout_s = 5.0;    ///< [s] a running peer silent this long has died
-  double hello_period_s = 0.05;   ///< [s] presence broadcast period
-  PacingOptions pacing;           ///< real-time mode (PeerOptions::pacing)
-  double nack_delay_s = 0.003;    ///< [s] idle time before a waiting sink asks again
-  FaultOptions faults;            ///< injected on every datagram this process sends
+  PeerOptions peer;             ///< start, liveness, pacing and identity of the run
+  double nack_delay_s = 0.003;  ///< [s] idle time before a waiting sink asks again
+  FaultOptions faults;          ///< injected on every datagram this process sends
 };
 
 /// Counters of one process' transport, for reports and tests.

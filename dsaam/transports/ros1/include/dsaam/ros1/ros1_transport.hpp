@@ -32,10 +32,7 @@ struct RosOptions {
   /// among the runs alive at the same time on one master.
   std::string ns = "dsaam";
   AckPolicy acks = AckPolicy::kEveryMessage;
-  double start_timeout_s = 10.0;  ///< [s] wait for every peer at start
-  double peer_timeout_s = 5.0;    ///< [s] a running peer silent this long has died
-  double hello_period_s = 0.05;   ///< [s] presence period
-  PacingOptions pacing;           ///< real-time mode (PeerOptions::pacing)
+  PeerOptions peer;  ///< start, liveness, pacing and identity of the run
 };
 
 /// Counters of one process' transport, for reports and tests.

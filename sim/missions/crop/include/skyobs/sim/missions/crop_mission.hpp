@@ -12,6 +12,8 @@
 #include <nlohmann/json.hpp>
 
 #include "dsaam/executor.hpp"
+#include "dsaam/pacing.hpp"
+#include "dsaam/timing.hpp"
 #include "skyobs/sim/missions/crop_mission_file.hpp"
 #include "skyobs/slam/monocular_slam.hpp"
 
@@ -40,6 +42,9 @@ struct CropMissionOptions {
   /// 4000, the size of a whole ring, which makes a snapshot every 100 keyframes).
   int hessian_baseline_max_keyframes = 1000;
   dsaam::Executor executor = dsaam::Executor::kThreads;
+  /// Real-time mode (off by default): the camera's images and the SLAM's outputs at FACTOR x
+  /// wall time; nothing changes in the outputs but timing.json's "realtime".
+  dsaam::PacingOptions pacing;
   /// Told after each image [s of sim time] with the keyframes so far: progress display only.
   std::function<void(double t, std::size_t keyframes)> progress;
 
@@ -75,8 +80,9 @@ struct CropRunResult {
   /// Simulation figures (report.json): the same options give the same bytes, except
   /// `frames_per_second`, the one wall-time figure the report carries.
   nlohmann::json report;
-  nlohmann::json timing;  ///< wall-time figures (timing.json)
-  nlohmann::json graph;   ///< the final covisibility graph for the figure (graph.json)
+  nlohmann::json timing;        ///< wall-time figures (timing.json)
+  nlohmann::json graph;         ///< the final covisibility graph for the figure (graph.json)
+  dsaam::TimingStats realtime;  ///< a paced run's timing (factor 0 when not paced)
   std::vector<CropKeyframe> keyframes;  ///< final map, by id
   std::vector<CropSnapshot> snapshots;
 };
