@@ -33,6 +33,15 @@ skyobs_add_command(crop SOURCES tools/crop_command.cpp
   DEPS skyobs::crop_mission skyobs::sim_camera skyobs::coverage skyobs::sim_gusts
        skyobs::sim_random skyobs::util CLI11::CLI11 fmt::fmt opencv_imgcodecs)
 target_compile_definitions(skyobs-crop PRIVATE SKYOBS_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+target_link_libraries(skyobs-crop PRIVATE dsaam::transports skyobs::build_info)
+
+# The crop mission's nodes one per process, which `skyobs node NAME --mission CROP.yaml` runs
+# (so that skyobs-node, which the cloud mission needs, does not link the SLAM).
+skyobs_add_command(node-crop SOURCES tools/crop_node_command.cpp
+  DEPS skyobs::crop_mission dsaam::transports skyobs::util skyobs::build_info CLI11::CLI11
+       fmt::fmt nlohmann_json::nlohmann_json)
+# `skyobs crop --transport lcm` starts the camera as `skyobs node camera`.
+add_dependencies(skyobs-crop skyobs-node skyobs-node-crop)
 configure_file(tools/plot_crop.py ${CMAKE_BINARY_DIR}/tools/plot_crop.py COPYONLY)
 
 # `skyobs errmodel dataset`, which skyobs-errmodel runs for its `dataset` subcommand.

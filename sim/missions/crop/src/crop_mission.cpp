@@ -5,6 +5,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <deque>
 #include <filesystem>
 #include <fstream>
 #include <memory>
@@ -12,11 +13,13 @@
 #include <stdexcept>
 
 #include <fmt/format.h>
+#include <yaml-cpp/yaml.h>
 #include <opencv2/core/mat.hpp>
 #include <skyobs/camera_image_t.hpp>
 #include <skyobs/covisibility_graph_t.hpp>
 #include <skyobs/keyframe_t.hpp>
 
+#include "dsaam/identity.hpp"
 #include "dsaam/system.hpp"
 #include "skyobs/error_model/model_io.hpp"
 #include "skyobs/math/constants.hpp"
@@ -190,6 +193,11 @@ json stage_window(const slam::SlamNode& node, double track_cpu_s) {
 
 void CropMissionOptions::validate() const {
   if (config_path.empty()) throw std::invalid_argument("crop mission: no mission file (--config)");
+  if (!node.empty() && node != "camera" && node != "slam")
+    throw std::invalid_argument("the crop mission has no node '" + node +
+                                "'; its nodes: camera, slam");
+  if (!node.empty() && transport == nullptr)
+    throw std::invalid_argument("crop mission: node '" + node + "' alone needs a transport");
   if (overlap && !(*overlap >= 0.0 && *overlap < 1.0)) {
     throw std::invalid_argument(
         fmt::format("crop mission: overlap {}, expected in [0, 1)", *overlap));
@@ -215,6 +223,25 @@ void CropMissionOptions::validate() const {
         fmt::format("crop mission: Hessian baseline up to {} keyframes, expected >= 3",
                     hessian_baseline_max_keyframes));
   }
+}
+
+dsaam::RunIdentity crop_run_identity(const CropMissionOptions& o) {
+  YAML::Node file;
+  try {
+    file = YAML::LoadFile(o.config_path);
+  } catch (const YAML::Exception& e) {
+    throw std::runtime_error(o.config_path + ": " + e.what());
+  }
+  // Every option a node's results depend on; not where the outputs go, nor the executor.
+  const std::string text = fmt::format(
+      "{}\noverlap {:a} radius {:a} seed {} max_duration {:a} l1 {:a} snapshot_every {} "
+      "baseline {} baseline_max {}",
+      YAML::Dump(file), o.overlap.value_or(-1.0), o.turn_radius.value_or(-1.0),
+      o.seed ? std::to_string(*o.seed) : "file", o.max_duration_s, o.l1_distance, o.snapshot_every,
+      o.hessian_baseline, o.hessian_baseline_max_keyframes);
+  dsaam::RunIdentity id;
+  id.config = dsaam::hash_name(text);
+  return id;
 }
 
 // OpenCV on one thread for the mission's length (OpenCvOnOneThread, counted across
@@ -311,9 +338,19 @@ CropRunResult run_crop_mission(const CropMissionOptions& options, const CropMiss
   json stage_windows = json::array();  // the stages' CPU times at each graph (every 100 keyframes)
   int lost_run = 0, longest_lost = 0, lost_images = 0;
 
+  // Both nodes in this process (a System), or one of them over a transport of one node per
+  // process (options.node), the other declared only so that both processes see the whole
+  // topology.
   dsaam::System system;
+  std::deque<dsaam::Node> declared;
+  const bool one_node = !options.node.empty();
+  auto add_node = [&](const std::string& name) -> dsaam::Node& {
+    if (!one_node) return system.add_node(name);
+    declared.emplace_back(name);
+    return declared.back();
+  };
   const slam::SlamFlows flows;
-  dsaam::Node& camera_node = system.add_node("camera");
+  dsaam::Node& camera_node = add_node("camera");
   std::size_t next_shot = 0;
   camera_node.publish<camera_image_t>(
       flows.images,
@@ -329,7 +366,7 @@ CropRunResult run_crop_mission(const CropMissionOptions& options, const CropMiss
       },
       dsaam::OutputOptions{utimes.front(), dsaam::FlowType::kPrediction, {}});
 
-  dsaam::Node& slam_dsaam = system.add_node("slam");
+  dsaam::Node& slam_dsaam = add_node("slam");
   slam::wire_slam_node(
       slam_dsaam, *slam_node, flows,
       [&](const camera_image_t& msg, const slam::SlamNode& node, double wall_s, double cpu_s) {
@@ -422,17 +459,59 @@ CropRunResult run_crop_mission(const CropMissionOptions& options, const CropMiss
   std::size_t keyframe_messages = 0;
   covisibility_graph_t final_graph{};
   final_graph.graph_id = -1;
-  system.tap<keyframe_t>(flows.keyframes,
-                         [&](const keyframe_t&, dsaam::Time, dsaam::Time) { ++keyframe_messages; });
-  system.tap<covisibility_graph_t>(flows.graph, [&](const covisibility_graph_t& m, dsaam::Time,
-                                                    dsaam::Time) { final_graph = m; });
+  auto on_emitted = [&](const std::string& flow, const dsaam::Message& m) {
+    if (flow == flows.keyframes) ++keyframe_messages;
+    if (flow == flows.graph)
+      final_graph = *static_cast<const covisibility_graph_t*>(m.payload.get());
+  };
 
   dsaam::RunOptions run_options;
   run_options.stop = utimes.back() + 1;
   run_options.executor = options.executor;
   run_options.pacing = options.pacing;
   const auto t_run = Clock::now();
-  const dsaam::RunStats stats = system.run(run_options);
+  dsaam::RunStats stats;
+  if (!one_node) {
+    system.tap({flows.keyframes, flows.graph}, on_emitted);
+    stats = system.run(run_options);
+  } else {
+    dsaam::TopologyBuilder builder;
+    for (const dsaam::Node& n : declared) n.declare(builder);
+    const dsaam::Topology topology = builder.build();
+    dsaam::Node& me = options.node == "camera" ? camera_node : slam_dsaam;
+    dsaam::PeerOptions peer = options.peer;
+    peer.pacing = options.pacing;
+    const std::unique_ptr<dsaam::PeerTransport> transport =
+        options.transport->make(options.node, peer);
+    dsaam::Tap tap(on_emitted);
+    if (&me == &slam_dsaam) {
+      me.add_tap(flows.keyframes, tap);
+      me.add_tap(flows.graph, tap);
+    }
+    transport->connect(topology);
+    me.attach(topology, *transport, run_options.stop);
+    transport->run(me);
+    tap.finish();
+    stats.messages = me.emitted();
+    if (peer.pacing.on()) {
+      stats.timing.factor = peer.pacing.factor;
+      stats.timing.late_threshold_s = peer.pacing.late_threshold_s;
+      if (const dsaam::Pacer* pacer = transport->pacer())
+        stats.timing.epoch_realtime_ns = pacer->epoch_realtime_ns();
+      stats.timing.nodes.push_back(me.timing());
+    }
+    if (&me == &camera_node) {
+      // The camera's process: its figures only; the SLAM's process writes the outputs.
+      result.timing = json{{"node", "camera"},
+                           {"render_s", render_s},
+                           {"images", stats.messages},
+                           {"run_s", since(t_run)},
+                           {"wall_s", since(t_start)}};
+      if (stats.timing.factor > 0) result.timing["realtime"] = json::parse(stats.timing.to_json());
+      result.realtime = stats.timing;
+      return result;
+    }
+  }
   // The last loop's global BA, if still handed over, into the final map.
   slam_node->finish();
   settle_loop(*slam_node, true);

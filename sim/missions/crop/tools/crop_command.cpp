@@ -20,13 +20,17 @@
 
 #include <fmt/format.h>
 #include <CLI/CLI.hpp>
+#include <nlohmann/json.hpp>
 #include <opencv2/imgcodecs.hpp>
 
+#include "crop_cli.hpp"
+#include "dsaam/transports.hpp"
 #include "skyobs/sim/camera/down_camera.hpp"
 #include "skyobs/sim/missions/crop_mission.hpp"
 #include "skyobs/sim/missions/crop_mission_file.hpp"
 #include "skyobs/sim/missions/guided_path_flight.hpp"
 #include "skyobs/sim/random/rng.hpp"
+#include "skyobs/util/build_info.hpp"
 #include "skyobs/util/process.hpp"
 
 namespace fs = std::filesystem;
@@ -38,38 +42,32 @@ struct Options {
   bool fly_only = false;
   std::string config = std::string(SKYOBS_SOURCE_DIR) + "/launch/missions/crop_boustrophedon.yaml";
   std::string out = "out/crop";
-  std::optional<double> overlap;
-  std::optional<double> radius;
-  std::optional<std::uint64_t> seed;
   int frames = 5;
-  double max_duration = std::numeric_limits<double>::infinity();
-  double l1_distance = firmware::PathFollowerConfig{}.l1_distance;
   std::string executor = "threads";
-  int snapshot_every = 100;
-  int baseline_max_keyframes = mission::CropMissionOptions{}.hessian_baseline_max_keyframes;
-  bool baseline = true;
   bool figures = true;
-  std::string realtime = "off";
+  mission::CropRunFlags run;  // what every process of the run is given
+  std::string transport = "inproc";
+  std::string lcm_url;
 };
 
 int fly_only(const Options& o) {
   using namespace skyobs::sim;  // NOLINT
   const mission::CropMissionFile file = mission::load_crop_mission_file(o.config);
   coverage::CoverageMission mission = file.mission;
-  if (o.overlap) mission.coverage.overlap = *o.overlap;
-  if (o.radius) mission.coverage.turn_radius = *o.radius;
+  if (o.run.overlap) mission.coverage.overlap = *o.run.overlap;
+  if (o.run.radius) mission.coverage.turn_radius = *o.run.radius;
   const camera::SceneConfig& scene = file.scene;
-  const std::uint64_t seed = o.seed ? *o.seed : file.seed;
+  const std::uint64_t seed = o.run.seed ? *o.run.seed : file.seed;
   const coverage::CoveragePlan plan = coverage::plan_coverage(mission.area, mission.coverage);
   const gusts::VonKarmanParams& gust_params = file.gusts;
   const gusts::VonKarmanGusts gust_field(gust_params, derive_seed(seed, "gusts"));
   const firmware::AircraftModel aircraft(file.aircraft);
   mission::GuidedFlightConfig flight_config;
-  flight_config.executor.path_following.l1_distance = o.l1_distance;
+  flight_config.executor.path_following.l1_distance = o.run.l1_distance;
   const mission::GuidedPathFlight flight(
       aircraft, mission::to_path_segments(plan.segments, mission.coverage.altitude),
       mission.airspeed, gust_field, flight_config);
-  const mission::GuidedFlight flown = flight.fly(scene.camera.rate_hz, o.max_duration);
+  const mission::GuidedFlight flown = flight.fly(scene.camera.rate_hz, o.run.max_duration);
   const auto& samples = flown.samples;
 
   fs::create_directories(o.out);
@@ -89,8 +87,8 @@ int fly_only(const Options& o) {
   const std::string track_path = (fs::path(o.out) / "tracking.csv").string();
   std::ofstream track(track_path);
   if (!track) throw std::runtime_error("cannot write '" + track_path + "'");
-  track << "# guidance steps of skyobs crop --fly-only " << o.config << " (L1 = " << o.l1_distance
-        << " m); cross_track > 0 left of the path\n"
+  track << "# guidance steps of skyobs crop --fly-only " << o.config
+        << " (L1 = " << o.run.l1_distance << " m); cross_track > 0 left of the path\n"
         << "utime,segment,arc,path_distance,cross_track,altitude_error,turn_radius,p_in\n";
   for (const auto& r : flown.track) {
     std::snprintf(line, sizeof line, "%lld,%d,%d,%.3f,%.4f,%.4f,%.3f,%.3f\n",
@@ -116,7 +114,7 @@ int fly_only(const Options& o) {
       plan.length(), samples.size(), scene.camera.rate_hz, samples.empty() ? 0.0 : samples.back().t,
       o.frames, o.out.c_str());
   std::printf("path following (L1 %.0f m, von Karman sigma %.2f/%.2f/%.2f m/s): %s\n",
-              o.l1_distance, gust_params.sigma[0], gust_params.sigma[1], gust_params.sigma[2],
+              o.run.l1_distance, gust_params.sigma[0], gust_params.sigma[1], gust_params.sigma[2],
               flown.stats.summary().c_str());
   return 0;
 }
@@ -139,6 +137,54 @@ struct Progress {
   }
 };
 
+// One process per node over LCM: the camera is `skyobs node camera`, a child given the same
+// mission and options; the SLAM runs in this process, which writes the outputs.
+mission::CropRunResult run_over_lcm(const Options& o, mission::CropMissionOptions* m) {
+  std::unique_ptr<dsaam::TransportConfig> lcm = dsaam::transports().at("lcm").configure();
+  if (o.lcm_url.empty())
+    lcm->use_private_channel(static_cast<std::uint64_t>(getpid()));
+  else
+    *std::get<std::string*>(lcm->private_channel().target) = o.lcm_url;
+  const fs::path parts = fs::path(o.out) / "parts";
+  std::vector<std::string> args = {util::self_dir() + "/skyobs-node",
+                                   "camera",
+                                   "--mission",
+                                   o.config,
+                                   "--transport",
+                                   "lcm",
+                                   "--out",
+                                   parts.string()};
+  for (const std::string& a : dsaam::arguments(lcm->private_channel())) args.push_back(a);
+  for (const std::string& a : o.run.arguments()) args.push_back(a);
+  const pid_t camera = util::spawn(args);
+  m->node = "slam";
+  m->transport = lcm.get();
+  m->peer.start_timeout_s = 30;
+  m->peer.pacing = m->pacing;
+  m->peer.identity = mission::crop_run_identity(*m);
+  m->peer.identity.build = util::build_id();
+  m->peer.identity.build_text = util::build_text();
+  mission::CropRunResult result;
+  try {
+    result = mission::run_crop_mission(*m);
+  } catch (...) {
+    util::wait(camera);
+    throw;
+  }
+  if (util::wait(camera) != 0)
+    throw std::runtime_error("the camera process (skyobs node camera) failed");
+  // The camera's figures from its process.
+  std::ifstream in(parts / "camera.json");
+  const nlohmann::json cam = nlohmann::json::parse(in);
+  const double render_s = cam.at("render_s").get<double>();
+  result.timing["render_s"] = render_s;
+  result.timing["render_frames_per_second"] =
+      render_s > 0.0 ? result.timing["images"].get<double>() / render_s : 0.0;
+  result.timing["transport"] = "lcm: camera and SLAM in processes of their own";
+  fs::remove_all(parts);
+  return result;
+}
+
 int command_main(int argc, char** argv) {
   CLI::App app{"skyobs crop: the crop-field mission (thesis chapter 3)"};
   Options o;
@@ -147,56 +193,34 @@ int command_main(int argc, char** argv) {
   app.add_option("--config,--mission", o.config, "mission file (launch/missions/crop_*.yaml)")
       ->capture_default_str();
   app.add_option("--out", o.out, "output folder")->capture_default_str();
-  app.add_option("--overlap", o.overlap,
-                 "[-] lateral ground overlap of adjacent legs (default: the file's)");
-  app.add_option("--radius", o.radius,
-                 "[m] turn radius of the coverage plan (default: the file's)");
-  app.add_option("--seed", o.seed, "mission seed, drawing the gusts (default: the file's)");
-  app.add_option("--max-duration", o.max_duration, "[s] stop the flight after this time");
-  app.add_option(
-      "--l1-distance", o.l1_distance,
-      "[m] L1 of the path follower (Park, Deyst & How 2004), below twice the turn radius");
   app.add_option("--frames", o.frames, "--fly-only: sample frames to render, evenly spaced in time")
       ->check(CLI::Range(0, 1000));
   app.add_option("--executor", o.executor, "DSAAM executor: threads | single")
       ->check(CLI::IsMember({"threads", "single"}))
       ->capture_default_str();
-  app.add_option("--snapshot-every", o.snapshot_every, "[keyframes] error-model snapshot period")
-      ->capture_default_str();
   app.add_flag("!--no-figures", o.figures, "skip the matplotlib figure");
-  app.add_flag("!--no-baseline", o.baseline,
-               "snapshots without the Hessian baseline (faster; errmodel eval then has none)");
-  app.add_option(
-         "--baseline-max-keyframes", o.baseline_max_keyframes,
-         "[keyframes] larger snapshots go without the Hessian baseline (its cost grows as n^3)")
-      ->check(CLI::Range(3, 1000000))
+  o.run.add_to(app);
+  app.add_option("--transport", o.transport,
+                 "inproc: camera and SLAM in this process; lcm: the camera in a process of "
+                 "its own (`skyobs node camera`), the SLAM in this one")
+      ->check(CLI::IsMember({"inproc", "lcm"}))
       ->capture_default_str();
-  app.add_option("--realtime", o.realtime,
-                 "pace at FACTOR x wall time (1: real time, 0.5: half speed; the same outputs); "
-                 "off: as fast as possible")
-      ->capture_default_str();
+  app.add_option("--lcm-url", o.lcm_url, "lcm: LCM URL (default: a port of its own, ttl=0)");
   CLI11_PARSE(app, argc, argv);
 
   if (o.fly_only) return fly_only(o);
 
   mission::CropMissionOptions m;
   m.config_path = o.config;
-  m.overlap = o.overlap;
-  m.turn_radius = o.radius;
-  m.seed = o.seed;
-  m.max_duration_s = o.max_duration;
-  m.l1_distance = o.l1_distance;
+  o.run.apply(&m);
   m.out_dir = o.out;
-  m.snapshot_every = o.snapshot_every;
-  m.hessian_baseline = o.baseline;
-  m.hessian_baseline_max_keyframes = o.baseline_max_keyframes;
   m.executor = o.executor == "single" ? dsaam::Executor::kSingle : dsaam::Executor::kThreads;
-  if (o.realtime != "off") m.pacing.factor = dsaam::parse_pacing_factor(o.realtime);
   Progress progress;
   m.progress = [&progress](double t, std::size_t k) { progress(t, k); };
   // Old snapshots of an earlier run in the same folder would read as this one's.
   fs::remove_all(fs::path(o.out) / "snapshots");
-  const mission::CropRunResult result = mission::run_crop_mission(m);
+  const mission::CropRunResult result =
+      o.transport == "inproc" ? mission::run_crop_mission(m) : run_over_lcm(o, &m);
   progress.end();
   if (result.realtime.factor > 0) std::cerr << result.realtime.summary();
   mission::write_crop_outputs(o.out, result);

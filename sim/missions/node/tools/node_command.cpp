@@ -4,8 +4,13 @@
 // and however they were started, at the transport's start barrier, which refuses a node of
 // another mission file or build, saying which differs. It writes the events of
 // the flows it emits to OUT/NAME.lcm (the mission's log is the merge of every node's part,
-// in the canonical order) and its figures to OUT/NAME.json.
+// in the canonical order) and its figures to OUT/NAME.json. A crop mission's nodes (camera,
+// slam) are those of skyobs-node-crop, which this command runs for a crop mission file.
+#include <unistd.h>
+
 #include <algorithm>
+#include <cerrno>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <iostream>
@@ -154,16 +159,39 @@ int node_main(int argc, char** argv) {
     if (names[i] == o.transport) transport = configs[i].get();
   }
   const std::string text = read_text(o.mission);
-  if (mission_kind(text, o.mission) == MissionKind::kCloud)
-    return run_cloud_node(o, text, *transport);
-  throw std::invalid_argument(fmt::format(
-      "{}: a crop mission: its camera and SLAM run in one process (skyobs crop --mission {}); "
-      "skyobs node runs the cloud mission's nodes",
-      o.mission, o.mission));
+  return run_cloud_node(o, text, *transport);
+}
+
+// A crop mission's nodes (camera, slam) are skyobs-node-crop's, with the crop run's options;
+// this executable keeps to the cloud mission, which does not link the SLAM.
+int maybe_crop(int argc, char** argv) {
+  for (int i = 1; i < argc; ++i) {
+    const std::string a = argv[i];
+    std::string path;
+    if (a == "--mission" && i + 1 < argc)
+      path = argv[i + 1];
+    else if (a.rfind("--mission=", 0) == 0)
+      path = a.substr(10);
+    else
+      continue;
+    std::ifstream in(path);
+    if (!in) break;  // node_main names the file
+    std::ostringstream s;
+    s << in.rdbuf();
+    if (mission_kind(s.str(), path) != MissionKind::kCrop) break;
+    const std::string exe = skyobs::util::self_dir() + "/skyobs-node-crop";
+    std::vector<char*> args(argv, argv + argc);
+    args[0] = const_cast<char*>(exe.c_str());
+    args.push_back(nullptr);
+    execv(exe.c_str(), args.data());
+    throw std::runtime_error(exe + ": cannot run it (" + std::strerror(errno) +
+                             "); build it with the crop mission (skyobs-node-crop)");
+  }
+  return node_main(argc, argv);
 }
 
 }  // namespace
 
 int main(int argc, char** argv) {
-  return skyobs::util::guarded_main("node", node_main, argc, argv, 1);
+  return skyobs::util::guarded_main("node", maybe_crop, argc, argv, 1);
 }

@@ -5,7 +5,8 @@
 # `skyobs cloud --parts`, give the in-process log.lcm and report.json byte for byte; a node
 # the mission has not, a crop mission, a missing part and a part of another mission are
 # errors that name them. Paced (--realtime 20), the same bytes; a bad factor is an error. A
-# node of another configuration is refused at the start barrier.
+# node of another configuration is refused at the start barrier. The crop mission's camera
+# and SLAM by hand and through `skyobs crop --transport lcm` give the in-process outputs.
 set -euo pipefail
 TOOLS=$1
 CONFIG=$2
@@ -44,6 +45,50 @@ elapsed_ms=$(( ($(date +%s%N) - t0) / 1000000 ))
 cmp "$WORK/inproc/log.lcm" "$WORK/paced_lcm/log.lcm" || fail "paced log.lcm over LCM differs"
 cmp "$WORK/inproc/report.json" "$WORK/paced_lcm/report.json" || fail "paced report over LCM differs"
 
+echo "== the crop mission's nodes by hand, and skyobs crop over LCM: the in-process outputs"
+C="--max-duration 2 --snapshot-every 3"
+# shellcheck disable=SC2086
+"$S" crop --config "$CROP" $C --no-figures --out "$WORK/crop_in" > /dev/null 2>&1
+# shellcheck disable=SC2086
+"$S" node camera --mission "$CROP" $C --lcm-url "$URL" --out "$WORK/crop_parts" \
+  > "$WORK/camera.out" 2>&1 &
+cam=$!
+# shellcheck disable=SC2086
+"$S" node slam --mission "$CROP" $C --lcm-url "$URL" --out "$WORK/crop_nodes" > "$WORK/slam.out" 2>&1 ||
+  fail "the slam node failed: $(cat "$WORK/slam.out" "$WORK/camera.out")"
+wait "$cam" || fail "the camera node failed: $(cat "$WORK/camera.out")"
+grep -q "^node camera: [0-9]* messages" "$WORK/camera.out" || fail "no camera line"
+[ -s "$WORK/crop_parts/camera.json" ] || fail "no camera.json"
+# shellcheck disable=SC2086
+"$S" crop --config "$CROP" $C --no-figures --transport lcm --out "$WORK/crop_lcm" > /dev/null 2>&1 ||
+  fail "skyobs crop --transport lcm failed"
+same_crop() {  # same_crop DIR: its outputs are the in-process run's (but the wall-time figure)
+  for f in keyframes_slam.tum keyframes_truth.tum graph.json snapshots/snapshot_000.json; do
+    cmp "$WORK/crop_in/$f" "$1/$f" || fail "$1/$f differs"
+  done
+  /usr/bin/python3 -c 'import json, sys
+a, b = (json.load(open(p)) for p in sys.argv[1:])
+a.pop("frames_per_second"); b.pop("frames_per_second")
+sys.exit(a != b)' "$WORK/crop_in/report.json" "$1/report.json" || fail "$1/report.json differs"
+}
+same_crop "$WORK/crop_nodes"
+same_crop "$WORK/crop_lcm"
+# A camera of another seed would render other images: refused at the start barrier.
+set +e
+# shellcheck disable=SC2086
+"$S" node camera --mission "$CROP" $C --seed 9 --lcm-url "$URL" --start-timeout 10 \
+  --out "$WORK/x" > "$WORK/camera9.out" 2>&1 &
+cam=$!
+# shellcheck disable=SC2086
+"$S" node slam --mission "$CROP" $C --lcm-url "$URL" --start-timeout 10 --out "$WORK/x" \
+  > "$WORK/slam9.out" 2>&1
+rc=$?
+wait "$cam"; rc_cam=$?
+set -e
+[ $rc -ne 0 ] && [ $rc_cam -ne 0 ] || fail "a crop run of two seeds was not refused"
+grep -q "was started from another configuration" "$WORK/camera9.out" "$WORK/slam9.out" ||
+  fail "no configuration refusal: $(cat "$WORK/camera9.out" "$WORK/slam9.out")"
+
 echo "== bad input"
 expect() {  # expect PATTERN COMMAND...: fails with status 1 and PATTERN on stderr
   local pattern=$1; shift
@@ -53,7 +98,7 @@ expect() {  # expect PATTERN COMMAND...: fails with status 1 and PATTERN on stde
 }
 expect "has no node 'pilot'; its nodes: flight0, flight1, firmware0, firmware1, mapper, planner" \
   "$S" node pilot --mission "$CONFIG" --lcm-url "$URL"
-expect "a crop mission" "$S" node camera --mission "$CROP" --lcm-url "$URL"
+expect "has no node 'pilot'; its nodes: camera, slam" "$S" node pilot --mission "$CROP" --lcm-url "$URL"
 expect "realtime 0: expected a pacing factor > 0" "$S" node mapper --mission "$CONFIG" --realtime 0
 expect "realtime fast: not a number" "$S" cloud --config "$CONFIG" --realtime fast --out "$WORK/x"
 expect "/nonexistent.yaml: cannot be read" "$S" node mapper --mission /nonexistent.yaml

@@ -13,7 +13,9 @@
 
 #include "dsaam/executor.hpp"
 #include "dsaam/pacing.hpp"
+#include "dsaam/peer_options.hpp"
 #include "dsaam/timing.hpp"
+#include "dsaam/transport_registry.hpp"
 #include "skyobs/sim/missions/crop_mission_file.hpp"
 #include "skyobs/slam/monocular_slam.hpp"
 
@@ -45,12 +47,24 @@ struct CropMissionOptions {
   /// Real-time mode (off by default): the camera's images and the SLAM's outputs at FACTOR x
   /// wall time; nothing changes in the outputs but timing.json's "realtime".
   dsaam::PacingOptions pacing;
+  /// One node per process: run only this node, "camera" or "slam", over `transport` (which
+  /// outlives the run), meeting the other at its start barrier; empty: both in this process.
+  /// The camera's process gives only its timing; the SLAM's gives everything else.
+  std::string node;
+  const dsaam::TransportConfig* transport = nullptr;
+  /// The peer runtime's timing and identity (crop_run_identity); `pacing` above paces.
+  dsaam::PeerOptions peer;
   /// Told after each image [s of sim time] with the keyframes so far: progress display only.
   std::function<void(double t, std::size_t keyframes)> progress;
 
   /// @throws std::invalid_argument naming the option when a value is out of range.
   void validate() const;
 };
+
+/// The identity of a crop run for the start barrier of one node per process: the mission
+/// file's canonical text (comments and layout do not count) and every option the camera's
+/// or the SLAM's results depend on. @throws std::runtime_error if the file cannot be read.
+dsaam::RunIdentity crop_run_identity(const CropMissionOptions& options);
 
 /// One error-model snapshot written during the run.
 struct CropSnapshot {
