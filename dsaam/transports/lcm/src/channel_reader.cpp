@@ -46,9 +46,9 @@ ChannelReader::ChannelReader(const std::string& url, void* lcm,
 
 ChannelReader::~ChannelReader() = default;
 
-void ChannelReader::receive(int timeout_ms) {
+void ChannelReader::receive(std::chrono::microseconds timeout) {
   if (udpm_) {
-    udpm_->receive(timeout_ms,
+    udpm_->receive(timeout,
                    [this](const std::string& channel, const std::uint8_t* d, std::size_t n) {
                      const auto it = routes_.find(channel);
                      if (it != routes_.end()) it->second(d, n);
@@ -56,6 +56,8 @@ void ChannelReader::receive(int timeout_ms) {
     return;
   }
   auto* lcm = static_cast<lcm_t*>(lcm_);
+  const int timeout_ms =
+      static_cast<int>(std::chrono::ceil<std::chrono::milliseconds>(timeout).count());
   if (lcm_handle_timeout(lcm, timeout_ms) <= 0) return;
   ++datagrams_;
   // Drain what else is there, without blocking.

@@ -4,6 +4,7 @@
 #include <lcm/lcm.h>
 
 #include <algorithm>
+#include <cmath>
 #include <stdexcept>
 
 #include "dsaam/envelope.hpp"
@@ -16,9 +17,18 @@ namespace {
 
 using Clock = std::chrono::steady_clock;
 
-constexpr auto kRetransmitAfter = std::chrono::milliseconds(20);  // source-side timer
-constexpr auto kNackMinGap = std::chrono::microseconds(200);      // between two NACKs
-constexpr double kNackBackoffMax = 40;                            // x nack_delay_s
+constexpr double kRetransmitAfterMax = 0.020;  // [s] the repair timers of a source, and a
+                                               // sink's repeat of its credit, at most
+constexpr double kRepairMin = 100e-6;          // [s] a sink's NACK timer, at least
+// [s] a source's retransmission timer, at least: a sink credits a message only once its
+// source may be blocked on it, so an ack takes longer than a round trip, and a source that
+// resends sooner resends for nothing.
+constexpr double kSourceRepairMin = 1e-3;
+constexpr auto kNackMinGap = std::chrono::microseconds(200);  // between two retransmissions
+// A link is lossy for this long after the last sign of a loss (a gap, a duplicate, a NACK
+// for something sent): its repair timers are then a few round trips.
+constexpr auto kLossMemory = std::chrono::milliseconds(200);
+constexpr double kNackBackoffMax = 40;  // x nack_delay_s, at most
 
 PeerMedium lcm_medium() {
   PeerMedium m;
@@ -36,6 +46,19 @@ PeerMedium lcm_medium() {
 }
 
 }  // namespace
+
+void LcmTransport::RoundTrip::add(double sample_s) {
+  // The least round trip seen, let grow by 1 % a sample so that it follows a slower link:
+  // an ack may leave long after its message arrived (credits go when the source may be
+  // blocked), and a repair may wait for a busy source, so samples are only upper bounds.
+  min_s = sampled ? std::min(sample_s, min_s * 1.01) : sample_s;
+  sampled = true;
+}
+
+LcmTransport::Clock::duration LcmTransport::RoundTrip::timeout(double lo_s, double hi_s) const {
+  const double t = sampled ? std::clamp(4 * min_s, lo_s, hi_s) : hi_s;
+  return std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(t));
+}
 
 LcmTransport::LcmTransport(std::string node, LcmOptions options)
     : PeerTransport(std::move(node), options.peer, lcm_medium()), opt_(std::move(options)) {
@@ -86,7 +109,10 @@ void LcmTransport::open_channels(const Topology&) {
 void LcmTransport::send(PeerOutput& out, const Message& m) {
   buf_.clear();
   encode_data(*out.flow->codec, m, node_id(), topology_id(), buf_);
-  if (!out.consumed.empty()) retained_[out.index].unacked.push_back(buf_);
+  if (!out.consumed.empty()) {
+    retained_[out.index].unacked.push_back(buf_);
+    retained_[out.index].sent_at.push_back(Clock::now());
+  }
   publish(out.flow->name, buf_);
 }
 
@@ -99,6 +125,7 @@ void LcmTransport::on_data(PeerInput& in, const std::uint8_t* data, std::size_t 
   switch (in.place(std::move(d.message))) {
     case PeerInput::Placed::kDuplicate:
       ++duplicates_;
+      loss_seen_ = Clock::now();         // a resend: something was lost, or taken for lost
       return send_acks({{&in, false}});  // our ack may have been lost
     case PeerInput::Placed::kBeyond:
       return reject(in.flow->name,
@@ -112,7 +139,13 @@ void LcmTransport::on_data(PeerInput& in, const std::uint8_t* data, std::size_t 
   std::string breach;
   const bool progressed = in.advance(&breach);
   if (!breach.empty()) reject(in.flow->name, breach);
+  Repair& r = repair_[in.index];
+  if (r.hole >= 0 && in.received > r.hole) {  // the message a NACK asked for is here
+    rtt_.add(std::chrono::duration<double>(Clock::now() - r.hole_nacked).count());
+    r.hole = -1;
+  }
   const bool gap = in.ahead() > 0;
+  if (gap) loss_seen_ = Clock::now();
   if (gap || (progressed && in.credit_due(medium().credits))) send_acks({{&in, gap}});
   if (progressed) notify();
 }
@@ -141,20 +174,36 @@ void LcmTransport::on_ack(PeerOutput& out, const std::string& sink, std::int64_t
   Retained& r = retained_[out.index];
   on_request(out, s, request);
   out.consumed[s] = std::max(out.consumed[s], consumed);
-  r.received[s] = std::max(r.received[s], received);
-  for (const std::int64_t keep = min_received(out); r.base < keep && !r.unacked.empty(); ++r.base)
-    r.unacked.pop_front();
   const auto now = Clock::now();
+  // A round trip: the newest message this ack covers for the first time, if it was sent once.
+  if (received > r.received[s] && received - 1 >= r.retransmitted_below && received - 1 >= r.base &&
+      received - 1 - r.base < static_cast<std::int64_t>(r.sent_at.size()))
+    rtt_.add(std::chrono::duration<double>(
+                 now - r.sent_at[static_cast<std::size_t>(received - 1 - r.base)])
+                 .count());
+  r.received[s] = std::max(r.received[s], received);
+  for (const std::int64_t keep = min_received(out); r.base < keep && !r.unacked.empty(); ++r.base) {
+    r.unacked.pop_front();
+    r.sent_at.pop_front();
+  }
+  if (waiting && received < out.sent) loss_seen_ = now;  // a NACK for something sent
   if (waiting && received < out.sent && now - r.last_retransmit > kNackMinGap)
     retransmit(out, received, now);
   notify();
 }
 
-void LcmTransport::retransmit(PeerOutput& out, std::int64_t from, Clock::time_point now) {
+void LcmTransport::retransmit(PeerOutput& out, std::int64_t from, Clock::time_point now,
+                              Clock::duration min_age) {
   Retained& r = retained_[out.index];
   std::uint64_t n = 0;
-  for (std::int64_t k = std::max(from, r.base); k < out.sent; ++k, ++n)
-    publish(out.flow->name, r.unacked[static_cast<std::size_t>(k - r.base)]);
+  std::int64_t k = std::max(from, r.base);
+  for (; k < out.sent; ++k, ++n) {
+    const std::size_t i = static_cast<std::size_t>(k - r.base);
+    if (now - r.sent_at[i] < min_age) break;
+    publish(out.flow->name, r.unacked[i]);
+  }
+  if (n == 0) return;
+  r.retransmitted_below = std::max(r.retransmitted_below, k);
   r.last_retransmit = now;
   retransmitted_ += n;
 }
@@ -187,6 +236,10 @@ void LcmTransport::send_acks(const std::vector<std::pair<PeerInput*, bool>>& ent
     if (nack) {
       r.last_nack = now;
       ++nacks;
+      if (r.hole != in->received) {  // the first NACK for this message: a round trip starts
+        r.hole = in->received;
+        r.hole_nacked = now;
+      }
     }
   }
   for (auto& [source, a] : by_source) {
@@ -233,11 +286,32 @@ void LcmTransport::poll(Clock::duration timeout, const std::function<bool()>&) {
   // The node's thread receives: on udpm the socket wakes it directly, so a message crosses
   // no thread boundary in the sink; on other providers LCM's read thread wakes it through
   // LCM's file descriptor.
-  reader_->receive(static_cast<int>(std::chrono::ceil<std::chrono::milliseconds>(timeout).count()));
+  // Not beyond the next repair timer (service() computes it), so that a loss costs a few
+  // round trips rather than the runtime's wait slice.
+  const auto now = Clock::now();
+  if (next_due_ != Clock::time_point::max())
+    timeout = std::min(timeout, std::max(next_due_ - now, Clock::duration::zero()));
+  reader_->receive(std::chrono::ceil<std::chrono::microseconds>(timeout));
 }
 
 void LcmTransport::service(Clock::time_point now, Clock::duration idle) {
   faults_->flush_due();
+  // Short timers only while the link loses: on a link that loses nothing, a sink idle a few
+  // round trips waits for a slow source, not for a lost datagram (on a loaded machine a
+  // source may wait for a core for milliseconds), and asking again would only cost both.
+  const bool lossy = now - loss_seen_ < kLossMemory;
+  const auto ack_repeat = std::chrono::duration_cast<Clock::duration>(
+      std::chrono::duration<double>(kRetransmitAfterMax));
+  const Clock::duration repeat =
+      lossy ? rtt_.timeout(kSourceRepairMin, kRetransmitAfterMax) : ack_repeat;
+  const Clock::duration nack_base = lossy ? rtt_.timeout(kRepairMin, opt_.nack_delay_s)
+                                          : std::chrono::duration_cast<Clock::duration>(
+                                                std::chrono::duration<double>(opt_.nack_delay_s));
+  const auto nack_max = std::chrono::duration<double>(kNackBackoffMax * opt_.nack_delay_s);
+  Clock::time_point due = Clock::time_point::max();
+  auto after = [&](Clock::duration wait, Clock::time_point since) {
+    due = std::min(due, std::max(since, now - idle) + wait);
+  };
   std::vector<std::pair<PeerInput*, bool>> acks;
   for (auto& [name, in] : inputs()) {
     Repair& r = repair_[in.index];
@@ -245,24 +319,33 @@ void LcmTransport::service(Clock::time_point now, Clock::duration idle) {
       r.nack_backoff = 1;
       r.backoff_consumed = in.consumed;
     }
-    // Urgent credit; and, once idle a while, our credit again every kRetransmitAfter,
-    // even if unchanged: the last one may have been lost while the source waits for it
-    // and we wait for that source on another flow (no gap, no NACK would repair it).
-    const bool ack = in.credit_due(medium().credits) ||
-                     (idle > kRetransmitAfter && now - r.last_ack > kRetransmitAfter);
-    const auto delay = std::chrono::duration<double>(opt_.nack_delay_s * r.nack_backoff);
+    // Urgent credit; and, once idle a while, our credit again every kRetransmitAfterMax, even
+    // if unchanged: the last one may have been lost while the source waits for it and we
+    // wait for that source on another flow (no gap, no NACK would repair it). The source's
+    // own timer (`repeat`, a few round trips) usually repairs that first.
+    const bool ack =
+        in.credit_due(medium().credits) || (idle > ack_repeat && now - r.last_ack > ack_repeat);
+    const auto delay = std::min<Clock::duration>(
+        std::chrono::duration_cast<Clock::duration>(nack_base * r.nack_backoff),
+        std::chrono::duration_cast<Clock::duration>(nack_max));
     bool nack = false;
     if (in.consumed == in.received && idle > delay && now - r.last_nack > delay) {
       nack = true;
       r.nack_backoff = std::min(r.nack_backoff * 2, kNackBackoffMax);
     }
     if (ack || nack) acks.push_back({&in, nack});
+    const Clock::time_point last = nack ? now : r.last_nack;
+    if (in.consumed == in.received) after(delay, last);
+    after(ack_repeat, ack ? now : r.last_ack);
   }
   send_acks(acks);
-  for (auto& [name, out] : outputs())
-    if (min_received(out) < out.sent && idle > kRetransmitAfter &&
-        now - retained_[out.index].last_retransmit > kRetransmitAfter)
-      retransmit(out, min_received(out), now);
+  for (auto& [name, out] : outputs()) {
+    Retained& r = retained_[out.index];
+    if (min_received(out) >= out.sent) continue;
+    if (idle > repeat && now - r.last_retransmit > repeat) retransmit(out, min_received(out), now);
+    after(repeat, r.last_retransmit);
+  }
+  next_due_ = due;
 }
 
 bool LcmTransport::delivered_all() {

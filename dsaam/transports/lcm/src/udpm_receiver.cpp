@@ -184,13 +184,17 @@ UdpmReceiver::~UdpmReceiver() {
   if (fd_ >= 0) close(fd_);
 }
 
-int UdpmReceiver::receive(int timeout_ms, const Handler& handler, int max_datagrams) {
+int UdpmReceiver::receive(std::chrono::microseconds timeout, const Handler& handler,
+                          int max_datagrams) {
   auto& [bufs, msgs, iov, from] = *batch_;
-  if (timeout_ms > 0) {
+  if (timeout.count() > 0) {
     // Called to wait: the caller has usually just drained the socket, so poll first
-    // (one system call less per wait than trying to read first).
+    // (one system call less per wait than trying to read first). To the microsecond: the
+    // repair timers of a lossy link are fractions of a millisecond.
     pollfd p{fd_, POLLIN, 0};
-    if (poll(&p, 1, timeout_ms) <= 0) return 0;
+    const timespec ts{static_cast<time_t>(timeout.count() / 1000000),
+                      static_cast<long>(timeout.count() % 1000000) * 1000};
+    if (ppoll(&p, 1, &ts, nullptr) <= 0) return 0;
   }
   int total = 0;
   while (total < max_datagrams) {

@@ -32,7 +32,8 @@ struct CropRunFlags {
   void add_to(CLI::App& app) {
     app.add_option("--overlap", overlap,
                    "[-] lateral ground overlap of adjacent legs (default: the file's)");
-    app.add_option("--radius", radius, "[m] turn radius of the coverage plan (default: the file's)");
+    app.add_option("--radius", radius,
+                   "[m] turn radius of the coverage plan (default: the file's)");
     app.add_option("--seed", seed, "mission seed, drawing the gusts (default: the file's)");
     app.add_option("--max-duration", max_duration, "[s] stop the flight after this time");
     app.add_option(

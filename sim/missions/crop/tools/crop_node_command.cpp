@@ -35,12 +35,14 @@ int node_main(int argc, char** argv) {
   const dsaam::TransportRegistry& registry = dsaam::transports();
   const std::vector<std::string> names =
       registry.names([](const dsaam::TransportEntry& e) { return e.per_process(); });
-  if (names.empty()) throw std::runtime_error("this build has no transport of one node per process");
+  if (names.empty())
+    throw std::runtime_error("this build has no transport of one node per process");
   transport = names.front();
   std::vector<std::unique_ptr<dsaam::TransportConfig>> configs;
   CLI::App app{"skyobs node (crop mission): the camera or the SLAM in a process of its own"};
   app.add_option("name", node, "camera | slam")->required();
-  app.add_option("--mission", config, "crop mission file (launch/missions/crop_*.yaml)")->required();
+  app.add_option("--mission", config, "crop mission file (launch/missions/crop_*.yaml)")
+      ->required();
   std::string choices;
   for (const std::string& n : names) choices += (choices.empty() ? "" : " | ") + n;
   app.add_option("--transport", transport, choices)

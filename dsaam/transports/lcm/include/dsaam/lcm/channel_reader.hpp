@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: MIT
 #pragma once
 
+#include <chrono>
 #include <cstddef>
 #include <cstdint>
 #include <functional>
@@ -34,7 +35,7 @@ class ChannelReader {
 
   /// Hands every message that has arrived to its handler, waiting up to `timeout_ms` [ms]
   /// for the first.
-  void receive(int timeout_ms);
+  void receive(std::chrono::microseconds timeout);
   /// Datagrams read from the network.
   std::uint64_t datagrams() const;
 

@@ -26,9 +26,11 @@ inline constexpr const char* kDefaultUrl = "udpm://239.255.76.67:7667?ttl=0";
 
 struct LcmOptions {
   std::string url = kDefaultUrl;
-  PeerOptions peer;             ///< start, liveness, pacing and identity of the run
-  double nack_delay_s = 0.003;  ///< [s] idle time before a waiting sink asks again
-  FaultOptions faults;          ///< injected on every datagram this process sends
+  PeerOptions peer;  ///< start, liveness, pacing and identity of the run
+  /// [s] idle time before a waiting sink asks again, at most: once the round trip is
+  /// measured, a sink waits a few round trips (RoundTrip), at least 0.1 ms.
+  double nack_delay_s = 0.003;
+  FaultOptions faults;  ///< injected on every datagram this process sends
 };
 
 /// Counters of one process' transport, for reports and tests.
@@ -69,9 +71,11 @@ class LcmTransport final : public PeerTransport {
   using Datagram = std::vector<std::uint8_t>;
   /// What a source keeps of an output until every sink has received it.
   struct Retained {
-    std::vector<std::int64_t> received;  // per sink: received without a gap
-    std::deque<Datagram> unacked;        // datagrams of seq [base, sent)
+    std::vector<std::int64_t> received;     // per sink: received without a gap
+    std::deque<Datagram> unacked;           // datagrams of seq [base, sent)
+    std::deque<Clock::time_point> sent_at;  // when each of them was first sent
     std::int64_t base = 0;
+    std::int64_t retransmitted_below = 0;  // every seq below it was sent more than once
     Clock::time_point last_retransmit{};
   };
   /// A sink's repair timers of an input.
@@ -79,6 +83,19 @@ class LcmTransport final : public PeerTransport {
     Clock::time_point last_nack{}, last_ack{};  // when our last NACK, ack or NACK went out
     double nack_backoff = 1;
     std::int64_t backoff_consumed = 0;  // `consumed` when nack_backoff was last reset
+    std::int64_t hole = -1;             // the message a NACK asked for, until it arrives
+    Clock::time_point hole_nacked{};    // when the first NACK for it went out
+  };
+  /// The round trip to the peers: the least of the samples from a source's sends to the
+  /// acks that cover them (never for a datagram sent twice: Karn's rule) and from a sink's
+  /// NACKs to the repairs. The repair timers wait 4 of them, so that a loss costs a few
+  /// round trips, not a fixed delay.
+  struct RoundTrip {
+    double min_s = 0;
+    bool sampled = false;
+    void add(double sample_s);
+    /// 4 round trips within [lo_s, hi_s]; hi_s before the first sample.
+    Clock::duration timeout(double lo_s, double hi_s) const;
   };
 
   void open_channels(const Topology& topology) override;
@@ -99,15 +116,20 @@ class LcmTransport final : public PeerTransport {
   void on_hello(const std::uint8_t* data, std::size_t len);
   /// One dsaam.ack_t per source for these inputs (flag: NACK).
   void send_acks(const std::vector<std::pair<PeerInput*, bool>>& entries);
-  /// Sends again what some sink of `out` has not received, from #from.
-  void retransmit(PeerOutput& out, std::int64_t from, Clock::time_point now);
+  /// Sends again what some sink of `out` has not received, from #from, up to the first
+  /// message sent less than `min_age` ago.
+  void retransmit(PeerOutput& out, std::int64_t from, Clock::time_point now,
+                  Clock::duration min_age = Clock::duration::zero());
   std::int64_t min_received(const PeerOutput& out) const;
 
   LcmOptions opt_;
   void* lcm_ = nullptr;  // lcm_t*
   std::unique_ptr<FaultInjector> faults_;
-  std::vector<Retained> retained_;  // by output index
-  std::vector<Repair> repair_;      // by input index
+  std::vector<Retained> retained_;                         // by output index
+  std::vector<Repair> repair_;                             // by input index
+  RoundTrip rtt_;                                          // node thread only
+  Clock::time_point next_due_ = Clock::time_point::max();  // the earliest repair timer
+  Clock::time_point loss_seen_{};                          // the last sign of a loss (node thread)
   Datagram buf_;
   std::unique_ptr<ChannelReader> reader_;  // this node's channels
   std::atomic<std::uint64_t> retransmitted_{0}, acks_sent_{0}, nacks_sent_{0}, duplicates_{0};

@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: MIT
 #pragma once
 
+#include <chrono>
 #include <cstddef>
 #include <cstdint>
 #include <functional>
@@ -63,7 +64,10 @@ class UdpmReceiver {
   /// `timeout_ms` [ms] for the first datagram if none is there. Reads at most
   /// `max_datagrams`, so that a flood cannot starve the caller.
   /// @return the number of datagrams read.
-  int receive(int timeout_ms, const Handler& handler, int max_datagrams = 4096);
+  int receive(std::chrono::microseconds timeout, const Handler& handler, int max_datagrams = 4096);
+  int receive(int timeout_ms, const Handler& handler, int max_datagrams = 4096) {
+    return receive(std::chrono::milliseconds(timeout_ms), handler, max_datagrams);
+  }
 
   /// Takes one datagram as if read from the socket: `sender` identifies the sending
   /// socket (fragments are put together per sender). For tests and fuzzing.
