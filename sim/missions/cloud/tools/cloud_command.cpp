@@ -167,11 +167,10 @@ CloudRunOutput run_processes(const Options& o, CloudMission& mission, const fs::
     args.insert(args.end(), how.begin(), how.end());
     kids[name] = skyobs::util::spawn(args);
   }
-  std::string failed;
-  for (const auto& [name, pid] : kids) {
-    if (skyobs::util::wait(pid) != 0) failed += (failed.empty() ? "" : ", ") + name;
-  }
-  if (!failed.empty()) throw std::runtime_error("node process(es) failed: " + failed);
+  // The first node to fail stops the others at once: its peers would otherwise wait for
+  // their liveness timeout to notice (seconds), then all report failing.
+  const std::string failed = skyobs::util::wait_all(kids);
+  if (!failed.empty()) throw std::runtime_error("node " + failed);
   CloudRunOutput run = merge_node_parts(mission, parts, realtime);
   run.wall_s = since(t0);
   fs::remove_all(parts);

@@ -45,6 +45,24 @@ elapsed_ms=$(( ($(date +%s%N) - t0) / 1000000 ))
 cmp "$WORK/inproc/log.lcm" "$WORK/paced_lcm/log.lcm" || fail "paced log.lcm over LCM differs"
 cmp "$WORK/inproc/report.json" "$WORK/paced_lcm/report.json" || fail "paced report over LCM differs"
 
+echo "== a node killed: the others stopped at once, the dead one named first"
+"$S" cloud --config "$CONFIG" --no-figures --realtime 2 --transport lcm --out "$WORK/kill" \
+  > "$WORK/kill.out" 2>&1 &
+cloud=$!
+for _ in $(seq 100); do pgrep -f "skyobs-node firmware1 --mission $WORK/kill/" > /dev/null && break; sleep 0.1; done
+sleep 2
+pkill -9 -f "skyobs-node firmware1 --mission $WORK/kill/" || fail "no firmware1 process to kill"
+t0=$(date +%s%N)
+set +e; wait "$cloud"; rc=$?; set -e
+stop_ms=$(( ($(date +%s%N) - t0) / 1000000 ))
+[ $rc -ne 0 ] || fail "skyobs cloud succeeded with a node killed"
+grep -q "node firmware1 failed (killed by signal 9" "$WORK/kill.out" ||
+  fail "the dead node is not named first: $(cat "$WORK/kill.out")"
+grep -q "stopped because of it: " "$WORK/kill.out" || fail "the others are not named: $(cat "$WORK/kill.out")"
+[ "$stop_ms" -lt 5000 ] || fail "the run took $stop_ms ms to stop after the kill"
+pgrep -f "skyobs-node .* --mission $WORK/kill/" && fail "node processes left behind"
+echo "stopped $stop_ms ms after the kill"
+
 echo "== the crop mission's nodes by hand, and skyobs crop over LCM: the in-process outputs"
 C="--max-duration 2 --snapshot-every 3"
 # shellcheck disable=SC2086

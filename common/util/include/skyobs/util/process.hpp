@@ -3,12 +3,18 @@
 // processes of it. Command-line tools only (they read the wall clock and spawn processes).
 #pragma once
 
+#include <signal.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <cerrno>
+#include <chrono>
+#include <cstring>
 #include <iostream>
+#include <map>
 #include <stdexcept>
 #include <string>
+#include <thread>
 #include <vector>
 
 namespace skyobs::util {
@@ -53,6 +59,65 @@ inline int wait(pid_t pid) {
   if (WIFEXITED(status)) return WEXITSTATUS(status);
   if (WIFSIGNALED(status)) return 128 + WTERMSIG(status);
   return 255;
+}
+
+/// "exit 3", "killed by signal 9 (Killed)": how a child ended, from waitpid's status.
+inline std::string describe_status(int status) {
+  if (WIFEXITED(status)) return "exit " + std::to_string(WEXITSTATUS(status));
+  if (WIFSIGNALED(status))
+    return "killed by signal " + std::to_string(WTERMSIG(status)) + " (" +
+           strsignal(WTERMSIG(status)) + ")";
+  return "status " + std::to_string(status);
+}
+
+/// Waits for every child of `kids` (name -> pid), which must be all of this process'
+/// children (it reaps any). The first to fail (a non-zero exit or a
+/// signal), as the system reports it, stops the others at once (SIGTERM, then SIGKILL after
+/// `grace`), rather than leaving them to notice their peer's silence. @return empty if all
+/// exited 0; else "firmware1 failed (killed by signal 9 (Killed)); stopped because of it:
+/// flight0, mapper", the first failure first.
+inline std::string wait_all(const std::map<std::string, pid_t>& kids,
+                            std::chrono::milliseconds grace = std::chrono::milliseconds(3000)) {
+  std::map<pid_t, std::string> left;
+  for (const auto& [name, pid] : kids) left[pid] = name;
+  std::string first;
+  std::vector<std::string> stopped, also_failed;
+  auto stop_deadline = std::chrono::steady_clock::time_point::max();
+  while (!left.empty()) {
+    int status = 0;
+    const pid_t pid = waitpid(-1, &status, first.empty() ? 0 : WNOHANG);
+    if (pid < 0 && errno == EINTR) continue;
+    if (pid < 0) break;  // no child left
+    if (pid == 0) {      // stopping the others: give them the grace, then kill
+      if (std::chrono::steady_clock::now() > stop_deadline)
+        for (const auto& [p, name] : left) ::kill(p, SIGKILL);
+      std::this_thread::sleep_for(std::chrono::milliseconds(10));
+      continue;
+    }
+    const auto it = left.find(pid);
+    if (it == left.end()) continue;  // not one of these
+    const std::string name = it->second;
+    left.erase(it);
+    const bool ok = WIFEXITED(status) && WEXITSTATUS(status) == 0;
+    if (!first.empty()) {
+      (WIFSIGNALED(status) && WTERMSIG(status) == SIGTERM ? stopped : also_failed).push_back(name);
+      continue;
+    }
+    if (ok) continue;
+    first = name + " failed (" + describe_status(status) + ")";
+    for (const auto& [p, n] : left) ::kill(p, SIGTERM);
+    stop_deadline = std::chrono::steady_clock::now() + grace;
+  }
+  if (first.empty()) return {};
+  auto list = [](const std::vector<std::string>& v) {
+    std::string s;
+    for (const std::string& n : v) s += (s.empty() ? "" : ", ") + n;
+    return s;
+  };
+  std::string what = first;
+  if (!also_failed.empty()) what += "; then failed: " + list(also_failed);
+  if (!stopped.empty()) what += "; stopped because of it: " + list(stopped);
+  return what;
 }
 
 /// Runs a command's main, turning an exception into "skyobs NAME: what" on stderr and
