@@ -9,6 +9,7 @@ add_subdirectory(mission)      # skyobs::mission: the cloud mission file and its
 add_subdirectory(coverage)     # skyobs::coverage, the crop mission's coverage planner
 add_subdirectory(slam)         # skyobs::slam, the ORB-style monocular SLAM of thesis 3.3
 add_subdirectory(error_model)  # skyobs::error_model, the learned relative error of thesis 3.3.3-3.5
+add_subdirectory(station)      # skyobs::station: the live station's inbox of vehicle messages
 if(SKYOBS_WITH_ROS)
   add_subdirectory(bridge_ros)  # skyobs::bridge_ros, `skyobs bridge_ros`: the mission in rviz
 endif()

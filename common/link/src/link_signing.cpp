@@ -63,8 +63,8 @@ class detail::Hmac {
     if (mac == nullptr) throw std::runtime_error("OpenSSL has no HMAC");
     keyed = EVP_MAC_CTX_new(mac);
     char digest[] = "SHA256";
-    const OSSL_PARAM params[] = {
-        OSSL_PARAM_construct_utf8_string(OSSL_MAC_PARAM_DIGEST, digest, 0), OSSL_PARAM_END};
+    const OSSL_PARAM params[] = {OSSL_PARAM_construct_utf8_string(OSSL_MAC_PARAM_DIGEST, digest, 0),
+                                 OSSL_PARAM_END};
     if (keyed == nullptr || EVP_MAC_init(keyed, key.bytes.data(), key.bytes.size(), params) != 1)
       throw std::runtime_error("OpenSSL: cannot key HMAC-SHA256");
   }
@@ -81,12 +81,11 @@ class detail::Hmac {
     std::uint8_t out[EVP_MAX_MD_SIZE];
     std::size_t len = 0;
     const std::uint8_t zero = 0;
-    const bool ok =
-        c != nullptr &&
-        EVP_MAC_update(c, reinterpret_cast<const unsigned char*>(channel.data()),
-                       channel.size()) == 1 &&
-        EVP_MAC_update(c, &zero, 1) == 1 && EVP_MAC_update(c, data, n) == 1 &&
-        EVP_MAC_final(c, out, &len, sizeof out) == 1 && len >= kTagSize;
+    const bool ok = c != nullptr &&
+                    EVP_MAC_update(c, reinterpret_cast<const unsigned char*>(channel.data()),
+                                   channel.size()) == 1 &&
+                    EVP_MAC_update(c, &zero, 1) == 1 && EVP_MAC_update(c, data, n) == 1 &&
+                    EVP_MAC_final(c, out, &len, sizeof out) == 1 && len >= kTagSize;
     EVP_MAC_CTX_free(c);
     if (!ok) throw std::runtime_error("OpenSSL: HMAC-SHA256 failed");
     std::array<std::uint8_t, kTagSize> t{};
@@ -184,8 +183,8 @@ LinkSigner::LinkSigner(const LinkKey& key, const std::string& sender,
 
 LinkSigner::~LinkSigner() = default;
 
-std::vector<std::uint8_t> LinkSigner::sign(const std::string& channel,
-                                           const std::uint8_t* payload, std::size_t size) {
+std::vector<std::uint8_t> LinkSigner::sign(const std::string& channel, const std::uint8_t* payload,
+                                           std::size_t size) {
   last_ = std::max(last_ + 1, clock_());
   std::vector<std::uint8_t> m(payload, payload + size);
   m.resize(size + kTrailerSize);
@@ -220,8 +219,8 @@ LinkVerifier::LinkVerifier(const LinkKey& key)
 
 LinkVerifier::~LinkVerifier() = default;
 
-Verdict LinkVerifier::verify(const std::string& channel, const std::uint8_t* data,
-                             std::size_t size, std::size_t* payload_size, std::uint64_t* sender) {
+Verdict LinkVerifier::verify(const std::string& channel, const std::uint8_t* data, std::size_t size,
+                             std::size_t* payload_size, std::uint64_t* sender) {
   auto verdict = [this](Verdict v) {
     ++counts_[v];
     return v;

@@ -14,8 +14,7 @@ namespace {
 int command_main(int argc, char** argv) {
   std::string path;
   CLI::App app{"skyobs link-key: a new key for signed links (32 random bytes, hexadecimal)"};
-  app.add_option("FILE", path, "where to write it (must not exist; written mode 0600)")
-      ->required();
+  app.add_option("FILE", path, "where to write it (must not exist; written mode 0600)")->required();
   CLI11_PARSE(app, argc, argv);
   skyobs::link::write_new_link_key(path);
   const skyobs::link::LinkKey key = skyobs::link::load_link_key(path);

@@ -118,7 +118,7 @@ TEST(LinkSigningTest, TimestampsOnlyGoForwardPerSender) {
   EXPECT_EQ(check(v, "x", a2), Verdict::kAccepted);
   EXPECT_EQ(check(v, "x", a1), Verdict::kReplayed);  // older than the last of its sender
   EXPECT_EQ(check(v, "x", b1), Verdict::kAccepted);  // another sender has its own
-  c.now -= 500'000;                                   // a clock stepped back: still forward
+  c.now -= 500'000;                                  // a clock stepped back: still forward
   EXPECT_EQ(check(v, "x", a.sign("x", kPayload.data(), kPayload.size())), Verdict::kAccepted);
 }
 

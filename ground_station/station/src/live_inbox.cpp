@@ -1,0 +1,212 @@
+// SPDX-License-Identifier: MIT
+#include "skyobs/station/live_inbox.hpp"
+
+#include <cmath>
+#include <cstdio>
+#include <stdexcept>
+#include <type_traits>
+
+#include "skyobs/msgs/decode.hpp"
+
+namespace skyobs::station {
+
+namespace {
+
+// The first field of `m` that is not finite, or nullptr.
+const char* not_finite(const aircraft_state_t& m) {
+  for (double v : m.p_WB)
+    if (!std::isfinite(v)) return "p_WB";
+  for (double v : m.v_WB_W)
+    if (!std::isfinite(v)) return "v_WB_W";
+  if (!std::isfinite(m.psi)) return "psi";
+  if (!std::isfinite(m.gamma)) return "gamma";
+  if (!std::isfinite(m.airspeed)) return "airspeed";
+  if (!std::isfinite(m.energy_j)) return "energy_j";
+  return nullptr;
+}
+
+const char* not_finite(const wind_sample_t& m) {
+  for (double v : m.p_WB)
+    if (!std::isfinite(v)) return "p_WB";
+  for (double v : m.wind_W)
+    if (!std::isfinite(v)) return "wind_W";
+  for (double v : m.wind_var)
+    if (!std::isfinite(v)) return "wind_var";
+  return nullptr;
+}
+
+}  // namespace
+
+const char* to_string(Refusal r) {
+  switch (r) {
+    case Refusal::kUnknownChannel:
+      return "unknown_channel";
+    case Refusal::kUnsigned:
+      return "unsigned";
+    case Refusal::kWrongKey:
+      return "wrong_key";
+    case Refusal::kTampered:
+      return "tampered";
+    case Refusal::kReplayed:
+      return "replayed";
+    case Refusal::kUndecodable:
+      return "undecodable";
+    case Refusal::kWrongVehicle:
+      return "wrong_vehicle";
+    case Refusal::kNotFinite:
+      return "not_finite";
+    case Refusal::kBeforeSession:
+      return "before_session";
+    case Refusal::kTimeBackwards:
+      return "time_backwards";
+  }
+  return "?";
+}
+
+LiveInbox::LiveInbox(InboxOptions options) : options_(std::move(options)) {
+  if (options_.num_uavs < 1)
+    throw std::invalid_argument("live station: " + std::to_string(options_.num_uavs) +
+                                " vehicles, expected at least 1");
+  if (!(options_.stale_after_s > 0))
+    throw std::invalid_argument("live station: stale after " +
+                                std::to_string(options_.stale_after_s) + " s, expected > 0");
+  if (options_.key) verifier_ = std::make_unique<link::LinkVerifier>(*options_.key);
+  for (int i = 0; i < options_.num_uavs; ++i) {
+    const std::string v = "firmware" + std::to_string(i);
+    channels_[v + "/state"] = Channel{i, true, 0, false};
+    channels_[v + "/wind_sample"] = Channel{i, false, 0, false};
+  }
+  vehicles_.assign(static_cast<std::size_t>(options_.num_uavs), VehicleStatus{});
+  for (VehicleStatus& v : vehicles_) v.stale = true;
+  states_.resize(vehicles_.size());
+  samples_.resize(vehicles_.size());
+}
+
+LiveInbox::~LiveInbox() = default;
+
+bool LiveInbox::refuse(const std::string& channel, Refusal why, const std::string& what) {
+  ++refused_[why];
+  bool& logged = logged_[{channel, why}];
+  if (!logged) {
+    logged = true;
+    log_.push_back("station: " + channel + ": dropped (" + to_string(why) + "): " + what +
+                   "; further ones of this kind on this channel are counted");
+  }
+  return false;
+}
+
+template <class T>
+bool LiveInbox::accept(Channel& c, const std::string& channel, const T& m, std::int64_t now_us) {
+  if (m.uav_id != c.uav)
+    return refuse(channel, Refusal::kWrongVehicle,
+                  "uav_id " + std::to_string(m.uav_id) + " on the channel of vehicle " +
+                      std::to_string(c.uav));
+  if (const char* field = not_finite(m))
+    return refuse(channel, Refusal::kNotFinite, std::string(field) + " is not finite");
+  if (m.utime < options_.epoch_utime)
+    return refuse(channel, Refusal::kBeforeSession,
+                  "utime " + std::to_string(m.utime) + " is before the session's start " +
+                      std::to_string(options_.epoch_utime));
+  if (c.any && m.utime <= c.last_utime)
+    return refuse(channel, Refusal::kTimeBackwards,
+                  "utime " + std::to_string(m.utime) + " is not after the last accepted, " +
+                      std::to_string(c.last_utime));
+  c.any = true;
+  c.last_utime = m.utime;
+  VehicleStatus& v = vehicles_[static_cast<std::size_t>(c.uav)];
+  v.heard = true;
+  v.last_heard_us = now_us;
+  T stamped = m;
+  stamped.utime = m.utime - options_.epoch_utime;
+  if constexpr (std::is_same_v<T, aircraft_state_t>) {
+    v.state = stamped;
+    states_[static_cast<std::size_t>(c.uav)].push_back(stamped);
+  } else {
+    samples_[static_cast<std::size_t>(c.uav)].push_back(stamped);
+  }
+  ++accepted_;
+  return true;
+}
+
+bool LiveInbox::receive(const std::string& channel, const std::uint8_t* data, std::size_t size,
+                        std::int64_t now_us) {
+  const auto it = channels_.find(channel);
+  if (it == channels_.end())
+    return refuse(channel, Refusal::kUnknownChannel,
+                  "no vehicle of the fleet (firmware0.." +
+                      std::to_string(options_.num_uavs - 1) + ") speaks on it");
+  std::size_t n = size;
+  if (verifier_) {
+    const link::Verdict v = verifier_->verify(channel, data, size, &n);
+    switch (v) {
+      case link::Verdict::kAccepted:
+        break;
+      case link::Verdict::kUnsigned:
+        return refuse(channel, Refusal::kUnsigned, "not signed (this link needs --link-key)");
+      case link::Verdict::kWrongKey:
+        return refuse(channel, Refusal::kWrongKey, "signed with another key");
+      case link::Verdict::kTampered:
+        return refuse(channel, Refusal::kTampered, "its tag does not match: altered");
+      case link::Verdict::kReplayed:
+        return refuse(channel, Refusal::kReplayed,
+                      "its link timestamp is not after the sender's last");
+    }
+  }
+  Channel& c = it->second;
+  if (c.state) {
+    const msgs::Decoded<aircraft_state_t> d = msgs::decode<aircraft_state_t>(data, n);
+    if (!d) return refuse(channel, Refusal::kUndecodable, d.error());
+    return accept(c, channel, d.value(), now_us);
+  }
+  const msgs::Decoded<wind_sample_t> d = msgs::decode<wind_sample_t>(data, n);
+  if (!d) return refuse(channel, Refusal::kUndecodable, d.error());
+  return accept(c, channel, d.value(), now_us);
+}
+
+std::vector<aircraft_state_t> LiveInbox::take_states(int uav, std::int64_t t) {
+  std::vector<aircraft_state_t> out;
+  auto& q = states_.at(static_cast<std::size_t>(uav));
+  while (!q.empty() && q.front().utime < t) {
+    out.push_back(q.front());
+    q.pop_front();
+  }
+  return out;
+}
+
+std::vector<wind_sample_t> LiveInbox::take_wind_samples(int uav, std::int64_t t) {
+  std::vector<wind_sample_t> out;
+  auto& q = samples_.at(static_cast<std::size_t>(uav));
+  while (!q.empty() && q.front().utime < t) {
+    out.push_back(q.front());
+    q.pop_front();
+  }
+  return out;
+}
+
+std::vector<std::string> LiveInbox::update(std::int64_t now_us) {
+  std::vector<std::string> changes;
+  const auto stale_us = static_cast<std::int64_t>(options_.stale_after_s * 1e6);
+  for (std::size_t i = 0; i < vehicles_.size(); ++i) {
+    VehicleStatus& v = vehicles_[i];
+    const bool stale = !v.heard || now_us - v.last_heard_us > stale_us;
+    if (stale == v.stale) continue;
+    v.stale = stale;
+    char line[96];
+    if (stale)
+      std::snprintf(line, sizeof line, "firmware%zu is stale: silent for %.1f s", i,
+                    static_cast<double>(now_us - v.last_heard_us) * 1e-6);
+    else
+      std::snprintf(line, sizeof line, "firmware%zu is %s", i, v.was_live ? "back" : "heard");
+    v.was_live = true;
+    changes.emplace_back(line);
+  }
+  return changes;
+}
+
+std::vector<std::string> LiveInbox::take_log() {
+  std::vector<std::string> out;
+  out.swap(log_);
+  return out;
+}
+
+}  // namespace skyobs::station
