@@ -5,3 +5,11 @@ skyobs_add_library(skyobs_station ALIAS skyobs::station
   SOURCES src/live_inbox.cpp
   INCLUDE ${CMAKE_CURRENT_SOURCE_DIR}/include
   PUBLIC_DEPS skyobs::msgs skyobs::link)
+
+# The cloud mission's ground station (mapper and planner nodes) from its mission file: what
+# the simulated mission and the live station both run.
+skyobs_add_library(skyobs_cloud_station ALIAS skyobs::cloud_station
+  SOURCES src/cloud_station.cpp
+  INCLUDE ${CMAKE_CURRENT_SOURCE_DIR}/include
+  PUBLIC_DEPS skyobs::mission dsaam::dsaam
+  PRIVATE_DEPS skyobs::mapper_node skyobs::planner_node skyobs::math)

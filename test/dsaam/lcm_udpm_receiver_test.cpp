@@ -26,7 +26,9 @@ constexpr const char* kGroup = "239.255.76.67";
 // A port no other test process uses at the same time.
 int test_port() {
   static int n = 0;
-  return 20000 + (static_cast<int>(getpid()) * 16 + 8 + n++) % 40000;
+  // The pid hashed: tests started one after the other get ports far apart.
+  const std::uint64_t base = static_cast<std::uint64_t>(getpid()) * 2654435761u % 4294967296u;
+  return 20000 + static_cast<int>((base + 8 + static_cast<std::uint64_t>(n++)) % 40000);
 }
 
 std::string url_of(int port) {

@@ -36,7 +36,7 @@ for h in 1 2 3; do
   ip netns exec "${tag}h$h" ip link set v$h up
   ip netns exec "${tag}h$h" ip route add 224.0.0.0/4 dev v$h
 done
-url="udpm://239.255.76.67:$((20000 + $$ % 30000))?ttl=1"
+url="udpm://239.255.76.67:$((20000 + $$ * 2654435761 % 30000))?ttl=1"
 
 run_spread() {  # run_spread TOPOLOGY NODE... : node i on host (i mod 3) + 1
   local topo=$1; shift

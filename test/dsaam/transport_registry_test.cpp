@@ -72,8 +72,10 @@ TEST(TransportRegistryTest, PrivateChannelsDependOnTheKey) {
     lcm->use_private_channel(key);
     return dsaam::arguments(lcm->private_channel());
   };
-  EXPECT_THAT(channel(1234), ElementsAre("--lcm-url", "udpm://239.255.76.67:21234?ttl=0"));
-  EXPECT_NE(channel(1234), channel(1235));
+  // The key (a pid) hashed: neighbouring keys, processes started one after the other, get
+  // ports far apart.
+  EXPECT_THAT(channel(1234), ElementsAre("--lcm-url", "udpm://239.255.76.67:29522?ttl=0"));
+  EXPECT_THAT(channel(1235), ElementsAre("--lcm-url", "udpm://239.255.76.67:37987?ttl=0"));
   EXPECT_THAT(dsaam::unknown_transport("x", {"a"}, "skyobs cloud runs over"),
               HasSubstr("(skyobs cloud runs over: a)"));
 }

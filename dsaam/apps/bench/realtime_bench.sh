@@ -15,7 +15,7 @@ skyobs="$build/tools/skyobs"
 here=$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)
 mission="$here/../../../launch/missions/cloud.yaml"
 khz="$here/kilohertz.yaml"
-port=$((20000 + ($$ + 17) % 30000))
+port=$((20000 + ($$ * 2654435761 + 17) % 30000))  # pid hashed: runs started together get ports far apart
 url="udpm://239.255.76.67:$port?ttl=0"
 planets_stop=10000000 planets_lcm_stop=100000 cloud_s=60
 [ "$smoke" = "--smoke" ] && { planets_stop=20000; planets_lcm_stop=2000; cloud_s=4; }

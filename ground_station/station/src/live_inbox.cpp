@@ -133,8 +133,8 @@ bool LiveInbox::receive(const std::string& channel, const std::uint8_t* data, st
   const auto it = channels_.find(channel);
   if (it == channels_.end())
     return refuse(channel, Refusal::kUnknownChannel,
-                  "no vehicle of the fleet (firmware0.." +
-                      std::to_string(options_.num_uavs - 1) + ") speaks on it");
+                  "no vehicle of the fleet (firmware0.." + std::to_string(options_.num_uavs - 1) +
+                      ") speaks on it");
   std::size_t n = size;
   if (verifier_) {
     const link::Verdict v = verifier_->verify(channel, data, size, &n);

@@ -11,7 +11,7 @@ skyobs_add_library(skyobs_cloud_mission ALIAS skyobs::cloud_mission
     src/cloud_replay.cpp
   INCLUDE ${CMAKE_CURRENT_SOURCE_DIR}/include
   PUBLIC_DEPS skyobs::mission yaml-cpp Eigen3::Eigen nlohmann_json::nlohmann_json dsaam::dsaam
-              skyobs::msgs skyobs::sim_wind
+              skyobs::msgs skyobs::sim_wind skyobs::cloud_station
   PRIVATE_DEPS skyobs::sim_flight_sim_node skyobs::firmware_node skyobs::mapper_node
                skyobs::planner_node skyobs::sim_random skyobs::util fmt::fmt)
 

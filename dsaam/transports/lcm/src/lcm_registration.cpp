@@ -24,8 +24,12 @@ class LcmConfig final : public TransportConfig {
     return {"--lcm-url", "lcm: LCM URL (default: a port of its own, ttl=0)", &o_.url, {}, {}};
   }
   void use_private_channel(std::uint64_t key) override {
-    // A multicast port of its own on the default group, never leaving this host.
-    o_.url = "udpm://239.255.76.67:" + std::to_string(20000 + key % 20000) + "?ttl=0";
+    // A multicast port of its own on the default group, never leaving this host. The key
+    // (a pid) is hashed first: processes started one after the other have neighbouring
+    // pids, and runs side by side must not get neighbouring ports (the test scripts use
+    // ports next to their own).
+    const auto spread = [](std::uint64_t k) { return (k * 2654435761u) % 4294967296u; };
+    o_.url = "udpm://239.255.76.67:" + std::to_string(20000 + spread(key) % 20000) + "?ttl=0";
   }
   std::unique_ptr<PeerTransport> make(const std::string& node,
                                       const PeerOptions& timing) const override {

@@ -270,7 +270,7 @@ CropRunResult run_crop_mission(const CropMissionOptions& options, const CropMiss
   const std::uint64_t seed = options.seed ? *options.seed : file.seed;
   const coverage::CoveragePlan plan = coverage::plan_coverage(mission.area, mission.coverage);
   const sim::gusts::VonKarmanParams& gust_params = file.gusts;
-  const sim::gusts::VonKarmanGusts gust_field(gust_params, sim::derive_seed(seed, "gusts"));
+  const sim::gusts::VonKarmanGusts gust_field(gust_params, math::derive_seed(seed, "gusts"));
   const firmware::AircraftModel aircraft(file.aircraft);
   mission::GuidedFlightConfig flight_config;
   flight_config.executor.path_following.l1_distance = options.l1_distance;

@@ -107,10 +107,10 @@ ErrmodelDatasetRun run_parameters(const ErrmodelDatasetOptions& options, int ind
   run.index = index;
   run.mission_file = mission_file(options, index);
   run.area = area_name(file);
-  sim::Rng rng(sim::derive_seed(options.seed, fmt::format("errmodel-dataset/run{}", index)));
+  sim::Rng rng(math::derive_seed(options.seed, fmt::format("errmodel-dataset/run{}", index)));
   run.overlap = rng.uniform(options.overlap_min, options.overlap_max);
   run.turn_radius = rng.uniform(options.radius_min, options.radius_max);
-  run.seed = sim::derive_seed(options.seed, fmt::format("errmodel-dataset/run{}/mission", index));
+  run.seed = math::derive_seed(options.seed, fmt::format("errmodel-dataset/run{}/mission", index));
   return run;
 }
 

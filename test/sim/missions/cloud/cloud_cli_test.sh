@@ -25,7 +25,7 @@ cloud --out "$WORK/b" --executor single > /dev/null
 # lcm-logplayer reads the log and replays every event (on a port of our own, ttl=0).
 events=$(sed -n 's/^log: .* (\([0-9]*\) events)$/\1/p' "$WORK/a.out")
 [ -n "$events" ] || fail "no log line"
-played=$(timeout 60 lcm-logplayer -v -s 100 -l "udpm://239.255.76.67:$((20000 + $$ % 20000))?ttl=0" \
+played=$(timeout 60 lcm-logplayer -v -s 100 -l "udpm://239.255.76.67:$((20000 + $$ * 2654435761 % 20000))?ttl=0" \
          "$WORK/a/log.lcm" | grep -c " Channel ")
 [ "$played" -eq "$events" ] || fail "lcm-logplayer played $played of $events events"
 same "$WORK/a" "$WORK/b"

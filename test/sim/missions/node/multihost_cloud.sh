@@ -39,7 +39,7 @@ for h in air:va:1 gnd:vg:2; do
   ip netns exec "${tag}$ns" ip link set "$dev" up
   ip netns exec "${tag}$ns" ip route add 224.0.0.0/4 dev "$dev"
 done
-url="udpm://239.255.76.69:$((20000 + $$ % 30000))?ttl=1"
+url="udpm://239.255.76.69:$((20000 + $$ * 2654435761 % 30000))?ttl=1"
 
 sed 's/^duration: .*/duration: 30/' "$CONFIG" > "$work/mission.yaml"
 "$S" cloud --config "$work/mission.yaml" --no-figures --out "$work/inproc" > /dev/null 2>&1 ||

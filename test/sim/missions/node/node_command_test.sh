@@ -15,7 +15,7 @@ WORK=$(mktemp -d /tmp/skyobs_node_cli.XXXXXX)
 trap 'kill $(jobs -p) 2>/dev/null || true; rm -rf "$WORK"' EXIT
 fail() { echo "FAIL: $*" >&2; exit 1; }
 S="$TOOLS/skyobs"
-URL="udpm://239.255.76.68:$((20000 + $$ % 20000))?ttl=0"
+URL="udpm://239.255.76.68:$((20000 + $$ * 2654435761 % 20000))?ttl=0"
 NODES="flight0 flight1 firmware0 firmware1 mapper planner"
 
 echo "== every node by hand, merged"

@@ -30,9 +30,9 @@
 namespace skyobs::station {
 
 struct InboxOptions {
-  int num_uavs = 3;             ///< vehicles firmware0 .. firmware<num_uavs - 1>
-  double stale_after_s = 3.0;   ///< [s] a vehicle silent this long is stale
-  std::int64_t epoch_utime = 0; ///< [us since the Unix epoch] session time 0
+  int num_uavs = 3;              ///< vehicles firmware0 .. firmware<num_uavs - 1>
+  double stale_after_s = 3.0;    ///< [s] a vehicle silent this long is stale
+  std::int64_t epoch_utime = 0;  ///< [us since the Unix epoch] session time 0
   /// Verify signed messages with this key (refusing unsigned ones); null: plain LCM.
   std::optional<link::LinkKey> key;
 };
@@ -54,11 +54,11 @@ const char* to_string(Refusal r);
 
 /// One vehicle as the station knows it.
 struct VehicleStatus {
-  bool heard = false;               ///< a message of it was accepted
-  bool stale = false;               ///< silent for stale_after_s (or never heard)
-  std::int64_t last_heard_us = 0;   ///< [us, wall] when its last accepted message arrived
+  bool heard = false;                     ///< a message of it was accepted
+  bool stale = false;                     ///< silent for stale_after_s (or never heard)
+  std::int64_t last_heard_us = 0;         ///< [us, wall] when its last accepted message arrived
   std::optional<aircraft_state_t> state;  ///< its last state (utime in session time)
-  bool was_live = false;            ///< it was heard, then reported (update())
+  bool was_live = false;                  ///< it was heard, then reported (update())
 };
 
 class LiveInbox {
@@ -90,8 +90,8 @@ class LiveInbox {
  private:
   struct Channel {
     int uav = -1;
-    bool state = false;          // else wind_sample
-    std::int64_t last_utime = 0; // [us, wall clock of the vehicle] of the last accepted
+    bool state = false;           // else wind_sample
+    std::int64_t last_utime = 0;  // [us, wall clock of the vehicle] of the last accepted
     bool any = false;
   };
   bool refuse(const std::string& channel, Refusal why, const std::string& what);

@@ -52,7 +52,7 @@ double von_karman_correlation(const VonKarmanParams& p, int component, double xi
 /// of MIL-F-8785C (Omega = omega / V).
 class VonKarmanGusts {
  public:
-  /// @param seed        draws of the amplitudes (sim::derive_seed(mission_seed, name)).
+  /// @param seed        draws of the amplitudes (math::derive_seed(mission_seed, name)).
   /// @param spacing     [m] distance between synthesised samples, > 0 (the spectrum is cut
   ///                    above pi / spacing).
   /// @param num_samples [-] power of two >= 1024; the field repeats after spacing * num_samples.

@@ -10,6 +10,7 @@
 #include "dsaam/time.hpp"
 #include "skyobs/mission/cloud_config.hpp"
 #include "skyobs/sim/wind/wind_field.hpp"
+#include "skyobs/station/cloud_station.hpp"
 
 namespace skyobs::sim {
 class FlightSim;
@@ -17,23 +18,10 @@ class FlightSim;
 namespace skyobs::firmware {
 class Firmware;
 }
-namespace skyobs::mapper {
-class WindMapper;
-}
-namespace skyobs::planner {
-class FleetPlanner;
-}
 
 namespace skyobs::mission {
 
-/// Wall time spent in the ground station's two expensive steps, for timing.json only (no
-/// result depends on it). Each field is written by one node's thread and read after the run.
-struct GroundStationWallTimes {
-  double gp_fit_s = 0.0;    ///< [s] hyperparameter learning + model snapshots
-  int gp_fits = 0;          ///< [-] model steps
-  double planning_s = 0.0;  ///< [s] fleet plans
-  int plans = 0;            ///< [-] fleet plans made
-};
+using station::GroundStationWallTimes;
 
 /// The cloud mission of thesis 1.4 as DSAAM nodes (docs/architecture.md, data flows of the cloud
 /// mission), for any transport:
@@ -44,6 +32,8 @@ struct GroundStationWallTimes {
 ///   mapper      mapper::WindMapper:    firmware<i>/wind_sample -> mapper/gp_model
 ///   planner     planner::FleetPlanner: mapper/gp_model, firmware<i>/state -> planner/plan<i>
 ///
+/// The mapper and the planner are the ground station's own (station::CloudStation), as a
+/// live station runs them against real vehicles.
 /// The mission owns every component (all are cheap to build) so that each process of a
 /// one-process-per-node run declares the whole topology, and runs its own node. Every seed
 /// derives from the mission seed and the component's name (docs/conventions.md, determinism).
@@ -74,7 +64,7 @@ class CloudMission {
   /// Timestamps of the plans [us] (and of the models): replan period, 2 x, ... <= duration.
   std::vector<dsaam::Time> plan_times() const;
 
-  GroundStationWallTimes& wall_times() { return wall_times_; }
+  GroundStationWallTimes& wall_times() { return station_->wall_times(); }
 
  private:
   CloudMissionConfig config_;
@@ -82,9 +72,7 @@ class CloudMission {
   std::vector<double> headings_;
   std::vector<std::unique_ptr<sim::FlightSim>> flights_;
   std::vector<std::unique_ptr<firmware::Firmware>> firmwares_;
-  std::unique_ptr<mapper::WindMapper> mapper_;
-  std::unique_ptr<planner::FleetPlanner> planner_;
-  GroundStationWallTimes wall_times_;
+  std::unique_ptr<station::CloudStation> station_;
 };
 
 }  // namespace skyobs::mission
