@@ -42,8 +42,15 @@ bool decode_scalar(const YAML::Node& node, T& value) {
 
 void check_unknown(const MapState& s) {
   if (!s.node.IsMap()) return;
+  // A key given twice: YAML forbids it, yet yaml-cpp keeps both and reads the first, so the
+  // second would be lost without a word.
+  std::set<std::string> seen;
   for (const auto& kv : s.node) {
     const std::string key = text(kv.first);
+    if (!seen.insert(key).second)
+      throw std::invalid_argument(s.file + ": " + (s.path.empty() ? key : s.path + "." + key) +
+                                  ": given twice (line " +
+                                  std::to_string(kv.first.Mark().line + 1) + ")");
     if (s.known.count(key) == 0) {
       std::string known;
       for (const std::string& k : s.known) known += (known.empty() ? "" : ", ") + k;

@@ -125,6 +125,19 @@ TEST(YamlSectionTest, UnknownKeysAreErrorsNamingFileSectionAndKey) {
             "m.yaml: s.a: unknown key (this section takes no key)");
 }
 
+// A key given twice (which yaml-cpp would read as its first value, losing the second)
+// is an error naming it and the line of the second, at the top and in a section.
+TEST(YamlSectionTest, KeysGivenTwiceAreErrors) {
+  auto values = [](Section& top) {
+    Values v;
+    read_values(top, v);
+  };
+  EXPECT_EQ(error_of("s: {count: 1}\n# more\ns: {count: 2}\n", values),
+            "m.yaml: s: given twice (line 3)");
+  EXPECT_EQ(error_of("s:\n  count: 1\n  seed: 2\n  count: 3\n", values),
+            "m.yaml: s.count: given twice (line 4)");
+}
+
 TEST(YamlSectionTest, WrongTypesAreErrorsSayingWhatWasExpected) {
   auto values = [](Section& top) {
     Values v;
