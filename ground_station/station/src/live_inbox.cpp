@@ -55,8 +55,8 @@ const char* to_string(Refusal r) {
       return "wrong_vehicle";
     case Refusal::kNotFinite:
       return "not_finite";
-    case Refusal::kBeforeSession:
-      return "before_session";
+    case Refusal::kBeforeStart:
+      return "before_start";
     case Refusal::kTimeBackwards:
       return "time_backwards";
   }
@@ -104,8 +104,8 @@ bool LiveInbox::accept(Channel& c, const std::string& channel, const T& m, std::
   if (const char* field = not_finite(m))
     return refuse(channel, Refusal::kNotFinite, std::string(field) + " is not finite");
   if (m.utime < options_.epoch_utime)
-    return refuse(channel, Refusal::kBeforeSession,
-                  "utime " + std::to_string(m.utime) + " is before the session's start " +
+    return refuse(channel, Refusal::kBeforeStart,
+                  "utime " + std::to_string(m.utime) + " is before the station's start " +
                       std::to_string(options_.epoch_utime));
   if (c.any && m.utime <= c.last_utime)
     return refuse(channel, Refusal::kTimeBackwards,

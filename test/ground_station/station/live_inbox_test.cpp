@@ -1,6 +1,6 @@
 // SPDX-License-Identifier: MIT
 // The live station's inbox: good messages of each vehicle are kept in order, stamped in
-// session time; every kind of bad message is refused, counted, and named once per channel;
+// station time; every kind of bad message is refused, counted, and named once per channel;
 // a silent vehicle goes stale and comes back; signed links refuse what does not sign.
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
@@ -92,7 +92,7 @@ TEST(LiveInboxTest, RefusesEachKindOfBadMessageOnceNamedAndCounted) {
   EXPECT_FALSE(in.receive("firmware0/wind_sample", bytes.data(), bytes.size() - 3, kEpoch));
   const auto foreign = encode(skyobs::gp_model_t{});
   EXPECT_FALSE(in.receive("firmware0/state", foreign.data(), foreign.size(), kEpoch));
-  // Another vehicle's id on this channel, a NaN, before the session, and back in time.
+  // Another vehicle's id on this channel, a NaN, before the station's start, and back in time.
   EXPECT_FALSE(give(in, "firmware0/wind_sample", sample(1, 1), 1));
   auto nan = sample(0, 1);
   nan.wind_W[1] = std::numeric_limits<double>::quiet_NaN();
@@ -108,7 +108,7 @@ TEST(LiveInboxTest, RefusesEachKindOfBadMessageOnceNamedAndCounted) {
   EXPECT_EQ(r.at(Refusal::kUndecodable), 2u);
   EXPECT_EQ(r.at(Refusal::kWrongVehicle), 1u);
   EXPECT_EQ(r.at(Refusal::kNotFinite), 1u);
-  EXPECT_EQ(r.at(Refusal::kBeforeSession), 1u);
+  EXPECT_EQ(r.at(Refusal::kBeforeStart), 1u);
   EXPECT_EQ(r.at(Refusal::kTimeBackwards), 2u);
   const auto log = in.take_log();
   std::string all;
@@ -119,7 +119,7 @@ TEST(LiveInboxTest, RefusesEachKindOfBadMessageOnceNamedAndCounted) {
   EXPECT_THAT(all, HasSubstr("firmware0/state: dropped (undecodable): "));
   EXPECT_THAT(all, HasSubstr("dropped (wrong_vehicle): uav_id 1 on the channel of vehicle 0"));
   EXPECT_THAT(all, HasSubstr("dropped (not_finite): wind_W is not finite"));
-  EXPECT_THAT(all, HasSubstr("dropped (before_session)"));
+  EXPECT_THAT(all, HasSubstr("dropped (before_start)"));
   EXPECT_THAT(all, HasSubstr("dropped (time_backwards): utime"));
   EXPECT_TRUE(in.take_log().empty());
   EXPECT_EQ(in.take_wind_samples(0, 10'000'000).size(), 2u);

@@ -4,15 +4,15 @@
 // (no DSAAM header), `skyobs.aircraft_state_t` on `firmware<i>/state` and
 // `skyobs.wind_sample_t` on `firmware<i>/wind_sample`, `utime` in microseconds since the
 // Unix epoch (LCM's convention for live traffic), optionally signed (skyobs/link). The inbox
-// checks each one and keeps the good ones, stamped in session time (utime minus the
-// session's epoch), for the station's DSAAM flows; it knows which vehicles are heard and
+// checks each one and keeps the good ones, stamped in station time (utime minus the
+// station's epoch), for the station's DSAAM flows; it knows which vehicles are heard and
 // which are stale. It reads no clock: the caller says when each message arrived.
 //
 // Refused, counted per reason, the first of each kind per channel named in the log: a
 // channel of no vehicle of the fleet, a message that does not sign (when a key is given),
 // does not decode (the msgs catalog's bounded decoder, a foreign fingerprint included),
 // names another vehicle than its channel's, holds a NaN or an infinity, or is stamped
-// before the session or not after the last accepted on its channel.
+// before the station's start or not after the last accepted on its channel.
 #include <cstddef>
 #include <cstdint>
 #include <deque>
@@ -32,7 +32,7 @@ namespace skyobs::station {
 struct InboxOptions {
   int num_uavs = 3;              ///< vehicles firmware0 .. firmware<num_uavs - 1>
   double stale_after_s = 3.0;    ///< [s] a vehicle silent this long is stale
-  std::int64_t epoch_utime = 0;  ///< [us since the Unix epoch] session time 0
+  std::int64_t epoch_utime = 0;  ///< [us since the Unix epoch] station time 0
   /// Verify signed messages with this key (refusing unsigned ones); null: plain LCM.
   std::optional<link::LinkKey> key;
 };
@@ -47,7 +47,7 @@ enum class Refusal {
   kUndecodable,
   kWrongVehicle,
   kNotFinite,
-  kBeforeSession,
+  kBeforeStart,
   kTimeBackwards,
 };
 const char* to_string(Refusal r);
@@ -57,7 +57,7 @@ struct VehicleStatus {
   bool heard = false;                     ///< a message of it was accepted
   bool stale = false;                     ///< silent for stale_after_s (or never heard)
   std::int64_t last_heard_us = 0;         ///< [us, wall] when its last accepted message arrived
-  std::optional<aircraft_state_t> state;  ///< its last state (utime in session time)
+  std::optional<aircraft_state_t> state;  ///< its last state (utime in station time)
   bool was_live = false;                  ///< it was heard, then reported (update())
 };
 
@@ -71,7 +71,7 @@ class LiveInbox {
   bool receive(const std::string& channel, const std::uint8_t* data, std::size_t size,
                std::int64_t now_us);
 
-  /// The accepted messages of vehicle `uav` stamped before `t` [us, session time], in
+  /// The accepted messages of vehicle `uav` stamped before `t` [us, station time], in
   /// order, removed from the inbox.
   std::vector<aircraft_state_t> take_states(int uav, std::int64_t t);
   std::vector<wind_sample_t> take_wind_samples(int uav, std::int64_t t);
