@@ -499,6 +499,16 @@ std::string PeerTransport::run_note() const {
   return buf;
 }
 
+TimingStats PeerTransport::timing(const Node& node) const {
+  TimingStats t;
+  if (!pacer_) return t;
+  t.factor = pacer_->factor();
+  t.epoch_realtime_ns = pacer_->epoch_realtime_ns();
+  t.late_threshold_s = pacer_->options().late_threshold_s;
+  t.nodes.push_back(node.timing());
+  return t;
+}
+
 void PeerTransport::mark_ready() {
   std::int64_t none = 0;
   ready_ns_.compare_exchange_strong(none, Pacer::realtime_now_ns());

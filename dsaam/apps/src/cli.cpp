@@ -339,12 +339,7 @@ int run_node(Workload& w, const std::string& name, const Options& o) {
               c.sys_s);
   print_counters(tr->process_counters());
   std::fflush(stdout);
-  if (const Pacer* p = tr->pacer()) {
-    TimingStats ts;
-    ts.factor = p->factor();
-    ts.epoch_realtime_ns = p->epoch_realtime_ns();
-    ts.late_threshold_s = p->options().late_threshold_s;
-    ts.nodes.push_back(node.timing());
+  if (const TimingStats ts = tr->timing(node); ts.factor > 0) {
     std::cout << timing_lines(node.timing(), ts);
     report_timing(ts, o);
   }

@@ -20,6 +20,7 @@
 #include "dsaam/pacing.hpp"
 #include "dsaam/peer_options.hpp"
 #include "dsaam/signal.hpp"
+#include "dsaam/timing.hpp"
 #include "dsaam/topology.hpp"
 #include "dsaam/transport.hpp"
 
@@ -191,6 +192,10 @@ class PeerTransport : public Transport {
   const std::string& node_name() const { return node_; }
   /// The pacer of a paced run, once run() has passed the start barrier; null otherwise.
   const Pacer* pacer() const { return pacer_.get(); }
+  /// The timing of `node` (the one this process ran) in a paced run, as one process of
+  /// the run reports it: factor, epoch, threshold and the node's figures; factor 0 (and
+  /// nothing else) when the run was not paced or has not passed the start barrier.
+  TimingStats timing(const Node& node) const;
   /// Figures of this process for the run's report, summed over the processes of a run.
   virtual std::vector<Counter> counters() const = 0;
   /// Figures of this process shown per process.

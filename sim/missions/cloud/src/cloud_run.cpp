@@ -85,13 +85,7 @@ CloudRunOutput run_cloud_node(CloudMission& mission, const std::string& node,
   out.log = recorder.take_sorted();
   out.ground_station = mission.wall_times();
   out.messages = me->emitted();
-  if (timing.pacing.on()) {
-    out.timing.factor = timing.pacing.factor;
-    out.timing.late_threshold_s = timing.pacing.late_threshold_s;
-    if (const dsaam::Pacer* pacer = transport->pacer())
-      out.timing.epoch_realtime_ns = pacer->epoch_realtime_ns();
-    out.timing.nodes.push_back(me->timing());
-  }
+  out.timing = transport->timing(*me);
   return out;
 }
 

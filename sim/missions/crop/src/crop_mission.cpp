@@ -493,13 +493,7 @@ CropRunResult run_crop_mission(const CropMissionOptions& options, const CropMiss
     transport->run(me);
     tap.finish();
     stats.messages = me.emitted();
-    if (peer.pacing.on()) {
-      stats.timing.factor = peer.pacing.factor;
-      stats.timing.late_threshold_s = peer.pacing.late_threshold_s;
-      if (const dsaam::Pacer* pacer = transport->pacer())
-        stats.timing.epoch_realtime_ns = pacer->epoch_realtime_ns();
-      stats.timing.nodes.push_back(me.timing());
-    }
+    stats.timing = transport->timing(me);
     if (&me == &camera_node) {
       // The camera's process: its figures only; the SLAM's process writes the outputs.
       result.timing = json{{"node", "camera"},
