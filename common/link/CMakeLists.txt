@@ -5,6 +5,6 @@ find_package(OpenSSL 3 REQUIRED)
 skyobs_add_library(skyobs_link ALIAS skyobs::link
   SOURCES src/link_signing.cpp
   INCLUDE ${CMAKE_CURRENT_SOURCE_DIR}/include
-  PRIVATE_DEPS OpenSSL::Crypto)
+  PRIVATE_DEPS OpenSSL::Crypto skyobs::math)
 skyobs_add_command(link-key SOURCES tools/link_key_command.cpp
   DEPS skyobs::link skyobs::util CLI11::CLI11)

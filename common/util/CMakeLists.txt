@@ -17,6 +17,7 @@ add_custom_target(skyobs_build_info_gen
   VERBATIM)
 skyobs_add_library(skyobs_build_info ALIAS skyobs::build_info
   INCLUDE ${CMAKE_CURRENT_SOURCE_DIR}/include
-  SOURCES src/build_info.cpp)
+  SOURCES src/build_info.cpp
+  PRIVATE_DEPS skyobs::math)
 target_include_directories(skyobs_build_info PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/generated)
 add_dependencies(skyobs_build_info skyobs_build_info_gen)

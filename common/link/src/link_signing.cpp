@@ -18,6 +18,8 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "skyobs/math/seed.hpp"
+
 namespace skyobs::link {
 
 namespace {
@@ -169,9 +171,7 @@ void write_new_link_key(const std::string& path) {
 }
 
 std::uint64_t sender_id(const std::string& sender) {
-  std::uint64_t h = 14695981039346656037ull;
-  for (unsigned char c : sender) h = (h ^ c) * 1099511628211ull;
-  return h;
+  return math::fnv1a64(sender);
 }
 
 LinkSigner::LinkSigner(const LinkKey& key, const std::string& sender,

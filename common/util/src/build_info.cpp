@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: MIT
 #include "skyobs/util/build_info.hpp"
 
+#include "skyobs/math/seed.hpp"
 #include "skyobs_build_info.inc"
 
 namespace skyobs::util {
@@ -11,9 +12,7 @@ const std::string& build_text() {
 }
 
 std::uint64_t build_id() {
-  std::uint64_t h = 14695981039346656037ull;
-  for (unsigned char c : build_text()) h = (h ^ c) * 1099511628211ull;
-  return h;
+  return math::fnv1a64(build_text());
 }
 
 }  // namespace skyobs::util
