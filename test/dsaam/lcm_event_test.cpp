@@ -18,6 +18,7 @@
 #include "dsaam/lcm/lcm_transport.hpp"
 #include "dsaam/node.hpp"
 #include "dsaam/topology.hpp"
+#include "test_ports.hpp"
 
 namespace {
 
@@ -27,9 +28,9 @@ constexpr Time kStop = 60;
 
 std::string url() {
   static int n = 0;
-  // The pid hashed: tests started one after the other get ports far apart.
-  const std::uint64_t base = static_cast<std::uint64_t>(getpid()) * 2654435761u % 4294967296u;
-  const int port = 20000 + static_cast<int>((base + 8 + static_cast<std::uint64_t>(n++)) % 40000);
+  const int port =
+      20000 +
+      static_cast<int>((dsaam::test::hashed_pid() + 8 + static_cast<std::uint64_t>(n++)) % 40000);
   return "udpm://239.255.76.67:" + std::to_string(port) + "?ttl=0";
 }
 

@@ -20,15 +20,13 @@
 #include "dsaam/identity.hpp"
 #include "dsaam/lcm/lcm_transport.hpp"
 #include "dsaam/node.hpp"
+#include "test_ports.hpp"
 
 namespace {
 
 using dsaam::Time;
 
-// The pid hashed: tests started one after the other (neighbouring pids) get ports far apart.
-std::uint64_t port_base() {
-  return static_cast<std::uint64_t>(getpid()) * 2654435761u % 4294967296u;
-}
+using dsaam::test::hashed_pid;
 
 // Runs `node` over `tr` on a thread; what it throws lands in `error`.
 std::thread run_in_background(dsaam::lcm::LcmTransport& tr, dsaam::Node& node, std::string& error) {
@@ -57,7 +55,7 @@ void publish_hello(lcm_t* l, std::uint64_t topo_id, std::int8_t phase,
 
 TEST(LcmSinkTest, RejectsForgedDatagramsAndConsumesOnlyValidOnes) {
   const std::string url =
-      "udpm://239.255.76.67:" + std::to_string(20000 + port_base() % 30000) + "?ttl=0";
+      "udpm://239.255.76.67:" + std::to_string(20000 + hashed_pid() % 30000) + "?ttl=0";
   dsaam::Node a("a"), b("b");
   dsaam::OutputOptions oo;
   oo.start = 0;
@@ -146,7 +144,7 @@ TEST(LcmSinkTest, RejectsForgedDatagramsAndConsumesOnlyValidOnes) {
 // credit (consumed 2) on its own, or a blocked source and b would wait on each other.
 TEST(LcmSinkTest, LostCreditIsSentAgainWhileTheSinkWaits) {
   const std::string url =
-      "udpm://239.255.76.67:" + std::to_string(20000 + (port_base() + 3571) % 30000) + "?ttl=0";
+      "udpm://239.255.76.67:" + std::to_string(20000 + (hashed_pid() + 3571) % 30000) + "?ttl=0";
   dsaam::Node a("a"), b("b");
   dsaam::OutputOptions oo;
   oo.start = 0;
@@ -253,7 +251,7 @@ TEST(LcmSinkTest, LostCreditIsSentAgainWhileTheSinkWaits) {
 // an error naming it and the reason, instead of leaving it waiting.
 TEST(LcmSinkTest, PeerAbortStopsTheNodeWithItsReason) {
   const std::string url =
-      "udpm://239.255.76.67:" + std::to_string(20000 + (port_base() + 7919) % 30000) + "?ttl=0";
+      "udpm://239.255.76.67:" + std::to_string(20000 + (hashed_pid() + 7919) % 30000) + "?ttl=0";
   dsaam::Node a("a"), b("b");
   a.publish<dsaam::synthetic_t>("a/x", [](Time t, dsaam::synthetic_t&) { return t + 1; });
   b.subscribe<dsaam::synthetic_t>("a/x", [](const dsaam::synthetic_t&, Time, Time) {});
@@ -287,7 +285,7 @@ TEST(LcmSinkTest, PeerAbortStopsTheNodeWithItsReason) {
 // cannot be read, is refused at the barrier with both builds; this node's own is spelt out.
 TEST(LcmSinkTest, PeerOfAnotherBuildIsRefusedWithBothBuilds) {
   const std::string url =
-      "udpm://239.255.76.67:" + std::to_string(20000 + (port_base() + 4241) % 30000) + "?ttl=0";
+      "udpm://239.255.76.67:" + std::to_string(20000 + (hashed_pid() + 4241) % 30000) + "?ttl=0";
   for (const auto& [note, says] : std::vector<std::pair<std::string, std::string>>{
            {"dsaam-run config=0000000000000000 build=0000000000000001 factor=0x0p+0 epoch_ns=0",
             "node 'b': peer 'a' was built from other sources (build 0000000000000001; this "

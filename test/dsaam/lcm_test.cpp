@@ -27,6 +27,7 @@
 
 #include "dsaam/apps/topology_spec.hpp"
 #include "dsaam/envelope.hpp"
+#include "test_ports.hpp"
 
 namespace {
 
@@ -38,9 +39,9 @@ using dsaam::test::sh;
 // A port no other test process uses at the same time.
 std::string url() {
   static int n = 0;
-  // The pid hashed: tests started one after the other get ports far apart.
-  const std::uint64_t base = static_cast<std::uint64_t>(getpid()) * 2654435761u % 4294967296u;
-  const int port = 20000 + static_cast<int>((base + static_cast<std::uint64_t>(n++)) % 40000);
+  const int port =
+      20000 +
+      static_cast<int>((dsaam::test::hashed_pid() + static_cast<std::uint64_t>(n++)) % 40000);
   return "udpm://239.255.76.67:" + std::to_string(port) + "?ttl=0";
 }
 

@@ -1,5 +1,6 @@
 // SPDX-License-Identifier: MIT
 #include "dsaam/lcm/udpm_receiver.hpp"
+#include "test_ports.hpp"
 
 #include <arpa/inet.h>
 #include <gmock/gmock.h>
@@ -26,9 +27,8 @@ constexpr const char* kGroup = "239.255.76.67";
 // A port no other test process uses at the same time.
 int test_port() {
   static int n = 0;
-  // The pid hashed: tests started one after the other get ports far apart.
-  const std::uint64_t base = static_cast<std::uint64_t>(getpid()) * 2654435761u % 4294967296u;
-  return 20000 + static_cast<int>((base + 8 + static_cast<std::uint64_t>(n++)) % 40000);
+  return 20000 + static_cast<int>(
+                     (dsaam::test::hashed_pid() + 8 + static_cast<std::uint64_t>(n++)) % 40000);
 }
 
 std::string url_of(int port) {

@@ -35,6 +35,17 @@ const char* not_finite(const wind_sample_t& m) {
   return nullptr;
 }
 
+// The messages of `q` stamped before `t`, removed from it.
+template <class T>
+std::vector<T> take_before(std::deque<T>& q, std::int64_t t) {
+  std::vector<T> out;
+  while (!q.empty() && q.front().utime < t) {
+    out.push_back(q.front());
+    q.pop_front();
+  }
+  return out;
+}
+
 }  // namespace
 
 const char* to_string(Refusal r) {
@@ -164,23 +175,11 @@ bool LiveInbox::receive(const std::string& channel, const std::uint8_t* data, st
 }
 
 std::vector<aircraft_state_t> LiveInbox::take_states(int uav, std::int64_t t) {
-  std::vector<aircraft_state_t> out;
-  auto& q = states_.at(static_cast<std::size_t>(uav));
-  while (!q.empty() && q.front().utime < t) {
-    out.push_back(q.front());
-    q.pop_front();
-  }
-  return out;
+  return take_before(states_.at(static_cast<std::size_t>(uav)), t);
 }
 
 std::vector<wind_sample_t> LiveInbox::take_wind_samples(int uav, std::int64_t t) {
-  std::vector<wind_sample_t> out;
-  auto& q = samples_.at(static_cast<std::size_t>(uav));
-  while (!q.empty() && q.front().utime < t) {
-    out.push_back(q.front());
-    q.pop_front();
-  }
-  return out;
+  return take_before(samples_.at(static_cast<std::size_t>(uav)), t);
 }
 
 std::vector<std::string> LiveInbox::update(std::int64_t now_us) {
