@@ -269,7 +269,23 @@ void Node::stage(std::size_t index, std::shared_ptr<const void> payload, Time ne
   due_ = static_cast<std::size_t>(-1);
 }
 
+void Node::request_stop(Time t) {
+  Time cur = stop_request_.load(std::memory_order_relaxed);
+  while (t < cur && !stop_request_.compare_exchange_weak(cur, t, std::memory_order_release)) {
+  }
+  signal_.notify();
+}
+
+bool Node::apply_stop_request() {
+  const Time r = stop_request_.load(std::memory_order_acquire);
+  if (r >= stop_) return false;
+  stop_ = r;
+  return true;
+}
+
 bool Node::ready() {
+  // A lowered stop time can finish the node: run() applies it.
+  if (stop_request_.load(std::memory_order_relaxed) < stop_) return true;
   if (has_events_ && events_due()) return true;
   if (blocked_.clock) return Clock::now() >= wake_;
   switch (blocked_.kind) {
@@ -465,6 +481,8 @@ RunStatus Node::run_paced() {
   Clock::time_point now = Clock::now();
   int reads = 0;
   for (;; ++reads) {
+    // Read before every event: a stop requested while this loop runs takes effect at once.
+    apply_stop_request();
     if (reads == kReread) {
       now = Clock::now();
       reads = 0;

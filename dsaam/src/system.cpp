@@ -105,12 +105,30 @@ void System::start(const RunOptions& options, Transport* transport) {
   r.control.nodes = r.nodes;
   if (options.pacing.on()) {
     // The threads start well within a millisecond; an event due before would be late.
-    r.pacer = std::make_unique<Pacer>(options.pacing, Pacer::realtime_now_ns() + 1000000);
+    const std::int64_t epoch = options.epoch_realtime_ns != 0 ? options.epoch_realtime_ns
+                                                              : Pacer::realtime_now_ns() + 1000000;
+    r.pacer = std::make_unique<Pacer>(options.pacing, epoch);
     for (Node* n : r.nodes) n->set_pacer(r.pacer.get());
   }
   r.t0 = std::chrono::steady_clock::now();
   if (options.executor == Executor::kThreads)
     r.group = std::make_unique<ThreadGroup>(automatic, r.control, options.cpus);
+}
+
+Time System::request_stop(Time align, Time margin) {
+  if (!running_) throw std::logic_error("System::request_stop() without start()");
+  Running& r = *running_;
+  if (!r.pacer) throw std::logic_error("System::request_stop(): the run is not paced");
+  if (align < 1) align = 1;
+  // Simulation time now, by the steady clock the nodes pace on.
+  const double now_us =
+      std::chrono::duration<double, std::micro>(Pacer::Clock::now() - r.pacer->epoch()).count() *
+      r.pacer->factor();
+  Time t = static_cast<Time>(now_us) + margin;
+  if (t < 1) t = 1;
+  t = (t + align - 1) / align * align;
+  for (Node* n : r.nodes) n->request_stop(t);
+  return t;
 }
 
 RunStats System::join() {

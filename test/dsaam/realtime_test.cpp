@@ -261,6 +261,46 @@ TEST(RealtimeTest, ManualNodeIsPacedAndKeepsItsSequence) {
   EXPECT_EQ(stats.timing.total(true).lateness.count(), stats.messages);
 }
 
+// A paced run stopped early by request_stop() is the run of that stop time: every node
+// stops before it, nothing before it is lost, and the digests are those of an unpaced run
+// to the same stop. The run's epoch is the one given.
+TEST(RealtimeTest, RequestStopEndsAPacedRunAsItsStopTimeWould) {
+  const auto spec = slow_topology(5);
+  dsaam::System sys;
+  std::deque<dsaam::apps::SyntheticState> states;
+  for (const auto& n : spec.nodes)
+    dsaam::apps::declare_synthetic_node(sys.add_node(n.name), spec, states.emplace_back());
+  dsaam::RunOptions o;
+  o.stop = dsaam::kTimeMax;  // only the request ends it
+  o.pacing.factor = 1;
+  o.epoch_realtime_ns = dsaam::Pacer::realtime_now_ns() + 20000000;
+  EXPECT_THROW(dsaam::System().request_stop(), std::logic_error);  // not started
+  sys.start(o);
+  std::this_thread::sleep_for(std::chrono::milliseconds(120));
+  const dsaam::Time stop = sys.request_stop(/*align=*/5000, /*margin=*/20000);
+  const dsaam::RunStats stats = sys.join();
+  EXPECT_EQ(stats.timing.epoch_realtime_ns, o.epoch_realtime_ns);
+  EXPECT_EQ(stop % 5000, 0);
+  // 100 ms of simulation time ran (120 ms less the 20 ms before the epoch), + the margin.
+  EXPECT_GE(stop, 100000 + 20000);
+  EXPECT_LT(stop, 100000 + 20000 + 200000);  // generous: a loaded machine
+  dsaam::apps::TopologySpec ref = spec;
+  ref.stop = stop;
+  const Outcome unpaced = run(ref, dsaam::Executor::kThreads, 0);
+  for (std::size_t i = 0; i < spec.nodes.size(); ++i) {
+    EXPECT_LT(sys.nodes()[i]->time(), stop) << spec.nodes[i].name;
+    EXPECT_EQ(states[i].digest, unpaced.digests[i]) << spec.nodes[i].name;
+    EXPECT_EQ(sys.nodes()[i]->consumed(), unpaced.consumed[i]) << spec.nodes[i].name;
+  }
+  dsaam::System unpaced_sys;
+  unpaced_sys.add_node("a").publish<int>("a", [](dsaam::Time t, int&) { return t + 1; });
+  dsaam::RunOptions unpaced_options;
+  unpaced_options.stop = 100;
+  unpaced_sys.start(unpaced_options);
+  EXPECT_THROW(unpaced_sys.request_stop(), std::logic_error);  // not paced
+  unpaced_sys.join();
+}
+
 const std::string kBin = SKYOBS_BIN;
 using dsaam::test::sh;
 

@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: MIT
 #pragma once
 
+#include <atomic>
 #include <chrono>
 #include <cstddef>
 #include <cstdint>
@@ -224,6 +225,14 @@ class Node {
   /// Paces this node's events by `pacer` (see Pacing above), or not when null. Call after
   /// attach() and before the first run(); `pacer` outlives the run. Resets timing().
   void set_pacer(const Pacer* pacer);
+  /// The pacer set by set_pacer() (null when not paced): its epoch maps the node's times to
+  /// the wall clock, e.g. for a node that speaks to the outside world in wall time.
+  const Pacer* pacer() const { return pacer_; }
+  /// Lowers the stop time of a paced run to `t` (never raises it), from any thread: the node
+  /// performs no event at or after t and finishes as at its stop time. Only for paced runs,
+  /// and only with a t later than every event the node may have performed: see
+  /// System::request_stop(), which picks such a t for every node at once.
+  void request_stop(Time t);
   /// The node's timing in a paced run (empty flows otherwise).
   const NodeTiming& timing() const { return timing_; }
   /// When a blocked node becomes ready by the clock alone (a deadline, or the end of a
@@ -365,6 +374,8 @@ class Node {
   std::vector<Output> outputs_;
   std::vector<Input> inputs_;
   Time stop_ = kTimeMax;
+  std::atomic<Time> stop_request_{kTimeMax};  // request_stop(); applied by the node's thread
+  bool apply_stop_request();                  // true if it lowered stop_
   Time time_ = 0;
   bool attached_ = false;
   bool finished_ = false;

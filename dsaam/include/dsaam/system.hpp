@@ -26,6 +26,9 @@ struct RunOptions {
   /// Real-time mode: off by default (as fast as possible). When on, the epoch (simulation
   /// time 0) is 1 ms after start().
   PacingOptions pacing;
+  /// Paced: the wall time of simulation time 0 [ns since the Unix epoch, system_clock], e.g.
+  /// agreed with the outside world beforehand; 0: 1 ms after start().
+  std::int64_t epoch_realtime_ns = 0;
 };
 
 /// Figures of a run. Wall time is for reports only; no result depends on it.
@@ -82,6 +85,14 @@ class System {
   /// rethrows the first error of any node. Threads executor only.
   void start(const RunOptions& options, Transport* transport = nullptr);
   RunStats join();
+
+  /// Ends a started paced run early, cleanly, from any thread (a signal handler's flag, an
+  /// operator): every node stops before the returned time, the first multiple of `align`
+  /// [us] at least `margin` [us] of simulation time after the wall clock now. No node can
+  /// have performed an event that late (none runs before its deadline), so the run is the
+  /// same as one started with that stop time, and join() returns once every node finished.
+  /// @throws std::logic_error if the run is not started or not paced.
+  Time request_stop(Time align = 1, Time margin = 100000);
 
  private:
   std::vector<std::unique_ptr<Node>> nodes_;
