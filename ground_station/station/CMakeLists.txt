@@ -13,3 +13,14 @@ skyobs_add_library(skyobs_cloud_station ALIAS skyobs::cloud_station
   INCLUDE ${CMAKE_CURRENT_SOURCE_DIR}/include
   PUBLIC_DEPS skyobs::mission dsaam::dsaam
   PRIVATE_DEPS skyobs::mapper_node skyobs::planner_node skyobs::math)
+
+# The live ground station (mapper and planner at wall time against vehicles over plain LCM)
+# and `skyobs station --live`. It links no simulator.
+skyobs_add_library(skyobs_live_station ALIAS skyobs::live_station
+  SOURCES src/live_station.cpp
+  INCLUDE ${CMAKE_CURRENT_SOURCE_DIR}/include
+  PUBLIC_DEPS skyobs::station skyobs::mission
+  PRIVATE_DEPS skyobs::cloud_station skyobs::util dsaam::dsaam PkgConfig::LCM fmt::fmt
+               nlohmann_json::nlohmann_json)
+skyobs_add_command(station SOURCES tools/station_command.cpp
+  DEPS skyobs::live_station skyobs::link skyobs::mission skyobs::util CLI11::CLI11 fmt::fmt)

@@ -1,6 +1,8 @@
 // SPDX-License-Identifier: MIT
 #include "skyobs/firmware/firmware_node.hpp"
 
+#include <memory>
+
 namespace skyobs::firmware {
 
 FirmwareFlows FirmwareFlows::for_uav(int uav_id) {
@@ -14,8 +16,17 @@ FirmwareFlows FirmwareFlows::for_uav(int uav_id) {
   return f;
 }
 
+namespace {
+
+std::int64_t epoch_us(const dsaam::Node& node) {
+  const dsaam::Pacer* p = node.pacer();
+  return p ? p->epoch_realtime_ns() / 1000 : 0;
+}
+
+}  // namespace
+
 void wire_firmware(dsaam::Node& node, Firmware& firmware, const FirmwareFlows& flows,
-                   const FirmwareTiming& timing) {
+                   const FirmwareTiming& timing, const FirmwareLink* link) {
   node.subscribe<aircraft_sensors_t>(
       flows.sensors, [&firmware](const aircraft_sensors_t& msg, dsaam::Time, dsaam::Time) {
         firmware.on_sensors(msg);
@@ -26,14 +37,37 @@ void wire_firmware(dsaam::Node& node, Firmware& firmware, const FirmwareFlows& f
           firmware.on_plan(msg, t);
         });
   }
+  const dsaam::Time sample_start = timing.start_us + timing.sample_period_us;
+  const bool link_plans = link && link->poll && flows.plan.empty();
+  const bool link_reports =
+      link && link->report && flows.state.empty() && flows.wind_sample.empty();
+  auto next_report = std::make_shared<dsaam::Time>(sample_start);
   node.publish<actuator_command_t>(
       flows.actuators,
-      [&firmware, period = timing.actuator_period_us](dsaam::Time t, actuator_command_t& msg) {
+      [&firmware, &node, link, link_plans, link_reports, next_report,
+       sample_period = timing.sample_period_us,
+       period = timing.actuator_period_us](dsaam::Time t, actuator_command_t& msg) {
+        if (link_plans) {
+          const std::int64_t e = epoch_us(node);
+          for (control_plan_t plan : link->poll(e, t)) {
+            plan.utime -= e;
+            plan.start_utime -= e;
+            firmware.on_plan(plan, t);
+          }
+        }
         firmware.fill_actuator_command(t, msg);
+        if (link_reports && t >= *next_report) {
+          aircraft_state_t state;
+          wind_sample_t sample;
+          firmware.fill_state(t, state);
+          firmware.fill_wind_sample(t, sample);
+          link->report(epoch_us(node), t, state, sample);
+          while (*next_report <= t) *next_report += sample_period;
+        }
         return t + period;
       },
       dsaam::OutputOptions{timing.start_us, dsaam::FlowType::kObservation, {}});
-  const dsaam::Time sample_start = timing.start_us + timing.sample_period_us;
+  if (flows.wind_sample.empty() || flows.state.empty()) return;
   node.publish<wind_sample_t>(
       flows.wind_sample,
       [&firmware, period = timing.sample_period_us](dsaam::Time t, wind_sample_t& msg) {

@@ -41,14 +41,15 @@ void wire_planner(dsaam::Node& node, FleetPlanner& planner, const PlannerFlows& 
   for (std::size_t j = 0; j < n; ++j) {
     node.publish<control_plan_t>(
         flows.plans[j],
-        [&planner, cache, j, period = timing.plan_period_us, probe](dsaam::Time t,
-                                                                    control_plan_t& msg) {
+        [&planner, cache, j, period = timing.plan_period_us, lead = timing.lead_us, probe](
+            dsaam::Time t, control_plan_t& msg) {
           if (cache->t != t) {
             cache->t = t;
             cache->plans.clear();
             if (planner.ready()) {
               const auto t0 = std::chrono::steady_clock::now();
-              cache->plans = planner.plan(t);
+              cache->plans = planner.plan(t + lead);
+              for (control_plan_t& p : cache->plans) p.utime = t;
               if (probe) {
                 probe(std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
               }
@@ -59,7 +60,7 @@ void wire_planner(dsaam::Node& node, FleetPlanner& planner, const PlannerFlows& 
             msg.utime = t;
             msg.uav_id = static_cast<std::int32_t>(j);
             msg.plan_id = -1;
-            msg.start_utime = t;
+            msg.start_utime = t + lead;
             msg.num_slices = 0;
           } else {
             msg = cache->plans[j];

@@ -21,7 +21,8 @@ dsaam::Time micros(double seconds) {
 
 using mission::Scenario;
 
-CloudStation::CloudStation(const mission::CloudMissionConfig& config) : config_(config) {
+CloudStation::CloudStation(const mission::CloudMissionConfig& config, dsaam::Time plan_lead_us)
+    : config_(config), plan_lead_us_(plan_lead_us) {
   mapper::WindMapperOptions mo;
   mo.retention.h_tol = config_.retention_h_tol;
   mo.retention.min_age = config_.retention_min_age_s;
@@ -79,6 +80,7 @@ void CloudStation::declare_planner(dsaam::Node& node) {
   planner::PlannerTiming pt;
   pt.plan_period_us = micros(config_.replan_period_s);
   pt.start_us = pt.plan_period_us;
+  pt.lead_us = plan_lead_us_;
   planner::wire_planner(node, *planner_, planner::PlannerFlows::for_fleet(config_.num_uavs), pt,
                         [this](double s) {
                           wall_times_.planning_s += s;

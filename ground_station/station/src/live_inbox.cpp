@@ -35,12 +35,14 @@ const char* not_finite(const wind_sample_t& m) {
   return nullptr;
 }
 
-// The messages of `q` stamped before `t`, removed from it.
-template <class T>
-std::vector<T> take_before(std::deque<T>& q, std::int64_t t) {
+// The messages of `q` stamped before `t`, removed from it, and when they arrived.
+template <class T, class Q>
+std::vector<T> take_before(Q& q, std::int64_t t, std::vector<std::int64_t>* arrivals) {
   std::vector<T> out;
-  while (!q.empty() && q.front().utime < t) {
-    out.push_back(q.front());
+  if (arrivals) arrivals->clear();
+  while (!q.empty() && q.front().msg.utime < t) {
+    out.push_back(q.front().msg);
+    if (arrivals) arrivals->push_back(q.front().at_us);
     q.pop_front();
   }
   return out;
@@ -131,9 +133,9 @@ bool LiveInbox::accept(Channel& c, const std::string& channel, const T& m, std::
   stamped.utime = m.utime - options_.epoch_utime;
   if constexpr (std::is_same_v<T, aircraft_state_t>) {
     v.state = stamped;
-    states_[static_cast<std::size_t>(c.uav)].push_back(stamped);
+    states_[static_cast<std::size_t>(c.uav)].push_back({stamped, now_us});
   } else {
-    samples_[static_cast<std::size_t>(c.uav)].push_back(stamped);
+    samples_[static_cast<std::size_t>(c.uav)].push_back({stamped, now_us});
   }
   ++accepted_;
   return true;
@@ -174,12 +176,14 @@ bool LiveInbox::receive(const std::string& channel, const std::uint8_t* data, st
   return accept(c, channel, d.value(), now_us);
 }
 
-std::vector<aircraft_state_t> LiveInbox::take_states(int uav, std::int64_t t) {
-  return take_before(states_.at(static_cast<std::size_t>(uav)), t);
+std::vector<aircraft_state_t> LiveInbox::take_states(int uav, std::int64_t t,
+                                                     std::vector<std::int64_t>* arrivals) {
+  return take_before<aircraft_state_t>(states_.at(static_cast<std::size_t>(uav)), t, arrivals);
 }
 
-std::vector<wind_sample_t> LiveInbox::take_wind_samples(int uav, std::int64_t t) {
-  return take_before(samples_.at(static_cast<std::size_t>(uav)), t);
+std::vector<wind_sample_t> LiveInbox::take_wind_samples(int uav, std::int64_t t,
+                                                        std::vector<std::int64_t>* arrivals) {
+  return take_before<wind_sample_t>(samples_.at(static_cast<std::size_t>(uav)), t, arrivals);
 }
 
 std::vector<std::string> LiveInbox::update(std::int64_t now_us) {

@@ -61,6 +61,11 @@ CloudMission::CloudMission(const CloudMissionConfig& config) : config_(config) {
   }
 
   station_ = std::make_unique<station::CloudStation>(config_);
+  links_.assign(static_cast<std::size_t>(n), nullptr);
+}
+
+void CloudMission::set_firmware_link(int i, const firmware::FirmwareLink* link) {
+  links_.at(static_cast<std::size_t>(i)) = link;
 }
 
 CloudMission::~CloudMission() = default;
@@ -69,6 +74,7 @@ std::vector<std::string> CloudMission::node_names() const {
   std::vector<std::string> names;
   for (int i = 0; i < config_.num_uavs; ++i) names.push_back("flight" + std::to_string(i));
   for (int i = 0; i < config_.num_uavs; ++i) names.push_back("firmware" + std::to_string(i));
+  if (live_) return names;
   names.push_back("mapper");
   names.push_back("planner");
   return names;
@@ -96,10 +102,18 @@ void CloudMission::declare(dsaam::Node& node) {
     if (name == "firmware" + std::to_string(i)) {
       firmware::FirmwareTiming ft;
       ft.sample_period_us = sample_period;
-      firmware::wire_firmware(node, *firmwares_[i], firmware::FirmwareFlows::for_uav(i), ft);
+      firmware::FirmwareFlows flows = firmware::FirmwareFlows::for_uav(i);
+      if (live_) {
+        flows.plan.clear();
+        flows.wind_sample.clear();
+        flows.state.clear();
+      }
+      firmware::wire_firmware(node, *firmwares_[i], flows, ft,
+                              live_ ? links_[static_cast<std::size_t>(i)] : nullptr);
       return;
     }
   }
+  if (live_) throw std::invalid_argument("cloud mission flying live: no node '" + name + "'");
   if (name == "mapper") return station_->declare_mapper(node);
   if (name == "planner") return station_->declare_planner(node);
   throw std::invalid_argument("cloud mission: no node '" + name + "'");

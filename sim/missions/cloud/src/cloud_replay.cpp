@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: MIT
 #include "skyobs/sim/missions/cloud_replay.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <map>
 #include <memory>
@@ -10,13 +11,14 @@
 #include <skyobs/aircraft_state_t.hpp>
 #include <skyobs/control_plan_t.hpp>
 #include <skyobs/gp_model_t.hpp>
+#include <skyobs/mission_status_t.hpp>
 #include <skyobs/wind_sample_t.hpp>
 
 #include "dsaam/codec.hpp"
 #include "dsaam/envelope.hpp"
 #include "dsaam/error.hpp"
 #include "dsaam/system.hpp"
-#include "skyobs/sim/missions/cloud_mission.hpp"
+#include "skyobs/station/cloud_station.hpp"
 
 namespace skyobs::mission {
 namespace {
@@ -28,13 +30,16 @@ struct Recorded {
   std::vector<std::uint8_t> bytes;  // payload encoding
 };
 
+// `event`: the flow is an event flow (a live station's vehicles), whose next is its t.
 template <class T>
-std::vector<Recorded> collect(const std::vector<LogEvent>& log, const std::string& channel) {
+std::vector<Recorded> collect(const std::vector<LogEvent>& log, const std::string& channel,
+                              bool event = false) {
   std::vector<Recorded> out;
   for (const LogEvent& e : log) {
     if (e.channel != channel) continue;
     const dsaam::DecodedData d =
-        dsaam::decode_data(dsaam::codec_for<T>(), e.data.data(), e.data.size());
+        event ? dsaam::decode_event_data(dsaam::codec_for<T>(), e.data.data(), e.data.size())
+              : dsaam::decode_data(dsaam::codec_for<T>(), e.data.data(), e.data.size());
     if (!d.ok) {
       throw std::invalid_argument("replay: recorded '" + channel + "' at utime " +
                                   std::to_string(e.utime) + ": " + d.error);
@@ -166,23 +171,88 @@ void republish(dsaam::Node& node, const std::string& flow, std::vector<Recorded>
       dsaam::OutputOptions{start, dsaam::FlowType::kPrediction, {}});
 }
 
+// The recorded messages of an event flow, emitted again by `node` on `out` in the callback of
+// their recorded time.
+template <class T>
+struct Reemitter {
+  dsaam::EventOutput<T> out;
+  std::vector<Recorded> recorded;
+  std::size_t index = 0;
+  void at(dsaam::Node& node, dsaam::Time t) {
+    for (; index < recorded.size() && recorded[index].t <= t; ++index) {
+      if (recorded[index].t < t)
+        throw std::runtime_error("replay: a recorded event message at t = " +
+                                 seconds(recorded[index].t) + " is not at a tick of live/status");
+      node.emit(out, *static_cast<const T*>(recorded[index].payload.get()));
+    }
+  }
+};
+
+// A live station's boundary node again (skyobs/station/live_station.hpp): its clock
+// live/status at its recorded times, and at each tick the vehicles' messages it emitted then,
+// on the same event flows. @return the run's stop time (the last tick's next).
+dsaam::Time republish_live(dsaam::Node& node, int n, const std::vector<LogEvent>& log) {
+  struct Live {
+    std::vector<Recorded> ticks;
+    std::size_t index = 0;
+    std::vector<Reemitter<aircraft_state_t>> states;
+    std::vector<Reemitter<wind_sample_t>> samples;
+  };
+  auto live = std::make_shared<Live>();
+  for (int i = 0; i < n; ++i) {
+    const std::string v = "firmware" + std::to_string(i);
+    live->states.push_back({node.publish_event<aircraft_state_t>(v + "/state"),
+                            collect<aircraft_state_t>(log, v + "/state", true)});
+    live->samples.push_back({node.publish_event<wind_sample_t>(v + "/wind_sample"),
+                             collect<wind_sample_t>(log, v + "/wind_sample", true)});
+  }
+  live->ticks = collect<mission_status_t>(log, "live/status");
+  const dsaam::Time start = live->ticks.front().t, stop = live->ticks.back().next;
+  node.publish<mission_status_t>(
+      "live/status",
+      [live, &node](dsaam::Time t, mission_status_t& msg) -> dsaam::Time {
+        const Recorded& r = live->ticks.at(live->index++);
+        msg = *static_cast<const mission_status_t*>(r.payload.get());
+        for (auto& s : live->states) s.at(node, t);
+        for (auto& s : live->samples) s.at(node, t);
+        return r.next;
+      },
+      dsaam::OutputOptions{start, dsaam::FlowType::kPrediction, {}});
+  return stop;
+}
+
 }  // namespace
 
 ReplayResult replay_ground_station(const CloudMissionConfig& config,
                                    const std::vector<LogEvent>& log) {
-  CloudMission mission(config);
+  config.validate("replay");
   const int n = config.num_uavs;
-  dsaam::System system;
-  dsaam::Node& onboard = system.add_node("replay/onboard");
-  for (int i = 0; i < n; ++i) {
-    const std::string id = std::to_string(i);
-    republish<wind_sample_t>(onboard, "firmware" + id + "/wind_sample",
-                             collect<wind_sample_t>(log, "firmware" + id + "/wind_sample"));
-    republish<aircraft_state_t>(onboard, "firmware" + id + "/state",
-                                collect<aircraft_state_t>(log, "firmware" + id + "/state"));
+  const bool live = std::any_of(log.begin(), log.end(),
+                                [](const LogEvent& e) { return e.channel == "live/status"; });
+  // A live station starts each plan of time T at T + its plan lead; the recorded plans say
+  // which (the simulated mission's is 0).
+  dsaam::Time lead = 0;
+  for (const Recorded& r : collect<control_plan_t>(log, "planner/plan0")) {
+    lead = static_cast<const control_plan_t*>(r.payload.get())->start_utime - r.t;
+    break;
   }
-  mission.declare(system.add_node("mapper"));
-  mission.declare(system.add_node("planner"));
+  dsaam::System system;
+  dsaam::Time stop = static_cast<dsaam::Time>(std::llround(config.duration_s * 1e6)) + 1;
+  if (live) {
+    stop = republish_live(system.add_node("live"), n, log);
+  } else {
+    dsaam::Node& onboard = system.add_node("replay/onboard");
+    for (int i = 0; i < n; ++i) {
+      const std::string id = std::to_string(i);
+      republish<wind_sample_t>(onboard, "firmware" + id + "/wind_sample",
+                               collect<wind_sample_t>(log, "firmware" + id + "/wind_sample"));
+      republish<aircraft_state_t>(onboard, "firmware" + id + "/state",
+                                  collect<aircraft_state_t>(log, "firmware" + id + "/state"));
+    }
+  }
+  station::CloudStation station(config, lead);
+  station.declare_mapper(system.add_node("mapper", live ? 64 : 3));
+  station.declare_planner(system.add_node("planner", live ? 64 : 3));
 
   ReplayResult result;
   dsaam::Node& check = system.add_node("replay/check");
@@ -213,7 +283,7 @@ ReplayResult replay_ground_station(const CloudMissionConfig& config,
                });
   }
   dsaam::RunOptions options;
-  options.stop = mission.stop_utime();
+  options.stop = stop;
   try {
     system.run(options);
   } catch (const dsaam::NodeError& e) {

@@ -14,6 +14,8 @@
 #include <filesystem>
 #include <fstream>
 #include <iostream>
+#include <memory>
+#include <optional>
 #include <sstream>
 #include <stdexcept>
 #include <string>
@@ -35,6 +37,7 @@
 #include "skyobs/util/atomic_file.hpp"
 #include "skyobs/util/build_info.hpp"
 #include "skyobs/util/process.hpp"
+#include "vehicle_link.hpp"
 
 namespace fs = std::filesystem;
 using nlohmann::json;
@@ -46,6 +49,9 @@ struct Options {
   std::string node, mission, transport, out = "out/nodes";
   double start_timeout_s = 30.0;
   std::string realtime = "off";
+  bool live = false;     // the vehicles only, against skyobs station --live
+  std::string lcm_url;   // live: the URL of the run and of the vehicles' live link
+  std::string link_key;  // live: sign and verify the live link
 };
 
 std::string read_text(const std::string& path) {
@@ -77,14 +83,25 @@ int run_cloud_node(const Options& o, const std::string& text,
   const std::string dir = path.has_parent_path() ? path.parent_path().string() : ".";
   const CloudMissionConfig config = cloud_mission_config_from_yaml(text, o.mission, dir);
   CloudMission mission(config);
+  if (o.live) mission.fly_live();
   const std::vector<std::string> names = mission.node_names();
   if (std::find(names.begin(), names.end(), o.node) == names.end()) {
     std::string list;
     for (const std::string& n : names) list += (list.empty() ? "" : ", ") + n;
-    throw std::invalid_argument(
-        fmt::format("the cloud mission of {} has no node '{}'; its "
-                    "nodes: {}",
-                    o.mission, o.node, list));
+    throw std::invalid_argument(fmt::format(
+        "the cloud mission of {} has no node '{}'{}; its "
+        "nodes: {}",
+        o.mission, o.node,
+        o.live ? " flying live (the live ground station is `skyobs station --live`)" : "", list));
+  }
+  // A live firmware's station is its link (plain LCM on the run's URL), not a DSAAM node.
+  std::unique_ptr<skyobs::node::VehicleLink> link;
+  if (o.live && o.node.rfind("firmware", 0) == 0) {
+    const int uav = std::stoi(o.node.substr(8));
+    std::optional<skyobs::link::LinkKey> key;
+    if (!o.link_key.empty()) key = skyobs::link::load_link_key(o.link_key);
+    link = std::make_unique<skyobs::node::VehicleLink>(uav, o.lcm_url, key);
+    mission.set_firmware_link(uav, &link->firmware_link());
   }
   dsaam::PeerOptions timing;
   timing.start_timeout_s = o.start_timeout_s;
@@ -116,6 +133,7 @@ int run_cloud_node(const Options& o, const std::string& text,
   skyobs::util::write_file_atomically(fs::path(o.out) / (o.node + ".json"), figures.dump(1) + "\n");
   std::cout << fmt::format("node {}: {} messages in {:.1f} s -> {}\n", o.node, out.messages,
                            out.wall_s, part);
+  if (link) std::cout << link->summary() << "\n";
   return 0;
 }
 
@@ -147,6 +165,12 @@ int node_main(int argc, char** argv) {
                  "pace at FACTOR x wall time (1: real time, 0.5: half speed), as every other "
                  "node of the run; off: as fast as possible")
       ->capture_default_str();
+  app.add_flag("--live", o.live,
+               "the mission's vehicles only (flight<i>, firmware<i>), at real time over LCM, "
+               "against `skyobs station --live`: firmware<i> speaks plain LCM to it on the "
+               "--lcm-url of the run");
+  app.add_option("--link-key", o.link_key,
+                 "--live: sign and verify the firmware's live link with this key");
   app.add_option("--out", o.out, "where the node writes NAME.lcm and NAME.json")
       ->capture_default_str();
   app.add_option("--start-timeout", o.start_timeout_s, "[s] wait this long for every peer")
@@ -155,9 +179,25 @@ int node_main(int argc, char** argv) {
   CLI11_PARSE(app, argc, argv);
 
   const dsaam::TransportConfig* transport = nullptr;
+  if (o.live) {
+    if (app.count("--transport") && o.transport != "lcm")
+      throw std::invalid_argument("--live runs over LCM, not --transport " + o.transport);
+    o.transport = "lcm";
+    if (o.realtime != "off" && dsaam::parse_pacing_factor(o.realtime) != 1.0)
+      throw std::invalid_argument("--live runs at real time: --realtime 1, not " + o.realtime);
+    o.realtime = "1";
+    const CLI::Option* url = app.get_option_no_throw("--lcm-url");
+    if (!url || url->count() == 0)
+      throw std::invalid_argument("--live needs --lcm-url, the URL the live station listens on");
+    o.lcm_url = url->as<std::string>();
+    if (!o.link_key.empty()) skyobs::link::load_link_key(o.link_key);  // named before the run
+  } else if (!o.link_key.empty()) {
+    throw std::invalid_argument("--link-key signs the live link: give --live too");
+  }
   for (std::size_t i = 0; i < names.size(); ++i) {
     if (names[i] == o.transport) transport = configs[i].get();
   }
+  if (!transport) throw std::invalid_argument("this build has no transport " + o.transport);
   const std::string text = read_text(o.mission);
   return run_cloud_node(o, text, *transport);
 }

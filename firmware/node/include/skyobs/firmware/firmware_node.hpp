@@ -1,7 +1,10 @@
 // SPDX-License-Identifier: MIT
 #pragma once
 
+#include <cstdint>
+#include <functional>
 #include <string>
+#include <vector>
 
 #include "dsaam/node.hpp"
 #include "dsaam/time.hpp"
@@ -29,6 +32,23 @@ struct FirmwareTiming {
   dsaam::Time start_us = 0;                 ///< [us] first actuator command
 };
 
+/// A firmware flying as a live vehicle: its ground station is not a DSAAM node but a link
+/// (plain LCM, wall time), so that the same firmware flies the simulated missions and against
+/// a live station. Both are called on the node's thread; `epoch_us` is the wall time of the
+/// node's time 0 [us since the Unix epoch] (its pacer's; 0 when not paced).
+struct FirmwareLink {
+  /// Every sample period (at the first actuator step at or after it): the state and the
+  /// wind sample the DSAAM outputs would carry, to send to the station.
+  std::function<void(std::int64_t epoch_us, dsaam::Time t, const aircraft_state_t& state,
+                     const wind_sample_t& sample)>
+      report;
+  /// At every actuator step t: the plans that arrived since the last step, their times
+  /// still in wall time; each goes to Firmware::on_plan() with `now` = t, after its times
+  /// are mapped to the node's by epoch_us. What arrives when is the wall clock's: a vehicle's
+  /// flight is not repeatable, the station's log of it is.
+  std::function<std::vector<control_plan_t>(std::int64_t epoch_us, dsaam::Time t)> poll;
+};
+
 /// Declares the firmware's flows on `node`, each one calling `firmware` (which must outlive
 /// the run):
 ///  - sensors in, consumed in order into Firmware::on_sensors();
@@ -38,8 +58,10 @@ struct FirmwareTiming {
 ///  - wind_sample and state out every sample period from start_us + sample_period_us,
 ///    prediction flows (the planner's plan flow back is the observation one, so there is no
 ///    observation cycle): they carry what is known before the readings of their time.
+/// With a `link` (which must outlive the run), the flows left empty (plan, wind_sample,
+/// state) go over the link instead.
 /// @throws dsaam::TopologyError on a duplicate flow.
 void wire_firmware(dsaam::Node& node, Firmware& firmware, const FirmwareFlows& flows,
-                   const FirmwareTiming& timing = {});
+                   const FirmwareTiming& timing = {}, const FirmwareLink* link = nullptr);
 
 }  // namespace skyobs::firmware

@@ -27,6 +27,11 @@ struct PlannerFlows {
 struct PlannerTiming {
   dsaam::Time plan_period_us = 10000000;  ///< [us]
   dsaam::Time start_us = 10000000;        ///< [us] first plan
+  /// [us] the plan of time T starts at T + lead_us, from the states propagated to then. 0 in
+  /// simulation, where a plan reaches the firmware at its own DSAAM time; a live station
+  /// sends the plan of T after learning and planning, so it starts it later than it can
+  /// arrive (the plan latency budget), and the firmware never gets a plan already begun.
+  dsaam::Time lead_us = 0;
 };
 
 /// Told the wall time [s] of each fleet plan, for the mission's timing breakdown only: no
@@ -37,7 +42,8 @@ using PlannerWallTimeProbe = std::function<void(double wall_s)>;
 ///  - model in, into FleetPlanner::set_model();
 ///  - each state flow in, into FleetPlanner::set_state();
 ///  - each plan flow out every plan period from start_us, observation flows: the plan of
-///    time T starts at T and follows the model and the states of T. The fleet is planned
+///    time T starts at T + lead_us and follows the model and the states of T; its utime
+///    (when it was published) is T. The fleet is planned
 ///    once per period, by whichever plan flow's producer runs first at T; the others
 ///    take their UAV's part of the same joint plan. Until the planner is ready (a model
 ///    and every UAV's state received), the plans are empty (num_slices = 0, plan_id = -1),

@@ -36,7 +36,9 @@ struct GroundStationWallTimes {
 class CloudStation {
  public:
   /// @pre config was validated (CloudMissionConfig::validate).
-  explicit CloudStation(const mission::CloudMissionConfig& config);
+  /// @param plan_lead_us [us] each plan of time T starts at T + plan_lead_us
+  ///        (planner::PlannerTiming::lead_us): 0 in simulation, the latency budget live.
+  explicit CloudStation(const mission::CloudMissionConfig& config, dsaam::Time plan_lead_us = 0);
   ~CloudStation();
   CloudStation(const CloudStation&) = delete;
   CloudStation& operator=(const CloudStation&) = delete;
@@ -47,6 +49,7 @@ class CloudStation {
 
  private:
   mission::CloudMissionConfig config_;
+  dsaam::Time plan_lead_us_;
   std::unique_ptr<mapper::WindMapper> mapper_;
   std::unique_ptr<planner::FleetPlanner> planner_;
   GroundStationWallTimes wall_times_;

@@ -72,9 +72,11 @@ class LiveInbox {
                std::int64_t now_us);
 
   /// The accepted messages of vehicle `uav` stamped before `t` [us, station time], in
-  /// order, removed from the inbox.
-  std::vector<aircraft_state_t> take_states(int uav, std::int64_t t);
-  std::vector<wind_sample_t> take_wind_samples(int uav, std::int64_t t);
+  /// order, removed from the inbox; `arrivals` (if given) gets when each arrived [us, wall].
+  std::vector<aircraft_state_t> take_states(int uav, std::int64_t t,
+                                            std::vector<std::int64_t>* arrivals = nullptr);
+  std::vector<wind_sample_t> take_wind_samples(int uav, std::int64_t t,
+                                               std::vector<std::int64_t>* arrivals = nullptr);
 
   /// Marks vehicles stale or back at `now_us`; @return what changed, a line per vehicle
   /// ("firmware1 is stale: silent for 3.2 s", "firmware1 is back").
@@ -102,8 +104,13 @@ class LiveInbox {
   std::unique_ptr<link::LinkVerifier> verifier_;
   std::map<std::string, Channel> channels_;
   std::vector<VehicleStatus> vehicles_;
-  std::vector<std::deque<aircraft_state_t>> states_;
-  std::vector<std::deque<wind_sample_t>> samples_;
+  template <class T>
+  struct Arrived {
+    T msg;
+    std::int64_t at_us;  // [us, wall]
+  };
+  std::vector<std::deque<Arrived<aircraft_state_t>>> states_;
+  std::vector<std::deque<Arrived<wind_sample_t>>> samples_;
   std::map<Refusal, std::uint64_t> refused_;
   std::map<std::pair<std::string, Refusal>, bool> logged_;
   std::vector<std::string> log_;

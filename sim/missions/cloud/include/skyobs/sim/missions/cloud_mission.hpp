@@ -17,7 +17,8 @@ class FlightSim;
 }
 namespace skyobs::firmware {
 class Firmware;
-}
+struct FirmwareLink;
+}  // namespace skyobs::firmware
 
 namespace skyobs::mission {
 
@@ -54,7 +55,8 @@ class CloudMission {
   /// The initial headings [rad] actually flown (drawn from the seed unless configured).
   const std::vector<double>& headings() const { return headings_; }
 
-  /// Node names in declaration order: flight0.., firmware0.., mapper, planner.
+  /// Node names in declaration order: flight0.., firmware0.., mapper, planner (no mapper and
+  /// planner when live).
   std::vector<std::string> node_names() const;
   /// Declares the flows of the node called `node.name()` (one of node_names()).
   /// @throws std::invalid_argument for another name; dsaam::TopologyError if declared twice.
@@ -66,6 +68,16 @@ class CloudMission {
 
   GroundStationWallTimes& wall_times() { return station_->wall_times(); }
 
+  /// The mission's vehicles only (flight<i>, firmware<i>), flying against a live ground
+  /// station (skyobs station --live): each firmware's plan, wind_sample and state go over its
+  /// link (set_firmware_link) instead of DSAAM flows. Call before declare(); every process of
+  /// the run must (the topology differs).
+  void fly_live() { live_ = true; }
+  bool live() const { return live_; }
+  /// The link of firmware<i> in a live run, which must outlive it; without one that firmware
+  /// reports to nobody and gets no plan. @throws std::out_of_range for another i.
+  void set_firmware_link(int i, const firmware::FirmwareLink* link);
+
  private:
   CloudMissionConfig config_;
   std::shared_ptr<const sim::WindField> wind_;
@@ -73,6 +85,8 @@ class CloudMission {
   std::vector<std::unique_ptr<sim::FlightSim>> flights_;
   std::vector<std::unique_ptr<firmware::Firmware>> firmwares_;
   std::unique_ptr<station::CloudStation> station_;
+  bool live_ = false;
+  std::vector<const firmware::FirmwareLink*> links_;
 };
 
 }  // namespace skyobs::mission

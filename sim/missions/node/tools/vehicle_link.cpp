@@ -1,0 +1,145 @@
+// SPDX-License-Identifier: MIT
+#include "vehicle_link.hpp"
+
+#include <cmath>
+#include <cstdio>
+#include <iostream>
+#include <stdexcept>
+
+#include <fmt/format.h>
+#include <lcm/lcm-cpp.hpp>
+
+#include "skyobs/msgs/decode.hpp"
+
+namespace skyobs::node {
+
+namespace {
+
+bool finite(const aircraft_state_t& m) {
+  for (double v : m.p_WB)
+    if (!std::isfinite(v)) return false;
+  for (double v : m.v_WB_W)
+    if (!std::isfinite(v)) return false;
+  return std::isfinite(m.psi) && std::isfinite(m.gamma) && std::isfinite(m.airspeed) &&
+         std::isfinite(m.energy_j);
+}
+
+bool finite(const wind_sample_t& m) {
+  for (int i = 0; i < 3; ++i)
+    if (!std::isfinite(m.p_WB[i]) || !std::isfinite(m.wind_W[i]) || !std::isfinite(m.wind_var[i]))
+      return false;
+  return true;
+}
+
+}  // namespace
+
+VehicleLink::VehicleLink(int uav, const std::string& url, std::optional<link::LinkKey> key)
+    : uav_(uav) {
+  const std::string v = "firmware" + std::to_string(uav);
+  state_channel_ = v + "/state";
+  sample_channel_ = v + "/wind_sample";
+  plan_channel_ = "planner/plan" + std::to_string(uav);
+  rx_ = std::make_unique<lcm::LCM>(url);
+  tx_ = std::make_unique<lcm::LCM>(url);
+  if (!rx_->good() || !tx_->good())
+    throw std::invalid_argument("--lcm-url '" + url + "' cannot be opened");
+  if (key) {
+    signer_ = std::make_unique<link::LinkSigner>(*key, v);
+    verifier_ = std::make_unique<link::LinkVerifier>(*key);
+  }
+  link_.report = [this](std::int64_t epoch_us, dsaam::Time, const aircraft_state_t& state,
+                        const wind_sample_t& sample) { report(epoch_us, state, sample); };
+  link_.poll = [this](std::int64_t, dsaam::Time) { return poll(); };
+  rx_->subscribeFunction(
+      plan_channel_,
+      +[](const lcm::ReceiveBuffer* rbuf, const std::string& channel, VehicleLink* self) {
+        self->receive(channel, static_cast<const std::uint8_t*>(rbuf->data), rbuf->data_size);
+      },
+      this);
+  receiver_ = std::thread([this] {
+    for (;;) {
+      {
+        std::lock_guard<std::mutex> lock(mu_);
+        if (stop_) return;
+      }
+      rx_->handleTimeout(50);
+    }
+  });
+}
+
+VehicleLink::~VehicleLink() {
+  {
+    std::lock_guard<std::mutex> lock(mu_);
+    stop_ = true;
+  }
+  receiver_.join();
+}
+
+void VehicleLink::refuse(const std::string& why, const std::string& what) {
+  if (refused_[why]++ == 0)
+    std::cerr << "firmware" << uav_ << ": " << plan_channel_ << ": dropped (" << why << "): " << what
+              << "; further ones of this kind are counted\n";
+}
+
+void VehicleLink::receive(const std::string& channel, const std::uint8_t* data, std::size_t size) {
+  std::lock_guard<std::mutex> lock(mu_);
+  std::size_t n = size;
+  if (verifier_) {
+    const link::Verdict v = verifier_->verify(channel, data, size, &n);
+    if (v != link::Verdict::kAccepted) return refuse(link::to_string(v), "does not verify");
+  }
+  const msgs::Decoded<control_plan_t> d = msgs::decode<control_plan_t>(data, n);
+  if (!d) return refuse("undecodable", d.error());
+  if (d.value().uav_id != uav_)
+    return refuse("wrong_vehicle", "uav_id " + std::to_string(d.value().uav_id));
+  mailbox_.push_back(d.value());
+  ++plans_;
+}
+
+std::vector<control_plan_t> VehicleLink::poll() {
+  std::lock_guard<std::mutex> lock(mu_);
+  std::vector<control_plan_t> out;
+  out.swap(mailbox_);
+  return out;
+}
+
+template <class T>
+void VehicleLink::send(const std::string& channel, T msg, std::int64_t epoch_us,
+                       std::int64_t* last) {
+  msg.utime += epoch_us;
+  // A vehicle sends what it knows: nothing before its first reading (NaN), and a time that
+  // only goes forward (the station refuses anything else).
+  if (!finite(msg) || msg.utime <= *last) {
+    ++withheld_;
+    return;
+  }
+  *last = msg.utime;
+  const std::vector<std::uint8_t> bytes = msgs::encode(msg);
+  if (signer_) {
+    const std::vector<std::uint8_t> s = signer_->sign(channel, bytes.data(), bytes.size());
+    tx_->publish(channel, s.data(), static_cast<unsigned>(s.size()));
+  } else {
+    tx_->publish(channel, bytes.data(), static_cast<unsigned>(bytes.size()));
+  }
+}
+
+void VehicleLink::report(std::int64_t epoch_us, const aircraft_state_t& state,
+                         const wind_sample_t& sample) {
+  const std::uint64_t before = withheld_;
+  send(state_channel_, state, epoch_us, &last_state_);
+  if (withheld_ == before) ++states_;
+  const std::uint64_t mid = withheld_;
+  send(sample_channel_, sample, epoch_us, &last_sample_);
+  if (withheld_ == mid) ++samples_;
+}
+
+std::string VehicleLink::summary() const {
+  std::lock_guard<std::mutex> lock(mu_);
+  std::string refused;
+  for (const auto& [why, count] : refused_) refused += fmt::format(" {} {}", why, count);
+  return fmt::format("firmware{}: live link: {} states and {} wind samples sent ({} withheld), "
+                     "{} plans taken, refused:{}",
+                     uav_, states_, samples_, withheld_, plans_, refused.empty() ? " none" : refused);
+}
+
+}  // namespace skyobs::node
