@@ -132,6 +132,7 @@ bool LiveInbox::accept(Channel& c, const std::string& channel, const T& m, std::
   T stamped = m;
   stamped.utime = m.utime - options_.epoch_utime;
   if constexpr (std::is_same_v<T, aircraft_state_t>) {
+    stamped.command.utime = m.command.utime - options_.epoch_utime;  // the same clock
     v.state = stamped;
     states_[static_cast<std::size_t>(c.uav)].push_back({stamped, now_us});
   } else {

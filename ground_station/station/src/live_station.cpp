@@ -39,7 +39,9 @@ namespace {
 
 constexpr std::size_t kStationQueue = 64;  // [messages] mapper and planner inputs
 
-std::int64_t micros(double seconds) { return static_cast<std::int64_t>(std::llround(seconds * 1e6)); }
+std::int64_t micros(double seconds) {
+  return static_cast<std::int64_t>(std::llround(seconds * 1e6));
+}
 
 std::int64_t wall_now_us() {
   return std::chrono::duration_cast<std::chrono::microseconds>(
@@ -99,7 +101,7 @@ struct LiveStation::Impl {
     double margin_s = 0;        // first slice's start - when it was sent
   };
   std::vector<PlanSent> plans;
-  std::map<std::int64_t, int> sent_at;  // plan time -> plans of it sent
+  std::map<std::int64_t, int> sent_at;     // plan time -> plans of it sent
   std::vector<std::int64_t> plan_wall_us;  // per vehicle: when its last plan was sent
   std::uint64_t plans_not_ready = 0;
   std::vector<std::string> lines;  // for the status stream (printed by the main thread)
@@ -112,8 +114,8 @@ struct LiveStation::Impl {
 
   // The live node's tick of time t: what arrived stamped before t, emitted at t.
   template <class T, class Take>
-  void forward(dsaam::Node& node, const std::vector<dsaam::EventOutput<T>>& outs,
-               const char* kind, std::int64_t t, Take take, std::int64_t* last_in) {
+  void forward(dsaam::Node& node, const std::vector<dsaam::EventOutput<T>>& outs, const char* kind,
+               std::int64_t t, Take take, std::int64_t* last_in) {
     std::vector<std::int64_t> arrivals;
     for (int i = 0; i < n; ++i) {
       const std::vector<T> msgs = take(i, t, &arrivals);
@@ -136,18 +138,20 @@ struct LiveStation::Impl {
             mission_status_t& m) {
     std::lock_guard<std::mutex> lock(mu);
     LiveInbox& in = *inbox;
-    forward(node, states, "state", t,
-            [&in](int i, std::int64_t tt, std::vector<std::int64_t>* a) {
-              return in.take_states(i, tt, a);
-            },
-            &last_state_in_us);
+    forward(
+        node, states, "state", t,
+        [&in](int i, std::int64_t tt, std::vector<std::int64_t>* a) {
+          return in.take_states(i, tt, a);
+        },
+        &last_state_in_us);
     // The plan of t follows the states of t, the model of t the samples before t.
     if (t % period_us == 0) period_last_in[t] = std::max(last_state_in_us, last_sample_in_us);
-    forward(node, samples, "wind_sample", t,
-            [&in](int i, std::int64_t tt, std::vector<std::int64_t>* a) {
-              return in.take_wind_samples(i, tt, a);
-            },
-            &last_sample_in_us);
+    forward(
+        node, samples, "wind_sample", t,
+        [&in](int i, std::int64_t tt, std::vector<std::int64_t>* a) {
+          return in.take_wind_samples(i, tt, a);
+        },
+        &last_sample_in_us);
     served_until = t;
     m = mission_status_t{};
     m.utime = t;
@@ -158,8 +162,9 @@ struct LiveStation::Impl {
     std::string stale;
     for (const VehicleStatus& v : in.vehicles()) {
       m.energy_j.push_back(v.state ? v.state->energy_j : std::nan(""));
-      if (v.stale) stale += (stale.empty() ? "" : " ") + std::string("firmware") +
-                            std::to_string(m.energy_j.size() - 1);
+      if (v.stale)
+        stale += (stale.empty() ? "" : " ") + std::string("firmware") +
+                 std::to_string(m.energy_j.size() - 1);
     }
     m.gp_sample_count = 0;
     for (double& w : m.wind_rmse_W) w = std::nan("");
@@ -201,10 +206,10 @@ struct LiveStation::Impl {
     p.since_period_s = 1e-6 * static_cast<double>(now - (epoch_us + msg.t));
     p.margin_s = 1e-6 * static_cast<double>(wire.start_utime - now);
     plans.push_back(p);
-    lines.push_back(fmt::format("station: t={:.1f} s: plan {} sent, {:.2f} s after its last "
-                                "message in, first slice {:.2f} s ahead",
-                                1e-6 * static_cast<double>(msg.t), plan.plan_id, p.latency_s,
-                                p.margin_s));
+    lines.push_back(
+        fmt::format("station: t={:.1f} s: plan {} sent, {:.2f} s after its last "
+                    "message in, first slice {:.2f} s ahead",
+                    1e-6 * static_cast<double>(msg.t), plan.plan_id, p.latency_s, p.margin_s));
   }
 
   // One line per replan period: each vehicle's last word, battery, plan age, stale or not.
@@ -222,7 +227,8 @@ struct LiveStation::Impl {
                           1e-6 * static_cast<double>(now_us - v.last_heard_us));
       if (v.state) line += fmt::format(", battery {:.0f} kJ", 1e-3 * v.state->energy_j);
       if (plan_wall_us[i] > 0)
-        line += fmt::format(", plan {:.1f} s old", 1e-6 * static_cast<double>(now_us - plan_wall_us[i]));
+        line += fmt::format(", plan {:.1f} s old",
+                            1e-6 * static_cast<double>(now_us - plan_wall_us[i]));
       else
         line += ", no plan yet";
     }
@@ -243,7 +249,8 @@ LiveStation::LiveStation(LiveStationOptions options) : impl_(std::make_unique<Im
   auto check = [](bool ok, const std::string& what) {
     if (!ok) throw std::invalid_argument("live station: " + what);
   };
-  check(s.o.tick_s > 0 && s.o.tick_s <= 1, fmt::format("tick {} s, expected in (0, 1]", s.o.tick_s));
+  check(s.o.tick_s > 0 && s.o.tick_s <= 1,
+        fmt::format("tick {} s, expected in (0, 1]", s.o.tick_s));
   s.tick_us = micros(s.o.tick_s);
   s.period_us = micros(s.o.config.replan_period_s);
   check(s.period_us % s.tick_us == 0,
@@ -359,7 +366,8 @@ LiveStationResult LiveStation::run(const std::atomic<bool>& stop, std::ostream& 
     if (stop.load() && !stopping) {
       stopping = true;
       stop_us = system.request_stop(s.tick_us, s.tick_us);
-      status << fmt::format("station: stopping at t={:.1f} s\n", 1e-6 * static_cast<double>(stop_us));
+      status << fmt::format("station: stopping at t={:.1f} s\n",
+                            1e-6 * static_cast<double>(stop_us));
     }
     const std::int64_t now = wall_now_us();
     std::vector<std::string> out;
@@ -395,8 +403,7 @@ LiveStationResult LiveStation::run(const std::atomic<bool>& stop, std::ostream& 
   r.log_path = (fs::path(s.o.out_dir) / "log.lcm").string();
   r.timing_path = (fs::path(s.o.out_dir) / "timing.json").string();
   mission::write_lcm_log(r.log_path, recorder.take_sorted());
-  util::write_file_atomically(fs::path(s.o.out_dir) / "mission.yaml",
-                              mission::to_yaml(s.o.config));
+  util::write_file_atomically(fs::path(s.o.out_dir) / "mission.yaml", mission::to_yaml(s.o.config));
   std::lock_guard<std::mutex> lock(s.mu);
   std::vector<double> latency, since_period, margin;
   json plans = json::array();

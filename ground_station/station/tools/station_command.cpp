@@ -23,7 +23,9 @@ namespace {
 
 std::atomic<bool> g_stop{false};
 
-extern "C" void on_signal(int) { g_stop.store(true); }
+extern "C" void on_signal(int) {
+  g_stop.store(true);
+}
 
 int command_main(int argc, char** argv) {
   skyobs::station::LiveStationOptions o;
@@ -34,7 +36,8 @@ int command_main(int argc, char** argv) {
   app.add_option("--mission", mission, "the cloud mission file (launch/missions/cloud.yaml)")
       ->required();
   app.add_flag("--live", live, "against live vehicles over plain LCM (the only mode)");
-  app.add_option("--lcm-url", o.lcm_url, "where the vehicles speak, e.g. udpm://239.255.76.67:7667?ttl=0")
+  app.add_option("--lcm-url", o.lcm_url,
+                 "where the vehicles speak, e.g. udpm://239.255.76.67:7667?ttl=0")
       ->required();
   app.add_option("--uavs", uavs, "vehicles firmware0..N-1 (default: the mission's fleet)");
   app.add_option("--link-key", key_path,

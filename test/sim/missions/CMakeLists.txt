@@ -18,3 +18,14 @@ add_test(NAME mission_cloud_multihost
                  ${CMAKE_CURRENT_SOURCE_DIR}/cloud/cloud_small.yaml)
 set_tests_properties(mission_cloud_multihost PROPERTIES
   LABELS "integration;lcm;netns" SKIP_RETURN_CODE 77 TIMEOUT 300)
+
+# The live ground station against three firmware processes flying as vehicles and the world,
+# on three hosts (network namespaces the test creates) for 60 s of wall time, signed (root
+# needed; a loud skip otherwise).
+skyobs_add_executable(live_flown_check SOURCES node/live_flown_check.cpp
+  DEPS skyobs::mission skyobs::msgs dsaam::dsaam)
+add_test(NAME mission_live_multihost
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/node/multihost_live.sh ${CMAKE_BINARY_DIR}/tools
+                 ${CMAKE_CURRENT_SOURCE_DIR}/node/live_small.yaml $<TARGET_FILE:live_flown_check>)
+set_tests_properties(mission_live_multihost PROPERTIES
+  LABELS "integration;lcm;netns" SKIP_RETURN_CODE 77 TIMEOUT 300)

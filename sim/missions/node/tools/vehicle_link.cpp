@@ -5,6 +5,7 @@
 #include <cstdio>
 #include <iostream>
 #include <stdexcept>
+#include <type_traits>
 
 #include <fmt/format.h>
 #include <lcm/lcm-cpp.hpp>
@@ -77,8 +78,8 @@ VehicleLink::~VehicleLink() {
 
 void VehicleLink::refuse(const std::string& why, const std::string& what) {
   if (refused_[why]++ == 0)
-    std::cerr << "firmware" << uav_ << ": " << plan_channel_ << ": dropped (" << why << "): " << what
-              << "; further ones of this kind are counted\n";
+    std::cerr << "firmware" << uav_ << ": " << plan_channel_ << ": dropped (" << why
+              << "): " << what << "; further ones of this kind are counted\n";
 }
 
 void VehicleLink::receive(const std::string& channel, const std::uint8_t* data, std::size_t size) {
@@ -107,6 +108,7 @@ template <class T>
 void VehicleLink::send(const std::string& channel, T msg, std::int64_t epoch_us,
                        std::int64_t* last) {
   msg.utime += epoch_us;
+  if constexpr (std::is_same_v<T, aircraft_state_t>) msg.command.utime += epoch_us;
   // A vehicle sends what it knows: nothing before its first reading (NaN), and a time that
   // only goes forward (the station refuses anything else).
   if (!finite(msg) || msg.utime <= *last) {
@@ -137,9 +139,10 @@ std::string VehicleLink::summary() const {
   std::lock_guard<std::mutex> lock(mu_);
   std::string refused;
   for (const auto& [why, count] : refused_) refused += fmt::format(" {} {}", why, count);
-  return fmt::format("firmware{}: live link: {} states and {} wind samples sent ({} withheld), "
-                     "{} plans taken, refused:{}",
-                     uav_, states_, samples_, withheld_, plans_, refused.empty() ? " none" : refused);
+  return fmt::format(
+      "firmware{}: live link: {} states and {} wind samples sent ({} withheld), "
+      "{} plans taken, refused:{}",
+      uav_, states_, samples_, withheld_, plans_, refused.empty() ? " none" : refused);
 }
 
 }  // namespace skyobs::node
