@@ -79,20 +79,23 @@ int main(int argc, char** argv) {
                                       : std::abs(c.turn_radius - r) <= 1e-3 * std::abs(r);
       // The slice's time, in station time on both sides (0.2 s for the two clocks' epochs).
       const std::int64_t begin = p.start_utime + c.slice_index * p.slice_duration_us;
-      const bool in_time = c.utime >= begin - 200000 && c.utime < begin + p.slice_duration_us + 200000;
+      const bool in_time =
+          c.utime >= begin - 200000 && c.utime < begin + p.slice_duration_us + 200000;
       if (!same || !in_time) {
-        std::printf("FAIL: %s at %lld us: command of plan %lld slice %d (turn radius %g m at %lld "
-                    "us) is not the plan's (%g m from %lld us)\n",
-                    state_flow.c_str(), static_cast<long long>(s.utime),
-                    static_cast<long long>(c.plan_id), c.slice_index, c.turn_radius,
-                    static_cast<long long>(c.utime), r, static_cast<long long>(begin));
+        std::printf(
+            "FAIL: %s at %lld us: command of plan %lld slice %d (turn radius %g m at %lld "
+            "us) is not the plan's (%g m from %lld us)\n",
+            state_flow.c_str(), static_cast<long long>(s.utime), static_cast<long long>(c.plan_id),
+            c.slice_index, c.turn_radius, static_cast<long long>(c.utime), r,
+            static_cast<long long>(begin));
         return 1;
       }
       flown.insert(c.plan_id);
     }
-    std::printf("firmware%d: %zu plans sent, %zu flown, %d of %d states under a plan, every one "
-                "on its slice's turn radius\n",
-                i, plans.size(), flown.size(), under_plan, states);
+    std::printf(
+        "firmware%d: %zu plans sent, %zu flown, %d of %d states under a plan, every one "
+        "on its slice's turn radius\n",
+        i, plans.size(), flown.size(), under_plan, states);
     if (static_cast<int>(flown.size()) < min_plans) {
       std::printf("FAIL: firmware%d flew %zu plans, expected at least %d\n", i, flown.size(),
                   min_plans);

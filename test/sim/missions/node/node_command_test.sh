@@ -118,6 +118,12 @@ expect "has no node 'pilot'; its nodes: flight0, flight1, firmware0, firmware1, 
   "$S" node pilot --mission "$CONFIG" --lcm-url "$URL"
 expect "has no node 'pilot'; its nodes: camera, slam" "$S" node pilot --mission "$CROP" --lcm-url "$URL"
 expect "realtime 0: expected a pacing factor > 0" "$S" node mapper --mission "$CONFIG" --realtime 0
+expect "flying live (the live ground station is \`skyobs station --live\`)" \
+  "$S" node mapper --live --mission "$CONFIG" --lcm-url "$URL"
+expect "\-\-live needs \-\-lcm-url" "$S" node firmware0 --live --mission "$CONFIG"
+expect "\-\-live runs at real time" "$S" node firmware0 --live --realtime 2 --mission "$CONFIG" --lcm-url "$URL"
+expect "\-\-link-key signs the live link: give \-\-live too" \
+  "$S" node firmware0 --link-key "$WORK/k" --mission "$CONFIG" --lcm-url "$URL"
 expect "realtime fast: not a number" "$S" cloud --config "$CONFIG" --realtime fast --out "$WORK/x"
 expect "/nonexistent.yaml: cannot be read" "$S" node mapper --mission /nonexistent.yaml
 expect "no part of node 'flight0'" \
