@@ -22,5 +22,14 @@ skyobs_add_library(skyobs_live_station ALIAS skyobs::live_station
   PUBLIC_DEPS skyobs::station skyobs::mission
   PRIVATE_DEPS skyobs::cloud_station skyobs::util dsaam::dsaam PkgConfig::LCM fmt::fmt
                nlohmann_json::nlohmann_json)
+# The replay of a recorded mission or live run through this build's ground station, and
+# `skyobs replay`.
+skyobs_add_library(skyobs_station_replay ALIAS skyobs::station_replay
+  SOURCES src/replay.cpp
+  INCLUDE ${CMAKE_CURRENT_SOURCE_DIR}/include
+  PUBLIC_DEPS skyobs::mission
+  PRIVATE_DEPS skyobs::cloud_station skyobs::msgs dsaam::dsaam)
+skyobs_add_command(replay SOURCES tools/replay_command.cpp
+  DEPS skyobs::station_replay skyobs::mission skyobs::util CLI11::CLI11 nlohmann_json::nlohmann_json)
 skyobs_add_command(station SOURCES tools/station_command.cpp
   DEPS skyobs::live_station skyobs::link skyobs::mission skyobs::util CLI11::CLI11 fmt::fmt)

@@ -1,14 +1,14 @@
 # SPDX-License-Identifier: MIT
 # sim/missions/cloud: the cloud mission of thesis chapter 1 assembled: three UAVs' flight and
 # firmware, the mapper and the planner under DSAAM, in process or one process per node
-# (cloud_run), its report against the true wind (cloud_report) and its replay from the log
-# (cloud_replay); the commands `skyobs cloud`, `skyobs replay`, `skyobs batch`.
+# (cloud_run), and its report against the true wind (cloud_report); the commands
+# `skyobs cloud` and `skyobs batch`. The replay of its log is the ground station's
+# (ground_station/station, `skyobs replay`).
 skyobs_add_library(skyobs_cloud_mission ALIAS skyobs::cloud_mission
   SOURCES
     src/cloud_mission.cpp
     src/cloud_run.cpp
     src/cloud_report.cpp
-    src/cloud_replay.cpp
   INCLUDE ${CMAKE_CURRENT_SOURCE_DIR}/include
   PUBLIC_DEPS skyobs::mission yaml-cpp Eigen3::Eigen nlohmann_json::nlohmann_json dsaam::dsaam
               skyobs::msgs skyobs::sim_wind skyobs::cloud_station
@@ -20,8 +20,6 @@ skyobs_add_command(cloud SOURCES tools/cloud_command.cpp
   DEPS skyobs::cloud_mission dsaam::transports skyobs::util CLI11::CLI11 fmt::fmt)
 target_compile_definitions(skyobs-cloud PRIVATE SKYOBS_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 
-skyobs_add_command(replay SOURCES tools/replay_command.cpp
-  DEPS skyobs::cloud_mission skyobs::util CLI11::CLI11)
 
 skyobs_add_command(batch SOURCES tools/batch_command.cpp
   DEPS skyobs::mission skyobs::util CLI11::CLI11 fmt::fmt nlohmann_json::nlohmann_json)

@@ -7,7 +7,7 @@ skyobs_add_test(station_test
 # The live station over real LCM against vehicles the test plays (some 13 s of wall time).
 skyobs_add_test(live_station_test
   SOURCES live_station_test.cpp
-  DEPS skyobs::live_station skyobs::cloud_mission skyobs::msgs skyobs::link PkgConfig::LCM
+  DEPS skyobs::live_station skyobs::station_replay skyobs::msgs skyobs::link PkgConfig::LCM
        nlohmann_json::nlohmann_json GTest::gmock
   LABELS integration lcm)
 

@@ -34,8 +34,8 @@
 #include "skyobs/mission/cloud_config.hpp"
 #include "skyobs/mission/flow_log.hpp"
 #include "skyobs/msgs/decode.hpp"
-#include "skyobs/sim/missions/cloud_replay.hpp"
 #include "skyobs/station/live_station.hpp"
+#include "skyobs/station/replay.hpp"
 
 namespace {
 
@@ -239,10 +239,8 @@ TEST(LiveStationTest, VehiclesComeAndGoBadMessagesAreCountedAndTheRunReplays) {
 
   // The log has what the station took and what it sent; the replay gives every plan again.
   const auto log = mission::read_lcm_log(r.log_path);
-  const mission::ReplayResult rep =
-      mission::replay_ground_station(mission::load_cloud_mission_config(
-                                         (out / "mission.yaml").string()),
-                                     log);
+  const station::ReplayResult rep = station::replay_ground_station(
+      mission::load_cloud_mission_config((out / "mission.yaml").string()), log);
   EXPECT_TRUE(rep.identical) << rep.first_difference;
   // Every plan message, the empty ones of before the planner was ready included.
   EXPECT_EQ(rep.plans_compared, 2 * r.plans_sent + t.at("plans_not_ready").get<int>());
@@ -251,7 +249,8 @@ TEST(LiveStationTest, VehiclesComeAndGoBadMessagesAreCountedAndTheRunReplays) {
 
 TEST(LiveStationTest, SignedLinkRefusesUnsignedForgedTamperedAndReplayedMessages) {
   const std::string u = url(7);
-  const fs::path out = fs::temp_directory_path() / ("skyobs_live_signed_" + std::to_string(getpid()));
+  const fs::path out =
+      fs::temp_directory_path() / ("skyobs_live_signed_" + std::to_string(getpid()));
   std::array<std::uint8_t, 32> kb{}, other{};
   for (std::size_t i = 0; i < kb.size(); ++i) {
     kb[i] = static_cast<std::uint8_t>(i + 1);

@@ -3,7 +3,7 @@
 # replay; the commands' checks (skyobs cloud, replay, batch).
 skyobs_add_test(mission_cloud_test
   SOURCES cloud_mission_test.cpp
-  DEPS skyobs::cloud_mission
+  DEPS skyobs::cloud_mission skyobs::station_replay
   LABELS integration
   TIMEOUT 600)
 target_compile_definitions(mission_cloud_test PRIVATE

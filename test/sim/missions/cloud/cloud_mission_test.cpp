@@ -13,13 +13,15 @@
 #include "dsaam/identity.hpp"
 #include "skyobs/mission/cloud_config.hpp"
 #include "skyobs/sim/missions/cloud_mission.hpp"
-#include "skyobs/sim/missions/cloud_replay.hpp"
 #include "skyobs/sim/missions/cloud_report.hpp"
 #include "skyobs/sim/missions/cloud_run.hpp"
+#include "skyobs/station/replay.hpp"
 
 namespace skyobs::mission {
 namespace {
 
+using skyobs::station::replay_ground_station;
+using skyobs::station::ReplayResult;
 using ::testing::HasSubstr;
 
 CloudMissionConfig small() {

@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: MIT
-#include "skyobs/sim/missions/cloud_replay.hpp"
+#include "skyobs/station/replay.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -20,7 +20,11 @@
 #include "dsaam/system.hpp"
 #include "skyobs/station/cloud_station.hpp"
 
-namespace skyobs::mission {
+namespace skyobs::station {
+
+using mission::CloudMissionConfig;
+using mission::FlowRecorder;
+using mission::LogEvent;
 namespace {
 
 // A recorded message: its DSAAM times and its payload's LCM encoding.
@@ -250,7 +254,7 @@ ReplayResult replay_ground_station(const CloudMissionConfig& config,
                                   collect<aircraft_state_t>(log, "firmware" + id + "/state"));
     }
   }
-  station::CloudStation station(config, lead);
+  CloudStation station(config, lead);
   station.declare_mapper(system.add_node("mapper", live ? 64 : 3));
   station.declare_planner(system.add_node("planner", live ? 64 : 3));
 
@@ -306,4 +310,4 @@ ReplayResult replay_ground_station(const CloudMissionConfig& config,
   return result;
 }
 
-}  // namespace skyobs::mission
+}  // namespace skyobs::station

@@ -11,11 +11,13 @@
 
 #include "skyobs/mission/cloud_config.hpp"
 #include "skyobs/mission/flow_log.hpp"
-#include "skyobs/sim/missions/cloud_replay.hpp"
+#include "skyobs/station/replay.hpp"
 #include "skyobs/util/process.hpp"
 
 namespace fs = std::filesystem;
 using namespace skyobs::mission;
+using skyobs::station::replay_ground_station;
+using skyobs::station::ReplayResult;
 
 namespace {
 
