@@ -59,8 +59,9 @@ geometry_msgs::Point point(const Eigen::Vector3d& p) {
 }
 
 // The colours the operator (and the rviz screenshot test) looks for.
-const std_msgs::ColorRGBA kBoxColor = rgba(1.0, 0.0, 1.0);  // magenta
-const std_msgs::ColorRGBA kUavColor = rgba(1.0, 1.0, 0.0);  // yellow
+const std_msgs::ColorRGBA kBoxColor = rgba(1.0, 0.0, 1.0);    // magenta
+const std_msgs::ColorRGBA kUavColor = rgba(1.0, 1.0, 0.0);    // yellow
+const std_msgs::ColorRGBA kStaleColor = rgba(0.5, 0.5, 0.5);  // grey: the station lost it
 
 // Vertical wind on a diverging scale: blue (sink) - white (0) - red (updraft).
 std_msgs::ColorRGBA diverging_color(double w, double w_max) {
@@ -181,6 +182,27 @@ geometry_msgs::Pose CloudView::pose_of(const firmware::AircraftState& x,
   pose.orientation.z = q.z();
   pose.orientation.w = q.w();
   return pose;
+}
+
+ViewUpdate CloudView::on_status(const mission_status_t& status) {
+  ViewUpdate update;
+  const std::string& m = status.message;
+  const std::string prefix = "stale:";
+  for (int i = 0; i < config_.num_uavs; ++i) {
+    bool stale = false;
+    if (m.rfind(prefix, 0) == 0) {
+      const std::string name = " firmware" + std::to_string(i);
+      for (std::size_t at = m.find(name); at != std::string::npos; at = m.find(name, at + 1)) {
+        const std::size_t end = at + name.size();
+        if (end == m.size() || m[end] == ' ') stale = true;
+      }
+    }
+    Uav& uav = uavs_[static_cast<std::size_t>(i)];
+    if (uav.stale != stale) update.markers = true;
+    uav.stale = stale;
+  }
+  advance(status.utime, update);
+  return update;
 }
 
 ViewUpdate CloudView::on_state(const aircraft_state_t& state, bool truth) {
@@ -341,6 +363,7 @@ std::optional<ViewUpdate> CloudView::feed(const std::string& channel, const std:
            channel.compare(channel.size() - suffix.size(), suffix.size(), suffix) == 0;
   };
   if (channel.rfind("flight", 0) == 0 && ends_with("/truth")) {
+    if (!config_.show_truth) return std::nullopt;
     aircraft_state_t m;
     decode(m);
     return on_state(m, /*truth=*/true);
@@ -365,16 +388,21 @@ std::optional<ViewUpdate> CloudView::feed(const std::string& channel, const std:
     decode(m);
     return on_plan(m);
   }
+  if (channel == "live/status") {
+    mission_status_t m;
+    decode(m);
+    return on_status(m);
+  }
   return std::nullopt;
 }
 
 std::vector<std::string> CloudView::channels() const {
-  std::vector<std::string> c = {"mapper/gp_model"};
+  std::vector<std::string> c = {"mapper/gp_model", "live/status"};
   for (int i = 0; i < config_.num_uavs; ++i) {
     const std::string id = std::to_string(i);
     for (const std::string& name : {"flight" + id + "/truth", "firmware" + id + "/state",
                                     "firmware" + id + "/wind_sample", "planner/plan" + id})
-      c.push_back(name);
+      if (config_.show_truth || name.rfind("flight", 0) != 0) c.push_back(name);
   }
   return c;
 }
@@ -422,7 +450,8 @@ visualization_msgs::MarkerArray CloudView::markers() const {
     visualization_msgs::Marker model = marker("uav", i, visualization_msgs::Marker::TRIANGLE_LIST);
     model.pose = pose_of(to_aircraft(*uav.latest), command_of(*uav.latest));
     model.scale.x = model.scale.y = model.scale.z = config_.uav_model_scale;
-    model.color = kUavColor;
+    const std_msgs::ColorRGBA& color = uav.stale ? kStaleColor : kUavColor;
+    model.color = color;
     for (const auto& p : glider) model.points.push_back(point(p));
     array.markers.push_back(model);
 
@@ -430,7 +459,7 @@ visualization_msgs::MarkerArray CloudView::markers() const {
     visualization_msgs::Marker dot = marker("uav_position", i, visualization_msgs::Marker::SPHERE);
     dot.pose.position = model.pose.position;
     dot.scale.x = dot.scale.y = dot.scale.z = 0.6 * config_.uav_model_scale;  // [m]
-    dot.color = kUavColor;
+    dot.color = color;
     array.markers.push_back(dot);
 
     visualization_msgs::Marker label =
@@ -438,7 +467,7 @@ visualization_msgs::MarkerArray CloudView::markers() const {
     label.pose.position = point(Eigen::Vector3d(uav.latest->p_WB[0], uav.latest->p_WB[1],
                                                 uav.latest->p_WB[2] + config_.uav_model_scale));
     label.scale.z = 0.75 * config_.uav_model_scale;  // [m] text height
-    label.text = uav_frame(i);
+    label.text = uav.stale ? uav_frame(i) + " (stale)" : uav_frame(i);
     array.markers.push_back(label);
 
     if (uav.plan_utility && !uav.planned.poses.empty()) {

@@ -53,6 +53,7 @@ struct Options {
   double threshold = 0.5;
   double wait_subscribers = 0.0;
   bool exit_at_end = false;
+  bool live_station = false;  // a live station's run: the vehicles' own states only
 };
 
 class Bridge {
@@ -263,6 +264,7 @@ CloudViewConfig view_config(const Options& o) {
   view.map.box_size = mission.box_size;
   view.map.octree_bottom =
       std::min(mission.start_position.z(), mission.box_center.z() - 0.5 * mission.box_size.z());
+  view.show_truth = !o.live_station;
   view.map.updraft_threshold = o.threshold;
   view.map.color_w_max = std::max(3.0, o.threshold + 1.0);
   return view;
@@ -376,6 +378,9 @@ int main(int argc, char** argv) {
   app.add_option("--updraft-threshold", o.threshold, "[m/s] octree voxels are occupied above it")
       ->capture_default_str();
   app.add_option("--ns", o.ns, "topic prefix")->capture_default_str();
+  app.add_flag("--live-station", o.live_station,
+               "--lcm-url is a live station's (skyobs station --live): show the vehicles' own "
+               "states, never a simulator's truth that may be on the same URL");
   app.add_option("--wait-subscribers", o.wait_subscribers,
                  "--log: wait up to this many wall seconds for a subscriber on every topic");
   app.add_flag("--exit-at-end", o.exit_at_end,

@@ -20,6 +20,7 @@
 #include <nlohmann/json.hpp>
 #include <skyobs/aircraft_state_t.hpp>
 #include <skyobs/control_plan_t.hpp>
+#include <skyobs/gp_model_t.hpp>
 #include <skyobs/mission_status_t.hpp>
 #include <skyobs/wind_sample_t.hpp>
 
@@ -80,6 +81,7 @@ struct LiveStation::Impl {
   std::int64_t tick_us = 0, lag_us = 0, lead_us = 0, period_us = 0;
   std::unique_ptr<lcm::LCM> rx, tx;
   std::unique_ptr<link::LinkSigner> signer;
+  std::mutex put_mu;  // tx and signer, shared by the taps
 
   // What the threads share (the receive thread, the live node's, the plan tap's, the main one).
   std::mutex mu;
@@ -174,6 +176,33 @@ struct LiveStation::Impl {
     m.message = stale.empty() ? "" : "stale: " + stale;
   }
 
+  // On the wire, signed if there is a key. Called from the taps' threads only.
+  template <class T>
+  void put(const std::string& channel, const T& msg) {
+    const std::vector<std::uint8_t> bytes = msgs::encode(msg);
+    std::lock_guard<std::mutex> lock(put_mu);  // the signer's timestamps, one at a time
+    if (signer) {
+      const std::vector<std::uint8_t> s = signer->sign(channel, bytes.data(), bytes.size());
+      tx->publish(channel, s.data(), static_cast<unsigned>(s.size()));
+    } else {
+      tx->publish(channel, bytes.data(), static_cast<unsigned>(bytes.size()));
+    }
+  }
+
+  // For the operator's view (the ROS bridge): every model, and the status once a second.
+  void show(const std::string& flow, const dsaam::Message& msg) {
+    if (flow == "mapper/gp_model") {
+      gp_model_t m = *static_cast<const gp_model_t*>(msg.payload.get());
+      m.utime += epoch_us;
+      for (gp_sample_t& sm : m.samples) sm.utime += epoch_us;
+      put(flow, m);
+    } else if (msg.t % 1000000 == 0) {
+      mission_status_t m = *static_cast<const mission_status_t*>(msg.payload.get());
+      m.utime += epoch_us;
+      put(flow, m);
+    }
+  }
+
   // The plan tap: each plan goes on the wire as soon as the planner emits it.
   void publish(const std::string& flow, const dsaam::Message& msg) {
     const auto& plan = *static_cast<const control_plan_t*>(msg.payload.get());
@@ -186,13 +215,7 @@ struct LiveStation::Impl {
     control_plan_t wire = plan;
     wire.utime += epoch_us;
     wire.start_utime += epoch_us;
-    const std::vector<std::uint8_t> bytes = msgs::encode(wire);
-    if (signer) {
-      const std::vector<std::uint8_t> s = signer->sign(flow, bytes.data(), bytes.size());
-      tx->publish(flow, s.data(), static_cast<unsigned>(s.size()));
-    } else {
-      tx->publish(flow, bytes.data(), static_cast<unsigned>(bytes.size()));
-    }
+    put(flow, wire);
     const std::int64_t now = wall_now_us();
     std::lock_guard<std::mutex> lock(mu);
     plan_wall_us[static_cast<std::size_t>(uav)] = now;
@@ -306,8 +329,11 @@ LiveStationResult LiveStation::run(const std::atomic<bool>& stop, std::ostream& 
   });
   std::vector<std::string> plan_flows;
   for (int i = 0; i < n; ++i) plan_flows.push_back("planner/plan" + std::to_string(i));
+  // Two taps, so that a model (large) never delays a plan.
   system.tap(plan_flows,
              [&s](const std::string& flow, const dsaam::Message& m) { s.publish(flow, m); });
+  system.tap({"mapper/gp_model", "live/status"},
+             [&s](const std::string& flow, const dsaam::Message& m) { s.show(flow, m); });
 
   // Station time 0 is a moment from now; the nodes run `tolerance` behind it.
   s.epoch_us = wall_now_us() + 20000;

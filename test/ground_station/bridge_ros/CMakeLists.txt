@@ -18,13 +18,13 @@ endif()
 # replaying it (from the file, and live over LCM from lcm-logplayer), a roscpp checker.
 skyobs_add_test(bridge_ros_topics_test
   SOURCES bridge_topics_test.cpp
-  DEPS skyobs_test_ros_master skyobs::ros1 skyobs::mission skyobs::msgs dsaam::lcm
+  DEPS skyobs_test_ros_master skyobs::ros1 skyobs::mission skyobs::msgs dsaam::lcm PkgConfig::LCM
   LABELS integration ros
   TIMEOUT 120)
 target_compile_definitions(bridge_ros_topics_test PRIVATE
   SKYOBS_TOOLS_DIR="${CMAKE_BINARY_DIR}/tools"
   SKYOBS_SMALL_CONFIG="${PROJECT_SOURCE_DIR}/test/sim/missions/cloud/cloud_small.yaml")
-add_dependencies(bridge_ros_topics_test skyobs-bridge_ros skyobs-cloud)
+add_dependencies(bridge_ros_topics_test skyobs-bridge_ros skyobs-cloud skyobs-station)
 
 # rviz under Xvfb with launch/cloud.rviz, started by launch/cloud_mission.launch on a
 # recorded mission; the screenshot (xwd, netpbm) must show the box and the UAVs. The PNG is

@@ -11,6 +11,7 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <limits>
 #include <map>
 #include <memory>
 #include <mutex>
@@ -27,6 +28,7 @@
 #include <tf2_msgs/TFMessage.h>
 #include <visualization_msgs/MarkerArray.h>
 
+#include <lcm/lcm-cpp.hpp>
 #include <skyobs/aircraft_state_t.hpp>
 
 #include "ros_master.hpp"
@@ -426,6 +428,68 @@ TEST_F(BridgeTopicsTest, LiveMissionOverLcmIsUnchangedAndFullyShown) {
 // most transforms are lost: docs/results/slam_tuning.md.)
 TEST_F(BridgeTopicsTest, LiveMissionWaitsInTheSocketOfAFrozenBridge) {
   expect_live_mission_fully_shown(*dir_, log_path(), /*stall_bridge=*/true);
+}
+
+// A live station's run in the operator's view (roslaunch ... live:=1): the bridge listening
+// to `skyobs station --live` shows the vehicles' own states at wall time, and greys the one
+// the station holds stale.
+TEST_F(BridgeTopicsTest, LiveStationRunShowsTheVehiclesAndGreysTheStaleOne) {
+  ros::NodeHandle nh;
+  Checker checker(nh);
+  ros::AsyncSpinner spinner(1);
+  spinner.start();
+  const std::string url =
+      "udpm://239.255.76.67:" + std::to_string(skyobs::test::free_port()) + "?ttl=0";
+  Child bridge(std::string(SKYOBS_TOOLS_DIR) + "/skyobs bridge_ros --lcm-url '" + url +
+               "' --live-station --config " + SKYOBS_SMALL_CONFIG + " --out " +
+               (*dir_ / "live_station_view").string());
+  ASSERT_TRUE(bridge.wait_for_line("listening on"));
+  Child station(std::string(SKYOBS_TOOLS_DIR) + "/skyobs station --live --mission " +
+                SKYOBS_SMALL_CONFIG + " --lcm-url '" + url +
+                "' --duration 6 --stale-after 1 --out " + (*dir_ / "live_station").string() +
+                " 2>&1");
+  ASSERT_TRUE(station.wait_for_line("station: live on"));
+  // Two vehicles straight and level; firmware1 falls silent after 1.5 s.
+  lcm::LCM lcm(url);
+  const auto t0 = std::chrono::steady_clock::now();
+  for (int k = 0;; ++k) {
+    const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    if (s > 5.5) break;
+    for (int i = 0; i < kUavs; ++i) {
+      if (i == 1 && s > 1.5) continue;
+      aircraft_state_t st{};
+      st.utime = std::chrono::duration_cast<std::chrono::microseconds>(
+                     std::chrono::system_clock::now().time_since_epoch())
+                     .count();
+      st.uav_id = i;
+      st.p_WB[0] = 100.0 * i + 3.0 * k;
+      st.p_WB[2] = 900;
+      st.airspeed = 15;
+      st.energy_j = 1e5;
+      st.command.plan_id = -1;
+      st.command.slice_index = -1;
+      st.command.turn_radius = std::numeric_limits<double>::infinity();
+      st.command.airspeed = 15;
+      lcm.publish("firmware" + std::to_string(i) + "/state", &st);
+    }
+    std::this_thread::sleep_for(std::chrono::milliseconds(200));
+  }
+  ASSERT_TRUE(station.wait_for_line("fleet plans in"));
+  std::this_thread::sleep_for(std::chrono::milliseconds(500));
+  const std::string output = bridge.stop();
+  checker.wait_quiet(0.5);
+  spinner.stop();
+  const auto published = published_counts(output);
+  EXPECT_GE(published.at("/tf"), 20) << output;  // the vehicles' own states, 5 Hz
+  EXPECT_NE(output.find("\nundecodable 0\n"), std::string::npos) << output;
+  std::lock_guard<std::mutex> lock(checker.r.mu);
+  // Stamped in Unix time, as the vehicles and the station speak.
+  EXPECT_GT(checker.r.last_clock.clock.sec, 1'600'000'000u);
+  std::map<std::string, std::string> labels;
+  for (const auto& m : checker.r.last_markers["/skyobs/markers"].markers)
+    if (m.ns == "uav_label") labels[std::to_string(m.id)] = m.text;
+  EXPECT_EQ(labels["0"], "uav_0");
+  EXPECT_EQ(labels["1"], "uav_1 (stale)");
 }
 
 }  // namespace

@@ -115,6 +115,50 @@ TEST(CloudViewTest, TruthHidesTheEstimateButBothMoveTheClock) {
   EXPECT_EQ(view.executed_path(0).poses.back().pose.position.x, 0.0);
 }
 
+// A live station's status names the vehicles it holds stale: drawn grey, labelled so, until a
+// status no longer names them; a name that only begins like a vehicle's is not it.
+TEST(CloudViewTest, StaleVehiclesOfTheLiveStatusAreGreyedUntilBack) {
+  CloudViewConfig c = config();
+  c.num_uavs = 2;
+  CloudView view(c);
+  view.on_state(state(0, 1'000'000, {0, 0, 900}, 0), false);
+  view.on_state(state(1, 1'000'000, {50, 0, 900}, 0), false);
+  auto uav_marker = [&](const char* ns, int id) {
+    for (const auto& m : view.markers().markers)
+      if (m.ns == ns && m.id == id) return m;
+    ADD_FAILURE() << "no marker " << ns << " " << id;
+    return visualization_msgs::Marker{};
+  };
+  const auto yellow = uav_marker("uav", 1).color;
+  mission_status_t s{};
+  s.utime = 5'000'000;
+  s.num_uavs = 2;
+  s.energy_j = {1e5, 1e5};
+  s.message = "stale: firmware1";
+  const ViewUpdate u = view.on_status(s);
+  EXPECT_TRUE(u.markers);
+  ASSERT_TRUE(u.clock.has_value());
+  EXPECT_EQ(*u.clock, ros::Time(5, 0));
+  EXPECT_FALSE(view.stale(0));
+  EXPECT_TRUE(view.stale(1));
+  EXPECT_NE(uav_marker("uav", 1).color.b, yellow.b);
+  EXPECT_EQ(uav_marker("uav", 0).color.b, yellow.b);
+  EXPECT_EQ(uav_marker("uav_label", 1).text, "uav_1 (stale)");
+  s.utime = 6'000'000;
+  s.message = "stale: firmware10";  // another vehicle, not firmware1
+  view.on_status(s);
+  EXPECT_FALSE(view.stale(1));
+  EXPECT_EQ(uav_marker("uav_label", 1).text, "uav_1");
+  // Fed as datagrams too, with trailing bytes (a link signature) ignored.
+  s.utime = 7'000'000;
+  s.message = "stale: firmware0 firmware1";
+  std::vector<std::uint8_t> b(static_cast<std::size_t>(s.getEncodedSize()) + 40, 0xAB);
+  s.encode(b.data(), 0, s.getEncodedSize());
+  ASSERT_TRUE(view.feed("live/status", b.data(), b.size()).has_value());
+  EXPECT_TRUE(view.stale(0));
+  EXPECT_TRUE(view.stale(1));
+}
+
 TEST(CloudViewTest, ExecutedPathHasOnePosePerPeriod) {
   CloudView view(config());
   int published = 0;

@@ -18,6 +18,7 @@
 #include <skyobs/aircraft_state_t.hpp>
 #include <skyobs/control_plan_t.hpp>
 #include <skyobs/gp_model_t.hpp>
+#include <skyobs/mission_status_t.hpp>
 #include <skyobs/wind_sample_t.hpp>
 
 #include "skyobs/bridge_ros/gp_map_view.hpp"
@@ -40,6 +41,9 @@ struct CloudViewConfig {
   double uav_model_scale = 20.0;          ///< [-] UAV models drawn this many times life size
   double utility_min = 0.0;               ///< [-] U_tot drawn red
   double utility_max = 1.0;               ///< [-] U_tot drawn green
+  /// Show flight<i>/truth when present (a simulated mission); false: the vehicles' own
+  /// states only (a live station's run, where a simulated world's truth is not the view's).
+  bool show_truth = true;
 
   /// @throws std::invalid_argument naming the field, its value and what was expected.
   void validate() const;
@@ -90,9 +94,17 @@ class CloudView {
   /// @throws std::invalid_argument on a uav_id outside [0, num_uavs) or a malformed plan.
   ViewUpdate on_plan(const control_plan_t& plan);
 
+  /// A live station's status (live/status): which vehicles it holds stale, named in its
+  /// message ("stale: firmware1 firmware2"); they are drawn grey until a status says
+  /// otherwise. Moves the clock.
+  ViewUpdate on_status(const mission_status_t& status);
+  /// True if the last status held UAV `uav` stale.
+  bool stale(int uav) const { return uavs_.at(static_cast<std::size_t>(uav)).stale; }
+
   /// Decodes one LCM datagram of the mission (channel names of the cloud mission:
   /// flight<i>/truth, firmware<i>/state, firmware<i>/wind_sample, mapper/gp_model,
-  /// planner/plan<i>; trailing bytes, DSAAM's header, are ignored) and feeds it. Other
+  /// planner/plan<i>, and a live station's live/status; trailing bytes, DSAAM's header or a
+  /// link signature, are ignored) and feeds it. Other
   /// channels (flight<i>/sensors, firmware<i>/actuators, DSAAM's own) are ignored.
   /// @return nullopt for an ignored channel.
   /// @throws std::invalid_argument if a known channel's data does not decode.
@@ -127,6 +139,7 @@ class CloudView {
     std::optional<double> plan_utility;
     sensor_msgs::PointCloud2 slice;
     std::optional<double> slice_altitude;
+    bool stale = false;
   };
   Uav& at(int uav_id, const char* where);
   void advance(std::int64_t utime, ViewUpdate& update);

@@ -18,7 +18,9 @@
 // Station time t is wall time epoch + t; the nodes perform the events of t at wall time
 // epoch + t + tolerance, so that a vehicle's message has `tolerance` to arrive. Each plan
 // is published on planner/plan<i> (utime and start_utime in microseconds since the Unix
-// epoch, signed with the link key if one is given) as soon as the planner emits it.
+// epoch, signed with the link key if one is given) as soon as the planner emits it; for the
+// operator's view (skyobs bridge_ros, rviz), every model on mapper/gp_model and the status
+// once a second on live/status (its message names the stale vehicles), in the same clock.
 //
 // Every live run is a log: DIR/log.lcm holds every DSAAM flow of the station (what it took
 // from the vehicles, at the times it gave them, and what it published), so that
