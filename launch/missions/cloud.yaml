@@ -23,6 +23,8 @@ planner:
 mapper:
   retention_h_tol: 0.1      # thesis 1.2.2
   retention_min_age: 60     # [s]
+  max_samples: 400          # the newest 400 at most (0: no cap): the model step grows as n^3,
+                            # and a live station must answer within its plan lead
   restarts: 1               # online: warm start + 1 basin-hopping restart
   log_length_scale_bounds: [0.0, 5.0]    # l in [1, e^5] m (s for l_t), thesis 1.4.1.3
   log_sigma_bounds: [-10.0, 10.0]        # sigma_f, sigma_n in [e^-10, e^10] m/s

@@ -1,7 +1,10 @@
 // SPDX-License-Identifier: MIT
 #include "skyobs/mapper_node/mapper_node.hpp"
 
+#include <algorithm>
 #include <chrono>
+#include <memory>
+#include <vector>
 
 #include <skyobs/wind_sample_t.hpp>
 
@@ -18,18 +21,28 @@ MapperFlows MapperFlows::for_fleet(int num_uavs) {
 
 void wire_mapper(dsaam::Node& node, WindMapper& mapper, const MapperFlows& flows,
                  const MapperTiming& timing, MapperWallTimeProbe probe) {
+  // The samples of a period, added in time order at the model step: the mapper takes its
+  // samples in time order, and the flows of several UAVs, consumed flow by flow at one
+  // timestamp, need not be (a live station stamps each vehicle's messages at the tick it
+  // takes them at). A stable sort keeps the order of samples already in time order, ties
+  // in flow order, so the mapper sees what it would see sample by sample.
+  auto pending = std::make_shared<std::vector<wind_sample_t>>();
   for (const std::string& flow : flows.wind_samples) {
-    node.subscribe<wind_sample_t>(
-        flow, [&mapper](const wind_sample_t& msg, dsaam::Time, dsaam::Time) {
-          mapper.add_sample(msg.utime, msg.uav_id, Eigen::Map<const Eigen::Vector3d>(msg.p_WB),
-                            Eigen::Map<const Eigen::Vector3d>(msg.wind_W));
-        });
+    node.subscribe<wind_sample_t>(flow, [pending](const wind_sample_t& msg, dsaam::Time,
+                                                  dsaam::Time) { pending->push_back(msg); });
   }
   node.publish<gp_model_t>(
       flows.model,
-      [&mapper, period = timing.model_period_us, probe = std::move(probe)](dsaam::Time t,
-                                                                           gp_model_t& msg) {
+      [&mapper, pending, period = timing.model_period_us, probe = std::move(probe)](
+          dsaam::Time t, gp_model_t& msg) {
         const auto t0 = std::chrono::steady_clock::now();
+        std::stable_sort(
+            pending->begin(), pending->end(),
+            [](const wind_sample_t& a, const wind_sample_t& b) { return a.utime < b.utime; });
+        for (const wind_sample_t& s : *pending)
+          mapper.add_sample(s.utime, s.uav_id, Eigen::Map<const Eigen::Vector3d>(s.p_WB),
+                            Eigen::Map<const Eigen::Vector3d>(s.wind_W));
+        pending->clear();
         mapper.learn_hyperparameters();
         mapper.fill_model(t, msg);
         if (probe)

@@ -21,6 +21,10 @@ WindMapper::WindMapper(const WindMapperOptions& options)
       gps_{gp::GaussianProcess(options.initial), gp::GaussianProcess(options.initial),
            gp::GaussianProcess(options.initial)} {
   gp::HyperparameterOptimizer{options.optimizer};  // validates the options
+  if (options.max_samples < 0)
+    throw std::invalid_argument(
+        "mapper::WindMapper: max_samples = " + std::to_string(options.max_samples) +
+        ", expected >= 0 (0: no cap)");
 }
 
 void WindMapper::add_sample(std::int64_t utime, int uav_id, const Eigen::Vector3d& p_W,
@@ -50,7 +54,9 @@ void WindMapper::add_sample(std::int64_t utime, int uav_id, const Eigen::Vector3
 
   double l_t = 0.0;
   for (const auto& g : gps_) l_t = std::max(l_t, g.hyperparameters().length_scales[3]);
-  const int expired = retention_.count_expired(gps_[0].inputs().col(3), t, l_t);
+  int expired = retention_.count_expired(gps_[0].inputs().col(3), t, l_t);
+  if (options_.max_samples > 0)
+    expired = std::max(expired, static_cast<int>(samples_.size()) - options_.max_samples);
   if (expired > 0) {
     for (auto& g : gps_) g.remove_oldest(expired);
     samples_.erase(samples_.begin(), samples_.begin() + expired);

@@ -81,6 +81,8 @@ void CloudMissionConfig::validate(const std::string& where) const {
         retention_h_tol, "in (0, 1)");
   check(retention_min_age_s >= 0 && std::isfinite(retention_min_age_s), where,
         "mapper.retention_min_age", retention_min_age_s, ">= 0 s");
+  check(max_samples == 0 || max_samples >= 10, where, "mapper.max_samples", max_samples,
+        "0 (no cap) or >= 10");
   check(optimizer_restarts >= 0 && optimizer_restarts <= 100, where, "mapper.restarts",
         optimizer_restarts, "in [0, 100]");
   check(log_length_scale_bounds.allFinite() &&
@@ -145,6 +147,7 @@ CloudMissionConfig from_yaml(const YAML::Node& root, const std::string& where,
       Section m = top.section("mapper");
       m.read("retention_h_tol", c.retention_h_tol);
       m.read("retention_min_age", c.retention_min_age_s);
+      m.read("max_samples", c.max_samples);
       m.read("restarts", c.optimizer_restarts);
       m.read_vector("log_length_scale_bounds", c.log_length_scale_bounds, "[min, max]");
       m.read_vector("log_sigma_bounds", c.log_sigma_bounds, "[min, max]");
@@ -229,6 +232,9 @@ std::string to_yaml(const CloudMissionConfig& c) {
   e << YAML::Key << "mapper" << YAML::Value << YAML::BeginMap;
   e << YAML::Key << "retention_h_tol" << YAML::Value << c.retention_h_tol;
   e << YAML::Key << "retention_min_age" << YAML::Value << c.retention_min_age_s;
+  // Written only when set, so that the canonical text (and the identity) of a mission file
+  // without it is what it was.
+  if (c.max_samples != 0) e << YAML::Key << "max_samples" << YAML::Value << c.max_samples;
   e << YAML::Key << "restarts" << YAML::Value << c.optimizer_restarts;
   e << YAML::Key << "log_length_scale_bounds" << YAML::Value;
   range(c.log_length_scale_bounds);

@@ -86,19 +86,22 @@ void FleetPlanner::set_state(const aircraft_state_t& state) {
 bool FleetPlanner::ready() const {
   if (!wind_) return false;
   for (const auto& s : states_) {
-    if (!s) return false;
+    if (s) return true;
   }
-  return true;
+  return false;
 }
 
 std::vector<control_plan_t> FleetPlanner::plan(std::int64_t start_utime) {
   if (!ready()) {
     throw std::logic_error("planner::FleetPlanner::plan at utime " + std::to_string(start_utime) +
-                           ": no model or not every UAV's state yet");
+                           ": no model or no UAV's state yet");
   }
   const double t0 = kSecondsPerMicrosecond * start_utime;
   std::vector<UavStart> starts;
+  std::vector<int> planned(config_.num_uavs, -1);  // UAV -> its index among the starts
   for (const auto& s : states_) {
+    if (!s) continue;
+    planned[static_cast<std::size_t>(s->uav_id)] = static_cast<int>(starts.size());
     if (s->utime > start_utime) {
       throw std::invalid_argument("planner::FleetPlanner::plan: state of UAV " +
                                   std::to_string(s->uav_id) + " at utime " +
@@ -137,7 +140,13 @@ std::vector<control_plan_t> FleetPlanner::plan(std::int64_t start_utime) {
     p.slice_duration_us = static_cast<std::int64_t>(std::llround(options.dt * 1e6));
     p.airspeed = options.airspeed;
     p.num_slices = options.num_slices;
-    for (const firmware::AircraftCommand& u : result.commands[j]) {
+    const int k = planned[static_cast<std::size_t>(j)];
+    if (k < 0) {  // never heard of: nothing to plan from
+      p.plan_id = -1;
+      p.num_slices = 0;
+      continue;
+    }
+    for (const firmware::AircraftCommand& u : result.commands[static_cast<std::size_t>(k)]) {
       p.turn_radius.push_back(u.turn_radius);
       p.p_in.push_back(u.p_in);
     }

@@ -26,6 +26,7 @@ CloudStation::CloudStation(const mission::CloudMissionConfig& config, dsaam::Tim
   mapper::WindMapperOptions mo;
   mo.retention.h_tol = config_.retention_h_tol;
   mo.retention.min_age = config_.retention_min_age_s;
+  mo.max_samples = config_.max_samples;
   mo.optimizer.restarts = config_.optimizer_restarts;
   for (int k = 0; k < 4; ++k) {
     mo.optimizer.bounds.log_lower[k] = config_.log_length_scale_bounds[0];

@@ -22,6 +22,22 @@ const char* not_finite(const aircraft_state_t& m) {
   if (!std::isfinite(m.gamma)) return "gamma";
   if (!std::isfinite(m.airspeed)) return "airspeed";
   if (!std::isfinite(m.energy_j)) return "energy_j";
+  // The command in force: what the planner propagates the state with (+inf R: straight).
+  if (std::isnan(m.command.turn_radius)) return "command.turn_radius";
+  if (!std::isfinite(m.command.p_in)) return "command.p_in";
+  if (!std::isfinite(m.command.airspeed)) return "command.airspeed";
+  return nullptr;
+}
+
+// The first field of `m` out of its range, with why, or nullptr.
+const char* out_of_range(const aircraft_state_t& m) {
+  if (m.command.turn_radius == 0.0) return "command.turn_radius is 0 (a turn needs a radius)";
+  return nullptr;
+}
+
+const char* out_of_range(const wind_sample_t& m) {
+  for (double v : m.wind_var)
+    if (v < 0) return "wind_var is negative";
   return nullptr;
 }
 
@@ -68,6 +84,8 @@ const char* to_string(Refusal r) {
       return "wrong_vehicle";
     case Refusal::kNotFinite:
       return "not_finite";
+    case Refusal::kOutOfRange:
+      return "out_of_range";
     case Refusal::kBeforeStart:
       return "before_start";
     case Refusal::kTimeBackwards:
@@ -116,6 +134,7 @@ bool LiveInbox::accept(Channel& c, const std::string& channel, const T& m, std::
                       std::to_string(c.uav));
   if (const char* field = not_finite(m))
     return refuse(channel, Refusal::kNotFinite, std::string(field) + " is not finite");
+  if (const char* why = out_of_range(m)) return refuse(channel, Refusal::kOutOfRange, why);
   if (m.utime < options_.epoch_utime)
     return refuse(channel, Refusal::kBeforeStart,
                   "utime " + std::to_string(m.utime) + " is before the station's start " +

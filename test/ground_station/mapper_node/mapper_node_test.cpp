@@ -92,5 +92,44 @@ TEST(MapperNodeTest, SameBitsWhateverTheExecutor) {
   }
 }
 
+// Samples of several flows at one timestamp need not be in time order across the flows (a
+// live station stamps each vehicle's messages at the tick it takes them at): the mapper gets
+// each period's samples in time order, ties in flow order.
+TEST(MapperNodeTest, SamplesOfSeveralFlowsGoInTimeOrder) {
+  dsaam::System system;
+  WindMapperOptions options;
+  options.seed = 7;
+  WindMapper mapper(options);
+  const MapperFlows flows = MapperFlows::for_fleet(2);
+  for (int uav = 0; uav < 2; ++uav) {
+    // Both at DSAAM times 1, 2, ... s; UAV 0's samples measured later than UAV 1's.
+    system.add_node("live" + std::to_string(uav))
+        .publish<wind_sample_t>(
+            flows.wind_samples[uav],
+            [uav](dsaam::Time t, wind_sample_t& msg) {
+              msg = wind_sample_t{};
+              msg.utime = t - (uav == 0 ? 100000 : 600000);
+              msg.uav_id = uav;
+              msg.p_WB[0] = 10.0 * static_cast<double>(t) / kSecond + 50 * uav;
+              msg.p_WB[2] = 900;
+              msg.wind_W[2] = 0.3 * uav;
+              return t + kSecond;
+            },
+            dsaam::OutputOptions{kSecond, dsaam::FlowType::kPrediction, {}});
+  }
+  wire_mapper(system.add_node("mapper"), mapper, flows);
+  std::vector<gp_model_t> models;
+  system.add_node("planner").subscribe<gp_model_t>(
+      flows.model, [&](const gp_model_t& m, dsaam::Time, dsaam::Time) { models.push_back(m); });
+  dsaam::RunOptions run;
+  run.stop = 21 * kSecond;
+  ASSERT_NO_THROW(system.run(run));
+  ASSERT_EQ(models.size(), 2u);
+  const gp_model_t& m = models[1];
+  ASSERT_EQ(m.num_samples, 2 * 19);
+  for (int k = 1; k < m.num_samples; ++k) EXPECT_LE(m.samples[k - 1].utime, m.samples[k].utime);
+  EXPECT_EQ(m.samples.front().uav_id, 1);  // 0.4 s, before UAV 0's 0.9 s
+}
+
 }  // namespace
 }  // namespace skyobs::mapper

@@ -61,6 +61,24 @@ TEST(WindMapperTest, RetentionDropsSamplesOfAllThreeGps) {
   EXPECT_EQ(msg.samples.back().wind_W[2], fed.back().z());
 }
 
+// A cap on the samples keeps the newest, in all three GPs, on top of retention.
+TEST(WindMapperTest, MaxSamplesKeepsTheNewest) {
+  WindMapperOptions o;
+  o.max_samples = 50;
+  WindMapper mapper(o);
+  feed(mapper, 0, 99);  // retention alone would keep k >= 0 (ages <= 107.3 s): 300
+  EXPECT_EQ(mapper.num_samples(), 50);
+  gp_model_t msg;
+  mapper.fill_model(100 * kSecond, msg);
+  // 50 of 3 per second: k = 99 (3), ..., 84 (3), and 83's last two (UAVs 1 and 2).
+  EXPECT_EQ(msg.samples.front().utime, 83 * kSecond);
+  EXPECT_EQ(msg.samples.front().uav_id, 1);
+  EXPECT_EQ(msg.samples.back().utime, 99 * kSecond);
+  for (int c = 0; c < 3; ++c) EXPECT_EQ(mapper.gp(c).size(), 50);
+  o.max_samples = -1;
+  EXPECT_THROW(WindMapper{o}, std::invalid_argument);
+}
+
 TEST(WindMapperTest, LearningImprovesTheFitAndIsReproducible) {
   WindMapperOptions options;
   options.seed = 42;

@@ -46,6 +46,7 @@ TEST(CloudConfigTest, ShippedMissionIsTheThesisSetup) {
   EXPECT_EQ(c.sample_noise, 0.25);
   EXPECT_EQ(c.retention_h_tol, 0.1);
   EXPECT_EQ(c.retention_min_age_s, 60.0);
+  EXPECT_EQ(c.max_samples, 400);  // the live station's budget; never reached in 300 s
   EXPECT_EQ(c.log_length_scale_bounds, Eigen::Vector2d(0, 5));
   EXPECT_EQ(c.log_sigma_bounds, Eigen::Vector2d(-10, 10));
 }
@@ -59,6 +60,8 @@ TEST(CloudConfigTest, ErrorsNameTheFileAndTheKey) {
   EXPECT_THAT(error_of(std::string("uavs: 0\n") + kWind), HasSubstr("uavs"));
   EXPECT_THAT(error_of(std::string("mapper: {retention_h_tol: 1.5}\n") + kWind),
               HasSubstr("mapper.retention_h_tol"));
+  EXPECT_THAT(error_of(std::string("mapper: {max_samples: 5}\n") + kWind),
+              AllOf(HasSubstr("mapper.max_samples"), HasSubstr("0 (no cap) or >= 10")));
   EXPECT_THAT(error_of(std::string("sampling: {mode: perfect}\n") + kWind),
               HasSubstr("sampling.mode"));
   EXPECT_THAT(error_of(std::string("scenario: greedy\n") + kWind), HasSubstr("scenario"));
@@ -126,7 +129,7 @@ TEST(CloudConfigTest, ResolvedFileReadsBackToTheSameConfig) {
   const CloudMissionConfig a = parse(
       "seed: 42\nuavs: 2\nscenario: no-energy\nstart: {headings: [10, -45]}\n"
       "planner: {spsa_iterations: 7}\nsampling: {mode: ideal, noise: 0.3}\n"
-      "mapper: {log_sigma_bounds: [-3, 4]}\n"
+      "mapper: {log_sigma_bounds: [-3, 4], max_samples: 250}\n"
       "wind_field: {seed: 3, mean_wind: [1.5, 0]}\n");
   const CloudMissionConfig b = parse(to_yaml(a));
   EXPECT_EQ(b.seed, 42u);
@@ -138,6 +141,7 @@ TEST(CloudConfigTest, ResolvedFileReadsBackToTheSameConfig) {
   EXPECT_EQ(b.sampling, Sampling::kIdeal);
   EXPECT_EQ(b.sample_noise, 0.3);
   EXPECT_EQ(b.log_sigma_bounds, Eigen::Vector2d(-3, 4));
+  EXPECT_EQ(b.max_samples, 250);
   EXPECT_EQ(b.wind_field["seed"].as<int>(), 3);
   EXPECT_EQ(to_yaml(b), to_yaml(a));
 }

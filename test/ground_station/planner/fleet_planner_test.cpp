@@ -96,6 +96,29 @@ TEST(FleetPlannerTest, PlansEveryUavFromTheMessages) {
   EXPECT_EQ(planner.plan(100000000)[0].plan_id, 1);
 }
 
+// A UAV never heard of (a live vehicle not on the air yet) holds back no other's plan: the
+// fleet planned is the UAVs with a state, and the silent one gets an empty plan.
+TEST(FleetPlannerTest, PlansTheUavsHeardOfAndLeavesTheOthersEmpty) {
+  FleetPlanner planner(config());
+  planner.set_model(model(90));
+  EXPECT_FALSE(planner.ready());  // no state yet
+  planner.set_state(state(0, 99500000));
+  planner.set_state(state(2, 99500000));
+  ASSERT_TRUE(planner.ready());
+  const std::vector<control_plan_t> plans = planner.plan(100000000);
+  ASSERT_EQ(plans.size(), 3u);
+  for (int j : {0, 2}) {
+    EXPECT_EQ(plans[j].plan_id, 0);
+    EXPECT_EQ(plans[j].num_slices, 20);
+  }
+  EXPECT_EQ(plans[1].uav_id, 1);
+  EXPECT_EQ(plans[1].plan_id, -1);
+  EXPECT_EQ(plans[1].num_slices, 0);
+  EXPECT_TRUE(plans[1].turn_radius.empty());
+  planner.set_state(state(1, 99700000));
+  EXPECT_EQ(planner.plan(100000000)[1].num_slices, 20);  // heard: planned with the others
+}
+
 TEST(FleetPlannerTest, SameMessagesSamePlans) {
   auto run = [] {
     FleetPlanner planner(config());

@@ -47,6 +47,8 @@ aircraft_state_t state(int uav, std::int64_t t_s) {
   m.uav_id = uav;
   m.airspeed = 15;
   m.energy_j = 1e5;
+  m.command.turn_radius = std::numeric_limits<double>::infinity();  // straight
+  m.command.airspeed = 15;
   return m;
 }
 
@@ -102,24 +104,40 @@ TEST(LiveInboxTest, RefusesEachKindOfBadMessageOnceNamedAndCounted) {
   EXPECT_FALSE(give(in, "firmware0/wind_sample", sample(0, 3), 4));
   EXPECT_FALSE(give(in, "firmware0/wind_sample", sample(0, 4), 4));  // the same again
   EXPECT_TRUE(give(in, "firmware0/wind_sample", sample(0, 5), 5));   // and it goes on
+  // Out of range: a turn of no radius, a negative variance; a command's NaN.
+  auto no_radius = state(1, 6);
+  no_radius.command.turn_radius = 0;
+  EXPECT_FALSE(give(in, "firmware1/state", no_radius, 6));
+  auto negative = sample(1, 6);
+  negative.wind_var[2] = -1;
+  EXPECT_FALSE(give(in, "firmware1/wind_sample", negative, 6));
+  auto nan_command = state(1, 6);
+  nan_command.command.p_in = std::numeric_limits<double>::quiet_NaN();
+  EXPECT_FALSE(give(in, "firmware1/state", nan_command, 6));
+  EXPECT_TRUE(give(in, "firmware1/state", state(1, 6), 6));  // straight (R = +inf) is fine
 
   const auto& r = in.refused();
   EXPECT_EQ(r.at(Refusal::kUnknownChannel), 2u);
   EXPECT_EQ(r.at(Refusal::kUndecodable), 2u);
   EXPECT_EQ(r.at(Refusal::kWrongVehicle), 1u);
-  EXPECT_EQ(r.at(Refusal::kNotFinite), 1u);
+  EXPECT_EQ(r.at(Refusal::kNotFinite), 2u);
+  EXPECT_EQ(r.at(Refusal::kOutOfRange), 2u);
   EXPECT_EQ(r.at(Refusal::kBeforeStart), 1u);
   EXPECT_EQ(r.at(Refusal::kTimeBackwards), 2u);
   const auto log = in.take_log();
   std::string all;
   for (const auto& l : log) all += l + "\n";
-  EXPECT_EQ(log.size(), 7u) << all;  // time_backwards named once
+  EXPECT_EQ(log.size(), 10u) << all;  // time_backwards named once
   EXPECT_THAT(all, HasSubstr("station: firmware7/wind_sample: dropped (unknown_channel): no "
                              "vehicle of the fleet (firmware0..1) speaks on it"));
   EXPECT_THAT(all, HasSubstr("firmware0/state: dropped (undecodable): "));
   EXPECT_THAT(all, HasSubstr("dropped (wrong_vehicle): uav_id 1 on the channel of vehicle 0"));
   EXPECT_THAT(all, HasSubstr("dropped (not_finite): wind_W is not finite"));
   EXPECT_THAT(all, HasSubstr("dropped (before_start)"));
+  EXPECT_THAT(all, HasSubstr("firmware1/state: dropped (out_of_range): command.turn_radius is 0"));
+  EXPECT_THAT(all,
+              HasSubstr("firmware1/wind_sample: dropped (out_of_range): wind_var is negative"));
+  EXPECT_THAT(all, HasSubstr("firmware1/state: dropped (not_finite): command.p_in is not finite"));
   EXPECT_THAT(all, HasSubstr("dropped (time_backwards): utime"));
   EXPECT_TRUE(in.take_log().empty());
   EXPECT_EQ(in.take_wind_samples(0, 10'000'000).size(), 2u);

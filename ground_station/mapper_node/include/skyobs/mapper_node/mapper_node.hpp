@@ -32,8 +32,9 @@ struct MapperTiming {
 using MapperWallTimeProbe = std::function<void(double wall_s)>;
 
 /// Declares the mapper's flows on `node`, each calling `mapper` (which must outlive the run):
-///  - every wind sample flow in, in the order given (ties at one timestamp go in that order),
-///    into WindMapper::add_sample();
+///  - every wind sample flow in; the samples of a period go into WindMapper::add_sample() at
+///    the model step, in time order (ties in the order the flows are given), whatever the
+///    order the flows delivered them in;
 ///  - model out every model period from start_us, a prediction flow: the model of time T
 ///    learns its hyperparameters from, and carries, the samples of timestamps before T.
 /// @throws dsaam::TopologyError on a duplicate flow.

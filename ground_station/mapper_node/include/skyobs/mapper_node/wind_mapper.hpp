@@ -29,7 +29,9 @@ struct WindMapperOptions {
   /// restart, with the online tolerances (gp::OptimizerOptions::online()).
   gp::OptimizerOptions optimizer = gp::OptimizerOptions::online();
   gp::SampleRetention::Options retention;  ///< h_tol = 0.1, 60 s (thesis 1.4.1.3)
-  std::uint64_t seed = 0;                  ///< seed of the optimiser's restarts
+  /// [-] at most this many samples, the newest, after retention; 0: no cap (the thesis').
+  int max_samples = 0;
+  std::uint64_t seed = 0;  ///< seed of the optimiser's restarts
   /// Learn the three GPs' hyperparameters on three threads at once. They share nothing
   /// (each its own samples' copy, likelihood and NLopt instance, seeds fixed per component),
   /// so the results are the same bits either way (tested); only the wall time differs, and

@@ -57,7 +57,11 @@ struct CloudMissionConfig {
   int max_conditioning_samples = 100;  ///< [-] `max_conditioning_samples` (GpInformationModel)
 
   // `mapper: {...}` (thesis 1.2.2, 1.4.1.3).
-  double retention_h_tol = 0.1;       ///< [-] `retention_h_tol`
+  double retention_h_tol = 0.1;  ///< [-] `retention_h_tol`
+  /// [-] `max_samples`: the mapper keeps at most this many samples, the newest (0: no cap,
+  /// the thesis' retention alone). A budget on the model step, which grows as n^3: a
+  /// station that plans at wall time must answer within its plan lead.
+  int max_samples = 0;
   double retention_min_age_s = 60.0;  ///< [s] `retention_min_age`
   int optimizer_restarts = 1;         ///< [-] `restarts`: online, after the warm start
   /// [-] `log_length_scale_bounds`: ln of l_x, l_y, l_z [m] and l_t [s] (thesis 1.4.1.3: [1, e^5])

@@ -52,10 +52,13 @@ class FleetPlanner {
   /// command is not usable (non-finite values, R = 0).
   void set_state(const aircraft_state_t& state);
   int num_uavs() const { return config_.num_uavs; }
-  /// True once a model and a state of every UAV have been received.
+  /// True once a model and a state of at least one UAV have been received.
   bool ready() const;
 
   /// The fleet's plans starting at start_utime [us], in UAV order; plan_id = plan count.
+  /// The fleet planned is the UAVs of which a state was received: a UAV never heard of
+  /// (a live vehicle not yet on the air) gets an empty plan (num_slices = 0, plan_id = -1)
+  /// and holds back no other's.
   /// @throws std::logic_error unless ready(); std::invalid_argument if a state is newer
   /// than start_utime.
   std::vector<control_plan_t> plan(std::int64_t start_utime);

@@ -43,11 +43,12 @@ using PlannerWallTimeProbe = std::function<void(double wall_s)>;
 ///  - each state flow in, into FleetPlanner::set_state();
 ///  - each plan flow out every plan period from start_us, observation flows: the plan of
 ///    time T starts at T + lead_us and follows the model and the states of T; its utime
-///    (when it was published) is T. The fleet is planned
-///    once per period, by whichever plan flow's producer runs first at T; the others
-///    take their UAV's part of the same joint plan. Until the planner is ready (a model
-///    and every UAV's state received), the plans are empty (num_slices = 0, plan_id = -1),
-///    which the firmware refuses as malformed and so keeps flying what it flies.
+///    (when it was published) is T. The fleet is planned once per period, by whichever
+///    plan flow's producer runs first at T; the others take their UAV's part of the same
+///    joint plan. Until the planner is ready (a model and a UAV's state received), the
+///    plans are empty (num_slices = 0, plan_id = -1), which the firmware refuses as
+///    malformed and so keeps flying what it flies; so is the plan of a UAV of which no
+///    state was received yet (FleetPlanner::plan).
 /// @throws dsaam::TopologyError on a duplicate flow; std::invalid_argument if the flows
 /// do not name one state and one plan flow per UAV of `planner`.
 void wire_planner(dsaam::Node& node, FleetPlanner& planner, const PlannerFlows& flows,

@@ -11,7 +11,9 @@
 // Refused, counted per reason, the first of each kind per channel named in the log: a
 // channel of no vehicle of the fleet, a message that does not sign (when a key is given),
 // does not decode (the msgs catalog's bounded decoder, a foreign fingerprint included),
-// names another vehicle than its channel's, holds a NaN or an infinity, or is stamped
+// names another vehicle than its channel's, holds a NaN or an infinity (but a straight
+// command's turn radius), a value out of range (a turn radius of 0, a negative variance),
+// or is stamped
 // before the station's start or not after the last accepted on its channel.
 #include <cstddef>
 #include <cstdint>
@@ -47,6 +49,7 @@ enum class Refusal {
   kUndecodable,
   kWrongVehicle,
   kNotFinite,
+  kOutOfRange,
   kBeforeStart,
   kTimeBackwards,
 };
