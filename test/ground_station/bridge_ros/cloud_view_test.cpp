@@ -409,7 +409,8 @@ TEST(CloudViewTest, FeedDecodesDatagramsWithTrailingBytes) {
 TEST(CloudViewTest, ChannelsAreExactlyTheOnesFeedShows) {
   const CloudView view(config());
   const std::vector<std::string> channels = view.channels();
-  EXPECT_EQ(channels.size(), 1u + 4u * static_cast<std::size_t>(config().num_uavs));
+  // The model, a live station's status, and four per UAV.
+  EXPECT_EQ(channels.size(), 2u + 4u * static_cast<std::size_t>(config().num_uavs));
   // Feed decodes each (two bytes are no message of any of them) ...
   CloudView fed(config());
   const std::uint8_t two[2] = {1, 2};
@@ -419,6 +420,13 @@ TEST(CloudViewTest, ChannelsAreExactlyTheOnesFeedShows) {
     EXPECT_FALSE(fed.feed(c, two, 2).has_value()) << c;
     EXPECT_EQ(std::count(channels.begin(), channels.end(), c), 0) << c;
   }
+  // A live station's view leaves out a simulator's truth, which it does not show.
+  CloudViewConfig live = config();
+  live.show_truth = false;
+  const CloudView live_view(live);
+  EXPECT_EQ(live_view.channels().size(), 2u + 3u * static_cast<std::size_t>(live.num_uavs));
+  CloudView live_fed(live);
+  EXPECT_FALSE(live_fed.feed("flight0/truth", two, 2).has_value());
 }
 
 TEST(CloudViewTest, RejectsBadInput) {
