@@ -446,17 +446,17 @@ TEST_F(BridgeTopicsTest, LiveStationRunShowsTheVehiclesAndGreysTheStaleOne) {
   ASSERT_TRUE(bridge.wait_for_line("listening on"));
   Child station(std::string(SKYOBS_TOOLS_DIR) + "/skyobs station --live --mission " +
                 SKYOBS_SMALL_CONFIG + " --lcm-url '" + url +
-                "' --duration 6 --stale-after 1 --out " + (*dir_ / "live_station").string() +
+                "' --duration 4 --stale-after 1 --out " + (*dir_ / "live_station").string() +
                 " 2>&1");
   ASSERT_TRUE(station.wait_for_line("station: live on"));
-  // Two vehicles straight and level; firmware1 falls silent after 1.5 s.
+  // Two vehicles straight and level; firmware1 falls silent after 1 s.
   lcm::LCM lcm(url);
   const auto t0 = std::chrono::steady_clock::now();
   for (int k = 0;; ++k) {
     const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-    if (s > 5.5) break;
+    if (s > 3.7) break;
     for (int i = 0; i < kUavs; ++i) {
-      if (i == 1 && s > 1.5) continue;
+      if (i == 1 && s > 1.0) continue;
       aircraft_state_t st{};
       st.utime = std::chrono::duration_cast<std::chrono::microseconds>(
                      std::chrono::system_clock::now().time_since_epoch())
@@ -475,12 +475,12 @@ TEST_F(BridgeTopicsTest, LiveStationRunShowsTheVehiclesAndGreysTheStaleOne) {
     std::this_thread::sleep_for(std::chrono::milliseconds(200));
   }
   ASSERT_TRUE(station.wait_for_line("fleet plans in"));
-  std::this_thread::sleep_for(std::chrono::milliseconds(500));
+  std::this_thread::sleep_for(std::chrono::milliseconds(300));
   const std::string output = bridge.stop();
-  checker.wait_quiet(0.5);
+  checker.wait_quiet(0.3);
   spinner.stop();
   const auto published = published_counts(output);
-  EXPECT_GE(published.at("/tf"), 20) << output;  // the vehicles' own states, 5 Hz
+  EXPECT_GE(published.at("/tf"), 15) << output;  // the vehicles' own states, 5 Hz
   EXPECT_NE(output.find("\nundecodable 0\n"), std::string::npos) << output;
   std::lock_guard<std::mutex> lock(checker.r.mu);
   // Stamped in Unix time, as the vehicles and the station speak.

@@ -58,7 +58,7 @@ std::string url(int k) {
 mission::CloudMissionConfig small_config() {
   return mission::cloud_mission_config_from_yaml(
       "mission: live_test\nseed: 7\nduration: 60\nuavs: 2\n"
-      "planner: {replan_period: 2, random_samples: 20, spsa_iterations: 30}\n"
+      "planner: {replan_period: 1, random_samples: 20, spsa_iterations: 30}\n"
       "wind_field: {seed: 1}\n",
       "live test", ".");
 }
@@ -176,8 +176,8 @@ TEST(LiveStationTest, VehiclesComeAndGoBadMessagesAreCountedAndTheRunReplays) {
   o.lcm_url = u;
   o.out_dir = out.string();
   o.tolerance_s = 0.2;
-  o.plan_lead_s = 1.0;
-  o.stale_after_s = 1.0;
+  o.plan_lead_s = 0.8;
+  o.stale_after_s = 0.6;
   station::LiveStation st(o);
   Vehicles vehicles(u, std::nullopt);
   PlanListener listener(u, std::nullopt);
@@ -186,11 +186,11 @@ TEST(LiveStationTest, VehiclesComeAndGoBadMessagesAreCountedAndTheRunReplays) {
     const auto t0 = Clock::now();
     for (int k = 0;; ++k) {
       const double s = std::chrono::duration<double>(Clock::now() - t0).count();
-      if (s > 9.0) break;
+      if (s > 4.6) break;
       const std::int64_t now = wall_us();
       vehicles.speak(0, now, k);
-      if (s < 3.0 || s > 5.5) vehicles.speak(1, now, k);  // firmware1 falls silent, comes back
-      if (k == 2) {
+      if (s < 1.5 || s > 3.0) vehicles.speak(1, now, k);  // firmware1 falls silent, comes back
+      if (k == 4) {
         vehicles.raw("firmware0/state", {1, 2, 3, 4, 5, 6, 7, 8, 9});  // does not decode
         aircraft_state_t s1 = vehicles.last_state_;
         s1.uav_id = 0;
@@ -206,7 +206,7 @@ TEST(LiveStationTest, VehiclesComeAndGoBadMessagesAreCountedAndTheRunReplays) {
         s1.utime = now + 3;
         vehicles.send(1, "firmware7/state", s1);  // no vehicle of this fleet
       }
-      std::this_thread::sleep_for(std::chrono::milliseconds(500));
+      std::this_thread::sleep_for(std::chrono::milliseconds(250));
     }
     stop = true;  // as the command's SIGINT handler does
   });
@@ -219,7 +219,7 @@ TEST(LiveStationTest, VehiclesComeAndGoBadMessagesAreCountedAndTheRunReplays) {
   EXPECT_THAT(text, HasSubstr("firmware1 is back"));
   EXPECT_THAT(text, HasSubstr("station: stopping at"));
   EXPECT_THAT(text, HasSubstr("dropped (undecodable)"));
-  // Plans every 2 s from t = 2 s, while firmware1 was stale too (t = 4 s).
+  // Plans every second from t = 1 s, while firmware1 was stale too (t = 2 s).
   EXPECT_GE(r.plans_sent, 4) << text;
   EXPECT_EQ(r.stop_us % 100000, 0);
   {
@@ -263,8 +263,8 @@ TEST(LiveStationTest, SignedLinkRefusesUnsignedForgedTamperedAndReplayedMessages
   o.key = key;
   o.out_dir = out.string();
   o.tolerance_s = 0.2;
-  o.plan_lead_s = 1.0;
-  o.duration_s = 3.0;
+  o.plan_lead_s = 0.8;
+  o.duration_s = 1.5;
   station::LiveStation st(o);
   Vehicles vehicles(u, key);
   Vehicles plain(u, std::nullopt);
@@ -290,7 +290,7 @@ TEST(LiveStationTest, SignedLinkRefusesUnsignedForgedTamperedAndReplayedMessages
         vehicles.raw("firmware1/state", b);        // the original: accepted
         vehicles.raw("firmware1/state", b);        // again: replayed
       }
-      std::this_thread::sleep_for(std::chrono::milliseconds(300));
+      std::this_thread::sleep_for(std::chrono::milliseconds(150));
     }
   });
   std::atomic<bool> never{false};
@@ -303,8 +303,8 @@ TEST(LiveStationTest, SignedLinkRefusesUnsignedForgedTamperedAndReplayedMessages
   for (const char* why : {"unsigned", "wrong_key", "tampered", "replayed"})
     EXPECT_EQ(refused.value(why, 0), 1) << why << " in " << refused.dump();
   EXPECT_TRUE(t.at("signed").get<bool>());
-  EXPECT_EQ(r.stop_us, 3000000);
-  EXPECT_EQ(r.plans_sent, 1);  // t = 2 s
+  EXPECT_EQ(r.stop_us, 1500000);
+  EXPECT_EQ(r.plans_sent, 1);  // t = 1 s
   std::lock_guard<std::mutex> lock(listener.mu_);
   EXPECT_EQ(listener.unverified, 0);
   EXPECT_EQ(listener.plans["planner/plan0"], 1);
@@ -315,7 +315,7 @@ TEST(LiveStationTest, SignedLinkRefusesUnsignedForgedTamperedAndReplayedMessages
 TEST(LiveStationTest, BadOptionsAreNamedBeforeAnythingStarts) {
   station::LiveStationOptions o;
   o.config = small_config();
-  o.plan_lead_s = 1.0;
+  o.plan_lead_s = 0.8;
   o.lcm_url = "udpm://300.1.2.3:7667";
   EXPECT_THROW(
       {
@@ -330,10 +330,10 @@ TEST(LiveStationTest, BadOptionsAreNamedBeforeAnythingStarts) {
   o.lcm_url = url(3);
   o.plan_lead_s = 0.1;  // not after the tolerance
   EXPECT_THROW(station::LiveStation{o}, std::invalid_argument);
-  o.plan_lead_s = 2.0;  // not before the replan period
+  o.plan_lead_s = 1.0;  // not before the replan period
   EXPECT_THROW(station::LiveStation{o}, std::invalid_argument);
-  o.plan_lead_s = 1.0;
-  o.tick_s = 0.3;  // 2 s is not a multiple
+  o.plan_lead_s = 0.8;
+  o.tick_s = 0.3;  // 1 s is not a multiple
   EXPECT_THROW(station::LiveStation{o}, std::invalid_argument);
 }
 
