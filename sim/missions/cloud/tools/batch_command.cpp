@@ -2,11 +2,21 @@
 // `skyobs batch`: the seeds of each scenario of the cloud mission in parallel processes
 // (each one `skyobs cloud`), resumable, then the comparisons across scenarios (thesis
 // 1.4.2: 80 runs per scenario). See README.md.
+//
+// SIGINT or SIGTERM stops it: no run is started any more, the running ones are stopped
+// (SIGTERM), each says in its cloud.log that it was interrupted, no batch.json is written
+// (what is there would look complete), and the exit status is 128 + the signal (130, 143).
+// Only runs with a report.json are done, so the same command resumes the batch.
+#include <signal.h>
+#include <sys/wait.h>
 #include <unistd.h>
 
+#include <atomic>
+#include <cerrno>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <cstring>
 #include <deque>
 #include <filesystem>
 #include <fstream>
@@ -28,6 +38,12 @@ using nlohmann::json;
 namespace {
 
 using Clock = std::chrono::steady_clock;
+
+std::atomic<int> g_signal{0};  // the SIGINT or SIGTERM that stops the batch
+
+extern "C" void on_signal(int sig) {
+  g_signal.store(sig);
+}
 
 struct Job {
   std::string scenario;
@@ -197,14 +213,28 @@ int command_main(int argc, char** argv) {
   const bool tty = isatty(STDERR_FILENO);
   std::fprintf(stderr, "batch: %zu runs, %zu already done, %d at once -> %s\n", all.size(),
                all.size() - todo.size(), jobs, out.c_str());
+  // Installed whatever the disposition inherited (a shell ignores SIGINT for its background
+  // jobs).
+  struct sigaction sa {};
+  sa.sa_handler = on_signal;
+  sigemptyset(&sa.sa_mask);
+  sigaction(SIGINT, &sa, nullptr);
+  sigaction(SIGTERM, &sa, nullptr);
   const auto t0 = Clock::now();
   std::map<pid_t, Job> running;
+  std::vector<Job> interrupted;
+  bool stopping = false;
   std::deque<Job> queue(todo.begin(), todo.end());
   std::size_t done = all.size() - todo.size(), failed = 0;
   std::vector<std::string> failures;
   bar(done, all.size(), failed, 0.0, tty);
   while (!queue.empty() || !running.empty()) {
-    while (!queue.empty() && static_cast<int>(running.size()) < jobs) {
+    if (g_signal.load() != 0 && !stopping) {
+      stopping = true;
+      queue.clear();
+      for (const auto& [pid, j] : running) ::kill(pid, SIGTERM);
+    }
+    while (!stopping && !queue.empty() && static_cast<int>(running.size()) < jobs) {
       Job j = queue.front();
       queue.pop_front();
       fs::create_directories(j.dir);
@@ -216,11 +246,25 @@ int command_main(int argc, char** argv) {
       if (uavs > 0) args.insert(args.end(), {"--uavs", std::to_string(uavs)});
       running[skyobs::util::spawn(args, (j.dir / "cloud.log").string())] = j;
     }
+    // Polled, so that a signal that comes between the check above and the wait is seen
+    // within 50 ms rather than when a run ends.
     int status = 0;
-    const pid_t pid = wait(&status);
+    const pid_t pid = waitpid(-1, &status, WNOHANG);
+    if (pid == 0 || (pid < 0 && errno == EINTR)) {
+      usleep(50000);
+      continue;
+    }
     if (pid < 0) break;
     const auto it = running.find(pid);
     if (it == running.end()) continue;
+    if (stopping && !(WIFEXITED(status) && WEXITSTATUS(status) == 0)) {
+      interrupted.push_back(it->second);
+      std::ofstream(it->second.dir / "cloud.log", std::ios::app)
+          << "batch: interrupted (" << strsignal(g_signal.load())
+          << "): this run is incomplete; the same batch command runs it again\n";
+      running.erase(it);
+      continue;
+    }
     if (!WIFEXITED(status) || WEXITSTATUS(status) != 0) {
       ++failed;
       failures.push_back((it->second.dir / "cloud.log").string());
@@ -230,6 +274,13 @@ int command_main(int argc, char** argv) {
     bar(done, all.size(), failed, std::chrono::duration<double>(Clock::now() - t0).count(), tty);
   }
   if (tty) std::fprintf(stderr, "\n");
+  if (stopping) {
+    std::cerr << fmt::format(
+        "batch: interrupted ({}): {} of {} runs done, {} stopped (see their cloud.log); no "
+        "batch.json written; the same command resumes the batch\n",
+        strsignal(g_signal.load()), done, all.size(), interrupted.size());
+    return 128 + g_signal.load();
+  }
 
   std::map<std::string, std::vector<json>> reports;
   for (const Job& j : all) {

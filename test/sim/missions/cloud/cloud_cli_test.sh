@@ -4,7 +4,8 @@
 #  - same seed, byte-identical log.lcm and report.json: twice in process, over LCM with one
 #    process per node (ttl=0, a port of its own), and three missions at once on this machine;
 #  - a replay of the recorded log reproduces its plans; a bad mission file names its key;
-#  - a batch resumes and its runs equal single runs.
+#  - a batch resumes and its runs equal single runs; interrupted (SIGINT) it exits 130, marks
+#    and stops its runs, writes no batch.json, and resumed gives the uninterrupted batch.json.
 set -euo pipefail
 TOOLS=$1
 HERE=$2
@@ -83,4 +84,23 @@ cmp "$WORK/s1/report.json" "$WORK/batch/no-energy/seed-1/report.json" || fail "b
 "$TOOLS/skyobs" batch --config "$CONFIG" --runs 1 --scenarios all,no-energy --jobs 2 \
   --out "$WORK/batch" --no-figures > "$WORK/batch2.out" 2> "$WORK/batch2.err"
 grep -q "2 already done" "$WORK/batch2.err" || { cat "$WORK/batch2.err"; fail "batch did not resume"; }
+
+echo "== batch interrupted (SIGINT) and resumed: the batch.json of one never interrupted"
+long=(--config "$CONFIG" --runs 2 --scenarios all --jobs 2 --duration 100 --no-figures)
+"$TOOLS/skyobs" batch "${long[@]}" --out "$WORK/bref" > /dev/null 2>&1
+"$TOOLS/skyobs" batch "${long[@]}" --out "$WORK/bint" > /dev/null 2> "$WORK/bint.err" &
+pid=$!
+for _ in $(seq 100); do [ -e "$WORK/bint/all/seed-2/cloud.log" ] && break; sleep 0.05; done
+kill -INT "$pid"
+set +e; wait "$pid"; rc=$?; set -e
+[ "$rc" -eq 130 ] || fail "an interrupted batch exits $rc, not 130: $(cat "$WORK/bint.err")"
+grep -q "^batch: interrupted (Interrupt): 0 of 2 runs done, 2 stopped" "$WORK/bint.err" ||
+  fail "no interruption line: $(cat "$WORK/bint.err")"
+[ ! -e "$WORK/bint/batch.json" ] || fail "an interrupted batch wrote a batch.json"
+[ ! -e "$WORK/bint/all/seed-1/report.json" ] || fail "an interrupted run has a report.json"
+grep -q "^batch: interrupted" "$WORK/bint/all/seed-1/cloud.log" || fail "the stopped run is not marked"
+sleep 0.2
+! pgrep -f "skyobs-cloud.*$WORK/bint" > /dev/null || fail "a run of the interrupted batch is left"
+"$TOOLS/skyobs" batch "${long[@]}" --out "$WORK/bint" > /dev/null 2>&1 || fail "the resumed batch failed"
+cmp "$WORK/bref/batch.json" "$WORK/bint/batch.json" || fail "the resumed batch's batch.json differs"
 echo "PASS"
