@@ -161,6 +161,7 @@ CloudRunOutput run_processes(const Options& o, CloudMission& mission, const fs::
   const std::string exe = skyobs::util::self_dir() + "/skyobs-node";
   std::map<std::string, pid_t> kids;
   const auto t0 = Clock::now();
+  const std::atomic<int>& interrupt = skyobs::util::interrupt_flag();  // before the children
   for (const std::string& name : mission.node_names()) {
     std::vector<std::string> args = {
         exe, name, "--mission", (out_dir / "mission.yaml").string(), "--out", parts.string()};
@@ -169,7 +170,11 @@ CloudRunOutput run_processes(const Options& o, CloudMission& mission, const fs::
   }
   // The first node to fail stops the others at once: its peers would otherwise wait for
   // their liveness timeout to notice (seconds), then all report failing.
-  const std::string failed = skyobs::util::wait_all(kids);
+  // SIGINT or SIGTERM stops every node: none is left behind.
+  const std::string failed =
+      skyobs::util::wait_all(kids, std::chrono::milliseconds(3000), &interrupt);
+  if (interrupt.load() != 0)
+    throw skyobs::util::Interrupted(interrupt.load(), failed + "; no output written");
   if (!failed.empty()) throw std::runtime_error("node " + failed);
   CloudRunOutput run = merge_node_parts(mission, parts, realtime);
   run.wall_s = since(t0);

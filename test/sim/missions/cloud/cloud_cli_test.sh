@@ -40,6 +40,20 @@ echo "== over LCM, one process per node"
 cloud --out "$WORK/l" --transport lcm > /dev/null
 same "$WORK/a" "$WORK/l"
 
+echo "== over LCM, SIGTERM: every node stopped, none left behind, exit 143"
+"$TOOLS/skyobs" cloud --config "$CONFIG" --no-figures --out "$WORK/lt" --transport lcm \
+  --duration 3000 > /dev/null 2> "$WORK/lt.err" &  # not the function: $! must be skyobs'
+pid=$!
+for _ in $(seq 100); do pgrep -f "skyobs-node.*$WORK/lt/parts" > /dev/null && break; sleep 0.05; done
+sleep 0.5
+kill -TERM "$pid"
+set +e; wait "$pid"; rc=$?; set -e
+[ "$rc" -eq 143 ] || fail "an interrupted mission exits $rc, not 143: $(cat "$WORK/lt.err")"
+grep -q "interrupted (Terminated); stopped because of it: " "$WORK/lt.err" ||
+  fail "no interruption line: $(cat "$WORK/lt.err")"
+! pgrep -f "skyobs-node.*$WORK/lt/parts" > /dev/null || fail "a node of the interrupted mission is left"
+[ ! -e "$WORK/lt/report.json" ] || fail "an interrupted mission wrote a report"
+
 echo "== three missions at once (two in process, one over LCM)"
 cloud --out "$WORK/p1" > /dev/null &
 P1=$!

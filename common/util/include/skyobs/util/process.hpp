@@ -7,6 +7,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <atomic>
 #include <cerrno>
 #include <chrono>
 #include <cstring>
@@ -70,25 +71,58 @@ inline std::string describe_status(int status) {
   return "status " + std::to_string(status);
 }
 
+/// A command stopped by SIGINT or SIGTERM (see interrupt_flag()): guarded_main() exits with
+/// 128 + the signal, as a shell reports a process the signal killed (130, 143).
+struct Interrupted : std::runtime_error {
+  explicit Interrupted(int sig, const std::string& what) : std::runtime_error(what), signal(sig) {}
+  int signal;
+};
+
+/// The SIGINT or SIGTERM this process received (0: none), once interrupt_flag() installed
+/// its handler, which it does (whatever the disposition inherited: a shell ignores SIGINT
+/// for its background jobs) the first time it is called.
+inline const std::atomic<int>& interrupt_flag() {
+  static std::atomic<int> flag{0};
+  static const bool installed = [] {
+    struct sigaction sa {};
+    sa.sa_handler = [](int sig) { flag.store(sig); };
+    sigemptyset(&sa.sa_mask);
+    sigaction(SIGINT, &sa, nullptr);
+    sigaction(SIGTERM, &sa, nullptr);
+    return true;
+  }();
+  (void)installed;
+  return flag;
+}
+
 /// Waits for every child of `kids` (name -> pid), which must be all of this process'
 /// children (it reaps any). The first to fail (a non-zero exit or a
 /// signal), as the system reports it, stops the others at once (SIGTERM, then SIGKILL after
-/// `grace`), rather than leaving them to notice their peer's silence. @return empty if all
-/// exited 0; else "firmware1 failed (killed by signal 9 (Killed)); stopped because of it:
-/// flight0, mapper", the first failure first.
+/// `grace`), rather than leaving them to notice their peer's silence. So does `*interrupt`
+/// becoming non-zero (interrupt_flag()): every child is stopped, none is left behind.
+/// @return empty if all exited 0; else "firmware1 failed (killed by signal 9 (Killed));
+/// stopped because of it: flight0, mapper", the first failure first, or "interrupted
+/// (Terminated); stopped because of it: ...".
 inline std::string wait_all(const std::map<std::string, pid_t>& kids,
-                            std::chrono::milliseconds grace = std::chrono::milliseconds(3000)) {
+                            std::chrono::milliseconds grace = std::chrono::milliseconds(3000),
+                            const std::atomic<int>* interrupt = nullptr) {
   std::map<pid_t, std::string> left;
   for (const auto& [name, pid] : kids) left[pid] = name;
   std::string first;
   std::vector<std::string> stopped, also_failed;
   auto stop_deadline = std::chrono::steady_clock::time_point::max();
   while (!left.empty()) {
+    if (interrupt && first.empty() && interrupt->load() != 0) {
+      first = std::string("interrupted (") + strsignal(interrupt->load()) + ")";
+      for (const auto& [p, n] : left) ::kill(p, SIGTERM);
+      stop_deadline = std::chrono::steady_clock::now() + grace;
+    }
     int status = 0;
-    const pid_t pid = waitpid(-1, &status, first.empty() ? 0 : WNOHANG);
+    // Polled while an interrupt may come (or the others are being stopped).
+    const pid_t pid = waitpid(-1, &status, first.empty() && !interrupt ? 0 : WNOHANG);
     if (pid < 0 && errno == EINTR) continue;
     if (pid < 0) break;  // no child left
-    if (pid == 0) {      // stopping the others: give them the grace, then kill
+    if (pid == 0) {      // none yet; when stopping the others, give them the grace, then kill
       if (std::chrono::steady_clock::now() > stop_deadline)
         for (const auto& [p, name] : left) ::kill(p, SIGKILL);
       std::this_thread::sleep_for(std::chrono::milliseconds(10));
@@ -126,6 +160,9 @@ inline int guarded_main(const char* name, int (*main)(int, char**), int argc, ch
                         int error_code) {
   try {
     return main(argc, argv);
+  } catch (const Interrupted& e) {
+    std::cerr << "skyobs " << name << ": " << e.what() << "\n";
+    return 128 + e.signal;
   } catch (const std::exception& e) {
     std::cerr << "skyobs " << name << ": " << e.what() << "\n";
     return error_code;
