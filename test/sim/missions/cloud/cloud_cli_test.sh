@@ -53,6 +53,15 @@ grep -q "interrupted (Terminated); stopped because of it: " "$WORK/lt.err" ||
   fail "no interruption line: $(cat "$WORK/lt.err")"
 ! pgrep -f "skyobs-node.*$WORK/lt/parts" > /dev/null || fail "a node of the interrupted mission is left"
 [ ! -e "$WORK/lt/report.json" ] || fail "an interrupted mission wrote a report"
+echo "== over LCM, kill -9 of the command: its node processes end with it"
+"$TOOLS/skyobs" cloud --config "$CONFIG" --no-figures --out "$WORK/lk" --transport lcm \
+  --duration 3000 > /dev/null 2>&1 &
+pid=$!
+for _ in $(seq 100); do pgrep -f "skyobs-node.*$WORK/lk/parts" > /dev/null && break; sleep 0.05; done
+sleep 0.5
+kill -KILL "$pid"
+for _ in $(seq 40); do pgrep -f "skyobs-node.*$WORK/lk/parts" > /dev/null || break; sleep 0.05; done
+! pgrep -f "skyobs-node.*$WORK/lk/parts" > /dev/null || fail "nodes outlived their killed command"
 
 echo "== three missions at once (two in process, one over LCM)"
 cloud --out "$WORK/p1" > /dev/null &

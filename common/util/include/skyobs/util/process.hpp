@@ -4,6 +4,7 @@
 #pragma once
 
 #include <signal.h>
+#include <sys/prctl.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -37,9 +38,15 @@ inline std::string self_dir() {
 /// Starts `args` (args[0] an absolute path) with stdout/stderr redirected to `log_path`
 /// when it is not empty. @return the child's pid.
 inline pid_t spawn(const std::vector<std::string>& args, const std::string& log_path = {}) {
+  const pid_t parent = getpid();
   const pid_t pid = fork();
   if (pid < 0) throw std::runtime_error("fork failed");
   if (pid == 0) {
+    // The child ends with this process however it ends, kill -9 included: none is left
+    // behind to wait for peers that are gone. (Linux: sent when the forking thread ends;
+    // the commands spawn from their main thread.)
+    prctl(PR_SET_PDEATHSIG, SIGTERM);
+    if (getppid() != parent) _exit(1);  // the parent ended before the prctl
     if (!log_path.empty()) {
       if (std::freopen(log_path.c_str(), "w", stdout) == nullptr) _exit(126);
       dup2(STDOUT_FILENO, STDERR_FILENO);
