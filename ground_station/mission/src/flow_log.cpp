@@ -1,6 +1,8 @@
 // SPDX-License-Identifier: MIT
 #include "skyobs/mission/flow_log.hpp"
 
+#include <cstdio>
+
 #include <lcm/eventlog.h>
 
 #include <algorithm>
@@ -70,27 +72,52 @@ std::vector<LogEvent> FlowRecorder::take_sorted() {
   return events;
 }
 
+std::vector<LogEvent> FlowRecorder::take_sorted_before(dsaam::Time t) {
+  std::vector<LogEvent> before;
+  {
+    std::lock_guard<std::mutex> lock(mu_);
+    std::vector<LogEvent> rest;
+    for (LogEvent& e : events_) (e.utime < t ? before : rest).push_back(std::move(e));
+    events_.swap(rest);
+  }
+  sort(flow_index_, before);
+  return before;
+}
+
 void sort_canonically(const dsaam::Topology& topology, std::vector<LogEvent>& events) {
   sort(flow_index(topology), events);
 }
 
 void write_lcm_log(const std::string& path, const std::vector<LogEvent>& events) {
-  std::unique_ptr<lcm_eventlog_t, void (*)(lcm_eventlog_t*)> log(
-      lcm_eventlog_create(path.c_str(), "w"), lcm_eventlog_destroy);
-  if (!log) throw std::runtime_error(path + ": cannot create the LCM log");
-  std::int64_t num = 0;
-  for (const LogEvent& e : events) {
-    lcm_eventlog_event_t le{};
-    le.eventnum = num++;
-    le.timestamp = e.utime;
-    le.channellen = static_cast<std::int32_t>(e.channel.size());
-    le.datalen = static_cast<std::int32_t>(e.data.size());
-    le.channel = const_cast<char*>(e.channel.c_str());
-    le.data = const_cast<std::uint8_t*>(e.data.data());
-    if (lcm_eventlog_write_event(log.get(), &le) != 0) {
-      throw std::runtime_error(path + ": cannot write event " + std::to_string(le.eventnum));
-    }
+  LcmLogWriter log(path);
+  for (const LogEvent& e : events) log.write(e);
+}
+
+LcmLogWriter::LcmLogWriter(const std::string& path)
+    : path_(path), log_(lcm_eventlog_create(path.c_str(), "w")) {
+  if (!log_) throw std::runtime_error(path + ": cannot create the LCM log");
+}
+
+LcmLogWriter::~LcmLogWriter() {
+  lcm_eventlog_destroy(static_cast<lcm_eventlog_t*>(log_));
+}
+
+void LcmLogWriter::write(const LogEvent& e) {
+  lcm_eventlog_event_t le{};
+  le.eventnum = num_;
+  le.timestamp = e.utime;
+  le.channellen = static_cast<std::int32_t>(e.channel.size());
+  le.datalen = static_cast<std::int32_t>(e.data.size());
+  le.channel = const_cast<char*>(e.channel.c_str());
+  le.data = const_cast<std::uint8_t*>(e.data.data());
+  if (lcm_eventlog_write_event(static_cast<lcm_eventlog_t*>(log_), &le) != 0) {
+    throw std::runtime_error(path_ + ": cannot write event " + std::to_string(le.eventnum));
   }
+  ++num_;
+}
+
+void LcmLogWriter::flush() {
+  std::fflush(static_cast<lcm_eventlog_t*>(log_)->f);
 }
 
 std::vector<LogEvent> read_lcm_log(const std::string& path) {

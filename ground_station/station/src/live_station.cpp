@@ -108,6 +108,27 @@ struct LiveStation::Impl {
   std::uint64_t plans_not_ready = 0;
   std::vector<std::string> lines;  // for the status stream (printed by the main thread)
 
+  // The log, written as the run goes (the recorder tap's thread only): every event before
+  // the earliest of the periodic flows' last recorded times is final, since every node's
+  // later events are stamped at or after it (the live node's messages of a tick are
+  // recorded after its status of that tick). So a run that dies still leaves its log up to
+  // a replan period or so before; a run that ends writes the rest.
+  std::unique_ptr<mission::LcmLogWriter> log;
+  std::map<std::string, dsaam::Time> last_periodic;
+  dsaam::Time written_until = 0;
+  void record(mission::FlowRecorder& recorder, const std::string& flow, const dsaam::Message& m) {
+    recorder.record(flow, m);
+    const auto it = last_periodic.find(flow);
+    if (it == last_periodic.end()) return;
+    it->second = m.t;
+    dsaam::Time w = dsaam::kTimeMax;
+    for (const auto& [f, t] : last_periodic) w = std::min(w, t);
+    if (w <= written_until) return;
+    for (const mission::LogEvent& e : recorder.take_sorted_before(w)) log->write(e);
+    log->flush();
+    written_until = w;
+  }
+
   void receive(const std::string& channel, const std::uint8_t* data, std::size_t size) {
     const std::int64_t now = wall_now_us();
     std::lock_guard<std::mutex> lock(mu);
@@ -324,8 +345,14 @@ LiveStationResult LiveStation::run(const std::atomic<bool>& stop, std::ostream& 
 
   const dsaam::Topology topology = system.topology();
   mission::FlowRecorder recorder(topology);
-  system.tap({}, [&recorder](const std::string& flow, const dsaam::Message& m) {
-    recorder.record(flow, m);
+  fs::create_directories(s.o.out_dir);
+  const std::string log_path = (fs::path(s.o.out_dir) / "log.lcm").string();
+  s.log = std::make_unique<mission::LcmLogWriter>(log_path);
+  s.last_periodic["live/status"] = 0;
+  s.last_periodic["mapper/gp_model"] = 0;
+  for (int i = 0; i < n; ++i) s.last_periodic["planner/plan" + std::to_string(i)] = 0;
+  system.tap({}, [&s, &recorder](const std::string& flow, const dsaam::Message& m) {
+    s.record(recorder, flow, m);
   });
   std::vector<std::string> plan_flows;
   for (int i = 0; i < n; ++i) plan_flows.push_back("planner/plan" + std::to_string(i));
@@ -420,15 +447,15 @@ LiveStationResult LiveStation::run(const std::atomic<bool>& stop, std::ostream& 
   const double cpu_s = cpu_seconds() - cpu0;
   if (error) std::rethrow_exception(error);
 
-  // The log, the timing and the configuration.
-  fs::create_directories(s.o.out_dir);
+  // The rest of the log, the timing and the configuration.
+  for (const mission::LogEvent& e : recorder.take_sorted()) s.log->write(e);
+  s.log.reset();
   LiveStationResult r;
   r.stop_us = stop_us;
   r.wall_s = wall_s;
   r.plans_sent = static_cast<int>(s.plans.size());
-  r.log_path = (fs::path(s.o.out_dir) / "log.lcm").string();
+  r.log_path = log_path;
   r.timing_path = (fs::path(s.o.out_dir) / "timing.json").string();
-  mission::write_lcm_log(r.log_path, recorder.take_sorted());
   util::write_file_atomically(fs::path(s.o.out_dir) / "mission.yaml", mission::to_yaml(s.o.config));
   std::lock_guard<std::mutex> lock(s.mu);
   std::vector<double> latency, since_period, margin;

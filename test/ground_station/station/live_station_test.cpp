@@ -14,6 +14,7 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <iterator>
 #include <limits>
 #include <map>
 #include <mutex>
@@ -182,11 +183,16 @@ TEST(LiveStationTest, VehiclesComeAndGoBadMessagesAreCountedAndTheRunReplays) {
   Vehicles vehicles(u, std::nullopt);
   PlanListener listener(u, std::nullopt);
   std::atomic<bool> stop{false};
+  std::atomic<std::uintmax_t> log_size_midway{0};
   std::thread fleet([&] {
     const auto t0 = Clock::now();
     for (int k = 0;; ++k) {
       const double s = std::chrono::duration<double>(Clock::now() - t0).count();
       if (s > 4.6) break;
+      if (k == 14) {  // 3.5 s: the log is written as the run goes
+        std::error_code ec;
+        log_size_midway = fs::file_size(out / "log.lcm", ec);
+      }
       const std::int64_t now = wall_us();
       vehicles.speak(0, now, k);
       if (s < 1.5 || s > 3.0) vehicles.speak(1, now, k);  // firmware1 falls silent, comes back
@@ -237,8 +243,16 @@ TEST(LiveStationTest, VehiclesComeAndGoBadMessagesAreCountedAndTheRunReplays) {
   EXPECT_LT(t.at("plan_latency_s").at("max").get<double>(), 2.0);
   EXPECT_GT(t.at("first_slice_ahead_s").get<double>(), 0.0);
 
-  // The log has what the station took and what it sent; the replay gives every plan again.
+  // The log was on disk before the end, and is what writing it at once would have written.
+  EXPECT_GT(log_size_midway.load(), 0u);
   const auto log = mission::read_lcm_log(r.log_path);
+  for (std::size_t k = 1; k < log.size(); ++k) ASSERT_LE(log[k - 1].utime, log[k].utime) << k;
+  const std::string again = (out / "again.lcm").string();
+  mission::write_lcm_log(again, log);
+  std::ifstream a(r.log_path, std::ios::binary), b(again, std::ios::binary);
+  EXPECT_EQ(std::string(std::istreambuf_iterator<char>(a), {}),
+            std::string(std::istreambuf_iterator<char>(b), {}));
+  // The log has what the station took and what it sent; the replay gives every plan again.
   const station::ReplayResult rep = station::replay_ground_station(
       mission::load_cloud_mission_config((out / "mission.yaml").string()), log);
   EXPECT_TRUE(rep.identical) << rep.first_difference;

@@ -35,6 +35,9 @@ class FlowRecorder {
   void record(const std::string& flow, const dsaam::Message& m);
   /// The events recorded so far, in canonical order (leaves the recorder empty).
   std::vector<LogEvent> take_sorted();
+  /// The events recorded so far stamped before `t`, in canonical order, removed from the
+  /// recorder: when no event before `t` can come any more, what a log may be written up to.
+  std::vector<LogEvent> take_sorted_before(dsaam::Time t);
 
  private:
   const dsaam::Topology& topology_;
@@ -51,6 +54,26 @@ void sort_canonically(const dsaam::Topology& topology, std::vector<LogEvent>& ev
 /// Writes an LCM event log (lcm-logplayer's format); event numbers count from 0.
 /// @throws std::runtime_error naming the path if it cannot be written.
 void write_lcm_log(const std::string& path, const std::vector<LogEvent>& events);
+
+/// An LCM event log written as it goes (what write_lcm_log() writes, event by event), for a
+/// run whose log must survive its end: flush() puts what was written on disk.
+class LcmLogWriter {
+ public:
+  /// @throws std::runtime_error naming the path if it cannot be created.
+  explicit LcmLogWriter(const std::string& path);
+  ~LcmLogWriter();
+  LcmLogWriter(const LcmLogWriter&) = delete;
+  LcmLogWriter& operator=(const LcmLogWriter&) = delete;
+  /// @throws std::runtime_error naming the path and the event if it cannot be written.
+  void write(const LogEvent& e);
+  void flush();
+  std::int64_t events() const { return num_; }
+
+ private:
+  std::string path_;
+  void* log_;  // lcm_eventlog_t
+  std::int64_t num_ = 0;
+};
 /// Reads an LCM event log. The seq of each event is read from its DSAAM header.
 /// @throws std::runtime_error naming the path and the event if it cannot be read, or an
 /// event is too short to hold a DSAAM header.

@@ -23,7 +23,8 @@
 // once a second on live/status (its message names the stale vehicles), in the same clock.
 //
 // Every live run is a log: DIR/log.lcm holds every DSAAM flow of the station (what it took
-// from the vehicles, at the times it gave them, and what it published), so that
+// from the vehicles, at the times it gave them, and what it published), written as the run
+// goes (a run that dies leaves it up to a replan period or so before), so that
 // `skyobs replay DIR/log.lcm` gives every model and plan again, bit for bit; DIR/timing.json
 // the plan latencies and the late and refused messages; DIR/mission.yaml the configuration.
 #include <atomic>
