@@ -52,7 +52,9 @@ void wire_firmware(dsaam::Node& node, Firmware& firmware, const FirmwareFlows& f
           for (control_plan_t plan : link->poll(e, t)) {
             plan.utime -= e;
             plan.start_utime -= e;
-            firmware.on_plan(plan, t);
+            const PlanStatus status = firmware.on_plan(plan, t);
+            if (link->verdict)
+              link->verdict(plan, status, firmware.executor().last_report().message.data());
           }
         }
         firmware.fill_actuator_command(t, msg);

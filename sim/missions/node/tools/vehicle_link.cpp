@@ -51,6 +51,9 @@ VehicleLink::VehicleLink(int uav, const std::string& url, std::optional<link::Li
   link_.report = [this](std::int64_t epoch_us, dsaam::Time, const aircraft_state_t& state,
                         const wind_sample_t& sample) { report(epoch_us, state, sample); };
   link_.poll = [this](std::int64_t, dsaam::Time) { return poll(); };
+  link_.verdict = [this](const control_plan_t&, firmware::PlanStatus status, const char* message) {
+    verdict(status, message);
+  };
   rx_->subscribeFunction(
       plan_channel_,
       +[](const lcm::ReceiveBuffer* rbuf, const std::string& channel, VehicleLink* self) {
@@ -97,6 +100,15 @@ void VehicleLink::receive(const std::string& channel, const std::uint8_t* data, 
   ++plans_;
 }
 
+void VehicleLink::verdict(firmware::PlanStatus status, const char* message) {
+  const std::string s = firmware::to_string(status);
+  std::lock_guard<std::mutex> lock(mu_);
+  // The first refusal of each kind is named; the others are counted.
+  if (verdicts_[s]++ == 0 && status != firmware::PlanStatus::kAccepted)
+    std::cerr << "firmware" << uav_ << ": " << message
+              << "; further ones of this kind are counted\n";
+}
+
 std::vector<control_plan_t> VehicleLink::poll() {
   std::lock_guard<std::mutex> lock(mu_);
   std::vector<control_plan_t> out;
@@ -137,12 +149,14 @@ void VehicleLink::report(std::int64_t epoch_us, const aircraft_state_t& state,
 
 std::string VehicleLink::summary() const {
   std::lock_guard<std::mutex> lock(mu_);
-  std::string refused;
+  std::string refused, verdicts;
   for (const auto& [why, count] : refused_) refused += fmt::format(" {} {}", why, count);
+  for (const auto& [what, count] : verdicts_) verdicts += fmt::format(" {} {}", what, count);
   return fmt::format(
-      "firmware{}: live link: {} states and {} wind samples sent ({} withheld), "
-      "{} plans taken, refused:{}",
-      uav_, states_, samples_, withheld_, plans_, refused.empty() ? " none" : refused);
+      "firmware{}: live link: {} states and {} wind samples sent ({} withheld), {} plans "
+      "taken (the firmware's verdicts:{}), refused on the link:{}",
+      uav_, states_, samples_, withheld_, plans_, verdicts.empty() ? " none" : verdicts,
+      refused.empty() ? " none" : refused);
 }
 
 }  // namespace skyobs::node

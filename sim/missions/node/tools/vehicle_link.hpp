@@ -45,6 +45,7 @@ class VehicleLink {
   template <class T>
   void send(const std::string& channel, T msg, std::int64_t epoch_us, std::int64_t* last);
   void refuse(const std::string& why, const std::string& what);
+  void verdict(firmware::PlanStatus status, const char* message);
 
   int uav_;
   std::string state_channel_, sample_channel_, plan_channel_;
@@ -57,6 +58,7 @@ class VehicleLink {
   mutable std::mutex mu_;  // the receive thread's mailbox and counts
   std::vector<control_plan_t> mailbox_;
   std::uint64_t plans_ = 0;
+  std::map<std::string, std::uint64_t> verdicts_;  // the firmware's, per status (node thread)
   std::map<std::string, std::uint64_t> refused_;
   bool stop_ = false;
   std::thread receiver_;

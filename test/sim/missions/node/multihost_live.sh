@@ -77,6 +77,8 @@ wait 2>/dev/null || true
 grep -q "^station: stopping at" "$work/station.out" || fail "SIGINT did not stop the station cleanly"
 [ -s "$work/station/log.lcm" ] && [ -s "$work/station/timing.json" ] || fail "no log or timing"
 "$CHECK" "$work/station/log.lcm" 3 5 | tee "$work/flown.out" || fail "the vehicles did not fly the plans"
+# The firmware names the first plan it refuses of each kind: none may be refused.
+! grep -h "refused" "$work"/firmware*.out || fail "a vehicle refused a plan"
 "$S" replay "$work/station/log.lcm" --out "$work/replay" | tee "$work/replay.out" ||
   fail "the live log does not replay"
 grep -q "^replay: identical" "$work/replay.out" || fail "the replay differs"

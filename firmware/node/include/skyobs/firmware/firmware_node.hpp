@@ -47,6 +47,9 @@ struct FirmwareLink {
   /// are mapped to the node's by epoch_us. What arrives when is the wall clock's: a vehicle's
   /// flight is not repeatable, the station's log of it is.
   std::function<std::vector<control_plan_t>(std::int64_t epoch_us, dsaam::Time t)> poll;
+  /// Optional: the firmware's verdict on each plan poll() gave, with the executor's message
+  /// ("plan 7 accepted: ...", "plan 8 refused: starts at ... in the past of ...").
+  std::function<void(const control_plan_t& plan, PlanStatus status, const char* message)> verdict;
 };
 
 /// Declares the firmware's flows on `node`, each one calling `firmware` (which must outlive
