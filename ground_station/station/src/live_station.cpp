@@ -320,7 +320,7 @@ LiveStation::LiveStation(LiveStationOptions options) : impl_(std::make_unique<Im
 
 LiveStation::~LiveStation() = default;
 
-LiveStationResult LiveStation::run(const std::atomic<bool>& stop, std::ostream& status) {
+LiveStationResult LiveStation::run(const std::atomic<int>& stop, std::ostream& status) {
   Impl& s = *impl_;
   const int n = s.n;
   CloudStation station(s.o.config, s.lead_us);
@@ -416,7 +416,7 @@ LiveStationResult LiveStation::run(const std::atomic<bool>& stop, std::ostream& 
   std::int64_t next_status = s.period_us + s.period_us / 2;
   while (!done.load()) {
     std::this_thread::sleep_for(std::chrono::milliseconds(50));
-    if (stop.load() && !stopping) {
+    if (stop.load() != 0 && !stopping) {
       stopping = true;
       stop_us = system.request_stop(s.tick_us, s.tick_us);
       status << fmt::format("station: stopping at t={:.1f} s\n",

@@ -3,9 +3,6 @@
 // [--out DIR]`: the cloud mission's ground station at wall time against live vehicles that
 // speak plain LCM (skyobs/station/live_station.hpp). Every option is checked before anything
 // starts; SIGINT or SIGTERM ends the run cleanly, its log and timing complete. See README.md.
-#include <csignal>
-
-#include <atomic>
 #include <iostream>
 #include <optional>
 #include <stdexcept>
@@ -20,12 +17,6 @@
 #include "skyobs/util/process.hpp"
 
 namespace {
-
-std::atomic<bool> g_stop{false};
-
-extern "C" void on_signal(int) {
-  g_stop.store(true);
-}
 
 int command_main(int argc, char** argv) {
   skyobs::station::LiveStationOptions o;
@@ -72,12 +63,8 @@ int command_main(int argc, char** argv) {
   if (!key_path.empty()) o.key = skyobs::link::load_link_key(key_path);
   skyobs::station::LiveStation station(std::move(o));
 
-  struct sigaction sa {};
-  sa.sa_handler = on_signal;
-  sigemptyset(&sa.sa_mask);
-  sigaction(SIGINT, &sa, nullptr);
-  sigaction(SIGTERM, &sa, nullptr);
-  const skyobs::station::LiveStationResult r = station.run(g_stop, std::cout);
+  const skyobs::station::LiveStationResult r =
+      station.run(skyobs::util::interrupt_flag(), std::cout);
   std::cout << fmt::format("station: {} fleet plans in {:.1f} s, stopped at t={:.1f} s -> {}, {}\n",
                            r.plans_sent, r.wall_s, 1e-6 * static_cast<double>(r.stop_us),
                            r.log_path, r.timing_path);

@@ -12,6 +12,7 @@
 #include <atomic>
 #include <chrono>
 #include <cmath>
+#include <csignal>
 #include <filesystem>
 #include <fstream>
 #include <iterator>
@@ -182,7 +183,7 @@ TEST(LiveStationTest, VehiclesComeAndGoBadMessagesAreCountedAndTheRunReplays) {
   station::LiveStation st(o);
   Vehicles vehicles(u, std::nullopt);
   PlanListener listener(u, std::nullopt);
-  std::atomic<bool> stop{false};
+  std::atomic<int> stop{0};
   std::atomic<std::uintmax_t> log_size_midway{0};
   std::thread fleet([&] {
     const auto t0 = Clock::now();
@@ -214,7 +215,7 @@ TEST(LiveStationTest, VehiclesComeAndGoBadMessagesAreCountedAndTheRunReplays) {
       }
       std::this_thread::sleep_for(std::chrono::milliseconds(250));
     }
-    stop = true;  // as the command's SIGINT handler does
+    stop = SIGINT;  // as the command's SIGINT handler does
   });
   std::ostringstream status;
   const station::LiveStationResult r = st.run(stop, status);
@@ -307,7 +308,7 @@ TEST(LiveStationTest, SignedLinkRefusesUnsignedForgedTamperedAndReplayedMessages
       std::this_thread::sleep_for(std::chrono::milliseconds(150));
     }
   });
-  std::atomic<bool> never{false};
+  std::atomic<int> never{0};
   std::ostringstream status;
   const station::LiveStationResult r = st.run(never, status);
   done = true;

@@ -7,7 +7,6 @@
 // (SIGTERM), each says in its cloud.log that it was interrupted, no batch.json is written
 // (what is there would look complete), and the exit status is 128 + the signal (130, 143).
 // Only runs with a report.json are done, so the same command resumes the batch.
-#include <signal.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -38,12 +37,6 @@ using nlohmann::json;
 namespace {
 
 using Clock = std::chrono::steady_clock;
-
-std::atomic<int> g_signal{0};  // the SIGINT or SIGTERM that stops the batch
-
-extern "C" void on_signal(int sig) {
-  g_signal.store(sig);
-}
 
 struct Job {
   std::string scenario;
@@ -213,13 +206,7 @@ int command_main(int argc, char** argv) {
   const bool tty = isatty(STDERR_FILENO);
   std::fprintf(stderr, "batch: %zu runs, %zu already done, %d at once -> %s\n", all.size(),
                all.size() - todo.size(), jobs, out.c_str());
-  // Installed whatever the disposition inherited (a shell ignores SIGINT for its background
-  // jobs).
-  struct sigaction sa {};
-  sa.sa_handler = on_signal;
-  sigemptyset(&sa.sa_mask);
-  sigaction(SIGINT, &sa, nullptr);
-  sigaction(SIGTERM, &sa, nullptr);
+  const std::atomic<int>& interrupt = skyobs::util::interrupt_flag();  // SIGINT, SIGTERM
   const auto t0 = Clock::now();
   std::map<pid_t, Job> running;
   std::vector<Job> interrupted;
@@ -229,7 +216,7 @@ int command_main(int argc, char** argv) {
   std::vector<std::string> failures;
   bar(done, all.size(), failed, 0.0, tty);
   while (!queue.empty() || !running.empty()) {
-    if (g_signal.load() != 0 && !stopping) {
+    if (interrupt.load() != 0 && !stopping) {
       stopping = true;
       queue.clear();
       for (const auto& [pid, j] : running) ::kill(pid, SIGTERM);
@@ -260,7 +247,7 @@ int command_main(int argc, char** argv) {
     if (stopping && !(WIFEXITED(status) && WEXITSTATUS(status) == 0)) {
       interrupted.push_back(it->second);
       std::ofstream(it->second.dir / "cloud.log", std::ios::app)
-          << "batch: interrupted (" << strsignal(g_signal.load())
+          << "batch: interrupted (" << strsignal(interrupt.load())
           << "): this run is incomplete; the same batch command runs it again\n";
       running.erase(it);
       continue;
@@ -278,8 +265,8 @@ int command_main(int argc, char** argv) {
     std::cerr << fmt::format(
         "batch: interrupted ({}): {} of {} runs done, {} stopped (see their cloud.log); no "
         "batch.json written; the same command resumes the batch\n",
-        strsignal(g_signal.load()), done, all.size(), interrupted.size());
-    return 128 + g_signal.load();
+        strsignal(interrupt.load()), done, all.size(), interrupted.size());
+    return 128 + interrupt.load();
   }
 
   std::map<std::string, std::vector<json>> reports;

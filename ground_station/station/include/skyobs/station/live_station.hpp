@@ -68,11 +68,12 @@ class LiveStation {
   LiveStation(const LiveStation&) = delete;
   LiveStation& operator=(const LiveStation&) = delete;
 
-  /// Runs until `stop` is set (a SIGINT or SIGTERM handler's flag) or for duration_s, then
+  /// Runs until `stop` is non-zero (util::interrupt_flag(): the SIGINT or SIGTERM received)
+  /// or for duration_s, then
   /// writes the log, the timing and the configuration. Prints a status line per replan
   /// period and what changes (a vehicle stale or back, the first refusal of each kind) on
   /// `status`. A station runs once. @throws what the run or the output throws.
-  LiveStationResult run(const std::atomic<bool>& stop, std::ostream& status);
+  LiveStationResult run(const std::atomic<int>& stop, std::ostream& status);
 
  private:
   struct Impl;
