@@ -10,9 +10,6 @@
 
 namespace skyobs::station {
 
-namespace {
-
-// The first field of `m` that is not finite, or nullptr.
 const char* not_finite(const aircraft_state_t& m) {
   for (double v : m.p_WB)
     if (!std::isfinite(v)) return "p_WB";
@@ -29,7 +26,6 @@ const char* not_finite(const aircraft_state_t& m) {
   return nullptr;
 }
 
-// The first field of `m` out of its range, with why, or nullptr.
 const char* out_of_range(const aircraft_state_t& m) {
   if (m.command.turn_radius == 0.0) return "command.turn_radius is 0 (a turn needs a radius)";
   return nullptr;
@@ -50,6 +46,8 @@ const char* not_finite(const wind_sample_t& m) {
     if (!std::isfinite(v)) return "wind_var";
   return nullptr;
 }
+
+namespace {
 
 // The messages of `q` stamped before `t`, removed from it, and when they arrived.
 template <class T, class Q>

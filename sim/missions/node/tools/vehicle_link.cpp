@@ -1,7 +1,6 @@
 // SPDX-License-Identifier: MIT
 #include "vehicle_link.hpp"
 
-#include <cmath>
 #include <cstdio>
 #include <iostream>
 #include <stdexcept>
@@ -11,28 +10,9 @@
 #include <lcm/lcm-cpp.hpp>
 
 #include "skyobs/msgs/decode.hpp"
+#include "skyobs/station/live_inbox.hpp"
 
 namespace skyobs::node {
-
-namespace {
-
-bool finite(const aircraft_state_t& m) {
-  for (double v : m.p_WB)
-    if (!std::isfinite(v)) return false;
-  for (double v : m.v_WB_W)
-    if (!std::isfinite(v)) return false;
-  return std::isfinite(m.psi) && std::isfinite(m.gamma) && std::isfinite(m.airspeed) &&
-         std::isfinite(m.energy_j);
-}
-
-bool finite(const wind_sample_t& m) {
-  for (int i = 0; i < 3; ++i)
-    if (!std::isfinite(m.p_WB[i]) || !std::isfinite(m.wind_W[i]) || !std::isfinite(m.wind_var[i]))
-      return false;
-  return true;
-}
-
-}  // namespace
 
 VehicleLink::VehicleLink(int uav, const std::string& url, std::optional<link::LinkKey> key)
     : uav_(uav) {
@@ -121,9 +101,9 @@ void VehicleLink::send(const std::string& channel, T msg, std::int64_t epoch_us,
                        std::int64_t* last) {
   msg.utime += epoch_us;
   if constexpr (std::is_same_v<T, aircraft_state_t>) msg.command.utime += epoch_us;
-  // A vehicle sends what it knows: nothing before its first reading (NaN), and a time that
-  // only goes forward (the station refuses anything else).
-  if (!finite(msg) || msg.utime <= *last) {
+  // A vehicle sends what the station takes: nothing before its first reading (NaN), and a
+  // time that only goes forward.
+  if (station::not_finite(msg) || station::out_of_range(msg) || msg.utime <= *last) {
     ++withheld_;
     return;
   }

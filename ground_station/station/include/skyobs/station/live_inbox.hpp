@@ -31,6 +31,15 @@
 
 namespace skyobs::station {
 
+/// What the inbox checks of a message's values, for a sender too (a vehicle withholds what
+/// the station would refuse): the first field that is not finite (a straight command's
+/// infinite turn radius is fine), or nullptr...
+const char* not_finite(const aircraft_state_t& m);
+const char* not_finite(const wind_sample_t& m);
+/// ... and the first value out of its range, with why, or nullptr.
+const char* out_of_range(const aircraft_state_t& m);
+const char* out_of_range(const wind_sample_t& m);
+
 struct InboxOptions {
   int num_uavs = 3;              ///< vehicles firmware0 .. firmware<num_uavs - 1>
   double stale_after_s = 3.0;    ///< [s] a vehicle silent this long is stale
