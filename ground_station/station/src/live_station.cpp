@@ -44,10 +44,9 @@ std::int64_t micros(double seconds) {
   return static_cast<std::int64_t>(std::llround(seconds * 1e6));
 }
 
+// [us since the Unix epoch] the clock the vehicles stamp with and the pacer agrees on.
 std::int64_t wall_now_us() {
-  return std::chrono::duration_cast<std::chrono::microseconds>(
-             std::chrono::system_clock::now().time_since_epoch())
-      .count();
+  return dsaam::Pacer::realtime_now_ns() / 1000;
 }
 
 double cpu_seconds() {

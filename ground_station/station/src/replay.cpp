@@ -233,12 +233,15 @@ ReplayResult replay_ground_station(const CloudMissionConfig& config,
   const int n = config.num_uavs;
   const bool live = std::any_of(log.begin(), log.end(),
                                 [](const LogEvent& e) { return e.channel == "live/status"; });
+  std::vector<std::vector<Recorded>> recorded_plans;
+  for (int i = 0; i < n; ++i)
+    recorded_plans.push_back(collect<control_plan_t>(log, "planner/plan" + std::to_string(i)));
   // A live station starts each plan of time T at T + its plan lead; the recorded plans say
   // which (the simulated mission's is 0).
   dsaam::Time lead = 0;
-  for (const Recorded& r : collect<control_plan_t>(log, "planner/plan0")) {
+  if (!recorded_plans[0].empty()) {
+    const Recorded& r = recorded_plans[0].front();
     lead = static_cast<const control_plan_t*>(r.payload.get())->start_utime - r.t;
-    break;
   }
   dsaam::System system;
   dsaam::Time stop = static_cast<dsaam::Time>(std::llround(config.duration_s * 1e6)) + 1;
@@ -270,7 +273,8 @@ ReplayResult replay_ground_station(const CloudMissionConfig& config,
   for (int i = 0; i < n; ++i) {
     const std::string flow = "planner/plan" + std::to_string(i);
     plans.push_back(std::make_shared<Checker<control_plan_t>>(
-        flow, collect<control_plan_t>(log, flow), &result.plans_compared, &diff_plan));
+        flow, std::move(recorded_plans[static_cast<std::size_t>(i)]), &result.plans_compared,
+        &diff_plan));
     auto c = plans.back();
     check.subscribe<control_plan_t>(
         flow, [c](const control_plan_t& m, dsaam::Time t, dsaam::Time next) { (*c)(m, t, next); });
