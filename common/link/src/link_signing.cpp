@@ -241,4 +241,10 @@ Verdict LinkVerifier::verify(const std::string& channel, const std::uint8_t* dat
   return verdict(Verdict::kAccepted);
 }
 
+std::vector<std::uint8_t> wire_bytes(LinkSigner* signer, const std::string& channel,
+                                     std::vector<std::uint8_t> payload) {
+  if (!signer) return payload;
+  return signer->sign(channel, payload.data(), payload.size());
+}
+
 }  // namespace skyobs::link

@@ -199,14 +199,10 @@ struct LiveStation::Impl {
   // On the wire, signed if there is a key. Called from the taps' threads only.
   template <class T>
   void put(const std::string& channel, const T& msg) {
-    const std::vector<std::uint8_t> bytes = msgs::encode(msg);
     std::lock_guard<std::mutex> lock(put_mu);  // the signer's timestamps, one at a time
-    if (signer) {
-      const std::vector<std::uint8_t> s = signer->sign(channel, bytes.data(), bytes.size());
-      tx->publish(channel, s.data(), static_cast<unsigned>(s.size()));
-    } else {
-      tx->publish(channel, bytes.data(), static_cast<unsigned>(bytes.size()));
-    }
+    const std::vector<std::uint8_t> bytes =
+        link::wire_bytes(signer.get(), channel, msgs::encode(msg));
+    tx->publish(channel, bytes.data(), static_cast<unsigned>(bytes.size()));
   }
 
   // For the operator's view (the ROS bridge): every model, and the status once a second.

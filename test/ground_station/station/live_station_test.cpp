@@ -76,8 +76,8 @@ class Vehicles {
   }
   std::vector<std::uint8_t> bytes(int uav, const std::string& channel,
                                   const std::vector<std::uint8_t>& plain) {
-    if (signers_.empty()) return plain;
-    return signers_[static_cast<std::size_t>(uav)]->sign(channel, plain.data(), plain.size());
+    return link::wire_bytes(
+        signers_.empty() ? nullptr : signers_[static_cast<std::size_t>(uav)].get(), channel, plain);
   }
   void raw(const std::string& channel, const std::vector<std::uint8_t>& b) {
     lcm_.publish(channel, b.data(), static_cast<unsigned>(b.size()));

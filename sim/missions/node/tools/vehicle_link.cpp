@@ -108,13 +108,9 @@ void VehicleLink::send(const std::string& channel, T msg, std::int64_t epoch_us,
     return;
   }
   *last = msg.utime;
-  const std::vector<std::uint8_t> bytes = msgs::encode(msg);
-  if (signer_) {
-    const std::vector<std::uint8_t> s = signer_->sign(channel, bytes.data(), bytes.size());
-    tx_->publish(channel, s.data(), static_cast<unsigned>(s.size()));
-  } else {
-    tx_->publish(channel, bytes.data(), static_cast<unsigned>(bytes.size()));
-  }
+  const std::vector<std::uint8_t> bytes =
+      link::wire_bytes(signer_.get(), channel, msgs::encode(msg));
+  tx_->publish(channel, bytes.data(), static_cast<unsigned>(bytes.size()));
 }
 
 void VehicleLink::report(std::int64_t epoch_us, const aircraft_state_t& state,

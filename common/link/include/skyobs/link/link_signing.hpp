@@ -82,6 +82,11 @@ class LinkSigner {
   std::uint64_t last_ = 0;
 };
 
+/// What goes on the wire for `payload` on `channel`: signed by `signer`, or `payload` itself
+/// on a plain link (null signer).
+std::vector<std::uint8_t> wire_bytes(LinkSigner* signer, const std::string& channel,
+                                     std::vector<std::uint8_t> payload);
+
 /// Why a message was refused, or that it was accepted.
 enum class Verdict {
   kAccepted,
