@@ -111,14 +111,15 @@ DecodedData decode(const Codec& codec, const std::uint8_t* data, std::size_t len
     d.topology = static_cast<std::uint64_t>(h.topology_id);
     return d;
   }
+  std::string why;
   try {
-    payload = codec.decode(data, payload_size);
+    payload = codec.decode(data, payload_size, &why);
   } catch (const std::exception& e) {
-    d.error = std::string("payload does not decode as ") + codec.type_name + ": " + e.what();
-    return d;
+    why = e.what();
   }
   if (!payload) {
-    d.error = "payload does not decode as " + codec.type_name;
+    d.error = std::string("payload does not decode as ") + codec.type_name +
+              (why.empty() ? "" : ": " + why);
     return d;
   }
   d.ok = true;

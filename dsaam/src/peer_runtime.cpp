@@ -414,8 +414,9 @@ bool PeerTransport::deliver(PeerInput& in, Time t, Time next, std::uint64_t seq,
           ", queue " + std::to_string(in.queue) + "): the source ignored " + medium_.credit_word;
   Message m;
   if (why.empty() && !(event && size == 0)) {  // an event flow's empty payload: a grant
-    m.payload = in.flow->codec->decode(payload, size);
-    if (!m.payload) why = msg + " does not decode";
+    std::string error;
+    m.payload = in.flow->codec->decode(payload, size, &error);
+    if (!m.payload) why = msg + " does not decode as " + in.flow->codec->type_name + ": " + error;
   }
   if (!why.empty()) {
     ++rejected_;

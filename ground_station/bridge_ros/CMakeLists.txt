@@ -31,7 +31,7 @@ skyobs_add_library(skyobs_bridge_ros ALIAS skyobs::bridge_ros
   SOURCES src/gp_map_view.cpp src/cloud_view.cpp
   INCLUDE ${CMAKE_CURRENT_SOURCE_DIR}/include
   PUBLIC_DEPS skyobs::ros1 skyobs::msgs skyobs::aircraft skyobs::planner_gp Eigen3::Eigen
-  PRIVATE_DEPS skyobs::fleet_planner)
+  PRIVATE_DEPS skyobs::fleet_planner skyobs::link dsaam::dsaam)
 
 skyobs_add_command(bridge_ros SOURCES tools/bridge_command.cpp
   DEPS skyobs::bridge_ros skyobs::mission dsaam::lcm PkgConfig::LCM CLI11::CLI11)

@@ -11,10 +11,10 @@
 #include <chrono>
 #include <dsaam/ack_t.hpp>
 #include <dsaam/hello_t.hpp>
-#include <dsaam/synthetic_t.hpp>
 #include <mutex>
 #include <thread>
 #include <vector>
+#include "dsaam/apps/wire_types.hpp"
 
 #include "dsaam/envelope.hpp"
 #include "dsaam/identity.hpp"

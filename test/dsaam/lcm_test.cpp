@@ -21,9 +21,9 @@
 #include <thread>
 #include <vector>
 
-#include <dsaam/planet_vec2_t.hpp>
 #include <map>
 #include <set>
+#include "dsaam/apps/wire_types.hpp"
 
 #include "dsaam/apps/topology_spec.hpp"
 #include "dsaam/envelope.hpp"

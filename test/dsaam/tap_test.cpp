@@ -10,8 +10,8 @@
 #include <deque>
 #include <thread>
 
-#include <dsaam/synthetic_t.hpp>
 #include <map>
+#include "dsaam/apps/wire_types.hpp"
 
 #include "dsaam/apps/synthetic.hpp"
 #include "dsaam/apps/topology_spec.hpp"

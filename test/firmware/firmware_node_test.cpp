@@ -2,6 +2,7 @@
 // The firmware node in a dsaam::System: a scripted flight (truth + noisy sensors, closed
 // loop on the actuator flow), a scripted planner, and a ground sink.
 #include "skyobs/firmware/firmware_node.hpp"
+#include "skyobs/msgs/decode.hpp"
 
 #include <gtest/gtest.h>
 

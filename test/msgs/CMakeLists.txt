@@ -23,3 +23,13 @@ set_tests_properties(msgs_python_roundtrip PROPERTIES
   LABELS unit
   TIMEOUT 60
   ENVIRONMENT "PYTHONPATH=${SKYOBS_MSGS_PYTHON_DIR}")
+
+# DSAAM's codec of the catalog types: bounded by the bytes, in the envelope and over LCM
+# (its own binary: it counts allocations with a global operator new).
+skyobs_add_test(msgs_dsaam_codec_test
+  SOURCES dsaam_codec_test.cpp
+  DEPS skyobs::msgs dsaam::lcm
+  LABELS unit
+  SANITIZED)
+# GCC 12 takes the replaced global operator delete's free() for a mismatch with new.
+target_compile_options(msgs_dsaam_codec_test PRIVATE -Wno-mismatched-new-delete)

@@ -183,6 +183,11 @@ LinkSigner::LinkSigner(const LinkKey& key, const std::string& sender,
 
 LinkSigner::~LinkSigner() = default;
 
+std::size_t plain_size(const std::uint8_t* data, std::size_t size) {
+  if (size < kTrailerSize || std::memcmp(data + size - kTrailerSize, kMagic, 4) != 0) return size;
+  return size - kTrailerSize;
+}
+
 std::vector<std::uint8_t> LinkSigner::sign(const std::string& channel, const std::uint8_t* payload,
                                            std::size_t size) {
   last_ = std::max(last_ + 1, clock_());

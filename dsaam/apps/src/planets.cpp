@@ -5,7 +5,7 @@
 #include <cmath>
 #include <cstdio>
 #include <cstring>
-#include <dsaam/planet_vec2_t.hpp>
+#include "dsaam/apps/wire_types.hpp"
 
 #include "dsaam/apps/synthetic.hpp"
 

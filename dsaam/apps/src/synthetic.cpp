@@ -3,7 +3,7 @@
 
 #include <cinttypes>
 #include <cstdio>
-#include <dsaam/synthetic_t.hpp>
+#include "dsaam/apps/wire_types.hpp"
 
 namespace dsaam::apps {
 

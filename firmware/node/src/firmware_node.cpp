@@ -1,5 +1,6 @@
 // SPDX-License-Identifier: MIT
 #include "skyobs/firmware/firmware_node.hpp"
+#include "skyobs/msgs/decode.hpp"
 
 #include <memory>
 

@@ -5,8 +5,14 @@
 #include <cmath>
 #include <sstream>
 #include <stdexcept>
+#include <type_traits>
+#include <utility>
 
 #include <Eigen/Geometry>
+
+#include "dsaam/envelope.hpp"
+#include "skyobs/link/link_signing.hpp"
+#include "skyobs/msgs/decode.hpp"
 
 namespace skyobs::bridge_ros {
 namespace {
@@ -352,11 +358,24 @@ void CloudView::roll_out(int uav_id, const control_plan_t& plan) {
 
 std::optional<ViewUpdate> CloudView::feed(const std::string& channel, const std::uint8_t* data,
                                           std::size_t size) {
+  // The message without what may follow it (DSAAM's header in a log or on a simulation's
+  // LCM flows, a live link's signature), decoded within its bytes (msgs::decode): the view
+  // listens to live networks.
+  std::size_t plain = size;
+  if (const auto h = dsaam::read_header(data, size);
+      h && h->payload_size >= 0 &&
+      static_cast<std::size_t>(h->payload_size) + dsaam::header_size() == size) {
+    plain = static_cast<std::size_t>(h->payload_size);
+  } else {
+    plain = link::plain_size(data, size);
+  }
   auto decode = [&](auto& msg) {
-    if (msg.decode(data, 0, static_cast<int>(size)) < 0) {
-      throw std::invalid_argument("bridge_ros::CloudView::feed: channel '" + channel + "': " +
-                                  std::to_string(size) + " bytes do not decode as its type");
+    auto d = msgs::decode<std::decay_t<decltype(msg)>>(data, plain);
+    if (!d) {
+      throw std::invalid_argument("bridge_ros::CloudView::feed: channel '" + channel +
+                                  "': " + d.error());
     }
+    msg = std::move(d).value();
   };
   auto ends_with = [&](const std::string& suffix) {
     return channel.size() > suffix.size() &&

@@ -1,5 +1,6 @@
 // SPDX-License-Identifier: MIT
 #include "skyobs/mapper_node/mapper_node.hpp"
+#include "skyobs/msgs/decode.hpp"
 
 #include <algorithm>
 #include <chrono>

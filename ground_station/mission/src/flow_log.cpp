@@ -1,7 +1,11 @@
 // SPDX-License-Identifier: MIT
 #include "skyobs/mission/flow_log.hpp"
 
+#include <cerrno>
 #include <cstdio>
+#include <cstring>
+#include <filesystem>
+#include <system_error>
 
 #include <lcm/eventlog.h>
 
@@ -89,8 +93,19 @@ void sort_canonically(const dsaam::Topology& topology, std::vector<LogEvent>& ev
 }
 
 void write_lcm_log(const std::string& path, const std::vector<LogEvent>& events) {
-  LcmLogWriter log(path);
-  for (const LogEvent& e : events) log.write(e);
+  const std::string tmp = path + ".tmp";
+  try {
+    {
+      LcmLogWriter log(tmp);
+      for (const LogEvent& e : events) log.write(e);
+      log.flush();
+    }
+    std::filesystem::rename(tmp, path);
+  } catch (const std::exception& e) {
+    std::error_code ignored;
+    std::filesystem::remove(tmp, ignored);
+    throw std::runtime_error(path + ": the log was not written: " + e.what());
+  }
 }
 
 LcmLogWriter::LcmLogWriter(const std::string& path)
@@ -110,14 +125,20 @@ void LcmLogWriter::write(const LogEvent& e) {
   le.datalen = static_cast<std::int32_t>(e.data.size());
   le.channel = const_cast<char*>(e.channel.c_str());
   le.data = const_cast<std::uint8_t*>(e.data.data());
+  errno = 0;
   if (lcm_eventlog_write_event(static_cast<lcm_eventlog_t*>(log_), &le) != 0) {
-    throw std::runtime_error(path_ + ": cannot write event " + std::to_string(le.eventnum));
+    throw std::runtime_error(path_ + ": cannot write event " + std::to_string(le.eventnum) +
+                             (errno != 0 ? std::string(": ") + std::strerror(errno) : ""));
   }
   ++num_;
 }
 
 void LcmLogWriter::flush() {
-  std::fflush(static_cast<lcm_eventlog_t*>(log_)->f);
+  errno = 0;
+  if (std::fflush(static_cast<lcm_eventlog_t*>(log_)->f) != 0) {
+    throw std::runtime_error(
+        path_ + ": cannot write: " + (errno != 0 ? std::strerror(errno) : "write failed"));
+  }
 }
 
 std::vector<LogEvent> read_lcm_log(const std::string& path) {

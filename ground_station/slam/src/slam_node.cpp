@@ -1,5 +1,6 @@
 // SPDX-License-Identifier: MIT
 #include "skyobs/slam/slam_node.hpp"
+#include "skyobs/msgs/decode.hpp"
 
 #include <algorithm>
 #include <chrono>

@@ -1,5 +1,6 @@
 // SPDX-License-Identifier: MIT
 #include "skyobs/station/replay.hpp"
+#include "skyobs/msgs/decode.hpp"
 
 #include <algorithm>
 #include <cmath>

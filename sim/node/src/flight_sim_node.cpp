@@ -1,5 +1,6 @@
 // SPDX-License-Identifier: MIT
 #include "skyobs/sim/node/flight_sim_node.hpp"
+#include "skyobs/msgs/decode.hpp"
 
 namespace skyobs::sim {
 

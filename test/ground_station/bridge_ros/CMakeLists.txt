@@ -5,7 +5,7 @@ if(NOT TARGET skyobs_bridge_ros)
 endif()
 skyobs_add_test(bridge_ros_unit_test
   SOURCES cloud_view_test.cpp
-  DEPS skyobs::bridge_ros
+  DEPS skyobs::bridge_ros skyobs::link dsaam::dsaam
   LABELS unit ros)
 
 # The tests below show missions that `skyobs cloud` flies: they need the sim part.

@@ -11,7 +11,10 @@
 #include <sensor_msgs/point_cloud2_iterator.h>
 #include <Eigen/Geometry>
 
+#include "dsaam/envelope.hpp"
 #include "skyobs/bridge_ros/cloud_view.hpp"
+#include "skyobs/link/link_signing.hpp"
+#include "skyobs/msgs/decode.hpp"
 
 namespace skyobs::bridge_ros {
 namespace {
@@ -149,11 +152,12 @@ TEST(CloudViewTest, StaleVehiclesOfTheLiveStatusAreGreyedUntilBack) {
   view.on_status(s);
   EXPECT_FALSE(view.stale(1));
   EXPECT_EQ(uav_marker("uav_label", 1).text, "uav_1");
-  // Fed as datagrams too, with trailing bytes (a link signature) ignored.
+  // Fed as datagrams too, signed as a live station signs them (the signature ignored).
   s.utime = 7'000'000;
   s.message = "stale: firmware0 firmware1";
-  std::vector<std::uint8_t> b(static_cast<std::size_t>(s.getEncodedSize()) + 40, 0xAB);
-  s.encode(b.data(), 0, s.getEncodedSize());
+  skyobs::link::LinkSigner signer(skyobs::link::make_link_key({{7}}, "test"), "station");
+  const std::vector<std::uint8_t> b =
+      skyobs::link::wire_bytes(&signer, "live/status", skyobs::msgs::encode(s));
   ASSERT_TRUE(view.feed("live/status", b.data(), b.size()).has_value());
   EXPECT_TRUE(view.stale(0));
   EXPECT_TRUE(view.stale(1));
@@ -394,16 +398,34 @@ TEST(CloudViewTest, MarkersShowTheBoxUavsAndWindArrows) {
   EXPECT_EQ(arrow_ids, (std::vector<int>{2, 0, 1}));  // samples 2, 3, 4 of 5, ids cycling
 }
 
+// What follows a message on the wire, DSAAM's header (a log, a simulation's LCM flows) or
+// a link signature (a live station), is left out; other trailing bytes are refused.
 TEST(CloudViewTest, FeedDecodesDatagramsWithTrailingBytes) {
   CloudView view(config());
   const aircraft_state_t s = state(1, 3'000'000, {1, 2, 3}, 0.5);
-  std::vector<std::uint8_t> data(static_cast<std::size_t>(s.getEncodedSize()) + 40, 0xAB);
-  ASSERT_GT(s.encode(data.data(), 0, static_cast<int>(data.size())), 0);
+  dsaam::Message m;
+  m.t = s.utime;
+  m.next = s.utime + 1;
+  m.payload = std::make_shared<aircraft_state_t>(s);
+  std::vector<std::uint8_t> data;
+  dsaam::encode_data(dsaam::codec_for<aircraft_state_t>(), m, 1, 2, data);
   const auto u = view.feed("flight1/truth", data.data(), data.size());
   ASSERT_TRUE(u.has_value());
   EXPECT_EQ(u->transforms.size(), 1u);
+  skyobs::link::LinkSigner signer(skyobs::link::make_link_key({{7}}, "test"), "firmware1");
+  const std::vector<std::uint8_t> signed_state =
+      skyobs::link::wire_bytes(&signer, "firmware1/state", skyobs::msgs::encode(s));
+  EXPECT_TRUE(view.feed("firmware1/state", signed_state.data(), signed_state.size()).has_value());
   EXPECT_FALSE(view.feed("flight1/sensors", data.data(), data.size()).has_value());
   EXPECT_THROW(view.feed("mapper/gp_model", data.data(), 8), std::invalid_argument);
+  std::vector<std::uint8_t> junk = skyobs::msgs::encode(s);
+  junk.resize(junk.size() + 40, 0xAB);
+  try {
+    view.feed("firmware1/state", junk.data(), junk.size());
+    ADD_FAILURE() << "trailing junk accepted";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("40 trailing bytes"), std::string::npos) << e.what();
+  }
 }
 
 TEST(CloudViewTest, ChannelsAreExactlyTheOnesFeedShows) {

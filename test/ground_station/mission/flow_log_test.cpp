@@ -1,5 +1,6 @@
 // SPDX-License-Identifier: MIT
 #include "skyobs/mission/flow_log.hpp"
+#include "skyobs/msgs/decode.hpp"
 
 #include <gtest/gtest.h>
 

@@ -1,5 +1,6 @@
 // SPDX-License-Identifier: MIT
 #include "skyobs/planner/planner_node.hpp"
+#include "skyobs/msgs/decode.hpp"
 
 #include <cmath>
 #include <vector>

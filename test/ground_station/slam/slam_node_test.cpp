@@ -3,6 +3,7 @@
 // encoding, inconsistent sizes, blank frames, a pose jump) give a status and the SLAM goes on
 // or relocalises; keyframes and the covisibility graph leave on their flows.
 #include "skyobs/slam/slam_node.hpp"
+#include "skyobs/msgs/decode.hpp"
 
 #include <gtest/gtest.h>
 

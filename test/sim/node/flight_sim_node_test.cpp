@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: MIT
 // The simulated flight in a dsaam::System, closed-loop with a scripted firmware node.
 #include "skyobs/sim/node/flight_sim_node.hpp"
+#include "skyobs/msgs/decode.hpp"
 
 #include <cmath>
 #include <cstdint>

@@ -38,6 +38,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <exception>
+#include <memory>
 #include <optional>
 #include <stdexcept>
 #include <string>
@@ -408,3 +409,21 @@ std::vector<std::uint8_t> encode(const T& msg) {
 }
 
 }  // namespace skyobs::msgs
+
+namespace skyobs {
+
+/// DSAAM's decoder of a catalog type (found by argument-dependent lookup from
+/// dsaam::codec_for, so that every flow, log and transport of these types decodes through
+/// msgs::decode): the message, or nullptr and the reason naming the field.
+template <class T, std::int32_t = msgs::SchemaIndex<T>::value>
+std::shared_ptr<const T> dsaam_decode(const T* /*type*/, const std::uint8_t* data, std::size_t len,
+                                      std::string& error) {
+  msgs::Decoded<T> d = msgs::decode<T>(data, len);
+  if (!d) {
+    error = d.error();
+    return nullptr;
+  }
+  return std::make_shared<const T>(std::move(d).value());
+}
+
+}  // namespace skyobs

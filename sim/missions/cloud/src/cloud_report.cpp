@@ -1,5 +1,6 @@
 // SPDX-License-Identifier: MIT
 #include "skyobs/sim/missions/cloud_report.hpp"
+#include "skyobs/msgs/decode.hpp"
 
 #include <algorithm>
 #include <cmath>

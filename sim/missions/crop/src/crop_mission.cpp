@@ -1,5 +1,7 @@
 // SPDX-License-Identifier: MIT
 #include "skyobs/sim/missions/crop_mission.hpp"
+#include "skyobs/msgs/decode.hpp"
+#include "skyobs/util/atomic_file.hpp"
 
 #include <algorithm>
 #include <chrono>
@@ -132,13 +134,6 @@ void fill_image(const sim::camera::CameraImage& shot, const Eigen::Matrix3d& K,
   msg->q_WC[1] = q.x();
   msg->q_WC[2] = q.y();
   msg->q_WC[3] = q.z();
-}
-
-void write_text(const fs::path& path, const std::string& text) {
-  std::ofstream out(path);
-  if (!out) throw std::runtime_error("cannot write '" + path.string() + "'");
-  out << text;
-  if (!out) throw std::runtime_error("write failed: '" + path.string() + "'");
 }
 
 // Relative pose error between consecutive keyframes of the aligned trajectory (evo_rpe,
@@ -675,7 +670,12 @@ CropRunResult run_crop_mission(const CropMissionOptions& options, const CropMiss
 void write_crop_outputs(const std::string& dir, const CropRunResult& result) {
   const fs::path out(dir);
   fs::create_directories(out);
-  write_text(out / "report.json", result.report.dump(1) + "\n");
+  // Each file whole or not at all (util::write_file_atomically), and the report last: a
+  // folder with a report.json holds every output of the run, whatever stopped the writing
+  // (a full disk).
+  auto write_text = [](const fs::path& path, const std::string& text) {
+    util::write_file_atomically(path, text);
+  };
   write_text(out / "timing.json", result.timing.dump(1) + "\n");
   write_text(out / "graph.json", result.graph.dump() + "\n");
   std::vector<slam::StampedPose> slam_poses, truth, aligned;
@@ -684,7 +684,8 @@ void write_crop_outputs(const std::string& dir, const CropRunResult& result) {
     truth.push_back(slam::StampedPose{k.utime, k.X_WC});
     aligned.push_back(slam::StampedPose{k.utime, k.X_WC_aligned});
   }
-  auto write_tum = [&out](const char* name, const std::vector<slam::StampedPose>& poses) {
+  auto write_tum = [&out, &write_text](const char* name,
+                                       const std::vector<slam::StampedPose>& poses) {
     std::ostringstream s;
     slam::write_tum(s, poses);
     write_text(out / name, s.str());
@@ -692,6 +693,7 @@ void write_crop_outputs(const std::string& dir, const CropRunResult& result) {
   write_tum("keyframes_slam.tum", slam_poses);
   write_tum("keyframes_truth.tum", truth);
   write_tum("keyframes_aligned.tum", aligned);
+  write_text(out / "report.json", result.report.dump(1) + "\n");
 }
 
 std::string crop_summary(const CropRunResult& result) {

@@ -12,6 +12,7 @@
 #include "dsaam/envelope.hpp"
 #include "dsaam/identity.hpp"
 #include "skyobs/mission/cloud_config.hpp"
+#include "skyobs/msgs/decode.hpp"
 #include "skyobs/sim/missions/cloud_mission.hpp"
 #include "skyobs/sim/missions/cloud_report.hpp"
 #include "skyobs/sim/missions/cloud_run.hpp"

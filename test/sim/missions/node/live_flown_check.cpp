@@ -16,6 +16,7 @@
 #include "dsaam/codec.hpp"
 #include "dsaam/envelope.hpp"
 #include "skyobs/mission/flow_log.hpp"
+#include "skyobs/msgs/decode.hpp"
 
 namespace {
 

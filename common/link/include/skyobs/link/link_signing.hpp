@@ -87,6 +87,11 @@ class LinkSigner {
 std::vector<std::uint8_t> wire_bytes(LinkSigner* signer, const std::string& channel,
                                      std::vector<std::uint8_t> payload);
 
+/// The size of the plain message at the start of `data`: `size` less the trailer when the
+/// bytes end in one (its magic where a trailer would start), else `size`. For readers that
+/// show a link's messages without verifying them.
+std::size_t plain_size(const std::uint8_t* data, std::size_t size);
+
 /// Why a message was refused, or that it was accepted.
 enum class Verdict {
   kAccepted,

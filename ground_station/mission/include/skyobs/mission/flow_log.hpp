@@ -51,8 +51,10 @@ class FlowRecorder {
 /// @throws std::invalid_argument for a channel that is not a flow of the topology.
 void sort_canonically(const dsaam::Topology& topology, std::vector<LogEvent>& events);
 
-/// Writes an LCM event log (lcm-logplayer's format); event numbers count from 0.
-/// @throws std::runtime_error naming the path if it cannot be written.
+/// Writes an LCM event log (lcm-logplayer's format); event numbers count from 0. Through
+/// `path.tmp` and a rename: a log that could not be written whole (a full disk) is not
+/// left behind looking complete.
+/// @throws std::runtime_error naming the path and why if it cannot be written.
 void write_lcm_log(const std::string& path, const std::vector<LogEvent>& events);
 
 /// An LCM event log written as it goes (what write_lcm_log() writes, event by event), for a
@@ -66,6 +68,8 @@ class LcmLogWriter {
   LcmLogWriter& operator=(const LcmLogWriter&) = delete;
   /// @throws std::runtime_error naming the path and the event if it cannot be written.
   void write(const LogEvent& e);
+  /// Hands what is buffered to the system. @throws std::runtime_error naming the path and
+  /// why (e.g. "No space left on device") if it cannot: the log on disk is then partial.
   void flush();
   std::int64_t events() const { return num_; }
 
