@@ -26,6 +26,7 @@ include(SkyobsHelpers)
 include(SkyobsOptions)
 include(SkyobsLcm)
 include(SkyobsLayering)
+include(SkyobsFuzz)
 
 find_package(Threads REQUIRED)
 find_package(PkgConfig REQUIRED)

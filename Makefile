@@ -23,7 +23,7 @@ RUN_ARGS ?= cloud --out out/cloud
 # What `make run` builds: the dispatcher and the one command it runs (skyobs-cloud by default).
 RUN_TARGETS ?= skyobs skyobs-$(firstword $(RUN_ARGS))
 
-.PHONY: all deps configure build run test test-unit test-sanitize bench parts-check format format-check clean
+.PHONY: all deps configure build run test test-unit test-campaign test-sanitize bench fuzz fuzz-run parts-check format format-check clean
 
 all: build
 
@@ -43,7 +43,12 @@ run: deps configure
 	$(SKYOBS) $(RUN_ARGS)
 
 test: build test-sanitize
-	ctest --test-dir $(BUILD) --output-on-failure -j $(JOBS) --timeout 900
+	ctest --test-dir $(BUILD) --output-on-failure -j $(JOBS) --timeout 900 -LE campaign
+
+# The long fault campaigns (label campaign: e.g. 10 kill -9 trials per transport), which
+# `make test` runs in short.
+test-campaign: build
+	ctest --test-dir $(BUILD) --output-on-failure -j $(JOBS) -L campaign
 
 test-unit: build
 	ctest --test-dir $(BUILD) --output-on-failure -j $(JOBS) -L unit
@@ -70,6 +75,25 @@ parts-check: | deps
 
 bench: build
 	tools/run-benchmarks $(BUILD)
+
+# The libFuzzer binaries of test/fuzz (clang, ASan and UBSan, coverage from the decoders
+# too), in a build of their own; `make fuzz-run FUZZ_SECONDS=600` fuzzes each target that
+# long and merges what it finds into test/fuzz/corpus (which `make test` replays).
+FUZZ_BUILD   ?= build-fuzz
+FUZZ_SECONDS ?= 60
+FUZZ_FLAGS    = -fsanitize=fuzzer-no-link,address,undefined -fno-sanitize-recover=undefined
+$(FUZZ_BUILD)/build.ninja:
+	tools/install-deps --fuzz
+	CC=clang-14 CXX=clang++-14 $(CONFIGURE) -B $(FUZZ_BUILD) -DSKYOBS_FUZZ=ON \
+	  -DSKYOBS_BUILD_BENCH=OFF -DSKYOBS_WITH_ROS=OFF -DSKYOBS_WITH_DDS=OFF \
+	  -DCMAKE_CXX_FLAGS="$(FUZZ_FLAGS)" -DCMAKE_C_FLAGS="$(FUZZ_FLAGS)" \
+	  -DCMAKE_EXE_LINKER_FLAGS="-fsanitize=address,undefined" $(CMAKE_FLAGS)
+
+fuzz: $(FUZZ_BUILD)/build.ninja
+	cmake --build $(FUZZ_BUILD) -j $(JOBS) --target fuzz fuzz_seeds
+
+fuzz-run: fuzz
+	tools/run-fuzzers $(FUZZ_BUILD) $(FUZZ_SECONDS)
 
 # clang-format (.clang-format) over every C++ file git tracks; CI runs format-check first.
 FORMAT_FILES = $(shell git ls-files '*.cpp' '*.hpp' '*.h')

@@ -23,3 +23,9 @@ add_test(NAME parts_configure_without_sim
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cmake/parts_configure_test.sh ${PROJECT_SOURCE_DIR}
                  ${CMAKE_CURRENT_BINARY_DIR}/parts_without_sim)
 set_tests_properties(parts_configure_without_sim PROPERTIES LABELS "integration" TIMEOUT 300)
+
+# The decoders' fuzz targets (their corpora replayed as tests; libFuzzer binaries in the
+# fuzz build).
+if("ground_station" IN_LIST SKYOBS_PARTS)
+  add_subdirectory(fuzz)
+endif()

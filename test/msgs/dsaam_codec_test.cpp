@@ -33,8 +33,12 @@ void* operator new(std::size_t size) {
   if (void* p = std::malloc(size == 0 ? 1 : size)) return p;
   throw std::bad_alloc();
 }
-void operator delete(void* p) noexcept { std::free(p); }
-void operator delete(void* p, std::size_t /*size*/) noexcept { std::free(p); }
+void operator delete(void* p) noexcept {
+  std::free(p);
+}
+void operator delete(void* p, std::size_t /*size*/) noexcept {
+  std::free(p);
+}
 
 namespace {
 
@@ -117,8 +121,8 @@ TEST(DsaamCodecTest, TheEnvelopeDecoderNamesTheForgedField) {
   const auto d = envelope(forged_plan_bytes(), 0, 0, 42);
   g_allocated = 0;
   g_counting = true;
-  const dsaam::DecodedData r = dsaam::decode_data(dsaam::codec_for<control_plan_t>(), d.data(),
-                                                  d.size());
+  const dsaam::DecodedData r =
+      dsaam::decode_data(dsaam::codec_for<control_plan_t>(), d.data(), d.size());
   g_counting = false;
   EXPECT_FALSE(r.ok);
   EXPECT_NE(r.error.find("payload does not decode as control_plan_t"), std::string::npos)
@@ -131,8 +135,8 @@ TEST(DsaamCodecTest, TheEnvelopeDecoderNamesTheForgedField) {
 // and fingerprint) comes first; b counts and names it and consumes the real messages.
 TEST(DsaamCodecTest, ANodeOverLcmRefusesAForgedCountAndGoesOn) {
   const std::uint64_t h = static_cast<std::uint64_t>(getpid()) * 2654435761u % 4294967296u;
-  const std::string url = "udpm://239.255.76.67:" + std::to_string(20000 + (h + 911) % 30000) +
-                          "?ttl=0";
+  const std::string url =
+      "udpm://239.255.76.67:" + std::to_string(20000 + (h + 911) % 30000) + "?ttl=0";
   using dsaam::Time;
   dsaam::Node a("a"), b("b");
   dsaam::OutputOptions oo;
@@ -141,8 +145,7 @@ TEST(DsaamCodecTest, ANodeOverLcmRefusesAForgedCountAndGoesOn) {
       "a/plan", [](Time t, control_plan_t&) { return t + 1; }, oo);
   std::vector<std::int64_t> consumed;
   b.subscribe<control_plan_t>(
-      "a/plan",
-      [&](const control_plan_t& m, Time, Time) { consumed.push_back(m.num_slices); });
+      "a/plan", [&](const control_plan_t& m, Time, Time) { consumed.push_back(m.num_slices); });
   dsaam::TopologyBuilder tb;
   a.declare(tb);
   b.declare(tb);

@@ -171,8 +171,10 @@ CloudRunOutput run_processes(const Options& o, CloudMission& mission, const fs::
   // The first node to fail stops the others at once: its peers would otherwise wait for
   // their liveness timeout to notice (seconds), then all report failing.
   // SIGINT or SIGTERM stops every node: none is left behind.
-  const std::string failed =
-      skyobs::util::wait_all(kids, std::chrono::milliseconds(3000), &interrupt);
+  // Each node stopped because of another says which (skyobs::util::stop_with_reason).
+  const std::string failed = skyobs::util::wait_all(
+      kids, std::chrono::milliseconds(3000), &interrupt,
+      [&parts](const std::string& why) { skyobs::util::write_stop_reason(parts.string(), why); });
   if (interrupt.load() != 0)
     throw skyobs::util::Interrupted(interrupt.load(), failed + "; no output written");
   if (!failed.empty()) throw std::runtime_error("node " + failed);

@@ -177,6 +177,8 @@ int node_main(int argc, char** argv) {
       ->check(CLI::PositiveNumber)
       ->capture_default_str();
   CLI11_PARSE(app, argc, argv);
+  // SIGINT, SIGTERM (a launcher stopping the run): end at once, saying why.
+  skyobs::util::stop_with_reason("node " + o.node, o.out);
 
   const dsaam::TransportConfig* transport = nullptr;
   if (o.live) {

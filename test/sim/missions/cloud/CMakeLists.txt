@@ -23,3 +23,18 @@ if(TARGET dsaam::dds)
                    ${CMAKE_CURRENT_SOURCE_DIR})
   set_tests_properties(mission_cloud_dds PROPERTIES LABELS "integration;dds" TIMEOUT 600)
 endif()
+
+# The kill campaign: kill -9 of a node the seed picks, at a time it picks, over LCM and DDS;
+# 3 trials per transport here, 10 in the campaign label (`make test-campaign`).
+set(kill_transports lcm)
+if(TARGET dsaam::dds)
+  list(APPEND kill_transports dds)
+endif()
+add_test(NAME mission_cloud_kill
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cloud_kill_test.sh ${CMAKE_BINARY_DIR}/tools
+                 ${CMAKE_CURRENT_SOURCE_DIR} 3 ${kill_transports})
+set_tests_properties(mission_cloud_kill PROPERTIES LABELS "integration;lcm" TIMEOUT 300)
+add_test(NAME mission_cloud_kill_campaign
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cloud_kill_test.sh ${CMAKE_BINARY_DIR}/tools
+                 ${CMAKE_CURRENT_SOURCE_DIR} 10 ${kill_transports})
+set_tests_properties(mission_cloud_kill_campaign PROPERTIES LABELS "campaign;slow" TIMEOUT 900)

@@ -11,7 +11,9 @@
 #include <atomic>
 #include <cerrno>
 #include <chrono>
+#include <cstdio>
 #include <cstring>
+#include <functional>
 #include <iostream>
 #include <map>
 #include <stdexcept>
@@ -110,9 +112,13 @@ inline const std::atomic<int>& interrupt_flag() {
 /// @return empty if all exited 0; else "firmware1 failed (killed by signal 9 (Killed));
 /// stopped because of it: flight0, mapper", the first failure first, or "interrupted
 /// (Terminated); stopped because of it: ...".
+/// `on_stop`, when given, is called with what stops the others ("firmware1 failed (killed
+/// by signal 9 (Killed))", "interrupted (Terminated)") before they are sent SIGTERM: a
+/// launcher leaves it where they read why they stop (write_stop_reason()).
 inline std::string wait_all(const std::map<std::string, pid_t>& kids,
                             std::chrono::milliseconds grace = std::chrono::milliseconds(3000),
-                            const std::atomic<int>* interrupt = nullptr) {
+                            const std::atomic<int>* interrupt = nullptr,
+                            const std::function<void(const std::string&)>& on_stop = {}) {
   std::map<pid_t, std::string> left;
   for (const auto& [name, pid] : kids) left[pid] = name;
   std::string first;
@@ -121,6 +127,7 @@ inline std::string wait_all(const std::map<std::string, pid_t>& kids,
   while (!left.empty()) {
     if (interrupt && first.empty() && interrupt->load() != 0) {
       first = std::string("interrupted (") + strsignal(interrupt->load()) + ")";
+      if (on_stop) on_stop(first);
       for (const auto& [p, n] : left) ::kill(p, SIGTERM);
       stop_deadline = std::chrono::steady_clock::now() + grace;
     }
@@ -141,11 +148,15 @@ inline std::string wait_all(const std::map<std::string, pid_t>& kids,
     left.erase(it);
     const bool ok = WIFEXITED(status) && WEXITSTATUS(status) == 0;
     if (!first.empty()) {
-      (WIFSIGNALED(status) && WTERMSIG(status) == SIGTERM ? stopped : also_failed).push_back(name);
+      // Killed by the SIGTERM, or ended on it as stop_with_reason() ends a node (143).
+      const bool on_sigterm = (WIFSIGNALED(status) && WTERMSIG(status) == SIGTERM) ||
+                              (WIFEXITED(status) && WEXITSTATUS(status) == 128 + SIGTERM);
+      (on_sigterm ? stopped : also_failed).push_back(name);
       continue;
     }
     if (ok) continue;
     first = name + " failed (" + describe_status(status) + ")";
+    if (on_stop) on_stop("node " + first);
     for (const auto& [p, n] : left) ::kill(p, SIGTERM);
     stop_deadline = std::chrono::steady_clock::now() + grace;
   }
@@ -159,6 +170,41 @@ inline std::string wait_all(const std::map<std::string, pid_t>& kids,
   if (!also_failed.empty()) what += "; then failed: " + list(also_failed);
   if (!stopped.empty()) what += "; stopped because of it: " + list(stopped);
   return what;
+}
+
+/// The file of a launched process' folder where its launcher says why it stops the process
+/// (wait_all's on_stop): "node firmware1 failed (killed by signal 9 (Killed))".
+inline constexpr const char* kStopReasonFile = "stop_reason.txt";
+
+/// Leaves `why` in `dir`/kStopReasonFile (whole or not at all: written, then renamed).
+inline void write_stop_reason(const std::string& dir, const std::string& why) {
+  const std::string path = dir + "/" + kStopReasonFile, tmp = path + ".tmp";
+  if (FILE* f = std::fopen(tmp.c_str(), "w")) {
+    const bool ok = std::fputs(why.c_str(), f) >= 0;
+    if (std::fclose(f) == 0 && ok) std::rename(tmp.c_str(), path.c_str());
+  }
+}
+
+/// For a process a launcher may stop (`skyobs node`): on SIGINT or SIGTERM (interrupt_flag())
+/// a thread prints "skyobs NAME: stopped: WHY", WHY from `dir`/kStopReasonFile when its
+/// launcher left one, else "interrupted (Terminated)", and ends the process with 128 + the
+/// signal: a node blocked on its peers ends at once, naming what stopped the run.
+inline void stop_with_reason(const std::string& name, const std::string& dir) {
+  const std::atomic<int>& flag = interrupt_flag();
+  std::thread([&flag, name, dir] {
+    while (flag.load() == 0) std::this_thread::sleep_for(std::chrono::milliseconds(20));
+    const int sig = flag.load();
+    std::string why = std::string("interrupted (") + strsignal(sig) + ")";
+    if (FILE* f = std::fopen((dir + "/" + kStopReasonFile).c_str(), "r")) {
+      char buf[512];
+      const std::size_t n = std::fread(buf, 1, sizeof buf - 1, f);
+      std::fclose(f);
+      if (n > 0) why = std::string(buf, n);
+    }
+    std::fprintf(stderr, "skyobs %s: stopped: %s\n", name.c_str(), why.c_str());
+    std::fflush(stderr);
+    _exit(128 + sig);
+  }).detach();
 }
 
 /// Runs a command's main, turning an exception into "skyobs NAME: what" on stderr and

@@ -8,7 +8,11 @@
 
 namespace dsaam {
 
-constexpr bool dsaam_fixed_size(const planet_vec2_t* /*type*/) { return true; }
-constexpr bool dsaam_fixed_size(const synthetic_t* /*type*/) { return true; }
+constexpr bool dsaam_fixed_size(const planet_vec2_t* /*type*/) {
+  return true;
+}
+constexpr bool dsaam_fixed_size(const synthetic_t* /*type*/) {
+  return true;
+}
 
 }  // namespace dsaam
