@@ -108,7 +108,7 @@ void Node::attach(const Topology& topology, Transport& transport, Time stop) {
       throw std::logic_error("topology has no sink '" + name_ + "' on flow '" + i.flow + "'");
     i.port = transport.open_input(f, k, signal_);
   }
-  time_ = 0;
+  advance_to(0);
   attached_ = true;
 }
 
@@ -174,7 +174,7 @@ bool Node::emit(Output& o) {
   for (Tap* tap : o.taps) tap->push(&o.flow, o.msg);
   o.pending = false;
   o.msg.payload.reset();
-  time_ = o.msg.t;
+  advance_to(o.msg.t);
   last_cls_ = o.cls;
   o.next_t = o.msg.next;
   ++o.seq;
@@ -207,7 +207,7 @@ bool Node::consume(Input& in) {
     throw NodeError("node '" + name_ + "': consumer of flow '" + in.flow + "' at " +
                     to_string_time(m->t) + " threw: " + e.what());
   }
-  time_ = m->t;
+  advance_to(m->t);
   last_cls_ = 1;
   in.next_t = m->next;
   ++in.seq;
@@ -220,6 +220,7 @@ RunStatus Node::run() {
   if (!attached_) throw std::logic_error("node '" + name_ + "' run before attach");
   if (pacer_) return run_paced();
   for (;;) {
+    apply_stop_request();  // before every event: a stop requested now takes effect at once
     if (has_events_ && !serve_events(false)) return RunStatus::kBlocked;
     const Event e = select();
     if (e.kind == Kind::kNone) {

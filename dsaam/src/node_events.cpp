@@ -109,7 +109,7 @@ bool Node::consume_event(Input& in) {
     throw NodeError("node '" + name_ + "': consumer of flow '" + in.flow + "' at " +
                     to_string_time(t) + " threw: " + e.what());
   }
-  time_ = t;
+  advance_to(t);
   in.horizon = t;
   ++in.seq;
   ++consumed_;

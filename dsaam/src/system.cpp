@@ -1,8 +1,12 @@
 // SPDX-License-Identifier: MIT
 #include "dsaam/system.hpp"
 
+#include <algorithm>
+#include <atomic>
 #include <chrono>
+#include <mutex>
 #include <stdexcept>
+#include <thread>
 
 #include "dsaam/error.hpp"
 #include "dsaam/inproc/inproc_transport.hpp"
@@ -42,6 +46,15 @@ struct System::Running {
   std::unique_ptr<ThreadGroup> group;
   std::unique_ptr<Pacer> pacer;
   std::chrono::steady_clock::time_point t0;
+  std::mutex stop_mu;  // request_stop()
+  Time stopped_at = kTimeMax;
+  bool stop_exact = true;
+  std::atomic<bool> ended{false};
+  std::thread stop_watch;  // RunOptions::stop_flag
+  ~Running() {
+    ended = true;
+    if (stop_watch.joinable()) stop_watch.join();
+  }
 };
 
 RunStats System::run(const RunOptions& options, Transport* transport) {
@@ -113,21 +126,44 @@ void System::start(const RunOptions& options, Transport* transport) {
   r.t0 = std::chrono::steady_clock::now();
   if (options.executor == Executor::kThreads)
     r.group = std::make_unique<ThreadGroup>(automatic, r.control, options.cpus);
+  if (options.stop_flag) {
+    r.stop_watch = std::thread([this, &r] {
+      while (!r.ended.load()) {
+        if (r.options.stop_flag->load() != 0) {
+          request_stop(r.options.stop_align, r.options.stop_margin, r.options.stop_phase);
+          return;
+        }
+        std::this_thread::sleep_for(std::chrono::milliseconds(10));
+      }
+    });
+  }
 }
 
-Time System::request_stop(Time align, Time margin) {
+Time System::request_stop(Time align, Time margin, Time phase) {
   if (!running_) throw std::logic_error("System::request_stop() without start()");
   Running& r = *running_;
-  if (!r.pacer) throw std::logic_error("System::request_stop(): the run is not paced");
+  std::lock_guard<std::mutex> lock(r.stop_mu);
+  if (r.stopped_at != kTimeMax) return r.stopped_at;
   if (align < 1) align = 1;
-  // Simulation time now, by the steady clock the nodes pace on.
-  const double now_us =
-      std::chrono::duration<double, std::micro>(Pacer::Clock::now() - r.pacer->epoch()).count() *
-      r.pacer->factor();
-  Time t = static_cast<Time>(now_us) + margin;
+  Time base = 0;
+  if (r.pacer) {  // simulation time now, by the steady clock the nodes pace on
+    base = static_cast<Time>(
+        std::chrono::duration<double, std::micro>(Pacer::Clock::now() - r.pacer->epoch()).count() *
+        r.pacer->factor());
+  } else {  // the furthest time reached
+    for (const Node* n : r.nodes) base = std::max(base, n->reached());
+  }
+  Time t =
+      base > kTimeMax - margin - 2 * align - phase ? kTimeMax - 2 * align - phase : base + margin;
   if (t < 1) t = 1;
-  t = (t + align - 1) / align * align;
+  t = (t + align - 1) / align * align + phase;
   for (Node* n : r.nodes) n->request_stop(t);
+  // Every node reads the request before its next event: one that has not reached t now
+  // never will. One that has went past it before the request landed.
+  if (!r.pacer)
+    for (const Node* n : r.nodes)
+      if (n->reached() >= t) r.stop_exact = false;
+  r.stopped_at = t;
   return t;
 }
 
@@ -143,13 +179,19 @@ RunStats System::join() {
       }
     }
   };
+  auto end_stop_watch = [&r] {
+    r.ended = true;
+    if (r.stop_watch.joinable()) r.stop_watch.join();
+  };
   try {
     if (r.group)
       r.group->join();
     else
       execute(r.nodes, r.options.executor, r.options.wait, r.options.cpus);
+    end_stop_watch();
     if (auto e = r.control.error()) std::rethrow_exception(e);
   } catch (...) {
+    end_stop_watch();
     finish_taps(true);
     throw;
   }
@@ -158,6 +200,11 @@ RunStats System::join() {
   finish_taps(false);
   RunStats stats;
   stats.wall_s = sim_wall;
+  {
+    std::lock_guard<std::mutex> lock(r.stop_mu);
+    stats.stopped_at = r.stopped_at;
+    stats.stop_exact = r.stop_exact;
+  }
   for (Node* n : r.nodes) {
     stats.messages += n->emitted();
     stats.queue_entries += n->queue_entries();

@@ -292,13 +292,46 @@ TEST(RealtimeTest, RequestStopEndsAPacedRunAsItsStopTimeWould) {
     EXPECT_EQ(states[i].digest, unpaced.digests[i]) << spec.nodes[i].name;
     EXPECT_EQ(sys.nodes()[i]->consumed(), unpaced.consumed[i]) << spec.nodes[i].name;
   }
-  dsaam::System unpaced_sys;
-  unpaced_sys.add_node("a").publish<int>("a", [](dsaam::Time t, int&) { return t + 1; });
-  dsaam::RunOptions unpaced_options;
-  unpaced_options.stop = 100;
-  unpaced_sys.start(unpaced_options);
-  EXPECT_THROW(unpaced_sys.request_stop(), std::logic_error);  // not paced
-  unpaced_sys.join();
+}
+
+// A run as fast as possible, stopped by its stop flag (what SIGINT sets): every node stops
+// before one time, past the furthest any had reached, under both executors; none waits for
+// a message that will not come; the run is the run of that stop time (the margin, a
+// simulated minute, is far more than a node runs while the request lands).
+TEST(RealtimeTest, StopFlagEndsAnUnpacedRunAsItsStopTimeWould) {
+  const auto spec = slow_topology(5);
+  for (const dsaam::Executor executor : {dsaam::Executor::kThreads, dsaam::Executor::kSingle}) {
+    dsaam::System sys;
+    std::deque<dsaam::apps::SyntheticState> states;
+    for (const auto& n : spec.nodes)
+      dsaam::apps::declare_synthetic_node(sys.add_node(n.name), spec, states.emplace_back());
+    std::atomic<int> flag{0};
+    dsaam::RunOptions o;
+    o.stop = dsaam::kTimeMax;  // only the flag ends it
+    o.executor = executor;
+    o.stop_flag = &flag;
+    o.stop_align = 1000;
+    o.stop_margin = 60000000;
+    std::thread raise([&flag] {
+      std::this_thread::sleep_for(std::chrono::milliseconds(50));
+      flag = 2;
+    });
+    const dsaam::RunStats stats = sys.run(o);
+    raise.join();
+    ASSERT_NE(stats.stopped_at, dsaam::kTimeMax);
+    EXPECT_EQ(stats.stopped_at % 1000, 0);
+    EXPECT_TRUE(stats.stop_exact);
+    dsaam::apps::TopologySpec ref = spec;
+    ref.stop = stats.stopped_at;
+    const Outcome whole = run(ref, executor, 0);
+    for (std::size_t i = 0; i < spec.nodes.size(); ++i) {
+      EXPECT_LT(sys.nodes()[i]->time(), stats.stopped_at) << spec.nodes[i].name;
+      EXPECT_EQ(states[i].digest, whole.digests[i]) << spec.nodes[i].name;
+      EXPECT_EQ(sys.nodes()[i]->consumed(), whole.consumed[i]) << spec.nodes[i].name;
+    }
+    // A later request changes nothing.
+    EXPECT_EQ(sys.request_stop(), stats.stopped_at);
+  }
 }
 
 const std::string kBin = SKYOBS_BIN;

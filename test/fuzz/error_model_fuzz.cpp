@@ -15,8 +15,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   if (size < 1) return 0;
   static const int fd = memfd_create("error_model_fuzz", 0);
   if (fd < 0) __builtin_trap();
-  if (ftruncate(fd, 0) != 0 ||
-      pwrite(fd, data + 1, size - 1, 0) != static_cast<ssize_t>(size - 1))
+  if (ftruncate(fd, 0) != 0 || pwrite(fd, data + 1, size - 1, 0) != static_cast<ssize_t>(size - 1))
     __builtin_trap();
   const std::string path = "/proc/self/fd/" + std::to_string(fd);
   try {

@@ -82,8 +82,10 @@ int main(int argc, char** argv) {
   // Catalog encodings: the first byte picks the type (msgs_decode_fuzz.cpp: 4 is
   // control_plan_t, 2 aircraft_state_t, 16 wind_sample_t).
   put(out / "fuzz_msgs_decode", "plan", prefixed(4, skyobs::msgs::encode(plan())));
-  put(out / "fuzz_msgs_decode", "state", prefixed(2, skyobs::msgs::encode(skyobs::aircraft_state_t{})));
-  put(out / "fuzz_msgs_decode", "sample", prefixed(16, skyobs::msgs::encode(skyobs::wind_sample_t{})));
+  put(out / "fuzz_msgs_decode", "state",
+      prefixed(2, skyobs::msgs::encode(skyobs::aircraft_state_t{})));
+  put(out / "fuzz_msgs_decode", "sample",
+      prefixed(16, skyobs::msgs::encode(skyobs::wind_sample_t{})));
   skyobs::mission_status_t s{};
   s.message = "stale: firmware1";
   put(out / "fuzz_msgs_decode", "status", prefixed(15, skyobs::msgs::encode(s)));
@@ -91,17 +93,16 @@ int main(int argc, char** argv) {
   Bytes d = {0, 0, 0, 'L', 'C', '0', '2', 0, 0, 0, 1, 'a', '/', 'x', 0, 1, 2, 3};
   d[2] = static_cast<std::uint8_t>(d.size() - 3);
   put(out / "fuzz_udpm", "short", d);
-  Bytes f = {1, 0, 0, 'L', 'C', '0', '3', 0, 0, 0, 2, 0, 0, 0, 4, 0, 0, 0, 0, 0, 0, 0, 2,
-             'a', '/', 'x', 0, 9, 9};
+  Bytes f = {1, 0, 0, 'L', 'C', '0', '3', 0, 0,   0,   2,   0, 0, 0, 4,
+             0, 0, 0, 0,   0,   0,   0,   2, 'a', '/', 'x', 0, 9, 9};
   f[2] = static_cast<std::uint8_t>(f.size() - 3);
   put(out / "fuzz_udpm", "fragment", f);
   // A flow log of three events.
   {
     const fs::path tmp = out / "flow.lcm.tmp";
-    skyobs::mission::write_lcm_log(
-        tmp.string(), {{4, "planner/plan0", 4, envelope(plan(), 4)},
-                       {5, "a/x", 5, envelope(v, 5)},
-                       {6, "mapper/gp_model", 6, envelope(g, 6)}});
+    skyobs::mission::write_lcm_log(tmp.string(), {{4, "planner/plan0", 4, envelope(plan(), 4)},
+                                                  {5, "a/x", 5, envelope(v, 5)},
+                                                  {6, "mapper/gp_model", 6, envelope(g, 6)}});
     put(out / "fuzz_flow_log", "three", file_bytes(tmp));
     fs::remove(tmp);
   }

@@ -228,11 +228,13 @@ class Node {
   /// The pacer set by set_pacer() (null when not paced): its epoch maps the node's times to
   /// the wall clock, e.g. for a node that speaks to the outside world in wall time.
   const Pacer* pacer() const { return pacer_; }
-  /// Lowers the stop time of a paced run to `t` (never raises it), from any thread: the node
-  /// performs no event at or after t and finishes as at its stop time. Only for paced runs,
-  /// and only with a t later than every event the node may have performed: see
-  /// System::request_stop(), which picks such a t for every node at once.
+  /// Lowers the stop time to `t` (never raises it), from any thread: the node performs no
+  /// event at or after t and finishes as at its stop time. Only with a t later than every
+  /// event the node may have performed: see System::request_stop(), which picks such a t
+  /// for every node at once.
   void request_stop(Time t);
+  /// The time of the last event the node performed (0 before the first), from any thread.
+  Time reached() const { return reached_.load(std::memory_order_acquire); }
   /// The node's timing in a paced run (empty flows otherwise).
   const NodeTiming& timing() const { return timing_; }
   /// When a blocked node becomes ready by the clock alone (a deadline, or the end of a
@@ -377,6 +379,11 @@ class Node {
   std::atomic<Time> stop_request_{kTimeMax};  // request_stop(); applied by the node's thread
   bool apply_stop_request();                  // true if it lowered stop_
   Time time_ = 0;
+  std::atomic<Time> reached_{0};  // time_, for other threads (reached())
+  void advance_to(Time t) {
+    time_ = t;
+    reached_.store(t, std::memory_order_release);
+  }
   bool attached_ = false;
   bool finished_ = false;
   Event blocked_;

@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: MIT
 #pragma once
 
+#include <atomic>
 #include <cstddef>
 #include <cstdint>
 #include <memory>
@@ -29,6 +30,13 @@ struct RunOptions {
   /// Paced: the wall time of simulation time 0 [ns since the Unix epoch, system_clock], e.g.
   /// agreed with the outside world beforehand; 0: 1 ms after start().
   std::int64_t epoch_realtime_ns = 0;
+  /// When not null, the run ends early once it becomes non-zero (e.g. util's SIGINT flag):
+  /// System::request_stop(stop_align, stop_margin, stop_phase) is called for it, from a thread of
+  /// the run that looks at the flag every 10 ms.
+  const std::atomic<int>* stop_flag = nullptr;
+  Time stop_align = 1;
+  Time stop_margin = 100000;
+  Time stop_phase = 0;
 };
 
 /// Figures of a run. Wall time is for reports only; no result depends on it.
@@ -38,6 +46,10 @@ struct RunStats {
   std::uint64_t queue_entries = 0;  ///< messages times sinks
   std::uint64_t dropped = 0;        ///< messages skipped by drop_late inputs
   TimingStats timing;               ///< a paced run's timing (factor 0 when not paced)
+  /// The stop time request_stop() set (kTimeMax: the run went to RunOptions::stop); and
+  /// whether the run is exactly the run with that stop time (see request_stop()).
+  Time stopped_at = kTimeMax;
+  bool stop_exact = true;
 };
 
 /// A whole DSAAM system in one process: declare nodes and their flows, then run it over
@@ -86,13 +98,21 @@ class System {
   void start(const RunOptions& options, Transport* transport = nullptr);
   RunStats join();
 
-  /// Ends a started paced run early, cleanly, from any thread (a signal handler's flag, an
-  /// operator): every node stops before the returned time, the first multiple of `align`
-  /// [us] at least `margin` [us] of simulation time after the wall clock now. No node can
-  /// have performed an event that late (none runs before its deadline), so the run is the
-  /// same as one started with that stop time, and join() returns once every node finished.
-  /// @throws std::logic_error if the run is not started or not paced.
-  Time request_stop(Time align = 1, Time margin = 100000);
+  /// Ends a started run early, cleanly, from any thread (a signal handler's flag, an
+  /// operator): every node stops before the returned time t, and join() returns once every
+  /// node finished.
+  ///  - Paced: t is the first multiple of `align` [us] at least `margin` [us] of simulation
+  ///    time after the wall clock now. No node can have performed an event that late (none
+  ///    runs before its deadline), so the run is the same as one started with stop time t.
+  ///  - As fast as possible: t is the first multiple of `align` at least `margin` after the
+  ///    furthest time a node has reached, so that no node waits for a message that will not
+  ///    come. A node that went past t before it read the request (it reads it before every
+  ///    event) keeps what it did: the run is then not exactly the run with stop time t, and
+  ///    RunStats::stop_exact says so.
+  /// With a `phase`, t is the first such time plus phase (a mission of D seconds stops at
+  /// D s + 1 us: align 1 s, phase 1 us). The first request counts; a later one returns its
+  /// t. @throws std::logic_error if the run is not started.
+  Time request_stop(Time align = 1, Time margin = 100000, Time phase = 0);
 
  private:
   std::vector<std::unique_ptr<Node>> nodes_;

@@ -94,7 +94,20 @@ void write_graph(const std::string& path, const GraphSample& sample, const std::
   write_json(path, j);
 }
 
-NamedSample read_graph(const std::string& path) {
+namespace {
+
+// A field of the wrong JSON type throws json::type_error out of get<>() and value<>(): said
+// as a bad file, naming it, as every other error of these readers.
+template <class F>
+auto naming_file(const std::string& path, F read) {
+  try {
+    return read();
+  } catch (const json::exception& e) {
+    throw std::invalid_argument("'" + path + "': " + e.what());
+  }
+}
+
+NamedSample read_graph_file(const std::string& path) {
   const json j = read_json(path);
   check_header(j, path, "skyobs.error_model.graph", kGraphFormatVersion);
   NamedSample out;
@@ -132,6 +145,12 @@ NamedSample read_graph(const std::string& path) {
     throw std::invalid_argument("'" + path + "': " + e.what());
   }
   return out;
+}
+
+}  // namespace
+
+NamedSample read_graph(const std::string& path) {
+  return naming_file(path, [&] { return read_graph_file(path); });
 }
 
 std::vector<NamedSample> read_dataset(const std::string& dir) {
@@ -187,7 +206,9 @@ void write_model(const std::string& path, const ErrorModel& model) {
   write_json(path, j);
 }
 
-ErrorModel read_model(const std::string& path) {
+namespace {
+
+ErrorModel read_model_file(const std::string& path) {
   const json j = read_json(path);
   check_header(j, path, "skyobs.error_model.model", kModelFormatVersion);
   try {
@@ -216,6 +237,12 @@ ErrorModel read_model(const std::string& path) {
   } catch (const std::invalid_argument& e) {
     throw std::invalid_argument("'" + path + "': " + e.what());
   }
+}
+
+}  // namespace
+
+ErrorModel read_model(const std::string& path) {
+  return naming_file(path, [&] { return read_model_file(path); });
 }
 
 }  // namespace skyobs::error_model

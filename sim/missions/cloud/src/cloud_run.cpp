@@ -27,8 +27,8 @@ dsaam::Topology cloud_topology(CloudMission& mission) {
 }
 
 CloudRunOutput run_cloud_in_process(CloudMission& mission, dsaam::Executor executor,
-                                    const ProgressFn& progress,
-                                    const dsaam::PacingOptions& pacing) {
+                                    const ProgressFn& progress, const dsaam::PacingOptions& pacing,
+                                    const std::atomic<int>* stop_flag) {
   dsaam::System system;
   for (const std::string& name : mission.node_names()) mission.declare(system.add_node(name));
   const dsaam::Topology topology = system.topology();
@@ -41,6 +41,11 @@ CloudRunOutput run_cloud_in_process(CloudMission& mission, dsaam::Executor execu
   options.stop = mission.stop_utime();
   options.executor = executor;
   options.pacing = pacing;
+  options.stop_flag = stop_flag;
+  // At whole seconds, + 1 us as stop_utime(): the run of a mission of that duration.
+  options.stop_align = 1000000;
+  options.stop_margin = 1000000;
+  options.stop_phase = 1;
   const dsaam::RunStats stats = system.run(options);
   CloudRunOutput out;
   out.log = recorder.take_sorted();
@@ -48,6 +53,8 @@ CloudRunOutput run_cloud_in_process(CloudMission& mission, dsaam::Executor execu
   out.wall_s = stats.wall_s;
   out.messages = stats.messages;
   out.timing = stats.timing;
+  out.stopped_at = stats.stopped_at;
+  out.stop_exact = stats.stop_exact;
   return out;
 }
 

@@ -5,6 +5,7 @@
 
 #include <chrono>
 #include <cstdio>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <iostream>
@@ -185,6 +186,9 @@ CloudRunOutput run_processes(const Options& o, CloudMission& mission, const fs::
 }
 
 int command_main(int argc, char** argv) {
+  // SIGINT and SIGTERM stop the run cleanly from now on (a shell's background job would
+  // otherwise ignore SIGINT).
+  skyobs::util::interrupt_flag();
   Options o;
   const dsaam::TransportRegistry& registry = dsaam::transports();
   const auto in_process = [](const dsaam::TransportEntry& e) { return !e.per_process(); };
@@ -252,16 +256,39 @@ int command_main(int argc, char** argv) {
     run = run_processes(o, mission, out_dir, *node_config, &realtime);
   } else {
     Progress progress(mission.plan_times().size(), config.duration_s);
+    const std::atomic<int>& interrupt = skyobs::util::interrupt_flag();
     run = run_cloud_in_process(
         mission, dsaam::parse_executor(o.executor), [&progress](std::int64_t t) { progress(t); },
-        o.pacing);
+        o.pacing, &interrupt);
     progress.end();
+    if (run.stopped_at != dsaam::kTimeMax) {
+      // Interrupted: the log of what was flown, and partial.json saying so, instead of a
+      // report (report.json is the mark of a whole run, which `skyobs batch` resumes on).
+      fs::remove(out_dir / "report.json");  // an earlier run's, in the same folder
+      write_lcm_log((out_dir / "log.lcm").string(), run.log);
+      const json partial = {
+          {"partial", true},
+          {"why", std::string("interrupted (") + strsignal(interrupt.load()) + ")"},
+          {"stopped_at_s", static_cast<double>(run.stopped_at / 1000000)},
+          {"duration_s", config.duration_s},
+          {"exact", run.stop_exact},
+          {"log_events", run.log.size()}};
+      skyobs::util::write_file_atomically(out_dir / "partial.json", partial.dump(1) + "\n");
+      throw skyobs::util::Interrupted(
+          interrupt.load(),
+          fmt::format("interrupted ({}) at t = {:.0f} s of {:.0f} s: {} written (the log of "
+                      "the part flown{}), no report",
+                      strsignal(interrupt.load()), static_cast<double>(run.stopped_at / 1000000),
+                      config.duration_s, (out_dir / "partial.json").string(),
+                      run.stop_exact ? ", exactly a mission of that duration" : ""));
+    }
     if (run.timing.factor > 0) {
       realtime.push_back(json::parse(run.timing.to_json()));
       std::cerr << run.timing.summary();
     }
   }
   write_lcm_log((out_dir / "log.lcm").string(), run.log);
+  fs::remove(out_dir / "partial.json");  // an earlier, interrupted run's
 
   const auto t_report = Clock::now();
   const json report = compute_cloud_report(config, mission.headings(), *mission.wind(), run.log);

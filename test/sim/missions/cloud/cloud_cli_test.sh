@@ -53,6 +53,21 @@ grep -q "interrupted (Terminated); stopped because of it: " "$WORK/lt.err" ||
   fail "no interruption line: $(cat "$WORK/lt.err")"
 ! pgrep -f "skyobs-node.*$WORK/lt/parts" > /dev/null || fail "a node of the interrupted mission is left"
 [ ! -e "$WORK/lt/report.json" ] || fail "an interrupted mission wrote a report"
+echo "== in process, SIGINT: exit 130, the log of the part flown (that of a mission of that duration), partial.json, no report"
+"$TOOLS/skyobs" cloud --config "$CONFIG" --no-figures --out "$WORK/ii" --duration 3000 \
+  > /dev/null 2> "$WORK/ii.err" &
+pid=$!
+for _ in $(seq 600); do grep -q "plan [3-9]/\|plan [1-9][0-9]" "$WORK/ii.err" && break; sleep 0.05; done
+kill -INT "$pid"
+set +e; wait "$pid"; rc=$?; set -e
+[ "$rc" -eq 130 ] || fail "an interrupted in-process mission exits $rc, not 130: $(cat "$WORK/ii.err")"
+[ ! -e "$WORK/ii/report.json" ] || fail "an interrupted mission wrote a report"
+grep -q '"partial": true' "$WORK/ii/partial.json" || fail "no partial.json"
+grep -q '"exact": true' "$WORK/ii/partial.json" || fail "the cut is not exact: $(cat "$WORK/ii/partial.json")"
+flown=$(sed -n 's/.*"stopped_at_s": \([0-9]*\).*/\1/p' "$WORK/ii/partial.json")
+grep -q "interrupted (Interrupt) at t = $flown s of 3000 s" "$WORK/ii.err" || fail "no interruption line: $(cat "$WORK/ii.err")"
+cloud --out "$WORK/iw" --duration "$flown" > /dev/null
+cmp "$WORK/ii/log.lcm" "$WORK/iw/log.lcm" || fail "the partial log is not that of a $flown s mission"
 echo "== over LCM, kill -9 of the command: its node processes end with it"
 "$TOOLS/skyobs" cloud --config "$CONFIG" --no-figures --out "$WORK/lk" --transport lcm \
   --duration 3000 > /dev/null 2>&1 &

@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: MIT
 #pragma once
 
+#include <atomic>
 #include <cstdint>
 #include <functional>
 #include <string>
@@ -30,6 +31,10 @@ struct CloudRunOutput {
   /// A paced run's timing against the wall clock (factor 0 when not paced): every node's
   /// in process, this node's in a process of one node.
   dsaam::TimingStats timing;
+  /// [us] The time the run was stopped before its end (its stop flag), else kTimeMax; and
+  /// whether the log is then exactly that of a mission of that duration.
+  dsaam::Time stopped_at = dsaam::kTimeMax;
+  bool stop_exact = true;
 };
 
 /// The mission's validated topology (every node declared on scratch nodes).
@@ -39,10 +44,13 @@ dsaam::Topology cloud_topology(CloudMission& mission);
 /// every flow through a passive tap. A mission runs once.
 /// @throws dsaam::TopologyError, dsaam::ContractError, dsaam::NodeError.
 /// `pacing`: off (as fast as possible) by default; paced, the same bits when nothing is late.
+/// `stop_flag`: when it becomes non-zero (SIGINT, SIGTERM: util::interrupt_flag()), the run
+/// ends at the next whole second of simulation time past every node (stopped_at).
 CloudRunOutput run_cloud_in_process(CloudMission& mission,
                                     dsaam::Executor executor = dsaam::Executor::kThreads,
                                     const ProgressFn& progress = {},
-                                    const dsaam::PacingOptions& pacing = {});
+                                    const dsaam::PacingOptions& pacing = {},
+                                    const std::atomic<int>* stop_flag = nullptr);
 
 /// Runs one node of the mission in this process (one process per node) over a transport of
 /// the registry (dsaam/transports.hpp) set up by `transport`, with the peers' `timing` (and
