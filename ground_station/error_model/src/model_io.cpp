@@ -2,6 +2,7 @@
 #include "skyobs/error_model/model_io.hpp"
 
 #include <algorithm>
+#include <cstdint>
 #include <filesystem>
 #include <fstream>
 #include <stdexcept>
@@ -34,7 +35,8 @@ void check_header(const json& j, const std::string& path, const std::string& for
   if (!j.is_object() || j.value("format", std::string()) != format) {
     throw std::invalid_argument("'" + path + "': format is not '" + format + "'");
   }
-  const int v = j.value("version", -1);
+  const json stated = j.value("version", json(-1));
+  const long long v = stated.is_number_integer() ? stated.get<long long>() : -1;
   if (v != version) {
     throw std::invalid_argument("'" + path + "': version " + std::to_string(v) + ", expected " +
                                 std::to_string(version));
@@ -65,6 +67,44 @@ json vector_json(const Eigen::VectorXd& v) {
 Eigen::VectorXd vector_from(const json& a) {
   const std::vector<double> v = a.get<std::vector<double>>();
   return Eigen::Map<const Eigen::VectorXd>(v.data(), static_cast<Eigen::Index>(v.size()));
+}
+
+// An integer field: a JSON integer in [lo, hi] (get<int>() of 2e100 is undefined behaviour).
+int int_field(const json& j, const char* key, long long lo, long long hi) {
+  const json& v = j.at(key);
+  if (!v.is_number_integer() || v.get<long long>() < lo || v.get<long long>() > hi) {
+    throw std::invalid_argument(std::string(key) + ": " + v.dump() + ", expected an integer in [" +
+                                std::to_string(lo) + ", " + std::to_string(hi) + "]");
+  }
+  return static_cast<int>(v.get<long long>());
+}
+
+std::vector<int> widths_field(const json& j, const char* key) {
+  const json& v = j.at(key);
+  if (!v.is_array()) throw std::invalid_argument(std::string(key) + ": expected a list of widths");
+  std::vector<int> out;
+  for (std::size_t k = 0; k < v.size(); ++k) {
+    if (!v[k].is_number_integer() || v[k].get<long long>() < 1 ||
+        v[k].get<long long>() > INT32_MAX) {
+      throw std::invalid_argument(std::string(key) + "[" + std::to_string(k) + "]: " + v[k].dump() +
+                                  ", expected an integer width >= 1");
+    }
+    out.push_back(static_cast<int>(v[k].get<long long>()));
+  }
+  return out;
+}
+
+// A layer of widths a -> b has a * b weights, all in the file: an architecture that needs
+// more than the file holds is refused before anything is allocated for it.
+void check_fits(const std::vector<int>& widths, long long parameters, const char* what) {
+  for (std::size_t k = 0; k + 1 < widths.size(); ++k) {
+    if (static_cast<double>(widths[k]) * widths[k + 1] > static_cast<double>(parameters)) {
+      throw std::invalid_argument(std::string(what) + ": a layer of " + std::to_string(widths[k]) +
+                                  " x " + std::to_string(widths[k + 1]) +
+                                  " weights, more than the file's " + std::to_string(parameters) +
+                                  " parameters");
+    }
+  }
 }
 
 }  // namespace
@@ -114,12 +154,13 @@ NamedSample read_graph_file(const std::string& path) {
   out.name = std::filesystem::path(path).stem().string();
   try {
     out.mission = j.value("mission", std::string());
-    const int num_features = j.at("num_features").get<int>();
+    const int num_features = int_field(j, "num_features", 1, INT32_MAX);
     out.sample.p_WK_estimate = positions_from(j.at("p_WK_estimate"), path);
     out.sample.p_WK_truth = positions_from(j.at("p_WK_truth"), path);
     for (const json& e : j.at("edges")) {
-      out.sample.edges.push_back(
-          CovisibilityEdge{e.at("i").get<int>(), e.at("j").get<int>(), vector_from(e.at("x"))});
+      out.sample.edges.push_back(CovisibilityEdge{int_field(e, "i", 0, INT32_MAX),
+                                                  int_field(e, "j", 0, INT32_MAX),
+                                                  vector_from(e.at("x"))});
     }
     if (j.contains("baseline_sigma")) {
       const std::vector<double> upper = j.at("baseline_sigma").get<std::vector<double>>();
@@ -214,10 +255,19 @@ ErrorModel read_model_file(const std::string& path) {
   try {
     const json& jc = j.at("config");
     ErrorModelConfig c;
-    c.num_features = jc.at("num_features").get<int>();
-    c.f_hidden = jc.at("f_hidden").get<std::vector<int>>();
-    c.num_channels = jc.at("num_channels").get<int>();
-    c.g_hidden = jc.at("g_hidden").get<std::vector<int>>();
+    c.num_features = int_field(jc, "num_features", 1, INT32_MAX);
+    c.f_hidden = widths_field(jc, "f_hidden");
+    c.num_channels = int_field(jc, "num_channels", 1, INT32_MAX);
+    c.g_hidden = widths_field(jc, "g_hidden");
+    const json& parameters = j.at("parameters");
+    const long long n = parameters.is_array() ? static_cast<long long>(parameters.size()) : 0;
+    std::vector<int> f{c.num_features}, g{c.num_channels};
+    f.insert(f.end(), c.f_hidden.begin(), c.f_hidden.end());
+    f.push_back(c.num_channels);
+    g.insert(g.end(), c.g_hidden.begin(), c.g_hidden.end());
+    g.push_back(1);
+    check_fits(f, n, "config.f_hidden");
+    check_fits(g, n, "config.g_hidden");
     c.sigma_floor = jc.at("sigma_floor").get<double>();
     c.distribution = error_distribution_from_string(jc.at("distribution").get<std::string>());
     if (c.distribution == ErrorDistribution::kStudentT) c.dof = jc.at("dof").get<double>();

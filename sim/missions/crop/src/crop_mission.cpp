@@ -464,6 +464,11 @@ CropRunResult run_crop_mission(const CropMissionOptions& options, const CropMiss
   run_options.stop = utimes.back() + 1;
   run_options.executor = options.executor;
   run_options.pacing = options.pacing;
+  run_options.stop_flag = options.stop_flag;
+  // At whole seconds, + 1 us as `stop` above: the run of a flight of that duration.
+  run_options.stop_align = 1000000;
+  run_options.stop_margin = 1000000;
+  run_options.stop_phase = 1;
   const auto t_run = Clock::now();
   dsaam::RunStats stats;
   if (!one_node) {
@@ -661,13 +666,15 @@ CropRunResult run_crop_mission(const CropMissionOptions& options, const CropMiss
   if (stats.timing.factor > 0) timing["realtime"] = json::parse(stats.timing.to_json());
   result.realtime = stats.timing;
 
+  result.stopped_at = stats.stopped_at;
+  result.stop_exact = stats.stop_exact;
   result.report = std::move(report);
   result.timing = std::move(timing);
   result.graph = std::move(graph);
   return result;
 }
 
-void write_crop_outputs(const std::string& dir, const CropRunResult& result) {
+void write_crop_outputs(const std::string& dir, const CropRunResult& result, bool partial) {
   const fs::path out(dir);
   fs::create_directories(out);
   // Each file whole or not at all (util::write_file_atomically), and the report last: a
@@ -693,7 +700,11 @@ void write_crop_outputs(const std::string& dir, const CropRunResult& result) {
   write_tum("keyframes_slam.tum", slam_poses);
   write_tum("keyframes_truth.tum", truth);
   write_tum("keyframes_aligned.tum", aligned);
-  write_text(out / "report.json", result.report.dump(1) + "\n");
+  if (partial) {
+    fs::remove(out / "report.json");
+  } else {
+    write_text(out / "report.json", result.report.dump(1) + "\n");
+  }
 }
 
 std::string crop_summary(const CropRunResult& result) {

@@ -8,9 +8,11 @@
 // sample frames, and prints the cross-track error figures, to check a mission before the
 // SLAM runs on it.
 #include <unistd.h>
+#include <atomic>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <iostream>
@@ -30,6 +32,7 @@
 #include "skyobs/sim/missions/crop_mission_file.hpp"
 #include "skyobs/sim/missions/guided_path_flight.hpp"
 #include "skyobs/sim/random/rng.hpp"
+#include "skyobs/util/atomic_file.hpp"
 #include "skyobs/util/build_info.hpp"
 #include "skyobs/util/process.hpp"
 
@@ -186,6 +189,7 @@ mission::CropRunResult run_over_lcm(const Options& o, mission::CropMissionOption
 }
 
 int command_main(int argc, char** argv) {
+  util::interrupt_flag();  // SIGINT, SIGTERM: a clean stop from now on (see below)
   CLI::App app{"skyobs crop: the crop-field mission (thesis chapter 3)"};
   Options o;
   app.add_flag("--fly-only", o.fly_only,
@@ -217,12 +221,34 @@ int command_main(int argc, char** argv) {
   m.executor = o.executor == "single" ? dsaam::Executor::kSingle : dsaam::Executor::kThreads;
   Progress progress;
   m.progress = [&progress](double t, std::size_t k) { progress(t, k); };
+  const std::atomic<int>& interrupt = util::interrupt_flag();
+  m.stop_flag = &interrupt;
   // Old snapshots of an earlier run in the same folder would read as this one's.
   fs::remove_all(fs::path(o.out) / "snapshots");
   const mission::CropRunResult result =
       o.transport == "inproc" ? mission::run_crop_mission(m) : run_over_lcm(o, &m);
   progress.end();
   if (result.realtime.factor > 0) std::cerr << result.realtime.summary();
+  if (result.stopped_at != dsaam::kTimeMax) {
+    // Interrupted: every output of the part flown, its report in partial.json (saying so)
+    // instead of report.json, the mark of a whole run.
+    mission::write_crop_outputs(o.out, result, /*partial=*/true);
+    const double flown_s = static_cast<double>(result.stopped_at / 1000000);
+    const nlohmann::json partial = {
+        {"partial", true},
+        {"why", std::string("interrupted (") + strsignal(interrupt.load()) + ")"},
+        {"stopped_at_s", flown_s},
+        {"exact", result.stop_exact},
+        {"report", result.report}};
+    util::write_file_atomically(fs::path(o.out) / "partial.json", partial.dump(1) + "\n");
+    std::cout << mission::crop_summary(result);
+    throw util::Interrupted(interrupt.load(),
+                            fmt::format("interrupted ({}) at t = {:.0f} s: {} written (the "
+                                        "outputs of the part flown), no report",
+                                        strsignal(interrupt.load()), flown_s,
+                                        (fs::path(o.out) / "partial.json").string()));
+  }
+  fs::remove(fs::path(o.out) / "partial.json");  // an earlier, interrupted run's
   mission::write_crop_outputs(o.out, result);
   if (o.figures) {
     const std::string cmd =

@@ -3,12 +3,17 @@
 // figures) and the whole mission (report, trajectories, snapshots, figure).
 #include <gtest/gtest.h>
 
+#include <signal.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
 #include <chrono>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
 #include <string>
+#include <thread>
 
 #include <nlohmann/json.hpp>
 #include <opencv2/imgcodecs.hpp>
@@ -178,6 +183,58 @@ TEST(CropCliTest, RunsTheMissionAndWritesReportTrajectoriesSnapshotsAndFigure) {
   ASSERT_TRUE(timing.contains("realtime")) << timing.dump();
   EXPECT_EQ(timing["realtime"]["factor"], 2.0);
   EXPECT_EQ(timing["realtime"]["outputs"]["dropped"], 0);
+}
+
+// SIGINT (as SIGTERM): exit 130, every output of the part flown but report.json, whose
+// figures go to partial.json with the time flown; and the part flown is exactly the flight
+// of that duration (its keyframes, to the bit; not its final graph, which the SLAM sends at
+// the end of a whole run: graph.json has the keyframes and no edges).
+TEST(CropCliTest, AnInterruptedRunWritesThePartFlownAndNoReport) {
+  const fs::path dir = fs::temp_directory_path() / "skyobs_crop_cli_test_interrupt";
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  std::ofstream(dir / "report.json") << "{}";  // an earlier run's: removed
+  const std::string mission = std::string(SKYOBS_LAUNCH_DIR) + "/missions/crop_hammer.yaml";
+  const std::string log = (dir / "run.log").string();
+  const pid_t pid = fork();
+  ASSERT_GE(pid, 0);
+  if (pid == 0) {
+    if (std::freopen(log.c_str(), "w", stderr) == nullptr) _exit(126);
+    dup2(STDERR_FILENO, STDOUT_FILENO);
+    execl(SKYOBS_CROP_BIN, SKYOBS_CROP_BIN, "--config", mission.c_str(), "--out",
+          (dir / "part").string().c_str(), "--max-duration", "60", "--seed", "5",
+          "--snapshot-every", "3", "--no-figures", static_cast<char*>(nullptr));
+    _exit(127);
+  }
+  // Interrupted once the SLAM has made a few keyframes (its first snapshot, at 3).
+  for (int i = 0; i < 1200 && !fs::exists(dir / "part" / "snapshots" / "snapshot_000.json"); ++i)
+    std::this_thread::sleep_for(std::chrono::milliseconds(50));
+  kill(pid, SIGINT);
+  int status = 0;
+  ASSERT_EQ(waitpid(pid, &status, 0), pid);
+  ASSERT_TRUE(WIFEXITED(status)) << slurp(log);
+  EXPECT_EQ(WEXITSTATUS(status), 130) << slurp(log);
+  const fs::path part = dir / "part";
+  EXPECT_FALSE(fs::exists(part / "report.json"));
+  const nlohmann::json partial = nlohmann::json::parse(slurp(part / "partial.json"));
+  EXPECT_EQ(partial["partial"], true);
+  EXPECT_EQ(partial["exact"], true);
+  EXPECT_EQ(partial["why"], "interrupted (Interrupt)");
+  EXPECT_TRUE(partial["report"].contains("ate_rmse_m")) << partial.dump();
+  const int flown = partial["stopped_at_s"].get<int>();
+  ASSERT_GE(flown, 1);
+  EXPECT_LT(flown, 60);
+  EXPECT_NE(slurp(log).find("interrupted (Interrupt) at t = " + std::to_string(flown) + " s"),
+            std::string::npos)
+      << slurp(log);
+  std::string out;
+  ASSERT_EQ(run("--config " + mission + " --out " + (dir / "whole").string() + " --max-duration " +
+                    std::to_string(flown) + " --seed 5 --snapshot-every 3 --no-figures",
+                &out),
+            0)
+      << out;
+  for (const char* name : {"keyframes_slam.tum", "keyframes_truth.tum", "keyframes_aligned.tum"})
+    EXPECT_EQ(slurp(part / name), slurp(dir / "whole" / name)) << name;
 }
 
 TEST(CropCliTest, FailsWithAMessageOnABadOption) {

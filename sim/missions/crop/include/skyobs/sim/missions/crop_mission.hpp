@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: MIT
 #pragma once
 
+#include <atomic>
 #include <cstdint>
 #include <functional>
 #include <limits>
@@ -56,6 +57,10 @@ struct CropMissionOptions {
   dsaam::PeerOptions peer;
   /// Told after each image [s of sim time] with the keyframes so far: progress display only.
   std::function<void(double t, std::size_t keyframes)> progress;
+  /// In process: when it becomes non-zero (SIGINT, SIGTERM: util::interrupt_flag()), the run
+  /// ends at the next whole second of simulation time past both nodes (CropRunResult::
+  /// stopped_at) and the outputs are those of the part flown.
+  const std::atomic<int>* stop_flag = nullptr;
 
   /// @throws std::invalid_argument naming the option when a value is out of range.
   void validate() const;
@@ -99,6 +104,10 @@ struct CropRunResult {
   dsaam::TimingStats realtime;  ///< a paced run's timing (factor 0 when not paced)
   std::vector<CropKeyframe> keyframes;  ///< final map, by id
   std::vector<CropSnapshot> snapshots;
+  /// [us] Where the run was stopped before its end (stop_flag), else kTimeMax; and whether
+  /// the outputs are then exactly those of a flight stopped there.
+  dsaam::Time stopped_at = dsaam::kTimeMax;
+  bool stop_exact = true;
 };
 
 /// The whole crop mission (docs/architecture.md, data flows): the coverage plan of the area, the
@@ -119,10 +128,12 @@ CropRunResult run_crop_mission(const CropMissionOptions& options);
 /// @pre `file` is the file at options.config_path.
 CropRunResult run_crop_mission(const CropMissionOptions& options, const CropMissionFile& file);
 
-/// Writes report.json, timing.json, graph.json and the TUM trajectories (keyframes_slam.tum
-/// in M, keyframes_truth.tum in W, keyframes_aligned.tum on W) into dir.
+/// Writes timing.json, graph.json, the TUM trajectories (keyframes_slam.tum in M,
+/// keyframes_truth.tum in W, keyframes_aligned.tum on W) and, last, report.json into dir,
+/// each whole or not at all. `partial` (an interrupted run): all but report.json, and an
+/// earlier run's report.json is removed.
 /// @throws std::runtime_error when a file cannot be written.
-void write_crop_outputs(const std::string& dir, const CropRunResult& result);
+void write_crop_outputs(const std::string& dir, const CropRunResult& result, bool partial = false);
 
 /// One line per figure, for the terminal.
 std::string crop_summary(const CropRunResult& result);
