@@ -8,4 +8,4 @@ skyobs_add_library(skyobs_mission ALIAS skyobs::mission
     src/flow_log.cpp
   INCLUDE ${CMAKE_CURRENT_SOURCE_DIR}/include
   PUBLIC_DEPS yaml-cpp Eigen3::Eigen dsaam::dsaam
-  PRIVATE_DEPS PkgConfig::LCM skyobs::config)
+  PRIVATE_DEPS PkgConfig::LCM skyobs::config skyobs::aircraft)

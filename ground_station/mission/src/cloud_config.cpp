@@ -1,6 +1,8 @@
 // SPDX-License-Identifier: MIT
 #include "skyobs/mission/cloud_config.hpp"
 
+#include "skyobs/firmware/aircraft_params.hpp"
+
 #include <cmath>
 #include <filesystem>
 #include <sstream>
@@ -72,7 +74,13 @@ void CloudMissionConfig::validate(const std::string& where) const {
         horizon_slices, "in [1, 200]");
   check(dt_s > 0 && dt_s <= 60 && std::fmod(dt_s * 1e6, 1.0) == 0.0, where, "planner.dt", dt_s,
         "in (0, 60] s, a whole number of microseconds");
-  check(airspeed > 0 && airspeed < 100, where, "planner.airspeed", airspeed, "in (0, 100) m/s");
+  // The fleet flies the Mako (firmware::AircraftParams): a plan's airspeed within its range.
+  const firmware::AircraftParams mako;
+  check(airspeed >= mako.min_airspeed && airspeed <= mako.max_airspeed, where, "planner.airspeed",
+        airspeed,
+        (std::ostringstream() << "within the aircraft's airspeed range [" << mako.min_airspeed
+                              << ", " << mako.max_airspeed << "] m/s")
+            .str());
   check(random_samples >= 1, where, "planner.random_samples", random_samples, ">= 1");
   check(spsa_iterations >= 0, where, "planner.spsa_iterations", spsa_iterations, ">= 0");
   check(max_conditioning_samples >= 0, where, "planner.max_conditioning_samples",

@@ -29,7 +29,12 @@ std::unique_ptr<WindField> make_wind_field(config::Section& wind_field,
       throw std::runtime_error(wind_field.where("netcdf") + ": " + e.what());
     }
   }
-  return std::make_unique<CumulusWindField>(read_cumulus_config(wind_field));
+  const CumulusConfig config = read_cumulus_config(wind_field);
+  try {
+    return std::make_unique<CumulusWindField>(config);
+  } catch (const std::invalid_argument& e) {  // keys that agree one by one but not together
+    throw std::invalid_argument(wind_field.file() + ": " + e.what());
+  }
 }
 
 std::unique_ptr<WindField> make_wind_field(const YAML::Node& section, const std::string& base_dir,

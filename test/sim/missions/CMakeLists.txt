@@ -29,3 +29,17 @@ add_test(NAME mission_live_multihost
                  ${CMAKE_CURRENT_SOURCE_DIR}/node/live_small.yaml $<TARGET_FILE:live_flown_check>)
 set_tests_properties(mission_live_multihost PROPERTIES
   LABELS "integration;lcm;netns" SKIP_RETURN_CODE 77 TIMEOUT 300)
+
+# Seeded mutations of every shipped mission file, a wind-field file and an error-model
+# graph: each loads or is refused naming its file. 100 per file here, 1000 in the campaign
+# label (`make test-campaign`).
+skyobs_add_test(mission_mutated_inputs_test
+  SOURCES mutated_inputs_test.cpp
+  DEPS skyobs::cloud_mission skyobs::crop_mission skyobs::error_model skyobs::sim_wind
+  LABELS unit
+  TIMEOUT 600)
+target_compile_definitions(mission_mutated_inputs_test PRIVATE
+  SKYOBS_LAUNCH_DIR="${PROJECT_SOURCE_DIR}/launch" SKYOBS_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+add_test(NAME mission_mutated_inputs_campaign COMMAND mission_mutated_inputs_test)
+set_tests_properties(mission_mutated_inputs_campaign PROPERTIES
+  LABELS "campaign;slow" TIMEOUT 3600 ENVIRONMENT "SKYOBS_MUTATIONS=1000")

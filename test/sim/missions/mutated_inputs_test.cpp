@@ -1,0 +1,213 @@
+// SPDX-License-Identifier: MIT
+// Mutated inputs: seeded mutations of every shipped mission file, of a wind-field file and
+// of an error-model graph (lines deleted, duplicated, swapped, re-indented, truncated; a
+// number replaced by an extreme or a word; a key misspelt; a byte flipped). Each mutant is
+// read by the loader users run; it either loads or is refused with an error naming its
+// file, never a crash, a hang, another exception or an error that does not say where.
+// SKYOBS_MUTATIONS per file (default 100; `make test-campaign` runs 1000).
+#include <gtest/gtest.h>
+
+#include <cstdint>
+#include <cstdlib>
+#include <exception>
+#include <filesystem>
+#include <fstream>
+#include <random>
+#include <sstream>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "skyobs/error_model/edge_features.hpp"
+#include "skyobs/error_model/model_io.hpp"
+#include "skyobs/mission/cloud_config.hpp"
+#include "skyobs/sim/missions/cloud_mission.hpp"
+#include "skyobs/sim/missions/crop_mission_file.hpp"
+#include "skyobs/sim/wind/wind_field_loader.hpp"
+
+namespace {
+
+namespace fs = std::filesystem;
+
+std::string slurp(const fs::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  std::stringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+std::vector<std::string> split_lines(const std::string& text) {
+  std::vector<std::string> lines;
+  std::istringstream in(text);
+  for (std::string line; std::getline(in, line);) lines.push_back(line);
+  return lines;
+}
+
+// One seeded mutation of `text`.
+std::string mutate(const std::string& text, std::mt19937_64& rng) {
+  auto pick = [&rng](std::size_t n) {
+    return n == 0 ? 0 : static_cast<std::size_t>(rng() % n);
+  };
+  std::vector<std::string> lines = split_lines(text);
+  if (lines.empty()) return text;
+  const std::size_t k = pick(lines.size());
+  static const char* kValues[] = {"-1", "0", "1e308", "-1e308", ".nan", ".inf", "abc", "[]",
+                                  "{}", "2147483648", "-0.0", "1e-320", "\"\"", "~"};
+  switch (pick(9)) {
+    case 0:  // delete a line
+      lines.erase(lines.begin() + static_cast<std::ptrdiff_t>(k));
+      break;
+    case 1:  // duplicate a line (a duplicate key)
+      lines.insert(lines.begin() + static_cast<std::ptrdiff_t>(k), lines[k]);
+      break;
+    case 2:  // swap two lines
+      std::swap(lines[k], lines[pick(lines.size())]);
+      break;
+    case 3:  // re-indent
+      lines[k] = (pick(2) ? "  " : "") + lines[k].substr(lines[k].find_first_not_of(' ') ==
+                                                                 std::string::npos
+                                                             ? 0
+                                                             : std::min<std::size_t>(
+                                                                   2, lines[k].find_first_not_of(
+                                                                          ' ')));
+      break;
+    case 4: {  // a value replaced
+      const std::size_t colon = lines[k].find(':');
+      if (colon != std::string::npos)
+        lines[k] = lines[k].substr(0, colon + 1) + " " + kValues[pick(std::size(kValues))];
+      break;
+    }
+    case 5: {  // a number in a flow list or anywhere replaced
+      const std::size_t d = lines[k].find_first_of("0123456789");
+      if (d != std::string::npos)
+        lines[k] = lines[k].substr(0, d) + kValues[pick(std::size(kValues))] +
+                   lines[k].substr(lines[k].find_first_not_of("0123456789.eE-", d) ==
+                                           std::string::npos
+                                       ? lines[k].size()
+                                       : lines[k].find_first_not_of("0123456789.eE-", d));
+      break;
+    }
+    case 6: {  // a key misspelt
+      const std::size_t colon = lines[k].find(':');
+      if (colon != std::string::npos && colon > 0) lines[k].insert(colon, "x");
+      break;
+    }
+    case 7: {  // truncated
+      std::string joined;
+      for (const std::string& l : lines) joined += l + "\n";
+      return joined.substr(0, pick(joined.size()));
+    }
+    default: {  // a byte flipped
+      std::string joined;
+      for (const std::string& l : lines) joined += l + "\n";
+      joined[pick(joined.size())] ^= static_cast<char>(1u << pick(8));
+      return joined;
+    }
+  }
+  std::string joined;
+  for (const std::string& l : lines) joined += l + "\n";
+  return joined;
+}
+
+struct Outcomes {
+  int loaded = 0, refused = 0;
+  std::vector<std::string> other;  // what must not happen
+};
+
+// Each of n mutants of `original` through `load`, written beside the original's name in
+// `dir` (relative paths in it resolve as the original's do when `dir` is its folder).
+template <class Load>
+Outcomes campaign(const std::string& original, const fs::path& dir, const std::string& stem,
+                  int n, std::uint64_t seed, Load load) {
+  Outcomes o;
+  std::mt19937_64 rng(seed);
+  for (int m = 0; m < n; ++m) {
+    const std::string text = mutate(original, rng);
+    const fs::path path = dir / (stem + "_mutant" + std::to_string(m) + ".yaml");
+    std::ofstream(path, std::ios::binary) << text;
+    try {
+      load(path.string());
+      ++o.loaded;
+    } catch (const std::invalid_argument& e) {
+      const std::string what = e.what();
+      if (what.find(path.filename().string()) != std::string::npos)
+        ++o.refused;
+      else
+        o.other.push_back(path.string() + ": error without the file: " + what);
+    } catch (const std::runtime_error& e) {
+      const std::string what = e.what();
+      if (what.find(path.filename().string()) != std::string::npos)
+        ++o.refused;
+      else
+        o.other.push_back(path.string() + ": error without the file: " + what);
+    } catch (const std::exception& e) {
+      o.other.push_back(path.string() + ": " + typeid(e).name() + ": " + e.what());
+    }
+    if (o.other.empty() || o.other.back().find(path.string()) == std::string::npos)
+      fs::remove(path);  // keep the mutants that went wrong
+  }
+  return o;
+}
+
+int mutations() {
+  const char* n = std::getenv("SKYOBS_MUTATIONS");
+  return n ? std::atoi(n) : 100;
+}
+
+void report(const std::string& what, int n, const Outcomes& o) {
+  std::printf("%-28s %5d mutants: %5d load, %5d refused naming the file, %zu other\n",
+              what.c_str(), n, o.loaded, o.refused, o.other.size());
+  for (const std::string& s : o.other) ADD_FAILURE() << s;
+  EXPECT_EQ(o.loaded + o.refused, n);
+}
+
+const fs::path kLaunch = SKYOBS_LAUNCH_DIR;
+
+TEST(MutatedInputsTest, ShippedMissionFilesLoadOrNameTheirFile) {
+  const int n = mutations();
+  const fs::path dir = fs::temp_directory_path() / "skyobs_mutated_inputs";
+  fs::create_directories(dir);
+  std::uint64_t seed = 1;
+  for (const auto& e : fs::directory_iterator(kLaunch / "missions")) {
+    if (e.path().extension() != ".yaml") continue;
+    const std::string name = e.path().filename().string();
+    const std::string text = slurp(e.path());
+    const bool crop = name.rfind("crop_", 0) == 0;
+    const Outcomes o = campaign(text, dir, e.path().stem().string(), n, seed++,
+                                [crop, &e](const std::string& path) {
+                                  if (crop) {
+                                    (void)skyobs::mission::load_crop_mission_file(path);
+                                  } else {
+                                    // The file's NetCDF, if any, where the original finds it.
+                                    const auto c = skyobs::mission::cloud_mission_config_from_yaml(
+                                        slurp(path), path, e.path().parent_path().string());
+                                    skyobs::mission::CloudMission mission(c);
+                                  }
+                                });
+    report(name, n, o);
+  }
+}
+
+TEST(MutatedInputsTest, WindFieldAndErrorModelGraphLoadOrNameTheirFile) {
+  const int n = mutations();
+  const fs::path dir = fs::temp_directory_path() / "skyobs_mutated_inputs";
+  fs::create_directories(dir);
+  const fs::path wind = fs::path(SKYOBS_SOURCE_DIR) / "sim/wind/config/cumulus_example.yaml";
+  report("cumulus_example.yaml", n,
+         campaign(slurp(wind), dir, "cumulus", n, 101,
+                  [](const std::string& path) { (void)skyobs::sim::load_wind_field(path); }));
+  namespace em = skyobs::error_model;
+  em::GraphSample sample;
+  sample.p_WK_estimate = {{0, 0, 0}, {1, 0, 0}, {2, 0.1, 0}};
+  sample.p_WK_truth = {{0, 0, 0}, {1, 0, 0}, {2, 0, 0}};
+  for (int k = 0; k < 2; ++k)
+    sample.edges.push_back({k, k + 1, Eigen::VectorXd::Constant(em::EdgeFeatures::kSize, 0.5)});
+  const fs::path graph = dir / "graph.json";
+  em::write_graph(graph.string(), sample, "mutated");
+  report("graph.json", n, campaign(slurp(graph), dir, "graph", n, 202, [](const std::string& path) {
+           const em::NamedSample s = em::read_graph(path);
+           em::validate(s.sample, em::EdgeFeatures::kSize);
+         }));
+}
+
+}  // namespace
