@@ -45,14 +45,12 @@ std::vector<std::string> split_lines(const std::string& text) {
 
 // One seeded mutation of `text`.
 std::string mutate(const std::string& text, std::mt19937_64& rng) {
-  auto pick = [&rng](std::size_t n) {
-    return n == 0 ? 0 : static_cast<std::size_t>(rng() % n);
-  };
+  auto pick = [&rng](std::size_t n) { return n == 0 ? 0 : static_cast<std::size_t>(rng() % n); };
   std::vector<std::string> lines = split_lines(text);
   if (lines.empty()) return text;
   const std::size_t k = pick(lines.size());
-  static const char* kValues[] = {"-1", "0", "1e308", "-1e308", ".nan", ".inf", "abc", "[]",
-                                  "{}", "2147483648", "-0.0", "1e-320", "\"\"", "~"};
+  static const char* kValues[] = {"-1", "0",  "1e308",      "-1e308", ".nan",   ".inf", "abc",
+                                  "[]", "{}", "2147483648", "-0.0",   "1e-320", "\"\"", "~"};
   switch (pick(9)) {
     case 0:  // delete a line
       lines.erase(lines.begin() + static_cast<std::ptrdiff_t>(k));
@@ -64,12 +62,10 @@ std::string mutate(const std::string& text, std::mt19937_64& rng) {
       std::swap(lines[k], lines[pick(lines.size())]);
       break;
     case 3:  // re-indent
-      lines[k] = (pick(2) ? "  " : "") + lines[k].substr(lines[k].find_first_not_of(' ') ==
-                                                                 std::string::npos
-                                                             ? 0
-                                                             : std::min<std::size_t>(
-                                                                   2, lines[k].find_first_not_of(
-                                                                          ' ')));
+      lines[k] = (pick(2) ? "  " : "") +
+                 lines[k].substr(lines[k].find_first_not_of(' ') == std::string::npos
+                                     ? 0
+                                     : std::min<std::size_t>(2, lines[k].find_first_not_of(' ')));
       break;
     case 4: {  // a value replaced
       const std::size_t colon = lines[k].find(':');
@@ -80,11 +76,11 @@ std::string mutate(const std::string& text, std::mt19937_64& rng) {
     case 5: {  // a number in a flow list or anywhere replaced
       const std::size_t d = lines[k].find_first_of("0123456789");
       if (d != std::string::npos)
-        lines[k] = lines[k].substr(0, d) + kValues[pick(std::size(kValues))] +
-                   lines[k].substr(lines[k].find_first_not_of("0123456789.eE-", d) ==
-                                           std::string::npos
-                                       ? lines[k].size()
-                                       : lines[k].find_first_not_of("0123456789.eE-", d));
+        lines[k] =
+            lines[k].substr(0, d) + kValues[pick(std::size(kValues))] +
+            lines[k].substr(lines[k].find_first_not_of("0123456789.eE-", d) == std::string::npos
+                                ? lines[k].size()
+                                : lines[k].find_first_not_of("0123456789.eE-", d));
       break;
     }
     case 6: {  // a key misspelt
@@ -117,8 +113,8 @@ struct Outcomes {
 // Each of n mutants of `original` through `load`, written beside the original's name in
 // `dir` (relative paths in it resolve as the original's do when `dir` is its folder).
 template <class Load>
-Outcomes campaign(const std::string& original, const fs::path& dir, const std::string& stem,
-                  int n, std::uint64_t seed, Load load) {
+Outcomes campaign(const std::string& original, const fs::path& dir, const std::string& stem, int n,
+                  std::uint64_t seed, Load load) {
   Outcomes o;
   std::mt19937_64 rng(seed);
   for (int m = 0; m < n; ++m) {
@@ -155,8 +151,8 @@ int mutations() {
 }
 
 void report(const std::string& what, int n, const Outcomes& o) {
-  std::printf("%-28s %5d mutants: %5d load, %5d refused naming the file, %zu other\n",
-              what.c_str(), n, o.loaded, o.refused, o.other.size());
+  std::printf("%-28s %5d mutants: %5d load, %5d refused naming the file, %zu other\n", what.c_str(),
+              n, o.loaded, o.refused, o.other.size());
   for (const std::string& s : o.other) ADD_FAILURE() << s;
   EXPECT_EQ(o.loaded + o.refused, n);
 }

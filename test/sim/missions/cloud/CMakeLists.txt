@@ -38,3 +38,11 @@ add_test(NAME mission_cloud_kill_campaign
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cloud_kill_test.sh ${CMAKE_BINARY_DIR}/tools
                  ${CMAKE_CURRENT_SOURCE_DIR} 10 ${kill_transports})
 set_tests_properties(mission_cloud_kill_campaign PROPERTIES LABELS "campaign;slow" TIMEOUT 900)
+
+# A full disk: --out on a small tmpfs (a mount namespace of the test's own; root needed, a
+# loud skip otherwise): a clear error, nothing half-written left.
+add_test(NAME mission_cloud_disk_full
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cloud_disk_full_test.sh ${CMAKE_BINARY_DIR}/tools
+                 ${CMAKE_CURRENT_SOURCE_DIR})
+set_tests_properties(mission_cloud_disk_full PROPERTIES
+  LABELS "integration" SKIP_RETURN_CODE 77 TIMEOUT 300)
