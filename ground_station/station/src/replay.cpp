@@ -252,10 +252,14 @@ ReplayResult replay_ground_station(const CloudMissionConfig& config,
     dsaam::Node& onboard = system.add_node("replay/onboard");
     for (int i = 0; i < n; ++i) {
       const std::string id = std::to_string(i);
-      republish<wind_sample_t>(onboard, "firmware" + id + "/wind_sample",
-                               collect<wind_sample_t>(log, "firmware" + id + "/wind_sample"));
-      republish<aircraft_state_t>(onboard, "firmware" + id + "/state",
-                                  collect<aircraft_state_t>(log, "firmware" + id + "/state"));
+      std::vector<Recorded> samples = collect<wind_sample_t>(log, "firmware" + id + "/wind_sample");
+      std::vector<Recorded> states = collect<aircraft_state_t>(log, "firmware" + id + "/state");
+      // A partial log (a run cut short: partial.json) covers each flow up to its last
+      // message's next: the replay ends where the first flow's recording does.
+      for (const std::vector<Recorded>* r : {&samples, &states})
+        if (!r->empty()) stop = std::min(stop, r->back().next);
+      republish<wind_sample_t>(onboard, "firmware" + id + "/wind_sample", std::move(samples));
+      republish<aircraft_state_t>(onboard, "firmware" + id + "/state", std::move(states));
     }
   }
   CloudStation station(config, lead);

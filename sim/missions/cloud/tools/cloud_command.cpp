@@ -176,9 +176,32 @@ CloudRunOutput run_processes(const Options& o, CloudMission& mission, const fs::
   const std::string failed = skyobs::util::wait_all(
       kids, std::chrono::milliseconds(3000), &interrupt,
       [&parts](const std::string& why) { skyobs::util::write_stop_reason(parts.string(), why); });
-  if (interrupt.load() != 0)
-    throw skyobs::util::Interrupted(interrupt.load(), failed + "; no output written");
-  if (!failed.empty()) throw std::runtime_error("node " + failed);
+  if (!failed.empty()) {
+    // The log of what every node flew before the first stopped: each streamed its flows.
+    std::vector<std::string> streams;
+    for (const std::string& name : mission.node_names())
+      streams.push_back((parts / (name + ".stream.lcm")).string());
+    dsaam::Time cut = 0;
+    const std::vector<LogEvent> log = merge_partial_parts(cloud_topology(mission), streams, &cut);
+    std::string kept = "; no output written";
+    if (cut > 0) {
+      fs::remove(out_dir / "report.json");  // an earlier run's, in the same folder
+      write_lcm_log((out_dir / "log.lcm").string(), log);
+      const json partial = {{"partial", true},
+                            {"why", interrupt.load() != 0 ? failed : "node " + failed},
+                            {"stopped_at_s", cut * 1e-6},
+                            {"duration_s", mission.config().duration_s},
+                            {"exact", false},
+                            {"log_events", log.size()}};
+      skyobs::util::write_file_atomically(out_dir / "partial.json", partial.dump(1) + "\n");
+      kept = fmt::format(
+          "; the log of every flow before t = {:.1f} s: {} ({} events), "
+          "partial.json; no report",
+          cut * 1e-6, (out_dir / "log.lcm").string(), log.size());
+    }
+    if (interrupt.load() != 0) throw skyobs::util::Interrupted(interrupt.load(), failed + kept);
+    throw std::runtime_error("node " + failed + kept);
+  }
   CloudRunOutput run = merge_node_parts(mission, parts, realtime);
   run.wall_s = since(t0);
   fs::remove_all(parts);

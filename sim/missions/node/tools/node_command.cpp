@@ -113,8 +113,10 @@ int run_cloud_node(const Options& o, const std::string& text,
   timing.identity.config = dsaam::hash_name(to_yaml(config));
   timing.identity.build = skyobs::util::build_id();
   timing.identity.build_text = skyobs::util::build_text();
-  const CloudRunOutput out = run_cloud_node(mission, o.node, transport, timing, {});
   fs::create_directories(o.out);
+  // Streamed as it goes: a run that loses a node still leaves the log of what it flew.
+  const CloudRunOutput out = run_cloud_node(mission, o.node, transport, timing, {},
+                                            (fs::path(o.out) / (o.node + ".stream.lcm")).string());
   const std::string part = (fs::path(o.out) / (o.node + ".lcm")).string();
   write_lcm_log(part, out.log);
   json figures = {{"node", o.node},

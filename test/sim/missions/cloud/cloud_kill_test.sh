@@ -5,7 +5,9 @@
 # seed picking the node and the time. Each trial: the command sees the death at once (its
 # waitpid, not a peer timeout), exits non-zero naming the dead node first and the others
 # as stopped because of it; every other node says why it stopped, naming the dead one; no
-# process is left behind; no report is written.
+# process is left behind; no report is written; log.lcm holds every flow before a cut
+# (partial.json), exactly as the mission run whole in process, and `skyobs replay` of it
+# reproduces its models and plans.
 #   cloud_kill_test.sh TOOLS HERE TRIALS TRANSPORT...
 set -euo pipefail
 TOOLS=$1
@@ -54,6 +56,22 @@ for transport in "$@"; do
     [ "$took_ms" -lt 15000 ] || fail "the death took $took_ms ms to end the mission"
     ! pgrep -f "skyobs-node .*$out/parts" > /dev/null || fail "a node process is left behind"
     [ ! -e "$out/report.json" ] || fail "a failed mission wrote a report"
+    # The log of every flow before the cut (each node streamed its own): exactly the events
+    # of the mission run whole in process, up to the cut.
+    if [ -e "$out/partial.json" ]; then
+      cut=$(python3 -c "import json,sys; print(json.load(open(sys.argv[1]))['stopped_at_s'])" "$out/partial.json")
+      whole_s=$(python3 -c "import math,sys; print(math.floor(float(sys.argv[1])) + 1)" "$cut")
+      "$TOOLS/skyobs" cloud --config "$HERE/cloud_small.yaml" --no-figures --out "$out.whole" \
+        --duration "$whole_s" > /dev/null 2>&1 || fail "the in-process reference failed"
+      python3 "$HERE/log_prefix_check.py" "$out/log.lcm" "$out.whole/log.lcm" "$cut" ||
+        fail "the partial log is not the mission's log up to t = $cut s"
+      # And a fresh ground station replays it: the same models and plans up to the cut.
+      replayed=$("$TOOLS/skyobs" replay "$out/log.lcm" 2>&1 | tail -1)
+      grep -q "^replay: identical: " <<<"$replayed" || fail "the partial log replays: $replayed"
+      echo "  partial log: every flow before t = $cut s, as the mission's own; $replayed"
+    else
+      grep -q "no output written" <<<"$err" || fail "no partial log and no word of it: $err"
+    fi
   done
 done
 echo "PASS: $TRIALS trial(s) per transport ($*)"

@@ -59,9 +59,22 @@ CloudRunOutput run_cloud_in_process(CloudMission& mission,
 /// of the in-process run, byte for byte, whatever the transport.
 /// @throws std::invalid_argument for an unknown node; whatever the transport throws (a
 ///   medium it cannot open, a missing or dead peer, named).
+/// `stream_path`, when not empty: the node's flows are also written there as it goes (about
+/// every half second of wall time, each time every event before the least `next` of its
+/// flows, flushed), so that a process that dies leaves the log of what it emitted
+/// (merge_partial_parts); the file is removed when the run ends.
 CloudRunOutput run_cloud_node(CloudMission& mission, const std::string& node,
                               const dsaam::TransportConfig& transport,
-                              const dsaam::PeerOptions& timing, const ProgressFn& progress = {});
+                              const dsaam::PeerOptions& timing, const ProgressFn& progress = {},
+                              const std::string& stream_path = {});
+
+/// The partial logs the nodes of a run that failed streamed (run_cloud_node's stream_path),
+/// cut at one time C so that every node's events before C are all there: C is the least,
+/// over the parts, of the last time a part holds (a part holds all its events up to its
+/// last one). @return the merged events before C, in canonical order, and C [us] in `*cut`
+/// (0 and nothing when a part is missing or empty).
+std::vector<LogEvent> merge_partial_parts(const dsaam::Topology& topology,
+                                          const std::vector<std::string>& paths, dsaam::Time* cut);
 
 /// The parts of a one-process-per-node run, merged into canonical order.
 std::vector<LogEvent> merge_parts(const dsaam::Topology& topology,
