@@ -40,6 +40,24 @@ bool decode_scalar(const YAML::Node& node, T& value) {
   }
 }
 
+// Keys given twice anywhere under `node` (a section handed over whole, whose reader comes
+// later): refused now, naming the file and the key.
+void check_twice(const YAML::Node& node, const std::string& file, const std::string& path) {
+  if (node.IsMap()) {
+    std::set<std::string> seen;
+    for (const auto& kv : node) {
+      const std::string key = text(kv.first);
+      if (!seen.insert(key).second)
+        throw std::invalid_argument(file + ": " + path + "." + key + ": given twice (line " +
+                                    std::to_string(kv.first.Mark().line + 1) + ")");
+      check_twice(kv.second, file, path + "." + key);
+    }
+  } else if (node.IsSequence()) {
+    for (std::size_t i = 0; i < node.size(); ++i)
+      check_twice(node[i], file, path + "[" + std::to_string(i) + "]");
+  }
+}
+
 void check_unknown(const MapState& s) {
   if (!s.node.IsMap()) return;
   // A key given twice: YAML forbids it, yet yaml-cpp keeps both and reads the first, so the
@@ -218,7 +236,9 @@ List Section::list(const char* key) {
 }
 
 YAML::Node Section::take(const char* key) {
-  return value(key);
+  YAML::Node node = value(key);
+  detail::check_twice(node, state_->file, state_->path.empty() ? key : state_->path + "." + key);
+  return node;
 }
 
 std::string Section::where(const std::string& key) const {

@@ -17,6 +17,7 @@ shift 3
 WORK=$(mktemp -d /tmp/skyobs_cloud_kill.XXXXXX)
 trap 'pkill -KILL -f "skyobs-node .*$WORK/" 2> /dev/null || true; rm -rf "$WORK"' EXIT
 fail() { echo "FAIL: $*" >&2; exit 1; }
+REFERENCE_S=400  # [s] of simulation: the cuts come at most a few seconds of wall time in
 for transport in "$@"; do
   for ((trial = 1; trial <= TRIALS; ++trial)); do
     h=$(((trial * 2654435761 + 40503) % 4294967296))  # the trial's seed: same node and time everywhere
@@ -60,10 +61,13 @@ for transport in "$@"; do
     # of the mission run whole in process, up to the cut.
     if [ -e "$out/partial.json" ]; then
       cut=$(python3 -c "import json,sys; print(json.load(open(sys.argv[1]))['stopped_at_s'])" "$out/partial.json")
-      whole_s=$(python3 -c "import math,sys; print(math.floor(float(sys.argv[1])) + 1)" "$cut")
-      "$TOOLS/skyobs" cloud --config "$HERE/cloud_small.yaml" --no-figures --out "$out.whole" \
-        --duration "$whole_s" > /dev/null 2>&1 || fail "the in-process reference failed"
-      python3 "$HERE/log_prefix_check.py" "$out/log.lcm" "$out.whole/log.lcm" "$cut" ||
+      # One reference for every trial: the mission in process, longer than any cut.
+      python3 -c "import sys; sys.exit(float(sys.argv[1]) >= $REFERENCE_S)" "$cut" ||
+        fail "a cut at $cut s, past the $REFERENCE_S s reference"
+      [ -e "$WORK/whole/log.lcm" ] ||
+        "$TOOLS/skyobs" cloud --config "$HERE/cloud_small.yaml" --no-figures --out "$WORK/whole" \
+          --duration "$REFERENCE_S" > /dev/null 2>&1 || fail "the in-process reference failed"
+      python3 "$HERE/log_prefix_check.py" "$out/log.lcm" "$WORK/whole/log.lcm" "$cut" ||
         fail "the partial log is not the mission's log up to t = $cut s"
       # And a fresh ground station replays it: the same models and plans up to the cut.
       replayed=$("$TOOLS/skyobs" replay "$out/log.lcm" 2>&1 | tail -1)
