@@ -23,7 +23,7 @@ RUN_ARGS ?= cloud --out out/cloud
 # What `make run` builds: the dispatcher and the one command it runs (skyobs-cloud by default).
 RUN_TARGETS ?= skyobs skyobs-$(firstword $(RUN_ARGS))
 
-.PHONY: all deps configure build run test test-unit test-campaign test-sanitize bench fuzz fuzz-run parts-check format format-check clean
+.PHONY: all deps configure build run test test-unit test-campaign test-sanitize test-tsan bench fuzz fuzz-run parts-check format format-check clean
 
 all: build
 
@@ -65,6 +65,22 @@ $(ASAN_BUILD)/build.ninja: | deps
 test-sanitize: $(ASAN_BUILD)/build.ninja
 	cmake --build $(ASAN_BUILD) -j $(JOBS) --target skyobs_sanitized_tests
 	ctest --test-dir $(ASAN_BUILD) --output-on-failure -j $(JOBS) -L sanitized
+
+# ThreadSanitizer over DSAAM, the message catalog and common (their sanitized tests, and
+# DSAAM's real-time tests under both executors): not in `make test`, whose time it would
+# exceed (docs/results/hardening.md).
+TSAN_BUILD ?= build-tsan
+$(TSAN_BUILD)/build.ninja: | deps
+	$(CONFIGURE) -B $(TSAN_BUILD) -DSKYOBS_SANITIZE=thread -DSKYOBS_BUILD_BENCH=OFF \
+	  -DSKYOBS_WITH_ROS=OFF -DSKYOBS_WITH_DDS=OFF -DSKYOBS_PARTS="dsaam;msgs;common" \
+	  -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O1 -g1 -DNDEBUG" -DCMAKE_C_FLAGS_RELWITHDEBINFO="-O1 -g1 -DNDEBUG" \
+	  $(CMAKE_FLAGS)
+
+test-tsan: $(TSAN_BUILD)/build.ninja
+	cmake --build $(TSAN_BUILD) -j $(JOBS) --target skyobs_sanitized_tests dsaam_realtime_test
+	TSAN_OPTIONS=halt_on_error=1 ctest --test-dir $(TSAN_BUILD) --output-on-failure -j $(JOBS) \
+	  -L sanitized --timeout 900
+	TSAN_OPTIONS=halt_on_error=1 $(TSAN_BUILD)/test/dsaam/dsaam_realtime_test --gtest_filter='RealtimeTest.*'
 
 # The flight and station software alone, without the simulation (docs/architecture.md).
 PARTS_BUILD ?= build-parts

@@ -26,8 +26,13 @@ class Signal {
   /// As commit_wait(), but returns after `timeout` at the latest.
   void commit_wait_for(std::uint32_t epoch, std::chrono::nanoseconds timeout);
   void notify() {
+#if defined(__SANITIZE_THREAD__)
+    // ThreadSanitizer does not model fences: a seq_cst read-modify-write orders the same.
+    if (waiters_.fetch_add(0, std::memory_order_seq_cst) != 0) wake();
+#else
     std::atomic_thread_fence(std::memory_order_seq_cst);
     if (waiters_.load(std::memory_order_relaxed) != 0) wake();
+#endif
   }
 
  private:
