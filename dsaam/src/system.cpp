@@ -116,6 +116,9 @@ void System::start(const RunOptions& options, Transport* transport) {
   }
   r.control.wait = options.wait;
   r.control.nodes = r.nodes;
+  // Before the epoch is set: a paced run's wall time is then at least its simulation time
+  // over the factor, however long this thread waits for a core in between.
+  r.t0 = std::chrono::steady_clock::now();
   if (options.pacing.on()) {
     // The threads start well within a millisecond; an event due before would be late.
     const std::int64_t epoch = options.epoch_realtime_ns != 0 ? options.epoch_realtime_ns
@@ -123,7 +126,6 @@ void System::start(const RunOptions& options, Transport* transport) {
     r.pacer = std::make_unique<Pacer>(options.pacing, epoch);
     for (Node* n : r.nodes) n->set_pacer(r.pacer.get());
   }
-  r.t0 = std::chrono::steady_clock::now();
   if (options.executor == Executor::kThreads)
     r.group = std::make_unique<ThreadGroup>(automatic, r.control, options.cpus);
   if (options.stop_flag) {
