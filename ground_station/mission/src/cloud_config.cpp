@@ -175,6 +175,20 @@ CloudMissionConfig from_yaml(const YAML::Node& root, const std::string& where,
     }
     // The wind field is the world's (sim::make_wind_field reads it, with its own keys).
     c.wind_field = YAML::Clone(top.take("wind_field"));
+    // It goes into mission.yaml as it is (to_yaml), which every node of the run reads: it
+    // must read back as written (control characters, odd keys may not).
+    if (c.wind_field.IsDefined()) {
+      const std::string written = YAML::Dump(c.wind_field);
+      bool same = false;
+      try {
+        same = YAML::Dump(YAML::Load(written)) == written;
+      } catch (const YAML::Exception&) {
+      }
+      if (!same)
+        throw top.error("wind_field",
+                        "does not read back as it is written (a stray control "
+                        "character or key?)");
+    }
     c.source = where;
     c.base_dir = base_dir;
     c.validate(where);
