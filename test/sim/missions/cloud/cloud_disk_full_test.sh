@@ -12,6 +12,9 @@ HERE=$2
 command -v unshare > /dev/null || { echo "SKIP: no unshare" >&2; exit 77; }
 WORK=$(mktemp -d /tmp/skyobs_disk_full.XXXXXX)
 trap 'rm -rf "$WORK"' EXIT
+mkdir -p "$WORK/probe"
+unshare -m bash -c "mount -t tmpfs -o size=64k tmpfs '$WORK/probe'" 2> /dev/null ||
+  { echo "SKIP: cannot mount a tmpfs in a mount namespace here" >&2; exit 77; }
 fail() { echo "FAIL: $*" >&2; exit 1; }
 # run SIZE: the mission on a tmpfs of SIZE; its stderr and status in $WORK/SIZE.{err,rc}, and
 # what the tmpfs held, listed with sizes, in $WORK/SIZE.ls.
