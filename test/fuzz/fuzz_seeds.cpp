@@ -16,6 +16,7 @@
 #include "skyobs/error_model/edge_features.hpp"
 #include "skyobs/error_model/error_model.hpp"
 #include "skyobs/error_model/model_io.hpp"
+#include "skyobs/error_model/synthetic_graphs.hpp"
 #include "skyobs/mission/flow_log.hpp"
 #include "skyobs/msgs/decode.hpp"
 
@@ -109,11 +110,10 @@ int main(int argc, char** argv) {
   // An error-model graph (first byte 0) and model (1).
   {
     namespace em = skyobs::error_model;
-    em::GraphSample sample;
-    sample.p_WK_estimate = {{0, 0, 0}, {1, 0, 0}, {2, 0.1, 0}};
-    sample.p_WK_truth = {{0, 0, 0}, {1, 0, 0}, {2, 0, 0}};
-    for (int k = 0; k < 2; ++k)
-      sample.edges.push_back({k, k + 1, Eigen::VectorXd::Constant(em::EdgeFeatures::kSize, 0.5)});
+    // A small graph of the error model's synthetic ones (three keyframes).
+    em::SyntheticGraphConfig small;
+    small.min_keyframes = small.max_keyframes = small.keyframes_per_leg = 3;
+    const em::GraphSample sample = em::make_synthetic_graph(small, 1).sample;
     const fs::path graph = out / "graph.json.tmp";
     em::write_graph(graph.string(), sample, "seed");
     put(out / "fuzz_error_model", "graph", prefixed(0, file_bytes(graph)));

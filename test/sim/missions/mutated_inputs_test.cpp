@@ -20,6 +20,7 @@
 
 #include "skyobs/error_model/edge_features.hpp"
 #include "skyobs/error_model/model_io.hpp"
+#include "skyobs/error_model/synthetic_graphs.hpp"
 #include "skyobs/mission/cloud_config.hpp"
 #include "skyobs/sim/missions/cloud_mission.hpp"
 #include "skyobs/sim/missions/crop_mission_file.hpp"
@@ -61,12 +62,13 @@ std::string mutate(const std::string& text, std::mt19937_64& rng) {
     case 2:  // swap two lines
       std::swap(lines[k], lines[pick(lines.size())]);
       break;
-    case 3:  // re-indent
-      lines[k] = (pick(2) ? "  " : "") +
-                 lines[k].substr(lines[k].find_first_not_of(' ') == std::string::npos
-                                     ? 0
-                                     : std::min<std::size_t>(2, lines[k].find_first_not_of(' ')));
+    case 3: {  // re-indent: up to two leading spaces off, and maybe two on
+      const std::string indent = pick(2) ? "  " : "";
+      const std::size_t lead = lines[k].find_first_not_of(' ');
+      lines[k] =
+          indent + lines[k].substr(lead == std::string::npos ? 0 : std::min<std::size_t>(2, lead));
       break;
+    }
     case 4: {  // a value replaced
       const std::size_t colon = lines[k].find(':');
       if (colon != std::string::npos)
@@ -121,26 +123,26 @@ Outcomes campaign(const std::string& original, const fs::path& dir, const std::s
     const std::string text = mutate(original, rng);
     const fs::path path = dir / (stem + "_mutant" + std::to_string(m) + ".yaml");
     std::ofstream(path, std::ios::binary) << text;
+    const std::size_t others = o.other.size();
+    // A refusal is an invalid_argument or a runtime_error whose text names the file.
+    auto refused = [&](const std::exception& e) {
+      const std::string what = e.what();
+      if (what.find(path.filename().string()) != std::string::npos)
+        ++o.refused;
+      else
+        o.other.push_back(path.string() + ": error without the file: " + what);
+    };
     try {
       load(path.string());
       ++o.loaded;
     } catch (const std::invalid_argument& e) {
-      const std::string what = e.what();
-      if (what.find(path.filename().string()) != std::string::npos)
-        ++o.refused;
-      else
-        o.other.push_back(path.string() + ": error without the file: " + what);
+      refused(e);
     } catch (const std::runtime_error& e) {
-      const std::string what = e.what();
-      if (what.find(path.filename().string()) != std::string::npos)
-        ++o.refused;
-      else
-        o.other.push_back(path.string() + ": error without the file: " + what);
+      refused(e);
     } catch (const std::exception& e) {
       o.other.push_back(path.string() + ": " + typeid(e).name() + ": " + e.what());
     }
-    if (o.other.empty() || o.other.back().find(path.string()) == std::string::npos)
-      fs::remove(path);  // keep the mutants that went wrong
+    if (o.other.size() == others) fs::remove(path);  // keep the mutants that went wrong
   }
   return o;
 }
@@ -193,11 +195,10 @@ TEST(MutatedInputsTest, WindFieldAndErrorModelGraphLoadOrNameTheirFile) {
          campaign(slurp(wind), dir, "cumulus", n, 101,
                   [](const std::string& path) { (void)skyobs::sim::load_wind_field(path); }));
   namespace em = skyobs::error_model;
-  em::GraphSample sample;
-  sample.p_WK_estimate = {{0, 0, 0}, {1, 0, 0}, {2, 0.1, 0}};
-  sample.p_WK_truth = {{0, 0, 0}, {1, 0, 0}, {2, 0, 0}};
-  for (int k = 0; k < 2; ++k)
-    sample.edges.push_back({k, k + 1, Eigen::VectorXd::Constant(em::EdgeFeatures::kSize, 0.5)});
+  // A small graph of the error model's synthetic ones (three keyframes).
+  em::SyntheticGraphConfig small;
+  small.min_keyframes = small.max_keyframes = small.keyframes_per_leg = 3;
+  const em::GraphSample sample = em::make_synthetic_graph(small, 1).sample;
   const fs::path graph = dir / "graph.json";
   em::write_graph(graph.string(), sample, "mutated");
   report("graph.json", n, campaign(slurp(graph), dir, "graph", n, 202, [](const std::string& path) {

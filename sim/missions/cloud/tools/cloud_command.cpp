@@ -152,6 +152,20 @@ CloudRunOutput merge_node_parts(CloudMission& mission, const fs::path& dir, json
   return run;
 }
 
+// A run cut short (interrupted, or a node lost): the log of what was flown and partial.json
+// saying so, instead of a report (report.json is the mark of a whole run, which `skyobs
+// batch` resumes on; an earlier run's in the same folder is removed).
+void write_partial_outputs(const fs::path& out_dir, const std::vector<LogEvent>& log,
+                           const std::string& why, double stopped_at_s, double duration_s,
+                           bool exact) {
+  fs::remove(out_dir / "report.json");
+  write_lcm_log((out_dir / "log.lcm").string(), log);
+  const json partial = {
+      {"partial", true},          {"why", why},     {"stopped_at_s", stopped_at_s},
+      {"duration_s", duration_s}, {"exact", exact}, {"log_events", log.size()}};
+  skyobs::util::write_file_atomically(out_dir / "partial.json", partial.dump(1) + "\n");
+}
+
 CloudRunOutput run_processes(const Options& o, CloudMission& mission, const fs::path& out_dir,
                              dsaam::TransportConfig& transport, json* realtime) {
   const fs::path parts = out_dir / "parts";
@@ -185,15 +199,8 @@ CloudRunOutput run_processes(const Options& o, CloudMission& mission, const fs::
     const std::vector<LogEvent> log = merge_partial_parts(cloud_topology(mission), streams, &cut);
     std::string kept = "; no output written";
     if (cut > 0) {
-      fs::remove(out_dir / "report.json");  // an earlier run's, in the same folder
-      write_lcm_log((out_dir / "log.lcm").string(), log);
-      const json partial = {{"partial", true},
-                            {"why", interrupt.load() != 0 ? failed : "node " + failed},
-                            {"stopped_at_s", cut * 1e-6},
-                            {"duration_s", mission.config().duration_s},
-                            {"exact", false},
-                            {"log_events", log.size()}};
-      skyobs::util::write_file_atomically(out_dir / "partial.json", partial.dump(1) + "\n");
+      write_partial_outputs(out_dir, log, interrupt.load() != 0 ? failed : "node " + failed,
+                            cut * 1e-6, mission.config().duration_s, /*exact=*/false);
       kept = fmt::format(
           "; the log of every flow before t = {:.1f} s: {} ({} events), "
           "partial.json; no report",
@@ -285,18 +292,9 @@ int command_main(int argc, char** argv) {
         o.pacing, &interrupt);
     progress.end();
     if (run.stopped_at != dsaam::kTimeMax) {
-      // Interrupted: the log of what was flown, and partial.json saying so, instead of a
-      // report (report.json is the mark of a whole run, which `skyobs batch` resumes on).
-      fs::remove(out_dir / "report.json");  // an earlier run's, in the same folder
-      write_lcm_log((out_dir / "log.lcm").string(), run.log);
-      const json partial = {
-          {"partial", true},
-          {"why", std::string("interrupted (") + strsignal(interrupt.load()) + ")"},
-          {"stopped_at_s", static_cast<double>(run.stopped_at / 1000000)},
-          {"duration_s", config.duration_s},
-          {"exact", run.stop_exact},
-          {"log_events", run.log.size()}};
-      skyobs::util::write_file_atomically(out_dir / "partial.json", partial.dump(1) + "\n");
+      write_partial_outputs(
+          out_dir, run.log, std::string("interrupted (") + strsignal(interrupt.load()) + ")",
+          static_cast<double>(run.stopped_at / 1000000), config.duration_s, run.stop_exact);
       throw skyobs::util::Interrupted(
           interrupt.load(),
           fmt::format("interrupted ({}) at t = {:.0f} s of {:.0f} s: {} written (the log of "

@@ -21,6 +21,8 @@
 #include <thread>
 #include <vector>
 
+#include "skyobs/util/atomic_file.hpp"
+
 namespace skyobs::util {
 
 /// Absolute path of the running executable.
@@ -176,12 +178,13 @@ inline std::string wait_all(const std::map<std::string, pid_t>& kids,
 /// (wait_all's on_stop): "node firmware1 failed (killed by signal 9 (Killed))".
 inline constexpr const char* kStopReasonFile = "stop_reason.txt";
 
-/// Leaves `why` in `dir`/kStopReasonFile (whole or not at all: written, then renamed).
+/// Leaves `why` in `dir`/kStopReasonFile, whole or not at all. Best effort: a launcher
+/// that cannot write it still stops its children (they then say only that they were
+/// interrupted).
 inline void write_stop_reason(const std::string& dir, const std::string& why) {
-  const std::string path = dir + "/" + kStopReasonFile, tmp = path + ".tmp";
-  if (FILE* f = std::fopen(tmp.c_str(), "w")) {
-    const bool ok = std::fputs(why.c_str(), f) >= 0;
-    if (std::fclose(f) == 0 && ok) std::rename(tmp.c_str(), path.c_str());
+  try {
+    write_file_atomically(std::filesystem::path(dir) / kStopReasonFile, why);
+  } catch (const std::exception&) {
   }
 }
 
