@@ -20,6 +20,7 @@
 #include "dsaam/identity.hpp"
 #include "dsaam/lcm/lcm_transport.hpp"
 #include "dsaam/node.hpp"
+#include "scripted_peer.hpp"
 #include "test_ports.hpp"
 
 namespace {
@@ -27,6 +28,7 @@ namespace {
 using dsaam::Time;
 
 using dsaam::test::hashed_pid;
+using dsaam::test::publish_hello;
 
 // Runs `node` over `tr` on a thread; what it throws lands in `error`.
 std::thread run_in_background(dsaam::lcm::LcmTransport& tr, dsaam::Node& node, std::string& error) {
@@ -37,20 +39,6 @@ std::thread run_in_background(dsaam::lcm::LcmTransport& tr, dsaam::Node& node, s
       error = e.what();
     }
   });
-}
-
-// Says hello as node 'a' of the topology `topo_id`.
-void publish_hello(lcm_t* l, std::uint64_t topo_id, std::int8_t phase,
-                   const std::string& reason = {}) {
-  dsaam::hello_t h;
-  h.utime = 0;
-  h.node = "a";
-  h.topology_id = static_cast<std::int64_t>(topo_id);
-  h.phase = phase;
-  h.reason = reason;
-  std::vector<std::uint8_t> buf(static_cast<std::size_t>(h.getEncodedSize()));
-  h.encode(buf.data(), 0, static_cast<int>(buf.size()));
-  lcm_publish(l, "DSAAM_HELLO", buf.data(), static_cast<unsigned>(buf.size()));
 }
 
 TEST(LcmSinkTest, RejectsForgedDatagramsAndConsumesOnlyValidOnes) {

@@ -31,5 +31,7 @@ skyobs_add_test(msgs_dsaam_codec_test
   DEPS skyobs::msgs dsaam::lcm
   LABELS unit
   SANITIZED)
+# The LCM test peer of DSAAM's own tests (test/dsaam/scripted_peer.hpp, test_ports.hpp).
+target_include_directories(msgs_dsaam_codec_test PRIVATE ${PROJECT_SOURCE_DIR}/test/dsaam)
 # GCC 12 takes the replaced global operator delete's free() for a mismatch with new.
 target_compile_options(msgs_dsaam_codec_test PRIVATE -Wno-mismatched-new-delete)

@@ -4,7 +4,6 @@
 // decoder, and by a node over LCM, which names it, counts it and goes on.
 #include <gtest/gtest.h>
 #include <lcm/lcm.h>
-#include <unistd.h>
 
 #include <atomic>
 #include <chrono>
@@ -20,7 +19,9 @@
 #include "dsaam/identity.hpp"
 #include "dsaam/lcm/lcm_transport.hpp"
 #include "dsaam/node.hpp"
+#include "scripted_peer.hpp"
 #include "skyobs/msgs/decode.hpp"
+#include "test_ports.hpp"
 
 // Bytes allocated while `g_counting` is set: the decoders' allocations, measured.
 namespace {
@@ -157,9 +158,9 @@ TEST(DsaamCodecTest, TheEnvelopeDecoderNamesTheForgedField) {
 // Sink 'b' over LCM, the test playing source 'a': the forged datagram (valid CRC, header
 // and fingerprint) comes first; b counts and names it and consumes the real messages.
 TEST(DsaamCodecTest, ANodeOverLcmRefusesAForgedCountAndGoesOn) {
-  const std::uint64_t h = static_cast<std::uint64_t>(getpid()) * 2654435761u % 4294967296u;
   const std::string url =
-      "udpm://239.255.76.67:" + std::to_string(20000 + (h + 911) % 30000) + "?ttl=0";
+      "udpm://239.255.76.67:" + std::to_string(20000 + (dsaam::test::hashed_pid() + 911) % 30000) +
+      "?ttl=0";
   using dsaam::Time;
   dsaam::Node a("a"), b("b");
   dsaam::OutputOptions oo;
@@ -195,13 +196,7 @@ TEST(DsaamCodecTest, ANodeOverLcmRefusesAForgedCountAndGoesOn) {
   std::atomic<bool> stop{false};
   std::thread hello([&] {
     while (!stop) {
-      dsaam::hello_t m;
-      m.node = "a";
-      m.topology_id = static_cast<std::int64_t>(topo_id);
-      m.phase = phase;
-      std::vector<std::uint8_t> buf(static_cast<std::size_t>(m.getEncodedSize()));
-      m.encode(buf.data(), 0, static_cast<int>(buf.size()));
-      lcm_publish(l, "DSAAM_HELLO", buf.data(), static_cast<unsigned>(buf.size()));
+      dsaam::test::publish_hello(l, topo_id, phase);
       std::this_thread::sleep_for(std::chrono::milliseconds(10));
     }
   });
