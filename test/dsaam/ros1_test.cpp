@@ -20,6 +20,7 @@
 #include <cinttypes>
 #include <cstdio>
 #include <cstdlib>
+#include <cstring>
 #include <deque>
 #include <fstream>
 #include <memory>
@@ -32,6 +33,7 @@
 #include "dsaam/apps/synthetic.hpp"
 #include "dsaam/apps/topology_spec.hpp"
 #include "dsaam/identity.hpp"
+#include "dsaam/ros1/inbound_envelope.hpp"
 #include "dsaam/ros1/ros1_transport.hpp"
 #include "dsaam/system.hpp"
 #include "dsaam_ros1/Envelope.h"
@@ -355,8 +357,58 @@ TEST(Ros1MasterTest, NoMasterIsNamed) {
   EXPECT_THAT(out, HasSubstr("node 'red': no ROS master at " + uri + " (start roscore"));
 }
 
+// The serialisation of `e` with its payload's count replaced by `count`.
+std::vector<std::uint8_t> forge_payload_count(const dsaam_ros1::Envelope& e, std::uint32_t count) {
+  std::vector<std::uint8_t> bytes(ros::serialization::serializationLength(e));
+  ros::serialization::OStream out(bytes.data(), static_cast<std::uint32_t>(bytes.size()));
+  ros::serialization::serialize(out, e);
+  std::memcpy(bytes.data() + 40, &count, sizeof count);
+  return bytes;
+}
+
+// What a sink decodes of an envelope's bytes: every field, and a reason for bytes that are
+// not an envelope, before the payload is allocated.
+TEST(Ros1InboundEnvelopeTest, DecodesWithinItsBytes) {
+  dsaam_ros1::Envelope e;
+  e.t = -7;
+  e.next = 1'000'000;
+  e.seq = 42;
+  e.source_id = 0x0123456789abcdefu;
+  e.topology_id = 0xfedcba9876543210u;
+  e.payload = {1, 2, 3, 4, 5};
+  std::vector<std::uint8_t> bytes = forge_payload_count(e, 5);  // the real count
+  ASSERT_EQ(bytes.size(), 49u);
+  dsaam_ros1::Envelope d;
+  std::string error;
+  ASSERT_TRUE(dsaam::ros1::decode_envelope(bytes.data(), bytes.size(), d, &error)) << error;
+  EXPECT_EQ(d, e);
+
+  for (std::size_t len = 0; len < bytes.size(); ++len) {
+    EXPECT_FALSE(dsaam::ros1::decode_envelope(bytes.data(), len, d, &error)) << len;
+  }
+  EXPECT_EQ(error, "payload count 5 exceeds the 4 bytes left (a dsaam_ros1/Envelope of 48 bytes)");
+  dsaam::ros1::decode_envelope(bytes.data(), 20, d, &error);
+  EXPECT_EQ(error, "the message ends inside its header (a dsaam_ros1/Envelope of 20 bytes)");
+  dsaam::ros1::decode_envelope(bytes.data(), 42, d, &error);
+  EXPECT_EQ(error,
+            "the message ends before the payload's count (a dsaam_ros1/Envelope of 42 bytes)");
+  bytes.push_back(0);
+  EXPECT_FALSE(dsaam::ros1::decode_envelope(bytes.data(), bytes.size(), d, &error));
+  EXPECT_EQ(error, "1 bytes after the payload's 5 (a dsaam_ros1/Envelope of 50 bytes)");
+
+  // A count of 2^32 - 1 over 5 bytes is refused with the payload never grown.
+  const std::vector<std::uint8_t> forged = forge_payload_count(e, 0xffffffffu);
+  dsaam_ros1::Envelope fresh;
+  EXPECT_FALSE(dsaam::ros1::decode_envelope(forged.data(), forged.size(), fresh, &error));
+  EXPECT_EQ(fresh.payload.capacity(), 0u);
+  EXPECT_EQ(
+      error,
+      "payload count 4294967295 exceeds the 5 bytes left (a dsaam_ros1/Envelope of 49 bytes)");
+}
+
 // A third party publishes well-formed envelopes on a flow's topic while the system runs: of
-// another topology, and of this topology from a stranger. The sink rejects and logs them (a
+// another topology, and of this topology from a stranger; and forged bytes whose payload
+// count the message cannot hold. The sink rejects and logs them (a
 // few lines, not one per message) and the results are those of the clean run.
 TEST(Ros1RejectTest, StrangersMessagesAreRejectedAndNeverConsumed) {
   const std::string topo = two_node_topology("ros1_forged.yaml", 6000, 3);
@@ -385,6 +437,13 @@ TEST(Ros1RejectTest, StrangersMessagesAreRejectedAndNeverConsumed) {
     dsaam_ros1::Envelope e;
     e.next = 1;
     e.payload = {1, 2, 3, 4, 5, 6, 7, 8};
+    // And forged bytes on the same topic: of this topology, from the flow's source, with a
+    // payload count of 2^31 - 1 over 8 bytes.
+    e.topology_id = topology_id;
+    e.source_id = dsaam::hash_name("a");
+    const dsaam::ros1::InboundEnvelope forged{forge_payload_count(e, 0x7fffffffu)};
+    ros::Publisher raw = nh.advertise<dsaam::ros1::InboundEnvelope>(
+        "/" + space + "/flow_" + dsaam::ros1::ros_name("a/x"), 0);
     const auto until = Clock::now() + std::chrono::seconds(60);  // or killed
     while (Clock::now() < until && ros::ok()) {
       e.topology_id = topology_id ^ 1;  // another topology
@@ -393,6 +452,7 @@ TEST(Ros1RejectTest, StrangersMessagesAreRejectedAndNeverConsumed) {
       e.topology_id = topology_id;  // this topology, a stranger
       e.source_id = dsaam::hash_name("mallory");
       pub.publish(e);
+      raw.publish(forged);
       std::this_thread::sleep_for(std::chrono::milliseconds(2));
     }
     _exit(0);
@@ -410,8 +470,11 @@ TEST(Ros1RejectTest, StrangersMessagesAreRejectedAndNeverConsumed) {
   const std::string& b = runs[1].out;
   EXPECT_THAT(b, HasSubstr("rejected a message on 'a/x': a message of another topology"));
   EXPECT_THAT(b, HasSubstr("rejected a message on 'a/x': a message from an unknown source"));
+  EXPECT_THAT(b, HasSubstr("rejected a message on 'a/x': payload count 2147483647 exceeds the 8 "
+                           "bytes left (a dsaam_ros1/Envelope of 52 bytes)"));
   EXPECT_GT(stat(b, "rejected"), 0u);
-  EXPECT_LE(std::count(b.begin(), b.end(), '\n'), 15) << "rejections flood the log";
+  // Thousands of rejections, three reasons of at most five lines each, and the run's lines.
+  EXPECT_LE(std::count(b.begin(), b.end(), '\n'), 3 * 5 + 7) << "rejections flood the log";
 }
 
 // ---------------------------------------------------------------- the command

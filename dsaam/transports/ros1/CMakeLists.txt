@@ -31,7 +31,7 @@ target_link_libraries(dsaam_ros1_roscpp INTERFACE ROS::roscpp)
 
 # The topology id and node ids are DSAAM's (dsaam/identity.hpp), so every transport agrees.
 skyobs_add_library(dsaam_ros1 ALIAS dsaam::ros1
-  SOURCES src/ros1_transport.cpp src/ros1_registration.cpp
+  SOURCES src/ros1_transport.cpp src/ros1_registration.cpp src/inbound_envelope.cpp
   INCLUDE ${CMAKE_CURRENT_SOURCE_DIR}/include
   PUBLIC_DEPS dsaam::dsaam
   PRIVATE_DEPS dsaam_ros1_roscpp)

@@ -10,6 +10,7 @@
 #include <set>
 #include <stdexcept>
 
+#include "dsaam/ros1/inbound_envelope.hpp"
 #include "dsaam_ros1/Ack.h"
 #include "dsaam_ros1/Envelope.h"
 #include "dsaam_ros1/Presence.h"
@@ -182,13 +183,20 @@ void RosTransport::open_channels(const Topology&) {
     i.ack_pub = nh.advertise<dsaam_ros1::Ack>(ns + "/ack_" + ros_name(name), 0,
                                               track(i.ack_subscribers, true),
                                               track(i.ack_subscribers, false));
-    const boost::function<void(const dsaam_ros1::Envelope::ConstPtr&)> on_data =
-        [this, &in](const dsaam_ros1::Envelope::ConstPtr& e) {
-          if (admit(in, e->topology_id, e->source_id))
-            deliver(in, e->t, e->next, e->seq, e->payload.data(), e->payload.size());
+    // The bytes as they came, decoded within them (inbound_envelope.hpp says why).
+    const boost::function<void(const boost::shared_ptr<const InboundEnvelope>&)> on_data =
+        [this, &in,
+         e = dsaam_ros1::Envelope()](const boost::shared_ptr<const InboundEnvelope>& m) mutable {
+          std::string error;
+          if (!decode_envelope(m->bytes.data(), m->bytes.size(), e, &error)) {
+            reject(in.flow->name, error);
+            return;
+          }
+          if (admit(in, e.topology_id, e.source_id))
+            deliver(in, e.t, e.next, e.seq, e.payload.data(), e.payload.size());
         };
-    i.sub = nh.subscribe<dsaam_ros1::Envelope>(ns + "/flow_" + ros_name(name), 0, on_data,
-                                               ros::VoidConstPtr(), nodelay);
+    i.sub = nh.subscribe<InboundEnvelope>(ns + "/flow_" + ros_name(name), 0, on_data,
+                                          ros::VoidConstPtr(), nodelay);
   }
   const std::string presence = ns + "/presence";
   ros_->presence_pub =
