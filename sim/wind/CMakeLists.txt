@@ -9,6 +9,7 @@ skyobs_add_library(sim_wind ALIAS skyobs::sim_wind
     src/cumulus_config.cpp
     src/cumulus_wind_field.cpp
     src/gridded_wind_field.cpp
+    src/netcdf_classic_header.cpp
     src/netcdf_export.cpp
     src/wind_field_loader.cpp
   INCLUDE ${CMAKE_CURRENT_SOURCE_DIR}/include

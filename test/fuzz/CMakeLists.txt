@@ -8,8 +8,9 @@ skyobs_add_fuzz_target(fuzz_msgs_decode SOURCES msgs_decode_fuzz.cpp DEPS skyobs
 skyobs_add_fuzz_target(fuzz_flow_log SOURCES flow_log_fuzz.cpp DEPS skyobs::mission)
 skyobs_add_fuzz_target(fuzz_mission_file SOURCES mission_file_fuzz.cpp DEPS skyobs::mission)
 skyobs_add_fuzz_target(fuzz_error_model SOURCES error_model_fuzz.cpp DEPS skyobs::error_model)
+skyobs_add_fuzz_target(fuzz_netcdf SOURCES netcdf_fuzz.cpp DEPS skyobs::sim_wind)
 
 # Writes the seed inputs of every target (valid datagrams, logs, mission files, model
-# files) into DIR/NAME, to start a corpus from: fuzz_seeds DIR (tools/run-fuzzers).
+# files, wind fields) into DIR/NAME, to start a corpus from: fuzz_seeds DIR (tools/run-fuzzers).
 skyobs_add_executable(fuzz_seeds SOURCES fuzz_seeds.cpp
-  DEPS dsaam::dsaam dsaam::apps skyobs::msgs skyobs::mission skyobs::error_model)
+  DEPS dsaam::dsaam dsaam::apps skyobs::msgs skyobs::mission skyobs::error_model skyobs::sim_wind)

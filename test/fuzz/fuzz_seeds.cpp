@@ -9,6 +9,7 @@
 #include <iterator>
 #include <memory>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "dsaam/apps/wire_types.hpp"
@@ -19,6 +20,8 @@
 #include "skyobs/error_model/synthetic_graphs.hpp"
 #include "skyobs/mission/flow_log.hpp"
 #include "skyobs/msgs/decode.hpp"
+#include "skyobs/sim/wind/gridded_wind_field.hpp"
+#include "skyobs/sim/wind/netcdf_export.hpp"
 
 namespace {
 
@@ -125,6 +128,29 @@ int main(int argc, char** argv) {
     em::write_model(model.string(), em::ErrorModel(c));
     put(out / "fuzz_error_model", "model", prefixed(1, file_bytes(model)));
     fs::remove(model);
+  }
+  // A small wind field (3 x 2 x 2 x 2 points) in both NetCDF formats.
+  {
+    namespace sim = skyobs::sim;
+    sim::GridAxes axes;
+    axes.x = {-10.0, 0.0, 10.0};
+    axes.y = {0.0, 5.0};
+    axes.z = {800.0, 900.0};
+    axes.time = {0.0, 60.0};
+    std::vector<double> u(axes.size()), v(axes.size()), w(axes.size());
+    for (std::size_t i = 0; i < u.size(); ++i) {
+      u[i] = 0.5 * static_cast<double>(i);
+      v[i] = -1.0;
+      w[i] = static_cast<double>(i % 3);
+    }
+    const sim::GriddedWindField field("seed", axes, u, v, w);
+    for (const auto& [name, format] : {std::pair{"netcdf4", sim::NetcdfFormat::kNetcdf4},
+                                       std::pair{"classic", sim::NetcdfFormat::kClassic}}) {
+      const fs::path nc = out / "field.nc.tmp";
+      sim::export_netcdf(field, axes, nc.string(), "seed", format);
+      put(out / "fuzz_netcdf", name, file_bytes(nc));
+      fs::remove(nc);
+    }
   }
   return 0;
 }

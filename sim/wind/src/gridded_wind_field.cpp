@@ -11,6 +11,8 @@
 #include <fmt/format.h>
 #include <fmt/ranges.h>
 
+#include "netcdf_classic_header.hpp"
+
 namespace skyobs::sim {
 namespace {
 
@@ -51,9 +53,17 @@ Bracket bracket(const std::vector<double>& a, double value) {
 
 // ---- NetCDF reading ----
 
+// Every read is bounded by the caller's memory limit before anything is allocated for it.
+// A classic file's header is checked against its bytes before libnetcdf reads it
+// (netcdf_classic_header.hpp), and libnetcdf refuses at open a classic header whose
+// variables do not fit in the file (a forged dimension length); NetCDF-4 data may be
+// compressed, so there the memory limit alone bounds what a dimension length can cost.
 class NcFile {
  public:
-  explicit NcFile(const std::string& path) : path_(path) {
+  NcFile(const std::string& path, std::size_t max_bytes) : path_(path), max_bytes_(max_bytes) {
+    if (const std::string error = classic_header_error(path); !error.empty()) {
+      throw std::runtime_error(fmt::format("{}: cannot open as NetCDF: {}", path, error));
+    }
     const int status = nc_open(path.c_str(), NC_NOWRITE, &id_);
     if (status != NC_NOERR) {
       throw std::runtime_error(
@@ -134,6 +144,14 @@ class NcFile {
     }
   }
 
+  // Refuses `count` values of variable `name` that the memory limit cannot hold.
+  void check_fits(const char* name, std::size_t count) const {
+    if (count > max_bytes_ / sizeof(double)) {
+      fail(fmt::format("variable '{}' has {} values, more than the memory limit of {} bytes holds",
+                       name, count, max_bytes_));
+    }
+  }
+
   std::vector<double> read_axis(const char* name) const {
     const int var = variable(name);
     check_numeric(var, name);
@@ -146,6 +164,7 @@ class NcFile {
     check(nc_inq_dimid(id_, name, &dim), fmt::format("reading dimension '{}'", name));
     std::size_t len = 0;
     check(nc_inq_dimlen(id_, dim, &len), fmt::format("reading length of '{}'", name));
+    check_fits(name, len);
     std::vector<double> a(len);
     if (len > 0) check(nc_get_var_double(id_, var, a.data()), fmt::format("reading '{}'", name));
     return a;
@@ -160,6 +179,7 @@ class NcFile {
       fail(fmt::format("variable '{}' has dimensions ({}), expected (time, z, y, x)", name,
                        fmt::join(d, ", ")));
     }
+    check_fits(name, expected_size);
     std::vector<double> values(expected_size);
     check(nc_get_var_double(id_, var, values.data()), fmt::format("reading '{}'", name));
     const double fill = fill_value(var);
@@ -174,6 +194,7 @@ class NcFile {
 
  private:
   std::string path_;
+  std::size_t max_bytes_;
   int id_ = -1;
 };
 
@@ -265,7 +286,7 @@ Eigen::Vector3d GriddedWindField::wind(const Eigen::Vector3d& p_W, double t) con
 }
 
 GriddedWindField load_netcdf_wind_field(const std::string& path, std::size_t max_bytes) {
-  NcFile file(path);
+  NcFile file(path, max_bytes);
   GridAxes axes;
   axes.x = file.read_axis("x");
   axes.y = file.read_axis("y");

@@ -68,8 +68,9 @@ std::vector<double> parse_axis(const std::string& part, const char* name) {
 
 class NcWriter {
  public:
-  explicit NcWriter(const std::string& path) : path_(path) {
-    check(nc_create(path.c_str(), NC_NETCDF4 | NC_CLOBBER, &id_), "cannot create");
+  NcWriter(const std::string& path, NetcdfFormat format) : path_(path) {
+    const int mode = format == NetcdfFormat::kClassic ? NC_64BIT_OFFSET : NC_NETCDF4;
+    check(nc_create(path.c_str(), mode | NC_CLOBBER, &id_), "cannot create");
   }
   ~NcWriter() {
     if (open_) nc_close(id_);
@@ -122,8 +123,8 @@ GridAxes parse_grid_spec(const std::string& spec) {
 namespace {
 
 void write_netcdf(const WindField& field, const GridAxes& axes, const std::string& path,
-                  const std::string& description) {
-  NcWriter nc(path);
+                  const std::string& description, NetcdfFormat format) {
+  NcWriter nc(path, format);
   const std::array<std::pair<const char*, const std::vector<double>*>, 4> coords{
       {{"time", &axes.time}, {"z", &axes.z}, {"y", &axes.y}, {"x", &axes.x}}};
   const std::array<const char*, 4> units{"s", "m", "m", "m"};
@@ -145,10 +146,13 @@ void write_netcdf(const WindField& field, const GridAxes& axes, const std::strin
   for (std::size_t c = 0; c < 3; ++c) {
     nc.check(nc_def_var(nc.id(), names[c], NC_DOUBLE, 4, dims.data(), &vars[c]),
              fmt::format("defining variable {}", names[c]));
-    // One chunk per (time, z) slab: reads of a slice touch few chunks.
+    // One chunk per (time, z) slab: reads of a slice touch few chunks (NetCDF-4 only; the
+    // classic formats store each variable contiguously).
     const std::array<std::size_t, 4> chunk{1, 1, axes.y.size(), axes.x.size()};
-    nc.check(nc_def_var_chunking(nc.id(), vars[c], NC_CHUNKED, chunk.data()),
-             fmt::format("chunking variable {}", names[c]));
+    if (format == NetcdfFormat::kNetcdf4) {
+      nc.check(nc_def_var_chunking(nc.id(), vars[c], NC_CHUNKED, chunk.data()),
+               fmt::format("chunking variable {}", names[c]));
+    }
     nc.text_attribute(vars[c], "units", "m/s");
     nc.text_attribute(vars[c], "long_name", wind_names[c]);
   }
@@ -187,9 +191,9 @@ void write_netcdf(const WindField& field, const GridAxes& axes, const std::strin
 }  // namespace
 
 void export_netcdf(const WindField& field, const GridAxes& axes, const std::string& path,
-                   const std::string& description) {
+                   const std::string& description, NetcdfFormat format) {
   try {
-    write_netcdf(field, axes, path, description);
+    write_netcdf(field, axes, path, description, format);
   } catch (...) {
     std::remove(path.c_str());  // no half-written field left behind
     throw;

@@ -3,7 +3,8 @@
 // field (analytic or NetCDF) at points read from CSV.
 //
 //   skyobs windfield export --config FILE.yaml --out FIELD.nc --grid
-//   X0:X1:DX,Y0:Y1:DY,Z0:Z1:DZ,T0:T1:DT skyobs windfield sample (--field FIELD.nc | --config
+//   X0:X1:DX,Y0:Y1:DY,Z0:Z1:DZ,T0:T1:DT [--format netcdf4|classic]
+//   skyobs windfield sample (--field FIELD.nc | --config
 //   FILE.yaml) --points POINTS.csv
 #include <fstream>
 #include <iostream>
@@ -84,7 +85,8 @@ std::string read_text(const std::string& path) {
   return ss.str();
 }
 
-int run_export(const std::string& config, const std::string& out, const std::string& grid) {
+int run_export(const std::string& config, const std::string& out, const std::string& grid,
+               skyobs::sim::NetcdfFormat format) {
   const skyobs::sim::GridAxes axes = skyobs::sim::parse_grid_spec(grid);
   const std::unique_ptr<skyobs::sim::WindField> field = skyobs::sim::load_wind_field(config);
   std::string description =
@@ -94,7 +96,7 @@ int run_export(const std::string& config, const std::string& out, const std::str
   } else {
     description += read_text(config);
   }
-  skyobs::sim::export_netcdf(*field, axes, out, description);
+  skyobs::sim::export_netcdf(*field, axes, out, description, format);
   std::cerr << fmt::format("wrote {}: {} x {} x {} x {} (x, y, z, time) points\n", out,
                            axes.x.size(), axes.y.size(), axes.z.size(), axes.time.size());
   return 0;
@@ -140,6 +142,9 @@ int main(int argc, char** argv) {
       ->required();
   exp->add_option("--out", out, "NetCDF file to write")->required();
   exp->add_option("--grid", grid, "X0:X1:DX,Y0:Y1:DY,Z0:Z1:DZ,T0:T1:DT  [m, m, m, s]")->required();
+  std::string format = "netcdf4";
+  exp->add_option("--format", format, "netcdf4 (HDF5, the default) or classic (64-bit offsets)")
+      ->check(CLI::IsMember({"netcdf4", "classic"}));
 
   CLI::App* sample =
       app.add_subcommand("sample", "print CSV x,y,z,t,u,v,w for the points of a CSV x,y,z,t file");
@@ -152,7 +157,11 @@ int main(int argc, char** argv) {
 
   CLI11_PARSE(app, argc, argv);
   try {
-    if (app.got_subcommand(exp)) return run_export(config, out, grid);
+    if (app.got_subcommand(exp)) {
+      return run_export(config, out, grid,
+                        format == "classic" ? skyobs::sim::NetcdfFormat::kClassic
+                                            : skyobs::sim::NetcdfFormat::kNetcdf4);
+    }
     if (field.empty() && config.empty()) {
       throw std::invalid_argument("sample: give --field FIELD.nc or --config FILE.yaml");
     }

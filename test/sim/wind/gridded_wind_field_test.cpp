@@ -173,6 +173,7 @@ struct NcSpec {
   double nan_at = -1;  // flat index of a NaN in v, or -1
   bool leave_u_unwritten = false;
   bool decreasing_y = false;
+  int format = NC_NETCDF4;  // or NC_64BIT_OFFSET: classic, data uncompressed in the file
 };
 
 void nc(int status) {
@@ -185,7 +186,7 @@ void write_file(const std::string& path, const NcSpec& spec) {
   Values vals = sample(a, multilinear);
   if (spec.nan_at >= 0) vals.v[static_cast<std::size_t>(spec.nan_at)] = std::nan("");
   int id = 0;
-  nc(nc_create(path.c_str(), NC_NETCDF4 | NC_CLOBBER, &id));
+  nc(nc_create(path.c_str(), spec.format | NC_CLOBBER, &id));
   std::vector<double> y = a.y;
   if (spec.decreasing_y) std::reverse(y.begin(), y.end());
   const std::vector<std::pair<std::string, std::vector<double>>> axes{
@@ -318,6 +319,73 @@ TEST(NetcdfWindFieldTest, CoordinateNotStrictlyIncreasing) {
   write_file(path, spec);
   EXPECT_THAT(load_error(path),
               AllOf(HasSubstr(path), HasSubstr("axis 'y' is not strictly increasing")));
+}
+
+TEST(NetcdfWindFieldTest, ReadsAClassicFile) {
+  const std::string path = scratch_path("classic.nc");
+  NcSpec spec;
+  spec.format = NC_64BIT_OFFSET;
+  write_file(path, spec);
+  const GriddedWindField f = load_netcdf_wind_field(path);
+  EXPECT_EQ(f.u(), multilinear_field().u());
+  EXPECT_EQ(f.w(), multilinear_field().w());
+}
+
+// A classic file whose header claims an x dimension of 8 000 000 points (the bytes are a
+// well-formed file's but for that length): refused, naming the file, before anything is
+// allocated for the axis (NetCDF checks at open that the variables fit in the file).
+TEST(NetcdfWindFieldTest, AForgedDimensionLengthIsRefusedBeforeAnyAllocation) {
+  const std::string path = scratch_path("forged_dim.nc");
+  NcSpec spec;
+  spec.format = NC_64BIT_OFFSET;
+  write_file(path, spec);
+  std::string bytes = test::read_text(path);
+  // In the header's dimension list: name length 1, "x" padded to 4 bytes, length 5.
+  const std::string x_dim("\0\0\0\1x\0\0\0\0\0\0\5", 12);
+  const std::size_t at = bytes.find(x_dim);
+  ASSERT_NE(at, std::string::npos);
+  bytes.replace(at + 8, 4, std::string("\x00\x7a\x12\x00", 4));  // 8 000 000, big-endian
+  test::write_text(path, bytes);
+  EXPECT_THAT(load_error(path), AllOf(HasSubstr(path), HasSubstr("cannot open as NetCDF")));
+}
+
+// A classic file whose header gives variable u 2^31 - 1 dimensions: refused before libnetcdf
+// reads the header (it would allocate for that many first), naming file, byte and count.
+TEST(NetcdfWindFieldTest, AForgedCountInAClassicHeaderIsRefusedBeforeNetcdfReadsIt) {
+  const std::string path = scratch_path("forged_ndims.nc");
+  NcSpec spec;
+  spec.format = NC_64BIT_OFFSET;
+  write_file(path, spec);
+  std::string bytes = test::read_text(path);
+  // In the variable list: name length 1, "u" padded to 4 bytes, 4 dimensions.
+  const std::string u_var("\0\0\0\1u\0\0\0\0\0\0\4", 12);
+  const std::size_t at = bytes.find(u_var);
+  ASSERT_NE(at, std::string::npos);
+  bytes.replace(at + 8, 4, std::string("\x7f\xff\xff\xff", 4));
+  test::write_text(path, bytes);
+  EXPECT_THAT(load_error(path),
+              AllOf(HasSubstr(path),
+                    HasSubstr("cannot open as NetCDF: classic NetCDF header at byte " +
+                              std::to_string(at + 12)),
+                    HasSubstr("2147483647 dimension ids of a variable cannot fit in the " +
+                              std::to_string(bytes.size() - at - 12) + " bytes left")));
+}
+
+// A variable longer than the memory limit is refused before it is read, naming it: a
+// NetCDF-4 dimension may be long while its compressed data are small.
+TEST(NetcdfWindFieldTest, AnAxisBeyondTheMemoryLimitIsRefusedBeforeItIsRead) {
+  const std::string path = scratch_path("axis_limit.nc");
+  write_file(path, NcSpec{});
+  try {
+    load_netcdf_wind_field(path, 32);  // 4 doubles; x, read first, has 5
+    FAIL() << "no limit on an axis";
+  } catch (const std::runtime_error& e) {
+    EXPECT_THAT(
+        e.what(),
+        AllOf(
+            HasSubstr(path),
+            HasSubstr("variable 'x' has 5 values, more than the memory limit of 32 bytes holds")));
+  }
 }
 
 TEST(NetcdfWindFieldTest, TooLargeIsRefused) {

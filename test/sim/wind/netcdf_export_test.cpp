@@ -106,6 +106,27 @@ TEST(NetcdfExportTest, FineGridInterpolatesTheAnalyticFieldClosely) {
   }
 }
 
+// The classic format holds the same field, bit for bit.
+TEST(NetcdfExportTest, ClassicFormatReadsBackAsNetcdf4Does) {
+  CumulusConfig c;
+  c.seed = 3;
+  const CumulusWindField analytic(c);
+  const GridAxes axes = parse_grid_spec("-50:50:25,-50:50:25,900:960:20,0:10:5");
+  const std::string nc4 = test::scratch_path("field4.nc");
+  const std::string classic = test::scratch_path("classic.nc");
+  export_netcdf(analytic, axes, nc4, "test");
+  export_netcdf(analytic, axes, classic, "test", NetcdfFormat::kClassic);
+  EXPECT_EQ(test::read_text(classic).substr(0, 4), std::string("CDF\2", 4));
+  EXPECT_EQ(test::read_text(nc4).substr(1, 3), "HDF");
+  const GriddedWindField a = load_netcdf_wind_field(nc4);
+  const GriddedWindField b = load_netcdf_wind_field(classic);
+  EXPECT_EQ(a.axes().x, b.axes().x);
+  EXPECT_EQ(a.axes().time, b.axes().time);
+  EXPECT_EQ(a.u(), b.u());
+  EXPECT_EQ(a.v(), b.v());
+  EXPECT_EQ(a.w(), b.w());
+}
+
 TEST(NetcdfExportTest, UnwritablePathIsAnErrorNamingIt) {
   CumulusConfig c;
   const CumulusWindField analytic(c);

@@ -16,7 +16,11 @@ namespace skyobs::sim {
 ///         100 million points in all).
 GridAxes parse_grid_spec(const std::string& spec);
 
-/// Samples a field on a grid and writes it as NetCDF-4 in the layout
+/// How export_netcdf() stores the file: NetCDF-4 (HDF5), or NetCDF classic with 64-bit
+/// offsets, for tools that read only the classic formats.
+enum class NetcdfFormat { kNetcdf4, kClassic };
+
+/// Samples a field on a grid and writes it as NetCDF (NetCDF-4 by default) in the layout
 /// load_netcdf_wind_field() reads: dimensions (time, z, y, x), double coordinate variables
 /// with `units`, double u, v, w [m/s]. The values are written one time slice at a time, so
 /// memory stays at one slice.
@@ -24,6 +28,6 @@ GridAxes parse_grid_spec(const std::string& spec);
 /// @throws std::runtime_error "<path>: ..." if the file cannot be written; whatever
 ///         field.wind() throws.
 void export_netcdf(const WindField& field, const GridAxes& axes, const std::string& path,
-                   const std::string& description);
+                   const std::string& description, NetcdfFormat format = NetcdfFormat::kNetcdf4);
 
 }  // namespace skyobs::sim
