@@ -6,6 +6,7 @@ pkg_check_modules(NETCDF REQUIRED IMPORTED_TARGET GLOBAL netcdf)
 
 skyobs_add_library(sim_wind ALIAS skyobs::sim_wind
   SOURCES
+    src/child_process.cpp
     src/cumulus_config.cpp
     src/cumulus_wind_field.cpp
     src/gridded_wind_field.cpp

@@ -2,7 +2,8 @@
 // Fuzz target: any bytes as a gridded wind field (NetCDF, classic or NetCDF-4): read or
 // refused with a std::runtime_error naming the file, never a crash or another exception;
 // a field that is read answers at its domain's corners. The memory limit is 64 MiB, so that
-// a long dimension is refused rather than exhausting the fuzzer.
+// a long dimension is refused rather than exhausting the fuzzer. In process (not in the
+// reading child that load_netcdf_wind_field forks), so that libFuzzer sees the coverage.
 #include <sys/mman.h>
 #include <unistd.h>
 
@@ -23,7 +24,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   const std::string path = "/proc/self/fd/" + std::to_string(fd);
   try {
     const skyobs::sim::GriddedWindField f =
-        skyobs::sim::load_netcdf_wind_field(path, std::size_t{64} << 20);
+        skyobs::sim::load_netcdf_wind_field_in_process(path, std::size_t{64} << 20);
     const skyobs::sim::GridAxes& a = f.axes();
     for (const double t : {a.time.front(), a.time.back()}) {
       const Eigen::Vector3d low(a.x.front(), a.y.front(), a.z.front());

@@ -6,11 +6,14 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <cstdint>
+#include <cstring>
 #include <stdexcept>
 
 #include <fmt/format.h>
 #include <fmt/ranges.h>
 
+#include "child_process.hpp"
 #include "netcdf_classic_header.hpp"
 
 namespace skyobs::sim {
@@ -285,7 +288,7 @@ Eigen::Vector3d GriddedWindField::wind(const Eigen::Vector3d& p_W, double t) con
   return sum;
 }
 
-GriddedWindField load_netcdf_wind_field(const std::string& path, std::size_t max_bytes) {
+GriddedWindField load_netcdf_wind_field_in_process(const std::string& path, std::size_t max_bytes) {
   NcFile file(path, max_bytes);
   GridAxes axes;
   axes.x = file.read_axis("x");
@@ -315,6 +318,72 @@ GriddedWindField load_netcdf_wind_field(const std::string& path, std::size_t max
   } catch (const std::invalid_argument& e) {
     throw std::runtime_error(e.what());
   }
+}
+
+namespace {
+
+// The field between the reading child and its parent: the four axis lengths, then the axes
+// and u, v, w as doubles in host order (the same machine writes and reads them).
+std::string serialize(const GriddedWindField& f) {
+  const GridAxes& a = f.axes();
+  std::string out;
+  auto put = [&out](const void* p, std::size_t n) { out.append(static_cast<const char*>(p), n); };
+  for (const std::vector<double>* axis : {&a.x, &a.y, &a.z, &a.time}) {
+    const std::uint64_t n = axis->size();
+    put(&n, sizeof n);
+  }
+  for (const std::vector<double>* v : {&a.x, &a.y, &a.z, &a.time, &f.u(), &f.v(), &f.w()})
+    put(v->data(), v->size() * sizeof(double));
+  return out;
+}
+
+GriddedWindField deserialize(const std::string& path, const std::string& bytes) {
+  std::size_t at = 0;
+  auto take = [&](void* p, std::size_t n) {
+    if (bytes.size() - at < n)
+      throw std::runtime_error(path + ": the reading process's answer is cut short");
+    std::memcpy(p, bytes.data() + at, n);
+    at += n;
+  };
+  std::array<std::uint64_t, 4> len{};
+  for (std::uint64_t& n : len) take(&n, sizeof n);
+  // The lengths must account for the doubles that follow (checked without overflow).
+  const std::uint64_t left = (bytes.size() - at) / sizeof(double);
+  std::uint64_t points = 1, axes_total = 0;
+  for (const std::uint64_t n : len) {
+    if (n == 0 || n > left || points > left / n)
+      throw std::runtime_error(path + ": the reading process's answer does not add up");
+    points *= n;
+    axes_total += n;
+  }
+  if (points > (left - std::min(left, axes_total)) / 3)
+    throw std::runtime_error(path + ": the reading process's answer does not add up");
+  auto doubles = [&](std::uint64_t n) {
+    std::vector<double> v(static_cast<std::size_t>(n));
+    take(v.data(), v.size() * sizeof(double));
+    return v;
+  };
+  GridAxes axes;
+  axes.x = doubles(len[0]);
+  axes.y = doubles(len[1]);
+  axes.z = doubles(len[2]);
+  axes.time = doubles(len[3]);
+  const std::uint64_t n = len[0] * len[1] * len[2] * len[3];
+  std::vector<double> u = doubles(n), v = doubles(n), w = doubles(n);
+  if (at != bytes.size())
+    throw std::runtime_error(path + ": the reading process's answer does not add up");
+  return GriddedWindField(path, std::move(axes), std::move(u), std::move(v), std::move(w));
+}
+
+}  // namespace
+
+GriddedWindField load_netcdf_wind_field(const std::string& path, std::size_t max_bytes,
+                                        double cpu_seconds) {
+  const std::string bytes =
+      run_in_child([&] { return serialize(load_netcdf_wind_field_in_process(path, max_bytes)); },
+                   path + ": cannot read as NetCDF: the NetCDF library, reading it,", cpu_seconds,
+                   2 * cpu_seconds + 30, max_bytes + 4 * sizeof(std::uint64_t));
+  return deserialize(path, bytes);
 }
 
 }  // namespace skyobs::sim

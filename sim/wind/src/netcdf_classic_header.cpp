@@ -84,16 +84,16 @@ class Header {
 
   std::uint64_t type_size(std::uint32_t type) const {
     switch (type) {
-      case 1:   // byte
-      case 2:   // char
-      case 7:   // ubyte (CDF-5)
+      case 1:  // byte
+      case 2:  // char
+      case 7:  // ubyte (CDF-5)
         return 1;
-      case 3:   // short
-      case 8:   // ushort (CDF-5)
+      case 3:  // short
+      case 8:  // ushort (CDF-5)
         return 2;
-      case 4:   // int
-      case 5:   // float
-      case 9:   // uint (CDF-5)
+      case 4:  // int
+      case 5:  // float
+      case 9:  // uint (CDF-5)
         return 4;
       case 6:   // double
       case 10:  // int64 (CDF-5)
@@ -120,11 +120,12 @@ class Header {
       const std::uint64_t ndims = count();
       check_fits(ndims, wide_ ? 8 : 4, "dimension ids of a variable");
       for (std::uint64_t d = 0; d < ndims; ++d) {
-        if (count() >= dims) fail(fmt::format("a variable's dimension id is not one of the {}", dims));
+        if (count() >= dims)
+          fail(fmt::format("a variable's dimension id is not one of the {}", dims));
       }
       attributes();
       (void)type_size(u32());
-      (void)count();                     // vsize
+      (void)count();                        // vsize
       (void)big_endian(offset64_ ? 8 : 4);  // begin
     }
   }

@@ -1,12 +1,15 @@
 // SPDX-License-Identifier: MIT
 // Mutated inputs: seeded mutations of every shipped mission file, of a wind-field file and
 // of an error-model graph (lines deleted, duplicated, swapped, re-indented, truncated; a
-// number replaced by an extreme or a word; a key misspelt; a byte flipped). Each mutant is
+// number replaced by an extreme or a word; a key misspelt; a byte flipped), and of a wind
+// field in both NetCDF formats (bytes replaced, a header count made extreme, bytes zeroed,
+// the file truncated). Each mutant is
 // read by the loader users run; it either loads or is refused with an error naming its
 // file, never a crash, a hang, another exception or an error that does not say where.
 // SKYOBS_MUTATIONS per file (default 100; `make test-campaign` runs 1000).
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cstdint>
 #include <cstdlib>
 #include <exception>
@@ -16,6 +19,7 @@
 #include <sstream>
 #include <stdexcept>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "skyobs/error_model/edge_features.hpp"
@@ -24,6 +28,9 @@
 #include "skyobs/mission/cloud_config.hpp"
 #include "skyobs/sim/missions/cloud_mission.hpp"
 #include "skyobs/sim/missions/crop_mission_file.hpp"
+#include "skyobs/sim/wind/cumulus_wind_field.hpp"
+#include "skyobs/sim/wind/gridded_wind_field.hpp"
+#include "skyobs/sim/wind/netcdf_export.hpp"
 #include "skyobs/sim/wind/wind_field_loader.hpp"
 
 namespace {
@@ -112,16 +119,54 @@ struct Outcomes {
   std::vector<std::string> other;  // what must not happen
 };
 
-// Each of n mutants of `original` through `load`, written beside the original's name in
-// `dir` (relative paths in it resolve as the original's do when `dir` is its folder).
+// One seeded mutation of the bytes of a binary file: bytes replaced, a 4-byte big-endian
+// count in its first kilobyte (where a NetCDF header is) set to an extreme, a run of bytes
+// zeroed, or the file truncated.
+std::string mutate_bytes(const std::string& bytes, std::mt19937_64& rng) {
+  auto pick = [&rng](std::size_t n) { return n == 0 ? 0 : static_cast<std::size_t>(rng() % n); };
+  std::string b = bytes;
+  switch (pick(4)) {
+    case 0:
+      for (std::size_t k = 1 + pick(8); k > 0; --k)
+        b[pick(b.size())] = static_cast<char>(pick(256));
+      break;
+    case 1: {
+      static const std::uint32_t kCounts[] = {0, 1, 0x7fffffffu, 0xffffffffu, 0x10000u};
+      const std::uint32_t c = kCounts[pick(std::size(kCounts))];
+      const std::size_t at = pick(std::min<std::size_t>(b.size(), 1024) / 4) * 4;
+      for (int i = 0; i < 4 && at + static_cast<std::size_t>(i) < b.size(); ++i)
+        b[at + static_cast<std::size_t>(i)] = static_cast<char>(c >> (24 - 8 * i));
+      break;
+    }
+    case 2: {
+      const std::size_t at = pick(b.size());
+      const std::size_t n = std::min(b.size() - at, 1 + pick(64));
+      std::fill_n(b.begin() + static_cast<std::ptrdiff_t>(at), n, '\0');
+      break;
+    }
+    default:
+      b.resize(pick(b.size()));
+  }
+  return b;
+}
+
+std::string mutate_text(const std::string& text, std::mt19937_64& rng) {
+  return mutate(text, rng);
+}
+
+// Each of n mutants of `original` (made by `mutator`) through `load`, written beside the
+// original's name in `dir` (relative paths in it resolve as the original's do when `dir` is
+// its folder).
 template <class Load>
 Outcomes campaign(const std::string& original, const fs::path& dir, const std::string& stem, int n,
-                  std::uint64_t seed, Load load) {
+                  std::uint64_t seed, Load load,
+                  std::string (*mutator)(const std::string&, std::mt19937_64&) = mutate_text,
+                  const std::string& extension = ".yaml") {
   Outcomes o;
   std::mt19937_64 rng(seed);
   for (int m = 0; m < n; ++m) {
-    const std::string text = mutate(original, rng);
-    const fs::path path = dir / (stem + "_mutant" + std::to_string(m) + ".yaml");
+    const std::string text = mutator(original, rng);
+    const fs::path path = dir / (stem + "_mutant" + std::to_string(m) + extension);
     std::ofstream(path, std::ios::binary) << text;
     const std::size_t others = o.other.size();
     // A refusal is an invalid_argument or a runtime_error whose text names the file.
@@ -194,6 +239,27 @@ TEST(MutatedInputsTest, WindFieldAndErrorModelGraphLoadOrNameTheirFile) {
   report("cumulus_example.yaml", n,
          campaign(slurp(wind), dir, "cumulus", n, 101,
                   [](const std::string& path) { (void)skyobs::sim::load_wind_field(path); }));
+  // A wind field exported in both NetCDF formats (7 x 5 x 4 x 3 points of the cumulus).
+  const skyobs::sim::CumulusWindField cumulus(skyobs::sim::CumulusConfig{});
+  const skyobs::sim::GridAxes axes =
+      skyobs::sim::parse_grid_spec("-300:300:100,-200:200:100,700:1000:100,0:60:30");
+  for (const auto& [name, format] : {std::pair{"netcdf4", skyobs::sim::NetcdfFormat::kNetcdf4},
+                                     std::pair{"classic", skyobs::sim::NetcdfFormat::kClassic}}) {
+    const fs::path nc = dir / (std::string("field_") + name + ".nc");
+    skyobs::sim::export_netcdf(cumulus, axes, nc.string(), "mutated", format);
+    report(nc.filename().string(), n,
+           campaign(
+               slurp(nc), dir, nc.stem().string(), n,
+               format == skyobs::sim::NetcdfFormat::kClassic ? 303 : 304,
+               [](const std::string& path) {
+                 // 2 s of CPU for the reading child: the field reads in milliseconds.
+                 const skyobs::sim::GriddedWindField f =
+                     skyobs::sim::load_netcdf_wind_field(path, std::size_t{1} << 30, 2.0);
+                 const skyobs::sim::GridAxes& a = f.axes();
+                 (void)f.wind(Eigen::Vector3d(a.x.front(), a.y.back(), a.z.front()), a.time.back());
+               },
+               mutate_bytes, ".nc"));
+  }
   namespace em = skyobs::error_model;
   // A small graph of the error model's synthetic ones (three keyframes).
   em::SyntheticGraphConfig small;

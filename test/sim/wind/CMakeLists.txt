@@ -1,6 +1,7 @@
 # SPDX-License-Identifier: MIT
 skyobs_add_test(sim_wind_test
   SOURCES
+    child_process_test.cpp
     cumulus_config_test.cpp
     cumulus_wind_field_test.cpp
     gridded_wind_field_test.cpp
@@ -10,6 +11,7 @@ skyobs_add_test(sim_wind_test
   LABELS unit SANITIZED)
 target_compile_definitions(sim_wind_test PRIVATE
   SKYOBS_TEST_TMP="${CMAKE_CURRENT_BINARY_DIR}/tmp"
+  SKYOBS_WIND_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data"
   SKYOBS_SIM_WIND_CONFIG_DIR="${CMAKE_CURRENT_SOURCE_DIR}/../../../sim/wind/config")
 
 skyobs_add_test(sim_windfield_cli_test

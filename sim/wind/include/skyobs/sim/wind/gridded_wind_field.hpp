@@ -72,11 +72,22 @@ class GriddedWindField final : public WindField {
 /// The whole field is loaded in memory (3 * 8 bytes per grid point); a file larger than
 /// max_bytes is refused rather than exhausting memory (crop it, e.g. `ncks -d`).
 ///
+/// The file is read in a child process (fork) under a CPU limit of cpu_seconds, so that a
+/// corrupt file on which the NetCDF or HDF5 library loops or crashes is an error rather
+/// than a hang or a crash of the caller (such files were found by mutating a NetCDF-4 field).
+/// A classic file's header is checked against the file's bytes before the library reads it.
+///
 /// @throws std::runtime_error "<path>: ..." naming what is wrong: the file cannot be opened
 ///         or is not NetCDF, a variable is missing, a variable has the wrong dimensions
 ///         (listing the ones found), an axis is not strictly increasing, a value is NaN or
-///         a fill value (naming variable and index), the field is too large.
+///         a fill value (naming variable and index), the field is too large, the library
+///         crashed or passed the CPU limit reading it.
 GriddedWindField load_netcdf_wind_field(const std::string& path,
-                                        std::size_t max_bytes = std::size_t{4} << 30);
+                                        std::size_t max_bytes = std::size_t{4} << 30,
+                                        double cpu_seconds = 120);
+
+/// load_netcdf_wind_field() in this process, without the child (the fuzz target's way in:
+/// libFuzzer sees the coverage of its own process only).
+GriddedWindField load_netcdf_wind_field_in_process(const std::string& path, std::size_t max_bytes);
 
 }  // namespace skyobs::sim
