@@ -35,8 +35,8 @@ bool decode_envelope(const std::uint8_t* data, std::size_t size, dsaam_ros1::Env
   if (!take(p, end, count)) return fail("the message ends before the payload's count");
   const auto left = static_cast<std::size_t>(end - p);
   if (count > left) {
-    return fail("payload count " + std::to_string(count) + " exceeds the " +
-                std::to_string(left) + " bytes left");
+    return fail("payload count " + std::to_string(count) + " exceeds the " + std::to_string(left) +
+                " bytes left");
   }
   if (count < left) {
     return fail(std::to_string(left - count) + " bytes after the payload's " +
