@@ -8,9 +8,15 @@ skyobs_add_fuzz_target(fuzz_msgs_decode SOURCES msgs_decode_fuzz.cpp DEPS skyobs
 skyobs_add_fuzz_target(fuzz_flow_log SOURCES flow_log_fuzz.cpp DEPS skyobs::mission)
 skyobs_add_fuzz_target(fuzz_mission_file SOURCES mission_file_fuzz.cpp DEPS skyobs::mission)
 skyobs_add_fuzz_target(fuzz_error_model SOURCES error_model_fuzz.cpp DEPS skyobs::error_model)
-skyobs_add_fuzz_target(fuzz_netcdf SOURCES netcdf_fuzz.cpp DEPS skyobs::sim_wind)
+if(TARGET skyobs::sim_wind)  # the wind-field reader is the simulation's (sim/wind)
+  skyobs_add_fuzz_target(fuzz_netcdf SOURCES netcdf_fuzz.cpp DEPS skyobs::sim_wind)
+endif()
 
 # Writes the seed inputs of every target (valid datagrams, logs, mission files, model
 # files, wind fields) into DIR/NAME, to start a corpus from: fuzz_seeds DIR (tools/run-fuzzers).
 skyobs_add_executable(fuzz_seeds SOURCES fuzz_seeds.cpp
-  DEPS dsaam::dsaam dsaam::apps skyobs::msgs skyobs::mission skyobs::error_model skyobs::sim_wind)
+  DEPS dsaam::dsaam dsaam::apps skyobs::msgs skyobs::mission skyobs::error_model)
+if(TARGET skyobs::sim_wind)
+  target_link_libraries(fuzz_seeds PRIVATE skyobs::sim_wind)
+  target_compile_definitions(fuzz_seeds PRIVATE SKYOBS_FUZZ_SEEDS_NETCDF=1)
+endif()

@@ -20,8 +20,10 @@
 #include "skyobs/error_model/synthetic_graphs.hpp"
 #include "skyobs/mission/flow_log.hpp"
 #include "skyobs/msgs/decode.hpp"
+#if SKYOBS_FUZZ_SEEDS_NETCDF  // a build with the simulation
 #include "skyobs/sim/wind/gridded_wind_field.hpp"
 #include "skyobs/sim/wind/netcdf_export.hpp"
+#endif
 
 namespace {
 
@@ -129,6 +131,7 @@ int main(int argc, char** argv) {
     put(out / "fuzz_error_model", "model", prefixed(1, file_bytes(model)));
     fs::remove(model);
   }
+#if SKYOBS_FUZZ_SEEDS_NETCDF
   // A small wind field (3 x 2 x 2 x 2 points) in both NetCDF formats.
   {
     namespace sim = skyobs::sim;
@@ -152,5 +155,6 @@ int main(int argc, char** argv) {
       fs::remove(nc);
     }
   }
+#endif
   return 0;
 }

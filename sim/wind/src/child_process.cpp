@@ -62,8 +62,10 @@ struct Reaper {
   bool reaped = false;
   int wait() {
     while (!reaped) {
-      if (waitpid(pid, &status, 0) == pid) reaped = true;
-      else if (errno != EINTR) break;
+      if (waitpid(pid, &status, 0) == pid)
+        reaped = true;
+      else if (errno != EINTR)
+        break;
     }
     return status;
   }
@@ -139,7 +141,8 @@ std::string run_in_child(const std::function<std::string()>& produce, const std:
     return got.substr(9);
   }
   if (timed_out) {
-    throw std::runtime_error(fmt::format("{}: no answer within {} s (stopped)", what, wall_seconds));
+    throw std::runtime_error(
+        fmt::format("{}: no answer within {} s (stopped)", what, wall_seconds));
   }
   if (WIFSIGNALED(status)) {
     const int sig = WTERMSIG(status);
@@ -148,9 +151,9 @@ std::string run_in_child(const std::function<std::string()>& produce, const std:
           fmt::format("{}: more than the CPU limit of {} s (stopped)", what, cpu_seconds));
     }
     if (sig == SIGKILL) {
-      throw std::runtime_error(fmt::format(
-          "{}: killed (past its CPU limit of {} s, or the system out of memory)", what,
-          cpu_seconds));
+      throw std::runtime_error(
+          fmt::format("{}: killed (past its CPU limit of {} s, or the system out of memory)", what,
+                      cpu_seconds));
     }
     throw std::runtime_error(fmt::format("{}: crashed ({})", what, strsignal(sig)));
   }

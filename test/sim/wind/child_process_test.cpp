@@ -30,9 +30,9 @@ std::string error_of(const std::function<std::string()>& produce, double cpu_s =
 
 TEST(ChildProcessTest, ReturnsTheChildsBytes) {
   const std::string big(3 << 20, 'x');  // more than a pipe holds at once
-  EXPECT_EQ(run_in_child([&] { return big + std::string(1, '\0') + "end"; }, "reading", 5, 10,
-                         4 << 20),
-            big + std::string(1, '\0') + "end");
+  EXPECT_EQ(
+      run_in_child([&] { return big + std::string(1, '\0') + "end"; }, "reading", 5, 10, 4 << 20),
+      big + std::string(1, '\0') + "end");
   EXPECT_EQ(run_in_child([] { return std::string(); }, "reading", 5, 10, 16), "");
 }
 
