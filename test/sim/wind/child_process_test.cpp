@@ -42,11 +42,16 @@ TEST(ChildProcessTest, TheChildsErrorIsThrownAsItIs) {
 }
 
 TEST(ChildProcessTest, ACrashIsNamed) {
-  EXPECT_EQ(error_of([]() -> std::string {
-              raise(SIGSEGV);
-              return "";
-            }),
-            "reading: crashed (Segmentation fault)");
+  const std::string error = error_of([]() -> std::string {
+    raise(SIGSEGV);
+    return "";
+  });
+#if defined(__SANITIZE_ADDRESS__) || defined(__SANITIZE_THREAD__)
+  // The sanitizer's own handler reports the signal on stderr and exits with status 1.
+  EXPECT_EQ(error, "reading: ended without an answer (exit status 1)");
+#else
+  EXPECT_EQ(error, "reading: crashed (Segmentation fault)");
+#endif
 }
 
 TEST(ChildProcessTest, TheCpuLimitStopsALoop) {
