@@ -14,6 +14,9 @@ list(APPEND CMAKE_MODULE_PATH ${CMAKE_CURRENT_SOURCE_DIR}/cmake)
 
 option(SKYOBS_BUILD_TESTS "Build the GoogleTest suites" ON)
 option(SKYOBS_BUILD_BENCH "Build the benchmarks" ON)
+# One precompiled header of GoogleTest, gmock, Eigen/Core and the common standard headers,
+# shared by every test executable (cmake/SkyobsHelpers.cmake; docs/results/build.md).
+option(SKYOBS_TEST_PCH "Compile the tests with a shared precompiled header" ON)
 set(SKYOBS_SANITIZE "" CACHE STRING "Sanitizers for every project target, e.g. address,undefined")
 # The optional parts default to on when their packages are found (see cmake/SkyobsOptions.cmake).
 option(SKYOBS_WITH_ROS "Build the ROS 1 bridge and transport (needs Debian's ROS 1)" ON)

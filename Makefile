@@ -2,7 +2,8 @@
 # The thin wrapper behind README's commands. Everything is incremental after the first run.
 #   make run     install missing Debian packages, configure, build only the command the job
 #                runs (no tests, no benchmarks), run the default job
-#   make test    the same, then every test (ctest, output on failure) and the sanitizer suite
+#   make test    the same, then every test (ctest, output on failure) and the sanitizer suites
+#                (AddressSanitizer + UBSan, and ThreadSanitizer over the concurrent core)
 #   make bench   build, then print every benchmark's figures
 BUILD       ?= build
 ASAN_BUILD  ?= build-asan
@@ -23,7 +24,7 @@ RUN_ARGS ?= cloud --out out/cloud
 # What `make run` builds: the dispatcher and the one command it runs (skyobs-cloud by default).
 RUN_TARGETS ?= skyobs skyobs-$(firstword $(RUN_ARGS))
 
-.PHONY: all deps configure build run test test-unit test-campaign test-sanitize test-tsan bench fuzz fuzz-run parts-check format format-check clean
+.PHONY: all deps configure build run test test-unit test-campaign test-sanitize test-tsan test-tsan-full bench fuzz fuzz-run parts-check format format-check clean
 
 all: build
 
@@ -42,7 +43,7 @@ run: deps configure
 	cmake --build $(BUILD) -j $(JOBS) --target $(RUN_TARGETS)
 	$(SKYOBS) $(RUN_ARGS)
 
-test: build test-sanitize
+test: build test-sanitize test-tsan
 	ctest --test-dir $(BUILD) --output-on-failure -j $(JOBS) --timeout 900 -LE campaign
 
 # The long fault campaigns (label campaign: e.g. 10 kill -9 trials per transport), which
@@ -66,21 +67,37 @@ test-sanitize: $(ASAN_BUILD)/build.ninja
 	cmake --build $(ASAN_BUILD) -j $(JOBS) --target skyobs_sanitized_tests
 	ctest --test-dir $(ASAN_BUILD) --output-on-failure -j $(JOBS) -L sanitized
 
-# ThreadSanitizer over DSAAM, the message catalog and common (their sanitized tests, and
-# DSAAM's real-time tests under both executors): not in `make test`, whose time it would
-# exceed (docs/results/hardening.md).
+# ThreadSanitizer over the concurrent core, in `make test`: DSAAM (both executors, event
+# flows, the peer runtime over LCM), the message catalog and common: their sanitized tests
+# and DSAAM's real-time tests but the two that take minutes under TSan (a paced planets run
+# and a run of 60 s of margin; they run in test-tsan-full).
 TSAN_BUILD ?= build-tsan
+TSAN_FLAGS  = -DSKYOBS_SANITIZE=thread -DSKYOBS_BUILD_BENCH=OFF -DSKYOBS_WITH_ROS=OFF \
+  -DSKYOBS_WITH_DDS=OFF \
+  -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O1 -g1 -DNDEBUG" -DCMAKE_C_FLAGS_RELWITHDEBINFO="-O1 -g1 -DNDEBUG"
+TSAN_SLOW   = RealtimeTest.PlanetsKeepTheirDigestWhenPaced:RealtimeTest.StopFlagEndsAnUnpacedRunAsItsStopTimeWould
 $(TSAN_BUILD)/build.ninja: | deps
-	$(CONFIGURE) -B $(TSAN_BUILD) -DSKYOBS_SANITIZE=thread -DSKYOBS_BUILD_BENCH=OFF \
-	  -DSKYOBS_WITH_ROS=OFF -DSKYOBS_WITH_DDS=OFF -DSKYOBS_PARTS="dsaam;msgs;common" \
-	  -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O1 -g1 -DNDEBUG" -DCMAKE_C_FLAGS_RELWITHDEBINFO="-O1 -g1 -DNDEBUG" \
-	  $(CMAKE_FLAGS)
+	$(CONFIGURE) -B $(TSAN_BUILD) $(TSAN_FLAGS) -DSKYOBS_PARTS="dsaam;msgs;common" $(CMAKE_FLAGS)
 
 test-tsan: $(TSAN_BUILD)/build.ninja
 	cmake --build $(TSAN_BUILD) -j $(JOBS) --target skyobs_sanitized_tests dsaam_realtime_test
 	TSAN_OPTIONS=halt_on_error=1 ctest --test-dir $(TSAN_BUILD) --output-on-failure -j $(JOBS) \
 	  -L sanitized --timeout 900
-	TSAN_OPTIONS=halt_on_error=1 $(TSAN_BUILD)/test/dsaam/dsaam_realtime_test --gtest_filter='RealtimeTest.*'
+	TSAN_OPTIONS=halt_on_error=1 $(TSAN_BUILD)/test/dsaam/dsaam_realtime_test \
+	  --gtest_filter='RealtimeTest.*-$(TSAN_SLOW)'
+
+# ThreadSanitizer over every sanitized suite, not in `make test` (a whole third build): the
+# above, the mapper's three GP threads, the SLAM's global bundle adjustment thread, the live
+# station, the missions' in-process tests, and the two slow real-time tests.
+TSAN_FULL_BUILD ?= build-tsan-full
+$(TSAN_FULL_BUILD)/build.ninja: | deps
+	$(CONFIGURE) -B $(TSAN_FULL_BUILD) $(TSAN_FLAGS) $(CMAKE_FLAGS)
+
+test-tsan-full: $(TSAN_FULL_BUILD)/build.ninja
+	cmake --build $(TSAN_FULL_BUILD) -j $(JOBS) --target skyobs_sanitized_tests dsaam_realtime_test
+	TSAN_OPTIONS=halt_on_error=1 ctest --test-dir $(TSAN_FULL_BUILD) --output-on-failure -j $(JOBS) \
+	  -L sanitized --timeout 900
+	TSAN_OPTIONS=halt_on_error=1 $(TSAN_FULL_BUILD)/test/dsaam/dsaam_realtime_test --gtest_filter='RealtimeTest.*'
 
 # The flight and station software alone, without the simulation (docs/architecture.md).
 PARTS_BUILD ?= build-parts

@@ -43,6 +43,43 @@ function(skyobs_add_executable name)
   target_link_libraries(${name} PRIVATE ${A_DEPS})
 endfunction()
 
+# skyobs_use_test_pch(TARGET)
+# With SKYOBS_TEST_PCH, TARGET's sources are compiled with the tests' precompiled header:
+# skyobs_test_pch's, built once per build (about 6 CPU s and 160 MB) and reused, where each
+# test source would otherwise parse these headers again (1.5-2 CPU s each). The headers are
+# included before the source's own, so a test source compiles without an include it needs
+# only here: SKYOBS_TEST_PCH=OFF builds check that. GCC takes the header only if the source's
+# flags agree with it: -fPIE, and the macros the headers test, so every test and the header
+# are compiled with -pthread (some tests get it from glib's flags: _REENTRANT) and
+# EIGEN_DONT_PARALLELIZE (the error model's; no target uses OpenMP, so Eigen is
+# single-threaded everywhere anyway). A source whose macros still differ (a -D a user adds)
+# reads the headers as text, with a warning. GCC also restores the optimisation options the
+# header was built with into every source that uses it, whatever the source's own: so the
+# header and every test share -fno-strict-aliasing, which the LCM types need (without it in
+# the header the catalog's tests decoded fixed double arrays as zeros).
+function(skyobs_use_test_pch target)
+  if(NOT SKYOBS_TEST_PCH)
+    return()
+  endif()
+  if(NOT TARGET skyobs_test_pch)
+    add_executable(skyobs_test_pch EXCLUDE_FROM_ALL ${PROJECT_SOURCE_DIR}/cmake/test_pch_host.cpp)
+    skyobs_target_flags(skyobs_test_pch)
+    target_compile_options(skyobs_test_pch PRIVATE -pthread -fno-strict-aliasing)
+    target_compile_definitions(skyobs_test_pch PRIVATE EIGEN_DONT_PARALLELIZE)
+    target_link_libraries(skyobs_test_pch PRIVATE GTest::gmock GTest::gtest Eigen3::Eigen
+                                                   Threads::Threads)
+    target_precompile_headers(skyobs_test_pch PRIVATE
+      <gtest/gtest.h> <gmock/gmock.h> <Eigen/Core>
+      <algorithm> <chrono> <cmath> <cstdint> <cstdio> <filesystem> <fstream> <functional>
+      <map> <memory> <random> <sstream> <stdexcept> <string> <vector>)
+  endif()
+  target_compile_options(${target} PRIVATE -pthread -fno-strict-aliasing -Wno-error=invalid-pch)
+  target_compile_definitions(${target} PRIVATE EIGEN_DONT_PARALLELIZE)
+  # The headers' include directories, for a source the header does not fit (read as text).
+  target_link_libraries(${target} PRIVATE GTest::gmock Eigen3::Eigen)
+  target_precompile_headers(${target} REUSE_FROM skyobs_test_pch)
+endfunction()
+
 # skyobs_add_test(NAME SOURCES ... DEPS ... [LABELS unit|integration|slow|spin ...]
 #                 [TIMEOUT s] [SANITIZED])
 # One GoogleTest executable; its tests are registered one by one with ctest
@@ -63,6 +100,7 @@ function(skyobs_add_test name)
   add_executable(${name} ${A_SOURCES})
   skyobs_target_flags(${name})
   target_link_libraries(${name} PRIVATE ${A_DEPS} GTest::gtest GTest::gtest_main Threads::Threads)
+  skyobs_use_test_pch(${name})
   include(GoogleTest)
   gtest_discover_tests(${name}
     TEST_LIST ${name}_TESTS

@@ -86,7 +86,7 @@ TEST(FlowLogTest, LcmLogRoundTripAndPayloadDecodesAsItsOwnType) {
     EXPECT_EQ(back[i].seq, events[i].seq);
     EXPECT_EQ(back[i].data, events[i].data);
     // An LCM subscriber (lcm-spy) decodes the payload at the front of the datagram.
-    wind_sample_t s;
+    wind_sample_t s{};
     ASSERT_GT(s.decode(back[i].data.data(), 0, static_cast<int>(back[i].data.size())), 0);
     EXPECT_EQ(s.wind_W[2], 0.5 * i);
   }
