@@ -2,8 +2,7 @@
 # The thin wrapper behind README's commands. Everything is incremental after the first run.
 #   make run     install missing Debian packages, configure, build only the command the job
 #                runs (no tests, no benchmarks), run the default job
-#   make test    the same, then every test (ctest, output on failure) and the sanitizer suites
-#                (AddressSanitizer + UBSan, and ThreadSanitizer over the concurrent core)
+#   make test    the same, then every test (ctest, output on failure) and the sanitizer suite
 #   make bench   build, then print every benchmark's figures
 BUILD       ?= build
 ASAN_BUILD  ?= build-asan
@@ -43,7 +42,7 @@ run: deps configure
 	cmake --build $(BUILD) -j $(JOBS) --target $(RUN_TARGETS)
 	$(SKYOBS) $(RUN_ARGS)
 
-test: build test-sanitize test-tsan
+test: build test-sanitize
 	ctest --test-dir $(BUILD) --output-on-failure -j $(JOBS) --timeout 900 -LE campaign
 
 # The long fault campaigns (label campaign: e.g. 10 kill -9 trials per transport), which
@@ -67,10 +66,11 @@ test-sanitize: $(ASAN_BUILD)/build.ninja
 	cmake --build $(ASAN_BUILD) -j $(JOBS) --target skyobs_sanitized_tests
 	ctest --test-dir $(ASAN_BUILD) --output-on-failure -j $(JOBS) -L sanitized
 
-# ThreadSanitizer over the concurrent core, in `make test`: DSAAM (both executors, event
-# flows, the peer runtime over LCM), the message catalog and common: their sanitized tests
-# and DSAAM's real-time tests but the two that take minutes under TSan (a paced planets run
-# and a run of 60 s of margin; they run in test-tsan-full).
+# ThreadSanitizer over the concurrent core: DSAAM (both executors, event flows, the peer
+# runtime over LCM), the message catalog and common: their sanitized tests and DSAAM's
+# real-time tests but the two that take minutes under TSan (a paced planets run and a run of
+# 60 s of margin; they run in test-tsan-full). Not in `make test`, which it would take past
+# its 30 minutes (docs/results/hardening.md).
 TSAN_BUILD ?= build-tsan
 TSAN_FLAGS  = -DSKYOBS_SANITIZE=thread -DSKYOBS_BUILD_BENCH=OFF -DSKYOBS_WITH_ROS=OFF \
   -DSKYOBS_WITH_DDS=OFF \
