@@ -68,14 +68,12 @@ test-sanitize: $(ASAN_BUILD)/build.ninja
 
 # ThreadSanitizer over the concurrent core: DSAAM (both executors, event flows, the peer
 # runtime over LCM), the message catalog and common: their sanitized tests and DSAAM's
-# real-time tests but the two that take minutes under TSan (a paced planets run and a run of
-# 60 s of margin; they run in test-tsan-full). Not in `make test`, which it would take past
-# its 30 minutes (docs/results/hardening.md).
+# real-time tests. Not in `make test`, which it would take past its 30 minutes
+# (docs/results/hardening.md).
 TSAN_BUILD ?= build-tsan
 TSAN_FLAGS  = -DSKYOBS_SANITIZE=thread -DSKYOBS_BUILD_BENCH=OFF -DSKYOBS_WITH_ROS=OFF \
   -DSKYOBS_WITH_DDS=OFF \
   -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O1 -g1 -DNDEBUG" -DCMAKE_C_FLAGS_RELWITHDEBINFO="-O1 -g1 -DNDEBUG"
-TSAN_SLOW   = RealtimeTest.PlanetsKeepTheirDigestWhenPaced:RealtimeTest.StopFlagEndsAnUnpacedRunAsItsStopTimeWould
 $(TSAN_BUILD)/build.ninja: | deps
 	$(CONFIGURE) -B $(TSAN_BUILD) $(TSAN_FLAGS) -DSKYOBS_PARTS="dsaam;msgs;common" $(CMAKE_FLAGS)
 
@@ -83,12 +81,11 @@ test-tsan: $(TSAN_BUILD)/build.ninja
 	cmake --build $(TSAN_BUILD) -j $(JOBS) --target skyobs_sanitized_tests dsaam_realtime_test
 	TSAN_OPTIONS=halt_on_error=1 ctest --test-dir $(TSAN_BUILD) --output-on-failure -j $(JOBS) \
 	  -L sanitized --timeout 900
-	TSAN_OPTIONS=halt_on_error=1 $(TSAN_BUILD)/test/dsaam/dsaam_realtime_test \
-	  --gtest_filter='RealtimeTest.*-$(TSAN_SLOW)'
+	TSAN_OPTIONS=halt_on_error=1 $(TSAN_BUILD)/test/dsaam/dsaam_realtime_test --gtest_filter='RealtimeTest.*'
 
 # ThreadSanitizer over every sanitized suite, not in `make test` (a whole third build): the
-# above, the mapper's three GP threads, the SLAM's global bundle adjustment thread, the live
-# station, the missions' in-process tests, and the two slow real-time tests.
+# above, the mapper's three GP threads, the SLAM's global bundle adjustment job, the
+# station's inbox, the crop mission's guided flight, and every other sanitized suite.
 TSAN_FULL_BUILD ?= build-tsan-full
 $(TSAN_FULL_BUILD)/build.ninja: | deps
 	$(CONFIGURE) -B $(TSAN_FULL_BUILD) $(TSAN_FLAGS) $(CMAKE_FLAGS)

@@ -46,9 +46,11 @@ TEST(ChildProcessTest, ACrashIsNamed) {
     raise(SIGSEGV);
     return "";
   });
-#if defined(__SANITIZE_ADDRESS__) || defined(__SANITIZE_THREAD__)
-  // The sanitizer's own handler reports the signal on stderr and exits with status 1.
+  // A sanitizer's own handler reports the signal on stderr and exits with its exit code.
+#if defined(__SANITIZE_ADDRESS__)
   EXPECT_EQ(error, "reading: ended without an answer (exit status 1)");
+#elif defined(__SANITIZE_THREAD__)
+  EXPECT_EQ(error, "reading: ended without an answer (exit status 66)");
 #else
   EXPECT_EQ(error, "reading: crashed (Segmentation fault)");
 #endif
