@@ -77,11 +77,16 @@ TSAN_FLAGS  = -DSKYOBS_SANITIZE=thread -DSKYOBS_BUILD_BENCH=OFF -DSKYOBS_WITH_RO
 $(TSAN_BUILD)/build.ninja: | deps
 	$(CONFIGURE) -B $(TSAN_BUILD) $(TSAN_FLAGS) -DSKYOBS_PARTS="dsaam;msgs;common" $(CMAKE_FLAGS)
 
-test-tsan: $(TSAN_BUILD)/build.ninja
-	cmake --build $(TSAN_BUILD) -j $(JOBS) --target skyobs_sanitized_tests dsaam_realtime_test
-	TSAN_OPTIONS=halt_on_error=1 ctest --test-dir $(TSAN_BUILD) --output-on-failure -j $(JOBS) \
+# $(call tsan_suite,BUILD): build BUILD's sanitized suites and DSAAM's real-time tests, run them.
+define tsan_suite
+	cmake --build $(1) -j $(JOBS) --target skyobs_sanitized_tests dsaam_realtime_test
+	TSAN_OPTIONS=halt_on_error=1 ctest --test-dir $(1) --output-on-failure -j $(JOBS) \
 	  -L sanitized --timeout 900
-	TSAN_OPTIONS=halt_on_error=1 $(TSAN_BUILD)/test/dsaam/dsaam_realtime_test --gtest_filter='RealtimeTest.*'
+	TSAN_OPTIONS=halt_on_error=1 $(1)/test/dsaam/dsaam_realtime_test --gtest_filter='RealtimeTest.*'
+endef
+
+test-tsan: $(TSAN_BUILD)/build.ninja
+	$(call tsan_suite,$(TSAN_BUILD))
 
 # ThreadSanitizer over every sanitized suite, not in `make test` (a whole third build): the
 # above, the mapper's three GP threads, the SLAM's global bundle adjustment job, the
@@ -91,10 +96,7 @@ $(TSAN_FULL_BUILD)/build.ninja: | deps
 	$(CONFIGURE) -B $(TSAN_FULL_BUILD) $(TSAN_FLAGS) $(CMAKE_FLAGS)
 
 test-tsan-full: $(TSAN_FULL_BUILD)/build.ninja
-	cmake --build $(TSAN_FULL_BUILD) -j $(JOBS) --target skyobs_sanitized_tests dsaam_realtime_test
-	TSAN_OPTIONS=halt_on_error=1 ctest --test-dir $(TSAN_FULL_BUILD) --output-on-failure -j $(JOBS) \
-	  -L sanitized --timeout 900
-	TSAN_OPTIONS=halt_on_error=1 $(TSAN_FULL_BUILD)/test/dsaam/dsaam_realtime_test --gtest_filter='RealtimeTest.*'
+	$(call tsan_suite,$(TSAN_FULL_BUILD))
 
 # The flight and station software alone, without the simulation (docs/architecture.md).
 PARTS_BUILD ?= build-parts

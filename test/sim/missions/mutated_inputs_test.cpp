@@ -150,17 +150,13 @@ std::string mutate_bytes(const std::string& bytes, std::mt19937_64& rng) {
   return b;
 }
 
-std::string mutate_text(const std::string& text, std::mt19937_64& rng) {
-  return mutate(text, rng);
-}
-
 // Each of n mutants of `original` (made by `mutator`) through `load`, written beside the
 // original's name in `dir` (relative paths in it resolve as the original's do when `dir` is
 // its folder).
 template <class Load>
 Outcomes campaign(const std::string& original, const fs::path& dir, const std::string& stem, int n,
                   std::uint64_t seed, Load load,
-                  std::string (*mutator)(const std::string&, std::mt19937_64&) = mutate_text,
+                  std::string (*mutator)(const std::string&, std::mt19937_64&) = mutate,
                   const std::string& extension = ".yaml") {
   Outcomes o;
   std::mt19937_64 rng(seed);

@@ -331,44 +331,53 @@ TEST(NetcdfWindFieldTest, ReadsAClassicFile) {
   EXPECT_EQ(f.w(), multilinear_field().w());
 }
 
-// A classic file whose header claims an x dimension of 8 000 000 points (the bytes are a
-// well-formed file's but for that length): refused, naming the file, before anything is
-// allocated for the axis (NetCDF checks at open that the variables fit in the file).
-TEST(NetcdfWindFieldTest, AForgedDimensionLengthIsRefusedBeforeAnyAllocation) {
-  const std::string path = scratch_path("forged_dim.nc");
+// A well-formed classic file at `path` whose 12 header bytes `field` (a name's length, the
+// name padded to 4 bytes, then a 4-byte count) have their count replaced by `count`. `at`
+// is where `field` starts (npos: not found, nothing written), `size` the file's bytes.
+struct ForgedHeader {
+  std::size_t at, size;
+};
+ForgedHeader forge_classic_header(const std::string& path, const std::string& field,
+                                  const std::string& count) {
   NcSpec spec;
   spec.format = NC_64BIT_OFFSET;
   write_file(path, spec);
   std::string bytes = test::read_text(path);
+  const std::size_t at = bytes.find(field);
+  if (at != std::string::npos) {
+    bytes.replace(at + 8, 4, count);
+    test::write_text(path, bytes);
+  }
+  return {at, bytes.size()};
+}
+
+// A classic file whose header claims an x dimension of 8 000 000 points (the bytes are a
+// well-formed file's but for that length): refused, naming the file, before anything is
+// allocated for the axis (NetCDF checks at open that the variables fit in the file).
+TEST(NetcdfWindFieldTest, AForgedDimensionLengthIsRefusedBeforeAnyAllocation) {
   // In the header's dimension list: name length 1, "x" padded to 4 bytes, length 5.
-  const std::string x_dim("\0\0\0\1x\0\0\0\0\0\0\5", 12);
-  const std::size_t at = bytes.find(x_dim);
-  ASSERT_NE(at, std::string::npos);
-  bytes.replace(at + 8, 4, std::string("\x00\x7a\x12\x00", 4));  // 8 000 000, big-endian
-  test::write_text(path, bytes);
+  const std::string path = scratch_path("forged_dim.nc");
+  const ForgedHeader f =
+      forge_classic_header(path, std::string("\0\0\0\1x\0\0\0\0\0\0\5", 12),
+                           std::string("\x00\x7a\x12\x00", 4));  // 8 000 000, big-endian
+  ASSERT_NE(f.at, std::string::npos);
   EXPECT_THAT(load_error(path), AllOf(HasSubstr(path), HasSubstr("cannot open as NetCDF")));
 }
 
 // A classic file whose header gives variable u 2^31 - 1 dimensions: refused before libnetcdf
 // reads the header (it would allocate for that many first), naming file, byte and count.
 TEST(NetcdfWindFieldTest, AForgedCountInAClassicHeaderIsRefusedBeforeNetcdfReadsIt) {
-  const std::string path = scratch_path("forged_ndims.nc");
-  NcSpec spec;
-  spec.format = NC_64BIT_OFFSET;
-  write_file(path, spec);
-  std::string bytes = test::read_text(path);
   // In the variable list: name length 1, "u" padded to 4 bytes, 4 dimensions.
-  const std::string u_var("\0\0\0\1u\0\0\0\0\0\0\4", 12);
-  const std::size_t at = bytes.find(u_var);
-  ASSERT_NE(at, std::string::npos);
-  bytes.replace(at + 8, 4, std::string("\x7f\xff\xff\xff", 4));
-  test::write_text(path, bytes);
+  const std::string path = scratch_path("forged_ndims.nc");
+  const ForgedHeader f = forge_classic_header(path, std::string("\0\0\0\1u\0\0\0\0\0\0\4", 12),
+                                              std::string("\x7f\xff\xff\xff", 4));
+  ASSERT_NE(f.at, std::string::npos);
   EXPECT_THAT(load_error(path),
               AllOf(HasSubstr(path),
                     HasSubstr("cannot open as NetCDF: classic NetCDF header at byte " +
-                              std::to_string(at + 12)),
+                              std::to_string(f.at + 12)),
                     HasSubstr("2147483647 dimension ids of a variable cannot fit in the " +
-                              std::to_string(bytes.size() - at - 12) + " bytes left")));
+                              std::to_string(f.size - f.at - 12) + " bytes left")));
 }
 
 // A variable longer than the memory limit is refused before it is read, naming it: a
