@@ -18,6 +18,7 @@ option(SKYOBS_BUILD_BENCH "Build the benchmarks" ON)
 # shared by every test executable (cmake/SkyobsHelpers.cmake; docs/results/build.md).
 option(SKYOBS_TEST_PCH "Compile the tests with a shared precompiled header" ON)
 set(SKYOBS_SANITIZE "" CACHE STRING "Sanitizers for every project target, e.g. address,undefined")
+set(SKYOBS_NO_SANITIZE "" CACHE STRING "Checks of SKYOBS_SANITIZE left out, e.g. alignment,null")
 # The optional parts default to on when their packages are found (see cmake/SkyobsOptions.cmake).
 option(SKYOBS_WITH_ROS "Build the ROS 1 bridge and transport (needs Debian's ROS 1)" ON)
 option(SKYOBS_WITH_DDS "Build the Cyclone DDS transport" ON)

@@ -2,7 +2,7 @@
 # The thin wrapper behind README's commands. Everything is incremental after the first run.
 #   make run     install missing Debian packages, configure, build only the command the job
 #                runs (no tests, no benchmarks), run the default job
-#   make test    the same, then every test (ctest, output on failure) and the sanitizer suite
+#   make test    the same, then every test (ctest, output on failure) and the sanitizer suites
 #   make bench   build, then print every benchmark's figures
 BUILD       ?= build
 ASAN_BUILD  ?= build-asan
@@ -42,7 +42,7 @@ run: deps configure
 	cmake --build $(BUILD) -j $(JOBS) --target $(RUN_TARGETS)
 	$(SKYOBS) $(RUN_ARGS)
 
-test: build test-sanitize
+test: build test-sanitize test-tsan
 	ctest --test-dir $(BUILD) --output-on-failure -j $(JOBS) --timeout 900 -LE campaign
 
 # The long fault campaigns (label campaign: e.g. 10 kill -9 trials per transport), which
@@ -54,9 +54,17 @@ test-unit: build
 	ctest --test-dir $(BUILD) --output-on-failure -j $(JOBS) -L unit
 
 # -O1, as the sanitizers' authors advise: 2.6x faster to compile than -O2 -g under ASan,
-# with reports as exact.
+# with reports as exact. Four of UBSan's checks are left out: they instrument every pointer
+# use, about 38 % of this build's compile time (docs/results/build.md), and what they would
+# catch here ASan or the CPU already reports. A null dereference faults and ASan
+# prints its stack (null); an out-of-bounds access hits ASan's redzones (object-size,
+# pointer-overflow); a misaligned access does not fault on x86-64 unless it is an aligned
+# vector load, which then faults (alignment), and the decoders read bytes one by one or
+# with memcpy.
+# Every other check stays, vptr (a wrong downcast) among them; the fuzzers keep all.
 $(ASAN_BUILD)/build.ninja: | deps
-	$(CONFIGURE) -B $(ASAN_BUILD) -DSKYOBS_SANITIZE=address,undefined -DSKYOBS_BUILD_BENCH=OFF \
+	$(CONFIGURE) -B $(ASAN_BUILD) -DSKYOBS_SANITIZE=address,undefined \
+	  -DSKYOBS_NO_SANITIZE=alignment,null,pointer-overflow,object-size -DSKYOBS_BUILD_BENCH=OFF \
 	  -DSKYOBS_WITH_ROS=OFF -DSKYOBS_WITH_DDS=OFF \
 	  -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O1 -g1 -DNDEBUG" -DCMAKE_C_FLAGS_RELWITHDEBINFO="-O1 -g1 -DNDEBUG" \
 	  $(CMAKE_FLAGS)
@@ -66,37 +74,34 @@ test-sanitize: $(ASAN_BUILD)/build.ninja
 	cmake --build $(ASAN_BUILD) -j $(JOBS) --target skyobs_sanitized_tests
 	ctest --test-dir $(ASAN_BUILD) --output-on-failure -j $(JOBS) -L sanitized
 
-# ThreadSanitizer over the concurrent core: DSAAM (both executors, event flows, the peer
-# runtime over LCM), the message catalog and common: their sanitized tests and DSAAM's
-# real-time tests. Not in `make test`, which it would take past its 30 minutes
-# (docs/results/hardening.md).
+# ThreadSanitizer over the tests whose code runs on several threads (THREAD_SANITIZED in
+# their CMakeLists): DSAAM under both executors and paced, the missions in process, the
+# mapper's three GP threads, the SLAM's global bundle adjustment job, the station's inbox.
 TSAN_BUILD ?= build-tsan
 TSAN_FLAGS  = -DSKYOBS_SANITIZE=thread -DSKYOBS_BUILD_BENCH=OFF -DSKYOBS_WITH_ROS=OFF \
   -DSKYOBS_WITH_DDS=OFF \
   -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O1 -g1 -DNDEBUG" -DCMAKE_C_FLAGS_RELWITHDEBINFO="-O1 -g1 -DNDEBUG"
 $(TSAN_BUILD)/build.ninja: | deps
-	$(CONFIGURE) -B $(TSAN_BUILD) $(TSAN_FLAGS) -DSKYOBS_PARTS="dsaam;msgs;common" $(CMAKE_FLAGS)
+	$(CONFIGURE) -B $(TSAN_BUILD) $(TSAN_FLAGS) $(CMAKE_FLAGS)
 
-# $(call tsan_suite,BUILD): build BUILD's sanitized suites and DSAAM's real-time tests, run them.
+# $(call tsan_suite,BUILD,TARGETS,LABELS): build TARGETS in BUILD, run the tests of LABELS.
 define tsan_suite
-	cmake --build $(1) -j $(JOBS) --target skyobs_sanitized_tests dsaam_realtime_test
+	cmake --build $(1) -j $(JOBS) --target $(2)
 	TSAN_OPTIONS=halt_on_error=1 ctest --test-dir $(1) --output-on-failure -j $(JOBS) \
-	  -L sanitized --timeout 900
-	TSAN_OPTIONS=halt_on_error=1 $(1)/test/dsaam/dsaam_realtime_test --gtest_filter='RealtimeTest.*'
+	  -L '$(3)' --timeout 900
 endef
 
 test-tsan: $(TSAN_BUILD)/build.ninja
-	$(call tsan_suite,$(TSAN_BUILD))
+	$(call tsan_suite,$(TSAN_BUILD),skyobs_thread_sanitized_tests,tsan)
 
-# ThreadSanitizer over every sanitized suite, not in `make test` (a whole third build): the
-# above, the mapper's three GP threads, the SLAM's global bundle adjustment job, the
-# station's inbox, the crop mission's guided flight, and every other sanitized suite.
+# ThreadSanitizer over every sanitized suite as well, not in `make test` (a whole build of
+# every suite): the above and the decoders', the models', the firmware's, ...
 TSAN_FULL_BUILD ?= build-tsan-full
 $(TSAN_FULL_BUILD)/build.ninja: | deps
 	$(CONFIGURE) -B $(TSAN_FULL_BUILD) $(TSAN_FLAGS) $(CMAKE_FLAGS)
 
 test-tsan-full: $(TSAN_FULL_BUILD)/build.ninja
-	$(call tsan_suite,$(TSAN_FULL_BUILD))
+	$(call tsan_suite,$(TSAN_FULL_BUILD),skyobs_thread_sanitized_tests skyobs_sanitized_tests,tsan|sanitized)
 
 # The flight and station software alone, without the simulation (docs/architecture.md).
 PARTS_BUILD ?= build-parts

@@ -8,6 +8,9 @@ function(skyobs_target_flags target)
     target_compile_options(${target} PRIVATE -fsanitize=${SKYOBS_SANITIZE} -fno-omit-frame-pointer
                                              -fno-sanitize-recover=all)
     target_link_options(${target} PRIVATE -fsanitize=${SKYOBS_SANITIZE})
+    if(SKYOBS_NO_SANITIZE)
+      target_compile_options(${target} PRIVATE -fno-sanitize=${SKYOBS_NO_SANITIZE})
+    endif()
   endif()
 endfunction()
 
@@ -81,13 +84,15 @@ function(skyobs_use_test_pch target)
 endfunction()
 
 # skyobs_add_test(NAME SOURCES ... DEPS ... [LABELS unit|integration|slow|spin ...]
-#                 [TIMEOUT s] [SANITIZED])
+#                 [TIMEOUT s] [SANITIZED] [THREAD_SANITIZED])
 # One GoogleTest executable; its tests are registered one by one with ctest
 # (gtest_discover_tests), labelled, so `ctest -L unit` selects them. SANITIZED adds the
-# executable to the `skyobs_sanitized_tests` target that `make test` also builds and runs
-# with SKYOBS_SANITIZE=address,undefined.
+# executable to the `skyobs_sanitized_tests` target (label `sanitized`) that `make test`
+# also builds and runs with SKYOBS_SANITIZE=address,undefined; THREAD_SANITIZED to
+# `skyobs_thread_sanitized_tests` (label `tsan`), which it runs with
+# SKYOBS_SANITIZE=thread: the tests whose code runs on several threads.
 function(skyobs_add_test name)
-  cmake_parse_arguments(A "SANITIZED" "TIMEOUT" "SOURCES;DEPS;LABELS" ${ARGN})
+  cmake_parse_arguments(A "SANITIZED;THREAD_SANITIZED" "TIMEOUT" "SOURCES;DEPS;LABELS" ${ARGN})
   if(NOT A_LABELS)
     set(A_LABELS unit)
   endif()
@@ -96,6 +101,9 @@ function(skyobs_add_test name)
   endif()
   if(A_SANITIZED)
     list(APPEND A_LABELS sanitized)
+  endif()
+  if(A_THREAD_SANITIZED)
+    list(APPEND A_LABELS tsan)
   endif()
   add_executable(${name} ${A_SOURCES})
   skyobs_target_flags(${name})
@@ -123,6 +131,12 @@ function(skyobs_add_test name)
     endif()
     add_dependencies(skyobs_sanitized_tests ${name})
     set_property(GLOBAL APPEND PROPERTY SKYOBS_SANITIZED_TESTS ${name})
+  endif()
+  if(A_THREAD_SANITIZED)
+    if(NOT TARGET skyobs_thread_sanitized_tests)
+      add_custom_target(skyobs_thread_sanitized_tests)
+    endif()
+    add_dependencies(skyobs_thread_sanitized_tests ${name})
   endif()
 endfunction()
 

@@ -3,20 +3,28 @@ skyobs_add_test(dsaam_test
   SOURCES node_test.cpp contract_test.cpp manual_node_test.cpp log_test.cpp envelope_test.cpp
           event_flow_test.cpp peer_runtime_test.cpp timing_test.cpp
   DEPS dsaam::dsaam GTest::gmock
-  LABELS unit SANITIZED)
+  LABELS unit SANITIZED THREAD_SANITIZED)
 
 skyobs_add_test(dsaam_determinism_test
   SOURCES determinism_test.cpp planets_test.cpp tap_test.cpp
   DEPS dsaam::apps GTest::gmock
-  LABELS integration)
+  LABELS integration
+  THREAD_SANITIZED)
 
-# Real-time mode in one process, and its commands.
+# Real-time mode in one process (under ThreadSanitizer too: pacing adds a wall-clock wait to
+# both executors), and through its commands.
 skyobs_add_test(dsaam_realtime_test
   SOURCES realtime_test.cpp
   DEPS dsaam::apps GTest::gmock
+  LABELS integration
+  THREAD_SANITIZED)
+
+skyobs_add_test(dsaam_realtime_cli_test
+  SOURCES realtime_cli_test.cpp
+  DEPS GTest::gmock
   LABELS integration)
-target_compile_definitions(dsaam_realtime_test PRIVATE SKYOBS_BIN="$<TARGET_FILE:skyobs>")
-add_dependencies(dsaam_realtime_test skyobs)
+target_compile_definitions(dsaam_realtime_cli_test PRIVATE SKYOBS_BIN="$<TARGET_FILE:skyobs>")
+add_dependencies(dsaam_realtime_cli_test skyobs)
 
 skyobs_add_test(dsaam_transports_test
   SOURCES transport_registry_test.cpp

@@ -2,8 +2,9 @@
 // Real-time mode in one process: a paced run gives the bits of an unpaced one with both
 // executors, and takes at least its simulated span divided by the factor; drop_late skips a
 // message that comes too late and does not wait for it; block waits, names the node that
-// falls behind, and loses nothing; the commands refuse bad pacing options. Only lower
-// bounds of wall time are asserted: a loaded machine makes runs slower, never faster.
+// falls behind, and loses nothing. Only lower bounds of wall time are asserted: a loaded
+// machine makes runs slower, never faster. The commands' pacing options are in
+// realtime_cli_test.cpp.
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
@@ -11,7 +12,6 @@
 #include <chrono>
 #include <cstdint>
 #include <deque>
-#include <fstream>
 #include <string>
 #include <thread>
 #include <tuple>
@@ -21,7 +21,6 @@
 #include "dsaam/apps/synthetic.hpp"
 #include "dsaam/apps/topology_spec.hpp"
 #include "dsaam/system.hpp"
-#include "shell.hpp"
 
 namespace {
 
@@ -332,47 +331,6 @@ TEST(RealtimeTest, StopFlagEndsAnUnpacedRunAsItsStopTimeWould) {
     // A later request changes nothing.
     EXPECT_EQ(sys.request_stop(), stats.stopped_at);
   }
-}
-
-const std::string kBin = SKYOBS_BIN;
-using dsaam::test::sh;
-
-TEST(RealtimeCliTest, BadPacingOptionsAreErrorsNamingTheOptionAndValue) {
-  const std::string planets = kBin + " dsaam planets --stop 100 ";
-  for (const auto& [args, says] : std::vector<std::pair<std::string, std::string>>{
-           {"--realtime 0", "--realtime 0: expected a pacing factor > 0"},
-           {"--realtime -2", "--realtime -2: expected a pacing factor > 0"},
-           {"--realtime abc", "--realtime abc: not a number"},
-           {"--realtime 1x", "--realtime 1x: not a number"},
-           {"--realtime inf", "--realtime inf: expected a pacing factor > 0"},
-           {"--realtime 1 --late-policy sometimes",
-            "--late-policy 'sometimes': unknown late policy"},
-           {"--realtime 1 --late-tolerance-us -5", "--late-tolerance-us -5: expected >= 0"},
-       }) {
-    const auto [rc, out] = sh(planets + args);
-    EXPECT_NE(rc, 0) << args;
-    EXPECT_THAT(out, HasSubstr(says)) << args;
-  }
-  const auto [rc, out] = sh(kBin + " dsaam run /nonexistent.yaml --realtime nan");
-  EXPECT_NE(rc, 0);
-  EXPECT_THAT(out, HasSubstr("--realtime nan"));
-}
-
-TEST(RealtimeCliTest, PacedPlanetsPrintTheirTimingAndWriteItAsJson) {
-  const std::string json = ::testing::TempDir() + "/planets_timing.json";
-  const auto [rc, out] = sh(kBin + " dsaam planets --realtime 40 --timing-json " + json);
-  ASSERT_EQ(rc, 0) << out;
-  EXPECT_THAT(out, HasSubstr("final state digest: 79ad170bebe16502"));
-  EXPECT_THAT(out, HasSubstr("timing: realtime factor 40"));
-  EXPECT_THAT(out,
-              ::testing::ContainsRegex("timing: emitted on_time=[0-9]+ late=[0-9]+ dropped=0"));
-  EXPECT_THAT(out, HasSubstr("timing: start skew"));
-  std::ifstream in(json);
-  const std::string text((std::istreambuf_iterator<char>(in)), {});
-  EXPECT_THAT(text, HasSubstr("\"factor\": 40,"));
-  EXPECT_THAT(text, HasSubstr("\"node\": \"yellow\""));
-  EXPECT_THAT(text,
-              HasSubstr("\"flow\": \"red/pos\", \"direction\": \"emit\", \"messages\": 25000,"));
 }
 
 }  // namespace

@@ -24,6 +24,8 @@ target_compile_definitions(skyobs-cloud PRIVATE SKYOBS_SOURCE_DIR="${PROJECT_SOU
 skyobs_add_command(batch SOURCES tools/batch_command.cpp
   DEPS skyobs::mission skyobs::util CLI11::CLI11 fmt::fmt nlohmann_json::nlohmann_json)
 add_dependencies(skyobs-batch skyobs-cloud)
+# The default mission file, skyobs cloud's: the batch reads it before any run to check it.
+target_compile_definitions(skyobs-batch PRIVATE SKYOBS_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 
 # The figure scripts sit beside the commands, which find them there.
 configure_file(tools/plot_cloud.py ${CMAKE_BINARY_DIR}/tools/plot_cloud.py COPYONLY)

@@ -5,4 +5,4 @@ skyobs_add_test(mapper_node_test
   SOURCES wind_mapper_test.cpp mapper_node_test.cpp
   DEPS skyobs::mapper_node
   LABELS unit
-  SANITIZED)
+  SANITIZED THREAD_SANITIZED)

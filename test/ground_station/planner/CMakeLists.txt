@@ -32,4 +32,4 @@ skyobs_add_test(planner_node_test
   SOURCES planner_node_test.cpp
   DEPS skyobs::planner_node
   LABELS unit
-  SANITIZED)
+  SANITIZED THREAD_SANITIZED)

@@ -20,7 +20,6 @@ skyobs_add_test(slam_test
     geometry_test.cpp
     initializer_test.cpp
     optimizer_test.cpp
-    global_bundle_adjustment_test.cpp
     trajectory_error_test.cpp
     tum_trajectory_test.cpp
     vocabulary_test.cpp
@@ -29,6 +28,12 @@ skyobs_add_test(slam_test
   DEPS ${slam_test_deps}
   LABELS unit SANITIZED)
 target_compile_definitions(slam_test PRIVATE SKYOBS_SLAM_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data")
+
+# The global bundle adjustment as a job on its own thread, beside the tracking.
+skyobs_add_test(slam_global_bundle_adjustment_test
+  SOURCES global_bundle_adjustment_test.cpp
+  DEPS skyobs::slam
+  LABELS unit SANITIZED THREAD_SANITIZED)
 
 # Whole rendered flights through the SLAM (about 15-20 s each).
 skyobs_add_test(slam_sequence_test

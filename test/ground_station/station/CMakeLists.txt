@@ -2,7 +2,7 @@
 skyobs_add_test(station_test
   SOURCES live_inbox_test.cpp
   DEPS skyobs::station GTest::gmock
-  LABELS unit SANITIZED)
+  LABELS unit SANITIZED THREAD_SANITIZED)
 
 # The live station over real LCM against vehicles the test plays (some 13 s of wall time).
 skyobs_add_test(live_station_test

@@ -148,11 +148,17 @@ json compute_cloud_report(const CloudMissionConfig& config, const std::vector<do
 
   // Per iteration.
   json iterations = json::array();
-  Stats snd_after_100;
+  // The standard normal deviate of the true w against the GP's latent variance V[f*] (the
+  // thesis' figs. 1.11-1.12, 1.14-1.15) and against its predictive variance V[y*] =
+  // V[f*] + sigma_n^2, which also counts the noise the GP sees in its samples: the truth
+  // here is the field, not a measurement, so the latent one is the thesis' figure, and the
+  // predictive one shows how much of a wide SND is the noise the model attributes.
+  Stats snd_after_100, snd_predictive_after_100;
   for (const auto& [t_model, model] : m.models) {
     if (t_model + replan_us > end_us) continue;  // nothing executed after it in the mission
     const std::vector<gp::GaussianProcess> gps = planner::gaussian_processes_from_model(model);
-    Stats err, std_w, snd;
+    const double noise_w = model.hyperparameters[2].sigma_n * model.hyperparameters[2].sigma_n;
+    Stats err, std_w, snd, snd_predictive;
     for (int u = 0; u < n; ++u) {
       for (std::int64_t t = t_model; t < t_model + replan_us; t += dt_us) {
         const aircraft_state_t* s = at(m.truth[u], t);
@@ -168,6 +174,11 @@ json compute_cloud_report(const CloudMissionConfig& config, const std::vector<do
           snd.add((w - pr.mean) / sd);
           if (t_model >= 100000000) snd_after_100.add((w - pr.mean) / sd);
         }
+        const double sd_y = std::sqrt(pr.variance + noise_w);
+        if (sd_y > 0) {
+          snd_predictive.add((w - pr.mean) / sd_y);
+          if (t_model >= 100000000) snd_predictive_after_100.add((w - pr.mean) / sd_y);
+        }
       }
     }
     json it;
@@ -177,6 +188,8 @@ json compute_cloud_report(const CloudMissionConfig& config, const std::vector<do
     it["std_mean"] = util::json_number(std_w.mean());
     it["snd_mean"] = util::json_number(snd.mean());
     it["snd_std"] = util::json_number(snd.std());
+    it["snd_predictive_mean"] = util::json_number(snd_predictive.mean());
+    it["snd_predictive_std"] = util::json_number(snd_predictive.std());
     json hyper = json::array();
     for (int c = 0; c < 3; ++c) {
       const gp_hyperparameters_t& h = model.hyperparameters[c];
@@ -328,11 +341,14 @@ json compute_cloud_report(const CloudMissionConfig& config, const std::vector<do
   report["end"] = end;
 
   // Aggregates the summary checks.
-  Stats rmse_after_100, snd_std_after_100, xy, z;
+  Stats rmse_after_100, snd_std_after_100, snd_predictive_std_after_100, xy, z;
   for (const json& it : iterations) {
     if (it["t"].get<double>() >= 100.0 && it["rmse_w"].is_number()) {
       rmse_after_100.add(it["rmse_w"].get<double>());
       if (it["snd_std"].is_number()) snd_std_after_100.add(it["snd_std"].get<double>());
+      if (it["snd_predictive_std"].is_number()) {
+        snd_predictive_std_after_100.add(it["snd_predictive_std"].get<double>());
+      }
     }
     for (const json& v : it["pos_err_xy"])
       if (v.is_number()) xy.add(v.get<double>());
@@ -342,14 +358,17 @@ json compute_cloud_report(const CloudMissionConfig& config, const std::vector<do
   Stats bat;
   for (const json& b : final_battery)
     if (b.is_number()) bat.add(b.get<double>());
-  report["summary"] = {{"rmse_w_after_100s", util::json_number(rmse_after_100.mean())},
-                       {"snd_std_after_100s", util::json_number(snd_std_after_100.mean())},
-                       {"snd_std_pooled_after_100s", util::json_number(snd_after_100.std())},
-                       {"snd_mean_pooled_after_100s", util::json_number(snd_after_100.mean())},
-                       {"pos_err_xy_mean", util::json_number(xy.mean())},
-                       {"pos_err_z_mean", util::json_number(z.mean())},
-                       {"final_battery_mean", util::json_number(bat.mean())},
-                       {"box_rmse_w", end.value("box_rmse_w", json(nullptr))}};
+  report["summary"] = {
+      {"rmse_w_after_100s", util::json_number(rmse_after_100.mean())},
+      {"snd_std_after_100s", util::json_number(snd_std_after_100.mean())},
+      {"snd_std_pooled_after_100s", util::json_number(snd_after_100.std())},
+      {"snd_mean_pooled_after_100s", util::json_number(snd_after_100.mean())},
+      {"snd_predictive_std_after_100s", util::json_number(snd_predictive_std_after_100.mean())},
+      {"snd_predictive_std_pooled_after_100s", util::json_number(snd_predictive_after_100.std())},
+      {"pos_err_xy_mean", util::json_number(xy.mean())},
+      {"pos_err_z_mean", util::json_number(z.mean())},
+      {"final_battery_mean", util::json_number(bat.mean())},
+      {"box_rmse_w", end.value("box_rmse_w", json(nullptr))}};
   return report;
 }
 
@@ -374,6 +393,11 @@ std::string cloud_summary(const json& report, const json& timing) {
       "{:.3f}, mean {:+.3f})\n",
       mark(snd <= 1.4), snd, num(s.at("snd_std_pooled_after_100s")),
       num(s.at("snd_mean_pooled_after_100s")));
+  os << fmt::format(
+      "     the same against the predictive variance V[f*] + sigma_n^2: {:.3f} (pooled "
+      "{:.3f})\n",
+      num(s.at("snd_predictive_std_after_100s")),
+      num(s.at("snd_predictive_std_pooled_after_100s")));
   os << fmt::format("     box RMSE of w at the end (10 m grid): {:.3f} m/s\n",
                     num(s.at("box_rmse_w")));
   os << fmt::format(

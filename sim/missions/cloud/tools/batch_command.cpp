@@ -7,6 +7,12 @@
 // (SIGTERM), each says in its cloud.log that it was interrupted, no batch.json is written
 // (what is there would look complete), and the exit status is 128 + the signal (130, 143).
 // Only runs with a report.json are done, so the same command resumes the batch.
+//
+// Bad input stops it before any run starts: a count below 1, an unknown scenario, a mission
+// file (or an override) its loader refuses, a folder it cannot write, and a folder holding
+// runs of another mission (a run's mission.yaml, which `skyobs cloud` writes first, is not
+// this batch's for that scenario and seed: resuming would mix two experiments). A run that
+// fails is recorded in batch.json with its error and the batch goes on.
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -21,6 +27,7 @@
 #include <fstream>
 #include <iostream>
 #include <map>
+#include <optional>
 #include <sstream>
 
 #include <fmt/format.h>
@@ -28,6 +35,7 @@
 #include <nlohmann/json.hpp>
 
 #include "skyobs/mission/cloud_config.hpp"
+#include "skyobs/util/atomic_file.hpp"
 #include "skyobs/util/json_number.hpp"
 #include "skyobs/util/process.hpp"
 
@@ -43,6 +51,89 @@ struct Job {
   std::uint64_t seed;
   fs::path dir;
 };
+
+// A run that failed: what the system said of it and the last line its log has.
+struct Failure {
+  std::uint64_t seed;
+  std::string error, log;
+};
+
+std::string read_text(const fs::path& path) {
+  std::ifstream in(path, std::ios::binary);
+  return std::string((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+}
+
+std::string last_line(const fs::path& path) {
+  std::istringstream in(read_text(path));
+  std::string line, last;
+  while (std::getline(in, line)) {
+    if (!line.empty()) last = line;
+  }
+  return last;
+}
+
+// The first line where two mission files differ, as "line N: 'a' here, 'b' in this batch's".
+std::string first_difference(const std::string& here, const std::string& ours) {
+  std::istringstream a(here), b(ours);
+  std::string la, lb;
+  for (int n = 1;; ++n) {
+    const bool more_a = static_cast<bool>(std::getline(a, la));
+    const bool more_b = static_cast<bool>(std::getline(b, lb));
+    if (!more_a && !more_b) return "the same text";
+    if (!more_a) la = "(end of file)";
+    if (!more_b) lb = "(end of file)";
+    if (la != lb || !more_a || !more_b)
+      return fmt::format("line {}: '{}' here, '{}' in this batch's", n, la, lb);
+  }
+}
+
+// A run folder holds this batch's run if it holds nothing yet or the mission.yaml of the
+// same mission, scenario and seed.
+void check_run_folder(const Job& j, const std::string& mission_yaml, const fs::path& out) {
+  const fs::path file = j.dir / "mission.yaml";
+  if (!fs::exists(file)) return;
+  const std::string here = read_text(file);
+  if (here == mission_yaml) return;
+  throw std::invalid_argument(fmt::format(
+      "{}: the folder holds a run of another mission ({}); give another --out, or remove {} "
+      "to start this batch afresh",
+      file.string(), first_difference(here, mission_yaml), out.string()));
+}
+
+// The output folder exists and takes files, or the reason it does not.
+void check_writable(const fs::path& out) {
+  std::error_code ec;
+  fs::create_directories(out, ec);
+  if (ec) {
+    throw std::invalid_argument(
+        fmt::format("--out {}: cannot create the folder: {}", out.string(), ec.message()));
+  }
+  const fs::path probe = out / ".batch-write-check";
+  try {
+    skyobs::util::write_file_atomically(probe, "");
+  } catch (const std::exception& e) {
+    throw std::invalid_argument(fmt::format("--out {}: {}", out.string(), e.what()));
+  }
+  fs::remove(probe, ec);
+}
+
+// CLI11's range check prints the range of a double; this names the option's meaning.
+CLI::Validator at_least_one(const char* what) {
+  return CLI::Validator(
+      [what](std::string& v) {
+        long long n = 0;
+        std::size_t used = 0;
+        try {
+          n = std::stoll(v, &used);
+        } catch (const std::exception&) {
+          used = 0;
+        }
+        if (used != v.size() || used == 0) return fmt::format("'{}': not a whole number", v);
+        if (n < 1) return fmt::format("{}: expected at least 1 {}", v, what);
+        return std::string();
+      },
+      "INT >= 1");
+}
 
 std::vector<std::string> split(const std::string& s) {
   std::vector<std::string> out;
@@ -97,19 +188,32 @@ double num(const json& v) {
   return v.is_number() ? v.get<double>() : NAN;
 }
 
-// Mean and std over runs, per iteration and at the end, per scenario.
-json aggregate(const std::map<std::string, std::vector<json>>& reports) {
+// Mean and std over runs, per iteration and at the end, per scenario; each scenario's
+// failed runs with their errors ("runs" counts the runs that have a report).
+json aggregate(const std::vector<std::string>& scenarios,
+               std::map<std::string, std::vector<json>> reports,
+               const std::map<std::string, std::vector<Failure>>& failures) {
   json out = json::object();
-  for (const auto& [scenario, runs] : reports) {
+  for (const std::string& scenario : scenarios) {
+    const std::vector<json>& runs = reports[scenario];
     json s;
     s["runs"] = runs.size();
+    json failed = json::array();
+    if (const auto f = failures.find(scenario); f != failures.end()) {
+      for (const Failure& x : f->second) {
+        failed.push_back({{"seed", x.seed}, {"error", x.error}, {"log", x.log}});
+      }
+    }
+    s["failed"] = failed;
     std::map<double, std::map<std::string, std::vector<double>>> per_t;
-    std::vector<double> battery, box, rmse100, snd100;
+    std::vector<double> battery, box, rmse100, snd100, snd_predictive100;
     for (const json& r : runs) {
       for (const json& it : r.at("iterations")) {
         auto& m = per_t[it.at("t").get<double>()];
-        for (const char* key : {"rmse_w", "std_mean", "snd_mean", "snd_std"}) {
-          m[key].push_back(num(it.at(key)));
+        // (A report of an earlier build may lack the predictive SND: NaN, left out.)
+        for (const char* key :
+             {"rmse_w", "std_mean", "snd_mean", "snd_std", "snd_predictive_std"}) {
+          m[key].push_back(num(it.value(key, json())));
         }
         double alt = 0, bat = 0;
         for (const json& z : it.at("altitude")) alt += num(z) / it.at("altitude").size();
@@ -121,6 +225,8 @@ json aggregate(const std::map<std::string, std::vector<json>>& reports) {
       box.push_back(num(r.at("summary").at("box_rmse_w")));
       rmse100.push_back(num(r.at("summary").at("rmse_w_after_100s")));
       snd100.push_back(num(r.at("summary").at("snd_std_after_100s")));
+      snd_predictive100.push_back(
+          num(r.at("summary").value("snd_predictive_std_after_100s", json())));
     }
     json its = json::array();
     for (const auto& [t, m] : per_t) {
@@ -135,6 +241,7 @@ json aggregate(const std::map<std::string, std::vector<json>>& reports) {
     s["box_rmse_w_stats"] = to_json(of(box));
     s["rmse_w_after_100s"] = to_json(of(rmse100));
     s["snd_std_after_100s"] = to_json(of(snd100));
+    s["snd_predictive_std_after_100s"] = to_json(of(snd_predictive100));
     out[scenario] = s;
   }
   return out;
@@ -145,12 +252,14 @@ std::string summary(const json& agg) {
   os << "skyobs batch: comparisons across scenarios (mean +- std over runs)\n";
   for (const auto& [name, s] : agg.items()) {
     os << fmt::format(
-        "  {:<10} runs {:>3}  battery left {:.2f} +- {:.2f} %  box RMSE w {:.3f} +- {:.3f} m/s  "
-        "RMSE w after 100 s {:.3f}  snd std {:.3f}\n",
-        name, s.at("runs").get<int>(), 100 * num(s["final_battery_stats"]["mean"]),
-        100 * num(s["final_battery_stats"]["std"]), num(s["box_rmse_w_stats"]["mean"]),
-        num(s["box_rmse_w_stats"]["std"]), num(s["rmse_w_after_100s"]["mean"]),
-        num(s["snd_std_after_100s"]["mean"]));
+        "  {:<10} runs {:>3}{}  battery left {:.2f} +- {:.2f} %  box RMSE w {:.3f} +- {:.3f} m/s  "
+        "RMSE w after 100 s {:.3f}  snd std {:.3f} (against V[y*] {:.3f})\n",
+        name, s.at("runs").get<int>(),
+        s.at("failed").empty() ? "" : fmt::format(" ({} failed)", s.at("failed").size()),
+        100 * num(s["final_battery_stats"]["mean"]), 100 * num(s["final_battery_stats"]["std"]),
+        num(s["box_rmse_w_stats"]["mean"]), num(s["box_rmse_w_stats"]["std"]),
+        num(s["rmse_w_after_100s"]["mean"]), num(s["snd_std_after_100s"]["mean"]),
+        num(s["snd_predictive_std_after_100s"]["mean"]));
   }
   // Thesis 1.4.2.3: energy-aware scenarios save 20-25 % of what 'No energy' consumes.
   if (agg.contains("no-energy")) {
@@ -172,18 +281,18 @@ int command_main(int argc, char** argv) {
   int runs = 3, jobs = 2;
   std::uint64_t first_seed = 1;
   std::string scenarios = "all,no-info,no-energy", out = "out/batch", config;
-  double duration = 0;
-  int uavs = 0;
+  std::optional<double> duration;
+  std::optional<int> uavs;
   bool figures = true;
   CLI::App app{"skyobs batch: seeds x scenarios of the cloud mission, in parallel, resumable"};
   app.add_option("--runs", runs, "seeds per scenario")
-      ->check(CLI::PositiveNumber)
+      ->check(at_least_one("run per scenario"))
       ->capture_default_str();
   app.add_option("--first-seed", first_seed, "seeds are first-seed .. first-seed + runs - 1")
       ->capture_default_str();
   app.add_option("--scenarios", scenarios, "comma-separated")->capture_default_str();
   app.add_option("--jobs", jobs, "missions at once")
-      ->check(CLI::PositiveNumber)
+      ->check(at_least_one("mission at once"))
       ->capture_default_str();
   app.add_option("--out", out, "output folder")->capture_default_str();
   app.add_option("--config", config, "mission file (default: skyobs cloud's)");
@@ -192,16 +301,37 @@ int command_main(int argc, char** argv) {
   app.add_flag("!--no-figures", figures, "skip the comparison figures");
   CLI11_PARSE(app, argc, argv);
 
+  // Every check before the first run: the mission as each run will read it, the folder.
+  using skyobs::mission::CloudMissionConfig;
+  const std::string file =
+      config.empty() ? std::string(SKYOBS_SOURCE_DIR) + "/launch/missions/cloud.yaml" : config;
+  CloudMissionConfig base = skyobs::mission::load_cloud_mission_config(file);
+  if (duration) base.duration_s = *duration;
+  if (uavs) base.num_uavs = *uavs;
+  base.validate("command line");
+  const std::vector<std::string> names = split(scenarios);
+  if (names.empty()) throw std::invalid_argument("--scenarios '" + scenarios + "': no scenario");
+  for (std::size_t i = 0; i < names.size(); ++i) {
+    for (std::size_t k = 0; k < i; ++k) {
+      if (names[k] == names[i]) {
+        throw std::invalid_argument("--scenarios '" + scenarios + "': '" + names[i] + "' twice");
+      }
+    }
+  }
   std::vector<Job> todo, all;
-  for (const std::string& s : split(scenarios)) {
-    skyobs::mission::scenario_from_string(s);  // rejects a bad name before anything runs
+  for (const std::string& s : names) {
+    CloudMissionConfig run = base;
+    run.scenario = skyobs::mission::scenario_from_string(s);  // a bad name stops it here
     for (int k = 0; k < runs; ++k) {
       const std::uint64_t seed = first_seed + k;
       Job j{s, seed, fs::path(out) / s / fmt::format("seed-{}", seed)};
+      run.seed = seed;
+      check_run_folder(j, skyobs::mission::to_yaml(run), out);
       all.push_back(j);
       if (!fs::exists(j.dir / "report.json")) todo.push_back(j);  // resumable
     }
   }
+  check_writable(out);
   const std::string cloud = skyobs::util::self_dir() + "/skyobs-cloud";
   const bool tty = isatty(STDERR_FILENO);
   std::fprintf(stderr, "batch: %zu runs, %zu already done, %d at once -> %s\n", all.size(),
@@ -213,7 +343,7 @@ int command_main(int argc, char** argv) {
   bool stopping = false;
   std::deque<Job> queue(todo.begin(), todo.end());
   std::size_t done = all.size() - todo.size(), failed = 0;
-  std::vector<std::string> failures;
+  std::map<std::string, std::vector<Failure>> failures;
   bar(done, all.size(), failed, 0.0, tty);
   while (!queue.empty() || !running.empty()) {
     if (interrupt.load() != 0 && !stopping) {
@@ -229,8 +359,8 @@ int command_main(int argc, char** argv) {
                                        "--seed",       std::to_string(j.seed), "--out",
                                        j.dir.string(), "--no-figures"};
       if (!config.empty()) args.insert(args.end(), {"--config", config});
-      if (duration > 0) args.insert(args.end(), {"--duration", fmt::format("{}", duration)});
-      if (uavs > 0) args.insert(args.end(), {"--uavs", std::to_string(uavs)});
+      if (duration) args.insert(args.end(), {"--duration", fmt::format("{}", *duration)});
+      if (uavs) args.insert(args.end(), {"--uavs", std::to_string(*uavs)});
       running[skyobs::util::spawn(args, (j.dir / "cloud.log").string())] = j;
     }
     // Polled, so that a signal that comes between the check above and the wait is seen
@@ -254,7 +384,12 @@ int command_main(int argc, char** argv) {
     }
     if (!WIFEXITED(status) || WEXITSTATUS(status) != 0) {
       ++failed;
-      failures.push_back((it->second.dir / "cloud.log").string());
+      const Job& j = it->second;
+      const fs::path log = j.dir / "cloud.log";
+      const std::string said = last_line(log);
+      failures[j.scenario].push_back(
+          {j.seed, skyobs::util::describe_status(status) + (said.empty() ? "" : ": " + said),
+           log.string()});
     }
     ++done;
     running.erase(it);
@@ -274,10 +409,10 @@ int command_main(int argc, char** argv) {
     std::ifstream in(j.dir / "report.json");
     if (in) reports[j.scenario].push_back(json::parse(in));
   }
-  const json agg = aggregate(reports);
-  std::ofstream(fs::path(out) / "batch.json") << agg.dump(1) << "\n";
+  const json agg = aggregate(names, reports, failures);
+  skyobs::util::write_file_atomically(fs::path(out) / "batch.json", agg.dump(1) + "\n");
   const std::string text = summary(agg);
-  std::ofstream(fs::path(out) / "summary.txt") << text;
+  skyobs::util::write_file_atomically(fs::path(out) / "summary.txt", text);
   std::cout << text;
   if (figures) {
     const std::string cmd =
@@ -286,8 +421,10 @@ int command_main(int argc, char** argv) {
   }
   std::cout << "batch: " << (fs::path(out) / "batch.json").string() << "\n";
   if (failed) {
-    std::cerr << "batch: " << failed << " run(s) failed; see:\n";
-    for (const auto& f : failures) std::cerr << "  " << f << "\n";
+    std::cerr << "batch: " << failed << " run(s) failed (in batch.json); see:\n";
+    for (const auto& [scenario, list] : failures) {
+      for (const Failure& f : list) std::cerr << "  " << f.log << ": " << f.error << "\n";
+    }
     return 1;
   }
   return 0;

@@ -5,7 +5,8 @@ skyobs_add_test(mission_cloud_test
   SOURCES cloud_mission_test.cpp
   DEPS skyobs::cloud_mission skyobs::station_replay
   LABELS integration
-  TIMEOUT 600)
+  TIMEOUT 600
+  THREAD_SANITIZED)
 target_compile_definitions(mission_cloud_test PRIVATE
   SKYOBS_TEST_DIR="${CMAKE_CURRENT_SOURCE_DIR}")
 

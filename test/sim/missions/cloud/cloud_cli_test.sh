@@ -4,7 +4,9 @@
 #  - same seed, byte-identical log.lcm and report.json: twice in process, over LCM with one
 #    process per node (ttl=0, a port of its own), and three missions at once on this machine;
 #  - a replay of the recorded log reproduces its plans; a bad mission file names its key;
-#  - a batch resumes and its runs equal single runs; interrupted (SIGINT) it exits 130, marks
+#  - a batch resumes and its runs equal single runs; bad input (counts, scenarios, mission,
+#    folder, a folder of another mission's runs) stops it before any run; a run killed is
+#    recorded in batch.json and the others go on; interrupted (SIGINT) it exits 130, marks
 #    and stops its runs, writes no batch.json, and resumed gives the uninterrupted batch.json.
 set -euo pipefail
 TOOLS=$1
@@ -122,6 +124,54 @@ cmp "$WORK/s1/report.json" "$WORK/batch/no-energy/seed-1/report.json" || fail "b
 "$TOOLS/skyobs" batch --config "$CONFIG" --runs 1 --scenarios all,no-energy --jobs 2 \
   --out "$WORK/batch" --no-figures > "$WORK/batch2.out" 2> "$WORK/batch2.err"
 grep -q "2 already done" "$WORK/batch2.err" || { cat "$WORK/batch2.err"; fail "batch did not resume"; }
+
+echo "== batch: bad input stops it before any run, naming what and where"
+bad_batch() {  # bad_batch EXPECTED_TEXT ARGS...: fails naming EXPECTED_TEXT, starts no run
+  local says=$1; shift
+  set +e; "$TOOLS/skyobs" batch --no-figures "$@" > "$WORK/bb.out" 2>&1; local rc=$?; set -e
+  [ "$rc" -ne 0 ] || fail "batch $* was accepted"
+  grep -qF -- "$says" "$WORK/bb.out" || fail "batch $*: no '$says' in: $(cat "$WORK/bb.out")"
+  ! grep -q "^batch: .* runs" "$WORK/bb.out" || fail "batch $* started: $(cat "$WORK/bb.out")"
+}
+bad_batch "--runs: 0: expected at least 1 run per scenario" --config "$CONFIG" --runs 0 --out "$WORK/bb"
+bad_batch "--runs: 'x': not a whole number" --config "$CONFIG" --runs x --out "$WORK/bb"
+bad_batch "--jobs: -1: expected at least 1 mission at once" --config "$CONFIG" --jobs -1 --out "$WORK/bb"
+bad_batch "scenario 'bogus', expected all, no-info or no-energy" --config "$CONFIG" \
+  --scenarios all,bogus --out "$WORK/bb"
+bad_batch "--scenarios 'all,all': 'all' twice" --config "$CONFIG" --scenarios all,all --out "$WORK/bb"
+bad_batch "command line: duration" --config "$CONFIG" --duration -5 --out "$WORK/bb"
+bad_batch "missing.yaml: cannot read" --config "$WORK/missing.yaml" --out "$WORK/bb"
+[ ! -e "$WORK/bb" ] || fail "a refused batch made its folder"
+touch "$WORK/a_file"
+bad_batch "--out $WORK/a_file/batch: cannot create the folder" --config "$CONFIG" --out "$WORK/a_file/batch"
+# The folder of the batch above holds runs of another duration: resuming would mix them.
+bad_batch "$WORK/batch/all/seed-1/mission.yaml: the folder holds a run of another mission (line" \
+  --config "$CONFIG" --runs 1 --scenarios all,no-energy --duration 77 --out "$WORK/batch"
+cmp "$WORK/s1/report.json" "$WORK/batch/no-energy/seed-1/report.json" || fail "a refused batch changed a run"
+
+echo "== batch: a run that fails is recorded with its error, the others go on"
+"$TOOLS/skyobs" batch --config "$CONFIG" --runs 2 --scenarios all --jobs 1 --duration 100 \
+  --no-figures --out "$WORK/bfail" > "$WORK/bfail.out" 2> "$WORK/bfail.err" &
+pid=$!
+for _ in $(seq 200); do
+  victim=$(pgrep -f "skyobs-cloud.*$WORK/bfail/all/seed-1" || true)
+  [ -n "$victim" ] && break
+  sleep 0.05
+done
+[ -n "$victim" ] || fail "the first run of the batch never started"
+kill -9 $victim
+set +e; wait "$pid"; rc=$?; set -e
+[ "$rc" -eq 1 ] || fail "a batch with a failed run exits $rc, not 1: $(cat "$WORK/bfail.err")"
+[ -s "$WORK/bfail/all/seed-2/report.json" ] || fail "the batch did not go on after a failed run"
+python3 - "$WORK/bfail/batch.json" <<'PY' || fail "batch.json does not record the failed run"
+import json, sys
+s = json.load(open(sys.argv[1]))["all"]
+assert s["runs"] == 1, s["runs"]
+assert [f["seed"] for f in s["failed"]] == [1], s["failed"]
+assert s["failed"][0]["error"].startswith("killed by signal 9"), s["failed"][0]
+PY
+grep -q "runs   1 (1 failed)" "$WORK/bfail/summary.txt" || fail "the summary does not count the failed run"
+grep -q "seed-1/cloud.log: killed by signal 9" "$WORK/bfail.err" || fail "no failed run named: $(cat "$WORK/bfail.err")"
 
 echo "== batch interrupted (SIGINT) and resumed: the batch.json of one never interrupted"
 long=(--config "$CONFIG" --runs 2 --scenarios all --jobs 2 --duration 100 --no-figures)

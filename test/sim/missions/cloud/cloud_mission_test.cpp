@@ -105,6 +105,10 @@ TEST_F(CloudMissionTest, ReportHasThePerIterationMetrics) {
     EXPECT_GE(it.at("rmse_w").get<double>(), 0.0);
     EXPECT_LT(it.at("rmse_w").get<double>(), 5.0);
     EXPECT_TRUE(it.at("snd_std").is_number());
+    // Against V[f*] + sigma_n^2 as well: a positive, finite spread.
+    ASSERT_TRUE(it.at("snd_predictive_std").is_number()) << it.dump();
+    EXPECT_GT(it.at("snd_predictive_std").get<double>(), 0.0);
+    EXPECT_TRUE(it.at("snd_predictive_mean").is_number());
     ASSERT_EQ(it.at("battery").size(), 2u);
     for (const auto& b : it.at("battery")) {
       EXPECT_GT(b.get<double>(), 0.5);

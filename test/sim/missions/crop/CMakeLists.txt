@@ -39,7 +39,8 @@ target_include_directories(mission_opencv_threads_test SYSTEM PRIVATE ${OpenCV_I
 skyobs_add_test(mission_crop_test
   SOURCES crop_mission_test.cpp
   DEPS skyobs::crop_mission
-  LABELS integration slow)
+  LABELS integration slow
+  THREAD_SANITIZED)
 target_compile_definitions(mission_crop_test PRIVATE SKYOBS_LAUNCH_DIR="${SKYOBS_LAUNCH_DIR}")
 
 skyobs_add_test(mission_crop_cli_test
