@@ -21,8 +21,16 @@ skyobs_add_command(cloud SOURCES tools/cloud_command.cpp
 target_compile_definitions(skyobs-cloud PRIVATE SKYOBS_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 
 
+# The thesis' comparison of scenarios from a batch's reports (skyobs batch's summary).
+skyobs_add_library(skyobs_cloud_batch ALIAS skyobs::cloud_batch
+  SOURCES src/batch_comparison.cpp
+  INCLUDE ${CMAKE_CURRENT_SOURCE_DIR}/include
+  PUBLIC_DEPS nlohmann_json::nlohmann_json
+  PRIVATE_DEPS skyobs::util fmt::fmt)
+
 skyobs_add_command(batch SOURCES tools/batch_command.cpp
-  DEPS skyobs::mission skyobs::util CLI11::CLI11 fmt::fmt nlohmann_json::nlohmann_json)
+  DEPS skyobs::mission skyobs::cloud_batch skyobs::util CLI11::CLI11 fmt::fmt
+       nlohmann_json::nlohmann_json)
 add_dependencies(skyobs-batch skyobs-cloud)
 # The default mission file, skyobs cloud's: the batch reads it before any run to check it.
 target_compile_definitions(skyobs-batch PRIVATE SKYOBS_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

@@ -148,11 +148,12 @@ json compute_cloud_report(const CloudMissionConfig& config, const std::vector<do
 
   // Per iteration.
   json iterations = json::array();
-  // The standard normal deviate of the true w against the GP's latent variance V[f*] (the
-  // thesis' figs. 1.11-1.12, 1.14-1.15) and against its predictive variance V[y*] =
-  // V[f*] + sigma_n^2, which also counts the noise the GP sees in its samples: the truth
-  // here is the field, not a measurement, so the latent one is the thesis' figure, and the
-  // predictive one shows how much of a wide SND is the noise the model attributes.
+  // The standard normal deviate of the true w against the GP's latent variance V[f*] and
+  // against its predictive variance V[f*] + sigma_n^2, which also counts the noise the GP
+  // sees in its samples. The thesis' fig. 1.12 is the latent one: it writes V[y*] for what
+  // its eq. 1.2 gives, k(x*, x*) - k*^T K^-1 k*, without the noise term; and the truth here
+  // is the field, not a measurement. The predictive one shows how much of a wide SND is
+  // noise the model attributes to the samples.
   Stats snd_after_100, snd_predictive_after_100;
   for (const auto& [t_model, model] : m.models) {
     if (t_model + replan_us > end_us) continue;  // nothing executed after it in the mission

@@ -35,6 +35,7 @@
 #include <nlohmann/json.hpp>
 
 #include "skyobs/mission/cloud_config.hpp"
+#include "skyobs/sim/missions/batch_comparison.hpp"
 #include "skyobs/util/atomic_file.hpp"
 #include "skyobs/util/json_number.hpp"
 #include "skyobs/util/process.hpp"
@@ -115,6 +116,26 @@ void check_writable(const fs::path& out) {
     throw std::invalid_argument(fmt::format("--out {}: {}", out.string(), e.what()));
   }
   fs::remove(probe, ec);
+}
+
+// The machine, as the figures of docs/results name it: the CPU's model and the instruction
+// sets the build may use, and its cores.
+json machine() {
+  std::ifstream in("/proc/cpuinfo");
+  std::string line, model, flags;
+  while (std::getline(in, line) && (model.empty() || flags.empty())) {
+    const auto colon = line.find(':');
+    if (colon == std::string::npos) continue;
+    const std::string key = line.substr(0, line.find_last_not_of(" \t", colon - 1) + 1);
+    const std::string value = colon + 2 <= line.size() ? line.substr(colon + 2) : "";
+    if (key == "model name" && model.empty()) model = value;
+    if (key == "flags" && flags.empty()) flags = " " + value + " ";
+  }
+  json have = json::array();
+  for (const char* f : {"avx2", "fma", "avx512f"}) {
+    if (flags.find(std::string(" ") + f + " ") != std::string::npos) have.push_back(f);
+  }
+  return {{"cpu", model}, {"flags", have}, {"cores", sysconf(_SC_NPROCESSORS_ONLN)}};
 }
 
 // CLI11's range check prints the range of a double; this names the option's meaning.
@@ -253,26 +274,13 @@ std::string summary(const json& agg) {
   for (const auto& [name, s] : agg.items()) {
     os << fmt::format(
         "  {:<10} runs {:>3}{}  battery left {:.2f} +- {:.2f} %  box RMSE w {:.3f} +- {:.3f} m/s  "
-        "RMSE w after 100 s {:.3f}  snd std {:.3f} (against V[y*] {:.3f})\n",
+        "RMSE w after 100 s {:.3f}  snd std {:.3f} (predictive {:.3f})\n",
         name, s.at("runs").get<int>(),
         s.at("failed").empty() ? "" : fmt::format(" ({} failed)", s.at("failed").size()),
         100 * num(s["final_battery_stats"]["mean"]), 100 * num(s["final_battery_stats"]["std"]),
         num(s["box_rmse_w_stats"]["mean"]), num(s["box_rmse_w_stats"]["std"]),
         num(s["rmse_w_after_100s"]["mean"]), num(s["snd_std_after_100s"]["mean"]),
         num(s["snd_predictive_std_after_100s"]["mean"]));
-  }
-  // Thesis 1.4.2.3: energy-aware scenarios save 20-25 % of what 'No energy' consumes.
-  if (agg.contains("no-energy")) {
-    const double used_ne = 1.0 - num(agg["no-energy"]["final_battery_stats"]["mean"]);
-    for (const char* s : {"all", "no-info"}) {
-      if (!agg.contains(s)) continue;
-      const double used = 1.0 - num(agg[s]["final_battery_stats"]["mean"]);
-      const double saving = (used_ne - used) / used_ne;
-      os << fmt::format(
-          "{} '{}' uses {:.1f} % less battery than 'no-energy' ({:.2f} vs {:.2f} % consumed; "
-          "target >= 15 %, thesis 20-25 %)\n",
-          saving >= 0.15 ? "PASS" : "MISS", s, 100 * saving, 100 * used, 100 * used_ne);
-    }
   }
   return os.str();
 }
@@ -409,9 +417,31 @@ int command_main(int argc, char** argv) {
     std::ifstream in(j.dir / "report.json");
     if (in) reports[j.scenario].push_back(json::parse(in));
   }
-  const json agg = aggregate(names, reports, failures);
+  json agg = aggregate(names, reports, failures);
+  // Each scenario's figures with their standard errors and the thesis' values, and the
+  // comparisons across scenarios (skyobs/sim/missions/batch_comparison.hpp).
+  const json comparison = skyobs::mission::compare_scenarios(reports);
+  for (const auto& [scenario, c] : comparison.items()) {
+    if (agg.contains(scenario)) agg[scenario].update(c);
+  }
   skyobs::util::write_file_atomically(fs::path(out) / "batch.json", agg.dump(1) + "\n");
-  const std::string text = summary(agg);
+  // How and where it ran, apart from the results (batch.json is the same bytes whoever ran
+  // the runs, resumed or not): one entry per invocation, the earlier ones kept, so that
+  // tools/cloud-results names the machines with the figures.
+  std::string command = "skyobs batch";
+  for (int i = 1; i < argc; ++i) command += std::string(" ") + argv[i];
+  const fs::path info_file = fs::path(out) / "batch_info.json";
+  json info = json::parse(read_text(info_file), nullptr, /*allow_exceptions=*/false);
+  if (!info.is_object() || !info.contains("sessions") || !info["sessions"].is_array()) {
+    info = {{"sessions", json::array()}};
+  }
+  info["sessions"].push_back(
+      {{"command", command},
+       {"machine", machine()},
+       {"runs", todo.size()},
+       {"wall_s", std::chrono::duration<double>(Clock::now() - t0).count()}});
+  skyobs::util::write_file_atomically(info_file, info.dump(1) + "\n");
+  const std::string text = summary(agg) + skyobs::mission::comparison_table(comparison);
   skyobs::util::write_file_atomically(fs::path(out) / "summary.txt", text);
   std::cout << text;
   if (figures) {

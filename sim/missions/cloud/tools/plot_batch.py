@@ -41,11 +41,24 @@ def main(folder):
         fig.tight_layout()
         fig.savefig(os.path.join(out, f"{key}.png"), dpi=110)
         plt.close(fig)
+    # As the thesis draws them: a violin and a box per scenario, whiskers at the 9th and
+    # 91st percentiles, the mean a red square.
     fig, axs = plt.subplots(1, 2, figsize=(9, 3.5))
-    axs[0].boxplot([[100 * nan(b) for b in agg[n]["final_battery"]] for n in names], labels=names)
-    axs[0].set(ylabel="battery left at the end [%]", title="1.17 final battery")
-    axs[1].boxplot([[nan(b) for b in agg[n]["box_rmse_w"]] for n in names], labels=names)
-    axs[1].set(ylabel="[m/s]", title="1.18 box RMSE of w at the end")
+    for ax, key, scale, ylabel, title in [
+            (axs[0], "final_battery", 100, "battery left at the end [%]", "1.17 final battery"),
+            (axs[1], "box_rmse_w", 1, "[m/s]", "1.18 box RMSE of w at the end")]:
+        data = [[scale * v for v in agg[n][key] if v is not None] for n in names]
+        shown = [k for k, d in enumerate(data) if d]
+        if shown:
+            ax.violinplot([data[k] for k in shown], positions=[k + 1 for k in shown],
+                          showextrema=False)
+            ax.boxplot([data[k] for k in shown], positions=[k + 1 for k in shown],
+                       whis=(9, 91), showmeans=True, widths=0.25,
+                       meanprops={"marker": "s", "markerfacecolor": "red",
+                                  "markeredgecolor": "red"})
+        ax.set_xticks(range(1, len(names) + 1))
+        ax.set_xticklabels([f"{n} ({len(d)})" for n, d in zip(names, data)])
+        ax.set(ylabel=ylabel, title=title)
     fig.tight_layout()
     fig.savefig(os.path.join(out, "final_battery_box_rmse.png"), dpi=110)
     plt.close(fig)

@@ -10,6 +10,12 @@ skyobs_add_test(mission_cloud_test
 target_compile_definitions(mission_cloud_test PRIVATE
   SKYOBS_TEST_DIR="${CMAKE_CURRENT_SOURCE_DIR}")
 
+# The thesis' comparison of a batch's scenarios (skyobs batch's summary and batch.json).
+skyobs_add_test(mission_cloud_batch_test
+  SOURCES batch_comparison_test.cpp
+  DEPS skyobs::cloud_batch GTest::gmock
+  LABELS unit)
+
 # The commands as users run them: same bytes in process, over LCM (one process per node)
 # and three missions at once; replay; bad configs; batch resume.
 add_test(NAME mission_cloud_cli

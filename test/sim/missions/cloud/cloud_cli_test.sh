@@ -124,6 +124,14 @@ cmp "$WORK/s1/report.json" "$WORK/batch/no-energy/seed-1/report.json" || fail "b
 "$TOOLS/skyobs" batch --config "$CONFIG" --runs 1 --scenarios all,no-energy --jobs 2 \
   --out "$WORK/batch" --no-figures > "$WORK/batch2.out" 2> "$WORK/batch2.err"
 grep -q "2 already done" "$WORK/batch2.err" || { cat "$WORK/batch2.err"; fail "batch did not resume"; }
+grep -q "^PASS 'all' uses\|^MISS 'all' uses" "$WORK/batch/summary.txt" || fail "no saving line"
+# The results page from the folder: the thesis' comparison, the command and the machine.
+mkdir "$WORK/results"
+"$HERE/../../../../tools/cloud-results" "$WORK/batch" "$WORK/results/cloud.md" > /dev/null
+grep -q "^| box RMSE w at the end \[m/s\] (1.18) | no-energy lowest | " "$WORK/results/cloud.md" ||
+  fail "no box RMSE row in cloud.md"
+grep -q "^- Batch: \`skyobs batch --config .* --runs 1 " "$WORK/results/cloud.md" || fail "no command in cloud.md"
+grep -q "^- Machine: .* cores" "$WORK/results/cloud.md" || fail "no machine in cloud.md"
 
 echo "== batch: bad input stops it before any run, naming what and where"
 bad_batch() {  # bad_batch EXPECTED_TEXT ARGS...: fails naming EXPECTED_TEXT, starts no run

@@ -21,6 +21,8 @@ namespace skyobs::mission {
 ///   rmse_w     sqrt(mean (w - mean_w)^2)                                 (fig. 1.10)
 ///   std_mean   mean of the predicted std of w                            (fig. 1.11)
 ///   snd_mean, snd_std  of the standard normal deviate (w - mean_w) / std (fig. 1.12)
+///   snd_predictive_mean, snd_predictive_std  the same with the predictive std,
+///              sqrt(std^2 + sigma_n^2) (sigma_n the w GP's noise hyperparameter)
 ///   pos_err_xy, pos_err_z  [m] per UAV: its plan rolled out from its state at T_k in the
 ///              model's mean wind for one replan period, against the true position (1.14)
 ///   hyperparameters of the three GPs (1.15), and per UAV altitude, battery (1.16, 1.17).
