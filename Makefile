@@ -84,11 +84,17 @@ TSAN_FLAGS  = -DSKYOBS_SANITIZE=thread -DSKYOBS_BUILD_BENCH=OFF -DSKYOBS_WITH_RO
 $(TSAN_BUILD)/build.ninja: | deps
 	$(CONFIGURE) -B $(TSAN_BUILD) $(TSAN_FLAGS) $(CMAKE_FLAGS)
 
+# gcc 12's TSan runtime cannot start on a kernel that randomizes mmap with more bits than
+# it knows ("FATAL: ThreadSanitizer: unexpected memory mapping" with vm.mmap_rnd_bits = 32);
+# without address-space randomization it always can, and nothing the tests compute depends
+# on addresses. So the suite runs under `setarch -R` wherever the system allows it.
+TSAN_RUN := $(shell setarch -R true 2>/dev/null && echo setarch -R)
+
 # $(call tsan_suite,BUILD,TARGETS,LABELS): build TARGETS in BUILD, run the tests of LABELS.
 define tsan_suite
 	cmake --build $(1) -j $(JOBS) --target $(2)
-	TSAN_OPTIONS=halt_on_error=1 ctest --test-dir $(1) --output-on-failure -j $(JOBS) \
-	  -L '$(3)' --timeout 900
+	TSAN_OPTIONS=halt_on_error=1 $(TSAN_RUN) ctest --test-dir $(1) --output-on-failure \
+	  -j $(JOBS) -L '$(3)' --timeout 900
 endef
 
 test-tsan: $(TSAN_BUILD)/build.ninja
