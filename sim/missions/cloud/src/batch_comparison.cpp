@@ -61,8 +61,7 @@ const Figure kFigures[] = {
     {"snd_predictive_std_after_100s", "SND std against V[f*]+sigma_n^2", 1, "-"},
     {"pos_err_xy", "open-loop error xy after a replan [m] (1.14)", 1, "2.5"},
     {"pos_err_z", "open-loop error z after a replan [m] (1.14)", 1, "2.5"},
-    {"altitude_mean_after_100s", "mean altitude from 100 s [m] (1.16)", 1,
-     "1000; no-energy above"},
+    {"altitude_mean_after_100s", "mean altitude from 100 s [m] (1.16)", 1, "1000; no-energy above"},
     {"altitude_std_after_100s", "altitude spread from 100 s [m] (1.16)", 1, "-"},
     {"box_rmse_w", "box RMSE w at the end [m/s] (1.18)", 1, "no-energy lowest"},
     {"cov_below_1e-2", "correlations <= 1e-2, 50-100 s [%] (1.19)", 100, "-"},
@@ -70,9 +69,12 @@ const Figure kFigures[] = {
 
 json stats_json(const FigureStats& s) {
   using util::json_number;
-  return {{"mean", json_number(s.mean)},     {"se", json_number(s.se)},
-          {"std", json_number(s.std)},       {"median", json_number(s.median)},
-          {"p9", json_number(s.p9)},         {"p91", json_number(s.p91)},
+  return {{"mean", json_number(s.mean)},
+          {"se", json_number(s.se)},
+          {"std", json_number(s.std)},
+          {"median", json_number(s.median)},
+          {"p9", json_number(s.p9)},
+          {"p91", json_number(s.p91)},
           {"n", s.n}};
 }
 
@@ -194,8 +196,8 @@ json compare_scenarios(const std::map<std::string, std::vector<json>>& reports) 
       const double ratio = u.mean / ne.mean;
       const double r = 1.0 - ratio;
       // Delta method for a ratio of independent means.
-      const double se = std::abs(ratio) * std::sqrt(std::pow(u.se / u.mean, 2) +
-                                                    std::pow(ne.se / ne.mean, 2));
+      const double se =
+          std::abs(ratio) * std::sqrt(std::pow(u.se / u.mean, 2) + std::pow(ne.se / ne.mean, 2));
       out[s]["battery_saving_vs_no_energy"] = {
           {"value", json_number(r)},
           {"se", json_number(se)},
@@ -229,9 +231,8 @@ json compare_scenarios(const std::map<std::string, std::vector<json>>& reports) 
       const double d = b.mean - ne.mean;
       const double z = d / std::hypot(b.se, ne.se);
       const bool ok = z >= kZ95 && (std::string(s) != "all" || d <= 0.1);
-      out[s]["box_rmse_w_vs_no_energy"] = {{"difference", json_number(d)},
-                                           {"z", json_number(z)},
-                                           {"result", mark(ok)}};
+      out[s]["box_rmse_w_vs_no_energy"] = {
+          {"difference", json_number(d)}, {"z", json_number(z)}, {"result", mark(ok)}};
     }
   }
   return out;
@@ -259,7 +260,8 @@ std::string comparison_table(const json& comparison) {
   };
   for (const Figure& f : kFigures) {
     os << fmt::format("  {:<52} {:<22}", f.label, f.thesis);
-    for (const auto& s : names) os << fmt::format(" {:<22}", cell(comparison[s]["figures"][f.name], f.scale));
+    for (const auto& s : names)
+      os << fmt::format(" {:<22}", cell(comparison[s]["figures"][f.name], f.scale));
     os << "\n";
   }
   for (const auto& s : names) {

@@ -28,14 +28,16 @@ constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 // at 50, 100 and 150 s, and a correlation CDF.
 json report(double final_battery, double box_rmse) {
   json r;
-  r["summary"] = {{"final_battery_mean", final_battery}, {"box_rmse_w", box_rmse},
-                  {"rmse_w_after_100s", 0.5},           {"snd_std_after_100s", 1.3},
-                  {"snd_mean_pooled_after_100s", -0.1}, {"pos_err_xy_mean", 2.0},
+  r["summary"] = {{"final_battery_mean", final_battery},
+                  {"box_rmse_w", box_rmse},
+                  {"rmse_w_after_100s", 0.5},
+                  {"snd_std_after_100s", 1.3},
+                  {"snd_mean_pooled_after_100s", -0.1},
+                  {"pos_err_xy_mean", 2.0},
                   {"pos_err_z_mean", 3.0}};
   r["series"] = {{"t", {50.0, 100.0, 150.0}},
                  {"altitude", {{900.0, 1100.0}, {1000.0, 1200.0}, {800.0, 1000.0}}}};
-  r["end"]["cov_cdf_50_100s"] = {{"thresholds", {1e-3, 1e-2, 1e-1}},
-                                 {"fraction", {0.1, 0.3, 0.7}}};
+  r["end"]["cov_cdf_50_100s"] = {{"thresholds", {1e-3, 1e-2, 1e-1}}, {"fraction", {0.1, 0.3, 0.7}}};
   return r;
 }
 
