@@ -22,9 +22,10 @@ set(SKYOBS_NO_SANITIZE "" CACHE STRING "Checks of SKYOBS_SANITIZE left out, e.g.
 # The optional parts default to on when their packages are found (see cmake/SkyobsOptions.cmake).
 option(SKYOBS_WITH_ROS "Build the ROS 1 bridge and transport (needs Debian's ROS 1)" ON)
 option(SKYOBS_WITH_DDS "Build the Cyclone DDS transport" ON)
-# x86-64 micro-architecture level of every target (cmake/SkyobsOptions.cmake): "auto" takes
-# x86-64-v3 (AVX2, FMA) when the building machine runs it, else the baseline.
-set(SKYOBS_X86_LEVEL "auto" CACHE STRING "auto | x86-64 | x86-64-v2 | x86-64-v3 | x86-64-v4")
+# x86-64 micro-architecture level of every target (cmake/SkyobsOptions.cmake): x86-64-v3
+# (AVX2, FMA) by default, the same bytes on every machine; x86-64 is the portable build;
+# "auto" takes x86-64-v3 when the building machine runs it, else the baseline.
+set(SKYOBS_X86_LEVEL "x86-64-v3" CACHE STRING "x86-64-v3 | x86-64 | x86-64-v2 | x86-64-v4 | auto")
 
 include(SkyobsHelpers)
 include(SkyobsOptions)

@@ -47,13 +47,16 @@ endif()
 # Determinism: one build gives the same bits on every machine that runs it. The compiler
 # may not contract a*b + c into an FMA on its own (-ffp-contract=off): contraction would
 # depend on inlining, so one expression could round differently at two call sites; Eigen's
-# kernels use FMA explicitly and keep their speed. Builds of different levels can still
-# differ in the last bits (those kernels), so the hosts of one multi-host simulation use
-# builds of the same level (the configure line below names it).
+# kernels use FMA explicitly and keep their speed. Builds of different levels differ in the
+# last bits (those kernels) from the first planning step on, so the default is one level,
+# x86-64-v3, whatever machine builds: two machines' default builds fly the same bytes. A
+# machine that cannot run it stops here and is told of the portable level (x86-64), whose
+# builds agree with each other, not with the default's; "auto" takes the building
+# machine's best of the two.
 set(SKYOBS_X86_FLAGS "")
 if(CMAKE_SYSTEM_PROCESSOR MATCHES "x86_64|AMD64")
   set(_skyobs_level "${SKYOBS_X86_LEVEL}")
-  if(_skyobs_level STREQUAL "auto")
+  if(_skyobs_level MATCHES "^(auto|x86-64-v3)$" AND NOT CMAKE_CROSSCOMPILING)
     include(CheckCXXSourceRuns)
     set(CMAKE_REQUIRED_QUIET ON)
     check_cxx_source_runs([=[
@@ -63,10 +66,19 @@ if(CMAKE_SYSTEM_PROCESSOR MATCHES "x86_64|AMD64")
                __builtin_cpu_supports("bmi2") ? 0 : 1;
       }]=] SKYOBS_HOST_RUNS_X86_64_V3)
     unset(CMAKE_REQUIRED_QUIET)
-    if(SKYOBS_HOST_RUNS_X86_64_V3)
-      set(_skyobs_level "x86-64-v3")
-    else()
-      set(_skyobs_level "x86-64")
+    if(_skyobs_level STREQUAL "auto")
+      if(SKYOBS_HOST_RUNS_X86_64_V3)
+        set(_skyobs_level "x86-64-v3")
+      else()
+        set(_skyobs_level "x86-64")
+      endif()
+    elseif(NOT SKYOBS_HOST_RUNS_X86_64_V3)
+      message(FATAL_ERROR
+        "skyobs: this machine cannot run x86-64-v3 code (AVX2, FMA, BMI2), the instruction "
+        "set of skyobs' default build, which gives the same bytes on every machine that runs "
+        "it. Configure with -DSKYOBS_X86_LEVEL=x86-64 (make CMAKE_FLAGS=-DSKYOBS_X86_LEVEL=x86-64) "
+        "for the portable build: its results agree with other portable builds, not with the "
+        "default's.")
     endif()
   endif()
   if(NOT _skyobs_level MATCHES "^x86-64(-v[234])?$")

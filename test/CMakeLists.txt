@@ -23,6 +23,11 @@ add_test(NAME parts_configure_without_sim
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cmake/parts_configure_test.sh ${PROJECT_SOURCE_DIR}
                  ${CMAKE_CURRENT_BINARY_DIR}/parts_without_sim)
 set_tests_properties(parts_configure_without_sim PROPERTIES LABELS "integration" TIMEOUT 300)
+# One instruction set by default, and the portable one named where it cannot run.
+add_test(NAME x86_level_configure
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cmake/x86_level_test.sh ${PROJECT_SOURCE_DIR}
+                 ${CMAKE_CURRENT_BINARY_DIR}/x86_level)
+set_tests_properties(x86_level_configure PROPERTIES LABELS "integration" TIMEOUT 300)
 
 # The decoders' fuzz targets (their corpora replayed as tests; libFuzzer binaries in the
 # fuzz build).
