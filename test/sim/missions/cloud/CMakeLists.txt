@@ -23,6 +23,15 @@ add_test(NAME mission_cloud_cli
                  ${CMAKE_CURRENT_SOURCE_DIR})
 set_tests_properties(mission_cloud_cli PROPERTIES LABELS "integration;lcm" TIMEOUT 900)
 
+# The default mission's golden bytes (golden/cloud_default.json) for this build's
+# instruction set; a level without recorded digests is a loud skip.
+string(JOIN " " golden_x86_flags ${SKYOBS_X86_FLAGS})
+add_test(NAME mission_cloud_golden
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/golden_test.sh ${CMAKE_BINARY_DIR}/tools
+                 ${CMAKE_CURRENT_SOURCE_DIR} "${golden_x86_flags}")
+set_tests_properties(mission_cloud_golden PROPERTIES
+  LABELS "integration" SKIP_RETURN_CODE 77 TIMEOUT 600)
+
 # `skyobs cloud --transport dds`: the same bytes over Cyclone DDS (built when DDS is found).
 if(TARGET dsaam::dds)
   add_test(NAME mission_cloud_dds
