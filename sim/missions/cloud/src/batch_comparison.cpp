@@ -63,6 +63,9 @@ const Figure kFigures[] = {
     {"pos_err_z", "open-loop error z after a replan [m] (1.14)", 1, "2.5"},
     {"altitude_mean_after_100s", "mean altitude from 100 s [m] (1.16)", 1, "1000; no-energy above"},
     {"altitude_std_after_100s", "altitude spread from 100 s [m] (1.16)", 1, "-"},
+    {"error_ahead_20s_at_100s", "w error 20 s ahead on the plan at 100 s [m/s] (1.13)", 1,
+     "no-energy lowest"},
+    {"error_ahead_20s_at_290s", "w error 20 s ahead on the plan at 290 s [m/s] (1.13)", 1, "-"},
     {"box_rmse_w", "box RMSE w at the end [m/s] (1.18)", 1, "no-energy lowest"},
     {"cov_below_1e-2", "correlations <= 1e-2, 50-100 s [%] (1.19)", 100, "-"},
 };
@@ -141,6 +144,20 @@ std::map<std::string, double> run_figures(const json& report) {
   f["altitude_mean_after_100s"] = n ? sum / n : kNaN;
   f["altitude_std_after_100s"] =
       n > 1 ? std::sqrt(std::max(0.0, (sq - sum * sum / n) / (n - 1))) : kNaN;
+
+  // Fig. 1.13: the error 20 s ahead along the plans of the iterations at 100 s and 290 s.
+  for (const auto& [name, t] :
+       {std::pair{"error_ahead_20s_at_100s", 100.0}, std::pair{"error_ahead_20s_at_290s", 290.0}}) {
+    f[name] = kNaN;
+    if (!report.contains("iterations")) continue;
+    for (const json& it : report["iterations"]) {
+      if (num(it.value("t", json())) != t || !it.contains("error_ahead_w")) continue;
+      const double dt = num(it.value("error_ahead_dt", json()));
+      const json& e = it["error_ahead_w"];
+      const auto k = static_cast<std::size_t>(std::llround(20.0 / dt));
+      if (dt > 0 && k < e.size()) f[name] = num(e[k]);
+    }
+  }
 
   // Fig. 1.19 at 1e-2: the CDF at the report's threshold nearest 1e-2 (it has 10^-2 itself).
   f["cov_below_1e-2"] = kNaN;

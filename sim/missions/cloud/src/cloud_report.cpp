@@ -239,6 +239,47 @@ json compute_cloud_report(const CloudMissionConfig& config, const std::vector<do
       bat.push_back(now ? util::json_number(now->energy_j / battery) : json(nullptr));
       alt.push_back(now ? util::json_number(now->p_WB[2]) : json(nullptr));
     }
+    // Prediction error along the planned trajectories up to 20 s ahead (fig. 1.13): each
+    // UAV's plan rolled out from its state at T_k in the model's mean wind, as the planner
+    // saw it; at every dt ahead, |true w - predicted w| there and then, the fleet's mean.
+    constexpr double kAheadS = 20.0;  // [s] the thesis' horizon of fig. 1.13
+    std::vector<Stats> ahead(static_cast<std::size_t>(std::floor(kAheadS / config.dt_s + 1e-9)) +
+                             1);
+    const double t_plan = kSecondsPerMicrosecond * t_model;
+    for (int u = 0; u < n; ++u) {
+      const aircraft_state_t* s = at(m.states[u], t_model);
+      const auto plan = m.plans[u].find(t_model);
+      if (s == nullptr || plan == m.plans[u].end() || plan->second.num_slices <= 0) continue;
+      firmware::AircraftState x;
+      x.p_WB = Eigen::Vector3d(s->p_WB[0], s->p_WB[1], s->p_WB[2]);
+      x.psi = s->psi;
+      x.gamma = s->gamma;
+      x.energy_j = s->energy_j;
+      const control_plan_t& p = plan->second;
+      const double slice = kSecondsPerMicrosecond * p.slice_duration_us;
+      double t = kSecondsPerMicrosecond * p.start_utime;
+      for (int j = 0; j <= p.num_slices; ++j) {
+        const double k = (t - t_plan) / config.dt_s;
+        const double kr = std::round(k);
+        if (kr >= 0 && kr < static_cast<double>(ahead.size()) && std::abs(k - kr) < 1e-6) {
+          const double predicted = gps[2].predict(input_at(x.p_WB, t)).mean;
+          ahead[static_cast<std::size_t>(kr)].add(std::abs(truth.wind(x.p_WB, t)[2] - predicted));
+        }
+        if (j == p.num_slices || t - t_plan > kAheadS) break;
+        Eigen::Vector3d wind;
+        for (int c = 0; c < 3; ++c) wind[c] = gps[c].predict(input_at(x.p_WB, t)).mean;
+        firmware::AircraftCommand cmd;
+        cmd.turn_radius = p.turn_radius[j];
+        cmd.p_in = p.p_in[j];
+        cmd.airspeed = p.airspeed;
+        x = aircraft.propagate(x, cmd, slice, wind, nullptr);
+        t += slice;
+      }
+    }
+    json ahead_err = json::array();
+    for (const Stats& a : ahead) ahead_err.push_back(util::json_number(a.mean()));
+    it["error_ahead_dt"] = config.dt_s;
+    it["error_ahead_w"] = ahead_err;
     it["pos_err_xy"] = err_xy;
     it["pos_err_z"] = err_z;
     it["battery"] = bat;

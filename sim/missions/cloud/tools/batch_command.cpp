@@ -227,6 +227,9 @@ json aggregate(const std::vector<std::string>& scenarios,
     }
     s["failed"] = failed;
     std::map<double, std::map<std::string, std::vector<double>>> per_t;
+    // Fig. 1.13: per iteration, the runs' errors at each time ahead along the plans.
+    std::map<double, std::vector<std::vector<double>>> ahead_t;
+    double ahead_dt = NAN;
     std::vector<double> battery, box, rmse100, snd100, snd_predictive100;
     for (const json& r : runs) {
       for (const json& it : r.at("iterations")) {
@@ -241,6 +244,13 @@ json aggregate(const std::vector<std::string>& scenarios,
         for (const json& b : it.at("battery")) bat += num(b) / it.at("battery").size();
         m["altitude"].push_back(alt);
         m["battery"].push_back(bat);
+        if (it.contains("error_ahead_w")) {
+          auto& a = ahead_t[it.at("t").get<double>()];
+          const json& e = it["error_ahead_w"];
+          ahead_dt = num(it.value("error_ahead_dt", json()));
+          if (a.size() < e.size()) a.resize(e.size());
+          for (std::size_t k = 0; k < e.size(); ++k) a[k].push_back(num(e[k]));
+        }
       }
       battery.push_back(num(r.at("summary").at("final_battery_mean")));
       box.push_back(num(r.at("summary").at("box_rmse_w")));
@@ -253,6 +263,12 @@ json aggregate(const std::vector<std::string>& scenarios,
     for (const auto& [t, m] : per_t) {
       json it = {{"t", t}};
       for (const auto& [key, v] : m) it[key] = to_json(of(v));
+      if (const auto a = ahead_t.find(t); a != ahead_t.end()) {
+        json e = json::array();
+        for (const auto& v : a->second) e.push_back(to_json(of(v)));
+        it["error_ahead_w"] = e;
+        it["error_ahead_dt"] = skyobs::util::json_number(ahead_dt);
+      }
       its.push_back(it);
     }
     s["iterations"] = its;

@@ -41,6 +41,21 @@ def main(folder):
         fig.tight_layout()
         fig.savefig(os.path.join(out, f"{key}.png"), dpi=110)
         plt.close(fig)
+    # Fig. 1.13: the error along the plans made at 100 s and 290 s, up to 20 s ahead.
+    fig, axs = plt.subplots(2, 1, figsize=(6, 6))
+    for ax, t0 in zip(axs, (100.0, 290.0)):
+        for name in names:
+            for it in agg[name]["iterations"]:
+                if it["t"] == t0 and "error_ahead_w" in it:
+                    dt = nan(it["error_ahead_dt"])
+                    m = [nan(e["mean"]) for e in it["error_ahead_w"]]
+                    ax.plot([k * dt for k in range(len(m))], m, "o-", ms=3, label=name)
+        ax.set(xlabel="time ahead [s]", ylabel="|w error| [m/s]",
+               title=f"1.13 along the plans made at t = {t0:.0f} s")
+        ax.legend()
+    fig.tight_layout()
+    fig.savefig(os.path.join(out, "error_ahead.png"), dpi=110)
+    plt.close(fig)
     # As the thesis draws them: a violin and a box per scenario, whiskers at the 9th and
     # 91st percentiles, the mean a red square.
     fig, axs = plt.subplots(1, 2, figsize=(9, 3.5))

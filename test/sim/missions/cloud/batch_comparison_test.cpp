@@ -37,6 +37,9 @@ json report(double final_battery, double box_rmse) {
                   {"pos_err_z_mean", 3.0}};
   r["series"] = {{"t", {50.0, 100.0, 150.0}},
                  {"altitude", {{900.0, 1100.0}, {1000.0, 1200.0}, {800.0, 1000.0}}}};
+  // Fig. 1.13: errors at 0, 10 and 20 s ahead (dt 10 s) along the plans of 100 s.
+  r["iterations"] = {{{"t", 90.0}, {"error_ahead_dt", 10.0}, {"error_ahead_w", {9.0, 9.0, 9.0}}},
+                     {{"t", 100.0}, {"error_ahead_dt", 10.0}, {"error_ahead_w", {0.1, 0.2, 0.4}}}};
   r["end"]["cov_cdf_50_100s"] = {{"thresholds", {1e-3, 1e-2, 1e-1}}, {"fraction", {0.1, 0.3, 0.7}}};
   return r;
 }
@@ -66,6 +69,8 @@ TEST(BatchComparisonTest, RunFiguresReadTheReport) {
   EXPECT_NEAR(f.at("altitude_mean_after_100s"), 1000.0, kTight);
   EXPECT_NEAR(f.at("altitude_std_after_100s"), std::sqrt(80000.0 / 3.0), 1e-9);
   EXPECT_EQ(f.at("cov_below_1e-2"), 0.3);
+  EXPECT_EQ(f.at("error_ahead_20s_at_100s"), 0.4);  // the plan of 100 s, 20 s ahead
+  EXPECT_TRUE(std::isnan(f.at("error_ahead_20s_at_290s"))) << "no iteration at 290 s";
   // A figure an earlier build's report lacks is NaN, not 0.
   EXPECT_TRUE(std::isnan(f.at("snd_predictive_std_after_100s")));
   EXPECT_TRUE(std::isnan(run_figures(json::object()).at("box_rmse_w")));

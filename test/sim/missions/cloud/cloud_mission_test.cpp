@@ -109,6 +109,15 @@ TEST_F(CloudMissionTest, ReportHasThePerIterationMetrics) {
     ASSERT_TRUE(it.at("snd_predictive_std").is_number()) << it.dump();
     EXPECT_GT(it.at("snd_predictive_std").get<double>(), 0.0);
     EXPECT_TRUE(it.at("snd_predictive_mean").is_number());
+    // Along the plans, every dt from 0 to 20 s ahead (their horizon is 20 slices of 1 s
+    // here): absolute errors.
+    ASSERT_EQ(it.at("error_ahead_w").size(),
+              static_cast<std::size_t>(20.0 / it.at("error_ahead_dt").get<double>()) + 1)
+        << it.dump();
+    for (const auto& e : it.at("error_ahead_w")) {
+      ASSERT_TRUE(e.is_number()) << it.dump();
+      EXPECT_GE(e.get<double>(), 0.0);
+    }
     ASSERT_EQ(it.at("battery").size(), 2u);
     for (const auto& b : it.at("battery")) {
       EXPECT_GT(b.get<double>(), 0.5);

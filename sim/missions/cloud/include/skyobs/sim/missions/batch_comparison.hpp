@@ -32,6 +32,8 @@ FigureStats figure_stats(const std::vector<double>& values);
 ///   pos_err_xy, pos_err_z                  open-loop position error after a replan (1.14)
 ///   altitude_mean_after_100s               mean altitude of the fleet from 100 s (1.16)
 ///   altitude_std_after_100s                spread of the fleet's altitudes from 100 s
+///   error_ahead_20s_at_100s, _at_290s      |w error| 20 s ahead along the plans made at
+///                                          100 s and 290 s (1.13)
 ///   box_rmse_w                             RMSE of w over the box at the end (1.18)
 ///   cov_below_1e-2                         share of the w GP's correlation values of the
 ///                                          models of 50-100 s at most 1e-2 (1.19)

@@ -25,6 +25,9 @@ namespace skyobs::mission {
 ///              sqrt(std^2 + sigma_n^2) (sigma_n the w GP's noise hyperparameter)
 ///   pos_err_xy, pos_err_z  [m] per UAV: its plan rolled out from its state at T_k in the
 ///              model's mean wind for one replan period, against the true position (1.14)
+///   error_ahead_w  [m/s] at every error_ahead_dt from 0 to 20 s ahead: |w - mean_w| along
+///              the plans of T_k rolled out in the model's mean wind, the fleet's mean (1.13;
+///              null beyond the plans' horizon)
 ///   hyperparameters of the three GPs (1.15), and per UAV altitude, battery (1.16, 1.17).
 /// At the end: RMSE of w over the box on a 10 m grid at the last model's time (1.18);
 /// CDF of the off-diagonal values of the w GP's correlation matrix k / sigma_f^2 for the
