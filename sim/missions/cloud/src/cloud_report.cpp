@@ -122,6 +122,41 @@ gp::Input input_at(const Eigen::Vector3d& p, double t) {
   return gp::Input(p[0], p[1], p[2], t);
 }
 
+firmware::AircraftState state_of(const aircraft_state_t& s) {
+  firmware::AircraftState x;
+  x.p_WB = Eigen::Vector3d(s.p_WB[0], s.p_WB[1], s.p_WB[2]);
+  x.psi = s.psi;
+  x.gamma = s.gamma;
+  x.energy_j = s.energy_j;
+  return x;
+}
+
+// Rolls plan `p` out from `x` at its start in the models' mean wind, as the planner saw it,
+// slice by slice until `until_s` (the last slice cut there); `visit(x, t)` sees the start
+// and the state after each slice. Returns the state reached.
+template <class Visit>
+firmware::AircraftState roll_out(const firmware::AircraftModel& aircraft, firmware::AircraftState x,
+                                 const control_plan_t& p,
+                                 const std::vector<gp::GaussianProcess>& gps, double until_s,
+                                 Visit&& visit) {
+  const double slice = kSecondsPerMicrosecond * p.slice_duration_us;
+  double t = kSecondsPerMicrosecond * p.start_utime;
+  visit(x, t);
+  for (int j = 0; j < p.num_slices && t < until_s - 1e-9; ++j) {
+    const double d = std::min(slice, until_s - t);
+    Eigen::Vector3d wind;
+    for (int c = 0; c < 3; ++c) wind[c] = gps[c].predict(input_at(x.p_WB, t)).mean;
+    firmware::AircraftCommand cmd;
+    cmd.turn_radius = p.turn_radius[j];
+    cmd.p_in = p.p_in[j];
+    cmd.airspeed = p.airspeed;
+    x = aircraft.propagate(x, cmd, d, wind, nullptr);
+    t += d;
+    visit(x, t);
+  }
+  return x;
+}
+
 }  // namespace
 
 json compute_cloud_report(const CloudMissionConfig& config, const std::vector<double>& headings,
@@ -210,26 +245,9 @@ json compute_cloud_report(const CloudMissionConfig& config, const std::vector<do
       double exy = std::nan(""), ez = std::nan("");
       if (s != nullptr && plan != m.plans[u].end() && plan->second.num_slices > 0 &&
           end != nullptr) {
-        firmware::AircraftState x;
-        x.p_WB = Eigen::Vector3d(s->p_WB[0], s->p_WB[1], s->p_WB[2]);
-        x.psi = s->psi;
-        x.gamma = s->gamma;
-        x.energy_j = s->energy_j;
-        const control_plan_t& p = plan->second;
-        const double slice = kSecondsPerMicrosecond * p.slice_duration_us;
-        double t = kSecondsPerMicrosecond * p.start_utime;
-        const double t_end = kSecondsPerMicrosecond * (t_model + replan_us);
-        for (int j = 0; j < p.num_slices && t < t_end - 1e-9; ++j) {
-          const double d = std::min(slice, t_end - t);
-          Eigen::Vector3d wind;
-          for (int c = 0; c < 3; ++c) wind[c] = gps[c].predict(input_at(x.p_WB, t)).mean;
-          firmware::AircraftCommand cmd;
-          cmd.turn_radius = p.turn_radius[j];
-          cmd.p_in = p.p_in[j];
-          cmd.airspeed = p.airspeed;
-          x = aircraft.propagate(x, cmd, d, wind, nullptr);
-          t += d;
-        }
+        const firmware::AircraftState x =
+            roll_out(aircraft, state_of(*s), plan->second, gps,
+                     kSecondsPerMicrosecond * (t_model + replan_us), [](const auto&, double) {});
         exy = std::hypot(x.p_WB[0] - end->p_WB[0], x.p_WB[1] - end->p_WB[1]);
         ez = std::abs(x.p_WB[2] - end->p_WB[2]);
       }
@@ -250,31 +268,16 @@ json compute_cloud_report(const CloudMissionConfig& config, const std::vector<do
       const aircraft_state_t* s = at(m.states[u], t_model);
       const auto plan = m.plans[u].find(t_model);
       if (s == nullptr || plan == m.plans[u].end() || plan->second.num_slices <= 0) continue;
-      firmware::AircraftState x;
-      x.p_WB = Eigen::Vector3d(s->p_WB[0], s->p_WB[1], s->p_WB[2]);
-      x.psi = s->psi;
-      x.gamma = s->gamma;
-      x.energy_j = s->energy_j;
-      const control_plan_t& p = plan->second;
-      const double slice = kSecondsPerMicrosecond * p.slice_duration_us;
-      double t = kSecondsPerMicrosecond * p.start_utime;
-      for (int j = 0; j <= p.num_slices; ++j) {
-        const double k = (t - t_plan) / config.dt_s;
-        const double kr = std::round(k);
-        if (kr >= 0 && kr < static_cast<double>(ahead.size()) && std::abs(k - kr) < 1e-6) {
-          const double predicted = gps[2].predict(input_at(x.p_WB, t)).mean;
-          ahead[static_cast<std::size_t>(kr)].add(std::abs(truth.wind(x.p_WB, t)[2] - predicted));
-        }
-        if (j == p.num_slices || t - t_plan > kAheadS) break;
-        Eigen::Vector3d wind;
-        for (int c = 0; c < 3; ++c) wind[c] = gps[c].predict(input_at(x.p_WB, t)).mean;
-        firmware::AircraftCommand cmd;
-        cmd.turn_radius = p.turn_radius[j];
-        cmd.p_in = p.p_in[j];
-        cmd.airspeed = p.airspeed;
-        x = aircraft.propagate(x, cmd, slice, wind, nullptr);
-        t += slice;
-      }
+      roll_out(
+          aircraft, state_of(*s), plan->second, gps, t_plan + kAheadS,
+          [&](const firmware::AircraftState& x, double t) {
+            const double k = (t - t_plan) / config.dt_s;
+            const double kr = std::round(k);
+            if (kr < 0 || kr >= static_cast<double>(ahead.size()) || std::abs(k - kr) >= 1e-6)
+              return;
+            const double predicted = gps[2].predict(input_at(x.p_WB, t)).mean;
+            ahead[static_cast<std::size_t>(kr)].add(std::abs(truth.wind(x.p_WB, t)[2] - predicted));
+          });
     }
     json ahead_err = json::array();
     for (const Stats& a : ahead) ahead_err.push_back(util::json_number(a.mean()));

@@ -177,32 +177,12 @@ void bar(std::size_t done, std::size_t total, std::size_t failed, double elapsed
   std::fflush(stderr);
 }
 
-struct MeanStd {
-  double mean = NAN, std = NAN;
-  int n = 0;
-};
-
-MeanStd of(const std::vector<double>& v) {
-  MeanStd m;
-  std::vector<double> f;
-  for (double x : v) {
-    if (std::isfinite(x)) f.push_back(x);
-  }
-  m.n = static_cast<int>(f.size());
-  if (f.empty()) return m;
-  double s = 0;
-  for (double x : f) s += x;
-  m.mean = s / f.size();
-  double q = 0;
-  for (double x : f) q += (x - m.mean) * (x - m.mean);
-  m.std = f.size() > 1 ? std::sqrt(q / (f.size() - 1)) : 0.0;
-  return m;
-}
-
-json to_json(const MeanStd& m) {
-  return {{"mean", skyobs::util::json_number(m.mean)},
-          {"std", skyobs::util::json_number(m.std)},
-          {"n", m.n}};
+// Mean and std over runs, NaN left out (figure_stats); one run has a std of 0 here.
+json mean_std(const std::vector<double>& v) {
+  const skyobs::mission::FigureStats s = skyobs::mission::figure_stats(v);
+  return {{"mean", skyobs::util::json_number(s.mean)},
+          {"std", skyobs::util::json_number(s.n == 1 ? 0.0 : s.std)},
+          {"n", s.n}};
 }
 
 double num(const json& v) {
@@ -262,10 +242,10 @@ json aggregate(const std::vector<std::string>& scenarios,
     json its = json::array();
     for (const auto& [t, m] : per_t) {
       json it = {{"t", t}};
-      for (const auto& [key, v] : m) it[key] = to_json(of(v));
+      for (const auto& [key, v] : m) it[key] = mean_std(v);
       if (const auto a = ahead_t.find(t); a != ahead_t.end()) {
         json e = json::array();
-        for (const auto& v : a->second) e.push_back(to_json(of(v)));
+        for (const auto& v : a->second) e.push_back(mean_std(v));
         it["error_ahead_w"] = e;
         it["error_ahead_dt"] = skyobs::util::json_number(ahead_dt);
       }
@@ -274,11 +254,11 @@ json aggregate(const std::vector<std::string>& scenarios,
     s["iterations"] = its;
     s["final_battery"] = battery;
     s["box_rmse_w"] = box;
-    s["final_battery_stats"] = to_json(of(battery));
-    s["box_rmse_w_stats"] = to_json(of(box));
-    s["rmse_w_after_100s"] = to_json(of(rmse100));
-    s["snd_std_after_100s"] = to_json(of(snd100));
-    s["snd_predictive_std_after_100s"] = to_json(of(snd_predictive100));
+    s["final_battery_stats"] = mean_std(battery);
+    s["box_rmse_w_stats"] = mean_std(box);
+    s["rmse_w_after_100s"] = mean_std(rmse100);
+    s["snd_std_after_100s"] = mean_std(snd100);
+    s["snd_predictive_std_after_100s"] = mean_std(snd_predictive100);
     out[scenario] = s;
   }
   return out;
@@ -448,10 +428,10 @@ int command_main(int argc, char** argv) {
   for (int i = 1; i < argc; ++i) command += std::string(" ") + argv[i];
   const fs::path info_file = fs::path(out) / "batch_info.json";
   json info = json::parse(read_text(info_file), nullptr, /*allow_exceptions=*/false);
-  if (!info.is_object() || !info.contains("sessions") || !info["sessions"].is_array()) {
-    info = {{"sessions", json::array()}};
+  if (!info.is_object() || !info.contains("invocations") || !info["invocations"].is_array()) {
+    info = {{"invocations", json::array()}};
   }
-  info["sessions"].push_back(
+  info["invocations"].push_back(
       {{"command", command},
        {"machine", machine()},
        {"runs", todo.size()},
